@@ -1,0 +1,191 @@
+//! Forward dynamics by the Articulated Body Algorithm, O(n).
+//!
+//! Featherstone (2008) §7.3, Table 7.1; spatial_v2 `FDab.m`; Pinocchio `aba`.
+
+use crate::data::{ArticulatedInertia, Data};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::spatial::{skew, Force, Motion, Se3, Vec3};
+use nalgebra::DVector;
+
+use super::rnea::{friction_unchecked, Friction};
+
+impl ArticulatedInertia {
+    /// The 6×6 matrix of a rigid-body inertia: `A = Ī`, `B = [h]×`, `D = m 1`.
+    #[inline]
+    pub fn from_rigid(i: &crate::spatial::Inertia) -> Self {
+        Self { a: i.i_o, b: skew(&i.h), d: crate::spatial::Mat3::identity() * i.mass }
+    }
+    /// `I^A v = (A ω + B v, Bᵀ ω + D v)`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force { n: self.a * m.w + self.b * m.v, f: self.b.tr_mul(&m.w) + self.d * m.v }
+    }
+    /// Expresses an inertia given in the child frame b in the parent frame a, `x = a_m_b`:
+    /// rotate every block by R, then shift the origin by t:
+    /// `D' = D`, `B' = B + [t]× D`, `A' = A + [t]× Bᵀ − B' [t]×`.
+    #[inline]
+    pub fn transformed(&self, x: &Se3) -> Self {
+        let r = &x.rot;
+        let a = r * self.a * r.transpose();
+        let b = r * self.b * r.transpose();
+        let d = r * self.d * r.transpose();
+        let tx = skew(&x.trans);
+        let b2 = b + tx * d;
+        let a2 = a + tx * b.transpose() - b2 * tx;
+        Self { a: a2, b: b2, d }
+    }
+}
+
+impl std::ops::AddAssign for ArticulatedInertia {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        self.a += o.a;
+        self.b += o.b;
+        self.d += o.d;
+    }
+}
+
+/// Computes the joint accelerations of the rigid-body dynamics,
+/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))`, in O(n).
+///
+/// ```text
+/// pass 1, i = 0..n:  ⁱX_λ, v_i = ⁱX_λ v_λ + S_i q̇_i, c_i = v_i × S_i q̇_i
+///                    I^A_i = I_i,  p^A_i = v_i ×* I_i v_i
+/// pass 2, i = n..0:  U_i = I^A_i S_i,  D_i = S_iᵀ U_i + armature_i,  u_i = τ_i − S_iᵀ p^A_i
+///                    I^a = I^A_i − U_i U_iᵀ / D_i,  p^a = p^A_i + I^a c_i + U_i u_i / D_i
+///                    I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
+/// pass 3, i = 0..n:  a' = ⁱX_λ a_λ + c_i  (a_0 = −g)
+///                    q̈_i = (u_i − U_iᵀ a') / D_i,  a_i = a' + S_i q̈_i
+/// ```
+/// Featherstone (2008) Table 7.1. Friction is not included (see [`forward_dynamics`]).
+/// Stored in `data.qdd`; allocates nothing.
+///
+/// # Errors
+/// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming the joint whose
+/// articulated inertia D_i vanishes (a joint that moves no mass).
+#[doc(alias = "forward_dynamics")]
+pub fn aba<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'d DVector<f64>> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("tau", tau)?;
+    aba_unchecked(model, data, q, qd, tau)?;
+    Ok(&data.qdd)
+}
+
+/// Relative size under which an articulated inertia D_i counts as singular.
+const SINGULAR_PIVOT: f64 = 1e-12;
+
+pub(crate) fn aba_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<()> {
+    let n = model.nv();
+    for i in 0..n {
+        let x = model.joint_transform(i, q[i]);
+        data.li_m_i[i] = x;
+        let v_j = model.joint_motion(i, qd[i]);
+        let v = match model.parent[i] {
+            Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
+            None => v_j,
+        };
+        data.v[i] = v;
+        // c_i = v_i × S_i q̇_i
+        data.c[i] = v.cross_motion(&v_j);
+        let inertia = &model.inertia[i];
+        data.i_a[i] = ArticulatedInertia::from_rigid(inertia);
+        // p^A_i = v_i ×* I_i v_i
+        data.p_a[i] = v.cross_force(&inertia.mul_motion(&v));
+    }
+    let mut scale = 0.0f64;
+    for i in (0..n).rev() {
+        let ia = data.i_a[i];
+        // U_i = I^A_i S_i
+        let u_big = if model.prismatic[i] {
+            Force { n: ia.b.column(2).into(), f: ia.d.column(2).into() }
+        } else {
+            Force { n: ia.a.column(2).into(), f: Vec3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
+        };
+        // D_i = S_iᵀ U_i + armature_i
+        let d = model.joint_project(i, &u_big) + model.armature[i];
+        scale = scale.max(ia.a.abs().max() + ia.d.abs().max());
+        if d.is_nan() || d <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
+            return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: d });
+        }
+        // u_i = τ_i − S_iᵀ p^A_i
+        let u = tau[i] - model.joint_project(i, &data.p_a[i]);
+        data.u_big[i] = u_big;
+        data.d[i] = d;
+        data.u[i] = u;
+        if let Some(p) = model.parent[i] {
+            // I^a = I^A − U Uᵀ / D
+            let inv_d = 1.0 / d;
+            let un = u_big.n * inv_d;
+            let uf = u_big.f * inv_d;
+            let i_a = ArticulatedInertia {
+                a: ia.a - un * u_big.n.transpose(),
+                b: ia.b - un * u_big.f.transpose(),
+                d: ia.d - uf * u_big.f.transpose(),
+            };
+            // p^a = p^A + I^a c + U u / D
+            let pa = data.p_a[i] + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
+            let x = &data.li_m_i[i];
+            data.i_a[p] += i_a.transformed(x);
+            let f = x.act_force(&pa);
+            data.p_a[p] += f;
+        }
+    }
+    let a0 = Motion::new(Vec3::zeros(), -model.gravity());
+    for i in 0..n {
+        let x = &data.li_m_i[i];
+        // a' = ⁱX_λ a_λ + c_i
+        let a_p = match model.parent[i] {
+            Some(p) => x.inv_act_motion(&data.a[p]),
+            None => x.inv_act_motion(&a0),
+        } + data.c[i];
+        // q̈_i = (u_i − U_iᵀ a') / D_i
+        let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
+        data.qdd[i] = qdd;
+        // a_i = a' + S_i q̈_i
+        data.a[i] = a_p + model.joint_motion(i, qdd);
+    }
+    Ok(())
+}
+
+/// Computes the joint accelerations with friction,
+/// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c sign(q̇))`, by [`aba`] on `τ − τ_friction`.
+///
+/// Stored in `data.qdd`; allocates nothing.
+///
+/// # Errors
+/// As [`aba`].
+pub fn forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> Result<&'d DVector<f64>> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("tau", tau)?;
+    friction_unchecked(model, data, qd, friction);
+    let mut net = std::mem::take(&mut data.scratch);
+    for k in 0..model.nv() {
+        net[k] = tau[k] - data.friction_torque[k];
+    }
+    let r = aba_unchecked(model, data, q, qd, net.as_slice());
+    data.scratch = net;
+    r?;
+    Ok(&data.qdd)
+}

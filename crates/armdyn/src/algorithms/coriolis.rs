@@ -1,0 +1,133 @@
+//! The Christoffel-consistent Coriolis matrix C(q, q̇), by a recursive O(n²) algorithm.
+//!
+//! Echeandia & Wensing, "Numerical methods to compute the Coriolis matrix and Christoffel
+//! symbols for rigid-body systems", J. Comput. Nonlinear Dyn. 16(9), 2021; Pinocchio
+//! `computeCoriolisMatrix`. With J_k the world Jacobian of body k and
+//!
+//! ```text
+//! B_k = ½ [ (v_k ×*) I_k − I_k (v_k ×) + (I_k v_k) ×̄* ]      (f ×̄* v := v ×* f)
+//! C   = Σ_k J_kᵀ (I_k J̇_k + B_k J_k)
+//! ```
+//!
+//! `C q̇ = Σ J_kᵀ (I_k J̇_k q̇ + v_k ×* I_k v_k)` is the bias without gravity, and
+//! `B_k + B_kᵀ = İ_k`, so `Ṁ = C + Cᵀ`: this C is the one given by the Christoffel symbols of M.
+//! In world coordinates (about the world origin) `B_k` has the sparse form
+//!
+//! ```text
+//! B_k = [[B11, 0], [−[l]×, 0]],  B11 = ½([ω]× Ī − Ī [ω]×) − ½(h uᵀ + u hᵀ) + (u·h) 1 − ½ [n]×
+//! ```
+//! with `v_k = (ω, u)`, `I_k = (m, h, Ī)` and momentum `I_k v_k = (n, l)`, so composite sums are
+//! a 3×3 block and a 3-vector per joint.
+
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::{skew, Force};
+use nalgebra::DMatrix;
+
+use super::crba::clear_unrelated;
+use super::kinematics::world_pass;
+
+/// Computes the Coriolis matrix C(q, q̇), the factorisation given by the Christoffel symbols of
+/// the first kind, `c_kj = Σ_i ½ (∂m_kj/∂q_i + ∂m_ki/∂q_j − ∂m_ij/∂q_k) q̇_i`, so that
+/// `Ṁ − 2C` is skew-symmetric and `C q̇ + g = bias`.
+///
+/// ```text
+/// forward:   0_M_i, S_i, v_i = v_λ + S_i q̇_i, Ṡ_i = v_i × S_i, I_i, B_i   (world)
+/// backward:  I^c_i = I_i + Σ children,  B^c_i = B_i + Σ children
+///            F1 = I^c_i Ṡ_i + B^c_i S_i,  F2 = I^c_i S_i,  F3 = B^c_iᵀ S_i
+///            C_ii = S_iᵀ F1,  M_ii = S_iᵀ F2 + armature_i
+///            for each ancestor j of i:  C_ji = S_jᵀ F1,  C_ij = Ṡ_jᵀ F2 + S_jᵀ F3,  M_ij = S_jᵀ F2
+/// ```
+/// Stored in `data.coriolis`; the mass matrix comes for free and is stored in
+/// `data.mass_matrix`. Allocates nothing.
+///
+/// # Errors
+/// `q`, `qd` of the wrong length or not finite.
+///
+/// ```
+/// use armdyn::{builtin, coriolis, Data};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// let (q, qd) = ([0.1, 0.7], [0.4, -1.1]);
+/// let c = coriolis(&model, &mut data, &q, &qd).unwrap();
+/// // C12 = −m2 L1 L2 sin q2 (q̇1 + q̇2)
+/// assert!((c[(0, 1)] + 0.7f64.sin() * (0.4 - 1.1)).abs() < 1e-12);
+/// ```
+#[doc(alias = "C")]
+#[doc(alias = "coriolis_matrix")]
+pub fn coriolis<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> Result<&'d DMatrix<f64>> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    coriolis_unchecked(model, data, q, qd);
+    Ok(&data.coriolis)
+}
+
+pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+    world_pass(model, data, q);
+    let n = model.nv();
+    for i in 0..n {
+        let s = data.o_s[i];
+        // v_i = v_λ + S_i q̇_i
+        let v = match model.parent[i] {
+            Some(p) => data.o_v[p] + s * qd[i],
+            None => s * qd[i],
+        };
+        data.o_v[i] = v;
+        // Ṡ_i = v_i × S_i
+        data.o_sdot[i] = v.cross_motion(&s);
+        let inertia = model.inertia[i].transformed(&data.o_m_i[i]);
+        let mom = inertia.mul_motion(&v);
+        let (w, u, h) = (v.w, v.v, inertia.h);
+        let wx = skew(&w);
+        let wi = wx * inertia.i_o;
+        // ½([ω]×Ī − Ī[ω]×) = ½(wi + wiᵀ) since Ī is symmetric and [ω]× skew
+        let mut b11 =
+            (wi + wi.transpose()) * 0.5 - (h * u.transpose() + u * h.transpose()) * 0.5 - skew(&mom.n) * 0.5;
+        let uh = u.dot(&h);
+        b11[(0, 0)] += uh;
+        b11[(1, 1)] += uh;
+        b11[(2, 2)] += uh;
+        data.o_i_c[i] = inertia;
+        data.o_b11_c[i] = b11;
+        data.o_l_c[i] = mom.f;
+    }
+    for i in (0..n).rev() {
+        let (ic, b11, l) = (data.o_i_c[i], data.o_b11_c[i], data.o_l_c[i]);
+        if let Some(p) = model.parent[i] {
+            data.o_i_c[p] += ic;
+            data.o_b11_c[p] += b11;
+            data.o_l_c[p] += l;
+        }
+        let (s, sd) = (data.o_s[i], data.o_sdot[i]);
+        // F1 = I^c Ṡ + B^c S, with B^c S = (B11 S_ω, −l × S_ω)
+        let f1 = ic.mul_motion(&sd) + Force { n: b11 * s.w, f: s.w.cross(&l) };
+        // F2 = I^c S
+        let f2 = ic.mul_motion(&s);
+        // F3 = B^cᵀ S = (B11ᵀ S_ω + l × S_v, 0)
+        let f3n = b11.tr_mul(&s.w) + l.cross(&s.v);
+        data.coriolis[(i, i)] = s.dot(&f1);
+        data.mass_matrix[(i, i)] = s.dot(&f2) + model.armature[i];
+        let mut j = model.parent[i];
+        while let Some(k) = j {
+            let (sk, sdk) = (data.o_s[k], data.o_sdot[k]);
+            data.coriolis[(k, i)] = sk.dot(&f1);
+            data.coriolis[(i, k)] = sdk.dot(&f2) + sk.w.dot(&f3n);
+            let m = sk.dot(&f2);
+            data.mass_matrix[(k, i)] = m;
+            data.mass_matrix[(i, k)] = m;
+            j = model.parent[k];
+        }
+    }
+    if !model.is_chain() {
+        clear_unrelated(model, data);
+        for i in 0..n {
+            for k in 0..i {
+                if !model.is_ancestor(k, i) {
+                    data.coriolis[(k, i)] = 0.0;
+                    data.coriolis[(i, k)] = 0.0;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Forward kinematics, frame poses and geometric Jacobians.
+//!
+//! Featherstone (2008) §4.1; Pinocchio `forwardKinematics`, `computeJointJacobians`,
+//! `getFrameJacobian`. World Jacobians are built from the world motion subspaces
+//! `S_i = [a_i; p_i × a_i]` (axis a_i through joint origin p_i) for revolute joints and
+//! `S_i = [0; a_i]` for prismatic joints.
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::spatial::{Motion, Se3, Vec3};
+use nalgebra::{Matrix3xX, Matrix6xX};
+
+/// Where a Jacobian's rows are expressed (Pinocchio's `ReferenceFrame`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ReferenceFrame {
+    /// World axes, velocity of the point at the **world origin** (spatial velocity).
+    World,
+    /// World axes, velocity of the frame origin (the usual "geometric Jacobian").
+    #[default]
+    LocalWorldAligned,
+    /// The frame's own axes, velocity of the frame origin (body velocity).
+    Local,
+}
+
+/// Computes the world pose of every joint frame, `0_M_i = 0_M_λ(i) · λ(i)_M_i(q_i)`.
+///
+/// Stored in `data.o_m_i` (internal frames; use [`joint_placement`] and [`frame_placement`]
+/// for the description's frames). Also fills `data.li_m_i` and the world motion subspaces
+/// `data.o_s`. Allocates nothing.
+///
+/// # Errors
+/// `q` of the wrong length or not finite.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check_input("q", q)?;
+    world_pass(model, data, q);
+    Ok(())
+}
+
+/// The world forward pass shared by kinematics, crba, coriolis and gravity.
+#[inline]
+pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 0..model.nv() {
+        let x = model.joint_transform(i, q[i]);
+        data.li_m_i[i] = x;
+        let o = match model.parent[i] {
+            Some(p) => data.o_m_i[p] * x,
+            None => x,
+        };
+        let axis: Vec3 = o.rot.column(2).into();
+        data.o_s[i] = if model.prismatic[i] {
+            Motion { w: Vec3::zeros(), v: axis }
+        } else {
+            Motion { w: axis, v: o.trans.cross(&axis) }
+        };
+        data.o_m_i[i] = o;
+    }
+}
+
+/// World pose of joint `i`'s frame (as described, e.g. Pinocchio's `oMi`) after
+/// [`forward_kinematics`].
+pub fn joint_placement(model: &Model, data: &Data, i: usize) -> Se3 {
+    model.public_pose(i, &data.o_m_i[i])
+}
+
+/// World pose of frame `frame` (see [`Model::frames`]) after [`forward_kinematics`].
+pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
+    let f = &model.frames()[frame];
+    let local = model.frame_in_internal(f);
+    match f.joint {
+        Some(j) => data.o_m_i[j] * local,
+        None => local,
+    }
+}
+
+/// Computes the geometric Jacobian of frame `frame` (rows `[ω; v]`, angular first), after
+/// [`forward_kinematics`] at the same q.
+///
+/// ```text
+/// J = [S_j for j ∈ ancestors(frame)]   (World: about the world origin)
+/// LocalWorldAligned: v rows shifted to the frame origin p: v_p = v_0 + ω × p
+/// Local: both rows rotated into the frame axes: Rᵀ
+/// ```
+/// Columns of joints that do not move the frame are zero. Stored in `data.jacobian`; allocates
+/// nothing.
+pub fn frame_jacobian<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    frame: usize,
+    rf: ReferenceFrame,
+) -> &'d Matrix6xX<f64> {
+    let pose = frame_placement(model, data, frame);
+    let joint = model.frames()[frame].joint;
+    jacobian_at(model, data, joint, &pose, rf);
+    &data.jacobian
+}
+
+/// Jacobian of a point rigidly attached to joint `joint` with world pose `pose`.
+fn jacobian_at(model: &Model, data: &mut Data, joint: Option<usize>, pose: &Se3, rf: ReferenceFrame) {
+    data.jacobian.fill(0.0);
+    let mut k = joint;
+    while let Some(j) = k {
+        let s = data.o_s[j];
+        let col = match rf {
+            ReferenceFrame::World => s,
+            ReferenceFrame::LocalWorldAligned => Motion { w: s.w, v: s.v + s.w.cross(&pose.trans) },
+            ReferenceFrame::Local => pose.inv_act_motion(&s),
+        };
+        data.jacobian.fixed_view_mut::<3, 1>(0, j).copy_from(&col.w);
+        data.jacobian.fixed_view_mut::<3, 1>(3, j).copy_from(&col.v);
+        k = model.parent[j];
+    }
+}
+
+/// Computes the Jacobian of joint `i`'s frame (see [`frame_jacobian`]).
+pub fn joint_jacobian<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    i: usize,
+    rf: ReferenceFrame,
+) -> &'d Matrix6xX<f64> {
+    let pose = joint_placement(model, data, i);
+    jacobian_at(model, data, Some(i), &pose, rf);
+    &data.jacobian
+}
+
+/// Computes the linear-velocity Jacobian of body `i`'s centre of mass (world axes), `ċ_i = J q̇`,
+/// after [`forward_kinematics`]. Stored in `data.com_jacobian`; allocates nothing.
+pub fn body_com_jacobian<'d>(model: &Model, data: &'d mut Data, i: usize) -> &'d Matrix3xX<f64> {
+    let c = data.o_m_i[i].act_point(&model.inertia[i].com());
+    data.com_jacobian.fill(0.0);
+    let mut k = Some(i);
+    while let Some(j) = k {
+        let s = data.o_s[j];
+        let v = s.v + s.w.cross(&c);
+        data.com_jacobian.fixed_view_mut::<3, 1>(0, j).copy_from(&v);
+        k = model.parent[j];
+    }
+    &data.com_jacobian
+}
+
+/// Looks up a frame (link or fixed joint) or, failing that, a moving joint by name and returns
+/// its world pose after [`forward_kinematics`].
+///
+/// # Errors
+/// [`Error::UnknownFrame`] when no frame or joint has that name.
+pub fn placement_by_name(model: &Model, data: &Data, name: &str) -> Result<Se3> {
+    if let Some(f) = model.frame_index(name) {
+        return Ok(frame_placement(model, data, f));
+    }
+    if let Some(j) = model.joint_index(name) {
+        return Ok(joint_placement(model, data, j));
+    }
+    Err(Error::UnknownFrame(name.into()))
+}

@@ -1,0 +1,10 @@
+//! The algorithms: free functions `f(model, data, inputs…)` that write into [`crate::Data`].
+
+pub mod aba;
+pub mod cholesky;
+pub mod coriolis;
+pub mod crba;
+pub mod energy;
+pub mod gravity;
+pub mod kinematics;
+pub mod rnea;

@@ -1,0 +1,192 @@
+//! Inverse dynamics by the Recursive Newton–Euler Algorithm.
+//!
+//! Featherstone, *Rigid Body Dynamics Algorithms* (2008), §5.3, Table 5.1; spatial_v2 `ID.m`;
+//! Pinocchio `rnea`. Bodies are treated in their own (local) frames.
+
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::Motion;
+use nalgebra::DVector;
+
+/// Which friction terms an algorithm adds to the rigid-body dynamics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Friction {
+    /// Rigid-body dynamics only (Pinocchio's `rnea`/`aba`).
+    None,
+    /// Viscous friction `B q̇` only.
+    Viscous,
+    /// Viscous and Coulomb friction `B q̇ + τ_c sign(q̇)` (the default).
+    #[default]
+    Full,
+}
+
+/// Computes the joint torques of the rigid-body dynamics, `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`.
+///
+/// ```text
+/// forward, i = 0..n:   ⁱX_λ(i) = X_J(q_i) X_T(i)
+///                      v_i = ⁱX_λ v_λ + S_i q̇_i                 (v_0 = 0)
+///                      a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i  (a_0 = −g, gravity)
+///                      f_i = I_i a_i + v_i ×* I_i v_i
+/// backward, i = n..0:  τ_i = S_iᵀ f_i + armature_i q̈_i
+///                      f_λ(i) += λX_i* f_i
+/// ```
+///
+/// Featherstone (2008) Table 5.1, spatial_v2 `ID.m`, Pinocchio `rnea`. Friction is not included
+/// (see [`inverse_dynamics`]). `q`, `qd`, `qdd` have length nv; the result is stored in
+/// `data.tau` and returned. Checks lengths and finiteness at entry; allocates nothing.
+///
+/// # Errors
+/// [`crate::Error::Dimension`] or [`crate::Error::NonFinite`] naming the argument.
+///
+/// ```
+/// use armdyn::{builtin, Data, rnea};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// // At rest, horizontal arm: τ = g(q) = [g (m1 + m2) L1 + g m2 L2, g m2 L2] = [29.43, 9.81].
+/// let tau = rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+/// assert!((tau[0] - 29.43).abs() < 1e-12 && (tau[1] - 9.81).abs() < 1e-12);
+/// ```
+#[doc(alias = "inverse dynamics")]
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<&'d DVector<f64>> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("qdd", qdd)?;
+    rnea_unchecked(model, data, q, qd, qdd);
+    Ok(&data.tau)
+}
+
+/// [`rnea`] without the entry checks (lengths must be nv).
+pub(crate) fn rnea_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    let n = model.nv();
+    let a0 = Motion::new(Default::default(), -model.gravity());
+    for i in 0..n {
+        let x = model.joint_transform(i, q[i]);
+        data.li_m_i[i] = x;
+        let v_j = model.joint_motion(i, qd[i]);
+        let (v_p, a_p) = match model.parent[i] {
+            Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
+            None => (Motion::zero(), x.inv_act_motion(&a0)),
+        };
+        // v_i = ⁱX_λ v_λ + S q̇
+        let v = v_p + v_j;
+        // a_i = ⁱX_λ a_λ + S q̈ + v_i × S q̇
+        let a = a_p + model.joint_motion(i, qdd[i]) + v.cross_motion(&v_j);
+        let inertia = &model.inertia[i];
+        // f_i = I_i a_i + v_i ×* I_i v_i
+        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        data.v[i] = v;
+        data.a[i] = a;
+    }
+    for i in (0..n).rev() {
+        // τ_i = S_iᵀ f_i
+        data.tau[i] = model.joint_project(i, &data.f[i]) + model.armature[i] * qdd[i];
+        if let Some(p) = model.parent[i] {
+            // f_λ += λX_i* f_i
+            let f = data.li_m_i[i].act_force(&data.f[i]);
+            data.f[p] += f;
+        }
+    }
+}
+
+/// Computes the bias (nonlinear effects) `C(q, q̇) q̇ + g(q)` = RNEA with q̈ = 0.
+///
+/// Pinocchio `nonLinearEffects`. Stored in `data.bias`; allocates nothing.
+///
+/// # Errors
+/// As [`rnea`].
+#[doc(alias = "nle")]
+#[doc(alias = "nonlinear_effects")]
+pub fn bias<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> Result<&'d DVector<f64>> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    bias_unchecked(model, data, q, qd);
+    Ok(&data.bias)
+}
+
+pub(crate) fn bias_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+    let n = model.nv();
+    let a0 = Motion::new(Default::default(), -model.gravity());
+    for i in 0..n {
+        let x = model.joint_transform(i, q[i]);
+        data.li_m_i[i] = x;
+        let v_j = model.joint_motion(i, qd[i]);
+        let (v_p, a_p) = match model.parent[i] {
+            Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
+            None => (Motion::zero(), x.inv_act_motion(&a0)),
+        };
+        let v = v_p + v_j;
+        let a = a_p + v.cross_motion(&v_j);
+        let inertia = &model.inertia[i];
+        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        data.v[i] = v;
+        data.a[i] = a;
+    }
+    for i in (0..n).rev() {
+        data.bias[i] = model.joint_project(i, &data.f[i]);
+        if let Some(p) = model.parent[i] {
+            let f = data.li_m_i[i].act_force(&data.f[i]);
+            data.f[p] += f;
+        }
+    }
+}
+
+/// Computes the friction torque `τ_f = B q̇ + τ_c sign(q̇)` selected by `friction`.
+///
+/// Viscous friction `b_i q̇_i` and Coulomb friction `τ_c,i sign(q̇_i)` per joint, with
+/// `sign(0) = 0`: at exactly zero velocity Coulomb friction exerts no torque (no stiction is
+/// modelled). Stored in `data.friction_torque`; allocates nothing.
+pub fn friction_torque<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    qd: &[f64],
+    friction: Friction,
+) -> Result<&'d DVector<f64>> {
+    model.check_input("qd", qd)?;
+    friction_unchecked(model, data, qd, friction);
+    Ok(&data.friction_torque)
+}
+
+pub(crate) fn friction_unchecked(model: &Model, data: &mut Data, qd: &[f64], friction: Friction) {
+    for (k, j) in model.joints().iter().enumerate() {
+        let sign = if qd[k] > 0.0 {
+            1.0
+        } else if qd[k] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        data.friction_torque[k] = match friction {
+            Friction::None => 0.0,
+            Friction::Viscous => j.damping * qd[k],
+            Friction::Full => j.damping * qd[k] + j.friction * sign,
+        };
+    }
+}
+
+/// Computes the joint torques including friction:
+/// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ + τ_c sign(q̇)`.
+///
+/// [`rnea`] plus [`friction_torque`]. Stored in `data.tau`; allocates nothing.
+///
+/// # Errors
+/// As [`rnea`].
+pub fn inverse_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    friction: Friction,
+) -> Result<&'d DVector<f64>> {
+    rnea(model, data, q, qd, qdd)?;
+    friction_unchecked(model, data, qd, friction);
+    data.tau += &data.friction_torque;
+    Ok(&data.tau)
+}

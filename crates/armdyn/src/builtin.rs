@@ -1,0 +1,192 @@
+//! Built-in models: the textbook planar arms.
+//!
+//! `planar2` is the two-link planar arm of the textbooks (Spong, Hutchinson & Vidyasagar,
+//! *Robot Modeling and Control*, §7.4; Lynch & Park, *Modern Robotics*, §8.1): point masses at
+//! the **end** of each link, link inertias I_i about the z axis through the centre of mass,
+//! gravity along −y, q1 measured from the x axis, q2 relative to link 1. `planarN` is the same
+//! arm with N links.
+//!
+//! Each link is a body of mass m_i at `(L_i, 0, 0)` of its joint frame with inertia
+//! `diag(I_i/2, I_i/2, I_i)` about its centre of mass (a planar lamina; only I_zz acts in the
+//! plane). Joints are named `joint1..jointN`, links `link1..linkN`, the base `base` and the end
+//! point `tip`.
+
+use crate::error::{Error, Result};
+use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
+use crate::spatial::{Mat3, Se3, Vec3};
+
+/// Parameters of a planar N-link arm. Defaults: m = 1 kg, L = 1 m, I = 0, b = 0, g = 9.81.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarParams {
+    /// Link masses m_i (kg), at the end of each link.
+    pub masses: Vec<f64>,
+    /// Link lengths L_i (m).
+    pub lengths: Vec<f64>,
+    /// Link inertias I_i about z through the centre of mass (kg·m²).
+    pub inertias: Vec<f64>,
+    /// Viscous friction b_i per joint (N·m·s/rad).
+    pub damping: Vec<f64>,
+    /// Coulomb friction per joint (N·m).
+    pub coulomb: Vec<f64>,
+    /// Gravity magnitude along −y (m/s²).
+    pub g: f64,
+}
+
+impl PlanarParams {
+    /// Default parameters for `n` links.
+    pub fn new(n: usize) -> Self {
+        Self {
+            masses: vec![1.0; n],
+            lengths: vec![1.0; n],
+            inertias: vec![0.0; n],
+            damping: vec![0.0; n],
+            coulomb: vec![0.0; n],
+            g: crate::model::STANDARD_GRAVITY,
+        }
+    }
+    /// Number of links.
+    pub fn n(&self) -> usize {
+        self.masses.len()
+    }
+}
+
+impl Default for PlanarParams {
+    fn default() -> Self {
+        Self::new(2)
+    }
+}
+
+/// The two-link planar arm (see the module docs) with `params` (2 links).
+///
+/// # Errors
+/// Parameters that are not 2 links or not physical.
+pub fn planar2(params: &PlanarParams) -> Result<Model> {
+    if params.n() != 2 {
+        return Err(Error::UnknownModel(format!("planar2 needs 2 links, got {}", params.n())));
+    }
+    planar(params)
+}
+
+/// The N-link planar arm (see the module docs).
+///
+/// # Errors
+/// Negative or non-finite parameters, or no links.
+pub fn planar(params: &PlanarParams) -> Result<Model> {
+    let n = params.n();
+    if n == 0 {
+        return Err(Error::UnknownModel("a planar arm needs at least one link".into()));
+    }
+    for (what, v) in [
+        ("m", &params.masses),
+        ("L", &params.lengths),
+        ("I", &params.inertias),
+        ("b", &params.damping),
+        ("fc", &params.coulomb),
+    ] {
+        if v.len() != n {
+            return Err(Error::UnknownModel(format!("{what} has {} entries for {n} links", v.len())));
+        }
+        if let Some(k) = v.iter().position(|x| !x.is_finite() || *x < 0.0) {
+            return Err(Error::UnknownModel(format!("{what}{} = {} must be finite and ≥ 0", k + 1, v[k])));
+        }
+    }
+    if !params.g.is_finite() {
+        return Err(Error::UnknownModel(format!("g = {} is not finite", params.g)));
+    }
+    let name = if n == 2 { "planar2".to_string() } else { format!("planar{n}") };
+    let mut b = ModelBuilder::new(&name);
+    b.gravity(Vec3::new(0.0, -params.g, 0.0));
+    b.add_link("base", None);
+    for k in 0..n {
+        let i = params.inertias[k];
+        let inertial = Inertial {
+            mass: params.masses[k],
+            com: Vec3::new(params.lengths[k], 0.0, 0.0),
+            inertia: Mat3::from_diagonal(&Vec3::new(0.5 * i, 0.5 * i, i)),
+        };
+        let link = format!("link{}", k + 1);
+        b.add_link(&link, Some(inertial));
+        let parent = if k == 0 { "base".to_string() } else { format!("link{k}") };
+        let origin = if k == 0 { Vec3::zeros() } else { Vec3::new(params.lengths[k - 1], 0.0, 0.0) };
+        b.add_joint(
+            JointSpec::new(&format!("joint{}", k + 1), JointKind::Continuous, &parent, &link, Vec3::z())
+                .origin(Se3::from_translation(origin))
+                .damping(params.damping[k])
+                .friction(params.coulomb[k]),
+        );
+    }
+    b.add_link("tip", None);
+    b.add_joint(
+        JointSpec::new("tip_joint", JointKind::Fixed, &format!("link{n}"), "tip", Vec3::z())
+            .origin(Se3::from_translation(Vec3::new(params.lengths[n - 1], 0.0, 0.0))),
+    );
+    b.build()
+}
+
+/// The names of the built-in models with their parameters, for help texts and error messages.
+pub const BUILTIN_HELP: &str = "planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], \
+planarN (e.g. planar3, planar7; same keys, m=/L=/I= set every link)";
+
+/// Parses `planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1` into a planar arm, or `None` when
+/// `spec` names no planar arm.
+///
+/// Keys: `m`, `L`, `I`, `b` (viscous friction), `fc` (Coulomb friction) for every link at once,
+/// `m1`, `L2`, `b3`, … for one link, and `g` (gravity magnitude along −y).
+///
+/// # Errors
+/// An unknown key, a bad number, an index out of range.
+pub fn parse_planar(spec: &str) -> Option<Result<Model>> {
+    let (name, args) = match spec.split_once(':') {
+        Some((n, a)) => (n, a),
+        None => (spec, ""),
+    };
+    let n: usize = name.strip_prefix("planar")?.parse().ok()?;
+    Some(parse_planar_args(n, args).and_then(|p| planar(&p)))
+}
+
+fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
+    let mut p = PlanarParams::new(n);
+    if n == 0 || n > 1000 {
+        return Err(Error::UnknownModel(format!("planar{n}: the number of links must be 1..=1000")));
+    }
+    for kv in args.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = kv
+            .split_once('=')
+            .ok_or_else(|| Error::UnknownModel(format!("planar{n}: parameter '{kv}' is not key=value")))?;
+        let value: f64 = value.trim().parse().map_err(|_| {
+            Error::UnknownModel(format!("planar{n}: parameter {key} = '{value}' is not a number"))
+        })?;
+        let key = key.trim();
+        if key == "g" {
+            p.g = value;
+            continue;
+        }
+        let split = key.find(|c: char| c.is_ascii_digit()).unwrap_or(key.len());
+        let (base, index) = key.split_at(split);
+        let target = match base {
+            "m" => &mut p.masses,
+            "L" | "l" => &mut p.lengths,
+            "I" => &mut p.inertias,
+            "b" => &mut p.damping,
+            "fc" => &mut p.coulomb,
+            _ => {
+                return Err(Error::UnknownModel(format!(
+                    "planar{n}: unknown parameter '{key}' (known: m, L, I, b, fc with an optional link number, and g)"
+                )))
+            }
+        };
+        if index.is_empty() {
+            target.fill(value);
+        } else {
+            let k: usize =
+                index.parse().map_err(|_| Error::UnknownModel(format!("planar{n}: bad key '{key}'")))?;
+            if k == 0 || k > n {
+                return Err(Error::UnknownModel(format!(
+                    "planar{n}: '{key}' names link {k}, but links are 1..={n}"
+                )));
+            }
+            target[k - 1] = value;
+        }
+    }
+    Ok(p)
+}

@@ -1,0 +1,76 @@
+//! # armdyn: rigid-body dynamics of robot arms
+//!
+//! armdyn computes every term of the equation of motion of a fixed-base robot arm (a kinematic
+//! tree) with n joints,
+//!
+//! ```text
+//! τ = M(q) q̈ + C(q, q̇) q̇ + B q̇ + τ_c sign(q̇) + g(q)
+//! ```
+//!
+//! by the fast recursive algorithms ([`rnea`], [`crba`], [`coriolis`], [`aba`], [`gravity`],
+//! [`bias`]) and by the textbook Euler–Lagrange route ([`lagrange`]), checked against each other
+//! and against Pinocchio.
+//!
+//! | symbol | meaning | function | stored in |
+//! |---|---|---|---|
+//! | q, q̇, q̈ | joint positions (rad, m), velocities, accelerations | — | arguments `q`, `qd`, `qdd` |
+//! | τ | joint torques (N·m, N) | [`rnea`], [`inverse_dynamics`] | `data.tau` |
+//! | M(q) | mass matrix, symmetric positive definite | [`crba`] | `data.mass_matrix` |
+//! | C(q, q̇) | Coriolis matrix (Christoffel symbols of M) | [`coriolis`] | `data.coriolis` |
+//! | g(q) | gravity torque ∂P/∂q | [`gravity`] | `data.gravity_torque` |
+//! | C q̇ + g | bias / nonlinear effects | [`bias`] | `data.bias` |
+//! | B q̇ + τ_c sign(q̇) | friction | [`friction_torque`] | `data.friction_torque` |
+//! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
+//! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
+//!
+//! ## Conventions
+//!
+//! - **Model and Data.** A [`Model`] is constant and `Send + Sync`; a [`Data`] is its workspace.
+//!   `Data::new` is the only allocation: every algorithm writes into `Data` and returns a borrow of
+//!   its result. Every public algorithm checks its inputs once at entry (length nv, finite
+//!   entries) and returns [`Error::Dimension`] / [`Error::NonFinite`] naming the argument.
+//! - **Joint order.** Depth-first from the root link, children in document order, so every
+//!   parent comes before its children (`parent[i] < i`). On serial chains: base to tip.
+//!   Continuous joints have one angle (not Pinocchio's (cos, sin) pair).
+//! - **Frames.** Each joint frame is its child link's frame (URDF). World = the root link's frame.
+//!   Poses are `a_M_b` with `p_a = R p_b + t`.
+//! - **6-vectors** are ordered angular first: motions `[ω; v]`, forces `[n; f]` (Featherstone),
+//!   also in Jacobians. Pinocchio orders linear first; convert when comparing.
+//! - **Units.** SI: m, kg, s, rad, N, N·m.
+//! - **Gravity.** A world-frame vector, default `(0, 0, −9.81)` m/s² (Pinocchio, MuJoCo, Drake).
+//!   The potential energy is `P = −Σ m_i gᵀ c_i` with the world origin as zero.
+//! - **Friction.** Viscous `b_i q̇_i` and Coulomb `τ_c,i sign(q̇_i)` with `sign(0) = 0`; chosen per
+//!   call by [`Friction`]. Armature (reflected rotor inertia `G² J_m`) is part of M's diagonal.
+//!
+//! ```
+//! use armdyn::{builtin, Data, rnea, aba};
+//! let model = builtin::planar2(&Default::default()).unwrap();
+//! let mut data = Data::new(&model);
+//! let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
+//! let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+//! let back = aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap();
+//! assert!((back[0] - 0.1).abs() < 1e-12 && (back[1] - 0.2).abs() < 1e-12);
+//! ```
+#![warn(missing_docs)]
+
+pub mod algorithms;
+pub mod builtin;
+pub mod data;
+pub mod error;
+pub mod model;
+pub mod spatial;
+
+pub use algorithms::aba::{aba, forward_dynamics};
+pub use algorithms::cholesky::forward_dynamics_cholesky;
+pub use algorithms::coriolis::coriolis;
+pub use algorithms::crba::crba;
+pub use algorithms::energy::{kinetic_energy, mechanical_energy};
+pub use algorithms::gravity::{gravity, potential_energy};
+pub use algorithms::kinematics::{
+    body_com_jacobian, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian, joint_placement,
+    placement_by_name, ReferenceFrame,
+};
+pub use algorithms::rnea::{bias, friction_torque, inverse_dynamics, rnea, Friction};
+pub use data::Data;
+pub use error::{Error, Result};
+pub use model::{Model, ModelBuilder};

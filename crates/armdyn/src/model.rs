@@ -1,0 +1,685 @@
+//! The robot model: a constant description of a fixed-base kinematic tree, and its builder.
+//!
+//! A [`Model`] is built once by [`ModelBuilder`] from links and joints (the URDF view of a robot:
+//! links carry inertia, joints connect a parent link to a child link). Building
+//!
+//! 1. checks the graph (unique names, existing links, one parent per link, one root, no loops),
+//!    every axis and every inertia;
+//! 2. orders the moving joints depth-first from the root, children in insertion (document) order,
+//!    so that `parent[i] < i`;
+//! 3. merges fixed joints: every link rigidly attached to a moving joint's child link adds its
+//!    inertia, exactly transformed, to that joint's body; the root and everything fixed to it form
+//!    the fixed base, which carries no dynamics;
+//! 4. records a [`Frame`] for every link and every fixed joint.
+//!
+//! Internally each joint frame is rotated so that the joint axis is its local z axis; the
+//! algorithms then see one revolute and one prismatic joint type. Everything public (placements,
+//! inertias, poses, Jacobians) is expressed in the frames of the description.
+
+use crate::error::{Error, Result};
+use crate::spatial::{rotation_z_to, Inertia, Mat3, Se3, Vec3};
+
+/// The kind of a joint in a description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about an axis, with position limits.
+    Revolute,
+    /// Rotation about an axis without position limits (one angle, not a (cos, sin) pair).
+    Continuous,
+    /// Translation along an axis.
+    Prismatic,
+    /// No motion: the child link is merged into the parent body.
+    Fixed,
+}
+
+impl JointKind {
+    /// The URDF spelling.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        }
+    }
+    /// Whether the joint rotates.
+    pub fn is_rotational(&self) -> bool {
+        matches!(self, JointKind::Revolute | JointKind::Continuous)
+    }
+}
+
+/// Position, velocity and effort limits of a joint (`None`: unlimited).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Limits {
+    /// Lower position limit (rad or m).
+    pub lower: Option<f64>,
+    /// Upper position limit (rad or m).
+    pub upper: Option<f64>,
+    /// Velocity limit (rad/s or m/s).
+    pub velocity: Option<f64>,
+    /// Effort limit (N·m or N).
+    pub effort: Option<f64>,
+}
+
+/// A link of a description: a name and an optional inertia (none = massless, as in URDF).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkSpec {
+    /// Unique link name.
+    pub name: String,
+    /// Mass (kg), centre of mass (m) and inertia about the centre of mass (kg·m²),
+    /// all in the link frame.
+    pub inertial: Option<Inertial>,
+}
+
+/// Mass properties of a link, in the link frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertial {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass (m).
+    pub com: Vec3,
+    /// Rotational inertia about the centre of mass, axes of the link frame (kg·m²).
+    pub inertia: Mat3,
+}
+
+/// A joint of a description, connecting `parent` link to `child` link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpec {
+    /// Unique joint name.
+    pub name: String,
+    /// Joint kind.
+    pub kind: JointKind,
+    /// Parent link name.
+    pub parent: String,
+    /// Child link name.
+    pub child: String,
+    /// Pose of the joint (= child link) frame in the parent link frame at q = 0.
+    pub origin: Se3,
+    /// Joint axis in the joint frame (normalised at build; zero is an error for moving joints).
+    pub axis: Vec3,
+    /// Limits.
+    pub limits: Limits,
+    /// Viscous friction coefficient b (N·m·s/rad or N·s/m): τ_f = b q̇.
+    pub damping: f64,
+    /// Coulomb friction magnitude τ_c (N·m or N): τ_f = τ_c sign(q̇).
+    pub friction: f64,
+    /// Armature (reflected rotor inertia G² J_m), added to M's diagonal.
+    pub armature: f64,
+}
+
+impl JointSpec {
+    /// A joint of `kind` from `parent` to `child` about/along `axis`, at the identity origin,
+    /// with no limits and no friction.
+    pub fn new(name: &str, kind: JointKind, parent: &str, child: &str, axis: Vec3) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            parent: parent.into(),
+            child: child.into(),
+            origin: Se3::identity(),
+            axis,
+            limits: Limits::default(),
+            damping: 0.0,
+            friction: 0.0,
+            armature: 0.0,
+        }
+    }
+    /// Sets the origin (pose of the joint frame in the parent link frame).
+    pub fn origin(mut self, origin: Se3) -> Self {
+        self.origin = origin;
+        self
+    }
+    /// Sets the position limits.
+    pub fn position_limits(mut self, lower: f64, upper: f64) -> Self {
+        self.limits.lower = Some(lower);
+        self.limits.upper = Some(upper);
+        self
+    }
+    /// Sets viscous friction b.
+    pub fn damping(mut self, b: f64) -> Self {
+        self.damping = b;
+        self
+    }
+    /// Sets Coulomb friction τ_c.
+    pub fn friction(mut self, tau_c: f64) -> Self {
+        self.friction = tau_c;
+        self
+    }
+    /// Sets the armature.
+    pub fn armature(mut self, armature: f64) -> Self {
+        self.armature = armature;
+        self
+    }
+}
+
+/// A moving joint of a built [`Model`] with the body it carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Joint name.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// Index of the parent moving joint (`None`: attached to the fixed base).
+    pub parent: Option<usize>,
+    /// Pose of this joint frame in the parent joint frame (or the world) at q = 0,
+    /// with every fixed joint in between composed in.
+    pub placement: Se3,
+    /// Unit axis in this joint's frame.
+    pub axis: Vec3,
+    /// Limits.
+    pub limits: Limits,
+    /// Viscous friction b.
+    pub damping: f64,
+    /// Coulomb friction τ_c.
+    pub friction: f64,
+    /// Armature.
+    pub armature: f64,
+    /// The combined inertia of every link rigidly attached to this joint, in this joint's frame.
+    pub body: Inertia,
+    /// The child link's name.
+    pub link: String,
+}
+
+/// A named frame rigidly attached to a joint (or to the fixed base).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The link's or fixed joint's name.
+    pub name: String,
+    /// The moving joint it moves with (`None`: the fixed base / world).
+    pub joint: Option<usize>,
+    /// Its pose in that joint's frame (or in the world).
+    pub placement: Se3,
+}
+
+/// Standard gravity used by default, as in Pinocchio, MuJoCo and Drake (m/s²).
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// A constant, validated robot model (fixed-base kinematic tree). `Send + Sync`; build with
+/// [`ModelBuilder`], a loader or [`crate::builtin`], then create a [`crate::Data`] per thread.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// A human name for the robot.
+    pub name: String,
+    joints: Vec<Joint>,
+    frames: Vec<Frame>,
+    gravity: Vec3,
+    base_link: String,
+    warnings: Vec<String>,
+    // Derived, in the internal joint frames whose z axis is the joint axis.
+    pub(crate) parent: Vec<Option<usize>>,
+    pub(crate) x_tree: Vec<Se3>,
+    pub(crate) axis_rot: Vec<Mat3>,
+    pub(crate) prismatic: Vec<bool>,
+    pub(crate) inertia: Vec<Inertia>,
+    pub(crate) armature: Vec<f64>,
+    /// Joints `i..subtree_end[i]` form the subtree of joint i (depth-first numbering).
+    pub(crate) subtree_end: Vec<usize>,
+    pub(crate) chain: bool,
+}
+
+impl Model {
+    /// Number of degrees of freedom (moving joints).
+    pub fn nv(&self) -> usize {
+        self.joints.len()
+    }
+    /// The moving joints, in model order (depth-first, `parent[i] < i`).
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// The named frames (every link and fixed joint).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+    /// Gravity acceleration in the world frame (m/s²), default `(0, 0, −9.81)`.
+    pub fn gravity(&self) -> Vec3 {
+        self.gravity
+    }
+    /// The root link's name.
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+    /// Warnings found while building (e.g. a joint that moves no mass, so M is singular).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+    /// Index of the joint named `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+    /// Index of the frame named `name`.
+    pub fn frame_index(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+    /// Total mass of the moving bodies (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.joints.iter().map(|j| j.body.mass).sum()
+    }
+    /// The joint names in model order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+    /// Returns a copy with another gravity vector.
+    pub fn with_gravity(mut self, gravity: Vec3) -> Self {
+        self.gravity = gravity;
+        self
+    }
+    /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint).
+    ///
+    /// # Errors
+    /// A slice of the wrong length or a negative or non-finite coefficient.
+    pub fn with_friction(mut self, damping: &[f64], friction: &[f64]) -> Result<Self> {
+        let n = self.nv();
+        for (arg, v) in [("damping", damping), ("friction", friction)] {
+            if v.len() != n {
+                return Err(Error::Dimension { arg, expected: n, got: v.len() });
+            }
+        }
+        for (k, j) in self.joints.iter_mut().enumerate() {
+            check_coefficient(&j.name, "damping", damping[k])?;
+            check_coefficient(&j.name, "friction", friction[k])?;
+            j.damping = damping[k];
+            j.friction = friction[k];
+        }
+        Ok(self)
+    }
+    /// Whether joint `k` is an ancestor of (or equal to) joint `i`.
+    #[inline]
+    pub fn is_ancestor(&self, k: usize, i: usize) -> bool {
+        k <= i && i < self.subtree_end[k]
+    }
+    /// Whether the joints form one serial chain (`parent[i] = i − 1`).
+    pub fn is_chain(&self) -> bool {
+        self.chain
+    }
+    /// Whether any joint has viscous or Coulomb friction.
+    pub fn has_friction(&self) -> bool {
+        self.joints.iter().any(|j| j.damping != 0.0 || j.friction != 0.0)
+    }
+    /// World pose of joint i's public frame from its internal frame's pose.
+    #[inline]
+    pub(crate) fn public_pose(&self, i: usize, o_m_internal: &Se3) -> Se3 {
+        Se3 { rot: o_m_internal.rot * self.axis_rot[i].transpose(), trans: o_m_internal.trans }
+    }
+    /// Frame pose relative to its joint's internal frame.
+    pub(crate) fn frame_in_internal(&self, f: &Frame) -> Se3 {
+        match f.joint {
+            Some(j) => Se3::from_rotation(self.axis_rot[j].transpose()) * f.placement,
+            None => f.placement,
+        }
+    }
+}
+
+fn check_coefficient(joint: &str, what: &str, v: f64) -> Result<()> {
+    if !v.is_finite() || v < 0.0 {
+        return Err(Error::Model(format!("joint '{joint}': {what} = {v} must be finite and ≥ 0")));
+    }
+    Ok(())
+}
+
+/// Checks that a link's mass properties describe a physical rigid body.
+///
+/// Mass finite and ≥ 0; centre of mass finite; inertia symmetric, positive semi-definite, and its
+/// principal moments obey the triangle inequality `I₁ + I₂ ≥ I₃` (relative tolerance 1e-6).
+pub fn check_inertial(link: &str, i: &Inertial) -> Result<()> {
+    let bad = |msg: String| Err(Error::Model(format!("link '{link}': {msg}")));
+    if !i.mass.is_finite() {
+        return bad(format!("mass {} is not finite", i.mass));
+    }
+    if i.mass < 0.0 {
+        return bad(format!("negative mass {}", i.mass));
+    }
+    if !i.com.iter().all(|x| x.is_finite()) || !i.inertia.iter().all(|x| x.is_finite()) {
+        return bad("centre of mass or inertia tensor is not finite".into());
+    }
+    let scale = i.inertia.abs().max().max(f64::MIN_POSITIVE);
+    if (i.inertia - i.inertia.transpose()).abs().max() > 1e-9 * scale {
+        return bad(format!("inertia tensor is not symmetric: {:?}", i.inertia));
+    }
+    let ev = i.inertia.symmetric_eigenvalues();
+    let mut e = [ev[0], ev[1], ev[2]];
+    e.sort_by(|a, b| a.total_cmp(b));
+    let tol = 1e-6 * scale;
+    if e[0] < -tol {
+        return bad(format!(
+            "inertia tensor is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
+            e[0], e[1], e[2]
+        ));
+    }
+    if e[0] + e[1] < e[2] - tol {
+        return bad(format!(
+            "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality I1 + I2 >= I3",
+            e[0], e[1], e[2]
+        ));
+    }
+    if i.mass == 0.0 && scale > f64::MIN_POSITIVE && e[2] > 0.0 {
+        return bad("zero mass with a non-zero inertia tensor".into());
+    }
+    Ok(())
+}
+
+/// Builds a [`Model`] from links and joints (the URDF view), checking everything once.
+///
+/// ```
+/// use armdyn::model::{ModelBuilder, JointSpec, JointKind, Inertial};
+/// use armdyn::spatial::{Vec3, Mat3, Se3};
+/// let mut b = ModelBuilder::new("pendulum");
+/// b.add_link("base", None);
+/// b.add_link("arm", Some(Inertial { mass: 1.0, com: Vec3::new(1.0, 0.0, 0.0), inertia: Mat3::zeros() }));
+/// b.add_joint(JointSpec::new("hinge", JointKind::Continuous, "base", "arm", Vec3::y()));
+/// let model = b.build().unwrap();
+/// assert_eq!(model.nv(), 1);
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct ModelBuilder {
+    name: String,
+    links: Vec<LinkSpec>,
+    joints: Vec<JointSpec>,
+    gravity: Option<Vec3>,
+}
+
+impl ModelBuilder {
+    /// An empty description named `name`.
+    pub fn new(name: &str) -> Self {
+        Self { name: name.into(), ..Default::default() }
+    }
+    /// Adds a link (inertia `None`: massless).
+    pub fn add_link(&mut self, name: &str, inertial: Option<Inertial>) -> &mut Self {
+        self.links.push(LinkSpec { name: name.into(), inertial });
+        self
+    }
+    /// Adds a joint.
+    pub fn add_joint(&mut self, joint: JointSpec) -> &mut Self {
+        self.joints.push(joint);
+        self
+    }
+    /// Sets gravity (world frame, m/s²); default `(0, 0, −9.81)`.
+    pub fn gravity(&mut self, g: Vec3) -> &mut Self {
+        self.gravity = Some(g);
+        self
+    }
+    /// The links added so far.
+    pub fn links(&self) -> &[LinkSpec] {
+        &self.links
+    }
+    /// The joints added so far.
+    pub fn joint_specs(&self) -> &[JointSpec] {
+        &self.joints
+    }
+
+    /// Validates the description and builds the model.
+    ///
+    /// # Errors
+    /// [`Error::Model`] naming the culprit: duplicate link or joint names, a joint whose parent or
+    /// child link does not exist, a link with two parents, several roots, a kinematic loop, a zero
+    /// or non-finite axis, a non-physical inertia, negative friction or armature, or no moving joint.
+    pub fn build(&self) -> Result<Model> {
+        use std::collections::HashMap;
+        let err = |m: String| Err(Error::Model(m));
+        let mut link_of: HashMap<&str, usize> = HashMap::new();
+        for (k, l) in self.links.iter().enumerate() {
+            if link_of.insert(l.name.as_str(), k).is_some() {
+                return err(format!("duplicate link name '{}'", l.name));
+            }
+            if let Some(i) = &l.inertial {
+                check_inertial(&l.name, i)?;
+            }
+        }
+        let mut seen_joint: HashMap<&str, ()> = HashMap::new();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; self.links.len()];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.links.len()];
+        for (k, j) in self.joints.iter().enumerate() {
+            if seen_joint.insert(j.name.as_str(), ()).is_some() {
+                return err(format!("duplicate joint name '{}'", j.name));
+            }
+            let p = *link_of.get(j.parent.as_str()).ok_or_else(|| {
+                Error::Model(format!("joint '{}': parent link '{}' does not exist", j.name, j.parent))
+            })?;
+            let c = *link_of.get(j.child.as_str()).ok_or_else(|| {
+                Error::Model(format!("joint '{}': child link '{}' does not exist", j.name, j.child))
+            })?;
+            if p == c {
+                return err(format!("joint '{}' connects link '{}' to itself", j.name, j.parent));
+            }
+            if let Some(other) = parent_joint[c] {
+                return err(format!(
+                    "link '{}' has two parent joints, '{}' and '{}' (a kinematic loop or a link used twice)",
+                    j.child, self.joints[other].name, j.name
+                ));
+            }
+            parent_joint[c] = Some(k);
+            children[p].push(k);
+            let finite = j.origin.rot.iter().chain(j.origin.trans.iter()).all(|x| x.is_finite());
+            if !finite {
+                return err(format!("joint '{}': origin is not finite", j.name));
+            }
+            if j.kind != JointKind::Fixed {
+                let n = j.axis.norm();
+                if !n.is_finite() || n < 1e-12 {
+                    return err(format!(
+                        "joint '{}': axis {:?} is zero or not finite",
+                        j.name,
+                        j.axis.as_slice()
+                    ));
+                }
+            }
+            check_coefficient(&j.name, "damping", j.damping)?;
+            check_coefficient(&j.name, "friction", j.friction)?;
+            check_coefficient(&j.name, "armature", j.armature)?;
+            if let (Some(lo), Some(hi)) = (j.limits.lower, j.limits.upper) {
+                if lo.is_nan() || hi.is_nan() {
+                    return err(format!("joint '{}': limit is NaN", j.name));
+                }
+            }
+        }
+        if self.links.is_empty() {
+            return err("the description has no links".into());
+        }
+        let roots: Vec<usize> = (0..self.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+        if roots.is_empty() {
+            return err(
+                "no root link: every link has a parent joint, so the joints form a kinematic loop".into()
+            );
+        }
+        if roots.len() > 1 {
+            let names: Vec<&str> = roots.iter().map(|&l| self.links[l].name.as_str()).collect();
+            return err(format!(
+                "several root links ({}): a fixed-base model needs exactly one link without a parent joint",
+                names.join(", ")
+            ));
+        }
+        let root = roots[0];
+
+        // Depth-first traversal, children in insertion order. A stack entry is the joint that
+        // leads to a link (None for the root), the moving joint the parent link is attached to
+        // and the parent link's pose in that joint's frame.
+        let mut joints: Vec<Joint> = Vec::new();
+        let mut frames: Vec<Frame> = Vec::new();
+        let mut visited = vec![false; self.links.len()];
+        let mut stack: Vec<(Option<usize>, Option<usize>, Se3)> = vec![(None, None, Se3::identity())];
+        while let Some((via, parent_attach, parent_pose)) = stack.pop() {
+            let (link, attach, pose) = match via {
+                None => (root, None, Se3::identity()),
+                Some(k) => {
+                    let j = &self.joints[k];
+                    let child = link_of[j.child.as_str()];
+                    let pose = parent_pose * j.origin;
+                    if j.kind == JointKind::Fixed {
+                        frames.push(Frame { name: j.name.clone(), joint: parent_attach, placement: pose });
+                        (child, parent_attach, pose)
+                    } else {
+                        let lim = j.limits;
+                        let continuous = j.kind == JointKind::Continuous;
+                        joints.push(Joint {
+                            name: j.name.clone(),
+                            kind: j.kind,
+                            parent: parent_attach,
+                            placement: pose,
+                            axis: j.axis.normalize(),
+                            limits: Limits {
+                                lower: if continuous { None } else { lim.lower },
+                                upper: if continuous { None } else { lim.upper },
+                                ..lim
+                            },
+                            damping: j.damping,
+                            friction: j.friction,
+                            armature: j.armature,
+                            body: Inertia::zero(),
+                            link: j.child.clone(),
+                        });
+                        (child, Some(joints.len() - 1), Se3::identity())
+                    }
+                }
+            };
+            visited[link] = true;
+            let spec = &self.links[link];
+            if let (Some(i), Some(a)) = (&spec.inertial, attach) {
+                joints[a].body += Inertia::from_com(i.mass, i.com, i.inertia).transformed(&pose);
+            }
+            frames.push(Frame { name: spec.name.clone(), joint: attach, placement: pose });
+            for &k in children[link].iter().rev() {
+                stack.push((Some(k), attach, pose));
+            }
+        }
+        let unreached: Vec<&str> =
+            (0..self.links.len()).filter(|&l| !visited[l]).map(|l| self.links[l].name.as_str()).collect();
+        if !unreached.is_empty() {
+            return err(format!(
+                "links {} are not connected to the root '{}' (they form a kinematic loop)",
+                unreached.join(", "),
+                self.links[root].name
+            ));
+        }
+        if joints.is_empty() {
+            return err("the description has no moving joints".into());
+        }
+        finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())
+    }
+}
+
+fn finish(
+    name: String,
+    joints: Vec<Joint>,
+    frames: Vec<Frame>,
+    gravity: Option<Vec3>,
+    base_link: String,
+) -> Result<Model> {
+    let n = joints.len();
+    let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
+    if !gravity.iter().all(|x| x.is_finite()) {
+        return Err(Error::Model(format!("gravity {:?} is not finite", gravity.as_slice())));
+    }
+    let axis_rot: Vec<Mat3> = joints.iter().map(|j| rotation_z_to(&j.axis)).collect();
+    let parent: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
+    let x_tree: Vec<Se3> = (0..n)
+        .map(|i| {
+            let e_p = parent[i].map(|p| axis_rot[p]).unwrap_or_else(Mat3::identity);
+            Se3::from_rotation(e_p.transpose()) * joints[i].placement * Se3::from_rotation(axis_rot[i])
+        })
+        .collect();
+    let inertia: Vec<Inertia> =
+        (0..n).map(|i| joints[i].body.transformed(&Se3::from_rotation(axis_rot[i].transpose()))).collect();
+    let prismatic = joints.iter().map(|j| j.kind == JointKind::Prismatic).collect();
+    let armature = joints.iter().map(|j| j.armature).collect();
+    let mut subtree_end: Vec<usize> = (0..n).map(|i| i + 1).collect();
+    for i in (0..n).rev() {
+        if let Some(p) = parent[i] {
+            subtree_end[p] = subtree_end[p].max(subtree_end[i]);
+        }
+    }
+    let chain = (0..n).all(|i| parent[i] == i.checked_sub(1));
+    let mut model = Model {
+        name,
+        joints,
+        frames,
+        gravity,
+        base_link,
+        warnings: Vec::new(),
+        parent,
+        x_tree,
+        axis_rot,
+        prismatic,
+        inertia,
+        armature,
+        subtree_end,
+        chain,
+    };
+    model.warnings = singular_joint_warnings(&model);
+    Ok(model)
+}
+
+/// Warns about joints whose subtree has no inertia along the joint's axis at q = 0 (the diagonal
+/// entry of M vanishes there, so M is singular and forward dynamics will fail).
+fn singular_joint_warnings(model: &Model) -> Vec<String> {
+    let n = model.nv();
+    let mut i_c = model.inertia.clone();
+    for i in (0..n).rev() {
+        if let Some(p) = model.parent[i] {
+            let moved = i_c[i].transformed(&model.x_tree[i]);
+            i_c[p] += moved;
+        }
+    }
+    let scale = i_c.iter().map(|c| c.mass + c.i_o.abs().max()).fold(0.0, f64::max).max(1e-300);
+    let mut out = Vec::new();
+    for i in 0..n {
+        let m_ii = if model.prismatic[i] { i_c[i].mass } else { i_c[i].i_o[(2, 2)] } + model.armature[i];
+        if m_ii <= 1e-12 * scale {
+            let j = &model.joints[i];
+            out.push(format!(
+                "joint '{}' moves no mass or inertia along its axis (link '{}' and its descendants): \
+                 the mass matrix is singular, forward dynamics and simulation will fail",
+                j.name, j.link
+            ));
+        }
+    }
+    out
+}
+
+impl Model {
+    /// `jcalc`: the pose of joint i's internal frame in its parent's internal frame at `q_i`,
+    /// `λ(i)_M_i = X_T(i) · X_J(q_i)`, with `X_J` a rotation about or translation along local z.
+    #[inline]
+    pub(crate) fn joint_transform(&self, i: usize, q_i: f64) -> Se3 {
+        let xt = &self.x_tree[i];
+        if self.prismatic[i] {
+            Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
+        } else {
+            let (s, c) = q_i.sin_cos();
+            let r = &xt.rot;
+            let c0 = r.column(0) * c + r.column(1) * s;
+            let c1 = r.column(1) * c - r.column(0) * s;
+            Se3 { rot: Mat3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
+        }
+    }
+
+    /// The motion subspace S_i applied to a rate: `S_i q̇_i` in joint i's internal frame.
+    #[inline]
+    pub(crate) fn joint_motion(&self, i: usize, rate: f64) -> crate::spatial::Motion {
+        let z = Vec3::new(0.0, 0.0, rate);
+        if self.prismatic[i] {
+            crate::spatial::Motion { w: Vec3::zeros(), v: z }
+        } else {
+            crate::spatial::Motion { w: z, v: Vec3::zeros() }
+        }
+    }
+
+    /// `S_iᵀ f`: the component of a force along joint i's axis (internal frame).
+    #[inline]
+    pub(crate) fn joint_project(&self, i: usize, f: &crate::spatial::Force) -> f64 {
+        if self.prismatic[i] {
+            f.f.z
+        } else {
+            f.n.z
+        }
+    }
+
+    /// Checks an input vector once at entry: length nv and finite entries.
+    pub(crate) fn check_input(&self, arg: &'static str, x: &[f64]) -> Result<()> {
+        if x.len() != self.nv() {
+            return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite { arg, index: k, joint: self.joints[k].name.clone(), value: x[k] });
+        }
+        Ok(())
+    }
+}

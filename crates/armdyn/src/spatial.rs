@@ -1,0 +1,453 @@
+//! Spatial (6-D) algebra: rigid transforms, motion and force vectors, rigid-body inertias.
+//!
+//! Conventions (Featherstone, *Rigid Body Dynamics Algorithms*, 2008, ch. 2; Pinocchio's `spatial`):
+//!
+//! - Every 6-vector is ordered **angular first**: a motion is `[ω; v]`, a force is `[n; f]`.
+//!   Both are expressed in some frame and taken about that frame's origin.
+//! - [`Se3`] `a_m_b` is the pose of frame *b* in frame *a*: `p_a = R p_b + t`. Composition reads
+//!   left to right: `world_m_i = world_m_parent * parent_m_i`.
+//! - `act_*` maps a quantity expressed in *b* into *a*; `inv_act_*` maps it from *a* into *b*.
+//!
+//! This module knows nothing of robots; the robot model and the algorithms build on it.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// 3-vector of `f64` (nalgebra).
+pub type Vec3 = Vector3<f64>;
+/// 3×3 matrix of `f64` (nalgebra).
+pub type Mat3 = Matrix3<f64>;
+
+/// Returns the skew-symmetric matrix `[a]×` with `[a]× b = a × b`.
+#[inline]
+pub fn skew(a: &Vec3) -> Mat3 {
+    Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// Rotation matrix about the x axis by `angle` (rad).
+pub fn rot_x(angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+/// Rotation matrix about the y axis by `angle` (rad).
+pub fn rot_y(angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// Rotation matrix about the z axis by `angle` (rad).
+pub fn rot_z(angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Rotation matrix from URDF roll-pitch-yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes x, y, z).
+pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Mat3 {
+    rot_z(yaw) * rot_y(pitch) * rot_x(roll)
+}
+
+/// Rotation about a unit `axis` by `angle` (Rodrigues' formula).
+pub fn axis_angle(axis: &Vec3, angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    let k = skew(axis);
+    Mat3::identity() + k * s + k * k * (1.0 - c)
+}
+
+/// Returns a rotation `R` with `R e_z = axis` for a unit `axis`, exact for the six signed unit axes.
+///
+/// It is the smallest rotation taking `e_z` to `axis` (`R = 1 + [k]× + [k]×²/(1 + c)`, with
+/// `k = e_z × axis`, `c = e_z · axis`), and a half turn about x when `axis = −e_z`.
+pub fn rotation_z_to(axis: &Vec3) -> Mat3 {
+    let c = axis.z;
+    if c < -1.0 + 1e-12 {
+        return Mat3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+    }
+    let k = Vec3::new(-axis.y, axis.x, 0.0);
+    let kx = skew(&k);
+    Mat3::identity() + kx + kx * kx / (1.0 + c)
+}
+
+/// A spatial motion vector `[ω; v]` (angular velocity, linear velocity of the frame origin).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Motion {
+    /// Angular part ω.
+    pub w: Vec3,
+    /// Linear part v (velocity of the point at the frame origin).
+    pub v: Vec3,
+}
+
+/// A spatial force vector `[n; f]` (moment about the frame origin, force).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Force {
+    /// Moment n about the frame origin.
+    pub n: Vec3,
+    /// Linear force f.
+    pub f: Vec3,
+}
+
+impl Motion {
+    /// The zero motion.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+    /// Builds `[w; v]`.
+    pub fn new(w: Vec3, v: Vec3) -> Self {
+        Self { w, v }
+    }
+    /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) * m`).
+    #[inline]
+    pub fn cross_motion(&self, m: &Motion) -> Motion {
+        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+    }
+    /// Force cross product `self ×* f` (Featherstone's `crf(self) * f = −crm(self)ᵀ f`).
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+    }
+    /// Power pairing `m · f = ω·n + v·f` (frame invariant).
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.w.dot(&f.n) + self.v.dot(&f.f)
+    }
+    /// The six entries, angular first.
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z]
+    }
+}
+
+impl std::ops::Add for Motion {
+    type Output = Motion;
+    #[inline]
+    fn add(self, o: Motion) -> Motion {
+        Motion { w: self.w + o.w, v: self.v + o.v }
+    }
+}
+impl std::ops::Sub for Motion {
+    type Output = Motion;
+    #[inline]
+    fn sub(self, o: Motion) -> Motion {
+        Motion { w: self.w - o.w, v: self.v - o.v }
+    }
+}
+impl std::ops::Mul<f64> for Motion {
+    type Output = Motion;
+    #[inline]
+    fn mul(self, s: f64) -> Motion {
+        Motion { w: self.w * s, v: self.v * s }
+    }
+}
+
+impl Force {
+    /// The zero force.
+    pub fn zero() -> Self {
+        Self::default()
+    }
+    /// Builds `[n; f]`.
+    pub fn new(n: Vec3, f: Vec3) -> Self {
+        Self { n, f }
+    }
+    /// The six entries, angular (moment) first.
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.n.x, self.n.y, self.n.z, self.f.x, self.f.y, self.f.z]
+    }
+}
+impl std::ops::Add for Force {
+    type Output = Force;
+    #[inline]
+    fn add(self, o: Force) -> Force {
+        Force { n: self.n + o.n, f: self.f + o.f }
+    }
+}
+impl std::ops::Sub for Force {
+    type Output = Force;
+    #[inline]
+    fn sub(self, o: Force) -> Force {
+        Force { n: self.n - o.n, f: self.f - o.f }
+    }
+}
+impl std::ops::AddAssign for Force {
+    #[inline]
+    fn add_assign(&mut self, o: Force) {
+        self.n += o.n;
+        self.f += o.f;
+    }
+}
+impl std::ops::Mul<f64> for Force {
+    type Output = Force;
+    #[inline]
+    fn mul(self, s: f64) -> Force {
+        Force { n: self.n * s, f: self.f * s }
+    }
+}
+
+/// A rigid transform `a_m_b` (pose of frame b in frame a): `p_a = rot · p_b + trans`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Se3 {
+    /// Rotation `ᵃR_b` (columns: b's axes in a).
+    pub rot: Mat3,
+    /// Translation: b's origin in a.
+    pub trans: Vec3,
+}
+
+impl Default for Se3 {
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
+impl Se3 {
+    /// The identity transform.
+    pub fn identity() -> Self {
+        Self { rot: Mat3::identity(), trans: Vec3::zeros() }
+    }
+    /// Builds a transform from rotation and translation.
+    pub fn new(rot: Mat3, trans: Vec3) -> Self {
+        Self { rot, trans }
+    }
+    /// A pure translation.
+    pub fn from_translation(trans: Vec3) -> Self {
+        Self { rot: Mat3::identity(), trans }
+    }
+    /// A pure rotation.
+    pub fn from_rotation(rot: Mat3) -> Self {
+        Self { rot, trans: Vec3::zeros() }
+    }
+    /// URDF `<origin xyz rpy>`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy_: [f64; 3]) -> Self {
+        Self { rot: rpy(rpy_[0], rpy_[1], rpy_[2]), trans: Vec3::from(xyz) }
+    }
+    /// The inverse `b_m_a`.
+    #[inline]
+    pub fn inverse(&self) -> Se3 {
+        let rt = self.rot.transpose();
+        Se3 { rot: rt, trans: -(rt * self.trans) }
+    }
+    /// Maps a point given in b to a.
+    #[inline]
+    pub fn act_point(&self, p: &Vec3) -> Vec3 {
+        self.rot * p + self.trans
+    }
+    /// Maps a motion expressed in b into a: `ω_a = R ω_b`, `v_a = R v_b + t × ω_a`.
+    #[inline]
+    pub fn act_motion(&self, m: &Motion) -> Motion {
+        let w = self.rot * m.w;
+        Motion { w, v: self.rot * m.v + self.trans.cross(&w) }
+    }
+    /// Maps a motion expressed in a into b: `ω_b = Rᵀ ω_a`, `v_b = Rᵀ (v_a − t × ω_a)`.
+    #[inline]
+    pub fn inv_act_motion(&self, m: &Motion) -> Motion {
+        Motion { w: self.rot.tr_mul(&m.w), v: self.rot.tr_mul(&(m.v - self.trans.cross(&m.w))) }
+    }
+    /// Maps a force expressed in b into a: `f_a = R f_b`, `n_a = R n_b + t × f_a`.
+    #[inline]
+    pub fn act_force(&self, f: &Force) -> Force {
+        let fa = self.rot * f.f;
+        Force { n: self.rot * f.n + self.trans.cross(&fa), f: fa }
+    }
+    /// Maps a force expressed in a into b: `f_b = Rᵀ f_a`, `n_b = Rᵀ (n_a − t × f_a)`.
+    #[inline]
+    pub fn inv_act_force(&self, f: &Force) -> Force {
+        Force { n: self.rot.tr_mul(&(f.n - self.trans.cross(&f.f))), f: self.rot.tr_mul(&f.f) }
+    }
+}
+
+impl std::ops::Mul for Se3 {
+    type Output = Se3;
+    /// Composition `a_m_b * b_m_c = a_m_c`.
+    #[inline]
+    fn mul(self, o: Se3) -> Se3 {
+        Se3 { rot: self.rot * o.rot, trans: self.rot * o.trans + self.trans }
+    }
+}
+
+/// A rigid-body spatial inertia about a frame origin, stored as `(m, h = m c, Ī)`:
+/// mass, first moment, and the rotational inertia about the frame **origin**
+/// (`Ī = I_c + m [c]×[c]×ᵀ`, with `I_c` about the centre of mass).
+///
+/// As a 6×6 matrix on `[ω; v]`: `I = [[Ī, [h]×], [[h]×ᵀ, m 1]]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// First moment h = m c (kg·m).
+    pub h: Vec3,
+    /// Rotational inertia about the frame origin Ī (kg·m²), symmetric.
+    pub i_o: Mat3,
+}
+
+impl Default for Inertia {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl Inertia {
+    /// The zero inertia (a massless body).
+    pub fn zero() -> Self {
+        Self { mass: 0.0, h: Vec3::zeros(), i_o: Mat3::zeros() }
+    }
+    /// Builds the inertia of a body of `mass` with centre of mass `com` and rotational inertia
+    /// `inertia_com` about the centre of mass, all in this frame.
+    pub fn from_com(mass: f64, com: Vec3, inertia_com: Mat3) -> Self {
+        let cx = skew(&com);
+        Self { mass, h: com * mass, i_o: inertia_com - cx * cx * mass }
+    }
+    /// A point mass at `p`.
+    pub fn point_mass(mass: f64, p: Vec3) -> Self {
+        Self::from_com(mass, p, Mat3::zeros())
+    }
+    /// Centre of mass `c = h / m` (zero for a massless body).
+    pub fn com(&self) -> Vec3 {
+        if self.mass > 0.0 {
+            self.h / self.mass
+        } else {
+            Vec3::zeros()
+        }
+    }
+    /// Rotational inertia about the centre of mass `I_c = Ī − m [c]×[c]×ᵀ`.
+    pub fn inertia_com(&self) -> Mat3 {
+        let c = self.com();
+        let cx = skew(&c);
+        self.i_o + cx * cx * self.mass
+    }
+    /// Spatial momentum `I v = [Ī ω + h × v; m v − h × ω]`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.mass - self.h.cross(&m.w) }
+    }
+    /// Kinetic energy `½ vᵀ I v`.
+    pub fn kinetic_energy(&self, m: &Motion) -> f64 {
+        0.5 * m.dot(&self.mul_motion(m))
+    }
+    /// Expresses an inertia given in frame b in frame a, with `x = a_m_b`:
+    /// `m_a = m`, `h_a = R h + m t`, `Ī_a = R Ī Rᵀ + 2 S(R h, t) + m S(t)`,
+    /// where `S(x, y) = (x·y) 1 − ½(x yᵀ + y xᵀ)` and `S(t) = S(t, t)`.
+    #[inline]
+    pub fn transformed(&self, x: &Se3) -> Inertia {
+        let rh = x.rot * self.h;
+        let t = &x.trans;
+        let mut i_o = x.rot * self.i_o * x.rot.transpose();
+        // 2 S(rh, t) + m S(t)
+        let mt = t * self.mass;
+        let d = 2.0 * rh.dot(t) + mt.dot(t);
+        let outer = rh * t.transpose() + t * rh.transpose() + mt * t.transpose();
+        i_o -= outer;
+        i_o[(0, 0)] += d;
+        i_o[(1, 1)] += d;
+        i_o[(2, 2)] += d;
+        Inertia { mass: self.mass, h: rh + mt, i_o }
+    }
+    /// The 6×6 matrix, row-major, angular first.
+    pub fn to_matrix(&self) -> [[f64; 6]; 6] {
+        let hx = skew(&self.h);
+        let mut out = [[0.0; 6]; 6];
+        for r in 0..3 {
+            for c in 0..3 {
+                out[r][c] = self.i_o[(r, c)];
+                out[r][c + 3] = hx[(r, c)];
+                out[r + 3][c] = hx[(c, r)];
+            }
+            out[r + 3][r + 3] = self.mass;
+        }
+        out
+    }
+}
+
+impl std::ops::Add for Inertia {
+    type Output = Inertia;
+    #[inline]
+    fn add(self, o: Inertia) -> Inertia {
+        Inertia { mass: self.mass + o.mass, h: self.h + o.h, i_o: self.i_o + o.i_o }
+    }
+}
+impl std::ops::AddAssign for Inertia {
+    #[inline]
+    fn add_assign(&mut self, o: Inertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i_o += o.i_o;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64) / ((1u64 << 53) as f64) * 2.0 - 1.0
+    }
+    fn v3(s: &mut u64) -> Vec3 {
+        Vec3::new(lcg(s), lcg(s), lcg(s))
+    }
+    fn se3(s: &mut u64) -> Se3 {
+        let axis = v3(s).normalize();
+        Se3::new(axis_angle(&axis, 3.0 * lcg(s)), v3(s))
+    }
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12 * (1.0 + a.abs().max(b.abs()))
+    }
+
+    #[test]
+    fn inverse_composes_to_identity() {
+        let mut s = 1;
+        for _ in 0..100 {
+            let x = se3(&mut s);
+            let id = x * x.inverse();
+            assert!((id.rot - Mat3::identity()).norm() < 1e-14);
+            assert!(id.trans.norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn power_is_frame_invariant_and_crf_is_minus_crm_transpose() {
+        let mut s = 2;
+        for _ in 0..100 {
+            let x = se3(&mut s);
+            let m = Motion::new(v3(&mut s), v3(&mut s));
+            let f = Force::new(v3(&mut s), v3(&mut s));
+            assert!(close(m.dot(&f), x.act_motion(&m).dot(&x.act_force(&f))));
+            assert!(close(x.inv_act_motion(&x.act_motion(&m)).v.x, m.v.x));
+            assert!(close(x.inv_act_force(&x.act_force(&f)).n.y, f.n.y));
+            // (v ×* f) · m = −f · (v × m)
+            let v = Motion::new(v3(&mut s), v3(&mut s));
+            assert!(close(m.dot(&v.cross_force(&f)), -v.cross_motion(&m).dot(&f)));
+        }
+    }
+
+    #[test]
+    fn transformed_inertia_preserves_momentum_and_energy() {
+        let mut s = 3;
+        for _ in 0..100 {
+            let x = se3(&mut s);
+            let a = v3(&mut s);
+            let l = Mat3::new(1.0 + a.x.abs(), 0.0, 0.0, a.y, 1.0, 0.0, a.z, 0.3, 1.0);
+            let inertia = Inertia::from_com(2.0 + lcg(&mut s), v3(&mut s), l * l.transpose());
+            let m = Motion::new(v3(&mut s), v3(&mut s));
+            let ia = inertia.transformed(&x);
+            let lhs = ia.mul_motion(&x.act_motion(&m));
+            let rhs = x.act_force(&inertia.mul_motion(&m));
+            assert!((lhs.n - rhs.n).norm() < 1e-12 && (lhs.f - rhs.f).norm() < 1e-12);
+            assert!(close(ia.kinetic_energy(&x.act_motion(&m)), inertia.kinetic_energy(&m)));
+            assert!((ia.inertia_com() - x.rot * inertia.inertia_com() * x.rot.transpose()).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rotation_z_to_maps_z_to_axis() {
+        let mut s = 4;
+        let mut axes = vec![Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+        for _ in 0..50 {
+            axes.push(v3(&mut s).normalize());
+        }
+        for a in axes {
+            let r = rotation_z_to(&a);
+            assert!((r * Vec3::z() - a).norm() < 1e-14, "{a:?}");
+            assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-14);
+            assert!((r.determinant() - 1.0).abs() < 1e-14);
+        }
+        // Exact entries for the signed unit axes.
+        assert_eq!(rotation_z_to(&Vec3::x()) * Vec3::z(), Vec3::x());
+        assert_eq!(rotation_z_to(&-Vec3::y()) * Vec3::z(), -Vec3::y());
+    }
+}
