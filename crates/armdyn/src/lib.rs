@@ -57,6 +57,7 @@ pub mod algorithms;
 pub mod builtin;
 pub mod data;
 pub mod error;
+pub mod loaders;
 pub mod model;
 pub mod spatial;
 
@@ -73,4 +74,5 @@ pub use algorithms::kinematics::{
 pub use algorithms::rnea::{bias, friction_torque, inverse_dynamics, rnea, Friction};
 pub use data::Data;
 pub use error::{Error, Result};
+pub use loaders::load_model;
 pub use model::{Model, ModelBuilder};

@@ -29,7 +29,10 @@ fn planar2_matches_closed_form() {
         let (c1, s1, c2, s2) = (q[0].cos(), q[0].sin(), q[1].cos(), q[1].sin());
         let (c12, s12) = ((q[0] + q[1]).cos(), (q[0] + q[1]).sin());
         let m_expected = [
-            [m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2) + i1 + i2, m2 * (l2 * l2 + l1 * l2 * c2) + i2],
+            [
+                m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2) + i1 + i2,
+                m2 * (l2 * l2 + l1 * l2 * c2) + i2,
+            ],
             [m2 * (l2 * l2 + l1 * l2 * c2) + i2, m2 * l2 * l2 + i2],
         ];
         let h = m2 * l1 * l2 * s2;
@@ -43,8 +46,18 @@ fn planar2_matches_closed_form() {
         let p = potential_energy(&model, &mut data, &q).unwrap();
         for r in 0..2 {
             for k in 0..2 {
-                assert!((m[(r, k)] - m_expected[r][k]).abs() < 1e-12, "M[{r}][{k}] {} vs {}", m[(r, k)], m_expected[r][k]);
-                assert!((c[(r, k)] - c_expected[r][k]).abs() < 1e-12, "C[{r}][{k}] {} vs {}", c[(r, k)], c_expected[r][k]);
+                assert!(
+                    (m[(r, k)] - m_expected[r][k]).abs() < 1e-12,
+                    "M[{r}][{k}] {} vs {}",
+                    m[(r, k)],
+                    m_expected[r][k]
+                );
+                assert!(
+                    (c[(r, k)] - c_expected[r][k]).abs() < 1e-12,
+                    "C[{r}][{k}] {} vs {}",
+                    c[(r, k)],
+                    c_expected[r][k]
+                );
             }
             assert!((gv[r] - g_expected[r]).abs() < 1e-12, "g[{r}]");
         }

@@ -1,0 +1,15 @@
+//! `armdyn info` (being written).
+
+/// Arguments of `armdyn info`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model: a .urdf or .toml path or a built-in name.
+    #[arg(long, default_value = "planar2")]
+    pub model: String,
+}
+
+/// Runs `armdyn info`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let model = armdyn::load_model(&args.model)?;
+    anyhow::bail!("'armdyn info' is not written yet (model {} loaded, nv = {})", model.name, model.nv())
+}
