@@ -59,6 +59,7 @@ pub mod data;
 pub mod error;
 pub mod loaders;
 pub mod model;
+pub mod random;
 pub mod spatial;
 
 pub use algorithms::aba::{aba, forward_dynamics};

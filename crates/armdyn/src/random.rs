@@ -1,0 +1,173 @@
+//! Seeded random models and states, for tests, benchmarks and `armdyn bench`.
+//!
+//! The generator needs no external crate: [`SplitMix64`] is a small, well-mixed 64-bit RNG.
+
+use crate::error::Result;
+use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
+use crate::spatial::{axis_angle, Mat3, Se3, Vec3};
+
+/// A small deterministic RNG (SplitMix64).
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A generator from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self(seed ^ 0x5DEE_CE66_D1CE_4E5B)
+    }
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = self.next_f64().max(1e-300);
+        let u2 = self.next_f64();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+    /// Uniform integer in 0..n.
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n.max(1) as u64) as usize
+    }
+    /// A random unit vector.
+    pub fn unit_vector(&mut self) -> Vec3 {
+        loop {
+            let v = Vec3::new(self.normal(), self.normal(), self.normal());
+            let n = v.norm();
+            if n > 1e-6 {
+                return v / n;
+            }
+        }
+    }
+    /// A random rotation.
+    pub fn rotation(&mut self) -> Mat3 {
+        let axis = self.unit_vector();
+        axis_angle(&axis, self.uniform(-std::f64::consts::PI, std::f64::consts::PI))
+    }
+}
+
+/// What a random model may contain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RandomModelOptions {
+    /// Number of moving joints.
+    pub nv: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Branching trees (a random earlier parent) instead of a serial chain.
+    pub tree: bool,
+    /// Allow prismatic joints (about one in four).
+    pub prismatic: bool,
+    /// Insert fixed joints with extra massive links (about one in four joints).
+    pub fixed: bool,
+    /// Axis-aligned axes only (±x, ±y, ±z) instead of random unit axes.
+    pub aligned_axes: bool,
+    /// Random viscous/Coulomb friction and armature.
+    pub friction: bool,
+}
+
+impl RandomModelOptions {
+    /// A serial chain of `nv` revolute joints with random axes, seed `seed`.
+    pub fn chain(nv: usize, seed: u64) -> Self {
+        Self { nv, seed, tree: false, prismatic: false, fixed: false, aligned_axes: false, friction: false }
+    }
+    /// A tree with every joint kind and feature.
+    pub fn everything(nv: usize, seed: u64) -> Self {
+        Self { nv, seed, tree: true, prismatic: true, fixed: true, aligned_axes: false, friction: true }
+    }
+}
+
+/// A random physical inertia: mass in [0.5, 3], offset and rotated centre of mass, full tensor.
+pub fn random_inertial(rng: &mut SplitMix64) -> Inertial {
+    let mass = rng.uniform(0.5, 3.0);
+    // Principal moments of a random box (always satisfy the triangle inequality).
+    let (a, b, c) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
+    let d = Vec3::new(b * b + c * c, a * a + c * c, a * a + b * b) * (mass / 12.0);
+    let r = rng.rotation();
+    let inertia = r * Mat3::from_diagonal(&d) * r.transpose();
+    let com = Vec3::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+    Inertial { mass, com, inertia: (inertia + inertia.transpose()) * 0.5 }
+}
+
+/// Builds a random model (seeded, reproducible). Joints are named `j0..`, links `l0..`.
+///
+/// # Errors
+/// Only if `nv == 0`.
+pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
+    let mut rng = SplitMix64::new(opts.seed);
+    let mut b = ModelBuilder::new(&format!("random{}-{}", opts.nv, opts.seed));
+    b.add_link("base", None);
+    let mut links: Vec<String> = vec!["base".into()];
+    let aligned = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+    let mut moving = 0;
+    let mut k = 0;
+    while moving < opts.nv {
+        let parent =
+            if opts.tree { links[rng.below(links.len())].clone() } else { links.last().unwrap().clone() };
+        let fixed = opts.fixed && k > 0 && rng.below(4) == 0;
+        let kind = if fixed {
+            JointKind::Fixed
+        } else if opts.prismatic && rng.below(4) == 0 {
+            JointKind::Prismatic
+        } else if rng.below(2) == 0 {
+            JointKind::Continuous
+        } else {
+            JointKind::Revolute
+        };
+        let axis = if opts.aligned_axes { aligned[rng.below(6)] } else { rng.unit_vector() };
+        let origin = Se3::new(
+            rng.rotation(),
+            Vec3::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)),
+        );
+        let link = format!("l{k}");
+        b.add_link(&link, Some(random_inertial(&mut rng)));
+        let mut spec = JointSpec::new(&format!("j{k}"), kind, &parent, &link, axis).origin(origin);
+        if kind == JointKind::Revolute {
+            spec = spec.position_limits(-2.5, 2.5);
+        } else if kind == JointKind::Prismatic {
+            spec = spec.position_limits(-0.5, 0.5);
+        }
+        if opts.friction && !fixed {
+            spec = spec
+                .damping(rng.uniform(0.0, 1.0))
+                .friction(rng.uniform(0.0, 0.5))
+                .armature(rng.uniform(0.0, 0.2));
+        }
+        b.add_joint(spec);
+        links.push(link);
+        if !fixed {
+            moving += 1;
+        }
+        k += 1;
+    }
+    b.build()
+}
+
+/// A random state: q uniform within the limits (or [−π, π] when unlimited), q̇, q̈ ~ N(0, 1),
+/// τ ~ N(0, 10²). Returns `(q, qd, qdd, tau)`.
+pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = model.nv();
+    let q = model
+        .joints()
+        .iter()
+        .map(|j| match (j.limits.lower, j.limits.upper) {
+            (Some(lo), Some(hi)) if hi > lo => rng.uniform(lo, hi),
+            _ => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+        })
+        .collect();
+    let qd = (0..n).map(|_| rng.normal()).collect();
+    let qdd = (0..n).map(|_| rng.normal()).collect();
+    let tau = (0..n).map(|_| 10.0 * rng.normal()).collect();
+    (q, qd, qdd, tau)
+}
