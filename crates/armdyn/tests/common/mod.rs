@@ -32,3 +32,14 @@ impl Rng {
         (self.next_u64() % n as u64) as usize
     }
 }
+
+/// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
+pub mod tol {
+    /// Two exact formulas for the same quantity (round-off only).
+    pub const ALGEBRAIC: f64 = 1e-11;
+    /// Results of a linear solve (conditioning of M enters).
+    pub const SOLVE: f64 = 1e-9;
+    /// Central differences with h = 1e-5: truncation O(h²) ≈ 1e-10 times third derivatives,
+    /// round-off ≈ 1e-16 / h ≈ 1e-11.
+    pub const FINITE_DIFFERENCE: f64 = 1e-7;
+}

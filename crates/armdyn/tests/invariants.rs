@@ -1,0 +1,229 @@
+//! Physics invariants of the recursive algorithms on random chains and trees (fixed seeds).
+//!
+//! Every model mixes revolute, continuous, prismatic and fixed joints with random axes, origins
+//! and full inertias with offset, rotated centres of mass, friction and armature.
+#![allow(non_snake_case)]
+
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::*;
+use nalgebra::{DMatrix, DVector};
+
+mod common;
+use common::tol;
+
+fn models() -> Vec<Model> {
+    let mut out = Vec::new();
+    for (k, n) in [1usize, 2, 3, 5, 7, 12, 20, 30].into_iter().enumerate() {
+        out.push(random_model(&RandomModelOptions::chain(n, 100 + k as u64)).unwrap());
+        out.push(random_model(&RandomModelOptions::everything(n, 200 + k as u64)).unwrap());
+        let mut aligned = RandomModelOptions::everything(n, 300 + k as u64);
+        aligned.aligned_axes = true;
+        out.push(random_model(&aligned).unwrap());
+    }
+    out
+}
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+fn assert_close_mat(a: &DMatrix<f64>, b: &DMatrix<f64>, rel: f64, what: &str) {
+    let scale = 1.0 + max_abs(a).max(max_abs(b));
+    let err = max_abs(&(a - b));
+    assert!(err <= rel * scale, "{what}: max difference {err:e} (scale {scale:e})\n{a}\n{b}");
+}
+
+fn assert_close_vec(a: &DVector<f64>, b: &DVector<f64>, rel: f64, what: &str) {
+    assert_close_mat(
+        &DMatrix::from_column_slice(a.len(), 1, a.as_slice()),
+        &DMatrix::from_column_slice(b.len(), 1, b.as_slice()),
+        rel,
+        what,
+    );
+}
+
+#[test]
+fn mass_matrix_is_symmetric_positive_definite() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(1);
+        for _ in 0..5 {
+            let (q, ..) = random_state(&model, &mut rng);
+            let m = crba(&model, &mut data, &q).unwrap().clone();
+            assert_close_mat(&m, &m.transpose(), 0.0, "M symmetric");
+            let eig = m.clone().symmetric_eigenvalues();
+            assert!(eig.min() > 0.0, "{}: M not positive definite, eigenvalues {eig}", model.name);
+        }
+    }
+}
+
+#[test]
+fn crba_columns_equal_rnea_differences() {
+    for model in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(2);
+        let (q, ..) = random_state(&model, &mut rng);
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let zero = vec![0.0; n];
+        let g = rnea(&model, &mut data, &q, &zero, &zero).unwrap().clone();
+        for k in 0..n {
+            let mut e = vec![0.0; n];
+            e[k] = 1.0;
+            let col = rnea(&model, &mut data, &q, &zero, &e).unwrap() - &g;
+            assert_close_vec(&col, &m.column(k).into_owned(), tol::ALGEBRAIC, "CRBA column vs RNEA");
+        }
+    }
+}
+
+#[test]
+fn aba_inverts_rnea_and_matches_cholesky() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..5 {
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            let tau_id = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+            let back = aba(&model, &mut data, &q, &qd, tau_id.as_slice()).unwrap().clone();
+            assert_close_vec(&back, &DVector::from_vec(qdd.clone()), tol::SOLVE, "ABA(RNEA(qdd)) = qdd");
+            for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+                let a = forward_dynamics(&model, &mut data, &q, &qd, &tau, friction).unwrap().clone();
+                let c =
+                    forward_dynamics_cholesky(&model, &mut data, &q, &qd, &tau, friction).unwrap().clone();
+                assert_close_vec(&a, &c, tol::SOLVE, "ABA = Cholesky");
+                let t = inverse_dynamics(&model, &mut data, &q, &qd, a.as_slice(), friction).unwrap().clone();
+                assert_close_vec(
+                    &t,
+                    &DVector::from_vec(tau.clone()),
+                    tol::SOLVE,
+                    "inverse_dynamics(forward_dynamics(τ)) = τ",
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn coriolis_times_qd_is_bias_minus_gravity() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(4);
+        for _ in 0..5 {
+            let (q, qd, ..) = random_state(&model, &mut rng);
+            let c = coriolis(&model, &mut data, &q, &qd).unwrap().clone();
+            let m_from_c = data.mass_matrix.clone();
+            let b = bias(&model, &mut data, &q, &qd).unwrap().clone();
+            let g = gravity(&model, &mut data, &q).unwrap().clone();
+            assert_close_vec(
+                &(&c * DVector::from_vec(qd.clone())),
+                &(b - g),
+                tol::ALGEBRAIC,
+                "C qd = bias - g",
+            );
+            let m = crba(&model, &mut data, &q).unwrap().clone();
+            assert_close_mat(&m_from_c, &m, tol::ALGEBRAIC, "M from coriolis = crba");
+        }
+    }
+}
+
+/// Ṁ by central differences along q̇: (M(q + h q̇) − M(q − h q̇)) / 2h, error O(h²).
+#[test]
+fn mdot_equals_c_plus_c_transpose() {
+    for model in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(5);
+        let (q, qd, ..) = random_state(&model, &mut rng);
+        let h = 1e-5;
+        let qp: Vec<f64> = (0..n).map(|k| q[k] + h * qd[k]).collect();
+        let qm: Vec<f64> = (0..n).map(|k| q[k] - h * qd[k]).collect();
+        let mp = crba(&model, &mut data, &qp).unwrap().clone();
+        let mm = crba(&model, &mut data, &qm).unwrap().clone();
+        let mdot = (mp - mm) / (2.0 * h);
+        let c = coriolis(&model, &mut data, &q, &qd).unwrap().clone();
+        assert_close_mat(&mdot, &(&c + c.transpose()), tol::FINITE_DIFFERENCE, "Mdot = C + C^T");
+    }
+}
+
+/// g = ∂P/∂q by central differences.
+#[test]
+fn gravity_is_gradient_of_potential_energy() {
+    for model in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(6);
+        let (q, ..) = random_state(&model, &mut rng);
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
+        let h = 1e-5;
+        let mut grad = DVector::zeros(n);
+        for k in 0..n {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += h;
+            qm[k] -= h;
+            grad[k] = (potential_energy(&model, &mut data, &qp).unwrap()
+                - potential_energy(&model, &mut data, &qm).unwrap())
+                / (2.0 * h);
+        }
+        assert_close_vec(&g, &grad, tol::FINITE_DIFFERENCE, "g = dP/dq");
+    }
+}
+
+#[test]
+fn kinetic_energy_is_half_qd_m_qd() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(7);
+        let (q, qd, ..) = random_state(&model, &mut rng);
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let v = DVector::from_vec(qd.clone());
+        let t = 0.5 * v.dot(&(&m * &v));
+        let t2 = kinetic_energy(&model, &mut data, &q, &qd).unwrap();
+        assert!((t - t2).abs() <= tol::ALGEBRAIC * (1.0 + t.abs()), "{}: {t} vs {t2}", model.name);
+    }
+}
+
+/// dE/dt = q̇ᵀ (τ − τ_friction): the power of the applied torques minus friction's.
+#[test]
+fn power_balance() {
+    for model in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(8);
+        let (q, qd, _, tau) = random_state(&model, &mut rng);
+        let qdd = forward_dynamics(&model, &mut data, &q, &qd, &tau, Friction::Full).unwrap().clone();
+        let tf = friction_torque(&model, &mut data, &qd, Friction::Full).unwrap().clone();
+        let h = 1e-4;
+        let energy_at = |s: f64, data: &mut Data| {
+            let qs: Vec<f64> = (0..n).map(|k| q[k] + s * qd[k] + 0.5 * s * s * qdd[k]).collect();
+            let qds: Vec<f64> = (0..n).map(|k| qd[k] + s * qdd[k]).collect();
+            mechanical_energy(&model, data, &qs, &qds).unwrap()
+        };
+        // Fourth-order central difference: large random chains have large third derivatives.
+        let de = (8.0 * (energy_at(h, &mut data) - energy_at(-h, &mut data))
+            - (energy_at(2.0 * h, &mut data) - energy_at(-2.0 * h, &mut data)))
+            / (12.0 * h);
+        let power: f64 = (0..n).map(|k| qd[k] * (tau[k] - tf[k])).sum();
+        assert!(
+            (de - power).abs() <= tol::FINITE_DIFFERENCE * (1.0 + power.abs() + de.abs()),
+            "{}: dE/dt {de} vs power {power}",
+            model.name
+        );
+    }
+}
+
+#[test]
+fn rnea_is_m_qdd_plus_c_qd_plus_g_plus_friction() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(9);
+        let (q, qd, qdd, _) = random_state(&model, &mut rng);
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let c = coriolis(&model, &mut data, &q, &qd).unwrap().clone();
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
+        let f = friction_torque(&model, &mut data, &qd, Friction::Full).unwrap().clone();
+        let expected = &m * DVector::from_vec(qdd.clone()) + &c * DVector::from_vec(qd.clone()) + g + f;
+        let tau = inverse_dynamics(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+        assert_close_vec(&tau, &expected, tol::ALGEBRAIC, "RNEA = M qdd + C qd + g + friction");
+    }
+}
