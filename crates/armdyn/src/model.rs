@@ -637,7 +637,7 @@ fn singular_joint_warnings(model: &Model) -> Vec<String> {
 impl Model {
     /// `jcalc`: the pose of joint i's internal frame in its parent's internal frame at `q_i`,
     /// `λ(i)_M_i = X_T(i) · X_J(q_i)`, with `X_J` a rotation about or translation along local z.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joint_transform(&self, i: usize, q_i: f64) -> Se3 {
         let xt = &self.x_tree[i];
         if self.prismatic[i] {
@@ -652,7 +652,7 @@ impl Model {
     }
 
     /// The motion subspace S_i applied to a rate: `S_i q̇_i` in joint i's internal frame.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joint_motion(&self, i: usize, rate: f64) -> crate::spatial::Motion {
         let z = Vec3::new(0.0, 0.0, rate);
         if self.prismatic[i] {
@@ -662,8 +662,25 @@ impl Model {
         }
     }
 
+    /// `v × S_i q̇_i`: the motion cross product with joint i's (sparse) joint velocity.
+    #[inline(always)]
+    pub(crate) fn cross_joint_motion(
+        &self,
+        i: usize,
+        v: &crate::spatial::Motion,
+        rate: f64,
+    ) -> crate::spatial::Motion {
+        // w × (0, 0, r) = (w_y r, −w_x r, 0)
+        let zc = |a: &Vec3| Vec3::new(a.y * rate, -a.x * rate, 0.0);
+        if self.prismatic[i] {
+            crate::spatial::Motion { w: Vec3::zeros(), v: zc(&v.w) }
+        } else {
+            crate::spatial::Motion { w: zc(&v.w), v: zc(&v.v) }
+        }
+    }
+
     /// `S_iᵀ f`: the component of a force along joint i's axis (internal frame).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joint_project(&self, i: usize, f: &crate::spatial::Force) -> f64 {
         if self.prismatic[i] {
             f.f.z

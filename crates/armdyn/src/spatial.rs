@@ -55,16 +55,30 @@ pub fn axis_angle(axis: &Vec3, angle: f64) -> Mat3 {
 
 /// Returns a rotation `R` with `R e_z = axis` for a unit `axis`, exact for the six signed unit axes.
 ///
-/// It is the smallest rotation taking `e_z` to `axis` (`R = 1 + [k]× + [k]×²/(1 + c)`, with
-/// `k = e_z × axis`, `c = e_z · axis`), and a half turn about x when `axis = −e_z`.
+/// For `a_z ≥ 0` it is the smallest rotation taking `e_z` to `axis`
+/// (`R = 1 + [k]× + [k]×²/(1 + c)`, `k = e_z × axis`, `c = a_z`). For `a_z < 0`, where `1/(1 + c)`
+/// would lose accuracy, it is `F R'` with `F = diag(1, −1, −1)` (a half turn about x) and `R'`
+/// the smallest rotation taking `e_z` to `F axis`.
 pub fn rotation_z_to(axis: &Vec3) -> Mat3 {
-    let c = axis.z;
-    if c < -1.0 + 1e-12 {
-        return Mat3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+    fn smallest(a: &Vec3) -> Mat3 {
+        let kx = skew(&Vec3::new(-a.y, a.x, 0.0));
+        Mat3::identity() + kx + kx * kx / (1.0 + a.z)
     }
-    let k = Vec3::new(-axis.y, axis.x, 0.0);
-    let kx = skew(&k);
-    Mat3::identity() + kx + kx * kx / (1.0 + c)
+    if axis.z >= 0.0 {
+        smallest(axis)
+    } else {
+        let f = Mat3::from_diagonal(&Vec3::new(1.0, -1.0, -1.0));
+        f * smallest(&(f * axis))
+    }
+}
+
+/// Returns `R S Rᵀ` for a symmetric `S`, computing only one triangle of the symmetric result.
+#[inline]
+pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
+    let a = r * s;
+    let e = |i: usize, j: usize| a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
+    let (b00, b01, b02, b11, b12, b22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    Mat3::new(b00, b01, b02, b01, b11, b12, b02, b12, b22)
 }
 
 /// A spatial motion vector `[ω; v]` (angular velocity, linear velocity of the frame origin).
@@ -326,16 +340,25 @@ impl Inertia {
     pub fn transformed(&self, x: &Se3) -> Inertia {
         let rh = x.rot * self.h;
         let t = &x.trans;
-        let mut i_o = x.rot * self.i_o * x.rot.transpose();
-        // 2 S(rh, t) + m S(t)
-        let mt = t * self.mass;
-        let d = 2.0 * rh.dot(t) + mt.dot(t);
-        let outer = rh * t.transpose() + t * rh.transpose() + mt * t.transpose();
-        i_o -= outer;
-        i_o[(0, 0)] += d;
-        i_o[(1, 1)] += d;
-        i_o[(2, 2)] += d;
-        Inertia { mass: self.mass, h: rh + mt, i_o }
+        let m = self.mass;
+        let mut i_o = rotate_symmetric(&x.rot, &self.i_o);
+        // 2 S(rh, t) + m S(t): diagonal d − (2 rh_a t_a + m t_a²), off-diagonal −(rh_a t_b + t_a rh_b + m t_a t_b)
+        let mt = t * m;
+        let p = rh * 2.0 + mt;
+        let d = p.dot(t);
+        let e01 = rh[0] * t[1] + t[0] * rh[1] + mt[0] * t[1];
+        let e02 = rh[0] * t[2] + t[0] * rh[2] + mt[0] * t[2];
+        let e12 = rh[1] * t[2] + t[1] * rh[2] + mt[1] * t[2];
+        i_o[(0, 0)] += d - p[0] * t[0];
+        i_o[(1, 1)] += d - p[1] * t[1];
+        i_o[(2, 2)] += d - p[2] * t[2];
+        i_o[(0, 1)] -= e01;
+        i_o[(1, 0)] -= e01;
+        i_o[(0, 2)] -= e02;
+        i_o[(2, 0)] -= e02;
+        i_o[(1, 2)] -= e12;
+        i_o[(2, 1)] -= e12;
+        Inertia { mass: m, h: rh + mt, i_o }
     }
     /// The 6×6 matrix, row-major, angular first.
     pub fn to_matrix(&self) -> [[f64; 6]; 6] {

@@ -5,7 +5,7 @@
 use crate::data::{ArticulatedInertia, Data};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{skew, Force, Motion, Se3, Vec3};
+use crate::spatial::{rotate_symmetric, skew, Force, Mat3, Motion, Se3, Vec3};
 use nalgebra::DVector;
 
 use super::rnea::{friction_unchecked, Friction};
@@ -14,7 +14,7 @@ impl ArticulatedInertia {
     /// The 6×6 matrix of a rigid-body inertia: `A = Ī`, `B = [h]×`, `D = m 1`.
     #[inline]
     pub fn from_rigid(i: &crate::spatial::Inertia) -> Self {
-        Self { a: i.i_o, b: skew(&i.h), d: crate::spatial::Mat3::identity() * i.mass }
+        Self { a: i.i_o, b: skew(&i.h), d: Mat3::identity() * i.mass }
     }
     /// `I^A v = (A ω + B v, Bᵀ ω + D v)`.
     #[inline]
@@ -27,13 +27,30 @@ impl ArticulatedInertia {
     #[inline]
     pub fn transformed(&self, x: &Se3) -> Self {
         let r = &x.rot;
-        let a = r * self.a * r.transpose();
+        let a = rotate_symmetric(r, &self.a);
         let b = r * self.b * r.transpose();
-        let d = r * self.d * r.transpose();
-        let tx = skew(&x.trans);
-        let b2 = b + tx * d;
-        let a2 = a + tx * b.transpose() - b2 * tx;
-        Self { a: a2, b: b2, d }
+        let d = rotate_symmetric(r, &self.d);
+        let t = &x.trans;
+        // B' = B + [t]× D: column j is b_j + t × d_j
+        let b2 = Mat3::from_columns(&[
+            b.column(0) + t.cross(&d.column(0)),
+            b.column(1) + t.cross(&d.column(1)),
+            b.column(2) + t.cross(&d.column(2)),
+        ]);
+        // [t]× Bᵀ has columns t × (row j of B); B' [t]× = −([t]× B'ᵀ)ᵀ
+        let k1 = Mat3::from_columns(&[
+            t.cross(&b.row(0).transpose()),
+            t.cross(&b.row(1).transpose()),
+            t.cross(&b.row(2).transpose()),
+        ]);
+        let k2 = Mat3::from_columns(&[
+            t.cross(&b2.row(0).transpose()),
+            t.cross(&b2.row(1).transpose()),
+            t.cross(&b2.row(2).transpose()),
+        ]);
+        let e = |i: usize, j: usize| a[(i, j)] + k1[(i, j)] + k2[(j, i)];
+        let (a00, a01, a02, a11, a12, a22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+        Self { a: Mat3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22), b: b2, d }
     }
 }
 

@@ -64,33 +64,60 @@ pub fn rnea<'d>(
 
 /// [`rnea`] without the entry checks (lengths must be nv).
 pub(crate) fn rnea_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    if model.is_chain() {
+        rnea_impl::<true>(model, data, q, qd, Some(qdd));
+    } else {
+        rnea_impl::<false>(model, data, q, qd, Some(qdd));
+    }
+}
+
+/// The RNEA passes. `CHAIN` (parent of i is i − 1) keeps the parent's velocity, acceleration
+/// and force in registers; `qdd = None` computes the bias (q̈ = 0) into `data.bias`.
+#[inline(always)]
+fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: Option<&[f64]>) {
     let n = model.nv();
     let a0 = Motion::new(Default::default(), -model.gravity());
+    let (mut v_prev, mut a_prev) = (Motion::zero(), a0);
     for i in 0..n {
         let x = model.joint_transform(i, q[i]);
         data.li_m_i[i] = x;
         let v_j = model.joint_motion(i, qd[i]);
-        let (v_p, a_p) = match model.parent[i] {
-            Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
-            None => (Motion::zero(), x.inv_act_motion(&a0)),
+        let (v_p, a_p) = if CHAIN {
+            (v_prev, a_prev)
+        } else {
+            match model.parent[i] {
+                Some(p) => (data.v[p], data.a[p]),
+                None => (Motion::zero(), a0),
+            }
         };
         // v_i = ⁱX_λ v_λ + S q̇
-        let v = v_p + v_j;
+        let v = x.inv_act_motion(&v_p) + v_j;
         // a_i = ⁱX_λ a_λ + S q̈ + v_i × S q̇
-        let a = a_p + model.joint_motion(i, qdd[i]) + v.cross_motion(&v_j);
+        let mut a = x.inv_act_motion(&a_p) + model.cross_joint_motion(i, &v, qd[i]);
+        if let Some(qdd) = qdd {
+            a = a + model.joint_motion(i, qdd[i]);
+        }
         let inertia = &model.inertia[i];
         // f_i = I_i a_i + v_i ×* I_i v_i
         data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         data.v[i] = v;
         data.a[i] = a;
+        v_prev = v;
+        a_prev = a;
     }
+    let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
+    let mut f_child = crate::spatial::Force::zero();
     for i in (0..n).rev() {
-        // τ_i = S_iᵀ f_i
-        data.tau[i] = model.joint_project(i, &data.f[i]) + model.armature[i] * qdd[i];
-        if let Some(p) = model.parent[i] {
-            // f_λ += λX_i* f_i
-            let f = data.li_m_i[i].act_force(&data.f[i]);
-            data.f[p] += f;
+        let f = if CHAIN { data.f[i] + f_child } else { data.f[i] };
+        // τ_i = S_iᵀ f_i (+ armature q̈)
+        out[i] = model.joint_project(i, &f) + qdd.map_or(0.0, |a| model.armature[i] * a[i]);
+        // f_λ += λX_i* f_i
+        let f_up = data.li_m_i[i].act_force(&f);
+        if CHAIN {
+            data.f[i] = f;
+            f_child = f_up;
+        } else if let Some(p) = model.parent[i] {
+            data.f[p] += f_up;
         }
     }
 }
@@ -111,29 +138,10 @@ pub fn bias<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> Res
 }
 
 pub(crate) fn bias_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
-    let n = model.nv();
-    let a0 = Motion::new(Default::default(), -model.gravity());
-    for i in 0..n {
-        let x = model.joint_transform(i, q[i]);
-        data.li_m_i[i] = x;
-        let v_j = model.joint_motion(i, qd[i]);
-        let (v_p, a_p) = match model.parent[i] {
-            Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
-            None => (Motion::zero(), x.inv_act_motion(&a0)),
-        };
-        let v = v_p + v_j;
-        let a = a_p + v.cross_motion(&v_j);
-        let inertia = &model.inertia[i];
-        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
-        data.v[i] = v;
-        data.a[i] = a;
-    }
-    for i in (0..n).rev() {
-        data.bias[i] = model.joint_project(i, &data.f[i]);
-        if let Some(p) = model.parent[i] {
-            let f = data.li_m_i[i].act_force(&data.f[i]);
-            data.f[p] += f;
-        }
+    if model.is_chain() {
+        rnea_impl::<true>(model, data, q, qd, None);
+    } else {
+        rnea_impl::<false>(model, data, q, qd, None);
     }
 }
 
