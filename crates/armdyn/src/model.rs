@@ -282,6 +282,22 @@ impl Model {
         }
         Ok(self)
     }
+    /// Returns a copy with the armature (reflected rotor inertia `G² J_m`) of every joint replaced.
+    ///
+    /// # Errors
+    /// A slice of the wrong length or a negative or non-finite entry.
+    pub fn with_armature(mut self, armature: &[f64]) -> Result<Self> {
+        if armature.len() != self.nv() {
+            return Err(Error::Dimension { arg: "armature", expected: self.nv(), got: armature.len() });
+        }
+        for (k, j) in self.joints.iter_mut().enumerate() {
+            check_coefficient(&j.name, "armature", armature[k])?;
+            j.armature = armature[k];
+        }
+        self.armature = armature.to_vec();
+        self.warnings = singular_joint_warnings(&self);
+        Ok(self)
+    }
     /// Whether joint `k` is an ancestor of (or equal to) joint `i`.
     #[inline]
     pub fn is_ancestor(&self, k: usize, i: usize) -> bool {
