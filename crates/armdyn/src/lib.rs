@@ -57,6 +57,7 @@ pub mod algorithms;
 pub mod builtin;
 pub mod data;
 pub mod error;
+pub mod lagrange;
 pub mod loaders;
 pub mod model;
 pub mod random;

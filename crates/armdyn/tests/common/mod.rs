@@ -42,4 +42,11 @@ pub mod tol {
     /// Central differences with h = 1e-5: truncation O(h²) ≈ 1e-10 times third derivatives,
     /// round-off ≈ 1e-16 / h ≈ 1e-11.
     pub const FINITE_DIFFERENCE: f64 = 1e-7;
+    /// Textbook closed forms (the two-link arm), absolute, as the textbook states them.
+    pub const CLOSED_FORM: f64 = 1e-12;
+    /// Two independent routes to one quantity (recursive vs Euler–Lagrange), relative.
+    pub const TWO_ROUTES: f64 = 1e-10;
+    /// Pinocchio reference data (`shared/peer/reference`), relative; the JSON holds 17 digits,
+    /// Pinocchio's own consistency checks reach 1e-14 and |q̈| reaches 1e5 on the small robots.
+    pub const PEER: f64 = 1e-9;
 }
