@@ -22,7 +22,7 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{skew, Force};
+use crate::spatial::{Force, Inertia, Mat3, Motion};
 use nalgebra::DMatrix;
 
 use super::crba::clear_unrelated;
@@ -78,20 +78,11 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
         data.o_sdot[i] = v.cross_motion(&s);
         let inertia = model.inertia[i].transformed(&data.o_m_i[i]);
         let mom = inertia.mul_motion(&v);
-        let (w, u, h) = (v.w, v.v, inertia.h);
-        let wx = skew(&w);
-        let wi = wx * inertia.i_o;
-        // ½([ω]×Ī − Ī[ω]×) = ½(wi + wiᵀ) since Ī is symmetric and [ω]× skew
-        let mut b11 =
-            (wi + wi.transpose()) * 0.5 - (h * u.transpose() + u * h.transpose()) * 0.5 - skew(&mom.n) * 0.5;
-        let uh = u.dot(&h);
-        b11[(0, 0)] += uh;
-        b11[(1, 1)] += uh;
-        b11[(2, 2)] += uh;
         data.o_i_c[i] = inertia;
-        data.o_b11_c[i] = b11;
+        data.o_b11_c[i] = coriolis_block(&inertia, &v, &mom);
         data.o_l_c[i] = mom.f;
     }
+    let (c, m) = (data.coriolis.as_mut_slice(), data.mass_matrix.as_mut_slice());
     for i in (0..n).rev() {
         let (ic, b11, l) = (data.o_i_c[i], data.o_b11_c[i], data.o_l_c[i]);
         if let Some(p) = model.parent[i] {
@@ -106,16 +97,17 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
         let f2 = ic.mul_motion(&s);
         // F3 = B^cᵀ S = (B11ᵀ S_ω + l × S_v, 0)
         let f3n = b11.tr_mul(&s.w) + l.cross(&s.v);
-        data.coriolis[(i, i)] = s.dot(&f1);
-        data.mass_matrix[(i, i)] = s.dot(&f2) + model.armature[i];
+        c[i * n + i] = s.dot(&f1);
+        m[i * n + i] = s.dot(&f2) + model.armature[i];
         let mut j = model.parent[i];
         while let Some(k) = j {
-            let (sk, sdk) = (data.o_s[k], data.o_sdot[k]);
-            data.coriolis[(k, i)] = sk.dot(&f1);
-            data.coriolis[(i, k)] = sdk.dot(&f2) + sk.w.dot(&f3n);
-            let m = sk.dot(&f2);
-            data.mass_matrix[(k, i)] = m;
-            data.mass_matrix[(i, k)] = m;
+            let (sk, sdk) = (&data.o_s[k], &data.o_sdot[k]);
+            // column-major: (row k, column i) is k + i n
+            c[i * n + k] = sk.dot(&f1);
+            c[k * n + i] = sdk.dot(&f2) + sk.w.dot(&f3n);
+            let mki = sk.dot(&f2);
+            m[i * n + k] = mki;
+            m[k * n + i] = mki;
             j = model.parent[k];
         }
     }
@@ -130,4 +122,23 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
             }
         }
     }
+}
+
+/// The angular block of `B = ½[(v ×*) I − I (v ×) + (I v) ×̄*]` in world coordinates:
+/// `B11 = ½([ω]× Ī − Ī [ω]×) − ½(h uᵀ + u hᵀ) + (u·h) 1 − ½ [n]×`, with `(n, l) = I v`.
+#[inline(always)]
+fn coriolis_block(inertia: &Inertia, v: &Motion, mom: &Force) -> Mat3 {
+    let (w, u, h, ii) = (&v.w, &v.v, &inertia.h, &inertia.i_o);
+    // W Ī with W = [ω]×: row r of W Ī is ω × (column r of Ī)... written out for the 6 sums below.
+    let wi = |r: usize, c: usize| match r {
+        0 => w.y * ii[(2, c)] - w.z * ii[(1, c)],
+        1 => w.z * ii[(0, c)] - w.x * ii[(2, c)],
+        _ => w.x * ii[(1, c)] - w.y * ii[(0, c)],
+    };
+    let uh = u.dot(h);
+    let sym = |r: usize, c: usize| 0.5 * (wi(r, c) + wi(c, r)) - 0.5 * (h[r] * u[c] + u[r] * h[c]);
+    let (s00, s11, s22) = (sym(0, 0) + uh, sym(1, 1) + uh, sym(2, 2) + uh);
+    let (s01, s02, s12) = (sym(0, 1), sym(0, 2), sym(1, 2));
+    let n = mom.n * 0.5;
+    Mat3::new(s00, s01 + n.z, s02 - n.y, s01 - n.z, s11, s12 + n.x, s02 + n.y, s12 - n.x, s22)
 }

@@ -48,6 +48,7 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
         // I_i in world axes about the world origin
         data.o_i_c[i] = model.inertia[i].transformed(&data.o_m_i[i]);
     }
+    let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {
         let ic = data.o_i_c[i];
         if let Some(p) = model.parent[i] {
@@ -56,12 +57,13 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
         }
         // F = I^c_i S_i
         let f = ic.mul_motion(&data.o_s[i]);
-        data.mass_matrix[(i, i)] = data.o_s[i].dot(&f) + model.armature[i];
+        m[i * n + i] = data.o_s[i].dot(&f) + model.armature[i];
         let mut j = model.parent[i];
         while let Some(k) = j {
-            let m = data.o_s[k].dot(&f);
-            data.mass_matrix[(k, i)] = m;
-            data.mass_matrix[(i, k)] = m;
+            // M_ki = M_ik = S_kᵀ F (column-major: (k, i) is k + i n)
+            let mki = data.o_s[k].dot(&f);
+            m[i * n + k] = mki;
+            m[k * n + i] = mki;
             j = model.parent[k];
         }
     }
