@@ -375,6 +375,7 @@ pub struct ModelBuilder {
     links: Vec<LinkSpec>,
     joints: Vec<JointSpec>,
     gravity: Option<Vec3>,
+    warnings: Vec<String>,
 }
 
 impl ModelBuilder {
@@ -395,6 +396,12 @@ impl ModelBuilder {
     /// Sets gravity (world frame, m/s²); default `(0, 0, −9.81)`.
     pub fn gravity(&mut self, g: Vec3) -> &mut Self {
         self.gravity = Some(g);
+        self
+    }
+    /// Records a warning (e.g. from a loader: an element it ignored) that the built model carries
+    /// in [`Model::warnings`], before the builder's own warnings.
+    pub fn warn(&mut self, message: impl Into<String>) -> &mut Self {
+        self.warnings.push(message.into());
         self
     }
     /// The links added so far.
@@ -552,7 +559,11 @@ impl ModelBuilder {
         if joints.is_empty() {
             return err("the description has no moving joints".into());
         }
-        finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())
+        let mut model =
+            finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
+        let found = std::mem::take(&mut model.warnings);
+        model.warnings = self.warnings.iter().cloned().chain(found).collect();
+        Ok(model)
     }
 }
 
