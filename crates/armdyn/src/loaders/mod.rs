@@ -1,26 +1,104 @@
 //! Model loaders: every way to name a model resolves to a [`Model`] here.
 //!
 //! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name with optional
-//! parameters (`planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1`).
+//! parameters (`planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1`, `puma560`).
+//!
+//! | source | module | what it reads |
+//! |---|---|---|
+//! | `*.urdf` | [`urdf`] | URDF links, joints, inertials, limits, dynamics |
+//! | `*.toml` with a `[dh]` table | [`dh`] | a Denavit–Hartenberg table (standard or modified) |
+//! | `*.toml` with `[[joint]]` tables | [`model_file`] | armdyn's native model file |
+//! | `planar2`, `planarN`, `puma560` | [`crate::builtin`], [`dh::puma560`] | built-in arms |
+
+pub mod dh;
+pub mod model_file;
+pub mod urdf;
+
+use std::collections::HashMap;
 
 use crate::error::{Error, Result};
 use crate::model::Model;
 
 /// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name.
 ///
+/// ```text
+/// *.urdf                     → urdf::from_file
+/// *.toml                     → model_file::from_file (a [dh] table: dh::from_str)
+/// puma560                    → dh::puma560()
+/// planar2, planarN[:k=v,..]  → builtin::parse_planar
+/// ```
+///
 /// # Errors
 /// An unreadable or invalid file, or an unknown built-in name (the message lists the available
 /// ones).
+///
+/// ```
+/// let model = armdyn::load_model("puma560").unwrap();
+/// assert_eq!(model.nv(), 6);
+/// let err = armdyn::load_model("puma561").unwrap_err().to_string();
+/// assert!(err.contains("puma560") && err.contains("planar2"));
+/// ```
 pub fn load_model(spec: &str) -> Result<Model> {
     let lower = spec.to_ascii_lowercase();
-    if lower.ends_with(".urdf") || lower.ends_with(".toml") {
-        return Err(Error::UnknownModel(format!("loading files is not available yet: '{spec}'")));
+    if lower.ends_with(".urdf") {
+        return urdf::from_file(spec);
+    }
+    if lower.ends_with(".toml") {
+        return model_file::from_file(spec);
+    }
+    if spec == "puma560" {
+        return dh::puma560();
     }
     if let Some(m) = crate::builtin::parse_planar(spec) {
         return m;
     }
     Err(Error::UnknownModel(format!(
-        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {}",
+        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: puma560, {}",
         crate::builtin::BUILTIN_HELP
     )))
+}
+
+/// Where each link and joint of a description is defined (1-based lines), to attach a line to
+/// the errors of [`crate::ModelBuilder::build`], which name the culprit but know no lines.
+#[derive(Default, Debug)]
+pub(crate) struct SourceMap {
+    /// Line of each link, by name.
+    pub links: HashMap<String, usize>,
+    /// Line of each joint, by name.
+    pub joints: HashMap<String, usize>,
+    /// The joint whose child is the link, by link name.
+    pub joint_into: HashMap<String, String>,
+}
+
+impl SourceMap {
+    /// Turns a builder error into an [`Error::Parse`] of `file` at the line of the element it
+    /// names: the last joint it quotes, else the first link; for a loop cut off from the root,
+    /// the joint leading into its first link; for several roots, the second root. Falls back to
+    /// `default_line` (the document's top element).
+    pub fn locate(&self, e: Error, file: &str, default_line: usize) -> Error {
+        let Error::Model(msg) = e else { return e };
+        let mut message = msg.clone();
+        let line = if let Some((list, _)) =
+            msg.strip_prefix("links ").and_then(|r| r.split_once(" are not connected"))
+        {
+            let first = list.split(", ").next().unwrap_or_default();
+            self.joint_into.get(first).and_then(|j| {
+                message = format!("{msg}; joint '{j}' leads into link '{first}'");
+                self.joints.get(j).copied()
+            })
+        } else if let Some((list, _)) =
+            msg.strip_prefix("several root links (").and_then(|r| r.split_once(')'))
+        {
+            list.split(", ").nth(1).and_then(|l| self.links.get(l).copied())
+        } else {
+            let quoted: Vec<&str> = msg.split('\'').skip(1).step_by(2).collect();
+            quoted
+                .iter()
+                .rev()
+                .find_map(|n| self.joints.get(*n))
+                .or_else(|| quoted.iter().find_map(|n| self.links.get(*n)))
+                .copied()
+        };
+        Error::Parse { file: file.into(), line: Some(line.unwrap_or(default_line)), message }
+    }
 }

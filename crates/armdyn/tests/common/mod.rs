@@ -42,4 +42,10 @@ pub mod tol {
     /// Central differences with h = 1e-5: truncation O(h²) ≈ 1e-10 times third derivatives,
     /// round-off ≈ 1e-16 / h ≈ 1e-11.
     pub const FINITE_DIFFERENCE: f64 = 1e-7;
+    /// Agreement with Pinocchio's reference data (`shared/peer/reference`): absolute for
+    /// entries with |x| ≤ 1, relative for larger ones, as the issue and the data's README ask.
+    pub const REFERENCE: f64 = 1e-9;
+    /// Two descriptions of the same arm (DH table vs URDF, native file vs built-in): the
+    /// models differ only in how their frames were composed, so round-off only.
+    pub const SAME_ARM: f64 = 1e-10;
 }

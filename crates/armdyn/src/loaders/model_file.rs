@@ -1,0 +1,310 @@
+//! armdyn's native model file: a robot written by hand in TOML.
+//!
+//! A `.toml` model file is one of two dialects, told apart by its content: a file with a `[dh]`
+//! table is a Denavit–Hartenberg table (see [`super::dh`]); any other file is the native format
+//! described here, a list of links and joints with the meaning of URDF:
+//!
+//! ```toml
+//! name = "planar2"                 # optional; default: the file name
+//! gravity = [0.0, -9.81, 0.0]      # optional, world frame, m/s²; default [0, 0, -9.81]
+//!
+//! [[link]]                         # every link, massless ones included ([[body]] also works)
+//! name = "base"                    # no mass: a massless link
+//!
+//! [[link]]
+//! name = "link1"
+//! mass = 1.0                       # kg
+//! com = [1.0, 0.0, 0.0]            # centre of mass in the link frame, m (default 0)
+//! inertia = [0.0, 0.0, 0.0]        # about the centre of mass, link axes, kg·m² (default 0):
+//!                                  # [Ixx, Iyy, Izz], or Corke's [Ixx, Iyy, Izz, Ixy, Iyz, Ixz],
+//!                                  # or a full 3×3 [[..], [..], [..]], or
+//!                                  # { ixx = .., ixy = .., ixz = .., iyy = .., iyz = .., izz = .. }
+//! inertia_rpy = [0.0, 0.0, 0.0]    # optional: the tensor is given in axes rotated by this rpy
+//!                                  # (as URDF's <inertial><origin rpy>): I_link = R I Rᵀ
+//!
+//! [[joint]]
+//! name = "joint1"
+//! type = "continuous"              # revolute | continuous | prismatic | fixed
+//! parent = "base"
+//! child = "link1"
+//! origin = { xyz = [0.0, 0.0, 0.0], rpy = [0.0, 0.0, 0.0] }   # child frame in parent, q = 0
+//! axis = [0.0, 0.0, 1.0]           # required for moving joints, in the joint frame; normalised
+//! lower = -3.14                    # optional limits: lower, upper (rad or m),
+//! upper = 3.14                     #   velocity (rad/s or m/s), effort (N·m or N)
+//! damping = 0.0                    # viscous friction b: τ = b q̇ (default 0)
+//! friction = 0.0                   # Coulomb friction τ_c: τ = τ_c sign(q̇) (default 0)
+//! armature = 0.0                   # reflected rotor inertia G² J_m, added to M's diagonal
+//! ```
+//!
+//! As in URDF, each joint frame is its child link's frame, the root link (the one link that is no
+//! joint's child) and everything fixed to it form the fixed base, and joints are ordered
+//! depth-first from the root, children in file order. Unknown keys are errors (they are usually
+//! typos).
+//!
+//! # Errors
+//! [`Error::Parse`] with the file and line: TOML syntax, unknown keys, wrong types, a moving
+//! joint without an axis, and every check of [`ModelBuilder::build`] (missing links, duplicate
+//! names, loops, several roots, non-physical inertias) at the line of the element it names.
+
+use std::ops::Range;
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::SourceMap;
+use crate::error::{Error, Result};
+use crate::model::{Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
+use crate::spatial::{rpy, Mat3, Se3, Vec3};
+
+/// Parses a `.toml` model file of either dialect (a `[dh]` table → [`super::dh::from_str`],
+/// otherwise the native format); `source` names it in error messages.
+///
+/// # Errors
+/// [`Error::Parse`] with the line at fault (see the module docs).
+///
+/// ```
+/// let text = r#"
+/// [[link]]
+/// name = "base"
+/// [[link]]
+/// name = "bob"
+/// mass = 2.0
+/// com = [0.0, 0.0, -1.0]
+/// [[joint]]
+/// name = "hinge"
+/// type = "continuous"
+/// parent = "base"
+/// child = "bob"
+/// axis = [0.0, 1.0, 0.0]
+/// "#;
+/// let model = armdyn::loaders::model_file::from_str(text, "pendulum.toml").unwrap();
+/// assert_eq!(model.nv(), 1);
+/// ```
+pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    let table: toml::Table = parse_toml(text, source)?;
+    if table.contains_key("dh") {
+        return super::dh::from_str(text, source);
+    }
+    let file: NativeFile = parse_toml(text, source)?;
+    let name = file.name.clone().unwrap_or_else(|| stem(source));
+    let mut b = ModelBuilder::new(&name);
+    if let Some(g) = file.gravity {
+        b.gravity(Vec3::from(g));
+    }
+    let mut lines = SourceMap::default();
+    for link in &file.link {
+        let line = line_of(text, link.name.span());
+        let name = link.name.get_ref();
+        if let Some(first) = lines.links.insert(name.clone(), line) {
+            return Err(parse_error(
+                source,
+                line,
+                format!("duplicate link name '{name}' (first defined on line {first})"),
+            ));
+        }
+        let inertial = match link.mass {
+            Some(mass) => {
+                let i = link.inertia.as_ref().map(InertiaEntry::matrix).unwrap_or_else(Mat3::zeros);
+                let r = link.inertia_rpy.map(|v| rpy(v[0], v[1], v[2])).unwrap_or_else(Mat3::identity);
+                Some(Inertial {
+                    mass,
+                    com: link.com.map(Vec3::from).unwrap_or_else(Vec3::zeros),
+                    inertia: r * i * r.transpose(),
+                })
+            }
+            None if link.com.is_some() || link.inertia.is_some() => {
+                return Err(parse_error(
+                    source,
+                    line,
+                    format!("link '{name}': com or inertia given without a mass"),
+                ))
+            }
+            None => None,
+        };
+        b.add_link(name, inertial);
+    }
+    for joint in &file.joint {
+        let line = line_of(text, joint.name.span());
+        let name = joint.name.get_ref();
+        if let Some(first) = lines.joints.insert(name.clone(), line) {
+            return Err(parse_error(
+                source,
+                line,
+                format!("duplicate joint name '{name}' (first defined on line {first})"),
+            ));
+        }
+        let kind = joint_kind(&joint.kind).ok_or_else(|| {
+            parse_error(
+                source,
+                line,
+                format!(
+                    "joint '{name}': unknown type '{}' (expected revolute, continuous, prismatic or fixed)",
+                    joint.kind
+                ),
+            )
+        })?;
+        let axis = match (kind, joint.axis) {
+            (JointKind::Fixed, a) => a.map(Vec3::from).unwrap_or_else(Vec3::z),
+            (_, Some(a)) => Vec3::from(a),
+            (_, None) => {
+                return Err(parse_error(
+                    source,
+                    line,
+                    format!("joint '{name}': a {} joint needs an axis", joint.kind),
+                ))
+            }
+        };
+        let mut spec = JointSpec::new(name, kind, &joint.parent, &joint.child, axis)
+            .origin(joint.origin.unwrap_or_default().se3())
+            .damping(joint.damping)
+            .friction(joint.friction)
+            .armature(joint.armature);
+        spec.limits =
+            Limits { lower: joint.lower, upper: joint.upper, velocity: joint.velocity, effort: joint.effort };
+        lines.joint_into.insert(joint.child.clone(), name.clone());
+        b.add_joint(spec);
+    }
+    b.build().map_err(|e| lines.locate(e, source, 1))
+}
+
+/// Reads and parses a `.toml` model file (see [`from_str`]).
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
+pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
+    from_str(&text, &path.display().to_string())
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NativeFile {
+    name: Option<String>,
+    gravity: Option<[f64; 3]>,
+    #[serde(default, alias = "body")]
+    link: Vec<LinkEntry>,
+    #[serde(default)]
+    joint: Vec<JointEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkEntry {
+    name: Spanned<String>,
+    mass: Option<f64>,
+    com: Option<[f64; 3]>,
+    inertia: Option<InertiaEntry>,
+    inertia_rpy: Option<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointEntry {
+    name: Spanned<String>,
+    #[serde(rename = "type")]
+    kind: String,
+    parent: String,
+    child: String,
+    origin: Option<Origin>,
+    axis: Option<[f64; 3]>,
+    lower: Option<f64>,
+    upper: Option<f64>,
+    velocity: Option<f64>,
+    effort: Option<f64>,
+    #[serde(default)]
+    damping: f64,
+    #[serde(default)]
+    friction: f64,
+    #[serde(default)]
+    armature: f64,
+}
+
+/// A pose `{ xyz = [..], rpy = [..] }` (URDF's `<origin>`), both default zero.
+#[derive(Deserialize, Clone, Copy, Default, Debug)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Origin {
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+impl Origin {
+    pub fn se3(&self) -> Se3 {
+        Se3::from_xyz_rpy(self.xyz, self.rpy)
+    }
+}
+
+/// An inertia tensor: diagonal, Corke's 6-vector `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`, a full 3×3
+/// matrix or a table of the six URDF entries.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(untagged)]
+pub(crate) enum InertiaEntry {
+    Diagonal([f64; 3]),
+    Corke([f64; 6]),
+    Full([[f64; 3]; 3]),
+    Table {
+        #[serde(default)]
+        ixx: f64,
+        #[serde(default)]
+        ixy: f64,
+        #[serde(default)]
+        ixz: f64,
+        #[serde(default)]
+        iyy: f64,
+        #[serde(default)]
+        iyz: f64,
+        #[serde(default)]
+        izz: f64,
+    },
+}
+
+impl InertiaEntry {
+    pub fn matrix(&self) -> Mat3 {
+        match *self {
+            InertiaEntry::Diagonal([xx, yy, zz]) => Mat3::from_diagonal(&Vec3::new(xx, yy, zz)),
+            InertiaEntry::Corke([xx, yy, zz, xy, yz, xz]) => Mat3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+            InertiaEntry::Full(m) => Mat3::from_fn(|r, c| m[r][c]),
+            InertiaEntry::Table { ixx, ixy, ixz, iyy, iyz, izz } => {
+                Mat3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+            }
+        }
+    }
+}
+
+fn joint_kind(s: &str) -> Option<JointKind> {
+    Some(match s {
+        "revolute" => JointKind::Revolute,
+        "continuous" => JointKind::Continuous,
+        "prismatic" => JointKind::Prismatic,
+        "fixed" => JointKind::Fixed,
+        _ => return None,
+    })
+}
+
+/// Deserialises TOML, turning its errors into [`Error::Parse`] with a line.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
+        file: source.into(),
+        line: e.span().map(|s| line_of(text, s)),
+        message: e.message().trim().to_string(),
+    })
+}
+
+/// The 1-based line at which `span` starts.
+pub(crate) fn line_of(text: &str, span: Range<usize>) -> usize {
+    let end = span.start.min(text.len());
+    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+pub(crate) fn parse_error(file: &str, line: usize, message: String) -> Error {
+    Error::Parse { file: file.into(), line: Some(line), message }
+}
+
+/// The file name without folders and extension, for a default model name.
+pub(crate) fn stem(source: &str) -> String {
+    Path::new(source).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| source.into())
+}

@@ -1,0 +1,331 @@
+//! URDF (Unified Robot Description Format) loader: URDF text → [`ModelBuilder`] → [`Model`].
+//!
+//! What is read (<http://wiki.ros.org/urdf/XML>):
+//!
+//! - `<robot name>`: the model's name.
+//! - `<link name>` with an optional `<inertial>`: `<origin xyz rpy>` (the centre of mass is `xyz`,
+//!   the inertia tensor is given in the inertial frame rotated by `rpy`, so in the link frame
+//!   `I_link = R I Rᵀ`), `<mass value>` and `<inertia ixx ixy ixz iyy iyz izz>` (both required).
+//!   A link without `<inertial>` is massless.
+//! - `<joint name type>` with `type` one of `revolute`, `continuous`, `prismatic`, `fixed`;
+//!   `<parent link>`, `<child link>` (required), `<origin xyz rpy>` (default identity),
+//!   `<axis xyz>` (default `(1, 0, 0)` as the URDF spec says; normalised; a zero axis on a moving
+//!   joint is an error), `<limit lower upper velocity effort>` (missing attributes: unlimited) and
+//!   `<dynamics damping friction>` (viscous friction b and Coulomb friction τ_c, default 0).
+//!
+//! ```text
+//! joint frame in parent link frame:  parent_M_joint = (Rz(yaw) Ry(pitch) Rx(roll), xyz)
+//! link inertia:                       c = xyz_inertial,  I_link = R(rpy_inertial) I Rᵀ
+//! ```
+//!
+//! Elements may come in any order (joints before links). Only `<link>` and `<joint>` children
+//! of `<robot>` are read: `<visual>`, `<collision>`, `<material>`, `<gazebo>`, `<transmission>`
+//! (whose `<joint>` children are not kinematic joints), `<safety_controller>`, `<calibration>`
+//! and XML comments are ignored.
+//!
+//! **Not supported:** `floating` and `planar` joints (armdyn models fixed-base arms): an
+//! "unsupported joint type" error naming the joint.
+//!
+//! **`<mimic>`:** armdyn has no coupled joints. A mimic joint is loaded as an independent joint
+//! and the model carries a warning ([`Model::warnings`]) naming it; `<mimic>` on a fixed joint has
+//! no effect and is reported in one warning. This is what Pinocchio's `buildModelFromUrdf` does.
+//!
+//! Fixed joints are merged by [`ModelBuilder`]: the root link and everything fixed to it form the
+//! fixed base; joint order is depth-first from the root, children in document order.
+//!
+//! # Errors
+//! Every error is an [`Error::Parse`] with the source name and the 1-based line of the element
+//! at fault, and its message names the element: malformed XML, a missing or unknown attribute
+//! value, a non-numeric or non-finite number, duplicate link or joint names, a missing parent or
+//! child link, a link with two parents, a kinematic loop, several roots, a negative mass, a
+//! non-physical inertia tensor, a zero axis, an unsupported joint type.
+//!
+//! ```
+//! let urdf = r#"<robot name="pendulum">
+//!   <link name="base"/>
+//!   <link name="arm">
+//!     <inertial><origin xyz="0 0 -1"/><mass value="2"/>
+//!       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+//!   </link>
+//!   <joint name="hinge" type="continuous">
+//!     <parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
+//!   </joint>
+//! </robot>"#;
+//! let model = armdyn::loaders::urdf::from_str(urdf, "pendulum.urdf").unwrap();
+//! assert_eq!(model.joint_names(), ["hinge"]);
+//! assert_eq!(model.total_mass(), 2.0);
+//! ```
+
+use std::path::Path;
+
+use roxmltree::{Document, Node};
+
+use super::SourceMap;
+use crate::error::{Error, Result};
+use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
+use crate::spatial::{rpy, Mat3, Se3, Vec3};
+
+/// Parses URDF `text` into a model; `source` names the text in error messages (a file name).
+///
+/// # Errors
+/// [`Error::Parse`] with the line and element at fault (see the module docs).
+pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    let doc = Document::parse(text).map_err(|e| Error::Parse {
+        file: source.into(),
+        line: Some(e.pos().row as usize),
+        message: format!("malformed XML: {e}"),
+    })?;
+    let mut p = Parser { file: source, doc: &doc, lines: SourceMap::default() };
+    let builder = p.read()?;
+    let robot_line = p.line(doc.root_element());
+    builder.build().map_err(|e| p.lines.locate(e, source, robot_line))
+}
+
+/// Reads and parses a URDF file (see [`from_str`]).
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
+pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
+    from_str(&text, &path.display().to_string())
+}
+
+struct Parser<'a, 'input> {
+    file: &'a str,
+    doc: &'a Document<'input>,
+    /// Line of every link and joint element, by name.
+    lines: SourceMap,
+}
+
+impl<'a, 'input> Parser<'a, 'input> {
+    fn line(&self, node: Node) -> usize {
+        self.doc.text_pos_at(node.range().start).row as usize
+    }
+
+    fn err(&self, node: Node, message: String) -> Error {
+        Error::Parse { file: self.file.into(), line: Some(self.line(node)), message }
+    }
+
+    fn read(&mut self) -> Result<ModelBuilder> {
+        let robot = self.doc.root_element();
+        if robot.tag_name().name() != "robot" {
+            return Err(self
+                .err(robot, format!("the root element is <{}>, expected <robot>", robot.tag_name().name())));
+        }
+        let name = robot.attribute("name").unwrap_or("robot");
+        let mut b = ModelBuilder::new(name);
+        for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
+            let link = self.required_name(node, "link")?;
+            if let Some(first) = self.lines.links.insert(link.to_string(), self.line(node)) {
+                return Err(
+                    self.err(node, format!("duplicate link name '{link}' (first defined on line {first})"))
+                );
+            }
+            let inertial = match child(node, "inertial") {
+                Some(i) => Some(self.inertial(i, link)?),
+                None => None,
+            };
+            b.add_link(link, inertial);
+        }
+        let mut fixed_mimic = Vec::new();
+        for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "joint") {
+            let joint = self.joint(node)?;
+            if let Some(first) = self.lines.joints.insert(joint.name.clone(), self.line(node)) {
+                return Err(self.err(
+                    node,
+                    format!("duplicate joint name '{}' (first defined on line {first})", joint.name),
+                ));
+            }
+            if let Some(m) = child(node, "mimic") {
+                if joint.kind == JointKind::Fixed {
+                    fixed_mimic.push(joint.name.clone());
+                } else {
+                    b.warn(format!(
+                        "joint '{}' (line {}): <mimic joint=\"{}\"> ignored: armdyn has no coupled joints, \
+                         so it is loaded as an independent joint",
+                        joint.name,
+                        self.line(m),
+                        m.attribute("joint").unwrap_or("?")
+                    ));
+                }
+            }
+            self.lines.joint_into.insert(joint.child.clone(), joint.name.clone());
+            b.add_joint(joint);
+        }
+        if !fixed_mimic.is_empty() {
+            b.warn(format!(
+                "<mimic> on fixed joints ignored (it has no effect there): {}",
+                fixed_mimic.join(", ")
+            ));
+        }
+        Ok(b)
+    }
+
+    fn required_name<'n>(&self, node: Node<'n, 'input>, what: &str) -> Result<&'n str> {
+        match node.attribute("name") {
+            Some(n) if !n.trim().is_empty() => Ok(n),
+            _ => Err(self.err(node, format!("<{what}> without a name attribute"))),
+        }
+    }
+
+    fn inertial(&self, node: Node, link: &str) -> Result<Inertial> {
+        let ctx = format!("link '{link}'");
+        let (xyz, rot) = match child(node, "origin") {
+            Some(o) => (self.vec3(o, "xyz", &ctx)?, rpy_rotation(self.vec3(o, "rpy", &ctx)?)),
+            None => (Vec3::zeros(), Mat3::identity()),
+        };
+        let mass_node = child(node, "mass")
+            .ok_or_else(|| self.err(node, format!("{ctx}: <inertial> without a <mass> element")))?;
+        let mass = self.required_number(mass_node, "value", &ctx)?;
+        let inertia_node = child(node, "inertia")
+            .ok_or_else(|| self.err(node, format!("{ctx}: <inertial> without an <inertia> element")))?;
+        let mut v = [0.0; 6];
+        for (k, attr) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].into_iter().enumerate() {
+            v[k] = self.required_number(inertia_node, attr, &ctx)?;
+        }
+        let i_frame = Mat3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
+        let inertial = Inertial { mass, com: xyz, inertia: rot * i_frame * rot.transpose() };
+        check_inertial(link, &inertial).map_err(|e| {
+            let line_node = if mass < 0.0 { mass_node } else { inertia_node };
+            self.err(line_node, strip_invalid(e))
+        })?;
+        Ok(inertial)
+    }
+
+    fn joint(&self, node: Node) -> Result<JointSpec> {
+        let name = self.required_name(node, "joint")?;
+        let ctx = format!("joint '{name}'");
+        let ty = node.attribute("type").ok_or_else(|| self.err(node, format!("{ctx}: no type attribute")))?;
+        let kind = match ty {
+            "revolute" => JointKind::Revolute,
+            "continuous" => JointKind::Continuous,
+            "prismatic" => JointKind::Prismatic,
+            "fixed" => JointKind::Fixed,
+            "floating" | "planar" => {
+                return Err(self.err(
+                    node,
+                    format!(
+                        "{ctx}: unsupported joint type '{ty}' (armdyn models fixed-base arms with revolute, \
+                         continuous, prismatic and fixed joints)"
+                    ),
+                ))
+            }
+            other => return Err(self.err(
+                node,
+                format!(
+                    "{ctx}: unknown joint type '{other}' (expected revolute, continuous, prismatic or fixed)"
+                ),
+            )),
+        };
+        let link_of = |tag: &str| -> Result<&str> {
+            let c = child(node, tag).ok_or_else(|| self.err(node, format!("{ctx}: no <{tag}> element")))?;
+            match c.attribute("link") {
+                Some(l) if !l.trim().is_empty() => Ok(l),
+                _ => Err(self.err(c, format!("{ctx}: <{tag}> without a link attribute"))),
+            }
+        };
+        let parent = link_of("parent")?;
+        let child_link = link_of("child")?;
+        let origin = match child(node, "origin") {
+            Some(o) => Se3::new(rpy_rotation(self.vec3(o, "rpy", &ctx)?), self.vec3(o, "xyz", &ctx)?),
+            None => Se3::identity(),
+        };
+        let mut axis = Vec3::x();
+        if kind != JointKind::Fixed {
+            if let Some(a) = child(node, "axis") {
+                let v = match a.attribute("xyz") {
+                    Some(_) => self.vec3(a, "xyz", &ctx)?,
+                    None => Vec3::x(),
+                };
+                let n = v.norm();
+                if n < 1e-12 {
+                    return Err(
+                        self.err(a, format!("{ctx}: <axis xyz> is zero: a {ty} joint needs a direction"))
+                    );
+                }
+                axis = v / n;
+            }
+        }
+        let mut limits = Limits::default();
+        if let Some(l) = child(node, "limit") {
+            limits.lower = self.optional_number(l, "lower", &ctx)?;
+            limits.upper = self.optional_number(l, "upper", &ctx)?;
+            limits.velocity = self.optional_number(l, "velocity", &ctx)?;
+            limits.effort = self.optional_number(l, "effort", &ctx)?;
+        }
+        let mut spec = JointSpec::new(name, kind, parent, child_link, axis).origin(origin);
+        spec.limits = limits;
+        if let Some(d) = child(node, "dynamics") {
+            spec.damping = self.optional_number(d, "damping", &ctx)?.unwrap_or(0.0);
+            spec.friction = self.optional_number(d, "friction", &ctx)?.unwrap_or(0.0);
+        }
+        Ok(spec)
+    }
+
+    fn number(&self, node: Node, attr: &str, text: &str, ctx: &str) -> Result<f64> {
+        let tag = node.tag_name().name();
+        match text.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => {
+                Err(self.err(node, format!("{ctx}: <{tag} {attr}=\"{text}\">: the value is not finite")))
+            }
+            Err(_) => Err(self
+                .err(node, format!("{ctx}: <{tag} {attr}=\"{text}\">: '{}' is not a number", text.trim()))),
+        }
+    }
+
+    fn optional_number(&self, node: Node, attr: &str, ctx: &str) -> Result<Option<f64>> {
+        node.attribute(attr).map(|t| self.number(node, attr, t, ctx)).transpose()
+    }
+
+    fn required_number(&self, node: Node, attr: &str, ctx: &str) -> Result<f64> {
+        let tag = node.tag_name().name();
+        let t = node
+            .attribute(attr)
+            .ok_or_else(|| self.err(node, format!("{ctx}: <{tag}> has no {attr} attribute")))?;
+        self.number(node, attr, t, ctx)
+    }
+
+    /// A three-number attribute (`xyz`, `rpy`); absent means zero.
+    fn vec3(&self, node: Node, attr: &str, ctx: &str) -> Result<Vec3> {
+        let Some(text) = node.attribute(attr) else { return Ok(Vec3::zeros()) };
+        let tag = node.tag_name().name();
+        let parts: Vec<&str> = text.split_whitespace().collect();
+        if parts.len() != 3 {
+            return Err(self.err(
+                node,
+                format!("{ctx}: <{tag} {attr}=\"{text}\"> needs 3 numbers, found {}", parts.len()),
+            ));
+        }
+        let mut v = Vec3::zeros();
+        for k in 0..3 {
+            v[k] = match parts[k].parse::<f64>() {
+                Ok(x) if x.is_finite() => x,
+                _ => {
+                    return Err(self.err(
+                        node,
+                        format!("{ctx}: <{tag} {attr}=\"{text}\">: '{}' is not a finite number", parts[k]),
+                    ))
+                }
+            };
+        }
+        Ok(v)
+    }
+}
+
+fn child<'a, 'input>(node: Node<'a, 'input>, tag: &str) -> Option<Node<'a, 'input>> {
+    node.children().find(|n| n.is_element() && n.tag_name().name() == tag)
+}
+
+fn rpy_rotation(v: Vec3) -> Mat3 {
+    rpy(v.x, v.y, v.z)
+}
+
+fn strip_invalid(e: Error) -> String {
+    match e {
+        Error::Model(m) => m,
+        other => other.to_string(),
+    }
+}
