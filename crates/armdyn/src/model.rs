@@ -321,6 +321,12 @@ fn check_coefficient(joint: &str, what: &str, v: f64) -> Result<()> {
 /// Mass finite and ≥ 0; centre of mass finite; inertia symmetric, positive semi-definite, and its
 /// principal moments obey the triangle inequality `I₁ + I₂ ≥ I₃` (relative tolerance 1e-6).
 pub fn check_inertial(link: &str, i: &Inertial) -> Result<()> {
+    check_inertial_allowing(link, i, false).map(|_| ())
+}
+
+/// [`check_inertial`], but with `allow_triangle` a violated triangle inequality is returned as a
+/// warning (`Ok(Some(message))`) instead of an error.
+fn check_inertial_allowing(link: &str, i: &Inertial, allow_triangle: bool) -> Result<Option<String>> {
     let bad = |msg: String| Err(Error::Model(format!("link '{link}': {msg}")));
     if !i.mass.is_finite() {
         return bad(format!("mass {} is not finite", i.mass));
@@ -345,16 +351,23 @@ pub fn check_inertial(link: &str, i: &Inertial) -> Result<()> {
             e[0], e[1], e[2]
         ));
     }
-    if e[0] + e[1] < e[2] - tol {
-        return bad(format!(
-            "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality I1 + I2 >= I3",
-            e[0], e[1], e[2]
-        ));
-    }
     if i.mass == 0.0 && scale > f64::MIN_POSITIVE && e[2] > 0.0 {
         return bad("zero mass with a non-zero inertia tensor".into());
     }
-    Ok(())
+    if e[0] + e[1] < e[2] - tol {
+        let msg = format!(
+            "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality I1 + I2 >= I3",
+            e[0], e[1], e[2]
+        );
+        if allow_triangle {
+            return Ok(Some(format!(
+                "link '{link}': {msg}: no rigid body has this inertia (accepted as tabulated data; \
+                 M stays positive definite)"
+            )));
+        }
+        return bad(msg);
+    }
+    Ok(None)
 }
 
 /// Builds a [`Model`] from links and joints (the URDF view), checking everything once.
@@ -376,6 +389,7 @@ pub struct ModelBuilder {
     joints: Vec<JointSpec>,
     gravity: Option<Vec3>,
     warnings: Vec<String>,
+    allow_triangle_violation: bool,
 }
 
 impl ModelBuilder {
@@ -404,6 +418,17 @@ impl ModelBuilder {
         self.warnings.push(message.into());
         self
     }
+    /// Accepts inertia tensors whose principal moments violate the triangle inequality
+    /// `I₁ + I₂ ≥ I₃`, with a warning each instead of an error.
+    ///
+    /// No rigid body has such a tensor, but published parameter sets obtained by identification
+    /// do (the classic Puma 560 link 3: 0.0125 + 0.066 < 0.086 kg·m²); as long as the tensor is
+    /// positive semi-definite the dynamics stay well defined (M positive definite). Used by the DH
+    /// loader for tabulated data; URDF and the native format keep the strict check.
+    pub fn allow_triangle_violation(&mut self, allow: bool) -> &mut Self {
+        self.allow_triangle_violation = allow;
+        self
+    }
     /// The links added so far.
     pub fn links(&self) -> &[LinkSpec] {
         &self.links
@@ -423,12 +448,15 @@ impl ModelBuilder {
         use std::collections::HashMap;
         let err = |m: String| Err(Error::Model(m));
         let mut link_of: HashMap<&str, usize> = HashMap::new();
+        let mut inertia_warnings = Vec::new();
         for (k, l) in self.links.iter().enumerate() {
             if link_of.insert(l.name.as_str(), k).is_some() {
                 return err(format!("duplicate link name '{}'", l.name));
             }
             if let Some(i) = &l.inertial {
-                check_inertial(&l.name, i)?;
+                if let Some(w) = check_inertial_allowing(&l.name, i, self.allow_triangle_violation)? {
+                    inertia_warnings.push(w);
+                }
             }
         }
         let mut seen_joint: HashMap<&str, ()> = HashMap::new();
@@ -562,7 +590,7 @@ impl ModelBuilder {
         let mut model =
             finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
         let found = std::mem::take(&mut model.warnings);
-        model.warnings = self.warnings.iter().cloned().chain(found).collect();
+        model.warnings = self.warnings.iter().cloned().chain(inertia_warnings).chain(found).collect();
         Ok(model)
     }
 }
