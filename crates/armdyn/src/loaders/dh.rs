@@ -21,6 +21,12 @@
 //! replaced by its mean magnitude `(|Tc⁺| + |Tc⁻|) / 2`, with a warning in
 //! [`Model::warnings`].
 //!
+//! **Tabulated inertias.** Published parameter sets are often estimates that no rigid body can
+//! have: the classic Puma 560 link 3 (`I = diag(0.066, 0.086, 0.0125)`) violates the triangle
+//! inequality `I₁ + I₂ ≥ I₃`. A DH table accepts such a tensor with a warning
+//! ([`ModelBuilder::allow_triangle_violation`]); a tensor that is not positive semi-definite is
+//! still an error. URDF and the native format reject both.
+//!
 //! **Frames of the built model.** Joints are `joint1..jointN` (or the row's `name`), links
 //! `link1..linkN` on a root link `base`, and a massless `tool` link at the end (`tool` pose
 //! applied). With the modified convention, link i's frame is DH frame i. With the standard
@@ -192,7 +198,7 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
         return Err(Error::Model(format!("DH table '{}' has no rows", table.name)));
     }
     let mut b = ModelBuilder::new(&table.name);
-    b.gravity(table.gravity);
+    b.gravity(table.gravity).allow_triangle_violation(true);
     b.add_link("base", None);
     let mut previous = "base".to_string();
     let mut next_origin = table.base;
@@ -443,6 +449,7 @@ enum Coulomb {
 /// acts about that axis. That pair is no rigid body (armdyn rejects a zero mass with an inertia),
 /// so, as [`build`] does for any massless first link, the 0.35 kg·m² is added to joint 1's
 /// armature, which is exact for every dynamic quantity; the model carries a warning saying so.
+/// Link 3's tensor violates the triangle inequality (see the module docs): kept, with a warning.
 ///
 /// ```text
 ///  j   a (m)    α (rad)   d (m)     m (kg)  r (m)                      G         J_m (kg·m²)

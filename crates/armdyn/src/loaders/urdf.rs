@@ -212,12 +212,14 @@ impl<'a, 'input> Parser<'a, 'input> {
                     ),
                 ))
             }
-            other => return Err(self.err(
-                node,
-                format!(
+            other => {
+                return Err(self.err(
+                    node,
+                    format!(
                     "{ctx}: unknown joint type '{other}' (expected revolute, continuous, prismatic or fixed)"
                 ),
-            )),
+                ))
+            }
         };
         let link_of = |tag: &str| -> Result<&str> {
             let c = child(node, tag).ok_or_else(|| self.err(node, format!("{ctx}: no <{tag}> element")))?;

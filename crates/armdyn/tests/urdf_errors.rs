@@ -1,0 +1,256 @@
+//! Every class of bad URDF gives an error that names the element and its line.
+
+use armdyn::loaders::urdf;
+
+/// The error message for `text`, loaded as `bad.urdf`.
+fn error(text: &str) -> String {
+    match urdf::from_str(text, "bad.urdf") {
+        Ok(m) => panic!("expected an error, loaded a model with nv = {}", m.nv()),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The 1-based line on which `marker` first appears in `text`.
+fn line_of(text: &str, marker: &str) -> usize {
+    let at = text.find(marker).unwrap_or_else(|| panic!("marker {marker} not in the text"));
+    text[..at].matches('\n').count() + 1
+}
+
+fn assert_has(message: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(message.contains(p), "error message {message:?} does not contain {p:?}");
+    }
+}
+
+const LINK: &str =
+    r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
+
+fn two_links(joint_body: &str) -> String {
+    format!(
+        "<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"arm\">{LINK}</link>\n  \
+         <joint name=\"j1\" type=\"revolute\">\n    {joint_body}\n  </joint>\n</robot>\n"
+    )
+}
+
+#[test]
+fn malformed_xml_gives_the_parser_line() {
+    let text = "<robot name=\"r\">\n  <link name=\"base\">\n  </linc>\n</robot>\n";
+    let e = error(text);
+    assert_has(&e, &["bad.urdf:3:", "malformed XML"]);
+}
+
+#[test]
+fn root_element_must_be_robot() {
+    let e = error("<?xml version=\"1.0\"?>\n<model name=\"r\"/>\n");
+    assert_has(&e, &["bad.urdf:2:", "<model>", "<robot>"]);
+}
+
+#[test]
+fn missing_parent_link_names_joint_and_link() {
+    let text = two_links(r#"<parent link="nowhere"/><child link="arm"/>"#);
+    let e = error(&text);
+    let line = line_of(&text, "<joint name=\"j1\"");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "parent link 'nowhere' does not exist"]);
+}
+
+#[test]
+fn missing_child_link_names_joint_and_link() {
+    let text = two_links(r#"<parent link="base"/><child link="elbow"/>"#);
+    let e = error(&text);
+    let line = line_of(&text, "<joint name=\"j1\"");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "child link 'elbow' does not exist"]);
+}
+
+#[test]
+fn missing_parent_element_is_an_error() {
+    let text = two_links(r#"<child link="arm"/>"#);
+    let e = error(&text);
+    let line = line_of(&text, "<joint name=\"j1\"");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "no <parent> element"]);
+}
+
+#[test]
+fn duplicate_link_name_gives_both_lines() {
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"arm\"/>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:4:", "duplicate link name 'arm'", "first defined on line 3"]);
+}
+
+#[test]
+fn duplicate_joint_name_gives_both_lines() {
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
+         <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
+         <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:6:", "duplicate joint name 'j'", "first defined on line 5"]);
+}
+
+#[test]
+fn link_with_two_parents_points_at_the_second_joint() {
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
+         <joint name=\"ja\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
+         <joint name=\"jb\" type=\"revolute\"><parent link=\"base\"/><child link=\"b\"/></joint>\n\
+         <joint name=\"again\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:7:", "link 'a' has two parent joints", "'ja'", "'again'"]);
+}
+
+#[test]
+fn kinematic_loop_names_a_joint_of_the_loop() {
+    // base -> a is fine; b -> c -> b is a loop cut off from the root.
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
+         <link name=\"c\">{LINK}</link>\n\
+         <joint name=\"ja\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
+         <joint name=\"jbc\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint>\n\
+         <joint name=\"jcb\" type=\"revolute\"><parent link=\"c\"/><child link=\"b\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:8:", "kinematic loop", "links b, c", "joint 'jcb' leads into link 'b'"]);
+}
+
+#[test]
+fn loop_through_every_link_has_no_root() {
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
+         <joint name=\"jab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n\
+         <joint name=\"jba\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:1:", "no root link", "kinematic loop"]);
+}
+
+#[test]
+fn several_roots_point_at_the_stray_link() {
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"stray\"/>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+    );
+    let e = error(&text);
+    assert_has(&e, &["bad.urdf:4:", "several root links (base, stray)"]);
+}
+
+#[test]
+fn negative_mass_points_at_the_mass_element() {
+    let text = "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">\n<inertial>\n\
+                <mass value=\"-2\"/>\n<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>\n\
+                </inertial>\n</link>\n\
+                <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>";
+    let e = error(text);
+    assert_has(&e, &["bad.urdf:5:", "link 'arm'", "negative mass -2"]);
+}
+
+fn with_inertia(inertia: &str) -> String {
+    format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">\n<inertial>\n<mass value=\"1\"/>\n\
+         <inertia {inertia}/>\n</inertial>\n</link>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+    )
+}
+
+#[test]
+fn inertia_that_is_not_positive_semi_definite_is_rejected() {
+    let e = error(&with_inertia(r#"ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1""#));
+    assert_has(&e, &["bad.urdf:6:", "link 'arm'", "not positive semi-definite"]);
+}
+
+#[test]
+fn inertia_violating_the_triangle_inequality_is_rejected() {
+    let e = error(&with_inertia(r#"ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3""#));
+    assert_has(&e, &["bad.urdf:6:", "link 'arm'", "triangle inequality"]);
+}
+
+#[test]
+fn non_numeric_values_name_attribute_and_element() {
+    let e = error(&with_inertia(r#"ixx="1" ixy="0" ixz="0" iyy="heavy" iyz="0" izz="1""#));
+    assert_has(&e, &["bad.urdf:6:", "link 'arm'", "iyy=\"heavy\"", "'heavy' is not a number"]);
+
+    let text = two_links("<parent link=\"base\"/><child link=\"arm\"/>\n    <origin xyz=\"0 a 0\"/>");
+    let e = error(&text);
+    let line = line_of(&text, "<origin");
+    assert_has(
+        &e,
+        &[&format!("bad.urdf:{line}:"), "joint 'j1'", "<origin xyz=\"0 a 0\">", "'a' is not a finite number"],
+    );
+
+    let text = two_links("<parent link=\"base\"/><child link=\"arm\"/>\n    <origin xyz=\"0 0\"/>");
+    assert_has(&error(&text), &["needs 3 numbers, found 2"]);
+
+    let text =
+        two_links("<parent link=\"base\"/><child link=\"arm\"/>\n    <limit lower=\"-1\" upper=\"nan\"/>");
+    let e = error(&text);
+    let line = line_of(&text, "<limit");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "upper=\"nan\"", "not finite"]);
+}
+
+#[test]
+fn missing_mass_or_inertia_element_is_an_error() {
+    let text = "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">\n<inertial><mass value=\"1\"/></inertial>\n</link>\n\
+                <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>";
+    assert_has(&error(text), &["bad.urdf:4:", "link 'arm'", "without an <inertia> element"]);
+}
+
+#[test]
+fn floating_and_planar_joints_are_unsupported() {
+    for ty in ["floating", "planar"] {
+        let text = format!(
+            "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\
+             <joint name=\"free\" type=\"{ty}\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+        );
+        let e = error(&text);
+        assert_has(&e, &["bad.urdf:4:", "joint 'free'", &format!("unsupported joint type '{ty}'")]);
+    }
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\
+         <joint name=\"hinge\" type=\"hinge\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+    );
+    assert_has(&error(&text), &["bad.urdf:4:", "joint 'hinge'", "unknown joint type 'hinge'"]);
+}
+
+#[test]
+fn zero_axis_on_a_moving_joint_is_an_error() {
+    let text = two_links("<parent link=\"base\"/><child link=\"arm\"/>\n    <axis xyz=\"0 0 0\"/>");
+    let e = error(&text);
+    let line = line_of(&text, "<axis");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "<axis xyz> is zero"]);
+}
+
+#[test]
+fn negative_damping_names_the_joint() {
+    let text = two_links("<parent link=\"base\"/><child link=\"arm\"/>\n    <dynamics damping=\"-0.5\"/>");
+    let e = error(&text);
+    let line = line_of(&text, "<joint name=\"j1\"");
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "joint 'j1'", "damping = -0.5"]);
+}
+
+#[test]
+fn unreadable_file_names_the_path() {
+    let e = urdf::from_file("/nonexistent/robot.urdf").unwrap_err().to_string();
+    assert_has(&e, &["/nonexistent/robot.urdf"]);
+}
+
+#[test]
+fn massless_end_warns_at_load_and_fails_forward_dynamics() {
+    // The second joint moves only a massless link: M is singular.
+    let text = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"hand\"/>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n\
+         <joint name=\"wrist\" type=\"revolute\"><parent link=\"arm\"/><child link=\"hand\"/></joint>\n</robot>"
+    );
+    let model = urdf::from_str(&text, "end.urdf").unwrap();
+    assert!(
+        model.warnings().iter().any(|w| w.contains("joint 'wrist'") && w.contains("singular")),
+        "warnings: {:?}",
+        model.warnings()
+    );
+    let mut data = armdyn::Data::new(&model);
+    let e = armdyn::aba(&model, &mut data, &[0.1, 0.2], &[0.0, 0.0], &[1.0, 1.0]).unwrap_err();
+    assert!(matches!(e, armdyn::Error::SingularMassMatrix { ref joint, .. } if joint == "wrist"), "{e}");
+}
