@@ -49,4 +49,10 @@ pub mod tol {
     /// Pinocchio reference data (`shared/peer/reference`), relative; the JSON holds 17 digits,
     /// Pinocchio's own consistency checks reach 1e-14 and |q̈| reaches 1e5 on the small robots.
     pub const PEER: f64 = 1e-9;
+    /// Agreement with Pinocchio's reference data (`shared/peer/reference`): absolute for
+    /// entries with |x| ≤ 1, relative for larger ones, as the issue and the data's README ask.
+    pub const REFERENCE: f64 = 1e-9;
+    /// Two descriptions of the same arm (DH table vs URDF, native file vs built-in): the
+    /// models differ only in how their frames were composed, so round-off only.
+    pub const SAME_ARM: f64 = 1e-10;
 }
