@@ -60,6 +60,7 @@ pub mod error;
 pub mod loaders;
 pub mod model;
 pub mod random;
+pub mod simulate;
 pub mod spatial;
 
 pub use algorithms::aba::{aba, forward_dynamics};

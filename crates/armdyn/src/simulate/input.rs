@@ -1,0 +1,239 @@
+//! What drives the arm: open-loop torques and feedback controllers.
+
+use super::series::{SplineReference, TorqueSeries};
+use crate::algorithms::gravity::gravity_unchecked;
+use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use nalgebra::DVector;
+
+/// Diagonal feedback gains `K_p`, `K_d` (one entry per joint).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gains {
+    /// Position gains (N·m/rad; for computed torque 1/s²).
+    pub kp: Vec<f64>,
+    /// Velocity gains (N·m·s/rad; for computed torque 1/s).
+    pub kd: Vec<f64>,
+}
+
+impl Gains {
+    /// The same `kp`, `kd` for each of `nv` joints.
+    pub fn uniform(nv: usize, kp: f64, kd: f64) -> Self {
+        Self { kp: vec![kp; nv], kd: vec![kd; nv] }
+    }
+}
+
+/// A reference trajectory for [`Controller::ComputedTorque`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference {
+    /// A constant position `q*` (q̇_ref = q̈_ref = 0).
+    Setpoint(Vec<f64>),
+    /// One sinusoid per joint, `q_ref = offset + amplitude · sin(2π frequency t + phase)`.
+    Sinusoid {
+        /// Centre of the motion (rad or m).
+        offset: Vec<f64>,
+        /// Amplitude (rad or m).
+        amplitude: Vec<f64>,
+        /// Frequency (Hz).
+        frequency: Vec<f64>,
+        /// Phase (rad).
+        phase: Vec<f64>,
+    },
+    /// Samples from a CSV `t,q_<joint>...`, through a natural cubic spline.
+    Spline(SplineReference),
+}
+
+impl Reference {
+    /// Writes `q_ref(t)`, `q̇_ref(t)`, `q̈_ref(t)`. Allocates nothing.
+    pub fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        match self {
+            Reference::Setpoint(s) => {
+                q.copy_from_slice(s);
+                qd.fill(0.0);
+                qdd.fill(0.0);
+            }
+            Reference::Sinusoid { offset, amplitude, frequency, phase } => {
+                for j in 0..q.len() {
+                    let w = std::f64::consts::TAU * frequency[j];
+                    let (s, c) = (w * t + phase[j]).sin_cos();
+                    q[j] = offset[j] + amplitude[j] * s;
+                    qd[j] = amplitude[j] * w * c;
+                    qdd[j] = -amplitude[j] * w * w * s;
+                }
+            }
+            Reference::Spline(r) => r.eval(t, q, qd, qdd),
+        }
+    }
+}
+
+/// A feedback law `τ = u(t, q, q̇)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Controller {
+    /// PD to a setpoint: `τ = K_p (q* − q) − K_d q̇`. Under gravity it settles with an offset.
+    Pd {
+        /// Gains (N·m/rad, N·m·s/rad).
+        gains: Gains,
+        /// The target position q*.
+        setpoint: Vec<f64>,
+    },
+    /// PD plus gravity compensation: `τ = K_p (q* − q) − K_d q̇ + g(q)` (no offset at rest).
+    PdGravity {
+        /// Gains (N·m/rad, N·m·s/rad).
+        gains: Gains,
+        /// The target position q*.
+        setpoint: Vec<f64>,
+    },
+    /// Computed torque (inverse dynamics control) with the simulated model itself:
+    ///
+    /// ```text
+    /// e = q_ref − q,  ė = q̇_ref − q̇
+    /// τ = M(q) (q̈_ref + K_d ė + K_p e) + C(q, q̇) q̇ + g(q) + τ_friction(q̇)
+    /// ```
+    /// computed by RNEA, with the friction of the simulation's [`Friction`] setting. With the
+    /// exact model the error obeys `ë + K_d ė + K_p e = 0`; gains are then in 1/s² and 1/s
+    /// (critically damped: `K_d = 2 √K_p`).
+    ComputedTorque {
+        /// Gains (1/s², 1/s).
+        gains: Gains,
+        /// The trajectory to track.
+        reference: Reference,
+    },
+}
+
+/// The joint torques applied to the arm.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Input {
+    /// No torque: the passive arm.
+    #[default]
+    Zero,
+    /// A constant torque per joint.
+    Constant(Vec<f64>),
+    /// A torque time series (linear interpolation).
+    Series(TorqueSeries),
+    /// A feedback controller.
+    Controller(Controller),
+}
+
+/// Scratch buffers of the controllers, allocated once.
+#[derive(Clone, Debug)]
+pub(crate) struct InputWork {
+    q_ref: DVector<f64>,
+    qd_ref: DVector<f64>,
+    qdd_cmd: DVector<f64>,
+}
+
+impl InputWork {
+    pub(crate) fn new(nv: usize) -> Self {
+        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv) }
+    }
+}
+
+fn check_len(what: &str, v: &[f64], nv: usize) -> Result<()> {
+    if v.len() != nv {
+        return Err(Error::Simulation(format!(
+            "{what} has {} entries, but the model has {nv} joints",
+            v.len()
+        )));
+    }
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        return Err(Error::Simulation(format!("{what}[{k}] = {} is not finite", v[k])));
+    }
+    Ok(())
+}
+
+fn check_nv(what: &str, got: usize, nv: usize) -> Result<()> {
+    if got != nv {
+        return Err(Error::Simulation(format!("{what} has {got} joints, but the model has {nv}")));
+    }
+    Ok(())
+}
+
+fn check_gains(g: &Gains, nv: usize) -> Result<()> {
+    check_len("kp", &g.kp, nv)?;
+    check_len("kd", &g.kd, nv)
+}
+
+impl Input {
+    /// Checks every vector against the model (length nv, finite entries).
+    ///
+    /// # Errors
+    /// [`Error::Simulation`] naming the vector.
+    pub fn check(&self, model: &Model) -> Result<()> {
+        let nv = model.nv();
+        match self {
+            Input::Zero => Ok(()),
+            Input::Constant(tau) => check_len("tau", tau, nv),
+            Input::Series(s) => check_nv("the torque series", s.nv(), nv),
+            Input::Controller(
+                Controller::Pd { gains, setpoint } | Controller::PdGravity { gains, setpoint },
+            ) => {
+                check_gains(gains, nv)?;
+                check_len("setpoint", setpoint, nv)
+            }
+            Input::Controller(Controller::ComputedTorque { gains, reference }) => {
+                check_gains(gains, nv)?;
+                match reference {
+                    Reference::Setpoint(s) => check_len("setpoint", s, nv),
+                    Reference::Sinusoid { offset, amplitude, frequency, phase } => {
+                        check_len("offset", offset, nv)?;
+                        check_len("amplitude", amplitude, nv)?;
+                        check_len("frequency", frequency, nv)?;
+                        check_len("phase", phase, nv)
+                    }
+                    Reference::Spline(r) => check_nv("the reference", r.nv(), nv),
+                }
+            }
+        }
+    }
+
+    /// Writes the torque `τ(t, q, q̇)` into `tau`. Uses `data` for g(q) and RNEA; allocates
+    /// nothing. Lengths are checked by [`Input::check`] at setup.
+    pub(crate) fn torque(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        work: &mut InputWork,
+        friction: Friction,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) {
+        match self {
+            Input::Zero => tau.fill(0.0),
+            Input::Constant(c) => tau.copy_from_slice(c),
+            Input::Series(s) => s.eval(t, tau),
+            Input::Controller(Controller::Pd { gains, setpoint }) => pd(gains, setpoint, q, qd, tau),
+            Input::Controller(Controller::PdGravity { gains, setpoint }) => {
+                pd(gains, setpoint, q, qd, tau);
+                gravity_unchecked(model, data, q);
+                for (t, g) in tau.iter_mut().zip(data.gravity_torque.iter()) {
+                    *t += g;
+                }
+            }
+            Input::Controller(Controller::ComputedTorque { gains, reference }) => {
+                let InputWork { q_ref, qd_ref, qdd_cmd } = work;
+                reference.eval(t, q_ref.as_mut_slice(), qd_ref.as_mut_slice(), qdd_cmd.as_mut_slice());
+                // q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q)
+                for j in 0..q.len() {
+                    qdd_cmd[j] += gains.kd[j] * (qd_ref[j] - qd[j]) + gains.kp[j] * (q_ref[j] - q[j]);
+                }
+                // τ = RNEA(q, q̇, q̈_cmd) + τ_friction(q̇)
+                rnea_unchecked(model, data, q, qd, qdd_cmd.as_slice());
+                friction_unchecked(model, data, qd, friction);
+                for j in 0..q.len() {
+                    tau[j] = data.tau[j] + data.friction_torque[j];
+                }
+            }
+        }
+    }
+}
+
+/// `τ = K_p (q* − q) − K_d q̇`.
+#[inline]
+fn pd(gains: &Gains, setpoint: &[f64], q: &[f64], qd: &[f64], tau: &mut [f64]) {
+    for j in 0..q.len() {
+        tau[j] = gains.kp[j] * (setpoint[j] - q[j]) - gains.kd[j] * qd[j];
+    }
+}
