@@ -690,7 +690,7 @@ pub fn output_intervals(duration: f64, dt: f64) -> u64 {
 fn divergence_of_error(e: Error, step: u64, t: f64) -> Error {
     match e {
         Error::NonFinite { arg, joint, value, .. } => Error::Simulation(format!(
-            "simulation diverged at step {step} (t = {t:.6} s): joint '{joint}' has a non-finite {arg} = {value} in a stage of the integrator"
+            "simulation diverged at step {step} (t = {t:.6} s): joint '{joint}' has {arg} = {value} in a stage of the integrator, which is not finite"
         )),
         Error::SingularMassMatrix { .. } => {
             Error::Simulation(format!("simulation stopped at step {step} (t = {t:.6} s): {e}"))

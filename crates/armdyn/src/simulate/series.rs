@@ -259,8 +259,8 @@ impl SplineReference {
         let JointTable { times, values: y, nv } = &self.table;
         let nv = *nv;
         let last = times.len() - 1;
-        if t <= times[0] || t >= times[last] {
-            let r = if t <= times[0] { 0 } else { last };
+        if t < times[0] || t > times[last] {
+            let r = if t < times[0] { 0 } else { last };
             q.copy_from_slice(&y[r * nv..(r + 1) * nv]);
             qd.fill(0.0);
             qdd.fill(0.0);

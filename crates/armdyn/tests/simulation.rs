@@ -1,0 +1,460 @@
+//! Simulation: convergence order of each integrator, energy conservation and dissipation,
+//! controllers (gravity compensation, PD offset, computed torque against closed forms),
+//! joint limits, the divergence guard and the CSV inputs.
+
+use armdyn::builtin::{parse_planar, planar2, PlanarParams};
+use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
+use armdyn::simulate::{
+    Controller, Gains, Input, Integrator, JointLimits, Reference, Settings, Simulator, SplineReference, Stats,
+    TorqueSeries, Trajectory,
+};
+use armdyn::spatial::{Mat3, Vec3};
+use armdyn::{gravity, Data, Error, Friction, Model};
+
+/// Tolerances of the simulation tests, in one place.
+mod tol {
+    /// Measured order of accuracy `log2(e(Δt) / e(Δt/2))` may differ from p by this much
+    /// (the asymptotic regime is reached only approximately at test step sizes).
+    pub const ORDER: f64 = 0.25;
+    /// A dopri5 reference with tolerances 1e-13 is accurate to about this (rad, rad/s).
+    pub const REFERENCE: f64 = 1e-10;
+    /// Round-off allowance per sample in "energy never increases" (J).
+    pub const MONOTONE: f64 = 1e-12;
+    /// Deviations that rk4 with Δt = 1 ms keeps below on these smooth problems.
+    pub const RK4_MS: f64 = 1e-9;
+    /// Energy balance of rk4 with Δt = 1 ms over seconds of fast motion of the point-mass arm (J).
+    pub const RK4_MS_ENERGY: f64 = 2e-8;
+}
+
+fn arm() -> Model {
+    planar2(&PlanarParams::default()).unwrap()
+}
+
+fn settings(integrator: Integrator, dt: f64) -> Settings {
+    Settings { integrator, dt, friction: Friction::None, ..Settings::default() }
+}
+
+fn run(model: &Model, s: Settings, input: Input, q0: &[f64], qd0: &[f64], duration: f64) -> (Trajectory, Stats) {
+    let mut sim = Simulator::new(model, s, input, q0, qd0).unwrap();
+    let (traj, r) = sim.run_collect(duration);
+    (traj, r.unwrap())
+}
+
+/// Final state (q, q̇) of a run.
+fn final_state(model: &Model, s: Settings, input: Input, q0: &[f64], qd0: &[f64], duration: f64) -> Vec<f64> {
+    let mut sim = Simulator::new(model, s, input, q0, qd0).unwrap();
+    sim.advance_to(duration).unwrap();
+    sim.q().iter().chain(sim.qd()).copied().collect()
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+const Q0: [f64; 2] = [0.5, 0.5];
+const QD0: [f64; 2] = [0.3, -0.7];
+
+fn reference_final(model: &Model, duration: f64) -> Vec<f64> {
+    let s = Settings { atol: 1e-13, rtol: 1e-13, ..settings(Integrator::Dopri5, duration) };
+    final_state(model, s, Input::Zero, &Q0, &QD0, duration)
+}
+
+#[test]
+fn dopri5_reference_agrees_with_tiny_step_rk4() {
+    let model = arm();
+    let reference = reference_final(&model, 1.0);
+    let rk4 = final_state(&model, settings(Integrator::Rk4, 1e-4), Input::Zero, &Q0, &QD0, 1.0);
+    let d = max_diff(&reference, &rk4);
+    assert!(d < tol::REFERENCE, "dopri5(1e-13) vs rk4(Δt = 1e-4): {d:e}");
+}
+
+#[test]
+fn fixed_step_methods_converge_at_their_order() {
+    let model = arm();
+    let duration = 1.0;
+    let reference = reference_final(&model, duration);
+    let tiny = final_state(&model, settings(Integrator::Rk4, 1e-4), Input::Zero, &Q0, &QD0, duration);
+    let reference_error = max_diff(&reference, &tiny);
+    for (method, dt0) in [(Integrator::Euler, 1e-3), (Integrator::SemiImplicitEuler, 1e-3), (Integrator::Rk4, 5e-3)] {
+        let errors: Vec<f64> = (0..3)
+            .map(|k| {
+                let dt = dt0 / f64::powi(2.0, k);
+                max_diff(&final_state(&model, settings(method, dt), Input::Zero, &Q0, &QD0, duration), &reference)
+            })
+            .collect();
+        let p = method.order() as f64;
+        for w in errors.windows(2) {
+            let measured = (w[0] / w[1]).log2();
+            assert!((measured - p).abs() < tol::ORDER, "{}: errors {errors:?}, measured order {measured}", method.name());
+        }
+        assert!(errors[2] > 100.0 * reference_error, "{}: error {:e} too close to the reference's", method.name(), errors[2]);
+    }
+}
+
+#[test]
+fn dopri5_error_follows_its_tolerance_and_counts_steps() {
+    let model = arm();
+    let reference = reference_final(&model, 1.0);
+    let mut last_error = f64::INFINITY;
+    for tolerance in [1e-6, 1e-8, 1e-10] {
+        // Output interval = the whole run, so the steps are chosen by the error control alone.
+        let s = Settings { atol: tolerance, rtol: tolerance, ..settings(Integrator::Dopri5, 1.0) };
+        let mut sim = Simulator::new(&model, s, Input::Zero, &Q0, &QD0).unwrap();
+        sim.advance_to(1.0).unwrap();
+        let stats = sim.stats();
+        let state: Vec<f64> = sim.q().iter().chain(sim.qd()).copied().collect();
+        let e = max_diff(&state, &reference);
+        assert!(e < 1e3 * tolerance, "tolerance {tolerance:e}: error {e:e}");
+        assert!(e < last_error, "tolerance {tolerance:e}: error {e:e} did not decrease from {last_error:e}");
+        last_error = e;
+        // The first trial step of 1 s is far too long: it must be rejected.
+        assert!(stats.rejected >= 1 && stats.steps >= 5, "{stats:?}");
+        // FSAL: 6 new evaluations per trial step, plus the first.
+        assert_eq!(stats.evaluations, 6 * (stats.steps + stats.rejected) + 1, "{stats:?}");
+    }
+}
+
+#[test]
+fn dopri5_samples_land_on_the_output_times() {
+    let model = arm();
+    let (traj, _) = run(&model, settings(Integrator::Dopri5, 0.01), Input::Zero, &Q0, &QD0, 0.255);
+    assert_eq!(traj.len(), 27, "t = 0, 0.01, ..., 0.25, 0.255");
+    for (r, t) in traj.t.iter().enumerate().take(26) {
+        assert!((t - 0.01 * r as f64).abs() < 1e-15, "sample {r} at t = {t}");
+    }
+    assert_eq!(*traj.t.last().unwrap(), 0.255);
+}
+
+#[test]
+fn euler_is_the_textbook_form_and_semi_implicit_uses_the_new_velocity() {
+    let model = arm();
+    let h = 0.01;
+    let mut data = Data::new(&model);
+    let qdd = armdyn::forward_dynamics(&model, &mut data, &Q0, &QD0, &[0.0, 0.0], Friction::None).unwrap().clone();
+    for method in [Integrator::Euler, Integrator::SemiImplicitEuler] {
+        let mut sim = Simulator::new(&model, settings(method, h), Input::Zero, &Q0, &QD0).unwrap();
+        sim.advance_to(h).unwrap();
+        for j in 0..2 {
+            let qd1 = QD0[j] + h * qdd[j];
+            let q1 = if method == Integrator::Euler { Q0[j] + h * QD0[j] } else { Q0[j] + h * qd1 };
+            assert_eq!(sim.qd()[j], qd1, "{}", method.name());
+            assert_eq!(sim.q()[j], q1, "{}", method.name());
+        }
+    }
+}
+
+/// Largest |E(t) − E(0)| over the samples of a passive, frictionless run.
+fn energy_drift(model: &Model, method: Integrator, dt: f64, duration: f64) -> f64 {
+    let (traj, _) = run(model, settings(method, dt), Input::Zero, &Q0, &QD0, duration);
+    (0..traj.len()).map(|r| (traj.energy(r) - traj.energy(0)).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn passive_arm_conserves_energy_within_a_bound_of_the_methods_order() {
+    let model = arm();
+    let duration = 2.0;
+    for (method, dt0) in [(Integrator::Euler, 2e-4), (Integrator::SemiImplicitEuler, 2e-3), (Integrator::Rk4, 1e-2)] {
+        let drifts: Vec<f64> = (0..3).map(|k| energy_drift(&model, method, dt0 / f64::powi(2.0, k), duration)).collect();
+        let p = method.order() as f64;
+        for w in drifts.windows(2) {
+            let measured = (w[0] / w[1]).log2();
+            assert!((measured - p).abs() < 2.0 * tol::ORDER, "{}: drifts {drifts:?}, order {measured}", method.name());
+        }
+        // The bound itself: drift ≤ K Δtᵖ with the constant K of the coarsest step (×1.5 slack).
+        let k = drifts[0] / dt0.powf(p);
+        assert!(drifts[2] <= 1.5 * k * (dt0 / 4.0).powf(p), "{}: {drifts:?}", method.name());
+    }
+    // RK4 with the main job's Δt = 1 ms.
+    let d = energy_drift(&model, Integrator::Rk4, 1e-3, duration);
+    assert!(d < tol::RK4_MS_ENERGY, "rk4 Δt = 1 ms: drift {d:e} J");
+    let s = Settings { atol: 1e-10, rtol: 1e-10, ..settings(Integrator::Dopri5, 0.05) };
+    let (traj, _) = run(&model, s, Input::Zero, &Q0, &QD0, duration);
+    let d = (0..traj.len()).map(|r| (traj.energy(r) - traj.energy(0)).abs()).fold(0.0, f64::max);
+    assert!(d < 1e-7, "dopri5 tol 1e-10: drift {d:e} J");
+}
+
+#[test]
+fn viscous_friction_dissipates_exactly_the_friction_work() {
+    let model = parse_planar("planar2:b1=0.4,b2=0.2").unwrap().unwrap();
+    let b = [0.4, 0.2];
+    let dt = 1e-3;
+    let s = Settings { friction: Friction::Viscous, ..settings(Integrator::Rk4, dt) };
+    let (traj, _) = run(&model, s, Input::Zero, &Q0, &QD0, 3.0);
+    let mut trapezoid = 0.0;
+    for r in 1..traj.len() {
+        assert!(traj.energy(r) <= traj.energy(r - 1) + tol::MONOTONE, "energy rose at t = {}", traj.t[r]);
+        // ∫ q̇ᵀ B q̇ dt by the trapezoidal rule over the samples (an independent route).
+        let power = |k: usize| (0..2).map(|j| b[j] * traj.qd_at(k)[j].powi(2)).sum::<f64>();
+        trapezoid += 0.5 * dt * (power(r - 1) + power(r));
+    }
+    let last = traj.len() - 1;
+    let lost = traj.energy(0) - traj.energy(last);
+    assert!(lost > 1.0, "the arm should lose energy: {lost}");
+    // The work integrated with the state (rk4 accuracy) balances the energy.
+    assert!((lost - traj.friction_work[last]).abs() < tol::RK4_MS_ENERGY, "{lost} vs W_f {}", traj.friction_work[last]);
+    // The trapezoid has error O(Δt²) · max |d²P/dt²| · T / 12 — well below 1e-5 here.
+    assert!((lost - trapezoid).abs() < 1e-5, "{lost} vs trapezoid {trapezoid}");
+    assert_eq!(traj.actuator_work[last], 0.0);
+}
+
+#[test]
+fn coulomb_friction_only_dissipates() {
+    let model = parse_planar("planar2:fc=0.3,b=0.05").unwrap().unwrap();
+    let s = Settings { friction: Friction::Full, ..settings(Integrator::Rk4, 1e-3) };
+    let (traj, _) = run(&model, s, Input::Zero, &Q0, &QD0, 1.0);
+    let last = traj.len() - 1;
+    assert!(traj.friction_work[last] > 0.0);
+    let balance = traj.energy(0) - traj.energy(last) - traj.friction_work[last];
+    // sign(q̇) jumps when a velocity crosses zero: RK4 then loses its order; the balance still
+    // holds to O(Δt) per crossing.
+    assert!(balance.abs() < 1e-4, "energy balance {balance:e}");
+}
+
+#[test]
+fn gravity_compensated_arm_holds_its_pose() {
+    let model = arm();
+    let gains = Gains::uniform(2, 50.0, 10.0);
+    let input = Input::Controller(Controller::PdGravity { gains, setpoint: Q0.to_vec() });
+    let (traj, _) = run(&model, settings(Integrator::Rk4, 1e-3), input, &Q0, &[0.0, 0.0], 2.0);
+    for r in 0..traj.len() {
+        let d = max_diff(traj.q_at(r), &Q0);
+        assert!(d < 1e-12, "moved by {d:e} at t = {}", traj.t[r]);
+    }
+    // The passive arm released from the same pose falls.
+    let (passive, _) = run(&model, settings(Integrator::Rk4, 1e-3), Input::Zero, &Q0, &[0.0, 0.0], 0.2);
+    assert!(max_diff(passive.q_at(passive.len() - 1), &Q0) > 0.1);
+}
+
+#[test]
+fn pd_settles_with_the_gravity_offset_and_pd_gravity_without() {
+    let model = arm();
+    let (kp, kd) = (200.0, 40.0);
+    let setpoint = [0.2, -0.3];
+    let mut data = Data::new(&model);
+    for gravity_compensation in [false, true] {
+        let gains = Gains::uniform(2, kp, kd);
+        let c = if gravity_compensation {
+            Controller::PdGravity { gains, setpoint: setpoint.to_vec() }
+        } else {
+            Controller::Pd { gains, setpoint: setpoint.to_vec() }
+        };
+        let end = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Controller(c), &Q0, &[0.0, 0.0], 15.0);
+        let (q, qd) = (&end[..2], &end[2..]);
+        assert!(qd.iter().all(|v| v.abs() < 1e-6), "not at rest: {qd:?}");
+        let g = gravity(&model, &mut data, q).unwrap().clone();
+        for j in 0..2 {
+            if gravity_compensation {
+                assert!((q[j] - setpoint[j]).abs() < 1e-6, "PD+g offset at joint {j}: {q:?}");
+            } else {
+                // At rest K_p (q* − q) = g(q): the steady-state offset of plain PD.
+                assert!((kp * (setpoint[j] - q[j]) - g[j]).abs() < 1e-4, "PD balance at joint {j}");
+                assert!((q[j] - setpoint[j]).abs() > 1e-3, "PD should settle off the setpoint");
+            }
+        }
+    }
+}
+
+#[test]
+fn computed_torque_tracks_a_sinusoid_to_integration_accuracy() {
+    let model = parse_planar("planar2:b=0.1").unwrap().unwrap();
+    let (offset, amplitude, frequency, phase) = (vec![0.3, -0.2], vec![0.5, 0.8], vec![0.5, 1.0], vec![0.0, 1.0]);
+    let reference =
+        Reference::Sinusoid { offset: offset.clone(), amplitude: amplitude.clone(), frequency: frequency.clone(), phase: phase.clone() };
+    let (mut q0, mut qd0, mut qdd0) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    reference.eval(0.0, &mut q0, &mut qd0, &mut qdd0);
+    let input = Input::Controller(Controller::ComputedTorque { gains: Gains::uniform(2, 100.0, 20.0), reference: reference.clone() });
+    let s = Settings { friction: Friction::Full, ..settings(Integrator::Rk4, 1e-3) };
+    let (traj, _) = run(&model, s, input, &q0, &qd0, 3.0);
+    let (mut qr, mut qdr, mut qddr) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    let mut worst = 0.0f64;
+    for r in 0..traj.len() {
+        reference.eval(traj.t[r], &mut qr, &mut qdr, &mut qddr);
+        worst = worst.max(max_diff(traj.q_at(r), &qr)).max(max_diff(traj.qd_at(r), &qdr));
+    }
+    assert!(worst < tol::RK4_MS, "tracking error {worst:e}");
+}
+
+#[test]
+fn computed_torque_error_follows_the_closed_form_of_critical_damping() {
+    // ë + 2ω ė + ω² e = 0, e(0) = e0, ė(0) = 0  ⇒  e(t) = e0 (1 + ω t) e^{−ω t}.
+    let model = arm();
+    let w = 6.0;
+    let setpoint = [0.1, 0.9];
+    let input = Input::Controller(Controller::ComputedTorque {
+        gains: Gains::uniform(2, w * w, 2.0 * w),
+        reference: Reference::Setpoint(setpoint.to_vec()),
+    });
+    let (traj, _) = run(&model, settings(Integrator::Rk4, 1e-3), input, &Q0, &[0.0, 0.0], 2.0);
+    for r in 0..traj.len() {
+        let t = traj.t[r];
+        for j in 0..2 {
+            let e0 = setpoint[j] - Q0[j];
+            let expected = setpoint[j] - e0 * (1.0 + w * t) * (-w * t).exp();
+            assert!((traj.q_at(r)[j] - expected).abs() < tol::RK4_MS, "t = {t}, joint {j}");
+        }
+    }
+}
+
+#[test]
+fn computed_torque_tracks_a_csv_reference_through_the_spline() {
+    let model = arm();
+    // Samples of q_ref = (0.5 + 0.3 sin t, 0.5 − 0.2 t²) every 50 ms.
+    let mut csv = String::from("t,q_joint1,q_joint2\n");
+    for k in 0..=60 {
+        let t = 0.05 * k as f64;
+        csv += &format!("{t},{},{}\n", 0.5 + 0.3 * t.sin(), 0.5 - 0.2 * t * t);
+    }
+    let spline = SplineReference::from_csv(&csv, "ref.csv", &model).unwrap();
+    let (mut q, mut qd, mut qdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    // Knots are interpolated exactly; away from the natural ends the derivatives are close.
+    spline.eval(1.0, &mut q, &mut qd, &mut qdd);
+    assert!((q[0] - (0.5 + 0.3 * 1f64.sin())).abs() < 1e-14 && (q[1] - 0.3).abs() < 1e-14);
+    assert!((qd[0] - 0.3 * 1f64.cos()).abs() < 1e-4 && (qd[1] + 0.4).abs() < 1e-4, "{qd:?}");
+    assert!((qdd[0] + 0.3 * 1f64.sin()).abs() < 1e-2 && (qdd[1] + 0.4).abs() < 1e-2, "{qdd:?}");
+    let reference = Reference::Spline(spline.clone());
+    reference.eval(0.0, &mut q, &mut qd, &mut qdd);
+    let input = Input::Controller(Controller::ComputedTorque { gains: Gains::uniform(2, 400.0, 40.0), reference });
+    let (traj, _) = run(&model, settings(Integrator::Rk4, 1e-3), input, &q, &qd, 3.0);
+    let mut worst = 0.0f64;
+    for r in 0..traj.len() {
+        spline.eval(traj.t[r], &mut q, &mut qd, &mut qdd);
+        worst = worst.max(max_diff(traj.q_at(r), &q));
+    }
+    // The spline's q̈_ref jumps in slope at the knots, not in value: rk4 stays accurate.
+    assert!(worst < 1e-8, "tracking error {worst:e}");
+}
+
+#[test]
+fn torque_series_is_interpolated_and_checked() {
+    let model = arm();
+    let s = TorqueSeries::from_csv("# a comment\nt, tau_joint1, tau_joint2\n0,0,10\n\n1,2,0\n3,2,4\n", "tau.csv", &model)
+        .unwrap();
+    let mut tau = [0.0; 2];
+    for (t, expected) in [(-1.0, [0.0, 10.0]), (0.25, [0.5, 7.5]), (2.0, [2.0, 2.0]), (9.0, [2.0, 4.0])] {
+        s.eval(t, &mut tau);
+        assert!(max_diff(&tau, &expected) < 1e-15, "t = {t}: {tau:?}");
+    }
+    let err = |text: &str| TorqueSeries::from_csv(text, "tau.csv", &model).unwrap_err().to_string();
+    let e = err("t,tau_joint1\n0,1\n");
+    assert!(e.contains("tau.csv:1") && e.contains("joint2"), "{e}");
+    let e = err("t,tau_joint1,tau_elbow\n0,1,2\n");
+    assert!(e.contains("tau_elbow") && e.contains("names no joint"), "{e}");
+    let e = err("t,tau_joint1,tau_joint2\n0,1,2\n0,1,2\n");
+    assert!(e.contains("tau.csv:3") && e.contains("not after"), "{e}");
+    let e = err("t,tau_joint1,tau_joint2\n0,1,x\n");
+    assert!(e.contains("tau.csv:2") && e.contains("'x'"), "{e}");
+    let e = err("t,tau_joint1,tau_joint2\n0,1\n");
+    assert!(e.contains("tau.csv:2") && e.contains("2 fields"), "{e}");
+    let e = err("time,tau_joint1,tau_joint2\n");
+    assert!(e.contains("first column must be 't'"), "{e}");
+    let e = TorqueSeries::from_csv_file("/nonexistent/tau.csv", &model).unwrap_err().to_string();
+    assert!(e.contains("/nonexistent/tau.csv"), "{e}");
+}
+
+#[test]
+fn torque_series_drives_the_arm_like_the_constant_it_equals() {
+    let model = arm();
+    let series = TorqueSeries::from_csv("t,tau_joint1,tau_joint2\n0,5,-1\n10,5,-1\n", "mem", &model).unwrap();
+    let a = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Series(series), &Q0, &QD0, 0.5);
+    let b = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![5.0, -1.0]), &Q0, &QD0, 0.5);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn torque_limits_clamp_the_input() {
+    let model = arm();
+    let s = Settings { torque_limits: Some(vec![1.0, 0.5]), ..settings(Integrator::Rk4, 1e-3) };
+    let (traj, _) = run(&model, s, Input::Constant(vec![10.0, -10.0]), &Q0, &QD0, 0.01);
+    assert!(traj.tau.chunks(2).all(|t| t == [1.0, -0.5]));
+}
+
+/// A pendulum on one revolute joint about z with limits [lo, hi], gravity along −y, the bob at
+/// 1 m along x: it hangs at q = −π/2.
+fn limited_pendulum(lo: f64, hi: f64) -> Model {
+    let mut b = ModelBuilder::new("pendulum");
+    b.gravity(Vec3::new(0.0, -9.81, 0.0));
+    b.add_link("base", None);
+    b.add_link("bob", Some(Inertial { mass: 1.0, com: Vec3::new(1.0, 0.0, 0.0), inertia: Mat3::zeros() }));
+    b.add_joint(JointSpec::new("hinge", JointKind::Revolute, "base", "bob", Vec3::z()).position_limits(lo, hi));
+    b.build().unwrap()
+}
+
+#[test]
+fn joint_limits_stop_inelastically() {
+    let hang = -std::f64::consts::FRAC_PI_2;
+    let (lo, hi) = (hang - 0.2, hang + 0.6);
+    let model = limited_pendulum(lo, hi);
+    let q0 = [hang + 0.4];
+    let (traj, stats) = run(&model, settings(Integrator::Rk4, 1e-3), Input::Zero, &q0, &[0.0], 3.0);
+    assert!(stats.limit_stops >= 1, "{stats:?}");
+    let hit = traj.q.iter().position(|&q| q == lo).expect("the pendulum should reach its lower limit");
+    assert!(traj.q.iter().all(|&q| q >= lo && q <= hi));
+    // The stop zeroes the velocity into the limit and the kinetic energy is lost.
+    assert_eq!(traj.qd[hit], 0.0);
+    assert!(traj.energy(hit) < traj.energy(0) - 0.1);
+    // Afterwards it swings between ±0.2 around the bottom and never touches the limit again.
+    let after = &traj.q[hit + 1..];
+    let top = after.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert!((top - (hang + 0.2)).abs() < 1e-3, "swings back to {top}");
+    // Ignoring the limits, it swings through them to −0.4.
+    let s = Settings { joint_limits: JointLimits::Ignore, ..settings(Integrator::Rk4, 1e-3) };
+    let (free, _) = run(&model, s, Input::Zero, &q0, &[0.0], 3.0);
+    let bottom = free.q.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!((bottom - (hang - 0.4)).abs() < 1e-3, "free swing to {bottom}");
+}
+
+#[test]
+fn a_joint_pushed_into_its_limit_rests_on_it() {
+    let model = limited_pendulum(-1.0, 0.3);
+    let (traj, stats) = run(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![30.0]), &[0.0], &[0.0], 1.0);
+    let last = traj.len() - 1;
+    assert_eq!(traj.q[last], 0.3);
+    assert_eq!(traj.qd[last], 0.0);
+    assert!(stats.limit_stops > 100, "held against the stop every step: {stats:?}");
+    let e = Simulator::new(&model, Settings::default(), Input::Zero, &[0.5], &[0.0]).err().unwrap().to_string();
+    assert!(e.contains("hinge") && e.contains("outside its limits"), "{e}");
+}
+
+#[test]
+fn divergence_guard_names_step_time_and_joint_and_keeps_the_samples() {
+    let model = arm();
+    // Explicit Euler on a stiff undamped PD loop: |1 + iωΔt| > 1, the state grows every step.
+    let input = Input::Controller(Controller::Pd { gains: Gains::uniform(2, 1e6, 0.0), setpoint: vec![0.0, 0.0] });
+    let mut sim = Simulator::new(&model, settings(Integrator::Euler, 0.01), input, &Q0, &[0.0, 0.0]).unwrap();
+    let (traj, r) = sim.run_collect(10.0);
+    let e = r.unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, Error::Simulation(_)), "{e:?}");
+    let step = traj.len(); // samples 0..step−1 were written; step `step` diverged
+    assert!(msg.contains(&format!("step {step} ")), "{msg} (samples {step})");
+    assert!(msg.contains(&format!("t = {:.6} s", step as f64 * 0.01)), "{msg}");
+    assert!(msg.contains("joint 'joint") && msg.contains("exceeds the bound"), "{msg}");
+    assert!(traj.len() > 2 && traj.q.iter().chain(&traj.qd).all(|v| v.is_finite() && v.abs() <= 1e6));
+}
+
+#[test]
+fn divergence_guard_catches_non_finite_states() {
+    let model = arm();
+    let mut sim =
+        Simulator::new(&model, settings(Integrator::Rk4, 0.01), Input::Constant(vec![1e308, -1e308]), &Q0, &[0.0, 0.0])
+            .unwrap();
+    let (traj, r) = sim.run_collect(1.0);
+    let msg = r.unwrap_err().to_string();
+    assert!(msg.contains("step 1 ") && msg.contains("t = 0.0") && msg.contains("joint 'joint"), "{msg}");
+    assert!(msg.contains("not finite"), "{msg}");
+    assert_eq!(traj.len(), 1, "only the initial sample");
+}
+
+#[test]
+fn bad_settings_and_inputs_are_rejected_with_their_names() {
+    let model = arm();
+    let err = |s: Settings, input: Input, q0: &[f64]| Simulator::new(&model, s, input, q0, &[0.0, 0.0]).err().unwrap().to_string();
+    assert!(err(Settings { dt: 0.0, ..Settings::default() }, Input::Zero, &Q0).contains("dt = 0"));
+    assert!(err(Settings::default(), Input::Constant(vec![1.0]), &Q0).contains("tau has 1 entries"));
+    assert!(err(Settings::default(), Input::Zero, &[0.0]).contains("q0"));
+    let pd = Input::Controller(Controller::Pd { gains: Gains::uniform(3, 1.0, 1.0), setpoint: vec![0.0; 2] });
+    assert!(err(Settings::default(), pd, &Q0).contains("kp has 3 entries"));
+    assert!(err(Settings { torque_limits: Some(vec![1.0, -1.0]), ..Settings::default() }, Input::Zero, &Q0).contains("joint2"));
+    assert_eq!("rk5".parse::<Integrator>().unwrap_err().to_string().contains("dopri5"), true);
+    assert_eq!("semi-implicit-euler".parse::<Integrator>().unwrap(), Integrator::SemiImplicitEuler);
+}
