@@ -3,9 +3,11 @@
 //! The binary is thin: it parses arguments, calls the library and formats results. Each
 //! subcommand lives in its own module with an `Args` struct and a `run` function.
 
+mod animate;
 mod bench;
 mod eval;
 mod info;
+mod plot;
 mod simulate;
 
 use clap::{Parser, Subcommand};

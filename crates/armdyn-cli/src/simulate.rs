@@ -1,15 +1,484 @@
-//! `armdyn simulate` (being written).
+//! `armdyn simulate`: integrate the equation of motion, stream a CSV trajectory, plot and animate.
+
+use anyhow::{bail, Context};
+use armdyn::simulate::{
+    effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample, Settings,
+    Simulator, SplineReference, TorqueSeries,
+};
+use armdyn::{Friction, Model};
+use std::io::{IsTerminal, Write};
+
+const EXAMPLES: &str = "\
+With no arguments: the main job. The planar2 arm released from rest at q = (0.5, 0.5) rad,
+5 s, rk4, dt = 1 ms; writes planar2.csv, planar2.png, planar2.svg and planar2.gif here.
+
+Plots (--plot) and the animation (--animate) are written by the bare command, and otherwise
+only when asked for.
+
+Examples:
+  armdyn simulate
+  armdyn simulate --integrator dopri5 --rtol 1e-10 --atol 1e-10 --dt 0.01 --plot
+  armdyn simulate --model planar2:b=0.5 --friction viscous --q0 1.0,0 --plot --animate
+  armdyn simulate --tau 1.0,0.5 --duration 2
+  armdyn simulate --tau-file torques.csv               # header t,tau_joint1,tau_joint2
+  armdyn simulate --controller pd --setpoint 0,0 --kp 100 --kd 20
+  armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50,20 --kd 10,5
+  armdyn simulate --controller computed-torque --setpoint 0.5,0.5 --amplitude 0.5,0.3 --frequency 0.5,1
+  armdyn simulate --controller computed-torque --reference-file ref.csv   # t,q_joint1,q_joint2
+
+CSV columns: t,q_<joint>...,qd_<joint>...,tau_<joint>...,kinetic_energy,potential_energy,energy
+(one row per output sample, from t = 0; tau is the torque applied at that state).";
+
+/// The time-stepping method (see the library docs of `armdyn::simulate`).
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum IntegratorArg {
+    /// Explicit Euler (order 1; q advances with the old velocity).
+    Euler,
+    /// Semi-implicit (symplectic) Euler (order 1).
+    SemiImplicitEuler,
+    /// Classic Runge–Kutta (order 4).
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4); --dt is then the output interval.
+    Dopri5,
+}
+
+/// The feedback controller.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerArg {
+    /// τ = Kp (q* − q) − Kd q̇.
+    Pd,
+    /// τ = Kp (q* − q) − Kd q̇ + g(q).
+    PdGravity,
+    /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
+    ComputedTorque,
+}
+
+/// Friction terms in the dynamics.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum FrictionArg {
+    /// Rigid-body dynamics only.
+    None,
+    /// Viscous friction B q̇.
+    Viscous,
+    /// Viscous and Coulomb friction.
+    Full,
+}
+
+/// Joint-limit behaviour.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum LimitsArg {
+    /// Inelastic stop: held on the limit, velocity into it set to zero.
+    Stop,
+    /// Ignore position limits.
+    Ignore,
+}
 
 /// Arguments of `armdyn simulate`.
 #[derive(clap::Args)]
+#[command(after_help = EXAMPLES)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name.
+    /// The model: a .urdf or .toml path or a built-in name (e.g. planar2, planar3:b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub duration: f64,
+    /// Step (s) of the fixed-step methods; the output interval of dopri5.
+    #[arg(long, default_value_t = 1e-3)]
+    pub dt: f64,
+    /// The integrator.
+    #[arg(long, value_enum, default_value = "rk4")]
+    pub integrator: IntegratorArg,
+    /// Absolute tolerance of dopri5.
+    #[arg(long, default_value_t = 1e-8)]
+    pub atol: f64,
+    /// Relative tolerance of dopri5.
+    #[arg(long, default_value_t = 1e-8)]
+    pub rtol: f64,
+    /// Initial joint positions, comma separated (default 0.5 rad for every joint, or the
+    /// nearest limit).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub q0: Option<Vec<f64>>,
+    /// Initial joint velocities (default zero).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub qd0: Option<Vec<f64>>,
+    /// A constant torque per joint (N·m or N), e.g. --tau 1.0,0.5.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["tau_file", "controller"])]
+    pub tau: Option<Vec<f64>>,
+    /// A torque time series CSV with header t,tau_<joint>... (linearly interpolated, held
+    /// before the first and after the last row).
+    #[arg(long, conflicts_with = "controller")]
+    pub tau_file: Option<String>,
+    /// A feedback controller.
+    #[arg(long, value_enum)]
+    pub controller: Option<ControllerArg>,
+    /// Setpoint of pd / pd-gravity, and the reference (or the centre of the sinusoid) of
+    /// computed-torque (default: q0).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub setpoint: Option<Vec<f64>>,
+    /// Position gains, one value or one per joint (default 100; computed-torque: 1/s²).
+    #[arg(long, value_delimiter = ',')]
+    pub kp: Option<Vec<f64>>,
+    /// Velocity gains, one value or one per joint (default 20; computed-torque: 1/s).
+    #[arg(long, value_delimiter = ',')]
+    pub kd: Option<Vec<f64>>,
+    /// computed-torque: sinusoid amplitudes (rad or m) around the setpoint.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, requires = "frequency")]
+    pub amplitude: Option<Vec<f64>>,
+    /// computed-torque: sinusoid frequencies (Hz), one value or one per joint.
+    #[arg(long, value_delimiter = ',', requires = "amplitude")]
+    pub frequency: Option<Vec<f64>>,
+    /// computed-torque: sinusoid phases (rad), one value or one per joint (default 0).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, requires = "amplitude")]
+    pub phase: Option<Vec<f64>>,
+    /// computed-torque: a reference CSV with header t,q_<joint>... (natural cubic spline, which
+    /// gives the reference velocity and acceleration).
+    #[arg(long, conflicts_with = "amplitude")]
+    pub reference_file: Option<String>,
+    /// Clamp the torques to the model's effort limits.
+    #[arg(long)]
+    pub torque_limits: bool,
+    /// Clamp the torques to these limits (one value or one per joint).
+    #[arg(long, value_delimiter = ',', conflicts_with = "torque_limits")]
+    pub max_tau: Option<Vec<f64>>,
+    /// Friction terms in the dynamics.
+    #[arg(long, value_enum, default_value = "full")]
+    pub friction: FrictionArg,
+    /// Joint position limits.
+    #[arg(long, value_enum, default_value = "stop")]
+    pub joint_limits: LimitsArg,
+    /// Divergence bound on every |q| and |q̇|.
+    #[arg(long, default_value_t = 1e6)]
+    pub max_state: f64,
+    /// Output prefix: writes PREFIX.csv (and .png, .svg, .gif) [default: the model's name].
+    #[arg(long)]
+    pub out: Option<String>,
+    /// Write PREFIX.png and PREFIX.svg: angles, velocities, torques and energy against time.
+    #[arg(long)]
+    pub plot: bool,
+    /// Write PREFIX.gif: an animation of the arm.
+    #[arg(long)]
+    pub animate: bool,
+    /// Frames per second of the animation.
+    #[arg(long, default_value_t = 25.0)]
+    pub fps: f64,
+}
+
+/// Expands a list of one value or one per joint.
+fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+    let n = model.nv();
+    match v.len() {
+        1 => Ok(vec![v[0]; n]),
+        k if k == n => Ok(v.to_vec()),
+        k => bail!("--{what} has {k} values; give one, or one per joint ({n}: {})", model.joint_names().join(", ")),
+    }
+}
+
+/// A full joint vector.
+fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+    if v.len() != model.nv() {
+        bail!("--{what} has {} values, but the model has {} joints ({})", v.len(), model.nv(), model.joint_names().join(", "));
+    }
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        bail!("--{what}: value {} for joint '{}' is not finite", v[k], model.joints()[k].name);
+    }
+    Ok(v.to_vec())
+}
+
+fn build_input(args: &Args, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+    let controller_only = [
+        ("setpoint", args.setpoint.is_some()),
+        ("kp", args.kp.is_some()),
+        ("kd", args.kd.is_some()),
+        ("amplitude", args.amplitude.is_some()),
+        ("reference-file", args.reference_file.is_some()),
+    ];
+    let Some(kind) = args.controller else {
+        if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
+            bail!("--{flag} needs --controller pd|pd-gravity|computed-torque");
+        }
+        if let Some(tau) = &args.tau {
+            return Ok(Input::Constant(joint_vector("tau", tau, model)?));
+        }
+        if let Some(f) = &args.tau_file {
+            return Ok(Input::Series(TorqueSeries::from_csv_file(f, model)?));
+        }
+        return Ok(Input::Zero);
+    };
+    let setpoint = match &args.setpoint {
+        Some(s) => joint_vector("setpoint", s, model)?,
+        None => q0.to_vec(),
+    };
+    let gains = Gains {
+        kp: per_joint("kp", args.kp.as_deref().unwrap_or(&[100.0]), model)?,
+        kd: per_joint("kd", args.kd.as_deref().unwrap_or(&[20.0]), model)?,
+    };
+    if kind != ControllerArg::ComputedTorque && (args.amplitude.is_some() || args.reference_file.is_some()) {
+        bail!("--amplitude/--frequency/--reference-file are for --controller computed-torque");
+    }
+    Ok(Input::Controller(match kind {
+        ControllerArg::Pd => Controller::Pd { gains, setpoint },
+        ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
+        ControllerArg::ComputedTorque => {
+            let reference = if let Some(f) = &args.reference_file {
+                Reference::Spline(SplineReference::from_csv_file(f, model)?)
+            } else if let (Some(a), Some(f)) = (&args.amplitude, &args.frequency) {
+                Reference::Sinusoid {
+                    offset: setpoint,
+                    amplitude: per_joint("amplitude", a, model)?,
+                    frequency: per_joint("frequency", f, model)?,
+                    phase: per_joint("phase", args.phase.as_deref().unwrap_or(&[0.0]), model)?,
+                }
+            } else {
+                Reference::Setpoint(setpoint)
+            };
+            Controller::ComputedTorque { gains, reference }
+        }
+    }))
+}
+
+/// Samples kept in memory for the plot and the animation (decimated to at most ~4000 rows).
+pub struct Recorded {
+    /// Joint names.
+    pub names: Vec<String>,
+    /// Whether each joint is prismatic (units m, m/s, N).
+    pub prismatic: Vec<bool>,
+    /// Times (s).
+    pub t: Vec<f64>,
+    /// Positions, per row.
+    pub q: Vec<Vec<f64>>,
+    /// Velocities, per row.
+    pub qd: Vec<Vec<f64>>,
+    /// Torques, per row.
+    pub tau: Vec<Vec<f64>>,
+    /// Kinetic, potential and total energy, per row.
+    pub energy: Vec<[f64; 3]>,
+}
+
+impl Recorded {
+    fn push(&mut self, s: &Sample<'_>) {
+        self.t.push(s.t);
+        self.q.push(s.q.to_vec());
+        self.qd.push(s.qd.to_vec());
+        self.tau.push(s.tau.to_vec());
+        self.energy.push([s.kinetic_energy, s.potential_energy, s.energy()]);
+    }
+}
+
+/// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
+fn num(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal and the run takes more
+/// than half a second.
+struct Progress {
+    enabled: bool,
+    start: std::time::Instant,
+    total: f64,
+    last_percent: i64,
+    shown: bool,
+}
+
+impl Progress {
+    fn new(total: f64) -> Self {
+        Self { enabled: std::io::stderr().is_terminal(), start: std::time::Instant::now(), total, last_percent: -1, shown: false }
+    }
+    fn update(&mut self, t: f64) {
+        if !self.enabled || self.start.elapsed().as_secs_f64() < 0.5 {
+            return;
+        }
+        let percent = if self.total > 0.0 { (100.0 * t / self.total) as i64 } else { 100 };
+        if percent == self.last_percent {
+            return;
+        }
+        self.last_percent = percent;
+        self.shown = true;
+        let filled = (percent as usize * 30 / 100).min(30);
+        eprint!("\rsimulating [{}{}] {percent:3}%  t = {t:.3} s ", "#".repeat(filled), ".".repeat(30 - filled));
+    }
+    fn finish(&mut self) {
+        if self.shown {
+            eprint!("\r{}\r", " ".repeat(70));
+        }
+    }
 }
 
 /// Runs `armdyn simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    // The bare command is the main job: it also plots and animates.
+    let main_job = std::env::args_os().len() == 2;
+    let (plot, animate) = (args.plot || main_job, args.animate || main_job);
     let model = armdyn::load_model(&args.model)?;
-    anyhow::bail!("'armdyn simulate' is not written yet (model {} loaded, nv = {})", model.name, model.nv())
+    let n = model.nv();
+    let q0 = match &args.q0 {
+        Some(q) => joint_vector("q0", q, &model)?,
+        None => model
+            .joints()
+            .iter()
+            .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
+            .collect(),
+    };
+    let qd0 = match &args.qd0 {
+        Some(q) => joint_vector("qd0", q, &model)?,
+        None => vec![0.0; n],
+    };
+    for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
+        if !v.is_finite() || v <= 0.0 {
+            bail!("--{what} = {v} must be a finite number > 0");
+        }
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 100.0) {
+        bail!("--fps = {} must be in (0, 100]", args.fps);
+    }
+    if output_intervals(args.duration, args.dt) > 100_000_000 {
+        bail!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
+    }
+    let torque_limits = if args.torque_limits {
+        Some(effort_limits(&model))
+    } else {
+        args.max_tau.as_deref().map(|m| per_joint("max-tau", m, &model)).transpose()?
+    };
+    let integrator = match args.integrator {
+        IntegratorArg::Euler => Integrator::Euler,
+        IntegratorArg::SemiImplicitEuler => Integrator::SemiImplicitEuler,
+        IntegratorArg::Rk4 => Integrator::Rk4,
+        IntegratorArg::Dopri5 => Integrator::Dopri5,
+    };
+    let settings = Settings {
+        integrator,
+        dt: args.dt,
+        friction: match args.friction {
+            FrictionArg::None => Friction::None,
+            FrictionArg::Viscous => Friction::Viscous,
+            FrictionArg::Full => Friction::Full,
+        },
+        atol: args.atol,
+        rtol: args.rtol,
+        joint_limits: match args.joint_limits {
+            LimitsArg::Stop => JointLimits::InelasticStop,
+            LimitsArg::Ignore => JointLimits::Ignore,
+        },
+        torque_limits,
+        max_state: args.max_state,
+    };
+    let input = build_input(&args, &model, &q0)?;
+    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
+
+    let prefix = args.out.clone().unwrap_or_else(|| {
+        model.name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+    });
+    let csv_path = format!("{prefix}.csv");
+    let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
+    let mut csv = std::io::BufWriter::new(file);
+    let names = model.joint_names();
+    let mut header = vec!["t".to_string()];
+    for p in ["q", "qd", "tau"] {
+        header.extend(names.iter().map(|j| format!("{p}_{j}")));
+    }
+    header.extend(["kinetic_energy", "potential_energy", "energy"].map(String::from));
+    writeln!(csv, "{}", header.join(",")).with_context(|| format!("cannot write '{csv_path}'"))?;
+
+    let total_rows = output_intervals(args.duration, args.dt) + 1;
+    let keep_every = if plot || animate { total_rows.div_ceil(4000).max(1) } else { u64::MAX };
+    let mut recorded = Recorded {
+        names: names.iter().map(|s| s.to_string()).collect(),
+        prismatic: model.joints().iter().map(|j| j.kind == armdyn::model::JointKind::Prismatic).collect(),
+        t: vec![],
+        q: vec![],
+        qd: vec![],
+        tau: vec![],
+        energy: vec![],
+    };
+    let mut rows = 0u64;
+    let mut first: Option<(f64, f64)> = None;
+    let mut last = (0.0, 0.0, 0.0, 0.0);
+    let mut progress = Progress::new(args.duration);
+    let mut line = String::new();
+    let started = std::time::Instant::now();
+    let result = sim.run(args.duration, |s| -> anyhow::Result<()> {
+        line.clear();
+        line.push_str(&num(s.t));
+        for v in s.q.iter().chain(s.qd).chain(s.tau) {
+            line.push(',');
+            line.push_str(&num(*v));
+        }
+        for v in [s.kinetic_energy, s.potential_energy, s.energy()] {
+            line.push(',');
+            line.push_str(&num(v));
+        }
+        writeln!(csv, "{line}").with_context(|| format!("cannot write '{csv_path}'"))?;
+        let is_last = rows + 1 == total_rows;
+        if rows % keep_every == 0 || (is_last && keep_every != u64::MAX) {
+            recorded.push(s);
+        }
+        rows += 1;
+        first.get_or_insert((s.t, s.energy()));
+        last = (s.t, s.energy(), s.actuator_work, s.friction_work);
+        progress.update(s.t);
+        Ok(())
+    });
+    progress.finish();
+    csv.flush().with_context(|| format!("cannot write '{csv_path}'"))?;
+    let stats = match result {
+        Ok(s) => s,
+        Err(e) => {
+            let t = last.0;
+            return Err(e.context(format!(
+                "{rows} rows (t = 0 … {} s) were written to {csv_path} before the run stopped",
+                num(t)
+            )));
+        }
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    let steps = match integrator {
+        Integrator::Dopri5 => format!("{} steps accepted, {} rejected", stats.steps, stats.rejected),
+        _ => format!("{} steps", stats.steps),
+    };
+    println!(
+        "{}: {}, dt = {} s, {} s simulated: {steps}, {} evaluations, {:.2} s",
+        model.name,
+        integrator.name(),
+        args.dt,
+        args.duration,
+        stats.evaluations,
+        elapsed
+    );
+    if stats.limit_stops > 0 {
+        println!("joint limits: {} inelastic stops", stats.limit_stops);
+    }
+    println!("wrote {csv_path} ({rows} rows)");
+    let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
+    if plot {
+        let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
+        crate::plot::write_plots(&recorded, &title, &png, &svg)?;
+        println!("wrote {png}, {svg} (plot)");
+    }
+    if animate {
+        let gif = format!("{prefix}.gif");
+        let frames = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
+        println!("wrote {gif} (animation, {frames} frames)");
+    }
+    let (e0, (_, e1, w_tau, w_f)) = (first.map(|f| f.1).unwrap_or(0.0), last);
+    let drift = e1 - e0;
+    if w_tau == 0.0 && w_f == 0.0 {
+        println!(
+            "energy drift: E({} s) − E(0) = {drift:.3e} J ({:.3e} of |E(0)| = {:.4} J)",
+            num(last.0),
+            drift / e0.abs().max(f64::MIN_POSITIVE),
+            e0.abs()
+        );
+    } else {
+        println!(
+            "energy: E({} s) − E(0) = {drift:.6} J; work of the torques {w_tau:.6} J; dissipated by friction {w_f:.6} J; balance error {:.3e} J",
+            num(last.0),
+            drift - w_tau + w_f
+        );
+    }
+    Ok(())
 }

@@ -1,0 +1,184 @@
+//! Plots of a simulation: joint angles, velocities, torques and energy against time, as PNG
+//! and SVG. Text uses the bundled DejaVu Sans (the `dejavu` crate; Bitstream Vera / DejaVu
+//! licence), so no system font or library is needed.
+
+use crate::simulate::Recorded;
+use anyhow::anyhow;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Line colours (the "tab10" palette), one per joint.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// The font family name every text of the plots uses.
+pub const FONT: &str = "sans-serif";
+
+/// Registers the bundled font with plotters (idempotent).
+pub fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font shipped by the dejavu crate.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// Image size of the plot (pixels).
+pub const SIZE: (u32, u32) = (1400, 1000);
+
+/// Writes the plot as a PNG and an SVG.
+pub fn write_plots(rec: &Recorded, title: &str, png_path: &str, svg_path: &str) -> anyhow::Result<()> {
+    register_fonts();
+    let (w, h) = SIZE;
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+        draw(&root, rec, title).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
+        root.present().map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
+    }
+    write_png(png_path, w, h, &buf)?;
+    let root = SVGBackend::new(svg_path, SIZE).into_drawing_area();
+    draw(&root, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    root.present().map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    Ok(())
+}
+
+/// Encodes an RGB buffer as a PNG file.
+pub fn write_png(path: &str, w: u32, h: u32, rgb: &[u8]) -> anyhow::Result<()> {
+    let file = std::fs::File::create(path).map_err(|e| anyhow!("cannot create '{path}': {e}"))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header().map_err(|e| anyhow!("writing '{path}': {e}"))?;
+    writer.write_image_data(rgb).map_err(|e| anyhow!("writing '{path}': {e}"))?;
+    writer.finish().map_err(|e| anyhow!("writing '{path}': {e}"))?;
+    Ok(())
+}
+
+/// Unit label for a joint quantity: `rad`-based for revolute joints, `m`-based for prismatic.
+fn unit(rec: &Recorded, rotational: &str, linear: &str) -> String {
+    let (any_p, all_p) = (rec.prismatic.iter().any(|&p| p), rec.prismatic.iter().all(|&p| p));
+    if all_p {
+        linear.into()
+    } else if any_p {
+        format!("{rotational} or {linear}")
+    } else {
+        rotational.into()
+    }
+}
+
+type Line<'a> = (String, Vec<f64>, RGBColor, u32);
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    rec: &Recorded,
+    title: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (top, body) = root.split_vertically(60);
+    let style = TextStyle::from((FONT, 28).into_font().style(FontStyle::Bold))
+        .color(&RGBColor(30, 30, 30))
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
+    let panels = body.split_evenly((2, 2));
+    let per_joint = |f: &dyn Fn(usize) -> Vec<f64>| -> Vec<Line> {
+        (0..rec.names.len()).map(|j| (rec.names[j].clone(), f(j), PALETTE[j % PALETTE.len()], 2)).collect()
+    };
+    let column = |rows: &Vec<Vec<f64>>, j: usize| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
+    panel(&panels[0], "Joint angles q", &format!("q ({})", unit(rec, "rad", "m")), &rec.t, &per_joint(&|j| column(&rec.q, j)))?;
+    panel(
+        &panels[1],
+        "Joint velocities dq/dt",
+        &format!("dq/dt ({})", unit(rec, "rad/s", "m/s")),
+        &rec.t,
+        &per_joint(&|j| column(&rec.qd, j)),
+    )?;
+    panel(&panels[2], "Joint torques τ", &format!("τ ({})", unit(rec, "N·m", "N")), &rec.t, &per_joint(&|j| column(&rec.tau, j)))?;
+    let energy = |k: usize| rec.energy.iter().map(|e| e[k]).collect::<Vec<f64>>();
+    let lines = vec![
+        ("kinetic T".to_string(), energy(0), RGBColor(214, 39, 40), 2),
+        ("potential P".to_string(), energy(1), RGBColor(44, 160, 44), 2),
+        ("total E = T + P".to_string(), energy(2), RGBColor(20, 20, 20), 3),
+    ];
+    panel(&panels[3], "Energy", "energy (J)", &rec.t, &lines)?;
+    Ok(())
+}
+
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+    y_label: &str,
+    t: &[f64],
+    lines: &[Line],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let t0 = t.first().copied().unwrap_or(0.0);
+    let t1 = t.last().copied().filter(|&x| x > t0).unwrap_or(t0 + 1.0);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, v, _, _) in lines {
+        for &x in v {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        (lo, hi) = (-1.0, 1.0);
+    }
+    if hi - lo <= 1e-9 * hi.abs().max(lo.abs()).max(1.0) {
+        // A constant line (e.g. zero torque): centre it in a unit range.
+        (lo, hi) = (lo - 1.0, hi + 1.0);
+    }
+    let span = hi - lo;
+    // Room at the top for the legend.
+    let (lo, hi) = (lo - 0.06 * span, hi + 0.25 * span);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 22).into_font().style(FontStyle::Bold))
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d(t0..t1, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(y_label)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(240, 240, 240))
+        .y_label_formatter(&|v| format_tick(*v, span))
+        .draw()?;
+    for (name, v, color, width) in lines {
+        let style = color.stroke_width(*width);
+        chart
+            .draw_series(LineSeries::new(t.iter().copied().zip(v.iter().copied()), style))?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(190, 190, 190))
+        .label_font((FONT, 15))
+        .draw()?;
+    Ok(())
+}
+
+/// Tick labels with as many decimals as the axis span needs.
+fn format_tick(v: f64, span: f64) -> String {
+    let decimals = (1.0 - span.log10().floor()).clamp(0.0, 12.0) as usize;
+    if span < 1e-4 || v.abs() >= 1e6 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.decimals$}")
+    }
+}
