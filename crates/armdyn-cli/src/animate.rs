@@ -162,7 +162,8 @@ pub fn write_gif(model: &Model, rec: &Recorded, title: &str, fps: f64, path: &st
         let r = if r > 0 && (rec.t[r - 1] - t).abs() < (rec.t[r] - t).abs() { r - 1 } else { r };
         {
             let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-            draw_frame(&root, &views, &poses, r, rec.t[r], title, (lo, hi), size).map_err(|e| anyhow!("drawing frame {f}: {e:?}"))?;
+            draw_frame(&root, &views, &poses, r, rec.t[r], title, (lo, hi), size)
+                .map_err(|e| anyhow!("drawing frame {f}: {e:?}"))?;
             root.present().map_err(|e| anyhow!("drawing frame {f}: {e:?}"))?;
         }
         quant.frame(&rgb, &mut indices);
@@ -196,7 +197,11 @@ fn draw_frame<DB: DrawingBackend>(
         plotters::style::text_anchor::HPos::Center,
         plotters::style::text_anchor::VPos::Center,
     );
-    top.draw_text(title, &TextStyle::from((FONT, 20).into_font().style(FontStyle::Bold)).color(&TEXT).pos(centre), (w as i32 / 2, 24))?;
+    top.draw_text(
+        title,
+        &TextStyle::from((FONT, 20).into_font().style(FontStyle::Bold)).color(&TEXT).pos(centre),
+        (w as i32 / 2, 24),
+    )?;
     let areas = body.split_evenly((1, views.len()));
     for (view, area) in views.iter().zip(areas.iter()) {
         let (a, b) = view.axes;

@@ -95,7 +95,13 @@ fn draw<DB: DrawingBackend>(
         (0..rec.names.len()).map(|j| (rec.names[j].clone(), f(j), PALETTE[j % PALETTE.len()], 2)).collect()
     };
     let column = |rows: &Vec<Vec<f64>>, j: usize| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
-    panel(&panels[0], "Joint angles q", &format!("q ({})", unit(rec, "rad", "m")), &rec.t, &per_joint(&|j| column(&rec.q, j)))?;
+    panel(
+        &panels[0],
+        "Joint angles q",
+        &format!("q ({})", unit(rec, "rad", "m")),
+        &rec.t,
+        &per_joint(&|j| column(&rec.q, j)),
+    )?;
     panel(
         &panels[1],
         "Joint velocities dq/dt",
@@ -103,7 +109,13 @@ fn draw<DB: DrawingBackend>(
         &rec.t,
         &per_joint(&|j| column(&rec.qd, j)),
     )?;
-    panel(&panels[2], "Joint torques τ", &format!("τ ({})", unit(rec, "N·m", "N")), &rec.t, &per_joint(&|j| column(&rec.tau, j)))?;
+    panel(
+        &panels[2],
+        "Joint torques τ",
+        &format!("τ ({})", unit(rec, "N·m", "N")),
+        &rec.t,
+        &per_joint(&|j| column(&rec.tau, j)),
+    )?;
     let energy = |k: usize| rec.energy.iter().map(|e| e[k]).collect::<Vec<f64>>();
     let lines = vec![
         ("kinetic T".to_string(), energy(0), RGBColor(214, 39, 40), 2),

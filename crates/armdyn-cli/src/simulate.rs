@@ -2,8 +2,8 @@
 
 use anyhow::{bail, Context};
 use armdyn::simulate::{
-    effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample, Settings,
-    Simulator, SplineReference, TorqueSeries,
+    effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample,
+    Settings, Simulator, SplineReference, TorqueSeries,
 };
 use armdyn::{Friction, Model};
 use std::io::{IsTerminal, Write};
@@ -73,10 +73,17 @@ pub enum LimitsArg {
     Ignore,
 }
 
-/// Arguments of `armdyn simulate`.
+/// Arguments of `armdyn simulate` (boxed: the options are many, the subcommand enum stays small).
 #[derive(clap::Args)]
 #[command(after_help = EXAMPLES)]
 pub struct Args {
+    #[command(flatten)]
+    options: Box<Options>,
+}
+
+/// The options of `armdyn simulate`.
+#[derive(clap::Args)]
+pub struct Options {
     /// The model: a .urdf or .toml path or a built-in name (e.g. planar2, planar3:b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
@@ -170,14 +177,22 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     match v.len() {
         1 => Ok(vec![v[0]; n]),
         k if k == n => Ok(v.to_vec()),
-        k => bail!("--{what} has {k} values; give one, or one per joint ({n}: {})", model.joint_names().join(", ")),
+        k => bail!(
+            "--{what} has {k} values; give one, or one per joint ({n}: {})",
+            model.joint_names().join(", ")
+        ),
     }
 }
 
 /// A full joint vector.
 fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     if v.len() != model.nv() {
-        bail!("--{what} has {} values, but the model has {} joints ({})", v.len(), model.nv(), model.joint_names().join(", "));
+        bail!(
+            "--{what} has {} values, but the model has {} joints ({})",
+            v.len(),
+            model.nv(),
+            model.joint_names().join(", ")
+        );
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
         bail!("--{what}: value {} for joint '{}' is not finite", v[k], model.joints()[k].name);
@@ -185,7 +200,7 @@ fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>
     Ok(v.to_vec())
 }
 
-fn build_input(args: &Args, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
     let controller_only = [
         ("setpoint", args.setpoint.is_some()),
         ("kp", args.kp.is_some()),
@@ -287,7 +302,13 @@ struct Progress {
 
 impl Progress {
     fn new(total: f64) -> Self {
-        Self { enabled: std::io::stderr().is_terminal(), start: std::time::Instant::now(), total, last_percent: -1, shown: false }
+        Self {
+            enabled: std::io::stderr().is_terminal(),
+            start: std::time::Instant::now(),
+            total,
+            last_percent: -1,
+            shown: false,
+        }
     }
     fn update(&mut self, t: f64) {
         if !self.enabled || self.start.elapsed().as_secs_f64() < 0.5 {
@@ -300,7 +321,11 @@ impl Progress {
         self.last_percent = percent;
         self.shown = true;
         let filled = (percent as usize * 30 / 100).min(30);
-        eprint!("\rsimulating [{}{}] {percent:3}%  t = {t:.3} s ", "#".repeat(filled), ".".repeat(30 - filled));
+        eprint!(
+            "\rsimulating [{}{}] {percent:3}%  t = {t:.3} s ",
+            "#".repeat(filled),
+            ".".repeat(30 - filled)
+        );
     }
     fn finish(&mut self) {
         if self.shown {
@@ -311,6 +336,7 @@ impl Progress {
 
 /// Runs `armdyn simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let args = *args.options;
     // The bare command is the main job: it also plots and animates.
     let main_job = std::env::args_os().len() == 2;
     let (plot, animate) = (args.plot || main_job, args.animate || main_job);
@@ -371,7 +397,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
 
     let prefix = args.out.clone().unwrap_or_else(|| {
-        model.name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+        model
+            .name
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+            .collect()
     });
     let csv_path = format!("{prefix}.csv");
     let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;

@@ -28,7 +28,8 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-const HEADER: &str = "t,q_joint1,q_joint2,qd_joint1,qd_joint2,tau_joint1,tau_joint2,kinetic_energy,potential_energy,energy";
+const HEADER: &str =
+    "t,q_joint1,q_joint2,qd_joint1,qd_joint2,tau_joint1,tau_joint2,kinetic_energy,potential_energy,energy";
 
 #[test]
 fn main_job_writes_csv_plot_and_animation() {
@@ -36,7 +37,11 @@ fn main_job_writes_csv_plot_and_animation() {
     let out = armdyn(&dir, &[]);
     let stdout = text(&out.stdout);
     assert!(out.status.success(), "{stdout}{}", text(&out.stderr));
-    assert!(text(&out.stderr).is_empty(), "no progress bar when stderr is not a terminal: {}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).is_empty(),
+        "no progress bar when stderr is not a terminal: {}",
+        text(&out.stderr)
+    );
     for f in ["planar2.csv", "planar2.png", "planar2.svg", "planar2.gif"] {
         assert!(stdout.contains(f), "{f} not reported: {stdout}");
         assert!(dir.join(f).is_file(), "{f} missing");
@@ -57,7 +62,8 @@ fn main_job_writes_csv_plot_and_animation() {
     assert!(rows[200][1] < 0.45);
 
     // PNG: decodes, has the plot's size and is not blank.
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(dir.join("planar2.png")).unwrap()));
+    let decoder =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(dir.join("planar2.png")).unwrap()));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size().unwrap()];
     let info = reader.next_frame(&mut buf).unwrap();
@@ -100,7 +106,8 @@ fn options_select_integrator_controller_and_output() {
     assert_eq!(rows.len(), 51);
 
     // PD + gravity compensation at the start pose holds it.
-    let args = ["--controller", "pd-gravity", "--setpoint", "0.5,0.5", "--duration", "1", "--out", "hold", "--plot"];
+    let args =
+        ["--controller", "pd-gravity", "--setpoint", "0.5,0.5", "--duration", "1", "--out", "hold", "--plot"];
     let out = armdyn(&dir, &args);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(dir.join("hold.png").exists() && dir.join("hold.svg").exists() && !dir.join("hold.gif").exists());
@@ -119,7 +126,20 @@ fn options_select_integrator_controller_and_output() {
     assert!(text(&b.stdout).contains("work of the torques"), "{}", text(&b.stdout));
 
     // Computed torque on a sinusoid starting on it.
-    let args = ["--controller", "computed-torque", "--amplitude", "0.3", "--frequency", "1", "--qd0", "1.884955592153876,1.884955592153876", "--duration", "1", "--out", "ct"];
+    let args = [
+        "--controller",
+        "computed-torque",
+        "--amplitude",
+        "0.3",
+        "--frequency",
+        "1",
+        "--qd0",
+        "1.884955592153876,1.884955592153876",
+        "--duration",
+        "1",
+        "--out",
+        "ct",
+    ];
     let out = armdyn(&dir, &args);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let (_, rows) = read_csv(&dir.join("ct.csv"));
@@ -154,14 +174,32 @@ fn bad_flag_values_are_rejected_with_the_culprit() {
     std::fs::write(dir.join("bad.csv"), "t,tau_joint1,tau_joint3\n0,1,2\n").unwrap();
     let out = armdyn(&dir, &["--tau-file", "bad.csv"]);
     let stderr = text(&out.stderr);
-    assert!(!out.status.success() && stderr.contains("bad.csv:1") && stderr.contains("tau_joint3"), "{stderr}");
+    assert!(
+        !out.status.success() && stderr.contains("bad.csv:1") && stderr.contains("tau_joint3"),
+        "{stderr}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn diverging_run_keeps_its_rows_and_names_step_time_and_joint() {
     let dir = temp_dir("diverge");
-    let args = ["--controller", "pd", "--kp", "1e6", "--kd", "0", "--integrator", "euler", "--dt", "0.01", "--duration", "10", "--out", "div"];
+    let args = [
+        "--controller",
+        "pd",
+        "--kp",
+        "1e6",
+        "--kd",
+        "0",
+        "--integrator",
+        "euler",
+        "--dt",
+        "0.01",
+        "--duration",
+        "10",
+        "--out",
+        "div",
+    ];
     let out = armdyn(&dir, &args);
     let stderr = text(&out.stderr);
     assert!(!out.status.success(), "should diverge");

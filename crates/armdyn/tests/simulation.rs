@@ -5,8 +5,8 @@
 use armdyn::builtin::{parse_planar, planar2, PlanarParams};
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
 use armdyn::simulate::{
-    Controller, Gains, Input, Integrator, JointLimits, Reference, Settings, Simulator, SplineReference, Stats,
-    TorqueSeries, Trajectory,
+    Controller, Gains, Input, Integrator, JointLimits, Reference, Settings, Simulator, SplineReference,
+    Stats, TorqueSeries, Trajectory,
 };
 use armdyn::spatial::{Mat3, Vec3};
 use armdyn::{gravity, Data, Error, Friction, Model};
@@ -34,7 +34,14 @@ fn settings(integrator: Integrator, dt: f64) -> Settings {
     Settings { integrator, dt, friction: Friction::None, ..Settings::default() }
 }
 
-fn run(model: &Model, s: Settings, input: Input, q0: &[f64], qd0: &[f64], duration: f64) -> (Trajectory, Stats) {
+fn run(
+    model: &Model,
+    s: Settings,
+    input: Input,
+    q0: &[f64],
+    qd0: &[f64],
+    duration: f64,
+) -> (Trajectory, Stats) {
     let mut sim = Simulator::new(model, s, input, q0, qd0).unwrap();
     let (traj, r) = sim.run_collect(duration);
     (traj, r.unwrap())
@@ -75,19 +82,33 @@ fn fixed_step_methods_converge_at_their_order() {
     let reference = reference_final(&model, duration);
     let tiny = final_state(&model, settings(Integrator::Rk4, 1e-4), Input::Zero, &Q0, &QD0, duration);
     let reference_error = max_diff(&reference, &tiny);
-    for (method, dt0) in [(Integrator::Euler, 1e-3), (Integrator::SemiImplicitEuler, 1e-3), (Integrator::Rk4, 5e-3)] {
+    for (method, dt0) in
+        [(Integrator::Euler, 1e-3), (Integrator::SemiImplicitEuler, 1e-3), (Integrator::Rk4, 5e-3)]
+    {
         let errors: Vec<f64> = (0..3)
             .map(|k| {
                 let dt = dt0 / f64::powi(2.0, k);
-                max_diff(&final_state(&model, settings(method, dt), Input::Zero, &Q0, &QD0, duration), &reference)
+                max_diff(
+                    &final_state(&model, settings(method, dt), Input::Zero, &Q0, &QD0, duration),
+                    &reference,
+                )
             })
             .collect();
         let p = method.order() as f64;
         for w in errors.windows(2) {
             let measured = (w[0] / w[1]).log2();
-            assert!((measured - p).abs() < tol::ORDER, "{}: errors {errors:?}, measured order {measured}", method.name());
+            assert!(
+                (measured - p).abs() < tol::ORDER,
+                "{}: errors {errors:?}, measured order {measured}",
+                method.name()
+            );
         }
-        assert!(errors[2] > 100.0 * reference_error, "{}: error {:e} too close to the reference's", method.name(), errors[2]);
+        assert!(
+            errors[2] > 100.0 * reference_error,
+            "{}: error {:e} too close to the reference's",
+            method.name(),
+            errors[2]
+        );
     }
 }
 
@@ -130,7 +151,8 @@ fn euler_is_the_textbook_form_and_semi_implicit_uses_the_new_velocity() {
     let model = arm();
     let h = 0.01;
     let mut data = Data::new(&model);
-    let qdd = armdyn::forward_dynamics(&model, &mut data, &Q0, &QD0, &[0.0, 0.0], Friction::None).unwrap().clone();
+    let qdd =
+        armdyn::forward_dynamics(&model, &mut data, &Q0, &QD0, &[0.0, 0.0], Friction::None).unwrap().clone();
     for method in [Integrator::Euler, Integrator::SemiImplicitEuler] {
         let mut sim = Simulator::new(&model, settings(method, h), Input::Zero, &Q0, &QD0).unwrap();
         sim.advance_to(h).unwrap();
@@ -153,12 +175,19 @@ fn energy_drift(model: &Model, method: Integrator, dt: f64, duration: f64) -> f6
 fn passive_arm_conserves_energy_within_a_bound_of_the_methods_order() {
     let model = arm();
     let duration = 2.0;
-    for (method, dt0) in [(Integrator::Euler, 2e-4), (Integrator::SemiImplicitEuler, 2e-3), (Integrator::Rk4, 1e-2)] {
-        let drifts: Vec<f64> = (0..3).map(|k| energy_drift(&model, method, dt0 / f64::powi(2.0, k), duration)).collect();
+    for (method, dt0) in
+        [(Integrator::Euler, 2e-4), (Integrator::SemiImplicitEuler, 2e-3), (Integrator::Rk4, 1e-2)]
+    {
+        let drifts: Vec<f64> =
+            (0..3).map(|k| energy_drift(&model, method, dt0 / f64::powi(2.0, k), duration)).collect();
         let p = method.order() as f64;
         for w in drifts.windows(2) {
             let measured = (w[0] / w[1]).log2();
-            assert!((measured - p).abs() < 2.0 * tol::ORDER, "{}: drifts {drifts:?}, order {measured}", method.name());
+            assert!(
+                (measured - p).abs() < 2.0 * tol::ORDER,
+                "{}: drifts {drifts:?}, order {measured}",
+                method.name()
+            );
         }
         // The bound itself: drift ≤ K Δtᵖ with the constant K of the coarsest step (×1.5 slack).
         let k = drifts[0] / dt0.powf(p);
@@ -191,7 +220,11 @@ fn viscous_friction_dissipates_exactly_the_friction_work() {
     let lost = traj.energy(0) - traj.energy(last);
     assert!(lost > 1.0, "the arm should lose energy: {lost}");
     // The work integrated with the state (rk4 accuracy) balances the energy.
-    assert!((lost - traj.friction_work[last]).abs() < tol::RK4_MS_ENERGY, "{lost} vs W_f {}", traj.friction_work[last]);
+    assert!(
+        (lost - traj.friction_work[last]).abs() < tol::RK4_MS_ENERGY,
+        "{lost} vs W_f {}",
+        traj.friction_work[last]
+    );
     // The trapezoid has error O(Δt²) · max |d²P/dt²| · T / 12 — well below 1e-5 here.
     assert!((lost - trapezoid).abs() < 1e-5, "{lost} vs trapezoid {trapezoid}");
     assert_eq!(traj.actuator_work[last], 0.0);
@@ -238,7 +271,14 @@ fn pd_settles_with_the_gravity_offset_and_pd_gravity_without() {
         } else {
             Controller::Pd { gains, setpoint: setpoint.to_vec() }
         };
-        let end = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Controller(c), &Q0, &[0.0, 0.0], 15.0);
+        let end = final_state(
+            &model,
+            settings(Integrator::Rk4, 1e-3),
+            Input::Controller(c),
+            &Q0,
+            &[0.0, 0.0],
+            15.0,
+        );
         let (q, qd) = (&end[..2], &end[2..]);
         assert!(qd.iter().all(|v| v.abs() < 1e-6), "not at rest: {qd:?}");
         let g = gravity(&model, &mut data, q).unwrap().clone();
@@ -257,12 +297,20 @@ fn pd_settles_with_the_gravity_offset_and_pd_gravity_without() {
 #[test]
 fn computed_torque_tracks_a_sinusoid_to_integration_accuracy() {
     let model = parse_planar("planar2:b=0.1").unwrap().unwrap();
-    let (offset, amplitude, frequency, phase) = (vec![0.3, -0.2], vec![0.5, 0.8], vec![0.5, 1.0], vec![0.0, 1.0]);
-    let reference =
-        Reference::Sinusoid { offset: offset.clone(), amplitude: amplitude.clone(), frequency: frequency.clone(), phase: phase.clone() };
+    let (offset, amplitude, frequency, phase) =
+        (vec![0.3, -0.2], vec![0.5, 0.8], vec![0.5, 1.0], vec![0.0, 1.0]);
+    let reference = Reference::Sinusoid {
+        offset: offset.clone(),
+        amplitude: amplitude.clone(),
+        frequency: frequency.clone(),
+        phase: phase.clone(),
+    };
     let (mut q0, mut qd0, mut qdd0) = ([0.0; 2], [0.0; 2], [0.0; 2]);
     reference.eval(0.0, &mut q0, &mut qd0, &mut qdd0);
-    let input = Input::Controller(Controller::ComputedTorque { gains: Gains::uniform(2, 100.0, 20.0), reference: reference.clone() });
+    let input = Input::Controller(Controller::ComputedTorque {
+        gains: Gains::uniform(2, 100.0, 20.0),
+        reference: reference.clone(),
+    });
     let s = Settings { friction: Friction::Full, ..settings(Integrator::Rk4, 1e-3) };
     let (traj, _) = run(&model, s, input, &q0, &qd0, 3.0);
     let (mut qr, mut qdr, mut qddr) = ([0.0; 2], [0.0; 2], [0.0; 2]);
@@ -313,7 +361,8 @@ fn computed_torque_tracks_a_csv_reference_through_the_spline() {
     assert!((qdd[0] + 0.3 * 1f64.sin()).abs() < 1e-2 && (qdd[1] + 0.4).abs() < 1e-2, "{qdd:?}");
     let reference = Reference::Spline(spline.clone());
     reference.eval(0.0, &mut q, &mut qd, &mut qdd);
-    let input = Input::Controller(Controller::ComputedTorque { gains: Gains::uniform(2, 400.0, 40.0), reference });
+    let input =
+        Input::Controller(Controller::ComputedTorque { gains: Gains::uniform(2, 400.0, 40.0), reference });
     let (traj, _) = run(&model, settings(Integrator::Rk4, 1e-3), input, &q, &qd, 3.0);
     let mut worst = 0.0f64;
     for r in 0..traj.len() {
@@ -327,8 +376,12 @@ fn computed_torque_tracks_a_csv_reference_through_the_spline() {
 #[test]
 fn torque_series_is_interpolated_and_checked() {
     let model = arm();
-    let s = TorqueSeries::from_csv("# a comment\nt, tau_joint1, tau_joint2\n0,0,10\n\n1,2,0\n3,2,4\n", "tau.csv", &model)
-        .unwrap();
+    let s = TorqueSeries::from_csv(
+        "# a comment\nt, tau_joint1, tau_joint2\n0,0,10\n\n1,2,0\n3,2,4\n",
+        "tau.csv",
+        &model,
+    )
+    .unwrap();
     let mut tau = [0.0; 2];
     for (t, expected) in [(-1.0, [0.0, 10.0]), (0.25, [0.5, 7.5]), (2.0, [2.0, 2.0]), (9.0, [2.0, 4.0])] {
         s.eval(t, &mut tau);
@@ -356,7 +409,14 @@ fn torque_series_drives_the_arm_like_the_constant_it_equals() {
     let model = arm();
     let series = TorqueSeries::from_csv("t,tau_joint1,tau_joint2\n0,5,-1\n10,5,-1\n", "mem", &model).unwrap();
     let a = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Series(series), &Q0, &QD0, 0.5);
-    let b = final_state(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![5.0, -1.0]), &Q0, &QD0, 0.5);
+    let b = final_state(
+        &model,
+        settings(Integrator::Rk4, 1e-3),
+        Input::Constant(vec![5.0, -1.0]),
+        &Q0,
+        &QD0,
+        0.5,
+    );
     assert_eq!(a, b);
 }
 
@@ -375,7 +435,9 @@ fn limited_pendulum(lo: f64, hi: f64) -> Model {
     b.gravity(Vec3::new(0.0, -9.81, 0.0));
     b.add_link("base", None);
     b.add_link("bob", Some(Inertial { mass: 1.0, com: Vec3::new(1.0, 0.0, 0.0), inertia: Mat3::zeros() }));
-    b.add_joint(JointSpec::new("hinge", JointKind::Revolute, "base", "bob", Vec3::z()).position_limits(lo, hi));
+    b.add_joint(
+        JointSpec::new("hinge", JointKind::Revolute, "base", "bob", Vec3::z()).position_limits(lo, hi),
+    );
     b.build().unwrap()
 }
 
@@ -406,12 +468,14 @@ fn joint_limits_stop_inelastically() {
 #[test]
 fn a_joint_pushed_into_its_limit_rests_on_it() {
     let model = limited_pendulum(-1.0, 0.3);
-    let (traj, stats) = run(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![30.0]), &[0.0], &[0.0], 1.0);
+    let (traj, stats) =
+        run(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![30.0]), &[0.0], &[0.0], 1.0);
     let last = traj.len() - 1;
     assert_eq!(traj.q[last], 0.3);
     assert_eq!(traj.qd[last], 0.0);
     assert!(stats.limit_stops > 100, "held against the stop every step: {stats:?}");
-    let e = Simulator::new(&model, Settings::default(), Input::Zero, &[0.5], &[0.0]).err().unwrap().to_string();
+    let e =
+        Simulator::new(&model, Settings::default(), Input::Zero, &[0.5], &[0.0]).err().unwrap().to_string();
     assert!(e.contains("hinge") && e.contains("outside its limits"), "{e}");
 }
 
@@ -419,7 +483,8 @@ fn a_joint_pushed_into_its_limit_rests_on_it() {
 fn divergence_guard_names_step_time_and_joint_and_keeps_the_samples() {
     let model = arm();
     // Explicit Euler on a stiff undamped PD loop: |1 + iωΔt| > 1, the state grows every step.
-    let input = Input::Controller(Controller::Pd { gains: Gains::uniform(2, 1e6, 0.0), setpoint: vec![0.0, 0.0] });
+    let input =
+        Input::Controller(Controller::Pd { gains: Gains::uniform(2, 1e6, 0.0), setpoint: vec![0.0, 0.0] });
     let mut sim = Simulator::new(&model, settings(Integrator::Euler, 0.01), input, &Q0, &[0.0, 0.0]).unwrap();
     let (traj, r) = sim.run_collect(10.0);
     let e = r.unwrap_err();
@@ -435,9 +500,14 @@ fn divergence_guard_names_step_time_and_joint_and_keeps_the_samples() {
 #[test]
 fn divergence_guard_catches_non_finite_states() {
     let model = arm();
-    let mut sim =
-        Simulator::new(&model, settings(Integrator::Rk4, 0.01), Input::Constant(vec![1e308, -1e308]), &Q0, &[0.0, 0.0])
-            .unwrap();
+    let mut sim = Simulator::new(
+        &model,
+        settings(Integrator::Rk4, 0.01),
+        Input::Constant(vec![1e308, -1e308]),
+        &Q0,
+        &[0.0, 0.0],
+    )
+    .unwrap();
     let (traj, r) = sim.run_collect(1.0);
     let msg = r.unwrap_err().to_string();
     assert!(msg.contains("step 1 ") && msg.contains("t = 0.0") && msg.contains("joint 'joint"), "{msg}");
@@ -448,13 +518,16 @@ fn divergence_guard_catches_non_finite_states() {
 #[test]
 fn bad_settings_and_inputs_are_rejected_with_their_names() {
     let model = arm();
-    let err = |s: Settings, input: Input, q0: &[f64]| Simulator::new(&model, s, input, q0, &[0.0, 0.0]).err().unwrap().to_string();
+    let err = |s: Settings, input: Input, q0: &[f64]| {
+        Simulator::new(&model, s, input, q0, &[0.0, 0.0]).err().unwrap().to_string()
+    };
     assert!(err(Settings { dt: 0.0, ..Settings::default() }, Input::Zero, &Q0).contains("dt = 0"));
     assert!(err(Settings::default(), Input::Constant(vec![1.0]), &Q0).contains("tau has 1 entries"));
     assert!(err(Settings::default(), Input::Zero, &[0.0]).contains("q0"));
     let pd = Input::Controller(Controller::Pd { gains: Gains::uniform(3, 1.0, 1.0), setpoint: vec![0.0; 2] });
     assert!(err(Settings::default(), pd, &Q0).contains("kp has 3 entries"));
-    assert!(err(Settings { torque_limits: Some(vec![1.0, -1.0]), ..Settings::default() }, Input::Zero, &Q0).contains("joint2"));
-    assert_eq!("rk5".parse::<Integrator>().unwrap_err().to_string().contains("dopri5"), true);
+    assert!(err(Settings { torque_limits: Some(vec![1.0, -1.0]), ..Settings::default() }, Input::Zero, &Q0)
+        .contains("joint2"));
+    assert!("rk5".parse::<Integrator>().unwrap_err().to_string().contains("dopri5"));
     assert_eq!("semi-implicit-euler".parse::<Integrator>().unwrap(), Integrator::SemiImplicitEuler);
 }

@@ -448,7 +448,7 @@ impl<'m> Simulator<'m> {
     /// [`Error::Simulation`] when the state diverges (naming step, time and joint) or dopri5's
     /// step size underflows; [`Error::SingularMassMatrix`] from forward dynamics.
     pub fn advance_to(&mut self, t_end: f64) -> Result<()> {
-        if !(t_end >= self.t) || !t_end.is_finite() {
+        if t_end.is_nan() || t_end < self.t || !t_end.is_finite() {
             return Err(Error::Simulation(format!("cannot advance from t = {} s to t = {t_end} s", self.t)));
         }
         match self.settings.integrator {

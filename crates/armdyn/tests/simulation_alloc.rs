@@ -1,0 +1,104 @@
+//! A simulation step performs no heap allocation after `Simulator::new`: a counting global
+//! allocator (per thread, so parallel tests do not disturb each other) checks every integrator
+//! and every kind of input.
+#![allow(unsafe_code)]
+
+use armdyn::builtin::parse_planar;
+use armdyn::simulate::{
+    Controller, Gains, Input, Integrator, Reference, Settings, Simulator, SplineReference, TorqueSeries,
+};
+use armdyn::Friction;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+#[test]
+fn the_counter_counts() {
+    let before = allocations();
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(allocations() > before && v.len() == 16);
+}
+
+#[test]
+fn steps_and_samples_allocate_nothing() {
+    let model = parse_planar("planar3:b=0.1,fc=0.05").unwrap().unwrap();
+    let names = ["joint1", "joint2", "joint3"];
+    let tau_csv =
+        format!("t,{}\n0,1,2,3\n0.5,0,1,-1\n1,2,2,2\n", names.map(|j| format!("tau_{j}")).join(","));
+    let q_csv = format!(
+        "t,{}\n0,0,0,0\n0.3,0.2,0.1,0\n0.6,0.1,0.3,0.2\n1,0,0,0\n",
+        names.map(|j| format!("q_{j}")).join(",")
+    );
+    let gains = Gains::uniform(3, 50.0, 10.0);
+    let inputs = [
+        Input::Zero,
+        Input::Constant(vec![1.0, -1.0, 0.5]),
+        Input::Series(TorqueSeries::from_csv(&tau_csv, "tau", &model).unwrap()),
+        Input::Controller(Controller::Pd { gains: gains.clone(), setpoint: vec![0.1; 3] }),
+        Input::Controller(Controller::PdGravity { gains: gains.clone(), setpoint: vec![0.1; 3] }),
+        Input::Controller(Controller::ComputedTorque {
+            gains: gains.clone(),
+            reference: Reference::Sinusoid {
+                offset: vec![0.0; 3],
+                amplitude: vec![0.2; 3],
+                frequency: vec![1.0; 3],
+                phase: vec![0.0; 3],
+            },
+        }),
+        Input::Controller(Controller::ComputedTorque {
+            gains,
+            reference: Reference::Spline(SplineReference::from_csv(&q_csv, "q", &model).unwrap()),
+        }),
+    ];
+    for integrator in Integrator::ALL {
+        for input in &inputs {
+            let s = Settings {
+                integrator,
+                dt: 0.01,
+                friction: Friction::Full,
+                torque_limits: Some(vec![5.0; 3]),
+                ..Settings::default()
+            };
+            let mut sim = Simulator::new(&model, s, input.clone(), &[0.3, -0.2, 0.1], &[0.0; 3]).unwrap();
+            let before = allocations();
+            let mut energy = 0.0;
+            let stats = sim
+                .run(0.5, |s| -> armdyn::Result<()> {
+                    energy += s.energy();
+                    Ok(())
+                })
+                .unwrap();
+            sim.advance_to(0.7).unwrap();
+            let allocated = allocations() - before;
+            assert!(energy.is_finite() && stats.steps > 0);
+            assert_eq!(allocated, 0, "{} with {input:?}: {allocated} allocations", integrator.name());
+        }
+    }
+}
