@@ -179,7 +179,16 @@ pub fn write_gif(model: &Model, rec: &Recorded, title: &str, fps: f64, path: &st
     Ok(frames)
 }
 
-#[allow(clippy::type_complexity)]
+/// Axis tick labels with one decimal and no "-0.0".
+fn tick(v: &f64) -> String {
+    let s = format!("{v:.1}");
+    if s == "-0.0" {
+        "0.0".into()
+    } else {
+        s
+    }
+}
+
 fn draw_frame<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     views: &[View],
@@ -223,6 +232,8 @@ fn draw_frame<DB: DrawingBackend>(
             .axis_desc_style((FONT, 15))
             .bold_line_style(GRID)
             .light_line_style(RGBColor(244, 244, 244))
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .draw()?;
         let p2 = |p: &[f64; 3]| (p[a], p[b]);
         // Tip trail: the whole past faint, the last second strong.
@@ -248,4 +259,43 @@ fn draw_frame<DB: DrawingBackend>(
         area.draw_text(&format!("t = {t:.2} s"), &stamp, (74, 44))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armdyn::random::{random_model, RandomModelOptions};
+    use armdyn::simulate::{Input, Settings, Simulator};
+
+    /// A 3-D arm (random axes) is drawn on two views side by side.
+    #[test]
+    fn three_dimensional_arm_gets_two_views() {
+        let model = random_model(&RandomModelOptions::chain(4, 3)).unwrap();
+        let settings = Settings { dt: 0.01, ..Settings::default() };
+        let mut sim = Simulator::new(&model, settings, Input::Zero, &[0.3; 4], &[0.0; 4]).unwrap();
+        let mut rec = Recorded {
+            names: model.joint_names().iter().map(|s| s.to_string()).collect(),
+            prismatic: vec![false; 4],
+            t: vec![],
+            q: vec![],
+            qd: vec![],
+            tau: vec![],
+            energy: vec![],
+        };
+        sim.run(0.4, |s| -> anyhow::Result<()> {
+            rec.t.push(s.t);
+            rec.q.push(s.q.to_vec());
+            Ok(())
+        })
+        .unwrap();
+        let path = std::env::temp_dir().join(format!("armdyn-3d-{}.gif", std::process::id()));
+        let path = path.to_str().unwrap();
+        let frames = write_gif(&model, &rec, "random 3-D chain", 25.0, path).unwrap();
+        assert_eq!(frames, 11);
+        let dec = gif::DecodeOptions::new().read_info(std::fs::File::open(path).unwrap()).unwrap();
+        assert_eq!((dec.width(), dec.height()), (1200, 640));
+        if std::env::var_os("ARMDYN_KEEP_GIF").is_none() {
+            let _ = std::fs::remove_file(path);
+        }
+    }
 }
