@@ -23,6 +23,9 @@
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
 //!
+//! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
+//! joint limits; divergence guard) lives in [`simulate`].
+//!
 //! ## Conventions
 //!
 //! - **Model and Data.** A [`Model`] is constant and `Send + Sync`; a [`Data`] is its workspace.
