@@ -107,8 +107,19 @@ impl Quantizer {
     }
 }
 
-/// Writes the animation; returns the number of frames.
-pub fn write_gif(model: &Model, rec: &Recorded, title: &str, fps: f64, path: &str) -> anyhow::Result<usize> {
+/// The most frames an animation gets; longer runs are shown at a lower frame rate.
+pub const MAX_FRAMES: usize = 750;
+
+/// Writes the animation at `fps` frames per second of simulated time (lowered so that there are
+/// at most [`MAX_FRAMES`]; GIF delays are whole hundredths of a second). Returns the number of
+/// frames and the frame rate used.
+pub fn write_gif(
+    model: &Model,
+    rec: &Recorded,
+    title: &str,
+    fps: f64,
+    path: &str,
+) -> anyhow::Result<(usize, f64)> {
     register_fonts();
     if rec.t.is_empty() {
         return Err(anyhow!("nothing to animate"));
@@ -151,6 +162,7 @@ pub fn write_gif(model: &Model, rec: &Recorded, title: &str, fps: f64, path: &st
     enc.set_repeat(gif::Repeat::Infinite).map_err(|e| anyhow!("writing '{path}': {e}"))?;
     let t0 = rec.t[0];
     let t_end = *rec.t.last().unwrap_or(&t0);
+    let fps = fps.min((MAX_FRAMES - 1) as f64 / (t_end - t0).max(f64::MIN_POSITIVE));
     let frames = ((t_end - t0) * fps + 1e-9).floor() as usize + 1;
     let delay = (100.0 / fps).round().max(1.0) as u16;
     let mut rgb = vec![0u8; (w * h * 3) as usize];
@@ -176,7 +188,7 @@ pub fn write_gif(model: &Model, rec: &Recorded, title: &str, fps: f64, path: &st
         };
         enc.write_frame(&frame).map_err(|e| anyhow!("writing '{path}': {e}"))?;
     }
-    Ok(frames)
+    Ok((frames, fps))
 }
 
 /// Axis tick labels with one decimal and no "-0.0".
@@ -290,8 +302,8 @@ mod tests {
         .unwrap();
         let path = std::env::temp_dir().join(format!("armdyn-3d-{}.gif", std::process::id()));
         let path = path.to_str().unwrap();
-        let frames = write_gif(&model, &rec, "random 3-D chain", 25.0, path).unwrap();
-        assert_eq!(frames, 11);
+        let (frames, fps) = write_gif(&model, &rec, "random 3-D chain", 25.0, path).unwrap();
+        assert_eq!((frames, fps), (11, 25.0));
         let dec = gif::DecodeOptions::new().read_info(std::fs::File::open(path).unwrap()).unwrap();
         assert_eq!((dec.width(), dec.height()), (1200, 640));
         if std::env::var_os("ARMDYN_KEEP_GIF").is_none() {

@@ -166,7 +166,7 @@ pub struct Options {
     /// Write PREFIX.gif: an animation of the arm.
     #[arg(long)]
     pub animate: bool,
-    /// Frames per second of the animation.
+    /// Frames per second of the animation (lowered for long runs: at most 750 frames).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
 }
@@ -491,8 +491,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if animate {
         let gif = format!("{prefix}.gif");
-        let frames = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
-        println!("wrote {gif} (animation, {frames} frames)");
+        let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
+        println!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
     }
     let (e0, (_, e1, w_tau, w_f)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;
