@@ -1,15 +1,186 @@
-//! `armdyn info` (being written).
+//! `armdyn info`: describe a model as a person (or, with `--json`, a program) wants to read it.
+//!
+//! Joints in model order (depth-first from the root, children in document order) with type,
+//! parent, axis, limits, friction and armature; the body each joint moves (mass and centre of
+//! mass in the joint frame, fixed links merged); total mass; degrees of freedom; warnings from
+//! loading (massless ends that make M singular, ignored elements such as `<mimic>`).
+
+use armdyn::Model;
+use serde_json::{json, Value};
 
 /// Arguments of `armdyn info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name.
+    /// The model: a .urdf or .toml path or a built-in name (planar2, planar2:m1=2, planar3,
+    /// puma560).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details",
+    /// "total_mass", "gravity", "base_link", "warnings"}.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs `armdyn info`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
-    anyhow::bail!("'armdyn info' is not written yet (model {} loaded, nv = {})", model.name, model.nv())
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&to_json(&model))?);
+    } else {
+        print!("{}", to_text(&model));
+    }
+    Ok(())
+}
+
+fn opt(x: Option<f64>) -> Value {
+    x.map(Value::from).unwrap_or(Value::Null)
+}
+
+fn to_json(model: &Model) -> Value {
+    let joints = model.joints();
+    let details: Vec<Value> = joints
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name,
+                "type": j.kind.as_str(),
+                "parent": j.parent.map(|p| Value::from(joints[p].name.as_str())).unwrap_or(Value::Null),
+                "link": j.link,
+                "axis": j.axis.as_slice(),
+                "lower": opt(j.limits.lower),
+                "upper": opt(j.limits.upper),
+                "velocity_limit": opt(j.limits.velocity),
+                "effort_limit": opt(j.limits.effort),
+                "damping": j.damping,
+                "friction": j.friction,
+                "armature": j.armature,
+                "body_mass": j.body.mass,
+                "body_com": j.body.com().as_slice(),
+            })
+        })
+        .collect();
+    json!({
+        "name": model.name,
+        "nv": model.nv(),
+        "joints": model.joint_names(),
+        "joint_details": details,
+        "total_mass": model.total_mass(),
+        "gravity": model.gravity().as_slice(),
+        "base_link": model.base_link(),
+        "warnings": model.warnings(),
+    })
+}
+
+fn num(x: f64) -> String {
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+fn vec3(v: &[f64]) -> String {
+    format!("[{}, {}, {}]", num(v[0]), num(v[1]), num(v[2]))
+}
+
+fn limit(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_else(|| "-".into())
+}
+
+fn to_text(model: &Model) -> String {
+    let joints = model.joints();
+    let mut rows = vec![[
+        "#".to_string(),
+        "joint".into(),
+        "type".into(),
+        "parent".into(),
+        "axis".into(),
+        "lower".into(),
+        "upper".into(),
+        "velocity".into(),
+        "effort".into(),
+        "damping".into(),
+        "friction".into(),
+        "armature".into(),
+    ]];
+    for (k, j) in joints.iter().enumerate() {
+        rows.push([
+            k.to_string(),
+            j.name.clone(),
+            j.kind.as_str().into(),
+            j.parent.map(|p| joints[p].name.clone()).unwrap_or_else(|| format!("({})", model.base_link())),
+            vec3(j.axis.as_slice()),
+            limit(j.limits.lower),
+            limit(j.limits.upper),
+            limit(j.limits.velocity),
+            limit(j.limits.effort),
+            num(j.damping),
+            num(j.friction),
+            num(j.armature),
+        ]);
+    }
+    let mut bodies = vec![[
+        "#".to_string(),
+        "joint".into(),
+        "link".into(),
+        "mass (kg)".into(),
+        "centre of mass (m, joint frame)".into(),
+    ]];
+    for (k, j) in joints.iter().enumerate() {
+        bodies.push([
+            k.to_string(),
+            j.name.clone(),
+            j.link.clone(),
+            num(j.body.mass),
+            vec3(j.body.com().as_slice()),
+        ]);
+    }
+    let mut out = String::new();
+    out += &format!(
+        "model {}: {} degrees of freedom, base link '{}', gravity {} m/s²\n\n",
+        model.name,
+        model.nv(),
+        model.base_link(),
+        vec3(model.gravity().as_slice())
+    );
+    out += "joints (depth-first from the base; axis in the joint frame; limits in rad or m, rad/s or m/s, N·m or N;\n";
+    out += "        damping b: τ = b q̇; friction τ_c: τ = τ_c sign(q̇); armature added to M's diagonal)\n";
+    out += &table(&rows);
+    out += "\nbodies (each joint moves its child link and every link fixed to it)\n";
+    out += &table(&bodies);
+    out += &format!("\ntotal mass: {} kg\n", num(model.total_mass()));
+    if model.warnings().is_empty() {
+        out += "warnings: none\n";
+    } else {
+        out += "warnings:\n";
+        for w in model.warnings() {
+            out += &format!("  - {w}\n");
+        }
+    }
+    out
+}
+
+/// Left-aligned columns separated by two spaces.
+fn table<const N: usize>(rows: &[[String; N]]) -> String {
+    let mut width = [0usize; N];
+    for r in rows {
+        for (c, cell) in r.iter().enumerate() {
+            width[c] = width[c].max(cell.chars().count());
+        }
+    }
+    let mut out = String::new();
+    for r in rows {
+        let mut line = String::from("  ");
+        for (c, cell) in r.iter().enumerate() {
+            line += cell;
+            if c + 1 < N {
+                line += &" ".repeat(width[c] - cell.chars().count() + 2);
+            }
+        }
+        out += line.trim_end();
+        out += "\n";
+    }
+    out
 }

@@ -1,0 +1,90 @@
+//! `armdyn info` on a built-in model, a reference URDF, a TOML file and a bad name.
+
+use std::process::Command;
+
+fn armdyn(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).output().expect("run armdyn")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = armdyn(args);
+    assert!(out.status.success(), "armdyn {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn info_planar2_text_and_json() {
+    let out = armdyn(&["info", "--model", "planar2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for part in [
+        "model planar2: 2 degrees of freedom",
+        "joint1",
+        "joint2",
+        "continuous",
+        "total mass: 2 kg",
+        "warnings: none",
+    ] {
+        assert!(text.contains(part), "missing {part:?} in\n{text}");
+    }
+    let v = json(&["info", "--model", "planar2", "--json"]);
+    assert_eq!(v["nv"], 2);
+    assert_eq!(v["joints"], serde_json::json!(["joint1", "joint2"]));
+    assert_eq!(v["total_mass"], 2.0);
+    assert_eq!(v["joint_details"][1]["parent"], "joint1");
+    assert_eq!(v["joint_details"][0]["axis"], serde_json::json!([0.0, 0.0, 1.0]));
+}
+
+#[test]
+fn info_on_a_reference_urdf_lists_joints_in_order() {
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf/ur5_robot.urdf");
+    assert!(std::path::Path::new(urdf).is_file(), "reference URDF missing: {urdf}");
+    let v = json(&["info", "--model", urdf, "--json"]);
+    assert_eq!(v["nv"], 6);
+    assert_eq!(
+        v["joints"],
+        serde_json::json!([
+            "shoulder_pan_joint",
+            "shoulder_lift_joint",
+            "elbow_joint",
+            "wrist_1_joint",
+            "wrist_2_joint",
+            "wrist_3_joint"
+        ])
+    );
+    assert_eq!(v["joint_details"][0]["type"], "revolute");
+    assert_eq!(v["joint_details"][0]["upper"], 6.28318530718);
+    let total = v["total_mass"].as_f64().unwrap();
+    // UR5 link masses from the URDF, shoulder to wrist 3 (the base link is fixed).
+    let expected = 3.7 + 8.393 + 2.275 + 1.219 + 1.219 + 0.1879;
+    assert!((total - expected).abs() < 1e-9, "total mass {total}");
+}
+
+#[test]
+fn info_reports_warnings_of_talos_mimic_tags() {
+    let urdf =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf/talos_left_arm.urdf");
+    let v = json(&["info", "--model", urdf, "--json"]);
+    assert_eq!(v["nv"], 7);
+    let warnings: Vec<String> =
+        v["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap().to_string()).collect();
+    assert!(warnings.iter().any(|w| w.contains("<mimic> on fixed joints ignored")), "{warnings:?}");
+}
+
+#[test]
+fn info_on_toml_files() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
+    let v = json(&["info", "--model", &format!("{dir}/planar2.toml"), "--json"]);
+    assert_eq!(v["joints"], serde_json::json!(["joint1", "joint2"]));
+    let v = json(&["info", "--model", &format!("{dir}/puma560_dh.toml"), "--json"]);
+    assert_eq!(v["nv"], 6);
+    assert!(v["warnings"].as_array().unwrap().len() >= 7, "{}", v["warnings"]);
+}
+
+#[test]
+fn info_unknown_model_lists_the_builtins() {
+    let out = armdyn(&["info", "--model", "nosuchrobot"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("nosuchrobot") && err.contains("puma560") && err.contains("planar2"), "{err}");
+}
