@@ -53,7 +53,8 @@ fn info_on_a_reference_urdf_lists_joints_in_order() {
         ])
     );
     assert_eq!(v["joint_details"][0]["type"], "revolute");
-    assert_eq!(v["joint_details"][0]["upper"], 6.28318530718);
+    // The URDF's literal limit (2π rounded to 12 digits), not a constant to replace.
+    assert_eq!(v["joint_details"][0]["upper"].as_f64(), "6.28318530718".parse::<f64>().ok());
     let total = v["total_mass"].as_f64().unwrap();
     // UR5 link masses from the URDF, shoulder to wrist 3 (the base link is fixed).
     let expected = 3.7 + 8.393 + 2.275 + 1.219 + 1.219 + 0.1879;

@@ -31,7 +31,7 @@ fn col(v: &DVector<f64>) -> DMatrix<f64> {
 
 /// A random state with angles in [−π, π], velocities and accelerations N(0, 1).
 fn state(n: usize, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let q = (0..n).map(|_| rng.uniform(-3.14, 3.14)).collect();
+    let q = (0..n).map(|_| rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)).collect();
     let qd = (0..n).map(|_| rng.normal()).collect();
     let qdd = (0..n).map(|_| rng.normal()).collect();
     (q, qd, qdd)

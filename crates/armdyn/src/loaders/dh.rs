@@ -266,8 +266,8 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
                 row.name,
                 row.tc[0],
                 row.tc[1],
-                tc,
-                row.gear.abs() * tc
+                short(tc),
+                short(row.gear.abs() * tc)
             ));
         }
         let mut spec = JointSpec::new(&row.name, kind, &previous, &link, Vec3::z())
@@ -287,6 +287,12 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
             .origin(next_origin * table.tool),
     );
     Ok(b)
+}
+
+/// A number with at most 9 significant digits, for messages.
+fn short(x: f64) -> String {
+    let s = format!("{x:.9e}");
+    s.parse::<f64>().map(|v| v.to_string()).unwrap_or(s)
 }
 
 /// Parses a DH table written in TOML (see the module docs); `source` names it in errors.
