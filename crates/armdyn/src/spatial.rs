@@ -55,13 +55,22 @@ pub fn axis_angle(axis: &Vec3, angle: f64) -> Mat3 {
 
 /// Returns a rotation `R` with `R e_z = axis` for a unit `axis`, exact for the six signed unit axes.
 ///
-/// It is the smallest rotation taking `e_z` to `axis` (`R = 1 + [k]× + [k]×²/(1 + c)`, with
-/// `k = e_z × axis`, `c = e_z · axis`), and a half turn about x when `axis = −e_z`.
+/// For `c = e_z · axis ≥ 0` it is the smallest rotation taking `e_z` to `axis`
+/// (`R = 1 + [k]× + [k]×²/(1 + c)`, with `k = e_z × axis`). For `c < 0` that formula loses
+/// orthogonality as `1/(1 + c)` grows, so the rotation is built for `−axis` and followed by a
+/// half turn about x (`R = R(−axis) · diag(1, −1, −1)`, which maps `e_z` to `−(−axis)`); for
+/// `axis = −e_z` that is the half turn itself.
 pub fn rotation_z_to(axis: &Vec3) -> Mat3 {
-    let c = axis.z;
-    if c < -1.0 + 1e-12 {
-        return Mat3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+    if axis.z < 0.0 {
+        let half_turn_x = Mat3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+        return rotation_z_to_upper(&-axis) * half_turn_x;
     }
+    rotation_z_to_upper(axis)
+}
+
+/// `1 + [k]× + [k]×²/(1 + c)` for a unit `axis` with `c = axis.z ≥ 0` (well conditioned).
+fn rotation_z_to_upper(axis: &Vec3) -> Mat3 {
+    let c = axis.z;
     let k = Vec3::new(-axis.y, axis.x, 0.0);
     let kx = skew(&k);
     Mat3::identity() + kx + kx * kx / (1.0 + c)
@@ -446,8 +455,16 @@ mod tests {
             assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-14);
             assert!((r.determinant() - 1.0).abs() < 1e-14);
         }
+        // Regression: axes just above −e_z lost orthogonality (error ~ ε / (1 + c)).
+        for tilt in [1e-3, 1e-5, 1e-7] {
+            let a = Vec3::new(tilt, -0.5 * tilt, -1.0).normalize();
+            let r = rotation_z_to(&a);
+            assert!((r * Vec3::z() - a).norm() < 1e-14, "{a:?}");
+            assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-14, "{a:?}");
+        }
         // Exact entries for the signed unit axes.
         assert_eq!(rotation_z_to(&Vec3::x()) * Vec3::z(), Vec3::x());
         assert_eq!(rotation_z_to(&-Vec3::y()) * Vec3::z(), -Vec3::y());
+        assert_eq!(rotation_z_to(&-Vec3::z()) * Vec3::z(), -Vec3::z());
     }
 }
