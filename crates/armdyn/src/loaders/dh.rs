@@ -475,7 +475,7 @@ enum Coulomb {
 /// ```
 /// let puma = armdyn::loaders::dh::puma560().unwrap();
 /// assert_eq!(puma.nv(), 6);
-/// assert!((puma.joints()[0].armature - 62.6111f64.powi(2) * 200e-6).abs() < 1e-12);
+/// assert!((puma.joints()[1].armature - 107.815f64.powi(2) * 200e-6).abs() < 1e-12);
 /// ```
 pub fn puma560() -> Result<Model> {
     build(&puma560_table())
