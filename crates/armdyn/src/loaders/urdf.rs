@@ -2,7 +2,7 @@
 //!
 //! What is read (<http://wiki.ros.org/urdf/XML>):
 //!
-//! - `<robot name>`: the model's name.
+//! - `<robot name>`: the model's name (default: the source's file name without extension).
 //! - `<link name>` with an optional `<inertial>`: `<origin xyz rpy>` (the centre of mass is `xyz`,
 //!   the inertia tensor is given in the inertial frame rotated by `rpy`, so in the link frame
 //!   `I_link = R I Rᵀ`), `<mass value>` and `<inertia ixx ixy ixz iyy iyz izz>` (both required).
@@ -114,7 +114,8 @@ impl<'a, 'input> Parser<'a, 'input> {
             return Err(self
                 .err(robot, format!("the root element is <{}>, expected <robot>", robot.tag_name().name())));
         }
-        let name = robot.attribute("name").unwrap_or("robot");
+        let fallback = super::model_file::stem(self.file);
+        let name = robot.attribute("name").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);
         let mut b = ModelBuilder::new(name);
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
             let link = self.required_name(node, "link")?;
