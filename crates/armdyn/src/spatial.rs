@@ -469,8 +469,16 @@ mod tests {
             assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-14);
             assert!((r.determinant() - 1.0).abs() < 1e-14);
         }
+        // Regression: axes just above −e_z lost orthogonality (error ~ ε / (1 + c)).
+        for tilt in [1e-3, 1e-5, 1e-7] {
+            let a = Vec3::new(tilt, -0.5 * tilt, -1.0).normalize();
+            let r = rotation_z_to(&a);
+            assert!((r * Vec3::z() - a).norm() < 1e-14, "{a:?}");
+            assert!((r.transpose() * r - Mat3::identity()).norm() < 1e-14, "{a:?}");
+        }
         // Exact entries for the signed unit axes.
         assert_eq!(rotation_z_to(&Vec3::x()) * Vec3::z(), Vec3::x());
         assert_eq!(rotation_z_to(&-Vec3::y()) * Vec3::z(), -Vec3::y());
+        assert_eq!(rotation_z_to(&-Vec3::z()) * Vec3::z(), -Vec3::z());
     }
 }

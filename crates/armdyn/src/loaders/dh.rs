@@ -266,8 +266,8 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
                 row.name,
                 row.tc[0],
                 row.tc[1],
-                tc,
-                row.gear.abs() * tc
+                short(tc),
+                short(row.gear.abs() * tc)
             ));
         }
         let mut spec = JointSpec::new(&row.name, kind, &previous, &link, Vec3::z())
@@ -287,6 +287,12 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
             .origin(next_origin * table.tool),
     );
     Ok(b)
+}
+
+/// A number with at most 9 significant digits, for messages.
+fn short(x: f64) -> String {
+    let s = format!("{x:.9e}");
+    s.parse::<f64>().map(|v| v.to_string()).unwrap_or(s)
 }
 
 /// Parses a DH table written in TOML (see the module docs); `source` names it in errors.
@@ -469,7 +475,7 @@ enum Coulomb {
 /// ```
 /// let puma = armdyn::loaders::dh::puma560().unwrap();
 /// assert_eq!(puma.nv(), 6);
-/// assert!((puma.joints()[0].armature - 62.6111f64.powi(2) * 200e-6).abs() < 1e-12);
+/// assert!((puma.joints()[1].armature - 107.815f64.powi(2) * 200e-6).abs() < 1e-12);
 /// ```
 pub fn puma560() -> Result<Model> {
     build(&puma560_table())
