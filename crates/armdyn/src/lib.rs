@@ -54,6 +54,7 @@
 #![warn(missing_docs)]
 
 pub mod algorithms;
+pub mod batch;
 pub mod builtin;
 pub mod data;
 pub mod error;

@@ -1,0 +1,187 @@
+//! Batch evaluation: many states in, results out in the same order, on all cores.
+//!
+//! The per-state work is [`evaluate_state`]: every term of
+//!
+//! ```text
+//! τ = M(q) q̈ + C(q, q̇) q̇ + B q̇ + τ_c sign(q̇) + g(q)
+//! ```
+//!
+//! at one state. [`evaluate`] runs it over a slice of states with rayon, one [`Data`] workspace
+//! per worker (`map_init`), and [`evaluate_sequential`] runs it on the calling thread with a
+//! single workspace; both return results in input order and give bit-identical numbers, because
+//! each state is evaluated by the same code on a workspace that holds no state between calls.
+//! [`par_map`] and [`map`] are the generic forms, for callers (the `armdyn eval` command, the
+//! benches) that compute something else per item.
+//!
+//! The parallel functions run on the current rayon thread pool: all cores by default. To use K
+//! threads, build a pool and call them inside it:
+//!
+//! ```
+//! use armdyn::{batch, builtin, Friction};
+//! let model = builtin::planar2(&Default::default()).unwrap();
+//! let states: Vec<batch::State> =
+//!     (0..100).map(|k| batch::State::at_rest(vec![0.01 * k as f64, 0.3])).collect();
+//! let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+//! let results = pool.install(|| batch::evaluate(&model, &states, Friction::Full));
+//! assert_eq!(results.len(), 100);
+//! let first = results[0].as_ref().unwrap();
+//! // g2 = g m2 L2 cos(q1 + q2) with q = (0, 0.3).
+//! assert!((first.gravity_torque[1] - 9.81 * 0.3f64.cos()).abs() < 1e-12);
+//! ```
+
+use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::coriolis::coriolis;
+use crate::algorithms::energy::kinetic_energy;
+use crate::algorithms::gravity::{gravity, potential_energy};
+use crate::algorithms::rnea::{bias, inverse_dynamics, Friction};
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+/// Fewest items a rayon worker takes at once, so that a workspace is reused over many states.
+const MIN_ITEMS_PER_TASK: usize = 16;
+
+/// One robot state to evaluate: positions and velocities, and optionally accelerations (for
+/// inverse dynamics) and torques (for forward dynamics). Vectors have length nv, model order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Joint positions q (rad, m).
+    pub q: Vec<f64>,
+    /// Joint velocities q̇ (rad/s, m/s).
+    pub qd: Vec<f64>,
+    /// Joint accelerations q̈: when given, [`Evaluation::tau`] is computed.
+    pub qdd: Option<Vec<f64>>,
+    /// Joint torques τ: when given, [`Evaluation::qdd`] is computed.
+    pub tau: Option<Vec<f64>>,
+}
+
+impl State {
+    /// Creates the state at rest at `q` (`q̇ = 0`), with no q̈ and no τ.
+    pub fn at_rest(q: Vec<f64>) -> Self {
+        let n = q.len();
+        Self { q, qd: vec![0.0; n], qdd: None, tau: None }
+    }
+}
+
+/// Every term of the equation of motion at one [`State`], as computed by [`evaluate_state`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Mass matrix M(q), full and symmetric (nv × nv).
+    pub mass_matrix: DMatrix<f64>,
+    /// Coriolis matrix C(q, q̇), the Christoffel-consistent one (nv × nv).
+    pub coriolis: DMatrix<f64>,
+    /// Gravity torque g(q) (nv).
+    pub gravity_torque: DVector<f64>,
+    /// Bias C(q, q̇) q̇ + g(q) (nv).
+    pub bias: DVector<f64>,
+    /// Inverse dynamics `M q̈ + C q̇ + g + friction`, when the state has `qdd`.
+    pub tau: Option<DVector<f64>>,
+    /// Forward dynamics `M⁻¹(τ − C q̇ − g − friction)`, when the state has `tau`.
+    pub qdd: Option<DVector<f64>>,
+    /// Kinetic energy ½ q̇ᵀ M q̇ (J).
+    pub kinetic_energy: f64,
+    /// Potential energy `−Σ m_i gᵀ c_i`, world origin as zero (J).
+    pub potential_energy: f64,
+}
+
+/// Evaluates every term of the equation of motion at one state.
+///
+/// ```text
+/// M, C          = coriolis(q, q̇)               (one pass fills both)
+/// g             = gravity(q)
+/// bias          = C q̇ + g                       (recursive Newton–Euler with q̈ = 0)
+/// τ             = M q̈ + C q̇ + g + τ_f(q̇)        if q̈ is given
+/// q̈             = M⁻¹ (τ − C q̇ − g − τ_f(q̇))    if τ is given (articulated-body algorithm)
+/// T = ½ q̇ᵀ M q̇,  P = −Σ m_i gᵀ c_i
+/// ```
+/// with `τ_f` the friction terms selected by `friction` (see [`Friction`]). Allocates the
+/// returned matrices and vectors; the algorithms themselves write into `data`.
+///
+/// # Errors
+/// A vector of the wrong length or with a non-finite entry ([`crate::Error::Dimension`],
+/// [`crate::Error::NonFinite`], naming the argument and joint), or a singular mass matrix in
+/// forward dynamics ([`crate::Error::SingularMassMatrix`], naming the joint).
+///
+/// ```
+/// use armdyn::{batch, builtin, Data, Friction};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// let state = batch::State { q: vec![0.0, 0.5], qd: vec![0.0, 0.0], qdd: None, tau: None };
+/// let e = batch::evaluate_state(&model, &mut data, &state, Friction::Full).unwrap();
+/// // M22 = m2 L2² + I2 = 1
+/// assert!((e.mass_matrix[(1, 1)] - 1.0).abs() < 1e-12);
+/// assert!(e.tau.is_none() && e.qdd.is_none());
+/// ```
+pub fn evaluate_state(
+    model: &Model,
+    data: &mut Data,
+    state: &State,
+    friction: Friction,
+) -> Result<Evaluation> {
+    let (q, qd) = (state.q.as_slice(), state.qd.as_slice());
+    let coriolis = coriolis(model, data, q, qd)?.clone();
+    let mass_matrix = data.mass_matrix.clone();
+    let gravity_torque = gravity(model, data, q)?.clone();
+    let bias = bias(model, data, q, qd)?.clone();
+    let tau = match &state.qdd {
+        Some(qdd) => Some(inverse_dynamics(model, data, q, qd, qdd, friction)?.clone()),
+        None => None,
+    };
+    let qdd = match &state.tau {
+        Some(tau) => Some(forward_dynamics(model, data, q, qd, tau, friction)?.clone()),
+        None => None,
+    };
+    let kinetic_energy = kinetic_energy(model, data, q, qd)?;
+    let potential_energy = potential_energy(model, data, q)?;
+    Ok(Evaluation { mass_matrix, coriolis, gravity_torque, bias, tau, qdd, kinetic_energy, potential_energy })
+}
+
+/// Evaluates [`evaluate_state`] on every state in parallel, results in input order.
+///
+/// Runs on the current rayon pool (all cores unless called inside `ThreadPool::install`), with
+/// one [`Data`] per worker task. Gives the same bits as [`evaluate_sequential`]. Allocates.
+///
+/// # Errors
+/// Each entry is the result of its own state; one bad state does not affect the others.
+pub fn evaluate(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
+    par_map(model, states, |data, state| evaluate_state(model, data, state, friction))
+}
+
+/// Evaluates [`evaluate_state`] on every state on the calling thread, with one [`Data`].
+///
+/// # Errors
+/// Each entry is the result of its own state.
+pub fn evaluate_sequential(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
+    map(model, states, |data, state| evaluate_state(model, data, state, friction))
+}
+
+/// Applies `f(data, item)` to every item in parallel and returns the results in input order.
+///
+/// ```text
+/// out[k] = f(data_w, items[k])     data_w: the workspace of the worker task that took item k
+/// ```
+/// `f` must not depend on what an earlier call left in `data` (no armdyn algorithm does), so the
+/// result equals [`map`]'s. Runs on the current rayon pool; allocates one [`Data`] per task.
+pub fn par_map<T, R, F>(model: &Model, items: &[T], f: F) -> Vec<R>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(&mut Data, &T) -> R + Sync + Send,
+{
+    items
+        .par_iter()
+        .with_min_len(MIN_ITEMS_PER_TASK)
+        .map_init(|| Data::new(model), |data, item| f(data, item))
+        .collect()
+}
+
+/// Applies `f(data, item)` to every item on the calling thread with one [`Data`], in order.
+pub fn map<T, R, F>(model: &Model, items: &[T], f: F) -> Vec<R>
+where
+    F: Fn(&mut Data, &T) -> R,
+{
+    let mut data = Data::new(model);
+    items.iter().map(|item| f(&mut data, item)).collect()
+}

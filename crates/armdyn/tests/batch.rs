@@ -1,0 +1,71 @@
+//! Batch evaluation: parallel results equal sequential ones bit for bit, in input order, and
+//! equal the single-state algorithms.
+
+use armdyn::batch::{self, State};
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{coriolis, forward_dynamics, inverse_dynamics, Data, Error, Friction};
+
+fn states(model: &armdyn::Model, n: usize, seed: u64) -> Vec<State> {
+    let mut rng = SplitMix64::new(seed);
+    (0..n)
+        .map(|k| {
+            let (q, qd, qdd, tau) = random_state(model, &mut rng);
+            // Vary which optional inputs are present.
+            State { q, qd, qdd: (k % 2 == 0).then_some(qdd), tau: (k % 3 != 1).then_some(tau) }
+        })
+        .collect()
+}
+
+#[test]
+fn parallel_equals_sequential_bit_for_bit_in_order() {
+    let model = random_model(&RandomModelOptions::everything(9, 7)).unwrap();
+    let states = states(&model, 500, 11);
+    let seq = batch::evaluate_sequential(&model, &states, Friction::Full);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let par = pool.install(|| batch::evaluate(&model, &states, Friction::Full));
+    assert_eq!(seq.len(), states.len());
+    assert_eq!(par, seq);
+    // And each entry is the single-state evaluation of the state at the same index.
+    let mut data = Data::new(&model);
+    for (k, s) in states.iter().enumerate() {
+        let one = batch::evaluate_state(&model, &mut data, s, Friction::Full).unwrap();
+        assert_eq!(par[k].as_ref().unwrap(), &one, "state {k}");
+    }
+}
+
+#[test]
+fn evaluation_matches_the_algorithms() {
+    let model = random_model(&RandomModelOptions::everything(6, 3)).unwrap();
+    let states = states(&model, 6, 5);
+    let mut data = Data::new(&model);
+    for (s, e) in states.iter().zip(batch::evaluate_sequential(&model, &states, Friction::Viscous)) {
+        let e = e.unwrap();
+        assert_eq!(&e.coriolis, coriolis(&model, &mut data, &s.q, &s.qd).unwrap());
+        assert_eq!(e.mass_matrix, data.mass_matrix);
+        assert_eq!(e.tau.is_some(), s.qdd.is_some());
+        assert_eq!(e.qdd.is_some(), s.tau.is_some());
+        if let Some(qdd) = &s.qdd {
+            let tau = inverse_dynamics(&model, &mut data, &s.q, &s.qd, qdd, Friction::Viscous).unwrap();
+            assert_eq!(e.tau.as_ref().unwrap(), tau);
+        }
+        if let Some(tau) = &s.tau {
+            let qdd = forward_dynamics(&model, &mut data, &s.q, &s.qd, tau, Friction::Viscous).unwrap();
+            assert_eq!(e.qdd.as_ref().unwrap(), qdd);
+        }
+    }
+}
+
+#[test]
+fn a_bad_state_fails_alone() {
+    let model = armdyn::builtin::planar2(&Default::default()).unwrap();
+    let mut states: Vec<State> = (0..40).map(|k| State::at_rest(vec![0.1 * k as f64, 0.2])).collect();
+    states[17].qd = vec![0.0; 3];
+    let results = batch::evaluate(&model, &states, Friction::Full);
+    for (k, r) in results.iter().enumerate() {
+        if k == 17 {
+            assert_eq!(r.as_ref().unwrap_err(), &Error::Dimension { arg: "qd", expected: 2, got: 3 });
+        } else {
+            assert!(r.is_ok(), "state {k}");
+        }
+    }
+}
