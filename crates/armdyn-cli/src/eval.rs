@@ -1,15 +1,355 @@
-//! `armdyn eval` (being written).
+//! `armdyn eval`: every term of the equation of motion for states read as JSON Lines.
+//!
+//! The contract (also in README.md, "CLI reference"):
+//!
+//! - Input: one JSON object per line, `{"q": [...], "qd": [...], "qdd": [...], "tau": [...]}`.
+//!   Only `q` is required; `qd` defaults to zeros. Vectors have length nv, in model order.
+//!   Unknown keys are an error (a typo such as `"qdd "` must not be silently ignored), and so
+//!   is `null` for a vector. Empty or blank lines are an error too, so that output line k always
+//!   answers input line k.
+//! - Output: one JSON object per input line, keys in this order: `M`, `C` (lists of rows), `g`,
+//!   `bias` (= C q̇ + g), `tau` (only when `qdd` was given), `qdd` (only when `tau` was given),
+//!   `kinetic_energy`, `potential_energy`. Numbers are printed in the shortest form that parses
+//!   back to the same f64.
+//! - Errors: the first bad line stops the run with `error: line N: …` on stderr and exit
+//!   status 1; every line before it has been written and flushed.
+//!
+//! Lines are read in chunks; a large chunk is evaluated in parallel with
+//! [`armdyn::batch::par_map`] and written in input order, so the bytes written do not depend on
+//! the number of threads. A chunk ends early when no more input is buffered, so a program that
+//! writes one line and waits for the answer gets it.
+
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
+use std::path::PathBuf;
+
+use anyhow::{anyhow, Context};
+use armdyn::batch::{self, Evaluation, State};
+use armdyn::{Data, Friction, Model};
+use nalgebra::{DMatrix, DVector};
+use serde::ser::{SerializeSeq, Serializer};
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// Most lines evaluated per chunk.
+const CHUNK_LINES: usize = 4096;
+/// Fewest lines in a chunk for it to be evaluated in parallel (below this, threads cost more).
+const PARALLEL_MIN_LINES: usize = 256;
+/// Input buffer size: large, so that chunks of a file are large.
+const INPUT_BUFFER_BYTES: usize = 1 << 20;
 
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name.
+    /// The model: a .urdf or .toml path or a built-in name (e.g. planar2:m1=2,b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
+    /// (B q̇ + τ_c sign(q̇)).
+    #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
+    pub friction: FrictionArg,
+    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_gravity, allow_hyphen_values = true)]
+    pub gravity: Option<[f64; 3]>,
+    /// Read states from FILE instead of standard input ("-" is standard input).
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Write results to FILE instead of standard output ("-" is standard output).
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Worker threads for large inputs [default: all cores].
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
+}
+
+/// The `--friction` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrictionArg {
+    /// Rigid-body dynamics only.
+    None,
+    /// Viscous friction B q̇ only.
+    Viscous,
+    /// Viscous and Coulomb friction B q̇ + τ_c sign(q̇).
+    Full,
+}
+
+impl From<FrictionArg> for Friction {
+    fn from(f: FrictionArg) -> Self {
+        match f {
+            FrictionArg::None => Friction::None,
+            FrictionArg::Viscous => Friction::Viscous,
+            FrictionArg::Full => Friction::Full,
+        }
+    }
+}
+
+/// How each record is computed: the choices that apply to every line. A `--method` choice
+/// (recursive algorithms or the Euler–Lagrange route) belongs here, read by [`evaluate_record`].
+#[derive(Clone, Copy, Debug)]
+struct Settings {
+    friction: Friction,
 }
 
 /// Runs `armdyn eval`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = armdyn::load_model(&args.model)?;
-    anyhow::bail!("'armdyn eval' is not written yet (model {} loaded, nv = {})", model.name, model.nv())
+    let mut model = armdyn::load_model(&args.model)?;
+    if let Some([x, y, z]) = args.gravity {
+        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z));
+    }
+    let settings = Settings { friction: args.friction.into() };
+    let input: Box<dyn Read> = match &args.input {
+        Some(path) if path.as_os_str() != "-" => Box::new(
+            File::open(path).with_context(|| format!("cannot open input file '{}'", path.display()))?,
+        ),
+        _ => Box::new(io::stdin()),
+    };
+    let output: Box<dyn Write> = match &args.output {
+        Some(path) if path.as_os_str() != "-" => Box::new(
+            File::create(path).with_context(|| format!("cannot create output file '{}'", path.display()))?,
+        ),
+        _ => Box::new(io::stdout()),
+    };
+    let threads = match args.threads {
+        Some(k) => k as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
+    let mut writer = BufWriter::new(output);
+    match eval_stream(&model, settings, threads, &mut reader, &mut writer) {
+        // The reader of our output went away (e.g. `armdyn eval | head`): not an error.
+        Err(EvalError::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+        Err(EvalError::Io(e)) => Err(anyhow!(e).context("cannot read input or write output")),
+        Err(EvalError::Line(line, message)) => Err(anyhow!("line {line}: {message}")),
+        Ok(()) => Ok(()),
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug)]
+enum EvalError {
+    /// Reading or writing failed.
+    Io(io::Error),
+    /// Input line (1-based) was bad; the message says why.
+    Line(usize, String),
+}
+
+impl From<io::Error> for EvalError {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
+    }
+}
+
+/// Evaluates every line of `reader` and writes one JSON line per input line to `writer`,
+/// flushing after each chunk; stops at the first bad line.
+fn eval_stream(
+    model: &Model,
+    settings: Settings,
+    threads: usize,
+    reader: &mut BufReader<Box<dyn Read>>,
+    writer: &mut impl Write,
+) -> Result<(), EvalError> {
+    let mut pool: Option<rayon::ThreadPool> = None;
+    let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
+    let mut first_line = 1;
+    loop {
+        chunk.clear();
+        while chunk.len() < CHUNK_LINES {
+            let mut line = Vec::new();
+            if reader.read_until(b'\n', &mut line)? == 0 {
+                break;
+            }
+            chunk.push(line);
+            // Do not block for more input while lines are waiting for their answers.
+            if reader.buffer().is_empty() {
+                break;
+            }
+        }
+        if chunk.is_empty() {
+            return Ok(());
+        }
+        let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
+        let results = if threads > 1 && chunk.len() >= PARALLEL_MIN_LINES {
+            let workers = match pool.take() {
+                Some(p) => p,
+                None => rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| io::Error::other(format!("cannot start {threads} threads: {e}")))?,
+            };
+            let results = workers.install(|| batch::par_map(model, &chunk, job));
+            pool = Some(workers);
+            results
+        } else {
+            batch::map(model, &chunk, job)
+        };
+        for (k, result) in results.into_iter().enumerate() {
+            match result {
+                Ok(bytes) => writer.write_all(&bytes)?,
+                Err(message) => {
+                    writer.flush()?;
+                    return Err(EvalError::Line(first_line + k, message));
+                }
+            }
+        }
+        writer.flush()?;
+        first_line += chunk.len();
+    }
+}
+
+/// Parses, evaluates and formats one input line (with its line break): the JSON output line,
+/// or what is wrong with the line.
+fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) -> Result<Vec<u8>, String> {
+    let line = line.strip_suffix(b"\n").unwrap_or(line);
+    let line = line.strip_suffix(b"\r").unwrap_or(line);
+    let state = parse_state(model, line)?;
+    let evaluation = evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
+    format_record(&evaluation)
+}
+
+/// Computes one output record from a parsed state, as `settings` asks.
+fn evaluate_record(
+    model: &Model,
+    data: &mut Data,
+    state: &State,
+    settings: Settings,
+) -> armdyn::Result<Evaluation> {
+    batch::evaluate_state(model, data, state, settings.friction)
+}
+
+/// One input line as written by the user.
+#[derive(Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a JSON object {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}"
+)]
+struct InputLine {
+    q: Vec<f64>,
+    #[serde(default, deserialize_with = "some_vector")]
+    qd: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "some_vector")]
+    qdd: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "some_vector")]
+    tau: Option<Vec<f64>>,
+}
+
+/// Deserializes a present key as a vector, so that `null` is an error rather than "absent".
+fn some_vector<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
+    Vec::<f64>::deserialize(d).map(Some)
+}
+
+/// Parses one line (without its line break) into a state; `qd` defaults to zeros.
+fn parse_state(model: &Model, line: &[u8]) -> Result<State, String> {
+    if line.iter().all(u8::is_ascii_whitespace) {
+        return Err("empty line: each line must be one JSON object such as {\"q\": [0.1, 0.2]} \
+                    (blank lines are not skipped, so that output line k answers input line k)"
+            .into());
+    }
+    // serde would also accept a list of the fields in order (`[[0.1, 0.2]]`): only objects.
+    if line.iter().find(|b| !b.is_ascii_whitespace()) != Some(&b'{') {
+        let column = line.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(0) + 1;
+        return Err(format!("column {column}: expected a JSON object such as {{\"q\": [0.1, 0.2]}}"));
+    }
+    let input: InputLine = serde_json::from_slice(line).map_err(|e| json_error(&e, line))?;
+    let qd = input.qd.unwrap_or_else(|| vec![0.0; model.nv()]);
+    Ok(State { q: input.q, qd, qdd: input.qdd, tau: input.tau })
+}
+
+/// Describes a JSON error by its column and message, without serde's "at line 1 column c".
+fn json_error(e: &serde_json::Error, line: &[u8]) -> String {
+    let full = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    let message = full.strip_suffix(&suffix).unwrap_or(&full);
+    let column = e.column();
+    // JSON has no NaN or Infinity: say so rather than only "expected value".
+    let rest =
+        String::from_utf8_lossy(line.get(column.saturating_sub(1)..).unwrap_or_default()).to_lowercase();
+    let rest = rest.trim_start_matches('-');
+    if e.is_syntax() && (rest.starts_with("nan") || rest.starts_with("inf")) {
+        return format!(
+            "column {column}: NaN and infinite values are not allowed (inputs must be finite numbers; \
+             JSON has no NaN or Infinity)"
+        );
+    }
+    format!("column {column}: {message}")
+}
+
+/// The output record, keys in contract order.
+#[derive(Serialize)]
+struct OutputLine<'a> {
+    #[serde(rename = "M")]
+    mass_matrix: Rows<'a>,
+    #[serde(rename = "C")]
+    coriolis: Rows<'a>,
+    g: &'a [f64],
+    bias: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tau: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    qdd: Option<&'a [f64]>,
+    kinetic_energy: f64,
+    potential_energy: f64,
+}
+
+/// A matrix serialized as a list of rows.
+struct Rows<'a>(&'a DMatrix<f64>);
+
+impl Serialize for Rows<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.0.nrows()))?;
+        for r in 0..self.0.nrows() {
+            let row: Vec<f64> = self.0.row(r).iter().copied().collect();
+            seq.serialize_element(&row)?;
+        }
+        seq.end()
+    }
+}
+
+/// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
+/// carry it, and it means the inputs were too large for f64).
+fn format_record(e: &Evaluation) -> Result<Vec<u8>, String> {
+    let vectors: [(&str, Option<&DVector<f64>>); 4] = [
+        ("g", Some(&e.gravity_torque)),
+        ("bias", Some(&e.bias)),
+        ("tau", e.tau.as_ref()),
+        ("qdd", e.qdd.as_ref()),
+    ];
+    let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
+    let bad = [("M", finite(e.mass_matrix.as_slice())), ("C", finite(e.coriolis.as_slice()))]
+        .into_iter()
+        .chain(vectors.iter().map(|(name, v)| (*name, v.map_or(true, |v| finite(v.as_slice())))))
+        .chain([
+            ("kinetic_energy", e.kinetic_energy.is_finite()),
+            ("potential_energy", e.potential_energy.is_finite()),
+        ])
+        .find(|(_, ok)| !ok);
+    if let Some((name, _)) = bad {
+        return Err(format!("{name} is not finite: the inputs are too large for double precision"));
+    }
+    let record = OutputLine {
+        mass_matrix: Rows(&e.mass_matrix),
+        coriolis: Rows(&e.coriolis),
+        g: e.gravity_torque.as_slice(),
+        bias: e.bias.as_slice(),
+        tau: e.tau.as_ref().map(|v| v.as_slice()),
+        qdd: e.qdd.as_ref().map(|v| v.as_slice()),
+        kinetic_energy: e.kinetic_energy,
+        potential_energy: e.potential_energy,
+    };
+    let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Parses `--gravity X,Y,Z` into three finite numbers.
+fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let usage =
+        || format!("expected three comma-separated numbers X,Y,Z in m/s² (e.g. 0,0,-9.81), got '{s}'");
+    if parts.len() != 3 {
+        return Err(usage());
+    }
+    let mut g = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        g[k] = p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(usage)?;
+    }
+    Ok(g)
 }

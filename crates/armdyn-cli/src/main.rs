@@ -12,7 +12,7 @@ use clap::{Parser, Subcommand};
 
 /// Dynamics of robot arms: τ = M(q) q̈ + C(q, q̇) q̇ + B q̇ + τ_c sign(q̇) + g(q).
 #[derive(Parser)]
-#[command(name = "armdyn", version, about, long_about = None)]
+#[command(name = "armdyn", version, about, long_about = None, after_help = MAIN_EXAMPLES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -21,14 +21,55 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Evaluate M, C, g, bias, τ, q̈ and energies for states read as JSON Lines.
+    #[command(after_help = EVAL_EXAMPLES)]
     Eval(eval::Args),
     /// Describe a model: joints, bodies, masses, warnings.
+    #[command(after_help = INFO_EXAMPLES)]
     Info(info::Args),
     /// Simulate an arm in time and write a trajectory, plot and animation.
+    #[command(after_help = SIMULATE_EXAMPLES)]
     Simulate(simulate::Args),
     /// Time the algorithms on random states.
+    #[command(after_help = BENCH_EXAMPLES)]
     Bench(bench::Args),
 }
+
+const MAIN_EXAMPLES: &str = "\
+Examples:
+  armdyn simulate                                  simulate the two-link arm planar2
+  echo '{\"q\": [0.1, 0.2]}' | armdyn eval          M, C, g, bias and energies at one state
+  armdyn info --model robot.urdf                   describe a URDF model
+  armdyn bench --model planar7                     time the algorithms
+
+Models: a .urdf or .toml path, or a built-in: planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..],
+planarN (e.g. planar7). Run 'armdyn <COMMAND> --help' for each command's options.";
+
+const EVAL_EXAMPLES: &str = "\
+Input: one JSON object per line, {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}; only q is
+required, qd defaults to zeros. Output: one JSON object per line with M, C (lists of rows), g, bias,
+tau (when qdd is given), qdd (when tau is given), kinetic_energy, potential_energy.
+A bad line stops the run with 'error: line N: ...' and exit status 1; earlier lines are written.
+
+Examples:
+  echo '{\"q\": [0.1, 0.2], \"qd\": [0.5, -1], \"qdd\": [0, 1]}' | armdyn eval
+  armdyn eval --model planar2:b=0.3,fc=0.2 --friction viscous --input states.jsonl --output out.jsonl
+  armdyn eval --model robot.urdf --gravity 0,0,-9.81 --threads 2 < states.jsonl";
+
+const INFO_EXAMPLES: &str = "\
+Examples:
+  armdyn info
+  armdyn info --model planar7:b=0.1
+  armdyn info --model robot.urdf";
+
+const SIMULATE_EXAMPLES: &str = "\
+Examples:
+  armdyn simulate                       the two-link arm planar2 from its default start
+  armdyn simulate --model planar3:b=0.1";
+
+const BENCH_EXAMPLES: &str = "\
+Examples:
+  armdyn bench
+  armdyn bench --model planar7";
 
 fn main() {
     let cli = Cli::parse();

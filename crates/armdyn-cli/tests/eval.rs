@@ -1,0 +1,513 @@
+//! The `armdyn eval` contract, tested by running the binary: values against the closed forms of
+//! the two-link planar arm, keys present or absent by input, friction modes, the gravity flag,
+//! files, every error class, order with threads, and the help texts.
+
+use std::io::{Read, Write};
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use serde_json::Value;
+
+/// Tolerance for comparing with closed forms (round-off only), relative to 1 + |expected|.
+const TOL: f64 = 1e-12;
+
+const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+
+struct Run {
+    stdout: String,
+    stderr: String,
+    code: Option<i32>,
+}
+
+/// Runs `armdyn` with `args`, feeding `stdin` from another thread (large inputs must not
+/// deadlock on a full output pipe).
+fn armdyn(args: &[&str], stdin: &str) -> Run {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot start the armdyn binary");
+    let mut input = child.stdin.take().unwrap();
+    let text = stdin.to_string();
+    let writer = std::thread::spawn(move || {
+        // The binary may stop reading at a bad line; a broken pipe here is expected then.
+        let _ = input.write_all(text.as_bytes());
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    Run {
+        stdout: String::from_utf8(out.stdout).unwrap(),
+        stderr: String::from_utf8(out.stderr).unwrap(),
+        code: out.status.code(),
+    }
+}
+
+fn eval(args: &[&str], stdin: &str) -> Run {
+    let mut all = vec!["eval"];
+    all.extend_from_slice(args);
+    armdyn(&all, stdin)
+}
+
+/// Runs `armdyn eval` and parses its output lines, asserting success.
+fn eval_ok(args: &[&str], stdin: &str) -> Vec<Value> {
+    let r = eval(args, stdin);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    assert!(r.stderr.is_empty(), "stderr: {}", r.stderr);
+    r.stdout.lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+}
+
+fn vector(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(vector).collect()
+}
+
+fn close(got: f64, want: f64, what: &str) {
+    assert!((got - want).abs() <= TOL * (1.0 + want.abs()), "{what}: got {got}, want {want}");
+}
+
+fn close_vec(got: &[f64], want: &[f64], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: length");
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        close(*g, *w, &format!("{what}[{k}]"));
+    }
+}
+
+/// Parameters of the two-link planar arm and its closed forms (issue 2).
+struct Planar2 {
+    m1: f64,
+    m2: f64,
+    l1: f64,
+    l2: f64,
+    i1: f64,
+    i2: f64,
+    g: f64,
+}
+
+impl Planar2 {
+    fn mass(&self, q: &[f64]) -> [[f64; 2]; 2] {
+        let c2 = q[1].cos();
+        let m11 = self.m1 * self.l1 * self.l1
+            + self.m2 * (self.l1 * self.l1 + self.l2 * self.l2 + 2.0 * self.l1 * self.l2 * c2)
+            + self.i1
+            + self.i2;
+        let m12 = self.m2 * (self.l2 * self.l2 + self.l1 * self.l2 * c2) + self.i2;
+        let m22 = self.m2 * self.l2 * self.l2 + self.i2;
+        [[m11, m12], [m12, m22]]
+    }
+    fn coriolis(&self, q: &[f64], qd: &[f64]) -> [[f64; 2]; 2] {
+        let h = self.m2 * self.l1 * self.l2 * q[1].sin();
+        [[-h * qd[1], -h * (qd[0] + qd[1])], [h * qd[0], 0.0]]
+    }
+    fn gravity(&self, q: &[f64]) -> [f64; 2] {
+        let (c1, c12) = (q[0].cos(), (q[0] + q[1]).cos());
+        [
+            self.g * (self.m1 + self.m2) * self.l1 * c1 + self.g * self.m2 * self.l2 * c12,
+            self.g * self.m2 * self.l2 * c12,
+        ]
+    }
+    fn potential(&self, q: &[f64]) -> f64 {
+        self.g * (self.m1 + self.m2) * self.l1 * q[0].sin() + self.g * self.m2 * self.l2 * (q[0] + q[1]).sin()
+    }
+}
+
+fn mat_vec(m: &[[f64; 2]; 2], v: &[f64]) -> [f64; 2] {
+    [m[0][0] * v[0] + m[0][1] * v[1], m[1][0] * v[0] + m[1][1] * v[1]]
+}
+
+fn solve2(m: &[[f64; 2]; 2], b: &[f64; 2]) -> [f64; 2] {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    [(m[1][1] * b[0] - m[0][1] * b[1]) / det, (m[0][0] * b[1] - m[1][0] * b[0]) / det]
+}
+
+/// Asserts a failed run: exit status 1, one line on stderr containing every `needle`, no panic.
+fn assert_error(r: &Run, needles: &[&str]) {
+    assert_eq!(r.code, Some(1), "stdout: {}\nstderr: {}", r.stdout, r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "one error line expected, got: {}", r.stderr);
+    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
+    for n in needles {
+        assert!(r.stderr.contains(n), "'{n}' not in: {}", r.stderr);
+    }
+    assert_no_panic(r);
+}
+
+fn assert_no_panic(r: &Run) {
+    for bad in ["panicked", "RUST_BACKTRACE", "stack backtrace"] {
+        assert!(!r.stderr.contains(bad), "panic text in: {}", r.stderr);
+    }
+}
+
+#[test]
+fn values_match_the_planar2_closed_forms() {
+    let arm = Planar2 { m1: 2.0, m2: 1.5, l1: 0.8, l2: 0.6, i1: 0.1, i2: 0.05, g: 9.7 };
+    let spec = "planar2:m1=2,m2=1.5,L1=0.8,L2=0.6,I1=0.1,I2=0.05,g=9.7";
+    let states = [
+        ([0.3, -1.2], [0.7, 1.9], [-0.4, 2.5], [1.5, -3.0]),
+        ([2.9, 0.4], [-1.1, 0.0], [0.0, 0.3], [0.2, 4.0]),
+    ];
+    let input: String = states
+        .iter()
+        .map(|(q, qd, qdd, tau)| {
+            format!("{{\"q\": {q:?}, \"qd\": {qd:?}, \"qdd\": {qdd:?}, \"tau\": {tau:?}}}\n")
+        })
+        .collect();
+    let out = eval_ok(&["--model", spec, "--friction", "none"], &input);
+    assert_eq!(out.len(), states.len());
+    for ((q, qd, qdd, tau), o) in states.iter().zip(&out) {
+        let m = arm.mass(q);
+        let c = arm.coriolis(q, qd);
+        let g = arm.gravity(q);
+        for r in 0..2 {
+            close_vec(&matrix(&o["M"])[r], &m[r], "M");
+            close_vec(&matrix(&o["C"])[r], &c[r], "C");
+        }
+        close_vec(&vector(&o["g"]), &g, "g");
+        let cqd = mat_vec(&c, qd);
+        close_vec(&vector(&o["bias"]), &[cqd[0] + g[0], cqd[1] + g[1]], "bias");
+        let mqdd = mat_vec(&m, qdd);
+        close_vec(&vector(&o["tau"]), &[mqdd[0] + cqd[0] + g[0], mqdd[1] + cqd[1] + g[1]], "tau");
+        let want_qdd = solve2(&m, &[tau[0] - cqd[0] - g[0], tau[1] - cqd[1] - g[1]]);
+        close_vec(&vector(&o["qdd"]), &want_qdd, "qdd");
+        let mqd = mat_vec(&m, qd);
+        close(
+            o["kinetic_energy"].as_f64().unwrap(),
+            0.5 * (qd[0] * mqd[0] + qd[1] * mqd[1]),
+            "kinetic_energy",
+        );
+        close(o["potential_energy"].as_f64().unwrap(), arm.potential(q), "potential_energy");
+    }
+}
+
+#[test]
+fn keys_present_by_input_in_contract_order() {
+    let input = "{\"q\": [0.1, 0.2]}\n\
+                 {\"q\": [0.1, 0.2], \"qdd\": [1, 2]}\n\
+                 {\"tau\": [1, 2], \"q\": [0.1, 0.2]}\n\
+                 {\"q\": [0.1, 0.2], \"qd\": [0, 0], \"qdd\": [1, 2], \"tau\": [1, 2]}\n";
+    let r = eval(&[], input);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let expected = [
+        vec!["M", "C", "g", "bias", "kinetic_energy", "potential_energy"],
+        vec!["M", "C", "g", "bias", "tau", "kinetic_energy", "potential_energy"],
+        vec!["M", "C", "g", "bias", "qdd", "kinetic_energy", "potential_energy"],
+        vec!["M", "C", "g", "bias", "tau", "qdd", "kinetic_energy", "potential_energy"],
+    ];
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines.len(), expected.len());
+    for (line, keys) in lines.iter().zip(&expected) {
+        // Keys appear in this order in the text.
+        let mut at = 0;
+        for k in keys {
+            let pos = line[at..]
+                .find(&format!("\"{k}\":"))
+                .unwrap_or_else(|| panic!("{k} missing or out of order in {line}"));
+            at += pos + 1;
+        }
+        let v: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v.as_object().unwrap().len(), keys.len(), "{line}");
+    }
+    // qd defaults to zeros: the first and fourth lines agree on every common key.
+    let (a, d): (Value, Value) =
+        (serde_json::from_str(lines[0]).unwrap(), serde_json::from_str(lines[3]).unwrap());
+    for k in expected[0].iter() {
+        assert_eq!(a[k], d[k], "{k}");
+    }
+    close(a["kinetic_energy"].as_f64().unwrap(), 0.0, "kinetic energy at rest");
+}
+
+#[test]
+fn numbers_round_trip_exactly() {
+    // The binary's numbers parse back to the very f64 the library computes from the same input.
+    let model = armdyn::load_model("planar2:m1=1.3,L2=0.7").unwrap();
+    let mut data = armdyn::Data::new(&model);
+    let (q, qd, qdd) = (vec![0.1, 1.0 / 3.0], vec![-2.0f64.sqrt(), 1e-300], vec![std::f64::consts::PI, 7e22]);
+    let line = format!(
+        "{{\"q\": [{}, {}], \"qd\": [{:e}, {:e}], \"qdd\": [{}, {}]}}\n",
+        q[0], q[1], qd[0], qd[1], qdd[0], qdd[1]
+    );
+    let out = eval_ok(&["--model", "planar2:m1=1.3,L2=0.7"], &line);
+    let state = armdyn::batch::State { q, qd, qdd: Some(qdd), tau: None };
+    let e = armdyn::batch::evaluate_state(&model, &mut data, &state, armdyn::Friction::Full).unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for r in 0..2 {
+        let m_row: Vec<f64> = e.mass_matrix.row(r).iter().copied().collect();
+        let c_row: Vec<f64> = e.coriolis.row(r).iter().copied().collect();
+        assert_eq!(bits(&matrix(&out[0]["M"])[r]), bits(&m_row));
+        assert_eq!(bits(&matrix(&out[0]["C"])[r]), bits(&c_row));
+    }
+    assert_eq!(bits(&vector(&out[0]["g"])), bits(e.gravity_torque.as_slice()));
+    assert_eq!(bits(&vector(&out[0]["bias"])), bits(e.bias.as_slice()));
+    assert_eq!(bits(&vector(&out[0]["tau"])), bits(e.tau.as_ref().unwrap().as_slice()));
+    assert_eq!(out[0]["kinetic_energy"].as_f64().unwrap().to_bits(), e.kinetic_energy.to_bits());
+    assert_eq!(out[0]["potential_energy"].as_f64().unwrap().to_bits(), e.potential_energy.to_bits());
+}
+
+#[test]
+fn friction_modes_change_tau_and_qdd_by_b_qd_plus_tau_c_sign_qd() {
+    let (b, fc) = (0.3, 0.2);
+    let spec = "planar2:b=0.3,fc=0.2";
+    // The second joint is at rest: sign(0) = 0, so it gets no Coulomb torque.
+    let (q, qd) = ([0.4, -0.9], [0.5, 0.0]);
+    let line = format!("{{\"q\": {q:?}, \"qd\": {qd:?}, \"qdd\": [0.2, -0.1], \"tau\": [3.0, 1.0]}}\n");
+    let run = |mode: Option<&str>| {
+        let mut args = vec!["--model", spec];
+        if let Some(m) = mode {
+            args.extend(["--friction", m]);
+        }
+        eval_ok(&args, &line).remove(0)
+    };
+    let (none, viscous, full, default) =
+        (run(Some("none")), run(Some("viscous")), run(Some("full")), run(None));
+    assert_eq!(full, default, "the default is full friction");
+    let sign = |x: f64| {
+        if x > 0.0 {
+            1.0
+        } else if x < 0.0 {
+            -1.0
+        } else {
+            0.0
+        }
+    };
+    let viscous_torque = [b * qd[0], b * qd[1]];
+    let full_torque = [b * qd[0] + fc * sign(qd[0]), b * qd[1] + fc * sign(qd[1])];
+    let m = Planar2 { m1: 1.0, m2: 1.0, l1: 1.0, l2: 1.0, i1: 0.0, i2: 0.0, g: 9.81 }.mass(&q);
+    for (mode, friction) in [(&viscous, viscous_torque), (&full, full_torque)] {
+        let (t, t0) = (vector(&mode["tau"]), vector(&none["tau"]));
+        close_vec(&[t[0] - t0[0], t[1] - t0[1]], &friction, "tau − tau_none");
+        // M (q̈_none − q̈) = friction torque
+        let (a, a0) = (vector(&mode["qdd"]), vector(&none["qdd"]));
+        close_vec(&mat_vec(&m, &[a0[0] - a[0], a0[1] - a[1]]), &friction, "M (qdd_none − qdd)");
+        // Friction does not enter M, C, g, bias or the energies.
+        for k in ["M", "C", "g", "bias", "kinetic_energy", "potential_energy"] {
+            assert_eq!(mode[k], none[k], "{k}");
+        }
+    }
+    assert_ne!(vector(&full["tau"]), vector(&viscous["tau"]));
+}
+
+#[test]
+fn gravity_flag_replaces_the_model_gravity() {
+    let q = [0.7f64, -0.3];
+    let line = format!("{{\"q\": {q:?}}}\n");
+    // planar2 lies in the x–y plane: gravity along z does no work.
+    let along_z = eval_ok(&["--gravity", "0,0,-9.81"], &line).remove(0);
+    close_vec(&vector(&along_z["g"]), &[0.0, 0.0], "g with gravity along z");
+    close(along_z["potential_energy"].as_f64().unwrap(), 0.0, "P with gravity along z");
+    // Gravity along −x (the value starts with a hyphen): P = 9.81 Σ m_i x_i.
+    let along_x = eval_ok(&["--gravity", "-9.81,0,0"], &line).remove(0);
+    let (s1, s12) = (q[0].sin(), (q[0] + q[1]).sin());
+    close_vec(&vector(&along_x["g"]), &[-9.81 * (2.0 * s1 + s12), -9.81 * s12], "g with gravity along −x");
+    let x = 2.0 * q[0].cos() + (q[0] + q[1]).cos();
+    close(along_x["potential_energy"].as_f64().unwrap(), 9.81 * x, "P with gravity along −x");
+    // The default is the model's own (−y for planar2).
+    let default = eval_ok(&[], &line).remove(0);
+    let explicit = eval_ok(&["--gravity=0,-9.81,0"], &line).remove(0);
+    assert_eq!(default, explicit);
+    for bad in ["1,2", "a,b,c", "0,0,inf", "0,0,-9.81,1"] {
+        let r = eval(&["--gravity", bad], &line);
+        assert_eq!(r.code, Some(2), "--gravity {bad}: {}", r.stderr);
+        assert!(r.stderr.contains("--gravity") && r.stderr.contains("X,Y,Z"), "{}", r.stderr);
+        assert_no_panic(&r);
+    }
+}
+
+#[test]
+fn input_and_output_files() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("eval_files");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (input, output) = (dir.join("in.jsonl"), dir.join("out.jsonl"));
+    let text = "{\"q\": [0.1, 0.2]}\n{\"q\": [0.3, 0.4], \"qdd\": [1, 0]}";
+    std::fs::write(&input, text).unwrap();
+    let r = eval(&["--input", input.to_str().unwrap(), "--output", output.to_str().unwrap()], "");
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stdout.is_empty());
+    let written = std::fs::read_to_string(&output).unwrap();
+    // The last line has no line break in the input; it is still a line.
+    assert_eq!(written, eval(&[], text).stdout);
+    assert_eq!(written.lines().count(), 2);
+
+    let missing = dir.join("no-such-file.jsonl");
+    let r = eval(&["--input", missing.to_str().unwrap()], "");
+    assert_error(&r, &["cannot open input file", "no-such-file.jsonl"]);
+    let r = eval(&["--output", dir.join("no-such-dir/out.jsonl").to_str().unwrap()], "");
+    assert_error(&r, &["cannot create output file", "no-such-dir"]);
+}
+
+#[test]
+fn each_bad_line_names_its_line_and_problem() {
+    let good = "{\"q\": [0.1, 0.2]}\n";
+    let cases: &[(&str, &[&str])] = &[
+        ("{\"q\": [0.1, 0.2]", &["line 3", "EOF while parsing"]),
+        ("{q: [0.1, 0.2]}", &["line 3", "column 2", "key must be a string"]),
+        ("{\"qd\": [0, 0]}", &["line 3", "missing field `q`"]),
+        ("{\"q\": [0.1]}", &["line 3", "q has length 1", "nv = 2"]),
+        ("{\"q\": [0.1, 0.2], \"qd\": [1, 2, 3]}", &["line 3", "qd has length 3"]),
+        ("{\"q\": [0.1, 0.2], \"qdd\": [1]}", &["line 3", "qdd has length 1"]),
+        ("{\"q\": [0.1, 0.2], \"tau\": []}", &["line 3", "tau has length 0"]),
+        ("{\"q\": [\"a\", 0.2]}", &["line 3", "invalid type: string \"a\", expected f64"]),
+        ("{\"q\": 0.5}", &["line 3", "invalid type"]),
+        ("{\"q\": [NaN, 0.2]}", &["line 3", "NaN and infinite values are not allowed"]),
+        ("{\"q\": [0.1, -Infinity]}", &["line 3", "NaN and infinite values are not allowed"]),
+        ("{\"q\": [0.1, 1e400]}", &["line 3", "number out of range"]),
+        ("{\"q\": [0.1, 0.2], \"qdd \": [0, 0]}", &["line 3", "unknown field `qdd `"]),
+        ("{\"q\": [0.1, 0.2], \"qd\": null}", &["line 3", "invalid type: null"]),
+        ("{\"q\": [0.1, 0.2], \"q\": [0.1, 0.2]}", &["line 3", "duplicate field `q`"]),
+        ("{\"q\": [0.1, 0.2]} {\"q\": [0.1, 0.2]}", &["line 3", "trailing characters"]),
+        ("[0.1, 0.2]", &["line 3", "expected a JSON object"]),
+        ("[[0.1, 0.2]]", &["line 3", "expected a JSON object"]),
+        ("q = [0.1, 0.2]", &["line 3", "column 1", "expected a JSON object"]),
+        ("", &["line 3", "empty line"]),
+        ("   \t", &["line 3", "empty line"]),
+        ("{\"q\": [0.1, 0.2], \"qd\": [1e200, 1e200]}", &["line 3", "not finite"]),
+    ];
+    for (bad, needles) in cases {
+        let input = format!("{good}{good}{bad}\n{good}");
+        let r = eval(&[], &input);
+        assert_error(&r, needles);
+        // The lines before the bad one were evaluated and written.
+        assert_eq!(r.stdout.lines().count(), 2, "{bad}: {}", r.stdout);
+        assert_eq!(r.stdout, eval(&[], &format!("{good}{good}")).stdout);
+    }
+}
+
+#[test]
+fn singular_mass_matrix_names_line_and_joint() {
+    // A massless, inertia-free second link: M is singular at joint2, so forward dynamics fails.
+    let spec = "planar2:m2=0,I2=0";
+    let ok = eval_ok(&["--model", spec], "{\"q\": [0.1, 0.2]}\n");
+    assert_eq!(ok.len(), 1, "M, C, g still evaluate");
+    let r = eval(&["--model", spec], "{\"q\": [0.1, 0.2]}\n{\"q\": [0.1, 0.2], \"tau\": [1, 1]}\n");
+    assert_error(&r, &["line 2", "singular", "joint2"]);
+    assert_eq!(r.stdout.lines().count(), 1);
+}
+
+#[test]
+fn bad_arguments_fail_cleanly() {
+    let r = eval(&["--model", "planet2"], "");
+    assert_error(&r, &["unknown model 'planet2'", "planar2"]);
+    let r = eval(&["--model", "planar2:m9=1"], "");
+    assert_error(&r, &["m9"]);
+    for args in
+        [&["--friction", "coulomb"][..], &["--threads", "0"], &["--threads", "x"], &["--no-such-flag"]]
+    {
+        let r = eval(args, "");
+        assert_eq!(r.code, Some(2), "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(args[0]), "{}", r.stderr);
+        assert_no_panic(&r);
+    }
+}
+
+#[test]
+fn empty_input_gives_empty_output() {
+    let r = eval(&[], "");
+    assert_eq!((r.code, r.stdout.as_str(), r.stderr.as_str()), (Some(0), "", ""));
+}
+
+/// `n` lines of varied states on planar3, with a bad line at `bad` (1-based) if given.
+fn many_lines(n: usize, bad: Option<usize>) -> String {
+    (1..=n)
+        .map(|k| {
+            if Some(k) == bad {
+                return "{\"q\": [0.1, 0.2]}\n".to_string();
+            }
+            let x = k as f64;
+            match k % 3 {
+                0 => format!("{{\"q\": [{}, {}, {}]}}\n", 0.001 * x, -0.002 * x, (0.01 * x).sin()),
+                1 => format!(
+                    "{{\"q\": [{}, 0.5, -0.5], \"qd\": [1, {}, 0], \"qdd\": [0, 1, {}]}}\n",
+                    0.01 * x,
+                    0.1 * x,
+                    -x
+                ),
+                _ => format!("{{\"q\": [0.2, {}, 0.1], \"tau\": [{}, 0, 1]}}\n", (0.3 * x).cos(), 0.5 * x),
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn threads_preserve_order_and_bytes() {
+    let input = many_lines(5000, None);
+    let one = eval(&["--model", "planar3", "--threads", "1"], &input);
+    let two = eval(&["--model", "planar3", "--threads", "2"], &input);
+    let default = eval(&["--model", "planar3"], &input);
+    assert_eq!(one.code, Some(0), "{}", one.stderr);
+    assert_eq!(one.stdout.lines().count(), 5000);
+    assert!(one.stdout == two.stdout, "1 and 2 threads differ");
+    assert!(one.stdout == default.stdout, "1 thread and the default differ");
+    // Line k answers input line k: lines k ≡ 1 (mod 3) carry tau, k ≡ 2 carry qdd.
+    for (k, line) in one.stdout.lines().enumerate().map(|(i, l)| (i + 1, l)) {
+        let v: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v.get("tau").is_some(), k % 3 == 1, "line {k}");
+        assert_eq!(v.get("qdd").is_some(), k % 3 == 2, "line {k}");
+    }
+}
+
+#[test]
+fn an_error_in_a_parallel_chunk_keeps_the_lines_before_it() {
+    let input = many_lines(3000, Some(2345));
+    let r = eval(&["--model", "planar3", "--threads", "2"], &input);
+    assert_error(&r, &["line 2345", "q has length 2", "nv = 3"]);
+    let before = eval(&["--model", "planar3", "--threads", "1"], &many_lines(2344, None));
+    assert!(r.stdout == before.stdout, "the 2344 lines before the error differ");
+}
+
+#[test]
+fn answers_each_line_before_the_input_ends() {
+    // A program that writes one line and waits for its answer must get it.
+    let mut child = Command::new(BIN)
+        .args(["eval"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    let mut output = child.stdout.take().unwrap();
+    input.write_all(b"{\"q\": [0.1, 0.2]}\n").unwrap();
+    input.flush().unwrap();
+    let (send, receive) = mpsc::channel();
+    std::thread::spawn(move || {
+        let mut answer = Vec::new();
+        let mut byte = [0u8; 1];
+        while output.read(&mut byte).map_or(false, |n| n == 1) {
+            answer.push(byte[0]);
+            if byte[0] == b'\n' {
+                break;
+            }
+        }
+        let _ = send.send(answer);
+    });
+    let answer = receive.recv_timeout(Duration::from_secs(60));
+    drop(input);
+    let status = child.wait().unwrap();
+    let answer = answer.expect("no answer to the first line while the input was still open");
+    let v: Value = serde_json::from_slice(&answer).unwrap();
+    assert!(v.get("M").is_some());
+    assert!(status.success());
+}
+
+#[test]
+fn help_texts_work_and_carry_examples() {
+    let r = armdyn(&["--help"], "");
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    for word in ["eval", "info", "simulate", "bench", "Examples:", "armdyn simulate"] {
+        assert!(r.stdout.contains(word), "'{word}' not in armdyn --help:\n{}", r.stdout);
+    }
+    for sub in ["eval", "info", "simulate", "bench"] {
+        let r = armdyn(&[sub, "--help"], "");
+        assert_eq!(r.code, Some(0), "{sub}: {}", r.stderr);
+        assert!(r.stdout.contains("Examples:"), "no examples in armdyn {sub} --help:\n{}", r.stdout);
+        assert!(r.stdout.contains(&format!("armdyn {sub}")), "armdyn {sub} --help:\n{}", r.stdout);
+        assert!(r.stdout.contains("--model"), "armdyn {sub} --help:\n{}", r.stdout);
+    }
+    let r = armdyn(&["eval", "--help"], "");
+    for flag in ["--friction", "--gravity", "--input", "--output", "--threads", "kinetic_energy"] {
+        assert!(r.stdout.contains(flag), "'{flag}' not in armdyn eval --help");
+    }
+}
