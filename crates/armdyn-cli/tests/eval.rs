@@ -475,7 +475,7 @@ fn answers_each_line_before_the_input_ends() {
     std::thread::spawn(move || {
         let mut answer = Vec::new();
         let mut byte = [0u8; 1];
-        while output.read(&mut byte).map_or(false, |n| n == 1) {
+        while output.read(&mut byte).is_ok_and(|n| n == 1) {
             answer.push(byte[0]);
             if byte[0] == b'\n' {
                 break;
