@@ -112,12 +112,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(k) => k as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    let pool = match threads {
+        1 => None,
+        k => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(k)
+                .build()
+                .with_context(|| format!("cannot start {k} threads"))?,
+        ),
+    };
     let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
     let mut writer = BufWriter::new(output);
-    match eval_stream(&model, settings, threads, &mut reader, &mut writer) {
+    match eval_stream(&model, settings, pool.as_ref(), &mut reader, &mut writer) {
         // The reader of our output went away (e.g. `armdyn eval | head`): not an error.
-        Err(EvalError::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
-        Err(EvalError::Io(e)) => Err(anyhow!(e).context("cannot read input or write output")),
+        Err(EvalError::Write(e)) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
+        Err(EvalError::Write(e)) => {
+            Err(anyhow!(e).context(format!("cannot write {}", describe(&args.output, "stdout"))))
+        }
+        Err(EvalError::Read(e)) => {
+            Err(anyhow!(e).context(format!("cannot read {}", describe(&args.input, "stdin"))))
+        }
         Err(EvalError::Line(line, message)) => Err(anyhow!("line {line}: {message}")),
         Ok(()) => Ok(()),
     }
@@ -126,35 +140,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// Why a run stopped.
 #[derive(Debug)]
 enum EvalError {
-    /// Reading or writing failed.
-    Io(io::Error),
+    /// Reading the input failed.
+    Read(io::Error),
+    /// Writing the output failed.
+    Write(io::Error),
     /// Input line (1-based) was bad; the message says why.
     Line(usize, String),
 }
 
-impl From<io::Error> for EvalError {
-    fn from(e: io::Error) -> Self {
-        Self::Io(e)
+/// Names an input or output for messages: its path, or `standard` when none was given.
+fn describe(path: &Option<PathBuf>, standard: &str) -> String {
+    match path {
+        Some(p) if p.as_os_str() != "-" => format!("'{}'", p.display()),
+        _ => standard.to_string(),
     }
 }
 
 /// Evaluates every line of `reader` and writes one JSON line per input line to `writer`,
-/// flushing after each chunk; stops at the first bad line.
+/// flushing after each chunk; stops at the first bad line. Large chunks run on `pool`.
 fn eval_stream(
     model: &Model,
     settings: Settings,
-    threads: usize,
+    pool: Option<&rayon::ThreadPool>,
     reader: &mut BufReader<Box<dyn Read>>,
     writer: &mut impl Write,
 ) -> Result<(), EvalError> {
-    let mut pool: Option<rayon::ThreadPool> = None;
     let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
     let mut first_line = 1;
     loop {
         chunk.clear();
         while chunk.len() < CHUNK_LINES {
             let mut line = Vec::new();
-            if reader.read_until(b'\n', &mut line)? == 0 {
+            if reader.read_until(b'\n', &mut line).map_err(EvalError::Read)? == 0 {
                 break;
             }
             chunk.push(line);
@@ -167,30 +184,22 @@ fn eval_stream(
             return Ok(());
         }
         let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
-        let results = if threads > 1 && chunk.len() >= PARALLEL_MIN_LINES {
-            let workers = match pool.take() {
-                Some(p) => p,
-                None => rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| io::Error::other(format!("cannot start {threads} threads: {e}")))?,
-            };
-            let results = workers.install(|| batch::par_map(model, &chunk, job));
-            pool = Some(workers);
-            results
-        } else {
-            batch::map(model, &chunk, job)
+        let results = match pool {
+            Some(workers) if chunk.len() >= PARALLEL_MIN_LINES => {
+                workers.install(|| batch::par_map(model, &chunk, job))
+            }
+            _ => batch::map(model, &chunk, job),
         };
         for (k, result) in results.into_iter().enumerate() {
             match result {
-                Ok(bytes) => writer.write_all(&bytes)?,
+                Ok(bytes) => writer.write_all(&bytes).map_err(EvalError::Write)?,
                 Err(message) => {
-                    writer.flush()?;
+                    writer.flush().map_err(EvalError::Write)?;
                     return Err(EvalError::Line(first_line + k, message));
                 }
             }
         }
-        writer.flush()?;
+        writer.flush().map_err(EvalError::Write)?;
         first_line += chunk.len();
     }
 }

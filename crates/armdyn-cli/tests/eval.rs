@@ -334,6 +334,9 @@ fn input_and_output_files() {
     let missing = dir.join("no-such-file.jsonl");
     let r = eval(&["--input", missing.to_str().unwrap()], "");
     assert_error(&r, &["cannot open input file", "no-such-file.jsonl"]);
+    // A directory opens on Linux but cannot be read.
+    let r = eval(&["--input", dir.to_str().unwrap()], "");
+    assert_error(&r, &["cannot read", "eval_files"]);
     let r = eval(&["--output", dir.join("no-such-dir/out.jsonl").to_str().unwrap()], "");
     assert_error(&r, &["cannot create output file", "no-such-dir"]);
 }
