@@ -56,6 +56,17 @@ pub struct Args {
     /// Write results to FILE instead of standard output ("-" is standard output).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Which implementation computes the record: the recursive algorithms (RNEA, CRBA, ABA and
+    /// the O(n²) Coriolis algorithm), the Euler–Lagrange route (M from Jacobians, C from the
+    /// Christoffel symbols of M, g = ∂P/∂q, by dual numbers; O(n⁴), for checking), or both: the
+    /// recursive record plus `max_difference`, the largest |recursive − lagrange| per quantity.
+    #[arg(long, value_enum, default_value_t = Method::Recursive)]
+    pub method: Method,
+    /// Also print the Christoffel symbols of the first kind,
+    /// `c_ijk = ½ (∂m_kj/∂q_i + ∂m_ki/∂q_j − ∂m_ij/∂q_k)`, as `christoffel[i][j][k]`
+    /// (so that `C_kj = Σ_i c_ijk q̇_i`).
+    #[arg(long)]
+    pub christoffel: bool,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -82,11 +93,31 @@ impl From<FrictionArg> for Friction {
     }
 }
 
-/// How each record is computed: the choices that apply to every line. A `--method` choice
-/// (recursive algorithms or the Euler–Lagrange route) belongs here, read by [`evaluate_record`].
+/// The `--method` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// The recursive algorithms (fast).
+    Recursive,
+    /// The Euler–Lagrange route (independent, O(n⁴)).
+    Lagrange,
+    /// Both, with the largest difference per quantity.
+    Both,
+}
+
+/// How each record is computed: the choices that apply to every line, read by
+/// [`evaluate_record`].
 #[derive(Clone, Copy, Debug)]
 struct Settings {
     friction: Friction,
+    method: Method,
+    christoffel: bool,
+}
+
+/// What a line yields besides the contract's keys.
+#[derive(Default)]
+struct Extras {
+    max_difference: Option<Vec<(&'static str, f64)>>,
+    christoffel: Option<Vec<Vec<Vec<f64>>>>,
 }
 
 /// Runs `armdyn eval`.
@@ -95,7 +126,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z));
     }
-    let settings = Settings { friction: args.friction.into() };
+    let settings =
+        Settings { friction: args.friction.into(), method: args.method, christoffel: args.christoffel };
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
             File::open(path).with_context(|| format!("cannot open input file '{}'", path.display()))?,
@@ -210,8 +242,8 @@ fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) ->
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
-    let evaluation = evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
-    format_record(&evaluation)
+    let (evaluation, extras) = evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
+    format_record(&evaluation, &extras)
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -220,8 +252,27 @@ fn evaluate_record(
     data: &mut Data,
     state: &State,
     settings: Settings,
-) -> armdyn::Result<Evaluation> {
-    batch::evaluate_state(model, data, state, settings.friction)
+) -> armdyn::Result<(Evaluation, Extras)> {
+    let friction = settings.friction;
+    let mut extras = Extras::default();
+    let evaluation = match settings.method {
+        Method::Recursive => batch::evaluate_state(model, data, state, friction)?,
+        Method::Lagrange => batch::evaluate_state_lagrange(model, data, state, friction)?,
+        Method::Both => {
+            let recursive = batch::evaluate_state(model, data, state, friction)?;
+            let lagrange = batch::evaluate_state_lagrange(model, data, state, friction)?;
+            extras.max_difference = Some(recursive.max_abs_differences(&lagrange));
+            recursive
+        }
+    };
+    if settings.christoffel {
+        // lagrange::christoffel gives [k][(i, j)] = c_ijk; print [i][j][k].
+        let c = armdyn::lagrange::christoffel(model, &state.q)?;
+        let n = model.nv();
+        extras.christoffel =
+            Some((0..n).map(|i| (0..n).map(|j| (0..n).map(|k| c[k][(i, j)]).collect()).collect()).collect());
+    }
+    Ok((evaluation, extras))
 }
 
 /// One input line as written by the user.
@@ -296,6 +347,24 @@ struct OutputLine<'a> {
     qdd: Option<&'a [f64]>,
     kinetic_energy: f64,
     potential_energy: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_difference: Option<MaxDifference<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    christoffel: Option<&'a Vec<Vec<Vec<f64>>>>,
+}
+
+/// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
+struct MaxDifference<'a>(&'a [(&'static str, f64)]);
+
+impl Serialize for MaxDifference<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
 }
 
 /// A matrix serialized as a list of rows.
@@ -314,7 +383,7 @@ impl Serialize for Rows<'_> {
 
 /// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
 /// carry it, and it means the inputs were too large for f64).
-fn format_record(e: &Evaluation) -> Result<Vec<u8>, String> {
+fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
     let vectors: [(&str, Option<&DVector<f64>>); 4] = [
         ("g", Some(&e.gravity_torque)),
         ("bias", Some(&e.bias)),
@@ -342,6 +411,8 @@ fn format_record(e: &Evaluation) -> Result<Vec<u8>, String> {
         qdd: e.qdd.as_ref().map(|v| v.as_slice()),
         kinetic_energy: e.kinetic_energy,
         potential_energy: e.potential_energy,
+        max_difference: extras.max_difference.as_deref().map(MaxDifference),
+        christoffel: extras.christoffel.as_ref(),
     };
     let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
     bytes.push(b'\n');

@@ -514,3 +514,71 @@ fn help_texts_work_and_carry_examples() {
         assert!(r.stdout.contains(flag), "'{flag}' not in armdyn eval --help");
     }
 }
+
+/// `--method lagrange` gives the same record as the recursive route (two implementations);
+/// `--method both` adds the largest difference per quantity, all at round-off level.
+#[test]
+fn methods_agree_and_both_reports_differences() {
+    let input = "{\"q\":[0.3,-1.2],\"qd\":[0.7,0.4],\"qdd\":[1.0,-2.0],\"tau\":[3.0,1.0]}\n\
+                 {\"q\":[2.0,0.1],\"qd\":[-0.2,1.5]}\n";
+    let model = ["--model", "planar2:m1=2,L2=0.7,I1=0.1,b=0.3,fc=0.2"];
+    let rec = eval_ok(&model, input);
+    let lag = eval_ok(&[&model[..], &["--method", "lagrange"]].concat(), input);
+    let both = eval_ok(&[&model[..], &["--method", "both"]].concat(), input);
+    assert_eq!(rec.len(), 2);
+    for k in 0..2 {
+        for key in ["g", "bias"] {
+            close_vec(&vector(&lag[k][key]), &vector(&rec[k][key]), key);
+        }
+        for key in ["M", "C"] {
+            let (a, b) = (matrix(&lag[k][key]), matrix(&rec[k][key]));
+            for r in 0..2 {
+                close_vec(&a[r], &b[r], key);
+            }
+        }
+        let diff = both[k]["max_difference"].as_object().expect("max_difference object");
+        let expected: &[&str] = if k == 0 {
+            &["M", "C", "g", "bias", "tau", "qdd", "kinetic_energy", "potential_energy"]
+        } else {
+            &["M", "C", "g", "bias", "kinetic_energy", "potential_energy"]
+        };
+        let mut keys: Vec<&str> = diff.keys().map(|s| s.as_str()).collect();
+        let mut expected = expected.to_vec();
+        keys.sort();
+        expected.sort();
+        assert_eq!(keys, expected);
+        for (key, v) in diff {
+            let v = v.as_f64().unwrap();
+            assert!((0.0..1e-10).contains(&v), "{key}: {v}");
+        }
+        assert_eq!(both[k]["M"], rec[k]["M"], "--method both prints the recursive record");
+    }
+    close_vec(&vector(&lag[0]["tau"]), &vector(&rec[0]["tau"]), "tau");
+    close_vec(&vector(&lag[0]["qdd"]), &vector(&rec[0]["qdd"]), "qdd");
+}
+
+/// `--christoffel` prints c_ijk = ½(∂m_kj/∂q_i + ∂m_ki/∂q_j − ∂m_ij/∂q_k) as [i][j][k]; for the
+/// two-link arm (h = m2 L1 L2 sin q2) the non-zero symbols are c_112 = h, c_121 = c_211 = c_221 = −h,
+/// and C_kj = Σ_i c_ijk q̇_i.
+#[test]
+fn christoffel_symbols_of_the_two_link_arm() {
+    let out = eval_ok(&["--christoffel"], "{\"q\":[0.4,0.9],\"qd\":[0.3,-0.8]}\n");
+    let c = &out[0]["christoffel"];
+    let h = 0.9f64.sin();
+    let want = [[[0.0, h], [-h, 0.0]], [[-h, 0.0], [-h, 0.0]]];
+    for i in 0..2 {
+        for j in 0..2 {
+            for k in 0..2 {
+                close(c[i][j][k].as_f64().unwrap(), want[i][j][k], "c_ijk");
+            }
+        }
+    }
+    let cm = matrix(&out[0]["C"]);
+    let qd = [0.3, -0.8];
+    for k in 0..2 {
+        for j in 0..2 {
+            let s: f64 = (0..2).map(|i| c[i][j][k].as_f64().unwrap() * qd[i]).sum();
+            close(cm[k][j], s, "C from Christoffel symbols");
+        }
+    }
+}

@@ -138,6 +138,68 @@ pub fn evaluate_state(
     Ok(Evaluation { mass_matrix, coriolis, gravity_torque, bias, tau, qdd, kinetic_energy, potential_energy })
 }
 
+/// Evaluates every term at one state by the Euler–Lagrange route ([`crate::lagrange`]):
+/// M from the link Jacobians, C from the Christoffel symbols of M, g = ∂P/∂q by dual numbers,
+/// `τ = M q̈ + C q̇ + g + τ_f`, `q̈ = M⁻¹(τ − C q̇ − g − τ_f)` by a Cholesky solve.
+///
+/// The same output as [`evaluate_state`], from an independent implementation; O(n⁴), for
+/// checking, not speed. Allocates. `data` is used only for the friction torque.
+///
+/// # Errors
+/// As [`evaluate_state`].
+pub fn evaluate_state_lagrange(
+    model: &Model,
+    data: &mut Data,
+    state: &State,
+    friction: Friction,
+) -> Result<Evaluation> {
+    use crate::lagrange;
+    let (q, qd) = (state.q.as_slice(), state.qd.as_slice());
+    let mass_matrix = lagrange::mass_matrix(model, q)?;
+    let coriolis = lagrange::coriolis(model, q, qd)?;
+    let gravity_torque = lagrange::gravity(model, q)?;
+    let bias = &coriolis * DVector::from_column_slice(qd) + &gravity_torque;
+    let tau = match &state.qdd {
+        Some(qdd) => {
+            model.check_input("qdd", qdd)?;
+            let tf = crate::friction_torque(model, data, qd, friction)?;
+            Some(&mass_matrix * DVector::from_column_slice(qdd) + &bias + tf)
+        }
+        None => None,
+    };
+    let qdd = match &state.tau {
+        Some(tau) => Some(lagrange::forward_dynamics(model, q, qd, tau, friction)?),
+        None => None,
+    };
+    let kinetic_energy = lagrange::kinetic_energy(model, q, qd)?;
+    let potential_energy = lagrange::potential_energy(model, q)?;
+    Ok(Evaluation { mass_matrix, coriolis, gravity_torque, bias, tau, qdd, kinetic_energy, potential_energy })
+}
+
+impl Evaluation {
+    /// The largest absolute difference per quantity between two evaluations of one state
+    /// (`M`, `C`, `g`, `bias`, `tau`, `qdd`, `kinetic_energy`, `potential_energy`; `tau` and
+    /// `qdd` only when both have them).
+    pub fn max_abs_differences(&self, other: &Evaluation) -> Vec<(&'static str, f64)> {
+        let d = |a: &[f64], b: &[f64]| a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        let mut out = vec![
+            ("M", d(self.mass_matrix.as_slice(), other.mass_matrix.as_slice())),
+            ("C", d(self.coriolis.as_slice(), other.coriolis.as_slice())),
+            ("g", d(self.gravity_torque.as_slice(), other.gravity_torque.as_slice())),
+            ("bias", d(self.bias.as_slice(), other.bias.as_slice())),
+        ];
+        if let (Some(a), Some(b)) = (&self.tau, &other.tau) {
+            out.push(("tau", d(a.as_slice(), b.as_slice())));
+        }
+        if let (Some(a), Some(b)) = (&self.qdd, &other.qdd) {
+            out.push(("qdd", d(a.as_slice(), b.as_slice())));
+        }
+        out.push(("kinetic_energy", (self.kinetic_energy - other.kinetic_energy).abs()));
+        out.push(("potential_energy", (self.potential_energy - other.potential_energy).abs()));
+        out
+    }
+}
+
 /// Evaluates [`evaluate_state`] on every state in parallel, results in input order.
 ///
 /// Runs on the current rayon pool (all cores unless called inside `ThreadPool::install`), with
