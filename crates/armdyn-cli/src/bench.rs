@@ -1,15 +1,403 @@
-//! `armdyn bench` (being written).
+//! `armdyn bench`: ns per call of the core algorithms on pre-generated random states, measured
+//! like Pinocchio's `bench_pin.cpp` (`../shared/peer/`), and batch throughput with rayon.
+//!
+//! Method: N random states (`armdyn::random::random_state`: q uniform within the limits or
+//! [−π, π], q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²)) are generated first. After a warm-up pass of every
+//! algorithm over min(N, 2000) states, each of R repetitions runs every algorithm once over all
+//! N states, interleaving the algorithms so that a slow phase of a shared machine hits all of
+//! them. One repetition gives the mean ns per call; the report gives the median, min and max
+//! over the repetitions. Inputs and results pass through `std::hint::black_box`.
+
+use anyhow::{bail, Context};
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{Data, Friction, Model, ReferenceFrame};
+use rayon::prelude::*;
+use serde_json::{json, Map, Value};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// The algorithms `armdyn bench` can time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Alg {
+    Rnea,
+    Crba,
+    Coriolis,
+    Gravity,
+    Bias,
+    Aba,
+    ForwardKinematics,
+    InverseDynamics,
+    ForwardDynamics,
+    ForwardDynamicsCholesky,
+    FrameJacobian,
+    KineticEnergy,
+}
+
+/// Every algorithm with its name, in report order. The first seven are the default.
+const KNOWN: [(Alg, &str); 12] = [
+    (Alg::Rnea, "rnea"),
+    (Alg::Crba, "crba"),
+    (Alg::Coriolis, "coriolis"),
+    (Alg::Gravity, "gravity"),
+    (Alg::Bias, "bias"),
+    (Alg::Aba, "aba"),
+    (Alg::ForwardKinematics, "forward_kinematics"),
+    (Alg::InverseDynamics, "inverse_dynamics"),
+    (Alg::ForwardDynamics, "forward_dynamics"),
+    (Alg::ForwardDynamicsCholesky, "forward_dynamics_cholesky"),
+    (Alg::FrameJacobian, "frame_jacobian"),
+    (Alg::KineticEnergy, "kinetic_energy"),
+];
+const DEFAULT_ALGS: usize = 7;
+
+impl Alg {
+    fn name(self) -> &'static str {
+        KNOWN.iter().find(|(a, _)| *a == self).map_or("?", |(_, n)| n)
+    }
+}
 
 /// Arguments of `armdyn bench`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name.
+    /// The model: a .urdf or .toml path, a built-in name, or a random model `random:N[:SEED]`
+    /// (serial chain of N revolute joints with random axes) or `random-tree:N[:SEED]` (tree with
+    /// every joint kind).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    /// Number of pre-generated random states N.
+    #[arg(long, default_value_t = 100_000)]
+    pub states: usize,
+    /// Repetitions R (each runs every algorithm over all N states).
+    #[arg(long, default_value_t = 5)]
+    pub reps: usize,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also measure batch throughput (evaluations per second) with 1 and K threads.
+    #[arg(long, value_name = "K")]
+    pub threads: Option<usize>,
+    /// Comma-separated algorithms (default: rnea,crba,coriolis,gravity,bias,aba,forward_kinematics;
+    /// also inverse_dynamics, forward_dynamics, forward_dynamics_cholesky (these three with
+    /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
+    /// kinetic_energy; `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
+    #[arg(long, value_delimiter = ',')]
+    pub algs: Option<Vec<String>>,
+    /// Seed of the random states (and of a random model without its own seed).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// One state (q, q̇, q̈, τ).
+struct State {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+/// ns per call over the repetitions of one algorithm.
+struct Timing {
+    alg: Alg,
+    reps_ns: Vec<f64>,
+}
+
+impl Timing {
+    fn sorted(&self) -> Vec<f64> {
+        let mut x = self.reps_ns.clone();
+        x.sort_by(f64::total_cmp);
+        x
+    }
+    fn median(&self) -> f64 {
+        median(&self.sorted())
+    }
+    fn min(&self) -> f64 {
+        self.sorted()[0]
+    }
+    fn max(&self) -> f64 {
+        *self.sorted().last().expect("at least one repetition")
+    }
+}
+
+fn median(sorted: &[f64]) -> f64 {
+    let m = sorted.len();
+    if m % 2 == 1 {
+        sorted[m / 2]
+    } else {
+        0.5 * (sorted[m / 2 - 1] + sorted[m / 2])
+    }
+}
+
+/// Resolves `random:N[:SEED]` and `random-tree:N[:SEED]`, then everything `load_model` knows.
+fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
+    for (prefix, tree) in [("random:", false), ("random-tree:", true)] {
+        if let Some(rest) = spec.strip_prefix(prefix) {
+            let mut parts = rest.split(':');
+            let n_text = parts.next().unwrap_or("");
+            let n: usize = n_text
+                .parse()
+                .ok()
+                .filter(|&n| n > 0)
+                .with_context(|| format!("--model {spec}: N = '{n_text}' must be a positive integer"))?;
+            let seed = match parts.next() {
+                Some(s) => {
+                    s.parse().with_context(|| format!("--model {spec}: SEED = '{s}' must be an integer"))?
+                }
+                None => seed,
+            };
+            if let Some(extra) = parts.next() {
+                bail!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
+            }
+            let opts = if tree {
+                RandomModelOptions::everything(n, seed)
+            } else {
+                RandomModelOptions::chain(n, seed)
+            };
+            return Ok(random_model(&opts)?);
+        }
+    }
+    Ok(armdyn::load_model(spec)?)
+}
+
+/// Parses `--algs` (in the order given, without repeats), mapping `nle` to `bias`.
+fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>> {
+    let Some(list) = algs else {
+        return Ok(KNOWN[..DEFAULT_ALGS].iter().map(|(a, _)| *a).collect());
+    };
+    let mut out = Vec::new();
+    for a in list {
+        let a = a.trim();
+        let a = if a == "nle" { "bias" } else { a };
+        let Some((alg, _)) = KNOWN.iter().find(|(_, n)| *n == a) else {
+            let names: Vec<_> = KNOWN.iter().map(|(_, n)| *n).collect();
+            bail!("--algs: unknown algorithm '{a}'; known: {} (and nle = bias)", names.join(", "));
+        };
+        if !out.contains(alg) {
+            out.push(*alg);
+        }
+    }
+    if out.is_empty() {
+        bail!("--algs: no algorithm given");
+    }
+    Ok(out)
+}
+
+/// Runs `alg` once on state `s` and returns one entry of its result (for the sink). Inlined with
+/// a constant `alg` into each timed loop, so the dispatch costs nothing there.
+#[inline(always)]
+fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armdyn::Result<f64> {
+    let (q, qd) = (black_box(s.q.as_slice()), black_box(s.qd.as_slice()));
+    Ok(match alg {
+        Alg::Rnea => black_box(armdyn::rnea(model, data, q, qd, black_box(&s.qdd))?)[0],
+        Alg::Crba => black_box(armdyn::crba(model, data, q)?)[(0, 0)],
+        Alg::Coriolis => black_box(armdyn::coriolis(model, data, q, qd)?)[(0, 0)],
+        Alg::Gravity => black_box(armdyn::gravity(model, data, q)?)[0],
+        Alg::Bias => black_box(armdyn::bias(model, data, q, qd)?)[0],
+        Alg::Aba => black_box(armdyn::aba(model, data, q, qd, black_box(&s.tau))?)[0],
+        Alg::ForwardKinematics => {
+            armdyn::forward_kinematics(model, data, q)?;
+            black_box(&data.o_m_i).last().map_or(0.0, |x| x.trans[0])
+        }
+        Alg::InverseDynamics => {
+            black_box(armdyn::inverse_dynamics(model, data, q, qd, black_box(&s.qdd), Friction::Full)?)[0]
+        }
+        Alg::ForwardDynamics => {
+            black_box(armdyn::forward_dynamics(model, data, q, qd, black_box(&s.tau), Friction::Full)?)[0]
+        }
+        Alg::ForwardDynamicsCholesky => black_box(armdyn::forward_dynamics_cholesky(
+            model,
+            data,
+            q,
+            qd,
+            black_box(&s.tau),
+            Friction::Full,
+        )?)[0],
+        Alg::FrameJacobian => {
+            armdyn::forward_kinematics(model, data, q)?;
+            black_box(armdyn::frame_jacobian(model, data, tip, ReferenceFrame::LocalWorldAligned))[(0, 0)]
+        }
+        Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
+    })
+}
+
+/// Mean ns per call of `alg` over `states`.
+fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usize) -> anyhow::Result<f64> {
+    // One loop per algorithm, with the algorithm a constant inside it.
+    macro_rules! timed {
+        ($alg:expr) => {{
+            let mut sink = 0.0;
+            let t0 = Instant::now();
+            for (k, s) in states.iter().enumerate() {
+                match call($alg, model, data, s, tip) {
+                    Ok(x) => sink += x,
+                    Err(e) => bail!("{} failed on random state {k}: {e}", $alg.name()),
+                }
+            }
+            let ns = t0.elapsed().as_nanos() as f64 / states.len() as f64;
+            black_box(sink);
+            ns
+        }};
+    }
+    Ok(match alg {
+        Alg::Rnea => timed!(Alg::Rnea),
+        Alg::Crba => timed!(Alg::Crba),
+        Alg::Coriolis => timed!(Alg::Coriolis),
+        Alg::Gravity => timed!(Alg::Gravity),
+        Alg::Bias => timed!(Alg::Bias),
+        Alg::Aba => timed!(Alg::Aba),
+        Alg::ForwardKinematics => timed!(Alg::ForwardKinematics),
+        Alg::InverseDynamics => timed!(Alg::InverseDynamics),
+        Alg::ForwardDynamics => timed!(Alg::ForwardDynamics),
+        Alg::ForwardDynamicsCholesky => timed!(Alg::ForwardDynamicsCholesky),
+        Alg::FrameJacobian => timed!(Alg::FrameJacobian),
+        Alg::KineticEnergy => timed!(Alg::KineticEnergy),
+    })
+}
+
+/// Batch throughput of `alg` over `states` with `threads` rayon threads, one `Data` per thread
+/// (the states are split into one contiguous chunk per thread). Evaluations per second.
+fn throughput(
+    alg: Alg,
+    model: &Model,
+    states: &[State],
+    tip: usize,
+    pool: &rayon::ThreadPool,
+) -> anyhow::Result<f64> {
+    let threads = pool.current_num_threads();
+    let chunk = states.len().div_ceil(threads);
+    let t0 = Instant::now();
+    let sink: anyhow::Result<f64> = pool.install(|| {
+        states
+            .par_chunks(chunk)
+            .map(|part| {
+                let mut data = Data::new(model);
+                let mut sink = 0.0;
+                for s in part {
+                    sink += call(alg, model, &mut data, s, tip)
+                        .with_context(|| format!("{} failed", alg.name()))?;
+                }
+                Ok(sink)
+            })
+            .sum()
+    });
+    let secs = t0.elapsed().as_secs_f64();
+    black_box(sink?);
+    Ok(states.len() as f64 / secs)
 }
 
 /// Runs `armdyn bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = armdyn::load_model(&args.model)?;
-    anyhow::bail!("'armdyn bench' is not written yet (model {} loaded, nv = {})", model.name, model.nv())
+    if args.states == 0 {
+        bail!("--states must be at least 1");
+    }
+    if args.reps == 0 {
+        bail!("--reps must be at least 1");
+    }
+    if args.threads == Some(0) {
+        bail!("--threads must be at least 1");
+    }
+    let model = load(&args.model, args.seed)?;
+    let algs = algorithms(&args.algs)?;
+    let mut rng = SplitMix64::new(args.seed);
+    let states: Vec<State> = (0..args.states)
+        .map(|_| {
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            State { q, qd, qdd, tau }
+        })
+        .collect();
+    let tip = model.frames().len().saturating_sub(1);
+    let mut data = Data::new(&model);
+
+    // Warm-up, then R repetitions with the algorithms interleaved.
+    let warm = &states[..states.len().min(2000)];
+    for &a in &algs {
+        time_one(a, &model, &mut data, warm, tip)?;
+    }
+    let mut timings: Vec<Timing> = algs.iter().map(|&alg| Timing { alg, reps_ns: Vec::new() }).collect();
+    for _ in 0..args.reps {
+        for t in &mut timings {
+            let ns = time_one(t.alg, &model, &mut data, &states, tip)?;
+            t.reps_ns.push(ns);
+        }
+    }
+
+    // Batch throughput: median over the repetitions, for 1 and K threads.
+    let mut batch: Vec<(usize, Vec<f64>)> = Vec::new();
+    if let Some(k) = args.threads {
+        let counts: Vec<usize> = if k == 1 { vec![1] } else { vec![1, k] };
+        for threads in counts {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .with_context(|| format!("cannot start {threads} threads"))?;
+            let mut per_alg = Vec::new();
+            for &a in &algs {
+                let mut reps = (0..args.reps)
+                    .map(|_| throughput(a, &model, &states, tip, &pool))
+                    .collect::<anyhow::Result<Vec<f64>>>()?;
+                reps.sort_by(f64::total_cmp);
+                per_alg.push(median(&reps));
+            }
+            batch.push((threads, per_alg));
+        }
+    }
+
+    if args.json {
+        let mut algorithms = Map::new();
+        for t in &timings {
+            algorithms.insert(
+                t.alg.name().into(),
+                json!({"median_ns": t.median(), "min_ns": t.min(), "max_ns": t.max(), "reps_ns": t.reps_ns}),
+            );
+        }
+        let mut out = json!({
+            "model": args.model,
+            "name": model.name,
+            "nv": model.nv(),
+            "states": args.states,
+            "reps": args.reps,
+            "algorithms": algorithms,
+        });
+        if !batch.is_empty() {
+            let rows: Vec<Value> = batch
+                .iter()
+                .map(|(threads, per_alg)| {
+                    let evals: Map<String, Value> =
+                        algs.iter().zip(per_alg).map(|(a, e)| (a.name().to_string(), json!(e))).collect();
+                    json!({"threads": threads, "evals_per_s": evals})
+                })
+                .collect();
+            out["throughput"] = Value::Array(rows);
+        }
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+
+    println!(
+        "model {} ({}), nv = {}, {} states, {} repetitions: ns per call",
+        args.model,
+        model.name,
+        model.nv(),
+        args.states,
+        args.reps
+    );
+    println!("{:<26} {:>10} {:>10} {:>10}", "algorithm", "median", "min", "max");
+    for t in &timings {
+        println!("{:<26} {:>10.1} {:>10.1} {:>10.1}", t.alg.name(), t.median(), t.min(), t.max());
+    }
+    if let Some((_, single)) = batch.first() {
+        println!();
+        println!(
+            "batch throughput (evaluations per second, one Data per thread, median of {} runs)",
+            args.reps
+        );
+        let header: String =
+            batch.iter().map(|(t, _)| format!(" {:>14}", format!("{t} thread(s)"))).collect();
+        println!("{:<26}{header} {:>9}", "algorithm", "scaling");
+        for (i, a) in algs.iter().enumerate() {
+            let cells: String = batch.iter().map(|(_, per_alg)| format!(" {:>14.0}", per_alg[i])).collect();
+            let last = batch.last().map_or(single[i], |(_, p)| p[i]);
+            println!("{:<26}{cells} {:>8.2}x", a.name(), last / single[i]);
+        }
+    }
+    Ok(())
 }

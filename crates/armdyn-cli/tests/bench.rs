@@ -1,0 +1,99 @@
+//! `armdyn bench`: the JSON report has every key with positive numbers, and bad arguments give
+//! clear errors. Tiny --states/--reps keep it fast; timings themselves are never asserted.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+fn armdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).output().expect("armdyn runs")
+}
+
+fn bench_json(args: &[&str]) -> Value {
+    let out = armdyn(&[&["bench", "--json", "--states", "20", "--reps", "3"], args].concat());
+    assert!(out.status.success(), "armdyn bench failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("armdyn bench --json prints JSON")
+}
+
+fn assert_positive(v: &Value, what: &str) {
+    let x = v.as_f64().unwrap_or_else(|| panic!("{what} is not a number: {v}"));
+    assert!(x.is_finite() && x > 0.0, "{what} = {x} is not a positive number");
+}
+
+const DEFAULT_ALGS: [&str; 7] = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "forward_kinematics"];
+
+#[test]
+fn json_report_has_every_algorithm_with_positive_timings() {
+    for model in ["planar2", "random:7", "random-tree:5:3"] {
+        let v = bench_json(&["--model", model]);
+        assert_eq!(v["model"], model);
+        let nv = v["nv"].as_u64().expect("nv is an integer");
+        assert!(nv > 0);
+        let algs = v["algorithms"].as_object().expect("algorithms is an object");
+        assert_eq!(algs.len(), DEFAULT_ALGS.len(), "{algs:?}");
+        for a in DEFAULT_ALGS {
+            for key in ["median_ns", "min_ns", "max_ns"] {
+                assert_positive(&v["algorithms"][a][key], &format!("{model}: algorithms.{a}.{key}"));
+            }
+            let (min, med, max) = (
+                v["algorithms"][a]["min_ns"].as_f64().unwrap(),
+                v["algorithms"][a]["median_ns"].as_f64().unwrap(),
+                v["algorithms"][a]["max_ns"].as_f64().unwrap(),
+            );
+            assert!(min <= med && med <= max, "{model} {a}: min {min}, median {med}, max {max}");
+            assert_eq!(v["algorithms"][a]["reps_ns"].as_array().map(Vec::len), Some(3));
+        }
+    }
+    assert_eq!(bench_json(&["--model", "random:7"])["nv"], 7);
+}
+
+#[test]
+fn algs_selects_and_nle_means_bias() {
+    let v = bench_json(&["--model", "planar2", "--algs", "nle,forward_dynamics_cholesky,frame_jacobian"]);
+    let keys: Vec<&String> = v["algorithms"].as_object().unwrap().keys().collect();
+    assert_eq!(keys.len(), 3, "{keys:?}");
+    for a in ["bias", "forward_dynamics_cholesky", "frame_jacobian"] {
+        assert_positive(&v["algorithms"][a]["median_ns"], a);
+    }
+}
+
+#[test]
+fn threads_reports_throughput_for_one_and_k_threads() {
+    let v = bench_json(&["--model", "random:3", "--algs", "rnea,aba", "--threads", "2"]);
+    let rows = v["throughput"].as_array().expect("throughput is an array");
+    let threads: Vec<u64> = rows.iter().map(|r| r["threads"].as_u64().unwrap()).collect();
+    assert_eq!(threads, [1, 2]);
+    for r in rows {
+        for a in ["rnea", "aba"] {
+            assert_positive(&r["evals_per_s"][a], &format!("throughput {} threads {a}", r["threads"]));
+        }
+    }
+}
+
+#[test]
+fn table_output_names_every_algorithm() {
+    let out = armdyn(&["bench", "--model", "planar2", "--states", "10", "--reps", "1", "--threads", "2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for a in DEFAULT_ALGS {
+        assert!(text.lines().any(|l| l.starts_with(a)), "no row for {a} in\n{text}");
+    }
+    assert!(text.contains("2 thread(s)"), "no throughput table in\n{text}");
+}
+
+#[test]
+fn bad_arguments_are_named() {
+    for (args, expect) in [
+        (vec!["--algs", "rnea,foo"], "unknown algorithm 'foo'"),
+        (vec!["--states", "0"], "--states"),
+        (vec!["--reps", "0"], "--reps"),
+        (vec!["--threads", "0"], "--threads"),
+        (vec!["--model", "random:x"], "must be a positive integer"),
+        (vec!["--model", "random:0"], "must be a positive integer"),
+        (vec!["--model", "nosuchmodel"], "nosuchmodel"),
+    ] {
+        let out = armdyn(&[&["bench", "--states", "5", "--reps", "1"], args.as_slice()].concat());
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(expect), "{args:?}: error '{err}' does not mention '{expect}'");
+    }
+}

@@ -1,0 +1,109 @@
+//! Criterion benchmarks of the core algorithms, ns per call on seeded random states.
+//!
+//! Models: the Panda, UR5 and Kinova URDFs of `../shared/peer/reference/urdf/` (the same files
+//! Pinocchio's numbers come from) and random serial chains of 7, 14 and 30 revolute joints with
+//! random axes. Each benchmark cycles through `STATES` pre-generated states
+//! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
+//!
+//! ```text
+//! cargo bench -p armdyn --bench dynamics                  # everything
+//! cargo bench -p armdyn --bench dynamics -- rnea/panda     # one cell (criterion filter)
+//! ```
+//!
+//! A URDF that `armdyn::load_model` cannot load is skipped with a note on stderr.
+
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{Data, Friction, Model, ReferenceFrame};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
+
+/// Number of pre-generated states each benchmark cycles through.
+const STATES: usize = 256;
+
+const URDF_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf");
+
+/// (label, URDF file, tip frame for the Jacobian), as in `reference/index.json`.
+const URDFS: [(&str, &str, &str); 3] = [
+    ("panda", "panda_fixed_fingers.urdf", "panda_hand_tcp"),
+    ("ur5", "ur5_robot.urdf", "tool0"),
+    ("kinova", "kinova.urdf", "j2s6s200_end_effector"),
+];
+
+/// Random chains: (number of joints, seed).
+const CHAINS: [(usize, u64); 3] = [(7, 7), (14, 14), (30, 30)];
+
+struct Case {
+    label: String,
+    model: Model,
+    /// Frame whose Jacobian is timed.
+    tip: usize,
+    states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+fn case(label: String, model: Model, tip: Option<&str>) -> Case {
+    let mut rng = SplitMix64::new(1);
+    let states = (0..STATES).map(|_| random_state(&model, &mut rng)).collect();
+    let last = model.frames().len().saturating_sub(1);
+    let tip = tip.and_then(|name| model.frame_index(name)).unwrap_or(last);
+    Case { label, model, tip, states }
+}
+
+fn cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for (label, file, tip) in URDFS {
+        let path = format!("{URDF_DIR}/{file}");
+        match armdyn::load_model(&path) {
+            Ok(model) => out.push(case(label.to_string(), model, Some(tip))),
+            Err(e) => eprintln!("note: skipping {label} ({path}): {e}"),
+        }
+    }
+    for (n, seed) in CHAINS {
+        let model = random_model(&RandomModelOptions::chain(n, seed)).expect("a random chain builds");
+        out.push(case(format!("chain{n}"), model, None));
+    }
+    out
+}
+
+/// Times `f(model, data, state)` per call, cycling through the case's states.
+fn bench_alg<F>(c: &mut Criterion, name: &str, cases: &[Case], mut f: F)
+where
+    F: FnMut(&Model, &mut Data, &(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>), usize) -> f64,
+{
+    let mut group = c.benchmark_group(name);
+    for case in cases {
+        let mut data = Data::new(&case.model);
+        let mut k = 0;
+        group.bench_function(BenchmarkId::from_parameter(&case.label), |b| {
+            b.iter(|| {
+                k = (k + 1) % case.states.len();
+                black_box(f(black_box(&case.model), &mut data, black_box(&case.states[k]), case.tip))
+            })
+        });
+    }
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    let cases = cases();
+    bench_alg(c, "rnea", &cases, |m, d, (q, qd, qdd, _), _| armdyn::rnea(m, d, q, qd, qdd).unwrap()[0]);
+    bench_alg(c, "crba", &cases, |m, d, (q, ..), _| armdyn::crba(m, d, q).unwrap()[(0, 0)]);
+    bench_alg(c, "coriolis", &cases, |m, d, (q, qd, ..), _| armdyn::coriolis(m, d, q, qd).unwrap()[(0, 0)]);
+    bench_alg(c, "gravity", &cases, |m, d, (q, ..), _| armdyn::gravity(m, d, q).unwrap()[0]);
+    bench_alg(c, "bias", &cases, |m, d, (q, qd, ..), _| armdyn::bias(m, d, q, qd).unwrap()[0]);
+    bench_alg(c, "aba", &cases, |m, d, (q, qd, _, tau), _| armdyn::aba(m, d, q, qd, tau).unwrap()[0]);
+    bench_alg(c, "forward_dynamics_cholesky", &cases, |m, d, (q, qd, _, tau), _| {
+        armdyn::forward_dynamics_cholesky(m, d, q, qd, tau, Friction::None).unwrap()[0]
+    });
+    bench_alg(c, "forward_kinematics", &cases, |m, d, (q, ..), _| {
+        armdyn::forward_kinematics(m, d, q).unwrap();
+        d.o_m_i[m.nv() - 1].trans[0]
+    });
+    // Forward kinematics plus the tip frame's Jacobian (Pinocchio's computeFrameJacobian).
+    bench_alg(c, "frame_jacobian", &cases, |m, d, (q, ..), tip| {
+        armdyn::forward_kinematics(m, d, q).unwrap();
+        armdyn::frame_jacobian(m, d, tip, ReferenceFrame::LocalWorldAligned)[(0, 0)]
+    });
+}
+
+criterion_group!(dynamics, benches);
+criterion_main!(dynamics);

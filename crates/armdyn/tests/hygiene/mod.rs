@@ -1,0 +1,142 @@
+//! The public algorithms as one table, for the workspace-hygiene tests (`no_alloc.rs`,
+//! `workspace.rs`): every algorithm is called by name on a model, a workspace and a state, and its
+//! result is returned as a borrow of the workspace (or a scalar), so calling allocates nothing
+//! beyond what the algorithm itself allocates.
+#![allow(dead_code)]
+
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{Data, Friction, Model, ReferenceFrame, Result};
+
+/// Every public algorithm that writes into [`Data`], by name.
+pub const ALGORITHMS: [&str; 19] = [
+    "rnea",
+    "inverse_dynamics",
+    "inverse_dynamics(viscous)",
+    "crba",
+    "coriolis",
+    "gravity",
+    "bias",
+    "friction_torque",
+    "aba",
+    "forward_dynamics",
+    "forward_dynamics_cholesky",
+    "kinetic_energy",
+    "potential_energy",
+    "mechanical_energy",
+    "forward_kinematics",
+    "frame_jacobian(world)",
+    "frame_jacobian(local_world_aligned)",
+    "frame_jacobian(local)",
+    "body_com_jacobian",
+];
+
+/// One input state `(q, q̇, q̈, τ)`.
+pub struct State {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    pub tau: Vec<f64>,
+}
+
+/// `count` seeded random states of `model` (see [`armdyn::random::random_state`]).
+pub fn states(model: &Model, seed: u64, count: usize) -> Vec<State> {
+    let mut rng = SplitMix64::new(seed);
+    (0..count)
+        .map(|_| {
+            let (q, qd, qdd, tau) = random_state(model, &mut rng);
+            State { q, qd, qdd, tau }
+        })
+        .collect()
+}
+
+/// The models the hygiene tests run on: random trees with every joint kind (revolute,
+/// continuous, prismatic, fixed, friction, armature) and a random serial chain.
+pub fn models() -> Vec<Model> {
+    let mut out: Vec<Model> = [(1usize, 11u64), (4, 12), (9, 13), (20, 14)]
+        .into_iter()
+        .map(|(n, seed)| random_model(&RandomModelOptions::everything(n, seed)).unwrap())
+        .collect();
+    out.push(random_model(&RandomModelOptions::chain(7, 15)).unwrap());
+    out
+}
+
+/// An algorithm's result.
+#[derive(Debug)]
+pub enum Out<'d> {
+    /// A vector or matrix (column-major), borrowed from the workspace.
+    Slice(&'d [f64]),
+    /// A scalar (the energies).
+    Scalar(f64),
+    /// Forward kinematics: the world poses are read from `data.o_m_i` by [`outputs`].
+    Poses,
+}
+
+/// The frame whose Jacobian is taken: the last one (a link of the deepest branch).
+pub fn tip_frame(model: &Model) -> usize {
+    model.frames().len() - 1
+}
+
+/// Calls the algorithm `name` (one of [`ALGORITHMS`]). Jacobians are preceded by
+/// `forward_kinematics` at the same q, as their documentation requires.
+pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Result<Out<'d>> {
+    let last = model.nv() - 1;
+    let jacobian = |data: &'d mut Data, rf| -> Result<Out<'d>> {
+        armdyn::forward_kinematics(model, data, &s.q)?;
+        Ok(Out::Slice(armdyn::frame_jacobian(model, data, tip_frame(model), rf).as_slice()))
+    };
+    Ok(match name {
+        "rnea" => Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd)?.as_slice()),
+        "inverse_dynamics" => {
+            Out::Slice(armdyn::inverse_dynamics(model, data, &s.q, &s.qd, &s.qdd, Friction::Full)?.as_slice())
+        }
+        "inverse_dynamics(viscous)" => Out::Slice(
+            armdyn::inverse_dynamics(model, data, &s.q, &s.qd, &s.qdd, Friction::Viscous)?.as_slice(),
+        ),
+        "crba" => Out::Slice(armdyn::crba(model, data, &s.q)?.as_slice()),
+        "coriolis" => Out::Slice(armdyn::coriolis(model, data, &s.q, &s.qd)?.as_slice()),
+        "gravity" => Out::Slice(armdyn::gravity(model, data, &s.q)?.as_slice()),
+        "bias" => Out::Slice(armdyn::bias(model, data, &s.q, &s.qd)?.as_slice()),
+        "friction_torque" => {
+            Out::Slice(armdyn::friction_torque(model, data, &s.qd, Friction::Full)?.as_slice())
+        }
+        "aba" => Out::Slice(armdyn::aba(model, data, &s.q, &s.qd, &s.tau)?.as_slice()),
+        "forward_dynamics" => {
+            Out::Slice(armdyn::forward_dynamics(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?.as_slice())
+        }
+        "forward_dynamics_cholesky" => Out::Slice(
+            armdyn::forward_dynamics_cholesky(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?.as_slice(),
+        ),
+        "kinetic_energy" => Out::Scalar(armdyn::kinetic_energy(model, data, &s.q, &s.qd)?),
+        "potential_energy" => Out::Scalar(armdyn::potential_energy(model, data, &s.q)?),
+        "mechanical_energy" => Out::Scalar(armdyn::mechanical_energy(model, data, &s.q, &s.qd)?),
+        "forward_kinematics" => {
+            armdyn::forward_kinematics(model, data, &s.q)?;
+            Out::Poses
+        }
+        "frame_jacobian(world)" => jacobian(data, ReferenceFrame::World)?,
+        "frame_jacobian(local_world_aligned)" => jacobian(data, ReferenceFrame::LocalWorldAligned)?,
+        "frame_jacobian(local)" => jacobian(data, ReferenceFrame::Local)?,
+        "body_com_jacobian" => {
+            armdyn::forward_kinematics(model, data, &s.q)?;
+            Out::Slice(armdyn::body_com_jacobian(model, data, last).as_slice())
+        }
+        other => panic!("unknown algorithm {other}"),
+    })
+}
+
+/// Calls `name` and copies its result out as plain numbers (allocates: not for `no_alloc`).
+/// Forward kinematics yields every joint's and frame's world pose (rotation and translation).
+pub fn outputs(name: &str, model: &Model, data: &mut Data, s: &State) -> Vec<f64> {
+    match call(name, model, data, s).unwrap_or_else(|e| panic!("{name} on {}: {e}", model.name)) {
+        Out::Slice(x) => x.to_vec(),
+        Out::Scalar(x) => vec![x],
+        Out::Poses => {
+            let joints = (0..model.nv()).map(|i| armdyn::joint_placement(model, data, i));
+            let frames = (0..model.frames().len()).map(|f| armdyn::frame_placement(model, data, f));
+            joints
+                .chain(frames)
+                .flat_map(|x| x.rot.iter().chain(x.trans.iter()).copied().collect::<Vec<_>>())
+                .collect()
+        }
+    }
+}

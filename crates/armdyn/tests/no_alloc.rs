@@ -1,0 +1,83 @@
+//! Zero heap allocations after `Data::new`: a counting global allocator (per thread, so the
+//! test harness's other threads do not disturb the count) around every public algorithm, on
+//! random trees with every joint kind and on a random chain.
+//!
+//! Unsafe code is needed (and allowed) here only to implement [`GlobalAlloc`] by forwarding to
+//! [`System`].
+#![allow(unsafe_code)]
+
+use armdyn::Data;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+mod hygiene;
+use hygiene::{call, models, states, ALGORITHMS};
+
+thread_local! {
+    /// Allocations (alloc, alloc_zeroed, realloc) made by the current thread.
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// The system allocator, counting this thread's allocations.
+struct Counting;
+
+fn count() {
+    // `try_with`: the thread-local may already be gone while a thread shuts down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    let before = allocations();
+    let v = std::hint::black_box(vec![1.0f64; 16]);
+    assert_eq!(allocations() - before, 1, "a Vec allocation was not counted");
+    drop(v);
+}
+
+#[test]
+fn no_algorithm_allocates_after_data_new() {
+    let mut failures = Vec::new();
+    for model in models() {
+        let inputs = states(&model, 7, 4);
+        for name in ALGORITHMS {
+            // A fresh workspace per algorithm: the first call must not allocate either.
+            let mut data = Data::new(&model);
+            let before = allocations();
+            for s in &inputs {
+                let out = call(name, &model, &mut data, s);
+                assert!(out.is_ok(), "{name} on {}: {:?}", model.name, out.err());
+                std::hint::black_box(out.ok());
+            }
+            let n = allocations() - before;
+            if n > 0 {
+                failures.push(format!("{name} on {} (nv = {}): {n} allocations", model.name, model.nv()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "algorithms that allocate after Data::new:\n{}", failures.join("\n"));
+}
