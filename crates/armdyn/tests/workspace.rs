@@ -34,7 +34,7 @@ fn compare(what: &str, reference: &[f64], got: &[f64]) -> Option<String> {
     }
     let k = reference.iter().zip(got).position(|(a, b)| a.to_bits() != b.to_bits()).unwrap_or(0);
     Some(format!(
-        "{what}: entry {k} is {:?}, fresh workspace gives {:?} ({} vs {} entries)",
+        "{what}: entry {k} is {:?}, expected {:?} ({} vs {} entries)",
         got.get(k),
         reference.get(k),
         got.len(),
@@ -57,7 +57,7 @@ fn calling_twice_gives_identical_bits() {
         let mut data = Data::new(model);
         let first = outputs(name, model, &mut data, s);
         let second = outputs(name, model, &mut data, s);
-        compare("second call", &first, &second)
+        compare("second call (expected: the first call)", &first, &second)
     });
 }
 
@@ -67,7 +67,7 @@ fn nan_filled_workspace_gives_identical_bits() {
         let fresh = outputs(name, model, &mut Data::new(model), s);
         let mut data = Data::new(model);
         data.fill_nan();
-        compare("NaN-filled workspace", &fresh, &outputs(name, model, &mut data, s))
+        compare("NaN-filled workspace (expected: a fresh one)", &fresh, &outputs(name, model, &mut data, s))
     });
 }
 
@@ -81,6 +81,6 @@ fn workspace_dirtied_by_every_algorithm_gives_identical_bits() {
         for prior in ALGORITHMS {
             outputs(prior, model, &mut data, other);
         }
-        compare("dirty workspace", &fresh, &outputs(name, model, &mut data, s))
+        compare("dirty workspace (expected: a fresh one)", &fresh, &outputs(name, model, &mut data, s))
     });
 }

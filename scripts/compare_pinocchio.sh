@@ -1,0 +1,234 @@
+#!/usr/bin/env bash
+# Side-by-side timing of armdyn and Pinocchio's C++ (the `native32` build of ../shared/peer:
+# header-only, g++ -O3 -march=native) in ONE run on this machine, and the ratio table
+# armdyn / Pinocchio per algorithm and model.
+#
+#   scripts/compare_pinocchio.sh                 # first run: copies the peer, builds it (~10-20 min)
+#   PEER_DIR=/tmp/armdyn-peer scripts/compare_pinocchio.sh   # later runs reuse that build (~2 min)
+#
+# Environment (all optional):
+#   PEER_DIR     writable copy of ../shared/peer with .venv/ and build/ (default /tmp/armdyn-peer);
+#                created and built when build/bench_pin_native32 is missing, reused otherwise
+#   N, REPS      states per repetition and repetitions per round (default 100000, 5), both sides
+#   ROUNDS       rounds; each runs, model by model, Pinocchio then armdyn (default 1)
+#   MODELS       Pinocchio robots (default "panda ur5 kinova double_pendulum")
+#   ARMDYN_BIN   an armdyn binary to use instead of building `cargo build --release -p armdyn-cli`
+#   ARMDYN_NATIVE=1   build armdyn with RUSTFLAGS="-C target-cpu=native" (into target/native)
+#   CALLGRIND=1  also count instructions per call with valgrind (Pinocchio's AVX2 build, since
+#                valgrind cannot run AVX-512; built on first use); CG_MODELS (default panda),
+#                CG_ALGS (default "rnea crba aba"), CG_N (default 2000)
+#   OUT          output folder (default target/compare_pinocchio): raw outputs and table.md
+#
+# armdyn runs on the same URDFs when its loader can read them. Otherwise (loader not merged yet)
+# each robot is replaced by a stand-in of the same size (random:7 for the Panda, random:6 for the
+# UR5 and the Kinova, planar2 for the double pendulum), and the table says so: those ratios are
+# only a rough indication.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+PEER_SRC=${PEER_SRC:-$ROOT/../shared/peer}
+PEER_DIR=${PEER_DIR:-${TMPDIR:-/tmp}/armdyn-peer}
+N=${N:-100000}
+REPS=${REPS:-5}
+ROUNDS=${ROUNDS:-1}
+MODELS=${MODELS:-"panda ur5 kinova double_pendulum"}
+OUT=${OUT:-$ROOT/target/compare_pinocchio}
+CALLGRIND=${CALLGRIND:-0}
+CG_MODELS=${CG_MODELS:-panda}
+CG_ALGS=${CG_ALGS:-"rnea crba aba"}
+CG_N=${CG_N:-2000}
+PIN_ALGS=rnea,crba,coriolis,gravity,nle,aba
+ARMDYN_ALGS=rnea,crba,coriolis,gravity,bias,aba,forward_kinematics
+
+say() { echo "== $*" >&2; }
+
+# --- Pinocchio ------------------------------------------------------------------------------
+PIN="$PEER_DIR/build/bench_pin_native32"
+if [ ! -x "$PIN" ] || [ ! -d "$PEER_DIR/build/models" ]; then
+  if [ ! -d "$PEER_DIR" ]; then
+    say "copying $PEER_SRC to $PEER_DIR"
+    cp -r "$PEER_SRC" "$PEER_DIR"
+    chmod -R u+w "$PEER_DIR"
+  fi
+  (
+    cd "$PEER_DIR"
+    if [ ! -x .venv/bin/python ]; then
+      say "creating the peer's Python venv (pinned requirements)"
+      python3 -m venv .venv
+      .venv/bin/pip install -q -r requirements.txt
+    fi
+    say "building Pinocchio's native32 benchmark (several minutes, up to 4 GB RAM)"
+    ./build_bench.sh native32
+  )
+fi
+
+# Pinocchio's benchmark compiled for AVX2 (valgrind 3.19 cannot decode AVX-512 instructions).
+build_pin_avx2() {
+  local bin="$PEER_DIR/build/bench_pin_avx2"
+  [ -x "$bin" ] && return 0
+  say "building Pinocchio's AVX2 benchmark for callgrind (several minutes)"
+  (
+    cd "$PEER_DIR"
+    local prefix defs inc
+    prefix=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"] + "/cmeel.prefix")')
+    # The definitions of build_bench.sh (exported by Pinocchio's CMake targets).
+    defs="-DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
+      -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_WITH_URDFDOM -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 \
+      -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 -DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0"
+    inc="-isystem $prefix/include -isystem $prefix/include/eigen3 -isystem $prefix/include/urdfdom_headers"
+    # shellcheck disable=SC2086
+    ${CXX:-g++} -std=c++17 -O3 -march=x86-64-v3 -DNDEBUG -DBENCH_NO_URDF -DBENCH_VARIANT='"avx2"' \
+      $defs $inc bench_pin.cpp -o build/bench_pin_avx2
+  )
+}
+
+# --- armdyn ---------------------------------------------------------------------------------
+if [ -n "${ARMDYN_BIN:-}" ]; then
+  ARMDYN=$ARMDYN_BIN
+  ARMDYN_BUILD="given binary $ARMDYN_BIN"
+elif [ "${ARMDYN_NATIVE:-0}" = 1 ]; then
+  say "building armdyn (release, target-cpu=native)"
+  (cd "$ROOT" && RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR="$ROOT/target/native" \
+    cargo build --release -q -p armdyn-cli)
+  ARMDYN="$ROOT/target/native/release/armdyn"
+  ARMDYN_BUILD="cargo build --release, RUSTFLAGS=-Ctarget-cpu=native"
+else
+  say "building armdyn (release)"
+  (cd "$ROOT" && cargo build --release -q -p armdyn-cli)
+  ARMDYN="${CARGO_TARGET_DIR:-$ROOT/target}/release/armdyn"
+  ARMDYN_BUILD="cargo build --release (baseline x86-64)"
+fi
+
+# armdyn's model for each Pinocchio robot: the same URDF if armdyn can load it, else a stand-in.
+urdf_of() {
+  python3 -c 'import json,sys; d={r["robot"]: r["urdf_file"] for r in json.load(open(sys.argv[1]))["robots"]}; print(d[sys.argv[2]])' \
+    "$PEER_SRC/reference/index.json" "$1"
+}
+standin_of() {
+  case "$1" in
+    double_pendulum | double_pendulum_mesh) echo planar2 ;;
+    finger_edu) echo random:3 ;;
+    ur5 | ur10 | kinova) echo random:6 ;;
+    *) echo random:7 ;;
+  esac
+}
+declare -A SPEC
+for m in $MODELS; do
+  urdf="$PEER_SRC/reference/$(urdf_of "$m")"
+  if "$ARMDYN" bench --model "$urdf" --states 1 --reps 1 --json >/dev/null 2>&1; then
+    SPEC[$m]=$urdf
+  else
+    SPEC[$m]=$(standin_of "$m")
+    say "armdyn cannot load $urdf yet: using stand-in ${SPEC[$m]} for $m"
+  fi
+done
+
+# --- the run --------------------------------------------------------------------------------
+rm -rf "$OUT"
+mkdir -p "$OUT"
+{
+  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "cpu: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cpus)"
+  echo "pinocchio: native32 build of $PEER_DIR ($(${CXX:-g++} --version | head -1), -O3 -march=native)"
+  echo "armdyn: $ARMDYN_BUILD, $(rustc --version), commit $(git -C "$ROOT" rev-parse --short HEAD)$(git -C "$ROOT" diff --quiet || echo '+dirty')"
+  echo "states: N=$N, reps=$REPS, rounds=$ROUNDS"
+  echo "load at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+} > "$OUT/meta.txt"
+for m in $MODELS; do echo "model: $m ${SPEC[$m]}" >> "$OUT/meta.txt"; done
+
+for round in $(seq "$ROUNDS"); do
+  for m in $MODELS; do
+    say "round $round/$ROUNDS: $m (Pinocchio, then armdyn on ${SPEC[$m]})"
+    "$PIN" "$PEER_DIR/build/models/$m.txt" --label "$m" --n "$N" --reps "$REPS" --algs "$PIN_ALGS" \
+      | grep '^RESULT' >> "$OUT/pinocchio.txt"
+    "$ARMDYN" bench --model "${SPEC[$m]}" --states "$N" --reps "$REPS" --algs "$ARMDYN_ALGS" --json \
+      > "$OUT/armdyn-$m-$round.json"
+  done
+done
+echo "load at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/meta.txt"
+
+# --- instruction counts (optional) ----------------------------------------------------------
+# Per call = (Ir(reps = 1 + K) − Ir(reps = 1)) / (K · CG_N): the model loading, state
+# generation and warm-up cancel out.
+if [ "$CALLGRIND" = 1 ]; then
+  build_pin_avx2
+  ir() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | sed -n 's/.*Collected : *//p'; }
+  K=4
+  for m in $CG_MODELS; do
+    for a in $CG_ALGS; do
+      pa=$a; [ "$a" = bias ] && pa=nle
+      say "callgrind: $m $a"
+      p1=$(ir "$PEER_DIR/build/bench_pin_avx2" "$PEER_DIR/build/models/$m.txt" --n "$CG_N" --reps 1 --algs "$pa")
+      p2=$(ir "$PEER_DIR/build/bench_pin_avx2" "$PEER_DIR/build/models/$m.txt" --n "$CG_N" --reps $((1 + K)) --algs "$pa")
+      r1=$(ir "$ARMDYN" bench --model "${SPEC[$m]}" --states "$CG_N" --reps 1 --algs "$a")
+      r2=$(ir "$ARMDYN" bench --model "${SPEC[$m]}" --states "$CG_N" --reps $((1 + K)) --algs "$a")
+      echo "$m $a $(( (p2 - p1) / (K * CG_N) )) $(( (r2 - r1) / (K * CG_N) ))" >> "$OUT/callgrind.txt"
+    done
+  done
+fi
+
+# --- the table ------------------------------------------------------------------------------
+python3 - "$OUT" <<'PY'
+import glob, json, os, statistics, sys
+
+out = sys.argv[1]
+meta = open(os.path.join(out, "meta.txt")).read().splitlines()
+spec = {l.split()[1]: l.split()[2] for l in meta if l.startswith("model: ")}
+pin = {}  # (model, alg) -> list of ns per repetition
+for line in open(os.path.join(out, "pinocchio.txt")):
+    f = line.split()
+    alg = "bias" if f[3] == "nle" else f[3]
+    pin.setdefault((f[2], alg), []).extend(float(x) for x in f[7:])
+arm, nv = {}, {}
+for path in sorted(glob.glob(os.path.join(out, "armdyn-*.json"))):
+    j = json.load(open(path))
+    m = os.path.basename(path)[len("armdyn-"):].rsplit("-", 1)[0]
+    nv[m] = j["nv"]
+    for alg, t in j["algorithms"].items():
+        arm.setdefault((m, alg), []).extend(t["reps_ns"])
+
+algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba"]
+models = list(spec)
+med = lambda x: statistics.median(x)
+lines = [l for l in meta if not l.startswith("model: ")]
+standins = {m: s for m, s in spec.items() if not s.endswith(".urdf")}
+rows = []
+rows.append("| robot (armdyn model) | nv | " + " | ".join(algs) + " |")
+rows.append("|---" * (len(algs) + 2) + "|")
+for m in models:
+    label = f"{m} ({spec[m]} stand-in)" if m in standins else m
+    cells = []
+    for a in algs:
+        p, r = pin.get((m, a)), arm.get((m, a))
+        if not p or not r:
+            cells.append("–")
+            continue
+        ratio = med(r) / med(p)
+        mark = "" if ratio <= 0.5 else " ✗"
+        cells.append(f"**{ratio:.2f}**{mark} ({med(r):.0f} / {med(p):.0f})")
+    rows.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
+
+text = ["# armdyn / Pinocchio (native32), median ns per call: ratio (armdyn / Pinocchio)", ""]
+text += ["    " + l for l in lines] + [""]
+text += rows + [""]
+text.append("Target: ratio ≤ 0.5 (✗ = missed). Pinocchio crba fills the upper triangle, armdyn the full M;")
+text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity.")
+fk = [(m, med(arm[(m, "forward_kinematics")])) for m in models if (m, "forward_kinematics") in arm]
+if fk:
+    text.append("armdyn forward_kinematics (no Pinocchio counterpart in bench_pin): "
+                + ", ".join(f"{m} {v:.0f} ns" for m, v in fk) + ".")
+if standins:
+    text.append("")
+    text.append("**Rough indication only:** armdyn could not load the URDFs, so it ran on stand-ins of the same")
+    text.append("size (random chains with random axes and full inertias, planar2 for the double pendulum),")
+    text.append("while Pinocchio ran on the real robots. The costs depend mostly on nv, not on the numbers.")
+cg = os.path.join(out, "callgrind.txt")
+if os.path.exists(cg):
+    text += ["", "Instructions per call (valgrind --tool=callgrind; Pinocchio built -O3 -march=x86-64-v3):", "",
+             "| robot | algorithm | Pinocchio | armdyn | ratio |", "|---|---|---|---|---|"]
+    for line in open(cg):
+        m, a, p, r = line.split()
+        text.append(f"| {m} | {a} | {int(p)} | {int(r)} | {int(r) / int(p):.2f} |")
+open(os.path.join(out, "table.md"), "w").write("\n".join(text) + "\n")
+print("\n".join(text))
+PY
+say "raw results and table.md in $OUT"
