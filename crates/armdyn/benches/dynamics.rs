@@ -32,12 +32,15 @@ const URDFS: [(&str, &str, &str); 3] = [
 /// Random chains: (number of joints, seed).
 const CHAINS: [(usize, u64); 3] = [(7, 7), (14, 14), (30, 30)];
 
+/// One input state `(q, q̇, q̈, τ)`, as `random_state` returns it.
+type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 struct Case {
     label: String,
     model: Model,
     /// Frame whose Jacobian is timed.
     tip: usize,
-    states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)>,
+    states: Vec<State>,
 }
 
 fn case(label: String, model: Model, tip: Option<&str>) -> Case {
@@ -67,7 +70,7 @@ fn cases() -> Vec<Case> {
 /// Times `f(model, data, state)` per call, cycling through the case's states.
 fn bench_alg<F>(c: &mut Criterion, name: &str, cases: &[Case], mut f: F)
 where
-    F: FnMut(&Model, &mut Data, &(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>), usize) -> f64,
+    F: FnMut(&Model, &mut Data, &State, usize) -> f64,
 {
     let mut group = c.benchmark_group(name);
     for case in cases {
