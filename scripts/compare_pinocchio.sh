@@ -210,7 +210,7 @@ for m in models:
 text = ["# armdyn / Pinocchio (native32), median ns per call: ratio (armdyn / Pinocchio)", ""]
 text += ["    " + l for l in lines] + [""]
 text += rows + [""]
-text.append("Target: ratio ≤ 0.5 (✗ = missed). Pinocchio crba fills the upper triangle, armdyn the full M;")
+text.append("Target: ratio ≤ 0.5 (✗ = missed, judged on the unrounded ratio). Pinocchio crba fills the upper triangle, armdyn the full M;")
 text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity.")
 fk = [(m, med(arm[(m, "forward_kinematics")])) for m in models if (m, "forward_kinematics") in arm]
 if fk:

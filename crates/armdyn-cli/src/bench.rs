@@ -7,6 +7,8 @@
 //! N states, interleaving the algorithms so that a slow phase of a shared machine hits all of
 //! them. One repetition gives the mean ns per call; the report gives the median, min and max
 //! over the repetitions. Inputs and results pass through `std::hint::black_box`.
+//!
+//! `rk4_step` (one step of the simulator) is not timed yet: it belongs with the simulation module.
 
 use anyhow::{bail, Context};
 use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
