@@ -8,7 +8,10 @@
 //! them. One repetition gives the mean ns per call; the report gives the median, min and max
 //! over the repetitions. Inputs and results pass through `std::hint::black_box`.
 //!
-//! `rk4_step` (one step of the simulator) is not timed yet: it belongs with the simulation module.
+//! `rk4_step` is one step of the simulator (`armdyn::simulate`, classic RK4, Δt = 1 ms, zero
+//! torque, full friction, joint limits and divergence guard on): four forward-dynamics
+//! evaluations plus the state update. It runs a passive simulation for N steps from the first
+//! random state, so it is timed per step and left out of the batch throughput.
 
 use anyhow::{bail, Context};
 use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
@@ -33,10 +36,11 @@ enum Alg {
     ForwardDynamicsCholesky,
     FrameJacobian,
     KineticEnergy,
+    Rk4Step,
 }
 
 /// Every algorithm with its name, in report order. The first seven are the default.
-const KNOWN: [(Alg, &str); 12] = [
+const KNOWN: [(Alg, &str); 13] = [
     (Alg::Rnea, "rnea"),
     (Alg::Crba, "crba"),
     (Alg::Coriolis, "coriolis"),
@@ -44,13 +48,14 @@ const KNOWN: [(Alg, &str); 12] = [
     (Alg::Bias, "bias"),
     (Alg::Aba, "aba"),
     (Alg::ForwardKinematics, "forward_kinematics"),
+    (Alg::Rk4Step, "rk4_step"),
     (Alg::InverseDynamics, "inverse_dynamics"),
     (Alg::ForwardDynamics, "forward_dynamics"),
     (Alg::ForwardDynamicsCholesky, "forward_dynamics_cholesky"),
     (Alg::FrameJacobian, "frame_jacobian"),
     (Alg::KineticEnergy, "kinetic_energy"),
 ];
-const DEFAULT_ALGS: usize = 7;
+const DEFAULT_ALGS: usize = 8;
 
 impl Alg {
     fn name(self) -> &'static str {
@@ -218,11 +223,30 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armd
             black_box(armdyn::frame_jacobian(model, data, tip, ReferenceFrame::LocalWorldAligned))[(0, 0)]
         }
         Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
+        Alg::Rk4Step => unreachable!("rk4_step is timed by time_rk4_steps"),
     })
+}
+
+/// Mean ns per step of a passive RK4 simulation (Δt = 1 ms) run for `steps` steps from `start`.
+fn time_rk4_steps(model: &Model, start: &State, steps: usize) -> anyhow::Result<f64> {
+    use armdyn::simulate::{Input, Integrator, Settings, Simulator};
+    let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, ..Settings::default() };
+    let dt = settings.dt;
+    let mut sim = Simulator::new(model, settings, Input::Zero, &start.q, &start.qd)?;
+    let t0 = Instant::now();
+    for k in 1..=steps {
+        sim.advance_to(black_box(k as f64 * dt)).context("rk4_step: the passive simulation failed")?;
+    }
+    let ns = t0.elapsed().as_nanos() as f64 / steps as f64;
+    black_box(sim.q());
+    Ok(ns)
 }
 
 /// Mean ns per call of `alg` over `states`.
 fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usize) -> anyhow::Result<f64> {
+    if alg == Alg::Rk4Step {
+        return time_rk4_steps(model, &states[0], states.len());
+    }
     // One loop per algorithm, with the algorithm a constant inside it.
     macro_rules! timed {
         ($alg:expr) => {{
@@ -252,6 +276,7 @@ fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usi
         Alg::ForwardDynamicsCholesky => timed!(Alg::ForwardDynamicsCholesky),
         Alg::FrameJacobian => timed!(Alg::FrameJacobian),
         Alg::KineticEnergy => timed!(Alg::KineticEnergy),
+        Alg::Rk4Step => unreachable!("handled above"),
     })
 }
 
@@ -332,7 +357,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .build()
                 .with_context(|| format!("cannot start {threads} threads"))?;
             let mut per_alg = Vec::new();
-            for &a in &algs {
+            for &a in algs.iter().filter(|&&a| a != Alg::Rk4Step) {
                 let mut reps = (0..args.reps)
                     .map(|_| throughput(a, &model, &states, tip, &pool))
                     .collect::<anyhow::Result<Vec<f64>>>()?;
@@ -363,8 +388,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let rows: Vec<Value> = batch
                 .iter()
                 .map(|(threads, per_alg)| {
-                    let evals: Map<String, Value> =
-                        algs.iter().zip(per_alg).map(|(a, e)| (a.name().to_string(), json!(e))).collect();
+                    let evals: Map<String, Value> = algs
+                        .iter()
+                        .filter(|&&a| a != Alg::Rk4Step)
+                        .zip(per_alg).map(|(a, e)| (a.name().to_string(), json!(e))).collect();
                     json!({"threads": threads, "evals_per_s": evals})
                 })
                 .collect();
@@ -395,7 +422,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let header: String =
             batch.iter().map(|(t, _)| format!(" {:>14}", format!("{t} thread(s)"))).collect();
         println!("{:<26}{header} {:>9}", "algorithm", "scaling");
-        for (i, a) in algs.iter().enumerate() {
+        for (i, a) in algs.iter().filter(|&&a| a != Alg::Rk4Step).enumerate() {
             let cells: String = batch.iter().map(|(_, per_alg)| format!(" {:>14.0}", per_alg[i])).collect();
             let last = batch.last().map_or(single[i], |(_, p)| p[i]);
             println!("{:<26}{cells} {:>8.2}x", a.name(), last / single[i]);
