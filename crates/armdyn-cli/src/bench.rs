@@ -391,7 +391,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     let evals: Map<String, Value> = algs
                         .iter()
                         .filter(|&&a| a != Alg::Rk4Step)
-                        .zip(per_alg).map(|(a, e)| (a.name().to_string(), json!(e))).collect();
+                        .zip(per_alg)
+                        .map(|(a, e)| (a.name().to_string(), json!(e)))
+                        .collect();
                     json!({"threads": threads, "evals_per_s": evals})
                 })
                 .collect();
