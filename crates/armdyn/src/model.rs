@@ -558,8 +558,20 @@ impl ModelBuilder {
                         frames.push(Frame { name: j.name.clone(), joint: parent_attach, placement: pose });
                         (child, parent_attach, pose)
                     } else {
-                        let lim = j.limits;
+                        let mut lim = j.limits;
                         let continuous = j.kind == JointKind::Continuous;
+                        if let (false, Some(lo), Some(hi)) = (continuous, lim.lower, lim.upper) {
+                            if hi <= lo {
+                                // URDF files often carry lower = upper = 0 on joints meant to be
+                                // free; an empty range cannot be a real limit.
+                                inertia_warnings.push(format!(
+                                    "joint '{}': position limits [{lo}, {hi}] are empty; the joint is treated as unlimited",
+                                    j.name
+                                ));
+                                lim.lower = None;
+                                lim.upper = None;
+                            }
+                        }
                         joints.push(Joint {
                             name: j.name.clone(),
                             kind: j.kind,

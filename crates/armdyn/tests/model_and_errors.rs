@@ -273,3 +273,29 @@ fn builder_rejects_bad_descriptions_by_name() {
     b.add_joint(JointSpec::new("j", JointKind::Fixed, "base", "a", Vec3::z()));
     assert!(msg(&b).contains("no moving joints"), "{}", msg(&b));
 }
+
+/// Regression: the Pinocchio double pendulum's URDF has `lower = upper = 0`; `armdyn bench`
+/// (its rk4_step) refused to start because q0 was "outside its limits [0, 0]".
+#[test]
+fn empty_position_limits_mean_unlimited_with_a_warning() {
+    let mut b = ModelBuilder::new("empty-limits");
+    b.add_link("base", None);
+    b.add_link(
+        "a",
+        Some(Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
+    );
+    b.add_joint(JointSpec::new("j", JointKind::Revolute, "base", "a", Vec3::y()).position_limits(0.0, 0.0));
+    let model = b.build().unwrap();
+    let j = &model.joints()[0];
+    assert_eq!((j.limits.lower, j.limits.upper), (None, None));
+    assert!(
+        model.warnings().iter().any(|w| w.contains("joint 'j': position limits [0, 0] are empty")),
+        "{:?}",
+        model.warnings()
+    );
+    let settings = armdyn::simulate::Settings::default();
+    let mut sim =
+        armdyn::simulate::Simulator::new(&model, settings, armdyn::simulate::Input::Zero, &[0.5], &[0.0])
+            .unwrap();
+    sim.advance_to(0.01).unwrap();
+}

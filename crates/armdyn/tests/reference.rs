@@ -121,8 +121,13 @@ fn loads_all_ten_reference_urdfs_with_matching_joint_data() {
             check(mj.damping, num(&j["damping"]), &|| what("damping"));
             check(mj.friction, num(&j["coulomb_friction"]), &|| what("Coulomb friction"));
             check(mj.armature, num(&j["armature"]), &|| what("armature"));
+            // An empty range (upper <= lower, e.g. the double pendulum's 0, 0) is loaded as
+            // unlimited, with a warning: the reference data samples such joints in [−π, π] too.
+            let empty =
+                matches!((j["lower"].as_f64(), j["upper"].as_f64()), (Some(lo), Some(hi)) if hi <= lo);
             for (key, got) in [("lower", mj.limits.lower), ("upper", mj.limits.upper)] {
-                match (j[key].as_f64(), got) {
+                let expected = if empty { None } else { j[key].as_f64() };
+                match (expected, got) {
                     (Some(e), Some(g)) => check(g, e, &|| what(key)),
                     (None, None) => {}
                     (e, g) => panic!("{}: expected {e:?}, got {g:?}", what(key)),
