@@ -371,10 +371,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.json {
         let mut algorithms = Map::new();
         for t in &timings {
-            algorithms.insert(
-                t.alg.name().into(),
-                json!({"median_ns": t.median(), "min_ns": t.min(), "max_ns": t.max(), "reps_ns": t.reps_ns}),
-            );
+            let mut entry =
+                json!({"median_ns": t.median(), "min_ns": t.min(), "max_ns": t.max(), "reps_ns": t.reps_ns});
+            if t.alg == Alg::Rk4Step {
+                entry["steps_per_s"] = json!(1e9 / t.median());
+            }
+            algorithms.insert(t.alg.name().into(), entry);
         }
         let mut out = json!({
             "model": args.model,
@@ -414,6 +416,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("{:<26} {:>10} {:>10} {:>10}", "algorithm", "median", "min", "max");
     for t in &timings {
         println!("{:<26} {:>10.1} {:>10.1} {:>10.1}", t.alg.name(), t.median(), t.min(), t.max());
+    }
+    if let Some(t) = timings.iter().find(|t| t.alg == Alg::Rk4Step) {
+        println!("rk4_step: {:.0} simulator steps per second (median)", 1e9 / t.median());
     }
     if let Some((_, single)) = batch.first() {
         println!();

@@ -19,7 +19,8 @@ fn assert_positive(v: &Value, what: &str) {
     assert!(x.is_finite() && x > 0.0, "{what} = {x} is not a positive number");
 }
 
-const DEFAULT_ALGS: [&str; 7] = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "forward_kinematics"];
+const DEFAULT_ALGS: [&str; 8] =
+    ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "forward_kinematics", "rk4_step"];
 
 #[test]
 fn json_report_has_every_algorithm_with_positive_timings() {
@@ -42,6 +43,10 @@ fn json_report_has_every_algorithm_with_positive_timings() {
             assert!(min <= med && med <= max, "{model} {a}: min {min}, median {med}, max {max}");
             assert_eq!(v["algorithms"][a]["reps_ns"].as_array().map(Vec::len), Some(3));
         }
+        assert_positive(
+            &v["algorithms"]["rk4_step"]["steps_per_s"],
+            &format!("{model}: rk4_step.steps_per_s"),
+        );
     }
     assert_eq!(bench_json(&["--model", "random:7"])["nv"], 7);
 }
