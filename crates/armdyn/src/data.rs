@@ -23,7 +23,8 @@ pub struct ArticulatedInertia {
 pub struct Data {
     /// `λ(i)_M_i`: joint i in its parent's frame at the last q (every algorithm).
     pub li_m_i: Vec<Se3>,
-    /// `0_M_i`: joint i's internal frame in the world (kinematics, crba, coriolis, gravity).
+    /// `0_M_i`: joint i's internal frame in the world (forward_kinematics, crba, coriolis,
+    /// potential_energy).
     pub o_m_i: Vec<Se3>,
     /// Body spatial velocities v_i (rnea, aba, energy).
     pub v: Vec<Motion>,
@@ -31,12 +32,15 @@ pub struct Data {
     pub a: Vec<Motion>,
     /// Body forces f_i, then subtree forces after the backward pass (rnea).
     pub f: Vec<Force>,
-    /// World motion subspaces S_i (crba, coriolis, jacobians).
+    /// World motion subspaces S_i (forward_kinematics, crba, coriolis; read by the Jacobians).
     pub o_s: Vec<Motion>,
     /// World velocities (coriolis).
     pub o_v: Vec<Motion>,
-    /// World composite inertias I^c_i (crba, coriolis).
+    /// World composite inertias I^c_i (crba, coriolis), or body masses and first moments
+    /// (potential_energy).
     pub o_i_c: Vec<Inertia>,
+    /// Subtree masses and first moments in the joint frames (gravity; rotational part unused).
+    pub i_c: Vec<Inertia>,
     /// World composite Coriolis blocks: `B^c_i = [[b11, 0], [−[l]×, 0]]` (coriolis).
     pub o_b11_c: Vec<Mat3>,
     /// Sums of the subtree linear momenta l (coriolis).
@@ -92,6 +96,7 @@ impl Data {
             o_s: vec![Motion::zero(); n],
             o_v: vec![Motion::zero(); n],
             o_i_c: vec![Inertia::zero(); n],
+            i_c: vec![Inertia::zero(); n],
             o_b11_c: vec![Mat3::zeros(); n],
             o_l_c: vec![Vec3::zeros(); n],
             o_sdot: vec![Motion::zero(); n],
@@ -132,6 +137,7 @@ impl Data {
             v.fill(f);
         }
         self.o_i_c.fill(inertia);
+        self.i_c.fill(inertia);
         self.o_b11_c.fill(Mat3::repeat(nan));
         self.o_l_c.fill(Vec3::repeat(nan));
         self.i_a.fill(ia);

@@ -710,7 +710,7 @@ impl Model {
         if self.prismatic[i] {
             Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
         } else {
-            let (s, c) = q_i.sin_cos();
+            let (s, c) = crate::spatial::sin_cos(q_i);
             let r = &xt.rot;
             let c0 = r.column(0) * c + r.column(1) * s;
             let c1 = r.column(1) * c - r.column(0) * s;

@@ -23,6 +23,57 @@ pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// Returns `(sin x, cos x)` within about one ulp, faster than two libm calls.
+///
+/// ```text
+/// x = n π/2 + y,  n = round(2x/π),  y by Cody–Waite reduction with π/2 split in 33 + 53 bits
+/// sin y, cos y by the fdlibm kernels (degree-13/14 minimax polynomials on [−π/4, π/4])
+/// (sin x, cos x) = rotate (sin y, cos y) by the quadrant n mod 4
+/// ```
+/// Used for every joint angle. The reduction is exact to ~1e-22 absolute for |x| < 1e5; beyond
+/// that (and for NaN or infinity) it defers to `f64::sin_cos`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    const INV_PIO2: f64 = 6.36619772367581382433e-01;
+    const PIO2_1: f64 = 1.57079632673412561417e+00;
+    const PIO2_1T: f64 = 6.07710050650619224932e-11;
+    const S1: f64 = -1.66666666666666324348e-01;
+    const S2: f64 = 8.33333333332248946124e-03;
+    const S3: f64 = -1.98412698298579493134e-04;
+    const S4: f64 = 2.75573137070700676789e-06;
+    const S5: f64 = -2.50507602534068634195e-08;
+    const S6: f64 = 1.58969099521155010221e-10;
+    const C1: f64 = 4.16666666666666019037e-02;
+    const C2: f64 = -1.38888888888741095749e-03;
+    const C3: f64 = 2.48015872894767294178e-05;
+    const C4: f64 = -2.75573143513906633035e-07;
+    const C5: f64 = 2.08757232129817482790e-09;
+    const C6: f64 = -1.13596475577881948265e-11;
+    if !(x.abs() < 1e5) {
+        return x.sin_cos();
+    }
+    let f = (x * INV_PIO2).round();
+    // r is exact (f has ≤ 17 bits, PIO2_1 33); y0 + y1 = x − f π/2 to ~86 bits.
+    let r = x - f * PIO2_1;
+    let w = f * PIO2_1T;
+    let y0 = r - w;
+    let y1 = (r - y0) - w;
+    let z = y0 * y0;
+    let v = z * y0;
+    let rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    let sin = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
+    let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    let cos = one_minus + (((1.0 - one_minus) - hz) + (z * rc - y0 * y1));
+    match (f as i64) & 3 {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
 /// Rotation matrix about the x axis by `angle` (rad).
 pub fn rot_x(angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
@@ -409,6 +460,35 @@ mod tests {
     }
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() < 1e-12 * (1.0 + a.abs().max(b.abs()))
+    }
+
+    #[test]
+    fn sin_cos_matches_libm_to_an_ulp() {
+        let mut s = 99;
+        let check = |x: f64| {
+            let (a, b) = sin_cos(x);
+            let (c, d) = x.sin_cos();
+            assert!(
+                (a - c).abs() <= 2.5e-16 && (b - d).abs() <= 2.5e-16,
+                "x = {x:e}: ({a:e}, {b:e}) vs ({c:e}, {d:e})"
+            );
+        };
+        for _ in 0..200_000 {
+            check(lcg(&mut s) * 20.0);
+            check(lcg(&mut s) * 1e4);
+            check(lcg(&mut s) * 1e-3);
+        }
+        for k in -200..=200 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_2;
+            check(x);
+            check(x + 1e-9);
+            check(x - 3e-13);
+        }
+        for x in [0.0, -0.0, 1e-300, -1e-300, 0.5, 1.0, 99_999.0, 1e5, 1e6, -3e7] {
+            check(x);
+        }
+        let (a, b) = sin_cos(f64::NAN);
+        assert!(a.is_nan() && b.is_nan());
     }
 
     #[test]

@@ -1,13 +1,13 @@
 //! The gravity torque g(q) and the potential energy P(q).
 //!
 //! RNEA with q̇ = q̈ = 0 reduces to a static balance: the subtree of joint i, of mass m^c_i and
-//! first moment h^c_i (world), feels the force `F = I^c_i (0; −g) = (−h^c_i × g; −m^c_i g)`,
-//! and `g_i = S_iᵀ F`. Pinocchio `computeGeneralizedGravity`.
+//! first moment h^c_i, feels the force `F = I^c_i (0; −g) = (−h^c_i × g; −m^c_i g)`, and
+//! `g_i = S_iᵀ F`. Pinocchio `computeGeneralizedGravity`.
 
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Mat3};
+use crate::spatial::{Inertia, Mat3, Motion, Vec3};
 use nalgebra::DVector;
 
 use super::kinematics::world_pass;
@@ -15,11 +15,12 @@ use super::kinematics::world_pass;
 /// Computes the gravity torque `g(q) = ∂P/∂q`, the torque that holds the arm still.
 ///
 /// ```text
-/// forward:   0_M_i, S_i (world);  m_i, h_i = m_i c_i (world)
-/// backward:  m^c_i = m_i + Σ children,  h^c_i = h_i + Σ children
-///            g_i = S_iᵀ (−h^c_i × g ; −m^c_i g)
+/// forward:   λ(i)_M_i = X_T(i) X_J(q_i),  g_i = λ(i)R_iᵀ g_λ(i)      (g_0 = gravity, world)
+/// backward:  m^c_i = m_i + Σ children,  h^c_i = h_i + Σ_children (R h^c_c + m^c_c t)
+///            g_i = S_iᵀ (−h^c_i × g_i ; −m^c_i g_i)
 /// ```
-/// Stored in `data.gravity_torque`; allocates nothing.
+/// All in the joint frames (RNEA with q̇ = q̈ = 0). Stored in `data.gravity_torque`; also fills
+/// `data.a` with `(0; −g_i)`. Allocates nothing.
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
@@ -32,17 +33,33 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d D
 }
 
 pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    world_pass(model, data, q);
-    first_moments(model, data);
-    let g = model.gravity();
-    for i in (0..model.nv()).rev() {
-        let c = data.o_i_c[i];
+    let n = model.nv();
+    let g0 = model.gravity();
+    for i in 0..n {
+        let x = model.joint_transform(i, q[i]);
+        data.li_m_i[i] = x;
+        // g_i = Rᵀ g_λ: gravity in joint i's frame, stored as the base acceleration a_i = (0; −g_i)
+        let g_p = match model.parent[i] {
+            Some(p) => -data.a[p].v,
+            None => g0,
+        };
+        data.a[i] = Motion { w: Vec3::zeros(), v: -x.rot.tr_mul(&g_p) };
+        let b = &model.inertia[i];
+        data.i_c[i].mass = b.mass;
+        data.i_c[i].h = b.h;
+    }
+    for i in (0..n).rev() {
+        let (m, h) = (data.i_c[i].mass, data.i_c[i].h);
+        let g_i = -data.a[i].v;
+        // g_i = S_iᵀ (g × h^c ; −m^c g)
+        data.gravity_torque[i] = if model.prismatic[i] { -m * g_i.z } else { g_i.x * h.y - g_i.y * h.x };
         if let Some(p) = model.parent[i] {
-            data.o_i_c[p].mass += c.mass;
-            data.o_i_c[p].h += c.h;
+            // h^c_λ += R h^c + m^c t,  m^c_λ += m^c
+            let x = &data.li_m_i[i];
+            let moved = x.rot * h + x.trans * m;
+            data.i_c[p].h += moved;
+            data.i_c[p].mass += m;
         }
-        let f = Force { n: g.cross(&c.h), f: -g * c.mass };
-        data.gravity_torque[i] = data.o_s[i].dot(&f);
     }
 }
 
