@@ -582,3 +582,61 @@ fn christoffel_symbols_of_the_two_link_arm() {
         }
     }
 }
+
+/// `armdyn eval` on a URDF, end to end, against Pinocchio's reference values
+/// (`../shared/peer/reference/*.json`, the first two cases of three arms): M, C, g, bias = nle,
+/// tau = rnea (friction none), qdd = aba, energies.
+#[test]
+fn urdf_models_match_the_pinocchio_reference_through_the_cli() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference");
+    for robot in ["ur5", "panda", "kinova"] {
+        let path = format!("{dir}/{robot}.json");
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+            panic!("cannot read the Pinocchio reference {path}: {e} (shared/ must sit beside the repository)")
+        });
+        let reference: Value = serde_json::from_str(&text).unwrap();
+        let urdf = format!("{dir}/{}", reference["urdf_file"].as_str().unwrap());
+        let cases = &reference["cases"].as_array().unwrap()[..2];
+        let input: String = cases
+            .iter()
+            .map(|c| {
+                format!(
+                    "{}\n",
+                    serde_json::json!({"q": c["q"], "qd": c["v"], "qdd": c["a"], "tau": c["tau"]})
+                )
+            })
+            .collect();
+        let out = eval_ok(&["--model", &urdf, "--friction", "none"], &input);
+        assert_eq!(out.len(), 2);
+        let near = |got: f64, want: f64, what: &str| {
+            assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "{robot} {what}: {got} vs {want}");
+        };
+        for (o, c) in out.iter().zip(cases) {
+            for (key, want) in [("g", "g"), ("bias", "nle"), ("tau", "rnea"), ("qdd", "aba")] {
+                let (g, w) = (vector(&o[key]), vector(&c[want]));
+                assert_eq!(g.len(), w.len());
+                for k in 0..g.len() {
+                    near(g[k], w[k], key);
+                }
+            }
+            for key in ["M", "C"] {
+                let (g, w) = (matrix(&o[key]), matrix(&c[key]));
+                for r in 0..g.len() {
+                    for k in 0..g.len() {
+                        near(g[r][k], w[r][k], key);
+                    }
+                }
+            }
+            near(
+                o["kinetic_energy"].as_f64().unwrap(),
+                c["kinetic_energy"].as_f64().unwrap(),
+                "kinetic energy",
+            );
+            near(
+                o["potential_energy"].as_f64().unwrap(),
+                c["potential_energy"].as_f64().unwrap(),
+                "potential energy",
+            );
+        }
+    }
+}

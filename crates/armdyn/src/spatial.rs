@@ -32,9 +32,11 @@ pub fn skew(a: &Vec3) -> Mat3 {
 /// ```
 /// Used for every joint angle. The reduction is exact to ~1e-22 absolute for |x| < 1e5; beyond
 /// that (and for NaN or infinity) it defers to `f64::sin_cos`.
+// The constants are fdlibm's, in its published decimal form (each rounds to the intended double).
+#[allow(clippy::excessive_precision)]
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    const INV_PIO2: f64 = 6.36619772367581382433e-01;
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_1T: f64 = 6.07710050650619224932e-11;
     const S1: f64 = -1.66666666666666324348e-01;
@@ -49,7 +51,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const C4: f64 = -2.75573143513906633035e-07;
     const C5: f64 = 2.08757232129817482790e-09;
     const C6: f64 = -1.13596475577881948265e-11;
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     let f = (x * INV_PIO2).round();

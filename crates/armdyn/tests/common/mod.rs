@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 /// The library's seeded RNG (SplitMix64), shared by the tests.
+#[allow(unused_imports)]
 pub use armdyn::random::SplitMix64 as Rng;
 
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
