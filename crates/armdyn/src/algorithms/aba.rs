@@ -106,26 +106,69 @@ pub(crate) fn aba_unchecked(
     qd: &[f64],
     tau: &[f64],
 ) -> Result<()> {
+    if model.is_chain() {
+        aba_impl::<true>(model, data, q, qd, tau)
+    } else {
+        aba_impl::<false>(model, data, q, qd, tau)
+    }
+}
+
+/// The ABA passes. `CHAIN` (parent of i is i − 1) carries the child's articulated inertia and
+/// bias force to the parent in registers instead of accumulating them in `data`.
+#[inline(always)]
+fn aba_impl<const CHAIN: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<()> {
     let n = model.nv();
+    let mut v_prev = Motion::zero();
     for i in 0..n {
         let x = model.joint_transform(i, q[i]);
         data.li_m_i[i] = x;
         let v_j = model.joint_motion(i, qd[i]);
-        let v = match model.parent[i] {
-            Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
-            None => v_j,
+        let v = if CHAIN {
+            if i == 0 {
+                v_j
+            } else {
+                x.inv_act_motion(&v_prev) + v_j
+            }
+        } else {
+            match model.parent[i] {
+                Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
+                None => v_j,
+            }
         };
         data.v[i] = v;
+        v_prev = v;
         // c_i = v_i × S_i q̇_i
-        data.c[i] = v.cross_motion(&v_j);
+        data.c[i] = model.cross_joint_motion(i, &v, qd[i]);
         let inertia = &model.inertia[i];
-        data.i_a[i] = ArticulatedInertia::from_rigid(inertia);
+        if !CHAIN {
+            data.i_a[i] = ArticulatedInertia::from_rigid(inertia);
+        }
         // p^A_i = v_i ×* I_i v_i
         data.p_a[i] = v.cross_force(&inertia.mul_motion(&v));
     }
+    // Scale for the singularity test: the largest trace of A and D seen so far (both are
+    // positive semi-definite, so the trace bounds every entry).
     let mut scale = 0.0f64;
+    let mut carry_ia = ArticulatedInertia::default();
+    let mut carry_pa = Force::zero();
     for i in (0..n).rev() {
-        let ia = data.i_a[i];
+        let (ia, pa_i) = if CHAIN {
+            // I^A_i = I_i + λX* I^a_child X,  p^A_i = p_i + λX* p^a_child
+            let mut ia = ArticulatedInertia::from_rigid(&model.inertia[i]);
+            ia += carry_ia;
+            data.i_a[i] = ia;
+            let pa = data.p_a[i] + carry_pa;
+            data.p_a[i] = pa;
+            (ia, pa)
+        } else {
+            (data.i_a[i], data.p_a[i])
+        };
         // U_i = I^A_i S_i
         let u_big = if model.prismatic[i] {
             Force { n: ia.b.column(2).into(), f: ia.d.column(2).into() }
@@ -134,12 +177,12 @@ pub(crate) fn aba_unchecked(
         };
         // D_i = S_iᵀ U_i + armature_i
         let d = model.joint_project(i, &u_big) + model.armature[i];
-        scale = scale.max(ia.a.abs().max() + ia.d.abs().max());
+        scale = scale.max(ia.a.trace() + ia.d.trace());
         if d.is_nan() || d <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
             return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: d });
         }
         // u_i = τ_i − S_iᵀ p^A_i
-        let u = tau[i] - model.joint_project(i, &data.p_a[i]);
+        let u = tau[i] - model.joint_project(i, &pa_i);
         data.u_big[i] = u_big;
         data.d[i] = d;
         data.u[i] = u;
@@ -154,26 +197,40 @@ pub(crate) fn aba_unchecked(
                 d: ia.d - uf * u_big.f.transpose(),
             };
             // p^a = p^A + I^a c + U u / D
-            let pa = data.p_a[i] + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
+            let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
             let x = &data.li_m_i[i];
-            data.i_a[p] += i_a.transformed(x);
-            let f = x.act_force(&pa);
-            data.p_a[p] += f;
+            // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
+            if CHAIN {
+                carry_ia = i_a.transformed(x);
+                carry_pa = x.act_force(&pa);
+            } else {
+                data.i_a[p] += i_a.transformed(x);
+                let f = x.act_force(&pa);
+                data.p_a[p] += f;
+            }
         }
     }
     let a0 = Motion::new(Vec3::zeros(), -model.gravity());
+    let mut a_prev = a0;
     for i in 0..n {
         let x = &data.li_m_i[i];
+        let a_parent = if CHAIN {
+            a_prev
+        } else {
+            match model.parent[i] {
+                Some(p) => data.a[p],
+                None => a0,
+            }
+        };
         // a' = ⁱX_λ a_λ + c_i
-        let a_p = match model.parent[i] {
-            Some(p) => x.inv_act_motion(&data.a[p]),
-            None => x.inv_act_motion(&a0),
-        } + data.c[i];
+        let a_p = x.inv_act_motion(&a_parent) + data.c[i];
         // q̈_i = (u_i − U_iᵀ a') / D_i
         let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         data.qdd[i] = qdd;
         // a_i = a' + S_i q̈_i
-        data.a[i] = a_p + model.joint_motion(i, qdd);
+        let a = a_p + model.joint_motion(i, qdd);
+        data.a[i] = a;
+        a_prev = a;
     }
     Ok(())
 }
