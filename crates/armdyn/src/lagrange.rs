@@ -388,21 +388,7 @@ fn bias_unchecked(model: &Model, q: &[f64], qd: &[f64]) -> DVector<f64> {
 
 /// `B q̇ + τ_c sign(q̇)` as selected by `friction`, with `sign(0) = 0`.
 fn friction_generic(model: &Model, qd: &[f64], friction: Friction) -> DVector<f64> {
-    DVector::from_fn(model.nv(), |k, _| {
-        let j = &model.joints()[k];
-        let sign = if qd[k] > 0.0 {
-            1.0
-        } else if qd[k] < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        match friction {
-            Friction::None => 0.0,
-            Friction::Viscous => j.damping * qd[k],
-            Friction::Full => j.damping * qd[k] + j.friction * sign,
-        }
-    })
+    DVector::from_fn(model.nv(), |k, _| friction.torque(&model.joints()[k], qd[k]))
 }
 
 /// Computes the joint accelerations on the Euler–Lagrange route by a Cholesky solve,

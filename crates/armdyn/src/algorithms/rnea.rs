@@ -163,18 +163,27 @@ pub fn friction_torque<'d>(
 
 pub(crate) fn friction_unchecked(model: &Model, data: &mut Data, qd: &[f64], friction: Friction) {
     for (k, j) in model.joints().iter().enumerate() {
-        let sign = if qd[k] > 0.0 {
+        data.friction_torque[k] = friction.torque(j, qd[k]);
+    }
+}
+
+impl Friction {
+    /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c sign(q̇)`
+    /// with `sign(0) = 0`.
+    #[inline]
+    pub fn torque(self, joint: &crate::model::Joint, qd: f64) -> f64 {
+        let sign = if qd > 0.0 {
             1.0
-        } else if qd[k] < 0.0 {
+        } else if qd < 0.0 {
             -1.0
         } else {
             0.0
         };
-        data.friction_torque[k] = match friction {
+        match self {
             Friction::None => 0.0,
-            Friction::Viscous => j.damping * qd[k],
-            Friction::Full => j.damping * qd[k] + j.friction * sign,
-        };
+            Friction::Viscous => joint.damping * qd,
+            Friction::Full => joint.damping * qd + joint.friction * sign,
+        }
     }
 }
 

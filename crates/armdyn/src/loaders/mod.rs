@@ -19,6 +19,12 @@ use std::collections::HashMap;
 use crate::error::{Error, Result};
 use crate::model::Model;
 
+/// Reads a model file into a string, or [`Error::Io`] naming the path.
+pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })
+}
+
 /// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name.
 ///
 /// ```text

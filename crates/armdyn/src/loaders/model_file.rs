@@ -174,9 +174,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
-    from_str(&text, &path.display().to_string())
+    from_str(&super::read_file(path)?, &path.display().to_string())
 }
 
 #[derive(Deserialize)]
