@@ -401,11 +401,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .collect();
             out["throughput"] = Value::Array(rows);
         }
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        crate::outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
 
-    println!(
+    crate::outln!(
         "model {} ({}), nv = {}, {} states, {} repetitions: ns per call",
         args.model,
         model.name,
@@ -413,26 +413,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.states,
         args.reps
     );
-    println!("{:<26} {:>10} {:>10} {:>10}", "algorithm", "median", "min", "max");
+    crate::outln!("{:<26} {:>10} {:>10} {:>10}", "algorithm", "median", "min", "max");
     for t in &timings {
-        println!("{:<26} {:>10.1} {:>10.1} {:>10.1}", t.alg.name(), t.median(), t.min(), t.max());
+        crate::outln!("{:<26} {:>10.1} {:>10.1} {:>10.1}", t.alg.name(), t.median(), t.min(), t.max());
     }
     if let Some(t) = timings.iter().find(|t| t.alg == Alg::Rk4Step) {
-        println!("rk4_step: {:.0} simulator steps per second (median)", 1e9 / t.median());
+        crate::outln!("rk4_step: {:.0} simulator steps per second (median)", 1e9 / t.median());
     }
     if let Some((_, single)) = batch.first() {
-        println!();
-        println!(
+        crate::outln!();
+        crate::outln!(
             "batch throughput (evaluations per second, one Data per thread, median of {} runs)",
             args.reps
         );
         let header: String =
             batch.iter().map(|(t, _)| format!(" {:>14}", format!("{t} thread(s)"))).collect();
-        println!("{:<26}{header} {:>9}", "algorithm", "scaling");
+        crate::outln!("{:<26}{header} {:>9}", "algorithm", "scaling");
         for (i, a) in algs.iter().filter(|&&a| a != Alg::Rk4Step).enumerate() {
             let cells: String = batch.iter().map(|(_, per_alg)| format!(" {:>14.0}", per_alg[i])).collect();
             let last = batch.last().map_or(single[i], |(_, p)| p[i]);
-            println!("{:<26}{cells} {:>8.2}x", a.name(), last / single[i]);
+            crate::outln!("{:<26}{cells} {:>8.2}x", a.name(), last / single[i]);
         }
     }
     Ok(())

@@ -25,9 +25,9 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&model))?);
+        crate::outln!("{}", serde_json::to_string_pretty(&to_json(&model))?);
     } else {
-        print!("{}", to_text(&model));
+        crate::out!("{}", to_text(&model));
     }
     Ok(())
 }

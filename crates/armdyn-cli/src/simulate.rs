@@ -470,7 +470,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Integrator::Dopri5 => format!("{} steps accepted, {} rejected", stats.steps, stats.rejected),
         _ => format!("{} steps", stats.steps),
     };
-    println!(
+    crate::outln!(
         "{}: {}, dt = {} s, {} s simulated: {steps}, {} evaluations, {:.2} s",
         model.name,
         integrator.name(),
@@ -480,31 +480,31 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         elapsed
     );
     if stats.limit_stops > 0 {
-        println!("joint limits: {} inelastic stops", stats.limit_stops);
+        crate::outln!("joint limits: {} inelastic stops", stats.limit_stops);
     }
-    println!("wrote {csv_path} ({rows} rows)");
+    crate::outln!("wrote {csv_path} ({rows} rows)");
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
     if plot {
         let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
         crate::plot::write_plots(&recorded, &title, &png, &svg)?;
-        println!("wrote {png}, {svg} (plot)");
+        crate::outln!("wrote {png}, {svg} (plot)");
     }
     if animate {
         let gif = format!("{prefix}.gif");
         let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
-        println!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
+        crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
     }
     let (e0, (_, e1, w_tau, w_f)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;
     if w_tau == 0.0 && w_f == 0.0 {
-        println!(
+        crate::outln!(
             "energy drift: E({} s) − E(0) = {drift:.3e} J ({:.3e} of |E(0)| = {:.4} J)",
             num(last.0),
             drift / e0.abs().max(f64::MIN_POSITIVE),
             e0.abs()
         );
     } else {
-        println!(
+        crate::outln!(
             "energy: E({} s) − E(0) = {drift:.6} J; work of the torques {w_tau:.6} J; dissipated by friction {w_f:.6} J; balance error {:.3e} J",
             num(last.0),
             drift - w_tau + w_f

@@ -89,3 +89,22 @@ fn info_unknown_model_lists_the_builtins() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("nosuchrobot") && err.contains("puma560") && err.contains("planar2"), "{err}");
 }
+
+/// Regression: `armdyn info … | head` panicked with "failed printing to stdout: Broken pipe" and
+/// a backtrace. A reader that goes away must end the program quietly with status 0.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    use std::process::{Command, Stdio};
+    // planar400's JSON is far larger than a pipe buffer, so the write fails once the reader is gone.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
+        .args(["info", "--model", "planar400", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot start armdyn");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}
