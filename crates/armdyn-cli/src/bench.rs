@@ -83,7 +83,7 @@ pub struct Args {
     /// Also measure batch throughput (evaluations per second) with 1 and K threads.
     #[arg(long, value_name = "K")]
     pub threads: Option<usize>,
-    /// Comma-separated algorithms (default: rnea,crba,coriolis,gravity,bias,aba,forward_kinematics;
+    /// Comma-separated algorithms (default: rnea,crba,coriolis,gravity,bias,aba,forward_kinematics,rk4_step;
     /// also inverse_dynamics, forward_dynamics, forward_dynamics_cholesky (these three with
     /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
     /// kinetic_energy; `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.

@@ -71,7 +71,7 @@ Examples:
   armdyn bench --model planar7                     time the algorithms
 
 Models: a .urdf or .toml path, or a built-in: planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..],
-planarN (e.g. planar7). Run 'armdyn <COMMAND> --help' for each command's options.";
+planarN (e.g. planar7), puma560. Run 'armdyn <COMMAND> --help' for each command's options.";
 
 const EVAL_EXAMPLES: &str = "\
 Input: one JSON object per line, {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}; only q is
@@ -82,7 +82,8 @@ A bad line stops the run with 'error: line N: ...' and exit status 1; earlier li
 Examples:
   echo '{\"q\": [0.1, 0.2], \"qd\": [0.5, -1], \"qdd\": [0, 1]}' | armdyn eval
   armdyn eval --model planar2:b=0.3,fc=0.2 --friction viscous --input states.jsonl --output out.jsonl
-  armdyn eval --model robot.urdf --gravity 0,0,-9.81 --threads 2 < states.jsonl";
+  armdyn eval --model robot.urdf --gravity 0,0,-9.81 --threads 2 < states.jsonl
+  armdyn eval --method both --christoffel < states.jsonl      # compare with the Euler-Lagrange route";
 
 const INFO_EXAMPLES: &str = "\
 Examples:
@@ -92,13 +93,20 @@ Examples:
 
 const SIMULATE_EXAMPLES: &str = "\
 Examples:
-  armdyn simulate                       the two-link arm planar2 from its default start
-  armdyn simulate --model planar3:b=0.1";
+  armdyn simulate                       the main job: planar2 from rest at (0.5, 0.5), 5 s, rk4, CSV + plot + GIF
+  armdyn simulate --model planar3:b=0.1 --duration 10 --plot
+  armdyn simulate --integrator dopri5 --atol 1e-10 --rtol 1e-10 --q0 1.0,0.0
+  armdyn simulate --tau 1.0,0.5 --friction viscous --out run1
+  armdyn simulate --tau-file torques.csv               # columns t,tau_joint1,tau_joint2
+  armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50 --kd 10 --plot --animate
+  armdyn simulate --model robot.urdf --controller computed-torque --reference-file ref.csv";
 
 const BENCH_EXAMPLES: &str = "\
 Examples:
-  armdyn bench
-  armdyn bench --model planar7";
+  armdyn bench                                          planar2, every algorithm, ns per call
+  armdyn bench --model robot.urdf --states 100000 --reps 5 --json
+  armdyn bench --model random:30 --algs rnea,crba,aba
+  armdyn bench --model planar7 --threads 2              batch throughput with 1 and 2 threads";
 
 fn main() {
     let cli = Cli::parse();
