@@ -4,7 +4,7 @@
 //! robots (built from the reference JSON) and input errors.
 #![allow(non_snake_case)]
 
-use armdyn::builtin::{planar2, PlanarParams};
+use armdyn::builtin::planar2;
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
 use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::spatial::{Mat3, Vec3};
@@ -34,35 +34,10 @@ fn models() -> Vec<Model> {
 fn planar2_matches_closed_form() {
     let mut rng = Rng::new(17);
     for _ in 0..200 {
-        let (m1, m2) = (rng.uniform(0.1, 5.0), rng.uniform(0.1, 5.0));
-        let (l1, l2) = (rng.uniform(0.1, 2.0), rng.uniform(0.1, 2.0));
-        let (i1, i2) = (rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5));
-        let g = rng.uniform(0.0, 20.0);
-        let params = PlanarParams {
-            masses: vec![m1, m2],
-            lengths: vec![l1, l2],
-            inertias: vec![i1, i2],
-            damping: vec![0.0; 2],
-            coulomb: vec![0.0; 2],
-            g,
-        };
-        let model = planar2(&params).unwrap();
-        let q = [rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2)];
-        let qd = [rng.normal(), rng.normal()];
-        let (c1, s1, c2, s2) = (q[0].cos(), q[0].sin(), q[1].cos(), q[1].sin());
-        let (c12, s12) = ((q[0] + q[1]).cos(), (q[0] + q[1]).sin());
-        // Spong et al. §7.4 with the masses at the link ends (l_c = l).
-        let m_expected = [
-            [
-                m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2) + i1 + i2,
-                m2 * (l2 * l2 + l1 * l2 * c2) + i2,
-            ],
-            [m2 * (l2 * l2 + l1 * l2 * c2) + i2, m2 * l2 * l2 + i2],
-        ];
-        let h = m2 * l1 * l2 * s2;
-        let c_expected = [[-h * qd[1], -h * (qd[0] + qd[1])], [h * qd[0], 0.0]];
-        let g_expected = [g * (m1 + m2) * l1 * c1 + g * m2 * l2 * c12, g * m2 * l2 * c12];
-        let p_expected = g * (m1 + m2) * l1 * s1 + g * m2 * l2 * s12;
+        let case = common::planar2::random_case(&mut rng);
+        let model = planar2(&case.params).unwrap();
+        let (q, qd, h) = (case.q, case.qd, case.h);
+        let (m_expected, c_expected, g_expected, p_expected) = (case.m, case.c, case.g, case.p);
         // c_ijk (0-based): c_010 = c_100 = c_110 = −h, c_001 = h, the others zero.
         let mut gamma_expected = [[[0.0; 2]; 2]; 2];
         gamma_expected[0][1][0] = -h;

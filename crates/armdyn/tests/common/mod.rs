@@ -28,3 +28,54 @@ pub mod tol {
     /// models differ only in how their frames were composed, so round-off only.
     pub const SAME_ARM: f64 = 1e-10;
 }
+
+/// The textbook two-link planar arm with random parameters and state, and its closed forms
+/// (Spong et al. §7.4 with the masses at the link ends).
+pub mod planar2 {
+    use armdyn::builtin::PlanarParams;
+
+    /// One random case: parameters, state and the expected M, C, g, P and `h = m2 L1 L2 sin q2`.
+    pub struct Case {
+        pub params: PlanarParams,
+        pub q: [f64; 2],
+        pub qd: [f64; 2],
+        pub m: [[f64; 2]; 2],
+        pub c: [[f64; 2]; 2],
+        pub g: [f64; 2],
+        pub p: f64,
+        pub h: f64,
+    }
+
+    /// Draws parameters (m in [0.1, 5], L in [0.1, 2], I in [0, 0.5], g in [0, 20]), q in
+    /// [−3.2, 3.2], q̇ ~ N(0, 1), and evaluates the closed forms.
+    pub fn random_case(rng: &mut super::Rng) -> Case {
+        let (m1, m2) = (rng.uniform(0.1, 5.0), rng.uniform(0.1, 5.0));
+        let (l1, l2) = (rng.uniform(0.1, 2.0), rng.uniform(0.1, 2.0));
+        let (i1, i2) = (rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5));
+        let g = rng.uniform(0.0, 20.0);
+        let params = PlanarParams {
+            masses: vec![m1, m2],
+            lengths: vec![l1, l2],
+            inertias: vec![i1, i2],
+            damping: vec![0.0; 2],
+            coulomb: vec![0.0; 2],
+            g,
+        };
+        let q = [rng.uniform(-3.2, 3.2), rng.uniform(-3.2, 3.2)];
+        let qd = [rng.normal(), rng.normal()];
+        let (c1, s1, c2, s2) = (q[0].cos(), q[0].sin(), q[1].cos(), q[1].sin());
+        let (c12, s12) = ((q[0] + q[1]).cos(), (q[0] + q[1]).sin());
+        let m = [
+            [
+                m1 * l1 * l1 + m2 * (l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2) + i1 + i2,
+                m2 * (l2 * l2 + l1 * l2 * c2) + i2,
+            ],
+            [m2 * (l2 * l2 + l1 * l2 * c2) + i2, m2 * l2 * l2 + i2],
+        ];
+        let h = m2 * l1 * l2 * s2;
+        let c = [[-h * qd[1], -h * (qd[0] + qd[1])], [h * qd[0], 0.0]];
+        let gv = [g * (m1 + m2) * l1 * c1 + g * m2 * l2 * c12, g * m2 * l2 * c12];
+        let p = g * (m1 + m2) * l1 * s1 + g * m2 * l2 * s12;
+        Case { params, q, qd, m, c, g: gv, p, h }
+    }
+}
