@@ -1,5 +1,6 @@
 //! The workspace of the algorithms: every buffer they write, allocated once by [`Data::new`].
 
+use crate::dh::{DhX, JointX};
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Mat3, Motion, Se3, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX};
@@ -21,8 +22,17 @@ pub struct ArticulatedInertia {
 /// is the joint axis) unless their name starts with `o_` (world frame, about the world origin).
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// `λ(i)_M_i`: joint i in its parent's frame at the last q (every algorithm).
+    /// Joint rotation angles `q_i + θ_i` and their sines and cosines (every algorithm that
+    /// takes q).
+    pub(crate) angle: Vec<f64>,
+    pub(crate) sin_q: Vec<f64>,
+    pub(crate) cos_q: Vec<f64>,
+    /// `λ(i)_M_i`: joint i in its parent's frame at the last q (aba, energies).
     pub li_m_i: Vec<Se3>,
+    /// `λ(i)_M_i` in its cheapest form (DH steps or general), at the last q (crba, rnea, gravity).
+    pub(crate) xj: Vec<JointX>,
+    /// `λ(i)_M_i` as DH steps, for chains whose placements all have the DH form (crba).
+    pub(crate) dhx: Vec<DhX>,
     /// `0_M_i`: joint i's internal frame in the world (forward_kinematics, crba, coriolis,
     /// potential_energy).
     pub o_m_i: Vec<Se3>,
@@ -88,7 +98,12 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         let n = model.nv();
         Self {
+            angle: vec![0.0; n],
+            sin_q: vec![0.0; n],
+            cos_q: vec![0.0; n],
             li_m_i: vec![Se3::identity(); n],
+            xj: vec![JointX::default(); n],
+            dhx: vec![DhX::IDENTITY; n],
             o_m_i: vec![Se3::identity(); n],
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
@@ -130,6 +145,7 @@ impl Data {
         let inertia = Inertia { mass: nan, h: Vec3::repeat(nan), i_o: Mat3::repeat(nan) };
         self.li_m_i.fill(x);
         self.o_m_i.fill(x);
+        self.xj.fill(JointX::General(x));
         for v in [&mut self.v, &mut self.a, &mut self.o_s, &mut self.o_v, &mut self.o_sdot, &mut self.c] {
             v.fill(m);
         }
@@ -142,6 +158,9 @@ impl Data {
         self.o_l_c.fill(Vec3::repeat(nan));
         self.i_a.fill(ia);
         self.d.fill(nan);
+        for v in [&mut self.angle, &mut self.sin_q, &mut self.cos_q] {
+            v.fill(nan);
+        }
         self.u.fill(nan);
         for v in [
             &mut self.tau,

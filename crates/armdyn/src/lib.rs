@@ -60,6 +60,7 @@ pub mod algorithms;
 pub mod batch;
 pub mod builtin;
 pub mod data;
+mod dh;
 pub mod error;
 pub mod lagrange;
 pub mod loaders;

@@ -16,8 +16,10 @@
 //! algorithms then see one revolute and one prismatic joint type. Everything public (placements,
 //! inertias, poses, Jacobians) is expressed in the frames of the description.
 
+use crate::data::Data;
+use crate::dh::{internal_frames, Dh, DhX, JointX};
 use crate::error::{Error, Result};
-use crate::spatial::{rotation_z_to, Inertia, Mat3, Se3, Vec3};
+use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -208,13 +210,23 @@ pub struct Model {
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     pub(crate) x_tree: Vec<Se3>,
-    pub(crate) axis_rot: Vec<Mat3>,
+    /// The DH form of `x_tree[i]` when it has one (see [`crate::dh`]).
+    pub(crate) dh: Vec<Option<Dh>>,
+    /// Added to q_i before taking sines and cosines: θ_i for revolute joints with a DH
+    /// placement, else 0.
+    pub(crate) angle_offset: Vec<f64>,
+    /// Internal frame of joint i in the description's joint frame (z on the axis).
+    pub(crate) internal: Vec<Se3>,
     pub(crate) prismatic: Vec<bool>,
     pub(crate) inertia: Vec<Inertia>,
     pub(crate) armature: Vec<f64>,
     /// Joints `i..subtree_end[i]` form the subtree of joint i (depth-first numbering).
     pub(crate) subtree_end: Vec<usize>,
     pub(crate) chain: bool,
+    /// A chain whose every placement but the root's has a DH form.
+    pub(crate) dh_chain: bool,
+    /// Every joint is revolute.
+    pub(crate) revolute_only: bool,
 }
 
 impl Model {
@@ -314,12 +326,12 @@ impl Model {
     /// World pose of joint i's public frame from its internal frame's pose.
     #[inline]
     pub(crate) fn public_pose(&self, i: usize, o_m_internal: &Se3) -> Se3 {
-        Se3 { rot: o_m_internal.rot * self.axis_rot[i].transpose(), trans: o_m_internal.trans }
+        *o_m_internal * self.internal[i].inverse()
     }
     /// Frame pose relative to its joint's internal frame.
     pub(crate) fn frame_in_internal(&self, f: &Frame) -> Se3 {
         match f.joint {
-            Some(j) => Se3::from_rotation(self.axis_rot[j].transpose()) * f.placement,
+            Some(j) => self.internal[j].inverse() * f.placement,
             None => f.placement,
         }
     }
@@ -635,16 +647,32 @@ fn finish(
     if !gravity.iter().all(|x| x.is_finite()) {
         return Err(Error::Model(format!("gravity {:?} is not finite", gravity.as_slice())));
     }
-    let axis_rot: Vec<Mat3> = joints.iter().map(|j| rotation_z_to(&j.axis)).collect();
     let parent: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
-    let x_tree: Vec<Se3> = (0..n)
+    let axes: Vec<Vec3> = joints.iter().map(|j| j.axis).collect();
+    let placements: Vec<Se3> = joints.iter().map(|j| j.placement).collect();
+    let internal = internal_frames(&axes, &placements, &parent);
+    let mut x_tree: Vec<Se3> = (0..n)
         .map(|i| {
-            let e_p = parent[i].map(|p| axis_rot[p]).unwrap_or_else(Mat3::identity);
-            Se3::from_rotation(e_p.transpose()) * joints[i].placement * Se3::from_rotation(axis_rot[i])
+            let c_p = parent[i].map(|p| internal[p]).unwrap_or_default();
+            c_p.inverse() * joints[i].placement * internal[i]
         })
         .collect();
-    let inertia: Vec<Inertia> =
-        (0..n).map(|i| joints[i].body.transformed(&Se3::from_rotation(axis_rot[i].transpose()))).collect();
+    // The root's parent frame is the world, which is not ours to choose: it keeps a general
+    // placement. Every other DH-shaped placement is stored exactly in its DH form, so that the
+    // general and the DH code paths see the same model.
+    let dh: Vec<Option<Dh>> = (0..n).map(|i| parent[i].and_then(|_| Dh::from_se3(&x_tree[i]))).collect();
+    for (x, d) in x_tree.iter_mut().zip(&dh) {
+        if let Some(d) = d {
+            *x = d.to_se3();
+        }
+    }
+    let angle_offset: Vec<f64> = (0..n)
+        .map(|i| match &dh[i] {
+            Some(d) if joints[i].kind != JointKind::Prismatic => d.theta,
+            _ => 0.0,
+        })
+        .collect();
+    let inertia: Vec<Inertia> = (0..n).map(|i| joints[i].body.transformed(&internal[i].inverse())).collect();
     let prismatic = joints.iter().map(|j| j.kind == JointKind::Prismatic).collect();
     let armature = joints.iter().map(|j| j.armature).collect();
     let mut subtree_end: Vec<usize> = (0..n).map(|i| i + 1).collect();
@@ -654,6 +682,8 @@ fn finish(
         }
     }
     let chain = (0..n).all(|i| parent[i] == i.checked_sub(1));
+    let dh_chain = chain && dh.iter().skip(1).all(Option::is_some);
+    let revolute_only = joints.iter().all(|j| j.kind != JointKind::Prismatic);
     let mut model = Model {
         name,
         joints,
@@ -663,12 +693,16 @@ fn finish(
         warnings: Vec::new(),
         parent,
         x_tree,
-        axis_rot,
+        dh,
+        angle_offset,
+        internal,
         prismatic,
         inertia,
         armature,
         subtree_end,
         chain,
+        dh_chain,
+        revolute_only,
     };
     model.warnings = singular_joint_warnings(&model);
     Ok(model)
@@ -704,17 +738,52 @@ fn singular_joint_warnings(model: &Model) -> Vec<String> {
 impl Model {
     /// `jcalc`: the pose of joint i's internal frame in its parent's internal frame at `q_i`,
     /// `λ(i)_M_i = X_T(i) · X_J(q_i)`, with `X_J` a rotation about or translation along local z.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn joint_transform(&self, i: usize, q_i: f64) -> Se3 {
-        let xt = &self.x_tree[i];
-        if self.prismatic[i] {
-            Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
-        } else {
-            let (s, c) = crate::spatial::sin_cos(q_i);
-            let r = &xt.rot;
-            let c0 = r.column(0) * c + r.column(1) * s;
-            let c1 = r.column(1) * c - r.column(0) * s;
-            Se3 { rot: Mat3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
+        let (s, c) = crate::spatial::sin_cos(q_i + self.angle_offset[i]);
+        self.joint_x(i, q_i, s, c).to_se3()
+    }
+
+    /// Fills `data.sin_q`, `data.cos_q` with the sine and cosine of every joint's rotation
+    /// angle `q_i + angle_offset_i` (all joints at once, vectorised; unused for prismatic joints).
+    #[inline(always)]
+    pub(crate) fn joint_sin_cos(&self, data: &mut Data, q: &[f64]) {
+        let n = self.nv();
+        let angle = &mut data.angle[..n];
+        for ((a, q), o) in angle.iter_mut().zip(&q[..n]).zip(&self.angle_offset[..n]) {
+            *a = q + o;
+        }
+        crate::spatial::sin_cos_slice(angle, &mut data.sin_q[..n], &mut data.cos_q[..n]);
+    }
+
+    /// `jcalc` in the cheapest form the model allows: [`JointX::Dh`] for a DH-shaped placement,
+    /// else the general `λ(i)_M_i = X_T(i) · X_J(q_i)`. `(s, c)` are the sine and cosine of
+    /// `q_i + angle_offset_i` (see [`Model::joint_sin_cos`]).
+    #[inline(always)]
+    pub(crate) fn joint_x(&self, i: usize, q_i: f64, s: f64, c: f64) -> JointX {
+        match &self.dh[i] {
+            Some(dh) => JointX::Dh(dh.at(q_i, s, c, self.prismatic[i])),
+            None => {
+                let xt = &self.x_tree[i];
+                JointX::General(if self.prismatic[i] {
+                    Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
+                } else {
+                    let r = &xt.rot;
+                    let c0 = r.column(0) * c + r.column(1) * s;
+                    let c1 = r.column(1) * c - r.column(0) * s;
+                    Se3 { rot: Mat3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
+                })
+            }
+        }
+    }
+
+    /// The DH placement of joint i at `q_i` (`(s, c)` as for [`Model::joint_x`]); joint i must
+    /// have one (`dh[i]` is `Some`), else the identity is returned.
+    #[inline(always)]
+    pub(crate) fn dh_at(&self, i: usize, q_i: f64, s: f64, c: f64) -> DhX {
+        match &self.dh[i] {
+            Some(dh) => dh.at(q_i, s, c, self.prismatic[i]),
+            None => DhX::IDENTITY,
         }
     }
 
@@ -743,6 +812,17 @@ impl Model {
             crate::spatial::Motion { w: Vec3::zeros(), v: zc(&v.w) }
         } else {
             crate::spatial::Motion { w: zc(&v.w), v: zc(&v.v) }
+        }
+    }
+
+    /// `I S_i` for joint i's unit motion subspace: the third column of the 6×6 inertia,
+    /// `(Ī e_z; e_z × h)` for a revolute joint, `(h × e_z; m e_z)` for a prismatic one.
+    #[inline(always)]
+    pub(crate) fn inertia_times_axis(&self, i: usize, inertia: &Inertia) -> crate::spatial::Force {
+        if self.prismatic[i] {
+            inertia.times_z_translation()
+        } else {
+            inertia.times_z_rotation()
         }
     }
 

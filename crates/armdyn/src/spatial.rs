@@ -32,10 +32,36 @@ pub fn skew(a: &Vec3) -> Mat3 {
 /// ```
 /// Used for every joint angle. The reduction is exact to ~1e-22 absolute for |x| < 1e5; beyond
 /// that (and for NaN or infinity) it defers to `f64::sin_cos`.
-// The constants are fdlibm's, in its published decimal form (each rounds to the intended double).
-#[allow(clippy::excessive_precision)]
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= SIN_COS_LIMIT {
+        return x.sin_cos();
+    }
+    sin_cos_reduced(x)
+}
+
+/// [`sin_cos`] of every entry of `x` into `s` and `c` (equal lengths), written without branches
+/// so that the compiler evaluates several angles per SIMD instruction.
+#[inline]
+pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        (*s, *c) = sin_cos_reduced(*x);
+    }
+    for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        if x.is_nan() || x.abs() >= SIN_COS_LIMIT {
+            (*s, *c) = x.sin_cos();
+        }
+    }
+}
+
+/// Where [`sin_cos`]'s argument reduction stops being exact.
+const SIN_COS_LIMIT: f64 = 1e5;
+
+/// The kernel of [`sin_cos`] for `|x| < 1e5`, branch-free.
+// The constants are fdlibm's, in its published decimal form (each rounds to the intended double).
+#[allow(clippy::excessive_precision)]
+#[inline(always)]
+fn sin_cos_reduced(x: f64) -> (f64, f64) {
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_1T: f64 = 6.07710050650619224932e-11;
@@ -51,10 +77,12 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const C4: f64 = -2.75573143513906633035e-07;
     const C5: f64 = 2.08757232129817482790e-09;
     const C6: f64 = -1.13596475577881948265e-11;
-    if x.is_nan() || x.abs() >= 1e5 {
-        return x.sin_cos();
-    }
-    let f = (x * INV_PIO2).round();
+    // n = round(2x/π) by the 1.5·2⁵² trick: adding it rounds to an integer (ties to even), and
+    // the low bits of t's mantissa are n mod 2⁵¹ in two's complement.
+    const ROUND: f64 = 6755399441055744.0;
+    let t = x * INV_PIO2 + ROUND;
+    let f = t - ROUND;
+    let k = t.to_bits();
     // r is exact (f has ≤ 17 bits, PIO2_1 33); y0 + y1 = x − f π/2 to ~86 bits.
     let r = x - f * PIO2_1;
     let w = f * PIO2_1T;
@@ -68,12 +96,16 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let one_minus = 1.0 - hz;
     let cos = one_minus + (((1.0 - one_minus) - hz) + (z * rc - y0 * y1));
-    match (f as i64) & 3 {
-        0 => (sin, cos),
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        _ => (-cos, sin),
-    }
+    // Quadrant n mod 4: (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin). Done with bit
+    // masks rather than a branch: joint angles fall in random quadrants, and a mispredicted branch
+    // costs more than the whole polynomial.
+    let swap = 0u64.wrapping_sub(k & 1); // all ones in the odd quadrants
+    let (sb, cb) = (sin.to_bits(), cos.to_bits());
+    let s_bits = (sb & !swap) | (cb & swap);
+    let c_bits = (cb & !swap) | (sb & swap);
+    let s_sign = (k & 2) << 62; // sine negated in quadrants 2, 3
+    let c_sign = (k.wrapping_add(1) & 2) << 62; // cosine negated in quadrants 1, 2
+    (f64::from_bits(s_bits ^ s_sign), f64::from_bits(c_bits ^ c_sign))
 }
 
 /// Rotation matrix about the x axis by `angle` (rad).
@@ -382,6 +414,17 @@ impl Inertia {
     pub fn mul_motion(&self, m: &Motion) -> Force {
         Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.mass - self.h.cross(&m.w) }
     }
+    /// `I [e_z; 0]`, the momentum of a unit rotation about z: `(Ī e_z; e_z × h)`.
+    #[inline(always)]
+    pub fn times_z_rotation(&self) -> Force {
+        let io = &self.i_o;
+        Force { n: Vec3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]), f: Vec3::new(-self.h.y, self.h.x, 0.0) }
+    }
+    /// `I [0; e_z]`, the momentum of a unit translation along z: `(h × e_z; m e_z)`.
+    #[inline(always)]
+    pub fn times_z_translation(&self) -> Force {
+        Force { n: Vec3::new(self.h.y, -self.h.x, 0.0), f: Vec3::new(0.0, 0.0, self.mass) }
+    }
     /// Kinetic energy `½ vᵀ I v`.
     pub fn kinetic_energy(&self, m: &Motion) -> f64 {
         0.5 * m.dot(&self.mul_motion(m))
@@ -474,6 +517,15 @@ mod tests {
                 (a - c).abs() <= 2.5e-16 && (b - d).abs() <= 2.5e-16,
                 "x = {x:e}: ({a:e}, {b:e}) vs ({c:e}, {d:e})"
             );
+            // the slice version, at every position of a short slice, is the same function
+            let xs = [x, 0.3, x, -x, x, 2.0, x];
+            let (mut s, mut co) = ([0.0; 7], [0.0; 7]);
+            sin_cos_slice(&xs, &mut s, &mut co);
+            for k in 0..7 {
+                let (e, f) = sin_cos(xs[k]);
+                assert!(s[k].to_bits() == e.to_bits() || (s[k].is_nan() && e.is_nan()), "x = {x:e}");
+                assert!(co[k].to_bits() == f.to_bits() || (co[k].is_nan() && f.is_nan()), "x = {x:e}");
+            }
         };
         for _ in 0..200_000 {
             check(lcg(&mut s) * 20.0);

@@ -125,8 +125,9 @@ fn aba_impl<const CHAIN: bool>(
 ) -> Result<()> {
     let n = model.nv();
     let mut v_prev = Motion::zero();
+    model.joint_sin_cos(data, q);
     for i in 0..n {
-        let x = model.joint_transform(i, q[i]);
+        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]).to_se3();
         data.li_m_i[i] = x;
         let v_j = model.joint_motion(i, qd[i]);
         let v = if CHAIN {

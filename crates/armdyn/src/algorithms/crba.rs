@@ -1,24 +1,24 @@
 //! The joint-space mass matrix by the Composite Rigid Body Algorithm.
 //!
 //! Featherstone (2008) §6.2, Table 6.2; spatial_v2 `HandC.m`; Pinocchio `crba`
-//! (`Convention::WORLD`). The composite inertias are summed in the world frame, where adding a
-//! child's inertia to its parent's needs no transform and `M_ji = S_jᵀ I^c_i S_i` is a dot product.
+//! (`Convention::LOCAL`). Everything stays in the joint frames: with the DH-shaped internal frames
+//! of [`crate::dh`], carrying an inertia or a force across a joint is four elementary steps, and
+//! `S_jᵀ F` is one component of F, so no forward kinematics is needed.
 
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
 use nalgebra::DMatrix;
 
-use super::kinematics::world_pass;
-
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
 ///
 /// ```text
-/// forward:   0_M_i = 0_M_λ(i) λ(i)_M_i(q_i);  S_i, I_i in world axes
-/// backward:  I^c_i = I_i + Σ_{children c} I^c_c
+/// forward:   λ(i)X_i(q_i)
+/// backward:  I^c_i = I_i + Σ_{children c} λ(c)X*_c I^c_c cX_λ(c)
 ///            F = I^c_i S_i
 ///            M_ii = S_iᵀ F + armature_i
-///            M_ji = M_ij = S_jᵀ F   for every ancestor j of i
+///            for every ancestor j of i, walking up from i: F = λ(k)X*_k F (k the child of j on
+///            the path), M_ji = M_ij = S_jᵀ F
 /// ```
 /// Stored in `data.mass_matrix` (nv × nv) and returned. Allocates nothing.
 ///
@@ -42,33 +42,86 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
 }
 
 pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    world_pass(model, data, q);
+    if model.dh_chain {
+        return crba_dh_chain(model, data, q);
+    }
     let n = model.nv();
+    model.joint_sin_cos(data, q);
     for i in 0..n {
-        // I_i in world axes about the world origin
-        data.o_i_c[i] = model.inertia[i].transformed(&data.o_m_i[i]);
+        // λ(i)_M_i(q_i); the root's is never needed (no parent to carry inertia or force to)
+        if model.parent[i].is_some() {
+            data.xj[i] = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        }
+        data.i_c[i] = model.inertia[i];
     }
     let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {
-        let ic = data.o_i_c[i];
-        if let Some(p) = model.parent[i] {
-            // I^c_λ += I^c_i
-            data.o_i_c[p] += ic;
-        }
+        // every child has a larger index, so I^c_i is complete here
+        let ic = data.i_c[i];
         // F = I^c_i S_i
-        let f = ic.mul_motion(&data.o_s[i]);
-        m[i * n + i] = data.o_s[i].dot(&f) + model.armature[i];
-        let mut j = model.parent[i];
-        while let Some(k) = j {
-            // M_ki = M_ik = S_kᵀ F (column-major: (k, i) is k + i n)
-            let mki = data.o_s[k].dot(&f);
+        let mut f = model.inertia_times_axis(i, &ic);
+        m[i * n + i] = model.joint_project(i, &f) + model.armature[i];
+        let mut j = i;
+        while let Some(k) = model.parent[j] {
+            // F = λ(j)X*_j F;  M_ki = M_ik = S_kᵀ F  (column-major: (k, i) is k + i n)
+            f = data.xj[j].act_force(&f);
+            let mki = model.joint_project(k, &f);
             m[i * n + k] = mki;
             m[k * n + i] = mki;
-            j = model.parent[k];
+            j = k;
+        }
+        if let Some(p) = model.parent[i] {
+            // I^c_λ += λ(i)X*_i I^c_i iX_λ(i)
+            let moved = data.xj[i].act_inertia(&ic);
+            data.i_c[p] += moved;
         }
     }
     // Entries of joints in different branches are zero; clear them (they are never written above).
     clear_unrelated(model, data);
+}
+
+/// [`crba_unchecked`] for a serial chain whose every placement but the root's is DH-shaped (every
+/// real arm): the same sweep with the composite inertia carried in registers and no parent
+/// look-ups, specialised for chains of revolute joints only. Fills the upper triangle column by
+/// column, then mirrors it.
+fn crba_dh_chain(model: &Model, data: &mut Data, q: &[f64]) {
+    if model.revolute_only {
+        crba_dh_chain_impl::<true>(model, data, q)
+    } else {
+        crba_dh_chain_impl::<false>(model, data, q)
+    }
+}
+
+#[inline(always)]
+fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &[f64]) {
+    let n = model.nv();
+    model.joint_sin_cos(data, q);
+    let dhx = &mut data.dhx[..n];
+    let (s, c) = (&data.sin_q[..n], &data.cos_q[..n]);
+    for i in 1..n {
+        dhx[i] = model.dh_at(i, q[i], s[i], c[i]);
+    }
+    let dhx = &data.dhx[..n];
+    let inertia = &model.inertia[..n];
+    let revolute = |k: usize| REVOLUTE || !model.prismatic[k];
+    let m = data.mass_matrix.as_mut_slice();
+    // I^c_{n−1} = I_{n−1}
+    let mut ic = inertia[n - 1];
+    for (i, col) in m.chunks_exact_mut(n).enumerate().rev() {
+        // F = I^c_i S_i,  M_ii = S_iᵀ F + armature_i
+        let mut f = if revolute(i) { ic.times_z_rotation() } else { ic.times_z_translation() };
+        col[i] = if revolute(i) { f.n.z } else { f.f.z } + model.armature[i];
+        // walking up from i: F = kX*_(k+1) F,  M_ki = S_kᵀ F
+        for (k, (x, m_ki)) in dhx[1..=i].iter().zip(&mut col[..i]).enumerate().rev() {
+            f = x.act_force(&f);
+            *m_ki = if revolute(k) { f.n.z } else { f.f.z };
+        }
+        if i > 0 {
+            // I^c_(i−1) = I_(i−1) + (i−1)X*_i I^c_i iX_(i−1)
+            ic = inertia[i - 1] + dhx[i].act_inertia(&ic);
+        }
+    }
+    data.mass_matrix.fill_lower_triangle_with_upper_triangle();
 }
 
 /// Zeroes M_ij for joints i, j on different branches (neither is an ancestor of the other).

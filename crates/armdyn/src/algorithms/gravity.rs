@@ -35,15 +35,16 @@ pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d D
 pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.nv();
     let g0 = model.gravity();
+    model.joint_sin_cos(data, q);
     for i in 0..n {
-        let x = model.joint_transform(i, q[i]);
-        data.li_m_i[i] = x;
+        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        data.xj[i] = x;
         // g_i = Rᵀ g_λ: gravity in joint i's frame, stored as the base acceleration a_i = (0; −g_i)
         let g_p = match model.parent[i] {
             Some(p) => -data.a[p].v,
             None => g0,
         };
-        data.a[i] = Motion { w: Vec3::zeros(), v: -x.rot.tr_mul(&g_p) };
+        data.a[i] = Motion { w: Vec3::zeros(), v: -x.rotate_inv(&g_p) };
         let b = &model.inertia[i];
         data.i_c[i].mass = b.mass;
         data.i_c[i].h = b.h;
@@ -55,8 +56,8 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
         data.gravity_torque[i] = if model.prismatic[i] { -m * g_i.z } else { g_i.x * h.y - g_i.y * h.x };
         if let Some(p) = model.parent[i] {
             // h^c_λ += R h^c + m^c t,  m^c_λ += m^c
-            let x = &data.li_m_i[i];
-            let moved = x.rot * h + x.trans * m;
+            let x = &data.xj[i];
+            let moved = x.rotate(&h) + x.translation() * m;
             data.i_c[p].h += moved;
             data.i_c[p].mass += m;
         }

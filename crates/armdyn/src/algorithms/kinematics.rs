@@ -26,8 +26,7 @@ pub enum ReferenceFrame {
 /// Computes the world pose of every joint frame, `0_M_i = 0_M_λ(i) · λ(i)_M_i(q_i)`.
 ///
 /// Stored in `data.o_m_i` (internal frames; use [`joint_placement`] and [`frame_placement`]
-/// for the description's frames). Also fills `data.li_m_i` and the world motion subspaces
-/// `data.o_s`. Allocates nothing.
+/// for the description's frames). Also fills the world motion subspaces `data.o_s`. Allocates nothing.
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
@@ -40,12 +39,12 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 /// The world forward pass shared by kinematics, crba, coriolis and gravity.
 #[inline]
 pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    model.joint_sin_cos(data, q);
     for i in 0..model.nv() {
-        let x = model.joint_transform(i, q[i]);
-        data.li_m_i[i] = x;
+        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
         let o = match model.parent[i] {
-            Some(p) => data.o_m_i[p] * x,
-            None => x,
+            Some(p) => x.compose_onto(Some(&data.o_m_i[p])),
+            None => x.compose_onto(None),
         };
         let axis: Vec3 = o.rot.column(2).into();
         data.o_s[i] = if model.prismatic[i] {

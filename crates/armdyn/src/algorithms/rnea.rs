@@ -78,9 +78,10 @@ fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &
     let n = model.nv();
     let a0 = Motion::new(Default::default(), -model.gravity());
     let (mut v_prev, mut a_prev) = (Motion::zero(), a0);
+    model.joint_sin_cos(data, q);
     for i in 0..n {
-        let x = model.joint_transform(i, q[i]);
-        data.li_m_i[i] = x;
+        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        data.xj[i] = x;
         let v_j = model.joint_motion(i, qd[i]);
         let (v_p, a_p) = if CHAIN {
             (v_prev, a_prev)
@@ -112,7 +113,7 @@ fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &
         // τ_i = S_iᵀ f_i (+ armature q̈)
         out[i] = model.joint_project(i, &f) + qdd.map_or(0.0, |a| model.armature[i] * a[i]);
         // f_λ += λX_i* f_i
-        let f_up = data.li_m_i[i].act_force(&f);
+        let f_up = data.xj[i].act_force(&f);
         if CHAIN {
             data.f[i] = f;
             f_child = f_up;

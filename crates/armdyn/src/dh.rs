@@ -1,0 +1,491 @@
+//! Denavit–Hartenberg-shaped internal frames and the cheap joint transforms they allow.
+//!
+//! Every joint's internal frame has its z axis on the joint axis (see [`crate::model`]). That
+//! leaves two free choices per body: the direction of x (any rotation about z) and the origin's
+//! place on the axis (any slide along z). armdyn spends them the way Denavit and Hartenberg did
+//! (Craig's modified convention): for a body with a child joint, x points along the **common
+//! normal** from this joint's axis to the child's axis, and the origin sits at the normal's foot.
+//! The child's placement in its parent then has the four-parameter form
+//!
+//! ```text
+//! λ(i)_M_i(q_i) = Rx(α_i) · Tx(a_i) · Rz(θ_i + q_i) · Tz(d_i)      (revolute)
+//! λ(i)_M_i(q_i) = Rx(α_i) · Tx(a_i) · Rz(θ_i) · Tz(d_i + q_i)      (prismatic)
+//! ```
+//!
+//! so moving a spatial vector or an inertia across a joint is four elementary steps (two planar
+//! rotations, two axis-aligned shifts) instead of a general 3×3 rotation and a cross product
+//! (Featherstone 2008, §4.2 and Table 4.2). A joint that is not its parent's first child, and the
+//! root joint (whose parent frame is the fixed world), keep a general placement.
+//!
+//! The choice is invisible outside: M, C, g, τ and q̈ do not depend on the frames, and every pose
+//! the library reports is mapped back to the description's frames.
+
+use crate::spatial::{rotation_z_to, sin_cos, Force, Inertia, Mat3, Motion, Se3, Vec3};
+
+/// Constant Denavit–Hartenberg parameters of one joint placement
+/// `Rx(α) · Tx(a) · Rz(θ) · Tz(d)`, with the trigonometric values the transforms need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Dh {
+    /// cos α, sin α
+    pub ca: f64,
+    pub sa: f64,
+    /// cos²α, sin²α, cos α sin α (an inertia's yz block turns by α on both sides)
+    pub cca: f64,
+    pub ssa: f64,
+    pub csa: f64,
+    /// common-normal length a (m)
+    pub a: f64,
+    /// joint-angle offset θ (rad)
+    pub theta: f64,
+    /// cos θ, sin θ (used for prismatic joints, whose angle is fixed)
+    pub ct: f64,
+    pub st: f64,
+    /// offset d along the joint axis (m)
+    pub d: f64,
+}
+
+impl Dh {
+    fn new(alpha: f64, a: f64, theta: f64, d: f64) -> Self {
+        let (sa, ca) = sin_cos(alpha);
+        let (st, ct) = sin_cos(theta);
+        Dh { ca, sa, cca: ca * ca, ssa: sa * sa, csa: ca * sa, a, theta, ct, st, d }
+    }
+
+    /// Recognises a placement of the form `Rx(α) Tx(a) Rz(θ) Tz(d)`:
+    /// rotation `[[cθ, −sθ, 0], [cα sθ, cα cθ, −sα], [sα sθ, sα cθ, cα]]`, translation
+    /// `(a, −d sα, d cα)`. Returns `None` when `x` is not of that form (to 1e-12).
+    pub(crate) fn from_se3(x: &Se3) -> Option<Dh> {
+        let r = &x.rot;
+        let t = &x.trans;
+        let scale = 1.0 + t.norm();
+        // the third column is Rx(α) e_z = (0, −sα, cα); (t_y, t_z) must be parallel to it
+        if r[(0, 2)].abs() > 1e-12 || (t.y * r[(2, 2)] - t.z * r[(1, 2)]).abs() > 1e-12 * scale {
+            return None;
+        }
+        let alpha = (-r[(1, 2)]).atan2(r[(2, 2)]);
+        let theta = (-r[(0, 1)]).atan2(r[(0, 0)]);
+        let d = t.y * r[(1, 2)] + t.z * r[(2, 2)];
+        let dh = Dh::new(alpha, t.x, theta, d);
+        let back = dh.to_se3();
+        let err_r = (back.rot - r).abs().max();
+        let err_t = (back.trans - t).abs().max();
+        (err_r <= 1e-12 && err_t <= 1e-12 * scale).then_some(dh)
+    }
+
+    /// The placement as a general transform.
+    pub(crate) fn to_se3(self) -> Se3 {
+        let (ca, sa, ct, st) = (self.ca, self.sa, self.ct, self.st);
+        let rot = Mat3::new(ct, -st, 0.0, ca * st, ca * ct, -sa, sa * st, sa * ct, ca);
+        Se3 { rot, trans: Vec3::new(self.a, -self.d * sa, self.d * ca) }
+    }
+
+    /// The placement at joint position `q`: `Rx(α) Tx(a) Rz(θ + q) Tz(d)` (revolute, with
+    /// `(s, c) = (sin, cos)(θ + q)`) or `Rx(α) Tx(a) Rz(θ) Tz(d + q)` (prismatic, `s`, `c` unused).
+    #[inline(always)]
+    pub(crate) fn at(&self, q: f64, s: f64, c: f64, prismatic: bool) -> DhX {
+        let (s, c, d) = if prismatic { (self.st, self.ct, self.d + q) } else { (s, c, self.d) };
+        DhX { ca: self.ca, sa: self.sa, cca: self.cca, ssa: self.ssa, csa: self.csa, a: self.a, c, s, d }
+    }
+}
+
+/// A DH placement `Rx(α) Tx(a) Rz(φ) Tz(d)` at one joint position (φ, d include q).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct DhX {
+    ca: f64,
+    sa: f64,
+    cca: f64,
+    ssa: f64,
+    csa: f64,
+    a: f64,
+    /// cos φ, sin φ
+    c: f64,
+    s: f64,
+    d: f64,
+}
+
+/// `Rz(φ) v`
+#[inline(always)]
+fn rz(c: f64, s: f64, v: &Vec3) -> Vec3 {
+    Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+}
+/// `Rz(φ)ᵀ v`
+#[inline(always)]
+fn rz_t(c: f64, s: f64, v: &Vec3) -> Vec3 {
+    Vec3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
+}
+/// `Rx(α) v`
+#[inline(always)]
+fn rx(c: f64, s: f64, v: &Vec3) -> Vec3 {
+    Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z)
+}
+/// `Rx(α)ᵀ v`
+#[inline(always)]
+fn rx_t(c: f64, s: f64, v: &Vec3) -> Vec3 {
+    Vec3::new(v.x, c * v.y + s * v.z, c * v.z - s * v.y)
+}
+
+impl DhX {
+    /// The identity placement.
+    pub(crate) const IDENTITY: DhX =
+        DhX { ca: 1.0, sa: 0.0, cca: 1.0, ssa: 0.0, csa: 0.0, a: 0.0, c: 1.0, s: 0.0, d: 0.0 };
+
+    /// The transform as a general `Se3` (`λ(i)_M_i`).
+    #[inline]
+    pub(crate) fn to_se3(self) -> Se3 {
+        let (ca, sa, c, s) = (self.ca, self.sa, self.c, self.s);
+        let rot = Mat3::new(c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca);
+        Se3 { rot, trans: Vec3::new(self.a, -self.d * sa, self.d * ca) }
+    }
+
+    /// Rotates a free vector from the child frame into the parent frame, `R v`.
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: &Vec3) -> Vec3 {
+        rx(self.ca, self.sa, &rz(self.c, self.s, v))
+    }
+
+    /// The composition `0_M_λ · λ_M_i` (`parent` is `0_M_λ`): with p_k the columns of `0_R_λ`,
+    /// `a₁ = cα p₁ + sα p₂`, `a₂ = cα p₂ − sα p₁`, `0_R_i = [c p₀ + s a₁, c a₁ − s p₀, a₂]` and
+    /// `0_t_i = 0_t_λ + a p₀ + d a₂`.
+    #[inline(always)]
+    pub(crate) fn compose_onto(&self, parent: &Se3) -> Se3 {
+        let r = &parent.rot;
+        let p0 = r.column(0).into_owned();
+        let p1 = r.column(1).into_owned();
+        let p2 = r.column(2).into_owned();
+        let a1 = p1 * self.ca + p2 * self.sa;
+        let a2 = p2 * self.ca - p1 * self.sa;
+        let r0 = p0 * self.c + a1 * self.s;
+        let r1 = a1 * self.c - p0 * self.s;
+        Se3 { rot: Mat3::from_columns(&[r0, r1, a2]), trans: parent.trans + p0 * self.a + a2 * self.d }
+    }
+
+    /// Rotates a free vector from the parent frame into the child frame, `Rᵀ v`.
+    #[inline(always)]
+    pub(crate) fn rotate_inv(&self, v: &Vec3) -> Vec3 {
+        rz_t(self.c, self.s, &rx_t(self.ca, self.sa, v))
+    }
+
+    /// The child origin in the parent frame, `(a, −d sα, d cα)`.
+    #[inline(always)]
+    pub(crate) fn translation(&self) -> Vec3 {
+        Vec3::new(self.a, -self.d * self.sa, self.d * self.ca)
+    }
+
+    /// A force from the child frame into the parent frame (`λX*_i f`), step by step:
+    /// `Tz(d)`: n += d e_z × f;  `Rz(φ)`;  `Tx(a)`: n += a e_x × f;  `Rx(α)`.
+    #[inline(always)]
+    pub(crate) fn act_force(&self, f: &Force) -> Force {
+        let (d, a) = (self.d, self.a);
+        let n = Vec3::new(f.n.x - d * f.f.y, f.n.y + d * f.f.x, f.n.z);
+        let n = rz(self.c, self.s, &n);
+        let ff = rz(self.c, self.s, &f.f);
+        let n = Vec3::new(n.x, n.y - a * ff.z, n.z + a * ff.y);
+        Force { n: rx(self.ca, self.sa, &n), f: rx(self.ca, self.sa, &ff) }
+    }
+
+    /// A motion from the parent frame into the child frame (`iX_λ v`), the steps of
+    /// [`DhX::act_force`] undone in reverse order.
+    #[inline(always)]
+    pub(crate) fn inv_act_motion(&self, m: &Motion) -> Motion {
+        let (d, a) = (self.d, self.a);
+        let w = rx_t(self.ca, self.sa, &m.w);
+        let v = rx_t(self.ca, self.sa, &m.v);
+        let v = Vec3::new(v.x, v.y + a * w.z, v.z - a * w.y);
+        let w = rz_t(self.c, self.s, &w);
+        let v = rz_t(self.c, self.s, &v);
+        Motion { v: Vec3::new(v.x + d * w.y, v.y - d * w.x, v.z), w }
+    }
+
+    /// A rigid-body inertia from the child frame into the parent frame (`λX*_i I iX_λ`):
+    /// `h' = R h + m t`, `Ī' = R Ī Rᵀ + 2 S(R h, t) + m S(t)` (see [`Inertia::transformed`]),
+    /// with `R = Rx(α) Rz(φ)` applied as two planar rotations and `t = (a, −d sα, d cα)`.
+    ///
+    /// The rotation of Ī is the only part on the dependency chain of a backward sweep (h runs
+    /// ahead of it), so the translation terms are computed beside it and added last.
+    #[inline(always)]
+    pub(crate) fn act_inertia(&self, inertia: &Inertia) -> Inertia {
+        let m = inertia.mass;
+        let i = &inertia.i_o;
+        let (xx, yy, zz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
+        let (xy, xz, yz) = (i[(0, 1)], i[(0, 2)], i[(1, 2)]);
+        // Rz(φ): the xy block turns by φ on both sides, (xz, yz) by φ once
+        let (c, s) = (self.c, self.s);
+        let (cc, ss, cs) = (c * c, s * s, c * s);
+        let xx1 = (cc * xx + ss * yy) - 2.0 * cs * xy;
+        let yy1 = (ss * xx + cc * yy) + 2.0 * cs * xy;
+        let xy1 = cs * (xx - yy) + (cc - ss) * xy;
+        let xz1 = c * xz - s * yz;
+        let yz1 = s * xz + c * yz;
+        // Rx(α): the yz block and (xy, xz)
+        let (ca, sa) = (self.ca, self.sa);
+        let (cca, ssa, csa) = (self.cca, self.ssa, self.csa);
+        let yy2 = (cca * yy1 + ssa * zz) - 2.0 * csa * yz1;
+        let zz2 = (ssa * yy1 + cca * zz) + 2.0 * csa * yz1;
+        let yz2 = csa * (yy1 - zz) + (cca - ssa) * yz1;
+        let xy2 = ca * xy1 - sa * xz1;
+        let xz2 = sa * xy1 + ca * xz1;
+        // the shift t, in the parent frame: 2 S(R h, t) + m S(t)
+        let rh = self.rotate(&inertia.h);
+        let t = self.translation();
+        let mt = t * m;
+        let p = rh * 2.0 + mt;
+        let dd = p.dot(&t);
+        let t00 = dd - p.x * t.x;
+        let t11 = dd - p.y * t.y;
+        let t22 = dd - p.z * t.z;
+        let t01 = rh.x * t.y + t.x * rh.y + mt.x * t.y;
+        let t02 = rh.x * t.z + t.x * rh.z + mt.x * t.z;
+        let t12 = rh.y * t.z + t.y * rh.z + mt.y * t.z;
+        let (xy3, xz3, yz3) = (xy2 - t01, xz2 - t02, yz2 - t12);
+        Inertia {
+            mass: m,
+            h: rh + mt,
+            i_o: Mat3::new(xx1 + t00, xy3, xz3, xy3, yy2 + t11, yz3, xz3, yz3, zz2 + t22),
+        }
+    }
+}
+
+/// A joint placement evaluated at q: the DH form when the model has one, else a general transform.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum JointX {
+    Dh(DhX),
+    General(Se3),
+}
+
+impl Default for JointX {
+    fn default() -> Self {
+        JointX::General(Se3::identity())
+    }
+}
+
+impl JointX {
+    /// See [`DhX::act_force`].
+    #[inline(always)]
+    pub(crate) fn act_force(&self, f: &Force) -> Force {
+        match self {
+            JointX::Dh(x) => x.act_force(f),
+            JointX::General(x) => x.act_force(f),
+        }
+    }
+    /// See [`DhX::inv_act_motion`].
+    #[inline(always)]
+    pub(crate) fn inv_act_motion(&self, m: &Motion) -> Motion {
+        match self {
+            JointX::Dh(x) => x.inv_act_motion(m),
+            JointX::General(x) => x.inv_act_motion(m),
+        }
+    }
+    /// See [`DhX::act_inertia`].
+    #[inline(always)]
+    pub(crate) fn act_inertia(&self, i: &Inertia) -> Inertia {
+        match self {
+            JointX::Dh(x) => x.act_inertia(i),
+            JointX::General(x) => i.transformed(x),
+        }
+    }
+    /// `0_M_i = 0_M_λ · λ_M_i` (`parent` is `0_M_λ`, `None` for the root).
+    #[inline(always)]
+    pub(crate) fn compose_onto(&self, parent: Option<&Se3>) -> Se3 {
+        match (self, parent) {
+            (JointX::Dh(x), Some(p)) => x.compose_onto(p),
+            (JointX::Dh(x), None) => x.to_se3(),
+            (JointX::General(x), Some(p)) => *p * *x,
+            (JointX::General(x), None) => *x,
+        }
+    }
+    /// `R v` (child to parent).
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: &Vec3) -> Vec3 {
+        match self {
+            JointX::Dh(x) => x.rotate(v),
+            JointX::General(x) => x.rot * v,
+        }
+    }
+    /// `Rᵀ v` (parent to child).
+    #[inline(always)]
+    pub(crate) fn rotate_inv(&self, v: &Vec3) -> Vec3 {
+        match self {
+            JointX::Dh(x) => x.rotate_inv(v),
+            JointX::General(x) => x.rot.tr_mul(v),
+        }
+    }
+    /// The child origin in the parent frame.
+    #[inline(always)]
+    pub(crate) fn translation(&self) -> Vec3 {
+        match self {
+            JointX::Dh(x) => x.translation(),
+            JointX::General(x) => x.trans,
+        }
+    }
+    /// As a general transform.
+    #[inline]
+    pub(crate) fn to_se3(self) -> Se3 {
+        match self {
+            JointX::Dh(x) => x.to_se3(),
+            JointX::General(x) => x,
+        }
+    }
+}
+
+/// Chooses every joint's internal frame `c_i` (its pose in the description's joint frame): z on
+/// the unit joint axis `axis[i]`, and, when the joint has a child joint, x along the common normal
+/// to the first child's axis with the origin at the normal's foot. `placement[k]` is joint k's
+/// frame in its parent's joint frame (the description's).
+pub(crate) fn internal_frames(axis: &[Vec3], placement: &[Se3], parent: &[Option<usize>]) -> Vec<Se3> {
+    let n = axis.len();
+    let mut first_child = vec![None; n];
+    for k in (0..n).rev() {
+        if let Some(p) = parent[k] {
+            first_child[p] = Some(k);
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let z = axis[i];
+            let default = Se3::from_rotation(rotation_z_to(&z));
+            let Some(k) = first_child[i] else { return default };
+            // the child's axis line in joint i's (description) frame: p + t u
+            let p = placement[k].trans;
+            let u = placement[k].rot * axis[k];
+            let w = z.cross(&u);
+            let (x, foot) = if w.norm() > 1e-9 {
+                // skew or intersecting lines: x = z × u / |z × u|, foot s z with
+                // s = ((p × u) · w) / |w|²
+                let x = w.normalize();
+                let s = p.cross(&u).dot(&w) / w.norm_squared();
+                (x, z * s)
+            } else {
+                // parallel lines: x along the perpendicular from the origin to the child's line
+                let r = p - z * p.dot(&z);
+                if r.norm() <= 1e-12 * (1.0 + p.norm()) {
+                    return default; // the same line: any x will do
+                }
+                (r.normalize(), Vec3::zeros())
+            };
+            let y = z.cross(&x);
+            Se3 { rot: Mat3::from_columns(&[x, y, z]), trans: foot }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+    use crate::spatial::{axis_angle, Inertia};
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-13 * (1.0 + x.abs()))
+    }
+
+    fn random_dhx(rng: &mut SplitMix64) -> DhX {
+        let dh = Dh::new(
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-1.0, 1.0),
+        );
+        let q = rng.uniform(-3.0, 3.0);
+        let (s, c) = sin_cos(dh.theta + q);
+        dh.at(q, s, c, rng.uniform(0.0, 1.0) < 0.3)
+    }
+
+    fn v3(rng: &mut SplitMix64) -> Vec3 {
+        Vec3::new(rng.normal(), rng.normal(), rng.normal())
+    }
+
+    #[test]
+    fn dh_steps_equal_the_general_transform() {
+        let mut rng = SplitMix64::new(7);
+        for _ in 0..200 {
+            let x = random_dhx(&mut rng);
+            let g = x.to_se3();
+            let f = Force::new(v3(&mut rng), v3(&mut rng));
+            let m = Motion::new(v3(&mut rng), v3(&mut rng));
+            assert!(close(&x.act_force(&f).to_array(), &g.act_force(&f).to_array()));
+            assert!(close(&x.inv_act_motion(&m).to_array(), &g.inv_act_motion(&m).to_array()));
+            let r = axis_angle(&v3(&mut rng).normalize(), rng.uniform(-3.0, 3.0));
+            let ic = Mat3::from_diagonal(&Vec3::new(0.3, 0.4, 0.5));
+            let inertia = Inertia::from_com(rng.uniform(0.1, 3.0), v3(&mut rng), r * ic * r.transpose());
+            let a = x.act_inertia(&inertia);
+            let b = inertia.transformed(&g);
+            assert!((a.mass - b.mass).abs() < 1e-15);
+            assert!(close(a.h.as_slice(), b.h.as_slice()));
+            assert!(close(a.i_o.as_slice(), b.i_o.as_slice()), "{:?} vs {:?}", a.i_o, b.i_o);
+            let parent = Se3::new(axis_angle(&v3(&mut rng).normalize(), 0.7), v3(&mut rng));
+            let (a, b) = (x.compose_onto(&parent), parent * g);
+            assert!(
+                close(a.rot.as_slice(), b.rot.as_slice()) && close(a.trans.as_slice(), b.trans.as_slice())
+            );
+            let v = v3(&mut rng);
+            assert!(close(x.rotate(&v).as_slice(), (g.rot * v).as_slice()));
+            assert!(close(x.rotate_inv(&v).as_slice(), g.rot.tr_mul(&v).as_slice()));
+        }
+    }
+
+    #[test]
+    fn dh_form_is_recognised_and_general_placements_are_not() {
+        let mut rng = SplitMix64::new(8);
+        for _ in 0..100 {
+            let dh = Dh::new(
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-1.0, 1.0),
+            );
+            let back = Dh::from_se3(&dh.to_se3()).expect("a DH placement");
+            assert!(close(back.to_se3().rot.as_slice(), dh.to_se3().rot.as_slice()));
+            assert!(close(back.to_se3().trans.as_slice(), dh.to_se3().trans.as_slice()));
+            let general = Se3::new(axis_angle(&v3(&mut rng).normalize(), 1.0), v3(&mut rng));
+            assert!(Dh::from_se3(&general).is_none());
+        }
+    }
+
+    #[test]
+    fn common_normal_frames_give_dh_placements() {
+        let mut rng = SplitMix64::new(9);
+        for case in 0..300 {
+            // two joints; the second's axis skew, intersecting, parallel or coincident with the first
+            let a0 = v3(&mut rng).normalize();
+            let mut a1 = v3(&mut rng).normalize();
+            let mut p1 = v3(&mut rng);
+            let r1 = axis_angle(&v3(&mut rng).normalize(), rng.uniform(-3.0, 3.0));
+            match case % 4 {
+                1 => p1 = a0 * rng.normal(),   // intersecting at a point of the first axis
+                2 => a1 = r1.transpose() * a0, // parallel
+                3 => {
+                    a1 = r1.transpose() * a0;
+                    p1 = a0 * rng.normal(); // coincident
+                }
+                _ => {}
+            }
+            let placement = [Se3::new(rotation_z_to(&a0), v3(&mut rng)), Se3::new(r1, p1)];
+            let c = internal_frames(&[a0, a1], &placement, &[None, Some(0)]);
+            for (k, ck) in c.iter().enumerate() {
+                let axis = [a0, a1][k];
+                assert!(close((ck.rot * Vec3::z()).as_slice(), axis.as_slice()));
+                assert!(ck.trans.cross(&axis).norm() < 1e-12, "origin off the axis");
+            }
+            let x1 = c[0].inverse() * placement[1] * c[1];
+            assert!(Dh::from_se3(&x1).is_some(), "case {case}: {x1:?}");
+        }
+    }
+}
+#[cfg(test)]
+mod reference_arms {
+    /// Every joint but the root of the real arms gets a DH placement, so their crba takes the
+    /// fast path (a regression here costs speed, not accuracy).
+    #[test]
+    fn real_arms_have_dh_placements_after_the_root() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf");
+        for robot in ["panda_fixed_fingers", "ur5_robot", "kinova", "xarm7", "z1", "talos_left_arm"] {
+            let m = crate::loaders::load_model(&format!("{dir}/{robot}.urdf")).unwrap();
+            assert!(m.dh[0].is_none(), "{robot}: the root keeps a general placement");
+            assert!(m.dh[1..].iter().all(Option::is_some), "{robot}: {:?}", m.dh);
+            assert!(m.dh_chain, "{robot}");
+        }
+        // the Panda with its two fingers is a tree (the general path)
+        let m = crate::loaders::load_model(&format!("{dir}/panda.urdf")).unwrap();
+        assert!(!m.is_chain() && !m.dh_chain);
+    }
+}
