@@ -8,6 +8,7 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::spatial::{Force, Inertia};
 use nalgebra::DMatrix;
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
@@ -104,22 +105,42 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
     let dhx = &data.dhx[..n];
     let inertia = &model.inertia[..n];
     let revolute = |k: usize| REVOLUTE || !model.prismatic[k];
+    let seed = |k: usize, ic: &Inertia| if revolute(k) { ic.times_z_rotation() } else { ic.times_z_translation() };
+    let project = |k: usize, f: &Force| if revolute(k) { f.n.z } else { f.f.z };
     let m = data.mass_matrix.as_mut_slice();
-    // I^c_{n−1} = I_{n−1}
+    // Columns i and i − 1 walk up together (two independent chains of the same transforms):
+    // F = kX*_(k+1) F,  M_ki = S_kᵀ F.
     let mut ic = inertia[n - 1];
-    for (i, col) in m.chunks_exact_mut(n).enumerate().rev() {
-        // F = I^c_i S_i,  M_ii = S_iᵀ F + armature_i
-        let mut f = if revolute(i) { ic.times_z_rotation() } else { ic.times_z_translation() };
-        col[i] = if revolute(i) { f.n.z } else { f.f.z } + model.armature[i];
-        // walking up from i: F = kX*_(k+1) F,  M_ki = S_kᵀ F
-        for (k, (x, m_ki)) in dhx[1..=i].iter().zip(&mut col[..i]).enumerate().rev() {
-            f = x.act_force(&f);
-            *m_ki = if revolute(k) { f.n.z } else { f.f.z };
+    let mut i = n - 1;
+    loop {
+        // F_a = I^c_i S_i,  M_ii = S_iᵀ F_a + armature_i
+        let mut fa = seed(i, &ic);
+        m[i * n + i] = project(i, &fa) + model.armature[i];
+        if i == 0 {
+            break;
         }
-        if i > 0 {
-            // I^c_(i−1) = I_(i−1) + (i−1)X*_i I^c_i iX_(i−1)
-            ic = inertia[i - 1] + dhx[i].act_inertia(&ic);
+        // I^c_(i−1) = I_(i−1) + (i−1)X*_i I^c_i iX_(i−1)
+        let x = &dhx[i];
+        ic = inertia[i - 1] + x.act_inertia(&ic);
+        fa = x.act_force(&fa);
+        let j = i - 1;
+        m[i * n + j] = project(j, &fa);
+        let mut fb = seed(j, &ic);
+        m[j * n + j] = project(j, &fb) + model.armature[j];
+        let (head, col_i) = m.split_at_mut(i * n);
+        let col_j = &mut head[j * n..];
+        for k in (0..j).rev() {
+            let x = &dhx[k + 1];
+            fa = x.act_force(&fa);
+            fb = x.act_force(&fb);
+            col_i[k] = project(k, &fa);
+            col_j[k] = project(k, &fb);
         }
+        if j == 0 {
+            break;
+        }
+        ic = inertia[j - 1] + dhx[j].act_inertia(&ic);
+        i = j - 1;
     }
     data.mass_matrix.fill_lower_triangle_with_upper_triangle();
 }
