@@ -22,6 +22,22 @@
 
 use crate::spatial::{rotation_z_to, sin_cos, Force, Inertia, Mat3, Motion, Se3, Vec3};
 
+/// The twist α of a DH placement, when it is one of the four angles of real arms' axis layouts.
+/// For those, `Rx(α)` is a signed permutation of y and z, free of arithmetic and of latency.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Twist {
+    /// α = 0: parallel axes
+    Zero,
+    /// α = π/2
+    HalfPi,
+    /// α = −π/2
+    MinusHalfPi,
+    /// α = π: antiparallel axes
+    Pi,
+    /// any other α
+    General,
+}
+
 /// Constant Denavit–Hartenberg parameters of one joint placement
 /// `Rx(α) · Tx(a) · Rz(θ) · Tz(d)`, with the trigonometric values the transforms need.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +45,7 @@ pub(crate) struct Dh {
     /// cos α, sin α
     pub ca: f64,
     pub sa: f64,
+    pub twist: Twist,
     /// cos²α, sin²α, cos α sin α (an inertia's yz block turns by α on both sides)
     pub cca: f64,
     pub ssa: f64,
@@ -45,10 +62,29 @@ pub(crate) struct Dh {
 }
 
 impl Dh {
+    /// The placement `Rx(α) Tx(a) Rz(θ) Tz(d)`. A twist within 1e-14 rad of 0, ±π/2 or π is
+    /// snapped to it (`cos(π/2)` in floating point is 6e-17, not 0), so that the special cases of
+    /// [`Twist`] apply; the model's general transforms are built from the snapped values too.
     fn new(alpha: f64, a: f64, theta: f64, d: f64) -> Self {
         let (sa, ca) = sin_cos(alpha);
+        const SNAP: f64 = 1e-14;
+        let (twist, ca, sa) = if sa.abs() <= SNAP {
+            if ca > 0.0 {
+                (Twist::Zero, 1.0, 0.0)
+            } else {
+                (Twist::Pi, -1.0, 0.0)
+            }
+        } else if ca.abs() <= SNAP {
+            if sa > 0.0 {
+                (Twist::HalfPi, 0.0, 1.0)
+            } else {
+                (Twist::MinusHalfPi, 0.0, -1.0)
+            }
+        } else {
+            (Twist::General, ca, sa)
+        };
         let (st, ct) = sin_cos(theta);
-        Dh { ca, sa, cca: ca * ca, ssa: sa * sa, csa: ca * sa, a, theta, ct, st, d }
+        Dh { ca, sa, twist, cca: ca * ca, ssa: sa * sa, csa: ca * sa, a, theta, ct, st, d }
     }
 
     /// Recognises a placement of the form `Rx(α) Tx(a) Rz(θ) Tz(d)`:
@@ -84,7 +120,18 @@ impl Dh {
     #[inline(always)]
     pub(crate) fn at(&self, q: f64, s: f64, c: f64, prismatic: bool) -> DhX {
         let (s, c, d) = if prismatic { (self.st, self.ct, self.d + q) } else { (s, c, self.d) };
-        DhX { ca: self.ca, sa: self.sa, cca: self.cca, ssa: self.ssa, csa: self.csa, a: self.a, c, s, d }
+        DhX {
+            twist: self.twist,
+            ca: self.ca,
+            sa: self.sa,
+            cca: self.cca,
+            ssa: self.ssa,
+            csa: self.csa,
+            a: self.a,
+            c,
+            s,
+            d,
+        }
     }
 }
 
@@ -93,6 +140,7 @@ impl Dh {
 pub(crate) struct DhX {
     ca: f64,
     sa: f64,
+    twist: Twist,
     cca: f64,
     ssa: f64,
     csa: f64,
@@ -125,9 +173,42 @@ fn rx_t(c: f64, s: f64, v: &Vec3) -> Vec3 {
 }
 
 impl DhX {
+    /// `Rx(α) v`
+    #[inline(always)]
+    fn rx(&self, v: &Vec3) -> Vec3 {
+        match self.twist {
+            Twist::Zero => *v,
+            Twist::HalfPi => Vec3::new(v.x, -v.z, v.y),
+            Twist::MinusHalfPi => Vec3::new(v.x, v.z, -v.y),
+            Twist::Pi => Vec3::new(v.x, -v.y, -v.z),
+            Twist::General => rx(self.ca, self.sa, v),
+        }
+    }
+    /// `Rx(α)ᵀ v`
+    #[inline(always)]
+    fn rx_t(&self, v: &Vec3) -> Vec3 {
+        match self.twist {
+            Twist::Zero => *v,
+            Twist::HalfPi => Vec3::new(v.x, v.z, -v.y),
+            Twist::MinusHalfPi => Vec3::new(v.x, -v.z, v.y),
+            Twist::Pi => Vec3::new(v.x, -v.y, -v.z),
+            Twist::General => rx_t(self.ca, self.sa, v),
+        }
+    }
+
     /// The identity placement.
-    pub(crate) const IDENTITY: DhX =
-        DhX { ca: 1.0, sa: 0.0, cca: 1.0, ssa: 0.0, csa: 0.0, a: 0.0, c: 1.0, s: 0.0, d: 0.0 };
+    pub(crate) const IDENTITY: DhX = DhX {
+        ca: 1.0,
+        sa: 0.0,
+        twist: Twist::Zero,
+        cca: 1.0,
+        ssa: 0.0,
+        csa: 0.0,
+        a: 0.0,
+        c: 1.0,
+        s: 0.0,
+        d: 0.0,
+    };
 
     /// The transform as a general `Se3` (`λ(i)_M_i`).
     #[inline]
@@ -140,7 +221,7 @@ impl DhX {
     /// Rotates a free vector from the child frame into the parent frame, `R v`.
     #[inline(always)]
     pub(crate) fn rotate(&self, v: &Vec3) -> Vec3 {
-        rx(self.ca, self.sa, &rz(self.c, self.s, v))
+        self.rx(&rz(self.c, self.s, v))
     }
 
     /// The composition `0_M_λ · λ_M_i` (`parent` is `0_M_λ`): with p_k the columns of `0_R_λ`,
@@ -152,6 +233,7 @@ impl DhX {
         let p0 = r.column(0).into_owned();
         let p1 = r.column(1).into_owned();
         let p2 = r.column(2).into_owned();
+        // (a branch on the twist measured slower here than the four products)
         let a1 = p1 * self.ca + p2 * self.sa;
         let a2 = p2 * self.ca - p1 * self.sa;
         let r0 = p0 * self.c + a1 * self.s;
@@ -162,7 +244,7 @@ impl DhX {
     /// Rotates a free vector from the parent frame into the child frame, `Rᵀ v`.
     #[inline(always)]
     pub(crate) fn rotate_inv(&self, v: &Vec3) -> Vec3 {
-        rz_t(self.c, self.s, &rx_t(self.ca, self.sa, v))
+        rz_t(self.c, self.s, &self.rx_t(v))
     }
 
     /// The child origin in the parent frame, `(a, −d sα, d cα)`.
@@ -180,7 +262,7 @@ impl DhX {
         let n = rz(self.c, self.s, &n);
         let ff = rz(self.c, self.s, &f.f);
         let n = Vec3::new(n.x, n.y - a * ff.z, n.z + a * ff.y);
-        Force { n: rx(self.ca, self.sa, &n), f: rx(self.ca, self.sa, &ff) }
+        Force { n: self.rx(&n), f: self.rx(&ff) }
     }
 
     /// A motion from the parent frame into the child frame (`iX_λ v`), the steps of
@@ -188,8 +270,8 @@ impl DhX {
     #[inline(always)]
     pub(crate) fn inv_act_motion(&self, m: &Motion) -> Motion {
         let (d, a) = (self.d, self.a);
-        let w = rx_t(self.ca, self.sa, &m.w);
-        let v = rx_t(self.ca, self.sa, &m.v);
+        let w = self.rx_t(&m.w);
+        let v = self.rx_t(&m.v);
         let v = Vec3::new(v.x, v.y + a * w.z, v.z - a * w.y);
         let w = rz_t(self.c, self.s, &w);
         let v = rz_t(self.c, self.s, &v);
@@ -216,14 +298,24 @@ impl DhX {
         let xy1 = cs * (xx - yy) + (cc - ss) * xy;
         let xz1 = c * xz - s * yz;
         let yz1 = s * xz + c * yz;
-        // Rx(α): the yz block and (xy, xz)
-        let (ca, sa) = (self.ca, self.sa);
-        let (cca, ssa, csa) = (self.cca, self.ssa, self.csa);
-        let yy2 = (cca * yy1 + ssa * zz) - 2.0 * csa * yz1;
-        let zz2 = (ssa * yy1 + cca * zz) + 2.0 * csa * yz1;
-        let yz2 = csa * (yy1 - zz) + (cca - ssa) * yz1;
-        let xy2 = ca * xy1 - sa * xz1;
-        let xz2 = sa * xy1 + ca * xz1;
+        // Rx(α): the yz block and (xy, xz); a signed permutation for the special twists
+        let (yy2, zz2, yz2, xy2, xz2) = match self.twist {
+            Twist::Zero => (yy1, zz, yz1, xy1, xz1),
+            Twist::HalfPi => (zz, yy1, -yz1, -xz1, xy1),
+            Twist::MinusHalfPi => (zz, yy1, -yz1, xz1, -xy1),
+            Twist::Pi => (yy1, zz, yz1, -xy1, -xz1),
+            Twist::General => {
+                let (ca, sa) = (self.ca, self.sa);
+                let (cca, ssa, csa) = (self.cca, self.ssa, self.csa);
+                (
+                    (cca * yy1 + ssa * zz) - 2.0 * csa * yz1,
+                    (ssa * yy1 + cca * zz) + 2.0 * csa * yz1,
+                    csa * (yy1 - zz) + (cca - ssa) * yz1,
+                    ca * xy1 - sa * xz1,
+                    sa * xy1 + ca * xz1,
+                )
+            }
+        };
         // the shift t, in the parent frame: 2 S(R h, t) + m S(t)
         let rh = self.rotate(&inertia.h);
         let t = self.translation();
@@ -378,9 +470,21 @@ mod tests {
         a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-13 * (1.0 + x.abs()))
     }
 
+    /// A random twist: half of the time one of the special ones (as a URDF would write it).
+    fn random_alpha(rng: &mut SplitMix64) -> f64 {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        match rng.below(8) {
+            0 => 0.0,
+            1 => FRAC_PI_2,
+            2 => -FRAC_PI_2,
+            3 => PI,
+            _ => rng.uniform(-3.0, 3.0),
+        }
+    }
+
     fn random_dhx(rng: &mut SplitMix64) -> DhX {
         let dh = Dh::new(
-            rng.uniform(-3.0, 3.0),
+            random_alpha(rng),
             rng.uniform(-1.0, 1.0),
             rng.uniform(-3.0, 3.0),
             rng.uniform(-1.0, 1.0),
@@ -428,7 +532,7 @@ mod tests {
         let mut rng = SplitMix64::new(8);
         for _ in 0..100 {
             let dh = Dh::new(
-                rng.uniform(-3.0, 3.0),
+                random_alpha(&mut rng),
                 rng.uniform(-1.0, 1.0),
                 rng.uniform(-3.0, 3.0),
                 rng.uniform(-1.0, 1.0),

@@ -105,7 +105,8 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
     let dhx = &data.dhx[..n];
     let inertia = &model.inertia[..n];
     let revolute = |k: usize| REVOLUTE || !model.prismatic[k];
-    let seed = |k: usize, ic: &Inertia| if revolute(k) { ic.times_z_rotation() } else { ic.times_z_translation() };
+    let seed =
+        |k: usize, ic: &Inertia| if revolute(k) { ic.times_z_rotation() } else { ic.times_z_translation() };
     let project = |k: usize, f: &Force| if revolute(k) { f.n.z } else { f.f.z };
     let m = data.mass_matrix.as_mut_slice();
     // Columns i and i − 1 walk up together (two independent chains of the same transforms):
