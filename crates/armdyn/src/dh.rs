@@ -151,25 +151,39 @@ pub(crate) struct DhX {
     d: f64,
 }
 
+/// `a b + c`, fused (one rounding, one instruction) where the CPU has FMA, else two operations.
+/// The transforms below are chains of these; grouping them as written sets their latency.
+#[inline(always)]
+fn fma(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(target_feature = "fma")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        a * b + c
+    }
+}
+
 /// `Rz(φ) v`
 #[inline(always)]
 fn rz(c: f64, s: f64, v: &Vec3) -> Vec3 {
-    Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+    Vec3::new(fma(c, v.x, -s * v.y), fma(s, v.x, c * v.y), v.z)
 }
 /// `Rz(φ)ᵀ v`
 #[inline(always)]
 fn rz_t(c: f64, s: f64, v: &Vec3) -> Vec3 {
-    Vec3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
+    Vec3::new(fma(c, v.x, s * v.y), fma(c, v.y, -s * v.x), v.z)
 }
 /// `Rx(α) v`
 #[inline(always)]
 fn rx(c: f64, s: f64, v: &Vec3) -> Vec3 {
-    Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z)
+    Vec3::new(v.x, fma(c, v.y, -s * v.z), fma(s, v.y, c * v.z))
 }
 /// `Rx(α)ᵀ v`
 #[inline(always)]
 fn rx_t(c: f64, s: f64, v: &Vec3) -> Vec3 {
-    Vec3::new(v.x, c * v.y + s * v.z, c * v.z - s * v.y)
+    Vec3::new(v.x, fma(c, v.y, s * v.z), fma(c, v.z, -s * v.y))
 }
 
 impl DhX {
@@ -281,59 +295,67 @@ impl DhX {
     /// A rigid-body inertia from the child frame into the parent frame (`λX*_i I iX_λ`):
     /// `h' = R h + m t`, `Ī' = R Ī Rᵀ + 2 S(R h, t) + m S(t)` (see [`Inertia::transformed`]),
     /// with `R = Rx(α) Rz(φ)` applied as two planar rotations and `t = (a, −d sα, d cα)`.
-    ///
-    /// The rotation of Ī is the only part on the dependency chain of a backward sweep (h runs
-    /// ahead of it), so the translation terms are computed beside it and added last.
     #[inline(always)]
     pub(crate) fn act_inertia(&self, inertia: &Inertia) -> Inertia {
+        self.act_inertia_plus(inertia, &Inertia::zero())
+    }
+
+    /// `plus + λX*_i I iX_λ` (see [`DhX::act_inertia`]): one step of a composite-inertia sweep,
+    /// `I^c_λ = I_λ + λX*_i I^c_i iX_λ`.
+    ///
+    /// The sweep is a chain of these, so the rotation of Ī, the only part that waits for the
+    /// previous step, is a few fused multiply-adds deep: the translation terms (h runs ahead of
+    /// Ī) and `plus` are summed beside it and enter as the addends of its last products.
+    #[inline(always)]
+    pub(crate) fn act_inertia_plus(&self, inertia: &Inertia, plus: &Inertia) -> Inertia {
         let m = inertia.mass;
         let i = &inertia.i_o;
         let (xx, yy, zz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
         let (xy, xz, yz) = (i[(0, 1)], i[(0, 2)], i[(1, 2)]);
-        // Rz(φ): the xy block turns by φ on both sides, (xz, yz) by φ once
-        let (c, s) = (self.c, self.s);
-        let (cc, ss, cs) = (c * c, s * s, c * s);
-        let xx1 = (cc * xx + ss * yy) - 2.0 * cs * xy;
-        let yy1 = (ss * xx + cc * yy) + 2.0 * cs * xy;
-        let xy1 = cs * (xx - yy) + (cc - ss) * xy;
-        let xz1 = c * xz - s * yz;
-        let yz1 = s * xz + c * yz;
-        // Rx(α): the yz block and (xy, xz); a signed permutation for the special twists
-        let (yy2, zz2, yz2, xy2, xz2) = match self.twist {
-            Twist::Zero => (yy1, zz, yz1, xy1, xz1),
-            Twist::HalfPi => (zz, yy1, -yz1, -xz1, xy1),
-            Twist::MinusHalfPi => (zz, yy1, -yz1, xz1, -xy1),
-            Twist::Pi => (yy1, zz, yz1, -xy1, -xz1),
-            Twist::General => {
-                let (ca, sa) = (self.ca, self.sa);
-                let (cca, ssa, csa) = (self.cca, self.ssa, self.csa);
-                (
-                    (cca * yy1 + ssa * zz) - 2.0 * csa * yz1,
-                    (ssa * yy1 + cca * zz) + 2.0 * csa * yz1,
-                    csa * (yy1 - zz) + (cca - ssa) * yz1,
-                    ca * xy1 - sa * xz1,
-                    sa * xy1 + ca * xz1,
-                )
-            }
-        };
-        // the shift t, in the parent frame: 2 S(R h, t) + m S(t)
+        // u = plus + 2 S(R h, t) + m S(t), the shift t in the parent frame
         let rh = self.rotate(&inertia.h);
         let t = self.translation();
         let mt = t * m;
         let p = rh * 2.0 + mt;
         let dd = p.dot(&t);
-        let t00 = dd - p.x * t.x;
-        let t11 = dd - p.y * t.y;
-        let t22 = dd - p.z * t.z;
-        let t01 = rh.x * t.y + t.x * rh.y + mt.x * t.y;
-        let t02 = rh.x * t.z + t.x * rh.z + mt.x * t.z;
-        let t12 = rh.y * t.z + t.y * rh.z + mt.y * t.z;
-        let (xy3, xz3, yz3) = (xy2 - t01, xz2 - t02, yz2 - t12);
-        Inertia {
-            mass: m,
-            h: rh + mt,
-            i_o: Mat3::new(xx1 + t00, xy3, xz3, xy3, yy2 + t11, yz3, xz3, yz3, zz2 + t22),
-        }
+        let j = &plus.i_o;
+        let u00 = j[(0, 0)] + (dd - p.x * t.x);
+        let u11 = j[(1, 1)] + (dd - p.y * t.y);
+        let u22 = j[(2, 2)] + (dd - p.z * t.z);
+        let u01 = j[(0, 1)] - (rh.x * t.y + t.x * rh.y + mt.x * t.y);
+        let u02 = j[(0, 2)] - (rh.x * t.z + t.x * rh.z + mt.x * t.z);
+        let u12 = j[(1, 2)] - (rh.y * t.z + t.y * rh.z + mt.y * t.z);
+        let h = plus.h + rh + mt;
+        let mass = plus.mass + m;
+        // Rz(φ): the xy block turns by φ on both sides, (xz, yz) by φ once
+        let (c, s) = (self.c, self.s);
+        let (cc, ss, cs, cs2) = (c * c, s * s, c * s, 2.0 * c * s);
+        let xx1 = fma(cc, xx, fma(ss, yy, -cs2 * xy));
+        let yy1 = fma(cc, yy, fma(ss, xx, cs2 * xy));
+        let xy1 = fma(cs, xx - yy, (cc - ss) * xy);
+        let xz1 = fma(c, xz, -s * yz);
+        let yz1 = fma(s, xz, c * yz);
+        // Rx(α): the yz block and (xy, xz) (a signed permutation for the special twists), + u
+        let (xx2, yy2, zz2, xy2, xz2, yz2) = match self.twist {
+            Twist::Zero => (xx1 + u00, yy1 + u11, zz + u22, xy1 + u01, xz1 + u02, yz1 + u12),
+            Twist::HalfPi => (xx1 + u00, zz + u11, yy1 + u22, u01 - xz1, xy1 + u02, u12 - yz1),
+            Twist::MinusHalfPi => (xx1 + u00, zz + u11, yy1 + u22, xz1 + u01, u02 - xy1, u12 - yz1),
+            Twist::Pi => (xx1 + u00, yy1 + u11, zz + u22, u01 - xy1, u02 - xz1, yz1 + u12),
+            Twist::General => {
+                let (ca, sa) = (self.ca, self.sa);
+                let (cca, ssa, csa) = (self.cca, self.ssa, self.csa);
+                let csa2 = 2.0 * csa;
+                (
+                    xx1 + u00,
+                    fma(cca, yy1, fma(-csa2, yz1, fma(ssa, zz, u11))),
+                    fma(ssa, yy1, fma(csa2, yz1, fma(cca, zz, u22))),
+                    fma(ca, xy1, fma(-sa, xz1, u01)),
+                    fma(sa, xy1, fma(ca, xz1, u02)),
+                    fma(csa, yy1, fma(cca - ssa, yz1, fma(-csa, zz, u12))),
+                )
+            }
+        };
+        Inertia { mass, h, i_o: Mat3::new(xx2, xy2, xz2, xy2, yy2, yz2, xz2, yz2, zz2) }
     }
 }
 
@@ -513,6 +535,12 @@ mod tests {
             let inertia = Inertia::from_com(rng.uniform(0.1, 3.0), v3(&mut rng), r * ic * r.transpose());
             let a = x.act_inertia(&inertia);
             let b = inertia.transformed(&g);
+            let plus = Inertia::from_com(0.7, v3(&mut rng), Mat3::from_diagonal(&Vec3::new(0.2, 0.3, 0.4)));
+            let ab = x.act_inertia_plus(&inertia, &plus);
+            let ba = plus + b;
+            assert!((ab.mass - ba.mass).abs() < 1e-15);
+            assert!(close(ab.h.as_slice(), ba.h.as_slice()));
+            assert!(close(ab.i_o.as_slice(), ba.i_o.as_slice()), "{:?} vs {:?}", ab.i_o, ba.i_o);
             assert!((a.mass - b.mass).abs() < 1e-15);
             assert!(close(a.h.as_slice(), b.h.as_slice()));
             assert!(close(a.i_o.as_slice(), b.i_o.as_slice()), "{:?} vs {:?}", a.i_o, b.i_o);

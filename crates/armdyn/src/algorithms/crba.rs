@@ -122,7 +122,7 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
         }
         // I^c_(i−1) = I_(i−1) + (i−1)X*_i I^c_i iX_(i−1)
         let x = &dhx[i];
-        ic = inertia[i - 1] + x.act_inertia(&ic);
+        ic = x.act_inertia_plus(&ic, &inertia[i - 1]);
         fa = x.act_force(&fa);
         let j = i - 1;
         m[i * n + j] = project(j, &fa);
@@ -140,7 +140,7 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
         if j == 0 {
             break;
         }
-        ic = inertia[j - 1] + dhx[j].act_inertia(&ic);
+        ic = dhx[j].act_inertia_plus(&ic, &inertia[j - 1]);
         i = j - 1;
     }
     data.mass_matrix.fill_lower_triangle_with_upper_triangle();
