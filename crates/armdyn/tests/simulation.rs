@@ -531,3 +531,36 @@ fn bad_settings_and_inputs_are_rejected_with_their_names() {
     assert!("rk5".parse::<Integrator>().unwrap_err().to_string().contains("dopri5"));
     assert_eq!("semi-implicit-euler".parse::<Integrator>().unwrap(), Integrator::SemiImplicitEuler);
 }
+
+/// Joint-limit stops on a coupled chain are impacts, not a zeroed velocity component: a passive
+/// frictionless 7-link chain that keeps hitting its limits never gains energy (zeroing q̇_k
+/// alone pumped it from 12 J to over 700 J in a second and then diverged), and every stopped
+/// joint leaves its limit or rests on it.
+#[test]
+fn limit_impacts_on_a_coupled_chain_never_add_energy() {
+    use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    let model = random_model(&RandomModelOptions::chain(7, 7)).unwrap();
+    let n = model.nv();
+    let model = model.with_friction(&vec![0.0; n], &vec![0.0; n]).unwrap();
+    let (q0, ..) = random_state(&model, &mut SplitMix64::new(1));
+    for dt in [1e-3, 1e-4] {
+        let (traj, stats) = run(&model, settings(Integrator::Rk4, dt), Input::Zero, &q0, &vec![0.0; n], 3.0);
+        assert!(stats.limit_stops > 100, "the chain should keep hitting its limits: {stats:?}");
+        let e0 = traj.energy(0);
+        let rise = (0..traj.len()).map(|r| traj.energy(r) - e0).fold(f64::NEG_INFINITY, f64::max);
+        // rk4's own energy error at this step (see the passive-arm test), not impacts
+        assert!(rise <= 1e-6 * (1.0 + e0.abs()), "dt = {dt}: energy rose by {rise:e} J above {e0} J");
+        assert!(traj.energy(traj.len() - 1) < e0 - 1.0, "the impacts should dissipate energy");
+        for r in 0..traj.len() {
+            for (k, j) in model.joints().iter().enumerate() {
+                let (q, qd) = (traj.q_at(r)[k], traj.qd_at(r)[k]);
+                if j.limits.lower == Some(q) {
+                    assert!(qd >= 0.0, "row {r}: joint {k} on its lower limit moving into it ({qd})");
+                }
+                if j.limits.upper == Some(q) {
+                    assert!(qd <= 0.0, "row {r}: joint {k} on its upper limit moving into it ({qd})");
+                }
+            }
+        }
+    }
+}

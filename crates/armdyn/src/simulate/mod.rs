@@ -31,10 +31,15 @@
 //! ## Joint limits ([`JointLimits`])
 //!
 //! With [`JointLimits::InelasticStop`] (the default), after every accepted step a joint past its
-//! position limit is put back on the limit and its velocity into the limit is set to zero (a
-//! perfectly inelastic stop: the kinetic energy of that motion is lost and not counted in
-//! `W_f`); the velocity away from the limit is kept. [`Stats::limit_stops`] counts these events.
-//! Continuous joints and joints without limits are never stopped.
+//! position limit is put back on the limit and stopped by a perfectly inelastic impact: an
+//! impulse along that joint, `M Δq̇ = e_k λ_k`, so that its velocity into the limit becomes zero.
+//! The impulse changes the other joints' velocities too (they are coupled through M); merely
+//! zeroing q̇_k would not, and could *add* kinetic energy. Several joints on their limits at once
+//! share one set of impulses, found by projected Gauss–Seidel on the complementarity conditions
+//! (lower limit: `q̇⁺_k ≥ 0`, `λ_k ≥ 0`, `q̇⁺_k λ_k = 0`; mirrored at an upper one). Every impact
+//! loses kinetic energy, `ΔT = −½ Σ λ_k (q̇_k + q̇⁺_k) ≤ 0`, which is not counted in `W_f`.
+//! [`Stats::limit_stops`] counts the joints put back on a limit. Continuous joints and joints
+//! without limits are never stopped.
 //!
 //! ## Divergence guard
 //!
@@ -302,6 +307,23 @@ pub struct Simulator<'m> {
     h: f64,
     stats: Stats,
     sample_tau: DVector<f64>,
+    impact: ImpactWork,
+}
+
+/// Buffers of the joint-limit impacts (see the module documentation).
+struct ImpactWork {
+    /// Joints on a limit: `(joint, +1 at a lower limit / −1 at an upper one)`.
+    active: Vec<(usize, f64)>,
+    /// Columns `M⁻¹ e_k` of the active joints, in `active` order.
+    w: Vec<DVector<f64>>,
+    /// Accumulated impulses, in `active` order.
+    lambda: Vec<f64>,
+}
+
+impl ImpactWork {
+    fn new(n: usize) -> Self {
+        Self { active: Vec::with_capacity(n), w: vec![DVector::zeros(n); n], lambda: vec![0.0; n] }
+    }
 }
 
 impl<'m> Simulator<'m> {
@@ -378,6 +400,7 @@ impl<'m> Simulator<'m> {
             fsal: false,
             stats: Stats::default(),
             sample_tau: DVector::zeros(n),
+            impact: ImpactWork::new(n),
         })
     }
 
@@ -593,6 +616,57 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
+    /// The inelastic impacts of the joints in `impact.active` (on a limit, some moving into it):
+    /// impulses `λ` with `M Δq̇ = Σ e_k λ_k` by projected Gauss–Seidel,
+    ///
+    /// ```text
+    /// W = M⁻¹ (columns of the active joints),  for each active k, repeatedly:
+    ///   λ'_k = σ_k max(0, σ_k (λ_k − q̇_k / W_kk)),  q̇ += W e_k (λ'_k − λ_k)
+    /// ```
+    /// with σ_k = +1 at a lower limit and −1 at an upper one, until no impulse changes. Each
+    /// update lowers the kinetic energy (W is positive definite). Allocates nothing.
+    fn limit_impacts(&mut self) -> Result<()> {
+        use crate::algorithms::cholesky::{cholesky_factor, cholesky_solve_in_place};
+        let n = self.nv();
+        let model = self.rhs.model;
+        let data = &mut self.rhs.data;
+        crate::algorithms::crba::crba_unchecked(model, data, &self.y.as_slice()[..n]);
+        cholesky_factor(model, data)?;
+        let ImpactWork { active, w, lambda } = &mut self.impact;
+        for (a, &(k, _)) in active.iter().enumerate() {
+            w[a].fill(0.0);
+            w[a][k] = 1.0;
+            cholesky_solve_in_place(data, &mut w[a]);
+            lambda[a] = 0.0;
+        }
+        let qd = &mut self.y.as_mut_slice()[n..2 * n];
+        for _sweep in 0..100 * active.len() {
+            let mut change = 0.0f64;
+            for (a, &(k, sigma)) in active.iter().enumerate() {
+                let new = sigma * (sigma * (lambda[a] - qd[k] / w[a][k])).max(0.0);
+                let delta = new - lambda[a];
+                if delta != 0.0 {
+                    for (v, wi) in qd.iter_mut().zip(w[a].iter()) {
+                        *v += wi * delta;
+                    }
+                    lambda[a] = new;
+                    change = change.max((delta * w[a][k]).abs());
+                }
+            }
+            let scale = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if change <= 1e-14 * scale.max(f64::MIN_POSITIVE) {
+                break;
+            }
+        }
+        // the stopped joints' velocities into their limits are now zero up to rounding; make it exact
+        for &(k, sigma) in active.iter() {
+            if sigma * qd[k] < 0.0 {
+                qd[k] = 0.0;
+            }
+        }
+        Ok(())
+    }
+
     /// Applies the joint limits and the divergence guard to the new state. Returns whether the
     /// state was changed by a stop.
     fn after_step(&mut self) -> Result<bool> {
@@ -601,23 +675,36 @@ impl<'m> Simulator<'m> {
         let mut stopped = false;
         if self.settings.joint_limits == JointLimits::InelasticStop {
             let y = self.y.as_mut_slice();
+            let active = &mut self.impact.active;
+            active.clear();
+            let mut into = false;
             for (k, j) in model.joints().iter().enumerate() {
                 if let Some(lo) = j.limits.lower {
                     if y[k] < lo {
                         y[k] = lo;
-                        y[n + k] = y[n + k].max(0.0);
                         stopped = true;
                         self.stats.limit_stops += 1;
+                    }
+                    if y[k] <= lo {
+                        active.push((k, 1.0));
+                        into |= y[n + k] < 0.0;
                     }
                 }
                 if let Some(hi) = j.limits.upper {
                     if y[k] > hi {
                         y[k] = hi;
-                        y[n + k] = y[n + k].min(0.0);
                         stopped = true;
                         self.stats.limit_stops += 1;
                     }
+                    if y[k] >= hi {
+                        active.push((k, -1.0));
+                        into |= y[n + k] > 0.0;
+                    }
                 }
+            }
+            if into {
+                self.limit_impacts()?;
+                stopped = true;
             }
         }
         let bound = self.settings.max_state;
