@@ -2,7 +2,7 @@
 //!
 //! Models: the Panda, UR5 and Kinova URDFs of `../shared/peer/reference/urdf/` (the same files
 //! Pinocchio's numbers come from) and random serial chains of 7, 14 and 30 revolute joints with
-//! random axes. Each benchmark cycles through `STATES` pre-generated states
+//! random axes, and one simulator step (`rk4_step`). Each benchmark cycles through `STATES` pre-generated states
 //! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
 //!
 //! ```text
@@ -106,6 +106,37 @@ fn benches(c: &mut Criterion) {
         armdyn::forward_kinematics(m, d, q).unwrap();
         armdyn::frame_jacobian(m, d, tip, ReferenceFrame::LocalWorldAligned)[(0, 0)]
     });
+    bench_rk4_step(c, &cases);
+}
+
+/// One step of the simulator (classic RK4, Δt = 1 ms, zero torque, the model's friction, joint
+/// limits and divergence guard on): four forward-dynamics evaluations and the state update, as
+/// `armdyn bench` reports `rk4_step`. The passive run falls from rest at the case's first q
+/// (the random velocities of the states make the light 30-link chain too fast for a 1 ms step)
+/// and is restarted every 10 s of simulated time.
+fn bench_rk4_step(c: &mut Criterion, cases: &[Case]) {
+    use armdyn::simulate::{Input, Integrator, Settings, Simulator};
+    let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, ..Settings::default() };
+    let mut group = c.benchmark_group("rk4_step");
+    for case in cases {
+        let (q0, qd0) = (&case.states[0].0, vec![0.0; case.model.nv()]);
+        let start =
+            || Simulator::new(&case.model, settings.clone(), Input::Zero, q0, &qd0).expect("a simulator");
+        let mut sim = start();
+        let mut steps = 0u64;
+        group.bench_function(BenchmarkId::from_parameter(&case.label), |b| {
+            b.iter(|| {
+                steps += 1;
+                if steps == 10_000 {
+                    steps = 1;
+                    sim = start();
+                }
+                sim.advance_to(black_box(steps as f64 * settings.dt)).expect("a passive step");
+                sim.q()[0]
+            })
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(dynamics, benches);
