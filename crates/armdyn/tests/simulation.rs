@@ -451,7 +451,7 @@ fn joint_limits_stop_inelastically() {
     assert!(stats.limit_stops >= 1, "{stats:?}");
     let hit = traj.q.iter().position(|&q| q == lo).expect("the pendulum should reach its lower limit");
     assert!(traj.q.iter().all(|&q| q >= lo && q <= hi));
-    // The stop zeroes the velocity into the limit and the kinetic energy is lost.
+    // The stop (for one joint, the impulse simply zeroes its velocity) loses the kinetic energy.
     assert_eq!(traj.qd[hit], 0.0);
     assert!(traj.energy(hit) < traj.energy(0) - 0.1);
     // Afterwards it swings between ±0.2 around the bottom and never touches the limit again.

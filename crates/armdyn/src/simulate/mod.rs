@@ -131,8 +131,9 @@ impl std::str::FromStr for Integrator {
 pub enum JointLimits {
     /// Limits are ignored.
     Ignore,
-    /// Perfectly inelastic stop: the joint is held on the limit and its velocity into the limit
-    /// is set to zero.
+    /// Perfectly inelastic stop: the joint is put back on the limit and an impulse along it
+    /// zeroes its velocity into the limit (the other joints' velocities change through M; see
+    /// the module documentation).
     #[default]
     InelasticStop,
 }
