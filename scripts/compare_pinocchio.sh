@@ -95,7 +95,7 @@ else
   say "building armdyn (release)"
   (cd "$ROOT" && cargo build --release -q -p armdyn-cli)
   ARMDYN="${CARGO_TARGET_DIR:-$ROOT/target}/release/armdyn"
-  ARMDYN_BUILD="cargo build --release (baseline x86-64)"
+  ARMDYN_BUILD="cargo build --release (.cargo/config.toml: -C target-cpu=native on x86_64)"
 fi
 
 # armdyn's model for each Pinocchio robot: the same URDF if armdyn can load it, else a stand-in.

@@ -312,21 +312,24 @@ impl DhX {
         let i = &inertia.i_o;
         let (xx, yy, zz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
         let (xy, xz, yz) = (i[(0, 1)], i[(0, 2)], i[(1, 2)]);
-        // u = plus + 2 S(R h, t) + m S(t), the shift t in the parent frame
+        // (h, and these terms from it, form a second chain beside Ī's: kept as short, with
+        // everything that does not wait for R h summed first)
         let rh = self.rotate(&inertia.h);
         let t = self.translation();
         let mt = t * m;
-        let p = rh * 2.0 + mt;
-        let dd = p.dot(&t);
-        let j = &plus.i_o;
-        let u00 = j[(0, 0)] + (dd - p.x * t.x);
-        let u11 = j[(1, 1)] + (dd - p.y * t.y);
-        let u22 = j[(2, 2)] + (dd - p.z * t.z);
-        let u01 = j[(0, 1)] - (rh.x * t.y + t.x * rh.y + mt.x * t.y);
-        let u02 = j[(0, 2)] - (rh.x * t.z + t.x * rh.z + mt.x * t.z);
-        let u12 = j[(1, 2)] - (rh.y * t.z + t.y * rh.z + mt.y * t.z);
-        let h = plus.h + rh + mt;
+        let h = rh + (plus.h + mt);
         let mass = plus.mass + m;
+        // u = plus + 2 S(R h, t) + m S(t): diagonal d − p_a t_a with d = p·t = 2 R h·t + m t·t,
+        // p = 2 R h + m t; off-diagonal −(R h_a t_b + t_a R h_b + m t_a t_b)
+        let p = rh * 2.0 + mt;
+        let dd = fma(2.0, fma(rh.x, t.x, fma(rh.y, t.y, rh.z * t.z)), m * t.norm_squared());
+        let j = &plus.i_o;
+        let u00 = fma(-p.x, t.x, j[(0, 0)] + dd);
+        let u11 = fma(-p.y, t.y, j[(1, 1)] + dd);
+        let u22 = fma(-p.z, t.z, j[(2, 2)] + dd);
+        let u01 = fma(-rh.x, t.y, fma(-t.x, rh.y, j[(0, 1)] - mt.x * t.y));
+        let u02 = fma(-rh.x, t.z, fma(-t.x, rh.z, j[(0, 2)] - mt.x * t.z));
+        let u12 = fma(-rh.y, t.z, fma(-t.y, rh.z, j[(1, 2)] - mt.y * t.z));
         // Rz(φ): the xy block turns by φ on both sides, (xz, yz) by φ once
         let (c, s) = (self.c, self.s);
         let (cc, ss, cs, cs2) = (c * c, s * s, c * s, 2.0 * c * s);
