@@ -29,7 +29,8 @@ pub struct Data {
     pub(crate) cos_q: Vec<f64>,
     /// `λ(i)_M_i`: joint i in its parent's frame at the last q (aba, energies).
     pub li_m_i: Vec<Se3>,
-    /// `λ(i)_M_i` in its cheapest form (DH steps or general), at the last q (crba, rnea, gravity).
+    /// `λ(i)_M_i` in its cheapest form (DH steps or general), at the last q (crba, rnea, gravity,
+    /// aba).
     pub(crate) xj: Vec<JointX>,
     /// `λ(i)_M_i` as DH steps, for chains whose placements all have the DH form (crba).
     pub(crate) dhx: Vec<DhX>,

@@ -127,8 +127,10 @@ fn aba_impl<const CHAIN: bool>(
     let mut v_prev = Motion::zero();
     model.joint_sin_cos(data, q);
     for i in 0..n {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]).to_se3();
-        data.li_m_i[i] = x;
+        let xj = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        data.xj[i] = xj;
+        data.li_m_i[i] = xj.to_se3();
+        let x = &xj;
         let v_j = model.joint_motion(i, qd[i]);
         let v = if CHAIN {
             if i == 0 {
@@ -199,14 +201,14 @@ fn aba_impl<const CHAIN: bool>(
             };
             // p^a = p^A + I^a c + U u / D
             let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
-            let x = &data.li_m_i[i];
+            let (x, xj) = (&data.li_m_i[i], &data.xj[i]);
             // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
             if CHAIN {
                 carry_ia = i_a.transformed(x);
-                carry_pa = x.act_force(&pa);
+                carry_pa = xj.act_force(&pa);
             } else {
                 data.i_a[p] += i_a.transformed(x);
-                let f = x.act_force(&pa);
+                let f = xj.act_force(&pa);
                 data.p_a[p] += f;
             }
         }
@@ -214,7 +216,7 @@ fn aba_impl<const CHAIN: bool>(
     let a0 = Motion::new(Vec3::zeros(), -model.gravity());
     let mut a_prev = a0;
     for i in 0..n {
-        let x = &data.li_m_i[i];
+        let x = &data.xj[i];
         let a_parent = if CHAIN {
             a_prev
         } else {
