@@ -12,9 +12,10 @@
 //!    the fixed base, which carries no dynamics;
 //! 4. records a [`Frame`] for every link and every fixed joint.
 //!
-//! Internally each joint frame is rotated so that the joint axis is its local z axis; the
-//! algorithms then see one revolute and one prismatic joint type. Everything public (placements,
-//! inertias, poses, Jacobians) is expressed in the frames of the description.
+//! Internally each joint has its own frame, with z on the joint axis (so the algorithms see one
+//! revolute and one prismatic joint type) and x along the common normal to its first child's axis
+//! (so that placements take the Denavit–Hartenberg form, see [`crate::dh`]). Everything public
+//! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
 use crate::data::Data;
 use crate::dh::{internal_frames, Dh, DhX, JointX};
