@@ -83,8 +83,7 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// [`crba_unchecked`] for a serial chain whose every placement but the root's is DH-shaped (every
 /// real arm): the same sweep with the composite inertia carried in registers and no parent
-/// look-ups, specialised for chains of revolute joints only. Fills the upper triangle column by
-/// column, then mirrors it.
+/// look-ups, specialised for chains of revolute joints only. Writes both triangles as it goes.
 fn crba_dh_chain(model: &Model, data: &mut Data, q: &[f64]) {
     if model.revolute_only {
         crba_dh_chain_impl::<true>(model, data, q)
@@ -125,17 +124,20 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
         ic = x.act_inertia_plus(&ic, &inertia[i - 1]);
         fa = x.act_force(&fa);
         let j = i - 1;
-        m[i * n + j] = project(j, &fa);
+        let m_ji = project(j, &fa);
+        m[i * n + j] = m_ji;
+        m[j * n + i] = m_ji;
         let mut fb = seed(j, &ic);
         m[j * n + j] = project(j, &fb) + model.armature[j];
-        let (head, col_i) = m.split_at_mut(i * n);
-        let col_j = &mut head[j * n..];
         for k in (0..j).rev() {
             let x = &dhx[k + 1];
             fa = x.act_force(&fa);
             fb = x.act_force(&fb);
-            col_i[k] = project(k, &fa);
-            col_j[k] = project(k, &fb);
+            let (m_ki, m_kj) = (project(k, &fa), project(k, &fb));
+            m[i * n + k] = m_ki;
+            m[j * n + k] = m_kj;
+            m[k * n + i] = m_ki;
+            m[k * n + j] = m_kj;
         }
         if j == 0 {
             break;
@@ -143,7 +145,6 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
         ic = dhx[j].act_inertia_plus(&ic, &inertia[j - 1]);
         i = j - 1;
     }
-    data.mass_matrix.fill_lower_triangle_with_upper_triangle();
 }
 
 /// Zeroes M_ij for joints i, j on different branches (neither is an ancestor of the other).
