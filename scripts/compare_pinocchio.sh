@@ -206,10 +206,27 @@ for m in models:
         mark = "" if ratio <= 0.5 else " ✗"
         cells.append(f"**{ratio:.2f}**{mark} ({med(r):.0f} / {med(p):.0f})")
     rows.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
+# The same with the fastest repetition of each side: on a shared machine a slow phase can hit
+# most repetitions of one side's block; the minima are what each side does undisturbed.
+rows_min = [rows[0], rows[1]]
+for m in models:
+    label = f"{m} ({spec[m]} stand-in)" if m in standins else m
+    cells = []
+    for a in algs:
+        p, r = pin.get((m, a)), arm.get((m, a))
+        if not p or not r:
+            cells.append("–")
+            continue
+        ratio = min(r) / min(p)
+        mark = "" if ratio <= 0.5 else " ✗"
+        cells.append(f"**{ratio:.2f}**{mark} ({min(r):.0f} / {min(p):.0f})")
+    rows_min.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
 
 text = ["# armdyn / Pinocchio (native32), median ns per call: ratio (armdyn / Pinocchio)", ""]
 text += ["    " + l for l in lines] + [""]
 text += rows + [""]
+text += ["Fastest repetition of each side (min ns per call): ratio (armdyn / Pinocchio)", ""]
+text += rows_min + [""]
 text.append("Target: ratio ≤ 0.5 (✗ = missed, judged on the unrounded ratio). Pinocchio crba fills the upper triangle, armdyn the full M;")
 text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity.")
 fk = [(m, med(arm[(m, "forward_kinematics")])) for m in models if (m, "forward_kinematics") in arm]
