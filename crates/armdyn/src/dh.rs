@@ -619,6 +619,26 @@ mod reference_arms {
             assert!(m.dh[1..].iter().all(Option::is_some), "{robot}: {:?}", m.dh);
             assert!(m.dh_chain, "{robot}");
         }
+        // random chains (as in tests/invariants.rs) take it too, prismatic joints and every
+        // special twist included
+        use crate::random::{random_model, RandomModelOptions};
+        let mut kinds = std::collections::HashSet::new();
+        let mut with_prismatic = 0;
+        for seed in 400..408 {
+            let mut o = RandomModelOptions::everything(12, seed);
+            o.tree = false;
+            o.aligned_axes = seed % 2 == 0;
+            let m = random_model(&o).unwrap();
+            assert!(m.dh_chain, "seed {seed}");
+            with_prismatic += usize::from(!m.revolute_only);
+            kinds.extend(m.dh.iter().flatten().map(|d| format!("{:?}", d.twist)));
+        }
+        assert!(with_prismatic >= 4, "{with_prismatic} of 8 chains with a prismatic joint");
+        // (the common normal is z × u, so sin α > 0 for skew axes: MinusHalfPi does not arise
+        // from these frames, and is covered by the step tests above)
+        for k in ["Zero", "HalfPi", "Pi", "General"] {
+            assert!(kinds.contains(k), "no {k} twist among {kinds:?}");
+        }
         // the Panda with its two fingers is a tree (the general path)
         let m = crate::loaders::load_model(&format!("{dir}/panda.urdf")).unwrap();
         assert!(!m.is_chain() && !m.dh_chain);

@@ -71,7 +71,8 @@ pub struct RandomModelOptions {
     pub prismatic: bool,
     /// Insert fixed joints with extra massive links (about one in four joints).
     pub fixed: bool,
-    /// Axis-aligned axes only (±x, ±y, ±z) instead of random unit axes.
+    /// Axis-aligned axes only (±x, ±y, ±z) and joint origins turned by quarter turns, instead of
+    /// random unit axes and random rotations.
     pub aligned_axes: bool,
     /// Random viscous/Coulomb friction and armature.
     pub friction: bool,
@@ -126,8 +127,16 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
             JointKind::Revolute
         };
         let axis = if opts.aligned_axes { aligned[rng.below(6)] } else { rng.unit_vector() };
+        // with aligned axes the origins turn by quarter turns too, as in real arms' URDFs, so that
+        // consecutive axes are parallel, perpendicular or opposite
+        let rotation = if opts.aligned_axes {
+            let quarter = |rng: &mut SplitMix64| (rng.below(4) as f64) * std::f64::consts::FRAC_PI_2;
+            crate::spatial::rpy(quarter(&mut rng), quarter(&mut rng), quarter(&mut rng))
+        } else {
+            rng.rotation()
+        };
         let origin = Se3::new(
-            rng.rotation(),
+            rotation,
             Vec3::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)),
         );
         let link = format!("l{k}");

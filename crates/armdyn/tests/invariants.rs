@@ -19,6 +19,15 @@ fn models() -> Vec<Model> {
         let mut aligned = RandomModelOptions::everything(n, 300 + k as u64);
         aligned.aligned_axes = true;
         out.push(random_model(&aligned).unwrap());
+        // Serial chains take their own crba path (DH steps, two columns at a time): with
+        // prismatic joints, fixed links and friction, and with axis-aligned axes (every special
+        // twist 0, ±π/2, π between consecutive axes).
+        let mut chain = RandomModelOptions::everything(n, 400 + k as u64);
+        chain.tree = false;
+        out.push(random_model(&chain).unwrap());
+        chain.aligned_axes = true;
+        chain.seed = 500 + k as u64;
+        out.push(random_model(&chain).unwrap());
     }
     out
 }
