@@ -27,7 +27,7 @@ pub struct Data {
     pub(crate) angle: Vec<f64>,
     pub(crate) sin_q: Vec<f64>,
     pub(crate) cos_q: Vec<f64>,
-    /// `λ(i)_M_i`: joint i in its parent's frame at the last q (aba, energies).
+    /// `λ(i)_M_i`: joint i in its parent's frame at the last q (kinetic_energy).
     pub li_m_i: Vec<Se3>,
     /// `λ(i)_M_i` in its cheapest form (DH steps or general), at the last q (crba, rnea, gravity,
     /// aba).

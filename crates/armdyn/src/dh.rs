@@ -20,6 +20,7 @@
 //! The choice is invisible outside: M, C, g, τ and q̈ do not depend on the frames, and every pose
 //! the library reports is mapped back to the description's frames.
 
+use crate::data::ArticulatedInertia;
 use crate::spatial::{rotation_z_to, sin_cos, Force, Inertia, Mat3, Motion, Se3, Vec3};
 
 /// The twist α of a DH placement, when it is one of the four angles of real arms' axis layouts.
@@ -362,6 +363,112 @@ impl DhX {
     }
 }
 
+/// `R M Rᵀ` for a rotation by (c, s) in the plane of axes (p, q) (p → q), any 3×3 `M`.
+#[inline(always)]
+fn rotate_plane(m: &Mat3, p: usize, q: usize, c: f64, s: f64) -> Mat3 {
+    let mut r = *m;
+    // rows of R M
+    for j in 0..3 {
+        let (mp, mq) = (m[(p, j)], m[(q, j)]);
+        r[(p, j)] = fma(c, mp, -s * mq);
+        r[(q, j)] = fma(s, mp, c * mq);
+    }
+    // columns of (R M) Rᵀ
+    let mut out = r;
+    for i in 0..3 {
+        let (rp, rq) = (r[(i, p)], r[(i, q)]);
+        out[(i, p)] = fma(c, rp, -s * rq);
+        out[(i, q)] = fma(s, rp, c * rq);
+    }
+    out
+}
+
+/// An articulated-body inertia `[[A, B], [Bᵀ, D]]` shifted by `t` along axis `k` (z: k = 2,
+/// x: k = 0), axes fixed: `B' = B + T D`, `A' = A + T Cᵀ + C Tᵀ` with `T = [t e_k]×`,
+/// `C = B + T D / 2` (the expansion of `A + T Bᵀ + B Tᵀ + T D Tᵀ`).
+#[inline(always)]
+fn shift_articulated(ia: &ArticulatedInertia, t: f64, k: usize) -> ArticulatedInertia {
+    // T M for T = t [e_k]×: with (p, q) the other two axes in cyclic order (k, p, q),
+    // row p of T M is −t (row q of M), row q is t (row p of M), row k is zero.
+    let (p, q) = ((k + 1) % 3, (k + 2) % 3);
+    let (a, b, d) = (&ia.a, &ia.b, &ia.d);
+    let mut b2 = *b;
+    let mut c = *b;
+    for j in 0..3 {
+        b2[(p, j)] = fma(-t, d[(q, j)], b[(p, j)]);
+        b2[(q, j)] = fma(t, d[(p, j)], b[(q, j)]);
+        c[(p, j)] = fma(-0.5 * t, d[(q, j)], b[(p, j)]);
+        c[(q, j)] = fma(0.5 * t, d[(p, j)], b[(q, j)]);
+    }
+    // G = T Cᵀ: G[p][j] = −t C[j][q], G[q][j] = t C[j][p], G[k][j] = 0;  A' = A + G + Gᵀ
+    let g = |i: usize, j: usize| {
+        if i == p {
+            -t * c[(j, q)]
+        } else if i == q {
+            t * c[(j, p)]
+        } else {
+            0.0
+        }
+    };
+    let mut a2 = *a;
+    for i in 0..3 {
+        for j in i..3 {
+            let v = a[(i, j)] + g(i, j) + g(j, i);
+            a2[(i, j)] = v;
+            a2[(j, i)] = v;
+        }
+    }
+    ArticulatedInertia { a: a2, b: b2, d: *d }
+}
+
+impl DhX {
+    /// An articulated-body inertia from the child frame into the parent frame (`λX*_i I^a iX_λ`)
+    /// by the four steps: shift by d along z, turn by φ about z, shift by a along x, turn by α
+    /// about x (each block of a turn: `R M Rᵀ`; a shift: see `shift_articulated`).
+    #[inline(always)]
+    pub(crate) fn act_articulated(&self, ia: &ArticulatedInertia) -> ArticulatedInertia {
+        let turn = |ia: &ArticulatedInertia, p: usize, q: usize, c: f64, s: f64| ArticulatedInertia {
+            a: rotate_plane(&ia.a, p, q, c, s),
+            b: rotate_plane(&ia.b, p, q, c, s),
+            d: rotate_plane(&ia.d, p, q, c, s),
+        };
+        let ia = shift_articulated(ia, self.d, 2);
+        let ia = turn(&ia, 0, 1, self.c, self.s);
+        let ia = shift_articulated(&ia, self.a, 0);
+        // a special twist turns by a signed permutation of rows and columns y, z
+        let perm = |m: &Mat3, sign_y: f64, sign_z: f64, swap: bool| {
+            // rows: y' = sign_y (swap ? z : y), z' = sign_z (swap ? y : z); then the same for columns
+            let mut r = *m;
+            for j in 0..3 {
+                let (y, z) = if swap { (m[(2, j)], m[(1, j)]) } else { (m[(1, j)], m[(2, j)]) };
+                r[(1, j)] = sign_y * y;
+                r[(2, j)] = sign_z * z;
+            }
+            let mut out = r;
+            for i in 0..3 {
+                let (y, z) = if swap { (r[(i, 2)], r[(i, 1)]) } else { (r[(i, 1)], r[(i, 2)]) };
+                out[(i, 1)] = sign_y * y;
+                out[(i, 2)] = sign_z * z;
+            }
+            out
+        };
+        let turn_exact = |sign_y: f64, sign_z: f64, swap: bool| ArticulatedInertia {
+            a: perm(&ia.a, sign_y, sign_z, swap),
+            b: perm(&ia.b, sign_y, sign_z, swap),
+            d: perm(&ia.d, sign_y, sign_z, swap),
+        };
+        match self.twist {
+            Twist::Zero => ia,
+            // Rx(π/2): y' = −z, z' = y
+            Twist::HalfPi => turn_exact(-1.0, 1.0, true),
+            // Rx(−π/2): y' = z, z' = −y
+            Twist::MinusHalfPi => turn_exact(1.0, -1.0, true),
+            Twist::Pi => turn_exact(-1.0, -1.0, false),
+            Twist::General => turn(&ia, 1, 2, self.ca, self.sa),
+        }
+    }
+}
+
 /// A joint placement evaluated at q: the DH form when the model has one, else a general transform.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum JointX {
@@ -398,6 +505,14 @@ impl JointX {
         match self {
             JointX::Dh(x) => x.act_inertia(i),
             JointX::General(x) => i.transformed(x),
+        }
+    }
+    /// See [`DhX::act_articulated`] (general: [`ArticulatedInertia::transformed`]).
+    #[inline(always)]
+    pub(crate) fn act_articulated(&self, ia: &ArticulatedInertia) -> ArticulatedInertia {
+        match self {
+            JointX::Dh(x) => x.act_articulated(ia),
+            JointX::General(x) => ia.transformed(x),
         }
     }
     /// `0_M_i = 0_M_λ · λ_M_i` (`parent` is `0_M_λ`, `None` for the root).
@@ -552,6 +667,18 @@ mod tests {
             assert!(
                 close(a.rot.as_slice(), b.rot.as_slice()) && close(a.trans.as_slice(), b.trans.as_slice())
             );
+            // an articulated inertia: a rigid one minus a rank-one term, as in aba
+            let u = Force::new(v3(&mut rng), v3(&mut rng));
+            let mut ia = ArticulatedInertia::from_rigid(&inertia);
+            let un = u.n * 0.1;
+            let uf = u.f * 0.1;
+            ia.a -= un * u.n.transpose() * 0.1;
+            ia.b -= un * u.f.transpose() * 0.1;
+            ia.d -= uf * u.f.transpose() * 0.1;
+            let (p, q) = (x.act_articulated(&ia), ia.transformed(&g));
+            for (m1, m2) in [(p.a, q.a), (p.b, q.b), (p.d, q.d)] {
+                assert!(close(m1.as_slice(), m2.as_slice()), "{m1:?} vs {m2:?}");
+            }
             let v = v3(&mut rng);
             assert!(close(x.rotate(&v).as_slice(), (g.rot * v).as_slice()));
             assert!(close(x.rotate_inv(&v).as_slice(), g.rot.tr_mul(&v).as_slice()));

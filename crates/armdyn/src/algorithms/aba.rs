@@ -129,7 +129,6 @@ fn aba_impl<const CHAIN: bool>(
     for i in 0..n {
         let xj = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
         data.xj[i] = xj;
-        data.li_m_i[i] = xj.to_se3();
         let x = &xj;
         let v_j = model.joint_motion(i, qd[i]);
         let v = if CHAIN {
@@ -201,13 +200,13 @@ fn aba_impl<const CHAIN: bool>(
             };
             // p^a = p^A + I^a c + U u / D
             let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
-            let (x, xj) = (&data.li_m_i[i], &data.xj[i]);
+            let xj = &data.xj[i];
             // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
             if CHAIN {
-                carry_ia = i_a.transformed(x);
+                carry_ia = xj.act_articulated(&i_a);
                 carry_pa = xj.act_force(&pa);
             } else {
-                data.i_a[p] += i_a.transformed(x);
+                data.i_a[p] += xj.act_articulated(&i_a);
                 let f = xj.act_force(&pa);
                 data.p_a[p] += f;
             }
