@@ -191,36 +191,27 @@ models = list(spec)
 med = lambda x: statistics.median(x)
 lines = [l for l in meta if not l.startswith("model: ")]
 standins = {m: s for m, s in spec.items() if not s.endswith(".urdf")}
-rows = []
-rows.append("| robot (armdyn model) | nv | " + " | ".join(algs) + " |")
-rows.append("|---" * (len(algs) + 2) + "|")
-for m in models:
-    label = f"{m} ({spec[m]} stand-in)" if m in standins else m
-    cells = []
-    for a in algs:
-        p, r = pin.get((m, a)), arm.get((m, a))
-        if not p or not r:
-            cells.append("–")
-            continue
-        ratio = med(r) / med(p)
-        mark = "" if ratio <= 0.5 else " ✗"
-        cells.append(f"**{ratio:.2f}**{mark} ({med(r):.0f} / {med(p):.0f})")
-    rows.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
+def table(stat):
+    """The ratio table with one statistic of each side's repetitions."""
+    rows = ["| robot (armdyn model) | nv | " + " | ".join(algs) + " |", "|---" * (len(algs) + 2) + "|"]
+    for m in models:
+        label = f"{m} ({spec[m]} stand-in)" if m in standins else m
+        cells = []
+        for a in algs:
+            p, r = pin.get((m, a)), arm.get((m, a))
+            if not p or not r:
+                cells.append("–")
+                continue
+            ratio = stat(r) / stat(p)
+            mark = "" if ratio <= 0.5 else " ✗"
+            cells.append(f"**{ratio:.2f}**{mark} ({stat(r):.0f} / {stat(p):.0f})")
+        rows.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
+    return rows
+
+rows = table(med)
 # The same with the fastest repetition of each side: on a shared machine a slow phase can hit
 # most repetitions of one side's block; the minima are what each side does undisturbed.
-rows_min = [rows[0], rows[1]]
-for m in models:
-    label = f"{m} ({spec[m]} stand-in)" if m in standins else m
-    cells = []
-    for a in algs:
-        p, r = pin.get((m, a)), arm.get((m, a))
-        if not p or not r:
-            cells.append("–")
-            continue
-        ratio = min(r) / min(p)
-        mark = "" if ratio <= 0.5 else " ✗"
-        cells.append(f"**{ratio:.2f}**{mark} ({min(r):.0f} / {min(p):.0f})")
-    rows_min.append(f"| {label} | {nv.get(m, '?')} | " + " | ".join(cells) + " |")
+rows_min = table(min)
 
 text = ["# armdyn / Pinocchio (native32), median ns per call: ratio (armdyn / Pinocchio)", ""]
 text += ["    " + l for l in lines] + [""]
