@@ -103,10 +103,15 @@ fn crba_dh_chain_impl<const REVOLUTE: bool>(model: &Model, data: &mut Data, q: &
     }
     let dhx = &data.dhx[..n];
     let inertia = &model.inertia[..n];
-    let revolute = |k: usize| REVOLUTE || !model.prismatic[k];
-    let seed =
-        |k: usize, ic: &Inertia| if revolute(k) { ic.times_z_rotation() } else { ic.times_z_translation() };
-    let project = |k: usize, f: &Force| if revolute(k) { f.n.z } else { f.f.z };
+    // S_k = [e_z; 0] known at compile time for all-revolute chains, else the model's per-joint choice
+    let seed = |k: usize, ic: &Inertia| {
+        if REVOLUTE {
+            ic.times_z_rotation()
+        } else {
+            model.inertia_times_axis(k, ic)
+        }
+    };
+    let project = |k: usize, f: &Force| if REVOLUTE { f.n.z } else { model.joint_project(k, f) };
     let m = data.mass_matrix.as_mut_slice();
     // Columns i and i − 1 walk up together (two independent chains of the same transforms):
     // F = kX*_(k+1) F,  M_ki = S_kᵀ F.

@@ -42,10 +42,7 @@ pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[f64]) {
     model.joint_sin_cos(data, q);
     for i in 0..model.nv() {
         let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
-        let o = match model.parent[i] {
-            Some(p) => x.compose_onto(Some(&data.o_m_i[p])),
-            None => x.compose_onto(None),
-        };
+        let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
         let axis: Vec3 = o.rot.column(2).into();
         data.o_s[i] = if model.prismatic[i] {
             Motion { w: Vec3::zeros(), v: axis }
