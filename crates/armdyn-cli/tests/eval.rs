@@ -584,18 +584,18 @@ fn christoffel_symbols_of_the_two_link_arm() {
 }
 
 /// `armdyn eval` on a URDF, end to end, against Pinocchio's reference values
-/// (`../shared/peer/reference/*.json`, the first two cases of three arms): M, C, g, bias = nle,
+/// (`crates/armdyn/tests/data/pinocchio/*.json`, the first two cases of three arms): M, C, g, bias = nle,
 /// tau = rnea (friction none), qdd = aba, energies.
 #[test]
 fn urdf_models_match_the_pinocchio_reference_through_the_cli() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/tests/data/pinocchio");
     for robot in ["ur5", "panda", "kinova"] {
         let path = format!("{dir}/{robot}.json");
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-            panic!("cannot read the Pinocchio reference {path}: {e} (shared/ must sit beside the repository)")
-        });
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read the Pinocchio reference {path}: {e}"));
         let reference: Value = serde_json::from_str(&text).unwrap();
-        let urdf = format!("{dir}/{}", reference["urdf_file"].as_str().unwrap());
+        let file = reference["urdf_file"].as_str().unwrap().trim_start_matches("urdf/");
+        let urdf = format!("{}/../armdyn/robots/{file}", env!("CARGO_MANIFEST_DIR"));
         let cases = &reference["cases"].as_array().unwrap()[..2];
         let input: String = cases
             .iter()

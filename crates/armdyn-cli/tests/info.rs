@@ -37,7 +37,7 @@ fn info_planar2_text_and_json() {
 
 #[test]
 fn info_on_a_reference_urdf_lists_joints_in_order() {
-    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf/ur5_robot.urdf");
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/robots/ur5_robot.urdf");
     assert!(std::path::Path::new(urdf).is_file(), "reference URDF missing: {urdf}");
     let v = json(&["info", "--model", urdf, "--json"]);
     assert_eq!(v["nv"], 6);
@@ -64,7 +64,7 @@ fn info_on_a_reference_urdf_lists_joints_in_order() {
 #[test]
 fn info_reports_warnings_of_talos_mimic_tags() {
     let urdf =
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf/talos_left_arm.urdf");
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/robots/talos_left_arm.urdf");
     let v = json(&["info", "--model", urdf, "--json"]);
     assert_eq!(v["nv"], 7);
     let warnings: Vec<String> =

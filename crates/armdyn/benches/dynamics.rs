@@ -1,6 +1,6 @@
 //! Criterion benchmarks of the core algorithms, ns per call on seeded random states.
 //!
-//! Models: the Panda, UR5 and Kinova URDFs of `../shared/peer/reference/urdf/` (the same files
+//! Models: the Panda, UR5 and Kinova URDFs of `crates/armdyn/robots/` (the same files
 //! Pinocchio's numbers come from) and random serial chains of 7, 14 and 30 revolute joints with
 //! random axes, and one simulator step (`rk4_step`). Each benchmark cycles through `STATES` pre-generated states
 //! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
@@ -20,7 +20,7 @@ use std::hint::black_box;
 /// Number of pre-generated states each benchmark cycles through.
 const STATES: usize = 256;
 
-const URDF_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf");
+const URDF_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robots");
 
 /// (label, URDF file, tip frame for the Jacobian), as in `reference/index.json`.
 const URDFS: [(&str, &str, &str); 3] = [

@@ -739,7 +739,7 @@ mod reference_arms {
     /// fast path (a regression here costs speed, not accuracy).
     #[test]
     fn real_arms_have_dh_placements_after_the_root() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference/urdf");
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/robots");
         for robot in ["panda_fixed_fingers", "ur5_robot", "kinova", "xarm7", "z1", "talos_left_arm"] {
             let m = crate::loaders::load_model(&format!("{dir}/{robot}.urdf")).unwrap();
             assert!(m.dh[0].is_none(), "{robot}: the root keeps a general placement");

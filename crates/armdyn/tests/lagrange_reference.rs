@@ -1,5 +1,5 @@
 //! The Euler–Lagrange route on Pinocchio's reference robots, each loaded from its URDF in
-//! `shared/peer/reference/urdf/` with `armdyn::load_model`: M, C, g, C q̇ + g, aba and
+//! `crates/armdyn/robots/` with `armdyn::load_model`: M, C, g, C q̇ + g, aba and
 //! aba_viscous, K and P against the reference JSON, case by case.
 
 use armdyn::load_model;

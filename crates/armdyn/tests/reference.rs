@@ -1,4 +1,4 @@
-//! Agreement with Pinocchio 4.1.0 on the ten reference arms of `shared/peer/reference`.
+//! Agreement with Pinocchio 4.1.0 on the ten reference arms of `tests/data/pinocchio`.
 //!
 //! Every URDF listed in `index.json` is loaded unmodified and every quantity of every case is
 //! compared entry by entry: M, C, g, nle, rnea, aba, aba_viscous, kinetic and potential energy,
@@ -15,12 +15,8 @@ mod common;
 use common::tol;
 
 fn reference_dir() -> PathBuf {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference"));
-    assert!(
-        dir.join("index.json").is_file(),
-        "the Pinocchio reference data is missing: expected {} (a checkout of shared/ beside the repository)",
-        dir.display()
-    );
+    let dir = common::reference_dir();
+    assert!(dir.join("index.json").is_file(), "the Pinocchio reference data is missing: {}", dir.display());
     dir
 }
 
@@ -76,7 +72,7 @@ fn robots() -> Vec<Robot> {
     list.iter()
         .map(|entry| {
             let name = entry["robot"].as_str().unwrap().to_string();
-            let urdf_path = dir.join(entry["urdf_file"].as_str().unwrap());
+            let urdf_path = common::reference_urdf(entry["urdf_file"].as_str().unwrap());
             let model = urdf::from_file(&urdf_path).unwrap_or_else(|e| panic!("{name}: {e}"));
             let json = read_json(&dir.join(format!("{name}.json")));
             let joints = json["joints"].as_array().unwrap();

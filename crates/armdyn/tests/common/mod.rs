@@ -5,6 +5,18 @@
 #[allow(unused_imports)]
 pub use armdyn::random::SplitMix64 as Rng;
 
+/// The vendored Pinocchio 4.1 reference data (`tests/data/pinocchio/`, provenance in its README).
+pub fn reference_dir() -> std::path::PathBuf {
+    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio"))
+}
+
+/// The URDF of a reference robot: `urdf_file` of `index.json` (`urdf/NAME.urdf`) names a file of
+/// the library's embedded robots (`crates/armdyn/robots/`), the same bytes Pinocchio loaded.
+pub fn reference_urdf(urdf_file: &str) -> std::path::PathBuf {
+    let name = std::path::Path::new(urdf_file).file_name().expect("urdf_file names a file");
+    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/robots")).join(name)
+}
+
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
 pub mod tol {
     /// Two exact formulas for the same quantity (round-off only).
@@ -18,10 +30,10 @@ pub mod tol {
     pub const CLOSED_FORM: f64 = 1e-12;
     /// Two independent routes to one quantity (recursive vs Euler–Lagrange), relative.
     pub const TWO_ROUTES: f64 = 1e-10;
-    /// Pinocchio reference data (`shared/peer/reference`), relative; the JSON holds 17 digits,
+    /// Pinocchio reference data (`tests/data/pinocchio`), relative; the JSON holds 17 digits,
     /// Pinocchio's own consistency checks reach 1e-14 and |q̈| reaches 1e5 on the small robots.
     pub const PEER: f64 = 1e-9;
-    /// Agreement with Pinocchio's reference data (`shared/peer/reference`): absolute for
+    /// Agreement with Pinocchio's reference data (`tests/data/pinocchio`): absolute for
     /// entries with |x| ≤ 1, relative for larger ones, as the issue and the data's README ask.
     pub const REFERENCE: f64 = 1e-9;
     /// Two descriptions of the same arm (DH table vs URDF, native file vs built-in): the

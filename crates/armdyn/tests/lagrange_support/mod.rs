@@ -1,5 +1,5 @@
 //! Shared by `tests/lagrange.rs` and `tests/lagrange_reference.rs`: the Pinocchio reference data
-//! (`shared/peer/reference/*.json`, conventions in `shared/peer/README.md`) and the comparison
+//! (`tests/data/pinocchio/*.json`, conventions in its README) and the comparison
 //! of the Euler–Lagrange route against it.
 #![allow(dead_code)]
 
@@ -12,10 +12,7 @@ use std::path::PathBuf;
 
 use super::common::tol;
 
-/// `shared/peer/reference`, beside the repository (as for /work/main and CI's clone).
-pub fn reference_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/peer/reference"))
-}
+pub use super::common::reference_dir;
 
 /// Every robot listed in `index.json`: (name, URDF path, parsed JSON).
 pub fn robots() -> Vec<(String, PathBuf, Value)> {
@@ -30,7 +27,7 @@ pub fn robots() -> Vec<(String, PathBuf, Value)> {
     list.iter()
         .map(|r| {
             let name = r["robot"].as_str().expect("robot name").to_string();
-            let urdf = dir.join(r["urdf_file"].as_str().expect("urdf_file"));
+            let urdf = super::common::reference_urdf(r["urdf_file"].as_str().expect("urdf_file"));
             let json = read(dir.join(format!("{name}.json")));
             (name, urdf, json)
         })
