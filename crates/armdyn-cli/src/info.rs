@@ -11,11 +11,13 @@ use serde_json::{json, Value};
 /// Arguments of `armdyn info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (planar2, planar2:m1=2, planar3,
-    /// puma560).
+    /// The model: a .urdf or .toml path or a built-in name (panda, ur5, ur10, kinova, xarm7, z1,
+    /// talos_left_arm, finger_edu, double_pendulum, puma560, planar2, planar2:m1=2, planar3).
     #[arg(long, default_value = "planar2")]
     pub model: String,
-    /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details",
+    /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details"
+    /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
+    /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
     /// "total_mass", "gravity", "base_link", "warnings"}.
     #[arg(long)]
     pub json: bool,
@@ -53,6 +55,7 @@ fn to_json(model: &Model) -> Value {
                 "effort_limit": opt(j.limits.effort),
                 "damping": j.damping,
                 "friction": j.friction,
+                "friction_negative": j.friction_negative,
                 "armature": j.armature,
                 "body_mass": j.body.mass,
                 "body_com": j.body.com().as_slice(),
@@ -78,6 +81,15 @@ fn num(x: f64) -> String {
         "0".into()
     } else {
         s.into()
+    }
+}
+
+/// Coulomb friction: `τ_c` when symmetric, else `τ_c⁺/−τ_c⁻` (the torques while q̇ > 0 and q̇ < 0).
+fn coulomb(positive: f64, negative: f64) -> String {
+    if positive == negative {
+        num(positive)
+    } else {
+        format!("{}/{}", num(positive), num(-negative))
     }
 }
 
@@ -117,7 +129,7 @@ fn to_text(model: &Model) -> String {
             limit(j.limits.velocity),
             limit(j.limits.effort),
             num(j.damping),
-            num(j.friction),
+            coulomb(j.friction, j.friction_negative),
             num(j.armature),
         ]);
     }
@@ -146,7 +158,8 @@ fn to_text(model: &Model) -> String {
         vec3(model.gravity().as_slice())
     );
     out += "joints (depth-first from the base; axis in the joint frame; limits in rad or m, rad/s or m/s, N·m or N;\n";
-    out += "        damping b: τ = b q̇; friction τ_c: τ = τ_c sign(q̇); armature added to M's diagonal)\n";
+    out += "        damping b: τ = b q̇; friction τ_c: τ = τ_c sign(q̇), or a/b: τ = a while q̇ > 0, b while q̇ < 0;\n";
+    out += "        armature added to M's diagonal)\n";
     out += &table(&rows);
     out += "\nbodies (each joint moves its child link and every link fixed to it)\n";
     out += &table(&bodies);

@@ -66,12 +66,15 @@ enum Command {
 const MAIN_EXAMPLES: &str = "\
 Examples:
   armdyn simulate                                  simulate the two-link arm planar2
+  armdyn simulate --model panda                    simulate the Franka Panda falling under gravity
   echo '{\"q\": [0.1, 0.2]}' | armdyn eval          M, C, g, bias and energies at one state
-  armdyn info --model robot.urdf                   describe a URDF model
-  armdyn bench --model planar7                     time the algorithms
+  armdyn info --model ur5                          describe a built-in arm (or a .urdf/.toml file)
+  armdyn bench --model panda                       time the algorithms
 
-Models: a .urdf or .toml path, or a built-in: planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..],
-planarN (e.g. planar7), puma560. Run 'armdyn <COMMAND> --help' for each command's options.";
+Models: a .urdf or .toml path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
+talos_left_arm, finger_edu, double_pendulum; puma560;
+planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], planarN (e.g. planar7).
+Run 'armdyn <COMMAND> --help' for each command's options.";
 
 const EVAL_EXAMPLES: &str = "\
 Input: one JSON object per line, {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}; only q is

@@ -557,6 +557,30 @@ fn methods_agree_and_both_reports_differences() {
     close_vec(&vector(&lag[0]["qdd"]), &vector(&rec[0]["qdd"]), "qdd");
 }
 
+/// The Puma 560's direction-dependent Coulomb friction through both routes: `--method both`
+/// reports round-off differences in τ and q̈ (velocities of both signs and one at rest), and the
+/// torque differs from the frictionless one by |G| Tc⁺ or |G| Tc⁻ (joint 2: 107.815 · 0.126
+/// forwards, −107.815 · 0.071 backwards).
+#[test]
+fn asymmetric_coulomb_friction_agrees_through_both_methods() {
+    let input = "{\"q\":[0.1,0.5,-0.3,0.2,0.4,0.1],\"qd\":[0.5,1.0,-0.7,0.0,-0.2,0.3],\"qdd\":[0.1,0.2,0.3,0.4,0.5,0.6],\"tau\":[1,2,3,0.1,0.2,0.3]}\n\
+                 {\"q\":[0.1,0.5,-0.3,0.2,0.4,0.1],\"qd\":[0.5,-1.0,-0.7,0.0,-0.2,0.3],\"qdd\":[0.1,0.2,0.3,0.4,0.5,0.6]}\n";
+    let both = eval_ok(&["--model", "puma560", "--method", "both"], input);
+    for record in &both {
+        for (key, v) in record["max_difference"].as_object().unwrap() {
+            let v = v.as_f64().unwrap();
+            assert!((0.0..1e-9).contains(&v), "{key}: {v}");
+        }
+    }
+    let none = eval_ok(&["--model", "puma560", "--friction", "none"], input);
+    let viscous = eval_ok(&["--model", "puma560", "--friction", "viscous"], input);
+    let coulomb = |k: usize| vector(&both[k]["tau"])[1] - vector(&viscous[k]["tau"])[1];
+    assert!((coulomb(0) - 107.815 * 0.126).abs() < 1e-9, "{}", coulomb(0));
+    assert!((coulomb(1) + 107.815 * 0.071).abs() < 1e-9, "{}", coulomb(1));
+    let at_rest = vector(&both[0]["tau"])[3] - vector(&none[0]["tau"])[3];
+    assert_eq!(at_rest, 0.0, "no friction at q̇ = 0");
+}
+
 /// `--christoffel` prints c_ijk = ½(∂m_kj/∂q_i + ∂m_ki/∂q_j − ∂m_ij/∂q_k) as [i][j][k]; for the
 /// two-link arm (h = m2 L1 L2 sin q2) the non-zero symbols are c_112 = h, c_121 = c_211 = c_221 = −h,
 /// and C_kj = Σ_i c_ijk q̇_i.

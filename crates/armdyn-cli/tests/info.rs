@@ -63,8 +63,7 @@ fn info_on_a_reference_urdf_lists_joints_in_order() {
 
 #[test]
 fn info_reports_warnings_of_talos_mimic_tags() {
-    let urdf =
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/robots/talos_left_arm.urdf");
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/robots/talos_left_arm.urdf");
     let v = json(&["info", "--model", urdf, "--json"]);
     assert_eq!(v["nv"], 7);
     let warnings: Vec<String> =
@@ -79,7 +78,44 @@ fn info_on_toml_files() {
     assert_eq!(v["joints"], serde_json::json!(["joint1", "joint2"]));
     let v = json(&["info", "--model", &format!("{dir}/puma560_dh.toml"), "--json"]);
     assert_eq!(v["nv"], 6);
-    assert!(v["warnings"].as_array().unwrap().len() >= 7, "{}", v["warnings"]);
+    // the massless link 1 and link 3's tabulated inertia; the Coulomb pairs are modelled
+    let warnings = v["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 2, "{}", v["warnings"]);
+    assert!(!warnings.iter().any(|w| w.as_str().unwrap().contains("Coulomb")), "{}", v["warnings"]);
+    // joint 2: |G| Tc = 107.815 · [0.126, −0.071]
+    let j2 = &v["joint_details"][1];
+    assert!((j2["friction"].as_f64().unwrap() - 107.815 * 0.126).abs() < 1e-12, "{j2}");
+    assert!((j2["friction_negative"].as_f64().unwrap() - 107.815 * 0.071).abs() < 1e-12, "{j2}");
+    let out = armdyn(&["info", "--model", &format!("{dir}/puma560_dh.toml")]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("13.58469/-7.654865"), "{text}");
+}
+
+#[test]
+fn built_in_real_arms_load_with_no_file() {
+    let v = json(&["info", "--model", "panda", "--json"]);
+    assert_eq!(v["nv"], 7);
+    assert_eq!(v["joints"][6], "panda_joint7");
+    for (name, nv) in [
+        ("ur5", 6),
+        ("ur10", 6),
+        ("kinova", 6),
+        ("xarm7", 7),
+        ("z1", 7),
+        ("talos_left_arm", 7),
+        ("finger_edu", 3),
+        ("double_pendulum", 2),
+    ] {
+        assert_eq!(json(&["info", "--model", name, "--json"])["nv"], nv, "{name}");
+    }
+    // listed in the help and in the unknown-model error
+    let help = String::from_utf8(armdyn(&["--help"]).stdout).unwrap();
+    let out = armdyn(&["info", "--model", "nosuchrobot"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    for name in armdyn::builtin::robots::ROBOTS.iter().map(|r| r.name) {
+        assert!(help.contains(name), "--help does not list {name}:\n{help}");
+        assert!(err.contains(name), "the unknown-model error does not list {name}: {err}");
+    }
 }
 
 #[test]

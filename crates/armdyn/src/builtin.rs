@@ -1,4 +1,4 @@
-//! Built-in models: the textbook planar arms.
+//! Built-in models: the textbook planar arms, and the real arms of [`robots`].
 //!
 //! `planar2` is the two-link planar arm of the textbooks (Spong, Hutchinson & Vidyasagar,
 //! *Robot Modeling and Control*, §7.4; Lynch & Park, *Modern Robotics*, §8.1): point masses at
@@ -10,6 +10,8 @@
 //! `diag(I_i/2, I_i/2, I_i)` about its centre of mass (a planar lamina; only I_zz acts in the
 //! plane). Joints are named `joint1..jointN`, links `link1..linkN`, the base `base` and the end
 //! point `tip`.
+
+pub mod robots;
 
 use crate::error::{Error, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
@@ -123,9 +125,15 @@ pub fn planar(params: &PlanarParams) -> Result<Model> {
     b.build()
 }
 
-/// The names of the built-in models with their parameters, for help texts and error messages.
-pub const BUILTIN_HELP: &str = "planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], \
+/// The planar arms with their parameters, for help texts and error messages.
+pub const PLANAR_HELP: &str = "planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], \
 planarN (e.g. planar3, planar7; same keys, m=/L=/I= set every link)";
+
+/// Every built-in model, for help texts and error messages: the real arms of [`robots`], the
+/// Puma 560 and the planar arms with their parameters.
+pub fn help() -> String {
+    format!("{}, puma560, {PLANAR_HELP}", robots::names())
+}
 
 /// Parses `planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1` into a planar arm, or `None` when
 /// `spec` names no planar arm.

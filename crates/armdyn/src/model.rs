@@ -104,8 +104,12 @@ pub struct JointSpec {
     pub limits: Limits,
     /// Viscous friction coefficient b (N·m·s/rad or N·s/m): τ_f = b q̇.
     pub damping: f64,
-    /// Coulomb friction magnitude τ_c (N·m or N): τ_f = τ_c sign(q̇).
+    /// Coulomb friction τ_c⁺ ≥ 0 while q̇ > 0 (N·m or N): τ_f = τ_c⁺ for q̇ > 0.
     pub friction: f64,
+    /// Coulomb friction magnitude τ_c⁻ ≥ 0 while q̇ < 0: τ_f = −τ_c⁻ for q̇ < 0. Equal to
+    /// `friction` unless the description gives a direction-dependent pair (Corke's
+    /// `Tc = [Tc⁺, Tc⁻]` with `Tc⁻ = −τ_c⁻`).
+    pub friction_negative: f64,
     /// Armature (reflected rotor inertia G² J_m), added to M's diagonal.
     pub armature: f64,
 }
@@ -124,6 +128,7 @@ impl JointSpec {
             limits: Limits::default(),
             damping: 0.0,
             friction: 0.0,
+            friction_negative: 0.0,
             armature: 0.0,
         }
     }
@@ -143,9 +148,17 @@ impl JointSpec {
         self.damping = b;
         self
     }
-    /// Sets Coulomb friction τ_c.
+    /// Sets symmetric Coulomb friction τ_c: τ_f = τ_c sign(q̇).
     pub fn friction(mut self, tau_c: f64) -> Self {
         self.friction = tau_c;
+        self.friction_negative = tau_c;
+        self
+    }
+    /// Sets direction-dependent Coulomb friction, as Corke's toolbox writes it: the torque is
+    /// `tc_pos` (≥ 0) while q̇ > 0 and `tc_neg` (≤ 0) while q̇ < 0, zero at q̇ = 0.
+    pub fn coulomb(mut self, tc_pos: f64, tc_neg: f64) -> Self {
+        self.friction = tc_pos;
+        self.friction_negative = 0.0 - tc_neg; // (not −tc_neg: no −0.0 for tc_neg = 0)
         self
     }
     /// Sets the armature.
@@ -173,8 +186,11 @@ pub struct Joint {
     pub limits: Limits,
     /// Viscous friction b.
     pub damping: f64,
-    /// Coulomb friction τ_c.
+    /// Coulomb friction τ_c⁺ ≥ 0: the friction torque while q̇ > 0.
     pub friction: f64,
+    /// Coulomb friction magnitude τ_c⁻ ≥ 0: the friction torque is −τ_c⁻ while q̇ < 0
+    /// (equal to `friction` for symmetric friction).
+    pub friction_negative: f64,
     /// Armature.
     pub armature: f64,
     /// The combined inertia of every link rigidly attached to this joint, in this joint's frame.
@@ -276,7 +292,8 @@ impl Model {
         self.gravity = gravity;
         self
     }
-    /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint).
+    /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint;
+    /// the Coulomb friction becomes symmetric).
     ///
     /// # Errors
     /// A slice of the wrong length or a negative or non-finite coefficient.
@@ -292,6 +309,7 @@ impl Model {
             check_coefficient(&j.name, "friction", friction[k])?;
             j.damping = damping[k];
             j.friction = friction[k];
+            j.friction_negative = friction[k];
         }
         Ok(self)
     }
@@ -322,7 +340,7 @@ impl Model {
     }
     /// Whether any joint has viscous or Coulomb friction.
     pub fn has_friction(&self) -> bool {
-        self.joints.iter().any(|j| j.damping != 0.0 || j.friction != 0.0)
+        self.joints.iter().any(|j| j.damping != 0.0 || j.friction != 0.0 || j.friction_negative != 0.0)
     }
     /// World pose of joint i's public frame from its internal frame's pose.
     #[inline]
@@ -528,6 +546,7 @@ impl ModelBuilder {
             }
             check_coefficient(&j.name, "damping", j.damping)?;
             check_coefficient(&j.name, "friction", j.friction)?;
+            check_coefficient(&j.name, "friction (q̇ < 0)", j.friction_negative)?;
             check_coefficient(&j.name, "armature", j.armature)?;
             if let (Some(lo), Some(hi)) = (j.limits.lower, j.limits.upper) {
                 if lo.is_nan() || hi.is_nan() {
@@ -598,6 +617,7 @@ impl ModelBuilder {
                             },
                             damping: j.damping,
                             friction: j.friction,
+                            friction_negative: j.friction_negative,
                             armature: j.armature,
                             body: Inertia::zero(),
                             link: j.child.clone(),

@@ -138,11 +138,13 @@ fn puma560_has_the_toolbox_parameters() {
     let j2 = &m.joints()[1];
     assert!((j2.armature - 107.815f64.powi(2) * 200e-6).abs() < 1e-12);
     assert!((j2.damping - 107.815f64.powi(2) * 0.817e-3).abs() < 1e-12);
-    assert!((j2.friction - 107.815 * 0.5 * (0.126 + 0.071)).abs() < 1e-12);
+    assert!((j2.friction - 107.815 * 0.126).abs() < 1e-12);
+    assert!((j2.friction_negative - 107.815 * 0.071).abs() < 1e-12);
     assert!((m.total_mass() - (17.4 + 4.8 + 0.82 + 0.34 + 0.09)).abs() < 1e-12);
-    // Asymmetric Coulomb friction and the massless link 1 are reported.
+    // The massless link 1 is reported; the direction-dependent Coulomb friction is modelled
+    // exactly, so it warns no more.
     assert!(m.warnings().iter().any(|w| w.contains("joint 'joint1'") && w.contains("armature")));
-    assert_eq!(m.warnings().iter().filter(|w| w.contains("asymmetric Coulomb")).count(), 6);
+    assert!(!m.warnings().iter().any(|w| w.contains("Coulomb")), "{:?}", m.warnings());
     assert!(m.warnings().iter().any(|w| w.contains("link 'link3'") && w.contains("triangle inequality")));
     // Static gravity torque at the zero pose (arm horizontal along x): joint 2 holds links 2–6.
     let mut data = Data::new(&m);
@@ -161,6 +163,7 @@ fn puma560_toml_file_equals_the_builtin() {
             (a.armature, b.armature),
             (a.damping, b.damping),
             (a.friction, b.friction),
+            (a.friction_negative, b.friction_negative),
             (a.limits.lower.unwrap(), b.limits.lower.unwrap()),
             (a.limits.upper.unwrap(), b.limits.upper.unwrap()),
         ] {
@@ -428,4 +431,91 @@ fn load_model_dispatches_and_lists_the_builtins() {
     assert!(e.contains("/nonexistent/arm.urdf"), "{e}");
     let e = load_model("/nonexistent/arm.toml").unwrap_err().to_string();
     assert!(e.contains("/nonexistent/arm.toml"), "{e}");
+}
+
+/// The Puma 560's Coulomb friction is direction-dependent, as in Corke's Robotics Toolbox
+/// (`Link.friction`: τ_f = |G| (B |G| q̇ + Tc⁺) while q̇ > 0, |G| (B |G| q̇ + Tc⁻) while q̇ < 0,
+/// |G| B |G| q̇ = 0 at q̇ = 0; `rne` adds it to the rigid-body torque). Computed here by hand from
+/// `mdl_puma560`'s motor parameters, not from the model.
+#[test]
+fn puma560_coulomb_friction_depends_on_the_direction_as_in_the_toolbox() {
+    let gear = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
+    let b = [1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6];
+    let tc = [
+        [0.395, -0.435],
+        [0.126, -0.071],
+        [0.132, -0.105],
+        [11.2e-3, -16.9e-3],
+        [9.26e-3, -14.5e-3],
+        [3.96e-3, -10.5e-3],
+    ];
+    let toolbox = |k: usize, qd: f64| {
+        let g: f64 = gear[k];
+        let coulomb = if qd > 0.0 {
+            tc[k][0]
+        } else if qd < 0.0 {
+            tc[k][1]
+        } else {
+            0.0
+        };
+        g.abs() * (b[k] * g.abs() * qd + coulomb)
+    };
+    let m = load_model("puma560").unwrap();
+    let mut data = Data::new(&m);
+    let mut rng = SplitMix64::new(560);
+    for case in 0..20 {
+        let (q, mut qd, qdd) = state(6, &mut rng);
+        if case % 4 == 0 {
+            qd[case % 6] = 0.0; // at rest: no Coulomb torque
+        }
+        let rigid = rnea(&m, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let full = inverse_dynamics(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+        for k in 0..6 {
+            let want = toolbox(k, qd[k]);
+            assert!(
+                (full[k] - rigid[k] - want).abs() < 1e-12 * (1.0 + want.abs()),
+                "case {case} joint {k}: q̇ = {}, friction {} vs the toolbox's {want}",
+                qd[k],
+                full[k] - rigid[k]
+            );
+        }
+    }
+    // Joint 2 moving backwards: |G| Tc⁻ = −107.815 · 0.071 N·m (the average would have been
+    // −107.815 · 0.0985, 2.97 N·m off).
+    let f = friction_torque(&m, &mut data, &[0.0, -1e-12, 0.0, 0.0, 0.0, 0.0], Friction::Full).unwrap();
+    assert!((f[1] + 107.815 * 0.071).abs() < 1e-9, "{}", f[1]);
+    // The Euler–Lagrange route applies the same friction: its forward dynamics undoes the
+    // recursive inverse dynamics.
+    let (q, qd, qdd) = state(6, &mut rng);
+    let tau = inverse_dynamics(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+    let back = armdyn::lagrange::forward_dynamics(&m, &q, &qd, tau.as_slice(), Friction::Full).unwrap();
+    let err = (0..6).map(|k| (back[k] - qdd[k]).abs()).fold(0.0, f64::max);
+    assert!(err < tol::SOLVE, "Lagrange forward dynamics undoes the recursive torque to {err:e}");
+}
+
+#[test]
+fn coulomb_pairs_load_from_both_toml_formats_and_wrong_signs_are_errors() {
+    let native = |friction: &str| {
+        format!(
+            "[[link]]\nname = \"base\"\n[[link]]\nname = \"l1\"\nmass = 1.0\ncom = [0.5, 0.0, 0.0]\n\
+             [[joint]]\nname = \"j1\"\ntype = \"continuous\"\nparent = \"base\"\nchild = \"l1\"\n\
+             axis = [0.0, 0.0, 1.0]\nfriction = {friction}\n"
+        )
+    };
+    let m = model_file::from_str(&native("[0.3, -0.1]"), "pair.toml").unwrap();
+    assert_eq!((m.joints()[0].friction, m.joints()[0].friction_negative), (0.3, 0.1));
+    let m = model_file::from_str(&native("0.2"), "one.toml").unwrap();
+    assert_eq!((m.joints()[0].friction, m.joints()[0].friction_negative), (0.2, 0.2));
+    let mut data = Data::new(&m);
+    for (qd, want) in [(1.0, 0.2), (-1.0, -0.2), (0.0, 0.0)] {
+        assert_eq!(friction_torque(&m, &mut data, &[qd], Friction::Full).unwrap()[0], want);
+    }
+    let e = model_file::from_str(&native("[0.3, 0.1]"), "bad.toml").unwrap_err().to_string();
+    assert!(e.contains("bad.toml:") && e.contains("joint 'j1'") && e.contains("τ_c- ≤ 0"), "{e}");
+    let dh =
+        |tc: &str| format!("[dh]\nconvention = \"standard\"\n[[dh.link]]\na = 0.5\nm = 1.0\nTc = {tc}\n");
+    let m = dh::from_str(&dh("[0.3, -0.1]"), "dh.toml").unwrap();
+    assert_eq!((m.joints()[0].friction, m.joints()[0].friction_negative), (0.3, 0.1));
+    let e = dh::from_str(&dh("[-0.3, -0.1]"), "dh.toml").unwrap_err().to_string();
+    assert!(e.contains("dh.toml:") && e.contains("Tc+ ≥ 0"), "{e}");
 }

@@ -243,6 +243,34 @@ fn coulomb_friction_only_dissipates() {
     assert!(balance.abs() < 1e-4, "energy balance {balance:e}");
 }
 
+/// Direction-dependent Coulomb friction (the Puma 560's, 13.6 N·m forwards and 7.7 N·m backwards
+/// on joint 2) only removes energy, and the friction work closes the balance at first order in
+/// Δt: the friction torque jumps where a velocity changes sign (joints that come to rest chatter
+/// about q̇ = 0, as there is no stiction), so RK4 is first-order there.
+#[test]
+fn direction_dependent_coulomb_friction_only_dissipates_and_balances() {
+    let model = armdyn::load_model("puma560").unwrap();
+    assert!(model.joints().iter().any(|j| j.friction != j.friction_negative));
+    let q0 = [0.0, 0.8, -0.5, 0.2, 0.3, 0.0];
+    let qd0 = [1.0, -1.5, 2.0, -1.0, 1.0, 2.0];
+    let balance = |dt: f64| {
+        let s = Settings { friction: Friction::Full, ..settings(Integrator::Rk4, dt) };
+        let (traj, _) = run(&model, s, Input::Zero, &q0, &qd0, 0.3);
+        let last = traj.len() - 1;
+        assert!(traj.friction_work[last] > 10.0, "W_f = {}", traj.friction_work[last]);
+        for r in 1..traj.len() {
+            let step = traj.friction_work[r] - traj.friction_work[r - 1];
+            assert!(step >= -tol::MONOTONE, "friction did work {step:e} J at t = {}", traj.t[r]);
+        }
+        traj.energy(0) - traj.energy(last) - traj.friction_work[last]
+    };
+    let (coarse, fine) = (balance(1e-4), balance(1e-5));
+    // measured: −2.0e-3 J and −2.0e-4 J of 15 J dissipated
+    assert!(fine.abs() < 5e-4, "energy balance {fine:e} J at Δt = 1e-5");
+    let order = (coarse / fine).log10();
+    assert!((order - 1.0).abs() < 0.25, "balance error {coarse:e} → {fine:e}: order {order}, not 1");
+}
+
 #[test]
 fn gravity_compensated_arm_holds_its_pose() {
     let model = arm();

@@ -148,9 +148,17 @@ pub(crate) fn bias_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f6
 
 /// Computes the friction torque `τ_f = B q̇ + τ_c sign(q̇)` selected by `friction`.
 ///
-/// Viscous friction `b_i q̇_i` and Coulomb friction `τ_c,i sign(q̇_i)` per joint, with
-/// `sign(0) = 0`: at exactly zero velocity Coulomb friction exerts no torque (no stiction is
-/// modelled). Stored in `data.friction_torque`; allocates nothing.
+/// Viscous friction `b_i q̇_i` and Coulomb friction per joint,
+///
+/// ```text
+/// τ_c(q̇) = τ_c⁺   if q̇ > 0        (Joint::friction)
+///        = −τ_c⁻  if q̇ < 0        (Joint::friction_negative; τ_c⁻ = τ_c⁺ unless direction-dependent)
+///        = 0      if q̇ = 0
+/// ```
+///
+/// as Corke's Robotics Toolbox models `Tc = [Tc⁺, Tc⁻]`. At exactly zero velocity Coulomb
+/// friction exerts no torque (no stiction is modelled). Stored in `data.friction_torque`;
+/// allocates nothing.
 pub fn friction_torque<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -169,21 +177,21 @@ pub(crate) fn friction_unchecked(model: &Model, data: &mut Data, qd: &[f64], fri
 }
 
 impl Friction {
-    /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c sign(q̇)`
-    /// with `sign(0) = 0`.
+    /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c(q̇)` with
+    /// the direction-dependent Coulomb term of [`friction_torque`] (`τ_c⁺`, `−τ_c⁻` or 0).
     #[inline]
     pub fn torque(self, joint: &crate::model::Joint, qd: f64) -> f64 {
-        let sign = if qd > 0.0 {
-            1.0
+        let coulomb = if qd > 0.0 {
+            joint.friction
         } else if qd < 0.0 {
-            -1.0
+            -joint.friction_negative
         } else {
             0.0
         };
         match self {
             Friction::None => 0.0,
             Friction::Viscous => joint.damping * qd,
-            Friction::Full => joint.damping * qd + joint.friction * sign,
+            Friction::Full => joint.damping * qd + coulomb,
         }
     }
 }

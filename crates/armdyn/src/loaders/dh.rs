@@ -12,14 +12,14 @@
 //! modified (Craig):    ⁱ⁻¹T_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)  joint i moves about z_i
 //!                      (the row of joint i holds a_{i−1}, α_{i−1}, as in the toolbox)
 //! joint variable:      revolute θ_i = q_i + offset_i;  prismatic d_i = q_i + offset_i
-//! joint side:          armature = G² J_m,  viscous b = G² B,  Coulomb τ_c = |G| |Tc|
+//! joint side:          armature = G² J_m,  viscous b = G² B,  Coulomb τ_c⁺ = |G| Tc⁺, τ_c⁻ = |G| Tc⁻
 //! world:               0T_n = base · ⁰T_1 ⋯ ⁿ⁻¹T_n · tool
 //! ```
 //!
 //! The friction terms follow `Link.friction` of the toolbox (motor friction scaled up by the
-//! gearbox). armdyn's Coulomb friction is symmetric: an asymmetric pair `Tc = [Tc⁺, Tc⁻]` is
-//! replaced by its mean magnitude `(|Tc⁺| + |Tc⁻|) / 2`, with a warning in
-//! [`Model::warnings`].
+//! gearbox): the Coulomb torque is |G| Tc⁺ while q̇ > 0 and |G| Tc⁻ while q̇ < 0, zero at q̇ = 0,
+//! with `Tc⁺ ≥ 0 ≥ Tc⁻` (a single number `Tc = t` means `[t, −t]`). A pair with the wrong signs
+//! (friction that would push the joint along its motion) is an error.
 //!
 //! **Tabulated inertias.** Published parameter sets are often estimates that no rigid body can
 //! have: the classic Puma 560 link 3 (`I = diag(0.066, 0.086, 0.0125)`) violates the triangle
@@ -61,7 +61,7 @@
 //! Jm = 0.0                       # motor inertia, kg·m²
 //! G = 1.0                        # gear ratio (default 1)
 //! B = 0.0                        # motor viscous friction
-//! Tc = 0.0                       # motor Coulomb friction: one number or [Tc+, Tc-]
+//! Tc = 0.0                       # motor Coulomb friction: t (= [t, -t]) or [Tc+, Tc-], Tc+ ≥ 0 ≥ Tc-
 //! ```
 //!
 //! Every number is SI; angles are radians.
@@ -71,7 +71,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::model_file::{line_of, parse_error, parse_toml, stem, InertiaEntry, Origin};
+use super::model_file::{line_of, parse_error, parse_toml, stem, Coulomb, InertiaEntry, Origin};
 use super::SourceMap;
 use crate::error::{Error, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
@@ -184,7 +184,7 @@ pub struct DhTable {
 /// ```text
 /// standard: joint_i origin = base (i = 1) or C_{i−1};  link i inertia moved by C_i
 /// modified: joint_i origin = base · C_1 (i = 1) or C_i; link i inertia as given
-/// C_i = the constant part of row i's transform;  armature = G² J_m, b = G² B, τ_c = |G| |Tc|
+/// C_i = the constant part of row i's transform;  armature = G² J_m, b = G² B, τ_c± = |G| Tc±
 /// ```
 ///
 /// # Errors
@@ -257,24 +257,19 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
         } else {
             b.add_link(&link, Some(inertial));
         }
-        let (tc_pos, tc_neg) = (row.tc[0].abs(), row.tc[1].abs());
-        let tc = 0.5 * (tc_pos + tc_neg);
-        if tc_pos != tc_neg {
-            b.warn(format!(
-                "joint '{}': asymmetric Coulomb friction Tc = [{}, {}] (motor side) replaced by its mean \
-                 magnitude {} (joint side |G| Tc = {}): armdyn's Coulomb friction is symmetric",
-                row.name,
-                row.tc[0],
-                row.tc[1],
-                short(tc),
-                short(row.gear.abs() * tc)
-            ));
+        let [tc_pos, tc_neg] = row.tc;
+        if tc_pos < 0.0 || tc_neg > 0.0 {
+            return Err(Error::Model(format!(
+                "joint '{}': Coulomb friction Tc = [{tc_pos}, {tc_neg}] must have Tc+ ≥ 0 and Tc- ≤ 0 \
+                 (the torque while q̇ > 0 and while q̇ < 0: friction opposes the motion)",
+                row.name
+            )));
         }
         let mut spec = JointSpec::new(&row.name, kind, &previous, &link, Vec3::z())
             .origin(origin)
             .armature(armature)
             .damping(g2 * row.b)
-            .friction(row.gear.abs() * tc);
+            .coulomb(row.gear.abs() * tc_pos, row.gear.abs() * tc_neg);
         if let Some([lo, hi]) = row.qlim {
             spec = spec.position_limits(lo, hi);
         }
@@ -287,12 +282,6 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
             .origin(next_origin * table.tool),
     );
     Ok(b)
-}
-
-/// A number with at most 9 significant digits, for messages.
-fn short(x: f64) -> String {
-    let s = format!("{x:.9e}");
-    s.parse::<f64>().map(|v| v.to_string()).unwrap_or(s)
 }
 
 /// Parses a DH table written in TOML (see the module docs); `source` names it in errors.
@@ -341,11 +330,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
             return Err(err(format!("duplicate joint name '{name}'")));
         }
         lines.links.insert(format!("link{}", k + 1), line);
-        let tc = match row.tc {
-            None => [0.0, 0.0],
-            Some(Coulomb::Symmetric(t)) => [t, -t],
-            Some(Coulomb::Pair(p)) => p,
-        };
+        let tc = row.tc.pair();
         links.push(DhLink {
             name,
             prismatic,
@@ -429,15 +414,8 @@ struct DhRow {
     gear: Option<f64>,
     #[serde(default, rename = "B")]
     b: f64,
-    #[serde(rename = "Tc")]
-    tc: Option<Coulomb>,
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(untagged)]
-enum Coulomb {
-    Symmetric(f64),
-    Pair([f64; 2]),
+    #[serde(default, rename = "Tc")]
+    tc: Coulomb,
 }
 
 /// The Unimation Puma 560 (standard DH), with the classic kinematic and dynamic parameters of
@@ -464,8 +442,9 @@ enum Coulomb {
 ///  5   0        −π/2      0         0.34    (0, 0, 0)                  71.923    33e−6
 ///  6   0        0         0         0.09    (0, 0, 0.032)              76.686    33e−6
 /// ```
-/// Armature G² J_m, viscous friction G² B and Coulomb friction |G| Tc on the joint side (the
-/// asymmetric Tc pairs are averaged, with a warning each). Gravity (0, 0, −9.81).
+/// Armature G² J_m, viscous friction G² B and the direction-dependent Coulomb friction |G| Tc⁺
+/// (q̇ > 0) and |G| Tc⁻ (q̇ < 0) on the joint side, as the toolbox's `Link.friction`. Gravity
+/// (0, 0, −9.81).
 ///
 /// # Errors
 /// None in practice (the parameters are valid); the `Result` is that of [`build`].

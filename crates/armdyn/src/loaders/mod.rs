@@ -1,13 +1,15 @@
 //! Model loaders: every way to name a model resolves to a [`Model`] here.
 //!
-//! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name with optional
-//! parameters (`planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1`, `puma560`).
+//! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name: a real arm
+//! (`panda`, `ur5`, `kinova`, …, see [`crate::builtin::robots`]), `puma560`, or a planar arm with
+//! optional parameters (`planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1`).
 //!
 //! | source | module | what it reads |
 //! |---|---|---|
 //! | `*.urdf` | [`urdf`] | URDF links, joints, inertials, limits, dynamics |
 //! | `*.toml` with a `[dh]` table | [`dh`] | a Denavit–Hartenberg table (standard or modified) |
 //! | `*.toml` with `[[joint]]` tables | [`model_file`] | armdyn's native model file |
+//! | `panda`, `ur5`, `ur10`, `kinova`, `xarm7`, `z1`, `talos_left_arm`, `finger_edu`, `double_pendulum` | [`crate::builtin::robots`] | embedded URDFs |
 //! | `planar2`, `planarN`, `puma560` | [`crate::builtin`], [`dh::puma560`] | built-in arms |
 
 pub mod dh;
@@ -30,6 +32,7 @@ pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
 /// ```text
 /// *.urdf                     → urdf::from_file
 /// *.toml                     → model_file::from_file (a [dh] table: dh::from_str)
+/// panda, ur5, kinova, …       → builtin::robots::load (embedded URDFs)
 /// puma560                    → dh::puma560()
 /// planar2, planarN[:k=v,..]  → builtin::parse_planar
 /// ```
@@ -41,8 +44,9 @@ pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
 /// ```
 /// let model = armdyn::load_model("puma560").unwrap();
 /// assert_eq!(model.nv(), 6);
+/// assert_eq!(armdyn::load_model("panda").unwrap().nv(), 7);
 /// let err = armdyn::load_model("puma561").unwrap_err().to_string();
-/// assert!(err.contains("puma560") && err.contains("planar2"));
+/// assert!(err.contains("puma560") && err.contains("planar2") && err.contains("ur5"));
 /// ```
 pub fn load_model(spec: &str) -> Result<Model> {
     let lower = spec.to_ascii_lowercase();
@@ -52,6 +56,9 @@ pub fn load_model(spec: &str) -> Result<Model> {
     if lower.ends_with(".toml") {
         return model_file::from_file(spec);
     }
+    if let Some(m) = crate::builtin::robots::load(spec) {
+        return m;
+    }
     if spec == "puma560" {
         return dh::puma560();
     }
@@ -59,8 +66,8 @@ pub fn load_model(spec: &str) -> Result<Model> {
         return m;
     }
     Err(Error::UnknownModel(format!(
-        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: puma560, {}",
-        crate::builtin::BUILTIN_HELP
+        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {}",
+        crate::builtin::help()
     )))
 }
 

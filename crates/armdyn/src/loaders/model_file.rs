@@ -32,7 +32,8 @@
 //! lower = -3.14                    # optional limits: lower, upper (rad or m),
 //! upper = 3.14                     #   velocity (rad/s or m/s), effort (N·m or N)
 //! damping = 0.0                    # viscous friction b: τ = b q̇ (default 0)
-//! friction = 0.0                   # Coulomb friction τ_c: τ = τ_c sign(q̇) (default 0)
+//! friction = 0.0                   # Coulomb friction τ_c: τ = τ_c sign(q̇) (default 0), or a
+//!                                  # pair [τ_c+, τ_c-]: τ_c+ ≥ 0 while q̇ > 0, τ_c- ≤ 0 while q̇ < 0
 //! armature = 0.0                   # reflected rotor inertia G² J_m, added to M's diagonal
 //! ```
 //!
@@ -155,10 +156,21 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
                 ))
             }
         };
+        let [tc_pos, tc_neg] = joint.friction.pair();
+        if tc_pos < 0.0 || tc_neg > 0.0 {
+            return Err(parse_error(
+                source,
+                line,
+                format!(
+                    "joint '{name}': friction = [{tc_pos}, {tc_neg}] must have τ_c+ ≥ 0 and τ_c- ≤ 0 \
+                     (the torque while q̇ > 0 and while q̇ < 0: friction opposes the motion)"
+                ),
+            ));
+        }
         let mut spec = JointSpec::new(name, kind, &joint.parent, &joint.child, axis)
             .origin(joint.origin.unwrap_or_default().se3())
             .damping(joint.damping)
-            .friction(joint.friction)
+            .coulomb(tc_pos, tc_neg)
             .armature(joint.armature);
         spec.limits =
             Limits { lower: joint.lower, upper: joint.upper, velocity: joint.velocity, effort: joint.effort };
@@ -215,9 +227,34 @@ struct JointEntry {
     #[serde(default)]
     damping: f64,
     #[serde(default)]
-    friction: f64,
+    friction: Coulomb,
     #[serde(default)]
     armature: f64,
+}
+
+/// Coulomb friction in a TOML file: one number `t` (symmetric, the pair `[t, −t]`) or the pair
+/// `[τ_c⁺, τ_c⁻]` of torques while q̇ > 0 and while q̇ < 0 (Corke's `Tc`).
+#[derive(Deserialize, Clone, Copy, Debug)]
+#[serde(untagged)]
+pub(crate) enum Coulomb {
+    Symmetric(f64),
+    Pair([f64; 2]),
+}
+
+impl Default for Coulomb {
+    fn default() -> Self {
+        Coulomb::Symmetric(0.0)
+    }
+}
+
+impl Coulomb {
+    /// `[τ_c⁺, τ_c⁻]`, the torque while q̇ > 0 and while q̇ < 0.
+    pub(crate) fn pair(self) -> [f64; 2] {
+        match self {
+            Coulomb::Symmetric(t) => [t, -t],
+            Coulomb::Pair(p) => p,
+        }
+    }
 }
 
 /// A pose `{ xyz = [..], rpy = [..] }` (URDF's `<origin>`), both default zero.

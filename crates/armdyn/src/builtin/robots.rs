@@ -1,0 +1,105 @@
+//! Built-in real arms: URDF descriptions compiled into the library.
+//!
+//! The texts are the files of `crates/armdyn/robots/` (example-robot-data 6.0.0; sources and
+//! licences in that folder's README), embedded with `include_str!`, and parsed by the same
+//! [`crate::loaders::urdf::from_str`] as a file on disk: a built-in arm gives the same model, bit
+//! for bit, as loading its file. The Pinocchio reference data (`tests/data/pinocchio/`) was
+//! computed on these texts.
+//!
+//! | name | joints | description |
+//! |---|---|---|
+//! | `panda` | 7 | Franka Emika Panda, fingers fixed (as locking them at 0) |
+//! | `ur5`, `ur10` | 6 | Universal Robots UR5 and UR10 |
+//! | `kinova` | 6 | Kinova Jaco j2s6s200 (three continuous joints) |
+//! | `xarm7` | 7 | UFactory xArm7 |
+//! | `z1` | 7 | Unitree Z1 with its gripper joint |
+//! | `talos_left_arm` | 7 | PAL Robotics TALOS left arm with its gripper joint (feature `talos`) |
+//! | `finger_edu` | 3 | ODRI FingerEdu |
+//! | `double_pendulum` | 2 | example-robot-data's double pendulum (boxes) |
+
+use crate::error::Result;
+use crate::loaders::urdf;
+use crate::model::Model;
+
+/// One built-in arm: its name, the URDF file it came from, the embedded text and a tip frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Robot {
+    /// The model spec that loads it (`--model panda`, `load_model("panda")`).
+    pub name: &'static str,
+    /// The file in `crates/armdyn/robots/` whose bytes are embedded.
+    pub file: &'static str,
+    /// One line on what it is.
+    pub description: &'static str,
+    /// A frame at the tool or fingertip (the Pinocchio reference data's `tip_frame`).
+    pub tip_frame: &'static str,
+    /// The URDF text.
+    pub urdf: &'static str,
+}
+
+macro_rules! robot {
+    ($name:literal, $file:literal, $tip:literal, $description:literal) => {
+        Robot {
+            name: $name,
+            file: $file,
+            description: $description,
+            tip_frame: $tip,
+            urdf: include_str!(concat!("../../robots/", $file)),
+        }
+    };
+}
+
+/// Every built-in arm, in the order help texts list them.
+pub const ROBOTS: &[Robot] = &[
+    robot!(
+        "panda",
+        "panda_fixed_fingers.urdf",
+        "panda_hand_tcp",
+        "Franka Emika Panda, 7 joints, fingers fixed"
+    ),
+    robot!("ur5", "ur5_robot.urdf", "tool0", "Universal Robots UR5, 6 joints"),
+    robot!("ur10", "ur10_robot.urdf", "tool0", "Universal Robots UR10, 6 joints"),
+    robot!("kinova", "kinova.urdf", "j2s6s200_end_effector", "Kinova Jaco j2s6s200, 6 joints"),
+    robot!("xarm7", "xarm7.urdf", "link_eef", "UFactory xArm7, 7 joints"),
+    robot!("z1", "z1.urdf", "gripperStator", "Unitree Z1, 6 joints and the gripper joint"),
+    #[cfg(feature = "talos")]
+    robot!(
+        "talos_left_arm",
+        "talos_left_arm.urdf",
+        "gripper_left_fingertip_3_link",
+        "PAL Robotics TALOS left arm, 6 joints and the gripper joint"
+    ),
+    robot!("finger_edu", "finger_edu.urdf", "finger_tip_link", "ODRI FingerEdu, 3 joints"),
+    robot!("double_pendulum", "double_pendulum_simple.urdf", "link3", "double pendulum, 2 joints"),
+];
+
+/// The built-in arm named `name`, if there is one.
+pub fn find(name: &str) -> Option<&'static Robot> {
+    ROBOTS.iter().find(|r| r.name == name)
+}
+
+/// Loads the built-in arm `name`, or `None` when no built-in arm has that name.
+///
+/// Errors name the source as `builtin:NAME (FILE)` with the line, as for a file.
+///
+/// ```
+/// let panda = armdyn::builtin::robots::load("panda").unwrap().unwrap();
+/// assert_eq!(panda.nv(), 7);
+/// assert!(armdyn::builtin::robots::load("panda2").is_none());
+/// ```
+pub fn load(name: &str) -> Option<Result<Model>> {
+    #[cfg(not(feature = "talos"))]
+    if name == "talos_left_arm" {
+        return Some(Err(crate::Error::UnknownModel(
+            "talos_left_arm is not built into this armdyn (built without the feature `talos`; its licence \
+             is in crates/armdyn/robots/README.md): load the URDF file instead"
+                .into(),
+        )));
+    }
+    let robot = find(name)?;
+    Some(urdf::from_str(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file)))
+}
+
+/// The names of the built-in arms, comma-separated, for help texts and errors.
+pub fn names() -> String {
+    ROBOTS.iter().map(|r| r.name).collect::<Vec<_>>().join(", ")
+}
