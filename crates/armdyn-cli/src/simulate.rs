@@ -427,7 +427,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut rows = 0u64;
     let mut first: Option<(f64, f64)> = None;
-    let mut last = (0.0, 0.0, 0.0, 0.0);
+    let mut last = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut progress = Progress::new(args.duration);
     let mut line = String::new();
     let started = std::time::Instant::now();
@@ -449,7 +449,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         rows += 1;
         first.get_or_insert((s.t, s.energy()));
-        last = (s.t, s.energy(), s.actuator_work, s.friction_work);
+        last = (s.t, s.energy(), s.actuator_work, s.friction_work, s.impact_work);
         progress.update(s.t);
         Ok(())
     });
@@ -494,9 +494,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
         crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
     }
-    let (e0, (_, e1, w_tau, w_f)) = (first.map(|f| f.1).unwrap_or(0.0), last);
+    let (e0, (_, e1, w_tau, w_f, w_s)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;
-    if w_tau == 0.0 && w_f == 0.0 {
+    if w_tau == 0.0 && w_f == 0.0 && w_s == 0.0 {
         crate::outln!(
             "energy drift: E({} s) − E(0) = {drift:.3e} J ({:.3e} of |E(0)| = {:.4} J)",
             num(last.0),
@@ -504,10 +504,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             e0.abs()
         );
     } else {
+        let stops =
+            if w_s == 0.0 { String::new() } else { format!("; removed by joint-limit stops {w_s:.6} J") };
         crate::outln!(
-            "energy: E({} s) − E(0) = {drift:.6} J; work of the torques {w_tau:.6} J; dissipated by friction {w_f:.6} J; balance error {:.3e} J",
+            "energy: E({} s) − E(0) = {drift:.6} J; work of the torques {w_tau:.6} J; dissipated by friction {w_f:.6} J{stops}; balance error {:.3e} J",
             num(last.0),
-            drift - w_tau + w_f
+            drift - w_tau + w_f + w_s
         );
     }
     Ok(())

@@ -213,3 +213,29 @@ fn diverging_run_keeps_its_rows_and_names_step_time_and_joint() {
     assert!(stderr.contains(&format!("{k} rows")) && stderr.contains("div.csv"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `simulate --duration 20 --dt 0.001` takes exactly 20 000 steps with every fixed-step
+/// integrator (it used to take 25 120 with rk4).
+#[test]
+fn a_20_second_run_takes_20000_steps_with_every_fixed_step_integrator() {
+    let dir = temp_dir("steps");
+    for integrator in ["euler", "semi-implicit-euler", "rk4"] {
+        let out = armdyn(&dir, &["--duration", "20", "--dt", "0.001", "--integrator", integrator]);
+        let stdout = text(&out.stdout);
+        assert!(out.status.success(), "{integrator}: {stdout}{}", text(&out.stderr));
+        assert!(stdout.contains("20 s simulated: 20000 steps,"), "{integrator}: {stdout}");
+    }
+}
+
+/// The energy report names what the joint-limit stops removed, so the balance closes.
+#[test]
+fn the_energy_report_counts_the_joint_limit_stops() {
+    let dir = temp_dir("stops");
+    let out = armdyn(&dir, &["--model", "panda", "--duration", "1"]);
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", text(&out.stderr));
+    let line = stdout.lines().find(|l| l.starts_with("energy:")).unwrap_or_else(|| panic!("{stdout}"));
+    assert!(line.contains("removed by joint-limit stops"), "{line}");
+    let balance: f64 = line.rsplit("balance error ").next().unwrap().trim_end_matches(" J").parse().unwrap();
+    assert!(balance.abs() < 1e-5, "{line}");
+}

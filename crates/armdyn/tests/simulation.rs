@@ -592,3 +592,80 @@ fn limit_impacts_on_a_coupled_chain_never_add_energy() {
         }
     }
 }
+
+/// The joint-limit stops remove energy, and that energy is its own term `W_s`: with it the
+/// balance `E(t) − E(0) = W_τ − W_f − W_s` closes to the integrator's error (it used to be
+/// reported as a "balance error" of −54 J on the falling Panda).
+#[test]
+fn the_energy_removed_by_joint_limit_stops_closes_the_balance() {
+    let model = armdyn::load_model("panda").unwrap();
+    let n = model.nv();
+    let q0: Vec<f64> =
+        model.joints().iter().map(|j| 0.5 * (j.limits.lower.unwrap() + j.limits.upper.unwrap())).collect();
+    let s = Settings { friction: Friction::Viscous, ..settings(Integrator::Rk4, 1e-3) };
+    let (traj, stats) = run(&model, s, Input::Zero, &q0, &vec![0.0; n], 2.0);
+    assert!(stats.limit_stops > 100, "the Panda should fall onto its limits: {stats:?}");
+    let last = traj.len() - 1;
+    let w_s = traj.impact_work[last];
+    assert!(w_s > 10.0, "stops removed {w_s} J");
+    // The impulses only remove energy; putting a joint that overshot back onto its limit raises
+    // P by up to |g_k| |Δq_k| ≤ |g_k| |q̇_k| Δt, which a slow impact's loss may not outweigh. So
+    // W_s may fall by at most Σ_k max|g_k| max|q̇_k| Δt in one step.
+    let mut data = Data::new(&model);
+    let (mut g_max, mut qd_max) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for r in 0..traj.len() {
+        let g = gravity(&model, &mut data, traj.q_at(r)).unwrap();
+        for k in 0..n {
+            g_max[k] = g_max[k].max(g[k].abs());
+            qd_max[k] = qd_max[k].max(traj.qd_at(r)[k].abs());
+        }
+    }
+    let snap_bound: f64 = (0..n).map(|k| g_max[k] * qd_max[k] * 1e-3).sum();
+    for r in 1..traj.len() {
+        assert!(
+            traj.impact_work[r] >= traj.impact_work[r - 1] - snap_bound,
+            "a stop added {:e} J at row {r}, more than the projection's bound {snap_bound:e} J",
+            traj.impact_work[r - 1] - traj.impact_work[r]
+        );
+        let balance = traj.energy(r) - traj.energy(0) - traj.actuator_work[r]
+            + traj.friction_work[r]
+            + traj.impact_work[r];
+        assert!(balance.abs() < 1e-5, "row {r}: balance {balance:e} J with W_s = {} J", traj.impact_work[r]);
+    }
+}
+
+/// A fixed-step method takes exactly round(T/Δt) steps at t_k = k Δt, however long the run
+/// (a 10 s run used to take 10624 steps: time accumulated in floating point split some
+/// intervals in two), and explicit Euler is then the textbook scheme, bit for bit.
+#[test]
+fn fixed_step_methods_take_exactly_duration_over_dt_steps_at_k_dt() {
+    let model = arm();
+    for method in [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4] {
+        for (duration, dt) in [(20.0, 1e-3), (7.3, 1e-2), (3.0, 5e-3)] {
+            let (traj, stats) = run(&model, settings(method, dt), Input::Zero, &Q0, &QD0, duration);
+            let steps = (duration / dt).round() as u64;
+            assert_eq!(stats.steps, steps, "{method:?}: T = {duration}, Δt = {dt}");
+            assert_eq!(traj.len() as u64, steps + 1);
+            for (k, &t) in traj.t.iter().enumerate() {
+                assert_eq!(t, k as f64 * dt, "{method:?}: sample {k}");
+            }
+        }
+    }
+    // explicit Euler by hand: q ← q + Δt q̇, q̇ ← q̇ + Δt q̈(q, q̇), 25 000 steps
+    let dt = 1e-3;
+    let (traj, _) = run(&model, settings(Integrator::Euler, dt), Input::Zero, &Q0, &QD0, 25.0);
+    let mut data = Data::new(&model);
+    let (mut q, mut qd) = (Q0.to_vec(), QD0.to_vec());
+    for _ in 0..25_000 {
+        let qdd = armdyn::forward_dynamics(&model, &mut data, &q, &qd, &[0.0, 0.0], Friction::None)
+            .unwrap()
+            .clone();
+        for j in 0..2 {
+            q[j] += dt * qd[j];
+            qd[j] += dt * qdd[j];
+        }
+    }
+    let last = traj.len() - 1;
+    assert_eq!(traj.q_at(last), q.as_slice(), "explicit Euler is the textbook scheme");
+    assert_eq!(traj.qd_at(last), qd.as_slice());
+}

@@ -217,6 +217,11 @@ pub struct Sample<'a> {
     pub actuator_work: f64,
     /// Energy dissipated by friction since the start, `W_f = ∫ q̇ᵀ τ_f dt` (J).
     pub friction_work: f64,
+    /// Energy removed by the joint-limit stops since the start, `W_s = Σ (E⁻ − E⁺)` over the
+    /// stops (J). The impulses only remove energy; putting a joint that overshot back onto its
+    /// limit can add up to about |g_k q̇_k| Δt per stop. With it the balance closes:
+    /// `E(t) − E(0) = W_τ − W_f − W_s` (up to the integrator's error).
+    pub impact_work: f64,
 }
 
 impl Sample<'_> {
@@ -297,6 +302,10 @@ pub struct Simulator<'m> {
     rhs: Rhs<'m>,
     settings: Settings,
     t: f64,
+    /// The fixed-step grid: `t = grid_t0 + grid_k · dt` (times come from the step count, not
+    /// from sums of Δt, so a run of duration T takes exactly round(T/Δt) steps at t_k = k Δt).
+    grid_t0: f64,
+    grid_k: u64,
     /// State `(q, q̇, W_τ, W_f)`.
     y: DVector<f64>,
     /// Stage derivatives k1..k7.
@@ -309,6 +318,8 @@ pub struct Simulator<'m> {
     stats: Stats,
     sample_tau: DVector<f64>,
     impact: ImpactWork,
+    /// Energy removed by the joint-limit stops so far (J), see [`Sample::impact_work`].
+    impact_work: f64,
 }
 
 /// Buffers of the joint-limit impacts (see the module documentation).
@@ -395,6 +406,8 @@ impl<'m> Simulator<'m> {
             h: settings.dt,
             settings,
             t: 0.0,
+            grid_t0: 0.0,
+            grid_k: 0,
             y,
             k: [zeros(), zeros(), zeros(), zeros(), zeros(), zeros(), zeros()],
             y_stage: zeros(),
@@ -402,6 +415,7 @@ impl<'m> Simulator<'m> {
             stats: Stats::default(),
             sample_tau: DVector::zeros(n),
             impact: ImpactWork::new(n),
+            impact_work: 0.0,
         })
     }
 
@@ -461,12 +475,16 @@ impl<'m> Simulator<'m> {
             potential_energy: potential,
             actuator_work: self.y[2 * n],
             friction_work: self.y[2 * n + 1],
+            impact_work: self.impact_work,
         })
     }
 
-    /// Advances the state to time `t_end` (≥ the current time). Fixed-step methods take
-    /// `⌈(t_end − t)/dt⌉` equal steps of at most `dt`; dopri5 takes adaptive steps and lands
-    /// exactly on `t_end`. Allocates nothing.
+    /// Advances the state to time `t_end` (≥ the current time). Allocates nothing.
+    ///
+    /// Fixed-step methods step on the grid `t_k = t_0 + k Δt` with steps of exactly Δt, the time
+    /// computed from k (never accumulated): `t_end` within 1e-9 Δt of a grid point is that grid
+    /// point. A `t_end` between grid points ends with one shorter step onto it, and the grid
+    /// starts again there. dopri5 takes adaptive steps and lands exactly on `t_end`.
     ///
     /// # Errors
     /// [`Error::Simulation`] when the state diverges (naming step, time and joint) or dopri5's
@@ -478,16 +496,30 @@ impl<'m> Simulator<'m> {
         match self.settings.integrator {
             Integrator::Dopri5 => self.advance_dopri5(t_end),
             method => {
-                let span = t_end - self.t;
-                let steps =
-                    (span / self.settings.dt * (1.0 - 1e-12)).ceil().max(if span > 0.0 { 1.0 } else { 0.0 });
-                let t0 = self.t;
-                for k in 1..=steps as u64 {
-                    let t_next = if k == steps as u64 { t_end } else { t0 + span * k as f64 / steps };
-                    let h = t_next - self.t;
-                    self.fixed_step(method, h)?;
-                    self.t = t_next;
+                let dt = self.settings.dt;
+                let grid = (t_end - self.grid_t0) / dt;
+                let nearest = grid.round();
+                let on_grid = (grid - nearest).abs() <= 1e-9;
+                let k_end = if on_grid { nearest } else { grid.floor() }.max(self.grid_k as f64) as u64;
+                while self.grid_k < k_end {
+                    self.fixed_step(method, dt)?;
+                    self.grid_k += 1;
+                    self.t = self.grid_t0 + self.grid_k as f64 * dt;
                     self.stats.steps += 1;
+                    self.after_step()?;
+                }
+                if on_grid {
+                    return Ok(());
+                }
+                // t_end lies between grid points: one shorter step onto it, and a new grid there
+                let h = t_end - self.t;
+                if h > 0.0 {
+                    self.fixed_step(method, h)?;
+                    self.stats.steps += 1;
+                }
+                self.t = t_end;
+                (self.grid_t0, self.grid_k) = (t_end, 0);
+                if h > 0.0 {
                     self.after_step()?;
                 }
                 Ok(())
@@ -668,13 +700,35 @@ impl<'m> Simulator<'m> {
         Ok(())
     }
 
+    /// Whether the joint limits change the current state: a joint past a limit, or on one and
+    /// moving into it.
+    fn stops_now(&self) -> bool {
+        let n = self.nv();
+        let y = self.y.as_slice();
+        self.rhs.model.joints().iter().enumerate().any(|(k, j)| {
+            j.limits.lower.is_some_and(|lo| y[k] < lo || (y[k] <= lo && y[n + k] < 0.0))
+                || j.limits.upper.is_some_and(|hi| y[k] > hi || (y[k] >= hi && y[n + k] > 0.0))
+        })
+    }
+
+    /// The mechanical energy `T + P` of the current state (J).
+    fn mechanical_energy(&mut self) -> Result<f64> {
+        let n = self.nv();
+        let (q, qd) = (&self.y.as_slice()[..n], &self.y.as_slice()[n..2 * n]);
+        let model = self.rhs.model;
+        Ok(kinetic_energy(model, &mut self.rhs.data, q, qd)?
+            + potential_energy(model, &mut self.rhs.data, q)?)
+    }
+
     /// Applies the joint limits and the divergence guard to the new state. Returns whether the
     /// state was changed by a stop.
     fn after_step(&mut self) -> Result<bool> {
         let n = self.nv();
         let model = self.rhs.model;
         let mut stopped = false;
-        if self.settings.joint_limits == JointLimits::InelasticStop {
+        if self.settings.joint_limits == JointLimits::InelasticStop && self.stops_now() {
+            // the energy the stop removes, E⁻ − E⁺, is accounted as W_s
+            let energy_before = self.mechanical_energy()?;
             let y = self.y.as_mut_slice();
             let active = &mut self.impact.active;
             active.clear();
@@ -707,6 +761,7 @@ impl<'m> Simulator<'m> {
                 self.limit_impacts()?;
                 stopped = true;
             }
+            self.impact_work += energy_before - self.mechanical_energy()?;
         }
         let bound = self.settings.max_state;
         for (k, j) in model.joints().iter().enumerate() {
@@ -809,6 +864,8 @@ pub struct Trajectory {
     pub actuator_work: Vec<f64>,
     /// Energy dissipated by friction (J).
     pub friction_work: Vec<f64>,
+    /// Energy removed by joint-limit stops (J).
+    pub impact_work: Vec<f64>,
 }
 
 impl Trajectory {
@@ -826,6 +883,7 @@ impl Trajectory {
         self.potential_energy.push(s.potential_energy);
         self.actuator_work.push(s.actuator_work);
         self.friction_work.push(s.friction_work);
+        self.impact_work.push(s.impact_work);
     }
     /// The number of samples.
     pub fn len(&self) -> usize {
