@@ -140,19 +140,17 @@ fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
         if let Some(rest) = spec.strip_prefix(prefix) {
             let mut parts = rest.split(':');
             let n_text = parts.next().unwrap_or("");
-            let n: usize = n_text
-                .parse()
-                .ok()
-                .filter(|&n| n > 0)
-                .with_context(|| format!("--model {spec}: N = '{n_text}' must be a positive integer"))?;
+            let n: usize = n_text.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+                crate::Usage(format!("--model {spec}: N = '{n_text}' must be a positive integer"))
+            })?;
             let seed = match parts.next() {
-                Some(s) => {
-                    s.parse().with_context(|| format!("--model {spec}: SEED = '{s}' must be an integer"))?
-                }
+                Some(s) => s
+                    .parse()
+                    .map_err(|_| crate::Usage(format!("--model {spec}: SEED = '{s}' must be an integer")))?,
                 None => seed,
             };
             if let Some(extra) = parts.next() {
-                bail!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
+                crate::usage!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
             }
             let opts = if tree {
                 RandomModelOptions::everything(n, seed)
@@ -176,14 +174,14 @@ fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>> {
         let a = if a == "nle" { "bias" } else { a };
         let Some((alg, _)) = KNOWN.iter().find(|(_, n)| *n == a) else {
             let names: Vec<_> = KNOWN.iter().map(|(_, n)| *n).collect();
-            bail!("--algs: unknown algorithm '{a}'; known: {} (and nle = bias)", names.join(", "));
+            crate::usage!("--algs: unknown algorithm '{a}'; known: {} (and nle = bias)", names.join(", "));
         };
         if !out.contains(alg) {
             out.push(*alg);
         }
     }
     if out.is_empty() {
-        bail!("--algs: no algorithm given");
+        crate::usage!("--algs: no algorithm given");
     }
     Ok(out)
 }
@@ -314,13 +312,13 @@ fn throughput(
 /// Runs `armdyn bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if args.states == 0 {
-        bail!("--states must be at least 1");
+        crate::usage!("--states must be at least 1");
     }
     if args.reps == 0 {
-        bail!("--reps must be at least 1");
+        crate::usage!("--reps must be at least 1");
     }
     if args.threads == Some(0) {
-        bail!("--threads must be at least 1");
+        crate::usage!("--threads must be at least 1");
     }
     let model = load(&args.model, args.seed)?;
     let algs = algorithms(&args.algs)?;

@@ -67,6 +67,11 @@ pub struct Args {
     /// (so that `C_kj = Σ_i c_ijk q̇_i`).
     #[arg(long)]
     pub christoffel: bool,
+    /// Round every number of the output to N significant digits (1–17) [default: the shortest
+    /// text that reads back as the same double]. The last digits of a full-precision result can
+    /// differ between CPUs (fused multiply-adds, ≈ 1e-15 relative); 12 digits do not.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=17))]
+    pub digits: Option<u32>,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -111,6 +116,7 @@ struct Settings {
     friction: Friction,
     method: Method,
     christoffel: bool,
+    digits: Option<u32>,
 }
 
 /// What a line yields besides the contract's keys.
@@ -126,8 +132,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z));
     }
-    let settings =
-        Settings { friction: args.friction.into(), method: args.method, christoffel: args.christoffel };
+    let settings = Settings {
+        friction: args.friction.into(),
+        method: args.method,
+        christoffel: args.christoffel,
+        digits: args.digits,
+    };
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
             File::open(path).with_context(|| format!("cannot open input file '{}'", path.display()))?,
@@ -242,8 +252,28 @@ fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) ->
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
-    let (evaluation, extras) = evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
+    let (mut evaluation, mut extras) =
+        evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
+    if let Some(digits) = settings.digits {
+        round_record(&mut evaluation, &mut extras, digits);
+    }
     format_record(&evaluation, &extras)
+}
+
+/// `--digits N`: every number of a record rounded to N significant digits (−0 printed as 0).
+fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
+    let round = |x: &mut f64| {
+        if x.is_finite() {
+            *x = format!("{:.*e}", digits as usize - 1, *x).parse::<f64>().unwrap_or(*x) + 0.0;
+        }
+    };
+    e.mass_matrix.iter_mut().chain(e.coriolis.iter_mut()).for_each(round);
+    e.gravity_torque.iter_mut().chain(e.bias.iter_mut()).for_each(round);
+    e.tau.iter_mut().chain(e.qdd.iter_mut()).flat_map(|v| v.iter_mut()).for_each(round);
+    round(&mut e.kinetic_energy);
+    round(&mut e.potential_energy);
+    extras.max_difference.iter_mut().flatten().for_each(|(_, v)| round(v));
+    extras.christoffel.iter_mut().flatten().flatten().flatten().for_each(round);
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -393,7 +423,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
     let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
     let bad = [("M", finite(e.mass_matrix.as_slice())), ("C", finite(e.coriolis.as_slice()))]
         .into_iter()
-        .chain(vectors.iter().map(|(name, v)| (*name, v.map_or(true, |v| finite(v.as_slice())))))
+        .chain(vectors.iter().map(|(name, v)| (*name, v.is_none_or(|v| finite(v.as_slice())))))
         .chain([
             ("kinetic_energy", e.kinetic_energy.is_finite()),
             ("potential_energy", e.potential_energy.is_finite()),

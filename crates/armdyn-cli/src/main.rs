@@ -26,6 +26,27 @@ pub fn write_stdout(text: std::fmt::Arguments) {
     }
 }
 
+/// An error in the command line itself: an option's value out of range, of the wrong length for
+/// the model, or options that do not go together. `armdyn` exits with status 2 for these, as for
+/// clap's own argument errors, and 1 when a run fails on its inputs (a model file, an input line,
+/// a diverging simulation, I/O).
+#[derive(Debug)]
+pub struct Usage(pub String);
+
+impl std::fmt::Display for Usage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Usage {}
+
+/// Returns a [`Usage`] error (exit status 2) from the enclosing function, like `anyhow::bail!`.
+#[macro_export]
+macro_rules! usage {
+    ($($t:tt)*) => { return Err(anyhow::Error::new($crate::Usage(format!($($t)*)))) };
+}
+
 /// `println!` through [`write_stdout`].
 #[macro_export]
 macro_rules! outln {
@@ -121,6 +142,7 @@ fn main() {
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
-        std::process::exit(1);
+        let usage = e.chain().any(|cause| cause.is::<Usage>());
+        std::process::exit(if usage { 2 } else { 1 });
     }
 }

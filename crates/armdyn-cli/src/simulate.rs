@@ -1,6 +1,6 @@
 //! `armdyn simulate`: integrate the equation of motion, stream a CSV trajectory, plot and animate.
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample,
     Settings, Simulator, SplineReference, TorqueSeries,
@@ -177,7 +177,7 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     match v.len() {
         1 => Ok(vec![v[0]; n]),
         k if k == n => Ok(v.to_vec()),
-        k => bail!(
+        k => crate::usage!(
             "--{what} has {k} values; give one, or one per joint ({n}: {})",
             model.joint_names().join(", ")
         ),
@@ -187,7 +187,7 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
 /// A full joint vector.
 fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     if v.len() != model.nv() {
-        bail!(
+        crate::usage!(
             "--{what} has {} values, but the model has {} joints ({})",
             v.len(),
             model.nv(),
@@ -195,7 +195,7 @@ fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>
         );
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        bail!("--{what}: value {} for joint '{}' is not finite", v[k], model.joints()[k].name);
+        crate::usage!("--{what}: value {} for joint '{}' is not finite", v[k], model.joints()[k].name);
     }
     Ok(v.to_vec())
 }
@@ -210,7 +210,7 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
     ];
     let Some(kind) = args.controller else {
         if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
-            bail!("--{flag} needs --controller pd|pd-gravity|computed-torque");
+            crate::usage!("--{flag} needs --controller pd|pd-gravity|computed-torque");
         }
         if let Some(tau) = &args.tau {
             return Ok(Input::Constant(joint_vector("tau", tau, model)?));
@@ -229,7 +229,7 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         kd: per_joint("kd", args.kd.as_deref().unwrap_or(&[20.0]), model)?,
     };
     if kind != ControllerArg::ComputedTorque && (args.amplitude.is_some() || args.reference_file.is_some()) {
-        bail!("--amplitude/--frequency/--reference-file are for --controller computed-torque");
+        crate::usage!("--amplitude/--frequency/--reference-file are for --controller computed-torque");
     }
     Ok(Input::Controller(match kind {
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
@@ -356,14 +356,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
         if !v.is_finite() || v <= 0.0 {
-            bail!("--{what} = {v} must be a finite number > 0");
+            crate::usage!("--{what} = {v} must be a finite number > 0");
         }
     }
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 100.0) {
-        bail!("--fps = {} must be in (0, 100]", args.fps);
+        crate::usage!("--fps = {} must be in (0, 100]", args.fps);
     }
     if output_intervals(args.duration, args.dt) > 100_000_000 {
-        bail!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
+        crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
     }
     let torque_limits = if args.torque_limits {
         Some(effort_limits(&model))

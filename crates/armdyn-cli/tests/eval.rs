@@ -664,3 +664,32 @@ fn urdf_models_match_the_pinocchio_reference_through_the_cli() {
         }
     }
 }
+
+/// `--digits N` rounds every number to N significant digits, so printed results do not depend
+/// on the CPU's last bits (fused multiply-adds); the values stay within 10^(1−N) of the full ones.
+#[test]
+fn digits_round_every_number_of_the_record() {
+    let input = "{\"q\":[0.3,-0.5],\"qd\":[1.0,0.2],\"qdd\":[0.0,1.0],\"tau\":[1.0,2.0]}\n";
+    let full = eval_ok(&["--christoffel"], input);
+    let short = eval_ok(&["--christoffel", "--digits", "6"], input);
+    fn numbers(v: &Value, out: &mut Vec<f64>) {
+        match v {
+            Value::Number(n) => out.push(n.as_f64().unwrap()),
+            Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+            Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+            _ => {}
+        }
+    }
+    let (mut a, mut b) = (vec![], vec![]);
+    numbers(&full[0], &mut a);
+    numbers(&short[0], &mut b);
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 20);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 5e-6 * x.abs(), "{x} rounded to {y}");
+        let text = format!("{y:e}");
+        let mantissa = text.split('e').next().unwrap().replace(['-', '.'], "");
+        assert!(mantissa.len() <= 6, "{y} has more than 6 digits");
+    }
+    assert_eq!(short[0]["g"], serde_json::json!([28.3582, 9.61445]));
+}

@@ -144,3 +144,44 @@ fn a_closed_output_pipe_is_not_a_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.code(), Some(0), "{stderr}");
 }
+
+/// One rule for exit statuses: 2 when the command line itself is wrong (clap's errors and the
+/// checks of option values: ranges, lengths for the model, combinations), 1 when a run fails on
+/// its inputs (a model that cannot be loaded, a bad input line, a diverging simulation), 0 on
+/// success. Each failure prints one `error: …` line naming the option or the culprit.
+#[test]
+fn exit_status_two_for_a_wrong_command_line_one_for_a_failed_run() {
+    let dir = std::env::temp_dir().join(format!("armdyn-exit-status-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(&dir).output().unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    for args in [
+        &["simulate", "--dt", "0"][..],
+        &["simulate", "--fps", "0"],
+        &["simulate", "--q0", "1,2,3"],
+        &["simulate", "--kp", "1,2,3", "--controller", "pd"],
+        &["simulate", "--kp", "10"],
+        &["simulate", "--bogus"],
+        &["bench", "--states", "0"],
+        &["bench", "--algs", "nosuch"],
+        &["bench", "--model", "random:x"],
+        &["eval", "--digits", "0"],
+        &["info", "--model"],
+    ] {
+        let (code, stderr) = run(args);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+    }
+    std::fs::write(dir.join("bad.urdf"), "<robot name='x'><link name='a'/>").unwrap();
+    for args in [
+        &["info", "--model", "nosuchrobot"][..],
+        &["info", "--model", "bad.urdf"],
+        &["simulate", "--tau-file", "missing.csv"],
+    ] {
+        let (code, stderr) = run(args);
+        assert_eq!(code, Some(1), "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error: ") && stderr.lines().count() == 1, "{args:?}: {stderr}");
+    }
+}

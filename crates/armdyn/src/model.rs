@@ -14,7 +14,7 @@
 //!
 //! Internally each joint has its own frame, with z on the joint axis (so the algorithms see one
 //! revolute and one prismatic joint type) and x along the common normal to its first child's axis
-//! (so that placements take the Denavit–Hartenberg form, see [`crate::dh`]). Everything public
+//! (so that placements take the Denavit–Hartenberg form, see the crate-private `dh` module). Everything public
 //! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
 use crate::data::Data;
@@ -227,7 +227,7 @@ pub struct Model {
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     pub(crate) x_tree: Vec<Se3>,
-    /// The DH form of `x_tree[i]` when it has one (see [`crate::dh`]).
+    /// The DH form of `x_tree[i]` when it has one (see the crate-private `dh` module).
     pub(crate) dh: Vec<Option<Dh>>,
     /// Added to q_i before taking sines and cosines: θ_i for revolute joints with a DH
     /// placement, else 0.
