@@ -104,12 +104,12 @@ pub struct JointSpec {
     pub limits: Limits,
     /// Viscous friction coefficient b (N·m·s/rad or N·s/m): τ_f = b q̇.
     pub damping: f64,
-    /// Coulomb friction τ_c⁺ ≥ 0 while q̇ > 0 (N·m or N): τ_f = τ_c⁺ for q̇ > 0.
+    /// Coulomb friction τ_c (N·m or N): τ_f = τ_c sign(q̇), or τ_c⁺ while q̇ > 0 when
+    /// `friction_negative` is set.
     pub friction: f64,
-    /// Coulomb friction magnitude τ_c⁻ ≥ 0 while q̇ < 0: τ_f = −τ_c⁻ for q̇ < 0. Equal to
-    /// `friction` unless the description gives a direction-dependent pair (Corke's
-    /// `Tc = [Tc⁺, Tc⁻]` with `Tc⁻ = −τ_c⁻`).
-    pub friction_negative: f64,
+    /// For direction-dependent Coulomb friction, the magnitude τ_c⁻ ≥ 0 while q̇ < 0
+    /// (τ_f = −τ_c⁻; Corke's `Tc = [Tc⁺, Tc⁻]` with `Tc⁻ = −τ_c⁻`). `None`: symmetric, τ_c⁻ = τ_c.
+    pub friction_negative: Option<f64>,
     /// Armature (reflected rotor inertia G² J_m), added to M's diagonal.
     pub armature: f64,
 }
@@ -128,7 +128,7 @@ impl JointSpec {
             limits: Limits::default(),
             damping: 0.0,
             friction: 0.0,
-            friction_negative: 0.0,
+            friction_negative: None,
             armature: 0.0,
         }
     }
@@ -151,14 +151,14 @@ impl JointSpec {
     /// Sets symmetric Coulomb friction τ_c: τ_f = τ_c sign(q̇).
     pub fn friction(mut self, tau_c: f64) -> Self {
         self.friction = tau_c;
-        self.friction_negative = tau_c;
+        self.friction_negative = None;
         self
     }
     /// Sets direction-dependent Coulomb friction, as Corke's toolbox writes it: the torque is
     /// `tc_pos` (≥ 0) while q̇ > 0 and `tc_neg` (≤ 0) while q̇ < 0, zero at q̇ = 0.
     pub fn coulomb(mut self, tc_pos: f64, tc_neg: f64) -> Self {
         self.friction = tc_pos;
-        self.friction_negative = 0.0 - tc_neg; // (not −tc_neg: no −0.0 for tc_neg = 0)
+        self.friction_negative = Some(0.0 - tc_neg); // (not −tc_neg: no −0.0 for tc_neg = 0)
         self
     }
     /// Sets the armature.
@@ -546,7 +546,9 @@ impl ModelBuilder {
             }
             check_coefficient(&j.name, "damping", j.damping)?;
             check_coefficient(&j.name, "friction", j.friction)?;
-            check_coefficient(&j.name, "friction (q̇ < 0)", j.friction_negative)?;
+            if let Some(negative) = j.friction_negative {
+                check_coefficient(&j.name, "friction (q̇ < 0)", negative)?;
+            }
             check_coefficient(&j.name, "armature", j.armature)?;
             if let (Some(lo), Some(hi)) = (j.limits.lower, j.limits.upper) {
                 if lo.is_nan() || hi.is_nan() {
@@ -617,7 +619,7 @@ impl ModelBuilder {
                             },
                             damping: j.damping,
                             friction: j.friction,
-                            friction_negative: j.friction_negative,
+                            friction_negative: j.friction_negative.unwrap_or(j.friction),
                             armature: j.armature,
                             body: Inertia::zero(),
                             link: j.child.clone(),

@@ -108,3 +108,27 @@ fn errors_in_a_built_in_name_the_built_in() {
         .to_string();
     assert!(e.starts_with("builtin:x (x.urdf):"), "{e}");
 }
+
+/// Regression (caught before it landed): URDF's one `<dynamics friction>` value is symmetric
+/// Coulomb friction, τ_c sign(q̇), on every arm that has it (xArm7, TALOS arm, Z1): the torque at
+/// −q̇ is minus the torque at q̇. (Setting `JointSpec::friction` alone once left the q̇ < 0 side
+/// at zero.)
+#[test]
+fn urdf_coulomb_friction_is_symmetric() {
+    for name in ["xarm7", "z1", "finger_edu"] {
+        let m = load_model(name).unwrap();
+        let mut data = Data::new(&m);
+        let n = m.nv();
+        let qd: Vec<f64> = (0..n).map(|k| 0.1 + k as f64).collect();
+        let minus: Vec<f64> = qd.iter().map(|v| -v).collect();
+        let forward = friction_torque(&m, &mut data, &qd, Friction::Full).unwrap().clone();
+        let backward = friction_torque(&m, &mut data, &minus, Friction::Full).unwrap().clone();
+        for k in 0..n {
+            let j = &m.joints()[k];
+            assert_eq!(j.friction, j.friction_negative, "{name} {}", j.name);
+            assert_eq!(forward[k], -backward[k], "{name} {}", j.name);
+            assert_eq!(forward[k], j.damping * qd[k] + j.friction, "{name} {}", j.name);
+        }
+    }
+    assert!(load_model("xarm7").unwrap().joints().iter().all(|j| j.friction == 1.0));
+}
