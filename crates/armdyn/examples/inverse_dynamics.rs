@@ -21,6 +21,6 @@ fn main() -> Result<(), armdyn::Error> {
     let qdd = nalgebra::DVector::from_column_slice(&qdd);
     let terms = &m * &qdd + &c * &qd + &g;
     assert!((&tau - &terms).amax() < 1e-12);
-    println!("tau = {:?}", tau.as_slice()); // [30.446684844143196, 10.13502759001838]
+    println!("tau = {:?}", tau.as_slice()); // ≈ [30.4467, 10.1350] N·m
     Ok(())
 }

@@ -84,3 +84,14 @@ pub use data::Data;
 pub use error::{Error, Result};
 pub use loaders::load_model;
 pub use model::{Model, ModelBuilder};
+
+// The Rust snippets of the README and the user guide, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/library.md")]
+struct LibraryGuideDoctests;
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/simulation.md")]
+struct SimulationGuideDoctests;
