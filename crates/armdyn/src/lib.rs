@@ -62,6 +62,7 @@ pub mod builtin;
 pub mod data;
 mod dh;
 pub mod error;
+pub mod identify;
 pub mod lagrange;
 pub mod loaders;
 pub mod model;

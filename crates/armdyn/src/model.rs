@@ -329,6 +329,58 @@ impl Model {
         self.warnings = singular_joint_warnings(&self);
         Ok(self)
     }
+    /// Returns a copy with every moving body's inertia replaced (`bodies`, in the joint frames, as
+    /// [`Joint::body`]) and, where given, the damping, the (symmetric) Coulomb friction and the
+    /// armature of every joint: the model an identification describes.
+    ///
+    /// # Errors
+    /// A slice of the wrong length, a body that is not physical (negative or non-finite mass, an
+    /// inertia about the centre of mass that is not positive semi-definite or breaks the triangle
+    /// inequality), or a negative or non-finite coefficient.
+    pub fn with_bodies(
+        mut self,
+        bodies: &[Inertia],
+        damping: Option<&[f64]>,
+        friction: Option<&[f64]>,
+        armature: Option<&[f64]>,
+    ) -> Result<Self> {
+        let n = self.nv();
+        for (arg, len) in [
+            ("bodies", Some(bodies.len())),
+            ("damping", damping.map(<[f64]>::len)),
+            ("friction", friction.map(<[f64]>::len)),
+            ("armature", armature.map(<[f64]>::len)),
+        ] {
+            if let Some(len) = len.filter(|&l| l != n) {
+                return Err(Error::Dimension { arg, expected: n, got: len });
+            }
+        }
+        for (k, body) in bodies.iter().enumerate() {
+            let inertial = Inertial { mass: body.mass, com: body.com(), inertia: body.inertia_com() };
+            check_inertial(&self.joints[k].link, &inertial)?;
+            self.joints[k].body = *body;
+            self.inertia[k] = body.transformed(&self.internal[k].inverse());
+        }
+        if let Some(d) = damping {
+            for (k, j) in self.joints.iter_mut().enumerate() {
+                check_coefficient(&j.name, "damping", d[k])?;
+                j.damping = d[k];
+            }
+        }
+        if let Some(f) = friction {
+            for (k, j) in self.joints.iter_mut().enumerate() {
+                check_coefficient(&j.name, "friction", f[k])?;
+                (j.friction, j.friction_negative) = (f[k], f[k]);
+            }
+        }
+        match armature {
+            Some(a) => self.with_armature(a),
+            None => {
+                self.warnings = singular_joint_warnings(&self);
+                Ok(self)
+            }
+        }
+    }
     /// Whether joint `k` is an ancestor of (or equal to) joint `i`.
     #[inline]
     pub fn is_ancestor(&self, k: usize, i: usize) -> bool {

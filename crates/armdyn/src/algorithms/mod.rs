@@ -7,4 +7,5 @@ pub mod crba;
 pub mod energy;
 pub mod gravity;
 pub mod kinematics;
+pub mod regressor;
 pub mod rnea;

@@ -42,6 +42,8 @@ pub enum Reference {
     },
     /// Samples from a CSV `t,q_<joint>...`, through a natural cubic spline.
     Spline(SplineReference),
+    /// A Fourier-series excitation (for identification), see [`super::excitation`].
+    Fourier(super::excitation::Fourier),
 }
 
 impl Reference {
@@ -63,6 +65,7 @@ impl Reference {
                 }
             }
             Reference::Spline(r) => r.eval(t, q, qd, qdd),
+            Reference::Fourier(f) => f.eval(t, q, qd, qdd),
         }
     }
 }
@@ -182,6 +185,7 @@ impl Input {
                         check_len("phase", phase, nv)
                     }
                     Reference::Spline(r) => check_nv("the reference", r.nv(), nv),
+                    Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
                 }
             }
         }

@@ -61,6 +61,7 @@
 //! assert!(drift < 1e-6); // rk4, Δt = 1 ms, passive arm: energy is conserved
 //! ```
 
+pub mod excitation;
 mod input;
 mod series;
 

@@ -1,0 +1,94 @@
+//! Excitation trajectories for identification: a finite Fourier series per joint (Swevers,
+//! Ganseman, Tükel, de Schutter & Van Brussel, "Optimal robot excitation and identification",
+//! IEEE T-RA 13(5), 1997),
+//!
+//! ```text
+//! q_j(t)  = q0_j + Σ_{l=1}^{L} ( a_jl / (ω_f l) ) sin(ω_f l t) − ( b_jl / (ω_f l) ) cos(ω_f l t)
+//! q̇_j(t) = Σ_l a_jl cos(ω_f l t) + b_jl sin(ω_f l t)
+//! q̈_j(t) = Σ_l ω_f l ( −a_jl sin(ω_f l t) + b_jl cos(ω_f l t) )
+//! ```
+//!
+//! periodic with period 2π/ω_f, so repeated periods average out noise. The coefficients are
+//! drawn from a seeded generator (not optimised for the regressor's condition number) and
+//! scaled so that every joint stays within its limits, `|q_j − q0_j| ≤ Σ_l (|a_jl| + |b_jl|)/(ω_f l)
+//! ≤ 0.8 × min(half range, π/2)` around the middle of its range, and within its velocity limit.
+
+use crate::model::Model;
+use crate::random::SplitMix64;
+
+/// A Fourier-series excitation (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fourier {
+    /// Centre of each joint's motion q0 (rad or m).
+    pub q0: Vec<f64>,
+    /// Sine coefficients a_jl (rad/s), joint-major: `a[j * harmonics + l]`.
+    pub a: Vec<f64>,
+    /// Cosine coefficients b_jl (rad/s).
+    pub b: Vec<f64>,
+    /// Number of harmonics L.
+    pub harmonics: usize,
+    /// Fundamental angular frequency ω_f (rad/s).
+    pub omega: f64,
+}
+
+impl Fourier {
+    /// A seeded excitation for `model`: `harmonics` harmonics of the fundamental `frequency` (Hz),
+    /// centred in each joint's range (0 for an unlimited joint), within the limits (see the module
+    /// docs). Defaults used by `armdyn simulate --excitation`: 5 harmonics of 0.1 Hz.
+    pub fn new(model: &Model, harmonics: usize, frequency: f64, seed: u64) -> Self {
+        let n = model.nv();
+        let omega = std::f64::consts::TAU * frequency;
+        let mut rng = SplitMix64::new(seed);
+        let (mut q0, mut a, mut b) = (vec![0.0; n], vec![0.0; n * harmonics], vec![0.0; n * harmonics]);
+        for (j, joint) in model.joints().iter().enumerate() {
+            let (lo, hi) = (joint.limits.lower, joint.limits.upper);
+            let half = match (lo, hi) {
+                (Some(l), Some(h)) if h > l => {
+                    q0[j] = 0.5 * (l + h);
+                    0.5 * (h - l)
+                }
+                _ => std::f64::consts::PI,
+            };
+            let amplitude = 0.8 * half.min(std::f64::consts::FRAC_PI_2);
+            for l in 0..harmonics {
+                a[j * harmonics + l] = rng.uniform(-1.0, 1.0);
+                b[j * harmonics + l] = rng.uniform(-1.0, 1.0);
+            }
+            let reach: f64 = (0..harmonics)
+                .map(|l| (a[j * harmonics + l].abs() + b[j * harmonics + l].abs()) / (omega * (l + 1) as f64))
+                .sum();
+            let speed: f64 =
+                (0..harmonics).map(|l| a[j * harmonics + l].abs() + b[j * harmonics + l].abs()).sum();
+            let mut scale = amplitude / reach.max(f64::MIN_POSITIVE);
+            if let Some(v) = joint.limits.velocity.filter(|v| *v > 0.0) {
+                scale = scale.min(0.8 * v / speed.max(f64::MIN_POSITIVE));
+            }
+            for l in 0..harmonics {
+                a[j * harmonics + l] *= scale;
+                b[j * harmonics + l] *= scale;
+            }
+        }
+        Fourier { q0, a, b, harmonics, omega }
+    }
+
+    /// Number of joints.
+    pub fn nv(&self) -> usize {
+        self.q0.len()
+    }
+
+    /// Writes q(t), q̇(t), q̈(t). Allocates nothing.
+    pub fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        for j in 0..self.nv() {
+            let (mut p, mut v, mut acc) = (self.q0[j], 0.0, 0.0);
+            for l in 0..self.harmonics {
+                let w = self.omega * (l + 1) as f64;
+                let (s, c) = (w * t).sin_cos();
+                let (a, b) = (self.a[j * self.harmonics + l], self.b[j * self.harmonics + l]);
+                p += (a * s - b * c) / w;
+                v += a * c + b * s;
+                acc += w * (-a * s + b * c);
+            }
+            (q[j], qd[j], qdd[j]) = (p, v, acc);
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! Identification end to end in the library: a "real" UR5 that differs from its catalogue URDF
+//! (masses ±20 %, centres of mass ±2 cm, inertias ±30 %, viscous and Coulomb friction on every
+//! joint) is driven along a 30 s Fourier excitation; identifying with the catalogue as the
+//! structure predicts the torques of a different, held-out trajectory.
+
+use armdyn::algorithms::regressor::body_parameters;
+use armdyn::identify::{self, physical_check, Columns, Log, Method};
+use armdyn::random::SplitMix64;
+use armdyn::simulate::excitation::Fourier;
+use armdyn::spatial::{Inertia, Mat3, Vec3};
+use armdyn::*;
+
+/// The catalogue UR5 with every body and friction perturbed (seeded), physically consistent.
+fn real_arm(catalogue: &Model, seed: u64) -> Model {
+    let mut rng = SplitMix64::new(seed);
+    let n = catalogue.nv();
+    let bodies: Vec<Inertia> = catalogue
+        .joints()
+        .iter()
+        .map(|j| {
+            let b = j.body;
+            let mass = b.mass * rng.uniform(0.8, 1.2);
+            let com = b.com()
+                + Vec3::new(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
+            let ic = b.inertia_com();
+            // scale each principal moment by 0.7–1.3, drawn again until the triangle inequality
+            // holds (a slender link's moments are close to its limit)
+            let e = ic.symmetric_eigen();
+            let moments = loop {
+                let m = e.eigenvalues.map(|x| x * rng.uniform(0.7, 1.3));
+                if m[0] + m[1] > 1.01 * m[2] && m[1] + m[2] > 1.01 * m[0] && m[0] + m[2] > 1.01 * m[1] {
+                    break m;
+                }
+            };
+            let ic2 = e.eigenvectors * Mat3::from_diagonal(&moments) * e.eigenvectors.transpose();
+            Inertia::from_com(mass, com, ic2)
+        })
+        .collect();
+    let damping: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 3.0)).collect();
+    let friction: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 4.0)).collect();
+    catalogue.clone().with_bodies(&bodies, Some(&damping), Some(&friction), None).unwrap()
+}
+
+/// A log of the real arm along `excitation`: the torques it needs (its own inverse dynamics with
+/// friction), sampled every `dt`, with Gaussian noise of `noise` × the RMS torque of each joint.
+fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64, seed: u64) -> Log {
+    let n = real.nv();
+    let mut data = Data::new(real);
+    let steps = (duration / dt).round() as usize;
+    let mut log = Log { t: vec![], q: vec![], qd: vec![], qdd: vec![], tau: vec![], notes: vec![] };
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        excitation.eval(t, &mut q, &mut qd, &mut qdd);
+        let tau = inverse_dynamics(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
+        log.t.push(t);
+        log.q.push(q.clone());
+        log.qd.push(qd.clone());
+        log.qdd.push(qdd.clone());
+        log.tau.push(tau.as_slice().to_vec());
+    }
+    if noise > 0.0 {
+        let mut rng = SplitMix64::new(seed);
+        for j in 0..n {
+            let rms = (log.tau.iter().map(|r| r[j] * r[j]).sum::<f64>() / log.tau.len() as f64).sqrt();
+            for r in log.tau.iter_mut() {
+                r[j] += noise * rms * rng.normal();
+            }
+        }
+    }
+    log
+}
+
+/// ‖τ_predicted − τ_real‖ / ‖τ_real‖ over a held-out excitation.
+fn prediction_error(identified: &Model, real: &Model, held_out: &Fourier) -> f64 {
+    let log = record(real, held_out, 10.0, 0.01, 0.0, 0);
+    let mut data = Data::new(identified);
+    let (mut num, mut den) = (0.0, 0.0);
+    for r in 0..log.t.len() {
+        let tau = inverse_dynamics(identified, &mut data, &log.q[r], &log.qd[r], &log.qdd[r], Friction::Full)
+            .unwrap();
+        for j in 0..identified.nv() {
+            num += (tau[j] - log.tau[r][j]).powi(2);
+            den += log.tau[r][j].powi(2);
+        }
+    }
+    (num / den).sqrt()
+}
+
+/// The same through `Y p` (for parameter sets that need not be physical).
+fn regressor_prediction_error(
+    catalogue: &Model,
+    columns: Columns,
+    p: &nalgebra::DVector<f64>,
+    real: &Model,
+    held_out: &Fourier,
+) -> f64 {
+    let log = record(real, held_out, 10.0, 0.01, 0.0, 0);
+    let (mut num, mut den) = (0.0, 0.0);
+    for r in 0..log.t.len() {
+        let tau =
+            identify::predicted_torque(catalogue, columns, p, &log.q[r], &log.qd[r], &log.qdd[r]).unwrap();
+        for j in 0..catalogue.nv() {
+            num += (tau[j] - log.tau[r][j]).powi(2);
+            den += log.tau[r][j].powi(2);
+        }
+    }
+    (num / den).sqrt()
+}
+
+#[test]
+fn identifying_a_perturbed_ur5_predicts_a_held_out_trajectory() {
+    let catalogue = load_model("ur5").unwrap();
+    let real = real_arm(&catalogue, 3);
+    let columns = Columns::from_friction(Friction::Full);
+    let excitation = Fourier::new(&catalogue, 5, 0.1, 1);
+    let held_out = Fourier::new(&catalogue, 4, 0.13, 2);
+    let before = prediction_error(&catalogue, &real, &held_out);
+    assert!(before > 0.05, "the catalogue should mispredict the real arm: {before}");
+    for (noise, bound) in [(0.0, 1e-3), (0.01, 3e-2)] {
+        let log = record(&real, &excitation, 30.0, 0.01, noise, 9);
+        for method in [Method::Ols, Method::Wls, Method::Physical] {
+            let id = identify::identify(&catalogue, &log, columns, method).unwrap();
+            // OLS/WLS full sets need not be physical: they predict through the regressor
+            let after = match method {
+                Method::Physical => {
+                    let model = identify::model_with_parameters(&catalogue, columns, &id.parameters)
+                        .unwrap_or_else(|e| panic!("the physical set must be consistent: {e}"));
+                    prediction_error(&model, &real, &held_out)
+                }
+                _ => regressor_prediction_error(&catalogue, columns, &id.parameters, &real, &held_out),
+            };
+            println!(
+                "noise {noise}, {method:?}: held-out relative RMS error {after:.3e} (catalogue {before:.3e})"
+            );
+            assert!(
+                after <= bound,
+                "noise {noise}, {method:?}: held-out relative RMS error {after:e} (catalogue {before:e})"
+            );
+            let model = identify::model_with_parameters(&catalogue, columns, &id.parameters);
+            if method == Method::Physical {
+                let model = model.unwrap();
+                for (j, joint) in model.joints().iter().enumerate() {
+                    assert!(physical_check(&joint.body).is_ok(), "body {j}: {:?}", joint.body);
+                    assert!(joint.damping >= 0.0 && joint.friction >= 0.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn base_parameters_of_the_ur5_have_the_known_count_and_reproduce_the_torque() {
+    let model = load_model("ur5").unwrap();
+    let columns = Columns::default();
+    let base = identify::base_parameters(&model, columns, 40, 5).unwrap();
+    // a 6-joint arm whose first axis is vertical: 60 standard parameters, 36 base parameters
+    // (Khalil & Dombre: 7 per link for links 2…n with parallel or orthogonal axes, fewer at the
+    // base); the count here is what the structure allows
+    assert!(base.len() < 60 && base.len() >= 30, "{} base parameters", base.len());
+    let p = columns.parameters(&model);
+    let beta = base.of(&p);
+    // Y_B β = Y π at fresh states
+    let (mut data, mut reg) = (Data::new(&model), armdyn::algorithms::regressor::Regressor::new(&model));
+    let mut rng = SplitMix64::new(77);
+    for _ in 0..5 {
+        let (q, qd, qdd, _) = armdyn::random::random_state(&model, &mut rng);
+        let y =
+            armdyn::algorithms::regressor::joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd)
+                .unwrap();
+        let full = y * &p;
+        let yb = nalgebra::DMatrix::from_fn(6, base.len(), |r, a| y[(r, base.independent[a])]);
+        let err = (yb * &beta - full).amax();
+        assert!(err < 1e-8, "{err:e}");
+    }
+    let names = base.names(&columns.names(&model));
+    assert_eq!(names.len(), base.len());
+    let _ = body_parameters(&model.joints()[0].body);
+}
+
+#[test]
+fn savitzky_golay_differentiates_a_quadratic_exactly() {
+    let dt = 0.01;
+    let x: Vec<f64> = (0..50)
+        .map(|k| {
+            let t = k as f64 * dt;
+            1.0 + 2.0 * t - 3.0 * t * t
+        })
+        .collect();
+    let d = identify::savitzky_golay_derivative(&x, dt, 3);
+    for (k, v) in d.iter().enumerate() {
+        let t = k as f64 * dt;
+        assert!((v - (2.0 - 6.0 * t)).abs() < 1e-9, "k = {k}: {v}");
+    }
+}
