@@ -67,6 +67,12 @@ pub struct Args {
     /// (so that `C_kj = Σ_i c_ijk q̇_i`).
     #[arg(long)]
     pub christoffel: bool,
+    /// Also print the joint-torque regressor Y(q, q̇, q̈) as `regressor` (nv rows of 10·nv:
+    /// column 10 j + k is parameter k of body j, [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz,
+    /// I_yz, I_zz] in its joint frame, as Pinocchio), so that Y π = τ without friction and
+    /// armature; q̈ = 0 when the line has none.
+    #[arg(long)]
+    pub regressor: bool,
     /// Round every number of the output to N significant digits (1–17) [default: the shortest
     /// text that reads back as the same double]. The last digits of a full-precision result can
     /// differ between CPUs (fused multiply-adds, ≈ 1e-15 relative); 12 digits do not.
@@ -116,6 +122,7 @@ struct Settings {
     friction: Friction,
     method: Method,
     christoffel: bool,
+    regressor: bool,
     digits: Option<u32>,
 }
 
@@ -124,6 +131,7 @@ struct Settings {
 struct Extras {
     max_difference: Option<Vec<(&'static str, f64)>>,
     christoffel: Option<Vec<Vec<Vec<f64>>>>,
+    regressor: Option<Vec<Vec<f64>>>,
 }
 
 /// Runs `armdyn eval`.
@@ -136,6 +144,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         friction: args.friction.into(),
         method: args.method,
         christoffel: args.christoffel,
+        regressor: args.regressor,
         digits: args.digits,
     };
     let input: Box<dyn Read> = match &args.input {
@@ -274,6 +283,7 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
     round(&mut e.potential_energy);
     extras.max_difference.iter_mut().flatten().for_each(|(_, v)| round(v));
     extras.christoffel.iter_mut().flatten().flatten().flatten().for_each(round);
+    extras.regressor.iter_mut().flatten().flatten().for_each(round);
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -301,6 +311,15 @@ fn evaluate_record(
         let n = model.nv();
         extras.christoffel =
             Some((0..n).map(|i| (0..n).map(|j| (0..n).map(|k| c[k][(i, j)]).collect()).collect()).collect());
+    }
+    if settings.regressor {
+        use armdyn::algorithms::regressor::{joint_torque_regressor, Regressor};
+        let n = model.nv();
+        let mut reg = Regressor::new(model);
+        let zeros = vec![0.0; n];
+        let qdd = state.qdd.as_deref().unwrap_or(&zeros);
+        let y = joint_torque_regressor(model, data, &mut reg, &state.q, &state.qd, qdd)?;
+        extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
     }
     Ok((evaluation, extras))
 }
@@ -381,6 +400,8 @@ struct OutputLine<'a> {
     max_difference: Option<MaxDifference<'a>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     christoffel: Option<&'a Vec<Vec<Vec<f64>>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    regressor: Option<&'a Vec<Vec<f64>>>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -443,6 +464,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
         potential_energy: e.potential_energy,
         max_difference: extras.max_difference.as_deref().map(MaxDifference),
         christoffel: extras.christoffel.as_ref(),
+        regressor: extras.regressor.as_ref(),
     };
     let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
     bytes.push(b'\n');

@@ -18,6 +18,7 @@ pub struct Args {
     /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details"
     /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
     /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
+    /// "parameters" (the 10·nv dynamic parameters π of the bodies, as `eval --regressor` orders them),
     /// "total_mass", "gravity", "base_link", "warnings"}.
     #[arg(long)]
     pub json: bool,
@@ -71,6 +72,7 @@ fn to_json(model: &Model) -> Value {
         "gravity": model.gravity().as_slice(),
         "base_link": model.base_link(),
         "warnings": model.warnings(),
+        "parameters": armdyn::algorithms::regressor::parameters(model).as_slice(),
     })
 }
 

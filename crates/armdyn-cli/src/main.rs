@@ -6,6 +6,7 @@
 mod animate;
 mod bench;
 mod eval;
+mod identify;
 mod info;
 mod plot;
 mod simulate;
@@ -82,6 +83,9 @@ enum Command {
     /// Time the algorithms on random states.
     #[command(after_help = BENCH_EXAMPLES)]
     Bench(bench::Args),
+    /// Identify the dynamic parameters of an arm from a recorded trajectory.
+    #[command(after_help = IDENTIFY_EXAMPLES)]
+    Identify(identify::Args),
 }
 
 const MAIN_EXAMPLES: &str = "\
@@ -132,6 +136,13 @@ Examples:
   armdyn bench --model random:30 --algs rnea,crba,aba
   armdyn bench --model planar7 --threads 2              batch throughput with 1 and 2 threads";
 
+const IDENTIFY_EXAMPLES: &str = "\
+Examples:
+  armdyn identify --model ur5 --base-parameters                      the identifiable combinations
+  armdyn simulate --model ur5 --controller computed-torque --excitation --duration 30 --out exp
+  armdyn identify --model ur5 --data exp.csv --output id.json --urdf-out ur5_identified.urdf
+  armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls";
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -139,6 +150,7 @@ fn main() {
         Command::Info(a) => info::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Identify(a) => identify::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

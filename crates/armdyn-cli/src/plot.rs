@@ -126,6 +126,47 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Writes, as a PNG, one panel per joint comparing torques against time: the measured τ and the
+/// predictions of each model in `predictions` (name, rows of τ), for `armdyn identify --plot`.
+pub fn write_torque_comparison(
+    path: &str,
+    title: &str,
+    t: &[f64],
+    joints: &[&str],
+    measured: &[Vec<f64>],
+    predictions: &[(&str, Vec<Vec<f64>>)],
+) -> anyhow::Result<()> {
+    register_fonts();
+    let (w, h) = SIZE;
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+        let draw = || -> Result<(), DrawingAreaErrorKind<_>> {
+            root.fill(&WHITE)?;
+            let (top, body) = root.split_vertically(60);
+            let style = TextStyle::from((FONT, 26).into_font().style(FontStyle::Bold))
+                .color(&RGBColor(30, 30, 30))
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
+            let rows = joints.len().div_ceil(2).max(1);
+            let panels = body.split_evenly((rows, 2));
+            let colours = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44)];
+            for (j, name) in joints.iter().enumerate() {
+                let column = |rows: &[Vec<f64>]| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
+                let mut lines: Vec<Line> =
+                    vec![("measured".into(), column(measured), RGBColor(20, 20, 20), 4)];
+                for (k, (label, rows)) in predictions.iter().enumerate() {
+                    lines.push((label.to_string(), column(rows), colours[k % colours.len()], 2));
+                }
+                panel(&panels[j], name, "τ (N·m or N)", t, &lines)?;
+            }
+            root.present()
+        };
+        draw().map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
+    }
+    write_png(path, w, h, &buf)
+}
+
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,

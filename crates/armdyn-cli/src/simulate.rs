@@ -1,6 +1,7 @@
 //! `armdyn simulate`: integrate the equation of motion, stream a CSV trajectory, plot and animate.
 
 use anyhow::Context;
+use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample,
     Settings, Simulator, SplineReference, TorqueSeries,
@@ -142,6 +143,11 @@ pub struct Options {
     /// gives the reference velocity and acceleration).
     #[arg(long, conflicts_with = "amplitude")]
     pub reference_file: Option<String>,
+    /// computed-torque: track an identification excitation, a Fourier series of 5 harmonics of
+    /// 0.1 Hz per joint within the joint limits (Swevers et al. 1997), drawn from SEED
+    /// [default 1]; q0 and qd0 default to its start.
+    #[arg(long, value_name = "SEED", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
+    pub excitation: Option<u64>,
     /// Clamp the torques to the model's effort limits.
     #[arg(long)]
     pub torque_limits: bool,
@@ -207,6 +213,7 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         ("kd", args.kd.is_some()),
         ("amplitude", args.amplitude.is_some()),
         ("reference-file", args.reference_file.is_some()),
+        ("excitation", args.excitation.is_some()),
     ];
     let Some(kind) = args.controller else {
         if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
@@ -228,14 +235,20 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         kp: per_joint("kp", args.kp.as_deref().unwrap_or(&[100.0]), model)?,
         kd: per_joint("kd", args.kd.as_deref().unwrap_or(&[20.0]), model)?,
     };
-    if kind != ControllerArg::ComputedTorque && (args.amplitude.is_some() || args.reference_file.is_some()) {
-        crate::usage!("--amplitude/--frequency/--reference-file are for --controller computed-torque");
+    if kind != ControllerArg::ComputedTorque
+        && (args.amplitude.is_some() || args.reference_file.is_some() || args.excitation.is_some())
+    {
+        crate::usage!(
+            "--amplitude/--frequency/--reference-file/--excitation are for --controller computed-torque"
+        );
     }
     Ok(Input::Controller(match kind {
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
-            let reference = if let Some(f) = &args.reference_file {
+            let reference = if let Some(seed) = args.excitation {
+                Reference::Fourier(Fourier::new(model, 5, 0.1, seed))
+            } else if let Some(f) = &args.reference_file {
                 Reference::Spline(SplineReference::from_csv_file(f, model)?)
             } else if let (Some(a), Some(f)) = (&args.amplitude, &args.frequency) {
                 Reference::Sinusoid {
@@ -342,17 +355,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (plot, animate) = (args.plot || main_job, args.animate || main_job);
     let model = armdyn::load_model(&args.model)?;
     let n = model.nv();
-    let q0 = match &args.q0 {
-        Some(q) => joint_vector("q0", q, &model)?,
-        None => model
+    // an excitation starts on its own trajectory
+    let excitation_start = args.excitation.map(|seed| {
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
+        (q, qd)
+    });
+    let q0 = match (&args.q0, &excitation_start) {
+        (Some(q), _) => joint_vector("q0", q, &model)?,
+        (None, Some((q, _))) => q.clone(),
+        (None, None) => model
             .joints()
             .iter()
             .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
             .collect(),
     };
-    let qd0 = match &args.qd0 {
-        Some(q) => joint_vector("qd0", q, &model)?,
-        None => vec![0.0; n],
+    let qd0 = match (&args.qd0, &excitation_start) {
+        (Some(q), _) => joint_vector("qd0", q, &model)?,
+        (None, Some((_, qd))) => qd.clone(),
+        (None, None) => vec![0.0; n],
     };
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
         if !v.is_finite() || v <= 0.0 {

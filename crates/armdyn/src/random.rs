@@ -180,3 +180,39 @@ pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>,
     let tau = (0..n).map(|_| 10.0 * rng.normal()).collect();
     (q, qd, qdd, tau)
 }
+
+/// A copy of `model` as a real arm might differ from its catalogue: every moving body's mass
+/// scaled by 0.8–1.2, its centre of mass moved by up to 2 cm along each axis, its principal
+/// moments about the centre of mass scaled by 0.7–1.3 (drawn again until the triangle inequality
+/// holds with 1 % margin), viscous friction 0.5–3 N·m·s/rad and Coulomb friction 0.5–4 N·m on
+/// every joint (symmetric). Seeded; for identification studies and tests.
+///
+/// # Errors
+/// None in practice for a valid model (the perturbed bodies are physical).
+pub fn perturbed_model(model: &Model, seed: u64) -> Result<Model> {
+    use crate::spatial::Inertia;
+    let mut rng = SplitMix64::new(seed);
+    let n = model.nv();
+    let bodies: Vec<Inertia> = model
+        .joints()
+        .iter()
+        .map(|j| {
+            let b = j.body;
+            let mass = b.mass * rng.uniform(0.8, 1.2);
+            let shift =
+                Vec3::new(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
+            let e = b.inertia_com().symmetric_eigen();
+            let moments = loop {
+                let m = e.eigenvalues.map(|x| x * rng.uniform(0.7, 1.3));
+                if m[0] + m[1] >= 1.01 * m[2] && m[1] + m[2] >= 1.01 * m[0] && m[0] + m[2] >= 1.01 * m[1] {
+                    break m;
+                }
+            };
+            let inertia = e.eigenvectors * Mat3::from_diagonal(&moments) * e.eigenvectors.transpose();
+            Inertia::from_com(mass, b.com() + shift, inertia)
+        })
+        .collect();
+    let damping: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 3.0)).collect();
+    let friction: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 4.0)).collect();
+    model.clone().with_bodies(&bodies, Some(&damping), Some(&friction), None)
+}

@@ -7,38 +7,11 @@ use armdyn::algorithms::regressor::body_parameters;
 use armdyn::identify::{self, physical_check, Columns, Log, Method};
 use armdyn::random::SplitMix64;
 use armdyn::simulate::excitation::Fourier;
-use armdyn::spatial::{Inertia, Mat3, Vec3};
 use armdyn::*;
 
 /// The catalogue UR5 with every body and friction perturbed (seeded), physically consistent.
 fn real_arm(catalogue: &Model, seed: u64) -> Model {
-    let mut rng = SplitMix64::new(seed);
-    let n = catalogue.nv();
-    let bodies: Vec<Inertia> = catalogue
-        .joints()
-        .iter()
-        .map(|j| {
-            let b = j.body;
-            let mass = b.mass * rng.uniform(0.8, 1.2);
-            let com = b.com()
-                + Vec3::new(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
-            let ic = b.inertia_com();
-            // scale each principal moment by 0.7–1.3, drawn again until the triangle inequality
-            // holds (a slender link's moments are close to its limit)
-            let e = ic.symmetric_eigen();
-            let moments = loop {
-                let m = e.eigenvalues.map(|x| x * rng.uniform(0.7, 1.3));
-                if m[0] + m[1] > 1.01 * m[2] && m[1] + m[2] > 1.01 * m[0] && m[0] + m[2] > 1.01 * m[1] {
-                    break m;
-                }
-            };
-            let ic2 = e.eigenvectors * Mat3::from_diagonal(&moments) * e.eigenvectors.transpose();
-            Inertia::from_com(mass, com, ic2)
-        })
-        .collect();
-    let damping: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 3.0)).collect();
-    let friction: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 4.0)).collect();
-    catalogue.clone().with_bodies(&bodies, Some(&damping), Some(&friction), None).unwrap()
+    armdyn::random::perturbed_model(catalogue, seed).unwrap()
 }
 
 /// A log of the real arm along `excitation`: the torques it needs (its own inverse dynamics with
@@ -191,5 +164,35 @@ fn savitzky_golay_differentiates_a_quadratic_exactly() {
     for (k, v) in d.iter().enumerate() {
         let t = k as f64 * dt;
         assert!((v - (2.0 - 6.0 * t)).abs() < 1e-9, "k = {k}: {v}");
+    }
+}
+
+/// Writing a model's dynamics into its URDF and loading that gives the same model (to round-off),
+/// also where fixed links are merged into a body (the Panda's hand and fingers on link 7: their
+/// `<inertial>`s are removed and the merged body is written on link 7).
+#[test]
+fn urdf_with_written_dynamics_loads_as_the_same_model() {
+    for (name, seed) in [("ur5", 3), ("panda", 4), ("kinova", 5)] {
+        let robot = armdyn::builtin::robots::find(name).unwrap();
+        let real = armdyn::random::perturbed_model(&load_model(name).unwrap(), seed).unwrap();
+        let text = armdyn::loaders::urdf_write::with_dynamics(robot.urdf, name, &real).unwrap();
+        let back = armdyn::loaders::urdf::from_str(&text, "written.urdf").unwrap();
+        assert_eq!(back.joint_names(), real.joint_names());
+        for (a, b) in back.joints().iter().zip(real.joints()) {
+            let (pa, pb) = (body_parameters(&a.body), body_parameters(&b.body));
+            for k in 0..10 {
+                assert!(
+                    (pa[k] - pb[k]).abs() < 1e-12 * (1.0 + pb[k].abs()),
+                    "{name} {}: π[{k}] {} vs {}",
+                    a.name,
+                    pa[k],
+                    pb[k]
+                );
+            }
+            assert_eq!(
+                (a.damping, a.friction, a.friction_negative),
+                (b.damping, b.friction, b.friction_negative)
+            );
+        }
     }
 }

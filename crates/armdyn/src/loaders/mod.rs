@@ -15,6 +15,7 @@
 pub mod dh;
 pub mod model_file;
 pub mod urdf;
+pub mod urdf_write;
 
 use std::collections::HashMap;
 

@@ -1,0 +1,277 @@
+//! `armdyn identify`: dynamic parameters from a recorded trajectory (see `armdyn::identify`).
+//!
+//! Reads a log in the layout `armdyn simulate` writes, stacks the regressor with the friction
+//! columns, fits the base parameters (ols, wls) or a physically consistent full set (physical),
+//! prints the fit and writes a JSON report and, for a URDF model, the URDF with the identified
+//! `<inertial>` and `<dynamics>`.
+
+use anyhow::Context;
+use armdyn::identify::{self, Columns, Log, Method};
+use armdyn::Model;
+use serde_json::json;
+
+/// Arguments of `armdyn identify`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The model whose structure is identified (its kinematics; its dynamic parameters are the
+    /// catalogue values): a built-in name or a .urdf/.toml path.
+    #[arg(long, default_value = "planar2")]
+    pub model: String,
+    /// The recorded trajectory: a CSV with t, q_<joint>, qd_<joint>, tau_<joint> and optionally
+    /// qdd_<joint> columns (other columns are ignored; missing q̇ or q̈ are differentiated by a
+    /// 7-point Savitzky–Golay filter).
+    #[arg(long, value_name = "LOG.csv", required_unless_present = "base_parameters")]
+    pub data: Option<String>,
+    /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF).
+    #[arg(long, value_enum, default_value_t = crate::eval::FrictionArg::Full)]
+    pub friction: crate::eval::FrictionArg,
+    /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
+    /// or physical (a full, physically consistent parameter set near the catalogue)
+    /// [default: physical with --urdf-out, else ols].
+    #[arg(long, value_enum)]
+    pub method: Option<MethodArg>,
+    /// Write the report (base parameters with names, the full parameter set per body, friction,
+    /// fit statistics) as JSON.
+    #[arg(long, value_name = "ID.json")]
+    pub output: Option<String>,
+    /// Write the model's URDF with the identified <inertial> and <dynamics> (needs a URDF model).
+    #[arg(long, value_name = "ID.urdf")]
+    pub urdf_out: Option<String>,
+    /// A second log, not used in the fit: report how well the catalogue and the identified
+    /// parameters predict its torques (relative RMS error), and plot it with --plot.
+    #[arg(long, value_name = "LOG.csv")]
+    pub validate: Option<String>,
+    /// Write a PNG comparing, per joint, the measured torques with the predictions of the
+    /// catalogue model and of the identified one.
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<String>,
+    /// Print the model's base parameters (the identifiable combinations) and stop.
+    #[arg(long)]
+    pub base_parameters: bool,
+}
+
+/// The `--method` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Ordinary least squares on the base parameters.
+    Ols,
+    /// Weighted least squares.
+    Wls,
+    /// Physically consistent full parameter set.
+    Physical,
+}
+
+/// The URDF text of a model spec, if it is one: a built-in real arm or a .urdf file.
+fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
+    if let Some(robot) = armdyn::builtin::robots::find(spec) {
+        return Ok(Some((robot.urdf.to_string(), format!("builtin:{}", robot.name))));
+    }
+    if spec.to_ascii_lowercase().ends_with(".urdf") {
+        let text = std::fs::read_to_string(spec).with_context(|| format!("cannot read '{spec}'"))?;
+        return Ok(Some((text, spec.to_string())));
+    }
+    Ok(None)
+}
+
+/// Runs `armdyn identify`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let model = armdyn::load_model(&args.model)?;
+    let columns = Columns::from_friction(args.friction.into());
+    if args.base_parameters {
+        let base = identify::base_parameters(&model, columns, 40, 7)?;
+        let names = base.names(&columns.names(&model));
+        crate::outln!(
+            "model {}: {} parameters, {} base parameters (identifiable combinations):",
+            model.name,
+            columns.count(&model),
+            base.len()
+        );
+        for (k, name) in names.iter().enumerate() {
+            crate::outln!("  β{:<3} = {name}", k + 1);
+        }
+        return Ok(());
+    }
+    let Some(data) = &args.data else { crate::usage!("--data LOG.csv is required") };
+    let text = std::fs::read_to_string(data).with_context(|| format!("cannot read '{data}'"))?;
+    let log = Log::from_csv(&text, data, &model)?;
+    let method = match args.method {
+        Some(MethodArg::Ols) => Method::Ols,
+        Some(MethodArg::Wls) => Method::Wls,
+        Some(MethodArg::Physical) => Method::Physical,
+        None if args.urdf_out.is_some() => Method::Physical,
+        None => Method::Ols,
+    };
+    let urdf = match &args.urdf_out {
+        Some(_) => Some(urdf_text(&args.model)?.ok_or_else(|| {
+            crate::Usage(format!(
+                "--urdf-out needs a URDF model (a built-in arm or a .urdf file), not '{}'",
+                args.model
+            ))
+        })?),
+        None => None,
+    };
+    let id = identify::identify(&model, &log, columns, method)?;
+    report(&model, &log, &id, method);
+    let identified = identify::model_with_parameters(&model, columns, &id.parameters);
+    if let Some(path) = &args.output {
+        let json = to_json(&model, &log, &id, method, identified.as_ref().ok());
+        std::fs::write(path, serde_json::to_string_pretty(&json)? + "\n")
+            .with_context(|| format!("cannot write '{path}'"))?;
+        crate::outln!("wrote {path}");
+    }
+    let validation = match &args.validate {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
+            let held_out = Log::from_csv(&text, path, &model)?;
+            let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
+                let (mut num, mut den) = (0.0, 0.0);
+                for r in 0..held_out.t.len() {
+                    let tau = identify::predicted_torque(
+                        &model,
+                        columns,
+                        p,
+                        &held_out.q[r],
+                        &held_out.qd[r],
+                        &held_out.qdd[r],
+                    )?;
+                    for (j, measured) in held_out.tau[r].iter().enumerate() {
+                        num += (tau[j] - measured).powi(2);
+                        den += measured * measured;
+                    }
+                }
+                Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
+            };
+            crate::outln!(
+                "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
+                held_out.t.len(),
+                error(&id.catalogue)?,
+                error(&id.parameters)?
+            );
+            Some(held_out)
+        }
+        None => None,
+    };
+    if let Some(path) = &args.plot {
+        plot(path, &model, validation.as_ref().unwrap_or(&log), &id)?;
+        crate::outln!("wrote {path} (measured torques and the two models' predictions)");
+    }
+    if let (Some(path), Some((text, source))) = (&args.urdf_out, urdf) {
+        let identified = identified.context("the identified parameters are not physically consistent")?;
+        let out = armdyn::loaders::urdf_write::with_dynamics(&text, &source, &identified)?;
+        std::fs::write(path, out).with_context(|| format!("cannot write '{path}'"))?;
+        crate::outln!("wrote {path} (loads as a model with the identified dynamics)");
+    }
+    Ok(())
+}
+
+fn method_name(method: Method) -> &'static str {
+    match method {
+        Method::Ols => "ols",
+        Method::Wls => "wls",
+        Method::Physical => "physical",
+    }
+}
+
+fn report(model: &Model, log: &Log, id: &identify::Identification, method: Method) {
+    crate::outln!(
+        "model {}: {} samples, {} parameters, {} base parameters; method {}",
+        model.name,
+        log.t.len(),
+        id.names.len(),
+        id.base.len(),
+        method_name(method)
+    );
+    for note in &log.notes {
+        crate::outln!("note: {note}");
+    }
+    crate::outln!(
+        "fit: relative error {:.3e}; condition number {:.3e}; RMS residual per joint (N·m): {}",
+        id.fit.relative_error,
+        id.fit.condition_number,
+        id.fit.rms_residual.iter().map(|r| format!("{r:.3e}")).collect::<Vec<_>>().join(", ")
+    );
+    for w in &id.warnings {
+        crate::outln!("warning: {w}");
+    }
+}
+
+fn to_json(
+    model: &Model,
+    log: &Log,
+    id: &identify::Identification,
+    method: Method,
+    identified: Option<&Model>,
+) -> serde_json::Value {
+    let base_names = id.base.names(&id.names);
+    let base: Vec<serde_json::Value> = base_names
+        .iter()
+        .zip(id.beta.iter())
+        .map(|(name, value)| json!({ "combination": name, "value": value }))
+        .collect();
+    let bodies: Vec<serde_json::Value> = identified
+        .map(|m| {
+            m.joints()
+                .iter()
+                .map(|j| {
+                    json!({
+                        "joint": j.name,
+                        "link": j.link,
+                        "mass": j.body.mass,
+                        "com": j.body.com().as_slice(),
+                        "inertia_about_com": j.body.inertia_com().row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+                        "damping": j.damping,
+                        "friction": j.friction,
+                    })
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    json!({
+        "model": model.name,
+        "joints": model.joint_names(),
+        "method": method_name(method),
+        "samples": log.t.len(),
+        "notes": log.notes,
+        "parameter_names": id.names,
+        "parameters": id.parameters.as_slice(),
+        "catalogue": id.catalogue.as_slice(),
+        "base_parameters": base,
+        "bodies": bodies,
+        "physically_consistent": identified.is_some(),
+        "fit": {
+            "relative_error": id.fit.relative_error,
+            "condition_number": id.fit.condition_number,
+            "rms_residual": id.fit.rms_residual,
+        },
+        "warnings": id.warnings,
+    })
+}
+
+/// The comparison plot: measured τ, the catalogue's prediction and the identified one, on at most
+/// about 2000 samples of the log.
+fn plot(path: &str, model: &Model, log: &Log, id: &identify::Identification) -> anyhow::Result<()> {
+    let every = log.t.len().div_ceil(2000).max(1);
+    let rows: Vec<usize> = (0..log.t.len()).step_by(every).collect();
+    let predict = |p: &nalgebra::DVector<f64>| -> anyhow::Result<Vec<Vec<f64>>> {
+        rows.iter()
+            .map(|&r| {
+                Ok(identify::predicted_torque(model, id.columns, p, &log.q[r], &log.qd[r], &log.qdd[r])?
+                    .as_slice()
+                    .to_vec())
+            })
+            .collect()
+    };
+    let t: Vec<f64> = rows.iter().map(|&r| log.t[r]).collect();
+    let measured: Vec<Vec<f64>> = rows.iter().map(|&r| log.tau[r].clone()).collect();
+    let catalogue = predict(&id.catalogue)?;
+    let identified = predict(&id.parameters)?;
+    let title = format!("{}: measured torques, catalogue and identified models", model.name);
+    crate::plot::write_torque_comparison(
+        path,
+        &title,
+        &t,
+        &model.joint_names(),
+        &measured,
+        &[("catalogue", catalogue), ("identified", identified)],
+    )
+}

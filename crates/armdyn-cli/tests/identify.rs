@@ -1,0 +1,177 @@
+//! `armdyn identify` end to end as a user runs it: simulate an excitation experiment on a "real"
+//! UR5 (`examples/ur5_real.urdf`, the catalogue with perturbed bodies and friction), identify
+//! with the catalogue UR5 as the structure, validate on a held-out run, write the report, the
+//! URDF and the plot; and `eval --regressor` against `info --json`'s parameters.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("armdyn-identify-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn armdyn(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(dir).output().unwrap()
+}
+
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let out = armdyn(dir, args);
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "armdyn {args:?}: {text}{}", String::from_utf8_lossy(&out.stderr));
+    text
+}
+
+fn real_urdf() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf").to_string()
+}
+
+#[test]
+fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
+    let dir = temp_dir("ur5");
+    let real = real_urdf();
+    ok(
+        &dir,
+        &[
+            "simulate",
+            "--model",
+            &real,
+            "--controller",
+            "computed-torque",
+            "--excitation",
+            "--duration",
+            "30",
+            "--out",
+            "experiment",
+        ],
+    );
+    ok(
+        &dir,
+        &[
+            "simulate",
+            "--model",
+            &real,
+            "--controller",
+            "computed-torque",
+            "--excitation",
+            "2",
+            "--duration",
+            "10",
+            "--out",
+            "held_out",
+        ],
+    );
+    let report = ok(
+        &dir,
+        &[
+            "identify",
+            "--model",
+            "ur5",
+            "--data",
+            "experiment.csv",
+            "--validate",
+            "held_out.csv",
+            "--output",
+            "id.json",
+            "--urdf-out",
+            "ur5_identified.urdf",
+            "--plot",
+            "id.png",
+        ],
+    );
+    assert!(report.contains("method physical"), "{report}");
+    assert!(report.contains("q̈ differentiated from q̇"), "{report}");
+    let line = report.lines().find(|l| l.starts_with("validation on")).unwrap_or_else(|| panic!("{report}"));
+    let number = |key: &str| -> f64 {
+        line.split(key)
+            .nth(1)
+            .unwrap()
+            .trim_start()
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let (catalogue, identified) = (number("catalogue"), number("identified"));
+    assert!(catalogue > 0.05, "{line}");
+    assert!(identified < 1e-3, "{line}");
+    // the report, the URDF (loads; its masses are the real arm's to the fit's accuracy) and the plot
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("id.json")).unwrap()).unwrap();
+    assert_eq!(json["physically_consistent"], true);
+    assert_eq!(json["bodies"].as_array().unwrap().len(), 6);
+    assert!(json["base_parameters"].as_array().unwrap().len() >= 30);
+    let info = |model: &str| -> serde_json::Value {
+        serde_json::from_str(&ok(&dir, &["info", "--model", model, "--json"])).unwrap()
+    };
+    let (got, want) = (info("ur5_identified.urdf"), info(&real));
+    // the total mass is identifiable only in part (the base link's and the shoulder's mass do not
+    // enter a vertical first axis); the friction of every joint is
+    for k in 0..6 {
+        let (a, b) = (&got["joint_details"][k], &want["joint_details"][k]);
+        for key in ["damping", "friction"] {
+            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
+        }
+    }
+    let png = std::fs::read(dir.join("id.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
+
+#[test]
+fn identify_errors_name_the_culprit() {
+    let dir = temp_dir("errors");
+    std::fs::write(dir.join("bad.csv"), "t,q_joint1,q_joint2,qd_joint1,qd_joint2\n0,0,0,0,0\n").unwrap();
+    let out = armdyn(&dir, &["identify", "--model", "planar2", "--data", "bad.csv"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("bad.csv:1:") && err.contains("tau_joint1,tau_joint2"), "{err}");
+    std::fs::write(
+        dir.join("log.csv"),
+        "t,q_joint1,q_joint2,tau_joint1,tau_joint2\n0,0,0,0,0\n0.1,0,0,0,0\n0.2,0,0,0,0\n",
+    )
+    .unwrap();
+    let out = armdyn(&dir, &["identify", "--model", "planar2", "--data", "log.csv", "--urdf-out", "x.urdf"]);
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    // the textbook regrouping of a planar 2R arm (Khalil & Dombre §12.3): ZZ1R = ZZ1 + L1² m2,
+    // MX1R = MX1 + L1 m2, and ZZ2, MY1, MX2, MY2 as they are; here L1 = 1 m
+    let base = ok(&dir, &["identify", "--model", "planar2", "--base-parameters", "--friction", "none"]);
+    assert!(base.starts_with("model planar2: 20 parameters, 6 base parameters"), "{base}");
+    let mut names: Vec<&str> = base.lines().skip(1).map(|l| l.split(" = ").nth(1).unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["I_zz_1 + m_2", "I_zz_2", "mc_x_1 + m_2", "mc_x_2", "mc_y_1", "mc_y_2"], "{base}");
+    let base =
+        ok(&dir, &["identify", "--model", "planar2:L1=0.5", "--base-parameters", "--friction", "none"]);
+    assert!(base.contains("I_zz_1 + 0.25 m_2") && base.contains("mc_x_1 + 0.5 m_2"), "{base}");
+}
+
+/// `eval --regressor` and `info --json`'s `parameters`: Y π is the rigid-body torque.
+#[test]
+fn the_regressor_through_the_cli_times_the_parameters_is_the_torque() {
+    let dir = temp_dir("regressor");
+    let info: serde_json::Value =
+        serde_json::from_str(&ok(&dir, &["info", "--model", "ur5", "--json"])).unwrap();
+    let pi: Vec<f64> = info["parameters"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert_eq!(pi.len(), 60);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
+        .args(["eval", "--model", "ur5", "--friction", "none", "--regressor"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child.stdin.take().unwrap().write_all(b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n").unwrap();
+    let out = child.wait_with_output().unwrap();
+    let record: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let y = record["regressor"].as_array().unwrap();
+    for (i, row) in y.iter().enumerate() {
+        let row: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert_eq!(row.len(), 60);
+        let y_pi: f64 = row.iter().zip(&pi).map(|(a, b)| a * b).sum();
+        let tau = record["tau"][i].as_f64().unwrap();
+        assert!((y_pi - tau).abs() < 1e-9 * (1.0 + tau.abs()), "row {i}: {y_pi} vs {tau}");
+    }
+}
