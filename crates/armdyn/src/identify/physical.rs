@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector, Matrix4};
 /// `J = [[½ tr(Ī) 1 − Ī, h], [hᵀ, m]]` positive definite (positive-definite inertia about the
 /// centre of mass with the strict triangle inequality).
 pub fn physical_check(body: &Inertia) -> std::result::Result<(), String> {
-    if !(body.mass > 0.0) {
+    if body.mass.is_nan() || body.mass <= 0.0 {
         return Err(format!("mass {} is not positive", body.mass));
     }
     match pseudo_inertia(body).cholesky() {
