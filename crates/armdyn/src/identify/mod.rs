@@ -8,7 +8,7 @@
 //! 13(5), 1997 (Fourier-series excitation); Wensing, Kim & Slotine, "Linear matrix inequalities
 //! for physically consistent inertial parameter identification", IEEE RA-L 3(1), 2018
 //! (pseudo-inertia), and Rucker & Wensing, "Smooth parameterization of rigid-body inertia",
-//! IEEE RA-L 7(2), 2022 (its log-Cholesky parametrisation, used by [`physical`]).
+//! IEEE RA-L 7(2), 2022 (its log-Cholesky parametrisation, used by `Method::Physical`).
 //!
 //! ```text
 //! parameters   p = [π_1 … π_nb | b_1 … b_n | τc_1 … τc_n | Ia_1 … Ia_n]   (the last blocks as asked)
@@ -147,7 +147,7 @@ pub enum Method {
     Ols,
     /// Weighted least squares: rows of joint i scaled by 1/σ_i, σ_i from the OLS residual.
     Wls,
-    /// A full, physically consistent parameter set (see [`physical`]).
+    /// A full, physically consistent parameter set (the log-Cholesky fit of the module docs).
     Physical,
 }
 
@@ -239,7 +239,7 @@ fn condition_number(a: &DMatrix<f64>) -> f64 {
 /// The base parameters come from [`base_parameters`] (structural, 20 states per parameter); the
 /// fit solves for β on the stacked base regressor; the full parameter set is the one closest to
 /// the catalogue (minimum-norm correction `p = p₀ + E⁺ (β̂ − E p₀)`) or, for
-/// [`Method::Physical`], the physically consistent one of [`physical`].
+/// [`Method::Physical`], the physically consistent log-Cholesky fit.
 ///
 /// # Errors
 /// A log of another joint count, or as [`regressor_row_block`].
