@@ -11,7 +11,9 @@
 //! single workspace; both return results in input order and give bit-identical numbers, because
 //! each state is evaluated by the same code on a workspace that holds no state between calls.
 //! [`par_map`] and [`map`] are the generic forms, for callers (the `armdyn eval` command, the
-//! benches) that compute something else per item.
+//! benches) that compute something else per item; [`par_fill`] writes fixed-size results
+//! straight into one caller-owned buffer (the Python package's batches: no per-state
+//! allocation, one array out).
 //!
 //! The parallel functions run on the current rayon thread pool: all cores by default. To use K
 //! threads, build a pool and call them inside it:
@@ -246,4 +248,62 @@ where
 {
     let mut data = Data::new(model);
     items.iter().map(|item| f(&mut data, item)).collect()
+}
+
+/// Fills row `k` of `out` (`n` rows of `out.len() / n` entries) with `f(data, k, row)`, in
+/// parallel; returns the error of the failing row with the lowest index, and that index.
+///
+/// ```text
+/// out[k·w .. (k+1)·w] = f(data_w, k)     w = out.len() / n; data_w: the worker task's workspace
+/// ```
+/// As with [`par_map`], `f` must not depend on what an earlier call left in `data`, so each row
+/// holds the same bits as a call of `f` on any workspace. Every row is computed even when one
+/// fails (so the error reported does not depend on scheduling). Runs on the current rayon pool;
+/// allocates one [`Data`] per task and nothing per row.
+///
+/// # Errors
+/// `(k, e)`: the lowest row k whose `f` returned `Err(e)`.
+///
+/// # Panics
+/// If `out.len()` is not a multiple of `n` (or `n = 0` and `out` is not empty).
+///
+/// ```
+/// use armdyn::{batch, builtin, crba};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let qs: Vec<f64> = (0..64).flat_map(|k| [0.0, 0.01 * k as f64]).collect();
+/// let mut out = vec![0.0; 64 * 4];
+/// batch::par_fill(&model, &mut out, 64, |data, k, row| {
+///     row.copy_from_slice(crba(&model, data, &qs[2 * k..2 * k + 2])?.as_slice());
+///     Ok::<(), armdyn::Error>(())
+/// })
+/// .unwrap();
+/// assert_eq!(out[3], 1.0); // M22 = m2 L2² + I2 = 1 at every q
+/// ```
+pub fn par_fill<E, F>(model: &Model, out: &mut [f64], n: usize, f: F) -> std::result::Result<(), (usize, E)>
+where
+    E: Send,
+    F: Fn(&mut Data, usize, &mut [f64]) -> std::result::Result<(), E> + Sync + Send,
+{
+    if n == 0 {
+        assert!(out.is_empty(), "par_fill: {} entries for 0 rows", out.len());
+        return Ok(());
+    }
+    assert!(out.len() % n == 0, "par_fill: {} entries do not make {n} equal rows", out.len());
+    let width = out.len() / n;
+    let first_error = if width == 0 {
+        (0..n)
+            .into_par_iter()
+            .with_min_len(MIN_ITEMS_PER_TASK)
+            .map_init(|| Data::new(model), |data, k| f(data, k, &mut []).err().map(|e| (k, e)))
+            .flatten()
+            .min_by_key(|(k, _)| *k)
+    } else {
+        out.par_chunks_mut(width)
+            .enumerate()
+            .with_min_len(MIN_ITEMS_PER_TASK)
+            .map_init(|| Data::new(model), |data, (k, row)| f(data, k, row).err().map(|e| (k, e)))
+            .flatten()
+            .min_by_key(|(k, _)| *k)
+    };
+    first_error.map_or(Ok(()), Err)
 }

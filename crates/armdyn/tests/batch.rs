@@ -69,3 +69,49 @@ fn a_bad_state_fails_alone() {
         }
     }
 }
+
+#[test]
+fn par_fill_rows_equal_single_calls_bit_for_bit() {
+    let model = random_model(&RandomModelOptions::everything(7, 13)).unwrap();
+    let n = model.nv();
+    let states = states(&model, 300, 17);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let mut out = vec![f64::NAN; states.len() * n];
+    pool.install(|| {
+        batch::par_fill(&model, &mut out, states.len(), |data, k, row| {
+            let s = &states[k];
+            let qdd = vec![0.5; n];
+            let tau = inverse_dynamics(&model, data, &s.q, &s.qd, &qdd, Friction::Full)?;
+            row.copy_from_slice(tau.as_slice());
+            Ok::<(), Error>(())
+        })
+    })
+    .unwrap();
+    let mut data = Data::new(&model);
+    for (k, s) in states.iter().enumerate() {
+        let tau = inverse_dynamics(&model, &mut data, &s.q, &s.qd, &vec![0.5; n], Friction::Full).unwrap();
+        assert_eq!(&out[k * n..(k + 1) * n], tau.as_slice(), "row {k}");
+    }
+}
+
+#[test]
+fn par_fill_reports_the_lowest_failing_row() {
+    let model = armdyn::builtin::planar2(&Default::default()).unwrap();
+    let mut out = vec![0.0; 200];
+    let r = batch::par_fill(&model, &mut out, 100, |_, k, row| {
+        row.fill(k as f64);
+        if k % 30 == 29 {
+            Err(k)
+        } else {
+            Ok(())
+        }
+    });
+    assert_eq!(r, Err((29, 29)));
+    assert_eq!(out[2 * 99], 99.0, "every row is computed");
+    // Rows of width zero, and zero rows.
+    assert_eq!(
+        batch::par_fill(&model, &mut [], 5, |_, k, _| if k == 3 { Err(k) } else { Ok(()) }),
+        Err((3, 3))
+    );
+    assert_eq!(batch::par_fill::<(), _>(&model, &mut [], 0, |_, _, _| Ok(())), Ok(()));
+}
