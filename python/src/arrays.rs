@@ -1,0 +1,185 @@
+//! numpy in, numpy out: one state `(nv,)` or a batch `(N, nv)` per argument, and the calls that
+//! evaluate a per-state function on either.
+//!
+//! A single state is evaluated on the calling thread with the model's own workspace, reading the
+//! caller's array in place. A batch is copied once into a contiguous buffer (so that no Python
+//! thread can change it while the GIL is released), evaluated by [`armdyn::batch::par_fill`] on
+//! all cores with the GIL released, and returned as one array that owns the result buffer.
+
+use crate::errors::{batch_error, invalid, value_error};
+use armdyn::{Data, Model};
+use nalgebra::{Dim, Matrix, RawStorage};
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{AllowTypeChange, PyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyFloat;
+use std::borrow::Cow;
+use std::sync::Mutex;
+
+/// An argument converted to a float64 array (numpy arrays of float64 are taken as they are).
+pub type ArrayIn<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// Converts `obj` to a float64 array; the error keeps numpy's class and names the argument.
+pub fn extract<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<ArrayIn<'py>> {
+    obj.extract::<ArrayIn<'py>>().map_err(|e| {
+        let py = obj.py();
+        PyErr::from_type(e.get_type(py), format!("{name} cannot be read as an array of floats: {}", e.value(py)))
+    })
+}
+
+/// The entries of an array in C order, borrowed when it is contiguous.
+pub fn entries<'a>(a: &'a ArrayIn<'_>) -> Cow<'a, [f64]> {
+    match a.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+    }
+}
+
+/// Formats a shape as Python prints it: `(6,)`, `(20, 6)`.
+pub fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!("({})", shape.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+/// A vector argument that is not a state: `(len,)` exactly, finite entries.
+pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f64>> {
+    let a = extract(name, obj)?;
+    if a.shape() != [len] {
+        return Err(invalid(format!("{name} has shape {}, expected ({len},)", shape_str(a.shape()))));
+    }
+    let v = entries(&a).into_owned();
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        return Err(invalid(format!("{name}[{k}] is {}: entries must be finite", v[k])));
+    }
+    Ok(v)
+}
+
+/// Where a per-state function runs: the model, and a workspace for single calls.
+pub struct Evaluator<'a> {
+    pub model: &'a Model,
+    pub data: &'a Mutex<Data>,
+}
+
+/// How the inputs of one call are shaped.
+enum Layout {
+    Single,
+    Batch(usize),
+}
+
+impl Evaluator<'_> {
+    /// Checks that every argument is one state `(nv,)` (a wrong length is left to the library,
+    /// whose message names the argument) or that all are batches `(N, nv)` with the same N.
+    fn layout(&self, args: &[(&str, &ArrayIn<'_>)]) -> PyResult<Layout> {
+        let nv = self.model.nv();
+        let (first, a0) = args[0];
+        let layout = match a0.shape() {
+            [_] => Layout::Single,
+            [n, _] => Layout::Batch(*n),
+            s => {
+                return Err(invalid(format!(
+                    "{first} has shape {}: give one state of shape ({nv},) or a batch of shape (N, {nv})",
+                    shape_str(s)
+                )))
+            }
+        };
+        for (name, a) in args {
+            let s = a.shape();
+            match layout {
+                Layout::Single if s.len() == 1 => {}
+                Layout::Batch(n) if s.len() == 2 && s[0] == n && s[1] == nv => {}
+                Layout::Batch(n) if s.len() == 2 && s[0] == n => {
+                    return Err(invalid(format!(
+                        "{name} has shape {}, but the model has nv = {nv} (joints {})",
+                        shape_str(s),
+                        self.model.joint_names().join(", ")
+                    )))
+                }
+                _ => {
+                    return Err(invalid(format!(
+                        "{name} has shape {} but {first} has shape {}: give every state argument as one \
+                         state ({nv},) or all as batches (N, {nv}) with the same N",
+                        shape_str(s),
+                        shape_str(a0.shape())
+                    )))
+                }
+            }
+        }
+        Ok(layout)
+    }
+
+    /// Evaluates `f(model, data, inputs, out)` on one state or on every state of a batch.
+    ///
+    /// `out_shape` is the shape of one state's result (`[]` for a scalar, returned as a float;
+    /// `[nv]`, `[nv, nv]`, ...); `f` writes it in C order into `out` and must check its inputs
+    /// through the library (lengths, finiteness) before indexing them. A batch's result has the
+    /// shape `(N, *out_shape)`; its rows are the same bits as single calls.
+    pub fn call<'py, const K: usize, F>(
+        &self,
+        py: Python<'py>,
+        args: [(&str, &Bound<'py, PyAny>); K],
+        out_shape: &[usize],
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
+    {
+        let mut arrays = Vec::with_capacity(K);
+        for (name, obj) in &args {
+            arrays.push(extract(name, obj)?);
+        }
+        let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
+        let width: usize = out_shape.iter().product();
+        let model = self.model;
+        match self.layout(&named)? {
+            Layout::Single => {
+                let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
+                let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
+                let mut out = vec![0.0; width];
+                // The model's workspace, or a fresh one if another thread holds it.
+                let result = match self.data.try_lock() {
+                    Ok(mut data) => f(model, &mut data, slices, &mut out),
+                    Err(_) => f(model, &mut Data::new(model), slices, &mut out),
+                };
+                result.map_err(value_error)?;
+                if out_shape.is_empty() {
+                    return Ok(PyFloat::new(py, out[0]).into_any());
+                }
+                owned_array(py, out_shape.to_vec(), out)
+            }
+            Layout::Batch(n) => {
+                let nv = model.nv();
+                let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
+                drop(arrays);
+                let mut out = vec![0.0; n * width];
+                let result = py.detach(|| {
+                    armdyn::batch::par_fill(model, &mut out, n, |data, k, row| {
+                        let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
+                        f(model, data, slices, row)
+                    })
+                });
+                result.map_err(|(k, e)| batch_error(k, e))?;
+                let mut shape = vec![n];
+                shape.extend_from_slice(out_shape);
+                owned_array(py, shape, out)
+            }
+        }
+    }
+}
+
+/// A numpy array of `shape` that takes ownership of `values` (C order, as many as `shape` holds).
+pub fn owned_array(py: Python<'_>, shape: Vec<usize>, values: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
+    let a = ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
+    Ok(PyArray::from_owned_array(py, a).into_any())
+}
+
+/// Copies a matrix into `out` in C (row-major) order (nalgebra stores columns).
+pub fn write_row_major<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>, out: &mut [f64]) {
+    let cols = m.ncols();
+    for j in 0..cols {
+        for i in 0..m.nrows() {
+            out[i * cols + j] = m[(i, j)];
+        }
+    }
+}

@@ -1,0 +1,481 @@
+//! `armdyn.Model`: a loaded robot and every dynamics function of the library on it.
+//!
+//! Every state function accepts one state (arrays of shape `(nv,)`) or a batch (`(N, nv)`, all
+//! arguments with the same N) and returns the per-state result or a stack of them; see
+//! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
+
+use crate::arrays::{owned_array, vector, write_row_major, Evaluator};
+use crate::errors::{invalid, load_error, value_error};
+use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
+use armdyn::spatial::Se3;
+use armdyn::{Data, Friction, Model};
+use pyo3::prelude::*;
+use std::sync::{Arc, Mutex};
+
+/// Parses a friction name: `"none"`, `"viscous"` or `"full"`.
+pub fn parse_friction(name: &str) -> PyResult<Friction> {
+    match name {
+        "none" => Ok(Friction::None),
+        "viscous" => Ok(Friction::Viscous),
+        "full" => Ok(Friction::Full),
+        _ => Err(invalid(format!("unknown friction '{name}' (known: none, viscous, full)"))),
+    }
+}
+
+/// Writes a pose as a 4×4 homogeneous matrix `[[R, t], [0, 0, 0, 1]]` in C order.
+fn write_pose(x: &Se3, out: &mut [f64]) {
+    for i in 0..3 {
+        for j in 0..3 {
+            out[4 * i + j] = x.rot[(i, j)];
+        }
+        out[4 * i + 3] = x.trans[i];
+    }
+    out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+}
+
+/// What a frame name resolves to.
+#[derive(Clone, Copy)]
+enum Target {
+    Frame(usize),
+    Joint(usize),
+}
+
+/// A robot model: constant mass properties and kinematics, plus a workspace for single calls.
+///
+/// Load with `armdyn.load(spec)`. Immutable: `with_gravity` and friends return copies.
+#[pyclass(name = "Model", module = "armdyn", frozen)]
+pub struct PyModel {
+    pub model: Arc<Model>,
+    data: Mutex<Data>,
+}
+
+impl PyModel {
+    pub fn new(model: Model) -> Self {
+        let data = Mutex::new(Data::new(&model));
+        Self { model: Arc::new(model), data }
+    }
+
+    fn eval(&self) -> Evaluator<'_> {
+        Evaluator { model: &self.model, data: &self.data }
+    }
+
+    fn target(&self, frame: &str) -> PyResult<Target> {
+        if let Some(f) = self.model.frame_index(frame) {
+            return Ok(Target::Frame(f));
+        }
+        if let Some(j) = self.model.joint_index(frame) {
+            return Ok(Target::Joint(j));
+        }
+        let names: Vec<&str> = self.model.frames().iter().map(|f| f.name.as_str()).collect();
+        Err(invalid(format!(
+            "{} (frames: {}; joints: {})",
+            armdyn::Error::UnknownFrame(frame.into()),
+            names.join(", "),
+            self.model.joint_names().join(", ")
+        )))
+    }
+}
+
+/// Loads a model: a `.urdf` or `.toml` path (str or os.PathLike) or a built-in name with
+/// optional parameters, exactly as the CLI's `--model` (`"planar2"`, `"planar3:b=0.1"`,
+/// `"puma560"`, `"ur5"`, `"panda"`, ...).
+///
+/// Raises `FileNotFoundError` for a missing file and `armdyn.ModelError` (a `ValueError`) for an
+/// invalid file or an unknown name; the message names file, line and culprit.
+#[pyfunction]
+pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+    let path = py.import("os")?.getattr("fspath")?.call1((spec,))?;
+    let spec: String = path
+        .extract()
+        .map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
+    let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;
+    Ok(PyModel::new(model))
+}
+
+#[pymethods]
+impl PyModel {
+    /// The number of degrees of freedom (moving joints).
+    #[getter]
+    fn nv(&self) -> usize {
+        self.model.nv()
+    }
+
+    /// The model's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model.name.clone()
+    }
+
+    /// The moving joints' names, in armdyn's order (depth-first, base to tip on a chain).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model.joint_names().into_iter().map(String::from).collect()
+    }
+
+    /// The named frames (every link and fixed joint), for `frame_placement` and `jacobian`.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// The root link's name.
+    #[getter]
+    fn base_link(&self) -> String {
+        self.model.base_link().to_string()
+    }
+
+    /// Gravity in the world frame (m/s²), shape (3,); default (0, 0, −9.81).
+    #[getter]
+    fn gravity_vector<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![3], self.model.gravity().as_slice().to_vec())
+    }
+
+    /// Total mass of the moving bodies (kg).
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.model.total_mass()
+    }
+
+    /// Warnings found while building the model (e.g. a joint that moves no mass).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.model.warnings().to_vec()
+    }
+
+    /// Lower position limits, shape (nv,); −inf where a joint has none.
+    #[getter]
+    fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.model.joints().iter().map(|j| j.limits.lower.unwrap_or(f64::NEG_INFINITY)).collect();
+        owned_array(py, vec![self.model.nv()], v)
+    }
+
+    /// Upper position limits, shape (nv,); +inf where a joint has none.
+    #[getter]
+    fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.model.joints().iter().map(|j| j.limits.upper.unwrap_or(f64::INFINITY)).collect();
+        owned_array(py, vec![self.model.nv()], v)
+    }
+
+    /// Velocity limits, shape (nv,); +inf where a joint has none.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.model.joints().iter().map(|j| j.limits.velocity.unwrap_or(f64::INFINITY)).collect();
+        owned_array(py, vec![self.model.nv()], v)
+    }
+
+    /// Effort (torque) limits, shape (nv,); +inf where a joint has none.
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![self.model.nv()], armdyn::simulate::effort_limits(&self.model))
+    }
+
+    /// Viscous friction coefficients b (N·m·s/rad), shape (nv,).
+    #[getter]
+    fn damping<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.damping).collect())
+    }
+
+    /// Armature (reflected rotor inertia G² J_m, on M's diagonal), shape (nv,).
+    #[getter]
+    fn armature<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.armature).collect())
+    }
+
+    /// Returns a copy of the model with another world gravity vector (3 finite entries, m/s²).
+    fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let g = vector("gravity", gravity, 3)?;
+        let model = (*self.model).clone().with_gravity(armdyn::spatial::Vec3::new(g[0], g[1], g[2]));
+        Ok(PyModel::new(model))
+    }
+
+    /// Returns a copy of the model with the armature of every joint replaced, shape (nv,), ≥ 0.
+    fn with_armature(&self, armature: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let a = vector("armature", armature, self.model.nv())?;
+        Ok(PyModel::new((*self.model).clone().with_armature(&a).map_err(value_error)?))
+    }
+
+    /// The mass matrix M(q) (joint-space inertia, symmetric positive definite), by CRBA.
+    ///
+    ///     T = ½ q̇ᵀ M(q) q̇,   M = Σ_i J_iᵀ I_i J_i   (+ armature on the diagonal)
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q)], &[nv, nv], |m, d, [q], out| {
+            out.copy_from_slice(armdyn::crba(m, d, q)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The Coriolis matrix C(q, q̇), the Christoffel-consistent one (Ṁ = C + Cᵀ).
+    ///
+    ///     c_ij = Σ_k ½ (∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], |m, d, [q, qd], out| {
+            write_row_major(armdyn::coriolis(m, d, q, qd)?, out);
+            Ok(())
+        })
+    }
+
+    /// The gravity torque g(q) = ∂P/∂q (the torque that holds the arm still).
+    ///
+    ///     g(q) = ∂P/∂q,   P = −Σ_i m_i gᵀ c_i(q)
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv). The gravity vector is `gravity_vector`.
+    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q)], &[nv], |m, d, [q], out| {
+            out.copy_from_slice(armdyn::gravity(m, d, q)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q), by RNEA with q̈ = 0 (no friction).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn bias<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd)], &[nv], |m, d, [q, qd], out| {
+            out.copy_from_slice(armdyn::bias(m, d, q, qd)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The joint torques of inverse dynamics, by RNEA plus friction.
+    ///
+    ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)
+    ///     τ_f = 0 ("none"),  B q̇ ("viscous"),  B q̇ + τ_c sign(q̇) ("full")
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    #[pyo3(signature = (q, qd, qdd, friction = "full"))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        friction: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fr = parse_friction(friction)?;
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, d, [q, qd, qdd], out| {
+            out.copy_from_slice(armdyn::inverse_dynamics(m, d, q, qd, qdd, fr)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The joint accelerations of forward dynamics, by the articulated-body algorithm.
+    ///
+    ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
+    ///
+    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv). A singular M raises ValueError
+    /// naming the joint.
+    #[pyo3(signature = (q, qd, tau, friction = "full"))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        friction: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fr = parse_friction(friction)?;
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, d, [q, qd, tau], out| {
+            out.copy_from_slice(armdyn::forward_dynamics(m, d, q, qd, tau, fr)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
+    ///
+    /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    #[pyo3(signature = (qd, friction = "full"))]
+    fn friction_torque<'py>(&self, py: Python<'py>, qd: &Bound<'py, PyAny>, friction: &str) -> PyResult<Bound<'py, PyAny>> {
+        let fr = parse_friction(friction)?;
+        let nv = self.model.nv();
+        self.eval().call(py, [("qd", qd)], &[nv], move |m, d, [qd], out| {
+            out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The kinetic energy T = ½ q̇ᵀ M(q) q̇ (J).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns a float or (N,).
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.eval().call(py, [("q", q), ("qd", qd)], &[], |m, d, [q, qd], out| {
+            out[0] = armdyn::kinetic_energy(m, d, q, qd)?;
+            Ok(())
+        })
+    }
+
+    /// The potential energy P = −Σ_i m_i gᵀ c_i(q) (J), world origin as zero.
+    ///
+    /// q: (nv,) or (N, nv). Returns a float or (N,).
+    fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.eval().call(py, [("q", q)], &[], |m, d, [q], out| {
+            out[0] = armdyn::potential_energy(m, d, q)?;
+            Ok(())
+        })
+    }
+
+    /// The world pose of every joint frame, as 4×4 homogeneous matrices `[[R, t], [0, 1]]`.
+    ///
+    ///     ⁰M_i = ⁰M_λ(i) · λ(i)M_i(q_i)       p_world = R p_i + t
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
+    fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, d, [q], out| {
+            armdyn::forward_kinematics(m, d, q)?;
+            for i in 0..m.nv() {
+                write_pose(&armdyn::joint_placement(m, d, i), &mut out[16 * i..16 * (i + 1)]);
+            }
+            Ok(())
+        })
+    }
+
+    /// The world pose of a named frame (a link or fixed joint, see `frame_names`) or joint, as
+    /// a 4×4 homogeneous matrix.
+    ///
+    /// q: (nv,) or (N, nv). Returns (4, 4) or (N, 4, 4). An unknown name raises ValueError.
+    fn frame_placement<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
+        let target = self.target(frame)?;
+        self.eval().call(py, [("q", q)], &[4, 4], move |m, d, [q], out| {
+            armdyn::forward_kinematics(m, d, q)?;
+            let x = match target {
+                Target::Frame(f) => armdyn::frame_placement(m, d, f),
+                Target::Joint(j) => armdyn::joint_placement(m, d, j),
+            };
+            write_pose(&x, out);
+            Ok(())
+        })
+    }
+
+    /// The geometric Jacobian of a named frame or joint, rows `[ω; v]` (angular first).
+    ///
+    ///     [ω; v] = J(q) q̇
+    ///     reference = "local_world_aligned": world axes, velocity of the frame origin (default)
+    ///                 "world": world axes, velocity of the point at the world origin
+    ///                 "local": the frame's own axes
+    ///
+    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv); columns of joints that do not move the
+    /// frame are zero.
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned"))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let target = self.target(frame)?;
+        let rf = match reference {
+            "local_world_aligned" => ReferenceFrame::LocalWorldAligned,
+            "world" => ReferenceFrame::World,
+            "local" => ReferenceFrame::Local,
+            _ => {
+                return Err(invalid(format!(
+                    "unknown reference '{reference}' (known: local_world_aligned, world, local)"
+                )))
+            }
+        };
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q)], &[6, nv], move |m, d, [q], out| {
+            armdyn::forward_kinematics(m, d, q)?;
+            let j = match target {
+                Target::Frame(f) => frame_jacobian(m, d, f, rf),
+                Target::Joint(i) => joint_jacobian(m, d, i, rf),
+            };
+            write_row_major(j, out);
+            Ok(())
+        })
+    }
+
+    /// The Euler–Lagrange route to the same quantities (independent of the recursive
+    /// algorithms, slower: for checking). See `armdyn.Lagrange`.
+    #[getter]
+    fn lagrange(&self) -> crate::lagrange::PyLagrange {
+        crate::lagrange::PyLagrange::new(self.model.clone())
+    }
+
+    /// Integrates the equation of motion in time; see `armdyn.Trajectory` and the stub for
+    /// every option (the options of `armdyn simulate`).
+    #[pyo3(signature = (
+        *, duration = 5.0, dt = 1e-3, integrator = "rk4", q0 = None, qd0 = None, tau = None,
+        tau_file = None, controller = None, setpoint = None, kp = None, kd = None,
+        amplitude = None, frequency = None, phase = None, reference_file = None,
+        torque_limits = false, max_tau = None, friction = "full", joint_limits = "stop",
+        atol = 1e-8, rtol = 1e-8, max_state = 1e6
+    ))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        duration: f64,
+        dt: f64,
+        integrator: &str,
+        q0: Option<&Bound<'py, PyAny>>,
+        qd0: Option<&Bound<'py, PyAny>>,
+        tau: Option<&Bound<'py, PyAny>>,
+        tau_file: Option<&Bound<'py, PyAny>>,
+        controller: Option<&str>,
+        setpoint: Option<&Bound<'py, PyAny>>,
+        kp: Option<&Bound<'py, PyAny>>,
+        kd: Option<&Bound<'py, PyAny>>,
+        amplitude: Option<&Bound<'py, PyAny>>,
+        frequency: Option<&Bound<'py, PyAny>>,
+        phase: Option<&Bound<'py, PyAny>>,
+        reference_file: Option<&Bound<'py, PyAny>>,
+        torque_limits: bool,
+        max_tau: Option<&Bound<'py, PyAny>>,
+        friction: &str,
+        joint_limits: &str,
+        atol: f64,
+        rtol: f64,
+        max_state: f64,
+    ) -> PyResult<crate::simulate::PyTrajectory> {
+        let options = crate::simulate::Options {
+            duration,
+            dt,
+            integrator,
+            q0,
+            qd0,
+            tau,
+            tau_file,
+            controller,
+            setpoint,
+            kp,
+            kd,
+            amplitude,
+            frequency,
+            phase,
+            reference_file,
+            torque_limits,
+            max_tau,
+            friction,
+            joint_limits,
+            atol,
+            rtol,
+            max_state,
+        };
+        crate::simulate::simulate(py, &self.model, options)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("armdyn.Model('{}', nv={}, joints=[{}])", self.model.name, self.model.nv(), self.model.joint_names().join(", "))
+    }
+}

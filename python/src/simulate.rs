@@ -1,0 +1,313 @@
+//! `Model.simulate(...)` and its result, `armdyn.Trajectory`: the options of `armdyn simulate`
+//! (crates/armdyn-cli/src/simulate.rs) as keywords, mapped onto `armdyn::simulate`.
+//!
+//! ```text
+//! q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − τ_f(q̇) − g(q)),   τ = input(t, q, q̇)
+//! ```
+//! The run is collected in memory (at most [`MAX_ROWS`] samples) with the GIL released.
+
+use crate::arrays::{extract, entries, owned_array, shape_str};
+use crate::errors::{invalid, value_error, SimulationError};
+use crate::model::parse_friction;
+use armdyn::simulate::{
+    effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Settings,
+    Simulator, SplineReference, TorqueSeries, Trajectory,
+};
+use armdyn::Model;
+use numpy::PyUntypedArrayMethods;
+use pyo3::prelude::*;
+
+/// The most samples one run may return (the CLI streams up to 1e8 rows to a file; in memory a
+/// 7-joint arm's 1e7 samples take 2 GB).
+pub const MAX_ROWS: u64 = 10_000_000;
+
+/// The keyword arguments of `Model.simulate`.
+pub struct Options<'a, 'py> {
+    pub duration: f64,
+    pub dt: f64,
+    pub integrator: &'a str,
+    pub q0: Option<&'a Bound<'py, PyAny>>,
+    pub qd0: Option<&'a Bound<'py, PyAny>>,
+    pub tau: Option<&'a Bound<'py, PyAny>>,
+    pub tau_file: Option<&'a Bound<'py, PyAny>>,
+    pub controller: Option<&'a str>,
+    pub setpoint: Option<&'a Bound<'py, PyAny>>,
+    pub kp: Option<&'a Bound<'py, PyAny>>,
+    pub kd: Option<&'a Bound<'py, PyAny>>,
+    pub amplitude: Option<&'a Bound<'py, PyAny>>,
+    pub frequency: Option<&'a Bound<'py, PyAny>>,
+    pub phase: Option<&'a Bound<'py, PyAny>>,
+    pub reference_file: Option<&'a Bound<'py, PyAny>>,
+    pub torque_limits: bool,
+    pub max_tau: Option<&'a Bound<'py, PyAny>>,
+    pub friction: &'a str,
+    pub joint_limits: &'a str,
+    pub atol: f64,
+    pub rtol: f64,
+    pub max_state: f64,
+}
+
+/// A full joint vector: shape (nv,), finite.
+fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
+    let a = extract(name, obj)?;
+    let nv = model.nv();
+    if a.shape() != [nv] {
+        return Err(invalid(format!(
+            "{name} has shape {}, but the model has nv = {nv} (joints {})",
+            shape_str(a.shape()),
+            model.joint_names().join(", ")
+        )));
+    }
+    let v = entries(&a).into_owned();
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        return Err(invalid(format!("{name}[{k}] is {} (joint '{}'): it must be finite", v[k], model.joints()[k].name)));
+    }
+    Ok(v)
+}
+
+/// One value for every joint, or one per joint.
+fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &Model) -> PyResult<Vec<f64>> {
+    let Some(obj) = obj else { return Ok(vec![default; model.nv()]) };
+    let a = extract(name, obj)?;
+    match a.shape() {
+        [] | [1] => {
+            let x = entries(&a)[0];
+            if !x.is_finite() {
+                return Err(invalid(format!("{name} = {x}: it must be finite")));
+            }
+            Ok(vec![x; model.nv()])
+        }
+        _ => joint_vector(name, obj, model),
+    }
+}
+
+/// A path argument (str or os.PathLike) as a string.
+fn path(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    let p = obj.py().import("os")?.getattr("fspath")?.call1((obj,))?;
+    p.extract().map_err(|_| invalid(format!("{name} must be a str or an os.PathLike giving a str")))
+}
+
+/// The input torque: zero, constant, a CSV series, or a controller (as the CLI's `build_input`).
+fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
+    let Some(kind) = o.controller else {
+        let controller_only = [
+            ("setpoint", o.setpoint.is_some()),
+            ("kp", o.kp.is_some()),
+            ("kd", o.kd.is_some()),
+            ("amplitude", o.amplitude.is_some()),
+            ("frequency", o.frequency.is_some()),
+            ("phase", o.phase.is_some()),
+            ("reference_file", o.reference_file.is_some()),
+        ];
+        if let Some((name, _)) = controller_only.iter().find(|(_, given)| *given) {
+            return Err(invalid(format!("{name} needs controller='pd', 'pd-gravity' or 'computed-torque'")));
+        }
+        return match (o.tau, o.tau_file) {
+            (Some(_), Some(_)) => Err(invalid("give tau or tau_file, not both")),
+            (Some(tau), None) => Ok(Input::Constant(joint_vector("tau", tau, model)?)),
+            (None, Some(f)) => Ok(Input::Series(TorqueSeries::from_csv_file(&path("tau_file", f)?, model).map_err(value_error)?)),
+            (None, None) => Ok(Input::Zero),
+        };
+    };
+    if o.tau.is_some() || o.tau_file.is_some() {
+        return Err(invalid("give a controller or tau/tau_file, not both"));
+    }
+    let setpoint = match o.setpoint {
+        Some(s) => joint_vector("setpoint", s, model)?,
+        None => q0.to_vec(),
+    };
+    let gains = Gains { kp: per_joint("kp", o.kp, 100.0, model)?, kd: per_joint("kd", o.kd, 20.0, model)? };
+    let sinusoid = o.amplitude.is_some() || o.frequency.is_some() || o.phase.is_some();
+    let kind = kind.replace('_', "-");
+    if kind != "computed-torque" && (sinusoid || o.reference_file.is_some()) {
+        return Err(invalid("amplitude/frequency/phase/reference_file are for controller='computed-torque'"));
+    }
+    Ok(Input::Controller(match kind.as_str() {
+        "pd" => Controller::Pd { gains, setpoint },
+        "pd-gravity" => Controller::PdGravity { gains, setpoint },
+        "computed-torque" => {
+            let reference = match (o.reference_file, sinusoid) {
+                (Some(_), true) => return Err(invalid("give reference_file or amplitude/frequency, not both")),
+                (Some(f), false) => Reference::Spline(
+                    SplineReference::from_csv_file(&path("reference_file", f)?, model).map_err(value_error)?,
+                ),
+                (None, true) => {
+                    let (Some(a), Some(f)) = (o.amplitude, o.frequency) else {
+                        return Err(invalid("a sinusoidal reference needs both amplitude and frequency"));
+                    };
+                    Reference::Sinusoid {
+                        offset: setpoint,
+                        amplitude: per_joint("amplitude", Some(a), 0.0, model)?,
+                        frequency: per_joint("frequency", Some(f), 0.0, model)?,
+                        phase: per_joint("phase", o.phase, 0.0, model)?,
+                    }
+                }
+                (None, false) => Reference::Setpoint(setpoint),
+            };
+            Controller::ComputedTorque { gains, reference }
+        }
+        other => {
+            return Err(invalid(format!(
+                "unknown controller '{other}' (known: pd, pd-gravity, computed-torque)"
+            )))
+        }
+    }))
+}
+
+/// Runs `Model.simulate`.
+pub fn simulate(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<PyTrajectory> {
+    let n = model.nv();
+    for (what, v) in [("duration", o.duration), ("dt", o.dt)] {
+        if !v.is_finite() || v <= 0.0 {
+            return Err(invalid(format!("{what} = {v} must be a finite number > 0")));
+        }
+    }
+    let rows = output_intervals(o.duration, o.dt) + 1;
+    if rows > MAX_ROWS {
+        return Err(invalid(format!(
+            "duration / dt gives {rows} samples, more than {MAX_ROWS}: use a larger dt (for dopri5 dt is only the output interval)"
+        )));
+    }
+    let q0 = match o.q0 {
+        Some(q) => joint_vector("q0", q, model)?,
+        // As the CLI: 0.5 rad (or m) for every joint, or its nearest limit.
+        None => model
+            .joints()
+            .iter()
+            .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
+            .collect(),
+    };
+    let qd0 = match o.qd0 {
+        Some(q) => joint_vector("qd0", q, model)?,
+        None => vec![0.0; n],
+    };
+    let integrator: Integrator = o.integrator.replace('_', "-").parse().map_err(value_error)?;
+    let joint_limits = match o.joint_limits {
+        "stop" => JointLimits::InelasticStop,
+        "ignore" => JointLimits::Ignore,
+        other => return Err(invalid(format!("unknown joint_limits '{other}' (known: stop, ignore)"))),
+    };
+    let torque_limits = match (o.torque_limits, o.max_tau) {
+        (true, Some(_)) => return Err(invalid("give torque_limits=True or max_tau, not both")),
+        (true, None) => Some(effort_limits(model)),
+        (false, Some(m)) => Some(per_joint("max_tau", Some(m), 0.0, model)?),
+        (false, None) => None,
+    };
+    let settings = Settings {
+        integrator,
+        dt: o.dt,
+        friction: parse_friction(o.friction)?,
+        atol: o.atol,
+        rtol: o.rtol,
+        joint_limits,
+        torque_limits,
+        max_state: o.max_state,
+    };
+    let input = input(&o, model, &q0)?;
+    let mut sim = Simulator::new(model, settings, input, &q0, &qd0).map_err(value_error)?;
+    let duration = o.duration;
+    let (trajectory, result) = py.detach(|| sim.run_collect(duration));
+    let stats = sim.stats();
+    let out = PyTrajectory::new(py, model, trajectory, stats)?;
+    match result {
+        Ok(_) => Ok(out),
+        Err(e) => {
+            let err = SimulationError::new_err(e.to_string());
+            err.value(py).setattr("trajectory", Py::new(py, out)?)?;
+            Err(err)
+        }
+    }
+}
+
+/// The samples of a simulation, from t = 0 every `dt` (the last interval may be shorter so the
+/// run ends exactly at `duration`): numpy arrays with one row per sample.
+#[pyclass(name = "Trajectory", module = "armdyn", frozen)]
+pub struct PyTrajectory {
+    /// Sample times (s), shape (T,).
+    #[pyo3(get)]
+    t: Py<PyAny>,
+    /// Joint positions, shape (T, nv).
+    #[pyo3(get)]
+    q: Py<PyAny>,
+    /// Joint velocities, shape (T, nv).
+    #[pyo3(get)]
+    qd: Py<PyAny>,
+    /// The torque applied at each sample's state, shape (T, nv).
+    #[pyo3(get)]
+    tau: Py<PyAny>,
+    /// Kinetic energy T (J), shape (T,).
+    #[pyo3(get)]
+    kinetic_energy: Py<PyAny>,
+    /// Potential energy P (J), shape (T,).
+    #[pyo3(get)]
+    potential_energy: Py<PyAny>,
+    /// Mechanical energy E = T + P (J), shape (T,).
+    #[pyo3(get)]
+    energy: Py<PyAny>,
+    /// Work done by the applied torques since t = 0, ∫ q̇ᵀ τ dt (J), shape (T,).
+    #[pyo3(get)]
+    actuator_work: Py<PyAny>,
+    /// Energy dissipated by friction since t = 0, ∫ q̇ᵀ τ_f dt (J), shape (T,).
+    #[pyo3(get)]
+    friction_work: Py<PyAny>,
+    /// The joint names (columns of q, qd, tau).
+    #[pyo3(get)]
+    joint_names: Vec<String>,
+    /// Accepted steps.
+    #[pyo3(get)]
+    steps: u64,
+    /// Rejected steps (dopri5).
+    #[pyo3(get)]
+    rejected: u64,
+    /// Evaluations of forward dynamics.
+    #[pyo3(get)]
+    evaluations: u64,
+    /// Inelastic joint-limit stops.
+    #[pyo3(get)]
+    limit_stops: u64,
+    len: usize,
+}
+
+impl PyTrajectory {
+    fn new(py: Python<'_>, model: &Model, tr: Trajectory, stats: armdyn::simulate::Stats) -> PyResult<Self> {
+        let (len, nv) = (tr.len(), tr.nv);
+        let energy: Vec<f64> = (0..len).map(|r| tr.energy(r)).collect();
+        let rows = |v: Vec<f64>| owned_array(py, vec![len, nv], v).map(Bound::unbind);
+        let column = |v: Vec<f64>| owned_array(py, vec![len], v).map(Bound::unbind);
+        Ok(Self {
+            t: column(tr.t)?,
+            q: rows(tr.q)?,
+            qd: rows(tr.qd)?,
+            tau: rows(tr.tau)?,
+            kinetic_energy: column(tr.kinetic_energy)?,
+            potential_energy: column(tr.potential_energy)?,
+            energy: column(energy)?,
+            actuator_work: column(tr.actuator_work)?,
+            friction_work: column(tr.friction_work)?,
+            joint_names: model.joint_names().into_iter().map(String::from).collect(),
+            steps: stats.steps,
+            rejected: stats.rejected,
+            evaluations: stats.evaluations,
+            limit_stops: stats.limit_stops,
+            len,
+        })
+    }
+}
+
+#[pymethods]
+impl PyTrajectory {
+    /// The number of samples T.
+    fn __len__(&self) -> usize {
+        self.len
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "armdyn.Trajectory({} samples, {} joints, {} steps, {} evaluations)",
+            self.len,
+            self.joint_names.len(),
+            self.steps,
+            self.evaluations
+        )
+    }
+}
