@@ -9,7 +9,7 @@
 use crate::errors::{batch_error, invalid, value_error};
 use armdyn::{Data, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
-use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
 use numpy::{AllowTypeChange, PyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
@@ -23,7 +23,10 @@ pub type ArrayIn<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
 pub fn extract<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<ArrayIn<'py>> {
     obj.extract::<ArrayIn<'py>>().map_err(|e| {
         let py = obj.py();
-        PyErr::from_type(e.get_type(py), format!("{name} cannot be read as an array of floats: {}", e.value(py)))
+        PyErr::from_type(
+            e.get_type(py),
+            format!("{name} cannot be read as an array of floats: {}", e.value(py)),
+        )
     })
 }
 
@@ -146,7 +149,7 @@ impl Evaluator<'_> {
                 if out_shape.is_empty() {
                     return Ok(PyFloat::new(py, out[0]).into_any());
                 }
-                owned_array(py, out_shape.to_vec(), out)
+                small_array(py, out_shape, &out)
             }
             Layout::Batch(n) => {
                 let nv = model.nv();
@@ -170,8 +173,17 @@ impl Evaluator<'_> {
 
 /// A numpy array of `shape` that takes ownership of `values` (C order, as many as `shape` holds).
 pub fn owned_array(py: Python<'_>, shape: Vec<usize>, values: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
-    let a = ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
+    let a =
+        ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
     Ok(PyArray::from_owned_array(py, a).into_any())
+}
+
+/// A numpy array of `shape` holding a copy of `values` (C order): for single-state results,
+/// cheaper than handing numpy a Rust-owned buffer.
+pub fn small_array<'py>(py: Python<'py>, shape: &[usize], values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
+    let a =
+        ArrayViewD::from_shape(IxDyn(shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
+    Ok(PyArray::from_array(py, &a).into_any())
 }
 
 /// Copies a matrix into `out` in C (row-major) order (nalgebra stores columns).

@@ -64,7 +64,11 @@ impl PyLagrange {
 
     /// ∂M/∂q_k for every k, exactly (dual numbers): out[k, i, j] = ∂m_ij/∂q_k.
     /// q: (nv,) or (N, nv) → (nv, nv, nv) or (N, nv, nv, nv).
-    fn mass_matrix_derivatives<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
         self.eval().call(py, [("q", q)], &[nv, nv, nv], move |m, _, [q], out| {
             for (k, dm) in lagrange::mass_matrix_derivatives(m, q)?.iter().enumerate() {
@@ -76,7 +80,12 @@ impl PyLagrange {
 
     /// C(q, q̇) from the Christoffel symbols of M. q, qd: (nv,) or (N, nv) → (nv, nv) or
     /// (N, nv, nv).
-    fn coriolis<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], |m, _, [q, qd], out| {
             write_row_major(&lagrange::coriolis(m, q, qd)?, out);
@@ -94,7 +103,12 @@ impl PyLagrange {
     }
 
     /// C(q, q̇) q̇ + g(q). q, qd: (nv,) or (N, nv) → (nv,) or (N, nv).
-    fn bias<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn bias<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd)], &[nv], |m, _, [q, qd], out| {
             out.copy_from_slice(lagrange::bias(m, q, qd)?.as_slice());
@@ -144,7 +158,12 @@ impl PyLagrange {
     }
 
     /// T = ½ q̇ᵀ M(q) q̇. q, qd: (nv,) or (N, nv) → float or (N,).
-    fn kinetic_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         self.eval().call(py, [("q", q), ("qd", qd)], &[], |m, _, [q, qd], out| {
             out[0] = lagrange::kinetic_energy(m, q, qd)?;
             Ok(())

@@ -85,9 +85,8 @@ impl PyModel {
 #[pyfunction]
 pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
     let path = py.import("os")?.getattr("fspath")?.call1((spec,))?;
-    let spec: String = path
-        .extract()
-        .map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
+    let spec: String =
+        path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;
     Ok(PyModel::new(model))
 }
@@ -175,6 +174,23 @@ impl PyModel {
         owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.damping).collect())
     }
 
+    /// Coulomb friction τ_c⁺ ≥ 0 (the torque while q̇ > 0), shape (nv,).
+    #[getter]
+    fn coulomb_friction<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.friction).collect())
+    }
+
+    /// Coulomb friction magnitude τ_c⁻ ≥ 0 (the torque is −τ_c⁻ while q̇ < 0), shape (nv,);
+    /// equal to `coulomb_friction` unless the description is direction-dependent.
+    #[getter]
+    fn coulomb_friction_negative<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(
+            py,
+            vec![self.model.nv()],
+            self.model.joints().iter().map(|j| j.friction_negative).collect(),
+        )
+    }
+
     /// Armature (reflected rotor inertia G² J_m, on M's diagonal), shape (nv,).
     #[getter]
     fn armature<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -186,6 +202,14 @@ impl PyModel {
         let g = vector("gravity", gravity, 3)?;
         let model = (*self.model).clone().with_gravity(armdyn::spatial::Vec3::new(g[0], g[1], g[2]));
         Ok(PyModel::new(model))
+    }
+
+    /// Returns a copy of the model with viscous `damping` b and symmetric Coulomb `friction`
+    /// τ_c replaced, each of shape (nv,), finite and ≥ 0.
+    fn with_friction(&self, damping: &Bound<'_, PyAny>, friction: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+        let b = vector("damping", damping, self.model.nv())?;
+        let c = vector("friction", friction, self.model.nv())?;
+        Ok(PyModel::new((*self.model).clone().with_friction(&b, &c).map_err(value_error)?))
     }
 
     /// Returns a copy of the model with the armature of every joint replaced, shape (nv,), ≥ 0.
@@ -241,7 +265,12 @@ impl PyModel {
     /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q), by RNEA with q̈ = 0 (no friction).
     ///
     /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
-    fn bias<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn bias<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd)], &[nv], |m, d, [q, qd], out| {
             out.copy_from_slice(armdyn::bias(m, d, q, qd)?.as_slice());
@@ -299,7 +328,12 @@ impl PyModel {
     ///
     /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
     #[pyo3(signature = (qd, friction = "full"))]
-    fn friction_torque<'py>(&self, py: Python<'py>, qd: &Bound<'py, PyAny>, friction: &str) -> PyResult<Bound<'py, PyAny>> {
+    fn friction_torque<'py>(
+        &self,
+        py: Python<'py>,
+        qd: &Bound<'py, PyAny>,
+        friction: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let fr = parse_friction(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("qd", qd)], &[nv], move |m, d, [qd], out| {
@@ -353,7 +387,12 @@ impl PyModel {
     /// a 4×4 homogeneous matrix.
     ///
     /// q: (nv,) or (N, nv). Returns (4, 4) or (N, 4, 4). An unknown name raises ValueError.
-    fn frame_placement<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: &str) -> PyResult<Bound<'py, PyAny>> {
+    fn frame_placement<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let target = self.target(frame)?;
         self.eval().call(py, [("q", q)], &[4, 4], move |m, d, [q], out| {
             armdyn::forward_kinematics(m, d, q)?;
@@ -476,6 +515,11 @@ impl PyModel {
     }
 
     fn __repr__(&self) -> String {
-        format!("armdyn.Model('{}', nv={}, joints=[{}])", self.model.name, self.model.nv(), self.model.joint_names().join(", "))
+        format!(
+            "armdyn.Model('{}', nv={}, joints=[{}])",
+            self.model.name,
+            self.model.nv(),
+            self.model.joint_names().join(", ")
+        )
     }
 }

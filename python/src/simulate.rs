@@ -6,7 +6,7 @@
 //! ```
 //! The run is collected in memory (at most [`MAX_ROWS`] samples) with the GIL released.
 
-use crate::arrays::{extract, entries, owned_array, shape_str};
+use crate::arrays::{entries, extract, owned_array, shape_str};
 use crate::errors::{invalid, value_error, SimulationError};
 use crate::model::parse_friction;
 use armdyn::simulate::{
@@ -60,7 +60,11 @@ fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<V
     }
     let v = entries(&a).into_owned();
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        return Err(invalid(format!("{name}[{k}] is {} (joint '{}'): it must be finite", v[k], model.joints()[k].name)));
+        return Err(invalid(format!(
+            "{name}[{k}] is {} (joint '{}'): it must be finite",
+            v[k],
+            model.joints()[k].name
+        )));
     }
     Ok(v)
 }
@@ -105,7 +109,9 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
         return match (o.tau, o.tau_file) {
             (Some(_), Some(_)) => Err(invalid("give tau or tau_file, not both")),
             (Some(tau), None) => Ok(Input::Constant(joint_vector("tau", tau, model)?)),
-            (None, Some(f)) => Ok(Input::Series(TorqueSeries::from_csv_file(&path("tau_file", f)?, model).map_err(value_error)?)),
+            (None, Some(f)) => Ok(Input::Series(
+                TorqueSeries::from_csv_file(&path("tau_file", f)?, model).map_err(value_error)?,
+            )),
             (None, None) => Ok(Input::Zero),
         };
     };
@@ -127,9 +133,12 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
         "pd-gravity" => Controller::PdGravity { gains, setpoint },
         "computed-torque" => {
             let reference = match (o.reference_file, sinusoid) {
-                (Some(_), true) => return Err(invalid("give reference_file or amplitude/frequency, not both")),
+                (Some(_), true) => {
+                    return Err(invalid("give reference_file or amplitude/frequency, not both"))
+                }
                 (Some(f), false) => Reference::Spline(
-                    SplineReference::from_csv_file(&path("reference_file", f)?, model).map_err(value_error)?,
+                    SplineReference::from_csv_file(&path("reference_file", f)?, model)
+                        .map_err(value_error)?,
                 ),
                 (None, true) => {
                     let (Some(a), Some(f)) = (o.amplitude, o.frequency) else {
