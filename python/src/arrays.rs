@@ -30,11 +30,12 @@ pub fn extract<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<ArrayIn<'py
     })
 }
 
-/// The entries of an array in C order, borrowed when it is contiguous.
+/// The entries of an array in C order, borrowed when it is C-contiguous (numpy's `as_slice`
+/// also borrows Fortran-ordered arrays, in memory order: not what a row of states means).
 pub fn entries<'a>(a: &'a ArrayIn<'_>) -> Cow<'a, [f64]> {
     match a.as_slice() {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+        Ok(s) if a.is_c_contiguous() => Cow::Borrowed(s),
+        _ => Cow::Owned(a.as_array().iter().copied().collect()),
     }
 }
 

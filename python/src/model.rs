@@ -76,7 +76,7 @@ impl PyModel {
     }
 }
 
-/// Loads a model: a `.urdf` or `.toml` path (str or os.PathLike) or a built-in name with
+/// Loads a model: a `.urdf` or `.toml` path (str, bytes or os.PathLike) or a built-in name with
 /// optional parameters, exactly as the CLI's `--model` (`"planar2"`, `"planar3:b=0.1"`,
 /// `"puma560"`, `"ur5"`, `"panda"`, ...).
 ///
@@ -84,7 +84,7 @@ impl PyModel {
 /// invalid file or an unknown name; the message names file, line and culprit.
 #[pyfunction]
 pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
-    let path = py.import("os")?.getattr("fspath")?.call1((spec,))?;
+    let path = py.import("os")?.getattr("fsdecode")?.call1((spec,))?;
     let spec: String =
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;

@@ -87,7 +87,7 @@ fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &M
 
 /// A path argument (str or os.PathLike) as a string.
 fn path(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
-    let p = obj.py().import("os")?.getattr("fspath")?.call1((obj,))?;
+    let p = obj.py().import("os")?.getattr("fsdecode")?.call1((obj,))?;
     p.extract().map_err(|_| invalid(format!("{name} must be a str or an os.PathLike giving a str")))
 }
 

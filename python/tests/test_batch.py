@@ -1,0 +1,154 @@
+"""One state or a batch: every function's batch rows are the same bits as single calls, inputs
+of any layout give the same answer, and the shapes are as the stub says."""
+
+import numpy as np
+import pytest
+
+import armdyn
+from conftest import UR5
+
+rng = np.random.default_rng(20241215)
+
+
+@pytest.fixture(scope="module", params=["ur5-urdf", "panda", "planar3:b=0.3,fc=0.2", "talos_left_arm"])
+def model(request):
+    return armdyn.load(UR5 if request.param == "ur5-urdf" else request.param)
+
+
+def states(m, n):
+    lo = np.where(np.isfinite(m.lower_limits), m.lower_limits, -np.pi)
+    hi = np.where(np.isfinite(m.upper_limits), m.upper_limits, np.pi)
+    q = rng.uniform(lo, hi, size=(n, m.nv))
+    return q, rng.normal(size=(n, m.nv)), rng.normal(size=(n, m.nv)), rng.normal(0, 10, size=(n, m.nv))
+
+
+def calls(m, frame):
+    """(name, function of (q, qd, qdd, tau), per-state shape)."""
+    nv = m.nv
+    lg = m.lagrange
+    return [
+        ("mass_matrix", lambda q, v, a, t: m.mass_matrix(q), (nv, nv)),
+        ("coriolis", lambda q, v, a, t: m.coriolis(q, v), (nv, nv)),
+        ("gravity", lambda q, v, a, t: m.gravity(q), (nv,)),
+        ("bias", lambda q, v, a, t: m.bias(q, v), (nv,)),
+        ("inverse_dynamics", lambda q, v, a, t: m.inverse_dynamics(q, v, a), (nv,)),
+        ("inverse_dynamics none", lambda q, v, a, t: m.inverse_dynamics(q, v, a, friction="none"), (nv,)),
+        ("forward_dynamics", lambda q, v, a, t: m.forward_dynamics(q, v, t), (nv,)),
+        ("forward_dynamics viscous", lambda q, v, a, t: m.forward_dynamics(q, v, t, friction="viscous"), (nv,)),
+        ("friction_torque", lambda q, v, a, t: m.friction_torque(v), (nv,)),
+        ("kinetic_energy", lambda q, v, a, t: m.kinetic_energy(q, v), ()),
+        ("potential_energy", lambda q, v, a, t: m.potential_energy(q), ()),
+        ("forward_kinematics", lambda q, v, a, t: m.forward_kinematics(q), (nv, 4, 4)),
+        ("frame_placement", lambda q, v, a, t: m.frame_placement(q, frame), (4, 4)),
+        ("jacobian", lambda q, v, a, t: m.jacobian(q, frame), (6, nv)),
+        ("jacobian world", lambda q, v, a, t: m.jacobian(q, frame, "world"), (6, nv)),
+        ("jacobian local", lambda q, v, a, t: m.jacobian(q, frame, reference="local"), (6, nv)),
+        ("lagrange.mass_matrix", lambda q, v, a, t: lg.mass_matrix(q), (nv, nv)),
+        ("lagrange.mass_matrix_derivatives", lambda q, v, a, t: lg.mass_matrix_derivatives(q), (nv, nv, nv)),
+        ("lagrange.coriolis", lambda q, v, a, t: lg.coriolis(q, v), (nv, nv)),
+        ("lagrange.gravity", lambda q, v, a, t: lg.gravity(q), (nv,)),
+        ("lagrange.bias", lambda q, v, a, t: lg.bias(q, v), (nv,)),
+        ("lagrange.inverse_dynamics", lambda q, v, a, t: lg.inverse_dynamics(q, v, a), (nv,)),
+        ("lagrange.forward_dynamics", lambda q, v, a, t: lg.forward_dynamics(q, v, t), (nv,)),
+        ("lagrange.kinetic_energy", lambda q, v, a, t: lg.kinetic_energy(q, v), ()),
+        ("lagrange.potential_energy", lambda q, v, a, t: lg.potential_energy(q), ()),
+    ]
+
+
+def test_batch_rows_are_single_calls_bit_for_bit(model):
+    n = 100  # several rayon tasks
+    q, v, a, t = states(model, n)
+    frame = model.frame_names[-1]
+    for name, f, shape in calls(model, frame):
+        batch = f(q, v, a, t)
+        assert isinstance(batch, np.ndarray) and batch.dtype == np.float64, name
+        assert batch.shape == (n, *shape), name
+        assert np.all(np.isfinite(batch)), name
+        for k in range(0, n, 7):
+            one = f(q[k], v[k], a[k], t[k])
+            if shape == ():
+                assert isinstance(one, float), name
+            else:
+                assert one.shape == shape, name
+            assert np.array_equal(one, batch[k]), f"{name}: state {k}"
+        # Rerunning gives the same bits (no state kept between calls).
+        assert np.array_equal(f(q, v, a, t), batch), name
+
+
+def test_the_two_routes_agree(model):
+    q, v, a, t = states(model, 8)
+    lg = model.lagrange
+    for fast, slow in [
+        (model.mass_matrix(q), lg.mass_matrix(q)),
+        (model.coriolis(q, v), lg.coriolis(q, v)),
+        (model.gravity(q), lg.gravity(q)),
+        (model.inverse_dynamics(q, v, a), lg.inverse_dynamics(q, v, a)),
+        (model.forward_dynamics(q, v, t), lg.forward_dynamics(q, v, t)),
+    ]:
+        assert np.allclose(fast, slow, rtol=1e-9, atol=1e-9)
+
+
+def test_identities(model):
+    """τ = M q̈ + C q̇ + g (+ friction), forward dynamics undoes inverse dynamics, T = ½ q̇ᵀ M q̇."""
+    q, v, a, _ = states(model, 10)
+    M, C, g = model.mass_matrix(q), model.coriolis(q, v), model.gravity(q)
+    tau = model.inverse_dynamics(q, v, a, friction="none")
+    assert np.allclose(tau, np.einsum("nij,nj->ni", M, a) + np.einsum("nij,nj->ni", C, v) + g, atol=1e-9)
+    assert np.allclose(model.bias(q, v), np.einsum("nij,nj->ni", C, v) + g, atol=1e-9)
+    assert np.allclose(M, np.transpose(M, (0, 2, 1)))
+    full = model.inverse_dynamics(q, v, a)
+    assert np.allclose(full - tau, model.friction_torque(v), atol=1e-12)
+    assert np.allclose(model.forward_dynamics(q, v, full), a, atol=1e-8)
+    assert np.allclose(model.kinetic_energy(q, v), 0.5 * np.einsum("ni,nij,nj->n", v, M, v))
+
+
+def test_any_layout_and_dtype_gives_the_same_answer(model):
+    q, v, _, _ = states(model, 12)
+    expected = model.coriolis(q, v)
+    assert np.array_equal(model.coriolis(np.asfortranarray(q), np.asfortranarray(v)), expected)
+    wide_q, wide_v = np.zeros((12, 2 * model.nv)), np.zeros((12, 2 * model.nv))
+    wide_q[:, ::2], wide_v[:, ::2] = q, v
+    assert np.array_equal(model.coriolis(wide_q[:, ::2], wide_v[:, ::2]), expected)
+    assert np.array_equal(model.coriolis(q.tolist(), v.tolist()), expected)
+    assert np.array_equal(model.coriolis(q[3].tolist(), list(v[3])), expected[3])
+    ints = np.arange(model.nv) % 2
+    assert np.array_equal(model.mass_matrix(ints), model.mass_matrix(ints.astype(float)))
+    assert np.array_equal(model.mass_matrix(q.astype(np.float32)), model.mass_matrix(q.astype(np.float32).astype(float)))
+    # Read-only input arrays are fine; inputs are never written.
+    ro = q.copy()
+    ro.setflags(write=False)
+    assert np.array_equal(model.mass_matrix(ro), model.mass_matrix(q))
+
+
+def test_an_empty_batch(model):
+    empty = np.zeros((0, model.nv))
+    assert model.mass_matrix(empty).shape == (0, model.nv, model.nv)
+    assert model.inverse_dynamics(empty, empty, empty).shape == (0, model.nv)
+    assert model.kinetic_energy(empty, empty).shape == (0,)
+
+
+def test_results_are_fresh_arrays(model):
+    q = np.zeros(model.nv)
+    a, b = model.gravity(q), model.gravity(q)
+    a[0] = 123.0
+    assert b[0] != 123.0 and model.gravity(q)[0] != 123.0
+
+
+def test_threads_share_a_model():
+    """Single calls from many Python threads (the model's workspace is locked, or a fresh one is
+    used) and batches in threads give the same answers as serial calls."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    m = armdyn.load(UR5)
+    q, v, a, _ = states(m, 200)
+    expected = m.inverse_dynamics(q, v, a)
+
+    def one(k):
+        return m.inverse_dynamics(q[k], v[k], a[k])
+
+    with ThreadPoolExecutor(4) as ex:
+        singles = list(ex.map(one, range(200)))
+        batches = list(ex.map(lambda _: m.inverse_dynamics(q, v, a), range(4)))
+    assert np.array_equal(np.array(singles), expected)
+    for b in batches:
+        assert np.array_equal(b, expected)
