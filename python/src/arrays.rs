@@ -10,7 +10,7 @@ use crate::errors::{batch_error, invalid, value_error};
 use armdyn::{Data, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
-use numpy::{AllowTypeChange, PyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{AllowTypeChange, PyArray, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 use std::borrow::Cow;
@@ -64,6 +64,34 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f6
 pub struct Evaluator<'a> {
     pub model: &'a Model,
     pub data: &'a Mutex<Data>,
+}
+
+impl Evaluator<'_> {
+    /// Evaluates one state on the calling thread with the model's workspace (or a fresh one if
+    /// another thread holds it).
+    fn single<'py, const K: usize, F>(
+        &self,
+        py: Python<'py>,
+        inputs: [&[f64]; K],
+        out_shape: &[usize],
+        width: usize,
+        f: &F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+    {
+        let model = self.model;
+        let mut out = vec![0.0; width];
+        let result = match self.data.try_lock() {
+            Ok(mut data) => f(model, &mut data, inputs, &mut out),
+            Err(_) => f(model, &mut Data::new(model), inputs, &mut out),
+        };
+        result.map_err(value_error)?;
+        if out_shape.is_empty() {
+            return Ok(PyFloat::new(py, out[0]).into_any());
+        }
+        small_array(py, out_shape, &out)
+    }
 }
 
 /// How the inputs of one call are shaped.
@@ -129,28 +157,24 @@ impl Evaluator<'_> {
     where
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
     {
+        let width: usize = out_shape.iter().product();
+        let model = self.model;
+        // The common case, one state given as float64 numpy vectors: read them in place.
+        let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
+        if fast.iter().all(Option::is_some) {
+            let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
+            return self.single(py, slices, out_shape, width, &f);
+        }
         let mut arrays = Vec::with_capacity(K);
         for (name, obj) in &args {
             arrays.push(extract(name, obj)?);
         }
         let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
-        let width: usize = out_shape.iter().product();
-        let model = self.model;
         match self.layout(&named)? {
             Layout::Single => {
                 let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
-                let mut out = vec![0.0; width];
-                // The model's workspace, or a fresh one if another thread holds it.
-                let result = match self.data.try_lock() {
-                    Ok(mut data) => f(model, &mut data, slices, &mut out),
-                    Err(_) => f(model, &mut Data::new(model), slices, &mut out),
-                };
-                result.map_err(value_error)?;
-                if out_shape.is_empty() {
-                    return Ok(PyFloat::new(py, out[0]).into_any());
-                }
-                small_array(py, out_shape, &out)
+                self.single(py, slices, out_shape, width, &f)
             }
             Layout::Batch(n) => {
                 let nv = model.nv();
@@ -170,6 +194,22 @@ impl Evaluator<'_> {
             }
         }
     }
+}
+
+/// The entries of `obj` if it is a C-contiguous float64 numpy vector, read in place.
+///
+/// This bypasses the `numpy` crate's dynamic borrow tracking (`readonly()`), which costs two
+/// locked hash-map updates per array, about a third of a single call's time. It is sound because
+/// the slice lives only within one call that holds the GIL throughout and runs no Python code
+/// (abi3 excludes free-threaded builds), so no other thread can write the array meanwhile.
+#[allow(unsafe_code)]
+fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
+    let a = obj.cast::<PyArray1<f64>>().ok()?;
+    if !a.is_c_contiguous() {
+        return None;
+    }
+    // SAFETY: see above; dtype, dimension and contiguity are checked.
+    unsafe { a.as_slice().ok() }
 }
 
 /// A numpy array of `shape` that takes ownership of `values` (C order, as many as `shape` holds).

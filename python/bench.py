@@ -1,0 +1,156 @@
+"""Timing of armdyn's Python package beside Pinocchio's Python bindings (a benchmark, not a test).
+
+    python python/bench.py [--states 20000] [--singles 2000] [--repeats 7] [--robots ur5 panda]
+
+For each robot (the built-in, and Pinocchio on the same URDF from crates/armdyn/robots/) and each
+of mass_matrix / inverse_dynamics / forward_dynamics (Pinocchio: crba, rnea, aba; armdyn without
+friction, as Pinocchio's), it times
+
+- single calls: a Python loop over `--singles` distinct states, one call per state (µs per call);
+- batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
+  a Python loop of single calls over the same states.
+
+Each cell is the fastest of `--repeats` runs. Inputs are seeded: q uniform within the limits,
+q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²). Pinocchio is timed when `import pinocchio` works (pip `pin`).
+The batch uses every core (set RAYON_NUM_THREADS to change that). Pinocchio's crba fills one
+triangle of M, armdyn's the full matrix.
+"""
+
+import argparse
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+import armdyn
+
+ROBOTS = Path(__file__).resolve().parent.parent / "crates" / "armdyn" / "robots"
+URDF = {"ur5": "ur5_robot.urdf", "panda": "panda_fixed_fingers.urdf", "kinova": "kinova.urdf"}
+
+try:
+    import pinocchio as pin
+except ImportError:  # the comparison is optional
+    pin = None
+
+
+def best(f, repeats):
+    """The fastest of `repeats` runs of f(), in seconds."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def states(m, n, seed):
+    rng = np.random.default_rng(seed)
+    lo = np.where(np.isfinite(m.lower_limits), m.lower_limits, -np.pi)
+    hi = np.where(np.isfinite(m.upper_limits), m.upper_limits, np.pi)
+    q = rng.uniform(lo, hi, size=(n, m.nv))
+    return q, rng.normal(size=(n, m.nv)), rng.normal(size=(n, m.nv)), rng.normal(0.0, 10.0, size=(n, m.nv))
+
+
+def loop3(f, a, b, c):
+    """A Python loop of single calls over rows (lists of 1-D arrays), as a user would write it."""
+
+    def run():
+        for x, y, z in zip(a, b, c):
+            f(x, y, z)
+
+    return run
+
+
+def bench_robot(name, n_batch, n_single, repeats):
+    m = armdyn.load(name)
+    q, v, a, tau = states(m, n_batch, 20241215)
+    rows = [list(x) for x in (q, v, a, tau)]
+    single = [r[:n_single] for r in rows]
+    ours = {
+        "mass_matrix": (lambda q, v, a, t: m.mass_matrix(q), (q, v, a, tau)),
+        "inverse_dynamics": (lambda q, v, a, t: m.inverse_dynamics(q, v, a, friction="none"), (q, v, a, tau)),
+        "forward_dynamics": (lambda q, v, a, t: m.forward_dynamics(q, v, t, friction="none"), (q, v, a, tau)),
+    }
+    theirs = {}
+    if pin is not None:
+        pm = pin.buildModelFromUrdf(str(ROBOTS / URDF[name]))
+        pd = pm.createData()
+        assert pm.nv == m.nv and [pm.names[i] for i in range(1, pm.njoints)] == m.joint_names
+        theirs = {
+            "mass_matrix": lambda q, v, a, t: pin.crba(pm, pd, q),
+            "inverse_dynamics": lambda q, v, a, t: pin.rnea(pm, pd, q, v, a),
+            "forward_dynamics": lambda q, v, a, t: pin.aba(pm, pd, q, v, t),
+        }
+    out = []
+    for fname, (f, args) in ours.items():
+        def one(f=f):
+            for x in zip(*single):
+                f(*x)
+
+        ours_single = best(one, repeats) / n_single
+        ours_batch = best(lambda: f(*args), repeats) / n_batch
+        row = {"robot": name, "nv": m.nv, "function": fname, "single": ours_single, "batch": ours_batch}
+        if fname in theirs:
+            g = theirs[fname]
+
+            def pin_single(g=g):
+                for x in zip(*single):
+                    g(*x)
+
+            def pin_loop(g=g):
+                for x in zip(*rows):
+                    g(*x)
+
+            row["pin_single"] = best(pin_single, repeats) / n_single
+            row["pin_loop"] = best(pin_loop, max(1, repeats // 2)) / n_batch
+            # The same numbers from both (Pinocchio's crba fills the upper triangle).
+            k = 0
+            got, exp = f(q[k], v[k], a[k], tau[k]), np.array(g(q[k], v[k], a[k], tau[k]))
+            if fname == "mass_matrix":
+                got, exp = np.triu(got), np.triu(exp)
+            assert np.allclose(got, exp, rtol=1e-9, atol=1e-9), fname
+        out.append(row)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--states", type=int, default=20000, help="states per batch")
+    p.add_argument("--singles", type=int, default=2000, help="states of the single-call loop")
+    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--robots", nargs="+", default=["ur5", "panda"], choices=sorted(URDF))
+    args = p.parse_args()
+    print(
+        f"armdyn {armdyn.__version__}, Pinocchio {pin.__version__ if pin else '(not installed)'}, "
+        f"Python {platform.python_version()}, numpy {np.__version__}, {os.cpu_count()} CPUs, "
+        f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', '(all cores)')}, "
+        f"load average {' '.join(f'{x:.1f}' for x in os.getloadavg())}"
+    )
+    print(f"batch N = {args.states}, single-call loop over {args.singles} states, best of {args.repeats}")
+    print()
+    rows = []
+    for r in args.robots:
+        rows += bench_robot(r, args.states, args.singles, args.repeats)
+    us = lambda s: f"{s * 1e6:.3f}"
+    if pin:
+        print("| robot | nv | function (Pinocchio) | armdyn single µs | Pinocchio single µs | ratio (≤ 0.5) "
+              "| armdyn batch µs/state | Pinocchio loop µs/state | batch / Pinocchio call (≤ 0.1) |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        names = {"mass_matrix": "crba", "inverse_dynamics": "rnea", "forward_dynamics": "aba"}
+        for r in rows:
+            print(
+                f"| {r['robot']} | {r['nv']} | {r['function']} ({names[r['function']]}) | {us(r['single'])} "
+                f"| {us(r['pin_single'])} | **{r['single'] / r['pin_single']:.2f}** | {us(r['batch'])} "
+                f"| {us(r['pin_loop'])} | **{r['batch'] / r['pin_single']:.3f}** |"
+            )
+    else:
+        print("| robot | nv | function | armdyn single µs | armdyn batch µs/state |")
+        print("|---|---|---|---|---|")
+        for r in rows:
+            print(f"| {r['robot']} | {r['nv']} | {r['function']} | {us(r['single'])} | {us(r['batch'])} |")
+
+
+if __name__ == "__main__":
+    main()
