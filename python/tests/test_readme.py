@@ -9,7 +9,7 @@ from conftest import REPO
 
 def python_blocks():
     text = (REPO / "README.md").read_text(encoding="utf-8")
-    start = text.index("\n## Python\n")
+    start = text.index("\n## From Python\n")
     end = text.find("\n## ", start + 1)
     section = text[start : end if end != -1 else len(text)]
     return re.findall(r"```python\n(.*?)```", section, flags=re.S)
