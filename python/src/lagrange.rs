@@ -8,7 +8,7 @@
 //! ```
 
 use crate::arrays::{write_row_major, Evaluator};
-use crate::model::parse_friction;
+use crate::model::friction_arg;
 use armdyn::{lagrange, Data, Model};
 use nalgebra::DVector;
 use pyo3::prelude::*;
@@ -117,16 +117,16 @@ impl PyLagrange {
     }
 
     /// τ = M q̈ + C q̇ + g + τ_f(q̇). q, qd, qdd: (nv,) or (N, nv) → (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, qdd, friction = "full"))]
+    #[pyo3(signature = (q, qd, qdd, friction = None))]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
-        friction: &str,
+        friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = parse_friction(friction)?;
+        let fr = friction_arg(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, d, [q, qd, qdd], out| {
             check_qdd(m, qdd)?;
@@ -140,16 +140,16 @@ impl PyLagrange {
 
     /// q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by a Cholesky solve. q, qd, tau: (nv,) or (N, nv) →
     /// (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, tau, friction = "full"))]
+    #[pyo3(signature = (q, qd, tau, friction = None))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        friction: &str,
+        friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = parse_friction(friction)?;
+        let fr = friction_arg(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, _, [q, qd, tau], out| {
             out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());

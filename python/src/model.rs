@@ -12,6 +12,31 @@ use armdyn::{Data, Friction, Model};
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
+/// Reads the `friction` argument: `"none"`, `"viscous"`, `"full"`, or `None` for the default
+/// (`"full"`). Interned names (every string literal) are matched by identity, which saves the
+/// UTF-8 copy that reading a `str` costs under abi3 before Python 3.10.
+pub fn friction_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Friction> {
+    let Some(obj) = obj else { return Ok(Friction::Full) };
+    let py = obj.py();
+    if obj.is(pyo3::intern!(py, "full")) {
+        return Ok(Friction::Full);
+    }
+    if obj.is(pyo3::intern!(py, "none")) {
+        return Ok(Friction::None);
+    }
+    if obj.is(pyo3::intern!(py, "viscous")) {
+        return Ok(Friction::Viscous);
+    }
+    if obj.is_none() {
+        return Ok(Friction::Full);
+    }
+    let name: std::borrow::Cow<'_, str> = obj
+        .cast::<pyo3::types::PyString>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("friction must be 'none', 'viscous' or 'full'"))?
+        .to_cow()?;
+    parse_friction(&name)
+}
+
 /// Parses a friction name: `"none"`, `"viscous"` or `"full"`.
 pub fn parse_friction(name: &str) -> PyResult<Friction> {
     match name {
@@ -284,16 +309,16 @@ impl PyModel {
     ///     τ_f = 0 ("none"),  B q̇ ("viscous"),  B q̇ + τ_c sign(q̇) ("full")
     ///
     /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, qdd, friction = "full"))]
+    #[pyo3(signature = (q, qd, qdd, friction = None))]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
-        friction: &str,
+        friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = parse_friction(friction)?;
+        let fr = friction_arg(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, d, [q, qd, qdd], out| {
             out.copy_from_slice(armdyn::inverse_dynamics(m, d, q, qd, qdd, fr)?.as_slice());
@@ -307,16 +332,16 @@ impl PyModel {
     ///
     /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv). A singular M raises ValueError
     /// naming the joint.
-    #[pyo3(signature = (q, qd, tau, friction = "full"))]
+    #[pyo3(signature = (q, qd, tau, friction = None))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        friction: &str,
+        friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = parse_friction(friction)?;
+        let fr = friction_arg(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, d, [q, qd, tau], out| {
             out.copy_from_slice(armdyn::forward_dynamics(m, d, q, qd, tau, fr)?.as_slice());
@@ -327,14 +352,14 @@ impl PyModel {
     /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
     ///
     /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
-    #[pyo3(signature = (qd, friction = "full"))]
+    #[pyo3(signature = (qd, friction = None))]
     fn friction_torque<'py>(
         &self,
         py: Python<'py>,
         qd: &Bound<'py, PyAny>,
-        friction: &str,
+        friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = parse_friction(friction)?;
+        let fr = friction_arg(friction)?;
         let nv = self.model.nv();
         self.eval().call(py, [("qd", qd)], &[nv], move |m, d, [qd], out| {
             out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
