@@ -244,7 +244,10 @@ class Trajectory:
     actuator_work: Array
     """∫ q̇ᵀ τ dt since t = 0 (J), shape (T,)."""
     friction_work: Array
-    """∫ q̇ᵀ τ_f dt since t = 0 (J), shape (T,): E(t) − E(0) = actuator_work − friction_work."""
+    """∫ q̇ᵀ τ_f dt since t = 0 (J), shape (T,)."""
+    impact_work: Array
+    """Energy removed by joint-limit stops since t = 0 (J), shape (T,):
+    E(t) − E(0) = actuator_work − friction_work − impact_work."""
     joint_names: list[str]
     steps: int
     rejected: int

@@ -259,6 +259,10 @@ pub struct PyTrajectory {
     /// Energy dissipated by friction since t = 0, ∫ q̇ᵀ τ_f dt (J), shape (T,).
     #[pyo3(get)]
     friction_work: Py<PyAny>,
+    /// Energy removed by the joint-limit stops since t = 0 (J), shape (T,): with it the balance
+    /// closes, E(t) − E(0) = actuator_work − friction_work − impact_work.
+    #[pyo3(get)]
+    impact_work: Py<PyAny>,
     /// The joint names (columns of q, qd, tau).
     #[pyo3(get)]
     joint_names: Vec<String>,
@@ -293,6 +297,7 @@ impl PyTrajectory {
             energy: column(energy)?,
             actuator_work: column(tr.actuator_work)?,
             friction_work: column(tr.friction_work)?,
+            impact_work: column(tr.impact_work)?,
             joint_names: model.joint_names().into_iter().map(String::from).collect(),
             steps: stats.steps,
             rejected: stats.rejected,

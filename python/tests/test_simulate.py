@@ -14,7 +14,7 @@ def test_result_arrays_and_counters():
     assert len(tr) == 1001 and tr.t.shape == (1001,)
     for a in [tr.q, tr.qd, tr.tau]:
         assert a.shape == (1001, 2) and a.dtype == np.float64
-    for a in [tr.energy, tr.kinetic_energy, tr.potential_energy, tr.actuator_work, tr.friction_work]:
+    for a in [tr.energy, tr.kinetic_energy, tr.potential_energy, tr.actuator_work, tr.friction_work, tr.impact_work]:
         assert a.shape == (1001,)
     assert np.array_equal(tr.energy, tr.kinetic_energy + tr.potential_energy)
     assert tr.t[0] == 0.0 and tr.t[-1] == 1.0
@@ -112,8 +112,10 @@ def test_torque_limits_clamp_the_input():
 def test_joint_limits_stop_the_arm():
     m = armdyn.load("panda")
     tr = m.simulate(duration=1.0, tau=[0, 0, 0, 20, 0, 0, 0], q0=np.zeros(7) + [0, 0, 0, -1.0, 0, 1.0, 0])
-    assert tr.limit_stops > 0
+    assert tr.limit_stops > 0 and tr.impact_work[-1] > 0
     assert np.all(tr.q <= m.upper_limits + 1e-12) and np.all(tr.q >= m.lower_limits - 1e-12)
+    balance = (tr.energy - tr.energy[0]) - (tr.actuator_work - tr.friction_work - tr.impact_work)
+    assert np.max(np.abs(balance)) < 1e-6
 
 
 def test_default_initial_state_is_the_clis():
