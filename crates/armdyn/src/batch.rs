@@ -295,15 +295,22 @@ where
             .into_par_iter()
             .with_min_len(MIN_ITEMS_PER_TASK)
             .map_init(|| Data::new(model), |data, k| f(data, k, &mut []).err().map(|e| (k, e)))
-            .flatten()
-            .min_by_key(|(k, _)| *k)
+            .reduce(|| None, lowest)
     } else {
         out.par_chunks_mut(width)
             .enumerate()
             .with_min_len(MIN_ITEMS_PER_TASK)
             .map_init(|| Data::new(model), |data, (k, row)| f(data, k, row).err().map(|e| (k, e)))
-            .flatten()
-            .min_by_key(|(k, _)| *k)
+            .reduce(|| None, lowest)
     };
     first_error.map_or(Ok(()), Err)
+}
+
+/// The error of the lower row (a plain reduction: `flatten` would drive a nested parallel
+/// iterator per row).
+fn lowest<E>(a: Option<(usize, E)>, b: Option<(usize, E)>) -> Option<(usize, E)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+        (a, b) => a.or(b),
+    }
 }
