@@ -3,8 +3,9 @@
     python python/bench.py [--states 20000] [--singles 2000] [--repeats 7] [--robots ur5 panda]
 
 For each robot (the built-in, and Pinocchio on the same URDF from crates/armdyn/robots/) and each
-of mass_matrix / inverse_dynamics / forward_dynamics (Pinocchio: crba, rnea, aba; armdyn without
-friction, as Pinocchio's), it times
+of mass_matrix / inverse_dynamics / forward_dynamics without friction, as Pinocchio's (armdyn:
+`mass_matrix`, `rnea`, `aba`, which are `inverse_dynamics` / `forward_dynamics` with
+friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
 
 - single calls: a Python loop over `--singles` distinct states, one call per state (µs per call);
 - batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
@@ -70,8 +71,8 @@ def bench_robot(name, n_batch, n_single, repeats):
     single = [r[:n_single] for r in rows]
     ours = {
         "mass_matrix": (lambda q, v, a, t: m.mass_matrix(q), (q, v, a, tau)),
-        "inverse_dynamics": (lambda q, v, a, t: m.inverse_dynamics(q, v, a, friction="none"), (q, v, a, tau)),
-        "forward_dynamics": (lambda q, v, a, t: m.forward_dynamics(q, v, t, friction="none"), (q, v, a, tau)),
+        "inverse_dynamics": (lambda q, v, a, t: m.rnea(q, v, a), (q, v, a, tau)),
+        "forward_dynamics": (lambda q, v, a, t: m.aba(q, v, t), (q, v, a, tau)),
     }
     theirs = {}
     if pin is not None:

@@ -130,6 +130,12 @@ class Model:
         self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, friction: FrictionName = "full"
     ) -> Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """τ = M q̈ + C q̇ + g by RNEA, no friction (Pinocchio's rnea).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def crba(self, q: ArrayLike) -> Array:
+        """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
+    def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
+        """q̈ = M⁻¹ (τ − C q̇ − g) by ABA, no friction (Pinocchio's aba).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def friction_torque(self, qd: ArrayLike, friction: FrictionName = "full") -> Array:
         """τ_f(q̇) alone.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> Union[float, Array]:

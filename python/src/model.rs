@@ -349,6 +349,54 @@ impl PyModel {
         })
     }
 
+    /// The rigid-body inverse dynamics by RNEA, without friction (Pinocchio's `rnea`):
+    /// `inverse_dynamics(q, qd, qdd, friction="none")`.
+    ///
+    ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q)
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], |m, d, [q, qd, qdd], out| {
+            out.copy_from_slice(armdyn::rnea(m, d, q, qd, qdd)?.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The mass matrix by CRBA (Pinocchio's `crba`, but the full symmetric matrix): the same as
+    /// `mass_matrix(q)`.
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.mass_matrix(py, q)
+    }
+
+    /// The rigid-body forward dynamics by ABA, without friction (Pinocchio's `aba`):
+    /// `forward_dynamics(q, qd, tau, friction="none")`.
+    ///
+    ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))
+    ///
+    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], |m, d, [q, qd, tau], out| {
+            out.copy_from_slice(armdyn::aba(m, d, q, qd, tau)?.as_slice());
+            Ok(())
+        })
+    }
+
     /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
     ///
     /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).

@@ -36,6 +36,9 @@ def calls(m, frame):
         ("forward_dynamics", lambda q, v, a, t: m.forward_dynamics(q, v, t), (nv,)),
         ("forward_dynamics viscous", lambda q, v, a, t: m.forward_dynamics(q, v, t, friction="viscous"), (nv,)),
         ("friction_torque", lambda q, v, a, t: m.friction_torque(v), (nv,)),
+        ("rnea", lambda q, v, a, t: m.rnea(q, v, a), (nv,)),
+        ("crba", lambda q, v, a, t: m.crba(q), (nv, nv)),
+        ("aba", lambda q, v, a, t: m.aba(q, v, t), (nv,)),
         ("kinetic_energy", lambda q, v, a, t: m.kinetic_energy(q, v), ()),
         ("potential_energy", lambda q, v, a, t: m.potential_energy(q), ()),
         ("forward_kinematics", lambda q, v, a, t: m.forward_kinematics(q), (nv, 4, 4)),
@@ -96,6 +99,9 @@ def test_identities(model):
     assert np.allclose(tau, np.einsum("nij,nj->ni", M, a) + np.einsum("nij,nj->ni", C, v) + g, atol=1e-9)
     assert np.allclose(model.bias(q, v), np.einsum("nij,nj->ni", C, v) + g, atol=1e-9)
     assert np.allclose(M, np.transpose(M, (0, 2, 1)))
+    assert np.array_equal(model.rnea(q, v, a), tau)
+    assert np.array_equal(model.crba(q), M)
+    assert np.array_equal(model.aba(q, v, tau), model.forward_dynamics(q, v, tau, friction="none"))
     full = model.inverse_dynamics(q, v, a)
     assert np.allclose(full - tau, model.friction_torque(v), atol=1e-12)
     assert np.allclose(model.forward_dynamics(q, v, full), a, atol=1e-8)

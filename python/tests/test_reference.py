@@ -80,11 +80,14 @@ def test_dynamics_batch_and_single(robot):
         "rnea": m.inverse_dynamics(q, v, a, friction="none"),
         "aba": m.forward_dynamics(q, v, tau, friction="none"),
         "aba_viscous": m.forward_dynamics(q, v, tau, friction="viscous"),
+        "rnea ": m.rnea(q, v, a),
+        "aba ": m.aba(q, v, tau),
+        "M ": m.crba(q),
         "kinetic_energy": m.kinetic_energy(q, v),
         "potential_energy": m.potential_energy(q),
     }
     for key, got in batch.items():
-        assert_reference(got, r.expected(key), f"{r.name} {key}")
+        assert_reference(got, r.expected(key.strip()), f"{r.name} {key}")
     # One state at a time: the same bits as the batch rows.
     for k in range(len(r.cases)):
         assert np.array_equal(m.mass_matrix(q[k]), batch["M"][k])
