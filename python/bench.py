@@ -9,9 +9,9 @@ friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
 
 - single calls: a Python loop over `--singles` distinct states, one call per state (µs per call);
 - batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
-  a Python loop of single calls over the same states.
+  a Python loop of single calls over the same states (µs per call; the target ratio is ≤ 0.1).
 
-Each cell is the fastest of `--repeats` runs. Inputs are seeded: q uniform within the limits,
+Each cell is the fastest of `--repeats` runs, interleaved over all cells. Inputs are seeded: q uniform within the limits,
 q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²). Pinocchio is timed when `import pinocchio` works (pip `pin`).
 The batch uses every core (set RAYON_NUM_THREADS to change that). Pinocchio's crba fills one
 triangle of M, armdyn's the full matrix.
@@ -36,16 +36,6 @@ except ImportError:  # the comparison is optional
     pin = None
 
 
-def best(f, repeats):
-    """The fastest of `repeats` runs of f(), in seconds."""
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
-
 def states(m, n, seed):
     rng = np.random.default_rng(seed)
     lo = np.where(np.isfinite(m.lower_limits), m.lower_limits, -np.pi)
@@ -64,15 +54,17 @@ def loop3(f, a, b, c):
     return run
 
 
-def bench_robot(name, n_batch, n_single, repeats):
+def bench_robot(name, n_batch, n_single):
+    """The cells of one robot: (row, key, work, per) with `work` a function to time and `per`
+    the number of states it covers."""
     m = armdyn.load(name)
     q, v, a, tau = states(m, n_batch, 20241215)
     rows = [list(x) for x in (q, v, a, tau)]
     single = [r[:n_single] for r in rows]
     ours = {
-        "mass_matrix": (lambda q, v, a, t: m.mass_matrix(q), (q, v, a, tau)),
-        "inverse_dynamics": (lambda q, v, a, t: m.rnea(q, v, a), (q, v, a, tau)),
-        "forward_dynamics": (lambda q, v, a, t: m.aba(q, v, t), (q, v, a, tau)),
+        "mass_matrix": lambda q, v, a, t: m.mass_matrix(q),
+        "inverse_dynamics": lambda q, v, a, t: m.rnea(q, v, a),
+        "forward_dynamics": lambda q, v, a, t: m.aba(q, v, t),
     }
     theirs = {}
     if pin is not None:
@@ -84,43 +76,36 @@ def bench_robot(name, n_batch, n_single, repeats):
             "inverse_dynamics": lambda q, v, a, t: pin.rnea(pm, pd, q, v, a),
             "forward_dynamics": lambda q, v, a, t: pin.aba(pm, pd, q, v, t),
         }
-    out = []
-    for fname, (f, args) in ours.items():
-        def one(f=f):
-            for x in zip(*single):
+
+    def loop(f, args):
+        def run():
+            for x in zip(*args):
                 f(*x)
 
-        ours_single = best(one, repeats) / n_single
-        ours_batch = best(lambda: f(*args), repeats) / n_batch
-        row = {"robot": name, "nv": m.nv, "function": fname, "single": ours_single, "batch": ours_batch}
+        return run
+
+    cells = []
+    for fname, f in ours.items():
+        row = {"robot": name, "nv": m.nv, "function": fname}
+        cells.append((row, "single", loop(f, single), n_single))
+        cells.append((row, "batch", lambda f=f: f(q, v, a, tau), n_batch))
         if fname in theirs:
             g = theirs[fname]
-
-            def pin_single(g=g):
-                for x in zip(*single):
-                    g(*x)
-
-            def pin_loop(g=g):
-                for x in zip(*rows):
-                    g(*x)
-
-            row["pin_single"] = best(pin_single, repeats) / n_single
-            row["pin_loop"] = best(pin_loop, max(1, repeats // 2)) / n_batch
+            cells.append((row, "pin_single", loop(g, single), n_single))
+            cells.append((row, "pin_loop", loop(g, rows), n_batch))
             # The same numbers from both (Pinocchio's crba fills the upper triangle).
-            k = 0
-            got, exp = f(q[k], v[k], a[k], tau[k]), np.array(g(q[k], v[k], a[k], tau[k]))
+            got, exp = f(q[0], v[0], a[0], tau[0]), np.array(g(q[0], v[0], a[0], tau[0]))
             if fname == "mass_matrix":
                 got, exp = np.triu(got), np.triu(exp)
             assert np.allclose(got, exp, rtol=1e-9, atol=1e-9), fname
-        out.append(row)
-    return out
+    return cells
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--states", type=int, default=20000, help="states per batch")
     p.add_argument("--singles", type=int, default=2000, help="states of the single-call loop")
-    p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--repeats", type=int, default=15)
     p.add_argument("--robots", nargs="+", default=["ur5", "panda"], choices=sorted(URDF))
     args = p.parse_args()
     print(
@@ -131,20 +116,28 @@ def main():
     )
     print(f"batch N = {args.states}, single-call loop over {args.singles} states, best of {args.repeats}")
     print()
-    rows = []
+    cells = []
     for r in args.robots:
-        rows += bench_robot(r, args.states, args.singles, args.repeats)
+        cells += bench_robot(r, args.states, args.singles)
+    # Repetitions interleaved over all cells, so that a busy moment of the machine spoils one
+    # repetition of many cells rather than every repetition of one; each cell keeps its fastest.
+    for _ in range(args.repeats):
+        for row, key, work, per in cells:
+            t0 = time.perf_counter()
+            work()
+            row[key] = min(row.get(key, np.inf), (time.perf_counter() - t0) / per)
+    rows = list({id(row): row for row, *_ in cells}.values())
     us = lambda s: f"{s * 1e6:.3f}"
     if pin:
         print("| robot | nv | function (Pinocchio) | armdyn single µs | Pinocchio single µs | ratio (≤ 0.5) "
-              "| armdyn batch µs/state | Pinocchio loop µs/state | batch / Pinocchio call (≤ 0.1) |")
+              "| armdyn batch µs/state | Pinocchio loop µs/call | batch / loop (≤ 0.1) |")
         print("|---|---|---|---|---|---|---|---|---|")
         names = {"mass_matrix": "crba", "inverse_dynamics": "rnea", "forward_dynamics": "aba"}
         for r in rows:
             print(
                 f"| {r['robot']} | {r['nv']} | {r['function']} ({names[r['function']]}) | {us(r['single'])} "
                 f"| {us(r['pin_single'])} | **{r['single'] / r['pin_single']:.2f}** | {us(r['batch'])} "
-                f"| {us(r['pin_loop'])} | **{r['batch'] / r['pin_single']:.3f}** |"
+                f"| {us(r['pin_loop'])} | **{r['batch'] / r['pin_loop']:.3f}** |"
             )
     else:
         print("| robot | nv | function | armdyn single µs | armdyn batch µs/state |")
