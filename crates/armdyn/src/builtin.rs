@@ -153,10 +153,10 @@ pub fn parse_planar(spec: &str) -> Option<Result<Model>> {
 }
 
 fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
-    let mut p = PlanarParams::new(n);
     if n == 0 || n > 1000 {
         return Err(Error::UnknownModel(format!("planar{n}: the number of links must be 1..=1000")));
     }
+    let mut p = PlanarParams::new(n);
     for kv in args.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (key, value) = kv
             .split_once('=')

@@ -1,6 +1,56 @@
 //! The crate's error type: every failure names its culprit (argument, joint, link, line).
 
+use std::borrow::Cow;
+use std::fmt::Write;
+
 use thiserror::Error;
+
+/// The longest message an error prints, in characters; past it the message is cut (with a note
+/// of how much was left out), so that echoed input never floods a terminal or a log.
+pub const MAX_MESSAGE_CHARS: usize = 1000;
+
+/// Makes text safe for a one-line message: control characters (newline, CR, tab, ESC, DEL, the
+/// C1 controls) are written as escapes (`\n`, `\r`, `\t`, `\u{1b}`), so that text from a file
+/// can neither break the line nor drive the terminal; text past [`MAX_MESSAGE_CHARS`] is cut.
+///
+/// ```
+/// use armdyn::error::one_line;
+/// assert_eq!(one_line("a\nb\u{1b}[2J"), "a\\nb\\u{1b}[2J");
+/// assert_eq!(one_line("plain"), "plain");
+/// assert!(one_line(&"x".repeat(5000)).len() < 1100);
+/// ```
+pub fn one_line(text: &str) -> Cow<'_, str> {
+    let count = text.chars().count();
+    if count <= MAX_MESSAGE_CHARS && !text.chars().any(char::is_control) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::new();
+    for c in text.chars().take(MAX_MESSAGE_CHARS) {
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{{{:x}}}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    if count > MAX_MESSAGE_CHARS {
+        let _ = write!(out, "… ({} more characters)", count - MAX_MESSAGE_CHARS);
+    }
+    Cow::Owned(out)
+}
+
+/// Text from the input quoted in a message, cut to 60 characters (see [`one_line`] for the
+/// escaping, which the error's display applies).
+pub(crate) fn echo(text: &str) -> Cow<'_, str> {
+    const MAX: usize = 60;
+    match text.char_indices().nth(MAX) {
+        None => Cow::Borrowed(text),
+        Some((k, _)) => Cow::Owned(format!("{}… ({} bytes)", &text[..k], text.len())),
+    }
+}
 
 /// Errors from model building, loading and the algorithms.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -16,7 +66,7 @@ pub enum Error {
         got: usize,
     },
     /// An input entry is NaN or infinite.
-    #[error("{arg}[{index}] is {value} (joint '{joint}'): inputs must be finite")]
+    #[error("{arg}[{index}] is {value} (joint '{}'): inputs must be finite", one_line(joint))]
     NonFinite {
         /// The argument's name.
         arg: &'static str,
@@ -29,8 +79,9 @@ pub enum Error {
     },
     /// Forward dynamics met a singular or non-positive-definite mass matrix.
     #[error(
-        "the mass matrix is singular at joint '{joint}' (pivot {pivot:e}): the bodies it moves \
-         have no mass or inertia along its axis, so forward dynamics is undefined"
+        "the mass matrix is singular at joint '{}' (pivot {pivot:e}): the bodies it moves \
+         have no mass or inertia along its axis, so forward dynamics is undefined",
+        one_line(joint)
     )]
     SingularMassMatrix {
         /// The joint whose pivot vanished.
@@ -39,10 +90,10 @@ pub enum Error {
         pivot: f64,
     },
     /// The robot description is invalid (structure, inertia, axis, ...).
-    #[error("invalid model: {0}")]
+    #[error("invalid model: {}", one_line(.0))]
     Model(String),
     /// A model file could not be parsed.
-    #[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    #[error("{}{}: {}", one_line(file), line.map(|l| format!(":{l}")).unwrap_or_default(), one_line(message))]
     Parse {
         /// The file (or source) name.
         file: String,
@@ -52,7 +103,7 @@ pub enum Error {
         message: String,
     },
     /// A file could not be read.
-    #[error("cannot read '{path}': {message}")]
+    #[error("cannot read '{}': {}", one_line(path), one_line(message))]
     Io {
         /// The path.
         path: String,
@@ -60,13 +111,13 @@ pub enum Error {
         message: String,
     },
     /// An unknown built-in model or bad model parameter.
-    #[error("{0}")]
+    #[error("{}", one_line(.0))]
     UnknownModel(String),
     /// A named frame or joint does not exist.
-    #[error("no frame or joint named '{0}' in the model")]
+    #[error("no frame or joint named '{}' in the model", one_line(.0))]
     UnknownFrame(String),
     /// A simulation diverged or could not proceed.
-    #[error("{0}")]
+    #[error("{}", one_line(.0))]
     Simulation(String),
 }
 

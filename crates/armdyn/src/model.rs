@@ -408,16 +408,69 @@ impl Model {
     }
 }
 
+/// The largest length a model may hold (m): every coordinate of a joint origin or centre of
+/// mass, every position limit (m or rad). Bounds like these keep every derived quantity (poses,
+/// inertias, M, energies) far from floating-point overflow, even on a chain of [`MAX_JOINTS`].
+pub const MAX_LENGTH: f64 = 1e6;
+/// The largest mass of a link (kg).
+pub const MAX_MASS: f64 = 1e9;
+/// The largest entry of an inertia tensor (kg·m²): [`MAX_MASS`] · [`MAX_LENGTH`]².
+pub const MAX_INERTIA: f64 = 1e21;
+/// The largest friction coefficient or armature (SI units of each).
+pub const MAX_COEFFICIENT: f64 = 1e21;
+/// The largest gravity component (m/s²).
+pub const MAX_GRAVITY: f64 = 1e6;
+/// The most links (and so joints) a description may have.
+pub const MAX_JOINTS: usize = 1_000_000;
+
 fn check_coefficient(joint: &str, what: &str, v: f64) -> Result<()> {
     if !v.is_finite() || v < 0.0 {
         return Err(Error::Model(format!("joint '{joint}': {what} = {v} must be finite and ≥ 0")));
+    }
+    if v > MAX_COEFFICIENT {
+        return Err(Error::Model(format!(
+            "joint '{joint}': {what} = {v:e} exceeds the limit {MAX_COEFFICIENT:e}"
+        )));
+    }
+    Ok(())
+}
+
+/// Names are printed in tables and messages: no control characters (newline, CR, ESC, ...),
+/// which could break a line or drive a terminal.
+fn check_name(what: &str, name: &str) -> Result<()> {
+    match name.chars().find(|c| c.is_control()) {
+        Some(c) => Err(Error::Model(format!(
+            "{what} name '{}' contains the control character U+{:04X}: names must be printable",
+            crate::error::echo(name),
+            c as u32
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Every limit given must be finite (omit it for no limit); position limits within
+/// ±[`MAX_LENGTH`].
+fn check_limits(joint: &str, l: &Limits) -> Result<()> {
+    let given = [("lower", l.lower), ("upper", l.upper), ("velocity", l.velocity), ("effort", l.effort)];
+    for (what, v) in given.into_iter().filter_map(|(w, v)| v.map(|v| (w, v))) {
+        if !v.is_finite() {
+            return Err(Error::Model(format!(
+                "joint '{joint}': {what} limit {v} is not finite (omit it for no limit)"
+            )));
+        }
+        if (what == "lower" || what == "upper") && v.abs() > MAX_LENGTH {
+            return Err(Error::Model(format!(
+                "joint '{joint}': {what} limit {v:e} exceeds the limit ±{MAX_LENGTH:e} (omit it for no limit)"
+            )));
+        }
     }
     Ok(())
 }
 
 /// Checks that a link's mass properties describe a physical rigid body.
 ///
-/// Mass finite and ≥ 0; centre of mass finite; inertia symmetric, positive semi-definite, and its
+/// Mass finite, ≥ 0 and ≤ [`MAX_MASS`]; centre of mass finite, within [`MAX_LENGTH`]; inertia
+/// entries within [`MAX_INERTIA`]; inertia symmetric, positive semi-definite, and its
 /// principal moments obey the triangle inequality `I₁ + I₂ ≥ I₃` (relative tolerance 1e-6).
 pub fn check_inertial(link: &str, i: &Inertial) -> Result<()> {
     check_inertial_allowing(link, i, false).map(|_| ())
@@ -435,6 +488,21 @@ fn check_inertial_allowing(link: &str, i: &Inertial, allow_triangle: bool) -> Re
     }
     if !i.com.iter().all(|x| x.is_finite()) || !i.inertia.iter().all(|x| x.is_finite()) {
         return bad("centre of mass or inertia tensor is not finite".into());
+    }
+    if i.mass > MAX_MASS {
+        return bad(format!("mass {:e} kg exceeds the limit {MAX_MASS:e} kg", i.mass));
+    }
+    if i.com.amax() > MAX_LENGTH {
+        return bad(format!(
+            "centre of mass {:?} is farther than {MAX_LENGTH:e} m from the link frame",
+            i.com.as_slice()
+        ));
+    }
+    if i.inertia.amax() > MAX_INERTIA {
+        return bad(format!(
+            "inertia tensor entry {:e} exceeds the limit {MAX_INERTIA:e} kg·m²",
+            i.inertia.amax()
+        ));
     }
     let scale = i.inertia.abs().max().max(f64::MIN_POSITIVE);
     if (i.inertia - i.inertia.transpose()).abs().max() > 1e-9 * scale {
@@ -542,12 +610,29 @@ impl ModelBuilder {
     /// # Errors
     /// [`Error::Model`] naming the culprit: duplicate link or joint names, a joint whose parent or
     /// child link does not exist, a link with two parents, several roots, a kinematic loop, a zero
-    /// or non-finite axis, a non-physical inertia, negative friction or armature, or no moving joint.
+    /// or non-finite axis, a non-physical inertia, negative friction or armature, or no moving joint;
+    /// a name with a control character; a value past its physical bound ([`MAX_LENGTH`],
+    /// [`MAX_MASS`], [`MAX_INERTIA`], [`MAX_COEFFICIENT`], [`MAX_GRAVITY`], [`MAX_JOINTS`]) or a
+    /// non-finite limit.
     pub fn build(&self) -> Result<Model> {
         use std::collections::HashMap;
         let err = |m: String| Err(Error::Model(m));
+        if self.links.len() > MAX_JOINTS || self.joints.len() > MAX_JOINTS {
+            return err(format!(
+                "the description has {} links and {} joints: at most {MAX_JOINTS} are supported",
+                self.links.len(),
+                self.joints.len()
+            ));
+        }
         let mut link_of: HashMap<&str, usize> = HashMap::new();
         let mut inertia_warnings = Vec::new();
+        check_name("model", &self.name)?;
+        for l in &self.links {
+            check_name("link", &l.name)?;
+        }
+        for j in &self.joints {
+            check_name("joint", &j.name)?;
+        }
         for (k, l) in self.links.iter().enumerate() {
             if link_of.insert(l.name.as_str(), k).is_some() {
                 return err(format!("duplicate link name '{}'", l.name));
@@ -586,6 +671,19 @@ impl ModelBuilder {
             if !finite {
                 return err(format!("joint '{}': origin is not finite", j.name));
             }
+            if j.origin.trans.amax() > MAX_LENGTH {
+                return err(format!(
+                    "joint '{}': origin {:?} is farther than {MAX_LENGTH:e} m from its parent",
+                    j.name,
+                    j.origin.trans.as_slice()
+                ));
+            }
+            if (j.origin.rot.transpose() * j.origin.rot - Mat3::identity()).amax() > 1e-6 {
+                return err(format!("joint '{}': origin rotation is not a rotation matrix", j.name));
+            }
+            if !j.axis.iter().all(|x| x.is_finite()) {
+                return err(format!("joint '{}': axis {:?} is not finite", j.name, j.axis.as_slice()));
+            }
             if j.kind != JointKind::Fixed {
                 let n = j.axis.norm();
                 if !n.is_finite() || n < 1e-12 {
@@ -602,11 +700,7 @@ impl ModelBuilder {
                 check_coefficient(&j.name, "friction (q̇ < 0)", negative)?;
             }
             check_coefficient(&j.name, "armature", j.armature)?;
-            if let (Some(lo), Some(hi)) = (j.limits.lower, j.limits.upper) {
-                if lo.is_nan() || hi.is_nan() {
-                    return err(format!("joint '{}': limit is NaN", j.name));
-                }
-            }
+            check_limits(&j.name, &j.limits)?;
         }
         if self.links.is_empty() {
             return err("the description has no links".into());
@@ -721,6 +815,12 @@ fn finish(
     let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
     if !gravity.iter().all(|x| x.is_finite()) {
         return Err(Error::Model(format!("gravity {:?} is not finite", gravity.as_slice())));
+    }
+    if gravity.amax() > MAX_GRAVITY {
+        return Err(Error::Model(format!(
+            "gravity {:?} exceeds the limit {MAX_GRAVITY:e} m/s² per component",
+            gravity.as_slice()
+        )));
     }
     let parent: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
     let axes: Vec<Vec3> = joints.iter().map(|j| j.axis).collect();

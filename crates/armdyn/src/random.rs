@@ -104,8 +104,15 @@ pub fn random_inertial(rng: &mut SplitMix64) -> Inertial {
 /// Builds a random model (seeded, reproducible). Joints are named `j0..`, links `l0..`.
 ///
 /// # Errors
-/// Only if `nv == 0`.
+/// If `nv == 0` or `nv > MAX_JOINTS` ([`crate::model::MAX_JOINTS`]).
 pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
+    if opts.nv > crate::model::MAX_JOINTS {
+        return Err(crate::Error::UnknownModel(format!(
+            "a random model of {} joints: at most {} are supported",
+            opts.nv,
+            crate::model::MAX_JOINTS
+        )));
+    }
     let mut rng = SplitMix64::new(opts.seed);
     let mut b = ModelBuilder::new(&format!("random{}-{}", opts.nv, opts.seed));
     b.add_link("base", None);
