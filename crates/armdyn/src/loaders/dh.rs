@@ -72,6 +72,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::model_file::{line_of, parse_error, parse_toml, stem, Coulomb, InertiaEntry, Origin};
+use super::text::LineIndex;
 use super::SourceMap;
 use crate::error::{Error, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
@@ -305,8 +306,9 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
     };
     let mut lines = SourceMap::default();
     let mut links = Vec::new();
+    let index = LineIndex::new(text);
     for (k, spanned) in file.dh.link.iter().enumerate() {
-        let line = line_of(text, spanned.span());
+        let line = index.line_of(spanned.span());
         let row = spanned.get_ref();
         let name = row.name.clone().unwrap_or_else(|| format!("joint{}", k + 1));
         let err =

@@ -14,7 +14,10 @@
 
 pub mod dh;
 pub mod model_file;
+mod text;
 pub mod urdf;
+
+pub use text::MAX_XML_DEPTH;
 
 use std::collections::HashMap;
 

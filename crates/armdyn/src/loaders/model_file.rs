@@ -53,8 +53,9 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::text::LineIndex;
 use super::SourceMap;
-use crate::error::{Error, Result};
+use crate::error::{echo, Error, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
@@ -83,19 +84,20 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// assert_eq!(model.nv(), 1);
 /// ```
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
-    let table: toml::Table = parse_toml(text, source)?;
-    if table.contains_key("dh") {
+    // One parse: a `[dh]` table makes the file a DH table (parsed again by its own loader).
+    let file: NativeFile = parse_toml(text, source)?;
+    if file.dh.is_some() {
         return super::dh::from_str(text, source);
     }
-    let file: NativeFile = parse_toml(text, source)?;
     let name = file.name.clone().unwrap_or_else(|| stem(source));
     let mut b = ModelBuilder::new(&name);
     if let Some(g) = file.gravity {
         b.gravity(Vec3::from(g));
     }
     let mut lines = SourceMap::default();
+    let index = LineIndex::new(text);
     for link in &file.link {
-        let line = line_of(text, link.name.span());
+        let line = index.line_of(link.name.span());
         let name = link.name.get_ref();
         if let Some(first) = lines.links.insert(name.clone(), line) {
             return Err(parse_error(
@@ -126,7 +128,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         b.add_link(name, inertial);
     }
     for joint in &file.joint {
-        let line = line_of(text, joint.name.span());
+        let line = index.line_of(joint.name.span());
         let name = joint.name.get_ref();
         if let Some(first) = lines.joints.insert(name.clone(), line) {
             return Err(parse_error(
@@ -141,7 +143,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
                 line,
                 format!(
                     "joint '{name}': unknown type '{}' (expected revolute, continuous, prismatic or fixed)",
-                    joint.kind
+                    echo(&joint.kind)
                 ),
             )
         })?;
@@ -192,6 +194,8 @@ pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct NativeFile {
+    /// Present in a DH table file (see [`super::dh`]): not read here.
+    dh: Option<serde::de::IgnoredAny>,
     name: Option<String>,
     gravity: Option<[f64; 3]>,
     #[serde(default, alias = "body")]
@@ -325,11 +329,13 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &st
     toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
         file: source.into(),
         line: e.span().map(|s| line_of(text, s)),
-        message: e.message().trim().to_string(),
+        // toml's messages may span lines ("invalid table header\nexpected ..."): one line.
+        message: e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; "),
     })
 }
 
-/// The 1-based line at which `span` starts.
+/// The 1-based line at which `span` starts (one scan: for a single error; per element, use a
+/// [`LineIndex`]).
 pub(crate) fn line_of(text: &str, span: Range<usize>) -> usize {
     let end = span.start.min(text.len());
     text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1

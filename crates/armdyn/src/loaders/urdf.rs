@@ -60,8 +60,9 @@ use std::path::Path;
 
 use roxmltree::{Document, Node};
 
+use super::text::{check_xml_depth, LineIndex, MAX_XML_DEPTH};
 use super::SourceMap;
-use crate::error::{Error, Result};
+use crate::error::{echo, Error, Result};
 use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
@@ -70,12 +71,19 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// # Errors
 /// [`Error::Parse`] with the line and element at fault (see the module docs).
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    check_xml_depth(text).map_err(|line| Error::Parse {
+        file: source.into(),
+        line: Some(line),
+        message: format!(
+            "malformed XML: elements nest deeper than {MAX_XML_DEPTH} levels (a URDF nests about 5 deep)"
+        ),
+    })?;
     let doc = Document::parse(text).map_err(|e| Error::Parse {
         file: source.into(),
         line: Some(e.pos().row as usize),
         message: format!("malformed XML: {e}"),
     })?;
-    let mut p = Parser { file: source, doc: &doc, lines: SourceMap::default() };
+    let mut p = Parser { file: source, doc: &doc, index: LineIndex::new(text), lines: SourceMap::default() };
     let builder = p.read()?;
     let robot_line = p.line(doc.root_element());
     builder.build().map_err(|e| p.lines.locate(e, source, robot_line))
@@ -93,13 +101,15 @@ pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
 struct Parser<'a, 'input> {
     file: &'a str,
     doc: &'a Document<'input>,
+    /// Line starts of the text, for line numbers in O(log lines).
+    index: LineIndex,
     /// Line of every link and joint element, by name.
     lines: SourceMap,
 }
 
 impl<'a, 'input> Parser<'a, 'input> {
     fn line(&self, node: Node) -> usize {
-        self.doc.text_pos_at(node.range().start).row as usize
+        self.index.line(node.range().start)
     }
 
     fn err(&self, node: Node, message: String) -> Error {
@@ -170,7 +180,7 @@ impl<'a, 'input> Parser<'a, 'input> {
     }
 
     fn inertial(&self, node: Node, link: &str) -> Result<Inertial> {
-        let ctx = format!("link '{link}'");
+        let ctx = format!("link '{}'", echo(link));
         let (xyz, rot) = match child(node, "origin") {
             Some(o) => (self.vec3(o, "xyz", &ctx)?, rpy_rotation(self.vec3(o, "rpy", &ctx)?)),
             None => (Vec3::zeros(), Mat3::identity()),
@@ -195,31 +205,31 @@ impl<'a, 'input> Parser<'a, 'input> {
 
     fn joint(&self, node: Node) -> Result<JointSpec> {
         let name = self.required_name(node, "joint")?;
-        let ctx = format!("joint '{name}'");
+        let ctx = format!("joint '{}'", echo(name));
         let ty = node.attribute("type").ok_or_else(|| self.err(node, format!("{ctx}: no type attribute")))?;
-        let kind = match ty {
-            "revolute" => JointKind::Revolute,
-            "continuous" => JointKind::Continuous,
-            "prismatic" => JointKind::Prismatic,
-            "fixed" => JointKind::Fixed,
-            "floating" | "planar" => {
-                return Err(self.err(
-                    node,
-                    format!(
+        let kind =
+            match ty {
+                "revolute" => JointKind::Revolute,
+                "continuous" => JointKind::Continuous,
+                "prismatic" => JointKind::Prismatic,
+                "fixed" => JointKind::Fixed,
+                "floating" | "planar" => {
+                    return Err(self.err(
+                        node,
+                        format!(
                         "{ctx}: unsupported joint type '{ty}' (armdyn models fixed-base arms with revolute, \
                          continuous, prismatic and fixed joints)"
                     ),
-                ))
-            }
-            other => {
-                return Err(self.err(
+                    ))
+                }
+                other => return Err(self.err(
                     node,
                     format!(
-                    "{ctx}: unknown joint type '{other}' (expected revolute, continuous, prismatic or fixed)"
-                ),
-                ))
-            }
-        };
+                        "{ctx}: unknown joint type '{}' (expected revolute, continuous, prismatic or fixed)",
+                        echo(other)
+                    ),
+                )),
+            };
         let link_of = |tag: &str| -> Result<&str> {
             let c = child(node, tag).ok_or_else(|| self.err(node, format!("{ctx}: no <{tag}> element")))?;
             match c.attribute("link") {
@@ -270,10 +280,13 @@ impl<'a, 'input> Parser<'a, 'input> {
         match text.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
             Ok(_) => {
-                Err(self.err(node, format!("{ctx}: <{tag} {attr}=\"{text}\">: the value is not finite")))
+                Err(self
+                    .err(node, format!("{ctx}: <{tag} {attr}=\"{}\">: the value is not finite", echo(text))))
             }
-            Err(_) => Err(self
-                .err(node, format!("{ctx}: <{tag} {attr}=\"{text}\">: '{}' is not a number", text.trim()))),
+            Err(_) => Err(self.err(
+                node,
+                format!("{ctx}: <{tag} {attr}=\"{}\">: '{}' is not a number", echo(text), echo(text.trim())),
+            )),
         }
     }
 
@@ -297,7 +310,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         if parts.len() != 3 {
             return Err(self.err(
                 node,
-                format!("{ctx}: <{tag} {attr}=\"{text}\"> needs 3 numbers, found {}", parts.len()),
+                format!("{ctx}: <{tag} {attr}=\"{}\"> needs 3 numbers, found {}", echo(text), parts.len()),
             ));
         }
         let mut v = Vec3::zeros();
@@ -307,7 +320,11 @@ impl<'a, 'input> Parser<'a, 'input> {
                 _ => {
                     return Err(self.err(
                         node,
-                        format!("{ctx}: <{tag} {attr}=\"{text}\">: '{}' is not a finite number", parts[k]),
+                        format!(
+                            "{ctx}: <{tag} {attr}=\"{}\">: '{}' is not a finite number",
+                            echo(text),
+                            echo(parts[k])
+                        ),
                     ))
                 }
             };
