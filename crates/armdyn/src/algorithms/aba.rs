@@ -237,6 +237,43 @@ fn aba_impl<const CHAIN: bool>(
     Ok(())
 }
 
+/// Solves `M x = b` in place with the articulated-body factorisation that the last [`aba`] call
+/// on `data` left behind (`I^A_i`, `U_i`, `D_i` and the joint transforms depend on q only):
+/// ABA's bias and acceleration passes with q̇ = 0, no gravity and τ = b.
+///
+/// ```text
+/// backward, i = n..1:  u_i = b_i − S_iᵀ p_i,   p_λ(i) += λX_i* (p_i + U_i u_i / D_i)
+/// forward,  i = 1..n:  a' = ⁱX_λ a_λ,   x_i = (u_i − U_iᵀ a') / D_i,   a_i = a' + S_i x_i
+/// ```
+///
+/// O(n) per right-hand side whatever the tree (a dense Cholesky solve is O(n²) after an O(n³)
+/// factorisation): the impacts of the simulator take their columns of M⁻¹ this way. Uses
+/// `data.p_a`, `data.a` and `data.u` as scratch; allocates nothing.
+pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) {
+    let n = model.nv();
+    for p in &mut data.p_a[..n] {
+        *p = Force::zero();
+    }
+    for i in (0..n).rev() {
+        let u = b[i] - model.joint_project(i, &data.p_a[i]);
+        data.u[i] = u;
+        if let Some(p) = model.parent[i] {
+            let pa = data.p_a[i] + data.u_big[i] * (u / data.d[i]);
+            let f = data.xj[i].act_force(&pa);
+            data.p_a[p] += f;
+        }
+    }
+    for i in 0..n {
+        let a_p = match model.parent[i] {
+            Some(p) => data.xj[i].inv_act_motion(&data.a[p]),
+            None => Motion::zero(),
+        };
+        let x = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
+        b[i] = x;
+        data.a[i] = a_p + model.joint_motion(i, x);
+    }
+}
+
 /// Computes the joint accelerations with friction,
 /// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c sign(q̇))`, by [`aba`] on `τ − τ_friction`.
 ///
@@ -264,4 +301,45 @@ pub fn forward_dynamics<'d>(
     data.scratch = net;
     r?;
     Ok(&data.qdd)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithms::cholesky::{cholesky_factor, cholesky_solve_in_place};
+    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+
+    /// The articulated-body solve against the dense Cholesky solve of M, on random trees
+    /// (prismatic and fixed joints, friction and armature included) and chains.
+    #[test]
+    fn aba_solve_matches_the_dense_cholesky_solve_on_random_trees() {
+        for seed in 0..20 {
+            let n = 1 + (seed as usize * 7) % 23;
+            let opts = if seed % 4 == 0 {
+                RandomModelOptions::chain(n, seed)
+            } else {
+                RandomModelOptions::everything(n, seed)
+            };
+            let model = random_model(&opts).unwrap();
+            let mut rng = SplitMix64::new(seed + 100);
+            let (q, qd, _, tau) = random_state(&model, &mut rng);
+            let mut data = Data::new(&model);
+            aba_unchecked(&model, &mut data, &q, &qd, &tau).unwrap();
+            let mut x: Vec<f64> = (0..n).map(|k| tau[k] - 0.5 * k as f64).collect();
+            let mut dense = DVector::from_column_slice(&x);
+            aba_solve_in_place(&model, &mut data, &mut x);
+            crate::algorithms::crba::crba_unchecked(&model, &mut data, &q);
+            cholesky_factor(&model, &mut data).unwrap();
+            cholesky_solve_in_place(&data, &mut dense);
+            let scale = dense.amax().max(1.0);
+            for k in 0..n {
+                assert!(
+                    (x[k] - dense[k]).abs() <= 1e-9 * scale,
+                    "seed {seed}, k {k}: {} vs {}",
+                    x[k],
+                    dense[k]
+                );
+            }
+        }
+    }
 }

@@ -466,6 +466,25 @@ impl<'m> Simulator<'m> {
         let model = self.rhs.model;
         let kinetic = kinetic_energy(model, &mut self.rhs.data, q, qd)?;
         let potential = potential_energy(model, &mut self.rhs.data, q)?;
+        // The divergence guard on every output column: no sample with a non-finite value.
+        let tau = self.sample_tau.as_slice();
+        let bad = tau
+            .iter()
+            .position(|v| !v.is_finite())
+            .map(|k| (format!("tau of joint '{}'", model.joints()[k].name), tau[k]))
+            .or_else(|| (!kinetic.is_finite()).then(|| ("the kinetic energy".to_string(), kinetic)))
+            .or_else(|| (!potential.is_finite()).then(|| ("the potential energy".to_string(), potential)))
+            .or_else(|| {
+                let w = [self.y[2 * n], self.y[2 * n + 1]];
+                let k = w.iter().position(|v| !v.is_finite())?;
+                Some((["the work of the torques", "the work of friction"][k].to_string(), w[k]))
+            });
+        if let Some((what, v)) = bad {
+            return Err(Error::Simulation(format!(
+                "simulation diverged at step {} (t = {:.6} s): {what} is {v}, which is not finite",
+                self.stats.steps, self.t
+            )));
+        }
         Ok(Sample {
             t: self.t,
             step: self.stats.steps,
@@ -659,18 +678,24 @@ impl<'m> Simulator<'m> {
     /// ```
     /// with σ_k = +1 at a lower limit and −1 at an upper one, until no impulse changes. Each
     /// update lowers the kinetic energy (W is positive definite). Allocates nothing.
+    ///
+    /// The columns of W come from the articulated-body factorisation of M at q (one ABA pass,
+    /// then O(n) per column, see `aba_solve_in_place`), never from M itself: an impact costs
+    /// O(n · active joints), not the O(n³) of factoring the dense M.
     fn limit_impacts(&mut self) -> Result<()> {
-        use crate::algorithms::cholesky::{cholesky_factor, cholesky_solve_in_place};
+        use crate::algorithms::aba::{aba_solve_in_place, aba_unchecked};
         let n = self.nv();
         let model = self.rhs.model;
         let data = &mut self.rhs.data;
-        crate::algorithms::crba::crba_unchecked(model, data, &self.y.as_slice()[..n]);
-        cholesky_factor(model, data)?;
         let ImpactWork { active, w, lambda } = &mut self.impact;
+        let (q, qd) = self.y.as_slice().split_at(n);
+        // the factorisation depends on q only: any q̇ and τ will do
+        w[0].fill(0.0);
+        aba_unchecked(model, data, q, &qd[..n], w[0].as_slice())?;
         for (a, &(k, _)) in active.iter().enumerate() {
             w[a].fill(0.0);
             w[a][k] = 1.0;
-            cholesky_solve_in_place(data, &mut w[a]);
+            aba_solve_in_place(model, data, w[a].as_mut_slice());
             lambda[a] = 0.0;
         }
         let qd = &mut self.y.as_mut_slice()[n..2 * n];
@@ -791,7 +816,8 @@ impl<'m> Simulator<'m> {
     /// already passed to `on_sample` is valid. Allocates nothing beyond what `on_sample` does.
     ///
     /// # Errors
-    /// As [`Simulator::advance_to`], a negative or non-finite duration, or `on_sample`'s error.
+    /// As [`Simulator::advance_to`], a negative or non-finite duration, a `dt` longer than a
+    /// positive duration, or `on_sample`'s error.
     pub fn run<E: From<Error>>(
         &mut self,
         duration: f64,
@@ -799,6 +825,14 @@ impl<'m> Simulator<'m> {
     ) -> std::result::Result<Stats, E> {
         if !(duration.is_finite() && duration >= 0.0) {
             return Err(Error::Simulation(format!("duration = {duration} must be finite and ≥ 0")).into());
+        }
+        if duration > 0.0 && self.settings.dt > duration * (1.0 + 1e-9) {
+            return Err(Error::Simulation(format!(
+                "dt = {} s is longer than the duration {duration} s: no output interval fits; \
+                 give dt ≤ duration",
+                self.settings.dt
+            ))
+            .into());
         }
         let intervals = output_intervals(duration, self.settings.dt);
         let t0 = self.t;

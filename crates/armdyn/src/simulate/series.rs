@@ -1,7 +1,7 @@
 //! Time series read from CSV: torques `t,tau_<joint>...` (linear interpolation) and reference
 //! trajectories `t,q_<joint>...` (natural cubic spline, so q̇_ref and q̈_ref exist).
 
-use crate::error::{Error, Result};
+use crate::error::{echo, Error, Result};
 use crate::model::Model;
 
 /// Samples of one value per joint at increasing times, parsed from a CSV with header
@@ -19,6 +19,8 @@ struct JointTable {
 fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<JointTable> {
     let nv = model.nv();
     let err = |line: usize, message: String| Error::Parse { file: source.into(), line: Some(line), message };
+    // a byte-order mark before the header, as editors on Windows write (URDF accepts it too)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -33,7 +35,7 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
     if names[0] != "t" {
         return Err(err(
             header_line,
-            format!("the first column must be 't' (time in s), found '{}'", names[0]),
+            format!("the first column must be 't' (time in s), found '{}'", echo(names[0])),
         ));
     }
     // column_of[c] = joint index of CSV column c (c ≥ 1).
@@ -41,21 +43,25 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
     let mut seen = vec![false; nv];
     let expected =
         || model.joint_names().iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>().join(",");
+    // joint indices by name, once (a lookup per column would be quadratic in nv)
+    let index: std::collections::HashMap<&str, usize> =
+        model.joints().iter().enumerate().map(|(k, j)| (j.name.as_str(), k)).collect();
     for (c, name) in names.iter().enumerate().skip(1) {
         let joint =
-            name.strip_prefix(prefix).and_then(|s| s.strip_prefix('_')).and_then(|j| model.joint_index(j));
+            name.strip_prefix(prefix).and_then(|s| s.strip_prefix('_')).and_then(|j| index.get(j).copied());
         let Some(j) = joint else {
             return Err(err(
                 header_line,
                 format!(
-                    "column {} is '{name}', which names no joint; expected the header t,{}",
+                    "column {} is '{}', which names no joint; expected the header t,{}",
                     c + 1,
+                    echo(name),
                     expected()
                 ),
             ));
         };
         if seen[j] {
-            return Err(err(header_line, format!("column '{name}' appears twice")));
+            return Err(err(header_line, format!("column '{}' appears twice", echo(name))));
         }
         seen[j] = true;
         column_of[c] = j;
@@ -81,10 +87,9 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
         let start = values.len();
         values.resize(start + nv, 0.0);
         for (c, f) in fields.iter().enumerate() {
-            let v: f64 =
-                f.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
-                    err(line, format!("column '{}': '{f}' is not a finite number", names[c]))
-                })?;
+            let v: f64 = f.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
+                err(line, format!("column '{}': '{}' is not a finite number", echo(names[c]), echo(f)))
+            })?;
             if c == 0 {
                 if let Some(&last) = times.last() {
                     if v <= last {
