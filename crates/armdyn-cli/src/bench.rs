@@ -152,6 +152,13 @@ fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
             if let Some(extra) = parts.next() {
                 crate::usage!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
             }
+            if n > armdyn::model::MAX_JOINTS {
+                bail!("--model {spec}: at most {} joints are supported", armdyn::model::MAX_JOINTS);
+            }
+            crate::memory::ensure_fits(
+                &format!("--model {spec} (a model and its workspace of {n} joints)"),
+                crate::memory::data_bytes(n) + 4096.0 * n as f64,
+            )?;
             let opts = if tree {
                 RandomModelOptions::everything(n, seed)
             } else {
@@ -322,6 +329,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let model = load(&args.model, args.seed)?;
     let algs = algorithms(&args.algs)?;
+    let n = model.nv();
+    let threads = args.threads.unwrap_or(1) as f64;
+    let state_bytes = (4 * 8 * n + 4 * 24) as f64;
+    crate::memory::ensure_fits(
+        &format!("--states {} of a {n}-joint model", args.states),
+        args.states as f64 * state_bytes + (1.0 + threads) * crate::memory::data_bytes(n),
+    )?;
     let mut rng = SplitMix64::new(args.seed);
     let states: Vec<State> = (0..args.states)
         .map(|_| {

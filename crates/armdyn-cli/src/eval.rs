@@ -36,6 +36,17 @@ const CHUNK_LINES: usize = 4096;
 const PARALLEL_MIN_LINES: usize = 256;
 /// Input buffer size: large, so that chunks of a file are large.
 const INPUT_BUFFER_BYTES: usize = 1 << 20;
+/// The longest input line, in bytes (64 MiB: four vectors of a million joints fit). A longer
+/// line is an error naming it, so that a stream without line breaks (`--input /dev/zero`)
+/// cannot exhaust memory.
+pub const MAX_LINE_BYTES: usize = 64 << 20;
+/// A chunk ends once its lines hold this many bytes (bounds the memory of a chunk).
+const CHUNK_BYTES: usize = 16 << 20;
+/// From this many joints on, records (M and C: 2 nv² numbers) are evaluated one at a time and
+/// serialized straight to the output instead of built whole in memory.
+const STREAM_RECORD_NV: usize = 256;
+/// The UTF-8 byte-order mark, skipped at the start of the input.
+const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
@@ -163,6 +174,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot start {k} threads"))?,
         ),
     };
+    let n = model.nv() as f64;
+    let christoffel = if args.christoffel { n * n * n * 41.0 } else { 0.0 };
+    crate::memory::ensure_fits(
+        &format!("evaluating a {}-joint model with {threads} threads", model.nv()),
+        threads as f64 * crate::memory::data_bytes(model.nv())
+            + (record_bytes(model.nv()) + christoffel) * lines_per_chunk(model.nv()) as f64,
+    )?;
     let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
     let mut writer = BufWriter::new(output);
     match eval_stream(&model, settings, pool.as_ref(), &mut reader, &mut writer) {
@@ -174,7 +192,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Err(EvalError::Read(e)) => {
             Err(anyhow!(e).context(format!("cannot read {}", describe(&args.input, "stdin"))))
         }
-        Err(EvalError::Line(line, message)) => Err(anyhow!("line {line}: {message}")),
+        Err(EvalError::Line(line, message)) => {
+            Err(anyhow!("line {line}: {}", armdyn::error::one_line(&message)))
+        }
         Ok(()) => Ok(()),
     }
 }
@@ -198,6 +218,21 @@ fn describe(path: &Option<PathBuf>, standard: &str) -> String {
     }
 }
 
+/// Bytes of one record of an `nv`-joint model in memory: M and C as numbers and as JSON text.
+fn record_bytes(nv: usize) -> f64 {
+    let n = nv as f64;
+    2.0 * n * n * (8.0 + 25.0) + 8.0 * 25.0 * n + 1000.0
+}
+
+/// Lines per chunk: [`CHUNK_LINES`], fewer for large models so that a chunk's records take at
+/// most about [`CHUNK_BYTES`], and one (streamed) from [`STREAM_RECORD_NV`] joints on.
+fn lines_per_chunk(nv: usize) -> usize {
+    if nv >= STREAM_RECORD_NV {
+        return 1;
+    }
+    ((CHUNK_BYTES as f64 / record_bytes(nv)) as usize).clamp(1, CHUNK_LINES)
+}
+
 /// Evaluates every line of `reader` and writes one JSON line per input line to `writer`,
 /// flushing after each chunk; stops at the first bad line. Large chunks run on `pool`.
 fn eval_stream(
@@ -209,13 +244,35 @@ fn eval_stream(
 ) -> Result<(), EvalError> {
     let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
     let mut first_line = 1;
+    let lines_per_chunk = lines_per_chunk(model.nv());
     loop {
         chunk.clear();
-        while chunk.len() < CHUNK_LINES {
+        let mut bytes = 0;
+        while chunk.len() < lines_per_chunk && bytes < CHUNK_BYTES {
             let mut line = Vec::new();
-            if reader.read_until(b'\n', &mut line).map_err(EvalError::Read)? == 0 {
+            let got = reader
+                .by_ref()
+                .take(MAX_LINE_BYTES as u64 + 1)
+                .read_until(b'\n', &mut line)
+                .map_err(EvalError::Read)?;
+            if got == 0 {
                 break;
             }
+            if line.len() > MAX_LINE_BYTES {
+                writer.flush().map_err(EvalError::Write)?;
+                return Err(EvalError::Line(
+                    first_line + chunk.len(),
+                    format!(
+                        "the line is longer than {} MiB without a line break (the limit of an input line)",
+                        MAX_LINE_BYTES >> 20
+                    ),
+                ));
+            }
+            if first_line == 1 && chunk.is_empty() && line.starts_with(UTF8_BOM) {
+                // a byte-order mark before the first line, as editors on Windows write
+                line.drain(..UTF8_BOM.len());
+            }
+            bytes += line.len();
             chunk.push(line);
             // Do not block for more input while lines are waiting for their answers.
             if reader.buffer().is_empty() {
@@ -224,6 +281,26 @@ fn eval_stream(
         }
         if chunk.is_empty() {
             return Ok(());
+        }
+        if lines_per_chunk == 1 {
+            // A large model: evaluate, check and serialize the record straight to the output.
+            let mut data = Data::new(model);
+            let result = eval_line_parts(model, &mut data, &chunk[0], settings)
+                .and_then(|(e, x)| check_record(&e).map(|()| (e, x)));
+            match result {
+                Ok((e, x)) => {
+                    serde_json::to_writer(&mut *writer, &output_line(&e, &x))
+                        .map_err(|e| EvalError::Write(e.into()))?;
+                    writer.write_all(b"\n").map_err(EvalError::Write)?;
+                    writer.flush().map_err(EvalError::Write)?;
+                }
+                Err(message) => {
+                    writer.flush().map_err(EvalError::Write)?;
+                    return Err(EvalError::Line(first_line, message));
+                }
+            }
+            first_line += 1;
+            continue;
         }
         let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
         let results = match pool {
@@ -249,6 +326,17 @@ fn eval_stream(
 /// Parses, evaluates and formats one input line (with its line break): the JSON output line,
 /// or what is wrong with the line.
 fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) -> Result<Vec<u8>, String> {
+    let (evaluation, extras) = eval_line_parts(model, data, line, settings)?;
+    format_record(&evaluation, &extras)
+}
+
+/// Parses and evaluates one input line (with its line break), or says what is wrong with it.
+fn eval_line_parts(
+    model: &Model,
+    data: &mut Data,
+    line: &[u8],
+    settings: Settings,
+) -> Result<(Evaluation, Extras), String> {
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
@@ -257,7 +345,7 @@ fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) ->
     if let Some(digits) = settings.digits {
         round_record(&mut evaluation, &mut extras, digits);
     }
-    format_record(&evaluation, &extras)
+    Ok((evaluation, extras))
 }
 
 /// `--digits N`: every number of a record rounded to N significant digits (−0 printed as 0).
@@ -350,10 +438,16 @@ fn json_error(e: &serde_json::Error, line: &[u8]) -> String {
     let message = full.strip_suffix(&suffix).unwrap_or(&full);
     let column = e.column();
     // JSON has no NaN or Infinity: say so rather than only "expected value".
-    let rest =
-        String::from_utf8_lossy(line.get(column.saturating_sub(1)..).unwrap_or_default()).to_lowercase();
-    let rest = rest.trim_start_matches('-');
-    if e.is_syntax() && (rest.starts_with("nan") || rest.starts_with("inf")) {
+    // (lowercase `nan` fails at its 'a', where serde_json found no `null`: look one back too)
+    let from = |k: usize| String::from_utf8_lossy(line.get(k..).unwrap_or_default()).to_lowercase();
+    let looks_nan = |r: String| {
+        let r = r.trim_start_matches(['-', '+']);
+        r.starts_with("nan") || r.starts_with("inf")
+    };
+    let at = column.saturating_sub(1);
+    let start =
+        if looks_nan(from(at)) { Some(column) } else { looks_nan(from(at.saturating_sub(1))).then_some(at) };
+    if let (true, Some(column)) = (e.is_syntax(), start) {
         return format!(
             "column {column}: NaN and infinite values are not allowed (inputs must be finite numbers; \
              JSON has no NaN or Infinity)"
@@ -414,6 +508,16 @@ impl Serialize for Rows<'_> {
 /// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
 /// carry it, and it means the inputs were too large for f64).
 fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
+    check_record(e)?;
+    let mut bytes =
+        serde_json::to_vec(&output_line(e, extras)).map_err(|e| format!("cannot format the result: {e}"))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// An error if any result is not finite (JSON cannot carry it, and it means the inputs were too
+/// large for f64).
+fn check_record(e: &Evaluation) -> Result<(), String> {
     let vectors: [(&str, Option<&DVector<f64>>); 4] = [
         ("g", Some(&e.gravity_torque)),
         ("bias", Some(&e.bias)),
@@ -432,7 +536,12 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
     if let Some((name, _)) = bad {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
     }
-    let record = OutputLine {
+    Ok(())
+}
+
+/// The output record of an evaluation, keys in contract order.
+fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
+    OutputLine {
         mass_matrix: Rows(&e.mass_matrix),
         coriolis: Rows(&e.coriolis),
         g: e.gravity_torque.as_slice(),
@@ -443,10 +552,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
         potential_energy: e.potential_energy,
         max_difference: extras.max_difference.as_deref().map(MaxDifference),
         christoffel: extras.christoffel.as_ref(),
-    };
-    let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
-    bytes.push(b'\n');
-    Ok(bytes)
+    }
 }
 
 /// Parses `--gravity X,Y,Z` into three finite numbers.

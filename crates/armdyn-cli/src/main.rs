@@ -7,6 +7,7 @@ mod animate;
 mod bench;
 mod eval;
 mod info;
+mod memory;
 mod plot;
 mod simulate;
 
@@ -133,7 +134,25 @@ Examples:
   armdyn bench --model planar7 --threads 2              batch throughput with 1 and 2 threads";
 
 fn main() {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version print as clap formats them; an argument error is one line.
+        Err(e) if !e.use_stderr() => e.exit(),
+        Err(e) => {
+            // clap's message, its tips and argument lists, without the usage block.
+            let rendered = e.render().to_string();
+            let lines: Vec<&str> = rendered
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            let text = lines.join("; ");
+            let text = text.strip_prefix("error: ").unwrap_or(&text);
+            eprintln!("error: {}; try '--help'", armdyn::error::one_line(text));
+            std::process::exit(2);
+        }
+    };
     let result = match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Info(a) => info::run(a),
@@ -141,7 +160,7 @@ fn main() {
         Command::Bench(a) => bench::run(a),
     };
     if let Err(e) = result {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", armdyn::error::one_line(&format!("{e:#}")));
         let usage = e.chain().any(|cause| cause.is::<Usage>());
         std::process::exit(if usage { 2 } else { 1 });
     }

@@ -75,7 +75,7 @@ pub enum LimitsArg {
 
 /// Arguments of `armdyn simulate` (boxed: the options are many, the subcommand enum stays small).
 #[derive(clap::Args)]
-#[command(after_help = EXAMPLES)]
+#[command(after_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct Args {
     #[command(flatten)]
     options: Box<Options>,
@@ -124,16 +124,16 @@ pub struct Options {
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub setpoint: Option<Vec<f64>>,
     /// Position gains, one value or one per joint (default 100; computed-torque: 1/s²).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub kp: Option<Vec<f64>>,
     /// Velocity gains, one value or one per joint (default 20; computed-torque: 1/s).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub kd: Option<Vec<f64>>,
     /// computed-torque: sinusoid amplitudes (rad or m) around the setpoint.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, requires = "frequency")]
     pub amplitude: Option<Vec<f64>>,
     /// computed-torque: sinusoid frequencies (Hz), one value or one per joint.
-    #[arg(long, value_delimiter = ',', requires = "amplitude")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, requires = "amplitude")]
     pub frequency: Option<Vec<f64>>,
     /// computed-torque: sinusoid phases (rad), one value or one per joint (default 0).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, requires = "amplitude")]
@@ -146,7 +146,7 @@ pub struct Options {
     #[arg(long)]
     pub torque_limits: bool,
     /// Clamp the torques to these limits (one value or one per joint).
-    #[arg(long, value_delimiter = ',', conflicts_with = "torque_limits")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "torque_limits")]
     pub max_tau: Option<Vec<f64>>,
     /// Friction terms in the dynamics.
     #[arg(long, value_enum, default_value = "full")]
@@ -166,14 +166,27 @@ pub struct Options {
     /// Write PREFIX.gif: an animation of the arm.
     #[arg(long)]
     pub animate: bool,
+    /// Write the CSV even when it would be larger than 1 GiB (by default such a run is refused
+    /// with an estimate of its size).
+    #[arg(long)]
+    pub large_output: bool,
     /// Frames per second of the animation (lowered for long runs: at most 750 frames).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
 }
 
+/// The largest CSV a run writes without `--large-output` (bytes, estimated before the run).
+const MAX_CSV_BYTES: f64 = (1u64 << 30) as f64;
+/// Bytes per number in the estimate of the CSV size (a typical shortest round-trip number
+/// such as `-0.12345678901234567` with its comma).
+const CSV_BYTES_PER_NUMBER: f64 = 20.0;
+
 /// Expands a list of one value or one per joint.
 fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     let n = model.nv();
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        bail!("--{what}: value {x} is not finite");
+    }
     match v.len() {
         1 => Ok(vec![v[0]; n]),
         k if k == n => Ok(v.to_vec()),
@@ -290,31 +303,48 @@ fn num(x: f64) -> String {
     }
 }
 
-/// A progress bar on stderr, drawn only when stderr is a terminal and the run takes more
-/// than half a second.
+/// Progress on stderr for runs longer than half a second: a bar redrawn in place when stderr is
+/// a terminal, otherwise (a log, a pipe) one line every [`PROGRESS_LINE_SECONDS`].
 struct Progress {
-    enabled: bool,
+    terminal: bool,
     start: std::time::Instant,
     total: f64,
     last_percent: i64,
     shown: bool,
+    /// Elapsed seconds at the last progress line (not on a terminal).
+    last_line: f64,
 }
+
+/// Seconds between progress lines when stderr is not a terminal.
+const PROGRESS_LINE_SECONDS: f64 = 10.0;
 
 impl Progress {
     fn new(total: f64) -> Self {
         Self {
-            enabled: std::io::stderr().is_terminal(),
+            terminal: std::io::stderr().is_terminal(),
             start: std::time::Instant::now(),
             total,
             last_percent: -1,
             shown: false,
+            last_line: 0.0,
         }
     }
     fn update(&mut self, t: f64) {
-        if !self.enabled || self.start.elapsed().as_secs_f64() < 0.5 {
+        let elapsed = self.start.elapsed().as_secs_f64();
+        if elapsed < 0.5 {
             return;
         }
         let percent = if self.total > 0.0 { (100.0 * t / self.total) as i64 } else { 100 };
+        if !self.terminal {
+            if elapsed - self.last_line >= PROGRESS_LINE_SECONDS {
+                self.last_line = elapsed;
+                eprintln!(
+                    "simulating: {percent}% (t = {t:.3} s of {} s, {elapsed:.0} s elapsed)",
+                    self.total
+                );
+            }
+            return;
+        }
         if percent == self.last_percent {
             return;
         }
@@ -342,12 +372,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (plot, animate) = (args.plot || main_job, args.animate || main_job);
     let model = armdyn::load_model(&args.model)?;
     let n = model.nv();
+    crate::memory::ensure_fits(
+        &format!("simulating a {n}-joint model"),
+        2.0 * crate::memory::data_bytes(n) + 8.0 * (n * n) as f64,
+    )?;
     let q0 = match &args.q0 {
         Some(q) => joint_vector("q0", q, &model)?,
         None => model
             .joints()
             .iter()
-            .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
+            .map(|j| {
+                // 0.5, or the nearest limit (max/min, not clamp: no panic whatever the limits)
+                let q = j.limits.lower.map_or(0.5, |lo| lo.max(0.5));
+                j.limits.upper.map_or(q, |hi| hi.min(q))
+            })
             .collect(),
     };
     let qd0 = match &args.qd0 {
@@ -362,8 +400,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 100.0) {
         crate::usage!("--fps = {} must be in (0, 100]", args.fps);
     }
+    if args.dt > args.duration * (1.0 + 1e-9) {
+        bail!(
+            "--dt = {} s is longer than --duration = {} s: no output interval fits; give --dt ≤ --duration",
+            args.dt,
+            args.duration
+        );
+    }
     if output_intervals(args.duration, args.dt) > 100_000_000 {
         crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
+    }
+    let rows = output_intervals(args.duration, args.dt) + 1;
+    let csv_bytes = rows as f64 * (3 * n + 4) as f64 * CSV_BYTES_PER_NUMBER;
+    if csv_bytes > MAX_CSV_BYTES && !args.large_output {
+        bail!(
+            "the trajectory would be about {:.1} GB of CSV ({rows} rows of {} columns), more than the \
+             {} GiB limit: use a larger --dt or a shorter --duration, or --large-output to write it anyway",
+            csv_bytes / 1e9,
+            3 * n + 4,
+            MAX_CSV_BYTES / f64::from(1u32 << 30)
+        );
     }
     let torque_limits = if args.torque_limits {
         Some(effort_limits(&model))
