@@ -1,0 +1,178 @@
+//! Regression tests of issue #18 through the binary: each is named for what used to fail (an
+//! abort, a panic, a multi-line error, a silent NaN) and asserts the one-line error or the answer.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+
+struct Run {
+    stdout: String,
+    stderr: String,
+    code: Option<i32>,
+}
+
+fn armdyn_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> Run {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    let text = stdin.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = input.write_all(&text);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    Run {
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        code: out.status.code(),
+    }
+}
+
+fn armdyn(args: &[&str], stdin: &[u8]) -> Run {
+    armdyn_in(&std::env::temp_dir(), args, stdin)
+}
+
+/// Asserts a failure with exit status `code` and one error line on stderr (no control
+/// characters) containing `needle`.
+fn assert_one_line_error(r: &Run, code: i32, needle: &str) {
+    assert_eq!(r.code, Some(code), "stderr: {}", r.stderr);
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "stderr: {:?}", r.stderr);
+    assert!(lines[0].starts_with("error: "), "{}", lines[0]);
+    assert!(!lines[0].chars().any(char::is_control), "{:?}", lines[0]);
+    assert!(r.stderr.contains(needle), "expected '{needle}' in: {}", r.stderr);
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("armdyn-harden-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn info_on_deeply_nested_xml_no_longer_aborts() {
+    let dir = temp_dir("deep");
+    let n = 12_000;
+    let text = format!("<robot name=\"r\">{}{}</robot>", "<a>".repeat(n), "</a>".repeat(n));
+    std::fs::write(dir.join("deep.urdf"), text).unwrap();
+    let r = armdyn_in(&dir, &["info", "--model", "deep.urdf"], b"");
+    assert_one_line_error(&r, 1, "deep.urdf:1: malformed XML: elements nest deeper than 256 levels");
+}
+
+#[test]
+fn simulate_with_one_nan_limit_no_longer_panics() {
+    let dir = temp_dir("nanlimit");
+    let text = "[[link]]\nname = \"base\"\n[[link]]\nname = \"arm\"\nmass = 1.0\ncom = [1.0, 0.0, 0.0]\n\
+                [[joint]]\nname = \"j\"\ntype = \"revolute\"\nparent = \"base\"\nchild = \"arm\"\n\
+                axis = [0.0, 0.0, 1.0]\nlower = nan\n";
+    std::fs::write(dir.join("m.toml"), text).unwrap();
+    let r = armdyn_in(&dir, &["simulate", "--model", "m.toml", "--duration", "0.01"], b"");
+    assert_one_line_error(&r, 1, "m.toml:8: joint 'j': lower limit NaN is not finite");
+}
+
+#[test]
+fn bench_with_impossible_sizes_no_longer_aborts() {
+    let r = armdyn(&["bench", "--states", "18446744073709551615"], b"");
+    assert_one_line_error(&r, 1, "of memory available");
+    let r = armdyn(&["bench", "--model", "random:1000000"], b"");
+    assert_one_line_error(&r, 1, "of memory available");
+    let r = armdyn(&["bench", "--model", "random:10000000"], b"");
+    assert_one_line_error(&r, 1, "at most 1000000 joints");
+    let r = armdyn(&["bench", "--states", "1e9"], b"");
+    assert_one_line_error(&r, 2, "invalid value '1e9'");
+}
+
+#[test]
+fn eval_of_an_endless_line_no_longer_exhausts_memory() {
+    let zeros = vec![b'0'; (64 << 20) + 10];
+    let r = armdyn(&["eval"], &zeros);
+    assert_one_line_error(&r, 1, "line 1: the line is longer than 64 MiB");
+}
+
+#[test]
+fn eval_lowercase_nan_gets_the_nan_message_and_a_bom_is_accepted() {
+    let r = armdyn(&["eval"], b"{\"q\": [nan, 0]}\n");
+    assert_one_line_error(&r, 1, "line 1: column 8: NaN and infinite values are not allowed");
+    let r = armdyn(&["eval"], b"\xEF\xBB\xBF{\"q\": [0, 0]}\n");
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stdout.starts_with("{\"M\":"));
+}
+
+#[test]
+fn eval_streams_records_of_a_large_model() {
+    // 300 joints: above the streaming threshold; the record is one line all the same.
+    let q: Vec<String> = (0..300).map(|k| format!("{}", 0.01 * k as f64)).collect();
+    let line = format!("{{\"q\": [{}]}}\n{{\"q\": [{}]}}\n", q.join(","), q.join(","));
+    let r = armdyn(&["eval", "--model", "planar300"], line.as_bytes());
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0], lines[1]);
+    let v: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+    assert_eq!(v["M"].as_array().unwrap().len(), 300);
+}
+
+#[test]
+fn argument_errors_are_one_line() {
+    let r = armdyn(&["bench", "--statess", "3"], b"");
+    assert_one_line_error(&r, 2, "unexpected argument '--statess'");
+    let r = armdyn(&["eval", "--friction", "sticky"], b"");
+    assert_one_line_error(&r, 2, "invalid value 'sticky'");
+}
+
+#[test]
+fn negative_gains_parse_without_an_equals_sign() {
+    let dir = temp_dir("neg");
+    let r = armdyn_in(
+        &dir,
+        &[
+            "simulate",
+            "--controller",
+            "pd",
+            "--kp",
+            "-100",
+            "--kd",
+            "-1,-2",
+            "--duration",
+            "0.01",
+            "--out",
+            "neg",
+        ],
+        b"",
+    );
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = armdyn_in(&dir, &["simulate", "--duration", "-1"], b"");
+    assert_one_line_error(&r, 1, "--duration = -1 must be a finite number > 0");
+}
+
+#[test]
+fn simulate_dt_longer_than_duration_is_refused() {
+    let r = armdyn(&["simulate", "--dt", "2e9", "--duration", "1"], b"");
+    assert_one_line_error(&r, 1, "--dt = 2000000000 s is longer than --duration = 1 s");
+}
+
+#[test]
+fn simulate_with_a_huge_output_is_refused_with_an_estimate() {
+    let r = armdyn(&["simulate", "--duration", "1e5"], b"");
+    assert_one_line_error(&r, 1, "GB of CSV");
+    assert!(r.stderr.contains("--large-output"));
+}
+
+#[test]
+fn names_with_escape_bytes_never_reach_the_terminal() {
+    let dir = temp_dir("esc");
+    let text = "[[link]]\nname = \"base\"\n[[link]]\nname = \"arm\\u001b]0;title\\u0007\"\nmass = 1.0\n\
+                [[joint]]\nname = \"j\\r\"\ntype = \"continuous\"\nparent = \"base\"\nchild = \"arm\\u001b]0;title\\u0007\"\n\
+                axis = [0.0, 0.0, 1.0]\n";
+    std::fs::write(dir.join("m.toml"), text).unwrap();
+    let r = armdyn_in(&dir, &["info", "--model", "m.toml"], b"");
+    assert_one_line_error(&r, 1, "contains the control character");
+    assert!(r.stdout.is_empty());
+}
