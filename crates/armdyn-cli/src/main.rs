@@ -6,6 +6,7 @@
 mod animate;
 mod bench;
 mod eval;
+mod eval_input;
 mod info;
 mod memory;
 mod plot;

@@ -1,0 +1,11 @@
+#![no_main]
+//! Fuzz target `torque_csv`: see `crates/armdyn/tests/fuzz_check/mod.rs`.
+
+use std::sync::OnceLock;
+
+static MODEL: OnceLock<armdyn::Model> = OnceLock::new();
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let model = MODEL.get_or_init(armdyn_fuzz::check::csv_model);
+    armdyn_fuzz::check::torque_csv(model, data)
+});
