@@ -246,3 +246,37 @@ fn dt_longer_than_the_duration_is_refused() {
     let e = sim.run(1.0, |_| -> armdyn::Result<()> { Ok(()) }).unwrap_err();
     assert!(one_line(&e).contains("dt = 2000000000 s is longer than the duration 1 s"), "{e}");
 }
+
+#[test]
+fn large_native_toml_parsed_by_sections_keeps_order_and_lines() {
+    // > 64 KiB: parsed section by section; an error in a late section keeps its line.
+    let n = 1500;
+    let mut text = String::from("name = \"long\"\n[[link]]\nname = \"l0\"\n");
+    for i in 1..=n {
+        text += &format!("[[link]]\nname = \"l{i}\"\nmass = 1.0\ncom = [0.1, 0.0, 0.0]\n");
+    }
+    for i in 1..=n {
+        text += &format!(
+            "[[joint]]\nname = \"j{i}\"\ntype = \"continuous\"\nparent = \"l{}\"\nchild = \"l{i}\"\n\
+             origin = {{ xyz = [0.2, 0.0, 0.0] }}\naxis = [0.0, 0.0, 1.0]\n",
+            i - 1
+        );
+    }
+    assert!(text.len() > 1 << 16);
+    let m = model_file::from_str(&text, "long.toml").unwrap();
+    assert_eq!(m.name, "long");
+    assert_eq!(m.nv(), n);
+    assert_eq!(m.joint_names()[n - 1], format!("j{n}"));
+    let lines = text.lines().count();
+    let bad = text.clone() + "[[joint]]\nname = \"j7\"\ntype = \"fixed\"\nparent = \"l1\"\nchild = \"l2\"\n";
+    let msg = one_line(&model_file::from_str(&bad, "long.toml").unwrap_err());
+    assert!(msg.starts_with(&format!("long.toml:{}: duplicate joint name 'j7'", lines + 2)), "{msg}");
+    // a header line inside a multi-line string is no section: the whole-document parse decides
+    let tricky =
+        text.clone() + &"# a long comment\n".repeat(5000) + "[[link]]\nname = \"\"\"x\n[[joint]]\n\"\"\"\n";
+    let msg = one_line(&model_file::from_str(&tricky, "long.toml").unwrap_err());
+    assert!(msg.contains(r"link name 'x\n[[joint]]\n' contains the control character"), "{msg}");
+    let syntax = text.clone() + "[[joint]\n";
+    let msg = one_line(&model_file::from_str(&syntax, "long.toml").unwrap_err());
+    assert!(msg.starts_with(&format!("long.toml:{}: ", lines + 1)), "{msg}");
+}

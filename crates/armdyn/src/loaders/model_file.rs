@@ -85,7 +85,7 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// ```
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
     // One parse: a `[dh]` table makes the file a DH table (parsed again by its own loader).
-    let file: NativeFile = parse_toml(text, source)?;
+    let file = parse_native(text, source)?;
     if file.dh.is_some() {
         return super::dh::from_str(text, source);
     }
@@ -322,6 +322,68 @@ fn joint_kind(s: &str) -> Option<JointKind> {
         "fixed" => JointKind::Fixed,
         _ => return None,
     })
+}
+
+/// Files larger than this are parsed section by section (see [`parse_native`]).
+const SECTION_PARSE_BYTES: usize = 1 << 16;
+
+/// Parses a native model file. A large file is split at its `[[link]]`, `[[body]]` and
+/// `[[joint]]` header lines and each section parsed as a document of its own, with spans moved
+/// back to the whole text: the parse of one huge document costs memory (a full syntax tree)
+/// and, through the allocator, time that grows faster than the file (100k joints: 16 s whole,
+/// linear by sections). Any error sends the whole text through the one-document parse, so
+/// that every error (and every edge case of the split, such as a header line inside a
+/// multi-line string) is exactly as before.
+fn parse_native(text: &str, source: &str) -> Result<NativeFile> {
+    if text.len() < SECTION_PARSE_BYTES {
+        return parse_toml(text, source);
+    }
+    let mut file: Option<NativeFile> = None;
+    for (offset, section) in sections(text) {
+        let Ok(mut part) = toml::from_str::<NativeFile>(section) else {
+            return parse_toml(text, source);
+        };
+        let shift = |s: &mut Spanned<String>| {
+            let span = s.span();
+            *s = Spanned::new(span.start + offset..span.end + offset, std::mem::take(s.get_mut()));
+        };
+        part.link.iter_mut().for_each(|l| shift(&mut l.name));
+        part.joint.iter_mut().for_each(|j| shift(&mut j.name));
+        match &mut file {
+            None => file = Some(part),
+            Some(f) => {
+                let top_level = part.name.is_some() || part.gravity.is_some();
+                if top_level || (part.dh.is_some() && f.dh.is_some()) {
+                    return parse_toml(text, source);
+                }
+                f.dh = f.dh.take().or(part.dh);
+                f.link.append(&mut part.link);
+                f.joint.append(&mut part.joint);
+            }
+        }
+    }
+    file.map_or_else(|| parse_toml(text, source), Ok)
+}
+
+/// The text in sections of about [`SECTION_PARSE_BYTES`] that start at a `[[link]]`,
+/// `[[body]]` or `[[joint]]` header line (with their byte offsets); the first section holds the
+/// top-level keys.
+fn sections(text: &str) -> Vec<(usize, &str)> {
+    let mut out = Vec::new();
+    let (mut start, mut pos) = (0, 0);
+    for line in text.split_inclusive('\n') {
+        let head: String =
+            line.split('#').next().unwrap_or_default().chars().filter(|c| !c.is_whitespace()).collect();
+        if pos - start >= SECTION_PARSE_BYTES
+            && matches!(head.as_str(), "[[link]]" | "[[body]]" | "[[joint]]")
+        {
+            out.push((start, &text[start..pos]));
+            start = pos;
+        }
+        pos += line.len();
+    }
+    out.push((start, &text[start..]));
+    out
 }
 
 /// Deserialises TOML, turning its errors into [`Error::Parse`] with a line.

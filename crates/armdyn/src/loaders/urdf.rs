@@ -207,29 +207,30 @@ impl<'a, 'input> Parser<'a, 'input> {
         let name = self.required_name(node, "joint")?;
         let ctx = format!("joint '{}'", echo(name));
         let ty = node.attribute("type").ok_or_else(|| self.err(node, format!("{ctx}: no type attribute")))?;
-        let kind =
-            match ty {
-                "revolute" => JointKind::Revolute,
-                "continuous" => JointKind::Continuous,
-                "prismatic" => JointKind::Prismatic,
-                "fixed" => JointKind::Fixed,
-                "floating" | "planar" => {
-                    return Err(self.err(
-                        node,
-                        format!(
+        let kind = match ty {
+            "revolute" => JointKind::Revolute,
+            "continuous" => JointKind::Continuous,
+            "prismatic" => JointKind::Prismatic,
+            "fixed" => JointKind::Fixed,
+            "floating" | "planar" => {
+                return Err(self.err(
+                    node,
+                    format!(
                         "{ctx}: unsupported joint type '{ty}' (armdyn models fixed-base arms with revolute, \
                          continuous, prismatic and fixed joints)"
                     ),
-                    ))
-                }
-                other => return Err(self.err(
+                ))
+            }
+            other => {
+                return Err(self.err(
                     node,
                     format!(
                         "{ctx}: unknown joint type '{}' (expected revolute, continuous, prismatic or fixed)",
                         echo(other)
                     ),
-                )),
-            };
+                ))
+            }
+        };
         let link_of = |tag: &str| -> Result<&str> {
             let c = child(node, tag).ok_or_else(|| self.err(node, format!("{ctx}: no <{tag}> element")))?;
             match c.attribute("link") {
