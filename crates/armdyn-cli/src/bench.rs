@@ -12,6 +12,12 @@
 //! torque, full friction, joint limits and divergence guard on): four forward-dynamics
 //! evaluations plus the state update. It runs a passive simulation for N steps from the first
 //! random state, so it is timed per step and left out of the batch throughput.
+//!
+//! Large models: one timing of an algorithm covers at most [`WORK_PER_TIMING`] units of work
+//! (≈ flops: n per call for the O(n) algorithms, n² for CRBA, the Coriolis matrix and the
+//! Jacobian, n³ for the dense Cholesky route), so a 10,000-joint chain times each algorithm
+//! over a few states instead of running for hours; an algorithm of more than
+//! [`MAX_WORK_PER_CALL`] per call is refused with the estimate.
 
 use anyhow::{bail, Context};
 use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
@@ -247,8 +253,31 @@ fn time_rk4_steps(model: &Model, start: &State, steps: usize) -> anyhow::Result<
     Ok(ns)
 }
 
-/// Mean ns per call of `alg` over `states`.
+/// Work units (≈ floating-point operations) one timing of an algorithm may cost.
+const WORK_PER_TIMING: f64 = 2e9;
+/// Work units of one call past which an algorithm is refused (minutes per call).
+const MAX_WORK_PER_CALL: f64 = 1e11;
+
+/// Estimated work units of one call of `alg` on an `n`-joint model.
+fn work(alg: Alg, n: usize) -> f64 {
+    let n = n as f64;
+    match alg {
+        Alg::Crba | Alg::Coriolis | Alg::FrameJacobian => 40.0 * n * n + 200.0 * n,
+        Alg::ForwardDynamicsCholesky => n * n * n / 3.0 + 40.0 * n * n,
+        Alg::Rk4Step => 4.0 * 300.0 * n,
+        _ => 300.0 * n,
+    }
+}
+
+/// The first states of `states` that one timing of `alg` covers (at least one).
+fn budget(alg: Alg, n: usize, states: &[State]) -> &[State] {
+    let k = (WORK_PER_TIMING / work(alg, n)) as usize;
+    &states[..k.clamp(1, states.len())]
+}
+
+/// Mean ns per call of `alg` over `states` (the first of them, see [`budget`]).
 fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usize) -> anyhow::Result<f64> {
+    let states = budget(alg, model.nv(), states);
     if alg == Alg::Rk4Step {
         return time_rk4_steps(model, &states[0], states.len());
     }
@@ -295,6 +324,7 @@ fn throughput(
     pool: &rayon::ThreadPool,
 ) -> anyhow::Result<f64> {
     let threads = pool.current_num_threads();
+    let states = budget(alg, model.nv(), states);
     let chunk = states.len().div_ceil(threads);
     let t0 = Instant::now();
     let sink: anyhow::Result<f64> = pool.install(|| {
@@ -330,10 +360,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = load(&args.model, args.seed)?;
     let algs = algorithms(&args.algs)?;
     let n = model.nv();
+    if let Some(&a) = algs.iter().find(|&&a| work(a, n) > MAX_WORK_PER_CALL) {
+        bail!(
+            "--algs: {} on a {n}-joint model costs about {:.0e} operations per call (minutes each); \
+             leave it out of --algs",
+            a.name(),
+            work(a, n)
+        );
+    }
     let threads = args.threads.unwrap_or(1) as f64;
     let state_bytes = (4 * 8 * n + 4 * 24) as f64;
     crate::memory::ensure_fits(
-        &format!("--states {} of a {n}-joint model", args.states),
+        &format!("--states {} of a {n}-joint model (fewer states will do)", args.states),
         args.states as f64 * state_bytes + (1.0 + threads) * crate::memory::data_bytes(n),
     )?;
     let mut rng = SplitMix64::new(args.seed);
