@@ -159,7 +159,7 @@ fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
                 crate::usage!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
             }
             if n > armdyn::model::MAX_JOINTS {
-                bail!("--model {spec}: at most {} joints are supported", armdyn::model::MAX_JOINTS);
+                crate::usage!("--model {spec}: at most {} joints are supported", armdyn::model::MAX_JOINTS);
             }
             crate::memory::ensure_fits(
                 &format!("--model {spec} (a model and its workspace of {n} joints)"),

@@ -185,7 +185,7 @@ const CSV_BYTES_PER_NUMBER: f64 = 20.0;
 fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     let n = model.nv();
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        bail!("--{what}: value {x} is not finite");
+        crate::usage!("--{what}: value {x} is not finite");
     }
     match v.len() {
         1 => Ok(vec![v[0]; n]),
@@ -401,25 +401,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::usage!("--fps = {} must be in (0, 100]", args.fps);
     }
     if args.dt > args.duration * (1.0 + 1e-9) {
-        bail!(
+        crate::usage!(
             "--dt = {} s is longer than --duration = {} s: no output interval fits; give --dt ≤ --duration",
             args.dt,
             args.duration
         );
     }
-    if output_intervals(args.duration, args.dt) > 100_000_000 {
-        crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
-    }
     let rows = output_intervals(args.duration, args.dt) + 1;
     let csv_bytes = rows as f64 * (3 * n + 4) as f64 * CSV_BYTES_PER_NUMBER;
     if csv_bytes > MAX_CSV_BYTES && !args.large_output {
-        bail!(
+        crate::usage!(
             "the trajectory would be about {:.1} GB of CSV ({rows} rows of {} columns), more than the \
              {} GiB limit: use a larger --dt or a shorter --duration, or --large-output to write it anyway",
             csv_bytes / 1e9,
             3 * n + 4,
             MAX_CSV_BYTES / f64::from(1u32 << 30)
         );
+    }
+    if output_intervals(args.duration, args.dt) > 100_000_000 {
+        crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
     }
     let torque_limits = if args.torque_limits {
         Some(effort_limits(&model))

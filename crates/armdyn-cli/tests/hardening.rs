@@ -84,7 +84,7 @@ fn bench_with_impossible_sizes_no_longer_aborts() {
     let r = armdyn(&["bench", "--model", "random:1000000"], b"");
     assert_one_line_error(&r, 1, "of memory available");
     let r = armdyn(&["bench", "--model", "random:10000000"], b"");
-    assert_one_line_error(&r, 1, "at most 1000000 joints");
+    assert_one_line_error(&r, 2, "at most 1000000 joints");
     let r = armdyn(&["bench", "--states", "1e9"], b"");
     assert_one_line_error(&r, 2, "invalid value '1e9'");
 }
@@ -149,19 +149,19 @@ fn negative_gains_parse_without_an_equals_sign() {
     );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let r = armdyn_in(&dir, &["simulate", "--duration", "-1"], b"");
-    assert_one_line_error(&r, 1, "--duration = -1 must be a finite number > 0");
+    assert_one_line_error(&r, 2, "--duration = -1 must be a finite number > 0");
 }
 
 #[test]
 fn simulate_dt_longer_than_duration_is_refused() {
     let r = armdyn(&["simulate", "--dt", "2e9", "--duration", "1"], b"");
-    assert_one_line_error(&r, 1, "--dt = 2000000000 s is longer than --duration = 1 s");
+    assert_one_line_error(&r, 2, "--dt = 2000000000 s is longer than --duration = 1 s");
 }
 
 #[test]
 fn simulate_with_a_huge_output_is_refused_with_an_estimate() {
     let r = armdyn(&["simulate", "--duration", "1e5"], b"");
-    assert_one_line_error(&r, 1, "GB of CSV");
+    assert_one_line_error(&r, 2, "GB of CSV");
     assert!(r.stderr.contains("--large-output"));
 }
 
