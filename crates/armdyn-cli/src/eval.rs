@@ -28,7 +28,9 @@ use armdyn::batch::{self, Evaluation, State};
 use armdyn::{Data, Friction, Model};
 use nalgebra::{DMatrix, DVector};
 use serde::ser::{SerializeSeq, Serializer};
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::Serialize;
+
+use crate::eval_input::parse_state;
 
 /// Most lines evaluated per chunk.
 const CHUNK_LINES: usize = 4096;
@@ -36,6 +38,17 @@ const CHUNK_LINES: usize = 4096;
 const PARALLEL_MIN_LINES: usize = 256;
 /// Input buffer size: large, so that chunks of a file are large.
 const INPUT_BUFFER_BYTES: usize = 1 << 20;
+/// The longest input line, in bytes (64 MiB: four vectors of a million joints fit). A longer
+/// line is an error naming it, so that a stream without line breaks (`--input /dev/zero`)
+/// cannot exhaust memory.
+pub const MAX_LINE_BYTES: usize = 64 << 20;
+/// A chunk ends once its lines hold this many bytes (bounds the memory of a chunk).
+const CHUNK_BYTES: usize = 16 << 20;
+/// From this many joints on, records (M and C: 2 nv² numbers) are evaluated one at a time and
+/// serialized straight to the output instead of built whole in memory.
+const STREAM_RECORD_NV: usize = 256;
+/// The UTF-8 byte-order mark, skipped at the start of the input.
+const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
@@ -172,6 +185,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot start {k} threads"))?,
         ),
     };
+    let n = model.nv() as f64;
+    let christoffel = if args.christoffel { n * n * n * 41.0 } else { 0.0 };
+    crate::memory::ensure_fits(
+        &format!("evaluating a {}-joint model with {threads} threads", model.nv()),
+        threads as f64 * crate::memory::data_bytes(model.nv())
+            + (record_bytes(model.nv()) + christoffel) * lines_per_chunk(model.nv()) as f64,
+    )?;
     let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
     let mut writer = BufWriter::new(output);
     match eval_stream(&model, settings, pool.as_ref(), &mut reader, &mut writer) {
@@ -183,7 +203,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Err(EvalError::Read(e)) => {
             Err(anyhow!(e).context(format!("cannot read {}", describe(&args.input, "stdin"))))
         }
-        Err(EvalError::Line(line, message)) => Err(anyhow!("line {line}: {message}")),
+        Err(EvalError::Line(line, message)) => {
+            Err(anyhow!("line {line}: {}", armdyn::error::one_line(&message)))
+        }
         Ok(()) => Ok(()),
     }
 }
@@ -207,6 +229,21 @@ fn describe(path: &Option<PathBuf>, standard: &str) -> String {
     }
 }
 
+/// Bytes of one record of an `nv`-joint model in memory: M and C as numbers and as JSON text.
+fn record_bytes(nv: usize) -> f64 {
+    let n = nv as f64;
+    2.0 * n * n * (8.0 + 25.0) + 8.0 * 25.0 * n + 1000.0
+}
+
+/// Lines per chunk: [`CHUNK_LINES`], fewer for large models so that a chunk's records take at
+/// most about [`CHUNK_BYTES`], and one (streamed) from [`STREAM_RECORD_NV`] joints on.
+fn lines_per_chunk(nv: usize) -> usize {
+    if nv >= STREAM_RECORD_NV {
+        return 1;
+    }
+    ((CHUNK_BYTES as f64 / record_bytes(nv)) as usize).clamp(1, CHUNK_LINES)
+}
+
 /// Evaluates every line of `reader` and writes one JSON line per input line to `writer`,
 /// flushing after each chunk; stops at the first bad line. Large chunks run on `pool`.
 fn eval_stream(
@@ -218,13 +255,35 @@ fn eval_stream(
 ) -> Result<(), EvalError> {
     let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
     let mut first_line = 1;
+    let lines_per_chunk = lines_per_chunk(model.nv());
     loop {
         chunk.clear();
-        while chunk.len() < CHUNK_LINES {
+        let mut bytes = 0;
+        while chunk.len() < lines_per_chunk && bytes < CHUNK_BYTES {
             let mut line = Vec::new();
-            if reader.read_until(b'\n', &mut line).map_err(EvalError::Read)? == 0 {
+            let got = reader
+                .by_ref()
+                .take(MAX_LINE_BYTES as u64 + 1)
+                .read_until(b'\n', &mut line)
+                .map_err(EvalError::Read)?;
+            if got == 0 {
                 break;
             }
+            if line.len() > MAX_LINE_BYTES {
+                writer.flush().map_err(EvalError::Write)?;
+                return Err(EvalError::Line(
+                    first_line + chunk.len(),
+                    format!(
+                        "the line is longer than {} MiB without a line break (the limit of an input line)",
+                        MAX_LINE_BYTES >> 20
+                    ),
+                ));
+            }
+            if first_line == 1 && chunk.is_empty() && line.starts_with(UTF8_BOM) {
+                // a byte-order mark before the first line, as editors on Windows write
+                line.drain(..UTF8_BOM.len());
+            }
+            bytes += line.len();
             chunk.push(line);
             // Do not block for more input while lines are waiting for their answers.
             if reader.buffer().is_empty() {
@@ -233,6 +292,26 @@ fn eval_stream(
         }
         if chunk.is_empty() {
             return Ok(());
+        }
+        if lines_per_chunk == 1 {
+            // A large model: evaluate, check and serialize the record straight to the output.
+            let mut data = Data::new(model);
+            let result = eval_line_parts(model, &mut data, &chunk[0], settings)
+                .and_then(|(e, x)| check_record(&e).map(|()| (e, x)));
+            match result {
+                Ok((e, x)) => {
+                    serde_json::to_writer(&mut *writer, &output_line(&e, &x))
+                        .map_err(|e| EvalError::Write(e.into()))?;
+                    writer.write_all(b"\n").map_err(EvalError::Write)?;
+                    writer.flush().map_err(EvalError::Write)?;
+                }
+                Err(message) => {
+                    writer.flush().map_err(EvalError::Write)?;
+                    return Err(EvalError::Line(first_line, message));
+                }
+            }
+            first_line += 1;
+            continue;
         }
         let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
         let results = match pool {
@@ -258,6 +337,17 @@ fn eval_stream(
 /// Parses, evaluates and formats one input line (with its line break): the JSON output line,
 /// or what is wrong with the line.
 fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) -> Result<Vec<u8>, String> {
+    let (evaluation, extras) = eval_line_parts(model, data, line, settings)?;
+    format_record(&evaluation, &extras)
+}
+
+/// Parses and evaluates one input line (with its line break), or says what is wrong with it.
+fn eval_line_parts(
+    model: &Model,
+    data: &mut Data,
+    line: &[u8],
+    settings: Settings,
+) -> Result<(Evaluation, Extras), String> {
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
@@ -266,7 +356,7 @@ fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) ->
     if let Some(digits) = settings.digits {
         round_record(&mut evaluation, &mut extras, digits);
     }
-    format_record(&evaluation, &extras)
+    Ok((evaluation, extras))
 }
 
 /// `--digits N`: every number of a record rounded to N significant digits (−0 printed as 0).
@@ -324,63 +414,6 @@ fn evaluate_record(
     Ok((evaluation, extras))
 }
 
-/// One input line as written by the user.
-#[derive(Deserialize)]
-#[serde(
-    deny_unknown_fields,
-    expecting = "a JSON object {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}"
-)]
-struct InputLine {
-    q: Vec<f64>,
-    #[serde(default, deserialize_with = "some_vector")]
-    qd: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "some_vector")]
-    qdd: Option<Vec<f64>>,
-    #[serde(default, deserialize_with = "some_vector")]
-    tau: Option<Vec<f64>>,
-}
-
-/// Deserializes a present key as a vector, so that `null` is an error rather than "absent".
-fn some_vector<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {
-    Vec::<f64>::deserialize(d).map(Some)
-}
-
-/// Parses one line (without its line break) into a state; `qd` defaults to zeros.
-fn parse_state(model: &Model, line: &[u8]) -> Result<State, String> {
-    if line.iter().all(u8::is_ascii_whitespace) {
-        return Err("empty line: each line must be one JSON object such as {\"q\": [0.1, 0.2]} \
-                    (blank lines are not skipped, so that output line k answers input line k)"
-            .into());
-    }
-    // serde would also accept a list of the fields in order (`[[0.1, 0.2]]`): only objects.
-    if line.iter().find(|b| !b.is_ascii_whitespace()) != Some(&b'{') {
-        let column = line.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(0) + 1;
-        return Err(format!("column {column}: expected a JSON object such as {{\"q\": [0.1, 0.2]}}"));
-    }
-    let input: InputLine = serde_json::from_slice(line).map_err(|e| json_error(&e, line))?;
-    let qd = input.qd.unwrap_or_else(|| vec![0.0; model.nv()]);
-    Ok(State { q: input.q, qd, qdd: input.qdd, tau: input.tau })
-}
-
-/// Describes a JSON error by its column and message, without serde's "at line 1 column c".
-fn json_error(e: &serde_json::Error, line: &[u8]) -> String {
-    let full = e.to_string();
-    let suffix = format!(" at line {} column {}", e.line(), e.column());
-    let message = full.strip_suffix(&suffix).unwrap_or(&full);
-    let column = e.column();
-    // JSON has no NaN or Infinity: say so rather than only "expected value".
-    let rest =
-        String::from_utf8_lossy(line.get(column.saturating_sub(1)..).unwrap_or_default()).to_lowercase();
-    let rest = rest.trim_start_matches('-');
-    if e.is_syntax() && (rest.starts_with("nan") || rest.starts_with("inf")) {
-        return format!(
-            "column {column}: NaN and infinite values are not allowed (inputs must be finite numbers; \
-             JSON has no NaN or Infinity)"
-        );
-    }
-    format!("column {column}: {message}")
-}
-
 /// The output record, keys in contract order.
 #[derive(Serialize)]
 struct OutputLine<'a> {
@@ -435,6 +468,16 @@ impl Serialize for Rows<'_> {
 /// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
 /// carry it, and it means the inputs were too large for f64).
 fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
+    check_record(e)?;
+    let mut bytes =
+        serde_json::to_vec(&output_line(e, extras)).map_err(|e| format!("cannot format the result: {e}"))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// An error if any result is not finite (JSON cannot carry it, and it means the inputs were too
+/// large for f64).
+fn check_record(e: &Evaluation) -> Result<(), String> {
     let vectors: [(&str, Option<&DVector<f64>>); 4] = [
         ("g", Some(&e.gravity_torque)),
         ("bias", Some(&e.bias)),
@@ -453,7 +496,12 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
     if let Some((name, _)) = bad {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
     }
-    let record = OutputLine {
+    Ok(())
+}
+
+/// The output record of an evaluation, keys in contract order.
+fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
+    OutputLine {
         mass_matrix: Rows(&e.mass_matrix),
         coriolis: Rows(&e.coriolis),
         g: e.gravity_torque.as_slice(),
@@ -465,10 +513,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
         max_difference: extras.max_difference.as_deref().map(MaxDifference),
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
-    };
-    let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
-    bytes.push(b'\n');
-    Ok(bytes)
+    }
 }
 
 /// Parses `--gravity X,Y,Z` into three finite numbers.

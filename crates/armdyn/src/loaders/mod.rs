@@ -14,8 +14,11 @@
 
 pub mod dh;
 pub mod model_file;
+mod text;
 pub mod urdf;
 pub mod urdf_write;
+
+pub use text::MAX_XML_DEPTH;
 
 use std::collections::HashMap;
 
