@@ -92,6 +92,8 @@ pub struct Data {
     pub com_jacobian: Matrix3xX<f64>,
     /// Scratch vector of length nv.
     pub scratch: DVector<f64>,
+    /// Derivatives of the dynamics and their scratch (`algorithms::derivatives`).
+    pub derivatives: crate::algorithms::derivatives::Derivatives,
 }
 
 impl Data {
@@ -133,6 +135,7 @@ impl Data {
             jacobian: Matrix6xX::zeros(n),
             com_jacobian: Matrix3xX::zeros(n),
             scratch: DVector::zeros(n),
+            derivatives: crate::algorithms::derivatives::Derivatives::new(n),
         }
     }
 
@@ -178,5 +181,6 @@ impl Data {
         self.chol.fill(nan);
         self.jacobian.fill(nan);
         self.com_jacobian.fill(nan);
+        self.derivatives.fill_nan();
     }
 }

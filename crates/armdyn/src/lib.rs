@@ -74,6 +74,11 @@ pub use algorithms::aba::{aba, forward_dynamics};
 pub use algorithms::cholesky::forward_dynamics_cholesky;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
+pub use algorithms::derivatives::aba::{aba_derivatives, forward_dynamics_derivatives};
+pub use algorithms::derivatives::gravity::gravity_derivatives;
+pub use algorithms::derivatives::rnea::{
+    coriolis_derivatives, inverse_dynamics_derivatives, rnea_derivatives,
+};
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
 pub use algorithms::gravity::{gravity, potential_energy};
 pub use algorithms::kinematics::{

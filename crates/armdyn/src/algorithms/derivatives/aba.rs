@@ -1,0 +1,130 @@
+//! Derivatives of forward dynamics, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ = M⁻¹`, from the derivatives of
+//! inverse dynamics at the forward-dynamics solution and one Cholesky factorisation of M.
+//!
+//! Carpentier & Mansard, RSS 2018, §IV (Pinocchio `computeABADerivatives`): differentiating
+//! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`.
+
+use crate::algorithms::aba::aba_unchecked;
+use crate::algorithms::cholesky::cholesky_factor;
+use crate::algorithms::rnea::friction_unchecked;
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::Friction;
+use nalgebra::DMatrix;
+
+use super::rnea::{add_viscous, rnea_derivatives_unchecked};
+
+/// Computes the derivatives of the rigid-body forward dynamics
+/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` with respect to q, q̇ and τ.
+///
+/// ```text
+/// q̈ = ABA(q, q̇, τ)
+/// ∂τ/∂q, ∂τ/∂q̇, M  = rnea_derivatives(q, q̇, q̈)
+/// M = L Lᵀ (Cholesky),  M⁻¹ = L⁻ᵀ L⁻¹
+/// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
+/// ```
+///
+/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which obtains M⁻¹
+/// from an ABA-like sweep instead; for armdyn's arms the Cholesky route, M coming free with the
+/// RNEA derivatives, measured faster). Friction is not included (see
+/// [`forward_dynamics_derivatives`]). Results (nv × nv, row i = acceleration i, column k =
+/// coordinate k) in `data.derivatives.dqdd_dq`, `.dqdd_dqd`, `.minv`; q̈ in `data.qdd`; also
+/// fills `dtau_dq`, `dtau_dqd`, `data.mass_matrix` and `data.chol`. Allocates nothing.
+///
+/// # Errors
+/// Wrong lengths or non-finite inputs; [`crate::Error::SingularMassMatrix`] naming the joint.
+///
+/// ```
+/// use armdyn::{builtin, Data, aba_derivatives, crba};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// let (q, qd, tau) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
+/// let minv = aba_derivatives(&model, &mut data, &q, &qd, &tau).unwrap().2.clone();
+/// let m = crba(&model, &mut data, &q).unwrap();
+/// assert!((m * minv - nalgebra::DMatrix::<f64>::identity(2, 2)).abs().max() < 1e-12);
+/// ```
+#[doc(alias = "computeABADerivatives")]
+pub fn aba_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    forward_dynamics_derivatives(model, data, q, qd, tau, Friction::None)
+}
+
+/// Computes the derivatives of the forward dynamics with friction,
+/// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c(q̇))`, with respect to q, q̇ and τ.
+///
+/// ```text
+/// ∂q̈/∂q = −M⁻¹ ∂τ_rnea/∂q     ∂q̈/∂q̇ = −M⁻¹ (∂τ_rnea/∂q̇ + B)     ∂q̈/∂τ = M⁻¹
+/// ```
+///
+/// at q̈ = [`crate::forward_dynamics`]`(q, q̇, τ, friction)`, B = diag(b) unless `friction` is
+/// `None`. Coulomb friction is piecewise constant in q̇ (zero derivative for q̇ ≠ 0; at q̇ = 0 the
+/// jump has none, and zero is used). Otherwise as [`aba_derivatives`].
+///
+/// # Errors
+/// As [`aba_derivatives`].
+pub fn forward_dynamics_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("tau", tau)?;
+    let n = model.nv();
+    // q̈ = ABA(q, q̇, τ − τ_f)
+    friction_unchecked(model, data, qd, friction);
+    let mut net = std::mem::take(&mut data.scratch);
+    for k in 0..n {
+        net[k] = tau[k] - data.friction_torque[k];
+    }
+    let r = aba_unchecked(model, data, q, qd, net.as_slice());
+    data.scratch = net;
+    r?;
+    // ∂τ/∂q, ∂τ/∂q̇ (+ B), M at (q, q̇, q̈)
+    let qdd = std::mem::take(&mut data.qdd);
+    rnea_derivatives_unchecked(model, data, q, qd, Some(qdd.as_slice()), true);
+    data.qdd = qdd;
+    add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
+    // M = L Lᵀ, M⁻¹ = L⁻ᵀ L⁻¹
+    cholesky_factor(model, data)?;
+    let d = &mut data.derivatives;
+    let l = &data.chol;
+    let linv = &mut d.dqdd_dqd; // scratch until the last step
+    for j in 0..n {
+        for i in 0..j {
+            linv[(i, j)] = 0.0;
+        }
+        linv[(j, j)] = 1.0 / l[(j, j)];
+        for i in j + 1..n {
+            let mut s = 0.0;
+            for k in j..i {
+                s += l[(i, k)] * linv[(k, j)];
+            }
+            linv[(i, j)] = -s / l[(i, i)];
+        }
+    }
+    let minv = &mut d.minv;
+    for j in 0..n {
+        for i in j..n {
+            let mut s = 0.0;
+            for k in i..n {
+                s += linv[(k, i)] * linv[(k, j)];
+            }
+            minv[(i, j)] = s;
+            minv[(j, i)] = s;
+        }
+    }
+    // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
+    d.dqdd_dq.gemm(-1.0, &d.minv, &d.dtau_dq, 0.0);
+    d.dqdd_dqd.gemm(-1.0, &d.minv, &d.dtau_dqd, 0.0);
+    Ok((&d.dqdd_dq, &d.dqdd_dqd, &d.minv))
+}

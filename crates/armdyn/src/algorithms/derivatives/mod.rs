@@ -1,0 +1,118 @@
+//! Analytical first-order derivatives of the dynamics: inverse dynamics ([`rnea`]), forward
+//! dynamics ([`aba`]) and the gravity torque ([`gravity`]).
+//!
+//! Carpentier & Mansard, "Analytical Derivatives of Rigid Body Dynamics Algorithms", RSS 2018;
+//! Pinocchio `computeRNEADerivatives`, `computeABADerivatives`,
+//! `computeGeneralizedGravityDerivatives`. The chain rule is taken through the spatial algebra
+//! in the world frame, where a change of q_k turns everything beyond joint k about the world
+//! axis S_k (see [`rnea::rnea_derivatives`] for the equations).
+//!
+//! Every matrix is nv × nv, row i = output joint i, column k = input joint k, model joint order.
+//! Derivatives with respect to q are with respect to the joint coordinates themselves (one angle
+//! per continuous joint). Results are stored in [`Derivatives`] (`data.derivatives`).
+
+pub mod aba;
+pub mod gravity;
+pub mod rnea;
+
+use crate::spatial::{Force, Inertia, Mat3, Motion, Vec3};
+use nalgebra::DMatrix;
+
+/// The results and the scratch of the derivative algorithms, part of [`crate::Data`]
+/// (`data.derivatives`), allocated once by [`crate::Data::new`]. Matrices are nv × nv, row i =
+/// output joint i, column k = input joint k.
+#[derive(Clone, Debug)]
+pub struct Derivatives {
+    /// ∂τ/∂q (rnea_derivatives, inverse_dynamics_derivatives, coriolis_derivatives: ∂(C q̇)/∂q).
+    pub dtau_dq: DMatrix<f64>,
+    /// ∂τ/∂q̇ (rnea_derivatives; + B with viscous friction: inverse_dynamics_derivatives;
+    /// coriolis_derivatives: ∂(C q̇)/∂q̇).
+    pub dtau_dqd: DMatrix<f64>,
+    /// ∂q̈/∂q (aba_derivatives, forward_dynamics_derivatives).
+    pub dqdd_dq: DMatrix<f64>,
+    /// ∂q̈/∂q̇ (aba_derivatives, forward_dynamics_derivatives).
+    pub dqdd_dqd: DMatrix<f64>,
+    /// ∂q̈/∂τ = M⁻¹, full and symmetric (aba_derivatives, forward_dynamics_derivatives).
+    pub minv: DMatrix<f64>,
+    /// ∂g/∂q (gravity_derivatives).
+    pub dg_dq: DMatrix<f64>,
+    // Per joint, world frame, about the world origin (see rnea.rs for the symbols).
+    /// Body velocities v_i.
+    pub(crate) v: Vec<Motion>,
+    /// Body accelerations a_i (gravity as the base acceleration).
+    pub(crate) a: Vec<Motion>,
+    /// ψ_k = v_λ(k) × S_k (= Ṡ_k).
+    pub(crate) psi: Vec<Motion>,
+    /// α_k = a_λ(k) × S_k + v_λ(k) × ψ_k (= S̈_k).
+    pub(crate) alpha: Vec<Motion>,
+    /// Composite inertias I^c_i.
+    pub(crate) i_c: Vec<Inertia>,
+    /// Composite inertia rates İ^c_i = Σ (v_j ×* I_j − I_j v_j ×) (mass part zero).
+    pub(crate) di_c: Vec<Inertia>,
+    /// Composite momenta H^c_i = Σ I_j v_j.
+    pub(crate) h_c: Vec<Force>,
+    /// Composite forces F_i = Σ f_j.
+    pub(crate) f_c: Vec<Force>,
+    /// U_i = I^c_i S_i.
+    pub(crate) u: Vec<Force>,
+    /// W_i = İ^c_i S_i − S_i ×* H^c_i.
+    pub(crate) w: Vec<Force>,
+    /// Γ_k = I^c_k α_k + İ^c_k ψ_k + ψ_k ×* H^c_k + S_k ×* F_k.
+    pub(crate) gamma: Vec<Force>,
+    /// Λ_k = 2 I^c_k ψ_k + İ^c_k S_k + S_k ×* H^c_k.
+    pub(crate) lambda: Vec<Force>,
+}
+
+impl Derivatives {
+    /// Allocates the matrices and the scratch for `n` joints.
+    pub(crate) fn new(n: usize) -> Self {
+        let m = || DMatrix::zeros(n, n);
+        Self {
+            dtau_dq: m(),
+            dtau_dqd: m(),
+            dqdd_dq: m(),
+            dqdd_dqd: m(),
+            minv: m(),
+            dg_dq: m(),
+            v: vec![Motion::zero(); n],
+            a: vec![Motion::zero(); n],
+            psi: vec![Motion::zero(); n],
+            alpha: vec![Motion::zero(); n],
+            i_c: vec![Inertia::zero(); n],
+            di_c: vec![Inertia::zero(); n],
+            h_c: vec![Force::zero(); n],
+            f_c: vec![Force::zero(); n],
+            u: vec![Force::zero(); n],
+            w: vec![Force::zero(); n],
+            gamma: vec![Force::zero(); n],
+            lambda: vec![Force::zero(); n],
+        }
+    }
+
+    /// Fills every buffer with NaN.
+    pub(crate) fn fill_nan(&mut self) {
+        let nan = f64::NAN;
+        let m = Motion::new(Vec3::repeat(nan), Vec3::repeat(nan));
+        let f = Force::new(Vec3::repeat(nan), Vec3::repeat(nan));
+        let inertia = Inertia { mass: nan, h: Vec3::repeat(nan), i_o: Mat3::repeat(nan) };
+        for x in [
+            &mut self.dtau_dq,
+            &mut self.dtau_dqd,
+            &mut self.dqdd_dq,
+            &mut self.dqdd_dqd,
+            &mut self.minv,
+            &mut self.dg_dq,
+        ] {
+            x.fill(nan);
+        }
+        for x in [&mut self.v, &mut self.a, &mut self.psi, &mut self.alpha] {
+            x.fill(m);
+        }
+        for x in [&mut self.i_c, &mut self.di_c] {
+            x.fill(inertia);
+        }
+        for x in [&mut self.h_c, &mut self.f_c, &mut self.u, &mut self.w, &mut self.gamma, &mut self.lambda] {
+            x.fill(f);
+        }
+    }
+}

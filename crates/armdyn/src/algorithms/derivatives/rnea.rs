@@ -1,0 +1,238 @@
+//! Derivatives of inverse dynamics, `∂τ/∂q`, `∂τ/∂q̇` (and `∂τ/∂q̈ = M` on the way), by the chain
+//! rule through the recursive Newton–Euler algorithm in the world frame.
+//!
+//! Carpentier & Mansard, RSS 2018, §III; Pinocchio `computeRNEADerivatives`. In the world frame a
+//! change of q_k turns the subtree of joint k rigidly about the world axis S_k, which leaves
+//! every torque of that subtree unchanged except through the motion of k's parent: what remains
+//! are the rates ψ_k = Ṡ_k and α_k = S̈_k of the axis.
+
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::{skew, Inertia, Mat3, Motion, Vec3};
+use crate::Friction;
+use nalgebra::DMatrix;
+
+/// Computes the derivatives of the rigid-body inverse dynamics
+/// `τ(q, q̇, q̈) = M(q) q̈ + C(q, q̇) q̇ + g(q)` with respect to q and q̇.
+///
+/// World frame, about the world origin, S_i the world motion subspace, λ(k) the parent, a_0 = −g:
+///
+/// ```text
+/// forward, i = 0..n:  ψ_i = v_λ × S_i                  α_i = a_λ × S_i + v_λ × ψ_i
+///                     v_i = v_λ + S_i q̇_i               a_i = a_λ + S_i q̈_i + ψ_i q̇_i
+///                     I_i = 0X*_i I_i iX_0   h_i = I_i v_i   f_i = I_i a_i + v_i ×* h_i
+///                     İ_i = v_i ×* I_i − I_i v_i×     (the rate of the world inertia: mass part 0,
+///                            ḣ = ω × h + m v,  dĪ = [ω]Ī − Ī[ω] + 2 (v·h) 1 − v hᵀ − h vᵀ)
+/// backward, i = n..0: I^c, İ^c, H^c = Σ h_j, F = Σ f_j over the subtree of i
+///                     U_i = I^c_i S_i                    W_i = İ^c_i S_i − S_i ×* H^c_i
+///                     Γ_i = I^c_i α_i + İ^c_i ψ_i + ψ_i ×* H^c_i + S_i ×* F_i
+///                     Λ_i = 2 I^c_i ψ_i + İ^c_i S_i + S_i ×* H^c_i
+/// for k an ancestor of i or i itself (k ⪯ i), and for k a descendant of i (k ≻ i):
+///     ∂τ_i/∂q_k = U_i·α_k + W_i·ψ_k   (k ⪯ i)         ∂τ_i/∂q_k = S_i·Γ_k   (k ≻ i)
+///     ∂τ_i/∂q̇_k = 2 U_i·ψ_k + W_i·S_k (k ⪯ i)         ∂τ_i/∂q̇_k = S_i·Λ_k   (k ≻ i)
+///     M_ik      = U_i·S_k             (k ⪯ i)         M_ik      = S_i·U_k   (k ≻ i)
+/// and 0 for joints on different branches.
+/// ```
+///
+/// Derivation: ∂S_i/∂q_k = S_k × S_i, ∂v_i/∂q_k = S_k × v_i + ψ_k and
+/// ∂a_i/∂q_k = S_k × a_i + α_k + ψ_k × v_i for k ⪯ i; the terms S_k × (·) turn the subtree
+/// rigidly and cancel in τ_i = S_iᵀ F_i when k ⪯ i; for k ≻ i they leave S_k ×* F_k. Likewise
+/// ∂v_i/∂q̇_k = S_k and ∂a_i/∂q̇_k = S_k × v_i + 2 ψ_k.
+///
+/// Carpentier & Mansard (RSS 2018), Pinocchio `computeRNEADerivatives` (which also returns M).
+/// Friction is not included (see [`inverse_dynamics_derivatives`]); ∂τ/∂q̈ = M. `q`, `qd`,
+/// `qdd` have length nv. Results (nv × nv, row i = torque i, column k = coordinate k): ∂τ/∂q
+/// in `data.derivatives.dtau_dq`, ∂τ/∂q̇ in `data.derivatives.dtau_dqd`, M in
+/// `data.mass_matrix` and τ in `data.tau`. Allocates nothing.
+///
+/// # Errors
+/// [`crate::Error::Dimension`] or [`crate::Error::NonFinite`] naming the argument.
+///
+/// ```
+/// use armdyn::{builtin, Data, rnea_derivatives};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// // At rest, the planar arm's torque changes only through gravity: ∂τ/∂q̇ = 0, and
+/// // ∂τ_2/∂q_1 = ∂τ_2/∂q_2 = −g m2 L2 sin(q1 + q2) = 0 at q = 0.
+/// let (dq, dqd) = rnea_derivatives(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+/// assert!(dqd.iter().all(|x| x.abs() < 1e-12));
+/// assert!(dq[(1, 0)].abs() < 1e-12 && dq[(1, 1)].abs() < 1e-12);
+/// ```
+#[doc(alias = "computeRNEADerivatives")]
+pub fn rnea_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("qdd", qdd)?;
+    rnea_derivatives_unchecked(model, data, q, qd, Some(qdd), true);
+    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
+}
+
+/// Computes the derivatives of the inverse dynamics with friction,
+/// `τ = M q̈ + C q̇ + g + B q̇ + τ_c(q̇)`, with respect to q and q̇.
+///
+/// ```text
+/// ∂τ/∂q = ∂τ_rnea/∂q        ∂τ/∂q̇ = ∂τ_rnea/∂q̇ + B   (B = diag(b) unless friction = None)
+/// ```
+///
+/// The Coulomb term τ_c(q̇) is piecewise constant in q̇: its derivative is zero for q̇ ≠ 0 and does
+/// not exist at q̇ = 0 (a jump from −τ_c⁻ to τ_c⁺), where zero is returned too. As
+/// [`rnea_derivatives`] otherwise (results in `data.derivatives.dtau_dq`, `.dtau_dqd`).
+///
+/// # Errors
+/// As [`rnea_derivatives`].
+pub fn inverse_dynamics_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    friction: Friction,
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    rnea_derivatives(model, data, q, qd, qdd)?;
+    add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
+    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
+}
+
+/// Computes the derivatives of the Coriolis and centrifugal torque C(q, q̇) q̇ with respect to q
+/// and q̇: [`rnea_derivatives`] at q̈ = 0 without gravity.
+///
+/// ```text
+/// ∂(C q̇)/∂q  (nv × nv)  in data.derivatives.dtau_dq
+/// ∂(C q̇)/∂q̇  (nv × nv)  in data.derivatives.dtau_dqd   (= C + ∂C/∂q̇ · q̇, not C)
+/// ```
+///
+/// Allocates nothing. `data.tau` holds C q̇ afterwards.
+///
+/// # Errors
+/// As [`rnea_derivatives`].
+pub fn coriolis_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    rnea_derivatives_unchecked(model, data, q, qd, None, false);
+    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
+}
+
+/// Adds the viscous coefficients to the diagonal of ∂τ/∂q̇ (nothing for `Friction::None`).
+pub(crate) fn add_viscous(model: &Model, dtau_dqd: &mut DMatrix<f64>, friction: Friction) {
+    if friction != Friction::None {
+        for (k, j) in model.joints().iter().enumerate() {
+            dtau_dqd[(k, k)] += j.damping;
+        }
+    }
+}
+
+/// `İ = v ×* I − I v×` of a rigid body of world inertia `i` moving with `v` (mass part zero).
+#[inline(always)]
+fn inertia_rate(i: &Inertia, v: &Motion) -> Inertia {
+    let h = i.h;
+    let p = skew(&v.w) * i.i_o;
+    let vh = 2.0 * v.v.dot(&h);
+    let sym = v.v * h.transpose();
+    let i_o = p + p.transpose() - sym - sym.transpose() + Mat3::from_diagonal_element(vh);
+    Inertia { mass: 0.0, h: v.w.cross(&h) + v.v * i.mass, i_o }
+}
+
+/// The passes of [`rnea_derivatives`]. `qdd = None`: q̈ = 0; `gravity = false`: a_0 = 0.
+pub(crate) fn rnea_derivatives_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    gravity: bool,
+) {
+    let n = model.nv();
+    let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
+    model.joint_sin_cos(data, q);
+    let d = &mut data.derivatives;
+    for i in 0..n {
+        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let parent = model.parent[i];
+        let o = x.compose_onto(parent.map(|p| &data.o_m_i[p]));
+        let axis: Vec3 = o.rot.column(2).into();
+        let s = if model.prismatic[i] {
+            Motion { w: Vec3::zeros(), v: axis }
+        } else {
+            Motion { w: axis, v: o.trans.cross(&axis) }
+        };
+        let (v_p, a_p) = match parent {
+            Some(p) => (d.v[p], d.a[p]),
+            None => (Motion::zero(), a0),
+        };
+        // ψ_i = v_λ × S_i,  α_i = a_λ × S_i + v_λ × ψ_i
+        let psi = v_p.cross_motion(&s);
+        d.alpha[i] = a_p.cross_motion(&s) + v_p.cross_motion(&psi);
+        // v_i = v_λ + S_i q̇_i,  a_i = a_λ + S_i q̈_i + ψ_i q̇_i
+        let v = v_p + s * qd[i];
+        let mut a = a_p + psi * qd[i];
+        if let Some(qdd) = qdd {
+            a = a + s * qdd[i];
+        }
+        // I_i in the world; h_i = I_i v_i; f_i = I_i a_i + v_i ×* h_i; İ_i
+        let inertia = model.inertia[i].transformed(&o);
+        let h = inertia.mul_motion(&v);
+        d.f_c[i] = inertia.mul_motion(&a) + v.cross_force(&h);
+        d.h_c[i] = h;
+        d.di_c[i] = inertia_rate(&inertia, &v);
+        d.i_c[i] = inertia;
+        d.psi[i] = psi;
+        d.v[i] = v;
+        d.a[i] = a;
+        data.o_s[i] = s;
+        data.o_m_i[i] = o;
+    }
+    for i in (0..n).rev() {
+        let s = data.o_s[i];
+        let (psi, alpha) = (d.psi[i], d.alpha[i]);
+        let (i_c, di_c, h_c, f_c) = (d.i_c[i], d.di_c[i], d.h_c[i], d.f_c[i]);
+        // τ_i = S_i·F_i (+ armature q̈_i)
+        data.tau[i] = s.dot(&f_c) + qdd.map_or(0.0, |a| model.armature[i] * a[i]);
+        // U_i = I^c S,  W_i = İ^c S − S ×* H^c
+        d.u[i] = i_c.mul_motion(&s);
+        let s_h = s.cross_force(&h_c);
+        d.w[i] = di_c.mul_motion(&s) - s_h;
+        // Γ_i = I^c α + İ^c ψ + ψ ×* H^c + S ×* F,  Λ_i = 2 I^c ψ + İ^c S + S ×* H^c
+        let i_psi = i_c.mul_motion(&psi);
+        d.gamma[i] =
+            i_c.mul_motion(&alpha) + di_c.mul_motion(&psi) + psi.cross_force(&h_c) + s.cross_force(&f_c);
+        d.lambda[i] = i_psi * 2.0 + di_c.mul_motion(&s) + s_h;
+        if let Some(p) = model.parent[i] {
+            d.i_c[p] += i_c;
+            d.di_c[p] += di_c;
+            d.h_c[p] += h_c;
+            d.f_c[p] += f_c;
+        }
+    }
+    let (dq, dv, m) = (&mut d.dtau_dq, &mut d.dtau_dqd, &mut data.mass_matrix);
+    for k in 0..n {
+        let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);
+        let (u_k, gamma_k, lambda_k) = (d.u[k], d.gamma[k], d.lambda[k]);
+        for i in 0..n {
+            let (a, b, c) = if model.is_ancestor(k, i) {
+                let (u, w) = (&d.u[i], &d.w[i]);
+                (alpha_k.dot(u) + psi_k.dot(w), 2.0 * psi_k.dot(u) + s_k.dot(w), s_k.dot(u))
+            } else if model.is_ancestor(i, k) {
+                let s_i = &data.o_s[i];
+                (s_i.dot(&gamma_k), s_i.dot(&lambda_k), s_i.dot(&u_k))
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            dq[(i, k)] = a;
+            dv[(i, k)] = b;
+            m[(i, k)] = c;
+        }
+        m[(k, k)] += model.armature[k];
+    }
+}
