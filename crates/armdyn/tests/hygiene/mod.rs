@@ -8,7 +8,7 @@ use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64}
 use armdyn::{Data, Friction, Model, ReferenceFrame, Result};
 
 /// Every public algorithm that writes into [`Data`], by name.
-pub const ALGORITHMS: [&str; 19] = [
+pub const ALGORITHMS: [&str; 28] = [
     "rnea",
     "inverse_dynamics",
     "inverse_dynamics(viscous)",
@@ -28,6 +28,15 @@ pub const ALGORITHMS: [&str; 19] = [
     "frame_jacobian(local_world_aligned)",
     "frame_jacobian(local)",
     "body_com_jacobian",
+    "rnea_derivatives",
+    "rnea_derivatives(dqd)",
+    "inverse_dynamics_derivatives",
+    "coriolis_derivatives",
+    "aba_derivatives",
+    "aba_derivatives(dqd)",
+    "aba_derivatives(minv)",
+    "forward_dynamics_derivatives",
+    "gravity_derivatives",
 ];
 
 /// One input state `(q, q̇, q̈, τ)`.
@@ -120,6 +129,35 @@ pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Res
             armdyn::forward_kinematics(model, data, &s.q)?;
             Out::Slice(armdyn::body_com_jacobian(model, data, last).as_slice())
         }
+        "rnea_derivatives" => {
+            Out::Slice(armdyn::rnea_derivatives(model, data, &s.q, &s.qd, &s.qdd)?.0.as_slice())
+        }
+        "rnea_derivatives(dqd)" => {
+            Out::Slice(armdyn::rnea_derivatives(model, data, &s.q, &s.qd, &s.qdd)?.1.as_slice())
+        }
+        "inverse_dynamics_derivatives" => Out::Slice(
+            armdyn::inverse_dynamics_derivatives(model, data, &s.q, &s.qd, &s.qdd, Friction::Full)?
+                .1
+                .as_slice(),
+        ),
+        "coriolis_derivatives" => {
+            Out::Slice(armdyn::coriolis_derivatives(model, data, &s.q, &s.qd)?.0.as_slice())
+        }
+        "aba_derivatives" => {
+            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.0.as_slice())
+        }
+        "aba_derivatives(dqd)" => {
+            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.1.as_slice())
+        }
+        "aba_derivatives(minv)" => {
+            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.2.as_slice())
+        }
+        "forward_dynamics_derivatives" => Out::Slice(
+            armdyn::forward_dynamics_derivatives(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?
+                .1
+                .as_slice(),
+        ),
+        "gravity_derivatives" => Out::Slice(armdyn::gravity_derivatives(model, data, &s.q)?.as_slice()),
         other => panic!("unknown algorithm {other}"),
     })
 }

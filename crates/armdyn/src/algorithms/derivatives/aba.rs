@@ -124,7 +124,24 @@ pub fn forward_dynamics_derivatives<'d>(
         }
     }
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
-    d.dqdd_dq.gemm(-1.0, &d.minv, &d.dtau_dq, 0.0);
-    d.dqdd_dqd.gemm(-1.0, &d.minv, &d.dtau_dqd, 0.0);
+    neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
+    neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
     Ok((&d.dqdd_dq, &d.dqdd_dqd, &d.minv))
+}
+
+/// `out = −a b` for square matrices of one size, column by column (nalgebra's `gemm` may
+/// allocate packing buffers).
+fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for j in 0..n {
+        let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
+        col.fill(0.0);
+        for k in 0..n {
+            let x = -b[(k, j)];
+            let a_k = &a.as_slice()[k * n..(k + 1) * n];
+            for (o, a) in col.iter_mut().zip(a_k) {
+                *o += a * x;
+            }
+        }
+    }
 }
