@@ -37,10 +37,13 @@ enum Alg {
     FrameJacobian,
     KineticEnergy,
     Rk4Step,
+    RneaDerivatives,
+    AbaDerivatives,
+    GravityDerivatives,
 }
 
-/// Every algorithm with its name, in report order. The first seven are the default.
-const KNOWN: [(Alg, &str); 13] = [
+/// Every algorithm with its name, in report order. The first eleven are the default.
+const KNOWN: [(Alg, &str); 16] = [
     (Alg::Rnea, "rnea"),
     (Alg::Crba, "crba"),
     (Alg::Coriolis, "coriolis"),
@@ -49,13 +52,16 @@ const KNOWN: [(Alg, &str); 13] = [
     (Alg::Aba, "aba"),
     (Alg::ForwardKinematics, "forward_kinematics"),
     (Alg::Rk4Step, "rk4_step"),
+    (Alg::RneaDerivatives, "rnea_derivatives"),
+    (Alg::AbaDerivatives, "aba_derivatives"),
+    (Alg::GravityDerivatives, "gravity_derivatives"),
     (Alg::InverseDynamics, "inverse_dynamics"),
     (Alg::ForwardDynamics, "forward_dynamics"),
     (Alg::ForwardDynamicsCholesky, "forward_dynamics_cholesky"),
     (Alg::FrameJacobian, "frame_jacobian"),
     (Alg::KineticEnergy, "kinetic_energy"),
 ];
-const DEFAULT_ALGS: usize = 8;
+const DEFAULT_ALGS: usize = 11;
 
 impl Alg {
     fn name(self) -> &'static str {
@@ -83,7 +89,8 @@ pub struct Args {
     /// Also measure batch throughput (evaluations per second) with 1 and K threads.
     #[arg(long, value_name = "K")]
     pub threads: Option<usize>,
-    /// Comma-separated algorithms (default: rnea,crba,coriolis,gravity,bias,aba,forward_kinematics,rk4_step;
+    /// Comma-separated algorithms (default: rnea,crba,coriolis,gravity,bias,aba,forward_kinematics,rk4_step,
+    /// rnea_derivatives,aba_derivatives,gravity_derivatives;
     /// also inverse_dynamics, forward_dynamics, forward_dynamics_cholesky (these three with
     /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
     /// kinetic_energy; `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
@@ -221,6 +228,13 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armd
             black_box(armdyn::frame_jacobian(model, data, tip, ReferenceFrame::LocalWorldAligned))[(0, 0)]
         }
         Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
+        Alg::RneaDerivatives => {
+            black_box(armdyn::rnea_derivatives(model, data, q, qd, black_box(&s.qdd))?).0[(0, 0)]
+        }
+        Alg::AbaDerivatives => {
+            black_box(armdyn::aba_derivatives(model, data, q, qd, black_box(&s.tau))?).0[(0, 0)]
+        }
+        Alg::GravityDerivatives => black_box(armdyn::gravity_derivatives(model, data, q)?)[(0, 0)],
         Alg::Rk4Step => unreachable!("rk4_step is timed by time_rk4_steps"),
     })
 }
@@ -274,6 +288,9 @@ fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usi
         Alg::ForwardDynamicsCholesky => timed!(Alg::ForwardDynamicsCholesky),
         Alg::FrameJacobian => timed!(Alg::FrameJacobian),
         Alg::KineticEnergy => timed!(Alg::KineticEnergy),
+        Alg::RneaDerivatives => timed!(Alg::RneaDerivatives),
+        Alg::AbaDerivatives => timed!(Alg::AbaDerivatives),
+        Alg::GravityDerivatives => timed!(Alg::GravityDerivatives),
         Alg::Rk4Step => unreachable!("handled above"),
     })
 }

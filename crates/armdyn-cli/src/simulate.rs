@@ -41,6 +41,9 @@ pub enum IntegratorArg {
     Rk4,
     /// Adaptive Dormand–Prince 5(4); --dt is then the output interval.
     Dopri5,
+    /// Backward (implicit) Euler with Newton iterations on the analytical Jacobian (order 1;
+    /// stable for stiff gains and friction).
+    ImplicitEuler,
 }
 
 /// The feedback controller.
@@ -396,6 +399,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         IntegratorArg::SemiImplicitEuler => Integrator::SemiImplicitEuler,
         IntegratorArg::Rk4 => Integrator::Rk4,
         IntegratorArg::Dopri5 => Integrator::Dopri5,
+        IntegratorArg::ImplicitEuler => Integrator::ImplicitEuler,
     };
     let settings = Settings {
         integrator,

@@ -19,8 +19,19 @@ fn assert_positive(v: &Value, what: &str) {
     assert!(x.is_finite() && x > 0.0, "{what} = {x} is not a positive number");
 }
 
-const DEFAULT_ALGS: [&str; 8] =
-    ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "forward_kinematics", "rk4_step"];
+const DEFAULT_ALGS: [&str; 11] = [
+    "rnea",
+    "crba",
+    "coriolis",
+    "gravity",
+    "bias",
+    "aba",
+    "forward_kinematics",
+    "rk4_step",
+    "rnea_derivatives",
+    "aba_derivatives",
+    "gravity_derivatives",
+];
 
 #[test]
 fn json_report_has_every_algorithm_with_positive_timings() {

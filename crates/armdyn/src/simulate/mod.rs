@@ -21,6 +21,7 @@
 //! | `euler` | 1 | `q̈ = f(q, q̇)`, `q̇ ← q̇ + Δt q̈`, `q ← q + Δt q̇_old` (textbook explicit Euler) |
 //! | `semi-implicit-euler` | 1 | `q̇ ← q̇ + Δt q̈`, `q ← q + Δt q̇_new` (symplectic Euler) |
 //! | `rk4` | 4 | classic Runge–Kutta |
+//! | `implicit-euler` | 1 | backward Euler `q̇ ← q̇ + Δt f(q_new, q̇_new)`, `q ← q + Δt q̇_new`, Newton on the analytical Jacobian (stiff systems) |
 //! | `dopri5` | 5(4) | Dormand–Prince with error control on q and q̇ (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4–5) |
 //!
 //! For the fixed-step methods `dt` is the step. For `dopri5` `dt` is the output interval: steps
@@ -62,6 +63,7 @@
 //! ```
 
 pub mod excitation;
+mod implicit;
 mod input;
 mod series;
 
@@ -90,12 +92,20 @@ pub enum Integrator {
     Rk4,
     /// Adaptive Dormand–Prince 5(4).
     Dopri5,
+    /// Backward (implicit) Euler, order 1, Newton iterations on the analytical Jacobian
+    /// (L-stable: for stiff gains and friction; see `implicit.rs`).
+    ImplicitEuler,
 }
 
 impl Integrator {
     /// Every integrator, in the order of the docs.
-    pub const ALL: [Integrator; 4] =
-        [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4, Integrator::Dopri5];
+    pub const ALL: [Integrator; 5] = [
+        Integrator::Euler,
+        Integrator::SemiImplicitEuler,
+        Integrator::Rk4,
+        Integrator::Dopri5,
+        Integrator::ImplicitEuler,
+    ];
 
     /// Returns the command-line name (`euler`, `semi-implicit-euler`, `rk4`, `dopri5`).
     pub fn name(&self) -> &'static str {
@@ -104,12 +114,13 @@ impl Integrator {
             Integrator::SemiImplicitEuler => "semi-implicit-euler",
             Integrator::Rk4 => "rk4",
             Integrator::Dopri5 => "dopri5",
+            Integrator::ImplicitEuler => "implicit-euler",
         }
     }
     /// Returns the order of accuracy p (global error O(Δtᵖ)).
     pub fn order(&self) -> u32 {
         match self {
-            Integrator::Euler | Integrator::SemiImplicitEuler => 1,
+            Integrator::Euler | Integrator::SemiImplicitEuler | Integrator::ImplicitEuler => 1,
             Integrator::Rk4 => 4,
             Integrator::Dopri5 => 5,
         }
@@ -121,7 +132,7 @@ impl std::str::FromStr for Integrator {
     fn from_str(s: &str) -> Result<Self> {
         Integrator::ALL.into_iter().find(|i| i.name() == s).ok_or_else(|| {
             Error::Simulation(format!(
-                "unknown integrator '{s}' (known: euler, semi-implicit-euler, rk4, dopri5)"
+                "unknown integrator '{s}' (known: euler, semi-implicit-euler, rk4, dopri5, implicit-euler)"
             ))
         })
     }
@@ -321,6 +332,8 @@ pub struct Simulator<'m> {
     impact: ImpactWork,
     /// Energy removed by the joint-limit stops so far (J), see [`Sample::impact_work`].
     impact_work: f64,
+    /// Buffers of the implicit Euler step (`None` for the other methods).
+    implicit: Option<implicit::ImplicitWork>,
 }
 
 /// Buffers of the joint-limit impacts (see the module documentation).
@@ -393,6 +406,7 @@ impl<'m> Simulator<'m> {
         y.as_mut_slice()[..n].copy_from_slice(q0);
         y.as_mut_slice()[n..2 * n].copy_from_slice(qd0);
         let zeros = || DVector::zeros(2 * n + 2);
+        let settings_integrator = settings.integrator;
         Ok(Self {
             rhs: Rhs {
                 model,
@@ -417,6 +431,8 @@ impl<'m> Simulator<'m> {
             sample_tau: DVector::zeros(n),
             impact: ImpactWork::new(n),
             impact_work: 0.0,
+            implicit: (settings_integrator == Integrator::ImplicitEuler)
+                .then(|| implicit::ImplicitWork::new(n)),
         })
     }
 
@@ -530,6 +546,9 @@ impl<'m> Simulator<'m> {
 
     /// One step of a fixed-step method from (t, y) with step h.
     fn fixed_step(&mut self, method: Integrator, h: f64) -> Result<()> {
+        if method == Integrator::ImplicitEuler {
+            return self.implicit_euler_step(h);
+        }
         let (t, n) = (self.t, self.nv());
         let [k1, k2, k3, k4, ..] = &mut self.k;
         let step = self.stats.steps + 1;
@@ -573,6 +592,7 @@ impl<'m> Simulator<'m> {
                 }
             }
             Integrator::Dopri5 => unreachable!("dopri5 is not a fixed-step method"),
+            Integrator::ImplicitEuler => unreachable!("handled above"),
         }
         Ok(())
     }

@@ -97,32 +97,7 @@ pub fn forward_dynamics_derivatives<'d>(
     // M = L Lᵀ, M⁻¹ = L⁻ᵀ L⁻¹
     cholesky_factor(model, data)?;
     let d = &mut data.derivatives;
-    let l = &data.chol;
-    let linv = &mut d.dqdd_dqd; // scratch until the last step
-    for j in 0..n {
-        for i in 0..j {
-            linv[(i, j)] = 0.0;
-        }
-        linv[(j, j)] = 1.0 / l[(j, j)];
-        for i in j + 1..n {
-            let mut s = 0.0;
-            for k in j..i {
-                s += l[(i, k)] * linv[(k, j)];
-            }
-            linv[(i, j)] = -s / l[(i, i)];
-        }
-    }
-    let minv = &mut d.minv;
-    for j in 0..n {
-        for i in j..n {
-            let mut s = 0.0;
-            for k in i..n {
-                s += linv[(k, i)] * linv[(k, j)];
-            }
-            minv[(i, j)] = s;
-            minv[(j, i)] = s;
-        }
-    }
+    inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
     neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
@@ -142,6 +117,35 @@ fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
             for (o, a) in col.iter_mut().zip(a_k) {
                 *o += a * x;
             }
+        }
+    }
+}
+
+/// `M⁻¹ = L⁻ᵀ L⁻¹` from the lower Cholesky factor `l` (column-major n × n); `linv` is scratch
+/// (it holds L⁻¹ afterwards, upper triangle zero).
+fn inverse_from_cholesky(l: &[f64], linv: &mut [f64], minv: &mut [f64], n: usize) {
+    // column j of L⁻¹: L x = e_j by forward substitution, column-oriented (axpy on L's columns)
+    for j in 0..n {
+        let x = &mut linv[j * n..(j + 1) * n];
+        x.fill(0.0);
+        x[j] = 1.0;
+        for k in j..n {
+            let l_k = &l[k * n..(k + 1) * n];
+            let xk = x[k] / l_k[k];
+            x[k] = xk;
+            for (xi, lik) in x[k + 1..].iter_mut().zip(&l_k[k + 1..]) {
+                *xi -= lik * xk;
+            }
+        }
+    }
+    // M⁻¹_ij = Σ_k L⁻¹_ki L⁻¹_kj, k ≥ max(i, j): a dot product of two columns of L⁻¹
+    for j in 0..n {
+        let cj = &linv[j * n..(j + 1) * n];
+        for i in j..n {
+            let ci = &linv[i * n..(i + 1) * n];
+            let s: f64 = ci[i..].iter().zip(&cj[i..]).map(|(a, b)| a * b).sum();
+            minv[j * n + i] = s;
+            minv[i * n + j] = s;
         }
     }
 }

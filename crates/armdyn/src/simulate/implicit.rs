@@ -1,0 +1,272 @@
+//! Backward (implicit) Euler with Newton iterations on the analytical Jacobian of the dynamics.
+//!
+//! ```text
+//! q̇ᵗ⁺¹ = q̇ᵗ + Δt f(qᵗ⁺¹, q̇ᵗ⁺¹),   qᵗ⁺¹ = qᵗ + Δt q̇ᵗ⁺¹,   f = q̈ of forward dynamics with the
+//!                                                           input's torque τ(t + Δt, qᵗ⁺¹, q̇ᵗ⁺¹)
+//! ```
+//!
+//! Eliminating qᵗ⁺¹ leaves n equations in u = q̇ᵗ⁺¹, `r(u) = u − q̇ᵗ − Δt f(qᵗ + Δt u, u) = 0`,
+//! solved by Newton's method. Multiplied by M, the Newton matrix needs no M⁻¹:
+//!
+//! ```text
+//! M ∂r/∂u = K = M + Δt (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + Δt² (∂τ_ID/∂q − ∂τ_in/∂q),    K δ = −M r,  u += δ
+//! ```
+//!
+//! with τ_ID the inverse dynamics with friction at (qᵗ⁺¹, u, f) ([`inverse_dynamics_derivatives`],
+//! which also gives M) and τ_in the input, differentiated analytically: −K_p, −K_d for the PD
+//! controllers (plus ∂g/∂q with gravity compensation), `∂τ_ID/∂x − M K` for computed torque, zero
+//! for open-loop torques; rows of joints held at a torque limit are zero. Iterations stop when
+//! `|δ|∞ ≤ 1e-10 (1 + |u|∞)`; a step that has not converged after 20 iterations is an error.
+//! The method is L-stable: stiff gains and large viscous friction damp instead of diverging.
+//! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
+//! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
+
+use super::{divergence_of_error, Controller, Input, Simulator};
+use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
+use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
+use crate::error::{Error, Result};
+use crate::Friction;
+use nalgebra::{DMatrix, DVector};
+
+/// Newton iterations per step before giving up.
+const MAX_NEWTON: usize = 20;
+/// Convergence: `|δ|∞ ≤ NEWTON_TOL (1 + |u|∞)`.
+const NEWTON_TOL: f64 = 1e-10;
+
+/// Buffers of the implicit Euler step, allocated with the simulator.
+#[derive(Clone, Debug)]
+pub(super) struct ImplicitWork {
+    /// The unknown q̇ᵗ⁺¹, the position qᵗ⁺¹ = qᵗ + Δt q̇ᵗ⁺¹ and the Newton update / right side.
+    u: DVector<f64>,
+    q1: DVector<f64>,
+    delta: DVector<f64>,
+    /// The Newton matrix K, factorised in place (LU with partial pivoting, `perm`).
+    k: DMatrix<f64>,
+    perm: Vec<usize>,
+    /// ∂τ_in/∂q, ∂τ_in/∂q̇.
+    tq: DMatrix<f64>,
+    tv: DMatrix<f64>,
+    /// Coulomb torque at the step's initial velocity, and τ_in minus it.
+    coulomb: DVector<f64>,
+    net: DVector<f64>,
+    /// Reference position, velocity, acceleration (computed torque).
+    q_ref: Vec<f64>,
+    qd_ref: Vec<f64>,
+    qdd_ref: Vec<f64>,
+}
+
+impl ImplicitWork {
+    pub(super) fn new(n: usize) -> Self {
+        Self {
+            u: DVector::zeros(n),
+            q1: DVector::zeros(n),
+            delta: DVector::zeros(n),
+            k: DMatrix::zeros(n, n),
+            perm: vec![0; n],
+            coulomb: DVector::zeros(n),
+            net: DVector::zeros(n),
+            tq: DMatrix::zeros(n, n),
+            tv: DMatrix::zeros(n, n),
+            q_ref: vec![0.0; n],
+            qd_ref: vec![0.0; n],
+            qdd_ref: vec![0.0; n],
+        }
+    }
+}
+
+impl Simulator<'_> {
+    /// One backward Euler step of length h from (t, y) (see the module documentation).
+    pub(super) fn implicit_euler_step(&mut self, h: f64) -> Result<()> {
+        let (t, n) = (self.t, self.nv());
+        let step = self.stats.steps + 1;
+        let model = self.rhs.model;
+        let w = self.implicit.as_mut().expect("implicit work allocated for implicit-euler");
+        let y = self.y.as_slice();
+        // Coulomb friction at q̇ᵗ (explicit: its derivative is zero, and a sign change inside the
+        // Newton iterations would make the equations discontinuous); viscous friction implicit.
+        let friction = match self.rhs.friction {
+            Friction::Full => Friction::Viscous,
+            f => f,
+        };
+        for (k, j) in model.joints().iter().enumerate() {
+            w.coulomb[k] = self.rhs.friction.torque(j, y[n + k]) - friction.torque(j, y[n + k]);
+        }
+        w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
+        let mut converged = false;
+        let mut last = f64::INFINITY;
+        for _ in 0..MAX_NEWTON {
+            for j in 0..n {
+                w.q1[j] = y[j] + h * w.u[j];
+            }
+            let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
+            // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
+            self.rhs.torque(t + h, q1, u);
+            input_jacobian(&mut self.rhs, w, t + h)?;
+            // f = q̈(qᵗ⁺¹, u, τ_in); ∂τ_ID/∂q, ∂τ_ID/∂q̇ (+ B) and M at (qᵗ⁺¹, u, f)
+            let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
+            self.rhs.evaluations += 1;
+            let data = &mut self.rhs.data;
+            for k in 0..n {
+                w.net[k] = self.rhs.tau[k] - w.coulomb[k];
+            }
+            forward_dynamics(model, data, q1, u, w.net.as_slice(), friction)
+                .map_err(|e| divergence_of_error(e, step, t))?;
+            let qdd = std::mem::take(&mut data.qdd);
+            inverse_dynamics_derivatives(model, data, q1, u, qdd.as_slice(), friction)
+                .map_err(|e| divergence_of_error(e, step, t))?;
+            // −M r with r = u − q̇ᵗ − h f
+            let m = &data.mass_matrix;
+            for i in 0..n {
+                let mut s = 0.0;
+                for j in 0..n {
+                    s += m[(i, j)] * (w.u[j] - y[n + j] - h * qdd[j]);
+                }
+                w.delta[i] = -s;
+            }
+            data.qdd = qdd;
+            // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
+            let d = &data.derivatives;
+            for j in 0..n {
+                for i in 0..n {
+                    w.k[(i, j)] = m[(i, j)]
+                        + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
+                        + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+                }
+            }
+            if !lu_solve_in_place(&mut w.k, &mut w.perm, &mut w.delta) {
+                return Err(Error::Simulation(format!(
+                    "implicit Euler: singular Newton matrix at step {step}, t = {t} s"
+                )));
+            }
+            w.u += &w.delta;
+            let size = w.delta.amax();
+            last = size;
+            if !size.is_finite() {
+                break;
+            }
+            if size <= NEWTON_TOL * (1.0 + w.u.amax()) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return Err(Error::Simulation(format!(
+                "implicit Euler: Newton's method did not converge at step {step}, t = {t} s \
+                 (last update {last:e} after {MAX_NEWTON} iterations); reduce dt"
+            )));
+        }
+        // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
+        let power: f64 = w.u.iter().zip(self.rhs.tau.iter()).map(|(a, b)| a * b).sum();
+        let loss: f64 = (0..n).map(|k| w.u[k] * (self.rhs.data.friction_torque[k] + w.coulomb[k])).sum();
+        let y = self.y.as_mut_slice();
+        for j in 0..n {
+            y[j] += h * w.u[j];
+            y[n + j] = w.u[j];
+        }
+        y[2 * n] += h * power;
+        y[2 * n + 1] += h * loss;
+        Ok(())
+    }
+}
+
+/// Writes ∂τ_in/∂q and ∂τ_in/∂q̇ of the simulator's input at (t, q1, u) into `w.tq`, `w.tv`
+/// (`rhs.tau` holds the limited torque there); rows of joints at a torque limit are zero.
+fn input_jacobian(rhs: &mut super::Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()> {
+    let n = rhs.model.nv();
+    let model = rhs.model;
+    w.tq.fill(0.0);
+    w.tv.fill(0.0);
+    let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
+    match &rhs.input {
+        Input::Zero | Input::Constant(_) | Input::Series(_) => {}
+        Input::Controller(Controller::Pd { gains, .. }) => {
+            for j in 0..n {
+                w.tq[(j, j)] = -gains.kp[j];
+                w.tv[(j, j)] = -gains.kd[j];
+            }
+        }
+        Input::Controller(Controller::PdGravity { gains, .. }) => {
+            gravity_derivatives_unchecked(model, &mut rhs.data, q1);
+            w.tq.copy_from(&rhs.data.derivatives.dg_dq);
+            for j in 0..n {
+                w.tq[(j, j)] -= gains.kp[j];
+                w.tv[(j, j)] = -gains.kd[j];
+            }
+        }
+        Input::Controller(Controller::ComputedTorque { gains, reference }) => {
+            // τ = ID(q, q̇, q̈_cmd), q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q):
+            // ∂τ/∂q = ∂ID/∂q − M K_p,  ∂τ/∂q̇ = ∂ID/∂q̇ − M K_d
+            reference.eval(t, &mut w.q_ref, &mut w.qd_ref, &mut w.qdd_ref);
+            for j in 0..n {
+                w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * (w.q_ref[j] - q1[j]);
+            }
+            inverse_dynamics_derivatives(model, &mut rhs.data, q1, u, &w.qdd_ref, rhs.friction)?;
+            let d = &rhs.data.derivatives;
+            let m = &rhs.data.mass_matrix;
+            for j in 0..n {
+                for i in 0..n {
+                    w.tq[(i, j)] = d.dtau_dq[(i, j)] - m[(i, j)] * gains.kp[j];
+                    w.tv[(i, j)] = d.dtau_dqd[(i, j)] - m[(i, j)] * gains.kd[j];
+                }
+            }
+        }
+    }
+    if let Some(lim) = &rhs.torque_limits {
+        for i in 0..n {
+            if rhs.tau[i].abs() >= lim[i] {
+                for j in 0..n {
+                    w.tq[(i, j)] = 0.0;
+                    w.tv[(i, j)] = 0.0;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves `K x = b` in place (b becomes x) by LU with partial pivoting; `false` if K is singular.
+fn lu_solve_in_place(k: &mut DMatrix<f64>, perm: &mut [usize], b: &mut DVector<f64>) -> bool {
+    let n = k.nrows();
+    let scale = k.amax().max(f64::MIN_POSITIVE);
+    for (i, p) in perm.iter_mut().enumerate() {
+        *p = i;
+    }
+    for c in 0..n {
+        let (mut best, mut arg) = (0.0, c);
+        for r in c..n {
+            if k[(r, c)].abs() > best {
+                best = k[(r, c)].abs();
+                arg = r;
+            }
+        }
+        if !(best > 1e-14 * scale) {
+            return false;
+        }
+        if arg != c {
+            k.swap_rows(arg, c);
+            b.swap_rows(arg, c);
+            perm.swap(arg, c);
+        }
+        let pivot = k[(c, c)];
+        for r in c + 1..n {
+            let f = k[(r, c)] / pivot;
+            if f != 0.0 {
+                for j in c..n {
+                    let x = k[(c, j)];
+                    k[(r, j)] -= f * x;
+                }
+                let x = b[c];
+                b[r] -= f * x;
+            }
+        }
+    }
+    for r in (0..n).rev() {
+        let mut s = b[r];
+        for j in r + 1..n {
+            s -= k[(r, j)] * b[j];
+        }
+        b[r] = s / k[(r, r)];
+    }
+    true
+}
