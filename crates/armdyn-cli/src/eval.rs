@@ -78,6 +78,11 @@ pub struct Args {
     /// differ between CPUs (fused multiply-adds, ≈ 1e-15 relative); 12 digits do not.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=17))]
     pub digits: Option<u32>,
+    /// Also print the analytical derivatives (lists of rows, row i = output i, column j =
+    /// input j, honouring --friction and --gravity): `dtau_dq`, `dtau_dqd` (when qdd is
+    /// given), `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` = M⁻¹ (when tau is given), `dg_dq` (always).
+    #[arg(long)]
+    pub derivatives: bool,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -124,6 +129,7 @@ struct Settings {
     christoffel: bool,
     regressor: bool,
     digits: Option<u32>,
+    derivatives: bool,
 }
 
 /// What a line yields besides the contract's keys.
@@ -132,6 +138,7 @@ struct Extras {
     max_difference: Option<Vec<(&'static str, f64)>>,
     christoffel: Option<Vec<Vec<Vec<f64>>>>,
     regressor: Option<Vec<Vec<f64>>>,
+    derivatives: Option<crate::linearize::DerivativeRecord>,
 }
 
 /// Runs `armdyn eval`.
@@ -146,6 +153,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         christoffel: args.christoffel,
         regressor: args.regressor,
         digits: args.digits,
+        derivatives: args.derivatives,
     };
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
@@ -284,6 +292,9 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
     extras.max_difference.iter_mut().flatten().for_each(|(_, v)| round(v));
     extras.christoffel.iter_mut().flatten().flatten().flatten().for_each(round);
     extras.regressor.iter_mut().flatten().flatten().for_each(round);
+    if let Some(d) = &mut extras.derivatives {
+        d.matrices_mut().flatten().flatten().for_each(round);
+    }
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -320,6 +331,9 @@ fn evaluate_record(
         let qdd = state.qdd.as_deref().unwrap_or(&zeros);
         let y = joint_torque_regressor(model, data, &mut reg, &state.q, &state.qd, qdd)?;
         extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
+    }
+    if settings.derivatives {
+        extras.derivatives = Some(crate::linearize::derivative_record(model, data, state, friction)?);
     }
     Ok((evaluation, extras))
 }
@@ -402,6 +416,8 @@ struct OutputLine<'a> {
     christoffel: Option<&'a Vec<Vec<Vec<f64>>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     regressor: Option<&'a Vec<Vec<f64>>>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    derivatives: Option<&'a crate::linearize::DerivativeRecord>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -450,6 +466,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
             ("potential_energy", e.potential_energy.is_finite()),
         ])
         .find(|(_, ok)| !ok);
+    let bad = bad.or(extras.derivatives.as_ref().filter(|d| !d.is_finite()).map(|_| ("a derivative", false)));
     if let Some((name, _)) = bad {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
     }
@@ -465,6 +482,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
         max_difference: extras.max_difference.as_deref().map(MaxDifference),
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
+        derivatives: extras.derivatives.as_ref(),
     };
     let mut bytes = serde_json::to_vec(&record).map_err(|e| format!("cannot format the result: {e}"))?;
     bytes.push(b'\n');
@@ -472,7 +490,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
 }
 
 /// Parses `--gravity X,Y,Z` into three finite numbers.
-fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
+pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let usage =
         || format!("expected three comma-separated numbers X,Y,Z in m/s² (e.g. 0,0,-9.81), got '{s}'");

@@ -8,6 +8,7 @@ mod bench;
 mod eval;
 mod identify;
 mod info;
+mod linearize;
 mod plot;
 mod simulate;
 
@@ -86,6 +87,9 @@ enum Command {
     /// Identify the dynamic parameters of an arm from a recorded trajectory.
     #[command(after_help = IDENTIFY_EXAMPLES)]
     Identify(identify::Args),
+    /// State-space matrices A, B of ẋ = f(x, τ) at one state (and of one integrator step).
+    #[command(after_help = LINEARIZE_EXAMPLES)]
+    Linearize(linearize::Args),
 }
 
 const MAIN_EXAMPLES: &str = "\
@@ -142,6 +146,12 @@ Examples:
   armdyn simulate --model ur5 --controller computed-torque --excitation --duration 30 --out exp
   armdyn identify --model ur5 --data exp.csv --output id.json --urdf-out ur5_identified.urdf
   armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls";
+const LINEARIZE_EXAMPLES: &str = "\
+x = (q, qd), u = tau: A = [[0, I], [dqdd/dq, dqdd/dqd]], B = [[0], [M^-1]] as JSON (and Ad, Bd with --dt).
+Examples:
+  armdyn linearize --model ur5 --q 0,-1,1,0,0.5,0                 about a held state (qdd = 0)
+  armdyn linearize --model panda --q 0,0,0,-1.5,0,1.5,0 --qd 0.1,0,0,0,0,0,0 --tau 0,0,0,0,0,0,0
+  armdyn linearize --model planar2 --q 0.3,0.2 --dt 0.01 --integrator rk4   discrete-time Ad, Bd";
 
 fn main() {
     let cli = Cli::parse();
@@ -151,6 +161,7 @@ fn main() {
         Command::Simulate(a) => simulate::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Identify(a) => identify::run(a),
+        Command::Linearize(a) => linearize::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
