@@ -12,6 +12,8 @@
 #   N, REPS      states per repetition and repetitions per round (default 100000, 5), both sides
 #   ROUNDS       rounds; each runs, model by model, Pinocchio then armdyn (default 1)
 #   MODELS       Pinocchio robots (default "panda ur5 kinova double_pendulum")
+#   PIN_ALGS, ARMDYN_ALGS   the algorithms timed (default: the six of the table, forward_kinematics
+#                and the derivatives rnea_derivatives, aba_derivatives, gravity_derivatives)
 #   ARMDYN_BIN   an armdyn binary to use instead of building `cargo build --release -p armdyn-cli`
 #   ARMDYN_NATIVE=1   build armdyn with RUSTFLAGS="-C target-cpu=native" (into target/native)
 #   CALLGRIND=1  also count instructions per call with valgrind (Pinocchio's AVX2 build, since
@@ -36,8 +38,8 @@ CALLGRIND=${CALLGRIND:-0}
 CG_MODELS=${CG_MODELS:-panda}
 CG_ALGS=${CG_ALGS:-"rnea crba aba"}
 CG_N=${CG_N:-2000}
-PIN_ALGS=rnea,crba,coriolis,gravity,nle,aba
-ARMDYN_ALGS=rnea,crba,coriolis,gravity,bias,aba,forward_kinematics
+PIN_ALGS=${PIN_ALGS:-rnea,crba,coriolis,gravity,nle,aba,rnea_derivatives,aba_derivatives,gravity_derivatives}
+ARMDYN_ALGS=${ARMDYN_ALGS:-rnea,crba,coriolis,gravity,bias,aba,forward_kinematics,rnea_derivatives,aba_derivatives,gravity_derivatives}
 
 say() { echo "== $*" >&2; }
 
@@ -186,7 +188,8 @@ for path in sorted(glob.glob(os.path.join(out, "armdyn-*.json"))):
     for alg, t in j["algorithms"].items():
         arm.setdefault((m, alg), []).extend(t["reps_ns"])
 
-algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba"]
+algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "rnea_derivatives", "aba_derivatives", "gravity_derivatives"]
+algs = [a for a in algs if any(k[1] == a for k in pin) or any(k[1] == a for k in arm)]
 models = list(spec)
 med = lambda x: statistics.median(x)
 lines = [l for l in meta if not l.startswith("model: ")]
@@ -219,7 +222,8 @@ text += rows + [""]
 text += ["Fastest repetition of each side (min ns per call): ratio (armdyn / Pinocchio)", ""]
 text += rows_min + [""]
 text.append("Target: ratio ≤ 0.5 (✗ = missed, judged on the unrounded ratio). Pinocchio crba fills the upper triangle, armdyn the full M;")
-text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity.")
+text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity;")
+text.append("*_derivatives = computeRNEADerivatives, computeABADerivatives, computeGeneralizedGravityDerivatives.")
 fk = [(m, med(arm[(m, "forward_kinematics")])) for m in models if (m, "forward_kinematics") in arm]
 if fk:
     text.append("armdyn forward_kinematics (no Pinocchio counterpart in bench_pin): "

@@ -2,7 +2,8 @@
 //!
 //! Models: the Panda, UR5 and Kinova URDFs of `crates/armdyn/robots/` (the same files
 //! Pinocchio's numbers come from) and random serial chains of 7, 14 and 30 revolute joints with
-//! random axes, and one simulator step (`rk4_step`). Each benchmark cycles through `STATES` pre-generated states
+//! random axes, the analytical derivatives (`rnea_derivatives`, `aba_derivatives`,
+//! `gravity_derivatives`) and one simulator step (`rk4_step`). Each benchmark cycles through `STATES` pre-generated states
 //! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
 //!
 //! ```text
@@ -105,6 +106,17 @@ fn benches(c: &mut Criterion) {
     bench_alg(c, "frame_jacobian", &cases, |m, d, (q, ..), tip| {
         armdyn::forward_kinematics(m, d, q).unwrap();
         armdyn::frame_jacobian(m, d, tip, ReferenceFrame::LocalWorldAligned)[(0, 0)]
+    });
+    // The analytical derivatives (Pinocchio's computeRNEADerivatives, computeABADerivatives,
+    // computeGeneralizedGravityDerivatives).
+    bench_alg(c, "rnea_derivatives", &cases, |m, d, (q, qd, qdd, _), _| {
+        armdyn::rnea_derivatives(m, d, q, qd, qdd).unwrap().0[(0, 0)]
+    });
+    bench_alg(c, "aba_derivatives", &cases, |m, d, (q, qd, _, tau), _| {
+        armdyn::aba_derivatives(m, d, q, qd, tau).unwrap().0[(0, 0)]
+    });
+    bench_alg(c, "gravity_derivatives", &cases, |m, d, (q, ..), _| {
+        armdyn::gravity_derivatives(m, d, q).unwrap()[(0, 0)]
     });
     bench_rk4_step(c, &cases);
 }
