@@ -4,30 +4,30 @@
 //! Carpentier & Mansard, RSS 2018, §IV (Pinocchio `computeABADerivatives`): differentiating
 //! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`.
 
-use crate::algorithms::aba::aba_unchecked;
-use crate::algorithms::cholesky::cholesky_factor;
+use crate::algorithms::cholesky::cholesky_solve_in_place;
 use crate::algorithms::rnea::friction_unchecked;
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::Friction;
 use nalgebra::DMatrix;
 
-use super::rnea::{add_viscous, rnea_derivatives_unchecked};
+use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_matrix, passes};
 
 /// Computes the derivatives of the rigid-body forward dynamics
 /// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` with respect to q, q̇ and τ.
 ///
 /// ```text
-/// q̈ = ABA(q, q̇, τ)
-/// ∂τ/∂q, ∂τ/∂q̇, M  = rnea_derivatives(q, q̇, q̈)
-/// M = L Lᵀ (Cholesky),  M⁻¹ = L⁻ᵀ L⁻¹
+/// passes of rnea_derivatives at q̈ = 0: bias C q̇ + g, M (and everything but the q̈ terms)
+/// M = L Lᵀ (Cholesky),  q̈ = M⁻¹ (τ − bias),  then the q̈ terms (linear in q̈) added
+/// ∂τ/∂q, ∂τ/∂q̇ at (q, q̇, q̈)                    M⁻¹ = L⁻ᵀ L⁻¹
 /// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
 /// ```
 ///
-/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which obtains M⁻¹
-/// from an ABA-like sweep instead; for armdyn's arms the Cholesky route, M coming free with the
-/// RNEA derivatives, measured faster). Friction is not included (see
+/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which obtains q̈ and
+/// M⁻¹ from ABA-like sweeps instead). Here M comes free with the RNEA-derivative passes, so q̈
+/// needs no ABA: one Cholesky factorisation gives q̈ and M⁻¹ (measured faster than running ABA
+/// first and the derivative passes at its q̈). Friction is not included (see
 /// [`forward_dynamics_derivatives`]). Results (nv × nv, row i = acceleration i, column k =
 /// coordinate k) in `data.derivatives.dqdd_dq`, `.dqdd_dqd`, `.minv`; q̈ in `data.qdd`; also
 /// fills `dtau_dq`, `dtau_dqd`, `data.mass_matrix` and `data.chol`. Allocates nothing.
@@ -80,22 +80,24 @@ pub fn forward_dynamics_derivatives<'d>(
     model.check_input("qd", qd)?;
     model.check_input("tau", tau)?;
     let n = model.nv();
-    // q̈ = ABA(q, q̇, τ − τ_f)
+    // the passes at q̈ = 0: the bias C q̇ + g in data.tau, M
     friction_unchecked(model, data, qd, friction);
-    let mut net = std::mem::take(&mut data.scratch);
+    passes(model, data, q, qd, None, true);
+    fill_mass_matrix(model, data);
+    // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
+    factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n)
+        .map_err(|(k, pivot)| Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot })?;
+    let mut qdd = std::mem::take(&mut data.qdd);
     for k in 0..n {
-        net[k] = tau[k] - data.friction_torque[k];
+        qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
     }
-    let r = aba_unchecked(model, data, q, qd, net.as_slice());
-    data.scratch = net;
-    r?;
-    // ∂τ/∂q, ∂τ/∂q̇ (+ B), M at (q, q̇, q̈)
-    let qdd = std::mem::take(&mut data.qdd);
-    rnea_derivatives_unchecked(model, data, q, qd, Some(qdd.as_slice()), true);
+    cholesky_solve_in_place(data, &mut qdd);
+    // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
+    add_acceleration(model, data, qdd.as_slice());
     data.qdd = qdd;
+    fill_derivatives(model, data);
     add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
-    // M = L Lᵀ, M⁻¹ = L⁻ᵀ L⁻¹
-    cholesky_factor(model, data)?;
+    // M⁻¹ = L⁻ᵀ L⁻¹
     let d = &mut data.derivatives;
     inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
@@ -104,10 +106,28 @@ pub fn forward_dynamics_derivatives<'d>(
     Ok((&d.dqdd_dq, &d.dqdd_dqd, &d.minv))
 }
 
-/// `out = −a b` for square matrices of one size, column by column (nalgebra's `gemm` may
-/// allocate packing buffers).
+/// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
+/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
+/// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
 fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
+    if n <= 8 {
+        let mut pa = [[0.0f64; 8]; 8];
+        for (k, col) in pa.iter_mut().enumerate().take(n) {
+            col[..n].copy_from_slice(&a.as_slice()[k * n..(k + 1) * n]);
+        }
+        for j in 0..n {
+            let bj = &b.as_slice()[j * n..(j + 1) * n];
+            let mut acc = [0.0f64; 8];
+            for (col, x) in pa.iter().zip(bj) {
+                for (o, a) in acc.iter_mut().zip(col) {
+                    *o -= a * x;
+                }
+            }
+            out.as_mut_slice()[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
+        }
+        return;
+    }
     for j in 0..n {
         let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
         col.fill(0.0);
@@ -148,4 +168,34 @@ fn inverse_from_cholesky(l: &[f64], linv: &mut [f64], minv: &mut [f64], n: usize
             minv[i * n + j] = s;
         }
     }
+}
+
+/// `M = L Lᵀ` for the column-major n × n `m` into the lower triangle of `l` (left-looking, by
+/// columns); `Err((k, pivot))` at the first pivot that is not positive (relative 1e-12).
+fn factor_lower(m: &[f64], l: &mut [f64], n: usize) -> std::result::Result<(), (usize, f64)> {
+    let scale = (0..n).map(|k| m[k * n + k].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    for j in 0..n {
+        let (done, rest) = l.split_at_mut(j * n);
+        let col = &mut rest[..n];
+        col[j..].copy_from_slice(&m[j * n + j..(j + 1) * n]);
+        // column j −= L_jk column k, k < j (rows j..n)
+        for k in 0..j {
+            let ck = &done[k * n..(k + 1) * n];
+            let ljk = ck[j];
+            for (c, x) in col[j..].iter_mut().zip(&ck[j..]) {
+                *c -= ljk * x;
+            }
+        }
+        let d = col[j];
+        if d.is_nan() || d <= 1e-12 * scale {
+            return Err((j, d));
+        }
+        let d = d.sqrt();
+        col[j] = d;
+        let inv = 1.0 / d;
+        for c in &mut col[j + 1..] {
+            *c *= inv;
+        }
+    }
+    Ok(())
 }

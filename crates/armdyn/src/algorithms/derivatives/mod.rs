@@ -45,6 +45,8 @@ pub struct Derivatives {
     pub(crate) psi: Vec<Motion>,
     /// α_k = a_λ(k) × S_k + v_λ(k) × ψ_k (= S̈_k).
     pub(crate) alpha: Vec<Motion>,
+    /// Body inertias I_i in the world.
+    pub(crate) o_i: Vec<Inertia>,
     /// Composite inertias I^c_i.
     pub(crate) i_c: Vec<Inertia>,
     /// Composite inertia rates İ^c_i = Σ (v_j ×* I_j − I_j v_j ×) (mass part zero).
@@ -78,6 +80,7 @@ impl Derivatives {
             a: vec![Motion::zero(); n],
             psi: vec![Motion::zero(); n],
             alpha: vec![Motion::zero(); n],
+            o_i: vec![Inertia::zero(); n],
             i_c: vec![Inertia::zero(); n],
             di_c: vec![Inertia::zero(); n],
             h_c: vec![Force::zero(); n],
@@ -108,7 +111,7 @@ impl Derivatives {
         for x in [&mut self.v, &mut self.a, &mut self.psi, &mut self.alpha] {
             x.fill(m);
         }
-        for x in [&mut self.i_c, &mut self.di_c] {
+        for x in [&mut self.o_i, &mut self.i_c, &mut self.di_c] {
             x.fill(inertia);
         }
         for x in [&mut self.h_c, &mut self.f_c, &mut self.u, &mut self.w, &mut self.gamma, &mut self.lambda] {

@@ -153,6 +153,21 @@ pub(crate) fn rnea_derivatives_unchecked(
     qdd: Option<&[f64]>,
     gravity: bool,
 ) {
+    passes(model, data, q, qd, qdd, gravity);
+    fill_mass_matrix(model, data);
+    fill_derivatives(model, data);
+}
+
+/// The forward and backward passes: everything per joint that the entries need, τ in
+/// `data.tau` (with q̈ = 0: the bias C q̇ + g).
+pub(crate) fn passes(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    gravity: bool,
+) {
     let n = model.nv();
     let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
     model.joint_sin_cos(data, q);
@@ -186,6 +201,7 @@ pub(crate) fn rnea_derivatives_unchecked(
         d.f_c[i] = inertia.mul_motion(&a) + v.cross_force(&h);
         d.h_c[i] = h;
         d.di_c[i] = inertia_rate(&inertia, &v);
+        d.o_i[i] = inertia;
         d.i_c[i] = inertia;
         d.psi[i] = psi;
         d.v[i] = v;
@@ -202,12 +218,12 @@ pub(crate) fn rnea_derivatives_unchecked(
         // U_i = I^c S,  W_i = İ^c S − S ×* H^c
         d.u[i] = i_c.mul_motion(&s);
         let s_h = s.cross_force(&h_c);
-        d.w[i] = di_c.mul_motion(&s) - s_h;
+        let di_s = di_c.mul_motion(&s);
+        d.w[i] = di_s - s_h;
         // Γ_i = I^c α + İ^c ψ + ψ ×* H^c + S ×* F,  Λ_i = 2 I^c ψ + İ^c S + S ×* H^c
-        let i_psi = i_c.mul_motion(&psi);
         d.gamma[i] =
             i_c.mul_motion(&alpha) + di_c.mul_motion(&psi) + psi.cross_force(&h_c) + s.cross_force(&f_c);
-        d.lambda[i] = i_psi * 2.0 + di_c.mul_motion(&s) + s_h;
+        d.lambda[i] = i_c.mul_motion(&psi) * 2.0 + di_s + s_h;
         if let Some(p) = model.parent[i] {
             d.i_c[p] += i_c;
             d.di_c[p] += di_c;
@@ -215,24 +231,80 @@ pub(crate) fn rnea_derivatives_unchecked(
             d.f_c[p] += f_c;
         }
     }
-    let (dq, dv, m) = (&mut d.dtau_dq, &mut d.dtau_dqd, &mut data.mass_matrix);
+}
+
+/// Adds what an acceleration `qdd` changes in [`passes`] run with q̈ = 0 (all of it is linear
+/// in q̈): `Δa_i = Δa_λ + S_i q̈_i`, `Δα_i = Δa_λ × S_i`, `ΔF_i = Σ_subtree I_j Δa_j`,
+/// `ΔΓ_i = I^c_i Δα_i + S_i ×* ΔF_i`, `Δτ_i = S_i·ΔF_i + armature_i q̈_i`.
+pub(crate) fn add_acceleration(model: &Model, data: &mut Data, qdd: &[f64]) {
+    let n = model.nv();
+    let d = &mut data.derivatives;
+    // (the passes' v, a and F are not needed any more: they hold Δa, Δα and ΔF here)
+    for i in 0..n {
+        let s = data.o_s[i];
+        let da_p = match model.parent[i] {
+            Some(p) => d.v[p],
+            None => Motion::zero(),
+        };
+        let da = da_p + s * qdd[i];
+        let dalpha = da_p.cross_motion(&s);
+        d.alpha[i] = d.alpha[i] + dalpha;
+        d.a[i] = dalpha;
+        d.f_c[i] = d.o_i[i].mul_motion(&da);
+        d.v[i] = da;
+    }
+    for i in (0..n).rev() {
+        let s = data.o_s[i];
+        let df = d.f_c[i];
+        data.tau[i] += s.dot(&df) + model.armature[i] * qdd[i];
+        d.gamma[i] += d.i_c[i].mul_motion(&d.a[i]) + s.cross_force(&df);
+        if let Some(p) = model.parent[i] {
+            d.f_c[p] += df;
+        }
+    }
+}
+
+/// `data.mass_matrix`: `M_ik = U_i·S_k` (k ⪯ i), `S_i·U_k` (k ≻ i), 0 across branches, plus
+/// the armature on the diagonal.
+pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
+    let n = model.nv();
+    let (d, m) = (&data.derivatives, &mut data.mass_matrix);
+    for k in 0..n {
+        let (s_k, u_k) = (data.o_s[k], d.u[k]);
+        let col = &mut m.as_mut_slice()[k * n..(k + 1) * n];
+        for (i, c) in col.iter_mut().enumerate() {
+            *c = if model.is_ancestor(k, i) {
+                s_k.dot(&d.u[i])
+            } else if model.is_ancestor(i, k) {
+                data.o_s[i].dot(&u_k)
+            } else {
+                0.0
+            };
+        }
+        col[k] += model.armature[k];
+    }
+}
+
+/// `dtau_dq`, `dtau_dqd` from the per-joint quantities of [`passes`] (the table of
+/// [`rnea_derivatives`]).
+pub(crate) fn fill_derivatives(model: &Model, data: &mut Data) {
+    let n = model.nv();
+    let d = &mut data.derivatives;
+    let (dq, dv) = (d.dtau_dq.as_mut_slice(), d.dtau_dqd.as_mut_slice());
     for k in 0..n {
         let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);
-        let (u_k, gamma_k, lambda_k) = (d.u[k], d.gamma[k], d.lambda[k]);
+        let (gamma_k, lambda_k) = (d.gamma[k], d.lambda[k]);
+        let (cq, cv) = (&mut dq[k * n..(k + 1) * n], &mut dv[k * n..(k + 1) * n]);
         for i in 0..n {
-            let (a, b, c) = if model.is_ancestor(k, i) {
+            (cq[i], cv[i]) = if model.is_ancestor(k, i) {
                 let (u, w) = (&d.u[i], &d.w[i]);
-                (alpha_k.dot(u) + psi_k.dot(w), 2.0 * psi_k.dot(u) + s_k.dot(w), s_k.dot(u))
+                (alpha_k.dot(u) + psi_k.dot(w), 2.0 * psi_k.dot(u) + s_k.dot(w))
             } else if model.is_ancestor(i, k) {
                 let s_i = &data.o_s[i];
-                (s_i.dot(&gamma_k), s_i.dot(&lambda_k), s_i.dot(&u_k))
+                (s_i.dot(&gamma_k), s_i.dot(&lambda_k))
             } else {
-                (0.0, 0.0, 0.0)
+                (0.0, 0.0)
             };
-            dq[(i, k)] = a;
-            dv[(i, k)] = b;
-            m[(i, k)] = c;
         }
-        m[(k, k)] += model.armature[k];
     }
 }
