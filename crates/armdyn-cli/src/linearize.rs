@@ -282,13 +282,13 @@ fn discrete(
     Ok((ad, bd, x_next))
 }
 
-/// Checks a vector argument's length.
+/// Checks a vector argument's length and entries (a usage error, exit status 2).
 fn joint_vector(model: &Model, what: &str, v: &[f64]) -> anyhow::Result<()> {
     if v.len() != model.nv() {
-        bail!("--{what} has {} entries, but the model has {} joints", v.len(), model.nv());
+        crate::usage!("--{what} has {} entries, but the model has {} joints", v.len(), model.nv());
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        bail!("--{what}[{k}] = {} is not finite", v[k]);
+        crate::usage!("--{what}[{k}] = {} is not finite", v[k]);
     }
     Ok(())
 }
@@ -328,7 +328,7 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
     });
     if let Some(h) = args.dt {
         if !(h.is_finite() && h > 0.0) {
-            bail!("--dt = {h} must be finite and > 0");
+            crate::usage!("--dt = {h} must be finite and > 0");
         }
         let (ad, bd, x_next) = discrete(model, &mut data, args.integrator, h, &x, &tau, friction)?;
         out["dt"] = json!(h);

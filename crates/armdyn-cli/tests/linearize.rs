@@ -217,13 +217,13 @@ fn linearize_defaults_to_the_holding_torque_and_checks_its_arguments() {
     assert_eq!(matrix(&v["A"]).len(), 12);
     assert_eq!(matrix(&v["B"])[0].len(), 6);
     let (_, err, code) = armdyn(&["linearize", "--model", "ur5", "--q", "0,1"], "");
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(2));
     assert!(err.contains("--q has 2 entries, but the model has 6 joints"), "{err}");
     let (_, err, code) =
         armdyn(&["linearize", "--model", "planar2", "--q", "0,1", "--tau", "1,1", "--qdd", "0,0"], "");
     assert_eq!(code, Some(2), "{err}");
     let (_, err, code) = armdyn(&["linearize", "--model", "planar2", "--q", "0,1", "--dt", "0"], "");
-    assert_eq!(code, Some(1));
+    assert_eq!(code, Some(2));
     assert!(err.contains("--dt"), "{err}");
 }
 
