@@ -22,6 +22,9 @@
 //! | B q̇ + τ_c sign(q̇) | friction | [`friction_torque`] | `data.friction_torque` |
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
+//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`inverse_dynamics_derivatives`] | `data.derivatives` |
+//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`forward_dynamics_derivatives`] | `data.derivatives` |
+//! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | `data.derivatives` |
 //!
 //! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
 //! joint limits; divergence guard) lives in [`simulate`].
