@@ -240,7 +240,7 @@ fn lu_solve_in_place(k: &mut DMatrix<f64>, perm: &mut [usize], b: &mut DVector<f
                 arg = r;
             }
         }
-        if !(best > 1e-14 * scale) {
+        if best <= 1e-14 * scale {
             return false;
         }
         if arg != c {
