@@ -91,6 +91,11 @@ pub struct Args {
     /// differ between CPUs (fused multiply-adds, ≈ 1e-15 relative); 12 digits do not.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=17))]
     pub digits: Option<u32>,
+    /// Also print the analytical derivatives (lists of rows, row i = output i, column j =
+    /// input j, honouring --friction and --gravity): `dtau_dq`, `dtau_dqd` (when qdd is
+    /// given), `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` = M⁻¹ (when tau is given), `dg_dq` (always).
+    #[arg(long)]
+    pub derivatives: bool,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -137,6 +142,7 @@ struct Settings {
     christoffel: bool,
     regressor: bool,
     digits: Option<u32>,
+    derivatives: bool,
 }
 
 /// What a line yields besides the contract's keys.
@@ -145,6 +151,7 @@ struct Extras {
     max_difference: Option<Vec<(&'static str, f64)>>,
     christoffel: Option<Vec<Vec<Vec<f64>>>>,
     regressor: Option<Vec<Vec<f64>>>,
+    derivatives: Option<crate::linearize::DerivativeRecord>,
 }
 
 /// Runs `armdyn eval`.
@@ -159,6 +166,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         christoffel: args.christoffel,
         regressor: args.regressor,
         digits: args.digits,
+        derivatives: args.derivatives,
     };
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
@@ -297,7 +305,7 @@ fn eval_stream(
             // A large model: evaluate, check and serialize the record straight to the output.
             let mut data = Data::new(model);
             let result = eval_line_parts(model, &mut data, &chunk[0], settings)
-                .and_then(|(e, x)| check_record(&e).map(|()| (e, x)));
+                .and_then(|(e, x)| check_record(&e, &x).map(|()| (e, x)));
             match result {
                 Ok((e, x)) => {
                     serde_json::to_writer(&mut *writer, &output_line(&e, &x))
@@ -374,6 +382,9 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
     extras.max_difference.iter_mut().flatten().for_each(|(_, v)| round(v));
     extras.christoffel.iter_mut().flatten().flatten().flatten().for_each(round);
     extras.regressor.iter_mut().flatten().flatten().for_each(round);
+    if let Some(d) = &mut extras.derivatives {
+        d.matrices_mut().flatten().flatten().for_each(round);
+    }
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -411,6 +422,9 @@ fn evaluate_record(
         let y = joint_torque_regressor(model, data, &mut reg, &state.q, &state.qd, qdd)?;
         extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
     }
+    if settings.derivatives {
+        extras.derivatives = Some(crate::linearize::derivative_record(model, data, state, friction)?);
+    }
     Ok((evaluation, extras))
 }
 
@@ -435,6 +449,8 @@ struct OutputLine<'a> {
     christoffel: Option<&'a Vec<Vec<Vec<f64>>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     regressor: Option<&'a Vec<Vec<f64>>>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    derivatives: Option<&'a crate::linearize::DerivativeRecord>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -468,7 +484,7 @@ impl Serialize for Rows<'_> {
 /// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
 /// carry it, and it means the inputs were too large for f64).
 fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
-    check_record(e)?;
+    check_record(e, extras)?;
     let mut bytes =
         serde_json::to_vec(&output_line(e, extras)).map_err(|e| format!("cannot format the result: {e}"))?;
     bytes.push(b'\n');
@@ -477,7 +493,7 @@ fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
 
 /// An error if any result is not finite (JSON cannot carry it, and it means the inputs were too
 /// large for f64).
-fn check_record(e: &Evaluation) -> Result<(), String> {
+fn check_record(e: &Evaluation, extras: &Extras) -> Result<(), String> {
     let vectors: [(&str, Option<&DVector<f64>>); 4] = [
         ("g", Some(&e.gravity_torque)),
         ("bias", Some(&e.bias)),
@@ -493,6 +509,7 @@ fn check_record(e: &Evaluation) -> Result<(), String> {
             ("potential_energy", e.potential_energy.is_finite()),
         ])
         .find(|(_, ok)| !ok);
+    let bad = bad.or(extras.derivatives.as_ref().filter(|d| !d.is_finite()).map(|_| ("a derivative", false)));
     if let Some((name, _)) = bad {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
     }
@@ -513,11 +530,12 @@ fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
         max_difference: extras.max_difference.as_deref().map(MaxDifference),
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
+        derivatives: extras.derivatives.as_ref(),
     }
 }
 
 /// Parses `--gravity X,Y,Z` into three finite numbers.
-fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
+pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let usage =
         || format!("expected three comma-separated numbers X,Y,Z in m/s² (e.g. 0,0,-9.81), got '{s}'");

@@ -1,0 +1,201 @@
+//! Derivatives of forward dynamics, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ = M⁻¹`, from the derivatives of
+//! inverse dynamics at the forward-dynamics solution and one Cholesky factorisation of M.
+//!
+//! Carpentier & Mansard, RSS 2018, §IV (Pinocchio `computeABADerivatives`): differentiating
+//! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`.
+
+use crate::algorithms::cholesky::cholesky_solve_in_place;
+use crate::algorithms::rnea::friction_unchecked;
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::Friction;
+use nalgebra::DMatrix;
+
+use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_matrix, passes};
+
+/// Computes the derivatives of the rigid-body forward dynamics
+/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` with respect to q, q̇ and τ.
+///
+/// ```text
+/// passes of rnea_derivatives at q̈ = 0: bias C q̇ + g, M (and everything but the q̈ terms)
+/// M = L Lᵀ (Cholesky),  q̈ = M⁻¹ (τ − bias),  then the q̈ terms (linear in q̈) added
+/// ∂τ/∂q, ∂τ/∂q̇ at (q, q̇, q̈)                    M⁻¹ = L⁻ᵀ L⁻¹
+/// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
+/// ```
+///
+/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which obtains q̈ and
+/// M⁻¹ from ABA-like sweeps instead). Here M comes free with the RNEA-derivative passes, so q̈
+/// needs no ABA: one Cholesky factorisation gives q̈ and M⁻¹ (measured faster than running ABA
+/// first and the derivative passes at its q̈). Friction is not included (see
+/// [`forward_dynamics_derivatives`]). Results (nv × nv, row i = acceleration i, column k =
+/// coordinate k) in `data.derivatives.dqdd_dq`, `.dqdd_dqd`, `.minv`; q̈ in `data.qdd`; also
+/// fills `dtau_dq`, `dtau_dqd`, `data.mass_matrix` and `data.chol`. Allocates nothing.
+///
+/// # Errors
+/// Wrong lengths or non-finite inputs; [`crate::Error::SingularMassMatrix`] naming the joint.
+///
+/// ```
+/// use armdyn::{builtin, Data, aba_derivatives, crba};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let mut data = Data::new(&model);
+/// let (q, qd, tau) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
+/// let minv = aba_derivatives(&model, &mut data, &q, &qd, &tau).unwrap().2.clone();
+/// let m = crba(&model, &mut data, &q).unwrap();
+/// assert!((m * minv - nalgebra::DMatrix::<f64>::identity(2, 2)).abs().max() < 1e-12);
+/// ```
+#[doc(alias = "computeABADerivatives")]
+pub fn aba_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    forward_dynamics_derivatives(model, data, q, qd, tau, Friction::None)
+}
+
+/// Computes the derivatives of the forward dynamics with friction,
+/// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c(q̇))`, with respect to q, q̇ and τ.
+///
+/// ```text
+/// ∂q̈/∂q = −M⁻¹ ∂τ_rnea/∂q     ∂q̈/∂q̇ = −M⁻¹ (∂τ_rnea/∂q̇ + B)     ∂q̈/∂τ = M⁻¹
+/// ```
+///
+/// at q̈ = [`crate::forward_dynamics`]`(q, q̇, τ, friction)`, B = diag(b) unless `friction` is
+/// `None`. Coulomb friction is piecewise constant in q̇ (zero derivative for q̇ ≠ 0; at q̇ = 0 the
+/// jump has none, and zero is used). Otherwise as [`aba_derivatives`].
+///
+/// # Errors
+/// As [`aba_derivatives`].
+pub fn forward_dynamics_derivatives<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("tau", tau)?;
+    let n = model.nv();
+    // the passes at q̈ = 0: the bias C q̇ + g in data.tau, M
+    friction_unchecked(model, data, qd, friction);
+    passes(model, data, q, qd, None, true);
+    fill_mass_matrix(model, data);
+    // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
+    factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n)
+        .map_err(|(k, pivot)| Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot })?;
+    let mut qdd = std::mem::take(&mut data.qdd);
+    for k in 0..n {
+        qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
+    }
+    cholesky_solve_in_place(data, &mut qdd);
+    // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
+    add_acceleration(model, data, qdd.as_slice());
+    data.qdd = qdd;
+    fill_derivatives(model, data);
+    add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
+    // M⁻¹ = L⁻ᵀ L⁻¹
+    let d = &mut data.derivatives;
+    inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
+    // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
+    neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
+    neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
+    Ok((&d.dqdd_dq, &d.dqdd_dqd, &d.minv))
+}
+
+/// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
+/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
+/// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
+fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    if n <= 8 {
+        let mut pa = [[0.0f64; 8]; 8];
+        for (k, col) in pa.iter_mut().enumerate().take(n) {
+            col[..n].copy_from_slice(&a.as_slice()[k * n..(k + 1) * n]);
+        }
+        for j in 0..n {
+            let bj = &b.as_slice()[j * n..(j + 1) * n];
+            let mut acc = [0.0f64; 8];
+            for (col, x) in pa.iter().zip(bj) {
+                for (o, a) in acc.iter_mut().zip(col) {
+                    *o -= a * x;
+                }
+            }
+            out.as_mut_slice()[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
+        }
+        return;
+    }
+    for j in 0..n {
+        let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
+        col.fill(0.0);
+        for k in 0..n {
+            let x = -b[(k, j)];
+            let a_k = &a.as_slice()[k * n..(k + 1) * n];
+            for (o, a) in col.iter_mut().zip(a_k) {
+                *o += a * x;
+            }
+        }
+    }
+}
+
+/// `M⁻¹ = L⁻ᵀ L⁻¹` from the lower Cholesky factor `l` (column-major n × n); `linv` is scratch
+/// (it holds L⁻¹ afterwards, upper triangle zero).
+fn inverse_from_cholesky(l: &[f64], linv: &mut [f64], minv: &mut [f64], n: usize) {
+    // column j of L⁻¹: L x = e_j by forward substitution, column-oriented (axpy on L's columns)
+    for j in 0..n {
+        let x = &mut linv[j * n..(j + 1) * n];
+        x.fill(0.0);
+        x[j] = 1.0;
+        for k in j..n {
+            let l_k = &l[k * n..(k + 1) * n];
+            let xk = x[k] / l_k[k];
+            x[k] = xk;
+            for (xi, lik) in x[k + 1..].iter_mut().zip(&l_k[k + 1..]) {
+                *xi -= lik * xk;
+            }
+        }
+    }
+    // M⁻¹_ij = Σ_k L⁻¹_ki L⁻¹_kj, k ≥ max(i, j): a dot product of two columns of L⁻¹
+    for j in 0..n {
+        let cj = &linv[j * n..(j + 1) * n];
+        for i in j..n {
+            let ci = &linv[i * n..(i + 1) * n];
+            let s: f64 = ci[i..].iter().zip(&cj[i..]).map(|(a, b)| a * b).sum();
+            minv[j * n + i] = s;
+            minv[i * n + j] = s;
+        }
+    }
+}
+
+/// `M = L Lᵀ` for the column-major n × n `m` into the lower triangle of `l` (left-looking, by
+/// columns); `Err((k, pivot))` at the first pivot that is not positive (relative 1e-12).
+fn factor_lower(m: &[f64], l: &mut [f64], n: usize) -> std::result::Result<(), (usize, f64)> {
+    let scale = (0..n).map(|k| m[k * n + k].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    for j in 0..n {
+        let (done, rest) = l.split_at_mut(j * n);
+        let col = &mut rest[..n];
+        col[j..].copy_from_slice(&m[j * n + j..(j + 1) * n]);
+        // column j −= L_jk column k, k < j (rows j..n)
+        for k in 0..j {
+            let ck = &done[k * n..(k + 1) * n];
+            let ljk = ck[j];
+            for (c, x) in col[j..].iter_mut().zip(&ck[j..]) {
+                *c -= ljk * x;
+            }
+        }
+        let d = col[j];
+        if d.is_nan() || d <= 1e-12 * scale {
+            return Err((j, d));
+        }
+        let d = d.sqrt();
+        col[j] = d;
+        let inv = 1.0 / d;
+        for c in &mut col[j + 1..] {
+            *c *= inv;
+        }
+    }
+    Ok(())
+}
