@@ -15,7 +15,7 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Literal, Optional, Sequence, Union
+from typing import Tuple, Literal, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -132,6 +132,18 @@ class Model:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
         """τ = M q̈ + C q̇ + g by RNEA, no friction (Pinocchio's rnea).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def rnea_derivatives(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
+    ) -> Tuple[Array, Array]:
+        """(∂τ/∂q, ∂τ/∂q̇) of τ = M q̈ + C q̇ + g + τ_f; row = output joint, column = input joint.
+        (nv,) → two (nv, nv);  (N, nv) → two (N, nv, nv)."""
+    def aba_derivatives(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, friction: FrictionName = "full"
+    ) -> Tuple[Array, Array, Array]:
+        """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M⁻¹) of q̈ = M⁻¹ (τ − C q̇ − g − τ_f).
+        (nv,) → three (nv, nv);  (N, nv) → three (N, nv, nv)."""
+    def gravity_derivatives(self, q: ArrayLike) -> Array:
+        """∂g/∂q.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def crba(self, q: ArrayLike) -> Array:
         """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
@@ -161,7 +173,7 @@ class Model:
         *,
         duration: float = 5.0,
         dt: float = 1e-3,
-        integrator: Literal["euler", "semi-implicit-euler", "rk4", "dopri5"] = "rk4",
+        integrator: Literal["euler", "semi-implicit-euler", "rk4", "dopri5", "implicit-euler"] = "rk4",
         q0: Optional[ArrayLike] = None,
         qd0: Optional[ArrayLike] = None,
         tau: Optional[ArrayLike] = None,

@@ -326,6 +326,86 @@ impl PyModel {
         })
     }
 
+    /// The derivatives of inverse dynamics (Carpentier & Mansard 2018, Pinocchio's
+    /// `computeRNEADerivatives`), with friction as `inverse_dynamics` (viscous adds B to ∂τ/∂q̇;
+    /// Coulomb friction has zero derivative away from q̇ = 0, taken as zero there too):
+    ///
+    ///     ∂τ/∂q, ∂τ/∂q̇   of   τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)     (∂τ/∂q̈ = M)
+    ///
+    /// Row i = output joint i, column j = input joint j. q, qd, qdd: (nv,) or (N, nv). Returns
+    /// the pair (dtau_dq, dtau_dqd), each (nv, nv) or (N, nv, nv).
+    #[pyo3(signature = (q, qd, qdd, friction = None))]
+    fn rnea_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        friction: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let fr = friction_arg(friction)?;
+        let nv = self.model.nv();
+        let both = self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            &[2, nv, nv],
+            move |m, d, [q, qd, qdd], out| {
+                let (dq, dqd) = armdyn::inverse_dynamics_derivatives(m, d, q, qd, qdd, fr)?;
+                write_row_major(dq, &mut out[..nv * nv]);
+                write_row_major(dqd, &mut out[nv * nv..]);
+                Ok(())
+            },
+        )?;
+        Ok((pick(py, &both, 0)?, pick(py, &both, 1)?))
+    }
+
+    /// The derivatives of forward dynamics (Pinocchio's `computeABADerivatives`), with friction
+    /// as `forward_dynamics`:
+    ///
+    ///     ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M(q)⁻¹   of   q̈ = M⁻¹ (τ − C q̇ − g − τ_f)
+    ///
+    /// Row i = output joint i, column j = input joint j. q, qd, tau: (nv,) or (N, nv). Returns
+    /// (dqdd_dq, dqdd_dqd, dqdd_dtau), each (nv, nv) or (N, nv, nv).
+    #[pyo3(signature = (q, qd, tau, friction = None))]
+    fn aba_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        friction: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let fr = friction_arg(friction)?;
+        let nv = self.model.nv();
+        let all = self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("tau", tau)],
+            &[3, nv, nv],
+            move |m, d, [q, qd, tau], out| {
+                let (dq, dqd, minv) = armdyn::forward_dynamics_derivatives(m, d, q, qd, tau, fr)?;
+                write_row_major(dq, &mut out[..nv * nv]);
+                write_row_major(dqd, &mut out[nv * nv..2 * nv * nv]);
+                write_row_major(minv, &mut out[2 * nv * nv..]);
+                Ok(())
+            },
+        )?;
+        Ok((pick(py, &all, 0)?, pick(py, &all, 1)?, pick(py, &all, 2)?))
+    }
+
+    /// The derivative of the gravity torque (Pinocchio's `computeGeneralizedGravityDerivatives`),
+    /// ∂g/∂q: q (nv,) or (N, nv); returns (nv, nv) or (N, nv, nv).
+    fn gravity_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(py, [("q", q)], &[nv, nv], |m, d, [q], out| {
+            write_row_major(armdyn::gravity_derivatives(m, d, q)?, out);
+            Ok(())
+        })
+    }
+
     /// The joint accelerations of forward dynamics, by the articulated-body algorithm.
     ///
     ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
@@ -595,4 +675,10 @@ impl PyModel {
             self.model.joint_names().join(", ")
         )
     }
+}
+
+/// `a[..., k, :, :]`: the k-th of the matrices stacked on the third axis from the end.
+fn pick<'py>(py: Python<'py>, a: &Bound<'py, PyAny>, k: usize) -> PyResult<Bound<'py, PyAny>> {
+    let full = pyo3::types::PySlice::full(py);
+    a.get_item((pyo3::types::PyEllipsis::get(py), k, full.clone(), full))
 }

@@ -161,7 +161,7 @@ def test_unknown_names(ur5):
         ur5.frame_placement(z, "")
     with pytest.raises(ValueError, match=r"unknown reference 'body'"):
         ur5.jacobian(z, "tool0", reference="body")
-    with pytest.raises(ValueError, match=r"^unknown integrator 'rk5' \(known: euler, semi-implicit-euler, rk4, dopri5\)$"):
+    with pytest.raises(ValueError, match=r"^unknown integrator 'rk5' \(known: euler, semi-implicit-euler, rk4, dopri5, implicit-euler\)$"):
         ur5.simulate(integrator="rk5")
     with pytest.raises(ValueError, match=r"unknown controller 'pid'"):
         ur5.simulate(controller="pid")

@@ -128,3 +128,34 @@ def test_the_euler_lagrange_route(robot):
     assert_reference(lg.forward_dynamics(q, v, tau, friction="viscous"), r.expected("aba_viscous"), f"{r.name} lagrange aba_viscous")
     assert_reference(lg.kinetic_energy(q, v), r.expected("kinetic_energy"), f"{r.name} lagrange T")
     assert_reference(lg.potential_energy(q), r.expected("potential_energy"), f"{r.name} lagrange P")
+
+
+def _derivatives(robot):
+    return read_json(REFERENCE / "derivatives" / f"{robot.name}.json")
+
+
+def _matrices(robot, data, key):
+    """The cases' `key` matrices of the derivatives file, rows and columns in model order."""
+    x = np.array([c[key] for c in data["cases"]])
+    y = np.empty_like(x)
+    y[:, robot.perm[:, None], robot.perm[None, :]] = x
+    return y
+
+
+def test_derivatives_match_pinocchio(robot):
+    """rnea_derivatives, aba_derivatives and gravity_derivatives against Pinocchio's
+    computeRNEADerivatives, computeABADerivatives and computeGeneralizedGravityDerivatives."""
+    d = _derivatives(robot)
+    q, v, a, tau = robot.states("q"), robot.states("v"), robot.states("a"), robot.states("tau")
+    dq, dv = robot.model.rnea_derivatives(q, v, a, friction="none")
+    assert_reference(dq, _matrices(robot, d, "dtau_dq"), f"{robot.name} dtau_dq")
+    assert_reference(dv, _matrices(robot, d, "dtau_dv"), f"{robot.name} dtau_dv")
+    ddq, ddv, minv = robot.model.aba_derivatives(q, v, tau, friction="none")
+    assert_reference(ddq, _matrices(robot, d, "ddq_dq"), f"{robot.name} ddq_dq")
+    assert_reference(ddv, _matrices(robot, d, "ddq_dv"), f"{robot.name} ddq_dv")
+    assert_reference(minv, _matrices(robot, d, "ddq_dtau"), f"{robot.name} ddq_dtau")
+    assert_reference(robot.model.gravity_derivatives(q), _matrices(robot, d, "dg_dq"), f"{robot.name} dg_dq")
+    # one state at a time gives the same bits as the batch
+    one = robot.model.rnea_derivatives(q[3], v[3], a[3], friction="none")
+    assert np.array_equal(one[0], dq[3]) and np.array_equal(one[1], dv[3])
+    assert one[0].shape == (robot.model.nv, robot.model.nv)

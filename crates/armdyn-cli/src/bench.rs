@@ -20,7 +20,7 @@
 //! [`MAX_WORK_PER_CALL`] per call is refused with the estimate.
 
 use anyhow::{bail, Context};
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::random::{random_state, SplitMix64};
 use armdyn::{Data, Friction, Model, ReferenceFrame};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -149,36 +149,14 @@ fn median(sorted: &[f64]) -> f64 {
 
 /// Resolves `random:N[:SEED]` and `random-tree:N[:SEED]`, then everything `load_model` knows.
 fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
-    for (prefix, tree) in [("random:", false), ("random-tree:", true)] {
-        if let Some(rest) = spec.strip_prefix(prefix) {
-            let mut parts = rest.split(':');
-            let n_text = parts.next().unwrap_or("");
-            let n: usize = n_text.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
-                crate::Usage(format!("--model {spec}: N = '{n_text}' must be a positive integer"))
-            })?;
-            let seed = match parts.next() {
-                Some(s) => s
-                    .parse()
-                    .map_err(|_| crate::Usage(format!("--model {spec}: SEED = '{s}' must be an integer")))?,
-                None => seed,
-            };
-            if let Some(extra) = parts.next() {
-                crate::usage!("--model {spec}: unexpected ':{extra}' (use {prefix}N or {prefix}N:SEED)");
-            }
-            if n > armdyn::model::MAX_JOINTS {
-                crate::usage!("--model {spec}: at most {} joints are supported", armdyn::model::MAX_JOINTS);
-            }
-            crate::memory::ensure_fits(
-                &format!("--model {spec} (a model and its workspace of {n} joints)"),
-                crate::memory::data_bytes(n) + 4096.0 * n as f64,
-            )?;
-            let opts = if tree {
-                RandomModelOptions::everything(n, seed)
-            } else {
-                RandomModelOptions::chain(n, seed)
-            };
-            return Ok(random_model(&opts)?);
-        }
+    if let Some(random) = armdyn::builtin::RandomSpec::parse(spec) {
+        let random = random.map_err(|e| crate::Usage(format!("--model {e}")))?;
+        let n = random.n;
+        crate::memory::ensure_fits(
+            &format!("--model {spec} (a model and its workspace of {n} joints)"),
+            crate::memory::data_bytes(n) + 4096.0 * n as f64,
+        )?;
+        return Ok(random.build(seed)?);
     }
     Ok(armdyn::load_model(spec)?)
 }

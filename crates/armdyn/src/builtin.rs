@@ -132,7 +132,7 @@ planarN (e.g. planar3, planar7; same keys, m=/L=/I= set every link)";
 /// Every built-in model, for help texts and error messages: the real arms of [`robots`], the
 /// Puma 560 and the planar arms with their parameters.
 pub fn help() -> String {
-    format!("{}, puma560, {PLANAR_HELP}", robots::names())
+    format!("{}, puma560, {PLANAR_HELP}, random:N[:SEED], random-tree:N[:SEED]", robots::names())
 }
 
 /// Parses `planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1` into a planar arm, or `None` when
@@ -197,4 +197,69 @@ fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
         }
     }
     Ok(p)
+}
+
+/// A random model spec: `random:N[:SEED]` (a serial chain of N revolute joints with random axes,
+/// origins and inertias) or `random-tree:N[:SEED]` (a tree with every joint kind, fixed links and
+/// friction), as [`crate::random::random_model`] builds them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RandomSpec {
+    /// Number of moving joints N.
+    pub n: usize,
+    /// The seed, when the spec gives one.
+    pub seed: Option<u64>,
+    /// Whether it is `random-tree:`.
+    pub tree: bool,
+}
+
+impl RandomSpec {
+    /// Parses `random:N[:SEED]` or `random-tree:N[:SEED]`; `None` when `spec` is neither.
+    ///
+    /// # Errors
+    /// N not a positive integer or above [`crate::model::MAX_JOINTS`], SEED not an integer, or
+    /// anything after SEED.
+    pub fn parse(spec: &str) -> Option<Result<RandomSpec>> {
+        let (rest, tree) = match (spec.strip_prefix("random:"), spec.strip_prefix("random-tree:")) {
+            (Some(r), _) => (r, false),
+            (_, Some(r)) => (r, true),
+            _ => return None,
+        };
+        let err = |m: String| Some(Err(Error::UnknownModel(format!("{spec}: {m}"))));
+        let mut parts = rest.split(':');
+        let n_text = parts.next().unwrap_or("");
+        let Some(n) = n_text.parse::<usize>().ok().filter(|&n| n > 0) else {
+            return err(format!("N = '{n_text}' must be a positive integer"));
+        };
+        if n > crate::model::MAX_JOINTS {
+            return err(format!("N = {n}: at most {} joints are supported", crate::model::MAX_JOINTS));
+        }
+        let seed = match parts.next() {
+            Some(s) => match s.parse::<u64>() {
+                Ok(v) => Some(v),
+                Err(_) => return err(format!("SEED = '{s}' must be a non-negative integer")),
+            },
+            None => None,
+        };
+        if let Some(extra) = parts.next() {
+            return err(format!(
+                "unexpected ':{extra}' (use random:N, random:N:SEED or random-tree:N[:SEED])"
+            ));
+        }
+        Some(Ok(RandomSpec { n, seed, tree }))
+    }
+
+    /// Builds the model, with `default_seed` when the spec gives none.
+    ///
+    /// # Errors
+    /// As [`crate::random::random_model`].
+    pub fn build(&self, default_seed: u64) -> Result<Model> {
+        use crate::random::{random_model, RandomModelOptions};
+        let seed = self.seed.unwrap_or(default_seed);
+        let opts = if self.tree {
+            RandomModelOptions::everything(self.n, seed)
+        } else {
+            RandomModelOptions::chain(self.n, seed)
+        };
+        random_model(&opts)
+    }
 }

@@ -519,3 +519,26 @@ fn coulomb_pairs_load_from_both_toml_formats_and_wrong_signs_are_errors() {
     let e = dh::from_str(&dh("[-0.3, -0.1]"), "dh.toml").unwrap_err().to_string();
     assert!(e.contains("dh.toml:") && e.contains("Tc+ ≥ 0"), "{e}");
 }
+
+/// `random:N[:SEED]` and `random-tree:N[:SEED]` are model specs everywhere (they used to work
+/// only in `armdyn bench`), with clear errors for bad N and SEED.
+#[test]
+fn random_models_are_model_specs_everywhere() {
+    let chain = load_model("random:7").unwrap();
+    assert_eq!(chain.nv(), 7);
+    assert!(chain.is_chain());
+    assert_eq!(load_model("random:7:1").unwrap().joints(), chain.joints(), "seed 1 is the default");
+    assert_ne!(load_model("random:7:2").unwrap().joints(), chain.joints());
+    let tree = load_model("random-tree:9:3").unwrap();
+    assert_eq!(tree.nv(), 9);
+    for (spec, part) in [
+        ("random:0", "positive integer"),
+        ("random:x", "positive integer"),
+        ("random:5:-1", "SEED"),
+        ("random:5:1:2", "unexpected"),
+        ("random:2000000", "at most"),
+    ] {
+        let e = load_model(spec).unwrap_err().to_string();
+        assert!(e.contains(spec) && e.contains(part), "{spec}: {e}");
+    }
+}

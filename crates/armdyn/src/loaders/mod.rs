@@ -39,6 +39,7 @@ pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
 /// panda, ur5, kinova, …       → builtin::robots::load (embedded URDFs)
 /// puma560                    → dh::puma560()
 /// planar2, planarN[:k=v,..]  → builtin::parse_planar
+/// random:N[:SEED], random-tree:N[:SEED] → builtin::RandomSpec (seed 1 by default)
 /// ```
 ///
 /// # Errors
@@ -65,6 +66,9 @@ pub fn load_model(spec: &str) -> Result<Model> {
     }
     if spec == "puma560" {
         return dh::puma560();
+    }
+    if let Some(random) = crate::builtin::RandomSpec::parse(spec) {
+        return random?.build(1);
     }
     if let Some(m) = crate::builtin::parse_planar(spec) {
         return m;
