@@ -81,3 +81,20 @@ fn no_algorithm_allocates_after_data_new() {
     }
     assert!(failures.is_empty(), "algorithms that allocate after Data::new:\n{}", failures.join("\n"));
 }
+
+/// The joint-torque regressor allocates nothing after `Regressor::new` (its nv × 10·nv result
+/// lives in its own workspace, not in `Data`).
+#[test]
+fn the_regressor_does_not_allocate_after_its_workspace_exists() {
+    use armdyn::algorithms::regressor::{joint_torque_regressor, Regressor};
+    for model in models() {
+        let inputs = states(&model, 7, 4);
+        let (mut data, mut reg) = (Data::new(&model), Regressor::new(&model));
+        let before = allocations();
+        for s in &inputs {
+            let y = joint_torque_regressor(&model, &mut data, &mut reg, &s.q, &s.qd, &s.qdd);
+            assert!(y.is_ok(), "{}: {:?}", model.name, y.err());
+        }
+        assert_eq!(allocations() - before, 0, "the regressor allocated on {}", model.name);
+    }
+}
