@@ -5,6 +5,7 @@
 #
 # Targets (fuzz/fuzz_targets/): urdf, toml_native, toml_dh, eval_line, torque_csv,
 # reference_csv, builder; their checks are in crates/armdyn/tests/fuzz_check/mod.rs.
+# FUZZ_SANITIZER=none skips AddressSanitizer (the code is safe Rust; about twice the executions).
 # Needs a nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). The working corpus
 # grows in fuzz/corpus/TARGET (not committed), starting from the committed seeds in
 # fuzz/seeds/TARGET. A crash is written to fuzz/artifacts/TARGET/: copy it to
@@ -16,6 +17,6 @@ target=${1:?usage: scripts/fuzz.sh TARGET [SECONDS]}
 seconds=${2:-60}
 shift $(( $# < 2 ? $# : 2 ))
 mkdir -p "corpus/$target" "artifacts/$target"
-exec cargo +nightly fuzz run "$target" "corpus/$target" "seeds/$target" -- \
+exec cargo +nightly fuzz run ${FUZZ_SANITIZER:+-s $FUZZ_SANITIZER} "$target" "corpus/$target" "seeds/$target" -- \
     -max_total_time="$seconds" -rss_limit_mb=4096 -max_len=65536 -timeout=10 \
     -print_final_stats=1 -artifact_prefix="artifacts/$target/" "$@"

@@ -12,8 +12,8 @@ use num_dual::{Dual64, DualNum};
 mod common;
 use common::{tol, Rng};
 
-trait Real: RealField + Copy + From<f64> + DualNum<f64> {}
-impl<T: RealField + Copy + From<f64> + DualNum<f64>> Real for T {}
+trait Real: RealField + Copy + From<f64> + DualNum<Primitive = f64> {}
+impl<T: RealField + Copy + From<f64> + DualNum<Primitive = f64>> Real for T {}
 
 fn lift3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
     v.map(T::from)

@@ -215,7 +215,9 @@ fn names_with_newlines_or_escape_bytes_are_rejected_escaped() {
 #[test]
 fn toml_syntax_error_is_one_line() {
     let e = model_file::from_str("[[link]\nname = 3\n", "s.toml").unwrap_err();
-    assert!(one_line(&e).starts_with("s.toml:1: invalid table header"), "{e}");
+    // toml 1.x words it "unclosed array table, expected `]`" (0.8: "invalid table header").
+    let msg = one_line(&e);
+    assert!(msg.starts_with("s.toml:1: ") && msg.contains("expected"), "{msg}");
 }
 
 #[test]
