@@ -1,0 +1,526 @@
+//! The robot model: a constant description of a fixed-base kinematic tree, and its builder.
+//!
+//! A [`Model`] is built once by [`ModelBuilder`] from links and joints (the URDF view of a robot:
+//! links carry inertia, joints connect a parent link to a child link). Building
+//!
+//! 1. checks the graph (unique names, existing links, one parent per link, one root, no loops),
+//!    every axis and every inertia;
+//! 2. orders the moving joints depth-first from the root, children in insertion (document) order,
+//!    so that `parent[i] < i`;
+//! 3. merges fixed joints: every link rigidly attached to a moving joint's child link adds its
+//!    inertia, exactly transformed, to that joint's body; the root and everything fixed to it form
+//!    the fixed base, which carries no dynamics;
+//! 4. records a [`Frame`] for every link and every fixed joint.
+//!
+//! Internally each joint has its own frame, with z on the joint axis (so the algorithms see one
+//! revolute and one prismatic joint type) and x along the common normal to its first child's axis
+//! (so that placements take the Denavit–Hartenberg form, see the crate-private `dh` module). Everything public
+//! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
+
+use crate::data::Data;
+use crate::dh::{internal_frames, Dh, DhX, JointX};
+use crate::error::{Error, Result};
+use crate::spatial::{Inertia, Mat3, Se3, Vec3};
+
+mod build;
+pub use build::*;
+use build::{check_coefficient, singular_joint_warnings};
+
+/// The kind of a joint in a description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about an axis, with position limits.
+    Revolute,
+    /// Rotation about an axis without position limits (one angle, not a (cos, sin) pair).
+    Continuous,
+    /// Translation along an axis.
+    Prismatic,
+    /// No motion: the child link is merged into the parent body.
+    Fixed,
+}
+
+impl JointKind {
+    /// The URDF spelling.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+            JointKind::Fixed => "fixed",
+        }
+    }
+    /// Whether the joint rotates.
+    pub fn is_rotational(&self) -> bool {
+        matches!(self, JointKind::Revolute | JointKind::Continuous)
+    }
+}
+
+/// Position, velocity and effort limits of a joint (`None`: unlimited).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Limits {
+    /// Lower position limit (rad or m).
+    pub lower: Option<f64>,
+    /// Upper position limit (rad or m).
+    pub upper: Option<f64>,
+    /// Velocity limit (rad/s or m/s).
+    pub velocity: Option<f64>,
+    /// Effort limit (N·m or N).
+    pub effort: Option<f64>,
+}
+
+/// A link of a description: a name and an optional inertia (none = massless, as in URDF).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkSpec {
+    /// Unique link name.
+    pub name: String,
+    /// Mass (kg), centre of mass (m) and inertia about the centre of mass (kg·m²),
+    /// all in the link frame.
+    pub inertial: Option<Inertial>,
+}
+
+/// Mass properties of a link, in the link frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertial {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass (m).
+    pub com: Vec3,
+    /// Rotational inertia about the centre of mass, axes of the link frame (kg·m²).
+    pub inertia: Mat3,
+}
+
+/// A joint of a description, connecting `parent` link to `child` link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpec {
+    /// Unique joint name.
+    pub name: String,
+    /// Joint kind.
+    pub kind: JointKind,
+    /// Parent link name.
+    pub parent: String,
+    /// Child link name.
+    pub child: String,
+    /// Pose of the joint (= child link) frame in the parent link frame at q = 0.
+    pub origin: Se3,
+    /// Joint axis in the joint frame (normalised at build; zero is an error for moving joints).
+    pub axis: Vec3,
+    /// Limits.
+    pub limits: Limits,
+    /// Viscous friction coefficient b (N·m·s/rad or N·s/m): τ_f = b q̇.
+    pub damping: f64,
+    /// Coulomb friction τ_c (N·m or N): τ_f = τ_c sign(q̇), or τ_c⁺ while q̇ > 0 when
+    /// `friction_negative` is set.
+    pub friction: f64,
+    /// For direction-dependent Coulomb friction, the magnitude τ_c⁻ ≥ 0 while q̇ < 0
+    /// (τ_f = −τ_c⁻; Corke's `Tc = [Tc⁺, Tc⁻]` with `Tc⁻ = −τ_c⁻`). `None`: symmetric, τ_c⁻ = τ_c.
+    pub friction_negative: Option<f64>,
+    /// Armature (reflected rotor inertia G² J_m), added to M's diagonal.
+    pub armature: f64,
+}
+
+impl JointSpec {
+    /// A joint of `kind` from `parent` to `child` about/along `axis`, at the identity origin,
+    /// with no limits and no friction.
+    pub fn new(name: &str, kind: JointKind, parent: &str, child: &str, axis: Vec3) -> Self {
+        Self {
+            name: name.into(),
+            kind,
+            parent: parent.into(),
+            child: child.into(),
+            origin: Se3::identity(),
+            axis,
+            limits: Limits::default(),
+            damping: 0.0,
+            friction: 0.0,
+            friction_negative: None,
+            armature: 0.0,
+        }
+    }
+    /// Sets the origin (pose of the joint frame in the parent link frame).
+    pub fn origin(mut self, origin: Se3) -> Self {
+        self.origin = origin;
+        self
+    }
+    /// Sets the position limits.
+    pub fn position_limits(mut self, lower: f64, upper: f64) -> Self {
+        self.limits.lower = Some(lower);
+        self.limits.upper = Some(upper);
+        self
+    }
+    /// Sets viscous friction b.
+    pub fn damping(mut self, b: f64) -> Self {
+        self.damping = b;
+        self
+    }
+    /// Sets symmetric Coulomb friction τ_c: τ_f = τ_c sign(q̇).
+    pub fn friction(mut self, tau_c: f64) -> Self {
+        self.friction = tau_c;
+        self.friction_negative = None;
+        self
+    }
+    /// Sets direction-dependent Coulomb friction, as Corke's toolbox writes it: the torque is
+    /// `tc_pos` (≥ 0) while q̇ > 0 and `tc_neg` (≤ 0) while q̇ < 0, zero at q̇ = 0.
+    pub fn coulomb(mut self, tc_pos: f64, tc_neg: f64) -> Self {
+        self.friction = tc_pos;
+        self.friction_negative = Some(0.0 - tc_neg); // (not −tc_neg: no −0.0 for tc_neg = 0)
+        self
+    }
+    /// Sets the armature.
+    pub fn armature(mut self, armature: f64) -> Self {
+        self.armature = armature;
+        self
+    }
+}
+
+/// A moving joint of a built [`Model`] with the body it carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Joint name.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// Index of the parent moving joint (`None`: attached to the fixed base).
+    pub parent: Option<usize>,
+    /// Pose of this joint frame in the parent joint frame (or the world) at q = 0,
+    /// with every fixed joint in between composed in.
+    pub placement: Se3,
+    /// Unit axis in this joint's frame.
+    pub axis: Vec3,
+    /// Limits.
+    pub limits: Limits,
+    /// Viscous friction b.
+    pub damping: f64,
+    /// Coulomb friction τ_c⁺ ≥ 0: the friction torque while q̇ > 0.
+    pub friction: f64,
+    /// Coulomb friction magnitude τ_c⁻ ≥ 0: the friction torque is −τ_c⁻ while q̇ < 0
+    /// (equal to `friction` for symmetric friction).
+    pub friction_negative: f64,
+    /// Armature.
+    pub armature: f64,
+    /// The combined inertia of every link rigidly attached to this joint, in this joint's frame.
+    pub body: Inertia,
+    /// The child link's name.
+    pub link: String,
+}
+
+/// A named frame rigidly attached to a joint (or to the fixed base).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The link's or fixed joint's name.
+    pub name: String,
+    /// The moving joint it moves with (`None`: the fixed base / world).
+    pub joint: Option<usize>,
+    /// Its pose in that joint's frame (or in the world).
+    pub placement: Se3,
+}
+
+/// Standard gravity used by default, as in Pinocchio, MuJoCo and Drake (m/s²).
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// A constant, validated robot model (fixed-base kinematic tree). `Send + Sync`; build with
+/// [`ModelBuilder`], a loader or [`crate::builtin`], then create a [`crate::Data`] per thread.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// A human name for the robot.
+    pub name: String,
+    joints: Vec<Joint>,
+    frames: Vec<Frame>,
+    gravity: Vec3,
+    base_link: String,
+    warnings: Vec<String>,
+    // Derived, in the internal joint frames whose z axis is the joint axis.
+    pub(crate) parent: Vec<Option<usize>>,
+    pub(crate) x_tree: Vec<Se3>,
+    /// The DH form of `x_tree[i]` when it has one (see the crate-private `dh` module).
+    pub(crate) dh: Vec<Option<Dh>>,
+    /// Added to q_i before taking sines and cosines: θ_i for revolute joints with a DH
+    /// placement, else 0.
+    pub(crate) angle_offset: Vec<f64>,
+    /// Internal frame of joint i in the description's joint frame (z on the axis).
+    pub(crate) internal: Vec<Se3>,
+    pub(crate) prismatic: Vec<bool>,
+    pub(crate) inertia: Vec<Inertia>,
+    pub(crate) armature: Vec<f64>,
+    /// Joints `i..subtree_end[i]` form the subtree of joint i (depth-first numbering).
+    pub(crate) subtree_end: Vec<usize>,
+    pub(crate) chain: bool,
+    /// A chain whose every placement but the root's has a DH form.
+    pub(crate) dh_chain: bool,
+    /// Every joint is revolute.
+    pub(crate) revolute_only: bool,
+}
+
+impl Model {
+    /// Number of degrees of freedom (moving joints).
+    pub fn nv(&self) -> usize {
+        self.joints.len()
+    }
+    /// The moving joints, in model order (depth-first, `parent[i] < i`).
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// The named frames (every link and fixed joint).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+    /// Gravity acceleration in the world frame (m/s²), default `(0, 0, −9.81)`.
+    pub fn gravity(&self) -> Vec3 {
+        self.gravity
+    }
+    /// The root link's name.
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+    /// Warnings found while building (e.g. a joint that moves no mass, so M is singular).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+    /// Index of the joint named `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+    /// Index of the frame named `name`.
+    pub fn frame_index(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+    /// Total mass of the moving bodies (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.joints.iter().map(|j| j.body.mass).sum()
+    }
+    /// The joint names in model order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+    /// Returns a copy with another gravity vector.
+    pub fn with_gravity(mut self, gravity: Vec3) -> Self {
+        self.gravity = gravity;
+        self
+    }
+    /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint;
+    /// the Coulomb friction becomes symmetric).
+    ///
+    /// # Errors
+    /// A slice of the wrong length or a negative or non-finite coefficient.
+    pub fn with_friction(mut self, damping: &[f64], friction: &[f64]) -> Result<Self> {
+        let n = self.nv();
+        for (arg, v) in [("damping", damping), ("friction", friction)] {
+            if v.len() != n {
+                return Err(Error::Dimension { arg, expected: n, got: v.len() });
+            }
+        }
+        for (k, j) in self.joints.iter_mut().enumerate() {
+            check_coefficient(&j.name, "damping", damping[k])?;
+            check_coefficient(&j.name, "friction", friction[k])?;
+            j.damping = damping[k];
+            j.friction = friction[k];
+            j.friction_negative = friction[k];
+        }
+        Ok(self)
+    }
+    /// Returns a copy with the armature (reflected rotor inertia `G² J_m`) of every joint replaced.
+    ///
+    /// # Errors
+    /// A slice of the wrong length or a negative or non-finite entry.
+    pub fn with_armature(mut self, armature: &[f64]) -> Result<Self> {
+        if armature.len() != self.nv() {
+            return Err(Error::Dimension { arg: "armature", expected: self.nv(), got: armature.len() });
+        }
+        for (k, j) in self.joints.iter_mut().enumerate() {
+            check_coefficient(&j.name, "armature", armature[k])?;
+            j.armature = armature[k];
+        }
+        self.armature = armature.to_vec();
+        self.warnings = singular_joint_warnings(&self);
+        Ok(self)
+    }
+    /// Returns a copy with every moving body's inertia replaced (`bodies`, in the joint frames, as
+    /// [`Joint::body`]) and, where given, the damping, the (symmetric) Coulomb friction and the
+    /// armature of every joint: the model an identification describes.
+    ///
+    /// # Errors
+    /// A slice of the wrong length, a body that is not physical (negative or non-finite mass, an
+    /// inertia about the centre of mass that is not positive semi-definite or breaks the triangle
+    /// inequality), or a negative or non-finite coefficient.
+    pub fn with_bodies(
+        mut self,
+        bodies: &[Inertia],
+        damping: Option<&[f64]>,
+        friction: Option<&[f64]>,
+        armature: Option<&[f64]>,
+    ) -> Result<Self> {
+        let n = self.nv();
+        for (arg, len) in [
+            ("bodies", Some(bodies.len())),
+            ("damping", damping.map(<[f64]>::len)),
+            ("friction", friction.map(<[f64]>::len)),
+            ("armature", armature.map(<[f64]>::len)),
+        ] {
+            if let Some(len) = len.filter(|&l| l != n) {
+                return Err(Error::Dimension { arg, expected: n, got: len });
+            }
+        }
+        for (k, body) in bodies.iter().enumerate() {
+            let inertial = Inertial { mass: body.mass, com: body.com(), inertia: body.inertia_com() };
+            check_inertial(&self.joints[k].link, &inertial)?;
+            self.joints[k].body = *body;
+            self.inertia[k] = body.transformed(&self.internal[k].inverse());
+        }
+        if let Some(d) = damping {
+            for (k, j) in self.joints.iter_mut().enumerate() {
+                check_coefficient(&j.name, "damping", d[k])?;
+                j.damping = d[k];
+            }
+        }
+        if let Some(f) = friction {
+            for (k, j) in self.joints.iter_mut().enumerate() {
+                check_coefficient(&j.name, "friction", f[k])?;
+                (j.friction, j.friction_negative) = (f[k], f[k]);
+            }
+        }
+        match armature {
+            Some(a) => self.with_armature(a),
+            None => {
+                self.warnings = singular_joint_warnings(&self);
+                Ok(self)
+            }
+        }
+    }
+    /// Whether joint `k` is an ancestor of (or equal to) joint `i`.
+    #[inline]
+    pub fn is_ancestor(&self, k: usize, i: usize) -> bool {
+        k <= i && i < self.subtree_end[k]
+    }
+    /// Whether the joints form one serial chain (`parent[i] = i − 1`).
+    pub fn is_chain(&self) -> bool {
+        self.chain
+    }
+    /// Whether any joint has viscous or Coulomb friction.
+    pub fn has_friction(&self) -> bool {
+        self.joints.iter().any(|j| j.damping != 0.0 || j.friction != 0.0 || j.friction_negative != 0.0)
+    }
+    /// World pose of joint i's public frame from its internal frame's pose.
+    #[inline]
+    pub(crate) fn public_pose(&self, i: usize, o_m_internal: &Se3) -> Se3 {
+        *o_m_internal * self.internal[i].inverse()
+    }
+    /// Frame pose relative to its joint's internal frame.
+    pub(crate) fn frame_in_internal(&self, f: &Frame) -> Se3 {
+        match f.joint {
+            Some(j) => self.internal[j].inverse() * f.placement,
+            None => f.placement,
+        }
+    }
+}
+
+impl Model {
+    /// `jcalc`: the pose of joint i's internal frame in its parent's internal frame at `q_i`,
+    /// `λ(i)_M_i = X_T(i) · X_J(q_i)`, with `X_J` a rotation about or translation along local z.
+    #[inline]
+    pub(crate) fn joint_transform(&self, i: usize, q_i: f64) -> Se3 {
+        let (s, c) = crate::spatial::sin_cos(q_i + self.angle_offset[i]);
+        self.joint_x(i, q_i, s, c).to_se3()
+    }
+
+    /// Fills `data.sin_q`, `data.cos_q` with the sine and cosine of every joint's rotation
+    /// angle `q_i + angle_offset_i` (all joints at once, vectorised; unused for prismatic joints).
+    #[inline(always)]
+    pub(crate) fn joint_sin_cos(&self, data: &mut Data, q: &[f64]) {
+        let n = self.nv();
+        let angle = &mut data.angle[..n];
+        for ((a, q), o) in angle.iter_mut().zip(&q[..n]).zip(&self.angle_offset[..n]) {
+            *a = q + o;
+        }
+        crate::spatial::sin_cos_slice(angle, &mut data.sin_q[..n], &mut data.cos_q[..n]);
+    }
+
+    /// `jcalc` in the cheapest form the model allows: [`JointX::Dh`] for a DH-shaped placement,
+    /// else the general `λ(i)_M_i = X_T(i) · X_J(q_i)`. `(s, c)` are the sine and cosine of
+    /// `q_i + angle_offset_i` (see [`Model::joint_sin_cos`]).
+    #[inline(always)]
+    pub(crate) fn joint_x(&self, i: usize, q_i: f64, s: f64, c: f64) -> JointX {
+        match &self.dh[i] {
+            Some(dh) => JointX::Dh(dh.at(q_i, s, c, self.prismatic[i])),
+            None => {
+                let xt = &self.x_tree[i];
+                JointX::General(if self.prismatic[i] {
+                    Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
+                } else {
+                    let r = &xt.rot;
+                    let c0 = r.column(0) * c + r.column(1) * s;
+                    let c1 = r.column(1) * c - r.column(0) * s;
+                    Se3 { rot: Mat3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
+                })
+            }
+        }
+    }
+
+    /// The DH placement of joint i at `q_i` (`(s, c)` as for [`Model::joint_x`]); joint i must
+    /// have one (`dh[i]` is `Some`), else the identity is returned.
+    #[inline(always)]
+    pub(crate) fn dh_at(&self, i: usize, q_i: f64, s: f64, c: f64) -> DhX {
+        match &self.dh[i] {
+            Some(dh) => dh.at(q_i, s, c, self.prismatic[i]),
+            None => DhX::IDENTITY,
+        }
+    }
+
+    /// The motion subspace S_i applied to a rate: `S_i q̇_i` in joint i's internal frame.
+    #[inline(always)]
+    pub(crate) fn joint_motion(&self, i: usize, rate: f64) -> crate::spatial::Motion {
+        let z = Vec3::new(0.0, 0.0, rate);
+        if self.prismatic[i] {
+            crate::spatial::Motion { w: Vec3::zeros(), v: z }
+        } else {
+            crate::spatial::Motion { w: z, v: Vec3::zeros() }
+        }
+    }
+
+    /// `v × S_i q̇_i`: the motion cross product with joint i's (sparse) joint velocity.
+    #[inline(always)]
+    pub(crate) fn cross_joint_motion(
+        &self,
+        i: usize,
+        v: &crate::spatial::Motion,
+        rate: f64,
+    ) -> crate::spatial::Motion {
+        // w × (0, 0, r) = (w_y r, −w_x r, 0)
+        let zc = |a: &Vec3| Vec3::new(a.y * rate, -a.x * rate, 0.0);
+        if self.prismatic[i] {
+            crate::spatial::Motion { w: Vec3::zeros(), v: zc(&v.w) }
+        } else {
+            crate::spatial::Motion { w: zc(&v.w), v: zc(&v.v) }
+        }
+    }
+
+    /// `I S_i` for joint i's unit motion subspace: the third column of the 6×6 inertia,
+    /// `(Ī e_z; e_z × h)` for a revolute joint, `(h × e_z; m e_z)` for a prismatic one.
+    #[inline(always)]
+    pub(crate) fn inertia_times_axis(&self, i: usize, inertia: &Inertia) -> crate::spatial::Force {
+        if self.prismatic[i] {
+            inertia.times_z_translation()
+        } else {
+            inertia.times_z_rotation()
+        }
+    }
+
+    /// `S_iᵀ f`: the component of a force along joint i's axis (internal frame).
+    #[inline(always)]
+    pub(crate) fn joint_project(&self, i: usize, f: &crate::spatial::Force) -> f64 {
+        if self.prismatic[i] {
+            f.f.z
+        } else {
+            f.n.z
+        }
+    }
+
+    /// Checks an input vector once at entry: length nv and finite entries.
+    pub(crate) fn check_input(&self, arg: &'static str, x: &[f64]) -> Result<()> {
+        if x.len() != self.nv() {
+            return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite { arg, index: k, joint: self.joints[k].name.clone(), value: x[k] });
+        }
+        Ok(())
+    }
+}
