@@ -1,129 +1,139 @@
 //! The workspace of the algorithms: every buffer they write, allocated once by [`Data::new`].
 
-use crate::dh::{DhX, JointX};
+use crate::joint::{DhX, JointX};
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Mat3, Motion, Se3, Vec3};
+use crate::scalar::Real;
+use crate::spatial::{Force, Inertia, Mat3, Motion, Se3, Vec3, M3, V3};
 use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX};
 
-/// A 6×6 symmetric articulated-body inertia `[[A, B], [Bᵀ, D]]` acting on `[ω; v]`.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct ArticulatedInertia {
-    /// Angular–angular block (symmetric).
-    pub a: Mat3,
-    /// Angular–linear block.
-    pub b: Mat3,
-    /// Linear–linear block (symmetric).
-    pub d: Mat3,
-}
+pub use crate::spatial::ArticulatedInertia;
 
-/// Preallocated workspace for one [`Model`]. Create one per thread with [`Data::new`]; the
-/// algorithms then allocate nothing. Each field says which function writes it. Per-joint vectors
-/// are indexed by joint (model order) and are expressed in the joints' internal frames (local z
-/// is the joint axis) unless their name starts with `o_` (world frame, about the world origin).
+/// Preallocated workspace for one [`Model`] (Pinocchio's `DataTpl<Scalar>`). Create one per
+/// thread with [`Data::new`] (f64) or [`Data::with_scalar`] (any [`Real`]); the algorithms then
+/// allocate nothing.
+///
+/// The public fields are results: each says which function writes it, and holds the value of that
+/// function's last call (M, C, g, the bias, τ, q̈, the friction torque, the Jacobians and the
+/// joint poses `o_m_i`). Everything else is crate-private scratch of the algorithms, whose
+/// contents between calls mean nothing; no function reads another's scratch. Per-joint vectors are
+/// indexed by joint (model order) and expressed in the joints' internal frames (local z is the
+/// joint axis) unless their name starts with `o_` (world frame, about the world origin).
 #[derive(Clone, Debug)]
-pub struct Data {
+pub struct Data<S: Real = f64> {
     /// Joint rotation angles `q_i + θ_i` and their sines and cosines (every algorithm that
     /// takes q).
-    pub(crate) angle: Vec<f64>,
-    pub(crate) sin_q: Vec<f64>,
-    pub(crate) cos_q: Vec<f64>,
+    pub(crate) angle: Vec<S>,
+    pub(crate) sin_q: Vec<S>,
+    pub(crate) cos_q: Vec<S>,
     /// `λ(i)_M_i`: joint i in its parent's frame at the last q (kinetic_energy).
-    pub li_m_i: Vec<Se3>,
+    pub(crate) li_m_i: Vec<Se3<S>>,
     /// `λ(i)_M_i` in its cheapest form (DH steps or general), at the last q (crba, rnea, gravity,
     /// aba).
-    pub(crate) xj: Vec<JointX>,
+    pub(crate) xj: Vec<JointX<S>>,
     /// `λ(i)_M_i` as DH steps, for chains whose placements all have the DH form (crba).
-    pub(crate) dhx: Vec<DhX>,
+    pub(crate) dhx: Vec<DhX<S>>,
     /// `0_M_i`: joint i's internal frame in the world (forward_kinematics, crba, coriolis,
     /// potential_energy).
-    pub o_m_i: Vec<Se3>,
+    pub o_m_i: Vec<Se3<S>>,
     /// Body spatial velocities v_i (rnea, aba, energy).
-    pub v: Vec<Motion>,
+    pub(crate) v: Vec<Motion<S>>,
+    /// Gravity in each joint's frame, `g_i = λR_iᵀ g_λ` (gravity).
+    pub(crate) g_local: Vec<V3<S>>,
     /// Body spatial accelerations a_i, gravity included as a base acceleration (rnea, aba).
-    pub a: Vec<Motion>,
+    pub(crate) a: Vec<Motion<S>>,
     /// Body forces f_i, then subtree forces after the backward pass (rnea).
-    pub f: Vec<Force>,
+    pub(crate) f: Vec<Force<S>>,
     /// World motion subspaces S_i (forward_kinematics, crba, coriolis; read by the Jacobians).
-    pub o_s: Vec<Motion>,
+    pub(crate) o_s: Vec<Motion<S>>,
     /// World velocities (coriolis).
-    pub o_v: Vec<Motion>,
+    pub(crate) o_v: Vec<Motion<S>>,
     /// World composite inertias I^c_i (crba, coriolis), or body masses and first moments
     /// (potential_energy).
-    pub o_i_c: Vec<Inertia>,
+    pub(crate) o_i_c: Vec<Inertia<S>>,
     /// Subtree masses and first moments in the joint frames (gravity; rotational part unused).
-    pub i_c: Vec<Inertia>,
+    pub(crate) i_c: Vec<Inertia<S>>,
     /// World composite Coriolis blocks: `B^c_i = [[b11, 0], [−[l]×, 0]]` (coriolis).
-    pub o_b11_c: Vec<Mat3>,
+    pub(crate) o_b11_c: Vec<M3<S>>,
     /// Sums of the subtree linear momenta l (coriolis).
-    pub o_l_c: Vec<Vec3>,
+    pub(crate) o_l_c: Vec<V3<S>>,
     /// Time derivatives of the world motion subspaces Ṡ_i = v_i × S_i (coriolis).
-    pub o_sdot: Vec<Motion>,
+    pub(crate) o_sdot: Vec<Motion<S>>,
     /// Articulated-body inertias I^A_i (aba).
-    pub i_a: Vec<ArticulatedInertia>,
+    pub(crate) i_a: Vec<ArticulatedInertia<S>>,
     /// Articulated bias forces p^A_i (aba).
-    pub p_a: Vec<Force>,
+    pub(crate) p_a: Vec<Force<S>>,
     /// Velocity-product accelerations c_i = v_i × S_i q̇_i (aba).
-    pub c: Vec<Motion>,
+    pub(crate) c: Vec<Motion<S>>,
     /// U_i = I^A_i S_i (aba).
-    pub u_big: Vec<Force>,
+    pub(crate) u_big: Vec<Force<S>>,
     /// D_i = S_iᵀ U_i + armature_i (aba).
-    pub d: Vec<f64>,
+    pub(crate) d: Vec<S>,
     /// u_i = τ_i − S_iᵀ p^A_i (aba).
-    pub u: Vec<f64>,
+    pub(crate) u: Vec<S>,
     /// Joint torques τ (rnea, inverse_dynamics).
-    pub tau: DVector<f64>,
+    pub tau: DVector<S>,
     /// Joint accelerations q̈ (aba, forward_dynamics, forward_dynamics_cholesky).
-    pub qdd: DVector<f64>,
+    pub qdd: DVector<S>,
     /// Mass matrix M, full and symmetric (crba, coriolis_and_mass).
-    pub mass_matrix: DMatrix<f64>,
+    pub mass_matrix: DMatrix<S>,
     /// Coriolis matrix C, Christoffel-consistent (coriolis).
-    pub coriolis: DMatrix<f64>,
+    pub coriolis: DMatrix<S>,
     /// Gravity torque g (gravity).
-    pub gravity_torque: DVector<f64>,
+    pub gravity_torque: DVector<S>,
     /// Bias C q̇ + g (bias).
-    pub bias: DVector<f64>,
+    pub bias: DVector<S>,
     /// Friction torque B q̇ + τ_c sign(q̇) (friction_torque, inverse/forward dynamics).
-    pub friction_torque: DVector<f64>,
+    pub friction_torque: DVector<S>,
     /// Cholesky factor L of M = L Lᵀ, lower triangle (forward_dynamics_cholesky).
-    pub chol: DMatrix<f64>,
+    pub(crate) chol: DMatrix<S>,
     /// A frame Jacobian, rows `[ω; v]` (frame_jacobian).
-    pub jacobian: Matrix6xX<f64>,
+    pub jacobian: Matrix6xX<S>,
     /// A centre-of-mass Jacobian, linear velocity rows (com_jacobian).
-    pub com_jacobian: Matrix3xX<f64>,
+    pub com_jacobian: Matrix3xX<S>,
     /// Scratch vector of length nv.
-    pub scratch: DVector<f64>,
+    pub(crate) scratch: DVector<S>,
     /// Derivatives of the dynamics and their scratch (`algorithms::derivatives`).
-    pub derivatives: crate::algorithms::derivatives::Derivatives,
+    pub(crate) derivatives: crate::algorithms::derivatives::Derivatives,
 }
 
 impl Data {
-    /// Allocates a workspace for `model`. The only allocation the algorithms need.
+    /// Allocates a workspace for `model` (f64). The only allocation the algorithms need.
     pub fn new(model: &Model) -> Self {
+        Self::with_scalar(model)
+    }
+}
+
+impl<S: Real> Data<S> {
+    /// Allocates a workspace for `model` in the number type `S` (e.g. `Data::<Dual64>::with_scalar`
+    /// to differentiate the algorithms with dual numbers).
+    pub fn with_scalar(model: &Model) -> Self {
         let n = model.nv();
+        let o = S::zero();
         Self {
-            angle: vec![0.0; n],
-            sin_q: vec![0.0; n],
-            cos_q: vec![0.0; n],
+            angle: vec![o; n],
+            sin_q: vec![o; n],
+            cos_q: vec![o; n],
             li_m_i: vec![Se3::identity(); n],
             xj: vec![JointX::default(); n],
-            dhx: vec![DhX::IDENTITY; n],
+            dhx: vec![DhX::identity(); n],
             o_m_i: vec![Se3::identity(); n],
             v: vec![Motion::zero(); n],
+            g_local: vec![V3::zeros(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
             o_s: vec![Motion::zero(); n],
             o_v: vec![Motion::zero(); n],
             o_i_c: vec![Inertia::zero(); n],
             i_c: vec![Inertia::zero(); n],
-            o_b11_c: vec![Mat3::zeros(); n],
-            o_l_c: vec![Vec3::zeros(); n],
+            o_b11_c: vec![M3::zeros(); n],
+            o_l_c: vec![V3::zeros(); n],
             o_sdot: vec![Motion::zero(); n],
             i_a: vec![ArticulatedInertia::default(); n],
             p_a: vec![Force::zero(); n],
             c: vec![Motion::zero(); n],
             u_big: vec![Force::zero(); n],
-            d: vec![0.0; n],
-            u: vec![0.0; n],
+            d: vec![o; n],
+            u: vec![o; n],
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
@@ -138,7 +148,9 @@ impl Data {
             derivatives: crate::algorithms::derivatives::Derivatives::new(n),
         }
     }
+}
 
+impl Data {
     /// Fills every buffer with NaN (for tests that check no algorithm reads stale data).
     pub fn fill_nan(&mut self) {
         let nan = f64::NAN;
@@ -157,6 +169,7 @@ impl Data {
             v.fill(f);
         }
         self.o_i_c.fill(inertia);
+        self.g_local.fill(Vec3::repeat(nan));
         self.i_c.fill(inertia);
         self.o_b11_c.fill(Mat3::repeat(nan));
         self.o_l_c.fill(Vec3::repeat(nan));

@@ -63,13 +63,14 @@ pub mod algorithms;
 pub mod batch;
 pub mod builtin;
 pub mod data;
-mod dh;
 pub mod error;
 pub mod identify;
+mod joint;
 pub mod lagrange;
 pub mod loaders;
 pub mod model;
 pub mod random;
+pub mod scalar;
 pub mod simulate;
 pub mod spatial;
 

@@ -5,63 +5,11 @@
 use crate::data::{ArticulatedInertia, Data};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{rotate_symmetric, skew, Force, Mat3, Motion, Se3, Vec3};
+use crate::scalar::{lift3, Real};
+use crate::spatial::{Force, Motion, V3};
 use nalgebra::DVector;
 
 use super::rnea::{friction_unchecked, Friction};
-
-impl ArticulatedInertia {
-    /// The 6×6 matrix of a rigid-body inertia: `A = Ī`, `B = [h]×`, `D = m 1`.
-    #[inline]
-    pub fn from_rigid(i: &crate::spatial::Inertia) -> Self {
-        Self { a: i.i_o, b: skew(&i.h), d: Mat3::identity() * i.mass }
-    }
-    /// `I^A v = (A ω + B v, Bᵀ ω + D v)`.
-    #[inline]
-    pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force { n: self.a * m.w + self.b * m.v, f: self.b.tr_mul(&m.w) + self.d * m.v }
-    }
-    /// Expresses an inertia given in the child frame b in the parent frame a, `x = a_m_b`:
-    /// rotate every block by R, then shift the origin by t:
-    /// `D' = D`, `B' = B + [t]× D`, `A' = A + [t]× Bᵀ − B' [t]×`.
-    #[inline]
-    pub fn transformed(&self, x: &Se3) -> Self {
-        let r = &x.rot;
-        let a = rotate_symmetric(r, &self.a);
-        let b = r * self.b * r.transpose();
-        let d = rotate_symmetric(r, &self.d);
-        let t = &x.trans;
-        // B' = B + [t]× D: column j is b_j + t × d_j
-        let b2 = Mat3::from_columns(&[
-            b.column(0) + t.cross(&d.column(0)),
-            b.column(1) + t.cross(&d.column(1)),
-            b.column(2) + t.cross(&d.column(2)),
-        ]);
-        // [t]× Bᵀ has columns t × (row j of B); B' [t]× = −([t]× B'ᵀ)ᵀ
-        let k1 = Mat3::from_columns(&[
-            t.cross(&b.row(0).transpose()),
-            t.cross(&b.row(1).transpose()),
-            t.cross(&b.row(2).transpose()),
-        ]);
-        let k2 = Mat3::from_columns(&[
-            t.cross(&b2.row(0).transpose()),
-            t.cross(&b2.row(1).transpose()),
-            t.cross(&b2.row(2).transpose()),
-        ]);
-        let e = |i: usize, j: usize| a[(i, j)] + k1[(i, j)] + k2[(j, i)];
-        let (a00, a01, a02, a11, a12, a22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
-        Self { a: Mat3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22), b: b2, d }
-    }
-}
-
-impl std::ops::AddAssign for ArticulatedInertia {
-    #[inline]
-    fn add_assign(&mut self, o: Self) {
-        self.a += o.a;
-        self.b += o.b;
-        self.d += o.d;
-    }
-}
 
 /// Computes the joint accelerations of the rigid-body dynamics,
 /// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))`, in O(n).
@@ -82,13 +30,13 @@ impl std::ops::AddAssign for ArticulatedInertia {
 /// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming the joint whose
 /// articulated inertia D_i vanishes (a joint that moves no mass).
 #[doc(alias = "forward_dynamics")]
-pub fn aba<'d>(
+pub fn aba<'d, S: Real>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-) -> Result<&'d DVector<f64>> {
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+) -> Result<&'d DVector<S>> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     model.check_input("tau", tau)?;
@@ -99,38 +47,38 @@ pub fn aba<'d>(
 /// Relative size under which an articulated inertia D_i counts as singular.
 const SINGULAR_PIVOT: f64 = 1e-12;
 
-pub(crate) fn aba_unchecked(
+pub(crate) fn aba_unchecked<S: Real>(
     model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
 ) -> Result<()> {
     if model.is_chain() {
-        aba_impl::<true>(model, data, q, qd, tau)
+        aba_impl::<S, true>(model, data, q, qd, tau)
     } else {
-        aba_impl::<false>(model, data, q, qd, tau)
+        aba_impl::<S, false>(model, data, q, qd, tau)
     }
 }
 
 /// The ABA passes. `CHAIN` (parent of i is i − 1) carries the child's articulated inertia and
 /// bias force to the parent in registers instead of accumulating them in `data`.
 #[inline(always)]
-fn aba_impl<const CHAIN: bool>(
+fn aba_impl<S: Real, const CHAIN: bool>(
     model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
 ) -> Result<()> {
     let n = model.nv();
     let mut v_prev = Motion::zero();
-    model.joint_sin_cos(data, q);
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..n {
-        let xj = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let xj = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         data.xj[i] = xj;
         let x = &xj;
-        let v_j = model.joint_motion(i, qd[i]);
+        let v_j = model.jm[i].motion(qd[i]);
         let v = if CHAIN {
             if i == 0 {
                 v_j
@@ -146,8 +94,8 @@ fn aba_impl<const CHAIN: bool>(
         data.v[i] = v;
         v_prev = v;
         // c_i = v_i × S_i q̇_i
-        data.c[i] = model.cross_joint_motion(i, &v, qd[i]);
-        let inertia = &model.inertia[i];
+        data.c[i] = model.jm[i].cross_motion(&v, qd[i]);
+        let inertia = &model.inertia[i].lift::<S>();
         if !CHAIN {
             data.i_a[i] = ArticulatedInertia::from_rigid(inertia);
         }
@@ -162,7 +110,7 @@ fn aba_impl<const CHAIN: bool>(
     for i in (0..n).rev() {
         let (ia, pa_i) = if CHAIN {
             // I^A_i = I_i + λX* I^a_child X,  p^A_i = p_i + λX* p^a_child
-            let mut ia = ArticulatedInertia::from_rigid(&model.inertia[i]);
+            let mut ia = ArticulatedInertia::from_rigid(&model.inertia[i].lift());
             ia += carry_ia;
             data.i_a[i] = ia;
             let pa = data.p_a[i] + carry_pa;
@@ -172,25 +120,26 @@ fn aba_impl<const CHAIN: bool>(
             (data.i_a[i], data.p_a[i])
         };
         // U_i = I^A_i S_i
-        let u_big = if model.prismatic[i] {
+        let u_big = if model.jm[i].prismatic {
             Force { n: ia.b.column(2).into(), f: ia.d.column(2).into() }
         } else {
-            Force { n: ia.a.column(2).into(), f: Vec3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
+            Force { n: ia.a.column(2).into(), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
         };
         // D_i = S_iᵀ U_i + armature_i
-        let d = model.joint_project(i, &u_big) + model.armature[i];
-        scale = scale.max(ia.a.trace() + ia.d.trace());
-        if d.is_nan() || d <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
-            return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: d });
+        let d = model.jm[i].project(&u_big) + S::from_f64(model.armature[i]);
+        scale = scale.max((ia.a.trace() + ia.d.trace()).value());
+        let dv = d.value();
+        if dv.is_nan() || dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
+            return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: dv });
         }
         // u_i = τ_i − S_iᵀ p^A_i
-        let u = tau[i] - model.joint_project(i, &pa_i);
+        let u = tau[i] - model.jm[i].project(&pa_i);
         data.u_big[i] = u_big;
         data.d[i] = d;
         data.u[i] = u;
         if let Some(p) = model.parent[i] {
             // I^a = I^A − U Uᵀ / D
-            let inv_d = 1.0 / d;
+            let inv_d = S::one() / d;
             let un = u_big.n * inv_d;
             let uf = u_big.f * inv_d;
             let i_a = ArticulatedInertia {
@@ -212,7 +161,7 @@ fn aba_impl<const CHAIN: bool>(
             }
         }
     }
-    let a0 = Motion::new(Vec3::zeros(), -model.gravity());
+    let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let mut a_prev = a0;
     for i in 0..n {
         let x = &data.xj[i];
@@ -230,7 +179,7 @@ fn aba_impl<const CHAIN: bool>(
         let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         data.qdd[i] = qdd;
         // a_i = a' + S_i q̈_i
-        let a = a_p + model.joint_motion(i, qdd);
+        let a = a_p + model.jm[i].motion(qdd);
         data.a[i] = a;
         a_prev = a;
     }
@@ -255,7 +204,7 @@ pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) 
         *p = Force::zero();
     }
     for i in (0..n).rev() {
-        let u = b[i] - model.joint_project(i, &data.p_a[i]);
+        let u = b[i] - model.jm[i].project(&data.p_a[i]);
         data.u[i] = u;
         if let Some(p) = model.parent[i] {
             let pa = data.p_a[i] + data.u_big[i] * (u / data.d[i]);
@@ -270,7 +219,7 @@ pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) 
         };
         let x = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         b[i] = x;
-        data.a[i] = a_p + model.joint_motion(i, x);
+        data.a[i] = a_p + model.jm[i].motion(x);
     }
 }
 
@@ -281,14 +230,14 @@ pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) 
 ///
 /// # Errors
 /// As [`aba`].
-pub fn forward_dynamics<'d>(
+pub fn forward_dynamics<'d, S: Real>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
     friction: Friction,
-) -> Result<&'d DVector<f64>> {
+) -> Result<&'d DVector<S>> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     model.check_input("tau", tau)?;

@@ -3,6 +3,7 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::scalar::Real;
 use crate::spatial::Motion;
 
 /// Computes the kinetic energy `T = ½ q̇ᵀ M(q) q̇ = Σ_i ½ v_iᵀ I_i v_i + Σ_i ½ armature_i q̇_i²` (J).
@@ -11,20 +12,22 @@ use crate::spatial::Motion;
 ///
 /// # Errors
 /// `q`, `qd` of the wrong length or not finite.
-pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64> {
+pub fn kinetic_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
-    let mut t = 0.0;
+    let mut t = S::zero();
+    let half = S::from_f64(0.5);
     for i in 0..model.nv() {
-        let x = model.joint_transform(i, q[i]);
+        let x = model.jm[i].transform(q[i]);
         data.li_m_i[i] = x;
-        let v_j = model.joint_motion(i, qd[i]);
+        let v_j = model.jm[i].motion(qd[i]);
         let v = match model.parent[i] {
             Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
             None => v_j + Motion::zero(),
         };
         data.v[i] = v;
-        t += model.inertia[i].kinetic_energy(&v) + 0.5 * model.armature[i] * qd[i] * qd[i];
+        t += model.inertia[i].lift::<S>().kinetic_energy(&v)
+            + half * S::from_f64(model.armature[i]) * qd[i] * qd[i];
     }
     Ok(t)
 }
@@ -33,6 +36,6 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
 ///
 /// # Errors
 /// As [`kinetic_energy`].
-pub fn mechanical_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64> {
+pub fn mechanical_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
     Ok(kinetic_energy(model, data, q, qd)? + super::gravity::potential_energy(model, data, q)?)
 }

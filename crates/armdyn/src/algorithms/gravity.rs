@@ -7,7 +7,8 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{Inertia, Mat3, Motion, Vec3};
+use crate::scalar::{lift3, Real};
+use crate::spatial::{Inertia, M3};
 use nalgebra::DVector;
 
 use super::kinematics::world_pass;
@@ -19,41 +20,41 @@ use super::kinematics::world_pass;
 /// backward:  m^c_i = m_i + Σ children,  h^c_i = h_i + Σ_children (R h^c_c + m^c_c t)
 ///            g_i = S_iᵀ (−h^c_i × g_i ; −m^c_i g_i)
 /// ```
-/// All in the joint frames (RNEA with q̇ = q̈ = 0). Stored in `data.gravity_torque`; also fills
-/// `data.a` with `(0; −g_i)`. Allocates nothing.
+/// All in the joint frames (RNEA with q̇ = q̈ = 0). Stored in `data.gravity_torque`. Allocates
+/// nothing.
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
 #[doc(alias = "g")]
 #[doc(alias = "generalized_gravity")]
-pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DVector<f64>> {
+pub fn gravity<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S]) -> Result<&'d DVector<S>> {
     model.check_input("q", q)?;
     gravity_unchecked(model, data, q);
     Ok(&data.gravity_torque)
 }
 
-pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+pub(crate) fn gravity_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
     let n = model.nv();
-    let g0 = model.gravity();
-    model.joint_sin_cos(data, q);
+    let g0 = lift3::<S>(&model.gravity());
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..n {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         data.xj[i] = x;
-        // g_i = Rᵀ g_λ: gravity in joint i's frame, stored as the base acceleration a_i = (0; −g_i)
+        // g_i = Rᵀ g_λ: gravity in joint i's frame
         let g_p = match model.parent[i] {
-            Some(p) => -data.a[p].v,
+            Some(p) => data.g_local[p],
             None => g0,
         };
-        data.a[i] = Motion { w: Vec3::zeros(), v: -x.rotate_inv(&g_p) };
+        data.g_local[i] = x.rotate_inv(&g_p);
         let b = &model.inertia[i];
-        data.i_c[i].mass = b.mass;
-        data.i_c[i].h = b.h;
+        data.i_c[i].mass = S::from_f64(b.mass);
+        data.i_c[i].h = lift3(&b.h);
     }
     for i in (0..n).rev() {
         let (m, h) = (data.i_c[i].mass, data.i_c[i].h);
-        let g_i = -data.a[i].v;
+        let g_i = data.g_local[i];
         // g_i = S_iᵀ (g × h^c ; −m^c g)
-        data.gravity_torque[i] = if model.prismatic[i] { -m * g_i.z } else { g_i.x * h.y - g_i.y * h.x };
+        data.gravity_torque[i] = if model.jm[i].prismatic { -m * g_i.z } else { g_i.x * h.y - g_i.y * h.x };
         if let Some(p) = model.parent[i] {
             // h^c_λ += R h^c + m^c t,  m^c_λ += m^c
             let x = &data.xj[i];
@@ -66,11 +67,12 @@ pub(crate) fn gravity_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// Fills `data.o_i_c[i]` with body i's mass and world first moment (rotational part zero).
 #[inline]
-fn first_moments(model: &Model, data: &mut Data) {
+fn first_moments<S: Real>(model: &Model, data: &mut Data<S>) {
     for i in 0..model.nv() {
         let b = &model.inertia[i];
         let o = &data.o_m_i[i];
-        data.o_i_c[i] = Inertia { mass: b.mass, h: o.rot * b.h + o.trans * b.mass, i_o: Mat3::zeros() };
+        let m = S::from_f64(b.mass);
+        data.o_i_c[i] = Inertia { mass: m, h: o.rot * lift3(&b.h) + o.trans * m, i_o: M3::zeros() };
     }
 }
 
@@ -79,10 +81,14 @@ fn first_moments(model: &Model, data: &mut Data) {
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
-pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
+pub fn potential_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<S> {
     model.check_input("q", q)?;
     world_pass(model, data, q);
     first_moments(model, data);
-    let g = model.gravity();
-    Ok(-data.o_i_c.iter().map(|c| g.dot(&c.h)).sum::<f64>())
+    let g = lift3::<S>(&model.gravity());
+    let mut p = S::zero();
+    for c in &data.o_i_c {
+        p -= g.dot(&c.h);
+    }
+    Ok(p)
 }

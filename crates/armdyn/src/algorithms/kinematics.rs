@@ -8,7 +8,9 @@
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Motion, Se3, Vec3};
+use crate::scalar::Real;
+use crate::spatial::V3;
+use crate::spatial::{Motion, Se3};
 use nalgebra::{Matrix3xX, Matrix6xX};
 
 /// Where a Jacobian's rows are expressed (Pinocchio's `ReferenceFrame`).
@@ -30,7 +32,7 @@ pub enum ReferenceFrame {
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
-pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+pub fn forward_kinematics<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<()> {
     model.check_input("q", q)?;
     world_pass(model, data, q);
     Ok(())
@@ -38,14 +40,14 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// The world forward pass shared by kinematics, crba, coriolis and gravity.
 #[inline]
-pub(crate) fn world_pass(model: &Model, data: &mut Data, q: &[f64]) {
-    model.joint_sin_cos(data, q);
+pub(crate) fn world_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..model.nv() {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
-        let axis: Vec3 = o.rot.column(2).into();
-        data.o_s[i] = if model.prismatic[i] {
-            Motion { w: Vec3::zeros(), v: axis }
+        let axis: V3<S> = o.rot.column(2).into();
+        data.o_s[i] = if model.jm[i].prismatic {
+            Motion { w: V3::zeros(), v: axis }
         } else {
             Motion { w: axis, v: o.trans.cross(&axis) }
         };

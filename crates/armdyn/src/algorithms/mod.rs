@@ -4,6 +4,7 @@ pub mod aba;
 pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
+mod crba_chain;
 pub mod derivatives;
 pub mod energy;
 pub mod gravity;

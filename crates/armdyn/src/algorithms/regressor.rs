@@ -134,7 +134,7 @@ pub fn joint_torque_regressor<'r>(
         loop {
             for k in 0..BODY_PARAMETERS {
                 // Y[i, 10 j + k] = S_iᵀ f;  f ← λX_i* f
-                regressor.y[(i, BODY_PARAMETERS * j + k)] = model.joint_project(i, &regressor.forces[k]);
+                regressor.y[(i, BODY_PARAMETERS * j + k)] = model.jm[i].project(&regressor.forces[k]);
                 regressor.forces[k] = data.xj[i].act_force(&regressor.forces[k]);
             }
             match model.parent[i] {

@@ -6,7 +6,8 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::scalar::Real;
+use crate::spatial::{Force, Motion};
 use nalgebra::DVector;
 
 /// Which friction terms an algorithm adds to the rigid-body dynamics.
@@ -48,13 +49,13 @@ pub enum Friction {
 /// assert!((tau[0] - 29.43).abs() < 1e-12 && (tau[1] - 9.81).abs() < 1e-12);
 /// ```
 #[doc(alias = "inverse dynamics")]
-pub fn rnea<'d>(
+pub fn rnea<'d, S: Real>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> Result<&'d DVector<f64>> {
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> Result<&'d DVector<S>> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     model.check_input("qdd", qdd)?;
@@ -63,26 +64,32 @@ pub fn rnea<'d>(
 }
 
 /// [`rnea`] without the entry checks (lengths must be nv).
-pub(crate) fn rnea_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
     if model.is_chain() {
-        rnea_impl::<true>(model, data, q, qd, Some(qdd));
+        rnea_impl::<S, true>(model, data, q, qd, Some(qdd));
     } else {
-        rnea_impl::<false>(model, data, q, qd, Some(qdd));
+        rnea_impl::<S, false>(model, data, q, qd, Some(qdd));
     }
 }
 
 /// The RNEA passes. `CHAIN` (parent of i is i − 1) keeps the parent's velocity, acceleration
 /// and force in registers; `qdd = None` computes the bias (q̈ = 0) into `data.bias`.
 #[inline(always)]
-fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: Option<&[f64]>) {
+fn rnea_impl<S: Real, const CHAIN: bool>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: Option<&[S]>,
+) {
     let n = model.nv();
-    let a0 = Motion::new(Default::default(), -model.gravity());
+    let a0 = Motion::new(crate::spatial::V3::zeros(), -crate::scalar::lift3::<S>(&model.gravity()));
     let (mut v_prev, mut a_prev) = (Motion::zero(), a0);
-    model.joint_sin_cos(data, q);
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..n {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         data.xj[i] = x;
-        let v_j = model.joint_motion(i, qd[i]);
+        let v_j = model.jm[i].motion(qd[i]);
         let (v_p, a_p) = if CHAIN {
             (v_prev, a_prev)
         } else {
@@ -94,11 +101,11 @@ fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &
         // v_i = ⁱX_λ v_λ + S q̇
         let v = x.inv_act_motion(&v_p) + v_j;
         // a_i = ⁱX_λ a_λ + S q̈ + v_i × S q̇
-        let mut a = x.inv_act_motion(&a_p) + model.cross_joint_motion(i, &v, qd[i]);
+        let mut a = x.inv_act_motion(&a_p) + model.jm[i].cross_motion(&v, qd[i]);
         if let Some(qdd) = qdd {
-            a = a + model.joint_motion(i, qdd[i]);
+            a = a + model.jm[i].motion(qdd[i]);
         }
-        let inertia = &model.inertia[i];
+        let inertia = &model.inertia[i].lift::<S>();
         // f_i = I_i a_i + v_i ×* I_i v_i
         data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         data.v[i] = v;
@@ -107,11 +114,11 @@ fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &
         a_prev = a;
     }
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
-    let mut f_child = crate::spatial::Force::zero();
+    let mut f_child = Force::zero();
     for i in (0..n).rev() {
         let f = if CHAIN { data.f[i] + f_child } else { data.f[i] };
         // τ_i = S_iᵀ f_i (+ armature q̈)
-        out[i] = model.joint_project(i, &f) + qdd.map_or(0.0, |a| model.armature[i] * a[i]);
+        out[i] = model.jm[i].project(&f) + qdd.map_or(S::zero(), |a| S::from_f64(model.armature[i]) * a[i]);
         // f_λ += λX_i* f_i
         let f_up = data.xj[i].act_force(&f);
         if CHAIN {
@@ -131,18 +138,18 @@ fn rnea_impl<const CHAIN: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &
 /// As [`rnea`].
 #[doc(alias = "nle")]
 #[doc(alias = "nonlinear_effects")]
-pub fn bias<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> Result<&'d DVector<f64>> {
+pub fn bias<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S], qd: &[S]) -> Result<&'d DVector<S>> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     bias_unchecked(model, data, q, qd);
     Ok(&data.bias)
 }
 
-pub(crate) fn bias_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+pub(crate) fn bias_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     if model.is_chain() {
-        rnea_impl::<true>(model, data, q, qd, None);
+        rnea_impl::<S, true>(model, data, q, qd, None);
     } else {
-        rnea_impl::<false>(model, data, q, qd, None);
+        rnea_impl::<S, false>(model, data, q, qd, None);
     }
 }
 
@@ -159,18 +166,18 @@ pub(crate) fn bias_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f6
 /// as Corke's Robotics Toolbox models `Tc = [Tc⁺, Tc⁻]`. At exactly zero velocity Coulomb
 /// friction exerts no torque (no stiction is modelled). Stored in `data.friction_torque`;
 /// allocates nothing.
-pub fn friction_torque<'d>(
+pub fn friction_torque<'d, S: Real>(
     model: &Model,
-    data: &'d mut Data,
-    qd: &[f64],
+    data: &'d mut Data<S>,
+    qd: &[S],
     friction: Friction,
-) -> Result<&'d DVector<f64>> {
+) -> Result<&'d DVector<S>> {
     model.check_input("qd", qd)?;
     friction_unchecked(model, data, qd, friction);
     Ok(&data.friction_torque)
 }
 
-pub(crate) fn friction_unchecked(model: &Model, data: &mut Data, qd: &[f64], friction: Friction) {
+pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd: &[S], friction: Friction) {
     for (k, j) in model.joints().iter().enumerate() {
         data.friction_torque[k] = friction.torque(j, qd[k]);
     }
@@ -179,19 +186,23 @@ pub(crate) fn friction_unchecked(model: &Model, data: &mut Data, qd: &[f64], fri
 impl Friction {
     /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c(q̇)` with
     /// the direction-dependent Coulomb term of [`friction_torque`] (`τ_c⁺`, `−τ_c⁻` or 0).
+    ///
+    /// Generic over the number type: the Coulomb term's direction is read from `qd`'s value, and
+    /// its derivative with respect to q̇ is zero (away from q̇ = 0, where it is undefined).
     #[inline]
-    pub fn torque(self, joint: &crate::model::Joint, qd: f64) -> f64 {
-        let coulomb = if qd > 0.0 {
+    pub fn torque<S: Real>(self, joint: &crate::model::Joint, qd: S) -> S {
+        let v = qd.value();
+        let coulomb = if v > 0.0 {
             joint.friction
-        } else if qd < 0.0 {
+        } else if v < 0.0 {
             -joint.friction_negative
         } else {
             0.0
         };
         match self {
-            Friction::None => 0.0,
-            Friction::Viscous => joint.damping * qd,
-            Friction::Full => joint.damping * qd + coulomb,
+            Friction::None => S::zero(),
+            Friction::Viscous => S::from_f64(joint.damping) * qd,
+            Friction::Full => S::from_f64(joint.damping) * qd + S::from_f64(coulomb),
         }
     }
 }
@@ -203,14 +214,14 @@ impl Friction {
 ///
 /// # Errors
 /// As [`rnea`].
-pub fn inverse_dynamics<'d>(
+pub fn inverse_dynamics<'d, S: Real>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
     friction: Friction,
-) -> Result<&'d DVector<f64>> {
+) -> Result<&'d DVector<S>> {
     rnea(model, data, q, qd, qdd)?;
     friction_unchecked(model, data, qd, friction);
     data.tau += &data.friction_torque;

@@ -446,7 +446,7 @@ fn finish(
         })
         .collect();
     let inertia: Vec<Inertia> = (0..n).map(|i| joints[i].body.transformed(&internal[i].inverse())).collect();
-    let prismatic = joints.iter().map(|j| j.kind == JointKind::Prismatic).collect();
+    let prismatic: Vec<bool> = joints.iter().map(|j| j.kind == JointKind::Prismatic).collect();
     let armature = joints.iter().map(|j| j.armature).collect();
     let mut subtree_end: Vec<usize> = (0..n).map(|i| i + 1).collect();
     for i in (0..n).rev() {
@@ -465,11 +465,8 @@ fn finish(
         base_link,
         warnings: Vec::new(),
         parent,
-        x_tree,
-        dh,
-        angle_offset,
+        jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
         internal,
-        prismatic,
         inertia,
         armature,
         subtree_end,
@@ -488,14 +485,14 @@ pub(super) fn singular_joint_warnings(model: &Model) -> Vec<String> {
     let mut i_c = model.inertia.clone();
     for i in (0..n).rev() {
         if let Some(p) = model.parent[i] {
-            let moved = i_c[i].transformed(&model.x_tree[i]);
+            let moved = i_c[i].transformed(&model.jm[i].x_tree);
             i_c[p] += moved;
         }
     }
     let scale = i_c.iter().map(|c| c.mass + c.i_o.abs().max()).fold(0.0, f64::max).max(1e-300);
     let mut out = Vec::new();
     for i in 0..n {
-        let m_ii = if model.prismatic[i] { i_c[i].mass } else { i_c[i].i_o[(2, 2)] } + model.armature[i];
+        let m_ii = if model.jm[i].prismatic { i_c[i].mass } else { i_c[i].i_o[(2, 2)] } + model.armature[i];
         if m_ii <= 1e-12 * scale {
             let j = &model.joints[i];
             out.push(format!(

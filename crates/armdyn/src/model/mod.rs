@@ -17,9 +17,9 @@
 //! (so that placements take the Denavit–Hartenberg form, see the crate-private `dh` module). Everything public
 //! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
-use crate::data::Data;
-use crate::dh::{internal_frames, Dh, DhX, JointX};
 use crate::error::{Error, Result};
+use crate::joint::{internal_frames, Dh, JointModel};
+use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod build;
@@ -230,15 +230,10 @@ pub struct Model {
     warnings: Vec<String>,
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
-    pub(crate) x_tree: Vec<Se3>,
-    /// The DH form of `x_tree[i]` when it has one (see the crate-private `dh` module).
-    pub(crate) dh: Vec<Option<Dh>>,
-    /// Added to q_i before taking sines and cosines: θ_i for revolute joints with a DH
-    /// placement, else 0.
-    pub(crate) angle_offset: Vec<f64>,
+    /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
+    pub(crate) jm: Vec<JointModel>,
     /// Internal frame of joint i in the description's joint frame (z on the axis).
     pub(crate) internal: Vec<Se3>,
-    pub(crate) prismatic: Vec<bool>,
     pub(crate) inertia: Vec<Inertia>,
     pub(crate) armature: Vec<f64>,
     /// Joints `i..subtree_end[i]` form the subtree of joint i (depth-first numbering).
@@ -413,113 +408,18 @@ impl Model {
 }
 
 impl Model {
-    /// `jcalc`: the pose of joint i's internal frame in its parent's internal frame at `q_i`,
-    /// `λ(i)_M_i = X_T(i) · X_J(q_i)`, with `X_J` a rotation about or translation along local z.
-    #[inline]
-    pub(crate) fn joint_transform(&self, i: usize, q_i: f64) -> Se3 {
-        let (s, c) = crate::spatial::sin_cos(q_i + self.angle_offset[i]);
-        self.joint_x(i, q_i, s, c).to_se3()
-    }
-
-    /// Fills `data.sin_q`, `data.cos_q` with the sine and cosine of every joint's rotation
-    /// angle `q_i + angle_offset_i` (all joints at once, vectorised; unused for prismatic joints).
-    #[inline(always)]
-    pub(crate) fn joint_sin_cos(&self, data: &mut Data, q: &[f64]) {
-        let n = self.nv();
-        let angle = &mut data.angle[..n];
-        for ((a, q), o) in angle.iter_mut().zip(&q[..n]).zip(&self.angle_offset[..n]) {
-            *a = q + o;
-        }
-        crate::spatial::sin_cos_slice(angle, &mut data.sin_q[..n], &mut data.cos_q[..n]);
-    }
-
-    /// `jcalc` in the cheapest form the model allows: [`JointX::Dh`] for a DH-shaped placement,
-    /// else the general `λ(i)_M_i = X_T(i) · X_J(q_i)`. `(s, c)` are the sine and cosine of
-    /// `q_i + angle_offset_i` (see [`Model::joint_sin_cos`]).
-    #[inline(always)]
-    pub(crate) fn joint_x(&self, i: usize, q_i: f64, s: f64, c: f64) -> JointX {
-        match &self.dh[i] {
-            Some(dh) => JointX::Dh(dh.at(q_i, s, c, self.prismatic[i])),
-            None => {
-                let xt = &self.x_tree[i];
-                JointX::General(if self.prismatic[i] {
-                    Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q_i }
-                } else {
-                    let r = &xt.rot;
-                    let c0 = r.column(0) * c + r.column(1) * s;
-                    let c1 = r.column(1) * c - r.column(0) * s;
-                    Se3 { rot: Mat3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
-                })
-            }
-        }
-    }
-
-    /// The DH placement of joint i at `q_i` (`(s, c)` as for [`Model::joint_x`]); joint i must
-    /// have one (`dh[i]` is `Some`), else the identity is returned.
-    #[inline(always)]
-    pub(crate) fn dh_at(&self, i: usize, q_i: f64, s: f64, c: f64) -> DhX {
-        match &self.dh[i] {
-            Some(dh) => dh.at(q_i, s, c, self.prismatic[i]),
-            None => DhX::IDENTITY,
-        }
-    }
-
-    /// The motion subspace S_i applied to a rate: `S_i q̇_i` in joint i's internal frame.
-    #[inline(always)]
-    pub(crate) fn joint_motion(&self, i: usize, rate: f64) -> crate::spatial::Motion {
-        let z = Vec3::new(0.0, 0.0, rate);
-        if self.prismatic[i] {
-            crate::spatial::Motion { w: Vec3::zeros(), v: z }
-        } else {
-            crate::spatial::Motion { w: z, v: Vec3::zeros() }
-        }
-    }
-
-    /// `v × S_i q̇_i`: the motion cross product with joint i's (sparse) joint velocity.
-    #[inline(always)]
-    pub(crate) fn cross_joint_motion(
-        &self,
-        i: usize,
-        v: &crate::spatial::Motion,
-        rate: f64,
-    ) -> crate::spatial::Motion {
-        // w × (0, 0, r) = (w_y r, −w_x r, 0)
-        let zc = |a: &Vec3| Vec3::new(a.y * rate, -a.x * rate, 0.0);
-        if self.prismatic[i] {
-            crate::spatial::Motion { w: Vec3::zeros(), v: zc(&v.w) }
-        } else {
-            crate::spatial::Motion { w: zc(&v.w), v: zc(&v.v) }
-        }
-    }
-
-    /// `I S_i` for joint i's unit motion subspace: the third column of the 6×6 inertia,
-    /// `(Ī e_z; e_z × h)` for a revolute joint, `(h × e_z; m e_z)` for a prismatic one.
-    #[inline(always)]
-    pub(crate) fn inertia_times_axis(&self, i: usize, inertia: &Inertia) -> crate::spatial::Force {
-        if self.prismatic[i] {
-            inertia.times_z_translation()
-        } else {
-            inertia.times_z_rotation()
-        }
-    }
-
-    /// `S_iᵀ f`: the component of a force along joint i's axis (internal frame).
-    #[inline(always)]
-    pub(crate) fn joint_project(&self, i: usize, f: &crate::spatial::Force) -> f64 {
-        if self.prismatic[i] {
-            f.f.z
-        } else {
-            f.n.z
-        }
-    }
-
     /// Checks an input vector once at entry: length nv and finite entries.
-    pub(crate) fn check_input(&self, arg: &'static str, x: &[f64]) -> Result<()> {
+    pub(crate) fn check_input<S: Real>(&self, arg: &'static str, x: &[S]) -> Result<()> {
         if x.len() != self.nv() {
             return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
         }
-        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NonFinite { arg, index: k, joint: self.joints[k].name.clone(), value: x[k] });
+        if let Some(k) = x.iter().position(|v| !v.value().is_finite()) {
+            return Err(Error::NonFinite {
+                arg,
+                index: k,
+                joint: self.joints[k].name.clone(),
+                value: x[k].value(),
+            });
         }
         Ok(())
     }

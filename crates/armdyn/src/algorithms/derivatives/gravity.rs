@@ -48,13 +48,13 @@ pub fn gravity_derivatives<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> 
 pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.nv();
     let g = model.gravity();
-    model.joint_sin_cos(data, q);
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     let d = &mut data.derivatives;
     for i in 0..n {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
         let axis: Vec3 = o.rot.column(2).into();
-        let s = if model.prismatic[i] {
+        let s = if model.jm[i].prismatic {
             Motion { w: Vec3::zeros(), v: axis }
         } else {
             Motion { w: axis, v: o.trans.cross(&axis) }

@@ -170,14 +170,14 @@ pub(crate) fn passes(
 ) {
     let n = model.nv();
     let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
-    model.joint_sin_cos(data, q);
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     let d = &mut data.derivatives;
     for i in 0..n {
-        let x = model.joint_x(i, q[i], data.sin_q[i], data.cos_q[i]);
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let parent = model.parent[i];
         let o = x.compose_onto(parent.map(|p| &data.o_m_i[p]));
         let axis: Vec3 = o.rot.column(2).into();
-        let s = if model.prismatic[i] {
+        let s = if model.jm[i].prismatic {
             Motion { w: Vec3::zeros(), v: axis }
         } else {
             Motion { w: axis, v: o.trans.cross(&axis) }

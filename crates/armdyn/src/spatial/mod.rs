@@ -8,19 +8,36 @@
 //!   left to right: `world_m_i = world_m_parent * parent_m_i`.
 //! - `act_*` maps a quantity expressed in *b* into *a*; `inv_act_*` maps it from *a* into *b*.
 //!
-//! This module knows nothing of robots; the robot model and the algorithms build on it.
+//! Every type is generic over the number type ([`Real`], `f64` by default), so that the
+//! algorithms run unchanged on dual numbers and other types. This module knows nothing of robots;
+//! the robot model and the algorithms build on it.
 
 use nalgebra::{Matrix3, Vector3};
+
+use crate::scalar::Real;
+
+mod inertia;
+mod motion;
+mod se3;
+
+pub use inertia::{ArticulatedInertia, Inertia};
+pub use motion::{Force, Motion};
+pub use se3::Se3;
 
 /// 3-vector of `f64` (nalgebra).
 pub type Vec3 = Vector3<f64>;
 /// 3×3 matrix of `f64` (nalgebra).
 pub type Mat3 = Matrix3<f64>;
+/// 3-vector of any [`Real`].
+pub type V3<S> = Vector3<S>;
+/// 3×3 matrix of any [`Real`].
+pub type M3<S> = Matrix3<S>;
 
 /// Returns the skew-symmetric matrix `[a]×` with `[a]× b = a × b`.
 #[inline]
-pub fn skew(a: &Vec3) -> Mat3 {
-    Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+pub fn skew<S: Real>(a: &V3<S>) -> M3<S> {
+    let o = S::zero();
+    M3::new(o, -a.z, a.y, a.z, o, -a.x, -a.y, a.x, o)
 }
 
 /// Returns `(sin x, cos x)` within about one ulp, faster than two libm calls.
@@ -159,333 +176,11 @@ pub fn rotation_z_to(axis: &Vec3) -> Mat3 {
 
 /// Returns `R S Rᵀ` for a symmetric `S`, computing only one triangle of the symmetric result.
 #[inline]
-pub fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
+pub fn rotate_symmetric<S: Real>(r: &M3<S>, s: &M3<S>) -> M3<S> {
     let a = r * s;
     let e = |i: usize, j: usize| a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
     let (b00, b01, b02, b11, b12, b22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
-    Mat3::new(b00, b01, b02, b01, b11, b12, b02, b12, b22)
-}
-
-/// A spatial motion vector `[ω; v]` (angular velocity, linear velocity of the frame origin).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Motion {
-    /// Angular part ω.
-    pub w: Vec3,
-    /// Linear part v (velocity of the point at the frame origin).
-    pub v: Vec3,
-}
-
-/// A spatial force vector `[n; f]` (moment about the frame origin, force).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Force {
-    /// Moment n about the frame origin.
-    pub n: Vec3,
-    /// Linear force f.
-    pub f: Vec3,
-}
-
-impl Motion {
-    /// The zero motion.
-    pub fn zero() -> Self {
-        Self::default()
-    }
-    /// Builds `[w; v]`.
-    pub fn new(w: Vec3, v: Vec3) -> Self {
-        Self { w, v }
-    }
-    /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) * m`).
-    #[inline]
-    pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
-    }
-    /// Force cross product `self ×* f` (Featherstone's `crf(self) * f = −crm(self)ᵀ f`).
-    #[inline]
-    pub fn cross_force(&self, f: &Force) -> Force {
-        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
-    }
-    /// Power pairing `m · f = ω·n + v·f` (frame invariant).
-    #[inline]
-    pub fn dot(&self, f: &Force) -> f64 {
-        self.w.dot(&f.n) + self.v.dot(&f.f)
-    }
-    /// The six entries, angular first.
-    pub fn to_array(&self) -> [f64; 6] {
-        [self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z]
-    }
-}
-
-impl std::ops::Add for Motion {
-    type Output = Motion;
-    #[inline]
-    fn add(self, o: Motion) -> Motion {
-        Motion { w: self.w + o.w, v: self.v + o.v }
-    }
-}
-impl std::ops::Sub for Motion {
-    type Output = Motion;
-    #[inline]
-    fn sub(self, o: Motion) -> Motion {
-        Motion { w: self.w - o.w, v: self.v - o.v }
-    }
-}
-impl std::ops::Mul<f64> for Motion {
-    type Output = Motion;
-    #[inline]
-    fn mul(self, s: f64) -> Motion {
-        Motion { w: self.w * s, v: self.v * s }
-    }
-}
-
-impl Force {
-    /// The zero force.
-    pub fn zero() -> Self {
-        Self::default()
-    }
-    /// Builds `[n; f]`.
-    pub fn new(n: Vec3, f: Vec3) -> Self {
-        Self { n, f }
-    }
-    /// The six entries, angular (moment) first.
-    pub fn to_array(&self) -> [f64; 6] {
-        [self.n.x, self.n.y, self.n.z, self.f.x, self.f.y, self.f.z]
-    }
-}
-impl std::ops::Add for Force {
-    type Output = Force;
-    #[inline]
-    fn add(self, o: Force) -> Force {
-        Force { n: self.n + o.n, f: self.f + o.f }
-    }
-}
-impl std::ops::Sub for Force {
-    type Output = Force;
-    #[inline]
-    fn sub(self, o: Force) -> Force {
-        Force { n: self.n - o.n, f: self.f - o.f }
-    }
-}
-impl std::ops::AddAssign for Force {
-    #[inline]
-    fn add_assign(&mut self, o: Force) {
-        self.n += o.n;
-        self.f += o.f;
-    }
-}
-impl std::ops::Mul<f64> for Force {
-    type Output = Force;
-    #[inline]
-    fn mul(self, s: f64) -> Force {
-        Force { n: self.n * s, f: self.f * s }
-    }
-}
-
-/// A rigid transform `a_m_b` (pose of frame b in frame a): `p_a = rot · p_b + trans`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Se3 {
-    /// Rotation `ᵃR_b` (columns: b's axes in a).
-    pub rot: Mat3,
-    /// Translation: b's origin in a.
-    pub trans: Vec3,
-}
-
-impl Default for Se3 {
-    fn default() -> Self {
-        Self::identity()
-    }
-}
-
-impl Se3 {
-    /// The identity transform.
-    pub fn identity() -> Self {
-        Self { rot: Mat3::identity(), trans: Vec3::zeros() }
-    }
-    /// Builds a transform from rotation and translation.
-    pub fn new(rot: Mat3, trans: Vec3) -> Self {
-        Self { rot, trans }
-    }
-    /// A pure translation.
-    pub fn from_translation(trans: Vec3) -> Self {
-        Self { rot: Mat3::identity(), trans }
-    }
-    /// A pure rotation.
-    pub fn from_rotation(rot: Mat3) -> Self {
-        Self { rot, trans: Vec3::zeros() }
-    }
-    /// URDF `<origin xyz rpy>`.
-    pub fn from_xyz_rpy(xyz: [f64; 3], rpy_: [f64; 3]) -> Self {
-        Self { rot: rpy(rpy_[0], rpy_[1], rpy_[2]), trans: Vec3::from(xyz) }
-    }
-    /// The inverse `b_m_a`.
-    #[inline]
-    pub fn inverse(&self) -> Se3 {
-        let rt = self.rot.transpose();
-        Se3 { rot: rt, trans: -(rt * self.trans) }
-    }
-    /// Maps a point given in b to a.
-    #[inline]
-    pub fn act_point(&self, p: &Vec3) -> Vec3 {
-        self.rot * p + self.trans
-    }
-    /// Maps a motion expressed in b into a: `ω_a = R ω_b`, `v_a = R v_b + t × ω_a`.
-    #[inline]
-    pub fn act_motion(&self, m: &Motion) -> Motion {
-        let w = self.rot * m.w;
-        Motion { w, v: self.rot * m.v + self.trans.cross(&w) }
-    }
-    /// Maps a motion expressed in a into b: `ω_b = Rᵀ ω_a`, `v_b = Rᵀ (v_a − t × ω_a)`.
-    #[inline]
-    pub fn inv_act_motion(&self, m: &Motion) -> Motion {
-        Motion { w: self.rot.tr_mul(&m.w), v: self.rot.tr_mul(&(m.v - self.trans.cross(&m.w))) }
-    }
-    /// Maps a force expressed in b into a: `f_a = R f_b`, `n_a = R n_b + t × f_a`.
-    #[inline]
-    pub fn act_force(&self, f: &Force) -> Force {
-        let fa = self.rot * f.f;
-        Force { n: self.rot * f.n + self.trans.cross(&fa), f: fa }
-    }
-    /// Maps a force expressed in a into b: `f_b = Rᵀ f_a`, `n_b = Rᵀ (n_a − t × f_a)`.
-    #[inline]
-    pub fn inv_act_force(&self, f: &Force) -> Force {
-        Force { n: self.rot.tr_mul(&(f.n - self.trans.cross(&f.f))), f: self.rot.tr_mul(&f.f) }
-    }
-}
-
-impl std::ops::Mul for Se3 {
-    type Output = Se3;
-    /// Composition `a_m_b * b_m_c = a_m_c`.
-    #[inline]
-    fn mul(self, o: Se3) -> Se3 {
-        Se3 { rot: self.rot * o.rot, trans: self.rot * o.trans + self.trans }
-    }
-}
-
-/// A rigid-body spatial inertia about a frame origin, stored as `(m, h = m c, Ī)`:
-/// mass, first moment, and the rotational inertia about the frame **origin**
-/// (`Ī = I_c + m [c]×[c]×ᵀ`, with `I_c` about the centre of mass).
-///
-/// As a 6×6 matrix on `[ω; v]`: `I = [[Ī, [h]×], [[h]×ᵀ, m 1]]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertia {
-    /// Mass m (kg).
-    pub mass: f64,
-    /// First moment h = m c (kg·m).
-    pub h: Vec3,
-    /// Rotational inertia about the frame origin Ī (kg·m²), symmetric.
-    pub i_o: Mat3,
-}
-
-impl Default for Inertia {
-    fn default() -> Self {
-        Self::zero()
-    }
-}
-
-impl Inertia {
-    /// The zero inertia (a massless body).
-    pub fn zero() -> Self {
-        Self { mass: 0.0, h: Vec3::zeros(), i_o: Mat3::zeros() }
-    }
-    /// Builds the inertia of a body of `mass` with centre of mass `com` and rotational inertia
-    /// `inertia_com` about the centre of mass, all in this frame.
-    pub fn from_com(mass: f64, com: Vec3, inertia_com: Mat3) -> Self {
-        let cx = skew(&com);
-        Self { mass, h: com * mass, i_o: inertia_com - cx * cx * mass }
-    }
-    /// A point mass at `p`.
-    pub fn point_mass(mass: f64, p: Vec3) -> Self {
-        Self::from_com(mass, p, Mat3::zeros())
-    }
-    /// Centre of mass `c = h / m` (zero for a massless body).
-    pub fn com(&self) -> Vec3 {
-        if self.mass > 0.0 {
-            self.h / self.mass
-        } else {
-            Vec3::zeros()
-        }
-    }
-    /// Rotational inertia about the centre of mass `I_c = Ī − m [c]×[c]×ᵀ`.
-    pub fn inertia_com(&self) -> Mat3 {
-        let c = self.com();
-        let cx = skew(&c);
-        self.i_o + cx * cx * self.mass
-    }
-    /// Spatial momentum `I v = [Ī ω + h × v; m v − h × ω]`.
-    #[inline]
-    pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.mass - self.h.cross(&m.w) }
-    }
-    /// `I [e_z; 0]`, the momentum of a unit rotation about z: `(Ī e_z; e_z × h)`.
-    #[inline(always)]
-    pub fn times_z_rotation(&self) -> Force {
-        let io = &self.i_o;
-        Force { n: Vec3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]), f: Vec3::new(-self.h.y, self.h.x, 0.0) }
-    }
-    /// `I [0; e_z]`, the momentum of a unit translation along z: `(h × e_z; m e_z)`.
-    #[inline(always)]
-    pub fn times_z_translation(&self) -> Force {
-        Force { n: Vec3::new(self.h.y, -self.h.x, 0.0), f: Vec3::new(0.0, 0.0, self.mass) }
-    }
-    /// Kinetic energy `½ vᵀ I v`.
-    pub fn kinetic_energy(&self, m: &Motion) -> f64 {
-        0.5 * m.dot(&self.mul_motion(m))
-    }
-    /// Expresses an inertia given in frame b in frame a, with `x = a_m_b`:
-    /// `m_a = m`, `h_a = R h + m t`, `Ī_a = R Ī Rᵀ + 2 S(R h, t) + m S(t)`,
-    /// where `S(x, y) = (x·y) 1 − ½(x yᵀ + y xᵀ)` and `S(t) = S(t, t)`.
-    #[inline]
-    pub fn transformed(&self, x: &Se3) -> Inertia {
-        let rh = x.rot * self.h;
-        let t = &x.trans;
-        let m = self.mass;
-        let mut i_o = rotate_symmetric(&x.rot, &self.i_o);
-        // 2 S(rh, t) + m S(t): diagonal d − (2 rh_a t_a + m t_a²), off-diagonal −(rh_a t_b + t_a rh_b + m t_a t_b)
-        let mt = t * m;
-        let p = rh * 2.0 + mt;
-        let d = p.dot(t);
-        let e01 = rh[0] * t[1] + t[0] * rh[1] + mt[0] * t[1];
-        let e02 = rh[0] * t[2] + t[0] * rh[2] + mt[0] * t[2];
-        let e12 = rh[1] * t[2] + t[1] * rh[2] + mt[1] * t[2];
-        i_o[(0, 0)] += d - p[0] * t[0];
-        i_o[(1, 1)] += d - p[1] * t[1];
-        i_o[(2, 2)] += d - p[2] * t[2];
-        i_o[(0, 1)] -= e01;
-        i_o[(1, 0)] -= e01;
-        i_o[(0, 2)] -= e02;
-        i_o[(2, 0)] -= e02;
-        i_o[(1, 2)] -= e12;
-        i_o[(2, 1)] -= e12;
-        Inertia { mass: m, h: rh + mt, i_o }
-    }
-    /// The 6×6 matrix, row-major, angular first.
-    pub fn to_matrix(&self) -> [[f64; 6]; 6] {
-        let hx = skew(&self.h);
-        let mut out = [[0.0; 6]; 6];
-        for r in 0..3 {
-            for c in 0..3 {
-                out[r][c] = self.i_o[(r, c)];
-                out[r][c + 3] = hx[(r, c)];
-                out[r + 3][c] = hx[(c, r)];
-            }
-            out[r + 3][r + 3] = self.mass;
-        }
-        out
-    }
-}
-
-impl std::ops::Add for Inertia {
-    type Output = Inertia;
-    #[inline]
-    fn add(self, o: Inertia) -> Inertia {
-        Inertia { mass: self.mass + o.mass, h: self.h + o.h, i_o: self.i_o + o.i_o }
-    }
-}
-impl std::ops::AddAssign for Inertia {
-    #[inline]
-    fn add_assign(&mut self, o: Inertia) {
-        self.mass += o.mass;
-        self.h += o.h;
-        self.i_o += o.i_o;
-    }
+    M3::new(b00, b01, b02, b01, b11, b12, b02, b12, b22)
 }
 
 #[cfg(test)]

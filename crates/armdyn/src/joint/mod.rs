@@ -1,0 +1,251 @@
+//! The joint layer: one [`JointModel`] per moving joint, with its `jcalc` (Featherstone 2008,
+//! §4.4; spatial_v2 `jcalc.m`; Pinocchio `joint-revolute.hpp`): the placement at q, the motion
+//! subspace S and its products (`S q̇`, `v × S q̇`, `I S`, `Sᵀ f`).
+//!
+//! Each joint moves about or along the z axis of its own internal frame (see [`crate::model`]),
+//! so there are two joint types, revolute and prismatic, and S is `e_z` in the angular or the
+//! linear half. The placement `λ(i)_M_i(q_i) = X_T(i) · X_J(q_i)` takes the cheapest form the
+//! model allows ([`JointX`]): DH steps ([`dh_step`]) for a Denavit–Hartenberg-shaped placement,
+//! else a general transform. Everything is generic over the number type ([`Real`]); the model's
+//! constants stay f64 and are lifted where they meet the state.
+//!
+//! Build-time frame choice (common normals, the DH form) lives in [`frames`].
+
+pub(crate) mod dh_step;
+pub(crate) mod frames;
+#[cfg(test)]
+mod tests;
+
+pub(crate) use dh_step::DhX;
+pub(crate) use frames::{internal_frames, Dh};
+
+use crate::scalar::Real;
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion, Se3, M3, V3};
+
+/// A moving joint's constant model: its type and its placement in the parent's internal frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointModel {
+    /// Prismatic (moves along local z) or revolute (turns about local z).
+    pub prismatic: bool,
+    /// Added to q before taking sines and cosines: θ for a revolute joint with a DH placement,
+    /// else 0.
+    pub angle_offset: f64,
+    /// The placement `X_T` at q = 0 (for a DH joint, built from the snapped DH values).
+    pub x_tree: Se3,
+    /// The DH form of `x_tree`, when it has one.
+    pub dh: Option<Dh>,
+}
+
+impl JointModel {
+    /// Zips the per-joint build results into joint models.
+    pub fn from_parts(
+        x_tree: Vec<Se3>,
+        dh: Vec<Option<Dh>>,
+        angle_offset: Vec<f64>,
+        prismatic: Vec<bool>,
+    ) -> Vec<Self> {
+        (0..x_tree.len())
+            .map(|i| JointModel {
+                prismatic: prismatic[i],
+                angle_offset: angle_offset[i],
+                x_tree: x_tree[i],
+                dh: dh[i],
+            })
+            .collect()
+    }
+
+    /// The rotation angle whose sine and cosine [`JointModel::calc`] takes: `q + θ`.
+    #[inline(always)]
+    pub fn angle<S: Real>(&self, q: S) -> S {
+        q + S::from_f64(self.angle_offset)
+    }
+
+    /// `jcalc`: `λ(i)_M_i(q) = X_T · X_J(q)` in its cheapest form, `(s, c)` the sine and cosine
+    /// of [`JointModel::angle`] (unused by a prismatic joint).
+    #[inline(always)]
+    pub fn calc<S: Real>(&self, q: S, s: S, c: S) -> JointX<S> {
+        match &self.dh {
+            Some(dh) => JointX::Dh(dh.at(q, s, c, self.prismatic)),
+            None => {
+                let xt = self.x_tree.lift::<S>();
+                JointX::General(if self.prismatic {
+                    Se3 { rot: xt.rot, trans: xt.trans + xt.rot.column(2) * q }
+                } else {
+                    let r = &xt.rot;
+                    let c0 = r.column(0) * c + r.column(1) * s;
+                    let c1 = r.column(1) * c - r.column(0) * s;
+                    Se3 { rot: M3::from_columns(&[c0, c1, r.column(2).into()]), trans: xt.trans }
+                })
+            }
+        }
+    }
+
+    /// The DH placement at q (`(s, c)` as for [`JointModel::calc`]); the joint must have one,
+    /// else the identity is returned.
+    #[inline(always)]
+    pub fn dh_at<S: Real>(&self, q: S, s: S, c: S) -> DhX<S> {
+        match &self.dh {
+            Some(dh) => dh.at(q, s, c, self.prismatic),
+            None => DhX::identity(),
+        }
+    }
+
+    /// `jcalc` as a general transform, sine and cosine taken here.
+    #[inline]
+    pub fn transform<S: Real>(&self, q: S) -> Se3<S> {
+        let (s, c) = self.angle(q).sin_cos();
+        self.calc(q, s, c).to_se3()
+    }
+
+    /// The joint velocity `S q̇` in the joint's internal frame.
+    #[inline(always)]
+    pub fn motion<S: Real>(&self, rate: S) -> Motion<S> {
+        let o = S::zero();
+        let z = V3::new(o, o, rate);
+        if self.prismatic {
+            Motion { w: V3::zeros(), v: z }
+        } else {
+            Motion { w: z, v: V3::zeros() }
+        }
+    }
+
+    /// `v × S q̇`: the motion cross product with the joint's (sparse) velocity.
+    #[inline(always)]
+    pub fn cross_motion<S: Real>(&self, v: &Motion<S>, rate: S) -> Motion<S> {
+        // w × (0, 0, r) = (w_y r, −w_x r, 0)
+        let zc = |a: &V3<S>| V3::new(a.y * rate, -a.x * rate, S::zero());
+        if self.prismatic {
+            Motion { w: V3::zeros(), v: zc(&v.w) }
+        } else {
+            Motion { w: zc(&v.w), v: zc(&v.v) }
+        }
+    }
+
+    /// `I S` for the unit motion subspace: the third column of the 6×6 inertia,
+    /// `(Ī e_z; e_z × h)` for a revolute joint, `(h × e_z; m e_z)` for a prismatic one.
+    #[inline(always)]
+    pub fn inertia_times_axis<S: Real>(&self, inertia: &Inertia<S>) -> Force<S> {
+        if self.prismatic {
+            inertia.times_z_translation()
+        } else {
+            inertia.times_z_rotation()
+        }
+    }
+
+    /// `Sᵀ f`: the component of a force along the joint's axis.
+    #[inline(always)]
+    pub fn project<S: Real>(&self, f: &Force<S>) -> S {
+        if self.prismatic {
+            f.f.z
+        } else {
+            f.n.z
+        }
+    }
+}
+
+/// The sine and cosine of every joint's rotation angle `q_i + θ_i` (all joints at once, so that
+/// f64 evaluates several per SIMD instruction); unused for prismatic joints.
+#[inline(always)]
+pub(crate) fn sin_cos_angles<S: Real>(
+    joints: &[JointModel],
+    q: &[S],
+    angle: &mut [S],
+    s: &mut [S],
+    c: &mut [S],
+) {
+    let n = joints.len();
+    for ((a, q), j) in angle[..n].iter_mut().zip(&q[..n]).zip(joints) {
+        *a = j.angle(*q);
+    }
+    S::sin_cos_slice(&angle[..n], &mut s[..n], &mut c[..n]);
+}
+
+/// A joint placement evaluated at q: the DH form when the model has one, else a general transform.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum JointX<S: Real = f64> {
+    Dh(DhX<S>),
+    General(Se3<S>),
+}
+
+impl<S: Real> Default for JointX<S> {
+    fn default() -> Self {
+        JointX::General(Se3::identity())
+    }
+}
+
+impl<S: Real> JointX<S> {
+    /// `λX*_i f`: a force from the child frame into the parent frame.
+    #[inline(always)]
+    pub(crate) fn act_force(&self, f: &Force<S>) -> Force<S> {
+        match self {
+            JointX::Dh(x) => x.act_force(f),
+            JointX::General(x) => x.act_force(f),
+        }
+    }
+    /// `ⁱX_λ m`: a motion from the parent frame into the child frame.
+    #[inline(always)]
+    pub(crate) fn inv_act_motion(&self, m: &Motion<S>) -> Motion<S> {
+        match self {
+            JointX::Dh(x) => x.inv_act_motion(m),
+            JointX::General(x) => x.inv_act_motion(m),
+        }
+    }
+    /// `λX*_i I ⁱX_λ`: a rigid-body inertia from the child frame into the parent frame.
+    #[inline(always)]
+    pub(crate) fn act_inertia(&self, i: &Inertia<S>) -> Inertia<S> {
+        match self {
+            JointX::Dh(x) => x.act_inertia(i),
+            JointX::General(x) => i.transformed(x),
+        }
+    }
+    /// `λX*_i I^A ⁱX_λ`: an articulated-body inertia from the child frame into the parent frame.
+    #[inline(always)]
+    pub(crate) fn act_articulated(&self, ia: &ArticulatedInertia<S>) -> ArticulatedInertia<S> {
+        match self {
+            JointX::Dh(x) => x.act_articulated(ia),
+            JointX::General(x) => ia.transformed(x),
+        }
+    }
+    /// `0_M_i = 0_M_λ · λ_M_i` (`parent` is `0_M_λ`, `None` for the root).
+    #[inline(always)]
+    pub(crate) fn compose_onto(&self, parent: Option<&Se3<S>>) -> Se3<S> {
+        match (self, parent) {
+            (JointX::Dh(x), Some(p)) => x.compose_onto(p),
+            (JointX::Dh(x), None) => x.to_se3(),
+            (JointX::General(x), Some(p)) => *p * *x,
+            (JointX::General(x), None) => *x,
+        }
+    }
+    /// `R v` (child to parent).
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: &V3<S>) -> V3<S> {
+        match self {
+            JointX::Dh(x) => x.rotate(v),
+            JointX::General(x) => x.rot * v,
+        }
+    }
+    /// `Rᵀ v` (parent to child).
+    #[inline(always)]
+    pub(crate) fn rotate_inv(&self, v: &V3<S>) -> V3<S> {
+        match self {
+            JointX::Dh(x) => x.rotate_inv(v),
+            JointX::General(x) => x.rot.tr_mul(v),
+        }
+    }
+    /// The child origin in the parent frame.
+    #[inline(always)]
+    pub(crate) fn translation(&self) -> V3<S> {
+        match self {
+            JointX::Dh(x) => x.translation(),
+            JointX::General(x) => x.trans,
+        }
+    }
+    /// As a general transform.
+    #[inline]
+    pub(crate) fn to_se3(self) -> Se3<S> {
+        match self {
+            JointX::Dh(x) => x.to_se3(),
+            JointX::General(x) => x,
+        }
+    }
+}

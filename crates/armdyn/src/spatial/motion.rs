@@ -1,0 +1,140 @@
+//! Spatial motion `[ω; v]` and force `[n; f]` vectors, and their cross products.
+
+use super::V3;
+use crate::scalar::Real;
+
+/// A spatial motion vector `[ω; v]` (angular velocity, linear velocity of the frame origin).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion<S: Real = f64> {
+    /// Angular part ω.
+    pub w: V3<S>,
+    /// Linear part v (velocity of the point at the frame origin).
+    pub v: V3<S>,
+}
+
+/// A spatial force vector `[n; f]` (moment about the frame origin, force).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Force<S: Real = f64> {
+    /// Moment n about the frame origin.
+    pub n: V3<S>,
+    /// Linear force f.
+    pub f: V3<S>,
+}
+
+impl<S: Real> Default for Motion<S> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+impl<S: Real> Default for Force<S> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl<S: Real> Motion<S> {
+    /// The zero motion.
+    #[inline]
+    pub fn zero() -> Self {
+        Self { w: V3::zeros(), v: V3::zeros() }
+    }
+    /// Builds `[w; v]`.
+    #[inline]
+    pub fn new(w: V3<S>, v: V3<S>) -> Self {
+        Self { w, v }
+    }
+    /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) * m`).
+    #[inline]
+    pub fn cross_motion(&self, m: &Motion<S>) -> Motion<S> {
+        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+    }
+    /// Force cross product `self ×* f` (Featherstone's `crf(self) * f = −crm(self)ᵀ f`).
+    #[inline]
+    pub fn cross_force(&self, f: &Force<S>) -> Force<S> {
+        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+    }
+    /// Power pairing `m · f = ω·n + v·f` (frame invariant).
+    #[inline]
+    pub fn dot(&self, f: &Force<S>) -> S {
+        self.w.dot(&f.n) + self.v.dot(&f.f)
+    }
+    /// The six entries, angular first.
+    pub fn to_array(&self) -> [S; 6] {
+        [self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z]
+    }
+}
+
+impl Motion {
+    /// A motion of f64 lifted into `S` (a constant: zero derivative part).
+    #[inline]
+    pub fn lift<S: Real>(&self) -> Motion<S> {
+        Motion { w: crate::scalar::lift3(&self.w), v: crate::scalar::lift3(&self.v) }
+    }
+}
+
+impl<S: Real> std::ops::Add for Motion<S> {
+    type Output = Motion<S>;
+    #[inline]
+    fn add(self, o: Motion<S>) -> Motion<S> {
+        Motion { w: self.w + o.w, v: self.v + o.v }
+    }
+}
+impl<S: Real> std::ops::Sub for Motion<S> {
+    type Output = Motion<S>;
+    #[inline]
+    fn sub(self, o: Motion<S>) -> Motion<S> {
+        Motion { w: self.w - o.w, v: self.v - o.v }
+    }
+}
+impl<S: Real> std::ops::Mul<S> for Motion<S> {
+    type Output = Motion<S>;
+    #[inline]
+    fn mul(self, s: S) -> Motion<S> {
+        Motion { w: self.w * s, v: self.v * s }
+    }
+}
+
+impl<S: Real> Force<S> {
+    /// The zero force.
+    #[inline]
+    pub fn zero() -> Self {
+        Self { n: V3::zeros(), f: V3::zeros() }
+    }
+    /// Builds `[n; f]`.
+    #[inline]
+    pub fn new(n: V3<S>, f: V3<S>) -> Self {
+        Self { n, f }
+    }
+    /// The six entries, angular (moment) first.
+    pub fn to_array(&self) -> [S; 6] {
+        [self.n.x, self.n.y, self.n.z, self.f.x, self.f.y, self.f.z]
+    }
+}
+impl<S: Real> std::ops::Add for Force<S> {
+    type Output = Force<S>;
+    #[inline]
+    fn add(self, o: Force<S>) -> Force<S> {
+        Force { n: self.n + o.n, f: self.f + o.f }
+    }
+}
+impl<S: Real> std::ops::Sub for Force<S> {
+    type Output = Force<S>;
+    #[inline]
+    fn sub(self, o: Force<S>) -> Force<S> {
+        Force { n: self.n - o.n, f: self.f - o.f }
+    }
+}
+impl<S: Real> std::ops::AddAssign for Force<S> {
+    #[inline]
+    fn add_assign(&mut self, o: Force<S>) {
+        self.n += o.n;
+        self.f += o.f;
+    }
+}
+impl<S: Real> std::ops::Mul<S> for Force<S> {
+    type Output = Force<S>;
+    #[inline]
+    fn mul(self, s: S) -> Force<S> {
+        Force { n: self.n * s, f: self.f * s }
+    }
+}

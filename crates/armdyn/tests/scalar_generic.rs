@@ -1,0 +1,203 @@
+//! The algorithms are written once, generic over the number type (`armdyn::scalar::Real`).
+//! Instantiated with forward-mode dual numbers they give exact directional derivatives of
+//! τ, M, g, q̈, T and P; these are checked against central differences of the f64 functions, and
+//! the dual numbers' real parts against the f64 results.
+
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::scalar::Real;
+use armdyn::*;
+use num_dual::Dual64;
+
+fn models() -> Vec<Model> {
+    let mut out = Vec::new();
+    for k in 0..4u64 {
+        out.push(random_model(&RandomModelOptions::chain(7, 10 + k)).unwrap());
+        out.push(random_model(&RandomModelOptions::everything(9, 20 + k)).unwrap());
+        let prismatic =
+            RandomModelOptions { prismatic: true, friction: true, ..RandomModelOptions::chain(6, 30 + k) };
+        out.push(random_model(&prismatic).unwrap());
+        let aligned = RandomModelOptions { aligned_axes: true, ..RandomModelOptions::chain(6, 40 + k) };
+        out.push(random_model(&aligned).unwrap());
+    }
+    out.push(load_model("puma560").unwrap());
+    out.push(load_model("panda").unwrap());
+    out
+}
+
+/// `x + ε δ` for every entry.
+fn seed(x: &[f64], dx: &[f64]) -> Vec<Dual64> {
+    x.iter().zip(dx).map(|(a, b)| Dual64::new(*a, *b)).collect()
+}
+fn lift(x: &[f64]) -> Vec<Dual64> {
+    x.iter().map(|a| Dual64::from_f64(*a)).collect()
+}
+
+/// Central difference of `f` along `dx` at `x`, step h.
+fn central(f: &mut dyn FnMut(&[f64]) -> Vec<f64>, x: &[f64], dx: &[f64], h: f64) -> Vec<f64> {
+    let xp: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + h * b).collect();
+    let xm: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a - h * b).collect();
+    let (fp, fm) = (f(&xp), f(&xm));
+    fp.iter().zip(&fm).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+}
+
+fn assert_close(what: &str, model: &Model, got: &[f64], want: &[f64], tol: f64) {
+    let scale = 1.0 + want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!((g - w).abs() <= tol * scale, "{}: {what}[{k}] = {g:e}, expected {w:e}", model.name);
+    }
+}
+
+fn direction(n: usize, rng: &mut SplitMix64) -> Vec<f64> {
+    (0..n).map(|_| rng.normal()).collect()
+}
+
+#[test]
+fn dual_rnea_gives_the_derivatives_of_tau() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(k as u64);
+        let (q, qd, qdd, _) = random_state(model, &mut rng);
+        let dq = direction(n, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        // ∂τ/∂q · δq
+        let tau = rnea(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&qdd)).unwrap().clone();
+        let plain = rnea(model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let re: Vec<f64> = tau.iter().map(|x| x.re).collect();
+        assert_close("re τ", model, &re, plain.as_slice(), 1e-14);
+        let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
+        let fd = central(
+            &mut |x| rnea(model, &mut data, x, &qd, &qdd).unwrap().as_slice().to_vec(),
+            &q,
+            &dq,
+            1e-6,
+        );
+        assert_close("∂τ/∂q δq", model, &eps, &fd, 1e-7);
+        // ∂τ/∂q̇ · δq̇ and ∂τ/∂q̈ · δq̈ = M δq̈
+        let tau = rnea(model, &mut dual, &lift(&q), &seed(&qd, &dq), &lift(&qdd)).unwrap().clone();
+        let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
+        let fd = central(
+            &mut |x| rnea(model, &mut data, &q, x, &qdd).unwrap().as_slice().to_vec(),
+            &qd,
+            &dq,
+            1e-6,
+        );
+        assert_close("∂τ/∂q̇ δq̇", model, &eps, &fd, 1e-7);
+        let tau = rnea(model, &mut dual, &lift(&q), &lift(&qd), &seed(&qdd, &dq)).unwrap().clone();
+        let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
+        let m = crba(model, &mut data, &q).unwrap() * nalgebra::DVector::from_column_slice(&dq);
+        assert_close("M δq̈", model, &eps, m.as_slice(), 1e-12);
+    }
+}
+
+#[test]
+fn dual_crba_gives_the_derivative_of_the_mass_matrix() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(100 + k as u64);
+        let (q, ..) = random_state(model, &mut rng);
+        let dq = direction(n, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        let m = crba(model, &mut dual, &seed(&q, &dq)).unwrap().clone();
+        let plain = crba(model, &mut data, &q).unwrap().clone();
+        let re: Vec<f64> = m.iter().map(|x| x.re).collect();
+        assert_close("re M", model, &re, plain.as_slice(), 1e-14);
+        let eps: Vec<f64> = m.iter().map(|x| x.eps).collect();
+        let fd = central(&mut |x| crba(model, &mut data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        assert_close("∂M/∂q δq", model, &eps, &fd, 1e-7);
+        // Ṁ = C + Cᵀ along q̇ = δq (C from the f64 Coriolis algorithm)
+        let c = coriolis(model, &mut data, &q, &dq).unwrap().clone();
+        let cc = &c + c.transpose();
+        assert_close("Ṁ = C + Cᵀ", model, &eps, cc.as_slice(), 1e-10);
+    }
+}
+
+#[test]
+fn dual_potential_energy_gives_the_gravity_torque() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(200 + k as u64);
+        let (q, ..) = random_state(model, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        let g = gravity(model, &mut data, &q).unwrap().clone();
+        for i in 0..n {
+            // g_i = ∂P/∂q_i exactly, P by the generic potential energy
+            let mut e = vec![0.0; n];
+            e[i] = 1.0;
+            let p = potential_energy(model, &mut dual, &seed(&q, &e)).unwrap();
+            assert!(
+                (p.eps - g[i]).abs() <= 1e-11 * (1.0 + g.amax()),
+                "{}: ∂P/∂q{i} = {:e}, g = {:e}",
+                model.name,
+                p.eps,
+                g[i]
+            );
+        }
+        // and the generic gravity torque's derivative against central differences
+        let dq = direction(n, &mut rng);
+        let gd = gravity(model, &mut dual, &seed(&q, &dq)).unwrap().clone();
+        let eps: Vec<f64> = gd.iter().map(|x| x.eps).collect();
+        let fd = central(&mut |x| gravity(model, &mut data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        assert_close("∂g/∂q δq", model, &eps, &fd, 1e-7);
+    }
+}
+
+#[test]
+fn dual_aba_gives_the_derivatives_of_qdd() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(300 + k as u64);
+        let (q, qd, _, tau) = random_state(model, &mut rng);
+        let dq = direction(n, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        let f = Friction::Full;
+        let qdd =
+            forward_dynamics(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&tau), f).unwrap().clone();
+        let plain = forward_dynamics(model, &mut data, &q, &qd, &tau, f).unwrap().clone();
+        let re: Vec<f64> = qdd.iter().map(|x| x.re).collect();
+        assert_close("re q̈", model, &re, plain.as_slice(), 1e-13);
+        let eps: Vec<f64> = qdd.iter().map(|x| x.eps).collect();
+        let fd = central(
+            &mut |x| forward_dynamics(model, &mut data, x, &qd, &tau, f).unwrap().as_slice().to_vec(),
+            &q,
+            &dq,
+            1e-6,
+        );
+        assert_close("∂q̈/∂q δq", model, &eps, &fd, 1e-6);
+        // ∂q̈/∂τ δτ = M⁻¹ δτ: M times it gives δτ back
+        let qdd = aba(model, &mut dual, &lift(&q), &lift(&qd), &seed(&tau, &dq)).unwrap().clone();
+        let eps = nalgebra::DVector::from_iterator(n, qdd.iter().map(|x| x.eps));
+        let back = crba(model, &mut data, &q).unwrap() * eps;
+        assert_close("M ∂q̈/∂τ δτ", model, back.as_slice(), &dq, 1e-10);
+    }
+}
+
+#[test]
+fn dual_kinetic_energy_gives_the_momentum() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(400 + k as u64);
+        let (q, qd, ..) = random_state(model, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        // ∂T/∂q̇ = M q̇ (generalised momentum)
+        let p = crba(model, &mut data, &q).unwrap() * nalgebra::DVector::from_column_slice(&qd);
+        for i in 0..n {
+            let mut e = vec![0.0; n];
+            e[i] = 1.0;
+            let t = kinetic_energy(model, &mut dual, &lift(&q), &seed(&qd, &e)).unwrap();
+            assert!((t.eps - p[i]).abs() <= 1e-12 * (1.0 + p.amax()), "{}: ∂T/∂q̇{i}", model.name);
+        }
+        // forward kinematics in duals: joint poses' real parts equal the f64 ones
+        forward_kinematics(model, &mut dual, &lift(&q)).unwrap();
+        forward_kinematics(model, &mut data, &q).unwrap();
+        for i in 0..n {
+            let (a, b) = (&dual.o_m_i[i], &data.o_m_i[i]);
+            let err = a.trans.iter().zip(b.trans.iter()).map(|(x, y)| (x.re - y).abs()).fold(0.0, f64::max);
+            assert!(err <= 1e-13, "{}: pose of joint {i}", model.name);
+        }
+    }
+}
