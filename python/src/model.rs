@@ -588,10 +588,9 @@ impl PyModel {
         };
         let nv = self.model.nv();
         self.eval().call(py, [("q", q)], &[6, nv], move |m, d, [q], out| {
-            armdyn::forward_kinematics(m, d, q)?;
             let j = match target {
-                Target::Frame(f) => frame_jacobian(m, d, f, rf),
-                Target::Joint(i) => joint_jacobian(m, d, i, rf),
+                Target::Frame(f) => frame_jacobian(m, d, q, f, rf)?,
+                Target::Joint(i) => joint_jacobian(m, d, q, i, rf)?,
             };
             write_row_major(j, out);
             Ok(())

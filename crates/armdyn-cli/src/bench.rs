@@ -215,8 +215,7 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armd
             Friction::Full,
         )?)[0],
         Alg::FrameJacobian => {
-            armdyn::forward_kinematics(model, data, q)?;
-            black_box(armdyn::frame_jacobian(model, data, tip, ReferenceFrame::LocalWorldAligned))[(0, 0)]
+            black_box(armdyn::frame_jacobian(model, data, q, tip, ReferenceFrame::LocalWorldAligned)?)[(0, 0)]
         }
         Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
         Alg::RneaDerivatives => {

@@ -104,8 +104,7 @@ fn benches(c: &mut Criterion) {
     });
     // Forward kinematics plus the tip frame's Jacobian (Pinocchio's computeFrameJacobian).
     bench_alg(c, "frame_jacobian", &cases, |m, d, (q, ..), tip| {
-        armdyn::forward_kinematics(m, d, q).unwrap();
-        armdyn::frame_jacobian(m, d, tip, ReferenceFrame::LocalWorldAligned)[(0, 0)]
+        armdyn::frame_jacobian(m, d, q, tip, ReferenceFrame::LocalWorldAligned).unwrap()[(0, 0)]
     });
     // The analytical derivatives (Pinocchio's computeRNEADerivatives, computeABADerivatives,
     // computeGeneralizedGravityDerivatives).

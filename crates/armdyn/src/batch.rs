@@ -32,10 +32,8 @@
 //! ```
 
 use crate::algorithms::aba::forward_dynamics;
-use crate::algorithms::coriolis::coriolis;
-use crate::algorithms::energy::kinetic_energy;
-use crate::algorithms::gravity::{gravity, potential_energy};
-use crate::algorithms::rnea::{bias, inverse_dynamics, Friction};
+use crate::algorithms::all_terms::all_terms;
+use crate::algorithms::rnea::{inverse_dynamics, Friction};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -91,12 +89,9 @@ pub struct Evaluation {
 /// Evaluates every term of the equation of motion at one state.
 ///
 /// ```text
-/// M, C          = coriolis(q, q̇)               (one pass fills both)
-/// g             = gravity(q)
-/// bias          = C q̇ + g                       (recursive Newton–Euler with q̈ = 0)
+/// M, C, g, bias = all_terms(q, q̇)              (one pass: bias = C q̇ + g, and T, P)
 /// τ             = M q̈ + C q̇ + g + τ_f(q̇)        if q̈ is given
 /// q̈             = M⁻¹ (τ − C q̇ − g − τ_f(q̇))    if τ is given (articulated-body algorithm)
-/// T = ½ q̇ᵀ M q̇,  P = −Σ m_i gᵀ c_i
 /// ```
 /// with `τ_f` the friction terms selected by `friction` (see [`Friction`]). Allocates the
 /// returned matrices and vectors; the algorithms themselves write into `data`.
@@ -123,10 +118,10 @@ pub fn evaluate_state(
     friction: Friction,
 ) -> Result<Evaluation> {
     let (q, qd) = (state.q.as_slice(), state.qd.as_slice());
-    let coriolis = coriolis(model, data, q, qd)?.clone();
-    let mass_matrix = data.mass_matrix.clone();
-    let gravity_torque = gravity(model, data, q)?.clone();
-    let bias = bias(model, data, q, qd)?.clone();
+    all_terms(model, data, q, qd)?;
+    let (mass_matrix, coriolis) = (data.mass_matrix.clone(), data.coriolis.clone());
+    let (gravity_torque, bias) = (data.gravity_torque.clone(), data.bias.clone());
+    let (kinetic_energy, potential_energy) = (data.kinetic_energy, data.potential_energy);
     let tau = match &state.qdd {
         Some(qdd) => Some(inverse_dynamics(model, data, q, qd, qdd, friction)?.clone()),
         None => None,
@@ -135,8 +130,6 @@ pub fn evaluate_state(
         Some(tau) => Some(forward_dynamics(model, data, q, qd, tau, friction)?.clone()),
         None => None,
     };
-    let kinetic_energy = kinetic_energy(model, data, q, qd)?;
-    let potential_energy = potential_energy(model, data, q)?;
     Ok(Evaluation { mass_matrix, coriolis, gravity_torque, bias, tau, qdd, kinetic_energy, potential_energy })
 }
 

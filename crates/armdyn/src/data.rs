@@ -74,13 +74,17 @@ pub struct Data<S: Real = f64> {
     pub tau: DVector<S>,
     /// Joint accelerations q̈ (aba, forward_dynamics, forward_dynamics_cholesky).
     pub qdd: DVector<S>,
-    /// Mass matrix M, full and symmetric (crba, coriolis_and_mass).
+    /// Mass matrix M, full and symmetric (crba, coriolis, all_terms).
     pub mass_matrix: DMatrix<S>,
-    /// Coriolis matrix C, Christoffel-consistent (coriolis).
+    /// Coriolis matrix C, Christoffel-consistent (coriolis, all_terms).
     pub coriolis: DMatrix<S>,
-    /// Gravity torque g (gravity).
+    /// Gravity torque g (gravity, all_terms).
     pub gravity_torque: DVector<S>,
-    /// Bias C q̇ + g (bias).
+    /// Kinetic energy ½ q̇ᵀ M q̇ (all_terms).
+    pub kinetic_energy: S,
+    /// Potential energy −Σ m_i gᵀ c_i (all_terms).
+    pub potential_energy: S,
+    /// Bias C q̇ + g (bias, all_terms).
     pub bias: DVector<S>,
     /// Friction torque B q̇ + τ_c sign(q̇) (friction_torque, inverse/forward dynamics).
     pub friction_torque: DVector<S>,
@@ -139,6 +143,8 @@ impl<S: Real> Data<S> {
             mass_matrix: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             gravity_torque: DVector::zeros(n),
+            kinetic_energy: o,
+            potential_energy: o,
             bias: DVector::zeros(n),
             friction_torque: DVector::zeros(n),
             chol: DMatrix::zeros(n, n),
@@ -190,6 +196,8 @@ impl Data {
             v.fill(nan);
         }
         self.mass_matrix.fill(nan);
+        self.kinetic_energy = nan;
+        self.potential_energy = nan;
         self.coriolis.fill(nan);
         self.chol.fill(nan);
         self.jacobian.fill(nan);

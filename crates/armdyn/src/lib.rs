@@ -75,6 +75,7 @@ pub mod simulate;
 pub mod spatial;
 
 pub use algorithms::aba::{aba, forward_dynamics};
+pub use algorithms::all_terms::all_terms;
 pub use algorithms::cholesky::forward_dynamics_cholesky;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;

@@ -74,14 +74,14 @@ impl Real for f64 {
             self * a + b
         }
     }
-    /// [`crate::spatial::sin_cos`] (fdlibm kernels, about one ulp).
+    /// [`sin_cos`] (fdlibm kernels, about one ulp).
     #[inline(always)]
     fn sin_cos(self) -> (f64, f64) {
-        crate::spatial::sin_cos(self)
+        sin_cos(self)
     }
     #[inline(always)]
     fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-        crate::spatial::sin_cos_slice(x, s, c)
+        sin_cos_slice(x, s, c)
     }
 }
 
@@ -108,6 +108,91 @@ where
     fn sin_cos(self) -> (Self, Self) {
         DualNum::sin_cos(&self)
     }
+}
+
+/// Returns `(sin x, cos x)` within about one ulp, faster than two libm calls.
+///
+/// ```text
+/// x = n π/2 + y,  n = round(2x/π),  y by Cody–Waite reduction with π/2 split in 33 + 53 bits
+/// sin y, cos y by the fdlibm kernels (degree-13/14 minimax polynomials on [−π/4, π/4])
+/// (sin x, cos x) = rotate (sin y, cos y) by the quadrant n mod 4
+/// ```
+/// Used for every joint angle. The reduction is exact to ~1e-22 absolute for |x| < 1e5; beyond
+/// that (and for NaN or infinity) it defers to `f64::sin_cos`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= SIN_COS_LIMIT {
+        return x.sin_cos();
+    }
+    sin_cos_reduced(x)
+}
+
+/// [`sin_cos`] of every entry of `x` into `s` and `c` (equal lengths), written without branches
+/// so that the compiler evaluates several angles per SIMD instruction.
+#[inline]
+pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
+    for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        (*s, *c) = sin_cos_reduced(*x);
+    }
+    for ((x, s), c) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
+        if x.is_nan() || x.abs() >= SIN_COS_LIMIT {
+            (*s, *c) = x.sin_cos();
+        }
+    }
+}
+
+/// Where [`sin_cos`]'s argument reduction stops being exact.
+const SIN_COS_LIMIT: f64 = 1e5;
+
+/// The kernel of [`sin_cos`] for `|x| < 1e5`, branch-free.
+// The constants are fdlibm's, in its published decimal form (each rounds to the intended double).
+#[allow(clippy::excessive_precision)]
+#[inline(always)]
+fn sin_cos_reduced(x: f64) -> (f64, f64) {
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.57079632673412561417e+00;
+    const PIO2_1T: f64 = 6.07710050650619224932e-11;
+    const S1: f64 = -1.66666666666666324348e-01;
+    const S2: f64 = 8.33333333332248946124e-03;
+    const S3: f64 = -1.98412698298579493134e-04;
+    const S4: f64 = 2.75573137070700676789e-06;
+    const S5: f64 = -2.50507602534068634195e-08;
+    const S6: f64 = 1.58969099521155010221e-10;
+    const C1: f64 = 4.16666666666666019037e-02;
+    const C2: f64 = -1.38888888888741095749e-03;
+    const C3: f64 = 2.48015872894767294178e-05;
+    const C4: f64 = -2.75573143513906633035e-07;
+    const C5: f64 = 2.08757232129817482790e-09;
+    const C6: f64 = -1.13596475577881948265e-11;
+    // n = round(2x/π) by the 1.5·2⁵² trick: adding it rounds to an integer (ties to even), and
+    // the low bits of t's mantissa are n mod 2⁵¹ in two's complement.
+    const ROUND: f64 = 6755399441055744.0;
+    let t = x * INV_PIO2 + ROUND;
+    let f = t - ROUND;
+    let k = t.to_bits();
+    // r is exact (f has ≤ 17 bits, PIO2_1 33); y0 + y1 = x − f π/2 to ~86 bits.
+    let r = x - f * PIO2_1;
+    let w = f * PIO2_1T;
+    let y0 = r - w;
+    let y1 = (r - y0) - w;
+    let z = y0 * y0;
+    let v = z * y0;
+    let rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    let sin = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
+    let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    let cos = one_minus + (((1.0 - one_minus) - hz) + (z * rc - y0 * y1));
+    // Quadrant n mod 4: (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin). Done with bit
+    // masks rather than a branch: joint angles fall in random quadrants, and a mispredicted branch
+    // costs more than the whole polynomial.
+    let swap = 0u64.wrapping_sub(k & 1); // all ones in the odd quadrants
+    let (sb, cb) = (sin.to_bits(), cos.to_bits());
+    let s_bits = (sb & !swap) | (cb & swap);
+    let c_bits = (cb & !swap) | (sb & swap);
+    let s_sign = (k & 2) << 62; // sine negated in quadrants 2, 3
+    let c_sign = (k.wrapping_add(1) & 2) << 62; // cosine negated in quadrants 1, 2
+    (f64::from_bits(s_bits ^ s_sign), f64::from_bits(c_bits ^ c_sign))
 }
 
 /// Lifts a model constant (a 3-vector of f64) into `S`.

@@ -134,7 +134,8 @@ fn jacobians_match_finite_differences_of_poses() {
             let dr = (pp.rot - pm.rot) / (2.0 * h) * p0.rot.transpose();
             let ang =
                 Vec3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) * 0.5;
-            let twist = frame_jacobian(&model, &mut data, f, ReferenceFrame::LocalWorldAligned) * &v;
+            let twist =
+                frame_jacobian(&model, &mut data, &q, f, ReferenceFrame::LocalWorldAligned).unwrap() * &v;
             for k in 0..3 {
                 assert!(close(twist[k], ang[k], 1e-6), "frame {f} angular {k}: {} vs {}", twist[k], ang[k]);
                 assert!(
@@ -144,7 +145,7 @@ fn jacobians_match_finite_differences_of_poses() {
                     lin[k]
                 );
             }
-            let local = frame_jacobian(&model, &mut data, f, ReferenceFrame::Local) * &v;
+            let local = frame_jacobian(&model, &mut data, &q, f, ReferenceFrame::Local).unwrap() * &v;
             let w_local = p0.rot.transpose() * ang;
             assert!(
                 (Vec3::new(local[0], local[1], local[2]) - w_local).norm() < 1e-6 * (1.0 + w_local.norm())
@@ -155,8 +156,7 @@ fn jacobians_match_finite_differences_of_poses() {
             let cp = joint_placement(&model, &data, i).act_point(&model.joints()[i].body.com());
             forward_kinematics(&model, &mut data, &qm).unwrap();
             let cm = joint_placement(&model, &data, i).act_point(&model.joints()[i].body.com());
-            forward_kinematics(&model, &mut data, &q).unwrap();
-            let cdot = body_com_jacobian(&model, &mut data, i) * &v;
+            let cdot = body_com_jacobian(&model, &mut data, &q, i).unwrap() * &v;
             let fd = (cp - cm) / (2.0 * h);
             assert!((Vec3::new(cdot[0], cdot[1], cdot[2]) - fd).norm() < 1e-6 * (1.0 + fd.norm()), "COM {i}");
         }

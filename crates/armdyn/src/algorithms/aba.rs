@@ -4,12 +4,14 @@
 
 use crate::data::{ArticulatedInertia, Data};
 use crate::error::{Error, Result};
+use crate::joint::sin_cos_angles;
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 use nalgebra::DVector;
 
 use super::rnea::{friction_unchecked, Friction};
+use super::topology::{gathered, gathered_fresh, parent_value, send_up, start, Chain, Topology, Tree};
 
 /// Computes the joint accelerations of the rigid-body dynamics,
 /// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))`, in O(n).
@@ -55,16 +57,15 @@ pub(crate) fn aba_unchecked<S: Real>(
     tau: &[S],
 ) -> Result<()> {
     if model.is_chain() {
-        aba_impl::<S, true>(model, data, q, qd, tau)
+        aba_impl::<S, Chain>(model, data, q, qd, tau)
     } else {
-        aba_impl::<S, false>(model, data, q, qd, tau)
+        aba_impl::<S, Tree>(model, data, q, qd, tau)
     }
 }
 
-/// The ABA passes. `CHAIN` (parent of i is i − 1) carries the child's articulated inertia and
-/// bias force to the parent in registers instead of accumulating them in `data`.
+/// The ABA passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`].
 #[inline(always)]
-fn aba_impl<S: Real, const CHAIN: bool>(
+pub(crate) fn aba_impl<S: Real, T: Topology>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],
@@ -72,72 +73,60 @@ fn aba_impl<S: Real, const CHAIN: bool>(
     tau: &[S],
 ) -> Result<()> {
     let n = model.nv();
-    let mut v_prev = Motion::zero();
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    let mut v_last = Motion::zero();
+    sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..n {
-        let xj = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
-        data.xj[i] = xj;
-        let x = &xj;
-        let v_j = model.jm[i].motion(qd[i]);
-        let v = if CHAIN {
-            if i == 0 {
-                v_j
-            } else {
-                x.inv_act_motion(&v_prev) + v_j
-            }
-        } else {
-            match model.parent[i] {
-                Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
-                None => v_j,
-            }
-        };
+        let joint = &model.jm[i];
+        // ⁱX_λ(i) = X_J(q_i) X_T(i)
+        let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
+        data.xj[i] = x;
+        // v_i = ⁱX_λ v_λ + S_i q̇_i
+        let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
+        let v = x.inv_act_motion(&v_p) + joint.motion(qd[i]);
         data.v[i] = v;
-        v_prev = v;
+        v_last = v;
         // c_i = v_i × S_i q̇_i
-        data.c[i] = model.jm[i].cross_motion(&v, qd[i]);
-        let inertia = &model.inertia[i].lift::<S>();
-        if !CHAIN {
-            data.i_a[i] = ArticulatedInertia::from_rigid(inertia);
-        }
-        // p^A_i = v_i ×* I_i v_i
+        data.c[i] = joint.cross_motion(&v, qd[i]);
+        // I^A_i = I_i,  p^A_i = v_i ×* I_i v_i
+        let inertia = model.inertia[i].lift::<S>();
+        start::<T, _>(&mut data.i_a, i, || ArticulatedInertia::from_rigid(&inertia));
         data.p_a[i] = v.cross_force(&inertia.mul_motion(&v));
     }
     // Scale for the singularity test: the largest trace of A and D seen so far (both are
     // positive semi-definite, so the trace bounds every entry).
     let mut scale = 0.0f64;
-    let mut carry_ia = ArticulatedInertia::default();
-    let mut carry_pa = Force::zero();
+    let (mut carried_ia, mut carried_pa) = (ArticulatedInertia::default(), Force::zero());
     for i in (0..n).rev() {
-        let (ia, pa_i) = if CHAIN {
-            // I^A_i = I_i + λX* I^a_child X,  p^A_i = p_i + λX* p^a_child
-            let mut ia = ArticulatedInertia::from_rigid(&model.inertia[i].lift());
-            ia += carry_ia;
-            data.i_a[i] = ia;
-            let pa = data.p_a[i] + carry_pa;
-            data.p_a[i] = pa;
-            (ia, pa)
-        } else {
-            (data.i_a[i], data.p_a[i])
-        };
+        let joint = &model.jm[i];
+        // I^A_i and p^A_i with every child's contribution
+        let ia = gathered_fresh::<T, _>(
+            &data.i_a,
+            i,
+            || ArticulatedInertia::from_rigid(&model.inertia[i].lift()),
+            carried_ia,
+        );
+        let pa_i = gathered::<T, _>(data.p_a[i], carried_pa);
+        data.i_a[i] = ia;
+        data.p_a[i] = pa_i;
         // U_i = I^A_i S_i
-        let u_big = if model.jm[i].prismatic {
+        let u_big = if joint.prismatic {
             Force { n: ia.b.column(2).into(), f: ia.d.column(2).into() }
         } else {
             Force { n: ia.a.column(2).into(), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
         };
         // D_i = S_iᵀ U_i + armature_i
-        let d = model.jm[i].project(&u_big) + S::from_f64(model.armature[i]);
+        let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
         scale = scale.max((ia.a.trace() + ia.d.trace()).value());
         let dv = d.value();
         if dv.is_nan() || dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
             return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: dv });
         }
         // u_i = τ_i − S_iᵀ p^A_i
-        let u = tau[i] - model.jm[i].project(&pa_i);
+        let u = tau[i] - joint.project(&pa_i);
         data.u_big[i] = u_big;
         data.d[i] = d;
         data.u[i] = u;
-        if let Some(p) = model.parent[i] {
+        if model.parent[i].is_some() {
             // I^a = I^A − U Uᵀ / D
             let inv_d = S::one() / d;
             let un = u_big.n * inv_d;
@@ -149,39 +138,27 @@ fn aba_impl<S: Real, const CHAIN: bool>(
             };
             // p^a = p^A + I^a c + U u / D
             let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
-            let xj = &data.xj[i];
             // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
-            if CHAIN {
-                carry_ia = xj.act_articulated(&i_a);
-                carry_pa = xj.act_force(&pa);
-            } else {
-                data.i_a[p] += xj.act_articulated(&i_a);
-                let f = xj.act_force(&pa);
-                data.p_a[p] += f;
-            }
+            let x = &data.xj[i];
+            let (up_ia, up_pa) = (x.act_articulated(&i_a), x.act_force(&pa));
+            send_up::<T, _>(model, i, &mut data.i_a, &mut carried_ia, up_ia);
+            send_up::<T, _>(model, i, &mut data.p_a, &mut carried_pa, up_pa);
         }
     }
+    // a_0 = −g
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
-    let mut a_prev = a0;
+    let mut a_last = a0;
     for i in 0..n {
-        let x = &data.xj[i];
-        let a_parent = if CHAIN {
-            a_prev
-        } else {
-            match model.parent[i] {
-                Some(p) => data.a[p],
-                None => a0,
-            }
-        };
         // a' = ⁱX_λ a_λ + c_i
-        let a_p = x.inv_act_motion(&a_parent) + data.c[i];
+        let a_parent = parent_value::<T, _>(model, i, &data.a, a_last, a0);
+        let a_p = data.xj[i].inv_act_motion(&a_parent) + data.c[i];
         // q̈_i = (u_i − U_iᵀ a') / D_i
         let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         data.qdd[i] = qdd;
         // a_i = a' + S_i q̈_i
         let a = a_p + model.jm[i].motion(qdd);
         data.a[i] = a;
-        a_prev = a;
+        a_last = a;
     }
     Ok(())
 }

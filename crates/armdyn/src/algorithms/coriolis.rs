@@ -22,7 +22,8 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Mat3, Motion};
+use crate::scalar::Real;
+use crate::spatial::{Force, Inertia, Motion, M3};
 use nalgebra::DMatrix;
 
 use super::crba::clear_unrelated;
@@ -56,16 +57,30 @@ use super::kinematics::world_pass;
 /// ```
 #[doc(alias = "C")]
 #[doc(alias = "coriolis_matrix")]
-pub fn coriolis<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> Result<&'d DMatrix<f64>> {
+pub fn coriolis<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<&'d DMatrix<S>> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     coriolis_unchecked(model, data, q, qd);
     Ok(&data.coriolis)
 }
 
-pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) {
+pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
+    coriolis_pass(model, data, q, qd);
+}
+
+/// The passes of [`coriolis`]; returns the kinetic energy `½ Σ_k v_k · I_k v_k` (armature
+/// excluded) that the forward pass meets on the way. Leaves the world composite inertias
+/// `I^c_i` in `data.o_i_c` (for [`super::all_terms`]).
+#[inline(always)]
+pub(crate) fn coriolis_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> S {
     world_pass(model, data, q);
     let n = model.nv();
+    let mut kinetic = S::zero();
     for i in 0..n {
         let s = data.o_s[i];
         // v_i = v_λ + S_i q̇_i
@@ -76,8 +91,9 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
         data.o_v[i] = v;
         // Ṡ_i = v_i × S_i
         data.o_sdot[i] = v.cross_motion(&s);
-        let inertia = model.inertia[i].transformed(&data.o_m_i[i]);
+        let inertia = model.inertia[i].lift::<S>().transformed(&data.o_m_i[i]);
         let mom = inertia.mul_motion(&v);
+        kinetic += v.dot(&mom);
         data.o_i_c[i] = inertia;
         data.o_b11_c[i] = coriolis_block(&inertia, &v, &mom);
         data.o_l_c[i] = mom.f;
@@ -98,7 +114,7 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
         // F3 = B^cᵀ S = (B11ᵀ S_ω + l × S_v, 0)
         let f3n = b11.tr_mul(&s.w) + l.cross(&s.v);
         c[i * n + i] = s.dot(&f1);
-        m[i * n + i] = s.dot(&f2) + model.armature[i];
+        m[i * n + i] = s.dot(&f2) + S::from_f64(model.armature[i]);
         let mut j = model.parent[i];
         while let Some(k) = j {
             let (sk, sdk) = (&data.o_s[k], &data.o_sdot[k]);
@@ -116,18 +132,19 @@ pub(crate) fn coriolis_unchecked(model: &Model, data: &mut Data, q: &[f64], qd: 
         for i in 0..n {
             for k in 0..i {
                 if !model.is_ancestor(k, i) {
-                    data.coriolis[(k, i)] = 0.0;
-                    data.coriolis[(i, k)] = 0.0;
+                    data.coriolis[(k, i)] = S::zero();
+                    data.coriolis[(i, k)] = S::zero();
                 }
             }
         }
     }
+    S::from_f64(0.5) * kinetic
 }
 
 /// The angular block of `B = ½[(v ×*) I − I (v ×) + (I v) ×̄*]` in world coordinates:
 /// `B11 = ½([ω]× Ī − Ī [ω]×) − ½(h uᵀ + u hᵀ) + (u·h) 1 − ½ [n]×`, with `(n, l) = I v`.
 #[inline(always)]
-fn coriolis_block(inertia: &Inertia, v: &Motion, mom: &Force) -> Mat3 {
+fn coriolis_block<S: Real>(inertia: &Inertia<S>, v: &Motion<S>, mom: &Force<S>) -> M3<S> {
     let (w, u, h, ii) = (&v.w, &v.v, &inertia.h, &inertia.i_o);
     // W Ī with W = [ω]×: row r of W Ī is ω × (column r of Ī)... written out for the 6 sums below.
     let wi = |r: usize, c: usize| match r {
@@ -136,9 +153,10 @@ fn coriolis_block(inertia: &Inertia, v: &Motion, mom: &Force) -> Mat3 {
         _ => w.x * ii[(1, c)] - w.y * ii[(0, c)],
     };
     let uh = u.dot(h);
-    let sym = |r: usize, c: usize| 0.5 * (wi(r, c) + wi(c, r)) - 0.5 * (h[r] * u[c] + u[r] * h[c]);
+    let half = S::from_f64(0.5);
+    let sym = |r: usize, c: usize| half * (wi(r, c) + wi(c, r)) - half * (h[r] * u[c] + u[r] * h[c]);
     let (s00, s11, s22) = (sym(0, 0) + uh, sym(1, 1) + uh, sym(2, 2) + uh);
     let (s01, s02, s12) = (sym(0, 1), sym(0, 2), sym(1, 2));
-    let n = mom.n * 0.5;
-    Mat3::new(s00, s01 + n.z, s02 - n.y, s01 - n.z, s11, s12 + n.x, s02 + n.y, s12 - n.x, s22)
+    let n = mom.n * half;
+    M3::new(s00, s01 + n.z, s02 - n.y, s01 - n.z, s11, s12 + n.x, s02 + n.y, s12 - n.x, s22)
 }

@@ -71,8 +71,9 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
     }
 }
 
-/// Computes the geometric Jacobian of frame `frame` (rows `[ω; v]`, angular first), after
-/// [`forward_kinematics`] at the same q.
+/// Computes the geometric Jacobian of frame `frame` at `q` (rows `[ω; v]`, angular first), as
+/// Pinocchio's `computeFrameJacobian`: the forward kinematics at q first (so `data.o_m_i` holds
+/// the poses at q afterwards), then the columns.
 ///
 /// ```text
 /// J = [S_j for j ∈ ancestors(frame)]   (World: about the world origin)
@@ -81,16 +82,24 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
 /// ```
 /// Columns of joints that do not move the frame are zero. Stored in `data.jacobian`; allocates
 /// nothing.
+///
+/// # Errors
+/// `q` of the wrong length or not finite.
+///
+/// # Panics
+/// If `frame` is not an index of [`Model::frames`].
 pub fn frame_jacobian<'d>(
     model: &Model,
     data: &'d mut Data,
+    q: &[f64],
     frame: usize,
     rf: ReferenceFrame,
-) -> &'d Matrix6xX<f64> {
+) -> Result<&'d Matrix6xX<f64>> {
+    forward_kinematics(model, data, q)?;
     let pose = frame_placement(model, data, frame);
     let joint = model.frames()[frame].joint;
     jacobian_at(model, data, joint, &pose, rf);
-    &data.jacobian
+    Ok(&data.jacobian)
 }
 
 /// Jacobian of a point rigidly attached to joint `joint` with world pose `pose`.
@@ -110,21 +119,37 @@ fn jacobian_at(model: &Model, data: &mut Data, joint: Option<usize>, pose: &Se3,
     }
 }
 
-/// Computes the Jacobian of joint `i`'s frame (see [`frame_jacobian`]).
+/// Computes the Jacobian of joint `i`'s frame at `q` (see [`frame_jacobian`]; Pinocchio's
+/// `computeJointJacobian`).
+///
+/// # Errors
+/// `q` of the wrong length or not finite.
 pub fn joint_jacobian<'d>(
     model: &Model,
     data: &'d mut Data,
+    q: &[f64],
     i: usize,
     rf: ReferenceFrame,
-) -> &'d Matrix6xX<f64> {
+) -> Result<&'d Matrix6xX<f64>> {
+    forward_kinematics(model, data, q)?;
     let pose = joint_placement(model, data, i);
     jacobian_at(model, data, Some(i), &pose, rf);
-    &data.jacobian
+    Ok(&data.jacobian)
 }
 
-/// Computes the linear-velocity Jacobian of body `i`'s centre of mass (world axes), `ċ_i = J q̇`,
-/// after [`forward_kinematics`]. Stored in `data.com_jacobian`; allocates nothing.
-pub fn body_com_jacobian<'d>(model: &Model, data: &'d mut Data, i: usize) -> &'d Matrix3xX<f64> {
+/// Computes the linear-velocity Jacobian of body `i`'s centre of mass (world axes) at `q`,
+/// `ċ_i = J q̇` (the forward kinematics at q first). Stored in `data.com_jacobian`; allocates
+/// nothing.
+///
+/// # Errors
+/// `q` of the wrong length or not finite.
+pub fn body_com_jacobian<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    i: usize,
+) -> Result<&'d Matrix3xX<f64>> {
+    forward_kinematics(model, data, q)?;
     let c = data.o_m_i[i].act_point(&model.inertia[i].com());
     data.com_jacobian.fill(0.0);
     let mut k = Some(i);
@@ -134,7 +159,7 @@ pub fn body_com_jacobian<'d>(model: &Model, data: &'d mut Data, i: usize) -> &'d
         data.com_jacobian.fixed_view_mut::<3, 1>(0, j).copy_from(&v);
         k = model.parent[j];
     }
-    &data.com_jacobian
+    Ok(&data.com_jacobian)
 }
 
 /// Looks up a frame (link or fixed joint) or, failing that, a moving joint by name and returns

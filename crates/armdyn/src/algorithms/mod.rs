@@ -1,6 +1,7 @@
 //! The algorithms: free functions `f(model, data, inputs…)` that write into [`crate::Data`].
 
 pub mod aba;
+pub mod all_terms;
 pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
@@ -11,3 +12,4 @@ pub mod gravity;
 pub mod kinematics;
 pub mod regressor;
 pub mod rnea;
+mod topology;

@@ -5,9 +5,12 @@
 
 use crate::data::Data;
 use crate::error::Result;
+use crate::joint::sin_cos_angles;
 use crate::model::Model;
-use crate::scalar::Real;
-use crate::spatial::{Force, Motion};
+use crate::scalar::{lift3, Real};
+use crate::spatial::{Force, Motion, V3};
+
+use super::topology::{gathered, parent_value, send_up, Chain, Topology, Tree};
 use nalgebra::DVector;
 
 /// Which friction terms an algorithm adds to the rigid-body dynamics.
@@ -66,16 +69,16 @@ pub fn rnea<'d, S: Real>(
 /// [`rnea`] without the entry checks (lengths must be nv).
 pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
     if model.is_chain() {
-        rnea_impl::<S, true>(model, data, q, qd, Some(qdd));
+        rnea_impl::<S, Chain>(model, data, q, qd, Some(qdd));
     } else {
-        rnea_impl::<S, false>(model, data, q, qd, Some(qdd));
+        rnea_impl::<S, Tree>(model, data, q, qd, Some(qdd));
     }
 }
 
-/// The RNEA passes. `CHAIN` (parent of i is i − 1) keeps the parent's velocity, acceleration
-/// and force in registers; `qdd = None` computes the bias (q̈ = 0) into `data.bias`.
+/// The RNEA passes of [`rnea`] (Featherstone Table 5.1) over a [`Topology`]; `qdd = None`
+/// computes the bias (q̈ = 0) into `data.bias`.
 #[inline(always)]
-fn rnea_impl<S: Real, const CHAIN: bool>(
+pub(crate) fn rnea_impl<S: Real, T: Topology>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],
@@ -83,50 +86,42 @@ fn rnea_impl<S: Real, const CHAIN: bool>(
     qdd: Option<&[S]>,
 ) {
     let n = model.nv();
-    let a0 = Motion::new(crate::spatial::V3::zeros(), -crate::scalar::lift3::<S>(&model.gravity()));
-    let (mut v_prev, mut a_prev) = (Motion::zero(), a0);
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    // a_0 = −g: gravity enters as an acceleration of the base
+    let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
+    let (mut v_last, mut a_last) = (Motion::zero(), a0);
+    sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     for i in 0..n {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let joint = &model.jm[i];
+        // ⁱX_λ(i) = X_J(q_i) X_T(i)
+        let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
         data.xj[i] = x;
-        let v_j = model.jm[i].motion(qd[i]);
-        let (v_p, a_p) = if CHAIN {
-            (v_prev, a_prev)
-        } else {
-            match model.parent[i] {
-                Some(p) => (data.v[p], data.a[p]),
-                None => (Motion::zero(), a0),
-            }
-        };
-        // v_i = ⁱX_λ v_λ + S q̇
-        let v = x.inv_act_motion(&v_p) + v_j;
-        // a_i = ⁱX_λ a_λ + S q̈ + v_i × S q̇
-        let mut a = x.inv_act_motion(&a_p) + model.jm[i].cross_motion(&v, qd[i]);
+        let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
+        let a_p = parent_value::<T, _>(model, i, &data.a, a_last, a0);
+        // v_i = ⁱX_λ v_λ + S_i q̇_i
+        let v = x.inv_act_motion(&v_p) + joint.motion(qd[i]);
+        // a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
+        let mut a = x.inv_act_motion(&a_p) + joint.cross_motion(&v, qd[i]);
         if let Some(qdd) = qdd {
-            a = a + model.jm[i].motion(qdd[i]);
+            a = a + joint.motion(qdd[i]);
         }
-        let inertia = &model.inertia[i].lift::<S>();
         // f_i = I_i a_i + v_i ×* I_i v_i
+        let inertia = model.inertia[i].lift::<S>();
         data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         data.v[i] = v;
         data.a[i] = a;
-        v_prev = v;
-        a_prev = a;
+        v_last = v;
+        a_last = a;
     }
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
-    let mut f_child = Force::zero();
+    let mut carried = Force::zero();
     for i in (0..n).rev() {
-        let f = if CHAIN { data.f[i] + f_child } else { data.f[i] };
-        // τ_i = S_iᵀ f_i (+ armature q̈)
+        let f = gathered::<T, _>(data.f[i], carried);
+        data.f[i] = f;
+        // τ_i = S_iᵀ f_i + armature_i q̈_i
         out[i] = model.jm[i].project(&f) + qdd.map_or(S::zero(), |a| S::from_f64(model.armature[i]) * a[i]);
-        // f_λ += λX_i* f_i
-        let f_up = data.xj[i].act_force(&f);
-        if CHAIN {
-            data.f[i] = f;
-            f_child = f_up;
-        } else if let Some(p) = model.parent[i] {
-            data.f[p] += f_up;
-        }
+        // f_λ(i) += λX*_i f_i
+        let up = data.xj[i].act_force(&f);
+        send_up::<T, _>(model, i, &mut data.f, &mut carried, up);
     }
 }
 
@@ -147,9 +142,9 @@ pub fn bias<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S], qd: &[S]
 
 pub(crate) fn bias_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     if model.is_chain() {
-        rnea_impl::<S, true>(model, data, q, qd, None);
+        rnea_impl::<S, Chain>(model, data, q, qd, None);
     } else {
-        rnea_impl::<S, false>(model, data, q, qd, None);
+        rnea_impl::<S, Tree>(model, data, q, qd, None);
     }
 }
 

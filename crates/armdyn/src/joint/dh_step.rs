@@ -3,9 +3,24 @@
 //! axis-aligned shifts) instead of a general 3×3 rotation and a cross product (Featherstone 2008,
 //! §4.2 and Table 4.2). Tested against the general transforms in `joint::tests`.
 
-use super::frames::Twist;
 use crate::scalar::Real;
 use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion, Se3, M3, V3};
+
+/// The twist α of a DH placement, when it is one of the four angles of real arms' axis layouts.
+/// For those, `Rx(α)` is a signed permutation of y and z, free of arithmetic and of latency.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Twist {
+    /// α = 0: parallel axes
+    Zero,
+    /// α = π/2
+    HalfPi,
+    /// α = −π/2
+    MinusHalfPi,
+    /// α = π: antiparallel axes
+    Pi,
+    /// any other α
+    General,
+}
 
 /// A DH placement `Rx(α) Tx(a) Rz(φ) Tz(d)` at one joint position (φ, d include q).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -20,25 +20,9 @@
 //! The choice is invisible outside: M, C, g, τ and q̈ do not depend on the frames, and every pose
 //! the library reports is mapped back to the description's frames.
 
-use super::dh_step::DhX;
+use super::dh_step::{DhX, Twist};
 use crate::scalar::Real;
 use crate::spatial::{rotation_z_to, sin_cos, Mat3, Se3, Vec3};
-
-/// The twist α of a DH placement, when it is one of the four angles of real arms' axis layouts.
-/// For those, `Rx(α)` is a signed permutation of y and z, free of arithmetic and of latency.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Twist {
-    /// α = 0: parallel axes
-    Zero,
-    /// α = π/2
-    HalfPi,
-    /// α = −π/2
-    MinusHalfPi,
-    /// α = π: antiparallel axes
-    Pi,
-    /// any other α
-    General,
-}
 
 /// Constant Denavit–Hartenberg parameters of one joint placement
 /// `Rx(α) · Tx(a) · Rz(θ) · Tz(d)`, with the trigonometric values the transforms need.

@@ -85,13 +85,11 @@ pub fn tip_frame(model: &Model) -> usize {
     model.frames().len() - 1
 }
 
-/// Calls the algorithm `name` (one of [`ALGORITHMS`]). Jacobians are preceded by
-/// `forward_kinematics` at the same q, as their documentation requires.
+/// Calls the algorithm `name` (one of [`ALGORITHMS`]).
 pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Result<Out<'d>> {
     let last = model.nv() - 1;
     let jacobian = |data: &'d mut Data, rf| -> Result<Out<'d>> {
-        armdyn::forward_kinematics(model, data, &s.q)?;
-        Ok(Out::Slice(armdyn::frame_jacobian(model, data, tip_frame(model), rf).as_slice()))
+        Ok(Out::Slice(armdyn::frame_jacobian(model, data, &s.q, tip_frame(model), rf)?.as_slice()))
     };
     Ok(match name {
         "rnea" => Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd)?.as_slice()),
@@ -125,10 +123,7 @@ pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Res
         "frame_jacobian(world)" => jacobian(data, ReferenceFrame::World)?,
         "frame_jacobian(local_world_aligned)" => jacobian(data, ReferenceFrame::LocalWorldAligned)?,
         "frame_jacobian(local)" => jacobian(data, ReferenceFrame::Local)?,
-        "body_com_jacobian" => {
-            armdyn::forward_kinematics(model, data, &s.q)?;
-            Out::Slice(armdyn::body_com_jacobian(model, data, last).as_slice())
-        }
+        "body_com_jacobian" => Out::Slice(armdyn::body_com_jacobian(model, data, &s.q, last)?.as_slice()),
         "rnea_derivatives" => {
             Out::Slice(armdyn::rnea_derivatives(model, data, &s.q, &s.qd, &s.qdd)?.0.as_slice())
         }

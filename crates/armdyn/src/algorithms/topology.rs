@@ -1,0 +1,136 @@
+//! How a recursive pass reaches a joint's parent: the one place where a serial chain and a
+//! branched tree differ.
+//!
+//! The textbook passes read "the parent's velocity" in the forward sweep and "add this force to
+//! the parent's" in the backward sweep. On a tree the parent's value lives in `data` at index
+//! λ(i). On a serial chain (λ(i) = i − 1) it is the value the loop computed one step earlier, so a
+//! chain keeps it in registers instead of storing and reloading it: the forward pass passes its
+//! last value along (`last`), and the backward pass carries the child's contribution down to the
+//! next joint (`carried`) instead of adding it into `data` first. The algorithms are written once
+//! over a [`Topology`] and instantiated for [`Chain`] and [`Tree`]; both give the same numbers,
+//! operation for operation (tested below).
+
+use crate::model::Model;
+
+/// A tree shape known at compile time: [`Chain`] or [`Tree`].
+pub(crate) trait Topology {
+    /// λ(i) = i − 1 for every joint.
+    const CHAIN: bool;
+}
+
+/// A serial chain: joint i's parent is joint i − 1 (joint 0 is attached to the base).
+pub(crate) struct Chain;
+/// Any kinematic tree (`parent[i] < i`).
+pub(crate) struct Tree;
+
+impl Topology for Chain {
+    const CHAIN: bool = true;
+}
+impl Topology for Tree {
+    const CHAIN: bool = false;
+}
+
+/// Forward sweep: joint i's parent's value, `values[λ(i)]`, or `root` for a joint on the base. A
+/// chain reads `last`, the value of joint i − 1 (equal to `root` before the first joint).
+#[inline(always)]
+pub(crate) fn parent_value<T: Topology, V: Copy>(
+    model: &Model,
+    i: usize,
+    values: &[V],
+    last: V,
+    root: V,
+) -> V {
+    if T::CHAIN {
+        last
+    } else {
+        match model.parent[i] {
+            Some(p) => values[p],
+            None => root,
+        }
+    }
+}
+
+/// Backward sweep: joint i's own value plus everything its children sent up. A tree's children
+/// have already added theirs into `own`; a chain's child left its contribution in `carried`.
+#[inline(always)]
+pub(crate) fn gathered<T: Topology, V: Copy + std::ops::Add<Output = V>>(own: V, carried: V) -> V {
+    if T::CHAIN {
+        own + carried
+    } else {
+        own
+    }
+}
+
+/// Forward sweep: starts joint i's backward-sweep accumulator at `fresh` (its own value) on a
+/// tree, where children add into it; a chain makes it in the backward sweep ([`gathered_fresh`]).
+#[inline(always)]
+pub(crate) fn start<T: Topology, V: Copy>(values: &mut [V], i: usize, fresh: impl FnOnce() -> V) {
+    if !T::CHAIN {
+        values[i] = fresh();
+    }
+}
+
+/// Backward sweep: as [`gathered`] for an accumulator begun by [`start`]: `values[i]` on a tree,
+/// `fresh() + carried` on a chain.
+#[inline(always)]
+pub(crate) fn gathered_fresh<T: Topology, V: Copy + std::ops::AddAssign>(
+    values: &[V],
+    i: usize,
+    fresh: impl FnOnce() -> V,
+    carried: V,
+) -> V {
+    if T::CHAIN {
+        let mut v = fresh();
+        v += carried;
+        v
+    } else {
+        values[i]
+    }
+}
+
+/// Backward sweep: sends joint i's contribution `up` (already in the parent's frame) to its
+/// parent: into `values[λ(i)]` on a tree, into `carried` (for [`gathered`] at joint i − 1) on a
+/// chain. Nothing for a joint on the base.
+#[inline(always)]
+pub(crate) fn send_up<T: Topology, V: Copy + std::ops::AddAssign>(
+    model: &Model,
+    i: usize,
+    values: &mut [V],
+    carried: &mut V,
+    up: V,
+) {
+    if T::CHAIN {
+        *carried = up;
+    } else if let Some(p) = model.parent[i] {
+        values[p] += up;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::Data;
+
+    /// On a serial chain the chain instantiation and the tree instantiation of RNEA and ABA give
+    /// the same numbers bit for bit (the same operations in the same order).
+    #[test]
+    fn chain_and_tree_instantiations_agree_bit_for_bit_on_chains() {
+        for seed in 0..12 {
+            let opts = crate::random::RandomModelOptions {
+                prismatic: seed % 2 == 0,
+                friction: true,
+                ..RandomModelOptions::chain(8, seed)
+            };
+            let model = random_model(&opts).unwrap();
+            assert!(model.is_chain());
+            let (q, qd, qdd, tau) = random_state(&model, &mut SplitMix64::new(seed));
+            let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+            super::super::rnea::rnea_impl::<f64, super::Chain>(&model, &mut a, &q, &qd, Some(&qdd));
+            super::super::rnea::rnea_impl::<f64, super::Tree>(&model, &mut b, &q, &qd, Some(&qdd));
+            assert_eq!(a.tau, b.tau, "rnea, seed {seed}");
+            super::super::aba::aba_impl::<f64, super::Chain>(&model, &mut a, &q, &qd, &tau).unwrap();
+            super::super::aba::aba_impl::<f64, super::Tree>(&model, &mut b, &q, &qd, &tau).unwrap();
+            assert_eq!(a.qdd, b.qdd, "aba, seed {seed}");
+        }
+    }
+}
