@@ -9,6 +9,7 @@ use crate::errors::{invalid, load_error, value_error};
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
 use armdyn::spatial::Se3;
 use armdyn::{Data, Friction, Model};
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -241,6 +242,67 @@ impl PyModel {
     fn with_armature(&self, armature: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let a = vector("armature", armature, self.model.nv())?;
         Ok(PyModel::new((*self.model).clone().with_armature(&a).map_err(value_error)?))
+    }
+
+    /// Returns a copy of the model carrying a payload rigidly attached to a body: `mass` (kg,
+    /// finite, ≥ 0) with its centre of mass at `com` (shape (3,), m) and, if given, its
+    /// rotational inertia `inertia` about that centre (shape (3, 3), kg·m², default zero: a point
+    /// mass), both in the axes of `frame`: a link, fixed joint or joint name (default: the
+    /// frame of the last moving joint, its child link's frame in a URDF). The payload's inertia
+    /// is added to the body of the joint that moves that frame.
+    #[pyo3(signature = (mass, com, inertia = None, frame = None))]
+    fn with_payload(
+        &self,
+        mass: f64,
+        com: &Bound<'_, PyAny>,
+        inertia: Option<&Bound<'_, PyAny>>,
+        frame: Option<&str>,
+    ) -> PyResult<PyModel> {
+        if !mass.is_finite() || mass < 0.0 {
+            return Err(invalid(format!("payload mass = {mass} must be finite and ≥ 0")));
+        }
+        let c = vector("com", com, 3)?;
+        let inertia_com = match inertia {
+            None => nalgebra::Matrix3::zeros(),
+            Some(i) => {
+                let a = crate::arrays::extract("inertia", i)?;
+                if a.shape() != [3, 3] {
+                    return Err(invalid(format!(
+                        "inertia has shape {}, expected (3, 3)",
+                        crate::arrays::shape_str(a.shape())
+                    )));
+                }
+                let v = crate::arrays::entries(&a);
+                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(invalid(format!("inertia[{}, {}] is {}: it must be finite", k / 3, k % 3, v[k])));
+                }
+                nalgebra::Matrix3::from_row_slice(&v)
+            }
+        };
+        let Some(last) = self.model.nv().checked_sub(1) else {
+            return Err(invalid("the model has no moving body to carry a payload"));
+        };
+        let (joint, placement) = match frame {
+            None => (last, Se3::identity()),
+            Some(name) => match self.target(name)? {
+                Target::Joint(j) => (j, Se3::identity()),
+                Target::Frame(f) => {
+                    let fr = &self.model.frames()[f];
+                    let Some(j) = fr.joint else {
+                        return Err(invalid(format!(
+                            "frame '{name}' is fixed to the base: a payload there moves with no joint"
+                        )));
+                    };
+                    (j, fr.placement)
+                }
+            },
+        };
+        let payload = armdyn::spatial::Inertia::from_com(mass, armdyn::spatial::Vec3::new(c[0], c[1], c[2]), inertia_com)
+            .transformed(&placement);
+        let mut bodies: Vec<armdyn::spatial::Inertia> = self.model.joints().iter().map(|j| j.body).collect();
+        bodies[joint] = bodies[joint] + payload;
+        let model = (*self.model).clone().with_bodies(&bodies, None, None, None).map_err(value_error)?;
+        Ok(PyModel::new(model))
     }
 
     /// The mass matrix M(q) (joint-space inertia, symmetric positive definite), by CRBA.
@@ -612,7 +674,7 @@ impl PyModel {
         tau_file = None, controller = None, setpoint = None, kp = None, kd = None,
         amplitude = None, frequency = None, phase = None, reference_file = None,
         torque_limits = false, max_tau = None, friction = "full", joint_limits = "stop",
-        atol = 1e-8, rtol = 1e-8, max_state = 1e6
+        atol = 1e-8, rtol = 1e-8, max_state = 1e6, controller_model = None
     ))]
     fn simulate<'py>(
         &self,
@@ -639,6 +701,7 @@ impl PyModel {
         atol: f64,
         rtol: f64,
         max_state: f64,
+        controller_model: Option<PyRef<'py, PyModel>>,
     ) -> PyResult<crate::simulate::PyTrajectory> {
         let options = crate::simulate::Options {
             duration,
@@ -663,6 +726,7 @@ impl PyModel {
             atol,
             rtol,
             max_state,
+            controller_model: controller_model.map(|m| m.model.clone()),
         };
         crate::simulate::simulate(py, &self.model, options)
     }

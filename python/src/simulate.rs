@@ -5,15 +5,19 @@
 //! q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − τ_f(q̇) − g(q)),   τ = input(t, q, q̇)
 //! ```
 //! The run is collected in memory (at most [`MAX_ROWS`] samples) with the GIL released.
+//!
+//! With `controller_model`, the controller is a sampled-data one that computes with another
+//! model than the simulated plant (a controller that does not know the payload, say): see
+//! [`run_sampled`].
 
 use crate::arrays::{entries, extract, owned_array, shape_str};
 use crate::errors::{invalid, value_error, SimulationError};
 use crate::model::parse_friction;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Settings,
-    Simulator, SplineReference, TorqueSeries, Trajectory,
+    Simulator, SplineReference, Stats, TorqueSeries, Trajectory,
 };
-use armdyn::Model;
+use armdyn::{Data, Friction, Model};
 use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 
@@ -45,6 +49,8 @@ pub struct Options<'a, 'py> {
     pub atol: f64,
     pub rtol: f64,
     pub max_state: f64,
+    /// The model the controller computes with, when it is not the simulated one.
+    pub controller_model: Option<std::sync::Arc<Model>>,
 }
 
 /// A full joint vector: shape (nv,), finite.
@@ -213,11 +219,44 @@ pub fn simulate(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<P
         max_state: o.max_state,
     };
     let input = input(&o, model, &q0)?;
-    let mut sim = Simulator::new(model, settings, input, &q0, &qd0).map_err(value_error)?;
+    let reference = reference_of(&input);
     let duration = o.duration;
-    let (trajectory, result) = py.detach(|| sim.run_collect(duration));
-    let stats = sim.stats();
-    let out = PyTrajectory::new(py, model, trajectory, stats)?;
+    let (trajectory, stats, result) = match &o.controller_model {
+        None => {
+            let mut sim = Simulator::new(model, settings, input, &q0, &qd0).map_err(value_error)?;
+            let (trajectory, result) = py.detach(|| sim.run_collect(duration));
+            (trajectory, sim.stats(), result.map(|_| ()))
+        }
+        Some(controller_model) => {
+            let Input::Controller(controller) = &input else {
+                return Err(invalid("controller_model needs controller='pd', 'pd-gravity' or 'computed-torque'"));
+            };
+            if controller_model.joint_names() != model.joint_names() {
+                return Err(invalid(format!(
+                    "controller_model has joints [{}], but the simulated model has [{}]",
+                    controller_model.joint_names().join(", "),
+                    model.joint_names().join(", ")
+                )));
+            }
+            input.check(model).map_err(value_error)?;
+            // The setup errors of Simulator::new (q0 outside the limits, bad settings) as a
+            // ValueError before the run, as without controller_model.
+            Simulator::new(model, settings.clone(), Input::Zero, &q0, &qd0).map_err(value_error)?;
+            if duration > 0.0 && o.dt > duration * (1.0 + 1e-9) {
+                return Err(invalid(format!(
+                    "dt = {} s is longer than the duration {duration} s: give dt ≤ duration",
+                    o.dt
+                )));
+            }
+            py.detach(|| run_sampled(model, controller_model, controller, &settings, &q0, &qd0, duration))
+        }
+    };
+    let q_ref = reference.map(|r| reference_positions(&r, &trajectory.t, model.nv()));
+    let rows = trajectory.len();
+    let mut out = PyTrajectory::new(py, model, trajectory, stats)?;
+    if let Some(v) = q_ref {
+        out.q_ref = Some(owned_array(py, vec![rows, model.nv()], v)?.unbind());
+    }
     match result {
         Ok(_) => Ok(out),
         Err(e) => {
@@ -225,6 +264,172 @@ pub fn simulate(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<P
             err.value(py).setattr("trajectory", Py::new(py, out)?)?;
             Err(err)
         }
+    }
+}
+
+/// The reference a controller tracks: the setpoint of PD and PD + gravity, the reference of
+/// computed torque; `None` for an input that is not a controller.
+fn reference_of(input: &Input) -> Option<Reference> {
+    match input {
+        Input::Controller(Controller::Pd { setpoint, .. } | Controller::PdGravity { setpoint, .. }) => {
+            Some(Reference::Setpoint(setpoint.clone()))
+        }
+        Input::Controller(Controller::ComputedTorque { reference, .. }) => Some(reference.clone()),
+        _ => None,
+    }
+}
+
+/// `q_ref(t)` at every time of `t`, row-major `(len(t), nv)`.
+fn reference_positions(reference: &Reference, t: &[f64], nv: usize) -> Vec<f64> {
+    let (mut q, mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let mut out = Vec::with_capacity(t.len() * nv);
+    for &tk in t {
+        reference.eval(tk, &mut q, &mut qd, &mut qdd);
+        out.extend_from_slice(&q);
+    }
+    out
+}
+
+/// A controller evaluated on its own model (not the plant's), as a digital controller runs.
+struct SampledController<'a> {
+    model: &'a Model,
+    data: Data,
+    controller: &'a Controller,
+    friction: Friction,
+    torque_limits: Option<&'a [f64]>,
+    q_ref: Vec<f64>,
+    qd_ref: Vec<f64>,
+    qdd_cmd: Vec<f64>,
+}
+
+impl SampledController<'_> {
+    /// Writes the torque at time t and state (q, q̇), computed with the controller's model:
+    ///
+    /// ```text
+    /// pd               τ = Kp (q* − q) − Kd q̇
+    /// pd-gravity       τ = Kp (q* − q) − Kd q̇ + ĝ(q)
+    /// computed-torque  τ = M̂ (q̈_ref + Kd ė + Kp e) + Ĉ q̇ + ĝ + τ̂_f,   e = q_ref − q
+    /// ```
+    /// (hats: the controller's model), then clamps it to the torque limits.
+    fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) -> armdyn::Result<()> {
+        match self.controller {
+            Controller::Pd { gains, setpoint } | Controller::PdGravity { gains, setpoint } => {
+                for j in 0..tau.len() {
+                    tau[j] = gains.kp[j] * (setpoint[j] - q[j]) - gains.kd[j] * qd[j];
+                }
+                if matches!(self.controller, Controller::PdGravity { .. }) {
+                    let g = armdyn::gravity(self.model, &mut self.data, q)?;
+                    for j in 0..tau.len() {
+                        tau[j] += g[j];
+                    }
+                }
+            }
+            Controller::ComputedTorque { gains, reference } => {
+                reference.eval(t, &mut self.q_ref, &mut self.qd_ref, &mut self.qdd_cmd);
+                for j in 0..tau.len() {
+                    self.qdd_cmd[j] +=
+                        gains.kd[j] * (self.qd_ref[j] - qd[j]) + gains.kp[j] * (self.q_ref[j] - q[j]);
+                }
+                let id = armdyn::inverse_dynamics(self.model, &mut self.data, q, qd, &self.qdd_cmd, self.friction)?;
+                tau.copy_from_slice(id.as_slice());
+            }
+        }
+        if let Some(limits) = self.torque_limits {
+            for (x, l) in tau.iter_mut().zip(limits) {
+                *x = x.clamp(-l, *l);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Simulates `plant` under a sampled-data controller that computes with `controller_model`:
+/// at each output time t_k = k dt the torque τ_k is computed from the state, then held
+/// constant (zero-order hold) while the plant is integrated to t_{k+1} with the settings'
+/// method. Row k of the trajectory holds τ_k; the works add up over the intervals.
+///
+/// Returns the samples up to a failure, the counters and the failure, if any.
+fn run_sampled(
+    plant: &Model,
+    controller_model: &Model,
+    controller: &Controller,
+    settings: &Settings,
+    q0: &[f64],
+    qd0: &[f64],
+    duration: f64,
+) -> (Trajectory, Stats, armdyn::Result<()>) {
+    let n = plant.nv();
+    let mut ctl = SampledController {
+        model: controller_model,
+        data: Data::new(controller_model),
+        controller,
+        friction: settings.friction,
+        torque_limits: settings.torque_limits.as_deref(),
+        q_ref: vec![0.0; n],
+        qd_ref: vec![0.0; n],
+        qdd_cmd: vec![0.0; n],
+    };
+    let interval = Settings { torque_limits: None, ..settings.clone() };
+    let mut trajectory = Trajectory::new(n);
+    let mut stats = Stats::default();
+    let (mut q, mut qd, mut tau) = (q0.to_vec(), qd0.to_vec(), vec![0.0; n]);
+    let mut work = [0.0; 3]; // actuator, friction, impact (J)
+    let push = |tr: &mut Trajectory, t: f64, q: &[f64], qd: &[f64], tau: &[f64], e: (f64, f64), w: [f64; 3]| {
+        tr.t.push(t);
+        tr.q.extend_from_slice(q);
+        tr.qd.extend_from_slice(qd);
+        tr.tau.extend_from_slice(tau);
+        tr.kinetic_energy.push(e.0);
+        tr.potential_energy.push(e.1);
+        tr.actuator_work.push(w[0]);
+        tr.friction_work.push(w[1]);
+        tr.impact_work.push(w[2]);
+    };
+    let mut result = || -> armdyn::Result<()> {
+        let mut data = Data::new(plant);
+        ctl.torque(0.0, &q, &qd, &mut tau)?;
+        let energies = (armdyn::kinetic_energy(plant, &mut data, &q, &qd)?, armdyn::potential_energy(plant, &mut data, &q)?);
+        push(&mut trajectory, 0.0, &q, &qd, &tau, energies, work);
+        let intervals = output_intervals(duration, settings.dt);
+        let mut t = 0.0;
+        for k in 1..=intervals {
+            let t_end = if k == intervals { duration } else { k as f64 * settings.dt };
+            let mut sim = Simulator::new(plant, interval.clone(), Input::Constant(tau.clone()), &q, &qd)?;
+            let advanced = sim.advance_to(t_end - t);
+            stats = stats_sum(stats, sim.stats());
+            advanced.map_err(|e| {
+                armdyn::Error::Simulation(format!(
+                    "in control interval {k} (t = {t:.6} s to {t_end:.6} s; the step and time below count from its start): {e}"
+                ))
+            })?;
+            let s = sim.sample()?;
+            q.copy_from_slice(s.q);
+            qd.copy_from_slice(s.qd);
+            let energies = (s.kinetic_energy, s.potential_energy);
+            for (w, dw) in work.iter_mut().zip([s.actuator_work, s.friction_work, s.impact_work]) {
+                *w += dw;
+            }
+            t = t_end;
+            ctl.torque(t, &q, &qd, &mut tau)?;
+            push(&mut trajectory, t, &q, &qd, &tau, energies, work);
+        }
+        Ok(())
+    }();
+    if let Err(e) = &mut result {
+        if !matches!(e, armdyn::Error::Simulation(_)) {
+            *e = armdyn::Error::Simulation(format!("the sampled-data controller stopped: {e}"));
+        }
+    }
+    (trajectory, stats, result)
+}
+
+/// The counters of two runs added.
+fn stats_sum(a: Stats, b: Stats) -> Stats {
+    Stats {
+        steps: a.steps + b.steps,
+        rejected: a.rejected + b.rejected,
+        evaluations: a.evaluations + b.evaluations,
+        limit_stops: a.limit_stops + b.limit_stops,
     }
 }
 
@@ -263,6 +468,10 @@ pub struct PyTrajectory {
     /// closes, E(t) − E(0) = actuator_work − friction_work − impact_work.
     #[pyo3(get)]
     impact_work: Py<PyAny>,
+    /// The position a controller tracks at each sample (its setpoint, or the computed-torque
+    /// reference q_ref(t)), shape (T, nv); `None` without a controller.
+    #[pyo3(get)]
+    q_ref: Option<Py<PyAny>>,
     /// The joint names (columns of q, qd, tau).
     #[pyo3(get)]
     joint_names: Vec<String>,
@@ -298,6 +507,7 @@ impl PyTrajectory {
             actuator_work: column(tr.actuator_work)?,
             friction_work: column(tr.friction_work)?,
             impact_work: column(tr.impact_work)?,
+            q_ref: None,
             joint_names: model.joint_names().into_iter().map(String::from).collect(),
             steps: stats.steps,
             rejected: stats.rejected,
