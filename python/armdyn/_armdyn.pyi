@@ -113,6 +113,17 @@ class Model:
         """A copy with viscous b and symmetric Coulomb τ_c replaced, each shape (nv,), ≥ 0."""
     def with_armature(self, armature: ArrayLike) -> "Model":
         """A copy with the armature replaced, shape (nv,), ≥ 0."""
+    def with_payload(
+        self,
+        mass: float,
+        com: ArrayLike,
+        inertia: Optional[ArrayLike] = None,
+        frame: Optional[str] = None,
+    ) -> "Model":
+        """A copy carrying a payload: `mass` (kg, ≥ 0) with centre of mass `com` (3,) and
+        rotational inertia `inertia` (3, 3) about it (default zero: a point mass), both in the
+        axes of `frame` (a link, fixed joint or joint; default: the last moving joint's frame),
+        added to the body of the joint that moves that frame."""
     def mass_matrix(self, q: ArrayLike) -> Array:
         """M(q) by CRBA: T = ½ q̇ᵀ M q̇.  q (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def coriolis(self, q: ArrayLike, qd: ArrayLike) -> Array:
@@ -193,6 +204,7 @@ class Model:
         atol: float = 1e-8,
         rtol: float = 1e-8,
         max_state: float = 1e6,
+        controller_model: Optional["Model"] = None,
     ) -> "Trajectory":
         """Integrates q̈ = M⁻¹ (τ − C q̇ − τ_f − g) from (q0, qd0) for `duration` s (as the CLI's
         `armdyn simulate`, its options as keywords; underscores may replace hyphens in names).
@@ -208,6 +220,10 @@ class Model:
         reference_file CSV t,q_<joint>... (cubic spline). torque_limits=True clamps τ to the
         effort limits, max_tau to given limits. joint_limits: "stop" (inelastic) or "ignore".
         A run that diverges (|q|, |q̇| > max_state or non-finite) raises SimulationError.
+        controller_model: a sampled-data controller that computes with this model instead of
+        the simulated one (same joints; e.g. the arm without its payload): at each t_k = k dt
+        it computes τ_k from the state (M̂, Ĉ, ĝ, τ̂_f of controller_model), held while the
+        plant integrates to t_{k+1}; row k of the trajectory holds τ_k.
         """
     def __repr__(self) -> str: ...
 
@@ -266,6 +282,9 @@ class Trajectory:
     impact_work: Array
     """Energy removed by joint-limit stops since t = 0 (J), shape (T,):
     E(t) − E(0) = actuator_work − friction_work − impact_work."""
+    q_ref: Optional[Array]
+    """What a controller tracks at each sample (its setpoint, or the computed-torque reference
+    q_ref(t)), shape (T, nv); None without a controller."""
     joint_names: list[str]
     steps: int
     rejected: int
