@@ -363,6 +363,9 @@ def _connect(address: Optional[str], num_cpus: Optional[int]):
     return ray
 
 
+_REMOTE: Dict[Callable, Any] = {}
+
+
 def _run_tasks(
     fn: Callable,
     payloads: List[tuple],
@@ -435,6 +438,14 @@ def _case_seconds(base: Model, case: Mapping, defaults: Mapping) -> float:
     except Exception:  # noqa: BLE001 - an estimate only; the case reports its own error later
         pass
     return (time.perf_counter() - started) * total / probe
+
+
+def _cases_per_task(base: Model, cases: Sequence[Mapping], defaults: Mapping, cpus: int) -> int:
+    """The default task size: enough cases to fill `TASK_SECONDS` (their time estimated from
+    the first case), but no more than leave `TASKS_PER_CPU` tasks for each of `cpus` CPUs."""
+    fill = math.ceil(TASK_SECONDS / max(_case_seconds(base, cases[0], defaults), 1e-6))
+    spread = math.ceil(len(cases) / (TASKS_PER_CPU * cpus))
+    return max(1, min(fill, spread))
 
 
 def _check_common(backend, num_cpus, max_retries) -> None:
@@ -536,9 +547,7 @@ def simulate_many(
         if backend == "serial":
             cases_per_task = max(1, math.ceil(len(cases) / 100))  # progress steps only
         else:
-            fill = math.ceil(TASK_SECONDS / max(_case_seconds(base, cases[0], defaults), 1e-6))
-            spread = math.ceil(len(cases) / (TASKS_PER_CPU * _cpus(backend, address, num_cpus)))
-            cases_per_task = max(1, min(fill, spread))
+            cases_per_task = _cases_per_task(base, cases, defaults, _cpus(backend, address, num_cpus))
     indexed = [(k, dict(case)) for k, case in enumerate(cases)]
     chunks = [indexed[i : i + cases_per_task] for i in range(0, len(indexed), cases_per_task)]
     payloads = [(model_spec, chunk, defaults, out_dir) for chunk in chunks]
