@@ -71,10 +71,14 @@ def main():
     import ray
     import pyarrow
 
+    # Ray starts its workers 15 steps nicer than itself; on a shared machine that alone makes
+    # them lose to the serial run in this process. Same niceness for both here.
+    os.environ.setdefault("RAY_worker_niceness", "0")
     ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     print(
         f"armdyn {armdyn.__version__}, Ray {ray.__version__}, pyarrow {pyarrow.__version__}, "
-        f"Python {platform.python_version()}, {os.cpu_count()} CPUs, load average "
+        f"Python {platform.python_version()}, {os.cpu_count()} CPUs, niceness {os.nice(0)} "
+        f"(Ray workers too), load average "
         + " ".join(f"{x:.1f}" for x in os.getloadavg())
     )
 

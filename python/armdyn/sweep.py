@@ -424,20 +424,24 @@ def _cpus(backend: str, address: Optional[str], num_cpus: Optional[int]) -> int:
 
 
 def _case_seconds(base: Model, case: Mapping, defaults: Mapping) -> float:
-    """Estimates one case's run time from a short run of it (at most 200 steps, ~1 ms)."""
+    """Estimates one case's run time from short runs of it (the fastest of 3 runs of at most
+    200 steps, ~1 ms each)."""
     kw = _simulate_kwargs(case, defaults)
     total = kw["duration"] / kw["dt"]
     probe = min(total, 200.0)
     kw["duration"] = probe * kw["dt"]
-    started = time.perf_counter()
-    try:
-        model = _case_model(base, case)
-        if case.get("controller_model") == "nominal":
-            kw["controller_model"] = base
-        model.simulate(**kw)
-    except Exception:  # noqa: BLE001 - an estimate only; the case reports its own error later
-        pass
-    return (time.perf_counter() - started) * total / probe
+    fastest = math.inf
+    for _ in range(3):
+        started = time.perf_counter()
+        try:
+            model = _case_model(base, case)
+            if case.get("controller_model") == "nominal":
+                kw["controller_model"] = base
+            model.simulate(**kw)
+        except Exception:  # noqa: BLE001 - an estimate only; the case reports its own error later
+            pass
+        fastest = min(fastest, time.perf_counter() - started)
+    return fastest * total / probe
 
 
 def _cases_per_task(base: Model, cases: Sequence[Mapping], defaults: Mapping, cpus: int) -> int:

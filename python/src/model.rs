@@ -274,7 +274,12 @@ impl PyModel {
                 }
                 let v = crate::arrays::entries(&a);
                 if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(invalid(format!("inertia[{}, {}] is {}: it must be finite", k / 3, k % 3, v[k])));
+                    return Err(invalid(format!(
+                        "inertia[{}, {}] is {}: it must be finite",
+                        k / 3,
+                        k % 3,
+                        v[k]
+                    )));
                 }
                 nalgebra::Matrix3::from_row_slice(&v)
             }
@@ -297,10 +302,14 @@ impl PyModel {
                 }
             },
         };
-        let payload = armdyn::spatial::Inertia::from_com(mass, armdyn::spatial::Vec3::new(c[0], c[1], c[2]), inertia_com)
-            .transformed(&placement);
+        let payload = armdyn::spatial::Inertia::from_com(
+            mass,
+            armdyn::spatial::Vec3::new(c[0], c[1], c[2]),
+            inertia_com,
+        )
+        .transformed(&placement);
         let mut bodies: Vec<armdyn::spatial::Inertia> = self.model.joints().iter().map(|j| j.body).collect();
-        bodies[joint] = bodies[joint] + payload;
+        bodies[joint] += payload;
         let model = (*self.model).clone().with_bodies(&bodies, None, None, None).map_err(value_error)?;
         Ok(PyModel::new(model))
     }

@@ -229,7 +229,9 @@ pub fn simulate(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<P
         }
         Some(controller_model) => {
             let Input::Controller(controller) = &input else {
-                return Err(invalid("controller_model needs controller='pd', 'pd-gravity' or 'computed-torque'"));
+                return Err(invalid(
+                    "controller_model needs controller='pd', 'pd-gravity' or 'computed-torque'",
+                ));
             };
             if controller_model.joint_names() != model.joint_names() {
                 return Err(invalid(format!(
@@ -330,7 +332,14 @@ impl SampledController<'_> {
                     self.qdd_cmd[j] +=
                         gains.kd[j] * (self.qd_ref[j] - qd[j]) + gains.kp[j] * (self.q_ref[j] - q[j]);
                 }
-                let id = armdyn::inverse_dynamics(self.model, &mut self.data, q, qd, &self.qdd_cmd, self.friction)?;
+                let id = armdyn::inverse_dynamics(
+                    self.model,
+                    &mut self.data,
+                    q,
+                    qd,
+                    &self.qdd_cmd,
+                    self.friction,
+                )?;
                 tau.copy_from_slice(id.as_slice());
             }
         }
@@ -374,21 +383,25 @@ fn run_sampled(
     let mut stats = Stats::default();
     let (mut q, mut qd, mut tau) = (q0.to_vec(), qd0.to_vec(), vec![0.0; n]);
     let mut work = [0.0; 3]; // actuator, friction, impact (J)
-    let push = |tr: &mut Trajectory, t: f64, q: &[f64], qd: &[f64], tau: &[f64], e: (f64, f64), w: [f64; 3]| {
-        tr.t.push(t);
-        tr.q.extend_from_slice(q);
-        tr.qd.extend_from_slice(qd);
-        tr.tau.extend_from_slice(tau);
-        tr.kinetic_energy.push(e.0);
-        tr.potential_energy.push(e.1);
-        tr.actuator_work.push(w[0]);
-        tr.friction_work.push(w[1]);
-        tr.impact_work.push(w[2]);
-    };
+    let push =
+        |tr: &mut Trajectory, t: f64, q: &[f64], qd: &[f64], tau: &[f64], e: (f64, f64), w: [f64; 3]| {
+            tr.t.push(t);
+            tr.q.extend_from_slice(q);
+            tr.qd.extend_from_slice(qd);
+            tr.tau.extend_from_slice(tau);
+            tr.kinetic_energy.push(e.0);
+            tr.potential_energy.push(e.1);
+            tr.actuator_work.push(w[0]);
+            tr.friction_work.push(w[1]);
+            tr.impact_work.push(w[2]);
+        };
     let mut result = || -> armdyn::Result<()> {
         let mut data = Data::new(plant);
         ctl.torque(0.0, &q, &qd, &mut tau)?;
-        let energies = (armdyn::kinetic_energy(plant, &mut data, &q, &qd)?, armdyn::potential_energy(plant, &mut data, &q)?);
+        let energies = (
+            armdyn::kinetic_energy(plant, &mut data, &q, &qd)?,
+            armdyn::potential_energy(plant, &mut data, &q)?,
+        );
         push(&mut trajectory, 0.0, &q, &qd, &tau, energies, work);
         let intervals = output_intervals(duration, settings.dt);
         let mut t = 0.0;
