@@ -35,6 +35,28 @@ def payload_cases(n, seed=0):
     ]
 
 
+def spin(n):
+    """Plain CPU work (no armdyn, no Ray)."""
+    x = 0
+    for k in range(n):
+        x += k * k % 7
+    return x
+
+
+def machine_parallelism(repeats):
+    """What two processes get from this machine now: the speed-up of 2 processes over 1 on
+    the same fixed work (2.0 on two idle cores; less when other jobs hold the cores)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    work = [3_000_000] * 4
+    with ProcessPoolExecutor(1) as one, ProcessPoolExecutor(2) as two:
+        list(one.map(spin, work[:1]))
+        list(two.map(spin, work[:2]))
+        t1, _ = best(lambda: list(one.map(spin, work)), repeats)
+        t2, _ = best(lambda: list(two.map(spin, work)), repeats)
+    return t1 / t2
+
+
 def best(fn, repeats):
     times = []
     for _ in range(repeats):
@@ -86,6 +108,7 @@ def main():
     # on both CPUs, so that no timing below includes a worker's start.
     warm = ray.remote(lambda s: time.sleep(s)).options(num_cpus=1, runtime_env={"env_vars": {"RAYON_NUM_THREADS": "1"}})
     ray.get([warm.remote(1.0) for _ in range(4)])
+    print(f"two processes of plain Python work run {machine_parallelism(args.repeats):.2f}× as fast as one, on this machine now")
     one, many = task_overhead(ray, args.repeats)
     print("\n| Ray cost per task | µs |\n|---|---|")
     print(f"| round trip, one task at a time (submit, run a no-op, get) | {one * 1e6:.0f} |")

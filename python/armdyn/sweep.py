@@ -236,15 +236,22 @@ def _run_case(base: Model, index: int, case: Mapping, defaults: Mapping, out_dir
     return _summary(index, tr, error, path)
 
 
-_MODELS: Dict[str, Model] = {}
+_MODELS: Dict[tuple, Model] = {}
 
 
 def _model(spec: str) -> Model:
-    """The model of a spec, loaded once per process."""
-    m = _MODELS.get(spec)
+    """The model of a spec, loaded once per process (a file again when it has changed)."""
+    key = (spec, os.stat(spec).st_mtime_ns) if os.path.isfile(spec) else (spec, None)
+    m = _MODELS.get(key)
     if m is None:
-        m = _MODELS[spec] = load(spec)
+        m = _MODELS[key] = load(spec)
     return m
+
+
+def _absolute(path: str) -> str:
+    """A local file's path made absolute, so that a worker whose working folder is not this
+    process's finds it; anything else (a built-in name, a URI) as it is."""
+    return os.path.abspath(path) if not _is_uri(path) and os.path.exists(path) else path
 
 
 def _simulate_chunk(spec: str, chunk: List[tuple], defaults: Dict[str, Any], out_dir: Optional[str]) -> List[Dict[str, Any]]:
@@ -397,17 +404,23 @@ def _run_tasks(
     results: Dict[int, Any] = {}
     pending: Dict[Any, int] = {}
     nxt = 0
-    while nxt < len(payloads) or pending:
-        while nxt < len(payloads) and len(pending) < limit:
-            pending[remote.remote(*payloads[nxt])] = nxt
-            nxt += 1
-        ready, _ = ray.wait(list(pending), num_returns=1)
-        for ref in ready:
-            k = pending.pop(ref)
-            if k in results:
-                raise RuntimeError(f"task {k} returned twice")
-            results[k] = ray.get(ref)
-            progress.add(sizes[k])
+    try:
+        while nxt < len(payloads) or pending:
+            while nxt < len(payloads) and len(pending) < limit:
+                pending[remote.remote(*payloads[nxt])] = nxt
+                nxt += 1
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                k = pending.pop(ref)
+                if k in results:
+                    raise RuntimeError(f"task {k} returned twice")
+                results[k] = ray.get(ref)
+                progress.add(sizes[k])
+    except BaseException:
+        # A task that failed for good (or Ctrl-C): the others are not left running.
+        for ref in pending:
+            ray.cancel(ref)
+        raise
     missing = [k for k in range(len(payloads)) if k not in results]
     if missing:
         raise RuntimeError(f"tasks {missing} returned no result")
@@ -546,13 +559,21 @@ def simulate_many(
         _pyarrow()
         out_dir = os.fsdecode(out_dir)
         _make_dir(out_dir)
+        out_dir = _absolute(out_dir)
+    model_spec = _absolute(model_spec)
 
     if cases_per_task is None:
         if backend == "serial":
             cases_per_task = max(1, math.ceil(len(cases) / 100))  # progress steps only
         else:
             cases_per_task = _cases_per_task(base, cases, defaults, _cpus(backend, address, num_cpus))
-    indexed = [(k, dict(case)) for k, case in enumerate(cases)]
+    indexed = []
+    for k, case in enumerate(cases):
+        case = dict(case)
+        for key in ("tau_file", "reference_file"):
+            if isinstance(case.get(key), (str, os.PathLike)):
+                case[key] = _absolute(os.fsdecode(case[key]))
+        indexed.append((k, case))
     chunks = [indexed[i : i + cases_per_task] for i in range(0, len(indexed), cases_per_task)]
     payloads = [(model_spec, chunk, defaults, out_dir) for chunk in chunks]
     bar = _Progress("cases", len(cases), progress)
@@ -685,6 +706,8 @@ def sample_dynamics(
         _pyarrow()
         out_dir = os.fsdecode(out_dir)
         _make_dir(out_dir)
+        out_dir = _absolute(out_dir)
+    model_spec = _absolute(model_spec)
     n, shard_size, seed = int(n), int(shard_size), int(seed)
     starts = list(range(0, n, shard_size))
     payloads = [

@@ -124,3 +124,16 @@ def test_progress_line(runtime, capsys):
     sweep.simulate_many("planar2", [{}] * 6, duration=0.01, backend="ray", cases_per_task=2, progress=True)
     err = capsys.readouterr().err
     assert "sweep: 6/6 cases" in err
+
+
+def test_relative_paths_mean_the_callers_folder(runtime, tmp_path, monkeypatch):
+    """Workers need not share the caller's working folder: out_dir, model and torque files
+    given relative to it are found and written there."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "tau.csv").write_text("t,tau_joint1,tau_joint2\n0,1,0\n1,1,0\n")
+    results = sweep.simulate_many("planar2", [dict(tau_file="tau.csv")] * 3, duration=0.1, backend="ray",
+                                  cases_per_task=1, out_dir="runs")
+    assert all(r["error"] is None for r in results), results[0]["error"]
+    assert sorted(os.listdir(tmp_path / "runs")) == [f"case-{k:06d}.parquet" for k in range(3)]
+    assert results[0]["path"] == str(tmp_path / "runs" / "case-000000.parquet")
+    assert sweep.sample_dynamics("planar2", n=10, backend="ray", out_dir="data") == [str(tmp_path / "data" / "shard-00000.parquet")]
