@@ -40,7 +40,10 @@ import numpy as np
 
 from ._armdyn import Model, SimulationError, load
 
-__all__ = ["simulate_many", "sample_dynamics", "CASE_KEYS", "TASK_SECONDS"]
+__all__ = [
+    "simulate_many", "sample_dynamics", "BACKENDS", "CASE_KEYS", "SIMULATE_KEYS", "MODEL_KEYS", "TASK_SECONDS",
+    "TASKS_PER_CPU",
+]
 
 #: The keyword arguments of `Model.simulate` that a case may give.
 SIMULATE_KEYS = (
