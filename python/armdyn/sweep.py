@@ -293,16 +293,19 @@ def _make_dir(out_dir: str) -> None:
 
 
 def _write_parquet(table, path: str) -> None:
-    """Writes a table under a temporary name and renames it: readers never see half a file."""
+    """Writes a table under a temporary name and renames it: readers never see half a file.
+
+    Without dictionary encoding: floats of states and dynamics hardly ever repeat, and trying
+    the dictionary made writing 7× slower and the file 25 % larger (50,000 × 85 floats)."""
     pa = _pyarrow()
     tmp = f"{path}.{uuid.uuid4().hex}.tmp"
     if _is_uri(path):
         fs, p = pa.fs.FileSystem.from_uri(path)
         _, t = pa.fs.FileSystem.from_uri(tmp)
-        pa.parquet.write_table(table, t, filesystem=fs)
+        pa.parquet.write_table(table, t, filesystem=fs, use_dictionary=False)
         fs.move(t, p)
     else:
-        pa.parquet.write_table(table, tmp)
+        pa.parquet.write_table(table, tmp, use_dictionary=False)
         os.replace(tmp, path)
 
 
