@@ -82,7 +82,7 @@ def task_overhead(ray, repeats):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=int, default=64, help="payload cases of simulate_many")
+    ap.add_argument("--cases", type=int, default=128, help="payload cases of simulate_many")
     ap.add_argument("--duration", type=float, default=2.0, help="simulated seconds per case (dt = 1 ms)")
     ap.add_argument("--samples", type=int, default=400_000, help="samples of sample_dynamics (panda)")
     ap.add_argument("--shard-size", type=int, default=50_000)

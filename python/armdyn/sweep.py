@@ -70,7 +70,7 @@ SAMPLE_INCLUDE = ("M", "g", "C", "bias")
 BACKENDS = ("serial", "ray")
 
 #: The least work one Ray task should hold (s). Ray's cost per task on this project's 2-core
-#: machine is about 1–3 ms (python/bench_sweep.py, docs/sweep.md): tasks of 0.2 s keep it
+#: machine is about 1–4 ms (python/bench_sweep.py, docs/sweep.md): tasks of 0.2 s keep it
 #: near 1 %, and a sweep still splits into at least `TASKS_PER_CPU` tasks per CPU when it can.
 TASK_SECONDS = 0.2
 #: Tasks per CPU a sweep aims at (so that uneven cases still share the CPUs out evenly).
