@@ -1,7 +1,11 @@
-//! Forward dynamics by a Cholesky solve with the mass matrix: `M q̈ = τ − bias − τ_friction`.
+//! Forward dynamics by factorising the mass matrix: `M q̈ = τ − bias − τ_friction`.
 //!
-//! The O(n³) textbook route, used as a cross-check of [`super::aba::aba`] and wherever M is needed
-//! anyway. M comes from [`super::crba::crba`], the bias from RNEA with q̈ = 0.
+//! The textbook route beside [`super::aba::aba`]: M from [`super::crba::crba`], the bias from
+//! RNEA with q̈ = 0, then Featherstone's LTL factorisation `M = Lᵀ L`, which keeps the
+//! branch-induced sparsity of M (RBDA §6.5, Tables 6.3 and 6.5): `L_ij ≠ 0` only where j is i or
+//! an ancestor of i, so factorising costs O(n d²) and solving O(n d) for a tree of depth d (O(n³)
+//! and O(n²) on a serial chain, where M is dense). The dense `L Lᵀ` factorisation below serves the
+//! derivatives (which need M⁻¹ whole).
 
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -64,11 +68,87 @@ pub fn cholesky_solve_in_place(data: &Data, x: &mut DVector<f64>) {
     }
 }
 
-/// Computes the joint accelerations by a Cholesky solve,
+/// Factorises `data.mass_matrix = Lᵀ L` into the lower triangle of `data.chol`, touching only
+/// the entries of joints on one branch (Featherstone 2008, Table 6.3):
+///
+/// ```text
+/// for k = n..1:  L_kk = √H_kk
+///                L_ki = H_ki / L_kk              for every ancestor i of k
+///                H_ij −= L_ki L_kj               for every ancestor i of k and ancestor j of i (j ≤ i)
+/// ```
+///
+/// # Errors
+/// [`Error::SingularMassMatrix`] naming the first joint (from the tips) whose pivot is not
+/// positive.
+pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
+    let n = model.nv();
+    let (h, l) = (&data.mass_matrix, &mut data.chol);
+    let scale = (0..n).map(|k| h[(k, k)].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    // Copy the branch entries of M's lower triangle (the others stay untouched and unread).
+    for k in 0..n {
+        l[(k, k)] = h[(k, k)];
+        let mut i = model.parent[k];
+        while let Some(a) = i {
+            l[(k, a)] = h[(k, a)];
+            i = model.parent[a];
+        }
+    }
+    for k in (0..n).rev() {
+        let d = l[(k, k)];
+        if d.is_nan() || d <= 1e-12 * scale {
+            return Err(Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot: d });
+        }
+        let d = d.sqrt();
+        l[(k, k)] = d;
+        let mut i = model.parent[k];
+        while let Some(a) = i {
+            l[(k, a)] /= d;
+            i = model.parent[a];
+        }
+        let mut i = model.parent[k];
+        while let Some(a) = i {
+            let l_ka = l[(k, a)];
+            let mut j = Some(a);
+            while let Some(b) = j {
+                l[(a, b)] -= l_ka * l[(k, b)];
+                j = model.parent[b];
+            }
+            i = model.parent[a];
+        }
+    }
+    Ok(())
+}
+
+/// Solves `Lᵀ L x = b` in place with the factor of [`ltl_factor`] (Featherstone 2008, Table 6.5):
+/// `Lᵀ y = b` from the tips down, then `L x = y` from the root up, each along the branches.
+pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64>) {
+    let l = &data.chol;
+    let n = model.nv();
+    for i in (0..n).rev() {
+        x[i] /= l[(i, i)];
+        let xi = x[i];
+        let mut j = model.parent[i];
+        while let Some(a) = j {
+            x[a] -= l[(i, a)] * xi;
+            j = model.parent[a];
+        }
+    }
+    for i in 0..n {
+        let mut s = x[i];
+        let mut j = model.parent[i];
+        while let Some(a) = j {
+            s -= l[(i, a)] * x[a];
+            j = model.parent[a];
+        }
+        x[i] = s / l[(i, i)];
+    }
+}
+
+/// Computes the joint accelerations by factorising the mass matrix,
 /// `q̈ = M(q)⁻¹ (τ − C q̇ − g − τ_friction)`.
 ///
-/// CRBA for M, RNEA with q̈ = 0 for the bias, then `M = L Lᵀ`. Stored in `data.qdd` (M in
-/// `data.mass_matrix`, L in `data.chol`); allocates nothing.
+/// CRBA for M, RNEA with q̈ = 0 for the bias, then the sparse `M = Lᵀ L` ([`ltl_factor`]) and
+/// its solve. Stored in `data.qdd` (M in `data.mass_matrix`); allocates nothing.
 ///
 /// # Errors
 /// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming the joint.
@@ -86,12 +166,57 @@ pub fn forward_dynamics_cholesky<'d>(
     crba_unchecked(model, data, q);
     bias_unchecked(model, data, q, qd);
     friction_unchecked(model, data, qd, friction);
-    cholesky_factor(model, data)?;
+    ltl_factor(model, data)?;
     let mut x = std::mem::take(&mut data.qdd);
     for k in 0..model.nv() {
         x[k] = tau[k] - data.bias[k] - data.friction_torque[k];
     }
-    cholesky_solve_in_place(data, &mut x);
+    ltl_solve_in_place(model, data, &mut x);
     data.qdd = x;
     Ok(&data.qdd)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::*;
+
+    /// `Lᵀ L` rebuilds M, L keeps M's branch sparsity, and the solve inverts M, on trees and
+    /// chains.
+    #[test]
+    fn ltl_factor_keeps_the_branch_sparsity_and_solves() {
+        for seed in 0..10 {
+            let opts = if seed % 2 == 0 {
+                RandomModelOptions::everything(14, seed)
+            } else {
+                RandomModelOptions::chain(9, seed)
+            };
+            let model = random_model(&opts).unwrap();
+            let n = model.nv();
+            let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));
+            let mut data = Data::new(&model);
+            crba(&model, &mut data, &q).unwrap();
+            data.chol.fill(0.0);
+            super::ltl_factor(&model, &mut data).unwrap();
+            let mut l = data.chol.clone();
+            for i in 0..n {
+                for j in i + 1..n {
+                    l[(i, j)] = 0.0;
+                }
+                for j in 0..i {
+                    if !model.is_ancestor(j, i) {
+                        assert_eq!(l[(i, j)], 0.0, "seed {seed}: fill-in at ({i}, {j})");
+                    }
+                }
+            }
+            let m = &data.mass_matrix;
+            let err = (l.transpose() * &l - m).abs().max();
+            assert!(err <= 1e-12 * m.abs().max(), "seed {seed}: LᵀL − M = {err:e}");
+            let b = nalgebra::DVector::from_fn(n, |k, _| (k as f64 * 0.7).sin());
+            let mut x = b.clone();
+            super::ltl_solve_in_place(&model, &data, &mut x);
+            let r = (m * &x - &b).abs().max();
+            assert!(r <= 1e-10 * (1.0 + b.abs().max()), "seed {seed}: residual {r:e}");
+        }
+    }
 }
