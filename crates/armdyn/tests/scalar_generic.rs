@@ -201,3 +201,28 @@ fn dual_kinetic_energy_gives_the_momentum() {
         }
     }
 }
+
+#[test]
+fn dual_coriolis_and_all_terms_give_their_derivatives() {
+    for (k, model) in models().iter().enumerate() {
+        let n = model.nv();
+        let mut rng = SplitMix64::new(500 + k as u64);
+        let (q, qd, ..) = random_state(model, &mut rng);
+        let dq = direction(n, &mut rng);
+        let mut dual = Data::<Dual64>::with_scalar(model);
+        let mut data = Data::new(model);
+        let c = coriolis(model, &mut dual, &seed(&q, &dq), &lift(&qd)).unwrap().clone();
+        let plain = coriolis(model, &mut data, &q, &qd).unwrap().clone();
+        let re: Vec<f64> = c.iter().map(|x| x.re).collect();
+        assert_close("re C", model, &re, plain.as_slice(), 1e-14);
+        let eps: Vec<f64> = c.iter().map(|x| x.eps).collect();
+        let fd =
+            central(&mut |x| coriolis(model, &mut data, x, &qd).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        assert_close("∂C/∂q δq", model, &eps, &fd, 1e-7);
+        // all_terms in duals: the bias's derivative along q̇
+        all_terms(model, &mut dual, &lift(&q), &seed(&qd, &dq)).unwrap();
+        let eps: Vec<f64> = dual.bias.iter().map(|x| x.eps).collect();
+        let fd = central(&mut |x| bias(model, &mut data, &q, x).unwrap().as_slice().to_vec(), &qd, &dq, 1e-6);
+        assert_close("∂bias/∂q̇ δq̇", model, &eps, &fd, 1e-7);
+    }
+}
