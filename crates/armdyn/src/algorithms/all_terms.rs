@@ -5,16 +5,16 @@ use crate::error::Result;
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 
-use super::coriolis::coriolis_pass;
+use super::coriolis::coriolis_unchecked;
 
 /// Computes M(q), C(q, q̇), g(q), the bias `C q̇ + g`, and the kinetic and potential energies
 /// in one world-frame pass, for callers that want them all (the batch API, `armdyn eval`).
 ///
 /// ```text
 /// forward, backward:  M, C and the world composite inertias I^c_i = (m^c_i, h^c_i, Ī^c_i)
-///                     (the passes of coriolis), T = ½ Σ_k v_k · I_k v_k + ½ Σ armature_i q̇_i²
+///                     (the passes of coriolis)
 /// g_i  = −S_i · (h^c_i × g ; m^c_i g)            (world S_i; = ∂P/∂q_i)
-/// bias = C q̇ + g
+/// bias = C q̇ + g,   T = ½ q̇ᵀ M q̇
 /// P    = −g · Σ_{roots r} h^c_r                   (= −Σ_k m_k gᵀ c_k)
 /// ```
 /// Stored in `data.mass_matrix`, `data.coriolis`, `data.gravity_torque`, `data.bias`,
@@ -27,7 +27,7 @@ pub fn all_terms<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) 
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     let n = model.nv();
-    let body_kinetic = coriolis_pass(model, data, q, qd);
+    coriolis_unchecked(model, data, q, qd);
     let g = lift3::<S>(&model.gravity());
     let mut potential = S::zero();
     for i in 0..n {
@@ -39,18 +39,18 @@ pub fn all_terms<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) 
             potential -= g.dot(&ic.h);
         }
     }
-    let half = S::from_f64(0.5);
-    let mut armature = S::zero();
+    let mut twice_kinetic = S::zero();
     for i in 0..n {
-        // bias_i = Σ_j C_ij q̇_j + g_i
-        let mut b = data.gravity_torque[i];
+        // bias_i = Σ_j C_ij q̇_j + g_i,  2T = Σ_i q̇_i Σ_j M_ij q̇_j
+        let (mut b, mut mqd) = (data.gravity_torque[i], S::zero());
         for j in 0..n {
             b += data.coriolis[(i, j)] * qd[j];
+            mqd += data.mass_matrix[(i, j)] * qd[j];
         }
         data.bias[i] = b;
-        armature += S::from_f64(model.armature[i]) * qd[i] * qd[i];
+        twice_kinetic += qd[i] * mqd;
     }
-    data.kinetic_energy = body_kinetic + half * armature;
+    data.kinetic_energy = S::from_f64(0.5) * twice_kinetic;
     data.potential_energy = potential;
     Ok(())
 }

@@ -69,18 +69,11 @@ pub fn coriolis<'d, S: Real>(
     Ok(&data.coriolis)
 }
 
+/// The passes of [`coriolis`]. Leaves the world composite inertias `I^c_i` in `data.o_i_c` and
+/// the world motion subspaces in `data.o_s` (for [`super::all_terms`]).
 pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
-    coriolis_pass(model, data, q, qd);
-}
-
-/// The passes of [`coriolis`]; returns the kinetic energy `½ Σ_k v_k · I_k v_k` (armature
-/// excluded) that the forward pass meets on the way. Leaves the world composite inertias
-/// `I^c_i` in `data.o_i_c` (for [`super::all_terms`]).
-#[inline(always)]
-pub(crate) fn coriolis_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> S {
     world_pass(model, data, q);
     let n = model.nv();
-    let mut kinetic = S::zero();
     for i in 0..n {
         let s = data.o_s[i];
         // v_i = v_λ + S_i q̇_i
@@ -93,7 +86,6 @@ pub(crate) fn coriolis_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S],
         data.o_sdot[i] = v.cross_motion(&s);
         let inertia = model.inertia[i].lift::<S>().transformed(&data.o_m_i[i]);
         let mom = inertia.mul_motion(&v);
-        kinetic += v.dot(&mom);
         data.o_i_c[i] = inertia;
         data.o_b11_c[i] = coriolis_block(&inertia, &v, &mom);
         data.o_l_c[i] = mom.f;
@@ -138,7 +130,6 @@ pub(crate) fn coriolis_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S],
             }
         }
     }
-    S::from_f64(0.5) * kinetic
 }
 
 /// The angular block of `B = ½[(v ×*) I − I (v ×) + (I v) ×̄*]` in world coordinates:
