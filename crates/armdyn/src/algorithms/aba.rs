@@ -88,8 +88,8 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         // c_i = v_i × S_i q̇_i
         data.c[i] = joint.cross_motion(&v, qd[i]);
         // I^A_i = I_i,  p^A_i = v_i ×* I_i v_i
-        let inertia = model.inertia[i].lift::<S>();
-        start::<T, _>(&mut data.i_a, i, || ArticulatedInertia::from_rigid(&inertia));
+        let inertia = model.inertia[i].lifted::<S>();
+        start::<T, _>(&mut data.i_a, i, || ArticulatedInertia::from_rigid(&*inertia));
         data.p_a[i] = v.cross_force(&inertia.mul_motion(&v));
     }
     // Scale for the singularity test: the largest trace of A and D seen so far (both are
@@ -102,7 +102,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         let ia = gathered_fresh::<T, _>(
             &data.i_a,
             i,
-            || ArticulatedInertia::from_rigid(&model.inertia[i].lift()),
+            || ArticulatedInertia::from_rigid(&*model.inertia[i].lifted()),
             carried_ia,
         );
         let pa_i = gathered::<T, _>(data.p_a[i], carried_pa);

@@ -84,7 +84,7 @@ pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: 
         data.o_v[i] = v;
         // Ṡ_i = v_i × S_i
         data.o_sdot[i] = v.cross_motion(&s);
-        let inertia = model.inertia[i].lift::<S>().transformed(&data.o_m_i[i]);
+        let inertia = model.inertia[i].lifted::<S>().transformed(&data.o_m_i[i]);
         let mom = inertia.mul_motion(&v);
         data.o_i_c[i] = inertia;
         data.o_b11_c[i] = coriolis_block(&inertia, &v, &mom);

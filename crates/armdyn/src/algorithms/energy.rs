@@ -26,7 +26,7 @@ pub fn kinetic_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &
             None => v_j + Motion::zero(),
         };
         data.v[i] = v;
-        t += model.inertia[i].lift::<S>().kinetic_energy(&v)
+        t += model.inertia[i].lifted::<S>().kinetic_energy(&v)
             + half * S::from_f64(model.armature[i]) * qd[i] * qd[i];
     }
     Ok(t)

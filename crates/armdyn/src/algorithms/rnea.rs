@@ -105,7 +105,7 @@ pub(crate) fn rnea_impl<S: Real, T: Topology>(
             a = a + joint.motion(qdd[i]);
         }
         // f_i = I_i a_i + v_i ×* I_i v_i
-        let inertia = model.inertia[i].lift::<S>();
+        let inertia = model.inertia[i].lifted::<S>();
         data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
         data.v[i] = v;
         data.a[i] = a;

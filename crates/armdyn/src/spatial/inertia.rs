@@ -118,6 +118,15 @@ impl Inertia {
         }
         out
     }
+    /// This inertia as an `Inertia<S>`, borrowed when `S` is f64 (no copy: the type test is
+    /// decided at compile time), else lifted.
+    #[inline(always)]
+    pub fn lifted<S: Real>(&self) -> std::borrow::Cow<'_, Inertia<S>> {
+        match (self as &dyn std::any::Any).downcast_ref::<Inertia<S>>() {
+            Some(same) => std::borrow::Cow::Borrowed(same),
+            None => std::borrow::Cow::Owned(self.lift()),
+        }
+    }
     /// An inertia of f64 lifted into `S` (a constant).
     #[inline]
     pub fn lift<S: Real>(&self) -> Inertia<S> {
