@@ -13,7 +13,7 @@
 
 pub mod robots;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, ModelSpecError, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Mat3, Se3, Vec3};
 
@@ -64,7 +64,7 @@ impl Default for PlanarParams {
 /// Parameters that are not 2 links or not physical.
 pub fn planar2(params: &PlanarParams) -> Result<Model> {
     if params.n() != 2 {
-        return Err(Error::UnknownModel(format!("planar2 needs 2 links, got {}", params.n())));
+        return Err(ModelSpecError::Planar2Links { links: params.n() }.into());
     }
     planar(params)
 }
@@ -76,7 +76,7 @@ pub fn planar2(params: &PlanarParams) -> Result<Model> {
 pub fn planar(params: &PlanarParams) -> Result<Model> {
     let n = params.n();
     if n == 0 {
-        return Err(Error::UnknownModel("a planar arm needs at least one link".into()));
+        return Err(ModelSpecError::PlanarNoLinks.into());
     }
     for (what, v) in [
         ("m", &params.masses),
@@ -86,14 +86,14 @@ pub fn planar(params: &PlanarParams) -> Result<Model> {
         ("fc", &params.coulomb),
     ] {
         if v.len() != n {
-            return Err(Error::UnknownModel(format!("{what} has {} entries for {n} links", v.len())));
+            return Err(ModelSpecError::PlanarParameterCount { what, got: v.len(), links: n }.into());
         }
         if let Some(k) = v.iter().position(|x| !x.is_finite() || *x < 0.0) {
-            return Err(Error::UnknownModel(format!("{what}{} = {} must be finite and ≥ 0", k + 1, v[k])));
+            return Err(ModelSpecError::PlanarParameter { what, link: k + 1, value: v[k] }.into());
         }
     }
     if !params.g.is_finite() {
-        return Err(Error::UnknownModel(format!("g = {} is not finite", params.g)));
+        return Err(ModelSpecError::PlanarGravity(params.g).into());
     }
     let name = if n == 2 { "planar2".to_string() } else { format!("planar{n}") };
     let mut b = ModelBuilder::new(&name);
@@ -154,15 +154,17 @@ pub fn parse_planar(spec: &str) -> Option<Result<Model>> {
 
 fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
     if n == 0 || n > 1000 {
-        return Err(Error::UnknownModel(format!("planar{n}: the number of links must be 1..=1000")));
+        return Err(ModelSpecError::PlanarSize { links: n }.into());
     }
     let mut p = PlanarParams::new(n);
     for kv in args.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (key, value) = kv
             .split_once('=')
-            .ok_or_else(|| Error::UnknownModel(format!("planar{n}: parameter '{kv}' is not key=value")))?;
-        let value: f64 = value.trim().parse().map_err(|_| {
-            Error::UnknownModel(format!("planar{n}: parameter {key} = '{value}' is not a number"))
+            .ok_or_else(|| ModelSpecError::PlanarNotKeyValue { links: n, text: kv.into() })?;
+        let value: f64 = value.trim().parse().map_err(|_| ModelSpecError::PlanarNotANumber {
+            links: n,
+            key: key.into(),
+            value: value.into(),
         })?;
         let key = key.trim();
         if key == "g" {
@@ -177,21 +179,17 @@ fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
             "I" => &mut p.inertias,
             "b" => &mut p.damping,
             "fc" => &mut p.coulomb,
-            _ => {
-                return Err(Error::UnknownModel(format!(
-                    "planar{n}: unknown parameter '{key}' (known: m, L, I, b, fc with an optional link number, and g)"
-                )))
-            }
+            _ => return Err(ModelSpecError::PlanarUnknownKey { links: n, key: key.into() }.into()),
         };
         if index.is_empty() {
             target.fill(value);
         } else {
             let k: usize =
-                index.parse().map_err(|_| Error::UnknownModel(format!("planar{n}: bad key '{key}'")))?;
+                index.parse().map_err(|_| ModelSpecError::PlanarBadKey { links: n, key: key.into() })?;
             if k == 0 || k > n {
-                return Err(Error::UnknownModel(format!(
-                    "planar{n}: '{key}' names link {k}, but links are 1..={n}"
-                )));
+                return Err(
+                    ModelSpecError::PlanarLinkOutOfRange { links: n, key: key.into(), link: k }.into()
+                );
             }
             target[k - 1] = value;
         }
@@ -224,26 +222,26 @@ impl RandomSpec {
             (_, Some(r)) => (r, true),
             _ => return None,
         };
-        let err = |m: String| Some(Err(Error::UnknownModel(format!("{spec}: {m}"))));
+        let err = |e: ModelSpecError| Some(Err(Error::from(e)));
+        let spec_text = || spec.to_string();
         let mut parts = rest.split(':');
         let n_text = parts.next().unwrap_or("");
         let Some(n) = n_text.parse::<usize>().ok().filter(|&n| n > 0) else {
-            return err(format!("N = '{n_text}' must be a positive integer"));
+            return err(ModelSpecError::RandomCount { spec: spec_text(), text: n_text.into() });
         };
         if n > crate::model::MAX_JOINTS {
-            return err(format!("N = {n}: at most {} joints are supported", crate::model::MAX_JOINTS));
+            let limit = crate::model::MAX_JOINTS;
+            return err(ModelSpecError::RandomCountTooLarge { spec: spec_text(), joints: n, limit });
         }
         let seed = match parts.next() {
             Some(s) => match s.parse::<u64>() {
                 Ok(v) => Some(v),
-                Err(_) => return err(format!("SEED = '{s}' must be a non-negative integer")),
+                Err(_) => return err(ModelSpecError::RandomSeed { spec: spec_text(), text: s.into() }),
             },
             None => None,
         };
         if let Some(extra) = parts.next() {
-            return err(format!(
-                "unexpected ':{extra}' (use random:N, random:N:SEED or random-tree:N[:SEED])"
-            ));
+            return err(ModelSpecError::RandomExtra { spec: spec_text(), extra: extra.into() });
         }
         Some(Ok(RandomSpec { n, seed, tree }))
     }

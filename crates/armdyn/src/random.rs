@@ -107,11 +107,8 @@ pub fn random_inertial(rng: &mut SplitMix64) -> Inertial {
 /// If `nv == 0` or `nv > MAX_JOINTS` ([`crate::model::MAX_JOINTS`]).
 pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
     if opts.nv > crate::model::MAX_JOINTS {
-        return Err(crate::Error::UnknownModel(format!(
-            "a random model of {} joints: at most {} are supported",
-            opts.nv,
-            crate::model::MAX_JOINTS
-        )));
+        let limit = crate::model::MAX_JOINTS;
+        return Err(crate::error::ModelSpecError::RandomTooLarge { joints: opts.nv, limit }.into());
     }
     let mut rng = SplitMix64::new(opts.seed);
     let mut b = ModelBuilder::new(&format!("random{}-{}", opts.nv, opts.seed));

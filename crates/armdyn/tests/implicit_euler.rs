@@ -31,7 +31,7 @@ fn implicit_euler_settles_the_stiff_ur5_where_rk4_diverges() {
 
     let (_, sim) = stiff_ur5(Integrator::Rk4);
     let err = sim.unwrap().advance_to(2.0).unwrap_err();
-    assert!(matches!(&err, Error::Simulation(m) if m.contains("diverged")), "{err}");
+    assert!(matches!(&err, Error::Simulation(m) if m.to_string().contains("diverged")), "{err}");
 }
 
 #[test]

@@ -147,5 +147,5 @@ pub fn placement_by_name(model: &Model, data: &Data, name: &str) -> Result<Se3> 
     if let Some(j) = model.joint_index(name) {
         return Ok(joint_placement(model, data, j));
     }
-    Err(Error::UnknownFrame(name.into()))
+    Err(Error::UnknownFrame { name: name.into() })
 }

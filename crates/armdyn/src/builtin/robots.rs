@@ -89,11 +89,8 @@ pub fn find(name: &str) -> Option<&'static Robot> {
 pub fn load(name: &str) -> Option<Result<Model>> {
     #[cfg(not(feature = "talos"))]
     if name == "talos_left_arm" {
-        return Some(Err(crate::Error::UnknownModel(
-            "talos_left_arm is not built into this armdyn (built without the feature `talos`; its licence \
-             is in crates/armdyn/robots/README.md): load the URDF file instead"
-                .into(),
-        )));
+        let e = crate::error::ModelSpecError::NotBuiltIn { name: name.into(), feature: "talos" };
+        return Some(Err(e.into()));
     }
     let robot = find(name)?;
     Some(urdf::from_str(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file)))

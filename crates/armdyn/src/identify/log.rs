@@ -1,6 +1,6 @@
 //! Recorded trajectories for identification: the CSV reader and the Savitzky–Golay derivative.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, TableProblem};
 use crate::model::Model;
 
 /// A recorded trajectory: samples of q, q̇, q̈ and τ in model order.
@@ -77,11 +77,10 @@ impl Log {
     /// 3 rows, or non-uniform sampling where a derivative is needed.
     pub fn from_csv(text: &str, source: &str, model: &Model) -> Result<Log> {
         let n = model.nv();
-        let err =
-            |line: usize, message: String| Error::Parse { file: source.into(), line: Some(line), message };
+        let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
         let mut lines =
             text.lines().enumerate().map(|(k, l)| (k + 1, l.trim())).filter(|(_, l)| !l.is_empty());
-        let (header_line, header) = lines.next().ok_or_else(|| err(1, "the file is empty".into()))?;
+        let (header_line, header) = lines.next().ok_or_else(|| err(1, TableProblem::Empty))?;
         let names: Vec<&str> = header.trim_start_matches('\u{feff}').split(',').map(str::trim).collect();
         let find = |prefix: &str| -> Option<Vec<usize>> {
             model
@@ -93,12 +92,12 @@ impl Log {
         let t_col = names
             .iter()
             .position(|c| *c == "t")
-            .ok_or_else(|| err(header_line, "no column 't' (time in s)".into()))?;
+            .ok_or_else(|| err(header_line, TableProblem::NoTimeColumn))?;
         let need = |prefix: &str| {
             find(prefix).ok_or_else(|| {
                 let expected: Vec<String> =
                     model.joint_names().iter().map(|j| format!("{prefix}_{j}")).collect();
-                err(header_line, format!("missing columns: expected {}", expected.join(",")))
+                err(header_line, TableProblem::MissingColumns { expected })
             })
         };
         let q_cols = need("q")?;
@@ -108,20 +107,20 @@ impl Log {
         for (line, row) in lines {
             let cells: Vec<&str> = row.split(',').map(str::trim).collect();
             if cells.len() != names.len() {
-                return Err(err(
-                    line,
-                    format!("{} values, but the header has {} columns", cells.len(), names.len()),
-                ));
+                return Err(err(line, TableProblem::ValueCount { got: cells.len(), header: names.len() }));
             }
             let value = |c: usize| -> Result<f64> {
                 cells[c].parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    err(line, format!("column '{}': '{}' is not a finite number", names[c], cells[c]))
+                    err(
+                        line,
+                        TableProblem::NotAFiniteNumber { column: names[c].into(), text: cells[c].into() },
+                    )
                 })
             };
             let pick = |cols: &[usize]| cols.iter().map(|&c| value(c)).collect::<Result<Vec<f64>>>();
             let t = value(t_col)?;
             if log.t.last().is_some_and(|&last| t <= last) {
-                return Err(err(line, format!("time {t} does not increase")));
+                return Err(err(line, TableProblem::TimeNotIncreasing(t)));
             }
             log.t.push(t);
             log.q.push(pick(&q_cols)?);
@@ -135,14 +134,14 @@ impl Log {
         }
         let rows = log.t.len();
         if rows < 3 {
-            return Err(err(header_line, format!("{rows} data rows: at least 3 are needed")));
+            return Err(err(header_line, TableProblem::TooFewRows { rows, needed: 3 }));
         }
         let m = SAVITZKY_GOLAY_HALF_WIDTH;
         let uniform_dt = || -> Result<f64> {
             let dt = (log.t[rows - 1] - log.t[0]) / (rows - 1) as f64;
             let worst = log.t.windows(2).map(|w| ((w[1] - w[0]) - dt).abs()).fold(0.0, f64::max);
             if worst > 1e-6 * dt {
-                return Err(err(header_line, format!("q̇ or q̈ must be differentiated, which needs uniform sampling; the time step varies by {worst:e} s")));
+                return Err(err(header_line, TableProblem::NonUniform(worst)));
             }
             Ok(dt)
         };

@@ -71,10 +71,10 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::model_file::{line_of, parse_error, parse_toml, stem, Coulomb, InertiaEntry, Origin};
+use super::model_file::{line_of, parse_toml, stem, Coulomb, InertiaEntry, Origin};
 use super::text::LineIndex;
 use super::SourceMap;
-use crate::error::{Error, Result};
+use crate::error::{Element, ElementProblem, Error, ModelError, ParseCause, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
 use crate::spatial::{rot_x, rot_z, Mat3, Se3, Vec3};
 
@@ -196,7 +196,7 @@ pub fn build(table: &DhTable) -> Result<Model> {
 
 fn builder(table: &DhTable) -> Result<ModelBuilder> {
     if table.links.is_empty() {
-        return Err(Error::Model(format!("DH table '{}' has no rows", table.name)));
+        return Err(ModelError::EmptyDhTable { table: table.name.clone() }.into());
     }
     let mut b = ModelBuilder::new(&table.name);
     b.gravity(table.gravity).allow_triangle_violation(true);
@@ -217,12 +217,12 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
             ("Tc-", row.tc[1]),
         ] {
             if !v.is_finite() {
-                return Err(Error::Model(format!("joint '{}': {what} = {v} is not finite", row.name)));
+                return Err(ModelError::DhNotFinite { joint: row.name.clone(), what, value: v }.into());
             }
         }
         for (what, v) in [("Jm", row.jm), ("B", row.b)] {
             if v < 0.0 {
-                return Err(Error::Model(format!("joint '{}': {what} = {v} must be ≥ 0", row.name)));
+                return Err(ModelError::DhNegative { joint: row.name.clone(), what, value: v }.into());
             }
         }
         let link = format!("link{}", k + 1);
@@ -260,11 +260,8 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
         }
         let [tc_pos, tc_neg] = row.tc;
         if tc_pos < 0.0 || tc_neg > 0.0 {
-            return Err(Error::Model(format!(
-                "joint '{}': Coulomb friction Tc = [{tc_pos}, {tc_neg}] must have Tc+ ≥ 0 and Tc- ≤ 0 \
-                 (the torque while q̇ > 0 and while q̇ < 0: friction opposes the motion)",
-                row.name
-            )));
+            let (positive, negative) = (tc_pos, tc_neg);
+            return Err(ModelError::DhCoulombSigns { joint: row.name.clone(), positive, negative }.into());
         }
         let mut spec = JointSpec::new(&row.name, kind, &previous, &link, Vec3::z())
             .origin(origin)
@@ -297,11 +294,8 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         "standard" => Convention::Standard,
         "modified" => Convention::Modified,
         other => {
-            return Err(parse_error(
-                source,
-                line_of(text, file.dh.convention.span()),
-                format!("[dh] convention = '{other}': expected \"standard\" or \"modified\""),
-            ))
+            let line = line_of(text, file.dh.convention.span());
+            return Err(Error::parse(source, Some(line), ParseCause::DhConvention { found: other.into() }));
         }
     };
     let mut lines = SourceMap::default();
@@ -311,25 +305,26 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         let line = index.line_of(spanned.span());
         let row = spanned.get_ref();
         let name = row.name.clone().unwrap_or_else(|| format!("joint{}", k + 1));
-        let err =
-            |m: String| parse_error(source, line, format!("[[dh.link]] {} (joint '{name}'): {m}", k + 1));
+        let err = |problem| {
+            let element = Element::DhRow { row: k + 1, joint: name.clone() };
+            Error::parse(source, Some(line), ParseCause::Element { element, problem })
+        };
         let prismatic = match row.kind.as_deref().unwrap_or("revolute") {
             "revolute" => false,
             "prismatic" => true,
-            other => return Err(err(format!("unknown type '{other}' (expected revolute or prismatic)"))),
+            other => {
+                let found = other.to_string();
+                return Err(err(ElementProblem::UnknownType { found, expected: "revolute or prismatic" }));
+            }
         };
         if prismatic && row.d.is_some() {
-            return Err(err(
-                "d is the joint variable of a prismatic joint: give theta and offset, not d".into()
-            ));
+            return Err(err(ElementProblem::PrismaticWithD));
         }
         if !prismatic && row.theta.is_some() {
-            return Err(err(
-                "theta is the joint variable of a revolute joint: give d and offset, not theta".into()
-            ));
+            return Err(err(ElementProblem::RevoluteWithTheta));
         }
         if lines.joints.insert(name.clone(), line).is_some() {
-            return Err(err(format!("duplicate joint name '{name}'")));
+            return Err(err(ElementProblem::DuplicateJoint { name: name.clone() }));
         }
         lines.links.insert(format!("link{}", k + 1), line);
         let tc = row.tc.pair();

@@ -22,13 +22,12 @@ pub use text::MAX_XML_DEPTH;
 
 use std::collections::HashMap;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, ModelError, ModelSpecError, Result};
 use crate::model::Model;
 
 /// Reads a model file into a string, or [`Error::Io`] naming the path.
 pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })
+    std::fs::read_to_string(path).map_err(|e| Error::io(&path.display().to_string(), &e))
 }
 
 /// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name.
@@ -73,10 +72,7 @@ pub fn load_model(spec: &str) -> Result<Model> {
     if let Some(m) = crate::builtin::parse_planar(spec) {
         return m;
     }
-    Err(Error::UnknownModel(format!(
-        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {}",
-        crate::builtin::help()
-    )))
+    Err(ModelSpecError::Unknown { spec: spec.into(), known: crate::builtin::help() }.into())
 }
 
 /// Where each link and joint of a description is defined (1-based lines), to attach a line to
@@ -93,33 +89,22 @@ pub(crate) struct SourceMap {
 
 impl SourceMap {
     /// Turns a builder error into an [`Error::Parse`] of `file` at the line of the element it
-    /// names: the last joint it quotes, else the first link; for a loop cut off from the root,
-    /// the joint leading into its first link; for several roots, the second root. Falls back to
-    /// `default_line` (the document's top element).
+    /// names ([`ModelError::joint`], else [`ModelError::link`]); for a loop cut off from the
+    /// root, the joint leading into its first link, which the error then names. Falls back to
+    /// `default_line` (the document's top element). Other errors pass unchanged.
     pub fn locate(&self, e: Error, file: &str, default_line: usize) -> Error {
-        let Error::Model(msg) = e else { return e };
-        let mut message = msg.clone();
-        let line = if let Some((list, _)) =
-            msg.strip_prefix("links ").and_then(|r| r.split_once(" are not connected"))
-        {
-            let first = list.split(", ").next().unwrap_or_default();
-            self.joint_into.get(first).and_then(|j| {
-                message = format!("{msg}; joint '{j}' leads into link '{first}'");
-                self.joints.get(j).copied()
-            })
-        } else if let Some((list, _)) =
-            msg.strip_prefix("several root links (").and_then(|r| r.split_once(')'))
-        {
-            list.split(", ").nth(1).and_then(|l| self.links.get(l).copied())
-        } else {
-            let quoted: Vec<&str> = msg.split('\'').skip(1).step_by(2).collect();
-            quoted
-                .iter()
-                .rev()
-                .find_map(|n| self.joints.get(*n))
-                .or_else(|| quoted.iter().find_map(|n| self.links.get(*n)))
-                .copied()
-        };
-        Error::Parse { file: file.into(), line: Some(line.unwrap_or(default_line)), message }
+        let Error::Model(mut cause) = e else { return e };
+        if let ModelError::Disconnected { links, via, .. } = &mut *cause {
+            *via = links.first().and_then(|l| self.joint_into.get(l)).cloned();
+        }
+        let line = match &*cause {
+            ModelError::Disconnected { via, .. } => via.as_ref().and_then(|j| self.joints.get(j)),
+            _ => cause
+                .joint()
+                .and_then(|j| self.joints.get(j))
+                .or_else(|| cause.link().and_then(|l| self.links.get(l))),
+        }
+        .copied();
+        Error::parse(file, Some(line.unwrap_or(default_line)), *cause)
     }
 }

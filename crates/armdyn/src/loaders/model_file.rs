@@ -55,7 +55,7 @@ use toml::Spanned;
 
 use super::text::LineIndex;
 use super::SourceMap;
-use crate::error::{echo, Error, Result};
+use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
@@ -100,11 +100,9 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         let line = index.line_of(link.name.span());
         let name = link.name.get_ref();
         if let Some(first) = lines.links.insert(name.clone(), line) {
-            return Err(parse_error(
-                source,
-                line,
-                format!("duplicate link name '{name}' (first defined on line {first})"),
-            ));
+            let cause =
+                ParseCause::DuplicateName { kind: NameKind::Link, name: name.clone(), first_line: first };
+            return Err(Error::parse(source, Some(line), cause));
         }
         let inertial = match link.mass {
             Some(mass) => {
@@ -117,11 +115,9 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
                 })
             }
             None if link.com.is_some() || link.inertia.is_some() => {
-                return Err(parse_error(
-                    source,
-                    line,
-                    format!("link '{name}': com or inertia given without a mass"),
-                ))
+                let element = Element::Link(name.clone());
+                let cause = ParseCause::Element { element, problem: ElementProblem::InertiaWithoutMass };
+                return Err(Error::parse(source, Some(line), cause));
             }
             None => None,
         };
@@ -131,43 +127,31 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         let line = index.line_of(joint.name.span());
         let name = joint.name.get_ref();
         if let Some(first) = lines.joints.insert(name.clone(), line) {
-            return Err(parse_error(
-                source,
-                line,
-                format!("duplicate joint name '{name}' (first defined on line {first})"),
-            ));
+            let cause =
+                ParseCause::DuplicateName { kind: NameKind::Joint, name: name.clone(), first_line: first };
+            return Err(Error::parse(source, Some(line), cause));
         }
-        let kind = joint_kind(&joint.kind).ok_or_else(|| {
-            parse_error(
+        let bad = |problem| {
+            Error::parse(
                 source,
-                line,
-                format!(
-                    "joint '{name}': unknown type '{}' (expected revolute, continuous, prismatic or fixed)",
-                    echo(&joint.kind)
-                ),
+                Some(line),
+                ParseCause::Element { element: Element::Joint(name.clone()), problem },
             )
+        };
+        let kind = joint_kind(&joint.kind).ok_or_else(|| {
+            bad(ElementProblem::UnknownType {
+                found: joint.kind.clone(),
+                expected: "revolute, continuous, prismatic or fixed",
+            })
         })?;
         let axis = match (kind, joint.axis) {
             (JointKind::Fixed, a) => a.map(Vec3::from).unwrap_or_else(Vec3::z),
             (_, Some(a)) => Vec3::from(a),
-            (_, None) => {
-                return Err(parse_error(
-                    source,
-                    line,
-                    format!("joint '{name}': a {} joint needs an axis", joint.kind),
-                ))
-            }
+            (_, None) => return Err(bad(ElementProblem::NoAxis { joint_type: joint.kind.clone() })),
         };
         let [tc_pos, tc_neg] = joint.friction.pair();
         if tc_pos < 0.0 || tc_neg > 0.0 {
-            return Err(parse_error(
-                source,
-                line,
-                format!(
-                    "joint '{name}': friction = [{tc_pos}, {tc_neg}] must have τ_c+ ≥ 0 and τ_c- ≤ 0 \
-                     (the torque while q̇ > 0 and while q̇ < 0: friction opposes the motion)"
-                ),
-            ));
+            return Err(bad(ElementProblem::FrictionSigns { positive: tc_pos, negative: tc_neg }));
         }
         let mut spec = JointSpec::new(name, kind, &joint.parent, &joint.child, axis)
             .origin(joint.origin.unwrap_or_default().se3())
@@ -388,11 +372,15 @@ fn sections(text: &str) -> Vec<(usize, &str)> {
 
 /// Deserialises TOML, turning its errors into [`Error::Parse`] with a line.
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e: toml::de::Error| Error::Parse {
-        file: source.into(),
-        line: e.span().map(|s| line_of(text, s)),
+    toml::from_str(text).map_err(|e: toml::de::Error| {
         // toml's messages may span lines ("invalid table header\nexpected ..."): one line.
-        message: e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; "),
+        let detail =
+            e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+        Error::parse(
+            source,
+            e.span().map(|s| line_of(text, s)),
+            ParseCause::Syntax { format: Format::Toml, detail },
+        )
     })
 }
 
@@ -401,10 +389,6 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &st
 pub(crate) fn line_of(text: &str, span: Range<usize>) -> usize {
     let end = span.start.min(text.len());
     text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
-}
-
-pub(crate) fn parse_error(file: &str, line: usize, message: String) -> Error {
-    Error::Parse { file: file.into(), line: Some(line), message }
 }
 
 /// The file name without folders and extension, for a default model name.

@@ -62,7 +62,7 @@ use roxmltree::{Document, Node};
 
 use super::text::{check_xml_depth, LineIndex, MAX_XML_DEPTH};
 use super::SourceMap;
-use crate::error::{echo, Error, Result};
+use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
 use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
@@ -71,17 +71,11 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// # Errors
 /// [`Error::Parse`] with the line and element at fault (see the module docs).
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
-    check_xml_depth(text).map_err(|line| Error::Parse {
-        file: source.into(),
-        line: Some(line),
-        message: format!(
-            "malformed XML: elements nest deeper than {MAX_XML_DEPTH} levels (a URDF nests about 5 deep)"
-        ),
-    })?;
-    let doc = Document::parse(text).map_err(|e| Error::Parse {
-        file: source.into(),
-        line: Some(e.pos().row as usize),
-        message: format!("malformed XML: {e}"),
+    check_xml_depth(text)
+        .map_err(|line| Error::parse(source, Some(line), ParseCause::XmlTooDeep { limit: MAX_XML_DEPTH }))?;
+    let doc = Document::parse(text).map_err(|e| {
+        let cause = ParseCause::Syntax { format: Format::Xml, detail: e.to_string() };
+        Error::parse(source, Some(e.pos().row as usize), cause)
     })?;
     let mut p = Parser { file: source, doc: &doc, index: LineIndex::new(text), lines: SourceMap::default() };
     let builder = p.read()?;
@@ -112,15 +106,19 @@ impl<'a, 'input> Parser<'a, 'input> {
         self.index.line(node.range().start)
     }
 
-    fn err(&self, node: Node, message: String) -> Error {
-        Error::Parse { file: self.file.into(), line: Some(self.line(node)), message }
+    fn err(&self, node: Node, cause: impl Into<ParseCause>) -> Error {
+        Error::parse(self.file, Some(self.line(node)), cause)
+    }
+
+    /// An error inside the element `element`, at `node`'s line.
+    fn bad(&self, node: Node, element: &Element, problem: ElementProblem) -> Error {
+        self.err(node, ParseCause::Element { element: element.clone(), problem })
     }
 
     fn read(&mut self) -> Result<ModelBuilder> {
         let robot = self.doc.root_element();
         if robot.tag_name().name() != "robot" {
-            return Err(self
-                .err(robot, format!("the root element is <{}>, expected <robot>", robot.tag_name().name())));
+            return Err(self.err(robot, ParseCause::RootElement { found: robot.tag_name().name().into() }));
         }
         let fallback = super::model_file::stem(self.file);
         let name = robot.attribute("name").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);
@@ -128,9 +126,9 @@ impl<'a, 'input> Parser<'a, 'input> {
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
             let link = self.required_name(node, "link")?;
             if let Some(first) = self.lines.links.insert(link.to_string(), self.line(node)) {
-                return Err(
-                    self.err(node, format!("duplicate link name '{link}' (first defined on line {first})"))
-                );
+                let cause =
+                    ParseCause::DuplicateName { kind: NameKind::Link, name: link.into(), first_line: first };
+                return Err(self.err(node, cause));
             }
             let inertial = match child(node, "inertial") {
                 Some(i) => Some(self.inertial(i, link)?),
@@ -142,10 +140,9 @@ impl<'a, 'input> Parser<'a, 'input> {
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "joint") {
             let joint = self.joint(node)?;
             if let Some(first) = self.lines.joints.insert(joint.name.clone(), self.line(node)) {
-                return Err(self.err(
-                    node,
-                    format!("duplicate joint name '{}' (first defined on line {first})", joint.name),
-                ));
+                let cause =
+                    ParseCause::DuplicateName { kind: NameKind::Joint, name: joint.name, first_line: first };
+                return Err(self.err(node, cause));
             }
             if let Some(m) = child(node, "mimic") {
                 if joint.kind == JointKind::Fixed {
@@ -172,70 +169,58 @@ impl<'a, 'input> Parser<'a, 'input> {
         Ok(b)
     }
 
-    fn required_name<'n>(&self, node: Node<'n, 'input>, what: &str) -> Result<&'n str> {
+    fn required_name<'n>(&self, node: Node<'n, 'input>, element: &'static str) -> Result<&'n str> {
         match node.attribute("name") {
             Some(n) if !n.trim().is_empty() => Ok(n),
-            _ => Err(self.err(node, format!("<{what}> without a name attribute"))),
+            _ => Err(self.err(node, ParseCause::Unnamed { element })),
         }
     }
 
     fn inertial(&self, node: Node, link: &str) -> Result<Inertial> {
-        let ctx = format!("link '{}'", echo(link));
+        let ctx = Element::Link(link.into());
         let (xyz, rot) = match child(node, "origin") {
             Some(o) => (self.vec3(o, "xyz", &ctx)?, rpy_rotation(self.vec3(o, "rpy", &ctx)?)),
             None => (Vec3::zeros(), Mat3::identity()),
         };
-        let mass_node = child(node, "mass")
-            .ok_or_else(|| self.err(node, format!("{ctx}: <inertial> without a <mass> element")))?;
+        let missing = |child| ElementProblem::MissingChild { parent: "inertial", child };
+        let mass_node = child(node, "mass").ok_or_else(|| self.bad(node, &ctx, missing("mass")))?;
         let mass = self.required_number(mass_node, "value", &ctx)?;
-        let inertia_node = child(node, "inertia")
-            .ok_or_else(|| self.err(node, format!("{ctx}: <inertial> without an <inertia> element")))?;
+        let inertia_node = child(node, "inertia").ok_or_else(|| self.bad(node, &ctx, missing("inertia")))?;
         let mut v = [0.0; 6];
         for (k, attr) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].into_iter().enumerate() {
             v[k] = self.required_number(inertia_node, attr, &ctx)?;
         }
         let i_frame = Mat3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
         let inertial = Inertial { mass, com: xyz, inertia: rot * i_frame * rot.transpose() };
-        check_inertial(link, &inertial).map_err(|e| {
-            let line_node = if mass < 0.0 { mass_node } else { inertia_node };
-            self.err(line_node, strip_invalid(e))
+        check_inertial(link, &inertial).map_err(|e| match e {
+            Error::Model(cause) => self.err(if mass < 0.0 { mass_node } else { inertia_node }, *cause),
+            other => other,
         })?;
         Ok(inertial)
     }
 
     fn joint(&self, node: Node) -> Result<JointSpec> {
         let name = self.required_name(node, "joint")?;
-        let ctx = format!("joint '{}'", echo(name));
-        let ty = node.attribute("type").ok_or_else(|| self.err(node, format!("{ctx}: no type attribute")))?;
+        let ctx = Element::Joint(name.into());
+        let ty = node.attribute("type").ok_or_else(|| self.bad(node, &ctx, ElementProblem::NoType))?;
         let kind = match ty {
             "revolute" => JointKind::Revolute,
             "continuous" => JointKind::Continuous,
             "prismatic" => JointKind::Prismatic,
             "fixed" => JointKind::Fixed,
             "floating" | "planar" => {
-                return Err(self.err(
-                    node,
-                    format!(
-                        "{ctx}: unsupported joint type '{ty}' (armdyn models fixed-base arms with revolute, \
-                         continuous, prismatic and fixed joints)"
-                    ),
-                ))
+                return Err(self.bad(node, &ctx, ElementProblem::UnsupportedJointType { found: ty.into() }))
             }
             other => {
-                return Err(self.err(
-                    node,
-                    format!(
-                        "{ctx}: unknown joint type '{}' (expected revolute, continuous, prismatic or fixed)",
-                        echo(other)
-                    ),
-                ))
+                return Err(self.bad(node, &ctx, ElementProblem::UnknownJointType { found: other.into() }))
             }
         };
-        let link_of = |tag: &str| -> Result<&str> {
-            let c = child(node, tag).ok_or_else(|| self.err(node, format!("{ctx}: no <{tag}> element")))?;
+        let link_of = |tag: &'static str| -> Result<&str> {
+            let c =
+                child(node, tag).ok_or_else(|| self.bad(node, &ctx, ElementProblem::MissingElement(tag)))?;
             match c.attribute("link") {
                 Some(l) if !l.trim().is_empty() => Ok(l),
-                _ => Err(self.err(c, format!("{ctx}: <{tag}> without a link attribute"))),
+                _ => Err(self.bad(c, &ctx, ElementProblem::NoLinkAttribute(tag))),
             }
         };
         let parent = link_of("parent")?;
@@ -253,9 +238,7 @@ impl<'a, 'input> Parser<'a, 'input> {
                 };
                 let n = v.norm();
                 if n < 1e-12 {
-                    return Err(
-                        self.err(a, format!("{ctx}: <axis xyz> is zero: a {ty} joint needs a direction"))
-                    );
+                    return Err(self.bad(a, &ctx, ElementProblem::ZeroAxis { joint_type: ty.into() }));
                 }
                 axis = v / n;
             }
@@ -276,57 +259,47 @@ impl<'a, 'input> Parser<'a, 'input> {
         Ok(spec)
     }
 
-    fn number(&self, node: Node, attr: &str, text: &str, ctx: &str) -> Result<f64> {
-        let tag = node.tag_name().name();
+    fn number(&self, node: Node, attr: &str, text: &str, ctx: &Element) -> Result<f64> {
+        let (tag, attr, t) = (node.tag_name().name().to_string(), attr.to_string(), text.to_string());
         match text.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => {
-                Err(self
-                    .err(node, format!("{ctx}: <{tag} {attr}=\"{}\">: the value is not finite", echo(text))))
-            }
-            Err(_) => Err(self.err(
-                node,
-                format!("{ctx}: <{tag} {attr}=\"{}\">: '{}' is not a number", echo(text), echo(text.trim())),
-            )),
+            Ok(_) => Err(self.bad(node, ctx, ElementProblem::NotFinite { tag, attr, text: t })),
+            Err(_) => Err(self.bad(node, ctx, ElementProblem::NotANumber { tag, attr, text: t })),
         }
     }
 
-    fn optional_number(&self, node: Node, attr: &str, ctx: &str) -> Result<Option<f64>> {
+    fn optional_number(&self, node: Node, attr: &str, ctx: &Element) -> Result<Option<f64>> {
         node.attribute(attr).map(|t| self.number(node, attr, t, ctx)).transpose()
     }
 
-    fn required_number(&self, node: Node, attr: &str, ctx: &str) -> Result<f64> {
-        let tag = node.tag_name().name();
+    fn required_number(&self, node: Node, attr: &'static str, ctx: &Element) -> Result<f64> {
+        let tag = node.tag_name().name().to_string();
         let t = node
             .attribute(attr)
-            .ok_or_else(|| self.err(node, format!("{ctx}: <{tag}> has no {attr} attribute")))?;
+            .ok_or_else(|| self.bad(node, ctx, ElementProblem::MissingAttribute { tag, attr }))?;
         self.number(node, attr, t, ctx)
     }
 
     /// A three-number attribute (`xyz`, `rpy`); absent means zero.
-    fn vec3(&self, node: Node, attr: &str, ctx: &str) -> Result<Vec3> {
+    fn vec3(&self, node: Node, attr: &str, ctx: &Element) -> Result<Vec3> {
         let Some(text) = node.attribute(attr) else { return Ok(Vec3::zeros()) };
-        let tag = node.tag_name().name();
+        let (tag, attr) = (node.tag_name().name().to_string(), attr.to_string());
         let parts: Vec<&str> = text.split_whitespace().collect();
         if parts.len() != 3 {
-            return Err(self.err(
-                node,
-                format!("{ctx}: <{tag} {attr}=\"{}\"> needs 3 numbers, found {}", echo(text), parts.len()),
-            ));
+            let problem = ElementProblem::WrongCount { tag, attr, text: text.into(), found: parts.len() };
+            return Err(self.bad(node, ctx, problem));
         }
         let mut v = Vec3::zeros();
         for k in 0..3 {
             v[k] = match parts[k].parse::<f64>() {
                 Ok(x) if x.is_finite() => x,
                 _ => {
-                    return Err(self.err(
+                    let part = parts[k].to_string();
+                    return Err(self.bad(
                         node,
-                        format!(
-                            "{ctx}: <{tag} {attr}=\"{}\">: '{}' is not a finite number",
-                            echo(text),
-                            echo(parts[k])
-                        ),
-                    ))
+                        ctx,
+                        ElementProblem::NotAFiniteNumber { tag, attr, text: text.into(), part },
+                    ));
                 }
             };
         }
@@ -340,11 +313,4 @@ fn child<'a, 'input>(node: Node<'a, 'input>, tag: &str) -> Option<Node<'a, 'inpu
 
 fn rpy_rotation(v: Vec3) -> Mat3 {
     rpy(v.x, v.y, v.z)
-}
-
-fn strip_invalid(e: Error) -> String {
-    match e {
-        Error::Model(m) => m,
-        other => other.to_string(),
-    }
 }

@@ -14,7 +14,7 @@
 
 use roxmltree::{Document, Node};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Format, NameKind, ParseCause, Result};
 use crate::model::Model;
 
 fn element<'a, 'i>(parent: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
@@ -54,11 +54,11 @@ fn indent_at(text: &str, pos: usize) -> String {
 /// [`Error::Parse`] for malformed XML, or when a moving joint of `model` or its child link is not
 /// in the text.
 pub fn with_dynamics(text: &str, source: &str, model: &Model) -> Result<String> {
-    let err = |message: String| Error::Parse { file: source.into(), line: None, message };
-    let doc = Document::parse(text).map_err(|e| Error::Parse {
-        file: source.into(),
-        line: Some(e.pos().row as usize),
-        message: format!("malformed XML: {e}"),
+    let err =
+        |kind, name: &str| Error::parse(source, None, ParseCause::NotInUrdf { kind, name: name.into() });
+    let doc = Document::parse(text).map_err(|e| {
+        let cause = ParseCause::Syntax { format: Format::Xml, detail: e.to_string() };
+        Error::parse(source, Some(e.pos().row as usize), cause)
     })?;
     let robot = doc.root_element();
     let links: Vec<Node> = robot.children().filter(|c| c.has_tag_name("link")).collect();
@@ -73,10 +73,9 @@ pub fn with_dynamics(text: &str, source: &str, model: &Model) -> Result<String> 
             .iter()
             .copied()
             .find(|j| j.attribute("name") == Some(joint.name.as_str()))
-            .ok_or_else(|| err(format!("joint '{}' of the model is not in the URDF", joint.name)))?;
+            .ok_or_else(|| err(NameKind::Joint, &joint.name))?;
         // the body: on the child link, taken off every link fixed to it
-        let child = link_named(&joint.link)
-            .ok_or_else(|| err(format!("link '{}' of the model is not in the URDF", joint.link)))?;
+        let child = link_named(&joint.link).ok_or_else(|| err(NameKind::Link, &joint.link))?;
         let mut merged = vec![joint.link.clone()];
         let mut next = 0;
         while next < merged.len() {

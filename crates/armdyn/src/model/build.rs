@@ -1,6 +1,7 @@
 //! Building a [`Model`]: the bounds on physical values, the checks, and [`ModelBuilder`].
 
 use super::*;
+use crate::error::{InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem};
 
 /// The largest length a model may hold (m): every coordinate of a joint origin or centre of
 /// mass, every position limit (m or rad). Bounds like these keep every derived quantity (poses,
@@ -17,27 +18,39 @@ pub const MAX_GRAVITY: f64 = 1e6;
 /// The most links (and so joints) a description may have.
 pub const MAX_JOINTS: usize = 1_000_000;
 
-pub(super) fn check_coefficient(joint: &str, what: &str, v: f64) -> Result<()> {
+pub(super) fn check_coefficient(joint: &str, what: &'static str, v: f64) -> Result<()> {
     if !v.is_finite() || v < 0.0 {
-        return Err(Error::Model(format!("joint '{joint}': {what} = {v} must be finite and ≥ 0")));
+        return Err(ModelError::Coefficient { joint: joint.into(), what, value: v }.into());
     }
     if v > MAX_COEFFICIENT {
-        return Err(Error::Model(format!(
-            "joint '{joint}': {what} = {v:e} exceeds the limit {MAX_COEFFICIENT:e}"
-        )));
+        return Err(ModelError::CoefficientTooLarge {
+            joint: joint.into(),
+            what,
+            value: v,
+            limit: MAX_COEFFICIENT,
+        }
+        .into());
     }
     Ok(())
 }
 
+/// Gravity must be finite, every component within ±[`MAX_GRAVITY`].
+pub(crate) fn check_gravity(gravity: &Vec3) -> Result<()> {
+    let problem = if !gravity.iter().all(|x| x.is_finite()) {
+        VectorProblem::NotFinite
+    } else if gravity.amax() > MAX_GRAVITY {
+        VectorProblem::TooLarge { limit: MAX_GRAVITY }
+    } else {
+        return Ok(());
+    };
+    Err(ModelError::Gravity { gravity: (*gravity).into(), problem }.into())
+}
+
 /// Names are printed in tables and messages: no control characters (newline, CR, ESC, ...),
 /// which could break a line or drive a terminal.
-pub(super) fn check_name(what: &str, name: &str) -> Result<()> {
+pub(super) fn check_name(kind: NameKind, name: &str) -> Result<()> {
     match name.chars().find(|c| c.is_control()) {
-        Some(c) => Err(Error::Model(format!(
-            "{what} name '{}' contains the control character U+{:04X}: names must be printable",
-            crate::error::echo(name),
-            c as u32
-        ))),
+        Some(character) => Err(ModelError::ControlCharacter { kind, name: name.into(), character }.into()),
         None => Ok(()),
     }
 }
@@ -48,14 +61,16 @@ pub(super) fn check_limits(joint: &str, l: &Limits) -> Result<()> {
     let given = [("lower", l.lower), ("upper", l.upper), ("velocity", l.velocity), ("effort", l.effort)];
     for (what, v) in given.into_iter().filter_map(|(w, v)| v.map(|v| (w, v))) {
         if !v.is_finite() {
-            return Err(Error::Model(format!(
-                "joint '{joint}': {what} limit {v} is not finite (omit it for no limit)"
-            )));
+            return Err(ModelError::LimitNotFinite { joint: joint.into(), which: what, value: v }.into());
         }
         if (what == "lower" || what == "upper") && v.abs() > MAX_LENGTH {
-            return Err(Error::Model(format!(
-                "joint '{joint}': {what} limit {v:e} exceeds the limit ±{MAX_LENGTH:e} (omit it for no limit)"
-            )));
+            return Err(ModelError::LimitTooLarge {
+                joint: joint.into(),
+                which: what,
+                value: v,
+                limit: MAX_LENGTH,
+            }
+            .into());
         }
     }
     Ok(())
@@ -77,60 +92,49 @@ pub(super) fn check_inertial_allowing(
     i: &Inertial,
     allow_triangle: bool,
 ) -> Result<Option<String>> {
-    let bad = |msg: String| Err(Error::Model(format!("link '{link}': {msg}")));
+    use InertiaProblem as P;
+    let bad = |problem: InertiaProblem| Err(ModelError::Inertia { link: link.into(), problem }.into());
     if !i.mass.is_finite() {
-        return bad(format!("mass {} is not finite", i.mass));
+        return bad(P::MassNotFinite(i.mass));
     }
     if i.mass < 0.0 {
-        return bad(format!("negative mass {}", i.mass));
+        return bad(P::NegativeMass(i.mass));
     }
     if !i.com.iter().all(|x| x.is_finite()) || !i.inertia.iter().all(|x| x.is_finite()) {
-        return bad("centre of mass or inertia tensor is not finite".into());
+        return bad(P::NotFinite);
     }
     if i.mass > MAX_MASS {
-        return bad(format!("mass {:e} kg exceeds the limit {MAX_MASS:e} kg", i.mass));
+        return bad(P::MassTooLarge { mass: i.mass, limit: MAX_MASS });
     }
     if i.com.amax() > MAX_LENGTH {
-        return bad(format!(
-            "centre of mass {:?} is farther than {MAX_LENGTH:e} m from the link frame",
-            i.com.as_slice()
-        ));
+        return bad(P::ComTooFar { com: i.com.into(), limit: MAX_LENGTH });
     }
     if i.inertia.amax() > MAX_INERTIA {
-        return bad(format!(
-            "inertia tensor entry {:e} exceeds the limit {MAX_INERTIA:e} kg·m²",
-            i.inertia.amax()
-        ));
+        return bad(P::EntryTooLarge { entry: i.inertia.amax(), limit: MAX_INERTIA });
     }
     let scale = i.inertia.abs().max().max(f64::MIN_POSITIVE);
     if (i.inertia - i.inertia.transpose()).abs().max() > 1e-9 * scale {
-        return bad(format!("inertia tensor is not symmetric: {:?}", i.inertia));
+        return bad(P::NotSymmetric(i.inertia));
     }
     let ev = i.inertia.symmetric_eigenvalues();
     let mut e = [ev[0], ev[1], ev[2]];
     e.sort_by(|a, b| a.total_cmp(b));
     let tol = 1e-6 * scale;
     if e[0] < -tol {
-        return bad(format!(
-            "inertia tensor is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-            e[0], e[1], e[2]
-        ));
+        return bad(P::NotPositiveSemiDefinite(e));
     }
     if i.mass == 0.0 && scale > f64::MIN_POSITIVE && e[2] > 0.0 {
-        return bad("zero mass with a non-zero inertia tensor".into());
+        return bad(P::ZeroMassWithInertia);
     }
     if e[0] + e[1] < e[2] - tol {
-        let msg = format!(
-            "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality I1 + I2 >= I3",
-            e[0], e[1], e[2]
-        );
         if allow_triangle {
             return Ok(Some(format!(
-                "link '{link}': {msg}: no rigid body has this inertia (accepted as tabulated data; \
-                 M stays positive definite)"
+                "link '{link}': {}: no rigid body has this inertia (accepted as tabulated data; \
+                 M stays positive definite)",
+                P::Triangle(e)
             )));
         }
-        return bad(msg);
+        return bad(P::Triangle(e));
     }
     Ok(None)
 }
@@ -214,26 +218,26 @@ impl ModelBuilder {
     /// non-finite limit.
     pub fn build(&self) -> Result<Model> {
         use std::collections::HashMap;
-        let err = |m: String| Err(Error::Model(m));
+        let err = |e: ModelError| Err(Error::from(e));
         if self.links.len() > MAX_JOINTS || self.joints.len() > MAX_JOINTS {
-            return err(format!(
-                "the description has {} links and {} joints: at most {MAX_JOINTS} are supported",
-                self.links.len(),
-                self.joints.len()
-            ));
+            return err(ModelError::TooLarge {
+                links: self.links.len(),
+                joints: self.joints.len(),
+                limit: MAX_JOINTS,
+            });
         }
         let mut link_of: HashMap<&str, usize> = HashMap::new();
         let mut inertia_warnings = Vec::new();
-        check_name("model", &self.name)?;
+        check_name(NameKind::Model, &self.name)?;
         for l in &self.links {
-            check_name("link", &l.name)?;
+            check_name(NameKind::Link, &l.name)?;
         }
         for j in &self.joints {
-            check_name("joint", &j.name)?;
+            check_name(NameKind::Joint, &j.name)?;
         }
         for (k, l) in self.links.iter().enumerate() {
             if link_of.insert(l.name.as_str(), k).is_some() {
-                return err(format!("duplicate link name '{}'", l.name));
+                return err(ModelError::DuplicateName { kind: NameKind::Link, name: l.name.clone() });
             }
             if let Some(i) = &l.inertial {
                 if let Some(w) = check_inertial_allowing(&l.name, i, self.allow_triangle_violation)? {
@@ -246,50 +250,48 @@ impl ModelBuilder {
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.links.len()];
         for (k, j) in self.joints.iter().enumerate() {
             if seen_joint.insert(j.name.as_str(), ()).is_some() {
-                return err(format!("duplicate joint name '{}'", j.name));
+                return err(ModelError::DuplicateName { kind: NameKind::Joint, name: j.name.clone() });
             }
-            let p = *link_of.get(j.parent.as_str()).ok_or_else(|| {
-                Error::Model(format!("joint '{}': parent link '{}' does not exist", j.name, j.parent))
-            })?;
-            let c = *link_of.get(j.child.as_str()).ok_or_else(|| {
-                Error::Model(format!("joint '{}': child link '{}' does not exist", j.name, j.child))
-            })?;
+            let missing = |role, link: &str| {
+                Error::from(ModelError::MissingLink { joint: j.name.clone(), role, link: link.into() })
+            };
+            let p = *link_of.get(j.parent.as_str()).ok_or_else(|| missing(LinkRole::Parent, &j.parent))?;
+            let c = *link_of.get(j.child.as_str()).ok_or_else(|| missing(LinkRole::Child, &j.child))?;
             if p == c {
-                return err(format!("joint '{}' connects link '{}' to itself", j.name, j.parent));
+                return err(ModelError::SelfLoop { joint: j.name.clone(), link: j.parent.clone() });
             }
             if let Some(other) = parent_joint[c] {
-                return err(format!(
-                    "link '{}' has two parent joints, '{}' and '{}' (a kinematic loop or a link used twice)",
-                    j.child, self.joints[other].name, j.name
-                ));
+                return err(ModelError::TwoParents {
+                    link: j.child.clone(),
+                    first: self.joints[other].name.clone(),
+                    second: j.name.clone(),
+                });
             }
             parent_joint[c] = Some(k);
             children[p].push(k);
             let finite = j.origin.rot.iter().chain(j.origin.trans.iter()).all(|x| x.is_finite());
+            let origin = |problem| err(ModelError::Origin { joint: j.name.clone(), problem });
             if !finite {
-                return err(format!("joint '{}': origin is not finite", j.name));
+                return origin(OriginProblem::NotFinite);
             }
             if j.origin.trans.amax() > MAX_LENGTH {
-                return err(format!(
-                    "joint '{}': origin {:?} is farther than {MAX_LENGTH:e} m from its parent",
-                    j.name,
-                    j.origin.trans.as_slice()
-                ));
+                return origin(OriginProblem::TooFar {
+                    translation: j.origin.trans.into(),
+                    limit: MAX_LENGTH,
+                });
             }
             if (j.origin.rot.transpose() * j.origin.rot - Mat3::identity()).amax() > 1e-6 {
-                return err(format!("joint '{}': origin rotation is not a rotation matrix", j.name));
+                return origin(OriginProblem::NotRotation);
             }
+            let axis =
+                |problem| err(ModelError::Axis { joint: j.name.clone(), axis: j.axis.into(), problem });
             if !j.axis.iter().all(|x| x.is_finite()) {
-                return err(format!("joint '{}': axis {:?} is not finite", j.name, j.axis.as_slice()));
+                return axis(VectorProblem::NotFinite);
             }
             if j.kind != JointKind::Fixed {
                 let n = j.axis.norm();
                 if !n.is_finite() || n < 1e-12 {
-                    return err(format!(
-                        "joint '{}': axis {:?} is zero or not finite",
-                        j.name,
-                        j.axis.as_slice()
-                    ));
+                    return axis(VectorProblem::Zero);
                 }
             }
             check_coefficient(&j.name, "damping", j.damping)?;
@@ -301,20 +303,15 @@ impl ModelBuilder {
             check_limits(&j.name, &j.limits)?;
         }
         if self.links.is_empty() {
-            return err("the description has no links".into());
+            return err(ModelError::NoLinks);
         }
         let roots: Vec<usize> = (0..self.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
         if roots.is_empty() {
-            return err(
-                "no root link: every link has a parent joint, so the joints form a kinematic loop".into()
-            );
+            return err(ModelError::NoRoot);
         }
         if roots.len() > 1 {
-            let names: Vec<&str> = roots.iter().map(|&l| self.links[l].name.as_str()).collect();
-            return err(format!(
-                "several root links ({}): a fixed-base model needs exactly one link without a parent joint",
-                names.join(", ")
-            ));
+            let roots = roots.iter().map(|&l| self.links[l].name.clone()).collect();
+            return err(ModelError::SeveralRoots { roots });
         }
         let root = roots[0];
 
@@ -382,17 +379,17 @@ impl ModelBuilder {
                 stack.push((Some(k), attach, pose));
             }
         }
-        let unreached: Vec<&str> =
-            (0..self.links.len()).filter(|&l| !visited[l]).map(|l| self.links[l].name.as_str()).collect();
+        let unreached: Vec<String> =
+            (0..self.links.len()).filter(|&l| !visited[l]).map(|l| self.links[l].name.clone()).collect();
         if !unreached.is_empty() {
-            return err(format!(
-                "links {} are not connected to the root '{}' (they form a kinematic loop)",
-                unreached.join(", "),
-                self.links[root].name
-            ));
+            return err(ModelError::Disconnected {
+                links: unreached,
+                root: self.links[root].name.clone(),
+                via: None,
+            });
         }
         if joints.is_empty() {
-            return err("the description has no moving joints".into());
+            return err(ModelError::NoMovingJoints);
         }
         let mut model =
             finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
@@ -411,15 +408,7 @@ fn finish(
 ) -> Result<Model> {
     let n = joints.len();
     let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
-    if !gravity.iter().all(|x| x.is_finite()) {
-        return Err(Error::Model(format!("gravity {:?} is not finite", gravity.as_slice())));
-    }
-    if gravity.amax() > MAX_GRAVITY {
-        return Err(Error::Model(format!(
-            "gravity {:?} exceeds the limit {MAX_GRAVITY:e} m/s² per component",
-            gravity.as_slice()
-        )));
-    }
+    check_gravity(&gravity)?;
     let parent: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
     let axes: Vec<Vec3> = joints.iter().map(|j| j.axis).collect();
     let placements: Vec<Se3> = joints.iter().map(|j| j.placement).collect();

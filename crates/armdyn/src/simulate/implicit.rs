@@ -25,7 +25,7 @@ use super::{divergence_of_error, Controller, Input, Simulator};
 use crate::algorithms::aba::forward_dynamics;
 use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
 use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
-use crate::error::{Error, Result};
+use crate::error::{Result, SimulationError};
 use crate::Friction;
 use nalgebra::{DMatrix, DVector};
 
@@ -135,9 +135,7 @@ impl Simulator<'_> {
                 }
             }
             if !lu_solve_in_place(&mut w.k, &mut w.perm, &mut w.delta) {
-                return Err(Error::Simulation(format!(
-                    "implicit Euler: singular Newton matrix at step {step}, t = {t} s"
-                )));
+                return Err(SimulationError::SingularNewton { step, t }.into());
             }
             w.u += &w.delta;
             let size = w.delta.amax();
@@ -151,10 +149,9 @@ impl Simulator<'_> {
             }
         }
         if !converged {
-            return Err(Error::Simulation(format!(
-                "implicit Euler: Newton's method did not converge at step {step}, t = {t} s \
-                 (last update {last:e} after {MAX_NEWTON} iterations); reduce dt"
-            )));
+            let e =
+                SimulationError::NewtonNotConverged { step, t, last_update: last, iterations: MAX_NEWTON };
+            return Err(e.into());
         }
         // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
         let power: f64 = w.u.iter().zip(self.rhs.tau.iter()).map(|(a, b)| a * b).sum();

@@ -4,7 +4,7 @@ use super::series::{SplineReference, TorqueSeries};
 use crate::algorithms::gravity::gravity_unchecked;
 use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{Result, SimulationError};
 use crate::model::Model;
 use nalgebra::DVector;
 
@@ -132,22 +132,19 @@ impl InputWork {
     }
 }
 
-fn check_len(what: &str, v: &[f64], nv: usize) -> Result<()> {
+fn check_len(what: &'static str, v: &[f64], nv: usize) -> Result<()> {
     if v.len() != nv {
-        return Err(Error::Simulation(format!(
-            "{what} has {} entries, but the model has {nv} joints",
-            v.len()
-        )));
+        return Err(SimulationError::InputLength { what, got: v.len(), expected: nv }.into());
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        return Err(Error::Simulation(format!("{what}[{k}] = {} is not finite", v[k])));
+        return Err(SimulationError::InputNotFinite { what, index: k, value: v[k] }.into());
     }
     Ok(())
 }
 
-fn check_nv(what: &str, got: usize, nv: usize) -> Result<()> {
+fn check_nv(what: &'static str, got: usize, nv: usize) -> Result<()> {
     if got != nv {
-        return Err(Error::Simulation(format!("{what} has {got} joints, but the model has {nv}")));
+        return Err(SimulationError::InputJoints { what, got, expected: nv }.into());
     }
     Ok(())
 }

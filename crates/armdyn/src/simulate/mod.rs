@@ -75,7 +75,7 @@ use crate::algorithms::energy::kinetic_energy;
 use crate::algorithms::gravity::potential_energy;
 use crate::algorithms::rnea::Friction;
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{Divergence, Error, OutputQuantity, Requirement, Result, SimulationError};
 use crate::model::Model;
 use input::InputWork;
 use nalgebra::DVector;
@@ -130,11 +130,10 @@ impl Integrator {
 impl std::str::FromStr for Integrator {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        Integrator::ALL.into_iter().find(|i| i.name() == s).ok_or_else(|| {
-            Error::Simulation(format!(
-                "unknown integrator '{s}' (known: euler, semi-implicit-euler, rk4, dopri5, implicit-euler)"
-            ))
-        })
+        Integrator::ALL
+            .into_iter()
+            .find(|i| i.name() == s)
+            .ok_or_else(|| Error::from(SimulationError::UnknownIntegrator { name: s.into() }))
     }
 }
 
@@ -364,11 +363,11 @@ impl<'m> Simulator<'m> {
         let n = model.nv();
         model.check_input("q0", q0)?;
         model.check_input("qd0", qd0)?;
-        let positive = |what: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        let positive = |name: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
                 Ok(())
             } else {
-                Err(Error::Simulation(format!("{what} = {v} must be finite and > 0")))
+                Err(Error::from(SimulationError::Setting { name, value, requirement: Requirement::Positive }))
             }
         };
         positive("dt", settings.dt)?;
@@ -382,11 +381,8 @@ impl<'m> Simulator<'m> {
                 return Err(Error::Dimension { arg: "torque_limits", expected: n, got: l.len() });
             }
             if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
-                return Err(Error::Simulation(format!(
-                    "torque limit {} of joint '{}' must be ≥ 0",
-                    l[k],
-                    model.joints()[k].name
-                )));
+                let joint = model.joints()[k].name.clone();
+                return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());
             }
         }
         if settings.joint_limits == JointLimits::InelasticStop {
@@ -394,10 +390,8 @@ impl<'m> Simulator<'m> {
                 let (lo, hi) =
                     (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
                 if q0[k] < lo || q0[k] > hi {
-                    return Err(Error::Simulation(format!(
-                        "q0 = {} of joint '{}' is outside its limits [{lo}, {hi}]",
-                        q0[k], j.name
-                    )));
+                    let (joint, q0, lower, upper) = (j.name.clone(), q0[k], lo, hi);
+                    return Err(SimulationError::OutsideLimits { joint, q0, lower, upper }.into());
                 }
             }
         }
@@ -487,19 +481,17 @@ impl<'m> Simulator<'m> {
         let bad = tau
             .iter()
             .position(|v| !v.is_finite())
-            .map(|k| (format!("tau of joint '{}'", model.joints()[k].name), tau[k]))
-            .or_else(|| (!kinetic.is_finite()).then(|| ("the kinetic energy".to_string(), kinetic)))
-            .or_else(|| (!potential.is_finite()).then(|| ("the potential energy".to_string(), potential)))
+            .map(|k| (OutputQuantity::Torque { joint: model.joints()[k].name.clone() }, tau[k]))
+            .or_else(|| (!kinetic.is_finite()).then_some((OutputQuantity::KineticEnergy, kinetic)))
+            .or_else(|| (!potential.is_finite()).then_some((OutputQuantity::PotentialEnergy, potential)))
             .or_else(|| {
                 let w = [self.y[2 * n], self.y[2 * n + 1]];
                 let k = w.iter().position(|v| !v.is_finite())?;
-                Some((["the work of the torques", "the work of friction"][k].to_string(), w[k]))
+                Some(([OutputQuantity::ActuatorWork, OutputQuantity::FrictionWork][k].clone(), w[k]))
             });
-        if let Some((what, v)) = bad {
-            return Err(Error::Simulation(format!(
-                "simulation diverged at step {} (t = {:.6} s): {what} is {v}, which is not finite",
-                self.stats.steps, self.t
-            )));
+        if let Some((quantity, value)) = bad {
+            let (step, t) = (self.stats.steps, self.t);
+            return Err(SimulationError::OutputDiverged { step, t, quantity, value }.into());
         }
         Ok(Sample {
             t: self.t,
@@ -527,7 +519,7 @@ impl<'m> Simulator<'m> {
     /// step size underflows; [`Error::SingularMassMatrix`] from forward dynamics.
     pub fn advance_to(&mut self, t_end: f64) -> Result<()> {
         if t_end.is_nan() || t_end < self.t || !t_end.is_finite() {
-            return Err(Error::Simulation(format!("cannot advance from t = {} s to t = {t_end} s", self.t)));
+            return Err(SimulationError::CannotAdvance { from: self.t, to: t_end }.into());
         }
         match self.settings.integrator {
             Integrator::Dopri5 => self.advance_dopri5(t_end),
@@ -637,9 +629,7 @@ impl<'m> Simulator<'m> {
                 h = remaining;
             }
             if h <= 1e-14 * t.abs().max(1.0) {
-                return Err(Error::Simulation(format!(
-                    "dopri5: the step size fell to {h:e} s at t = {t} s (step {step}); the problem is too stiff for atol = {atol:e}, rtol = {rtol:e}"
-                )));
+                return Err(SimulationError::StepUnderflow { h, t, step, atol, rtol }.into());
             }
             // Stages 2..7: k_s = f(t + c_s h, y + h Σ_j a_sj k_j); stage 7 gives y_new.
             for s in 1..7 {
@@ -813,15 +803,18 @@ impl<'m> Simulator<'m> {
         for (k, j) in model.joints().iter().enumerate() {
             for (what, v) in [("q", self.y[k]), ("qd", self.y[n + k])] {
                 if !v.is_finite() || v.abs() > bound {
-                    let why = if v.is_finite() {
-                        format!("exceeds the bound {bound:e}")
-                    } else {
-                        "is not finite".into()
-                    };
-                    return Err(Error::Simulation(format!(
-                        "simulation diverged at step {} (t = {:.6} s): joint '{}' has {what} = {v:e}, which {why}",
-                        self.stats.steps, self.t, j.name
-                    )));
+                    let cause =
+                        if v.is_finite() { Divergence::ExceedsBound(bound) } else { Divergence::NotFinite };
+                    let (step, t, joint) = (self.stats.steps, self.t, j.name.clone());
+                    return Err(SimulationError::Diverged {
+                        step,
+                        t,
+                        joint,
+                        quantity: what,
+                        value: v,
+                        cause,
+                    }
+                    .into());
                 }
             }
         }
@@ -844,14 +837,19 @@ impl<'m> Simulator<'m> {
         mut on_sample: impl FnMut(&Sample<'_>) -> std::result::Result<(), E>,
     ) -> std::result::Result<Stats, E> {
         if !(duration.is_finite() && duration >= 0.0) {
-            return Err(Error::Simulation(format!("duration = {duration} must be finite and ≥ 0")).into());
+            let requirement = Requirement::NonNegative;
+            return Err(Error::from(SimulationError::Setting {
+                name: "duration",
+                value: duration,
+                requirement,
+            })
+            .into());
         }
         if duration > 0.0 && self.settings.dt > duration * (1.0 + 1e-9) {
-            return Err(Error::Simulation(format!(
-                "dt = {} s is longer than the duration {duration} s: no output interval fits; \
-                 give dt ≤ duration",
-                self.settings.dt
-            ))
+            return Err(Error::from(SimulationError::DtLongerThanDuration {
+                dt: self.settings.dt,
+                duration,
+            })
             .into());
         }
         let intervals = output_intervals(duration, self.settings.dt);
@@ -887,12 +885,11 @@ pub fn output_intervals(duration: f64, dt: f64) -> u64 {
 /// Turns an error of a right-hand-side evaluation into a divergence error naming the step.
 fn divergence_of_error(e: Error, step: u64, t: f64) -> Error {
     match e {
-        Error::NonFinite { arg, joint, value, .. } => Error::Simulation(format!(
-            "simulation diverged at step {step} (t = {t:.6} s): joint '{joint}' has {arg} = {value} in a stage of the integrator, which is not finite"
-        )),
-        Error::SingularMassMatrix { .. } => {
-            Error::Simulation(format!("simulation stopped at step {step} (t = {t:.6} s): {e}"))
+        Error::NonFinite { arg, joint, value, .. } => {
+            let cause = Divergence::NotFiniteInStage;
+            SimulationError::Diverged { step, t, joint, quantity: arg, value, cause }.into()
         }
+        Error::SingularMassMatrix { .. } => SimulationError::Stopped { step, t, cause: Box::new(e) }.into(),
         e => e,
     }
 }

@@ -1,7 +1,7 @@
 //! Time series read from CSV: torques `t,tau_<joint>...` (linear interpolation) and reference
 //! trajectories `t,q_<joint>...` (natural cubic spline, so q̇_ref and q̈_ref exist).
 
-use crate::error::{echo, Error, Result};
+use crate::error::{Error, Result, TableProblem};
 use crate::model::Model;
 
 /// Samples of one value per joint at increasing times, parsed from a CSV with header
@@ -18,7 +18,7 @@ struct JointTable {
 /// Parses a joint table. `source` names the file in errors; `prefix` is `tau` or `q`.
 fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<JointTable> {
     let nv = model.nv();
-    let err = |line: usize, message: String| Error::Parse { file: source.into(), line: Some(line), message };
+    let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
     // a byte-order mark before the header, as editors on Windows write (URDF accepts it too)
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
@@ -26,23 +26,16 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
         .enumerate()
         .map(|(k, l)| (k + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (header_line, header) = lines.next().ok_or_else(|| Error::Parse {
-        file: source.into(),
-        line: None,
-        message: "the file is empty".into(),
-    })?;
+    let (header_line, header) =
+        lines.next().ok_or_else(|| Error::parse(source, None, TableProblem::Empty))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     if names[0] != "t" {
-        return Err(err(
-            header_line,
-            format!("the first column must be 't' (time in s), found '{}'", echo(names[0])),
-        ));
+        return Err(err(header_line, TableProblem::FirstColumn { found: names[0].into() }));
     }
     // column_of[c] = joint index of CSV column c (c ≥ 1).
     let mut column_of = vec![0usize; names.len()];
     let mut seen = vec![false; nv];
-    let expected =
-        || model.joint_names().iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>().join(",");
+    let expected = || model.joint_names().iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>();
     // joint indices by name, once (a lookup per column would be quadratic in nv)
     let index: std::collections::HashMap<&str, usize> =
         model.joints().iter().enumerate().map(|(k, j)| (j.name.as_str(), k)).collect();
@@ -50,31 +43,22 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
         let joint =
             name.strip_prefix(prefix).and_then(|s| s.strip_prefix('_')).and_then(|j| index.get(j).copied());
         let Some(j) = joint else {
-            return Err(err(
-                header_line,
-                format!(
-                    "column {} is '{}', which names no joint; expected the header t,{}",
-                    c + 1,
-                    echo(name),
-                    expected()
-                ),
-            ));
+            let problem =
+                TableProblem::UnknownColumn { column: c + 1, name: name.to_string(), expected: expected() };
+            return Err(err(header_line, problem));
         };
         if seen[j] {
-            return Err(err(header_line, format!("column '{}' appears twice", echo(name))));
+            return Err(err(header_line, TableProblem::DuplicateColumn { name: name.to_string() }));
         }
         seen[j] = true;
         column_of[c] = j;
     }
     if let Some(j) = seen.iter().position(|s| !s) {
+        let joint = model.joints()[j].name.clone();
+        let column = format!("{prefix}_{joint}");
         return Err(err(
             header_line,
-            format!(
-                "no column {prefix}_{} for joint '{}'; expected the header t,{}",
-                model.joints()[j].name,
-                model.joints()[j].name,
-                expected()
-            ),
+            TableProblem::MissingJointColumn { column, joint, expected: expected() },
         ));
     }
     let mut times = Vec::new();
@@ -82,18 +66,18 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
     for (line, row) in lines {
         let fields: Vec<&str> = row.split(',').map(str::trim).collect();
         if fields.len() != names.len() {
-            return Err(err(line, format!("{} fields, but the header has {}", fields.len(), names.len())));
+            return Err(err(line, TableProblem::FieldCount { got: fields.len(), header: names.len() }));
         }
         let start = values.len();
         values.resize(start + nv, 0.0);
         for (c, f) in fields.iter().enumerate() {
             let v: f64 = f.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
-                err(line, format!("column '{}': '{}' is not a finite number", echo(names[c]), echo(f)))
+                err(line, TableProblem::NotAFiniteNumber { column: names[c].into(), text: f.to_string() })
             })?;
             if c == 0 {
                 if let Some(&last) = times.last() {
                     if v <= last {
-                        return Err(err(line, format!("time {v} is not after the previous time {last}")));
+                        return Err(err(line, TableProblem::TimeNotAfter { t: v, previous: last }));
                     }
                 }
                 times.push(v);
@@ -103,13 +87,13 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
         }
     }
     if times.is_empty() {
-        return Err(err(header_line, "the file has a header but no data rows".into()));
+        return Err(err(header_line, TableProblem::NoRows));
     }
     Ok(JointTable { times, values, nv })
 }
 
 fn read_file(path: &str) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io { path: path.into(), message: e.to_string() })
+    std::fs::read_to_string(path).map_err(|e| Error::io(path, &e))
 }
 
 /// Index of the segment `[t_i, t_{i+1}]` holding `t`, for `times[0] ≤ t < times[last]`.
@@ -209,11 +193,7 @@ impl SplineReference {
     pub fn from_csv(text: &str, source: &str, model: &Model) -> Result<Self> {
         let table = parse_table(text, source, model, "q")?;
         if table.times.len() < 2 {
-            return Err(Error::Parse {
-                file: source.into(),
-                line: None,
-                message: "a reference trajectory needs at least two rows".into(),
-            });
+            return Err(Error::parse(source, None, TableProblem::ReferenceTooShort));
         }
         Ok(Self::fit(table))
     }

@@ -1,4 +1,20 @@
 //! The crate's error type: every failure names its culprit (argument, joint, link, line).
+//!
+//! [`Error`] is the one type the functions return; its variants for models, files, model specs
+//! and simulations carry typed causes ([`ModelError`], [`ParseCause`], [`ModelSpecError`],
+//! [`SimulationError`]) whose fields are the culprits, so that a caller can act on them (a
+//! loader finds the line of the joint a [`ModelError`] names) without reading the words. The
+//! causes are boxed, so that `Result<T>` stays small on the hot paths that never fail.
+
+mod model;
+mod parse;
+mod simulation;
+
+pub use model::{
+    InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
+};
+pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
+pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
 
 use std::borrow::Cow;
 use std::fmt::Write;
@@ -90,35 +106,70 @@ pub enum Error {
         pivot: f64,
     },
     /// The robot description is invalid (structure, inertia, axis, ...).
-    #[error("invalid model: {}", one_line(.0))]
-    Model(String),
-    /// A model file could not be parsed.
-    #[error("{}{}: {}", one_line(file), line.map(|l| format!(":{l}")).unwrap_or_default(), one_line(message))]
+    #[error("invalid model: {}", one_line(&.0.to_string()))]
+    Model(Box<ModelError>),
+    /// A file could not be parsed, or its description is not a valid model.
+    #[error("{}{}: {}", one_line(file), line.map(|l| format!(":{l}")).unwrap_or_default(), one_line(&cause.to_string()))]
     Parse {
         /// The file (or source) name.
         file: String,
         /// The 1-based line number, where known.
         line: Option<usize>,
         /// What is wrong.
-        message: String,
+        cause: Box<ParseCause>,
     },
     /// A file could not be read.
     #[error("cannot read '{}': {}", one_line(path), one_line(message))]
     Io {
         /// The path.
         path: String,
-        /// The OS error.
+        /// The OS error's kind.
+        kind: std::io::ErrorKind,
+        /// The OS error's words.
         message: String,
     },
     /// An unknown built-in model or bad model parameter.
-    #[error("{}", one_line(.0))]
-    UnknownModel(String),
+    #[error("{}", one_line(&.0.to_string()))]
+    UnknownModel(Box<ModelSpecError>),
     /// A named frame or joint does not exist.
-    #[error("no frame or joint named '{}' in the model", one_line(.0))]
-    UnknownFrame(String),
-    /// A simulation diverged or could not proceed.
-    #[error("{}", one_line(.0))]
-    Simulation(String),
+    #[error("no frame or joint named '{}' in the model", one_line(name))]
+    UnknownFrame {
+        /// The name asked for.
+        name: String,
+    },
+    /// A simulation could not start, diverged, or could not proceed.
+    #[error("{}", one_line(&.0.to_string()))]
+    Simulation(Box<SimulationError>),
+}
+
+impl From<ModelError> for Error {
+    fn from(e: ModelError) -> Self {
+        Error::Model(Box::new(e))
+    }
+}
+
+impl From<ModelSpecError> for Error {
+    fn from(e: ModelSpecError) -> Self {
+        Error::UnknownModel(Box::new(e))
+    }
+}
+
+impl From<SimulationError> for Error {
+    fn from(e: SimulationError) -> Self {
+        Error::Simulation(Box::new(e))
+    }
+}
+
+impl Error {
+    /// An [`Error::Parse`] of `file` at `line`.
+    pub(crate) fn parse(file: &str, line: Option<usize>, cause: impl Into<ParseCause>) -> Self {
+        Error::Parse { file: file.into(), line, cause: Box::new(cause.into()) }
+    }
+
+    /// An [`Error::Io`] for `path`.
+    pub(crate) fn io(path: &str, e: &std::io::Error) -> Self {
+        Error::Io { path: path.into(), kind: e.kind(), message: e.to_string() }
+    }
 }
 
 /// `Result` with the crate's [`Error`](enum@Error).
