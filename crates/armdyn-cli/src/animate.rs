@@ -2,8 +2,8 @@
 //! projected on two views (front x–z, side y–z). Fixed axes, a trail of the tip, a time stamp.
 
 use crate::plot::{register_fonts, FONT};
-use crate::simulate::Recorded;
 use anyhow::anyhow;
+use armdyn::simulate::Trajectory;
 use armdyn::{forward_kinematics, frame_placement, joint_placement, Data, Model};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -115,7 +115,7 @@ pub const MAX_FRAMES: usize = 750;
 /// frames and the frame rate used.
 pub fn write_gif(
     model: &Model,
-    rec: &Recorded,
+    rec: &Trajectory,
     title: &str,
     fps: f64,
     path: &str,
@@ -125,7 +125,8 @@ pub fn write_gif(
         return Err(anyhow!("nothing to animate"));
     }
     let mut data = Data::new(model);
-    let poses: Vec<Pose> = rec.q.iter().map(|q| pose(model, &mut data, q)).collect::<anyhow::Result<_>>()?;
+    let poses: Vec<Pose> =
+        (0..rec.len()).map(|r| pose(model, &mut data, rec.q_at(r))).collect::<anyhow::Result<_>>()?;
     // Fixed axes: the bounding box of every point over the whole run.
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in &poses {
@@ -285,21 +286,8 @@ mod tests {
         let model = random_model(&RandomModelOptions::chain(4, 3)).unwrap();
         let settings = Settings { dt: 0.01, ..Settings::default() };
         let mut sim = Simulator::new(&model, settings, Input::Zero, &[0.3; 4], &[0.0; 4]).unwrap();
-        let mut rec = Recorded {
-            names: model.joint_names().iter().map(|s| s.to_string()).collect(),
-            prismatic: vec![false; 4],
-            t: vec![],
-            q: vec![],
-            qd: vec![],
-            tau: vec![],
-            energy: vec![],
-        };
-        sim.run(0.4, |s| -> anyhow::Result<()> {
-            rec.t.push(s.t);
-            rec.q.push(s.q.to_vec());
-            Ok(())
-        })
-        .unwrap();
+        let (rec, r) = sim.run_collect(0.4);
+        r.unwrap();
         let path = std::env::temp_dir().join(format!("armdyn-3d-{}.gif", std::process::id()));
         let path = path.to_str().unwrap();
         let (frames, fps) = write_gif(&model, &rec, "random 3-D chain", 25.0, path).unwrap();

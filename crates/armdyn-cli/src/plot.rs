@@ -2,8 +2,9 @@
 //! and SVG. Text uses the bundled DejaVu Sans (the `dejavu` crate; Bitstream Vera / DejaVu
 //! licence), so no system font or library is needed.
 
-use crate::simulate::Recorded;
 use anyhow::anyhow;
+use armdyn::simulate::Trajectory;
+use armdyn::Model;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -37,18 +38,24 @@ pub fn register_fonts() {
 pub const SIZE: (u32, u32) = (1400, 1000);
 
 /// Writes the plot as a PNG and an SVG.
-pub fn write_plots(rec: &Recorded, title: &str, png_path: &str, svg_path: &str) -> anyhow::Result<()> {
+pub fn write_plots(
+    model: &Model,
+    rec: &Trajectory,
+    title: &str,
+    png_path: &str,
+    svg_path: &str,
+) -> anyhow::Result<()> {
     register_fonts();
     let (w, h) = SIZE;
     let mut buf = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        draw(&root, rec, title).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
+        draw(&root, model, rec, title).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
         root.present().map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
     }
     write_png(png_path, w, h, &buf)?;
     let root = SVGBackend::new(svg_path, SIZE).into_drawing_area();
-    draw(&root, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    draw(&root, model, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
     root.present().map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
     Ok(())
 }
@@ -66,8 +73,9 @@ pub fn write_png(path: &str, w: u32, h: u32, rgb: &[u8]) -> anyhow::Result<()> {
 }
 
 /// Unit label for a joint quantity: `rad`-based for revolute joints, `m`-based for prismatic.
-fn unit(rec: &Recorded, rotational: &str, linear: &str) -> String {
-    let (any_p, all_p) = (rec.prismatic.iter().any(|&p| p), rec.prismatic.iter().all(|&p| p));
+fn unit(model: &Model, rotational: &str, linear: &str) -> String {
+    let prismatic = |j: &armdyn::model::Joint| j.kind == armdyn::model::JointKind::Prismatic;
+    let (any_p, all_p) = (model.joints().iter().any(prismatic), model.joints().iter().all(prismatic));
     if all_p {
         linear.into()
     } else if any_p {
@@ -81,7 +89,8 @@ type Line<'a> = (String, Vec<f64>, RGBColor, u32);
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    rec: &Recorded,
+    model: &Model,
+    rec: &Trajectory,
     title: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
@@ -92,35 +101,37 @@ fn draw<DB: DrawingBackend>(
     top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
     let panels = body.split_evenly((2, 2));
     let per_joint = |f: &dyn Fn(usize) -> Vec<f64>| -> Vec<Line> {
-        (0..rec.names.len()).map(|j| (rec.names[j].clone(), f(j), PALETTE[j % PALETTE.len()], 2)).collect()
+        let names = model.joint_names();
+        (0..names.len()).map(|j| (names[j].to_string(), f(j), PALETTE[j % PALETTE.len()], 2)).collect()
     };
-    let column = |rows: &Vec<Vec<f64>>, j: usize| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
+    // column j of a row-major table of nv columns
+    let column = |rows: &[f64], j: usize| rows.iter().skip(j).step_by(rec.nv).copied().collect::<Vec<f64>>();
     panel(
         &panels[0],
         "Joint angles q",
-        &format!("q ({})", unit(rec, "rad", "m")),
+        &format!("q ({})", unit(model, "rad", "m")),
         &rec.t,
         &per_joint(&|j| column(&rec.q, j)),
     )?;
     panel(
         &panels[1],
         "Joint velocities dq/dt",
-        &format!("dq/dt ({})", unit(rec, "rad/s", "m/s")),
+        &format!("dq/dt ({})", unit(model, "rad/s", "m/s")),
         &rec.t,
         &per_joint(&|j| column(&rec.qd, j)),
     )?;
     panel(
         &panels[2],
         "Joint torques τ",
-        &format!("τ ({})", unit(rec, "N·m", "N")),
+        &format!("τ ({})", unit(model, "N·m", "N")),
         &rec.t,
         &per_joint(&|j| column(&rec.tau, j)),
     )?;
-    let energy = |k: usize| rec.energy.iter().map(|e| e[k]).collect::<Vec<f64>>();
+    let total = (0..rec.len()).map(|r| rec.energy(r)).collect::<Vec<f64>>();
     let lines = vec![
-        ("kinetic T".to_string(), energy(0), RGBColor(214, 39, 40), 2),
-        ("potential P".to_string(), energy(1), RGBColor(44, 160, 44), 2),
-        ("total E = T + P".to_string(), energy(2), RGBColor(20, 20, 20), 3),
+        ("kinetic T".to_string(), rec.kinetic_energy.clone(), RGBColor(214, 39, 40), 2),
+        ("potential P".to_string(), rec.potential_energy.clone(), RGBColor(44, 160, 44), 2),
+        ("total E = T + P".to_string(), total, RGBColor(20, 20, 20), 3),
     ];
     panel(&panels[3], "Energy", "energy (J)", &rec.t, &lines)?;
     Ok(())

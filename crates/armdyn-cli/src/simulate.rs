@@ -3,8 +3,8 @@
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
-    effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Sample,
-    Settings, Simulator, SplineReference, TorqueSeries,
+    effort_limits, output_intervals, Controller, Decimate, Gains, Input, Integrator, JointLimits, Reference,
+    Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
 };
 use armdyn::{Friction, Model};
 use std::io::{IsTerminal, Write};
@@ -281,34 +281,6 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
     }))
 }
 
-/// Samples kept in memory for the plot and the animation (decimated to at most ~4000 rows).
-pub struct Recorded {
-    /// Joint names.
-    pub names: Vec<String>,
-    /// Whether each joint is prismatic (units m, m/s, N).
-    pub prismatic: Vec<bool>,
-    /// Times (s).
-    pub t: Vec<f64>,
-    /// Positions, per row.
-    pub q: Vec<Vec<f64>>,
-    /// Velocities, per row.
-    pub qd: Vec<Vec<f64>>,
-    /// Torques, per row.
-    pub tau: Vec<Vec<f64>>,
-    /// Kinetic, potential and total energy, per row.
-    pub energy: Vec<[f64; 3]>,
-}
-
-impl Recorded {
-    fn push(&mut self, s: &Sample<'_>) {
-        self.t.push(s.t);
-        self.q.push(s.q.to_vec());
-        self.qd.push(s.qd.to_vec());
-        self.tau.push(s.tau.to_vec());
-        self.energy.push([s.kinetic_energy, s.potential_energy, s.energy()]);
-    }
-}
-
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
 fn num(x: f64) -> String {
     let a = x.abs();
@@ -377,6 +349,69 @@ impl Progress {
         if self.shown {
             eprint!("\r{}\r", " ".repeat(70));
         }
+    }
+}
+
+impl<E> Sink<E> for Progress {
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        self.update(sample.t);
+        Ok(())
+    }
+}
+
+/// The CSV trajectory: a header, then one row per sample (t, q, q̇, τ, T, P, E); it also keeps
+/// what the summary needs (rows written, first energy, last time, energy and works).
+struct CsvSink<W: Write> {
+    out: W,
+    path: String,
+    line: String,
+    rows: u64,
+    first: Option<(f64, f64)>,
+    last: (f64, f64, f64, f64, f64),
+}
+
+impl<W: Write> CsvSink<W> {
+    /// Writes the header for `model`'s joints.
+    fn new(mut out: W, path: &str, model: &Model) -> anyhow::Result<Self> {
+        let names = model.joint_names();
+        let mut header = vec!["t".to_string()];
+        for p in ["q", "qd", "tau"] {
+            header.extend(names.iter().map(|j| format!("{p}_{j}")));
+        }
+        header.extend(["kinetic_energy", "potential_energy", "energy"].map(String::from));
+        writeln!(out, "{}", header.join(",")).with_context(|| format!("cannot write '{path}'"))?;
+        Ok(Self {
+            out,
+            path: path.into(),
+            line: String::new(),
+            rows: 0,
+            first: None,
+            last: (0.0, 0.0, 0.0, 0.0, 0.0),
+        })
+    }
+    fn flush(&mut self) -> anyhow::Result<()> {
+        self.out.flush().with_context(|| format!("cannot write '{}'", self.path))
+    }
+}
+
+impl<W: Write> Sink<anyhow::Error> for CsvSink<W> {
+    fn record(&mut self, s: &Sample<'_>) -> anyhow::Result<()> {
+        let line = &mut self.line;
+        line.clear();
+        line.push_str(&num(s.t));
+        for v in s.q.iter().chain(s.qd).chain(s.tau) {
+            line.push(',');
+            line.push_str(&num(*v));
+        }
+        for v in [s.kinetic_energy, s.potential_energy, s.energy()] {
+            line.push(',');
+            line.push_str(&num(v));
+        }
+        writeln!(self.out, "{line}").with_context(|| format!("cannot write '{}'", self.path))?;
+        self.rows += 1;
+        self.first.get_or_insert((s.t, s.energy()));
+        self.last = (s.t, s.energy(), s.actuator_work, s.friction_work, s.impact_work);
+        Ok(())
     }
 }
 
@@ -486,56 +521,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     });
     let csv_path = format!("{prefix}.csv");
     let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
-    let mut csv = std::io::BufWriter::new(file);
-    let names = model.joint_names();
-    let mut header = vec!["t".to_string()];
-    for p in ["q", "qd", "tau"] {
-        header.extend(names.iter().map(|j| format!("{p}_{j}")));
-    }
-    header.extend(["kinetic_energy", "potential_energy", "energy"].map(String::from));
-    writeln!(csv, "{}", header.join(",")).with_context(|| format!("cannot write '{csv_path}'"))?;
+    let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
 
+    // the plot and the animation get at most about 4000 samples, the first and the last among them
     let total_rows = output_intervals(args.duration, args.dt) + 1;
-    let keep_every = if plot || animate { total_rows.div_ceil(4000).max(1) } else { u64::MAX };
-    let mut recorded = Recorded {
-        names: names.iter().map(|s| s.to_string()).collect(),
-        prismatic: model.joints().iter().map(|j| j.kind == armdyn::model::JointKind::Prismatic).collect(),
-        t: vec![],
-        q: vec![],
-        qd: vec![],
-        tau: vec![],
-        energy: vec![],
+    let mut recorded = if plot || animate {
+        Decimate::at_most(Trajectory::new(n), total_rows, 4000)
+    } else {
+        Decimate::new(Trajectory::new(n), 0, u64::MAX)
     };
-    let mut rows = 0u64;
-    let mut first: Option<(f64, f64)> = None;
-    let mut last = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut progress = Progress::new(args.duration);
-    let mut line = String::new();
     let started = std::time::Instant::now();
-    let result = sim.run(args.duration, |s| -> anyhow::Result<()> {
-        line.clear();
-        line.push_str(&num(s.t));
-        for v in s.q.iter().chain(s.qd).chain(s.tau) {
-            line.push(',');
-            line.push_str(&num(*v));
-        }
-        for v in [s.kinetic_energy, s.potential_energy, s.energy()] {
-            line.push(',');
-            line.push_str(&num(v));
-        }
-        writeln!(csv, "{line}").with_context(|| format!("cannot write '{csv_path}'"))?;
-        let is_last = rows + 1 == total_rows;
-        if rows % keep_every == 0 || (is_last && keep_every != u64::MAX) {
-            recorded.push(s);
-        }
-        rows += 1;
-        first.get_or_insert((s.t, s.energy()));
-        last = (s.t, s.energy(), s.actuator_work, s.friction_work, s.impact_work);
-        progress.update(s.t);
-        Ok(())
-    });
+    let result = sim.run_into(args.duration, &mut (&mut csv, (&mut progress, &mut recorded)));
     progress.finish();
-    csv.flush().with_context(|| format!("cannot write '{csv_path}'"))?;
+    csv.flush()?;
+    let (rows, first, last) = (csv.rows, csv.first, csv.last);
+    let recorded = recorded.into_inner();
     let stats = match result {
         Ok(s) => s,
         Err(e) => {
@@ -567,7 +568,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
     if plot {
         let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
-        crate::plot::write_plots(&recorded, &title, &png, &svg)?;
+        crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
         crate::outln!("wrote {png}, {svg} (plot)");
     }
     if animate {

@@ -669,3 +669,26 @@ fn fixed_step_methods_take_exactly_duration_over_dt_steps_at_k_dt() {
     assert_eq!(traj.q_at(last), q.as_slice(), "explicit Euler is the textbook scheme");
     assert_eq!(traj.qd_at(last), qd.as_slice());
 }
+
+#[test]
+fn a_decimating_sink_keeps_every_kth_sample_and_the_last() {
+    use armdyn::simulate::{output_intervals, Decimate, Trajectory};
+    let model = arm();
+    let new =
+        || Simulator::new(&model, settings(Integrator::Rk4, 0.01), Input::Zero, &Q0, &[0.0, 0.0]).unwrap();
+    let (all, r) = new().run_collect(1.0);
+    r.unwrap();
+    let total = output_intervals(1.0, 0.01) + 1;
+    assert_eq!(all.len() as u64, total);
+    // a pair of sinks: every sample and every 7th (rows 0, 7, …, 98, and the last, 100)
+    let mut pair = (Trajectory::new(2), Decimate::new(Trajectory::new(2), total, 7));
+    new().run_into::<Error>(1.0, &mut pair).unwrap();
+    assert_eq!(pair.0, all, "the same samples as run_collect, bit for bit");
+    let kept = pair.1.into_inner();
+    let rows: Vec<usize> = (0..all.len()).filter(|r| r % 7 == 0 || r + 1 == all.len()).collect();
+    assert_eq!(kept.len(), rows.len());
+    for (k, &r) in rows.iter().enumerate() {
+        assert_eq!((kept.t[k], kept.q_at(k), kept.tau_at(k)), (all.t[r], all.q_at(r), all.tau_at(r)));
+        assert_eq!(kept.energy(k), all.energy(r));
+    }
+}

@@ -21,7 +21,9 @@
 //! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
 //! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
 
-use super::{divergence_of_error, Controller, Input, Simulator};
+use super::guard::divergence_of_error;
+use super::input::{Controller, Input};
+use super::rhs::Rhs;
 use crate::algorithms::aba::forward_dynamics;
 use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
 use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
@@ -75,101 +77,104 @@ impl ImplicitWork {
     }
 }
 
-impl Simulator<'_> {
-    /// One backward Euler step of length h from (t, y) (see the module documentation).
-    pub(super) fn implicit_euler_step(&mut self, h: f64) -> Result<()> {
-        let (t, n) = (self.t, self.nv());
-        let step = self.stats.steps + 1;
-        let model = self.rhs.model;
-        let w = self.implicit.as_mut().expect("implicit work allocated for implicit-euler");
-        let y = self.y.as_slice();
-        // Coulomb friction at q̇ᵗ (explicit: its derivative is zero, and a sign change inside the
-        // Newton iterations would make the equations discontinuous); viscous friction implicit.
-        let friction = match self.rhs.friction {
-            Friction::Full => Friction::Viscous,
-            f => f,
-        };
-        for (k, j) in model.joints().iter().enumerate() {
-            w.coulomb[k] = self.rhs.friction.torque(j, y[n + k]) - friction.torque(j, y[n + k]);
-        }
-        w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
-        let mut converged = false;
-        let mut last = f64::INFINITY;
-        for _ in 0..MAX_NEWTON {
-            for j in 0..n {
-                w.q1[j] = y[j] + h * w.u[j];
-            }
-            let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
-            // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
-            self.rhs.torque(t + h, q1, u);
-            input_jacobian(&mut self.rhs, w, t + h)?;
-            // f = q̈(qᵗ⁺¹, u, τ_in); ∂τ_ID/∂q, ∂τ_ID/∂q̇ (+ B) and M at (qᵗ⁺¹, u, f)
-            let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
-            self.rhs.evaluations += 1;
-            let data = &mut self.rhs.data;
-            for k in 0..n {
-                w.net[k] = self.rhs.tau[k] - w.coulomb[k];
-            }
-            forward_dynamics(model, data, q1, u, w.net.as_slice(), friction)
-                .map_err(|e| divergence_of_error(e, step, t))?;
-            let qdd = std::mem::take(&mut data.qdd);
-            inverse_dynamics_derivatives(model, data, q1, u, qdd.as_slice(), friction)
-                .map_err(|e| divergence_of_error(e, step, t))?;
-            // −M r with r = u − q̇ᵗ − h f
-            let m = &data.mass_matrix;
-            for i in 0..n {
-                let mut s = 0.0;
-                for j in 0..n {
-                    s += m[(i, j)] * (w.u[j] - y[n + j] - h * qdd[j]);
-                }
-                w.delta[i] = -s;
-            }
-            data.qdd = qdd;
-            // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
-            let d = &data.derivatives;
-            for j in 0..n {
-                for i in 0..n {
-                    w.k[(i, j)] = m[(i, j)]
-                        + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
-                        + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
-                }
-            }
-            if !lu_solve_in_place(&mut w.k, &mut w.perm, &mut w.delta) {
-                return Err(SimulationError::SingularNewton { step, t }.into());
-            }
-            w.u += &w.delta;
-            let size = w.delta.amax();
-            last = size;
-            if !size.is_finite() {
-                break;
-            }
-            if size <= NEWTON_TOL * (1.0 + w.u.amax()) {
-                converged = true;
-                break;
-            }
-        }
-        if !converged {
-            let e =
-                SimulationError::NewtonNotConverged { step, t, last_update: last, iterations: MAX_NEWTON };
-            return Err(e.into());
-        }
-        // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
-        let power: f64 = w.u.iter().zip(self.rhs.tau.iter()).map(|(a, b)| a * b).sum();
-        let loss: f64 = (0..n).map(|k| w.u[k] * (self.rhs.data.friction_torque[k] + w.coulomb[k])).sum();
-        let y = self.y.as_mut_slice();
-        for j in 0..n {
-            y[j] += h * w.u[j];
-            y[n + j] = w.u[j];
-        }
-        y[2 * n] += h * power;
-        y[2 * n + 1] += h * loss;
-        Ok(())
+/// One backward Euler step of length h from (t, y) (see the module documentation); `step`
+/// names the step in errors. Allocates nothing.
+pub(super) fn implicit_euler_step(
+    rhs: &mut Rhs<'_>,
+    w: &mut ImplicitWork,
+    state: &mut DVector<f64>,
+    t: f64,
+    h: f64,
+    step: u64,
+) -> Result<()> {
+    let model = rhs.model;
+    let n = model.nv();
+    let y = state.as_slice();
+    // Coulomb friction at q̇ᵗ (explicit: its derivative is zero, and a sign change inside the
+    // Newton iterations would make the equations discontinuous); viscous friction implicit.
+    let friction = match rhs.friction {
+        Friction::Full => Friction::Viscous,
+        f => f,
+    };
+    for (k, j) in model.joints().iter().enumerate() {
+        w.coulomb[k] = rhs.friction.torque(j, y[n + k]) - friction.torque(j, y[n + k]);
     }
+    w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
+    let mut converged = false;
+    let mut last = f64::INFINITY;
+    for _ in 0..MAX_NEWTON {
+        for j in 0..n {
+            w.q1[j] = y[j] + h * w.u[j];
+        }
+        let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
+        // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
+        rhs.torque(t + h, q1, u);
+        input_jacobian(rhs, w, t + h)?;
+        // f = q̈(qᵗ⁺¹, u, τ_in); ∂τ_ID/∂q, ∂τ_ID/∂q̇ (+ B) and M at (qᵗ⁺¹, u, f)
+        let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
+        rhs.evaluations += 1;
+        let data = &mut rhs.data;
+        for k in 0..n {
+            w.net[k] = rhs.tau[k] - w.coulomb[k];
+        }
+        forward_dynamics(model, data, q1, u, w.net.as_slice(), friction)
+            .map_err(|e| divergence_of_error(e, step, t))?;
+        let qdd = std::mem::take(&mut data.qdd);
+        inverse_dynamics_derivatives(model, data, q1, u, qdd.as_slice(), friction)
+            .map_err(|e| divergence_of_error(e, step, t))?;
+        // −M r with r = u − q̇ᵗ − h f
+        let m = &data.mass_matrix;
+        for i in 0..n {
+            let mut s = 0.0;
+            for j in 0..n {
+                s += m[(i, j)] * (w.u[j] - y[n + j] - h * qdd[j]);
+            }
+            w.delta[i] = -s;
+        }
+        data.qdd = qdd;
+        // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
+        let d = &data.derivatives;
+        for j in 0..n {
+            for i in 0..n {
+                w.k[(i, j)] = m[(i, j)]
+                    + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
+                    + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+            }
+        }
+        if !lu_solve_in_place(&mut w.k, &mut w.perm, &mut w.delta) {
+            return Err(SimulationError::SingularNewton { step, t }.into());
+        }
+        w.u += &w.delta;
+        let size = w.delta.amax();
+        last = size;
+        if !size.is_finite() {
+            break;
+        }
+        if size <= NEWTON_TOL * (1.0 + w.u.amax()) {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        let e = SimulationError::NewtonNotConverged { step, t, last_update: last, iterations: MAX_NEWTON };
+        return Err(e.into());
+    }
+    // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
+    let power: f64 = w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum();
+    let loss: f64 = (0..n).map(|k| w.u[k] * (rhs.data.friction_torque[k] + w.coulomb[k])).sum();
+    let y = state.as_mut_slice();
+    for j in 0..n {
+        y[j] += h * w.u[j];
+        y[n + j] = w.u[j];
+    }
+    y[2 * n] += h * power;
+    y[2 * n + 1] += h * loss;
+    Ok(())
 }
 
 /// Writes ∂τ_in/∂q and ∂τ_in/∂q̇ of the simulator's input at (t, q1, u) into `w.tq`, `w.tv`
 /// (`rhs.tau` holds the limited torque there); rows of joints at a torque limit are zero.
-fn input_jacobian(rhs: &mut super::Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()> {
+fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()> {
     let n = rhs.model.nv();
     let model = rhs.model;
     w.tq.fill(0.0);

@@ -1,0 +1,161 @@
+//! Joint-limit impacts: a joint past its position limit is put back on it and stopped by a
+//! perfectly inelastic impact, `M Δq̇ = Σ e_k λ_k`, the impulses found by projected Gauss–Seidel
+//! (see the module documentation of [`crate::simulate`]).
+
+use nalgebra::DVector;
+
+use crate::algorithms::energy::kinetic_energy;
+use crate::algorithms::gravity::potential_energy;
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+
+/// Buffers of the joint-limit impacts (see the module documentation).
+pub(super) struct ImpactWork {
+    /// Joints on a limit: `(joint, +1 at a lower limit / −1 at an upper one)`.
+    active: Vec<(usize, f64)>,
+    /// Columns `M⁻¹ e_k` of the active joints, in `active` order.
+    w: Vec<DVector<f64>>,
+    /// Accumulated impulses, in `active` order.
+    lambda: Vec<f64>,
+}
+
+impl ImpactWork {
+    pub(super) fn new(n: usize) -> Self {
+        Self { active: Vec::with_capacity(n), w: vec![DVector::zeros(n); n], lambda: vec![0.0; n] }
+    }
+}
+
+/// What applying the joint limits did to a state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Stops {
+    /// Whether the state changed.
+    pub changed: bool,
+    /// Joints put back on a limit.
+    pub stops: u64,
+    /// Mechanical energy removed, `E⁻ − E⁺` (J).
+    pub energy_removed: f64,
+}
+
+/// Applies the inelastic stops to the state `y = (q, q̇, …)`: puts every joint past a limit
+/// back on it and stops the joints moving into their limits by impulses (see
+/// [`limit_impacts`]). Allocates nothing.
+pub(super) fn apply_joint_limits(
+    model: &Model,
+    data: &mut Data,
+    y: &mut [f64],
+    work: &mut ImpactWork,
+) -> Result<Stops> {
+    let n = model.nv();
+    let mut out = Stops::default();
+    if !stops_now(model, y) {
+        return Ok(out);
+    }
+    // the energy the stop removes, E⁻ − E⁺, is accounted as W_s
+    let energy_before = mechanical_energy(model, data, y)?;
+    let active = &mut work.active;
+    active.clear();
+    let mut into = false;
+    for (k, j) in model.joints().iter().enumerate() {
+        if let Some(lo) = j.limits.lower {
+            if y[k] < lo {
+                y[k] = lo;
+                out.changed = true;
+                out.stops += 1;
+            }
+            if y[k] <= lo {
+                active.push((k, 1.0));
+                into |= y[n + k] < 0.0;
+            }
+        }
+        if let Some(hi) = j.limits.upper {
+            if y[k] > hi {
+                y[k] = hi;
+                out.changed = true;
+                out.stops += 1;
+            }
+            if y[k] >= hi {
+                active.push((k, -1.0));
+                into |= y[n + k] > 0.0;
+            }
+        }
+    }
+    if into {
+        limit_impacts(model, data, y, work)?;
+        out.changed = true;
+    }
+    out.energy_removed = energy_before - mechanical_energy(model, data, y)?;
+    Ok(out)
+}
+
+/// The inelastic impacts of the joints in `work.active` (on a limit, some moving into it):
+/// impulses `λ` with `M Δq̇ = Σ e_k λ_k` by projected Gauss–Seidel,
+///
+/// ```text
+/// W = M⁻¹ (columns of the active joints),  for each active k, repeatedly:
+///   λ'_k = σ_k max(0, σ_k (λ_k − q̇_k / W_kk)),  q̇ += W e_k (λ'_k − λ_k)
+/// ```
+/// with σ_k = +1 at a lower limit and −1 at an upper one, until no impulse changes. Each
+/// update lowers the kinetic energy (W is positive definite). Allocates nothing.
+///
+/// The columns of W come from the articulated-body factorisation of M at q (one ABA pass,
+/// then O(n) per column, see `aba_solve_in_place`), never from M itself: an impact costs
+/// O(n · active joints), not the O(n³) of factoring the dense M.
+fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut ImpactWork) -> Result<()> {
+    use crate::algorithms::aba::{aba_solve_in_place, aba_unchecked};
+    let n = model.nv();
+    let ImpactWork { active, w, lambda } = work;
+    let (q, qd) = y.split_at(n);
+    // the factorisation depends on q only: any q̇ and τ will do
+    w[0].fill(0.0);
+    aba_unchecked(model, data, q, &qd[..n], w[0].as_slice())?;
+    for (a, &(k, _)) in active.iter().enumerate() {
+        w[a].fill(0.0);
+        w[a][k] = 1.0;
+        aba_solve_in_place(model, data, w[a].as_mut_slice());
+        lambda[a] = 0.0;
+    }
+    let qd = &mut y[n..2 * n];
+    for _sweep in 0..100 * active.len() {
+        let mut change = 0.0f64;
+        for (a, &(k, sigma)) in active.iter().enumerate() {
+            let new = sigma * (sigma * (lambda[a] - qd[k] / w[a][k])).max(0.0);
+            let delta = new - lambda[a];
+            if delta != 0.0 {
+                for (v, wi) in qd.iter_mut().zip(w[a].iter()) {
+                    *v += wi * delta;
+                }
+                lambda[a] = new;
+                change = change.max((delta * w[a][k]).abs());
+            }
+        }
+        let scale = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if change <= 1e-14 * scale.max(f64::MIN_POSITIVE) {
+            break;
+        }
+    }
+    // the stopped joints' velocities into their limits are now zero up to rounding; make it exact
+    for &(k, sigma) in active.iter() {
+        if sigma * qd[k] < 0.0 {
+            qd[k] = 0.0;
+        }
+    }
+    Ok(())
+}
+
+/// Whether the joint limits change the state: a joint past a limit, or on one and moving into
+/// it.
+fn stops_now(model: &Model, y: &[f64]) -> bool {
+    let n = model.nv();
+    model.joints().iter().enumerate().any(|(k, j)| {
+        j.limits.lower.is_some_and(|lo| y[k] < lo || (y[k] <= lo && y[n + k] < 0.0))
+            || j.limits.upper.is_some_and(|hi| y[k] > hi || (y[k] >= hi && y[n + k] > 0.0))
+    })
+}
+
+/// The mechanical energy `T + P` of the state (J).
+fn mechanical_energy(model: &Model, data: &mut Data, y: &[f64]) -> Result<f64> {
+    let n = model.nv();
+    let (q, qd) = (&y[..n], &y[n..2 * n]);
+    Ok(kinetic_energy(model, data, q, qd)? + potential_energy(model, data, q)?)
+}

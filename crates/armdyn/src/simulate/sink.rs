@@ -1,0 +1,195 @@
+//! Trajectory sinks: where the samples of a run go. [`Simulator::run_into`] passes every
+//! output sample to a [`Sink`]: a [`Trajectory`] collects them, [`Decimate`] passes on every
+//! k-th (and the last) to another sink, a pair `(A, B)` records into both; the command line's
+//! CSV writer is one more.
+//!
+//! [`Simulator::run_into`]: super::Simulator::run_into
+
+/// One output sample: the state, the torque applied at that state and the energies.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Accepted steps so far.
+    pub step: u64,
+    /// Joint positions.
+    pub q: &'a [f64],
+    /// Joint velocities.
+    pub qd: &'a [f64],
+    /// The torque the input applies at this state (after torque limits).
+    pub tau: &'a [f64],
+    /// Kinetic energy T (J).
+    pub kinetic_energy: f64,
+    /// Potential energy P (J).
+    pub potential_energy: f64,
+    /// Work done by the applied torque since the start, `W_τ = ∫ q̇ᵀ τ dt` (J).
+    pub actuator_work: f64,
+    /// Energy dissipated by friction since the start, `W_f = ∫ q̇ᵀ τ_f dt` (J).
+    pub friction_work: f64,
+    /// Energy removed by the joint-limit stops since the start, `W_s = Σ (E⁻ − E⁺)` over the
+    /// stops (J). The impulses only remove energy; putting a joint that overshot back onto its
+    /// limit can add up to about |g_k q̇_k| Δt per stop. With it the balance closes:
+    /// `E(t) − E(0) = W_τ − W_f − W_s` (up to the integrator's error).
+    pub impact_work: f64,
+}
+
+impl Sample<'_> {
+    /// Returns the mechanical energy `E = T + P` (J).
+    pub fn energy(&self) -> f64 {
+        self.kinetic_energy + self.potential_energy
+    }
+}
+
+/// Receives the output samples of a run, in time order.
+///
+/// `E` is the error a sink may return, which stops the run (a file that cannot be written);
+/// sinks that cannot fail implement `Sink<E>` for every `E`.
+pub trait Sink<E> {
+    /// Records one sample.
+    ///
+    /// # Errors
+    /// Whatever the sink cannot do; the run stops with it.
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E>;
+}
+
+impl<E, S: Sink<E> + ?Sized> Sink<E> for &mut S {
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        (**self).record(sample)
+    }
+}
+
+impl<E, A: Sink<E>, B: Sink<E>> Sink<E> for (A, B) {
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        self.0.record(sample)?;
+        self.1.record(sample)
+    }
+}
+
+/// Passes every `every`-th sample, and the last of a run of known length, on to `inner`: a
+/// run of any length kept in memory at a bounded number of rows (for plots and animations).
+///
+/// ```
+/// use armdyn::simulate::{Decimate, Sink, Trajectory, Sample};
+/// let mut d = Decimate::new(Trajectory::new(1), 23, 4); // 23 samples: every 4th and the last
+/// for r in 0..23u64 {
+///     let s = Sample { t: r as f64, step: r, q: &[0.0], qd: &[0.0], tau: &[0.0], kinetic_energy: 0.0,
+///                      potential_energy: 0.0, actuator_work: 0.0, friction_work: 0.0, impact_work: 0.0 };
+///     Sink::<armdyn::Error>::record(&mut d, &s).unwrap();
+/// }
+/// assert_eq!(d.into_inner().t, [0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 22.0]);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Decimate<S> {
+    inner: S,
+    every: u64,
+    total: u64,
+    seen: u64,
+}
+
+impl<S> Decimate<S> {
+    /// Keeps rows `0, every, 2·every, …` and row `total − 1` (the last) of a run of `total`
+    /// samples (`every` 0 is taken as 1).
+    pub fn new(inner: S, total: u64, every: u64) -> Self {
+        Self { inner, every: every.max(1), total, seen: 0 }
+    }
+    /// Keeps at most about `max_rows` of a run of `total` samples: every ⌈total / max_rows⌉-th.
+    pub fn at_most(inner: S, total: u64, max_rows: u64) -> Self {
+        Self::new(inner, total, total.div_ceil(max_rows.max(1)))
+    }
+    /// The sink the kept samples went to.
+    pub fn inner(&self) -> &S {
+        &self.inner
+    }
+    /// Returns the sink the kept samples went to.
+    pub fn into_inner(self) -> S {
+        self.inner
+    }
+}
+
+impl<E, S: Sink<E>> Sink<E> for Decimate<S> {
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        let row = self.seen;
+        self.seen += 1;
+        if row % self.every == 0 || row + 1 == self.total {
+            self.inner.record(sample)?;
+        }
+        Ok(())
+    }
+}
+
+/// Every sample of a run, collected by [`Simulator::run_collect`](super::Simulator::run_collect). Vectors are row-major:
+/// `q[r * nv + j]`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    /// Number of joints.
+    pub nv: usize,
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// Joint positions, row-major.
+    pub q: Vec<f64>,
+    /// Joint velocities, row-major.
+    pub qd: Vec<f64>,
+    /// Applied torques, row-major.
+    pub tau: Vec<f64>,
+    /// Kinetic energies (J).
+    pub kinetic_energy: Vec<f64>,
+    /// Potential energies (J).
+    pub potential_energy: Vec<f64>,
+    /// Work of the applied torques (J).
+    pub actuator_work: Vec<f64>,
+    /// Energy dissipated by friction (J).
+    pub friction_work: Vec<f64>,
+    /// Energy removed by joint-limit stops (J).
+    pub impact_work: Vec<f64>,
+}
+
+impl Trajectory {
+    /// An empty trajectory for `nv` joints.
+    pub fn new(nv: usize) -> Self {
+        Self { nv, ..Default::default() }
+    }
+    /// Appends a sample (allocates).
+    pub fn push(&mut self, s: &Sample<'_>) {
+        self.t.push(s.t);
+        self.q.extend_from_slice(s.q);
+        self.qd.extend_from_slice(s.qd);
+        self.tau.extend_from_slice(s.tau);
+        self.kinetic_energy.push(s.kinetic_energy);
+        self.potential_energy.push(s.potential_energy);
+        self.actuator_work.push(s.actuator_work);
+        self.friction_work.push(s.friction_work);
+        self.impact_work.push(s.impact_work);
+    }
+    /// The number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+    /// Returns the positions of sample `r`.
+    pub fn q_at(&self, r: usize) -> &[f64] {
+        &self.q[r * self.nv..(r + 1) * self.nv]
+    }
+    /// Returns the velocities of sample `r`.
+    pub fn qd_at(&self, r: usize) -> &[f64] {
+        &self.qd[r * self.nv..(r + 1) * self.nv]
+    }
+    /// Returns the torques of sample `r`.
+    pub fn tau_at(&self, r: usize) -> &[f64] {
+        &self.tau[r * self.nv..(r + 1) * self.nv]
+    }
+    /// Returns the mechanical energy `T + P` of sample `r` (J).
+    pub fn energy(&self, r: usize) -> f64 {
+        self.kinetic_energy[r] + self.potential_energy[r]
+    }
+}
+
+impl<E> Sink<E> for Trajectory {
+    /// Appends the sample (allocates).
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        self.push(sample);
+        Ok(())
+    }
+}
