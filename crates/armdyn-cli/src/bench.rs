@@ -20,6 +20,8 @@
 //! [`MAX_WORK_PER_CALL`] per call is refused with the estimate.
 
 use anyhow::{bail, Context};
+use armdyn::error::ModelSpecError;
+use armdyn::loaders::ModelSpec;
 use armdyn::random::{random_state, SplitMix64};
 use armdyn::{Data, Friction, Model, ReferenceFrame};
 use rayon::prelude::*;
@@ -149,16 +151,30 @@ fn median(sorted: &[f64]) -> f64 {
 
 /// Resolves `random:N[:SEED]` and `random-tree:N[:SEED]`, then everything `load_model` knows.
 fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
-    if let Some(random) = armdyn::builtin::RandomSpec::parse(spec) {
-        let random = random.map_err(|e| crate::Usage(format!("--model {e}")))?;
-        let n = random.n;
+    let model_spec = ModelSpec::parse(spec).map_err(|e| match &e {
+        // a malformed random spec is a usage error of the bench's own option
+        armdyn::Error::UnknownModel(why) if is_random_spec_error(why) => {
+            crate::Usage(format!("--model {e}")).into()
+        }
+        _ => anyhow::Error::from(e),
+    })?;
+    if let ModelSpec::Random { joints: n, .. } = model_spec {
         crate::memory::ensure_fits(
             &format!("--model {spec} (a model and its workspace of {n} joints)"),
             crate::memory::data_bytes(n) + 4096.0 * n as f64,
         )?;
-        return Ok(random.build(seed)?);
     }
-    Ok(armdyn::load_model(spec)?)
+    Ok(model_spec.load_with_seed(seed)?)
+}
+
+fn is_random_spec_error(e: &ModelSpecError) -> bool {
+    matches!(
+        e,
+        ModelSpecError::RandomCount { .. }
+            | ModelSpecError::RandomCountTooLarge { .. }
+            | ModelSpecError::RandomSeed { .. }
+            | ModelSpecError::RandomExtra { .. }
+    )
 }
 
 /// Parses `--algs` (in the order given, without repeats), mapping `nle` to `bias`.

@@ -13,7 +13,7 @@
 
 pub mod robots;
 
-use crate::error::{Error, ModelSpecError, Result};
+use crate::error::{ModelSpecError, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Mat3, Se3, Vec3};
 
@@ -144,12 +144,22 @@ pub fn help() -> String {
 /// # Errors
 /// An unknown key, a bad number, an index out of range.
 pub fn parse_planar(spec: &str) -> Option<Result<Model>> {
+    parse_planar_params(spec).map(|p| p.and_then(|p| planar(&p)))
+}
+
+/// Parses the parameters of `planar2`, `planar2:m1=2,L2=0.5`, `planar7:b=0.1` (see
+/// [`parse_planar`]), or `None` when `spec` names no planar arm. The parameters are checked
+/// when the arm is built ([`planar`]).
+///
+/// # Errors
+/// An unknown key, a bad number, an index out of range.
+pub fn parse_planar_params(spec: &str) -> Option<Result<PlanarParams>> {
     let (name, args) = match spec.split_once(':') {
         Some((n, a)) => (n, a),
         None => (spec, ""),
     };
     let n: usize = name.strip_prefix("planar")?.parse().ok()?;
-    Some(parse_planar_args(n, args).and_then(|p| planar(&p)))
+    Some(parse_planar_args(n, args))
 }
 
 fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
@@ -195,69 +205,4 @@ fn parse_planar_args(n: usize, args: &str) -> Result<PlanarParams> {
         }
     }
     Ok(p)
-}
-
-/// A random model spec: `random:N[:SEED]` (a serial chain of N revolute joints with random axes,
-/// origins and inertias) or `random-tree:N[:SEED]` (a tree with every joint kind, fixed links and
-/// friction), as [`crate::random::random_model`] builds them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RandomSpec {
-    /// Number of moving joints N.
-    pub n: usize,
-    /// The seed, when the spec gives one.
-    pub seed: Option<u64>,
-    /// Whether it is `random-tree:`.
-    pub tree: bool,
-}
-
-impl RandomSpec {
-    /// Parses `random:N[:SEED]` or `random-tree:N[:SEED]`; `None` when `spec` is neither.
-    ///
-    /// # Errors
-    /// N not a positive integer or above [`crate::model::MAX_JOINTS`], SEED not an integer, or
-    /// anything after SEED.
-    pub fn parse(spec: &str) -> Option<Result<RandomSpec>> {
-        let (rest, tree) = match (spec.strip_prefix("random:"), spec.strip_prefix("random-tree:")) {
-            (Some(r), _) => (r, false),
-            (_, Some(r)) => (r, true),
-            _ => return None,
-        };
-        let err = |e: ModelSpecError| Some(Err(Error::from(e)));
-        let spec_text = || spec.to_string();
-        let mut parts = rest.split(':');
-        let n_text = parts.next().unwrap_or("");
-        let Some(n) = n_text.parse::<usize>().ok().filter(|&n| n > 0) else {
-            return err(ModelSpecError::RandomCount { spec: spec_text(), text: n_text.into() });
-        };
-        if n > crate::model::MAX_JOINTS {
-            let limit = crate::model::MAX_JOINTS;
-            return err(ModelSpecError::RandomCountTooLarge { spec: spec_text(), joints: n, limit });
-        }
-        let seed = match parts.next() {
-            Some(s) => match s.parse::<u64>() {
-                Ok(v) => Some(v),
-                Err(_) => return err(ModelSpecError::RandomSeed { spec: spec_text(), text: s.into() }),
-            },
-            None => None,
-        };
-        if let Some(extra) = parts.next() {
-            return err(ModelSpecError::RandomExtra { spec: spec_text(), extra: extra.into() });
-        }
-        Some(Ok(RandomSpec { n, seed, tree }))
-    }
-
-    /// Builds the model, with `default_seed` when the spec gives none.
-    ///
-    /// # Errors
-    /// As [`crate::random::random_model`].
-    pub fn build(&self, default_seed: u64) -> Result<Model> {
-        use crate::random::{random_model, RandomModelOptions};
-        let seed = self.seed.unwrap_or(default_seed);
-        let opts = if self.tree {
-            RandomModelOptions::everything(self.n, seed)
-        } else {
-            RandomModelOptions::chain(self.n, seed)
-        };
-        random_model(&opts)
-    }
 }

@@ -542,3 +542,37 @@ fn random_models_are_model_specs_everywhere() {
         assert!(e.contains(spec) && e.contains(part), "{spec}: {e}");
     }
 }
+
+#[test]
+fn every_model_spec_parses_to_its_kind_and_loads_as_load_model_does() {
+    use armdyn::loaders::ModelSpec;
+    for name in armdyn::builtin::robots::ROBOTS.iter().map(|r| r.name).filter(|n| *n != "talos_left_arm") {
+        assert_eq!(ModelSpec::parse(name).unwrap(), ModelSpec::Robot(name));
+    }
+    let cases = [
+        ("puma560", ModelSpec::Puma560),
+        ("random:5", ModelSpec::Random { joints: 5, seed: None, tree: false }),
+        ("random-tree:4:9", ModelSpec::Random { joints: 4, seed: Some(9), tree: true }),
+        ("planar3", ModelSpec::Planar(armdyn::builtin::PlanarParams::new(3))),
+        ("a/b.Toml", ModelSpec::Toml("a/b.Toml".into())),
+    ];
+    for (text, spec) in cases {
+        assert_eq!(ModelSpec::parse(text).unwrap(), spec, "{text}");
+        if !matches!(spec, ModelSpec::Toml(_)) {
+            let (a, b) = (spec.load().unwrap(), armdyn::load_model(text).unwrap());
+            assert_eq!((a.name.as_str(), a.nv()), (b.name.as_str(), b.nv()), "{text}");
+        }
+    }
+    // a random model without a seed takes the caller's
+    let spec = ModelSpec::parse("random:6").unwrap();
+    let seeded = |s| armdyn::random::random_model(&armdyn::random::RandomModelOptions::chain(6, s)).unwrap();
+    assert_eq!(spec.load_with_seed(4).unwrap().joints()[2].axis, seeded(4).joints()[2].axis);
+    assert_eq!(spec.load().unwrap().joints()[2].axis, seeded(1).joints()[2].axis);
+    // the words of the errors are those of load_model
+    for bad in ["random:x", "planar3:q=1", "puma561"] {
+        assert_eq!(
+            ModelSpec::parse(bad).unwrap_err().to_string(),
+            armdyn::load_model(bad).unwrap_err().to_string()
+        );
+    }
+}

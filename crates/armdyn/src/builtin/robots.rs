@@ -87,13 +87,26 @@ pub fn find(name: &str) -> Option<&'static Robot> {
 /// assert!(armdyn::builtin::robots::load("panda2").is_none());
 /// ```
 pub fn load(name: &str) -> Option<Result<Model>> {
+    let name = match lookup(name)? {
+        Ok(name) => name,
+        Err(e) => return Some(Err(e)),
+    };
+    let robot = find(name)?;
+    Some(urdf::from_str(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file)))
+}
+
+/// The name of the built-in arm `name` as [`ROBOTS`] spells it, or `None` when no built-in arm
+/// has that name.
+///
+/// # Errors
+/// [`crate::error::ModelSpecError::NotBuiltIn`] for an arm this build leaves out.
+pub fn lookup(name: &str) -> Option<Result<&'static str>> {
     #[cfg(not(feature = "talos"))]
     if name == "talos_left_arm" {
         let e = crate::error::ModelSpecError::NotBuiltIn { name: name.into(), feature: "talos" };
         return Some(Err(e.into()));
     }
-    let robot = find(name)?;
-    Some(urdf::from_str(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file)))
+    find(name).map(|r| Ok(r.name))
 }
 
 /// The names of the built-in arms, comma-separated, for help texts and errors.

@@ -71,9 +71,9 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::model_file::{line_of, parse_toml, stem, Coulomb, InertiaEntry, Origin};
+use super::source::{read_file, stem, SourceMap};
 use super::text::LineIndex;
-use super::SourceMap;
+use super::toml_util::{line_of, parse_toml, Coulomb, InertiaEntry, Origin};
 use crate::error::{Element, ElementProblem, Error, ModelError, ParseCause, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
 use crate::spatial::{rot_x, rot_z, Mat3, Se3, Vec3};
@@ -364,7 +364,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    from_str(&super::read_file(path)?, &path.display().to_string())
+    from_str(&read_file(path)?, &path.display().to_string())
 }
 
 #[derive(Deserialize)]

@@ -47,17 +47,17 @@
 //! joint without an axis, and every check of [`ModelBuilder::build`] (missing links, duplicate
 //! names, loops, several roots, non-physical inertias) at the line of the element it names.
 
-use std::ops::Range;
 use std::path::Path;
 
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::source::{read_file, stem, SourceMap};
 use super::text::LineIndex;
-use super::SourceMap;
-use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
+use super::toml_util::{parse_toml, Coulomb, InertiaEntry, Origin};
+use crate::error::{Element, ElementProblem, Error, NameKind, ParseCause, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
-use crate::spatial::{rpy, Mat3, Se3, Vec3};
+use crate::spatial::{rpy, Mat3, Vec3};
 
 /// Parses a `.toml` model file of either dialect (a `[dh]` table → [`super::dh::from_str`],
 /// otherwise the native format); `source` names it in error messages.
@@ -172,7 +172,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    from_str(&super::read_file(path)?, &path.display().to_string())
+    from_str(&read_file(path)?, &path.display().to_string())
 }
 
 #[derive(Deserialize)]
@@ -219,85 +219,6 @@ struct JointEntry {
     #[serde(default)]
     armature: f64,
 }
-
-/// Coulomb friction in a TOML file: one number `t` (symmetric, the pair `[t, −t]`) or the pair
-/// `[τ_c⁺, τ_c⁻]` of torques while q̇ > 0 and while q̇ < 0 (Corke's `Tc`).
-#[derive(Deserialize, Clone, Copy, Debug)]
-#[serde(untagged)]
-pub(crate) enum Coulomb {
-    Symmetric(f64),
-    Pair([f64; 2]),
-}
-
-impl Default for Coulomb {
-    fn default() -> Self {
-        Coulomb::Symmetric(0.0)
-    }
-}
-
-impl Coulomb {
-    /// `[τ_c⁺, τ_c⁻]`, the torque while q̇ > 0 and while q̇ < 0.
-    pub(crate) fn pair(self) -> [f64; 2] {
-        match self {
-            Coulomb::Symmetric(t) => [t, -t],
-            Coulomb::Pair(p) => p,
-        }
-    }
-}
-
-/// A pose `{ xyz = [..], rpy = [..] }` (URDF's `<origin>`), both default zero.
-#[derive(Deserialize, Clone, Copy, Default, Debug)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct Origin {
-    #[serde(default)]
-    pub xyz: [f64; 3],
-    #[serde(default)]
-    pub rpy: [f64; 3],
-}
-
-impl Origin {
-    pub fn se3(&self) -> Se3 {
-        Se3::from_xyz_rpy(self.xyz, self.rpy)
-    }
-}
-
-/// An inertia tensor: diagonal, Corke's 6-vector `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`, a full 3×3
-/// matrix or a table of the six URDF entries.
-#[derive(Deserialize, Clone, Debug)]
-#[serde(untagged)]
-pub(crate) enum InertiaEntry {
-    Diagonal([f64; 3]),
-    Corke([f64; 6]),
-    Full([[f64; 3]; 3]),
-    Table {
-        #[serde(default)]
-        ixx: f64,
-        #[serde(default)]
-        ixy: f64,
-        #[serde(default)]
-        ixz: f64,
-        #[serde(default)]
-        iyy: f64,
-        #[serde(default)]
-        iyz: f64,
-        #[serde(default)]
-        izz: f64,
-    },
-}
-
-impl InertiaEntry {
-    pub fn matrix(&self) -> Mat3 {
-        match *self {
-            InertiaEntry::Diagonal([xx, yy, zz]) => Mat3::from_diagonal(&Vec3::new(xx, yy, zz)),
-            InertiaEntry::Corke([xx, yy, zz, xy, yz, xz]) => Mat3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
-            InertiaEntry::Full(m) => Mat3::from_fn(|r, c| m[r][c]),
-            InertiaEntry::Table { ixx, ixy, ixz, iyy, iyz, izz } => {
-                Mat3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
-            }
-        }
-    }
-}
-
 fn joint_kind(s: &str) -> Option<JointKind> {
     Some(match s {
         "revolute" => JointKind::Revolute,
@@ -368,30 +289,4 @@ fn sections(text: &str) -> Vec<(usize, &str)> {
     }
     out.push((start, &text[start..]));
     out
-}
-
-/// Deserialises TOML, turning its errors into [`Error::Parse`] with a line.
-pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e: toml::de::Error| {
-        // toml's messages may span lines ("invalid table header\nexpected ..."): one line.
-        let detail =
-            e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
-        Error::parse(
-            source,
-            e.span().map(|s| line_of(text, s)),
-            ParseCause::Syntax { format: Format::Toml, detail },
-        )
-    })
-}
-
-/// The 1-based line at which `span` starts (one scan: for a single error; per element, use a
-/// [`LineIndex`]).
-pub(crate) fn line_of(text: &str, span: Range<usize>) -> usize {
-    let end = span.start.min(text.len());
-    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
-}
-
-/// The file name without folders and extension, for a default model name.
-pub(crate) fn stem(source: &str) -> String {
-    Path::new(source).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| source.into())
 }

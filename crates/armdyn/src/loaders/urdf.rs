@@ -60,8 +60,8 @@ use std::path::Path;
 
 use roxmltree::{Document, Node};
 
+use super::source::{read_file, stem, SourceMap};
 use super::text::{check_xml_depth, LineIndex, MAX_XML_DEPTH};
-use super::SourceMap;
 use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
 use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
@@ -89,7 +89,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    from_str(&super::read_file(path)?, &path.display().to_string())
+    from_str(&read_file(path)?, &path.display().to_string())
 }
 
 struct Parser<'a, 'input> {
@@ -120,7 +120,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         if robot.tag_name().name() != "robot" {
             return Err(self.err(robot, ParseCause::RootElement { found: robot.tag_name().name().into() }));
         }
-        let fallback = super::model_file::stem(self.file);
+        let fallback = stem(self.file);
         let name = robot.attribute("name").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);
         let mut b = ModelBuilder::new(name);
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {

@@ -1,0 +1,174 @@
+//! The model spec: every way to name a model, parsed in one place into a [`ModelSpec`].
+
+use std::path::PathBuf;
+
+use super::{dh, model_file, urdf};
+use crate::builtin::{self, robots, PlanarParams};
+use crate::error::{Error, ModelSpecError, Result};
+use crate::model::{Model, MAX_JOINTS};
+use crate::random::{random_model, RandomModelOptions};
+
+/// A model, as named on a command line or in a config: a file, a built-in arm, or a random
+/// model for tests and benches.
+///
+/// ```text
+/// *.urdf                      → Urdf (urdf::from_file)
+/// *.toml                      → Toml (model_file::from_file; a [dh] table: dh::from_str)
+/// panda, ur5, kinova, …        → Robot (builtin::robots, embedded URDFs)
+/// puma560                     → Puma560 (dh::puma560)
+/// planar2, planarN[:k=v,..]   → Planar (builtin::planar)
+/// random:N[:SEED]             → Random (a chain of N revolute joints, random_model)
+/// random-tree:N[:SEED]        → Random with tree (every joint kind, fixed links, friction)
+/// ```
+///
+/// ```
+/// use armdyn::loaders::ModelSpec;
+/// assert_eq!("random:7:3".parse::<ModelSpec>().unwrap(), ModelSpec::Random { joints: 7, seed: Some(3), tree: false });
+/// assert_eq!("arm.URDF".parse::<ModelSpec>().unwrap(), ModelSpec::Urdf("arm.URDF".into()));
+/// let planar = "planar3:b=0.1".parse::<ModelSpec>().unwrap();
+/// assert_eq!(planar.load().unwrap().nv(), 3);
+/// assert!("random:0".parse::<ModelSpec>().is_err());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ModelSpec {
+    /// A URDF file (a path ending in `.urdf`, any case).
+    Urdf(PathBuf),
+    /// A TOML file: armdyn's native model file, or a DH table (a path ending in `.toml`).
+    Toml(PathBuf),
+    /// A real arm built into armdyn, by name (see [`robots::ROBOTS`]).
+    Robot(&'static str),
+    /// The Puma 560 DH table ([`dh::puma560`]).
+    Puma560,
+    /// A planar arm with its parameters ([`builtin::planar`]).
+    Planar(PlanarParams),
+    /// A random model ([`random_model`]): a chain of revolute joints, or with `tree` a tree with
+    /// every joint kind, fixed links and friction.
+    Random {
+        /// The number of moving joints N.
+        joints: usize,
+        /// The seed, when the spec gives one.
+        seed: Option<u64>,
+        /// Whether it is `random-tree:`.
+        tree: bool,
+    },
+}
+
+impl ModelSpec {
+    /// Parses a spec (see the type's docs).
+    ///
+    /// # Errors
+    /// [`Error::UnknownModel`]: a name that names no model (the message lists the built-in
+    /// ones), bad planar parameters, a bad random spec, a built-in arm left out of this build.
+    pub fn parse(spec: &str) -> Result<Self> {
+        let lower = spec.to_ascii_lowercase();
+        if lower.ends_with(".urdf") {
+            return Ok(ModelSpec::Urdf(spec.into()));
+        }
+        if lower.ends_with(".toml") {
+            return Ok(ModelSpec::Toml(spec.into()));
+        }
+        if let Some(robot) = robots::lookup(spec) {
+            return robot.map(ModelSpec::Robot);
+        }
+        if spec == "puma560" {
+            return Ok(ModelSpec::Puma560);
+        }
+        if let Some(random) = parse_random(spec) {
+            return random.map_err(Error::from);
+        }
+        if let Some(planar) = builtin::parse_planar_params(spec) {
+            return planar.map(ModelSpec::Planar);
+        }
+        Err(ModelSpecError::Unknown { spec: spec.into(), known: builtin::help() }.into())
+    }
+
+    /// Builds or loads the model (a random model without a seed gets seed 1).
+    ///
+    /// # Errors
+    /// An unreadable or invalid file; invalid planar parameters; a random model too large.
+    pub fn load(&self) -> Result<Model> {
+        self.load_with_seed(1)
+    }
+
+    /// As [`ModelSpec::load`], with `default_seed` for a random model without its own.
+    ///
+    /// # Errors
+    /// As [`ModelSpec::load`].
+    pub fn load_with_seed(&self, default_seed: u64) -> Result<Model> {
+        match self {
+            ModelSpec::Urdf(path) => urdf::from_file(path),
+            ModelSpec::Toml(path) => model_file::from_file(path),
+            ModelSpec::Robot(name) => robots::load(name).expect("a spec names a built-in arm"),
+            ModelSpec::Puma560 => dh::puma560(),
+            ModelSpec::Planar(params) => builtin::planar(params),
+            ModelSpec::Random { joints, seed, tree } => {
+                let seed = seed.unwrap_or(default_seed);
+                let opts = if *tree {
+                    RandomModelOptions::everything(*joints, seed)
+                } else {
+                    RandomModelOptions::chain(*joints, seed)
+                };
+                random_model(&opts)
+            }
+        }
+    }
+}
+
+impl std::str::FromStr for ModelSpec {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        ModelSpec::parse(s)
+    }
+}
+
+/// Parses `random:N[:SEED]` or `random-tree:N[:SEED]`; `None` when `spec` is neither.
+fn parse_random(spec: &str) -> Option<std::result::Result<ModelSpec, ModelSpecError>> {
+    let (rest, tree) = match (spec.strip_prefix("random:"), spec.strip_prefix("random-tree:")) {
+        (Some(r), _) => (r, false),
+        (_, Some(r)) => (r, true),
+        _ => return None,
+    };
+    let spec_text = || spec.to_string();
+    let mut parts = rest.split(':');
+    let n_text = parts.next().unwrap_or("");
+    let Some(joints) = n_text.parse::<usize>().ok().filter(|&n| n > 0) else {
+        return Some(Err(ModelSpecError::RandomCount { spec: spec_text(), text: n_text.into() }));
+    };
+    if joints > MAX_JOINTS {
+        return Some(Err(ModelSpecError::RandomCountTooLarge {
+            spec: spec_text(),
+            joints,
+            limit: MAX_JOINTS,
+        }));
+    }
+    let seed = match parts.next() {
+        Some(s) => match s.parse::<u64>() {
+            Ok(v) => Some(v),
+            Err(_) => return Some(Err(ModelSpecError::RandomSeed { spec: spec_text(), text: s.into() })),
+        },
+        None => None,
+    };
+    if let Some(extra) = parts.next() {
+        return Some(Err(ModelSpecError::RandomExtra { spec: spec_text(), extra: extra.into() }));
+    }
+    Some(Ok(ModelSpec::Random { joints, seed, tree }))
+}
+
+/// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name (see
+/// [`ModelSpec`]); a random model without a seed gets seed 1.
+///
+/// # Errors
+/// An unreadable or invalid file, or an unknown built-in name (the message lists the available
+/// ones).
+///
+/// ```
+/// let model = armdyn::load_model("puma560").unwrap();
+/// assert_eq!(model.nv(), 6);
+/// assert_eq!(armdyn::load_model("panda").unwrap().nv(), 7);
+/// let err = armdyn::load_model("puma561").unwrap_err().to_string();
+/// assert!(err.contains("puma560") && err.contains("planar2") && err.contains("ur5"));
+/// ```
+pub fn load_model(spec: &str) -> Result<Model> {
+    ModelSpec::parse(spec)?.load()
+}
