@@ -222,10 +222,12 @@ impl PyModel {
         owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.armature).collect())
     }
 
-    /// Returns a copy of the model with another world gravity vector (3 finite entries, m/s²).
+    /// Returns a copy of the model with another world gravity vector (3 finite entries, m/s², each
+    /// within ±1e6).
     fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let g = vector("gravity", gravity, 3)?;
-        let model = (*self.model).clone().with_gravity(armdyn::spatial::Vec3::new(g[0], g[1], g[2]));
+        let g = armdyn::spatial::Vec3::new(g[0], g[1], g[2]);
+        let model = (*self.model).clone().with_gravity_checked(g).map_err(value_error)?;
         Ok(PyModel::new(model))
     }
 

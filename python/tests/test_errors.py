@@ -245,6 +245,8 @@ def test_bad_model_edits(ur5):
         ur5.with_gravity([0, 0, np.nan])
     with pytest.raises(ValueError, match=re.escape("gravity has shape (2,), expected (3,)")):
         ur5.with_gravity([0, 0])
+    with pytest.raises(ValueError, match=re.escape("gravity [0.0, 0.0, -2000000.0] exceeds the limit 1e6")):
+        ur5.with_gravity([0, 0, -2e6])
     with pytest.raises(ValueError, match=r"joint 'shoulder_pan_joint': armature = -1"):
         ur5.with_armature([-1.0] * 6)
     with pytest.raises(ValueError, match=r"damping has shape"):

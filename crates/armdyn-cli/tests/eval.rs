@@ -314,6 +314,11 @@ fn gravity_flag_replaces_the_model_gravity() {
         assert!(r.stderr.contains("--gravity") && r.stderr.contains("X,Y,Z"), "{}", r.stderr);
         assert_no_panic(&r);
     }
+    // finite but past the model bound (1e6 m/s² per component): the model's own check
+    let r = eval(&["--gravity", "0,0,-2e6"], &line);
+    assert_ne!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stderr.contains("gravity [0.0, 0.0, -2000000.0] exceeds the limit 1e6 m/s²"), "{}", r.stderr);
+    assert_no_panic(&r);
 }
 
 #[test]

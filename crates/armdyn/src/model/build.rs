@@ -46,6 +46,26 @@ pub(crate) fn check_gravity(gravity: &Vec3) -> Result<()> {
     Err(ModelError::Gravity { gravity: (*gravity).into(), problem }.into())
 }
 
+impl Model {
+    /// Returns a copy with another gravity vector (world frame, m/s²), checked as
+    /// [`ModelBuilder::build`] checks it: finite, every component within ±[`MAX_GRAVITY`].
+    ///
+    /// # Errors
+    /// [`Error::Model`] with [`ModelError::Gravity`] naming the vector.
+    ///
+    /// ```
+    /// use armdyn::spatial::Vec3;
+    /// let model = armdyn::builtin::planar2(&Default::default()).unwrap();
+    /// let moon = model.clone().with_gravity_checked(Vec3::new(0.0, -1.62, 0.0)).unwrap();
+    /// assert_eq!(moon.gravity(), Vec3::new(0.0, -1.62, 0.0));
+    /// assert!(model.with_gravity_checked(Vec3::new(0.0, f64::NAN, 0.0)).is_err());
+    /// ```
+    pub fn with_gravity_checked(self, gravity: Vec3) -> Result<Self> {
+        check_gravity(&gravity)?;
+        Ok(self.with_gravity(gravity))
+    }
+}
+
 /// Names are printed in tables and messages: no control characters (newline, CR, ESC, ...),
 /// which could break a line or drive a terminal.
 pub(super) fn check_name(kind: NameKind, name: &str) -> Result<()> {

@@ -291,7 +291,7 @@ impl Model {
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
     }
-    /// Returns a copy with another gravity vector.
+    /// Returns a copy with another gravity vector, unchecked (see [`Model::with_gravity_checked`]).
     pub fn with_gravity(mut self, gravity: Vec3) -> Self {
         self.gravity = gravity;
         self
