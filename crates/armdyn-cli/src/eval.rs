@@ -30,6 +30,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::ser::{SerializeSeq, Serializer};
 use serde::Serialize;
 
+use crate::args::FrictionArg;
 use crate::eval_input::parse_state;
 
 /// Most lines evaluated per chunk.
@@ -61,7 +62,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
     pub friction: FrictionArg,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_gravity, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
     /// Read states from FILE instead of standard input ("-" is standard input).
     #[arg(long, value_name = "FILE")]
@@ -99,27 +100,6 @@ pub struct Args {
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
-}
-
-/// The `--friction` choices.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum FrictionArg {
-    /// Rigid-body dynamics only.
-    None,
-    /// Viscous friction B q̇ only.
-    Viscous,
-    /// Viscous and Coulomb friction B q̇ + τ_c sign(q̇).
-    Full,
-}
-
-impl From<FrictionArg> for Friction {
-    fn from(f: FrictionArg) -> Self {
-        match f {
-            FrictionArg::None => Friction::None,
-            FrictionArg::Viscous => Friction::Viscous,
-            FrictionArg::Full => Friction::Full,
-        }
-    }
 }
 
 /// The `--method` choices.
@@ -532,19 +512,4 @@ fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
         regressor: extras.regressor.as_ref(),
         derivatives: extras.derivatives.as_ref(),
     }
-}
-
-/// Parses `--gravity X,Y,Z` into three finite numbers.
-pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    let usage =
-        || format!("expected three comma-separated numbers X,Y,Z in m/s² (e.g. 0,0,-9.81), got '{s}'");
-    if parts.len() != 3 {
-        return Err(usage());
-    }
-    let mut g = [0.0; 3];
-    for (k, p) in parts.iter().enumerate() {
-        g[k] = p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(usage)?;
-    }
-    Ok(g)
 }

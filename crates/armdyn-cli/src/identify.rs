@@ -23,8 +23,8 @@ pub struct Args {
     #[arg(long, value_name = "LOG.csv", required_unless_present = "base_parameters")]
     pub data: Option<String>,
     /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF).
-    #[arg(long, value_enum, default_value_t = crate::eval::FrictionArg::Full)]
-    pub friction: crate::eval::FrictionArg,
+    #[arg(long, value_enum, default_value_t = crate::args::FrictionArg::Full)]
+    pub friction: crate::args::FrictionArg,
     /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
     /// or physical (a full, physically consistent parameter set near the catalogue)
     /// [default: physical with --urdf-out, else ols].

@@ -21,7 +21,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use crate::eval::FrictionArg;
+use crate::args::FrictionArg;
 
 /// Arguments of `armdyn linearize`.
 #[derive(clap::Args)]
@@ -47,7 +47,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
     pub friction: FrictionArg,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = crate::eval::parse_gravity, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
     /// Also the discrete-time matrices of one integrator step of this length (s).
     #[arg(long, value_name = "H")]

@@ -4,6 +4,7 @@
 //! subcommand lives in its own module with an `Args` struct and a `run` function.
 
 mod animate;
+mod args;
 mod bench;
 mod eval;
 mod eval_input;

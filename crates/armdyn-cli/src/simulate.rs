@@ -1,12 +1,13 @@
 //! `armdyn simulate`: integrate the equation of motion, stream a CSV trajectory, plot and animate.
 
+use crate::args::FrictionArg;
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Decimate, Gains, Input, Integrator, JointLimits, Reference,
     Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
 };
-use armdyn::{Friction, Model};
+use armdyn::Model;
 use std::io::{IsTerminal, Write};
 
 const EXAMPLES: &str = "\
@@ -55,17 +56,6 @@ pub enum ControllerArg {
     PdGravity,
     /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
     ComputedTorque,
-}
-
-/// Friction terms in the dynamics.
-#[derive(Clone, Copy, clap::ValueEnum)]
-pub enum FrictionArg {
-    /// Rigid-body dynamics only.
-    None,
-    /// Viscous friction B q̇.
-    Viscous,
-    /// Viscous and Coulomb friction.
-    Full,
 }
 
 /// Joint-limit behaviour.
@@ -495,11 +485,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = Settings {
         integrator,
         dt: args.dt,
-        friction: match args.friction {
-            FrictionArg::None => Friction::None,
-            FrictionArg::Viscous => Friction::Viscous,
-            FrictionArg::Full => Friction::Full,
-        },
+        friction: args.friction.into(),
         atol: args.atol,
         rtol: args.rtol,
         joint_limits: match args.joint_limits {
