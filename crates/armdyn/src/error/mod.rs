@@ -1,6 +1,6 @@
 //! The crate's error type: every failure names its culprit (argument, joint, link, line).
 //!
-//! [`Error`] is the one type the functions return; its variants for models, files, model specs
+//! [`Error`](enum@Error) is the one type the functions return; its variants for models, files, model specs
 //! and simulations carry typed causes ([`ModelError`], [`ParseCause`], [`ModelSpecError`],
 //! [`SimulationError`]) whose fields are the culprits, so that a caller can act on them (a
 //! loader finds the line of the joint a [`ModelError`] names) without reading the words. The

@@ -1,4 +1,4 @@
-//! Model loaders: every way to name a model resolves to a [`Model`] here.
+//! Model loaders: every way to name a model resolves to a [`Model`](crate::Model) here.
 //!
 //! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name: a real arm
 //! (`panda`, `ur5`, `kinova`, …, see [`crate::builtin::robots`]), `puma560`, or a planar arm with

@@ -158,7 +158,7 @@ impl Input {
     /// Checks every vector against the model (length nv, finite entries).
     ///
     /// # Errors
-    /// [`Error::Simulation`] naming the vector.
+    /// [`Error::Simulation`](crate::Error::Simulation) naming the vector.
     pub fn check(&self, model: &Model) -> Result<()> {
         let nv = model.nv();
         match self {
