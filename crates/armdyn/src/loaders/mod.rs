@@ -1,4 +1,4 @@
-//! Model loaders: every way to name a model resolves to a [`Model`] here.
+//! Model loaders: every way to name a model resolves to a [`Model`](crate::Model) here.
 //!
 //! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name: a real arm
 //! (`panda`, `ur5`, `kinova`, …, see [`crate::builtin::robots`]), `puma560`, or a planar arm with
@@ -14,112 +14,12 @@
 
 pub mod dh;
 pub mod model_file;
+mod source;
+mod spec;
 mod text;
+mod toml_util;
 pub mod urdf;
 pub mod urdf_write;
 
+pub use spec::{load_model, ModelSpec};
 pub use text::MAX_XML_DEPTH;
-
-use std::collections::HashMap;
-
-use crate::error::{Error, Result};
-use crate::model::Model;
-
-/// Reads a model file into a string, or [`Error::Io`] naming the path.
-pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })
-}
-
-/// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name.
-///
-/// ```text
-/// *.urdf                     → urdf::from_file
-/// *.toml                     → model_file::from_file (a [dh] table: dh::from_str)
-/// panda, ur5, kinova, …       → builtin::robots::load (embedded URDFs)
-/// puma560                    → dh::puma560()
-/// planar2, planarN[:k=v,..]  → builtin::parse_planar
-/// random:N[:SEED], random-tree:N[:SEED] → builtin::RandomSpec (seed 1 by default)
-/// ```
-///
-/// # Errors
-/// An unreadable or invalid file, or an unknown built-in name (the message lists the available
-/// ones).
-///
-/// ```
-/// let model = armdyn::load_model("puma560").unwrap();
-/// assert_eq!(model.nv(), 6);
-/// assert_eq!(armdyn::load_model("panda").unwrap().nv(), 7);
-/// let err = armdyn::load_model("puma561").unwrap_err().to_string();
-/// assert!(err.contains("puma560") && err.contains("planar2") && err.contains("ur5"));
-/// ```
-pub fn load_model(spec: &str) -> Result<Model> {
-    let lower = spec.to_ascii_lowercase();
-    if lower.ends_with(".urdf") {
-        return urdf::from_file(spec);
-    }
-    if lower.ends_with(".toml") {
-        return model_file::from_file(spec);
-    }
-    if let Some(m) = crate::builtin::robots::load(spec) {
-        return m;
-    }
-    if spec == "puma560" {
-        return dh::puma560();
-    }
-    if let Some(random) = crate::builtin::RandomSpec::parse(spec) {
-        return random?.build(1);
-    }
-    if let Some(m) = crate::builtin::parse_planar(spec) {
-        return m;
-    }
-    Err(Error::UnknownModel(format!(
-        "unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {}",
-        crate::builtin::help()
-    )))
-}
-
-/// Where each link and joint of a description is defined (1-based lines), to attach a line to
-/// the errors of [`crate::ModelBuilder::build`], which name the culprit but know no lines.
-#[derive(Default, Debug)]
-pub(crate) struct SourceMap {
-    /// Line of each link, by name.
-    pub links: HashMap<String, usize>,
-    /// Line of each joint, by name.
-    pub joints: HashMap<String, usize>,
-    /// The joint whose child is the link, by link name.
-    pub joint_into: HashMap<String, String>,
-}
-
-impl SourceMap {
-    /// Turns a builder error into an [`Error::Parse`] of `file` at the line of the element it
-    /// names: the last joint it quotes, else the first link; for a loop cut off from the root,
-    /// the joint leading into its first link; for several roots, the second root. Falls back to
-    /// `default_line` (the document's top element).
-    pub fn locate(&self, e: Error, file: &str, default_line: usize) -> Error {
-        let Error::Model(msg) = e else { return e };
-        let mut message = msg.clone();
-        let line = if let Some((list, _)) =
-            msg.strip_prefix("links ").and_then(|r| r.split_once(" are not connected"))
-        {
-            let first = list.split(", ").next().unwrap_or_default();
-            self.joint_into.get(first).and_then(|j| {
-                message = format!("{msg}; joint '{j}' leads into link '{first}'");
-                self.joints.get(j).copied()
-            })
-        } else if let Some((list, _)) =
-            msg.strip_prefix("several root links (").and_then(|r| r.split_once(')'))
-        {
-            list.split(", ").nth(1).and_then(|l| self.links.get(l).copied())
-        } else {
-            let quoted: Vec<&str> = msg.split('\'').skip(1).step_by(2).collect();
-            quoted
-                .iter()
-                .rev()
-                .find_map(|n| self.joints.get(*n))
-                .or_else(|| quoted.iter().find_map(|n| self.links.get(*n)))
-                .copied()
-        };
-        Error::Parse { file: file.into(), line: Some(line.unwrap_or(default_line)), message }
-    }
-}
