@@ -85,7 +85,8 @@ fn no_import_loops_between_library_files() {
         let text = code(p);
         let is_mod = matches!(p.file_name().unwrap().to_str(), Some("mod.rs" | "lib.rs"));
         // `super` of a.rs in folder f is f's module; of f/mod.rs it is f's parent
-        let parent: Vec<String> = if is_mod { m[..m.len().saturating_sub(1)].to_vec() } else { m[..m.len() - 1].to_vec() };
+        let parent: Vec<String> =
+            if is_mod { m[..m.len().saturating_sub(1)].to_vec() } else { m[..m.len() - 1].to_vec() };
         let mut targets = Vec::new();
         for path in paths_after(&text, "crate") {
             targets.extend(resolve(&path));

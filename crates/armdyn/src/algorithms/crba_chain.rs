@@ -29,7 +29,7 @@ fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut D
         dhx[i] = model.jm[i].dh_at(q[i], s[i], c[i]);
     }
     let dhx = &data.dhx[..n];
-    let inertia = |k: usize| model.inertia[k].lifted::<S>();
+    let inertia = &model.inertia[..n];
     // S_k = [e_z; 0] known at compile time for all-revolute chains, else the model's per-joint choice
     let seed = |k: usize, ic: &Inertia<S>| {
         if REVOLUTE {
@@ -42,7 +42,7 @@ fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut D
     let m = data.mass_matrix.as_mut_slice();
     // Columns i and i − 1 walk up together (two independent chains of the same transforms):
     // F = kX*_(k+1) F,  M_ki = S_kᵀ F.
-    let mut ic = *inertia(n - 1);
+    let mut ic = inertia[n - 1].lift::<S>();
     let mut i = n - 1;
     loop {
         // F_a = I^c_i S_i,  M_ii = S_iᵀ F_a + armature_i
@@ -53,7 +53,7 @@ fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut D
         }
         // I^c_(i−1) = I_(i−1) + (i−1)X*_i I^c_i iX_(i−1)
         let x = &dhx[i];
-        ic = x.act_inertia_plus(&ic, &inertia(i - 1));
+        ic = x.act_inertia_plus(&ic, &inertia[i - 1]);
         fa = x.act_force(&fa);
         let j = i - 1;
         let m_ji = project(j, &fa);
@@ -74,7 +74,7 @@ fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut D
         if j == 0 {
             break;
         }
-        ic = dhx[j].act_inertia_plus(&ic, &inertia(j - 1));
+        ic = dhx[j].act_inertia_plus(&ic, &inertia[j - 1]);
         i = j - 1;
     }
 }

@@ -3,7 +3,7 @@
 //! axis-aligned shifts) instead of a general 3×3 rotation and a cross product (Featherstone 2008,
 //! §4.2 and Table 4.2). Tested against the general transforms in `joint::tests`.
 
-use crate::scalar::Real;
+use crate::scalar::{lift3, Real};
 use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion, Se3, M3, V3};
 
 /// The twist α of a DH placement, when it is one of the four angles of real arms' axis layouts.
@@ -179,7 +179,8 @@ impl<S: Real> DhX<S> {
     /// previous step, is a few fused multiply-adds deep: the translation terms (h runs ahead of
     /// Ī) and `plus` are summed beside it and enter as the addends of its last products.
     #[inline(always)]
-    pub(crate) fn act_inertia_plus(&self, inertia: &Inertia<S>, plus: &Inertia<S>) -> Inertia<S> {
+    pub(crate) fn act_inertia_plus(&self, inertia: &Inertia<S>, plus: &Inertia) -> Inertia<S> {
+        let l = S::from_f64;
         let m = inertia.mass;
         let i = &inertia.i_o;
         let (xx, yy, zz) = (i[(0, 0)], i[(1, 1)], i[(2, 2)]);
@@ -189,20 +190,20 @@ impl<S: Real> DhX<S> {
         let rh = self.rotate(&inertia.h);
         let t = self.translation();
         let mt = t * m;
-        let h = rh + (plus.h + mt);
-        let mass = plus.mass + m;
+        let h = rh + (lift3::<S>(&plus.h) + mt);
+        let mass = l(plus.mass) + m;
         // u = plus + 2 S(R h, t) + m S(t): diagonal d − p_a t_a with d = p·t = 2 R h·t + m t·t,
         // p = 2 R h + m t; off-diagonal −(R h_a t_b + t_a R h_b + m t_a t_b)
         let two = S::from_f64(2.0);
         let p = rh * two + mt;
         let dd = fma(two, fma(rh.x, t.x, fma(rh.y, t.y, rh.z * t.z)), m * t.dot(&t));
         let j = &plus.i_o;
-        let u00 = fma(-p.x, t.x, j[(0, 0)] + dd);
-        let u11 = fma(-p.y, t.y, j[(1, 1)] + dd);
-        let u22 = fma(-p.z, t.z, j[(2, 2)] + dd);
-        let u01 = fma(-rh.x, t.y, fma(-t.x, rh.y, j[(0, 1)] - mt.x * t.y));
-        let u02 = fma(-rh.x, t.z, fma(-t.x, rh.z, j[(0, 2)] - mt.x * t.z));
-        let u12 = fma(-rh.y, t.z, fma(-t.y, rh.z, j[(1, 2)] - mt.y * t.z));
+        let u00 = fma(-p.x, t.x, l(j[(0, 0)]) + dd);
+        let u11 = fma(-p.y, t.y, l(j[(1, 1)]) + dd);
+        let u22 = fma(-p.z, t.z, l(j[(2, 2)]) + dd);
+        let u01 = fma(-rh.x, t.y, fma(-t.x, rh.y, l(j[(0, 1)]) - mt.x * t.y));
+        let u02 = fma(-rh.x, t.z, fma(-t.x, rh.z, l(j[(0, 2)]) - mt.x * t.z));
+        let u12 = fma(-rh.y, t.z, fma(-t.y, rh.z, l(j[(1, 2)]) - mt.y * t.z));
         // Rz(φ): the xy block turns by φ on both sides, (xz, yz) by φ once
         let (c, s) = (self.c, self.s);
         let (cc, ss, cs, cs2) = (c * c, s * s, c * s, two * c * s);
