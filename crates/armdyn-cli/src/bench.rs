@@ -22,7 +22,7 @@
 use anyhow::{bail, Context};
 use armdyn::error::ModelSpecError;
 use armdyn::loaders::ModelSpec;
-use armdyn::random::{random_state, SplitMix64};
+use armdyn::random::{random_sample, Sample, SplitMix64};
 use armdyn::{Data, Friction, Model, ReferenceFrame};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -110,13 +110,6 @@ pub struct Args {
 }
 
 /// One state (q, q̇, q̈, τ).
-struct State {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
-    tau: Vec<f64>,
-}
-
 /// ns per call over the repetitions of one algorithm.
 struct Timing {
     alg: Alg,
@@ -203,7 +196,7 @@ fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>> {
 /// Runs `alg` once on state `s` and returns one entry of its result (for the sink). Inlined with
 /// a constant `alg` into each timed loop, so the dispatch costs nothing there.
 #[inline(always)]
-fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armdyn::Result<f64> {
+fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> armdyn::Result<f64> {
     let (q, qd) = (black_box(s.q.as_slice()), black_box(s.qd.as_slice()));
     Ok(match alg {
         Alg::Rnea => black_box(armdyn::rnea(model, data, q, qd, black_box(&s.qdd))?)[0],
@@ -246,7 +239,7 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &State, tip: usize) -> armd
 }
 
 /// Mean ns per step of a passive RK4 simulation (Δt = 1 ms) run for `steps` steps from `start`.
-fn time_rk4_steps(model: &Model, start: &State, steps: usize) -> anyhow::Result<f64> {
+fn time_rk4_steps(model: &Model, start: &Sample, steps: usize) -> anyhow::Result<f64> {
     use armdyn::simulate::{Input, Integrator, Settings, Simulator};
     let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, ..Settings::default() };
     let dt = settings.dt;
@@ -277,13 +270,13 @@ fn work(alg: Alg, n: usize) -> f64 {
 }
 
 /// The first states of `states` that one timing of `alg` covers (at least one).
-fn budget(alg: Alg, n: usize, states: &[State]) -> &[State] {
+fn budget(alg: Alg, n: usize, states: &[Sample]) -> &[Sample] {
     let k = (WORK_PER_TIMING / work(alg, n)) as usize;
     &states[..k.clamp(1, states.len())]
 }
 
 /// Mean ns per call of `alg` over `states` (the first of them, see [`budget`]).
-fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usize) -> anyhow::Result<f64> {
+fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: usize) -> anyhow::Result<f64> {
     let states = budget(alg, model.nv(), states);
     if alg == Alg::Rk4Step {
         return time_rk4_steps(model, &states[0], states.len());
@@ -329,7 +322,7 @@ fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[State], tip: usi
 fn throughput(
     alg: Alg,
     model: &Model,
-    states: &[State],
+    states: &[Sample],
     tip: usize,
     pool: &rayon::ThreadPool,
 ) -> anyhow::Result<f64> {
@@ -385,12 +378,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.states as f64 * state_bytes + (1.0 + threads) * crate::memory::data_bytes(n),
     )?;
     let mut rng = SplitMix64::new(args.seed);
-    let states: Vec<State> = (0..args.states)
-        .map(|_| {
-            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
-            State { q, qd, qdd, tau }
-        })
-        .collect();
+    let states: Vec<Sample> = (0..args.states).map(|_| random_sample(&model, &mut rng)).collect();
     let tip = model.frames().len().saturating_sub(1);
     let mut data = Data::new(&model);
 

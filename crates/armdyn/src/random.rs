@@ -185,6 +185,25 @@ pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>,
     (q, qd, qdd, tau)
 }
 
+/// A full state sample: positions, velocities, accelerations and torques (see [`random_sample`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// Joint positions q.
+    pub q: Vec<f64>,
+    /// Joint velocities q̇.
+    pub qd: Vec<f64>,
+    /// Joint accelerations q̈.
+    pub qdd: Vec<f64>,
+    /// Joint torques τ.
+    pub tau: Vec<f64>,
+}
+
+/// [`random_state`] as a [`Sample`] (the states `armdyn bench` times).
+pub fn random_sample(model: &Model, rng: &mut SplitMix64) -> Sample {
+    let (q, qd, qdd, tau) = random_state(model, rng);
+    Sample { q, qd, qdd, tau }
+}
+
 /// A copy of `model` as a real arm might differ from its catalogue: every moving body's mass
 /// scaled by 0.8–1.2, its centre of mass moved by up to 2 cm along each axis, its principal
 /// moments about the centre of mass scaled by 0.7–1.3 (drawn again until the triangle inequality
