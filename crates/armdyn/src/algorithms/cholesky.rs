@@ -147,7 +147,7 @@ pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64
 /// Computes the joint accelerations by factorising the mass matrix,
 /// `q̈ = M(q)⁻¹ (τ − C q̇ − g − τ_friction)`.
 ///
-/// CRBA for M, RNEA with q̈ = 0 for the bias, then the sparse `M = Lᵀ L` ([`ltl_factor`]) and
+/// CRBA for M, RNEA with q̈ = 0 for the bias, then the sparse `M = Lᵀ L` (Featherstone Table 6.3) and
 /// its solve. Stored in `data.qdd` (M in `data.mass_matrix`); allocates nothing.
 ///
 /// # Errors

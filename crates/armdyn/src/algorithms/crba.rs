@@ -2,7 +2,7 @@
 //!
 //! Featherstone (2008) §6.2, Table 6.2; spatial_v2 `HandC.m`; Pinocchio `crba`
 //! (`Convention::LOCAL`). Everything stays in the joint frames: with the DH-shaped internal frames
-//! of the joint layer ([`crate::joint`]), carrying an inertia or a force across a joint is four elementary steps, and
+//! of the joint layer (`joint`), carrying an inertia or a force across a joint is four elementary steps, and
 //! `S_jᵀ F` is one component of F, so no forward kinematics is needed.
 
 use crate::data::Data;
