@@ -264,6 +264,12 @@ fn work(alg: Alg, n: usize) -> f64 {
     match alg {
         Alg::Crba | Alg::Coriolis | Alg::FrameJacobian => 40.0 * n * n + 200.0 * n,
         Alg::ForwardDynamicsCholesky => n * n * n / 3.0 + 40.0 * n * n,
+        // world-frame chain rule: O(n²) entries, each a few dot products
+        Alg::RneaDerivatives => 60.0 * n * n + 300.0 * n,
+        Alg::GravityDerivatives => 20.0 * n * n + 300.0 * n,
+        // RNEA derivatives, then a dense Cholesky of M (n³/3), M⁻¹ (n³) and two n×n products
+        // with it (2 n³)
+        Alg::AbaDerivatives => 3.4 * n * n * n + 100.0 * n * n,
         Alg::Rk4Step => 4.0 * 300.0 * n,
         _ => 300.0 * n,
     }

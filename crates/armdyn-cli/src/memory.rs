@@ -4,11 +4,13 @@
 
 use anyhow::bail;
 
-/// Bytes of one `armdyn::Data` for `nv` joints: three nv × nv matrices (M, C, the Cholesky
-/// factor) and about 2 KB of per-joint buffers.
+/// Bytes of one `armdyn::Data` for `nv` joints: nine nv × nv matrices and about 2 KB of
+/// per-joint buffers.
 pub fn data_bytes(nv: usize) -> f64 {
     let n = nv as f64;
-    3.0 * 8.0 * n * n + 2048.0 * n
+    // nv × nv f64 matrices: M, C, the factor, and the derivatives' six (∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂q,
+    // ∂q̈/∂q̇, M⁻¹, ∂g/∂q)
+    9.0 * 8.0 * n * n + 2048.0 * n
 }
 
 /// The memory available to this process (bytes): `MemAvailable` of /proc/meminfo, else 4 GiB.

@@ -90,6 +90,16 @@ fn bench_with_impossible_sizes_no_longer_aborts() {
 }
 
 #[test]
+fn bench_refuses_cubic_derivatives_on_a_long_chain_instead_of_running_for_hours() {
+    // aba_derivatives factorises and inverts the dense M: O(n³), about 2e11 operations per call
+    // at 4000 joints; the default --algs include it
+    let t0 = std::time::Instant::now();
+    let r = armdyn(&["bench", "--model", "random:4000", "--states", "1", "--reps", "1"], b"");
+    assert_one_line_error(&r, 1, "--algs: aba_derivatives on a 4000-joint model costs about");
+    assert!(t0.elapsed().as_secs() < 60, "took {:?}", t0.elapsed());
+}
+
+#[test]
 fn eval_of_an_endless_line_no_longer_exhausts_memory() {
     let zeros = vec![b'0'; (64 << 20) + 10];
     let r = armdyn(&["eval"], &zeros);
