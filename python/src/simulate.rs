@@ -395,7 +395,7 @@ fn run_sampled(
             tr.friction_work.push(w[1]);
             tr.impact_work.push(w[2]);
         };
-    let mut result = || -> armdyn::Result<()> {
+    let result = || -> armdyn::Result<()> {
         let mut data = Data::new(plant);
         ctl.torque(0.0, &q, &qd, &mut tau)?;
         let energies = (
@@ -411,9 +411,12 @@ fn run_sampled(
             let advanced = sim.advance_to(t_end - t);
             stats = stats_sum(stats, sim.stats());
             advanced.map_err(|e| {
-                armdyn::Error::Simulation(format!(
-                    "in control interval {k} (t = {t:.6} s to {t_end:.6} s; the step and time below count from its start): {e}"
-                ))
+                armdyn::Error::from(armdyn::error::SimulationError::ControlInterval {
+                    interval: k,
+                    from: t,
+                    to: t_end,
+                    cause: Box::new(e),
+                })
             })?;
             let s = sim.sample()?;
             q.copy_from_slice(s.q);
@@ -428,11 +431,12 @@ fn run_sampled(
         }
         Ok(())
     }();
-    if let Err(e) = &mut result {
-        if !matches!(e, armdyn::Error::Simulation(_)) {
-            *e = armdyn::Error::Simulation(format!("the sampled-data controller stopped: {e}"));
+    let result = match result {
+        Err(e) if !matches!(e, armdyn::Error::Simulation(_)) => {
+            Err(armdyn::Error::from(armdyn::error::SimulationError::ControllerStopped { cause: Box::new(e) }))
         }
-    }
+        r => r,
+    };
     (trajectory, stats, result)
 }
 

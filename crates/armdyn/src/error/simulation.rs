@@ -195,6 +195,29 @@ pub enum SimulationError {
         /// The error of forward dynamics.
         cause: Box<ArmdynError>,
     },
+    /// A sampled-data control interval (a simulation restarted at each controller sample, as
+    /// the Python package's `controller_model="nominal"` runs) failed; the cause's step and time
+    /// count from the interval's start.
+    #[error(
+        "in control interval {interval} (t = {from:.6} s to {to:.6} s; the step and time below count \
+         from its start): {cause}"
+    )]
+    ControlInterval {
+        /// The interval, 1-based.
+        interval: u64,
+        /// Its start time (s).
+        from: f64,
+        /// Its end time (s).
+        to: f64,
+        /// What failed in it.
+        cause: Box<ArmdynError>,
+    },
+    /// A sampled-data controller failed between intervals (its torque, a sample).
+    #[error("the sampled-data controller stopped: {cause}")]
+    ControllerStopped {
+        /// What failed.
+        cause: Box<ArmdynError>,
+    },
     /// dopri5's step size underflowed.
     #[error(
         "dopri5: the step size fell to {h:e} s at t = {t} s (step {step}); the problem is too stiff \
