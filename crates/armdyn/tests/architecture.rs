@@ -3,7 +3,7 @@
 //!
 //! A file "names" another when it mentions `crate::a::b` or `super::b` (resolved to the longest
 //! module path that is a file); test modules (from `#[cfg(test)]` on, and `tests.rs` files) are
-//! left out. `scripts/import_loops.py` prints the same loops for a quick look.
+//! left out.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
