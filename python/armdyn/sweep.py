@@ -361,6 +361,9 @@ class _Progress:
         sys.stderr.flush()
 
 
+_LOCAL_START_ATTEMPTS = 2
+
+
 def _connect(address: Optional[str], num_cpus: Optional[int]):
     """Imports Ray and starts or joins a runtime unless one is up in this process."""
     try:
@@ -369,8 +372,20 @@ def _connect(address: Optional[str], num_cpus: Optional[int]):
         raise ImportError('backend="ray" needs Ray: pip install "./python[ray]"') from None
     if not ray.is_initialized():
         if address is None:
-            # "local": a new runtime on this machine, whatever other clusters it runs.
-            ray.init(address="local", num_cpus=num_cpus, include_dashboard=False, log_to_driver=True)
+            # "local": a new runtime on this machine, whatever other clusters it runs. Its start
+            # races its own processes (GCS, raylet) on a loaded machine and then fails once with
+            # an internal assertion: a second start, after clearing the half-started one, succeeds.
+            for attempt in range(_LOCAL_START_ATTEMPTS):
+                try:
+                    ray.init(address="local", num_cpus=num_cpus, include_dashboard=False, log_to_driver=True)
+                    break
+                except Exception as e:  # Ray raises AssertionError, RuntimeError or ConnectionError here
+                    ray.shutdown()
+                    if attempt + 1 == _LOCAL_START_ATTEMPTS:
+                        raise RuntimeError(
+                            f"could not start a local Ray runtime in {_LOCAL_START_ATTEMPTS} attempts: {e!r}"
+                        ) from e
+                    sys.stderr.write(f"sweep: the local Ray runtime failed to start ({e!r}); starting it again\n")
         else:
             ray.init(address=address)
     return ray

@@ -305,3 +305,42 @@ def test_shards_go_to_parquet(tmp_path):
 def test_bad_sample_input_raises_value_error(kwargs, message):
     with pytest.raises(ValueError, match=message):
         sweep.sample_dynamics("ur5", **kwargs)
+
+
+# --- starting a local Ray runtime ---------------------------------------------------------------
+
+
+class FakeRay:
+    """Stands in for the `ray` module: its first `failures` starts fail as Ray's do on a loaded
+    machine (an assertion inside ray/_private/node.py)."""
+
+    def __init__(self, failures):
+        self.failures, self.inits, self.shutdowns, self.up = failures, 0, 0, False
+
+    def is_initialized(self):
+        return self.up
+
+    def init(self, **kwargs):
+        self.inits += 1
+        if self.inits <= self.failures:
+            raise AssertionError("internal_kv not initialized")
+        self.up = True
+
+    def shutdown(self):
+        self.shutdowns += 1
+        self.up = False
+
+
+def test_a_local_runtime_that_fails_to_start_once_is_started_again(monkeypatch):
+    fake = FakeRay(failures=1)
+    monkeypatch.setitem(__import__("sys").modules, "ray", fake)
+    assert sweep._connect(None, 2) is fake
+    assert fake.up and fake.inits == 2 and fake.shutdowns == 1
+
+
+def test_a_local_runtime_that_never_starts_is_a_runtime_error_naming_the_cause(monkeypatch):
+    fake = FakeRay(failures=5)
+    monkeypatch.setitem(__import__("sys").modules, "ray", fake)
+    with pytest.raises(RuntimeError, match="could not start a local Ray runtime in 2 attempts.*internal_kv"):
+        sweep._connect(None, 2)
+    assert not fake.up and fake.inits == 2
