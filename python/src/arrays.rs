@@ -3,10 +3,13 @@
 //!
 //! A single state is evaluated on the calling thread with the model's own workspace, reading the
 //! caller's array in place. A batch is copied once into a contiguous buffer (so that no Python
-//! thread can change it while the GIL is released), evaluated by [`armdyn::batch::par_fill`] on
-//! all cores with the GIL released, and returned as one array that owns the result buffer.
+//! thread can change it while the GIL is released), evaluated on all cores with the GIL released
+//! (by `armdyn::batch::kernel::par_fill` in SIMD lane groups for the dynamics functions, by
+//! [`armdyn::batch::par_fill`] state by state for the others), and returned as one array that
+//! owns the result buffer.
 
 use crate::errors::{batch_error, invalid, value_error};
+use armdyn::batch::kernel::{self, Kernel, Path};
 use armdyn::{Data, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
@@ -157,13 +160,54 @@ impl Evaluator<'_> {
     where
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
     {
-        let width: usize = out_shape.iter().product();
         let model = self.model;
+        let nv = model.nv();
+        self.run(py, args, out_shape, &f, |inputs, out, n| {
+            armdyn::batch::par_fill(model, out, n, |data, k, row| {
+                let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
+                f(model, data, slices, row)
+            })
+        })
+    }
+
+    /// [`Evaluator::call`] for a batch kernel of the library (`armdyn::batch::kernel`): a
+    /// single state on the f64 path, a batch in SIMD lane groups (`LANES` states per
+    /// instruction) on all cores, the same bits either way.
+    pub fn call_kernel<'py, const K: usize, Ker: Kernel>(
+        &self,
+        py: Python<'py>,
+        args: [(&str, &Bound<'py, PyAny>); K],
+        out_shape: &[usize],
+        kernel: Ker,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model;
+        let single = |m: &Model, d: &mut Data, x: [&[f64]; K], out: &mut [f64]| kernel.eval(m, d, &x, out);
+        self.run(py, args, out_shape, &single, |inputs, out, _| {
+            let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
+            kernel::par_fill(model, &kernel, &slices, out, Path::Lanes)
+        })
+    }
+
+    /// The body of [`Evaluator::call`]: one state by `f` on this thread, or a batch (inputs
+    /// copied, `N × nv` each) by `batch(inputs, out, N)` with the GIL released.
+    fn run<'py, const K: usize, F, B>(
+        &self,
+        py: Python<'py>,
+        args: [(&str, &Bound<'py, PyAny>); K],
+        out_shape: &[usize],
+        f: &F,
+        batch: B,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
+    {
+        let width: usize = out_shape.iter().product();
         // The common case, one state given as float64 numpy vectors: read them in place.
         let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
         if fast.iter().all(Option::is_some) {
             let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
-            return self.single(py, slices, out_shape, width, &f);
+            return self.single(py, slices, out_shape, width, f);
         }
         let mut arrays = Vec::with_capacity(K);
         for (name, obj) in &args {
@@ -174,19 +218,13 @@ impl Evaluator<'_> {
             Layout::Single => {
                 let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
-                self.single(py, slices, out_shape, width, &f)
+                self.single(py, slices, out_shape, width, f)
             }
             Layout::Batch(n) => {
-                let nv = model.nv();
                 let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
                 drop(arrays);
                 let mut out = vec![0.0; n * width];
-                let result = py.detach(|| {
-                    armdyn::batch::par_fill(model, &mut out, n, |data, k, row| {
-                        let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
-                        f(model, data, slices, row)
-                    })
-                });
+                let result = py.detach(|| batch(&inputs, &mut out, n));
                 result.map_err(|(k, e)| batch_error(k, e))?;
                 let mut shape = vec![n];
                 shape.extend_from_slice(out_shape);

@@ -7,6 +7,7 @@
 use crate::arrays::{owned_array, vector, write_row_major, Evaluator};
 use crate::errors::{invalid, load_error, value_error};
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
+use armdyn::batch::kernel;
 use armdyn::spatial::Se3;
 use armdyn::{Data, Friction, Model};
 use numpy::PyUntypedArrayMethods;
@@ -323,10 +324,7 @@ impl PyModel {
     /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, d, [q], out| {
-            out.copy_from_slice(armdyn::crba(m, d, q)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q)], &[nv, nv], kernel::MassMatrix)
     }
 
     /// The Coriolis matrix C(q, q̇), the Christoffel-consistent one (Ṁ = C + Cᵀ).
@@ -341,10 +339,7 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], |m, d, [q, qd], out| {
-            write_row_major(armdyn::coriolis(m, d, q, qd)?, out);
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv, nv], kernel::Coriolis)
     }
 
     /// The gravity torque g(q) = ∂P/∂q (the torque that holds the arm still).
@@ -354,10 +349,7 @@ impl PyModel {
     /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv). The gravity vector is `gravity_vector`.
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv], |m, d, [q], out| {
-            out.copy_from_slice(armdyn::gravity(m, d, q)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q)], &[nv], kernel::GravityTorque)
     }
 
     /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q), by RNEA with q̈ = 0 (no friction).
@@ -370,10 +362,7 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv], |m, d, [q, qd], out| {
-            out.copy_from_slice(armdyn::bias(m, d, q, qd)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv], kernel::Bias)
     }
 
     /// The joint torques of inverse dynamics, by RNEA plus friction.
@@ -393,10 +382,7 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, d, [q, qd, qdd], out| {
-            out.copy_from_slice(armdyn::inverse_dynamics(m, d, q, qd, qdd, fr)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel::InverseDynamics(fr))
     }
 
     /// The derivatives of inverse dynamics (Carpentier & Mansard 2018, Pinocchio's
@@ -496,10 +482,7 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, d, [q, qd, tau], out| {
-            out.copy_from_slice(armdyn::forward_dynamics(m, d, q, qd, tau, fr)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel::ForwardDynamics(fr))
     }
 
     /// The rigid-body inverse dynamics by RNEA, without friction (Pinocchio's `rnea`):
@@ -516,10 +499,12 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], |m, d, [q, qd, qdd], out| {
-            out.copy_from_slice(armdyn::rnea(m, d, q, qd, qdd)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            &[nv],
+            kernel::InverseDynamics(Friction::None),
+        )
     }
 
     /// The mass matrix by CRBA (Pinocchio's `crba`, but the full symmetric matrix): the same as
@@ -544,10 +529,12 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], |m, d, [q, qd, tau], out| {
-            out.copy_from_slice(armdyn::aba(m, d, q, qd, tau)?.as_slice());
-            Ok(())
-        })
+        self.eval().call_kernel(
+            py,
+            [("q", q), ("qd", qd), ("tau", tau)],
+            &[nv],
+            kernel::ForwardDynamics(Friction::None),
+        )
     }
 
     /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
@@ -577,20 +564,14 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q), ("qd", qd)], &[], |m, d, [q, qd], out| {
-            out[0] = armdyn::kinetic_energy(m, d, q, qd)?;
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[], kernel::KineticEnergy)
     }
 
     /// The potential energy P = −Σ_i m_i gᵀ c_i(q) (J), world origin as zero.
     ///
     /// q: (nv,) or (N, nv). Returns a float or (N,).
     fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q)], &[], |m, d, [q], out| {
-            out[0] = armdyn::potential_energy(m, d, q)?;
-            Ok(())
-        })
+        self.eval().call_kernel(py, [("q", q)], &[], kernel::PotentialEnergy)
     }
 
     /// The world pose of every joint frame, as 4×4 homogeneous matrices `[[R, t], [0, 1]]`.

@@ -13,6 +13,10 @@
 //! evaluations plus the state update. It runs a passive simulation for N steps from the first
 //! random state, so it is timed per step and left out of the batch throughput.
 //!
+//! `batch` (`bench_batch`): the algorithms with a batch kernel (rnea, crba, aba, gravity, bias,
+//! inverse_dynamics, forward_dynamics, kinetic_energy) timed per state over all N states on the
+//! f64 path and on the SIMD lane path, one thread (and K threads with `--threads K`).
+//!
 //! Large models: one timing of an algorithm covers at most [`WORK_PER_TIMING`] units of work
 //! (≈ flops: n per call for the O(n) algorithms, n² for CRBA, the Coriolis matrix and the
 //! Jacobian, n³ for the dense Cholesky route), so a 10,000-joint chain times each algorithm
@@ -31,7 +35,7 @@ use std::time::Instant;
 
 /// The algorithms `armdyn bench` can time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Alg {
+pub enum Alg {
     Rnea,
     Crba,
     Coriolis,
@@ -72,7 +76,7 @@ const KNOWN: [(Alg, &str); 16] = [
 const DEFAULT_ALGS: usize = 11;
 
 impl Alg {
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         KNOWN.iter().find(|(a, _)| *a == self).map_or("?", |(_, n)| n)
     }
 }
@@ -107,6 +111,9 @@ pub struct Args {
     /// Seed of the random states (and of a random model without its own seed).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Leave out the batch section (ns per state of the batch functions, f64 and SIMD lanes).
+    #[arg(long)]
+    pub no_batch: bool,
 }
 
 /// One state (q, q̇, q̈, τ).
@@ -422,6 +429,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
 
+    // The batch section: f64 and SIMD lanes per state, one thread (and K threads).
+    let lane_work = algs.iter().map(|&a| work(a, n)).fold(0.0, f64::max);
+    let lane_states = &states[..((WORK_PER_TIMING / lane_work.max(1.0)) as usize).clamp(1, states.len())];
+    let lanes = if args.no_batch {
+        Vec::new()
+    } else {
+        crate::bench_batch::measure(&model, &algs, lane_states, args.reps, args.threads)?
+    };
+
     if args.json {
         let mut algorithms = Map::new();
         for t in &timings {
@@ -455,6 +471,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .collect();
             out["throughput"] = Value::Array(rows);
         }
+        if !lanes.is_empty() {
+            out["batch"] = crate::bench_batch::to_json(&lanes, lane_states.len());
+        }
         crate::outln!("{}", serde_json::to_string_pretty(&out)?);
         return Ok(());
     }
@@ -473,6 +492,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(t) = timings.iter().find(|t| t.alg == Alg::Rk4Step) {
         crate::outln!("rk4_step: {:.0} simulator steps per second (median)", 1e9 / t.median());
+    }
+    if !lanes.is_empty() {
+        crate::bench_batch::print(&lanes, lane_states.len(), args.reps);
     }
     if let Some((_, single)) = batch.first() {
         crate::outln!();

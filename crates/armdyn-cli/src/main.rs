@@ -6,6 +6,7 @@
 mod animate;
 mod args;
 mod bench;
+mod bench_batch;
 mod eval;
 mod eval_input;
 mod identify;

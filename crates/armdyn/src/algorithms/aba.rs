@@ -94,7 +94,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
     }
     // Scale for the singularity test: the largest trace of A and D seen so far (both are
     // positive semi-definite, so the trace bounds every entry).
-    let mut scale = 0.0f64;
+    let mut scale = S::zero();
     let (mut carried_ia, mut carried_pa) = (ArticulatedInertia::default(), Force::zero());
     for i in (0..n).rev() {
         let joint = &model.jm[i];
@@ -116,10 +116,15 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         };
         // D_i = S_iᵀ U_i + armature_i
         let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
-        scale = scale.max((ia.a.trace() + ia.d.trace()).value());
-        let dv = d.value();
-        if dv.is_nan() || dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE) {
-            return Err(Error::SingularMassMatrix { joint: model.joints()[i].name.clone(), pivot: dv });
+        scale = scale.max_value(ia.a.trace() + ia.d.trace());
+        let singular =
+            |dv: f64, scale: f64| dv.is_nan() || dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE);
+        if d.any_lane(scale, singular) {
+            let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
+            return Err(Error::SingularMassMatrix {
+                joint: model.joints()[i].name.clone(),
+                pivot: d.lane(l),
+            });
         }
         // u_i = τ_i − S_iᵀ p^A_i
         let u = tau[i] - joint.project(&pa_i);

@@ -182,22 +182,22 @@ impl Friction {
     /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c(q̇)` with
     /// the direction-dependent Coulomb term of [`friction_torque`] (`τ_c⁺`, `−τ_c⁻` or 0).
     ///
-    /// Generic over the number type: the Coulomb term's direction is read from `qd`'s value, and
-    /// its derivative with respect to q̇ is zero (away from q̇ = 0, where it is undefined).
+    /// Generic over the number type: the Coulomb term's direction is read from `qd`'s value
+    /// (lane by lane, [`Real::select_by_sign`]), and its derivative with respect to q̇ is zero
+    /// (away from q̇ = 0, where it is undefined).
     #[inline]
     pub fn torque<S: Real>(self, joint: &crate::model::Joint, qd: S) -> S {
-        let v = qd.value();
-        let coulomb = if v > 0.0 {
-            joint.friction
-        } else if v < 0.0 {
-            -joint.friction_negative
-        } else {
-            0.0
-        };
         match self {
             Friction::None => S::zero(),
             Friction::Viscous => S::from_f64(joint.damping) * qd,
-            Friction::Full => S::from_f64(joint.damping) * qd + S::from_f64(coulomb),
+            Friction::Full => {
+                let coulomb = qd.select_by_sign(
+                    S::from_f64(joint.friction),
+                    S::from_f64(-joint.friction_negative),
+                    S::zero(),
+                );
+                S::from_f64(joint.damping) * qd + coulomb
+            }
         }
     }
 }

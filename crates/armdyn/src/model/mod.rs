@@ -413,13 +413,18 @@ impl Model {
         if x.len() != self.nv() {
             return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
         }
-        if let Some(k) = x.iter().position(|v| !v.value().is_finite()) {
-            return Err(Error::NonFinite {
-                arg,
-                index: k,
-                joint: self.joints[k].name.clone(),
-                value: x[k].value(),
-            });
+        let not_finite = |v: f64, _: f64| !v.is_finite();
+        if x.iter().any(|v| v.any_lane(*v, not_finite)) {
+            for (k, v) in x.iter().enumerate() {
+                if let Some(value) = (0..S::LANES).map(|l| v.lane(l)).find(|v| !v.is_finite()) {
+                    return Err(Error::NonFinite {
+                        arg,
+                        index: k,
+                        joint: self.joints[k].name.clone(),
+                        value,
+                    });
+                }
+            }
         }
         Ok(())
     }

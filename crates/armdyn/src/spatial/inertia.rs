@@ -1,6 +1,8 @@
 //! Rigid-body spatial inertias and articulated-body inertias.
 
-use super::{rotate_symmetric, skew, Force, Mat3, Motion, Se3, Vec3, M3, V3};
+use super::{
+    cross, mat_mat, mat_tr_vec, mat_vec, rotate_symmetric, skew, Force, Mat3, Motion, Se3, Vec3, M3, V3,
+};
 use crate::scalar::Real;
 
 /// A rigid-body spatial inertia about a frame origin, stored as `(m, h = m c, Ī)`:
@@ -26,14 +28,17 @@ impl<S: Real> Default for Inertia<S> {
 
 impl<S: Real> Inertia<S> {
     /// The zero inertia (a massless body).
-    #[inline]
+    #[inline(always)]
     pub fn zero() -> Self {
         Self { mass: S::zero(), h: V3::zeros(), i_o: M3::zeros() }
     }
     /// Spatial momentum `I v = [Ī ω + h × v; m v − h × ω]`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, m: &Motion<S>) -> Force<S> {
-        Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.mass - self.h.cross(&m.w) }
+        Force {
+            n: mat_vec(&self.i_o, &m.w) + cross(&self.h, &m.v),
+            f: m.v * self.mass - cross(&self.h, &m.w),
+        }
     }
     /// `I [e_z; 0]`, the momentum of a unit rotation about z: `(Ī e_z; e_z × h)`.
     #[inline(always)]
@@ -53,9 +58,9 @@ impl<S: Real> Inertia<S> {
     /// Expresses an inertia given in frame b in frame a, with `x = a_m_b`:
     /// `m_a = m`, `h_a = R h + m t`, `Ī_a = R Ī Rᵀ + 2 S(R h, t) + m S(t)`,
     /// where `S(x, y) = (x·y) 1 − ½(x yᵀ + y xᵀ)` and `S(t) = S(t, t)`.
-    #[inline]
+    #[inline(always)]
     pub fn transformed(&self, x: &Se3<S>) -> Inertia<S> {
-        let rh = x.rot * self.h;
+        let rh = mat_vec(&x.rot, &self.h);
         let t = &x.trans;
         let m = self.mass;
         let mut i_o = rotate_symmetric(&x.rot, &self.i_o);
@@ -128,7 +133,7 @@ impl Inertia {
         }
     }
     /// An inertia of f64 lifted into `S` (a constant).
-    #[inline]
+    #[inline(always)]
     pub fn lift<S: Real>(&self) -> Inertia<S> {
         Inertia {
             mass: S::from_f64(self.mass),
@@ -140,13 +145,13 @@ impl Inertia {
 
 impl<S: Real> std::ops::Add for Inertia<S> {
     type Output = Inertia<S>;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Inertia<S>) -> Inertia<S> {
         Inertia { mass: self.mass + o.mass, h: self.h + o.h, i_o: self.i_o + o.i_o }
     }
 }
 impl<S: Real> std::ops::AddAssign for Inertia<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Inertia<S>) {
         self.mass += o.mass;
         self.h += o.h;
@@ -174,41 +179,44 @@ impl<S: Real> Default for ArticulatedInertia<S> {
 
 impl<S: Real> ArticulatedInertia<S> {
     /// The 6×6 matrix of a rigid-body inertia: `A = Ī`, `B = [h]×`, `D = m 1`.
-    #[inline]
+    #[inline(always)]
     pub fn from_rigid(i: &Inertia<S>) -> Self {
         Self { a: i.i_o, b: skew(&i.h), d: M3::identity() * i.mass }
     }
     /// `I^A v = (A ω + B v, Bᵀ ω + D v)`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, m: &Motion<S>) -> Force<S> {
-        Force { n: self.a * m.w + self.b * m.v, f: self.b.tr_mul(&m.w) + self.d * m.v }
+        Force {
+            n: mat_vec(&self.a, &m.w) + mat_vec(&self.b, &m.v),
+            f: mat_tr_vec(&self.b, &m.w) + mat_vec(&self.d, &m.v),
+        }
     }
     /// Expresses an inertia given in the child frame b in the parent frame a, `x = a_m_b`:
     /// rotate every block by R, then shift the origin by t:
     /// `D' = D`, `B' = B + [t]× D`, `A' = A + [t]× Bᵀ − B' [t]×`.
-    #[inline]
+    #[inline(always)]
     pub fn transformed(&self, x: &Se3<S>) -> Self {
         let r = &x.rot;
         let a = rotate_symmetric(r, &self.a);
-        let b = r * self.b * r.transpose();
+        let b = mat_mat(&mat_mat(r, &self.b), &r.transpose());
         let d = rotate_symmetric(r, &self.d);
         let t = &x.trans;
         // B' = B + [t]× D: column j is b_j + t × d_j
         let b2 = M3::from_columns(&[
-            b.column(0) + t.cross(&d.column(0)),
-            b.column(1) + t.cross(&d.column(1)),
-            b.column(2) + t.cross(&d.column(2)),
+            b.column(0) + cross(t, &d.column(0).into()),
+            b.column(1) + cross(t, &d.column(1).into()),
+            b.column(2) + cross(t, &d.column(2).into()),
         ]);
         // [t]× Bᵀ has columns t × (row j of B); B' [t]× = −([t]× B'ᵀ)ᵀ
         let k1 = M3::from_columns(&[
-            t.cross(&b.row(0).transpose()),
-            t.cross(&b.row(1).transpose()),
-            t.cross(&b.row(2).transpose()),
+            cross(t, &b.row(0).transpose()),
+            cross(t, &b.row(1).transpose()),
+            cross(t, &b.row(2).transpose()),
         ]);
         let k2 = M3::from_columns(&[
-            t.cross(&b2.row(0).transpose()),
-            t.cross(&b2.row(1).transpose()),
-            t.cross(&b2.row(2).transpose()),
+            cross(t, &b2.row(0).transpose()),
+            cross(t, &b2.row(1).transpose()),
+            cross(t, &b2.row(2).transpose()),
         ]);
         let e = |i: usize, j: usize| a[(i, j)] + k1[(i, j)] + k2[(j, i)];
         let (a00, a01, a02, a11, a12, a22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
@@ -217,7 +225,7 @@ impl<S: Real> ArticulatedInertia<S> {
 }
 
 impl<S: Real> std::ops::AddAssign for ArticulatedInertia<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         self.a += o.a;
         self.b += o.b;

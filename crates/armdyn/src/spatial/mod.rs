@@ -35,6 +35,49 @@ pub type V3<S> = Vector3<S>;
 /// 3×3 matrix of any [`Real`].
 pub type M3<S> = Matrix3<S>;
 
+/// `R v`, written out: the same operations nalgebra's product performs
+/// (`r_i = (m_i0 v_0 + m_i1 v_1) + m_i2 v_2`), but inlined for every number type (nalgebra's
+/// generic product stays a call for wide types such as [`crate::scalar::Lanes`]).
+#[inline(always)]
+pub fn mat_vec<S: Real>(m: &M3<S>, v: &V3<S>) -> V3<S> {
+    V3::new(
+        m[(0, 0)] * v.x + m[(0, 1)] * v.y + m[(0, 2)] * v.z,
+        m[(1, 0)] * v.x + m[(1, 1)] * v.y + m[(1, 2)] * v.z,
+        m[(2, 0)] * v.x + m[(2, 1)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// `Rᵀ v`, written out (column i of R dotted with v).
+#[inline(always)]
+pub fn mat_tr_vec<S: Real>(m: &M3<S>, v: &V3<S>) -> V3<S> {
+    V3::new(
+        m[(0, 0)] * v.x + m[(1, 0)] * v.y + m[(2, 0)] * v.z,
+        m[(0, 1)] * v.x + m[(1, 1)] * v.y + m[(2, 1)] * v.z,
+        m[(0, 2)] * v.x + m[(1, 2)] * v.y + m[(2, 2)] * v.z,
+    )
+}
+
+/// `A B`, written out column by column (`(A B) e_j = A (B e_j)`).
+#[inline(always)]
+pub fn mat_mat<S: Real>(a: &M3<S>, b: &M3<S>) -> M3<S> {
+    let c0 = mat_vec(a, &V3::new(b[(0, 0)], b[(1, 0)], b[(2, 0)]));
+    let c1 = mat_vec(a, &V3::new(b[(0, 1)], b[(1, 1)], b[(2, 1)]));
+    let c2 = mat_vec(a, &V3::new(b[(0, 2)], b[(1, 2)], b[(2, 2)]));
+    M3::from_columns(&[c0, c1, c2])
+}
+
+/// `a × b`, written out.
+#[inline(always)]
+pub fn cross<S: Real>(a: &V3<S>, b: &V3<S>) -> V3<S> {
+    V3::new(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x)
+}
+
+/// `a · b`, written out (`(a_0 b_0 + a_1 b_1) + a_2 b_2`).
+#[inline(always)]
+pub fn dot<S: Real>(a: &V3<S>, b: &V3<S>) -> S {
+    a.x * b.x + a.y * b.y + a.z * b.z
+}
+
 /// Returns the skew-symmetric matrix `[a]×` with `[a]× b = a × b`.
 #[inline]
 pub fn skew<S: Real>(a: &V3<S>) -> M3<S> {
@@ -92,9 +135,9 @@ pub fn rotation_z_to(axis: &Vec3) -> Mat3 {
 }
 
 /// Returns `R S Rᵀ` for a symmetric `S`, computing only one triangle of the symmetric result.
-#[inline]
+#[inline(always)]
 pub fn rotate_symmetric<S: Real>(r: &M3<S>, s: &M3<S>) -> M3<S> {
-    let a = r * s;
+    let a = mat_mat(r, s);
     let e = |i: usize, j: usize| a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
     let (b00, b01, b02, b11, b12, b22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
     M3::new(b00, b01, b02, b01, b11, b12, b02, b12, b22)

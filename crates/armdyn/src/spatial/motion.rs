@@ -1,6 +1,6 @@
 //! Spatial motion `[ω; v]` and force `[n; f]` vectors, and their cross products.
 
-use super::V3;
+use super::{cross, dot, V3};
 use crate::scalar::Real;
 
 /// A spatial motion vector `[ω; v]` (angular velocity, linear velocity of the frame origin).
@@ -34,29 +34,29 @@ impl<S: Real> Default for Force<S> {
 
 impl<S: Real> Motion<S> {
     /// The zero motion.
-    #[inline]
+    #[inline(always)]
     pub fn zero() -> Self {
         Self { w: V3::zeros(), v: V3::zeros() }
     }
     /// Builds `[w; v]`.
-    #[inline]
+    #[inline(always)]
     pub fn new(w: V3<S>, v: V3<S>) -> Self {
         Self { w, v }
     }
     /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) * m`).
-    #[inline]
+    #[inline(always)]
     pub fn cross_motion(&self, m: &Motion<S>) -> Motion<S> {
-        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+        Motion { w: cross(&self.w, &m.w), v: cross(&self.w, &m.v) + cross(&self.v, &m.w) }
     }
     /// Force cross product `self ×* f` (Featherstone's `crf(self) * f = −crm(self)ᵀ f`).
-    #[inline]
+    #[inline(always)]
     pub fn cross_force(&self, f: &Force<S>) -> Force<S> {
-        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+        Force { n: cross(&self.w, &f.n) + cross(&self.v, &f.f), f: cross(&self.w, &f.f) }
     }
     /// Power pairing `m · f = ω·n + v·f` (frame invariant).
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, f: &Force<S>) -> S {
-        self.w.dot(&f.n) + self.v.dot(&f.f)
+        dot(&self.w, &f.n) + dot(&self.v, &f.f)
     }
     /// The six entries, angular first.
     pub fn to_array(&self) -> [S; 6] {
@@ -66,7 +66,7 @@ impl<S: Real> Motion<S> {
 
 impl Motion {
     /// A motion of f64 lifted into `S` (a constant: zero derivative part).
-    #[inline]
+    #[inline(always)]
     pub fn lift<S: Real>(&self) -> Motion<S> {
         Motion { w: crate::scalar::lift3(&self.w), v: crate::scalar::lift3(&self.v) }
     }
@@ -74,21 +74,21 @@ impl Motion {
 
 impl<S: Real> std::ops::Add for Motion<S> {
     type Output = Motion<S>;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Motion<S>) -> Motion<S> {
         Motion { w: self.w + o.w, v: self.v + o.v }
     }
 }
 impl<S: Real> std::ops::Sub for Motion<S> {
     type Output = Motion<S>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Motion<S>) -> Motion<S> {
         Motion { w: self.w - o.w, v: self.v - o.v }
     }
 }
 impl<S: Real> std::ops::Mul<S> for Motion<S> {
     type Output = Motion<S>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: S) -> Motion<S> {
         Motion { w: self.w * s, v: self.v * s }
     }
@@ -96,12 +96,12 @@ impl<S: Real> std::ops::Mul<S> for Motion<S> {
 
 impl<S: Real> Force<S> {
     /// The zero force.
-    #[inline]
+    #[inline(always)]
     pub fn zero() -> Self {
         Self { n: V3::zeros(), f: V3::zeros() }
     }
     /// Builds `[n; f]`.
-    #[inline]
+    #[inline(always)]
     pub fn new(n: V3<S>, f: V3<S>) -> Self {
         Self { n, f }
     }
@@ -112,20 +112,20 @@ impl<S: Real> Force<S> {
 }
 impl<S: Real> std::ops::Add for Force<S> {
     type Output = Force<S>;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Force<S>) -> Force<S> {
         Force { n: self.n + o.n, f: self.f + o.f }
     }
 }
 impl<S: Real> std::ops::Sub for Force<S> {
     type Output = Force<S>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Force<S>) -> Force<S> {
         Force { n: self.n - o.n, f: self.f - o.f }
     }
 }
 impl<S: Real> std::ops::AddAssign for Force<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Force<S>) {
         self.n += o.n;
         self.f += o.f;
@@ -133,7 +133,7 @@ impl<S: Real> std::ops::AddAssign for Force<S> {
 }
 impl<S: Real> std::ops::Mul<S> for Force<S> {
     type Output = Force<S>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: S) -> Force<S> {
         Force { n: self.n * s, f: self.f * s }
     }

@@ -1,6 +1,6 @@
 //! Rigid transforms `a_m_b` and their action on points, motions and forces.
 
-use super::{rpy, Force, Motion, Vec3, M3, V3};
+use super::{cross, mat_mat, mat_tr_vec, mat_vec, rpy, Force, Motion, Vec3, M3, V3};
 use crate::scalar::Real;
 
 /// A rigid transform `a_m_b` (pose of frame b in frame a): `p_a = rot · p_b + trans`.
@@ -20,12 +20,12 @@ impl<S: Real> Default for Se3<S> {
 
 impl<S: Real> Se3<S> {
     /// The identity transform.
-    #[inline]
+    #[inline(always)]
     pub fn identity() -> Self {
         Self { rot: M3::identity(), trans: V3::zeros() }
     }
     /// Builds a transform from rotation and translation.
-    #[inline]
+    #[inline(always)]
     pub fn new(rot: M3<S>, trans: V3<S>) -> Self {
         Self { rot, trans }
     }
@@ -38,37 +38,37 @@ impl<S: Real> Se3<S> {
         Self { rot, trans: V3::zeros() }
     }
     /// The inverse `b_m_a`.
-    #[inline]
+    #[inline(always)]
     pub fn inverse(&self) -> Se3<S> {
         let rt = self.rot.transpose();
-        Se3 { rot: rt, trans: -(rt * self.trans) }
+        Se3 { rot: rt, trans: -mat_vec(&rt, &self.trans) }
     }
     /// Maps a point given in b to a.
-    #[inline]
+    #[inline(always)]
     pub fn act_point(&self, p: &V3<S>) -> V3<S> {
-        self.rot * p + self.trans
+        mat_vec(&self.rot, p) + self.trans
     }
     /// Maps a motion expressed in b into a: `ω_a = R ω_b`, `v_a = R v_b + t × ω_a`.
-    #[inline]
+    #[inline(always)]
     pub fn act_motion(&self, m: &Motion<S>) -> Motion<S> {
-        let w = self.rot * m.w;
-        Motion { w, v: self.rot * m.v + self.trans.cross(&w) }
+        let w = mat_vec(&self.rot, &m.w);
+        Motion { w, v: mat_vec(&self.rot, &m.v) + cross(&self.trans, &w) }
     }
     /// Maps a motion expressed in a into b: `ω_b = Rᵀ ω_a`, `v_b = Rᵀ (v_a − t × ω_a)`.
-    #[inline]
+    #[inline(always)]
     pub fn inv_act_motion(&self, m: &Motion<S>) -> Motion<S> {
-        Motion { w: self.rot.tr_mul(&m.w), v: self.rot.tr_mul(&(m.v - self.trans.cross(&m.w))) }
+        Motion { w: mat_tr_vec(&self.rot, &m.w), v: mat_tr_vec(&self.rot, &(m.v - cross(&self.trans, &m.w))) }
     }
     /// Maps a force expressed in b into a: `f_a = R f_b`, `n_a = R n_b + t × f_a`.
-    #[inline]
+    #[inline(always)]
     pub fn act_force(&self, f: &Force<S>) -> Force<S> {
-        let fa = self.rot * f.f;
-        Force { n: self.rot * f.n + self.trans.cross(&fa), f: fa }
+        let fa = mat_vec(&self.rot, &f.f);
+        Force { n: mat_vec(&self.rot, &f.n) + cross(&self.trans, &fa), f: fa }
     }
     /// Maps a force expressed in a into b: `f_b = Rᵀ f_a`, `n_b = Rᵀ (n_a − t × f_a)`.
-    #[inline]
+    #[inline(always)]
     pub fn inv_act_force(&self, f: &Force<S>) -> Force<S> {
-        Force { n: self.rot.tr_mul(&(f.n - self.trans.cross(&f.f))), f: self.rot.tr_mul(&f.f) }
+        Force { n: mat_tr_vec(&self.rot, &(f.n - cross(&self.trans, &f.f))), f: mat_tr_vec(&self.rot, &f.f) }
     }
 }
 
@@ -78,7 +78,7 @@ impl Se3 {
         Self { rot: rpy(rpy_[0], rpy_[1], rpy_[2]), trans: Vec3::from(xyz) }
     }
     /// A transform of f64 lifted into `S` (a constant).
-    #[inline]
+    #[inline(always)]
     pub fn lift<S: Real>(&self) -> Se3<S> {
         Se3 { rot: crate::scalar::lift33(&self.rot), trans: crate::scalar::lift3(&self.trans) }
     }
@@ -87,8 +87,9 @@ impl Se3 {
 impl<S: Real> std::ops::Mul for Se3<S> {
     type Output = Se3<S>;
     /// Composition `a_m_b * b_m_c = a_m_c`.
-    #[inline]
+    #[inline(always)]
+    #[allow(clippy::suspicious_arithmetic_impl)] // t = R t' + t: a sum inside a product, by definition
     fn mul(self, o: Se3<S>) -> Se3<S> {
-        Se3 { rot: self.rot * o.rot, trans: self.rot * o.trans + self.trans }
+        Se3 { rot: mat_mat(&self.rot, &o.rot), trans: mat_vec(&self.rot, &o.trans) + self.trans }
     }
 }

@@ -31,6 +31,9 @@
 //! assert!((first.gravity_torque[1] - 9.81 * 0.3f64.cos()).abs() < 1e-12);
 //! ```
 
+pub mod kernel;
+mod states;
+
 use crate::algorithms::aba::forward_dynamics;
 use crate::algorithms::all_terms::all_terms;
 use crate::algorithms::rnea::{inverse_dynamics, Friction};
@@ -197,21 +200,36 @@ impl Evaluation {
 
 /// Evaluates [`evaluate_state`] on every state in parallel, results in input order.
 ///
+/// Consecutive states of the same shape go [`LANES`](crate::scalar::LANES) at a time through
+/// SIMD lanes (see [`kernel`]); the results are the bits of [`evaluate_state`] either way.
 /// Runs on the current rayon pool (all cores unless called inside `ThreadPool::install`), with
-/// one [`Data`] per worker task. Gives the same bits as [`evaluate_sequential`]. Allocates.
+/// one workspace per worker task. Gives the same bits as [`evaluate_sequential`]. Allocates.
 ///
 /// # Errors
 /// Each entry is the result of its own state; one bad state does not affect the others.
 pub fn evaluate(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
-    par_map(model, states, |data, state| evaluate_state(model, data, state, friction))
+    let groups: Vec<Vec<Result<Evaluation>>> = states
+        .par_chunks(crate::scalar::LANES)
+        .with_min_len(MIN_ITEMS_PER_TASK.div_ceil(crate::scalar::LANES))
+        .map_init(
+            || states::Workspace::new(model),
+            |ws, group| states::evaluate_group(model, ws, group, friction),
+        )
+        .collect();
+    groups.into_iter().flatten().collect()
 }
 
-/// Evaluates [`evaluate_state`] on every state on the calling thread, with one [`Data`].
+/// Evaluates [`evaluate_state`] on every state on the calling thread, in lane groups as
+/// [`evaluate`] does, with one workspace.
 ///
 /// # Errors
 /// Each entry is the result of its own state.
 pub fn evaluate_sequential(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
-    map(model, states, |data, state| evaluate_state(model, data, state, friction))
+    let mut ws = states::Workspace::new(model);
+    states
+        .chunks(crate::scalar::LANES)
+        .flat_map(|group| states::evaluate_group(model, &mut ws, group, friction))
+        .collect()
 }
 
 /// Applies `f(data, item)` to every item in parallel and returns the results in input order.

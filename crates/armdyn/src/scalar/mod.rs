@@ -4,13 +4,17 @@
 //! written once, generic over a [`Real`] (as Pinocchio's `ModelTpl<Scalar>`/`DataTpl<Scalar>`),
 //! and the model's constants (f64) are lifted into it where they meet the state. `f64` is the
 //! instantiation the public functions use; [`num_dual`]'s dual numbers give exact forward-mode
-//! derivatives of the same code (`Dual64`, nested `Dual<Dual64>` for second derivatives);
-//! later number types (SIMD lanes across states, a tracing type for code generation) plug in the
-//! same way.
+//! derivatives of the same code (`Dual64`, nested `Dual<Dual64>` for second derivatives), and
+//! [`Lanes`] evaluates L states at once, one per SIMD lane ([`lanes`]).
 //!
-//! A `Real` needs the field operations, `mul_add`, `sin_cos`, lifting from f64, and
-//! [`Real::value`], the f64 the number stands for, which the value-dependent branches (the sign
-//! of q̇ in Coulomb friction, the finiteness and singularity checks) read.
+//! A `Real` needs the field operations, `mul_add`, `sin_cos`, lifting from f64, and for the
+//! value-dependent steps the values it stands for: [`Real::LANES`] of them (1 for a scalar, L for
+//! [`Lanes`]), read by [`Real::lane`] (the finiteness and singularity checks, which fail if any
+//! lane fails), and [`Real::select_by_sign`], the one value-dependent *result* (the direction of
+//! Coulomb friction), chosen lane by lane.
+
+pub mod lanes;
+pub use lanes::{F64x, Lanes, LANES};
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -35,10 +39,41 @@ pub trait Real:
     + Send
     + Sync
 {
-    /// A model constant or literal as this type (a dual number with zero derivative part).
+    /// How many values this number holds: 1 for f64 and dual numbers, L for [`Lanes<L>`].
+    const LANES: usize = 1;
+    /// A model constant or literal as this type (a dual number with zero derivative part; the
+    /// same value in every lane).
     fn from_f64(x: f64) -> Self;
-    /// The f64 value this number stands for (a dual number's real part).
-    fn value(self) -> f64;
+    /// The f64 value of lane `k < LANES` (a dual number's real part; a scalar's value).
+    fn lane(self, k: usize) -> f64;
+    /// Whether `pred(self, other)` holds in any lane (lane by lane on the values, without an
+    /// early exit, so that lanes evaluate it as one vector comparison).
+    #[inline(always)]
+    fn any_lane(self, other: Self, pred: impl Fn(f64, f64) -> bool) -> bool {
+        pred(self.lane(0), other.lane(0))
+    }
+    /// The larger value lane by lane (NaN loses, as `f64::max`); for dual numbers the one
+    /// whose value is larger. Used for the scale of a singularity test, not for results.
+    #[inline(always)]
+    fn max_value(self, other: Self) -> Self {
+        if other.lane(0).max(self.lane(0)) == self.lane(0) {
+            self
+        } else {
+            other
+        }
+    }
+    /// `positive` where this number's value is > 0, `negative` where it is < 0, `zero`
+    /// elsewhere (0 and NaN), lane by lane.
+    fn select_by_sign(self, positive: Self, negative: Self, zero: Self) -> Self {
+        let v = self.lane(0);
+        if v > 0.0 {
+            positive
+        } else if v < 0.0 {
+            negative
+        } else {
+            zero
+        }
+    }
     /// `self · a + b`, fused where the type and the CPU allow it.
     fn mul_add(self, a: Self, b: Self) -> Self;
     /// `(sin self, cos self)`.
@@ -59,8 +94,12 @@ impl Real for f64 {
         x
     }
     #[inline(always)]
-    fn value(self) -> f64 {
+    fn lane(self, _k: usize) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn max_value(self, other: f64) -> f64 {
+        self.max(other)
     }
     /// One rounding and one instruction where the CPU has FMA, else two operations.
     #[inline(always)]
@@ -97,7 +136,7 @@ where
         Dual::from(x)
     }
     #[inline]
-    fn value(self) -> f64 {
+    fn lane(self, _k: usize) -> f64 {
         num_dual::DualStruct::re(&self)
     }
     #[inline]
@@ -142,13 +181,28 @@ pub fn sin_cos_slice(x: &[f64], s: &mut [f64], c: &mut [f64]) {
 }
 
 /// Where [`sin_cos`]'s argument reduction stops being exact.
-const SIN_COS_LIMIT: f64 = 1e5;
+pub(crate) const SIN_COS_LIMIT: f64 = 1e5;
 
-/// The kernel of [`sin_cos`] for `|x| < 1e5`, branch-free.
+/// The kernel of [`sin_cos`] for `|x| < 1e5`, branch-free: [`sin_cos_kernel`] on one value.
+#[inline(always)]
+pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
+    let ([s], [c]) = sin_cos_kernel(&[x]);
+    (s, c)
+}
+
+/// `[f(0), …, f(L − 1)]`: one step of [`sin_cos_kernel`] over its values.
+#[inline(always)]
+fn map<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
+    std::array::from_fn(f)
+}
+
+/// The kernel of [`sin_cos`] for `|x| < 1e5`, branch-free, on L values at once (L = 1 for an
+/// f64; L lanes for [`Lanes`]): each step is a loop over the values (structure of arrays), so
+/// that it is one vector instruction for lanes, and lane k gets exactly the bits of L = 1.
 // The constants are fdlibm's, in its published decimal form (each rounds to the intended double).
 #[allow(clippy::excessive_precision)]
 #[inline(always)]
-fn sin_cos_reduced(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos_kernel<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.57079632673412561417e+00;
     const PIO2_1T: f64 = 6.07710050650619224932e-11;
@@ -164,35 +218,39 @@ fn sin_cos_reduced(x: f64) -> (f64, f64) {
     const C4: f64 = -2.75573143513906633035e-07;
     const C5: f64 = 2.08757232129817482790e-09;
     const C6: f64 = -1.13596475577881948265e-11;
+    const ROUND: f64 = 6755399441055744.0;
     // n = round(2x/π) by the 1.5·2⁵² trick: adding it rounds to an integer (ties to even), and
     // the low bits of t's mantissa are n mod 2⁵¹ in two's complement.
-    const ROUND: f64 = 6755399441055744.0;
-    let t = x * INV_PIO2 + ROUND;
-    let f = t - ROUND;
-    let k = t.to_bits();
+    let t = map::<L>(|k| x[k] * INV_PIO2 + ROUND);
+    let f = map::<L>(|k| t[k] - ROUND);
     // r is exact (f has ≤ 17 bits, PIO2_1 33); y0 + y1 = x − f π/2 to ~86 bits.
-    let r = x - f * PIO2_1;
-    let w = f * PIO2_1T;
-    let y0 = r - w;
-    let y1 = (r - y0) - w;
-    let z = y0 * y0;
-    let v = z * y0;
-    let rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    let sin = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
-    let rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    let hz = 0.5 * z;
-    let one_minus = 1.0 - hz;
-    let cos = one_minus + (((1.0 - one_minus) - hz) + (z * rc - y0 * y1));
+    let r = map::<L>(|k| x[k] - f[k] * PIO2_1);
+    let w = map::<L>(|k| f[k] * PIO2_1T);
+    let y0 = map::<L>(|k| r[k] - w[k]);
+    let y1 = map::<L>(|k| (r[k] - y0[k]) - w[k]);
+    let z = map::<L>(|k| y0[k] * y0[k]);
+    let v = map::<L>(|k| z[k] * y0[k]);
+    let rs = map::<L>(|k| S2 + z[k] * (S3 + z[k] * (S4 + z[k] * (S5 + z[k] * S6))));
+    let sin = map::<L>(|k| y0[k] - ((z[k] * (0.5 * y1[k] - v[k] * rs[k]) - y1[k]) - v[k] * S1));
+    let rc = map::<L>(|k| z[k] * (C1 + z[k] * (C2 + z[k] * (C3 + z[k] * (C4 + z[k] * (C5 + z[k] * C6))))));
+    let hz = map::<L>(|k| 0.5 * z[k]);
+    let one_minus = map::<L>(|k| 1.0 - hz[k]);
+    let cos = map::<L>(|k| one_minus[k] + (((1.0 - one_minus[k]) - hz[k]) + (z[k] * rc[k] - y0[k] * y1[k])));
     // Quadrant n mod 4: (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin). Done with bit
     // masks rather than a branch: joint angles fall in random quadrants, and a mispredicted branch
     // costs more than the whole polynomial.
-    let swap = 0u64.wrapping_sub(k & 1); // all ones in the odd quadrants
-    let (sb, cb) = (sin.to_bits(), cos.to_bits());
-    let s_bits = (sb & !swap) | (cb & swap);
-    let c_bits = (cb & !swap) | (sb & swap);
-    let s_sign = (k & 2) << 62; // sine negated in quadrants 2, 3
-    let c_sign = (k.wrapping_add(1) & 2) << 62; // cosine negated in quadrants 1, 2
-    (f64::from_bits(s_bits ^ s_sign), f64::from_bits(c_bits ^ c_sign))
+    let mut s = [0.0; L];
+    let mut c = [0.0; L];
+    for k in 0..L {
+        let q = t[k].to_bits();
+        let swap = 0u64.wrapping_sub(q & 1); // all ones in the odd quadrants
+        let (sb, cb) = (sin[k].to_bits(), cos[k].to_bits());
+        let s_bits = (sb & !swap) | (cb & swap);
+        let c_bits = (cb & !swap) | (sb & swap);
+        s[k] = f64::from_bits(s_bits ^ ((q & 2) << 62)); // sine negated in quadrants 2, 3
+        c[k] = f64::from_bits(c_bits ^ ((q.wrapping_add(1) & 2) << 62)); // cosine negated in 1, 2
+    }
+    (s, c)
 }
 
 /// Lifts a model constant (a 3-vector of f64) into `S`.
@@ -219,7 +277,7 @@ mod tests {
         assert!((s.re - 0.7f64.sin()).abs() < 1e-15 && (s.eps - 0.7f64.cos()).abs() < 1e-15);
         assert!((c.re - 0.7f64.cos()).abs() < 1e-15 && (c.eps + 0.7f64.sin()).abs() < 1e-15);
         assert_eq!(Dual64::from_f64(2.5).eps, 0.0);
-        assert_eq!(x.value(), 0.7);
+        assert_eq!(x.lane(0), 0.7);
     }
 
     #[test]

@@ -1,0 +1,435 @@
+//! Batches of states evaluated L states at a time in SIMD lanes ([`Lanes`]), on all cores.
+//!
+//! A [`Kernel`] is one per-state computation (the mass matrix, inverse or forward dynamics, the
+//! gravity torque, ...), written once over [`Real`]: [`fill`] and [`par_fill`] evaluate it on N
+//! states given as row-major `N × nv` arrays,
+//!
+//! ```text
+//! states 0..N  →  groups of L = LANES states  +  a remainder of N mod L states
+//! group g:   x_lanes[j] = [x_{gL}[j], …, x_{gL+L−1}[j]]    (transpose in: one lane per state)
+//!            kernel.eval::<Lanes<L>>(model, data_lanes, x_lanes) → y_lanes
+//!            y_{gL+l}[k] = y_lanes[k].lane(l)               (transpose out)
+//! remainder: kernel.eval::<f64> state by state
+//! ```
+//! with the groups spread over the rayon pool ([`par_fill`]) or taken in order on the calling
+//! thread ([`fill`]). A lane evaluates its state by the same IEEE operations as the f64 path, so
+//! every row holds the bits [`Path::Scalar`] gives (tested on random chains, trees and the real
+//! arms in `tests/lanes.rs`).
+//!
+//! Errors stay per state: when a group fails (a non-finite input, a singular articulated
+//! inertia in any lane), its states are evaluated again one by one on the f64 path, so the good
+//! states of the group are still filled and the error is the f64 path's, naming the joint; the
+//! functions return the lowest failing state with its error, after computing every row.
+//!
+//! Each worker allocates its workspaces (a `Data<Lanes<L>>`, a `Data<f64>` and the transposed
+//! inputs and outputs) once; evaluating a group allocates nothing.
+
+use std::marker::PhantomData;
+
+use rayon::prelude::*;
+
+use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::crba::crba;
+use crate::algorithms::energy::kinetic_energy;
+use crate::algorithms::gravity::{gravity, potential_energy};
+use crate::algorithms::rnea::{bias, inverse_dynamics, rnea, Friction};
+use crate::algorithms::{all_terms::all_terms, coriolis::coriolis};
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::scalar::{Lanes, Real, LANES};
+
+/// A per-state computation, generic over the number type, that the batch functions evaluate.
+///
+/// `eval` reads `INPUTS` (at most [`MAX_INPUTS`]) vectors of length nv (in the order of [`Kernel::input_names`]) and
+/// writes [`Kernel::width`] numbers (matrices row-major). It must check its inputs through the
+/// library (lengths, finiteness) and must not depend on what an earlier call left in `data`.
+pub trait Kernel: Sync {
+    /// How many nv-vectors one state has (1 for `q`, 2 for `q, qd`, 3 for `q, qd, qdd`).
+    const INPUTS: usize;
+    /// The inputs' names, in order (for messages).
+    fn input_names(&self) -> &'static [&'static str];
+    /// How many numbers one state's result has.
+    fn width(&self, model: &Model) -> usize;
+    /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]) into `out`.
+    ///
+    /// # Errors
+    /// The library's errors for these inputs.
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()>;
+}
+
+/// Which number type a batch is evaluated in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Path {
+    /// f64, one state at a time: the reference.
+    Scalar,
+    /// [`LANES`] states per [`Lanes`] operation, the remainder on the f64 path.
+    Lanes,
+}
+
+/// The joint-space inertia matrix M(q) by [`crba`]: input `q`, output nv × nv.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MassMatrix;
+
+/// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by RNEA ([`rnea`] for [`Friction::None`], else
+/// [`inverse_dynamics`]): inputs `q, qd, qdd`, output nv.
+#[derive(Clone, Copy, Debug)]
+pub struct InverseDynamics(pub Friction);
+
+/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by ABA ([`forward_dynamics`]): inputs `q, qd, tau`,
+/// output nv.
+#[derive(Clone, Copy, Debug)]
+pub struct ForwardDynamics(pub Friction);
+
+/// The gravity torque g(q) ([`gravity`]): input `q`, output nv.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct GravityTorque;
+
+/// The bias `C(q, q̇) q̇ + g(q)` ([`bias`]): inputs `q, qd`, output nv.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Bias;
+
+/// The Coriolis matrix C(q, q̇) ([`coriolis`]): inputs `q, qd`, output nv × nv row-major.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Coriolis;
+
+/// The kinetic energy ½ q̇ᵀ M q̇ ([`kinetic_energy`]): inputs `q, qd`, output 1.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct KineticEnergy;
+
+/// The potential energy `−Σ m_i gᵀ c_i` ([`potential_energy`]): input `q`, output 1.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PotentialEnergy;
+
+/// Every term at once by [`all_terms`]: inputs `q, qd`; output M (nv²), C (nv², row-major),
+/// g, bias (nv each), T, P.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AllTerms;
+
+fn copy_into<S: Real>(out: &mut [S], from: &[S]) {
+    out.copy_from_slice(from);
+}
+
+fn row_major<S: Real>(out: &mut [S], m: &nalgebra::DMatrix<S>) {
+    let n = m.nrows();
+    for i in 0..n {
+        for j in 0..m.ncols() {
+            out[i * n + j] = m[(i, j)];
+        }
+    }
+}
+
+impl Kernel for MassMatrix {
+    const INPUTS: usize = 1;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv() * model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        // M is symmetric: column-major storage is its row-major form.
+        copy_into(out, crba(model, data, x[0])?.as_slice());
+        Ok(())
+    }
+}
+
+impl Kernel for InverseDynamics {
+    const INPUTS: usize = 3;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd", "qdd"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        let tau = match self.0 {
+            Friction::None => rnea(model, data, x[0], x[1], x[2])?,
+            f => inverse_dynamics(model, data, x[0], x[1], x[2], f)?,
+        };
+        copy_into(out, tau.as_slice());
+        Ok(())
+    }
+}
+
+impl Kernel for ForwardDynamics {
+    const INPUTS: usize = 3;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd", "tau"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        copy_into(out, forward_dynamics(model, data, x[0], x[1], x[2], self.0)?.as_slice());
+        Ok(())
+    }
+}
+
+impl Kernel for GravityTorque {
+    const INPUTS: usize = 1;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        copy_into(out, gravity(model, data, x[0])?.as_slice());
+        Ok(())
+    }
+}
+
+impl Kernel for Bias {
+    const INPUTS: usize = 2;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        copy_into(out, bias(model, data, x[0], x[1])?.as_slice());
+        Ok(())
+    }
+}
+
+impl Kernel for Coriolis {
+    const INPUTS: usize = 2;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        model.nv() * model.nv()
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        row_major(out, coriolis(model, data, x[0], x[1])?);
+        Ok(())
+    }
+}
+
+impl Kernel for KineticEnergy {
+    const INPUTS: usize = 2;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd"]
+    }
+    fn width(&self, _model: &Model) -> usize {
+        1
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        out[0] = kinetic_energy(model, data, x[0], x[1])?;
+        Ok(())
+    }
+}
+
+impl Kernel for PotentialEnergy {
+    const INPUTS: usize = 1;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q"]
+    }
+    fn width(&self, _model: &Model) -> usize {
+        1
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        out[0] = potential_energy(model, data, x[0])?;
+        Ok(())
+    }
+}
+
+impl Kernel for AllTerms {
+    const INPUTS: usize = 2;
+    fn input_names(&self) -> &'static [&'static str] {
+        &["q", "qd"]
+    }
+    fn width(&self, model: &Model) -> usize {
+        let n = model.nv();
+        2 * n * n + 2 * n + 2
+    }
+    #[inline]
+    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        all_terms(model, data, x[0], x[1])?;
+        let n = model.nv();
+        let (m, rest) = out.split_at_mut(n * n);
+        let (c, rest) = rest.split_at_mut(n * n);
+        let (g, rest) = rest.split_at_mut(n);
+        let (b, e) = rest.split_at_mut(n);
+        copy_into(m, data.mass_matrix.as_slice());
+        row_major(c, &data.coriolis);
+        copy_into(g, data.gravity_torque.as_slice());
+        copy_into(b, data.bias.as_slice());
+        (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
+        Ok(())
+    }
+}
+
+/// One worker's workspaces: allocated once, reused for every group it takes.
+struct Workspace<K: Kernel, const L: usize> {
+    scalar: Data,
+    lanes: Data<Lanes<L>>,
+    /// The group's inputs, transposed: `x[a][j]` holds input a, joint j of the L states.
+    x: Vec<Vec<Lanes<L>>>,
+    y: Vec<Lanes<L>>,
+    kernel: PhantomData<K>,
+}
+
+impl<K: Kernel, const L: usize> Workspace<K, L> {
+    fn new(model: &Model, width: usize) -> Self {
+        Self {
+            scalar: Data::new(model),
+            lanes: Data::with_scalar(model),
+            x: vec![vec![Lanes::default(); model.nv()]; K::INPUTS],
+            y: vec![Lanes::default(); width],
+            kernel: PhantomData,
+        }
+    }
+}
+
+/// The most inputs a [`Kernel`] may have.
+pub const MAX_INPUTS: usize = 4;
+
+/// The checked shape of a batch: N states of nv, results of `width`.
+struct Shape {
+    n: usize,
+    nv: usize,
+    width: usize,
+}
+
+fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -> Result<Shape> {
+    let (nv, width) = (model.nv(), kernel.width(model));
+    let names = kernel.input_names();
+    if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {
+        return Err(Error::Dimension {
+            arg: "inputs",
+            expected: K::INPUTS.min(MAX_INPUTS),
+            got: inputs.len(),
+        });
+    }
+    let n = out
+        .len()
+        .checked_div(width)
+        .unwrap_or_else(|| inputs.first().map_or(0, |x| x.len().checked_div(nv).unwrap_or(0)));
+    for (a, x) in inputs.iter().enumerate() {
+        if x.len() != n * nv {
+            return Err(Error::Dimension { arg: names[a], expected: n * nv, got: x.len() });
+        }
+    }
+    if out.len() != n * width {
+        return Err(Error::Dimension { arg: "out", expected: n * width, got: out.len() });
+    }
+    Ok(Shape { n, nv, width })
+}
+
+/// Evaluates states `first..first + rows.len() / width` into `rows`: by lanes when they are a
+/// full group on the lane path, else (and for a group that failed) state by state in f64.
+/// Returns the lowest failing state and its error.
+fn eval_group<K: Kernel, const L: usize>(
+    model: &Model,
+    kernel: &K,
+    ws: &mut Workspace<K, L>,
+    inputs: &[&[f64]],
+    s: &Shape,
+    first: usize,
+    rows: &mut [f64],
+    path: Path,
+) -> Option<(usize, Error)> {
+    let count = rows.len().checked_div(s.width).unwrap_or(L.min(s.n - first));
+    if path == Path::Lanes && count == L {
+        for (a, x) in inputs.iter().enumerate() {
+            for (j, lane) in ws.x[a].iter_mut().enumerate() {
+                *lane = Lanes::from_fn(|l| x[(first + l) * s.nv + j]);
+            }
+        }
+        let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
+        if kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y).is_ok() {
+            for (l, row) in rows.chunks_exact_mut(s.width.max(1)).enumerate() {
+                for (o, y) in row.iter_mut().zip(&ws.y) {
+                    *o = y.0[l];
+                }
+            }
+            return None;
+        }
+    }
+    let mut first_error = None;
+    for l in 0..count {
+        let k = first + l;
+        let x: [&[f64]; MAX_INPUTS] =
+            std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
+        let row = &mut rows[l * s.width..(l + 1) * s.width];
+        if let Err(e) = kernel.eval(model, &mut ws.scalar, &x[..K::INPUTS], row) {
+            first_error = first_error.or(Some((k, e)));
+        }
+    }
+    first_error
+}
+
+/// Evaluates `kernel` on every state on the calling thread, groups of [`LANES`] in order
+/// (`Path::Lanes`), or state by state (`Path::Scalar`).
+///
+/// `inputs`: [`Kernel::INPUTS`] arrays of N × nv (row-major, state k's vector at
+/// `k·nv..(k+1)·nv`); `out`: N × width. Allocates the workspaces once.
+///
+/// # Errors
+/// A shape mismatch (`Dimension`, state 0), or the lowest failing state with its error (every
+/// other row is still written).
+pub fn fill<K: Kernel>(
+    model: &Model,
+    kernel: &K,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    path: Path,
+) -> std::result::Result<(), (usize, Error)> {
+    let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
+    let mut ws = Workspace::<K, LANES>::new(model, s.width);
+    let mut first_error = None;
+    let group = LANES * s.width;
+    for g in 0..s.n.div_ceil(LANES) {
+        let rows =
+            if group == 0 { &mut [][..] } else { &mut out[g * group..((g + 1) * group).min(s.n * s.width)] };
+        let e = eval_group(model, kernel, &mut ws, inputs, &s, g * LANES, rows, path);
+        first_error = first_error.or(e);
+    }
+    first_error.map_or(Ok(()), Err)
+}
+
+/// Fewest groups a rayon worker takes at once, so that its workspaces are reused.
+const MIN_GROUPS_PER_TASK: usize = 4;
+
+/// [`fill`] with the groups spread over the current rayon pool (all cores unless called inside
+/// `ThreadPool::install`). The same bits as [`fill`] whatever the scheduling.
+///
+/// # Errors
+/// As [`fill`]: the lowest failing state, after every row is computed.
+pub fn par_fill<K: Kernel>(
+    model: &Model,
+    kernel: &K,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    path: Path,
+) -> std::result::Result<(), (usize, Error)> {
+    let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
+    let group = LANES * s.width;
+    let groups = s.n.div_ceil(LANES);
+    let init = || Workspace::<K, LANES>::new(model, s.width);
+    let first_error = if group == 0 {
+        (0..groups)
+            .into_par_iter()
+            .with_min_len(MIN_GROUPS_PER_TASK)
+            .map_init(init, |ws, g| eval_group(model, kernel, ws, inputs, &s, g * LANES, &mut [], path))
+            .reduce(|| None, super::lowest)
+    } else {
+        out.par_chunks_mut(group)
+            .enumerate()
+            .with_min_len(MIN_GROUPS_PER_TASK)
+            .map_init(init, |ws, (g, rows)| eval_group(model, kernel, ws, inputs, &s, g * LANES, rows, path))
+            .reduce(|| None, super::lowest)
+    };
+    first_error.map_or(Ok(()), Err)
+}

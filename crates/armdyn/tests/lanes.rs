@@ -1,0 +1,252 @@
+//! The lane path of the batch functions (`batch::kernel`, `Lanes<L>`) against the f64 path:
+//! bit for bit on random chains, random trees with every joint kind and friction, and every
+//! built-in arm, for every kernel; per-state errors inside a lane group; the remainder; L ≠ LANES.
+
+use armdyn::batch::kernel::{
+    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, Kernel,
+    KineticEnergy, MassMatrix, Path, PotentialEnergy,
+};
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::scalar::{Lanes, Real, LANES};
+use armdyn::{Data, Error, Friction, Model};
+
+fn models() -> Vec<Model> {
+    let mut out = vec![
+        random_model(&RandomModelOptions::chain(7, 1)).unwrap(),
+        random_model(&RandomModelOptions { friction: true, ..RandomModelOptions::chain(9, 2) }).unwrap(),
+        random_model(&RandomModelOptions {
+            aligned_axes: true,
+            friction: true,
+            ..RandomModelOptions::chain(6, 3)
+        })
+        .unwrap(),
+        random_model(&RandomModelOptions::everything(12, 4)).unwrap(),
+        random_model(&RandomModelOptions::everything(5, 5)).unwrap(),
+    ];
+    let mut names: Vec<&str> = armdyn::builtin::robots::ROBOTS.iter().map(|r| r.name).collect();
+    names.extend(["puma560", "planar2", "planar3"]);
+    for name in names {
+        out.push(armdyn::load_model(name).unwrap_or_else(|e| panic!("{name}: {e}")));
+    }
+    out
+}
+
+/// `n` random states (q, qd, qdd, tau) as row-major N × nv arrays; some velocities exactly zero
+/// so that the Coulomb term's three branches all occur inside one lane group.
+fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 4] {
+    let mut rng = SplitMix64::new(seed);
+    let mut out: [Vec<f64>; 4] = Default::default();
+    for k in 0..n {
+        let (q, mut qd, qdd, tau) = random_state(model, &mut rng);
+        if k % 3 == 1 && !qd.is_empty() {
+            qd[k % model.nv()] = 0.0;
+        }
+        for (o, v) in out.iter_mut().zip([q, qd, qdd, tau]) {
+            o.extend(v);
+        }
+    }
+    out
+}
+
+fn check_bits<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, what: &str) {
+    let w = kernel.width(model);
+    let (mut scalar, mut lanes, mut par) = (vec![0.0; n * w], vec![1.0; n * w], vec![2.0; n * w]);
+    fill(model, kernel, inputs, &mut scalar, Path::Scalar)
+        .unwrap_or_else(|(k, e)| panic!("{what}, state {k}: {e}"));
+    fill(model, kernel, inputs, &mut lanes, Path::Lanes).unwrap();
+    par_fill(model, kernel, inputs, &mut par, Path::Lanes).unwrap();
+    for (i, ((s, l), p)) in scalar.iter().zip(&lanes).zip(&par).enumerate() {
+        assert_eq!(
+            s.to_bits(),
+            l.to_bits(),
+            "{what} on {}: state {}, entry {}: {s:e} vs {l:e}",
+            model.name,
+            i / w,
+            i % w
+        );
+        assert_eq!(l.to_bits(), p.to_bits(), "{what} on {}: par_fill differs at {i}", model.name);
+    }
+}
+
+#[test]
+fn every_kernel_gives_the_scalar_bits_on_every_model() {
+    // 3 full groups and a remainder of 3 states.
+    let n = 3 * LANES + 3;
+    for model in models() {
+        let [q, qd, qdd, tau] = states(&model, n, 11);
+        let (q, qd, qdd, tau) = (&q[..], &qd[..], &qdd[..], &tau[..]);
+        check_bits(&model, &MassMatrix, &[q], n, "crba");
+        check_bits(&model, &GravityTorque, &[q], n, "gravity");
+        check_bits(&model, &PotentialEnergy, &[q], n, "P");
+        check_bits(&model, &Bias, &[q, qd], n, "bias");
+        check_bits(&model, &Coriolis, &[q, qd], n, "coriolis");
+        check_bits(&model, &KineticEnergy, &[q, qd], n, "T");
+        check_bits(&model, &AllTerms, &[q, qd], n, "all_terms");
+        for f in [Friction::None, Friction::Viscous, Friction::Full] {
+            check_bits(&model, &InverseDynamics(f), &[q, qd, qdd], n, "inverse dynamics");
+            check_bits(&model, &ForwardDynamics(f), &[q, qd, tau], n, "forward dynamics");
+        }
+    }
+}
+
+#[test]
+fn the_scalar_path_is_the_library_call_state_by_state() {
+    let model = armdyn::load_model("panda").unwrap();
+    let n = 2 * LANES + 1;
+    let [q, qd, _, tau] = states(&model, n, 3);
+    let mut out = vec![0.0; n * 7];
+    fill(&model, &ForwardDynamics(Friction::Full), &[&q, &qd, &tau], &mut out, Path::Lanes).unwrap();
+    let mut data = Data::new(&model);
+    for k in 0..n {
+        let r = k * 7..(k + 1) * 7;
+        let qdd = armdyn::forward_dynamics(
+            &model,
+            &mut data,
+            &q[r.clone()],
+            &qd[r.clone()],
+            &tau[r.clone()],
+            Friction::Full,
+        )
+        .unwrap();
+        assert_eq!(qdd.as_slice(), &out[r], "state {k}");
+    }
+}
+
+#[test]
+fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
+    let model = armdyn::load_model("ur5").unwrap();
+    let n = 2 * LANES;
+    let [mut q, qd, qdd, _] = states(&model, n, 7);
+    let bad = LANES + 2; // inside the second group
+    q[bad * 6 + 4] = f64::NAN;
+    for path in [Path::Scalar, Path::Lanes] {
+        let mut out = vec![0.0; n * 6];
+        let (k, e) =
+            par_fill(&model, &InverseDynamics(Friction::Full), &[&q, &qd, &qdd], &mut out, path).unwrap_err();
+        assert_eq!(k, bad);
+        match e {
+            Error::NonFinite { arg: "q", index: 4, joint, .. } => assert_eq!(joint, "wrist_2_joint"),
+            e => panic!("{e}"),
+        }
+        let mut data = Data::new(&model);
+        for s in (0..n).filter(|s| *s != bad) {
+            let r = s * 6..(s + 1) * 6;
+            let tau = armdyn::inverse_dynamics(
+                &model,
+                &mut data,
+                &q[r.clone()],
+                &qd[r.clone()],
+                &qdd[r.clone()],
+                Friction::Full,
+            )
+            .unwrap();
+            assert_eq!(tau.as_slice(), &out[r], "{path:?}: state {s} beside the bad one");
+        }
+    }
+}
+
+#[test]
+fn a_singular_articulated_inertia_in_one_lane_is_the_scalar_error_of_that_state() {
+    // A prismatic joint whose child has no mass: D = 0 whatever the state. Every lane fails, so
+    // every state reports, and the lowest is state 0, with the scalar path's error.
+    use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
+    use armdyn::spatial::{Mat3, Vec3};
+    let mut b = ModelBuilder::new("massless");
+    b.add_link("base", None);
+    b.add_link(
+        "a",
+        Some(Inertial { mass: 1.0, com: Vec3::new(0.1, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
+    );
+    b.add_link("b", None);
+    b.add_joint(JointSpec::new("j1", JointKind::Continuous, "base", "a", Vec3::z()));
+    b.add_joint(JointSpec::new("j2", JointKind::Prismatic, "a", "b", Vec3::x()));
+    let model = b.build().unwrap();
+    let n = LANES + 1;
+    let [q, qd, _, tau] = states(&model, n, 1);
+    let mut out = vec![0.0; n * 2];
+    let lanes =
+        fill(&model, &ForwardDynamics(Friction::None), &[&q, &qd, &tau], &mut out, Path::Lanes).unwrap_err();
+    let scalar =
+        fill(&model, &ForwardDynamics(Friction::None), &[&q, &qd, &tau], &mut out, Path::Scalar).unwrap_err();
+    assert_eq!(lanes.0, 0);
+    assert_eq!(lanes.1.to_string(), scalar.1.to_string());
+    assert!(matches!(lanes.1, Error::SingularMassMatrix { .. }), "{}", lanes.1);
+}
+
+#[test]
+fn wrong_shapes_are_dimension_errors() {
+    let model = armdyn::load_model("ur5").unwrap();
+    let q = vec![0.0; 6 * 5];
+    let mut out = vec![0.0; 36 * 4];
+    let (_, e) = fill(&model, &MassMatrix, &[&q], &mut out, Path::Lanes).unwrap_err();
+    assert!(matches!(e, Error::Dimension { arg: "q", expected: 24, got: 30 }), "{e}");
+    let mut out = vec![0.0; 6 * 5];
+    let (_, e) = fill(&model, &Bias, &[&q], &mut out, Path::Lanes).unwrap_err();
+    assert!(matches!(e, Error::Dimension { arg: "inputs", .. }), "{e}");
+}
+
+#[test]
+fn other_lane_widths_give_the_same_bits() {
+    fn run<const L: usize>(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+        let nv = model.nv();
+        let mut data = Data::<Lanes<L>>::with_scalar(model);
+        let mut out = vec![0.0; L * nv];
+        let pack =
+            |x: &[f64]| -> Vec<Lanes<L>> { (0..nv).map(|j| Lanes::from_fn(|l| x[l * nv + j])).collect() };
+        let (q, qd, qdd) = (pack(q), pack(qd), pack(qdd));
+        let tau = armdyn::inverse_dynamics(model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
+        for (j, t) in tau.iter().enumerate() {
+            for l in 0..L {
+                out[l * nv + j] = t.lane(l);
+            }
+        }
+        out
+    }
+    let model = random_model(&RandomModelOptions::everything(8, 9)).unwrap();
+    let [q, qd, qdd, _] = states(&model, 16, 5);
+    let mut reference = vec![0.0; 16 * 8];
+    fill(&model, &InverseDynamics(Friction::Full), &[&q, &qd, &qdd], &mut reference, Path::Scalar).unwrap();
+    assert_eq!(run::<2>(&model, &q, &qd, &qdd), reference[..16]);
+    assert_eq!(run::<16>(&model, &q, &qd, &qdd), reference);
+    assert_eq!(run::<1>(&model, &q, &qd, &qdd), reference[..8]);
+}
+
+#[test]
+fn batch_evaluate_in_lane_groups_gives_the_bits_of_evaluate_state() {
+    use armdyn::batch::{evaluate, evaluate_sequential, evaluate_state, State};
+    for model in models().into_iter().step_by(3) {
+        let nv = model.nv();
+        let mut rng = SplitMix64::new(21);
+        // Runs of equal shape (full lane groups) and groups that mix shapes or hold a bad state.
+        let mut states = Vec::new();
+        for k in 0..6 * LANES + 1 {
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            let g = k / LANES;
+            let mut s = State { q, qd, qdd: (g % 2 == 0).then_some(qdd), tau: (g % 3 != 1).then_some(tau) };
+            if g == 4 && k % LANES == 1 {
+                s.tau = None; // a group of mixed shapes
+            }
+            if g == 5 && k % LANES == 2 {
+                s.q[nv - 1] = f64::INFINITY; // a bad state inside a group
+            }
+            states.push(s);
+        }
+        let mut data = Data::new(&model);
+        let one_by_one: Vec<_> =
+            states.iter().map(|s| evaluate_state(&model, &mut data, s, Friction::Full)).collect();
+        for (what, got) in [
+            ("evaluate", evaluate(&model, &states, Friction::Full)),
+            ("sequential", evaluate_sequential(&model, &states, Friction::Full)),
+        ] {
+            assert_eq!(got.len(), states.len());
+            for (k, (a, b)) in got.iter().zip(&one_by_one).enumerate() {
+                match (a, b) {
+                    (Ok(a), Ok(b)) => assert!(a == b, "{what} on {}: state {k} differs", model.name),
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    _ => panic!("{what} on {}: state {k}: {:?} vs {:?}", model.name, a.is_ok(), b.is_ok()),
+                }
+            }
+        }
+        assert!(one_by_one[5 * LANES + 2].is_err());
+    }
+}
