@@ -49,13 +49,15 @@ pub enum Alg {
     FrameJacobian,
     KineticEnergy,
     Rk4Step,
+    Rk4StepFree,
+    Rk4StepBatch,
     RneaDerivatives,
     AbaDerivatives,
     GravityDerivatives,
 }
 
 /// Every algorithm with its name, in report order. The first eleven are the default.
-const KNOWN: [(Alg, &str); 16] = [
+const KNOWN: [(Alg, &str); 18] = [
     (Alg::Rnea, "rnea"),
     (Alg::Crba, "crba"),
     (Alg::Coriolis, "coriolis"),
@@ -72,10 +74,16 @@ const KNOWN: [(Alg, &str); 16] = [
     (Alg::ForwardDynamicsCholesky, "forward_dynamics_cholesky"),
     (Alg::FrameJacobian, "frame_jacobian"),
     (Alg::KineticEnergy, "kinetic_energy"),
+    (Alg::Rk4StepFree, "rk4_step_free"),
+    (Alg::Rk4StepBatch, "rk4_step_batch"),
 ];
 const DEFAULT_ALGS: usize = 11;
 
 impl Alg {
+    /// A simulator step (timed per step, not per state, and left out of the throughput).
+    fn is_simulation(self) -> bool {
+        matches!(self, Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch)
+    }
     pub fn name(self) -> &'static str {
         KNOWN.iter().find(|(a, _)| *a == self).map_or("?", |(_, n)| n)
     }
@@ -105,7 +113,9 @@ pub struct Args {
     /// rnea_derivatives,aba_derivatives,gravity_derivatives;
     /// also inverse_dynamics, forward_dynamics, forward_dynamics_cholesky (these three with
     /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
-    /// kinetic_energy; `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
+    /// kinetic_energy, rk4_step_free (rk4_step without joint limits), rk4_step_batch (64
+    /// passive simulations without joint limits stepped together in SIMD lanes, ns per
+    /// simulation step); `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
     #[arg(long, value_delimiter = ',')]
     pub algs: Option<Vec<String>>,
     /// Seed of the random states (and of a random model without its own seed).
@@ -241,14 +251,18 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> arm
             black_box(armdyn::aba_derivatives(model, data, q, qd, black_box(&s.tau))?).0[(0, 0)]
         }
         Alg::GravityDerivatives => black_box(armdyn::gravity_derivatives(model, data, q)?)[(0, 0)],
-        Alg::Rk4Step => unreachable!("rk4_step is timed by time_rk4_steps"),
+        Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => {
+            unreachable!("rk4 steps are timed by time_rk4_steps")
+        }
     })
 }
 
-/// Mean ns per step of a passive RK4 simulation (Δt = 1 ms) run for `steps` steps from `start`.
-fn time_rk4_steps(model: &Model, start: &Sample, steps: usize) -> anyhow::Result<f64> {
-    use armdyn::simulate::{Input, Integrator, Settings, Simulator};
-    let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, ..Settings::default() };
+/// Mean ns per step of a passive RK4 simulation (Δt = 1 ms) run for `steps` steps from `start`,
+/// with the joint limits as inelastic stops (`rk4_step`) or ignored (`rk4_step_free`).
+fn time_rk4_steps(model: &Model, start: &Sample, steps: usize, limits: bool) -> anyhow::Result<f64> {
+    use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
+    let joint_limits = if limits { JointLimits::InelasticStop } else { JointLimits::Ignore };
+    let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, joint_limits, ..Settings::default() };
     let dt = settings.dt;
     let mut sim = Simulator::new(model, settings, Input::Zero, &start.q, &start.qd)?;
     let t0 = Instant::now();
@@ -257,6 +271,35 @@ fn time_rk4_steps(model: &Model, start: &Sample, steps: usize) -> anyhow::Result
     }
     let ns = t0.elapsed().as_nanos() as f64 / steps as f64;
     black_box(sim.q());
+    Ok(ns)
+}
+
+/// Simulations stepped together by `rk4_step_batch`.
+const BATCH_SIMULATIONS: usize = 64;
+
+/// Mean ns per simulation step of [`BATCH_SIMULATIONS`] passive RK4 simulations (Δt = 1 ms, no
+/// joint limits) stepped together in SIMD lanes by `BatchSimulator`, from the first random
+/// states, for `states.len()` simulation steps in all.
+fn time_batch_rk4_steps(model: &Model, states: &[Sample]) -> anyhow::Result<f64> {
+    use armdyn::simulate::{BatchSimulator, Integrator, JointLimits, Settings};
+    let k = BATCH_SIMULATIONS.min(states.len());
+    let settings = Settings {
+        integrator: Integrator::Rk4,
+        dt: 1e-3,
+        joint_limits: JointLimits::Ignore,
+        ..Settings::default()
+    };
+    let q0: Vec<f64> = states[..k].iter().flat_map(|s| s.q.iter().copied()).collect();
+    let qd0: Vec<f64> = states[..k].iter().flat_map(|s| s.qd.iter().copied()).collect();
+    let mut sims = BatchSimulator::new(model, settings, &q0, &qd0, None)?;
+    let steps = (states.len() / k).max(1) as u64;
+    let t0 = Instant::now();
+    sims.advance(black_box(steps));
+    let ns = t0.elapsed().as_nanos() as f64 / (steps as f64 * k as f64);
+    if let Some(e) = (0..k).find_map(|s| sims.error(s)) {
+        bail!("rk4_step_batch: a passive simulation failed: {e}");
+    }
+    black_box(sims.q(0));
     Ok(ns)
 }
 
@@ -277,7 +320,7 @@ fn work(alg: Alg, n: usize) -> f64 {
         // RNEA derivatives, then a dense Cholesky of M (n³/3), M⁻¹ (n³) and two n×n products
         // with it (2 n³)
         Alg::AbaDerivatives => 3.4 * n * n * n + 100.0 * n * n,
-        Alg::Rk4Step => 4.0 * 300.0 * n,
+        Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => 4.0 * 300.0 * n,
         _ => 300.0 * n,
     }
 }
@@ -291,8 +334,11 @@ fn budget(alg: Alg, n: usize, states: &[Sample]) -> &[Sample] {
 /// Mean ns per call of `alg` over `states` (the first of them, see [`budget`]).
 fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: usize) -> anyhow::Result<f64> {
     let states = budget(alg, model.nv(), states);
-    if alg == Alg::Rk4Step {
-        return time_rk4_steps(model, &states[0], states.len());
+    if alg == Alg::Rk4StepBatch {
+        return time_batch_rk4_steps(model, states);
+    }
+    if matches!(alg, Alg::Rk4Step | Alg::Rk4StepFree) {
+        return time_rk4_steps(model, &states[0], states.len(), alg == Alg::Rk4Step);
     }
     // One loop per algorithm, with the algorithm a constant inside it.
     macro_rules! timed {
@@ -326,7 +372,7 @@ fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: us
         Alg::RneaDerivatives => timed!(Alg::RneaDerivatives),
         Alg::AbaDerivatives => timed!(Alg::AbaDerivatives),
         Alg::GravityDerivatives => timed!(Alg::GravityDerivatives),
-        Alg::Rk4Step => unreachable!("handled above"),
+        Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => unreachable!("handled above"),
     })
 }
 
@@ -418,7 +464,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .build()
                 .with_context(|| format!("cannot start {threads} threads"))?;
             let mut per_alg = Vec::new();
-            for &a in algs.iter().filter(|&&a| a != Alg::Rk4Step) {
+            for &a in algs.iter().filter(|&&a| !a.is_simulation()) {
                 let mut reps = (0..args.reps)
                     .map(|_| throughput(a, &model, &states, tip, &pool))
                     .collect::<anyhow::Result<Vec<f64>>>()?;
@@ -443,7 +489,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         for t in &timings {
             let mut entry =
                 json!({"median_ns": t.median(), "min_ns": t.min(), "max_ns": t.max(), "reps_ns": t.reps_ns});
-            if t.alg == Alg::Rk4Step {
+            if t.alg.is_simulation() {
                 entry["steps_per_s"] = json!(1e9 / t.median());
             }
             algorithms.insert(t.alg.name().into(), entry);
@@ -462,7 +508,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .map(|(threads, per_alg)| {
                     let evals: Map<String, Value> = algs
                         .iter()
-                        .filter(|&&a| a != Alg::Rk4Step)
+                        .filter(|&&a| !a.is_simulation())
                         .zip(per_alg)
                         .map(|(a, e)| (a.name().to_string(), json!(e)))
                         .collect();
@@ -490,8 +536,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for t in &timings {
         crate::outln!("{:<26} {:>10.1} {:>10.1} {:>10.1}", t.alg.name(), t.median(), t.min(), t.max());
     }
-    if let Some(t) = timings.iter().find(|t| t.alg == Alg::Rk4Step) {
-        crate::outln!("rk4_step: {:.0} simulator steps per second (median)", 1e9 / t.median());
+    let aba = timings.iter().find(|t| t.alg == Alg::Aba).map(Timing::median);
+    for t in timings.iter().filter(|t| t.alg.is_simulation()) {
+        let per_aba = aba.map_or(String::new(), |a| format!(", {:.2} aba calls", t.median() / a));
+        crate::outln!(
+            "{}: {:.0} simulator steps per second (median){per_aba}",
+            t.alg.name(),
+            1e9 / t.median()
+        );
     }
     if !lanes.is_empty() {
         crate::bench_batch::print(&lanes, lane_states.len(), args.reps);
@@ -505,7 +557,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let header: String =
             batch.iter().map(|(t, _)| format!(" {:>14}", format!("{t} thread(s)"))).collect();
         crate::outln!("{:<26}{header} {:>9}", "algorithm", "scaling");
-        for (i, a) in algs.iter().filter(|&&a| a != Alg::Rk4Step).enumerate() {
+        for (i, a) in algs.iter().filter(|&&a| !a.is_simulation()).enumerate() {
             let cells: String = batch.iter().map(|(_, per_alg)| format!(" {:>14.0}", per_alg[i])).collect();
             let last = batch.last().map_or(single[i], |(_, p)| p[i]);
             crate::outln!("{:<26}{cells} {:>8.2}x", a.name(), last / single[i]);

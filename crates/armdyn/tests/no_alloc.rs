@@ -98,3 +98,81 @@ fn the_regressor_does_not_allocate_after_its_workspace_exists() {
         assert_eq!(allocations() - before, 0, "the regressor allocated on {}", model.name);
     }
 }
+
+/// The lane path: every scalar-generic algorithm on `Data<F64x>` (L states per call) allocates
+/// nothing after `Data::with_scalar`.
+#[test]
+fn the_lane_algorithms_do_not_allocate_after_their_workspace_exists() {
+    use armdyn::scalar::{F64x, Lanes, LANES};
+    for model in models() {
+        let n = model.nv();
+        let inputs = states(&model, 3, LANES);
+        let pack = |f: fn(&hygiene::State) -> &Vec<f64>| -> Vec<F64x> {
+            (0..n).map(|j| Lanes::from_fn(|l| f(&inputs[l])[j])).collect()
+        };
+        let (q, qd, qdd, tau) = (pack(|s| &s.q), pack(|s| &s.qd), pack(|s| &s.qdd), pack(|s| &s.tau));
+        let mut d = Data::<F64x>::with_scalar(&model);
+        let before = allocations();
+        for _ in 0..3 {
+            std::hint::black_box(armdyn::rnea(&model, &mut d, &q, &qd, &qdd).is_ok());
+            std::hint::black_box(
+                armdyn::inverse_dynamics(&model, &mut d, &q, &qd, &qdd, armdyn::Friction::Full).is_ok(),
+            );
+            std::hint::black_box(armdyn::crba(&model, &mut d, &q).is_ok());
+            std::hint::black_box(armdyn::coriolis(&model, &mut d, &q, &qd).is_ok());
+            std::hint::black_box(armdyn::gravity(&model, &mut d, &q).is_ok());
+            std::hint::black_box(armdyn::bias(&model, &mut d, &q, &qd).is_ok());
+            std::hint::black_box(armdyn::aba(&model, &mut d, &q, &qd, &tau).is_ok());
+            std::hint::black_box(
+                armdyn::forward_dynamics(&model, &mut d, &q, &qd, &tau, armdyn::Friction::Full).is_ok(),
+            );
+            std::hint::black_box(armdyn::kinetic_energy(&model, &mut d, &q, &qd).is_ok());
+            std::hint::black_box(armdyn::potential_energy(&model, &mut d, &q).is_ok());
+            std::hint::black_box(armdyn::all_terms(&model, &mut d, &q, &qd).is_ok());
+        }
+        assert_eq!(allocations() - before, 0, "a lane algorithm allocated on {}", model.name);
+    }
+}
+
+/// The batch functions allocate their workspaces once per call, whatever the number of states:
+/// evaluating a lane group allocates nothing.
+#[test]
+fn a_batch_allocates_the_same_for_few_and_for_many_states() {
+    use armdyn::batch::kernel::{fill, InverseDynamics, MassMatrix, Path};
+    use armdyn::scalar::LANES;
+    for model in models() {
+        let n = model.nv();
+        let count = |states: usize| {
+            let q = vec![0.1; states * n];
+            let mut out = vec![0.0; states * n];
+            let mut m = vec![0.0; states * n * n];
+            let before = allocations();
+            fill(&model, &InverseDynamics(armdyn::Friction::Full), &[&q, &q, &q], &mut out, Path::Lanes)
+                .unwrap();
+            fill(&model, &MassMatrix, &[&q], &mut m, Path::Lanes).unwrap();
+            allocations() - before
+        };
+        assert_eq!(count(2 * LANES), count(40 * LANES), "on {}", model.name);
+    }
+}
+
+/// `BatchSimulator::advance` allocates nothing while every simulation runs.
+#[test]
+fn the_batch_simulator_does_not_allocate_while_it_steps() {
+    use armdyn::simulate::{BatchSimulator, Integrator, JointLimits, Settings};
+    let model = armdyn::load_model("panda").unwrap();
+    let settings = Settings {
+        integrator: Integrator::Rk4,
+        joint_limits: JointLimits::Ignore,
+        dt: 1e-3,
+        ..Settings::default()
+    };
+    let k = 13;
+    let q0 = vec![0.2; k * 7];
+    let mut sims = BatchSimulator::new(&model, settings, &q0, &vec![0.0; k * 7], None).unwrap();
+    sims.advance(2);
+    let before = allocations();
+    sims.advance(50);
+    assert_eq!(allocations() - before, 0);
+    assert_eq!(sims.running(), k);
+}

@@ -3,8 +3,8 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::scalar::Real;
-use crate::spatial::Motion;
+use crate::scalar::{lift3, Real};
+use crate::spatial::{mat_vec, Motion};
 
 /// Computes the kinetic energy `T = ½ q̇ᵀ M(q) q̇ = Σ_i ½ v_iᵀ I_i v_i + Σ_i ½ armature_i q̇_i²` (J).
 ///
@@ -15,27 +15,51 @@ use crate::spatial::Motion;
 pub fn kinetic_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
-    let mut t = S::zero();
+    Ok(energies(model, data, q, qd, false).0)
+}
+
+/// Computes the mechanical energy `E = T + P` (J): [`kinetic_energy`] and
+/// [`potential_energy`](super::gravity::potential_energy) in one forward pass.
+///
+/// # Errors
+/// As [`kinetic_energy`].
+pub fn mechanical_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    let (t, p) = energies(model, data, q, qd, true);
+    Ok(t + p)
+}
+
+/// `(T, P)` in one forward pass (P = 0 unless `potential`):
+///
+/// ```text
+/// i = 0..n:  ⁱX_λ(q_i),  v_i = ⁱX_λ v_λ + S_i q̇_i,       T += ½ v_iᵀ I_i v_i + ½ armature_i q̇_i²
+///            ⁰M_i = ⁰M_λ λM_i,                            P −= gᵀ (⁰R_i h_i + m_i ⁰t_i)
+/// ```
+/// (h_i = m_i c_i, so ⁰R_i h_i + m_i ⁰t_i is m_i times the world centre of mass). Velocities in
+/// `data.v`, poses in `data.o_m_i`.
+#[inline]
+fn energies<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], potential: bool) -> (S, S) {
+    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    let g = lift3::<S>(&model.gravity());
+    let (mut t, mut p) = (S::zero(), S::zero());
     let half = S::from_f64(0.5);
     for i in 0..model.nv() {
-        let x = model.jm[i].transform(q[i]);
-        data.li_m_i[i] = x;
+        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let v_j = model.jm[i].motion(qd[i]);
         let v = match model.parent[i] {
             Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
             None => v_j + Motion::zero(),
         };
         data.v[i] = v;
-        t += model.inertia[i].lifted::<S>().kinetic_energy(&v)
-            + half * S::from_f64(model.armature[i]) * qd[i] * qd[i];
+        let body = &model.inertia[i];
+        t += body.lifted::<S>().kinetic_energy(&v) + half * S::from_f64(model.armature[i]) * qd[i] * qd[i];
+        if potential {
+            let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
+            let m = S::from_f64(body.mass);
+            p -= g.dot(&(mat_vec(&o.rot, &lift3(&body.h)) + o.trans * m));
+            data.o_m_i[i] = o;
+        }
     }
-    Ok(t)
-}
-
-/// Computes the mechanical energy `E = T + P` (J).
-///
-/// # Errors
-/// As [`kinetic_energy`].
-pub fn mechanical_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
-    Ok(kinetic_energy(model, data, q, qd)? + super::gravity::potential_energy(model, data, q)?)
+    (t, p)
 }

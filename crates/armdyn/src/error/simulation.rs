@@ -146,6 +146,13 @@ pub enum SimulationError {
         /// The model's joints.
         expected: usize,
     },
+    /// A setting the batch simulator does not offer (it steps fixed-step Euler or RK4 with
+    /// constant torques and no joint limits; use `Simulator` for the others).
+    #[error("the batch simulator does not support {what}: use Simulator for it")]
+    BatchUnsupported {
+        /// The unsupported setting, e.g. "joint_limits = InelasticStop".
+        what: &'static str,
+    },
     /// A target time before the current time, or not finite.
     #[error("cannot advance from t = {from} s to t = {to} s")]
     CannotAdvance {

@@ -90,13 +90,6 @@ impl JointModel {
         }
     }
 
-    /// `jcalc` as a general transform, sine and cosine taken here.
-    #[inline]
-    pub fn transform<S: Real>(&self, q: S) -> Se3<S> {
-        let (s, c) = self.angle(q).sin_cos();
-        self.calc(q, s, c).to_se3()
-    }
-
     /// The joint velocity `S q̇` in the joint's internal frame.
     #[inline(always)]
     pub fn motion<S: Real>(&self, rate: S) -> Motion<S> {
@@ -238,14 +231,6 @@ impl<S: Real> JointX<S> {
         match self {
             JointX::Dh(x) => x.translation(),
             JointX::General(x) => x.trans,
-        }
-    }
-    /// As a general transform.
-    #[inline]
-    pub(crate) fn to_se3(self) -> Se3<S> {
-        match self {
-            JointX::Dh(x) => x.to_se3(),
-            JointX::General(x) => x,
         }
     }
 }

@@ -20,6 +20,7 @@ use nalgebra::DVector;
 use super::guard::divergence_of_error;
 use super::rhs::Rhs;
 use crate::error::Result;
+use crate::scalar::Real;
 
 /// The coefficients of an explicit Runge–Kutta method (at most 7 stages).
 #[derive(Debug)]
@@ -110,12 +111,8 @@ impl Stages {
             let arg = if s == 0 {
                 y.as_slice()
             } else {
-                self.y_stage.copy_from(y);
-                for (j, a) in tableau.a[s].iter().enumerate().take(s) {
-                    if *a != 0.0 {
-                        self.y_stage.axpy(h * a, &done[j], 1.0);
-                    }
-                }
+                let k: [&[f64]; 7] = std::array::from_fn(|j| done.get(j).map_or(&[][..], |v| v.as_slice()));
+                stage_argument(tableau, s, y.as_slice(), &k[..s], h, self.y_stage.as_mut_slice());
                 self.y_stage.as_slice()
             };
             rhs.eval(t + tableau.c[s] * h, arg, rest[0].as_mut_slice())
@@ -134,16 +131,45 @@ pub(super) fn explicit_step(
     (t, h, step): (f64, f64, u64),
 ) -> Result<()> {
     st.eval(rhs, tableau, 0..tableau.stages(), (y, t, h, step))?;
-    let scale = h / tableau.b_denominator;
-    let (b, k) = (tableau.b, &st.k);
-    for i in 0..y.len() {
-        let mut sum = b[0] * k[0][i];
-        for (bs, ks) in b.iter().zip(k.iter()).skip(1) {
-            sum += bs * ks[i];
-        }
-        y[i] += scale * sum;
-    }
+    let k: [&[f64]; 7] = std::array::from_fn(|s| st.k[s].as_slice());
+    update(tableau, y.as_mut_slice(), &k[..tableau.stages()], h);
     Ok(())
+}
+
+/// The stage argument `y_s = y + h Σ_{j<s} a_sj k_j` of stage s (the rounding of the f64 path:
+/// each term `(h a_sj) k_j` added in turn), for any number type.
+#[inline]
+pub(super) fn stage_argument<S: Real>(
+    tableau: &ButcherTableau,
+    s: usize,
+    y: &[S],
+    k: &[&[S]],
+    h: f64,
+    out: &mut [S],
+) {
+    out.copy_from_slice(y);
+    for (j, a) in tableau.a[s].iter().enumerate().take(s) {
+        if *a != 0.0 {
+            let c = S::from_f64(h * a);
+            for (o, kj) in out.iter_mut().zip(k[j]) {
+                *o = c * *kj + *o;
+            }
+        }
+    }
+}
+
+/// The update `y += (h/d) Σ_s b_s k_s` of a fixed-step method, for any number type.
+#[inline]
+pub(super) fn update<S: Real>(tableau: &ButcherTableau, y: &mut [S], k: &[&[S]], h: f64) {
+    let scale = S::from_f64(h / tableau.b_denominator);
+    let b = tableau.b;
+    for (i, yi) in y.iter_mut().enumerate() {
+        let mut sum = S::from_f64(b[0]) * k[0][i];
+        for (bs, ks) in b.iter().zip(k.iter()).skip(1) {
+            sum += S::from_f64(*bs) * ks[i];
+        }
+        *yi += scale * sum;
+    }
 }
 
 /// One semi-implicit (symplectic) Euler step from (t, y):

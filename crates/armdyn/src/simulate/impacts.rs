@@ -4,8 +4,6 @@
 
 use nalgebra::DVector;
 
-use crate::algorithms::energy::kinetic_energy;
-use crate::algorithms::gravity::potential_energy;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -157,5 +155,5 @@ fn stops_now(model: &Model, y: &[f64]) -> bool {
 fn mechanical_energy(model: &Model, data: &mut Data, y: &[f64]) -> Result<f64> {
     let n = model.nv();
     let (q, qd) = (&y[..n], &y[n..2 * n]);
-    Ok(kinetic_energy(model, data, q, qd)? + potential_energy(model, data, q)?)
+    crate::algorithms::energy::mechanical_energy(model, data, q, qd)
 }

@@ -62,6 +62,7 @@
 //! assert!(drift < 1e-6); // rk4, Δt = 1 ms, passive arm: energy is conserved
 //! ```
 
+mod batch;
 pub mod excitation;
 mod explicit;
 mod guard;
@@ -73,6 +74,7 @@ mod series;
 mod settings;
 mod sink;
 
+pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
 pub use series::{SplineReference, TorqueSeries};
 pub use settings::{effort_limits, Integrator, JointLimits, Settings};
@@ -144,28 +146,7 @@ impl<'m> Simulator<'m> {
         let n = model.nv();
         model.check_input("q0", q0)?;
         model.check_input("qd0", qd0)?;
-        let positive = |name: &'static str, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(Error::from(SimulationError::Setting { name, value, requirement: Requirement::Positive }))
-            }
-        };
-        positive("dt", settings.dt)?;
-        positive("max_state", settings.max_state)?;
-        if settings.integrator == Integrator::Dopri5 {
-            positive("atol", settings.atol)?;
-            positive("rtol", settings.rtol)?;
-        }
-        if let Some(l) = &settings.torque_limits {
-            if l.len() != n {
-                return Err(Error::Dimension { arg: "torque_limits", expected: n, got: l.len() });
-            }
-            if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
-                let joint = model.joints()[k].name.clone();
-                return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());
-            }
-        }
+        settings.check(model)?;
         if settings.joint_limits == JointLimits::InelasticStop {
             for (k, j) in model.joints().iter().enumerate() {
                 let (lo, hi) =

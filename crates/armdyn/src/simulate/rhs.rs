@@ -10,6 +10,7 @@ use crate::algorithms::rnea::Friction;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::scalar::Real;
 use nalgebra::DVector;
 
 /// The right-hand side `ẏ = f(t, y)` with its workspace.
@@ -53,8 +54,14 @@ impl Rhs<'_> {
         let qdd = forward_dynamics(self.model, &mut self.data, q, qd, self.tau.as_slice(), self.friction)?;
         dy[..n].copy_from_slice(qd);
         dy[n..2 * n].copy_from_slice(qdd.as_slice());
-        dy[2 * n] = qd.iter().zip(self.tau.iter()).map(|(a, b)| a * b).sum();
-        dy[2 * n + 1] = qd.iter().zip(self.data.friction_torque.iter()).map(|(a, b)| a * b).sum();
+        dy[2 * n] = power(qd, self.tau.as_slice());
+        dy[2 * n + 1] = power(qd, self.data.friction_torque.as_slice());
         Ok(())
     }
+}
+
+/// The power `q̇ᵀ τ` of a torque, summed in joint order from 0.
+#[inline]
+pub(super) fn power<S: Real>(qd: &[S], tau: &[S]) -> S {
+    qd.iter().zip(tau).fold(S::zero(), |p, (a, b)| p + *a * *b)
 }

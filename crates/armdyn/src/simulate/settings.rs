@@ -2,7 +2,7 @@
 //! torque limits, the divergence bound.
 
 use crate::algorithms::rnea::Friction;
-use crate::error::{Error, Result, SimulationError};
+use crate::error::{Error, Requirement, Result, SimulationError};
 use crate::model::Model;
 
 /// The time-stepping method.
@@ -117,4 +117,39 @@ impl Default for Settings {
 /// [`Settings::torque_limits`]. Allocates.
 pub fn effort_limits(model: &Model) -> Vec<f64> {
     model.joints().iter().map(|j| j.limits.effort.unwrap_or(f64::INFINITY)).collect()
+}
+
+impl Settings {
+    /// Checks the settings against the model: Δt and `max_state` positive (and the tolerances
+    /// for dopri5), torque limits one per joint and ≥ 0.
+    ///
+    /// # Errors
+    /// [`SimulationError::Setting`], [`SimulationError::TorqueLimit`], or
+    /// [`Error::Dimension`] for torque limits of the wrong length.
+    pub fn check(&self, model: &Model) -> Result<()> {
+        let n = model.nv();
+        let positive = |name: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::from(SimulationError::Setting { name, value, requirement: Requirement::Positive }))
+            }
+        };
+        positive("dt", self.dt)?;
+        positive("max_state", self.max_state)?;
+        if self.integrator == Integrator::Dopri5 {
+            positive("atol", self.atol)?;
+            positive("rtol", self.rtol)?;
+        }
+        if let Some(l) = &self.torque_limits {
+            if l.len() != n {
+                return Err(Error::Dimension { arg: "torque_limits", expected: n, got: l.len() });
+            }
+            if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
+                let joint = model.joints()[k].name.clone();
+                return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());
+            }
+        }
+        Ok(())
+    }
 }
