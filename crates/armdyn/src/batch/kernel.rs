@@ -343,17 +343,11 @@ fn eval_group<K: Kernel, const L: usize>(
     let count = rows.len().checked_div(s.width).unwrap_or(L.min(s.n - first));
     if path == Path::Lanes && count == L {
         for (a, x) in inputs.iter().enumerate() {
-            for (j, lane) in ws.x[a].iter_mut().enumerate() {
-                *lane = Lanes::from_fn(|l| x[(first + l) * s.nv + j]);
-            }
+            pack(&x[first * s.nv..(first + L) * s.nv], &mut ws.x[a], s.nv);
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
         if kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y).is_ok() {
-            for (l, row) in rows.chunks_exact_mut(s.width.max(1)).enumerate() {
-                for (o, y) in row.iter_mut().zip(&ws.y) {
-                    *o = y.0[l];
-                }
-            }
+            unpack(&ws.y, rows, s.width);
             return None;
         }
     }
@@ -368,6 +362,29 @@ fn eval_group<K: Kernel, const L: usize>(
         }
     }
     first_error
+}
+
+/// `x` (L rows of `width`, row-major) into `out[k].0[l] = x[l·width + k]`: row by row, each a
+/// contiguous read (strided reads become slow gather instructions).
+#[inline]
+fn pack<const L: usize>(x: &[f64], out: &mut [Lanes<L>], width: usize) {
+    for (l, row) in x.chunks_exact(width.max(1)).enumerate() {
+        for (o, v) in out.iter_mut().zip(row) {
+            o.0[l] = *v;
+        }
+    }
+}
+
+/// The inverse of [`pack`]: `rows[l·width + k] = y[k].0[l]`, row by row (each row a contiguous
+/// write; the compiler gathers the reads, which measured faster here than strided writes or a
+/// blocked transpose).
+#[inline]
+fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
+    for (l, row) in rows.chunks_exact_mut(width.max(1)).enumerate() {
+        for (o, v) in row.iter_mut().zip(y) {
+            *o = v.0[l];
+        }
+    }
 }
 
 /// Evaluates `kernel` on every state on the calling thread, groups of [`LANES`] in order
