@@ -361,7 +361,7 @@ class _Progress:
         sys.stderr.flush()
 
 
-_LOCAL_START_ATTEMPTS = 2
+_CONNECT_ATTEMPTS = 2
 
 
 def _connect(address: Optional[str], num_cpus: Optional[int]):
@@ -371,23 +371,24 @@ def _connect(address: Optional[str], num_cpus: Optional[int]):
     except ImportError:
         raise ImportError('backend="ray" needs Ray: pip install "./python[ray]"') from None
     if not ray.is_initialized():
-        if address is None:
-            # "local": a new runtime on this machine, whatever other clusters it runs. Its start
-            # races its own processes (GCS, raylet) on a loaded machine and then fails once with
-            # an internal assertion: a second start, after clearing the half-started one, succeeds.
-            for attempt in range(_LOCAL_START_ATTEMPTS):
-                try:
+        # A local start races its own processes (GCS, raylet) on a loaded machine and can fail
+        # once with an internal assertion; Ray Client's server proxy can fail a first ray://
+        # connection (the server it starts for the client is reaped early: ConnectionAbortedError).
+        # A second attempt, after clearing the half-made one, succeeds.
+        where = "a local Ray runtime" if address is None else f"the Ray cluster at {address}"
+        for attempt in range(_CONNECT_ATTEMPTS):
+            try:
+                if address is None:
+                    # "local": a new runtime on this machine, whatever other clusters it runs.
                     ray.init(address="local", num_cpus=num_cpus, include_dashboard=False, log_to_driver=True)
-                    break
-                except Exception as e:  # Ray raises AssertionError, RuntimeError or ConnectionError here
-                    ray.shutdown()
-                    if attempt + 1 == _LOCAL_START_ATTEMPTS:
-                        raise RuntimeError(
-                            f"could not start a local Ray runtime in {_LOCAL_START_ATTEMPTS} attempts: {e!r}"
-                        ) from e
-                    sys.stderr.write(f"sweep: the local Ray runtime failed to start ({e!r}); starting it again\n")
-        else:
-            ray.init(address=address)
+                else:
+                    ray.init(address=address)
+                break
+            except Exception as e:  # AssertionError, RuntimeError, ConnectionError from Ray
+                ray.shutdown()
+                if attempt + 1 == _CONNECT_ATTEMPTS:
+                    raise RuntimeError(f"could not start or join {where} in {_CONNECT_ATTEMPTS} attempts: {e!r}") from e
+                sys.stderr.write(f"sweep: starting or joining {where} failed ({e!r}); trying again\n")
     return ray
 
 

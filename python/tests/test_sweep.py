@@ -341,6 +341,13 @@ def test_a_local_runtime_that_fails_to_start_once_is_started_again(monkeypatch):
 def test_a_local_runtime_that_never_starts_is_a_runtime_error_naming_the_cause(monkeypatch):
     fake = FakeRay(failures=5)
     monkeypatch.setitem(__import__("sys").modules, "ray", fake)
-    with pytest.raises(RuntimeError, match="could not start a local Ray runtime in 2 attempts.*internal_kv"):
+    with pytest.raises(RuntimeError, match="could not start or join a local Ray runtime in 2 attempts.*internal_kv"):
         sweep._connect(None, 2)
     assert not fake.up and fake.inits == 2
+
+
+def test_a_cluster_connection_that_fails_once_is_made_again(monkeypatch):
+    fake = FakeRay(failures=1)
+    monkeypatch.setitem(__import__("sys").modules, "ray", fake)
+    assert sweep._connect("ray://127.0.0.1:10001", None) is fake
+    assert fake.up and fake.inits == 2 and fake.shutdowns == 1
