@@ -73,6 +73,7 @@ pub mod random;
 pub mod scalar;
 pub mod simulate;
 pub mod spatial;
+pub mod symbolic;
 
 pub use algorithms::aba::{aba, forward_dynamics};
 pub use algorithms::all_terms::all_terms;

@@ -9,12 +9,14 @@
 mod model;
 mod parse;
 mod simulation;
+mod symbolic;
 
 pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
+pub use symbolic::SymbolicError;
 
 use std::borrow::Cow;
 use std::fmt::Write;
@@ -140,6 +142,15 @@ pub enum Error {
     /// A simulation could not start, diverged, or could not proceed.
     #[error("{}", one_line(&.0.to_string()))]
     Simulation(Box<SimulationError>),
+    /// A closed form could not be derived or read ([`crate::symbolic`]).
+    #[error("{}", one_line(&.0.to_string()))]
+    Symbolic(Box<SymbolicError>),
+}
+
+impl From<SymbolicError> for Error {
+    fn from(e: SymbolicError) -> Self {
+        Error::Symbolic(Box::new(e))
+    }
 }
 
 impl From<ModelError> for Error {

@@ -1,0 +1,45 @@
+//! Errors of the symbolic engine ([`crate::symbolic`]).
+
+use thiserror::Error;
+
+use super::one_line;
+
+/// Why a closed form could not be derived, printed or read.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SymbolicError {
+    /// The expansion would exceed the engine's size limit.
+    #[error(
+        "the closed form is too large: {quantity} would hold {terms} terms (limit {limit}); \
+         the expanded equations of motion grow exponentially with the number of joints, so \
+         use the recursive algorithms (eval) or fewer joints"
+    )]
+    TooManyTerms {
+        /// What was being formed ("a product", "a sum", ...).
+        quantity: &'static str,
+        /// The number of terms (or term products) it would hold.
+        terms: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// An expression could not be read.
+    #[error("cannot read the expression at character {position}: {problem} (in '{}')", one_line(text))]
+    Parse {
+        /// 0-based character position.
+        position: usize,
+        /// What is wrong there.
+        problem: &'static str,
+        /// The expression (cut to 60 characters).
+        text: String,
+    },
+    /// An expression names a variable or parameter the model does not have.
+    #[error(
+        "unknown name '{}' in an expression (expected q1.., qd1.., qdd1.. or a parameter)",
+        one_line(name)
+    )]
+    UnknownName {
+        /// The name.
+        name: String,
+        /// 0-based character position.
+        position: usize,
+    },
+}

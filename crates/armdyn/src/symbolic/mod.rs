@@ -1,0 +1,63 @@
+//! Closed-form equations of motion: M(q), C(q, q̇), g(q) and τ as polynomials in sin qᵢ,
+//! cos qᵢ, q̇ᵢ, q̈ᵢ and the model's parameters; readable printing; generated code.
+//!
+//! The engine is the symbolic twin of [`crate::lagrange`] (Spong, Hutchinson & Vidyasagar,
+//! *Robot Modeling and Control*, §7.2–7.4; Lynch & Park, *Modern Robotics*, §8.1):
+//!
+//! ```text
+//! M = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ R_i I_i R_iᵀ J_ω,i,   c_ijk = ½ (∂m_kj/∂q_i + ∂m_ki/∂q_j − ∂m_ij/∂q_k)
+//! C_kj = Σ_i c_ijk q̇_i,   P = −Σ_i m_i gᵀ c_i,   g_k = ∂P/∂q_k,   τ = M q̈ + C q̇ + g
+//! ```
+//!
+//! - [`poly`]: the algebra (canonical form with sᵢ² + cᵢ² = 1, exact ∂/∂qᵢ, size limits).
+//! - [`params`]: the model's constants as numbers or named parameters ([`Symbols`]).
+//! - [`lagrange`]: M, ∂M/∂q, C, P, g, τ ([`closed_form`]).
+//!
+//! ```
+//! use armdyn::{builtin, symbolic, Friction};
+//! // planar2 with the lecture's symbols: m11 = m1 L1² + m2 (L1² + L2² + 2 L1 L2 c2) + I1 + I2.
+//! let params = builtin::PlanarParams::default();
+//! let model = builtin::planar2(&params).unwrap();
+//! let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);
+//! let cf = symbolic::closed_form(&sym, Friction::None).unwrap();
+//! let expected = symbolic::parse_expression(&sym, "m1*L1**2 + m2*(L1**2 + L2**2 + 2*L1*L2*cos(q2)) + I1 + I2").unwrap();
+//! assert_eq!(cf.m[0][0], expected);
+//! ```
+
+pub mod lagrange;
+pub mod params;
+pub mod parse;
+pub mod poly;
+
+pub use lagrange::{closed_form, ClosedForm};
+pub use params::{sym_model, SymJoint, SymModel, Symbols};
+pub use parse::parse_expression;
+pub use poly::{Poly, Ring, Var};
+
+/// The value of every variable slot of `model.ring` at a state: sᵢ = sin qᵢ, cᵢ = cos qᵢ
+/// (revolute), qᵢ (prismatic), q̇ᵢ, q̈ᵢ, sign(q̇ᵢ) (with sign(0) = 0) and the parameters' values
+/// in the model. For [`Poly::eval`].
+pub fn state_values(model: &SymModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+    let ring = &model.ring;
+    let mut v = vec![0.0; ring.len()];
+    for i in 0..ring.n {
+        let get = |x: &[f64]| x.get(i).copied().unwrap_or(0.0);
+        v[ring.slot(Var::Sin(i))] = get(q).sin();
+        v[ring.slot(Var::Cos(i))] = get(q).cos();
+        v[ring.slot(Var::Q(i))] = get(q);
+        v[ring.slot(Var::Qd(i))] = get(qd);
+        v[ring.slot(Var::Qdd(i))] = get(qdd);
+        let s = get(qd);
+        v[ring.slot(Var::Sign(i))] = if s > 0.0 {
+            1.0
+        } else if s < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+    }
+    for (k, value) in model.values.iter().enumerate() {
+        v[ring.slot(Var::Param(k))] = *value;
+    }
+    v
+}
