@@ -14,6 +14,7 @@ mod linearize;
 mod memory;
 mod plot;
 mod simulate;
+mod symbolic;
 
 use clap::{Parser, Subcommand};
 
@@ -93,6 +94,9 @@ enum Command {
     /// State-space matrices A, B of ẋ = f(x, τ) at one state (and of one integrator step).
     #[command(after_help = LINEARIZE_EXAMPLES)]
     Linearize(linearize::Args),
+    /// Closed forms of M, C, g and τ: text, LaTeX, JSON, the derivation, or generated code.
+    #[command(after_help = SYMBOLIC_EXAMPLES)]
+    Symbolic(symbolic::Args),
 }
 
 const MAIN_EXAMPLES: &str = "\
@@ -156,6 +160,17 @@ Examples:
   armdyn linearize --model panda --q 0,0,0,-1.5,0,1.5,0 --qd 0.1,0,0,0,0,0,0 --tau 0,0,0,0,0,0,0
   armdyn linearize --model planar2 --q 0.3,0.2 --dt 0.01 --integrator rk4   discrete-time Ad, Bd";
 
+const SYMBOLIC_EXAMPLES: &str = "\
+Variables q1..qn, qd1..qdn, qdd1..qdn (1-based, joint order). Without --symbols the model's numbers
+are folded in. Size limit: 200000 terms per expression (the expanded closed forms grow fast with the
+number of joints; past the limit the run stops with an error).
+Examples:
+  armdyn symbolic --model planar2 --symbols                  the lecture's M, C, g, tau
+  armdyn symbolic --model planar2 --symbols --format latex --what M,g
+  armdyn symbolic --model planar3 --symbols --format derivation --output planar3.md
+  armdyn symbolic --model ur5 --format json --what g        SymPy-readable expressions
+  armdyn symbolic --model puma560 --format c --name puma --output puma.c";
+
 fn main() {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -183,6 +198,7 @@ fn main() {
         Command::Bench(a) => bench::run(a),
         Command::Identify(a) => identify::run(a),
         Command::Linearize(a) => linearize::run(a),
+        Command::Symbolic(a) => symbolic::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", armdyn::error::one_line(&format!("{e:#}")));

@@ -1,7 +1,8 @@
 //! The symbolic engine: the lecture's closed forms for the two-link arm, symbolically; the
 //! numeric closed forms of real arms and random trees against the recursive algorithms.
 
-use armdyn::symbolic::{closed_form, parse_expression, state_values, sym_model, Symbols};
+use armdyn::symbolic::display::{render, Style};
+use armdyn::symbolic::{self, closed_form, parse_expression, state_values, sym_model, Symbols};
 use armdyn::{builtin, load_model, Data, Friction};
 
 /// Closed forms evaluated against the recursive algorithms: rounding of sums of a few hundred
@@ -14,11 +15,34 @@ fn lcg(seed: &mut u64) -> f64 {
 }
 
 #[test]
+fn planar2_prints_as_the_lecture_writes_it() {
+    let params = builtin::PlanarParams::default();
+    let model = builtin::planar2(&params).unwrap();
+    let sym = sym_model(&model, &Symbols::Planar(params), false);
+    let cf = closed_form(&sym, Friction::None).unwrap();
+    let t = |p: &symbolic::Poly| render(p, &sym, Style::Text);
+    assert_eq!(t(&cf.m[0][0]), "m1 L1² + m2 (L1² + L2² + 2 L1 L2 c2) + I1 + I2");
+    assert_eq!(t(&cf.m[0][1]), "m2 (L2² + L1 L2 c2) + I2");
+    assert_eq!(t(&cf.m[1][1]), "m2 L2² + I2");
+    assert_eq!(t(&cf.c[0][0]), "−m2 L1 L2 s2 qd2");
+    assert_eq!(t(&cf.c[0][1]), "−m2 L1 L2 s2 (qd1 + qd2)");
+    assert_eq!(t(&cf.c[1][0]), "m2 L1 L2 s2 qd1");
+    assert_eq!(t(&cf.c[1][1]), "0");
+    assert_eq!(t(&cf.g[0]), "m1 L1 g c1 + m2 (L1 g c1 + L2 g c12)");
+    assert_eq!(t(&cf.g[1]), "m2 L2 g c12");
+    for row in cf.m.iter().chain(&cf.c) {
+        for p in row {
+            assert_eq!(&parse_expression(&sym, &render(p, &sym, Style::Sympy)).unwrap(), p);
+        }
+    }
+}
+
+#[test]
 fn planar2_symbols_give_the_lecture_closed_forms() {
     let params = builtin::PlanarParams::default();
     let model = builtin::planar2(&params).unwrap();
     let sym = sym_model(&model, &Symbols::Planar(params), false);
-    assert_eq!(sym.ring.params, ["m1", "L1", "I1", "m2", "L2", "I2", "g"]);
+    assert_eq!(sym.ring.params, ["m1", "m2", "L1", "L2", "I1", "I2", "g"]);
     let cf = closed_form(&sym, Friction::None).unwrap();
     let p = |s: &str| parse_expression(&sym, s).unwrap();
     let h = "m2*L1*L2*sin(q2)";

@@ -21,6 +21,20 @@ pub enum SymbolicError {
         /// The limit.
         limit: usize,
     },
+    /// The derivation would take longer than the engine allows.
+    #[error(
+        "the closed form is too costly to derive: it would take more than {limit} units of work \
+         or {seconds} s; \
+         the expanded equations of motion grow exponentially with the number of joints (and \
+         faster for axes that are not along x, y or z), so use the recursive algorithms (eval) \
+         or fewer joints"
+    )]
+    TooMuchWork {
+        /// The work limit (term operations times monomial length).
+        limit: u64,
+        /// The time limit in seconds.
+        seconds: u64,
+    },
     /// An expression could not be read.
     #[error("cannot read the expression at character {position}: {problem} (in '{}')", one_line(text))]
     Parse {

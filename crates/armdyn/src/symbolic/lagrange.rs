@@ -182,6 +182,14 @@ pub fn mass_matrix(model: &SymModel) -> Result<Vec<Vec<Poly>>> {
     Ok(m)
 }
 
+/// Computes the world positions of the centres of mass `c_i(q)` in closed form.
+///
+/// # Errors
+/// [`crate::error::SymbolicError::TooManyTerms`] when the expansion is too large.
+pub fn com_positions(model: &SymModel) -> Result<Vec<PVec>> {
+    Ok(kinematics(model, false)?.com)
+}
+
 /// Computes the potential energy `P = −Σ_i m_i gᵀ c_i(q)` in closed form.
 ///
 /// # Errors
@@ -198,7 +206,7 @@ pub fn potential_energy(model: &SymModel) -> Result<Poly> {
 
 /// The friction torque of joint k as `friction` selects:
 /// `b q̇ + ½(τ_c⁺ + τ_c⁻) sign(q̇) + ½(τ_c⁺ − τ_c⁻) sign(q̇)²` (= τ_c⁺ for q̇ > 0, −τ_c⁻ for q̇ < 0).
-fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result<Poly> {
+pub fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result<Poly> {
     let ring = &model.ring;
     let joint = &model.joints[k];
     let viscous = joint.damping.mul(&Poly::var(ring, Var::Qd(k)), ring)?;
@@ -223,8 +231,11 @@ fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result<Pol
 /// ```
 ///
 /// # Errors
-/// [`crate::error::SymbolicError::TooManyTerms`] when the expansion is too large.
+/// [`crate::error::SymbolicError::TooManyTerms`] when an expression grows past
+/// [`super::poly::MAX_TERMS`] terms, [`crate::error::SymbolicError::TooMuchWork`] when the
+/// derivation would take more than [`super::poly::MAX_WORK`] term operations.
 pub fn closed_form(model: &SymModel, friction: Friction) -> Result<ClosedForm> {
+    let _budget = super::poly::WorkBudget::start();
     let ring = &model.ring;
     let n = ring.n;
     let m = mass_matrix(model)?;

@@ -12,6 +12,10 @@
 //! - [`poly`]: the algebra (canonical form with sᵢ² + cᵢ² = 1, exact ∂/∂qᵢ, size limits).
 //! - [`params`]: the model's constants as numbers or named parameters ([`Symbols`]).
 //! - [`lagrange`]: M, ∂M/∂q, C, P, g, τ ([`closed_form`]).
+//! - [`display`], [`document`], [`derivation`]: text, LaTeX, SymPy, the derivation written out.
+//! - [`expr`], [`unrolled`], [`codegen`]: an expression graph with shared subexpressions, the
+//!   Newton–Euler recursion unrolled on it, and Python / C / Rust code.
+//! - [`parse`]: SymPy syntax read back ([`parse_expression`]).
 //!
 //! ```
 //! use armdyn::{builtin, symbolic, Friction};
@@ -24,10 +28,16 @@
 //! assert_eq!(cf.m[0][0], expected);
 //! ```
 
+pub mod codegen;
+pub mod derivation;
+pub mod display;
+pub mod document;
+pub mod expr;
 pub mod lagrange;
 pub mod params;
 pub mod parse;
 pub mod poly;
+pub mod unrolled;
 
 pub use lagrange::{closed_form, ClosedForm};
 pub use params::{sym_model, SymJoint, SymModel, Symbols};

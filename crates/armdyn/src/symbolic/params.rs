@@ -183,6 +183,14 @@ struct Raw {
 /// Coulomb coefficients take names too (`bi`, `fci`); without it they are left out.
 pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
     let mut namer = Namer { symbolic: *symbols != Symbols::Numeric, params: Vec::new(), values: Vec::new() };
+    if let Symbols::Planar(p) = symbols {
+        // the lecture's order: m1 m2 .. L1 L2 .. I1 I2 .. (then g)
+        for (what, values) in [("m", &p.masses), ("L", &p.lengths), ("I", &p.inertias)] {
+            for (k, v) in values.iter().enumerate() {
+                namer.always(format!("{what}{}", k + 1), *v);
+            }
+        }
+    }
     let mut raws = Vec::new();
     for (i, joint) in model.joints().iter().enumerate() {
         let l = i + 1;
@@ -260,7 +268,7 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
     let gravity = model.gravity();
     let g_norm = gravity.norm();
     let g_named = namer.named("g".into(), g_norm);
-    let ring = Ring { n: model.nv(), params: namer.params };
+    let ring = Ring::new(model.nv(), namer.params);
     let gravity: PVec = match g_named {
         Named::Param(..) => {
             let dir = gravity / g_norm;

@@ -52,6 +52,63 @@ pub enum Var {
 /// Slots per joint in an exponent vector: s, c, q, q̇, q̈, sign.
 const PER_JOINT: usize = 6;
 
+/// The most work one derivation ([`super::closed_form`]) may spend, in term operations (term
+/// products of multiplications, terms of sums and derivatives) times the length of a monomial
+/// (6 per joint plus the parameters): some seconds on one core. Past it, or past
+/// [`MAX_SECONDS`], the derivation is refused. The Panda's full M, C, g, τ take 4 % of it.
+pub const MAX_WORK: u64 = 1_000_000_000;
+/// The longest one derivation may run, in seconds, whatever its work count.
+pub const MAX_SECONDS: u64 = 30;
+
+thread_local! {
+    /// The term operations left to the derivation running on this thread (`None`: no limit).
+    static WORK_LEFT: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
+    /// When the derivation running on this thread started.
+    static WORK_START: std::cell::Cell<Option<std::time::Instant>> = const { std::cell::Cell::new(None) };
+}
+
+/// Spends `ops` term operations on monomials of `width` slots of the running derivation's budget.
+fn spend(ops: usize, width: usize) -> Result<()> {
+    let cost = (ops as u64).saturating_mul(width.max(1) as u64);
+    let late = WORK_START.with(|t| t.get()).is_some_and(|t| t.elapsed().as_secs() >= MAX_SECONDS);
+    WORK_LEFT.with(|w| match w.get() {
+        None => Ok(()),
+        Some(left) if left >= cost && !late => {
+            w.set(Some(left - cost));
+            Ok(())
+        }
+        Some(_) => Err(SymbolicError::TooMuchWork { limit: MAX_WORK, seconds: MAX_SECONDS }.into()),
+    })
+}
+
+/// Limits the work of the polynomial operations on this thread to [`MAX_WORK`] while it lives.
+pub struct WorkBudget(Option<u64>);
+
+impl WorkBudget {
+    /// Starts a budget of [`MAX_WORK`] (nested budgets keep the outer one).
+    pub fn start() -> Self {
+        let outer = WORK_LEFT.with(|w| w.get());
+        if outer.is_none() {
+            WORK_LEFT.with(|w| w.set(Some(MAX_WORK)));
+            WORK_START.with(|t| t.set(Some(std::time::Instant::now())));
+        }
+        WorkBudget(outer)
+    }
+    /// The term operations spent so far under this budget.
+    pub fn spent(&self) -> u64 {
+        WORK_LEFT.with(|w| w.get()).map_or(0, |left| MAX_WORK - left)
+    }
+}
+
+impl Drop for WorkBudget {
+    fn drop(&mut self) {
+        if self.0.is_none() {
+            WORK_LEFT.with(|w| w.set(None));
+            WORK_START.with(|t| t.set(None));
+        }
+    }
+}
+
 /// The variables of one model: n joints and the parameter names.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ring {
@@ -62,6 +119,10 @@ pub struct Ring {
 }
 
 impl Ring {
+    /// The ring of `n` joints with the parameters `params`.
+    pub fn new(n: usize, params: Vec<String>) -> Self {
+        Ring { n, params }
+    }
     /// The number of exponent slots.
     pub fn len(&self) -> usize {
         PER_JOINT * self.n + self.params.len()
@@ -197,6 +258,8 @@ impl Poly {
 
     /// `a + k b`.
     pub fn add_scaled(&self, b: &Poly, k: f64) -> Result<Poly> {
+        let width = self.terms.keys().chain(b.terms.keys()).next().map_or(1, |m| m.len());
+        spend(self.len() + b.len(), width)?;
         let mut out = self.clone();
         for (m, c) in &b.terms {
             *out.terms.entry(m.clone()).or_insert(0.0) += k * c;
@@ -236,6 +299,7 @@ impl Poly {
             }
             .into());
         }
+        spend(pairs, ring.len())?;
         let mut out = Poly::zero();
         let mut e = vec![0u8; ring.len()];
         for (ma, ca) in &self.terms {
@@ -252,6 +316,7 @@ impl Poly {
 
     /// ∂/∂qᵢ: `∂sᵢ/∂qᵢ = cᵢ`, `∂cᵢ/∂qᵢ = −sᵢ` (revolute), `∂qᵢ/∂qᵢ = 1` (prismatic).
     pub fn diff_q(&self, ring: &Ring, i: usize) -> Result<Poly> {
+        spend(self.len(), ring.len())?;
         let (ks, kc, kq) = (ring.slot(Var::Sin(i)), ring.slot(Var::Cos(i)), ring.slot(Var::Q(i)));
         let mut out = Poly::zero();
         for (m, &c) in &self.terms {
