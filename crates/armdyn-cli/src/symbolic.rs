@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use armdyn::symbolic::codegen::{self, Language};
-use armdyn::symbolic::display::{render, Style};
+use armdyn::symbolic::display::{render, render_by_motion, terms_of, Style};
 use armdyn::symbolic::document::{self, Selection};
 use armdyn::symbolic::{closed_form, sym_model, Symbols};
 use armdyn::{builtin, Friction};
@@ -175,6 +175,11 @@ fn json(sym: &armdyn::symbolic::SymModel, cf: &armdyn::symbolic::ClosedForm, wha
     let vector = |v: &[armdyn::symbolic::Poly]| {
         format!("[\n    {}\n  ]", v.iter().map(expr).collect::<Vec<_>>().join(",\n    "))
     };
+    // τ by motion factors: (m_11) qdd1 + ... + (gravity)
+    let tau_expr = |p: &armdyn::symbolic::Poly| s(&render_by_motion(&terms_of(p, sym), sym, Style::Sympy));
+    let tau = |v: &[armdyn::symbolic::Poly]| {
+        format!("[\n    {}\n  ]", v.iter().map(tau_expr).collect::<Vec<_>>().join(",\n    "))
+    };
     if what.m {
         out.push_str(&format!(",\n  \"M\": {}", matrix(&cf.m)));
     }
@@ -185,7 +190,7 @@ fn json(sym: &armdyn::symbolic::SymModel, cf: &armdyn::symbolic::ClosedForm, wha
         out.push_str(&format!(",\n  \"g\": {}", vector(&cf.g)));
     }
     if what.tau {
-        out.push_str(&format!(",\n  \"tau\": {}", vector(&cf.tau)));
+        out.push_str(&format!(",\n  \"tau\": {}", tau(&cf.tau)));
     }
     out.push_str("\n}\n");
     out

@@ -88,6 +88,7 @@ fn planar2_text_is_the_lecture() {
         "C[2,2] = 0",
         "g[1] = m1 L1 g c1 + m2 (L1 g c1 + L2 g c12)",
         "g[2] = m2 L2 g c12",
+        "tau[2] = (m2 (L2² + L1 L2 c2) + I2) qdd1 + (m2 L2² + I2) qdd2 + m2 L1 L2 s2 qd1² + m2 L2 g c12",
     ] {
         assert!(out.lines().any(|l| l == line), "missing line '{line}' in:\n{out}");
     }
@@ -163,6 +164,16 @@ fn check_json(spec: &str) {
 fn numeric_json_of_real_arms_and_a_random_tree_evaluates_to_the_library_numbers() {
     for spec in ["puma560", "ur5", "panda", "random-tree:5:3"] {
         check_json(spec);
+    }
+}
+
+#[test]
+fn numeric_text_of_real_arms_has_no_rounding_noise_and_no_cosine_squares() {
+    for spec in ["ur5", "puma560"] {
+        let out = ok(&["symbolic", "--model", spec]);
+        assert!(!out.contains("0.00000000"), "{spec}: noise terms printed");
+        assert!(!out.contains("c1²") && !out.contains("c2²"), "{spec}: c² not reduced");
+        assert!(out.lines().any(|l| l.starts_with("tau[6] = ")), "{spec}");
     }
 }
 

@@ -5,14 +5,14 @@
 
 use std::fmt::Write;
 
-use super::display::{render, render_terms, shorthands, terms_of, Style, Term};
-use super::document::{latex, Selection};
+use super::display::{render_terms, shorthands, terms_of, Style, Term};
+use super::document::{latex, printable, Selection};
 use super::lagrange::com_positions;
 use super::poly::{Poly, Var};
 use super::{ClosedForm, SymModel};
 
 fn tex(p: &Poly, model: &SymModel) -> String {
-    render(p, model, Style::Latex)
+    render_terms(&printable(terms_of(p, model)), model, Style::Latex)
 }
 
 /// `\frac{\partial m_{kj}}{\partial q_{i}}` (1-based).
@@ -84,7 +84,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
     out.push_str("\nMultiplying out and using $s_i^2 + c_i^2 = 1$:\n\n");
     for k in 0..n {
         for j in k..n {
-            let t = terms_of(&cf.m[k][j], model);
+            let t = printable(terms_of(&cf.m[k][j], model));
             let _ = writeln!(out, "$$m_{{{}{}}} = {}$$", k + 1, j + 1, render_terms(&t, model, Style::Latex));
             legend_terms.extend(t);
         }
@@ -108,7 +108,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
             for i in 0..n {
                 christoffel_line(&mut out, model, cf, i, j, k);
             }
-            let t = terms_of(&cf.c[k][j], model);
+            let t = printable(terms_of(&cf.c[k][j], model));
             let _ =
                 writeln!(out, "$$C_{{{}{}}} = {}$$\n", k + 1, j + 1, render_terms(&t, model, Style::Latex));
             legend_terms.extend(t);
@@ -116,11 +116,11 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
     }
 
     out.push_str("## 3. Potential energy and gravity\n\n");
-    let p = terms_of(&cf.potential, model);
+    let p = printable(terms_of(&cf.potential, model));
     let _ = writeln!(out, "$$P = -\\sum_i m_i\\, g^T c_i = {}$$\n", render_terms(&p, model, Style::Latex));
     legend_terms.extend(p);
     for k in 0..n {
-        let t = terms_of(&cf.g[k], model);
+        let t = printable(terms_of(&cf.g[k], model));
         let _ = writeln!(
             out,
             "$$g_{{{}}} = \\frac{{\\partial P}}{{\\partial q_{{{}}}}} = {}$$",

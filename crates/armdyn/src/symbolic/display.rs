@@ -270,6 +270,78 @@ pub fn render_terms(terms: &[Term], model: &SymModel, style: Style) -> String {
     join(items.into_iter().map(|(_, neg, body)| (neg, body)), style)
 }
 
+/// Prints τ as a person writes it: each acceleration and velocity product with its coefficient,
+/// `(m1 L1² + m2 (…) + I1 + I2) qdd1 + … − m2 L1 L2 s2 qd2² + …`, then the terms without
+/// motion (gravity), each coefficient printed by [`render_terms`].
+///
+/// ```
+/// use armdyn::{builtin, symbolic};
+/// use armdyn::symbolic::display::{render_by_motion, terms_of, Style};
+/// let params = builtin::PlanarParams::default();
+/// let model = builtin::planar2(&params).unwrap();
+/// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);
+/// let cf = symbolic::closed_form(&sym, armdyn::Friction::None).unwrap();
+/// assert_eq!(
+///     render_by_motion(&terms_of(&cf.tau[1], &sym), &sym, Style::Text),
+///     "(m2 (L2² + L1 L2 c2) + I2) qdd1 + (m2 L2² + I2) qdd2 + m2 L1 L2 s2 qd1² + m2 L2 g c12"
+/// );
+/// ```
+pub fn render_by_motion(terms: &[Term], model: &SymModel, style: Style) -> String {
+    let mut groups: BTreeMap<(u8, Factors), Vec<Term>> = BTreeMap::new();
+    for t in terms {
+        let motion: Factors =
+            t.factors.iter().filter(|(a, _)| a.is_motion()).map(|(a, e)| (a.clone(), *e)).collect();
+        let rest: Factors =
+            t.factors.iter().filter(|(a, _)| !a.is_motion()).map(|(a, e)| (a.clone(), *e)).collect();
+        // accelerations first, then velocity products, then friction, then no motion
+        let rank = if motion.is_empty() {
+            3
+        } else if motion.keys().any(|a| matches!(a, Atom::Qdd(_))) {
+            0
+        } else if motion.keys().any(|a| matches!(a, Atom::Sign(_))) {
+            2
+        } else {
+            1
+        };
+        groups.entry((rank, motion)).or_default().push(Term { coef: t.coef, factors: rest });
+    }
+    let mut items: Vec<(bool, String)> = Vec::new();
+    for ((_, motion), inner) in groups {
+        let coefficient = render_terms(&inner, model, style);
+        let motion_text: Vec<String> = motion.iter().map(|(a, e)| atom_text(a, *e, model, style)).collect();
+        if motion.is_empty() {
+            // the terms without motion, as one block: split its leading sign off
+            items.push(split_sign(&coefficient));
+            continue;
+        }
+        let (neg, body) = split_sign(&coefficient);
+        let single = !body.contains(" + ") && !body.contains(" - ") && !body.contains(" − ");
+        let mut parts = Vec::new();
+        if single {
+            if body != "1" {
+                parts.push(body);
+            }
+            parts.extend(motion_text);
+            items.push((neg, parts.join(sep(style))));
+        } else {
+            parts.push(paren(&coefficient, style));
+            parts.extend(motion_text);
+            items.push((false, parts.join(sep(style))));
+        }
+    }
+    join(items.into_iter(), style)
+}
+
+/// `(negative, magnitude)` of a printed sum's leading sign; the rest of the sum is kept.
+fn split_sign(s: &str) -> (bool, String) {
+    for minus in ["−", "-"] {
+        if let Some(rest) = s.strip_prefix(minus) {
+            return (true, rest.to_string());
+        }
+    }
+    (false, s.to_string())
+}
+
 type SortKey = (usize, Vec<(usize, i16)>, Factors);
 
 /// Pure-parameter terms first, then by parameters (higher powers first), then the variables.

@@ -1,6 +1,6 @@
 //! Whole documents of closed forms: plain text and LaTeX, with the shorthands declared.
 
-use super::display::{render_terms, shorthands, terms_of, Style, Term};
+use super::display::{render_by_motion, render_terms, shorthands, terms_of, Style, Term};
 use super::poly::Poly;
 use super::{ClosedForm, SymModel};
 
@@ -25,6 +25,8 @@ impl Selection {
 /// One printed quantity: its name and its entries with their 1-based indices.
 struct Quantity<'a> {
     name: &'static str,
+    /// Whether entries print by motion factors (τ).
+    by_motion: bool,
     latex: &'static str,
     entries: Vec<(Vec<usize>, &'a Poly)>,
     rows: Option<usize>,
@@ -38,16 +40,34 @@ fn quantities<'a>(cf: &'a ClosedForm, what: Selection) -> Vec<Quantity<'a>> {
     let vector = |v: &'a [Poly]| v.iter().enumerate().map(|(i, p)| (vec![i + 1], p)).collect::<Vec<_>>();
     let mut out = Vec::new();
     if what.m {
-        out.push(Quantity { name: "M", latex: "M(q)", entries: matrix(&cf.m), rows: Some(n) });
+        out.push(Quantity {
+            name: "M",
+            by_motion: false,
+            latex: "M(q)",
+            entries: matrix(&cf.m),
+            rows: Some(n),
+        });
     }
     if what.c {
-        out.push(Quantity { name: "C", latex: "C(q, \\dot{q})", entries: matrix(&cf.c), rows: Some(n) });
+        out.push(Quantity {
+            name: "C",
+            by_motion: false,
+            latex: "C(q, \\dot{q})",
+            entries: matrix(&cf.c),
+            rows: Some(n),
+        });
     }
     if what.g {
-        out.push(Quantity { name: "g", latex: "g(q)", entries: vector(&cf.g), rows: None });
+        out.push(Quantity { name: "g", by_motion: false, latex: "g(q)", entries: vector(&cf.g), rows: None });
     }
     if what.tau {
-        out.push(Quantity { name: "tau", latex: "\\tau", entries: vector(&cf.tau), rows: None });
+        out.push(Quantity {
+            name: "tau",
+            by_motion: true,
+            latex: "\\tau",
+            entries: vector(&cf.tau),
+            rows: None,
+        });
     }
     out
 }
@@ -65,6 +85,17 @@ fn parameter_line(model: &SymModel) -> Option<String> {
     })
 }
 
+/// Below this fraction of an entry's largest coefficient, text and LaTeX leave a term out (a
+/// model's own rounding, such as I_xx and I_yy that differ in the 12th digit, leaves terms of
+/// 1e-13 in numeric closed forms); JSON and generated code keep every term.
+pub const PRINT_RELATIVE: f64 = 1e-10;
+
+/// The terms worth printing (see [`PRINT_RELATIVE`]).
+pub fn printable(terms: Vec<Term>) -> Vec<Term> {
+    let largest = terms.iter().fold(0.0f64, |a, t| a.max(t.coef.abs()));
+    terms.into_iter().filter(|t| t.coef.abs() >= PRINT_RELATIVE * largest).collect()
+}
+
 /// A value to 6 significant digits, with its sign.
 fn signed(v: f64) -> String {
     let s = super::display::number(v.abs(), Style::Text);
@@ -80,7 +111,7 @@ fn signed(v: f64) -> String {
 pub fn text(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
     let qs = quantities(cf, what);
     let printed: Vec<Vec<Vec<Term>>> =
-        qs.iter().map(|q| q.entries.iter().map(|(_, p)| terms_of(p, model)).collect()).collect();
+        qs.iter().map(|q| q.entries.iter().map(|(_, p)| printable(terms_of(p, model))).collect()).collect();
     let mut out = format!("{}: tau = M(q) qdd + C(q, qd) qd + g(q)", model.name);
     out.push_str(&format!(
         " ({} joints; variables q1..q{n}, qd1..qd{n}, qdd1..qdd{n})\n",
@@ -100,12 +131,12 @@ pub fn text(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
         out.push('\n');
         for ((idx, _), t) in q.entries.iter().zip(terms) {
             let idx: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
-            out.push_str(&format!(
-                "{}[{}] = {}\n",
-                q.name,
-                idx.join(","),
+            let text = if q.by_motion {
+                render_by_motion(t, model, Style::Text)
+            } else {
                 render_terms(t, model, Style::Text)
-            ));
+            };
+            out.push_str(&format!("{}[{}] = {}\n", q.name, idx.join(","), text));
         }
     }
     out
@@ -122,8 +153,12 @@ pub fn latex(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
             .entries
             .iter()
             .map(|(_, p)| {
-                let t = terms_of(p, model);
-                let s = render_terms(&t, model, Style::Latex);
+                let t = printable(terms_of(p, model));
+                let s = if q.by_motion {
+                    render_by_motion(&t, model, Style::Latex)
+                } else {
+                    render_terms(&t, model, Style::Latex)
+                };
                 all.extend(t);
                 s
             })

@@ -110,6 +110,13 @@ fn snap_zero(x: f64) -> f64 {
     }
 }
 
+/// `x` to 12 significant digits: the centre of mass and the inertia about it come out of the
+/// spatial inertia with rounding noise (an I_xx that should equal I_yy differs by 1e-17), which
+/// would otherwise leave terms of size 1e-13 in the closed forms.
+fn round12(x: f64) -> f64 {
+    format!("{:.11e}", snap_zero(x)).parse().unwrap_or(x)
+}
+
 /// Collects named parameters; a zero value stays the constant 0.
 struct Namer {
     symbolic: bool,
@@ -195,8 +202,9 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
     for (i, joint) in model.joints().iter().enumerate() {
         let l = i + 1;
         let t = joint.placement.trans;
-        let c = joint.body.com();
-        let ic = joint.body.inertia_com();
+        let c = joint.body.com().map(round12);
+        let ic = joint.body.inertia_com().map(round12);
+        let t = t.map(round12);
         let raw = match symbols {
             Symbols::Planar(p) if p.n() == model.nv() => {
                 let mass = namer.always(format!("m{l}"), p.masses[i]);
@@ -224,7 +232,7 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
                     namer.named(format!("py{l}"), t[1]),
                     namer.named(format!("pz{l}"), t[2]),
                 ];
-                let mass = namer.named(format!("m{l}"), joint.body.mass);
+                let mass = namer.named(format!("m{l}"), round12(joint.body.mass));
                 let com = [
                     namer.named(format!("cx{l}"), c[0]),
                     namer.named(format!("cy{l}"), c[1]),
