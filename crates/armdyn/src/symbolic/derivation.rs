@@ -1,4 +1,5 @@
-//! The textbook derivation written out (Markdown + LaTeX): K and M from the Jacobians, every
+//! The textbook derivation written out (Markdown + LaTeX; centres of mass written r_i and Coriolis
+//! entries C_kj so as not to clash with the shorthands c_i = cos q_i): K and M from the Jacobians, every
 //! Coriolis entry from its Christoffel terms with the reason each vanishing term vanishes, P
 //! and g = ∂P/∂q, and the final matrices. Spong, Hutchinson & Vidyasagar, *Robot Modeling and
 //! Control*, §7.2–7.4 (the two-link arm in §7.4 is the lecture's example).
@@ -44,7 +45,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
     out.push_str(
         "The kinetic energy is $K = \\tfrac12 \\dot q^T M(q) \\dot q$ with\n\
          $$M(q) = \\sum_i m_i J_{v,i}^T J_{v,i} + J_{\\omega,i}^T R_i I_i R_i^T J_{\\omega,i},$$\n\
-         where $J_{v,i} = \\partial c_i / \\partial q$ is the Jacobian of the centre of mass $c_i$ of body $i$ \
+         where $J_{v,i} = \\partial r_i / \\partial q$ is the Jacobian of the world position $r_i$ of the centre of mass of body $i$ \
          and column $j$ of $J_{\\omega,i}$ is the axis of joint $j$ for a revolute joint $j$ that moves body $i$ (zero otherwise).\n\n",
     );
     match com_positions(model) {
@@ -53,7 +54,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
                 let comps: Vec<String> = c.iter().map(|x| tex(x, model)).collect();
                 let _ = writeln!(
                     out,
-                    "$$c_{{{}}} = \\begin{{bmatrix}} {} \\end{{bmatrix}}$$",
+                    "$$r_{{{}}} = \\begin{{bmatrix}} {} \\end{{bmatrix}}$$",
                     i + 1,
                     comps.join(" \\\\ ")
                 );
@@ -117,7 +118,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
 
     out.push_str("## 3. Potential energy and gravity\n\n");
     let p = printable(terms_of(&cf.potential, model));
-    let _ = writeln!(out, "$$P = -\\sum_i m_i\\, g^T c_i = {}$$\n", render_terms(&p, model, Style::Latex));
+    let _ = writeln!(out, "$$P = -\\sum_i m_i\\, g^T r_i = {}$$\n", render_terms(&p, model, Style::Latex));
     legend_terms.extend(p);
     for k in 0..n {
         let t = printable(terms_of(&cf.g[k], model));
