@@ -118,3 +118,45 @@ fn numeric_closed_forms_of_a_random_tree_match_the_recursive_algorithms() {
     check_numeric("random-tree:5:3", Friction::Full, 5);
     check_numeric("planar3:b=0.2,fc=0.1", Friction::Full, 5);
 }
+
+#[test]
+fn an_arm_too_large_to_expand_is_refused_with_a_typed_error() {
+    let model = load_model("planar40").unwrap();
+    let sym = sym_model(&model, &Symbols::Numeric, false);
+    match closed_form(&sym, Friction::None) {
+        Err(armdyn::Error::Symbolic(e)) => assert!(
+            matches!(
+                *e,
+                armdyn::error::SymbolicError::TooMuchWork { .. }
+                    | armdyn::error::SymbolicError::TooManyTerms { .. }
+            ),
+            "{e:?}"
+        ),
+        other => panic!("planar40 expanded: {:?}", other.map(|_| ())),
+    }
+}
+
+#[test]
+fn bad_expressions_are_typed_errors() {
+    let model = builtin::planar2(&Default::default()).unwrap();
+    let sym = sym_model(&model, &Symbols::Numeric, false);
+    use armdyn::error::SymbolicError;
+    let err = |s: &str| match parse_expression(&sym, s) {
+        Err(armdyn::Error::Symbolic(e)) => *e,
+        other => panic!("'{s}' read as {other:?}"),
+    };
+    assert!(matches!(err("q1 + 1"), SymbolicError::Parse { position: 0, .. }));
+    assert!(matches!(err("cos(q1"), SymbolicError::Parse { .. }));
+    assert!(matches!(err("m7*qd1"), SymbolicError::UnknownName { ref name, .. } if name == "m7"));
+    assert!(matches!(err("qd1/qd2"), SymbolicError::Parse { .. }));
+    assert!(matches!(err("qd1**99"), SymbolicError::Parse { .. }));
+    assert!(matches!(err("qd3"), SymbolicError::UnknownName { .. }));
+    assert_eq!(
+        parse_expression(&sym, "sin(2*q1)").unwrap(),
+        parse_expression(&sym, "2*sin(q1)*cos(q1)").unwrap()
+    );
+    assert_eq!(
+        parse_expression(&sym, "cos(q1 - q2)").unwrap(),
+        parse_expression(&sym, "cos(q1)*cos(q2) + sin(q1)*sin(q2)").unwrap()
+    );
+}
