@@ -107,3 +107,6 @@ struct LibraryGuideDoctests;
 #[cfg(doctest)]
 #[doc = include_str!("../../../docs/simulation.md")]
 struct SimulationGuideDoctests;
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/simd.md")]
+struct SimdGuideDoctests;
