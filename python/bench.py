@@ -20,12 +20,17 @@ triangle of M, armdyn's the full matrix.
 import argparse
 import os
 import platform
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-import armdyn
+# `python python/bench.py` puts python/ first on sys.path, where the source folder armdyn/ (no
+# compiled extension in it) would shadow the installed package: take that entry out.
+sys.path = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+import armdyn  # noqa: E402
 
 ROBOTS = Path(__file__).resolve().parent.parent / "crates" / "armdyn" / "robots"
 URDF = {"ur5": "ur5_robot.urdf", "panda": "panda_fixed_fingers.urdf", "kinova": "kinova.urdf"}

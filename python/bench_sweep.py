@@ -15,10 +15,15 @@ import platform
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
-import armdyn
+# `python python/bench.py` puts python/ first on sys.path, where the source folder armdyn/ (no
+# compiled extension in it) would shadow the installed package: take that entry out.
+sys.path = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+import armdyn  # noqa: E402
 from armdyn import sweep
 
 

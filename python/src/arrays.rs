@@ -12,7 +12,7 @@ use crate::errors::{batch_error, invalid, value_error};
 use armdyn::batch::kernel::{self, Kernel, Path};
 use armdyn::{Data, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
-use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{AllowTypeChange, PyArray, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
@@ -84,16 +84,19 @@ impl Evaluator<'_> {
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
     {
         let model = self.model;
-        let mut out = vec![0.0; width];
-        let result = match self.data.try_lock() {
-            Ok(mut data) => f(model, &mut data, inputs, &mut out),
-            Err(_) => f(model, &mut Data::new(model), inputs, &mut out),
+        let run = |out: &mut [f64]| match self.data.try_lock() {
+            Ok(mut data) => f(model, &mut data, inputs, out),
+            Err(_) => f(model, &mut Data::new(model), inputs, out),
         };
-        result.map_err(value_error)?;
         if out_shape.is_empty() {
+            let mut out = [0.0; 1];
+            run(&mut out[..width]).map_err(value_error)?;
             return Ok(PyFloat::new(py, out[0]).into_any());
         }
-        small_array(py, out_shape, &out)
+        // The result is written straight into the numpy array it is returned as.
+        let mut array = PyArray::<f64, IxDyn>::zeros(py, IxDyn(out_shape), false);
+        run(fresh_slice(&mut array)?).map_err(value_error)?;
+        Ok(array.into_any())
     }
 }
 
@@ -250,19 +253,23 @@ fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
     unsafe { a.as_slice().ok() }
 }
 
+/// The entries of an array this call has just created, for writing.
+///
+/// Sound for the same reason as [`c_vector`], and more simply: nobody else holds the new array
+/// (it has not been returned to Python yet), the GIL is held, and no Python code runs while the
+/// slice lives. It skips the `numpy` crate's borrow tracking (`readwrite()`), a third of a small
+/// call's cost.
+#[allow(unsafe_code)]
+fn fresh_slice<'a>(array: &'a mut Bound<'_, PyArray<f64, IxDyn>>) -> PyResult<&'a mut [f64]> {
+    // SAFETY: see above; a C-contiguous float64 array created by `zeros` (never shared).
+    unsafe { array.as_slice_mut() }.map_err(|e| invalid(format!("internal error: {e}")))
+}
+
 /// A numpy array of `shape` that takes ownership of `values` (C order, as many as `shape` holds).
 pub fn owned_array(py: Python<'_>, shape: Vec<usize>, values: Vec<f64>) -> PyResult<Bound<'_, PyAny>> {
     let a =
         ArrayD::from_shape_vec(IxDyn(&shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
     Ok(PyArray::from_owned_array(py, a).into_any())
-}
-
-/// A numpy array of `shape` holding a copy of `values` (C order): for single-state results,
-/// cheaper than handing numpy a Rust-owned buffer.
-pub fn small_array<'py>(py: Python<'py>, shape: &[usize], values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
-    let a =
-        ArrayViewD::from_shape(IxDyn(shape), values).map_err(|e| invalid(format!("internal error: {e}")))?;
-    Ok(PyArray::from_array(py, &a).into_any())
 }
 
 /// Copies a matrix into `out` in C (row-major) order (nalgebra stores columns).
