@@ -3,7 +3,9 @@
 //! Models: the Panda, UR5 and Kinova URDFs of `crates/armdyn/robots/` (the same files
 //! Pinocchio's numbers come from) and random serial chains of 7, 14 and 30 revolute joints with
 //! random axes, the analytical derivatives (`rnea_derivatives`, `aba_derivatives`,
-//! `gravity_derivatives`) and one simulator step (`rk4_step`). Each benchmark cycles through `STATES` pre-generated states
+//! `gravity_derivatives`), one simulator step (`rk4_step`), and the batch kernels on the f64 and
+//! the SIMD lane path (`batch_f64/rnea/panda`, `batch_lanes/rnea/panda`, …: one `kernel::fill`
+//! over the 256 states, criterion's time divided by 256 is ns per state). Each benchmark cycles through `STATES` pre-generated states
 //! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
 //!
 //! ```text
@@ -118,6 +120,40 @@ fn benches(c: &mut Criterion) {
         armdyn::gravity_derivatives(m, d, q).unwrap()[(0, 0)]
     });
     bench_rk4_step(c, &cases);
+    bench_batches(c, &cases);
+}
+
+/// `kernel::fill` over all of a case's states, on the f64 path (`batch_f64/…`) and in SIMD
+/// lanes (`batch_lanes/…`), for RNEA, CRBA, ABA and the gravity torque. One iteration is the
+/// whole batch of `STATES` states.
+fn bench_batches(c: &mut Criterion, cases: &[Case]) {
+    use armdyn::batch::kernel::{
+        fill, ForwardDynamics, GravityTorque, InverseDynamics, Kernel, MassMatrix, Path,
+    };
+    fn one<K: Kernel>(c: &mut Criterion, alg: &str, kernel: K, cases: &[Case], pick: &[usize]) {
+        for (path, prefix) in [(Path::Scalar, "batch_f64"), (Path::Lanes, "batch_lanes")] {
+            let mut group = c.benchmark_group(format!("{prefix}/{alg}"));
+            for case in cases {
+                let cat = |i: usize| -> Vec<f64> {
+                    case.states.iter().flat_map(|s| [&s.0, &s.1, &s.2, &s.3][i].iter().copied()).collect()
+                };
+                let inputs: Vec<Vec<f64>> = pick.iter().map(|&i| cat(i)).collect();
+                let x: Vec<&[f64]> = inputs.iter().map(|v| &v[..]).collect();
+                let mut out = vec![0.0; case.states.len() * kernel.width(&case.model)];
+                group.bench_function(BenchmarkId::from_parameter(&case.label), |b| {
+                    b.iter(|| {
+                        fill(&case.model, &kernel, black_box(&x), &mut out, path).expect("a batch");
+                        out[0]
+                    })
+                });
+            }
+            group.finish();
+        }
+    }
+    one(c, "rnea", InverseDynamics(Friction::None), cases, &[0, 1, 2]);
+    one(c, "crba", MassMatrix, cases, &[0]);
+    one(c, "aba", ForwardDynamics(Friction::None), cases, &[0, 1, 3]);
+    one(c, "gravity", GravityTorque, cases, &[0]);
 }
 
 /// One step of the simulator (classic RK4, Δt = 1 ms, zero torque, the model's friction, joint

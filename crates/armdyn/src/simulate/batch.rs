@@ -93,7 +93,10 @@ enum Group {
     Single(Vec<Option<Stepper<f64>>>),
 }
 
-/// K simulations of one model stepped together in SIMD lanes (see the [module docs](self)).
+/// K simulations of one model stepped together in SIMD lanes, one per lane, each bit for bit the
+/// trajectory of a [`Simulator`](super::Simulator) with the same settings, `JointLimits::Ignore`
+/// and `Input::Constant`; Euler or RK4, constant torques, friction; a diverging simulation stops
+/// with the simulator's error and the others go on.
 pub struct BatchSimulator<'m> {
     model: &'m Model,
     settings: Settings,
