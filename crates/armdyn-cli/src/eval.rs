@@ -301,12 +301,15 @@ fn eval_stream(
             first_line += 1;
             continue;
         }
-        let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
-        let results = match pool {
-            Some(workers) if chunk.len() >= PARALLEL_MIN_LINES => {
-                workers.install(|| batch::par_map(model, &chunk, job))
+        let parallel = pool.filter(|_| chunk.len() >= PARALLEL_MIN_LINES);
+        let results = if settings.plain() {
+            eval_lines_in_lanes(model, &chunk, settings, parallel)
+        } else {
+            let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
+            match parallel {
+                Some(workers) => workers.install(|| batch::par_map(model, &chunk, job)),
+                None => batch::map(model, &chunk, job),
             }
-            _ => batch::map(model, &chunk, job),
         };
         for (k, result) in results.into_iter().enumerate() {
             match result {
@@ -320,6 +323,55 @@ fn eval_stream(
         writer.flush().map_err(EvalError::Write)?;
         first_line += chunk.len();
     }
+}
+
+impl Settings {
+    /// Only the contract's keys by the recursive route: what `batch::evaluate` computes.
+    fn plain(&self) -> bool {
+        self.method == Method::Recursive && !self.christoffel && !self.regressor && !self.derivatives
+    }
+}
+
+/// The lines of a chunk by [`batch::evaluate`], which takes consecutive states of the same
+/// shape L at a time in SIMD lanes (the same bits as one by one): parse every line, evaluate
+/// the states that parsed, format every record; each line's result (or what is wrong with it)
+/// in input order.
+fn eval_lines_in_lanes(
+    model: &Model,
+    chunk: &[Vec<u8>],
+    settings: Settings,
+    pool: Option<&rayon::ThreadPool>,
+) -> Vec<Result<Vec<u8>, String>> {
+    let parse = |_: &mut Data, line: &Vec<u8>| {
+        let line = line.strip_suffix(b"\n").unwrap_or(line);
+        parse_state(model, line.strip_suffix(b"\r").unwrap_or(line))
+    };
+    let parsed = match pool {
+        Some(workers) => workers.install(|| batch::par_map(model, chunk, parse)),
+        None => batch::map(model, chunk, parse),
+    };
+    let mut states: Vec<State> = Vec::with_capacity(parsed.len());
+    let slots: Vec<Result<(), String>> = parsed.into_iter().map(|p| p.map(|s| states.push(s))).collect();
+    let evaluated = match pool {
+        Some(workers) => workers.install(|| batch::evaluate(model, &states, settings.friction)),
+        None => batch::evaluate_sequential(model, &states, settings.friction),
+    };
+    let mut evaluated = evaluated.into_iter();
+    slots
+        .into_iter()
+        .map(|slot| {
+            slot?;
+            let mut e = evaluated
+                .next()
+                .ok_or("internal error: a state without its evaluation")?
+                .map_err(|e| e.to_string())?;
+            let mut extras = Extras::default();
+            if let Some(digits) = settings.digits {
+                round_record(&mut e, &mut extras, digits);
+            }
+            format_record(&e, &extras)
+        })
+        .collect()
 }
 
 /// Parses, evaluates and formats one input line (with its line break): the JSON output line,

@@ -698,3 +698,43 @@ fn digits_round_every_number_of_the_record() {
     }
     assert_eq!(short[0]["g"], serde_json::json!([28.3582, 9.61445]));
 }
+
+/// Plain records (the recursive route, no extra keys) are computed in SIMD lane groups
+/// (`batch::evaluate`); with an extra key each line takes the one-state path. Both give the same
+/// numbers, bit for bit (JSON prints the shortest round-trip form), on runs of lines of one shape,
+/// lines of mixed shapes, and with a bad line inside a group (which ends the run with its error).
+#[test]
+fn lane_groups_print_the_numbers_of_the_one_state_path() {
+    let mut lines = String::new();
+    for k in 0..45 {
+        let x = |j: usize| ((k * 7 + j) as f64 * 0.37).sin();
+        let q: Vec<f64> = (0..6).map(x).collect();
+        let qd: Vec<f64> = (0..6).map(|j| if (k + j) % 5 == 0 { 0.0 } else { 0.5 * x(j + 3) }).collect();
+        let mut obj = serde_json::json!({"q": q, "qd": qd});
+        if k % 16 < 8 {
+            obj["qdd"] = serde_json::json!((0..6).map(|j| x(j + 1)).collect::<Vec<_>>());
+        }
+        if k % 3 != 0 {
+            obj["tau"] = serde_json::json!((0..6).map(|j| 10.0 * x(j + 2)).collect::<Vec<_>>());
+        }
+        lines.push_str(&obj.to_string());
+        lines.push('\n');
+    }
+    for threads in ["1", "2"] {
+        let plain = eval_ok(&["--model", "ur5", "--threads", threads], &lines);
+        let with_extra = eval_ok(&["--model", "ur5", "--threads", threads, "--christoffel"], &lines);
+        assert_eq!(plain.len(), 45);
+        for (k, (a, b)) in plain.iter().zip(&with_extra).enumerate() {
+            let mut b = b.clone();
+            b.as_object_mut().unwrap().remove("christoffel");
+            assert_eq!(a, &b, "line {}", k + 1);
+        }
+    }
+    // A bad line inside a lane group: the lines before it are answered, then its error.
+    let mut bad: Vec<&str> = lines.lines().collect();
+    bad[10] = r#"{"q": [0, 0, 0, 0, 0, "x"]}"#;
+    let r = eval(&["--model", "ur5"], &(bad.join("\n") + "\n"));
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 10);
+    assert!(r.stderr.contains("line 11"), "{}", r.stderr);
+}
