@@ -30,6 +30,18 @@ fn cases(model: &Model, k: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (q0, qd0, tau)
 }
 
+/// The `Simulator` of simulation `s` of a batch (rows s of `q0`, `qd0` and `tau`).
+fn one_simulator<'m>(
+    model: &'m Model,
+    integrator: Integrator,
+    (q0, qd0, tau): (&[f64], &[f64], &[f64]),
+    s: usize,
+) -> Simulator<'m> {
+    let r = s * model.nv()..(s + 1) * model.nv();
+    let input = Input::Constant(tau[r.clone()].to_vec());
+    Simulator::new(model, settings(integrator), input, &q0[r.clone()], &qd0[r]).unwrap()
+}
+
 #[test]
 fn every_simulation_follows_the_simulator_bit_for_bit() {
     let models = [
@@ -37,7 +49,6 @@ fn every_simulation_follows_the_simulator_bit_for_bit() {
         random_model(&RandomModelOptions { friction: true, ..RandomModelOptions::everything(6, 3) }).unwrap(),
     ];
     for model in &models {
-        let n = model.nv();
         for integrator in [Integrator::Rk4, Integrator::Euler] {
             let k = 2 * LANES + 3; // two full groups and a partial one
             let (q0, qd0, tau) = cases(model, k, 5);
@@ -45,10 +56,7 @@ fn every_simulation_follows_the_simulator_bit_for_bit() {
             batch.advance(150);
             assert_eq!((batch.len(), batch.running(), batch.steps()), (k, k, 150));
             for s in 0..k {
-                let r = s * n..(s + 1) * n;
-                let input = Input::Constant(tau[r.clone()].to_vec());
-                let mut sim =
-                    Simulator::new(model, settings(integrator), input, &q0[r.clone()], &qd0[r]).unwrap();
+                let mut sim = one_simulator(model, integrator, (&q0, &qd0, &tau), s);
                 sim.advance_to(150.0 * 1e-3).unwrap();
                 assert_eq!(batch.q(s), sim.q(), "{} {integrator:?}: simulation {s}, q", model.name);
                 assert_eq!(batch.qd(s), sim.qd(), "{} {integrator:?}: simulation {s}, q̇", model.name);
@@ -70,29 +78,13 @@ fn a_diverging_simulation_stops_with_the_simulators_error_and_the_others_go_on()
     let mut batch = BatchSimulator::new(&model, settings(Integrator::Rk4), &q0, &qd0, Some(&tau)).unwrap();
     batch.advance(100);
     assert_eq!(batch.running(), k - 1);
-    let r = bad * n..(bad + 1) * n;
-    let mut sim = Simulator::new(
-        &model,
-        settings(Integrator::Rk4),
-        Input::Constant(tau[r.clone()].to_vec()),
-        &q0[r.clone()],
-        &qd0[r],
-    )
-    .unwrap();
+    let mut sim = one_simulator(&model, Integrator::Rk4, (&q0, &qd0, &tau), bad);
     let expected = sim.advance_to(0.1).unwrap_err();
     let got = batch.error(bad).expect("the diverging simulation stopped");
     assert_eq!(got.to_string(), expected.to_string());
     assert!(matches!(got, Error::Simulation(_)), "{got}");
     for s in (0..k).filter(|s| *s != bad) {
-        let r = s * n..(s + 1) * n;
-        let mut sim = Simulator::new(
-            &model,
-            settings(Integrator::Rk4),
-            Input::Constant(tau[r.clone()].to_vec()),
-            &q0[r.clone()],
-            &qd0[r],
-        )
-        .unwrap();
+        let mut sim = one_simulator(&model, Integrator::Rk4, (&q0, &qd0, &tau), s);
         sim.advance_to(0.1).unwrap();
         assert_eq!(batch.q(s), sim.q(), "simulation {s} beside the diverging one");
     }
