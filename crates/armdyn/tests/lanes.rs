@@ -222,7 +222,8 @@ fn batch_evaluate_in_lane_groups_gives_the_bits_of_evaluate_state() {
         for k in 0..6 * LANES + 1 {
             let (q, qd, qdd, tau) = random_state(&model, &mut rng);
             let g = k / LANES;
-            let mut s = State { q, qd, qdd: (g % 2 == 0).then_some(qdd), tau: (g % 3 != 1).then_some(tau) };
+            let mut s =
+                State { q, qd, qdd: g.is_multiple_of(2).then_some(qdd), tau: (g % 3 != 1).then_some(tau) };
             if g == 4 && k % LANES == 1 {
                 s.tau = None; // a group of mixed shapes
             }

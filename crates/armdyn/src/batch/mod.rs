@@ -33,6 +33,8 @@
 
 pub mod kernel;
 mod states;
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+mod transpose;
 
 use crate::algorithms::aba::forward_dynamics;
 use crate::algorithms::all_terms::all_terms;
@@ -299,7 +301,7 @@ where
         assert!(out.is_empty(), "par_fill: {} entries for 0 rows", out.len());
         return Ok(());
     }
-    assert!(out.len() % n == 0, "par_fill: {} entries do not make {n} equal rows", out.len());
+    assert!(out.len().is_multiple_of(n), "par_fill: {} entries do not make {n} equal rows", out.len());
     let width = out.len() / n;
     let first_error = if width == 0 {
         (0..n)

@@ -110,7 +110,7 @@ impl<E, S: Sink<E>> Sink<E> for Decimate<S> {
     fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
         let row = self.seen;
         self.seen += 1;
-        if row % self.every == 0 || row + 1 == self.total {
+        if row.is_multiple_of(self.every) || row + 1 == self.total {
             self.inner.record(sample)?;
         }
         Ok(())
