@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::joint::sin_cos_angles;
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
-use crate::spatial::{Force, Motion, V3};
+use crate::spatial::{Force, Motion, M3, V3};
 use nalgebra::DVector;
 
 use super::rnea::{friction_unchecked, Friction};
@@ -106,19 +106,19 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
             carried_ia,
         );
         let pa_i = gathered::<T, _>(data.p_a[i], carried_pa);
-        data.i_a[i] = ia;
-        data.p_a[i] = pa_i;
         // U_i = I^A_i S_i
+        // (S = e_z angular or linear: the third column of [[A, B], [Bᵀ, D]], entry by entry)
+        let column_z = |m: &M3<S>| V3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
         let u_big = if joint.prismatic {
-            Force { n: ia.b.column(2).into(), f: ia.d.column(2).into() }
+            Force { n: column_z(&ia.b), f: column_z(&ia.d) }
         } else {
-            Force { n: ia.a.column(2).into(), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
+            Force { n: column_z(&ia.a), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
         };
         // D_i = S_iᵀ U_i + armature_i
         let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
         scale = scale.max_value(ia.a.trace() + ia.d.trace());
-        let singular =
-            |dv: f64, scale: f64| dv.is_nan() || dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE);
+        // D_i is NaN or D_i ≤ 1e-12 · scale, written as one comparison (false for NaN)
+        let singular = |dv: f64, scale: f64| !(dv > SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
         if d.any_lane(scale, singular) {
             let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
             return Err(Error::SingularMassMatrix {

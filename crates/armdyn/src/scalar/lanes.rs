@@ -128,13 +128,12 @@ impl<const L: usize> Real for Lanes<L> {
     fn lane(self, k: usize) -> f64 {
         self.0[k]
     }
+    /// A mask of L comparisons, then one reduction: no branch per lane (with a branch-free
+    /// `pred`, one vector comparison and a mask test).
     #[inline(always)]
     fn any_lane(self, other: Self, pred: impl Fn(f64, f64) -> bool) -> bool {
-        let mut any = false;
-        for k in 0..L {
-            any |= pred(self.0[k], other.0[k]);
-        }
-        any
+        let mask: [bool; L] = std::array::from_fn(|k| pred(self.0[k], other.0[k]));
+        mask.iter().fold(false, |any, m| any | m)
     }
     #[inline(always)]
     fn max_value(self, other: Self) -> Self {
