@@ -82,7 +82,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         data.xj[i] = x;
         // v_i = ⁱX_λ v_λ + S_i q̇_i
         let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
-        let v = x.inv_act_motion(&v_p) + joint.motion(qd[i]);
+        let v = joint.plus_motion(x.inv_act_motion(&v_p), qd[i]);
         data.v[i] = v;
         v_last = v;
         // c_i = v_i × S_i q̇_i
@@ -161,7 +161,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         data.qdd[i] = qdd;
         // a_i = a' + S_i q̈_i
-        let a = a_p + model.jm[i].motion(qdd);
+        let a = model.jm[i].plus_motion(a_p, qdd);
         data.a[i] = a;
         a_last = a;
     }
@@ -201,7 +201,7 @@ pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) 
         };
         let x = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
         b[i] = x;
-        data.a[i] = a_p + model.jm[i].motion(x);
+        data.a[i] = model.jm[i].plus_motion(a_p, x);
     }
 }
 

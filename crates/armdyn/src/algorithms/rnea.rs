@@ -98,11 +98,11 @@ pub(crate) fn rnea_impl<S: Real, T: Topology>(
         let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
         let a_p = parent_value::<T, _>(model, i, &data.a, a_last, a0);
         // v_i = ⁱX_λ v_λ + S_i q̇_i
-        let v = x.inv_act_motion(&v_p) + joint.motion(qd[i]);
+        let v = joint.plus_motion(x.inv_act_motion(&v_p), qd[i]);
         // a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
         let mut a = x.inv_act_motion(&a_p) + joint.cross_motion(&v, qd[i]);
         if let Some(qdd) = qdd {
-            a = a + joint.motion(qdd[i]);
+            a = joint.plus_motion(a, qdd[i]);
         }
         // f_i = I_i a_i + v_i ×* I_i v_i
         let inertia = model.inertia[i].lifted::<S>();

@@ -30,7 +30,7 @@ use rayon::prelude::*;
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 use super::transpose;
-use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::aba::{aba, forward_dynamics};
 use crate::algorithms::crba::crba;
 use crate::algorithms::energy::kinetic_energy;
 use crate::algorithms::gravity::{gravity, potential_energy};
@@ -53,11 +53,20 @@ pub trait Kernel: Sync {
     fn input_names(&self) -> &'static [&'static str];
     /// How many numbers one state's result has.
     fn width(&self, model: &Model) -> usize;
-    /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]) into `out`.
+    /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]) and returns its
+    /// [`Kernel::width`] numbers: a slice of `data` where the algorithm left them (M, τ, q̈, …),
+    /// or `out` (`width` long) where they had to be rearranged, so that nothing is copied on
+    /// the way to the transpose out of lanes.
     ///
     /// # Errors
     /// The library's errors for these inputs.
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()>;
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        out: &'a mut [S],
+    ) -> Result<&'a [S]>;
 }
 
 /// Which number type a batch is evaluated in.
@@ -78,8 +87,8 @@ pub struct MassMatrix;
 #[derive(Clone, Copy, Debug)]
 pub struct InverseDynamics(pub Friction);
 
-/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by ABA ([`forward_dynamics`]): inputs `q, qd, tau`,
-/// output nv.
+/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by ABA ([`aba`] for [`Friction::None`], else
+/// [`forward_dynamics`]): inputs `q, qd, tau`, output nv.
 #[derive(Clone, Copy, Debug)]
 pub struct ForwardDynamics(pub Friction);
 
@@ -130,10 +139,15 @@ impl Kernel for MassMatrix {
         model.nv() * model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        _out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         // M is symmetric: column-major storage is its row-major form.
-        copy_into(out, crba(model, data, x[0])?.as_slice());
-        Ok(())
+        Ok(crba(model, data, x[0])?.as_slice())
     }
 }
 
@@ -146,13 +160,18 @@ impl Kernel for InverseDynamics {
         model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        _out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         let tau = match self.0 {
             Friction::None => rnea(model, data, x[0], x[1], x[2])?,
             f => inverse_dynamics(model, data, x[0], x[1], x[2], f)?,
         };
-        copy_into(out, tau.as_slice());
-        Ok(())
+        Ok(tau.as_slice())
     }
 }
 
@@ -165,9 +184,18 @@ impl Kernel for ForwardDynamics {
         model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
-        copy_into(out, forward_dynamics(model, data, x[0], x[1], x[2], self.0)?.as_slice());
-        Ok(())
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        _out: &'a mut [S],
+    ) -> Result<&'a [S]> {
+        let qdd = match self.0 {
+            Friction::None => aba(model, data, x[0], x[1], x[2])?,
+            f => forward_dynamics(model, data, x[0], x[1], x[2], f)?,
+        };
+        Ok(qdd.as_slice())
     }
 }
 
@@ -180,9 +208,14 @@ impl Kernel for GravityTorque {
         model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
-        copy_into(out, gravity(model, data, x[0])?.as_slice());
-        Ok(())
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        _out: &'a mut [S],
+    ) -> Result<&'a [S]> {
+        Ok(gravity(model, data, x[0])?.as_slice())
     }
 }
 
@@ -195,9 +228,14 @@ impl Kernel for Bias {
         model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
-        copy_into(out, bias(model, data, x[0], x[1])?.as_slice());
-        Ok(())
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        _out: &'a mut [S],
+    ) -> Result<&'a [S]> {
+        Ok(bias(model, data, x[0], x[1])?.as_slice())
     }
 }
 
@@ -210,9 +248,15 @@ impl Kernel for Coriolis {
         model.nv() * model.nv()
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         row_major(out, coriolis(model, data, x[0], x[1])?);
-        Ok(())
+        Ok(out)
     }
 }
 
@@ -225,9 +269,15 @@ impl Kernel for KineticEnergy {
         1
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         out[0] = kinetic_energy(model, data, x[0], x[1])?;
-        Ok(())
+        Ok(out)
     }
 }
 
@@ -240,9 +290,15 @@ impl Kernel for PotentialEnergy {
         1
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         out[0] = potential_energy(model, data, x[0])?;
-        Ok(())
+        Ok(out)
     }
 }
 
@@ -256,7 +312,13 @@ impl Kernel for AllTerms {
         2 * n * n + 2 * n + 2
     }
     #[inline]
-    fn eval<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+    fn eval<'a, S: Real>(
+        &self,
+        model: &Model,
+        data: &'a mut Data<S>,
+        x: &[&[S]],
+        out: &'a mut [S],
+    ) -> Result<&'a [S]> {
         all_terms(model, data, x[0], x[1])?;
         let n = model.nv();
         let (m, rest) = out.split_at_mut(n * n);
@@ -268,7 +330,7 @@ impl Kernel for AllTerms {
         copy_into(g, data.gravity_torque.as_slice());
         copy_into(b, data.bias.as_slice());
         (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
-        Ok(())
+        Ok(out)
     }
 }
 
@@ -278,7 +340,10 @@ struct Workspace<K: Kernel, const L: usize> {
     lanes: Data<Lanes<L>>,
     /// The group's inputs, transposed: `x[a][j]` holds input a, joint j of the L states.
     x: Vec<Vec<Lanes<L>>>,
+    /// The result of a group, where the kernel rearranges it ([`Kernel::eval`]'s `out`).
     y: Vec<Lanes<L>>,
+    /// The same for one state on the f64 path.
+    y_scalar: Vec<f64>,
     kernel: PhantomData<K>,
 }
 
@@ -289,6 +354,7 @@ impl<K: Kernel, const L: usize> Workspace<K, L> {
             lanes: Data::with_scalar(model),
             x: vec![vec![Lanes::default(); model.nv()]; K::INPUTS],
             y: vec![Lanes::default(); width],
+            y_scalar: vec![0.0; width],
             kernel: PhantomData,
         }
     }
@@ -348,8 +414,8 @@ fn eval_group<K: Kernel, const L: usize>(
             pack(&x[first * s.nv..(first + L) * s.nv], &mut ws.x[a], s.nv);
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
-        if kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y).is_ok() {
-            unpack(&ws.y, rows, s.width);
+        if let Ok(y) = kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y) {
+            unpack(y, rows, s.width);
             return None;
         }
     }
@@ -359,8 +425,9 @@ fn eval_group<K: Kernel, const L: usize>(
         let x: [&[f64]; MAX_INPUTS] =
             std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
         let row = &mut rows[l * s.width..(l + 1) * s.width];
-        if let Err(e) = kernel.eval(model, &mut ws.scalar, &x[..K::INPUTS], row) {
-            first_error = first_error.or(Some((k, e)));
+        match kernel.eval(model, &mut ws.scalar, &x[..K::INPUTS], &mut ws.y_scalar) {
+            Ok(y) => row.copy_from_slice(y),
+            Err(e) => first_error = first_error.or(Some((k, e))),
         }
     }
     first_error

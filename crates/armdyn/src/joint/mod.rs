@@ -102,6 +102,19 @@ impl JointModel {
         }
     }
 
+    /// `m + S q̇`: adds the rate to the one component of `m` along the joint's axis (the
+    /// other five of `S q̇` are zero, so nothing else is touched).
+    #[inline(always)]
+    pub fn plus_motion<S: Real>(&self, m: Motion<S>, rate: S) -> Motion<S> {
+        let mut m = m;
+        if self.prismatic {
+            m.v.z += rate;
+        } else {
+            m.w.z += rate;
+        }
+        m
+    }
+
     /// `v × S q̇`: the motion cross product with the joint's (sparse) velocity.
     #[inline(always)]
     pub fn cross_motion<S: Real>(&self, v: &Motion<S>, rate: S) -> Motion<S> {
