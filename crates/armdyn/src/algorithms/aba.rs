@@ -117,8 +117,9 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         // D_i = S_iᵀ U_i + armature_i
         let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
         scale = scale.max_value(ia.a.trace() + ia.d.trace());
-        // D_i is NaN or D_i ≤ 1e-12 · scale, written as one comparison (false for NaN)
-        let singular = |dv: f64, scale: f64| !(dv > SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
+        // D_i is NaN or D_i ≤ 1e-12 · scale (`|`, not `||`: both comparisons, no branch)
+        let singular =
+            |dv: f64, scale: f64| dv.is_nan() | (dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
         if d.any_lane(scale, singular) {
             let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
             return Err(Error::SingularMassMatrix {
