@@ -184,7 +184,8 @@ impl Evaluator<'_> {
         kernel: Ker,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model;
-        let single = |m: &Model, d: &mut Data, x: [&[f64]; K], out: &mut [f64]| kernel.eval(m, d, &x, out);
+        let single =
+            |m: &Model, d: &mut Data, x: [&[f64]; K], out: &mut [f64]| kernel.eval_into(m, d, &x, out);
         self.run(py, args, out_shape, &single, |inputs, out, _| {
             let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
             kernel::par_fill(model, &kernel, &slices, out, Path::Lanes)

@@ -53,20 +53,34 @@ pub trait Kernel: Sync {
     fn input_names(&self) -> &'static [&'static str];
     /// How many numbers one state's result has.
     fn width(&self, model: &Model) -> usize;
-    /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]) and returns its
-    /// [`Kernel::width`] numbers: a slice of `data` where the algorithm left them (M, τ, q̈, …),
-    /// or `out` (`width` long) where they had to be rearranged, so that nothing is copied on
-    /// the way to the transpose out of lanes.
+    /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]): its [`Kernel::width`]
+    /// numbers are either left in `data` by the algorithm (M, τ, q̈, …: returned as
+    /// `Some(slice of data)`, `out` untouched, so nothing is copied on the way to the transpose
+    /// out of lanes) or written into `out` (`width` long) where they had to be rearranged
+    /// (`None`).
     ///
     /// # Errors
     /// The library's errors for these inputs.
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        out: &'a mut [S],
-    ) -> Result<&'a [S]>;
+        out: &mut [S],
+    ) -> Result<Option<&'d [S]>>;
+
+    /// [`Kernel::eval`] with the result always in `out` (copied from `data` where the
+    /// algorithm left it there).
+    ///
+    /// # Errors
+    /// As [`Kernel::eval`].
+    #[inline]
+    fn eval_into<S: Real>(&self, model: &Model, data: &mut Data<S>, x: &[&[S]], out: &mut [S]) -> Result<()> {
+        if let Some(y) = self.eval(model, data, x, out)? {
+            out.copy_from_slice(y);
+        }
+        Ok(())
+    }
 }
 
 /// Which number type a batch is evaluated in.
@@ -139,15 +153,15 @@ impl Kernel for MassMatrix {
         model.nv() * model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        _out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        _out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         // M is symmetric: column-major storage is its row-major form.
-        Ok(crba(model, data, x[0])?.as_slice())
+        Ok(Some(crba(model, data, x[0])?.as_slice()))
     }
 }
 
@@ -160,18 +174,18 @@ impl Kernel for InverseDynamics {
         model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        _out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        _out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         let tau = match self.0 {
             Friction::None => rnea(model, data, x[0], x[1], x[2])?,
             f => inverse_dynamics(model, data, x[0], x[1], x[2], f)?,
         };
-        Ok(tau.as_slice())
+        Ok(Some(tau.as_slice()))
     }
 }
 
@@ -184,18 +198,18 @@ impl Kernel for ForwardDynamics {
         model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        _out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        _out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         let qdd = match self.0 {
             Friction::None => aba(model, data, x[0], x[1], x[2])?,
             f => forward_dynamics(model, data, x[0], x[1], x[2], f)?,
         };
-        Ok(qdd.as_slice())
+        Ok(Some(qdd.as_slice()))
     }
 }
 
@@ -208,14 +222,14 @@ impl Kernel for GravityTorque {
         model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        _out: &'a mut [S],
-    ) -> Result<&'a [S]> {
-        Ok(gravity(model, data, x[0])?.as_slice())
+        _out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
+        Ok(Some(gravity(model, data, x[0])?.as_slice()))
     }
 }
 
@@ -228,14 +242,14 @@ impl Kernel for Bias {
         model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        _out: &'a mut [S],
-    ) -> Result<&'a [S]> {
-        Ok(bias(model, data, x[0], x[1])?.as_slice())
+        _out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
+        Ok(Some(bias(model, data, x[0], x[1])?.as_slice()))
     }
 }
 
@@ -248,15 +262,15 @@ impl Kernel for Coriolis {
         model.nv() * model.nv()
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         row_major(out, coriolis(model, data, x[0], x[1])?);
-        Ok(out)
+        Ok(None)
     }
 }
 
@@ -269,15 +283,15 @@ impl Kernel for KineticEnergy {
         1
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         out[0] = kinetic_energy(model, data, x[0], x[1])?;
-        Ok(out)
+        Ok(None)
     }
 }
 
@@ -290,15 +304,15 @@ impl Kernel for PotentialEnergy {
         1
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         out[0] = potential_energy(model, data, x[0])?;
-        Ok(out)
+        Ok(None)
     }
 }
 
@@ -312,13 +326,13 @@ impl Kernel for AllTerms {
         2 * n * n + 2 * n + 2
     }
     #[inline]
-    fn eval<'a, S: Real>(
+    fn eval<'d, S: Real>(
         &self,
         model: &Model,
-        data: &'a mut Data<S>,
+        data: &'d mut Data<S>,
         x: &[&[S]],
-        out: &'a mut [S],
-    ) -> Result<&'a [S]> {
+        out: &mut [S],
+    ) -> Result<Option<&'d [S]>> {
         all_terms(model, data, x[0], x[1])?;
         let n = model.nv();
         let (m, rest) = out.split_at_mut(n * n);
@@ -330,7 +344,7 @@ impl Kernel for AllTerms {
         copy_into(g, data.gravity_torque.as_slice());
         copy_into(b, data.bias.as_slice());
         (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
-        Ok(out)
+        Ok(None)
     }
 }
 
@@ -342,8 +356,6 @@ struct Workspace<K: Kernel, const L: usize> {
     x: Vec<Vec<Lanes<L>>>,
     /// The result of a group, where the kernel rearranges it ([`Kernel::eval`]'s `out`).
     y: Vec<Lanes<L>>,
-    /// The same for one state on the f64 path.
-    y_scalar: Vec<f64>,
     kernel: PhantomData<K>,
 }
 
@@ -354,7 +366,6 @@ impl<K: Kernel, const L: usize> Workspace<K, L> {
             lanes: Data::with_scalar(model),
             x: vec![vec![Lanes::default(); model.nv()]; K::INPUTS],
             y: vec![Lanes::default(); width],
-            y_scalar: vec![0.0; width],
             kernel: PhantomData,
         }
     }
@@ -414,9 +425,16 @@ fn eval_group<K: Kernel, const L: usize>(
             pack(&x[first * s.nv..(first + L) * s.nv], &mut ws.x[a], s.nv);
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
-        if let Ok(y) = kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y) {
-            unpack(y, rows, s.width);
-            return None;
+        match kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y) {
+            Ok(Some(y)) => {
+                unpack(y, rows, s.width);
+                return None;
+            }
+            Ok(None) => {
+                unpack(&ws.y, rows, s.width);
+                return None;
+            }
+            Err(_) => {}
         }
     }
     let mut first_error = None;
@@ -425,9 +443,8 @@ fn eval_group<K: Kernel, const L: usize>(
         let x: [&[f64]; MAX_INPUTS] =
             std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
         let row = &mut rows[l * s.width..(l + 1) * s.width];
-        match kernel.eval(model, &mut ws.scalar, &x[..K::INPUTS], &mut ws.y_scalar) {
-            Ok(y) => row.copy_from_slice(y),
-            Err(e) => first_error = first_error.or(Some((k, e))),
+        if let Err(e) = kernel.eval_into(model, &mut ws.scalar, &x[..K::INPUTS], row) {
+            first_error = first_error.or(Some((k, e)));
         }
     }
     first_error
