@@ -9,7 +9,9 @@ friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
 
 - single calls: a Python loop over `--singles` distinct states, one call per state (µs per call);
 - batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
-  a Python loop of single calls over the same states (µs per call; the target ratio is ≤ 0.1).
+  a Python loop of single calls over the same states (µs per call; the target ratio is ≤ 0.1);
+  once returning a fresh array, once writing into a preallocated one (`out=`, as a loop that
+  evaluates batch after batch would: no fresh pages for the kernel to fault in and zero).
 
 Each cell is the fastest of `--repeats` runs, interleaved over all cells. Inputs are seeded: q uniform within the limits,
 q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²). Pinocchio is timed when `import pinocchio` works (pip `pin`).
@@ -71,6 +73,13 @@ def bench_robot(name, n_batch, n_single):
         "inverse_dynamics": lambda q, v, a, t: m.rnea(q, v, a),
         "forward_dynamics": lambda q, v, a, t: m.aba(q, v, t),
     }
+    buffers = {"mass_matrix": np.empty((n_batch, m.nv, m.nv)), "inverse_dynamics": np.empty((n_batch, m.nv))}
+    buffers["forward_dynamics"] = np.empty((n_batch, m.nv))
+    into = {
+        "mass_matrix": lambda q, v, a, t, o: m.mass_matrix(q, out=o),
+        "inverse_dynamics": lambda q, v, a, t, o: m.rnea(q, v, a, out=o),
+        "forward_dynamics": lambda q, v, a, t, o: m.aba(q, v, t, out=o),
+    }
     theirs = {}
     if pin is not None:
         pm = pin.buildModelFromUrdf(str(ROBOTS / URDF[name]))
@@ -94,6 +103,8 @@ def bench_robot(name, n_batch, n_single):
         row = {"robot": name, "nv": m.nv, "function": fname}
         cells.append((row, "single", loop(f, single), n_single))
         cells.append((row, "batch", lambda f=f: f(q, v, a, tau), n_batch))
+        g_out, buf = into[fname], buffers[fname]
+        cells.append((row, "batch_out", lambda g=g_out, b=buf: g(q, v, a, tau, b), n_batch))
         if fname in theirs:
             g = theirs[fname]
             cells.append((row, "pin_single", loop(g, single), n_single))
@@ -135,20 +146,25 @@ def main():
     us = lambda s: f"{s * 1e6:.3f}"
     if pin:
         print("| robot | nv | function (Pinocchio) | armdyn single µs | Pinocchio single µs | ratio (≤ 0.5) "
-              "| armdyn batch µs/state | Pinocchio loop µs/call | batch / loop (≤ 0.1) |")
-        print("|---|---|---|---|---|---|---|---|---|")
+              "| armdyn batch µs/state | batch `out=` µs/state | Pinocchio loop µs/call | batch / loop (≤ 0.1) "
+              "| `out=` / loop (≤ 0.1) |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
         names = {"mass_matrix": "crba", "inverse_dynamics": "rnea", "forward_dynamics": "aba"}
         for r in rows:
             print(
                 f"| {r['robot']} | {r['nv']} | {r['function']} ({names[r['function']]}) | {us(r['single'])} "
                 f"| {us(r['pin_single'])} | **{r['single'] / r['pin_single']:.2f}** | {us(r['batch'])} "
-                f"| {us(r['pin_loop'])} | **{r['batch'] / r['pin_loop']:.3f}** |"
+                f"| {us(r['batch_out'])} | {us(r['pin_loop'])} | **{r['batch'] / r['pin_loop']:.3f}** "
+                f"| **{r['batch_out'] / r['pin_loop']:.3f}** |"
             )
     else:
-        print("| robot | nv | function | armdyn single µs | armdyn batch µs/state |")
-        print("|---|---|---|---|---|")
+        print("| robot | nv | function | armdyn single µs | armdyn batch µs/state | batch `out=` µs/state |")
+        print("|---|---|---|---|---|---|")
         for r in rows:
-            print(f"| {r['robot']} | {r['nv']} | {r['function']} | {us(r['single'])} | {us(r['batch'])} |")
+            print(
+                f"| {r['robot']} | {r['nv']} | {r['function']} | {us(r['single'])} | {us(r['batch'])} "
+                f"| {us(r['batch_out'])} |"
+            )
 
 
 if __name__ == "__main__":

@@ -124,24 +124,36 @@ class Model:
         rotational inertia `inertia` (3, 3) about it (default zero: a point mass), both in the
         axes of `frame` (a link, fixed joint or joint; default: the last moving joint's frame),
         added to the body of the joint that moves that frame."""
-    def mass_matrix(self, q: ArrayLike) -> Array:
+    def mass_matrix(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """M(q) by CRBA: T = ½ q̇ᵀ M q̇.  q (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def coriolis(self, q: ArrayLike, qd: ArrayLike) -> Array:
+    def coriolis(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """C(q, q̇), Christoffel-consistent: c_ij = Σ_k ½(∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k,
         so Ṁ = C + Cᵀ.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def gravity(self, q: ArrayLike) -> Array:
+    def gravity(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """g(q) = ∂P/∂q, P = −Σ m_i gᵀ c_i.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def bias(self, q: ArrayLike, qd: ArrayLike) -> Array:
+    def bias(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """C(q, q̇) q̇ + g(q) (RNEA with q̈ = 0, no friction).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def inverse_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        friction: FrictionName = "full",
+        *,
+        out: Optional[Array] = None,
     ) -> Array:
         """τ = M q̈ + C q̇ + g + τ_f(q̇) by RNEA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def forward_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, friction: FrictionName = "full"
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        tau: ArrayLike,
+        friction: FrictionName = "full",
+        *,
+        out: Optional[Array] = None,
     ) -> Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """τ = M q̈ + C q̇ + g by RNEA, no friction (Pinocchio's rnea).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def rnea_derivatives(
         self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
@@ -155,9 +167,9 @@ class Model:
         (nv,) → three (nv, nv);  (N, nv) → three (N, nv, nv)."""
     def gravity_derivatives(self, q: ArrayLike) -> Array:
         """∂g/∂q.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def crba(self, q: ArrayLike) -> Array:
+    def crba(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
+    def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """q̈ = M⁻¹ (τ − C q̇ − g) by ABA, no friction (Pinocchio's aba).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def friction_torque(self, qd: ArrayLike, friction: FrictionName = "full") -> Array:
         """τ_f(q̇) alone.  (nv,) → (nv,);  (N, nv) → (N, nv)."""

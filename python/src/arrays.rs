@@ -13,7 +13,10 @@ use armdyn::batch::kernel::{self, Kernel, Path};
 use armdyn::{Data, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{AllowTypeChange, PyArray, PyArray1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{
+    AllowTypeChange, PyArray, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyReadwriteArrayDyn,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyFloat;
 use std::borrow::Cow;
@@ -182,14 +185,70 @@ impl Evaluator<'_> {
         args: [(&str, &Bound<'py, PyAny>); K],
         out_shape: &[usize],
         kernel: Ker,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model;
         let single =
             |m: &Model, d: &mut Data, x: [&[f64]; K], out: &mut [f64]| kernel.eval_into(m, d, &x, out);
-        self.run(py, args, out_shape, &single, |inputs, out, _| {
+        let batch = |inputs: &[Vec<f64>], out: &mut [f64], _| {
             let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
             kernel::par_fill(model, &kernel, &slices, out, Path::Lanes)
-        })
+        };
+        match out {
+            Some(out) => self.run_into(py, args, out_shape, &single, batch, out),
+            None => self.run(py, args, out_shape, &single, batch),
+        }
+    }
+
+    /// [`Evaluator::run`] into the caller's array `out` (numpy's `out=`): float64, C-contiguous,
+    /// writeable, of exactly the result's shape; returned as the result. The inputs are copied
+    /// first, so `out` may be one of them.
+    fn run_into<'py, const K: usize, F, B>(
+        &self,
+        py: Python<'py>,
+        args: [(&str, &Bound<'py, PyAny>); K],
+        out_shape: &[usize],
+        f: &F,
+        batch: B,
+        out: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
+    {
+        let mut arrays = Vec::with_capacity(K);
+        for (name, obj) in &args {
+            arrays.push(extract(name, obj)?);
+        }
+        let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
+        let layout = self.layout(&named)?;
+        let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
+        // (the inputs' read borrows end here, so that `out` may be one of them)
+        drop(named);
+        drop(arrays);
+        let mut shape = match layout {
+            Layout::Single => vec![],
+            Layout::Batch(n) => vec![n],
+        };
+        shape.extend_from_slice(out_shape);
+        let mut target = out_array(out, &shape)?;
+        let values = target.as_slice_mut().map_err(|e| invalid(format!("out cannot be written: {e}")))?;
+        match layout {
+            Layout::Single => {
+                let slices: [&[f64]; K] = std::array::from_fn(|k| &inputs[k][..]);
+                let model = self.model;
+                match self.data.try_lock() {
+                    Ok(mut data) => f(model, &mut data, slices, values),
+                    Err(_) => f(model, &mut Data::new(model), slices, values),
+                }
+                .map_err(value_error)?;
+            }
+            Layout::Batch(n) => {
+                py.detach(|| batch(&inputs, values, n)).map_err(|(k, e)| batch_error(k, e))?;
+            }
+        }
+        drop(target);
+        Ok(out.clone())
     }
 
     /// The body of [`Evaluator::call`]: one state by `f` on this thread, or a batch (inputs
@@ -227,15 +286,40 @@ impl Evaluator<'_> {
             Layout::Batch(n) => {
                 let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
                 drop(arrays);
-                let mut out = vec![0.0; n * width];
-                let result = py.detach(|| batch(&inputs, &mut out, n));
-                result.map_err(|(k, e)| batch_error(k, e))?;
+                // The result is numpy's own array, written in place: numpy asks the kernel for
+                // huge pages for arrays of 4 MiB and more (a 20000-state Panda mass matrix is
+                // 7.8 MB: 4 page faults instead of 1900).
                 let mut shape = vec![n];
                 shape.extend_from_slice(out_shape);
-                owned_array(py, shape, out)
+                let mut array = PyArray::<f64, IxDyn>::zeros(py, IxDyn(&shape), false);
+                let out = fresh_slice(&mut array)?;
+                let result = py.detach(|| batch(&inputs, out, n));
+                result.map_err(|(k, e)| batch_error(k, e))?;
+                Ok(array.into_any())
             }
         }
     }
+}
+
+/// The caller's `out`, checked: a float64 numpy array of exactly `shape` (C-contiguous and
+/// writeable), borrowed for writing.
+fn out_array<'py>(out: &Bound<'py, PyAny>, shape: &[usize]) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    let want = shape_str(shape);
+    let a = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        let what = out.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+        let dtype = out.getattr("dtype").map(|d| format!(" of dtype {d}")).unwrap_or_default();
+        invalid(format!("out must be a float64 numpy array of shape {want}, not a {what}{dtype}"))
+    })?;
+    if a.shape() != shape {
+        return Err(invalid(format!(
+            "out has shape {} but the result has shape {want}",
+            shape_str(a.shape())
+        )));
+    }
+    if !a.is_c_contiguous() {
+        return Err(invalid(format!("out must be C-contiguous (a fresh np.empty({want}) is)")));
+    }
+    a.try_readwrite().map_err(|e| invalid(format!("out cannot be written: {e}")))
 }
 
 /// The entries of `obj` if it is a C-contiguous float64 numpy vector, read in place.
@@ -257,8 +341,8 @@ fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
 /// The entries of an array this call has just created, for writing.
 ///
 /// Sound for the same reason as [`c_vector`], and more simply: nobody else holds the new array
-/// (it has not been returned to Python yet), the GIL is held, and no Python code runs while the
-/// slice lives. It skips the `numpy` crate's borrow tracking (`readwrite()`), a third of a small
+/// (it has not been returned to Python yet), so no other thread can reach it, even while a
+/// batch runs with the GIL released. It skips the `numpy` crate's borrow tracking (`readwrite()`), a third of a small
 /// call's cost.
 #[allow(unsafe_code)]
 fn fresh_slice<'a>(array: &'a mut Bound<'_, PyArray<f64, IxDyn>>) -> PyResult<&'a mut [f64]> {

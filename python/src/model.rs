@@ -321,48 +321,67 @@ impl PyModel {
     ///
     ///     T = ½ q̇ᵀ M(q) q̇,   M = Σ_i J_iᵀ I_i J_i   (+ armature on the diagonal)
     ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv); with `out` (a float64 array of
+    /// that shape, as numpy's `out=`) the result is written there and `out` is returned.
+    #[pyo3(signature = (q, *, out = None))]
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q)], &[nv, nv], kernel::MassMatrix)
+        self.eval().call_kernel(py, [("q", q)], &[nv, nv], kernel::MassMatrix, out)
     }
 
     /// The Coriolis matrix C(q, q̇), the Christoffel-consistent one (Ṁ = C + Cᵀ).
     ///
     ///     c_ij = Σ_k ½ (∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out` (as in
+    /// `mass_matrix`).
+    #[pyo3(signature = (q, qd, *, out = None))]
     fn coriolis<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv, nv], kernel::Coriolis)
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv, nv], kernel::Coriolis, out)
     }
 
     /// The gravity torque g(q) = ∂P/∂q (the torque that holds the arm still).
     ///
     ///     g(q) = ∂P/∂q,   P = −Σ_i m_i gᵀ c_i(q)
     ///
-    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv). The gravity vector is `gravity_vector`.
-    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in `mass_matrix`).
+    /// The gravity vector is `gravity_vector`.
+    #[pyo3(signature = (q, *, out = None))]
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q)], &[nv], kernel::GravityTorque)
+        self.eval().call_kernel(py, [("q", q)], &[nv], kernel::GravityTorque, out)
     }
 
     /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q), by RNEA with q̈ = 0 (no friction).
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in `mass_matrix`).
+    #[pyo3(signature = (q, qd, *, out = None))]
     fn bias<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv], kernel::Bias)
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv], kernel::Bias, out)
     }
 
     /// The joint torques of inverse dynamics, by RNEA plus friction.
@@ -370,8 +389,9 @@ impl PyModel {
     ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)
     ///     τ_f = 0 ("none"),  B q̇ ("viscous"),  B q̇ + τ_c sign(q̇) ("full")
     ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, qdd, friction = None))]
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
+    /// `mass_matrix`).
+    #[pyo3(signature = (q, qd, qdd, friction = None, *, out = None))]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -379,10 +399,12 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel::InverseDynamics(fr))
+        let kernel = kernel::InverseDynamics(fr);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
     }
 
     /// The derivatives of inverse dynamics (Carpentier & Mansard 2018, Pinocchio's
@@ -469,9 +491,9 @@ impl PyModel {
     ///
     ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
     ///
-    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv). A singular M raises ValueError
-    /// naming the joint.
-    #[pyo3(signature = (q, qd, tau, friction = None))]
+    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
+    /// `mass_matrix`). A singular M raises ValueError naming the joint.
+    #[pyo3(signature = (q, qd, tau, friction = None, *, out = None))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -479,10 +501,12 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel::ForwardDynamics(fr))
+        let kernel = kernel::ForwardDynamics(fr);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
     }
 
     /// The rigid-body inverse dynamics by RNEA, without friction (Pinocchio's `rnea`):
@@ -490,29 +514,34 @@ impl PyModel {
     ///
     ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q)
     ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
+    /// `mass_matrix`).
+    #[pyo3(signature = (q, qd, qdd, *, out = None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(
-            py,
-            [("q", q), ("qd", qd), ("qdd", qdd)],
-            &[nv],
-            kernel::InverseDynamics(Friction::None),
-        )
+        let kernel = kernel::InverseDynamics(Friction::None);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
     }
 
     /// The mass matrix by CRBA (Pinocchio's `crba`, but the full symmetric matrix): the same as
     /// `mass_matrix(q)`.
     ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
-    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.mass_matrix(py, q)
+    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out`.
+    #[pyo3(signature = (q, *, out = None))]
+    fn crba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.mass_matrix(py, q, out)
     }
 
     /// The rigid-body forward dynamics by ABA, without friction (Pinocchio's `aba`):
@@ -520,21 +549,20 @@ impl PyModel {
     ///
     ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))
     ///
-    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
+    /// `mass_matrix`).
+    #[pyo3(signature = (q, qd, tau, *, out = None))]
     fn aba<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call_kernel(
-            py,
-            [("q", q), ("qd", qd), ("tau", tau)],
-            &[nv],
-            kernel::ForwardDynamics(Friction::None),
-        )
+        let kernel = kernel::ForwardDynamics(Friction::None);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
     }
 
     /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
@@ -564,14 +592,14 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[], kernel::KineticEnergy)
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[], kernel::KineticEnergy, None)
     }
 
     /// The potential energy P = −Σ_i m_i gᵀ c_i(q) (J), world origin as zero.
     ///
     /// q: (nv,) or (N, nv). Returns a float or (N,).
     fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call_kernel(py, [("q", q)], &[], kernel::PotentialEnergy)
+        self.eval().call_kernel(py, [("q", q)], &[], kernel::PotentialEnergy, None)
     }
 
     /// The world pose of every joint frame, as 4×4 homogeneous matrices `[[R, t], [0, 1]]`.

@@ -158,3 +158,76 @@ def test_threads_share_a_model():
     assert np.array_equal(np.array(singles), expected)
     for b in batches:
         assert np.array_equal(b, expected)
+
+
+def out_calls(m):
+    """(name, function of (q, qd, qdd, tau, out), per-state shape) for the functions with out=."""
+    nv = m.nv
+    return [
+        ("mass_matrix", lambda q, v, a, t, o: m.mass_matrix(q, out=o), (nv, nv)),
+        ("crba", lambda q, v, a, t, o: m.crba(q, out=o), (nv, nv)),
+        ("coriolis", lambda q, v, a, t, o: m.coriolis(q, v, out=o), (nv, nv)),
+        ("gravity", lambda q, v, a, t, o: m.gravity(q, out=o), (nv,)),
+        ("bias", lambda q, v, a, t, o: m.bias(q, v, out=o), (nv,)),
+        ("inverse_dynamics", lambda q, v, a, t, o: m.inverse_dynamics(q, v, a, out=o), (nv,)),
+        ("rnea", lambda q, v, a, t, o: m.rnea(q, v, a, out=o), (nv,)),
+        ("forward_dynamics", lambda q, v, a, t, o: m.forward_dynamics(q, v, t, "viscous", out=o), (nv,)),
+        ("aba", lambda q, v, a, t, o: m.aba(q, v, t, out=o), (nv,)),
+    ]
+
+
+def fresh(m, name):
+    """The same call without out=."""
+    return {
+        "mass_matrix": lambda q, v, a, t: m.mass_matrix(q),
+        "crba": lambda q, v, a, t: m.crba(q),
+        "coriolis": lambda q, v, a, t: m.coriolis(q, v),
+        "gravity": lambda q, v, a, t: m.gravity(q),
+        "bias": lambda q, v, a, t: m.bias(q, v),
+        "inverse_dynamics": lambda q, v, a, t: m.inverse_dynamics(q, v, a),
+        "rnea": lambda q, v, a, t: m.rnea(q, v, a),
+        "forward_dynamics": lambda q, v, a, t: m.forward_dynamics(q, v, t, "viscous"),
+        "aba": lambda q, v, a, t: m.aba(q, v, t),
+    }[name]
+
+
+def test_out_is_written_and_returned_with_the_same_bits(model):
+    q, v, a, t = states(model, 37)
+    for name, f, shape in out_calls(model):
+        g = fresh(model, name)
+        # a batch (37 states: lane groups and a remainder) and one state
+        for args, full in [((q, v, a, t), (37, *shape)), ((q[5], v[5], a[5], t[5]), shape)]:
+            out = np.full(full, np.nan)
+            r = f(*args, out)
+            assert r is out, name
+            np.testing.assert_array_equal(out, g(*args), err_msg=name)
+
+
+def test_out_may_be_an_input(model):
+    # out= is given the very array q: the inputs are read before anything is written
+    q, *_ = states(model, 20)
+    expected = model.gravity(q)
+    model.gravity(q, out=q)
+    np.testing.assert_array_equal(q, expected)
+
+
+def test_a_bad_out_is_refused_by_name(model):
+    nv = model.nv
+    q, v, a, t = states(model, 4)
+    with pytest.raises(ValueError, match=r"out has shape \(3, %d\) but the result has shape \(4, %d\)" % (nv, nv)):
+        model.gravity(q, out=np.empty((3, nv)))
+    with pytest.raises(ValueError, match=r"out has shape"):
+        model.mass_matrix(q[0], out=np.empty((nv,)))
+    with pytest.raises(ValueError, match=r"out must be a float64 numpy array of shape \(4, %d\), not a ndarray of dtype float32" % nv):
+        model.gravity(q, out=np.empty((4, nv), dtype=np.float32))
+    with pytest.raises(ValueError, match=r"out must be a float64 numpy array"):
+        model.gravity(q, out=[[0.0] * nv] * 4)
+    with pytest.raises(ValueError, match=r"out must be C-contiguous"):
+        model.gravity(q, out=np.empty((nv, 4)).T)
+    ro = np.empty((4, nv))
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match=r"out cannot be written"):
+        model.gravity(q, out=ro)
+    # the inputs are still checked first, by name
+    with pytest.raises(ValueError, match=r"qd"):
+        model.bias(q, v[:3], out=np.empty((4, nv)))
