@@ -99,12 +99,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
     for i in (0..n).rev() {
         let joint = &model.jm[i];
         // I^A_i and p^A_i with every child's contribution
-        let ia = gathered_fresh::<T, _>(
-            &data.i_a,
-            i,
-            || ArticulatedInertia::from_rigid(&*model.inertia[i].lifted()),
-            carried_ia,
-        );
+        let ia = gathered_fresh::<T, _>(&data.i_a, i, |c| c.plus_rigid(&model.inertia[i]), carried_ia);
         let pa_i = gathered::<T, _>(data.p_a[i], carried_pa);
         // U_i = I^A_i S_i
         // (S = e_z angular or linear: the third column of [[A, B], [Bᵀ, D]], entry by entry)

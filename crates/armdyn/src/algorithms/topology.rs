@@ -71,18 +71,16 @@ pub(crate) fn start<T: Topology, V: Copy>(values: &mut [V], i: usize, fresh: imp
 }
 
 /// Backward sweep: as [`gathered`] for an accumulator begun by [`start`]: `values[i]` on a tree,
-/// `fresh() + carried` on a chain.
+/// `plus_own(carried)` (joint i's own value added to its child's contribution) on a chain.
 #[inline(always)]
-pub(crate) fn gathered_fresh<T: Topology, V: Copy + std::ops::AddAssign>(
+pub(crate) fn gathered_fresh<T: Topology, V: Copy>(
     values: &[V],
     i: usize,
-    fresh: impl FnOnce() -> V,
+    plus_own: impl FnOnce(V) -> V,
     carried: V,
 ) -> V {
     if T::CHAIN {
-        let mut v = fresh();
-        v += carried;
-        v
+        plus_own(carried)
     } else {
         values[i]
     }

@@ -183,6 +183,28 @@ impl<S: Real> ArticulatedInertia<S> {
     pub fn from_rigid(i: &Inertia<S>) -> Self {
         Self { a: i.i_o, b: skew(&i.h), d: M3::identity() * i.mass }
     }
+    /// `self + I` for a rigid-body inertia of f64 constants, `I = [[Ī, [h]×], [[h]×ᵀ, m 1]]`,
+    /// entry by entry: the structural zeros of I add nothing, and its constants are broadcast
+    /// where they are added (no lifted copy of I is built first).
+    #[inline(always)]
+    pub fn plus_rigid(&self, i: &Inertia<f64>) -> Self {
+        let c = S::from_f64;
+        let mut r = *self;
+        for k in 0..3 {
+            for j in 0..3 {
+                r.a[(k, j)] += c(i.i_o[(k, j)]);
+            }
+            r.d[(k, k)] += c(i.mass);
+        }
+        // [h]× = [[0, −h_z, h_y], [h_z, 0, −h_x], [−h_y, h_x, 0]]
+        r.b[(0, 1)] -= c(i.h.z);
+        r.b[(0, 2)] += c(i.h.y);
+        r.b[(1, 0)] += c(i.h.z);
+        r.b[(1, 2)] -= c(i.h.x);
+        r.b[(2, 0)] -= c(i.h.y);
+        r.b[(2, 1)] += c(i.h.x);
+        r
+    }
     /// `I^A v = (A ω + B v, Bᵀ ω + D v)`.
     #[inline(always)]
     pub fn mul_motion(&self, m: &Motion<S>) -> Force<S> {
