@@ -262,7 +262,10 @@ pub(crate) fn lift3<S: Real>(v: &nalgebra::Vector3<f64>) -> nalgebra::Vector3<S>
 /// Lifts a model constant (a 3×3 matrix of f64) into `S`.
 #[inline(always)]
 pub(crate) fn lift33<S: Real>(m: &nalgebra::Matrix3<f64>) -> nalgebra::Matrix3<S> {
-    m.map(S::from_f64)
+    // entry by entry (nalgebra's generic `map` goes through an iterator that wide types do not
+    // always see through)
+    let c = |i: usize, j: usize| S::from_f64(m[(i, j)]);
+    nalgebra::Matrix3::new(c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1), c(2, 2))
 }
 
 #[cfg(test)]
