@@ -124,6 +124,11 @@ pub struct Args {
     /// Leave out the batch section (ns per state of the batch functions, f64 and SIMD lanes).
     #[arg(long)]
     pub no_batch: bool,
+    /// States of the batch section (at most N). The default keeps a batch's inputs and results in
+    /// the core's L2 cache, so the section times the arithmetic (as the criterion benches' 256-state
+    /// groups do); far larger batches of M are bound by writing nv² results per state to memory.
+    #[arg(long, value_name = "B", default_value_t = 4096)]
+    pub batch_states: usize,
 }
 
 /// One state (q, q̇, q̈, τ).
@@ -477,7 +482,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
     // The batch section: f64 and SIMD lanes per state, one thread (and K threads).
     let lane_work = algs.iter().map(|&a| work(a, n)).fold(0.0, f64::max);
-    let lane_states = &states[..((WORK_PER_TIMING / lane_work.max(1.0)) as usize).clamp(1, states.len())];
+    let lane_cap = ((WORK_PER_TIMING / lane_work.max(1.0)) as usize).min(args.batch_states.max(1));
+    let lane_states = &states[..lane_cap.clamp(1, states.len())];
     let lanes = if args.no_batch {
         Vec::new()
     } else {

@@ -86,6 +86,31 @@ fn threads_reports_throughput_for_one_and_k_threads() {
 }
 
 #[test]
+fn the_batch_section_has_the_f64_and_lane_timings_of_every_batch_algorithm() {
+    let v = bench_json(&["--model", "panda", "--algs", "rnea,crba,aba,gravity", "--threads", "2"]);
+    let b = &v["batch"];
+    assert_eq!(b["lanes"].as_u64(), Some(armdyn::scalar::LANES as u64));
+    // --states 20 caps the batch section's default of 4096 states
+    assert_eq!(b["states"].as_u64(), Some(20));
+    for a in ["rnea", "crba", "aba", "gravity"] {
+        let e = &b["algorithms"][a];
+        for key in
+            ["scalar_ns_per_state", "simd_ns_per_state", "simd_over_scalar", "simd_threads_ns_per_state"]
+        {
+            assert_positive(&e[key], &format!("batch.algorithms.{a}.{key}"));
+        }
+        let ratio = e["simd_ns_per_state"].as_f64().unwrap() / e["scalar_ns_per_state"].as_f64().unwrap();
+        assert!((ratio - e["simd_over_scalar"].as_f64().unwrap()).abs() < 1e-12, "{a}: {e}");
+        assert_eq!(e["threads"].as_u64(), Some(2));
+    }
+    // --batch-states sets its size; --no-batch leaves it out
+    let v = bench_json(&["--model", "ur5", "--algs", "crba", "--batch-states", "9"]);
+    assert_eq!(v["batch"]["states"].as_u64(), Some(9));
+    assert!(v["batch"]["algorithms"]["crba"]["simd_threads_ns_per_state"].is_null());
+    assert!(bench_json(&["--model", "ur5", "--algs", "crba", "--no-batch"]).get("batch").is_none());
+}
+
+#[test]
 fn table_output_names_every_algorithm() {
     let out = armdyn(&["bench", "--model", "planar2", "--states", "10", "--reps", "1", "--threads", "2"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
