@@ -110,7 +110,9 @@ impl Data {
 
 impl<S: Real> Data<S> {
     /// Allocates a workspace for `model` in the number type `S` (e.g. `Data::<Dual64>::with_scalar`
-    /// to differentiate the algorithms with dual numbers).
+    /// to differentiate the algorithms with dual numbers). Its sizes depend on nv only, and no
+    /// algorithm reads what an earlier call left in it, so the batch layer reuses one across
+    /// models of the same nv.
     pub fn with_scalar(model: &Model) -> Self {
         let n = model.nv();
         let o = S::zero();

@@ -251,3 +251,42 @@ fn batch_evaluate_in_lane_groups_gives_the_bits_of_evaluate_state() {
         assert!(one_by_one[5 * LANES + 2].is_err());
     }
 }
+
+/// The workspaces a batch call leaves on its thread are taken by the next call for a model of
+/// the same nv: a chain, a tree and an arm of nv = 7 one after the other (in lanes, the
+/// remainder and a failing group on the f64 path) still give every state's own single-call
+/// bits.
+#[test]
+fn workspaces_left_by_another_model_of_the_same_nv_change_nothing() {
+    let seven = [
+        random_model(&RandomModelOptions { friction: true, ..RandomModelOptions::chain(7, 11) }).unwrap(),
+        random_model(&RandomModelOptions::everything(7, 12)).unwrap(),
+        armdyn::load_model("panda").unwrap(),
+    ];
+    for round in 0..2 {
+        for (i, model) in seven.iter().enumerate() {
+            let n = 3 * LANES + 3;
+            let [q, qd, _, mut tau] = states(model, n, 100 + i as u64);
+            tau[5 * 7 + 2] = f64::NAN; // a failing group: its states go through the f64 Data
+            let mut got = vec![0.0; n * 7];
+            let kernel = ForwardDynamics(Friction::Full);
+            let err = fill(model, &kernel, &[&q, &qd, &tau], &mut got, Path::Lanes).unwrap_err();
+            assert_eq!(err.0, 5, "round {round}, {}", model.name);
+            for k in (0..n).filter(|&k| k != 5) {
+                let r = k * 7..(k + 1) * 7;
+                let mut fresh = Data::new(model);
+                let one = armdyn::forward_dynamics(
+                    model,
+                    &mut fresh,
+                    &q[r.clone()],
+                    &qd[r.clone()],
+                    &tau[r.clone()],
+                    Friction::Full,
+                )
+                .unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got[r]), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
+            }
+        }
+    }
+}

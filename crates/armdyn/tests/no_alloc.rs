@@ -134,7 +134,8 @@ fn the_lane_algorithms_do_not_allocate_after_their_workspace_exists() {
     }
 }
 
-/// The batch functions allocate their workspaces once per call, whatever the number of states:
+/// The batch functions allocate their small workspaces once per call, whatever the number of
+/// states (the `Data` they keep between calls on a thread are made by the first call):
 /// evaluating a lane group allocates nothing.
 #[test]
 fn a_batch_allocates_the_same_for_few_and_for_many_states() {
@@ -152,7 +153,11 @@ fn a_batch_allocates_the_same_for_few_and_for_many_states() {
             fill(&model, &MassMatrix, &[&q], &mut m, Path::Lanes).unwrap();
             allocations() - before
         };
-        assert_eq!(count(2 * LANES), count(40 * LANES), "on {}", model.name);
+        let first = count(LANES);
+        let (few, many) = (count(2 * LANES), count(40 * LANES));
+        assert_eq!(few, many, "on {}", model.name);
+        // the first call made the `Data` the later ones reused
+        assert!(few < first, "on {}: {few} allocations per call, {first} on the first", model.name);
     }
 }
 

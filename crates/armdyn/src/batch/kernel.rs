@@ -21,9 +21,12 @@
 //! states of the group are still filled and the error is the f64 path's, naming the joint; the
 //! functions return the lowest failing state with its error, after computing every row.
 //!
-//! Each worker allocates its workspaces (a `Data<Lanes<L>>`, a `Data<f64>` and the transposed
-//! inputs and outputs) once; evaluating a group allocates nothing.
+//! Each worker allocates its workspaces (the transposed inputs and outputs) once and takes a
+//! `Data<Lanes<L>>` and a `Data<f64>` when it first needs them, from the spares that earlier
+//! calls left on its thread (keyed by nv) or new; evaluating a group allocates nothing.
 
+use std::any::Any;
+use std::cell::RefCell;
 use std::marker::PhantomData;
 
 use rayon::prelude::*;
@@ -348,10 +351,13 @@ impl Kernel for AllTerms {
     }
 }
 
-/// One worker's workspaces: allocated once, reused for every group it takes.
+/// One worker's workspaces: allocated once, reused for every group it takes. The two `Data`
+/// are taken on first use, from the thread's spares when it has one ([`SPARE`]), and given
+/// back when the worker is done: a fresh `Data` costs a few µs, which showed as 10–20 ns per
+/// state on batches of a few hundred states.
 struct Workspace<K: Kernel, const L: usize> {
-    scalar: Data,
-    lanes: Data<Lanes<L>>,
+    scalar: Option<Data>,
+    lanes: Option<Data<Lanes<L>>>,
     /// The group's inputs, transposed: `x[a][j]` holds input a, joint j of the L states.
     x: Vec<Vec<Lanes<L>>>,
     /// The result of a group, where the kernel rearranges it ([`Kernel::eval`]'s `out`).
@@ -359,11 +365,54 @@ struct Workspace<K: Kernel, const L: usize> {
     kernel: PhantomData<K>,
 }
 
+thread_local! {
+    /// `Data` workspaces of finished batch calls on this thread, `(nv, Data<S>)`, taken again by
+    /// the next call for a model with the same nv (a `Data` depends on nv only, and no kernel
+    /// reads what an earlier call left in it): a batch of a few hundred states no longer pays
+    /// for a fresh `Data` (about 4 µs for the Panda in lanes) on every call.
+    static SPARE: RefCell<Vec<(usize, Box<dyn Any>)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The most workspaces [`SPARE`] keeps per thread.
+const MAX_SPARE: usize = 4;
+
+/// A spare `T` (a `Data<S>`) for nv, or a new one.
+fn take_data<S: Real + 'static>(model: &Model) -> Data<S> {
+    let nv = model.nv();
+    let spare = SPARE.with_borrow_mut(|v| {
+        let k = v.iter().position(|(n, d)| *n == nv && d.is::<Data<S>>())?;
+        v.swap_remove(k).1.downcast::<Data<S>>().ok()
+    });
+    spare.map_or_else(|| Data::with_scalar(model), |d| *d)
+}
+
+/// Keeps `data` for the next batch call on this thread.
+fn give_data<S: Real + 'static>(data: Data<S>) {
+    let nv = data.tau.len();
+    SPARE.with_borrow_mut(|v| {
+        if v.len() >= MAX_SPARE {
+            v.remove(0);
+        }
+        v.push((nv, Box::new(data)));
+    });
+}
+
+impl<K: Kernel, const L: usize> Drop for Workspace<K, L> {
+    fn drop(&mut self) {
+        if let Some(d) = self.scalar.take() {
+            give_data(d);
+        }
+        if let Some(d) = self.lanes.take() {
+            give_data(d);
+        }
+    }
+}
+
 impl<K: Kernel, const L: usize> Workspace<K, L> {
     fn new(model: &Model, width: usize) -> Self {
         Self {
-            scalar: Data::new(model),
-            lanes: Data::with_scalar(model),
+            scalar: None,
+            lanes: None,
             x: vec![vec![Lanes::default(); model.nv()]; K::INPUTS],
             y: vec![Lanes::default(); width],
             kernel: PhantomData,
@@ -425,7 +474,8 @@ fn eval_group<K: Kernel, const L: usize>(
             pack(&x[first * s.nv..(first + L) * s.nv], &mut ws.x[a], s.nv);
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
-        match kernel.eval(model, &mut ws.lanes, &x[..K::INPUTS], &mut ws.y) {
+        let lanes = ws.lanes.get_or_insert_with(|| take_data(model));
+        match kernel.eval(model, lanes, &x[..K::INPUTS], &mut ws.y) {
             Ok(Some(y)) => {
                 unpack(y, rows, s.width);
                 return None;
@@ -443,7 +493,8 @@ fn eval_group<K: Kernel, const L: usize>(
         let x: [&[f64]; MAX_INPUTS] =
             std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
         let row = &mut rows[l * s.width..(l + 1) * s.width];
-        if let Err(e) = kernel.eval_into(model, &mut ws.scalar, &x[..K::INPUTS], row) {
+        let scalar = ws.scalar.get_or_insert_with(|| take_data(model));
+        if let Err(e) = kernel.eval_into(model, scalar, &x[..K::INPUTS], row) {
             first_error = first_error.or(Some((k, e)));
         }
     }
