@@ -6,6 +6,7 @@ afterwards, whatever happens (each `ray start --block` is a child of this test, 
 process id, then its process group)."""
 
 import os
+import secrets
 import shutil
 import signal
 import socket
@@ -119,9 +120,12 @@ def leftovers(temp_dirs):
 
 
 @pytest.fixture()
-def cluster(tmp_path):
+def cluster(tmp_path, monkeypatch):
     if ray.is_initialized():
         ray.shutdown()
+    # Ray 2.61 and newer start a node only with an authentication token (older ones ignore it):
+    # one token for every node and for this process, the driver, as on a real cluster.
+    monkeypatch.setenv("RAY_AUTH_TOKEN", secrets.token_hex(32))
     # Short folders: Ray's Unix sockets live under them (a path holds at most 107 bytes).
     temp_dirs = [tempfile.mkdtemp(prefix="ard-head-"), tempfile.mkdtemp(prefix="ard-node-")]
     nodes = []
