@@ -279,6 +279,22 @@ fn time_rk4_steps(model: &Model, start: &Sample, steps: usize, limits: bool) -> 
     Ok(ns)
 }
 
+/// What one step of `rk4_step` (`limits`) or `rk4_step_free` does, from the simulator's counters
+/// over the same passive run as the timing: `(forward dynamics calls, joints put back on a
+/// limit)` per step. A step with stops costs one more ABA factorisation, the M⁻¹ columns of the
+/// joints on a limit and two energy passes (the impact work).
+fn rk4_split(model: &Model, start: &Sample, steps: usize, limits: bool) -> anyhow::Result<(f64, f64)> {
+    use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
+    let joint_limits = if limits { JointLimits::InelasticStop } else { JointLimits::Ignore };
+    let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, joint_limits, ..Settings::default() };
+    let dt = settings.dt;
+    let mut sim = Simulator::new(model, settings, Input::Zero, &start.q, &start.qd)?;
+    sim.advance_to(steps as f64 * dt).context("rk4_step: the passive simulation failed")?;
+    let s = sim.stats();
+    let per = |x: u64| x as f64 / s.steps.max(1) as f64;
+    Ok((per(s.evaluations), per(s.limit_stops)))
+}
+
 /// Simulations stepped together by `rk4_step_batch`.
 const BATCH_SIMULATIONS: usize = 64;
 
@@ -459,6 +475,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
 
+    // What a simulator step is made of (not timed).
+    let mut splits = Vec::new();
+    for t in timings.iter().filter(|t| matches!(t.alg, Alg::Rk4Step | Alg::Rk4StepFree)) {
+        let steps = budget(t.alg, n, &states).len();
+        splits.push((t.alg, rk4_split(&model, &states[0], steps, t.alg == Alg::Rk4Step)?));
+    }
+    let split_of = |alg: Alg| splits.iter().find(|(a, _)| *a == alg).map(|(_, s)| *s);
+
     // Batch throughput: median over the repetitions, for 1 and K threads.
     let mut batch: Vec<(usize, Vec<f64>)> = Vec::new();
     if let Some(k) = args.threads {
@@ -497,6 +521,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 json!({"median_ns": t.median(), "min_ns": t.min(), "max_ns": t.max(), "reps_ns": t.reps_ns});
             if t.alg.is_simulation() {
                 entry["steps_per_s"] = json!(1e9 / t.median());
+            }
+            if let Some((evaluations, stops)) = split_of(t.alg) {
+                entry["forward_dynamics_per_step"] = json!(evaluations);
+                entry["limit_stops_per_step"] = json!(stops);
             }
             algorithms.insert(t.alg.name().into(), entry);
         }
@@ -545,8 +573,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let aba = timings.iter().find(|t| t.alg == Alg::Aba).map(Timing::median);
     for t in timings.iter().filter(|t| t.alg.is_simulation()) {
         let per_aba = aba.map_or(String::new(), |a| format!(", {:.2} aba calls", t.median() / a));
+        let split = split_of(t.alg).map_or(String::new(), |(evaluations, stops)| {
+            let limits = if t.alg == Alg::Rk4Step {
+                format!(
+                    ", {stops:.2} joints put back on a limit (a step with any takes one more ABA \
+                     factorisation, the M⁻¹ columns of those joints and two energy passes)"
+                )
+            } else {
+                String::new()
+            };
+            format!("; per step {evaluations:.2} forward dynamics calls{limits}")
+        });
         crate::outln!(
-            "{}: {:.0} simulator steps per second (median){per_aba}",
+            "{}: {:.0} simulator steps per second (median){per_aba}{split}",
             t.alg.name(),
             1e9 / t.median()
         );

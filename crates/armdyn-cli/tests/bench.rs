@@ -58,6 +58,10 @@ fn json_report_has_every_algorithm_with_positive_timings() {
             &v["algorithms"]["rk4_step"]["steps_per_s"],
             &format!("{model}: rk4_step.steps_per_s"),
         );
+        // the split of a step: RK4 evaluates forward dynamics four times
+        assert_eq!(v["algorithms"]["rk4_step"]["forward_dynamics_per_step"].as_f64(), Some(4.0), "{model}");
+        let stops = v["algorithms"]["rk4_step"]["limit_stops_per_step"].as_f64();
+        assert!(stops.is_some_and(|x| (0.0..=nv as f64).contains(&x)), "{model}: {stops:?}");
     }
     assert_eq!(bench_json(&["--model", "random:7"])["nv"], 7);
 }
@@ -70,6 +74,33 @@ fn algs_selects_and_nle_means_bias() {
     for a in ["bias", "forward_dynamics_cholesky", "frame_jacobian"] {
         assert_positive(&v["algorithms"][a]["median_ns"], a);
     }
+}
+
+#[test]
+fn the_rk4_split_counts_the_limit_stops() {
+    // 5000 steps (5 s) of the passive Panda: it falls onto a joint limit and rests there, so
+    // most steps end with a stop; without limits none does. RK4 evaluates q̈ four times a step.
+    let out = armdyn(&[
+        "bench",
+        "--json",
+        "--model",
+        "panda",
+        "--states",
+        "5000",
+        "--reps",
+        "1",
+        "--no-batch",
+        "--algs",
+        "aba,rk4_step,rk4_step_free",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for a in ["rk4_step", "rk4_step_free"] {
+        assert_eq!(v["algorithms"][a]["forward_dynamics_per_step"].as_f64(), Some(4.0), "{a}");
+    }
+    let stops = v["algorithms"]["rk4_step"]["limit_stops_per_step"].as_f64().unwrap();
+    assert!(stops > 0.5, "the resting Panda stopped on only {stops} of its steps");
+    assert_eq!(v["algorithms"]["rk4_step_free"]["limit_stops_per_step"].as_f64(), Some(0.0));
 }
 
 #[test]
