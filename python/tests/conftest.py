@@ -1,6 +1,8 @@
 """Shared paths and the one tolerance of the Python tests."""
 
 import json
+import os
+import secrets
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +12,11 @@ REPO = Path(__file__).resolve().parents[2]
 REFERENCE = REPO / "crates" / "armdyn" / "tests" / "data" / "pinocchio"
 ROBOTS = REPO / "crates" / "armdyn" / "robots"
 UR5 = ROBOTS / "ur5_robot.urdf"
+
+# Ray 2.61 and newer authenticate with a token: one for the whole test session, so that every
+# runtime the tests start (local, or the two-node cluster) and this process, their driver, agree.
+# Ray reads it once per process, which is why it is set here and not per test.
+os.environ.setdefault("RAY_AUTH_TOKEN", secrets.token_hex(32))
 
 # Agreement with Pinocchio (tests/data/pinocchio/README.md): absolute for |x| <= 1, relative above.
 REFERENCE_TOL = 1e-9

@@ -6,7 +6,6 @@ afterwards, whatever happens (each `ray start --block` is a child of this test, 
 process id, then its process group)."""
 
 import os
-import secrets
 import shutil
 import signal
 import socket
@@ -120,12 +119,13 @@ def leftovers(temp_dirs):
 
 
 @pytest.fixture()
-def cluster(tmp_path, monkeypatch):
+def cluster(tmp_path):
     if ray.is_initialized():
         ray.shutdown()
     # Ray 2.61 and newer start a node only with an authentication token (older ones ignore it):
-    # one token for every node and for this process, the driver, as on a real cluster.
-    monkeypatch.setenv("RAY_AUTH_TOKEN", secrets.token_hex(32))
+    # the session's RAY_AUTH_TOKEN (conftest.py) reaches both nodes through their environment
+    # and this process, the driver, as one token on a real cluster.
+    assert os.environ.get("RAY_AUTH_TOKEN")
     # Short folders: Ray's Unix sockets live under them (a path holds at most 107 bytes).
     temp_dirs = [tempfile.mkdtemp(prefix="ard-head-"), tempfile.mkdtemp(prefix="ard-node-")]
     nodes = []
