@@ -73,8 +73,19 @@ pub struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// Evaluates one state on the calling thread with the model's workspace (or a fresh one if
+    /// `f` on one state, on the calling thread with the model's workspace (or a fresh one if
     /// another thread holds it).
+    fn eval_one<const K: usize, F>(&self, f: &F, inputs: [&[f64]; K], out: &mut [f64]) -> armdyn::Result<()>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+    {
+        match self.data.try_lock() {
+            Ok(mut data) => f(self.model, &mut data, inputs, out),
+            Err(_) => f(self.model, &mut Data::new(self.model), inputs, out),
+        }
+    }
+
+    /// Evaluates one state into a new array (or a float for a scalar result).
     fn single<'py, const K: usize, F>(
         &self,
         py: Python<'py>,
@@ -86,11 +97,7 @@ impl Evaluator<'_> {
     where
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
     {
-        let model = self.model;
-        let run = |out: &mut [f64]| match self.data.try_lock() {
-            Ok(mut data) => f(model, &mut data, inputs, out),
-            Err(_) => f(model, &mut Data::new(model), inputs, out),
-        };
+        let run = |out: &mut [f64]| self.eval_one(f, inputs, out);
         if out_shape.is_empty() {
             let mut out = [0.0; 1];
             run(&mut out[..width]).map_err(value_error)?;
@@ -110,6 +117,17 @@ enum Layout {
 }
 
 impl Evaluator<'_> {
+    /// The arguments as float64 arrays (named in errors), and their [`Layout`].
+    fn read_args<'py>(&self, args: &[(&str, &Bound<'py, PyAny>)]) -> PyResult<(Vec<ArrayIn<'py>>, Layout)> {
+        let mut arrays = Vec::with_capacity(args.len());
+        for (name, obj) in args {
+            arrays.push(extract(name, obj)?);
+        }
+        let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
+        let layout = self.layout(&named)?;
+        Ok((arrays, layout))
+    }
+
     /// Checks that every argument is one state `(nv,)` (a wrong length is left to the library,
     /// whose message names the argument) or that all are batches `(N, nv)` with the same N.
     fn layout(&self, args: &[(&str, &ArrayIn<'_>)]) -> PyResult<Layout> {
@@ -216,15 +234,9 @@ impl Evaluator<'_> {
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
-        let mut arrays = Vec::with_capacity(K);
-        for (name, obj) in &args {
-            arrays.push(extract(name, obj)?);
-        }
-        let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
-        let layout = self.layout(&named)?;
+        let (arrays, layout) = self.read_args(&args)?;
         let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
         // (the inputs' read borrows end here, so that `out` may be one of them)
-        drop(named);
         drop(arrays);
         let mut shape = match layout {
             Layout::Single => vec![],
@@ -236,12 +248,7 @@ impl Evaluator<'_> {
         match layout {
             Layout::Single => {
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &inputs[k][..]);
-                let model = self.model;
-                match self.data.try_lock() {
-                    Ok(mut data) => f(model, &mut data, slices, values),
-                    Err(_) => f(model, &mut Data::new(model), slices, values),
-                }
-                .map_err(value_error)?;
+                self.eval_one(f, slices, values).map_err(value_error)?;
             }
             Layout::Batch(n) => {
                 py.detach(|| batch(&inputs, values, n)).map_err(|(k, e)| batch_error(k, e))?;
@@ -272,12 +279,8 @@ impl Evaluator<'_> {
             let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
             return self.single(py, slices, out_shape, width, f);
         }
-        let mut arrays = Vec::with_capacity(K);
-        for (name, obj) in &args {
-            arrays.push(extract(name, obj)?);
-        }
-        let named: Vec<(&str, &ArrayIn<'py>)> = args.iter().map(|(n, _)| *n).zip(arrays.iter()).collect();
-        match self.layout(&named)? {
+        let (arrays, layout) = self.read_args(&args)?;
+        match layout {
             Layout::Single => {
                 let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
@@ -342,8 +345,8 @@ fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
 ///
 /// Sound for the same reason as [`c_vector`], and more simply: nobody else holds the new array
 /// (it has not been returned to Python yet), so no other thread can reach it, even while a
-/// batch runs with the GIL released. It skips the `numpy` crate's borrow tracking (`readwrite()`), a third of a small
-/// call's cost.
+/// batch runs with the GIL released. It skips the `numpy` crate's borrow tracking
+/// (`readwrite()`), a third of a small call's cost.
 #[allow(unsafe_code)]
 fn fresh_slice<'a>(array: &'a mut Bound<'_, PyArray<f64, IxDyn>>) -> PyResult<&'a mut [f64]> {
     // SAFETY: see above; a C-contiguous float64 array created by `zeros` (never shared).

@@ -475,16 +475,10 @@ fn eval_group<K: Kernel, const L: usize>(
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
         let lanes = ws.lanes.get_or_insert_with(|| take_data(model));
-        match kernel.eval(model, lanes, &x[..K::INPUTS], &mut ws.y) {
-            Ok(Some(y)) => {
-                unpack(y, rows, s.width);
-                return None;
-            }
-            Ok(None) => {
-                unpack(&ws.y, rows, s.width);
-                return None;
-            }
-            Err(_) => {}
+        if let Ok(y) = kernel.eval(model, lanes, &x[..K::INPUTS], &mut ws.y) {
+            // the result where the algorithm left it, or where the kernel wrote it
+            unpack(y.unwrap_or(&ws.y), rows, s.width);
+            return None;
         }
     }
     let mut first_error = None;
