@@ -21,6 +21,7 @@
 //! | C q̇ + g | bias / nonlinear effects | [`bias`] | `data.bias` |
 //! | B q̇ + τ_c sign(q̇) | friction | [`friction_torque`] | `data.friction_torque` |
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
+//! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`] | `data.qdd`, `data.tau` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
 //! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`inverse_dynamics_derivatives`] | `data.derivatives` |
 //! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`forward_dynamics_derivatives`] | `data.derivatives` |
@@ -75,7 +76,7 @@ pub mod simulate;
 pub mod spatial;
 pub mod symbolic;
 
-pub use algorithms::aba::{aba, forward_dynamics};
+pub use algorithms::aba::{aba, forward_dynamics, hybrid_dynamics};
 pub use algorithms::all_terms::all_terms;
 pub use algorithms::cholesky::forward_dynamics_cholesky;
 pub use algorithms::coriolis::coriolis;

@@ -57,20 +57,24 @@ pub(crate) fn aba_unchecked<S: Real>(
     tau: &[S],
 ) -> Result<()> {
     if model.is_chain() {
-        aba_impl::<S, Chain>(model, data, q, qd, tau)
+        aba_impl::<S, Chain, _>(model, data, q, qd, tau, |_| None)
     } else {
-        aba_impl::<S, Tree>(model, data, q, qd, tau)
+        aba_impl::<S, Tree, _>(model, data, q, qd, tau, |_| None)
     }
 }
 
-/// The ABA passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`].
+/// The ABA passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`], and of
+/// [`hybrid_dynamics`] (§9.2): `prescribed(i)` is `Some(q̈_i)` for a joint whose acceleration is
+/// given (its torque is computed into `data.tau[i]`), `None` for one whose torque `tau[i]` is
+/// given. ABA itself passes `|_| None`, which compiles to Table 7.1 alone.
 #[inline(always)]
-pub(crate) fn aba_impl<S: Real, T: Topology>(
+pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],
     qd: &[S],
     tau: &[S],
+    prescribed: P,
 ) -> Result<()> {
     let n = model.nv();
     let mut v_last = Motion::zero();
@@ -112,10 +116,12 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         // D_i = S_iᵀ U_i + armature_i
         let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
         scale = scale.max_value(ia.a.trace() + ia.d.trace());
-        // D_i is NaN or D_i ≤ 1e-12 · scale (`|`, not `||`: both comparisons, no branch)
+        // D_i is NaN or D_i ≤ 1e-12 · scale (`|`, not `||`: both comparisons, no branch); a joint
+        // of prescribed acceleration never divides by its D_i
         let singular =
             |dv: f64, scale: f64| dv.is_nan() | (dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
-        if d.any_lane(scale, singular) {
+        let given = prescribed(i);
+        if given.is_none() && d.any_lane(scale, singular) {
             let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
             return Err(Error::SingularMassMatrix {
                 joint: model.joints()[i].name.clone(),
@@ -128,17 +134,24 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         data.d[i] = d;
         data.u[i] = u;
         if model.parent[i].is_some() {
-            // I^a = I^A − U Uᵀ / D
-            let inv_d = S::one() / d;
-            let un = u_big.n * inv_d;
-            let uf = u_big.f * inv_d;
-            let i_a = ArticulatedInertia {
-                a: ia.a - un * u_big.n.transpose(),
-                b: ia.b - un * u_big.f.transpose(),
-                d: ia.d - uf * u_big.f.transpose(),
+            let (i_a, pa) = match given {
+                None => {
+                    // I^a = I^A − U Uᵀ / D
+                    let inv_d = S::one() / d;
+                    let un = u_big.n * inv_d;
+                    let uf = u_big.f * inv_d;
+                    let i_a = ArticulatedInertia {
+                        a: ia.a - un * u_big.n.transpose(),
+                        b: ia.b - un * u_big.f.transpose(),
+                        d: ia.d - uf * u_big.f.transpose(),
+                    };
+                    // p^a = p^A + I^a c + U u / D
+                    let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
+                    (i_a, pa)
+                }
+                // hybrid dynamics, q̈_i given: I^a = I^A,  p^a = p^A + I^A (c_i + S_i q̈_i)
+                Some(qdd) => (ia, pa_i + ia.mul_motion(&joint.plus_motion(data.c[i], qdd))),
             };
-            // p^a = p^A + I^a c + U u / D
-            let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
             // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
             let x = &data.xj[i];
             let (up_ia, up_pa) = (x.act_articulated(&i_a), x.act_force(&pa));
@@ -153,13 +166,81 @@ pub(crate) fn aba_impl<S: Real, T: Topology>(
         // a' = ⁱX_λ a_λ + c_i
         let a_parent = parent_value::<T, _>(model, i, &data.a, a_last, a0);
         let a_p = data.xj[i].inv_act_motion(&a_parent) + data.c[i];
-        // q̈_i = (u_i − U_iᵀ a') / D_i
-        let qdd = (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i];
+        let qdd = match prescribed(i) {
+            // q̈_i = (u_i − U_iᵀ a') / D_i
+            None => (data.u[i] - a_p.dot(&data.u_big[i])) / data.d[i],
+            // hybrid dynamics: τ_i = Uᵢᵀ a' + D_i q̈_i + S_iᵀ p^A_i,  S_iᵀ p^A_i = τ_i⁰ − u_i
+            Some(qdd) => {
+                data.tau[i] = a_p.dot(&data.u_big[i]) + data.d[i] * qdd + (tau[i] - data.u[i]);
+                qdd
+            }
+        };
         data.qdd[i] = qdd;
         // a_i = a' + S_i q̈_i
         let a = model.jm[i].plus_motion(a_p, qdd);
         data.a[i] = a;
         a_last = a;
+    }
+    Ok(())
+}
+
+/// Hybrid dynamics: joints with `prescribed[k]` move with the given acceleration `qdd[k]`, the
+/// others under the given torque `tau[k]`; returns the full q̈ and τ, so that
+/// `M(q) q̈ + C(q, q̇) q̇ + g(q) = τ` holds for both.
+///
+/// ABA with the prescribed joints passing their articulated inertia on unprojected
+/// (Featherstone (2008) §9.2; spatial_v2 `HD.m`):
+///
+/// ```text
+/// pass 2, prescribed i:  I^a = I^A_i,  p^a = p^A_i + I^A_i (c_i + S_i q̈_i)
+/// pass 3, prescribed i:  a_i = a' + S_i q̈_i,  τ_i = S_iᵀ (I^A_i a_i + p^A_i) + armature_i q̈_i
+/// ```
+/// the other joints as in [`aba`]. With nothing prescribed it is [`aba`] bit for bit; with
+/// everything prescribed it is the inverse dynamics. `qdd` is read at the prescribed joints
+/// and `tau` at the others (both must be finite throughout). The simulator holds a joint resting
+/// on its limit this way (q̈_k = 0, see [`crate::simulate`]). Friction is not included.
+/// Stored in `data.qdd` and `data.tau`; allocates nothing.
+///
+/// # Errors
+/// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming a joint of given
+/// torque whose articulated inertia D_i vanishes.
+pub fn hybrid_dynamics<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    tau: &[S],
+    prescribed: &[bool],
+) -> Result<(&'d DVector<S>, &'d DVector<S>)> {
+    model.check_input("q", q)?;
+    model.check_input("qd", qd)?;
+    model.check_input("qdd", qdd)?;
+    model.check_input("tau", tau)?;
+    if prescribed.len() != model.nv() {
+        return Err(Error::Dimension { arg: "prescribed", expected: model.nv(), got: prescribed.len() });
+    }
+    hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
+    Ok((&data.qdd, &data.tau))
+}
+
+pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    tau: &[S],
+    prescribed: &[bool],
+) -> Result<()> {
+    let given = |i: usize| prescribed[i].then(|| qdd[i]);
+    if model.is_chain() {
+        aba_impl::<S, Chain, _>(model, data, q, qd, tau, given)?;
+    } else {
+        aba_impl::<S, Tree, _>(model, data, q, qd, tau, given)?;
+    }
+    for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
+        data.tau[k] = tau[k];
     }
     Ok(())
 }
@@ -268,5 +349,91 @@ mod tests {
                 );
             }
         }
+    }
+
+    fn random_tree_or_chain(seed: u64) -> Model {
+        let n = 1 + (seed as usize * 5) % 17;
+        let opts = if seed.is_multiple_of(3) {
+            RandomModelOptions::chain(n, seed)
+        } else {
+            RandomModelOptions::everything(n, seed)
+        };
+        random_model(&opts).unwrap()
+    }
+
+    /// Hybrid dynamics satisfies the equation of motion with the prescribed q̈ and the given τ
+    /// where each was given: `M q̈ + C q̇ + g = τ` for the vectors it returns (RNEA of its q̈ is
+    /// its τ), on random chains and trees with armature, every subset of joints prescribed.
+    #[test]
+    fn hybrid_dynamics_satisfies_the_equation_of_motion_on_random_trees() {
+        for seed in 0..30 {
+            let model = random_tree_or_chain(seed);
+            let n = model.nv();
+            let mut rng = SplitMix64::new(seed + 7);
+            let (q, qd, qdd_given, tau_given) = random_state(&model, &mut rng);
+            let prescribed: Vec<bool> = (0..n).map(|_| rng.next_f64() < 0.4).collect();
+            let mut data = Data::new(&model);
+            let (qdd, tau) =
+                hybrid_dynamics(&model, &mut data, &q, &qd, &qdd_given, &tau_given, &prescribed).unwrap();
+            let (qdd, tau) = (qdd.clone(), tau.clone());
+            for k in 0..n {
+                if prescribed[k] {
+                    assert_eq!(qdd[k], qdd_given[k], "seed {seed}: prescribed q̈_{k} kept");
+                } else {
+                    assert_eq!(tau[k], tau_given[k], "seed {seed}: given τ_{k} kept");
+                }
+            }
+            let back = crate::rnea(&model, &mut data, &q, &qd, qdd.as_slice()).unwrap();
+            let scale = tau.amax().max(1.0);
+            for k in 0..n {
+                assert!(
+                    (back[k] - tau[k]).abs() <= 1e-10 * scale,
+                    "seed {seed}, joint {k}: {} vs {}",
+                    back[k],
+                    tau[k]
+                );
+            }
+        }
+    }
+
+    /// Nothing prescribed is ABA bit for bit; everything prescribed is RNEA.
+    #[test]
+    fn hybrid_dynamics_spans_aba_and_rnea() {
+        for seed in 0..20 {
+            let model = random_tree_or_chain(seed);
+            let n = model.nv();
+            let mut rng = SplitMix64::new(seed + 11);
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            let mut data = Data::new(&model);
+            let free =
+                hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &vec![false; n]).unwrap().0.clone();
+            let plain = aba(&model, &mut data, &q, &qd, &tau).unwrap().clone();
+            assert_eq!(free, plain, "seed {seed}");
+            let (_, held) = hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &vec![true; n]).unwrap();
+            let held = held.clone();
+            let id = crate::rnea(&model, &mut data, &q, &qd, &qdd).unwrap();
+            let scale = id.amax().max(1.0);
+            for k in 0..n {
+                assert!(
+                    (held[k] - id[k]).abs() <= 1e-10 * scale,
+                    "seed {seed}, joint {k}: {} vs {}",
+                    held[k],
+                    id[k]
+                );
+            }
+        }
+    }
+
+    /// The lengths and values of the arguments are checked, naming the argument.
+    #[test]
+    fn hybrid_dynamics_checks_its_arguments() {
+        let model = random_model(&RandomModelOptions::chain(3, 1)).unwrap();
+        let mut data = Data::new(&model);
+        let z = [0.0; 3];
+        let err = hybrid_dynamics(&model, &mut data, &z, &z, &z, &z, &[true]).unwrap_err();
+        assert!(matches!(err, Error::Dimension { arg: "prescribed", expected: 3, got: 1 }), "{err}");
+        let err =
+            hybrid_dynamics(&model, &mut data, &z, &z, &[0.0, f64::NAN, 0.0], &z, &[false; 3]).unwrap_err();
+        assert!(matches!(err, Error::NonFinite { arg: "qdd", index: 1, .. }), "{err}");
     }
 }

@@ -126,8 +126,10 @@ mod tests {
             super::super::rnea::rnea_impl::<f64, super::Chain>(&model, &mut a, &q, &qd, Some(&qdd));
             super::super::rnea::rnea_impl::<f64, super::Tree>(&model, &mut b, &q, &qd, Some(&qdd));
             assert_eq!(a.tau, b.tau, "rnea, seed {seed}");
-            super::super::aba::aba_impl::<f64, super::Chain>(&model, &mut a, &q, &qd, &tau).unwrap();
-            super::super::aba::aba_impl::<f64, super::Tree>(&model, &mut b, &q, &qd, &tau).unwrap();
+            super::super::aba::aba_impl::<f64, super::Chain, _>(&model, &mut a, &q, &qd, &tau, |_| None)
+                .unwrap();
+            super::super::aba::aba_impl::<f64, super::Tree, _>(&model, &mut b, &q, &qd, &tau, |_| None)
+                .unwrap();
             assert_eq!(a.qdd, b.qdd, "aba, seed {seed}");
         }
     }
