@@ -158,17 +158,32 @@ pub(super) fn stage_argument<S: Real>(
     }
 }
 
-/// The update `y += (h/d) Σ_s b_s k_s` of a fixed-step method, for any number type.
+/// The update `y += (h/d) Σ_s b_s k_s` of a fixed-step method, for any number type: for each
+/// entry `y_i += (h/d) (b_1 k_1i + b_2 k_2i + …)`, summed in stage order.
+///
+/// (Entries go eight at a time through a sum on the stack, stage by stage, so that the loops
+/// over entries vectorise; the arithmetic of each entry is the same.)
 #[inline]
 pub(super) fn update<S: Real>(tableau: &ButcherTableau, y: &mut [S], k: &[&[S]], h: f64) {
+    const CHUNK: usize = 8;
     let scale = S::from_f64(h / tableau.b_denominator);
     let b = tableau.b;
-    for (i, yi) in y.iter_mut().enumerate() {
-        let mut sum = S::from_f64(b[0]) * k[0][i];
-        for (bs, ks) in b.iter().zip(k.iter()).skip(1) {
-            sum += S::from_f64(*bs) * ks[i];
+    for (c, yc) in y.chunks_mut(CHUNK).enumerate() {
+        let range = c * CHUNK..c * CHUNK + yc.len();
+        let mut sum = [S::zero(); CHUNK];
+        let b0 = S::from_f64(b[0]);
+        for (acc, k0) in sum.iter_mut().zip(&k[0][range.clone()]) {
+            *acc = b0 * *k0;
         }
-        *yi += scale * sum;
+        for (bs, ks) in b.iter().zip(k.iter()).skip(1) {
+            let bs = S::from_f64(*bs);
+            for (acc, ksi) in sum.iter_mut().zip(&ks[range.clone()]) {
+                *acc += bs * *ksi;
+            }
+        }
+        for (yi, acc) in yc.iter_mut().zip(&sum) {
+            *yi += scale * *acc;
+        }
     }
 }
 
