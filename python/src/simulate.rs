@@ -446,6 +446,7 @@ fn stats_sum(a: Stats, b: Stats) -> Stats {
         steps: a.steps + b.steps,
         rejected: a.rejected + b.rejected,
         evaluations: a.evaluations + b.evaluations,
+        held_evaluations: a.held_evaluations + b.held_evaluations,
         limit_stops: a.limit_stops + b.limit_stops,
     }
 }

@@ -280,10 +280,11 @@ fn time_rk4_steps(model: &Model, start: &Sample, steps: usize, limits: bool) -> 
 }
 
 /// What one step of `rk4_step` (`limits`) or `rk4_step_free` does, from the simulator's counters
-/// over the same passive run as the timing: `(forward dynamics calls, joints put back on a
-/// limit)` per step. A step with stops costs one more ABA factorisation, the M⁻¹ columns of the
-/// joints on a limit and two energy passes (the impact work).
-fn rk4_split(model: &Model, start: &Sample, steps: usize, limits: bool) -> anyhow::Result<(f64, f64)> {
+/// over the same passive run as the timing, per step: forward dynamics calls, those of them with
+/// a joint held resting on its limit (one hybrid-dynamics pass, as dear as ABA), and joints put
+/// back on a limit (each step with any takes one more ABA factorisation, the M⁻¹ columns of
+/// those joints and two energy passes).
+fn rk4_split(model: &Model, start: &Sample, steps: usize, limits: bool) -> anyhow::Result<Split> {
     use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
     let joint_limits = if limits { JointLimits::InelasticStop } else { JointLimits::Ignore };
     let settings = Settings { integrator: Integrator::Rk4, dt: 1e-3, joint_limits, ..Settings::default() };
@@ -292,7 +293,15 @@ fn rk4_split(model: &Model, start: &Sample, steps: usize, limits: bool) -> anyho
     sim.advance_to(steps as f64 * dt).context("rk4_step: the passive simulation failed")?;
     let s = sim.stats();
     let per = |x: u64| x as f64 / s.steps.max(1) as f64;
-    Ok((per(s.evaluations), per(s.limit_stops)))
+    Ok(Split { evaluations: per(s.evaluations), held: per(s.held_evaluations), stops: per(s.limit_stops) })
+}
+
+/// The counters of a simulator step, per step (see [`rk4_split`]).
+#[derive(Clone, Copy)]
+struct Split {
+    evaluations: f64,
+    held: f64,
+    stops: f64,
 }
 
 /// Simulations stepped together by `rk4_step_batch`.
@@ -522,9 +531,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if t.alg.is_simulation() {
                 entry["steps_per_s"] = json!(1e9 / t.median());
             }
-            if let Some((evaluations, stops)) = split_of(t.alg) {
-                entry["forward_dynamics_per_step"] = json!(evaluations);
-                entry["limit_stops_per_step"] = json!(stops);
+            if let Some(split) = split_of(t.alg) {
+                entry["forward_dynamics_per_step"] = json!(split.evaluations);
+                entry["held_per_step"] = json!(split.held);
+                entry["limit_stops_per_step"] = json!(split.stops);
             }
             algorithms.insert(t.alg.name().into(), entry);
         }
@@ -573,10 +583,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let aba = timings.iter().find(|t| t.alg == Alg::Aba).map(Timing::median);
     for t in timings.iter().filter(|t| t.alg.is_simulation()) {
         let per_aba = aba.map_or(String::new(), |a| format!(", {:.2} aba calls", t.median() / a));
-        let split = split_of(t.alg).map_or(String::new(), |(evaluations, stops)| {
+        let split = split_of(t.alg).map_or(String::new(), |Split { evaluations, held, stops }| {
             let limits = if t.alg == Alg::Rk4Step {
                 format!(
-                    ", {stops:.2} joints put back on a limit (a step with any takes one more ABA \
+                    " ({held:.2} with a joint held on its limit, one hybrid-dynamics pass each), \
+                     {stops:.2} joints put back on a limit (a step with any takes one more ABA \
                      factorisation, the M⁻¹ columns of those joints and two energy passes)"
                 )
             } else {

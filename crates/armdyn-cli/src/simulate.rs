@@ -547,8 +547,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         stats.evaluations,
         elapsed
     );
-    if stats.limit_stops > 0 {
-        crate::outln!("joint limits: {} inelastic stops", stats.limit_stops);
+    if stats.limit_stops > 0 || stats.held_evaluations > 0 {
+        crate::outln!(
+            "joint limits: {} inelastic stops; {} of the evaluations with a joint held resting on its limit",
+            stats.limit_stops,
+            stats.held_evaluations
+        );
     }
     crate::outln!("wrote {csv_path} ({rows} rows)");
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);

@@ -62,6 +62,8 @@ fn json_report_has_every_algorithm_with_positive_timings() {
         assert_eq!(v["algorithms"]["rk4_step"]["forward_dynamics_per_step"].as_f64(), Some(4.0), "{model}");
         let stops = v["algorithms"]["rk4_step"]["limit_stops_per_step"].as_f64();
         assert!(stops.is_some_and(|x| (0.0..=nv as f64).contains(&x)), "{model}: {stops:?}");
+        let held = v["algorithms"]["rk4_step"]["held_per_step"].as_f64();
+        assert!(held.is_some_and(|x| (0.0..=4.0).contains(&x)), "{model}: {held:?}");
     }
     assert_eq!(bench_json(&["--model", "random:7"])["nv"], 7);
 }
@@ -77,7 +79,7 @@ fn algs_selects_and_nle_means_bias() {
 }
 
 #[test]
-fn the_rk4_split_counts_the_limit_stops() {
+fn the_rk4_split_counts_the_held_evaluations_and_the_limit_stops() {
     // 5000 steps (5 s) of the passive Panda: it falls onto a joint limit and rests there, so
     // most steps end with a stop; without limits none does. RK4 evaluates q̈ four times a step.
     let out = armdyn(&[
@@ -98,9 +100,15 @@ fn the_rk4_split_counts_the_limit_stops() {
     for a in ["rk4_step", "rk4_step_free"] {
         assert_eq!(v["algorithms"][a]["forward_dynamics_per_step"].as_f64(), Some(4.0), "{a}");
     }
+    // The passive Panda falls onto its limits within the first second and rests there: held
+    // (hybrid dynamics) in most evaluations, stopped by an impact on few steps.
+    let held = v["algorithms"]["rk4_step"]["held_per_step"].as_f64().unwrap();
+    assert!(held > 3.0 && held <= 4.0, "the resting Panda was held in only {held} of 4 evaluations per step");
     let stops = v["algorithms"]["rk4_step"]["limit_stops_per_step"].as_f64().unwrap();
-    assert!(stops > 0.5, "the resting Panda stopped on only {stops} of its steps");
-    assert_eq!(v["algorithms"]["rk4_step_free"]["limit_stops_per_step"].as_f64(), Some(0.0));
+    assert!(stops > 0.0 && stops < 0.05, "the Panda was stopped {stops} times per step");
+    for key in ["held_per_step", "limit_stops_per_step"] {
+        assert_eq!(v["algorithms"]["rk4_step_free"][key].as_f64(), Some(0.0), "{key}");
+    }
 }
 
 #[test]

@@ -238,4 +238,9 @@ fn the_energy_report_counts_the_joint_limit_stops() {
     assert!(line.contains("removed by joint-limit stops"), "{line}");
     let balance: f64 = line.rsplit("balance error ").next().unwrap().trim_end_matches(" J").parse().unwrap();
     assert!(balance.abs() < 1e-5, "{line}");
+    // the Panda falls onto its limits and then rests there, held: few stops, most evaluations held
+    let limits =
+        stdout.lines().find(|l| l.starts_with("joint limits:")).unwrap_or_else(|| panic!("{stdout}"));
+    let numbers: Vec<u64> = limits.split(' ').filter_map(|w| w.trim_end_matches(';').parse().ok()).collect();
+    assert!(numbers.len() == 2 && numbers[0] > 0 && numbers[0] < 100 && numbers[1] > 2000, "{limits}");
 }

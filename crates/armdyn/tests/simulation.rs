@@ -498,13 +498,83 @@ fn a_joint_pushed_into_its_limit_rests_on_it() {
     let model = limited_pendulum(-1.0, 0.3);
     let (traj, stats) =
         run(&model, settings(Integrator::Rk4, 1e-3), Input::Constant(vec![30.0]), &[0.0], &[0.0], 1.0);
-    let last = traj.len() - 1;
-    assert_eq!(traj.q[last], 0.3);
-    assert_eq!(traj.qd[last], 0.0);
-    assert!(stats.limit_stops > 100, "held against the stop every step: {stats:?}");
+    // One impact, then held on the limit (hybrid dynamics, q̈ = 0): exactly on it and still at
+    // every sample after, with no stop after the first, and no work done (E stays put).
+    assert_eq!(stats.limit_stops, 1, "one impact, then held: {stats:?}");
+    let hit = traj.q.iter().position(|&q| q == 0.3).expect("the pendulum should reach its upper limit");
+    for r in hit..traj.len() {
+        assert_eq!((traj.q[r], traj.qd[r]), (0.3, 0.0), "row {r}");
+        assert_eq!(traj.energy(r), traj.energy(hit), "row {r}");
+        assert_eq!(traj.actuator_work[r], traj.actuator_work[hit], "row {r}");
+    }
     let e =
         Simulator::new(&model, Settings::default(), Input::Zero, &[0.5], &[0.0]).err().unwrap().to_string();
     assert!(e.contains("hinge") && e.contains("outside its limits"), "{e}");
+}
+
+/// A joint resting on a limit is held only while the limit pushes: the pendulum placed still on
+/// its upper limit, which gravity pulls it away from, is released at once, falls, is stopped
+/// once by its lower limit, and rests there (gravity now pulls it into the limit) to the end;
+/// every integrator that evaluates the right-hand side does the same.
+#[test]
+fn a_resting_joint_is_released_when_its_limit_would_pull() {
+    let model = limited_pendulum(-1.0, 0.3);
+    for method in [Integrator::Rk4, Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Dopri5] {
+        let (traj, stats) = run(&model, settings(method, 1e-3), Input::Zero, &[0.3], &[0.0], 2.0);
+        // (explicit Euler moves q with the old q̇: one step later)
+        assert!(
+            traj.qd[1] < 0.0 && traj.q[2] < 0.3,
+            "{method:?}: released at once ({}, {})",
+            traj.q[2],
+            traj.qd[1]
+        );
+        assert_eq!(stats.limit_stops, 1, "{method:?}: one stop at the lower limit: {stats:?}");
+        let hit = traj.q.iter().position(|&q| q == -1.0).expect("the pendulum should reach its lower limit");
+        assert!(traj.t[hit] < 1.0, "{method:?}: fell in {} s", traj.t[hit]);
+        for r in hit..traj.len() {
+            assert_eq!((traj.q[r], traj.qd[r]), (-1.0, 0.0), "{method:?}: row {r}");
+        }
+        // the fall conserves energy up to the one stop's loss, which W_s accounts for (to the
+        // integrator's error: the first-order methods' is 1e-2 J here)
+        let last = traj.len() - 1;
+        let balance = traj.energy(last) - traj.energy(0) + traj.impact_work[last];
+        let tol = if matches!(method, Integrator::Rk4 | Integrator::Dopri5) { 1e-6 } else { 0.1 };
+        assert!(balance.abs() < tol, "{method:?}: balance {balance:e} J");
+    }
+}
+
+/// A joint held on its limit leaves it when another joint's motion turns its holding torque
+/// around: on a passive two-link arm whose first joint rests on a limit the swinging second
+/// link pulls it off and back, and the energy balance closes with the stops' loss throughout.
+#[test]
+fn a_held_joint_follows_the_sign_of_its_holding_torque() {
+    let mut b = ModelBuilder::new("two-link");
+    b.gravity(Vec3::new(0.0, -9.81, 0.0));
+    b.add_link("base", None);
+    let bob = |m: f64| Inertial { mass: m, com: Vec3::new(1.0, 0.0, 0.0), inertia: Mat3::identity() * 0.01 };
+    b.add_link("upper", Some(bob(1.0)));
+    b.add_link("lower", Some(bob(1.0)));
+    let hang = -std::f64::consts::FRAC_PI_2;
+    b.add_joint(
+        JointSpec::new("shoulder", JointKind::Revolute, "base", "upper", Vec3::z())
+            .position_limits(hang, 1.0),
+    );
+    let elbow = JointSpec::new("elbow", JointKind::Revolute, "upper", "lower", Vec3::z())
+        .origin(armdyn::spatial::Se3::from_translation(Vec3::new(1.0, 0.0, 0.0)));
+    b.add_joint(elbow);
+    let model = b.build().unwrap();
+    // the shoulder rests on its lower limit, hanging; the elbow starts swinging
+    let (traj, stats) =
+        run(&model, settings(Integrator::Rk4, 1e-3), Input::Zero, &[hang, 1.2], &[0.0, 0.0], 5.0);
+    let held = (0..traj.len()).filter(|&r| traj.q_at(r)[0] == hang && traj.qd_at(r)[0] == 0.0).count();
+    let off = (0..traj.len()).filter(|&r| traj.q_at(r)[0] > hang).count();
+    assert!(held > 100 && off > 100, "held at {held} samples, off the limit at {off}");
+    assert!(stats.limit_stops < stats.steps / 10, "held, not stopped every step: {stats:?}");
+    for r in 0..traj.len() {
+        assert!(traj.q_at(r)[0] >= hang, "row {r}");
+        let balance = traj.energy(r) - traj.energy(0) + traj.impact_work[r];
+        assert!(balance.abs() < 1e-6, "row {r}: balance {balance:e} J");
+    }
 }
 
 #[test]
@@ -573,7 +643,7 @@ fn limit_impacts_on_a_coupled_chain_never_add_energy() {
     let (q0, ..) = random_state(&model, &mut SplitMix64::new(1));
     for dt in [1e-3, 1e-4] {
         let (traj, stats) = run(&model, settings(Integrator::Rk4, dt), Input::Zero, &q0, &vec![0.0; n], 3.0);
-        assert!(stats.limit_stops > 100, "the chain should keep hitting its limits: {stats:?}");
+        assert!(stats.limit_stops >= 5, "the chain should keep hitting its limits: {stats:?}");
         let e0 = traj.energy(0);
         let rise = (0..traj.len()).map(|r| traj.energy(r) - e0).fold(f64::NEG_INFINITY, f64::max);
         // rk4's own energy error at this step (see the passive-arm test), not impacts
@@ -604,7 +674,7 @@ fn the_energy_removed_by_joint_limit_stops_closes_the_balance() {
         model.joints().iter().map(|j| 0.5 * (j.limits.lower.unwrap() + j.limits.upper.unwrap())).collect();
     let s = Settings { friction: Friction::Viscous, ..settings(Integrator::Rk4, 1e-3) };
     let (traj, stats) = run(&model, s, Input::Zero, &q0, &vec![0.0; n], 2.0);
-    assert!(stats.limit_stops > 100, "the Panda should fall onto its limits: {stats:?}");
+    assert!(stats.limit_stops >= 5, "the Panda should fall onto its limits: {stats:?}");
     let last = traj.len() - 1;
     let w_s = traj.impact_work[last];
     assert!(w_s > 10.0, "stops removed {w_s} J");

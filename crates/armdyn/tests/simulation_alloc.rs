@@ -102,3 +102,27 @@ fn steps_and_samples_allocate_nothing() {
         }
     }
 }
+
+/// The joint limits allocate nothing either: the Panda released at the middle of its ranges
+/// falls onto its limits (impacts) and rests on them (held by hybrid dynamics, joints released
+/// where their limit would pull), with every integrator.
+#[test]
+fn joint_limit_stops_and_held_joints_allocate_nothing() {
+    let model = armdyn::load_model("panda").unwrap();
+    let q0: Vec<f64> =
+        model.joints().iter().map(|j| 0.5 * (j.limits.lower.unwrap() + j.limits.upper.unwrap())).collect();
+    for integrator in Integrator::ALL {
+        let s = Settings { integrator, dt: 1e-3, ..Settings::default() };
+        let mut sim = Simulator::new(&model, s, Input::Zero, &q0, &[0.0; 7]).unwrap();
+        sim.advance_to(0.01).unwrap();
+        let before = allocations();
+        sim.advance_to(2.0).unwrap();
+        let allocated = allocations() - before;
+        let stats = sim.stats();
+        assert!(stats.limit_stops > 0, "{}: {stats:?}", integrator.name());
+        if integrator != Integrator::ImplicitEuler {
+            assert!(stats.held_evaluations > stats.evaluations / 4, "{}: {stats:?}", integrator.name());
+        }
+        assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
+    }
+}

@@ -1,12 +1,89 @@
-//! Joint-limit impacts: a joint past its position limit is put back on it and stopped by a
-//! perfectly inelastic impact, `M Δq̇ = Σ e_k λ_k`, the impulses found by projected Gauss–Seidel
-//! (see the module documentation of [`crate::simulate`]).
+//! Joint limits: a joint past its position limit is put back on it and stopped by a perfectly
+//! inelastic impact, `M Δq̇ = Σ e_k λ_k`, the impulses found by projected Gauss–Seidel; a joint
+//! resting on its limit is held there by hybrid dynamics while the limit pushes (see the module
+//! documentation of [`crate::simulate`]).
 
 use nalgebra::DVector;
 
+use crate::algorithms::aba::hybrid_dynamics_unchecked;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+
+/// Buffers of the resting joints' hybrid dynamics (see [`forward_dynamics_resting`]).
+pub(super) struct RestingWork {
+    /// The joints' limits (±∞ where a joint has none).
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    /// Joints held on their limit.
+    held: Vec<bool>,
+    /// The direction a limit pushes: +1 at a lower limit, −1 at an upper one (0 when both limits
+    /// are the same value, where the joint is held whatever the torque).
+    sigma: Vec<f64>,
+    /// The prescribed accelerations of the held joints: zero.
+    zeros: Vec<f64>,
+}
+
+impl RestingWork {
+    pub(super) fn new(model: &Model) -> Self {
+        let n = model.nv();
+        let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);
+        Self {
+            lower: model.joints().iter().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
+            upper: model.joints().iter().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
+            held: vec![false; n],
+            sigma: vec![0.0; n],
+            zeros: vec![0.0; n],
+        }
+    }
+}
+
+/// Forward dynamics under the net torque `net` (friction included) with the joints resting on a
+/// limit held there, into `data.qdd`: returns `false` (and computes nothing) when no joint
+/// rests. The inputs must be finite (checked by the caller).
+///
+/// A joint rests when it is on a limit and still (`q_k` equal to the limit, `q̇_k = 0`, as an
+/// impact leaves it). It is held (`q̈_k = 0`, by [`crate::hybrid_dynamics`]) while the torque
+/// that holds it, `λ_k = τ_k(held) − τ_k`, pushes it into the limit's side of the range
+/// (`σ_k λ_k ≥ 0`, σ = +1 at a lower limit, −1 at an upper one), the acceleration-level
+/// complementarity of the impact's: while held `σ_k λ_k ≥ 0` and `q̈_k = 0`; released, `λ_k = 0`.
+/// Each joint whose holding torque would pull is released, the worst first, one hybrid pass
+/// each, until every joint still held pushes (at most one pass per resting joint more). A
+/// held joint's velocity stays exactly zero, so a step leaves it exactly on its limit: no
+/// impact, and no work done by the limit (`λ_k q̇_k = 0`). Allocates nothing.
+pub(super) fn forward_dynamics_resting(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    net: &[f64],
+    work: &mut RestingWork,
+) -> Result<bool> {
+    let RestingWork { lower, upper, held, sigma, zeros } = work;
+    let mut any = false;
+    for k in 0..model.nv() {
+        let (at_lower, at_upper) = (q[k] == lower[k], q[k] == upper[k]);
+        held[k] = (at_lower | at_upper) & (qd[k] == 0.0);
+        sigma[k] = f64::from(u8::from(at_lower)) - f64::from(u8::from(at_upper));
+        any |= held[k];
+    }
+    if !any {
+        return Ok(false);
+    }
+    loop {
+        hybrid_dynamics_unchecked(model, data, q, qd, zeros, net, held)?;
+        // the held joint whose limit would pull hardest: σ_k λ_k < 0 most
+        let pull = (0..model.nv())
+            .filter(|&k| held[k])
+            .map(|k| (k, sigma[k] * (data.tau[k] - net[k])))
+            .filter(|&(_, push)| push < 0.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match pull {
+            Some((k, _)) => held[k] = false,
+            None => return Ok(true),
+        }
+    }
+}
 
 /// Buffers of the joint-limit impacts (see the module documentation).
 pub(super) struct ImpactWork {
@@ -132,9 +209,11 @@ fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut Impac
             break;
         }
     }
-    // the stopped joints' velocities into their limits are now zero up to rounding; make it exact
-    for &(k, sigma) in active.iter() {
-        if sigma * qd[k] < 0.0 {
+    // the stopped joints' velocities are now zero up to rounding (q̇⁺_k = 0 where λ_k ≠ 0, and
+    // none moves into its limit): make it exact, so that they rest (see
+    // `forward_dynamics_resting`)
+    for (a, &(k, sigma)) in active.iter().enumerate() {
+        if lambda[a] != 0.0 || sigma * qd[k] < 0.0 {
             qd[k] = 0.0;
         }
     }

@@ -42,6 +42,20 @@
 //! [`Stats::limit_stops`] counts the joints put back on a limit. Continuous joints and joints
 //! without limits are never stopped.
 //!
+//! A joint the impact leaves on its limit and still (`q_k` on the limit, `q̇_k = 0`) rests
+//! there: the right-hand side holds it (`q̈_k = 0`) by hybrid dynamics
+//! ([`crate::hybrid_dynamics`], ABA with that joint's acceleration given) while the torque that
+//! holds it, `λ_k`, pushes into the range (`λ_k ≥ 0` at a lower limit, `≤ 0` at an upper one),
+//! and releases it, the worst first, where it would pull: the acceleration-level
+//! complementarity of the impact's. A held joint's velocity stays exactly zero through the
+//! stages, so the step leaves it exactly on its limit, the limit does no work (`λ_k q̇_k = 0`),
+//! and no impact is needed; one evaluation costs one hybrid pass, as dear as ABA, and one more
+//! per joint released. (Without holding, a joint resting under gravity was pushed past its
+//! limit by every step and stopped again: an ABA factorisation and two energy passes per
+//! step.) [`Stats::held_evaluations`] counts the evaluations with a joint held. The explicit
+//! methods and dopri5 hold; `implicit-euler` evaluates its own Newton residual and stops a
+//! resting joint every step instead.
+//!
 //! ## Divergence guard
 //!
 //! After every step the state is checked: a NaN or infinite entry, or `|q_i|` or `|q̇_i|` above
@@ -86,7 +100,7 @@ use crate::data::Data;
 use crate::error::{Error, Requirement, Result, SimulationError};
 use crate::model::Model;
 use explicit::Stages;
-use impacts::ImpactWork;
+use impacts::{ImpactWork, RestingWork};
 use input::InputWork;
 use nalgebra::DVector;
 use rhs::Rhs;
@@ -100,6 +114,9 @@ pub struct Stats {
     pub rejected: u64,
     /// Evaluations of q̈ (forward dynamics calls).
     pub evaluations: u64,
+    /// Evaluations of q̈ with a joint held resting on its limit (hybrid dynamics, see the
+    /// joint limits section of [`crate::simulate`]).
+    pub held_evaluations: u64,
     /// Inelastic joint-limit stops.
     pub limit_stops: u64,
 }
@@ -171,7 +188,11 @@ impl<'m> Simulator<'m> {
                 friction: settings.friction,
                 torque_limits: settings.torque_limits.clone(),
                 tau: DVector::zeros(n),
+                net: DVector::zeros(n),
                 evaluations: 0,
+                held_evaluations: 0,
+                resting: (settings.joint_limits == JointLimits::InelasticStop)
+                    .then(|| RestingWork::new(model)),
             },
             h: settings.dt,
             settings,
@@ -213,7 +234,7 @@ impl<'m> Simulator<'m> {
     }
     /// The counters so far.
     pub fn stats(&self) -> Stats {
-        Stats { evaluations: self.rhs.evaluations, ..self.stats }
+        Stats { evaluations: self.rhs.evaluations, held_evaluations: self.rhs.held_evaluations, ..self.stats }
     }
     /// The workspace (holds the results of the last evaluation).
     pub fn data(&self) -> &Data {
