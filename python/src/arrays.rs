@@ -234,6 +234,16 @@ impl Evaluator<'_> {
         F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
+        // The common case, one state given as float64 numpy vectors and an `out` of the result's
+        // shape that shares no memory with them: read and write in place.
+        let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
+        if fast.iter().all(Option::is_some) {
+            let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
+            if let Some(values) = c_out(out, out_shape, &slices) {
+                self.eval_one(f, slices, values).map_err(value_error)?;
+                return Ok(out.clone());
+            }
+        }
         let (arrays, layout) = self.read_args(&args)?;
         let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
         // (the inputs' read borrows end here, so that `out` may be one of them)
@@ -339,6 +349,36 @@ fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
     }
     // SAFETY: see above; dtype, dimension and contiguity are checked.
     unsafe { a.as_slice().ok() }
+}
+
+/// The entries of `out` for writing in place, if it is a writeable C-contiguous float64 array
+/// of exactly `shape` whose memory overlaps none of `inputs` (else `None`: the general path
+/// checks it, names what is wrong, and copies the inputs first so that `out` may be one).
+///
+/// This bypasses the `numpy` crate's borrow tracking (`readwrite()`), sound for the reasons
+/// given at [`c_vector`]: the slice lives only within one call that holds the GIL and runs no
+/// Python code; and since it overlaps no input slice, no `&[f64]` and `&mut [f64]` alias.
+#[allow(unsafe_code, clippy::mut_from_ref)] // the slice is numpy's memory, not the `Bound`
+fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> Option<&'a mut [f64]> {
+    let a = out.cast::<PyArrayDyn<f64>>().ok()?;
+    // SAFETY: `a` is a live numpy array; its fields are read as numpy's own macros read them.
+    let fields = unsafe { &*numpy::npyffi::_PyArray_GET_ITEM_DATA(a.as_array_ptr()) };
+    let writeable = fields.flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0;
+    if a.shape() != shape || !a.is_c_contiguous() || !writeable {
+        return None;
+    }
+    let len: usize = shape.iter().product();
+    let start = a.data() as usize;
+    let end = start + len * std::mem::size_of::<f64>();
+    let overlaps = inputs.iter().any(|x| {
+        let (s, e) = (x.as_ptr() as usize, x.as_ptr() as usize + std::mem::size_of_val(*x));
+        s < end && start < e
+    });
+    if overlaps {
+        return None;
+    }
+    // SAFETY: see above; dtype, shape, contiguity, the writeable flag and the overlap are checked.
+    unsafe { a.as_slice_mut().ok() }
 }
 
 /// The entries of an array this call has just created, for writing.

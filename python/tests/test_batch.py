@@ -231,3 +231,35 @@ def test_a_bad_out_is_refused_by_name(model):
     # the inputs are still checked first, by name
     with pytest.raises(ValueError, match=r"qd"):
         model.bias(q, v[:3], out=np.empty((4, nv)))
+
+
+def test_one_state_out_is_written_in_place_or_refused_by_name(model):
+    """One state with out= is read and written in place; an out sharing memory with an input (all
+    of it or a part), read-only, strided or of the wrong shape still gets the general path's
+    copies and checks."""
+    nv = model.nv
+    q, v, a, t = states(model, 3)
+    q0, v0, a0 = q[0].copy(), v[0].copy(), a[0].copy()
+    tau = model.rnea(q0, v0, a0)
+    out = np.full(nv, np.nan)
+    assert model.rnea(q0, v0, a0, out=out) is out
+    np.testing.assert_array_equal(out, tau)
+    # out is an input
+    x = v0.copy()
+    model.rnea(q0, x, a0, out=x)
+    np.testing.assert_array_equal(x, tau)
+    # out overlaps an input by half
+    buf = np.concatenate([q0, np.zeros(nv)])
+    shifted = buf[nv // 2 : nv // 2 + nv]
+    model.gravity(buf[:nv], out=shifted)
+    np.testing.assert_array_equal(shifted, model.gravity(q0))
+    ro = np.empty(nv)
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match=r"out cannot be written"):
+        model.gravity(q0, out=ro)
+    with pytest.raises(ValueError, match=r"out must be C-contiguous"):
+        model.gravity(q0, out=np.empty(2 * nv)[::2])
+    with pytest.raises(ValueError, match=r"out has shape \(%d,\) but the result has shape \(%d,\)" % (nv + 1, nv)):
+        model.gravity(q0, out=np.empty(nv + 1))
+    with pytest.raises(ValueError, match=r"q\[1\] is NaN \(joint "):
+        model.gravity(np.array([0.0, np.nan] + [0.0] * (nv - 2)), out=np.empty(nv))
