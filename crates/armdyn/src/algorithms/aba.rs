@@ -233,13 +233,15 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     tau: &[S],
     prescribed: &[bool],
 ) -> Result<()> {
+    let n = model.nv();
+    let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
     if model.is_chain() {
         aba_impl::<S, Chain, _>(model, data, q, qd, tau, given)?;
     } else {
         aba_impl::<S, Tree, _>(model, data, q, qd, tau, given)?;
     }
-    for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
+    for k in (0..n).filter(|k| !prescribed[*k]) {
         data.tau[k] = tau[k];
     }
     Ok(())
