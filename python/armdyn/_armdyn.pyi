@@ -171,6 +171,11 @@ class Model:
         """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """q̈ = M⁻¹ (τ − C q̇ − g) by ABA, no friction (Pinocchio's aba).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def hybrid_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, tau: ArrayLike, prescribed: Sequence[bool]
+    ) -> Tuple[Array, Array]:
+        """(q̈, τ) with M q̈ + C q̇ + g = τ: q̈ given at the prescribed joints, τ at the others
+        (Featherstone §9.2), no friction.  (nv,) → two (nv,);  (N, nv) → two (N, nv)."""
     def friction_torque(self, qd: ArrayLike, friction: FrictionName = "full") -> Array:
         """τ_f(q̇) alone.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> Union[float, Array]:

@@ -565,6 +565,49 @@ impl PyModel {
         self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
     }
 
+    /// Hybrid dynamics (Featherstone 2008 §9.2, spatial_v2's `HD`), without friction: the joints
+    /// with `prescribed[k]` true move with the given acceleration `qdd[k]`, the others under the
+    /// given torque `tau[k]`; returns the full q̈ and τ, for which
+    ///
+    ///     M(q) q̈ + C(q, q̇) q̇ + g(q) = τ
+    ///
+    /// holds. Nothing prescribed is `aba`, everything prescribed is `rnea`. qdd is read at the
+    /// prescribed joints and tau at the others (both must be finite throughout). q, qd, qdd,
+    /// tau: (nv,) or (N, nv); prescribed: nv booleans, the same for every state. Returns the
+    /// pair (qdd, tau), each (nv,) or (N, nv).
+    fn hybrid_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        prescribed: Vec<bool>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let nv = self.model.nv();
+        if prescribed.len() != nv {
+            let names = self.model.joint_names().join(", ");
+            return Err(crate::errors::invalid(format!(
+                "prescribed has {} entries, but the model has nv = {nv} (joints {names})",
+                prescribed.len()
+            )));
+        }
+        let both = self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)],
+            &[2, nv],
+            move |m, d, [q, qd, qdd, tau], out| {
+                let (a, t) = armdyn::hybrid_dynamics(m, d, q, qd, qdd, tau, &prescribed)?;
+                out[..nv].copy_from_slice(a.as_slice());
+                out[nv..].copy_from_slice(t.as_slice());
+                Ok(())
+            },
+        )?;
+        let row =
+            |k: usize| both.get_item((pyo3::types::PyEllipsis::get(py), k, pyo3::types::PySlice::full(py)));
+        Ok((row(0)?, row(1)?))
+    }
+
     /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
     ///
     /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).

@@ -22,6 +22,30 @@ def states(m, n):
     return q, rng.normal(size=(n, m.nv)), rng.normal(size=(n, m.nv)), rng.normal(0, 10, size=(n, m.nv))
 
 
+def every_other(nv):
+    """Joints 0, 2, 4, … prescribed (hybrid dynamics)."""
+    return [k % 2 == 0 for k in range(nv)]
+
+
+def test_hybrid_dynamics_satisfies_the_equation_of_motion(model):
+    nv = model.nv
+    q, v, a, t = states(model, 9)
+    mask = every_other(nv)
+    qdd, tau = model.hybrid_dynamics(q, v, a, t, mask)
+    assert qdd.shape == tau.shape == (9, nv)
+    given = np.array(mask)
+    np.testing.assert_array_equal(qdd[:, given], a[:, given])
+    np.testing.assert_array_equal(tau[:, ~given], t[:, ~given])
+    # rnea of its q̈ is its τ; nothing prescribed is aba bit for bit
+    np.testing.assert_allclose(model.rnea(q, v, qdd), tau, rtol=1e-10, atol=1e-10 * np.abs(tau).max())
+    free, _ = model.hybrid_dynamics(q, v, a, t, [False] * nv)
+    np.testing.assert_array_equal(free, model.aba(q, v, t))
+    with pytest.raises(ValueError, match=r"prescribed has %d entries, but the model has nv = %d" % (nv + 1, nv)):
+        model.hybrid_dynamics(q, v, a, t, [True] * (nv + 1))
+    with pytest.raises(ValueError, match=r"qdd"):
+        model.hybrid_dynamics(q, v, a[:, :1], t, mask)
+
+
 def calls(m, frame):
     """(name, function of (q, qd, qdd, tau), per-state shape)."""
     nv = m.nv
@@ -39,6 +63,8 @@ def calls(m, frame):
         ("rnea", lambda q, v, a, t: m.rnea(q, v, a), (nv,)),
         ("crba", lambda q, v, a, t: m.crba(q), (nv, nv)),
         ("aba", lambda q, v, a, t: m.aba(q, v, t), (nv,)),
+        ("hybrid_dynamics qdd", lambda q, v, a, t: m.hybrid_dynamics(q, v, a, t, every_other(nv))[0], (nv,)),
+        ("hybrid_dynamics tau", lambda q, v, a, t: m.hybrid_dynamics(q, v, a, t, every_other(nv))[1], (nv,)),
         ("kinetic_energy", lambda q, v, a, t: m.kinetic_energy(q, v), ()),
         ("potential_energy", lambda q, v, a, t: m.potential_energy(q), ()),
         ("forward_kinematics", lambda q, v, a, t: m.forward_kinematics(q), (nv, 4, 4)),
