@@ -133,16 +133,18 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
         data.u_big[i] = u_big;
         data.d[i] = d;
         data.u[i] = u;
-        if let (Some(qdd), Some(_)) = (given, model.parent[i]) {
-            // hybrid dynamics, q̈_i given: I^a = I^A,  p^a = p^A + I^A (c_i + S_i q̈_i)
-            let pa = pa_i + ia.mul_motion(&joint.plus_motion(data.c[i], qdd));
-            let x = &data.xj[i];
-            let (up_ia, up_pa) = (x.act_articulated(&ia), x.act_force(&pa));
-            send_up::<T, _>(model, i, &mut data.i_a, &mut carried_ia, up_ia);
-            send_up::<T, _>(model, i, &mut data.p_a, &mut carried_pa, up_pa);
-        } else if given.is_none() && model.parent[i].is_some() {
+        if model.parent[i].is_some() {
+            // 1/D_i and u_i/D_i; a joint of given q̈_i passes its articulated inertia on
+            // unprojected, as if D_i were infinite: 1/D_i → 0 and u_i/D_i → q̈_i (hybrid dynamics,
+            // I^a = I^A,  p^a = p^A + I^A c + U q̈ = p^A + I^A (c_i + S_i q̈_i))
+            let (inv_d, u_over_d) = match given {
+                None => {
+                    let inv_d = S::one() / d;
+                    (inv_d, u * inv_d)
+                }
+                Some(qdd) => (S::zero(), qdd),
+            };
             // I^a = I^A − U Uᵀ / D
-            let inv_d = S::one() / d;
             let un = u_big.n * inv_d;
             let uf = u_big.f * inv_d;
             let i_a = ArticulatedInertia {
@@ -151,7 +153,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
                 d: ia.d - uf * u_big.f.transpose(),
             };
             // p^a = p^A + I^a c + U u / D
-            let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * (u * inv_d);
+            let pa = pa_i + i_a.mul_motion(&data.c[i]) + u_big * u_over_d;
             // I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
             let x = &data.xj[i];
             let (up_ia, up_pa) = (x.act_articulated(&i_a), x.act_force(&pa));

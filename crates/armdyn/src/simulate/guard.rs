@@ -10,6 +10,10 @@ use crate::model::Model;
 /// finite and within `bound`.
 pub(super) fn check_state(model: &Model, y: &[f64], bound: f64, step: u64, t: f64) -> Result<()> {
     let n = model.nv();
+    // one pass over (q, q̇) without exits (NaN fails `<=`); the joint is looked for only then
+    if y[..2 * n].iter().fold(true, |ok, v| ok & (v.abs() <= bound)) {
+        return Ok(());
+    }
     for (k, j) in model.joints().iter().enumerate() {
         for (quantity, value) in [("q", y[k]), ("qd", y[n + k])] {
             if !value.is_finite() || value.abs() > bound {

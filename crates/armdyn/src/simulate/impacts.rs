@@ -17,9 +17,6 @@ pub(super) struct RestingWork {
     upper: Vec<f64>,
     /// Joints held on their limit.
     held: Vec<bool>,
-    /// The direction a limit pushes: +1 at a lower limit, −1 at an upper one (0 when both limits
-    /// are the same value, where the joint is held whatever the torque).
-    sigma: Vec<f64>,
     /// The prescribed accelerations of the held joints: zero.
     zeros: Vec<f64>,
 }
@@ -32,7 +29,6 @@ impl RestingWork {
             lower: model.joints().iter().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
             upper: model.joints().iter().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
             held: vec![false; n],
-            sigma: vec![0.0; n],
             zeros: vec![0.0; n],
         }
     }
@@ -45,7 +41,8 @@ impl RestingWork {
 /// A joint rests when it is on a limit and still (`q_k` equal to the limit, `q̇_k = 0`, as an
 /// impact leaves it). It is held (`q̈_k = 0`, by [`crate::hybrid_dynamics`]) while the torque
 /// that holds it, `λ_k = τ_k(held) − τ_k`, pushes it into the limit's side of the range
-/// (`σ_k λ_k ≥ 0`, σ = +1 at a lower limit, −1 at an upper one), the acceleration-level
+/// (`σ_k λ_k ≥ 0`, σ = +1 at a lower limit, −1 at an upper one, 0 where both limits are the
+/// same value and the joint is held whatever the torque), the acceleration-level
 /// complementarity of the impact's: while held `σ_k λ_k ≥ 0` and `q̈_k = 0`; released, `λ_k = 0`.
 /// Each joint whose holding torque would pull is released, the worst first, one hybrid pass
 /// each, until every joint still held pushes (at most one pass per resting joint more). A
@@ -59,25 +56,30 @@ pub(super) fn forward_dynamics_resting(
     net: &[f64],
     work: &mut RestingWork,
 ) -> Result<bool> {
-    let RestingWork { lower, upper, held, sigma, zeros } = work;
+    let n = model.nv();
+    let RestingWork { lower, upper, held, zeros } = work;
+    let (q, qd, net) = (&q[..n], &qd[..n], &net[..n]);
+    let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
     let mut any = false;
-    for k in 0..model.nv() {
-        let (at_lower, at_upper) = (q[k] == lower[k], q[k] == upper[k]);
-        held[k] = (at_lower | at_upper) & (qd[k] == 0.0);
-        sigma[k] = f64::from(u8::from(at_lower)) - f64::from(u8::from(at_upper));
-        any |= held[k];
+    for k in 0..n {
+        let rests = (qd[k] == 0.0) & ((q[k] == lower[k]) | (q[k] == upper[k]));
+        held[k] = rests;
+        any |= rests;
     }
     if !any {
         return Ok(false);
     }
     loop {
         hybrid_dynamics_unchecked(model, data, q, qd, zeros, net, held)?;
-        // the held joint whose limit would pull hardest: σ_k λ_k < 0 most
-        let pull = (0..model.nv())
-            .filter(|&k| held[k])
-            .map(|k| (k, sigma[k] * (data.tau[k] - net[k])))
-            .filter(|&(_, push)| push < 0.0)
-            .min_by(|a, b| a.1.total_cmp(&b.1));
+        // the held joint whose limit would pull hardest: σ_k λ_k < 0 most (the first of equals)
+        let mut pull: Option<(usize, f64)> = None;
+        for k in (0..n).filter(|&k| held[k]) {
+            let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
+            let push = sigma * (data.tau[k] - net[k]);
+            if push < pull.map_or(0.0, |(_, worst)| worst) {
+                pull = Some((k, push));
+            }
+        }
         match pull {
             Some((k, _)) => held[k] = false,
             None => return Ok(true),
