@@ -7,7 +7,9 @@ of mass_matrix / inverse_dynamics / forward_dynamics without friction, as Pinocc
 `mass_matrix`, `rnea`, `aba`, which are `inverse_dynamics` / `forward_dynamics` with
 friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
 
-- single calls: a Python loop over `--singles` distinct states, one call per state (µs per call);
+- single calls: a Python loop over `--singles` distinct states, one call per state (µs per call),
+  written as lean as a user writes one, the same for both libraries (`for x, y, z in zip(q, v,
+  a): f(x, y, z)`, Pinocchio's model and data as leading arguments: see `lean_loop`);
 - batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
   a Python loop of single calls over the same states (µs per call; the target ratio is ≤ 0.1);
   once returning a fresh array, once writing into a preallocated one (`out=`, as a loop that
@@ -51,12 +53,40 @@ def states(m, n, seed):
     return q, rng.normal(size=(n, m.nv)), rng.normal(size=(n, m.nv)), rng.normal(0.0, 10.0, size=(n, m.nv))
 
 
-def loop3(f, a, b, c):
-    """A Python loop of single calls over rows (lists of 1-D arrays), as a user would write it."""
+def lean_loop(f, prefix, rows):
+    """A Python loop of single calls `f(*prefix, x, …)` over `rows` (lists of 1-D arrays), as lean
+    as a user writes one: the bound function and any leading arguments (Pinocchio's model and
+    data) in locals, the states by zip, no wrapper; the same for both libraries, so that the
+    timing is the call's and not the harness's."""
+    if len(rows) == 1:
+        (a,) = rows
+        if prefix:
+            p0, p1 = prefix
 
-    def run():
-        for x, y, z in zip(a, b, c):
-            f(x, y, z)
+            def run():
+                for x in a:
+                    f(p0, p1, x)
+
+        else:
+
+            def run():
+                for x in a:
+                    f(x)
+
+    else:
+        a, b, c = rows
+        if prefix:
+            p0, p1 = prefix
+
+            def run():
+                for x, y, z in zip(a, b, c):
+                    f(p0, p1, x, y, z)
+
+        else:
+
+            def run():
+                for x, y, z in zip(a, b, c):
+                    f(x, y, z)
 
     return run
 
@@ -68,49 +98,34 @@ def bench_robot(name, n_batch, n_single):
     q, v, a, tau = states(m, n_batch, 20241215)
     rows = [list(x) for x in (q, v, a, tau)]
     single = [r[:n_single] for r in rows]
-    ours = {
-        "mass_matrix": lambda q, v, a, t: m.mass_matrix(q),
-        "inverse_dynamics": lambda q, v, a, t: m.rnea(q, v, a),
-        "forward_dynamics": lambda q, v, a, t: m.aba(q, v, t),
-    }
+    # which state arrays each function takes: q; q, q̇, q̈; q, q̇, τ
+    takes = {"mass_matrix": (0,), "inverse_dynamics": (0, 1, 2), "forward_dynamics": (0, 1, 3)}
+    ours = {"mass_matrix": m.mass_matrix, "inverse_dynamics": m.rnea, "forward_dynamics": m.aba}
     buffers = {"mass_matrix": np.empty((n_batch, m.nv, m.nv)), "inverse_dynamics": np.empty((n_batch, m.nv))}
     buffers["forward_dynamics"] = np.empty((n_batch, m.nv))
-    into = {
-        "mass_matrix": lambda q, v, a, t, o: m.mass_matrix(q, out=o),
-        "inverse_dynamics": lambda q, v, a, t, o: m.rnea(q, v, a, out=o),
-        "forward_dynamics": lambda q, v, a, t, o: m.aba(q, v, t, out=o),
-    }
-    theirs = {}
+    theirs, prefix = {}, ()
     if pin is not None:
         pm = pin.buildModelFromUrdf(str(ROBOTS / URDF[name]))
         pd = pm.createData()
         assert pm.nv == m.nv and [pm.names[i] for i in range(1, pm.njoints)] == m.joint_names
-        theirs = {
-            "mass_matrix": lambda q, v, a, t: pin.crba(pm, pd, q),
-            "inverse_dynamics": lambda q, v, a, t: pin.rnea(pm, pd, q, v, a),
-            "forward_dynamics": lambda q, v, a, t: pin.aba(pm, pd, q, v, t),
-        }
-
-    def loop(f, args):
-        def run():
-            for x in zip(*args):
-                f(*x)
-
-        return run
+        theirs = {"mass_matrix": pin.crba, "inverse_dynamics": pin.rnea, "forward_dynamics": pin.aba}
+        prefix = (pm, pd)
 
     cells = []
     for fname, f in ours.items():
         row = {"robot": name, "nv": m.nv, "function": fname}
-        cells.append((row, "single", loop(f, single), n_single))
-        cells.append((row, "batch", lambda f=f: f(q, v, a, tau), n_batch))
-        g_out, buf = into[fname], buffers[fname]
-        cells.append((row, "batch_out", lambda g=g_out, b=buf: g(q, v, a, tau, b), n_batch))
+        args = [(q, v, a, tau)[k] for k in takes[fname]]
+        cells.append((row, "single", lean_loop(f, (), [single[k] for k in takes[fname]]), n_single))
+        cells.append((row, "batch", lambda f=f, args=args: f(*args), n_batch))
+        buf = buffers[fname]
+        cells.append((row, "batch_out", lambda f=f, args=args, b=buf: f(*args, out=b), n_batch))
         if fname in theirs:
             g = theirs[fname]
-            cells.append((row, "pin_single", loop(g, single), n_single))
-            cells.append((row, "pin_loop", loop(g, rows), n_batch))
+            cells.append((row, "pin_single", lean_loop(g, prefix, [single[k] for k in takes[fname]]), n_single))
+            cells.append((row, "pin_loop", lean_loop(g, prefix, [rows[k] for k in takes[fname]]), n_batch))
             # The same numbers from both (Pinocchio's crba fills the upper triangle).
-            got, exp = f(q[0], v[0], a[0], tau[0]), np.array(g(q[0], v[0], a[0], tau[0]))
+            one = [x[0] for x in args]
+            got, exp = f(*one), np.array(g(*prefix, *one))
             if fname == "mass_matrix":
                 got, exp = np.triu(got), np.triu(exp)
             assert np.allclose(got, exp, rtol=1e-9, atol=1e-9), fname

@@ -186,7 +186,7 @@ impl Evaluator<'_> {
     {
         let model = self.model;
         let nv = model.nv();
-        self.run(py, args, out_shape, &f, |inputs, out, n| {
+        self.run(py, args, out_shape, &f, Fresh::Zeroed, |inputs, out, n| {
             armdyn::batch::par_fill(model, out, n, |data, k, row| {
                 let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
                 f(model, data, slices, row)
@@ -214,7 +214,8 @@ impl Evaluator<'_> {
         };
         match out {
             Some(out) => self.run_into(py, args, out_shape, &single, batch, out),
-            None => self.run(py, args, out_shape, &single, batch),
+            // a kernel writes every entry of every state's result
+            None => self.run(py, args, out_shape, &single, Fresh::Overwritten, batch),
         }
     }
 
@@ -276,6 +277,7 @@ impl Evaluator<'_> {
         args: [(&str, &Bound<'py, PyAny>); K],
         out_shape: &[usize],
         f: &F,
+        fresh: Fresh,
         batch: B,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -304,12 +306,88 @@ impl Evaluator<'_> {
                 // 7.8 MB: 4 page faults instead of 1900).
                 let mut shape = vec![n];
                 shape.extend_from_slice(out_shape);
-                let mut array = PyArray::<f64, IxDyn>::zeros(py, IxDyn(&shape), false);
+                let mut array = new_array(py, &shape, fresh)?;
                 let out = fresh_slice(&mut array)?;
                 let result = py.detach(|| batch(&inputs, out, n));
                 result.map_err(|(k, e)| batch_error(k, e))?;
                 Ok(array.into_any())
             }
+        }
+    }
+}
+
+/// How a batch's new result array starts: zeroed, or left as allocated for a batch function that
+/// writes every entry of every state's result (a kernel: `np.empty` rather than `np.zeros`, which
+/// for a large batch is a memset of the whole result, 40 % of a 20,000-state Panda mass matrix).
+#[derive(Clone, Copy, PartialEq)]
+enum Fresh {
+    Zeroed,
+    Overwritten,
+}
+
+/// A new C-ordered float64 array of `shape` (see [`Fresh`]); a large one to be overwritten takes
+/// its memory from the [`POOL`] of results dropped before.
+#[allow(unsafe_code)]
+fn new_array<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    fresh: Fresh,
+) -> PyResult<Bound<'py, PyArray<f64, IxDyn>>> {
+    let len: usize = shape.iter().product();
+    Ok(match fresh {
+        Fresh::Zeroed => PyArray::<f64, IxDyn>::zeros(py, IxDyn(shape), false),
+        Fresh::Overwritten if len * 8 >= POOL_MIN_BYTES => {
+            let values = take_pooled(len).unwrap_or_else(|| vec![0.0; len]);
+            let data = ArrayD::from_shape_vec(IxDyn(shape), values)
+                .map_err(|e| invalid(format!("internal error: {e}")))?;
+            let owner = Bound::new(py, PooledResult { data })?;
+            let view = &owner.get().data;
+            // SAFETY: `owner` keeps the buffer alive as long as the array (it is the array's base
+            // object) and never reallocates it; it gives the buffer back to the pool only when
+            // it is dropped, that is when no array refers to it any more.
+            unsafe { PyArray::<f64, IxDyn>::borrow_from_array(view, owner.clone().into_any()) }
+        }
+        // SAFETY: the array is not returned to Python before the batch has written every entry
+        // (on an error it is dropped unseen), and nothing reads an entry before writing it.
+        Fresh::Overwritten => unsafe { PyArray::<f64, IxDyn>::new(py, IxDyn(shape), false) },
+    })
+}
+
+/// Result buffers of large batches, reused once numpy has dropped their arrays.
+///
+/// A fresh array of megabytes comes from the kernel as new pages, faulted in and zeroed on its
+/// first write: for a 20,000-state Panda mass matrix (7.8 MB) that took as long as computing it
+/// on both cores. A batch evaluated again and again (a sampling controller, a learning loop)
+/// gets the memory of the result it dropped instead. At most [`POOL_BUFFERS`] buffers and
+/// [`POOL_MAX_BYTES`] are kept, each of at least [`POOL_MIN_BYTES`]; a buffer is reused only for
+/// a result of the same length, and only where the batch overwrites every entry.
+static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
+const POOL_BUFFERS: usize = 4;
+const POOL_MIN_BYTES: usize = 1 << 20;
+const POOL_MAX_BYTES: usize = 256 << 20;
+
+/// A buffer of the [`POOL`] of exactly `len` entries, if one is free.
+fn take_pooled(len: usize) -> Option<Vec<f64>> {
+    let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    let k = pool.iter().position(|b| b.len() == len)?;
+    Some(pool.swap_remove(k))
+}
+
+/// The owner of a pooled result's memory, the base object of its numpy array; gives the buffer
+/// back to the [`POOL`] when numpy drops the array.
+#[pyclass(frozen, module = "armdyn")]
+pub struct PooledResult {
+    data: ArrayD<f64>,
+}
+
+impl Drop for PooledResult {
+    fn drop(&mut self) {
+        let data = std::mem::replace(&mut self.data, ArrayD::zeros(IxDyn(&[0])));
+        let (values, _) = data.into_raw_vec_and_offset();
+        let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+        let held: usize = pool.iter().map(|b| b.len() * 8).sum();
+        if pool.len() < POOL_BUFFERS && held + values.len() * 8 <= POOL_MAX_BYTES {
+            pool.push(values);
         }
     }
 }
@@ -389,7 +467,7 @@ fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> O
 /// (`readwrite()`), a third of a small call's cost.
 #[allow(unsafe_code)]
 fn fresh_slice<'a>(array: &'a mut Bound<'_, PyArray<f64, IxDyn>>) -> PyResult<&'a mut [f64]> {
-    // SAFETY: see above; a C-contiguous float64 array created by `zeros` (never shared).
+    // SAFETY: see above; a C-contiguous float64 array created by `zeros` or `new_array` (never shared).
     unsafe { array.as_slice_mut() }.map_err(|e| invalid(format!("internal error: {e}")))
 }
 

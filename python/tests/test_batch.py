@@ -289,3 +289,32 @@ def test_one_state_out_is_written_in_place_or_refused_by_name(model):
         model.gravity(q0, out=np.empty(nv + 1))
     with pytest.raises(ValueError, match=r"q\[1\] is NaN \(joint "):
         model.gravity(np.array([0.0, np.nan] + [0.0] * (nv - 2)), out=np.empty(nv))
+
+
+def test_large_results_reuse_dropped_memory_and_never_share_a_live_one():
+    """A batch result of a megabyte or more takes the memory of one numpy has dropped (no fresh
+    pages to fault in and zero); a result still alive is never handed out again, and the values
+    are the single calls' whatever the buffer held before."""
+    m = armdyn.load("panda")
+    q1, *_ = states(m, 3000)  # 3000 × 7 × 7 float64: 1.2 MB
+    q2, *_ = states(m, 3000)
+    first = m.mass_matrix(q1)
+    where = first.ctypes.data
+    del first
+    second = m.mass_matrix(q2)
+    assert second.ctypes.data == where
+    kept = m.mass_matrix(q1)
+    assert kept.ctypes.data != second.ctypes.data
+    for k in (0, 1234, 2999):
+        np.testing.assert_array_equal(second[k], m.mass_matrix(q2[k]))
+        np.testing.assert_array_equal(kept[k], m.mass_matrix(q1[k]))
+    # a view keeps the memory alive after its array is gone
+    view = second[10:20]
+    where = second.ctypes.data
+    del second
+    third = m.mass_matrix(q1)
+    assert third.ctypes.data != where
+    np.testing.assert_array_equal(view[0], m.mass_matrix(q2[10]))
+    # results that are zeroed by design (not kernels) are not pooled: derivatives of a large batch
+    d = m.gravity_derivatives(q1)
+    assert d.shape == (3000, 7, 7) and np.isfinite(d).all()
