@@ -15,7 +15,8 @@ friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
   once returning a fresh array, once writing into a preallocated one (`out=`, as a loop that
   evaluates batch after batch would: no fresh pages for the kernel to fault in and zero).
 
-Each cell is the fastest of `--repeats` runs, interleaved over all cells. Inputs are seeded: q uniform within the limits,
+Each cell is the fastest of `--repeats` runs, interleaved over all cells (the two batch cells
+of a function in alternating order). Inputs are seeded: q uniform within the limits,
 q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²). Pinocchio is timed when `import pinocchio` works (pip `pin`).
 The batch uses every core (set RAYON_NUM_THREADS to change that). Pinocchio's crba fills one
 triangle of M, armdyn's the full matrix.
@@ -152,8 +153,15 @@ def main():
         cells += bench_robot(r, args.states, args.singles)
     # Repetitions interleaved over all cells, so that a busy moment of the machine spoils one
     # repetition of many cells rather than every repetition of one; each cell keeps its fastest.
-    for _ in range(args.repeats):
-        for row, key, work, per in cells:
+    # The first batch call after the single-call loop wakes the thread pool's workers and costs
+    # more (measured: 0.07 against 0.04 µs per state); the two batch cells of a function swap
+    # places every other repetition, so that each is timed warm as often as the other.
+    swapped = list(cells)
+    for i, (_, key, *_rest) in enumerate(cells):
+        if key == "batch":
+            swapped[i], swapped[i + 1] = cells[i + 1], cells[i]
+    for r in range(args.repeats):
+        for row, key, work, per in cells if r % 2 == 0 else swapped:
             t0 = time.perf_counter()
             work()
             row[key] = min(row.get(key, np.inf), (time.perf_counter() - t0) / per)
