@@ -519,9 +519,10 @@ fn a_joint_pushed_into_its_limit_rests_on_it() {
 #[test]
 fn a_resting_joint_is_released_when_its_limit_would_pull() {
     let model = limited_pendulum(-1.0, 0.3);
-    for method in [Integrator::Rk4, Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Dopri5] {
+    for method in Integrator::ALL {
         let (traj, stats) = run(&model, settings(method, 1e-3), Input::Zero, &[0.3], &[0.0], 2.0);
-        // (explicit Euler moves q with the old q̇: one step later)
+        // (explicit Euler moves q with the old q̇: one step later; implicit Euler moves q̇ by
+        // q̈ at the step's end)
         assert!(
             traj.qd[1] < 0.0 && traj.q[2] < 0.3,
             "{method:?}: released at once ({}, {})",

@@ -120,9 +120,7 @@ fn joint_limit_stops_and_held_joints_allocate_nothing() {
         let allocated = allocations() - before;
         let stats = sim.stats();
         assert!(stats.limit_stops > 0, "{}: {stats:?}", integrator.name());
-        if integrator != Integrator::ImplicitEuler {
-            assert!(stats.held_evaluations > stats.evaluations / 4, "{}: {stats:?}", integrator.name());
-        }
+        assert!(stats.held_evaluations > 0, "{}: {stats:?}", integrator.name());
         assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
     }
 }

@@ -22,6 +22,17 @@ pub(super) struct RestingWork {
 }
 
 impl RestingWork {
+    /// Whether a joint rests on a limit at (q, q̇): on it and still (see
+    /// [`forward_dynamics_resting`]).
+    pub(super) fn any_resting(&self, q: &[f64], qd: &[f64]) -> bool {
+        (0..self.held.len()).any(|k| qd[k] == 0.0 && (q[k] == self.lower[k] || q[k] == self.upper[k]))
+    }
+
+    /// The joints the last [`forward_dynamics_resting`] held.
+    pub(super) fn held(&self) -> &[bool] {
+        &self.held
+    }
+
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
         let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);

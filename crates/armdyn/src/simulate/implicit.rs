@@ -18,6 +18,10 @@
 //! for open-loop torques; rows of joints held at a torque limit are zero. Iterations stop when
 //! `|δ|∞ ≤ 1e-10 (1 + |u|∞)`; a step that has not converged after 20 iterations is an error.
 //! The method is L-stable: stiff gains and large viscous friction damp instead of diverging.
+//! A joint resting on a limit is held through the step (`u_k = 0`, its row of the Newton
+//! equations replaced by that; the other rows of `M r` do not contain the holding torque) when
+//! the right-hand side at the step's start holds it, as the explicit methods' does (see
+//! [`crate::simulate`]).
 //! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
 //! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
 
@@ -52,6 +56,10 @@ pub(super) struct ImplicitWork {
     /// Coulomb torque at the step's initial velocity, and τ_in minus it.
     coulomb: DVector<f64>,
     net: DVector<f64>,
+    /// The right-hand side at the step's start (for the resting joints).
+    dy: Vec<f64>,
+    /// The joints held on their limit through the step.
+    held: Vec<bool>,
     /// Reference position, velocity, acceleration (computed torque).
     q_ref: Vec<f64>,
     qd_ref: Vec<f64>,
@@ -70,6 +78,8 @@ impl ImplicitWork {
             net: DVector::zeros(n),
             tq: DMatrix::zeros(n, n),
             tv: DMatrix::zeros(n, n),
+            dy: vec![0.0; 2 * n + 2],
+            held: vec![false; n],
             q_ref: vec![0.0; n],
             qd_ref: vec![0.0; n],
             qdd_ref: vec![0.0; n],
@@ -100,6 +110,14 @@ pub(super) fn implicit_euler_step(
         w.coulomb[k] = rhs.friction.torque(j, y[n + k]) - friction.torque(j, y[n + k]);
     }
     w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
+    // the joints resting on a limit that the right-hand side at (t, y) holds stay there: u_k = 0
+    w.held.fill(false);
+    if rhs.resting.as_ref().is_some_and(|r| r.any_resting(&y[..n], &y[n..2 * n])) {
+        rhs.eval(t, y, &mut w.dy).map_err(|e| divergence_of_error(e, step, t))?;
+        if let Some(r) = &rhs.resting {
+            w.held.copy_from_slice(r.held());
+        }
+    }
     let mut converged = false;
     let mut last = f64::INFINITY;
     for _ in 0..MAX_NEWTON {
@@ -140,6 +158,14 @@ pub(super) fn implicit_euler_step(
                     + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
                     + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
             }
+        }
+        // a held joint's equation is u_k = 0 (it starts there and stays)
+        for k in (0..n).filter(|&k| w.held[k]) {
+            for j in 0..n {
+                w.k[(k, j)] = 0.0;
+            }
+            w.k[(k, k)] = 1.0;
+            w.delta[k] = -w.u[k];
         }
         if !lu_solve_in_place(&mut w.k, &mut w.perm, &mut w.delta) {
             return Err(SimulationError::SingularNewton { step, t }.into());

@@ -52,9 +52,9 @@
 //! and no impact is needed; one evaluation costs one hybrid pass, as dear as ABA, and one more
 //! per joint released. (Without holding, a joint resting under gravity was pushed past its
 //! limit by every step and stopped again: an ABA factorisation and two energy passes per
-//! step.) [`Stats::held_evaluations`] counts the evaluations with a joint held. The explicit
-//! methods and dopri5 hold; `implicit-euler` evaluates its own Newton residual and stops a
-//! resting joint every step instead.
+//! step.) [`Stats::held_evaluations`] counts the evaluations with a joint held. Every
+//! integrator holds: `implicit-euler` keeps the joints that the right-hand side at the step's
+//! start holds at `q̇_k = 0` through its Newton iterations.
 //!
 //! ## Divergence guard
 //!
