@@ -237,9 +237,7 @@ impl Evaluator<'_> {
     {
         // The common case, one state given as float64 numpy vectors and an `out` of the result's
         // shape that shares no memory with them: read and write in place.
-        let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
-        if fast.iter().all(Option::is_some) {
-            let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
+        if let Some(slices) = c_vectors(&args) {
             if let Some(values) = c_out(out, out_shape, &slices) {
                 self.eval_one(f, slices, values).map_err(value_error)?;
                 return Ok(out.clone());
@@ -286,9 +284,7 @@ impl Evaluator<'_> {
     {
         let width: usize = out_shape.iter().product();
         // The common case, one state given as float64 numpy vectors: read them in place.
-        let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
-        if fast.iter().all(Option::is_some) {
-            let slices: [&[f64]; K] = std::array::from_fn(|k| fast[k].unwrap_or_default());
+        if let Some(slices) = c_vectors(&args) {
             return self.single(py, slices, out_shape, width, f);
         }
         let (arrays, layout) = self.read_args(&args)?;
@@ -427,6 +423,13 @@ fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
     }
     // SAFETY: see above; dtype, dimension and contiguity are checked.
     unsafe { a.as_slice().ok() }
+}
+
+/// The entries of every argument if each is a C-contiguous float64 numpy vector (see
+/// [`c_vector`]): the common case of one state, read in place.
+fn c_vectors<'a, const K: usize>(args: &[(&str, &'a Bound<'_, PyAny>); K]) -> Option<[&'a [f64]; K]> {
+    let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
+    fast.iter().all(Option::is_some).then(|| std::array::from_fn(|k| fast[k].unwrap_or_default()))
 }
 
 /// The entries of `out` for writing in place, if it is a writeable C-contiguous float64 array

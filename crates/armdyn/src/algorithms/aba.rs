@@ -304,15 +304,28 @@ pub fn forward_dynamics<'d, S: Real>(
     model.check_input("q", q)?;
     model.check_input("qd", qd)?;
     model.check_input("tau", tau)?;
-    friction_unchecked(model, data, qd, friction);
     let mut net = std::mem::take(&mut data.scratch);
-    for k in 0..model.nv() {
-        net[k] = tau[k] - data.friction_torque[k];
-    }
+    net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
     let r = aba_unchecked(model, data, q, qd, net.as_slice());
     data.scratch = net;
     r?;
     Ok(&data.qdd)
+}
+
+/// The torque forward dynamics accelerates the arm with, `τ − τ_f(q̇)`, into `net`; the friction
+/// torque is left in `data.friction_torque`. Inputs unchecked.
+pub(crate) fn net_torque_unchecked<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    qd: &[S],
+    tau: &[S],
+    friction: Friction,
+    net: &mut [S],
+) {
+    friction_unchecked(model, data, qd, friction);
+    for (net, (t, f)) in net.iter_mut().zip(tau.iter().zip(data.friction_torque.as_slice())) {
+        *net = *t - *f;
+    }
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ impl RestingWork {
     /// Whether a joint rests on a limit at (q, q̇): on it and still (see
     /// [`forward_dynamics_resting`]).
     pub(super) fn any_resting(&self, q: &[f64], qd: &[f64]) -> bool {
-        (0..self.held.len()).any(|k| qd[k] == 0.0 && (q[k] == self.lower[k] || q[k] == self.upper[k]))
+        (0..self.held.len()).any(|k| rests(q[k], qd[k], self.lower[k], self.upper[k]))
     }
 
     /// The joints the last [`forward_dynamics_resting`] held.
@@ -43,6 +43,12 @@ impl RestingWork {
             zeros: vec![0.0; n],
         }
     }
+}
+
+/// Whether a joint at `(q, q̇)` rests on one of its limits: exactly on it and still.
+#[inline(always)]
+fn rests(q: f64, qd: f64, lower: f64, upper: f64) -> bool {
+    (qd == 0.0) & ((q == lower) | (q == upper))
 }
 
 /// Forward dynamics under the net torque `net` (friction included) with the joints resting on a
@@ -73,9 +79,8 @@ pub(super) fn forward_dynamics_resting(
     let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
     let mut any = false;
     for k in 0..n {
-        let rests = (qd[k] == 0.0) & ((q[k] == lower[k]) | (q[k] == upper[k]));
-        held[k] = rests;
-        any |= rests;
+        held[k] = rests(q[k], qd[k], lower[k], upper[k]);
+        any |= held[k];
     }
     if !any {
         return Ok(false);

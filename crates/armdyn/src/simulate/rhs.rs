@@ -7,8 +7,8 @@
 
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
-use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
-use crate::algorithms::rnea::{friction_unchecked, Friction};
+use crate::algorithms::aba::{aba_unchecked, forward_dynamics, net_torque_unchecked};
+use crate::algorithms::rnea::Friction;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -62,11 +62,7 @@ impl Rhs<'_> {
         let (model, data, tau) = (self.model, &mut self.data, self.tau.as_slice());
         if all_finite(q) & all_finite(qd) & all_finite(tau) {
             // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
-            friction_unchecked(model, data, qd, self.friction);
-            let net = self.net.as_mut_slice();
-            for (net, (t, f)) in net.iter_mut().zip(tau.iter().zip(data.friction_torque.as_slice())) {
-                *net = t - f;
-            }
+            net_torque_unchecked(model, data, qd, tau, self.friction, self.net.as_mut_slice());
             let held = match &mut self.resting {
                 Some(work) => forward_dynamics_resting(model, data, q, qd, self.net.as_slice(), work)?,
                 None => false,
