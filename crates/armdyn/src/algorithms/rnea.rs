@@ -173,8 +173,18 @@ pub fn friction_torque<'d, S: Real>(
 }
 
 pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd: &[S], friction: Friction) {
-    for (k, j) in model.joints().iter().enumerate() {
-        data.friction_torque[k] = friction.torque(j, qd[k]);
+    #[inline(always)]
+    fn each<S: Real>(joints: &[crate::model::Joint], qd: &[S], tau_f: &mut [S], friction: Friction) {
+        for ((t, j), v) in tau_f.iter_mut().zip(joints).zip(qd) {
+            *t = friction.torque(j, *v);
+        }
+    }
+    let (joints, tau_f) = (model.joints(), data.friction_torque.as_mut_slice());
+    // one loop per setting, each with its friction law inlined
+    match friction {
+        Friction::None => tau_f.fill(S::zero()),
+        Friction::Viscous => each(joints, qd, tau_f, Friction::Viscous),
+        Friction::Full => each(joints, qd, tau_f, Friction::Full),
     }
 }
 

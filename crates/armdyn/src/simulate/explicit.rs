@@ -147,14 +147,26 @@ pub(super) fn stage_argument<S: Real>(
     h: f64,
     out: &mut [S],
 ) {
-    out.copy_from_slice(y);
+    let mut first = true;
     for (j, a) in tableau.a[s].iter().enumerate().take(s) {
         if *a != 0.0 {
             let c = S::from_f64(h * a);
-            for (o, kj) in out.iter_mut().zip(k[j]) {
-                *o = c * *kj + *o;
+            let (out, kj) = (&mut out[..y.len()], &k[j][..y.len()]);
+            if first {
+                // the copy of y fused with the first term: the same rounding
+                for ((o, yi), kji) in out.iter_mut().zip(y).zip(kj) {
+                    *o = c * *kji + *yi;
+                }
+                first = false;
+            } else {
+                for (o, kji) in out.iter_mut().zip(kj) {
+                    *o = c * *kji + *o;
+                }
             }
         }
+    }
+    if first {
+        out.copy_from_slice(y);
     }
 }
 
@@ -163,11 +175,23 @@ pub(super) fn stage_argument<S: Real>(
 ///
 /// (Entries go eight at a time through a sum on the stack, stage by stage, so that the loops
 /// over entries vectorise; the arithmetic of each entry is the same.)
+///
+/// (Four stages, as RK4, take one loop over the entries with the same arithmetic.)
 #[inline]
 pub(super) fn update<S: Real>(tableau: &ButcherTableau, y: &mut [S], k: &[&[S]], h: f64) {
     const CHUNK: usize = 8;
     let scale = S::from_f64(h / tableau.b_denominator);
     let b = tableau.b;
+    if let [k0, k1, k2, k3] = k {
+        let n = y.len();
+        let (k0, k1, k2, k3) = (&k0[..n], &k1[..n], &k2[..n], &k3[..n]);
+        let [b0, b1, b2, b3] = [b[0], b[1], b[2], b[3]].map(S::from_f64);
+        for i in 0..n {
+            let sum = b0 * k0[i] + b1 * k1[i] + b2 * k2[i] + b3 * k3[i];
+            y[i] += scale * sum;
+        }
+        return;
+    }
     for (c, yc) in y.chunks_mut(CHUNK).enumerate() {
         let range = c * CHUNK..c * CHUNK + yc.len();
         let mut sum = [S::zero(); CHUNK];
@@ -275,6 +299,44 @@ mod tests {
         // FSAL: the last row of A is the fifth-order weights
         assert!(DOPRI5.a[6].iter().zip(DOPRI5.b).all(|(a, b)| a == b));
         assert!((DOPRI5.b.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    }
+
+    /// The fused loops of `stage_argument` (the copy of y with the first term) and `update` (four
+    /// stages in one loop) round as the plain formulas, entry by entry, bit for bit.
+    #[test]
+    fn stage_argument_and_update_round_as_the_plain_formulas() {
+        let mut rng = crate::random::SplitMix64::new(7);
+        let mut v = |len: usize| (0..len).map(|_| 10.0 * rng.next_f64() - 5.0).collect::<Vec<f64>>();
+        for len in [1, 3, 16, 17, 33] {
+            for (tableau, h) in [(&EULER, 1e-3), (&RK4, 1e-3), (&DOPRI5, 0.37)] {
+                let y = v(len);
+                let k: Vec<Vec<f64>> = (0..tableau.stages()).map(|_| v(len)).collect();
+                let k: Vec<&[f64]> = k.iter().map(|k| k.as_slice()).collect();
+                for s in 0..tableau.stages() {
+                    let mut out = vec![f64::NAN; len];
+                    stage_argument(tableau, s, &y, &k[..s], h, &mut out);
+                    let mut plain = y.clone();
+                    for (j, a) in tableau.a[s].iter().enumerate().take(s).filter(|(_, a)| **a != 0.0) {
+                        for i in 0..len {
+                            plain[i] += (h * a) * k[j][i];
+                        }
+                    }
+                    assert_eq!(out, plain, "stage {s} of {tableau:?}, {len} entries");
+                }
+                if tableau.e.is_empty() {
+                    let mut y_new = y.clone();
+                    update(tableau, &mut y_new, &k, h);
+                    for i in 0..len {
+                        let mut sum = tableau.b[0] * k[0][i];
+                        for s in 1..tableau.stages() {
+                            sum += tableau.b[s] * k[s][i];
+                        }
+                        let plain = y[i] + h / tableau.b_denominator * sum;
+                        assert_eq!(y_new[i].to_bits(), plain.to_bits(), "entry {i} of {tableau:?}");
+                    }
+                }
+            }
+        }
     }
 
     /// The order conditions up to order 4 for RK4: Σ b c = 1/2, Σ b c² = 1/3, Σ b a c = 1/6, …

@@ -10,13 +10,30 @@ use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
 
-/// Buffers of the resting joints' hybrid dynamics (see [`forward_dynamics_resting`]).
-pub(super) struct RestingWork {
-    /// The joints' limits (±∞ where a joint has none).
+/// The joints' position limits, ±∞ where a joint has none.
+struct Limits {
     lower: Vec<f64>,
     upper: Vec<f64>,
+}
+
+impl Limits {
+    fn new(model: &Model) -> Self {
+        let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);
+        Self {
+            lower: model.joints().iter().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
+            upper: model.joints().iter().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
+        }
+    }
+}
+
+/// Buffers of the resting joints' hybrid dynamics (see [`forward_dynamics_resting`]).
+pub(super) struct RestingWork {
+    limits: Limits,
     /// Joints held on their limit.
     held: Vec<bool>,
+    /// σ_k of each resting joint: +1 on a lower limit, −1 on an upper one, 0 where both are
+    /// the same value.
+    sigma: Vec<f64>,
     /// The prescribed accelerations of the held joints: zero.
     zeros: Vec<f64>,
 }
@@ -25,7 +42,8 @@ impl RestingWork {
     /// Whether a joint rests on a limit at (q, q̇): on it and still (see
     /// [`forward_dynamics_resting`]).
     pub(super) fn any_resting(&self, q: &[f64], qd: &[f64]) -> bool {
-        (0..self.held.len()).any(|k| rests(q[k], qd[k], self.lower[k], self.upper[k]))
+        let Limits { lower, upper } = &self.limits;
+        (0..self.held.len()).any(|k| rests(q[k], qd[k], lower[k], upper[k]))
     }
 
     /// The joints the last [`forward_dynamics_resting`] held.
@@ -35,13 +53,7 @@ impl RestingWork {
 
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
-        let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);
-        Self {
-            lower: model.joints().iter().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
-            upper: model.joints().iter().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
-            held: vec![false; n],
-            zeros: vec![0.0; n],
-        }
+        Self { limits: Limits::new(model), held: vec![false; n], sigma: vec![0.0; n], zeros: vec![0.0; n] }
     }
 }
 
@@ -74,37 +86,45 @@ pub(super) fn forward_dynamics_resting(
     work: &mut RestingWork,
 ) -> Result<bool> {
     let n = model.nv();
-    let RestingWork { lower, upper, held, zeros } = work;
+    let RestingWork { limits: Limits { lower, upper }, held, sigma, zeros } = work;
     let (q, qd, net) = (&q[..n], &qd[..n], &net[..n]);
-    let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
-    let mut any = false;
-    for k in 0..n {
-        held[k] = rests(q[k], qd[k], lower[k], upper[k]);
-        any |= held[k];
-    }
+    let (lower, upper, held, sigma) = (&lower[..n], &upper[..n], &mut held[..n], &mut sigma[..n]);
+    // one pass without exits or stores first (the compiler vectorises it), then the joints
+    let any = (0..n).fold(false, |any, k| any | rests(q[k], qd[k], lower[k], upper[k]));
     if !any {
         return Ok(false);
+    }
+    for k in 0..n {
+        held[k] = qd[k] == 0.0;
+        if held[k] {
+            let (on_lower, on_upper) = (q[k] == lower[k], q[k] == upper[k]);
+            held[k] = on_lower | on_upper;
+            sigma[k] = f64::from(u8::from(on_lower)) - f64::from(u8::from(on_upper));
+        }
     }
     loop {
         hybrid_dynamics_unchecked(model, data, q, qd, zeros, net, held)?;
         // the held joint whose limit would pull hardest: σ_k λ_k < 0 most (the first of equals)
-        let mut pull: Option<(usize, f64)> = None;
-        for k in (0..n).filter(|&k| held[k]) {
-            let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
-            let push = sigma * (data.tau[k] - net[k]);
-            if push < pull.map_or(0.0, |(_, worst)| worst) {
-                pull = Some((k, push));
+        let tau = &data.tau.as_slice()[..n];
+        let (mut worst, mut pull) = (n, 0.0);
+        for k in 0..n {
+            if held[k] {
+                let push = sigma[k] * (tau[k] - net[k]);
+                if push < pull {
+                    (worst, pull) = (k, push);
+                }
             }
         }
-        match pull {
-            Some((k, _)) => held[k] = false,
-            None => return Ok(true),
+        if worst == n {
+            return Ok(true);
         }
+        held[worst] = false;
     }
 }
 
 /// Buffers of the joint-limit impacts (see the module documentation).
 pub(super) struct ImpactWork {
+    limits: Limits,
     /// Joints on a limit: `(joint, +1 at a lower limit / −1 at an upper one)`.
     active: Vec<(usize, f64)>,
     /// Columns `M⁻¹ e_k` of the active joints, in `active` order.
@@ -114,8 +134,10 @@ pub(super) struct ImpactWork {
 }
 
 impl ImpactWork {
-    pub(super) fn new(n: usize) -> Self {
-        Self { active: Vec::with_capacity(n), w: vec![DVector::zeros(n); n], lambda: vec![0.0; n] }
+    pub(super) fn new(model: &Model) -> Self {
+        let n = model.nv();
+        let (active, w, lambda) = (Vec::with_capacity(n), vec![DVector::zeros(n); n], vec![0.0; n]);
+        Self { limits: Limits::new(model), active, w, lambda }
     }
 }
 
@@ -141,7 +163,7 @@ pub(super) fn apply_joint_limits(
 ) -> Result<Stops> {
     let n = model.nv();
     let mut out = Stops::default();
-    if !stops_now(model, y) {
+    if !stops_now(&work.limits, y) {
         return Ok(out);
     }
     // the energy the stop removes, E⁻ − E⁺, is accounted as W_s
@@ -197,7 +219,7 @@ pub(super) fn apply_joint_limits(
 fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut ImpactWork) -> Result<()> {
     use crate::algorithms::aba::{aba_solve_in_place, aba_unchecked};
     let n = model.nv();
-    let ImpactWork { active, w, lambda } = work;
+    let ImpactWork { active, w, lambda, .. } = work;
     let (q, qd) = y.split_at(n);
     // the factorisation depends on q only: any q̇ and τ will do
     w[0].fill(0.0);
@@ -239,13 +261,16 @@ fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut Impac
 }
 
 /// Whether the joint limits change the state: a joint past a limit, or on one and moving into
-/// it.
-fn stops_now(model: &Model, y: &[f64]) -> bool {
-    let n = model.nv();
-    model.joints().iter().enumerate().any(|(k, j)| {
-        j.limits.lower.is_some_and(|lo| y[k] < lo || (y[k] <= lo && y[n + k] < 0.0))
-            || j.limits.upper.is_some_and(|hi| y[k] > hi || (y[k] >= hi && y[n + k] > 0.0))
-    })
+/// it (a joint whose q is not finite is left to the divergence guard).
+fn stops_now(limits: &Limits, y: &[f64]) -> bool {
+    let n = limits.lower.len();
+    let (q, qd, lower, upper) = (&y[..n], &y[n..2 * n], &limits.lower[..n], &limits.upper[..n]);
+    let mut any = false;
+    for k in 0..n {
+        let (q, v, lo, hi) = (q[k], qd[k], lower[k], upper[k]);
+        any |= q.is_finite() & ((q < lo) | ((q <= lo) & (v < 0.0)) | (q > hi) | ((q >= hi) & (v > 0.0)));
+    }
+    any
 }
 
 /// The mechanical energy `T + P` of the state (J).

@@ -155,6 +155,11 @@ fn check_gains(g: &Gains, nv: usize) -> Result<()> {
 }
 
 impl Input {
+    /// Whether the torque depends on neither the time nor the state (zero or constant).
+    pub(crate) fn is_constant(&self) -> bool {
+        matches!(self, Input::Zero | Input::Constant(_))
+    }
+
     /// Checks every vector against the model (length nv, finite entries).
     ///
     /// # Errors

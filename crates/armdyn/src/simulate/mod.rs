@@ -101,7 +101,6 @@ use crate::error::{Error, Requirement, Result, SimulationError};
 use crate::model::Model;
 use explicit::Stages;
 use impacts::{ImpactWork, RestingWork};
-use input::InputWork;
 use nalgebra::DVector;
 use rhs::Rhs;
 
@@ -180,20 +179,13 @@ impl<'m> Simulator<'m> {
         y.as_mut_slice()[n..2 * n].copy_from_slice(qd0);
         let settings_integrator = settings.integrator;
         Ok(Self {
-            rhs: Rhs {
+            rhs: Rhs::new(
                 model,
-                data: Data::new(model),
                 input,
-                work: InputWork::new(n),
-                friction: settings.friction,
-                torque_limits: settings.torque_limits.clone(),
-                tau: DVector::zeros(n),
-                net: DVector::zeros(n),
-                evaluations: 0,
-                held_evaluations: 0,
-                resting: (settings.joint_limits == JointLimits::InelasticStop)
-                    .then(|| RestingWork::new(model)),
-            },
+                settings.friction,
+                settings.torque_limits.clone(),
+                (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
+            ),
             h: settings.dt,
             settings,
             t: 0.0,
@@ -204,7 +196,7 @@ impl<'m> Simulator<'m> {
             fsal: false,
             stats: Stats::default(),
             sample_tau: DVector::zeros(n),
-            impact: ImpactWork::new(n),
+            impact: ImpactWork::new(model),
             impact_work: 0.0,
             implicit: (settings_integrator == Integrator::ImplicitEuler)
                 .then(|| implicit::ImplicitWork::new(n)),

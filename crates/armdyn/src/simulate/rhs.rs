@@ -7,8 +7,8 @@
 
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
-use crate::algorithms::aba::{aba_unchecked, forward_dynamics, net_torque_unchecked};
-use crate::algorithms::rnea::Friction;
+use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
+use crate::algorithms::rnea::{friction_unchecked, Friction};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -19,6 +19,8 @@ use nalgebra::DVector;
 pub(super) struct Rhs<'m> {
     pub(super) model: &'m Model,
     pub(super) data: Data,
+    /// The input does not depend on (t, q, q̇): `tau` holds it, computed once.
+    constant_input: bool,
     pub(super) input: Input,
     pub(super) work: InputWork,
     pub(super) friction: Friction,
@@ -33,9 +35,44 @@ pub(super) struct Rhs<'m> {
     pub(super) resting: Option<RestingWork>,
 }
 
-impl Rhs<'_> {
-    /// Writes the applied torque at (t, q, q̇) into `self.tau`.
+impl<'m> Rhs<'m> {
+    /// The right-hand side of `model` driven by `input`, with its workspace. A time- and
+    /// state-independent input (zero or constant) is evaluated here once, not at every
+    /// evaluation.
+    pub(super) fn new(
+        model: &'m Model,
+        input: Input,
+        friction: Friction,
+        torque_limits: Option<Vec<f64>>,
+        resting: Option<RestingWork>,
+    ) -> Self {
+        let n = model.nv();
+        let mut rhs = Self {
+            model,
+            data: Data::new(model),
+            constant_input: false,
+            input,
+            work: InputWork::new(n),
+            friction,
+            torque_limits,
+            tau: DVector::zeros(n),
+            net: DVector::zeros(n),
+            evaluations: 0,
+            held_evaluations: 0,
+            resting,
+        };
+        let zeros = vec![0.0; n];
+        rhs.torque(0.0, &zeros, &zeros);
+        rhs.constant_input = rhs.input.is_constant();
+        rhs
+    }
+
+    /// Writes the applied torque at (t, q, q̇) into `self.tau` (once, at set-up, for a constant
+    /// input).
     pub(super) fn torque(&mut self, t: f64, q: &[f64], qd: &[f64]) {
+        if self.constant_input {
+            return;
+        }
         self.input.torque(
             self.model,
             &mut self.data,
@@ -59,26 +96,42 @@ impl Rhs<'_> {
         let (q, qd) = (&y[..n], &y[n..2 * n]);
         self.torque(t, q, qd);
         self.evaluations += 1;
-        let (model, data, tau) = (self.model, &mut self.data, self.tau.as_slice());
-        if all_finite(q) & all_finite(qd) & all_finite(tau) {
-            // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
-            net_torque_unchecked(model, data, qd, tau, self.friction, self.net.as_mut_slice());
-            let held = match &mut self.resting {
-                Some(work) => forward_dynamics_resting(model, data, q, qd, self.net.as_slice(), work)?,
-                None => false,
-            };
-            self.held_evaluations += u64::from(held);
-            if !held {
-                aba_unchecked(model, data, q, qd, self.net.as_slice())?;
-            }
-        } else {
-            // the checked path names the argument and the joint that is not finite
-            forward_dynamics(model, data, q, qd, tau, self.friction)?;
+        let (model, data) = (self.model, &mut self.data);
+        friction_unchecked(model, data, qd, self.friction);
+        // one pass over the joints: the net torque τ − τ_f, the two powers (summed in joint
+        // order from 0, as `power`), k_q = q̇ and whether the inputs are finite
+        let (tau, tau_f, net) = (
+            &self.tau.as_slice()[..n],
+            &data.friction_torque.as_slice()[..n],
+            &mut self.net.as_mut_slice()[..n],
+        );
+        let (dq, rest) = dy.split_at_mut(n);
+        let (mut p_tau, mut p_f, mut finite) = (0.0, 0.0, all_finite(q));
+        for k in 0..n {
+            let (v, t, f) = (qd[k], tau[k], tau_f[k]);
+            finite &= v.is_finite() & t.is_finite();
+            net[k] = t - f;
+            p_tau += v * t;
+            p_f += v * f;
+            dq[k] = v;
         }
-        dy[..n].copy_from_slice(qd);
-        dy[n..2 * n].copy_from_slice(self.data.qdd.as_slice());
-        dy[2 * n] = power(qd, self.tau.as_slice());
-        dy[2 * n + 1] = power(qd, self.data.friction_torque.as_slice());
+        if !finite {
+            // the checked path names the argument and the joint that is not finite
+            forward_dynamics(model, data, q, qd, &self.tau.as_slice()[..n], self.friction)?;
+        }
+        // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
+        let held = match &mut self.resting {
+            Some(work) => forward_dynamics_resting(model, data, q, qd, net, work)?,
+            None => false,
+        };
+        self.held_evaluations += u64::from(held);
+        if !held {
+            aba_unchecked(model, data, q, qd, net)?;
+        }
+        let (dqd, power) = rest.split_at_mut(n);
+        dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
+        power[0] = p_tau;
+        power[1] = p_f;
         Ok(())
     }
 }
