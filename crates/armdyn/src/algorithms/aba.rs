@@ -223,9 +223,14 @@ pub fn hybrid_dynamics<'d, S: Real>(
         return Err(Error::Dimension { arg: "prescribed", expected: model.nv(), got: prescribed.len() });
     }
     hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
+    for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
+        data.tau[k] = tau[k];
+    }
     Ok((&data.qdd, &data.tau))
 }
 
+/// The passes of [`hybrid_dynamics`] on unchecked inputs: `data.qdd` in full, `data.tau` for the
+/// prescribed joints only.
 pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     model: &Model,
     data: &mut Data<S>,
@@ -242,9 +247,6 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
         aba_impl::<S, Chain, _>(model, data, q, qd, tau, given)?;
     } else {
         aba_impl::<S, Tree, _>(model, data, q, qd, tau, given)?;
-    }
-    for k in (0..n).filter(|k| !prescribed[*k]) {
-        data.tau[k] = tau[k];
     }
     Ok(())
 }

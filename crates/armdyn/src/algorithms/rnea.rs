@@ -188,6 +188,55 @@ pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd:
     }
 }
 
+/// The friction coefficients of an arm in arrays, `b`, `τ_c⁺` and `τ_c⁻` per joint: the friction
+/// torque of [`friction_torque`] for all joints in one loop over contiguous numbers (the
+/// compiler vectorises it), for callers that evaluate it again and again (the simulator's
+/// right-hand side). Bit for bit [`Friction::torque`] joint by joint (tested).
+#[derive(Clone, Debug)]
+pub(crate) struct FrictionCoefficients {
+    friction: Friction,
+    damping: Vec<f64>,
+    positive: Vec<f64>,
+    negative: Vec<f64>,
+}
+
+impl FrictionCoefficients {
+    pub(crate) fn new(model: &Model, friction: Friction) -> Self {
+        let of = |f: fn(&crate::model::Joint) -> f64| model.joints().iter().map(f).collect::<Vec<f64>>();
+        Self {
+            friction,
+            damping: of(|j| j.damping),
+            positive: of(|j| j.friction),
+            negative: of(|j| -j.friction_negative),
+        }
+    }
+
+    /// `τ_f = B q̇ + τ_c(q̇)` (as the setting selects) into `tau_f`.
+    #[inline]
+    pub(crate) fn torque_into(&self, qd: &[f64], tau_f: &mut [f64]) {
+        let n = self.damping.len();
+        let (qd, tau_f) = (&qd[..n], &mut tau_f[..n]);
+        let (b, pos, neg) = (&self.damping[..n], &self.positive[..n], &self.negative[..n]);
+        match self.friction {
+            Friction::None => tau_f.fill(0.0),
+            Friction::Viscous => {
+                for k in 0..n {
+                    tau_f[k] = b[k] * qd[k];
+                }
+            }
+            Friction::Full => {
+                for k in 0..n {
+                    // τ_c⁺, −τ_c⁻ or 0 by two selects (no branches: the loop vectorises)
+                    let v = qd[k];
+                    let coulomb = if v < 0.0 { neg[k] } else { 0.0 };
+                    let coulomb = if v > 0.0 { pos[k] } else { coulomb };
+                    tau_f[k] = b[k] * v + coulomb;
+                }
+            }
+        }
+    }
+}
+
 impl Friction {
     /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c(q̇)` with
     /// the direction-dependent Coulomb term of [`friction_torque`] (`τ_c⁺`, `−τ_c⁻` or 0).
@@ -231,4 +280,40 @@ pub fn inverse_dynamics<'d, S: Real>(
     friction_unchecked(model, data, qd, friction);
     data.tau += &data.friction_torque;
     Ok(&data.tau)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::{random_model, RandomModelOptions, SplitMix64};
+
+    /// The arrays' friction torque is `Friction::torque` joint by joint, bit for bit, for every
+    /// setting: on random trees with friction and on the Puma 560 (direction-dependent Coulomb
+    /// friction), at velocities of both signs and exactly zero.
+    #[test]
+    fn friction_coefficients_give_the_joint_by_joint_torque() {
+        let mut models: Vec<Model> = (0..6)
+            .map(|seed| random_model(&RandomModelOptions::everything(3 + 4 * seed as usize, seed)).unwrap())
+            .collect();
+        models.push(crate::load_model("puma560").unwrap());
+        let mut rng = SplitMix64::new(3);
+        for model in &models {
+            assert!(model.has_friction());
+            let mut data = Data::new(model);
+            for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+                let law = FrictionCoefficients::new(model, friction);
+                for trial in 0..20 {
+                    let qd: Vec<f64> = (0..model.nv())
+                        .map(|k| if (k + trial) % 3 == 0 { 0.0 } else { rng.uniform(-3.0, 3.0) })
+                        .collect();
+                    let mut fast = vec![f64::NAN; model.nv()];
+                    law.torque_into(&qd, &mut fast);
+                    friction_unchecked(model, &mut data, &qd, friction);
+                    for (k, (a, b)) in fast.iter().zip(data.friction_torque.iter()).enumerate() {
+                        assert_eq!(a.to_bits(), b.to_bits(), "{friction:?}, joint {k}, q̇ = {}", qd[k]);
+                    }
+                }
+            }
+        }
+    }
 }

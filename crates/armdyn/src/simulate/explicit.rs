@@ -136,6 +136,42 @@ pub(super) fn explicit_step(
     Ok(())
 }
 
+/// One classic RK4 step written out, the [`RK4`] tableau's [`explicit_step`] without the
+/// tableau's loops (the same operations in the same order, so bit for bit the same step;
+/// tested):
+///
+/// ```text
+/// k1 = f(t, y),  k2 = f(t + h/2, y + (h/2) k1),  k3 = f(t + h/2, y + (h/2) k2),
+/// k4 = f(t + h, y + h k3),   y += (h/6) (k1 + 2 k2 + 2 k3 + k4)
+/// ```
+pub(super) fn rk4_step(
+    rhs: &mut Rhs<'_>,
+    st: &mut Stages,
+    y: &mut DVector<f64>,
+    (t, h, step): (f64, f64, u64),
+) -> Result<()> {
+    let len = y.len();
+    let [k1, k2, k3, k4, ..] = &mut st.k;
+    let (k1, k2, k3, k4) = (k1.as_mut_slice(), k2.as_mut_slice(), k3.as_mut_slice(), k4.as_mut_slice());
+    let (y, arg) = (&mut y.as_mut_slice()[..len], &mut st.y_stage.as_mut_slice()[..len]);
+    let at = |e| divergence_of_error(e, step, t);
+    // y_s = y + c k (the rounding of `stage_argument`)
+    let stage = |arg: &mut [f64], y: &[f64], c: f64, k: &[f64]| {
+        for ((a, yi), ki) in arg.iter_mut().zip(y).zip(&k[..len]) {
+            *a = c * *ki + *yi;
+        }
+    };
+    rhs.eval(t, y, k1).map_err(at)?;
+    stage(arg, y, h * 0.5, k1);
+    rhs.eval(t + 0.5 * h, arg, k2).map_err(at)?;
+    stage(arg, y, h * 0.5, k2);
+    rhs.eval(t + 0.5 * h, arg, k3).map_err(at)?;
+    stage(arg, y, h * 1.0, k3);
+    rhs.eval(t + h, arg, k4).map_err(at)?;
+    update(&RK4, y, &[k1, k2, k3, k4], h);
+    Ok(())
+}
+
 /// The stage argument `y_s = y + h Σ_{j<s} a_sj k_j` of stage s (the rounding of the f64 path:
 /// each term `(h a_sj) k_j` added in turn), for any number type.
 #[inline]
@@ -335,6 +371,50 @@ mod tests {
                         assert_eq!(y_new[i].to_bits(), plain.to_bits(), "entry {i} of {tableau:?}");
                     }
                 }
+            }
+        }
+    }
+
+    /// `rk4_step` is the RK4 tableau's `explicit_step` bit for bit: 300 steps of the Panda
+    /// from rest on its lower limits (the joints the limits push held, friction) and of a
+    /// random tree under a constant torque.
+    #[test]
+    fn rk4_step_is_the_tableau_step() {
+        use super::super::impacts::RestingWork;
+        use super::super::input::Input;
+        use crate::algorithms::rnea::Friction;
+        use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+        let panda = crate::load_model("panda").unwrap();
+        let tree = random_model(&RandomModelOptions::everything(9, 4)).unwrap();
+        for (model, input) in [(&panda, Input::Zero), (&tree, Input::Constant(vec![0.5; 9]))] {
+            let n = model.nv();
+            let (mut q, mut qd, _, _) = random_state(model, &mut SplitMix64::new(5));
+            if model.name == panda.name {
+                // still on the lower limits: the joints whose limit pushes are held
+                for (k, j) in model.joints().iter().enumerate() {
+                    (q[k], qd[k]) = (j.limits.lower.unwrap(), 0.0);
+                }
+            }
+            let rhs = || {
+                let resting = Some(RestingWork::new(model));
+                Rhs::new(model, input.clone(), Friction::Full, None, resting)
+            };
+            let (mut a, mut b) = (rhs(), rhs());
+            let (mut st_a, mut st_b) = (Stages::new(2 * n + 2), Stages::new(2 * n + 2));
+            let mut y = DVector::zeros(2 * n + 2);
+            y.as_mut_slice()[..n].copy_from_slice(&q);
+            y.as_mut_slice()[n..2 * n].copy_from_slice(&qd);
+            let (mut ya, mut yb) = (y.clone(), y);
+            for step in 1..=300u64 {
+                let at = ((step - 1) as f64 * 1e-3, 1e-3, step);
+                rk4_step(&mut a, &mut st_a, &mut ya, at).unwrap();
+                explicit_step(&mut b, &mut st_b, &RK4, &mut yb, at).unwrap();
+                let same = ya.iter().zip(yb.iter()).all(|(x, y)| x.to_bits() == y.to_bits());
+                assert!(same, "{}: step {step}: {ya} vs {yb}", model.name);
+            }
+            assert_eq!(a.evaluations, 1200);
+            if model.name == panda.name {
+                assert!(a.held_evaluations > 100, "{} held", a.held_evaluations);
             }
         }
     }

@@ -31,9 +31,6 @@ pub(super) struct RestingWork {
     limits: Limits,
     /// Joints held on their limit.
     held: Vec<bool>,
-    /// σ_k of each resting joint: +1 on a lower limit, −1 on an upper one, 0 where both are
-    /// the same value.
-    sigma: Vec<f64>,
     /// The prescribed accelerations of the held joints: zero.
     zeros: Vec<f64>,
 }
@@ -53,7 +50,7 @@ impl RestingWork {
 
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
-        Self { limits: Limits::new(model), held: vec![false; n], sigma: vec![0.0; n], zeros: vec![0.0; n] }
+        Self { limits: Limits::new(model), held: vec![false; n], zeros: vec![0.0; n] }
     }
 }
 
@@ -86,21 +83,16 @@ pub(super) fn forward_dynamics_resting(
     work: &mut RestingWork,
 ) -> Result<bool> {
     let n = model.nv();
-    let RestingWork { limits: Limits { lower, upper }, held, sigma, zeros } = work;
+    let RestingWork { limits: Limits { lower, upper }, held, zeros } = work;
     let (q, qd, net) = (&q[..n], &qd[..n], &net[..n]);
-    let (lower, upper, held, sigma) = (&lower[..n], &upper[..n], &mut held[..n], &mut sigma[..n]);
-    // one pass without exits or stores first (the compiler vectorises it), then the joints
-    let any = (0..n).fold(false, |any, k| any | rests(q[k], qd[k], lower[k], upper[k]));
+    let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
+    let mut any = false;
+    for k in 0..n {
+        held[k] = rests(q[k], qd[k], lower[k], upper[k]);
+        any |= held[k];
+    }
     if !any {
         return Ok(false);
-    }
-    for k in 0..n {
-        held[k] = qd[k] == 0.0;
-        if held[k] {
-            let (on_lower, on_upper) = (q[k] == lower[k], q[k] == upper[k]);
-            held[k] = on_lower | on_upper;
-            sigma[k] = f64::from(u8::from(on_lower)) - f64::from(u8::from(on_upper));
-        }
     }
     loop {
         hybrid_dynamics_unchecked(model, data, q, qd, zeros, net, held)?;
@@ -109,7 +101,8 @@ pub(super) fn forward_dynamics_resting(
         let (mut worst, mut pull) = (n, 0.0);
         for k in 0..n {
             if held[k] {
-                let push = sigma[k] * (tau[k] - net[k]);
+                let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
+                let push = sigma * (tau[k] - net[k]);
                 if push < pull {
                     (worst, pull) = (k, push);
                 }

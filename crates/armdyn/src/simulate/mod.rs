@@ -317,7 +317,7 @@ impl<'m> Simulator<'m> {
 
     /// One step of a fixed-step method from (t, y) with step h.
     fn fixed_step(&mut self, method: Integrator, h: f64) -> Result<()> {
-        use explicit::{explicit_step, EULER, RK4};
+        use explicit::{explicit_step, EULER};
         let at = (self.t, h, self.stats.steps + 1);
         match method {
             // q̈ᵗ = f(qᵗ, q̇ᵗ);  yᵗ⁺¹ = yᵗ + Δt ẏᵗ  (q advances with the old q̇)
@@ -325,7 +325,7 @@ impl<'m> Simulator<'m> {
             Integrator::SemiImplicitEuler => {
                 explicit::semi_implicit_euler_step(&mut self.rhs, &mut self.stages, &mut self.y, at)
             }
-            Integrator::Rk4 => explicit_step(&mut self.rhs, &mut self.stages, &RK4, &mut self.y, at),
+            Integrator::Rk4 => explicit::rk4_step(&mut self.rhs, &mut self.stages, &mut self.y, at),
             Integrator::ImplicitEuler => {
                 let w = self.implicit.as_mut().expect("implicit work allocated for implicit-euler");
                 implicit::implicit_euler_step(&mut self.rhs, w, &mut self.y, at.0, h, at.2)

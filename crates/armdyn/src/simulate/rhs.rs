@@ -8,7 +8,7 @@
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
 use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
-use crate::algorithms::rnea::{friction_unchecked, Friction};
+use crate::algorithms::rnea::{Friction, FrictionCoefficients};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -24,6 +24,8 @@ pub(super) struct Rhs<'m> {
     pub(super) input: Input,
     pub(super) work: InputWork,
     pub(super) friction: Friction,
+    /// The friction setting's coefficients in arrays.
+    friction_law: FrictionCoefficients,
     pub(super) torque_limits: Option<Vec<f64>>,
     pub(super) tau: DVector<f64>,
     /// The net torque `τ − τ_friction`.
@@ -54,6 +56,7 @@ impl<'m> Rhs<'m> {
             input,
             work: InputWork::new(n),
             friction,
+            friction_law: FrictionCoefficients::new(model, friction),
             torque_limits,
             tau: DVector::zeros(n),
             net: DVector::zeros(n),
@@ -69,10 +72,14 @@ impl<'m> Rhs<'m> {
 
     /// Writes the applied torque at (t, q, q̇) into `self.tau` (once, at set-up, for a constant
     /// input).
+    #[inline]
     pub(super) fn torque(&mut self, t: f64, q: &[f64], qd: &[f64]) {
-        if self.constant_input {
-            return;
+        if !self.constant_input {
+            self.input_torque(t, q, qd);
         }
+    }
+
+    fn input_torque(&mut self, t: f64, q: &[f64], qd: &[f64]) {
         self.input.torque(
             self.model,
             &mut self.data,
@@ -96,28 +103,19 @@ impl<'m> Rhs<'m> {
         let (q, qd) = (&y[..n], &y[n..2 * n]);
         self.torque(t, q, qd);
         self.evaluations += 1;
-        let (model, data) = (self.model, &mut self.data);
-        friction_unchecked(model, data, qd, self.friction);
-        // one pass over the joints: the net torque τ − τ_f, the two powers (summed in joint
-        // order from 0, as `power`), k_q = q̇ and whether the inputs are finite
-        let (tau, tau_f, net) = (
-            &self.tau.as_slice()[..n],
-            &data.friction_torque.as_slice()[..n],
-            &mut self.net.as_mut_slice()[..n],
-        );
-        let (dq, rest) = dy.split_at_mut(n);
-        let (mut p_tau, mut p_f, mut finite) = (0.0, 0.0, all_finite(q));
+        let (model, data, tau) = (self.model, &mut self.data, &self.tau.as_slice()[..n]);
+        let tau_f = &mut data.friction_torque.as_mut_slice()[..n];
+        self.friction_law.torque_into(qd, tau_f);
+        // the net torque τ − τ_f, and whether the inputs are finite (passes without exits)
+        let net = &mut self.net.as_mut_slice()[..n];
+        let mut finite = all_finite(q) & all_finite(qd);
         for k in 0..n {
-            let (v, t, f) = (qd[k], tau[k], tau_f[k]);
-            finite &= v.is_finite() & t.is_finite();
-            net[k] = t - f;
-            p_tau += v * t;
-            p_f += v * f;
-            dq[k] = v;
+            finite &= tau[k].is_finite();
+            net[k] = tau[k] - tau_f[k];
         }
         if !finite {
             // the checked path names the argument and the joint that is not finite
-            forward_dynamics(model, data, q, qd, &self.tau.as_slice()[..n], self.friction)?;
+            forward_dynamics(model, data, q, qd, tau, self.friction)?;
         }
         // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
         let held = match &mut self.resting {
@@ -128,8 +126,17 @@ impl<'m> Rhs<'m> {
         if !held {
             aba_unchecked(model, data, q, qd, net)?;
         }
+        // dy, the powers summed in joint order from 0 (as `power`)
+        let (dq, rest) = dy.split_at_mut(n);
         let (dqd, power) = rest.split_at_mut(n);
-        dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
+        let (qdd, tau_f) = (&data.qdd.as_slice()[..n], &data.friction_torque.as_slice()[..n]);
+        let (mut p_tau, mut p_f) = (0.0, 0.0);
+        for k in 0..n {
+            dq[k] = qd[k];
+            dqd[k] = qdd[k];
+            p_tau += qd[k] * tau[k];
+            p_f += qd[k] * tau_f[k];
+        }
         power[0] = p_tau;
         power[1] = p_f;
         Ok(())
