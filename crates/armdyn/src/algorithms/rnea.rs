@@ -188,10 +188,10 @@ pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd:
     }
 }
 
-/// The friction coefficients of an arm in arrays, `b`, `τ_c⁺` and `τ_c⁻` per joint: the friction
-/// torque of [`friction_torque`] for all joints in one loop over contiguous numbers (the
-/// compiler vectorises it), for callers that evaluate it again and again (the simulator's
-/// right-hand side). Bit for bit [`Friction::torque`] joint by joint (tested).
+/// The friction coefficients of an arm in arrays, `b`, `τ_c⁺` and `τ_c⁻` per joint, for callers
+/// that evaluate the friction torque of [`friction_torque`] again and again inside their own
+/// loop over the joints (the simulator's right-hand side): no joint records to read, no
+/// branches. Bit for bit [`Friction::torque`] joint by joint (tested).
 #[derive(Clone, Debug)]
 pub(crate) struct FrictionCoefficients {
     friction: Friction,
@@ -211,30 +211,25 @@ impl FrictionCoefficients {
         }
     }
 
-    /// `τ_f = B q̇ + τ_c(q̇)` (as the setting selects) into `tau_f`.
-    #[inline]
-    pub(crate) fn torque_into(&self, qd: &[f64], tau_f: &mut [f64]) {
-        let n = self.damping.len();
-        let (qd, tau_f) = (&qd[..n], &mut tau_f[..n]);
-        let (b, pos, neg) = (&self.damping[..n], &self.positive[..n], &self.negative[..n]);
-        match self.friction {
-            Friction::None => tau_f.fill(0.0),
-            Friction::Viscous => {
-                for k in 0..n {
-                    tau_f[k] = b[k] * qd[k];
-                }
-            }
-            Friction::Full => {
-                for k in 0..n {
-                    // τ_c⁺, −τ_c⁻ or 0 by two selects (no branches: the loop vectorises)
-                    let v = qd[k];
-                    let coulomb = if v < 0.0 { neg[k] } else { 0.0 };
-                    let coulomb = if v > 0.0 { pos[k] } else { coulomb };
-                    tau_f[k] = b[k] * v + coulomb;
-                }
-            }
-        }
+    /// The friction setting.
+    pub(crate) fn setting(&self) -> Friction {
+        self.friction
     }
+
+    /// The coefficient arrays `(b, τ_c⁺, −τ_c⁻)`, one entry per joint.
+    pub(crate) fn arrays(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.damping, &self.positive, &self.negative)
+    }
+}
+
+/// Viscous and Coulomb friction at velocity `v` from a joint's coefficients `b`, `τ_c⁺` and
+/// `−τ_c⁻`: `b v + (τ_c⁺ if v > 0, −τ_c⁻ if v < 0, else 0)`, [`Friction::Full`]'s law of
+/// [`Friction::torque`] bit for bit, the Coulomb term by two selects (no branches).
+#[inline(always)]
+pub(crate) fn full_friction(b: f64, positive: f64, negative: f64, v: f64) -> f64 {
+    let coulomb = if v < 0.0 { negative } else { 0.0 };
+    let coulomb = if v > 0.0 { positive } else { coulomb };
+    b * v + coulomb
 }
 
 impl Friction {
@@ -306,8 +301,14 @@ mod tests {
                     let qd: Vec<f64> = (0..model.nv())
                         .map(|k| if (k + trial) % 3 == 0 { 0.0 } else { rng.uniform(-3.0, 3.0) })
                         .collect();
-                    let mut fast = vec![f64::NAN; model.nv()];
-                    law.torque_into(&qd, &mut fast);
+                    let (b, pos, neg) = law.arrays();
+                    let fast: Vec<f64> = (0..model.nv())
+                        .map(|k| match law.setting() {
+                            Friction::None => 0.0,
+                            Friction::Viscous => b[k] * qd[k],
+                            Friction::Full => full_friction(b[k], pos[k], neg[k], qd[k]),
+                        })
+                        .collect();
                     friction_unchecked(model, &mut data, &qd, friction);
                     for (k, (a, b)) in fast.iter().zip(data.friction_torque.iter()).enumerate() {
                         assert_eq!(a.to_bits(), b.to_bits(), "{friction:?}, joint {k}, q̇ = {}", qd[k]);

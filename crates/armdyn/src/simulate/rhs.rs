@@ -8,7 +8,7 @@
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
 use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
-use crate::algorithms::rnea::{Friction, FrictionCoefficients};
+use crate::algorithms::rnea::{full_friction, Friction, FrictionCoefficients};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -104,15 +104,19 @@ impl<'m> Rhs<'m> {
         self.torque(t, q, qd);
         self.evaluations += 1;
         let (model, data, tau) = (self.model, &mut self.data, &self.tau.as_slice()[..n]);
-        let tau_f = &mut data.friction_torque.as_mut_slice()[..n];
-        self.friction_law.torque_into(qd, tau_f);
-        // the net torque τ − τ_f, and whether the inputs are finite (passes without exits)
-        let net = &mut self.net.as_mut_slice()[..n];
-        let mut finite = all_finite(q) & all_finite(qd);
-        for k in 0..n {
-            finite &= tau[k].is_finite();
-            net[k] = tau[k] - tau_f[k];
-        }
+        // one pass over the joints, for the setting's friction law: τ_f, τ − τ_f and whether
+        // the inputs are finite
+        let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
+        let (b, pos, neg) = self.friction_law.arrays();
+        let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
+        let inputs = (q, qd, tau);
+        let finite = match self.friction_law.setting() {
+            Friction::None => net_torque_pass(inputs, tau_f, net, |_, _| 0.0),
+            Friction::Viscous => net_torque_pass(inputs, tau_f, net, |k, v| b[k] * v),
+            Friction::Full => {
+                net_torque_pass(inputs, tau_f, net, |k, v| full_friction(b[k], pos[k], neg[k], v))
+            }
+        };
         if !finite {
             // the checked path names the argument and the joint that is not finite
             forward_dynamics(model, data, q, qd, tau, self.friction)?;
@@ -143,14 +147,36 @@ impl<'m> Rhs<'m> {
     }
 }
 
+/// `τ_f,k = friction(k, q̇_k)` and `net_k = τ_k − τ_f,k` for every joint k; returns whether q, q̇
+/// and τ are finite (no exits: one pass).
+#[inline(always)]
+fn net_torque_pass(
+    (q, qd, tau): (&[f64], &[f64], &[f64]),
+    tau_f: &mut [f64],
+    net: &mut [f64],
+    friction: impl Fn(usize, f64) -> f64,
+) -> bool {
+    let n = q.len();
+    let (qd, tau, tau_f, net) = (&qd[..n], &tau[..n], &mut tau_f[..n], &mut net[..n]);
+    // the sum is 0 exactly when all are finite
+    let mut poison = 0.0;
+    for k in 0..n {
+        poison += zero_if_finite(q[k]) + zero_if_finite(qd[k]) + zero_if_finite(tau[k]);
+        tau_f[k] = friction(k, qd[k]);
+        net[k] = tau[k] - tau_f[k];
+    }
+    poison == 0.0
+}
+
+/// `x − x`: 0 for a finite x, NaN for ±∞ and NaN (a finiteness test in one subtraction).
+#[inline(always)]
+#[allow(clippy::eq_op)] // x − x is the point
+fn zero_if_finite(x: f64) -> f64 {
+    x - x
+}
+
 /// The power `q̇ᵀ τ` of a torque, summed in joint order from 0.
 #[inline]
 pub(super) fn power<S: Real>(qd: &[S], tau: &[S]) -> S {
     qd.iter().zip(tau).fold(S::zero(), |p, (a, b)| p + *a * *b)
-}
-
-/// Whether every entry is finite (no early exit: one pass the compiler vectorises).
-#[inline]
-fn all_finite(x: &[f64]) -> bool {
-    x.iter().fold(true, |ok, v| ok & v.is_finite())
 }
