@@ -31,6 +31,8 @@ pub(super) struct RestingWork {
     limits: Limits,
     /// Joints held on their limit.
     held: Vec<bool>,
+    /// The held joints' indices, in joint order (capacity nv).
+    held_joints: Vec<usize>,
     /// The prescribed accelerations of the held joints: zero.
     zeros: Vec<f64>,
 }
@@ -50,7 +52,8 @@ impl RestingWork {
 
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
-        Self { limits: Limits::new(model), held: vec![false; n], zeros: vec![0.0; n] }
+        let (held, held_joints, zeros) = (vec![false; n], Vec::with_capacity(n), vec![0.0; n]);
+        Self { limits: Limits::new(model), held, held_joints, zeros }
     }
 }
 
@@ -83,35 +86,36 @@ pub(super) fn forward_dynamics_resting(
     work: &mut RestingWork,
 ) -> Result<bool> {
     let n = model.nv();
-    let RestingWork { limits: Limits { lower, upper }, held, zeros } = work;
+    let RestingWork { limits: Limits { lower, upper }, held, held_joints, zeros } = work;
     let (q, qd, net) = (&q[..n], &qd[..n], &net[..n]);
     let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
-    let mut any = false;
+    held_joints.clear();
     for k in 0..n {
-        held[k] = rests(q[k], qd[k], lower[k], upper[k]);
-        any |= held[k];
+        // (a moving joint, the common case, is one branch the predictor learns)
+        held[k] = qd[k] == 0.0 && rests(q[k], qd[k], lower[k], upper[k]);
+        if held[k] {
+            held_joints.push(k);
+        }
     }
-    if !any {
+    if held_joints.is_empty() {
         return Ok(false);
     }
     loop {
         hybrid_dynamics_unchecked(model, data, q, qd, zeros, net, held)?;
         // the held joint whose limit would pull hardest: σ_k λ_k < 0 most (the first of equals)
         let tau = &data.tau.as_slice()[..n];
-        let (mut worst, mut pull) = (n, 0.0);
-        for k in 0..n {
-            if held[k] {
-                let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
-                let push = sigma * (tau[k] - net[k]);
-                if push < pull {
-                    (worst, pull) = (k, push);
-                }
+        let mut worst: Option<(usize, f64)> = None;
+        for (at, &k) in held_joints.iter().enumerate() {
+            let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
+            let push = sigma * (tau[k] - net[k]);
+            if push < worst.map_or(0.0, |(_, pull)| pull) {
+                worst = Some((at, push));
             }
         }
-        if worst == n {
-            return Ok(true);
+        match worst {
+            None => return Ok(true),
+            Some((at, _)) => held[held_joints.remove(at)] = false,
         }
-        held[worst] = false;
     }
 }
 
@@ -261,6 +265,10 @@ fn stops_now(limits: &Limits, y: &[f64]) -> bool {
     let mut any = false;
     for k in 0..n {
         let (q, v, lo, hi) = (q[k], qd[k], lower[k], upper[k]);
+        // strictly inside the range (the common case, one branch the predictor learns)
+        if (q > lo) & (q < hi) {
+            continue;
+        }
         any |= q.is_finite() & ((q < lo) | ((q <= lo) & (v < 0.0)) | (q > hi) | ((q >= hi) & (v > 0.0)));
     }
     any
