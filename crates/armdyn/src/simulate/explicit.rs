@@ -12,6 +12,9 @@
 //! Nørsett & Wanner, *Solving ODEs I*, Tables II.1.1 (RK4) and II.5.2 (DOPRI5). The weights are
 //! kept as integers over a common denominator so that RK4 rounds exactly as the textbook
 //! formula `y + h/6 (k1 + 2 k2 + 2 k3 + k4)`.
+//!
+//! The simulator steps RK4 by [`rk4_step`], the same step written out without the tableau's
+//! loops (a speed kernel, tested bit for bit against the tableau step).
 
 use std::ops::Range;
 

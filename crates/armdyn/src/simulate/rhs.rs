@@ -104,18 +104,17 @@ impl<'m> Rhs<'m> {
         self.torque(t, q, qd);
         self.evaluations += 1;
         let (model, data, tau) = (self.model, &mut self.data, &self.tau.as_slice()[..n]);
-        // one pass over the joints, for the setting's friction law: τ_f, τ − τ_f and whether
-        // the inputs are finite
+        // one pass over the joints, for the setting's friction law: τ_f, τ − τ_f, k_q = q̇, the
+        // powers and whether the inputs are finite
         let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
         let (b, pos, neg) = self.friction_law.arrays();
         let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
-        let inputs = (q, qd, tau);
-        let finite = match self.friction_law.setting() {
-            Friction::None => net_torque_pass(inputs, tau_f, net, |_, _| 0.0),
-            Friction::Viscous => net_torque_pass(inputs, tau_f, net, |k, v| b[k] * v),
-            Friction::Full => {
-                net_torque_pass(inputs, tau_f, net, |k, v| full_friction(b[k], pos[k], neg[k], v))
-            }
+        let (dq, rest) = dy.split_at_mut(n);
+        let (inputs, out) = ((q, qd, tau), (tau_f, &mut *net, dq));
+        let (finite, powers) = match self.friction_law.setting() {
+            Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
+            Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
+            Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
         };
         if !finite {
             // the checked path names the argument and the joint that is not finite
@@ -130,42 +129,36 @@ impl<'m> Rhs<'m> {
         if !held {
             aba_unchecked(model, data, q, qd, net)?;
         }
-        // dy, the powers summed in joint order from 0 (as `power`)
-        let (dq, rest) = dy.split_at_mut(n);
         let (dqd, power) = rest.split_at_mut(n);
-        let (qdd, tau_f) = (&data.qdd.as_slice()[..n], &data.friction_torque.as_slice()[..n]);
-        let (mut p_tau, mut p_f) = (0.0, 0.0);
-        for k in 0..n {
-            dq[k] = qd[k];
-            dqd[k] = qdd[k];
-            p_tau += qd[k] * tau[k];
-            p_f += qd[k] * tau_f[k];
-        }
-        power[0] = p_tau;
-        power[1] = p_f;
+        dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
+        power[..2].copy_from_slice(&powers);
         Ok(())
     }
 }
 
-/// `τ_f,k = friction(k, q̇_k)` and `net_k = τ_k − τ_f,k` for every joint k; returns whether q, q̇
-/// and τ are finite (no exits: one pass).
+/// For every joint k: `τ_f,k = friction(k, q̇_k)`, `net_k = τ_k − τ_f,k` and `dq_k = q̇_k`; returns
+/// whether q, q̇ and τ are finite and the powers `[q̇ᵀ τ, q̇ᵀ τ_f]` (summed in joint order from 0,
+/// as [`power`]). One pass without exits.
 #[inline(always)]
 fn net_torque_pass(
     (q, qd, tau): (&[f64], &[f64], &[f64]),
-    tau_f: &mut [f64],
-    net: &mut [f64],
+    (tau_f, net, dq): (&mut [f64], &mut [f64], &mut [f64]),
     friction: impl Fn(usize, f64) -> f64,
-) -> bool {
+) -> (bool, [f64; 2]) {
     let n = q.len();
-    let (qd, tau, tau_f, net) = (&qd[..n], &tau[..n], &mut tau_f[..n], &mut net[..n]);
+    let (qd, tau, tau_f, net, dq) = (&qd[..n], &tau[..n], &mut tau_f[..n], &mut net[..n], &mut dq[..n]);
     // the sum is 0 exactly when all are finite
-    let mut poison = 0.0;
+    let (mut poison, mut p_tau, mut p_f) = (0.0, 0.0, 0.0);
     for k in 0..n {
-        poison += zero_if_finite(q[k]) + zero_if_finite(qd[k]) + zero_if_finite(tau[k]);
-        tau_f[k] = friction(k, qd[k]);
+        let v = qd[k];
+        poison += zero_if_finite(q[k]) + zero_if_finite(v) + zero_if_finite(tau[k]);
+        tau_f[k] = friction(k, v);
         net[k] = tau[k] - tau_f[k];
+        dq[k] = v;
+        p_tau += v * tau[k];
+        p_f += v * tau_f[k];
     }
-    poison == 0.0
+    (poison == 0.0, [p_tau, p_f])
 }
 
 /// `x − x`: 0 for a finite x, NaN for ±∞ and NaN (a finiteness test in one subtraction).
