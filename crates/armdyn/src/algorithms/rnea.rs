@@ -194,26 +194,19 @@ pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd:
 /// branches. Bit for bit [`Friction::torque`] joint by joint (tested).
 #[derive(Clone, Debug)]
 pub(crate) struct FrictionCoefficients {
-    friction: Friction,
     damping: Vec<f64>,
     positive: Vec<f64>,
     negative: Vec<f64>,
 }
 
 impl FrictionCoefficients {
-    pub(crate) fn new(model: &Model, friction: Friction) -> Self {
+    pub(crate) fn new(model: &Model) -> Self {
         let of = |f: fn(&crate::model::Joint) -> f64| model.joints().iter().map(f).collect::<Vec<f64>>();
         Self {
-            friction,
             damping: of(|j| j.damping),
             positive: of(|j| j.friction),
             negative: of(|j| -j.friction_negative),
         }
-    }
-
-    /// The friction setting.
-    pub(crate) fn setting(&self) -> Friction {
-        self.friction
     }
 
     /// The coefficient arrays `(b, τ_c⁺, −τ_c⁻)`, one entry per joint.
@@ -296,14 +289,14 @@ mod tests {
             assert!(model.has_friction());
             let mut data = Data::new(model);
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let law = FrictionCoefficients::new(model, friction);
+                let law = FrictionCoefficients::new(model);
                 for trial in 0..20 {
                     let qd: Vec<f64> = (0..model.nv())
                         .map(|k| if (k + trial) % 3 == 0 { 0.0 } else { rng.uniform(-3.0, 3.0) })
                         .collect();
                     let (b, pos, neg) = law.arrays();
                     let fast: Vec<f64> = (0..model.nv())
-                        .map(|k| match law.setting() {
+                        .map(|k| match friction {
                             Friction::None => 0.0,
                             Friction::Viscous => b[k] * qd[k],
                             Friction::Full => full_friction(b[k], pos[k], neg[k], qd[k]),

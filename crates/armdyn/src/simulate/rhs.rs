@@ -24,7 +24,7 @@ pub(super) struct Rhs<'m> {
     pub(super) input: Input,
     pub(super) work: InputWork,
     pub(super) friction: Friction,
-    /// The friction setting's coefficients in arrays.
+    /// The joints' friction coefficients in arrays (the law is `friction`'s).
     friction_law: FrictionCoefficients,
     pub(super) torque_limits: Option<Vec<f64>>,
     pub(super) tau: DVector<f64>,
@@ -56,7 +56,7 @@ impl<'m> Rhs<'m> {
             input,
             work: InputWork::new(n),
             friction,
-            friction_law: FrictionCoefficients::new(model, friction),
+            friction_law: FrictionCoefficients::new(model),
             torque_limits,
             tau: DVector::zeros(n),
             net: DVector::zeros(n),
@@ -111,7 +111,7 @@ impl<'m> Rhs<'m> {
         let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
         let (dq, rest) = dy.split_at_mut(n);
         let (inputs, out) = ((q, qd, tau), (tau_f, &mut *net, dq));
-        let (finite, powers) = match self.friction_law.setting() {
+        let (finite, powers) = match self.friction {
             Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
             Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
             Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
