@@ -5,12 +5,12 @@
 //! caller's array in place. A batch is copied once into a contiguous buffer (so that no Python
 //! thread can change it while the GIL is released), evaluated on all cores with the GIL released
 //! (by `armdyn::batch::kernel::par_fill` in SIMD lane groups for the dynamics functions, by
-//! [`armdyn::batch::par_fill`] state by state for the others), and returned as one array that
+//! [`fill_rows`] state by state for the others), and returned as one array that
 //! owns the result buffer.
 
 use crate::errors::{batch_error, invalid, value_error};
 use armdyn::batch::kernel::{self, Kernel, Path};
-use armdyn::{Data, Model};
+use armdyn::{Data, Derivatives, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
@@ -66,10 +66,59 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f6
     Ok(v)
 }
 
+/// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] made on first use.
+pub struct Work {
+    pub data: Data,
+    derivatives: Option<Derivatives>,
+}
+
+impl Work {
+    pub fn new(model: &Model) -> Self {
+        Self { data: Data::new(model), derivatives: None }
+    }
+
+    /// The `Data` and the `Derivatives` (made now on the first use).
+    pub fn with_derivatives(&mut self, model: &Model) -> (&mut Data, &mut Derivatives) {
+        let derivatives = self.derivatives.get_or_insert_with(|| Derivatives::new(model));
+        (&mut self.data, derivatives)
+    }
+}
+
+/// Fewest states a worker task takes at once, so that its workspace serves many.
+const MIN_STATES_PER_TASK: usize = 16;
+
+/// Fills row k of `out` (`n` rows) with `f(work, k, row)` on all cores, one [`Work`] per worker
+/// task; every row is computed, and the failing row with the lowest index is returned.
+fn fill_rows<F>(model: &Model, out: &mut [f64], n: usize, f: F) -> Result<(), (usize, armdyn::Error)>
+where
+    F: Fn(&mut Work, usize, &mut [f64]) -> armdyn::Result<()> + Sync + Send,
+{
+    use rayon::prelude::*;
+    let lowest = |a: Option<(usize, armdyn::Error)>, b: Option<(usize, armdyn::Error)>| match (a, b) {
+        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+        (a, b) => a.or(b),
+    };
+    let width = out.len().checked_div(n).unwrap_or(0);
+    let first = if width == 0 {
+        (0..n)
+            .into_par_iter()
+            .with_min_len(MIN_STATES_PER_TASK)
+            .map_init(|| Work::new(model), |w, k| f(w, k, &mut []).err().map(|e| (k, e)))
+            .reduce(|| None, lowest)
+    } else {
+        out.par_chunks_mut(width)
+            .enumerate()
+            .with_min_len(MIN_STATES_PER_TASK)
+            .map_init(|| Work::new(model), |w, (k, row)| f(w, k, row).err().map(|e| (k, e)))
+            .reduce(|| None, lowest)
+    };
+    first.map_or(Ok(()), Err)
+}
+
 /// Where a per-state function runs: the model, and a workspace for single calls.
 pub struct Evaluator<'a> {
     pub model: &'a Model,
-    pub data: &'a Mutex<Data>,
+    pub data: &'a Mutex<Work>,
 }
 
 impl Evaluator<'_> {
@@ -77,11 +126,11 @@ impl Evaluator<'_> {
     /// another thread holds it).
     fn eval_one<const K: usize, F>(&self, f: &F, inputs: [&[f64]; K], out: &mut [f64]) -> armdyn::Result<()>
     where
-        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
     {
         match self.data.try_lock() {
             Ok(mut data) => f(self.model, &mut data, inputs, out),
-            Err(_) => f(self.model, &mut Data::new(self.model), inputs, out),
+            Err(_) => f(self.model, &mut Work::new(self.model), inputs, out),
         }
     }
 
@@ -95,7 +144,7 @@ impl Evaluator<'_> {
         f: &F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
-        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
     {
         let run = |out: &mut [f64]| self.eval_one(f, inputs, out);
         if out_shape.is_empty() {
@@ -182,12 +231,12 @@ impl Evaluator<'_> {
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
-        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
     {
         let model = self.model;
         let nv = model.nv();
         self.run(py, args, out_shape, &f, Fresh::Zeroed, |inputs, out, n| {
-            armdyn::batch::par_fill(model, out, n, |data, k, row| {
+            fill_rows(model, out, n, |data, k, row| {
                 let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
                 f(model, data, slices, row)
             })
@@ -206,8 +255,9 @@ impl Evaluator<'_> {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model;
-        let single =
-            |m: &Model, d: &mut Data, x: [&[f64]; K], out: &mut [f64]| kernel.eval_into(m, d, &x, out);
+        let single = |m: &Model, w: &mut Work, x: [&[f64]; K], out: &mut [f64]| {
+            kernel.eval_into(m, &mut w.data, &x, out)
+        };
         let batch = |inputs: &[Vec<f64>], out: &mut [f64], _| {
             let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
             kernel::par_fill(model, &kernel, &slices, out, Path::Lanes)
@@ -232,7 +282,7 @@ impl Evaluator<'_> {
         out: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>>
     where
-        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
         // The common case, one state given as float64 numpy vectors and an `out` of the result's
@@ -279,7 +329,7 @@ impl Evaluator<'_> {
         batch: B,
     ) -> PyResult<Bound<'py, PyAny>>
     where
-        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
         let width: usize = out_shape.iter().product();

@@ -7,9 +7,9 @@
 //! g(q) = ∂P/∂q                                         (dual numbers)
 //! ```
 
-use crate::arrays::{write_row_major, Evaluator};
+use crate::arrays::{write_row_major, Evaluator, Work};
 use crate::model::friction_arg;
-use armdyn::{lagrange, Data, Model};
+use armdyn::{lagrange, Model};
 use nalgebra::DVector;
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -19,12 +19,12 @@ use std::sync::{Arc, Mutex};
 #[pyclass(name = "Lagrange", module = "armdyn", frozen)]
 pub struct PyLagrange {
     model: Arc<Model>,
-    data: Mutex<Data>,
+    data: Mutex<Work>,
 }
 
 impl PyLagrange {
     pub fn new(model: Arc<Model>) -> Self {
-        let data = Mutex::new(Data::new(&model));
+        let data = Mutex::new(Work::new(&model));
         Self { model, data }
     }
 
@@ -128,7 +128,8 @@ impl PyLagrange {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, d, [q, qd, qdd], out| {
+        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, w, [q, qd, qdd], out| {
+            let d = &mut w.data;
             check_qdd(m, qdd)?;
             let tau = lagrange::mass_matrix(m, q)? * DVector::from_column_slice(qdd)
                 + lagrange::bias(m, q, qd)?

@@ -4,12 +4,12 @@
 //! arguments with the same N) and returns the per-state result or a stack of them; see
 //! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
 
-use crate::arrays::{owned_array, vector, write_row_major, Evaluator};
+use crate::arrays::{owned_array, vector, write_row_major, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
 use armdyn::batch::kernel;
 use armdyn::spatial::Se3;
-use armdyn::{Data, Friction, Model};
+use armdyn::{Friction, Model};
 use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -73,12 +73,12 @@ enum Target {
 #[pyclass(name = "Model", module = "armdyn", frozen)]
 pub struct PyModel {
     pub model: Arc<Model>,
-    data: Mutex<Data>,
+    data: Mutex<Work>,
 }
 
 impl PyModel {
     pub fn new(model: Model) -> Self {
-        let data = Mutex::new(Data::new(&model));
+        let data = Mutex::new(Work::new(&model));
         Self { model: Arc::new(model), data }
     }
 
@@ -430,10 +430,11 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd)],
             &[2, nv, nv],
-            move |m, d, [q, qd, qdd], out| {
-                let (dq, dqd) = armdyn::inverse_dynamics_derivatives(m, d, q, qd, qdd, fr)?;
-                write_row_major(dq, &mut out[..nv * nv]);
-                write_row_major(dqd, &mut out[nv * nv..]);
+            move |m, w, [q, qd, qdd], out| {
+                let (d, dv) = w.with_derivatives(m);
+                let r = armdyn::rnea_derivatives(m, d, dv, q, qd, qdd, fr)?;
+                write_row_major(r.dtau_dq, &mut out[..nv * nv]);
+                write_row_major(r.dtau_dqd, &mut out[nv * nv..]);
                 Ok(())
             },
         )?;
@@ -462,11 +463,12 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("tau", tau)],
             &[3, nv, nv],
-            move |m, d, [q, qd, tau], out| {
-                let (dq, dqd, minv) = armdyn::forward_dynamics_derivatives(m, d, q, qd, tau, fr)?;
-                write_row_major(dq, &mut out[..nv * nv]);
-                write_row_major(dqd, &mut out[nv * nv..2 * nv * nv]);
-                write_row_major(minv, &mut out[2 * nv * nv..]);
+            move |m, w, [q, qd, tau], out| {
+                let (d, dv) = w.with_derivatives(m);
+                let r = armdyn::aba_derivatives(m, d, dv, q, qd, tau, fr)?;
+                write_row_major(r.dqdd_dq, &mut out[..nv * nv]);
+                write_row_major(r.dqdd_dqd, &mut out[nv * nv..2 * nv * nv]);
+                write_row_major(r.minv, &mut out[2 * nv * nv..]);
                 Ok(())
             },
         )?;
@@ -481,8 +483,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, d, [q], out| {
-            write_row_major(armdyn::gravity_derivatives(m, d, q)?, out);
+        self.eval().call(py, [("q", q)], &[nv, nv], |m, w, [q], out| {
+            let (d, dv) = w.with_derivatives(m);
+            write_row_major(armdyn::gravity_derivatives(m, d, dv, q)?, out);
             Ok(())
         })
     }
@@ -596,7 +599,8 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)],
             &[2, nv],
-            move |m, d, [q, qd, qdd, tau], out| {
+            move |m, w, [q, qd, qdd, tau], out| {
+                let d = &mut w.data;
                 let (a, t) = armdyn::hybrid_dynamics(m, d, q, qd, qdd, tau, &prescribed)?;
                 out[..nv].copy_from_slice(a.as_slice());
                 out[nv..].copy_from_slice(t.as_slice());
@@ -620,7 +624,8 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("qd", qd)], &[nv], move |m, d, [qd], out| {
+        self.eval().call(py, [("qd", qd)], &[nv], move |m, w, [qd], out| {
+            let d = &mut w.data;
             out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
             Ok(())
         })
@@ -652,10 +657,11 @@ impl PyModel {
     /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
     fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, w, [q], out| {
+            let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             for i in 0..m.nv() {
-                write_pose(&armdyn::joint_placement(m, d, i), &mut out[16 * i..16 * (i + 1)]);
+                write_pose(&armdyn::joint_placement(m, d, i)?, &mut out[16 * i..16 * (i + 1)]);
             }
             Ok(())
         })
@@ -672,11 +678,12 @@ impl PyModel {
         frame: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let target = self.target(frame)?;
-        self.eval().call(py, [("q", q)], &[4, 4], move |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[4, 4], move |m, w, [q], out| {
+            let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             let x = match target {
-                Target::Frame(f) => armdyn::frame_placement(m, d, f),
-                Target::Joint(j) => armdyn::joint_placement(m, d, j),
+                Target::Frame(f) => armdyn::frame_placement(m, d, f)?,
+                Target::Joint(j) => armdyn::joint_placement(m, d, j)?,
             };
             write_pose(&x, out);
             Ok(())
@@ -712,7 +719,8 @@ impl PyModel {
             }
         };
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[6, nv], move |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[6, nv], move |m, w, [q], out| {
+            let d = &mut w.data;
             let j = match target {
                 Target::Frame(f) => frame_jacobian(m, d, q, f, rf)?,
                 Target::Joint(i) => joint_jacobian(m, d, q, i, rf)?,

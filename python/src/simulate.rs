@@ -332,14 +332,7 @@ impl SampledController<'_> {
                     self.qdd_cmd[j] +=
                         gains.kd[j] * (self.qd_ref[j] - qd[j]) + gains.kp[j] * (self.q_ref[j] - q[j]);
                 }
-                let id = armdyn::inverse_dynamics(
-                    self.model,
-                    &mut self.data,
-                    q,
-                    qd,
-                    &self.qdd_cmd,
-                    self.friction,
-                )?;
+                let id = armdyn::rnea(self.model, &mut self.data, q, qd, &self.qdd_cmd, self.friction)?;
                 tau.copy_from_slice(id.as_slice());
             }
         }

@@ -31,7 +31,8 @@ fn arr(v: &armdyn::spatial::Vec3) -> [f64; 3] {
 fn pose(model: &Model, data: &mut Data, q: &[f64]) -> anyhow::Result<Pose> {
     forward_kinematics(model, data, q)?;
     let n = model.nv();
-    let origins: Vec<[f64; 3]> = (0..n).map(|i| arr(&joint_placement(model, data, i).trans)).collect();
+    let origins: Vec<[f64; 3]> =
+        (0..n).map(|i| joint_placement(model, data, i).map(|x| arr(&x.trans))).collect::<Result<_, _>>()?;
     let mut segments = Vec::new();
     for (i, j) in model.joints().iter().enumerate() {
         let from = j.parent.map(|p| origins[p]).unwrap_or([0.0; 3]);
@@ -42,7 +43,7 @@ fn pose(model: &Model, data: &mut Data, q: &[f64]) -> anyhow::Result<Pose> {
         let Some(j) = frame.joint else { continue };
         let reach = frame.placement.trans.norm();
         if reach > 1e-9 {
-            let p = arr(&frame_placement(model, data, f).trans);
+            let p = arr(&frame_placement(model, data, f)?.trans);
             segments.push((origins[j], p));
             if j == n - 1 && reach > tip.1 {
                 tip = (p, reach);
@@ -277,8 +278,8 @@ fn draw_frame<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use armdyn::random::{random_model, RandomModelOptions};
     use armdyn::simulate::{Input, Settings, Simulator};
+    use armdyn::testing::{random_model, RandomModelOptions};
 
     /// A 3-D arm (random axes) is drawn on two views side by side.
     #[test]

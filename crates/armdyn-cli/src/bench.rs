@@ -1,7 +1,7 @@
 //! `armdyn bench`: ns per call of the core algorithms on pre-generated random states, measured
 //! like Pinocchio's `bench_pin.cpp` (`../shared/peer/`), and batch throughput with rayon.
 //!
-//! Method: N random states (`armdyn::random::random_state`: q uniform within the limits or
+//! Method: N random states (`armdyn::testing::random_state`: q uniform within the limits or
 //! [−π, π], q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²)) are generated first. After a warm-up pass of every
 //! algorithm over min(N, 2000) states, each of R repetitions runs every algorithm once over all
 //! N states, interleaving the algorithms so that a slow phase of a shared machine hits all of
@@ -25,9 +25,11 @@
 
 use anyhow::{bail, Context};
 use armdyn::error::ModelSpecError;
-use armdyn::loaders::ModelSpec;
-use armdyn::random::{random_sample, Sample, SplitMix64};
-use armdyn::{Data, Friction, Model, ReferenceFrame};
+use armdyn::testing::{random_sample, Sample, SplitMix64};
+use armdyn::ModelSpec;
+use armdyn::{Friction, Model, ReferenceFrame};
+
+use crate::workspace::Workspace;
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 use std::hint::black_box;
@@ -218,44 +220,54 @@ fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>> {
 /// Runs `alg` once on state `s` and returns one entry of its result (for the sink). Inlined with
 /// a constant `alg` into each timed loop, so the dispatch costs nothing there.
 #[inline(always)]
-fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> armdyn::Result<f64> {
+fn call(alg: Alg, model: &Model, ws: &mut Workspace, s: &Sample, tip: usize) -> armdyn::Result<f64> {
     let (q, qd) = (black_box(s.q.as_slice()), black_box(s.qd.as_slice()));
     Ok(match alg {
-        Alg::Rnea => black_box(armdyn::rnea(model, data, q, qd, black_box(&s.qdd))?)[0],
-        Alg::Crba => black_box(armdyn::crba(model, data, q)?)[(0, 0)],
-        Alg::Coriolis => black_box(armdyn::coriolis(model, data, q, qd)?)[(0, 0)],
-        Alg::Gravity => black_box(armdyn::gravity(model, data, q)?)[0],
-        Alg::Bias => black_box(armdyn::bias(model, data, q, qd)?)[0],
-        Alg::Aba => black_box(armdyn::aba(model, data, q, qd, black_box(&s.tau))?)[0],
+        Alg::Rnea => {
+            black_box(armdyn::rnea(model, &mut ws.data, q, qd, black_box(&s.qdd), Friction::None)?)[0]
+        }
+        Alg::Crba => black_box(armdyn::crba(model, &mut ws.data, q)?)[(0, 0)],
+        Alg::Coriolis => black_box(armdyn::coriolis(model, &mut ws.data, q, qd)?)[(0, 0)],
+        Alg::Gravity => black_box(armdyn::gravity(model, &mut ws.data, q)?)[0],
+        Alg::Bias => black_box(armdyn::bias(model, &mut ws.data, q, qd)?)[0],
+        Alg::Aba => black_box(armdyn::aba(model, &mut ws.data, q, qd, black_box(&s.tau), Friction::None)?)[0],
         Alg::ForwardKinematics => {
-            armdyn::forward_kinematics(model, data, q)?;
-            black_box(&data.o_m_i).last().map_or(0.0, |x| x.trans[0])
+            armdyn::forward_kinematics(model, &mut ws.data, q)?;
+            black_box(&ws.data.o_m_i).last().map_or(0.0, |x| x.trans[0])
         }
         Alg::InverseDynamics => {
-            black_box(armdyn::inverse_dynamics(model, data, q, qd, black_box(&s.qdd), Friction::Full)?)[0]
+            black_box(armdyn::rnea(model, &mut ws.data, q, qd, black_box(&s.qdd), Friction::Full)?)[0]
         }
         Alg::ForwardDynamics => {
-            black_box(armdyn::forward_dynamics(model, data, q, qd, black_box(&s.tau), Friction::Full)?)[0]
+            black_box(armdyn::aba(model, &mut ws.data, q, qd, black_box(&s.tau), Friction::Full)?)[0]
         }
-        Alg::ForwardDynamicsCholesky => black_box(armdyn::forward_dynamics_cholesky(
+        Alg::ForwardDynamicsCholesky => black_box(armdyn::algorithms::cholesky::forward_dynamics_cholesky(
             model,
-            data,
+            &mut ws.data,
             q,
             qd,
             black_box(&s.tau),
             Friction::Full,
         )?)[0],
         Alg::FrameJacobian => {
-            black_box(armdyn::frame_jacobian(model, data, q, tip, ReferenceFrame::LocalWorldAligned)?)[(0, 0)]
+            black_box(armdyn::frame_jacobian(model, &mut ws.data, q, tip, ReferenceFrame::LocalWorldAligned)?)
+                [(0, 0)]
         }
-        Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
+        Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, &mut ws.data, q, qd)?),
         Alg::RneaDerivatives => {
-            black_box(armdyn::rnea_derivatives(model, data, q, qd, black_box(&s.qdd))?).0[(0, 0)]
+            let (data, dv) = ws.with_derivatives(model);
+            black_box(armdyn::rnea_derivatives(model, data, dv, q, qd, black_box(&s.qdd), Friction::None)?)
+                .dtau_dq[(0, 0)]
         }
         Alg::AbaDerivatives => {
-            black_box(armdyn::aba_derivatives(model, data, q, qd, black_box(&s.tau))?).0[(0, 0)]
+            let (data, dv) = ws.with_derivatives(model);
+            black_box(armdyn::aba_derivatives(model, data, dv, q, qd, black_box(&s.tau), Friction::None)?)
+                .dqdd_dq[(0, 0)]
         }
-        Alg::GravityDerivatives => black_box(armdyn::gravity_derivatives(model, data, q)?)[(0, 0)],
+        Alg::GravityDerivatives => {
+            let (data, dv) = ws.with_derivatives(model);
+            black_box(armdyn::gravity_derivatives(model, data, dv, q)?)[(0, 0)]
+        }
         Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => {
             unreachable!("rk4 steps are timed by time_rk4_steps")
         }
@@ -362,7 +374,13 @@ fn budget(alg: Alg, n: usize, states: &[Sample]) -> &[Sample] {
 }
 
 /// Mean ns per call of `alg` over `states` (the first of them, see [`budget`]).
-fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: usize) -> anyhow::Result<f64> {
+fn time_one(
+    alg: Alg,
+    model: &Model,
+    data: &mut Workspace,
+    states: &[Sample],
+    tip: usize,
+) -> anyhow::Result<f64> {
     let states = budget(alg, model.nv(), states);
     if alg == Alg::Rk4StepBatch {
         return time_batch_rk4_steps(model, states);
@@ -423,7 +441,7 @@ fn throughput(
         states
             .par_chunks(chunk)
             .map(|part| {
-                let mut data = Data::new(model);
+                let mut data = Workspace::new(model);
                 let mut sink = 0.0;
                 for s in part {
                     sink += call(alg, model, &mut data, s, tip)
@@ -469,7 +487,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut rng = SplitMix64::new(args.seed);
     let states: Vec<Sample> = (0..args.states).map(|_| random_sample(&model, &mut rng)).collect();
     let tip = model.frames().len().saturating_sub(1);
-    let mut data = Data::new(&model);
+    let mut data = Workspace::new(&model);
 
     // Warm-up, then R repetitions with the algorithms interleaved.
     let warm = &states[..states.len().min(2000)];

@@ -12,7 +12,7 @@ use anyhow::Context;
 use armdyn::batch::kernel::{
     fill, par_fill, ForwardDynamics, GravityTorque, InverseDynamics, Kernel, KineticEnergy, MassMatrix, Path,
 };
-use armdyn::random::Sample;
+use armdyn::testing::Sample;
 use armdyn::{Friction, Model};
 use serde_json::{json, Map, Value};
 use std::hint::black_box;

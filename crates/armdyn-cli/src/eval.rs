@@ -15,7 +15,7 @@
 //!   status 1; every line before it has been written and flushed.
 //!
 //! Lines are read in chunks; a large chunk is evaluated in parallel with
-//! [`armdyn::batch::par_map`] and written in input order, so the bytes written do not depend on
+//! [`crate::workspace::map`] and written in input order, so the bytes written do not depend on
 //! the number of threads. A chunk ends early when no more input is buffered, so a program that
 //! writes one line and waits for the answer gets it.
 
@@ -25,13 +25,14 @@ use std::path::PathBuf;
 
 use anyhow::{anyhow, Context};
 use armdyn::batch::{self, Evaluation, State};
-use armdyn::{Data, Friction, Model};
+use armdyn::{Friction, Model};
 use nalgebra::{DMatrix, DVector};
 use serde::ser::{SerializeSeq, Serializer};
 use serde::Serialize;
 
 use crate::args::FrictionArg;
 use crate::eval_input::parse_state;
+use crate::workspace::{self, Workspace};
 
 /// Most lines evaluated per chunk.
 const CHUNK_LINES: usize = 4096;
@@ -283,8 +284,8 @@ fn eval_stream(
         }
         if lines_per_chunk == 1 {
             // A large model: evaluate, check and serialize the record straight to the output.
-            let mut data = Data::new(model);
-            let result = eval_line_parts(model, &mut data, &chunk[0], settings)
+            let mut ws = Workspace::new(model);
+            let result = eval_line_parts(model, &mut ws, &chunk[0], settings)
                 .and_then(|(e, x)| check_record(&e, &x).map(|()| (e, x)));
             match result {
                 Ok((e, x)) => {
@@ -305,11 +306,7 @@ fn eval_stream(
         let results = if settings.plain() {
             eval_lines_in_lanes(model, &chunk, settings, parallel)
         } else {
-            let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
-            match parallel {
-                Some(workers) => workers.install(|| batch::par_map(model, &chunk, job)),
-                None => batch::map(model, &chunk, job),
-            }
+            workspace::map(model, &chunk, parallel, |ws, line| eval_line(model, ws, line, settings))
         };
         for (k, result) in results.into_iter().enumerate() {
             match result {
@@ -342,14 +339,10 @@ fn eval_lines_in_lanes(
     settings: Settings,
     pool: Option<&rayon::ThreadPool>,
 ) -> Vec<Result<Vec<u8>, String>> {
-    let parse = |_: &mut Data, line: &Vec<u8>| {
+    let parsed = workspace::map(model, chunk, pool, |_, line: &Vec<u8>| {
         let line = line.strip_suffix(b"\n").unwrap_or(line);
         parse_state(model, line.strip_suffix(b"\r").unwrap_or(line))
-    };
-    let parsed = match pool {
-        Some(workers) => workers.install(|| batch::par_map(model, chunk, parse)),
-        None => batch::map(model, chunk, parse),
-    };
+    });
     let mut states: Vec<State> = Vec::with_capacity(parsed.len());
     let slots: Vec<Result<(), String>> = parsed.into_iter().map(|p| p.map(|s| states.push(s))).collect();
     let evaluated = match pool {
@@ -376,15 +369,15 @@ fn eval_lines_in_lanes(
 
 /// Parses, evaluates and formats one input line (with its line break): the JSON output line,
 /// or what is wrong with the line.
-fn eval_line(model: &Model, data: &mut Data, line: &[u8], settings: Settings) -> Result<Vec<u8>, String> {
-    let (evaluation, extras) = eval_line_parts(model, data, line, settings)?;
+fn eval_line(model: &Model, ws: &mut Workspace, line: &[u8], settings: Settings) -> Result<Vec<u8>, String> {
+    let (evaluation, extras) = eval_line_parts(model, ws, line, settings)?;
     format_record(&evaluation, &extras)
 }
 
 /// Parses and evaluates one input line (with its line break), or says what is wrong with it.
 fn eval_line_parts(
     model: &Model,
-    data: &mut Data,
+    ws: &mut Workspace,
     line: &[u8],
     settings: Settings,
 ) -> Result<(Evaluation, Extras), String> {
@@ -392,7 +385,7 @@ fn eval_line_parts(
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
     let (mut evaluation, mut extras) =
-        evaluate_record(model, data, &state, settings).map_err(|e| e.to_string())?;
+        evaluate_record(model, ws, &state, settings).map_err(|e| e.to_string())?;
     if let Some(digits) = settings.digits {
         round_record(&mut evaluation, &mut extras, digits);
     }
@@ -422,11 +415,12 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
 /// Computes one output record from a parsed state, as `settings` asks.
 fn evaluate_record(
     model: &Model,
-    data: &mut Data,
+    ws: &mut Workspace,
     state: &State,
     settings: Settings,
 ) -> armdyn::Result<(Evaluation, Extras)> {
     let friction = settings.friction;
+    let data = &mut ws.data;
     let mut extras = Extras::default();
     let evaluation = match settings.method {
         Method::Recursive => batch::evaluate_state(model, data, state, friction)?,
@@ -455,7 +449,9 @@ fn evaluate_record(
         extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
     }
     if settings.derivatives {
-        extras.derivatives = Some(crate::linearize::derivative_record(model, data, state, friction)?);
+        let (data, derivatives) = ws.with_derivatives(model);
+        extras.derivatives =
+            Some(crate::linearize::derivative_record(model, data, derivatives, state, friction)?);
     }
     Ok((evaluation, extras))
 }

@@ -16,7 +16,7 @@
 use anyhow::{bail, Context};
 use armdyn::batch::State;
 use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
-use armdyn::{Data, Friction, Model};
+use armdyn::{Data, Derivatives, Friction, Model};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -126,6 +126,7 @@ pub fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 pub fn derivative_record(
     model: &Model,
     data: &mut Data,
+    derivatives: &mut Derivatives,
     state: &State,
     friction: Friction,
 ) -> armdyn::Result<DerivativeRecord> {
@@ -135,19 +136,18 @@ pub fn derivative_record(
         dqdd_dq: None,
         dqdd_dqd: None,
         dqdd_dtau: None,
-        dg_dq: rows(armdyn::gravity_derivatives(model, data, &state.q)?),
+        dg_dq: rows(armdyn::gravity_derivatives(model, data, derivatives, &state.q)?),
     };
     if let Some(qdd) = &state.qdd {
-        let (dq, dv) = armdyn::inverse_dynamics_derivatives(model, data, &state.q, &state.qd, qdd, friction)?;
-        record.dtau_dq = Some(rows(dq));
-        record.dtau_dqd = Some(rows(dv));
+        let d = armdyn::rnea_derivatives(model, data, derivatives, &state.q, &state.qd, qdd, friction)?;
+        record.dtau_dq = Some(rows(d.dtau_dq));
+        record.dtau_dqd = Some(rows(d.dtau_dqd));
     }
     if let Some(tau) = &state.tau {
-        let (dq, dv, minv) =
-            armdyn::forward_dynamics_derivatives(model, data, &state.q, &state.qd, tau, friction)?;
-        record.dqdd_dq = Some(rows(dq));
-        record.dqdd_dqd = Some(rows(dv));
-        record.dqdd_dtau = Some(rows(minv));
+        let d = armdyn::aba_derivatives(model, data, derivatives, &state.q, &state.qd, tau, friction)?;
+        record.dqdd_dq = Some(rows(d.dqdd_dq));
+        record.dqdd_dqd = Some(rows(d.dqdd_dqd));
+        record.dqdd_dtau = Some(rows(d.minv));
     }
     Ok(record)
 }
@@ -162,7 +162,9 @@ fn continuous(
 ) -> armdyn::Result<(DMatrix<f64>, DMatrix<f64>, DVector<f64>)> {
     let n = model.nv();
     let (q, qd) = x.split_at(n);
-    let (dq, dv, minv) = armdyn::forward_dynamics_derivatives(model, data, q, qd, tau, friction)?;
+    let mut derivatives = Derivatives::new(model);
+    let d = armdyn::aba_derivatives(model, data, &mut derivatives, q, qd, tau, friction)?;
+    let (dq, dv, minv) = (d.dqdd_dq, d.dqdd_dqd, d.minv);
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     let mut b = DMatrix::zeros(2 * n, n);
     for i in 0..n {
@@ -309,7 +311,7 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
         (None, qdd) => {
             let qdd = qdd.clone().unwrap_or_else(|| vec![0.0; n]);
             joint_vector(model, "qdd", &qdd)?;
-            armdyn::inverse_dynamics(model, &mut data, &args.q, &qd, &qdd, friction)?.as_slice().to_vec()
+            armdyn::rnea(model, &mut data, &args.q, &qd, &qdd, friction)?.as_slice().to_vec()
         }
     };
     let x: Vec<f64> = args.q.iter().chain(&qd).copied().collect();

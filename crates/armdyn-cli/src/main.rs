@@ -16,6 +16,7 @@ mod memory;
 mod plot;
 mod simulate;
 mod symbolic;
+mod workspace;
 
 use clap::{Parser, Subcommand};
 

@@ -71,20 +71,18 @@ fn eval_derivatives_keys_follow_the_inputs() {
     assert!(!has(&lines[2], "dtau_dq"));
     // the values are the library's, with the default --friction full
     let model = armdyn::load_model(MODEL).unwrap();
-    let mut data = Data::new(&model);
+    let (mut data, mut dv_ws) = (Data::new(&model), armdyn::Derivatives::new(&model));
     let (q, qd) = ([0.3, 0.2], [0.1, -0.2]);
-    let (dq, dv) =
-        armdyn::inverse_dynamics_derivatives(&model, &mut data, &q, &qd, &[0.5, 0.1], Friction::Full)
-            .unwrap();
-    assert_matrix(&lines[1]["dtau_dq"], dq, 1e-15, "dtau_dq");
-    assert_matrix(&lines[1]["dtau_dqd"], dv, 1e-15, "dtau_dqd");
-    let (dq, dv, minv) =
-        armdyn::forward_dynamics_derivatives(&model, &mut data, &q, &qd, &[1.0, 2.0], Friction::Full)
-            .unwrap();
-    assert_matrix(&lines[2]["dqdd_dq"], dq, 1e-15, "dqdd_dq");
-    assert_matrix(&lines[2]["dqdd_dqd"], dv, 1e-15, "dqdd_dqd");
-    assert_matrix(&lines[2]["dqdd_dtau"], minv, 1e-15, "dqdd_dtau");
-    let dg = armdyn::gravity_derivatives(&model, &mut data, &q).unwrap();
+    let d = armdyn::rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &[0.5, 0.1], Friction::Full)
+        .unwrap();
+    assert_matrix(&lines[1]["dtau_dq"], d.dtau_dq, 1e-15, "dtau_dq");
+    assert_matrix(&lines[1]["dtau_dqd"], d.dtau_dqd, 1e-15, "dtau_dqd");
+    let d =
+        armdyn::aba_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &[1.0, 2.0], Friction::Full).unwrap();
+    assert_matrix(&lines[2]["dqdd_dq"], d.dqdd_dq, 1e-15, "dqdd_dq");
+    assert_matrix(&lines[2]["dqdd_dqd"], d.dqdd_dqd, 1e-15, "dqdd_dqd");
+    assert_matrix(&lines[2]["dqdd_dtau"], d.minv, 1e-15, "dqdd_dtau");
+    let dg = armdyn::gravity_derivatives(&model, &mut data, &mut dv_ws, &q).unwrap();
     assert_matrix(&lines[0]["dg_dq"], dg, 1e-15, "dg_dq");
     // without --derivatives, none of the keys
     let (out, _, _) = armdyn(&["eval", "--model", MODEL], "{\"q\": [0.3, 0.2]}\n");
@@ -160,9 +158,9 @@ fn linearize_gives_a_b_and_the_discrete_step_matrices() {
         armdyn(&["linearize", "--model", MODEL, "--q", "0.3,0.2", "--qd", "0.7,-0.4", "--tau", "1,2"], "");
     assert_eq!(code, Some(0), "{err}");
     let v: Value = serde_json::from_str(out.trim()).unwrap();
-    let mut data = Data::new(&model);
-    let (dq, dv, minv) =
-        armdyn::forward_dynamics_derivatives(&model, &mut data, &q, &qd, &tau, Friction::Full).unwrap();
+    let (mut data, mut dv_ws) = (Data::new(&model), armdyn::Derivatives::new(&model));
+    let d = armdyn::aba_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &tau, Friction::Full).unwrap();
+    let (dq, dv, minv) = (d.dqdd_dq, d.dqdd_dqd, d.minv);
     let mut a = nalgebra::DMatrix::zeros(4, 4);
     let mut b = nalgebra::DMatrix::zeros(4, 2);
     a[(0, 2)] = 1.0;

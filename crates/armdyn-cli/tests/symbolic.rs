@@ -57,12 +57,7 @@ fn library(spec: &str, s: &[Vec<f64>; 3]) -> Vec<f64> {
         armdyn::crba(&model, &mut data, &s[0]).unwrap().transpose().iter().copied().collect();
     out.extend(armdyn::coriolis(&model, &mut data, &s[0], &s[1]).unwrap().transpose().iter().copied());
     out.extend(armdyn::gravity(&model, &mut data, &s[0]).unwrap().iter().copied());
-    out.extend(
-        armdyn::inverse_dynamics(&model, &mut data, &s[0], &s[1], &s[2], Friction::Full)
-            .unwrap()
-            .iter()
-            .copied(),
-    );
+    out.extend(armdyn::rnea(&model, &mut data, &s[0], &s[1], &s[2], Friction::Full).unwrap().iter().copied());
     out
 }
 

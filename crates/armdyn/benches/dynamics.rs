@@ -6,7 +6,7 @@
 //! `gravity_derivatives`), one simulator step (`rk4_step`), and the batch kernels on the f64 and
 //! the SIMD lane path (`batch_f64/rnea/panda`, `batch_lanes/rnea/panda`, …: one `kernel::fill`
 //! over the 256 states, criterion's time divided by 256 is ns per state). Each benchmark cycles through `STATES` pre-generated states
-//! (`armdyn::random::random_state`, seed 1), so no single state's branch pattern is learnt.
+//! (`armdyn::testing::random_state`, seed 1), so no single state's branch pattern is learnt.
 //!
 //! ```text
 //! cargo bench -p armdyn --bench dynamics                  # everything
@@ -15,8 +15,8 @@
 //!
 //! A URDF that `armdyn::load_model` cannot load is skipped with a note on stderr.
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{Data, Friction, Model, ReferenceFrame};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{Data, Derivatives, Friction, Model, ReferenceFrame};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 
@@ -70,19 +70,20 @@ fn cases() -> Vec<Case> {
     out
 }
 
-/// Times `f(model, data, state)` per call, cycling through the case's states.
+/// Times `f(model, data, derivatives, state)` per call, cycling through the case's states.
 fn bench_alg<F>(c: &mut Criterion, name: &str, cases: &[Case], mut f: F)
 where
-    F: FnMut(&Model, &mut Data, &State, usize) -> f64,
+    F: FnMut(&Model, &mut Data, &mut Derivatives, &State, usize) -> f64,
 {
     let mut group = c.benchmark_group(name);
     for case in cases {
-        let mut data = Data::new(&case.model);
+        let (mut data, mut derivatives) = (Data::new(&case.model), Derivatives::new(&case.model));
         let mut k = 0;
         group.bench_function(BenchmarkId::from_parameter(&case.label), |b| {
             b.iter(|| {
                 k = (k + 1) % case.states.len();
-                black_box(f(black_box(&case.model), &mut data, black_box(&case.states[k]), case.tip))
+                let state = black_box(&case.states[k]);
+                black_box(f(black_box(&case.model), &mut data, &mut derivatives, state, case.tip))
             })
         });
     }
@@ -91,33 +92,39 @@ where
 
 fn benches(c: &mut Criterion) {
     let cases = cases();
-    bench_alg(c, "rnea", &cases, |m, d, (q, qd, qdd, _), _| armdyn::rnea(m, d, q, qd, qdd).unwrap()[0]);
-    bench_alg(c, "crba", &cases, |m, d, (q, ..), _| armdyn::crba(m, d, q).unwrap()[(0, 0)]);
-    bench_alg(c, "coriolis", &cases, |m, d, (q, qd, ..), _| armdyn::coriolis(m, d, q, qd).unwrap()[(0, 0)]);
-    bench_alg(c, "gravity", &cases, |m, d, (q, ..), _| armdyn::gravity(m, d, q).unwrap()[0]);
-    bench_alg(c, "bias", &cases, |m, d, (q, qd, ..), _| armdyn::bias(m, d, q, qd).unwrap()[0]);
-    bench_alg(c, "aba", &cases, |m, d, (q, qd, _, tau), _| armdyn::aba(m, d, q, qd, tau).unwrap()[0]);
-    bench_alg(c, "forward_dynamics_cholesky", &cases, |m, d, (q, qd, _, tau), _| {
-        armdyn::forward_dynamics_cholesky(m, d, q, qd, tau, Friction::None).unwrap()[0]
+    bench_alg(c, "rnea", &cases, |m, d, _, (q, qd, qdd, _), _| {
+        armdyn::rnea(m, d, q, qd, qdd, Friction::None).unwrap()[0]
     });
-    bench_alg(c, "forward_kinematics", &cases, |m, d, (q, ..), _| {
+    bench_alg(c, "crba", &cases, |m, d, _, (q, ..), _| armdyn::crba(m, d, q).unwrap()[(0, 0)]);
+    bench_alg(c, "coriolis", &cases, |m, d, _, (q, qd, ..), _| {
+        armdyn::coriolis(m, d, q, qd).unwrap()[(0, 0)]
+    });
+    bench_alg(c, "gravity", &cases, |m, d, _, (q, ..), _| armdyn::gravity(m, d, q).unwrap()[0]);
+    bench_alg(c, "bias", &cases, |m, d, _, (q, qd, ..), _| armdyn::bias(m, d, q, qd).unwrap()[0]);
+    bench_alg(c, "aba", &cases, |m, d, _, (q, qd, _, tau), _| {
+        armdyn::aba(m, d, q, qd, tau, Friction::None).unwrap()[0]
+    });
+    bench_alg(c, "forward_dynamics_cholesky", &cases, |m, d, _, (q, qd, _, tau), _| {
+        armdyn::algorithms::cholesky::forward_dynamics_cholesky(m, d, q, qd, tau, Friction::None).unwrap()[0]
+    });
+    bench_alg(c, "forward_kinematics", &cases, |m, d, _, (q, ..), _| {
         armdyn::forward_kinematics(m, d, q).unwrap();
         d.o_m_i[m.nv() - 1].trans[0]
     });
     // Forward kinematics plus the tip frame's Jacobian (Pinocchio's computeFrameJacobian).
-    bench_alg(c, "frame_jacobian", &cases, |m, d, (q, ..), tip| {
+    bench_alg(c, "frame_jacobian", &cases, |m, d, _, (q, ..), tip| {
         armdyn::frame_jacobian(m, d, q, tip, ReferenceFrame::LocalWorldAligned).unwrap()[(0, 0)]
     });
     // The analytical derivatives (Pinocchio's computeRNEADerivatives, computeABADerivatives,
     // computeGeneralizedGravityDerivatives).
-    bench_alg(c, "rnea_derivatives", &cases, |m, d, (q, qd, qdd, _), _| {
-        armdyn::rnea_derivatives(m, d, q, qd, qdd).unwrap().0[(0, 0)]
+    bench_alg(c, "rnea_derivatives", &cases, |m, d, dv, (q, qd, qdd, _), _| {
+        armdyn::rnea_derivatives(m, d, dv, q, qd, qdd, Friction::None).unwrap().dtau_dq[(0, 0)]
     });
-    bench_alg(c, "aba_derivatives", &cases, |m, d, (q, qd, _, tau), _| {
-        armdyn::aba_derivatives(m, d, q, qd, tau).unwrap().0[(0, 0)]
+    bench_alg(c, "aba_derivatives", &cases, |m, d, dv, (q, qd, _, tau), _| {
+        armdyn::aba_derivatives(m, d, dv, q, qd, tau, Friction::None).unwrap().dqdd_dq[(0, 0)]
     });
-    bench_alg(c, "gravity_derivatives", &cases, |m, d, (q, ..), _| {
-        armdyn::gravity_derivatives(m, d, q).unwrap()[(0, 0)]
+    bench_alg(c, "gravity_derivatives", &cases, |m, d, dv, (q, ..), _| {
+        armdyn::gravity_derivatives(m, d, dv, q).unwrap()[(0, 0)]
     });
     bench_rk4_step(c, &cases);
     bench_batches(c, &cases);

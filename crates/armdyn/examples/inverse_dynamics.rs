@@ -3,7 +3,7 @@
 //! Run with `cargo run --release -p armdyn --example inverse_dynamics`. This is the library
 //! example of README.md; keep the two identical.
 
-use armdyn::{builtin, coriolis, gravity, inverse_dynamics, Data, Friction};
+use armdyn::{builtin, coriolis, gravity, rnea, Data, Friction};
 
 fn main() -> Result<(), armdyn::Error> {
     // The textbook two-link arm (m1 = m2 = 1 kg, L1 = L2 = 1 m), or armdyn::load_model("robot.urdf").
@@ -11,7 +11,7 @@ fn main() -> Result<(), armdyn::Error> {
     let mut data = Data::new(&model); // the only allocation: reuse it for every call
 
     let (q, qd, qdd) = ([0.3, -0.5], [1.0, 0.2], [0.0, 1.0]);
-    let tau = inverse_dynamics(&model, &mut data, &q, &qd, &qdd, Friction::Full)?.clone();
+    let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::Full)?.clone();
 
     // The same torque from its terms: τ = M q̈ + C q̇ + g (planar2 has no friction by default).
     let c = coriolis(&model, &mut data, &q, &qd)?.clone(); // also fills data.mass_matrix

@@ -1,5 +1,5 @@
 //! Writes a "real" arm that differs from its catalogue URDF, for identification walk-throughs:
-//! `armdyn::random::perturbed_model` of a built-in arm, written back into its URDF text.
+//! `armdyn::testing::perturbed_model` of a built-in arm, written back into its URDF text.
 //!
 //! ```text
 //! cargo run --release --example perturbed_arm -- ur5 3 examples/ur5_real.urdf
@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let robot =
         armdyn::builtin::robots::find(name).ok_or_else(|| format!("'{name}' is not a built-in arm"))?;
     let catalogue = armdyn::load_model(name)?;
-    let real = armdyn::random::perturbed_model(&catalogue, seed.parse()?)?;
+    let real = armdyn::testing::perturbed_model(&catalogue, seed.parse()?)?;
     let text = armdyn::loaders::urdf_write::with_dynamics(robot.urdf, name, &real)?;
     std::fs::write(out, text)?;
     println!("wrote {out}: {name} with perturbed bodies and friction (seed {seed})");

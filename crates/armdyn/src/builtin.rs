@@ -11,7 +11,10 @@
 //! plane). Joints are named `joint1..jointN`, links `link1..linkN`, the base `base` and the end
 //! point `tip`.
 
+mod puma560;
 pub mod robots;
+
+pub use puma560::{puma560, puma560_table};
 
 use crate::error::{ModelSpecError, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};

@@ -1,5 +1,6 @@
 //! The workspace of the algorithms: every buffer they write, allocated once by [`Data::new`].
 
+use crate::error::AlgorithmError;
 use crate::joint::{DhX, JointX};
 use crate::model::Model;
 use crate::scalar::Real;
@@ -74,9 +75,11 @@ pub struct Data<S: Real = f64> {
     pub tau: DVector<S>,
     /// Joint accelerations q̈ (aba, forward_dynamics, forward_dynamics_cholesky).
     pub qdd: DVector<S>,
-    /// Mass matrix M, full and symmetric (crba, coriolis, all_terms).
+    /// Mass matrix M, full and symmetric (crba, coriolis, all_terms); allocated (nv × nv) by the
+    /// first of them, empty before.
     pub mass_matrix: DMatrix<S>,
-    /// Coriolis matrix C, Christoffel-consistent (coriolis, all_terms).
+    /// Coriolis matrix C, Christoffel-consistent (coriolis, all_terms); allocated by the first of
+    /// them, empty before.
     pub coriolis: DMatrix<S>,
     /// Gravity torque g (gravity, all_terms).
     pub gravity_torque: DVector<S>,
@@ -97,8 +100,6 @@ pub struct Data<S: Real = f64> {
     pub com_jacobian: Matrix3xX<S>,
     /// Scratch vector of length nv.
     pub(crate) scratch: DVector<S>,
-    /// Derivatives of the dynamics and their scratch (`algorithms::derivatives`).
-    pub(crate) derivatives: crate::algorithms::derivatives::Derivatives,
 }
 
 impl Data {
@@ -112,7 +113,9 @@ impl<S: Real> Data<S> {
     /// Allocates a workspace for `model` in the number type `S` (e.g. `Data::<Dual64>::with_scalar`
     /// to differentiate the algorithms with dual numbers). Its sizes depend on nv only, and no
     /// algorithm reads what an earlier call left in it, so the batch layer reuses one across
-    /// models of the same nv.
+    /// models of the same nv. The per-joint buffers are allocated here (O(nv)); each nv × nv
+    /// result (M, C, the Cholesky factor) by the first algorithm that writes it, so that only
+    /// what is asked for needs memory quadratic in nv.
     pub fn with_scalar(model: &Model) -> Self {
         let n = model.nv();
         let o = S::zero();
@@ -143,24 +146,75 @@ impl<S: Real> Data<S> {
             u: vec![o; n],
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
-            mass_matrix: DMatrix::zeros(n, n),
-            coriolis: DMatrix::zeros(n, n),
+            mass_matrix: DMatrix::zeros(0, 0),
+            coriolis: DMatrix::zeros(0, 0),
             gravity_torque: DVector::zeros(n),
             kinetic_energy: o,
             potential_energy: o,
             bias: DVector::zeros(n),
             friction_torque: DVector::zeros(n),
-            chol: DMatrix::zeros(n, n),
+            chol: DMatrix::zeros(0, 0),
             jacobian: Matrix6xX::zeros(n),
             com_jacobian: Matrix3xX::zeros(n),
             scratch: DVector::zeros(n),
-            derivatives: crate::algorithms::derivatives::Derivatives::new(n),
         }
     }
 }
 
+impl<S: Real> Data<S> {
+    /// Reserves M (nv × nv) if it is not there yet: the first call of an algorithm that writes
+    /// it allocates, later calls do not.
+    #[inline]
+    pub(crate) fn reserve_mass_matrix(&mut self) -> Result<(), AlgorithmError> {
+        reserve_square(&mut self.mass_matrix, self.tau.len(), "the mass matrix")
+    }
+    /// Reserves C (nv × nv), as [`Data::reserve_mass_matrix`].
+    #[inline]
+    pub(crate) fn reserve_coriolis(&mut self) -> Result<(), AlgorithmError> {
+        reserve_square(&mut self.coriolis, self.tau.len(), "the Coriolis matrix")
+    }
+    /// Reserves every nv × nv result now (M, C, the Cholesky factor of M), so that no algorithm
+    /// allocates afterwards, not even on its first call: for callers that must never allocate
+    /// once running (a real-time loop).
+    ///
+    /// # Errors
+    /// [`AlgorithmError::Memory`] naming the result that the machine cannot hold.
+    pub fn reserve_all(&mut self) -> Result<(), AlgorithmError> {
+        self.reserve_mass_matrix()?;
+        self.reserve_coriolis()?;
+        self.reserve_cholesky()
+    }
+    /// Reserves the Cholesky factor (nv × nv), as [`Data::reserve_mass_matrix`].
+    #[inline]
+    pub(crate) fn reserve_cholesky(&mut self) -> Result<(), AlgorithmError> {
+        reserve_square(&mut self.chol, self.tau.len(), "the Cholesky factor of M")
+    }
+}
+
+/// Gives `m` the shape n × n (zeros) unless it has it: the memory is reserved first with
+/// `try_reserve_exact`, so that a size the machine cannot hold is [`AlgorithmError::Memory`]
+/// (naming `what`, nv and the bytes), never an abort.
+pub(crate) fn reserve_square<S: Real>(
+    m: &mut DMatrix<S>,
+    n: usize,
+    what: &'static str,
+) -> Result<(), AlgorithmError> {
+    if m.nrows() == n && m.ncols() == n {
+        return Ok(());
+    }
+    let too_large = |bytes: usize| AlgorithmError::Memory { what, nv: n, bytes };
+    let entries = n.checked_mul(n).ok_or(too_large(usize::MAX))?;
+    let bytes = entries.checked_mul(std::mem::size_of::<S>()).ok_or(too_large(usize::MAX))?;
+    let mut v: Vec<S> = Vec::new();
+    v.try_reserve_exact(entries).map_err(|_| too_large(bytes))?;
+    v.resize(entries, S::zero());
+    *m = DMatrix::from_vec(n, n, v);
+    Ok(())
+}
+
 impl Data {
     /// Fills every buffer with NaN (for tests that check no algorithm reads stale data).
+    #[doc(hidden)]
     pub fn fill_nan(&mut self) {
         let nan = f64::NAN;
         let m = Motion::new(Vec3::repeat(nan), Vec3::repeat(nan));
@@ -205,6 +259,5 @@ impl Data {
         self.chol.fill(nan);
         self.jacobian.fill(nan);
         self.com_jacobian.fill(nan);
-        self.derivatives.fill_nan();
     }
 }

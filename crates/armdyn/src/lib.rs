@@ -50,12 +50,12 @@
 //!   call by [`Friction`]. Armature (reflected rotor inertia `G² J_m`) is part of M's diagonal.
 //!
 //! ```
-//! use armdyn::{builtin, Data, rnea, aba};
+//! use armdyn::{aba, builtin, rnea, Data, Friction};
 //! let model = builtin::planar2(&Default::default()).unwrap();
 //! let mut data = Data::new(&model);
 //! let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
-//! let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
-//! let back = aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap();
+//! let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+//! let back = aba(&model, &mut data, &q, &qd, tau.as_slice(), Friction::None).unwrap();
 //! assert!((back[0] - 0.1).abs() < 1e-12 && (back[1] - 0.2).abs() < 1e-12);
 //! ```
 #![warn(missing_docs)]
@@ -70,33 +70,62 @@ mod joint;
 pub mod lagrange;
 pub mod loaders;
 pub mod model;
-pub mod random;
+mod rng;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
+/// The testing aids' former name.
+#[cfg(feature = "testing")]
+#[deprecated(since = "0.2.0", note = "renamed `armdyn::testing` (feature `testing`)")]
+pub mod random {
+    pub use crate::testing::*;
+}
 pub mod scalar;
 pub mod simulate;
 pub mod spatial;
+pub mod spec;
 pub mod symbolic;
 
-pub use algorithms::aba::{aba, forward_dynamics, hybrid_dynamics};
+pub use algorithms::aba::{aba, hybrid_dynamics};
 pub use algorithms::all_terms::all_terms;
-pub use algorithms::cholesky::forward_dynamics_cholesky;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
-pub use algorithms::derivatives::aba::{aba_derivatives, forward_dynamics_derivatives};
+pub use algorithms::derivatives::aba::aba_derivatives;
 pub use algorithms::derivatives::gravity::gravity_derivatives;
-pub use algorithms::derivatives::rnea::{
-    coriolis_derivatives, inverse_dynamics_derivatives, rnea_derivatives,
-};
+pub use algorithms::derivatives::rnea::{coriolis_derivatives, rnea_derivatives};
+pub use algorithms::derivatives::{Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
 pub use algorithms::gravity::{gravity, potential_energy};
 pub use algorithms::kinematics::{
     body_com_jacobian, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian, joint_placement,
     placement_by_name, ReferenceFrame,
 };
-pub use algorithms::rnea::{bias, friction_torque, inverse_dynamics, rnea, Friction};
+pub use algorithms::rnea::{bias, friction_torque, rnea};
 pub use data::Data;
-pub use error::{Error, Result};
-pub use loaders::load_model;
-pub use model::{Model, ModelBuilder};
+pub use error::{AlgorithmError, Error, Result};
+pub use model::{Friction, Model, ModelBuilder};
+pub use spec::{load_model, ModelSpec};
+
+#[allow(deprecated)]
+pub use algorithms::{aba::forward_dynamics, rnea::inverse_dynamics};
+
+/// The forward dynamics by the Cholesky factorisation of M: [`algorithms::cholesky::forward_dynamics_cholesky`].
+///
+/// # Errors
+/// As that function.
+#[deprecated(
+    since = "0.2.0",
+    note = "use `aba` (or `algorithms::cholesky::forward_dynamics_cholesky`, the route for checking)"
+)]
+pub fn forward_dynamics_cholesky<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> std::result::Result<&'d nalgebra::DVector<f64>, AlgorithmError> {
+    algorithms::cholesky::forward_dynamics_cholesky(model, data, q, qd, tau, friction)
+}
 
 // The Rust snippets of the README and the user guide, compiled and run as doc tests.
 #[cfg(doctest)]

@@ -1,9 +1,10 @@
 //! Batch evaluation: parallel results equal sequential ones bit for bit, in input order, and
 //! equal the single-state algorithms.
 
+use armdyn::batch::kernel::{self, InverseDynamics, MassMatrix, Path};
 use armdyn::batch::{self, State};
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{coriolis, forward_dynamics, inverse_dynamics, Data, Error, Friction};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{aba, coriolis, rnea, Data, Error, Friction};
 
 fn states(model: &armdyn::Model, n: usize, seed: u64) -> Vec<State> {
     let mut rng = SplitMix64::new(seed);
@@ -45,11 +46,11 @@ fn evaluation_matches_the_algorithms() {
         assert_eq!(e.tau.is_some(), s.qdd.is_some());
         assert_eq!(e.qdd.is_some(), s.tau.is_some());
         if let Some(qdd) = &s.qdd {
-            let tau = inverse_dynamics(&model, &mut data, &s.q, &s.qd, qdd, Friction::Viscous).unwrap();
+            let tau = rnea(&model, &mut data, &s.q, &s.qd, qdd, Friction::Viscous).unwrap();
             assert_eq!(e.tau.as_ref().unwrap(), tau);
         }
         if let Some(tau) = &s.tau {
-            let qdd = forward_dynamics(&model, &mut data, &s.q, &s.qd, tau, Friction::Viscous).unwrap();
+            let qdd = aba(&model, &mut data, &s.q, &s.qd, tau, Friction::Viscous).unwrap();
             assert_eq!(e.qdd.as_ref().unwrap(), qdd);
         }
     }
@@ -71,47 +72,40 @@ fn a_bad_state_fails_alone() {
 }
 
 #[test]
-fn par_fill_rows_equal_single_calls_bit_for_bit() {
+fn kernel_rows_equal_single_calls_bit_for_bit() {
     let model = random_model(&RandomModelOptions::everything(7, 13)).unwrap();
     let n = model.nv();
     let states = states(&model, 300, 17);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let (q, qd): (Vec<f64>, Vec<f64>) = (
+        states.iter().flat_map(|s| s.q.clone()).collect(),
+        states.iter().flat_map(|s| s.qd.clone()).collect(),
+    );
+    let qdd = vec![0.5; states.len() * n];
     let mut out = vec![f64::NAN; states.len() * n];
-    pool.install(|| {
-        batch::par_fill(&model, &mut out, states.len(), |data, k, row| {
-            let s = &states[k];
-            let qdd = vec![0.5; n];
-            let tau = inverse_dynamics(&model, data, &s.q, &s.qd, &qdd, Friction::Full)?;
-            row.copy_from_slice(tau.as_slice());
-            Ok::<(), Error>(())
-        })
-    })
-    .unwrap();
+    let kernel = InverseDynamics(Friction::Full);
+    pool.install(|| kernel::par_fill(&model, &kernel, &[&q, &qd, &qdd], &mut out, Path::Lanes)).unwrap();
     let mut data = Data::new(&model);
     for (k, s) in states.iter().enumerate() {
-        let tau = inverse_dynamics(&model, &mut data, &s.q, &s.qd, &vec![0.5; n], Friction::Full).unwrap();
+        let tau = rnea(&model, &mut data, &s.q, &s.qd, &vec![0.5; n], Friction::Full).unwrap();
         assert_eq!(&out[k * n..(k + 1) * n], tau.as_slice(), "row {k}");
     }
 }
 
 #[test]
-fn par_fill_reports_the_lowest_failing_row() {
+fn kernels_report_the_lowest_failing_row() {
     let model = armdyn::builtin::planar2(&Default::default()).unwrap();
-    let mut out = vec![0.0; 200];
-    let r = batch::par_fill(&model, &mut out, 100, |_, k, row| {
-        row.fill(k as f64);
-        if k % 30 == 29 {
-            Err(k)
-        } else {
-            Ok(())
-        }
-    });
-    assert_eq!(r, Err((29, 29)));
-    assert_eq!(out[2 * 99], 99.0, "every row is computed");
-    // Rows of width zero, and zero rows.
-    assert_eq!(
-        batch::par_fill(&model, &mut [], 5, |_, k, _| if k == 3 { Err(k) } else { Ok(()) }),
-        Err((3, 3))
-    );
-    assert_eq!(batch::par_fill::<(), _>(&model, &mut [], 0, |_, _, _| Ok(())), Ok(()));
+    let mut q: Vec<f64> = (0..200).map(|k| 0.01 * k as f64).collect();
+    for k in [29, 59, 89] {
+        q[2 * k + 1] = f64::NAN;
+    }
+    let mut out = vec![0.0; 400];
+    let r = kernel::par_fill(&model, &MassMatrix, &[&q], &mut out, Path::Lanes);
+    let (row, e) = r.unwrap_err();
+    assert_eq!(row, 29);
+    assert!(matches!(e, Error::NonFinite { arg: "q", index: 1, .. }), "{e}");
+    // every other row is computed: M22 = m2 L2² + I2 = 1 for planar2
+    assert_eq!(out[4 * 99 + 3], 1.0, "every row is computed");
+    // zero states
+    assert_eq!(kernel::fill(&model, &MassMatrix, &[&[]], &mut [], Path::Lanes), Ok(()));
 }

@@ -2,9 +2,9 @@
 //! the same bits on the Panda and a random tree with friction, a diverging simulation stopped
 //! with the simulator's error while its lane neighbours go on, and the settings it refuses.
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::scalar::LANES;
 use armdyn::simulate::{BatchSimulator, Input, Integrator, JointLimits, Settings, Simulator};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Error, Friction, Model};
 
 fn settings(integrator: Integrator) -> Settings {

@@ -4,7 +4,7 @@
 
 use armdyn::builtin::robots;
 use armdyn::loaders::urdf;
-use armdyn::random::SplitMix64;
+use armdyn::testing::SplitMix64;
 use armdyn::*;
 
 mod common;
@@ -64,8 +64,8 @@ fn every_built_in_arm_equals_its_urdf_file_bit_for_bit() {
             let ga = gravity(&builtin, &mut a, &q).unwrap().clone();
             let gb = gravity(&file, &mut b, &q).unwrap().clone();
             assert_eq!(bits(ga.as_slice()), bits(gb.as_slice()), "{}: g", robot.name);
-            let ta = inverse_dynamics(&builtin, &mut a, &q, &qd, &qdd, Friction::Full).unwrap().clone();
-            let tb = inverse_dynamics(&file, &mut b, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+            let ta = rnea(&builtin, &mut a, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+            let tb = rnea(&file, &mut b, &q, &qd, &qdd, Friction::Full).unwrap().clone();
             assert_eq!(bits(ta.as_slice()), bits(tb.as_slice()), "{}: τ", robot.name);
         }
     }

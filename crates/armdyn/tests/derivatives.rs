@@ -4,7 +4,7 @@
 //! the description's frames, and central differences of the library's own τ and q̈.
 #![allow(non_snake_case)]
 
-use armdyn::random::{random_model, random_state, RandomModelOptions};
+use armdyn::testing::{random_model, random_state, RandomModelOptions};
 use armdyn::*;
 use nalgebra::{DMatrix, DVector, Matrix3, RealField, Vector3};
 use num_dual::{Dual64, DualNum};
@@ -189,13 +189,12 @@ fn inverse_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
     let mut rng = Rng::new(41);
     for model in models() {
         let n = model.nv();
-        let mut data = Data::new(&model);
+        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         for _ in 0..3 {
             let (q, qd, qdd, _) = random_state(&model, &mut rng);
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let (dq, dv) =
-                    inverse_dynamics_derivatives(&model, &mut data, &q, &qd, &qdd, friction).unwrap();
-                let (dq, dv) = (dq.clone(), dv.clone());
+                let d = rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, friction).unwrap();
+                let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
                 let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
                 let dual_q =
                     dual_jacobian(n, &q, |x| rnea_generic(&model, x, &lift(&qd), &lift(&qdd), friction));
@@ -205,19 +204,19 @@ fn inverse_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
                 assert_close(&dv, &dual_v, tol::TWO_ROUTES, &what("dtau_dqd vs dual"));
                 let mut d2 = Data::new(&model);
                 let fd_q = central_jacobian(n, &q, 1e-5, |x| {
-                    inverse_dynamics(&model, &mut d2, x, &qd, &qdd, friction).unwrap().clone()
+                    rnea(&model, &mut d2, x, &qd, &qdd, friction).unwrap().clone()
                 });
                 assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dtau_dq vs central differences"));
                 // (central differences in q̇ cross no Coulomb jump: |q̇| ≫ h for these states)
                 let fd_v = central_jacobian(n, &qd, 1e-5, |x| {
-                    inverse_dynamics(&model, &mut d2, &q, x, &qdd, friction).unwrap().clone()
+                    rnea(&model, &mut d2, &q, x, &qdd, friction).unwrap().clone()
                 });
                 assert_close(&dv, &fd_v, tol::FINITE_DIFFERENCE, &what("dtau_dqd vs central differences"));
                 // ∂τ/∂q̈ = M, and τ itself, on the way
                 let m = crba(&model, &mut d2, &q).unwrap().clone();
                 assert_close(&data.mass_matrix, &m, tol::ALGEBRAIC, &what("M"));
-                let tau = rnea(&model, &mut d2, &q, &qd, &qdd).unwrap().clone();
-                rnea_derivatives(&model, &mut data, &q, &qd, &qdd).unwrap();
+                let tau = rnea(&model, &mut d2, &q, &qd, &qdd, Friction::None).unwrap().clone();
+                rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
                 assert!((&data.tau - tau).abs().max() <= tol::ALGEBRAIC * (1.0 + data.tau.abs().max()));
             }
         }
@@ -229,13 +228,12 @@ fn forward_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
     let mut rng = Rng::new(42);
     for model in models() {
         let n = model.nv();
-        let mut data = Data::new(&model);
+        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         for _ in 0..3 {
             let (q, qd, _, tau) = random_state(&model, &mut rng);
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let (dq, dv, minv) =
-                    forward_dynamics_derivatives(&model, &mut data, &q, &qd, &tau, friction).unwrap();
-                let (dq, dv, minv) = (dq.clone(), dv.clone(), minv.clone());
+                let d = aba_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &tau, friction).unwrap();
+                let (dq, dv, minv) = (d.dqdd_dq.clone(), d.dqdd_dqd.clone(), d.minv.clone());
                 let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
                 let dual_q = dual_jacobian(n, &q, |x| forward_generic(&model, x, &lift(&qd), &tau, friction));
                 let dual_v = dual_jacobian(n, &qd, |x| forward_generic(&model, &lift(&q), x, &tau, friction));
@@ -243,10 +241,10 @@ fn forward_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
                 assert_close(&dv, &dual_v, tol::SOLVE, &what("dqdd_dqd vs dual"));
                 let mut d2 = Data::new(&model);
                 let fd_q = central_jacobian(n, &q, 1e-5, |x| {
-                    forward_dynamics(&model, &mut d2, x, &qd, &tau, friction).unwrap().clone()
+                    aba(&model, &mut d2, x, &qd, &tau, friction).unwrap().clone()
                 });
                 let fd_tau = central_jacobian(n, &tau, 1e-3, |x| {
-                    forward_dynamics(&model, &mut d2, &q, &qd, x, friction).unwrap().clone()
+                    aba(&model, &mut d2, &q, &qd, x, friction).unwrap().clone()
                 });
                 assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dqdd_dq vs central differences"));
                 assert_close(
@@ -257,7 +255,7 @@ fn forward_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
                 );
                 let m = crba(&model, &mut d2, &q).unwrap().clone();
                 assert_close(&(m * &minv), &DMatrix::identity(n, n), tol::SOLVE, &what("M M⁻¹ = 1"));
-                let qdd = forward_dynamics(&model, &mut d2, &q, &qd, &tau, friction).unwrap().clone();
+                let qdd = aba(&model, &mut d2, &q, &qd, &tau, friction).unwrap().clone();
                 assert!((&data.qdd - qdd).abs().max() <= tol::ALGEBRAIC * (1.0 + data.qdd.abs().max()));
             }
         }
@@ -269,11 +267,11 @@ fn gravity_and_coriolis_derivatives_split_the_inverse_dynamics_derivatives() {
     let mut rng = Rng::new(43);
     for model in models() {
         let n = model.nv();
-        let mut data = Data::new(&model);
+        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         for _ in 0..3 {
             let (q, qd, qdd, _) = random_state(&model, &mut rng);
             let what = |s: &str| format!("{}: {s}", model.name);
-            let dg = gravity_derivatives(&model, &mut data, &q).unwrap().clone();
+            let dg = gravity_derivatives(&model, &mut data, &mut dv_ws, &q).unwrap().clone();
             let zero = vec![0.0; n];
             let dual_g =
                 dual_jacobian(n, &q, |x| rnea_generic(&model, x, &lift(&zero), &lift(&zero), Friction::None));
@@ -286,9 +284,10 @@ fn gravity_and_coriolis_derivatives_split_the_inverse_dynamics_derivatives() {
                 &what("g"),
             );
             // ∂τ/∂q = ∂(M q̈)/∂q + ∂(C q̇)/∂q + ∂g/∂q with ∂M/∂q_k from the Euler–Lagrange route
-            let (dc_q, dc_v) = coriolis_derivatives(&model, &mut data, &q, &qd).unwrap();
-            let (dc_q, dc_v) = (dc_q.clone(), dc_v.clone());
-            let (dt_q, dt_v) = rnea_derivatives(&model, &mut data, &q, &qd, &qdd).unwrap();
+            let d = coriolis_derivatives(&model, &mut data, &mut dv_ws, &q, &qd).unwrap();
+            let (dc_q, dc_v) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+            let d = rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
+            let (dt_q, dt_v) = (d.dtau_dq, d.dtau_dqd);
             let dm = lagrange::mass_matrix_derivatives(&model, &q).unwrap();
             let qdd_v = DVector::from_column_slice(&qdd);
             let mut dmq = DMatrix::zeros(n, n);
@@ -323,17 +322,17 @@ fn gravity_and_coriolis_derivatives_split_the_inverse_dynamics_derivatives() {
 fn coulomb_friction_adds_nothing_to_the_velocity_derivative() {
     let model = random_model(&RandomModelOptions::everything(6, 51)).unwrap();
     assert!(model.joints().iter().any(|j| j.friction > 0.0));
-    let mut data = Data::new(&model);
+    let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
     let mut rng = Rng::new(52);
     let (q, mut qd, qdd, _) = random_state(&model, &mut rng);
     qd[2] = 0.0;
-    let viscous =
-        inverse_dynamics_derivatives(&model, &mut data, &q, &qd, &qdd, Friction::Viscous).unwrap().1.clone();
-    let full =
-        inverse_dynamics_derivatives(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().1.clone();
+    let mut dtau_dqd = |friction| {
+        rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, friction).unwrap().dtau_dqd.clone()
+    };
+    let viscous = dtau_dqd(Friction::Viscous);
+    let full = dtau_dqd(Friction::Full);
     assert_eq!(viscous, full);
-    let none =
-        inverse_dynamics_derivatives(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().1.clone();
+    let none = dtau_dqd(Friction::None);
     for (k, j) in model.joints().iter().enumerate() {
         assert_eq!(full[(k, k)] - none[(k, k)], j.damping, "joint {k}");
     }
@@ -342,11 +341,21 @@ fn coulomb_friction_adds_nothing_to_the_velocity_derivative() {
 #[test]
 fn entry_checks_name_the_argument() {
     let model = builtin::planar2(&Default::default()).unwrap();
-    let mut data = Data::new(&model);
-    let e = rnea_derivatives(&model, &mut data, &[0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap_err();
+    let (mut data, mut dv) = (Data::new(&model), Derivatives::new(&model));
+    let e = rnea_derivatives(&model, &mut data, &mut dv, &[0.0], &[0.0, 0.0], &[0.0, 0.0], Friction::None)
+        .unwrap_err();
     assert!(e.to_string().contains("q"), "{e}");
-    let e = aba_derivatives(&model, &mut data, &[0.0, 0.0], &[0.0, f64::NAN], &[0.0, 0.0]).unwrap_err();
+    let e = aba_derivatives(
+        &model,
+        &mut data,
+        &mut dv,
+        &[0.0, 0.0],
+        &[0.0, f64::NAN],
+        &[0.0, 0.0],
+        Friction::None,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("qd"), "{e}");
-    let e = gravity_derivatives(&model, &mut data, &[0.0, 0.0, 0.0]).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "q", expected: 2, got: 3 }), "{e}");
+    let e = gravity_derivatives(&model, &mut data, &mut dv, &[0.0, 0.0, 0.0]).unwrap_err();
+    assert!(matches!(e, AlgorithmError::Dimension { arg: "q", expected: 2, got: 3 }), "{e}");
 }

@@ -57,7 +57,7 @@ fn derivatives_agree_with_pinocchio_on_all_ten_arms() {
             }
             out
         };
-        let mut data = Data::new(&model);
+        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         let cases = states["cases"].as_array().unwrap();
         let dcases = derivs["cases"].as_array().unwrap();
         assert_eq!(cases.len(), 20);
@@ -80,14 +80,14 @@ fn derivatives_agree_with_pinocchio_on_all_ten_arms() {
                     }
                 }
             };
-            let (dq, dv) = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
-            cmp(dq, "dtau_dq");
-            cmp(dv, "dtau_dv");
-            let (dq, dv, minv) = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
-            cmp(dq, "ddq_dq");
-            cmp(dv, "ddq_dv");
-            cmp(minv, "ddq_dtau");
-            cmp(gravity_derivatives(&model, &mut data, &q).unwrap(), "dg_dq");
+            let d = rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &v, &a, Friction::None).unwrap();
+            cmp(d.dtau_dq, "dtau_dq");
+            cmp(d.dtau_dqd, "dtau_dv");
+            let d = aba_derivatives(&model, &mut data, &mut dv_ws, &q, &v, &tau, Friction::None).unwrap();
+            cmp(d.dqdd_dq, "ddq_dq");
+            cmp(d.dqdd_dqd, "ddq_dv");
+            cmp(d.minv, "ddq_dtau");
+            cmp(gravity_derivatives(&model, &mut data, &mut dv_ws, &q).unwrap(), "dg_dq");
             compared += 1;
         }
     }

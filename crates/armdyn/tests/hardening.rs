@@ -4,9 +4,9 @@
 
 use armdyn::loaders::{model_file, urdf, MAX_XML_DEPTH};
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder, MAX_JOINTS};
-use armdyn::random::{random_model, RandomModelOptions};
 use armdyn::simulate::{Input, Settings, Simulator, TorqueSeries};
 use armdyn::spatial::{Mat3, Se3, Vec3};
+use armdyn::testing::{random_model, RandomModelOptions};
 use armdyn::Error;
 
 /// The error as printed: one line, no control characters.

@@ -5,13 +5,13 @@
 
 use armdyn::algorithms::regressor::body_parameters;
 use armdyn::identify::{self, physical_check, Columns, Log, Method};
-use armdyn::random::SplitMix64;
 use armdyn::simulate::excitation::Fourier;
+use armdyn::testing::SplitMix64;
 use armdyn::*;
 
 /// The catalogue UR5 with every body and friction perturbed (seeded), physically consistent.
 fn real_arm(catalogue: &Model, seed: u64) -> Model {
-    armdyn::random::perturbed_model(catalogue, seed).unwrap()
+    armdyn::testing::perturbed_model(catalogue, seed).unwrap()
 }
 
 /// A log of the real arm along `excitation`: the torques it needs (its own inverse dynamics with
@@ -25,7 +25,7 @@ fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64
     for k in 0..=steps {
         let t = k as f64 * dt;
         excitation.eval(t, &mut q, &mut qd, &mut qdd);
-        let tau = inverse_dynamics(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
+        let tau = rnea(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
         log.t.push(t);
         log.q.push(q.clone());
         log.qd.push(qd.clone());
@@ -50,8 +50,7 @@ fn prediction_error(identified: &Model, real: &Model, held_out: &Fourier) -> f64
     let mut data = Data::new(identified);
     let (mut num, mut den) = (0.0, 0.0);
     for r in 0..log.t.len() {
-        let tau = inverse_dynamics(identified, &mut data, &log.q[r], &log.qd[r], &log.qdd[r], Friction::Full)
-            .unwrap();
+        let tau = rnea(identified, &mut data, &log.q[r], &log.qd[r], &log.qdd[r], Friction::Full).unwrap();
         for j in 0..identified.nv() {
             num += (tau[j] - log.tau[r][j]).powi(2);
             den += log.tau[r][j].powi(2);
@@ -137,7 +136,7 @@ fn base_parameters_of_the_ur5_have_the_known_count_and_reproduce_the_torque() {
     let (mut data, mut reg) = (Data::new(&model), armdyn::algorithms::regressor::Regressor::new(&model));
     let mut rng = SplitMix64::new(77);
     for _ in 0..5 {
-        let (q, qd, qdd, _) = armdyn::random::random_state(&model, &mut rng);
+        let (q, qd, qdd, _) = armdyn::testing::random_state(&model, &mut rng);
         let y =
             armdyn::algorithms::regressor::joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd)
                 .unwrap();
@@ -174,7 +173,7 @@ fn savitzky_golay_differentiates_a_quadratic_exactly() {
 fn urdf_with_written_dynamics_loads_as_the_same_model() {
     for (name, seed) in [("ur5", 3), ("panda", 4), ("kinova", 5)] {
         let robot = armdyn::builtin::robots::find(name).unwrap();
-        let real = armdyn::random::perturbed_model(&load_model(name).unwrap(), seed).unwrap();
+        let real = armdyn::testing::perturbed_model(&load_model(name).unwrap(), seed).unwrap();
         let text = armdyn::loaders::urdf_write::with_dynamics(robot.urdf, name, &real).unwrap();
         let back = armdyn::loaders::urdf::from_str(&text, "written.urdf").unwrap();
         assert_eq!(back.joint_names(), real.joint_names());

@@ -56,7 +56,8 @@ fn implicit_euler_converges_with_order_one() {
 #[test]
 fn every_input_keeps_newton_quadratic() {
     // random tree with prismatic joints and friction, every kind of input, torque limits
-    let model = armdyn::random::random_model(&armdyn::random::RandomModelOptions::everything(5, 61)).unwrap();
+    let model =
+        armdyn::testing::random_model(&armdyn::testing::RandomModelOptions::everything(5, 61)).unwrap();
     let n = model.nv();
     let gains = Gains::uniform(n, 400.0, 40.0);
     let inputs = [

@@ -4,7 +4,7 @@
 //! and full inertias with offset, rotated centres of mass, friction and armature.
 #![allow(non_snake_case)]
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 use nalgebra::{DMatrix, DVector};
 
@@ -75,11 +75,11 @@ fn crba_columns_equal_rnea_differences() {
         let (q, ..) = random_state(&model, &mut rng);
         let m = crba(&model, &mut data, &q).unwrap().clone();
         let zero = vec![0.0; n];
-        let g = rnea(&model, &mut data, &q, &zero, &zero).unwrap().clone();
+        let g = rnea(&model, &mut data, &q, &zero, &zero, Friction::None).unwrap().clone();
         for k in 0..n {
             let mut e = vec![0.0; n];
             e[k] = 1.0;
-            let col = rnea(&model, &mut data, &q, &zero, &e).unwrap() - &g;
+            let col = rnea(&model, &mut data, &q, &zero, &e, Friction::None).unwrap() - &g;
             assert_close_vec(&col, &m.column(k).into_owned(), tol::ALGEBRAIC, "CRBA column vs RNEA");
         }
     }
@@ -92,15 +92,18 @@ fn aba_inverts_rnea_and_matches_cholesky() {
         let mut rng = SplitMix64::new(3);
         for _ in 0..5 {
             let (q, qd, qdd, tau) = random_state(&model, &mut rng);
-            let tau_id = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
-            let back = aba(&model, &mut data, &q, &qd, tau_id.as_slice()).unwrap().clone();
+            let tau_id = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+            let back = aba(&model, &mut data, &q, &qd, tau_id.as_slice(), Friction::None).unwrap().clone();
             assert_close_vec(&back, &DVector::from_vec(qdd.clone()), tol::SOLVE, "ABA(RNEA(qdd)) = qdd");
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let a = forward_dynamics(&model, &mut data, &q, &qd, &tau, friction).unwrap().clone();
-                let c =
-                    forward_dynamics_cholesky(&model, &mut data, &q, &qd, &tau, friction).unwrap().clone();
+                let a = aba(&model, &mut data, &q, &qd, &tau, friction).unwrap().clone();
+                let c = algorithms::cholesky::forward_dynamics_cholesky(
+                    &model, &mut data, &q, &qd, &tau, friction,
+                )
+                .unwrap()
+                .clone();
                 assert_close_vec(&a, &c, tol::SOLVE, "ABA = Cholesky");
-                let t = inverse_dynamics(&model, &mut data, &q, &qd, a.as_slice(), friction).unwrap().clone();
+                let t = rnea(&model, &mut data, &q, &qd, a.as_slice(), friction).unwrap().clone();
                 assert_close_vec(
                     &t,
                     &DVector::from_vec(tau.clone()),
@@ -200,7 +203,7 @@ fn power_balance() {
         let mut data = Data::new(&model);
         let mut rng = SplitMix64::new(8);
         let (q, qd, _, tau) = random_state(&model, &mut rng);
-        let qdd = forward_dynamics(&model, &mut data, &q, &qd, &tau, Friction::Full).unwrap().clone();
+        let qdd = aba(&model, &mut data, &q, &qd, &tau, Friction::Full).unwrap().clone();
         let tf = friction_torque(&model, &mut data, &qd, Friction::Full).unwrap().clone();
         let h = 1e-4;
         let energy_at = |s: f64, data: &mut Data| {
@@ -232,7 +235,7 @@ fn rnea_is_m_qdd_plus_c_qd_plus_g_plus_friction() {
         let g = gravity(&model, &mut data, &q).unwrap().clone();
         let f = friction_torque(&model, &mut data, &qd, Friction::Full).unwrap().clone();
         let expected = &m * DVector::from_vec(qdd.clone()) + &c * DVector::from_vec(qd.clone()) + g + f;
-        let tau = inverse_dynamics(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+        let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
         assert_close_vec(&tau, &expected, tol::ALGEBRAIC, "RNEA = M qdd + C qd + g + friction");
     }
 }

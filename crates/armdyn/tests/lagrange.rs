@@ -6,8 +6,8 @@
 
 use armdyn::builtin::planar2;
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::spatial::{Mat3, Vec3};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{lagrange, Data, Error, Friction, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -112,7 +112,7 @@ fn routes_agree_on_random_chains_and_trees() {
             assert_close_vec(&b, b_rec, tol::TWO_ROUTES, &format!("{name}: bias"));
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
                 let a = lagrange::forward_dynamics(&model, &q, &qd, &tau, friction).unwrap();
-                let a_rec = armdyn::forward_dynamics(&model, &mut data, &q, &qd, &tau, friction).unwrap();
+                let a_rec = armdyn::aba(&model, &mut data, &q, &qd, &tau, friction).unwrap();
                 assert_close_vec(
                     &a,
                     a_rec,

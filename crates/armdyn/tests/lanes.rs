@@ -6,8 +6,8 @@ use armdyn::batch::kernel::{
     fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, Kernel,
     KineticEnergy, MassMatrix, Path, PotentialEnergy,
 };
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::scalar::{Lanes, Real, LANES};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Data, Error, Friction, Model};
 
 fn models() -> Vec<Model> {
@@ -99,15 +99,9 @@ fn the_scalar_path_is_the_library_call_state_by_state() {
     let mut data = Data::new(&model);
     for k in 0..n {
         let r = k * 7..(k + 1) * 7;
-        let qdd = armdyn::forward_dynamics(
-            &model,
-            &mut data,
-            &q[r.clone()],
-            &qd[r.clone()],
-            &tau[r.clone()],
-            Friction::Full,
-        )
-        .unwrap();
+        let qdd =
+            armdyn::aba(&model, &mut data, &q[r.clone()], &qd[r.clone()], &tau[r.clone()], Friction::Full)
+                .unwrap();
         assert_eq!(qdd.as_slice(), &out[r], "state {k}");
     }
 }
@@ -131,7 +125,7 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
         let mut data = Data::new(&model);
         for s in (0..n).filter(|s| *s != bad) {
             let r = s * 6..(s + 1) * 6;
-            let tau = armdyn::inverse_dynamics(
+            let tau = armdyn::rnea(
                 &model,
                 &mut data,
                 &q[r.clone()],
@@ -194,7 +188,7 @@ fn other_lane_widths_give_the_same_bits() {
         let pack =
             |x: &[f64]| -> Vec<Lanes<L>> { (0..nv).map(|j| Lanes::from_fn(|l| x[l * nv + j])).collect() };
         let (q, qd, qdd) = (pack(q), pack(qd), pack(qdd));
-        let tau = armdyn::inverse_dynamics(model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
+        let tau = armdyn::rnea(model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
         for (j, t) in tau.iter().enumerate() {
             for l in 0..L {
                 out[l * nv + j] = t.lane(l);
@@ -275,7 +269,7 @@ fn workspaces_left_by_another_model_of_the_same_nv_change_nothing() {
             for k in (0..n).filter(|&k| k != 5) {
                 let r = k * 7..(k + 1) * 7;
                 let mut fresh = Data::new(model);
-                let one = armdyn::forward_dynamics(
+                let one = armdyn::aba(
                     model,
                     &mut fresh,
                     &q[r.clone()],

@@ -4,7 +4,7 @@
 #![allow(non_snake_case)]
 
 use armdyn::loaders::{dh, model_file, urdf};
-use armdyn::random::SplitMix64;
+use armdyn::testing::SplitMix64;
 use armdyn::*;
 use nalgebra::{DMatrix, DVector};
 
@@ -61,10 +61,11 @@ fn assert_same_dynamics(a: &Model, b: &Model, armature_diff: &[f64], seed: u64, 
             tol::SAME_ARM,
             &format!("{what}: g"),
         );
-        let ta = rnea(a, &mut da, &q, &qd, &qdd).unwrap() - &arm * DVector::from_column_slice(&qdd);
+        let ta = rnea(a, &mut da, &q, &qd, &qdd, Friction::None).unwrap()
+            - &arm * DVector::from_column_slice(&qdd);
         assert_close(
             &col(&ta),
-            &col(rnea(b, &mut db, &q, &qd, &qdd).unwrap()),
+            &col(rnea(b, &mut db, &q, &qd, &qdd, Friction::None).unwrap()),
             tol::SAME_ARM,
             &format!("{what}: rnea"),
         );
@@ -109,7 +110,7 @@ const PUMA_URDF: &str = r#"<robot name="puma560_urdf">
 
 #[test]
 fn puma560_dh_and_urdf_have_the_same_dynamics() {
-    let mut table = dh::puma560_table();
+    let mut table = armdyn::builtin::puma560_table();
     table.links[2].inertia[(2, 2)] = 0.0225;
     let dh_model = dh::build(&table).unwrap();
     let urdf_model = urdf::from_str(PUMA_URDF, "puma560.urdf").unwrap();
@@ -156,7 +157,7 @@ fn puma560_has_the_toolbox_parameters() {
 #[test]
 fn puma560_toml_file_equals_the_builtin() {
     let file = load_model(&format!("{}/puma560_dh.toml", models_dir())).unwrap();
-    let builtin = dh::puma560().unwrap();
+    let builtin = armdyn::builtin::puma560().unwrap();
     assert_eq!(file.joint_names(), builtin.joint_names());
     for (a, b) in file.joints().iter().zip(builtin.joints()) {
         for (x, y) in [
@@ -348,8 +349,8 @@ fn branching_tree_urdf_order_defaults_and_invariants() {
     let mut rng = SplitMix64::new(12);
     for _ in 0..10 {
         let (q, qd, qdd) = state(4, &mut rng);
-        let tau = rnea(&m, &mut data, &q, &qd, &qdd).unwrap().clone();
-        let back = aba(&m, &mut data, &q, &qd, tau.as_slice()).unwrap().clone();
+        let tau = rnea(&m, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        let back = aba(&m, &mut data, &q, &qd, tau.as_slice(), Friction::None).unwrap().clone();
         assert_close(&col(&back), &col(&DVector::from_vec(qdd.clone())), tol::SOLVE, "aba(rnea)");
         let mm = crba(&m, &mut data, &q).unwrap().clone();
         let b = bias(&m, &mut data, &q, &qd).unwrap().clone();
@@ -384,7 +385,12 @@ fn prismatic_urdf_matches_the_cart_pendulum_closed_form() {
         assert_close(crba(&m, &mut data, &q).unwrap(), &M, tol::ALGEBRAIC, "M");
         assert_close(&col(gravity(&m, &mut data, &q).unwrap()), &col(&g), tol::ALGEBRAIC, "g");
         let tau = &M * DVector::from_vec(qdd.clone()) + &cqd + &g;
-        assert_close(&col(rnea(&m, &mut data, &q, &qd, &qdd).unwrap()), &col(&tau), tol::ALGEBRAIC, "rnea");
+        assert_close(
+            &col(rnea(&m, &mut data, &q, &qd, &qdd, Friction::None).unwrap()),
+            &col(&tau),
+            tol::ALGEBRAIC,
+            "rnea",
+        );
     }
 }
 
@@ -468,8 +474,8 @@ fn puma560_coulomb_friction_depends_on_the_direction_as_in_the_toolbox() {
         if case % 4 == 0 {
             qd[case % 6] = 0.0; // at rest: no Coulomb torque
         }
-        let rigid = rnea(&m, &mut data, &q, &qd, &qdd).unwrap().clone();
-        let full = inverse_dynamics(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+        let rigid = rnea(&m, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        let full = rnea(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
         for k in 0..6 {
             let want = toolbox(k, qd[k]);
             assert!(
@@ -487,7 +493,7 @@ fn puma560_coulomb_friction_depends_on_the_direction_as_in_the_toolbox() {
     // The Euler–Lagrange route applies the same friction: its forward dynamics undoes the
     // recursive inverse dynamics.
     let (q, qd, qdd) = state(6, &mut rng);
-    let tau = inverse_dynamics(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+    let tau = rnea(&m, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
     let back = armdyn::lagrange::forward_dynamics(&m, &q, &qd, tau.as_slice(), Friction::Full).unwrap();
     let err = (0..6).map(|k| (back[k] - qdd[k]).abs()).fold(0.0, f64::max);
     assert!(err < tol::SOLVE, "Lagrange forward dynamics undoes the recursive torque to {err:e}");
@@ -545,7 +551,7 @@ fn random_models_are_model_specs_everywhere() {
 
 #[test]
 fn every_model_spec_parses_to_its_kind_and_loads_as_load_model_does() {
-    use armdyn::loaders::ModelSpec;
+    use armdyn::ModelSpec;
     for name in armdyn::builtin::robots::ROBOTS.iter().map(|r| r.name).filter(|n| *n != "talos_left_arm") {
         assert_eq!(ModelSpec::parse(name).unwrap(), ModelSpec::Robot(name));
     }
@@ -565,7 +571,8 @@ fn every_model_spec_parses_to_its_kind_and_loads_as_load_model_does() {
     }
     // a random model without a seed takes the caller's
     let spec = ModelSpec::parse("random:6").unwrap();
-    let seeded = |s| armdyn::random::random_model(&armdyn::random::RandomModelOptions::chain(6, s)).unwrap();
+    let seeded =
+        |s| armdyn::testing::random_model(&armdyn::testing::RandomModelOptions::chain(6, s)).unwrap();
     assert_eq!(spec.load_with_seed(4).unwrap().joints()[2].axis, seeded(4).joints()[2].axis);
     assert_eq!(spec.load().unwrap().joints()[2].axis, seeded(1).joints()[2].axis);
     // the words of the errors are those of load_model

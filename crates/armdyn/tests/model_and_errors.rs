@@ -2,8 +2,8 @@
 //! and the errors of the public API.
 
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-use armdyn::random::{random_inertial, random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::spatial::{Inertia, Mat3, Se3, Vec3};
+use armdyn::testing::{random_inertial, random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 
 mod common;
@@ -68,8 +68,8 @@ fn merging_a_fixed_joint_gives_the_same_dynamics() {
     let mut rng = SplitMix64::new(12);
     for _ in 0..10 {
         let (q, qd, qdd, _) = random_state(&a, &mut rng);
-        let ta = rnea(&a, &mut da, &q, &qd, &qdd).unwrap().clone();
-        let tb = rnea(&b, &mut db, &q, &qd, &qdd).unwrap().clone();
+        let ta = rnea(&a, &mut da, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        let tb = rnea(&b, &mut db, &q, &qd, &qdd, Friction::None).unwrap().clone();
         let ma = crba(&a, &mut da, &q).unwrap().clone();
         let mb = crba(&b, &mut db, &q).unwrap().clone();
         for k in 0..3 {
@@ -125,11 +125,11 @@ fn jacobians_match_finite_differences_of_poses() {
         let v = nalgebra::DVector::from_vec(qd.clone());
         for f in 0..model.frames().len() {
             forward_kinematics(&model, &mut data, &qp).unwrap();
-            let pp = frame_placement(&model, &data, f);
+            let pp = frame_placement(&model, &data, f).unwrap();
             forward_kinematics(&model, &mut data, &qm).unwrap();
-            let pm = frame_placement(&model, &data, f);
+            let pm = frame_placement(&model, &data, f).unwrap();
             forward_kinematics(&model, &mut data, &q).unwrap();
-            let p0 = frame_placement(&model, &data, f);
+            let p0 = frame_placement(&model, &data, f).unwrap();
             let lin = (pp.trans - pm.trans) / (2.0 * h);
             let dr = (pp.rot - pm.rot) / (2.0 * h) * p0.rot.transpose();
             let ang =
@@ -153,9 +153,9 @@ fn jacobians_match_finite_differences_of_poses() {
         }
         for i in 0..n {
             forward_kinematics(&model, &mut data, &qp).unwrap();
-            let cp = joint_placement(&model, &data, i).act_point(&model.joints()[i].body.com());
+            let cp = joint_placement(&model, &data, i).unwrap().act_point(&model.joints()[i].body.com());
             forward_kinematics(&model, &mut data, &qm).unwrap();
-            let cm = joint_placement(&model, &data, i).act_point(&model.joints()[i].body.com());
+            let cm = joint_placement(&model, &data, i).unwrap().act_point(&model.joints()[i].body.com());
             let cdot = body_com_jacobian(&model, &mut data, &q, i).unwrap() * &v;
             let fd = (cp - cm) / (2.0 * h);
             assert!((Vec3::new(cdot[0], cdot[1], cdot[2]) - fd).norm() < 1e-6 * (1.0 + fd.norm()), "COM {i}");
@@ -167,16 +167,16 @@ fn jacobians_match_finite_differences_of_poses() {
 fn wrong_lengths_and_non_finite_inputs_are_named() {
     let model = builtin::planar2(&Default::default()).unwrap();
     let mut data = Data::new(&model);
-    let e = rnea(&model, &mut data, &[0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap_err();
+    let e = rnea(&model, &mut data, &[0.0], &[0.0, 0.0], &[0.0, 0.0], Friction::None).unwrap_err();
     assert_eq!(e.to_string(), "q has length 1, but the model has nv = 2");
-    let e = aba(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[1.0, 2.0, 3.0]).unwrap_err();
+    let e = aba(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[1.0, 2.0, 3.0], Friction::None).unwrap_err();
     assert_eq!(e.to_string(), "tau has length 3, but the model has nv = 2");
     let e = coriolis(&model, &mut data, &[0.0, 0.0], &[0.0, f64::NAN]).unwrap_err();
     assert_eq!(e.to_string(), "qd[1] is NaN (joint 'joint2'): inputs must be finite");
     let e = crba(&model, &mut data, &[f64::INFINITY, 0.0]).unwrap_err();
     assert!(e.to_string().starts_with("q[0] is inf (joint 'joint1')"), "{e}");
     // Errors leave nothing half-written that a later call could mistake for a result.
-    assert!(rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).is_ok());
+    assert!(rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0], Friction::None).is_ok());
 }
 
 #[test]
@@ -198,10 +198,18 @@ fn massless_end_warns_at_load_and_fails_forward_dynamics_by_name() {
     assert!(model.warnings()[0].contains("joint 'wrist' moves no mass"), "{:?}", model.warnings());
     let mut data = Data::new(&model);
     let z = [0.0, 0.0];
-    let e = aba(&model, &mut data, &z, &z, &z).unwrap_err();
-    assert!(matches!(&e, Error::SingularMassMatrix { joint, .. } if joint == "wrist"), "{e}");
-    let e = forward_dynamics_cholesky(&model, &mut data, &z, &z, &z, Friction::None).unwrap_err();
-    assert!(matches!(&e, Error::SingularMassMatrix { joint, .. } if joint == "wrist"), "{e}");
+    let e = aba(&model, &mut data, &z, &z, &z, Friction::None).unwrap_err();
+    assert!(matches!(&e, AlgorithmError::SingularMassMatrix { joint, .. } if joint == "wrist"), "{e}");
+    let e = armdyn::algorithms::cholesky::forward_dynamics_cholesky(
+        &model,
+        &mut data,
+        &z,
+        &z,
+        &z,
+        Friction::None,
+    )
+    .unwrap_err();
+    assert!(matches!(&e, AlgorithmError::SingularMassMatrix { joint, .. } if joint == "wrist"), "{e}");
     assert!(e.to_string().contains("'wrist'"));
 }
 

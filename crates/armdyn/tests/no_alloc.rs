@@ -7,11 +7,12 @@
 #![allow(unsafe_code)]
 
 use armdyn::Data;
+use armdyn::Friction;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 mod hygiene;
-use hygiene::{call, models, states, ALGORITHMS};
+use hygiene::{call, models, states, Workspace, ALGORITHMS};
 
 thread_local! {
     /// Allocations (alloc, alloc_zeroed, realloc) made by the current thread.
@@ -65,8 +66,9 @@ fn no_algorithm_allocates_after_data_new() {
     for model in models() {
         let inputs = states(&model, 7, 4);
         for name in ALGORITHMS {
-            // A fresh workspace per algorithm: the first call must not allocate either.
-            let mut data = Data::new(&model);
+            // A fresh workspace per algorithm, its results reserved (`reserve_all`): the first
+            // call must not allocate either.
+            let mut data = Workspace::new(&model);
             let before = allocations();
             for s in &inputs {
                 let out = call(name, &model, &mut data, s);
@@ -100,7 +102,7 @@ fn the_regressor_does_not_allocate_after_its_workspace_exists() {
 }
 
 /// The lane path: every scalar-generic algorithm on `Data<F64x>` (L states per call) allocates
-/// nothing after `Data::with_scalar`.
+/// nothing after `Data::with_scalar` and `reserve_all`.
 #[test]
 fn the_lane_algorithms_do_not_allocate_after_their_workspace_exists() {
     use armdyn::scalar::{F64x, Lanes, LANES};
@@ -112,20 +114,17 @@ fn the_lane_algorithms_do_not_allocate_after_their_workspace_exists() {
         };
         let (q, qd, qdd, tau) = (pack(|s| &s.q), pack(|s| &s.qd), pack(|s| &s.qdd), pack(|s| &s.tau));
         let mut d = Data::<F64x>::with_scalar(&model);
+        d.reserve_all().unwrap();
         let before = allocations();
         for _ in 0..3 {
-            std::hint::black_box(armdyn::rnea(&model, &mut d, &q, &qd, &qdd).is_ok());
-            std::hint::black_box(
-                armdyn::inverse_dynamics(&model, &mut d, &q, &qd, &qdd, armdyn::Friction::Full).is_ok(),
-            );
+            std::hint::black_box(armdyn::rnea(&model, &mut d, &q, &qd, &qdd, Friction::None).is_ok());
+            std::hint::black_box(armdyn::rnea(&model, &mut d, &q, &qd, &qdd, armdyn::Friction::Full).is_ok());
             std::hint::black_box(armdyn::crba(&model, &mut d, &q).is_ok());
             std::hint::black_box(armdyn::coriolis(&model, &mut d, &q, &qd).is_ok());
             std::hint::black_box(armdyn::gravity(&model, &mut d, &q).is_ok());
             std::hint::black_box(armdyn::bias(&model, &mut d, &q, &qd).is_ok());
-            std::hint::black_box(armdyn::aba(&model, &mut d, &q, &qd, &tau).is_ok());
-            std::hint::black_box(
-                armdyn::forward_dynamics(&model, &mut d, &q, &qd, &tau, armdyn::Friction::Full).is_ok(),
-            );
+            std::hint::black_box(armdyn::aba(&model, &mut d, &q, &qd, &tau, Friction::None).is_ok());
+            std::hint::black_box(armdyn::aba(&model, &mut d, &q, &qd, &tau, armdyn::Friction::Full).is_ok());
             std::hint::black_box(armdyn::kinetic_energy(&model, &mut d, &q, &qd).is_ok());
             std::hint::black_box(armdyn::potential_energy(&model, &mut d, &q).is_ok());
             std::hint::black_box(armdyn::all_terms(&model, &mut d, &q, &qd).is_ok());

@@ -178,25 +178,22 @@ fn agrees_with_pinocchio_on_every_case() {
             cmp_mat(coriolis(model, &mut data, &q, &v).unwrap(), "C");
             cmp_vec(gravity(model, &mut data, &q).unwrap(), "g");
             cmp_vec(bias(model, &mut data, &q, &v).unwrap(), "nle");
-            cmp_vec(rnea(model, &mut data, &q, &v, &a).unwrap(), "rnea");
-            cmp_vec(aba(model, &mut data, &q, &v, &tau).unwrap(), "aba");
-            cmp_vec(
-                forward_dynamics(model, &mut data, &q, &v, &tau, Friction::Viscous).unwrap(),
-                "aba_viscous",
-            );
+            cmp_vec(rnea(model, &mut data, &q, &v, &a, Friction::None).unwrap(), "rnea");
+            cmp_vec(aba(model, &mut data, &q, &v, &tau, Friction::None).unwrap(), "aba");
+            cmp_vec(aba(model, &mut data, &q, &v, &tau, Friction::Viscous).unwrap(), "aba_viscous");
             let t = kinetic_energy(model, &mut data, &q, &v).unwrap();
             check(t, num(&case["kinetic_energy"]), &|| label("kinetic energy"));
             let p = potential_energy(model, &mut data, &q).unwrap();
             check(p, num(&case["potential_energy"]), &|| label("potential energy"));
             forward_kinematics(model, &mut data, &q).unwrap();
             check_pose(
-                &joint_placement(model, &data, ee),
+                &joint_placement(model, &data, ee).unwrap(),
                 &case["ee_joint_placement"],
                 &label("ee_joint_placement"),
             );
             if let Some(f) = tip {
                 check_pose(
-                    &frame_placement(model, &data, f),
+                    &frame_placement(model, &data, f).unwrap(),
                     &case["tip_frame_placement"],
                     &label("tip_frame_placement"),
                 );

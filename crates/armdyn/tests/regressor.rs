@@ -5,7 +5,7 @@
 use armdyn::algorithms::regressor::{
     body_from_parameters, body_parameters, joint_torque_regressor, parameters, Regressor,
 };
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 use serde_json::Value;
 
@@ -28,7 +28,7 @@ fn y_pi_is_the_rnea_torque_on_random_chains_and_trees() {
         for _ in 0..5 {
             let (q, qd, qdd, _) = random_state(&model, &mut rng);
             let y = joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd).unwrap().clone();
-            let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+            let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
             let err = (&y * parameters(&model) - &tau).amax();
             assert!(err < tol::ALGEBRAIC * (1.0 + tau.amax()), "seed {seed}: |Y π − τ| = {err:e}");
             // block j is zero in the rows of joints that do not carry body j

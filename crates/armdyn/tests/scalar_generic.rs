@@ -3,8 +3,8 @@
 //! τ, M, g, q̈, T and P; these are checked against central differences of the f64 functions, and
 //! the dual numbers' real parts against the f64 results.
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::scalar::Real;
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 use num_dual::Dual64;
 
@@ -61,29 +61,32 @@ fn dual_rnea_gives_the_derivatives_of_tau() {
         let mut dual = Data::<Dual64>::with_scalar(model);
         let mut data = Data::new(model);
         // ∂τ/∂q · δq
-        let tau = rnea(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&qdd)).unwrap().clone();
-        let plain = rnea(model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let tau =
+            rnea(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&qdd), Friction::None).unwrap().clone();
+        let plain = rnea(model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
         let re: Vec<f64> = tau.iter().map(|x| x.re).collect();
         assert_close("re τ", model, &re, plain.as_slice(), 1e-14);
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
         let fd = central(
-            &mut |x| rnea(model, &mut data, x, &qd, &qdd).unwrap().as_slice().to_vec(),
+            &mut |x| rnea(model, &mut data, x, &qd, &qdd, Friction::None).unwrap().as_slice().to_vec(),
             &q,
             &dq,
             1e-6,
         );
         assert_close("∂τ/∂q δq", model, &eps, &fd, 1e-7);
         // ∂τ/∂q̇ · δq̇ and ∂τ/∂q̈ · δq̈ = M δq̈
-        let tau = rnea(model, &mut dual, &lift(&q), &seed(&qd, &dq), &lift(&qdd)).unwrap().clone();
+        let tau =
+            rnea(model, &mut dual, &lift(&q), &seed(&qd, &dq), &lift(&qdd), Friction::None).unwrap().clone();
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
         let fd = central(
-            &mut |x| rnea(model, &mut data, &q, x, &qdd).unwrap().as_slice().to_vec(),
+            &mut |x| rnea(model, &mut data, &q, x, &qdd, Friction::None).unwrap().as_slice().to_vec(),
             &qd,
             &dq,
             1e-6,
         );
         assert_close("∂τ/∂q̇ δq̇", model, &eps, &fd, 1e-7);
-        let tau = rnea(model, &mut dual, &lift(&q), &lift(&qd), &seed(&qdd, &dq)).unwrap().clone();
+        let tau =
+            rnea(model, &mut dual, &lift(&q), &lift(&qd), &seed(&qdd, &dq), Friction::None).unwrap().clone();
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
         let m = crba(model, &mut data, &q).unwrap() * nalgebra::DVector::from_column_slice(&dq);
         assert_close("M δq̈", model, &eps, m.as_slice(), 1e-12);
@@ -154,21 +157,21 @@ fn dual_aba_gives_the_derivatives_of_qdd() {
         let mut dual = Data::<Dual64>::with_scalar(model);
         let mut data = Data::new(model);
         let f = Friction::Full;
-        let qdd =
-            forward_dynamics(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&tau), f).unwrap().clone();
-        let plain = forward_dynamics(model, &mut data, &q, &qd, &tau, f).unwrap().clone();
+        let qdd = aba(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&tau), f).unwrap().clone();
+        let plain = aba(model, &mut data, &q, &qd, &tau, f).unwrap().clone();
         let re: Vec<f64> = qdd.iter().map(|x| x.re).collect();
         assert_close("re q̈", model, &re, plain.as_slice(), 1e-13);
         let eps: Vec<f64> = qdd.iter().map(|x| x.eps).collect();
         let fd = central(
-            &mut |x| forward_dynamics(model, &mut data, x, &qd, &tau, f).unwrap().as_slice().to_vec(),
+            &mut |x| aba(model, &mut data, x, &qd, &tau, f).unwrap().as_slice().to_vec(),
             &q,
             &dq,
             1e-6,
         );
         assert_close("∂q̈/∂q δq", model, &eps, &fd, 1e-6);
         // ∂q̈/∂τ δτ = M⁻¹ δτ: M times it gives δτ back
-        let qdd = aba(model, &mut dual, &lift(&q), &lift(&qd), &seed(&tau, &dq)).unwrap().clone();
+        let qdd =
+            aba(model, &mut dual, &lift(&q), &lift(&qd), &seed(&tau, &dq), Friction::None).unwrap().clone();
         let eps = nalgebra::DVector::from_iterator(n, qdd.iter().map(|x| x.eps));
         let back = crba(model, &mut data, &q).unwrap() * eps;
         assert_close("M ∂q̈/∂τ δτ", model, back.as_slice(), &dq, 1e-10);

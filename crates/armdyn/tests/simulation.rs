@@ -151,8 +151,7 @@ fn euler_is_the_textbook_form_and_semi_implicit_uses_the_new_velocity() {
     let model = arm();
     let h = 0.01;
     let mut data = Data::new(&model);
-    let qdd =
-        armdyn::forward_dynamics(&model, &mut data, &Q0, &QD0, &[0.0, 0.0], Friction::None).unwrap().clone();
+    let qdd = armdyn::aba(&model, &mut data, &Q0, &QD0, &[0.0, 0.0], Friction::None).unwrap().clone();
     for method in [Integrator::Euler, Integrator::SemiImplicitEuler] {
         let mut sim = Simulator::new(&model, settings(method, h), Input::Zero, &Q0, &QD0).unwrap();
         sim.advance_to(h).unwrap();
@@ -637,7 +636,7 @@ fn bad_settings_and_inputs_are_rejected_with_their_names() {
 /// joint leaves its limit or rests on it.
 #[test]
 fn limit_impacts_on_a_coupled_chain_never_add_energy() {
-    use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
     let model = random_model(&RandomModelOptions::chain(7, 7)).unwrap();
     let n = model.nv();
     let model = model.with_friction(&vec![0.0; n], &vec![0.0; n]).unwrap();
@@ -728,9 +727,7 @@ fn fixed_step_methods_take_exactly_duration_over_dt_steps_at_k_dt() {
     let mut data = Data::new(&model);
     let (mut q, mut qd) = (Q0.to_vec(), QD0.to_vec());
     for _ in 0..25_000 {
-        let qdd = armdyn::forward_dynamics(&model, &mut data, &q, &qd, &[0.0, 0.0], Friction::None)
-            .unwrap()
-            .clone();
+        let qdd = armdyn::aba(&model, &mut data, &q, &qd, &[0.0, 0.0], Friction::None).unwrap().clone();
         for j in 0..2 {
             q[j] += dt * qd[j];
             qd[j] += dt * qdd[j];

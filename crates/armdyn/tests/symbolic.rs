@@ -81,7 +81,7 @@ fn check_numeric(spec: &str, friction: Friction, states: usize) {
         let m = armdyn::crba(&model, &mut data, &q).unwrap().clone();
         let c = armdyn::coriolis(&model, &mut data, &q, &qd).unwrap().clone();
         let g = armdyn::gravity(&model, &mut data, &q).unwrap().clone();
-        let tau = armdyn::inverse_dynamics(&model, &mut data, &q, &qd, &qdd, friction).unwrap().clone();
+        let tau = armdyn::rnea(&model, &mut data, &q, &qd, &qdd, friction).unwrap().clone();
         for i in 0..n {
             for j in 0..n {
                 assert!((cf.m[i][j].eval(&v) - m[(i, j)]).abs() < TOL, "{spec} M[{i}][{j}]");

@@ -8,7 +8,7 @@ use armdyn::error::{
 use armdyn::model::{JointKind, JointSpec, ModelBuilder};
 use armdyn::simulate::{Controller, Gains, Input, Integrator, Settings, Simulator, TorqueSeries};
 use armdyn::spatial::Vec3;
-use armdyn::{builtin, load_model, Data, Error};
+use armdyn::{builtin, load_model, AlgorithmError, Data, Error};
 
 /// The file, line and cause of an [`Error::Parse`].
 fn parse_parts(e: &Error) -> (&str, Option<usize>, &ParseCause) {
@@ -132,7 +132,7 @@ fn an_unknown_frame_carries_its_name() {
     let mut data = Data::new(&model);
     armdyn::forward_kinematics(&model, &mut data, &[0.0, 0.0]).unwrap();
     let e = armdyn::placement_by_name(&model, &data, "elbow").unwrap_err();
-    assert_eq!(e, Error::UnknownFrame { name: "elbow".into() });
+    assert_eq!(e, AlgorithmError::UnknownFrame { name: "elbow".into() });
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Every class of bad URDF gives an error that names the element and its line.
 
 use armdyn::loaders::urdf;
+use armdyn::Friction;
 
 /// The error message for `text`, loaded as `bad.urdf`.
 fn error(text: &str) -> String {
@@ -251,6 +252,10 @@ fn massless_end_warns_at_load_and_fails_forward_dynamics() {
         model.warnings()
     );
     let mut data = armdyn::Data::new(&model);
-    let e = armdyn::aba(&model, &mut data, &[0.1, 0.2], &[0.0, 0.0], &[1.0, 1.0]).unwrap_err();
-    assert!(matches!(e, armdyn::Error::SingularMassMatrix { ref joint, .. } if joint == "wrist"), "{e}");
+    let e =
+        armdyn::aba(&model, &mut data, &[0.1, 0.2], &[0.0, 0.0], &[1.0, 1.0], Friction::None).unwrap_err();
+    assert!(
+        matches!(e, armdyn::AlgorithmError::SingularMassMatrix { ref joint, .. } if joint == "wrist"),
+        "{e}"
+    );
 }

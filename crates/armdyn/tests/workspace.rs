@@ -2,10 +2,8 @@
 //! the same bits as the first; a workspace filled with NaN, or left dirty by every other
 //! algorithm at another state, gives the same bits as a fresh one.
 
-use armdyn::Data;
-
 mod hygiene;
-use hygiene::{models, outputs, states, State, ALGORITHMS};
+use hygiene::{models, outputs, states, State, Workspace, ALGORITHMS};
 
 fn bits(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
@@ -45,7 +43,7 @@ fn compare(what: &str, reference: &[f64], got: &[f64]) -> Option<String> {
 #[test]
 fn results_are_finite() {
     for_all(|name, model, s| {
-        let out = outputs(name, model, &mut Data::new(model), s);
+        let out = outputs(name, model, &mut Workspace::new(model), s);
         let bad = out.iter().position(|x| !x.is_finite());
         bad.map(|k| format!("entry {k} of {} is {}", out.len(), out[k]))
     });
@@ -54,7 +52,7 @@ fn results_are_finite() {
 #[test]
 fn calling_twice_gives_identical_bits() {
     for_all(|name, model, s| {
-        let mut data = Data::new(model);
+        let mut data = Workspace::new(model);
         let first = outputs(name, model, &mut data, s);
         let second = outputs(name, model, &mut data, s);
         compare("second call (expected: the first call)", &first, &second)
@@ -64,9 +62,10 @@ fn calling_twice_gives_identical_bits() {
 #[test]
 fn nan_filled_workspace_gives_identical_bits() {
     for_all(|name, model, s| {
-        let fresh = outputs(name, model, &mut Data::new(model), s);
-        let mut data = Data::new(model);
-        data.fill_nan();
+        let fresh = outputs(name, model, &mut Workspace::new(model), s);
+        let mut data = Workspace::new(model);
+        data.data.fill_nan();
+        data.derivatives.fill_nan();
         compare("NaN-filled workspace (expected: a fresh one)", &fresh, &outputs(name, model, &mut data, s))
     });
 }
@@ -74,8 +73,8 @@ fn nan_filled_workspace_gives_identical_bits() {
 #[test]
 fn workspace_dirtied_by_every_algorithm_gives_identical_bits() {
     for_all(|name, model, s| {
-        let fresh = outputs(name, model, &mut Data::new(model), s);
-        let mut data = Data::new(model);
+        let fresh = outputs(name, model, &mut Workspace::new(model), s);
+        let mut data = Workspace::new(model);
         // Every algorithm at another state first, this one last of all.
         let other = &states(model, 99, 1)[0];
         for prior in ALGORITHMS {

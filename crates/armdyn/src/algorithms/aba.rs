@@ -3,18 +3,19 @@
 //! Featherstone (2008) §7.3, Table 7.1; spatial_v2 `FDab.m`; Pinocchio `aba`.
 
 use crate::data::{ArticulatedInertia, Data};
-use crate::error::{Error, Result};
+use crate::error::AlgorithmError;
 use crate::joint::sin_cos_angles;
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
-use crate::spatial::{Force, Motion, M3, V3};
+use crate::spatial::{Force, Motion, V3};
 use nalgebra::DVector;
 
-use super::rnea::{friction_unchecked, Friction};
+use super::rnea::friction_unchecked;
 use super::topology::{gathered, gathered_fresh, parent_value, send_up, start, Chain, Topology, Tree};
+use crate::model::Friction;
 
-/// Computes the joint accelerations of the rigid-body dynamics,
-/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))`, in O(n).
+/// Computes the joint accelerations, `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))`, in O(n) by
+/// the articulated-body algorithm, with the friction terms `τ_f` that `friction` selects.
 ///
 /// ```text
 /// pass 1, i = 0..n:  ⁱX_λ, v_i = ⁱX_λ v_λ + S_i q̇_i, c_i = v_i × S_i q̇_i
@@ -25,24 +26,33 @@ use super::topology::{gathered, gathered_fresh, parent_value, send_up, start, Ch
 /// pass 3, i = 0..n:  a' = ⁱX_λ a_λ + c_i  (a_0 = −g)
 ///                    q̈_i = (u_i − U_iᵀ a') / D_i,  a_i = a' + S_i q̈_i
 /// ```
-/// Featherstone (2008) Table 7.1. Friction is not included (see [`forward_dynamics`]).
+/// Featherstone (2008) Table 7.1, spatial_v2 `FDab.m`, Pinocchio `aba` (which is
+/// `Friction::None`); with friction, ABA runs on `τ − τ_f(q̇)` ([`crate::friction_torque`]).
 /// Stored in `data.qdd`; allocates nothing.
 ///
 /// # Errors
-/// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming the joint whose
-/// articulated inertia D_i vanishes (a joint that moves no mass).
+/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint
+/// whose articulated inertia D_i vanishes (a joint that moves no mass).
 #[doc(alias = "forward_dynamics")]
+#[doc(alias = "FDab")]
 pub fn aba<'d, S: Real>(
     model: &Model,
     data: &'d mut Data<S>,
     q: &[S],
     qd: &[S],
     tau: &[S],
-) -> Result<&'d DVector<S>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("tau", tau)?;
-    aba_unchecked(model, data, q, qd, tau)?;
+    friction: Friction,
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    if friction == Friction::None {
+        aba_unchecked(model, data, q, qd, tau)?;
+    } else {
+        let mut net = std::mem::take(&mut data.scratch);
+        net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
+        let r = aba_unchecked(model, data, q, qd, net.as_slice());
+        data.scratch = net;
+        r?;
+    }
     Ok(&data.qdd)
 }
 
@@ -55,7 +65,7 @@ pub(crate) fn aba_unchecked<S: Real>(
     q: &[S],
     qd: &[S],
     tau: &[S],
-) -> Result<()> {
+) -> Result<(), AlgorithmError> {
     if model.is_chain() {
         aba_impl::<S, Chain, _>(model, data, q, qd, tau, |_| None)
     } else {
@@ -63,7 +73,7 @@ pub(crate) fn aba_unchecked<S: Real>(
     }
 }
 
-/// The ABA passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`], and of
+/// The three passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`], and of
 /// [`hybrid_dynamics`] (§9.2): `prescribed(i)` is `Some(q̈_i)` for a joint whose acceleration is
 /// given (its torque is computed into `data.tau[i]`), `None` for one whose torque `tau[i]` is
 /// given. ABA itself passes `|_| None`, which compiles to Table 7.1 alone.
@@ -75,11 +85,25 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
     qd: &[S],
     tau: &[S],
     prescribed: P,
-) -> Result<()> {
-    let n = model.nv();
+) -> Result<(), AlgorithmError> {
+    aba_velocity_pass::<S, T>(model, data, q, qd);
+    aba_articulated_pass::<S, T, _>(model, data, tau, &prescribed)?;
+    aba_acceleration_pass::<S, T, _>(model, data, tau, &prescribed);
+    Ok(())
+}
+
+/// ABA's pass 1: placements, velocities, velocity-product accelerations and bias forces,
+///
+/// ```text
+/// i = 0..n:  ⁱX_λ(i) = X_J(q_i) X_T(i),  v_i = ⁱX_λ v_λ + S_i q̇_i,  c_i = v_i × S_i q̇_i
+///            I^A_i = I_i,  p^A_i = v_i ×* I_i v_i
+/// ```
+/// into `data.xj`, `data.v`, `data.c`, `data.i_a`, `data.p_a` (Pinocchio's `AbaForwardStep1`).
+#[inline(always)]
+fn aba_velocity_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     let mut v_last = Motion::zero();
     sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
-    for i in 0..n {
+    for i in 0..model.nv() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
         let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
@@ -96,37 +120,42 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
         start::<T, _>(&mut data.i_a, i, || ArticulatedInertia::from_rigid(&*inertia));
         data.p_a[i] = v.cross_force(&inertia.mul_motion(&v));
     }
+}
+
+/// ABA's pass 2: the articulated-body inertias and bias forces, tip to base,
+///
+/// ```text
+/// i = n..0:  U_i = I^A_i S_i,  D_i = S_iᵀ U_i + armature_i,  u_i = τ_i − S_iᵀ p^A_i
+///            I^a = I^A_i − U_i U_iᵀ / D_i,  p^a = p^A_i + I^a c_i + U_i u_i / D_i
+///            I^A_λ += λX_i* I^a ⁱX_λ,  p^A_λ += λX_i* p^a
+/// ```
+/// into `data.u_big`, `data.d`, `data.u` (Pinocchio's `AbaBackwardStep`). A joint of prescribed
+/// acceleration passes I^A on as [`pivot_terms`] says; every other D_i is tested by
+/// [`check_pivot`].
+#[inline(always)]
+fn aba_articulated_pass<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
+    model: &Model,
+    data: &mut Data<S>,
+    tau: &[S],
+    prescribed: &P,
+) -> Result<(), AlgorithmError> {
     // Scale for the singularity test: the largest trace of A and D seen so far (both are
     // positive semi-definite, so the trace bounds every entry).
     let mut scale = S::zero();
     let (mut carried_ia, mut carried_pa) = (ArticulatedInertia::default(), Force::zero());
-    for i in (0..n).rev() {
+    for i in (0..model.nv()).rev() {
         let joint = &model.jm[i];
         // I^A_i and p^A_i with every child's contribution
         let ia = gathered_fresh::<T, _>(&data.i_a, i, |c| c.plus_rigid(&model.inertia[i]), carried_ia);
         let pa_i = gathered::<T, _>(data.p_a[i], carried_pa);
         // U_i = I^A_i S_i
-        // (S = e_z angular or linear: the third column of [[A, B], [Bᵀ, D]], entry by entry)
-        let column_z = |m: &M3<S>| V3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
-        let u_big = if joint.prismatic {
-            Force { n: column_z(&ia.b), f: column_z(&ia.d) }
-        } else {
-            Force { n: column_z(&ia.a), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
-        };
+        let u_big = joint.articulated_times_axis(&ia);
         // D_i = S_iᵀ U_i + armature_i
         let d = joint.project(&u_big) + S::from_f64(model.armature[i]);
         scale = scale.max_value(ia.a.trace() + ia.d.trace());
-        // D_i is NaN or D_i ≤ 1e-12 · scale (`|`, not `||`: both comparisons, no branch); a joint
-        // of prescribed acceleration never divides by its D_i
-        let singular =
-            |dv: f64, scale: f64| dv.is_nan() | (dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
         let given = prescribed(i);
-        if given.is_none() && d.any_lane(scale, singular) {
-            let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
-            return Err(Error::SingularMassMatrix {
-                joint: model.joints()[i].name.clone(),
-                pivot: d.lane(l),
-            });
+        if given.is_none() {
+            check_pivot(model, i, d, scale)?;
         }
         // u_i = τ_i − S_iᵀ p^A_i
         let u = tau[i] - joint.project(&pa_i);
@@ -134,16 +163,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
         data.d[i] = d;
         data.u[i] = u;
         if model.parent[i].is_some() {
-            // 1/D_i and u_i/D_i; a joint of given q̈_i passes its articulated inertia on
-            // unprojected, as if D_i were infinite: 1/D_i → 0 and u_i/D_i → q̈_i (hybrid dynamics,
-            // I^a = I^A,  p^a = p^A + I^A c + U q̈ = p^A + I^A (c_i + S_i q̈_i))
-            let (inv_d, u_over_d) = match given {
-                None => {
-                    let inv_d = S::one() / d;
-                    (inv_d, u * inv_d)
-                }
-                Some(qdd) => (S::zero(), qdd),
-            };
+            let (inv_d, u_over_d) = pivot_terms(d, u, given);
             // I^a = I^A − U Uᵀ / D
             let un = u_big.n * inv_d;
             let uf = u_big.f * inv_d;
@@ -161,10 +181,58 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
             send_up::<T, _>(model, i, &mut data.p_a, &mut carried_pa, up_pa);
         }
     }
+    Ok(())
+}
+
+/// The singularity test of ABA's pivot D_i, lane-aware: an error naming joint i when D_i is NaN
+/// or `D_i ≤ 1e-12 · scale` in any lane (the message gives the first such lane's pivot).
+#[inline(always)]
+fn check_pivot<S: Real>(model: &Model, i: usize, d: S, scale: S) -> Result<(), AlgorithmError> {
+    // `|`, not `||`: both comparisons, no branch
+    let singular = |dv: f64, scale: f64| dv.is_nan() | (dv <= SINGULAR_PIVOT * scale.max(f64::MIN_POSITIVE));
+    if d.any_lane(scale, singular) {
+        let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
+        return Err(AlgorithmError::SingularMassMatrix {
+            joint: model.joints()[i].name.clone(),
+            pivot: d.lane(l),
+        });
+    }
+    Ok(())
+}
+
+/// `(1/D_i, u_i/D_i)` for ABA's pass 2, or for a joint of given acceleration q̈_i (hybrid
+/// dynamics) `(0, q̈_i)`: it passes its articulated inertia on unprojected, as if D_i were
+/// infinite (1/D_i → 0, u_i/D_i → q̈_i), so that `I^a = I^A`, `p^a = p^A + I^A (c_i + S_i q̈_i)`.
+#[inline(always)]
+fn pivot_terms<S: Real>(d: S, u: S, given: Option<S>) -> (S, S) {
+    match given {
+        None => {
+            let inv_d = S::one() / d;
+            (inv_d, u * inv_d)
+        }
+        Some(qdd) => (S::zero(), qdd),
+    }
+}
+
+/// ABA's pass 3: the accelerations, base to tip,
+///
+/// ```text
+/// i = 0..n:  a' = ⁱX_λ a_λ + c_i  (a_0 = −g)
+///            q̈_i = (u_i − U_iᵀ a') / D_i,  a_i = a' + S_i q̈_i
+/// ```
+/// into `data.qdd` and `data.a` (Pinocchio's `AbaForwardStep2`); a joint of prescribed q̈_i gets
+/// its torque `τ_i = U_iᵀ a' + D_i q̈_i + S_iᵀ p^A_i` into `data.tau[i]` instead.
+#[inline(always)]
+fn aba_acceleration_pass<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
+    model: &Model,
+    data: &mut Data<S>,
+    tau: &[S],
+    prescribed: &P,
+) {
     // a_0 = −g
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let mut a_last = a0;
-    for i in 0..n {
+    for i in 0..model.nv() {
         // a' = ⁱX_λ a_λ + c_i
         let a_parent = parent_value::<T, _>(model, i, &data.a, a_last, a0);
         let a_p = data.xj[i].inv_act_motion(&a_parent) + data.c[i];
@@ -183,7 +251,6 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
         data.a[i] = a;
         a_last = a;
     }
-    Ok(())
 }
 
 /// Hybrid dynamics: joints with `prescribed[k]` move with the given acceleration `qdd[k]`, the
@@ -214,13 +281,14 @@ pub fn hybrid_dynamics<'d, S: Real>(
     qdd: &[S],
     tau: &[S],
     prescribed: &[bool],
-) -> Result<(&'d DVector<S>, &'d DVector<S>)> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("qdd", qdd)?;
-    model.check_input("tau", tau)?;
+) -> Result<(&'d DVector<S>, &'d DVector<S>), AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
     if prescribed.len() != model.nv() {
-        return Err(Error::Dimension { arg: "prescribed", expected: model.nv(), got: prescribed.len() });
+        return Err(AlgorithmError::Dimension {
+            arg: "prescribed",
+            expected: model.nv(),
+            got: prescribed.len(),
+        });
     }
     hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
     for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
@@ -239,7 +307,7 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     qdd: &[S],
     tau: &[S],
     prescribed: &[bool],
-) -> Result<()> {
+) -> Result<(), AlgorithmError> {
     let n = model.nv();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
@@ -288,13 +356,11 @@ pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) 
     }
 }
 
-/// Computes the joint accelerations with friction,
-/// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c sign(q̇))`, by [`aba`] on `τ − τ_friction`.
-///
-/// Stored in `data.qdd`; allocates nothing.
+/// The joint accelerations with friction: [`aba`] with `friction`.
 ///
 /// # Errors
 /// As [`aba`].
+#[deprecated(since = "0.2.0", note = "use `aba(model, data, q, qd, tau, friction)`")]
 pub fn forward_dynamics<'d, S: Real>(
     model: &Model,
     data: &'d mut Data<S>,
@@ -302,16 +368,8 @@ pub fn forward_dynamics<'d, S: Real>(
     qd: &[S],
     tau: &[S],
     friction: Friction,
-) -> Result<&'d DVector<S>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("tau", tau)?;
-    let mut net = std::mem::take(&mut data.scratch);
-    net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
-    let r = aba_unchecked(model, data, q, qd, net.as_slice());
-    data.scratch = net;
-    r?;
-    Ok(&data.qdd)
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    aba(model, data, q, qd, tau, friction)
 }
 
 /// The torque forward dynamics accelerates the arm with, `τ − τ_f(q̇)`, into `net`; the friction
@@ -334,7 +392,7 @@ pub(crate) fn net_torque_unchecked<S: Real>(
 mod tests {
     use super::*;
     use crate::algorithms::cholesky::{cholesky_factor, cholesky_solve_in_place};
-    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 
     /// The articulated-body solve against the dense Cholesky solve of M, on random trees
     /// (prismatic and fixed joints, friction and armature included) and chains.
@@ -351,6 +409,7 @@ mod tests {
             let mut rng = SplitMix64::new(seed + 100);
             let (q, qd, _, tau) = random_state(&model, &mut rng);
             let mut data = Data::new(&model);
+            data.reserve_all().unwrap();
             aba_unchecked(&model, &mut data, &q, &qd, &tau).unwrap();
             let mut x: Vec<f64> = (0..n).map(|k| tau[k] - 0.5 * k as f64).collect();
             let mut dense = DVector::from_column_slice(&x);
@@ -402,7 +461,7 @@ mod tests {
                     assert_eq!(tau[k], tau_given[k], "seed {seed}: given τ_{k} kept");
                 }
             }
-            let back = crate::rnea(&model, &mut data, &q, &qd, qdd.as_slice()).unwrap();
+            let back = crate::rnea(&model, &mut data, &q, &qd, qdd.as_slice(), Friction::None).unwrap();
             let scale = tau.amax().max(1.0);
             for k in 0..n {
                 assert!(
@@ -426,11 +485,11 @@ mod tests {
             let mut data = Data::new(&model);
             let free =
                 hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &vec![false; n]).unwrap().0.clone();
-            let plain = aba(&model, &mut data, &q, &qd, &tau).unwrap().clone();
+            let plain = aba(&model, &mut data, &q, &qd, &tau, Friction::None).unwrap().clone();
             assert_eq!(free, plain, "seed {seed}");
             let (_, held) = hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &vec![true; n]).unwrap();
             let held = held.clone();
-            let id = crate::rnea(&model, &mut data, &q, &qd, &qdd).unwrap();
+            let id = crate::rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap();
             let scale = id.amax().max(1.0);
             for k in 0..n {
                 assert!(
@@ -450,9 +509,9 @@ mod tests {
         let mut data = Data::new(&model);
         let z = [0.0; 3];
         let err = hybrid_dynamics(&model, &mut data, &z, &z, &z, &z, &[true]).unwrap_err();
-        assert!(matches!(err, Error::Dimension { arg: "prescribed", expected: 3, got: 1 }), "{err}");
+        assert!(matches!(err, AlgorithmError::Dimension { arg: "prescribed", expected: 3, got: 1 }), "{err}");
         let err =
             hybrid_dynamics(&model, &mut data, &z, &z, &[0.0, f64::NAN, 0.0], &z, &[false; 3]).unwrap_err();
-        assert!(matches!(err, Error::NonFinite { arg: "qdd", index: 1, .. }), "{err}");
+        assert!(matches!(err, AlgorithmError::NonFinite { arg: "qdd", index: 1, .. }), "{err}");
     }
 }

@@ -1,7 +1,7 @@
 //! Every term of the equation of motion in one pass (Pinocchio's `computeAllTerms`).
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 
@@ -18,14 +18,20 @@ use super::coriolis::coriolis_unchecked;
 /// P    = −g · Σ_{roots r} h^c_r                   (= −Σ_k m_k gᵀ c_k)
 /// ```
 /// Stored in `data.mass_matrix`, `data.coriolis`, `data.gravity_torque`, `data.bias`,
-/// `data.kinetic_energy` and `data.potential_energy`; allocates nothing. Agrees with the separate
+/// `data.kinetic_energy` and `data.potential_energy`; allocates nothing after the first call. Agrees with the separate
 /// functions to rounding (tested).
 ///
 /// # Errors
 /// `q`, `qd` of the wrong length or not finite.
-pub fn all_terms<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<()> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+pub fn all_terms<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<(), AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
+    data.reserve_mass_matrix()?;
+    data.reserve_coriolis()?;
     let n = model.nv();
     coriolis_unchecked(model, data, q, qd);
     let g = lift3::<S>(&model.gravity());
@@ -57,7 +63,7 @@ pub fn all_terms<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) 
 
 #[cfg(test)]
 mod tests {
-    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
     use crate::*;
 
     #[test]

@@ -8,20 +8,24 @@
 //! derivatives (which need M⁻¹ whole).
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 
 use super::crba::crba_unchecked;
-use super::rnea::{bias_unchecked, friction_unchecked, Friction};
+use super::rnea::{bias_unchecked, friction_unchecked};
+use crate::model::Friction;
 
 /// Factorises `data.mass_matrix = L Lᵀ` in place into `data.chol` (lower triangle).
 ///
 /// # Errors
-/// [`Error::SingularMassMatrix`] naming the first joint whose pivot is not positive.
-pub fn cholesky_factor(model: &Model, data: &mut Data) -> Result<()> {
-    factor(&data.mass_matrix, &mut data.chol)
-        .map_err(|(k, pivot)| Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot })
+/// [`AlgorithmError::SingularMassMatrix`] naming the first joint whose pivot is not positive.
+pub fn cholesky_factor(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
+    data.reserve_cholesky()?;
+    factor(&data.mass_matrix, &mut data.chol).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
+        joint: model.joints()[k].name.clone(),
+        pivot,
+    })
 }
 
 fn factor(m: &DMatrix<f64>, l: &mut DMatrix<f64>) -> std::result::Result<(), (usize, f64)> {
@@ -78,9 +82,9 @@ pub fn cholesky_solve_in_place(data: &Data, x: &mut DVector<f64>) {
 /// ```
 ///
 /// # Errors
-/// [`Error::SingularMassMatrix`] naming the first joint (from the tips) whose pivot is not
+/// [`AlgorithmError::SingularMassMatrix`] naming the first joint (from the tips) whose pivot is not
 /// positive.
-pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
+pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
     let n = model.nv();
     let (h, l) = (&data.mass_matrix, &mut data.chol);
     let scale = (0..n).map(|k| h[(k, k)].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
@@ -96,7 +100,10 @@ pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
     for k in (0..n).rev() {
         let d = l[(k, k)];
         if d.is_nan() || d <= 1e-12 * scale {
-            return Err(Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot: d });
+            return Err(AlgorithmError::SingularMassMatrix {
+                joint: model.joints()[k].name.clone(),
+                pivot: d,
+            });
         }
         let d = d.sqrt();
         l[(k, k)] = d;
@@ -148,10 +155,12 @@ pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64
 /// `q̈ = M(q)⁻¹ (τ − C q̇ − g − τ_friction)`.
 ///
 /// CRBA for M, RNEA with q̈ = 0 for the bias, then the sparse `M = Lᵀ L` (Featherstone Table 6.3) and
-/// its solve. Stored in `data.qdd` (M in `data.mass_matrix`); allocates nothing.
+/// its solve: a second algorithm for [`crate::aba`]'s quantity, independent of it (the tests
+/// check one against the other). Stored in `data.qdd` (M in `data.mass_matrix`); allocates
+/// nothing after the first call.
 ///
 /// # Errors
-/// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming the joint.
+/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint.
 pub fn forward_dynamics_cholesky<'d>(
     model: &Model,
     data: &'d mut Data,
@@ -159,10 +168,10 @@ pub fn forward_dynamics_cholesky<'d>(
     qd: &[f64],
     tau: &[f64],
     friction: Friction,
-) -> Result<&'d DVector<f64>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("tau", tau)?;
+) -> Result<&'d DVector<f64>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    data.reserve_mass_matrix()?;
+    data.reserve_cholesky()?;
     crba_unchecked(model, data, q);
     bias_unchecked(model, data, q, qd);
     friction_unchecked(model, data, qd, friction);
@@ -178,7 +187,7 @@ pub fn forward_dynamics_cholesky<'d>(
 
 #[cfg(test)]
 mod tests {
-    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
     use crate::*;
 
     /// `Lᵀ L` rebuilds M, L keeps M's branch sparsity, and the solve inverts M, on trees and
@@ -195,6 +204,7 @@ mod tests {
             let n = model.nv();
             let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));
             let mut data = Data::new(&model);
+            data.reserve_all().unwrap();
             crba(&model, &mut data, &q).unwrap();
             data.chol.fill(0.0);
             super::ltl_factor(&model, &mut data).unwrap();

@@ -20,7 +20,7 @@
 //! a 3×3 block and a 3-vector per joint.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::{Force, Inertia, Motion, M3};
@@ -62,14 +62,15 @@ pub fn coriolis<'d, S: Real>(
     data: &'d mut Data<S>,
     q: &[S],
     qd: &[S],
-) -> Result<&'d DMatrix<S>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+) -> Result<&'d DMatrix<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
+    data.reserve_mass_matrix()?;
+    data.reserve_coriolis()?;
     coriolis_unchecked(model, data, q, qd);
     Ok(&data.coriolis)
 }
 
-/// The passes of [`coriolis`]. Leaves the world composite inertias `I^c_i` in `data.o_i_c` and
+/// The passes of [`coriolis`] on checked inputs, M and C reserved. Leaves the world composite inertias `I^c_i` in `data.o_i_c` and
 /// the world motion subspaces in `data.o_s` (for [`super::all_terms`]).
 pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     world_pass(model, data, q);

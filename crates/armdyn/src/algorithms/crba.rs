@@ -6,7 +6,7 @@
 //! `S_jᵀ F` is one component of F, so no forward kinematics is needed.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::scalar::Real;
 use nalgebra::DMatrix;
@@ -36,12 +36,18 @@ use nalgebra::DMatrix;
 /// ```
 #[doc(alias = "mass_matrix")]
 #[doc(alias = "M")]
-pub fn crba<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S]) -> Result<&'d DMatrix<S>> {
-    model.check_input("q", q)?;
+pub fn crba<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+) -> Result<&'d DMatrix<S>, AlgorithmError> {
+    model.check_state(q, &[])?;
+    data.reserve_mass_matrix()?;
     crba_unchecked(model, data, q);
     Ok(&data.mass_matrix)
 }
 
+/// [`crba`] on a checked q, M reserved.
 pub(crate) fn crba_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
     if model.dh_chain {
         return super::crba_chain::crba_dh_chain(model, data, q);

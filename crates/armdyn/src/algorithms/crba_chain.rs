@@ -81,7 +81,7 @@ fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut D
 
 #[cfg(test)]
 mod tests {
-    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
     use crate::Data;
 
     /// The kernel equals the textbook CRBA on DH chains: revolute only and with prismatic joints.
@@ -102,6 +102,8 @@ mod tests {
             tried += 1;
             let (q, ..) = random_state(&model, &mut SplitMix64::new(seed + 100));
             let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+            a.reserve_all().unwrap();
+            b.reserve_all().unwrap();
             super::crba_dh_chain(&model, &mut a, &q);
             super::super::crba::crba_tree(&model, &mut b, &q);
             let err = (&a.mass_matrix - &b.mass_matrix).abs().max();

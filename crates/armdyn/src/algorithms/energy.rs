@@ -1,7 +1,7 @@
 //! Kinetic and mechanical energy.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 use crate::spatial::{mat_vec, Motion};
@@ -12,9 +12,13 @@ use crate::spatial::{mat_vec, Motion};
 ///
 /// # Errors
 /// `q`, `qd` of the wrong length or not finite.
-pub fn kinetic_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+pub fn kinetic_energy<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<S, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
     Ok(energies(model, data, q, qd, false).0)
 }
 
@@ -23,9 +27,13 @@ pub fn kinetic_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &
 ///
 /// # Errors
 /// As [`kinetic_energy`].
-pub fn mechanical_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) -> Result<S> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+pub fn mechanical_energy<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<S, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
     let (t, p) = energies(model, data, q, qd, true);
     Ok(t + p)
 }

@@ -5,7 +5,7 @@
 //! `g_i = S_iᵀ F`. Pinocchio `computeGeneralizedGravity`.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Inertia, M3};
@@ -27,8 +27,12 @@ use super::kinematics::world_pass;
 /// `q` of the wrong length or not finite.
 #[doc(alias = "g")]
 #[doc(alias = "generalized_gravity")]
-pub fn gravity<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S]) -> Result<&'d DVector<S>> {
-    model.check_input("q", q)?;
+pub fn gravity<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[])?;
     gravity_unchecked(model, data, q);
     Ok(&data.gravity_torque)
 }
@@ -81,8 +85,8 @@ fn first_moments<S: Real>(model: &Model, data: &mut Data<S>) {
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
-pub fn potential_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<S> {
-    model.check_input("q", q)?;
+pub fn potential_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<S, AlgorithmError> {
+    model.check_state(q, &[])?;
     world_pass(model, data, q);
     first_moments(model, data);
     let g = lift3::<S>(&model.gravity());

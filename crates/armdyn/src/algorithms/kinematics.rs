@@ -6,7 +6,7 @@
 //! `S_i = [0; a_i]` for prismatic joints.
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::V3;
@@ -32,8 +32,8 @@ pub enum ReferenceFrame {
 ///
 /// # Errors
 /// `q` of the wrong length or not finite.
-pub fn forward_kinematics<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<()> {
-    model.check_input("q", q)?;
+pub fn forward_kinematics<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<(), AlgorithmError> {
+    model.check_state(q, &[])?;
     world_pass(model, data, q);
     Ok(())
 }
@@ -57,12 +57,26 @@ pub(crate) fn world_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
 
 /// World pose of joint `i`'s frame (as described, e.g. Pinocchio's `oMi`) after
 /// [`forward_kinematics`].
-pub fn joint_placement(model: &Model, data: &Data, i: usize) -> Se3 {
-    model.public_pose(i, &data.o_m_i[i])
+///
+/// # Errors
+/// [`AlgorithmError::Handle`] when `i` is not a joint index of `model`.
+pub fn joint_placement(model: &Model, data: &Data, i: usize) -> Result<Se3, AlgorithmError> {
+    model.check_joint(i)?;
+    Ok(model.public_pose(i, &data.o_m_i[i]))
 }
 
-/// World pose of frame `frame` (see [`Model::frames`]) after [`forward_kinematics`].
-pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
+/// World pose of frame `frame` (an index of [`Model::frames`], e.g. from
+/// [`Model::frame_index`]) after [`forward_kinematics`].
+///
+/// # Errors
+/// [`AlgorithmError::Handle`] when `frame` is not a frame index of `model`.
+pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Result<Se3, AlgorithmError> {
+    model.check_frame(frame)?;
+    Ok(frame_pose(model, data, frame))
+}
+
+/// [`frame_placement`] of a checked index.
+fn frame_pose(model: &Model, data: &Data, frame: usize) -> Se3 {
     let f = &model.frames()[frame];
     let local = model.frame_in_internal(f);
     match f.joint {
@@ -84,19 +98,18 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
 /// nothing.
 ///
 /// # Errors
-/// `q` of the wrong length or not finite.
-///
-/// # Panics
-/// If `frame` is not an index of [`Model::frames`].
+/// `q` of the wrong length or not finite; [`AlgorithmError::Handle`] when `frame` is not a frame
+/// index of `model`.
 pub fn frame_jacobian<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],
     frame: usize,
     rf: ReferenceFrame,
-) -> Result<&'d Matrix6xX<f64>> {
+) -> Result<&'d Matrix6xX<f64>, AlgorithmError> {
+    model.check_frame(frame)?;
     forward_kinematics(model, data, q)?;
-    let pose = frame_placement(model, data, frame);
+    let pose = frame_pose(model, data, frame);
     let joint = model.frames()[frame].joint;
     jacobian_at(model, data, joint, &pose, rf);
     Ok(&data.jacobian)
@@ -123,16 +136,18 @@ fn jacobian_at(model: &Model, data: &mut Data, joint: Option<usize>, pose: &Se3,
 /// `computeJointJacobian`).
 ///
 /// # Errors
-/// `q` of the wrong length or not finite.
+/// `q` of the wrong length or not finite; [`AlgorithmError::Handle`] when `i` is not a joint
+/// index of `model`.
 pub fn joint_jacobian<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],
     i: usize,
     rf: ReferenceFrame,
-) -> Result<&'d Matrix6xX<f64>> {
+) -> Result<&'d Matrix6xX<f64>, AlgorithmError> {
+    model.check_joint(i)?;
     forward_kinematics(model, data, q)?;
-    let pose = joint_placement(model, data, i);
+    let pose = model.public_pose(i, &data.o_m_i[i]);
     jacobian_at(model, data, Some(i), &pose, rf);
     Ok(&data.jacobian)
 }
@@ -142,13 +157,15 @@ pub fn joint_jacobian<'d>(
 /// nothing.
 ///
 /// # Errors
-/// `q` of the wrong length or not finite.
+/// `q` of the wrong length or not finite; [`AlgorithmError::Handle`] when `i` is not a joint
+/// index of `model`.
 pub fn body_com_jacobian<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],
     i: usize,
-) -> Result<&'d Matrix3xX<f64>> {
+) -> Result<&'d Matrix3xX<f64>, AlgorithmError> {
+    model.check_joint(i)?;
     forward_kinematics(model, data, q)?;
     let c = data.o_m_i[i].act_point(&model.inertia[i].com());
     data.com_jacobian.fill(0.0);
@@ -166,13 +183,13 @@ pub fn body_com_jacobian<'d>(
 /// its world pose after [`forward_kinematics`].
 ///
 /// # Errors
-/// [`Error::UnknownFrame`] when no frame or joint has that name.
-pub fn placement_by_name(model: &Model, data: &Data, name: &str) -> Result<Se3> {
+/// [`AlgorithmError::UnknownFrame`] when no frame or joint has that name.
+pub fn placement_by_name(model: &Model, data: &Data, name: &str) -> Result<Se3, AlgorithmError> {
     if let Some(f) = model.frame_index(name) {
-        return Ok(frame_placement(model, data, f));
+        return Ok(frame_pose(model, data, f));
     }
     if let Some(j) = model.joint_index(name) {
-        return Ok(joint_placement(model, data, j));
+        return Ok(model.public_pose(j, &data.o_m_i[j]));
     }
-    Err(Error::UnknownFrame { name: name.into() })
+    Err(AlgorithmError::UnknownFrame { name: name.into() })
 }

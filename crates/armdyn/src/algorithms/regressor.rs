@@ -8,7 +8,7 @@
 //! ancestor i of j (and zero elsewhere).
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Mat3, Vec3};
 use nalgebra::{DMatrix, DVector};
@@ -98,7 +98,7 @@ impl Regressor {
 /// let (mut data, mut reg) = (armdyn::Data::new(&model), Regressor::new(&model));
 /// let (q, qd, qdd) = ([0.1, -0.5, 0.3, 0.2, 0.4, 0.1], [0.5; 6], [1.0; 6]);
 /// let y = joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd).unwrap();
-/// let tau = armdyn::rnea(&model, &mut data, &q, &qd, &qdd).unwrap();
+/// let tau = armdyn::rnea(&model, &mut data, &q, &qd, &qdd, armdyn::Friction::None).unwrap();
 /// assert!((y * parameters(&model) - tau).amax() < 1e-10);
 /// ```
 pub fn joint_torque_regressor<'r>(
@@ -108,13 +108,11 @@ pub fn joint_torque_regressor<'r>(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-) -> Result<&'r DMatrix<f64>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("qdd", qdd)?;
+) -> Result<&'r DMatrix<f64>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     let n = model.nv();
     if regressor.y.shape() != (n, BODY_PARAMETERS * n) {
-        return Err(Error::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });
+        return Err(AlgorithmError::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });
     }
     // v_j, a_j in the internal joint frames, as the RNEA computes them (a_0 = −g)
     crate::algorithms::rnea::rnea_unchecked(model, data, q, qd, qdd);

@@ -4,69 +4,63 @@
 //! Pinocchio `rnea`. Bodies are treated in their own (local) frames.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::AlgorithmError;
 use crate::joint::sin_cos_angles;
-use crate::model::Model;
+use crate::model::{Friction, Model};
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 
 use super::topology::{gathered, parent_value, send_up, Chain, Topology, Tree};
 use nalgebra::DVector;
 
-/// Which friction terms an algorithm adds to the rigid-body dynamics.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Friction {
-    /// Rigid-body dynamics only (Pinocchio's `rnea`/`aba`).
-    None,
-    /// Viscous friction `B q̇` only.
-    Viscous,
-    /// Viscous and Coulomb friction `B q̇ + τ_c sign(q̇)` (the default).
-    #[default]
-    Full,
-}
-
-/// Computes the joint torques of the rigid-body dynamics, `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`.
+/// Computes the joint torques, `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)`, by the recursive
+/// Newton–Euler algorithm, with the friction terms `τ_f` that `friction` selects.
 ///
 /// ```text
 /// forward, i = 0..n:   ⁱX_λ(i) = X_J(q_i) X_T(i)
 ///                      v_i = ⁱX_λ v_λ + S_i q̇_i                 (v_0 = 0)
 ///                      a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i  (a_0 = −g, gravity)
 ///                      f_i = I_i a_i + v_i ×* I_i v_i
-/// backward, i = n..0:  τ_i = S_iᵀ f_i + armature_i q̈_i
+/// backward, i = n..0:  τ_i = S_iᵀ f_i + armature_i q̈_i (+ τ_f,i)
 ///                      f_λ(i) += λX_i* f_i
 /// ```
 ///
-/// Featherstone (2008) Table 5.1, spatial_v2 `ID.m`, Pinocchio `rnea`. Friction is not included
-/// (see [`inverse_dynamics`]). `q`, `qd`, `qdd` have length nv; the result is stored in
-/// `data.tau` and returned. Checks lengths and finiteness at entry; allocates nothing.
+/// Featherstone (2008) Table 5.1, spatial_v2 `ID.m`, Pinocchio `rnea` (which is
+/// `Friction::None`); with friction, [`friction_torque`] is added. `q`, `qd`, `qdd` have length
+/// nv; the result is stored in `data.tau` and returned. Checks lengths and finiteness at entry;
+/// allocates nothing.
 ///
 /// # Errors
-/// [`crate::Error::Dimension`] or [`crate::Error::NonFinite`] naming the argument.
+/// [`AlgorithmError::Dimension`] or [`AlgorithmError::NonFinite`] naming the argument.
 ///
 /// ```
-/// use armdyn::{builtin, Data, rnea};
+/// use armdyn::{builtin, Data, Friction, rnea};
 /// let model = builtin::planar2(&Default::default()).unwrap();
 /// let mut data = Data::new(&model);
 /// // At rest, horizontal arm: τ = g(q) = [g (m1 + m2) L1 + g m2 L2, g m2 L2] = [29.43, 9.81].
-/// let tau = rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+/// let tau = rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0], Friction::None).unwrap();
 /// assert!((tau[0] - 29.43).abs() < 1e-12 && (tau[1] - 9.81).abs() < 1e-12);
 /// ```
-#[doc(alias = "inverse dynamics")]
+#[doc(alias = "inverse_dynamics")]
+#[doc(alias = "ID")]
 pub fn rnea<'d, S: Real>(
     model: &Model,
     data: &'d mut Data<S>,
     q: &[S],
     qd: &[S],
     qdd: &[S],
-) -> Result<&'d DVector<S>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("qdd", qdd)?;
+    friction: Friction,
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     rnea_unchecked(model, data, q, qd, qdd);
+    if friction != Friction::None {
+        friction_unchecked(model, data, qd, friction);
+        data.tau += &data.friction_torque;
+    }
     Ok(&data.tau)
 }
 
-/// [`rnea`] without the entry checks (lengths must be nv).
+/// [`rnea`] without friction and without the entry checks (lengths must be nv).
 pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
     if model.is_chain() {
         rnea_impl::<S, Chain>(model, data, q, qd, Some(qdd));
@@ -75,8 +69,8 @@ pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]
     }
 }
 
-/// The RNEA passes of [`rnea`] (Featherstone Table 5.1) over a [`Topology`]; `qdd = None`
-/// computes the bias (q̈ = 0) into `data.bias`.
+/// The RNEA of [`rnea`] (Featherstone Table 5.1) over a [`Topology`]: [`rnea_forward_pass`],
+/// then [`rnea_backward_pass`]; `qdd = None` computes the bias (q̈ = 0) into `data.bias`.
 #[inline(always)]
 pub(crate) fn rnea_impl<S: Real, T: Topology>(
     model: &Model,
@@ -85,12 +79,32 @@ pub(crate) fn rnea_impl<S: Real, T: Topology>(
     qd: &[S],
     qdd: Option<&[S]>,
 ) {
-    let n = model.nv();
+    rnea_forward_pass::<S, T>(model, data, q, qd, qdd);
+    rnea_backward_pass::<S, T>(model, data, qdd);
+}
+
+/// RNEA's forward pass: the placements, velocities, accelerations and body forces,
+///
+/// ```text
+/// i = 0..n:  ⁱX_λ(i) = X_J(q_i) X_T(i)
+///            v_i = ⁱX_λ v_λ + S_i q̇_i                 (v_0 = 0)
+///            a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i  (a_0 = −g)
+///            f_i = I_i a_i + v_i ×* I_i v_i
+/// ```
+/// into `data.xj`, `data.v`, `data.a`, `data.f` (Pinocchio's `RneaForwardStep`).
+#[inline(always)]
+fn rnea_forward_pass<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: Option<&[S]>,
+) {
     // a_0 = −g: gravity enters as an acceleration of the base
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let (mut v_last, mut a_last) = (Motion::zero(), a0);
     sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
-    for i in 0..n {
+    for i in 0..model.nv() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
         let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
@@ -112,9 +126,21 @@ pub(crate) fn rnea_impl<S: Real, T: Topology>(
         v_last = v;
         a_last = a;
     }
+}
+
+/// RNEA's backward pass: the subtree forces and their projections,
+///
+/// ```text
+/// i = n..0:  τ_i = S_iᵀ f_i + armature_i q̈_i
+///            f_λ(i) += λX_i* f_i
+/// ```
+/// from the forward pass's `data.f` and `data.xj`, into `data.tau` (`data.bias` when
+/// `qdd = None`) (Pinocchio's `RneaBackwardStep`).
+#[inline(always)]
+fn rnea_backward_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, qdd: Option<&[S]>) {
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
     let mut carried = Force::zero();
-    for i in (0..n).rev() {
+    for i in (0..model.nv()).rev() {
         let f = gathered::<T, _>(data.f[i], carried);
         data.f[i] = f;
         // τ_i = S_iᵀ f_i + armature_i q̈_i
@@ -132,10 +158,15 @@ pub(crate) fn rnea_impl<S: Real, T: Topology>(
 /// # Errors
 /// As [`rnea`].
 #[doc(alias = "nle")]
+#[doc(alias = "nonLinearEffects")]
 #[doc(alias = "nonlinear_effects")]
-pub fn bias<'d, S: Real>(model: &Model, data: &'d mut Data<S>, q: &[S], qd: &[S]) -> Result<&'d DVector<S>> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+pub fn bias<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
     bias_unchecked(model, data, q, qd);
     Ok(&data.bias)
 }
@@ -158,16 +189,19 @@ pub(crate) fn bias_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]
 ///        = 0      if q̇ = 0
 /// ```
 ///
-/// as Corke's Robotics Toolbox models `Tc = [Tc⁺, Tc⁻]`. At exactly zero velocity Coulomb
-/// friction exerts no torque (no stiction is modelled). Stored in `data.friction_torque`;
-/// allocates nothing.
+/// as Corke's Robotics Toolbox models `Tc = [Tc⁺, Tc⁻]` ([`Friction::torque`]). At exactly zero
+/// velocity Coulomb friction exerts no torque (no stiction is modelled). Stored in
+/// `data.friction_torque`; allocates nothing.
+///
+/// # Errors
+/// [`AlgorithmError::Dimension`] or [`AlgorithmError::NonFinite`] naming `qd`.
 pub fn friction_torque<'d, S: Real>(
     model: &Model,
     data: &'d mut Data<S>,
     qd: &[S],
     friction: Friction,
-) -> Result<&'d DVector<S>> {
-    model.check_input("qd", qd)?;
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_vectors(&[("qd", qd)])?;
     friction_unchecked(model, data, qd, friction);
     Ok(&data.friction_torque)
 }
@@ -188,74 +222,11 @@ pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd:
     }
 }
 
-/// The friction coefficients of an arm in arrays, `b`, `τ_c⁺` and `τ_c⁻` per joint, for callers
-/// that evaluate the friction torque of [`friction_torque`] again and again inside their own
-/// loop over the joints (the simulator's right-hand side): no joint records to read, no
-/// branches. Bit for bit [`Friction::torque`] joint by joint (tested).
-#[derive(Clone, Debug)]
-pub(crate) struct FrictionCoefficients {
-    damping: Vec<f64>,
-    positive: Vec<f64>,
-    negative: Vec<f64>,
-}
-
-impl FrictionCoefficients {
-    pub(crate) fn new(model: &Model) -> Self {
-        let of = |f: fn(&crate::model::Joint) -> f64| model.joints().iter().map(f).collect::<Vec<f64>>();
-        Self {
-            damping: of(|j| j.damping),
-            positive: of(|j| j.friction),
-            negative: of(|j| -j.friction_negative),
-        }
-    }
-
-    /// The coefficient arrays `(b, τ_c⁺, −τ_c⁻)`, one entry per joint.
-    pub(crate) fn arrays(&self) -> (&[f64], &[f64], &[f64]) {
-        (&self.damping, &self.positive, &self.negative)
-    }
-}
-
-/// Viscous and Coulomb friction at velocity `v` from a joint's coefficients `b`, `τ_c⁺` and
-/// `−τ_c⁻`: `b v + (τ_c⁺ if v > 0, −τ_c⁻ if v < 0, else 0)`, [`Friction::Full`]'s law of
-/// [`Friction::torque`] bit for bit, the Coulomb term by two selects (no branches).
-#[inline(always)]
-pub(crate) fn full_friction(b: f64, positive: f64, negative: f64, v: f64) -> f64 {
-    let coulomb = if v < 0.0 { negative } else { 0.0 };
-    let coulomb = if v > 0.0 { positive } else { coulomb };
-    b * v + coulomb
-}
-
-impl Friction {
-    /// The friction torque of one joint at velocity `qd`: `0`, `b q̇`, or `b q̇ + τ_c(q̇)` with
-    /// the direction-dependent Coulomb term of [`friction_torque`] (`τ_c⁺`, `−τ_c⁻` or 0).
-    ///
-    /// Generic over the number type: the Coulomb term's direction is read from `qd`'s value
-    /// (lane by lane, [`Real::select_by_sign`]), and its derivative with respect to q̇ is zero
-    /// (away from q̇ = 0, where it is undefined).
-    #[inline]
-    pub fn torque<S: Real>(self, joint: &crate::model::Joint, qd: S) -> S {
-        match self {
-            Friction::None => S::zero(),
-            Friction::Viscous => S::from_f64(joint.damping) * qd,
-            Friction::Full => {
-                let coulomb = qd.select_by_sign(
-                    S::from_f64(joint.friction),
-                    S::from_f64(-joint.friction_negative),
-                    S::zero(),
-                );
-                S::from_f64(joint.damping) * qd + coulomb
-            }
-        }
-    }
-}
-
-/// Computes the joint torques including friction:
-/// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + B q̇ + τ_c sign(q̇)`.
-///
-/// [`rnea`] plus [`friction_torque`]. Stored in `data.tau`; allocates nothing.
+/// The joint torques including friction: [`rnea`] with `friction`.
 ///
 /// # Errors
 /// As [`rnea`].
+#[deprecated(since = "0.2.0", note = "use `rnea(model, data, q, qd, qdd, friction)`")]
 pub fn inverse_dynamics<'d, S: Real>(
     model: &Model,
     data: &'d mut Data<S>,
@@ -263,17 +234,15 @@ pub fn inverse_dynamics<'d, S: Real>(
     qd: &[S],
     qdd: &[S],
     friction: Friction,
-) -> Result<&'d DVector<S>> {
-    rnea(model, data, q, qd, qdd)?;
-    friction_unchecked(model, data, qd, friction);
-    data.tau += &data.friction_torque;
-    Ok(&data.tau)
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    rnea(model, data, q, qd, qdd, friction)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::random::{random_model, RandomModelOptions, SplitMix64};
+    use crate::model::{full_friction, FrictionCoefficients};
+    use crate::testing::{random_model, RandomModelOptions, SplitMix64};
 
     /// The arrays' friction torque is `Friction::torque` joint by joint, bit for bit, for every
     /// setting: on random trees with friction and on the Puma 560 (direction-dependent Coulomb

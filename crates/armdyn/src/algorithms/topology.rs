@@ -106,7 +106,7 @@ pub(crate) fn send_up<T: Topology, V: Copy + std::ops::AddAssign>(
 
 #[cfg(test)]
 mod tests {
-    use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
     use crate::Data;
 
     /// On a serial chain the chain instantiation and the tree instantiation of RNEA and ABA give
@@ -114,7 +114,7 @@ mod tests {
     #[test]
     fn chain_and_tree_instantiations_agree_bit_for_bit_on_chains() {
         for seed in 0..12 {
-            let opts = crate::random::RandomModelOptions {
+            let opts = crate::testing::RandomModelOptions {
                 prismatic: seed % 2 == 0,
                 friction: true,
                 ..RandomModelOptions::chain(8, seed)

@@ -33,14 +33,15 @@ use rayon::prelude::*;
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 use super::transpose;
-use crate::algorithms::aba::{aba, forward_dynamics};
+use crate::algorithms::aba::aba;
 use crate::algorithms::crba::crba;
 use crate::algorithms::energy::kinetic_energy;
 use crate::algorithms::gravity::{gravity, potential_energy};
-use crate::algorithms::rnea::{bias, inverse_dynamics, rnea, Friction};
+use crate::algorithms::rnea::{bias, rnea};
 use crate::algorithms::{all_terms::all_terms, coriolis::coriolis};
 use crate::data::Data;
 use crate::error::{Error, Result};
+use crate::model::Friction;
 use crate::model::Model;
 use crate::scalar::{Lanes, Real, LANES};
 
@@ -95,47 +96,141 @@ pub enum Path {
     Lanes,
 }
 
-/// The joint-space inertia matrix M(q) by [`crba`]: input `q`, output nv × nv.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct MassMatrix;
+/// The kernels, one row each: the type (with its setting, if any), its inputs, the width of one
+/// state's result, and the call: `Some(slice)` where the algorithm leaves the result in `data`
+/// (row-major already), `None` where the call writes it into `out`.
+macro_rules! kernels {
+    ($(
+        $(#[$doc:meta])*
+        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr;
+        |$k:ident, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr;
+    )*) => {$(
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name $((pub $setting))?;
 
-/// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by RNEA ([`rnea`] for [`Friction::None`], else
-/// [`inverse_dynamics`]): inputs `q, qd, qdd`, output nv.
+        impl Kernel for $name {
+            const INPUTS: usize = [$($input),+].len();
+            fn input_names(&self) -> &'static [&'static str] {
+                &[$($input),+]
+            }
+            #[allow(unused_variables)]
+            fn width(&self, $wm: &Model) -> usize {
+                $width
+            }
+            #[inline]
+            #[allow(unused_variables)]
+            fn eval<'d, S: Real>(
+                &self,
+                $model: &Model,
+                $data: &'d mut Data<S>,
+                $x: &[&[S]],
+                $out: &mut [S],
+            ) -> Result<Option<&'d [S]>> {
+                let $k = self;
+                $eval
+            }
+        }
+    )*};
+}
+
+kernels! {
+    /// The joint-space inertia matrix M(q) by [`crba`]: input `q`, output nv × nv (M is
+    /// symmetric: its column-major storage is its row-major form).
+    MassMatrix ["q"] width(m) m.nv() * m.nv();
+    |k, model, data, x, out| Ok(Some(crba(model, data, x[0])?.as_slice()));
+
+    /// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by [`rnea`] with the friction it holds: inputs `q, qd,
+    /// qdd`, output nv.
+    InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv();
+    |k, model, data, x, out| Ok(Some(rnea(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
+
+    /// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by [`aba`] with the friction it holds: inputs `q, qd,
+    /// tau`, output nv.
+    ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv();
+    |k, model, data, x, out| Ok(Some(aba(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
+
+    /// The gravity torque g(q) ([`gravity`]): input `q`, output nv.
+    GravityTorque ["q"] width(m) m.nv();
+    |k, model, data, x, out| Ok(Some(gravity(model, data, x[0])?.as_slice()));
+
+    /// The bias `C(q, q̇) q̇ + g(q)` ([`bias`]): inputs `q, qd`, output nv.
+    Bias ["q", "qd"] width(m) m.nv();
+    |k, model, data, x, out| Ok(Some(bias(model, data, x[0], x[1])?.as_slice()));
+
+    /// The Coriolis matrix C(q, q̇) ([`coriolis`]): inputs `q, qd`, output nv × nv row-major.
+    Coriolis ["q", "qd"] width(m) m.nv() * m.nv();
+    |k, model, data, x, out| {
+        row_major(out, coriolis(model, data, x[0], x[1])?);
+        Ok(None)
+    };
+
+    /// The kinetic energy ½ q̇ᵀ M q̇ ([`kinetic_energy`]): inputs `q, qd`, output 1.
+    KineticEnergy ["q", "qd"] width(m) 1;
+    |k, model, data, x, out| {
+        out[0] = kinetic_energy(model, data, x[0], x[1])?;
+        Ok(None)
+    };
+
+    /// The potential energy `−Σ m_i gᵀ c_i` ([`potential_energy`]): input `q`, output 1.
+    PotentialEnergy ["q"] width(m) 1;
+    |k, model, data, x, out| {
+        out[0] = potential_energy(model, data, x[0])?;
+        Ok(None)
+    };
+
+    /// Every term at once by [`all_terms`]: inputs `q, qd`; output M (nv², symmetric), C (nv²,
+    /// row-major), g, bias (nv each), T, P, in that order ([`AllTerms::split`] names them).
+    AllTerms ["q", "qd"] width(m) 2 * m.nv() * m.nv() + 2 * m.nv() + 2;
+    |k, model, data, x, out| {
+        all_terms(model, data, x[0], x[1])?;
+        let n = model.nv();
+        let (m, rest) = out.split_at_mut(n * n);
+        let (c, rest) = rest.split_at_mut(n * n);
+        let (g, rest) = rest.split_at_mut(n);
+        let (b, e) = rest.split_at_mut(n);
+        m.copy_from_slice(data.mass_matrix.as_slice());
+        row_major(c, &data.coriolis);
+        g.copy_from_slice(data.gravity_torque.as_slice());
+        b.copy_from_slice(data.bias.as_slice());
+        (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
+        Ok(None)
+    };
+}
+
+/// One state's [`AllTerms`] result, by name (M and C as written: M symmetric, C row-major).
 #[derive(Clone, Copy, Debug)]
-pub struct InverseDynamics(pub Friction);
+pub struct AllTermsRow<'a> {
+    /// M (nv²).
+    pub mass_matrix: &'a [f64],
+    /// C, row-major (nv²).
+    pub coriolis: &'a [f64],
+    /// g (nv).
+    pub gravity_torque: &'a [f64],
+    /// C q̇ + g (nv).
+    pub bias: &'a [f64],
+    /// T.
+    pub kinetic_energy: f64,
+    /// P.
+    pub potential_energy: f64,
+}
 
-/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by ABA ([`aba`] for [`Friction::None`], else
-/// [`forward_dynamics`]): inputs `q, qd, tau`, output nv.
-#[derive(Clone, Copy, Debug)]
-pub struct ForwardDynamics(pub Friction);
-
-/// The gravity torque g(q) ([`gravity`]): input `q`, output nv.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct GravityTorque;
-
-/// The bias `C(q, q̇) q̇ + g(q)` ([`bias`]): inputs `q, qd`, output nv.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Bias;
-
-/// The Coriolis matrix C(q, q̇) ([`coriolis`]): inputs `q, qd`, output nv × nv row-major.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Coriolis;
-
-/// The kinetic energy ½ q̇ᵀ M q̇ ([`kinetic_energy`]): inputs `q, qd`, output 1.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct KineticEnergy;
-
-/// The potential energy `−Σ m_i gᵀ c_i` ([`potential_energy`]): input `q`, output 1.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PotentialEnergy;
-
-/// Every term at once by [`all_terms`]: inputs `q, qd`; output M (nv²), C (nv², row-major),
-/// g, bias (nv each), T, P.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct AllTerms;
-
-fn copy_into<S: Real>(out: &mut [S], from: &[S]) {
-    out.copy_from_slice(from);
+impl AllTerms {
+    /// One state's [`AllTerms`] result (a row of `2 nv² + 2 nv + 2` numbers) by name.
+    pub fn split(row: &[f64], nv: usize) -> AllTermsRow<'_> {
+        let (m, rest) = row.split_at(nv * nv);
+        let (c, rest) = rest.split_at(nv * nv);
+        let (g, rest) = rest.split_at(nv);
+        let (b, e) = rest.split_at(nv);
+        AllTermsRow {
+            mass_matrix: m,
+            coriolis: c,
+            gravity_torque: g,
+            bias: b,
+            kinetic_energy: e[0],
+            potential_energy: e[1],
+        }
+    }
 }
 
 fn row_major<S: Real>(out: &mut [S], m: &nalgebra::DMatrix<S>) {
@@ -144,210 +239,6 @@ fn row_major<S: Real>(out: &mut [S], m: &nalgebra::DMatrix<S>) {
         for j in 0..m.ncols() {
             out[i * n + j] = m[(i, j)];
         }
-    }
-}
-
-impl Kernel for MassMatrix {
-    const INPUTS: usize = 1;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv() * model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        _out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        // M is symmetric: column-major storage is its row-major form.
-        Ok(Some(crba(model, data, x[0])?.as_slice()))
-    }
-}
-
-impl Kernel for InverseDynamics {
-    const INPUTS: usize = 3;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd", "qdd"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        _out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        let tau = match self.0 {
-            Friction::None => rnea(model, data, x[0], x[1], x[2])?,
-            f => inverse_dynamics(model, data, x[0], x[1], x[2], f)?,
-        };
-        Ok(Some(tau.as_slice()))
-    }
-}
-
-impl Kernel for ForwardDynamics {
-    const INPUTS: usize = 3;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd", "tau"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        _out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        let qdd = match self.0 {
-            Friction::None => aba(model, data, x[0], x[1], x[2])?,
-            f => forward_dynamics(model, data, x[0], x[1], x[2], f)?,
-        };
-        Ok(Some(qdd.as_slice()))
-    }
-}
-
-impl Kernel for GravityTorque {
-    const INPUTS: usize = 1;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        _out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        Ok(Some(gravity(model, data, x[0])?.as_slice()))
-    }
-}
-
-impl Kernel for Bias {
-    const INPUTS: usize = 2;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        _out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        Ok(Some(bias(model, data, x[0], x[1])?.as_slice()))
-    }
-}
-
-impl Kernel for Coriolis {
-    const INPUTS: usize = 2;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        model.nv() * model.nv()
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        row_major(out, coriolis(model, data, x[0], x[1])?);
-        Ok(None)
-    }
-}
-
-impl Kernel for KineticEnergy {
-    const INPUTS: usize = 2;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd"]
-    }
-    fn width(&self, _model: &Model) -> usize {
-        1
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        out[0] = kinetic_energy(model, data, x[0], x[1])?;
-        Ok(None)
-    }
-}
-
-impl Kernel for PotentialEnergy {
-    const INPUTS: usize = 1;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q"]
-    }
-    fn width(&self, _model: &Model) -> usize {
-        1
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        out[0] = potential_energy(model, data, x[0])?;
-        Ok(None)
-    }
-}
-
-impl Kernel for AllTerms {
-    const INPUTS: usize = 2;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        let n = model.nv();
-        2 * n * n + 2 * n + 2
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        all_terms(model, data, x[0], x[1])?;
-        let n = model.nv();
-        let (m, rest) = out.split_at_mut(n * n);
-        let (c, rest) = rest.split_at_mut(n * n);
-        let (g, rest) = rest.split_at_mut(n);
-        let (b, e) = rest.split_at_mut(n);
-        copy_into(m, data.mass_matrix.as_slice());
-        row_major(c, &data.coriolis);
-        copy_into(g, data.gravity_torque.as_slice());
-        copy_into(b, data.bias.as_slice());
-        (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
-        Ok(None)
     }
 }
 
@@ -580,13 +471,22 @@ pub fn par_fill<K: Kernel>(
             .into_par_iter()
             .with_min_len(MIN_GROUPS_PER_TASK)
             .map_init(init, |ws, g| eval_group(model, kernel, ws, inputs, &s, g * LANES, &mut [], path))
-            .reduce(|| None, super::lowest)
+            .reduce(|| None, lowest)
     } else {
         out.par_chunks_mut(group)
             .enumerate()
             .with_min_len(MIN_GROUPS_PER_TASK)
             .map_init(init, |ws, (g, rows)| eval_group(model, kernel, ws, inputs, &s, g * LANES, rows, path))
-            .reduce(|| None, super::lowest)
+            .reduce(|| None, lowest)
     };
     first_error.map_or(Ok(()), Err)
+}
+
+/// The error of the lower row (a plain reduction: `flatten` would drive a nested parallel
+/// iterator per row).
+fn lowest<E>(a: Option<(usize, E)>, b: Option<(usize, E)>) -> Option<(usize, E)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
+        (a, b) => a.or(b),
+    }
 }

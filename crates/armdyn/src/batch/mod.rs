@@ -1,19 +1,17 @@
 //! Batch evaluation: many states in, results out in the same order, on all cores.
 //!
-//! The per-state work is [`evaluate_state`]: every term of
+//! There is one batch path, the [`kernel`]s: a per-state computation written once over
+//! [`Real`](crate::scalar::Real), evaluated L states per SIMD instruction and spread over the
+//! rayon pool ([`kernel::par_fill`]) or taken in order ([`kernel::fill`]). The records of
+//! [`evaluate`] are built on it: every term of
 //!
 //! ```text
 //! τ = M(q) q̈ + C(q, q̇) q̇ + B q̇ + τ_c sign(q̇) + g(q)
 //! ```
 //!
-//! at one state. [`evaluate`] runs it over a slice of states with rayon, one [`Data`] workspace
-//! per worker (`map_init`), and [`evaluate_sequential`] runs it on the calling thread with a
-//! single workspace; both return results in input order and give bit-identical numbers, because
-//! each state is evaluated by the same code on a workspace that holds no state between calls.
-//! [`par_map`] and [`map`] are the generic forms, for callers (the `armdyn eval` command, the
-//! benches) that compute something else per item; [`par_fill`] writes fixed-size results
-//! straight into one caller-owned buffer (the Python package's batches: no per-state
-//! allocation, one array out).
+//! at each [`State`], from the [`kernel::AllTerms`] kernel (and [`kernel::InverseDynamics`],
+//! [`kernel::ForwardDynamics`] where a state has q̈ or τ), with the bits of [`evaluate_state`]
+//! state by state.
 //!
 //! The parallel functions run on the current rayon thread pool: all cores by default. To use K
 //! threads, build a pool and call them inside it:
@@ -32,21 +30,17 @@
 //! ```
 
 pub mod kernel;
-mod states;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 mod transpose;
 
-use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::aba::aba;
 use crate::algorithms::all_terms::all_terms;
-use crate::algorithms::rnea::{inverse_dynamics, Friction};
+use crate::algorithms::rnea::rnea;
 use crate::data::Data;
-use crate::error::Result;
-use crate::model::Model;
+use crate::error::{Error, Result};
+use crate::model::{Friction, Model};
+use kernel::{AllTerms, ForwardDynamics, InverseDynamics, Kernel, Path};
 use nalgebra::{DMatrix, DVector};
-use rayon::prelude::*;
-
-/// Fewest items a rayon worker takes at once, so that a workspace is reused over many states.
-const MIN_ITEMS_PER_TASK: usize = 16;
 
 /// One robot state to evaluate: positions and velocities, and optionally accelerations (for
 /// inverse dynamics) and torques (for forward dynamics). Vectors have length nv, model order.
@@ -128,11 +122,11 @@ pub fn evaluate_state(
     let (gravity_torque, bias) = (data.gravity_torque.clone(), data.bias.clone());
     let (kinetic_energy, potential_energy) = (data.kinetic_energy, data.potential_energy);
     let tau = match &state.qdd {
-        Some(qdd) => Some(inverse_dynamics(model, data, q, qd, qdd, friction)?.clone()),
+        Some(qdd) => Some(rnea(model, data, q, qd, qdd, friction)?.clone()),
         None => None,
     };
     let qdd = match &state.tau {
-        Some(tau) => Some(forward_dynamics(model, data, q, qd, tau, friction)?.clone()),
+        Some(tau) => Some(aba(model, data, q, qd, tau, friction)?.clone()),
         None => None,
     };
     Ok(Evaluation { mass_matrix, coriolis, gravity_torque, bias, tau, qdd, kinetic_energy, potential_energy })
@@ -161,7 +155,7 @@ pub fn evaluate_state_lagrange(
     let bias = &coriolis * DVector::from_column_slice(qd) + &gravity_torque;
     let tau = match &state.qdd {
         Some(qdd) => {
-            model.check_input("qdd", qdd)?;
+            model.check_vectors(&[("qdd", qdd)])?;
             let tf = crate::friction_torque(model, data, qd, friction)?;
             Some(&mass_matrix * DVector::from_column_slice(qdd) + &bias + tf)
         }
@@ -202,128 +196,124 @@ impl Evaluation {
 
 /// Evaluates [`evaluate_state`] on every state in parallel, results in input order.
 ///
-/// Consecutive states of the same shape go [`LANES`](crate::scalar::LANES) at a time through
-/// SIMD lanes (see [`kernel`]); the results are the bits of [`evaluate_state`] either way.
-/// Runs on the current rayon pool (all cores unless called inside `ThreadPool::install`), with
-/// one workspace per worker task. Gives the same bits as [`evaluate_sequential`]. Allocates.
+/// Consecutive states of the same shape go through the kernels ([`kernel::AllTerms`], and
+/// [`kernel::InverseDynamics`] / [`kernel::ForwardDynamics`] for their q̈ / τ), L states per SIMD
+/// instruction; the results are the bits of [`evaluate_state`] either way. Runs on the current
+/// rayon pool (all cores unless called inside `ThreadPool::install`). Gives the same bits as
+/// [`evaluate_sequential`]. Allocates.
 ///
 /// # Errors
 /// Each entry is the result of its own state; one bad state does not affect the others.
 pub fn evaluate(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
-    let groups: Vec<Vec<Result<Evaluation>>> = states
-        .par_chunks(crate::scalar::LANES)
-        .with_min_len(MIN_ITEMS_PER_TASK.div_ceil(crate::scalar::LANES))
-        .map_init(
-            || states::Workspace::new(model),
-            |ws, group| states::evaluate_group(model, ws, group, friction),
-        )
-        .collect();
-    groups.into_iter().flatten().collect()
+    evaluate_runs(model, states, friction, true)
 }
 
-/// Evaluates [`evaluate_state`] on every state on the calling thread, in lane groups as
-/// [`evaluate`] does, with one workspace.
+/// Evaluates [`evaluate_state`] on every state on the calling thread, through the kernels as
+/// [`evaluate`] does.
 ///
 /// # Errors
 /// Each entry is the result of its own state.
 pub fn evaluate_sequential(model: &Model, states: &[State], friction: Friction) -> Vec<Result<Evaluation>> {
-    let mut ws = states::Workspace::new(model);
-    states
-        .chunks(crate::scalar::LANES)
-        .flat_map(|group| states::evaluate_group(model, &mut ws, group, friction))
-        .collect()
+    evaluate_runs(model, states, friction, false)
 }
 
-/// Applies `f(data, item)` to every item in parallel and returns the results in input order.
-///
-/// ```text
-/// out[k] = f(data_w, items[k])     data_w: the workspace of the worker task that took item k
-/// ```
-/// `f` must not depend on what an earlier call left in `data` (no armdyn algorithm does), so the
-/// result equals [`map`]'s. Runs on the current rayon pool; allocates one [`Data`] per task.
-pub fn par_map<T, R, F>(model: &Model, items: &[T], f: F) -> Vec<R>
-where
-    T: Sync,
-    R: Send,
-    F: Fn(&mut Data, &T) -> R + Sync + Send,
-{
-    items
-        .par_iter()
-        .with_min_len(MIN_ITEMS_PER_TASK)
-        .map_init(|| Data::new(model), |data, item| f(data, item))
-        .collect()
+/// The shape of a state: whether its vectors have length nv, and which of q̈ and τ it has.
+fn shape(model: &Model, s: &State) -> Option<(bool, bool)> {
+    let fits = |v: &[f64]| v.len() == model.nv();
+    let fine =
+        fits(&s.q) && fits(&s.qd) && s.qdd.as_deref().is_none_or(fits) && s.tau.as_deref().is_none_or(fits);
+    fine.then_some((s.qdd.is_some(), s.tau.is_some()))
 }
 
-/// Applies `f(data, item)` to every item on the calling thread with one [`Data`], in order.
-pub fn map<T, R, F>(model: &Model, items: &[T], f: F) -> Vec<R>
-where
-    F: Fn(&mut Data, &T) -> R,
-{
-    let mut data = Data::new(model);
-    items.iter().map(|item| f(&mut data, item)).collect()
-}
-
-/// Fills row `k` of `out` (`n` rows of `out.len() / n` entries) with `f(data, k, row)`, in
-/// parallel; returns the error of the failing row with the lowest index, and that index.
-///
-/// ```text
-/// out[k·w .. (k+1)·w] = f(data_w, k)     w = out.len() / n; data_w: the worker task's workspace
-/// ```
-/// As with [`par_map`], `f` must not depend on what an earlier call left in `data`, so each row
-/// holds the same bits as a call of `f` on any workspace. Every row is computed even when one
-/// fails (so the error reported does not depend on scheduling). Runs on the current rayon pool;
-/// allocates one [`Data`] per task and nothing per row.
-///
-/// # Errors
-/// `(k, e)`: the lowest row k whose `f` returned `Err(e)`.
-///
-/// # Panics
-/// If `out.len()` is not a multiple of `n` (or `n = 0` and `out` is not empty).
-///
-/// ```
-/// use armdyn::{batch, builtin, crba};
-/// let model = builtin::planar2(&Default::default()).unwrap();
-/// let qs: Vec<f64> = (0..64).flat_map(|k| [0.0, 0.01 * k as f64]).collect();
-/// let mut out = vec![0.0; 64 * 4];
-/// batch::par_fill(&model, &mut out, 64, |data, k, row| {
-///     row.copy_from_slice(crba(&model, data, &qs[2 * k..2 * k + 2])?.as_slice());
-///     Ok::<(), armdyn::Error>(())
-/// })
-/// .unwrap();
-/// assert_eq!(out[3], 1.0); // M22 = m2 L2² + I2 = 1 at every q
-/// ```
-pub fn par_fill<E, F>(model: &Model, out: &mut [f64], n: usize, f: F) -> std::result::Result<(), (usize, E)>
-where
-    E: Send,
-    F: Fn(&mut Data, usize, &mut [f64]) -> std::result::Result<(), E> + Sync + Send,
-{
-    if n == 0 {
-        assert!(out.is_empty(), "par_fill: {} entries for 0 rows", out.len());
-        return Ok(());
+/// [`evaluate`] and [`evaluate_sequential`]: runs of consecutive states of one valid shape
+/// through the kernels; a state of the wrong lengths, and every state of a run in which one
+/// failed, through [`evaluate_state`] (which names the error exactly as a single call does).
+fn evaluate_runs(
+    model: &Model,
+    states: &[State],
+    friction: Friction,
+    parallel: bool,
+) -> Vec<Result<Evaluation>> {
+    let mut out = Vec::with_capacity(states.len());
+    let mut k = 0;
+    while k < states.len() {
+        let Some(kind) = shape(model, &states[k]) else {
+            out.push(evaluate_state(model, &mut Data::new(model), &states[k], friction));
+            k += 1;
+            continue;
+        };
+        let end = (k..states.len()).find(|&j| shape(model, &states[j]) != Some(kind)).unwrap_or(states.len());
+        let run = &states[k..end];
+        match evaluate_run(model, run, kind, friction, parallel) {
+            Ok(records) => out.extend(records.into_iter().map(Ok)),
+            Err(_) => {
+                let mut data = Data::new(model);
+                out.extend(run.iter().map(|s| evaluate_state(model, &mut data, s, friction)));
+            }
+        }
+        k = end;
     }
-    assert!(out.len().is_multiple_of(n), "par_fill: {} entries do not make {n} equal rows", out.len());
-    let width = out.len() / n;
-    let first_error = if width == 0 {
-        (0..n)
-            .into_par_iter()
-            .with_min_len(MIN_ITEMS_PER_TASK)
-            .map_init(|| Data::new(model), |data, k| f(data, k, &mut []).err().map(|e| (k, e)))
-            .reduce(|| None, lowest)
+    out
+}
+
+/// The rows a kernel fills for a run of states, or the run's first failure.
+type Rows = std::result::Result<Vec<f64>, (usize, Error)>;
+
+/// `kernel` on `n` states (`inputs`: N × nv each), on the lane path, spread over the rayon pool
+/// or on the calling thread.
+fn kernel_rows<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, parallel: bool) -> Rows {
+    let mut y = vec![0.0; n * kernel.width(model)];
+    if parallel {
+        kernel::par_fill(model, kernel, inputs, &mut y, Path::Lanes)?;
     } else {
-        out.par_chunks_mut(width)
-            .enumerate()
-            .with_min_len(MIN_ITEMS_PER_TASK)
-            .map_init(|| Data::new(model), |data, (k, row)| f(data, k, row).err().map(|e| (k, e)))
-            .reduce(|| None, lowest)
-    };
-    first_error.map_or(Ok(()), Err)
+        kernel::fill(model, kernel, inputs, &mut y, Path::Lanes)?;
+    }
+    Ok(y)
 }
 
-/// The error of the lower row (a plain reduction: `flatten` would drive a nested parallel
-/// iterator per row).
-fn lowest<E>(a: Option<(usize, E)>, b: Option<(usize, E)>) -> Option<(usize, E)> {
-    match (a, b) {
-        (Some(a), Some(b)) => Some(if a.0 <= b.0 { a } else { b }),
-        (a, b) => a.or(b),
-    }
+/// One run of states of one shape through the kernels; the first failure, if any.
+fn evaluate_run(
+    model: &Model,
+    run: &[State],
+    (with_qdd, with_tau): (bool, bool),
+    friction: Friction,
+    parallel: bool,
+) -> std::result::Result<Vec<Evaluation>, (usize, Error)> {
+    let (n, nv) = (run.len(), model.nv());
+    let stack = |f: fn(&State) -> &[f64]| run.iter().flat_map(f).copied().collect::<Vec<f64>>();
+    let (q, qd) = (stack(|s| &s.q), stack(|s| &s.qd));
+    let all = kernel_rows(model, &AllTerms, &[&q, &qd], n, parallel)?;
+    let tau = match with_qdd {
+        true => {
+            let qdd = stack(|s| s.qdd.as_deref().unwrap_or_default());
+            Some(kernel_rows(model, &InverseDynamics(friction), &[&q, &qd, &qdd], n, parallel)?)
+        }
+        false => None,
+    };
+    let qdd = match with_tau {
+        true => {
+            let tau = stack(|s| s.tau.as_deref().unwrap_or_default());
+            Some(kernel_rows(model, &ForwardDynamics(friction), &[&q, &qd, &tau], n, parallel)?)
+        }
+        false => None,
+    };
+    let width = AllTerms.width(model);
+    let row = |v: &Option<Vec<f64>>, k: usize| {
+        v.as_ref().map(|v| DVector::from_column_slice(&v[k * nv..(k + 1) * nv]))
+    };
+    Ok((0..n)
+        .map(|k| {
+            let t = AllTerms::split(&all[k * width..(k + 1) * width], nv);
+            Evaluation {
+                mass_matrix: DMatrix::from_column_slice(nv, nv, t.mass_matrix),
+                coriolis: DMatrix::from_row_slice(nv, nv, t.coriolis),
+                gravity_torque: DVector::from_column_slice(t.gravity_torque),
+                bias: DVector::from_column_slice(t.bias),
+                tau: row(&tau, k),
+                qdd: row(&qdd, k),
+                kinetic_energy: t.kinetic_energy,
+                potential_energy: t.potential_energy,
+            }
+        })
+        .collect())
 }

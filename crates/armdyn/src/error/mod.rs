@@ -6,11 +6,13 @@
 //! loader finds the line of the joint a [`ModelError`] names) without reading the words. The
 //! causes are boxed, so that `Result<T>` stays small on the hot paths that never fail.
 
+mod algorithm;
 mod model;
 mod parse;
 mod simulation;
 mod symbolic;
 
+pub use algorithm::AlgorithmError;
 pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };
@@ -70,8 +72,10 @@ pub(crate) fn echo(text: &str) -> Cow<'_, str> {
     }
 }
 
-/// Errors from model building, loading and the algorithms.
+/// Errors from model building, loading, simulation and the algorithms (whose own type,
+/// [`AlgorithmError`], converts into this one variant for variant).
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Error {
     /// An input vector has the wrong length.
     #[error("{arg} has length {got}, but the model has nv = {expected}")]
@@ -106,6 +110,31 @@ pub enum Error {
         joint: String,
         /// The pivot value.
         pivot: f64,
+    },
+    /// A frame or joint handle that is not one of this model's.
+    #[error(
+        "{kind} handle {index} is not one of this model's ({count} {kind}s): it was made for another model"
+    )]
+    Handle {
+        /// `"frame"` or `"joint"`.
+        kind: &'static str,
+        /// The handle's index.
+        index: usize,
+        /// How many the model has.
+        count: usize,
+    },
+    /// A result the machine cannot hold: its memory could not be reserved.
+    #[error(
+        "{what} of a model with nv = {nv} needs {} MB, which could not be allocated",
+        bytes.div_ceil(1 << 20)
+    )]
+    Memory {
+        /// The result (`"the mass matrix"`, ...).
+        what: &'static str,
+        /// The model's number of velocity coordinates.
+        nv: usize,
+        /// The bytes asked for.
+        bytes: usize,
     },
     /// The robot description is invalid (structure, inertia, axis, ...).
     #[error("invalid model: {}", one_line(&.0.to_string()))]
@@ -145,6 +174,21 @@ pub enum Error {
     /// A closed form could not be derived or read ([`crate::symbolic`]).
     #[error("{}", one_line(&.0.to_string()))]
     Symbolic(Box<SymbolicError>),
+}
+
+impl From<AlgorithmError> for Error {
+    fn from(e: AlgorithmError) -> Self {
+        match e {
+            AlgorithmError::Dimension { arg, expected, got } => Error::Dimension { arg, expected, got },
+            AlgorithmError::NonFinite { arg, index, joint, value } => {
+                Error::NonFinite { arg, index, joint, value }
+            }
+            AlgorithmError::SingularMassMatrix { joint, pivot } => Error::SingularMassMatrix { joint, pivot },
+            AlgorithmError::Handle { kind, index, count } => Error::Handle { kind, index, count },
+            AlgorithmError::Memory { what, nv, bytes } => Error::Memory { what, nv, bytes },
+            AlgorithmError::UnknownFrame { name } => Error::UnknownFrame { name },
+        }
+    }
 }
 
 impl From<SymbolicError> for Error {

@@ -558,6 +558,12 @@ pub enum ModelSpecError {
         /// The SEED text.
         text: String,
     },
+    /// A random model asked of a build without the `testing` feature.
+    #[error("random models ({joints} joints asked for) need armdyn's `testing` feature")]
+    RandomNeedsTesting {
+        /// N.
+        joints: usize,
+    },
     /// Text after SEED.
     #[error("{spec}: unexpected ':{extra}' (use random:N, random:N:SEED or random-tree:N[:SEED])")]
     RandomExtra {

@@ -86,9 +86,9 @@ pub fn base_parameters(model: &Model, columns: Columns, states: usize, seed: u64
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));
     let mut block = DMatrix::zeros(n, p);
     let mut w = DMatrix::zeros(n * states, p);
-    let mut rng = crate::random::SplitMix64::new(seed);
+    let mut rng = crate::rng::SplitMix64::new(seed);
     for s in 0..states {
-        let (q, qd, qdd, _) = crate::random::random_state(model, &mut rng);
+        let (q, qd, qdd, _) = crate::rng::random_state(model, &mut rng);
         regressor_row_block(model, &mut data, &mut reg, columns, &q, &qd, &qdd, &mut block)?;
         w.rows_mut(n * s, n).copy_from(&block);
     }

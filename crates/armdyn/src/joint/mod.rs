@@ -138,6 +138,19 @@ impl JointModel {
         }
     }
 
+    /// `U = I^A S` for the unit motion subspace: the third column of the articulated inertia
+    /// `[[A, B], [Bᵀ, D]]`, entry by entry: `(A e_z; Bᵀ e_z)` for a revolute joint, `(B e_z; D e_z)`
+    /// for a prismatic one.
+    #[inline(always)]
+    pub fn articulated_times_axis<S: Real>(&self, ia: &ArticulatedInertia<S>) -> Force<S> {
+        let column_z = |m: &M3<S>| V3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
+        if self.prismatic {
+            Force { n: column_z(&ia.b), f: column_z(&ia.d) }
+        } else {
+            Force { n: column_z(&ia.a), f: V3::new(ia.b[(2, 0)], ia.b[(2, 1)], ia.b[(2, 2)]) }
+        }
+    }
+
     /// `Sᵀ f`: the component of a force along the joint's axis.
     #[inline(always)]
     pub fn project<S: Real>(&self, f: &Force<S>) -> S {

@@ -4,9 +4,9 @@
 mod steps {
     use super::super::*;
 
-    use crate::random::SplitMix64;
     use crate::spatial::{axis_angle, Inertia, Se3};
     use crate::spatial::{rotation_z_to, sin_cos, Mat3, Vec3};
+    use crate::testing::SplitMix64;
 
     fn close(a: &[f64], b: &[f64]) -> bool {
         a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-13 * (1.0 + x.abs()))
@@ -143,14 +143,14 @@ mod reference_arms {
     fn real_arms_have_dh_placements_after_the_root() {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/robots");
         for robot in ["panda_fixed_fingers", "ur5_robot", "kinova", "xarm7", "z1", "talos_left_arm"] {
-            let m = crate::loaders::load_model(&format!("{dir}/{robot}.urdf")).unwrap();
+            let m = crate::load_model(&format!("{dir}/{robot}.urdf")).unwrap();
             assert!(m.jm[0].dh.is_none(), "{robot}: the root keeps a general placement");
             assert!(m.jm[1..].iter().all(|j| j.dh.is_some()), "{robot}: {:?}", m.jm);
             assert!(m.dh_chain, "{robot}");
         }
         // random chains (as in tests/invariants.rs) take it too, prismatic joints and every
         // special twist included
-        use crate::random::{random_model, RandomModelOptions};
+        use crate::testing::{random_model, RandomModelOptions};
         let mut kinds = std::collections::HashSet::new();
         let mut with_prismatic = 0;
         for seed in 400..408 {
@@ -169,7 +169,7 @@ mod reference_arms {
             assert!(kinds.contains(k), "no {k} twist among {kinds:?}");
         }
         // the Panda with its two fingers is a tree (the general path)
-        let m = crate::loaders::load_model(&format!("{dir}/panda.urdf")).unwrap();
+        let m = crate::load_model(&format!("{dir}/panda.urdf")).unwrap();
         assert!(!m.is_chain() && !m.dh_chain);
     }
 }

@@ -1,4 +1,5 @@
-//! Model loaders: every way to name a model resolves to a [`Model`](crate::Model) here.
+//! Model loaders: the file formats a [`Model`](crate::Model) is read from ([`crate::spec`] names
+//! models and dispatches here).
 //!
 //! A model is named by a path ending in `.urdf` or `.toml`, or by a built-in name: a real arm
 //! (`panda`, `ur5`, `kinova`, …, see [`crate::builtin::robots`]), `puma560`, or a planar arm with
@@ -10,16 +11,14 @@
 //! | `*.toml` with a `[dh]` table | [`dh`] | a Denavit–Hartenberg table (standard or modified) |
 //! | `*.toml` with `[[joint]]` tables | [`model_file`] | armdyn's native model file |
 //! | `panda`, `ur5`, `ur10`, `kinova`, `xarm7`, `z1`, `talos_left_arm`, `finger_edu`, `double_pendulum` | [`crate::builtin::robots`] | embedded URDFs |
-//! | `planar2`, `planarN`, `puma560` | [`crate::builtin`], [`dh::puma560`] | built-in arms |
+//! | `planar2`, `planarN`, `puma560` | [`crate::builtin`] | built-in arms |
 
 pub mod dh;
 pub mod model_file;
 mod source;
-mod spec;
 mod text;
 mod toml_util;
 pub mod urdf;
 pub mod urdf_write;
 
-pub use spec::{load_model, ModelSpec};
 pub use text::MAX_XML_DEPTH;

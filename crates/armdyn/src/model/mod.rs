@@ -17,14 +17,17 @@
 //! (so that placements take the Denavit–Hartenberg form, see the crate-private `dh` module). Everything public
 //! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Error, Result};
 use crate::joint::{internal_frames, Dh, JointModel};
 use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod build;
+mod friction;
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
+pub use friction::Friction;
+pub(crate) use friction::{full_friction, FrictionCoefficients};
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -408,21 +411,59 @@ impl Model {
 }
 
 impl Model {
-    /// Checks an input vector once at entry: length nv and finite entries.
-    pub(crate) fn check_input<S: Real>(&self, arg: &'static str, x: &[S]) -> Result<()> {
+    /// The one entry check of an algorithm's inputs: the configuration `q` and the velocity-sized
+    /// vectors `vectors` (`("qd", qd)`, …) have length nv and finite entries. The first failure is
+    /// returned, naming the argument (and for a non-finite entry its index, joint and value).
+    #[inline]
+    pub(crate) fn check_state<S: Real>(
+        &self,
+        q: &[S],
+        vectors: &[(&'static str, &[S])],
+    ) -> std::result::Result<(), AlgorithmError> {
+        self.check_vector("q", q)?;
+        self.check_vectors(vectors)
+    }
+
+    /// [`Model::check_state`] for velocity-sized vectors only.
+    #[inline]
+    pub(crate) fn check_vectors<S: Real>(
+        &self,
+        vectors: &[(&'static str, &[S])],
+    ) -> std::result::Result<(), AlgorithmError> {
+        vectors.iter().try_for_each(|(arg, x)| self.check_vector(arg, x))
+    }
+
+    /// Checks that `i` is one of this model's joint indices.
+    pub(crate) fn check_joint(&self, i: usize) -> std::result::Result<(), AlgorithmError> {
+        let count = self.joints.len();
+        if i < count {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Handle { kind: "joint", index: i, count })
+        }
+    }
+
+    /// Checks that `f` is one of this model's frame indices.
+    pub(crate) fn check_frame(&self, f: usize) -> std::result::Result<(), AlgorithmError> {
+        let count = self.frames.len();
+        if f < count {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Handle { kind: "frame", index: f, count })
+        }
+    }
+
+    /// One input vector: length nv, finite entries.
+    fn check_vector<S: Real>(&self, arg: &'static str, x: &[S]) -> std::result::Result<(), AlgorithmError> {
         if x.len() != self.nv() {
-            return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
+            return Err(AlgorithmError::Dimension { arg, expected: self.nv(), got: x.len() });
         }
         let not_finite = |v: f64, _: f64| !v.is_finite();
         if x.iter().any(|v| v.any_lane(*v, not_finite)) {
             for (k, v) in x.iter().enumerate() {
                 if let Some(value) = (0..S::LANES).map(|l| v.lane(l)).find(|v| !v.is_finite()) {
-                    return Err(Error::NonFinite {
-                        arg,
-                        index: k,
-                        joint: self.joints[k].name.clone(),
-                        value,
-                    });
+                    let joint = self.joints[k].name.clone();
+                    return Err(AlgorithmError::NonFinite { arg, index: k, joint, value });
                 }
             }
         }

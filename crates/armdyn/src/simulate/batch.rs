@@ -26,7 +26,7 @@ use super::explicit::{stage_argument, update, ButcherTableau, EULER, RK4};
 use super::guard::{check_state, divergence_of_error};
 use super::rhs::power;
 use super::settings::{Integrator, JointLimits, Settings};
-use crate::algorithms::aba::forward_dynamics;
+use crate::algorithms::aba::aba;
 use crate::data::Data;
 use crate::error::{Error, Result, SimulationError};
 use crate::model::Model;
@@ -73,7 +73,7 @@ impl<S: Real> Stepper<S> {
             };
             // k_s = (q̇, q̈, q̇ᵀ τ, q̇ᵀ τ_f) at the stage argument
             let (q, qd) = (&arg[..n], &arg[n..2 * n]);
-            let qdd = forward_dynamics(model, &mut self.data, q, qd, &self.tau, settings.friction)
+            let qdd = aba(model, &mut self.data, q, qd, &self.tau, settings.friction)
                 .map_err(|e| divergence_of_error(e, step, t))?;
             let ks = &mut rest[0];
             ks[..n].copy_from_slice(qd);
@@ -147,7 +147,7 @@ impl<'m> BatchSimulator<'m> {
                 return Err(Error::Dimension { arg, expected: sims * n, got: x.len() });
             }
             for k in 0..sims {
-                model.check_input(arg, &x[k * n..(k + 1) * n])?;
+                model.check_vectors(&[(arg, &x[k * n..(k + 1) * n])])?;
             }
         }
         let clamp = |j: usize, v: f64| settings.torque_limits.as_ref().map_or(v, |l| v.clamp(-l[j], l[j]));

@@ -14,7 +14,7 @@
 //! ≤ 0.8 × min(half range, π/2)` around the middle of its range, and within its velocity limit.
 
 use crate::model::Model;
-use crate::random::SplitMix64;
+use crate::rng::SplitMix64;
 
 /// A Fourier-series excitation (see the module docs).
 #[derive(Clone, Debug, PartialEq)]

@@ -344,7 +344,7 @@ mod tests {
     /// stages in one loop) round as the plain formulas, entry by entry, bit for bit.
     #[test]
     fn stage_argument_and_update_round_as_the_plain_formulas() {
-        let mut rng = crate::random::SplitMix64::new(7);
+        let mut rng = crate::testing::SplitMix64::new(7);
         let mut v = |len: usize| (0..len).map(|_| 10.0 * rng.next_f64() - 5.0).collect::<Vec<f64>>();
         for len in [1, 3, 16, 17, 33] {
             for (tableau, h) in [(&EULER, 1e-3), (&RK4, 1e-3), (&DOPRI5, 0.37)] {
@@ -385,8 +385,8 @@ mod tests {
     fn rk4_step_is_the_tableau_step() {
         use super::super::impacts::RestingWork;
         use super::super::input::Input;
-        use crate::algorithms::rnea::Friction;
-        use crate::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+        use crate::model::Friction;
+        use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
         let panda = crate::load_model("panda").unwrap();
         let tree = random_model(&RandomModelOptions::everything(9, 4)).unwrap();
         for (model, input) in [(&panda, Input::Zero), (&tree, Input::Constant(vec![0.5; 9]))] {

@@ -53,7 +53,8 @@ pub(super) fn check_outputs(
 }
 
 /// Turns an error of a right-hand-side evaluation into a divergence error naming the step.
-pub(super) fn divergence_of_error(e: Error, step: u64, t: f64) -> Error {
+pub(super) fn divergence_of_error(e: impl Into<Error>, step: u64, t: f64) -> Error {
+    let e = e.into();
     match e {
         Error::NonFinite { arg, joint, value, .. } => {
             let cause = Divergence::NotFiniteInStage;

@@ -124,7 +124,8 @@ pub(super) struct ImpactWork {
     limits: Limits,
     /// Joints on a limit: `(joint, +1 at a lower limit / −1 at an upper one)`.
     active: Vec<(usize, f64)>,
-    /// Columns `M⁻¹ e_k` of the active joints, in `active` order.
+    /// Columns `M⁻¹ e_k` of the active joints, in `active` order (one per joint with a limit: only
+    /// those can be active, so a model without limits holds none).
     w: Vec<DVector<f64>>,
     /// Accumulated impulses, in `active` order.
     lambda: Vec<f64>,
@@ -133,7 +134,9 @@ pub(super) struct ImpactWork {
 impl ImpactWork {
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
-        let (active, w, lambda) = (Vec::with_capacity(n), vec![DVector::zeros(n); n], vec![0.0; n]);
+        let limited =
+            model.joints().iter().filter(|j| j.limits.lower.is_some() || j.limits.upper.is_some()).count();
+        let (active, w, lambda) = (Vec::with_capacity(n), vec![DVector::zeros(n); limited], vec![0.0; n]);
         Self { limits: Limits::new(model), active, w, lambda }
     }
 }
@@ -219,8 +222,8 @@ fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut Impac
     let ImpactWork { active, w, lambda, .. } = work;
     let (q, qd) = y.split_at(n);
     // the factorisation depends on q only: any q̇ and τ will do
-    w[0].fill(0.0);
-    aba_unchecked(model, data, q, &qd[..n], w[0].as_slice())?;
+    lambda.fill(0.0);
+    aba_unchecked(model, data, q, &qd[..n], lambda)?;
     for (a, &(k, _)) in active.iter().enumerate() {
         w[a].fill(0.0);
         w[a][k] = 1.0;
@@ -278,5 +281,5 @@ fn stops_now(limits: &Limits, y: &[f64]) -> bool {
 fn mechanical_energy(model: &Model, data: &mut Data, y: &[f64]) -> Result<f64> {
     let n = model.nv();
     let (q, qd) = (&y[..n], &y[n..2 * n]);
-    crate::algorithms::energy::mechanical_energy(model, data, q, qd)
+    Ok(crate::algorithms::energy::mechanical_energy(model, data, q, qd)?)
 }

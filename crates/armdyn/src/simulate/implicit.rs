@@ -28,10 +28,12 @@
 use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
-use crate::algorithms::aba::forward_dynamics;
-use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
-use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
+use crate::algorithms::aba::aba;
+use crate::algorithms::derivatives::gravity::gravity_derivatives;
+use crate::algorithms::derivatives::rnea::rnea_derivatives;
+use crate::algorithms::derivatives::Derivatives;
 use crate::error::{Result, SimulationError};
+use crate::model::Model;
 use crate::Friction;
 use nalgebra::{DMatrix, DVector};
 
@@ -64,11 +66,18 @@ pub(super) struct ImplicitWork {
     q_ref: Vec<f64>,
     qd_ref: Vec<f64>,
     qdd_ref: Vec<f64>,
+    /// The derivatives of the inverse dynamics (and of g), with their scratch.
+    derivatives: Derivatives,
 }
 
 impl ImplicitWork {
-    pub(super) fn new(n: usize) -> Self {
-        Self {
+    /// The buffers for `model`, the derivatives' results reserved (a step allocates nothing).
+    pub(super) fn new(model: &Model) -> Result<Self> {
+        let n = model.nv();
+        let mut derivatives = Derivatives::new(model);
+        derivatives.reserve_all()?;
+        Ok(Self {
+            derivatives,
             u: DVector::zeros(n),
             q1: DVector::zeros(n),
             delta: DVector::zeros(n),
@@ -83,7 +92,7 @@ impl ImplicitWork {
             q_ref: vec![0.0; n],
             qd_ref: vec![0.0; n],
             qdd_ref: vec![0.0; n],
-        }
+        })
     }
 }
 
@@ -135,10 +144,9 @@ pub(super) fn implicit_euler_step(
         for k in 0..n {
             w.net[k] = rhs.tau[k] - w.coulomb[k];
         }
-        forward_dynamics(model, data, q1, u, w.net.as_slice(), friction)
-            .map_err(|e| divergence_of_error(e, step, t))?;
+        aba(model, data, q1, u, w.net.as_slice(), friction).map_err(|e| divergence_of_error(e, step, t))?;
         let qdd = std::mem::take(&mut data.qdd);
-        inverse_dynamics_derivatives(model, data, q1, u, qdd.as_slice(), friction)
+        rnea_derivatives(model, data, &mut w.derivatives, q1, u, qdd.as_slice(), friction)
             .map_err(|e| divergence_of_error(e, step, t))?;
         // −M r with r = u − q̇ᵗ − h f
         let m = &data.mass_matrix;
@@ -151,7 +159,7 @@ pub(super) fn implicit_euler_step(
         }
         data.qdd = qdd;
         // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
-        let d = &data.derivatives;
+        let d = &w.derivatives;
         for j in 0..n {
             for i in 0..n {
                 w.k[(i, j)] = m[(i, j)]
@@ -215,8 +223,8 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
             }
         }
         Input::Controller(Controller::PdGravity { gains, .. }) => {
-            gravity_derivatives_unchecked(model, &mut rhs.data, q1);
-            w.tq.copy_from(&rhs.data.derivatives.dg_dq);
+            let dg = gravity_derivatives(model, &mut rhs.data, &mut w.derivatives, q1)?;
+            w.tq.copy_from(dg);
             for j in 0..n {
                 w.tq[(j, j)] -= gains.kp[j];
                 w.tv[(j, j)] = -gains.kd[j];
@@ -229,8 +237,8 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
             for j in 0..n {
                 w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * (w.q_ref[j] - q1[j]);
             }
-            inverse_dynamics_derivatives(model, &mut rhs.data, q1, u, &w.qdd_ref, rhs.friction)?;
-            let d = &rhs.data.derivatives;
+            let d =
+                rnea_derivatives(model, &mut rhs.data, &mut w.derivatives, q1, u, &w.qdd_ref, rhs.friction)?;
             let m = &rhs.data.mass_matrix;
             for j in 0..n {
                 for i in 0..n {

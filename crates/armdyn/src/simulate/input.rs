@@ -2,9 +2,10 @@
 
 use super::series::{SplineReference, TorqueSeries};
 use crate::algorithms::gravity::gravity_unchecked;
-use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
+use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked};
 use crate::data::Data;
 use crate::error::{Result, SimulationError};
+use crate::model::Friction;
 use crate::model::Model;
 use nalgebra::DVector;
 

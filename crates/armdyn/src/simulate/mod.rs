@@ -160,8 +160,7 @@ impl<'m> Simulator<'m> {
     /// joint's limits.
     pub fn new(model: &'m Model, settings: Settings, input: Input, q0: &[f64], qd0: &[f64]) -> Result<Self> {
         let n = model.nv();
-        model.check_input("q0", q0)?;
-        model.check_input("qd0", qd0)?;
+        model.check_vectors(&[("q0", q0), ("qd0", qd0)])?;
         settings.check(model)?;
         if settings.joint_limits == JointLimits::InelasticStop {
             for (k, j) in model.joints().iter().enumerate() {
@@ -178,14 +177,22 @@ impl<'m> Simulator<'m> {
         y.as_mut_slice()[..n].copy_from_slice(q0);
         y.as_mut_slice()[n..2 * n].copy_from_slice(qd0);
         let settings_integrator = settings.integrator;
+        let implicit = (settings_integrator == Integrator::ImplicitEuler)
+            .then(|| implicit::ImplicitWork::new(model))
+            .transpose()?;
+        let mut rhs = Rhs::new(
+            model,
+            input,
+            settings.friction,
+            settings.torque_limits.clone(),
+            (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
+        );
+        if implicit.is_some() {
+            // implicit Euler's Newton matrix needs M
+            rhs.data.reserve_mass_matrix()?;
+        }
         Ok(Self {
-            rhs: Rhs::new(
-                model,
-                input,
-                settings.friction,
-                settings.torque_limits.clone(),
-                (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
-            ),
+            rhs,
             h: settings.dt,
             settings,
             t: 0.0,
@@ -198,8 +205,7 @@ impl<'m> Simulator<'m> {
             sample_tau: DVector::zeros(n),
             impact: ImpactWork::new(model),
             impact_work: 0.0,
-            implicit: (settings_integrator == Integrator::ImplicitEuler)
-                .then(|| implicit::ImplicitWork::new(n)),
+            implicit,
         })
     }
 

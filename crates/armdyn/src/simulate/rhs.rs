@@ -7,11 +7,11 @@
 
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
-use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
-use crate::algorithms::rnea::{full_friction, Friction, FrictionCoefficients};
+use crate::algorithms::aba::{aba, aba_unchecked};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::model::{full_friction, Friction, FrictionCoefficients};
 use crate::scalar::Real;
 use nalgebra::DVector;
 
@@ -118,7 +118,7 @@ impl<'m> Rhs<'m> {
         };
         if !finite {
             // the checked path names the argument and the joint that is not finite
-            forward_dynamics(model, data, q, qd, tau, self.friction)?;
+            aba(model, data, q, qd, tau, self.friction)?;
         }
         // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
         let held = match &mut self.resting {

@@ -1,8 +1,8 @@
 //! The settings of a simulation: the integrator, the step, friction, tolerances, joint and
 //! torque limits, the divergence bound.
 
-use crate::algorithms::rnea::Friction;
 use crate::error::{Error, Requirement, Result, SimulationError};
+use crate::model::Friction;
 use crate::model::Model;
 
 /// The time-stepping method.

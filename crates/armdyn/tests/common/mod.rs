@@ -3,7 +3,7 @@
 
 /// The library's seeded RNG (SplitMix64), shared by the tests.
 #[allow(unused_imports)]
-pub use armdyn::random::SplitMix64 as Rng;
+pub use armdyn::testing::SplitMix64 as Rng;
 
 /// The vendored Pinocchio 4.1 reference data (`tests/data/pinocchio/`, provenance in its README).
 pub fn reference_dir() -> std::path::PathBuf {

@@ -4,21 +4,21 @@
 //! beyond what the algorithm itself allocates.
 #![allow(dead_code)]
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{Data, Friction, Model, ReferenceFrame, Result};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{Data, Derivatives, Friction, Model, ReferenceFrame, Result};
 
-/// Every public algorithm that writes into [`Data`], by name.
+/// Every public algorithm that writes into [`Data`] (or a [`Derivatives`] workspace), by name.
 pub const ALGORITHMS: [&str; 28] = [
     "rnea",
-    "inverse_dynamics",
-    "inverse_dynamics(viscous)",
+    "rnea(full)",
+    "rnea(viscous)",
     "crba",
     "coriolis",
     "gravity",
     "bias",
     "friction_torque",
     "aba",
-    "forward_dynamics",
+    "aba(full)",
     "forward_dynamics_cholesky",
     "kinetic_energy",
     "potential_energy",
@@ -30,12 +30,12 @@ pub const ALGORITHMS: [&str; 28] = [
     "body_com_jacobian",
     "rnea_derivatives",
     "rnea_derivatives(dqd)",
-    "inverse_dynamics_derivatives",
+    "rnea_derivatives(full)",
     "coriolis_derivatives",
     "aba_derivatives",
     "aba_derivatives(dqd)",
     "aba_derivatives(minv)",
-    "forward_dynamics_derivatives",
+    "aba_derivatives(full)",
     "gravity_derivatives",
 ];
 
@@ -47,7 +47,7 @@ pub struct State {
     pub tau: Vec<f64>,
 }
 
-/// `count` seeded random states of `model` (see [`armdyn::random::random_state`]).
+/// `count` seeded random states of `model` (see [`armdyn::testing::random_state`]).
 pub fn states(model: &Model, seed: u64, count: usize) -> Vec<State> {
     let mut rng = SplitMix64::new(seed);
     (0..count)
@@ -85,20 +85,38 @@ pub fn tip_frame(model: &Model) -> usize {
     model.frames().len() - 1
 }
 
+/// The workspaces the algorithms write: a [`Data`] and a [`Derivatives`].
+pub struct Workspace {
+    pub data: Data,
+    pub derivatives: Derivatives,
+}
+
+impl Workspace {
+    /// Both workspaces for `model`, every result reserved (so that not even a first call
+    /// allocates).
+    pub fn new(model: &Model) -> Self {
+        let (mut data, mut derivatives) = (Data::new(model), Derivatives::new(model));
+        data.reserve_all().unwrap();
+        derivatives.reserve_all().unwrap();
+        Self { data, derivatives }
+    }
+}
+
 /// Calls the algorithm `name` (one of [`ALGORITHMS`]).
-pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Result<Out<'d>> {
+pub fn call<'d>(name: &str, model: &Model, ws: &'d mut Workspace, s: &State) -> Result<Out<'d>> {
     let last = model.nv() - 1;
+    let (data, dv) = (&mut ws.data, &mut ws.derivatives);
     let jacobian = |data: &'d mut Data, rf| -> Result<Out<'d>> {
         Ok(Out::Slice(armdyn::frame_jacobian(model, data, &s.q, tip_frame(model), rf)?.as_slice()))
     };
     Ok(match name {
-        "rnea" => Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd)?.as_slice()),
-        "inverse_dynamics" => {
-            Out::Slice(armdyn::inverse_dynamics(model, data, &s.q, &s.qd, &s.qdd, Friction::Full)?.as_slice())
+        "rnea" => Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd, Friction::None)?.as_slice()),
+        "rnea(full)" => {
+            Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd, Friction::Full)?.as_slice())
         }
-        "inverse_dynamics(viscous)" => Out::Slice(
-            armdyn::inverse_dynamics(model, data, &s.q, &s.qd, &s.qdd, Friction::Viscous)?.as_slice(),
-        ),
+        "rnea(viscous)" => {
+            Out::Slice(armdyn::rnea(model, data, &s.q, &s.qd, &s.qdd, Friction::Viscous)?.as_slice())
+        }
         "crba" => Out::Slice(armdyn::crba(model, data, &s.q)?.as_slice()),
         "coriolis" => Out::Slice(armdyn::coriolis(model, data, &s.q, &s.qd)?.as_slice()),
         "gravity" => Out::Slice(armdyn::gravity(model, data, &s.q)?.as_slice()),
@@ -106,12 +124,18 @@ pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Res
         "friction_torque" => {
             Out::Slice(armdyn::friction_torque(model, data, &s.qd, Friction::Full)?.as_slice())
         }
-        "aba" => Out::Slice(armdyn::aba(model, data, &s.q, &s.qd, &s.tau)?.as_slice()),
-        "forward_dynamics" => {
-            Out::Slice(armdyn::forward_dynamics(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?.as_slice())
-        }
+        "aba" => Out::Slice(armdyn::aba(model, data, &s.q, &s.qd, &s.tau, Friction::None)?.as_slice()),
+        "aba(full)" => Out::Slice(armdyn::aba(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?.as_slice()),
         "forward_dynamics_cholesky" => Out::Slice(
-            armdyn::forward_dynamics_cholesky(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?.as_slice(),
+            armdyn::algorithms::cholesky::forward_dynamics_cholesky(
+                model,
+                data,
+                &s.q,
+                &s.qd,
+                &s.tau,
+                Friction::Full,
+            )?
+            .as_slice(),
         ),
         "kinetic_energy" => Out::Scalar(armdyn::kinetic_energy(model, data, &s.q, &s.qd)?),
         "potential_energy" => Out::Scalar(armdyn::potential_energy(model, data, &s.q)?),
@@ -124,48 +148,55 @@ pub fn call<'d>(name: &str, model: &Model, data: &'d mut Data, s: &State) -> Res
         "frame_jacobian(local_world_aligned)" => jacobian(data, ReferenceFrame::LocalWorldAligned)?,
         "frame_jacobian(local)" => jacobian(data, ReferenceFrame::Local)?,
         "body_com_jacobian" => Out::Slice(armdyn::body_com_jacobian(model, data, &s.q, last)?.as_slice()),
-        "rnea_derivatives" => {
-            Out::Slice(armdyn::rnea_derivatives(model, data, &s.q, &s.qd, &s.qdd)?.0.as_slice())
-        }
-        "rnea_derivatives(dqd)" => {
-            Out::Slice(armdyn::rnea_derivatives(model, data, &s.q, &s.qd, &s.qdd)?.1.as_slice())
-        }
-        "inverse_dynamics_derivatives" => Out::Slice(
-            armdyn::inverse_dynamics_derivatives(model, data, &s.q, &s.qd, &s.qdd, Friction::Full)?
-                .1
+        "rnea_derivatives" => Out::Slice(
+            armdyn::rnea_derivatives(model, data, dv, &s.q, &s.qd, &s.qdd, Friction::None)?
+                .dtau_dq
+                .as_slice(),
+        ),
+        "rnea_derivatives(dqd)" => Out::Slice(
+            armdyn::rnea_derivatives(model, data, dv, &s.q, &s.qd, &s.qdd, Friction::None)?
+                .dtau_dqd
+                .as_slice(),
+        ),
+        "rnea_derivatives(full)" => Out::Slice(
+            armdyn::rnea_derivatives(model, data, dv, &s.q, &s.qd, &s.qdd, Friction::Full)?
+                .dtau_dqd
                 .as_slice(),
         ),
         "coriolis_derivatives" => {
-            Out::Slice(armdyn::coriolis_derivatives(model, data, &s.q, &s.qd)?.0.as_slice())
+            Out::Slice(armdyn::coriolis_derivatives(model, data, dv, &s.q, &s.qd)?.dtau_dq.as_slice())
         }
-        "aba_derivatives" => {
-            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.0.as_slice())
-        }
-        "aba_derivatives(dqd)" => {
-            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.1.as_slice())
-        }
-        "aba_derivatives(minv)" => {
-            Out::Slice(armdyn::aba_derivatives(model, data, &s.q, &s.qd, &s.tau)?.2.as_slice())
-        }
-        "forward_dynamics_derivatives" => Out::Slice(
-            armdyn::forward_dynamics_derivatives(model, data, &s.q, &s.qd, &s.tau, Friction::Full)?
-                .1
+        "aba_derivatives" => Out::Slice(
+            armdyn::aba_derivatives(model, data, dv, &s.q, &s.qd, &s.tau, Friction::None)?.dqdd_dq.as_slice(),
+        ),
+        "aba_derivatives(dqd)" => Out::Slice(
+            armdyn::aba_derivatives(model, data, dv, &s.q, &s.qd, &s.tau, Friction::None)?
+                .dqdd_dqd
                 .as_slice(),
         ),
-        "gravity_derivatives" => Out::Slice(armdyn::gravity_derivatives(model, data, &s.q)?.as_slice()),
+        "aba_derivatives(minv)" => Out::Slice(
+            armdyn::aba_derivatives(model, data, dv, &s.q, &s.qd, &s.tau, Friction::None)?.minv.as_slice(),
+        ),
+        "aba_derivatives(full)" => Out::Slice(
+            armdyn::aba_derivatives(model, data, dv, &s.q, &s.qd, &s.tau, Friction::Full)?
+                .dqdd_dqd
+                .as_slice(),
+        ),
+        "gravity_derivatives" => Out::Slice(armdyn::gravity_derivatives(model, data, dv, &s.q)?.as_slice()),
         other => panic!("unknown algorithm {other}"),
     })
 }
 
 /// Calls `name` and copies its result out as plain numbers (allocates: not for `no_alloc`).
 /// Forward kinematics yields every joint's and frame's world pose (rotation and translation).
-pub fn outputs(name: &str, model: &Model, data: &mut Data, s: &State) -> Vec<f64> {
-    match call(name, model, data, s).unwrap_or_else(|e| panic!("{name} on {}: {e}", model.name)) {
+pub fn outputs(name: &str, model: &Model, ws: &mut Workspace, s: &State) -> Vec<f64> {
+    match call(name, model, ws, s).unwrap_or_else(|e| panic!("{name} on {}: {e}", model.name)) {
         Out::Slice(x) => x.to_vec(),
         Out::Scalar(x) => vec![x],
         Out::Poses => {
-            let joints = (0..model.nv()).map(|i| armdyn::joint_placement(model, data, i));
-            let frames = (0..model.frames().len()).map(|f| armdyn::frame_placement(model, data, f));
+            let data = &ws.data;
+            let joints = (0..model.nv()).map(|i| armdyn::joint_placement(model, data, i).unwrap());
+            let frames = (0..model.frames().len()).map(|f| armdyn::frame_placement(model, data, f).unwrap());
             joints
                 .chain(frames)
                 .flat_map(|x| x.rot.iter().chain(x.trans.iter()).copied().collect::<Vec<_>>())

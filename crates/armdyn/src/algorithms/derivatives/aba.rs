@@ -7,103 +7,91 @@
 use crate::algorithms::cholesky::cholesky_solve_in_place;
 use crate::algorithms::rnea::friction_unchecked;
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::Friction;
 use nalgebra::DMatrix;
 
+use super::{Derivatives, ForwardDynamicsDerivatives};
+
 use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_matrix, passes};
 
-/// Computes the derivatives of the rigid-body forward dynamics
-/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` with respect to q, q̇ and τ.
+/// Computes the derivatives of the forward dynamics
+/// `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))` with respect to q, q̇ and τ, with the friction
+/// terms `τ_f` that `friction` selects.
 ///
 /// ```text
 /// passes of rnea_derivatives at q̈ = 0: bias C q̇ + g, M (and everything but the q̈ terms)
-/// M = L Lᵀ (Cholesky),  q̈ = M⁻¹ (τ − bias),  then the q̈ terms (linear in q̈) added
-/// ∂τ/∂q, ∂τ/∂q̇ at (q, q̇, q̈)                    M⁻¹ = L⁻ᵀ L⁻¹
+/// M = L Lᵀ (Cholesky),  q̈ = M⁻¹ (τ − τ_f − bias),  then the q̈ terms (linear in q̈) added
+/// ∂τ/∂q, ∂τ/∂q̇ (+ B) at (q, q̇, q̈)              M⁻¹ = L⁻ᵀ L⁻¹
 /// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
 /// ```
 ///
-/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which obtains q̈ and
-/// M⁻¹ from ABA-like sweeps instead). Here M comes free with the RNEA-derivative passes, so q̈
-/// needs no ABA: one Cholesky factorisation gives q̈ and M⁻¹ (measured faster than running ABA
-/// first and the derivative passes at its q̈). Friction is not included (see
-/// [`forward_dynamics_derivatives`]). Results (nv × nv, row i = acceleration i, column k =
-/// coordinate k) in `data.derivatives.dqdd_dq`, `.dqdd_dqd`, `.minv`; q̈ in `data.qdd`; also
-/// fills `dtau_dq`, `dtau_dqd`, `data.mass_matrix` and `data.chol`. Allocates nothing.
+/// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which is
+/// `Friction::None`, and obtains q̈ and M⁻¹ from ABA-like sweeps instead). Here M comes free
+/// with the RNEA-derivative passes, so q̈ needs no ABA: one Cholesky factorisation gives q̈ and
+/// M⁻¹ (measured faster than running ABA first and the derivative passes at its q̈). Viscous
+/// friction adds B = diag(b) to ∂τ/∂q̇; Coulomb friction is piecewise constant in q̇ (zero
+/// derivative for q̇ ≠ 0; at q̇ = 0 the jump has none, and zero is used). Results (nv × nv,
+/// row i = acceleration i, column k = coordinate k) in `derivatives.dqdd_dq`, `.dqdd_dqd`,
+/// `.minv`, returned by name; q̈ in `data.qdd`; also fills `dtau_dq`, `dtau_dqd`,
+/// `data.mass_matrix` and `data.chol`. Allocates nothing after the first call.
 ///
 /// # Errors
-/// Wrong lengths or non-finite inputs; [`crate::Error::SingularMassMatrix`] naming the joint.
+/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint;
+/// [`AlgorithmError::Memory`] when the first call cannot allocate the results.
 ///
 /// ```
-/// use armdyn::{builtin, Data, aba_derivatives, crba};
+/// use armdyn::{builtin, crba, Data, Derivatives, Friction, aba_derivatives};
 /// let model = builtin::planar2(&Default::default()).unwrap();
-/// let mut data = Data::new(&model);
+/// let (mut data, mut derivatives) = (Data::new(&model), Derivatives::new(&model));
 /// let (q, qd, tau) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
-/// let minv = aba_derivatives(&model, &mut data, &q, &qd, &tau).unwrap().2.clone();
+/// let d = aba_derivatives(&model, &mut data, &mut derivatives, &q, &qd, &tau, Friction::None).unwrap();
+/// let minv = d.minv.clone();
 /// let m = crba(&model, &mut data, &q).unwrap();
 /// assert!((m * minv - nalgebra::DMatrix::<f64>::identity(2, 2)).abs().max() < 1e-12);
 /// ```
 #[doc(alias = "computeABADerivatives")]
-pub fn aba_derivatives<'d>(
+#[doc(alias = "forward_dynamics_derivatives")]
+pub fn aba_derivatives<'w>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
-    forward_dynamics_derivatives(model, data, q, qd, tau, Friction::None)
-}
-
-/// Computes the derivatives of the forward dynamics with friction,
-/// `q̈ = M⁻¹ (τ − C q̇ − g − B q̇ − τ_c(q̇))`, with respect to q, q̇ and τ.
-///
-/// ```text
-/// ∂q̈/∂q = −M⁻¹ ∂τ_rnea/∂q     ∂q̈/∂q̇ = −M⁻¹ (∂τ_rnea/∂q̇ + B)     ∂q̈/∂τ = M⁻¹
-/// ```
-///
-/// at q̈ = [`crate::forward_dynamics`]`(q, q̇, τ, friction)`, B = diag(b) unless `friction` is
-/// `None`. Coulomb friction is piecewise constant in q̇ (zero derivative for q̇ ≠ 0; at q̇ = 0 the
-/// jump has none, and zero is used). Otherwise as [`aba_derivatives`].
-///
-/// # Errors
-/// As [`aba_derivatives`].
-pub fn forward_dynamics_derivatives<'d>(
-    model: &Model,
-    data: &'d mut Data,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
     friction: Friction,
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>, &'d DMatrix<f64>)> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("tau", tau)?;
+) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    data.reserve_mass_matrix()?;
+    data.reserve_cholesky()?;
+    derivatives.reserve_forward(model.nv())?;
+    let d = derivatives;
     let n = model.nv();
     // the passes at q̈ = 0: the bias C q̇ + g in data.tau, M
     friction_unchecked(model, data, qd, friction);
-    passes(model, data, q, qd, None, true);
-    fill_mass_matrix(model, data);
+    passes(model, data, d, q, qd, None, true);
+    fill_mass_matrix(model, data, d);
     // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
-    factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n)
-        .map_err(|(k, pivot)| Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot })?;
+    factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
+        AlgorithmError::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot }
+    })?;
     let mut qdd = std::mem::take(&mut data.qdd);
     for k in 0..n {
         qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
     }
     cholesky_solve_in_place(data, &mut qdd);
     // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
-    add_acceleration(model, data, qdd.as_slice());
+    add_acceleration(model, data, d, qdd.as_slice());
     data.qdd = qdd;
-    fill_derivatives(model, data);
-    add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
+    fill_derivatives(model, data, d);
+    add_viscous(model, &mut d.dtau_dqd, friction);
     // M⁻¹ = L⁻ᵀ L⁻¹
-    let d = &mut data.derivatives;
     inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
     neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
-    Ok((&d.dqdd_dq, &d.dqdd_dqd, &d.minv))
+    Ok(ForwardDynamicsDerivatives { dqdd_dq: &d.dqdd_dq, dqdd_dqd: &d.dqdd_dqd, minv: &d.minv })
 }
 
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing

@@ -3,11 +3,14 @@
 //!
 //! Pinocchio `computeGeneralizedGravityDerivatives`.
 
+use crate::data::reserve_square;
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::spatial::{Force, Motion, Vec3};
 use nalgebra::DMatrix;
+
+use super::Derivatives;
 
 /// Computes the derivative of the gravity torque, `∂g/∂q` (nv × nv).
 ///
@@ -24,32 +27,41 @@ use nalgebra::DMatrix;
 /// ```
 ///
 /// The equations of [`super::rnea::rnea_derivatives`] with v = 0, q̈ = 0 (ψ = 0, İ = 0).
-/// Pinocchio `computeGeneralizedGravityDerivatives`. Stored in `data.derivatives.dg_dq` (row i
-/// = torque i, column k = coordinate k); g itself in `data.gravity_torque`. Allocates nothing.
+/// Pinocchio `computeGeneralizedGravityDerivatives`. Stored in `derivatives.dg_dq` (row i =
+/// torque i, column k = coordinate k); g itself in `data.gravity_torque`. Allocates nothing
+/// after the first call.
 ///
 /// # Errors
-/// `q` of the wrong length or not finite.
+/// `q` of the wrong length or not finite; [`AlgorithmError::Memory`] when the first call cannot
+/// allocate the result.
 ///
 /// ```
-/// use armdyn::{builtin, Data, gravity_derivatives};
+/// use armdyn::{builtin, Data, Derivatives, gravity_derivatives};
 /// let model = builtin::planar2(&Default::default()).unwrap();
-/// let mut data = Data::new(&model);
+/// let (mut data, mut derivatives) = (Data::new(&model), Derivatives::new(&model));
 /// // g_2 = g m2 L2 cos(q1 + q2): ∂g_2/∂q_1 = ∂g_2/∂q_2 = −9.81 · 1 · 1 · sin(π/2) at q = (π/2, 0)
-/// let dg = gravity_derivatives(&model, &mut data, &[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+/// let q = [std::f64::consts::FRAC_PI_2, 0.0];
+/// let dg = gravity_derivatives(&model, &mut data, &mut derivatives, &q).unwrap();
 /// assert!((dg[(1, 0)] + 9.81).abs() < 1e-12 && (dg[(1, 1)] + 9.81).abs() < 1e-12);
 /// ```
 #[doc(alias = "computeGeneralizedGravityDerivatives")]
-pub fn gravity_derivatives<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
-    model.check_input("q", q)?;
-    gravity_derivatives_unchecked(model, data, q);
-    Ok(&data.derivatives.dg_dq)
+pub fn gravity_derivatives<'w>(
+    model: &Model,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
+    q: &[f64],
+) -> Result<&'w DMatrix<f64>, AlgorithmError> {
+    model.check_state(q, &[])?;
+    reserve_square(&mut derivatives.dg_dq, model.nv(), "∂g/∂q")?;
+    gravity_derivatives_unchecked(model, data, derivatives, q);
+    Ok(&derivatives.dg_dq)
 }
 
-pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+/// [`gravity_derivatives`] on a checked q, its result reserved.
+pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, d: &mut Derivatives, q: &[f64]) {
     let n = model.nv();
     let g = model.gravity();
     crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
-    let d = &mut data.derivatives;
     for i in 0..n {
         let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));

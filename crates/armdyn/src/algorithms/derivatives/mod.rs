@@ -9,18 +9,49 @@
 //!
 //! Every matrix is nv × nv, row i = output joint i, column k = input joint k, model joint order.
 //! Derivatives with respect to q are with respect to the joint coordinates themselves (one angle
-//! per continuous joint). Results are stored in [`Derivatives`] (`data.derivatives`).
+//! per continuous joint). Results are stored in a [`Derivatives`] workspace of their own (made
+//! once with [`Derivatives::new`], beside the model's [`crate::Data`]), and the functions return
+//! them by name ([`InverseDynamicsDerivatives`], [`ForwardDynamicsDerivatives`]).
 
 pub mod aba;
 pub mod gravity;
 pub mod rnea;
 
+use crate::data::reserve_square;
+use crate::error::AlgorithmError;
+use crate::model::Model;
 use crate::spatial::{Force, Inertia, Mat3, Motion, Vec3};
 use nalgebra::DMatrix;
 
-/// The results and the scratch of the derivative algorithms, part of [`crate::Data`]
-/// (`data.derivatives`), allocated once by [`crate::Data::new`]. Matrices are nv × nv, row i =
-/// output joint i, column k = input joint k.
+/// The derivatives of the inverse dynamics that [`rnea::rnea_derivatives`] (and
+/// [`rnea::coriolis_derivatives`], of `C(q, q̇) q̇`) return: borrows of the [`Derivatives`]
+/// workspace, nv × nv, row i = torque i, column k = coordinate k.
+#[derive(Clone, Copy, Debug)]
+pub struct InverseDynamicsDerivatives<'a> {
+    /// ∂τ/∂q.
+    pub dtau_dq: &'a DMatrix<f64>,
+    /// ∂τ/∂q̇.
+    pub dtau_dqd: &'a DMatrix<f64>,
+}
+
+/// The derivatives of the forward dynamics that [`aba::aba_derivatives`] returns: borrows of the
+/// [`Derivatives`] workspace, nv × nv, row i = acceleration i, column k = coordinate k.
+#[derive(Clone, Copy, Debug)]
+pub struct ForwardDynamicsDerivatives<'a> {
+    /// ∂q̈/∂q.
+    pub dqdd_dq: &'a DMatrix<f64>,
+    /// ∂q̈/∂q̇.
+    pub dqdd_dqd: &'a DMatrix<f64>,
+    /// ∂q̈/∂τ = M⁻¹, full and symmetric.
+    pub minv: &'a DMatrix<f64>,
+}
+
+/// The results and the scratch of the derivative algorithms: a workspace of its own beside
+/// [`crate::Data`] (as the regressor's is), so that a `Data` carries none of it. [`Derivatives::new`]
+/// allocates the per-joint scratch; each nv × nv result is allocated by the first call that
+/// computes it (an allocation that cannot be met is [`AlgorithmError::Memory`]), and no call
+/// allocates after that. Matrices are nv × nv, row i = output joint i, column k = input joint k;
+/// a result not computed yet is empty (0 × 0).
 #[derive(Clone, Debug)]
 pub struct Derivatives {
     /// ∂τ/∂q (rnea_derivatives, inverse_dynamics_derivatives, coriolis_derivatives: ∂(C q̇)/∂q).
@@ -66,9 +97,10 @@ pub struct Derivatives {
 }
 
 impl Derivatives {
-    /// Allocates the matrices and the scratch for `n` joints.
-    pub(crate) fn new(n: usize) -> Self {
-        let m = || DMatrix::zeros(n, n);
+    /// Allocates the per-joint scratch for `model` (the nv × nv results follow on first use).
+    pub fn new(model: &Model) -> Self {
+        let n = model.nv();
+        let m = || DMatrix::zeros(0, 0);
         Self {
             dtau_dq: m(),
             dtau_dqd: m(),
@@ -92,8 +124,35 @@ impl Derivatives {
         }
     }
 
-    /// Fills every buffer with NaN.
-    pub(crate) fn fill_nan(&mut self) {
+    /// Reserves the results that the derivatives of the inverse dynamics write (∂τ/∂q, ∂τ/∂q̇).
+    pub(crate) fn reserve_inverse(&mut self, nv: usize) -> Result<(), AlgorithmError> {
+        reserve_square(&mut self.dtau_dq, nv, "∂τ/∂q")?;
+        reserve_square(&mut self.dtau_dqd, nv, "∂τ/∂q̇")
+    }
+
+    /// Reserves the results of the derivatives of the forward dynamics (and of the inverse
+    /// dynamics, which they pass through).
+    pub(crate) fn reserve_forward(&mut self, nv: usize) -> Result<(), AlgorithmError> {
+        self.reserve_inverse(nv)?;
+        reserve_square(&mut self.dqdd_dq, nv, "∂q̈/∂q")?;
+        reserve_square(&mut self.dqdd_dqd, nv, "∂q̈/∂q̇")?;
+        reserve_square(&mut self.minv, nv, "M⁻¹")
+    }
+
+    /// Reserves every result now (the derivatives of the inverse and forward dynamics and of g),
+    /// so that no call allocates afterwards, not even the first.
+    ///
+    /// # Errors
+    /// [`AlgorithmError::Memory`] naming the result that the machine cannot hold.
+    pub fn reserve_all(&mut self) -> Result<(), AlgorithmError> {
+        let nv = self.v.len();
+        self.reserve_forward(nv)?;
+        reserve_square(&mut self.dg_dq, nv, "∂g/∂q")
+    }
+
+    /// Fills every buffer with NaN (for tests that check no algorithm reads stale data).
+    #[doc(hidden)]
+    pub fn fill_nan(&mut self) {
         let nan = f64::NAN;
         let m = Motion::new(Vec3::repeat(nan), Vec3::repeat(nan));
         let f = Force::new(Vec3::repeat(nan), Vec3::repeat(nan));

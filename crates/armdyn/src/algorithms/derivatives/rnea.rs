@@ -7,11 +7,13 @@
 //! are the rates ψ_k = Ṡ_k and α_k = S̈_k of the axis.
 
 use crate::data::Data;
-use crate::error::Result;
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::spatial::{skew, Inertia, Mat3, Motion, Vec3};
 use crate::Friction;
 use nalgebra::DMatrix;
+
+use super::{Derivatives, InverseDynamicsDerivatives};
 
 /// Computes the derivatives of the rigid-body inverse dynamics
 /// `τ(q, q̇, q̈) = M(q) q̈ + C(q, q̇) q̇ + g(q)` with respect to q and q̇.
@@ -41,87 +43,72 @@ use nalgebra::DMatrix;
 /// ∂v_i/∂q̇_k = S_k and ∂a_i/∂q̇_k = S_k × v_i + 2 ψ_k.
 ///
 /// Carpentier & Mansard (RSS 2018), Pinocchio `computeRNEADerivatives` (which also returns M).
-/// Friction is not included (see [`inverse_dynamics_derivatives`]); ∂τ/∂q̈ = M. `q`, `qd`,
-/// `qdd` have length nv. Results (nv × nv, row i = torque i, column k = coordinate k): ∂τ/∂q
-/// in `data.derivatives.dtau_dq`, ∂τ/∂q̇ in `data.derivatives.dtau_dqd`, M in
-/// `data.mass_matrix` and τ in `data.tau`. Allocates nothing.
+/// With friction (`friction` ≠ `None`), viscous friction adds B = diag(b) to ∂τ/∂q̇; the
+/// Coulomb term τ_c(q̇) is piecewise constant in q̇ (its derivative is zero for q̇ ≠ 0 and does
+/// not exist at q̇ = 0, where zero is returned too); ∂τ/∂q̈ = M. `q`, `qd`, `qdd` have length
+/// nv. Results (nv × nv, row i = torque i, column k = coordinate k): ∂τ/∂q in
+/// `derivatives.dtau_dq`, ∂τ/∂q̇ in `derivatives.dtau_dqd` (returned by name), M in
+/// `data.mass_matrix` and the rigid-body τ in `data.tau`. Allocates nothing after the first call.
 ///
 /// # Errors
-/// [`crate::Error::Dimension`] or [`crate::Error::NonFinite`] naming the argument.
+/// [`AlgorithmError::Dimension`] or [`AlgorithmError::NonFinite`] naming the argument;
+/// [`AlgorithmError::Memory`] when the first call cannot allocate the results.
 ///
 /// ```
-/// use armdyn::{builtin, Data, rnea_derivatives};
+/// use armdyn::{builtin, Data, Derivatives, Friction, rnea_derivatives};
 /// let model = builtin::planar2(&Default::default()).unwrap();
-/// let mut data = Data::new(&model);
+/// let (mut data, mut derivatives) = (Data::new(&model), Derivatives::new(&model));
 /// // At rest, the planar arm's torque changes only through gravity: ∂τ/∂q̇ = 0, and
 /// // ∂τ_2/∂q_1 = ∂τ_2/∂q_2 = −g m2 L2 sin(q1 + q2) = 0 at q = 0.
-/// let (dq, dqd) = rnea_derivatives(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
-/// assert!(dqd.iter().all(|x| x.abs() < 1e-12));
-/// assert!(dq[(1, 0)].abs() < 1e-12 && dq[(1, 1)].abs() < 1e-12);
+/// let z = [0.0, 0.0];
+/// let d = rnea_derivatives(&model, &mut data, &mut derivatives, &z, &z, &z, Friction::None).unwrap();
+/// assert!(d.dtau_dqd.iter().all(|x| x.abs() < 1e-12));
+/// assert!(d.dtau_dq[(1, 0)].abs() < 1e-12 && d.dtau_dq[(1, 1)].abs() < 1e-12);
 /// ```
 #[doc(alias = "computeRNEADerivatives")]
-pub fn rnea_derivatives<'d>(
+#[doc(alias = "inverse_dynamics_derivatives")]
+pub fn rnea_derivatives<'w>(
     model: &Model,
-    data: &'d mut Data,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    model.check_input("qdd", qdd)?;
-    rnea_derivatives_unchecked(model, data, q, qd, Some(qdd), true);
-    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
-}
-
-/// Computes the derivatives of the inverse dynamics with friction,
-/// `τ = M q̈ + C q̇ + g + B q̇ + τ_c(q̇)`, with respect to q and q̇.
-///
-/// ```text
-/// ∂τ/∂q = ∂τ_rnea/∂q        ∂τ/∂q̇ = ∂τ_rnea/∂q̇ + B   (B = diag(b) unless friction = None)
-/// ```
-///
-/// The Coulomb term τ_c(q̇) is piecewise constant in q̇: its derivative is zero for q̇ ≠ 0 and does
-/// not exist at q̇ = 0 (a jump from −τ_c⁻ to τ_c⁺), where zero is returned too. As
-/// [`rnea_derivatives`] otherwise (results in `data.derivatives.dtau_dq`, `.dtau_dqd`).
-///
-/// # Errors
-/// As [`rnea_derivatives`].
-pub fn inverse_dynamics_derivatives<'d>(
-    model: &Model,
-    data: &'d mut Data,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
     friction: Friction,
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
-    rnea_derivatives(model, data, q, qd, qdd)?;
-    add_viscous(model, &mut data.derivatives.dtau_dqd, friction);
-    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
+) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    data.reserve_mass_matrix()?;
+    derivatives.reserve_inverse(model.nv())?;
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true);
+    add_viscous(model, &mut derivatives.dtau_dqd, friction);
+    Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
 
 /// Computes the derivatives of the Coriolis and centrifugal torque C(q, q̇) q̇ with respect to q
 /// and q̇: [`rnea_derivatives`] at q̈ = 0 without gravity.
 ///
 /// ```text
-/// ∂(C q̇)/∂q  (nv × nv)  in data.derivatives.dtau_dq
-/// ∂(C q̇)/∂q̇  (nv × nv)  in data.derivatives.dtau_dqd   (= C + ∂C/∂q̇ · q̇, not C)
+/// ∂(C q̇)/∂q  (nv × nv)  in derivatives.dtau_dq
+/// ∂(C q̇)/∂q̇  (nv × nv)  in derivatives.dtau_dqd   (= C + ∂C/∂q̇ · q̇, not C)
 /// ```
 ///
-/// Allocates nothing. `data.tau` holds C q̇ afterwards.
+/// Returned as an [`InverseDynamicsDerivatives`] (its `dtau_dq` is ∂(C q̇)/∂q). Allocates
+/// nothing after the first call. `data.tau` holds C q̇ afterwards.
 ///
 /// # Errors
 /// As [`rnea_derivatives`].
-pub fn coriolis_derivatives<'d>(
+pub fn coriolis_derivatives<'w>(
     model: &Model,
-    data: &'d mut Data,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
     q: &[f64],
     qd: &[f64],
-) -> Result<(&'d DMatrix<f64>, &'d DMatrix<f64>)> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
-    rnea_derivatives_unchecked(model, data, q, qd, None, false);
-    Ok((&data.derivatives.dtau_dq, &data.derivatives.dtau_dqd))
+) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
+    data.reserve_mass_matrix()?;
+    derivatives.reserve_inverse(model.nv())?;
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false);
+    Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
 
 /// Adds the viscous coefficients to the diagonal of ∂τ/∂q̇ (nothing for `Friction::None`).
@@ -148,14 +135,15 @@ fn inertia_rate(i: &Inertia, v: &Motion) -> Inertia {
 pub(crate) fn rnea_derivatives_unchecked(
     model: &Model,
     data: &mut Data,
+    d: &mut Derivatives,
     q: &[f64],
     qd: &[f64],
     qdd: Option<&[f64]>,
     gravity: bool,
 ) {
-    passes(model, data, q, qd, qdd, gravity);
-    fill_mass_matrix(model, data);
-    fill_derivatives(model, data);
+    passes(model, data, d, q, qd, qdd, gravity);
+    fill_mass_matrix(model, data, d);
+    fill_derivatives(model, data, d);
 }
 
 /// The forward and backward passes: everything per joint that the entries need, τ in
@@ -163,6 +151,7 @@ pub(crate) fn rnea_derivatives_unchecked(
 pub(crate) fn passes(
     model: &Model,
     data: &mut Data,
+    d: &mut Derivatives,
     q: &[f64],
     qd: &[f64],
     qdd: Option<&[f64]>,
@@ -171,7 +160,6 @@ pub(crate) fn passes(
     let n = model.nv();
     let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
     crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
-    let d = &mut data.derivatives;
     for i in 0..n {
         let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
         let parent = model.parent[i];
@@ -236,9 +224,8 @@ pub(crate) fn passes(
 /// Adds what an acceleration `qdd` changes in [`passes`] run with q̈ = 0 (all of it is linear
 /// in q̈): `Δa_i = Δa_λ + S_i q̈_i`, `Δα_i = Δa_λ × S_i`, `ΔF_i = Σ_subtree I_j Δa_j`,
 /// `ΔΓ_i = I^c_i Δα_i + S_i ×* ΔF_i`, `Δτ_i = S_i·ΔF_i + armature_i q̈_i`.
-pub(crate) fn add_acceleration(model: &Model, data: &mut Data, qdd: &[f64]) {
+pub(crate) fn add_acceleration(model: &Model, data: &mut Data, d: &mut Derivatives, qdd: &[f64]) {
     let n = model.nv();
-    let d = &mut data.derivatives;
     // (the passes' v, a and F are not needed any more: they hold Δa, Δα and ΔF here)
     for i in 0..n {
         let s = data.o_s[i];
@@ -266,9 +253,9 @@ pub(crate) fn add_acceleration(model: &Model, data: &mut Data, qdd: &[f64]) {
 
 /// `data.mass_matrix`: `M_ik = U_i·S_k` (k ⪯ i), `S_i·U_k` (k ≻ i), 0 across branches, plus
 /// the armature on the diagonal.
-pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
+pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data, d: &Derivatives) {
     let n = model.nv();
-    let (d, m) = (&data.derivatives, &mut data.mass_matrix);
+    let m = &mut data.mass_matrix;
     for k in 0..n {
         let (s_k, u_k) = (data.o_s[k], d.u[k]);
         let col = &mut m.as_mut_slice()[k * n..(k + 1) * n];
@@ -287,9 +274,8 @@ pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data) {
 
 /// `dtau_dq`, `dtau_dqd` from the per-joint quantities of [`passes`] (the table of
 /// [`rnea_derivatives`]).
-pub(crate) fn fill_derivatives(model: &Model, data: &mut Data) {
+pub(crate) fn fill_derivatives(model: &Model, data: &Data, d: &mut Derivatives) {
     let n = model.nv();
-    let d = &mut data.derivatives;
     let (dq, dv) = (d.dtau_dq.as_mut_slice(), d.dtau_dqd.as_mut_slice());
     for k in 0..n {
         let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);

@@ -1,62 +1,14 @@
-//! Seeded random models and states, for tests, benchmarks and `armdyn bench`.
+//! Testing aids: seeded random models and states, for tests, benchmarks, `armdyn bench` and the
+//! `random:N` model specs (feature `testing`, which the command line and the Python package
+//! enable).
 //!
-//! The generator needs no external crate: [`SplitMix64`] is a small, well-mixed 64-bit RNG.
+//! The generator is the library's own [`SplitMix64`], a small, well-mixed 64-bit RNG.
 
 use crate::error::Result;
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
-use crate::spatial::{axis_angle, Mat3, Se3, Vec3};
+use crate::spatial::{Mat3, Se3, Vec3};
 
-/// A small deterministic RNG (SplitMix64).
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// A generator from `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self(seed ^ 0x5DEE_CE66_D1CE_4E5B)
-    }
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u1 = self.next_f64().max(1e-300);
-        let u2 = self.next_f64();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-    /// Uniform integer in 0..n.
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n.max(1) as u64) as usize
-    }
-    /// A random unit vector.
-    pub fn unit_vector(&mut self) -> Vec3 {
-        loop {
-            let v = Vec3::new(self.normal(), self.normal(), self.normal());
-            let n = v.norm();
-            if n > 1e-6 {
-                return v / n;
-            }
-        }
-    }
-    /// A random rotation.
-    pub fn rotation(&mut self) -> Mat3 {
-        let axis = self.unit_vector();
-        axis_angle(&axis, self.uniform(-std::f64::consts::PI, std::f64::consts::PI))
-    }
-}
+pub use crate::rng::{random_state, SplitMix64};
 
 /// What a random model may contain.
 #[derive(Clone, Debug, PartialEq)]
@@ -165,24 +117,6 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
         k += 1;
     }
     b.build()
-}
-
-/// A random state: q uniform within the limits (or [−π, π] when unlimited), q̇, q̈ ~ N(0, 1),
-/// τ ~ N(0, 10²). Returns `(q, qd, qdd, tau)`.
-pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-    let n = model.nv();
-    let q = model
-        .joints()
-        .iter()
-        .map(|j| match (j.limits.lower, j.limits.upper) {
-            (Some(lo), Some(hi)) if hi > lo => rng.uniform(lo, hi),
-            _ => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
-        })
-        .collect();
-    let qd = (0..n).map(|_| rng.normal()).collect();
-    let qdd = (0..n).map(|_| rng.normal()).collect();
-    let tau = (0..n).map(|_| 10.0 * rng.normal()).collect();
-    (q, qd, qdd, tau)
 }
 
 /// A full state sample: positions, velocities, accelerations and torques (see [`random_sample`]).

@@ -1,12 +1,15 @@
-//! The model spec: every way to name a model, parsed in one place into a [`ModelSpec`].
+//! The model spec: every way to name a model, parsed in one place into a [`ModelSpec`], and
+//! [`load_model`], which loads what it names. It sits above the loaders (files) and the
+//! built-ins (embedded arms), which both build a [`Model`].
 
 use std::path::PathBuf;
 
-use super::{dh, model_file, urdf};
 use crate::builtin::{self, robots, PlanarParams};
 use crate::error::{Error, ModelSpecError, Result};
+use crate::loaders::{model_file, urdf};
 use crate::model::{Model, MAX_JOINTS};
-use crate::random::{random_model, RandomModelOptions};
+#[cfg(feature = "testing")]
+use crate::testing::{random_model, RandomModelOptions};
 
 /// A model, as named on a command line or in a config: a file, a built-in arm, or a random
 /// model for tests and benches.
@@ -15,14 +18,14 @@ use crate::random::{random_model, RandomModelOptions};
 /// *.urdf                      → Urdf (urdf::from_file)
 /// *.toml                      → Toml (model_file::from_file; a [dh] table: dh::from_str)
 /// panda, ur5, kinova, …        → Robot (builtin::robots, embedded URDFs)
-/// puma560                     → Puma560 (dh::puma560)
+/// puma560                     → Puma560 (builtin::puma560)
 /// planar2, planarN[:k=v,..]   → Planar (builtin::planar)
 /// random:N[:SEED]             → Random (a chain of N revolute joints, random_model)
 /// random-tree:N[:SEED]        → Random with tree (every joint kind, fixed links, friction)
 /// ```
 ///
 /// ```
-/// use armdyn::loaders::ModelSpec;
+/// use armdyn::spec::ModelSpec;
 /// assert_eq!("random:7:3".parse::<ModelSpec>().unwrap(), ModelSpec::Random { joints: 7, seed: Some(3), tree: false });
 /// assert_eq!("arm.URDF".parse::<ModelSpec>().unwrap(), ModelSpec::Urdf("arm.URDF".into()));
 /// let planar = "planar3:b=0.1".parse::<ModelSpec>().unwrap();
@@ -38,7 +41,7 @@ pub enum ModelSpec {
     Toml(PathBuf),
     /// A real arm built into armdyn, by name (see [`robots::ROBOTS`]).
     Robot(&'static str),
-    /// The Puma 560 DH table ([`dh::puma560`]).
+    /// The Puma 560 DH table ([`builtin::puma560`]).
     Puma560,
     /// A planar arm with its parameters ([`builtin::planar`]).
     Planar(PlanarParams),
@@ -100,8 +103,9 @@ impl ModelSpec {
             ModelSpec::Urdf(path) => urdf::from_file(path),
             ModelSpec::Toml(path) => model_file::from_file(path),
             ModelSpec::Robot(name) => robots::load(name).expect("a spec names a built-in arm"),
-            ModelSpec::Puma560 => dh::puma560(),
+            ModelSpec::Puma560 => builtin::puma560(),
             ModelSpec::Planar(params) => builtin::planar(params),
+            #[cfg(feature = "testing")]
             ModelSpec::Random { joints, seed, tree } => {
                 let seed = seed.unwrap_or(default_seed);
                 let opts = if *tree {
@@ -110,6 +114,11 @@ impl ModelSpec {
                     RandomModelOptions::chain(*joints, seed)
                 };
                 random_model(&opts)
+            }
+            #[cfg(not(feature = "testing"))]
+            ModelSpec::Random { joints, .. } => {
+                let _ = default_seed;
+                Err(ModelSpecError::RandomNeedsTesting { joints: *joints }.into())
             }
         }
     }

@@ -1,0 +1,79 @@
+//! The errors an algorithm can fail with, and nothing else: inputs of the wrong length or not
+//! finite, a singular mass matrix, a handle from another model, a workspace the machine cannot
+//! hold. Every algorithm of [`crate::algorithms`] returns this type; it converts into the crate's
+//! [`Error`](super::Error) (variant for variant) where a caller mixes algorithms with loading or
+//! simulation.
+
+use super::one_line;
+use thiserror::Error;
+
+/// Errors of the algorithms ([`crate::algorithms`]): each names its culprit.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum AlgorithmError {
+    /// An input vector has the wrong length.
+    #[error("{arg} has length {got}, but the model has nv = {expected}")]
+    Dimension {
+        /// The argument's name (`q`, `qd`, `qdd`, `tau`, ...).
+        arg: &'static str,
+        /// The length required.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// An input entry is NaN or infinite.
+    #[error("{arg}[{index}] is {value} (joint '{}'): inputs must be finite", one_line(joint))]
+    NonFinite {
+        /// The argument's name.
+        arg: &'static str,
+        /// The entry's index.
+        index: usize,
+        /// The joint it belongs to.
+        joint: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// Forward dynamics met a singular or non-positive-definite mass matrix.
+    #[error(
+        "the mass matrix is singular at joint '{}' (pivot {pivot:e}): the bodies it moves \
+         have no mass or inertia along its axis, so forward dynamics is undefined",
+        one_line(joint)
+    )]
+    SingularMassMatrix {
+        /// The joint whose pivot vanished.
+        joint: String,
+        /// The pivot value.
+        pivot: f64,
+    },
+    /// A frame or joint handle that is not one of this model's (made for another model).
+    #[error(
+        "{kind} handle {index} is not one of this model's ({count} {kind}s): it was made for another model"
+    )]
+    Handle {
+        /// `"frame"` or `"joint"`.
+        kind: &'static str,
+        /// The handle's index.
+        index: usize,
+        /// How many the model has.
+        count: usize,
+    },
+    /// A named frame or joint does not exist.
+    #[error("no frame or joint named '{}' in the model", one_line(name))]
+    UnknownFrame {
+        /// The name asked for.
+        name: String,
+    },
+    /// A result the machine cannot hold: its memory could not be reserved.
+    #[error(
+        "{what} of a model with nv = {nv} needs {} MB, which could not be allocated",
+        bytes.div_ceil(1 << 20)
+    )]
+    Memory {
+        /// The result (`"the mass matrix"`, `"the Coriolis matrix"`, ...).
+        what: &'static str,
+        /// The model's number of velocity coordinates.
+        nv: usize,
+        /// The bytes asked for.
+        bytes: usize,
+    },
+}
