@@ -229,7 +229,7 @@ impl PyModel {
     fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let g = vector("gravity", gravity, 3)?;
         let g = armdyn::spatial::Vec3::new(g[0], g[1], g[2]);
-        let model = (*self.model).clone().with_gravity_checked(g).map_err(value_error)?;
+        let model = (*self.model).clone().with_gravity(g).map_err(value_error)?;
         Ok(PyModel::new(model))
     }
 

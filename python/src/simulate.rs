@@ -335,6 +335,11 @@ impl SampledController<'_> {
                 let id = armdyn::rnea(self.model, &mut self.data, q, qd, &self.qdd_cmd, self.friction)?;
                 tau.copy_from_slice(id.as_slice());
             }
+            other => {
+                let controller = format!("{other:?}");
+                let by = "the sampled-data simulation";
+                return Err(armdyn::error::SimulationError::ControllerUnsupported { controller, by }.into());
+            }
         }
         if let Some(limits) = self.torque_limits {
             for (x, l) in tau.iter_mut().zip(limits) {

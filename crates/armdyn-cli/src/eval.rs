@@ -139,7 +139,7 @@ struct Extras {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = armdyn::load_model(&args.model)?;
     if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity_checked(armdyn::spatial::Vec3::new(x, y, z))?;
+        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
     let settings = Settings {
         friction: args.friction.into(),

@@ -165,11 +165,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn method_name(method: Method) -> &'static str {
-    match method {
-        Method::Ols => "ols",
-        Method::Wls => "wls",
-        Method::Physical => "physical",
-    }
+    method.name()
 }
 
 fn report(model: &Model, log: &Log, id: &identify::Identification, method: Method) {

@@ -356,7 +356,7 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = armdyn::load_model(&args.model)?;
     if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity_checked(armdyn::spatial::Vec3::new(x, y, z))?;
+        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
     let out = linearize(&model, &args)?;
     crate::outln!("{}", serde_json::to_string(&out)?);

@@ -7,10 +7,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use armdyn::symbolic::codegen::{self, Language};
-use armdyn::symbolic::display::{render, render_by_motion, terms_of, Style};
-use armdyn::symbolic::document::{self, Selection};
+use armdyn::symbolic::{self as codegen, Language};
+use armdyn::symbolic::{self as document, Selection};
 use armdyn::symbolic::{closed_form, sym_model, Symbols};
+use armdyn::symbolic::{render, render_by_motion, terms_of, Style};
 use armdyn::{builtin, Friction};
 
 use crate::args::FrictionArg;
@@ -119,7 +119,7 @@ fn default_prefix(name: &str) -> String {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = armdyn::load_model(&args.model)?;
     if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity_checked(armdyn::spatial::Vec3::new(x, y, z))?;
+        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
     let symbols = match (args.symbols, builtin::parse_planar_params(&args.model)) {
         (false, _) => Symbols::Numeric,
@@ -136,7 +136,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Format::Text => document::text(&sym, &cf, what),
         Format::Latex => document::latex(&sym, &cf, what),
         Format::Json => json(&sym, &cf, what),
-        Format::Derivation => armdyn::symbolic::derivation::derivation(&sym, &cf, what),
+        Format::Derivation => armdyn::symbolic::derivation(&sym, &cf, what),
         Format::Python => codegen::generate(&sym, &cf, friction, Language::Python, &prefix)?.source,
         Format::C => codegen::generate(&sym, &cf, friction, Language::C, &prefix)?.source,
         Format::Rust => codegen::generate(&sym, &cf, friction, Language::Rust, &prefix)?.source,

@@ -83,6 +83,7 @@ fn rnea_generic<T: Real>(model: &Model, q: &[T], qd: &[T], qdd: &[T], friction: 
             Friction::None => T::zero(),
             Friction::Viscous => qd[i] * j.damping,
             Friction::Full => qd[i] * j.damping + T::from(coulomb),
+            other => panic!("no reference for {other:?}"),
         };
         if let Some(p) = j.parent {
             let ff = rot * fi.1;

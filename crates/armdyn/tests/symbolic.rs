@@ -1,8 +1,8 @@
 //! The symbolic engine: the lecture's closed forms for the two-link arm, symbolically; the
 //! numeric closed forms of real arms and random trees against the recursive algorithms.
 
-use armdyn::symbolic::display::{render, Style};
 use armdyn::symbolic::{self, closed_form, parse_expression, state_values, sym_model, Symbols};
+use armdyn::symbolic::{render, Style};
 use armdyn::{builtin, load_model, Data, Friction};
 
 /// Closed forms evaluated against the recursive algorithms: rounding of sums of a few hundred

@@ -164,21 +164,21 @@ fn the_error_stays_small_for_the_hot_paths() {
 }
 
 #[test]
-fn with_gravity_checked_rejects_non_finite_and_too_large_gravity() {
+fn with_gravity_rejects_non_finite_and_too_large_gravity() {
     use armdyn::error::VectorProblem;
     let model = builtin::planar2(&Default::default()).unwrap();
     let g = Vec3::new(0.0, 0.0, -3.71);
-    assert_eq!(model.clone().with_gravity_checked(g).unwrap().gravity(), g);
+    assert_eq!(model.clone().with_gravity(g).unwrap().gravity(), g);
     let limit = armdyn::model::MAX_GRAVITY;
     for (bad, problem) in [
         (Vec3::new(0.0, f64::NAN, 0.0), VectorProblem::NotFinite),
         (Vec3::new(f64::INFINITY, 0.0, 0.0), VectorProblem::NotFinite),
         (Vec3::new(0.0, 0.0, -2.0 * limit), VectorProblem::TooLarge { limit }),
     ] {
-        let e = model.clone().with_gravity_checked(bad).unwrap_err();
+        let e = model.clone().with_gravity(bad).unwrap_err();
         let Error::Model(cause) = &e else { panic!("{e:?}") };
         assert!(matches!(**cause, ModelError::Gravity { problem: p, .. } if p == problem), "{e:?}");
     }
     // the bound itself is allowed
-    assert!(model.with_gravity_checked(Vec3::new(limit, -limit, 0.0)).is_ok());
+    assert!(model.with_gravity(Vec3::new(limit, -limit, 0.0)).is_ok());
 }

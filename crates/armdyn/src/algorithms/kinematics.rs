@@ -15,6 +15,7 @@ use nalgebra::{Matrix3xX, Matrix6xX};
 
 /// Where a Jacobian's rows are expressed (Pinocchio's `ReferenceFrame`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum ReferenceFrame {
     /// World axes, velocity of the point at the **world origin** (spatial velocity).
     World,

@@ -89,6 +89,7 @@ pub trait Kernel: Sync {
 
 /// Which number type a batch is evaluated in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Path {
     /// f64, one state at a time: the reference.
     Scalar,

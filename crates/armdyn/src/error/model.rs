@@ -40,6 +40,7 @@ impl std::fmt::Display for NameKind {
 
 /// Which link of a joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum LinkRole {
     /// The link the joint hangs from.
     Parent,
@@ -115,6 +116,7 @@ pub enum InertiaProblem {
 
 /// What is wrong with a vector of the description (an axis, gravity).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum VectorProblem {
     /// An entry is NaN or infinite.
     NotFinite,

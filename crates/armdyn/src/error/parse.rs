@@ -9,6 +9,7 @@ use super::model::{ModelError, NameKind};
 
 /// The text format whose parser rejected the text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Format {
     /// XML (URDF), parsed by roxmltree.
     Xml,

@@ -7,6 +7,7 @@ use super::Error as ArmdynError;
 
 /// What a setting must be.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Requirement {
     /// Finite and > 0.
     Positive,
@@ -25,6 +26,7 @@ impl std::fmt::Display for Requirement {
 
 /// An output column of a sample, checked by the divergence guard.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum OutputQuantity {
     /// The applied torque of a joint.
     Torque {
@@ -55,6 +57,7 @@ impl std::fmt::Display for OutputQuantity {
 
 /// How a state entry left the admissible range.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Divergence {
     /// Past the guard's bound ([`crate::simulate::Settings::max_state`]).
     ExceedsBound(f64),
@@ -152,6 +155,14 @@ pub enum SimulationError {
     BatchUnsupported {
         /// The unsupported setting, e.g. "joint_limits = InelasticStop".
         what: &'static str,
+    },
+    /// A controller that a simulation route does not offer.
+    #[error("{by} does not support the controller {controller}")]
+    ControllerUnsupported {
+        /// The controller (its `Debug` name).
+        controller: String,
+        /// The route (e.g. "the sampled-data simulation").
+        by: &'static str,
     },
     /// A target time before the current time, or not finite.
     #[error("cannot advance from t = {from} s to t = {to} s")]

@@ -6,6 +6,7 @@ use super::one_line;
 
 /// Why a closed form could not be derived, printed or read.
 #[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum SymbolicError {
     /// The expansion would exceed the engine's size limit.
     #[error(

@@ -142,6 +142,7 @@ pub fn regressor_row_block(
 
 /// How to fit the parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Method {
     /// Ordinary least squares on the base parameters.
     Ols,
@@ -149,6 +150,17 @@ pub enum Method {
     Wls,
     /// A full, physically consistent parameter set (the log-Cholesky fit of the module docs).
     Physical,
+}
+
+impl Method {
+    /// The method's name on the command line and in reports: `ols`, `wls`, `physical`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Ols => "ols",
+            Method::Wls => "wls",
+            Method::Physical => "physical",
+        }
+    }
 }
 
 /// Fit statistics of an identification.

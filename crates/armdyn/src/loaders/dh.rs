@@ -80,6 +80,7 @@ use crate::spatial::{rot_x, rot_z, Mat3, Se3, Vec3};
 
 /// The Denavit–Hartenberg convention of a table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Convention {
     /// Standard (distal) DH: `Rz(θ) Tz(d) Tx(a) Rx(α)`.
     Standard,

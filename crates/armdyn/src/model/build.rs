@@ -56,13 +56,23 @@ impl Model {
     /// ```
     /// use armdyn::spatial::Vec3;
     /// let model = armdyn::builtin::planar2(&Default::default()).unwrap();
-    /// let moon = model.clone().with_gravity_checked(Vec3::new(0.0, -1.62, 0.0)).unwrap();
+    /// let moon = model.clone().with_gravity(Vec3::new(0.0, -1.62, 0.0)).unwrap();
     /// assert_eq!(moon.gravity(), Vec3::new(0.0, -1.62, 0.0));
-    /// assert!(model.with_gravity_checked(Vec3::new(0.0, f64::NAN, 0.0)).is_err());
+    /// assert!(model.with_gravity(Vec3::new(0.0, f64::NAN, 0.0)).is_err());
     /// ```
-    pub fn with_gravity_checked(self, gravity: Vec3) -> Result<Self> {
+    pub fn with_gravity(mut self, gravity: Vec3) -> Result<Self> {
         check_gravity(&gravity)?;
-        Ok(self.with_gravity(gravity))
+        self.gravity = gravity;
+        Ok(self)
+    }
+
+    /// [`Model::with_gravity`] (which checks its vector now).
+    ///
+    /// # Errors
+    /// As [`Model::with_gravity`].
+    #[deprecated(since = "0.2.0", note = "use `with_gravity`, which checks the vector")]
+    pub fn with_gravity_checked(self, gravity: Vec3) -> Result<Self> {
+        self.with_gravity(gravity)
     }
 }
 

@@ -8,6 +8,7 @@ use crate::scalar::Real;
 
 /// Which friction terms an algorithm adds to the rigid-body dynamics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Friction {
     /// Rigid-body dynamics only (Pinocchio's `rnea`/`aba`).
     None,

@@ -31,6 +31,7 @@ pub(crate) use friction::{full_friction, FrictionCoefficients};
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum JointKind {
     /// Rotation about an axis, with position limits.
     Revolute,
@@ -288,11 +289,6 @@ impl Model {
     /// The joint names in model order.
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
-    }
-    /// Returns a copy with another gravity vector, unchecked (see [`Model::with_gravity_checked`]).
-    pub fn with_gravity(mut self, gravity: Vec3) -> Self {
-        self.gravity = gravity;
-        self
     }
     /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint;
     /// the Coulomb friction becomes symmetric).

@@ -27,6 +27,7 @@ impl Gains {
 
 /// A reference trajectory for [`Controller::ComputedTorque`].
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Reference {
     /// A constant position `q*` (q̇_ref = q̈_ref = 0).
     Setpoint(Vec<f64>),
@@ -73,6 +74,7 @@ impl Reference {
 
 /// A feedback law `τ = u(t, q, q̇)`.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Controller {
     /// PD to a setpoint: `τ = K_p (q* − q) − K_d q̇`. Under gravity it settles with an offset.
     Pd {
@@ -107,6 +109,7 @@ pub enum Controller {
 
 /// The joint torques applied to the arm.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Input {
     /// No torque: the passive arm.
     #[default]

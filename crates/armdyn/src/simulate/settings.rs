@@ -7,6 +7,7 @@ use crate::model::Model;
 
 /// The time-stepping method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Integrator {
     /// Explicit Euler, order 1; positions advance with the old velocity.
     Euler,
@@ -64,6 +65,7 @@ impl std::str::FromStr for Integrator {
 
 /// What happens at a joint's position limits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum JointLimits {
     /// Limits are ignored.
     Ignore,

@@ -21,6 +21,7 @@ use crate::Friction;
 
 /// The language of generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Language {
     /// Python 3 (math only).
     Python,
@@ -32,6 +33,7 @@ pub enum Language {
 
 /// Which route the generated inverse dynamics takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Route {
     /// `τ = M q̈ + C q̇ + g` from the closed forms.
     ClosedForm,

@@ -20,6 +20,7 @@ use super::SymModel;
 
 /// How to print.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Style {
     /// Plain text with the shorthands c12, s2 and superscript powers.
     Text,
@@ -31,6 +32,7 @@ pub enum Style {
 
 /// A factor of a printed term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[non_exhaustive]
 pub enum Atom {
     /// A parameter (index into the ring's names).
     Param(usize),

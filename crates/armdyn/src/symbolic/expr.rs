@@ -11,6 +11,7 @@ pub type Id = usize;
 
 /// An input of the generated functions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
 pub enum Input {
     /// qᵢ (0-based).
     Q(usize),
@@ -24,6 +25,7 @@ pub enum Input {
 
 /// A node of the graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Node {
     /// A constant (its bits).
     Const(u64),
@@ -113,7 +115,7 @@ impl Graph {
         }
     }
     /// `a − b`, folded.
-    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn sub(&mut self, a: Id, b: Id) -> Id {
         if a == b {
             return self.constant(0.0);
         }
@@ -126,7 +128,7 @@ impl Graph {
         }
     }
     /// `a · b`, folded.
-    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn mul(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.constant(0.0),
@@ -158,7 +160,7 @@ impl Graph {
         self.intern(Node::Mul(a.min(b), a.max(b)))
     }
     /// `−a`, folded.
-    pub fn neg(&mut self, a: Id) -> Id {
+    pub(crate) fn neg(&mut self, a: Id) -> Id {
         match self.nodes[a] {
             Node::Const(b) => self.constant(-f64::from_bits(b)),
             Node::Neg(x) => x,
@@ -168,7 +170,7 @@ impl Graph {
     }
 
     /// The nodes `outputs` depend on, in order (operands first).
-    pub fn reachable(&self, outputs: &[Id]) -> Vec<Id> {
+    pub(crate) fn reachable(&self, outputs: &[Id]) -> Vec<Id> {
         let mut seen = vec![false; self.nodes.len()];
         let mut stack: Vec<Id> = outputs.to_vec();
         while let Some(a) = stack.pop() {

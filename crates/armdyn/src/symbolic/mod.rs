@@ -9,13 +9,18 @@
 //! C_kj = Σ_i c_ijk q̇_i,   P = −Σ_i m_i gᵀ c_i,   g_k = ∂P/∂q_k,   τ = M q̈ + C q̇ + g
 //! ```
 //!
-//! - [`poly`]: the algebra (canonical form with sᵢ² + cᵢ² = 1, exact ∂/∂qᵢ, size limits).
-//! - [`params`]: the model's constants as numbers or named parameters ([`Symbols`]).
-//! - [`lagrange`]: M, ∂M/∂q, C, P, g, τ ([`closed_form`]).
-//! - [`display`], [`document`], [`derivation`]: text, LaTeX, SymPy, the derivation written out.
-//! - [`expr`], [`unrolled`], [`codegen`]: an expression graph with shared subexpressions, the
-//!   Newton–Euler recursion unrolled on it, and Python / C / Rust code.
-//! - [`parse`]: SymPy syntax read back ([`parse_expression`]).
+//! The public surface is this module's façade:
+//!
+//! - [`sym_model`] / [`Symbols`]: the model's constants as numbers or named parameters;
+//! - [`closed_form`] → [`ClosedForm`]: M, ∂M/∂q, C, P, g, τ as [`Poly`]s (canonical form with
+//!   sᵢ² + cᵢ² = 1, exact ∂/∂qᵢ, size limits), evaluated by [`Poly::eval`] at [`state_values`];
+//! - [`render`] ([`Style`]: text, LaTeX, SymPy), [`text`], [`latex`], [`derivation`]: printing;
+//! - [`generate`] ([`Language`]: Python, C, Rust): code from an expression graph with shared
+//!   subexpressions and the Newton–Euler recursion unrolled on it;
+//! - [`parse_expression`]: SymPy syntax read back.
+//!
+//! The engine's modules (the polynomial algebra, the parameter table, the expression graph,
+//! the unrolled recursion, the printers) are crate-private.
 //!
 //! ```
 //! use armdyn::{builtin, symbolic, Friction};
@@ -28,17 +33,24 @@
 //! assert_eq!(cf.m[0][0], expected);
 //! ```
 
-pub mod codegen;
-pub mod derivation;
-pub mod display;
-pub mod document;
-pub mod expr;
-pub mod lagrange;
-pub mod params;
-pub mod parse;
-pub mod poly;
-pub mod unrolled;
+pub(crate) mod codegen;
+pub(crate) mod derivation;
+pub(crate) mod display;
+pub(crate) mod document;
+pub(crate) mod expr;
+pub(crate) mod lagrange;
+pub(crate) mod params;
+pub(crate) mod parse;
+pub(crate) mod poly;
+pub(crate) mod unrolled;
 
+// The façade: what the command line, the tests and a user need. The engine's modules stay
+// crate-private (their dozens of algebra helpers are implementation, not interface).
+pub use codegen::{generate, Generated, Language, Route};
+pub use derivation::derivation;
+pub use display::{render, render_by_motion, terms_of, Style};
+pub use document::{latex, text, Selection};
+pub use expr::OpCount;
 pub use lagrange::{closed_form, ClosedForm};
 pub use params::{sym_model, SymJoint, SymModel, Symbols};
 pub use parse::parse_expression;

@@ -31,6 +31,7 @@ const SNAP_ZERO: f64 = 1e-15;
 
 /// How the model's constants enter the closed forms.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Symbols {
     /// Every constant folded in as a number.
     Numeric,
@@ -73,7 +74,7 @@ pub struct SymJoint {
 
 impl SymJoint {
     /// Whether the joint rotates (its angle enters as sᵢ, cᵢ).
-    pub fn is_revolute(&self) -> bool {
+    pub(crate) fn is_revolute(&self) -> bool {
         self.kind != JointKind::Prismatic
     }
 }

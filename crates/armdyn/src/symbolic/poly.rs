@@ -32,6 +32,7 @@ const CANCEL: f64 = 1e-13;
 
 /// A variable of the algebra.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
 pub enum Var {
     /// sᵢ = sin qᵢ (0-based joint index).
     Sin(usize),
@@ -94,10 +95,6 @@ impl WorkBudget {
         }
         WorkBudget(outer)
     }
-    /// The term operations spent so far under this budget.
-    pub fn spent(&self) -> u64 {
-        WORK_LEFT.with(|w| w.get()).map_or(0, |left| MAX_WORK - left)
-    }
 }
 
 impl Drop for WorkBudget {
@@ -132,7 +129,7 @@ impl Ring {
         self.len() == 0
     }
     /// The slot of `v`.
-    pub fn slot(&self, v: Var) -> usize {
+    pub(crate) fn slot(&self, v: Var) -> usize {
         match v {
             Var::Sin(i) => PER_JOINT * i,
             Var::Cos(i) => PER_JOINT * i + 1,
@@ -159,7 +156,7 @@ impl Ring {
         }
     }
     /// The index of the parameter `name`.
-    pub fn param(&self, name: &str) -> Option<usize> {
+    pub(crate) fn param(&self, name: &str) -> Option<usize> {
         self.params.iter().position(|p| p == name)
     }
 }
@@ -229,7 +226,7 @@ impl Poly {
         self.terms.is_empty()
     }
     /// The value, when the polynomial is a constant.
-    pub fn as_constant(&self) -> Option<f64> {
+    pub(crate) fn as_constant(&self) -> Option<f64> {
         match self.terms.len() {
             0 => Some(0.0),
             1 => self.terms.iter().next().filter(|(m, _)| m.iter().all(|&e| e == 0)).map(|(_, &c)| c),
@@ -237,7 +234,7 @@ impl Poly {
         }
     }
     /// Whether variable slot `k` occurs in any term.
-    pub fn depends_on_slot(&self, k: usize) -> bool {
+    pub(crate) fn depends_on_slot(&self, k: usize) -> bool {
         self.terms.keys().any(|m| m[k] > 0)
     }
     fn largest(&self) -> f64 {
@@ -257,7 +254,7 @@ impl Poly {
     }
 
     /// `a + k b`.
-    pub fn add_scaled(&self, b: &Poly, k: f64) -> Result<Poly> {
+    pub(crate) fn add_scaled(&self, b: &Poly, k: f64) -> Result<Poly> {
         let width = self.terms.keys().chain(b.terms.keys()).next().map_or(1, |m| m.len());
         spend(self.len() + b.len(), width)?;
         let mut out = self.clone();
@@ -272,7 +269,7 @@ impl Poly {
         self.add_scaled(b, 1.0)
     }
     /// `a − b`.
-    pub fn sub(&self, b: &Poly) -> Result<Poly> {
+    pub(crate) fn sub(&self, b: &Poly) -> Result<Poly> {
         self.add_scaled(b, -1.0)
     }
     /// `k a`.
@@ -286,7 +283,7 @@ impl Poly {
     ///
     /// # Errors
     /// [`SymbolicError::TooManyTerms`] past [`MAX_PRODUCTS`] products or [`MAX_TERMS`] terms.
-    pub fn mul(&self, b: &Poly, ring: &Ring) -> Result<Poly> {
+    pub(crate) fn mul(&self, b: &Poly, ring: &Ring) -> Result<Poly> {
         if self.is_zero() || b.is_zero() {
             return Ok(Poly::zero());
         }
@@ -315,7 +312,7 @@ impl Poly {
     }
 
     /// ∂/∂qᵢ: `∂sᵢ/∂qᵢ = cᵢ`, `∂cᵢ/∂qᵢ = −sᵢ` (revolute), `∂qᵢ/∂qᵢ = 1` (prismatic).
-    pub fn diff_q(&self, ring: &Ring, i: usize) -> Result<Poly> {
+    pub(crate) fn diff_q(&self, ring: &Ring, i: usize) -> Result<Poly> {
         spend(self.len(), ring.len())?;
         let (ks, kc, kq) = (ring.slot(Var::Sin(i)), ring.slot(Var::Cos(i)), ring.slot(Var::Q(i)));
         let mut out = Poly::zero();
@@ -356,15 +353,6 @@ impl Poly {
                     .fold(*c, |acc, (k, &e)| acc * values[k].powi(i32::from(e)))
             })
             .sum()
-    }
-
-    /// Whether `self` and `other` are equal up to `tol` relative to the largest coefficient.
-    pub fn approx_eq(&self, other: &Poly, tol: f64) -> bool {
-        let scale = self.largest().max(other.largest()).max(f64::MIN_POSITIVE);
-        let diff = |a: &Poly, b: &Poly| {
-            a.terms.iter().all(|(m, c)| (c - b.terms.get(m).copied().unwrap_or(0.0)).abs() <= tol * scale)
-        };
-        diff(self, other) && diff(other, self)
     }
 }
 
