@@ -24,14 +24,12 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::PathBuf;
 
 use anyhow::{anyhow, Context};
-use armdyn::batch::{self, Evaluation, State};
+use armdyn::batch::{self, State};
 use armdyn::{Friction, Model};
-use nalgebra::{DMatrix, DVector};
-use serde::ser::{SerializeSeq, Serializer};
-use serde::Serialize;
 
 use crate::args::FrictionArg;
 use crate::eval_input::parse_state;
+use crate::eval_record::{check_record, format_record, output_line, round_record, Extras, Keys, Record};
 use crate::workspace::{self, Workspace};
 
 /// Most lines evaluated per chunk.
@@ -98,6 +96,12 @@ pub struct Args {
     /// given), `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` = M⁻¹ (when tau is given), `dg_dq` (always).
     #[arg(long)]
     pub derivatives: bool,
+    /// Only these keys of the record, comma separated (of M, C, g, bias, tau, qdd,
+    /// kinetic_energy, potential_energy; recursive method): each computed by its own algorithm,
+    /// so that only M and C need memory quadratic in the number of joints (`--only tau` on a
+    /// 10,000-joint chain takes megabytes).
+    #[arg(long, value_delimiter = ',', value_name = "KEYS")]
+    pub only: Option<Vec<String>>,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -124,15 +128,8 @@ struct Settings {
     regressor: bool,
     digits: Option<u32>,
     derivatives: bool,
-}
-
-/// What a line yields besides the contract's keys.
-#[derive(Default)]
-struct Extras {
-    max_difference: Option<Vec<(&'static str, f64)>>,
-    christoffel: Option<Vec<Vec<Vec<f64>>>>,
-    regressor: Option<Vec<Vec<f64>>>,
-    derivatives: Option<crate::linearize::DerivativeRecord>,
+    /// The keys of the record (`--only`).
+    keys: Keys,
 }
 
 /// Runs `armdyn eval`.
@@ -148,7 +145,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         regressor: args.regressor,
         digits: args.digits,
         derivatives: args.derivatives,
+        keys: match &args.only {
+            Some(list) => Keys::parse(list).map_err(crate::Usage)?,
+            None => Keys::ALL,
+        },
     };
+    if !settings.keys.all() && (settings.method != Method::Recursive || settings.christoffel) {
+        crate::usage!("--only goes with the recursive method and without --christoffel");
+    }
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
             File::open(path).with_context(|| format!("cannot open input file '{}'", path.display()))?,
@@ -176,10 +180,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let n = model.nv() as f64;
     let christoffel = if args.christoffel { n * n * n * 41.0 } else { 0.0 };
+    let matrices = settings.keys.matrices() || settings.derivatives || settings.regressor;
     crate::memory::ensure_fits(
         &format!("evaluating a {}-joint model with {threads} threads", model.nv()),
-        threads as f64 * crate::memory::data_bytes(model.nv())
-            + (record_bytes(model.nv()) + christoffel) * lines_per_chunk(model.nv()) as f64,
+        threads as f64 * crate::memory::data_bytes(model.nv(), matrices)
+            + (record_bytes(model.nv(), matrices) + christoffel)
+                * lines_per_chunk(model.nv(), matrices) as f64,
     )?;
     let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
     let mut writer = BufWriter::new(output);
@@ -218,19 +224,22 @@ fn describe(path: &Option<PathBuf>, standard: &str) -> String {
     }
 }
 
-/// Bytes of one record of an `nv`-joint model in memory: M and C as numbers and as JSON text.
-fn record_bytes(nv: usize) -> f64 {
+/// Bytes of one record of an `nv`-joint model in memory: M and C (when asked for) as numbers
+/// and as JSON text, and the vectors.
+fn record_bytes(nv: usize, matrices: bool) -> f64 {
     let n = nv as f64;
-    2.0 * n * n * (8.0 + 25.0) + 8.0 * 25.0 * n + 1000.0
+    let m = if matrices { 2.0 * n * n * (8.0 + 25.0) } else { 0.0 };
+    m + 8.0 * 25.0 * n + 1000.0
 }
 
 /// Lines per chunk: [`CHUNK_LINES`], fewer for large models so that a chunk's records take at
-/// most about [`CHUNK_BYTES`], and one (streamed) from [`STREAM_RECORD_NV`] joints on.
-fn lines_per_chunk(nv: usize) -> usize {
-    if nv >= STREAM_RECORD_NV {
+/// most about [`CHUNK_BYTES`], and one (streamed) from [`STREAM_RECORD_NV`] joints on when the
+/// records hold M and C.
+fn lines_per_chunk(nv: usize, matrices: bool) -> usize {
+    if matrices && nv >= STREAM_RECORD_NV {
         return 1;
     }
-    ((CHUNK_BYTES as f64 / record_bytes(nv)) as usize).clamp(1, CHUNK_LINES)
+    ((CHUNK_BYTES as f64 / record_bytes(nv, matrices)) as usize).clamp(1, CHUNK_LINES)
 }
 
 /// Evaluates every line of `reader` and writes one JSON line per input line to `writer`,
@@ -244,7 +253,8 @@ fn eval_stream(
 ) -> Result<(), EvalError> {
     let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
     let mut first_line = 1;
-    let lines_per_chunk = lines_per_chunk(model.nv());
+    let matrices = settings.keys.matrices() || settings.derivatives || settings.regressor;
+    let lines_per_chunk = lines_per_chunk(model.nv(), matrices);
     loop {
         chunk.clear();
         let mut bytes = 0;
@@ -325,7 +335,11 @@ fn eval_stream(
 impl Settings {
     /// Only the contract's keys by the recursive route: what `batch::evaluate` computes.
     fn plain(&self) -> bool {
-        self.method == Method::Recursive && !self.christoffel && !self.regressor && !self.derivatives
+        self.method == Method::Recursive
+            && !self.christoffel
+            && !self.regressor
+            && !self.derivatives
+            && self.keys.all()
     }
 }
 
@@ -354,10 +368,11 @@ fn eval_lines_in_lanes(
         .into_iter()
         .map(|slot| {
             slot?;
-            let mut e = evaluated
+            let mut e: Record = evaluated
                 .next()
                 .ok_or("internal error: a state without its evaluation")?
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| e.to_string())?
+                .into();
             let mut extras = Extras::default();
             if let Some(digits) = settings.digits {
                 round_record(&mut e, &mut extras, digits);
@@ -380,7 +395,7 @@ fn eval_line_parts(
     ws: &mut Workspace,
     line: &[u8],
     settings: Settings,
-) -> Result<(Evaluation, Extras), String> {
+) -> Result<(Record, Extras), String> {
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
     let state = parse_state(model, line)?;
@@ -392,44 +407,25 @@ fn eval_line_parts(
     Ok((evaluation, extras))
 }
 
-/// `--digits N`: every number of a record rounded to N significant digits (−0 printed as 0).
-fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
-    let round = |x: &mut f64| {
-        if x.is_finite() {
-            *x = format!("{:.*e}", digits as usize - 1, *x).parse::<f64>().unwrap_or(*x) + 0.0;
-        }
-    };
-    e.mass_matrix.iter_mut().chain(e.coriolis.iter_mut()).for_each(round);
-    e.gravity_torque.iter_mut().chain(e.bias.iter_mut()).for_each(round);
-    e.tau.iter_mut().chain(e.qdd.iter_mut()).flat_map(|v| v.iter_mut()).for_each(round);
-    round(&mut e.kinetic_energy);
-    round(&mut e.potential_energy);
-    extras.max_difference.iter_mut().flatten().for_each(|(_, v)| round(v));
-    extras.christoffel.iter_mut().flatten().flatten().flatten().for_each(round);
-    extras.regressor.iter_mut().flatten().flatten().for_each(round);
-    if let Some(d) = &mut extras.derivatives {
-        d.matrices_mut().flatten().flatten().for_each(round);
-    }
-}
-
 /// Computes one output record from a parsed state, as `settings` asks.
 fn evaluate_record(
     model: &Model,
     ws: &mut Workspace,
     state: &State,
     settings: Settings,
-) -> armdyn::Result<(Evaluation, Extras)> {
+) -> armdyn::Result<(Record, Extras)> {
     let friction = settings.friction;
     let data = &mut ws.data;
     let mut extras = Extras::default();
     let evaluation = match settings.method {
-        Method::Recursive => batch::evaluate_state(model, data, state, friction)?,
-        Method::Lagrange => batch::evaluate_state_lagrange(model, data, state, friction)?,
+        _ if !settings.keys.all() => selected(model, data, state, settings)?,
+        Method::Recursive => batch::evaluate_state(model, data, state, friction)?.into(),
+        Method::Lagrange => batch::evaluate_state_lagrange(model, data, state, friction)?.into(),
         Method::Both => {
             let recursive = batch::evaluate_state(model, data, state, friction)?;
             let lagrange = batch::evaluate_state_lagrange(model, data, state, friction)?;
             extras.max_difference = Some(recursive.max_abs_differences(&lagrange));
-            recursive
+            recursive.into()
         }
     };
     if settings.christoffel {
@@ -456,108 +452,39 @@ fn evaluate_record(
     Ok((evaluation, extras))
 }
 
-/// The output record, keys in contract order.
-#[derive(Serialize)]
-struct OutputLine<'a> {
-    #[serde(rename = "M")]
-    mass_matrix: Rows<'a>,
-    #[serde(rename = "C")]
-    coriolis: Rows<'a>,
-    g: &'a [f64],
-    bias: &'a [f64],
-    #[serde(skip_serializing_if = "Option::is_none")]
-    tau: Option<&'a [f64]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    qdd: Option<&'a [f64]>,
-    kinetic_energy: f64,
-    potential_energy: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    max_difference: Option<MaxDifference<'a>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    christoffel: Option<&'a Vec<Vec<Vec<f64>>>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    regressor: Option<&'a Vec<Vec<f64>>>,
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    derivatives: Option<&'a crate::linearize::DerivativeRecord>,
-}
-
-/// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
-struct MaxDifference<'a>(&'a [(&'static str, f64)]);
-
-impl Serialize for MaxDifference<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (k, v) in self.0 {
-            map.serialize_entry(k, v)?;
-        }
-        map.end()
+/// The keys `--only` asks for, each by its own algorithm (nothing quadratic in nv unless M or C
+/// is asked for).
+fn selected(
+    model: &Model,
+    data: &mut armdyn::Data,
+    state: &State,
+    settings: Settings,
+) -> armdyn::Result<Record> {
+    let (keys, friction, q, qd) = (settings.keys, settings.friction, &state.q, &state.qd);
+    let mut r = Record::default();
+    if keys.has("M") {
+        r.mass_matrix = Some(armdyn::crba(model, data, q)?.clone());
     }
-}
-
-/// A matrix serialized as a list of rows.
-struct Rows<'a>(&'a DMatrix<f64>);
-
-impl Serialize for Rows<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.0.nrows()))?;
-        for r in 0..self.0.nrows() {
-            let row: Vec<f64> = self.0.row(r).iter().copied().collect();
-            seq.serialize_element(&row)?;
-        }
-        seq.end()
+    if keys.has("C") {
+        r.coriolis = Some(armdyn::coriolis(model, data, q, qd)?.clone());
     }
-}
-
-/// Formats one evaluation as a JSON line; an error if any result is not finite (JSON cannot
-/// carry it, and it means the inputs were too large for f64).
-fn format_record(e: &Evaluation, extras: &Extras) -> Result<Vec<u8>, String> {
-    check_record(e, extras)?;
-    let mut bytes =
-        serde_json::to_vec(&output_line(e, extras)).map_err(|e| format!("cannot format the result: {e}"))?;
-    bytes.push(b'\n');
-    Ok(bytes)
-}
-
-/// An error if any result is not finite (JSON cannot carry it, and it means the inputs were too
-/// large for f64).
-fn check_record(e: &Evaluation, extras: &Extras) -> Result<(), String> {
-    let vectors: [(&str, Option<&DVector<f64>>); 4] = [
-        ("g", Some(&e.gravity_torque)),
-        ("bias", Some(&e.bias)),
-        ("tau", e.tau.as_ref()),
-        ("qdd", e.qdd.as_ref()),
-    ];
-    let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
-    let bad = [("M", finite(e.mass_matrix.as_slice())), ("C", finite(e.coriolis.as_slice()))]
-        .into_iter()
-        .chain(vectors.iter().map(|(name, v)| (*name, v.is_none_or(|v| finite(v.as_slice())))))
-        .chain([
-            ("kinetic_energy", e.kinetic_energy.is_finite()),
-            ("potential_energy", e.potential_energy.is_finite()),
-        ])
-        .find(|(_, ok)| !ok);
-    let bad = bad.or(extras.derivatives.as_ref().filter(|d| !d.is_finite()).map(|_| ("a derivative", false)));
-    if let Some((name, _)) = bad {
-        return Err(format!("{name} is not finite: the inputs are too large for double precision"));
+    if keys.has("g") {
+        r.gravity_torque = Some(armdyn::gravity(model, data, q)?.clone());
     }
-    Ok(())
-}
-
-/// The output record of an evaluation, keys in contract order.
-fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
-    OutputLine {
-        mass_matrix: Rows(&e.mass_matrix),
-        coriolis: Rows(&e.coriolis),
-        g: e.gravity_torque.as_slice(),
-        bias: e.bias.as_slice(),
-        tau: e.tau.as_ref().map(|v| v.as_slice()),
-        qdd: e.qdd.as_ref().map(|v| v.as_slice()),
-        kinetic_energy: e.kinetic_energy,
-        potential_energy: e.potential_energy,
-        max_difference: extras.max_difference.as_deref().map(MaxDifference),
-        christoffel: extras.christoffel.as_ref(),
-        regressor: extras.regressor.as_ref(),
-        derivatives: extras.derivatives.as_ref(),
+    if keys.has("bias") {
+        r.bias = Some(armdyn::bias(model, data, q, qd)?.clone());
     }
+    if let (true, Some(qdd)) = (keys.has("tau"), &state.qdd) {
+        r.tau = Some(armdyn::rnea(model, data, q, qd, qdd, friction)?.clone());
+    }
+    if let (true, Some(tau)) = (keys.has("qdd"), &state.tau) {
+        r.qdd = Some(armdyn::aba(model, data, q, qd, tau, friction)?.clone());
+    }
+    if keys.has("kinetic_energy") {
+        r.kinetic_energy = Some(armdyn::kinetic_energy(model, data, q, qd)?);
+    }
+    if keys.has("potential_energy") {
+        r.potential_energy = Some(armdyn::potential_energy(model, data, q)?);
+    }
+    Ok(r)
 }

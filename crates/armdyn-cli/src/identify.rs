@@ -78,18 +78,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
     let columns = Columns::from_friction(args.friction.into());
     if args.base_parameters {
-        let base = identify::base_parameters(&model, columns, 40, 7)?;
-        let names = base.names(&columns.names(&model));
-        crate::outln!(
-            "model {}: {} parameters, {} base parameters (identifiable combinations):",
-            model.name,
-            columns.count(&model),
-            base.len()
-        );
-        for (k, name) in names.iter().enumerate() {
-            crate::outln!("  β{:<3} = {name}", k + 1);
-        }
-        return Ok(());
+        return list_base_parameters(&model, columns);
     }
     let Some(data) = &args.data else { crate::usage!("--data LOG.csv is required") };
     let text = std::fs::read_to_string(data).with_context(|| format!("cannot read '{data}'"))?;
@@ -119,38 +108,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("cannot write '{path}'"))?;
         crate::outln!("wrote {path}");
     }
-    let validation = match &args.validate {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
-            let held_out = Log::from_csv(&text, path, &model)?;
-            let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
-                let (mut num, mut den) = (0.0, 0.0);
-                for r in 0..held_out.t.len() {
-                    let tau = identify::predicted_torque(
-                        &model,
-                        columns,
-                        p,
-                        &held_out.q[r],
-                        &held_out.qd[r],
-                        &held_out.qdd[r],
-                    )?;
-                    for (j, measured) in held_out.tau[r].iter().enumerate() {
-                        num += (tau[j] - measured).powi(2);
-                        den += measured * measured;
-                    }
-                }
-                Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
-            };
-            crate::outln!(
-                "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
-                held_out.t.len(),
-                error(&id.catalogue)?,
-                error(&id.parameters)?
-            );
-            Some(held_out)
-        }
-        None => None,
-    };
+    let validation = args.validate.as_deref().map(|path| validate(&model, columns, &id, path)).transpose()?;
     if let Some(path) = &args.plot {
         plot(path, &model, validation.as_ref().unwrap_or(&log), &id)?;
         crate::outln!("wrote {path} (measured torques and the two models' predictions)");
@@ -162,6 +120,53 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::outln!("wrote {path} (loads as a model with the identified dynamics)");
     }
     Ok(())
+}
+
+/// `--base-parameters`: the identifiable combinations of the model's parameters.
+fn list_base_parameters(model: &Model, columns: Columns) -> anyhow::Result<()> {
+    let base = identify::base_parameters(model, columns, 40, 7)?;
+    let names = base.names(&columns.names(model));
+    crate::outln!(
+        "model {}: {} parameters, {} base parameters (identifiable combinations):",
+        model.name,
+        columns.count(model),
+        base.len()
+    );
+    for (k, name) in names.iter().enumerate() {
+        crate::outln!("  β{:<3} = {name}", k + 1);
+    }
+    Ok(())
+}
+
+/// `--validate LOG`: the relative RMS torque error of the catalogue and of the identified
+/// parameters on a held-out log (printed); the log, for the plot.
+fn validate(
+    model: &Model,
+    columns: Columns,
+    id: &identify::Identification,
+    path: &str,
+) -> anyhow::Result<Log> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
+    let held_out = Log::from_csv(&text, path, model)?;
+    let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
+        let (mut num, mut den) = (0.0, 0.0);
+        for r in 0..held_out.t.len() {
+            let (q, qd, qdd) = (&held_out.q[r], &held_out.qd[r], &held_out.qdd[r]);
+            let tau = identify::predicted_torque(model, columns, p, q, qd, qdd)?;
+            for (j, measured) in held_out.tau[r].iter().enumerate() {
+                num += (tau[j] - measured).powi(2);
+                den += measured * measured;
+            }
+        }
+        Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
+    };
+    crate::outln!(
+        "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
+        held_out.t.len(),
+        error(&id.catalogue)?,
+        error(&id.parameters)?
+    );
+    Ok(held_out)
 }
 
 fn method_name(method: Method) -> &'static str {

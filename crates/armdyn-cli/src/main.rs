@@ -6,9 +6,9 @@
 mod animate;
 mod args;
 mod bench;
-mod bench_batch;
 mod eval;
 mod eval_input;
+mod eval_record;
 mod identify;
 mod info;
 mod linearize;
@@ -18,7 +18,7 @@ mod simulate;
 mod symbolic;
 mod workspace;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Writes to standard output. A closed pipe (e.g. `armdyn info | head`) ends the program quietly
 /// with status 0, as other command-line tools do; any other write error is reported.
@@ -174,7 +174,15 @@ Examples:
   armdyn symbolic --model puma560 --format c --name puma --output puma.c";
 
 fn main() {
-    let cli = match Cli::try_parse() {
+    let matches = Cli::command().try_get_matches();
+    // `armdyn simulate` with no option at all is the main job (it also plots and animates):
+    // every value of its matches came from a default
+    let bare = matches.as_ref().ok().and_then(|m| m.subcommand_matches("simulate")).is_some_and(|m| {
+        m.ids().all(|id| {
+            m.value_source(id.as_str()).is_none_or(|s| s == clap::parser::ValueSource::DefaultValue)
+        })
+    });
+    let cli = match matches.and_then(|m| Cli::from_arg_matches(&m)) {
         Ok(cli) => cli,
         // --help and --version print as clap formats them; an argument error is one line.
         Err(e) if !e.use_stderr() => e.exit(),
@@ -196,7 +204,7 @@ fn main() {
     let result = match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Info(a) => info::run(a),
-        Command::Simulate(a) => simulate::run(a),
+        Command::Simulate(a) => simulate::run(a, bare),
         Command::Bench(a) => bench::run(a),
         Command::Identify(a) => identify::run(a),
         Command::Linearize(a) => linearize::run(a),

@@ -4,13 +4,13 @@
 
 use anyhow::bail;
 
-/// Bytes of one `armdyn::Data` for `nv` joints: nine nv × nv matrices and about 2 KB of
-/// per-joint buffers.
-pub fn data_bytes(nv: usize) -> f64 {
+/// Bytes of one `armdyn::Data` for `nv` joints: about 2 KB of per-joint buffers, and with
+/// `matrices` the nv × nv results it reserves on first use (M, C, the Cholesky factor) and a
+/// `Derivatives` workspace's six (∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹, ∂g/∂q).
+pub fn data_bytes(nv: usize, matrices: bool) -> f64 {
     let n = nv as f64;
-    // nv × nv f64 matrices: M, C, the factor, and the derivatives' six (∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂q,
-    // ∂q̈/∂q̇, M⁻¹, ∂g/∂q)
-    9.0 * 8.0 * n * n + 2048.0 * n
+    let m = if matrices { 9.0 * 8.0 * n * n } else { 0.0 };
+    m + 2048.0 * n
 }
 
 /// The memory available to this process (bytes): `MemAvailable` of /proc/meminfo, else 4 GiB.

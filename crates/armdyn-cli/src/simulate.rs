@@ -405,26 +405,79 @@ impl<W: Write> Sink<anyhow::Error> for CsvSink<W> {
     }
 }
 
-/// Runs `armdyn simulate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
+/// Runs `armdyn simulate`: the model and the start state, the settings and the input, the run
+/// streamed to the CSV (and recorded for the plot and the animation), then the summary, the
+/// plots and the energy balance. `bare` is the main job (no option given): it also plots and
+/// animates.
+pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     let args = *args.options;
-    // The bare command is the main job: it also plots and animates.
-    let main_job = std::env::args_os().len() == 2;
-    let (plot, animate) = (args.plot || main_job, args.animate || main_job);
+    let (plot, animate) = (args.plot || bare, args.animate || bare);
     let model = armdyn::load_model(&args.model)?;
     let n = model.nv();
+    let (q0, qd0) = start_state(&args, &model)?;
+    check_times(&args, n)?;
+    let settings = settings(&args, &model)?;
+    let integrator = settings.integrator;
+    // implicit Euler's Newton matrix and derivatives are nv × nv; the explicit methods need none
+    let implicit = integrator == Integrator::ImplicitEuler;
     crate::memory::ensure_fits(
         &format!("simulating a {n}-joint model"),
-        2.0 * crate::memory::data_bytes(n) + 8.0 * (n * n) as f64,
+        2.0 * crate::memory::data_bytes(n, implicit) + if implicit { 24.0 * (n * n) as f64 } else { 0.0 },
     )?;
+    let input = build_input(&args, &model, &q0)?;
+    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
+    let prefix = args.out.clone().unwrap_or_else(|| file_stem(&model.name));
+    let csv_path = format!("{prefix}.csv");
+    let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
+    let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
+    // the plot and the animation get at most about 4000 samples, the first and the last among them
+    let total_rows = output_intervals(args.duration, args.dt) + 1;
+    let mut recorded = match plot || animate {
+        true => Decimate::at_most(Trajectory::new(n), total_rows, 4000),
+        false => Decimate::new(Trajectory::new(n), 0, u64::MAX),
+    };
+    let mut progress = Progress::new(args.duration);
+    let started = std::time::Instant::now();
+    let result = sim.run_into(args.duration, &mut (&mut csv, (&mut progress, &mut recorded)));
+    progress.finish();
+    csv.flush()?;
+    let stats = result.map_err(|e| {
+        let (rows, t) = (csv.rows, csv.last.0);
+        e.context(format!(
+            "{rows} rows (t = 0 … {} s) were written to {csv_path} before the run stopped",
+            num(t)
+        ))
+    })?;
+    summary(&model, &args, integrator, &stats, started.elapsed().as_secs_f64());
+    crate::outln!("wrote {csv_path} ({} rows)", csv.rows);
+    let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
+    let recorded = recorded.into_inner();
+    if plot {
+        let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
+        crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
+        crate::outln!("wrote {png}, {svg} (plot)");
+    }
+    if animate {
+        let gif = format!("{prefix}.gif");
+        let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
+        crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
+    }
+    energy_balance(csv.first, csv.last);
+    Ok(())
+}
+
+/// The start state: `--q0`/`--qd0`, else an excitation's own start, else 0.5 rad for every joint
+/// (or the nearest limit) at rest.
+fn start_state(args: &Options, model: &Model) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
+    let n = model.nv();
     // an excitation starts on its own trajectory
     let excitation_start = args.excitation.map(|seed| {
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
+        Fourier::new(model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
     let q0 = match (&args.q0, &excitation_start) {
-        (Some(q), _) => joint_vector("q0", q, &model)?,
+        (Some(q), _) => joint_vector("q0", q, model)?,
         (None, Some((q, _))) => q.clone(),
         (None, None) => model
             .joints()
@@ -437,10 +490,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .collect(),
     };
     let qd0 = match (&args.qd0, &excitation_start) {
-        (Some(q), _) => joint_vector("qd0", q, &model)?,
+        (Some(q), _) => joint_vector("qd0", q, model)?,
         (None, Some((_, qd))) => qd.clone(),
         (None, None) => vec![0.0; n],
     };
+    Ok((q0, qd0))
+}
+
+/// The duration, the output interval and the frame rate are in range, and the CSV they ask for
+/// fits (or `--large-output` says so).
+fn check_times(args: &Options, n: usize) -> anyhow::Result<()> {
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
         if !v.is_finite() || v <= 0.0 {
             crate::usage!("--{what} = {v} must be a finite number > 0");
@@ -470,10 +529,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if output_intervals(args.duration, args.dt) > 100_000_000 {
         crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
     }
-    let torque_limits = if args.torque_limits {
-        Some(effort_limits(&model))
-    } else {
-        args.max_tau.as_deref().map(|m| per_joint("max-tau", m, &model)).transpose()?
+    Ok(())
+}
+
+/// The simulator's settings from the options.
+fn settings(args: &Options, model: &Model) -> anyhow::Result<Settings> {
+    let torque_limits = match args.torque_limits {
+        true => Some(effort_limits(model)),
+        false => args.max_tau.as_deref().map(|m| per_joint("max-tau", m, model)).transpose()?,
     };
     let integrator = match args.integrator {
         IntegratorArg::Euler => Integrator::Euler,
@@ -482,58 +545,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         IntegratorArg::Dopri5 => Integrator::Dopri5,
         IntegratorArg::ImplicitEuler => Integrator::ImplicitEuler,
     };
-    let settings = Settings {
+    let joint_limits = match args.joint_limits {
+        LimitsArg::Stop => JointLimits::InelasticStop,
+        LimitsArg::Ignore => JointLimits::Ignore,
+    };
+    Ok(Settings {
         integrator,
         dt: args.dt,
         friction: args.friction.into(),
         atol: args.atol,
         rtol: args.rtol,
-        joint_limits: match args.joint_limits {
-            LimitsArg::Stop => JointLimits::InelasticStop,
-            LimitsArg::Ignore => JointLimits::Ignore,
-        },
+        joint_limits,
         torque_limits,
         max_state: args.max_state,
-    };
-    let input = build_input(&args, &model, &q0)?;
-    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
+    })
+}
 
-    let prefix = args.out.clone().unwrap_or_else(|| {
-        model
-            .name
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
-            .collect()
-    });
-    let csv_path = format!("{prefix}.csv");
-    let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
-    let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
+/// A file name from a model name: letters, digits, `-` and `_` kept, anything else `_`.
+fn file_stem(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
 
-    // the plot and the animation get at most about 4000 samples, the first and the last among them
-    let total_rows = output_intervals(args.duration, args.dt) + 1;
-    let mut recorded = if plot || animate {
-        Decimate::at_most(Trajectory::new(n), total_rows, 4000)
-    } else {
-        Decimate::new(Trajectory::new(n), 0, u64::MAX)
-    };
-    let mut progress = Progress::new(args.duration);
-    let started = std::time::Instant::now();
-    let result = sim.run_into(args.duration, &mut (&mut csv, (&mut progress, &mut recorded)));
-    progress.finish();
-    csv.flush()?;
-    let (rows, first, last) = (csv.rows, csv.first, csv.last);
-    let recorded = recorded.into_inner();
-    let stats = match result {
-        Ok(s) => s,
-        Err(e) => {
-            let t = last.0;
-            return Err(e.context(format!(
-                "{rows} rows (t = 0 … {} s) were written to {csv_path} before the run stopped",
-                num(t)
-            )));
-        }
-    };
-    let elapsed = started.elapsed().as_secs_f64();
+/// The run's summary: integrator, steps, evaluations, time taken, and the joint-limit counts.
+fn summary(
+    model: &Model,
+    args: &Options,
+    integrator: Integrator,
+    stats: &armdyn::simulate::Stats,
+    secs: f64,
+) {
     let steps = match integrator {
         Integrator::Dopri5 => format!("{} steps accepted, {} rejected", stats.steps, stats.rejected),
         _ => format!("{} steps", stats.steps),
@@ -545,7 +585,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.dt,
         args.duration,
         stats.evaluations,
-        elapsed
+        secs
     );
     if stats.limit_stops > 0 || stats.held_evaluations > 0 {
         crate::outln!(
@@ -554,18 +594,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             stats.held_evaluations
         );
     }
-    crate::outln!("wrote {csv_path} ({rows} rows)");
-    let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
-    if plot {
-        let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
-        crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
-        crate::outln!("wrote {png}, {svg} (plot)");
-    }
-    if animate {
-        let gif = format!("{prefix}.gif");
-        let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
-        crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
-    }
+}
+
+/// The energy line: the drift of a passive run, or the balance of the works.
+fn energy_balance(first: Option<(f64, f64)>, last: (f64, f64, f64, f64, f64)) {
     let (e0, (_, e1, w_tau, w_f, w_s)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;
     if w_tau == 0.0 && w_f == 0.0 && w_s == 0.0 {
@@ -584,5 +616,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             drift - w_tau + w_f + w_s
         );
     }
-    Ok(())
 }

@@ -186,3 +186,85 @@ fn names_with_escape_bytes_never_reach_the_terminal() {
     assert_one_line_error(&r, 1, "contains the control character");
     assert!(r.stdout.is_empty());
 }
+
+/// `armdyn` run under an address-space limit (`ulimit -v`, KiB) in `dir`, with `stdin`.
+#[cfg(target_os = "linux")]
+fn armdyn_limited(dir: &std::path::Path, kib: u64, args: &[&str], stdin: &[u8]) -> Run {
+    let script = format!("ulimit -v {kib} && exec \"$0\" \"$@\"");
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .arg(BIN)
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut input = child.stdin.take().unwrap();
+    let text = stdin.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = input.write_all(&text);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    Run {
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        code: out.status.code(),
+    }
+}
+
+/// A model too large for the memory it may use used to abort `armdyn eval` and `armdyn simulate`
+/// ("memory allocation of 512000000 bytes failed" for an 8000-joint chain under `ulimit -v
+/// 4194304`: every workspace held nine nv × nv matrices). Now only what is asked needs nv²
+/// memory, and what cannot be had is one error line. The same case scaled down: a 3000-joint
+/// chain (M alone 69 MiB) under limits from 160 MiB to 1 GiB: τ and q̈ (`--only`) and a
+/// simulation always answer; the full record (M, C) answers or names the matrix it cannot hold.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_chain_too_large_for_its_memory_limit_answers_or_says_so_in_one_line() {
+    let n = 3000;
+    let zeros = vec!["0.1"; n].join(",");
+    let line = format!("{{\"q\": [{zeros}], \"qd\": [{zeros}], \"qdd\": [{zeros}], \"tau\": [{zeros}]}}\n");
+    let dir = std::env::temp_dir().join(format!("armdyn-memory-limit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for kib in [163_840, 300_000, 1_048_576] {
+        let only = armdyn_limited(
+            &dir,
+            kib,
+            &["eval", "--model", "random:3000", "--only", "tau,qdd"],
+            line.as_bytes(),
+        );
+        assert_eq!(only.code, Some(0), "--only under {kib} KiB: {}", only.stderr);
+        let v: serde_json::Value = serde_json::from_str(only.stdout.trim()).unwrap();
+        assert_eq!(v["tau"].as_array().unwrap().len(), n);
+        assert_eq!(v["qdd"].as_array().unwrap().len(), n);
+        assert!(v.get("M").is_none() && v.get("C").is_none(), "--only tau,qdd wrote more keys");
+        let full = armdyn_limited(&dir, kib, &["eval", "--model", "random:3000"], line.as_bytes());
+        match full.code {
+            Some(0) => assert_eq!(
+                serde_json::from_str::<serde_json::Value>(full.stdout.trim()).unwrap()["M"]
+                    .as_array()
+                    .unwrap()
+                    .len(),
+                n
+            ),
+            Some(1) => {
+                let err = full.stderr.trim();
+                assert_eq!(err.lines().count(), 1, "{err}");
+                assert!(err.contains("matrix of a model with nv = 3000 needs 69 MiB"), "{err}");
+            }
+            other => panic!("full eval under {kib} KiB: exit {other:?} (an abort?): {}", full.stderr),
+        }
+        let sim = armdyn_limited(
+            &dir,
+            kib,
+            &["simulate", "--model", "random:3000", "--duration", "0.002", "--out", "big"],
+            b"",
+        );
+        assert_eq!(sim.code, Some(0), "simulate under {kib} KiB: {}", sim.stderr);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -212,6 +212,18 @@ pub(crate) fn reserve_square<S: Real>(
     Ok(())
 }
 
+/// A copy of the square `m` whose memory is reserved first (as [`reserve_square`]): a copy the
+/// machine cannot hold is [`AlgorithmError::Memory`], never an abort.
+pub(crate) fn try_clone_square<S: Real>(
+    m: &DMatrix<S>,
+    what: &'static str,
+) -> Result<DMatrix<S>, AlgorithmError> {
+    let mut copy = DMatrix::zeros(0, 0);
+    reserve_square(&mut copy, m.nrows(), what)?;
+    copy.copy_from(m);
+    Ok(copy)
+}
+
 impl Data {
     /// Fills every buffer with NaN (for tests that check no algorithm reads stale data).
     #[doc(hidden)]

@@ -36,7 +36,7 @@ mod transpose;
 use crate::algorithms::aba::aba;
 use crate::algorithms::all_terms::all_terms;
 use crate::algorithms::rnea::rnea;
-use crate::data::Data;
+use crate::data::{try_clone_square, Data};
 use crate::error::{Error, Result};
 use crate::model::{Friction, Model};
 use kernel::{AllTerms, ForwardDynamics, InverseDynamics, Kernel, Path};
@@ -118,7 +118,10 @@ pub fn evaluate_state(
 ) -> Result<Evaluation> {
     let (q, qd) = (state.q.as_slice(), state.qd.as_slice());
     all_terms(model, data, q, qd)?;
-    let (mass_matrix, coriolis) = (data.mass_matrix.clone(), data.coriolis.clone());
+    // the copies of the nv × nv results are reserved first: a size the machine cannot hold is an
+    // error, not an abort
+    let mass_matrix = try_clone_square(&data.mass_matrix, "a copy of the mass matrix")?;
+    let coriolis = try_clone_square(&data.coriolis, "a copy of the Coriolis matrix")?;
     let (gravity_torque, bias) = (data.gravity_torque.clone(), data.bias.clone());
     let (kinetic_energy, potential_energy) = (data.kinetic_energy, data.potential_energy);
     let tau = match &state.qdd {

@@ -65,7 +65,7 @@ pub enum AlgorithmError {
     },
     /// A result the machine cannot hold: its memory could not be reserved.
     #[error(
-        "{what} of a model with nv = {nv} needs {} MB, which could not be allocated",
+        "{what} of a model with nv = {nv} needs {} MiB, which could not be allocated",
         bytes.div_ceil(1 << 20)
     )]
     Memory {

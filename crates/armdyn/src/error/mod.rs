@@ -125,7 +125,7 @@ pub enum Error {
     },
     /// A result the machine cannot hold: its memory could not be reserved.
     #[error(
-        "{what} of a model with nv = {nv} needs {} MB, which could not be allocated",
+        "{what} of a model with nv = {nv} needs {} MiB, which could not be allocated",
         bytes.div_ceil(1 << 20)
     )]
     Memory {

@@ -1,5 +1,7 @@
 //! Building a [`Model`]: the bounds on physical values, the checks, and [`ModelBuilder`].
 
+use std::collections::HashMap;
+
 use super::*;
 use crate::error::{InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem};
 
@@ -247,17 +249,26 @@ impl ModelBuilder {
     /// [`MAX_MASS`], [`MAX_INERTIA`], [`MAX_COEFFICIENT`], [`MAX_GRAVITY`], [`MAX_JOINTS`]) or a
     /// non-finite limit.
     pub fn build(&self) -> Result<Model> {
-        use std::collections::HashMap;
-        let err = |e: ModelError| Err(Error::from(e));
+        let mut warnings = Vec::new();
+        let link_of = self.check_links(&mut warnings)?;
+        let graph = self.check_joints(&link_of)?;
+        let root = self.root(&graph)?;
+        let (joints, frames) = self.traverse(root, &link_of, &graph, &mut warnings)?;
+        let mut model =
+            finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
+        let found = std::mem::take(&mut model.warnings);
+        model.warnings = self.warnings.iter().cloned().chain(warnings).chain(found).collect();
+        Ok(model)
+    }
+
+    /// Build phase 1: sizes, names (no control characters, no duplicate link) and every link's
+    /// inertia; the index of each link by name. Inertias that break the triangle inequality
+    /// (where allowed) add a warning.
+    fn check_links(&self, warnings: &mut Vec<String>) -> Result<HashMap<&str, usize>> {
         if self.links.len() > MAX_JOINTS || self.joints.len() > MAX_JOINTS {
-            return err(ModelError::TooLarge {
-                links: self.links.len(),
-                joints: self.joints.len(),
-                limit: MAX_JOINTS,
-            });
+            let (links, joints) = (self.links.len(), self.joints.len());
+            return Err(ModelError::TooLarge { links, joints, limit: MAX_JOINTS }.into());
         }
-        let mut link_of: HashMap<&str, usize> = HashMap::new();
-        let mut inertia_warnings = Vec::new();
         check_name(NameKind::Model, &self.name)?;
         for l in &self.links {
             check_name(NameKind::Link, &l.name)?;
@@ -265,22 +276,29 @@ impl ModelBuilder {
         for j in &self.joints {
             check_name(NameKind::Joint, &j.name)?;
         }
+        let mut link_of: HashMap<&str, usize> = HashMap::new();
         for (k, l) in self.links.iter().enumerate() {
             if link_of.insert(l.name.as_str(), k).is_some() {
-                return err(ModelError::DuplicateName { kind: NameKind::Link, name: l.name.clone() });
+                return Err(ModelError::DuplicateName { kind: NameKind::Link, name: l.name.clone() }.into());
             }
             if let Some(i) = &l.inertial {
-                if let Some(w) = check_inertial_allowing(&l.name, i, self.allow_triangle_violation)? {
-                    inertia_warnings.push(w);
-                }
+                warnings.extend(check_inertial_allowing(&l.name, i, self.allow_triangle_violation)?);
             }
         }
+        Ok(link_of)
+    }
+
+    /// Build phase 2: the graph (no duplicate joint, links that exist, no self loop, one parent
+    /// per link) and every joint's own values ([`check_joint_spec`]).
+    fn check_joints(&self, link_of: &HashMap<&str, usize>) -> Result<Graph> {
         let mut seen_joint: HashMap<&str, ()> = HashMap::new();
-        let mut parent_joint: Vec<Option<usize>> = vec![None; self.links.len()];
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.links.len()];
+        let mut graph = Graph {
+            parent_joint: vec![None; self.links.len()],
+            children: vec![Vec::new(); self.links.len()],
+        };
         for (k, j) in self.joints.iter().enumerate() {
             if seen_joint.insert(j.name.as_str(), ()).is_some() {
-                return err(ModelError::DuplicateName { kind: NameKind::Joint, name: j.name.clone() });
+                return Err(ModelError::DuplicateName { kind: NameKind::Joint, name: j.name.clone() }.into());
             }
             let missing = |role, link: &str| {
                 Error::from(ModelError::MissingLink { joint: j.name.clone(), role, link: link.into() })
@@ -288,113 +306,62 @@ impl ModelBuilder {
             let p = *link_of.get(j.parent.as_str()).ok_or_else(|| missing(LinkRole::Parent, &j.parent))?;
             let c = *link_of.get(j.child.as_str()).ok_or_else(|| missing(LinkRole::Child, &j.child))?;
             if p == c {
-                return err(ModelError::SelfLoop { joint: j.name.clone(), link: j.parent.clone() });
+                return Err(ModelError::SelfLoop { joint: j.name.clone(), link: j.parent.clone() }.into());
             }
-            if let Some(other) = parent_joint[c] {
-                return err(ModelError::TwoParents {
-                    link: j.child.clone(),
-                    first: self.joints[other].name.clone(),
-                    second: j.name.clone(),
-                });
+            if let Some(other) = graph.parent_joint[c] {
+                let (link, first, second) =
+                    (j.child.clone(), self.joints[other].name.clone(), j.name.clone());
+                return Err(ModelError::TwoParents { link, first, second }.into());
             }
-            parent_joint[c] = Some(k);
-            children[p].push(k);
-            let finite = j.origin.rot.iter().chain(j.origin.trans.iter()).all(|x| x.is_finite());
-            let origin = |problem| err(ModelError::Origin { joint: j.name.clone(), problem });
-            if !finite {
-                return origin(OriginProblem::NotFinite);
-            }
-            if j.origin.trans.amax() > MAX_LENGTH {
-                return origin(OriginProblem::TooFar {
-                    translation: j.origin.trans.into(),
-                    limit: MAX_LENGTH,
-                });
-            }
-            if (j.origin.rot.transpose() * j.origin.rot - Mat3::identity()).amax() > 1e-6 {
-                return origin(OriginProblem::NotRotation);
-            }
-            let axis =
-                |problem| err(ModelError::Axis { joint: j.name.clone(), axis: j.axis.into(), problem });
-            if !j.axis.iter().all(|x| x.is_finite()) {
-                return axis(VectorProblem::NotFinite);
-            }
-            if j.kind != JointKind::Fixed {
-                let n = j.axis.norm();
-                if !n.is_finite() || n < 1e-12 {
-                    return axis(VectorProblem::Zero);
-                }
-            }
-            check_coefficient(&j.name, "damping", j.damping)?;
-            check_coefficient(&j.name, "friction", j.friction)?;
-            if let Some(negative) = j.friction_negative {
-                check_coefficient(&j.name, "friction (q̇ < 0)", negative)?;
-            }
-            check_coefficient(&j.name, "armature", j.armature)?;
-            check_limits(&j.name, &j.limits)?;
+            graph.parent_joint[c] = Some(k);
+            graph.children[p].push(k);
+            check_joint_spec(j)?;
         }
-        if self.links.is_empty() {
-            return err(ModelError::NoLinks);
-        }
-        let roots: Vec<usize> = (0..self.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
-        if roots.is_empty() {
-            return err(ModelError::NoRoot);
-        }
-        if roots.len() > 1 {
-            let roots = roots.iter().map(|&l| self.links[l].name.clone()).collect();
-            return err(ModelError::SeveralRoots { roots });
-        }
-        let root = roots[0];
+        Ok(graph)
+    }
 
-        // Depth-first traversal, children in insertion order. A stack entry is the joint that
-        // leads to a link (None for the root), the moving joint the parent link is attached to
-        // and the parent link's pose in that joint's frame.
-        let mut joints: Vec<Joint> = Vec::new();
-        let mut frames: Vec<Frame> = Vec::new();
+    /// Build phase 3: the one link without a parent joint.
+    fn root(&self, graph: &Graph) -> Result<usize> {
+        if self.links.is_empty() {
+            return Err(ModelError::NoLinks.into());
+        }
+        let roots: Vec<usize> = (0..self.links.len()).filter(|&l| graph.parent_joint[l].is_none()).collect();
+        match roots.as_slice() {
+            [] => Err(ModelError::NoRoot.into()),
+            [root] => Ok(*root),
+            _ => Err(ModelError::SeveralRoots {
+                roots: roots.iter().map(|&l| self.links[l].name.clone()).collect(),
+            }
+            .into()),
+        }
+    }
+
+    /// Build phase 4: the depth-first traversal from the root, children in insertion order:
+    /// every moving joint in model order with its body (the links rigidly attached to it merged
+    /// in), and a frame for every link and fixed joint. Every link must be reached.
+    fn traverse(
+        &self,
+        root: usize,
+        link_of: &HashMap<&str, usize>,
+        graph: &Graph,
+        warnings: &mut Vec<String>,
+    ) -> Result<(Vec<Joint>, Vec<Frame>)> {
+        let (mut joints, mut frames) = (Vec::new(), Vec::new());
         let mut visited = vec![false; self.links.len()];
+        // a stack entry: the joint that leads to a link (None for the root), the moving joint
+        // the parent link is attached to and the parent link's pose in that joint's frame
         let mut stack: Vec<(Option<usize>, Option<usize>, Se3)> = vec![(None, None, Se3::identity())];
         while let Some((via, parent_attach, parent_pose)) = stack.pop() {
             let (link, attach, pose) = match via {
                 None => (root, None, Se3::identity()),
                 Some(k) => {
                     let j = &self.joints[k];
-                    let child = link_of[j.child.as_str()];
-                    let pose = parent_pose * j.origin;
+                    let (child, pose) = (link_of[j.child.as_str()], parent_pose * j.origin);
                     if j.kind == JointKind::Fixed {
                         frames.push(Frame { name: j.name.clone(), joint: parent_attach, placement: pose });
                         (child, parent_attach, pose)
                     } else {
-                        let mut lim = j.limits;
-                        let continuous = j.kind == JointKind::Continuous;
-                        if let (false, Some(lo), Some(hi)) = (continuous, lim.lower, lim.upper) {
-                            if hi <= lo {
-                                // URDF files often carry lower = upper = 0 on joints meant to be
-                                // free; an empty range cannot be a real limit.
-                                inertia_warnings.push(format!(
-                                    "joint '{}': position limits [{lo}, {hi}] are empty; the joint is treated as unlimited",
-                                    j.name
-                                ));
-                                lim.lower = None;
-                                lim.upper = None;
-                            }
-                        }
-                        joints.push(Joint {
-                            name: j.name.clone(),
-                            kind: j.kind,
-                            parent: parent_attach,
-                            placement: pose,
-                            axis: j.axis.normalize(),
-                            limits: Limits {
-                                lower: if continuous { None } else { lim.lower },
-                                upper: if continuous { None } else { lim.upper },
-                                ..lim
-                            },
-                            damping: j.damping,
-                            friction: j.friction,
-                            friction_negative: j.friction_negative.unwrap_or(j.friction),
-                            armature: j.armature,
-                            body: Inertia::zero(),
-                            link: j.child.clone(),
-                        });
+                        joints.push(moving_joint(j, parent_attach, pose, warnings));
                         (child, Some(joints.len() - 1), Se3::identity())
                     }
                 }
@@ -405,27 +372,95 @@ impl ModelBuilder {
                 joints[a].body += Inertia::from_com(i.mass, i.com, i.inertia).transformed(&pose);
             }
             frames.push(Frame { name: spec.name.clone(), joint: attach, placement: pose });
-            for &k in children[link].iter().rev() {
+            for &k in graph.children[link].iter().rev() {
                 stack.push((Some(k), attach, pose));
             }
         }
         let unreached: Vec<String> =
             (0..self.links.len()).filter(|&l| !visited[l]).map(|l| self.links[l].name.clone()).collect();
         if !unreached.is_empty() {
-            return err(ModelError::Disconnected {
-                links: unreached,
-                root: self.links[root].name.clone(),
-                via: None,
-            });
+            let root = self.links[root].name.clone();
+            return Err(ModelError::Disconnected { links: unreached, root, via: None }.into());
         }
         if joints.is_empty() {
-            return err(ModelError::NoMovingJoints);
+            return Err(ModelError::NoMovingJoints.into());
         }
-        let mut model =
-            finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
-        let found = std::mem::take(&mut model.warnings);
-        model.warnings = self.warnings.iter().cloned().chain(inertia_warnings).chain(found).collect();
-        Ok(model)
+        Ok((joints, frames))
+    }
+}
+
+/// The links' graph: each link's parent joint and each link's child joints (insertion order).
+struct Graph {
+    parent_joint: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+}
+
+/// One joint's own values: a finite origin within ±[`MAX_LENGTH`] whose rotation is one, a
+/// finite axis of non-zero length (moving joints), coefficients ≥ 0 and finite limits.
+fn check_joint_spec(j: &JointSpec) -> Result<()> {
+    let finite = j.origin.rot.iter().chain(j.origin.trans.iter()).all(|x| x.is_finite());
+    let origin = |problem| Err(ModelError::Origin { joint: j.name.clone(), problem }.into());
+    if !finite {
+        return origin(OriginProblem::NotFinite);
+    }
+    if j.origin.trans.amax() > MAX_LENGTH {
+        return origin(OriginProblem::TooFar { translation: j.origin.trans.into(), limit: MAX_LENGTH });
+    }
+    if (j.origin.rot.transpose() * j.origin.rot - Mat3::identity()).amax() > 1e-6 {
+        return origin(OriginProblem::NotRotation);
+    }
+    let axis = |problem| Err(ModelError::Axis { joint: j.name.clone(), axis: j.axis.into(), problem }.into());
+    if !j.axis.iter().all(|x| x.is_finite()) {
+        return axis(VectorProblem::NotFinite);
+    }
+    if j.kind != JointKind::Fixed {
+        let n = j.axis.norm();
+        if !n.is_finite() || n < 1e-12 {
+            return axis(VectorProblem::Zero);
+        }
+    }
+    check_coefficient(&j.name, "damping", j.damping)?;
+    check_coefficient(&j.name, "friction", j.friction)?;
+    if let Some(negative) = j.friction_negative {
+        check_coefficient(&j.name, "friction (q̇ < 0)", negative)?;
+    }
+    check_coefficient(&j.name, "armature", j.armature)?;
+    check_limits(&j.name, &j.limits)
+}
+
+/// The [`Joint`] of a moving joint spec at `pose` in its parent joint's frame (its body still
+/// empty). An empty position range (lower ≥ upper, as URDF files carry on joints meant to be
+/// free) cannot be a real limit: the joint is unlimited, with a warning.
+fn moving_joint(j: &JointSpec, parent: Option<usize>, pose: Se3, warnings: &mut Vec<String>) -> Joint {
+    let mut lim = j.limits;
+    let continuous = j.kind == JointKind::Continuous;
+    if let (false, Some(lo), Some(hi)) = (continuous, lim.lower, lim.upper) {
+        if hi <= lo {
+            warnings.push(format!(
+                "joint '{}': position limits [{lo}, {hi}] are empty; the joint is treated as unlimited",
+                j.name
+            ));
+            lim.lower = None;
+            lim.upper = None;
+        }
+    }
+    Joint {
+        name: j.name.clone(),
+        kind: j.kind,
+        parent,
+        placement: pose,
+        axis: j.axis.normalize(),
+        limits: Limits {
+            lower: if continuous { None } else { lim.lower },
+            upper: if continuous { None } else { lim.upper },
+            ..lim
+        },
+        damping: j.damping,
+        friction: j.friction,
+        friction_negative: j.friction_negative.unwrap_or(j.friction),
+        armature: j.armature,
+        body: Inertia::zero(),
+        link: j.child.clone(),
     }
 }
 

@@ -18,7 +18,7 @@ use serde_json::{json, Map, Value};
 use std::hint::black_box;
 use std::time::Instant;
 
-use crate::bench::Alg;
+use super::Alg;
 
 /// Median ns per state of one algorithm on each path.
 pub struct BatchTiming {
