@@ -10,6 +10,7 @@ mod model;
 mod parse;
 mod simulation;
 mod symbolic;
+mod visual;
 
 pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
@@ -17,6 +18,7 @@ pub use model::{
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
 pub use symbolic::SymbolicError;
+pub use visual::VisualProblem;
 
 use std::borrow::Cow;
 use std::fmt::Write;

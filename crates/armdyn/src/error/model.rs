@@ -5,6 +5,7 @@
 use thiserror::Error;
 
 use super::echo;
+use super::VisualProblem;
 
 /// A 3-vector as the messages print it (`[x, y, z]`).
 pub type Triple = [f64; 3];
@@ -364,6 +365,16 @@ pub enum ModelError {
         /// Tc- (N·m).
         negative: f64,
     },
+    /// A link's visual shape that cannot be drawn (see [`crate::model::check_visual`]).
+    #[error("link '{link}': <visual> {geometry}: {problem}")]
+    Visual {
+        /// The link.
+        link: String,
+        /// The shape's kind (`box`, `cylinder`, `sphere`, `capsule`, `mesh`).
+        geometry: &'static str,
+        /// What is wrong.
+        problem: VisualProblem,
+    },
 }
 
 fn origin_words(p: &OriginProblem) -> String {
@@ -407,6 +418,7 @@ impl ModelError {
         use ModelError::*;
         match self {
             Inertia { link, .. }
+            | Visual { link, .. }
             | TwoParents { link, .. }
             | MissingLink { link, .. }
             | SelfLoop { link, .. } => Some(link),

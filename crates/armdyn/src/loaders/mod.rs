@@ -19,6 +19,7 @@ mod spec;
 mod text;
 mod toml_util;
 pub mod urdf;
+mod urdf_visual;
 pub mod urdf_write;
 
 pub use spec::{load_model, ModelSpec};

@@ -18,8 +18,13 @@
 //! link inertia:                       c = xyz_inertial,  I_link = R(rpy_inertial) I Rᵀ
 //! ```
 //!
-//! Elements may come in any order (joints before links). Only `<link>` and `<joint>` children
-//! of `<robot>` are read: `<visual>`, `<collision>`, `<material>`, `<gazebo>`, `<transmission>`
+//! - `<link><visual>`: the shapes a viewer draws ([`Model::visuals`]; boxes, cylinders, spheres,
+//!   capsules, meshes, with their `<material>` colour or that of a robot-level `<material>`); a
+//!   visual that cannot be read is skipped with a warning (see the crate-private
+//!   `urdf_visual` module), since it does not change the dynamics.
+//!
+//! Elements may come in any order (joints before links). Only `<link>`, `<joint>` and
+//! `<material>` children of `<robot>` are read: `<collision>`, `<gazebo>`, `<transmission>`
 //! (whose `<joint>` children are not kinematic joints), `<safety_controller>`, `<calibration>`
 //! and XML comments are ignored.
 //!
@@ -71,13 +76,19 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// # Errors
 /// [`Error::Parse`] with the line and element at fault (see the module docs).
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    parse(text, source, None)
+}
+
+/// [`from_str`], with the folder the description's mesh file names are relative to.
+fn parse(text: &str, source: &str, directory: Option<&Path>) -> Result<Model> {
     check_xml_depth(text)
         .map_err(|line| Error::parse(source, Some(line), ParseCause::XmlTooDeep { limit: MAX_XML_DEPTH }))?;
     let doc = Document::parse(text).map_err(|e| {
         let cause = ParseCause::Syntax { format: Format::Xml, detail: e.to_string() };
         Error::parse(source, Some(e.pos().row as usize), cause)
     })?;
-    let mut p = Parser { file: source, doc: &doc, index: LineIndex::new(text), lines: SourceMap::default() };
+    let index = LineIndex::new(text);
+    let mut p = Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory };
     let builder = p.read()?;
     let robot_line = p.line(doc.root_element());
     builder.build().map_err(|e| p.lines.locate(e, source, robot_line))
@@ -89,7 +100,8 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    from_str(&read_file(path)?, &path.display().to_string())
+    let directory = path.parent().map(|d| if d.as_os_str().is_empty() { Path::new(".") } else { d });
+    parse(&read_file(path)?, &path.display().to_string(), directory)
 }
 
 struct Parser<'a, 'input> {
@@ -99,6 +111,8 @@ struct Parser<'a, 'input> {
     index: LineIndex,
     /// Line of every link and joint element, by name.
     lines: SourceMap,
+    /// The folder of the description file, for its mesh file names.
+    directory: Option<&'a Path>,
 }
 
 impl<'a, 'input> Parser<'a, 'input> {
@@ -123,6 +137,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         let fallback = stem(self.file);
         let name = robot.attribute("name").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);
         let mut b = ModelBuilder::new(name);
+        let materials = super::urdf_visual::materials(robot);
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
             let link = self.required_name(node, "link")?;
             if let Some(first) = self.lines.links.insert(link.to_string(), self.line(node)) {
@@ -135,6 +150,15 @@ impl<'a, 'input> Parser<'a, 'input> {
                 None => None,
             };
             b.add_link(link, inertial);
+            let line = |n: Node| self.line(n);
+            let (visuals, warnings) =
+                super::urdf_visual::visuals(node, link, &materials, self.directory, &line);
+            for v in visuals {
+                b.add_visual(v);
+            }
+            for w in warnings {
+                b.warn(w);
+            }
         }
         let mut fixed_mimic = Vec::new();
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "joint") {

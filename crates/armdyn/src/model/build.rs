@@ -1,7 +1,9 @@
 //! Building a [`Model`]: the bounds on physical values, the checks, and [`ModelBuilder`].
 
 use super::*;
-use crate::error::{InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem};
+use crate::error::{
+    InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem, VisualProblem,
+};
 
 /// The largest length a model may hold (m): every coordinate of a joint origin or centre of
 /// mass, every position limit (m or rad). Bounds like these keep every derived quantity (poses,
@@ -179,6 +181,7 @@ pub struct ModelBuilder {
     gravity: Option<Vec3>,
     warnings: Vec<String>,
     allow_triangle_violation: bool,
+    visuals: Vec<Visual>,
 }
 
 impl ModelBuilder {
@@ -195,6 +198,16 @@ impl ModelBuilder {
     pub fn add_joint(&mut self, joint: JointSpec) -> &mut Self {
         self.joints.push(joint);
         self
+    }
+    /// Adds a visual shape to a link (checked at build: the link must exist, see
+    /// [`check_visual`] for the shape).
+    pub fn add_visual(&mut self, visual: Visual) -> &mut Self {
+        self.visuals.push(visual);
+        self
+    }
+    /// The visual shapes added so far.
+    pub fn visuals(&self) -> &[Visual] {
+        &self.visuals
     }
     /// Sets gravity (world frame, m/s²); default `(0, 0, −9.81)`.
     pub fn gravity(&mut self, g: Vec3) -> &mut Self {
@@ -235,7 +248,8 @@ impl ModelBuilder {
     /// or non-finite axis, a non-physical inertia, negative friction or armature, or no moving joint;
     /// a name with a control character; a value past its physical bound ([`MAX_LENGTH`],
     /// [`MAX_MASS`], [`MAX_INERTIA`], [`MAX_COEFFICIENT`], [`MAX_GRAVITY`], [`MAX_JOINTS`]) or a
-    /// non-finite limit.
+    /// non-finite limit; a visual shape on a link that does not exist, or that [`check_visual`]
+    /// rejects.
     pub fn build(&self) -> Result<Model> {
         use std::collections::HashMap;
         let err = |e: ModelError| Err(Error::from(e));
@@ -341,6 +355,7 @@ impl ModelBuilder {
         let mut joints: Vec<Joint> = Vec::new();
         let mut frames: Vec<Frame> = Vec::new();
         let mut visited = vec![false; self.links.len()];
+        let mut link_frame = vec![0; self.links.len()];
         let mut stack: Vec<(Option<usize>, Option<usize>, Se3)> = vec![(None, None, Se3::identity())];
         while let Some((via, parent_attach, parent_pose)) = stack.pop() {
             let (link, attach, pose) = match via {
@@ -394,6 +409,7 @@ impl ModelBuilder {
             if let (Some(i), Some(a)) = (&spec.inertial, attach) {
                 joints[a].body += Inertia::from_com(i.mass, i.com, i.inertia).transformed(&pose);
             }
+            link_frame[link] = frames.len();
             frames.push(Frame { name: spec.name.clone(), joint: attach, placement: pose });
             for &k in children[link].iter().rev() {
                 stack.push((Some(k), attach, pose));
@@ -411,8 +427,23 @@ impl ModelBuilder {
         if joints.is_empty() {
             return err(ModelError::NoMovingJoints);
         }
+        let mut visual_frames = Vec::with_capacity(self.visuals.len());
+        for v in &self.visuals {
+            let Some(&link) = link_of.get(v.link.as_str()) else {
+                let problem = VisualProblem::UnknownLink;
+                return err(ModelError::Visual {
+                    link: v.link.clone(),
+                    geometry: v.geometry.kind(),
+                    problem,
+                });
+            };
+            check_visual(v)?;
+            visual_frames.push(link_frame[link]);
+        }
         let mut model =
             finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
+        model.visuals = self.visuals.clone();
+        model.visual_frames = visual_frames;
         let found = std::mem::take(&mut model.warnings);
         model.warnings = self.warnings.iter().cloned().chain(inertia_warnings).chain(found).collect();
         Ok(model)
@@ -473,6 +504,8 @@ fn finish(
         gravity,
         base_link,
         warnings: Vec::new(),
+        visuals: Vec::new(),
+        visual_frames: Vec::new(),
         parent,
         jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
         internal,

@@ -23,8 +23,10 @@ use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod build;
+mod visual;
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
+pub use visual::*;
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -228,6 +230,9 @@ pub struct Model {
     gravity: Vec3,
     base_link: String,
     warnings: Vec<String>,
+    /// The shapes a viewer draws, and the index in `frames` of each one's link.
+    visuals: Vec<Visual>,
+    visual_frames: Vec<usize>,
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
@@ -269,6 +274,19 @@ impl Model {
     /// Warnings found while building (e.g. a joint that moves no mass, so M is singular).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+    /// The visual shapes of the links (what a viewer draws; no effect on the dynamics), in the
+    /// order the description gives them.
+    pub fn visuals(&self) -> &[Visual] {
+        &self.visuals
+    }
+    /// The index in [`Model::frames`] of the frame of visual `k`'s link: the shape's pose in the
+    /// world is `frame_placement(.., visual_frame(k)) · visuals()[k].origin`.
+    ///
+    /// # Panics
+    /// If `k ≥ visuals().len()`.
+    pub fn visual_frame(&self, k: usize) -> usize {
+        self.visual_frames[k]
     }
     /// Index of the joint named `name`.
     pub fn joint_index(&self, name: &str) -> Option<usize> {
