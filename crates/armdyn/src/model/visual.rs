@@ -23,7 +23,16 @@ use crate::spatial::{Se3, Vec3};
 
 use super::MAX_LENGTH;
 
-/// A shape drawn for a link (see the [module docs](self)).
+/// A shape drawn for a link: a [`Geometry`] placed in the link's frame, with an optional colour.
+///
+/// Loaders fill them from the description: the URDF loader from every `<link><visual>`; an MJCF
+/// loader would fill them from its `<geom>`s (a capsule's `fromto` becomes an origin and a
+/// length). The library reads no mesh file: a [`Geometry::Mesh`] keeps the file name as the
+/// description wrote it and the folder of the description; the viewer resolves and reads it.
+///
+/// ```text
+/// pose of a shape in the world:  world_M_shape = world_M_link(q) · origin
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Visual {
     /// The link the shape moves with.
