@@ -16,6 +16,7 @@ mod memory;
 mod plot;
 mod simulate;
 mod symbolic;
+mod view;
 
 use clap::{Parser, Subcommand};
 
@@ -98,12 +99,15 @@ enum Command {
     /// Closed forms of M, C, g and τ: text, LaTeX, JSON, the derivation, or generated code.
     #[command(after_help = SYMBOLIC_EXAMPLES)]
     Symbolic(symbolic::Args),
+    /// A 3-D page of a model or a saved trajectory: one HTML file that opens in a browser.
+    View(view::Args),
 }
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
   armdyn simulate                                  simulate the two-link arm planar2
   armdyn simulate --model panda                    simulate the Franka Panda falling under gravity
+  armdyn simulate --model panda --html             ... and write panda.html, a 3-D page of the run
   echo '{\"q\": [0.1, 0.2]}' | armdyn eval          M, C, g, bias and energies at one state
   armdyn info --model ur5                          describe a built-in arm (or a .urdf/.toml file)
   armdyn bench --model panda                       time the algorithms
@@ -133,7 +137,7 @@ Examples:
 
 const SIMULATE_EXAMPLES: &str = "\
 Examples:
-  armdyn simulate                       the main job: planar2 from rest at (0.5, 0.5), 5 s, rk4, CSV + plot + GIF
+  armdyn simulate                       the main job: planar2 from rest at (0.5, 0.5), 5 s, rk4, CSV, plot, GIF, 3-D page
   armdyn simulate --model planar3:b=0.1 --duration 10 --plot
   armdyn simulate --integrator dopri5 --atol 1e-10 --rtol 1e-10 --q0 1.0,0.0
   armdyn simulate --tau 1.0,0.5 --friction viscous --out run1
@@ -200,6 +204,7 @@ fn main() {
         Command::Identify(a) => identify::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::Symbolic(a) => symbolic::run(a),
+        Command::View(a) => view::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", armdyn::error::one_line(&format!("{e:#}")));

@@ -12,16 +12,18 @@ use std::io::{IsTerminal, Write};
 
 const EXAMPLES: &str = "\
 With no arguments: the main job. The planar2 arm released from rest at q = (0.5, 0.5) rad,
-5 s, rk4, dt = 1 ms; writes planar2.csv, planar2.png, planar2.svg and planar2.gif here.
+5 s, rk4, dt = 1 ms; writes planar2.csv, planar2.png, planar2.svg, planar2.gif and planar2.html
+here.
 
-Plots (--plot) and the animation (--animate) are written by the bare command, and otherwise
-only when asked for.
+Plots (--plot), the animation (--animate) and the 3-D page (--html) are written by the bare
+command, and otherwise only when asked for.
 
 Examples:
   armdyn simulate
   armdyn simulate --integrator dopri5 --rtol 1e-10 --atol 1e-10 --dt 0.01 --plot
   armdyn simulate --model planar2:b=0.5 --friction viscous --q0 1.0,0 --plot --animate
   armdyn simulate --tau 1.0,0.5 --duration 2
+  armdyn simulate --model panda --duration 5 --html     # panda.html: the arm in 3-D, plays, scrubs, plots
   armdyn simulate --tau-file torques.csv               # header t,tau_joint1,tau_joint2
   armdyn simulate --controller pd --setpoint 0,0 --kp 100 --kd 20
   armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50,20 --kd 10,5
@@ -165,6 +167,10 @@ pub struct Options {
     /// Write PREFIX.gif: an animation of the arm.
     #[arg(long)]
     pub animate: bool,
+    /// Write a 3-D page of the run, PATH or PREFIX.html: one HTML file that opens in a browser,
+    /// with play/pause, a time slider and the plots (see `armdyn view`).
+    #[arg(long, value_name = "PATH", num_args = 0..=1, default_missing_value = "")]
+    pub html: Option<String>,
     /// Write the CSV even when it would be larger than 1 GiB (by default such a run is refused
     /// with an estimate of its size).
     #[arg(long)]
@@ -411,6 +417,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // The bare command is the main job: it also plots and animates.
     let main_job = std::env::args_os().len() == 2;
     let (plot, animate) = (args.plot || main_job, args.animate || main_job);
+    let html = args.html.clone().or_else(|| main_job.then(String::new));
     let model = armdyn::load_model(&args.model)?;
     let n = model.nv();
     crate::memory::ensure_fits(
@@ -511,7 +518,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
     // the plot and the animation get at most about 4000 samples, the first and the last among them
     let total_rows = output_intervals(args.duration, args.dt) + 1;
-    let mut recorded = if plot || animate {
+    let mut recorded = if plot || animate || html.is_some() {
         Decimate::at_most(Trajectory::new(n), total_rows, 4000)
     } else {
         Decimate::new(Trajectory::new(n), 0, u64::MAX)
@@ -565,6 +572,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let gif = format!("{prefix}.gif");
         let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
         crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
+    }
+    if let Some(path) = html {
+        let path = if path.is_empty() { format!("{prefix}.html") } else { path };
+        crate::view::write_trajectory_page(&model, &recorded, rows, &title, &path)?;
     }
     let (e0, (_, e1, w_tau, w_f, w_s)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;

@@ -42,7 +42,7 @@ fn main_job_writes_csv_plot_and_animation() {
         "no progress bar when stderr is not a terminal: {}",
         text(&out.stderr)
     );
-    for f in ["planar2.csv", "planar2.png", "planar2.svg", "planar2.gif"] {
+    for f in ["planar2.csv", "planar2.png", "planar2.svg", "planar2.gif", "planar2.html"] {
         assert!(stdout.contains(f), "{f} not reported: {stdout}");
         assert!(dir.join(f).is_file(), "{f} missing");
     }
