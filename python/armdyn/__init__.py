@@ -9,7 +9,8 @@
 
 Every state function takes one state, arrays of shape (nv,), or a batch, shape (N, nv), and
 returns the per-state result or a stack of them; batches run in Rust on all cores with the GIL
-released. See `armdyn.Model`, `armdyn.Lagrange`, `armdyn.Trajectory`; `armdyn.sweep` runs many
+released. See `armdyn.Model`, `armdyn.Lagrange`, `armdyn.Trajectory` (`to_html`: its 3-D page),
+`armdyn.View` (`Model.view(q)`); `armdyn.sweep` runs many
 simulations and dynamics samples at once, in-process or on Ray (`from armdyn import sweep`).
 """
 
@@ -19,6 +20,7 @@ from ._armdyn import (
     ModelError,
     SimulationError,
     Trajectory,
+    View,
     __version__,
     load,
 )
@@ -29,6 +31,7 @@ __all__ = [
     "ModelError",
     "SimulationError",
     "Trajectory",
+    "View",
     "__version__",
     "load",
 ]

@@ -242,6 +242,16 @@ class Model:
         it computes τ_k from the state (M̂, Ĉ, ĝ, τ̂_f of controller_model), held while the
         plant integrates to t_{k+1}; row k of the trajectory holds τ_k.
         """
+    def view(
+        self, q: Optional[ArrayLike] = None, *, path: Optional[PathLike] = None, title: Optional[str] = None
+    ) -> "View":
+        """A 3-D page of the model at q, shape (nv,) (default: 0, or each joint's nearest limit):
+        the returned View shows itself in a Jupyter notebook; `path` also writes it (one HTML
+        file that opens in a browser with no server). Visual meshes (STL, OBJ) found beside a
+        URDF are drawn, other links from the kinematics; each note on what could not be drawn
+        is a UserWarning. Raises ValueError for a q of the wrong shape or not finite,
+        ModelError for a mesh file that cannot be read, OSError when `path` cannot be written.
+        """
     def __repr__(self) -> str: ...
 
 class Lagrange:
@@ -307,6 +317,27 @@ class Trajectory:
     rejected: int
     evaluations: int
     limit_stops: int
+    def to_html(self, path: PathLike, *, title: Optional[str] = None, max_frames: int = 1000) -> None:
+        """Writes the 3-D page of the run to `path`: one HTML file that opens in a browser with no
+        server and no network (the arm moving, play, pause, speed, a time slider, the plots of
+        q, qd, tau and the energies, the end effector's path), showing at most `max_frames`
+        evenly spaced samples (and the last); the page of `armdyn simulate --html`. Notes on
+        what could not be drawn are UserWarnings; OSError when `path` cannot be written."""
+    def _repr_html_(self) -> str:
+        """The 3-D page in an <iframe srcdoc>: a Jupyter notebook shows a trajectory so."""
     def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+
+class View:
+    """A 3-D page of a model at one configuration (`Model.view`)."""
+
+    html: str
+    """The page: one self-contained HTML document (three.js and the data embedded)."""
+    notes: list[str]
+    """What the page could not draw as the description asks (meshes not found, formats not read)."""
+    def save(self, path: PathLike) -> None:
+        """Writes the page to `path`, whole or not at all (OSError when it cannot)."""
+    def _repr_html_(self) -> str:
+        """The page in an <iframe srcdoc>, for a Jupyter notebook."""
     def __repr__(self) -> str: ...
 

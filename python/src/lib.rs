@@ -6,6 +6,7 @@
 //! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
+//! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
 //! | `errors.rs` | library errors → `ValueError`, `armdyn.ModelError`, `FileNotFoundError`, `armdyn.SimulationError` |
 
@@ -14,6 +15,7 @@ mod errors;
 mod lagrange;
 mod model;
 mod simulate;
+mod view;
 
 use pyo3::prelude::*;
 
@@ -24,6 +26,7 @@ fn _armdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<lagrange::PyLagrange>()?;
     m.add_class::<simulate::PyTrajectory>()?;
+    m.add_class::<view::PyView>()?;
     m.add("ModelError", py.get_type::<errors::ModelError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -793,6 +793,19 @@ impl PyModel {
         crate::simulate::simulate(py, &self.model, options)
     }
 
+    /// A 3-D page of the model at `q` (default: 0, or each joint's nearest limit): shows itself
+    /// in a Jupyter notebook; `path` (or `View.save`) writes it as one HTML file.
+    #[pyo3(signature = (q = None, *, path = None, title = None))]
+    fn view(
+        &self,
+        py: Python<'_>,
+        q: Option<&Bound<'_, PyAny>>,
+        path: Option<&Bound<'_, PyAny>>,
+        title: Option<String>,
+    ) -> PyResult<crate::view::PyView> {
+        crate::view::model_view(py, &self.model, q, path, title)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "armdyn.Model('{}', nv={}, joints=[{}])",

@@ -20,6 +20,7 @@ use armdyn::simulate::{
 use armdyn::{Data, Friction, Model};
 use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
+use std::sync::Arc;
 
 /// The most samples one run may return (the CLI streams up to 1e8 rows to a file; in memory a
 /// 7-joint arm's 1e7 samples take 2 GB).
@@ -54,7 +55,7 @@ pub struct Options<'a, 'py> {
 }
 
 /// A full joint vector: shape (nv,), finite.
-fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
+pub(crate) fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
     let a = extract(name, obj)?;
     let nv = model.nv();
     if a.shape() != [nv] {
@@ -170,7 +171,7 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
 }
 
 /// Runs `Model.simulate`.
-pub fn simulate(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<PyTrajectory> {
+pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyResult<PyTrajectory> {
     let n = model.nv();
     for (what, v) in [("duration", o.duration), ("dt", o.dt)] {
         if !v.is_finite() || v <= 0.0 {
@@ -506,10 +507,17 @@ pub struct PyTrajectory {
     #[pyo3(get)]
     limit_stops: u64,
     len: usize,
+    /// The simulated model, for the 3-D page.
+    model: Arc<Model>,
 }
 
 impl PyTrajectory {
-    fn new(py: Python<'_>, model: &Model, tr: Trajectory, stats: armdyn::simulate::Stats) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        model: &Arc<Model>,
+        tr: Trajectory,
+        stats: armdyn::simulate::Stats,
+    ) -> PyResult<Self> {
         let (len, nv) = (tr.len(), tr.nv);
         let energy: Vec<f64> = (0..len).map(|r| tr.energy(r)).collect();
         let rows = |v: Vec<f64>| owned_array(py, vec![len, nv], v).map(Bound::unbind);
@@ -532,7 +540,24 @@ impl PyTrajectory {
             evaluations: stats.evaluations,
             limit_stops: stats.limit_stops,
             len,
+            model: Arc::clone(model),
         })
+    }
+}
+
+impl PyTrajectory {
+    fn arrays<'a, 'py>(&'a self, py: Python<'py>) -> crate::view::TrajectoryArrays<'a, 'py>
+    where
+        'py: 'a,
+    {
+        crate::view::TrajectoryArrays {
+            t: self.t.bind(py),
+            q: self.q.bind(py),
+            qd: self.qd.bind(py),
+            tau: self.tau.bind(py),
+            kinetic_energy: self.kinetic_energy.bind(py),
+            potential_energy: self.potential_energy.bind(py),
+        }
     }
 }
 
@@ -541,6 +566,33 @@ impl PyTrajectory {
     /// The number of samples T.
     fn __len__(&self) -> usize {
         self.len
+    }
+
+    /// Writes the 3-D page of the run to `path`: one HTML file that opens in a browser (see
+    /// `armdyn view`); at most `max_frames` evenly spaced samples are shown.
+    #[pyo3(signature = (path, *, title = None, max_frames = armdyn_view::MAX_FRAMES))]
+    fn to_html(
+        &self,
+        py: Python<'_>,
+        path: &Bound<'_, PyAny>,
+        title: Option<String>,
+        max_frames: usize,
+    ) -> PyResult<()> {
+        let page = crate::view::trajectory_page(py, &self.model, &self.arrays(py), title, max_frames, true)?;
+        crate::view::write(py, &page, path)
+    }
+
+    /// The 3-D page of the run for a Jupyter notebook (in an `<iframe srcdoc>`).
+    fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
+        let page = crate::view::trajectory_page(
+            py,
+            &self.model,
+            &self.arrays(py),
+            None,
+            armdyn_view::MAX_FRAMES,
+            false,
+        )?;
+        Ok(crate::view::notebook_html(&page))
     }
 
     fn __repr__(&self) -> String {
