@@ -11,6 +11,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use armdyn::spatial::Vec3;
+
 use crate::error::MeshProblem;
 
 /// The most triangles a mesh file may hold (a 100 MB binary STL).
@@ -33,6 +35,13 @@ impl Mesh {
     /// The number of vertices.
     pub fn vertices(&self) -> usize {
         self.positions.len() / 3
+    }
+    /// The lowest and the highest corner of the vertices' bounding box (zeros for no vertex).
+    pub fn extent(&self) -> (Vec3, Vec3) {
+        let mut it =
+            self.positions.chunks(3).map(|p| Vec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2])));
+        let first = it.next().unwrap_or_else(Vec3::zeros);
+        it.fold((first, first), |(lo, hi), p| (lo.inf(&p), hi.sup(&p)))
     }
 }
 

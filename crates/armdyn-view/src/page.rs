@@ -115,7 +115,7 @@ impl Page {
             motion
         };
         let scene = scene::build(model, &options.package_path)?;
-        let poses = poses::compute(model, motion, scene.end_effector.frame_index)?;
+        let poses = poses::compute(model, motion, &scene)?;
         let view = poses::view(model, &poses);
         let title = match &options.title {
             Some(t) => t.clone(),

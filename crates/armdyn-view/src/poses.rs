@@ -8,12 +8,12 @@
 //! up = −g/|g| (z without gravity); floor: the plane ⟂ up through the lowest point (or the base)
 //! ```
 
-use armdyn::spatial::Vec3;
+use armdyn::spatial::{Se3, Vec3};
 use armdyn::{forward_kinematics, frame_placement, joint_placement, Data, Model};
 use serde::Serialize;
 
 use crate::motion::Motion;
-use crate::scene::{arr, Pose};
+use crate::scene::{arr, Pose, Scene};
 
 /// Body poses and end-effector positions of every displayed sample.
 pub(crate) struct Poses {
@@ -29,11 +29,24 @@ pub(crate) struct Poses {
 ///
 /// # Errors
 /// A q of the wrong length or with a non-finite entry ([`armdyn::Error`], naming the joint).
-pub(crate) fn compute(model: &Model, motion: &Motion, tip_frame: usize) -> Result<Poses, armdyn::Error> {
+pub(crate) fn compute(model: &Model, motion: &Motion, scene: &Scene) -> Result<Poses, armdyn::Error> {
     let n = model.nv();
+    let tip_frame = scene.end_effector.frame_index;
     let mut data = Data::new(model);
     let mut out =
         Poses { bodies: Vec::with_capacity(motion.len() * n * 7), tip: Vec::new(), points: Vec::new() };
+    // a sphere around each shape: the end points of its three diameters along the world axes
+    let around = |points: &mut Vec<Vec3>, x: &Se3, bounds: &[(Vec3, f64)]| {
+        for (c, r) in bounds {
+            let centre = x.rot * c + x.trans;
+            for k in 0..3 {
+                let mut d = Vec3::zeros();
+                d[k] = *r;
+                points.extend([centre + d, centre - d]);
+            }
+        }
+    };
+    around(&mut out.points, &Se3::identity(), &scene.bounds[n]);
     for r in 0..motion.len() {
         forward_kinematics(model, &mut data, motion.q_at(r))?;
         for i in 0..n {
@@ -41,6 +54,7 @@ pub(crate) fn compute(model: &Model, motion: &Motion, tip_frame: usize) -> Resul
             let p = Pose::of(&x);
             out.bodies.extend(p.p.iter().chain(p.q.iter()));
             out.points.push(x.trans);
+            around(&mut out.points, &x, &scene.bounds[i]);
         }
         let tip = frame_placement(model, &data, tip_frame).trans;
         out.tip.extend(arr(&tip));
@@ -120,8 +134,8 @@ mod tests {
     fn a_planar_arm_under_gravity_along_minus_y_is_seen_face_on() {
         let model = armdyn::load_model("planar2").unwrap();
         let motion = Motion::pose(&[0.5, 0.5]);
-        let tip = model.frames().len() - 1;
-        let poses = compute(&model, &motion, tip).unwrap();
+        let scene = crate::scene::build(&model, &[]).unwrap();
+        let poses = compute(&model, &motion, &scene).unwrap();
         let v = view(&model, &poses);
         assert_eq!(v.up, [0.0, 1.0, 0.0]);
         let d = Vec3::from(v.camera) - Vec3::from(v.target);
@@ -133,7 +147,8 @@ mod tests {
     fn each_body_pose_is_the_librarys_forward_kinematics() {
         let model = armdyn::load_model("ur5").unwrap();
         let q = [0.1, -0.7, 1.1, 0.2, -0.3, 0.4];
-        let poses = compute(&model, &Motion::pose(&q), 0).unwrap();
+        let scene = crate::scene::build(&model, &[]).unwrap();
+        let poses = compute(&model, &Motion::pose(&q), &scene).unwrap();
         let mut data = Data::new(&model);
         forward_kinematics(&model, &mut data, &q).unwrap();
         for i in 0..6 {

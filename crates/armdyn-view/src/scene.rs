@@ -82,6 +82,9 @@ pub(crate) struct MeshData {
     pub positions: String,
     pub indices: String,
     pub triangles: usize,
+    /// The bounding box of the vertices (lowest, highest corner).
+    #[serde(skip)]
+    pub extent: (Vec3, Vec3),
 }
 
 /// The end effector: a frame of the last body, its offset from that body's origin.
@@ -103,6 +106,10 @@ pub(crate) struct Scene {
     pub end_effector: EndEffector,
     /// What was not drawn as the description asks, and why (one line each).
     pub notes: Vec<String>,
+    /// A sphere around each shape in its body's frame (centre, radius), per body (the base last),
+    /// for the view to frame them.
+    #[serde(skip)]
+    pub bounds: Vec<Vec<(Vec3, f64)>>,
 }
 
 /// Meshes that are not drawn, by reason, for the notes.
@@ -176,6 +183,11 @@ pub(crate) fn build(model: &Model, package_path: &[PathBuf]) -> Result<Scene, Vi
         .map(|f| FrameMark { name: f.name.clone(), body: f.joint, pose: Pose::of(&f.placement) })
         .collect();
     let (meshes, missing) = shapes(model, package_path, &mut bodies, &mut base)?;
+    let bounds = bodies
+        .iter()
+        .chain(std::iter::once(&base))
+        .map(|b| b.shapes.iter().map(|s| bound(s, &meshes)).collect())
+        .collect();
     Ok(Scene {
         base,
         bodies,
@@ -183,6 +195,7 @@ pub(crate) fn build(model: &Model, package_path: &[PathBuf]) -> Result<Scene, Vi
         meshes,
         end_effector: end_effector(model),
         notes: notes(model, &missing),
+        bounds,
     })
 }
 
@@ -235,6 +248,7 @@ fn shapes(
                             positions: encode::raw_f32s(&m.positions),
                             indices: encode::u32s(&m.indices),
                             triangles: m.triangles(),
+                            extent: m.extent(),
                         });
                         read.insert(path, meshes.len() - 1);
                         meshes.len() - 1
@@ -251,6 +265,29 @@ fn shapes(
         }
     }
     Ok((meshes, missing))
+}
+
+/// A sphere around a shape, in its body's frame: centre and radius.
+fn bound(s: &Shape, meshes: &[MeshData]) -> (Vec3, f64) {
+    let [a, b, c] = s.size;
+    let (local, radius) = match s.kind {
+        "box" => (Vec3::zeros(), Vec3::new(a, b, c).norm() / 2.0),
+        "sphere" => (Vec3::zeros(), a),
+        "cylinder" => (Vec3::zeros(), a.hypot(b / 2.0)),
+        "capsule" => (Vec3::zeros(), a + b / 2.0),
+        _ => {
+            let (lo, hi) = s.mesh.map_or((Vec3::zeros(), Vec3::zeros()), |m| meshes[m].extent);
+            let scale = Vec3::from(s.size);
+            ((lo + hi).component_mul(&scale) / 2.0, (hi - lo).component_mul(&scale).norm() / 2.0)
+        }
+    };
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        s.pose.q[3],
+        s.pose.q[0],
+        s.pose.q[1],
+        s.pose.q[2],
+    ));
+    (q * local + Vec3::from(s.pose.p), radius)
 }
 
 /// The frame of the last joint farthest from its origin (the joint's own link frame if none is;
