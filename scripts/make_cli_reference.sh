@@ -22,7 +22,7 @@ diverges, a file that cannot be read or written). Every error is one line on sta
 `error: …`, naming the option or the culprit (file and line, joint, state).
 
 HEAD
-  for cmd in "" eval info simulate bench identify linearize symbolic; do
+  for cmd in "" eval info simulate bench identify linearize symbolic view; do
     title=${cmd:-armdyn}
     [ -n "$cmd" ] && title="armdyn $cmd"
     echo "## \`$title\`"

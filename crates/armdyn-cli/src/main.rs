@@ -84,7 +84,7 @@ enum Command {
     /// Describe a model: joints, bodies, masses, warnings.
     #[command(after_help = INFO_EXAMPLES)]
     Info(info::Args),
-    /// Simulate an arm in time and write a trajectory, plot and animation.
+    /// Simulate an arm in time and write a trajectory, plot, animation and 3-D page.
     #[command(after_help = SIMULATE_EXAMPLES)]
     Simulate(simulate::Args),
     /// Time the algorithms on random states.
