@@ -112,6 +112,14 @@ pub enum MeshProblem {
         /// The bound.
         limit: usize,
     },
+    /// A file larger than [`crate::mesh::MAX_FILE_BYTES`].
+    #[error("{bytes} bytes, more than the {limit} a mesh file may have")]
+    FileTooLarge {
+        /// The file's size.
+        bytes: u64,
+        /// The bound.
+        limit: u64,
+    },
     /// A file with no triangle.
     #[error("it holds no triangle")]
     NoTriangles,

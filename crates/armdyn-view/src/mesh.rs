@@ -17,6 +17,8 @@ use crate::error::MeshProblem;
 
 /// The most triangles a mesh file may hold (a 100 MB binary STL).
 pub const MAX_TRIANGLES: usize = 2_000_000;
+/// The largest mesh file read (bytes): an ASCII STL of [`MAX_TRIANGLES`] is about this size.
+pub const MAX_FILE_BYTES: u64 = 512 << 20;
 
 /// A triangle mesh: vertex positions (x, y, z per vertex) and three vertex indices per triangle.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -70,11 +72,13 @@ impl Builder {
 /// Reads a mesh file by its extension (`.stl`, `.obj`, any case).
 ///
 /// # Errors
-/// [`MeshProblem`]: the file cannot be read, is not a mesh of its kind (with the line or byte
-/// count at fault), has no triangle, a coordinate that is not finite, or more than
-/// [`MAX_TRIANGLES`] triangles.
+/// [`MeshProblem`]: the file cannot be read or is larger than [`MAX_FILE_BYTES`], is not a mesh
+/// of its kind (with the line or byte count at fault), has no triangle, a coordinate that is not
+/// finite, or more than [`MAX_TRIANGLES`] triangles.
 pub fn read(path: &Path) -> Result<Mesh, MeshProblem> {
-    let bytes = std::fs::read(path).map_err(|e| MeshProblem::Io { message: e.to_string() })?;
+    let io = |e: std::io::Error| MeshProblem::Io { message: e.to_string() };
+    check_size(std::fs::metadata(path).map_err(io)?.len())?;
+    let bytes = std::fs::read(path).map_err(io)?;
     let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
     let mesh = match ext.as_str() {
         "stl" => stl(&bytes)?,
@@ -85,6 +89,14 @@ pub fn read(path: &Path) -> Result<Mesh, MeshProblem> {
         return Err(MeshProblem::NoTriangles);
     }
     Ok(mesh)
+}
+
+/// A file of `bytes` is not read past [`MAX_FILE_BYTES`].
+fn check_size(bytes: u64) -> Result<(), MeshProblem> {
+    if bytes > MAX_FILE_BYTES {
+        return Err(MeshProblem::FileTooLarge { bytes, limit: MAX_FILE_BYTES });
+    }
+    Ok(())
 }
 
 /// Parses an STL file: binary when its length is that of the triangle count in its header,
@@ -316,5 +328,10 @@ mod tests {
         let mut nan = binary(&SQUARE);
         nan[84 + 50 + 12..84 + 50 + 16].copy_from_slice(&f32::INFINITY.to_le_bytes());
         assert_eq!(stl(&nan).unwrap_err().to_string(), "triangle 2 has a coordinate that is not finite");
+        assert_eq!(
+            check_size(MAX_FILE_BYTES + 1).unwrap_err().to_string(),
+            "536870913 bytes, more than the 536870912 a mesh file may have"
+        );
+        assert!(check_size(MAX_FILE_BYTES).is_ok());
     }
 }
