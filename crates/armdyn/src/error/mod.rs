@@ -11,6 +11,7 @@ mod model;
 mod parse;
 mod simulation;
 mod symbolic;
+mod visual;
 
 pub use algorithm::AlgorithmError;
 pub use model::{
@@ -19,6 +20,7 @@ pub use model::{
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
 pub use symbolic::SymbolicError;
+pub use visual::VisualProblem;
 
 use std::borrow::Cow;
 use std::fmt::Write;

@@ -19,6 +19,7 @@ mod source;
 mod text;
 mod toml_util;
 pub mod urdf;
+mod urdf_visual;
 pub mod urdf_write;
 
 pub use text::MAX_XML_DEPTH;

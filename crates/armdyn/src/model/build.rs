@@ -3,7 +3,9 @@
 use std::collections::HashMap;
 
 use super::*;
-use crate::error::{InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem};
+use crate::error::{
+    InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem, VisualProblem,
+};
 
 /// The largest length a model may hold (m): every coordinate of a joint origin or centre of
 /// mass, every position limit (m or rad). Bounds like these keep every derived quantity (poses,
@@ -191,6 +193,7 @@ pub struct ModelBuilder {
     gravity: Option<Vec3>,
     warnings: Vec<String>,
     allow_triangle_violation: bool,
+    visuals: Vec<Visual>,
 }
 
 impl ModelBuilder {
@@ -207,6 +210,16 @@ impl ModelBuilder {
     pub fn add_joint(&mut self, joint: JointSpec) -> &mut Self {
         self.joints.push(joint);
         self
+    }
+    /// Adds a visual shape to a link (checked at build: the link must exist, see
+    /// [`check_visual`] for the shape).
+    pub fn add_visual(&mut self, visual: Visual) -> &mut Self {
+        self.visuals.push(visual);
+        self
+    }
+    /// The visual shapes added so far.
+    pub fn visuals(&self) -> &[Visual] {
+        &self.visuals
     }
     /// Sets gravity (world frame, m/s²); default `(0, 0, −9.81)`.
     pub fn gravity(&mut self, g: Vec3) -> &mut Self {
@@ -247,15 +260,19 @@ impl ModelBuilder {
     /// or non-finite axis, a non-physical inertia, negative friction or armature, or no moving joint;
     /// a name with a control character; a value past its physical bound ([`MAX_LENGTH`],
     /// [`MAX_MASS`], [`MAX_INERTIA`], [`MAX_COEFFICIENT`], [`MAX_GRAVITY`], [`MAX_JOINTS`]) or a
-    /// non-finite limit.
+    /// non-finite limit; a visual shape on a link that does not exist, or that [`check_visual`]
+    /// rejects.
     pub fn build(&self) -> Result<Model> {
         let mut warnings = Vec::new();
         let link_of = self.check_links(&mut warnings)?;
         let graph = self.check_joints(&link_of)?;
         let root = self.root(&graph)?;
-        let (joints, frames) = self.traverse(root, &link_of, &graph, &mut warnings)?;
+        let (joints, frames, link_frame) = self.traverse(root, &link_of, &graph, &mut warnings)?;
+        let visual_frames = self.check_visuals(&link_of, &link_frame)?;
         let mut model =
             finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
+        model.visuals = self.visuals.clone();
+        model.visual_frames = visual_frames;
         let found = std::mem::take(&mut model.warnings);
         model.warnings = self.warnings.iter().cloned().chain(warnings).chain(found).collect();
         Ok(model)
@@ -345,9 +362,10 @@ impl ModelBuilder {
         link_of: &HashMap<&str, usize>,
         graph: &Graph,
         warnings: &mut Vec<String>,
-    ) -> Result<(Vec<Joint>, Vec<Frame>)> {
+    ) -> Result<(Vec<Joint>, Vec<Frame>, Vec<usize>)> {
         let (mut joints, mut frames) = (Vec::new(), Vec::new());
         let mut visited = vec![false; self.links.len()];
+        let mut link_frame = vec![0; self.links.len()];
         // a stack entry: the joint that leads to a link (None for the root), the moving joint
         // the parent link is attached to and the parent link's pose in that joint's frame
         let mut stack: Vec<(Option<usize>, Option<usize>, Se3)> = vec![(None, None, Se3::identity())];
@@ -371,6 +389,8 @@ impl ModelBuilder {
             if let (Some(i), Some(a)) = (&spec.inertial, attach) {
                 joints[a].body += Inertia::from_com(i.mass, i.com, i.inertia).transformed(&pose);
             }
+            link_frame[link] = frames.len();
+            link_frame[link] = frames.len();
             frames.push(Frame { name: spec.name.clone(), joint: attach, placement: pose });
             for &k in graph.children[link].iter().rev() {
                 stack.push((Some(k), attach, pose));
@@ -385,7 +405,22 @@ impl ModelBuilder {
         if joints.is_empty() {
             return Err(ModelError::NoMovingJoints.into());
         }
-        Ok((joints, frames))
+        Ok((joints, frames, link_frame))
+    }
+
+    /// Build phase 5: every visual shape on a link that exists, and a shape [`check_visual`]
+    /// accepts; the frame of each shape's link.
+    fn check_visuals(&self, link_of: &HashMap<&str, usize>, link_frame: &[usize]) -> Result<Vec<usize>> {
+        let mut visual_frames = Vec::with_capacity(self.visuals.len());
+        for v in &self.visuals {
+            let Some(&link) = link_of.get(v.link.as_str()) else {
+                let (link, geometry) = (v.link.clone(), v.geometry.kind());
+                return Err(ModelError::Visual { link, geometry, problem: VisualProblem::UnknownLink }.into());
+            };
+            check_visual(v)?;
+            visual_frames.push(link_frame[link]);
+        }
+        Ok(visual_frames)
     }
 }
 
@@ -518,6 +553,8 @@ fn finish(
         gravity,
         base_link,
         warnings: Vec::new(),
+        visuals: Vec::new(),
+        visual_frames: Vec::new(),
         parent,
         jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
         internal,

@@ -113,7 +113,7 @@ fn build(model: &SymModel, cf: &ClosedForm, friction: Friction) -> Result<Functi
 ///
 /// ```
 /// use armdyn::{builtin, symbolic, Friction};
-/// use armdyn::symbolic::codegen::{generate, Language};
+/// use armdyn::symbolic::{generate, Language};
 /// let model = builtin::planar2(&Default::default()).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Numeric, false);
 /// let cf = symbolic::closed_form(&sym, Friction::None).unwrap();

@@ -200,7 +200,7 @@ fn take(f: &mut Factors, a: &Atom) {
 ///
 /// ```
 /// use armdyn::{builtin, symbolic};
-/// use armdyn::symbolic::display::{render, Style};
+/// use armdyn::symbolic::{render, Style};
 /// let params = builtin::PlanarParams::default();
 /// let model = builtin::planar2(&params).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);
@@ -278,7 +278,7 @@ pub fn render_terms(terms: &[Term], model: &SymModel, style: Style) -> String {
 ///
 /// ```
 /// use armdyn::{builtin, symbolic};
-/// use armdyn::symbolic::display::{render_by_motion, terms_of, Style};
+/// use armdyn::symbolic::{render_by_motion, terms_of, Style};
 /// let params = builtin::PlanarParams::default();
 /// let model = builtin::planar2(&params).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);
