@@ -26,10 +26,10 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = crate::args::FrictionArg::Full)]
     pub friction: crate::args::FrictionArg,
     /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
-    /// or physical (a full, physically consistent parameter set near the catalogue)
-    /// [default: physical with --urdf-out, else ols].
-    #[arg(long, value_enum)]
-    pub method: Option<MethodArg>,
+    /// or physical (the physically consistent full parameter set with the least residual: the ols
+    /// fit itself whenever that is physical; the catalogue decides only what the data leave free).
+    #[arg(long, value_enum, default_value = "physical")]
+    pub method: MethodArg,
     /// Write the report (base parameters with names, the full parameter set per body, friction,
     /// fit statistics) as JSON.
     #[arg(long, value_name = "ID.json")]
@@ -95,11 +95,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(data).with_context(|| format!("cannot read '{data}'"))?;
     let log = Log::from_csv(&text, data, &model)?;
     let method = match args.method {
-        Some(MethodArg::Ols) => Method::Ols,
-        Some(MethodArg::Wls) => Method::Wls,
-        Some(MethodArg::Physical) => Method::Physical,
-        None if args.urdf_out.is_some() => Method::Physical,
-        None => Method::Ols,
+        MethodArg::Ols => Method::Ols,
+        MethodArg::Wls => Method::Wls,
+        MethodArg::Physical => Method::Physical,
     };
     let urdf = match &args.urdf_out {
         Some(_) => Some(urdf_text(&args.model)?.ok_or_else(|| {
@@ -190,6 +188,15 @@ fn report(model: &Model, log: &Log, id: &identify::Identification, method: Metho
         id.fit.condition_number,
         id.fit.rms_residual.iter().map(|r| format!("{r:.3e}")).collect::<Vec<_>>().join(", ")
     );
+    if let Some(p) = &id.physical {
+        crate::outln!(
+            "physical: RMS residual {:.3e} (least squares {:.3e}, ratio {:.4}); barrier and pull toward the catalogue down to {:.0e} of their start",
+            p.rms,
+            p.least_squares_rms,
+            p.rms / p.least_squares_rms.max(f64::MIN_POSITIVE),
+            p.final_weight
+        );
+    }
     for w in &id.warnings {
         crate::outln!("warning: {w}");
     }
@@ -243,6 +250,12 @@ fn to_json(
             "condition_number": id.fit.condition_number,
             "rms_residual": id.fit.rms_residual,
         },
+        "physical_fit": id.physical.as_ref().map(|p| json!({
+            "rms_residual": p.rms,
+            "least_squares_rms_residual": p.least_squares_rms,
+            "final_weight": p.final_weight,
+            "newton_steps": p.newton_steps,
+        })),
         "warnings": id.warnings,
     })
 }

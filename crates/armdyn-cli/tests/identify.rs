@@ -121,6 +121,87 @@ fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
     assert_eq!(&png[1..4], b"PNG");
 }
 
+/// The number after `key` in a report line (up to the next comma, space or closing parenthesis).
+fn number_after(line: &str, key: &str) -> f64 {
+    line.split(key)
+        .nth(1)
+        .unwrap_or_else(|| panic!("no '{key}' in {line}"))
+        .trim_start()
+        .split(|c: char| c == ',' || c == ')' || c.is_whitespace())
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap_or_else(|e| panic!("'{key}' in {line}: {e}"))
+}
+
+/// Issue #33: on a perturbed Panda (`examples/panda_real.urdf`: masses ±20 %, centres ±2 cm,
+/// inertias ±30 %, viscous and Coulomb friction) driven by computed torque along seven sinusoids
+/// for 30 s at Δt = 2 ms, q̈ by Savitzky–Golay, the default (physical) fit predicts a held-out
+/// 10 s run as well as least squares does. Its pull toward the catalogue used to cost 8× the
+/// accuracy (2.4e-3 against 3.3e-4 here).
+#[test]
+fn the_default_physical_fit_of_a_perturbed_panda_is_as_accurate_as_least_squares() {
+    let dir = temp_dir("panda");
+    let real = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/panda_real.urdf");
+    let run = |out: &str, amplitude: &str, frequency: &str, phase: &str, duration: &str| {
+        ok(
+            &dir,
+            &[
+                "simulate",
+                "--model",
+                real,
+                "--controller",
+                "computed-torque",
+                "--setpoint",
+                "0,0,0,-1.5,0,1.8,0",
+                "--amplitude",
+                amplitude,
+                "--frequency",
+                frequency,
+                "--phase",
+                phase,
+                "--duration",
+                duration,
+                "--dt",
+                "0.002",
+                "--out",
+                out,
+            ],
+        )
+    };
+    run("experiment", "1.0,0.8,1.0,0.7,1.0,0.8,0.8", "0.11,0.17,0.13,0.23,0.19,0.29,0.31", "0", "30");
+    run(
+        "held_out",
+        "0.9,0.7,1.1,0.8,1.1,0.9,0.9",
+        "0.19,0.13,0.21,0.17,0.27,0.23,0.37",
+        "0.5,1,1.5,2,2.5,3,0.3",
+        "10",
+    );
+    let identify = |method: Option<&str>| -> String {
+        let mut args =
+            vec!["identify", "--model", "panda", "--data", "experiment.csv", "--validate", "held_out.csv"];
+        if let Some(m) = method {
+            args.extend(["--method", m]);
+        }
+        ok(&dir, &args)
+    };
+    let line = |report: &str, start: &str| -> String {
+        report.lines().find(|l| l.starts_with(start)).unwrap_or_else(|| panic!("{report}")).to_string()
+    };
+    let default = identify(None);
+    assert!(default.contains("method physical"), "{default}");
+    let ols = identify(Some("ols"));
+    let held_out = |report: &str| number_after(&line(report, "validation on"), "identified");
+    let (physical, least_squares) = (held_out(&default), held_out(&ols));
+    println!("held-out relative RMS error: physical {physical:.3e}, ols {least_squares:.3e}");
+    assert!(physical <= 1e-3, "{default}");
+    assert!(physical <= 1.1 * least_squares, "physical {physical:e} vs ols {least_squares:e}");
+    // the fit's own residual: within 10 % of the least-squares residual, as the report says
+    let fit = line(&default, "physical:");
+    let (rms, ls) = (number_after(&fit, "RMS residual"), number_after(&fit, "least squares"));
+    assert!(rms <= 1.1 * ls, "{fit}");
+}
+
 #[test]
 fn identify_errors_name_the_culprit() {
     let dir = temp_dir("errors");

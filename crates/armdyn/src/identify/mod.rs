@@ -7,8 +7,8 @@
 //! Tükel, de Schutter & Van Brussel, "Optimal robot excitation and identification", IEEE T-RA
 //! 13(5), 1997 (Fourier-series excitation); Wensing, Kim & Slotine, "Linear matrix inequalities
 //! for physically consistent inertial parameter identification", IEEE RA-L 3(1), 2018
-//! (pseudo-inertia), and Rucker & Wensing, "Smooth parameterization of rigid-body inertia",
-//! IEEE RA-L 7(2), 2022 (its log-Cholesky parametrisation, used by `Method::Physical`).
+//! (pseudo-inertia), and Boyd & Vandenberghe, *Convex Optimization*, 2004, §11.3 (the barrier
+//! method by which `Method::Physical` reaches the constrained least-squares optimum).
 //!
 //! ```text
 //! parameters   p = [π_1 … π_nb | b_1 … b_n | τc_1 … τc_n | Ia_1 … Ia_n]   (the last blocks as asked)
@@ -16,7 +16,9 @@
 //! base         W P = Q R (column-pivoted QR of Y stacked at random states), rank r:
 //!              β = p_B + K p_D,  K = R₁₁⁻¹ R₁₂   (the identifiable combinations)
 //! fit          β̂ = argmin ‖W_s (Y_B β − τ)‖²     (ols: W_s = 1; wls: 1/σ_joint)
-//! physical     p̂ = argmin ‖Y p(θ) − τ‖² + ε ‖p(θ) − p₀‖²,  J_j(θ) = L Lᵀ ≻ 0 per body
+//! physical     p̂ = argmin ‖Y_B E p − τ‖²  subject to  J_j(p) ≻ 0 per body, friction > 0
+//!              (a log-det barrier path, its weight → 0; the catalogue decides only what the
+//!              data leave free)
 //! ```
 
 mod base;
@@ -25,7 +27,7 @@ mod physical;
 
 pub use base::{base_from_stack, base_parameters, BaseParameters};
 pub use log::{savitzky_golay_derivative, Log, SAVITZKY_GOLAY_HALF_WIDTH};
-pub use physical::physical_check;
+pub use physical::{physical_check, PhysicalFit};
 
 use crate::algorithms::regressor::{
     body_from_parameters, body_parameters, joint_torque_regressor, Regressor, BODY_PARAMETERS,
@@ -147,7 +149,8 @@ pub enum Method {
     Ols,
     /// Weighted least squares: rows of joint i scaled by 1/σ_i, σ_i from the OLS residual.
     Wls,
-    /// A full, physically consistent parameter set (the log-Cholesky fit of the module docs).
+    /// A full, physically consistent parameter set: the constrained optimum of the same least
+    /// squares (the module docs of `physical`); equal to the OLS fit whenever that is physical.
     Physical,
 }
 
@@ -182,6 +185,8 @@ pub struct Identification {
     pub fit: Fit,
     /// Warnings: poor excitation, non-physical bodies of an OLS/WLS result.
     pub warnings: Vec<String>,
+    /// For [`Method::Physical`]: how the physically consistent set compares with least squares.
+    pub physical: Option<PhysicalFit>,
 }
 
 /// The stacked regressor and torques of a log.
@@ -239,7 +244,9 @@ fn condition_number(a: &DMatrix<f64>) -> f64 {
 /// The base parameters come from [`base_parameters`] (structural, 20 states per parameter); the
 /// fit solves for β on the stacked base regressor; the full parameter set is the one closest to
 /// the catalogue (minimum-norm correction `p = p₀ + E⁺ (β̂ − E p₀)`) or, for
-/// [`Method::Physical`], the physically consistent log-Cholesky fit.
+/// [`Method::Physical`], the physically consistent set that minimises the same least-squares
+/// residual (a barrier path whose weight goes to zero, warm-started at the catalogue; reported
+/// in [`Identification::physical`]).
 ///
 /// # Errors
 /// A log of another joint count, or as [`regressor_row_block`].
@@ -280,8 +287,12 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
     let mut warnings = Vec::new();
     // the full set closest to the catalogue that reproduces β̂
     let least_squares_set = &catalogue + least_squares(&e, &(&beta - &e * &catalogue));
+    let mut physical_fit = None;
     let parameters = if method == Method::Physical {
-        physical::physical(model, &w, &tau, &catalogue, &least_squares_set, &mut warnings)
+        let (fit, p) = physical::physical_arm(model, &base, &w_base, &tau, &beta, &catalogue);
+        physical_fit = Some(fit);
+        beta = base.of(&p);
+        p
     } else {
         for j in 0..n {
             let body = body_from_parameters(
@@ -296,9 +307,6 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
         }
         least_squares_set
     };
-    if method == Method::Physical {
-        beta = base.of(&parameters);
-    }
     let pred = &w * &parameters;
     let condition = condition_number(&w_base);
     if condition > 1e4 {
@@ -320,6 +328,7 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
         catalogue,
         fit,
         warnings,
+        physical: physical_fit,
     })
 }
 

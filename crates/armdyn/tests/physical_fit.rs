@@ -1,0 +1,64 @@
+//! The physically consistent fit is the constrained optimum of the least-squares problem
+//! (issue #33): when the truth is physical its residual is within 10 % of the unconstrained
+//! least squares', also with noisy torques and short logs, and every body it returns is
+//! physically consistent.
+
+use armdyn::algorithms::regressor::body_from_parameters;
+use armdyn::identify::{self, physical_check, Columns, Log, Method};
+use armdyn::random::SplitMix64;
+use armdyn::simulate::excitation::Fourier;
+use armdyn::*;
+
+/// The torques `real` needs along `excitation` every `dt` for `duration`, with Gaussian noise of
+/// `noise` × each joint's RMS torque.
+fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64, seed: u64) -> Log {
+    let n = real.nv();
+    let mut data = Data::new(real);
+    let mut log = Log { t: vec![], q: vec![], qd: vec![], qdd: vec![], tau: vec![], notes: vec![] };
+    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for k in 0..=(duration / dt).round() as usize {
+        let t = k as f64 * dt;
+        excitation.eval(t, &mut q, &mut qd, &mut qdd);
+        let tau = inverse_dynamics(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
+        log.t.push(t);
+        log.q.push(q.clone());
+        log.qd.push(qd.clone());
+        log.qdd.push(qdd.clone());
+        log.tau.push(tau.as_slice().to_vec());
+    }
+    let mut rng = SplitMix64::new(seed);
+    for j in 0..n {
+        let rms = (log.tau.iter().map(|r| r[j] * r[j]).sum::<f64>() / log.tau.len() as f64).sqrt();
+        for r in log.tau.iter_mut() {
+            r[j] += noise * rms * rng.normal();
+        }
+    }
+    log
+}
+
+#[test]
+fn the_physical_fit_has_the_least_squares_residual_when_the_truth_is_physical() {
+    let columns = Columns::from_friction(Friction::Full);
+    for (arm, seed, duration, noise) in
+        [("ur5", 3, 30.0, 0.01), ("ur5", 4, 5.0, 0.05), ("panda", 6, 10.0, 0.02), ("kinova", 2, 10.0, 0.01)]
+    {
+        let catalogue = load_model(arm).unwrap();
+        let real = armdyn::random::perturbed_model(&catalogue, seed).unwrap();
+        let log = record(&real, &Fourier::new(&catalogue, 5, 0.1, seed), duration, 0.01, noise, seed);
+        let ols = identify::identify(&catalogue, &log, columns, Method::Ols).unwrap();
+        let physical = identify::identify(&catalogue, &log, columns, Method::Physical).unwrap();
+        let fit = physical.physical.as_ref().unwrap();
+        println!(
+            "{arm} (seed {seed}, {duration} s, noise {noise}): relative residual ols {:.4e}, physical {:.4e}; {fit:?}",
+            ols.fit.relative_error, physical.fit.relative_error
+        );
+        assert!(physical.fit.relative_error <= 1.1 * ols.fit.relative_error, "{arm}: {fit:?}");
+        assert!(fit.rms <= 1.1 * fit.least_squares_rms, "{arm}: {fit:?}");
+        for j in 0..catalogue.nv() {
+            let body = body_from_parameters(&physical.parameters.as_slice()[10 * j..10 * (j + 1)]);
+            assert!(physical_check(&body).is_ok(), "{arm} body {j}: {body:?}");
+        }
+        assert!(physical.parameters.as_slice()[10 * catalogue.nv()..].iter().all(|&c| c > 0.0));
+        assert!(identify::model_with_parameters(&catalogue, columns, &physical.parameters).is_ok());
+    }
+}
