@@ -8,6 +8,7 @@
 
 mod model;
 mod parse;
+mod payload;
 mod simulation;
 mod symbolic;
 
@@ -15,6 +16,7 @@ pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
+pub use payload::PayloadError;
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
 pub use symbolic::SymbolicError;
 
@@ -145,6 +147,15 @@ pub enum Error {
     /// A closed form could not be derived or read ([`crate::symbolic`]).
     #[error("{}", one_line(&.0.to_string()))]
     Symbolic(Box<SymbolicError>),
+    /// A payload could not be attached or estimated.
+    #[error("{}", one_line(&.0.to_string()))]
+    Payload(Box<PayloadError>),
+}
+
+impl From<PayloadError> for Error {
+    fn from(e: PayloadError) -> Self {
+        Error::Payload(Box::new(e))
+    }
 }
 
 impl From<SymbolicError> for Error {

@@ -23,10 +23,12 @@
 
 mod base;
 mod log;
+mod payload;
 mod physical;
 
 pub use base::{base_from_stack, base_parameters, BaseParameters};
 pub use log::{savitzky_golay_derivative, Log, SAVITZKY_GOLAY_HALF_WIDTH};
+pub use payload::{estimate_payload, payload_parameters, PayloadEstimate, PayloadOptions};
 pub use physical::{physical_check, PhysicalFit};
 
 use crate::algorithms::regressor::{

@@ -473,6 +473,7 @@ fn finish(
         gravity,
         base_link,
         warnings: Vec::new(),
+        payloads: Vec::new(),
         parent,
         jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
         internal,

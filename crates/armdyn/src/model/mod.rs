@@ -23,8 +23,10 @@ use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod build;
+mod payload;
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
+pub use payload::Payload;
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -228,6 +230,8 @@ pub struct Model {
     gravity: Vec3,
     base_link: String,
     warnings: Vec<String>,
+    /// The payloads attached by `with_payload`, with what they replaced.
+    payloads: Vec<Payload>,
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
@@ -360,6 +364,7 @@ impl Model {
             self.joints[k].body = *body;
             self.inertia[k] = body.transformed(&self.internal[k].inverse());
         }
+        self.payloads.clear();
         if let Some(d) = damping {
             for (k, j) in self.joints.iter_mut().enumerate() {
                 check_coefficient(&j.name, "damping", d[k])?;
