@@ -22,9 +22,18 @@ pub struct Args {
     /// 7-point Savitzky–Golay filter).
     #[arg(long, value_name = "LOG.csv", required_unless_present = "base_parameters")]
     pub data: Option<String>,
-    /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF).
-    #[arg(long, value_enum, default_value_t = crate::args::FrictionArg::Full)]
-    pub friction: crate::args::FrictionArg,
+    /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF)
+    /// [default: full; with --payload none: the model's friction is taken as known, and
+    /// viscous or full re-fits the arm's friction alongside the payload].
+    #[arg(long, value_enum)]
+    pub friction: Option<crate::args::FrictionArg>,
+    /// Estimate the payload (a tool, a part) carried on FRAME (a link, a fixed joint or a joint)
+    /// instead of the arm's parameters: --model is then the arm without it (catalogue or
+    /// identified), and the report gives the payload's ten parameters with their standard
+    /// deviations, mass, centre of mass and inertia in FRAME's axes, and what the log cannot see;
+    /// --urdf-out writes the arm with the payload as a link fixed to FRAME.
+    #[arg(long, value_name = "FRAME", conflicts_with = "base_parameters")]
+    pub payload: Option<String>,
     /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
     /// or physical (the physically consistent full parameter set with the least residual: the ols
     /// fit itself whenever that is physical; the catalogue decides only what the data leave free).
@@ -76,7 +85,12 @@ fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
 /// Runs `armdyn identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
-    let columns = Columns::from_friction(args.friction.into());
+    let friction: armdyn::Friction = match (args.friction, &args.payload) {
+        (Some(f), _) => f.into(),
+        (None, None) => armdyn::Friction::Full,
+        (None, Some(_)) => armdyn::Friction::None,
+    };
+    let columns = Columns::from_friction(friction);
     if args.base_parameters {
         let base = identify::base_parameters(&model, columns, 40, 7)?;
         let names = base.names(&columns.names(&model));
@@ -108,6 +122,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })?),
         None => None,
     };
+    if let Some(frame) = &args.payload {
+        let run = crate::identify_payload::PayloadRun {
+            spec: &args.model,
+            frame,
+            log: (&log, data),
+            options: identify::PayloadOptions { method, friction },
+            output: args.output.as_deref(),
+            validate: args.validate.as_deref(),
+            plot: args.plot.as_deref(),
+            urdf_out: args.urdf_out.as_deref().zip(urdf),
+        };
+        return crate::identify_payload::run(&model, run);
+    }
     let id = identify::identify(&model, &log, columns, method)?;
     report(&model, &log, &id, method);
     let identified = identify::model_with_parameters(&model, columns, &id.parameters);

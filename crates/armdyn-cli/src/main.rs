@@ -10,6 +10,7 @@ mod bench_batch;
 mod eval;
 mod eval_input;
 mod identify;
+mod identify_payload;
 mod info;
 mod linearize;
 mod memory;
@@ -153,7 +154,8 @@ Examples:
   armdyn identify --model ur5 --base-parameters                      the identifiable combinations
   armdyn simulate --model ur5 --controller computed-torque --excitation --duration 30 --out exp
   armdyn identify --model ur5 --data exp.csv --output id.json --urdf-out ur5_identified.urdf
-  armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls";
+  armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls
+  armdyn identify --model ur5 --data tool.csv --payload tool0 --output payload.json    the tool on tool0";
 const LINEARIZE_EXAMPLES: &str = "\
 x = (q, qd), u = tau: A = [[0, I], [dqdd/dq, dqdd/dqd]], B = [[0], [M^-1]] as JSON (and Ad, Bd with --dt).
 Examples:

@@ -137,10 +137,12 @@ pub struct Options {
     #[arg(long, conflicts_with = "amplitude")]
     pub reference_file: Option<String>,
     /// computed-torque: track an identification excitation, a Fourier series of 5 harmonics of
-    /// 0.1 Hz per joint within the joint limits (Swevers et al. 1997), drawn from SEED
-    /// [default 1]; q0 and qd0 default to its start.
-    #[arg(long, value_name = "SEED", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
-    pub excitation: Option<u64>,
+    /// 0.1 Hz per joint within the joint and velocity limits (Swevers et al. 1997): SEED
+    /// [default 1] draws its coefficients; payload:FRAME[:SEED] then searches them for the
+    /// trajectory that best conditions the regressor of a payload on FRAME (for identify
+    /// --payload FRAME; one period, 10 s, is a good log). q0 and qd0 default to its start.
+    #[arg(long, value_name = "SEED|payload:FRAME[:SEED]", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
+    pub excitation: Option<ExcitationArg>,
     /// Clamp the torques to the model's effort limits.
     #[arg(long)]
     pub torque_limits: bool,
@@ -172,6 +174,52 @@ pub struct Options {
     /// Frames per second of the animation (lowered for long runs: at most 750 frames).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
+}
+
+/// The `--excitation` value: a seed, optionally for a payload's frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExcitationArg {
+    /// The seed of the coefficients (the search's start and its random steps).
+    pub seed: u64,
+    /// The frame whose payload the excitation is chosen for.
+    pub payload: Option<String>,
+}
+
+impl std::str::FromStr for ExcitationArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let seed =
+            |t: &str| t.parse::<u64>().map_err(|_| format!("'{t}' is not a seed (a whole number ≥ 0)"));
+        match s.strip_prefix("payload:") {
+            None => Ok(ExcitationArg { seed: seed(s)?, payload: None }),
+            Some(rest) => {
+                let (frame, seed) = match rest.rsplit_once(':') {
+                    Some((frame, tail)) if tail.parse::<u64>().is_ok() => (frame, seed(tail)?),
+                    _ => (rest, 1),
+                };
+                if frame.is_empty() {
+                    return Err("payload: needs a frame, e.g. payload:tool0".into());
+                }
+                Ok(ExcitationArg { seed, payload: Some(frame.to_string()) })
+            }
+        }
+    }
+}
+
+/// The excitation trajectory of `--excitation`, and for a payload excitation the line that
+/// reports its condition number.
+fn excitation(arg: &ExcitationArg, model: &Model) -> anyhow::Result<(Fourier, Option<String>)> {
+    match &arg.payload {
+        None => Ok((Fourier::new(model, 5, 0.1, arg.seed), None)),
+        Some(frame) => {
+            let e = armdyn::identify::payload_excitation(model, frame, 5, 0.1, arg.seed)?;
+            let line = format!(
+                "excitation for a payload on {frame}: condition number of its regressor {:.3} (seeded start {:.3})",
+                e.condition_number, e.start_condition_number
+            );
+            Ok((e.fourier, Some(line)))
+        }
+    }
 }
 
 /// The largest CSV a run writes without `--large-output` (bytes, estimated before the run).
@@ -212,7 +260,12 @@ fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>
     Ok(v.to_vec())
 }
 
-fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+fn build_input(
+    args: &Options,
+    model: &Model,
+    q0: &[f64],
+    excitation: Option<Fourier>,
+) -> anyhow::Result<Input> {
     let controller_only = [
         ("setpoint", args.setpoint.is_some()),
         ("kp", args.kp.is_some()),
@@ -252,8 +305,8 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
-            let reference = if let Some(seed) = args.excitation {
-                Reference::Fourier(Fourier::new(model, 5, 0.1, seed))
+            let reference = if let Some(fourier) = excitation {
+                Reference::Fourier(fourier)
             } else if let Some(f) = &args.reference_file {
                 Reference::Spline(SplineReference::from_csv_file(f, model)?)
             } else if let (Some(a), Some(f)) = (&args.amplitude, &args.frequency) {
@@ -418,9 +471,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         2.0 * crate::memory::data_bytes(n) + 8.0 * (n * n) as f64,
     )?;
     // an excitation starts on its own trajectory
-    let excitation_start = args.excitation.map(|seed| {
+    let excitation = args.excitation.as_ref().map(|e| excitation(e, &model)).transpose()?;
+    let excitation_start = excitation.as_ref().map(|(fourier, _)| {
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
+        fourier.eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
     let q0 = match (&args.q0, &excitation_start) {
@@ -495,7 +549,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         torque_limits,
         max_state: args.max_state,
     };
-    let input = build_input(&args, &model, &q0)?;
+    let (excitation, excitation_line) = match excitation {
+        Some((fourier, line)) => (Some(fourier), line),
+        None => (None, None),
+    };
+    let input = build_input(&args, &model, &q0, excitation)?;
     let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
 
     let prefix = args.out.clone().unwrap_or_else(|| {
@@ -553,6 +611,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             stats.limit_stops,
             stats.held_evaluations
         );
+    }
+    if let Some(line) = excitation_line {
+        crate::outln!("{line}");
     }
     crate::outln!("wrote {csv_path} ({rows} rows)");
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);

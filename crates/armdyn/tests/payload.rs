@@ -267,3 +267,88 @@ fn exact_data_give_the_tool_exactly_by_every_method() {
         assert!(est.arm_alone_relative_error > 1e-2);
     }
 }
+
+/// The payload written into the arm's URDF as a link (`urdf_payload::with_payload_link`) loads
+/// back as `Model::with_payload` of the same tool: the same torques, to round-off.
+#[test]
+fn the_urdf_with_the_payload_as_a_link_gives_the_same_torques() {
+    let mut rng = SplitMix64::new(12);
+    for (arm, frame) in ARMS.iter().chain(&[("panda", "panda_joint7"), ("ur5", "wrist_3_link")]) {
+        let robot = armdyn::builtin::robots::find(arm).unwrap();
+        let model = load_model(arm).unwrap();
+        let (mass, com, inertia) = tool(&mut rng);
+        let attached = model.clone().with_payload(frame, mass, com, inertia).unwrap();
+        let text = armdyn::loaders::urdf_payload::with_payload_link(
+            robot.urdf, arm, frame, "payload", mass, com, inertia,
+        )
+        .unwrap();
+        let back = armdyn::loaders::urdf::from_str(&text, "with_payload.urdf").unwrap();
+        assert_eq!(back.joint_names(), model.joint_names());
+        let (mut d0, mut d1) = (Data::new(&attached), Data::new(&back));
+        for _ in 0..5 {
+            let (q, qd, qdd, _) = armdyn::random::random_state(&model, &mut rng);
+            let t0 = inverse_dynamics(&attached, &mut d0, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+            let t1 = inverse_dynamics(&back, &mut d1, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+            for i in 0..model.nv() {
+                assert!(
+                    (t0[i] - t1[i]).abs() < 1e-10 * (1.0 + t0[i].abs()),
+                    "{arm} {frame} joint {i}: {t0} vs {t1}"
+                );
+            }
+        }
+        // a second payload gets a name of its own
+        let twice =
+            armdyn::loaders::urdf_payload::with_payload_link(&text, arm, frame, "payload", 1.0, com, inertia)
+                .unwrap();
+        assert!(twice.contains("<link name=\"payload_2\">"));
+        assert!(armdyn::loaders::urdf::from_str(&twice, "twice.urdf").is_ok());
+    }
+    let err = armdyn::loaders::urdf_payload::with_payload_link(
+        armdyn::builtin::robots::find("ur5").unwrap().urdf,
+        "ur5",
+        "nowhere",
+        "payload",
+        1.0,
+        Vec3::zeros(),
+        Mat3::zeros(),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("'nowhere'"), "{err}");
+}
+
+/// The payload excitation stays within the joint and velocity limits and conditions the
+/// payload's regressor better than the seeded Fourier series it starts from.
+#[test]
+fn the_payload_excitation_is_within_the_limits_and_better_conditioned() {
+    for (arm, frame) in ARMS {
+        let model = load_model(arm).unwrap();
+        let e = armdyn::identify::payload_excitation(&model, frame, 5, 0.1, 1).unwrap();
+        println!(
+            "{arm}: condition number {:.3} (seeded start {:.3})",
+            e.condition_number, e.start_condition_number
+        );
+        assert!(e.condition_number < 0.7 * e.start_condition_number, "{arm}: {e:?}");
+        assert!(e.condition_number < 3.0, "{arm}: {}", e.condition_number);
+        let n = model.nv();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for k in 0..=10_000 {
+            e.fourier.eval(k as f64 * 1e-3, &mut q, &mut qd, &mut qdd);
+            for (j, joint) in model.joints().iter().enumerate() {
+                let l = joint.limits;
+                assert!(
+                    l.lower.is_none_or(|lo| q[j] >= lo) && l.upper.is_none_or(|hi| q[j] <= hi),
+                    "{arm} joint {j}: {}",
+                    q[j]
+                );
+                assert!(l.velocity.is_none_or(|v| qd[j].abs() <= v), "{arm} joint {j}: q̇ {}", qd[j]);
+            }
+        }
+        // seeded: the same search again gives the same trajectory
+        assert_eq!(armdyn::identify::payload_excitation(&model, frame, 5, 0.1, 1).unwrap(), e);
+    }
+    let model = load_model("ur5").unwrap();
+    assert!(matches!(
+        armdyn::identify::payload_excitation(&model, "nowhere", 5, 0.1, 1),
+        Err(Error::UnknownFrame { .. })
+    ));
+}

@@ -22,13 +22,17 @@
 //! ```
 
 mod base;
+mod excitation;
 mod log;
 mod payload;
+mod payload_report;
 mod physical;
 
 pub use base::{base_from_stack, base_parameters, BaseParameters};
+pub use excitation::{payload_excitation, PayloadExcitation};
 pub use log::{savitzky_golay_derivative, Log, SAVITZKY_GOLAY_HALF_WIDTH};
 pub use payload::{estimate_payload, payload_parameters, PayloadEstimate, PayloadOptions};
+pub use payload_report::relative_rms;
 pub use physical::{physical_check, PhysicalFit};
 
 use crate::algorithms::regressor::{

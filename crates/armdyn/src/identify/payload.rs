@@ -155,6 +155,40 @@ fn payload_columns(
     }
 }
 
+/// The payload's ten regressor columns on a frame (a link, a fixed joint or a joint).
+pub(super) struct PayloadColumns {
+    joint: usize,
+    units: [Inertia; BODY_PARAMETERS],
+}
+
+impl PayloadColumns {
+    /// The columns of the payload on `frame`.
+    ///
+    /// # Errors
+    /// As [`Model::moving_frame`].
+    pub(super) fn new(model: &Model, frame: &str) -> Result<Self> {
+        let (joint, placement) = model.moving_frame(frame)?;
+        Ok(PayloadColumns { joint, units: unit_inertias(model, joint, &placement) })
+    }
+    /// The columns at one state (`out`: nv rows of ten), by an RNEA in `data`.
+    ///
+    /// # Errors
+    /// As [`inverse_dynamics`].
+    pub(super) fn at(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [[f64; BODY_PARAMETERS]],
+    ) -> Result<()> {
+        inverse_dynamics(model, data, q, qd, qdd, Friction::None)?;
+        payload_columns(model, data, self.joint, &self.units, out);
+        Ok(())
+    }
+}
+
 /// Estimates the payload on `frame` (a link, a fixed joint or a joint of `model`) from `log` (see
 /// the module docs): `model` is the arm without the payload (catalogue or identified), whose
 /// inverse dynamics τ_arm (with its friction unless re-fitted) is taken from the measured τ.

@@ -19,6 +19,7 @@ mod spec;
 mod text;
 mod toml_util;
 pub mod urdf;
+pub mod urdf_payload;
 pub mod urdf_write;
 
 pub use spec::{load_model, ModelSpec};

@@ -41,34 +41,49 @@ impl Fourier {
         let mut rng = SplitMix64::new(seed);
         let (mut q0, mut a, mut b) = (vec![0.0; n], vec![0.0; n * harmonics], vec![0.0; n * harmonics]);
         for (j, joint) in model.joints().iter().enumerate() {
-            let (lo, hi) = (joint.limits.lower, joint.limits.upper);
-            let half = match (lo, hi) {
-                (Some(l), Some(h)) if h > l => {
+            if let (Some(l), Some(h)) = (joint.limits.lower, joint.limits.upper) {
+                if h > l {
                     q0[j] = 0.5 * (l + h);
-                    0.5 * (h - l)
                 }
-                _ => std::f64::consts::PI,
-            };
-            let amplitude = 0.8 * half.min(std::f64::consts::FRAC_PI_2);
+            }
             for l in 0..harmonics {
                 a[j * harmonics + l] = rng.uniform(-1.0, 1.0);
                 b[j * harmonics + l] = rng.uniform(-1.0, 1.0);
             }
-            let reach: f64 = (0..harmonics)
-                .map(|l| (a[j * harmonics + l].abs() + b[j * harmonics + l].abs()) / (omega * (l + 1) as f64))
-                .sum();
-            let speed: f64 =
-                (0..harmonics).map(|l| a[j * harmonics + l].abs() + b[j * harmonics + l].abs()).sum();
+        }
+        let mut fourier = Fourier { q0, a, b, harmonics, omega };
+        fourier.scale_to_limits(model);
+        fourier
+    }
+
+    /// Scales each joint's coefficients so that its motion spans the limits of the module docs:
+    /// `Σ_l (|a_jl| + |b_jl|)/(ω_f l) = 0.8 × min(half range, π/2)` around `q0` (π for an
+    /// unlimited joint), or less where the velocity limit `Σ_l |a_jl| + |b_jl| ≤ 0.8 v_max` binds.
+    pub fn scale_to_limits(&mut self, model: &Model) {
+        let (harmonics, omega) = (self.harmonics, self.omega);
+        for (j, joint) in model.joints().iter().enumerate() {
+            let (lo, hi) = (joint.limits.lower, joint.limits.upper);
+            let half = match (lo, hi) {
+                (Some(l), Some(h)) if h > l => 0.5 * (h - l),
+                _ => std::f64::consts::PI,
+            };
+            let amplitude = 0.8 * half.min(std::f64::consts::FRAC_PI_2);
+            let (a, b) = (
+                &mut self.a[j * harmonics..(j + 1) * harmonics],
+                &mut self.b[j * harmonics..(j + 1) * harmonics],
+            );
+            let reach: f64 =
+                (0..harmonics).map(|l| (a[l].abs() + b[l].abs()) / (omega * (l + 1) as f64)).sum();
+            let speed: f64 = (0..harmonics).map(|l| a[l].abs() + b[l].abs()).sum();
             let mut scale = amplitude / reach.max(f64::MIN_POSITIVE);
             if let Some(v) = joint.limits.velocity.filter(|v| *v > 0.0) {
                 scale = scale.min(0.8 * v / speed.max(f64::MIN_POSITIVE));
             }
             for l in 0..harmonics {
-                a[j * harmonics + l] *= scale;
-                b[j * harmonics + l] *= scale;
+                a[l] *= scale;
+                b[l] *= scale;
             }
         }
-        Fourier { q0, a, b, harmonics, omega }
     }
 
     /// Number of joints.
