@@ -147,7 +147,7 @@ fn payload_errors_name_the_culprit() {
     let mut short = log(50, true);
     short.qd[7][2] = f64::NAN;
     let e = estimate("tool0", &short).to_string();
-    assert!(e.contains("qd[2]") && e.contains("elbow_joint"), "{e}");
+    assert!(e.contains("sample 7 of the log (t = 0.07 s): qd[2] is NaN (joint 'elbow_joint')"), "{e}");
     short.qd[7][2] = 0.0;
     short.tau[9].pop();
     assert!(matches!(estimate("tool0", &short), Error::Dimension { arg: "log.tau", .. }));
@@ -351,4 +351,73 @@ fn the_payload_excitation_is_within_the_limits_and_better_conditioned() {
         armdyn::identify::payload_excitation(&model, "nowhere", 5, 0.1, 1),
         Err(Error::UnknownFrame { .. })
     ));
+}
+
+/// A log from arrays is the log of the same samples as CSV: the same checks, the same
+/// derivatives, bit for bit.
+#[test]
+fn a_log_from_samples_is_the_log_from_the_same_csv() {
+    let model = load_model("ur5").unwrap();
+    let log = record(&model, &Fourier::new(&model, 5, 0.1, 1), 1.0, 1e-3, 0.01, 2);
+    let names = model.joint_names();
+    let mut csv = String::from("t");
+    for p in ["q", "tau"] {
+        for j in &names {
+            csv += &format!(",{p}_{j}");
+        }
+    }
+    csv += "\n";
+    for r in 0..log.t.len() {
+        csv += &format!("{}", log.t[r]);
+        for x in log.q[r].iter().chain(&log.tau[r]) {
+            csv += &format!(",{x}");
+        }
+        csv += "\n";
+    }
+    let from_csv = Log::from_csv(&csv, "log.csv", &model).unwrap();
+    let from_samples =
+        Log::from_samples("log", &model, log.t.clone(), log.q.clone(), None, None, log.tau.clone()).unwrap();
+    assert_eq!(from_csv, from_samples);
+    assert_eq!(from_samples.notes.len(), 2);
+    let e = Log::from_samples(
+        "log",
+        &model,
+        vec![0.0, 0.1, 0.1],
+        vec![vec![0.0; 6]; 3],
+        None,
+        None,
+        vec![vec![0.0; 6]; 3],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("log sample 2: time 0.1 does not increase"), "{e}");
+    let mut q = vec![vec![0.0; 6]; 3];
+    q[1][4] = f64::INFINITY;
+    let e = Log::from_samples("log", &model, vec![0.0, 0.1, 0.2], q, None, None, vec![vec![0.0; 6]; 3])
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("log sample 1: column 'q_wrist_2_joint': 'inf' is not a finite number"),
+        "{e}"
+    );
+    let e = Log::from_samples(
+        "log",
+        &model,
+        vec![0.0, 0.1],
+        vec![vec![0.0; 6]; 2],
+        None,
+        None,
+        vec![vec![0.0; 6]; 2],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("2 data rows: at least 3"), "{e}");
+    let e = Log::from_samples(
+        "log",
+        &model,
+        vec![0.0, 0.1, 0.2],
+        vec![vec![0.0; 5]; 3],
+        None,
+        None,
+        vec![vec![0.0; 6]; 3],
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::Dimension { arg: "q", expected: 6, got: 5 }), "{e}");
 }

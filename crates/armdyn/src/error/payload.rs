@@ -44,6 +44,16 @@ pub enum PayloadError {
         /// Parameters to estimate.
         unknowns: usize,
     },
+    /// A sample of the log that the dynamics cannot take (a non-finite entry).
+    #[error("sample {sample} of the log (t = {t} s): {cause}")]
+    Sample {
+        /// The sample, 0-based.
+        sample: usize,
+        /// Its time (s).
+        t: f64,
+        /// What is wrong with it.
+        cause: Box<super::Error>,
+    },
     /// A log along which no payload parameter changes the torques (the frame never moves, or
     /// gravity and the motion leave every payload column zero).
     #[error(

@@ -24,6 +24,7 @@
 mod base;
 mod excitation;
 mod log;
+mod log_samples;
 mod payload;
 mod payload_report;
 mod physical;

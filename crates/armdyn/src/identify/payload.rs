@@ -234,8 +234,11 @@ pub fn estimate_payload(
     let (mut tau_norm, mut arm_norm) = (0.0, 0.0);
     for r in 0..samples {
         let (q, qd, qdd) = (&log.q[r], &log.qd[r], &log.qdd[r]);
-        model.check_input("log.tau", &log.tau[r])?;
-        let tau_arm = inverse_dynamics(model, &mut data, q, qd, qdd, Friction::None)?;
+        let at = |cause: Error| {
+            Error::from(PayloadError::Sample { sample: r, t: log.t[r], cause: Box::new(cause) })
+        };
+        model.check_input("tau", &log.tau[r]).map_err(at)?;
+        let tau_arm = inverse_dynamics(model, &mut data, q, qd, qdd, Friction::None).map_err(at)?;
         for i in 0..n {
             let jt = &model.joints()[i];
             let known = match refit {
