@@ -15,7 +15,7 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Tuple, Literal, Optional, Sequence, Union
+from typing import Any, Dict, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -124,6 +124,30 @@ class Model:
         rotational inertia `inertia` (3, 3) about it (default zero: a point mass), both in the
         axes of `frame` (a link, fixed joint or joint; default: the last moving joint's frame),
         added to the body of the joint that moves that frame."""
+    def estimate_payload(
+        self,
+        log: Union[PathLike, Mapping[str, ArrayLike]],
+        frame: str,
+        *,
+        method: Literal["physical", "ols", "wls"] = "physical",
+        friction: FrictionName = "none",
+    ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+        """The payload carried on `frame` (a link, fixed joint or joint), with this model as the
+        arm without it: τ − τ_arm(q, q̇, q̈) = Y_frame(q, q̇, q̈) π, π the payload's ten
+        parameters [m, m c, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] in the frame (I about its origin).
+
+        log: a CSV path (t, q_*, qd_*, tau_*, optional qdd_*; what `armdyn simulate` writes) or a
+        mapping of arrays t (N,), q, tau (N, nv), optional qd, qdd (N, nv); missing q̇, q̈ are
+        differentiated (7-point Savitzky–Golay, uniform sampling). method: "physical" (mass > 0,
+        pseudo-inertia ≻ 0; the least-squares optimum when that is physical), "ols", "wls".
+        friction: the arm's friction re-fitted alongside ("viscous", "full") or taken as known
+        ("none").
+
+        Returns (estimate, report): estimate = {"mass": float, "com": (3,), "inertia": (3, 3)
+        about the com, "frame": str}, so that `m.with_payload(**estimate)` carries it; report =
+        the JSON of `armdyn identify --payload` (parameters with "std" (None where the log cannot
+        see them), "mass", "com", "inertia_about_com", "unseen", "condition_number", "fit",
+        "physical_fit", "physically_consistent", "warnings", ...)."""
     def mass_matrix(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """M(q) by CRBA: T = ½ q̇ᵀ M q̇.  q (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def coriolis(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:

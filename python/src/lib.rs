@@ -5,6 +5,7 @@
 //! |---|---|
 //! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
+//! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
 //! | `errors.rs` | library errors → `ValueError`, `armdyn.ModelError`, `FileNotFoundError`, `armdyn.SimulationError` |
@@ -13,6 +14,7 @@ mod arrays;
 mod errors;
 mod lagrange;
 mod model;
+mod payload;
 mod simulate;
 
 use pyo3::prelude::*;

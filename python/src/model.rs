@@ -10,7 +10,6 @@ use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFr
 use armdyn::batch::kernel;
 use armdyn::spatial::Se3;
 use armdyn::{Data, Friction, Model};
-use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -252,7 +251,8 @@ impl PyModel {
     /// rotational inertia `inertia` about that centre (shape (3, 3), kg·m², default zero: a point
     /// mass), both in the axes of `frame`: a link, fixed joint or joint name (default: the
     /// frame of the last moving joint, its child link's frame in a URDF). The payload's inertia
-    /// is added to the body of the joint that moves that frame.
+    /// is added to the body of the joint that moves that frame (the library's
+    /// `Model::with_payload`).
     #[pyo3(signature = (mass, com, inertia = None, frame = None))]
     fn with_payload(
         &self,
@@ -261,60 +261,33 @@ impl PyModel {
         inertia: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
     ) -> PyResult<PyModel> {
-        if !mass.is_finite() || mass < 0.0 {
-            return Err(invalid(format!("payload mass = {mass} must be finite and ≥ 0")));
-        }
-        let c = vector("com", com, 3)?;
-        let inertia_com = match inertia {
-            None => nalgebra::Matrix3::zeros(),
-            Some(i) => {
-                let a = crate::arrays::extract("inertia", i)?;
-                if a.shape() != [3, 3] {
-                    return Err(invalid(format!(
-                        "inertia has shape {}, expected (3, 3)",
-                        crate::arrays::shape_str(a.shape())
-                    )));
-                }
-                let v = crate::arrays::entries(&a);
-                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(invalid(format!(
-                        "inertia[{}, {}] is {}: it must be finite",
-                        k / 3,
-                        k % 3,
-                        v[k]
-                    )));
-                }
-                nalgebra::Matrix3::from_row_slice(&v)
-            }
-        };
-        let Some(last) = self.model.nv().checked_sub(1) else {
-            return Err(invalid("the model has no moving body to carry a payload"));
-        };
-        let (joint, placement) = match frame {
-            None => (last, Se3::identity()),
-            Some(name) => match self.target(name)? {
-                Target::Joint(j) => (j, Se3::identity()),
-                Target::Frame(f) => {
-                    let fr = &self.model.frames()[f];
-                    let Some(j) = fr.joint else {
-                        return Err(invalid(format!(
-                            "frame '{name}' is fixed to the base: a payload there moves with no joint"
-                        )));
-                    };
-                    (j, fr.placement)
-                }
-            },
-        };
-        let payload = armdyn::spatial::Inertia::from_com(
-            mass,
-            armdyn::spatial::Vec3::new(c[0], c[1], c[2]),
-            inertia_com,
-        )
-        .transformed(&placement);
-        let mut bodies: Vec<armdyn::spatial::Inertia> = self.model.joints().iter().map(|j| j.body).collect();
-        bodies[joint] += payload;
-        let model = (*self.model).clone().with_bodies(&bodies, None, None, None).map_err(value_error)?;
-        Ok(PyModel::new(model))
+        Ok(PyModel::new(crate::payload::with_payload(&self.model, mass, com, inertia, frame)?))
+    }
+
+    /// Estimates the payload (a tool, a part) carried on `frame` from a log, with this model as
+    /// the arm without it: `(estimate, report)`. See the library's `identify::estimate_payload`.
+    ///
+    /// log: a CSV path (the layout `armdyn simulate` writes: t, q_*, qd_*, tau_*, optional
+    /// qdd_*) or a mapping of arrays `t` (N,), `q`, `tau` (N, nv), optional `qd`, `qdd`
+    /// (N, nv); missing q̇, q̈ are differentiated (Savitzky–Golay). method: "physical" (default;
+    /// physically consistent, the least-squares optimum when that is physical), "ols" or "wls".
+    /// friction: the arm's friction re-fitted alongside, "none" (default: the model's taken as
+    /// known), "viscous" or "full".
+    ///
+    /// estimate: `{"mass", "com" (3,), "inertia" (3, 3) about the com, "frame"}`, so that
+    /// `m.with_payload(**estimate)` is the arm carrying it. report: the JSON report of `armdyn
+    /// identify --payload` as a dict (each parameter with its standard deviation, mass, com,
+    /// the condition number, the parameters the log cannot see, the fit, warnings).
+    #[pyo3(signature = (log, frame, *, method = "physical", friction = "none"))]
+    fn estimate_payload<'py>(
+        &self,
+        py: Python<'py>,
+        log: &Bound<'py, PyAny>,
+        frame: &str,
+        method: &str,
+        friction: &str,
+    ) -> PyResult<(Bound<'py, pyo3::types::PyDict>, Bound<'py, PyAny>)> {
+        crate::payload::estimate(py, &self.model, log, frame, method, friction)
     }
 
     /// The mass matrix M(q) (joint-space inertia, symmetric positive definite), by CRBA.
