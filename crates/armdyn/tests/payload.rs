@@ -190,6 +190,9 @@ fn payloads_are_estimated_within_2_percent_and_5_mm_with_honest_standard_deviati
             assert!(mass_error < 0.02, "{arm} seed {seed}: mass {} vs {mass}", est.mass.0);
             assert!(com_error < 5e-3, "{arm} seed {seed}: com {:?} vs {com:?}", est.com.0);
             assert!(est.unseen.is_empty(), "{arm}: {:?}", est.unseen);
+            // the physical estimate is the least-squares optimum (the truth is physical)
+            let fit = est.physical.as_ref().unwrap();
+            assert!(fit.rms <= 1.1 * fit.least_squares_rms, "{arm} seed {seed}: {fit:?}");
             // the errors of the ten parameters, in units of their reported standard deviations
             let truth = payload_parameters(mass, com, inertia);
             for k in 0..10 {
