@@ -5,6 +5,7 @@
 //! |---|---|
 //! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
+//! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
 //! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
@@ -14,6 +15,7 @@ mod arrays;
 mod errors;
 mod lagrange;
 mod model;
+mod payload;
 mod simulate;
 mod view;
 

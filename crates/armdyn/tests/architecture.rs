@@ -22,7 +22,9 @@ const LAYERS: &[&[&str]] = &[
     &["data", "loaders", "rng"],
     &["algorithms", "builtin", "testing"],
     &["lagrange"],
-    &["batch", "identify", "simulate", "symbolic"],
+    &["batch", "symbolic"],
+    &["simulate"],
+    &["identify"],
     &["spec"],
 ];
 

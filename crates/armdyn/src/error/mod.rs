@@ -9,6 +9,7 @@
 mod algorithm;
 mod model;
 mod parse;
+mod payload;
 mod simulation;
 mod symbolic;
 mod visual;
@@ -18,6 +19,7 @@ pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
+pub use payload::PayloadError;
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
 pub use symbolic::SymbolicError;
 pub use visual::VisualProblem;
@@ -176,6 +178,15 @@ pub enum Error {
     /// A closed form could not be derived or read ([`crate::symbolic`]).
     #[error("{}", one_line(&.0.to_string()))]
     Symbolic(Box<SymbolicError>),
+    /// A payload could not be attached or estimated.
+    #[error("{}", one_line(&.0.to_string()))]
+    Payload(Box<PayloadError>),
+}
+
+impl From<PayloadError> for Error {
+    fn from(e: PayloadError) -> Self {
+        Error::Payload(Box::new(e))
+    }
 }
 
 impl From<AlgorithmError> for Error {

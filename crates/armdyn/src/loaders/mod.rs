@@ -19,6 +19,7 @@ mod source;
 mod text;
 mod toml_util;
 pub mod urdf;
+pub mod urdf_payload;
 mod urdf_visual;
 pub mod urdf_write;
 

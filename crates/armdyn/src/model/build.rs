@@ -555,6 +555,7 @@ fn finish(
         warnings: Vec::new(),
         visuals: Vec::new(),
         visual_frames: Vec::new(),
+        payloads: Vec::new(),
         parent,
         jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
         internal,

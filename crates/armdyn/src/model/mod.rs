@@ -24,11 +24,13 @@ use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod build;
 mod friction;
+mod payload;
 mod visual;
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
 pub use friction::Friction;
 pub(crate) use friction::{full_friction, FrictionCoefficients};
+pub use payload::Payload;
 pub use visual::*;
 
 /// The kind of a joint in a description.
@@ -237,6 +239,8 @@ pub struct Model {
     /// The shapes a viewer draws, and the index in `frames` of each one's link.
     visuals: Vec<Visual>,
     visual_frames: Vec<usize>,
+    /// The payloads attached by `with_payload`, with what they replaced.
+    payloads: Vec<Payload>,
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
@@ -377,6 +381,7 @@ impl Model {
             self.joints[k].body = *body;
             self.inertia[k] = body.transformed(&self.internal[k].inverse());
         }
+        self.payloads.clear();
         if let Some(d) = damping {
             for (k, j) in self.joints.iter_mut().enumerate() {
                 check_coefficient(&j.name, "damping", d[k])?;
