@@ -6,11 +6,13 @@
 //! loader finds the line of the joint a [`ModelError`] names) without reading the words. The
 //! causes are boxed, so that `Result<T>` stays small on the hot paths that never fail.
 
+mod mjcf;
 mod model;
 mod parse;
 mod simulation;
 mod symbolic;
 
+pub use mjcf::{MjcfElement, MjcfProblem};
 pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };

@@ -10,7 +10,7 @@ use super::model::{ModelError, NameKind};
 /// The text format whose parser rejected the text.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
-    /// XML (URDF), parsed by roxmltree.
+    /// XML (URDF, MJCF), parsed by roxmltree.
     Xml,
     /// TOML (model files, DH tables), parsed by toml.
     Toml,
@@ -84,6 +84,14 @@ pub enum ParseCause {
     /// A CSV table (torques, reference, log) that does not fit the model.
     #[error("{0}")]
     Table(TableProblem),
+    /// Something wrong in an MJCF (MuJoCo XML) file, at an element.
+    #[error("{element}: {problem}")]
+    Mjcf {
+        /// The element at fault.
+        element: super::MjcfElement,
+        /// What is wrong.
+        problem: super::MjcfProblem,
+    },
 }
 
 impl From<ModelError> for ParseCause {

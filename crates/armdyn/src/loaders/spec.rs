@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{dh, model_file, urdf};
+use super::{dh, mjcf, model_file, urdf};
 use crate::builtin::{self, robots, PlanarParams};
 use crate::error::{Error, ModelSpecError, Result};
 use crate::model::{Model, MAX_JOINTS};
@@ -14,6 +14,7 @@ use crate::random::{random_model, RandomModelOptions};
 /// ```text
 /// *.urdf                      → Urdf (urdf::from_file)
 /// *.toml                      → Toml (model_file::from_file; a [dh] table: dh::from_str)
+/// *.xml                       → Mjcf (mjcf::from_file: MuJoCo's MJCF)
 /// panda, ur5, kinova, …        → Robot (builtin::robots, embedded URDFs)
 /// puma560                     → Puma560 (dh::puma560)
 /// planar2, planarN[:k=v,..]   → Planar (builtin::planar)
@@ -36,6 +37,8 @@ pub enum ModelSpec {
     Urdf(PathBuf),
     /// A TOML file: armdyn's native model file, or a DH table (a path ending in `.toml`).
     Toml(PathBuf),
+    /// An MJCF (MuJoCo XML) file (a path ending in `.xml`, any case).
+    Mjcf(PathBuf),
     /// A real arm built into armdyn, by name (see [`robots::ROBOTS`]).
     Robot(&'static str),
     /// The Puma 560 DH table ([`dh::puma560`]).
@@ -68,6 +71,9 @@ impl ModelSpec {
         if lower.ends_with(".toml") {
             return Ok(ModelSpec::Toml(spec.into()));
         }
+        if lower.ends_with(".xml") || lower.ends_with(".mjcf") {
+            return Ok(ModelSpec::Mjcf(spec.into()));
+        }
         if let Some(robot) = robots::lookup(spec) {
             return robot.map(ModelSpec::Robot);
         }
@@ -99,6 +105,7 @@ impl ModelSpec {
         match self {
             ModelSpec::Urdf(path) => urdf::from_file(path),
             ModelSpec::Toml(path) => model_file::from_file(path),
+            ModelSpec::Mjcf(path) => mjcf::from_file(path),
             ModelSpec::Robot(name) => robots::load(name).expect("a spec names a built-in arm"),
             ModelSpec::Puma560 => dh::puma560(),
             ModelSpec::Planar(params) => builtin::planar(params),
@@ -155,7 +162,7 @@ fn parse_random(spec: &str) -> Option<std::result::Result<ModelSpec, ModelSpecEr
     Some(Ok(ModelSpec::Random { joints, seed, tree }))
 }
 
-/// Loads a model from a spec: a `.urdf` or `.toml` path, or a built-in name (see
+/// Loads a model from a spec: a `.urdf`, `.toml` or `.xml` (MJCF) path, or a built-in name (see
 /// [`ModelSpec`]); a random model without a seed gets seed 1.
 ///
 /// # Errors

@@ -482,6 +482,8 @@ fn finish(
         chain,
         dh_chain,
         revolute_only,
+        passive: Default::default(),
+        actuation: Default::default(),
     };
     model.warnings = singular_joint_warnings(&model);
     Ok(model)

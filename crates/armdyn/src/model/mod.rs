@@ -22,9 +22,13 @@ use crate::joint::{internal_frames, Dh, JointModel};
 use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
+mod actuator;
 mod build;
+mod passive;
+pub use actuator::{Actuator, Keyframe};
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
+pub use passive::{GravityCompensation, JointSpring};
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -243,6 +247,10 @@ pub struct Model {
     pub(crate) dh_chain: bool,
     /// Every joint is revolute.
     pub(crate) revolute_only: bool,
+    /// Joint springs and gravity compensation (`passive`).
+    pub(crate) passive: passive::Passive,
+    /// Actuators and keyframes (`actuator`).
+    pub(crate) actuation: actuator::Actuation,
 }
 
 impl Model {

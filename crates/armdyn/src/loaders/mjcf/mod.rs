@@ -1,0 +1,109 @@
+//! MJCF (MuJoCo XML) loader: MJCF text → [`ModelBuilder`](crate::ModelBuilder) → [`Model`], read
+//! as MuJoCo's compiler reads it (MuJoCo 4.2, checked against it on MuJoCo Menagerie's arms).
+//!
+//! What is read (<https://mujoco.readthedocs.io/en/stable/XMLreference.html>):
+//!
+//! - `<compiler>`: `angle` (**degree is MJCF's default**), `eulerseq`, `autolimits`,
+//!   `inertiafromgeom`, `inertiagrouprange`, `boundmass`, `boundinertia`, `balanceinertia`,
+//!   `settotalmass`; `meshdir`/`assetdir`/`texturedir` are paths only (no mesh is read).
+//!   `<include file>` (relative to the main file's folder; each file once, cycles refused);
+//!   `<default>` classes with inheritance, `class` and `childclass`; `<frame>`;
+//!   `<option gravity>` and `<option><flag gravity="disable"/>`.
+//! - Bodies: `pos` and every orientation (`quat` normalised, `axisangle`, `euler`, `xyaxes`,
+//!   `zaxis`); `<inertial pos quat… mass diaginertia|fullinertia>`; without `<inertial>` (or with
+//!   `inertiafromgeom="true"`) mass and inertia from the primitive geoms (see [`inertia`]); a mesh
+//!   geom needed for that is an error naming the body, except on a body welded to the world,
+//!   whose mass does not enter the dynamics (a warning says so). `gravcomp`.
+//! - Joints: `hinge`, `slide` with `pos` (a joint away from the body's origin), `axis`,
+//!   `range`/`limited`, `ref`, `armature`, `damping`, `frictionloss` (as Coulomb friction
+//!   `τ_c sign(q̇)`; MuJoCo's is a soft dry-friction constraint, a warning says so),
+//!   `stiffness`/`springref` (a [`JointSpring`](crate::model::JointSpring)), `actuatorfrcrange`;
+//!   several joints in one body (composed in order, as MuJoCo does). `ball` and `free` joints are
+//!   read whole (type, anchor, axis, range, damping, armature, …) but armdyn cannot model them yet: loading one is an error
+//!   naming the joint. Bodies without joints are welded to their parent; the world and
+//!   everything welded to it form the fixed base.
+//! - `<actuator>`: `general`, `motor`, `position`, `velocity` on a joint, with `gear`, `gainprm`,
+//!   `biasprm`, `ctrlrange`, `forcerange`, `kp`, `kv`, `dampratio`, `inheritrange`
+//!   ([`Actuator`](crate::model::Actuator)); `<keyframe><key qpos qvel ctrl>`
+//!   ([`Keyframe`](crate::model::Keyframe)).
+//! - Listed in [`Model::warnings`], each once with its file and line, never dropped in silence:
+//!   `<equality>` (a `<joint>` equality is kept for the coupled joints of issue #30 and not yet
+//!   applied), `<tendon>`, `<contact>`, sites, cameras, sensors, and `<option>` settings other
+//!   than gravity and the time step.
+//!
+//! ```text
+//! body frame in parent:  B = (pos, R(orientation)), composed with the <frame>s around it
+//! joints j1..jk of a body: X(q) = B · J₁(q₁) ⋯ J_k(q_k),  J(q) = T(p) R(axis, q − ref) T(−p)
+//! armdyn joint i frame:  at the anchor p_i, origin T(−p_{i−1}) T(p_i) R(axis, −ref_i) (B for i = 1)
+//! ```
+//! so q is MuJoCo's `qpos` and the model's joint order is MuJoCo's (depth-first, document order).
+//! A body whose (last) joint is away from its origin is reached through a fixed joint
+//! `BODY/offset`; the links between several joints of one body are named `BODY/JOINT`; a welded
+//! body hangs from a fixed joint `BODY/weld`. Unnamed bodies are `bodyK`, unnamed joints
+//! `BODY_joint`, `BODY_joint2`, …
+//!
+//! # Errors
+//! An [`Error::Parse`](crate::Error::Parse) naming the file, the line and the element: malformed
+//! XML, a missing file or an include cycle, an unknown joint type or class, a zero axis, a zero or
+//! negative mass, a non-physical inertia, a mesh geom whose volume would be needed, a ball or free
+//! joint, an actuator armdyn cannot apply, a keyframe of the wrong length, …
+//!
+//! ```
+//! let xml = r#"<mujoco model="pendulum">
+//!   <worldbody>
+//!     <body name="arm" pos="0 0 1">
+//!       <joint name="hinge" axis="0 1 0" damping="0.1" range="-90 90"/>
+//!       <geom type="capsule" fromto="0 0 0 0 0 -1" size="0.05" mass="2"/>
+//!     </body>
+//!   </worldbody>
+//! </mujoco>"#;
+//! let model = armdyn::loaders::mjcf::from_str(xml, "pendulum.xml").unwrap();
+//! assert_eq!(model.joint_names(), ["hinge"]);
+//! assert_eq!(model.total_mass(), 2.0);
+//! let upper = model.joints()[0].limits.upper.unwrap();
+//! assert!((upper - std::f64::consts::FRAC_PI_2).abs() < 1e-15); // degrees by default
+//! ```
+
+mod actuator;
+mod assemble;
+mod body;
+mod compiler;
+mod defaults;
+mod inertia;
+mod xml;
+
+use std::path::Path;
+
+pub use xml::Includes;
+
+use super::source::read_file;
+use crate::error::Result;
+use crate::model::Model;
+
+/// Parses MJCF `text` into a model; `source` names it in messages, and `<include>`s are read
+/// relative to `source`'s folder.
+///
+/// # Errors
+/// [`crate::Error::Parse`] with the file, line and element at fault (see the module docs).
+pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    let folder = Path::new(source).parent().map(Path::to_path_buf).unwrap_or_default();
+    from_str_with(text, source, &Includes::Folder(folder))
+}
+
+/// As [`from_str`], with included files read as `includes` says (in memory, or none).
+///
+/// # Errors
+/// As [`from_str`].
+pub fn from_str_with(text: &str, source: &str, includes: &Includes) -> Result<Model> {
+    let tree = xml::read(text, source, includes)?;
+    assemble::model(&tree, source)
+}
+
+/// Reads and parses an MJCF file (see [`from_str`]).
+///
+/// # Errors
+/// [`crate::Error::Io`] when the file cannot be read; otherwise as [`from_str`].
+pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
+    let path = path.as_ref();
+    from_str(&read_file(path)?, &path.display().to_string())
+}

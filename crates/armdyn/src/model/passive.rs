@@ -1,0 +1,133 @@
+//! Passive forces a description may add to the rigid-body model: joint springs and gravity
+//! compensation (MJCF's `stiffness`/`springref` and `gravcomp`).
+//!
+//! Neither is part of M, the bias C q̇ + g or the inverse dynamics τ (as MuJoCo's `qfrc_bias`
+//! and `mj_inverse` keep them apart, in `qfrc_passive`): `armdyn eval` reports them under their
+//! own keys, and the simulator applies them beside the input torque.
+//!
+//! ```text
+//! spring:   τ_s,i = −k_i (q_i − q_ref,i),   P_s = Σ ½ k_i (q_i − q_ref,i)²
+//! gravcomp: τ_gc = Σ_b J_b(c_b)ᵀ (−γ_b m_b g)   (body b's centre of mass c_b, factor γ_b)
+//! ```
+//! For the gravity compensation only the products γ_b m_b and γ_b m_b c_b of the bodies a joint
+//! carries matter (the force is a pure force along g), so each moving joint keeps one point mass:
+//! [`GravityCompensation`].
+
+use super::Model;
+use crate::error::{Error, ModelError, Result};
+use crate::spatial::Vec3;
+
+/// A joint spring: the passive torque `−k (q − q_ref)` (N·m or N) with potential `½ k (q − q_ref)²`.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct JointSpring {
+    /// Stiffness k ≥ 0 (N·m/rad or N/m).
+    pub stiffness: f64,
+    /// The rest position q_ref (rad or m).
+    pub reference: f64,
+}
+
+/// The gravity compensation on a joint's body: the bodies it carries, each weighted by its
+/// compensation factor γ (1: gravity cancelled), as one point mass.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct GravityCompensation {
+    /// Σ γ_b m_b (kg).
+    pub mass: f64,
+    /// Σ γ_b m_b c_b / Σ γ_b m_b, in the joint frame (m).
+    pub com: Vec3,
+}
+
+/// The passive terms of a model, one entry per joint (empty: none).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Passive {
+    pub springs: Vec<JointSpring>,
+    pub gravcomp: Vec<GravityCompensation>,
+    /// Each joint's compensation point in its internal frame.
+    pub gravcomp_internal: Vec<Vec3>,
+}
+
+impl Model {
+    /// The joint springs, one per joint in model order (empty when the model has none).
+    pub fn springs(&self) -> &[JointSpring] {
+        &self.passive.springs
+    }
+
+    /// The gravity compensation per joint (empty when the model has none).
+    pub fn gravity_compensation(&self) -> &[GravityCompensation] {
+        &self.passive.gravcomp
+    }
+
+    /// Returns a copy with joint springs (one per joint; all stiffnesses zero removes them).
+    ///
+    /// # Errors
+    /// A slice of the wrong length, or a negative or non-finite stiffness or rest position.
+    pub fn with_springs(mut self, springs: &[JointSpring]) -> Result<Self> {
+        if springs.len() != self.nv() {
+            return Err(Error::Dimension { arg: "springs", expected: self.nv(), got: springs.len() });
+        }
+        for (j, s) in self.joints.iter().zip(springs) {
+            super::check_coefficient(&j.name, "stiffness", s.stiffness)?;
+            if !s.reference.is_finite() {
+                let e = ModelError::Coefficient {
+                    joint: j.name.clone(),
+                    what: "spring reference",
+                    value: s.reference,
+                };
+                return Err(e.into());
+            }
+        }
+        self.passive.springs =
+            if springs.iter().all(|s| s.stiffness == 0.0) { Vec::new() } else { springs.to_vec() };
+        Ok(self)
+    }
+
+    /// Returns a copy with gravity compensation (one entry per joint; all masses zero removes it).
+    ///
+    /// # Errors
+    /// A slice of the wrong length, or a negative or non-finite mass or centre.
+    pub fn with_gravity_compensation(mut self, gravcomp: &[GravityCompensation]) -> Result<Self> {
+        if gravcomp.len() != self.nv() {
+            return Err(Error::Dimension {
+                arg: "gravity compensation",
+                expected: self.nv(),
+                got: gravcomp.len(),
+            });
+        }
+        for (j, g) in self.joints.iter().zip(gravcomp) {
+            super::check_coefficient(&j.name, "gravity compensation mass", g.mass)?;
+            if !g.com.iter().all(|x| x.is_finite()) {
+                let e = ModelError::Coefficient {
+                    joint: j.name.clone(),
+                    what: "gravity compensation centre",
+                    value: f64::NAN,
+                };
+                return Err(e.into());
+            }
+        }
+        if gravcomp.iter().all(|g| g.mass == 0.0) {
+            self.passive.gravcomp = Vec::new();
+            self.passive.gravcomp_internal = Vec::new();
+        } else {
+            self.passive.gravcomp = gravcomp.to_vec();
+            self.passive.gravcomp_internal = gravcomp
+                .iter()
+                .enumerate()
+                .map(|(i, g)| self.internal[i].inverse().act_point(&g.com))
+                .collect();
+        }
+        Ok(self)
+    }
+
+    /// Writes the spring torque `τ_s,i = −k_i (q_i − q_ref,i)` into `tau` (zeros without springs).
+    /// Allocates nothing; `q` and `tau` have nv entries (unchecked).
+    pub fn spring_torque(&self, q: &[f64], tau: &mut [f64]) {
+        tau.fill(0.0);
+        for ((t, s), q) in tau.iter_mut().zip(&self.passive.springs).zip(q) {
+            *t = -s.stiffness * (q - s.reference);
+        }
+    }
+
+    /// The springs' potential energy `Σ ½ k_i (q_i − q_ref,i)²` (J; 0 without springs).
+    pub fn spring_energy(&self, q: &[f64]) -> f64 {
+        self.passive.springs.iter().zip(q).map(|(s, q)| 0.5 * s.stiffness * (q - s.reference).powi(2)).sum()
+    }
+}
