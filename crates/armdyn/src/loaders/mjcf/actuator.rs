@@ -5,8 +5,9 @@
 //! takes kp and kv (kv) from that record when the class's last actuator default was a
 //! `position` (`velocity`) or a `general` one with fixed gain and affine bias, and kp = 1, kv = 0
 //! (kv = 1) otherwise; `dampratio` (stored, as MuJoCo does, as a positive `biasprm[2]`) becomes
-//! `kv = 2 ζ √(kp M₀)` with M₀ the joint's diagonal entry of M (armature included) at the
-//! reference pose, over the squared gear. This is MuJoCo 4.2's behaviour, checked against it.
+//! `kv = 2 ζ √(kp m)` with m = 1 / (G² (M⁻¹)_jj) at the reference pose (the inertia the actuator
+//! sees with every other joint free; armature included). This is MuJoCo 4.2's behaviour,
+//! checked against it.
 
 use super::compiler::{Attrs, Files};
 use super::defaults::Class;

@@ -361,8 +361,9 @@ fn actuators(
             }
             let (gain, mut bias) = r.gain_bias();
             if r.biastype == "affine" && gain[0] == -bias[1] && bias[2] > 0.0 {
-                // dampratio: kv = 2 ζ √(kp M₀ / G²), M₀ the diagonal of M at qpos0
-                let m0 = m0.get_or_insert_with(|| mass_diagonal(&model, joints));
+                // dampratio: kv = 2 ζ √(kp m), m = 1 / (G² (M⁻¹)_jj) at qpos0 (the inertia the
+                // actuator sees with every other joint free)
+                let m0 = m0.get_or_insert_with(|| reflected_inertia(&model, joints));
                 let mass = if r.gear != 0.0 { m0[j] / (r.gear * r.gear) } else { 0.0 };
                 bias[2] = -bias[2] * 2.0 * (gain[0] * mass).sqrt();
             }
@@ -395,13 +396,15 @@ fn actuators(
     model.with_actuators(list, ranges)
 }
 
-/// The diagonal of M (armature included) at MuJoCo's qpos0 (every joint at its `ref`).
-fn mass_diagonal(model: &Model, joints: &[&body::JointIr]) -> Vec<f64> {
+/// `1 / (M⁻¹)_jj` per joint (armature included) at MuJoCo's qpos0 (every joint at its `ref`).
+fn reflected_inertia(model: &Model, joints: &[&body::JointIr]) -> Vec<f64> {
     let q0: Vec<f64> = joints.iter().map(|j| j.reference).collect();
     let mut data = crate::data::Data::new(model);
-    match crate::algorithms::crba::crba(model, &mut data, &q0) {
-        Ok(m) => (0..model.nv()).map(|i| m[(i, i)]).collect(),
-        Err(_) => vec![0.0; model.nv()],
+    let inverse =
+        crate::algorithms::crba::crba(model, &mut data, &q0).ok().and_then(|m| m.clone().cholesky());
+    match inverse.map(|c| c.inverse()) {
+        Some(m_inv) => (0..model.nv()).map(|i| 1.0 / m_inv[(i, i)]).collect(),
+        None => vec![0.0; model.nv()],
     }
 }
 

@@ -1,0 +1,291 @@
+#!/usr/bin/env python3
+"""Regenerate (or check) the MuJoCo reference data of armdyn's MJCF loader.
+
+For every MuJoCo Menagerie arm vendored in ``menagerie/`` (the XML files verbatim, see
+README.md), the script
+
+  1. strips what MuJoCo cannot compile without the mesh and texture files, which are not
+     vendored: every mesh geom, mesh asset, texture and material texture layer (``strip``). It
+     refuses a file where this could change the dynamics: a moving body whose mass would come
+     from a mesh (every moving body of these arms has an explicit ``<inertial>``);
+  2. compiles the stripped model with MuJoCo and computes, for N_STATES random states,
+     M (``mj_fullM``, armature included), ``qfrc_bias``, ``qfrc_passive`` and its parts
+     (``qfrc_spring``, ``qfrc_damper``, ``qfrc_gravcomp``), ``mj_inverse`` with springs and
+     constraints disabled and no gravity compensation (M qacc + bias + damping), the energies
+     (``mjENBL_ENERGY``) and the actuator forces ``qfrc_actuator`` for random controls;
+  3. for the Panda (``panda_nohand.xml``), MuJoCo's own simulation holding the ``home``
+     keyframe with its actuators: RK4, the model's time step, contacts disabled, 2 s.
+
+Output: ``<model>.json`` per arm, ``panda_nohand_home_rk4.csv``, ``index.json``.
+
+  python regenerate.py            write the files
+  python regenerate.py --check    write nothing; recompute and compare with the files here,
+                                  printing the largest difference per model and quantity; exit
+                                  status 1 on a structural difference or a number that differs by
+                                  more than 1e-12 (relative where |x| > 1)
+"""
+import argparse
+import io
+import json
+import math
+import os
+import sys
+import zlib
+
+import mujoco
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+N_STATES = 10
+SEED_BASE = 20261223
+TOL = 1e-12
+
+# name: path under menagerie/
+MODELS = {
+    "panda_nohand": "franka_emika_panda/panda_nohand.xml",
+    "fr3": "franka_fr3/fr3.xml",
+    "gen3": "kinova_gen3/gen3.xml",
+    "iiwa14": "kuka_iiwa_14/iiwa14.xml",
+    "ur5e": "universal_robots_ur5e/ur5e.xml",
+    "so_arm100": "trs_so_arm100/so_arm100.xml",
+}
+EXTRA = {
+    "ur10e": "universal_robots_ur10e/ur10e.xml",
+    "z1": "unitree_z1/z1.xml",
+    "xarm7_nohand": "ufactory_xarm7/xarm7_nohand.xml",
+    "lite6": "ufactory_lite6/lite6.xml",
+    "sawyer": "rethink_robotics_sawyer/sawyer.xml",
+    "vx300s": "trossen_vx300s/vx300s.xml",
+}
+MODELS.update({k: v for k, v in EXTRA.items() if os.path.exists(os.path.join(HERE, "menagerie", v))})
+
+SIM_MODEL = "panda_nohand"
+SIM_KEY = "home"
+SIM_DURATION = 2.0
+
+CONVENTIONS = {
+    "joint_order": "MuJoCo's joint order (depth-first over the bodies, document order) = armdyn's; "
+                   "every joint is a hinge or a slide, so q = qpos and v = qvel index joints",
+    "M": "mj_fullM(m, d, M): the joint-space inertia with armature, rows = cols = joints",
+    "bias": "qfrc_bias = C(q, v) v + g(q) (no damping, no springs)",
+    "passive": "qfrc_passive = qfrc_spring + qfrc_damper + qfrc_gravcomp (no fluid forces here)",
+    "inverse": "mj_inverse with mjDSBL_SPRING | mjDSBL_CONSTRAINT and body_gravcomp = 0: "
+               "M a + bias + damping v (armdyn's rnea + viscous friction)",
+    "energy_potential": "d.energy[0] with mjENBL_ENERGY: gravity (every body, the world-welded ones "
+                        "included) + springs",
+    "potential_static": "the gravity part of energy_potential from bodies welded to the world "
+                        "(a constant armdyn leaves out)",
+    "energy_kinetic": "d.energy[1] = 1/2 v' M v (armature included)",
+    "actuator": "qfrc_actuator for the controls ctrl at (q, v) (ctrl clamped to ctrlrange, forces to "
+                "forcerange and actuatorfrcrange as MuJoCo does)",
+    "states": "numpy.random.default_rng((SEED_BASE + crc32(name)) mod 2^32): q uniform within each "
+              "limited joint's range, else [-pi, pi] (hinge) or [-0.5, 0.5] (slide); v, a ~ N(0, 1); "
+              "ctrl uniform within ctrlrange (1.2 times its width, so clamping is exercised), else N(0, 1)",
+}
+
+
+def strip(spec):
+    """Removes what needs the absent mesh and texture files; returns what was removed."""
+    mesh = mujoco.mjtGeom.mjGEOM_MESH
+    jointed = {j.parent.name for j in spec.joints}
+    moving = set()
+    for b in spec.bodies:
+        p = b
+        while p is not None and p.name != "world":
+            if p.name in jointed:
+                moving.add(b.name)
+                break
+            p = p.parent
+    removed = {"mesh geoms": 0, "meshes": 0, "textures": 0, "material texture layers": 0}
+    for g in list(spec.geoms):
+        if g.type == mesh:
+            body = g.parent
+            if body.name in moving and not body.explicitinertial:
+                raise SystemExit(f"body {body.name} moves and takes its mass from mesh geoms: cannot strip")
+            spec.delete(g)
+            removed["mesh geoms"] += 1
+    for m in list(spec.meshes):
+        spec.delete(m)
+        removed["meshes"] += 1
+    for t in list(spec.textures):
+        spec.delete(t)
+        removed["textures"] += 1
+    for mat in spec.materials:
+        layers = list(mat.textures)
+        n = sum(1 for t in layers if t)
+        if n:
+            mat.textures = [""] * len(layers)
+            removed["material texture layers"] += n
+    return removed
+
+
+def compile_stripped(path):
+    spec = mujoco.MjSpec.from_file(path)
+    removed = strip(spec)
+    return spec.compile(), removed
+
+
+def states(m, name):
+    rng = np.random.default_rng((SEED_BASE + zlib.crc32(name.encode())) % 2**32)
+    out = []
+    for _ in range(N_STATES):
+        q = np.zeros(m.nq)
+        for j in range(m.njnt):
+            lo, hi = m.jnt_range[j]
+            if m.jnt_limited[j]:
+                q[j] = rng.uniform(lo, hi)
+            elif m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE:
+                q[j] = rng.uniform(-math.pi, math.pi)
+            else:
+                q[j] = rng.uniform(-0.5, 0.5)
+        v = rng.standard_normal(m.nv)
+        a = rng.standard_normal(m.nv)
+        ctrl = np.zeros(m.nu)
+        for i in range(m.nu):
+            lo, hi = m.actuator_ctrlrange[i]
+            if m.actuator_ctrllimited[i]:
+                mid, half = (lo + hi) / 2, (hi - lo) / 2
+                ctrl[i] = rng.uniform(mid - 1.2 * half, mid + 1.2 * half)
+            else:
+                ctrl[i] = rng.standard_normal()
+        out.append((q, v, a, ctrl))
+    return out
+
+
+def evaluate(m, name):
+    d = mujoco.MjData(m)
+    m.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    gravcomp = m.body_gravcomp.copy()
+    records = []
+    for q, v, a, ctrl in states(m, name):
+        d.qpos[:], d.qvel[:], d.ctrl[:] = q, v, ctrl
+        d.qacc[:] = 0
+        mujoco.mj_forward(m, d)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        rec = {
+            "q": q.tolist(), "v": v.tolist(), "a": a.tolist(), "ctrl": ctrl.tolist(),
+            "M": M.tolist(), "bias": d.qfrc_bias.tolist(), "passive": d.qfrc_passive.tolist(),
+            "spring": d.qfrc_spring.tolist(), "damper": d.qfrc_damper.tolist(),
+            "gravcomp": d.qfrc_gravcomp.tolist(), "actuator": d.qfrc_actuator.tolist(),
+            "energy_potential": float(d.energy[0]), "energy_kinetic": float(d.energy[1]),
+        }
+        static = 0.0
+        for b in range(1, m.nbody):
+            if m.body_weldid[b] == 0:
+                static -= m.body_mass[b] * float(np.dot(m.opt.gravity, d.xipos[b]))
+        rec["potential_static"] = static
+        # inverse dynamics without springs, constraints and gravity compensation
+        saved = m.opt.disableflags
+        m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+        m.body_gravcomp[:] = 0
+        d.qacc[:] = a
+        mujoco.mj_inverse(m, d)
+        rec["inverse"] = d.qfrc_inverse.tolist()
+        m.opt.disableflags = saved
+        m.body_gravcomp[:] = gravcomp
+        records.append(rec)
+    return records
+
+
+def simulate(m):
+    """MuJoCo holding the key SIM_KEY with its actuators: RK4, contacts off, q every step."""
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    d = mujoco.MjData(m)
+    key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, SIM_KEY)
+    mujoco.mj_resetDataKeyframe(m, d, key)
+    steps = round(SIM_DURATION / m.opt.timestep)
+    rows = [[0.0] + d.qpos.tolist()]
+    for k in range(1, steps + 1):
+        mujoco.mj_step(m, d)
+        rows.append([k * m.opt.timestep] + d.qpos.tolist())
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
+    out = io.StringIO()
+    out.write(",".join(["t"] + [f"q_{n}" for n in names]) + "\n")
+    for r in rows:
+        out.write(",".join(repr(float(x)) for x in r) + "\n")
+    return out.getvalue(), m.opt.timestep
+
+
+def build():
+    files = {}
+    index = {"mujoco": mujoco.__version__, "numpy": np.__version__, "n_states": N_STATES, "models": {}}
+    for name, rel in MODELS.items():
+        path = os.path.join(HERE, "menagerie", rel)
+        m, removed = compile_stripped(path)
+        joints = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
+        actuators = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)]
+        data = {
+            "generator": "regenerate.py", "mujoco": mujoco.__version__, "file": "menagerie/" + rel,
+            "stripped": removed, "conventions": CONVENTIONS, "joints": joints, "actuators": actuators,
+            "gravity": m.opt.gravity.tolist(), "timestep": m.opt.timestep,
+            "states": evaluate(m, name),
+        }
+        files[f"{name}.json"] = json.dumps(data, indent=1) + "\n"
+        index["models"][name] = {"file": "menagerie/" + rel, "nv": int(m.nv), "nu": int(m.nu), "stripped": removed}
+    m, _ = compile_stripped(os.path.join(HERE, "menagerie", MODELS[SIM_MODEL]))
+    csv, dt = simulate(m)
+    files[f"{SIM_MODEL}_{SIM_KEY}_rk4.csv"] = csv
+    index["simulation"] = {"model": SIM_MODEL, "key": SIM_KEY, "integrator": "RK4", "timestep": dt,
+                           "duration": SIM_DURATION, "contacts": "disabled",
+                           "file": f"{SIM_MODEL}_{SIM_KEY}_rk4.csv"}
+    files["index.json"] = json.dumps(index, indent=1) + "\n"
+    return files
+
+
+def numbers(x, out):
+    if isinstance(x, dict):
+        for k in sorted(x):
+            numbers(x[k], out)
+    elif isinstance(x, list):
+        for v in x:
+            numbers(v, out)
+    elif isinstance(x, (int, float)) and not isinstance(x, bool):
+        out.append(float(x))
+
+
+def compare(name, new, old):
+    if name.endswith(".csv"):
+        a = [[float(c) for c in line.split(",")] for line in new.strip().split("\n")[1:]]
+        b = [[float(c) for c in line.split(",")] for line in old.strip().split("\n")[1:]]
+        if new.split("\n")[0] != old.split("\n")[0] or len(a) != len(b):
+            return math.inf
+        return max(abs(x - y) / max(1.0, abs(y)) for ra, rb in zip(a, b) for x, y in zip(ra, rb))
+    x, y = [], []
+    jn, jo = json.loads(new), json.loads(old)
+    numbers(jn, x)
+    numbers(jo, y)
+    if len(x) != len(y) or sorted(jn) != sorted(jo):
+        return math.inf
+    return max((abs(p - q) / max(1.0, abs(q)) for p, q in zip(x, y)), default=0.0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--check", action="store_true")
+    args = ap.parse_args()
+    files = build()
+    if not args.check:
+        for name, text in files.items():
+            with open(os.path.join(HERE, name), "w") as f:
+                f.write(text)
+            print("wrote", name)
+        return 0
+    worst = 0.0
+    for name, text in files.items():
+        path = os.path.join(HERE, name)
+        if not os.path.exists(path):
+            print(f"{name}: missing")
+            worst = math.inf
+            continue
+        with open(path) as f:
+            diff = compare(name, text, f.read())
+        print(f"{name}: largest difference {diff:.3e}")
+        worst = max(worst, diff)
+    print("OK" if worst <= TOL else "DIFFERENT")
+    return 0 if worst <= TOL else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,101 @@
+//! The MJCF loader against MuJoCo 4.2 on MuJoCo Menagerie's arms (`tests/data/mujoco/`,
+//! provenance in its README): M (armature included), the bias C q̇ + g, τ = M q̈ + bias + damping
+//! (`mj_inverse` without springs and constraints), the passive forces (springs, damping), the
+//! energies and the actuator forces, entry by entry; and MuJoCo's formulas on small models.
+
+mod common;
+
+use armdyn::{bias, crba, inverse_dynamics, kinetic_energy, potential_energy, Data, Friction, Model};
+use serde_json::Value;
+
+fn data_dir() -> std::path::PathBuf {
+    std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco"))
+}
+
+fn vector(v: &Value) -> Vec<f64> {
+    v.as_array().expect("a list").iter().map(|x| x.as_f64().expect("a number")).collect()
+}
+
+/// |a − b| / max(1, |b|): absolute for |b| ≤ 1, relative above (the reference data's rule).
+fn difference(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1.0)
+}
+
+fn worst(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).map(|(x, y)| difference(*x, *y)).fold(0.0, f64::max)
+}
+
+/// Every quantity of every state of one model: the largest difference per quantity.
+fn compare(model: &Model, reference: &Value) -> Vec<(&'static str, f64)> {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    let mut out: Vec<(&'static str, f64)> =
+        ["M", "bias", "inverse", "spring", "damper", "passive", "kinetic", "potential", "actuator"]
+            .into_iter()
+            .map(|k| (k, 0.0))
+            .collect();
+    let mut note = |k: &str, d: f64| {
+        let slot = out.iter_mut().find(|(name, _)| *name == k).expect("a quantity");
+        slot.1 = slot.1.max(d);
+    };
+    for s in reference["states"].as_array().expect("states") {
+        let (q, v, a, ctrl) = (vector(&s["q"]), vector(&s["v"]), vector(&s["a"]), vector(&s["ctrl"]));
+        let m_ref: Vec<f64> = s["M"].as_array().unwrap().iter().flat_map(vector).collect();
+        let m = crba(model, &mut data, &q).unwrap();
+        let m: Vec<f64> = (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| m[(r, c)]).collect();
+        note("M", worst(&m, &m_ref));
+        note("bias", worst(bias(model, &mut data, &q, &v).unwrap().as_slice(), &vector(&s["bias"])));
+        let tau = inverse_dynamics(model, &mut data, &q, &v, &a, Friction::Viscous).unwrap();
+        note("inverse", worst(tau.as_slice(), &vector(&s["inverse"])));
+        let mut spring = vec![0.0; n];
+        model.spring_torque(&q, &mut spring);
+        note("spring", worst(&spring, &vector(&s["spring"])));
+        let damper: Vec<f64> = model.joints().iter().zip(&v).map(|(j, v)| -j.damping * v).collect();
+        note("damper", worst(&damper, &vector(&s["damper"])));
+        let passive: Vec<f64> = spring.iter().zip(&damper).map(|(s, d)| s + d).collect();
+        assert!(model.gravity_compensation().is_empty());
+        note("passive", worst(&passive, &vector(&s["passive"])));
+        let t = kinetic_energy(model, &mut data, &q, &v).unwrap();
+        note("kinetic", difference(t, s["energy_kinetic"].as_f64().unwrap()));
+        let p = potential_energy(model, &mut data, &q).unwrap() + model.spring_energy(&q);
+        let p_ref = s["energy_potential"].as_f64().unwrap() - s["potential_static"].as_f64().unwrap();
+        note("potential", difference(p, p_ref));
+        let mut act = vec![0.0; n];
+        model.actuator_torque(&ctrl, &q, &v, &mut act);
+        note("actuator", worst(&act, &vector(&s["actuator"])));
+    }
+    out
+}
+
+#[test]
+fn menagerie_arms_agree_with_mujoco_entry_by_entry() {
+    let index: Value =
+        serde_json::from_str(&std::fs::read_to_string(data_dir().join("index.json")).unwrap()).unwrap();
+    let models = index["models"].as_object().expect("models");
+    assert!(models.len() >= 6, "at least the six arms of the issue");
+    let mut report = Vec::new();
+    for (name, entry) in models {
+        let file = data_dir().join(entry["file"].as_str().unwrap());
+        let model = armdyn::load_model(file.to_str().unwrap()).unwrap();
+        let reference: Value =
+            serde_json::from_str(&std::fs::read_to_string(data_dir().join(format!("{name}.json"))).unwrap())
+                .unwrap();
+        let joints: Vec<&str> =
+            reference["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+        assert_eq!(model.joint_names(), joints, "{name}: MuJoCo's joint order");
+        let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
+        let expected: Vec<&str> =
+            reference["actuators"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
+        assert_eq!(names, expected, "{name}: actuators");
+        let g = vector(&reference["gravity"]);
+        assert_eq!(model.gravity().as_slice(), &g[..], "{name}: gravity");
+        let found = compare(&model, &reference);
+        let worst = found.iter().map(|(_, d)| *d).fold(0.0, f64::max);
+        report.push(format!("{name}: worst {worst:.1e} ({found:?})"));
+        for (quantity, d) in found {
+            assert!(d <= common::tol::REFERENCE, "{name}: {quantity} differs from MuJoCo by {d:e}");
+        }
+    }
+    println!("{}", report.join("\n"));
+}
