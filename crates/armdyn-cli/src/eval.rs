@@ -9,7 +9,9 @@
 //!   answers input line k.
 //! - Output: one JSON object per input line, keys in this order: `M`, `C` (lists of rows), `g`,
 //!   `bias` (= C q̇ + g), `tau` (only when `qdd` was given), `qdd` (only when `tau` was given),
-//!   `kinetic_energy`, `potential_energy`. Numbers are printed in the shortest form that parses
+//!   `kinetic_energy`, `potential_energy`; for a model with joint springs or gravity
+//!   compensation (MJCF) also `spring_torque`, `spring_energy`, `gravcomp_torque` (the passive
+//!   terms, never mixed into M, C, g, bias or tau). Numbers are printed in the shortest form that parses
 //!   back to the same f64.
 //! - Errors: the first bad line stops the run with `error: line N: …` on stderr and exit
 //!   status 1; every line before it has been written and flushed.
@@ -132,6 +134,45 @@ struct Extras {
     christoffel: Option<Vec<Vec<Vec<f64>>>>,
     regressor: Option<Vec<Vec<f64>>>,
     derivatives: Option<crate::linearize::DerivativeRecord>,
+    /// The passive terms of a model with springs or gravity compensation (MJCF).
+    passive: Option<Passive>,
+}
+
+/// `spring_torque`, `spring_energy`, `gravcomp_torque`: the passive terms, outside M, C, g, bias
+/// and τ (as MuJoCo keeps `qfrc_passive` apart from `qfrc_bias` and `mj_inverse`).
+#[derive(Serialize)]
+struct Passive {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    spring_torque: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    spring_energy: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gravcomp_torque: Option<Vec<f64>>,
+}
+
+/// Whether the model has passive terms beyond friction (springs, gravity compensation).
+fn has_passive(model: &Model) -> bool {
+    !model.springs().is_empty() || !model.gravity_compensation().is_empty()
+}
+
+fn passive_record(model: &Model, data: &mut Data, q: &[f64]) -> armdyn::Result<Option<Passive>> {
+    if !has_passive(model) {
+        return Ok(None);
+    }
+    let n = model.nv();
+    let (mut spring, mut gravcomp) = (None, None);
+    if !model.springs().is_empty() {
+        let mut tau = vec![0.0; n];
+        model.spring_torque(q, &mut tau);
+        spring = Some(tau);
+    }
+    if !model.gravity_compensation().is_empty() {
+        let (mut tau, mut forces) = (vec![0.0; n], vec![[0.0; 6]; n]);
+        armdyn::algorithms::passive::gravity_compensation(model, data, q, &mut tau, &mut forces)?;
+        gravcomp = Some(tau);
+    }
+    let energy = spring.as_ref().map(|_| model.spring_energy(q));
+    Ok(Some(Passive { spring_torque: spring, spring_energy: energy, gravcomp_torque: gravcomp }))
 }
 
 /// Runs `armdyn eval`.
@@ -302,7 +343,7 @@ fn eval_stream(
             continue;
         }
         let parallel = pool.filter(|_| chunk.len() >= PARALLEL_MIN_LINES);
-        let results = if settings.plain() {
+        let results = if settings.plain() && !has_passive(model) {
             eval_lines_in_lanes(model, &chunk, settings, parallel)
         } else {
             let job = |data: &mut Data, line: &Vec<u8>| eval_line(model, data, line, settings);
@@ -417,6 +458,10 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
     if let Some(d) = &mut extras.derivatives {
         d.matrices_mut().flatten().flatten().for_each(round);
     }
+    if let Some(p) = &mut extras.passive {
+        p.spring_torque.iter_mut().chain(p.gravcomp_torque.iter_mut()).flatten().for_each(round);
+        p.spring_energy.iter_mut().for_each(round);
+    }
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -457,6 +502,7 @@ fn evaluate_record(
     if settings.derivatives {
         extras.derivatives = Some(crate::linearize::derivative_record(model, data, state, friction)?);
     }
+    extras.passive = passive_record(model, data, &state.q)?;
     Ok((evaluation, extras))
 }
 
@@ -483,6 +529,8 @@ struct OutputLine<'a> {
     regressor: Option<&'a Vec<Vec<f64>>>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     derivatives: Option<&'a crate::linearize::DerivativeRecord>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    passive: Option<&'a Passive>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -563,5 +611,6 @@ fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
         derivatives: extras.derivatives.as_ref(),
+        passive: extras.passive.as_ref(),
     }
 }

@@ -73,10 +73,14 @@ fn to_json(model: &Model) -> Value {
         "base_link": model.base_link(),
         "warnings": model.warnings(),
         "parameters": armdyn::algorithms::regressor::parameters(model).as_slice(),
+        "actuators": crate::info_extras::actuators_json(model),
+        "springs": crate::info_extras::springs_json(model),
+        "gravity_compensation": crate::info_extras::gravcomp_json(model),
+        "keyframes": crate::info_extras::keyframes_json(model),
     })
 }
 
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     let s = format!("{x:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
@@ -166,6 +170,7 @@ fn to_text(model: &Model) -> String {
     out += "\nbodies (each joint moves its child link and every link fixed to it)\n";
     out += &table(&bodies);
     out += &format!("\ntotal mass: {} kg\n", num(model.total_mass()));
+    out += &crate::info_extras::text(model, num, table::<7>, table::<4>);
     if model.warnings().is_empty() {
         out += "warnings: none\n";
     } else {
@@ -178,7 +183,7 @@ fn to_text(model: &Model) -> String {
 }
 
 /// Left-aligned columns separated by two spaces.
-fn table<const N: usize>(rows: &[[String; N]]) -> String {
+pub(crate) fn table<const N: usize>(rows: &[[String; N]]) -> String {
     let mut width = [0usize; N];
     for r in rows {
         for (c, cell) in r.iter().enumerate() {

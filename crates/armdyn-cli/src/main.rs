@@ -11,6 +11,7 @@ mod eval;
 mod eval_input;
 mod identify;
 mod info;
+mod info_extras;
 mod linearize;
 mod memory;
 mod plot;

@@ -4,8 +4,8 @@ use crate::args::FrictionArg;
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
-    effort_limits, output_intervals, Controller, Decimate, Gains, Input, Integrator, JointLimits, Reference,
-    Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
+    effort_limits, output_intervals, Controller, Controls, Decimate, Gains, Input, Integrator, JointLimits,
+    Reference, Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
 };
 use armdyn::Model;
 use std::io::{IsTerminal, Write};
@@ -56,6 +56,9 @@ pub enum ControllerArg {
     PdGravity,
     /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
     ComputedTorque,
+    /// The model's own actuators (MJCF <actuator>): τ = Σ gear · force(ctrl, q, q̇), with the
+    /// controls of --ctrl, --ctrl-file or the --keyframe (default zeros).
+    Actuators,
 }
 
 /// Joint-limit behaviour.
@@ -103,6 +106,17 @@ pub struct Options {
     /// Initial joint velocities (default zero).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub qd0: Option<Vec<f64>>,
+    /// Start from the model's keyframe NAME (MJCF <key>): its q and q̇ (unless --q0/--qd0 are
+    /// given), and its controls for --controller actuators (unless --ctrl/--ctrl-file are).
+    #[arg(long, value_name = "NAME")]
+    pub keyframe: Option<String>,
+    /// --controller actuators: a constant control per actuator, comma separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "ctrl_file")]
+    pub ctrl: Option<Vec<f64>>,
+    /// --controller actuators: the controls over time, a CSV with header t,ctrl_<actuator>...
+    /// (linearly interpolated, held before the first and after the last row).
+    #[arg(long)]
+    pub ctrl_file: Option<String>,
     /// A constant torque per joint (N·m or N), e.g. --tau 1.0,0.5.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["tau_file", "controller"])]
     pub tau: Option<Vec<f64>>,
@@ -213,6 +227,34 @@ fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>
 }
 
 fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+    if args.controller != Some(ControllerArg::Actuators) && (args.ctrl.is_some() || args.ctrl_file.is_some())
+    {
+        crate::usage!("--ctrl and --ctrl-file need --controller actuators");
+    }
+    if args.controller == Some(ControllerArg::Actuators) {
+        let nu = model.actuators().len();
+        if nu == 0 {
+            crate::usage!("--controller actuators: the model has no actuators (an MJCF <actuator> section)");
+        }
+        let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
+        let controls = if let Some(f) = &args.ctrl_file {
+            Controls::from_csv_file(f, model)?
+        } else if let Some(c) = &args.ctrl {
+            if c.len() != nu {
+                crate::usage!(
+                    "--ctrl has {} values, but the model has {nu} actuators ({})",
+                    c.len(),
+                    names.join(", ")
+                );
+            }
+            Controls::Constant(c.clone())
+        } else if let Some(key) = args.keyframe.as_deref().and_then(|k| model.keyframe(k)) {
+            Controls::Constant(key.ctrl.clone())
+        } else {
+            Controls::Constant(vec![0.0; nu])
+        };
+        return Ok(Input::Actuators(controls));
+    }
     let controller_only = [
         ("setpoint", args.setpoint.is_some()),
         ("kp", args.kp.is_some()),
@@ -249,6 +291,7 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         );
     }
     Ok(Input::Controller(match kind {
+        ControllerArg::Actuators => unreachable!("handled above"),
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
@@ -423,9 +466,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
+    let key = match args.keyframe.as_deref() {
+        Some(name) => match model.keyframe(name) {
+            Some(k) => Some(k),
+            None => {
+                let names: Vec<&str> = model.keyframes().iter().map(|k| k.name.as_str()).collect();
+                let known = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+                crate::usage!("--keyframe {name}: the model has no such keyframe (its keyframes: {known})");
+            }
+        },
+        None => None,
+    };
     let q0 = match (&args.q0, &excitation_start) {
         (Some(q), _) => joint_vector("q0", q, &model)?,
         (None, Some((q, _))) => q.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
         (None, None) => model
             .joints()
             .iter()
@@ -439,6 +494,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let qd0 = match (&args.qd0, &excitation_start) {
         (Some(q), _) => joint_vector("qd0", q, &model)?,
         (None, Some((_, qd))) => qd.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.qd.clone()).unwrap_or_default(),
         (None, None) => vec![0.0; n],
     };
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {

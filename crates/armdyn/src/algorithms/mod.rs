@@ -10,6 +10,7 @@ pub mod derivatives;
 pub mod energy;
 pub mod gravity;
 pub mod kinematics;
+pub mod passive;
 pub mod regressor;
 pub mod rnea;
 mod topology;

@@ -136,6 +136,19 @@ pub enum SimulationError {
         /// Its value.
         value: f64,
     },
+    /// Controls for another number of actuators than the model has.
+    #[error("{what} has {got} entries, but the model has {expected} actuators")]
+    ControlCount {
+        /// The controls (`ctrl`, `the control series`).
+        what: &'static str,
+        /// Entries given.
+        got: usize,
+        /// The model's actuators.
+        expected: usize,
+    },
+    /// The actuators as the input of a model without any.
+    #[error("the model has no actuators (an MJCF <actuator> section) to drive it")]
+    NoActuators,
     /// A series or reference for another number of joints.
     #[error("{what} has {got} joints, but the model has {expected}")]
     InputJoints {

@@ -208,6 +208,16 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
     let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
     match &rhs.input {
         Input::Zero | Input::Constant(_) | Input::Series(_) => {}
+        Input::Actuators(c) => {
+            // the actuators act on their own joints: diagonal ∂τ/∂q, ∂τ/∂q̇
+            c.eval(t, rhs.work.ctrl.as_mut_slice());
+            let (dq, dqd) = (&mut w.q_ref, &mut w.qd_ref);
+            super::actuation::actuator_jacobian(model, rhs.work.ctrl.as_slice(), q1, u, dq, dqd);
+            for j in 0..n {
+                w.tq[(j, j)] = w.q_ref[j];
+                w.tv[(j, j)] = w.qd_ref[j];
+            }
+        }
         Input::Controller(Controller::Pd { gains, .. }) => {
             for j in 0..n {
                 w.tq[(j, j)] = -gains.kp[j];

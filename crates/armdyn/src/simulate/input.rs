@@ -1,5 +1,6 @@
 //! What drives the arm: open-loop torques and feedback controllers.
 
+use super::actuation::Controls;
 use super::series::{SplineReference, TorqueSeries};
 use crate::algorithms::gravity::gravity_unchecked;
 use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
@@ -116,6 +117,8 @@ pub enum Input {
     Series(TorqueSeries),
     /// A feedback controller.
     Controller(Controller),
+    /// The model's own actuators ([`Model::actuators`]) with these controls.
+    Actuators(Controls),
 }
 
 /// Scratch buffers of the controllers, allocated once.
@@ -124,11 +127,19 @@ pub(crate) struct InputWork {
     q_ref: DVector<f64>,
     qd_ref: DVector<f64>,
     qdd_cmd: DVector<f64>,
+    /// The actuators' controls (one per actuator).
+    pub(crate) ctrl: DVector<f64>,
 }
 
 impl InputWork {
     pub(crate) fn new(nv: usize) -> Self {
-        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv) }
+        let ctrl = DVector::zeros(0);
+        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv), ctrl }
+    }
+    /// With room for the controls of `nu` actuators.
+    pub(crate) fn with_controls(mut self, nu: usize) -> Self {
+        self.ctrl = DVector::zeros(nu);
+        self
     }
 }
 
@@ -170,6 +181,7 @@ impl Input {
             Input::Zero => Ok(()),
             Input::Constant(tau) => check_len("tau", tau, nv),
             Input::Series(s) => check_nv("the torque series", s.nv(), nv),
+            Input::Actuators(c) => c.check(model),
             Input::Controller(
                 Controller::Pd { gains, setpoint } | Controller::PdGravity { gains, setpoint },
             ) => {
@@ -210,6 +222,10 @@ impl Input {
             Input::Zero => tau.fill(0.0),
             Input::Constant(c) => tau.copy_from_slice(c),
             Input::Series(s) => s.eval(t, tau),
+            Input::Actuators(c) => {
+                c.eval(t, work.ctrl.as_mut_slice());
+                model.actuator_torque(work.ctrl.as_slice(), q, qd, tau);
+            }
             Input::Controller(Controller::Pd { gains, setpoint }) => pd(gains, setpoint, q, qd, tau),
             Input::Controller(Controller::PdGravity { gains, setpoint }) => {
                 pd(gains, setpoint, q, qd, tau);
@@ -219,7 +235,7 @@ impl Input {
                 }
             }
             Input::Controller(Controller::ComputedTorque { gains, reference }) => {
-                let InputWork { q_ref, qd_ref, qdd_cmd } = work;
+                let InputWork { q_ref, qd_ref, qdd_cmd, .. } = work;
                 reference.eval(t, q_ref.as_mut_slice(), qd_ref.as_mut_slice(), qdd_cmd.as_mut_slice());
                 // q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q)
                 for j in 0..q.len() {

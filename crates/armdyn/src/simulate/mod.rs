@@ -76,6 +76,7 @@
 //! assert!(drift < 1e-6); // rk4, Δt = 1 ms, passive arm: energy is conserved
 //! ```
 
+mod actuation;
 mod batch;
 pub mod excitation;
 mod explicit;
@@ -88,6 +89,7 @@ mod series;
 mod settings;
 mod sink;
 
+pub use actuation::Controls;
 pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
 pub use series::{SplineReference, TorqueSeries};
@@ -248,7 +250,9 @@ impl<'m> Simulator<'m> {
         self.sample_tau.copy_from(&self.rhs.tau);
         let model = self.rhs.model;
         let kinetic = kinetic_energy(model, &mut self.rhs.data, q, qd)?;
-        let potential = potential_energy(model, &mut self.rhs.data, q)?;
+        // gravity, and the springs' and gravity compensation's potentials (the simulator applies them)
+        let potential = potential_energy(model, &mut self.rhs.data, q)?
+            + actuation::passive_energy(model, &mut self.rhs.data, q)?;
         // The divergence guard on every output column: no sample with a non-finite value.
         let work = [self.y[2 * n], self.y[2 * n + 1]];
         let tau = self.sample_tau.as_slice();

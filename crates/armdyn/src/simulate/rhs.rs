@@ -5,6 +5,7 @@
 //! ```
 //! with the joints resting on a limit held there (hybrid dynamics) under inelastic stops.
 
+use super::actuation::PassiveWork;
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
 use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
@@ -35,6 +36,8 @@ pub(super) struct Rhs<'m> {
     pub(super) held_evaluations: u64,
     /// With inelastic stops: the buffers that hold the joints resting on a limit.
     pub(super) resting: Option<RestingWork>,
+    /// With joint springs or gravity compensation: their buffers.
+    passive: Option<PassiveWork>,
 }
 
 impl<'m> Rhs<'m> {
@@ -54,7 +57,7 @@ impl<'m> Rhs<'m> {
             data: Data::new(model),
             constant_input: false,
             input,
-            work: InputWork::new(n),
+            work: InputWork::new(n).with_controls(model.actuators().len()),
             friction,
             friction_law: FrictionCoefficients::new(model),
             torque_limits,
@@ -63,6 +66,7 @@ impl<'m> Rhs<'m> {
             evaluations: 0,
             held_evaluations: 0,
             resting,
+            passive: PassiveWork::new(model),
         };
         let zeros = vec![0.0; n];
         rhs.torque(0.0, &zeros, &zeros);
@@ -119,6 +123,10 @@ impl<'m> Rhs<'m> {
         if !finite {
             // the checked path names the argument and the joint that is not finite
             forward_dynamics(model, data, q, qd, tau, self.friction)?;
+        }
+        // the passive forces: net += τ_spring(q) + τ_gc(q)
+        if let Some(p) = &mut self.passive {
+            p.add_to(model, data, q, net)?;
         }
         // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
         let held = match &mut self.resting {

@@ -17,7 +17,12 @@ struct JointTable {
 
 /// Parses a joint table. `source` names the file in errors; `prefix` is `tau` or `q`.
 fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<JointTable> {
-    let nv = model.nv();
+    parse_named(text, source, &model.joint_names(), prefix)
+}
+
+/// Parses a table of one value per name (joints, or actuators for `ctrl`).
+fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) -> Result<JointTable> {
+    let nv = names_expected.len();
     let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
     // a byte-order mark before the header, as editors on Windows write (URDF accepts it too)
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -35,10 +40,10 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
     // column_of[c] = joint index of CSV column c (c ≥ 1).
     let mut column_of = vec![0usize; names.len()];
     let mut seen = vec![false; nv];
-    let expected = || model.joint_names().iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>();
+    let expected = || names_expected.iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>();
     // joint indices by name, once (a lookup per column would be quadratic in nv)
     let index: std::collections::HashMap<&str, usize> =
-        model.joints().iter().enumerate().map(|(k, j)| (j.name.as_str(), k)).collect();
+        names_expected.iter().enumerate().map(|(k, j)| (*j, k)).collect();
     for (c, name) in names.iter().enumerate().skip(1) {
         let joint =
             name.strip_prefix(prefix).and_then(|s| s.strip_prefix('_')).and_then(|j| index.get(j).copied());
@@ -54,7 +59,7 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
         column_of[c] = j;
     }
     if let Some(j) = seen.iter().position(|s| !s) {
-        let joint = model.joints()[j].name.clone();
+        let joint = names_expected[j].to_string();
         let column = format!("{prefix}_{joint}");
         return Err(err(
             header_line,
@@ -133,6 +138,14 @@ impl TorqueSeries {
     pub fn from_csv(text: &str, source: &str, model: &Model) -> Result<Self> {
         Ok(Self { table: parse_table(text, source, model, "tau")? })
     }
+    /// Parses CSV text with header `t,<prefix>_<name>...`, one column per name of `names`
+    /// (actuator controls: `ctrl` and the actuator names), interpolated as torques are.
+    ///
+    /// # Errors
+    /// As [`TorqueSeries::from_csv`].
+    pub fn from_csv_named(text: &str, source: &str, names: &[&str], prefix: &str) -> Result<Self> {
+        Ok(Self { table: parse_named(text, source, names, prefix)? })
+    }
     /// Reads and parses a CSV file (see [`TorqueSeries::from_csv`]).
     ///
     /// # Errors
@@ -140,7 +153,7 @@ impl TorqueSeries {
     pub fn from_csv_file(path: &str, model: &Model) -> Result<Self> {
         Self::from_csv(&read_file(path)?, path, model)
     }
-    /// The number of joints.
+    /// The number of joints (columns).
     pub fn nv(&self) -> usize {
         self.table.nv
     }

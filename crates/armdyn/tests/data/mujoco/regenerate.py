@@ -62,6 +62,11 @@ MODELS.update({k: v for k, v in EXTRA.items() if os.path.exists(os.path.join(HER
 SIM_MODEL = "panda_nohand"
 SIM_KEY = "home"
 SIM_DURATION = 2.0
+# The Panda's own time step (2 ms) is beyond RK4's stability for its wrist (kv / (armature + I)
+# ≈ 1900/s, h λ ≈ −3.8 < −2.79): MuJoCo's RK4 run there chatters against the force limits and
+# amplifies round-off chaotically. 0.5 ms is well inside (h λ ≈ −0.95); rows every 2 ms.
+SIM_TIMESTEP = 0.0005
+SIM_EVERY = 4
 
 CONVENTIONS = {
     "joint_order": "MuJoCo's joint order (depth-first over the bodies, document order) = armdyn's; "
@@ -189,8 +194,9 @@ def evaluate(m, name):
 
 
 def simulate(m):
-    """MuJoCo holding the key SIM_KEY with its actuators: RK4, contacts off, q every step."""
+    """MuJoCo holding the key SIM_KEY with its actuators: RK4, contacts off, q every SIM_EVERY steps."""
     m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    m.opt.timestep = SIM_TIMESTEP
     m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     d = mujoco.MjData(m)
     key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, SIM_KEY)
@@ -199,7 +205,8 @@ def simulate(m):
     rows = [[0.0] + d.qpos.tolist()]
     for k in range(1, steps + 1):
         mujoco.mj_step(m, d)
-        rows.append([k * m.opt.timestep] + d.qpos.tolist())
+        if k % SIM_EVERY == 0:
+            rows.append([k * m.opt.timestep] + d.qpos.tolist())
     names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
     out = io.StringIO()
     out.write(",".join(["t"] + [f"q_{n}" for n in names]) + "\n")
@@ -228,7 +235,7 @@ def build():
     csv, dt = simulate(m)
     files[f"{SIM_MODEL}_{SIM_KEY}_rk4.csv"] = csv
     index["simulation"] = {"model": SIM_MODEL, "key": SIM_KEY, "integrator": "RK4", "timestep": dt,
-                           "duration": SIM_DURATION, "contacts": "disabled",
+                           "duration": SIM_DURATION, "contacts": "disabled", "rows_every_steps": SIM_EVERY,
                            "file": f"{SIM_MODEL}_{SIM_KEY}_rk4.csv"}
     files["index.json"] = json.dumps(index, indent=1) + "\n"
     return files

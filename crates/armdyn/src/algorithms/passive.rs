@@ -1,0 +1,78 @@
+//! Gravity compensation, MuJoCo's `gravcomp` (`qfrc_gravcomp`): the joint torque of the forces
+//! `−γ_b m_b g` at the bodies' centres of mass, and its potential. Kept out of g(q), the bias and
+//! τ, as MuJoCo keeps it in `qfrc_passive` (see [`crate::model::GravityCompensation`]).
+//!
+//! ```text
+//! world pass:  oMi, oS_i                                   (forward kinematics)
+//! i = n−1..0:  F_i += (c_i × f_i, f_i),  f_i = −m_γ,i g,   c_i = oMi c_γ,i
+//!              τ_i = oS_iᵀ F_i,  F_λ(i) += F_i
+//! P_gc = Σ_i m_γ,i gᵀ c_i                                  (so that −∂P_gc/∂q = τ_gc)
+//! ```
+
+use super::kinematics::world_pass;
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::Vec3;
+
+/// Writes the gravity-compensation torque at `q` into `tau` (zeros when the model has none),
+/// with `forces` (nv entries, `[n; f]` in the world frame) as scratch. Allocates nothing.
+///
+/// # Errors
+/// `q`, `tau` or `forces` of the wrong length, or `q` not finite.
+pub fn gravity_compensation(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    tau: &mut [f64],
+    forces: &mut [[f64; 6]],
+) -> Result<()> {
+    model.check_input("q", q)?;
+    model.check_input("tau", tau)?;
+    if forces.len() != model.nv() {
+        return Err(crate::Error::Dimension { arg: "forces", expected: model.nv(), got: forces.len() });
+    }
+    tau.fill(0.0);
+    let comp = &model.passive.gravcomp;
+    if comp.is_empty() {
+        return Ok(());
+    }
+    forces.fill([0.0; 6]);
+    world_pass(model, data, q);
+    let g = model.gravity();
+    for i in (0..model.nv()).rev() {
+        let c = data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i]);
+        let f = -comp[i].mass * g;
+        let n = c.cross(&f);
+        let acc = &mut forces[i];
+        // F_i = (Σ children) + own; the children were added into forces[i] below
+        let own = [n.x, n.y, n.z, f.x, f.y, f.z];
+        let sum: [f64; 6] = std::array::from_fn(|k| acc[k] + own[k]);
+        let s = &data.o_s[i];
+        tau[i] = s.w.dot(&Vec3::new(sum[0], sum[1], sum[2])) + s.v.dot(&Vec3::new(sum[3], sum[4], sum[5]));
+        if let Some(p) = model.parent[i] {
+            for k in 0..6 {
+                forces[p][k] += sum[k];
+            }
+        }
+        forces[i] = [0.0; 6];
+    }
+    Ok(())
+}
+
+/// The potential of the gravity compensation, `P_gc = Σ m_γ gᵀ c` (J; 0 when the model has none).
+///
+/// # Errors
+/// `q` of the wrong length or not finite.
+pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
+    model.check_input("q", q)?;
+    let comp = &model.passive.gravcomp;
+    if comp.is_empty() {
+        return Ok(0.0);
+    }
+    world_pass(model, data, q);
+    let g = model.gravity();
+    Ok((0..model.nv())
+        .map(|i| comp[i].mass * g.dot(&data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i])))
+        .sum())
+}
