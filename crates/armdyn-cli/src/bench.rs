@@ -92,7 +92,7 @@ impl Alg {
 /// Arguments of `armdyn bench`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path, a built-in name, or a random model `random:N[:SEED]`
+    /// The model: a .urdf, .toml or .xml (MJCF) path, a built-in name, or a random model `random:N[:SEED]`
     /// (serial chain of N revolute joints with random axes) or `random-tree:N[:SEED]` (tree with
     /// every joint kind).
     #[arg(long, default_value = "planar2")]

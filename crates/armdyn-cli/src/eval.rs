@@ -56,7 +56,7 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full

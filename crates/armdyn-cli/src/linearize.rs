@@ -26,7 +26,7 @@ use crate::args::FrictionArg;
 /// Arguments of `armdyn linearize`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. ur5, panda, planar2).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Joint positions q, comma separated (length nv).

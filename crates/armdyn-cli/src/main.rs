@@ -109,7 +109,7 @@ Examples:
   armdyn info --model ur5                          describe a built-in arm (or a .urdf/.toml file)
   armdyn bench --model panda                       time the algorithms
 
-Models: a .urdf or .toml path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
+Models: a .urdf, .toml or .xml (MJCF) path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
 talos_left_arm, finger_edu, double_pendulum; puma560;
 planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], planarN (e.g. planar7).
 Run 'armdyn <COMMAND> --help' for each command's options.";

@@ -81,7 +81,7 @@ pub struct Args {
 /// The options of `armdyn simulate`.
 #[derive(clap::Args)]
 pub struct Options {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Simulated time (s).

@@ -18,7 +18,7 @@ use crate::args::FrictionArg;
 /// Arguments of `armdyn symbolic`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. planar2, planar3, puma560, ur5).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. planar2, planar3, puma560, ur5).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Keep the model's parameters as symbols instead of numbers. Planar arms: m1.. (masses at

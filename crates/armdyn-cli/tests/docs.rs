@@ -195,8 +195,8 @@ fn armdyn_commands_are_only_shown_in_checked_console_blocks() {
     }
 }
 
-/// Every TOML model snippet (with `[[joint]]` or a `[dh]` table) and every URDF snippet of the
-/// docs loads.
+/// Every TOML model snippet (with `[[joint]]` or a `[dh]` table) and every URDF and MJCF snippet
+/// of the docs loads.
 #[test]
 fn every_model_snippet_of_the_docs_loads() {
     let dir = std::env::temp_dir().join(format!("armdyn-docs-models-{}", std::process::id()));
@@ -210,6 +210,7 @@ fn every_model_snippet_of_the_docs_loads() {
                     dir.join("snippet.toml")
                 }
                 "xml" if block.text.contains("<robot") => dir.join("snippet.urdf"),
+                "xml" if block.text.contains("<mujoco") => dir.join("snippet.xml"),
                 _ => continue,
             };
             std::fs::write(&path, &block.text).unwrap();

@@ -99,3 +99,36 @@ fn menagerie_arms_agree_with_mujoco_entry_by_entry() {
     }
     println!("{}", report.join("\n"));
 }
+
+#[test]
+fn the_panda_holds_home_with_its_actuators_as_mujoco_rk4_does() {
+    use armdyn::simulate::{Controls, Input, Integrator, Settings, Simulator};
+    let index: Value =
+        serde_json::from_str(&std::fs::read_to_string(data_dir().join("index.json")).unwrap()).unwrap();
+    let sim = &index["simulation"];
+    let name = sim["model"].as_str().unwrap();
+    let file = data_dir().join(index["models"][name]["file"].as_str().unwrap());
+    let model = armdyn::load_model(file.to_str().unwrap()).unwrap();
+    let key = model.keyframe(sim["key"].as_str().unwrap()).expect("the keyframe");
+    let dt = sim["timestep"].as_f64().unwrap();
+    let every = sim["rows_every_steps"].as_u64().unwrap() as usize;
+    let settings = Settings { integrator: Integrator::Rk4, dt, ..Settings::default() };
+    let input = Input::Actuators(Controls::Constant(key.ctrl.clone()));
+    let mut sim_run = Simulator::new(&model, settings, input, &key.q, &key.qd).unwrap();
+    let (trajectory, result) = sim_run.run_collect(sim["duration"].as_f64().unwrap());
+    result.unwrap();
+    let csv = std::fs::read_to_string(data_dir().join(sim["file"].as_str().unwrap())).unwrap();
+    let rows: Vec<Vec<f64>> =
+        csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 1001);
+    let mut worst = 0.0f64;
+    for (k, row) in rows.iter().enumerate() {
+        let sample = k * every;
+        assert!((trajectory.t[sample] - row[0]).abs() < 1e-12);
+        for j in 0..model.nv() {
+            worst = worst.max((trajectory.q[sample * model.nv() + j] - row[1 + j]).abs());
+        }
+    }
+    println!("{name}: worst |q − q_MuJoCo| over 2 s = {worst:.1e} rad");
+    assert!(worst <= 1e-6, "{worst}");
+}

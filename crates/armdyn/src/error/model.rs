@@ -424,7 +424,7 @@ impl ModelError {
 #[non_exhaustive]
 pub enum ModelSpecError {
     /// Neither a file path nor a built-in name.
-    #[error("unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {known}")]
+    #[error("unknown model '{spec}': give a .urdf, .toml or .xml (MJCF) path or one of the built-in models: {known}")]
     Unknown {
         /// The spec given.
         spec: String,
