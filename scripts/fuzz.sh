@@ -4,7 +4,7 @@
 #   scripts/fuzz.sh TARGET [SECONDS] [LIBFUZZER-FLAGS...]   e.g. scripts/fuzz.sh urdf 600 -runs=1000000
 #
 # Targets (fuzz/fuzz_targets/): urdf, toml_native, toml_dh, eval_line, torque_csv,
-# reference_csv, builder; their checks are in crates/armdyn/tests/fuzz_check/mod.rs.
+# reference_csv, builder, mjcf; their checks are in crates/armdyn/tests/fuzz_check/mod.rs.
 # FUZZ_SANITIZER=none skips AddressSanitizer (the code is safe Rust; about twice the executions).
 # Needs a nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz`). The working corpus
 # grows in fuzz/corpus/TARGET (not committed), starting from the committed seeds in

@@ -17,8 +17,8 @@ use armdyn::spatial::{Mat3, Se3, Vec3};
 use armdyn::{Data, Model};
 
 /// The fuzz targets, by name (the folders of the corpus and of the regression files).
-pub const TARGETS: [&str; 7] =
-    ["urdf", "toml_native", "toml_dh", "eval_line", "torque_csv", "reference_csv", "builder"];
+pub const TARGETS: [&str; 8] =
+    ["urdf", "toml_native", "toml_dh", "eval_line", "torque_csv", "reference_csv", "builder", "mjcf"];
 
 /// An error must print as one line without control characters.
 pub fn check_error(e: &impl Display) {
@@ -64,6 +64,36 @@ fn check_result(r: armdyn::Result<Model>) {
 pub fn urdf(data: &[u8]) {
     if let Ok(text) = std::str::from_utf8(data) {
         check_result(urdf::from_str(text, "fuzz.urdf"));
+    }
+}
+
+/// The files an MJCF input may `<include>` (in memory: the fuzzer touches no file), one of
+/// which includes the other (a cycle when the input includes both ways).
+pub const MJCF_INCLUDES: [(&str, &str); 2] = [
+    ("a.xml", "<mujoco><default><joint damping=\"1\"/></default><include file=\"b.xml\"/></mujoco>"),
+    ("b.xml", "<mujoco><worldbody><body name=\"inc\"><joint/><geom size=\"0.1\"/></body></worldbody></mujoco>"),
+];
+
+/// Target `mjcf`: the MJCF reader, then the model's actuators, springs and keyframes.
+pub fn mjcf(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let includes = armdyn::loaders::mjcf::Includes::Memory(&MJCF_INCLUDES);
+    match armdyn::loaders::mjcf::from_str_with(text, "fuzz.xml", &includes) {
+        Ok(m) => {
+            check_model(&m);
+            let n = m.nv();
+            let q: Vec<f64> = (0..n).map(|k| 0.1 * k as f64).collect();
+            let ctrl: Vec<f64> = (0..m.actuators().len()).map(|k| 0.5 - 0.2 * k as f64).collect();
+            let mut tau = vec![0.0; n];
+            m.actuator_torque(&ctrl, &q, &q, &mut tau);
+            assert!(tau.iter().all(|x| x.is_finite()), "actuator torque is not finite");
+            m.spring_torque(&q, &mut tau);
+            assert!(tau.iter().all(|x| x.is_finite()) && m.spring_energy(&q).is_finite());
+            for k in m.keyframes() {
+                assert_eq!((k.q.len(), k.ctrl.len()), (n, m.actuators().len()));
+            }
+        }
+        Err(e) => check_error(&e),
     }
 }
 
@@ -223,6 +253,7 @@ pub type EvalParse = dyn Fn(&Model, &[u8]) -> Result<armdyn::batch::State, Strin
 pub fn run(target: &str, data: &[u8], eval_parse: Option<&EvalParse>) {
     match target {
         "urdf" => urdf(data),
+        "mjcf" => mjcf(data),
         "toml_native" => toml_native(data),
         "toml_dh" => toml_dh(data),
         "torque_csv" => torque_csv(&csv_model(), data),
