@@ -32,5 +32,5 @@
     <motor joint="j3" gear="2"/>
     <velocity joint="j3" kv="0.5"/>
   </actuator>
-  <keyframe><key name="home" qpos="0.1 0 0.2" ctrl="0.1 0 0 0"/></keyframe>
+  <keyframe><key name="home" qpos="0 0.1 0 0.2" ctrl="0.1 0 0 0"/></keyframe>
 </mujoco>
