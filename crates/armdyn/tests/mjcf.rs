@@ -30,11 +30,21 @@ fn worst(a: &[f64], b: &[f64]) -> f64 {
 fn compare(model: &Model, reference: &Value) -> Vec<(&'static str, f64)> {
     let n = model.nv();
     let mut data = Data::new(model);
-    let mut out: Vec<(&'static str, f64)> =
-        ["M", "bias", "inverse", "spring", "damper", "passive", "kinetic", "potential", "actuator"]
-            .into_iter()
-            .map(|k| (k, 0.0))
-            .collect();
+    let mut out: Vec<(&'static str, f64)> = [
+        "M",
+        "bias",
+        "inverse",
+        "spring",
+        "damper",
+        "gravcomp",
+        "passive",
+        "kinetic",
+        "potential",
+        "actuator",
+    ]
+    .into_iter()
+    .map(|k| (k, 0.0))
+    .collect();
     let mut note = |k: &str, d: f64| {
         let slot = out.iter_mut().find(|(name, _)| *name == k).expect("a quantity");
         slot.1 = slot.1.max(d);
@@ -53,8 +63,12 @@ fn compare(model: &Model, reference: &Value) -> Vec<(&'static str, f64)> {
         note("spring", worst(&spring, &vector(&s["spring"])));
         let damper: Vec<f64> = model.joints().iter().zip(&v).map(|(j, v)| -j.damping * v).collect();
         note("damper", worst(&damper, &vector(&s["damper"])));
-        let passive: Vec<f64> = spring.iter().zip(&damper).map(|(s, d)| s + d).collect();
-        assert!(model.gravity_compensation().is_empty());
+        let (mut gravcomp, mut forces) = (vec![0.0; n], vec![[0.0; 6]; n]);
+        armdyn::algorithms::passive::gravity_compensation(model, &mut data, &q, &mut gravcomp, &mut forces)
+            .unwrap();
+        note("gravcomp", worst(&gravcomp, &vector(&s["gravcomp"])));
+        let passive: Vec<f64> =
+            spring.iter().zip(&damper).zip(&gravcomp).map(|((s, d), g)| s + d + g).collect();
         note("passive", worst(&passive, &vector(&s["passive"])));
         let t = kinetic_energy(model, &mut data, &q, &v).unwrap();
         note("kinetic", difference(t, s["energy_kinetic"].as_f64().unwrap()));

@@ -71,7 +71,10 @@ pub fn urdf(data: &[u8]) {
 /// which includes the other (a cycle when the input includes both ways).
 pub const MJCF_INCLUDES: [(&str, &str); 2] = [
     ("a.xml", "<mujoco><default><joint damping=\"1\"/></default><include file=\"b.xml\"/></mujoco>"),
-    ("b.xml", "<mujoco><worldbody><body name=\"inc\"><joint/><geom size=\"0.1\"/></body></worldbody></mujoco>"),
+    (
+        "b.xml",
+        "<mujoco><worldbody><body name=\"inc\"><joint/><geom size=\"0.1\"/></body></worldbody></mujoco>",
+    ),
 ];
 
 /// Target `mjcf`: the MJCF reader, then the model's actuators, springs and keyframes.

@@ -58,6 +58,11 @@ EXTRA = {
     "vx300s": "trossen_vx300s/vx300s.xml",
 }
 MODELS.update({k: v for k, v in EXTRA.items() if os.path.exists(os.path.join(HERE, "menagerie", v))})
+# armdyn's own model with every feature MuJoCo's formulas decide: inertia from primitive geoms
+# (fromto, density, mass, orientations), several joints in a body, ref, springs, gravcomp,
+# frames, degrees and eulerseq, dampratio, affine gains, gears (not from Menagerie)
+SYNTHETIC = {"everything": "../synthetic/everything.xml"}
+MODELS.update(SYNTHETIC)
 
 SIM_MODEL = "panda_nohand"
 SIM_KEY = "home"
