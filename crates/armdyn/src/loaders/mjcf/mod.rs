@@ -11,7 +11,8 @@
 //!   `<option gravity>` and `<option><flag gravity="disable"/>`.
 //! - Bodies: `pos` and every orientation (`quat` normalised, `axisangle`, `euler`, `xyaxes`,
 //!   `zaxis`); `<inertial pos quat… mass diaginertia|fullinertia>`; without `<inertial>` (or with
-//!   `inertiafromgeom="true"`) mass and inertia from the primitive geoms (see [`inertia`]); a mesh
+//!   `inertiafromgeom="true"`) mass and inertia from the primitive geoms by MuJoCo's formulas (box, sphere, capsule,
+//!   cylinder, ellipsoid; `size` or `fromto`, `density` or `mass`); a mesh
 //!   geom needed for that is an error naming the body, except on a body welded to the world,
 //!   whose mass does not enter the dynamics (a warning says so). `gravcomp`.
 //! - Joints: `hinge`, `slide` with `pos` (a joint away from the body's origin), `axis`,
