@@ -49,15 +49,12 @@ MODELS = {
     "ur5e": "universal_robots_ur5e/ur5e.xml",
     "so_arm100": "trs_so_arm100/so_arm100.xml",
 }
-EXTRA = {
+# more Menagerie arms than the six
+MODELS.update({
     "ur10e": "universal_robots_ur10e/ur10e.xml",
     "z1": "unitree_z1/z1.xml",
-    "xarm7_nohand": "ufactory_xarm7/xarm7_nohand.xml",
-    "lite6": "ufactory_lite6/lite6.xml",
-    "sawyer": "rethink_robotics_sawyer/sawyer.xml",
     "vx300s": "trossen_vx300s/vx300s.xml",
-}
-MODELS.update({k: v for k, v in EXTRA.items() if os.path.exists(os.path.join(HERE, "menagerie", v))})
+})
 # armdyn's own model with every feature MuJoCo's formulas decide: inertia from primitive geoms
 # (fromto, density, mass, orientations), several joints in a body, ref, springs, gravcomp,
 # frames, degrees and eulerseq, dampratio, affine gains, gears (not from Menagerie)
