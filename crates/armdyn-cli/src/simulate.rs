@@ -314,6 +314,19 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
     }))
 }
 
+/// The model's keyframe `--keyframe` names (none without the option).
+fn keyframe<'m>(args: &Options, model: &'m Model) -> anyhow::Result<Option<&'m armdyn::model::Keyframe>> {
+    let Some(name) = args.keyframe.as_deref() else { return Ok(None) };
+    match model.keyframe(name) {
+        Some(k) => Ok(Some(k)),
+        None => {
+            let names: Vec<&str> = model.keyframes().iter().map(|k| k.name.as_str()).collect();
+            let known = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+            crate::usage!("--keyframe {name}: the model has no such keyframe (its keyframes: {known})");
+        }
+    }
+}
+
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
 fn num(x: f64) -> String {
     let a = x.abs();
@@ -466,17 +479,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
-    let key = match args.keyframe.as_deref() {
-        Some(name) => match model.keyframe(name) {
-            Some(k) => Some(k),
-            None => {
-                let names: Vec<&str> = model.keyframes().iter().map(|k| k.name.as_str()).collect();
-                let known = if names.is_empty() { "none".to_string() } else { names.join(", ") };
-                crate::usage!("--keyframe {name}: the model has no such keyframe (its keyframes: {known})");
-            }
-        },
-        None => None,
-    };
+    let key = keyframe(&args, &model)?;
     let q0 = match (&args.q0, &excitation_start) {
         (Some(q), _) => joint_vector("q0", q, &model)?,
         (None, Some((q, _))) => q.clone(),

@@ -2,10 +2,10 @@
 //! builder, then springs, gravity compensation, actuators, keyframes and the warnings.
 
 use super::actuator::Record;
-use super::body::{self, BodyIr, JointType, MassIr};
+use super::body::{self, BodyIr, JointType};
 use super::compiler::{Attrs, Compiler, Files};
 use super::defaults::{Defaults, MAIN};
-use super::inertia::{bound, from_geoms};
+use super::inertia::{bound, from_geoms, MassIr};
 use super::xml::{El, Tree};
 use crate::error::{Error, MjcfProblem, Result};
 use crate::model::{
@@ -452,23 +452,24 @@ fn notes(
         );
         warnings.push((j.file, j.line, text));
     }
+    let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+    for e in super::equality::joint_equalities(root, files, &names)? {
+        let name = e.name.as_ref().map(|n| format!(" '{n}'")).unwrap_or_default();
+        let law = match &e.joint2 {
+            Some(j2) if e.linear => format!("{} = {} {j2} + {}", e.joint1, e.polycoef[1], e.polycoef[0]),
+            Some(j2) => format!("{} = polynomial {:?} of {j2}", e.joint1, e.polycoef),
+            None => format!("{} = {}", e.joint1, e.polycoef[0]),
+        };
+        let text = format!(
+            "<equality><joint>{name} ({law}): kept but not yet applied (coupled joints come with issue #30), so the \
+             joints move independently"
+        );
+        warnings.push((e.file, e.line, text));
+    }
     for section in root.each("equality") {
-        for el in &section.children {
-            let text = if el.tag == "joint" {
-                let a = Attrs { el, class: &[], body: None, files };
-                let coef =
-                    a.numbers("polycoef", &[1, 2, 3, 4, 5], "1 to 5")?.unwrap_or_else(|| vec![0.0, 1.0]);
-                format!(
-                    "<equality><joint>{} ({} follows {} with polycoef {:?}): kept but not yet applied (coupled joints \
-                     come with issue #30), so the joints move independently",
-                    name(el),
-                    el.attr("joint1").unwrap_or("?"),
-                    el.attr("joint2").unwrap_or("(a constant)"),
-                    coef
-                )
-            } else {
-                format!("<equality><{}>{}: not modelled (armdyn has no closed loops)", el.tag, name(el))
-            };
+        for el in section.children.iter().filter(|el| el.tag != "joint") {
+            let text =
+                format!("<equality><{}>{}: not modelled (armdyn has no closed loops)", el.tag, name(el));
             warnings.push((el.file, el.line, text));
         }
     }

@@ -3,7 +3,7 @@
 
 use super::compiler::{Attrs, Compiler, Files};
 use super::defaults::{Defaults, MAIN};
-use super::inertia::{geom, Geom};
+use super::inertia::{geom, Geom, MassIr};
 use super::xml::El;
 use crate::error::{MjcfProblem, Result};
 use crate::spatial::{Mat3, Se3, Vec3};
@@ -58,14 +58,6 @@ pub struct JointIr {
     pub actuator_gravcomp: bool,
     pub file: usize,
     pub line: usize,
-}
-
-/// The inertia of a body in its frame: mass, centre of mass, rotational inertia about it.
-#[derive(Clone, Copy, Debug)]
-pub struct MassIr {
-    pub mass: f64,
-    pub com: Vec3,
-    pub inertia: Mat3,
 }
 
 /// A body: its pose in its parent body, joints, mass and where it was written.

@@ -14,10 +14,17 @@
 //! (`fromto` places a capsule, cylinder, box or ellipsoid between two points: centre at the
 //! midpoint, z along the segment, half length |to − from|/2.)
 
-use super::body::MassIr;
 use super::compiler::{z_to_matrix, Attrs, Compiler};
 use crate::error::{MjcfProblem, Result};
 use crate::spatial::{Mat3, Se3, Vec3};
+
+/// The inertia of a body in its frame: mass, centre of mass, rotational inertia about it.
+#[derive(Clone, Copy, Debug)]
+pub struct MassIr {
+    pub mass: f64,
+    pub com: Vec3,
+    pub inertia: Mat3,
+}
 
 /// A primitive geom's mass and inertia, placed in the body frame.
 #[derive(Clone, Copy, Debug)]

@@ -70,6 +70,7 @@ mod assemble;
 mod body;
 mod compiler;
 mod defaults;
+mod equality;
 mod inertia;
 mod xml;
 
