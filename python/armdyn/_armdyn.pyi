@@ -45,7 +45,7 @@ class SimulationError(ValueError):
     trajectory: "Trajectory"
 
 def load(spec: PathLike) -> "Model":
-    """Loads a model: a .urdf or .toml path, or a built-in name with optional parameters.
+    """Loads a model: a .urdf, .toml or .xml (MJCF) path, or a built-in name with optional parameters.
 
     Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, ur5, ur10, kinova, xarm7,
     z1, talos_left_arm, finger_edu, double_pendulum (as the CLI's --model).

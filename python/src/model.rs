@@ -103,7 +103,7 @@ impl PyModel {
     }
 }
 
-/// Loads a model: a `.urdf` or `.toml` path (str, bytes or os.PathLike) or a built-in name with
+/// Loads a model: a `.urdf`, `.toml` or `.xml` (MJCF) path (str, bytes or os.PathLike) or a built-in name with
 /// optional parameters, exactly as the CLI's `--model` (`"planar2"`, `"planar3:b=0.1"`,
 /// `"puma560"`, `"ur5"`, `"panda"`, ...).
 ///
