@@ -19,7 +19,8 @@ pub struct Args {
     /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
     /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
     /// "parameters" (the 10·nv dynamic parameters π of the bodies, as `eval --regressor` orders them),
-    /// "total_mass", "gravity", "base_link", "warnings"}.
+    /// "total_mass", "gravity", "base_link", "warnings"}; for a model that has them (MJCF),
+    /// "actuators", "springs", "gravity_compensation", "keyframes".
     #[arg(long)]
     pub json: bool,
 }
@@ -63,7 +64,7 @@ fn to_json(model: &Model) -> Value {
             })
         })
         .collect();
-    json!({
+    let mut out = json!({
         "name": model.name,
         "nv": model.nv(),
         "joints": model.joint_names(),
@@ -73,11 +74,9 @@ fn to_json(model: &Model) -> Value {
         "base_link": model.base_link(),
         "warnings": model.warnings(),
         "parameters": armdyn::algorithms::regressor::parameters(model).as_slice(),
-        "actuators": crate::info_extras::actuators_json(model),
-        "springs": crate::info_extras::springs_json(model),
-        "gravity_compensation": crate::info_extras::gravcomp_json(model),
-        "keyframes": crate::info_extras::keyframes_json(model),
-    })
+    });
+    crate::info_extras::add_json(model, &mut out);
+    out
 }
 
 pub(crate) fn num(x: f64) -> String {

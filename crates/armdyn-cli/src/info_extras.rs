@@ -87,7 +87,23 @@ pub fn text(
     out
 }
 
-pub fn actuators_json(model: &Model) -> Value {
+/// Adds `actuators`, `springs`, `gravity_compensation`, `keyframes` to `out`, each only when
+/// the model has some.
+pub fn add_json(model: &Model, out: &mut Value) {
+    let parts = [
+        ("actuators", actuators_json(model)),
+        ("springs", springs_json(model)),
+        ("gravity_compensation", gravcomp_json(model)),
+        ("keyframes", keyframes_json(model)),
+    ];
+    for (key, value) in parts {
+        if value.as_array().is_some_and(|a| !a.is_empty()) {
+            out[key] = value;
+        }
+    }
+}
+
+fn actuators_json(model: &Model) -> Value {
     let joints = model.joints();
     model
         .actuators()
@@ -102,14 +118,14 @@ pub fn actuators_json(model: &Model) -> Value {
         .collect()
 }
 
-pub fn springs_json(model: &Model) -> Value {
+fn springs_json(model: &Model) -> Value {
     model.springs().iter().map(|s| json!({"stiffness": s.stiffness, "reference": s.reference})).collect()
 }
 
-pub fn gravcomp_json(model: &Model) -> Value {
+fn gravcomp_json(model: &Model) -> Value {
     model.gravity_compensation().iter().map(|g| json!({"mass": g.mass, "com": g.com.as_slice()})).collect()
 }
 
-pub fn keyframes_json(model: &Model) -> Value {
+fn keyframes_json(model: &Model) -> Value {
     model.keyframes().iter().map(|k| json!({"name": k.name, "q": k.q, "qd": k.qd, "ctrl": k.ctrl})).collect()
 }

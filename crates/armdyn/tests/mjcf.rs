@@ -146,3 +146,14 @@ fn the_panda_holds_home_with_its_actuators_as_mujoco_rk4_does() {
     println!("{name}: worst |q − q_MuJoCo| over 2 s = {worst:.1e} rad");
     assert!(worst <= 1e-6, "{worst}");
 }
+
+#[test]
+fn the_batch_simulator_refuses_the_passive_forces_it_does_not_apply() {
+    use armdyn::simulate::{BatchSimulator, JointLimits, Settings};
+    let model = armdyn::load_model(data_dir().join("synthetic/everything.xml").to_str().unwrap()).unwrap();
+    assert!(!model.springs().is_empty() && !model.gravity_compensation().is_empty());
+    let settings = Settings { joint_limits: JointLimits::Ignore, ..Settings::default() };
+    let q = vec![0.0; model.nv()];
+    let e = BatchSimulator::new(&model, settings, &q, &q, None).err().expect("refused").to_string();
+    assert!(e.contains("joint springs and gravity compensation"), "{e}");
+}

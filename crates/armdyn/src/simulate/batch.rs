@@ -138,6 +138,10 @@ impl<'m> BatchSimulator<'m> {
         if settings.joint_limits != JointLimits::Ignore {
             return Err(SimulationError::BatchUnsupported { what: "joint_limits = InelasticStop" }.into());
         }
+        if !model.springs().is_empty() || !model.gravity_compensation().is_empty() {
+            let what = "joint springs and gravity compensation (an MJCF model's passive forces)";
+            return Err(SimulationError::BatchUnsupported { what }.into());
+        }
         let n = model.nv();
         let sims = q0.len().checked_div(n).unwrap_or(0);
         let zeros = vec![0.0; sims * n];
