@@ -9,7 +9,9 @@
 //!   answers input line k.
 //! - Output: one JSON object per input line, keys in this order: `M`, `C` (lists of rows), `g`,
 //!   `bias` (= C q̇ + g), `tau` (only when `qdd` was given), `qdd` (only when `tau` was given),
-//!   `kinetic_energy`, `potential_energy`. Numbers are printed in the shortest form that parses
+//!   `kinetic_energy`, `potential_energy`; for a model with joint springs or gravity
+//!   compensation (MJCF) also `spring_torque`, `spring_energy`, `gravcomp_torque` (the passive
+//!   terms, never mixed into M, C, g, bias or tau). Numbers are printed in the shortest form that parses
 //!   back to the same f64.
 //! - Errors: the first bad line stops the run with `error: line N: …` on stderr and exit
 //!   status 1; every line before it has been written and flushed.
@@ -29,7 +31,9 @@ use armdyn::{Friction, Model};
 
 use crate::args::FrictionArg;
 use crate::eval_input::parse_state;
-use crate::eval_record::{check_record, format_record, output_line, round_record, Extras, Keys, Record};
+use crate::eval_record::{
+    check_record, format_record, output_line, round_record, Extras, Keys, Passive, Record,
+};
 use crate::workspace::{self, Workspace};
 
 /// Most lines evaluated per chunk.
@@ -53,7 +57,7 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
@@ -313,7 +317,7 @@ fn eval_stream(
             continue;
         }
         let parallel = pool.filter(|_| chunk.len() >= PARALLEL_MIN_LINES);
-        let results = if settings.plain() {
+        let results = if settings.plain() && !has_passive(model) {
             eval_lines_in_lanes(model, &chunk, settings, parallel)
         } else {
             workspace::map(model, &chunk, parallel, |ws, line| eval_line(model, ws, line, settings))
@@ -444,6 +448,7 @@ fn evaluate_record(
         let y = joint_torque_regressor(model, data, &mut reg, &state.q, &state.qd, qdd)?;
         extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
     }
+    extras.passive = passive_record(model, data, &state.q)?;
     if settings.derivatives {
         let (data, derivatives) = ws.with_derivatives(model);
         extras.derivatives =
@@ -487,4 +492,31 @@ fn selected(
         r.potential_energy = Some(armdyn::potential_energy(model, data, q)?);
     }
     Ok(r)
+}
+
+/// Whether the model has passive terms beyond friction (springs, gravity compensation).
+fn has_passive(model: &Model) -> bool {
+    !model.springs().is_empty() || !model.gravity_compensation().is_empty()
+}
+
+/// `spring_torque`, `spring_energy`, `gravcomp_torque` of a model with springs or gravity
+/// compensation (none otherwise).
+fn passive_record(model: &Model, data: &mut armdyn::Data, q: &[f64]) -> armdyn::Result<Option<Passive>> {
+    if !has_passive(model) {
+        return Ok(None);
+    }
+    let n = model.nv();
+    let (mut spring, mut gravcomp) = (None, None);
+    if !model.springs().is_empty() {
+        let mut tau = vec![0.0; n];
+        model.spring_torque(q, &mut tau);
+        spring = Some(tau);
+    }
+    if !model.gravity_compensation().is_empty() {
+        let (mut tau, mut forces) = (vec![0.0; n], vec![[0.0; 6]; n]);
+        armdyn::algorithms::passive::gravity_compensation(model, data, q, &mut tau, &mut forces)?;
+        gravcomp = Some(tau);
+    }
+    let energy = spring.as_ref().map(|_| model.spring_energy(q));
+    Ok(Some(Passive { spring_torque: spring, spring_energy: energy, gravcomp_torque: gravcomp }))
 }

@@ -80,6 +80,20 @@ pub struct Extras {
     pub christoffel: Option<Vec<Vec<Vec<f64>>>>,
     pub regressor: Option<Vec<Vec<f64>>>,
     pub derivatives: Option<crate::linearize::DerivativeRecord>,
+    /// The passive terms of a model with springs or gravity compensation (MJCF).
+    pub passive: Option<Passive>,
+}
+
+/// `spring_torque`, `spring_energy`, `gravcomp_torque`: the passive terms, outside M, C, g, bias
+/// and τ (as MuJoCo keeps `qfrc_passive` apart from `qfrc_bias` and `mj_inverse`).
+#[derive(Serialize)]
+pub struct Passive {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring_torque: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring_energy: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gravcomp_torque: Option<Vec<f64>>,
 }
 
 /// `--digits N`: every number of a record rounded to N significant digits (−0 printed as 0).
@@ -101,6 +115,10 @@ pub fn round_record(e: &mut Record, extras: &mut Extras, digits: u32) {
     extras.regressor.iter_mut().flatten().flatten().for_each(round);
     if let Some(d) = &mut extras.derivatives {
         d.matrices_mut().flatten().flatten().for_each(round);
+    }
+    if let Some(p) = &mut extras.passive {
+        p.spring_torque.iter_mut().chain(p.gravcomp_torque.iter_mut()).flatten().for_each(round);
+        p.spring_energy.iter_mut().for_each(round);
     }
 }
 
@@ -165,6 +183,8 @@ pub struct OutputLine<'a> {
     regressor: Option<&'a Vec<Vec<f64>>>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     derivatives: Option<&'a crate::linearize::DerivativeRecord>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    passive: Option<&'a Passive>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -210,5 +230,6 @@ pub fn output_line<'a>(e: &'a Record, extras: &'a Extras) -> OutputLine<'a> {
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
         derivatives: extras.derivatives.as_ref(),
+        passive: extras.passive.as_ref(),
     }
 }

@@ -4,8 +4,8 @@ use crate::args::FrictionArg;
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
-    effort_limits, output_intervals, Controller, Decimate, Gains, Input, Integrator, JointLimits, Reference,
-    Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
+    effort_limits, output_intervals, Controller, Controls, Decimate, Gains, Input, Integrator, JointLimits,
+    Reference, Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
 };
 use armdyn::Model;
 use std::io::{IsTerminal, Write};
@@ -58,6 +58,9 @@ pub enum ControllerArg {
     PdGravity,
     /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
     ComputedTorque,
+    /// The model's own actuators (MJCF <actuator>): τ = Σ gear · force(ctrl, q, q̇), with the
+    /// controls of --ctrl, --ctrl-file or the --keyframe (default zeros).
+    Actuators,
 }
 
 /// Joint-limit behaviour.
@@ -80,7 +83,7 @@ pub struct Args {
 /// The options of `armdyn simulate`.
 #[derive(clap::Args)]
 pub struct Options {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Simulated time (s).
@@ -105,6 +108,17 @@ pub struct Options {
     /// Initial joint velocities (default zero).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub qd0: Option<Vec<f64>>,
+    /// Start from the model's keyframe NAME (MJCF <key>): its q and q̇ (unless --q0/--qd0 are
+    /// given), and its controls for --controller actuators (unless --ctrl/--ctrl-file are).
+    #[arg(long, value_name = "NAME")]
+    pub keyframe: Option<String>,
+    /// --controller actuators: a constant control per actuator, comma separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "ctrl_file")]
+    pub ctrl: Option<Vec<f64>>,
+    /// --controller actuators: the controls over time, a CSV with header t,ctrl_<actuator>...
+    /// (linearly interpolated, held before the first and after the last row).
+    #[arg(long)]
+    pub ctrl_file: Option<String>,
     /// A constant torque per joint (N·m or N), e.g. --tau 1.0,0.5.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["tau_file", "controller"])]
     pub tau: Option<Vec<f64>>,
@@ -272,6 +286,13 @@ fn build_input(
     q0: &[f64],
     excitation: Option<Fourier>,
 ) -> anyhow::Result<Input> {
+    if args.controller != Some(ControllerArg::Actuators) && (args.ctrl.is_some() || args.ctrl_file.is_some())
+    {
+        crate::usage!("--ctrl and --ctrl-file need --controller actuators");
+    }
+    if args.controller == Some(ControllerArg::Actuators) {
+        return actuator_input(args, model);
+    }
     let controller_only = [
         ("setpoint", args.setpoint.is_some()),
         ("kp", args.kp.is_some()),
@@ -308,6 +329,7 @@ fn build_input(
         );
     }
     Ok(Input::Controller(match kind {
+        ControllerArg::Actuators => return actuator_input(args, model),
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
@@ -328,6 +350,46 @@ fn build_input(
             Controller::ComputedTorque { gains, reference }
         }
     }))
+}
+
+/// `--controller actuators`: the model's actuators driven by `--ctrl-file`, `--ctrl`, the
+/// keyframe's controls or zero.
+fn actuator_input(args: &Options, model: &Model) -> anyhow::Result<Input> {
+    let nu = model.actuators().len();
+    if nu == 0 {
+        crate::usage!("--controller actuators: the model has no actuators (an MJCF <actuator> section)");
+    }
+    let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
+    let controls = if let Some(f) = &args.ctrl_file {
+        Controls::from_csv_file(f, model)?
+    } else if let Some(c) = &args.ctrl {
+        if c.len() != nu {
+            crate::usage!(
+                "--ctrl has {} values, but the model has {nu} actuators ({})",
+                c.len(),
+                names.join(", ")
+            );
+        }
+        Controls::Constant(c.clone())
+    } else if let Some(key) = args.keyframe.as_deref().and_then(|k| model.keyframe(k)) {
+        Controls::Constant(key.ctrl.clone())
+    } else {
+        Controls::Constant(vec![0.0; nu])
+    };
+    Ok(Input::Actuators(controls))
+}
+
+/// The model's keyframe `--keyframe` names (none without the option).
+fn keyframe<'m>(args: &Options, model: &'m Model) -> anyhow::Result<Option<&'m armdyn::model::Keyframe>> {
+    let Some(name) = args.keyframe.as_deref() else { return Ok(None) };
+    match model.keyframe(name) {
+        Some(k) => Ok(Some(k)),
+        None => {
+            let names: Vec<&str> = model.keyframes().iter().map(|k| k.name.as_str()).collect();
+            let known = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+            crate::usage!("--keyframe {name}: the model has no such keyframe (its keyframes: {known})");
+        }
+    }
 }
 
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
@@ -538,8 +600,8 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The start state: `--q0`/`--qd0`, else an excitation's own start, else 0.5 rad for every joint
-/// (or the nearest limit) at rest.
+/// The start state: `--q0`/`--qd0`, else the excitation's own start, else the `--keyframe`, else
+/// 0.5 rad for every joint (or the nearest limit) at rest.
 fn start_state(
     args: &Options,
     model: &Model,
@@ -552,9 +614,11 @@ fn start_state(
         fourier.eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
+    let key = keyframe(args, model)?;
     let q0 = match (&args.q0, &excitation_start) {
         (Some(q), _) => joint_vector("q0", q, model)?,
         (None, Some((q, _))) => q.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
         (None, None) => model
             .joints()
             .iter()
@@ -568,6 +632,7 @@ fn start_state(
     let qd0 = match (&args.qd0, &excitation_start) {
         (Some(q), _) => joint_vector("qd0", q, model)?,
         (None, Some((_, qd))) => qd.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.qd.clone()).unwrap_or_default(),
         (None, None) => vec![0.0; n],
     };
     Ok((q0, qd0))

@@ -7,6 +7,7 @@
 //! causes are boxed, so that `Result<T>` stays small on the hot paths that never fail.
 
 mod algorithm;
+mod mjcf;
 mod model;
 mod parse;
 mod payload;
@@ -15,6 +16,7 @@ mod symbolic;
 mod visual;
 
 pub use algorithm::AlgorithmError;
+pub use mjcf::{MjcfElement, MjcfProblem};
 pub use model::{
     InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
 };

@@ -22,14 +22,18 @@ use crate::joint::{internal_frames, Dh, JointModel};
 use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
+mod actuator;
 mod build;
 mod friction;
+mod passive;
 mod payload;
 mod visual;
+pub use actuator::{Actuator, Keyframe};
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
 pub use friction::Friction;
 pub(crate) use friction::{full_friction, FrictionCoefficients};
+pub use passive::{GravityCompensation, JointSpring};
 pub use payload::Payload;
 pub use visual::*;
 
@@ -256,6 +260,10 @@ pub struct Model {
     pub(crate) dh_chain: bool,
     /// Every joint is revolute.
     pub(crate) revolute_only: bool,
+    /// Joint springs and gravity compensation (`passive`).
+    pub(crate) passive: passive::Passive,
+    /// Actuators and keyframes (`actuator`).
+    pub(crate) actuation: actuator::Actuation,
 }
 
 impl Model {
