@@ -23,9 +23,9 @@
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
 //! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`] | `data.qdd`, `data.tau` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
-//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`inverse_dynamics_derivatives`] | `data.derivatives` |
-//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`forward_dynamics_derivatives`] | `data.derivatives` |
-//! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | `data.derivatives` |
+//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
+//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
+//! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
 //!
 //! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
 //! joint limits; divergence guard) lives in [`simulate`].

@@ -271,7 +271,7 @@ fn aba_acceleration_pass<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
 /// Stored in `data.qdd` and `data.tau`; allocates nothing.
 ///
 /// # Errors
-/// Wrong lengths or non-finite inputs; [`Error::SingularMassMatrix`] naming a joint of given
+/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming a joint of given
 /// torque whose articulated inertia D_i vanishes.
 pub fn hybrid_dynamics<'d, S: Real>(
     model: &Model,

@@ -89,7 +89,7 @@ impl Regressor {
 /// Result in `regressor.y`; O(10 n d) for depth d; allocates nothing.
 ///
 /// # Errors
-/// [`Error::Dimension`] or [`Error::NonFinite`] naming the argument, or a `regressor` made for a
+/// [`crate::AlgorithmError::Dimension`] or [`crate::AlgorithmError::NonFinite`] naming the argument, or a `regressor` made for a
 /// model of another size.
 ///
 /// ```

@@ -12,7 +12,7 @@
 //! M ∂r/∂u = K = M + Δt (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + Δt² (∂τ_ID/∂q − ∂τ_in/∂q),    K δ = −M r,  u += δ
 //! ```
 //!
-//! with τ_ID the inverse dynamics with friction at (qᵗ⁺¹, u, f) ([`inverse_dynamics_derivatives`],
+//! with τ_ID the inverse dynamics with friction at (qᵗ⁺¹, u, f) ([`crate::rnea_derivatives`] with friction,
 //! which also gives M) and τ_in the input, differentiated analytically: −K_p, −K_d for the PD
 //! controllers (plus ∂g/∂q with gravity compensation), `∂τ_ID/∂x − M K` for computed torque, zero
 //! for open-loop torques; rows of joints held at a torque limit are zero. Iterations stop when

@@ -274,7 +274,7 @@ pub fn render_terms(terms: &[Term], model: &SymModel, style: Style) -> String {
 
 /// Prints τ as a person writes it: each acceleration and velocity product with its coefficient,
 /// `(m1 L1² + m2 (…) + I1 + I2) qdd1 + … − m2 L1 L2 s2 qd2² + …`, then the terms without
-/// motion (gravity), each coefficient printed by [`render_terms`].
+/// motion (gravity), each coefficient printed as [`render`] prints a sum of terms.
 ///
 /// ```
 /// use armdyn::{builtin, symbolic};

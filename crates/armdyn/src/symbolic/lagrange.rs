@@ -232,8 +232,8 @@ pub fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result
 ///
 /// # Errors
 /// [`crate::error::SymbolicError::TooManyTerms`] when an expression grows past
-/// [`super::poly::MAX_TERMS`] terms, [`crate::error::SymbolicError::TooMuchWork`] when the
-/// derivation would take more than [`super::poly::MAX_WORK`] term operations.
+/// 200 000 terms, [`crate::error::SymbolicError::TooMuchWork`] when the
+/// derivation would take more than 10⁹ term operations.
 pub fn closed_form(model: &SymModel, friction: Friction) -> Result<ClosedForm> {
     let _budget = super::poly::WorkBudget::start();
     let ring = &model.ring;

@@ -54,16 +54,16 @@ pub struct ForwardDynamicsDerivatives<'a> {
 /// a result not computed yet is empty (0 × 0).
 #[derive(Clone, Debug)]
 pub struct Derivatives {
-    /// ∂τ/∂q (rnea_derivatives, inverse_dynamics_derivatives, coriolis_derivatives: ∂(C q̇)/∂q).
+    /// ∂τ/∂q (rnea_derivatives; coriolis_derivatives: ∂(C q̇)/∂q).
     pub dtau_dq: DMatrix<f64>,
-    /// ∂τ/∂q̇ (rnea_derivatives; + B with viscous friction: inverse_dynamics_derivatives;
+    /// ∂τ/∂q̇ (rnea_derivatives, + B with viscous friction;
     /// coriolis_derivatives: ∂(C q̇)/∂q̇).
     pub dtau_dqd: DMatrix<f64>,
-    /// ∂q̈/∂q (aba_derivatives, forward_dynamics_derivatives).
+    /// ∂q̈/∂q (aba_derivatives).
     pub dqdd_dq: DMatrix<f64>,
-    /// ∂q̈/∂q̇ (aba_derivatives, forward_dynamics_derivatives).
+    /// ∂q̈/∂q̇ (aba_derivatives).
     pub dqdd_dqd: DMatrix<f64>,
-    /// ∂q̈/∂τ = M⁻¹, full and symmetric (aba_derivatives, forward_dynamics_derivatives).
+    /// ∂q̈/∂τ = M⁻¹, full and symmetric (aba_derivatives).
     pub minv: DMatrix<f64>,
     /// ∂g/∂q (gravity_derivatives).
     pub dg_dq: DMatrix<f64>,
