@@ -24,6 +24,8 @@ pub struct Data<S: Real = f64> {
     /// Joint rotation angles `q_i + θ_i` and their sines and cosines (every algorithm that
     /// takes q).
     pub(crate) angle: Vec<S>,
+    /// Each dof's own coordinate, for models with multi-dof joints (`topology::angles`).
+    pub(crate) q_dof: Vec<S>,
     pub(crate) sin_q: Vec<S>,
     pub(crate) cos_q: Vec<S>,
     /// `λ(i)_M_i`: joint i in its parent's frame at the last q (kinetic_energy).
@@ -33,8 +35,9 @@ pub struct Data<S: Real = f64> {
     pub(crate) xj: Vec<JointX<S>>,
     /// `λ(i)_M_i` as DH steps, for chains whose placements all have the DH form (crba).
     pub(crate) dhx: Vec<DhX<S>>,
-    /// `0_M_i`: joint i's internal frame in the world (forward_kinematics, crba, coriolis,
-    /// potential_energy).
+    /// `0_M_i`: dof i's internal frame in the world (forward_kinematics, crba, coriolis,
+    /// potential_energy); one per degree of freedom (a one-axis model's dofs are its joints; use
+    /// [`crate::joint_placement`] for a joint's pose in its description frame).
     pub o_m_i: Vec<Se3<S>>,
     /// Body spatial velocities v_i (rnea, aba, energy).
     pub(crate) v: Vec<Motion<S>>,
@@ -121,6 +124,7 @@ impl<S: Real> Data<S> {
         let o = S::zero();
         Self {
             angle: vec![o; n],
+            q_dof: vec![o; n],
             sin_q: vec![o; n],
             cos_q: vec![o; n],
             li_m_i: vec![Se3::identity(); n],
@@ -250,7 +254,7 @@ impl Data {
         self.o_l_c.fill(Vec3::repeat(nan));
         self.i_a.fill(ia);
         self.d.fill(nan);
-        for v in [&mut self.angle, &mut self.sin_q, &mut self.cos_q] {
+        for v in [&mut self.angle, &mut self.q_dof, &mut self.sin_q, &mut self.cos_q] {
             v.fill(nan);
         }
         self.u.fill(nan);

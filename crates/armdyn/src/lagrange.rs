@@ -65,6 +65,14 @@ struct Kinematics<T> {
     com: Vec<Vector3<T>>,
 }
 
+/// The entry check of every function here: the state, and a model of one-axis joints (the route
+/// differentiates in one coordinate per joint).
+fn check(model: &Model, q: &[f64], vectors: &[(&'static str, &[f64])]) -> Result<()> {
+    model.check_state(q, vectors)?;
+    model.require_one_axis("the Euler–Lagrange route")?;
+    Ok(())
+}
+
 fn lift3<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
     v.map(T::from)
 }
@@ -217,7 +225,7 @@ fn dual_state(q: &[f64], seed: impl Fn(usize) -> f64) -> Vec<Dual64> {
 /// ```
 #[doc(alias = "M")]
 pub fn mass_matrix(model: &Model, q: &[f64]) -> Result<DMatrix<f64>> {
-    model.check_state(q, &[])?;
+    check(model, q, &[])?;
     Ok(mass_matrix_generic(model, q))
 }
 
@@ -233,7 +241,7 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> Result<DMatrix<f64>> {
 /// # Errors
 /// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
 pub fn mass_matrix_derivatives(model: &Model, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
-    model.check_state(q, &[])?;
+    check(model, q, &[])?;
     Ok(mass_matrix_derivatives_unchecked(model, q))
 }
 
@@ -259,7 +267,7 @@ fn mass_matrix_derivatives_unchecked(model: &Model, q: &[f64]) -> Vec<DMatrix<f6
 /// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
 #[doc(alias = "Mdot")]
 pub fn mass_matrix_dot(model: &Model, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
-    model.check_state(q, &[("qd", qd)])?;
+    check(model, q, &[("qd", qd)])?;
     let dir = dual_state(q, |l| qd[l]);
     Ok(mass_matrix_generic(model, &dir).map(|x| x.eps))
 }
@@ -291,7 +299,7 @@ pub fn mass_matrix_dot(model: &Model, q: &[f64], qd: &[f64]) -> Result<DMatrix<f
 /// ```
 #[doc(alias = "christoffel_symbols")]
 pub fn christoffel(model: &Model, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
-    model.check_state(q, &[])?;
+    check(model, q, &[])?;
     let dm = mass_matrix_derivatives_unchecked(model, q);
     let n = model.nv();
     Ok((0..n)
@@ -324,7 +332,7 @@ pub fn christoffel(model: &Model, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
 /// ```
 #[doc(alias = "C")]
 pub fn coriolis(model: &Model, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
-    model.check_state(q, &[("qd", qd)])?;
+    check(model, q, &[("qd", qd)])?;
     Ok(coriolis_unchecked(model, q, qd))
 }
 
@@ -356,7 +364,7 @@ fn coriolis_unchecked(model: &Model, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
 /// ```
 #[doc(alias = "g")]
 pub fn gravity(model: &Model, q: &[f64]) -> Result<DVector<f64>> {
-    model.check_state(q, &[])?;
+    check(model, q, &[])?;
     Ok(gravity_unchecked(model, q))
 }
 
@@ -375,7 +383,7 @@ fn gravity_unchecked(model: &Model, q: &[f64]) -> DVector<f64> {
 /// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
 #[doc(alias = "nle")]
 pub fn bias(model: &Model, q: &[f64], qd: &[f64]) -> Result<DVector<f64>> {
-    model.check_state(q, &[("qd", qd)])?;
+    check(model, q, &[("qd", qd)])?;
     Ok(bias_unchecked(model, q, qd))
 }
 
@@ -419,7 +427,7 @@ pub fn forward_dynamics(
     tau: &[f64],
     friction: Friction,
 ) -> Result<DVector<f64>> {
-    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    check(model, q, &[("qd", qd), ("tau", tau)])?;
     let m = mass_matrix_generic(model, q);
     let rhs = DVector::from_column_slice(tau)
         - bias_unchecked(model, q, qd)
@@ -470,7 +478,7 @@ fn cholesky_solve(l: &DMatrix<f64>, mut x: DVector<f64>) -> DVector<f64> {
 /// # Errors
 /// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
 pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64]) -> Result<f64> {
-    model.check_state(q, &[("qd", qd)])?;
+    check(model, q, &[("qd", qd)])?;
     let qd = DVector::from_column_slice(qd);
     Ok(0.5 * qd.dot(&(mass_matrix_generic(model, q) * &qd)))
 }
@@ -491,6 +499,6 @@ pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64]) -> Result<f64> {
 /// assert!((p - 9.81 * (2.0 * 0.5f64.sin() + 0.75f64.sin())).abs() < 1e-12);
 /// ```
 pub fn potential_energy(model: &Model, q: &[f64]) -> Result<f64> {
-    model.check_state(q, &[])?;
+    check(model, q, &[])?;
     Ok(potential_generic(model, q))
 }

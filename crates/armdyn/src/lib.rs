@@ -103,6 +103,7 @@ pub use algorithms::rnea::{bias, friction_torque, rnea};
 pub use data::Data;
 pub use error::{AlgorithmError, Error, Result};
 pub use model::{Friction, Model, ModelBuilder};
+pub use rng::random_configuration;
 pub use spec::{load_model, ModelSpec};
 
 #[allow(deprecated)]

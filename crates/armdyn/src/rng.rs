@@ -61,18 +61,33 @@ impl SplitMix64 {
     }
 }
 
-/// A random state: q uniform within the limits (or [−π, π] when unlimited), q̇, q̈ ~ N(0, 1),
-/// τ ~ N(0, 10²). Returns `(q, qd, qdd, tau)`.
+/// A random configuration (Pinocchio `randomConfiguration`), length nq: one-axis joints uniform
+/// within their limits (or [−π, π] when unlimited); quaternions uniform on the rotations
+/// (Shoemake's method); a free-flyer's or planar joint's translations uniform within the joint's
+/// limits (or [−1, 1] m when unlimited), a planar angle uniform in [−π, π]. Allocates.
+pub fn random_configuration(model: &Model, rng: &mut SplitMix64) -> Vec<f64> {
+    use crate::model::JointKind;
+    let mut q = vec![0.0; model.nq()];
+    for j in model.joints() {
+        let unlimited = match j.kind {
+            JointKind::FreeFlyer | JointKind::Planar => 1.0,
+            _ => std::f64::consts::PI,
+        };
+        let (lo, hi) = match (j.limits.lower, j.limits.upper) {
+            (Some(lo), Some(hi)) if hi > lo => (lo, hi),
+            _ => (-unlimited, unlimited),
+        };
+        let out = &mut q[j.idx_q..j.idx_q + j.kind.nq()];
+        crate::joint::kind::random(j.kind, lo, hi, &mut |a, b| rng.uniform(a, b), out);
+    }
+    q
+}
+
+/// A random state: q from [`random_configuration`] (length nq), q̇, q̈ ~ N(0, 1), τ ~ N(0, 10²)
+/// (length nv). Returns `(q, qd, qdd, tau)`.
 pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = model.nv();
-    let q = model
-        .joints()
-        .iter()
-        .map(|j| match (j.limits.lower, j.limits.upper) {
-            (Some(lo), Some(hi)) if hi > lo => rng.uniform(lo, hi),
-            _ => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
-        })
-        .collect();
+    let q = random_configuration(model, rng);
     let qd = (0..n).map(|_| rng.normal()).collect();
     let qdd = (0..n).map(|_| rng.normal()).collect();
     let tau = (0..n).map(|_| 10.0 * rng.normal()).collect();

@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
 use crate::spatial::{Mat3, Se3, Vec3};
 
-pub use crate::rng::{random_state, SplitMix64};
+pub use crate::rng::{random_configuration, random_state, SplitMix64};
 
 /// What a random model may contain.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,16 +28,42 @@ pub struct RandomModelOptions {
     pub aligned_axes: bool,
     /// Random viscous/Coulomb friction and armature.
     pub friction: bool,
+    /// Joints of several degrees of freedom: a free-flyer root, and spherical and planar joints
+    /// (about one in four of the others each).
+    pub multi_dof: bool,
 }
 
 impl RandomModelOptions {
     /// A serial chain of `nv` revolute joints with random axes, seed `seed`.
     pub fn chain(nv: usize, seed: u64) -> Self {
-        Self { nv, seed, tree: false, prismatic: false, fixed: false, aligned_axes: false, friction: false }
+        Self {
+            nv,
+            seed,
+            tree: false,
+            prismatic: false,
+            fixed: false,
+            aligned_axes: false,
+            friction: false,
+            multi_dof: false,
+        }
     }
     /// A tree with every joint kind and feature.
     pub fn everything(nv: usize, seed: u64) -> Self {
-        Self { nv, seed, tree: true, prismatic: true, fixed: true, aligned_axes: false, friction: true }
+        Self {
+            nv,
+            seed,
+            tree: true,
+            prismatic: true,
+            fixed: true,
+            aligned_axes: false,
+            friction: true,
+            multi_dof: false,
+        }
+    }
+    /// A tree of `nv` moving joints on a free-flyer root (the first of them), with spherical,
+    /// planar, prismatic, revolute and continuous joints, fixed joints, friction and armature.
+    pub fn multi_dof(nv: usize, seed: u64) -> Self {
+        Self { multi_dof: true, ..Self::everything(nv, seed) }
     }
 }
 
@@ -73,8 +99,15 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
         let parent =
             if opts.tree { links[rng.below(links.len())].clone() } else { links.last().unwrap().clone() };
         let fixed = opts.fixed && k > 0 && rng.below(4) == 0;
+        let multi = if opts.multi_dof && !fixed { rng.below(4) } else { 3 };
         let kind = if fixed {
             JointKind::Fixed
+        } else if opts.multi_dof && moving == 0 {
+            JointKind::FreeFlyer
+        } else if multi == 0 {
+            JointKind::Spherical
+        } else if multi == 1 {
+            JointKind::Planar
         } else if opts.prismatic && rng.below(4) == 0 {
             JointKind::Prismatic
         } else if rng.below(2) == 0 {
@@ -100,7 +133,7 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
         let mut spec = JointSpec::new(&format!("j{k}"), kind, &parent, &link, axis).origin(origin);
         if kind == JointKind::Revolute {
             spec = spec.position_limits(-2.5, 2.5);
-        } else if kind == JointKind::Prismatic {
+        } else if matches!(kind, JointKind::Prismatic | JointKind::Planar | JointKind::FreeFlyer) {
             spec = spec.position_limits(-0.5, 0.5);
         }
         if opts.friction && !fixed {

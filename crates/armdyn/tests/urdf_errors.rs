@@ -198,15 +198,17 @@ fn missing_mass_or_inertia_element_is_an_error() {
     assert_has(&error(text), &["bad.urdf:4:", "link 'arm'", "without an <inertia> element"]);
 }
 
+/// `floating` and `planar` joints load (they were refused before issue #28) as a free-flyer
+/// (nq 7, nv 6) and a planar joint (nq 4, nv 3); an unknown type is still an error.
 #[test]
-fn floating_and_planar_joints_are_unsupported() {
-    for ty in ["floating", "planar"] {
+fn floating_and_planar_joints_load_and_unknown_types_are_errors() {
+    for (ty, nq, nv) in [("floating", 7, 6), ("planar", 4, 3)] {
         let text = format!(
             "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\
-             <joint name=\"free\" type=\"{ty}\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
+             <joint name=\"free\" type=\"{ty}\"><parent link=\"base\"/><child link=\"arm\"/><axis xyz=\"0 0 1\"/></joint>\n</robot>"
         );
-        let e = error(&text);
-        assert_has(&e, &["bad.urdf:4:", "joint 'free'", &format!("unsupported joint type '{ty}'")]);
+        let model = armdyn::loaders::urdf::from_str(&text, "ok.urdf").unwrap_or_else(|e| panic!("{ty}: {e}"));
+        assert_eq!((model.nq(), model.nv()), (nq, nv), "{ty}");
     }
     let text = format!(
         "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\

@@ -4,14 +4,15 @@
 
 use crate::data::{ArticulatedInertia, Data};
 use crate::error::AlgorithmError;
-use crate::joint::sin_cos_angles;
 use crate::model::Model;
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 use nalgebra::DVector;
 
 use super::rnea::friction_unchecked;
-use super::topology::{gathered, gathered_fresh, parent_value, send_up, start, Chain, Topology, Tree};
+use super::topology::{
+    angles, dispatch, gathered, gathered_fresh, parent_value, placement, send_up, start, velocity, Topology,
+};
 use crate::model::Friction;
 
 /// Computes the joint accelerations, `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))`, in O(n) by
@@ -66,11 +67,7 @@ pub(crate) fn aba_unchecked<S: Real>(
     qd: &[S],
     tau: &[S],
 ) -> Result<(), AlgorithmError> {
-    if model.is_chain() {
-        aba_impl::<S, Chain, _>(model, data, q, qd, tau, |_| None)
-    } else {
-        aba_impl::<S, Tree, _>(model, data, q, qd, tau, |_| None)
-    }
+    dispatch!(model, aba_impl::<S, _>(model, data, q, qd, tau, |_| None))
 }
 
 /// The three passes of [`aba`] (Featherstone Table 7.1) over a [`Topology`], and of
@@ -102,15 +99,15 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
 #[inline(always)]
 fn aba_velocity_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     let mut v_last = Motion::zero();
-    sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    angles::<S, T>(model, data, q);
     for i in 0..model.nv() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
-        let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let x = placement::<S, T>(model, data, q, i);
         data.xj[i] = x;
         // v_i = ⁱX_λ v_λ + S_i q̇_i
         let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
-        let v = joint.plus_motion(x.inv_act_motion(&v_p), qd[i]);
+        let v = velocity::<S, T>(model, i, x.inv_act_motion(&v_p), qd);
         data.v[i] = v;
         v_last = v;
         // c_i = v_i × S_i q̇_i
@@ -311,12 +308,7 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     let n = model.nv();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
-    if model.is_chain() {
-        aba_impl::<S, Chain, _>(model, data, q, qd, tau, given)?;
-    } else {
-        aba_impl::<S, Tree, _>(model, data, q, qd, tau, given)?;
-    }
-    Ok(())
+    dispatch!(model, aba_impl::<S, _>(model, data, q, qd, tau, given))
 }
 
 /// Solves `M x = b` in place with the articulated-body factorisation that the last [`aba`] call

@@ -21,6 +21,7 @@
 
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};
+use crate::joint::DofRole;
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::{Force, Inertia, Motion, M3};
@@ -77,10 +78,19 @@ pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: 
     let n = model.nv();
     for i in 0..n {
         let s = data.o_s[i];
-        // v_i = v_λ + S_i q̇_i
-        let v = match model.parent[i] {
-            Some(p) => data.o_v[p] + s * qd[i],
-            None => s * qd[i],
+        // v_i = v_λ + S_i q̇_i (a multi-dof joint's dofs all move with its child: the head adds
+        // Σ_k S_k q̇_k, the followers nothing)
+        let v_p = match model.parent[i] {
+            Some(p) => data.o_v[p],
+            None => Motion::zero(),
+        };
+        let v = match model.jm[i].role {
+            DofRole::Single { .. } => v_p + s * qd[i],
+            DofRole::Head { head } => {
+                let nv = model.heads[head].nv;
+                (i..i + nv).fold(v_p, |v, k| v + data.o_s[k] * qd[k])
+            }
+            DofRole::Follower => v_p,
         };
         data.o_v[i] = v;
         // Ṡ_i = v_i × S_i
@@ -120,7 +130,7 @@ pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: 
             j = model.parent[k];
         }
     }
-    if !model.is_chain() {
+    if !model.chain {
         clear_unrelated(model, data);
         for i in 0..n {
             for k in 0..i {

@@ -11,6 +11,8 @@ use crate::model::Model;
 use crate::scalar::Real;
 use nalgebra::DMatrix;
 
+use super::topology::{angles, dispatch_tree, placement, Topology};
+
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
 ///
 /// ```text
@@ -52,18 +54,18 @@ pub(crate) fn crba_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]
     if model.dh_chain {
         return super::crba_chain::crba_dh_chain(model, data, q);
     }
-    crba_tree(model, data, q);
+    dispatch_tree!(model, crba_tree::<S>(model, data, q));
 }
 
 /// The CRBA as in Featherstone's Table 6.2, for any tree (the reference the chain kernel
 /// `crba_chain` is tested against).
-pub(crate) fn crba_tree<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+pub(crate) fn crba_tree<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
     let n = model.nv();
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    angles::<S, T>(model, data, q);
     for i in 0..n {
         // λ(i)_M_i(q_i); the root's is never needed (no parent to carry inertia or force to)
         if model.parent[i].is_some() {
-            data.xj[i] = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
+            data.xj[i] = placement::<S, T>(model, data, q, i);
         }
         data.i_c[i] = model.inertia[i].lift();
     }
@@ -96,7 +98,7 @@ pub(crate) fn crba_tree<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
 /// Zeroes M_ij for joints i, j on different branches (neither is an ancestor of the other).
 #[inline]
 pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
-    if model.is_chain() {
+    if model.chain {
         return;
     }
     let n = model.nv();

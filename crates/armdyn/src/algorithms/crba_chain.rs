@@ -105,7 +105,7 @@ mod tests {
             a.reserve_all().unwrap();
             b.reserve_all().unwrap();
             super::crba_dh_chain(&model, &mut a, &q);
-            super::super::crba::crba_tree(&model, &mut b, &q);
+            super::super::crba::crba_tree::<f64, super::super::topology::Tree>(&model, &mut b, &q);
             let err = (&a.mass_matrix - &b.mass_matrix).abs().max();
             assert!(err <= 1e-12 * (1.0 + b.mass_matrix.abs().max()), "seed {seed}: {err:e}");
         }

@@ -1,5 +1,6 @@
 //! Kinetic and mechanical energy.
 
+use super::topology::{angles, dispatch_tree, placement, velocity, Topology};
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
@@ -48,16 +49,27 @@ pub fn mechanical_energy<S: Real>(
 /// `data.v`, poses in `data.o_m_i`.
 #[inline]
 fn energies<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], potential: bool) -> (S, S) {
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    dispatch_tree!(model, energies_impl::<S>(model, data, q, qd, potential))
+}
+
+/// [`energies`] over a [`Topology`] (one-axis or multi-dof).
+#[inline(always)]
+fn energies_impl<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    potential: bool,
+) -> (S, S) {
+    angles::<S, T>(model, data, q);
     let g = lift3::<S>(&model.gravity());
     let (mut t, mut p) = (S::zero(), S::zero());
     let half = S::from_f64(0.5);
     for i in 0..model.nv() {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
-        let v_j = model.jm[i].motion(qd[i]);
+        let x = placement::<S, T>(model, data, q, i);
         let v = match model.parent[i] {
-            Some(p) => x.inv_act_motion(&data.v[p]) + v_j,
-            None => v_j + Motion::zero(),
+            Some(p) => velocity::<S, T>(model, i, x.inv_act_motion(&data.v[p]), qd),
+            None => velocity::<S, T>(model, i, Motion::zero(), qd),
         };
         data.v[i] = v;
         let body = &model.inertia[i];

@@ -12,6 +12,7 @@ use crate::spatial::{Inertia, M3};
 use nalgebra::DVector;
 
 use super::kinematics::world_pass;
+use super::topology::{angles, dispatch_tree, placement, Topology};
 
 /// Computes the gravity torque `g(q) = ∂P/∂q`, the torque that holds the arm still.
 ///
@@ -38,11 +39,17 @@ pub fn gravity<'d, S: Real>(
 }
 
 pub(crate) fn gravity_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    dispatch_tree!(model, gravity_impl::<S>(model, data, q));
+}
+
+/// [`gravity_unchecked`] over a [`Topology`] (one-axis or multi-dof).
+#[inline(always)]
+fn gravity_impl<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
     let n = model.nv();
     let g0 = lift3::<S>(&model.gravity());
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    angles::<S, T>(model, data, q);
     for i in 0..n {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let x = placement::<S, T>(model, data, q, i);
         data.xj[i] = x;
         // g_i = Rᵀ g_λ: gravity in joint i's frame
         let g_p = match model.parent[i] {

@@ -13,6 +13,8 @@ use crate::spatial::V3;
 use crate::spatial::{Motion, Se3};
 use nalgebra::{Matrix3xX, Matrix6xX};
 
+use super::topology::{angles, dispatch_tree, placement, Topology};
+
 /// Where a Jacobian's rows are expressed (Pinocchio's `ReferenceFrame`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[non_exhaustive]
@@ -42,9 +44,15 @@ pub fn forward_kinematics<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -
 /// The world forward pass shared by kinematics, crba, coriolis and gravity.
 #[inline]
 pub(crate) fn world_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    dispatch_tree!(model, world_pass_impl::<S>(model, data, q));
+}
+
+/// [`world_pass`] over a [`Topology`] (one-axis or multi-dof).
+#[inline(always)]
+fn world_pass_impl<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    angles::<S, T>(model, data, q);
     for i in 0..model.nv() {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let x = placement::<S, T>(model, data, q, i);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
         let axis: V3<S> = o.rot.column(2).into();
         data.o_s[i] = if model.jm[i].prismatic {
@@ -63,7 +71,8 @@ pub(crate) fn world_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
 /// [`AlgorithmError::Handle`] when `i` is not a joint index of `model`.
 pub fn joint_placement(model: &Model, data: &Data, i: usize) -> Result<Se3, AlgorithmError> {
     model.check_joint(i)?;
-    Ok(model.public_pose(i, &data.o_m_i[i]))
+    let b = model.body_dof(i);
+    Ok(model.public_pose(b, &data.o_m_i[b]))
 }
 
 /// World pose of frame `frame` (an index of [`Model::frames`], e.g. from
@@ -81,7 +90,7 @@ fn frame_pose(model: &Model, data: &Data, frame: usize) -> Se3 {
     let f = &model.frames()[frame];
     let local = model.frame_in_internal(f);
     match f.joint {
-        Some(j) => data.o_m_i[j] * local,
+        Some(j) => data.o_m_i[model.body_dof(j)] * local,
         None => local,
     }
 }
@@ -111,15 +120,15 @@ pub fn frame_jacobian<'d>(
     model.check_frame(frame)?;
     forward_kinematics(model, data, q)?;
     let pose = frame_pose(model, data, frame);
-    let joint = model.frames()[frame].joint;
-    jacobian_at(model, data, joint, &pose, rf);
+    let dof = model.frames()[frame].joint.map(|j| model.body_dof(j));
+    jacobian_at(model, data, dof, &pose, rf);
     Ok(&data.jacobian)
 }
 
-/// Jacobian of a point rigidly attached to joint `joint` with world pose `pose`.
-fn jacobian_at(model: &Model, data: &mut Data, joint: Option<usize>, pose: &Se3, rf: ReferenceFrame) {
+/// Jacobian of a point rigidly attached to dof `dof`'s body with world pose `pose`.
+fn jacobian_at(model: &Model, data: &mut Data, dof: Option<usize>, pose: &Se3, rf: ReferenceFrame) {
     data.jacobian.fill(0.0);
-    let mut k = joint;
+    let mut k = dof;
     while let Some(j) = k {
         let s = data.o_s[j];
         let col = match rf {
@@ -148,8 +157,9 @@ pub fn joint_jacobian<'d>(
 ) -> Result<&'d Matrix6xX<f64>, AlgorithmError> {
     model.check_joint(i)?;
     forward_kinematics(model, data, q)?;
-    let pose = model.public_pose(i, &data.o_m_i[i]);
-    jacobian_at(model, data, Some(i), &pose, rf);
+    let b = model.body_dof(i);
+    let pose = model.public_pose(b, &data.o_m_i[b]);
+    jacobian_at(model, data, Some(b), &pose, rf);
     Ok(&data.jacobian)
 }
 
@@ -168,9 +178,10 @@ pub fn body_com_jacobian<'d>(
 ) -> Result<&'d Matrix3xX<f64>, AlgorithmError> {
     model.check_joint(i)?;
     forward_kinematics(model, data, q)?;
-    let c = data.o_m_i[i].act_point(&model.inertia[i].com());
+    let b = model.body_dof(i);
+    let c = data.o_m_i[b].act_point(&model.inertia[b].com());
     data.com_jacobian.fill(0.0);
-    let mut k = Some(i);
+    let mut k = Some(b);
     while let Some(j) = k {
         let s = data.o_s[j];
         let v = s.v + s.w.cross(&c);
@@ -190,7 +201,8 @@ pub fn placement_by_name(model: &Model, data: &Data, name: &str) -> Result<Se3, 
         return Ok(frame_pose(model, data, f));
     }
     if let Some(j) = model.joint_index(name) {
-        return Ok(model.public_pose(j, &data.o_m_i[j]));
+        let b = model.body_dof(j);
+        return Ok(model.public_pose(b, &data.o_m_i[b]));
     }
     Err(AlgorithmError::UnknownFrame { name: name.into() })
 }

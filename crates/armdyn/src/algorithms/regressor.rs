@@ -110,6 +110,7 @@ pub fn joint_torque_regressor<'r>(
     qdd: &[f64],
 ) -> Result<&'r DMatrix<f64>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    model.require_one_axis("the joint-torque regressor")?;
     let n = model.nv();
     if regressor.y.shape() != (n, BODY_PARAMETERS * n) {
         return Err(AlgorithmError::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });

@@ -5,12 +5,11 @@
 
 use crate::data::Data;
 use crate::error::AlgorithmError;
-use crate::joint::sin_cos_angles;
 use crate::model::{Friction, Model};
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 
-use super::topology::{gathered, parent_value, send_up, Chain, Topology, Tree};
+use super::topology::{angles, dispatch, gathered, parent_value, placement, send_up, velocity, Topology};
 use nalgebra::DVector;
 
 /// Computes the joint torques, `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)`, by the recursive
@@ -62,11 +61,7 @@ pub fn rnea<'d, S: Real>(
 
 /// [`rnea`] without friction and without the entry checks (lengths must be nv).
 pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
-    if model.is_chain() {
-        rnea_impl::<S, Chain>(model, data, q, qd, Some(qdd));
-    } else {
-        rnea_impl::<S, Tree>(model, data, q, qd, Some(qdd));
-    }
+    dispatch!(model, rnea_impl::<S>(model, data, q, qd, Some(qdd)));
 }
 
 /// The RNEA of [`rnea`] (Featherstone Table 5.1) over a [`Topology`]: [`rnea_forward_pass`],
@@ -103,16 +98,16 @@ fn rnea_forward_pass<S: Real, T: Topology>(
     // a_0 = −g: gravity enters as an acceleration of the base
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let (mut v_last, mut a_last) = (Motion::zero(), a0);
-    sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    angles::<S, T>(model, data, q);
     for i in 0..model.nv() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
-        let x = joint.calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let x = placement::<S, T>(model, data, q, i);
         data.xj[i] = x;
         let v_p = parent_value::<T, _>(model, i, &data.v, v_last, Motion::zero());
         let a_p = parent_value::<T, _>(model, i, &data.a, a_last, a0);
         // v_i = ⁱX_λ v_λ + S_i q̇_i
-        let v = joint.plus_motion(x.inv_act_motion(&v_p), qd[i]);
+        let v = velocity::<S, T>(model, i, x.inv_act_motion(&v_p), qd);
         // a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
         let mut a = x.inv_act_motion(&a_p) + joint.cross_motion(&v, qd[i]);
         if let Some(qdd) = qdd {
@@ -172,11 +167,7 @@ pub fn bias<'d, S: Real>(
 }
 
 pub(crate) fn bias_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
-    if model.is_chain() {
-        rnea_impl::<S, Chain>(model, data, q, qd, None);
-    } else {
-        rnea_impl::<S, Tree>(model, data, q, qd, None);
-    }
+    dispatch!(model, rnea_impl::<S>(model, data, q, qd, None));
 }
 
 /// Computes the friction torque `τ_f = B q̇ + τ_c sign(q̇)` selected by `friction`.
@@ -214,6 +205,13 @@ pub(crate) fn friction_unchecked<S: Real>(model: &Model, data: &mut Data<S>, qd:
         }
     }
     let (joints, tau_f) = (model.joints(), data.friction_torque.as_mut_slice());
+    if !model.one_axis {
+        // a joint's coefficients apply to each of its degrees of freedom
+        for (k, (t, v)) in tau_f.iter_mut().zip(qd).enumerate() {
+            *t = friction.torque(&joints[model.dof_joint[k]], *v);
+        }
+        return;
+    }
     // one loop per setting, each with its friction law inlined
     match friction {
         Friction::None => tau_f.fill(S::zero()),

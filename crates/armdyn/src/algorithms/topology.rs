@@ -9,25 +9,127 @@
 //! next joint (`carried`) instead of adding it into `data` first. The algorithms are written once
 //! over a [`Topology`] and instantiated for [`Chain`] and [`Tree`]; both give the same numbers,
 //! operation for operation (tested below).
+//!
+//! A model with a joint of several degrees of freedom takes a third instantiation, [`Multi`]: a
+//! tree whose passes read each dof's placement and velocity through [`placement`] and
+//! [`velocity`] (a head dof from its joint's coordinates, a follower at its constant placement
+//! and without a rate of its own in the velocity, see `joint::DofRole`). For [`Chain`] and
+//! [`Tree`] those functions are exactly the one-axis code.
 
+use crate::data::Data;
+use crate::joint::{sin_cos_angles, DofRole, JointX};
 use crate::model::Model;
+use crate::scalar::Real;
+use crate::spatial::Motion;
 
-/// A tree shape known at compile time: [`Chain`] or [`Tree`].
+/// A tree shape known at compile time: [`Chain`], [`Tree`] or [`Multi`].
 pub(crate) trait Topology {
     /// λ(i) = i − 1 for every joint.
     const CHAIN: bool;
+    /// Some joint has several degrees of freedom (nq ≠ nv possible).
+    const MULTI: bool = false;
 }
 
 /// A serial chain: joint i's parent is joint i − 1 (joint 0 is attached to the base).
 pub(crate) struct Chain;
 /// Any kinematic tree (`parent[i] < i`).
 pub(crate) struct Tree;
+/// Any tree whose joints may have several degrees of freedom.
+pub(crate) struct Multi;
 
 impl Topology for Chain {
     const CHAIN: bool = true;
 }
 impl Topology for Tree {
     const CHAIN: bool = false;
+}
+impl Topology for Multi {
+    const CHAIN: bool = false;
+    const MULTI: bool = true;
+}
+
+/// Calls `$f::<S, T, ..>($args)` with the model's [`Topology`]: [`Chain`], [`Tree`] or [`Multi`].
+macro_rules! dispatch {
+    ($model:expr, $f:ident::<$s:ty $(, $extra:ty)*>($($args:expr),* $(,)?)) => {
+        if $model.chain {
+            $f::<$s, $crate::algorithms::topology::Chain $(, $extra)*>($($args),*)
+        } else if $model.one_axis {
+            $f::<$s, $crate::algorithms::topology::Tree $(, $extra)*>($($args),*)
+        } else {
+            $f::<$s, $crate::algorithms::topology::Multi $(, $extra)*>($($args),*)
+        }
+    };
+}
+pub(crate) use dispatch;
+
+/// Calls `$f::<S, T, ..>($args)` with [`Tree`] for a one-axis model, else [`Multi`] (for the
+/// passes that treat chains as trees).
+macro_rules! dispatch_tree {
+    ($model:expr, $f:ident::<$s:ty $(, $extra:ty)*>($($args:expr),* $(,)?)) => {
+        if $model.one_axis {
+            $f::<$s, $crate::algorithms::topology::Tree $(, $extra)*>($($args),*)
+        } else {
+            $f::<$s, $crate::algorithms::topology::Multi $(, $extra)*>($($args),*)
+        }
+    };
+}
+pub(crate) use dispatch_tree;
+
+/// The sines and cosines of every dof's angle, into `data.sin_q`, `data.cos_q`. A one-axis
+/// model's dof i has coordinate `q[i]`; otherwise each dof's coordinate is gathered first into
+/// `data.q_dof` (a one-axis joint's `q[idx_q]`, 0 for the dofs of multi-dof joints).
+#[inline(always)]
+pub(crate) fn angles<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    if T::MULTI {
+        for (c, j) in data.q_dof.iter_mut().zip(&model.jm) {
+            *c = match j.role {
+                DofRole::Single { q: k } => q[k],
+                _ => S::zero(),
+            };
+        }
+        sin_cos_angles(&model.jm, &data.q_dof, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    } else {
+        sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    }
+}
+
+/// `jcalc` of dof i, `λ(i)_M_i(q)`, after [`angles`]: a head's from its joint's coordinates.
+#[inline(always)]
+pub(crate) fn placement<S: Real, T: Topology>(model: &Model, data: &Data<S>, q: &[S], i: usize) -> JointX<S> {
+    let joint = &model.jm[i];
+    if T::MULTI {
+        match joint.role {
+            DofRole::Head { head } => model.heads[head].calc(q),
+            _ => joint.calc(data.q_dof[i], data.sin_q[i], data.cos_q[i]),
+        }
+    } else {
+        joint.calc(q[i], data.sin_q[i], data.cos_q[i])
+    }
+}
+
+/// `v_i = ⁱX_λ v_λ + S_i q̇_i` from `moved = ⁱX_λ v_λ`. The dofs of a multi-dof joint all move
+/// with its child body: the head adds the whole joint velocity `Σ_k S_k q̇_k`, the followers
+/// add nothing (their velocity is the head's, in their frames).
+#[inline(always)]
+pub(crate) fn velocity<S: Real, T: Topology>(
+    model: &Model,
+    i: usize,
+    moved: Motion<S>,
+    qd: &[S],
+) -> Motion<S> {
+    let joint = &model.jm[i];
+    if T::MULTI {
+        match joint.role {
+            DofRole::Single { .. } => joint.plus_motion(moved, qd[i]),
+            DofRole::Head { head } => {
+                let h = &model.heads[head];
+                moved + h.velocity(&qd[i..i + h.nv])
+            }
+            DofRole::Follower => moved,
+        }
+    } else {
+        joint.plus_motion(moved, qd[i])
+    }
 }
 
 /// Forward sweep: joint i's parent's value, `values[λ(i)]`, or `root` for a joint on the base. A

@@ -323,6 +323,7 @@ struct Shape {
 }
 
 fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -> Result<Shape> {
+    model.require_one_axis("the batch kernels")?;
     let (nv, width) = (model.nv(), kernel.width(model));
     let names = kernel.input_names();
     if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {

@@ -222,9 +222,13 @@ pub fn evaluate_sequential(model: &Model, states: &[State], friction: Friction) 
 
 /// The shape of a state: whether its vectors have length nv, and which of q̈ and τ it has.
 fn shape(model: &Model, s: &State) -> Option<(bool, bool)> {
+    // (the kernels take one-axis models: a multi-dof model's states go state by state)
     let fits = |v: &[f64]| v.len() == model.nv();
-    let fine =
-        fits(&s.q) && fits(&s.qd) && s.qdd.as_deref().is_none_or(fits) && s.tau.as_deref().is_none_or(fits);
+    let fine = model.is_one_axis()
+        && fits(&s.q)
+        && fits(&s.qd)
+        && s.qdd.as_deref().is_none_or(fits)
+        && s.tau.as_deref().is_none_or(fits);
     fine.then_some((s.qdd.is_some(), s.tau.is_some()))
 }
 

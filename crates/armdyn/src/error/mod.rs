@@ -93,6 +93,49 @@ pub enum Error {
         /// The length given.
         got: usize,
     },
+    /// A configuration q has the wrong length (a model whose nq differs from nv).
+    #[error(
+        "{arg} has length {got}, but the model has nq = {expected} configuration coordinates (nv = {nv})"
+    )]
+    ConfigurationDimension {
+        /// The argument's name (`q`, `q0`, ...).
+        arg: &'static str,
+        /// nq, the length required.
+        expected: usize,
+        /// nv, the number of velocity coordinates.
+        nv: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A quaternion (or a planar joint's (cos θ, sin θ)) in q does not have norm 1.
+    #[error(
+        "{arg}[{index}..] of joint '{}' has norm {norm}: a quaternion (or a planar joint's (cos θ, sin θ)) \
+         must have norm 1 within 1e-9; normalise it (Model::normalize)",
+        one_line(joint)
+    )]
+    NotUnit {
+        /// The argument's name.
+        arg: &'static str,
+        /// Where the quaternion (or pair) starts in the argument.
+        index: usize,
+        /// The joint it belongs to.
+        joint: String,
+        /// Its norm.
+        norm: f64,
+    },
+    /// A module that handles one-axis joints only met a joint of several degrees of freedom.
+    #[error(
+        "{module} handles one-axis joints only (revolute, continuous, prismatic), not the {kind} joint '{}'",
+        one_line(joint)
+    )]
+    Unsupported {
+        /// The module or function (`"the Euler–Lagrange route"`, ...).
+        module: &'static str,
+        /// The joint.
+        joint: String,
+        /// Its kind.
+        kind: &'static str,
+    },
     /// An input entry is NaN or infinite.
     #[error("{arg}[{index}] is {value} (joint '{}'): inputs must be finite", one_line(joint))]
     NonFinite {
@@ -202,6 +245,11 @@ impl From<AlgorithmError> for Error {
             AlgorithmError::Handle { kind, index, count } => Error::Handle { kind, index, count },
             AlgorithmError::Memory { what, nv, bytes } => Error::Memory { what, nv, bytes },
             AlgorithmError::UnknownFrame { name } => Error::UnknownFrame { name },
+            AlgorithmError::ConfigurationDimension { arg, expected, nv, got } => {
+                Error::ConfigurationDimension { arg, expected, nv, got }
+            }
+            AlgorithmError::NotUnit { arg, index, joint, norm } => Error::NotUnit { arg, index, joint, norm },
+            AlgorithmError::Unsupported { module, joint, kind } => Error::Unsupported { module, joint, kind },
         }
     }
 }

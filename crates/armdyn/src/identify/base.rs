@@ -81,6 +81,7 @@ fn format_coefficient(x: f64) -> String {
 /// # Errors
 /// As [`regressor_row_block`].
 pub fn base_parameters(model: &Model, columns: Columns, states: usize, seed: u64) -> Result<BaseParameters> {
+    model.require_one_axis("the identification")?;
     let n = model.nv();
     let p = columns.count(model);
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));

@@ -270,6 +270,7 @@ fn condition_number(a: &DMatrix<f64>) -> f64 {
 /// # Errors
 /// A log of another joint count, or as [`regressor_row_block`].
 pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> Result<Identification> {
+    model.require_one_axis("the identification")?;
     let n = model.nv();
     if log.q.first().is_some_and(|r| r.len() != n) {
         return Err(Error::Dimension { arg: "log", expected: n, got: log.q[0].len() });
@@ -358,6 +359,7 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
 /// # Errors
 /// A parameter vector of the wrong length, or a body that is not physical.
 pub fn model_with_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<Model> {
+    model.require_one_axis("the identification")?;
     let n = model.nv();
     if p.len() != columns.count(model) {
         return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
@@ -395,6 +397,7 @@ pub fn predicted_torque(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<DVector<f64>> {
+    model.require_one_axis("the identification")?;
     if p.len() != columns.count(model) {
         return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
     }

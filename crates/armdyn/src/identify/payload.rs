@@ -203,6 +203,7 @@ pub fn estimate_payload(
     frame: &str,
     options: PayloadOptions,
 ) -> Result<PayloadEstimate> {
+    model.require_one_axis("the identification")?;
     let n = model.nv();
     let (joint, placement) = model.moving_frame(frame)?;
     let refit = options.friction;

@@ -13,20 +13,83 @@
 
 pub(crate) mod dh_step;
 pub(crate) mod frames;
+pub(crate) mod kind;
 #[cfg(test)]
 mod tests;
 
 pub(crate) use dh_step::DhX;
 pub(crate) use frames::{internal_frames, Dh};
+pub use kind::{JointKind, UNIT_TOLERANCE};
 
 use crate::scalar::Real;
 use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion, Se3, M3, V3};
+
+/// What a degree of freedom is for its joint. A joint of nv_j > 1 degrees of freedom (spherical,
+/// free-flyer, planar) is expanded into nv_j consecutive one-axis dofs at one point: the first
+/// (the head) carries the joint's motion X_J(q) from its coordinates, the others (followers) sit
+/// at constant placements; all of them are rigidly attached to the joint's child body, so they
+/// all move with its velocity (see ARCHITECTURE.md, "Joints of several degrees of freedom").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum DofRole {
+    /// The one dof of a one-axis joint, whose coordinate is `q[q]`.
+    Single {
+        /// Index in q.
+        q: usize,
+    },
+    /// The first dof of a multi-dof joint, whose motion is `heads[head]`.
+    Head {
+        /// Index in `Model::heads`.
+        head: usize,
+    },
+    /// A later dof of a multi-dof joint: a constant placement on the previous dof.
+    Follower,
+}
+
+/// The constant model of a multi-dof joint's motion, kept by its head dof:
+/// `λ_M_head(q) = before · X_J(q) · after`, with the joint's unit motions in the head's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct HeadModel {
+    /// The joint's kind (spherical, free-flyer, planar).
+    pub kind: JointKind,
+    /// Where the joint's coordinates start in q.
+    pub idx_q: usize,
+    /// The joint's number of degrees of freedom.
+    pub nv: usize,
+    /// The parent's internal frame to the joint's motion frame (constant).
+    pub before: Se3,
+    /// The joint's motion frame to the head dof's internal frame (constant).
+    pub after: Se3,
+    /// The joint's unit motions S_k (its dofs' axes) in the head dof's internal frame.
+    pub s: Vec<Motion>,
+}
+
+impl HeadModel {
+    /// `λ_M_head(q) = before · X_J(q) · after` (`q` the whole configuration).
+    #[inline(always)]
+    pub fn calc<S: Real>(&self, q: &[S]) -> JointX<S> {
+        let xj = kind::motion_transform(self.kind, &q[self.idx_q..]);
+        JointX::General(self.before.lift::<S>() * xj * self.after.lift::<S>())
+    }
+    /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
+    #[inline(always)]
+    pub fn velocity<S: Real>(&self, qd: &[S]) -> Motion<S> {
+        let mut v = Motion::zero();
+        for (s, r) in self.s.iter().zip(qd) {
+            let s = s.lift::<S>();
+            v.w += s.w * *r;
+            v.v += s.v * *r;
+        }
+        v
+    }
+}
 
 /// A moving joint's constant model: its type and its placement in the parent's internal frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct JointModel {
     /// Prismatic (moves along local z) or revolute (turns about local z).
     pub prismatic: bool,
+    /// Its place in its joint.
+    pub role: DofRole,
     /// Added to q before taking sines and cosines: θ for a revolute joint with a DH placement,
     /// else 0.
     pub angle_offset: f64,
@@ -43,10 +106,12 @@ impl JointModel {
         dh: Vec<Option<Dh>>,
         angle_offset: Vec<f64>,
         prismatic: Vec<bool>,
+        role: Vec<DofRole>,
     ) -> Vec<Self> {
         (0..x_tree.len())
             .map(|i| JointModel {
                 prismatic: prismatic[i],
+                role: role[i],
                 angle_offset: angle_offset[i],
                 x_tree: x_tree[i],
                 dh: dh[i],
@@ -87,18 +152,6 @@ impl JointModel {
         match &self.dh {
             Some(dh) => dh.at(q, s, c, self.prismatic),
             None => DhX::identity(),
-        }
-    }
-
-    /// The joint velocity `S q̇` in the joint's internal frame.
-    #[inline(always)]
-    pub fn motion<S: Real>(&self, rate: S) -> Motion<S> {
-        let o = S::zero();
-        let z = V3::new(o, o, rate);
-        if self.prismatic {
-            Motion { w: V3::zeros(), v: z }
-        } else {
-            Motion { w: z, v: V3::zeros() }
         }
     }
 

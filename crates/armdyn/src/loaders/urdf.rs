@@ -28,8 +28,13 @@
 //! (whose `<joint>` children are not kinematic joints), `<safety_controller>`, `<calibration>`
 //! and XML comments are ignored.
 //!
-//! **Not supported:** `floating` and `planar` joints (armdyn models fixed-base arms): an
-//! "unsupported joint type" error naming the joint.
+//! `floating` joints are free-flyers ([`JointKind::FreeFlyer`]: q = position and quaternion x y
+//! z w, q̇ = linear then angular velocity in the joint frame) and `planar` joints move in the
+//! plane normal to their `<axis>` ([`JointKind::Planar`]: q = (x, y, cos θ, sin θ)), as
+//! Pinocchio's parser builds them (Pinocchio's planar joint is always the xy plane: the same for
+//! the usual `<axis xyz="0 0 1"/>`). [`from_file_with`] and [`LoadOptions::root`] put the whole
+//! description on a free-flyer root, as Pinocchio's `buildModelFromUrdf(file,
+//! JointModelFreeFlyer())`.
 //!
 //! **`<mimic>`:** armdyn has no coupled joints. A mimic joint is loaded as an independent joint
 //! and the model carries a warning ([`Model::warnings`]) naming it; `<mimic>` on a fixed joint has
@@ -68,7 +73,7 @@ use roxmltree::{Document, Node};
 use super::source::{read_file, stem, SourceMap};
 use super::text::{check_xml_depth, LineIndex, MAX_XML_DEPTH};
 use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
-use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
+use crate::model::{check_inertial_allowing, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
 /// Parses URDF `text` into a model; `source` names the text in error messages (a file name).
@@ -76,11 +81,47 @@ use crate::spatial::{rpy, Mat3, Se3, Vec3};
 /// # Errors
 /// [`Error::Parse`] with the line and element at fault (see the module docs).
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
-    parse(text, source, None)
+    parse(text, source, None, &LoadOptions::default())
+}
+
+/// How [`from_str_with`] and [`from_file_with`] build the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// A root joint between the world and the description's root link: a
+    /// [`JointKind::FreeFlyer`] (named `root_joint`, as Pinocchio's `JointModelFreeFlyer` root),
+    /// or [`JointKind::Fixed`] (the default) for none.
+    pub root: JointKind,
+    /// Accept inertias that break the triangle inequality (as Pinocchio does), with a warning
+    /// each ([`ModelBuilder::allow_triangle_violation`]); by default they are an error.
+    pub allow_triangle_violation: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self { root: JointKind::Fixed, allow_triangle_violation: false }
+    }
+}
+
+/// [`from_str`] with [`LoadOptions`].
+///
+/// # Errors
+/// As [`from_str`].
+pub fn from_str_with(text: &str, source: &str, options: &LoadOptions) -> Result<Model> {
+    parse(text, source, None, options)
+}
+
+/// [`from_file`] with [`LoadOptions`].
+///
+/// # Errors
+/// As [`from_file`].
+pub fn from_file_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Model> {
+    let path = path.as_ref();
+    let directory = path.parent().map(|d| if d.as_os_str().is_empty() { Path::new(".") } else { d });
+    parse(&read_file(path)?, &path.display().to_string(), directory, options)
 }
 
 /// [`from_str`], with the folder the description's mesh file names are relative to.
-fn parse(text: &str, source: &str, directory: Option<&Path>) -> Result<Model> {
+fn parse(text: &str, source: &str, directory: Option<&Path>, options: &LoadOptions) -> Result<Model> {
     check_xml_depth(text)
         .map_err(|line| Error::parse(source, Some(line), ParseCause::XmlTooDeep { limit: MAX_XML_DEPTH }))?;
     let doc = Document::parse(text).map_err(|e| {
@@ -88,8 +129,11 @@ fn parse(text: &str, source: &str, directory: Option<&Path>) -> Result<Model> {
         Error::parse(source, Some(e.pos().row as usize), cause)
     })?;
     let index = LineIndex::new(text);
-    let mut p = Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory };
-    let builder = p.read()?;
+    let allow_triangle = options.allow_triangle_violation;
+    let mut p =
+        Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory, allow_triangle };
+    let mut builder = p.read()?;
+    builder.root_joint(options.root).allow_triangle_violation(options.allow_triangle_violation);
     let robot_line = p.line(doc.root_element());
     builder.build().map_err(|e| p.lines.locate(e, source, robot_line))
 }
@@ -99,9 +143,7 @@ fn parse(text: &str, source: &str, directory: Option<&Path>) -> Result<Model> {
 /// # Errors
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
-    let path = path.as_ref();
-    let directory = path.parent().map(|d| if d.as_os_str().is_empty() { Path::new(".") } else { d });
-    parse(&read_file(path)?, &path.display().to_string(), directory)
+    from_file_with(path, &LoadOptions::default())
 }
 
 struct Parser<'a, 'input> {
@@ -113,6 +155,8 @@ struct Parser<'a, 'input> {
     lines: SourceMap,
     /// The folder of the description file, for its mesh file names.
     directory: Option<&'a Path>,
+    /// Inertias past the triangle inequality are accepted ([`LoadOptions`]).
+    allow_triangle: bool,
 }
 
 impl<'a, 'input> Parser<'a, 'input> {
@@ -216,7 +260,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         }
         let i_frame = Mat3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
         let inertial = Inertial { mass, com: xyz, inertia: rot * i_frame * rot.transpose() };
-        check_inertial(link, &inertial).map_err(|e| match e {
+        check_inertial_allowing(link, &inertial, self.allow_triangle).map_err(|e| match e {
             Error::Model(cause) => self.err(if mass < 0.0 { mass_node } else { inertia_node }, *cause),
             other => other,
         })?;
@@ -232,9 +276,8 @@ impl<'a, 'input> Parser<'a, 'input> {
             "continuous" => JointKind::Continuous,
             "prismatic" => JointKind::Prismatic,
             "fixed" => JointKind::Fixed,
-            "floating" | "planar" => {
-                return Err(self.bad(node, &ctx, ElementProblem::UnsupportedJointType { found: ty.into() }))
-            }
+            "floating" => JointKind::FreeFlyer,
+            "planar" => JointKind::Planar,
             other => {
                 return Err(self.bad(node, &ctx, ElementProblem::UnknownJointType { found: other.into() }))
             }

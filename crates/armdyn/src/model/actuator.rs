@@ -106,6 +106,7 @@ impl Model {
         actuators: Vec<Actuator>,
         joint_force_range: Vec<Option<[f64; 2]>>,
     ) -> Result<Self> {
+        self.require_one_axis("actuators")?;
         let n = self.nv();
         if !joint_force_range.is_empty() && joint_force_range.len() != n {
             return Err(Error::Dimension {
@@ -154,6 +155,9 @@ impl Model {
     /// A keyframe whose q or q̇ has another length than nv, whose ctrl has another length than
     /// the number of actuators, or with a non-finite entry.
     pub fn with_keyframes(mut self, keyframes: Vec<Keyframe>) -> Result<Self> {
+        if !keyframes.is_empty() {
+            self.require_one_axis("keyframes")?;
+        }
         for k in &keyframes {
             for (arg, v, n) in [
                 ("keyframe q", &k.q, self.nv()),

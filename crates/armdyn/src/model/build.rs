@@ -2,6 +2,7 @@
 
 use std::collections::HashMap;
 
+use super::dofs::finish;
 use super::*;
 use crate::error::{
     InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, VectorProblem, VisualProblem,
@@ -121,7 +122,7 @@ pub fn check_inertial(link: &str, i: &Inertial) -> Result<()> {
 
 /// [`check_inertial`], but with `allow_triangle` a violated triangle inequality is returned as a
 /// warning (`Ok(Some(message))`) instead of an error.
-pub(super) fn check_inertial_allowing(
+pub(crate) fn check_inertial_allowing(
     link: &str,
     i: &Inertial,
     allow_triangle: bool,
@@ -194,6 +195,7 @@ pub struct ModelBuilder {
     warnings: Vec<String>,
     allow_triangle_violation: bool,
     visuals: Vec<Visual>,
+    root_joint: Option<JointKind>,
 }
 
 impl ModelBuilder {
@@ -232,6 +234,14 @@ impl ModelBuilder {
         self.warnings.push(message.into());
         self
     }
+    /// Puts the description on a root joint of `kind` between the world and its root link (a
+    /// [`JointKind::FreeFlyer`] for a floating base, as Pinocchio's `root_joint` argument), named
+    /// `root_joint`; the world is a new link `world` (`world_` … if that name is taken), and the
+    /// former root link becomes a moving body. [`JointKind::Fixed`]: no root joint (the default).
+    pub fn root_joint(&mut self, kind: JointKind) -> &mut Self {
+        self.root_joint = (kind != JointKind::Fixed).then_some(kind);
+        self
+    }
     /// Accepts inertia tensors whose principal moments violate the triangle inequality
     /// `I₁ + I₂ ≥ I₃`, with a warning each instead of an error.
     ///
@@ -263,6 +273,9 @@ impl ModelBuilder {
     /// non-finite limit; a visual shape on a link that does not exist, or that [`check_visual`]
     /// rejects.
     pub fn build(&self) -> Result<Model> {
+        if let Some(kind) = self.root_joint {
+            return self.with_root_joint(kind)?.build();
+        }
         let mut warnings = Vec::new();
         let link_of = self.check_links(&mut warnings)?;
         let graph = self.check_joints(&link_of)?;
@@ -276,6 +289,27 @@ impl ModelBuilder {
         let found = std::mem::take(&mut model.warnings);
         model.warnings = self.warnings.iter().cloned().chain(warnings).chain(found).collect();
         Ok(model)
+    }
+
+    /// The description with its root joint added (see [`ModelBuilder::root_joint`]).
+    fn with_root_joint(&self, kind: JointKind) -> Result<ModelBuilder> {
+        let link_of = self.check_links(&mut Vec::new())?;
+        let root = self.root(&self.check_joints(&link_of)?)?;
+        let unused = |base: &str, taken: &dyn Fn(&str) -> bool| {
+            let mut name = base.to_string();
+            while taken(&name) {
+                name.push('_');
+            }
+            name
+        };
+        let world = unused("world", &|n| link_of.contains_key(n));
+        let joint = unused("root_joint", &|n| self.joints.iter().any(|j| j.name == n));
+        let mut b = self.clone();
+        b.root_joint = None;
+        b.links.insert(0, LinkSpec { name: world.clone(), inertial: None });
+        let root_name = self.links[root].name.clone();
+        b.joints.insert(0, JointSpec::new(&joint, kind, &world, &root_name, Vec3::z()));
+        Ok(b)
     }
 
     /// Build phase 1: sizes, names (no control characters, no duplicate link) and every link's
@@ -448,7 +482,7 @@ fn check_joint_spec(j: &JointSpec) -> Result<()> {
     if !j.axis.iter().all(|x| x.is_finite()) {
         return axis(VectorProblem::NotFinite);
     }
-    if j.kind != JointKind::Fixed {
+    if !matches!(j.kind, JointKind::Fixed | JointKind::Spherical | JointKind::FreeFlyer) {
         let n = j.axis.norm();
         if !n.is_finite() || n < 1e-12 {
             return axis(VectorProblem::Zero);
@@ -479,12 +513,18 @@ fn moving_joint(j: &JointSpec, parent: Option<usize>, pose: Se3, warnings: &mut 
             lim.upper = None;
         }
     }
+    let axis = match j.kind {
+        JointKind::Spherical | JointKind::FreeFlyer => Vec3::z(),
+        _ => j.axis.normalize(),
+    };
     Joint {
         name: j.name.clone(),
         kind: j.kind,
         parent,
+        idx_q: 0,
+        idx_v: 0,
         placement: pose,
-        axis: j.axis.normalize(),
+        axis,
         limits: Limits {
             lower: if continuous { None } else { lim.lower },
             upper: if continuous { None } else { lim.upper },
@@ -497,104 +537,4 @@ fn moving_joint(j: &JointSpec, parent: Option<usize>, pose: Se3, warnings: &mut 
         body: Inertia::zero(),
         link: j.child.clone(),
     }
-}
-
-fn finish(
-    name: String,
-    joints: Vec<Joint>,
-    frames: Vec<Frame>,
-    gravity: Option<Vec3>,
-    base_link: String,
-) -> Result<Model> {
-    let n = joints.len();
-    let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
-    check_gravity(&gravity)?;
-    let parent: Vec<Option<usize>> = joints.iter().map(|j| j.parent).collect();
-    let axes: Vec<Vec3> = joints.iter().map(|j| j.axis).collect();
-    let placements: Vec<Se3> = joints.iter().map(|j| j.placement).collect();
-    let internal = internal_frames(&axes, &placements, &parent);
-    let mut x_tree: Vec<Se3> = (0..n)
-        .map(|i| {
-            let c_p = parent[i].map(|p| internal[p]).unwrap_or_default();
-            c_p.inverse() * joints[i].placement * internal[i]
-        })
-        .collect();
-    // The root's parent frame is the world, which is not ours to choose: it keeps a general
-    // placement. Every other DH-shaped placement is stored exactly in its DH form, so that the
-    // general and the DH code paths see the same model.
-    let dh: Vec<Option<Dh>> = (0..n).map(|i| parent[i].and_then(|_| Dh::from_se3(&x_tree[i]))).collect();
-    for (x, d) in x_tree.iter_mut().zip(&dh) {
-        if let Some(d) = d {
-            *x = d.to_se3();
-        }
-    }
-    let angle_offset: Vec<f64> = (0..n)
-        .map(|i| match &dh[i] {
-            Some(d) if joints[i].kind != JointKind::Prismatic => d.theta,
-            _ => 0.0,
-        })
-        .collect();
-    let inertia: Vec<Inertia> = (0..n).map(|i| joints[i].body.transformed(&internal[i].inverse())).collect();
-    let prismatic: Vec<bool> = joints.iter().map(|j| j.kind == JointKind::Prismatic).collect();
-    let armature = joints.iter().map(|j| j.armature).collect();
-    let mut subtree_end: Vec<usize> = (0..n).map(|i| i + 1).collect();
-    for i in (0..n).rev() {
-        if let Some(p) = parent[i] {
-            subtree_end[p] = subtree_end[p].max(subtree_end[i]);
-        }
-    }
-    let chain = (0..n).all(|i| parent[i] == i.checked_sub(1));
-    let dh_chain = chain && dh.iter().skip(1).all(Option::is_some);
-    let revolute_only = joints.iter().all(|j| j.kind != JointKind::Prismatic);
-    let mut model = Model {
-        name,
-        joints,
-        frames,
-        gravity,
-        base_link,
-        warnings: Vec::new(),
-        visuals: Vec::new(),
-        visual_frames: Vec::new(),
-        payloads: Vec::new(),
-        parent,
-        jm: JointModel::from_parts(x_tree, dh, angle_offset, prismatic),
-        internal,
-        inertia,
-        armature,
-        subtree_end,
-        chain,
-        dh_chain,
-        revolute_only,
-        passive: Default::default(),
-        actuation: Default::default(),
-    };
-    model.warnings = singular_joint_warnings(&model);
-    Ok(model)
-}
-
-/// Warns about joints whose subtree has no inertia along the joint's axis at q = 0 (the diagonal
-/// entry of M vanishes there, so M is singular and forward dynamics will fail).
-pub(super) fn singular_joint_warnings(model: &Model) -> Vec<String> {
-    let n = model.nv();
-    let mut i_c = model.inertia.clone();
-    for i in (0..n).rev() {
-        if let Some(p) = model.parent[i] {
-            let moved = i_c[i].transformed(&model.jm[i].x_tree);
-            i_c[p] += moved;
-        }
-    }
-    let scale = i_c.iter().map(|c| c.mass + c.i_o.abs().max()).fold(0.0, f64::max).max(1e-300);
-    let mut out = Vec::new();
-    for i in 0..n {
-        let m_ii = if model.jm[i].prismatic { i_c[i].mass } else { i_c[i].i_o[(2, 2)] } + model.armature[i];
-        if m_ii <= 1e-12 * scale {
-            let j = &model.joints[i];
-            out.push(format!(
-                "joint '{}' moves no mass or inertia along its axis (link '{}' and its descendants): \
-                 the mass matrix is singular, forward dynamics and simulation will fail",
-                j.name, j.link
-            ));
-        }
-    }
-    out
 }

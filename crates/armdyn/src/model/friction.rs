@@ -32,7 +32,9 @@ pub(crate) struct FrictionCoefficients {
 
 impl FrictionCoefficients {
     pub(crate) fn new(model: &Model) -> Self {
-        let of = |f: fn(&Joint) -> f64| model.joints().iter().map(f).collect::<Vec<f64>>();
+        let of = |f: fn(&Joint) -> f64| {
+            model.dof_joint.iter().map(|&j| f(&model.joints()[j])).collect::<Vec<f64>>()
+        };
         Self {
             damping: of(|j| j.damping),
             positive: of(|j| j.friction),
@@ -40,7 +42,7 @@ impl FrictionCoefficients {
         }
     }
 
-    /// The coefficient arrays `(b, τ_c⁺, −τ_c⁻)`, one entry per joint.
+    /// The coefficient arrays `(b, τ_c⁺, −τ_c⁻)`, one entry per degree of freedom.
     pub(crate) fn arrays(&self) -> (&[f64], &[f64], &[f64]) {
         (&self.damping, &self.positive, &self.negative)
     }

@@ -18,54 +18,30 @@
 //! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
 use crate::error::{AlgorithmError, Error, Result};
-use crate::joint::{internal_frames, Dh, JointModel};
+use crate::joint::{internal_frames, Dh, DofRole, HeadModel, JointModel};
+pub use crate::joint::{JointKind, UNIT_TOLERANCE};
 use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 mod actuator;
 mod build;
+mod configuration;
+mod dofs;
 mod friction;
 mod passive;
 mod payload;
 mod visual;
 pub use actuator::{Actuator, Keyframe};
+use build::check_coefficient;
+pub(crate) use build::check_inertial_allowing;
 pub use build::*;
-use build::{check_coefficient, singular_joint_warnings};
+pub use configuration::IntegrateArgument;
+use dofs::singular_joint_warnings;
 pub use friction::Friction;
 pub(crate) use friction::{full_friction, FrictionCoefficients};
 pub use passive::{GravityCompensation, JointSpring};
 pub use payload::Payload;
 pub use visual::*;
-
-/// The kind of a joint in a description.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum JointKind {
-    /// Rotation about an axis, with position limits.
-    Revolute,
-    /// Rotation about an axis without position limits (one angle, not a (cos, sin) pair).
-    Continuous,
-    /// Translation along an axis.
-    Prismatic,
-    /// No motion: the child link is merged into the parent body.
-    Fixed,
-}
-
-impl JointKind {
-    /// The URDF spelling.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            JointKind::Revolute => "revolute",
-            JointKind::Continuous => "continuous",
-            JointKind::Prismatic => "prismatic",
-            JointKind::Fixed => "fixed",
-        }
-    }
-    /// Whether the joint rotates.
-    pub fn is_rotational(&self) -> bool {
-        matches!(self, JointKind::Revolute | JointKind::Continuous)
-    }
-}
 
 /// Position, velocity and effort limits of a joint (`None`: unlimited).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -189,25 +165,30 @@ impl JointSpec {
 pub struct Joint {
     /// Joint name.
     pub name: String,
-    /// Revolute, continuous or prismatic.
+    /// Revolute, continuous, prismatic, spherical, free-flyer or planar.
     pub kind: JointKind,
     /// Index of the parent moving joint (`None`: attached to the fixed base).
     pub parent: Option<usize>,
+    /// Where the joint's coordinates start in q (`q[idx_q..idx_q + kind.nq()]`).
+    pub idx_q: usize,
+    /// Where the joint's rates start in q̇, q̈, τ and the rows of M (`idx_v..idx_v + kind.nv()`).
+    pub idx_v: usize,
     /// Pose of this joint frame in the parent joint frame (or the world) at q = 0,
     /// with every fixed joint in between composed in.
     pub placement: Se3,
-    /// Unit axis in this joint's frame.
+    /// Unit axis in this joint's frame (a planar joint's plane normal; unused by spherical and
+    /// free-flyer joints).
     pub axis: Vec3,
-    /// Limits.
+    /// Limits (of a free-flyer's or planar joint's translations: each coordinate's bounds).
     pub limits: Limits,
-    /// Viscous friction b.
+    /// Viscous friction b (of each of the joint's degrees of freedom).
     pub damping: f64,
     /// Coulomb friction τ_c⁺ ≥ 0: the friction torque while q̇ > 0.
     pub friction: f64,
     /// Coulomb friction magnitude τ_c⁻ ≥ 0: the friction torque is −τ_c⁻ while q̇ < 0
     /// (equal to `friction` for symmetric friction).
     pub friction_negative: f64,
-    /// Armature.
+    /// Armature (of each of the joint's degrees of freedom).
     pub armature: f64,
     /// The combined inertia of every link rigidly attached to this joint, in this joint's frame.
     pub body: Inertia,
@@ -245,16 +226,30 @@ pub struct Model {
     visual_frames: Vec<usize>,
     /// The payloads attached by `with_payload`, with what they replaced.
     payloads: Vec<Payload>,
-    // Derived, in the internal joint frames whose z axis is the joint axis.
+    // Derived, per degree of freedom (a one-axis joint is one; a multi-dof joint is several
+    // consecutive ones, see `joint::DofRole`), in the internal frames whose z axis is the dof's axis.
     pub(crate) parent: Vec<Option<usize>>,
-    /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
+    /// Dof i's type and placement in its parent's internal frame, with its `jcalc`.
     pub(crate) jm: Vec<JointModel>,
-    /// Internal frame of joint i in the description's joint frame (z on the axis).
+    /// The motions of the multi-dof joints, kept by their head dofs.
+    pub(crate) heads: Vec<HeadModel>,
+    /// The joint of each dof.
+    pub(crate) dof_joint: Vec<usize>,
+    /// The joint of each configuration coordinate.
+    pub(crate) q_joint: Vec<usize>,
+    /// The number of configuration coordinates.
+    pub(crate) nq: usize,
+    /// Every joint has one axis (nq = nv, dofs = joints): the algorithms' fast path.
+    pub(crate) one_axis: bool,
+    /// The joints (not the dofs) form one serial chain.
+    pub(crate) joint_chain: bool,
+    /// Internal frame of dof i in the description's frame of its joint (z on the axis).
     pub(crate) internal: Vec<Se3>,
     pub(crate) inertia: Vec<Inertia>,
     pub(crate) armature: Vec<f64>,
     /// Joints `i..subtree_end[i]` form the subtree of joint i (depth-first numbering).
     pub(crate) subtree_end: Vec<usize>,
+    /// The dofs form one serial chain of one-axis joints (the `Chain` instantiation).
     pub(crate) chain: bool,
     /// A chain whose every placement but the root's has a DH form.
     pub(crate) dh_chain: bool,
@@ -267,9 +262,37 @@ pub struct Model {
 }
 
 impl Model {
-    /// Number of degrees of freedom (moving joints).
+    /// Number of degrees of freedom: the length of q̇, q̈, τ and the size of M.
     pub fn nv(&self) -> usize {
-        self.joints.len()
+        self.jm.len()
+    }
+    /// Number of configuration coordinates: the length of q (nv, plus one per spherical or
+    /// planar joint and per free-flyer, whose quaternion has four numbers for three rotations).
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+    /// Whether every joint has one axis and one coordinate (revolute, continuous, prismatic), so
+    /// that nq = nv and velocity index k is joint k.
+    pub fn is_one_axis(&self) -> bool {
+        self.one_axis
+    }
+    /// The first joint with more than one degree of freedom, if any: what a module that handles
+    /// one-axis joints only names when it refuses the model.
+    pub fn first_multi_dof_joint(&self) -> Option<&Joint> {
+        self.joints.iter().find(|j| !j.kind.is_one_axis())
+    }
+    /// Refuses a model with a joint of several degrees of freedom, for `module`, which handles
+    /// one-axis joints only.
+    ///
+    /// # Errors
+    /// [`AlgorithmError::Unsupported`] naming the first such joint, its kind and `module`.
+    pub fn require_one_axis(&self, module: &'static str) -> std::result::Result<(), AlgorithmError> {
+        match self.first_multi_dof_joint() {
+            None => Ok(()),
+            Some(j) => {
+                Err(AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() })
+            }
+        }
     }
     /// The moving joints, in model order (depth-first, `parent[i] < i`).
     pub fn joints(&self) -> &[Joint] {
@@ -324,9 +347,9 @@ impl Model {
     /// the Coulomb friction becomes symmetric).
     ///
     /// # Errors
-    /// A slice of the wrong length or a negative or non-finite coefficient.
+    /// A slice of the wrong length (one entry per joint) or a negative or non-finite coefficient.
     pub fn with_friction(mut self, damping: &[f64], friction: &[f64]) -> Result<Self> {
-        let n = self.nv();
+        let n = self.joints.len();
         for (arg, v) in [("damping", damping), ("friction", friction)] {
             if v.len() != n {
                 return Err(Error::Dimension { arg, expected: n, got: v.len() });
@@ -344,16 +367,17 @@ impl Model {
     /// Returns a copy with the armature (reflected rotor inertia `G² J_m`) of every joint replaced.
     ///
     /// # Errors
-    /// A slice of the wrong length or a negative or non-finite entry.
+    /// A slice of the wrong length (one entry per joint) or a negative or non-finite entry.
     pub fn with_armature(mut self, armature: &[f64]) -> Result<Self> {
-        if armature.len() != self.nv() {
-            return Err(Error::Dimension { arg: "armature", expected: self.nv(), got: armature.len() });
+        let n = self.joints.len();
+        if armature.len() != n {
+            return Err(Error::Dimension { arg: "armature", expected: n, got: armature.len() });
         }
         for (k, j) in self.joints.iter_mut().enumerate() {
             check_coefficient(&j.name, "armature", armature[k])?;
             j.armature = armature[k];
         }
-        self.armature = armature.to_vec();
+        self.armature = self.dof_joint.iter().map(|&j| armature[j]).collect();
         self.warnings = singular_joint_warnings(&self);
         Ok(self)
     }
@@ -372,7 +396,7 @@ impl Model {
         friction: Option<&[f64]>,
         armature: Option<&[f64]>,
     ) -> Result<Self> {
-        let n = self.nv();
+        let n = self.joints.len();
         for (arg, len) in [
             ("bodies", Some(bodies.len())),
             ("damping", damping.map(<[f64]>::len)),
@@ -387,7 +411,8 @@ impl Model {
             let inertial = Inertial { mass: body.mass, com: body.com(), inertia: body.inertia_com() };
             check_inertial(&self.joints[k].link, &inertial)?;
             self.joints[k].body = *body;
-            self.inertia[k] = body.transformed(&self.internal[k].inverse());
+            let i = self.body_dof(k);
+            self.inertia[i] = body.transformed(&self.internal[i].inverse());
         }
         self.payloads.clear();
         if let Some(d) = damping {
@@ -410,44 +435,59 @@ impl Model {
             }
         }
     }
-    /// Whether joint `k` is an ancestor of (or equal to) joint `i`.
+    /// Whether velocity index (dof) `k` is an ancestor of (or equal to) dof `i`: whether a
+    /// motion of dof k moves the body of dof i. (For one-axis models dofs are joints.)
     #[inline]
     pub fn is_ancestor(&self, k: usize, i: usize) -> bool {
         k <= i && i < self.subtree_end[k]
     }
     /// Whether the joints form one serial chain (`parent[i] = i − 1`).
     pub fn is_chain(&self) -> bool {
-        self.chain
+        self.joint_chain
+    }
+    /// The joint that velocity index (dof) `k` belongs to.
+    ///
+    /// # Panics
+    /// If `k ≥ nv`.
+    pub fn joint_of_dof(&self, k: usize) -> usize {
+        self.dof_joint[k]
+    }
+    /// The dof that carries joint `j`'s body (its last degree of freedom).
+    #[inline]
+    pub(crate) fn body_dof(&self, j: usize) -> usize {
+        let joint = &self.joints[j];
+        joint.idx_v + joint.kind.nv() - 1
     }
     /// Whether any joint has viscous or Coulomb friction.
     pub fn has_friction(&self) -> bool {
         self.joints.iter().any(|j| j.damping != 0.0 || j.friction != 0.0 || j.friction_negative != 0.0)
     }
-    /// World pose of joint i's public frame from its internal frame's pose.
+    /// World pose of dof i's joint's public frame from the dof's internal frame's pose.
     #[inline]
     pub(crate) fn public_pose(&self, i: usize, o_m_internal: &Se3) -> Se3 {
         *o_m_internal * self.internal[i].inverse()
     }
-    /// Frame pose relative to its joint's internal frame.
+    /// Frame pose relative to its joint's body dof's internal frame.
     pub(crate) fn frame_in_internal(&self, f: &Frame) -> Se3 {
         match f.joint {
-            Some(j) => self.internal[j].inverse() * f.placement,
+            Some(j) => self.internal[self.body_dof(j)].inverse() * f.placement,
             None => f.placement,
         }
     }
 }
 
 impl Model {
-    /// The one entry check of an algorithm's inputs: the configuration `q` and the velocity-sized
-    /// vectors `vectors` (`("qd", qd)`, …) have length nv and finite entries. The first failure is
-    /// returned, naming the argument (and for a non-finite entry its index, joint and value).
+    /// The one entry check of an algorithm's inputs: the configuration `q` has length nq and
+    /// finite entries (and unit quaternions, see [`UNIT_TOLERANCE`]), the velocity-sized vectors
+    /// `vectors` (`("qd", qd)`, …) have length nv and finite entries. The first failure is
+    /// returned, naming the argument (and for a bad entry its index, joint and value).
     #[inline]
     pub(crate) fn check_state<S: Real>(
         &self,
         q: &[S],
         vectors: &[(&'static str, &[S])],
     ) -> std::result::Result<(), AlgorithmError> {
-        self.check_vector("q", q)?;
+        self.check_configuration("q", q)?;
         self.check_vectors(vectors)
     }
 
@@ -480,16 +520,68 @@ impl Model {
         }
     }
 
+    /// A configuration: length nq, finite entries, unit quaternions (and planar (cos, sin)).
+    pub(crate) fn check_configuration<S: Real>(
+        &self,
+        arg: &'static str,
+        q: &[S],
+    ) -> std::result::Result<(), AlgorithmError> {
+        if self.one_axis {
+            return self.check_vector(arg, q);
+        }
+        if q.len() != self.nq {
+            return Err(AlgorithmError::ConfigurationDimension {
+                arg,
+                expected: self.nq,
+                nv: self.nv(),
+                got: q.len(),
+            });
+        }
+        self.check_finite(arg, q, &self.q_joint)?;
+        for j in self.joints.iter() {
+            let Some((at, len)) = j.kind.unit_part() else { continue };
+            let part = &q[j.idx_q + at..j.idx_q + at + len];
+            let norm2 = part.iter().fold(S::zero(), |a, x| a + *x * *x);
+            // (q is finite here: no NaN to compare)
+            let off = |n2: f64, _: f64| (n2.sqrt() - 1.0).abs() > UNIT_TOLERANCE;
+            if norm2.any_lane(norm2, off) {
+                let norm =
+                    (0..S::LANES).map(|l| norm2.lane(l).sqrt()).find(|n| (n - 1.0).abs() > UNIT_TOLERANCE);
+                return Err(AlgorithmError::NotUnit {
+                    arg,
+                    index: j.idx_q + at,
+                    joint: j.name.clone(),
+                    norm: norm.unwrap_or(f64::NAN),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// One input vector: length nv, finite entries.
-    fn check_vector<S: Real>(&self, arg: &'static str, x: &[S]) -> std::result::Result<(), AlgorithmError> {
+    pub(crate) fn check_vector<S: Real>(
+        &self,
+        arg: &'static str,
+        x: &[S],
+    ) -> std::result::Result<(), AlgorithmError> {
         if x.len() != self.nv() {
             return Err(AlgorithmError::Dimension { arg, expected: self.nv(), got: x.len() });
         }
+        self.check_finite(arg, x, &self.dof_joint)
+    }
+
+    /// Finite entries; entry k belongs to joint `joint_of[k]`.
+    pub(crate) fn check_finite<S: Real>(
+        &self,
+        arg: &'static str,
+        x: &[S],
+        joint_of: &[usize],
+    ) -> std::result::Result<(), AlgorithmError> {
         let not_finite = |v: f64, _: f64| !v.is_finite();
         if x.iter().any(|v| v.any_lane(*v, not_finite)) {
             for (k, v) in x.iter().enumerate() {
                 if let Some(value) = (0..S::LANES).map(|l| v.lane(l)).find(|v| !v.is_finite()) {
-                    let joint = self.joints[k].name.clone();
+                    let joint = self.joints[joint_of[k]].name.clone();
                     return Err(AlgorithmError::NonFinite { arg, index: k, joint, value });
                 }
             }

@@ -59,8 +59,10 @@ impl Model {
     /// Returns a copy with joint springs (one per joint; all stiffnesses zero removes them).
     ///
     /// # Errors
-    /// A slice of the wrong length, or a negative or non-finite stiffness or rest position.
+    /// A slice of the wrong length, or a negative or non-finite stiffness or rest position; a
+    /// model with a joint of several degrees of freedom ([`crate::AlgorithmError::Unsupported`]).
     pub fn with_springs(mut self, springs: &[JointSpring]) -> Result<Self> {
+        self.require_one_axis("joint springs")?;
         if springs.len() != self.nv() {
             return Err(Error::Dimension { arg: "springs", expected: self.nv(), got: springs.len() });
         }
@@ -83,8 +85,10 @@ impl Model {
     /// Returns a copy with gravity compensation (one entry per joint; all masses zero removes it).
     ///
     /// # Errors
-    /// A slice of the wrong length, or a negative or non-finite mass or centre.
+    /// A slice of the wrong length, or a negative or non-finite mass or centre; a model with a
+    /// joint of several degrees of freedom ([`crate::AlgorithmError::Unsupported`]).
     pub fn with_gravity_compensation(mut self, gravcomp: &[GravityCompensation]) -> Result<Self> {
+        self.require_one_axis("gravity compensation")?;
         if gravcomp.len() != self.nv() {
             return Err(Error::Dimension {
                 arg: "gravity compensation",

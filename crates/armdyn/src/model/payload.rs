@@ -9,7 +9,7 @@
 //! [`Model::with_payload`] keeps what it replaced, so [`Model::without_payload`] restores the
 //! model bit for bit (a subtraction would not: `(a + b) − b ≠ a` in floating point).
 
-use super::build::singular_joint_warnings;
+use super::dofs::singular_joint_warnings;
 use super::{check_inertial, Inertial, Model};
 use crate::error::{Error, ModelError, PayloadError, Result};
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
@@ -91,10 +91,11 @@ impl Model {
             });
         }
         let in_joint_frame = Inertia::from_com(mass, com, inertia).transformed(&placement);
-        let before = (self.joints[joint].body, self.inertia[joint], self.warnings.clone());
+        let dof = self.body_dof(joint);
+        let before = (self.joints[joint].body, self.inertia[dof], self.warnings.clone());
         let body = self.joints[joint].body + in_joint_frame;
         self.joints[joint].body = body;
-        self.inertia[joint] = body.transformed(&self.internal[joint].inverse());
+        self.inertia[dof] = body.transformed(&self.internal[dof].inverse());
         self.warnings = singular_joint_warnings(&self);
         self.payloads.push(Payload {
             frame: frame.into(),
@@ -121,7 +122,8 @@ impl Model {
         while let Some(p) = self.payloads.pop() {
             let (body, inertia, warnings) = p.before;
             self.joints[p.joint].body = body;
-            self.inertia[p.joint] = inertia;
+            let dof = self.body_dof(p.joint);
+            self.inertia[dof] = inertia;
             self.warnings = warnings;
         }
         self

@@ -124,6 +124,7 @@ impl<'m> BatchSimulator<'m> {
         qd0: &[f64],
         tau: Option<&[f64]>,
     ) -> Result<Self> {
+        model.require_one_axis("the batch simulator")?;
         settings.check(model)?;
         let tableau = match settings.integrator {
             Integrator::Euler => &EULER,

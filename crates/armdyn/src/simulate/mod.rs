@@ -161,6 +161,7 @@ impl<'m> Simulator<'m> {
     /// negative, input vectors of the wrong length, or (with inelastic stops) a `q0` outside a
     /// joint's limits.
     pub fn new(model: &'m Model, settings: Settings, input: Input, q0: &[f64], qd0: &[f64]) -> Result<Self> {
+        model.require_one_axis("the simulator")?;
         let n = model.nv();
         model.check_vectors(&[("q0", q0), ("qd0", qd0)])?;
         settings.check(model)?;

@@ -84,6 +84,13 @@ fn axis_rotation(ring: &Ring, a: &nalgebra::Vector3<f64>, i: usize) -> Result<PM
 /// c_i = p_i + R_i com_i,           a_i(world) = R_i a_i
 /// ```
 fn kinematics(model: &SymModel, drop_root: bool) -> Result<Kinematics> {
+    // the polynomials are in sines and cosines of one angle per joint: no quaternions
+    if let Some(j) = model.joints.iter().find(|j| !j.kind.is_one_axis()) {
+        let (joint, kind) = (j.name.clone(), j.kind.as_str());
+        return Err(
+            crate::AlgorithmError::Unsupported { module: "the symbolic closed forms", joint, kind }.into()
+        );
+    }
     let ring = &model.ring;
     let mut k = Kinematics { rot: vec![], origin: vec![], axis: vec![], com: vec![] };
     let identity = const_mat(ring, &nalgebra::Matrix3::identity());

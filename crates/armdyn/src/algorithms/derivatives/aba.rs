@@ -63,6 +63,7 @@ pub fn aba_derivatives<'w>(
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    model.require_one_axis("the analytical derivatives")?;
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
     derivatives.reserve_forward(model.nv())?;

@@ -52,6 +52,7 @@ pub fn gravity_derivatives<'w>(
     q: &[f64],
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
     model.check_state(q, &[])?;
+    model.require_one_axis("the analytical derivatives")?;
     reserve_square(&mut derivatives.dg_dq, model.nv(), "∂g/∂q")?;
     gravity_derivatives_unchecked(model, data, derivatives, q);
     Ok(&derivatives.dg_dq)

@@ -77,6 +77,7 @@ pub fn rnea_derivatives<'w>(
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    model.require_one_axis("the analytical derivatives")?;
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true);
@@ -105,6 +106,7 @@ pub fn coriolis_derivatives<'w>(
     qd: &[f64],
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
+    model.require_one_axis("the analytical derivatives")?;
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false);
