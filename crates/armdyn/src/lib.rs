@@ -85,7 +85,7 @@ pub mod spatial;
 pub mod spec;
 pub mod symbolic;
 
-pub use algorithms::aba::{aba, hybrid_dynamics};
+pub use algorithms::aba::{aba, aba_with_forces, hybrid_dynamics};
 pub use algorithms::all_terms::all_terms;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
@@ -96,10 +96,10 @@ pub use algorithms::derivatives::{Derivatives, ForwardDynamicsDerivatives, Inver
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
 pub use algorithms::gravity::{gravity, potential_energy};
 pub use algorithms::kinematics::{
-    body_com_jacobian, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian, joint_placement,
-    placement_by_name, ReferenceFrame,
+    body_com_jacobian, center_of_mass, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian,
+    joint_placement, placement_by_name, ReferenceFrame,
 };
-pub use algorithms::rnea::{bias, friction_torque, rnea};
+pub use algorithms::rnea::{bias, friction_torque, rnea, rnea_with_forces};
 pub use data::Data;
 pub use error::{AlgorithmError, Error, Result};
 pub use model::{Friction, Model, ModelBuilder};

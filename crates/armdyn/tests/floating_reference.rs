@@ -153,7 +153,8 @@ fn robots() -> Vec<Robot> {
         .collect()
 }
 
-/// M, rnea, nle, g, aba, C v, the energies, per case; integrate, difference, neutral.
+/// M, rnea, nle, g, aba, C (and C v), the energies, rnea and aba with external forces, per
+/// case; integrate, difference, neutral.
 #[test]
 fn floating_bases_agree_with_pinocchio_entry_by_entry() {
     for r in robots() {
@@ -178,6 +179,18 @@ fn floating_bases_agree_with_pinocchio_entry_by_entry() {
             worst.check(&at("g"), &r.v_to_pin(g.as_slice()), &vector(&case["g"]));
             let qdd = aba(model, &mut data, &q, &v, &tau, Friction::None).unwrap().clone();
             worst.check(&at("aba"), &r.v_to_pin(qdd.as_slice()), &vector(&case["aba"]));
+            // external forces: Pinocchio's rows are [force, torque] in each joint's frame, joint by
+            // joint in its order; armdyn's `Force` is (torque, force), one per joint in its order
+            let mut fext = vec![spatial::Force::zero(); model.joints().len()];
+            for (row, j) in matrix(&case["fext"]).iter().zip(r.json["joints"].as_array().unwrap()) {
+                let k = model.joint_index(j["name"].as_str().unwrap()).unwrap();
+                let v3 = |a: usize| spatial::Vec3::new(row[a], row[a + 1], row[a + 2]);
+                fext[k] = spatial::Force::new(v3(3), v3(0));
+            }
+            let t = rnea_with_forces(model, &mut data, &q, &v, &a, &fext, Friction::None).unwrap().clone();
+            worst.check(&at("rnea_fext"), &r.v_to_pin(t.as_slice()), &vector(&case["rnea_fext"]));
+            let qdd = aba_with_forces(model, &mut data, &q, &v, &tau, &fext, Friction::None).unwrap().clone();
+            worst.check(&at("aba_fext"), &r.v_to_pin(qdd.as_slice()), &vector(&case["aba_fext"]));
             let cm = coriolis(model, &mut data, &q, &v).unwrap().clone();
             let cv = &cm * nalgebra::DVector::from_column_slice(&v);
             let cv_ref: Vec<f64> =
@@ -186,6 +199,8 @@ fn floating_bases_agree_with_pinocchio_entry_by_entry() {
             worst.check(&at("C"), &r.m_to_pin(&cm), &flat(&case["C"]));
             let ke = kinetic_energy(model, &mut data, &q, &v).unwrap();
             worst.check(&at("kinetic_energy"), &[ke], &[num(&case["kinetic_energy"])]);
+            let com = center_of_mass(model, &mut data, &q).unwrap();
+            worst.check(&at("com"), com.as_slice(), &vector(&case["com"]));
             let pe = potential_energy(model, &mut data, &q).unwrap();
             worst.check(&at("potential_energy"), &[pe], &[num(&case["potential_energy"])]);
             // integrate(q, 0.1 v) and difference(q, q2); a quaternion and its negative are one

@@ -84,6 +84,54 @@ fn no_algorithm_allocates_after_data_new() {
     assert!(failures.is_empty(), "algorithms that allocate after Data::new:\n{}", failures.join("\n"));
 }
 
+/// Models with joints of several degrees of freedom (free-flyer root, spherical, planar):
+/// every algorithm that takes them, the external-force variants and the configuration
+/// operations allocate nothing after `Data::new` either.
+#[test]
+fn no_multi_dof_algorithm_allocates_after_data_new() {
+    use armdyn::testing::{random_model, RandomModelOptions};
+    for (n, seed) in [(1usize, 21u64), (5, 22), (12, 23)] {
+        let model = random_model(&RandomModelOptions::multi_dof(n, seed)).unwrap();
+        let inputs = states(&model, 7, 4);
+        let fext = vec![
+            armdyn::spatial::Force::new([0.1, 0.2, 0.3].into(), [1.0, -2.0, 0.5].into());
+            model.joints().len()
+        ];
+        for name in ALGORITHMS.iter().filter(|a| !a.contains("derivatives")) {
+            let mut data = Workspace::new(&model);
+            let before = allocations();
+            for s in &inputs {
+                let out = call(name, &model, &mut data, s);
+                assert!(out.is_ok(), "{name} on {}: {:?}", model.name, out.err());
+                std::hint::black_box(out.ok());
+            }
+            assert_eq!(allocations() - before, 0, "{name} allocated on {}", model.name);
+        }
+        let mut data = Data::new(&model);
+        data.reserve_all().unwrap();
+        let (mut q1, mut dv) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
+        let before = allocations();
+        for s in &inputs {
+            let f = Friction::Full;
+            std::hint::black_box(
+                armdyn::rnea_with_forces(&model, &mut data, &s.q, &s.qd, &s.qdd, &fext, f).is_ok(),
+            );
+            std::hint::black_box(
+                armdyn::aba_with_forces(&model, &mut data, &s.q, &s.qd, &s.tau, &fext, f).is_ok(),
+            );
+            std::hint::black_box(armdyn::center_of_mass(&model, &mut data, &s.q).is_ok());
+            model.integrate(&s.q, &s.qd, &mut q1).unwrap();
+            model.difference(&s.q, &q1, &mut dv).unwrap();
+        }
+        assert_eq!(
+            allocations() - before,
+            0,
+            "the external forces or the configuration operations allocated on {}",
+            model.name
+        );
+    }
+}
+
 /// The joint-torque regressor allocates nothing after `Regressor::new` (its nv × 10·nv result
 /// lives in its own workspace, not in `Data`).
 #[test]

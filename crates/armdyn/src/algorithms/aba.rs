@@ -57,6 +57,53 @@ pub fn aba<'d, S: Real>(
     Ok(&data.qdd)
 }
 
+/// Computes the joint accelerations under external forces,
+/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f + Σ_j J_jᵀ f_j)` (Pinocchio's `aba(model, data, q, v, tau,
+/// fext)`), `fext` as in [`crate::rnea_with_forces`]: one spatial force per joint on its body,
+/// in its joint frame about its origin. ABA's pass 1 takes them off the bias forces,
+/// `p^A_i = v_i ×* I_i v_i − f_ext,i`; the other passes are [`aba`]'s. Stored in `data.qdd`;
+/// allocates nothing.
+///
+/// # Errors
+/// As [`aba`]; `fext` of another length than the number of joints, or not finite.
+pub fn aba_with_forces<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    fext: &[Force<S>],
+    friction: Friction,
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    super::rnea::check_forces(model, fext)?;
+    let mut net = std::mem::take(&mut data.scratch);
+    net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
+    let r = dispatch!(model, aba_forces_impl::<S>(model, data, q, qd, net.as_slice(), fext));
+    data.scratch = net;
+    r?;
+    Ok(&data.qdd)
+}
+
+/// [`aba_with_forces`]'s passes: Table 7.1 with the external forces in the bias forces.
+fn aba_forces_impl<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    fext: &[Force<S>],
+) -> Result<(), AlgorithmError> {
+    aba_velocity_pass::<S, T>(model, data, q, qd);
+    for (j, f) in fext.iter().enumerate() {
+        let b = model.body_dof(j);
+        data.p_a[b] = data.p_a[b] - super::rnea::external_force(model, b, f);
+    }
+    aba_articulated_pass::<S, T, _>(model, data, tau, &|_| None)?;
+    aba_acceleration_pass::<S, T, _>(model, data, tau, &|_| None);
+    Ok(())
+}
+
 /// Relative size under which an articulated inertia D_i counts as singular.
 const SINGULAR_PIVOT: f64 = 1e-12;
 
@@ -190,7 +237,7 @@ fn check_pivot<S: Real>(model: &Model, i: usize, d: S, scale: S) -> Result<(), A
     if d.any_lane(scale, singular) {
         let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
         return Err(AlgorithmError::SingularMassMatrix {
-            joint: model.joints()[i].name.clone(),
+            joint: model.joints()[model.joint_of_dof(i)].name.clone(),
             pivot: d.lane(l),
         });
     }

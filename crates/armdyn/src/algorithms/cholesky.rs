@@ -23,7 +23,7 @@ use crate::model::Friction;
 pub fn cholesky_factor(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
     data.reserve_cholesky()?;
     factor(&data.mass_matrix, &mut data.chol).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
-        joint: model.joints()[k].name.clone(),
+        joint: model.joints()[model.joint_of_dof(k)].name.clone(),
         pivot,
     })
 }
@@ -101,7 +101,7 @@ pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<(), Algorithm
         let d = l[(k, k)];
         if d.is_nan() || d <= 1e-12 * scale {
             return Err(AlgorithmError::SingularMassMatrix {
-                joint: model.joints()[k].name.clone(),
+                joint: model.joints()[model.joint_of_dof(k)].name.clone(),
                 pivot: d,
             });
         }

@@ -9,8 +9,8 @@ use crate::data::Data;
 use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::scalar::Real;
-use crate::spatial::V3;
 use crate::spatial::{Motion, Se3};
+use crate::spatial::{Vec3, V3};
 use nalgebra::{Matrix3xX, Matrix6xX};
 
 use super::topology::{angles, dispatch_tree, placement, Topology};
@@ -189,6 +189,24 @@ pub fn body_com_jacobian<'d>(
         k = model.parent[j];
     }
     Ok(&data.com_jacobian)
+}
+
+/// Computes the world position of the whole robot's centre of mass at `q`,
+/// `c = Σ_i m_i c_i / Σ_i m_i` over the moving bodies (Pinocchio's `centerOfMass`; the fixed base
+/// carries no mass; a floating base's body counts). The forward kinematics first, so that
+/// `data.o_m_i` holds the poses at q afterwards. Allocates nothing.
+///
+/// # Errors
+/// `q` of the wrong length, not finite, or with a quaternion that is not unit.
+pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vec3, AlgorithmError> {
+    forward_kinematics(model, data, q)?;
+    let (mut m, mut h) = (0.0, Vec3::zeros());
+    for (i, b) in model.inertia.iter().enumerate() {
+        let o = &data.o_m_i[i];
+        h += o.rot * b.h + o.trans * b.mass;
+        m += b.mass;
+    }
+    Ok(if m > 0.0 { h / m } else { Vec3::zeros() })
 }
 
 /// Looks up a frame (link or fixed joint) or, failing that, a moving joint by name and returns

@@ -146,6 +146,80 @@ fn rnea_backward_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q
     }
 }
 
+/// Computes the joint torques under external forces, `τ = M q̈ + C q̇ + g + τ_f − Σ_j J_jᵀ f_j`
+/// (Pinocchio's `rnea(model, data, q, v, a, fext)`): `fext[j]` is the spatial force on joint j's
+/// body (one per joint, model order), expressed in joint j's frame and taken about its origin
+/// (Pinocchio's convention; `Force { n, f }`, torque then force), and `J_j` is that frame's
+/// `Local` Jacobian. The forces help the motion: RNEA subtracts them from the body forces,
+///
+/// ```text
+/// forward:   as rnea;  f_i = I_i a_i + v_i ×* I_i v_i − f_ext,i
+/// backward:  as rnea
+/// ```
+/// Stored in `data.tau`; allocates nothing.
+///
+/// # Errors
+/// As [`rnea`]; `fext` of another length than the number of joints, or not finite.
+pub fn rnea_with_forces<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    fext: &[Force<S>],
+    friction: Friction,
+) -> Result<&'d DVector<S>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    check_forces(model, fext)?;
+    dispatch!(model, rnea_forces_impl::<S>(model, data, q, qd, qdd, fext));
+    if friction != Friction::None {
+        friction_unchecked(model, data, qd, friction);
+        data.tau += &data.friction_torque;
+    }
+    Ok(&data.tau)
+}
+
+/// [`rnea_with_forces`]'s passes: RNEA's forward pass, the external forces taken off the body
+/// forces, RNEA's backward pass.
+fn rnea_forces_impl<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    fext: &[Force<S>],
+) {
+    rnea_forward_pass::<S, T>(model, data, q, qd, Some(qdd));
+    for (j, f) in fext.iter().enumerate() {
+        let b = model.body_dof(j);
+        data.f[b] = data.f[b] - external_force(model, b, f);
+    }
+    rnea_backward_pass::<S, T>(model, data, Some(qdd));
+}
+
+/// An external force given in joint frame of dof `b`'s joint, in dof b's internal frame.
+#[inline]
+pub(crate) fn external_force<S: Real>(model: &Model, b: usize, f: &Force<S>) -> Force<S> {
+    model.internal[b].lift::<S>().inv_act_force(f)
+}
+
+/// `fext`: one finite force per joint.
+pub(crate) fn check_forces<S: Real>(model: &Model, fext: &[Force<S>]) -> Result<(), AlgorithmError> {
+    let n = model.joints().len();
+    if fext.len() != n {
+        return Err(AlgorithmError::Dimension { arg: "fext", expected: n, got: fext.len() });
+    }
+    for (j, f) in fext.iter().enumerate() {
+        for (k, x) in f.to_array().iter().enumerate() {
+            if let Some(value) = (0..S::LANES).map(|l| x.lane(l)).find(|v| !v.is_finite()) {
+                let joint = model.joints()[j].name.clone();
+                return Err(AlgorithmError::NonFinite { arg: "fext", index: 6 * j + k, joint, value });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Computes the bias (nonlinear effects) `C(q, q̇) q̇ + g(q)` = RNEA with q̈ = 0.
 ///
 /// Pinocchio `nonLinearEffects`. Stored in `data.bias`; allocates nothing.

@@ -104,7 +104,7 @@ impl Workspace {
 
 /// Calls the algorithm `name` (one of [`ALGORITHMS`]).
 pub fn call<'d>(name: &str, model: &Model, ws: &'d mut Workspace, s: &State) -> Result<Out<'d>> {
-    let last = model.nv() - 1;
+    let last = model.joints().len() - 1;
     let (data, dv) = (&mut ws.data, &mut ws.derivatives);
     let jacobian = |data: &'d mut Data, rf| -> Result<Out<'d>> {
         Ok(Out::Slice(armdyn::frame_jacobian(model, data, &s.q, tip_frame(model), rf)?.as_slice()))
@@ -195,7 +195,7 @@ pub fn outputs(name: &str, model: &Model, ws: &mut Workspace, s: &State) -> Vec<
         Out::Scalar(x) => vec![x],
         Out::Poses => {
             let data = &ws.data;
-            let joints = (0..model.nv()).map(|i| armdyn::joint_placement(model, data, i).unwrap());
+            let joints = (0..model.joints().len()).map(|i| armdyn::joint_placement(model, data, i).unwrap());
             let frames = (0..model.frames().len()).map(|f| armdyn::frame_placement(model, data, f).unwrap());
             joints
                 .chain(frames)
