@@ -48,6 +48,9 @@ fn to_json(model: &Model) -> Value {
             json!({
                 "name": j.name,
                 "type": j.kind.as_str(),
+                "kind": j.kind.as_str(),
+                "idx_q": j.idx_q,
+                "idx_v": j.idx_v,
                 "parent": j.parent.map(|p| Value::from(joints[p].name.as_str())).unwrap_or(Value::Null),
                 "link": j.link,
                 "axis": j.axis.as_slice(),
@@ -66,6 +69,7 @@ fn to_json(model: &Model) -> Value {
         .collect();
     let mut out = json!({
         "name": model.name,
+        "nq": model.nq(),
         "nv": model.nv(),
         "joints": model.joint_names(),
         "joint_details": details,
@@ -155,10 +159,14 @@ fn to_text(model: &Model) -> String {
         ]);
     }
     let mut out = String::new();
+    let dofs = match model.nq() == model.nv() {
+        true => model.nv().to_string(),
+        false => format!("{} (nq = {})", model.nv(), model.nq()),
+    };
     out += &format!(
         "model {}: {} degrees of freedom, base link '{}', gravity {} m/s²\n\n",
         model.name,
-        model.nv(),
+        dofs,
         model.base_link(),
         vec3(model.gravity().as_slice())
     );
