@@ -7,10 +7,9 @@
 //! g(q) = ∂P/∂q                                         (dual numbers)
 //! ```
 
+use crate::args::friction_arg;
 use crate::arrays::{write_row_major, Evaluator, Work};
-use crate::model::friction_arg;
-use armdyn::{lagrange, Model};
-use nalgebra::DVector;
+use armdyn::{lagrange, Friction, Model};
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -30,23 +29,6 @@ impl PyLagrange {
 
     fn eval(&self) -> Evaluator<'_> {
         Evaluator { model: &self.model, data: &self.data }
-    }
-}
-
-/// The library's entry check (length nv, finite entries) for `qdd`, which no Euler–Lagrange
-/// function takes.
-fn check_qdd(model: &Model, qdd: &[f64]) -> armdyn::Result<()> {
-    if qdd.len() != model.nv() {
-        return Err(armdyn::Error::Dimension { arg: "qdd", expected: model.nv(), got: qdd.len() });
-    }
-    match qdd.iter().position(|x| !x.is_finite()) {
-        Some(index) => Err(armdyn::Error::NonFinite {
-            arg: "qdd",
-            index,
-            joint: model.joints()[index].name.clone(),
-            value: qdd[index],
-        }),
-        None => Ok(()),
     }
 }
 
@@ -126,15 +108,10 @@ impl PyLagrange {
         qdd: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, w, [q, qd, qdd], out| {
-            let d = &mut w.data;
-            check_qdd(m, qdd)?;
-            let tau = lagrange::mass_matrix(m, q)? * DVector::from_column_slice(qdd)
-                + lagrange::bias(m, q, qd)?
-                + armdyn::friction_torque(m, d, qd, fr)?;
-            out.copy_from_slice(tau.as_slice());
+        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, _, [q, qd, qdd], out| {
+            out.copy_from_slice(lagrange::inverse_dynamics(m, q, qd, qdd, fr)?.as_slice());
             Ok(())
         })
     }
@@ -150,7 +127,7 @@ impl PyLagrange {
         tau: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, _, [q, qd, tau], out| {
             out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());

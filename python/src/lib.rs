@@ -8,9 +8,11 @@
 //! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
 //! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
+//! | `args.rs` | arguments that are not states: friction names (the library's `FromStr`), joint vectors, paths |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
 //! | `errors.rs` | library errors → `ValueError`, `armdyn.ModelError`, `FileNotFoundError`, `armdyn.SimulationError` |
 
+mod args;
 mod arrays;
 mod errors;
 mod lagrange;

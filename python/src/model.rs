@@ -4,6 +4,7 @@
 //! arguments with the same N) and returns the per-state result or a stack of them; see
 //! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
 
+use crate::args::friction_arg;
 use crate::arrays::{owned_array, vector, write_row_major, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
@@ -12,41 +13,6 @@ use armdyn::spatial::Se3;
 use armdyn::{Friction, Model};
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
-
-/// Reads the `friction` argument: `"none"`, `"viscous"`, `"full"`, or `None` for the default
-/// (`"full"`). Interned names (every string literal) are matched by identity, which saves the
-/// UTF-8 copy that reading a `str` costs under abi3 before Python 3.10.
-pub fn friction_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Friction> {
-    let Some(obj) = obj else { return Ok(Friction::Full) };
-    let py = obj.py();
-    if obj.is(pyo3::intern!(py, "full")) {
-        return Ok(Friction::Full);
-    }
-    if obj.is(pyo3::intern!(py, "none")) {
-        return Ok(Friction::None);
-    }
-    if obj.is(pyo3::intern!(py, "viscous")) {
-        return Ok(Friction::Viscous);
-    }
-    if obj.is_none() {
-        return Ok(Friction::Full);
-    }
-    let name: std::borrow::Cow<'_, str> = obj
-        .cast::<pyo3::types::PyString>()
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("friction must be 'none', 'viscous' or 'full'"))?
-        .to_cow()?;
-    parse_friction(&name)
-}
-
-/// Parses a friction name: `"none"`, `"viscous"` or `"full"`.
-pub fn parse_friction(name: &str) -> PyResult<Friction> {
-    match name {
-        "none" => Ok(Friction::None),
-        "viscous" => Ok(Friction::Viscous),
-        "full" => Ok(Friction::Full),
-        _ => Err(invalid(format!("unknown friction '{name}' (known: none, viscous, full)"))),
-    }
-}
 
 /// Writes a pose as a 4×4 homogeneous matrix `[[R, t], [0, 0, 0, 1]]` in C order.
 fn write_pose(x: &Se3, out: &mut [f64]) {
@@ -374,7 +340,7 @@ impl PyModel {
         friction: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         let kernel = kernel::InverseDynamics(fr);
         self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
@@ -397,7 +363,7 @@ impl PyModel {
         qdd: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         let both = self.eval().call(
             py,
@@ -430,7 +396,7 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         let all = self.eval().call(
             py,
@@ -479,7 +445,7 @@ impl PyModel {
         friction: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         let kernel = kernel::ForwardDynamics(fr);
         self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
@@ -595,7 +561,7 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         friction: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
+        let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
         self.eval().call(py, [("qd", qd)], &[nv], move |m, w, [qd], out| {
             let d = &mut w.data;

@@ -109,7 +109,7 @@ pub fn estimate<'py>(
         "physical" => Method::Physical,
         _ => return Err(invalid(format!("unknown method '{method}' (known: ols, wls, physical)"))),
     };
-    let friction = crate::model::parse_friction(friction)?;
+    let friction = crate::args::parse_friction(friction)?;
     let log = read_log(py, model, log)?;
     let options = PayloadOptions { method, friction };
     let est = py.detach(|| estimate_payload(model, &log, frame, options)).map_err(value_error)?;

@@ -10,9 +10,9 @@
 //! model than the simulated plant (a controller that does not know the payload, say): see
 //! [`run_sampled`].
 
-use crate::arrays::{entries, extract, owned_array, shape_str};
+use crate::args::{joint_vector, parse_friction, path_arg as path};
+use crate::arrays::{entries, extract, owned_array};
 use crate::errors::{invalid, value_error, SimulationError};
-use crate::model::parse_friction;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Settings,
     Simulator, SplineReference, Stats, TorqueSeries, Trajectory,
@@ -54,28 +54,6 @@ pub struct Options<'a, 'py> {
     pub controller_model: Option<std::sync::Arc<Model>>,
 }
 
-/// A full joint vector: shape (nv,), finite.
-pub(crate) fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
-    let a = extract(name, obj)?;
-    let nv = model.nv();
-    if a.shape() != [nv] {
-        return Err(invalid(format!(
-            "{name} has shape {}, but the model has nv = {nv} (joints {})",
-            shape_str(a.shape()),
-            model.joint_names().join(", ")
-        )));
-    }
-    let v = entries(&a).into_owned();
-    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        return Err(invalid(format!(
-            "{name}[{k}] is {} (joint '{}'): it must be finite",
-            v[k],
-            model.joints()[k].name
-        )));
-    }
-    Ok(v)
-}
-
 /// One value for every joint, or one per joint.
 fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &Model) -> PyResult<Vec<f64>> {
     let Some(obj) = obj else { return Ok(vec![default; model.nv()]) };
@@ -90,12 +68,6 @@ fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &M
         }
         _ => joint_vector(name, obj, model),
     }
-}
-
-/// A path argument (str or os.PathLike) as a string.
-fn path(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
-    let p = obj.py().import("os")?.getattr("fsdecode")?.call1((obj,))?;
-    p.extract().map_err(|_| invalid(format!("{name} must be a str or an os.PathLike giving a str")))
 }
 
 /// The input torque: zero, constant, a CSV series, or a controller (as the CLI's `build_input`).
@@ -186,12 +158,8 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
     }
     let q0 = match o.q0 {
         Some(q) => joint_vector("q0", q, model)?,
-        // As the CLI: 0.5 rad (or m) for every joint, or its nearest limit.
-        None => model
-            .joints()
-            .iter()
-            .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
-            .collect(),
+        // as the CLI: 0.5 rad (or m) for every joint, or its nearest limit
+        None => armdyn::simulate::default_start(model),
     };
     let qd0 = match o.qd0 {
         Some(q) => joint_vector("qd0", q, model)?,

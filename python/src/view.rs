@@ -127,7 +127,7 @@ pub fn model_view(
     title: Option<String>,
 ) -> PyResult<PyView> {
     let q = match q {
-        Some(obj) => crate::simulate::joint_vector("q", obj, model)?,
+        Some(obj) => crate::args::joint_vector("q", obj, model)?,
         None => model
             .joints()
             .iter()

@@ -29,7 +29,6 @@ use anyhow::{anyhow, Context};
 use armdyn::batch::{self, State};
 use armdyn::{Friction, Model};
 
-use crate::args::FrictionArg;
 use crate::eval_input::parse_state;
 use crate::eval_record::{
     check_record, format_record, output_line, round_record, Extras, Keys, Passive, Record,
@@ -62,8 +61,8 @@ pub struct Args {
     pub model: String,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
     /// (B q̇ + τ_c sign(q̇)).
-    #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
-    pub friction: FrictionArg,
+    #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
+    pub friction: Friction,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
     #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
@@ -143,7 +142,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
     let settings = Settings {
-        friction: args.friction.into(),
+        friction: args.friction,
         method: args.method,
         christoffel: args.christoffel,
         regressor: args.regressor,
@@ -424,10 +423,10 @@ fn evaluate_record(
     let evaluation = match settings.method {
         _ if !settings.keys.all() => selected(model, data, state, settings)?,
         Method::Recursive => batch::evaluate_state(model, data, state, friction)?.into(),
-        Method::Lagrange => batch::evaluate_state_lagrange(model, data, state, friction)?.into(),
+        Method::Lagrange => batch::evaluate_state_lagrange(model, state, friction)?.into(),
         Method::Both => {
             let recursive = batch::evaluate_state(model, data, state, friction)?;
-            let lagrange = batch::evaluate_state_lagrange(model, data, state, friction)?;
+            let lagrange = batch::evaluate_state_lagrange(model, state, friction)?;
             extras.max_difference = Some(recursive.max_abs_differences(&lagrange));
             recursive.into()
         }

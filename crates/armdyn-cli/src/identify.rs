@@ -25,8 +25,8 @@ pub struct Args {
     /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF)
     /// [default: full; with --payload none: the model's friction is taken as known, and
     /// viscous or full re-fits the arm's friction alongside the payload].
-    #[arg(long, value_enum)]
-    pub friction: Option<crate::args::FrictionArg>,
+    #[arg(long, value_parser = crate::args::FrictionParser)]
+    pub friction: Option<armdyn::Friction>,
     /// Estimate the payload (a tool, a part) carried on FRAME (a link, a fixed joint or a joint)
     /// instead of the arm's parameters: --model is then the arm without it (catalogue or
     /// identified), and the report gives the payload's ten parameters with their standard
@@ -86,7 +86,7 @@ fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
     let friction: armdyn::Friction = match (args.friction, &args.payload) {
-        (Some(f), _) => f.into(),
+        (Some(f), _) => f,
         (None, None) => armdyn::Friction::Full,
         (None, Some(_)) => armdyn::Friction::None,
     };

@@ -21,8 +21,6 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use crate::args::FrictionArg;
-
 /// Arguments of `armdyn linearize`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -44,8 +42,8 @@ pub struct Args {
     pub qdd: Option<Vec<f64>>,
     /// Friction terms in f: none, viscous (B q̇) or full (B q̇ + τ_c sign(q̇); the Coulomb term
     /// has zero derivative away from q̇ = 0).
-    #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
-    pub friction: FrictionArg,
+    #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
+    pub friction: Friction,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
     #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
@@ -298,7 +296,7 @@ fn joint_vector(model: &Model, what: &str, v: &[f64]) -> anyhow::Result<()> {
 /// Computes the JSON record of `armdyn linearize` (see the module documentation).
 pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
     let n = model.nv();
-    let friction: Friction = args.friction.into();
+    let friction: Friction = args.friction;
     let qd = args.qd.clone().unwrap_or_else(|| vec![0.0; n]);
     joint_vector(model, "q", &args.q)?;
     joint_vector(model, "qd", &qd)?;

@@ -1,6 +1,5 @@
 //! `armdyn simulate`: integrate the equation of motion, stream a CSV trajectory, plot and animate.
 
-use crate::args::FrictionArg;
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
@@ -166,8 +165,8 @@ pub struct Options {
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "torque_limits")]
     pub max_tau: Option<Vec<f64>>,
     /// Friction terms in the dynamics.
-    #[arg(long, value_enum, default_value = "full")]
-    pub friction: FrictionArg,
+    #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
+    pub friction: armdyn::Friction,
     /// Joint position limits.
     #[arg(long, value_enum, default_value = "stop")]
     pub joint_limits: LimitsArg,
@@ -619,15 +618,7 @@ fn start_state(
         (Some(q), _) => joint_vector("q0", q, model)?,
         (None, Some((q, _))) => q.clone(),
         (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
-        (None, None) => model
-            .joints()
-            .iter()
-            .map(|j| {
-                // 0.5, or the nearest limit (max/min, not clamp: no panic whatever the limits)
-                let q = j.limits.lower.map_or(0.5, |lo| lo.max(0.5));
-                j.limits.upper.map_or(q, |hi| hi.min(q))
-            })
-            .collect(),
+        (None, None) => armdyn::simulate::default_start(model),
     };
     let qd0 = match (&args.qd0, &excitation_start) {
         (Some(q), _) => joint_vector("qd0", q, model)?,
@@ -693,7 +684,7 @@ fn settings(args: &Options, model: &Model) -> anyhow::Result<Settings> {
     Ok(Settings {
         integrator,
         dt: args.dt,
-        friction: args.friction.into(),
+        friction: args.friction,
         atol: args.atol,
         rtol: args.rtol,
         joint_limits,

@@ -13,8 +13,6 @@ use armdyn::symbolic::{closed_form, sym_model, Symbols};
 use armdyn::symbolic::{render, render_by_motion, terms_of, Style};
 use armdyn::{builtin, Friction};
 
-use crate::args::FrictionArg;
-
 /// Arguments of `armdyn symbolic`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -48,8 +46,8 @@ pub struct Args {
     pub output: Option<PathBuf>,
     /// Friction terms in tau: none, viscous (B q̇) or full (B q̇ + τ_c sign(q̇)), when the
     /// model has them.
-    #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
-    pub friction: FrictionArg,
+    #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
+    pub friction: Friction,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
     #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
@@ -126,7 +124,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (true, Some(Ok(p))) => Symbols::Planar(p),
         (true, _) => Symbols::PerJoint,
     };
-    let friction: Friction = args.friction.into();
+    let friction: Friction = args.friction;
     let friction = if model.has_friction() { friction } else { Friction::None };
     let sym = sym_model(&model, &symbols, friction != Friction::None);
     let cf = closed_form(&sym, friction)?;

@@ -388,6 +388,37 @@ fn friction_generic(model: &Model, qd: &[f64], friction: Friction) -> DVector<f6
     DVector::from_fn(model.nv(), |k, _| friction.torque(&model.joints()[k], qd[k]))
 }
 
+/// Computes the joint torques on the Euler–Lagrange route, `τ = M q̈ + C q̇ + g + τ_f(q̇)`.
+///
+/// M from [`mass_matrix`], C q̇ + g from [`bias`], the friction terms selected by `friction`
+/// (as in [`crate::rnea`]; `Friction::None` gives Pinocchio's `rnea`). Length n. Allocates;
+/// O(n² d² + n³). The fast route is [`crate::rnea`].
+///
+/// # Errors
+/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`, `qd` or `qdd`.
+///
+/// ```
+/// use armdyn::{builtin, lagrange, rnea, Data, Friction};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let (q, qd, qdd) = ([0.4, -0.3], [1.0, 0.5], [0.2, -1.0]);
+/// let tau = lagrange::inverse_dynamics(&model, &q, &qd, &qdd, Friction::Full).unwrap();
+/// let fast = rnea(&model, &mut Data::new(&model), &q, &qd, &qdd, Friction::Full).unwrap();
+/// assert!((tau - fast).amax() < 1e-12);
+/// ```
+#[doc(alias = "rnea")]
+pub fn inverse_dynamics(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    friction: Friction,
+) -> Result<DVector<f64>> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    Ok(mass_matrix_generic(model, q) * DVector::from_column_slice(qdd)
+        + bias_unchecked(model, q, qd)
+        + friction_generic(model, qd, friction))
+}
+
 /// Computes the joint accelerations on the Euler–Lagrange route by a Cholesky solve,
 /// `q̈ = M⁻¹ (τ − C q̇ − B q̇ − τ_c sign(q̇) − g)`.
 ///

@@ -140,16 +140,11 @@ pub fn evaluate_state(
 /// `τ = M q̈ + C q̇ + g + τ_f`, `q̈ = M⁻¹(τ − C q̇ − g − τ_f)` by a Cholesky solve.
 ///
 /// The same output as [`evaluate_state`], from an independent implementation; O(n⁴), for
-/// checking, not speed. Allocates. `data` is used only for the friction torque.
+/// checking, not speed. Allocates (no workspace: the route allocates its own).
 ///
 /// # Errors
 /// As [`evaluate_state`].
-pub fn evaluate_state_lagrange(
-    model: &Model,
-    data: &mut Data,
-    state: &State,
-    friction: Friction,
-) -> Result<Evaluation> {
+pub fn evaluate_state_lagrange(model: &Model, state: &State, friction: Friction) -> Result<Evaluation> {
     use crate::lagrange;
     let (q, qd) = (state.q.as_slice(), state.qd.as_slice());
     let mass_matrix = lagrange::mass_matrix(model, q)?;
@@ -157,11 +152,7 @@ pub fn evaluate_state_lagrange(
     let gravity_torque = lagrange::gravity(model, q)?;
     let bias = &coriolis * DVector::from_column_slice(qd) + &gravity_torque;
     let tau = match &state.qdd {
-        Some(qdd) => {
-            model.check_vectors(&[("qdd", qdd)])?;
-            let tf = crate::friction_torque(model, data, qd, friction)?;
-            Some(&mass_matrix * DVector::from_column_slice(qdd) + &bias + tf)
-        }
+        Some(qdd) => Some(lagrange::inverse_dynamics(model, q, qd, qdd, friction)?),
         None => None,
     };
     let qdd = match &state.tau {

@@ -174,6 +174,12 @@ pub enum Error {
         /// The name asked for.
         name: String,
     },
+    /// A friction setting that names none of [`crate::Friction`]'s.
+    #[error("unknown friction '{}' (known: none, viscous, full)", one_line(echo(name).as_ref()))]
+    UnknownFriction {
+        /// The name given.
+        name: String,
+    },
     /// A simulation could not start, diverged, or could not proceed.
     #[error("{}", one_line(&.0.to_string()))]
     Simulation(Box<SimulationError>),

@@ -4,6 +4,7 @@
 //! simulator and the identification all read it from here.
 
 use super::{Joint, Model};
+use crate::error::Error;
 use crate::scalar::Real;
 
 /// Which friction terms an algorithm adds to the rigid-body dynamics.
@@ -77,5 +78,44 @@ impl Friction {
                 S::from_f64(joint.damping) * qd + coulomb
             }
         }
+    }
+}
+
+impl Friction {
+    /// Every setting, in the order of the docs: `none`, `viscous`, `full`.
+    pub const ALL: [Friction; 3] = [Friction::None, Friction::Viscous, Friction::Full];
+
+    /// Returns the setting's name on the command line, in Python and in reports: `none`,
+    /// `viscous`, `full`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Friction::None => "none",
+            Friction::Viscous => "viscous",
+            Friction::Full => "full",
+        }
+    }
+}
+
+impl std::fmt::Display for Friction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Parses a setting's [`Friction::name`].
+///
+/// ```
+/// use armdyn::Friction;
+/// assert_eq!("viscous".parse::<Friction>().unwrap(), Friction::Viscous);
+/// let e = "coulomb".parse::<Friction>().unwrap_err();
+/// assert_eq!(e.to_string(), "unknown friction 'coulomb' (known: none, viscous, full)");
+/// ```
+impl std::str::FromStr for Friction {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        Friction::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| Error::UnknownFriction { name: s.into() })
     }
 }

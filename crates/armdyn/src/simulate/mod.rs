@@ -93,7 +93,7 @@ pub use actuation::Controls;
 pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
 pub use series::{SplineReference, TorqueSeries};
-pub use settings::{effort_limits, Integrator, JointLimits, Settings};
+pub use settings::{default_start, effort_limits, Integrator, JointLimits, Settings};
 pub use sink::{Decimate, Sample, Sink, Trajectory};
 
 use crate::algorithms::energy::kinetic_energy;

@@ -121,6 +121,27 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
     model.joints().iter().map(|j| j.limits.effort.unwrap_or(f64::INFINITY)).collect()
 }
 
+/// Returns the default start positions of a simulation (`armdyn simulate` without `--q0`,
+/// Python's `Model.simulate(q0=None)`): 0.5 rad (or m) for every joint, or the nearest of its
+/// limits when 0.5 lies outside them, `max(lower, 0.5)` then `min(upper, ·)` (never a panic,
+/// whatever the limits). Allocates.
+///
+/// ```
+/// use armdyn::{builtin, simulate};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// assert_eq!(simulate::default_start(&model), vec![0.5, 0.5]);
+/// ```
+pub fn default_start(model: &Model) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let q = j.limits.lower.map_or(0.5, |lo| lo.max(0.5));
+            j.limits.upper.map_or(q, |hi| hi.min(q))
+        })
+        .collect()
+}
+
 impl Settings {
     /// Checks the settings against the model: Δt and `max_state` positive (and the tolerances
     /// for dopri5), torque limits one per joint and ≥ 0.
