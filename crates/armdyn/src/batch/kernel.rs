@@ -19,7 +19,10 @@
 //! Errors stay per state: when a group fails (a non-finite input, a singular articulated
 //! inertia in any lane), its states are evaluated again one by one on the f64 path, so the good
 //! states of the group are still filled and the error is the f64 path's, naming the joint; the
-//! functions return the lowest failing state with its error, after computing every row.
+//! functions return the lowest failing state with its error, after computing every row. A
+//! result that is not finite (finite inputs too large for double precision) is the error
+//! [`Error::Overflow`] of its state, naming the quantity ([`Kernel::check`], on the rows while
+//! they are in cache).
 //!
 //! Each worker allocates its workspaces (the transposed inputs and outputs) once and takes a
 //! `Data<Lanes<L>>` and a `Data<f64>` when it first needs them, from the spares that earlier
@@ -40,7 +43,7 @@ use crate::algorithms::gravity::{gravity, potential_energy};
 use crate::algorithms::rnea::{bias, rnea};
 use crate::algorithms::{all_terms::all_terms, coriolis::coriolis};
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{check_finite, Error, Result};
 use crate::model::Friction;
 use crate::model::Model;
 use crate::scalar::{Lanes, Real, LANES};
@@ -73,6 +76,32 @@ pub trait Kernel: Sync {
         out: &mut [S],
     ) -> Result<Option<&'d [S]>>;
 
+    /// The quantity's name in messages (`M`, `tau`, `qdd`, ...).
+    fn quantity(&self) -> &'static str;
+
+    /// Checks one state's result (its [`Kernel::width`] numbers): [`Error::Overflow`] naming the
+    /// quantity when an entry is not finite (the inputs were finite, so they were too large for
+    /// double precision). [`fill`] and [`par_fill`] check every state's result so.
+    ///
+    /// # Errors
+    /// [`Error::Overflow`].
+    #[inline]
+    fn check(&self, model: &Model, row: &[f64]) -> Result<()> {
+        let _ = model;
+        check_finite(self.quantity(), row)
+    }
+
+    /// [`Kernel::eval_into`] on one state in f64, then [`Kernel::check`]: the single-state
+    /// twin of a batch row, with the same error for a result that is not finite.
+    ///
+    /// # Errors
+    /// As [`Kernel::eval`], and [`Error::Overflow`].
+    #[inline]
+    fn eval_checked(&self, model: &Model, data: &mut Data, x: &[&[f64]], out: &mut [f64]) -> Result<()> {
+        self.eval_into(model, data, x, out)?;
+        self.check(model, out)
+    }
+
     /// [`Kernel::eval`] with the result always in `out` (copied from `data` where the
     /// algorithm left it there).
     ///
@@ -103,8 +132,9 @@ pub enum Path {
 macro_rules! kernels {
     ($(
         $(#[$doc:meta])*
-        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr;
+        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr, quantity $quantity:literal;
         |$k:ident, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr;
+        $(@check |$cm:ident, $crow:ident| $check:expr;)?
     )*) => {$(
         $(#[$doc])*
         #[derive(Clone, Copy, Debug)]
@@ -119,6 +149,14 @@ macro_rules! kernels {
             fn width(&self, $wm: &Model) -> usize {
                 $width
             }
+            fn quantity(&self) -> &'static str {
+                $quantity
+            }
+            $(
+                fn check(&self, $cm: &Model, $crow: &[f64]) -> Result<()> {
+                    $check
+                }
+            )?
             #[inline]
             #[allow(unused_variables)]
             fn eval<'d, S: Real>(
@@ -138,43 +176,43 @@ macro_rules! kernels {
 kernels! {
     /// The joint-space inertia matrix M(q) by [`crba`]: input `q`, output nv × nv (M is
     /// symmetric: its column-major storage is its row-major form).
-    MassMatrix ["q"] width(m) m.nv() * m.nv();
+    MassMatrix ["q"] width(m) m.nv() * m.nv(), quantity "M";
     |k, model, data, x, out| Ok(Some(crba(model, data, x[0])?.as_slice()));
 
     /// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by [`rnea`] with the friction it holds: inputs `q, qd,
     /// qdd`, output nv.
-    InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv();
+    InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv(), quantity "tau";
     |k, model, data, x, out| Ok(Some(rnea(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
     /// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by [`aba`] with the friction it holds: inputs `q, qd,
     /// tau`, output nv.
-    ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv();
+    ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv(), quantity "qdd";
     |k, model, data, x, out| Ok(Some(aba(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
     /// The gravity torque g(q) ([`gravity`]): input `q`, output nv.
-    GravityTorque ["q"] width(m) m.nv();
+    GravityTorque ["q"] width(m) m.nv(), quantity "g";
     |k, model, data, x, out| Ok(Some(gravity(model, data, x[0])?.as_slice()));
 
     /// The bias `C(q, q̇) q̇ + g(q)` ([`bias`]): inputs `q, qd`, output nv.
-    Bias ["q", "qd"] width(m) m.nv();
+    Bias ["q", "qd"] width(m) m.nv(), quantity "bias";
     |k, model, data, x, out| Ok(Some(bias(model, data, x[0], x[1])?.as_slice()));
 
     /// The Coriolis matrix C(q, q̇) ([`coriolis`]): inputs `q, qd`, output nv × nv row-major.
-    Coriolis ["q", "qd"] width(m) m.nv() * m.nv();
+    Coriolis ["q", "qd"] width(m) m.nv() * m.nv(), quantity "C";
     |k, model, data, x, out| {
         row_major(out, coriolis(model, data, x[0], x[1])?);
         Ok(None)
     };
 
     /// The kinetic energy ½ q̇ᵀ M q̇ ([`kinetic_energy`]): inputs `q, qd`, output 1.
-    KineticEnergy ["q", "qd"] width(m) 1;
+    KineticEnergy ["q", "qd"] width(m) 1, quantity "kinetic_energy";
     |k, model, data, x, out| {
         out[0] = kinetic_energy(model, data, x[0], x[1])?;
         Ok(None)
     };
 
     /// The potential energy `−Σ m_i gᵀ c_i` ([`potential_energy`]): input `q`, output 1.
-    PotentialEnergy ["q"] width(m) 1;
+    PotentialEnergy ["q"] width(m) 1, quantity "potential_energy";
     |k, model, data, x, out| {
         out[0] = potential_energy(model, data, x[0])?;
         Ok(None)
@@ -182,7 +220,7 @@ kernels! {
 
     /// Every term at once by [`all_terms`]: inputs `q, qd`; output M (nv², symmetric), C (nv²,
     /// row-major), g, bias (nv each), T, P, in that order ([`AllTerms::split`] names them).
-    AllTerms ["q", "qd"] width(m) 2 * m.nv() * m.nv() + 2 * m.nv() + 2;
+    AllTerms ["q", "qd"] width(m) 2 * m.nv() * m.nv() + 2 * m.nv() + 2, quantity "M";
     |k, model, data, x, out| {
         all_terms(model, data, x[0], x[1])?;
         let n = model.nv();
@@ -196,6 +234,15 @@ kernels! {
         b.copy_from_slice(data.bias.as_slice());
         (e[0], e[1]) = (data.kinetic_energy, data.potential_energy);
         Ok(None)
+    };
+    @check |model, row| {
+        let t = AllTerms::split(row, model.nv());
+        check_finite("M", t.mass_matrix)?;
+        check_finite("C", t.coriolis)?;
+        check_finite("g", t.gravity_torque)?;
+        check_finite("bias", t.bias)?;
+        check_finite("kinetic_energy", &[t.kinetic_energy])?;
+        check_finite("potential_energy", &[t.potential_energy])
     };
 }
 
@@ -370,7 +417,11 @@ fn eval_group<K: Kernel, const L: usize>(
         if let Ok(y) = kernel.eval(model, lanes, &x[..K::INPUTS], &mut ws.y) {
             // the result where the algorithm left it, or where the kernel wrote it
             unpack(y.unwrap_or(&ws.y), rows, s.width);
-            return None;
+            // every state's result finite (a lane's bits are the f64 path's, so its check is too)
+            return (0..L).find_map(|l| {
+                let row = &rows[l * s.width..(l + 1) * s.width];
+                kernel.check(model, row).err().map(|e| (first + l, e))
+            });
         }
     }
     let mut first_error = None;
@@ -380,7 +431,7 @@ fn eval_group<K: Kernel, const L: usize>(
             std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
         let row = &mut rows[l * s.width..(l + 1) * s.width];
         let scalar = ws.scalar.get_or_insert_with(|| take_data(model));
-        if let Err(e) = kernel.eval_into(model, scalar, &x[..K::INPUTS], row) {
+        if let Err(e) = kernel.eval_checked(model, scalar, &x[..K::INPUTS], row) {
             first_error = first_error.or(Some((k, e)));
         }
     }

@@ -180,6 +180,14 @@ pub enum Error {
         /// The name given.
         name: String,
     },
+    /// A result that is not finite although the inputs were: the inputs are too large for
+    /// double precision (an overflow), which a result never hides as inf or NaN where this is
+    /// returned.
+    #[error("{quantity} is not finite: the inputs are too large for double precision")]
+    Overflow {
+        /// The quantity (`M`, `C`, `g`, `tau`, `qdd`, ...).
+        quantity: &'static str,
+    },
     /// A simulation could not start, diverged, or could not proceed.
     #[error("{}", one_line(&.0.to_string()))]
     Simulation(Box<SimulationError>),
@@ -245,6 +253,28 @@ impl Error {
     /// An [`Error::Io`] for `path`.
     pub(crate) fn io(path: &str, e: &std::io::Error) -> Self {
         Error::Io { path: path.into(), kind: e.kind(), message: e.to_string() }
+    }
+}
+
+/// Checks a result: [`Error::Overflow`] naming `quantity` when an entry is infinite or NaN.
+///
+/// Branch-free over the entries (an exponent test per entry, or-ed together), so that it costs
+/// a few nanoseconds on a result still in cache.
+///
+/// ```
+/// use armdyn::error::{check_finite, Error};
+/// assert!(check_finite("tau", &[1.0, -2.0]).is_ok());
+/// let e = check_finite("tau", &[1.0, f64::INFINITY]).unwrap_err();
+/// assert_eq!(e, Error::Overflow { quantity: "tau" });
+/// assert_eq!(e.to_string(), "tau is not finite: the inputs are too large for double precision");
+/// ```
+pub fn check_finite(quantity: &'static str, values: &[f64]) -> Result<()> {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let bad = values.iter().fold(0u8, |bad, x| bad | u8::from(x.to_bits() & EXPONENT == EXPONENT));
+    if bad == 0 {
+        Ok(())
+    } else {
+        Err(Error::Overflow { quantity })
     }
 }
 
