@@ -28,7 +28,8 @@
 //! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
 //!
 //! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
-//! joint limits; divergence guard) lives in [`simulate`].
+//! joint limits; divergence guard) lives in [`simulate`]; the state-space matrices A, B of
+//! ẋ = f(x, τ) and of one integrator step in [`linearize`].
 //!
 //! ## Conventions
 //!
@@ -68,6 +69,7 @@ pub mod error;
 pub mod identify;
 mod joint;
 pub mod lagrange;
+pub mod linearize;
 pub mod loaders;
 pub mod model;
 mod rng;

@@ -26,7 +26,7 @@ const LAYERS: &[&[&str]] = &[
     &["builtin", "batch"],
     &["symbolic"],
     &["simulate"],
-    &["identify"],
+    &["identify", "linearize"],
     &["spec"],
 ];
 

@@ -266,6 +266,20 @@ pub enum SimulationError {
         /// The relative tolerance.
         rtol: f64,
     },
+    /// The step Jacobians of [`crate::linearize`] are not defined for this integrator.
+    #[error(
+        "the step Jacobians are defined for euler, semi-implicit-euler, rk4 and implicit-euler, not {integrator}"
+    )]
+    StepJacobianUnsupported {
+        /// The integrator's name.
+        integrator: &'static str,
+    },
+    /// Implicit Euler's step Jacobian `(1 − h A⁺)⁻¹` does not exist.
+    #[error("implicit Euler: 1 − h A is singular at dt = {dt} s")]
+    SingularStepMatrix {
+        /// The step (s).
+        dt: f64,
+    },
     /// Implicit Euler's Newton matrix is singular.
     #[error("implicit Euler: singular Newton matrix at step {step}, t = {t} s")]
     SingularNewton {
