@@ -8,7 +8,6 @@
 use anyhow::Context;
 use armdyn::identify::{self, Columns, Log, Method};
 use armdyn::Model;
-use serde_json::json;
 
 /// Arguments of `armdyn identify`.
 #[derive(clap::Args)]
@@ -72,14 +71,7 @@ pub enum MethodArg {
 
 /// The URDF text of a model spec, if it is one: a built-in real arm or a .urdf file.
 fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
-    if let Some(robot) = armdyn::builtin::robots::find(spec) {
-        return Ok(Some((robot.urdf.to_string(), format!("builtin:{}", robot.name))));
-    }
-    if spec.to_ascii_lowercase().ends_with(".urdf") {
-        let text = std::fs::read_to_string(spec).with_context(|| format!("cannot read '{spec}'"))?;
-        return Ok(Some((text, spec.to_string())));
-    }
-    Ok(None)
+    Ok(armdyn::ModelSpec::parse(spec)?.urdf_text()?)
 }
 
 /// Runs `armdyn identify`.
@@ -125,15 +117,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return crate::identify_payload::run(&model, run);
     }
     let id = identify::identify(&model, &log, columns, method)?;
-    report(&model, &log, &id, method);
+    for line in id.summary(&model, &log, method) {
+        crate::outln!("{line}");
+    }
     let identified = identify::model_with_parameters(&model, columns, &id.parameters);
     if let Some(path) = &args.output {
-        let json = to_json(&model, &log, &id, method, identified.as_ref().ok());
+        let json = id.report(&model, &log, method, identified.as_ref().ok());
         std::fs::write(path, serde_json::to_string_pretty(&json)? + "\n")
             .with_context(|| format!("cannot write '{path}'"))?;
         crate::outln!("wrote {path}");
     }
-    let validation = args.validate.as_deref().map(|path| validate(&model, columns, &id, path)).transpose()?;
+    let validation = args.validate.as_deref().map(|path| validate(&model, &id, path)).transpose()?;
     if let Some(path) = &args.plot {
         plot(path, &model, validation.as_ref().unwrap_or(&log), &id)?;
         crate::outln!("wrote {path} (measured torques and the two models' predictions)");
@@ -165,127 +159,11 @@ fn list_base_parameters(model: &Model, columns: Columns) -> anyhow::Result<()> {
 
 /// `--validate LOG`: the relative RMS torque error of the catalogue and of the identified
 /// parameters on a held-out log (printed); the log, for the plot.
-fn validate(
-    model: &Model,
-    columns: Columns,
-    id: &identify::Identification,
-    path: &str,
-) -> anyhow::Result<Log> {
+fn validate(model: &Model, id: &identify::Identification, path: &str) -> anyhow::Result<Log> {
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
     let held_out = Log::from_csv(&text, path, model)?;
-    let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
-        let (mut num, mut den) = (0.0, 0.0);
-        for r in 0..held_out.t.len() {
-            let (q, qd, qdd) = (&held_out.q[r], &held_out.qd[r], &held_out.qdd[r]);
-            let tau = identify::predicted_torque(model, columns, p, q, qd, qdd)?;
-            for (j, measured) in held_out.tau[r].iter().enumerate() {
-                num += (tau[j] - measured).powi(2);
-                den += measured * measured;
-            }
-        }
-        Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
-    };
-    crate::outln!(
-        "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
-        held_out.t.len(),
-        error(&id.catalogue)?,
-        error(&id.parameters)?
-    );
+    crate::outln!("{}", identify::validate(model, id, &held_out)?.summary(path));
     Ok(held_out)
-}
-
-fn method_name(method: Method) -> &'static str {
-    method.name()
-}
-
-fn report(model: &Model, log: &Log, id: &identify::Identification, method: Method) {
-    crate::outln!(
-        "model {}: {} samples, {} parameters, {} base parameters; method {}",
-        model.name,
-        log.t.len(),
-        id.names.len(),
-        id.base.len(),
-        method_name(method)
-    );
-    for note in &log.notes {
-        crate::outln!("note: {note}");
-    }
-    crate::outln!(
-        "fit: relative error {:.3e}; condition number {:.3e}; RMS residual per joint (N·m): {}",
-        id.fit.relative_error,
-        id.fit.condition_number,
-        id.fit.rms_residual.iter().map(|r| format!("{r:.3e}")).collect::<Vec<_>>().join(", ")
-    );
-    if let Some(p) = &id.physical {
-        crate::outln!(
-            "physical: RMS residual {:.3e} (least squares {:.3e}, ratio {:.4}); barrier and pull toward the catalogue down to {:.0e} of their start",
-            p.rms,
-            p.least_squares_rms,
-            p.rms / p.least_squares_rms.max(f64::MIN_POSITIVE),
-            p.final_weight
-        );
-    }
-    for w in &id.warnings {
-        crate::outln!("warning: {w}");
-    }
-}
-
-fn to_json(
-    model: &Model,
-    log: &Log,
-    id: &identify::Identification,
-    method: Method,
-    identified: Option<&Model>,
-) -> serde_json::Value {
-    let base_names = id.base.names(&id.names);
-    let base: Vec<serde_json::Value> = base_names
-        .iter()
-        .zip(id.beta.iter())
-        .map(|(name, value)| json!({ "combination": name, "value": value }))
-        .collect();
-    let bodies: Vec<serde_json::Value> = identified
-        .map(|m| {
-            m.joints()
-                .iter()
-                .map(|j| {
-                    json!({
-                        "joint": j.name,
-                        "link": j.link,
-                        "mass": j.body.mass,
-                        "com": j.body.com().as_slice(),
-                        "inertia_about_com": j.body.inertia_com().row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
-                        "damping": j.damping,
-                        "friction": j.friction,
-                    })
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    json!({
-        "model": model.name,
-        "joints": model.joint_names(),
-        "method": method_name(method),
-        "samples": log.t.len(),
-        "notes": log.notes,
-        "parameter_names": id.names,
-        "parameters": id.parameters.as_slice(),
-        "catalogue": id.catalogue.as_slice(),
-        "base_parameters": base,
-        "bodies": bodies,
-        "physically_consistent": identified.is_some(),
-        "fit": {
-            "relative_error": id.fit.relative_error,
-            "condition_number": id.fit.condition_number,
-            "rms_residual": id.fit.rms_residual,
-        },
-        "physical_fit": id.physical.as_ref().map(|p| json!({
-            "rms_residual": p.rms,
-            "least_squares_rms_residual": p.least_squares_rms,
-            "final_weight": p.final_weight,
-            "newton_steps": p.newton_steps,
-        })),
-        "warnings": id.warnings,
-    })
 }
 
 /// The comparison plot: measured τ, the catalogue's prediction and the identified one, on at most

@@ -131,6 +131,29 @@ impl ModelSpec {
     }
 }
 
+impl ModelSpec {
+    /// The URDF text of a spec that is one, with the name it goes by in messages: a built-in
+    /// real arm (`builtin:<name>`) or a `.urdf` file (read now); `None` for the others (TOML,
+    /// MJCF, planar, Puma 560, random). For writing an identified arm back as a URDF
+    /// ([`crate::loaders::urdf_write::with_dynamics`]).
+    ///
+    /// # Errors
+    /// [`Error::Io`] when the file cannot be read.
+    pub fn urdf_text(&self) -> Result<Option<(String, String)>> {
+        match self {
+            ModelSpec::Robot(name) => {
+                Ok(robots::find(name).map(|r| (r.urdf.to_string(), format!("builtin:{}", r.name))))
+            }
+            ModelSpec::Urdf(path) => {
+                let text =
+                    std::fs::read_to_string(path).map_err(|e| Error::io(&path.to_string_lossy(), &e))?;
+                Ok(Some((text, path.to_string_lossy().into_owned())))
+            }
+            _ => Ok(None),
+        }
+    }
+}
+
 impl std::str::FromStr for ModelSpec {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {

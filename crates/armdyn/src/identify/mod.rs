@@ -28,6 +28,7 @@ mod log_samples;
 mod payload;
 mod payload_report;
 mod physical;
+mod report;
 
 pub use base::{base_from_stack, base_parameters, BaseParameters};
 pub use excitation::{payload_excitation, PayloadExcitation};
@@ -35,6 +36,7 @@ pub use log::{savitzky_golay_derivative, Log, SAVITZKY_GOLAY_HALF_WIDTH};
 pub use payload::{estimate_payload, payload_parameters, PayloadEstimate, PayloadOptions};
 pub use payload_report::relative_rms;
 pub use physical::{physical_check, PhysicalFit};
+pub use report::{predictions, validate, Validation};
 
 use crate::algorithms::regressor::{
     body_from_parameters, body_parameters, joint_torque_regressor, Regressor, BODY_PARAMETERS,
