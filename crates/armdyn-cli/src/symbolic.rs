@@ -7,11 +7,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use armdyn::symbolic::Symbols;
 use armdyn::symbolic::{self as codegen, Language};
 use armdyn::symbolic::{self as document, Selection};
-use armdyn::symbolic::{closed_form, sym_model, Symbols};
-use armdyn::symbolic::{render, render_by_motion, terms_of, Style};
-use armdyn::{builtin, Friction};
 
 /// Arguments of `armdyn symbolic`.
 #[derive(clap::Args)]
@@ -47,7 +45,7 @@ pub struct Args {
     /// Friction terms in tau: none, viscous (B q̇) or full (B q̇ + τ_c sign(q̇)), when the
     /// model has them.
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
-    pub friction: Friction,
+    pub friction: armdyn::Friction,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
     #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
@@ -104,36 +102,20 @@ fn parse_name(s: &str) -> Result<String, String> {
     }
 }
 
-/// The model's name as an identifier (`planar2`, `puma560`, `random_tree_5_3`).
-fn default_prefix(name: &str) -> String {
-    let mut s: String =
-        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
-    if !s.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') {
-        s.insert(0, '_');
-    }
-    s
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = armdyn::load_model(&args.model)?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
-    let symbols = match (args.symbols, builtin::parse_planar_params(&args.model)) {
-        (false, _) => Symbols::Numeric,
-        (true, Some(Ok(p))) => Symbols::Planar(p),
-        (true, _) => Symbols::PerJoint,
-    };
-    let friction: Friction = args.friction;
-    let friction = if model.has_friction() { friction } else { Friction::None };
-    let sym = sym_model(&model, &symbols, friction != Friction::None);
-    let cf = closed_form(&sym, friction)?;
+    let symbols = Symbols::for_spec(&args.model, args.symbols);
+    let armdyn::symbolic::Derived { sym, cf, friction } =
+        armdyn::symbolic::derive(&model, &symbols, args.friction)?;
     let what = args.what;
-    let prefix = args.name.clone().unwrap_or_else(|| default_prefix(&model.name));
+    let prefix = args.name.clone().unwrap_or_else(|| armdyn::symbolic::default_prefix(&model.name));
     let text = match args.format {
         Format::Text => document::text(&sym, &cf, what),
         Format::Latex => document::latex(&sym, &cf, what),
-        Format::Json => json(&sym, &cf, what),
+        Format::Json => document::json(&sym, &cf, what),
         Format::Derivation => armdyn::symbolic::derivation(&sym, &cf, what),
         Format::Python => codegen::generate(&sym, &cf, friction, Language::Python, &prefix)?.source,
         Format::C => codegen::generate(&sym, &cf, friction, Language::C, &prefix)?.source,
@@ -146,50 +128,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         _ => crate::out!("{text}"),
     }
     Ok(())
-}
-
-/// The JSON document: `{"model", "nv", "variables", "parameters", "M", "C", "g", "tau"}`, every
-/// expression a string in SymPy syntax.
-fn json(sym: &armdyn::symbolic::SymModel, cf: &armdyn::symbolic::ClosedForm, what: Selection) -> String {
-    let n = sym.ring.n;
-    let s = |x: &str| serde_json::to_string(x).unwrap_or_default();
-    let names = |p: &str| (1..=n).map(|i| s(&format!("{p}{i}"))).collect::<Vec<_>>().join(", ");
-    let expr = |p: &armdyn::symbolic::Poly| s(&render(p, sym, Style::Sympy));
-    let mut out = format!("{{\n  \"model\": {},\n  \"nv\": {n},\n", s(&sym.name));
-    out.push_str(&format!(
-        "  \"variables\": {{\"q\": [{}], \"qd\": [{}], \"qdd\": [{}]}},\n",
-        names("q"),
-        names("qd"),
-        names("qdd")
-    ));
-    let params: Vec<String> =
-        sym.ring.params.iter().zip(&sym.values).map(|(p, v)| format!("{}: {v:?}", s(p))).collect();
-    out.push_str(&format!("  \"parameters\": {{{}}}", params.join(", ")));
-    let matrix = |m: &[Vec<armdyn::symbolic::Poly>]| {
-        let rows: Vec<String> =
-            m.iter().map(|r| format!("[{}]", r.iter().map(expr).collect::<Vec<_>>().join(", "))).collect();
-        format!("[\n    {}\n  ]", rows.join(",\n    "))
-    };
-    let vector = |v: &[armdyn::symbolic::Poly]| {
-        format!("[\n    {}\n  ]", v.iter().map(expr).collect::<Vec<_>>().join(",\n    "))
-    };
-    // τ by motion factors: (m_11) qdd1 + ... + (gravity)
-    let tau_expr = |p: &armdyn::symbolic::Poly| s(&render_by_motion(&terms_of(p, sym), sym, Style::Sympy));
-    let tau = |v: &[armdyn::symbolic::Poly]| {
-        format!("[\n    {}\n  ]", v.iter().map(tau_expr).collect::<Vec<_>>().join(",\n    "))
-    };
-    if what.m {
-        out.push_str(&format!(",\n  \"M\": {}", matrix(&cf.m)));
-    }
-    if what.c {
-        out.push_str(&format!(",\n  \"C\": {}", matrix(&cf.c)));
-    }
-    if what.g {
-        out.push_str(&format!(",\n  \"g\": {}", vector(&cf.g)));
-    }
-    if what.tau {
-        out.push_str(&format!(",\n  \"tau\": {}", tau(&cf.tau)));
-    }
-    out.push_str("\n}\n");
-    out
 }

@@ -1,6 +1,7 @@
-//! Whole documents of closed forms: plain text and LaTeX, with the shorthands declared.
+//! Whole documents of closed forms: plain text and LaTeX, with the shorthands declared; JSON with
+//! every expression in SymPy syntax.
 
-use super::display::{render_by_motion, render_terms, shorthands, terms_of, Style, Term};
+use super::display::{render, render_by_motion, render_terms, shorthands, terms_of, Style, Term};
 use super::poly::Poly;
 use super::{ClosedForm, SymModel};
 
@@ -178,4 +179,66 @@ pub fn latex(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
         out.push_str(&format!("% parameters: {line}\n"));
     }
     out
+}
+
+/// The closed forms as a JSON document, `{"model", "nv", "variables", "parameters", "M", "C",
+/// "g", "tau"}` (the selected quantities), every expression a string in SymPy syntax (τ by motion
+/// factors: `(m_11)*qdd1 + ... + (gravity)`), the parameters with their values in the model.
+/// What `armdyn symbolic --format json` prints and Python's `Model.symbolic` reads.
+pub fn json(sym: &SymModel, cf: &ClosedForm, what: Selection) -> String {
+    let n = sym.ring.n;
+    let s = |x: &str| serde_json::to_string(x).unwrap_or_default();
+    let names = |p: &str| (1..=n).map(|i| s(&format!("{p}{i}"))).collect::<Vec<_>>().join(", ");
+    let expr = |p: &Poly| s(&render(p, sym, Style::Sympy));
+    let mut out = format!("{{\n  \"model\": {},\n  \"nv\": {n},\n", s(&sym.name));
+    out.push_str(&format!(
+        "  \"variables\": {{\"q\": [{}], \"qd\": [{}], \"qdd\": [{}]}},\n",
+        names("q"),
+        names("qd"),
+        names("qdd")
+    ));
+    let params: Vec<String> =
+        sym.ring.params.iter().zip(&sym.values).map(|(p, v)| format!("{}: {v:?}", s(p))).collect();
+    out.push_str(&format!("  \"parameters\": {{{}}}", params.join(", ")));
+    let matrix = |m: &[Vec<Poly>]| {
+        let rows: Vec<String> =
+            m.iter().map(|r| format!("[{}]", r.iter().map(expr).collect::<Vec<_>>().join(", "))).collect();
+        format!("[\n    {}\n  ]", rows.join(",\n    "))
+    };
+    let vector =
+        |v: &[Poly]| format!("[\n    {}\n  ]", v.iter().map(expr).collect::<Vec<_>>().join(",\n    "));
+    // τ by motion factors: (m_11) qdd1 + ... + (gravity)
+    let tau_expr = |p: &Poly| s(&render_by_motion(&terms_of(p, sym), sym, Style::Sympy));
+    let tau =
+        |v: &[Poly]| format!("[\n    {}\n  ]", v.iter().map(tau_expr).collect::<Vec<_>>().join(",\n    "));
+    if what.m {
+        out.push_str(&format!(",\n  \"M\": {}", matrix(&cf.m)));
+    }
+    if what.c {
+        out.push_str(&format!(",\n  \"C\": {}", matrix(&cf.c)));
+    }
+    if what.g {
+        out.push_str(&format!(",\n  \"g\": {}", vector(&cf.g)));
+    }
+    if what.tau {
+        out.push_str(&format!(",\n  \"tau\": {}", tau(&cf.tau)));
+    }
+    out.push_str("\n}\n");
+    out
+}
+
+/// A model's name as an identifier, the default prefix of generated code (`planar2`, `puma560`,
+/// `random_tree_5_3`): lower-case letters, digits and `_`, not starting with a digit.
+///
+/// ```
+/// assert_eq!(armdyn::symbolic::default_prefix("random-tree:5:3"), "random_tree_5_3");
+/// assert_eq!(armdyn::symbolic::default_prefix("2link"), "_2link");
+/// ```
+pub fn default_prefix(name: &str) -> String {
+    let mut s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
+    if !s.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') {
+        s.insert(0, '_');
+    }
+    s
 }

@@ -49,12 +49,51 @@ pub(crate) mod unrolled;
 pub use codegen::{generate, Generated, Language, Route};
 pub use derivation::derivation;
 pub use display::{render, render_by_motion, terms_of, Style};
-pub use document::{latex, text, Selection};
+pub use document::{default_prefix, json, latex, text, Selection};
 pub use expr::OpCount;
 pub use lagrange::{closed_form, ClosedForm};
 pub use params::{sym_model, SymJoint, SymModel, Symbols};
 pub use parse::parse_expression;
 pub use poly::{Poly, Ring, Var};
+
+use crate::Friction;
+
+impl Symbols {
+    /// The symbols for a model given by its spec (`armdyn symbolic --symbols`, Python's
+    /// `Model.symbolic(symbols=True)`): numbers unless `named`; with it the lecture's names for a
+    /// planar spec (`planar2`, `planar3:m1=2`) and the per-joint names for every other model.
+    pub fn for_spec(spec: &str, named: bool) -> Symbols {
+        match (named, crate::builtin::parse_planar_params(spec)) {
+            (false, _) => Symbols::Numeric,
+            (true, Some(Ok(p))) => Symbols::Planar(p),
+            (true, _) => Symbols::PerJoint,
+        }
+    }
+}
+
+/// A model's closed forms with what they were derived from (see [`derive`]).
+#[derive(Clone, Debug)]
+pub struct Derived {
+    /// The engine's model: its constants as numbers or parameters.
+    pub sym: SymModel,
+    /// M, ∂M/∂q, C, P, g, τ.
+    pub cf: ClosedForm,
+    /// The friction terms τ holds: the ones asked for, or none when the model has no friction.
+    pub friction: Friction,
+}
+
+/// Derives the closed forms of `model` with its constants as `symbols` says and the friction
+/// terms `friction` in τ (none when the model has no friction: then no friction parameters
+/// either), as `armdyn symbolic` does before printing them.
+///
+/// # Errors
+/// As [`closed_form`].
+pub fn derive(model: &crate::Model, symbols: &Symbols, friction: Friction) -> crate::Result<Derived> {
+    let friction = if model.has_friction() { friction } else { Friction::None };
+    let sym = sym_model(model, symbols, friction != Friction::None);
+    let cf = closed_form(&sym, friction)?;
+    Ok(Derived { sym, cf, friction })
+}
 
 /// The value of every variable slot of `model.ring` at a state: sᵢ = sin qᵢ, cᵢ = cos qᵢ
 /// (revolute), qᵢ (prismatic), q̇ᵢ, q̈ᵢ, sign(q̇ᵢ) (with sign(0) = 0) and the parameters' values
