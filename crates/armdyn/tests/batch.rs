@@ -1,7 +1,7 @@
 //! Batch evaluation: parallel results equal sequential ones bit for bit, in input order, and
 //! equal the single-state algorithms.
 
-use armdyn::batch::kernel::{self, InverseDynamics, MassMatrix, Path};
+use armdyn::batch::kernel::{self, InverseDynamics, Kernel, MassMatrix, Path};
 use armdyn::batch::{self, State};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{aba, coriolis, rnea, Data, Error, Friction};
@@ -108,4 +108,38 @@ fn kernels_report_the_lowest_failing_row() {
     assert_eq!(out[4 * 99 + 3], 1.0, "every row is computed");
     // zero states
     assert_eq!(kernel::fill(&model, &MassMatrix, &[&[]], &mut [], Path::Lanes), Ok(()));
+}
+
+#[test]
+fn a_result_that_overflows_is_an_error_of_its_state_naming_the_quantity() {
+    // finite inputs too large for double precision: q̇² overflows in C q̇ (issue #32)
+    let model = armdyn::load_model("ur5").unwrap();
+    let n = model.nv();
+    let states = 37;
+    let mut qd = vec![0.3; states * n];
+    for k in [21, 30] {
+        qd[k * n..(k + 1) * n].fill(1e308);
+    }
+    let (q, qdd) = (vec![0.2; states * n], vec![0.0; states * n]);
+    for path in [Path::Lanes, Path::Scalar] {
+        let mut out = vec![f64::NAN; states * n];
+        let kernel = InverseDynamics(Friction::None);
+        let (row, e) = kernel::par_fill(&model, &kernel, &[&q, &qd, &qdd], &mut out, path).unwrap_err();
+        assert_eq!((row, &e), (21, &Error::Overflow { quantity: "tau" }), "{path:?}");
+        assert_eq!(e.to_string(), "tau is not finite: the inputs are too large for double precision");
+        // the other states are computed, and a single state says the same
+        assert!(out[..21 * n].iter().chain(&out[31 * n..]).all(|x| x.is_finite()), "{path:?}");
+        let mut data = Data::new(&model);
+        let mut one = vec![0.0; n];
+        let x: [&[f64]; 3] = [&q[..n], &qd[21 * n..22 * n], &qdd[..n]];
+        assert_eq!(
+            kernel.eval_checked(&model, &mut data, &x, &mut one),
+            Err(Error::Overflow { quantity: "tau" })
+        );
+    }
+    // every term at once names the first part that overflows (C, before the bias)
+    let mut out = vec![0.0; states * batch::kernel::AllTerms.width(&model)];
+    let (row, e) =
+        kernel::fill(&model, &batch::kernel::AllTerms, &[&q, &qd], &mut out, Path::Lanes).unwrap_err();
+    assert_eq!((row, e), (21, Error::Overflow { quantity: "C" }));
 }
