@@ -10,28 +10,37 @@
 Every state function takes one state, arrays of shape (nv,), or a batch, shape (N, nv), and
 returns the per-state result or a stack of them; batches run in Rust on all cores with the GIL
 released. See `armdyn.Model`, `armdyn.Lagrange`, `armdyn.Trajectory` (`to_html`: its 3-D page),
-`armdyn.View` (`Model.view(q)`); `armdyn.sweep` runs many
+`armdyn.View` (`Model.view(q)`), `armdyn.identify` (`armdyn.Identification`),
+`armdyn.Linearization` (`Model.linearize`), `armdyn.ClosedForm` (`Model.symbolic`); `armdyn.sweep` runs many
 simulations and dynamics samples at once, in-process or on Ray (`from armdyn import sweep`).
 """
 
 from ._armdyn import (
+    ClosedForm,
+    Identification,
     Lagrange,
+    Linearization,
     Model,
     ModelError,
     SimulationError,
     Trajectory,
     View,
     __version__,
+    identify,
     load,
 )
 
 __all__ = [
+    "ClosedForm",
+    "Identification",
     "Lagrange",
+    "Linearization",
     "Model",
     "ModelError",
     "SimulationError",
     "Trajectory",
     "View",
     "__version__",
+    "identify",
     "load",
 ]

@@ -68,3 +68,26 @@ pub fn path_arg(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
     let p = obj.py().import("os")?.getattr("fsdecode")?.call1((obj,))?;
     p.extract().map_err(|_| invalid(format!("{name} must be a str or an os.PathLike giving a str")))
 }
+
+/// Writes `bytes` to `path` whole or not at all (a temporary file beside it, then renamed over
+/// it); `OSError` naming the path when it cannot.
+pub fn write_whole(py: Python<'_>, path: &str, bytes: &[u8]) -> PyResult<()> {
+    use std::io::Write;
+    let target = std::path::Path::new(path);
+    let fail =
+        |e: std::io::Error| pyo3::exceptions::PyOSError::new_err(format!("cannot write '{path}': {e}"));
+    let name = target.file_name().ok_or_else(|| fail(std::io::Error::other("not a file name")))?;
+    let tmp = target.with_file_name(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
+    let written = py.detach(|| {
+        std::fs::File::create(&tmp)
+            .and_then(|mut f| {
+                f.write_all(bytes)?;
+                f.sync_all()
+            })
+            .and_then(|()| std::fs::rename(&tmp, target))
+    });
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
+}

@@ -9,6 +9,7 @@
 //! owns the result buffer.
 
 use crate::errors::{batch_error, invalid, value_error};
+use armdyn::algorithms::regressor::Regressor;
 use armdyn::batch::kernel::{self, Kernel, Path};
 use armdyn::{Data, Derivatives, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
@@ -66,21 +67,29 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f6
     Ok(v)
 }
 
-/// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] made on first use.
+/// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] and a
+/// [`Regressor`] made on first use.
 pub struct Work {
     pub data: Data,
     derivatives: Option<Derivatives>,
+    regressor: Option<Regressor>,
 }
 
 impl Work {
     pub fn new(model: &Model) -> Self {
-        Self { data: Data::new(model), derivatives: None }
+        Self { data: Data::new(model), derivatives: None, regressor: None }
     }
 
     /// The `Data` and the `Derivatives` (made now on the first use).
     pub fn with_derivatives(&mut self, model: &Model) -> (&mut Data, &mut Derivatives) {
         let derivatives = self.derivatives.get_or_insert_with(|| Derivatives::new(model));
         (&mut self.data, derivatives)
+    }
+
+    /// The `Data` and the `Regressor` (made now on the first use).
+    pub fn with_regressor(&mut self, model: &Model) -> (&mut Data, &mut Regressor) {
+        let regressor = self.regressor.get_or_insert_with(|| Regressor::new(model));
+        (&mut self.data, regressor)
     }
 }
 
@@ -134,6 +143,26 @@ impl Evaluator<'_> {
         }
     }
 
+    /// `f` on one state into the caller's `out`, whole or not at all: computed into scratch
+    /// (on the stack for up to 64 numbers) and copied into `out` only when `f` succeeds, so an
+    /// error (a bad input, an overflow) leaves `out` as it was.
+    fn eval_whole<const K: usize, F>(&self, f: &F, inputs: [&[f64]; K], out: &mut [f64]) -> armdyn::Result<()>
+    where
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+    {
+        let mut stack = [0.0; 64];
+        let mut heap = Vec::new();
+        let scratch = if out.len() <= stack.len() {
+            &mut stack[..out.len()]
+        } else {
+            heap.resize(out.len(), 0.0);
+            &mut heap[..]
+        };
+        self.eval_one(f, inputs, scratch)?;
+        out.copy_from_slice(scratch);
+        Ok(())
+    }
+
     /// Evaluates one state into a new array (or a float for a scalar result).
     fn single<'py, const K: usize, F>(
         &self,
@@ -157,6 +186,12 @@ impl Evaluator<'_> {
         run(fresh_slice(&mut array)?).map_err(value_error)?;
         Ok(array.into_any())
     }
+}
+
+/// [`armdyn::error::check_finite`] on each of `names.len()` equal parts of `out`, in order.
+fn check_parts(names: &[&'static str], out: &[f64]) -> armdyn::Result<()> {
+    let part = out.len().checked_div(names.len()).unwrap_or(0).max(1);
+    names.iter().zip(out.chunks(part)).try_for_each(|(name, x)| armdyn::error::check_finite(name, x))
 }
 
 /// How the inputs of one call are shaped.
@@ -222,17 +257,25 @@ impl Evaluator<'_> {
     /// `out_shape` is the shape of one state's result (`[]` for a scalar, returned as a float;
     /// `[nv]`, `[nv, nv]`, ...); `f` writes it in C order into `out` and must check its inputs
     /// through the library (lengths, finiteness) before indexing them. A batch's result has the
-    /// shape `(N, *out_shape)`; its rows are the same bits as single calls.
+    /// shape `(N, *out_shape)`; its rows are the same bits as single calls. The result is
+    /// checked as the library's kernels check theirs: split into `names.len()` equal parts, a
+    /// part that is not finite is the error `<name> is not finite: the inputs are too large for
+    /// double precision` (`Error::Overflow`).
     pub fn call<'py, const K: usize, F>(
         &self,
         py: Python<'py>,
         args: [(&str, &Bound<'py, PyAny>); K],
         out_shape: &[usize],
+        names: &'static [&'static str],
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
         F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
     {
+        let f = move |m: &Model, w: &mut Work, x: [&[f64]; K], out: &mut [f64]| {
+            f(m, w, x, out)?;
+            check_parts(names, out)
+        };
         let model = self.model;
         let nv = model.nv();
         self.run(py, args, out_shape, &f, Fresh::Zeroed, |inputs, out, n| {
@@ -256,7 +299,7 @@ impl Evaluator<'_> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model;
         let single = |m: &Model, w: &mut Work, x: [&[f64]; K], out: &mut [f64]| {
-            kernel.eval_into(m, &mut w.data, &x, out)
+            kernel.eval_checked(m, &mut w.data, &x, out)
         };
         let batch = |inputs: &[Vec<f64>], out: &mut [f64], _| {
             let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
@@ -289,7 +332,7 @@ impl Evaluator<'_> {
         // shape that shares no memory with them: read and write in place.
         if let Some(slices) = c_vectors(&args) {
             if let Some(values) = c_out(out, out_shape, &slices) {
-                self.eval_one(f, slices, values).map_err(value_error)?;
+                self.eval_whole(f, slices, values).map_err(value_error)?;
                 return Ok(out.clone());
             }
         }
@@ -307,8 +350,10 @@ impl Evaluator<'_> {
         match layout {
             Layout::Single => {
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &inputs[k][..]);
-                self.eval_one(f, slices, values).map_err(value_error)?;
+                self.eval_whole(f, slices, values).map_err(value_error)?;
             }
+            // (on an error, the rows of the states that succeeded are written: a batch is not
+            // copied through scratch, which would cost as much as computing it)
             Layout::Batch(n) => {
                 py.detach(|| batch(&inputs, values, n)).map_err(|(k, e)| batch_error(k, e))?;
             }

@@ -38,7 +38,7 @@ impl PyLagrange {
     /// (nv, nv) or (N, nv, nv).
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, _, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, nv], &["M"], |m, _, [q], out| {
             out.copy_from_slice(lagrange::mass_matrix(m, q)?.as_slice());
             Ok(())
         })
@@ -52,7 +52,7 @@ impl PyLagrange {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv, nv], move |m, _, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, nv, nv], &["dM_dq"], move |m, _, [q], out| {
             for (k, dm) in lagrange::mass_matrix_derivatives(m, q)?.iter().enumerate() {
                 out[k * nv * nv..(k + 1) * nv * nv].copy_from_slice(dm.as_slice());
             }
@@ -69,7 +69,7 @@ impl PyLagrange {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], |m, _, [q, qd], out| {
+        self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], &["C"], |m, _, [q, qd], out| {
             write_row_major(&lagrange::coriolis(m, q, qd)?, out);
             Ok(())
         })
@@ -78,7 +78,7 @@ impl PyLagrange {
     /// g(q) = ∂P/∂q. q: (nv,) or (N, nv) → (nv,) or (N, nv).
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv], |m, _, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv], &["g"], |m, _, [q], out| {
             out.copy_from_slice(lagrange::gravity(m, q)?.as_slice());
             Ok(())
         })
@@ -92,7 +92,7 @@ impl PyLagrange {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv], |m, _, [q, qd], out| {
+        self.eval().call(py, [("q", q), ("qd", qd)], &[nv], &["bias"], |m, _, [q, qd], out| {
             out.copy_from_slice(lagrange::bias(m, q, qd)?.as_slice());
             Ok(())
         })
@@ -110,10 +110,16 @@ impl PyLagrange {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], move |m, _, [q, qd, qdd], out| {
-            out.copy_from_slice(lagrange::inverse_dynamics(m, q, qd, qdd, fr)?.as_slice());
-            Ok(())
-        })
+        self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            &[nv],
+            &["tau"],
+            move |m, _, [q, qd, qdd], out| {
+                out.copy_from_slice(lagrange::inverse_dynamics(m, q, qd, qdd, fr)?.as_slice());
+                Ok(())
+            },
+        )
     }
 
     /// q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by a Cholesky solve. q, qd, tau: (nv,) or (N, nv) →
@@ -129,10 +135,16 @@ impl PyLagrange {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], move |m, _, [q, qd, tau], out| {
-            out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());
-            Ok(())
-        })
+        self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("tau", tau)],
+            &[nv],
+            &["qdd"],
+            move |m, _, [q, qd, tau], out| {
+                out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());
+                Ok(())
+            },
+        )
     }
 
     /// T = ½ q̇ᵀ M(q) q̇. q, qd: (nv,) or (N, nv) → float or (N,).
@@ -142,7 +154,7 @@ impl PyLagrange {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q), ("qd", qd)], &[], |m, _, [q, qd], out| {
+        self.eval().call(py, [("q", q), ("qd", qd)], &[], &["kinetic_energy"], |m, _, [q, qd], out| {
             out[0] = lagrange::kinetic_energy(m, q, qd)?;
             Ok(())
         })
@@ -150,7 +162,7 @@ impl PyLagrange {
 
     /// P = −Σ_i m_i gᵀ c_i(q). q: (nv,) or (N, nv) → float or (N,).
     fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q)], &[], |m, _, [q], out| {
+        self.eval().call(py, [("q", q)], &[], &["potential_energy"], |m, _, [q], out| {
             out[0] = lagrange::potential_energy(m, q)?;
             Ok(())
         })

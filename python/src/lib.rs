@@ -6,6 +6,10 @@
 //! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
 //! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
+//! | `identify.rs` | `armdyn.identify`, `armdyn.Identification` (the library's `identify`, its report and validation) |
+//! | `linearize.rs` | `Model.linearize`, `armdyn.Linearization` (the library's `linearize`) |
+//! | `symbolic.rs` | `Model.symbolic`, `armdyn.ClosedForm` (the library's `symbolic`: text, LaTeX, JSON, code, SymPy) |
+//! | `log.rs` | a recorded trajectory (CSV path or arrays) as the library's `identify::Log` |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
 //! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
 //! | `args.rs` | arguments that are not states: friction names (the library's `FromStr`), joint vectors, paths |
@@ -15,10 +19,14 @@
 mod args;
 mod arrays;
 mod errors;
+mod identify;
 mod lagrange;
+mod linearize;
+mod log;
 mod model;
 mod payload;
 mod simulate;
+mod symbolic;
 mod view;
 
 use pyo3::prelude::*;
@@ -27,10 +35,14 @@ use pyo3::prelude::*;
 fn _armdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<lagrange::PyLagrange>()?;
     m.add_class::<simulate::PyTrajectory>()?;
     m.add_class::<view::PyView>()?;
+    m.add_class::<identify::PyIdentification>()?;
+    m.add_class::<linearize::PyLinearization>()?;
+    m.add_class::<symbolic::PyClosedForm>()?;
     m.add("ModelError", py.get_type::<errors::ModelError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -38,13 +38,16 @@ enum Target {
 #[pyclass(name = "Model", module = "armdyn", frozen)]
 pub struct PyModel {
     pub model: Arc<Model>,
+    /// The spec `armdyn.load` was given (None for a copy made by `with_*`): the URDF of
+    /// `Identification.to_urdf`, the planar symbols of `symbolic`.
+    pub spec: Option<String>,
     data: Mutex<Work>,
 }
 
 impl PyModel {
     pub fn new(model: Model) -> Self {
         let data = Mutex::new(Work::new(&model));
-        Self { model: Arc::new(model), data }
+        Self { model: Arc::new(model), spec: None, data }
     }
 
     fn eval(&self) -> Evaluator<'_> {
@@ -80,7 +83,7 @@ pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
     let spec: String =
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;
-    Ok(PyModel::new(model))
+    Ok(PyModel { spec: Some(spec), ..PyModel::new(model) })
 }
 
 #[pymethods]
@@ -369,6 +372,7 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd)],
             &[2, nv, nv],
+            &["dtau_dq", "dtau_dqd"],
             move |m, w, [q, qd, qdd], out| {
                 let (d, dv) = w.with_derivatives(m);
                 let r = armdyn::rnea_derivatives(m, d, dv, q, qd, qdd, fr)?;
@@ -402,6 +406,7 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("tau", tau)],
             &[3, nv, nv],
+            &["dqdd_dq", "dqdd_dqd", "dqdd_dtau"],
             move |m, w, [q, qd, tau], out| {
                 let (d, dv) = w.with_derivatives(m);
                 let r = armdyn::aba_derivatives(m, d, dv, q, qd, tau, fr)?;
@@ -422,7 +427,7 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, w, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, nv], &["dg_dq"], |m, w, [q], out| {
             let (d, dv) = w.with_derivatives(m);
             write_row_major(armdyn::gravity_derivatives(m, d, dv, q)?, out);
             Ok(())
@@ -458,17 +463,18 @@ impl PyModel {
     ///
     /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
     /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, qdd, *, out = None))]
+    #[pyo3(signature = (q, qd, qdd, friction = None, *, out = None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
+        friction: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        let kernel = kernel::InverseDynamics(Friction::None);
+        let kernel = kernel::InverseDynamics(friction_arg(friction, Friction::None)?);
         self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
     }
 
@@ -493,17 +499,18 @@ impl PyModel {
     ///
     /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
     /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, tau, *, out = None))]
+    #[pyo3(signature = (q, qd, tau, friction = None, *, out = None))]
     fn aba<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
+        friction: Option<&Bound<'py, PyAny>>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        let kernel = kernel::ForwardDynamics(Friction::None);
+        let kernel = kernel::ForwardDynamics(friction_arg(friction, Friction::None)?);
         self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
     }
 
@@ -538,6 +545,7 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)],
             &[2, nv],
+            &["qdd", "tau"],
             move |m, w, [q, qd, qdd, tau], out| {
                 let d = &mut w.data;
                 let (a, t) = armdyn::hybrid_dynamics(m, d, q, qd, qdd, tau, &prescribed)?;
@@ -563,7 +571,7 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction, Friction::Full)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("qd", qd)], &[nv], move |m, w, [qd], out| {
+        self.eval().call(py, [("qd", qd)], &[nv], &["tau_f"], move |m, w, [qd], out| {
             let d = &mut w.data;
             out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
             Ok(())
@@ -596,7 +604,7 @@ impl PyModel {
     /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
     fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, w, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, 4, 4], &["the joint poses"], |m, w, [q], out| {
             let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             for i in 0..m.nv() {
@@ -617,7 +625,7 @@ impl PyModel {
         frame: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let target = self.target(frame)?;
-        self.eval().call(py, [("q", q)], &[4, 4], move |m, w, [q], out| {
+        self.eval().call(py, [("q", q)], &[4, 4], &["the frame pose"], move |m, w, [q], out| {
             let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             let x = match target {
@@ -658,7 +666,7 @@ impl PyModel {
             }
         };
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[6, nv], move |m, w, [q], out| {
+        self.eval().call(py, [("q", q)], &[6, nv], &["J"], move |m, w, [q], out| {
             let d = &mut w.data;
             let j = match target {
                 Target::Frame(f) => frame_jacobian(m, d, q, f, rf)?,
@@ -667,6 +675,121 @@ impl PyModel {
             write_row_major(j, out);
             Ok(())
         })
+    }
+
+    /// The derivatives of the Coriolis and centrifugal torque C(q, q̇) q̇ (`rnea_derivatives` at
+    /// q̈ = 0 without gravity or friction):
+    ///
+    ///     ∂(C q̇)/∂q, ∂(C q̇)/∂q̇   (the second is C + (∂C/∂q̇) q̇, not C)
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns the pair, each (nv, nv) or (N, nv, nv).
+    fn coriolis_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let nv = self.model.nv();
+        let both = self.eval().call(
+            py,
+            [("q", q), ("qd", qd)],
+            &[2, nv, nv],
+            &["d(C qd)/dq", "d(C qd)/dqd"],
+            move |m, w, [q, qd], out| {
+                let (d, dv) = w.with_derivatives(m);
+                let r = armdyn::coriolis_derivatives(m, d, dv, q, qd)?;
+                write_row_major(r.dtau_dq, &mut out[..nv * nv]);
+                write_row_major(r.dtau_dqd, &mut out[nv * nv..]);
+                Ok(())
+            },
+        )?;
+        Ok((pick(py, &both, 0)?, pick(py, &both, 1)?))
+    }
+
+    /// The joint-torque regressor Y(q, q̇, q̈), τ linear in the bodies' ten parameters each
+    /// (Pinocchio's `computeJointTorqueRegressor`):
+    ///
+    ///     Y(q, q̇, q̈) @ m.parameters() = rnea(q, qd, qdd, friction="none")   (without armature)
+    ///
+    /// Column 10 j + k is parameter k of body j (`parameter_names`). q, qd, qdd: (nv,) or (N, nv).
+    /// Returns (nv, 10 nv) or (N, nv, 10 nv).
+    fn regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let nv = self.model.nv();
+        self.eval().call(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            &[nv, 10 * nv],
+            &["Y"],
+            |m, w, [q, qd, qdd], out| {
+                let (d, r) = w.with_regressor(m);
+                write_row_major(
+                    armdyn::algorithms::regressor::joint_torque_regressor(m, d, r, q, qd, qdd)?,
+                    out,
+                );
+                Ok(())
+            },
+        )
+    }
+
+    /// The dynamic parameters of every moving body in Pinocchio's order (fixed links merged),
+    /// `[m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]` in the body's joint frame,
+    /// the inertia about the joint-frame origin (kg, kg·m, kg·m²): shape (10 nv,), the columns
+    /// of `regressor`.
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let p = armdyn::algorithms::regressor::parameters(&self.model);
+        owned_array(py, vec![p.len()], p.as_slice().to_vec())
+    }
+
+    /// The names of `parameters()`: `m_1`, `mc_x_1`, …, `I_zz_n` (1-based joints), as
+    /// `armdyn identify` names them.
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        armdyn::identify::Columns::default().names(&self.model)
+    }
+
+    /// The state-space matrices of ẋ = f(x, τ), x = (q, q̇), at one state (`armdyn linearize`):
+    /// see `armdyn.Linearization`. τ is `tau`, or the inverse dynamics of `qdd` (default zeros:
+    /// the torque that holds the state); with `dt`, also A_d, B_d of one `integrator` step.
+    #[pyo3(signature = (q, qd = None, *, tau = None, qdd = None, dt = None, integrator = "implicit-euler", friction = "full"))]
+    fn linearize(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: Option<&Bound<'_, PyAny>>,
+        tau: Option<&Bound<'_, PyAny>>,
+        qdd: Option<&Bound<'_, PyAny>>,
+        dt: Option<f64>,
+        integrator: &str,
+        friction: &str,
+    ) -> PyResult<crate::linearize::PyLinearization> {
+        let friction = crate::args::parse_friction(friction)?;
+        let options = crate::linearize::Options { q, qd, tau, qdd, dt, integrator, friction };
+        crate::linearize::linearize(py, &self.model, options)
+    }
+
+    /// The closed forms M(q), C(q, q̇), g(q), τ (`armdyn symbolic`): see `armdyn.ClosedForm`.
+    /// `what` names the quantities ("M,C,g,tau" or a list); `symbols=True` keeps the model's
+    /// parameters as symbols (the lecture's for a planar arm loaded by name).
+    #[pyo3(signature = (what = None, *, symbols = false, friction = "full"))]
+    fn symbolic(
+        &self,
+        py: Python<'_>,
+        what: Option<&Bound<'_, PyAny>>,
+        symbols: bool,
+        friction: &str,
+    ) -> PyResult<crate::symbolic::PyClosedForm> {
+        let friction = crate::args::parse_friction(friction)?;
+        let what = match what {
+            Some(w) => crate::symbolic::selection(w)?,
+            None => armdyn::symbolic::Selection::ALL,
+        };
+        crate::symbolic::derive(py, &self.model, self.spec.as_deref(), what, symbols, friction)
     }
 
     /// The Euler–Lagrange route to the same quantities (independent of the recursive

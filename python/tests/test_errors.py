@@ -264,7 +264,16 @@ def test_hostile_sizes_and_values_do_not_panic(ur5):
             except ValueError:
                 continue
             assert np.shape(out)[:1] in [(0,), (6,), (4,), ()]
-    # Huge but finite states give finite or inf/nan numbers, not a crash.
-    ur5.forward_dynamics(np.full(6, 1e300), np.full(6, 1e300), z)
-    ur5.inverse_dynamics(np.full(6, 1e300), np.full(6, 1e300), np.full(6, 1e300))
-    ur5.jacobian(np.full(6, 1e300), "tool0")
+    # Huge but finite states give finite numbers or a ValueError naming the quantity that is not
+    # finite (never inf or NaN in an array, never a crash).
+    for call in [
+        lambda: ur5.forward_dynamics(np.full(6, 1e300), np.full(6, 1e300), z),
+        lambda: ur5.inverse_dynamics(np.full(6, 1e300), np.full(6, 1e300), np.full(6, 1e300)),
+        lambda: ur5.jacobian(np.full(6, 1e300), "tool0"),
+    ]:
+        try:
+            out = call()
+        except ValueError as e:
+            assert "is not finite: the inputs are too large for double precision" in str(e)
+            continue
+        assert np.all(np.isfinite(out))

@@ -159,3 +159,27 @@ def test_derivatives_match_pinocchio(robot):
     one = robot.model.rnea_derivatives(q[3], v[3], a[3], friction="none")
     assert np.array_equal(one[0], dq[3]) and np.array_equal(one[1], dv[3])
     assert one[0].shape == (robot.model.nv, robot.model.nv)
+
+
+def test_regressor_and_parameters_match_pinocchio(robot):
+    """regressor and parameters against Pinocchio's computeJointTorqueRegressor and
+    toDynamicParameters (rows and body blocks in model order), and Y p = rnea without friction."""
+    d = _derivatives(robot)
+    nv = robot.model.nv
+    blocks = (10 * robot.perm[:, None] + np.arange(10)[None, :]).ravel()  # JSON column → model column
+    want_p = np.empty(10 * nv)
+    want_p[blocks] = d["parameters"]
+    assert_reference(robot.model.parameters(), want_p, f"{robot.name} parameters")
+    assert len(robot.model.parameter_names) == 10 * nv and robot.model.parameter_names[0] == "m_1"
+    q, v, a = robot.states("q"), robot.states("v"), robot.states("a")
+    y = robot.model.regressor(q, v, a)
+    assert y.shape == (len(q), nv, 10 * nv)
+    want = np.empty_like(y)
+    for c, case in enumerate(d["cases"]):
+        want[c][np.ix_(robot.perm, blocks)] = np.array(case["regressor"])
+    assert_reference(y, want, f"{robot.name} regressor")
+    # a single state gives the batch row's bits; Y p is the frictionless rnea without armature
+    assert np.array_equal(robot.model.regressor(q[5], v[5], a[5]), y[5])
+    if not np.any(robot.model.armature):
+        tau = np.einsum("kij,j->ki", y, robot.model.parameters())
+        assert_reference(tau, robot.expected("rnea"), f"{robot.name} Y p")
