@@ -235,3 +235,34 @@ fn the_matcher_understands_wildcards() {
     assert!(output_matches(&["x", "...", "z"], &["x", "z"]));
     assert!(!output_matches(&["x", "z"], &["x", "y", "z"]));
 }
+
+/// The README is a front door: at most 250 lines, and it opens with the two commands a newcomer
+/// needs (the main job on a built-in model, the tests), each runnable on a fresh clone.
+#[test]
+fn the_readme_is_a_short_front_door_that_opens_with_the_two_commands() {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let lines = text.lines().count();
+    assert!(lines <= 250, "README.md has {lines} lines; measurement tables and details belong in docs/");
+    let first = blocks(&text).into_iter().find(|b| b.info == "sh").expect("README.md has no sh block");
+    let commands: Vec<&str> = first.text.lines().map(|l| l.split('#').next().unwrap().trim()).collect();
+    assert_eq!(commands, ["cargo run --release -- simulate", "cargo test --workspace --release"]);
+    let two = text.find("## The two commands").expect("README.md has no 'The two commands' section");
+    assert!(two < text.find("## Install").unwrap(), "the two commands come before everything else");
+}
+
+/// Every page with Rust snippets is compiled as a doc test (`crates/armdyn/src/lib.rs` includes
+/// it), so a snippet cannot rot unseen.
+#[test]
+fn every_page_with_rust_snippets_is_a_doc_test() {
+    let lib = std::fs::read_to_string(root().join("crates/armdyn/src/lib.rs")).unwrap();
+    for file in documents() {
+        let text = std::fs::read_to_string(&file).unwrap();
+        if blocks(&text).iter().any(|b| b.info == "rust") {
+            let relative = file.strip_prefix(root()).unwrap().to_string_lossy().replace('\\', "/");
+            assert!(
+                lib.contains(&format!("include_str!(\"../../../{relative}\")")),
+                "{relative} has Rust snippets but crates/armdyn/src/lib.rs does not include it as a doc test"
+            );
+        }
+    }
+}

@@ -140,3 +140,6 @@ struct SimulationGuideDoctests;
 #[cfg(doctest)]
 #[doc = include_str!("../../../docs/simd.md")]
 struct SimdGuideDoctests;
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/derivatives.md")]
+struct DerivativesGuideDoctests;
