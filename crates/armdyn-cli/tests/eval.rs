@@ -12,37 +12,14 @@ use serde_json::Value;
 /// Tolerance for comparing with closed forms (round-off only), relative to 1 + |expected|.
 const TOL: f64 = 1e-12;
 
-const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+mod common;
 
-struct Run {
-    stdout: String,
-    stderr: String,
-    code: Option<i32>,
-}
+use common::{Run, BIN};
 
-/// Runs `armdyn` with `args`, feeding `stdin` from another thread (large inputs must not
+/// Runs `armdyn` with `args` and `stdin` (fed from another thread, so that large inputs do not
 /// deadlock on a full output pipe).
 fn armdyn(args: &[&str], stdin: &str) -> Run {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot start the armdyn binary");
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_string();
-    let writer = std::thread::spawn(move || {
-        // The binary may stop reading at a bad line; a broken pipe here is expected then.
-        let _ = input.write_all(text.as_bytes());
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    Run {
-        stdout: String::from_utf8(out.stdout).unwrap(),
-        stderr: String::from_utf8(out.stderr).unwrap(),
-        code: out.status.code(),
-    }
+    common::armdyn_in(&std::env::temp_dir(), args, stdin.as_bytes())
 }
 
 fn eval(args: &[&str], stdin: &str) -> Run {

@@ -1,39 +1,11 @@
 //! Regression tests of issue #18 through the binary: each is named for what used to fail (an
 //! abort, a panic, a multi-line error, a silent NaN) and asserts the one-line error or the answer.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
-const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+mod common;
 
-struct Run {
-    stdout: String,
-    stderr: String,
-    code: Option<i32>,
-}
-
-fn armdyn_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> Run {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = input.write_all(&text);
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    Run {
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        code: out.status.code(),
-    }
-}
+use common::{armdyn_in, run_with_input, temp_dir, Run, BIN};
 
 fn armdyn(args: &[&str], stdin: &[u8]) -> Run {
     armdyn_in(&std::env::temp_dir(), args, stdin)
@@ -48,12 +20,6 @@ fn assert_one_line_error(r: &Run, code: i32, needle: &str) {
     assert!(lines[0].starts_with("error: "), "{}", lines[0]);
     assert!(!lines[0].chars().any(char::is_control), "{:?}", lines[0]);
     assert!(r.stderr.contains(needle), "expected '{needle}' in: {}", r.stderr);
-}
-
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("armdyn-harden-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 #[test]
@@ -191,29 +157,9 @@ fn names_with_escape_bytes_never_reach_the_terminal() {
 #[cfg(target_os = "linux")]
 fn armdyn_limited(dir: &std::path::Path, kib: u64, args: &[&str], stdin: &[u8]) -> Run {
     let script = format!("ulimit -v {kib} && exec \"$0\" \"$@\"");
-    let mut child = Command::new("sh")
-        .arg("-c")
-        .arg(script)
-        .arg(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = input.write_all(&text);
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    Run {
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        code: out.status.code(),
-    }
+    let mut command = Command::new("sh");
+    command.arg("-c").arg(script).arg(BIN).args(args).current_dir(dir);
+    run_with_input(command, stdin)
 }
 
 /// A model too large for the memory it may use used to abort `armdyn eval` and `armdyn simulate`

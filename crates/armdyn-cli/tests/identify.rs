@@ -3,26 +3,9 @@
 //! with the catalogue UR5 as the structure, validate on a held-out run, write the report, the
 //! URDF and the plot; and `eval --regressor` against `info --json`'s parameters.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-identify-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn armdyn(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(dir).output().unwrap()
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = armdyn(dir, args);
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "armdyn {args:?}: {text}{}", String::from_utf8_lossy(&out.stderr));
-    text
-}
+use common::{armdyn_in, armdyn_output as armdyn, ok, temp_dir};
 
 fn real_urdf() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf").to_string()
@@ -237,16 +220,11 @@ fn the_regressor_through_the_cli_times_the_parameters_is_the_torque() {
         serde_json::from_str(&ok(&dir, &["info", "--model", "ur5", "--json"])).unwrap();
     let pi: Vec<f64> = info["parameters"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert_eq!(pi.len(), 60);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
-        .args(["eval", "--model", "ur5", "--friction", "none", "--regressor"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child.stdin.take().unwrap().write_all(b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n").unwrap();
-    let out = child.wait_with_output().unwrap();
-    let record: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let state =
+        b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n";
+    let out = armdyn_in(&dir, &["eval", "--model", "ur5", "--friction", "none", "--regressor"], state);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let record: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let y = record["regressor"].as_array().unwrap();
     for (i, row) in y.iter().enumerate() {
         let row: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();

@@ -3,27 +3,16 @@
 //! the friction and gravity flags, the discrete matrices against central differences of the
 //! simulator's step, the stiff UR5 that RK4 cannot integrate, and errors.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
-
 use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
 use armdyn::{Data, Friction};
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+mod common;
 
 /// Runs `armdyn args` with `stdin`; returns (stdout, stderr, exit code).
 fn armdyn(args: &[&str], stdin: &str) -> (String, String, Option<i32>) {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot start the armdyn binary");
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    (String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap(), out.status.code())
+    let r = common::armdyn_in(&std::env::temp_dir(), args, stdin.as_bytes());
+    (r.stdout, r.stderr, r.code)
 }
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {

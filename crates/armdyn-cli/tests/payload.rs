@@ -4,55 +4,20 @@
 //! its URDF (`--urdf-out`, the tool as a link) loads back as the arm carrying it, and bad input
 //! gives one clear error.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-payload-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn armdyn(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(dir).output().unwrap()
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = armdyn(dir, args);
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "armdyn {args:?}: {text}{}", String::from_utf8_lossy(&out.stderr));
-    text
-}
-
-fn fails(dir: &Path, args: &[&str], code: i32) -> String {
-    let out = armdyn(dir, args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(code), "armdyn {args:?}: {err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    err
-}
+use common::{armdyn_in, fails, ok, temp_dir};
+use std::path::Path;
 
 const TOOL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_tool.urdf");
 
 /// eval's τ for one state of the UR5.
 fn torque(dir: &Path, model: &str) -> Vec<f64> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
-        .args(["eval", "--model", model])
-        .current_dir(dir)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let record: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let state =
+        b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n";
+    let out = armdyn_in(dir, &["eval", "--model", model], state);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let record: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     record["tau"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 

@@ -3,45 +3,18 @@
 //! joint) is driven along a 30 s Fourier excitation; identifying with the catalogue as the
 //! structure predicts the torques of a different, held-out trajectory.
 
+mod log_support;
+
 use armdyn::algorithms::regressor::body_parameters;
-use armdyn::identify::{self, physical_check, Columns, Log, Method};
+use armdyn::identify::{self, physical_check, Columns, Method};
 use armdyn::simulate::excitation::Fourier;
 use armdyn::testing::SplitMix64;
 use armdyn::*;
+use log_support::record;
 
 /// The catalogue UR5 with every body and friction perturbed (seeded), physically consistent.
 fn real_arm(catalogue: &Model, seed: u64) -> Model {
     armdyn::testing::perturbed_model(catalogue, seed).unwrap()
-}
-
-/// A log of the real arm along `excitation`: the torques it needs (its own inverse dynamics with
-/// friction), sampled every `dt`, with Gaussian noise of `noise` × the RMS torque of each joint.
-fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64, seed: u64) -> Log {
-    let n = real.nv();
-    let mut data = Data::new(real);
-    let steps = (duration / dt).round() as usize;
-    let mut log = Log { t: vec![], q: vec![], qd: vec![], qdd: vec![], tau: vec![], notes: vec![] };
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for k in 0..=steps {
-        let t = k as f64 * dt;
-        excitation.eval(t, &mut q, &mut qd, &mut qdd);
-        let tau = rnea(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
-        log.t.push(t);
-        log.q.push(q.clone());
-        log.qd.push(qd.clone());
-        log.qdd.push(qdd.clone());
-        log.tau.push(tau.as_slice().to_vec());
-    }
-    if noise > 0.0 {
-        let mut rng = SplitMix64::new(seed);
-        for j in 0..n {
-            let rms = (log.tau.iter().map(|r| r[j] * r[j]).sum::<f64>() / log.tau.len() as f64).sqrt();
-            for r in log.tau.iter_mut() {
-                r[j] += noise * rms * rng.normal();
-            }
-        }
-    }
-    log
 }
 
 /// ‖τ_predicted − τ_real‖ / ‖τ_real‖ over a held-out excitation.

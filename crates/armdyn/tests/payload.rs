@@ -2,12 +2,15 @@
 //! ten inertial parameters from a short noisy log, physically consistent, with standard
 //! deviations that describe the errors.
 
+mod log_support;
+
 use armdyn::error::PayloadError;
 use armdyn::identify::{estimate_payload, payload_parameters, Log, Method, PayloadOptions};
-use armdyn::random::SplitMix64;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::spatial::{Mat3, Vec3};
+use armdyn::testing::SplitMix64;
 use armdyn::*;
+use log_support::record;
 
 /// The arms and the frame of each that carries the tool (the flange).
 const ARMS: [(&str, &str); 3] =
@@ -24,33 +27,6 @@ fn tool(rng: &mut SplitMix64) -> (f64, Vec3, Mat3) {
     let rot = rng.rotation();
     let inertia = rot * Mat3::from_diagonal(&moments) * rot.transpose();
     (mass, com, (inertia + inertia.transpose()) * 0.5)
-}
-
-/// The log of `real` along `excitation` at `dt` for `duration`, τ with Gaussian noise of `noise`
-/// × each joint's RMS torque.
-fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64, seed: u64) -> Log {
-    let n = real.nv();
-    let mut data = Data::new(real);
-    let mut log = Log { t: vec![], q: vec![], qd: vec![], qdd: vec![], tau: vec![], notes: vec![] };
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for k in 0..=(duration / dt).round() as usize {
-        let t = k as f64 * dt;
-        excitation.eval(t, &mut q, &mut qd, &mut qdd);
-        let tau = rnea(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
-        log.t.push(t);
-        log.q.push(q.clone());
-        log.qd.push(qd.clone());
-        log.qdd.push(qdd.clone());
-        log.tau.push(tau.as_slice().to_vec());
-    }
-    let mut rng = SplitMix64::new(seed);
-    for j in 0..n {
-        let rms = (log.tau.iter().map(|r| r[j] * r[j]).sum::<f64>() / log.tau.len() as f64).sqrt();
-        for r in log.tau.iter_mut() {
-            r[j] += noise * rms * rng.normal();
-        }
-    }
-    log
 }
 
 #[test]

@@ -3,38 +3,13 @@
 //! least squares', also with noisy torques and short logs, and every body it returns is
 //! physically consistent.
 
+mod log_support;
+
 use armdyn::algorithms::regressor::body_from_parameters;
-use armdyn::identify::{self, physical_check, Columns, Log, Method};
-use armdyn::random::SplitMix64;
+use armdyn::identify::{self, physical_check, Columns, Method};
 use armdyn::simulate::excitation::Fourier;
 use armdyn::*;
-
-/// The torques `real` needs along `excitation` every `dt` for `duration`, with Gaussian noise of
-/// `noise` × each joint's RMS torque.
-fn record(real: &Model, excitation: &Fourier, duration: f64, dt: f64, noise: f64, seed: u64) -> Log {
-    let n = real.nv();
-    let mut data = Data::new(real);
-    let mut log = Log { t: vec![], q: vec![], qd: vec![], qdd: vec![], tau: vec![], notes: vec![] };
-    let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for k in 0..=(duration / dt).round() as usize {
-        let t = k as f64 * dt;
-        excitation.eval(t, &mut q, &mut qd, &mut qdd);
-        let tau = rnea(real, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
-        log.t.push(t);
-        log.q.push(q.clone());
-        log.qd.push(qd.clone());
-        log.qdd.push(qdd.clone());
-        log.tau.push(tau.as_slice().to_vec());
-    }
-    let mut rng = SplitMix64::new(seed);
-    for j in 0..n {
-        let rms = (log.tau.iter().map(|r| r[j] * r[j]).sum::<f64>() / log.tau.len() as f64).sqrt();
-        for r in log.tau.iter_mut() {
-            r[j] += noise * rms * rng.normal();
-        }
-    }
-    log
-}
+use log_support::record;
 
 #[test]
 fn the_physical_fit_has_the_least_squares_residual_when_the_truth_is_physical() {
