@@ -1,5 +1,5 @@
 //! armdyn for Python: the native module `armdyn._armdyn`, re-exported by the package `armdyn`
-//! (python/armdyn/__init__.py). Types and shapes: python/armdyn/_armdyn.pyi.
+//! (python/python/armdyn/__init__.py). Types and shapes: python/python/armdyn/_armdyn.pyi.
 //!
 //! | module | contents |
 //! |---|---|

@@ -15,7 +15,7 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Any, Dict, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -177,8 +177,17 @@ class Model:
         out: Optional[Array] = None,
     ) -> Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, out: Optional[Array] = None) -> Array:
-        """τ = M q̈ + C q̇ + g by RNEA, no friction (Pinocchio's rnea).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def rnea(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        friction: FrictionName = "none",
+        *,
+        out: Optional[Array] = None,
+    ) -> Array:
+        """τ = M q̈ + C q̇ + g + τ_f(q̇) by RNEA (the library's `rnea`); friction "none" by default
+        (Pinocchio's rnea; `inverse_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def rnea_derivatives(
         self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
     ) -> Tuple[Array, Array]:
@@ -191,10 +200,60 @@ class Model:
         (nv,) → three (nv, nv);  (N, nv) → three (N, nv, nv)."""
     def gravity_derivatives(self, q: ArrayLike) -> Array:
         """∂g/∂q.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
+    def coriolis_derivatives(self, q: ArrayLike, qd: ArrayLike) -> Tuple[Array, Array]:
+        """(∂(C q̇)/∂q, ∂(C q̇)/∂q̇) of the Coriolis and centrifugal torque (rnea_derivatives at
+        q̈ = 0 without gravity or friction; the second is C + (∂C/∂q̇) q̇, not C).
+        (nv,) → two (nv, nv);  (N, nv) → two (N, nv, nv)."""
+    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """The joint-torque regressor Y(q, q̇, q̈) (Pinocchio's computeJointTorqueRegressor):
+        Y @ parameters() = rnea(q, qd, qdd, friction="none") without armature; column 10 j + k
+        is parameter k of body j.  (nv,) → (nv, 10 nv);  (N, nv) → (N, nv, 10 nv)."""
+    def parameters(self) -> Array:
+        """Every moving body's [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] in its
+        joint frame, inertia about the joint-frame origin (kg, kg·m, kg·m²), shape (10 nv,)."""
+    @property
+    def parameter_names(self) -> list[str]:
+        """Names of parameters(): m_1, mc_x_1, ..., I_zz_n (1-based joints)."""
+    def linearize(
+        self,
+        q: ArrayLike,
+        qd: Optional[ArrayLike] = None,
+        *,
+        tau: Optional[ArrayLike] = None,
+        qdd: Optional[ArrayLike] = None,
+        dt: Optional[float] = None,
+        integrator: Literal["euler", "semi-implicit-euler", "rk4", "implicit-euler"] = "implicit-euler",
+        friction: FrictionName = "full",
+    ) -> "Linearization":
+        """The state-space matrices of ẋ = f(x, τ), x = (q, q̇), at one state (`armdyn linearize`):
+        A = ∂f/∂x (2 nv, 2 nv), B = ∂f/∂τ (2 nv, nv); with dt (s) also Ad = ∂x⁺/∂x, Bd = ∂x⁺/∂τ
+        of one integrator step with τ held. τ = tau, or the inverse dynamics of qdd (default
+        zeros: the torque that holds the state). q, qd, tau, qdd: (nv,); qd default zeros.
+        `A, B = m.linearize(q, qd)`;  `A, B, Ad, Bd = m.linearize(q, qd, dt=1e-3)`."""
+    def symbolic(
+        self,
+        what: Union[str, Sequence[str], None] = None,
+        *,
+        symbols: bool = False,
+        friction: FrictionName = "full",
+    ) -> "ClosedForm":
+        """The closed forms M(q), C(q, q̇), g(q), τ (`armdyn symbolic`): `what` names them
+        ("M,C,g,tau", the default, or a list); symbols=True keeps the model's parameters as
+        symbols (the lecture's m1 L1 I1 .. g for a planar arm loaded by name, per-joint names
+        otherwise); friction terms in τ when the model has friction."""
     def crba(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, out: Optional[Array] = None) -> Array:
-        """q̈ = M⁻¹ (τ − C q̇ − g) by ABA, no friction (Pinocchio's aba).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
+    def aba(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        tau: ArrayLike,
+        friction: FrictionName = "none",
+        *,
+        out: Optional[Array] = None,
+    ) -> Array:
+        """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA (the library's `aba`); friction "none" by default
+        (Pinocchio's aba; `forward_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def hybrid_dynamics(
         self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, tau: ArrayLike, prescribed: Sequence[bool]
     ) -> Tuple[Array, Array]:
@@ -276,6 +335,156 @@ class Model:
         is a UserWarning. Raises ValueError for a q of the wrong shape or not finite,
         ModelError for a mesh file that cannot be read, OSError when `path` cannot be written.
         """
+    def __repr__(self) -> str: ...
+
+def identify(
+    model: Model,
+    log: Union[PathLike, Mapping[str, ArrayLike]],
+    *,
+    friction: FrictionName = "full",
+    method: Literal["physical", "ols", "wls"] = "physical",
+    validate: Union[PathLike, Mapping[str, ArrayLike], None] = None,
+) -> "Identification":
+    """Identifies the dynamic parameters of `model`'s structure from a log (`armdyn identify`):
+    τ = Y(q, q̇, q̈) p, p = the bodies' ten parameters each, then b (viscous) and τ_c (Coulomb,
+    symmetric) per joint as `friction` asks ("none", "viscous", "full").
+
+    log: a CSV path (t, q_*, qd_*, tau_*, optional qdd_*: what `armdyn simulate` writes) or a
+    mapping of arrays t (N,), q, tau (N, nv), optional qd, qdd (N, nv); missing q̇, q̈ are
+    differentiated (7-point Savitzky–Golay). method: "physical" (every body's pseudo-inertia ≻ 0:
+    the least-squares optimum when that is physical), "ols", "wls". validate: a held-out log of
+    the same kinds, on which the catalogue's and the identified parameters' torque errors are
+    reported."""
+
+class Identification:
+    """The result of `armdyn.identify`: the CLI's report and its pieces as arrays."""
+
+    @property
+    def parameters(self) -> Array:
+        """The full identified parameter set p, shape (P,) (physically consistent for "physical")."""
+    @property
+    def parameter_names(self) -> list[str]:
+        """m_1, mc_x_1, ..., I_zz_n, then b_1.., tc_1.. (1-based joints)."""
+    @property
+    def catalogue(self) -> Array:
+        """The model's own parameters in the same order, shape (P,)."""
+    @property
+    def base_parameters(self) -> Array:
+        """The identified base parameters β̂ (identifiable combinations), shape (B,)."""
+    @property
+    def base_names(self) -> list[str]:
+        """Each base parameter's combination of parameter_names, (B,)."""
+    @property
+    def residuals(self) -> Array:
+        """τ − Y p at every sample of the log (N·m, N), shape (N, nv)."""
+    @property
+    def rms_residual(self) -> Array:
+        """RMS residual per joint, shape (nv,)."""
+    @property
+    def relative_error(self) -> float:
+        """‖τ − Y p‖ / ‖τ‖ over the log."""
+    @property
+    def condition_number(self) -> float:
+        """Condition number of the base regressor (columns scaled to unit norm)."""
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def friction(self) -> str: ...
+    @property
+    def validation(self) -> Optional[Dict[str, Any]]:
+        """{"samples", "catalogue", "identified"}: relative RMS torque errors on the held-out log."""
+    @property
+    def report(self) -> Dict[str, Any]:
+        """The JSON of `armdyn identify --output` as a dict."""
+    @property
+    def summary(self) -> list[str]:
+        """The lines `armdyn identify` prints (with the validation line when validated)."""
+    @property
+    def physically_consistent(self) -> bool: ...
+    def model(self) -> Model:
+        """The model with the identified parameters (ValueError when they are not physical)."""
+    def to_urdf(self, path: PathLike) -> None:
+        """Writes the model's URDF with the identified <inertial> and <dynamics> (a model loaded
+        by armdyn.load from a URDF or a built-in arm), whole or not at all."""
+    def __str__(self) -> str: ...
+    def __repr__(self) -> str: ...
+
+class Linearization:
+    """`Model.linearize`: iterating gives (A, B), or (A, B, Ad, Bd) with a step."""
+
+    @property
+    def A(self) -> Array:
+        """∂f/∂x = [[0, 1], [∂q̈/∂q, ∂q̈/∂q̇]], shape (2 nv, 2 nv)."""
+    @property
+    def B(self) -> Array:
+        """∂f/∂τ = [[0], [M⁻¹]], shape (2 nv, nv)."""
+    @property
+    def Ad(self) -> Optional[Array]:
+        """∂x⁺/∂x of one step, (2 nv, 2 nv); None without dt."""
+    @property
+    def Bd(self) -> Optional[Array]:
+        """∂x⁺/∂τ of one step, (2 nv, nv); None without dt."""
+    @property
+    def tau(self) -> Array:
+        """The torque at the point, (nv,)."""
+    @property
+    def qdd(self) -> Array:
+        """q̈ = f(q, q̇, τ) at the point, (nv,)."""
+    @property
+    def x_next(self) -> Optional[Array]:
+        """(q⁺, q̇⁺) after the step, (2 nv,); None without dt."""
+    @property
+    def dt(self) -> Optional[float]: ...
+    @property
+    def integrator(self) -> Optional[str]: ...
+    @property
+    def friction(self) -> str: ...
+    def __iter__(self) -> Iterator[Array]: ...
+    def __repr__(self) -> str: ...
+
+class ClosedForm:
+    """`Model.symbolic`: the closed forms as text, LaTeX, JSON, code and SymPy matrices."""
+
+    @property
+    def text(self) -> str:
+        """Plain text, one entry a line, shorthands (c12 = cos(q1 + q2)) declared."""
+    @property
+    def latex(self) -> str:
+        """LaTeX bmatrix displays."""
+    @property
+    def json(self) -> str:
+        """The JSON document: model, nv, variables, parameters, M, C, g, tau in SymPy syntax."""
+    @property
+    def derivation(self) -> str:
+        """The Euler–Lagrange steps, Markdown + LaTeX."""
+    @property
+    def parameters(self) -> Dict[str, float]:
+        """Symbol name → its value in the model (empty without symbols=True)."""
+    @property
+    def expressions(self) -> Dict[str, Any]:
+        """{"M": [[str]], "C": [[str]], "g": [str], "tau": [str]} in SymPy syntax (those selected)."""
+    @property
+    def M(self) -> Any:
+        """M(q): a sympy.Matrix (n × n) when SymPy is installed, else [[str]]; None if not selected."""
+    @property
+    def C(self) -> Any:
+        """C(q, q̇), as M."""
+    @property
+    def g(self) -> Any:
+        """g(q): a sympy.Matrix (n × 1), else [str]; None if not selected."""
+    @property
+    def tau(self) -> Any:
+        """τ = M q̈ + C q̇ + g (+ friction), as g."""
+    @property
+    def friction(self) -> str: ...
+    def sympy(self) -> Dict[str, Any]:
+        """{"M", "C", "g", "tau"} as SymPy matrices and the symbols "q", "qd", "qdd" (lists) and
+        "parameters" (dict); ImportError without SymPy (pip install "./python[symbolic]")."""
+    def code(self, language: Literal["python", "c", "rust"], name: Optional[str] = None) -> str:
+        """Generated mass_matrix, coriolis, gravity, inverse_dynamics: Python (math only), C99
+        (math.h, no allocation) or Rust (std only); `name` the C prefix / Rust module."""
     def __repr__(self) -> str: ...
 
 class Lagrange:

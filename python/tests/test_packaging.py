@@ -1,0 +1,36 @@
+"""The package under test is the installed one, and the source tree cannot shadow it.
+
+The Python sources live in python/python/armdyn (maturin's `python-source`), so neither the
+repository root nor python/ has an `armdyn` folder that `python -m pytest` (which puts the current
+directory on sys.path) could import instead of the installed package.
+"""
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+import armdyn
+from conftest import REPO
+
+
+def test_no_armdyn_folder_where_pytest_puts_the_current_directory():
+    for folder in [REPO, REPO / "python", REPO / "python" / "tests"]:
+        assert not (folder / "armdyn").exists(), folder
+
+
+def test_the_native_module_is_beside_the_package():
+    native = Path(armdyn._armdyn.__file__)
+    assert native.parent == Path(armdyn.__file__).parent
+    assert native.name.startswith("_armdyn.") and ".abi3." in native.name
+
+
+def test_the_installed_package_is_the_one_imported():
+    """In CI (.ci/run sets ARMDYN_EXPECT_INSTALLED): the wheel's files in the venv, not the
+    repository's (a development install, `maturin develop`, imports the repository's)."""
+    if not os.environ.get("ARMDYN_EXPECT_INSTALLED"):
+        pytest.skip("a development install (ARMDYN_EXPECT_INSTALLED is not set)")
+    package = Path(armdyn.__file__).resolve()
+    assert Path(sys.prefix).resolve() in package.parents, package
+    assert (REPO / "python").resolve() not in package.parents, package
