@@ -8,6 +8,7 @@
 //! [`fill_rows`] state by state for the others), and returned as one array that
 //! owns the result buffer.
 
+use crate::call::{read_vectors, GATHER};
 use crate::errors::{batch_error, invalid, value_error};
 use armdyn::algorithms::regressor::Regressor;
 use armdyn::batch::kernel::{self, Kernel, Path};
@@ -15,7 +16,7 @@ use armdyn::{Data, Derivatives, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
-    AllowTypeChange, PyArray, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyReadwriteArrayDyn,
+    AllowTypeChange, PyArray, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyReadwriteArrayDyn,
     PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
@@ -170,6 +171,7 @@ impl Evaluator<'_> {
         inputs: [&[f64]; K],
         out_shape: &[usize],
         width: usize,
+        fresh: Fresh,
         f: &F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -181,8 +183,9 @@ impl Evaluator<'_> {
             run(&mut out[..width]).map_err(value_error)?;
             return Ok(PyFloat::new(py, out[0]).into_any());
         }
-        // The result is written straight into the numpy array it is returned as.
-        let mut array = PyArray::<f64, IxDyn>::zeros(py, IxDyn(out_shape), false);
+        // The result is written straight into the numpy array it is returned as (left as
+        // allocated for a kernel, which writes every entry; on an error it is dropped unseen).
+        let mut array = new_array(py, out_shape, fresh)?;
         run(fresh_slice(&mut array)?).map_err(value_error)?;
         Ok(array.into_any())
     }
@@ -330,7 +333,8 @@ impl Evaluator<'_> {
     {
         // The common case, one state given as float64 numpy vectors and an `out` of the result's
         // shape that shares no memory with them: read and write in place.
-        if let Some(slices) = c_vectors(&args) {
+        let mut bufs = [[0.0; GATHER]; K];
+        if let Some(slices) = read_vectors(&args, &mut bufs) {
             if let Some(values) = c_out(out, out_shape, &slices) {
                 self.eval_whole(f, slices, values).map_err(value_error)?;
                 return Ok(out.clone());
@@ -378,16 +382,18 @@ impl Evaluator<'_> {
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
         let width: usize = out_shape.iter().product();
-        // The common case, one state given as float64 numpy vectors: read them in place.
-        if let Some(slices) = c_vectors(&args) {
-            return self.single(py, slices, out_shape, width, f);
+        // The common case, one state given as float64 numpy vectors: read them in place (or
+        // gathered from their strides), without numpy's conversion.
+        let mut bufs = [[0.0; GATHER]; K];
+        if let Some(slices) = read_vectors(&args, &mut bufs) {
+            return self.single(py, slices, out_shape, width, fresh, f);
         }
         let (arrays, layout) = self.read_args(&args)?;
         match layout {
             Layout::Single => {
                 let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
-                self.single(py, slices, out_shape, width, f)
+                self.single(py, slices, out_shape, width, fresh, f)
             }
             Layout::Batch(n) => {
                 let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
@@ -504,35 +510,12 @@ fn out_array<'py>(out: &Bound<'py, PyAny>, shape: &[usize]) -> PyResult<PyReadwr
     a.try_readwrite().map_err(|e| invalid(format!("out cannot be written: {e}")))
 }
 
-/// The entries of `obj` if it is a C-contiguous float64 numpy vector, read in place.
-///
-/// This bypasses the `numpy` crate's dynamic borrow tracking (`readonly()`), which costs two
-/// locked hash-map updates per array, about a third of a single call's time. It is sound because
-/// the slice lives only within one call that holds the GIL throughout and runs no Python code
-/// (abi3 excludes free-threaded builds), so no other thread can write the array meanwhile.
-#[allow(unsafe_code)]
-fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
-    let a = obj.cast::<PyArray1<f64>>().ok()?;
-    if !a.is_c_contiguous() {
-        return None;
-    }
-    // SAFETY: see above; dtype, dimension and contiguity are checked.
-    unsafe { a.as_slice().ok() }
-}
-
-/// The entries of every argument if each is a C-contiguous float64 numpy vector (see
-/// [`c_vector`]): the common case of one state, read in place.
-fn c_vectors<'a, const K: usize>(args: &[(&str, &'a Bound<'_, PyAny>); K]) -> Option<[&'a [f64]; K]> {
-    let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
-    fast.iter().all(Option::is_some).then(|| std::array::from_fn(|k| fast[k].unwrap_or_default()))
-}
-
 /// The entries of `out` for writing in place, if it is a writeable C-contiguous float64 array
 /// of exactly `shape` whose memory overlaps none of `inputs` (else `None`: the general path
 /// checks it, names what is wrong, and copies the inputs first so that `out` may be one).
 ///
 /// This bypasses the `numpy` crate's borrow tracking (`readwrite()`), sound for the reasons
-/// given at [`c_vector`]: the slice lives only within one call that holds the GIL and runs no
+/// given at [`crate::call::read_vector`]: the slice lives only within one call that holds the GIL and runs no
 /// Python code; and since it overlaps no input slice, no `&[f64]` and `&mut [f64]` alias.
 #[allow(unsafe_code, clippy::mut_from_ref)] // the slice is numpy's memory, not the `Bound`
 fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> Option<&'a mut [f64]> {
@@ -559,7 +542,7 @@ fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> O
 
 /// The entries of an array this call has just created, for writing.
 ///
-/// Sound for the same reason as [`c_vector`], and more simply: nobody else holds the new array
+/// Sound for the same reason as [`crate::call::read_vector`], and more simply: nobody else holds the new array
 /// (it has not been returned to Python yet), so no other thread can reach it, even while a
 /// batch runs with the GIL released. It skips the `numpy` crate's borrow tracking
 /// (`readwrite()`), a third of a small call's cost.

@@ -32,142 +32,109 @@ impl PyLagrange {
     }
 }
 
-#[pymethods]
-impl PyLagrange {
-    /// M(q) = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ I_i J_ω,i (+ armature). q: (nv,) or (N, nv) →
-    /// (nv, nv) or (N, nv, nv).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], &["M"], |m, _, [q], out| {
+crate::dynamics::table! {
+    PyLagrange, LAGRANGE;
+
+    /// M(q) = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ I_i J_ω,i (+ armature).
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    fn mass_matrix(q;; *) "($self, q)" => |this, py| {
+        let nv = this.model.nv();
+        this.eval().call(py, [("q", q)], &[nv, nv], &["M"], |m, _, [q], out| {
             out.copy_from_slice(lagrange::mass_matrix(m, q)?.as_slice());
             Ok(())
         })
-    }
+    };
 
     /// ∂M/∂q_k for every k, exactly (dual numbers): out[k, i, j] = ∂m_ij/∂q_k.
-    /// q: (nv,) or (N, nv) → (nv, nv, nv) or (N, nv, nv, nv).
-    fn mass_matrix_derivatives<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv, nv], &["dM_dq"], move |m, _, [q], out| {
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv, nv, nv) or (N, nv, nv, nv).
+    fn mass_matrix_derivatives(q;; *) "($self, q)" => |this, py| {
+        let nv = this.model.nv();
+        this.eval().call(py, [("q", q)], &[nv, nv, nv], &["dM_dq"], move |m, _, [q], out| {
             for (k, dm) in lagrange::mass_matrix_derivatives(m, q)?.iter().enumerate() {
                 out[k * nv * nv..(k + 1) * nv * nv].copy_from_slice(dm.as_slice());
             }
             Ok(())
         })
-    }
+    };
 
-    /// C(q, q̇) from the Christoffel symbols of M. q, qd: (nv,) or (N, nv) → (nv, nv) or
-    /// (N, nv, nv).
-    fn coriolis<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], &["C"], |m, _, [q, qd], out| {
+    /// C(q, q̇) from the Christoffel symbols of M.
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    fn coriolis(q, qd;; *) "($self, q, qd)" => |this, py| {
+        let nv = this.model.nv();
+        this.eval().call(py, [("q", q), ("qd", qd)], &[nv, nv], &["C"], |m, _, [q, qd], out| {
             write_row_major(&lagrange::coriolis(m, q, qd)?, out);
             Ok(())
         })
-    }
+    };
 
-    /// g(q) = ∂P/∂q. q: (nv,) or (N, nv) → (nv,) or (N, nv).
-    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv], &["g"], |m, _, [q], out| {
+    /// g(q) = ∂P/∂q (dual numbers).
+    ///
+    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn gravity(q;; *) "($self, q)" => |this, py| {
+        this.eval().call(py, [("q", q)], &[this.model.nv()], &["g"], |m, _, [q], out| {
             out.copy_from_slice(lagrange::gravity(m, q)?.as_slice());
             Ok(())
         })
-    }
+    };
 
-    /// C(q, q̇) q̇ + g(q). q, qd: (nv,) or (N, nv) → (nv,) or (N, nv).
-    fn bias<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q), ("qd", qd)], &[nv], &["bias"], |m, _, [q, qd], out| {
+    /// C(q, q̇) q̇ + g(q).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn bias(q, qd;; *) "($self, q, qd)" => |this, py| {
+        this.eval().call(py, [("q", q), ("qd", qd)], &[this.model.nv()], &["bias"], |m, _, [q, qd], out| {
             out.copy_from_slice(lagrange::bias(m, q, qd)?.as_slice());
             Ok(())
         })
-    }
+    };
 
-    /// τ = M q̈ + C q̇ + g + τ_f(q̇). q, qd, qdd: (nv,) or (N, nv) → (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, qdd, friction = None))]
-    fn inverse_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction, Friction::Full)?;
-        let nv = self.model.nv();
-        self.eval().call(
-            py,
-            [("q", q), ("qd", qd), ("qdd", qdd)],
-            &[nv],
-            &["tau"],
-            move |m, _, [q, qd, qdd], out| {
-                out.copy_from_slice(lagrange::inverse_dynamics(m, q, qd, qdd, fr)?.as_slice());
-                Ok(())
-            },
-        )
-    }
+    /// τ = M q̈ + C q̇ + g + τ_f(q̇) (the library's `lagrange::inverse_dynamics`).
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn inverse_dynamics(q, qd, qdd; friction; *) "($self, q, qd, qdd, friction='full')" => |this, py| {
+        let fr = friction_arg(friction.as_ref(), Friction::Full)?;
+        this.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[this.model.nv()], &["tau"], move |m, _, [q, qd, qdd], out| {
+            out.copy_from_slice(lagrange::inverse_dynamics(m, q, qd, qdd, fr)?.as_slice());
+            Ok(())
+        })
+    };
 
-    /// q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by a Cholesky solve. q, qd, tau: (nv,) or (N, nv) →
-    /// (nv,) or (N, nv).
-    #[pyo3(signature = (q, qd, tau, friction = None))]
-    fn forward_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction, Friction::Full)?;
-        let nv = self.model.nv();
-        self.eval().call(
-            py,
-            [("q", q), ("qd", qd), ("tau", tau)],
-            &[nv],
-            &["qdd"],
-            move |m, _, [q, qd, tau], out| {
-                out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());
-                Ok(())
-            },
-        )
-    }
+    /// q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by a Cholesky solve.
+    ///
+    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv).
+    fn forward_dynamics(q, qd, tau; friction; *) "($self, q, qd, tau, friction='full')" => |this, py| {
+        let fr = friction_arg(friction.as_ref(), Friction::Full)?;
+        this.eval().call(py, [("q", q), ("qd", qd), ("tau", tau)], &[this.model.nv()], &["qdd"], move |m, _, [q, qd, tau], out| {
+            out.copy_from_slice(lagrange::forward_dynamics(m, q, qd, tau, fr)?.as_slice());
+            Ok(())
+        })
+    };
 
-    /// T = ½ q̇ᵀ M(q) q̇. q, qd: (nv,) or (N, nv) → float or (N,).
-    fn kinetic_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q), ("qd", qd)], &[], &["kinetic_energy"], |m, _, [q, qd], out| {
+    /// T = ½ q̇ᵀ M(q) q̇ (J).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns a float or (N,).
+    fn kinetic_energy(q, qd;; *) "($self, q, qd)" => |this, py| {
+        this.eval().call(py, [("q", q), ("qd", qd)], &[], &["kinetic_energy"], |m, _, [q, qd], out| {
             out[0] = lagrange::kinetic_energy(m, q, qd)?;
             Ok(())
         })
-    }
+    };
 
-    /// P = −Σ_i m_i gᵀ c_i(q). q: (nv,) or (N, nv) → float or (N,).
-    fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call(py, [("q", q)], &[], &["potential_energy"], |m, _, [q], out| {
+    /// P = −Σ_i m_i gᵀ c_i(q) (J).
+    ///
+    /// q: (nv,) or (N, nv). Returns a float or (N,).
+    fn potential_energy(q;; *) "($self, q)" => |this, py| {
+        this.eval().call(py, [("q", q)], &[], &["potential_energy"], |m, _, [q], out| {
             out[0] = lagrange::potential_energy(m, q)?;
             Ok(())
         })
-    }
+    };
+}
 
+#[pymethods]
+impl PyLagrange {
     fn __repr__(&self) -> String {
         format!("armdyn.Lagrange(model='{}', nv={})", self.model.name, self.model.nv())
     }

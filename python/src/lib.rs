@@ -3,7 +3,9 @@
 //!
 //! | module | contents |
 //! |---|---|
-//! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
+//! | `model.rs` | `armdyn.load`, `armdyn.Model`: the model's data, copies, and the methods that are not state functions |
+//! | `dynamics.rs` | `armdyn.Model`'s state functions, generated from one table (each row one library call) |
+//! | `call.rs` | the table's calling convention: arguments parsed without decoding keywords, one state's vectors read in place |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
 //! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
 //! | `identify.rs` | `armdyn.identify`, `armdyn.Identification` (the library's `identify`, its report and validation) |
@@ -18,6 +20,8 @@
 
 mod args;
 mod arrays;
+mod call;
+mod dynamics;
 mod errors;
 mod identify;
 mod lagrange;
@@ -37,7 +41,9 @@ fn _armdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::load, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_class::<model::PyModel>()?;
+    call::register(&py.get_type::<model::PyModel>(), dynamics::MODEL)?;
     m.add_class::<lagrange::PyLagrange>()?;
+    call::register(&py.get_type::<lagrange::PyLagrange>(), lagrange::LAGRANGE)?;
     m.add_class::<simulate::PyTrajectory>()?;
     m.add_class::<view::PyView>()?;
     m.add_class::<identify::PyIdentification>()?;

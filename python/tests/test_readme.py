@@ -27,4 +27,10 @@ def test_the_readme_python_examples_run(capsys):
             exec(compile(code, f"README.md python block {k}", "exec"), {"__name__": "__readme__"})
     finally:
         os.chdir(cwd)
-    assert "µs per state" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    # what the README says its examples print: a `# ...` comment line after a print
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    shown = re.findall(r"^# (max tracking error: .*)$", text, flags=re.M)
+    assert "energy drift" in out and shown, out
+    for line in shown:
+        assert line in out, (line, out)
