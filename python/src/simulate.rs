@@ -26,6 +26,9 @@ use std::sync::Arc;
 /// 7-joint arm's 1e7 samples take 2 GB).
 pub const MAX_ROWS: u64 = 10_000_000;
 
+// `Trajectory.to_html`'s default `max_frames` (a literal, for its Python signature) is the viewer's.
+const _: () = assert!(armdyn_view::MAX_FRAMES == 1000);
+
 /// The keyword arguments of `Model.simulate`.
 pub struct Options<'a, 'py> {
     pub duration: f64,
@@ -536,7 +539,7 @@ impl PyTrajectory {
 
     /// Writes the 3-D page of the run to `path`: one HTML file that opens in a browser (see
     /// `armdyn view`); at most `max_frames` evenly spaced samples are shown.
-    #[pyo3(signature = (path, *, title = None, max_frames = armdyn_view::MAX_FRAMES))]
+    #[pyo3(signature = (path, *, title = None, max_frames = 1000))]
     fn to_html(
         &self,
         py: Python<'_>,

@@ -15,17 +15,31 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Any, Dict, Iterator, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "load",
+    "identify",
+    "Model",
+    "Lagrange",
+    "Trajectory",
+    "View",
+    "Identification",
+    "Linearization",
+    "ClosedForm",
+    "ModelError",
+    "SimulationError",
+    "__version__",
+]
 
-ArrayLike = npt.ArrayLike
-Array = npt.NDArray[np.float64]
-PathLike = Union[str, "os.PathLike[str]"]
-FrictionName = Literal["full", "viscous", "none"]
+_ArrayLike = npt.ArrayLike
+_Array = npt.NDArray[np.float64]
+_PathLike = Union[str, "os.PathLike[str]"]
+_FrictionName = Literal["full", "viscous", "none"]
 
 class ModelError(ValueError):
     """A spec that names no valid model (invalid URDF/TOML file, unknown built-in or parameter).
@@ -44,7 +58,7 @@ class SimulationError(ValueError):
 
     trajectory: "Trajectory"
 
-def load(spec: PathLike) -> "Model":
+def load(spec: _PathLike) -> "Model":
     """Loads a model: a .urdf, .toml or .xml (MJCF) path, or a built-in name with optional parameters.
 
     Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, ur5, ur10, kinova, xarm7,
@@ -53,6 +67,7 @@ def load(spec: PathLike) -> "Model":
     Raises FileNotFoundError (missing file) or ModelError (invalid file, unknown name).
     """
 
+@final
 class Model:
     """A robot: constant kinematics and mass properties. Immutable; `with_*` return copies.
 
@@ -73,7 +88,7 @@ class Model:
     @property
     def base_link(self) -> str: ...
     @property
-    def gravity_vector(self) -> Array:
+    def gravity_vector(self) -> _Array:
         """World gravity (m/s²), shape (3,)."""
     @property
     def total_mass(self) -> float:
@@ -81,43 +96,43 @@ class Model:
     @property
     def warnings(self) -> list[str]: ...
     @property
-    def lower_limits(self) -> Array:
+    def lower_limits(self) -> _Array:
         """Shape (nv,); −inf where none."""
     @property
-    def upper_limits(self) -> Array:
+    def upper_limits(self) -> _Array:
         """Shape (nv,); +inf where none."""
     @property
-    def velocity_limits(self) -> Array:
+    def velocity_limits(self) -> _Array:
         """Shape (nv,); +inf where none."""
     @property
-    def effort_limits(self) -> Array:
+    def effort_limits(self) -> _Array:
         """Shape (nv,); +inf where none."""
     @property
-    def damping(self) -> Array:
+    def damping(self) -> _Array:
         """Viscous coefficients b, shape (nv,)."""
     @property
-    def coulomb_friction(self) -> Array:
+    def coulomb_friction(self) -> _Array:
         """τ_c⁺ (torque while q̇ > 0), shape (nv,)."""
     @property
-    def coulomb_friction_negative(self) -> Array:
+    def coulomb_friction_negative(self) -> _Array:
         """τ_c⁻ (the torque is −τ_c⁻ while q̇ < 0), shape (nv,)."""
     @property
-    def armature(self) -> Array:
+    def armature(self) -> _Array:
         """Reflected rotor inertia on M's diagonal, shape (nv,)."""
     @property
     def lagrange(self) -> "Lagrange":
         """The Euler–Lagrange route to the same quantities (for checking; slower)."""
-    def with_gravity(self, gravity: ArrayLike) -> "Model":
+    def with_gravity(self, gravity: _ArrayLike) -> "Model":
         """A copy with another world gravity vector, shape (3,)."""
-    def with_friction(self, damping: ArrayLike, friction: ArrayLike) -> "Model":
+    def with_friction(self, damping: _ArrayLike, friction: _ArrayLike) -> "Model":
         """A copy with viscous b and symmetric Coulomb τ_c replaced, each shape (nv,), ≥ 0."""
-    def with_armature(self, armature: ArrayLike) -> "Model":
+    def with_armature(self, armature: _ArrayLike) -> "Model":
         """A copy with the armature replaced, shape (nv,), ≥ 0."""
     def with_payload(
         self,
         mass: float,
-        com: ArrayLike,
-        inertia: Optional[ArrayLike] = None,
+        com: _ArrayLike,
+        inertia: Optional[_ArrayLike] = None,
         frame: Optional[str] = None,
     ) -> "Model":
         """A copy carrying a payload: `mass` (kg, ≥ 0) with centre of mass `com` (3,) and
@@ -126,11 +141,11 @@ class Model:
         added to the body of the joint that moves that frame."""
     def estimate_payload(
         self,
-        log: Union[PathLike, Mapping[str, ArrayLike]],
+        log: Union[_PathLike, Mapping[str, _ArrayLike]],
         frame: str,
         *,
         method: Literal["physical", "ols", "wls"] = "physical",
-        friction: FrictionName = "none",
+        friction: _FrictionName = "none",
     ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
         """The payload carried on `frame` (a link, fixed joint or joint), with this model as the
         arm without it: τ − τ_arm(q, q̇, q̈) = Y_frame(q, q̇, q̈) π, π the payload's ten
@@ -148,67 +163,67 @@ class Model:
         the JSON of `armdyn identify --payload` (parameters with "std" (None where the log cannot
         see them), "mass", "com", "inertia_about_com", "unseen", "condition_number", "fit",
         "physical_fit", "physically_consistent", "warnings", ...)."""
-    def mass_matrix(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
+    def mass_matrix(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """M(q) by CRBA: T = ½ q̇ᵀ M q̇.  q (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def coriolis(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:
+    def coriolis(self, q: _ArrayLike, qd: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """C(q, q̇), Christoffel-consistent: c_ij = Σ_k ½(∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k,
         so Ṁ = C + Cᵀ.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def gravity(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
+    def gravity(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """g(q) = ∂P/∂q, P = −Σ m_i gᵀ c_i.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def bias(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:
+    def bias(self, q: _ArrayLike, qd: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """C(q, q̇) q̇ + g(q) (RNEA with q̈ = 0, no friction).  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def inverse_dynamics(
         self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qdd: ArrayLike,
-        friction: FrictionName = "full",
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        friction: _FrictionName = "full",
         *,
-        out: Optional[Array] = None,
-    ) -> Array:
+        out: Optional[_Array] = None,
+    ) -> _Array:
         """τ = M q̈ + C q̇ + g + τ_f(q̇) by RNEA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def forward_dynamics(
         self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        tau: ArrayLike,
-        friction: FrictionName = "full",
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        friction: _FrictionName = "full",
         *,
-        out: Optional[Array] = None,
-    ) -> Array:
+        out: Optional[_Array] = None,
+    ) -> _Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def rnea(
         self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        qdd: ArrayLike,
-        friction: FrictionName = "none",
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        qdd: _ArrayLike,
+        friction: _FrictionName = "none",
         *,
-        out: Optional[Array] = None,
-    ) -> Array:
+        out: Optional[_Array] = None,
+    ) -> _Array:
         """τ = M q̈ + C q̇ + g + τ_f(q̇) by RNEA (the library's `rnea`); friction "none" by default
         (Pinocchio's rnea; `inverse_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def rnea_derivatives(
-        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
-    ) -> Tuple[Array, Array]:
+        self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike, friction: _FrictionName = "full"
+    ) -> Tuple[_Array, _Array]:
         """(∂τ/∂q, ∂τ/∂q̇) of τ = M q̈ + C q̇ + g + τ_f; row = output joint, column = input joint.
         (nv,) → two (nv, nv);  (N, nv) → two (N, nv, nv)."""
     def aba_derivatives(
-        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, friction: FrictionName = "full"
-    ) -> Tuple[Array, Array, Array]:
+        self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike, friction: _FrictionName = "full"
+    ) -> Tuple[_Array, _Array, _Array]:
         """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M⁻¹) of q̈ = M⁻¹ (τ − C q̇ − g − τ_f).
         (nv,) → three (nv, nv);  (N, nv) → three (N, nv, nv)."""
-    def gravity_derivatives(self, q: ArrayLike) -> Array:
+    def gravity_derivatives(self, q: _ArrayLike) -> _Array:
         """∂g/∂q.  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def coriolis_derivatives(self, q: ArrayLike, qd: ArrayLike) -> Tuple[Array, Array]:
+    def coriolis_derivatives(self, q: _ArrayLike, qd: _ArrayLike) -> Tuple[_Array, _Array]:
         """(∂(C q̇)/∂q, ∂(C q̇)/∂q̇) of the Coriolis and centrifugal torque (rnea_derivatives at
         q̈ = 0 without gravity or friction; the second is C + (∂C/∂q̇) q̇, not C).
         (nv,) → two (nv, nv);  (N, nv) → two (N, nv, nv)."""
-    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+    def regressor(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _Array:
         """The joint-torque regressor Y(q, q̇, q̈) (Pinocchio's computeJointTorqueRegressor):
         Y @ parameters() = rnea(q, qd, qdd, friction="none") without armature; column 10 j + k
         is parameter k of body j.  (nv,) → (nv, 10 nv);  (N, nv) → (N, nv, 10 nv)."""
-    def parameters(self) -> Array:
+    def parameters(self) -> _Array:
         """Every moving body's [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] in its
         joint frame, inertia about the joint-frame origin (kg, kg·m, kg·m²), shape (10 nv,)."""
     @property
@@ -216,14 +231,14 @@ class Model:
         """Names of parameters(): m_1, mc_x_1, ..., I_zz_n (1-based joints)."""
     def linearize(
         self,
-        q: ArrayLike,
-        qd: Optional[ArrayLike] = None,
+        q: _ArrayLike,
+        qd: Optional[_ArrayLike] = None,
         *,
-        tau: Optional[ArrayLike] = None,
-        qdd: Optional[ArrayLike] = None,
+        tau: Optional[_ArrayLike] = None,
+        qdd: Optional[_ArrayLike] = None,
         dt: Optional[float] = None,
         integrator: Literal["euler", "semi-implicit-euler", "rk4", "implicit-euler"] = "implicit-euler",
-        friction: FrictionName = "full",
+        friction: _FrictionName = "full",
     ) -> "Linearization":
         """The state-space matrices of ẋ = f(x, τ), x = (q, q̇), at one state (`armdyn linearize`):
         A = ∂f/∂x (2 nv, 2 nv), B = ∂f/∂τ (2 nv, nv); with dt (s) also Ad = ∂x⁺/∂x, Bd = ∂x⁺/∂τ
@@ -235,47 +250,47 @@ class Model:
         what: Union[str, Sequence[str], None] = None,
         *,
         symbols: bool = False,
-        friction: FrictionName = "full",
+        friction: _FrictionName = "full",
     ) -> "ClosedForm":
         """The closed forms M(q), C(q, q̇), g(q), τ (`armdyn symbolic`): `what` names them
         ("M,C,g,tau", the default, or a list); symbols=True keeps the model's parameters as
         symbols (the lecture's m1 L1 I1 .. g for a planar arm loaded by name, per-joint names
         otherwise); friction terms in τ when the model has friction."""
-    def crba(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
+    def crba(self, q: _ArrayLike, *, out: Optional[_Array] = None) -> _Array:
         """M(q) by CRBA, the full matrix (= mass_matrix).  (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def aba(
         self,
-        q: ArrayLike,
-        qd: ArrayLike,
-        tau: ArrayLike,
-        friction: FrictionName = "none",
+        q: _ArrayLike,
+        qd: _ArrayLike,
+        tau: _ArrayLike,
+        friction: _FrictionName = "none",
         *,
-        out: Optional[Array] = None,
-    ) -> Array:
+        out: Optional[_Array] = None,
+    ) -> _Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA (the library's `aba`); friction "none" by default
         (Pinocchio's aba; `forward_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def hybrid_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, tau: ArrayLike, prescribed: Sequence[bool]
-    ) -> Tuple[Array, Array]:
+        self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike, tau: _ArrayLike, prescribed: Sequence[bool]
+    ) -> Tuple[_Array, _Array]:
         """(q̈, τ) with M q̈ + C q̇ + g = τ: q̈ given at the prescribed joints, τ at the others
         (Featherstone §9.2), no friction.  (nv,) → two (nv,);  (N, nv) → two (N, nv)."""
-    def friction_torque(self, qd: ArrayLike, friction: FrictionName = "full") -> Array:
+    def friction_torque(self, qd: _ArrayLike, friction: _FrictionName = "full") -> _Array:
         """τ_f(q̇) alone.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> Union[float, Array]:
+    def kinetic_energy(self, q: _ArrayLike, qd: _ArrayLike) -> Union[float, _Array]:
         """T = ½ q̇ᵀ M(q) q̇ (J).  (nv,) → float;  (N, nv) → (N,)."""
-    def potential_energy(self, q: ArrayLike) -> Union[float, Array]:
+    def potential_energy(self, q: _ArrayLike) -> Union[float, _Array]:
         """P = −Σ m_i gᵀ c_i(q) (J), world origin as zero.  (nv,) → float;  (N, nv) → (N,)."""
-    def forward_kinematics(self, q: ArrayLike) -> Array:
+    def forward_kinematics(self, q: _ArrayLike) -> _Array:
         """World pose of every joint frame, ⁰M_i = ⁰M_λ(i) λ(i)M_i(q_i), as 4×4 matrices.
         (nv,) → (nv, 4, 4);  (N, nv) → (N, nv, 4, 4)."""
-    def frame_placement(self, q: ArrayLike, frame: str) -> Array:
+    def frame_placement(self, q: _ArrayLike, frame: str) -> _Array:
         """World pose of a named frame or joint, 4×4.  (nv,) → (4, 4);  (N, nv) → (N, 4, 4)."""
     def jacobian(
         self,
-        q: ArrayLike,
+        q: _ArrayLike,
         frame: str,
         reference: Literal["local_world_aligned", "world", "local"] = "local_world_aligned",
-    ) -> Array:
+    ) -> _Array:
         """Geometric Jacobian, [ω; v] = J q̇ (angular rows first).
         local_world_aligned: world axes, velocity of the frame origin; world: of the point at
         the world origin; local: the frame's axes.  (nv,) → (6, nv);  (N, nv) → (N, 6, nv)."""
@@ -285,21 +300,21 @@ class Model:
         duration: float = 5.0,
         dt: float = 1e-3,
         integrator: Literal["euler", "semi-implicit-euler", "rk4", "dopri5", "implicit-euler"] = "rk4",
-        q0: Optional[ArrayLike] = None,
-        qd0: Optional[ArrayLike] = None,
-        tau: Optional[ArrayLike] = None,
-        tau_file: Optional[PathLike] = None,
+        q0: Optional[_ArrayLike] = None,
+        qd0: Optional[_ArrayLike] = None,
+        tau: Optional[_ArrayLike] = None,
+        tau_file: Optional[_PathLike] = None,
         controller: Optional[Literal["pd", "pd-gravity", "computed-torque"]] = None,
-        setpoint: Optional[ArrayLike] = None,
-        kp: Union[float, ArrayLike, None] = None,
-        kd: Union[float, ArrayLike, None] = None,
-        amplitude: Union[float, ArrayLike, None] = None,
-        frequency: Union[float, ArrayLike, None] = None,
-        phase: Union[float, ArrayLike, None] = None,
-        reference_file: Optional[PathLike] = None,
+        setpoint: Optional[_ArrayLike] = None,
+        kp: Union[float, _ArrayLike, None] = None,
+        kd: Union[float, _ArrayLike, None] = None,
+        amplitude: Union[float, _ArrayLike, None] = None,
+        frequency: Union[float, _ArrayLike, None] = None,
+        phase: Union[float, _ArrayLike, None] = None,
+        reference_file: Optional[_PathLike] = None,
         torque_limits: bool = False,
-        max_tau: Union[float, ArrayLike, None] = None,
-        friction: FrictionName = "full",
+        max_tau: Union[float, _ArrayLike, None] = None,
+        friction: _FrictionName = "full",
         joint_limits: Literal["stop", "ignore"] = "stop",
         atol: float = 1e-8,
         rtol: float = 1e-8,
@@ -326,7 +341,7 @@ class Model:
         plant integrates to t_{k+1}; row k of the trajectory holds τ_k.
         """
     def view(
-        self, q: Optional[ArrayLike] = None, *, path: Optional[PathLike] = None, title: Optional[str] = None
+        self, q: Optional[_ArrayLike] = None, *, path: Optional[_PathLike] = None, title: Optional[str] = None
     ) -> "View":
         """A 3-D page of the model at q, shape (nv,) (default: 0, or each joint's nearest limit):
         the returned View shows itself in a Jupyter notebook; `path` also writes it (one HTML
@@ -339,11 +354,11 @@ class Model:
 
 def identify(
     model: Model,
-    log: Union[PathLike, Mapping[str, ArrayLike]],
+    log: Union[_PathLike, Mapping[str, _ArrayLike]],
     *,
-    friction: FrictionName = "full",
+    friction: _FrictionName = "full",
     method: Literal["physical", "ols", "wls"] = "physical",
-    validate: Union[PathLike, Mapping[str, ArrayLike], None] = None,
+    validate: Union[_PathLike, Mapping[str, _ArrayLike], None] = None,
 ) -> "Identification":
     """Identifies the dynamic parameters of `model`'s structure from a log (`armdyn identify`):
     τ = Y(q, q̇, q̈) p, p = the bodies' ten parameters each, then b (viscous) and τ_c (Coulomb,
@@ -356,29 +371,30 @@ def identify(
     the same kinds, on which the catalogue's and the identified parameters' torque errors are
     reported."""
 
+@final
 class Identification:
     """The result of `armdyn.identify`: the CLI's report and its pieces as arrays."""
 
     @property
-    def parameters(self) -> Array:
+    def parameters(self) -> _Array:
         """The full identified parameter set p, shape (P,) (physically consistent for "physical")."""
     @property
     def parameter_names(self) -> list[str]:
         """m_1, mc_x_1, ..., I_zz_n, then b_1.., tc_1.. (1-based joints)."""
     @property
-    def catalogue(self) -> Array:
+    def catalogue(self) -> _Array:
         """The model's own parameters in the same order, shape (P,)."""
     @property
-    def base_parameters(self) -> Array:
+    def base_parameters(self) -> _Array:
         """The identified base parameters β̂ (identifiable combinations), shape (B,)."""
     @property
     def base_names(self) -> list[str]:
         """Each base parameter's combination of parameter_names, (B,)."""
     @property
-    def residuals(self) -> Array:
+    def residuals(self) -> _Array:
         """τ − Y p at every sample of the log (N·m, N), shape (N, nv)."""
     @property
-    def rms_residual(self) -> Array:
+    def rms_residual(self) -> _Array:
         """RMS residual per joint, shape (nv,)."""
     @property
     def relative_error(self) -> float:
@@ -405,35 +421,36 @@ class Identification:
     def physically_consistent(self) -> bool: ...
     def model(self) -> Model:
         """The model with the identified parameters (ValueError when they are not physical)."""
-    def to_urdf(self, path: PathLike) -> None:
+    def to_urdf(self, path: _PathLike) -> None:
         """Writes the model's URDF with the identified <inertial> and <dynamics> (a model loaded
         by armdyn.load from a URDF or a built-in arm), whole or not at all."""
     def __str__(self) -> str: ...
     def __repr__(self) -> str: ...
 
+@final
 class Linearization:
     """`Model.linearize`: iterating gives (A, B), or (A, B, Ad, Bd) with a step."""
 
     @property
-    def A(self) -> Array:
+    def A(self) -> _Array:
         """∂f/∂x = [[0, 1], [∂q̈/∂q, ∂q̈/∂q̇]], shape (2 nv, 2 nv)."""
     @property
-    def B(self) -> Array:
+    def B(self) -> _Array:
         """∂f/∂τ = [[0], [M⁻¹]], shape (2 nv, nv)."""
     @property
-    def Ad(self) -> Optional[Array]:
+    def Ad(self) -> Optional[_Array]:
         """∂x⁺/∂x of one step, (2 nv, 2 nv); None without dt."""
     @property
-    def Bd(self) -> Optional[Array]:
+    def Bd(self) -> Optional[_Array]:
         """∂x⁺/∂τ of one step, (2 nv, nv); None without dt."""
     @property
-    def tau(self) -> Array:
+    def tau(self) -> _Array:
         """The torque at the point, (nv,)."""
     @property
-    def qdd(self) -> Array:
+    def qdd(self) -> _Array:
         """q̈ = f(q, q̇, τ) at the point, (nv,)."""
     @property
-    def x_next(self) -> Optional[Array]:
+    def x_next(self) -> Optional[_Array]:
         """(q⁺, q̇⁺) after the step, (2 nv,); None without dt."""
     @property
     def dt(self) -> Optional[float]: ...
@@ -441,9 +458,10 @@ class Linearization:
     def integrator(self) -> Optional[str]: ...
     @property
     def friction(self) -> str: ...
-    def __iter__(self) -> Iterator[Array]: ...
+    def __iter__(self) -> Iterator[_Array]: ...
     def __repr__(self) -> str: ...
 
+@final
 class ClosedForm:
     """`Model.symbolic`: the closed forms as text, LaTeX, JSON, code and SymPy matrices."""
 
@@ -487,6 +505,7 @@ class ClosedForm:
         (math.h, no allocation) or Rust (std only); `name` the C prefix / Rust module."""
     def __repr__(self) -> str: ...
 
+@final
 class Lagrange:
     """The Euler–Lagrange route (`model.lagrange`): same shapes as Model's functions.
 
@@ -494,55 +513,56 @@ class Lagrange:
     dual numbers);  g = ∂P/∂q (dual numbers).  O(n⁴): for checking, not speed.
     """
 
-    def mass_matrix(self, q: ArrayLike) -> Array:
+    def mass_matrix(self, q: _ArrayLike) -> _Array:
         """(nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def mass_matrix_derivatives(self, q: ArrayLike) -> Array:
+    def mass_matrix_derivatives(self, q: _ArrayLike) -> _Array:
         """out[k, i, j] = ∂m_ij/∂q_k.  (nv,) → (nv, nv, nv);  (N, nv) → (N, nv, nv, nv)."""
-    def coriolis(self, q: ArrayLike, qd: ArrayLike) -> Array:
+    def coriolis(self, q: _ArrayLike, qd: _ArrayLike) -> _Array:
         """(nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
-    def gravity(self, q: ArrayLike) -> Array:
+    def gravity(self, q: _ArrayLike) -> _Array:
         """(nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def bias(self, q: ArrayLike, qd: ArrayLike) -> Array:
+    def bias(self, q: _ArrayLike, qd: _ArrayLike) -> _Array:
         """C q̇ + g.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def inverse_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, friction: FrictionName = "full"
-    ) -> Array:
+        self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike, friction: _FrictionName = "full"
+    ) -> _Array:
         """τ = M q̈ + C q̇ + g + τ_f.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
     def forward_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, friction: FrictionName = "full"
-    ) -> Array:
+        self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike, friction: _FrictionName = "full"
+    ) -> _Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f) by Cholesky.  (nv,) → (nv,);  (N, nv) → (N, nv)."""
-    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> Union[float, Array]:
+    def kinetic_energy(self, q: _ArrayLike, qd: _ArrayLike) -> Union[float, _Array]:
         """(nv,) → float;  (N, nv) → (N,)."""
-    def potential_energy(self, q: ArrayLike) -> Union[float, Array]:
+    def potential_energy(self, q: _ArrayLike) -> Union[float, _Array]:
         """(nv,) → float;  (N, nv) → (N,)."""
     def __repr__(self) -> str: ...
 
+@final
 class Trajectory:
     """Samples of a simulation from t = 0 every dt (the last interval may be shorter)."""
 
-    t: Array
+    t: _Array
     """Times (s), shape (T,)."""
-    q: Array
+    q: _Array
     """Positions, shape (T, nv)."""
-    qd: Array
+    qd: _Array
     """Velocities, shape (T, nv)."""
-    tau: Array
+    tau: _Array
     """Torque applied at each sample's state, shape (T, nv)."""
-    kinetic_energy: Array
+    kinetic_energy: _Array
     """T (J), shape (T,)."""
-    potential_energy: Array
+    potential_energy: _Array
     """P (J), shape (T,)."""
-    energy: Array
+    energy: _Array
     """E = T + P (J), shape (T,)."""
-    actuator_work: Array
+    actuator_work: _Array
     """∫ q̇ᵀ τ dt since t = 0 (J), shape (T,)."""
-    friction_work: Array
+    friction_work: _Array
     """∫ q̇ᵀ τ_f dt since t = 0 (J), shape (T,)."""
-    impact_work: Array
+    impact_work: _Array
     """Energy removed by joint-limit stops since t = 0 (J), shape (T,):
     E(t) − E(0) = actuator_work − friction_work − impact_work."""
-    q_ref: Optional[Array]
+    q_ref: Optional[_Array]
     """What a controller tracks at each sample (its setpoint, or the computed-torque reference
     q_ref(t)), shape (T, nv); None without a controller."""
     joint_names: list[str]
@@ -550,7 +570,7 @@ class Trajectory:
     rejected: int
     evaluations: int
     limit_stops: int
-    def to_html(self, path: PathLike, *, title: Optional[str] = None, max_frames: int = 1000) -> None:
+    def to_html(self, path: _PathLike, *, title: Optional[str] = None, max_frames: int = 1000) -> None:
         """Writes the 3-D page of the run to `path`: one HTML file that opens in a browser with no
         server and no network (the arm moving, play, pause, speed, a time slider, the plots of
         q, qd, tau and the energies, the end effector's path), showing at most `max_frames`
@@ -561,6 +581,7 @@ class Trajectory:
     def __len__(self) -> int: ...
     def __repr__(self) -> str: ...
 
+@final
 class View:
     """A 3-D page of a model at one configuration (`Model.view`)."""
 
@@ -568,7 +589,7 @@ class View:
     """The page: one self-contained HTML document (three.js and the data embedded)."""
     notes: list[str]
     """What the page could not draw as the description asks (meshes not found, formats not read)."""
-    def save(self, path: PathLike) -> None:
+    def save(self, path: _PathLike) -> None:
         """Writes the page to `path`, whole or not at all (OSError when it cannot)."""
     def _repr_html_(self) -> str:
         """The page in an <iframe srcdoc>, for a Jupyter notebook."""
