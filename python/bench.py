@@ -1,15 +1,20 @@
 """Timing of armdyn's Python package beside Pinocchio's Python bindings (a benchmark, not a test).
 
-    python python/bench.py [--states 20000] [--singles 2000] [--repeats 7] [--robots ur5 panda]
+    python python/bench.py [--states 20000] [--singles 2000] [--repeats 15] [--robots ur5 panda]
 
 For each robot (the built-in, and Pinocchio on the same URDF from crates/armdyn/robots/) and each
-of mass_matrix / inverse_dynamics / forward_dynamics without friction, as Pinocchio's (armdyn:
-`mass_matrix`, `rnea`, `aba`, which are `inverse_dynamics` / `forward_dynamics` with
-friction="none" minus the keyword; Pinocchio: crba, rnea, aba), it times
+of M(q), inverse and forward dynamics without friction (armdyn: `crba`, `rnea`, `aba`;
+Pinocchio: crba, rnea, aba), it times
 
-- single calls: a Python loop over `--singles` distinct states, one call per state (µs per call),
-  written as lean as a user writes one, the same for both libraries (`for x, y, z in zip(q, v,
-  a): f(x, y, z)`, Pinocchio's model and data as leading arguments: see `lean_loop`);
+- single calls (µs per call), a Python loop of one call per state over `--singles` distinct
+  states, written as users write it, the same way for both libraries:
+  `plain`   `for x, y, z in zip(Q, V, A): f(x, y, z)` (the rows as 1-D views, the function and
+            Pinocchio's model and data in locals: see `lean_loop`);
+  `keyword` the same loop calling armdyn's quantity-named alias with the keyword
+            (`m.inverse_dynamics(x, y, z, friction="none")`, `m.forward_dynamics(...)`,
+            `m.mass_matrix(x)`), against Pinocchio's plain loop;
+  `rows`    `for k in range(n): f(Q[k], V[k], A[k])` on a Fortran-ordered batch (rows strided,
+            not C-contiguous), with the keyword for armdyn; the same indexing for Pinocchio;
 - batches: one armdyn call on `--states` states (µs per state), against Pinocchio's only way,
   a Python loop of single calls over the same states (µs per call; the target ratio is ≤ 0.1);
   once returning a fresh array, once writing into a preallocated one (`out=`, as a loop that
@@ -31,11 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-# `python python/bench.py` puts python/ first on sys.path, where the source folder armdyn/ (no
-# compiled extension in it) would shadow the installed package: take that entry out.
-sys.path = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
-
-import armdyn  # noqa: E402
+import armdyn
 
 ROBOTS = Path(__file__).resolve().parent.parent / "crates" / "armdyn" / "robots"
 URDF = {"ur5": "ur5_robot.urdf", "panda": "panda_fixed_fingers.urdf", "kinova": "kinova.urdf"}
@@ -92,6 +93,60 @@ def lean_loop(f, prefix, rows):
     return run
 
 
+def rows_loop(f, prefix, arrays, kw):
+    """`for k in range(n): f(*prefix, A[k], B[k], C[k])` (with `friction="none"` when `kw`): the
+    rows indexed in the loop, as lean as `lean_loop`."""
+    n = len(arrays[0])
+    if len(arrays) == 1:
+        (a,) = arrays
+        if prefix:
+            p0, p1 = prefix
+
+            def run():
+                for k in range(n):
+                    f(p0, p1, a[k])
+
+        else:
+
+            def run():
+                for k in range(n):
+                    f(a[k])
+
+    else:
+        a, b, c = arrays
+        if prefix:
+            p0, p1 = prefix
+
+            def run():
+                for k in range(n):
+                    f(p0, p1, a[k], b[k], c[k])
+
+        elif kw:
+
+            def run():
+                for k in range(n):
+                    f(a[k], b[k], c[k], friction="none")
+
+        else:
+
+            def run():
+                for k in range(n):
+                    f(a[k], b[k], c[k])
+
+    return run
+
+
+def keyword_loop(f, rows):
+    """`for x, y, z in zip(...): f(x, y, z, friction="none")`."""
+    a, b, c = rows
+
+    def run():
+        for x, y, z in zip(a, b, c):
+            f(x, y, z, friction="none")
+
+    return run
+
+
 def bench_robot(name, n_batch, n_single):
     """The cells of one robot: (row, key, work, per) with `work` a function to time and `per`
     the number of states it covers."""
@@ -101,7 +156,9 @@ def bench_robot(name, n_batch, n_single):
     single = [r[:n_single] for r in rows]
     # which state arrays each function takes: q; q, q̇, q̈; q, q̇, τ
     takes = {"mass_matrix": (0,), "inverse_dynamics": (0, 1, 2), "forward_dynamics": (0, 1, 3)}
-    ours = {"mass_matrix": m.mass_matrix, "inverse_dynamics": m.rnea, "forward_dynamics": m.aba}
+    ours = {"mass_matrix": m.crba, "inverse_dynamics": m.rnea, "forward_dynamics": m.aba}
+    aliases = {"mass_matrix": m.mass_matrix, "inverse_dynamics": m.inverse_dynamics, "forward_dynamics": m.forward_dynamics}
+    fortran = [np.asfortranarray(x[:n_single]) for x in (q, v, a, tau)]
     buffers = {"mass_matrix": np.empty((n_batch, m.nv, m.nv)), "inverse_dynamics": np.empty((n_batch, m.nv))}
     buffers["forward_dynamics"] = np.empty((n_batch, m.nv))
     theirs, prefix = {}, ()
@@ -117,12 +174,18 @@ def bench_robot(name, n_batch, n_single):
         row = {"robot": name, "nv": m.nv, "function": fname}
         args = [(q, v, a, tau)[k] for k in takes[fname]]
         cells.append((row, "single", lean_loop(f, (), [single[k] for k in takes[fname]]), n_single))
+        alias, one_arg = aliases[fname], len(takes[fname]) == 1
+        kw_loop = lean_loop(alias, (), [single[0]]) if one_arg else keyword_loop(alias, [single[k] for k in takes[fname]])
+        cells.append((row, "keyword", kw_loop, n_single))
+        kw = {} if one_arg else {"friction": "none"}
+        cells.append((row, "rows", rows_loop(alias, (), [fortran[k] for k in takes[fname]], kw), n_single))
         cells.append((row, "batch", lambda f=f, args=args: f(*args), n_batch))
         buf = buffers[fname]
         cells.append((row, "batch_out", lambda f=f, args=args, b=buf: f(*args, out=b), n_batch))
         if fname in theirs:
             g = theirs[fname]
             cells.append((row, "pin_single", lean_loop(g, prefix, [single[k] for k in takes[fname]]), n_single))
+            cells.append((row, "pin_rows", rows_loop(g, prefix, [fortran[k] for k in takes[fname]], {}), n_single))
             cells.append((row, "pin_loop", lean_loop(g, prefix, [rows[k] for k in takes[fname]]), n_batch))
             # The same numbers from both (Pinocchio's crba fills the upper triangle).
             one = [x[0] for x in args]
@@ -167,28 +230,40 @@ def main():
             row[key] = min(row.get(key, np.inf), (time.perf_counter() - t0) / per)
     rows = list({id(row): row for row, *_ in cells}.values())
     us = lambda s: f"{s * 1e6:.3f}"
+    names = {"mass_matrix": "crba", "inverse_dynamics": "rnea", "forward_dynamics": "aba"}
+    ours = {"mass_matrix": ("crba", "mass_matrix"), "inverse_dynamics": ("rnea", "inverse_dynamics"),
+            "forward_dynamics": ("aba", "forward_dynamics")}
     if pin:
-        print("| robot | nv | function (Pinocchio) | armdyn single µs | Pinocchio single µs | ratio (≤ 0.5) "
-              "| armdyn batch µs/state | batch `out=` µs/state | Pinocchio loop µs/call | batch / loop (≤ 0.1) "
-              "| `out=` / loop (≤ 0.1) |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|")
-        names = {"mass_matrix": "crba", "inverse_dynamics": "rnea", "forward_dynamics": "aba"}
+        print("Single calls, µs per call (ratio to Pinocchio's call ≤ 0.5):")
+        print()
+        print("| robot | armdyn (Pinocchio) | plain | Pinocchio | ratio | keyword | ratio | rows `Q[k]` | Pinocchio `Q[k]` | ratio |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            plain, alias = ours[r["function"]]
+            print(
+                f"| {r['robot']} | {plain} / {alias} ({names[r['function']]}) | {us(r['single'])} | {us(r['pin_single'])} "
+                f"| **{r['single'] / r['pin_single']:.2f}** | {us(r['keyword'])} | **{r['keyword'] / r['pin_single']:.2f}** "
+                f"| {us(r['rows'])} | {us(r['pin_rows'])} | **{r['rows'] / r['pin_rows']:.2f}** |"
+            )
+        print()
+        print("Batches, µs per state (ratio to a loop of Pinocchio calls ≤ 0.1):")
+        print()
+        print("| robot | nv | armdyn (Pinocchio) | batch | batch `out=` | Pinocchio loop µs/call | batch / loop | `out=` / loop |")
+        print("|---|---|---|---|---|---|---|---|")
         for r in rows:
             print(
-                f"| {r['robot']} | {r['nv']} | {r['function']} ({names[r['function']]}) | {us(r['single'])} "
-                f"| {us(r['pin_single'])} | **{r['single'] / r['pin_single']:.2f}** | {us(r['batch'])} "
+                f"| {r['robot']} | {r['nv']} | {ours[r['function']][0]} ({names[r['function']]}) | {us(r['batch'])} "
                 f"| {us(r['batch_out'])} | {us(r['pin_loop'])} | **{r['batch'] / r['pin_loop']:.3f}** "
                 f"| **{r['batch_out'] / r['pin_loop']:.3f}** |"
             )
     else:
-        print("| robot | nv | function | armdyn single µs | armdyn batch µs/state | batch `out=` µs/state |")
-        print("|---|---|---|---|---|---|")
+        print("| robot | nv | function | plain µs | keyword µs | rows µs | batch µs/state | batch `out=` µs/state |")
+        print("|---|---|---|---|---|---|---|---|")
         for r in rows:
             print(
-                f"| {r['robot']} | {r['nv']} | {r['function']} | {us(r['single'])} | {us(r['batch'])} "
-                f"| {us(r['batch_out'])} |"
+                f"| {r['robot']} | {r['nv']} | {r['function']} | {us(r['single'])} | {us(r['keyword'])} | {us(r['rows'])} "
+                f"| {us(r['batch'])} | {us(r['batch_out'])} |"
             )
-
 
 if __name__ == "__main__":
     main()
