@@ -16,65 +16,6 @@ use armdyn::batch::kernel;
 use armdyn::Friction;
 use pyo3::prelude::*;
 
-/// The rows `fn name(required..; optional..; *keyword_only..) "signature" => |this, py| body;`
-/// of a table as the array `$rows` of [`crate::call::Row`]s, each a vectorcall method of
-/// `$class` (registered by [`crate::call::register`]) that parses its arguments by
-/// [`crate::call::method`] into variables named as the parameters (`&Bound` for the required
-/// ones, `Option<Bound>` for the others) and returns `body` (a `PyResult` of anything Python can
-/// take). The docstring is the signature, then the row's doc comment.
-macro_rules! table {
-    ($class:ty, $rows:ident; $(
-        $(#[doc = $doc:literal])*
-        fn $name:ident($($p:ident),*; $($o:ident),*; *$($k:ident),*) $sig:literal => |$this:ident, $py:ident| $body:expr;
-    )*) => {
-        /// The table's methods, for [`crate::call::register`].
-        pub(crate) const $rows: &[$crate::call::Row] = &[$(
-            $crate::call::Row {
-                name: $crate::call::c_name!($name),
-                doc: match std::ffi::CStr::from_bytes_with_nul(
-                    concat!(stringify!($name), $sig, "\n--\n\n", $($doc, "\n",)* "\0").as_bytes(),
-                ) {
-                    Ok(c) => c,
-                    Err(_) => panic!("a docstring with a NUL"),
-                },
-                method: {
-                    #[allow(unsafe_code)]
-                    unsafe extern "C" fn $name(
-                        slf: *mut pyo3::ffi::PyObject,
-                        args: *const *mut pyo3::ffi::PyObject,
-                        nargs: pyo3::ffi::Py_ssize_t,
-                        kwnames: *mut pyo3::ffi::PyObject,
-                    ) -> *mut pyo3::ffi::PyObject {
-                        const POSITIONAL: &[&std::ffi::CStr] =
-                            &[$($crate::call::c_name!($p),)* $($crate::call::c_name!($o),)*];
-                        const KEYWORD: &[&std::ffi::CStr] = &[$($crate::call::c_name!($k),)*];
-                        const N: usize = POSITIONAL.len() + KEYWORD.len();
-                        static INTERNED: pyo3::sync::PyOnceLock<Vec<Py<pyo3::types::PyString>>> =
-                            pyo3::sync::PyOnceLock::new();
-                        static PARAMS: $crate::call::Params = $crate::call::Params {
-                            name: stringify!($name),
-                            positional: POSITIONAL,
-                            required: [$(stringify!($p)),*].len(),
-                            keyword_only: KEYWORD,
-                            interned: &INTERNED,
-                        };
-                        // SAFETY: CPython calls this as a METH_FASTCALL | METH_KEYWORDS method of
-                        // the class it was registered on, with the GIL held.
-                        unsafe {
-                            $crate::call::method::<$class, N, _>(slf, args, nargs, kwnames, &PARAMS, |$this, $py, [$($p,)* $($o,)* $($k,)*]| {
-                                $(let $p = $crate::call::required(&$p, stringify!($p))?;)*
-                                pyo3::IntoPyObjectExt::into_bound_py_any($body?, $py)
-                            })
-                        }
-                    }
-                    $name
-                },
-            },
-        )*];
-    };
-}
-pub(crate) use table;
-
 /// The `reference` argument of the Jacobians.
 fn reference_arg(reference: Option<&Bound<'_, PyAny>>) -> PyResult<ReferenceFrame> {
     let Some(reference) = reference else { return Ok(ReferenceFrame::LocalWorldAligned) };
@@ -93,7 +34,7 @@ fn target_arg(model: &PyModel, frame: &Bound<'_, PyAny>) -> PyResult<Target> {
     model.target(&frame.extract::<std::borrow::Cow<'_, str>>()?)
 }
 
-table! {
+crate::call::table! {
     PyModel, MODEL;
 
     /// The joint-space inertia matrix M(q) by CRBA (Pinocchio's `crba`, but the full symmetric

@@ -32,7 +32,7 @@ impl PyLagrange {
     }
 }
 
-crate::dynamics::table! {
+crate::call::table! {
     PyLagrange, LAGRANGE;
 
     /// M(q) = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ I_i J_ω,i (+ armature).

@@ -34,3 +34,30 @@ def test_the_installed_package_is_the_one_imported():
     package = Path(armdyn.__file__).resolve()
     assert Path(sys.prefix).resolve() in package.parents, package
     assert (REPO / "python").resolve() not in package.parents, package
+
+
+def test_no_module_of_the_bindings_imports_another_in_a_circle():
+    """python/src: the modules that each module names (`crate::name`), and no cycle among them."""
+    import re
+
+    src = REPO / "python" / "src"
+    names = {p.stem for p in src.glob("*.rs")} - {"lib"}
+    uses = {}
+    for name in names:
+        text = (src / f"{name}.rs").read_text(encoding="utf-8")
+        text = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith("//"))
+        uses[name] = set(re.findall(r"crate::(\w+)", text)) & names - {name}
+
+    def cycle_from(start, node, path):
+        for nxt in sorted(uses[node]):
+            if nxt == start:
+                return path + [nxt]
+            if nxt not in path:
+                found = cycle_from(start, nxt, path + [nxt])
+                if found:
+                    return found
+        return None
+
+    cycles = [c for c in (cycle_from(n, n, [n]) for n in sorted(names)) if c]
+    assert not cycles, f"import circles in python/src: {cycles}"
+    assert uses["call"] <= {"errors"} and "model" not in uses["lagrange"]

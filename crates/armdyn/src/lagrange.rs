@@ -402,7 +402,8 @@ fn friction_generic(model: &Model, qd: &[f64], friction: Friction) -> DVector<f6
 /// let model = builtin::planar2(&Default::default()).unwrap();
 /// let (q, qd, qdd) = ([0.4, -0.3], [1.0, 0.5], [0.2, -1.0]);
 /// let tau = lagrange::inverse_dynamics(&model, &q, &qd, &qdd, Friction::Full).unwrap();
-/// let fast = rnea(&model, &mut Data::new(&model), &q, &qd, &qdd, Friction::Full).unwrap();
+/// let mut data = Data::new(&model);
+/// let fast = rnea(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap();
 /// assert!((tau - fast).amax() < 1e-12);
 /// ```
 #[doc(alias = "rnea")]

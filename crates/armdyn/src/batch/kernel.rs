@@ -76,8 +76,11 @@ pub trait Kernel: Sync {
         out: &mut [S],
     ) -> Result<Option<&'d [S]>>;
 
-    /// The quantity's name in messages (`M`, `tau`, `qdd`, ...).
-    fn quantity(&self) -> &'static str;
+    /// The quantity's name in messages (`M`, `tau`, `qdd`, ...); `the result` unless a kernel
+    /// names it (every kernel of the library does).
+    fn quantity(&self) -> &'static str {
+        "the result"
+    }
 
     /// Checks one state's result (its [`Kernel::width`] numbers): [`Error::Overflow`] naming the
     /// quantity when an entry is not finite (the inputs were finite, so they were too large for
