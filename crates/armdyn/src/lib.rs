@@ -87,11 +87,17 @@ pub use algorithms::derivatives::rnea::{
     coriolis_derivatives, inverse_dynamics_derivatives, rnea_derivatives,
 };
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
+pub use algorithms::frame_motion::{
+    frame_acceleration, frame_bias_acceleration, frame_classical_acceleration, frame_jacobian_time_variation,
+    frame_velocity, FrameJacobians, TaskFrame,
+};
 pub use algorithms::gravity::{gravity, potential_energy};
+pub use algorithms::hessian::{kinematic_hessian, KinematicHessian};
 pub use algorithms::kinematics::{
     body_com_jacobian, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian, joint_placement,
     placement_by_name, ReferenceFrame,
 };
+pub use algorithms::osim::{operational_space, osim_inertia, osim_inertia_inverse, OperationalSpace, Task};
 pub use algorithms::rnea::{bias, friction_torque, inverse_dynamics, rnea, Friction};
 pub use data::Data;
 pub use error::{Error, Result};

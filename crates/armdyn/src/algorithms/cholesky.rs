@@ -122,6 +122,12 @@ pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
 /// Solves `Lᵀ L x = b` in place with the factor of [`ltl_factor`] (Featherstone 2008, Table 6.5):
 /// `Lᵀ y = b` from the tips down, then `L x = y` from the root up, each along the branches.
 pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64>) {
+    ltl_solve_transposed_in_place(model, data, x.as_mut_slice());
+    ltl_solve_lower_in_place(model, data, x.as_mut_slice());
+}
+
+/// The first half of [`ltl_solve_in_place`]: `Lᵀ y = b` in place, from the tips down.
+pub(crate) fn ltl_solve_transposed_in_place(model: &Model, data: &Data, x: &mut [f64]) {
     let l = &data.chol;
     let n = model.nv();
     for i in (0..n).rev() {
@@ -133,7 +139,12 @@ pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64
             j = model.parent[a];
         }
     }
-    for i in 0..n {
+}
+
+/// The second half of [`ltl_solve_in_place`]: `L x = y` in place, from the root up.
+pub(crate) fn ltl_solve_lower_in_place(model: &Model, data: &Data, x: &mut [f64]) {
+    let l = &data.chol;
+    for i in 0..model.nv() {
         let mut s = x[i];
         let mut j = model.parent[i];
         while let Some(a) = j {

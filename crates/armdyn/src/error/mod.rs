@@ -107,6 +107,35 @@ pub enum Error {
         /// The pivot value.
         pivot: f64,
     },
+    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame was asked for at (or near) a
+    /// singular configuration of its task Jacobian J.
+    #[error(
+        "the operational-space inertia of frame '{}' is refused: the smallest singular value of its \
+         {rows}-row task Jacobian is {sigma_min:e}, not above {threshold:e} (a singular configuration, \
+         where J M⁻¹ Jᵀ = Λ⁻¹ cannot be inverted); Λ⁻¹ stays defined, or give a damping",
+        one_line(frame)
+    )]
+    SingularTask {
+        /// The frame's name.
+        frame: String,
+        /// The task's dimension: 6 (pose) or 3 (position).
+        rows: usize,
+        /// The smallest singular value of the task Jacobian.
+        sigma_min: f64,
+        /// The threshold it had to exceed.
+        threshold: f64,
+    },
+    /// A setting of the task-space algorithms out of its range (the damping of Λ, the
+    /// σ_min threshold).
+    #[error("{name} = {value} must be {requirement}")]
+    TaskSetting {
+        /// The setting's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: Requirement,
+    },
     /// The robot description is invalid (structure, inertia, axis, ...).
     #[error("invalid model: {}", one_line(&.0.to_string()))]
     Model(Box<ModelError>),
