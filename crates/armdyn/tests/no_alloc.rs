@@ -99,6 +99,86 @@ fn the_regressor_does_not_allocate_after_its_workspace_exists() {
     }
 }
 
+/// The task-space algorithms allocate nothing after their workspaces exist (`Data`,
+/// `FrameJacobians`, `KinematicHessian`, `OperationalSpace`), on every frame reference, on
+/// the f64 path and on the lane path (Λ damped, so that no state is refused: an error allocates
+/// the names its message gives, as every error does).
+#[test]
+fn the_task_space_algorithms_do_not_allocate_after_their_workspaces_exist() {
+    use armdyn::scalar::{F64x, Lanes};
+    use armdyn::*;
+    for model in models() {
+        let n = model.nv();
+        let inputs = states(&model, 5, 4);
+        let frames =
+            [TaskFrame::of_joint(&model, n - 1).unwrap(), TaskFrame::of_joint(&model, n / 2).unwrap()];
+        let mut data = Data::new(&model);
+        let mut jac = FrameJacobians::new(&model);
+        let mut hess = KinematicHessian::new(&model);
+        let mut pose = OperationalSpace::new(&model, Task::Pose);
+        let mut position = OperationalSpace::new(&model, Task::Position);
+        position.set_damping(0.05).unwrap();
+        let mut damped = OperationalSpace::new(&model, Task::Pose);
+        damped.set_damping(0.05).unwrap();
+        let pack = |f: fn(&hygiene::State) -> &Vec<f64>| -> Vec<F64x> {
+            (0..n).map(|j| Lanes::from_fn(|l| f(&inputs[l % inputs.len()])[j])).collect()
+        };
+        let (lq, lqd, lqdd) = (pack(|s| &s.q), pack(|s| &s.qd), pack(|s| &s.qdd));
+        let mut lane_data = Data::<F64x>::with_scalar(&model);
+        let mut lane_jac = FrameJacobians::<F64x>::with_scalar(&model);
+        let mut lane_hess = KinematicHessian::<F64x>::with_scalar(&model);
+        let before = allocations();
+        for s in &inputs {
+            for frame in &frames {
+                for rf in [ReferenceFrame::World, ReferenceFrame::LocalWorldAligned, ReferenceFrame::Local] {
+                    let (q, qd, qdd) = (&s.q, &s.qd, &s.qdd);
+                    std::hint::black_box(frame_velocity(&model, &mut data, q, qd, frame, rf).unwrap());
+                    std::hint::black_box(
+                        frame_acceleration(&model, &mut data, q, qd, qdd, frame, rf).unwrap(),
+                    );
+                    std::hint::black_box(
+                        frame_classical_acceleration(&model, &mut data, q, qd, qdd, frame, rf).unwrap(),
+                    );
+                    std::hint::black_box(
+                        frame_bias_acceleration(&model, &mut data, q, qd, frame, rf).unwrap(),
+                    );
+                    std::hint::black_box(
+                        frame_jacobian_time_variation(&model, &mut data, &mut jac, q, qd, frame, rf).is_ok(),
+                    );
+                    std::hint::black_box(
+                        kinematic_hessian(&model, &mut data, &mut hess, q, frame, rf).is_ok(),
+                    );
+                    std::hint::black_box(
+                        osim_inertia_inverse(&model, &mut data, &mut pose, q, frame, rf).is_ok(),
+                    );
+                    assert!(operational_space(&model, &mut data, &mut damped, q, qd, frame, rf).is_ok());
+                    assert!(operational_space(&model, &mut data, &mut position, q, qd, frame, rf).is_ok());
+                    std::hint::black_box(
+                        frame_classical_acceleration(&model, &mut lane_data, &lq, &lqd, &lqdd, frame, rf)
+                            .unwrap(),
+                    );
+                    std::hint::black_box(
+                        frame_jacobian_time_variation(
+                            &model,
+                            &mut lane_data,
+                            &mut lane_jac,
+                            &lq,
+                            &lqd,
+                            frame,
+                            rf,
+                        )
+                        .is_ok(),
+                    );
+                    std::hint::black_box(
+                        kinematic_hessian(&model, &mut lane_data, &mut lane_hess, &lq, frame, rf).is_ok(),
+                    );
+                }
+            }
+        }
+        assert_eq!(allocations() - before, 0, "a task-space algorithm allocated on {}", model.name);
+    }
+}
+
 /// The lane path: every scalar-generic algorithm on `Data<F64x>` (L states per call) allocates
 /// nothing after `Data::with_scalar`.
 #[test]

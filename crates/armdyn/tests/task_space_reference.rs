@@ -236,7 +236,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                 &numbers(&case["Lambda_inv"]),
                 TOL,
             );
-            let result = osim_inertia(&model, &mut data, &mut osim, &q, &frame, lwa).map(|l| l.clone());
+            let result = osim_inertia(&model, &mut data, &mut osim, &q, &frame, lwa).cloned();
             let sigma = case["jacobian_sigma_min"].as_f64().unwrap();
             let sigma_scale = numbers(&case["jacobian_singular_values"])[0];
             // σ_min relative to the largest singular value (the scale of the singular values)
