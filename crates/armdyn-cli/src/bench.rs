@@ -23,6 +23,7 @@
 //! over a few states instead of running for hours; an algorithm of more than
 //! [`MAX_WORK_PER_CALL`] per call is refused with the estimate.
 
+use crate::bench_task::Tip;
 use anyhow::{bail, Context};
 use armdyn::error::ModelSpecError;
 use armdyn::loaders::ModelSpec;
@@ -54,10 +55,13 @@ pub enum Alg {
     RneaDerivatives,
     AbaDerivatives,
     GravityDerivatives,
+    OsimInverse,
+    ClassicalAcceleration,
+    JacobianTimeVariation,
 }
 
 /// Every algorithm with its name, in report order. The first eleven are the default.
-const KNOWN: [(Alg, &str); 18] = [
+const KNOWN: [(Alg, &str); 21] = [
     (Alg::Rnea, "rnea"),
     (Alg::Crba, "crba"),
     (Alg::Coriolis, "coriolis"),
@@ -76,6 +80,9 @@ const KNOWN: [(Alg, &str); 18] = [
     (Alg::KineticEnergy, "kinetic_energy"),
     (Alg::Rk4StepFree, "rk4_step_free"),
     (Alg::Rk4StepBatch, "rk4_step_batch"),
+    (Alg::OsimInverse, "osim_inverse"),
+    (Alg::ClassicalAcceleration, "classical_acceleration"),
+    (Alg::JacobianTimeVariation, "jacobian_time_variation"),
 ];
 const DEFAULT_ALGS: usize = 11;
 
@@ -115,7 +122,10 @@ pub struct Args {
     /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
     /// kinetic_energy, rk4_step_free (rk4_step without joint limits), rk4_step_batch (64
     /// passive simulations without joint limits stepped together in SIMD lanes, ns per
-    /// simulation step); `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
+    /// simulation step), and the task-space algorithms on the last joint's frame in
+    /// LOCAL_WORLD_ALIGNED as the Pinocchio harness's opt-ins: osim_inverse (Λ⁻¹ = J M⁻¹ Jᵀ,
+    /// 6 × 6), classical_acceleration (J q̈ + J̇ q̇), jacobian_time_variation (J̇); `nle` means
+    /// bias). crba fills the full symmetric M; bias = C q̇ + g.
     #[arg(long, value_delimiter = ',')]
     pub algs: Option<Vec<String>>,
     /// Seed of the random states (and of a random model without its own seed).
@@ -218,7 +228,7 @@ fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>> {
 /// Runs `alg` once on state `s` and returns one entry of its result (for the sink). Inlined with
 /// a constant `alg` into each timed loop, so the dispatch costs nothing there.
 #[inline(always)]
-fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> armdyn::Result<f64> {
+fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: &mut Tip) -> armdyn::Result<f64> {
     let (q, qd) = (black_box(s.q.as_slice()), black_box(s.qd.as_slice()));
     Ok(match alg {
         Alg::Rnea => black_box(armdyn::rnea(model, data, q, qd, black_box(&s.qdd))?)[0],
@@ -246,7 +256,8 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> arm
             Friction::Full,
         )?)[0],
         Alg::FrameJacobian => {
-            black_box(armdyn::frame_jacobian(model, data, q, tip, ReferenceFrame::LocalWorldAligned)?)[(0, 0)]
+            black_box(armdyn::frame_jacobian(model, data, q, tip.frame, ReferenceFrame::LocalWorldAligned)?)
+                [(0, 0)]
         }
         Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, data, q, qd)?),
         Alg::RneaDerivatives => {
@@ -256,6 +267,9 @@ fn call(alg: Alg, model: &Model, data: &mut Data, s: &Sample, tip: usize) -> arm
             black_box(armdyn::aba_derivatives(model, data, q, qd, black_box(&s.tau))?).0[(0, 0)]
         }
         Alg::GravityDerivatives => black_box(armdyn::gravity_derivatives(model, data, q)?)[(0, 0)],
+        Alg::OsimInverse => crate::bench_task::osim_inverse(model, data, s, tip)?,
+        Alg::ClassicalAcceleration => crate::bench_task::classical_acceleration(model, data, s, tip)?,
+        Alg::JacobianTimeVariation => crate::bench_task::jacobian_time_variation(model, data, s, tip)?,
         Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => {
             unreachable!("rk4 steps are timed by time_rk4_steps")
         }
@@ -347,6 +361,8 @@ fn work(alg: Alg, n: usize) -> f64 {
         // world-frame chain rule: O(n²) entries, each a few dot products
         Alg::RneaDerivatives => 60.0 * n * n + 300.0 * n,
         Alg::GravityDerivatives => 20.0 * n * n + 300.0 * n,
+        // CRBA, the dense factor of a chain (n³/6) and six triangular solves
+        Alg::OsimInverse => n * n * n / 6.0 + 60.0 * n * n + 300.0 * n,
         // RNEA derivatives, then a dense Cholesky of M (n³/3), M⁻¹ (n³) and two n×n products
         // with it (2 n³)
         Alg::AbaDerivatives => 3.4 * n * n * n + 100.0 * n * n,
@@ -362,7 +378,13 @@ fn budget(alg: Alg, n: usize, states: &[Sample]) -> &[Sample] {
 }
 
 /// Mean ns per call of `alg` over `states` (the first of them, see [`budget`]).
-fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: usize) -> anyhow::Result<f64> {
+fn time_one(
+    alg: Alg,
+    model: &Model,
+    data: &mut Data,
+    states: &[Sample],
+    tip: &mut Tip,
+) -> anyhow::Result<f64> {
     let states = budget(alg, model.nv(), states);
     if alg == Alg::Rk4StepBatch {
         return time_batch_rk4_steps(model, states);
@@ -402,6 +424,9 @@ fn time_one(alg: Alg, model: &Model, data: &mut Data, states: &[Sample], tip: us
         Alg::RneaDerivatives => timed!(Alg::RneaDerivatives),
         Alg::AbaDerivatives => timed!(Alg::AbaDerivatives),
         Alg::GravityDerivatives => timed!(Alg::GravityDerivatives),
+        Alg::OsimInverse => timed!(Alg::OsimInverse),
+        Alg::ClassicalAcceleration => timed!(Alg::ClassicalAcceleration),
+        Alg::JacobianTimeVariation => timed!(Alg::JacobianTimeVariation),
         Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => unreachable!("handled above"),
     })
 }
@@ -412,7 +437,7 @@ fn throughput(
     alg: Alg,
     model: &Model,
     states: &[Sample],
-    tip: usize,
+    tip: &Tip,
     pool: &rayon::ThreadPool,
 ) -> anyhow::Result<f64> {
     let threads = pool.current_num_threads();
@@ -423,10 +448,10 @@ fn throughput(
         states
             .par_chunks(chunk)
             .map(|part| {
-                let mut data = Data::new(model);
+                let (mut data, mut tip) = (Data::new(model), tip.clone());
                 let mut sink = 0.0;
                 for s in part {
-                    sink += call(alg, model, &mut data, s, tip)
+                    sink += call(alg, model, &mut data, s, &mut tip)
                         .with_context(|| format!("{} failed", alg.name()))?;
                 }
                 Ok(sink)
@@ -468,18 +493,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )?;
     let mut rng = SplitMix64::new(args.seed);
     let states: Vec<Sample> = (0..args.states).map(|_| random_sample(&model, &mut rng)).collect();
-    let tip = model.frames().len().saturating_sub(1);
+    let mut tip = Tip::new(&model);
     let mut data = Data::new(&model);
 
     // Warm-up, then R repetitions with the algorithms interleaved.
     let warm = &states[..states.len().min(2000)];
     for &a in &algs {
-        time_one(a, &model, &mut data, warm, tip)?;
+        time_one(a, &model, &mut data, warm, &mut tip)?;
     }
     let mut timings: Vec<Timing> = algs.iter().map(|&alg| Timing { alg, reps_ns: Vec::new() }).collect();
     for _ in 0..args.reps {
         for t in &mut timings {
-            let ns = time_one(t.alg, &model, &mut data, &states, tip)?;
+            let ns = time_one(t.alg, &model, &mut data, &states, &mut tip)?;
             t.reps_ns.push(ns);
         }
     }
@@ -504,7 +529,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let mut per_alg = Vec::new();
             for &a in algs.iter().filter(|&&a| !a.is_simulation()) {
                 let mut reps = (0..args.reps)
-                    .map(|_| throughput(a, &model, &states, tip, &pool))
+                    .map(|_| throughput(a, &model, &states, &tip, &pool))
                     .collect::<anyhow::Result<Vec<f64>>>()?;
                 reps.sort_by(f64::total_cmp);
                 per_alg.push(median(&reps));

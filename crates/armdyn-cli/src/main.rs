@@ -7,6 +7,7 @@ mod animate;
 mod args;
 mod bench;
 mod bench_batch;
+mod bench_task;
 mod eval;
 mod eval_input;
 mod identify;

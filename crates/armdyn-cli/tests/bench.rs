@@ -78,6 +78,21 @@ fn algs_selects_and_nle_means_bias() {
     }
 }
 
+/// The task-space algorithms of the Pinocchio harness's opt-ins (on the last joint's frame), on a
+/// chain and on a tree whose last joint is on a branch.
+#[test]
+fn the_task_space_algorithms_are_timed() {
+    let algs = ["osim_inverse", "classical_acceleration", "jacobian_time_variation"];
+    for model in ["panda", "kinova", "random-tree:9:4"] {
+        let v = bench_json(&["--model", model, "--algs", &algs.join(","), "--no-batch"]);
+        let keys: Vec<&String> = v["algorithms"].as_object().unwrap().keys().collect();
+        assert_eq!(keys.len(), 3, "{model}: {keys:?}");
+        for a in algs {
+            assert_positive(&v["algorithms"][a]["median_ns"], a);
+        }
+    }
+}
+
 #[test]
 fn the_rk4_split_counts_the_held_evaluations_and_the_limit_stops() {
     // 5000 steps (5 s) of the passive Panda: it falls onto a joint limit and rests there, so

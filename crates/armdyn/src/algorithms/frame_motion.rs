@@ -472,26 +472,26 @@ impl<S: Real> FrameJacobians<S> {
         frame: &TaskFrame,
         rf: ReferenceFrame,
     ) -> WorldMotion<S> {
-        let (jac, jac_dot) = (&mut self.jacobian, &mut self.jacobian_dot);
-        jac.fill(S::zero());
-        jac_dot.fill(S::zero());
-        frame_passes(model, data, (q, qd, None), frame, rf, |k, j, j_dot| {
+        let (jac, jac_dot) = (self.jacobian.as_mut_slice(), self.jacobian_dot.as_mut_slice());
+        let motion = frame_passes(model, data, (q, qd, None), frame, rf, |k, j, j_dot| {
             put_column(jac, k, &j);
             put_column(jac_dot, k, &j_dot);
-        })
+        });
+        // the columns of the dofs that do not move the frame are zero
+        let moves = |k: usize| frame.joint.is_some_and(|i| model.is_ancestor(k, i));
+        for k in (0..model.nv()).filter(|&k| !moves(k)) {
+            put_column(jac, k, &Motion::zero());
+            put_column(jac_dot, k, &Motion::zero());
+        }
+        motion
     }
 }
 
-/// Writes motion `m` into column k of a 6 × nv matrix, angular rows first.
+/// Writes motion `x` into column k of a 6 × nv matrix given as its column-major entries,
+/// angular rows first.
 #[inline(always)]
-pub(crate) fn put_column<S: Real>(m: &mut Matrix6xX<S>, k: usize, x: &Motion<S>) {
-    let mut col = m.column_mut(k);
-    col[0] = x.w.x;
-    col[1] = x.w.y;
-    col[2] = x.w.z;
-    col[3] = x.v.x;
-    col[4] = x.v.y;
-    col[5] = x.v.z;
+pub(crate) fn put_column<S: Real>(m: &mut [S], k: usize, x: &Motion<S>) {
+    m[6 * k..6 * k + 6].copy_from_slice(&x.to_array());
 }
 
 /// The one conversion from the library's angular-first 6-vectors to the linear-first order of

@@ -96,7 +96,7 @@ pub fn kinematic_hessian<'h, S: Real>(
     }
     world_pass(model, data, q);
     for m in &mut hessian.h {
-        m.fill(S::zero());
+        m.as_mut_slice().fill(S::zero());
     }
     let Some(i) = frame.joint() else {
         return Ok(hessian);
@@ -120,7 +120,7 @@ pub fn kinematic_hessian<'h, S: Real>(
                 ReferenceFrame::Local if j < k => pose.inv_act_motion(&s_j.cross_motion(&s_k)),
                 ReferenceFrame::Local => Motion::zero(),
             };
-            put_column(&mut hessian.h[k], j, &column);
+            put_column(hessian.h[k].as_mut_slice(), j, &column);
         }
     }
     Ok(hessian)
