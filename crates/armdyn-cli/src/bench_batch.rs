@@ -12,8 +12,9 @@ use anyhow::Context;
 use armdyn::batch::kernel::{
     fill, par_fill, ForwardDynamics, GravityTorque, InverseDynamics, Kernel, KineticEnergy, MassMatrix, Path,
 };
+use armdyn::batch::task_kernel::{FrameClassicalAcceleration, FrameJacobianDot};
 use armdyn::random::Sample;
-use armdyn::{Friction, Model};
+use armdyn::{Friction, Model, ReferenceFrame, TaskFrame};
 use serde_json::{json, Map, Value};
 use std::hint::black_box;
 use std::time::Instant;
@@ -102,7 +103,8 @@ fn time_kernel<K: Kernel>(
 
 /// The batch timings of the algorithms of `algs` that have a batch kernel: rnea, crba, aba,
 /// gravity, bias, inverse_dynamics and forward_dynamics (these two with friction),
-/// kinetic_energy. `states` is already cut to the work budget of one timing.
+/// kinetic_energy, classical_acceleration and jacobian_time_variation (the task-space
+/// kernels; osim_inverse has none: its factorisations stay on the f64 path). `states` is already cut to the work budget of one timing.
 pub fn measure(
     model: &Model,
     algs: &[Alg],
@@ -143,11 +145,24 @@ pub fn measure(
                 time_kernel(name, model, &ForwardDynamics(Friction::Full), &[q, qd, tau], n, reps, pool)?
             }
             Alg::KineticEnergy => time_kernel(name, model, &KineticEnergy, &[q, qd], n, reps, pool)?,
+            Alg::ClassicalAcceleration => {
+                let kernel = FrameClassicalAcceleration(last_joint(model), ReferenceFrame::LocalWorldAligned);
+                time_kernel(name, model, &kernel, &[q, qd, qdd], n, reps, pool)?
+            }
+            Alg::JacobianTimeVariation => {
+                let kernel = FrameJacobianDot(last_joint(model), ReferenceFrame::LocalWorldAligned);
+                time_kernel(name, model, &kernel, &[q, qd], n, reps, pool)?
+            }
             _ => continue,
         };
         out.push(t);
     }
     Ok(out)
+}
+
+/// The frame of the last moving joint (every model has one), as `bench_task`'s tip.
+fn last_joint(model: &Model) -> TaskFrame {
+    TaskFrame::of_joint(model, model.nv() - 1).expect("a moving joint")
 }
 
 /// The JSON `batch` section: `{"lanes": L, "states": N, "algorithms": {name: {...}}}`.

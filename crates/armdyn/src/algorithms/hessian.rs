@@ -94,14 +94,31 @@ pub fn kinematic_hessian<'h, S: Real>(
     if hessian.h.len() != n || hessian.h.iter().any(|m| m.ncols() != n) {
         return Err(Error::Dimension { arg: "hessian", expected: n, got: hessian.h.len() });
     }
-    world_pass(model, data, q);
     for m in &mut hessian.h {
         m.as_mut_slice().fill(S::zero());
     }
+    hessian_columns(model, data, q, frame, rf, |k, j, column| {
+        put_column(hessian.h[k].as_mut_slice(), j, &column);
+    });
+    Ok(hessian)
+}
+
+/// The forward kinematics at q, then `put(k, j, H_k[:, j])` for the dofs j, k that move the
+/// frame (every other entry is zero), in the reference `rf`. Inputs are not checked.
+#[inline]
+pub(crate) fn hessian_columns<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    frame: &TaskFrame,
+    rf: ReferenceFrame,
+    mut put: impl FnMut(usize, usize, Motion<S>),
+) {
+    world_pass(model, data, q);
     let Some(i) = frame.joint() else {
-        return Ok(hessian);
+        return;
     };
-    let pose = frame.pose(data);
+    let pose = frame.placement(data);
     let p = pose.trans;
     let moves = |k: usize| model.is_ancestor(k, i);
     for k in (0..=i).filter(|&k| moves(k)) {
@@ -120,8 +137,7 @@ pub fn kinematic_hessian<'h, S: Real>(
                 ReferenceFrame::Local if j < k => pose.inv_act_motion(&s_j.cross_motion(&s_k)),
                 ReferenceFrame::Local => Motion::zero(),
             };
-            put_column(hessian.h[k].as_mut_slice(), j, &column);
+            put(k, j, column);
         }
     }
-    Ok(hessian)
 }

@@ -33,6 +33,7 @@
 
 pub mod kernel;
 mod states;
+pub mod task_kernel;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
 mod transpose;
 

@@ -1,0 +1,157 @@
+//! The task-space batch kernels (`batch::task_kernel`) on the SIMD lane path against the f64
+//! path, bit for bit, on random chains and trees and the real arms, in every reference; the f64
+//! path against the library's functions (6-vectors and rows linear first); a bad state inside
+//! a lane group is named by its index.
+
+use armdyn::algorithms::frame_motion::{linear_first, LINEAR_FIRST};
+use armdyn::batch::kernel::{fill, par_fill, Kernel, Path};
+use armdyn::batch::task_kernel::*;
+use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::scalar::LANES;
+use armdyn::*;
+
+fn models() -> Vec<Model> {
+    let mut out = vec![
+        random_model(&RandomModelOptions::chain(7, 1)).unwrap(),
+        random_model(&RandomModelOptions::everything(12, 4)).unwrap(),
+        random_model(&RandomModelOptions { prismatic: true, ..RandomModelOptions::chain(5, 6) }).unwrap(),
+    ];
+    for name in ["panda", "ur5", "kinova", "planar2"] {
+        out.push(load_model(name).unwrap());
+    }
+    out
+}
+
+const REFERENCES: [ReferenceFrame; 3] =
+    [ReferenceFrame::World, ReferenceFrame::LocalWorldAligned, ReferenceFrame::Local];
+
+/// `n` random states as row-major N × nv arrays (q, q̇, q̈).
+fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 3] {
+    let mut rng = SplitMix64::new(seed);
+    let mut out: [Vec<f64>; 3] = Default::default();
+    for _ in 0..n {
+        let (q, qd, qdd, _) = random_state(model, &mut rng);
+        for (o, v) in out.iter_mut().zip([q, qd, qdd]) {
+            o.extend(v);
+        }
+    }
+    out
+}
+
+/// Runs `kernel` on the f64 path, the lane path and the parallel lane path; asserts equal bits
+/// and returns the f64 result.
+fn check_bits<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, what: &str) -> Vec<f64> {
+    let w = kernel.width(model);
+    let (mut scalar, mut lanes, mut par) = (vec![0.0; n * w], vec![1.0; n * w], vec![2.0; n * w]);
+    fill(model, kernel, inputs, &mut scalar, Path::Scalar)
+        .unwrap_or_else(|(k, e)| panic!("{what}, state {k}: {e}"));
+    fill(model, kernel, inputs, &mut lanes, Path::Lanes).unwrap();
+    par_fill(model, kernel, inputs, &mut par, Path::Lanes).unwrap();
+    for (i, ((s, l), p)) in scalar.iter().zip(&lanes).zip(&par).enumerate() {
+        assert_eq!(
+            s.to_bits(),
+            l.to_bits(),
+            "{what} on {}: state {}, entry {}: {s:e} vs {l:e}",
+            model.name,
+            i / w,
+            i % w
+        );
+        assert_eq!(l.to_bits(), p.to_bits(), "{what} on {}: par_fill differs at {i}", model.name);
+    }
+    scalar
+}
+
+#[test]
+fn every_task_space_kernel_gives_the_scalar_bits_and_the_library_values() {
+    let n = 2 * LANES + 3;
+    for model in models() {
+        let nv = model.nv();
+        let [q, qd, qdd] = states(&model, n, 5);
+        let (q, qd, qdd) = (&q[..], &qd[..], &qdd[..]);
+        let frames =
+            [TaskFrame::of_joint(&model, nv - 1).unwrap(), TaskFrame::of_joint(&model, nv / 2).unwrap()];
+        let mut data = Data::new(&model);
+        let (mut jac, mut hess) = (FrameJacobians::new(&model), KinematicHessian::new(&model));
+        for frame in frames {
+            for rf in REFERENCES {
+                let what = |k: &str| format!("{k} {} {rf:?}", frame.name(&model));
+                let v = check_bits(&model, &FrameVelocity(frame, rf), &[q, qd], n, &what("velocity"));
+                let a = check_bits(
+                    &model,
+                    &FrameAcceleration(frame, rf),
+                    &[q, qd, qdd],
+                    n,
+                    &what("acceleration"),
+                );
+                let c = check_bits(
+                    &model,
+                    &FrameClassicalAcceleration(frame, rf),
+                    &[q, qd, qdd],
+                    n,
+                    &what("classical"),
+                );
+                let b = check_bits(&model, &FrameBiasAcceleration(frame, rf), &[q, qd], n, &what("bias"));
+                let j = check_bits(&model, &FrameJacobian(frame, rf), &[q], n, &what("jacobian"));
+                let jd = check_bits(&model, &FrameJacobianDot(frame, rf), &[q, qd], n, &what("jacobian_dot"));
+                let h = check_bits(&model, &FrameKinematicHessian(frame, rf), &[q], n, &what("hessian"));
+                for s in 0..n {
+                    let r = s * nv..(s + 1) * nv;
+                    let (qs, qds, qdds) = (&q[r.clone()], &qd[r.clone()], &qdd[r]);
+                    let six = |x: &[f64]| x[6 * s..6 * s + 6].to_vec();
+                    let lib = frame_velocity(&model, &mut data, qs, qds, &frame, rf).unwrap();
+                    assert_eq!(six(&v), linear_first(&lib), "{}", what("velocity"));
+                    let lib = frame_acceleration(&model, &mut data, qs, qds, qdds, &frame, rf).unwrap();
+                    assert_eq!(six(&a), linear_first(&lib), "{}", what("acceleration"));
+                    let lib =
+                        frame_classical_acceleration(&model, &mut data, qs, qds, qdds, &frame, rf).unwrap();
+                    assert_eq!(six(&c), linear_first(&lib), "{}", what("classical"));
+                    let lib = frame_bias_acceleration(&model, &mut data, qs, qds, &frame, rf).unwrap();
+                    assert_eq!(six(&b), linear_first(&lib), "{}", what("bias"));
+                    frame_jacobian_time_variation(&model, &mut data, &mut jac, qs, qds, &frame, rf).unwrap();
+                    for (row, &lr) in LINEAR_FIRST.iter().enumerate() {
+                        for k in 0..nv {
+                            let at = s * 6 * nv + row * nv + k;
+                            assert_eq!(
+                                jd[at],
+                                jac.jacobian_dot[(lr, k)],
+                                "{} [{row}][{k}]",
+                                what("jacobian_dot")
+                            );
+                            assert_eq!(j[at], jac.jacobian[(lr, k)], "{} [{row}][{k}]", what("jacobian"));
+                        }
+                    }
+                    let lib_h = kinematic_hessian(&model, &mut data, &mut hess, qs, &frame, rf).unwrap();
+                    for (row, &lr) in LINEAR_FIRST.iter().enumerate() {
+                        for jj in 0..nv {
+                            for k in 0..nv {
+                                let at = s * 6 * nv * nv + (row * nv + jj) * nv + k;
+                                assert_eq!(
+                                    h[at],
+                                    lib_h.get(lr, jj, k),
+                                    "{} [{row}][{jj}][{k}]",
+                                    what("hessian")
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_bad_state_in_a_lane_group_is_named() {
+    let model = load_model("panda").unwrap();
+    let n = LANES + 2;
+    let [q, mut qd, qdd] = states(&model, n, 9);
+    qd[7 * (n / 2) + 3] = f64::NAN;
+    let frame = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
+    let kernel = FrameClassicalAcceleration(frame, ReferenceFrame::LocalWorldAligned);
+    let mut out = vec![0.0; 6 * n];
+    let (k, e) = fill(&model, &kernel, &[&q, &qd, &qdd], &mut out, Path::Lanes).unwrap_err();
+    assert_eq!(k, n / 2);
+    assert!(matches!(e, Error::NonFinite { arg: "qd", index: 3, .. }), "{e}");
+    // the other states of the group are filled
+    assert!(out[..6].iter().all(|x| x.is_finite() && *x != 0.0));
+}
