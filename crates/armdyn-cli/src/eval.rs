@@ -31,6 +31,7 @@ use serde::ser::{SerializeSeq, Serializer};
 use serde::Serialize;
 
 use crate::args::FrictionArg;
+use crate::eval_frame::{frame_record, FrameRecord, FrameSettings, ReferenceArg};
 use crate::eval_input::parse_state;
 
 /// Most lines evaluated per chunk.
@@ -97,6 +98,20 @@ pub struct Args {
     /// given), `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` = M⁻¹ (when tau is given), `dg_dq` (always).
     #[arg(long)]
     pub derivatives: bool,
+    /// Also print the task-space quantities of this frame (a link, fixed joint or joint name):
+    /// frame_placement, frame_jacobian, frame_velocity, frame_acceleration and
+    /// frame_classical_acceleration (when qdd is given), frame_jacobian_dot,
+    /// frame_bias_acceleration, osim_inertia (Λ, or null with osim_sigma_min near a
+    /// singularity), osim_inertia_inverse; 6-vectors and rows linear first [v; ω].
+    #[arg(long, value_name = "NAME")]
+    pub frame: Option<String>,
+    /// Where --frame's 6-vectors and Jacobians are expressed: the frame's axes at its origin
+    /// (local), world axes at the world origin (world), world axes at the frame origin.
+    #[arg(long, value_enum, default_value_t = ReferenceArg::LocalWorldAligned, requires = "frame")]
+    pub reference: ReferenceArg,
+    /// With --frame: also print kinematic_hessian, [i][j][k] = ∂J_ij/∂q_k (6 × nv × nv).
+    #[arg(long, requires = "frame")]
+    pub hessian: bool,
     /// Worker threads for large inputs [default: all cores].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
@@ -123,6 +138,7 @@ struct Settings {
     regressor: bool,
     digits: Option<u32>,
     derivatives: bool,
+    frame: Option<FrameSettings>,
 }
 
 /// What a line yields besides the contract's keys.
@@ -132,6 +148,7 @@ struct Extras {
     christoffel: Option<Vec<Vec<Vec<f64>>>>,
     regressor: Option<Vec<Vec<f64>>>,
     derivatives: Option<crate::linearize::DerivativeRecord>,
+    frame: Option<FrameRecord>,
 }
 
 /// Runs `armdyn eval`.
@@ -147,6 +164,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         regressor: args.regressor,
         digits: args.digits,
         derivatives: args.derivatives,
+        frame: args
+            .frame
+            .as_deref()
+            .map(|name| FrameSettings::new(&model, name, args.reference, args.hessian))
+            .transpose()?,
     };
     let input: Box<dyn Read> = match &args.input {
         Some(path) if path.as_os_str() != "-" => Box::new(
@@ -328,7 +350,11 @@ fn eval_stream(
 impl Settings {
     /// Only the contract's keys by the recursive route: what `batch::evaluate` computes.
     fn plain(&self) -> bool {
-        self.method == Method::Recursive && !self.christoffel && !self.regressor && !self.derivatives
+        self.method == Method::Recursive
+            && !self.christoffel
+            && !self.regressor
+            && !self.derivatives
+            && self.frame.is_none()
     }
 }
 
@@ -417,6 +443,9 @@ fn round_record(e: &mut Evaluation, extras: &mut Extras, digits: u32) {
     if let Some(d) = &mut extras.derivatives {
         d.matrices_mut().flatten().flatten().for_each(round);
     }
+    if let Some(f) = &mut extras.frame {
+        f.numbers_mut().for_each(round);
+    }
 }
 
 /// Computes one output record from a parsed state, as `settings` asks.
@@ -457,6 +486,9 @@ fn evaluate_record(
     if settings.derivatives {
         extras.derivatives = Some(crate::linearize::derivative_record(model, data, state, friction)?);
     }
+    if let Some(frame) = &settings.frame {
+        extras.frame = Some(frame_record(model, data, state, frame)?);
+    }
     Ok((evaluation, extras))
 }
 
@@ -483,6 +515,8 @@ struct OutputLine<'a> {
     regressor: Option<&'a Vec<Vec<f64>>>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     derivatives: Option<&'a crate::linearize::DerivativeRecord>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    frame: Option<&'a FrameRecord>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -542,6 +576,7 @@ fn check_record(e: &Evaluation, extras: &Extras) -> Result<(), String> {
         ])
         .find(|(_, ok)| !ok);
     let bad = bad.or(extras.derivatives.as_ref().filter(|d| !d.is_finite()).map(|_| ("a derivative", false)));
+    let bad = bad.or(extras.frame.as_ref().filter(|f| !f.is_finite()).map(|_| ("a frame quantity", false)));
     if let Some((name, _)) = bad {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
     }
@@ -563,5 +598,6 @@ fn output_line<'a>(e: &'a Evaluation, extras: &'a Extras) -> OutputLine<'a> {
         christoffel: extras.christoffel.as_ref(),
         regressor: extras.regressor.as_ref(),
         derivatives: extras.derivatives.as_ref(),
+        frame: extras.frame.as_ref(),
     }
 }

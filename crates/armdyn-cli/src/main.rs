@@ -9,6 +9,7 @@ mod bench;
 mod bench_batch;
 mod bench_task;
 mod eval;
+mod eval_frame;
 mod eval_input;
 mod identify;
 mod info;
