@@ -17,7 +17,9 @@ mod linearize;
 mod memory;
 mod plot;
 mod simulate;
+mod simulate_task;
 mod symbolic;
+mod task_plot;
 
 use clap::{Parser, Subcommand};
 

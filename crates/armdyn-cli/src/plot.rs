@@ -85,7 +85,8 @@ fn unit(model: &Model, rotational: &str, linear: &str) -> String {
     }
 }
 
-type Line<'a> = (String, Vec<f64>, RGBColor, u32);
+/// A line of a panel: label, values, colour, width.
+pub type Line = (String, Vec<f64>, RGBColor, u32);
 
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -178,7 +179,8 @@ pub fn write_torque_comparison(
     write_png(path, w, h, &buf)
 }
 
-fn panel<DB: DrawingBackend>(
+/// One panel of lines against time.
+pub fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     y_label: &str,

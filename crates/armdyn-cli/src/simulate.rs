@@ -27,6 +27,8 @@ Examples:
   armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50,20 --kd 10,5
   armdyn simulate --controller computed-torque --setpoint 0.5,0.5 --amplitude 0.5,0.3 --frequency 0.5,1
   armdyn simulate --controller computed-torque --reference-file ref.csv   # t,q_joint1,q_joint2
+  armdyn simulate --model panda --controller task-space --target 0.4,0.2,0.5 --duration 3
+  armdyn simulate --model panda --controller task-space --target-file examples/panda_circle.csv
 
 CSV columns: t,q_<joint>...,qd_<joint>...,tau_<joint>...,kinetic_energy,potential_energy,energy
 (one row per output sample, from t = 0; tau is the torque applied at that state).";
@@ -56,6 +58,10 @@ pub enum ControllerArg {
     PdGravity,
     /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
     ComputedTorque,
+    /// Operational-space impedance control of a frame's pose (--frame, --target or
+    /// --target-file), τ = Jᵀ (Λ (ẍ_d + Kd ė + Kp e) + μ + p) + Nᵀ τ_posture, --kp and --kd in 1/s²
+    /// and 1/s per task row (rotation x, y, z, position x, y, z).
+    TaskSpace,
 }
 
 /// Joint-limit behaviour.
@@ -172,6 +178,8 @@ pub struct Options {
     /// Frames per second of the animation (lowered for long runs: at most 750 frames).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
+    #[command(flatten)]
+    pub task: crate::simulate_task::TaskOptions,
 }
 
 /// The largest CSV a run writes without `--large-output` (bytes, estimated before the run).
@@ -221,9 +229,20 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         ("reference-file", args.reference_file.is_some()),
         ("excitation", args.excitation.is_some()),
     ];
+    if let Some(flag) = args.task.given().filter(|_| args.controller != Some(ControllerArg::TaskSpace)) {
+        crate::usage!("--{flag} needs --controller task-space");
+    }
+    if args.controller == Some(ControllerArg::TaskSpace) {
+        if let Some((flag, _)) =
+            controller_only.iter().find(|(name, given)| *given && !["kp", "kd"].contains(name))
+        {
+            crate::usage!("--{flag} is not an option of --controller task-space");
+        }
+        return crate::simulate_task::input(&args.task, args.kp.as_deref(), args.kd.as_deref(), model, q0);
+    }
     let Some(kind) = args.controller else {
         if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
-            crate::usage!("--{flag} needs --controller pd|pd-gravity|computed-torque");
+            crate::usage!("--{flag} needs --controller pd|pd-gravity|computed-torque|task-space");
         }
         if let Some(tau) = &args.tau {
             return Ok(Input::Constant(joint_vector("tau", tau, model)?));
@@ -249,6 +268,7 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         );
     }
     Ok(Input::Controller(match kind {
+        ControllerArg::TaskSpace => unreachable!("handled above"),
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
@@ -269,6 +289,16 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
             Controller::ComputedTorque { gains, reference }
         }
     }))
+}
+
+/// The output prefix by default: the model's name, with characters other than letters, digits,
+/// `-` and `_` replaced by `_`.
+fn file_prefix(model: &Model) -> String {
+    model
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect()
 }
 
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
@@ -496,15 +526,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         max_state: args.max_state,
     };
     let input = build_input(&args, &model, &q0)?;
+    let task_path = format!("{}_task.csv", args.out.clone().unwrap_or_else(|| file_prefix(&model)));
+    let task_file = match &input {
+        Input::Controller(Controller::TaskSpace(_)) => {
+            Some(std::fs::File::create(&task_path).with_context(|| format!("cannot create '{task_path}'"))?)
+        }
+        _ => None,
+    };
+    let mut tracking = match task_file {
+        Some(f) => crate::simulate_task::Tracking::new(
+            &input,
+            &model,
+            std::io::BufWriter::new(f),
+            &task_path,
+            rows,
+            4000,
+        )?,
+        None => None,
+    };
     let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
 
-    let prefix = args.out.clone().unwrap_or_else(|| {
-        model
-            .name
-            .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
-            .collect()
-    });
+    let prefix = args.out.clone().unwrap_or_else(|| file_prefix(&model));
     let csv_path = format!("{prefix}.csv");
     let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
     let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
@@ -518,9 +560,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut progress = Progress::new(args.duration);
     let started = std::time::Instant::now();
-    let result = sim.run_into(args.duration, &mut (&mut csv, (&mut progress, &mut recorded)));
+    let result =
+        sim.run_into(args.duration, &mut (&mut csv, (&mut progress, (&mut recorded, &mut tracking))));
     progress.finish();
     csv.flush()?;
+    if let Some(t) = &mut tracking {
+        t.flush()?;
+    }
     let (rows, first, last) = (csv.rows, csv.first, csv.last);
     let recorded = recorded.into_inner();
     let stats = match result {
@@ -555,11 +601,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     crate::outln!("wrote {csv_path} ({rows} rows)");
+    if let Some(t) = &tracking {
+        crate::outln!("wrote {task_path} (the frame's pose and its target, {rows} rows)");
+        crate::outln!("{}", t.report());
+    }
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
     if plot {
         let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
         crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
         crate::outln!("wrote {png}, {svg} (plot)");
+        if let Some(t) = &tracking {
+            let (png, svg) = (format!("{prefix}_task.png"), format!("{prefix}_task.svg"));
+            crate::task_plot::write_plots(&model, t, &title, &png, &svg)?;
+            crate::outln!("wrote {png}, {svg} (plot of the tracking)");
+        }
     }
     if animate {
         let gif = format!("{prefix}.gif");

@@ -23,7 +23,7 @@
 use crate::data::Data;
 use crate::error::{Error, Requirement, Result};
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::spatial::{Motion, Se3};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6};
 
 use super::cholesky::{ltl_factor, ltl_solve_lower_in_place, ltl_solve_transposed_in_place};
@@ -77,6 +77,8 @@ pub struct OperationalSpace {
     sigma_min_threshold: f64,
     /// The frame's Jacobian J and J̇ (6 × nv each, in the reference asked for).
     pub jacobians: FrameJacobians,
+    /// The frame's world pose at q ([`operational_space`] only).
+    pub placement: Se3,
     /// The frame's classical bias acceleration a_b = `J̇ q̇` (+ `[0; ω′ × v′]` in `Local`,
     /// `World`), all six entries ([`operational_space`] only).
     pub bias_acceleration: Motion,
@@ -111,6 +113,7 @@ impl OperationalSpace {
             damping: 0.0,
             sigma_min_threshold: 1e-3,
             jacobians: FrameJacobians::new(model),
+            placement: Se3::identity(),
             bias_acceleration: Motion::zero(),
             sigma_min: 0.0,
             lambda_inv: DMatrix::zeros(m, m),
@@ -374,7 +377,7 @@ fn sigma_min(osim: &OperationalSpace, nv: usize) -> f64 {
 /// N = 1 − J̄ J                                   (Jᵀ F + Nᵀ τ₀: τ₀ acts in the null space)
 /// ```
 /// so that `M q̈ + C q̇ + g = Jᵀ F` gives `Λ ẍ + μ + p = F` with `ẍ = J q̈ + a_b` (friction not
-/// included). Results in `osim` (J, J̇ and a_b too); M, g and C q̇ + g left in `data`
+/// included). Results in `osim` (J, J̇, a_b and the frame's pose too); M, g and C q̇ + g left in `data`
 /// (`mass_matrix`, `gravity_torque`, `bias`). O(n d² + m n d + n²); allocates nothing.
 ///
 /// # Errors
@@ -409,6 +412,7 @@ pub fn operational_space<'w>(
     frame.check(model)?;
     osim.check(model)?;
     let motion = osim.jacobians.fill(model, data, q, Some(qd), frame, rf);
+    osim.placement = motion.pose;
     osim.bias_acceleration = motion.classical_acceleration(rf);
     inverse_inertia(model, data, osim, q)?;
     invert(model, osim, frame)?;

@@ -358,6 +358,19 @@ pub enum TableProblem {
         /// The columns expected.
         expected: Vec<String>,
     },
+    /// A pose table (the task-space controller's targets) whose header is not
+    /// `t,x,y,z,qw,qx,qy,qz`.
+    #[error("the header must be t,x,y,z,qw,qx,qy,qz (time in s, position in m, unit quaternion w first), found '{}'", echo(found))]
+    PoseHeader {
+        /// The header found.
+        found: String,
+    },
+    /// A pose whose quaternion is not of unit length (to 1e-3).
+    #[error("the quaternion (qw, qx, qy, qz) has length {norm}, not 1 (to 1e-3)")]
+    NotAUnitQuaternion {
+        /// Its length.
+        norm: f64,
+    },
     /// Non-uniform sampling where a derivative must be taken.
     #[error("q̇ or q̈ must be differentiated, which needs uniform sampling; the time step varies by {0:e} s")]
     NonUniform(f64),

@@ -28,6 +28,7 @@
 use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
+use super::task_space::TaskSpaceWork;
 use crate::algorithms::aba::forward_dynamics;
 use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
 use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
@@ -126,7 +127,7 @@ pub(super) fn implicit_euler_step(
         }
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
         // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
-        rhs.torque(t + h, q1, u);
+        rhs.torque(t + h, q1, u)?;
         input_jacobian(rhs, w, t + h)?;
         // f = q̈(qᵗ⁺¹, u, τ_in); ∂τ_ID/∂q, ∂τ_ID/∂q̇ (+ B) and M at (qᵗ⁺¹, u, f)
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
@@ -238,6 +239,11 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
                     w.tv[(i, j)] = d.dtau_dqd[(i, j)] - m[(i, j)] * gains.kd[j];
                 }
             }
+        }
+        Input::Controller(Controller::TaskSpace(c)) => {
+            // the law's own derivatives, by central differences (see `task_space`)
+            let work = rhs.work.task.get_or_insert_with(|| Box::new(TaskSpaceWork::new(model)));
+            c.torque_jacobian(model, &mut rhs.data, work, rhs.friction, t, (q1, u), &mut w.tq, &mut w.tv)?;
         }
     }
     if let Some(lim) = &rhs.torque_limits {

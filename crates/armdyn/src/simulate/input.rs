@@ -1,6 +1,7 @@
 //! What drives the arm: open-loop torques and feedback controllers.
 
 use super::series::{SplineReference, TorqueSeries};
+use super::task_space::{TaskSpaceController, TaskSpaceWork};
 use crate::algorithms::gravity::gravity_unchecked;
 use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
 use crate::data::Data;
@@ -102,6 +103,13 @@ pub enum Controller {
         /// The trajectory to track.
         reference: Reference,
     },
+    /// Operational-space impedance control of a frame's pose, with a posture in the null space
+    /// (see [`super::task_space`]):
+    ///
+    /// ```text
+    /// τ = Jᵀ (Λ (ẍ_d + K_d ė + K_p e) + μ + p) + Nᵀ (K_p,n (q_n − q) − K_d,n q̇)
+    /// ```
+    TaskSpace(Box<TaskSpaceController>),
 }
 
 /// The joint torques applied to the arm.
@@ -124,11 +132,16 @@ pub(crate) struct InputWork {
     q_ref: DVector<f64>,
     qd_ref: DVector<f64>,
     qdd_cmd: DVector<f64>,
+    /// The task-space controller's workspace (for that controller only).
+    pub(crate) task: Option<Box<TaskSpaceWork>>,
 }
 
 impl InputWork {
-    pub(crate) fn new(nv: usize) -> Self {
-        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv) }
+    pub(crate) fn new(model: &Model, input: &Input) -> Self {
+        let nv = model.nv();
+        let task = matches!(input, Input::Controller(Controller::TaskSpace(_)))
+            .then(|| Box::new(TaskSpaceWork::new(model)));
+        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv), task }
     }
 }
 
@@ -190,11 +203,15 @@ impl Input {
                     Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
                 }
             }
+            Input::Controller(Controller::TaskSpace(c)) => c.check(model),
         }
     }
 
     /// Writes the torque `τ(t, q, q̇)` into `tau`. Uses `data` for g(q) and RNEA; allocates
     /// nothing. Lengths are checked by [`Input::check`] at setup.
+    ///
+    /// # Errors
+    /// The task-space controller's ([`TaskSpaceController::torque`]); the others cannot fail.
     pub(crate) fn torque(
         &self,
         model: &Model,
@@ -205,7 +222,7 @@ impl Input {
         q: &[f64],
         qd: &[f64],
         tau: &mut [f64],
-    ) {
+    ) -> Result<()> {
         match self {
             Input::Zero => tau.fill(0.0),
             Input::Constant(c) => tau.copy_from_slice(c),
@@ -219,7 +236,7 @@ impl Input {
                 }
             }
             Input::Controller(Controller::ComputedTorque { gains, reference }) => {
-                let InputWork { q_ref, qd_ref, qdd_cmd } = work;
+                let InputWork { q_ref, qd_ref, qdd_cmd, .. } = work;
                 reference.eval(t, q_ref.as_mut_slice(), qd_ref.as_mut_slice(), qdd_cmd.as_mut_slice());
                 // q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q)
                 for j in 0..q.len() {
@@ -232,7 +249,12 @@ impl Input {
                     tau[j] = data.tau[j] + data.friction_torque[j];
                 }
             }
+            Input::Controller(Controller::TaskSpace(c)) => {
+                let task = work.task.get_or_insert_with(|| Box::new(TaskSpaceWork::new(model)));
+                c.torque(model, data, task, friction, t, q, qd, tau)?;
+            }
         }
+        Ok(())
     }
 }
 

@@ -87,6 +87,7 @@ mod rhs;
 mod series;
 mod settings;
 mod sink;
+pub mod task_space;
 
 pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
@@ -240,11 +241,12 @@ impl<'m> Simulator<'m> {
     /// energies. Allocates nothing.
     ///
     /// # Errors
-    /// Only if the state is not finite (prevented by the divergence guard).
+    /// If the state is not finite (prevented by the divergence guard), or the input's torque
+    /// fails (the task-space controller's, on a singular mass matrix).
     pub fn sample(&mut self) -> Result<Sample<'_>> {
         let n = self.nv();
         let (q, qd) = (&self.y.as_slice()[..n], &self.y.as_slice()[n..2 * n]);
-        self.rhs.torque(self.t, q, qd);
+        self.rhs.torque(self.t, q, qd)?;
         self.sample_tau.copy_from(&self.rhs.tau);
         let model = self.rhs.model;
         let kinetic = kinetic_energy(model, &mut self.rhs.data, q, qd)?;

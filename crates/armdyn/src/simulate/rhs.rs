@@ -49,12 +49,13 @@ impl<'m> Rhs<'m> {
         resting: Option<RestingWork>,
     ) -> Self {
         let n = model.nv();
+        let work = InputWork::new(model, &input);
         let mut rhs = Self {
             model,
             data: Data::new(model),
             constant_input: false,
             input,
-            work: InputWork::new(n),
+            work,
             friction,
             friction_law: FrictionCoefficients::new(model),
             torque_limits,
@@ -64,22 +65,29 @@ impl<'m> Rhs<'m> {
             held_evaluations: 0,
             resting,
         };
-        let zeros = vec![0.0; n];
-        rhs.torque(0.0, &zeros, &zeros);
         rhs.constant_input = rhs.input.is_constant();
+        if rhs.constant_input {
+            // zero or constant: evaluated once here (it cannot fail)
+            let zeros = vec![0.0; n];
+            let _ = rhs.input_torque(0.0, &zeros, &zeros);
+        }
         rhs
     }
 
     /// Writes the applied torque at (t, q, q̇) into `self.tau` (once, at set-up, for a constant
     /// input).
+    ///
+    /// # Errors
+    /// The input's ([`Input::torque`]: the task-space controller's).
     #[inline]
-    pub(super) fn torque(&mut self, t: f64, q: &[f64], qd: &[f64]) {
+    pub(super) fn torque(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
         if !self.constant_input {
-            self.input_torque(t, q, qd);
+            self.input_torque(t, q, qd)?;
         }
+        Ok(())
     }
 
-    fn input_torque(&mut self, t: f64, q: &[f64], qd: &[f64]) {
+    fn input_torque(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
         self.input.torque(
             self.model,
             &mut self.data,
@@ -89,19 +97,20 @@ impl<'m> Rhs<'m> {
             q,
             qd,
             self.tau.as_mut_slice(),
-        );
+        )?;
         if let Some(lim) = &self.torque_limits {
             for (tau, l) in self.tau.iter_mut().zip(lim) {
                 *tau = tau.clamp(-l, *l);
             }
         }
+        Ok(())
     }
 
     /// `dy = f(t, y)`: `(q̇, q̈, q̇ᵀ τ, q̇ᵀ τ_f)`.
     pub(super) fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<()> {
         let n = self.model.nv();
         let (q, qd) = (&y[..n], &y[n..2 * n]);
-        self.torque(t, q, qd);
+        self.torque(t, q, qd)?;
         self.evaluations += 1;
         let (model, data, tau) = (self.model, &mut self.data, &self.tau.as_slice()[..n]);
         // one pass over the joints, for the setting's friction law: τ_f, τ − τ_f, k_q = q̇, the

@@ -204,6 +204,11 @@ impl SplineReference {
     pub fn from_csv_file(path: &str, model: &Model) -> Result<Self> {
         Self::from_csv(&read_file(path)?, path, model)
     }
+    /// The spline through `values` (row-major, `width` per sample) at the strictly increasing
+    /// `times` (at least two), for other tables than joint values (the task-space targets).
+    pub(super) fn through(times: Vec<f64>, values: Vec<f64>, width: usize) -> Self {
+        Self::fit(JointTable { times, values, nv: width })
+    }
     /// Fits the natural spline by the Thomas algorithm on the tridiagonal system above.
     fn fit(table: JointTable) -> Self {
         let (t, y, nv) = (&table.times, &table.values, table.nv);

@@ -58,6 +58,13 @@ impl<E, S: Sink<E> + ?Sized> Sink<E> for &mut S {
     }
 }
 
+/// A sink that may be absent (records nothing then).
+impl<E, S: Sink<E>> Sink<E> for Option<S> {
+    fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
+        self.as_mut().map_or(Ok(()), |s| s.record(sample))
+    }
+}
+
 impl<E, A: Sink<E>, B: Sink<E>> Sink<E> for (A, B) {
     fn record(&mut self, sample: &Sample<'_>) -> Result<(), E> {
         self.0.record(sample)?;
