@@ -302,7 +302,7 @@ fn file_prefix(model: &Model) -> String {
 }
 
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
-fn num(x: f64) -> String {
+pub fn num(x: f64) -> String {
     let a = x.abs();
     if a == 0.0 || (1e-4..1e15).contains(&a) {
         format!("{x}")

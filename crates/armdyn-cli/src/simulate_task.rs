@@ -182,6 +182,8 @@ pub struct Tracking<W: Write> {
     pub q: Vec<f64>,
     /// (max, time of the max, sum of squares, count, final) of the position and orientation errors.
     stats: [(f64, f64, f64, u64, f64); 2],
+    /// The closest approach of any joint to one of its position limits: (distance, joint).
+    margin: (f64, usize),
 }
 
 impl<W: Write> Tracking<W> {
@@ -212,6 +214,7 @@ impl<W: Write> Tracking<W> {
             e_rot: Vec::new(),
             q: Vec::new(),
             stats: [(0.0, 0.0, 0.0, 0, 0.0); 2],
+            margin: (f64::INFINITY, 0),
         };
         writeln!(t.out, "t,x,y,z,x_d,y_d,z_d,position_error,orientation_error")
             .with_context(|| format!("cannot write '{path}'"))?;
@@ -228,20 +231,25 @@ impl<W: Write> Tracking<W> {
         self.out.flush().with_context(|| format!("cannot write '{}'", self.path))
     }
 
-    /// The report line: max (with its time), RMS and final of both errors.
+    /// The report: max (with its time), RMS and final of both errors, and the closest approach
+    /// of a joint to its limits.
     pub fn report(&self) -> String {
         let [(pm, pt, ps, pn, pf), (rm, rt, rs, rn, rf)] = self.stats;
         let rms = |s: f64, n: u64| (s / n.max(1) as f64).sqrt();
+        let margin = match self.margin {
+            (d, j) if d.is_finite() => {
+                let joint = &self.model.joints()[j];
+                let unit = if joint.kind.is_rotational() { "rad" } else { "m" };
+                format!("; closest approach to a joint limit {d:.3} {unit} (joint '{}')", joint.name)
+            }
+            _ => String::new(),
+        };
         format!(
-            "tracking error of '{}' over {pn} samples: position max {:.3} mm (t = {pt:.3} s), RMS {:.3} mm, final {:.3} mm; \
-             orientation max {:.3} mrad (t = {rt:.3} s), RMS {:.3} mrad, final {:.3} mrad",
+            "tracking error of '{}' ({pn} samples): position max {pm:.3e} m (t = {pt:.3} s), RMS {:.3e} m, final {pf:.3e} m\n\
+             orientation max {rm:.3e} rad (t = {rt:.3} s), RMS {:.3e} rad, final {rf:.3e} rad{margin}",
             self.frame_name(),
-            1e3 * pm,
-            1e3 * rms(ps, pn),
-            1e3 * pf,
-            1e3 * rm,
-            1e3 * rms(rs, rn),
-            1e3 * rf,
+            rms(ps, pn),
+            rms(rs, rn),
         )
     }
 }
@@ -253,6 +261,13 @@ impl<W: Write> Sink<anyhow::Error> for Tracking<W> {
         let target = self.controller.target.eval(s.t).0;
         let e_pos = (target.trans - x.trans).norm();
         let e_rot = rotation_vector(&(target.rot * x.rot.transpose())).norm();
+        for (k, j) in self.model.joints().iter().enumerate() {
+            let d = j.limits.lower.map_or(f64::INFINITY, |lo| s.q[k] - lo);
+            let d = d.min(j.limits.upper.map_or(f64::INFINITY, |hi| hi - s.q[k]));
+            if d < self.margin.0 {
+                self.margin = (d, k);
+            }
+        }
         for (k, e) in [e_pos, e_rot].into_iter().enumerate() {
             let st = &mut self.stats[k];
             if e > st.0 {
@@ -276,7 +291,7 @@ impl<W: Write> Sink<anyhow::Error> for Tracking<W> {
             if !line.is_empty() {
                 line.push(',');
             }
-            line.push_str(&format!("{v}"));
+            line.push_str(&crate::simulate::num(v));
         }
         writeln!(self.out, "{line}").with_context(|| format!("cannot write '{}'", self.path))?;
         if self.seen.is_multiple_of(self.every) {
