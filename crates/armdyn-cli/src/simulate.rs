@@ -526,27 +526,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         max_state: args.max_state,
     };
     let input = build_input(&args, &model, &q0)?;
-    let task_path = format!("{}_task.csv", args.out.clone().unwrap_or_else(|| file_prefix(&model)));
-    let task_file = match &input {
-        Input::Controller(Controller::TaskSpace(_)) => {
-            Some(std::fs::File::create(&task_path).with_context(|| format!("cannot create '{task_path}'"))?)
-        }
-        _ => None,
-    };
-    let mut tracking = match task_file {
-        Some(f) => crate::simulate_task::Tracking::new(
-            &input,
-            &model,
-            std::io::BufWriter::new(f),
-            &task_path,
-            rows,
-            4000,
-        )?,
-        None => None,
-    };
+    let prefix = args.out.clone().unwrap_or_else(|| file_prefix(&model));
+    // the task-space controller's record of its frame (PREFIX_task.csv)
+    let mut tracking = crate::simulate_task::Tracking::open(&input, &model, &prefix, rows)?;
     let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
 
-    let prefix = args.out.clone().unwrap_or_else(|| file_prefix(&model));
     let csv_path = format!("{prefix}.csv");
     let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
     let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
@@ -602,7 +586,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     crate::outln!("wrote {csv_path} ({rows} rows)");
     if let Some(t) = &tracking {
-        crate::outln!("wrote {task_path} (the frame's pose and its target, {rows} rows)");
         crate::outln!("{}", t.report());
     }
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
@@ -611,9 +594,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
         crate::outln!("wrote {png}, {svg} (plot)");
         if let Some(t) = &tracking {
-            let (png, svg) = (format!("{prefix}_task.png"), format!("{prefix}_task.svg"));
-            crate::task_plot::write_plots(&model, t, &title, &png, &svg)?;
-            crate::outln!("wrote {png}, {svg} (plot of the tracking)");
+            crate::task_plot::write_plots(&model, t, &title, &prefix)?;
         }
     }
     if animate {

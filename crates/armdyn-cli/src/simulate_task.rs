@@ -186,20 +186,30 @@ pub struct Tracking<W: Write> {
     margin: (f64, usize),
 }
 
+impl Tracking<std::io::BufWriter<std::fs::File>> {
+    /// The record of a task-space controller's run, `PREFIX_task.csv` (`rows` samples, about
+    /// 4000 of them kept for the plot); `None` for another input.
+    pub fn open(input: &Input, model: &Model, prefix: &str, rows: u64) -> anyhow::Result<Option<Self>> {
+        let Input::Controller(Controller::TaskSpace(c)) = input else { return Ok(None) };
+        let path = format!("{prefix}_task.csv");
+        let file = std::fs::File::create(&path).with_context(|| format!("cannot create '{path}'"))?;
+        Self::new(c, model, std::io::BufWriter::new(file), &path, rows, 4000).map(Some)
+    }
+}
+
 impl<W: Write> Tracking<W> {
     /// A record of `input`'s frame (the task-space controller), written to `out`, keeping
     /// about `kept` samples of `total` for the plot.
-    pub fn new(
-        input: &Input,
+    fn new(
+        c: &TaskSpaceController,
         model: &Model,
         out: W,
         path: &str,
         total: u64,
         kept: u64,
-    ) -> anyhow::Result<Option<Self>> {
-        let Input::Controller(Controller::TaskSpace(c)) = input else { return Ok(None) };
+    ) -> anyhow::Result<Self> {
         let mut t = Self {
-            controller: (**c).clone(),
+            controller: c.clone(),
             model: model.clone(),
             data: Data::new(model),
             out,
@@ -218,7 +228,7 @@ impl<W: Write> Tracking<W> {
         };
         writeln!(t.out, "t,x,y,z,x_d,y_d,z_d,position_error,orientation_error")
             .with_context(|| format!("cannot write '{path}'"))?;
-        Ok(Some(t))
+        Ok(t)
     }
 
     /// The frame's name.
@@ -231,8 +241,8 @@ impl<W: Write> Tracking<W> {
         self.out.flush().with_context(|| format!("cannot write '{}'", self.path))
     }
 
-    /// The report: max (with its time), RMS and final of both errors, and the closest approach
-    /// of a joint to its limits.
+    /// The report: where the record went, max (with its time), RMS and final of both errors,
+    /// and the closest approach of a joint to its limits.
     pub fn report(&self) -> String {
         let [(pm, pt, ps, pn, pf), (rm, rt, rs, rn, rf)] = self.stats;
         let rms = |s: f64, n: u64| (s / n.max(1) as f64).sqrt();
@@ -245,8 +255,10 @@ impl<W: Write> Tracking<W> {
             _ => String::new(),
         };
         format!(
-            "tracking error of '{}' ({pn} samples): position max {pm:.3e} m (t = {pt:.3} s), RMS {:.3e} m, final {pf:.3e} m\n\
+            "wrote {} (the frame's pose and its target, {pn} rows)\n\
+             tracking error of '{}' ({pn} samples): position max {pm:.3e} m (t = {pt:.3} s), RMS {:.3e} m, final {pf:.3e} m\n\
              orientation max {rm:.3e} rad (t = {rt:.3} s), RMS {:.3e} rad, final {rf:.3e} rad{margin}",
+            self.path,
             self.frame_name(),
             rms(ps, pn),
             rms(rs, rn),

@@ -11,14 +11,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::plot::{panel, register_fonts, write_png, Line, FONT, PALETTE, SIZE};
 use crate::simulate_task::Tracking;
 
-/// Writes the plot as a PNG and an SVG.
+/// Writes the plot as `PREFIX_task.png` and `PREFIX_task.svg`, and says so.
 pub fn write_plots<W: std::io::Write>(
     model: &Model,
     rec: &Tracking<W>,
     title: &str,
-    png_path: &str,
-    svg_path: &str,
+    prefix: &str,
 ) -> anyhow::Result<()> {
+    let (png_path, svg_path) = (&format!("{prefix}_task.png"), &format!("{prefix}_task.svg"));
     register_fonts();
     let (w, h) = SIZE;
     let mut buf = vec![0u8; (w * h * 3) as usize];
@@ -31,6 +31,7 @@ pub fn write_plots<W: std::io::Write>(
     let root = SVGBackend::new(svg_path, SIZE).into_drawing_area();
     draw(&root, model, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
     root.present().map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    crate::outln!("wrote {png_path}, {svg_path} (plot of the tracking)");
     Ok(())
 }
 
