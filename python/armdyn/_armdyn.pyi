@@ -1,8 +1,13 @@
 """Types and shapes of armdyn's native module (re-exported by `armdyn`).
 
 Conventions: SI units; joints in `Model.joint_names` order (depth-first, base to tip on a
-chain; one angle per continuous joint); 6-vectors angular first, [ω; v]; poses as 4×4
-homogeneous matrices with p_world = R p + t; gravity (0, 0, −9.81) unless changed.
+chain; one angle per continuous joint); 6-vectors angular first, [ω; v] (`jacobian`), except
+the task-space methods (`frame_*`, `kinematic_hessian`, `osim_*`, `operational_space`), which
+are linear first, [v; ω], as Pinocchio and `armdyn eval --frame`; poses as 4×4 homogeneous
+matrices with p_world = R p + t; gravity (0, 0, −9.81) unless changed.
+
+    reference: "local_world_aligned" (world axes at the frame origin, the default) | "world"
+    (world axes at the world origin) | "local" (the frame's axes at its origin)
 
 Every state function takes one state, arrays of shape (nv,), or a batch, arrays of shape
 (N, nv) (all state arguments with the same N), and returns the per-state result or a stack of
@@ -26,6 +31,8 @@ ArrayLike = npt.ArrayLike
 Array = npt.NDArray[np.float64]
 PathLike = Union[str, "os.PathLike[str]"]
 FrictionName = Literal["full", "viscous", "none"]
+Reference = Literal["local_world_aligned", "world", "local"]
+TaskName = Literal["pose", "position"]
 
 class ModelError(ValueError):
     """A spec that names no valid model (invalid URDF/TOML file, unknown built-in or parameter).
@@ -196,6 +203,58 @@ class Model:
         """Geometric Jacobian, [ω; v] = J q̇ (angular rows first).
         local_world_aligned: world axes, velocity of the frame origin; world: of the point at
         the world origin; local: the frame's axes.  (nv,) → (6, nv);  (N, nv) → (N, 6, nv)."""
+    def frame_jacobian(self, q: ArrayLike, frame: str, reference: Reference = "local_world_aligned") -> Array:
+        """The frame's Jacobian J, rows linear first [v; ω]: J q̇ is its twist in `reference`.
+        (nv,) → (6, nv);  (N, nv) → (N, 6, nv)."""
+    def frame_velocity(self, q: ArrayLike, qd: ArrayLike, frame: str, reference: Reference = "local_world_aligned") -> Array:
+        """The frame's twist J q̇, linear first.  → (6,) or (N, 6)."""
+    def frame_acceleration(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, frame: str, reference: Reference = "local_world_aligned"
+    ) -> Array:
+        """The frame's spatial acceleration (no gravity), linear first.  → (6,) or (N, 6)."""
+    def frame_classical_acceleration(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, frame: str, reference: Reference = "local_world_aligned"
+    ) -> Array:
+        """The classical acceleration J q̈ + J̇ q̇ ([p̈; ω̇] in local_world_aligned), linear first.
+        → (6,) or (N, 6)."""
+    def frame_jacobian_dot(self, q: ArrayLike, qd: ArrayLike, frame: str, reference: Reference = "local_world_aligned") -> Array:
+        """J̇ = dJ/dt along q̇, rows linear first.  → (6, nv) or (N, 6, nv)."""
+    def frame_bias_acceleration(
+        self, q: ArrayLike, qd: ArrayLike, frame: str, reference: Reference = "local_world_aligned"
+    ) -> Array:
+        """The classical acceleration at q̈ = 0 (J̇ q̇ in local_world_aligned), linear first.
+        → (6,) or (N, 6)."""
+    def kinematic_hessian(self, q: ArrayLike, frame: str, reference: Reference = "local_world_aligned") -> Array:
+        """H[i, j, k] = ∂J_ij/∂q_k (rows i linear first).  → (6, nv, nv) or (N, 6, nv, nv)."""
+    def osim_inertia(
+        self,
+        q: ArrayLike,
+        frame: str,
+        reference: Reference = "local_world_aligned",
+        *,
+        task: TaskName = "pose",
+        damping: float = 0.0,
+    ) -> Array:
+        """Λ = (J M⁻¹ Jᵀ)⁻¹ of the task (pose: 6 × 6 linear first; position: 3 × 3). Raises
+        ValueError naming σ_min of J when σ_min ≤ 1e-3, unless damping δ > 0: then
+        Λ = (Λ⁻¹ + δ² 1)⁻¹.  → (m, m) or (N, m, m)."""
+    def osim_inertia_inverse(
+        self, q: ArrayLike, frame: str, reference: Reference = "local_world_aligned", *, task: TaskName = "pose"
+    ) -> Array:
+        """Λ⁻¹ = J M⁻¹ Jᵀ, from M's sparse factor (no M⁻¹).  → (m, m) or (N, m, m)."""
+    def operational_space(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        frame: str,
+        reference: Reference = "local_world_aligned",
+        *,
+        task: TaskName = "pose",
+        damping: float = 0.0,
+    ) -> dict[str, Array]:
+        """Λ ẍ + μ + p = F for M q̈ + C q̇ + g = Jᵀ F, ẍ = J q̈ + J̇ q̇: the keys osim_inertia (Λ),
+        osim_inertia_inverse (Λ⁻¹), mu (μ = J̄ᵀ C q̇ − Λ J̇ q̇), p (J̄ᵀ g), jbar (J̄ = M⁻¹ Jᵀ Λ,
+        (nv, m)), null_space (N = 1 − J̄ J, (nv, nv)); a leading N for a batch."""
     def simulate(
         self,
         *,

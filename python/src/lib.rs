@@ -6,6 +6,7 @@
 //! | `model.rs` | `armdyn.load`, `armdyn.Model`: every dynamics function, one state or a batch |
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
+//! | `task_space.rs` | the task-space methods: arguments, workspaces, results linear first |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
 //! | `errors.rs` | library errors → `ValueError`, `armdyn.ModelError`, `FileNotFoundError`, `armdyn.SimulationError` |
 
@@ -14,6 +15,7 @@ mod errors;
 mod lagrange;
 mod model;
 mod simulate;
+mod task_space;
 
 use pyo3::prelude::*;
 

@@ -6,8 +6,9 @@
 
 use crate::arrays::{owned_array, vector, write_row_major, Evaluator};
 use crate::errors::{invalid, load_error, value_error};
+use crate::task_space;
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
-use armdyn::batch::kernel;
+use armdyn::batch::{kernel, task_kernel};
 use armdyn::spatial::Se3;
 use armdyn::{Data, Friction, Model};
 use numpy::PyUntypedArrayMethods;
@@ -720,6 +721,232 @@ impl PyModel {
             write_row_major(j, out);
             Ok(())
         })
+    }
+
+    /// The Jacobian J of a named frame or joint, rows **linear first** `[v; ω]` (Pinocchio's
+    /// order and the CLI's `frame_jacobian`; `jacobian` is angular first), in `reference`:
+    ///
+    ///     J q̇ = the frame's twist: local_world_aligned [ṗ; ω] (default), world [ṗ − ω × p; ω]
+    ///     (the body point at the world origin), local [Rᵀ ṗ; Rᵀ ω]
+    ///
+    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv) (a batch in SIMD lanes).
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned"))]
+    fn frame_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let nv = self.model.nv();
+        self.eval().call_kernel(py, [("q", q)], &[6, nv], task_kernel::FrameJacobian(f, rf), None)
+    }
+
+    /// The twist of a frame, J q̇, linear first `[v; ω]`, in `reference` (as `frame_jacobian`).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    #[pyo3(signature = (q, qd, frame, reference = "local_world_aligned"))]
+    fn frame_velocity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], task_kernel::FrameVelocity(f, rf), None)
+    }
+
+    /// The spatial acceleration of a frame (Pinocchio's `getFrameAcceleration`; no gravity),
+    /// linear first: d/dt of the twist in local and world, R times the local one in
+    /// local_world_aligned.
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    #[pyo3(signature = (q, qd, qdd, frame, reference = "local_world_aligned"))]
+    fn frame_acceleration<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let kernel = task_kernel::FrameAcceleration(f, rf);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[6], kernel, None)
+    }
+
+    /// The classical acceleration of a frame, linear first:
+    ///
+    ///     ẍ = J q̈ + J̇ q̇ = [p̈; ω̇] in local_world_aligned   (classical = spatial + [ω′ × v′; 0])
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    #[pyo3(signature = (q, qd, qdd, frame, reference = "local_world_aligned"))]
+    fn frame_classical_acceleration<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let kernel = task_kernel::FrameClassicalAcceleration(f, rf);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[6], kernel, None)
+    }
+
+    /// J̇ = dJ/dt along q̇ of a frame, rows linear first (no finite differences).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv).
+    #[pyo3(signature = (q, qd, frame, reference = "local_world_aligned"))]
+    fn frame_jacobian_dot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let nv = self.model.nv();
+        let kernel = task_kernel::FrameJacobianDot(f, rf);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6, nv], kernel, None)
+    }
+
+    /// The bias acceleration of a frame: the classical acceleration at q̈ = 0 (J̇ q̇ in
+    /// local_world_aligned), so that the classical acceleration is J q̈ + bias. Linear first.
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    #[pyo3(signature = (q, qd, frame, reference = "local_world_aligned"))]
+    fn frame_bias_acceleration<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let kernel = task_kernel::FrameBiasAcceleration(f, rf);
+        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], kernel, None)
+    }
+
+    /// The kinematic Hessian of a frame, H[i, j, k] = ∂J_ij/∂q_k (rows i linear first), for J
+    /// in `reference`; Σ_k H[:, :, k] q̇_k = J̇.
+    ///
+    /// q: (nv,) or (N, nv). Returns (6, nv, nv) or (N, 6, nv, nv).
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned"))]
+    fn kinematic_hessian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let nv = self.model.nv();
+        self.eval().call_kernel(py, [("q", q)], &[6, nv, nv], task_kernel::FrameKinematicHessian(f, rf), None)
+    }
+
+    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame's task (`task="pose"`: 6 × 6,
+    /// linear first; `"position"`: the 3 linear rows, 3 × 3), J in `reference`. Near a
+    /// singularity (σ_min of J ≤ 1e-3) it is refused with a ValueError naming σ_min, unless
+    /// `damping` δ > 0: then Λ = (Λ⁻¹ + δ² 1)⁻¹, defined everywhere.
+    ///
+    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned", *, task = "pose", damping = 0.0))]
+    fn osim_inertia<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+        task: &str,
+        damping: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let task = task_space::task_arg(task)?;
+        let d = task.dim();
+        self.eval().call(py, [("q", q)], &[d, d], move |m, data, [q], out| {
+            task_space::with_osim(m, task, damping, |os| {
+                let lambda = armdyn::osim_inertia(m, data, os, q, &f, rf)?;
+                task_space::write_task_matrix(task, lambda, out);
+                Ok(())
+            })
+        })
+    }
+
+    /// The inverse operational-space inertia Λ⁻¹ = J M⁻¹ Jᵀ of a frame's task (as
+    /// `osim_inertia`), from M's sparse factor (no M⁻¹); defined at every configuration.
+    ///
+    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    #[pyo3(signature = (q, frame, reference = "local_world_aligned", *, task = "pose"))]
+    fn osim_inertia_inverse<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+        task: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let task = task_space::task_arg(task)?;
+        let d = task.dim();
+        self.eval().call(py, [("q", q)], &[d, d], move |m, data, [q], out| {
+            task_space::with_osim(m, task, 0.0, |os| {
+                let li = armdyn::osim_inertia_inverse(m, data, os, q, &f, rf)?;
+                task_space::write_task_matrix(task, li, out);
+                Ok(())
+            })
+        })
+    }
+
+    /// The operational-space dynamics of a frame's task at (q, q̇), `Λ ẍ + μ + p = F` for
+    /// `M q̈ + C q̇ + g = Jᵀ F` and ẍ = J q̈ + J̇ q̇ (the classical acceleration):
+    ///
+    ///     osim_inertia Λ, osim_inertia_inverse Λ⁻¹, mu μ = J̄ᵀ C q̇ − Λ J̇ q̇, p = J̄ᵀ g,
+    ///     jbar J̄ = M⁻¹ Jᵀ Λ (nv × m), null_space N = 1 − J̄ J (nv × nv)
+    ///
+    /// as a dict of arrays (task rows linear first; `task`, `damping` as `osim_inertia`).
+    /// q, qd: (nv,) or (N, nv); each array gets a leading N for a batch.
+    #[pyo3(signature = (q, qd, frame, reference = "local_world_aligned", *, task = "pose", damping = 0.0))]
+    fn operational_space<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        frame: &str,
+        reference: &str,
+        task: &str,
+        damping: f64,
+    ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
+        let task = task_space::task_arg(task)?;
+        let nv = self.model.nv();
+        let parts = task_space::operational_space_parts(task, nv);
+        let width = parts.last().map_or(0, |(_, at, shape)| at + shape.iter().product::<usize>());
+        let all = self.eval().call(py, [("q", q), ("qd", qd)], &[width], move |m, data, [q, qd], out| {
+            task_space::with_osim(m, task, damping, |os| {
+                let os = armdyn::operational_space(m, data, os, q, qd, &f, rf)?;
+                task_space::write_operational_space(task, nv, os, out);
+                Ok(())
+            })
+        })?;
+        let lead: Vec<usize> = all.getattr("shape")?.extract::<Vec<usize>>()?;
+        let lead = &lead[..lead.len() - 1];
+        let dict = pyo3::types::PyDict::new(py);
+        for (key, at, shape) in parts {
+            let size: usize = shape.iter().product();
+            let slice = pyo3::types::PySlice::new(py, at as isize, (at + size) as isize, 1);
+            let part = all.get_item((pyo3::types::PyEllipsis::get(py), slice))?;
+            let full: Vec<usize> = lead.iter().copied().chain(shape).collect();
+            dict.set_item(key, part.call_method1("reshape", (pyo3::types::PyTuple::new(py, full)?,))?)?;
+        }
+        Ok(dict)
     }
 
     /// The Euler–Lagrange route to the same quantities (independent of the recursive

@@ -302,6 +302,8 @@ struct SampledController<'a> {
     q_ref: Vec<f64>,
     qd_ref: Vec<f64>,
     qdd_cmd: Vec<f64>,
+    /// The task-space controller's workspace, made on first use.
+    task: Option<armdyn::simulate::task_space::TaskSpaceWork>,
 }
 
 impl SampledController<'_> {
@@ -342,6 +344,12 @@ impl SampledController<'_> {
                 )?;
                 tau.copy_from_slice(id.as_slice());
             }
+            Controller::TaskSpace(c) => {
+                let model = self.model;
+                let work =
+                    self.task.get_or_insert_with(|| armdyn::simulate::task_space::TaskSpaceWork::new(model));
+                c.torque(model, &mut self.data, work, self.friction, t, q, qd, tau)?;
+            }
         }
         if let Some(limits) = self.torque_limits {
             for (x, l) in tau.iter_mut().zip(limits) {
@@ -377,6 +385,7 @@ fn run_sampled(
         q_ref: vec![0.0; n],
         qd_ref: vec![0.0; n],
         qdd_cmd: vec![0.0; n],
+        task: None,
     };
     let interval = Settings { torque_limits: None, ..settings.clone() };
     let mut trajectory = Trajectory::new(n);

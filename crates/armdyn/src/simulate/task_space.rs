@@ -277,9 +277,10 @@ pub struct TaskSpaceController {
     pub damping: f64,
 }
 
-/// The controller's workspace (allocated at set-up).
+/// The controller's workspace ([`TaskSpaceController::torque`]): allocate it once with
+/// [`TaskSpaceWork::new`]; the law then allocates nothing. The simulator makes its own.
 #[derive(Clone, Debug)]
-pub(crate) struct TaskSpaceWork {
+pub struct TaskSpaceWork {
     law: LawWork,
     /// Perturbed states and torques for the finite-difference Jacobians.
     x: DVector<f64>,
@@ -296,7 +297,8 @@ struct LawWork {
 }
 
 impl TaskSpaceWork {
-    pub(crate) fn new(model: &Model) -> Self {
+    /// Allocates the workspace for `model`.
+    pub fn new(model: &Model) -> Self {
         let n = model.nv();
         let z = || DVector::zeros(n);
         let law = LawWork { osim: OperationalSpace::new(model, Task::Pose), tau_0: z() };
@@ -354,13 +356,16 @@ impl TaskSpaceController {
         Ok(((r.trans - x.trans).norm(), rotation_vector(&(r.rot * x.rot.transpose())).norm()))
     }
 
-    /// Writes `τ(t, q, q̇)` of the control law into `tau`; allocates nothing.
+    /// Writes `τ(t, q, q̇)` of the control law into `tau` (nv), with the friction torque of
+    /// `friction` compensated; allocates nothing. (The simulator calls it after
+    /// [`TaskSpaceController::check`] at set-up.)
     ///
     /// # Errors
-    /// As [`operational_space`] (with the damping checked by [`TaskSpaceController::check`]:
-    /// [`Error::SingularMassMatrix`] only).
+    /// As [`operational_space`]: q or q̇ of the wrong length or not finite,
+    /// [`Error::SingularMassMatrix`]; a damping that is not ≥ 0 ([`Error::TaskSetting`]); `tau`,
+    /// the posture or its gains of another length than nv ([`Error::Dimension`]).
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn torque(
+    pub fn torque(
         &self,
         model: &Model,
         data: &mut Data,
@@ -371,6 +376,17 @@ impl TaskSpaceController {
         qd: &[f64],
         tau: &mut [f64],
     ) -> Result<()> {
+        let nv = model.nv();
+        for (arg, len) in [
+            ("tau", tau.len()),
+            ("posture", self.posture.len()),
+            ("posture_kp", self.posture_kp.len()),
+            ("posture_kd", self.posture_kd.len()),
+        ] {
+            if len != nv {
+                return Err(Error::Dimension { arg, expected: nv, got: len });
+            }
+        }
         self.law(model, data, &mut work.law, t, (q, qd), tau)?;
         // + τ_f(q̇)
         friction_unchecked(model, data, qd, friction);
