@@ -26,6 +26,9 @@
 //! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`inverse_dynamics_derivatives`] | `data.derivatives` |
 //! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`forward_dynamics_derivatives`] | `data.derivatives` |
 //! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | `data.derivatives` |
+//! | v, a, ẍ = J q̈ + J̇ q̇ of a frame | twist, spatial and classical acceleration | [`frame_velocity`], [`frame_acceleration`], [`frame_classical_acceleration`], [`frame_bias_acceleration`] | returned |
+//! | J, J̇, ∂J/∂q | a frame's Jacobian, its time derivative, the kinematic Hessian | [`frame_jacobian_time_variation`], [`kinematic_hessian`] | [`FrameJacobians`], [`KinematicHessian`] |
+//! | Λ⁻¹, Λ, μ, p, J̄, N | operational-space dynamics of a frame | [`osim_inertia_inverse`], [`osim_inertia`], [`operational_space`] | [`OperationalSpace`] |
 //!
 //! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
 //! joint limits; divergence guard) lives in [`simulate`].
