@@ -81,6 +81,14 @@ pub fn cholesky_solve_in_place(data: &Data, x: &mut DVector<f64>) {
 /// [`Error::SingularMassMatrix`] naming the first joint (from the tips) whose pivot is not
 /// positive.
 pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
+    if model.is_chain() {
+        return ltl_factor_chain(model, data);
+    }
+    ltl_factor_tree(model, data)
+}
+
+/// [`ltl_factor`] on any tree, walking up the parents.
+fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<()> {
     let n = model.nv();
     let (h, l) = (&data.mass_matrix, &mut data.chol);
     let scale = (0..n).map(|k| h[(k, k)].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
@@ -119,6 +127,37 @@ pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<()> {
     Ok(())
 }
 
+/// [`ltl_factor`] on a serial chain, where the ancestors of k are k − 1, …, 0: the same
+/// operations in the same order (so the same bits), on the column-major slices of M and L
+/// without the walk up the parents.
+fn ltl_factor_chain(model: &Model, data: &mut Data) -> Result<()> {
+    let n = model.nv();
+    let (h, l) = (data.mass_matrix.as_slice(), data.chol.as_mut_slice());
+    let scale = (0..n).map(|k| h[k + k * n].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    // (i, j) is i + j n; the lower triangle of M
+    for j in 0..n {
+        l[j + j * n..(j + 1) * n].copy_from_slice(&h[j + j * n..(j + 1) * n]);
+    }
+    for k in (0..n).rev() {
+        let d = l[k + k * n];
+        if d.is_nan() || d <= 1e-12 * scale {
+            return Err(Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot: d });
+        }
+        let d = d.sqrt();
+        l[k + k * n] = d;
+        for a in (0..k).rev() {
+            l[k + a * n] /= d;
+        }
+        for a in (0..k).rev() {
+            let l_ka = l[k + a * n];
+            for b in (0..=a).rev() {
+                l[a + b * n] -= l_ka * l[k + b * n];
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Solves `Lᵀ L x = b` in place with the factor of [`ltl_factor`] (Featherstone 2008, Table 6.5):
 /// `Lᵀ y = b` from the tips down, then `L x = y` from the root up, each along the branches.
 pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64>) {
@@ -152,6 +191,48 @@ pub(crate) fn ltl_solve_lower_in_place(model: &Model, data: &Data, x: &mut [f64]
             j = model.parent[a];
         }
         x[i] = s / l[(i, i)];
+    }
+}
+
+/// [`ltl_solve_transposed_in_place`] for W right-hand sides at once, held as the rows of `y`
+/// (`y[i]` = entry i of each): `Lᵀ Y = B` in place, from the tips down, W entries per step;
+/// each column the same operations as the one-vector solve (the same bits).
+pub(crate) fn ltl_solve_transposed_rows<const W: usize>(model: &Model, data: &Data, y: &mut [[f64; W]]) {
+    let n = model.nv();
+    let l = data.chol.as_slice();
+    for i in (0..n).rev() {
+        // column-major: L_ia is l[i + a n]
+        let l_ii = l[i + i * n];
+        let yi = y[i].map(|x| x / l_ii);
+        y[i] = yi;
+        let mut j = model.parent[i];
+        while let Some(a) = j {
+            let l_ia = l[i + a * n];
+            for (ya, yi) in y[a].iter_mut().zip(yi) {
+                *ya -= l_ia * yi;
+            }
+            j = model.parent[a];
+        }
+    }
+}
+
+/// [`ltl_solve_lower_in_place`] for W right-hand sides held as the rows of `x`: `L X = Y` in
+/// place, from the root up; each column the same bits as the one-vector solve.
+pub(crate) fn ltl_solve_lower_rows<const W: usize>(model: &Model, data: &Data, x: &mut [[f64; W]]) {
+    let n = model.nv();
+    let l = data.chol.as_slice();
+    for i in 0..n {
+        let mut s = x[i];
+        let mut j = model.parent[i];
+        while let Some(a) = j {
+            let l_ia = l[i + a * n];
+            for (s, xa) in s.iter_mut().zip(x[a]) {
+                *s -= l_ia * xa;
+            }
+            j = model.parent[a];
+        }
+        let l_ii = l[i + i * n];
+        x[i] = s.map(|v| v / l_ii);
     }
 }
 
@@ -223,6 +304,40 @@ mod tests {
             let m = &data.mass_matrix;
             let err = (l.transpose() * &l - m).abs().max();
             assert!(err <= 1e-12 * m.abs().max(), "seed {seed}: LᵀL − M = {err:e}");
+            if model.is_chain() {
+                // the chain path is the tree path's operations without the walk: the same bits
+                let mut tree = data.clone();
+                super::ltl_factor_tree(&model, &mut tree).unwrap();
+                for i in 0..n {
+                    for j in 0..=i {
+                        assert_eq!(tree.chol[(i, j)].to_bits(), data.chol[(i, j)].to_bits(), "seed {seed}");
+                    }
+                }
+            }
+            // the solves of six right-hand sides at once give each column's bits
+            let b6: Vec<[f64; 6]> =
+                (0..n).map(|k| std::array::from_fn(|r| ((k * 6 + r) as f64 * 0.37).cos())).collect();
+            let (mut lower, mut upper) = (b6.clone(), b6.clone());
+            super::ltl_solve_transposed_rows(&model, &data, &mut upper);
+            super::ltl_solve_lower_rows(&model, &data, &mut lower);
+            for r in 0..6 {
+                let (mut up, mut lo): (Vec<f64>, Vec<f64>) =
+                    (b6.iter().map(|x| x[r]).collect(), b6.iter().map(|x| x[r]).collect());
+                super::ltl_solve_transposed_in_place(&model, &data, &mut up);
+                super::ltl_solve_lower_in_place(&model, &data, &mut lo);
+                for k in 0..n {
+                    assert_eq!(
+                        upper[k][r].to_bits(),
+                        up[k].to_bits(),
+                        "seed {seed}: Lᵀ solve, column {r}, row {k}"
+                    );
+                    assert_eq!(
+                        lower[k][r].to_bits(),
+                        lo[k].to_bits(),
+                        "seed {seed}: L solve, column {r}, row {k}"
+                    );
+                }
+            }
             let b = nalgebra::DVector::from_fn(n, |k, _| (k as f64 * 0.7).sin());
             let mut x = b.clone();
             super::ltl_solve_in_place(&model, &data, &mut x);

@@ -230,17 +230,22 @@ pub(crate) fn frame_passes<S: Real>(
         if let Some(qdd) = qdd {
             a = a + s * qdd[k];
         }
-        let (j, j_dot) = match rf {
-            ReferenceFrame::World => (s, s_dot),
-            // [S.ω; S.v + S.ω × p],  [Ṡ.ω; Ṡ.v + Ṡ.ω × p + S.ω × ṗ]
-            ReferenceFrame::LocalWorldAligned => (
-                Motion { w: s.w, v: s.v + cross(&s.w, &p) },
-                Motion { w: s_dot.w, v: s_dot.v + cross(&s_dot.w, &p) + cross(&s.w, &p_dot) },
-            ),
-            // ᶠX₀ S_k,  ᶠX₀ (Ṡ_k − v × S_k)
-            ReferenceFrame::Local => {
-                (pose.inv_act_motion(&s), pose.inv_act_motion(&(s_dot - v_f.cross_motion(&s))))
+        let j = match rf {
+            ReferenceFrame::World => s,
+            // [S.ω; S.v + S.ω × p]
+            ReferenceFrame::LocalWorldAligned => Motion { w: s.w, v: s.v + cross(&s.w, &p) },
+            // ᶠX₀ S_k
+            ReferenceFrame::Local => pose.inv_act_motion(&s),
+        };
+        let j_dot = match (qd, rf) {
+            (None, _) => Motion::zero(),
+            (_, ReferenceFrame::World) => s_dot,
+            // [Ṡ.ω; Ṡ.v + Ṡ.ω × p + S.ω × ṗ]
+            (_, ReferenceFrame::LocalWorldAligned) => {
+                Motion { w: s_dot.w, v: s_dot.v + cross(&s_dot.w, &p) + cross(&s.w, &p_dot) }
             }
+            // ᶠX₀ (Ṡ_k − v × S_k)
+            (_, ReferenceFrame::Local) => pose.inv_act_motion(&(s_dot - v_f.cross_motion(&s))),
         };
         column(k, j, j_dot);
     }

@@ -26,7 +26,7 @@ use crate::model::Model;
 use crate::spatial::{Motion, Se3};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6};
 
-use super::cholesky::{ltl_factor, ltl_solve_lower_in_place, ltl_solve_transposed_in_place};
+use super::cholesky::{ltl_factor, ltl_solve_lower_rows, ltl_solve_transposed_rows};
 use super::crba::crba_unchecked;
 use super::frame_motion::{FrameJacobians, TaskFrame};
 use super::gravity::gravity_unchecked;
@@ -96,8 +96,10 @@ pub struct OperationalSpace {
     pub jbar: DMatrix<f64>,
     /// N = 1 − J̄ J, the null-space projector (nv × nv); `Nᵀ τ` moves nothing at the task.
     pub null_space: DMatrix<f64>,
-    /// Y = L⁻ᵀ Jᵀ, then Y Λ (nv × m).
-    y: DMatrix<f64>,
+    /// Y = L⁻ᵀ Jᵀ by rows (nv rows of the m task entries, padded to 6).
+    y: Vec<[f64; 6]>,
+    /// Y Λ, then J̄, by rows.
+    z: Vec<[f64; 6]>,
     /// The Cholesky factor of Λ⁻¹ + δ² 1 (m × m, lower).
     factor: DMatrix<f64>,
     /// C q̇ (nv).
@@ -122,7 +124,8 @@ impl OperationalSpace {
             p: DVector::zeros(m),
             jbar: DMatrix::zeros(n, m),
             null_space: DMatrix::zeros(n, n),
-            y: DMatrix::zeros(n, m),
+            y: vec![[0.0; 6]; n],
+            z: vec![[0.0; 6]; n],
             factor: DMatrix::zeros(m, m),
             c_qd: DVector::zeros(n),
         }
@@ -240,22 +243,39 @@ fn inverse_inertia(model: &Model, data: &mut Data, osim: &mut OperationalSpace, 
     let (n, m) = (model.nv(), osim.task.dim());
     crba_unchecked(model, data, q);
     ltl_factor(model, data)?;
-    // Lᵀ Y = Jᵀ, column by column (tips down)
-    for r in 0..m {
-        for k in 0..n {
-            osim.y[(k, r)] = osim.j(r, k);
-        }
-        ltl_solve_transposed_in_place(model, data, osim.y.column_mut(r).as_mut_slice());
+    // Lᵀ Y = Jᵀ, all m columns at once (row k of Y: the k-th entries), tips down
+    let (j, task) = (osim.jacobians.jacobian.as_slice(), osim.task);
+    for (k, row) in osim.y.iter_mut().enumerate() {
+        // column-major 6 × nv: J[(r, k)] is j[6 k + r]
+        *row = std::array::from_fn(|r| if r < m { j[6 * k + task.row(r)] } else { 0.0 });
     }
-    // Λ⁻¹ = Yᵀ Y (symmetric: one triangle computed)
-    for r in 0..m {
-        for c in 0..=r {
-            let x = osim.y.column(r).dot(&osim.y.column(c));
-            osim.lambda_inv[(r, c)] = x;
-            osim.lambda_inv[(c, r)] = x;
-        }
+    ltl_solve_transposed_rows(model, data, &mut osim.y[..n]);
+    // Λ⁻¹ = Yᵀ Y = Σ_k y_k y_kᵀ
+    match task {
+        Task::Pose => gram::<6>(&osim.y[..n], &mut osim.lambda_inv),
+        Task::Position => gram::<3>(&osim.y[..n], &mut osim.lambda_inv),
     }
     Ok(())
+}
+
+/// `Σ_k y_k y_kᵀ` of the first M entries of the rows `y`, into `out` (M × M, symmetric: one
+/// triangle summed).
+#[inline(always)]
+fn gram<const M: usize>(y: &[[f64; 6]], out: &mut DMatrix<f64>) {
+    let mut sum = [[0.0; M]; M];
+    for y in y {
+        for r in 0..M {
+            for c in 0..=r {
+                sum[r][c] += y[r] * y[c];
+            }
+        }
+    }
+    for r in 0..M {
+        for c in 0..=r {
+            out[(r, c)] = sum[r][c];
+            out[(c, r)] = sum[r][c];
+        }
+    }
 }
 
 /// Computes the operational-space inertia `Λ = (J M⁻¹ Jᵀ)⁻¹` of a frame's task (see
@@ -417,18 +437,17 @@ pub fn operational_space<'w>(
     inverse_inertia(model, data, osim, q)?;
     invert(model, osim, frame)?;
     let (n, m) = (model.nv(), osim.task.dim());
-    // Y Λ, then J̄ = L⁻¹ (Y Λ) column by column
-    for r in 0..m {
-        for k in 0..n {
-            let mut s = 0.0;
-            for c in 0..m {
-                s += osim.y[(k, c)] * osim.lambda[(c, r)];
-            }
-            osim.jbar[(k, r)] = s;
-        }
+    // Z = Y Λ, then J̄ = L⁻¹ Z, all m columns at once (root up)
+    for (z, y) in osim.z.iter_mut().zip(&osim.y).take(n) {
+        *z = std::array::from_fn(
+            |r| if r < m { (0..m).map(|c| y[c] * osim.lambda[(c, r)]).sum() } else { 0.0 },
+        );
     }
-    for r in 0..m {
-        ltl_solve_lower_in_place(model, data, osim.jbar.column_mut(r).as_mut_slice());
+    ltl_solve_lower_rows(model, data, &mut osim.z[..n]);
+    for (k, z) in osim.z.iter().enumerate().take(n) {
+        for r in 0..m {
+            osim.jbar[(k, r)] = z[r];
+        }
     }
     // N = 1 − J̄ J
     for k in 0..n {
