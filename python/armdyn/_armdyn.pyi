@@ -20,7 +20,7 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Tuple, Literal, Optional, Sequence, Union
+from typing import Any, Dict, Literal, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -52,7 +52,7 @@ class SimulationError(ValueError):
     trajectory: "Trajectory"
 
 def load(spec: PathLike) -> "Model":
-    """Loads a model: a .urdf or .toml path, or a built-in name with optional parameters.
+    """Loads a model: a .urdf, .toml or .xml (MJCF) path, or a built-in name with optional parameters.
 
     Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, ur5, ur10, kinova, xarm7,
     z1, talos_left_arm, finger_edu, double_pendulum (as the CLI's --model).
@@ -131,6 +131,30 @@ class Model:
         rotational inertia `inertia` (3, 3) about it (default zero: a point mass), both in the
         axes of `frame` (a link, fixed joint or joint; default: the last moving joint's frame),
         added to the body of the joint that moves that frame."""
+    def estimate_payload(
+        self,
+        log: Union[PathLike, Mapping[str, ArrayLike]],
+        frame: str,
+        *,
+        method: Literal["physical", "ols", "wls"] = "physical",
+        friction: FrictionName = "none",
+    ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+        """The payload carried on `frame` (a link, fixed joint or joint), with this model as the
+        arm without it: τ − τ_arm(q, q̇, q̈) = Y_frame(q, q̇, q̈) π, π the payload's ten
+        parameters [m, m c, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] in the frame (I about its origin).
+
+        log: a CSV path (t, q_*, qd_*, tau_*, optional qdd_*; what `armdyn simulate` writes) or a
+        mapping of arrays t (N,), q, tau (N, nv), optional qd, qdd (N, nv); missing q̇, q̈ are
+        differentiated (7-point Savitzky–Golay, uniform sampling). method: "physical" (mass > 0,
+        pseudo-inertia ≻ 0; the least-squares optimum when that is physical), "ols", "wls".
+        friction: the arm's friction re-fitted alongside ("viscous", "full") or taken as known
+        ("none").
+
+        Returns (estimate, report): estimate = {"mass": float, "com": (3,), "inertia": (3, 3)
+        about the com, "frame": str}, so that `m.with_payload(**estimate)` carries it; report =
+        the JSON of `armdyn identify --payload` (parameters with "std" (None where the log cannot
+        see them), "mass", "com", "inertia_about_com", "unseen", "condition_number", "fit",
+        "physical_fit", "physically_consistent", "warnings", ...)."""
     def mass_matrix(self, q: ArrayLike, *, out: Optional[Array] = None) -> Array:
         """M(q) by CRBA: T = ½ q̇ᵀ M q̇.  q (nv,) → (nv, nv);  (N, nv) → (N, nv, nv)."""
     def coriolis(self, q: ArrayLike, qd: ArrayLike, *, out: Optional[Array] = None) -> Array:
@@ -301,6 +325,16 @@ class Model:
         it computes τ_k from the state (M̂, Ĉ, ĝ, τ̂_f of controller_model), held while the
         plant integrates to t_{k+1}; row k of the trajectory holds τ_k.
         """
+    def view(
+        self, q: Optional[ArrayLike] = None, *, path: Optional[PathLike] = None, title: Optional[str] = None
+    ) -> "View":
+        """A 3-D page of the model at q, shape (nv,) (default: 0, or each joint's nearest limit):
+        the returned View shows itself in a Jupyter notebook; `path` also writes it (one HTML
+        file that opens in a browser with no server). Visual meshes (STL, OBJ) found beside a
+        URDF are drawn, other links from the kinematics; each note on what could not be drawn
+        is a UserWarning. Raises ValueError for a q of the wrong shape or not finite,
+        ModelError for a mesh file that cannot be read, OSError when `path` cannot be written.
+        """
     def __repr__(self) -> str: ...
 
 class Lagrange:
@@ -366,6 +400,27 @@ class Trajectory:
     rejected: int
     evaluations: int
     limit_stops: int
+    def to_html(self, path: PathLike, *, title: Optional[str] = None, max_frames: int = 1000) -> None:
+        """Writes the 3-D page of the run to `path`: one HTML file that opens in a browser with no
+        server and no network (the arm moving, play, pause, speed, a time slider, the plots of
+        q, qd, tau and the energies, the end effector's path), showing at most `max_frames`
+        evenly spaced samples (and the last); the page of `armdyn simulate --html`. Notes on
+        what could not be drawn are UserWarnings; OSError when `path` cannot be written."""
+    def _repr_html_(self) -> str:
+        """The 3-D page in an <iframe srcdoc>: a Jupyter notebook shows a trajectory so."""
     def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+
+class View:
+    """A 3-D page of a model at one configuration (`Model.view`)."""
+
+    html: str
+    """The page: one self-contained HTML document (three.js and the data embedded)."""
+    notes: list[str]
+    """What the page could not draw as the description asks (meshes not found, formats not read)."""
+    def save(self, path: PathLike) -> None:
+        """Writes the page to `path`, whole or not at all (OSError when it cannot)."""
+    def _repr_html_(self) -> str:
+        """The page in an <iframe srcdoc>, for a Jupyter notebook."""
     def __repr__(self) -> str: ...
 

@@ -4,14 +4,13 @@
 //! arguments with the same N) and returns the per-state result or a stack of them; see
 //! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
 
-use crate::arrays::{owned_array, vector, write_row_major, Evaluator};
+use crate::arrays::{owned_array, vector, write_row_major, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};
 use crate::task_space;
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
 use armdyn::batch::{kernel, task_kernel};
 use armdyn::spatial::Se3;
-use armdyn::{Data, Friction, Model};
-use numpy::PyUntypedArrayMethods;
+use armdyn::{Friction, Model};
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -74,12 +73,12 @@ enum Target {
 #[pyclass(name = "Model", module = "armdyn", frozen)]
 pub struct PyModel {
     pub model: Arc<Model>,
-    data: Mutex<Data>,
+    data: Mutex<Work>,
 }
 
 impl PyModel {
     pub fn new(model: Model) -> Self {
-        let data = Mutex::new(Data::new(&model));
+        let data = Mutex::new(Work::new(&model));
         Self { model: Arc::new(model), data }
     }
 
@@ -104,7 +103,7 @@ impl PyModel {
     }
 }
 
-/// Loads a model: a `.urdf` or `.toml` path (str, bytes or os.PathLike) or a built-in name with
+/// Loads a model: a `.urdf`, `.toml` or `.xml` (MJCF) path (str, bytes or os.PathLike) or a built-in name with
 /// optional parameters, exactly as the CLI's `--model` (`"planar2"`, `"planar3:b=0.1"`,
 /// `"puma560"`, `"ur5"`, `"panda"`, ...).
 ///
@@ -230,7 +229,7 @@ impl PyModel {
     fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<PyModel> {
         let g = vector("gravity", gravity, 3)?;
         let g = armdyn::spatial::Vec3::new(g[0], g[1], g[2]);
-        let model = (*self.model).clone().with_gravity_checked(g).map_err(value_error)?;
+        let model = (*self.model).clone().with_gravity(g).map_err(value_error)?;
         Ok(PyModel::new(model))
     }
 
@@ -253,7 +252,8 @@ impl PyModel {
     /// rotational inertia `inertia` about that centre (shape (3, 3), kg·m², default zero: a point
     /// mass), both in the axes of `frame`: a link, fixed joint or joint name (default: the
     /// frame of the last moving joint, its child link's frame in a URDF). The payload's inertia
-    /// is added to the body of the joint that moves that frame.
+    /// is added to the body of the joint that moves that frame (the library's
+    /// `Model::with_payload`).
     #[pyo3(signature = (mass, com, inertia = None, frame = None))]
     fn with_payload(
         &self,
@@ -262,60 +262,33 @@ impl PyModel {
         inertia: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
     ) -> PyResult<PyModel> {
-        if !mass.is_finite() || mass < 0.0 {
-            return Err(invalid(format!("payload mass = {mass} must be finite and ≥ 0")));
-        }
-        let c = vector("com", com, 3)?;
-        let inertia_com = match inertia {
-            None => nalgebra::Matrix3::zeros(),
-            Some(i) => {
-                let a = crate::arrays::extract("inertia", i)?;
-                if a.shape() != [3, 3] {
-                    return Err(invalid(format!(
-                        "inertia has shape {}, expected (3, 3)",
-                        crate::arrays::shape_str(a.shape())
-                    )));
-                }
-                let v = crate::arrays::entries(&a);
-                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-                    return Err(invalid(format!(
-                        "inertia[{}, {}] is {}: it must be finite",
-                        k / 3,
-                        k % 3,
-                        v[k]
-                    )));
-                }
-                nalgebra::Matrix3::from_row_slice(&v)
-            }
-        };
-        let Some(last) = self.model.nv().checked_sub(1) else {
-            return Err(invalid("the model has no moving body to carry a payload"));
-        };
-        let (joint, placement) = match frame {
-            None => (last, Se3::identity()),
-            Some(name) => match self.target(name)? {
-                Target::Joint(j) => (j, Se3::identity()),
-                Target::Frame(f) => {
-                    let fr = &self.model.frames()[f];
-                    let Some(j) = fr.joint else {
-                        return Err(invalid(format!(
-                            "frame '{name}' is fixed to the base: a payload there moves with no joint"
-                        )));
-                    };
-                    (j, fr.placement)
-                }
-            },
-        };
-        let payload = armdyn::spatial::Inertia::from_com(
-            mass,
-            armdyn::spatial::Vec3::new(c[0], c[1], c[2]),
-            inertia_com,
-        )
-        .transformed(&placement);
-        let mut bodies: Vec<armdyn::spatial::Inertia> = self.model.joints().iter().map(|j| j.body).collect();
-        bodies[joint] += payload;
-        let model = (*self.model).clone().with_bodies(&bodies, None, None, None).map_err(value_error)?;
-        Ok(PyModel::new(model))
+        Ok(PyModel::new(crate::payload::with_payload(&self.model, mass, com, inertia, frame)?))
+    }
+
+    /// Estimates the payload (a tool, a part) carried on `frame` from a log, with this model as
+    /// the arm without it: `(estimate, report)`. See the library's `identify::estimate_payload`.
+    ///
+    /// log: a CSV path (the layout `armdyn simulate` writes: t, q_*, qd_*, tau_*, optional
+    /// qdd_*) or a mapping of arrays `t` (N,), `q`, `tau` (N, nv), optional `qd`, `qdd`
+    /// (N, nv); missing q̇, q̈ are differentiated (Savitzky–Golay). method: "physical" (default;
+    /// physically consistent, the least-squares optimum when that is physical), "ols" or "wls".
+    /// friction: the arm's friction re-fitted alongside, "none" (default: the model's taken as
+    /// known), "viscous" or "full".
+    ///
+    /// estimate: `{"mass", "com" (3,), "inertia" (3, 3) about the com, "frame"}`, so that
+    /// `m.with_payload(**estimate)` is the arm carrying it. report: the JSON report of `armdyn
+    /// identify --payload` as a dict (each parameter with its standard deviation, mass, com,
+    /// the condition number, the parameters the log cannot see, the fit, warnings).
+    #[pyo3(signature = (log, frame, *, method = "physical", friction = "none"))]
+    fn estimate_payload<'py>(
+        &self,
+        py: Python<'py>,
+        log: &Bound<'py, PyAny>,
+        frame: &str,
+        method: &str,
+        friction: &str,
+    ) -> PyResult<(Bound<'py, pyo3::types::PyDict>, Bound<'py, PyAny>)> {
+        crate::payload::estimate(py, &self.model, log, frame, method, friction)
     }
 
     /// The mass matrix M(q) (joint-space inertia, symmetric positive definite), by CRBA.
@@ -431,10 +404,11 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd)],
             &[2, nv, nv],
-            move |m, d, [q, qd, qdd], out| {
-                let (dq, dqd) = armdyn::inverse_dynamics_derivatives(m, d, q, qd, qdd, fr)?;
-                write_row_major(dq, &mut out[..nv * nv]);
-                write_row_major(dqd, &mut out[nv * nv..]);
+            move |m, w, [q, qd, qdd], out| {
+                let (d, dv) = w.with_derivatives(m);
+                let r = armdyn::rnea_derivatives(m, d, dv, q, qd, qdd, fr)?;
+                write_row_major(r.dtau_dq, &mut out[..nv * nv]);
+                write_row_major(r.dtau_dqd, &mut out[nv * nv..]);
                 Ok(())
             },
         )?;
@@ -463,11 +437,12 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("tau", tau)],
             &[3, nv, nv],
-            move |m, d, [q, qd, tau], out| {
-                let (dq, dqd, minv) = armdyn::forward_dynamics_derivatives(m, d, q, qd, tau, fr)?;
-                write_row_major(dq, &mut out[..nv * nv]);
-                write_row_major(dqd, &mut out[nv * nv..2 * nv * nv]);
-                write_row_major(minv, &mut out[2 * nv * nv..]);
+            move |m, w, [q, qd, tau], out| {
+                let (d, dv) = w.with_derivatives(m);
+                let r = armdyn::aba_derivatives(m, d, dv, q, qd, tau, fr)?;
+                write_row_major(r.dqdd_dq, &mut out[..nv * nv]);
+                write_row_major(r.dqdd_dqd, &mut out[nv * nv..2 * nv * nv]);
+                write_row_major(r.minv, &mut out[2 * nv * nv..]);
                 Ok(())
             },
         )?;
@@ -482,8 +457,9 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, d, [q], out| {
-            write_row_major(armdyn::gravity_derivatives(m, d, q)?, out);
+        self.eval().call(py, [("q", q)], &[nv, nv], |m, w, [q], out| {
+            let (d, dv) = w.with_derivatives(m);
+            write_row_major(armdyn::gravity_derivatives(m, d, dv, q)?, out);
             Ok(())
         })
     }
@@ -597,7 +573,8 @@ impl PyModel {
             py,
             [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)],
             &[2, nv],
-            move |m, d, [q, qd, qdd, tau], out| {
+            move |m, w, [q, qd, qdd, tau], out| {
+                let d = &mut w.data;
                 let (a, t) = armdyn::hybrid_dynamics(m, d, q, qd, qdd, tau, &prescribed)?;
                 out[..nv].copy_from_slice(a.as_slice());
                 out[nv..].copy_from_slice(t.as_slice());
@@ -621,7 +598,8 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let fr = friction_arg(friction)?;
         let nv = self.model.nv();
-        self.eval().call(py, [("qd", qd)], &[nv], move |m, d, [qd], out| {
+        self.eval().call(py, [("qd", qd)], &[nv], move |m, w, [qd], out| {
+            let d = &mut w.data;
             out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
             Ok(())
         })
@@ -653,10 +631,11 @@ impl PyModel {
     /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
     fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, w, [q], out| {
+            let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             for i in 0..m.nv() {
-                write_pose(&armdyn::joint_placement(m, d, i), &mut out[16 * i..16 * (i + 1)]);
+                write_pose(&armdyn::joint_placement(m, d, i)?, &mut out[16 * i..16 * (i + 1)]);
             }
             Ok(())
         })
@@ -673,11 +652,12 @@ impl PyModel {
         frame: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         let target = self.target(frame)?;
-        self.eval().call(py, [("q", q)], &[4, 4], move |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[4, 4], move |m, w, [q], out| {
+            let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
             let x = match target {
-                Target::Frame(f) => armdyn::frame_placement(m, d, f),
-                Target::Joint(j) => armdyn::joint_placement(m, d, j),
+                Target::Frame(f) => armdyn::frame_placement(m, d, f)?,
+                Target::Joint(j) => armdyn::joint_placement(m, d, j)?,
             };
             write_pose(&x, out);
             Ok(())
@@ -713,7 +693,8 @@ impl PyModel {
             }
         };
         let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[6, nv], move |m, d, [q], out| {
+        self.eval().call(py, [("q", q)], &[6, nv], move |m, w, [q], out| {
+            let d = &mut w.data;
             let j = match target {
                 Target::Frame(f) => frame_jacobian(m, d, q, f, rf)?,
                 Target::Joint(i) => joint_jacobian(m, d, q, i, rf)?,
@@ -871,9 +852,9 @@ impl PyModel {
         let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
         let task = task_space::task_arg(task)?;
         let d = task.dim();
-        self.eval().call(py, [("q", q)], &[d, d], move |m, data, [q], out| {
+        self.eval().call(py, [("q", q)], &[d, d], move |m, work, [q], out| {
             task_space::with_osim(m, task, damping, |os| {
-                let lambda = armdyn::osim_inertia(m, data, os, q, &f, rf)?;
+                let lambda = armdyn::osim_inertia(m, &mut work.data, os, q, &f, rf)?;
                 task_space::write_task_matrix(task, lambda, out);
                 Ok(())
             })
@@ -896,9 +877,9 @@ impl PyModel {
         let (f, rf) = (task_space::frame_arg(&self.model, frame)?, task_space::reference_arg(reference)?);
         let task = task_space::task_arg(task)?;
         let d = task.dim();
-        self.eval().call(py, [("q", q)], &[d, d], move |m, data, [q], out| {
+        self.eval().call(py, [("q", q)], &[d, d], move |m, work, [q], out| {
             task_space::with_osim(m, task, 0.0, |os| {
-                let li = armdyn::osim_inertia_inverse(m, data, os, q, &f, rf)?;
+                let li = armdyn::osim_inertia_inverse(m, &mut work.data, os, q, &f, rf)?;
                 task_space::write_task_matrix(task, li, out);
                 Ok(())
             })
@@ -929,9 +910,9 @@ impl PyModel {
         let nv = self.model.nv();
         let parts = task_space::operational_space_parts(task, nv);
         let width = parts.last().map_or(0, |(_, at, shape)| at + shape.iter().product::<usize>());
-        let all = self.eval().call(py, [("q", q), ("qd", qd)], &[width], move |m, data, [q, qd], out| {
+        let all = self.eval().call(py, [("q", q), ("qd", qd)], &[width], move |m, work, [q, qd], out| {
             task_space::with_osim(m, task, damping, |os| {
-                let os = armdyn::operational_space(m, data, os, q, qd, &f, rf)?;
+                let os = armdyn::operational_space(m, &mut work.data, os, q, qd, &f, rf)?;
                 task_space::write_operational_space(task, nv, os, out);
                 Ok(())
             })
@@ -1018,6 +999,19 @@ impl PyModel {
             controller_model: controller_model.map(|m| m.model.clone()),
         };
         crate::simulate::simulate(py, &self.model, options)
+    }
+
+    /// A 3-D page of the model at `q` (default: 0, or each joint's nearest limit): shows itself
+    /// in a Jupyter notebook; `path` (or `View.save`) writes it as one HTML file.
+    #[pyo3(signature = (q = None, *, path = None, title = None))]
+    fn view(
+        &self,
+        py: Python<'_>,
+        q: Option<&Bound<'_, PyAny>>,
+        path: Option<&Bound<'_, PyAny>>,
+        title: Option<String>,
+    ) -> PyResult<crate::view::PyView> {
+        crate::view::model_view(py, &self.model, q, path, title)
     }
 
     fn __repr__(&self) -> String {

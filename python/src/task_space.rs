@@ -59,7 +59,7 @@ pub fn with_osim<R>(
     let kept = OSIM
         .with_borrow_mut(|v| v.iter().position(|(n, t, _)| *n == nv && *t == task).map(|k| v.swap_remove(k)));
     let mut osim = kept.map_or_else(|| OperationalSpace::new(model, task), |(_, _, o)| o);
-    let result = osim.set_damping(damping).and_then(|()| f(&mut osim));
+    let result = osim.set_damping(damping).map_err(armdyn::Error::from).and_then(|()| f(&mut osim));
     OSIM.with_borrow_mut(|v| {
         if v.len() >= MAX_KEPT {
             v.remove(0);

@@ -20,7 +20,8 @@
 use armdyn::algorithms::frame_motion::{linear_first, LINEAR_FIRST};
 use armdyn::batch::State;
 use armdyn::{
-    Data, Error, FrameJacobians, KinematicHessian, Model, OperationalSpace, ReferenceFrame, Task, TaskFrame,
+    AlgorithmError, Data, FrameJacobians, KinematicHessian, Model, OperationalSpace, ReferenceFrame, Task,
+    TaskFrame,
 };
 use nalgebra::{DMatrix, Matrix6xX};
 use serde::Serialize;
@@ -135,8 +136,8 @@ pub fn frame_record(
     let mut osim = OperationalSpace::new(model, Task::Pose);
     let (osim_inertia, osim_sigma_min) = match armdyn::osim_inertia(model, data, &mut osim, q, frame, rf) {
         Ok(lambda) => (Some(task_rows(lambda)), None),
-        Err(Error::SingularTask { sigma_min, .. }) => (None, Some(sigma_min)),
-        Err(e) => return Err(e),
+        Err(AlgorithmError::SingularTask { sigma_min, .. }) => (None, Some(sigma_min)),
+        Err(e) => return Err(e.into()),
     };
     let kinematic_hessian = if settings.hessian {
         let mut h = KinematicHessian::new(model);

@@ -22,14 +22,23 @@ pub struct Args {
     /// 7-point Savitzky–Golay filter).
     #[arg(long, value_name = "LOG.csv", required_unless_present = "base_parameters")]
     pub data: Option<String>,
-    /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF).
-    #[arg(long, value_enum, default_value_t = crate::args::FrictionArg::Full)]
-    pub friction: crate::args::FrictionArg,
-    /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
-    /// or physical (a full, physically consistent parameter set near the catalogue)
-    /// [default: physical with --urdf-out, else ols].
+    /// Friction columns: none, viscous (b q̇) or full (b q̇ + τ_c sign(q̇), symmetric as URDF)
+    /// [default: full; with --payload none: the model's friction is taken as known, and
+    /// viscous or full re-fits the arm's friction alongside the payload].
     #[arg(long, value_enum)]
-    pub method: Option<MethodArg>,
+    pub friction: Option<crate::args::FrictionArg>,
+    /// Estimate the payload (a tool, a part) carried on FRAME (a link, a fixed joint or a joint)
+    /// instead of the arm's parameters: --model is then the arm without it (catalogue or
+    /// identified), and the report gives the payload's ten parameters with their standard
+    /// deviations, mass, centre of mass and inertia in FRAME's axes, and what the log cannot see;
+    /// --urdf-out writes the arm with the payload as a link fixed to FRAME.
+    #[arg(long, value_name = "FRAME", conflicts_with = "base_parameters")]
+    pub payload: Option<String>,
+    /// The fit: ols (least squares on the base parameters), wls (rows weighted by 1/σ per joint)
+    /// or physical (the physically consistent full parameter set with the least residual: the ols
+    /// fit itself whenever that is physical; the catalogue decides only what the data leave free).
+    #[arg(long, value_enum, default_value = "physical")]
+    pub method: MethodArg,
     /// Write the report (base parameters with names, the full parameter set per body, friction,
     /// fit statistics) as JSON.
     #[arg(long, value_name = "ID.json")]
@@ -76,30 +85,22 @@ fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
 /// Runs `armdyn identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = armdyn::load_model(&args.model)?;
-    let columns = Columns::from_friction(args.friction.into());
+    let friction: armdyn::Friction = match (args.friction, &args.payload) {
+        (Some(f), _) => f.into(),
+        (None, None) => armdyn::Friction::Full,
+        (None, Some(_)) => armdyn::Friction::None,
+    };
+    let columns = Columns::from_friction(friction);
     if args.base_parameters {
-        let base = identify::base_parameters(&model, columns, 40, 7)?;
-        let names = base.names(&columns.names(&model));
-        crate::outln!(
-            "model {}: {} parameters, {} base parameters (identifiable combinations):",
-            model.name,
-            columns.count(&model),
-            base.len()
-        );
-        for (k, name) in names.iter().enumerate() {
-            crate::outln!("  β{:<3} = {name}", k + 1);
-        }
-        return Ok(());
+        return list_base_parameters(&model, columns);
     }
     let Some(data) = &args.data else { crate::usage!("--data LOG.csv is required") };
     let text = std::fs::read_to_string(data).with_context(|| format!("cannot read '{data}'"))?;
     let log = Log::from_csv(&text, data, &model)?;
     let method = match args.method {
-        Some(MethodArg::Ols) => Method::Ols,
-        Some(MethodArg::Wls) => Method::Wls,
-        Some(MethodArg::Physical) => Method::Physical,
-        None if args.urdf_out.is_some() => Method::Physical,
-        None => Method::Ols,
+        MethodArg::Ols => Method::Ols,
+        MethodArg::Wls => Method::Wls,
+        MethodArg::Physical => Method::Physical,
     };
     let urdf = match &args.urdf_out {
         Some(_) => Some(urdf_text(&args.model)?.ok_or_else(|| {
@@ -110,6 +111,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })?),
         None => None,
     };
+    if let Some(frame) = &args.payload {
+        let run = crate::identify_payload::PayloadRun {
+            spec: &args.model,
+            frame,
+            log: (&log, data),
+            options: identify::PayloadOptions { method, friction },
+            output: args.output.as_deref(),
+            validate: args.validate.as_deref(),
+            plot: args.plot.as_deref(),
+            urdf_out: args.urdf_out.as_deref().zip(urdf),
+        };
+        return crate::identify_payload::run(&model, run);
+    }
     let id = identify::identify(&model, &log, columns, method)?;
     report(&model, &log, &id, method);
     let identified = identify::model_with_parameters(&model, columns, &id.parameters);
@@ -119,38 +133,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("cannot write '{path}'"))?;
         crate::outln!("wrote {path}");
     }
-    let validation = match &args.validate {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
-            let held_out = Log::from_csv(&text, path, &model)?;
-            let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
-                let (mut num, mut den) = (0.0, 0.0);
-                for r in 0..held_out.t.len() {
-                    let tau = identify::predicted_torque(
-                        &model,
-                        columns,
-                        p,
-                        &held_out.q[r],
-                        &held_out.qd[r],
-                        &held_out.qdd[r],
-                    )?;
-                    for (j, measured) in held_out.tau[r].iter().enumerate() {
-                        num += (tau[j] - measured).powi(2);
-                        den += measured * measured;
-                    }
-                }
-                Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
-            };
-            crate::outln!(
-                "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
-                held_out.t.len(),
-                error(&id.catalogue)?,
-                error(&id.parameters)?
-            );
-            Some(held_out)
-        }
-        None => None,
-    };
+    let validation = args.validate.as_deref().map(|path| validate(&model, columns, &id, path)).transpose()?;
     if let Some(path) = &args.plot {
         plot(path, &model, validation.as_ref().unwrap_or(&log), &id)?;
         crate::outln!("wrote {path} (measured torques and the two models' predictions)");
@@ -164,12 +147,55 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn method_name(method: Method) -> &'static str {
-    match method {
-        Method::Ols => "ols",
-        Method::Wls => "wls",
-        Method::Physical => "physical",
+/// `--base-parameters`: the identifiable combinations of the model's parameters.
+fn list_base_parameters(model: &Model, columns: Columns) -> anyhow::Result<()> {
+    let base = identify::base_parameters(model, columns, 40, 7)?;
+    let names = base.names(&columns.names(model));
+    crate::outln!(
+        "model {}: {} parameters, {} base parameters (identifiable combinations):",
+        model.name,
+        columns.count(model),
+        base.len()
+    );
+    for (k, name) in names.iter().enumerate() {
+        crate::outln!("  β{:<3} = {name}", k + 1);
     }
+    Ok(())
+}
+
+/// `--validate LOG`: the relative RMS torque error of the catalogue and of the identified
+/// parameters on a held-out log (printed); the log, for the plot.
+fn validate(
+    model: &Model,
+    columns: Columns,
+    id: &identify::Identification,
+    path: &str,
+) -> anyhow::Result<Log> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read '{path}'"))?;
+    let held_out = Log::from_csv(&text, path, model)?;
+    let error = |p: &nalgebra::DVector<f64>| -> anyhow::Result<f64> {
+        let (mut num, mut den) = (0.0, 0.0);
+        for r in 0..held_out.t.len() {
+            let (q, qd, qdd) = (&held_out.q[r], &held_out.qd[r], &held_out.qdd[r]);
+            let tau = identify::predicted_torque(model, columns, p, q, qd, qdd)?;
+            for (j, measured) in held_out.tau[r].iter().enumerate() {
+                num += (tau[j] - measured).powi(2);
+                den += measured * measured;
+            }
+        }
+        Ok((num / den.max(f64::MIN_POSITIVE)).sqrt())
+    };
+    crate::outln!(
+        "validation on {path} ({} samples): relative RMS torque error, catalogue {:.3e}, identified {:.3e}",
+        held_out.t.len(),
+        error(&id.catalogue)?,
+        error(&id.parameters)?
+    );
+    Ok(held_out)
+}
+
+fn method_name(method: Method) -> &'static str {
+    method.name()
 }
 
 fn report(model: &Model, log: &Log, id: &identify::Identification, method: Method) {
@@ -190,6 +216,15 @@ fn report(model: &Model, log: &Log, id: &identify::Identification, method: Metho
         id.fit.condition_number,
         id.fit.rms_residual.iter().map(|r| format!("{r:.3e}")).collect::<Vec<_>>().join(", ")
     );
+    if let Some(p) = &id.physical {
+        crate::outln!(
+            "physical: RMS residual {:.3e} (least squares {:.3e}, ratio {:.4}); barrier and pull toward the catalogue down to {:.0e} of their start",
+            p.rms,
+            p.least_squares_rms,
+            p.rms / p.least_squares_rms.max(f64::MIN_POSITIVE),
+            p.final_weight
+        );
+    }
     for w in &id.warnings {
         crate::outln!("warning: {w}");
     }
@@ -243,6 +278,12 @@ fn to_json(
             "condition_number": id.fit.condition_number,
             "rms_residual": id.fit.rms_residual,
         },
+        "physical_fit": id.physical.as_ref().map(|p| json!({
+            "rms_residual": p.rms,
+            "least_squares_rms_residual": p.least_squares_rms,
+            "final_weight": p.final_weight,
+            "newton_steps": p.newton_steps,
+        })),
         "warnings": id.warnings,
     })
 }

@@ -11,7 +11,7 @@ use serde_json::{json, Value};
 /// Arguments of `armdyn info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (panda, ur5, ur10, kinova, xarm7, z1,
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (panda, ur5, ur10, kinova, xarm7, z1,
     /// talos_left_arm, finger_edu, double_pendulum, puma560, planar2, planar2:m1=2, planar3).
     #[arg(long, default_value = "planar2")]
     pub model: String,
@@ -19,7 +19,8 @@ pub struct Args {
     /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
     /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
     /// "parameters" (the 10·nv dynamic parameters π of the bodies, as `eval --regressor` orders them),
-    /// "total_mass", "gravity", "base_link", "warnings"}.
+    /// "total_mass", "gravity", "base_link", "warnings"}; for a model that has them (MJCF),
+    /// "actuators", "springs", "gravity_compensation", "keyframes".
     #[arg(long)]
     pub json: bool,
 }
@@ -63,7 +64,7 @@ fn to_json(model: &Model) -> Value {
             })
         })
         .collect();
-    json!({
+    let mut out = json!({
         "name": model.name,
         "nv": model.nv(),
         "joints": model.joint_names(),
@@ -73,10 +74,12 @@ fn to_json(model: &Model) -> Value {
         "base_link": model.base_link(),
         "warnings": model.warnings(),
         "parameters": armdyn::algorithms::regressor::parameters(model).as_slice(),
-    })
+    });
+    crate::info_extras::add_json(model, &mut out);
+    out
 }
 
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     let s = format!("{x:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
@@ -166,6 +169,7 @@ fn to_text(model: &Model) -> String {
     out += "\nbodies (each joint moves its child link and every link fixed to it)\n";
     out += &table(&bodies);
     out += &format!("\ntotal mass: {} kg\n", num(model.total_mass()));
+    out += &crate::info_extras::text(model, num, table::<7>, table::<4>);
     if model.warnings().is_empty() {
         out += "warnings: none\n";
     } else {
@@ -178,7 +182,7 @@ fn to_text(model: &Model) -> String {
 }
 
 /// Left-aligned columns separated by two spaces.
-fn table<const N: usize>(rows: &[[String; N]]) -> String {
+pub(crate) fn table<const N: usize>(rows: &[[String; N]]) -> String {
     let mut width = [0usize; N];
     for r in rows {
         for (c, cell) in r.iter().enumerate() {

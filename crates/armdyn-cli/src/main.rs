@@ -6,13 +6,14 @@
 mod animate;
 mod args;
 mod bench;
-mod bench_batch;
-mod bench_task;
 mod eval;
 mod eval_frame;
 mod eval_input;
+mod eval_record;
 mod identify;
+mod identify_payload;
 mod info;
+mod info_extras;
 mod linearize;
 mod memory;
 mod plot;
@@ -20,8 +21,10 @@ mod simulate;
 mod simulate_task;
 mod symbolic;
 mod task_plot;
+mod view;
+mod workspace;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Writes to standard output. A closed pipe (e.g. `armdyn info | head`) ends the program quietly
 /// with status 0, as other command-line tools do; any other write error is reported.
@@ -87,7 +90,7 @@ enum Command {
     /// Describe a model: joints, bodies, masses, warnings.
     #[command(after_help = INFO_EXAMPLES)]
     Info(info::Args),
-    /// Simulate an arm in time and write a trajectory, plot and animation.
+    /// Simulate an arm in time and write a trajectory, plot, animation and 3-D page.
     #[command(after_help = SIMULATE_EXAMPLES)]
     Simulate(simulate::Args),
     /// Time the algorithms on random states.
@@ -102,17 +105,20 @@ enum Command {
     /// Closed forms of M, C, g and τ: text, LaTeX, JSON, the derivation, or generated code.
     #[command(after_help = SYMBOLIC_EXAMPLES)]
     Symbolic(symbolic::Args),
+    /// A 3-D page of a model or a saved trajectory: one HTML file that opens in a browser.
+    View(view::Args),
 }
 
 const MAIN_EXAMPLES: &str = "\
 Examples:
   armdyn simulate                                  simulate the two-link arm planar2
   armdyn simulate --model panda                    simulate the Franka Panda falling under gravity
+  armdyn simulate --model panda --html             ... and write panda.html, a 3-D page of the run
   echo '{\"q\": [0.1, 0.2]}' | armdyn eval          M, C, g, bias and energies at one state
   armdyn info --model ur5                          describe a built-in arm (or a .urdf/.toml file)
   armdyn bench --model panda                       time the algorithms
 
-Models: a .urdf or .toml path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
+Models: a .urdf, .toml or .xml (MJCF) path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
 talos_left_arm, finger_edu, double_pendulum; puma560;
 planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], planarN (e.g. planar7).
 Run 'armdyn <COMMAND> --help' for each command's options.";
@@ -137,7 +143,7 @@ Examples:
 
 const SIMULATE_EXAMPLES: &str = "\
 Examples:
-  armdyn simulate                       the main job: planar2 from rest at (0.5, 0.5), 5 s, rk4, CSV + plot + GIF
+  armdyn simulate                       the main job: planar2 from rest at (0.5, 0.5), 5 s, rk4, CSV, plot, GIF, 3-D page
   armdyn simulate --model planar3:b=0.1 --duration 10 --plot
   armdyn simulate --integrator dopri5 --atol 1e-10 --rtol 1e-10 --q0 1.0,0.0
   armdyn simulate --tau 1.0,0.5 --friction viscous --out run1
@@ -157,7 +163,8 @@ Examples:
   armdyn identify --model ur5 --base-parameters                      the identifiable combinations
   armdyn simulate --model ur5 --controller computed-torque --excitation --duration 30 --out exp
   armdyn identify --model ur5 --data exp.csv --output id.json --urdf-out ur5_identified.urdf
-  armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls";
+  armdyn identify --model robot.urdf --data log.csv --friction viscous --method wls
+  armdyn identify --model ur5 --data tool.csv --payload tool0 --output payload.json    the tool on tool0";
 const LINEARIZE_EXAMPLES: &str = "\
 x = (q, qd), u = tau: A = [[0, I], [dqdd/dq, dqdd/dqd]], B = [[0], [M^-1]] as JSON (and Ad, Bd with --dt).
 Examples:
@@ -177,7 +184,15 @@ Examples:
   armdyn symbolic --model puma560 --format c --name puma --output puma.c";
 
 fn main() {
-    let cli = match Cli::try_parse() {
+    let matches = Cli::command().try_get_matches();
+    // `armdyn simulate` with no option at all is the main job (it also plots and animates):
+    // every value of its matches came from a default
+    let bare = matches.as_ref().ok().and_then(|m| m.subcommand_matches("simulate")).is_some_and(|m| {
+        m.ids().all(|id| {
+            m.value_source(id.as_str()).is_none_or(|s| s == clap::parser::ValueSource::DefaultValue)
+        })
+    });
+    let cli = match matches.and_then(|m| Cli::from_arg_matches(&m)) {
         Ok(cli) => cli,
         // --help and --version print as clap formats them; an argument error is one line.
         Err(e) if !e.use_stderr() => e.exit(),
@@ -199,11 +214,12 @@ fn main() {
     let result = match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Info(a) => info::run(a),
-        Command::Simulate(a) => simulate::run(a),
+        Command::Simulate(a) => simulate::run(a, bare),
         Command::Bench(a) => bench::run(a),
         Command::Identify(a) => identify::run(a),
         Command::Linearize(a) => linearize::run(a),
         Command::Symbolic(a) => symbolic::run(a),
+        Command::View(a) => view::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", armdyn::error::one_line(&format!("{e:#}")));

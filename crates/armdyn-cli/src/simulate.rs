@@ -4,24 +4,26 @@ use crate::args::FrictionArg;
 use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
-    effort_limits, output_intervals, Controller, Decimate, Gains, Input, Integrator, JointLimits, Reference,
-    Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
+    effort_limits, output_intervals, Controller, Controls, Decimate, Gains, Input, Integrator, JointLimits,
+    Reference, Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
 };
 use armdyn::Model;
 use std::io::{IsTerminal, Write};
 
 const EXAMPLES: &str = "\
 With no arguments: the main job. The planar2 arm released from rest at q = (0.5, 0.5) rad,
-5 s, rk4, dt = 1 ms; writes planar2.csv, planar2.png, planar2.svg and planar2.gif here.
+5 s, rk4, dt = 1 ms; writes planar2.csv, planar2.png, planar2.svg, planar2.gif and planar2.html
+here.
 
-Plots (--plot) and the animation (--animate) are written by the bare command, and otherwise
-only when asked for.
+Plots (--plot), the animation (--animate) and the 3-D page (--html) are written by the bare
+command, and otherwise only when asked for.
 
 Examples:
   armdyn simulate
   armdyn simulate --integrator dopri5 --rtol 1e-10 --atol 1e-10 --dt 0.01 --plot
   armdyn simulate --model planar2:b=0.5 --friction viscous --q0 1.0,0 --plot --animate
   armdyn simulate --tau 1.0,0.5 --duration 2
+  armdyn simulate --model panda --duration 5 --html     # panda.html: the arm in 3-D, plays, scrubs, plots
   armdyn simulate --tau-file torques.csv               # header t,tau_joint1,tau_joint2
   armdyn simulate --controller pd --setpoint 0,0 --kp 100 --kd 20
   armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50,20 --kd 10,5
@@ -62,6 +64,9 @@ pub enum ControllerArg {
     /// --target-file), τ = Jᵀ (Λ (ẍ_d + Kd ė + Kp e) + μ + p) + Nᵀ τ_posture, --kp and --kd in 1/s²
     /// and 1/s per task row (rotation x, y, z, position x, y, z).
     TaskSpace,
+    /// The model's own actuators (MJCF <actuator>): τ = Σ gear · force(ctrl, q, q̇), with the
+    /// controls of --ctrl, --ctrl-file or the --keyframe (default zeros).
+    Actuators,
 }
 
 /// Joint-limit behaviour.
@@ -84,7 +89,7 @@ pub struct Args {
 /// The options of `armdyn simulate`.
 #[derive(clap::Args)]
 pub struct Options {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
     /// Simulated time (s).
@@ -109,6 +114,17 @@ pub struct Options {
     /// Initial joint velocities (default zero).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub qd0: Option<Vec<f64>>,
+    /// Start from the model's keyframe NAME (MJCF <key>): its q and q̇ (unless --q0/--qd0 are
+    /// given), and its controls for --controller actuators (unless --ctrl/--ctrl-file are).
+    #[arg(long, value_name = "NAME")]
+    pub keyframe: Option<String>,
+    /// --controller actuators: a constant control per actuator, comma separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "ctrl_file")]
+    pub ctrl: Option<Vec<f64>>,
+    /// --controller actuators: the controls over time, a CSV with header t,ctrl_<actuator>...
+    /// (linearly interpolated, held before the first and after the last row).
+    #[arg(long)]
+    pub ctrl_file: Option<String>,
     /// A constant torque per joint (N·m or N), e.g. --tau 1.0,0.5.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["tau_file", "controller"])]
     pub tau: Option<Vec<f64>>,
@@ -143,10 +159,12 @@ pub struct Options {
     #[arg(long, conflicts_with = "amplitude")]
     pub reference_file: Option<String>,
     /// computed-torque: track an identification excitation, a Fourier series of 5 harmonics of
-    /// 0.1 Hz per joint within the joint limits (Swevers et al. 1997), drawn from SEED
-    /// [default 1]; q0 and qd0 default to its start.
-    #[arg(long, value_name = "SEED", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
-    pub excitation: Option<u64>,
+    /// 0.1 Hz per joint within the joint and velocity limits (Swevers et al. 1997): SEED
+    /// [default 1] draws its coefficients; payload:FRAME[:SEED] then searches them for the
+    /// trajectory that best conditions the regressor of a payload on FRAME (for identify
+    /// --payload FRAME; one period, 10 s, is a good log). q0 and qd0 default to its start.
+    #[arg(long, value_name = "SEED|payload:FRAME[:SEED]", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
+    pub excitation: Option<ExcitationArg>,
     /// Clamp the torques to the model's effort limits.
     #[arg(long)]
     pub torque_limits: bool,
@@ -171,6 +189,10 @@ pub struct Options {
     /// Write PREFIX.gif: an animation of the arm.
     #[arg(long)]
     pub animate: bool,
+    /// Write a 3-D page of the run, PATH or PREFIX.html: one HTML file that opens in a browser,
+    /// with play/pause, a time slider and the plots (see `armdyn view`).
+    #[arg(long, value_name = "PATH", num_args = 0..=1, default_missing_value = "")]
+    pub html: Option<String>,
     /// Write the CSV even when it would be larger than 1 GiB (by default such a run is refused
     /// with an estimate of its size).
     #[arg(long)]
@@ -180,6 +202,52 @@ pub struct Options {
     pub fps: f64,
     #[command(flatten)]
     pub task: crate::simulate_task::TaskOptions,
+}
+
+/// The `--excitation` value: a seed, optionally for a payload's frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExcitationArg {
+    /// The seed of the coefficients (the search's start and its random steps).
+    pub seed: u64,
+    /// The frame whose payload the excitation is chosen for.
+    pub payload: Option<String>,
+}
+
+impl std::str::FromStr for ExcitationArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let seed =
+            |t: &str| t.parse::<u64>().map_err(|_| format!("'{t}' is not a seed (a whole number ≥ 0)"));
+        match s.strip_prefix("payload:") {
+            None => Ok(ExcitationArg { seed: seed(s)?, payload: None }),
+            Some(rest) => {
+                let (frame, seed) = match rest.rsplit_once(':') {
+                    Some((frame, tail)) if tail.parse::<u64>().is_ok() => (frame, seed(tail)?),
+                    _ => (rest, 1),
+                };
+                if frame.is_empty() {
+                    return Err("payload: needs a frame, e.g. payload:tool0".into());
+                }
+                Ok(ExcitationArg { seed, payload: Some(frame.to_string()) })
+            }
+        }
+    }
+}
+
+/// The excitation trajectory of `--excitation`, and for a payload excitation the line that
+/// reports its condition number.
+fn excitation(arg: &ExcitationArg, model: &Model) -> anyhow::Result<(Fourier, Option<String>)> {
+    match &arg.payload {
+        None => Ok((Fourier::new(model, 5, 0.1, arg.seed), None)),
+        Some(frame) => {
+            let e = armdyn::identify::payload_excitation(model, frame, 5, 0.1, arg.seed)?;
+            let line = format!(
+                "excitation for a payload on {frame}: condition number of its regressor {:.3} (seeded start {:.3})",
+                e.condition_number, e.start_condition_number
+            );
+            Ok((e.fourier, Some(line)))
+        }
+    }
 }
 
 /// The largest CSV a run writes without `--large-output` (bytes, estimated before the run).
@@ -220,7 +288,22 @@ fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>
     Ok(v.to_vec())
 }
 
-fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+fn build_input(
+    args: &Options,
+    model: &Model,
+    q0: &[f64],
+    excitation: Option<Fourier>,
+) -> anyhow::Result<Input> {
+    if args.controller != Some(ControllerArg::Actuators) && (args.ctrl.is_some() || args.ctrl_file.is_some())
+    {
+        crate::usage!("--ctrl and --ctrl-file need --controller actuators");
+    }
+    if let Some(flag) = args.task.given().filter(|_| args.controller != Some(ControllerArg::TaskSpace)) {
+        crate::usage!("--{flag} needs --controller task-space");
+    }
+    if args.controller == Some(ControllerArg::Actuators) {
+        return actuator_input(args, model);
+    }
     let controller_only = [
         ("setpoint", args.setpoint.is_some()),
         ("kp", args.kp.is_some()),
@@ -229,16 +312,13 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         ("reference-file", args.reference_file.is_some()),
         ("excitation", args.excitation.is_some()),
     ];
-    if let Some(flag) = args.task.given().filter(|_| args.controller != Some(ControllerArg::TaskSpace)) {
-        crate::usage!("--{flag} needs --controller task-space");
-    }
     if args.controller == Some(ControllerArg::TaskSpace) {
         if let Some((flag, _)) =
             controller_only.iter().find(|(name, given)| *given && !["kp", "kd"].contains(name))
         {
             crate::usage!("--{flag} is not an option of --controller task-space");
         }
-        return crate::simulate_task::input(&args.task, args.kp.as_deref(), args.kd.as_deref(), model, q0);
+        return task_space_input(args, model, q0);
     }
     let Some(kind) = args.controller else {
         if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
@@ -268,12 +348,13 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
         );
     }
     Ok(Input::Controller(match kind {
-        ControllerArg::TaskSpace => unreachable!("handled above"),
+        ControllerArg::Actuators => return actuator_input(args, model),
+        ControllerArg::TaskSpace => return task_space_input(args, model, q0),
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
-            let reference = if let Some(seed) = args.excitation {
-                Reference::Fourier(Fourier::new(model, 5, 0.1, seed))
+            let reference = if let Some(fourier) = excitation {
+                Reference::Fourier(fourier)
             } else if let Some(f) = &args.reference_file {
                 Reference::Spline(SplineReference::from_csv_file(f, model)?)
             } else if let (Some(a), Some(f)) = (&args.amplitude, &args.frequency) {
@@ -291,14 +372,50 @@ fn build_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Inpu
     }))
 }
 
-/// The output prefix by default: the model's name, with characters other than letters, digits,
-/// `-` and `_` replaced by `_`.
-fn file_prefix(model: &Model) -> String {
-    model
-        .name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
-        .collect()
+/// `--controller task-space`: the frame, target and gains of `--frame`, `--target`/`--target-file`,
+/// `--kp`, `--kd` and the posture options.
+fn task_space_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+    crate::simulate_task::input(&args.task, args.kp.as_deref(), args.kd.as_deref(), model, q0)
+}
+
+/// `--controller actuators`: the model's actuators driven by `--ctrl-file`, `--ctrl`, the
+/// keyframe's controls or zero.
+fn actuator_input(args: &Options, model: &Model) -> anyhow::Result<Input> {
+    let nu = model.actuators().len();
+    if nu == 0 {
+        crate::usage!("--controller actuators: the model has no actuators (an MJCF <actuator> section)");
+    }
+    let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
+    let controls = if let Some(f) = &args.ctrl_file {
+        Controls::from_csv_file(f, model)?
+    } else if let Some(c) = &args.ctrl {
+        if c.len() != nu {
+            crate::usage!(
+                "--ctrl has {} values, but the model has {nu} actuators ({})",
+                c.len(),
+                names.join(", ")
+            );
+        }
+        Controls::Constant(c.clone())
+    } else if let Some(key) = args.keyframe.as_deref().and_then(|k| model.keyframe(k)) {
+        Controls::Constant(key.ctrl.clone())
+    } else {
+        Controls::Constant(vec![0.0; nu])
+    };
+    Ok(Input::Actuators(controls))
+}
+
+/// The model's keyframe `--keyframe` names (none without the option).
+fn keyframe<'m>(args: &Options, model: &'m Model) -> anyhow::Result<Option<&'m armdyn::model::Keyframe>> {
+    let Some(name) = args.keyframe.as_deref() else { return Ok(None) };
+    match model.keyframe(name) {
+        Some(k) => Ok(Some(k)),
+        None => {
+            let names: Vec<&str> = model.keyframes().iter().map(|k| k.name.as_str()).collect();
+            let known = if names.is_empty() { "none".to_string() } else { names.join(", ") };
+            crate::usage!("--keyframe {name}: the model has no such keyframe (its keyframes: {known})");
+        }
+    }
 }
 
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
@@ -435,27 +552,111 @@ impl<W: Write> Sink<anyhow::Error> for CsvSink<W> {
     }
 }
 
-/// Runs `armdyn simulate`.
-pub fn run(args: Args) -> anyhow::Result<()> {
+/// Runs `armdyn simulate`: the model and the start state, the settings and the input, the run
+/// streamed to the CSV (and recorded for the plot and the animation), then the summary, the
+/// plots and the energy balance. `bare` is the main job (no option given): it also plots and
+/// animates.
+pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     let args = *args.options;
-    // The bare command is the main job: it also plots and animates.
-    let main_job = std::env::args_os().len() == 2;
-    let (plot, animate) = (args.plot || main_job, args.animate || main_job);
+    let (plot, animate) = (args.plot || bare, args.animate || bare);
+    let html = args.html.clone().or_else(|| bare.then(String::new));
     let model = armdyn::load_model(&args.model)?;
     let n = model.nv();
+    let excitation = args.excitation.as_ref().map(|e| excitation(e, &model)).transpose()?;
+    let (fourier, excitation_line) = match excitation {
+        Some((fourier, line)) => (Some(fourier), line),
+        None => (None, None),
+    };
+    let (q0, qd0) = start_state(&args, &model, fourier.as_ref())?;
+    check_times(&args, n)?;
+    let settings = settings(&args, &model)?;
+    let integrator = settings.integrator;
+    // implicit Euler's Newton matrix and derivatives are nv × nv; the explicit methods need none
+    let implicit = integrator == Integrator::ImplicitEuler;
     crate::memory::ensure_fits(
         &format!("simulating a {n}-joint model"),
-        2.0 * crate::memory::data_bytes(n) + 8.0 * (n * n) as f64,
+        2.0 * crate::memory::data_bytes(n, implicit) + if implicit { 24.0 * (n * n) as f64 } else { 0.0 },
     )?;
+    let input = build_input(&args, &model, &q0, fourier)?;
+    let prefix = args.out.clone().unwrap_or_else(|| file_stem(&model.name));
+    let total_rows = output_intervals(args.duration, args.dt) + 1;
+    // the task-space controller's record of its frame (PREFIX_task.csv)
+    let mut tracking = crate::simulate_task::Tracking::open(&input, &model, &prefix, total_rows)?;
+    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
+    let csv_path = format!("{prefix}.csv");
+    let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
+    let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
+    // the plot and the animation get at most about 4000 samples, the first and the last among them
+    let mut recorded = match plot || animate || html.is_some() {
+        true => Decimate::at_most(Trajectory::new(n), total_rows, 4000),
+        false => Decimate::new(Trajectory::new(n), 0, u64::MAX),
+    };
+    let mut progress = Progress::new(args.duration);
+    let started = std::time::Instant::now();
+    let sinks = &mut (&mut csv, (&mut progress, (&mut recorded, &mut tracking)));
+    let result = sim.run_into(args.duration, sinks);
+    progress.finish();
+    csv.flush()?;
+    if let Some(t) = &mut tracking {
+        t.flush()?;
+    }
+    let stats = result.map_err(|e| {
+        let (rows, t) = (csv.rows, csv.last.0);
+        e.context(format!(
+            "{rows} rows (t = 0 … {} s) were written to {csv_path} before the run stopped",
+            num(t)
+        ))
+    })?;
+    summary(&model, &args, integrator, &stats, started.elapsed().as_secs_f64());
+    if let Some(line) = excitation_line {
+        crate::outln!("{line}");
+    }
+    crate::outln!("wrote {csv_path} ({} rows)", csv.rows);
+    if let Some(t) = &tracking {
+        crate::outln!("{}", t.report());
+    }
+    let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
+    let recorded = recorded.into_inner();
+    if plot {
+        let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
+        crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
+        crate::outln!("wrote {png}, {svg} (plot)");
+        if let Some(t) = &tracking {
+            crate::task_plot::write_plots(&model, t, &title, &prefix)?;
+        }
+    }
+    if animate {
+        let gif = format!("{prefix}.gif");
+        let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
+        crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
+    }
+    if let Some(path) = html {
+        let path = if path.is_empty() { format!("{prefix}.html") } else { path };
+        crate::view::write_trajectory_page(&model, &recorded, csv.rows, &title, &path)?;
+    }
+    energy_balance(csv.first, csv.last);
+    Ok(())
+}
+
+/// The start state: `--q0`/`--qd0`, else the excitation's own start, else the `--keyframe`, else
+/// 0.5 rad for every joint (or the nearest limit) at rest.
+fn start_state(
+    args: &Options,
+    model: &Model,
+    excitation: Option<&Fourier>,
+) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
+    let n = model.nv();
     // an excitation starts on its own trajectory
-    let excitation_start = args.excitation.map(|seed| {
+    let excitation_start = excitation.map(|fourier| {
         let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        Fourier::new(&model, 5, 0.1, seed).eval(0.0, &mut q, &mut qd, &mut qdd);
+        fourier.eval(0.0, &mut q, &mut qd, &mut qdd);
         (q, qd)
     });
+    let key = keyframe(args, model)?;
     let q0 = match (&args.q0, &excitation_start) {
-        (Some(q), _) => joint_vector("q0", q, &model)?,
+        (Some(q), _) => joint_vector("q0", q, model)?,
         (None, Some((q, _))) => q.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
         (None, None) => model
             .joints()
             .iter()
@@ -467,10 +668,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .collect(),
     };
     let qd0 = match (&args.qd0, &excitation_start) {
-        (Some(q), _) => joint_vector("qd0", q, &model)?,
+        (Some(q), _) => joint_vector("qd0", q, model)?,
         (None, Some((_, qd))) => qd.clone(),
+        (None, None) if key.is_some() => key.map(|k| k.qd.clone()).unwrap_or_default(),
         (None, None) => vec![0.0; n],
     };
+    Ok((q0, qd0))
+}
+
+/// The duration, the output interval and the frame rate are in range, and the CSV they ask for
+/// fits (or `--large-output` says so).
+fn check_times(args: &Options, n: usize) -> anyhow::Result<()> {
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
         if !v.is_finite() || v <= 0.0 {
             crate::usage!("--{what} = {v} must be a finite number > 0");
@@ -500,10 +708,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if output_intervals(args.duration, args.dt) > 100_000_000 {
         crate::usage!("--duration / --dt gives more than 1e8 output rows; use a larger --dt");
     }
-    let torque_limits = if args.torque_limits {
-        Some(effort_limits(&model))
-    } else {
-        args.max_tau.as_deref().map(|m| per_joint("max-tau", m, &model)).transpose()?
+    Ok(())
+}
+
+/// The simulator's settings from the options.
+fn settings(args: &Options, model: &Model) -> anyhow::Result<Settings> {
+    let torque_limits = match args.torque_limits {
+        true => Some(effort_limits(model)),
+        false => args.max_tau.as_deref().map(|m| per_joint("max-tau", m, model)).transpose()?,
     };
     let integrator = match args.integrator {
         IntegratorArg::Euler => Integrator::Euler,
@@ -512,58 +724,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         IntegratorArg::Dopri5 => Integrator::Dopri5,
         IntegratorArg::ImplicitEuler => Integrator::ImplicitEuler,
     };
-    let settings = Settings {
+    let joint_limits = match args.joint_limits {
+        LimitsArg::Stop => JointLimits::InelasticStop,
+        LimitsArg::Ignore => JointLimits::Ignore,
+    };
+    Ok(Settings {
         integrator,
         dt: args.dt,
         friction: args.friction.into(),
         atol: args.atol,
         rtol: args.rtol,
-        joint_limits: match args.joint_limits {
-            LimitsArg::Stop => JointLimits::InelasticStop,
-            LimitsArg::Ignore => JointLimits::Ignore,
-        },
+        joint_limits,
         torque_limits,
         max_state: args.max_state,
-    };
-    let input = build_input(&args, &model, &q0)?;
-    let prefix = args.out.clone().unwrap_or_else(|| file_prefix(&model));
-    // the task-space controller's record of its frame (PREFIX_task.csv)
-    let mut tracking = crate::simulate_task::Tracking::open(&input, &model, &prefix, rows)?;
-    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
+    })
+}
 
-    let csv_path = format!("{prefix}.csv");
-    let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
-    let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
+/// A file name from a model name: letters, digits, `-` and `_` kept, anything else `_`.
+fn file_stem(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
 
-    // the plot and the animation get at most about 4000 samples, the first and the last among them
-    let total_rows = output_intervals(args.duration, args.dt) + 1;
-    let mut recorded = if plot || animate {
-        Decimate::at_most(Trajectory::new(n), total_rows, 4000)
-    } else {
-        Decimate::new(Trajectory::new(n), 0, u64::MAX)
-    };
-    let mut progress = Progress::new(args.duration);
-    let started = std::time::Instant::now();
-    let result =
-        sim.run_into(args.duration, &mut (&mut csv, (&mut progress, (&mut recorded, &mut tracking))));
-    progress.finish();
-    csv.flush()?;
-    if let Some(t) = &mut tracking {
-        t.flush()?;
-    }
-    let (rows, first, last) = (csv.rows, csv.first, csv.last);
-    let recorded = recorded.into_inner();
-    let stats = match result {
-        Ok(s) => s,
-        Err(e) => {
-            let t = last.0;
-            return Err(e.context(format!(
-                "{rows} rows (t = 0 … {} s) were written to {csv_path} before the run stopped",
-                num(t)
-            )));
-        }
-    };
-    let elapsed = started.elapsed().as_secs_f64();
+/// The run's summary: integrator, steps, evaluations, time taken, and the joint-limit counts.
+fn summary(
+    model: &Model,
+    args: &Options,
+    integrator: Integrator,
+    stats: &armdyn::simulate::Stats,
+    secs: f64,
+) {
     let steps = match integrator {
         Integrator::Dopri5 => format!("{} steps accepted, {} rejected", stats.steps, stats.rejected),
         _ => format!("{} steps", stats.steps),
@@ -575,7 +764,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.dt,
         args.duration,
         stats.evaluations,
-        elapsed
+        secs
     );
     if stats.limit_stops > 0 || stats.held_evaluations > 0 {
         crate::outln!(
@@ -584,24 +773,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             stats.held_evaluations
         );
     }
-    crate::outln!("wrote {csv_path} ({rows} rows)");
-    if let Some(t) = &tracking {
-        crate::outln!("{}", t.report());
-    }
-    let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
-    if plot {
-        let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
-        crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
-        crate::outln!("wrote {png}, {svg} (plot)");
-        if let Some(t) = &tracking {
-            crate::task_plot::write_plots(&model, t, &title, &prefix)?;
-        }
-    }
-    if animate {
-        let gif = format!("{prefix}.gif");
-        let (frames, fps) = crate::animate::write_gif(&model, &recorded, &title, args.fps, &gif)?;
-        crate::outln!("wrote {gif} (animation, {frames} frames at {} fps)", (fps * 1000.0).round() / 1000.0);
-    }
+}
+
+/// The energy line: the drift of a passive run, or the balance of the works.
+fn energy_balance(first: Option<(f64, f64)>, last: (f64, f64, f64, f64, f64)) {
     let (e0, (_, e1, w_tau, w_f, w_s)) = (first.map(|f| f.1).unwrap_or(0.0), last);
     let drift = e1 - e0;
     if w_tau == 0.0 && w_f == 0.0 && w_s == 0.0 {
@@ -620,5 +795,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             drift - w_tau + w_f + w_s
         );
     }
-    Ok(())
 }

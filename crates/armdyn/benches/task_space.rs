@@ -13,7 +13,7 @@
 
 use armdyn::batch::kernel::{fill, Kernel, Path};
 use armdyn::batch::task_kernel::{FrameClassicalAcceleration, FrameJacobianDot};
-use armdyn::random::{random_state, SplitMix64};
+use armdyn::testing::{random_state, SplitMix64};
 use armdyn::*;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;

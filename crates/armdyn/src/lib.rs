@@ -23,9 +23,9 @@
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
 //! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`] | `data.qdd`, `data.tau` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
-//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`inverse_dynamics_derivatives`] | `data.derivatives` |
-//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`forward_dynamics_derivatives`] | `data.derivatives` |
-//! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | `data.derivatives` |
+//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
+//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
+//! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
 //! | v, a, ẍ = J q̈ + J̇ q̇ of a frame | twist, spatial and classical acceleration | [`frame_velocity`], [`frame_acceleration`], [`frame_classical_acceleration`], [`frame_bias_acceleration`] | returned |
 //! | J, J̇, ∂J/∂q | a frame's Jacobian, its time derivative, the kinematic Hessian | [`frame_jacobian_time_variation`], [`kinematic_hessian`] | [`FrameJacobians`], [`KinematicHessian`] |
 //! | Λ⁻¹, Λ, μ, p, J̄, N | operational-space dynamics of a frame | [`osim_inertia_inverse`], [`osim_inertia`], [`operational_space`] | [`OperationalSpace`] |
@@ -53,12 +53,12 @@
 //!   call by [`Friction`]. Armature (reflected rotor inertia `G² J_m`) is part of M's diagonal.
 //!
 //! ```
-//! use armdyn::{builtin, Data, rnea, aba};
+//! use armdyn::{aba, builtin, rnea, Data, Friction};
 //! let model = builtin::planar2(&Default::default()).unwrap();
 //! let mut data = Data::new(&model);
 //! let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
-//! let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
-//! let back = aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap();
+//! let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+//! let back = aba(&model, &mut data, &q, &qd, tau.as_slice(), Friction::None).unwrap();
 //! assert!((back[0] - 0.1).abs() < 1e-12 && (back[1] - 0.2).abs() < 1e-12);
 //! ```
 #![warn(missing_docs)]
@@ -73,22 +73,29 @@ mod joint;
 pub mod lagrange;
 pub mod loaders;
 pub mod model;
-pub mod random;
+mod rng;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
+/// The testing aids' former name.
+#[cfg(feature = "testing")]
+#[deprecated(since = "0.2.0", note = "renamed `armdyn::testing` (feature `testing`)")]
+pub mod random {
+    pub use crate::testing::*;
+}
 pub mod scalar;
 pub mod simulate;
 pub mod spatial;
+pub mod spec;
 pub mod symbolic;
 
-pub use algorithms::aba::{aba, forward_dynamics, hybrid_dynamics};
+pub use algorithms::aba::{aba, hybrid_dynamics};
 pub use algorithms::all_terms::all_terms;
-pub use algorithms::cholesky::forward_dynamics_cholesky;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
-pub use algorithms::derivatives::aba::{aba_derivatives, forward_dynamics_derivatives};
+pub use algorithms::derivatives::aba::aba_derivatives;
 pub use algorithms::derivatives::gravity::gravity_derivatives;
-pub use algorithms::derivatives::rnea::{
-    coriolis_derivatives, inverse_dynamics_derivatives, rnea_derivatives,
-};
+pub use algorithms::derivatives::rnea::{coriolis_derivatives, rnea_derivatives};
+pub use algorithms::derivatives::{Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
 pub use algorithms::frame_motion::{
     frame_acceleration, frame_bias_acceleration, frame_classical_acceleration, frame_jacobian_time_variation,
@@ -101,11 +108,33 @@ pub use algorithms::kinematics::{
     placement_by_name, ReferenceFrame,
 };
 pub use algorithms::osim::{operational_space, osim_inertia, osim_inertia_inverse, OperationalSpace, Task};
-pub use algorithms::rnea::{bias, friction_torque, inverse_dynamics, rnea, Friction};
+pub use algorithms::rnea::{bias, friction_torque, rnea};
 pub use data::Data;
-pub use error::{Error, Result};
-pub use loaders::load_model;
-pub use model::{Model, ModelBuilder};
+pub use error::{AlgorithmError, Error, Result};
+pub use model::{Friction, Model, ModelBuilder};
+pub use spec::{load_model, ModelSpec};
+
+#[allow(deprecated)]
+pub use algorithms::{aba::forward_dynamics, rnea::inverse_dynamics};
+
+/// The forward dynamics by the Cholesky factorisation of M: [`algorithms::cholesky::forward_dynamics_cholesky`].
+///
+/// # Errors
+/// As that function.
+#[deprecated(
+    since = "0.2.0",
+    note = "use `aba` (or `algorithms::cholesky::forward_dynamics_cholesky`, the route for checking)"
+)]
+pub fn forward_dynamics_cholesky<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> std::result::Result<&'d nalgebra::DVector<f64>, AlgorithmError> {
+    algorithms::cholesky::forward_dynamics_cholesky(model, data, q, qd, tau, friction)
+}
 
 // The Rust snippets of the README and the user guide, compiled and run as doc tests.
 #[cfg(doctest)]

@@ -1,8 +1,8 @@
 //! The symbolic engine: the lecture's closed forms for the two-link arm, symbolically; the
 //! numeric closed forms of real arms and random trees against the recursive algorithms.
 
-use armdyn::symbolic::display::{render, Style};
 use armdyn::symbolic::{self, closed_form, parse_expression, state_values, sym_model, Symbols};
+use armdyn::symbolic::{render, Style};
 use armdyn::{builtin, load_model, Data, Friction};
 
 /// Closed forms evaluated against the recursive algorithms: rounding of sums of a few hundred
@@ -81,7 +81,7 @@ fn check_numeric(spec: &str, friction: Friction, states: usize) {
         let m = armdyn::crba(&model, &mut data, &q).unwrap().clone();
         let c = armdyn::coriolis(&model, &mut data, &q, &qd).unwrap().clone();
         let g = armdyn::gravity(&model, &mut data, &q).unwrap().clone();
-        let tau = armdyn::inverse_dynamics(&model, &mut data, &q, &qd, &qdd, friction).unwrap().clone();
+        let tau = armdyn::rnea(&model, &mut data, &q, &qd, &qdd, friction).unwrap().clone();
         for i in 0..n {
             for j in 0..n {
                 assert!((cf.m[i][j].eval(&v) - m[(i, j)]).abs() < TOL, "{spec} M[{i}][{j}]");

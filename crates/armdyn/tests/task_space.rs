@@ -6,9 +6,9 @@
 //! operational-space equation `Λ ẍ + μ + p = F` through forward dynamics, the null-space
 //! projector, the damping, the refusal near a singularity, and the input errors.
 
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::scalar::Real;
 use armdyn::spatial::Motion;
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 use num_dual::Dual64;
@@ -234,7 +234,7 @@ fn the_operational_space_quantities_satisfy_their_definitions() {
                     let result = operational_space(model, &mut data, &mut osim, &q, &qd, &frame, rf);
                     let os = match result {
                         Ok(os) => os,
-                        Err(Error::SingularTask { sigma_min, .. }) => {
+                        Err(AlgorithmError::SingularTask { sigma_min, .. }) => {
                             assert!(sigma_min <= 1e-3, "{what}: refused at σ_min = {sigma_min:e}");
                             refused += 1;
                             continue;
@@ -261,7 +261,7 @@ fn the_operational_space_quantities_satisfy_their_definitions() {
                     let tau = j.transpose() * &f;
                     let (mu, p) = (os.mu.clone(), os.p.clone());
                     let bias = os.bias_acceleration.to_array();
-                    let qdd = aba(model, &mut data, &q, &qd, tau.as_slice()).unwrap().clone();
+                    let qdd = aba(model, &mut data, &q, &qd, tau.as_slice(), Friction::None).unwrap().clone();
                     let xdd = &j * &qdd + DVector::from_fn(d, |r, _| bias[task.row(r)]);
                     let back = &lambda * xdd + mu + p;
                     assert_close(&format!("{what}: Λ ẍ + μ + p"), back.as_slice(), f.as_slice(), 1e-7);
@@ -285,7 +285,7 @@ fn lambda_is_refused_near_a_singularity_and_defined_with_damping() {
     let mut osim = OperationalSpace::new(&model, Task::Pose);
     let rf = ReferenceFrame::LocalWorldAligned;
     let err = osim_inertia(&model, &mut data, &mut osim, &q, &hand, rf).unwrap_err();
-    let Error::SingularTask { ref frame, rows, sigma_min, threshold } = err else { panic!("{err}") };
+    let AlgorithmError::SingularTask { ref frame, rows, sigma_min, threshold } = err else { panic!("{err}") };
     assert_eq!((frame.as_str(), rows, threshold), ("tool0", 6, 1e-3));
     assert!(sigma_min <= 1e-3 && sigma_min == osim.sigma_min, "σ_min = {sigma_min:e}");
     let message = err.to_string();
@@ -303,11 +303,11 @@ fn lambda_is_refused_near_a_singularity_and_defined_with_damping() {
     let tip = TaskFrame::by_name(&planar, "tip").unwrap();
     let mut osim = OperationalSpace::new(&planar, Task::Pose);
     let err = osim_inertia(&planar, &mut Data::new(&planar), &mut osim, &[0.3, 0.4], &tip, rf).unwrap_err();
-    assert!(matches!(err, Error::SingularTask { sigma_min, .. } if sigma_min == 0.0), "{err}");
+    assert!(matches!(err, AlgorithmError::SingularTask { sigma_min, .. } if sigma_min == 0.0), "{err}");
     // bad settings are errors naming them
     for bad in [f64::NAN, -1.0, f64::INFINITY] {
         let e = osim.set_damping(bad).unwrap_err();
-        assert!(matches!(e, Error::TaskSetting { name: "damping", .. }), "{e}");
+        assert!(matches!(e, AlgorithmError::TaskSetting { name: "damping", .. }), "{e}");
         assert!(osim.set_sigma_min_threshold(bad).is_err());
     }
 }
@@ -321,28 +321,34 @@ fn bad_inputs_are_errors_naming_the_culprit() {
     let mut data = Data::new(&model);
     let (q, qd) = (vec![0.1; 6], vec![0.2; 6]);
     match TaskFrame::by_name(&model, "no_such_frame") {
-        Err(Error::UnknownFrame { name }) => assert_eq!(name, "no_such_frame"),
+        Err(AlgorithmError::UnknownFrame { name }) => assert_eq!(name, "no_such_frame"),
         r => panic!("{r:?}"),
     }
     assert!(TaskFrame::of_frame(&model, 10_000).is_none() && TaskFrame::of_joint(&model, 6).is_none());
     let e = frame_velocity(&model, &mut data, &q[..5], &qd, &tool, rf).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "q", expected: 6, got: 5 }), "{e}");
+    assert!(matches!(e, AlgorithmError::Dimension { arg: "q", expected: 6, got: 5 }), "{e}");
     let mut bad = qd.clone();
     bad[2] = f64::NAN;
     let e = frame_classical_acceleration(&model, &mut data, &q, &qd, &bad, &tool, rf).unwrap_err();
-    assert!(matches!(e, Error::NonFinite { arg: "qdd", index: 2, .. }), "{e}");
+    assert!(matches!(e, AlgorithmError::NonFinite { arg: "qdd", index: 2, .. }), "{e}");
     // a handle of a model with more joints
     let deep = TaskFrame::of_joint(&other, 6).unwrap();
     let e = frame_velocity(&model, &mut data, &q, &qd, &deep, rf).unwrap_err();
-    assert!(matches!(e, Error::UnknownFrame { .. }), "{e}");
+    assert!(matches!(e, AlgorithmError::Handle { kind: "joint", index: 6, count: 6 }), "{e}");
+    // a frame handle whose index this model has, on another body
+    let (mf, of) = (model.frames(), other.frames());
+    let f = (0..of.len()).find(|&f| mf.get(f).is_some_and(|fr| fr.joint != of[f].joint)).unwrap();
+    let foreign = TaskFrame::of_frame(&other, f).unwrap();
+    let e = frame_velocity(&model, &mut data, &q, &qd, &foreign, rf).unwrap_err();
+    assert!(matches!(e, AlgorithmError::Handle { kind: "frame", .. }), "{e}");
     // workspaces of another model
     let mut jac = FrameJacobians::new(&other);
     let e = frame_jacobian_time_variation(&model, &mut data, &mut jac, &q, &qd, &tool, rf).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "jacobians", .. }), "{e}");
+    assert!(matches!(e, AlgorithmError::Dimension { arg: "jacobians", .. }), "{e}");
     let mut h = KinematicHessian::new(&other);
     assert!(matches!(
         kinematic_hessian(&model, &mut data, &mut h, &q, &tool, rf),
-        Err(Error::Dimension { .. })
+        Err(AlgorithmError::Dimension { .. })
     ));
     let mut osim = OperationalSpace::new(&other, Task::Pose);
     assert!(operational_space(&model, &mut data, &mut osim, &q, &qd, &tool, rf).is_err());
@@ -363,5 +369,5 @@ fn a_frame_on_the_base_does_not_move() {
     }
     let mut osim = OperationalSpace::new(&model, Task::Position);
     let e = osim_inertia(&model, &mut data, &mut osim, &q, &base, ReferenceFrame::Local).unwrap_err();
-    assert!(matches!(e, Error::SingularTask { sigma_min, rows: 3, .. } if sigma_min == 0.0), "{e}");
+    assert!(matches!(e, AlgorithmError::SingularTask { sigma_min, rows: 3, .. } if sigma_min == 0.0), "{e}");
 }

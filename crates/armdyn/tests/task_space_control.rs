@@ -132,7 +132,7 @@ fn the_null_space_torque_changes_nothing_at_the_hand() {
         let mut sim = Simulator::new(&model, settings, input, &q, &qd).unwrap();
         let tau = sim.sample().unwrap().tau.to_vec();
         let mut data = Data::new(&model);
-        let qdd = aba(&model, &mut data, &q, &qd, &tau).unwrap().clone();
+        let qdd = aba(&model, &mut data, &q, &qd, &tau, Friction::None).unwrap().clone();
         let a = frame_classical_acceleration(
             &model,
             &mut data,
@@ -165,7 +165,7 @@ fn every_integrator_runs_the_controller() {
 
 #[test]
 fn the_rotation_error_is_the_log_map() {
-    let mut rng = random::SplitMix64::new(3);
+    let mut rng = testing::SplitMix64::new(3);
     for _ in 0..200 {
         let axis = rng.unit_vector();
         let angle = rng.uniform(0.0, std::f64::consts::PI);
@@ -214,7 +214,7 @@ fn bad_settings_and_pose_tables_are_errors_naming_the_culprit() {
     // a frame handle of a model with more frames (TALOS's arm: 26, the Panda: 18)
     let big = load_model("talos_left_arm").unwrap();
     let e = start(TaskSpaceController { frame: TaskFrame::of_frame(&big, 25).unwrap(), ..good });
-    assert!(e.contains("#25 (a frame handle made for another model)"), "{e}");
+    assert!(e.contains("frame handle 25 is not one of this model's (18 frames)"), "{e}");
     for (csv, needle) in [
         ("t,x,y,z\n0,1,2,3\n", ":1: the header must be t,x,y,z,qw,qx,qy,qz"),
         ("t,x,y,z,qw,qx,qy,qz\n0,1,2,3,1,0,0,0\n", "at least two rows"),

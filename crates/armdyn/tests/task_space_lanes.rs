@@ -6,8 +6,8 @@
 use armdyn::algorithms::frame_motion::{linear_first, LINEAR_FIRST};
 use armdyn::batch::kernel::{fill, par_fill, Kernel, Path};
 use armdyn::batch::task_kernel::*;
-use armdyn::random::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::scalar::LANES;
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
 
 fn models() -> Vec<Model> {

@@ -244,7 +244,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
             assert!(sigma_err <= TOL, "{}: armdyn {:e}, Pinocchio {sigma:e}", label("σ_min"), osim.sigma_min);
             worst.record("jacobian_sigma_min (of σ_max)", &label("jacobian_sigma_min"), sigma_err);
             match (&case["Lambda"], result) {
-                (Value::Null, Err(Error::SingularTask { sigma_min, rows: 6, .. })) => {
+                (Value::Null, Err(AlgorithmError::SingularTask { sigma_min, rows: 6, .. })) => {
                     assert_eq!(sigma_min, osim.sigma_min);
                     refused += 1;
                 }

@@ -8,7 +8,7 @@ use armdyn::error::{
 use armdyn::model::{JointKind, JointSpec, ModelBuilder};
 use armdyn::simulate::{Controller, Gains, Input, Integrator, Settings, Simulator, TorqueSeries};
 use armdyn::spatial::Vec3;
-use armdyn::{builtin, load_model, Data, Error};
+use armdyn::{builtin, load_model, AlgorithmError, Data, Error};
 
 /// The file, line and cause of an [`Error::Parse`].
 fn parse_parts(e: &Error) -> (&str, Option<usize>, &ParseCause) {
@@ -132,7 +132,7 @@ fn an_unknown_frame_carries_its_name() {
     let mut data = Data::new(&model);
     armdyn::forward_kinematics(&model, &mut data, &[0.0, 0.0]).unwrap();
     let e = armdyn::placement_by_name(&model, &data, "elbow").unwrap_err();
-    assert_eq!(e, Error::UnknownFrame { name: "elbow".into() });
+    assert_eq!(e, AlgorithmError::UnknownFrame { name: "elbow".into() });
 }
 
 #[test]
@@ -164,21 +164,21 @@ fn the_error_stays_small_for_the_hot_paths() {
 }
 
 #[test]
-fn with_gravity_checked_rejects_non_finite_and_too_large_gravity() {
+fn with_gravity_rejects_non_finite_and_too_large_gravity() {
     use armdyn::error::VectorProblem;
     let model = builtin::planar2(&Default::default()).unwrap();
     let g = Vec3::new(0.0, 0.0, -3.71);
-    assert_eq!(model.clone().with_gravity_checked(g).unwrap().gravity(), g);
+    assert_eq!(model.clone().with_gravity(g).unwrap().gravity(), g);
     let limit = armdyn::model::MAX_GRAVITY;
     for (bad, problem) in [
         (Vec3::new(0.0, f64::NAN, 0.0), VectorProblem::NotFinite),
         (Vec3::new(f64::INFINITY, 0.0, 0.0), VectorProblem::NotFinite),
         (Vec3::new(0.0, 0.0, -2.0 * limit), VectorProblem::TooLarge { limit }),
     ] {
-        let e = model.clone().with_gravity_checked(bad).unwrap_err();
+        let e = model.clone().with_gravity(bad).unwrap_err();
         let Error::Model(cause) = &e else { panic!("{e:?}") };
         assert!(matches!(**cause, ModelError::Gravity { problem: p, .. } if p == problem), "{e:?}");
     }
     // the bound itself is allowed
-    assert!(model.with_gravity_checked(Vec3::new(limit, -limit, 0.0)).is_ok());
+    assert!(model.with_gravity(Vec3::new(limit, -limit, 0.0)).is_ok());
 }

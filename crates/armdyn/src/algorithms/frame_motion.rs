@@ -33,7 +33,7 @@
 //! and the Python package print them linear first through [`linear_first`].
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::{cross, Motion, Se3};
@@ -66,7 +66,7 @@ impl TaskFrame {
     /// that, a moving joint (the joint's frame, as Pinocchio's `JOINT` frames).
     ///
     /// # Errors
-    /// [`Error::UnknownFrame`] when no frame or joint has that name.
+    /// [`AlgorithmError::UnknownFrame`] when no frame or joint has that name.
     ///
     /// ```
     /// use armdyn::algorithms::frame_motion::TaskFrame;
@@ -75,12 +75,12 @@ impl TaskFrame {
     /// assert!(TaskFrame::by_name(&model, "panda_joint4").is_ok());
     /// assert!(TaskFrame::by_name(&model, "elbow").is_err());
     /// ```
-    pub fn by_name(model: &Model, name: &str) -> Result<Self> {
+    pub fn by_name(model: &Model, name: &str) -> Result<Self, AlgorithmError> {
         model
             .frame_index(name)
             .and_then(|f| Self::of_frame(model, f))
             .or_else(|| model.joint_index(name).and_then(|j| Self::of_joint(model, j)))
-            .ok_or_else(|| Error::UnknownFrame { name: name.into() })
+            .ok_or_else(|| AlgorithmError::UnknownFrame { name: name.into() })
     }
 
     /// Frame `f` of [`Model::frames`], or `None` if there is no such frame.
@@ -116,19 +116,22 @@ impl TaskFrame {
 
     /// Checks that the handle belongs to `model` (a handle of another model could name a joint
     /// it does not have).
-    pub(crate) fn check(&self, model: &Model) -> Result<()> {
-        let fits = match self.target {
-            Target::Frame(f) => model.frames().get(f).is_some_and(|fr| fr.joint == self.joint),
-            Target::Joint(j) => j < model.nv(),
+    ///
+    /// # Errors
+    /// [`AlgorithmError::Handle`] naming the frame (or joint) index and how many `model` has.
+    pub(crate) fn check(&self, model: &Model) -> Result<(), AlgorithmError> {
+        let (kind, index, count, fits) = match self.target {
+            Target::Frame(f) => {
+                let fits = model.frames().get(f).is_some_and(|fr| fr.joint == self.joint);
+                ("frame", f, model.frames().len(), fits)
+            }
+            Target::Joint(j) => ("joint", j, model.nv(), j < model.nv()),
         };
         if fits {
-            return Ok(());
+            Ok(())
+        } else {
+            Err(AlgorithmError::Handle { kind, index, count })
         }
-        let name = match self.target {
-            Target::Frame(f) => format!("#{f} (a frame handle made for another model)"),
-            Target::Joint(j) => format!("#{j} (a joint handle made for another model)"),
-        };
-        Err(Error::UnknownFrame { name })
     }
 
     /// The frame's world pose after [`world_pass`] (`data.o_m_i` at q).
@@ -254,10 +257,13 @@ pub(crate) fn frame_passes<S: Real>(
 
 /// Checks the inputs of a frame algorithm: each vector of length nv and finite, the handle of
 /// this model.
-fn check_inputs<S: Real>(model: &Model, frame: &TaskFrame, inputs: &[(&'static str, &[S])]) -> Result<()> {
-    for (name, x) in inputs {
-        model.check_input(name, x)?;
-    }
+fn check_inputs<S: Real>(
+    model: &Model,
+    frame: &TaskFrame,
+    q: &[S],
+    vectors: &[(&'static str, &[S])],
+) -> Result<(), AlgorithmError> {
+    model.check_state(q, vectors)?;
     frame.check(model)
 }
 
@@ -290,8 +296,8 @@ pub fn frame_velocity<S: Real>(
     qd: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<Motion<S>> {
-    check_inputs(model, frame, &[("q", q), ("qd", qd)])?;
+) -> Result<Motion<S>, AlgorithmError> {
+    check_inputs(model, frame, q, &[("qd", qd)])?;
     world_pass(model, data, q);
     let v = twist(model, data, qd, frame.joint);
     Ok(WorldMotion { pose: frame.pose(data), v, a: Motion::zero() }.velocity(rf))
@@ -317,8 +323,8 @@ pub fn frame_acceleration<S: Real>(
     qdd: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<Motion<S>> {
-    check_inputs(model, frame, &[("q", q), ("qd", qd), ("qdd", qdd)])?;
+) -> Result<Motion<S>, AlgorithmError> {
+    check_inputs(model, frame, q, &[("qd", qd), ("qdd", qdd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), Some(qdd)), frame, rf, |_, _, _| {});
     Ok(motion.spatial_acceleration(rf))
 }
@@ -355,8 +361,8 @@ pub fn frame_classical_acceleration<S: Real>(
     qdd: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<Motion<S>> {
-    check_inputs(model, frame, &[("q", q), ("qd", qd), ("qdd", qdd)])?;
+) -> Result<Motion<S>, AlgorithmError> {
+    check_inputs(model, frame, q, &[("qd", qd), ("qdd", qdd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), Some(qdd)), frame, rf, |_, _, _| {});
     Ok(motion.classical_acceleration(rf))
 }
@@ -379,8 +385,8 @@ pub fn frame_bias_acceleration<S: Real>(
     qd: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<Motion<S>> {
-    check_inputs(model, frame, &[("q", q), ("qd", qd)])?;
+) -> Result<Motion<S>, AlgorithmError> {
+    check_inputs(model, frame, q, &[("qd", qd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), None), frame, rf, |_, _, _| {});
     Ok(motion.classical_acceleration(rf))
 }
@@ -447,8 +453,8 @@ pub fn frame_jacobian_time_variation<'w, S: Real>(
     qd: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<&'w Matrix6xX<S>> {
-    check_inputs(model, frame, &[("q", q), ("qd", qd)])?;
+) -> Result<&'w Matrix6xX<S>, AlgorithmError> {
+    check_inputs(model, frame, q, &[("qd", qd)])?;
     jacobians.check(model)?;
     jacobians.fill(model, data, q, Some(qd), frame, rf);
     Ok(&jacobians.jacobian_dot)
@@ -456,9 +462,9 @@ pub fn frame_jacobian_time_variation<'w, S: Real>(
 
 impl<S: Real> FrameJacobians<S> {
     /// A workspace of another model's size is an error naming it.
-    pub(crate) fn check(&self, model: &Model) -> Result<()> {
+    pub(crate) fn check(&self, model: &Model) -> Result<(), AlgorithmError> {
         if self.jacobian.ncols() != model.nv() {
-            return Err(Error::Dimension {
+            return Err(AlgorithmError::Dimension {
                 arg: "jacobians",
                 expected: model.nv(),
                 got: self.jacobian.ncols(),

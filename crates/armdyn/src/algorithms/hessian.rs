@@ -24,7 +24,7 @@
 //! (tested, with H against dual-number derivatives of J). H is not symmetric in j, k.
 
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::{cross, Motion};
@@ -87,12 +87,12 @@ pub fn kinematic_hessian<'h, S: Real>(
     q: &[S],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<&'h KinematicHessian<S>> {
-    model.check_input("q", q)?;
+) -> Result<&'h KinematicHessian<S>, AlgorithmError> {
+    model.check_state(q, &[])?;
     frame.check(model)?;
     let n = model.nv();
     if hessian.h.len() != n || hessian.h.iter().any(|m| m.ncols() != n) {
-        return Err(Error::Dimension { arg: "hessian", expected: n, got: hessian.h.len() });
+        return Err(AlgorithmError::Dimension { arg: "hessian", expected: n, got: hessian.h.len() });
     }
     for m in &mut hessian.h {
         m.as_mut_slice().fill(S::zero());

@@ -13,6 +13,7 @@ pub mod gravity;
 pub mod hessian;
 pub mod kinematics;
 pub mod osim;
+pub mod passive;
 pub mod regressor;
 pub mod rnea;
 mod topology;

@@ -15,13 +15,13 @@
 //! M⁻¹ is never formed: with `M = Lᵀ L` (L lower triangular with M's branch sparsity,
 //! [`super::cholesky`]) and `Y = L⁻ᵀ Jᵀ` (nv × m, by the tips-down half of the solve),
 //! `Λ⁻¹ = Yᵀ Y` and `J̄ = L⁻¹ (Y Λ)`. Λ⁻¹ exists everywhere; Λ only where J has full row rank:
-//! it is refused ([`Error::SingularTask`]) when the smallest singular value σ_min of J is at most
+//! it is refused ([`AlgorithmError::SingularTask`]) when the smallest singular value σ_min of J is at most
 //! [`OperationalSpace::set_sigma_min_threshold`] (default 1e-3, the reference data's rule), unless a
 //! damping δ > 0 is set, with which `Λ = (Λ⁻¹ + δ² 1)⁻¹` is always defined (the damped
 //! least-squares inverse of Nakamura & Hanafusa 1986, applied to the dynamics).
 
 use crate::data::Data;
-use crate::error::{Error, Requirement, Result};
+use crate::error::{AlgorithmError, Requirement};
 use crate::model::Model;
 use crate::spatial::{Motion, Se3};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6};
@@ -151,10 +151,10 @@ impl OperationalSpace {
     /// and never refused; 0 (the default) refuses Λ near a singularity instead.
     ///
     /// # Errors
-    /// [`Error::TaskSetting`] for a δ that is negative or not finite.
-    pub fn set_damping(&mut self, delta: f64) -> Result<()> {
+    /// [`AlgorithmError::TaskSetting`] for a δ that is negative or not finite.
+    pub fn set_damping(&mut self, delta: f64) -> Result<(), AlgorithmError> {
         if !(delta.is_finite() && delta >= 0.0) {
-            return Err(Error::TaskSetting {
+            return Err(AlgorithmError::TaskSetting {
                 name: "damping",
                 value: delta,
                 requirement: Requirement::NonNegative,
@@ -172,20 +172,28 @@ impl OperationalSpace {
     /// Sets the σ_min threshold (Λ is refused when σ_min ≤ it and there is no damping).
     ///
     /// # Errors
-    /// [`Error::TaskSetting`] for a threshold that is negative or not finite.
-    pub fn set_sigma_min_threshold(&mut self, threshold: f64) -> Result<()> {
+    /// [`AlgorithmError::TaskSetting`] for a threshold that is negative or not finite.
+    pub fn set_sigma_min_threshold(&mut self, threshold: f64) -> Result<(), AlgorithmError> {
         if !(threshold.is_finite() && threshold >= 0.0) {
             let requirement = Requirement::NonNegative;
-            return Err(Error::TaskSetting { name: "sigma_min_threshold", value: threshold, requirement });
+            return Err(AlgorithmError::TaskSetting {
+                name: "sigma_min_threshold",
+                value: threshold,
+                requirement,
+            });
         }
         self.sigma_min_threshold = threshold;
         Ok(())
     }
 
-    fn check(&self, model: &Model) -> Result<()> {
+    fn check(&self, model: &Model) -> Result<(), AlgorithmError> {
         self.jacobians.check(model)?;
         if self.null_space.nrows() != model.nv() {
-            return Err(Error::Dimension { arg: "osim", expected: model.nv(), got: self.null_space.nrows() });
+            return Err(AlgorithmError::Dimension {
+                arg: "osim",
+                expected: model.nv(),
+                got: self.null_space.nrows(),
+            });
         }
         Ok(())
     }
@@ -204,7 +212,7 @@ impl OperationalSpace {
 ///
 /// # Errors
 /// q of the wrong length or not finite; a frame handle or workspace of another model;
-/// [`Error::SingularMassMatrix`].
+/// [`AlgorithmError::SingularMassMatrix`].
 ///
 /// ```
 /// use armdyn::algorithms::frame_motion::TaskFrame;
@@ -229,8 +237,8 @@ pub fn osim_inertia_inverse<'w>(
     q: &[f64],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<&'w DMatrix<f64>> {
-    model.check_input("q", q)?;
+) -> Result<&'w DMatrix<f64>, AlgorithmError> {
+    model.check_state(q, &[])?;
     frame.check(model)?;
     osim.check(model)?;
     osim.jacobians.fill(model, data, q, None, frame, rf);
@@ -239,8 +247,16 @@ pub fn osim_inertia_inverse<'w>(
 }
 
 /// Λ⁻¹ = Yᵀ Y with `Lᵀ Y = Jᵀ`, J already in `osim.jacobians`.
-fn inverse_inertia(model: &Model, data: &mut Data, osim: &mut OperationalSpace, q: &[f64]) -> Result<()> {
+fn inverse_inertia(
+    model: &Model,
+    data: &mut Data,
+    osim: &mut OperationalSpace,
+    q: &[f64],
+) -> Result<(), AlgorithmError> {
     let (n, m) = (model.nv(), osim.task.dim());
+    // M and its factor: allocated by the first call (or Data::reserve_all), not after
+    data.reserve_mass_matrix()?;
+    data.reserve_cholesky()?;
     crba_unchecked(model, data, q);
     ltl_factor(model, data)?;
     // Lᵀ Y = Jᵀ, all m columns at once (row k of Y: the k-th entries), tips down
@@ -290,7 +306,7 @@ fn gram<const M: usize>(y: &[[f64; 6]], out: &mut DMatrix<f64>) {
 /// `osim.sigma_min`; allocates nothing.
 ///
 /// # Errors
-/// As [`osim_inertia_inverse`], and [`Error::SingularTask`] naming the frame and σ_min when
+/// As [`osim_inertia_inverse`], and [`AlgorithmError::SingularTask`] naming the frame and σ_min when
 /// refused (then `osim.lambda_inv` and `osim.sigma_min` still hold their values).
 #[doc(alias = "Lambda")]
 pub fn osim_inertia<'w>(
@@ -300,18 +316,18 @@ pub fn osim_inertia<'w>(
     q: &[f64],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<&'w DMatrix<f64>> {
+) -> Result<&'w DMatrix<f64>, AlgorithmError> {
     osim_inertia_inverse(model, data, osim, q, frame, rf)?;
     invert(model, osim, frame)?;
     Ok(&osim.lambda)
 }
 
 /// σ_min of the task Jacobian, then Λ from Λ⁻¹ (refused, or damped).
-fn invert(model: &Model, osim: &mut OperationalSpace, frame: &TaskFrame) -> Result<()> {
+fn invert(model: &Model, osim: &mut OperationalSpace, frame: &TaskFrame) -> Result<(), AlgorithmError> {
     let m = osim.task.dim();
     osim.sigma_min = sigma_min(osim, model.nv());
     let delta2 = osim.damping * osim.damping;
-    let refuse = |osim: &OperationalSpace| Error::SingularTask {
+    let refuse = |osim: &OperationalSpace| AlgorithmError::SingularTask {
         frame: frame.name(model).to_string(),
         rows: m,
         sigma_min: osim.sigma_min,
@@ -402,7 +418,7 @@ fn sigma_min(osim: &OperationalSpace, nv: usize) -> f64 {
 ///
 /// # Errors
 /// q or q̇ of the wrong length or not finite; a frame handle or workspace of another model;
-/// [`Error::SingularMassMatrix`]; [`Error::SingularTask`] as [`osim_inertia`] (then
+/// [`AlgorithmError::SingularMassMatrix`]; [`AlgorithmError::SingularTask`] as [`osim_inertia`] (then
 /// `osim.lambda_inv`, `osim.sigma_min`, J, J̇ and a_b hold their values, the rest is stale).
 ///
 /// ```
@@ -426,9 +442,8 @@ pub fn operational_space<'w>(
     qd: &[f64],
     frame: &TaskFrame,
     rf: ReferenceFrame,
-) -> Result<&'w OperationalSpace> {
-    model.check_input("q", q)?;
-    model.check_input("qd", qd)?;
+) -> Result<&'w OperationalSpace, AlgorithmError> {
+    model.check_state(q, &[("qd", qd)])?;
     frame.check(model)?;
     osim.check(model)?;
     let motion = osim.jacobians.fill(model, data, q, Some(qd), frame, rf);

@@ -69,12 +69,15 @@ fn put<S: Real>(out: &mut [S], m: &Motion<S>) {
     out[..6].copy_from_slice(&linear_first(m));
 }
 
-/// Checks q (and q̇) and the handle, as the library's frame functions do.
-fn check<S: Real>(model: &Model, frame: &TaskFrame, x: &[&[S]], names: &[&'static str]) -> Result<()> {
-    for (x, name) in x.iter().zip(names) {
-        model.check_input(name, x)?;
+/// Checks q (and q̇ where the kernel has it) and the handle, as the library's frame functions
+/// do (the batch layer gives every kernel its `INPUTS` vectors).
+fn check<S: Real>(model: &Model, frame: &TaskFrame, x: &[&[S]]) -> Result<()> {
+    match x {
+        [q] => model.check_state(q, &[])?,
+        [q, qd, ..] => model.check_state(q, &[("qd", qd)])?,
+        [] => model.check_state::<S>(&[], &[])?,
     }
-    frame.check(model)
+    Ok(frame.check(model)?)
 }
 
 /// Writes column k of a Jacobian-shaped result into a row-major, linear-first 6 × nv `out`.
@@ -141,7 +144,7 @@ impl Kernel for FrameJacobian {
         x: &[&[S]],
         out: &mut [S],
     ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x, self.input_names())?;
+        check(model, &self.0, x)?;
         let n = model.nv();
         out.fill(S::zero());
         frame_passes(model, data, (x[0], None, None), &self.0, self.1, |k, j, _| {
@@ -167,7 +170,7 @@ impl Kernel for FrameJacobianDot {
         x: &[&[S]],
         out: &mut [S],
     ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x, self.input_names())?;
+        check(model, &self.0, x)?;
         let n = model.nv();
         out.fill(S::zero());
         let qd = Some(x[1]);
@@ -194,7 +197,7 @@ impl Kernel for FrameKinematicHessian {
         x: &[&[S]],
         out: &mut [S],
     ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x, self.input_names())?;
+        check(model, &self.0, x)?;
         let n = model.nv();
         out.fill(S::zero());
         hessian_columns(model, data, x[0], &self.0, self.1, |k, j, column| {

@@ -5,6 +5,7 @@
 use thiserror::Error;
 
 use super::echo;
+use super::VisualProblem;
 
 /// A 3-vector as the messages print it (`[x, y, z]`).
 pub type Triple = [f64; 3];
@@ -40,6 +41,7 @@ impl std::fmt::Display for NameKind {
 
 /// Which link of a joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum LinkRole {
     /// The link the joint hangs from.
     Parent,
@@ -115,6 +117,7 @@ pub enum InertiaProblem {
 
 /// What is wrong with a vector of the description (an axis, gravity).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum VectorProblem {
     /// An entry is NaN or infinite.
     NotFinite,
@@ -364,6 +367,16 @@ pub enum ModelError {
         /// Tc- (N·m).
         negative: f64,
     },
+    /// A link's visual shape that cannot be drawn (see [`crate::model::check_visual`]).
+    #[error("link '{link}': <visual> {geometry}: {problem}")]
+    Visual {
+        /// The link.
+        link: String,
+        /// The shape's kind (`box`, `cylinder`, `sphere`, `capsule`, `mesh`).
+        geometry: &'static str,
+        /// What is wrong.
+        problem: VisualProblem,
+    },
 }
 
 fn origin_words(p: &OriginProblem) -> String {
@@ -407,6 +420,7 @@ impl ModelError {
         use ModelError::*;
         match self {
             Inertia { link, .. }
+            | Visual { link, .. }
             | TwoParents { link, .. }
             | MissingLink { link, .. }
             | SelfLoop { link, .. } => Some(link),
@@ -424,7 +438,7 @@ impl ModelError {
 #[non_exhaustive]
 pub enum ModelSpecError {
     /// Neither a file path nor a built-in name.
-    #[error("unknown model '{spec}': give a .urdf or .toml path or one of the built-in models: {known}")]
+    #[error("unknown model '{spec}': give a .urdf, .toml or .xml (MJCF) path or one of the built-in models: {known}")]
     Unknown {
         /// The spec given.
         spec: String,
@@ -557,6 +571,12 @@ pub enum ModelSpecError {
         spec: String,
         /// The SEED text.
         text: String,
+    },
+    /// A random model asked of a build without the `testing` feature.
+    #[error("random models ({joints} joints asked for) need armdyn's `testing` feature")]
+    RandomNeedsTesting {
+        /// N.
+        joints: usize,
     },
     /// Text after SEED.
     #[error("{spec}: unexpected ':{extra}' (use random:N, random:N:SEED or random-tree:N[:SEED])")]

@@ -17,17 +17,29 @@
 //! (so that placements take the Denavit–Hartenberg form, see the crate-private `dh` module). Everything public
 //! (placements, inertias, poses, Jacobians) is expressed in the frames of the description.
 
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Error, Result};
 use crate::joint::{internal_frames, Dh, JointModel};
 use crate::scalar::Real;
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
+mod actuator;
 mod build;
+mod friction;
+mod passive;
+mod payload;
+mod visual;
+pub use actuator::{Actuator, Keyframe};
 pub use build::*;
 use build::{check_coefficient, singular_joint_warnings};
+pub use friction::Friction;
+pub(crate) use friction::{full_friction, FrictionCoefficients};
+pub use passive::{GravityCompensation, JointSpring};
+pub use payload::Payload;
+pub use visual::*;
 
 /// The kind of a joint in a description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum JointKind {
     /// Rotation about an axis, with position limits.
     Revolute,
@@ -228,6 +240,11 @@ pub struct Model {
     gravity: Vec3,
     base_link: String,
     warnings: Vec<String>,
+    /// The shapes a viewer draws, and the index in `frames` of each one's link.
+    visuals: Vec<Visual>,
+    visual_frames: Vec<usize>,
+    /// The payloads attached by `with_payload`, with what they replaced.
+    payloads: Vec<Payload>,
     // Derived, in the internal joint frames whose z axis is the joint axis.
     pub(crate) parent: Vec<Option<usize>>,
     /// Joint i's type and placement in its parent's internal frame, with its `jcalc`.
@@ -243,6 +260,10 @@ pub struct Model {
     pub(crate) dh_chain: bool,
     /// Every joint is revolute.
     pub(crate) revolute_only: bool,
+    /// Joint springs and gravity compensation (`passive`).
+    pub(crate) passive: passive::Passive,
+    /// Actuators and keyframes (`actuator`).
+    pub(crate) actuation: actuator::Actuation,
 }
 
 impl Model {
@@ -270,6 +291,19 @@ impl Model {
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }
+    /// The visual shapes of the links (what a viewer draws; no effect on the dynamics), in the
+    /// order the description gives them.
+    pub fn visuals(&self) -> &[Visual] {
+        &self.visuals
+    }
+    /// The index in [`Model::frames`] of the frame of visual `k`'s link: the shape's pose in the
+    /// world is `frame_placement(.., visual_frame(k)) · visuals()[k].origin`.
+    ///
+    /// # Panics
+    /// If `k ≥ visuals().len()`.
+    pub fn visual_frame(&self, k: usize) -> usize {
+        self.visual_frames[k]
+    }
     /// Index of the joint named `name`.
     pub fn joint_index(&self, name: &str) -> Option<usize> {
         self.joints.iter().position(|j| j.name == name)
@@ -285,11 +319,6 @@ impl Model {
     /// The joint names in model order.
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
-    }
-    /// Returns a copy with another gravity vector, unchecked (see [`Model::with_gravity_checked`]).
-    pub fn with_gravity(mut self, gravity: Vec3) -> Self {
-        self.gravity = gravity;
-        self
     }
     /// Returns a copy with the friction coefficients replaced (`damping`, `friction` per joint;
     /// the Coulomb friction becomes symmetric).
@@ -360,6 +389,7 @@ impl Model {
             self.joints[k].body = *body;
             self.inertia[k] = body.transformed(&self.internal[k].inverse());
         }
+        self.payloads.clear();
         if let Some(d) = damping {
             for (k, j) in self.joints.iter_mut().enumerate() {
                 check_coefficient(&j.name, "damping", d[k])?;
@@ -408,21 +438,59 @@ impl Model {
 }
 
 impl Model {
-    /// Checks an input vector once at entry: length nv and finite entries.
-    pub(crate) fn check_input<S: Real>(&self, arg: &'static str, x: &[S]) -> Result<()> {
+    /// The one entry check of an algorithm's inputs: the configuration `q` and the velocity-sized
+    /// vectors `vectors` (`("qd", qd)`, …) have length nv and finite entries. The first failure is
+    /// returned, naming the argument (and for a non-finite entry its index, joint and value).
+    #[inline]
+    pub(crate) fn check_state<S: Real>(
+        &self,
+        q: &[S],
+        vectors: &[(&'static str, &[S])],
+    ) -> std::result::Result<(), AlgorithmError> {
+        self.check_vector("q", q)?;
+        self.check_vectors(vectors)
+    }
+
+    /// [`Model::check_state`] for velocity-sized vectors only.
+    #[inline]
+    pub(crate) fn check_vectors<S: Real>(
+        &self,
+        vectors: &[(&'static str, &[S])],
+    ) -> std::result::Result<(), AlgorithmError> {
+        vectors.iter().try_for_each(|(arg, x)| self.check_vector(arg, x))
+    }
+
+    /// Checks that `i` is one of this model's joint indices.
+    pub(crate) fn check_joint(&self, i: usize) -> std::result::Result<(), AlgorithmError> {
+        let count = self.joints.len();
+        if i < count {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Handle { kind: "joint", index: i, count })
+        }
+    }
+
+    /// Checks that `f` is one of this model's frame indices.
+    pub(crate) fn check_frame(&self, f: usize) -> std::result::Result<(), AlgorithmError> {
+        let count = self.frames.len();
+        if f < count {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Handle { kind: "frame", index: f, count })
+        }
+    }
+
+    /// One input vector: length nv, finite entries.
+    fn check_vector<S: Real>(&self, arg: &'static str, x: &[S]) -> std::result::Result<(), AlgorithmError> {
         if x.len() != self.nv() {
-            return Err(Error::Dimension { arg, expected: self.nv(), got: x.len() });
+            return Err(AlgorithmError::Dimension { arg, expected: self.nv(), got: x.len() });
         }
         let not_finite = |v: f64, _: f64| !v.is_finite();
         if x.iter().any(|v| v.any_lane(*v, not_finite)) {
             for (k, v) in x.iter().enumerate() {
                 if let Some(value) = (0..S::LANES).map(|l| v.lane(l)).find(|v| !v.is_finite()) {
-                    return Err(Error::NonFinite {
-                        arg,
-                        index: k,
-                        joint: self.joints[k].name.clone(),
-                        value,
-                    });
+                    let joint = self.joints[k].name.clone();
+                    return Err(AlgorithmError::NonFinite { arg, index: k, joint, value });
                 }
             }
         }

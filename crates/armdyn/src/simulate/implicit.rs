@@ -12,7 +12,7 @@
 //! M ∂r/∂u = K = M + Δt (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + Δt² (∂τ_ID/∂q − ∂τ_in/∂q),    K δ = −M r,  u += δ
 //! ```
 //!
-//! with τ_ID the inverse dynamics with friction at (qᵗ⁺¹, u, f) ([`inverse_dynamics_derivatives`],
+//! with τ_ID the inverse dynamics with friction at (qᵗ⁺¹, u, f) ([`crate::rnea_derivatives`] with friction,
 //! which also gives M) and τ_in the input, differentiated analytically: −K_p, −K_d for the PD
 //! controllers (plus ∂g/∂q with gravity compensation), `∂τ_ID/∂x − M K` for computed torque, zero
 //! for open-loop torques; rows of joints held at a torque limit are zero. Iterations stop when
@@ -29,10 +29,12 @@ use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
 use super::task_space::TaskSpaceWork;
-use crate::algorithms::aba::forward_dynamics;
-use crate::algorithms::derivatives::gravity::gravity_derivatives_unchecked;
-use crate::algorithms::derivatives::rnea::inverse_dynamics_derivatives;
+use crate::algorithms::aba::aba;
+use crate::algorithms::derivatives::gravity::gravity_derivatives;
+use crate::algorithms::derivatives::rnea::rnea_derivatives;
+use crate::algorithms::derivatives::Derivatives;
 use crate::error::{Result, SimulationError};
+use crate::model::Model;
 use crate::Friction;
 use nalgebra::{DMatrix, DVector};
 
@@ -65,11 +67,18 @@ pub(super) struct ImplicitWork {
     q_ref: Vec<f64>,
     qd_ref: Vec<f64>,
     qdd_ref: Vec<f64>,
+    /// The derivatives of the inverse dynamics (and of g), with their scratch.
+    derivatives: Derivatives,
 }
 
 impl ImplicitWork {
-    pub(super) fn new(n: usize) -> Self {
-        Self {
+    /// The buffers for `model`, the derivatives' results reserved (a step allocates nothing).
+    pub(super) fn new(model: &Model) -> Result<Self> {
+        let n = model.nv();
+        let mut derivatives = Derivatives::new(model);
+        derivatives.reserve_all()?;
+        Ok(Self {
+            derivatives,
             u: DVector::zeros(n),
             q1: DVector::zeros(n),
             delta: DVector::zeros(n),
@@ -84,7 +93,7 @@ impl ImplicitWork {
             q_ref: vec![0.0; n],
             qd_ref: vec![0.0; n],
             qdd_ref: vec![0.0; n],
-        }
+        })
     }
 }
 
@@ -136,10 +145,9 @@ pub(super) fn implicit_euler_step(
         for k in 0..n {
             w.net[k] = rhs.tau[k] - w.coulomb[k];
         }
-        forward_dynamics(model, data, q1, u, w.net.as_slice(), friction)
-            .map_err(|e| divergence_of_error(e, step, t))?;
+        aba(model, data, q1, u, w.net.as_slice(), friction).map_err(|e| divergence_of_error(e, step, t))?;
         let qdd = std::mem::take(&mut data.qdd);
-        inverse_dynamics_derivatives(model, data, q1, u, qdd.as_slice(), friction)
+        rnea_derivatives(model, data, &mut w.derivatives, q1, u, qdd.as_slice(), friction)
             .map_err(|e| divergence_of_error(e, step, t))?;
         // −M r with r = u − q̇ᵗ − h f
         let m = &data.mass_matrix;
@@ -152,7 +160,7 @@ pub(super) fn implicit_euler_step(
         }
         data.qdd = qdd;
         // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
-        let d = &data.derivatives;
+        let d = &w.derivatives;
         for j in 0..n {
             for i in 0..n {
                 w.k[(i, j)] = m[(i, j)]
@@ -209,6 +217,16 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
     let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
     match &rhs.input {
         Input::Zero | Input::Constant(_) | Input::Series(_) => {}
+        Input::Actuators(c) => {
+            // the actuators act on their own joints: diagonal ∂τ/∂q, ∂τ/∂q̇
+            c.eval(t, rhs.work.ctrl.as_mut_slice());
+            let (dq, dqd) = (&mut w.q_ref, &mut w.qd_ref);
+            super::actuation::actuator_jacobian(model, rhs.work.ctrl.as_slice(), q1, u, dq, dqd);
+            for j in 0..n {
+                w.tq[(j, j)] = w.q_ref[j];
+                w.tv[(j, j)] = w.qd_ref[j];
+            }
+        }
         Input::Controller(Controller::Pd { gains, .. }) => {
             for j in 0..n {
                 w.tq[(j, j)] = -gains.kp[j];
@@ -216,8 +234,8 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
             }
         }
         Input::Controller(Controller::PdGravity { gains, .. }) => {
-            gravity_derivatives_unchecked(model, &mut rhs.data, q1);
-            w.tq.copy_from(&rhs.data.derivatives.dg_dq);
+            let dg = gravity_derivatives(model, &mut rhs.data, &mut w.derivatives, q1)?;
+            w.tq.copy_from(dg);
             for j in 0..n {
                 w.tq[(j, j)] -= gains.kp[j];
                 w.tv[(j, j)] = -gains.kd[j];
@@ -230,8 +248,8 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
             for j in 0..n {
                 w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * (w.q_ref[j] - q1[j]);
             }
-            inverse_dynamics_derivatives(model, &mut rhs.data, q1, u, &w.qdd_ref, rhs.friction)?;
-            let d = &rhs.data.derivatives;
+            let d =
+                rnea_derivatives(model, &mut rhs.data, &mut w.derivatives, q1, u, &w.qdd_ref, rhs.friction)?;
             let m = &rhs.data.mass_matrix;
             for j in 0..n {
                 for i in 0..n {

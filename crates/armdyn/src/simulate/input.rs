@@ -1,11 +1,13 @@
 //! What drives the arm: open-loop torques and feedback controllers.
 
+use super::actuation::Controls;
 use super::series::{SplineReference, TorqueSeries};
 use super::task_space::{TaskSpaceController, TaskSpaceWork};
 use crate::algorithms::gravity::gravity_unchecked;
-use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked, Friction};
+use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked};
 use crate::data::Data;
 use crate::error::{Result, SimulationError};
+use crate::model::Friction;
 use crate::model::Model;
 use nalgebra::DVector;
 
@@ -27,6 +29,7 @@ impl Gains {
 
 /// A reference trajectory for [`Controller::ComputedTorque`].
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Reference {
     /// A constant position `q*` (q̇_ref = q̈_ref = 0).
     Setpoint(Vec<f64>),
@@ -73,6 +76,7 @@ impl Reference {
 
 /// A feedback law `τ = u(t, q, q̇)`.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Controller {
     /// PD to a setpoint: `τ = K_p (q* − q) − K_d q̇`. Under gravity it settles with an offset.
     Pd {
@@ -114,6 +118,7 @@ pub enum Controller {
 
 /// The joint torques applied to the arm.
 #[derive(Clone, Debug, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Input {
     /// No torque: the passive arm.
     #[default]
@@ -124,6 +129,8 @@ pub enum Input {
     Series(TorqueSeries),
     /// A feedback controller.
     Controller(Controller),
+    /// The model's own actuators ([`Model::actuators`]) with these controls.
+    Actuators(Controls),
 }
 
 /// Scratch buffers of the controllers, allocated once.
@@ -132,6 +139,8 @@ pub(crate) struct InputWork {
     q_ref: DVector<f64>,
     qd_ref: DVector<f64>,
     qdd_cmd: DVector<f64>,
+    /// The actuators' controls (one per actuator).
+    pub(crate) ctrl: DVector<f64>,
     /// The task-space controller's workspace (for that controller only).
     pub(crate) task: Option<Box<TaskSpaceWork>>,
 }
@@ -141,7 +150,14 @@ impl InputWork {
         let nv = model.nv();
         let task = matches!(input, Input::Controller(Controller::TaskSpace(_)))
             .then(|| Box::new(TaskSpaceWork::new(model)));
-        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv), task }
+        let ctrl = DVector::zeros(model.actuators().len());
+        Self {
+            q_ref: DVector::zeros(nv),
+            qd_ref: DVector::zeros(nv),
+            qdd_cmd: DVector::zeros(nv),
+            ctrl,
+            task,
+        }
     }
 }
 
@@ -183,6 +199,7 @@ impl Input {
             Input::Zero => Ok(()),
             Input::Constant(tau) => check_len("tau", tau, nv),
             Input::Series(s) => check_nv("the torque series", s.nv(), nv),
+            Input::Actuators(c) => c.check(model),
             Input::Controller(
                 Controller::Pd { gains, setpoint } | Controller::PdGravity { gains, setpoint },
             ) => {
@@ -227,6 +244,10 @@ impl Input {
             Input::Zero => tau.fill(0.0),
             Input::Constant(c) => tau.copy_from_slice(c),
             Input::Series(s) => s.eval(t, tau),
+            Input::Actuators(c) => {
+                c.eval(t, work.ctrl.as_mut_slice());
+                model.actuator_torque(work.ctrl.as_slice(), q, qd, tau);
+            }
             Input::Controller(Controller::Pd { gains, setpoint }) => pd(gains, setpoint, q, qd, tau),
             Input::Controller(Controller::PdGravity { gains, setpoint }) => {
                 pd(gains, setpoint, q, qd, tau);

@@ -76,6 +76,7 @@
 //! assert!(drift < 1e-6); // rk4, Δt = 1 ms, passive arm: energy is conserved
 //! ```
 
+mod actuation;
 mod batch;
 pub mod excitation;
 mod explicit;
@@ -89,6 +90,7 @@ mod settings;
 mod sink;
 pub mod task_space;
 
+pub use actuation::Controls;
 pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
 pub use series::{SplineReference, TorqueSeries};
@@ -161,8 +163,7 @@ impl<'m> Simulator<'m> {
     /// joint's limits.
     pub fn new(model: &'m Model, settings: Settings, input: Input, q0: &[f64], qd0: &[f64]) -> Result<Self> {
         let n = model.nv();
-        model.check_input("q0", q0)?;
-        model.check_input("qd0", qd0)?;
+        model.check_vectors(&[("q0", q0), ("qd0", qd0)])?;
         settings.check(model)?;
         if settings.joint_limits == JointLimits::InelasticStop {
             for (k, j) in model.joints().iter().enumerate() {
@@ -179,14 +180,22 @@ impl<'m> Simulator<'m> {
         y.as_mut_slice()[..n].copy_from_slice(q0);
         y.as_mut_slice()[n..2 * n].copy_from_slice(qd0);
         let settings_integrator = settings.integrator;
+        let implicit = (settings_integrator == Integrator::ImplicitEuler)
+            .then(|| implicit::ImplicitWork::new(model))
+            .transpose()?;
+        let mut rhs = Rhs::new(
+            model,
+            input,
+            settings.friction,
+            settings.torque_limits.clone(),
+            (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
+        );
+        if implicit.is_some() {
+            // implicit Euler's Newton matrix needs M
+            rhs.data.reserve_mass_matrix()?;
+        }
         Ok(Self {
-            rhs: Rhs::new(
-                model,
-                input,
-                settings.friction,
-                settings.torque_limits.clone(),
-                (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
-            ),
+            rhs,
             h: settings.dt,
             settings,
             t: 0.0,
@@ -199,8 +208,7 @@ impl<'m> Simulator<'m> {
             sample_tau: DVector::zeros(n),
             impact: ImpactWork::new(model),
             impact_work: 0.0,
-            implicit: (settings_integrator == Integrator::ImplicitEuler)
-                .then(|| implicit::ImplicitWork::new(n)),
+            implicit,
         })
     }
 
@@ -250,7 +258,9 @@ impl<'m> Simulator<'m> {
         self.sample_tau.copy_from(&self.rhs.tau);
         let model = self.rhs.model;
         let kinetic = kinetic_energy(model, &mut self.rhs.data, q, qd)?;
-        let potential = potential_energy(model, &mut self.rhs.data, q)?;
+        // gravity, and the springs' and gravity compensation's potentials (the simulator applies them)
+        let potential = potential_energy(model, &mut self.rhs.data, q)?
+            + actuation::passive_energy(model, &mut self.rhs.data, q)?;
         // The divergence guard on every output column: no sample with a non-finite value.
         let work = [self.y[2 * n], self.y[2 * n + 1]];
         let tau = self.sample_tau.as_slice();

@@ -5,13 +5,14 @@
 //! ```
 //! with the joints resting on a limit held there (hybrid dynamics) under inelastic stops.
 
+use super::actuation::PassiveWork;
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
-use crate::algorithms::aba::{aba_unchecked, forward_dynamics};
-use crate::algorithms::rnea::{full_friction, Friction, FrictionCoefficients};
+use crate::algorithms::aba::{aba, aba_unchecked};
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::model::{full_friction, Friction, FrictionCoefficients};
 use crate::scalar::Real;
 use nalgebra::DVector;
 
@@ -35,6 +36,8 @@ pub(super) struct Rhs<'m> {
     pub(super) held_evaluations: u64,
     /// With inelastic stops: the buffers that hold the joints resting on a limit.
     pub(super) resting: Option<RestingWork>,
+    /// With joint springs or gravity compensation: their buffers.
+    passive: Option<PassiveWork>,
 }
 
 impl<'m> Rhs<'m> {
@@ -64,6 +67,7 @@ impl<'m> Rhs<'m> {
             evaluations: 0,
             held_evaluations: 0,
             resting,
+            passive: PassiveWork::new(model),
         };
         rhs.constant_input = rhs.input.is_constant();
         if rhs.constant_input {
@@ -127,7 +131,11 @@ impl<'m> Rhs<'m> {
         };
         if !finite {
             // the checked path names the argument and the joint that is not finite
-            forward_dynamics(model, data, q, qd, tau, self.friction)?;
+            aba(model, data, q, qd, tau, self.friction)?;
+        }
+        // the passive forces: net += τ_spring(q) + τ_gc(q)
+        if let Some(p) = &mut self.passive {
+            p.add_to(model, data, q, net)?;
         }
         // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
         let held = match &mut self.resting {

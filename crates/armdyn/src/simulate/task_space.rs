@@ -36,10 +36,10 @@ use super::series::SplineReference;
 use crate::algorithms::frame_motion::TaskFrame;
 use crate::algorithms::kinematics::{forward_kinematics, ReferenceFrame};
 use crate::algorithms::osim::{operational_space, OperationalSpace, Task};
-use crate::algorithms::rnea::{friction_unchecked, Friction};
+use crate::algorithms::rnea::friction_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Requirement, Result, SimulationError, TableProblem};
-use crate::model::Model;
+use crate::model::{Friction, Model};
 use crate::spatial::{axis_angle, Mat3, Motion, Se3, Vec3};
 use nalgebra::{DMatrix, DVector};
 

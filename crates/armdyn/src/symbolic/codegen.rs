@@ -21,6 +21,7 @@ use crate::Friction;
 
 /// The language of generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Language {
     /// Python 3 (math only).
     Python,
@@ -32,6 +33,7 @@ pub enum Language {
 
 /// Which route the generated inverse dynamics takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Route {
     /// `τ = M q̈ + C q̇ + g` from the closed forms.
     ClosedForm,
@@ -111,7 +113,7 @@ fn build(model: &SymModel, cf: &ClosedForm, friction: Friction) -> Result<Functi
 ///
 /// ```
 /// use armdyn::{builtin, symbolic, Friction};
-/// use armdyn::symbolic::codegen::{generate, Language};
+/// use armdyn::symbolic::{generate, Language};
 /// let model = builtin::planar2(&Default::default()).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Numeric, false);
 /// let cf = symbolic::closed_form(&sym, Friction::None).unwrap();

@@ -20,6 +20,7 @@ use super::SymModel;
 
 /// How to print.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Style {
     /// Plain text with the shorthands c12, s2 and superscript powers.
     Text,
@@ -31,6 +32,7 @@ pub enum Style {
 
 /// A factor of a printed term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[non_exhaustive]
 pub enum Atom {
     /// A parameter (index into the ring's names).
     Param(usize),
@@ -198,7 +200,7 @@ fn take(f: &mut Factors, a: &Atom) {
 ///
 /// ```
 /// use armdyn::{builtin, symbolic};
-/// use armdyn::symbolic::display::{render, Style};
+/// use armdyn::symbolic::{render, Style};
 /// let params = builtin::PlanarParams::default();
 /// let model = builtin::planar2(&params).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);
@@ -272,11 +274,11 @@ pub fn render_terms(terms: &[Term], model: &SymModel, style: Style) -> String {
 
 /// Prints τ as a person writes it: each acceleration and velocity product with its coefficient,
 /// `(m1 L1² + m2 (…) + I1 + I2) qdd1 + … − m2 L1 L2 s2 qd2² + …`, then the terms without
-/// motion (gravity), each coefficient printed by [`render_terms`].
+/// motion (gravity), each coefficient printed as [`render`] prints a sum of terms.
 ///
 /// ```
 /// use armdyn::{builtin, symbolic};
-/// use armdyn::symbolic::display::{render_by_motion, terms_of, Style};
+/// use armdyn::symbolic::{render_by_motion, terms_of, Style};
 /// let params = builtin::PlanarParams::default();
 /// let model = builtin::planar2(&params).unwrap();
 /// let sym = symbolic::sym_model(&model, &symbolic::Symbols::Planar(params), false);

@@ -1,0 +1,175 @@
+//! Testing aids: seeded random models and states, for tests, benchmarks, `armdyn bench` and the
+//! `random:N` model specs (feature `testing`, which the command line and the Python package
+//! enable).
+//!
+//! The generator is the library's own [`SplitMix64`], a small, well-mixed 64-bit RNG.
+
+use crate::error::Result;
+use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
+use crate::spatial::{Mat3, Se3, Vec3};
+
+pub use crate::rng::{random_state, SplitMix64};
+
+/// What a random model may contain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RandomModelOptions {
+    /// Number of moving joints.
+    pub nv: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Branching trees (a random earlier parent) instead of a serial chain.
+    pub tree: bool,
+    /// Allow prismatic joints (about one in four).
+    pub prismatic: bool,
+    /// Insert fixed joints with extra massive links (about one in four joints).
+    pub fixed: bool,
+    /// Axis-aligned axes only (±x, ±y, ±z) and joint origins turned by quarter turns, instead of
+    /// random unit axes and random rotations.
+    pub aligned_axes: bool,
+    /// Random viscous/Coulomb friction and armature.
+    pub friction: bool,
+}
+
+impl RandomModelOptions {
+    /// A serial chain of `nv` revolute joints with random axes, seed `seed`.
+    pub fn chain(nv: usize, seed: u64) -> Self {
+        Self { nv, seed, tree: false, prismatic: false, fixed: false, aligned_axes: false, friction: false }
+    }
+    /// A tree with every joint kind and feature.
+    pub fn everything(nv: usize, seed: u64) -> Self {
+        Self { nv, seed, tree: true, prismatic: true, fixed: true, aligned_axes: false, friction: true }
+    }
+}
+
+/// A random physical inertia: mass in [0.5, 3], offset and rotated centre of mass, full tensor.
+pub fn random_inertial(rng: &mut SplitMix64) -> Inertial {
+    let mass = rng.uniform(0.5, 3.0);
+    // Principal moments of a random box (always satisfy the triangle inequality).
+    let (a, b, c) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
+    let d = Vec3::new(b * b + c * c, a * a + c * c, a * a + b * b) * (mass / 12.0);
+    let r = rng.rotation();
+    let inertia = r * Mat3::from_diagonal(&d) * r.transpose();
+    let com = Vec3::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+    Inertial { mass, com, inertia: (inertia + inertia.transpose()) * 0.5 }
+}
+
+/// Builds a random model (seeded, reproducible). Joints are named `j0..`, links `l0..`.
+///
+/// # Errors
+/// If `nv == 0` or `nv > MAX_JOINTS` ([`crate::model::MAX_JOINTS`]).
+pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
+    if opts.nv > crate::model::MAX_JOINTS {
+        let limit = crate::model::MAX_JOINTS;
+        return Err(crate::error::ModelSpecError::RandomTooLarge { joints: opts.nv, limit }.into());
+    }
+    let mut rng = SplitMix64::new(opts.seed);
+    let mut b = ModelBuilder::new(&format!("random{}-{}", opts.nv, opts.seed));
+    b.add_link("base", None);
+    let mut links: Vec<String> = vec!["base".into()];
+    let aligned = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
+    let mut moving = 0;
+    let mut k = 0;
+    while moving < opts.nv {
+        let parent =
+            if opts.tree { links[rng.below(links.len())].clone() } else { links.last().unwrap().clone() };
+        let fixed = opts.fixed && k > 0 && rng.below(4) == 0;
+        let kind = if fixed {
+            JointKind::Fixed
+        } else if opts.prismatic && rng.below(4) == 0 {
+            JointKind::Prismatic
+        } else if rng.below(2) == 0 {
+            JointKind::Continuous
+        } else {
+            JointKind::Revolute
+        };
+        let axis = if opts.aligned_axes { aligned[rng.below(6)] } else { rng.unit_vector() };
+        // with aligned axes the origins turn by quarter turns too, as in real arms' URDFs, so that
+        // consecutive axes are parallel, perpendicular or opposite
+        let rotation = if opts.aligned_axes {
+            let quarter = |rng: &mut SplitMix64| (rng.below(4) as f64) * std::f64::consts::FRAC_PI_2;
+            crate::spatial::rpy(quarter(&mut rng), quarter(&mut rng), quarter(&mut rng))
+        } else {
+            rng.rotation()
+        };
+        let origin = Se3::new(
+            rotation,
+            Vec3::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)),
+        );
+        let link = format!("l{k}");
+        b.add_link(&link, Some(random_inertial(&mut rng)));
+        let mut spec = JointSpec::new(&format!("j{k}"), kind, &parent, &link, axis).origin(origin);
+        if kind == JointKind::Revolute {
+            spec = spec.position_limits(-2.5, 2.5);
+        } else if kind == JointKind::Prismatic {
+            spec = spec.position_limits(-0.5, 0.5);
+        }
+        if opts.friction && !fixed {
+            spec = spec
+                .damping(rng.uniform(0.0, 1.0))
+                .friction(rng.uniform(0.0, 0.5))
+                .armature(rng.uniform(0.0, 0.2));
+        }
+        b.add_joint(spec);
+        links.push(link);
+        if !fixed {
+            moving += 1;
+        }
+        k += 1;
+    }
+    b.build()
+}
+
+/// A full state sample: positions, velocities, accelerations and torques (see [`random_sample`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// Joint positions q.
+    pub q: Vec<f64>,
+    /// Joint velocities q̇.
+    pub qd: Vec<f64>,
+    /// Joint accelerations q̈.
+    pub qdd: Vec<f64>,
+    /// Joint torques τ.
+    pub tau: Vec<f64>,
+}
+
+/// [`random_state`] as a [`Sample`] (the states `armdyn bench` times).
+pub fn random_sample(model: &Model, rng: &mut SplitMix64) -> Sample {
+    let (q, qd, qdd, tau) = random_state(model, rng);
+    Sample { q, qd, qdd, tau }
+}
+
+/// A copy of `model` as a real arm might differ from its catalogue: every moving body's mass
+/// scaled by 0.8–1.2, its centre of mass moved by up to 2 cm along each axis, its principal
+/// moments about the centre of mass scaled by 0.7–1.3 (drawn again until the triangle inequality
+/// holds with 1 % margin), viscous friction 0.5–3 N·m·s/rad and Coulomb friction 0.5–4 N·m on
+/// every joint (symmetric). Seeded; for identification studies and tests.
+///
+/// # Errors
+/// None in practice for a valid model (the perturbed bodies are physical).
+pub fn perturbed_model(model: &Model, seed: u64) -> Result<Model> {
+    use crate::spatial::Inertia;
+    let mut rng = SplitMix64::new(seed);
+    let n = model.nv();
+    let bodies: Vec<Inertia> = model
+        .joints()
+        .iter()
+        .map(|j| {
+            let b = j.body;
+            let mass = b.mass * rng.uniform(0.8, 1.2);
+            let shift =
+                Vec3::new(rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02));
+            let e = b.inertia_com().symmetric_eigen();
+            let moments = loop {
+                let m = e.eigenvalues.map(|x| x * rng.uniform(0.7, 1.3));
+                if m[0] + m[1] >= 1.01 * m[2] && m[1] + m[2] >= 1.01 * m[0] && m[0] + m[2] >= 1.01 * m[1] {
+                    break m;
+                }
+            };
+            let inertia = e.eigenvectors * Mat3::from_diagonal(&moments) * e.eigenvectors.transpose();
+            Inertia::from_com(mass, b.com() + shift, inertia)
+        })
+        .collect();
+    let damping: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 3.0)).collect();
+    let friction: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 4.0)).collect();
+    model.clone().with_bodies(&bodies, Some(&damping), Some(&friction), None)
+}
