@@ -17,7 +17,7 @@ use crate::algorithms::regressor::BODY_PARAMETERS;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::random::SplitMix64;
+use crate::rng::SplitMix64;
 use crate::simulate::excitation::Fourier;
 use nalgebra::SMatrix;
 
