@@ -7,7 +7,8 @@
 //!
 //! The operational-space quantities (Λ⁻¹, Λ, μ, p, J̄, N) have no kernel: they factorise M and
 //! Λ⁻¹ (square roots, which [`Real`] does not have) and test σ_min by an eigenvalue solver on
-//! f64; their batches run one state per core on the f64 path ([`super::par_fill`]).
+//! f64; a batch of them runs state by state on the f64 path (the Python package: one state per
+//! core, a `Data` per worker, an `OperationalSpace` per thread).
 //!
 //! | kernel | inputs | output (per state) |
 //! |---|---|---|
