@@ -13,7 +13,9 @@
 #   ROUNDS       rounds; each runs, model by model, Pinocchio then armdyn (default 1)
 #   MODELS       Pinocchio robots (default "panda ur5 kinova double_pendulum")
 #   PIN_ALGS, ARMDYN_ALGS   the algorithms timed (default: the six of the table, forward_kinematics
-#                and the derivatives rnea_derivatives, aba_derivatives, gravity_derivatives)
+#                and the derivatives rnea_derivatives, aba_derivatives, gravity_derivatives; the
+#                task-space opt-ins osim_inverse, classical_acceleration, jacobian_time_variation
+#                go into the table too when both lists name them)
 #   ARMDYN_BIN   an armdyn binary to use instead of building `cargo build --release -p armdyn-cli`
 #   ARMDYN_NATIVE=1   build armdyn with RUSTFLAGS="-C target-cpu=native" (into target/native)
 #   CALLGRIND=1  also count instructions per call with valgrind (Pinocchio's AVX2 build, since
@@ -188,7 +190,8 @@ for path in sorted(glob.glob(os.path.join(out, "armdyn-*.json"))):
     for alg, t in j["algorithms"].items():
         arm.setdefault((m, alg), []).extend(t["reps_ns"])
 
-algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "rnea_derivatives", "aba_derivatives", "gravity_derivatives"]
+algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "rnea_derivatives", "aba_derivatives", "gravity_derivatives",
+        "osim_inverse", "classical_acceleration", "jacobian_time_variation"]
 algs = [a for a in algs if any(k[1] == a for k in pin) or any(k[1] == a for k in arm)]
 models = list(spec)
 med = lambda x: statistics.median(x)
@@ -224,6 +227,11 @@ text += rows_min + [""]
 text.append("Target: ratio ≤ 0.5 (✗ = missed, judged on the unrounded ratio). Pinocchio crba fills the upper triangle, armdyn the full M;")
 text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity;")
 text.append("*_derivatives = computeRNEADerivatives, computeABADerivatives, computeGeneralizedGravityDerivatives.")
+if any(a in algs for a in ("osim_inverse", "classical_acceleration", "jacobian_time_variation")):
+    text.append("Task space, on the last joint's frame (LOCAL_WORLD_ALIGNED): osim_inverse = Λ⁻¹ (6 × 6) by computeMinverse,")
+    text.append("computeJointJacobian and J M⁻¹ Jᵀ against armdyn's osim_inertia_inverse (M's sparse factor); classical_acceleration =")
+    text.append("forwardKinematics(q, v, a) + getClassicalAcceleration; jacobian_time_variation = computeJointJacobiansTimeVariation +")
+    text.append("getJointJacobianTimeVariation against armdyn's frame_jacobian_time_variation (J̇ and J).")
 fk = [(m, med(arm[(m, "forward_kinematics")])) for m in models if (m, "forward_kinematics") in arm]
 if fk:
     text.append("armdyn forward_kinematics (no Pinocchio counterpart in bench_pin): "
