@@ -108,6 +108,42 @@ fn the_frame_keys_follow_the_contract_in_order() {
     assert!(!out.contains("kinematic_hessian"));
 }
 
+/// `--only` selects among the contract's keys; the frame's keys come whatever it selects, the
+/// same bits as without it.
+#[test]
+fn only_keeps_the_frame_keys() {
+    let input = r#"{"q": [0.1, -1.2, 1.4, -0.6, 1.2, 0.3], "qd": [0.5, 0.1, -0.2, 0.3, 0.0, 0.4], "qdd": [1, 0, 0, 0, 0, 1]}"#;
+    let args = ["--model", "ur5", "--frame", "tool0"];
+    let (ok, all, err) = eval(&args, input);
+    assert!(ok, "{err}");
+    let (ok, only, err) = eval(&[&args[..], &["--only", "g,tau"]].concat(), input);
+    assert!(ok, "{err}");
+    let (all, only): (Value, Value) =
+        (serde_json::from_str(&all).unwrap(), serde_json::from_str(&only).unwrap());
+    let keys: Vec<&str> = only.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut want = vec![
+        "g",
+        "tau",
+        "frame_placement",
+        "frame_jacobian",
+        "frame_velocity",
+        "frame_acceleration",
+        "frame_classical_acceleration",
+        "frame_jacobian_dot",
+        "frame_bias_acceleration",
+        "osim_inertia",
+        "osim_inertia_inverse",
+    ];
+    let mut sorted = keys.clone();
+    sorted.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(sorted, want);
+    // (g and tau by their own algorithms under --only, so their last bits may differ)
+    for k in keys.iter().filter(|k| k.starts_with("frame_") || k.starts_with("osim_")) {
+        assert_eq!(only[k], all[k], "{k}");
+    }
+}
+
 #[test]
 fn the_frame_keys_agree_with_pinocchio_through_the_binary() {
     let index: Value =
