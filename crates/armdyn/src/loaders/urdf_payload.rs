@@ -57,21 +57,10 @@ pub fn with_payload_link(
         link = format!("{name}_{k}");
         k += 1;
     }
-    let i = inertia_com;
+    let inertial = super::urdf_write::inertial_element(mass, &com, &inertia_com, "    ");
     let xml = format!(
-        "  <link name=\"{link}\">\n    <inertial>\n      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>\n      \
-         <mass value=\"{mass}\"/>\n      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>\n    \
-         </inertial>\n  </link>\n  <joint name=\"{link}_joint\" type=\"fixed\">\n    <parent link=\"{parent}\"/>\n    \
-         <child link=\"{link}\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n",
-        com.x,
-        com.y,
-        com.z,
-        i[(0, 0)],
-        i[(0, 1)],
-        i[(0, 2)],
-        i[(1, 1)],
-        i[(1, 2)],
-        i[(2, 2)]
+        "  <link name=\"{link}\">\n    {inertial}\n  </link>\n  <joint name=\"{link}_joint\" type=\"fixed\">\n    \
+         <parent link=\"{parent}\"/>\n    <child link=\"{link}\"/>\n    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n  </joint>\n"
     );
     let close = robot.range().end - "</robot>".len();
     if !text[..robot.range().end].ends_with("</robot>") {

@@ -24,14 +24,24 @@ fn element<'a, 'i>(parent: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
 /// The `<inertial>` element of a body (mass m, centre of mass c, inertia I_c about c).
 fn inertial_xml(model: &Model, k: usize, indent: &str) -> String {
     let body = &model.joints()[k].body;
-    let (c, i) = (body.com(), body.inertia_com());
+    inertial_element(body.mass, &body.com(), &body.inertia_com(), indent)
+}
+
+/// An `<inertial>` element: mass `mass`, centre of mass `c`, inertia `i` about c in the link's
+/// axes; its inner lines indented by `indent` and two spaces, the closing tag by `indent`.
+pub(crate) fn inertial_element(
+    mass: f64,
+    c: &crate::spatial::Vec3,
+    i: &crate::spatial::Mat3,
+    indent: &str,
+) -> String {
     format!(
         "<inertial>\n{indent}  <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>\n{indent}  <mass value=\"{}\"/>\n{indent}  \
          <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>\n{indent}</inertial>",
         c.x,
         c.y,
         c.z,
-        body.mass,
+        mass,
         i[(0, 0)],
         i[(0, 1)],
         i[(0, 2)],
