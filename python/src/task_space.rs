@@ -69,13 +69,12 @@ pub fn with_osim<R>(
     result
 }
 
-/// Row r of a task vector or matrix in Pinocchio's order: linear first for a pose task; a
-/// position task has only its three linear rows.
+/// The task row (library order) that is row r in Pinocchio's order: Pinocchio's row r is the
+/// frame row `LINEAR_FIRST[r]` (linear first; a position task has only the three linear rows),
+/// and the task row is the one `Task::row` maps onto that frame row.
 fn row(task: Task, r: usize) -> usize {
-    match task {
-        Task::Pose => LINEAR_FIRST[r],
-        Task::Position => r,
-    }
+    let frame_row = LINEAR_FIRST[r];
+    (0..task.dim()).find(|&t| task.row(t) == frame_row).unwrap_or(r)
 }
 
 /// Writes an m × m task matrix (rows and columns in the library's order) in C order, Pinocchio's.

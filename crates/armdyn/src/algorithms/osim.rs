@@ -35,6 +35,7 @@ use super::rnea::bias_unchecked;
 
 /// Which rows of a frame's Jacobian make the task.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Task {
     /// The frame's pose: all six rows `[ω; v]`.
     #[default]

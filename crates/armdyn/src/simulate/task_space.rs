@@ -238,6 +238,7 @@ impl PoseTrajectory {
 
 /// Where the task-space controller drives its frame.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum PoseTarget {
     /// A constant pose (world frame).
     Fixed(Se3),
