@@ -27,4 +27,15 @@ def test_the_readme_python_examples_run(capsys):
             exec(compile(code, f"README.md python block {k}", "exec"), {"__name__": "__readme__"})
     finally:
         os.chdir(cwd)
-    assert "µs per state" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "shoulder_pan_joint (1001, 6) energy drift" in out
+    # an output the README shows as a comment right after its print line is what it prints
+    shown = [
+        line.removeprefix("# ")
+        for code in python_blocks()
+        for before, line in zip(code.splitlines(), code.splitlines()[1:])
+        if before.lstrip().startswith("print(") and line.startswith("# ")
+    ]
+    assert shown, "the README shows the output of a print"
+    for line in shown:
+        assert line in out, f"the README shows {line!r}, the example printed {out!r}"
