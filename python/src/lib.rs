@@ -7,6 +7,7 @@
 //! | `lagrange.rs` | `armdyn.Lagrange` (`model.lagrange`): the Euler–Lagrange route |
 //! | `payload.rs` | `Model.with_payload`, `Model.estimate_payload` (the library's payload functions) |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
+//! | `task_space.rs` | the task-space methods: arguments, workspaces, results linear first |
 //! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
 //! | `errors.rs` | library errors → `ValueError`, `armdyn.ModelError`, `FileNotFoundError`, `armdyn.SimulationError` |
@@ -17,6 +18,7 @@ mod lagrange;
 mod model;
 mod payload;
 mod simulate;
+mod task_space;
 mod view;
 
 use pyo3::prelude::*;

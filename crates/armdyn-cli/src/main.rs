@@ -7,6 +7,7 @@ mod animate;
 mod args;
 mod bench;
 mod eval;
+mod eval_frame;
 mod eval_input;
 mod eval_record;
 mod identify;
@@ -17,7 +18,9 @@ mod linearize;
 mod memory;
 mod plot;
 mod simulate;
+mod simulate_task;
 mod symbolic;
+mod task_plot;
 mod view;
 mod workspace;
 

@@ -29,6 +29,8 @@ Examples:
   armdyn simulate --controller pd-gravity --setpoint 1.0,-0.5 --kp 50,20 --kd 10,5
   armdyn simulate --controller computed-torque --setpoint 0.5,0.5 --amplitude 0.5,0.3 --frequency 0.5,1
   armdyn simulate --controller computed-torque --reference-file ref.csv   # t,q_joint1,q_joint2
+  armdyn simulate --model panda --controller task-space --target 0.4,0.2,0.5 --duration 3
+  armdyn simulate --model panda --controller task-space --target-file examples/panda_circle.csv
 
 CSV columns: t,q_<joint>...,qd_<joint>...,tau_<joint>...,kinetic_energy,potential_energy,energy
 (one row per output sample, from t = 0; tau is the torque applied at that state).";
@@ -58,6 +60,10 @@ pub enum ControllerArg {
     PdGravity,
     /// τ = M (q̈_ref + Kd ė + Kp e) + C q̇ + g + friction, with the model itself.
     ComputedTorque,
+    /// Operational-space impedance control of a frame's pose (--frame, --target or
+    /// --target-file), τ = Jᵀ (Λ (ẍ_d + Kd ė + Kp e) + μ + p) + Nᵀ τ_posture, --kp and --kd in 1/s²
+    /// and 1/s per task row (rotation x, y, z, position x, y, z).
+    TaskSpace,
     /// The model's own actuators (MJCF <actuator>): τ = Σ gear · force(ctrl, q, q̇), with the
     /// controls of --ctrl, --ctrl-file or the --keyframe (default zeros).
     Actuators,
@@ -194,6 +200,8 @@ pub struct Options {
     /// Frames per second of the animation (lowered for long runs: at most 750 frames).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
+    #[command(flatten)]
+    pub task: crate::simulate_task::TaskOptions,
 }
 
 /// The `--excitation` value: a seed, optionally for a payload's frame.
@@ -290,6 +298,9 @@ fn build_input(
     {
         crate::usage!("--ctrl and --ctrl-file need --controller actuators");
     }
+    if let Some(flag) = args.task.given().filter(|_| args.controller != Some(ControllerArg::TaskSpace)) {
+        crate::usage!("--{flag} needs --controller task-space");
+    }
     if args.controller == Some(ControllerArg::Actuators) {
         return actuator_input(args, model);
     }
@@ -301,9 +312,17 @@ fn build_input(
         ("reference-file", args.reference_file.is_some()),
         ("excitation", args.excitation.is_some()),
     ];
+    if args.controller == Some(ControllerArg::TaskSpace) {
+        if let Some((flag, _)) =
+            controller_only.iter().find(|(name, given)| *given && !["kp", "kd"].contains(name))
+        {
+            crate::usage!("--{flag} is not an option of --controller task-space");
+        }
+        return task_space_input(args, model, q0);
+    }
     let Some(kind) = args.controller else {
         if let Some((flag, _)) = controller_only.iter().find(|(_, given)| *given) {
-            crate::usage!("--{flag} needs --controller pd|pd-gravity|computed-torque");
+            crate::usage!("--{flag} needs --controller pd|pd-gravity|computed-torque|task-space");
         }
         if let Some(tau) = &args.tau {
             return Ok(Input::Constant(joint_vector("tau", tau, model)?));
@@ -330,6 +349,7 @@ fn build_input(
     }
     Ok(Input::Controller(match kind {
         ControllerArg::Actuators => return actuator_input(args, model),
+        ControllerArg::TaskSpace => return task_space_input(args, model, q0),
         ControllerArg::Pd => Controller::Pd { gains, setpoint },
         ControllerArg::PdGravity => Controller::PdGravity { gains, setpoint },
         ControllerArg::ComputedTorque => {
@@ -350,6 +370,12 @@ fn build_input(
             Controller::ComputedTorque { gains, reference }
         }
     }))
+}
+
+/// `--controller task-space`: the frame, target and gains of `--frame`, `--target`/`--target-file`,
+/// `--kp`, `--kd` and the posture options.
+fn task_space_input(args: &Options, model: &Model, q0: &[f64]) -> anyhow::Result<Input> {
+    crate::simulate_task::input(&args.task, args.kp.as_deref(), args.kd.as_deref(), model, q0)
 }
 
 /// `--controller actuators`: the model's actuators driven by `--ctrl-file`, `--ctrl`, the
@@ -393,7 +419,7 @@ fn keyframe<'m>(args: &Options, model: &'m Model) -> anyhow::Result<Option<&'m a
 }
 
 /// Formats a number for the CSV: shortest round-trip form, exponent for tiny or huge values.
-fn num(x: f64) -> String {
+pub fn num(x: f64) -> String {
     let a = x.abs();
     if a == 0.0 || (1e-4..1e15).contains(&a) {
         format!("{x}")
@@ -552,22 +578,28 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
         2.0 * crate::memory::data_bytes(n, implicit) + if implicit { 24.0 * (n * n) as f64 } else { 0.0 },
     )?;
     let input = build_input(&args, &model, &q0, fourier)?;
-    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
     let prefix = args.out.clone().unwrap_or_else(|| file_stem(&model.name));
+    let total_rows = output_intervals(args.duration, args.dt) + 1;
+    // the task-space controller's record of its frame (PREFIX_task.csv)
+    let mut tracking = crate::simulate_task::Tracking::open(&input, &model, &prefix, total_rows)?;
+    let mut sim = Simulator::new(&model, settings, input, &q0, &qd0)?;
     let csv_path = format!("{prefix}.csv");
     let file = std::fs::File::create(&csv_path).with_context(|| format!("cannot create '{csv_path}'"))?;
     let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
     // the plot and the animation get at most about 4000 samples, the first and the last among them
-    let total_rows = output_intervals(args.duration, args.dt) + 1;
     let mut recorded = match plot || animate || html.is_some() {
         true => Decimate::at_most(Trajectory::new(n), total_rows, 4000),
         false => Decimate::new(Trajectory::new(n), 0, u64::MAX),
     };
     let mut progress = Progress::new(args.duration);
     let started = std::time::Instant::now();
-    let result = sim.run_into(args.duration, &mut (&mut csv, (&mut progress, &mut recorded)));
+    let sinks = &mut (&mut csv, (&mut progress, (&mut recorded, &mut tracking)));
+    let result = sim.run_into(args.duration, sinks);
     progress.finish();
     csv.flush()?;
+    if let Some(t) = &mut tracking {
+        t.flush()?;
+    }
     let stats = result.map_err(|e| {
         let (rows, t) = (csv.rows, csv.last.0);
         e.context(format!(
@@ -580,12 +612,18 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
         crate::outln!("{line}");
     }
     crate::outln!("wrote {csv_path} ({} rows)", csv.rows);
+    if let Some(t) = &tracking {
+        crate::outln!("{}", t.report());
+    }
     let title = format!("{} — {}, Δt = {} s", model.name, integrator.name(), args.dt);
     let recorded = recorded.into_inner();
     if plot {
         let (png, svg) = (format!("{prefix}.png"), format!("{prefix}.svg"));
         crate::plot::write_plots(&model, &recorded, &title, &png, &svg)?;
         crate::outln!("wrote {png}, {svg} (plot)");
+        if let Some(t) = &tracking {
+            crate::task_plot::write_plots(&model, t, &title, &prefix)?;
+        }
     }
     if animate {
         let gif = format!("{prefix}.gif");

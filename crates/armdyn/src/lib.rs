@@ -26,6 +26,9 @@
 //! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
 //! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
 //! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
+//! | v, a, ẍ = J q̈ + J̇ q̇ of a frame | twist, spatial and classical acceleration | [`frame_velocity`], [`frame_acceleration`], [`frame_classical_acceleration`], [`frame_bias_acceleration`] | returned |
+//! | J, J̇, ∂J/∂q | a frame's Jacobian, its time derivative, the kinematic Hessian | [`frame_jacobian_time_variation`], [`kinematic_hessian`] | [`FrameJacobians`], [`KinematicHessian`] |
+//! | Λ⁻¹, Λ, μ, p, J̄, N | operational-space dynamics of a frame | [`osim_inertia_inverse`], [`osim_inertia`], [`operational_space`] | [`OperationalSpace`] |
 //!
 //! Simulation in time (Euler, semi-implicit Euler, RK4, Dormand–Prince; torques and controllers;
 //! joint limits; divergence guard) lives in [`simulate`].
@@ -94,11 +97,17 @@ pub use algorithms::derivatives::gravity::gravity_derivatives;
 pub use algorithms::derivatives::rnea::{coriolis_derivatives, rnea_derivatives};
 pub use algorithms::derivatives::{Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
+pub use algorithms::frame_motion::{
+    frame_acceleration, frame_bias_acceleration, frame_classical_acceleration, frame_jacobian_time_variation,
+    frame_velocity, FrameJacobians, TaskFrame,
+};
 pub use algorithms::gravity::{gravity, potential_energy};
+pub use algorithms::hessian::{kinematic_hessian, KinematicHessian};
 pub use algorithms::kinematics::{
     body_com_jacobian, forward_kinematics, frame_jacobian, frame_placement, joint_jacobian, joint_placement,
     placement_by_name, ReferenceFrame,
 };
+pub use algorithms::osim::{operational_space, osim_inertia, osim_inertia_inverse, OperationalSpace, Task};
 pub use algorithms::rnea::{bias, friction_torque, rnea};
 pub use data::Data;
 pub use error::{AlgorithmError, Error, Result};

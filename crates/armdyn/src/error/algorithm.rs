@@ -1,10 +1,10 @@
 //! The errors an algorithm can fail with, and nothing else: inputs of the wrong length or not
 //! finite, a singular mass matrix, a handle from another model, a workspace the machine cannot
-//! hold. Every algorithm of [`crate::algorithms`] returns this type; it converts into the crate's
+//! hold, a task-space inertia refused at a singularity or a task-space setting out of range. Every algorithm of [`crate::algorithms`] returns this type; it converts into the crate's
 //! [`Error`](super::Error) (variant for variant) where a caller mixes algorithms with loading or
 //! simulation.
 
-use super::one_line;
+use super::{one_line, Requirement};
 use thiserror::Error;
 
 /// Errors of the algorithms ([`crate::algorithms`]): each names its culprit.
@@ -62,6 +62,35 @@ pub enum AlgorithmError {
     UnknownFrame {
         /// The name asked for.
         name: String,
+    },
+    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame was asked for at (or near) a
+    /// singular configuration of its task Jacobian J.
+    #[error(
+        "the operational-space inertia of frame '{}' is refused: the smallest singular value of its \
+         {rows}-row task Jacobian is {sigma_min:e}, not above {threshold:e} (a singular configuration, \
+         where J M⁻¹ Jᵀ = Λ⁻¹ cannot be inverted); Λ⁻¹ stays defined, or give a damping",
+        one_line(frame)
+    )]
+    SingularTask {
+        /// The frame's name.
+        frame: String,
+        /// The task's dimension: 6 (pose) or 3 (position).
+        rows: usize,
+        /// The smallest singular value of the task Jacobian.
+        sigma_min: f64,
+        /// The threshold it had to exceed.
+        threshold: f64,
+    },
+    /// A setting of the task-space algorithms out of its range (the damping of Λ, the
+    /// σ_min threshold).
+    #[error("{name} = {value} must be {requirement}")]
+    TaskSetting {
+        /// The setting's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: Requirement,
     },
     /// A result the machine cannot hold: its memory could not be reserved.
     #[error(
