@@ -10,23 +10,39 @@
 use crate::args::friction_arg;
 use crate::arrays::write_row_major;
 use crate::model::{pick, write_pose, PyModel, Target};
+use crate::task_space;
 use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
 use armdyn::algorithms::regressor::joint_torque_regressor;
-use armdyn::batch::kernel;
+use armdyn::batch::{kernel, task_kernel};
 use armdyn::Friction;
 use pyo3::prelude::*;
 
-/// The `reference` argument of the Jacobians.
-fn reference_arg(reference: Option<&Bound<'_, PyAny>>) -> PyResult<ReferenceFrame> {
-    let Some(reference) = reference else { return Ok(ReferenceFrame::LocalWorldAligned) };
-    match reference.extract::<std::borrow::Cow<'_, str>>()?.as_ref() {
-        "local_world_aligned" => Ok(ReferenceFrame::LocalWorldAligned),
-        "world" => Ok(ReferenceFrame::World),
-        "local" => Ok(ReferenceFrame::Local),
-        other => Err(crate::errors::invalid(format!(
-            "unknown reference '{other}' (known: local_world_aligned, world, local)"
-        ))),
+/// A string argument, or `default` when not given.
+fn str_arg<'a>(arg: Option<&'a Bound<'_, PyAny>>, default: &'a str) -> PyResult<std::borrow::Cow<'a, str>> {
+    match arg {
+        Some(a) => Ok(std::borrow::Cow::Owned(a.extract::<String>()?)),
+        None => Ok(std::borrow::Cow::Borrowed(default)),
     }
+}
+
+/// The task-space frame (`frame`) and `reference` of the task-space methods.
+fn task_frame(
+    model: &PyModel,
+    frame: &Bound<'_, PyAny>,
+    reference: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(armdyn::TaskFrame, ReferenceFrame)> {
+    let frame = task_space::frame_arg(&model.model, &frame.extract::<std::borrow::Cow<'_, str>>()?)?;
+    Ok((frame, task_space::reference_arg(&str_arg(reference, "local_world_aligned")?)?))
+}
+
+/// `task`: "pose" (default) or "position".
+fn task_arg(task: Option<&Bound<'_, PyAny>>) -> PyResult<armdyn::Task> {
+    task_space::task_arg(&str_arg(task, "pose")?)
+}
+
+/// `damping` (a float, default 0).
+fn damping_arg(damping: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    damping.map_or(Ok(0.0), |d| d.extract::<f64>())
 }
 
 /// A frame or joint by name (`frame`).
@@ -343,7 +359,7 @@ crate::call::table! {
     /// the frame are zero.
     fn jacobian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
         let target = target_arg(this, frame)?;
-        let rf = reference_arg(reference.as_ref())?;
+        let rf = task_space::reference_arg(&str_arg(reference.as_ref(), "local_world_aligned")?)?;
         let nv = this.model.nv();
         this.eval().call(py, [("q", q)], &[6, nv], &["J"], move |m, w, [q], out| {
             let d = &mut w.data;
@@ -354,5 +370,147 @@ crate::call::table! {
             write_row_major(j, out);
             Ok(())
         })
+    };
+
+    /// The Jacobian J of a named frame or joint, rows **linear first** `[v; ω]` (Pinocchio's
+    /// order and the CLI's `frame_jacobian`; `jacobian` is angular first), in `reference`:
+    ///
+    ///     J q̇ = the frame's twist: local_world_aligned [ṗ; ω] (default), world [ṗ − ω × p; ω]
+    ///     (the body point at the world origin), local [Rᵀ ṗ; Rᵀ ω]
+    ///
+    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv) (a batch in SIMD lanes).
+    fn frame_jacobian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let nv = this.model.nv();
+        this.eval().call_kernel(py, [("q", q)], &[6, nv], task_kernel::FrameJacobian(f, rf), None)
+    };
+
+    /// The twist of a frame, J q̇ (m/s, rad/s), linear first `[v; ω]`, in `reference` (as
+    /// `frame_jacobian`).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    fn frame_velocity(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], task_kernel::FrameVelocity(f, rf), None)
+    };
+
+    /// The spatial acceleration of a frame (Pinocchio's `getFrameAcceleration`; no gravity),
+    /// linear first: d/dt of the twist in local and world, R times the local one in
+    /// local_world_aligned.
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    fn frame_acceleration(q, qd, qdd, frame; reference; *) "($self, q, qd, qdd, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let kernel = task_kernel::FrameAcceleration(f, rf);
+        this.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[6], kernel, None)
+    };
+
+    /// The classical acceleration of a frame, linear first:
+    ///
+    ///     ẍ = J q̈ + J̇ q̇ = [p̈; ω̇] in local_world_aligned   (classical = spatial + [ω′ × v′; 0])
+    ///
+    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    fn frame_classical_acceleration(q, qd, qdd, frame; reference; *) "($self, q, qd, qdd, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let kernel = task_kernel::FrameClassicalAcceleration(f, rf);
+        this.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[6], kernel, None)
+    };
+
+    /// J̇ = dJ/dt along q̇ of a frame, rows linear first (no finite differences).
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv).
+    fn frame_jacobian_dot(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let nv = this.model.nv();
+        this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6, nv], task_kernel::FrameJacobianDot(f, rf), None)
+    };
+
+    /// The bias acceleration of a frame: the classical acceleration at q̈ = 0 (J̇ q̇ in
+    /// local_world_aligned), so that the classical acceleration is J q̈ + bias. Linear first.
+    ///
+    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    fn frame_bias_acceleration(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], task_kernel::FrameBiasAcceleration(f, rf), None)
+    };
+
+    /// The kinematic Hessian of a frame, H[i, j, k] = ∂J_ij/∂q_k (rows i linear first), for J
+    /// in `reference`; Σ_k H[:, :, k] q̇_k = J̇.
+    ///
+    /// q: (nv,) or (N, nv). Returns (6, nv, nv) or (N, 6, nv, nv).
+    fn kinematic_hessian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let nv = this.model.nv();
+        this.eval().call_kernel(py, [("q", q)], &[6, nv, nv], task_kernel::FrameKinematicHessian(f, rf), None)
+    };
+
+    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame's task (`task="pose"`: 6 × 6,
+    /// linear first; `"position"`: the 3 linear rows, 3 × 3), J in `reference`. Near a
+    /// singularity (σ_min of J ≤ 1e-3) it is refused with a ValueError naming σ_min, unless
+    /// `damping` δ > 0: then Λ = (Λ⁻¹ + δ² 1)⁻¹, defined everywhere.
+    ///
+    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    fn osim_inertia(q, frame; reference; *task, damping) "($self, q, frame, reference='local_world_aligned', *, task='pose', damping=0.0)" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let (task, damping) = (task_arg(task.as_ref())?, damping_arg(damping.as_ref())?);
+        let d = task.dim();
+        this.eval().call(py, [("q", q)], &[d, d], &["the operational-space inertia"], move |m, work, [q], out| {
+            task_space::with_osim(m, task, damping, |os| {
+                let lambda = armdyn::osim_inertia(m, &mut work.data, os, q, &f, rf)?;
+                task_space::write_task_matrix(task, lambda, out);
+                Ok(())
+            })
+        })
+    };
+
+    /// The inverse operational-space inertia Λ⁻¹ = J M⁻¹ Jᵀ of a frame's task (as
+    /// `osim_inertia`), from M's sparse factor (no M⁻¹); defined at every configuration.
+    ///
+    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    fn osim_inertia_inverse(q, frame; reference; *task) "($self, q, frame, reference='local_world_aligned', *, task='pose')" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let task = task_arg(task.as_ref())?;
+        let d = task.dim();
+        this.eval().call(py, [("q", q)], &[d, d], &["the inverse operational-space inertia"], move |m, work, [q], out| {
+            task_space::with_osim(m, task, 0.0, |os| {
+                let li = armdyn::osim_inertia_inverse(m, &mut work.data, os, q, &f, rf)?;
+                task_space::write_task_matrix(task, li, out);
+                Ok(())
+            })
+        })
+    };
+
+    /// The operational-space dynamics of a frame's task at (q, q̇), `Λ ẍ + μ + p = F` for
+    /// `M q̈ + C q̇ + g = Jᵀ F` and ẍ = J q̈ + J̇ q̇ (the classical acceleration):
+    ///
+    ///     osim_inertia Λ, osim_inertia_inverse Λ⁻¹, mu μ = J̄ᵀ C q̇ − Λ J̇ q̇, p = J̄ᵀ g,
+    ///     jbar J̄ = M⁻¹ Jᵀ Λ (nv × m), null_space N = 1 − J̄ J (nv × nv)
+    ///
+    /// as a dict of arrays (task rows linear first; `task`, `damping` as `osim_inertia`).
+    /// q, qd: (nv,) or (N, nv); each array gets a leading N for a batch.
+    fn operational_space(q, qd, frame; reference; *task, damping) "($self, q, qd, frame, reference='local_world_aligned', *, task='pose', damping=0.0)" => |this, py| {
+        let (f, rf) = task_frame(this, frame, reference.as_ref())?;
+        let (task, damping) = (task_arg(task.as_ref())?, damping_arg(damping.as_ref())?);
+        let nv = this.model.nv();
+        let parts = task_space::operational_space_parts(task, nv);
+        let width = parts.last().map_or(0, |(_, at, shape)| at + shape.iter().product::<usize>());
+        let all = this.eval().call(py, [("q", q), ("qd", qd)], &[width], &["the operational-space dynamics"], move |m, work, [q, qd], out| {
+            task_space::with_osim(m, task, damping, |os| {
+                let os = armdyn::operational_space(m, &mut work.data, os, q, qd, &f, rf)?;
+                task_space::write_operational_space(task, nv, os, out);
+                Ok(())
+            })
+        })?;
+        let lead: Vec<usize> = all.getattr("shape")?.extract::<Vec<usize>>()?;
+        let lead = &lead[..lead.len() - 1];
+        let dict = pyo3::types::PyDict::new(py);
+        for (key, at, shape) in parts {
+            let size: usize = shape.iter().product();
+            let slice = pyo3::types::PySlice::new(py, at as isize, (at + size) as isize, 1);
+            let part = all.get_item((pyo3::types::PyEllipsis::get(py), slice))?;
+            let full: Vec<usize> = lead.iter().copied().chain(shape).collect();
+            dict.set_item(key, part.call_method1("reshape", (pyo3::types::PyTuple::new(py, full)?,))?)?;
+        }
+        Ok::<_, PyErr>(dict)
     };
 }

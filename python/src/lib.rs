@@ -13,6 +13,7 @@
 //! | `symbolic.rs` | `Model.symbolic`, `armdyn.ClosedForm` (the library's `symbolic`: text, LaTeX, JSON, code, SymPy) |
 //! | `log.rs` | a recorded trajectory (CSV path or arrays) as the library's `identify::Log` |
 //! | `simulate.rs` | `Model.simulate`, `armdyn.Trajectory` |
+//! | `task_space.rs` | the task-space methods: arguments, workspaces, results linear first |
 //! | `view.rs` | the 3-D page: `Trajectory.to_html`, `Trajectory._repr_html_`, `Model.view`, `armdyn.View` |
 //! | `args.rs` | arguments that are not states: friction names (the library's `FromStr`), joint vectors, paths |
 //! | `arrays.rs` | numpy in and out; batches through `armdyn::batch::par_fill` with the GIL released |
@@ -31,6 +32,7 @@ mod model;
 mod payload;
 mod simulate;
 mod symbolic;
+mod task_space;
 mod view;
 
 use pyo3::prelude::*;

@@ -1,8 +1,6 @@
-//! `armdyn.Model`: a loaded robot and every dynamics function of the library on it.
-//!
-//! Every state function accepts one state (arrays of shape `(nv,)`) or a batch (`(N, nv)`, all
-//! arguments with the same N) and returns the per-state result or a stack of them; see
-//! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
+//! `armdyn.Model`: a loaded robot, its data and copies, and the methods that are not state
+//! functions (payloads, linearisation, closed forms, simulation, the 3-D page). The state
+//! functions (one state `(nv,)` or a batch `(N, nv)`) are the rows of `dynamics.rs`.
 
 use crate::arrays::{owned_array, vector, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};

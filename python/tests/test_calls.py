@@ -20,7 +20,9 @@ STATE_FUNCTIONS = [
     "crba", "mass_matrix", "coriolis", "gravity", "bias", "rnea", "inverse_dynamics", "aba",
     "forward_dynamics", "kinetic_energy", "potential_energy", "friction_torque", "hybrid_dynamics",
     "rnea_derivatives", "aba_derivatives", "gravity_derivatives", "coriolis_derivatives", "regressor",
-    "forward_kinematics", "frame_placement", "jacobian",
+    "forward_kinematics", "frame_placement", "jacobian", "frame_jacobian", "frame_velocity",
+    "frame_acceleration", "frame_classical_acceleration", "frame_jacobian_dot", "frame_bias_acceleration",
+    "kinematic_hessian", "osim_inertia", "osim_inertia_inverse", "operational_space",
 ]
 
 

@@ -28,9 +28,14 @@ def test_the_readme_python_examples_run(capsys):
     finally:
         os.chdir(cwd)
     out = capsys.readouterr().out
-    # what the README says its examples print: a `# ...` comment line after a print
-    text = (REPO / "README.md").read_text(encoding="utf-8")
-    shown = re.findall(r"^# (max tracking error: .*)$", text, flags=re.M)
-    assert "energy drift" in out and shown, out
+    assert "shoulder_pan_joint (1001, 6) energy drift" in out
+    # an output the README shows as a comment right after its print line is what it prints
+    shown = [
+        line.removeprefix("# ")
+        for code in python_blocks()
+        for before, line in zip(code.splitlines(), code.splitlines()[1:])
+        if before.lstrip().startswith("print(") and line.startswith("# ")
+    ]
+    assert shown, "the README shows the output of a print"
     for line in shown:
-        assert line in out, (line, out)
+        assert line in out, f"the README shows {line!r}, the example printed {out!r}"

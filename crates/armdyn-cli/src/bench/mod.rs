@@ -14,7 +14,8 @@
 //! random state, so it is timed per step and left out of the batch throughput.
 //!
 //! `batch` (`bench_batch`): the algorithms with a batch kernel (rnea, crba, aba, gravity, bias,
-//! inverse_dynamics, forward_dynamics, kinetic_energy) timed per state over all N states on the
+//! inverse_dynamics, forward_dynamics, kinetic_energy, classical_acceleration,
+//! jacobian_time_variation) timed per state over all N states on the
 //! f64 path and on the SIMD lane path, one thread (and K threads with `--threads K`).
 //!
 //! Large models: one timing of an algorithm covers at most [`WORK_PER_TIMING`] units of work
@@ -26,6 +27,7 @@
 mod algs;
 mod batch;
 mod report;
+mod task;
 
 use anyhow::{bail, Context};
 use armdyn::error::ModelSpecError;
@@ -64,7 +66,10 @@ pub struct Args {
     /// friction), frame_jacobian (forward kinematics + Jacobian of the last frame),
     /// kinetic_energy, rk4_step_free (rk4_step without joint limits), rk4_step_batch (64
     /// passive simulations without joint limits stepped together in SIMD lanes, ns per
-    /// simulation step); `nle` means bias). crba fills the full symmetric M; bias = C q̇ + g.
+    /// simulation step), and the task-space algorithms on the last joint's frame in
+    /// LOCAL_WORLD_ALIGNED as the Pinocchio harness's opt-ins: osim_inverse (Λ⁻¹ = J M⁻¹ Jᵀ,
+    /// 6 × 6), classical_acceleration (J q̈ + J̇ q̇), jacobian_time_variation (J̇); `nle` means
+    /// bias). crba fills the full symmetric M; bias = C q̇ + g.
     #[arg(long, value_delimiter = ',')]
     pub algs: Option<Vec<String>>,
     /// Seed of the random states (and of a random model without its own seed).
@@ -148,10 +153,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = load(&args.model, args.seed)?;
     let algs = algorithms(&args.algs)?;
     let states = random_states(&model, &algs, &args)?;
-    let tip = model.frames().len().saturating_sub(1);
-    let timings = time_all(&model, &algs, &states, tip, args.reps)?;
+    let mut tip = task::Tip::new(&model);
+    let timings = time_all(&model, &algs, &states, &mut tip, args.reps)?;
     let splits = step_splits(&model, &timings, &states)?;
-    let throughput = throughput_table(&model, &algs, &states, tip, &args)?;
+    let throughput = throughput_table(&model, &algs, &states, &tip, &args)?;
     let lane_states = lane_states(&model, &algs, &states, &args);
     let lanes = match args.no_batch {
         true => Vec::new(),
@@ -206,7 +211,7 @@ fn time_all(
     model: &Model,
     algs: &[Alg],
     states: &[Sample],
-    tip: usize,
+    tip: &mut task::Tip,
     reps: usize,
 ) -> anyhow::Result<Vec<Timing>> {
     let mut ws = Workspace::new(model);
@@ -240,7 +245,7 @@ fn throughput_table(
     model: &Model,
     algs: &[Alg],
     states: &[Sample],
-    tip: usize,
+    tip: &task::Tip,
     args: &Args,
 ) -> anyhow::Result<Vec<(usize, Vec<f64>)>> {
     let Some(k) = args.threads else { return Ok(Vec::new()) };
