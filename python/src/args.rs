@@ -41,6 +41,16 @@ pub fn parse_friction(name: &str) -> PyResult<Friction> {
     name.parse().map_err(value_error)
 }
 
+/// Parses the identification's `method`: `"ols"`, `"wls"` or `"physical"` (the names of
+/// `identify::Method::name`).
+pub fn method_arg(method: &str) -> PyResult<armdyn::identify::Method> {
+    use armdyn::identify::Method;
+    [Method::Ols, Method::Wls, Method::Physical]
+        .into_iter()
+        .find(|m| m.name() == method)
+        .ok_or_else(|| invalid(format!("unknown method '{method}' (known: ols, wls, physical)")))
+}
+
 /// A full joint vector: shape (nv,), finite; the error names the argument and the joint.
 pub fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
     let a = extract(name, obj)?;

@@ -16,16 +16,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
 
-/// Parses the `method` argument: `"ols"`, `"wls"` or `"physical"`.
-pub fn method_arg(method: &str) -> PyResult<Method> {
-    match method {
-        "ols" => Ok(Method::Ols),
-        "wls" => Ok(Method::Wls),
-        "physical" => Ok(Method::Physical),
-        _ => Err(invalid(format!("unknown method '{method}' (known: ols, wls, physical)"))),
-    }
-}
-
 /// The result of `armdyn.identify`: the identified parameters of an arm's structure from a log.
 #[pyclass(name = "Identification", module = "armdyn", frozen)]
 pub struct PyIdentification {
@@ -52,7 +42,7 @@ pub fn identify<'py>(
     validate: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<PyIdentification> {
     let friction = crate::args::parse_friction(friction)?;
-    let method = method_arg(method)?;
+    let method = crate::args::method_arg(method)?;
     let arm = model.model.clone();
     let log = crate::log::read_log_named(py, &arm, log, "log")?;
     let held_out = validate.map(|v| crate::log::read_log_named(py, &arm, v, "validate")).transpose()?;

@@ -4,7 +4,7 @@
 
 use crate::arrays::{entries, extract, shape_str, vector};
 use crate::errors::{invalid, value_error};
-use armdyn::identify::{estimate_payload, Method, PayloadOptions};
+use armdyn::identify::{estimate_payload, PayloadOptions};
 use armdyn::spatial::{Mat3, Vec3};
 use armdyn::Model;
 use numpy::PyUntypedArrayMethods;
@@ -53,12 +53,7 @@ pub fn estimate<'py>(
     method: &str,
     friction: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
-    let method = match method {
-        "ols" => Method::Ols,
-        "wls" => Method::Wls,
-        "physical" => Method::Physical,
-        _ => return Err(invalid(format!("unknown method '{method}' (known: ols, wls, physical)"))),
-    };
+    let method = crate::args::method_arg(method)?;
     let friction = crate::args::parse_friction(friction)?;
     let log = crate::log::read_log(py, model, log)?;
     let options = PayloadOptions { method, friction };

@@ -71,7 +71,7 @@ impl Symbols {
     }
 }
 
-/// A model's closed forms with what they were derived from (see [`derive`]).
+/// A model's closed forms with what they were derived from (see [`derive()`]).
 #[derive(Clone, Debug)]
 pub struct Derived {
     /// The engine's model: its constants as numbers or parameters.
