@@ -8,7 +8,7 @@
 //! [`fill_rows`] state by state for the others), and returned as one array that
 //! owns the result buffer.
 
-use crate::call::{read_vectors, GATHER};
+use crate::call::{read_vectors, Gather};
 use crate::errors::{batch_error, invalid, value_error};
 use armdyn::algorithms::regressor::Regressor;
 use armdyn::batch::kernel::{self, Kernel, Path};
@@ -333,7 +333,7 @@ impl Evaluator<'_> {
     {
         // The common case, one state given as float64 numpy vectors and an `out` of the result's
         // shape that shares no memory with them: read and write in place.
-        let mut bufs = [[0.0; GATHER]; K];
+        let mut bufs = Gather::new::<K>();
         if let Some(slices) = read_vectors(&args, &mut bufs) {
             if let Some(values) = c_out(out, out_shape, &slices) {
                 self.eval_whole(f, slices, values).map_err(value_error)?;
@@ -384,7 +384,7 @@ impl Evaluator<'_> {
         let width: usize = out_shape.iter().product();
         // The common case, one state given as float64 numpy vectors: read them in place (or
         // gathered from their strides), without numpy's conversion.
-        let mut bufs = [[0.0; GATHER]; K];
+        let mut bufs = Gather::new::<K>();
         if let Some(slices) = read_vectors(&args, &mut bufs) {
             return self.single(py, slices, out_shape, width, fresh, f);
         }
@@ -444,10 +444,45 @@ fn new_array<'py>(
             // it is dropped, that is when no array refers to it any more.
             unsafe { PyArray::<f64, IxDyn>::borrow_from_array(view, owner.clone().into_any()) }
         }
-        // SAFETY: the array is not returned to Python before the batch has written every entry
-        // (on an error it is dropped unseen), and nothing reads an entry before writing it.
-        Fresh::Overwritten => unsafe { PyArray::<f64, IxDyn>::new(py, IxDyn(shape), false) },
+        Fresh::Overwritten => uninit_array(py, shape)?,
     })
+}
+
+/// A new C-ordered float64 array of `shape` left as allocated, by numpy's
+/// `PyArray_NewFromDescr` directly (what the `numpy` crate's `PyArray::new` calls, without its
+/// conversions of the shape: a twentieth of a single call's cost).
+#[allow(unsafe_code)]
+fn uninit_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArray<f64, IxDyn>>> {
+    use numpy::npyffi::{npy_intp, NpyTypes, PyArray_Descr, PY_ARRAY_API};
+    use numpy::{Element, PyArrayDescrMethods};
+    let mut dims = [0 as npy_intp; 8];
+    if shape.len() > dims.len() {
+        return Err(invalid(format!("internal error: a result of {} dimensions", shape.len())));
+    }
+    for (d, &n) in dims.iter_mut().zip(shape) {
+        *d = npy_intp::try_from(n).map_err(|_| invalid(format!("internal error: a dimension of {n}")))?;
+    }
+    // SAFETY: numpy's constructor with its own type, a new reference to the float64 descriptor
+    // (which it steals), `shape.len()` dimensions, no strides (C order), no data (numpy
+    // allocates it), no base. The array is not returned to Python before every entry has been
+    // written (on an error it is dropped unseen), and nothing reads an entry before writing it.
+    unsafe {
+        let descr: *mut PyArray_Descr = f64::get_dtype(py).into_dtype_ptr();
+        let subtype = numpy::npyffi::get_type_object(py, NpyTypes::PyArray_Type);
+        let nd = shape.len() as std::os::raw::c_int;
+        let ptr = PY_ARRAY_API.PyArray_NewFromDescr(
+            py,
+            subtype,
+            descr,
+            nd,
+            dims.as_mut_ptr(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+            0,
+            std::ptr::null_mut(),
+        );
+        Ok(Bound::from_owned_ptr_or_err(py, ptr)?.cast_into_unchecked())
+    }
 }
 
 /// Result buffers of large batches, reused once numpy has dropped their arrays.
@@ -457,10 +492,12 @@ fn new_array<'py>(
 /// on both cores. A batch evaluated again and again (a sampling controller, a learning loop)
 /// gets the memory of the result it dropped instead. At most [`POOL_BUFFERS`] buffers and
 /// [`POOL_MAX_BYTES`] are kept, each of at least [`POOL_MIN_BYTES`]; a buffer is reused only for
-/// a result of the same length, and only where the batch overwrites every entry.
+/// a result of the same length, and only where the batch overwrites every entry. (From 256 KiB:
+/// at 1 MiB a 20,000-state UR5 torque, 960 KB, missed the pool and cost 15 % more than with
+/// `out=`.)
 static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
 const POOL_BUFFERS: usize = 4;
-const POOL_MIN_BYTES: usize = 1 << 20;
+const POOL_MIN_BYTES: usize = 256 << 10;
 const POOL_MAX_BYTES: usize = 256 << 20;
 
 /// A buffer of the [`POOL`] of exactly `len` entries, if one is free.

@@ -308,6 +308,17 @@ pub fn required<'a, 'py>(arg: &'a Option<Bound<'py, PyAny>>, name: &str) -> PyRe
 /// The most entries a strided vector is gathered into on the stack ([`read_vector`]).
 pub const GATHER: usize = 64;
 
+/// Room on the stack for one gathered vector, left uninitialised (zeroing three of them was
+/// a memset of 1.5 KB per call, a twentieth of a call's cost).
+pub struct Gather([std::mem::MaybeUninit<f64>; GATHER]);
+
+impl Gather {
+    /// Room for `K` vectors.
+    pub fn new<const K: usize>() -> [Gather; K] {
+        std::array::from_fn(|_| Gather([std::mem::MaybeUninit::uninit(); GATHER]))
+    }
+}
+
 /// The entries of `obj` if it is a 1-D numpy array of native float64 (aligned): read in place
 /// when contiguous, else gathered from its strides into `buf` (up to [`GATHER`] entries).
 /// `None` for anything else (a list, another dtype, a longer strided vector, more dimensions):
@@ -319,7 +330,7 @@ pub const GATHER: usize = 64;
 /// that holds the GIL throughout and runs no Python code (abi3 excludes free-threaded builds),
 /// so no other thread can write the array meanwhile.
 #[allow(unsafe_code)]
-pub fn read_vector<'a>(obj: &'a Bound<'_, PyAny>, buf: &'a mut [f64; GATHER]) -> Option<&'a [f64]> {
+pub fn read_vector<'a>(obj: &'a Bound<'_, PyAny>, buf: &'a mut Gather) -> Option<&'a [f64]> {
     let py = obj.py();
     // SAFETY: a type check first; then the fields of a live numpy array, read as numpy's
     // PyArray_NDIM, PyArray_DESCR, PyArray_DIMS, PyArray_STRIDES and PyArray_DATA read them.
@@ -350,10 +361,11 @@ pub fn read_vector<'a>(obj: &'a Bound<'_, PyAny>, buf: &'a mut [f64; GATHER]) ->
             return None;
         }
         let step = stride / std::mem::size_of::<f64>() as isize;
-        for (k, x) in buf.iter_mut().take(len).enumerate() {
-            *x = *data.offset(k as isize * step);
+        for (k, x) in buf.0.iter_mut().take(len).enumerate() {
+            x.write(*data.offset(k as isize * step));
         }
-        Some(&buf[..len])
+        // the first `len` entries were written just above
+        Some(std::slice::from_raw_parts(buf.0.as_ptr().cast::<f64>(), len))
     }
 }
 
@@ -361,7 +373,7 @@ pub fn read_vector<'a>(obj: &'a Bound<'_, PyAny>, buf: &'a mut [f64; GATHER]) ->
 /// read without conversions.
 pub fn read_vectors<'a, const K: usize>(
     args: &'a [(&str, &'a Bound<'_, PyAny>); K],
-    bufs: &'a mut [[f64; GATHER]; K],
+    bufs: &'a mut [Gather; K],
 ) -> Option<[&'a [f64]; K]> {
     let mut out: [&[f64]; K] = [&[]; K];
     for ((slot, (_, obj)), buf) in out.iter_mut().zip(args.iter()).zip(bufs.iter_mut()) {

@@ -303,6 +303,7 @@ impl Error {
 /// assert_eq!(e, Error::Overflow { quantity: "tau" });
 /// assert_eq!(e.to_string(), "tau is not finite: the inputs are too large for double precision");
 /// ```
+#[inline]
 pub fn check_finite(quantity: &'static str, values: &[f64]) -> Result<()> {
     const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
     let bad = values.iter().fold(0u8, |bad, x| bad | u8::from(x.to_bits() & EXPONENT == EXPONENT));
