@@ -45,17 +45,37 @@ pub fn write_plots(
     png_path: &str,
     svg_path: &str,
 ) -> anyhow::Result<()> {
+    write_png_and_svg(
+        png_path,
+        svg_path,
+        |root| draw(root, model, rec, title),
+        |root| draw(root, model, rec, title),
+    )
+}
+
+/// Draws one figure of [`SIZE`] twice, into a bitmap written as `png_path` and into `svg_path`
+/// (plotters draws through a backend type, hence one drawing function per backend; both are
+/// the same generic function at the call site).
+pub fn write_png_and_svg<
+    E: std::fmt::Debug + std::error::Error + Send + Sync,
+    F: std::fmt::Debug + std::error::Error + Send + Sync,
+>(
+    png_path: &str,
+    svg_path: &str,
+    bitmap: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), DrawingAreaErrorKind<E>>,
+    vector: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), DrawingAreaErrorKind<F>>,
+) -> anyhow::Result<()> {
     register_fonts();
     let (w, h) = SIZE;
     let mut buf = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        draw(&root, model, rec, title).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
+        bitmap(&root).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
         root.present().map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
     }
     write_png(png_path, w, h, &buf)?;
     let root = SVGBackend::new(svg_path, SIZE).into_drawing_area();
-    draw(&root, model, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    vector(&root).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
     root.present().map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
     Ok(())
 }

@@ -6,7 +6,7 @@
 use anyhow::Context;
 use armdyn::simulate::task_space::{rotation_vector, PoseTarget, PoseTrajectory, TaskSpaceController};
 use armdyn::simulate::{Controller, Input, Sample, Sink};
-use armdyn::spatial::{Mat3, Se3, Vec3};
+use armdyn::spatial::{quaternion_rotation, Se3, Vec3};
 use armdyn::{Data, Model, TaskFrame};
 use std::io::Write;
 
@@ -110,7 +110,7 @@ pub fn input(
                         crate::usage!("--target: the quaternion qw,qx,qy,qz has length {norm}, not 1");
                     }
                     let (w, a, b, c) = (x[3] / norm, x[4] / norm, x[5] / norm, x[6] / norm);
-                    quaternion(w, a, b, c)
+                    quaternion_rotation(w, a, b, c)
                 }
                 k => crate::usage!("--target has {k} values; give x,y,z or x,y,z,qw,qx,qy,qz"),
             };
@@ -145,21 +145,6 @@ pub fn input(
 
 fn six(v: &[f64]) -> [f64; 6] {
     std::array::from_fn(|k| v[k])
-}
-
-/// The rotation of a unit quaternion (w, x, y, z).
-fn quaternion(w: f64, x: f64, y: f64, z: f64) -> Mat3 {
-    Mat3::new(
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - w * z),
-        2.0 * (x * z + w * y),
-        2.0 * (x * y + w * z),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - w * x),
-        2.0 * (x * z - w * y),
-        2.0 * (y * z + w * x),
-        1.0 - 2.0 * (x * x + y * y),
-    )
 }
 
 /// The tracking record: every sample to `PREFIX_task.csv`, the error statistics, and at most

@@ -2,13 +2,12 @@
 //! from above, the position against time, the tracking errors, and the joint angles (the
 //! null-space motion of the posture shows there).
 
-use anyhow::anyhow;
 use armdyn::Model;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::plot::{panel, register_fonts, write_png, Line, FONT, PALETTE, SIZE};
+use crate::plot::{panel, write_png_and_svg, Line, FONT, PALETTE, SIZE};
 use crate::simulate_task::Tracking;
 
 /// Writes the plot as `PREFIX_task.png` and `PREFIX_task.svg`, and says so.
@@ -19,18 +18,12 @@ pub fn write_plots<W: std::io::Write>(
     prefix: &str,
 ) -> anyhow::Result<()> {
     let (png_path, svg_path) = (&format!("{prefix}_task.png"), &format!("{prefix}_task.svg"));
-    register_fonts();
-    let (w, h) = SIZE;
-    let mut buf = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        draw(&root, model, rec, title).map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
-        root.present().map_err(|e| anyhow!("drawing the plot: {e:?}"))?;
-    }
-    write_png(png_path, w, h, &buf)?;
-    let root = SVGBackend::new(svg_path, SIZE).into_drawing_area();
-    draw(&root, model, rec, title).map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
-    root.present().map_err(|e| anyhow!("writing '{svg_path}': {e:?}"))?;
+    write_png_and_svg(
+        png_path,
+        svg_path,
+        |root| draw(root, model, rec, title),
+        |root| draw(root, model, rec, title),
+    )?;
     crate::outln!("wrote {png_path}, {svg_path} (plot of the tracking)");
     Ok(())
 }

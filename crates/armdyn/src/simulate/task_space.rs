@@ -40,7 +40,7 @@ use crate::algorithms::rnea::friction_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Requirement, Result, SimulationError, TableProblem};
 use crate::model::{Friction, Model};
-use crate::spatial::{axis_angle, Mat3, Motion, Se3, Vec3};
+use crate::spatial::{axis_angle, quaternion_rotation, Mat3, Motion, Se3, Vec3};
 use nalgebra::{DMatrix, DVector};
 
 /// The rotation vector of a rotation (the log map of SO(3)): unit axis times angle, the angle in
@@ -89,21 +89,6 @@ pub fn rotation_vector(r: &Mat3) -> Vec3 {
     } else {
         v * (2.0 / w)
     }
-}
-
-/// The rotation of a unit quaternion `(w, x, y, z)`.
-fn quaternion_rotation(w: f64, x: f64, y: f64, z: f64) -> Mat3 {
-    Mat3::new(
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - w * z),
-        2.0 * (x * z + w * y),
-        2.0 * (x * y + w * z),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - w * x),
-        2.0 * (x * z - w * y),
-        2.0 * (y * z + w * x),
-        1.0 - 2.0 * (x * x + y * y),
-    )
 }
 
 /// A path of poses through samples `t,x,y,z,qw,qx,qy,qz` (world frame): the position through a

@@ -103,6 +103,27 @@ pub fn rot_z(angle: f64) -> Mat3 {
     Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
+/// The rotation of the unit quaternion `w + x i + y j + z k` (Hamilton's convention, scalar
+/// first as written here; callers normalise):
+///
+/// ```text
+/// R = [1 − 2(y² + z²), 2(xy − wz), 2(xz + wy); 2(xy + wz), 1 − 2(x² + z²), 2(yz − wx);
+///      2(xz − wy), 2(yz + wx), 1 − 2(x² + y²)]
+/// ```
+pub fn quaternion_rotation(w: f64, x: f64, y: f64, z: f64) -> Mat3 {
+    Mat3::new(
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        1.0 - 2.0 * (x * x + y * y),
+    )
+}
+
 /// Rotation matrix from URDF roll-pitch-yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed axes x, y, z).
 pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Mat3 {
     rot_z(yaw) * rot_y(pitch) * rot_x(roll)

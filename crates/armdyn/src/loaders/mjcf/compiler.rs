@@ -3,7 +3,7 @@
 
 use super::xml::El;
 use crate::error::{Error, MjcfElement, MjcfProblem, ParseCause, Result};
-use crate::spatial::{Mat3, Vec3};
+use crate::spatial::{quaternion_rotation, Mat3, Vec3};
 
 /// What `<compiler>` says that changes the dynamics (MuJoCo's defaults where absent).
 #[derive(Clone, Debug)]
@@ -302,17 +302,7 @@ pub(crate) fn quat_matrix(q: [f64; 4]) -> Option<Mat3> {
         return None;
     }
     let [w, x, y, z] = q.map(|c| c / n);
-    Some(Mat3::new(
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - w * z),
-        2.0 * (x * z + w * y),
-        2.0 * (x * y + w * z),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - w * x),
-        2.0 * (x * z - w * y),
-        2.0 * (y * z + w * x),
-        1.0 - 2.0 * (x * x + y * y),
-    ))
+    Some(quaternion_rotation(w, x, y, z))
 }
 
 fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
