@@ -32,6 +32,20 @@ fn eval(args: &[&str], stdin: &str) -> (bool, String, String) {
     (out.status.success(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
 }
 
+/// The keys `--frame NAME --hessian` adds after the contract's, in their order.
+const FRAME_KEYS: [&str; 10] = [
+    "frame_placement",
+    "frame_jacobian",
+    "frame_velocity",
+    "frame_acceleration",
+    "frame_classical_acceleration",
+    "frame_jacobian_dot",
+    "frame_bias_acceleration",
+    "osim_inertia",
+    "osim_inertia_inverse",
+    "kinematic_hessian",
+];
+
 fn flat(v: &Value, out: &mut Vec<f64>) {
     match v {
         Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
@@ -70,22 +84,10 @@ fn the_frame_keys_follow_the_contract_in_order() {
         assert!(at.windows(2).all(|w| w[0] < w[1]), "{keys:?} out of order in {l}");
         assert!(l.find("\"potential_energy\":") < at[0], "the frame keys come after the contract's");
     };
-    let frame_keys = [
-        "frame_placement",
-        "frame_jacobian",
-        "frame_velocity",
-        "frame_acceleration",
-        "frame_classical_acceleration",
-        "frame_jacobian_dot",
-        "frame_bias_acceleration",
-        "osim_inertia",
-        "osim_inertia_inverse",
-        "kinematic_hessian",
-    ];
-    order(lines[0], &frame_keys);
+    order(lines[0], &FRAME_KEYS);
     assert!(!lines[0].contains("osim_sigma_min"), "Λ is not refused here");
     // without qdd: no accelerations (they need q̈); the rest stays
-    let without: Vec<&str> = frame_keys
+    let without: Vec<&str> = FRAME_KEYS
         .iter()
         .copied()
         .filter(|k| !k.starts_with("frame_acc") && !k.starts_with("frame_classical"))
@@ -121,19 +123,8 @@ fn only_keeps_the_frame_keys() {
     let (all, only): (Value, Value) =
         (serde_json::from_str(&all).unwrap(), serde_json::from_str(&only).unwrap());
     let keys: Vec<&str> = only.as_object().unwrap().keys().map(String::as_str).collect();
-    let mut want = vec![
-        "g",
-        "tau",
-        "frame_placement",
-        "frame_jacobian",
-        "frame_velocity",
-        "frame_acceleration",
-        "frame_classical_acceleration",
-        "frame_jacobian_dot",
-        "frame_bias_acceleration",
-        "osim_inertia",
-        "osim_inertia_inverse",
-    ];
+    // every frame key but the Hessian (not asked for)
+    let mut want = [&["g", "tau"][..], &FRAME_KEYS[..9]].concat();
     let mut sorted = keys.clone();
     sorted.sort_unstable();
     want.sort_unstable();

@@ -22,6 +22,13 @@ fn assert_one_line_error(r: &Run, code: i32, needle: &str) {
     assert!(r.stderr.contains(needle), "expected '{needle}' in: {}", r.stderr);
 }
 
+/// Runs each `(args, code, needle)` with nothing on stdin and asserts its one-line error.
+fn assert_one_line_errors(cases: &[(&[&str], i32, &str)]) {
+    for &(args, code, needle) in cases {
+        assert_one_line_error(&armdyn(args, b""), code, needle);
+    }
+}
+
 #[test]
 fn info_on_deeply_nested_xml_no_longer_aborts() {
     let dir = temp_dir("deep");
@@ -45,14 +52,12 @@ fn simulate_with_one_nan_limit_no_longer_panics() {
 
 #[test]
 fn bench_with_impossible_sizes_no_longer_aborts() {
-    let r = armdyn(&["bench", "--states", "18446744073709551615"], b"");
-    assert_one_line_error(&r, 1, "of memory available");
-    let r = armdyn(&["bench", "--model", "random:1000000"], b"");
-    assert_one_line_error(&r, 1, "of memory available");
-    let r = armdyn(&["bench", "--model", "random:10000000"], b"");
-    assert_one_line_error(&r, 2, "at most 1000000 joints");
-    let r = armdyn(&["bench", "--states", "1e9"], b"");
-    assert_one_line_error(&r, 2, "invalid value '1e9'");
+    assert_one_line_errors(&[
+        (&["bench", "--states", "18446744073709551615"], 1, "of memory available"),
+        (&["bench", "--model", "random:1000000"], 1, "of memory available"),
+        (&["bench", "--model", "random:10000000"], 2, "at most 1000000 joints"),
+        (&["bench", "--states", "1e9"], 2, "invalid value '1e9'"),
+    ]);
 }
 
 #[test]
@@ -97,10 +102,10 @@ fn eval_streams_records_of_a_large_model() {
 
 #[test]
 fn argument_errors_are_one_line() {
-    let r = armdyn(&["bench", "--statess", "3"], b"");
-    assert_one_line_error(&r, 2, "unexpected argument '--statess'");
-    let r = armdyn(&["eval", "--friction", "sticky"], b"");
-    assert_one_line_error(&r, 2, "invalid value 'sticky'");
+    assert_one_line_errors(&[
+        (&["bench", "--statess", "3"], 2, "unexpected argument '--statess'"),
+        (&["eval", "--friction", "sticky"], 2, "invalid value 'sticky'"),
+    ]);
 }
 
 #[test]

@@ -5,7 +5,9 @@
 
 mod common;
 
-use common::{armdyn_in, armdyn_output as armdyn, ok, temp_dir};
+use common::{
+    armdyn_in, armdyn_output as armdyn, assert_same_friction, info_json, ok, simulate_excitation, temp_dir,
+};
 
 fn real_urdf() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf").to_string()
@@ -15,37 +17,8 @@ fn real_urdf() -> String {
 fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
     let dir = temp_dir("ur5");
     let real = real_urdf();
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            &real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "--duration",
-            "30",
-            "--out",
-            "experiment",
-        ],
-    );
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            &real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "2",
-            "--duration",
-            "10",
-            "--out",
-            "held_out",
-        ],
-    );
+    simulate_excitation(&dir, &real, None, "30", "experiment");
+    simulate_excitation(&dir, &real, Some("2"), "10", "held_out");
     let report = ok(
         &dir,
         &[
@@ -87,19 +60,10 @@ fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
     assert_eq!(json["physically_consistent"], true);
     assert_eq!(json["bodies"].as_array().unwrap().len(), 6);
     assert!(json["base_parameters"].as_array().unwrap().len() >= 30);
-    let info = |model: &str| -> serde_json::Value {
-        serde_json::from_str(&ok(&dir, &["info", "--model", model, "--json"])).unwrap()
-    };
-    let (got, want) = (info("ur5_identified.urdf"), info(&real));
+    let (got, want) = (info_json(&dir, "ur5_identified.urdf"), info_json(&dir, &real));
     // the total mass is identifiable only in part (the base link's and the shoulder's mass do not
     // enter a vertical first axis); the friction of every joint is
-    for k in 0..6 {
-        let (a, b) = (&got["joint_details"][k], &want["joint_details"][k]);
-        for key in ["damping", "friction"] {
-            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
-            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
-        }
-    }
+    assert_same_friction(&got, &want);
     let png = std::fs::read(dir.join("id.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
@@ -216,8 +180,7 @@ fn identify_errors_name_the_culprit() {
 #[test]
 fn the_regressor_through_the_cli_times_the_parameters_is_the_torque() {
     let dir = temp_dir("regressor");
-    let info: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", "ur5", "--json"])).unwrap();
+    let info = info_json(&dir, "ur5");
     let pi: Vec<f64> = info["parameters"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert_eq!(pi.len(), 60);
     let state =

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{armdyn_in, fails, ok, temp_dir};
+use common::{armdyn_in, assert_same_friction, fails, info_json, ok, simulate_excitation, temp_dir};
 use std::path::Path;
 
 const TOOL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_tool.urdf");
@@ -24,39 +24,9 @@ fn torque(dir: &Path, model: &str) -> Vec<f64> {
 #[test]
 fn a_tool_on_the_ur5_is_estimated_from_a_payload_excitation_and_written_as_a_link() {
     let dir = temp_dir("ur5");
-    let sim = ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "payload:tool0",
-            "--duration",
-            "10",
-            "--out",
-            "log",
-        ],
-    );
+    let sim = simulate_excitation(&dir, TOOL, Some("payload:tool0"), "10", "log");
     assert!(sim.contains("excitation for a payload on tool0: condition number"), "{sim}");
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "2",
-            "--duration",
-            "5",
-            "--out",
-            "held_out",
-        ],
-    );
+    simulate_excitation(&dir, TOOL, Some("2"), "5", "held_out");
     let report = ok(
         &dir,
         &[
@@ -114,22 +84,7 @@ fn the_friction_is_refitted_with_the_payload_and_written_into_the_urdf() {
     let real = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf");
     // the perturbed UR5 with its friction, no payload: the estimate is (nearly) nothing, the
     // friction the real arm's, and the report must say what the log cannot see or give a tiny mass
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "payload:tool0",
-            "--duration",
-            "10",
-            "--out",
-            "log",
-        ],
-    );
+    simulate_excitation(&dir, real, Some("payload:tool0"), "10", "log");
     let report = ok(
         &dir,
         &[
@@ -153,39 +108,13 @@ fn the_friction_is_refitted_with_the_payload_and_written_into_the_urdf() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("p.json")).unwrap()).unwrap();
     assert!(json["mass"]["value"].as_f64().unwrap().abs() < 1e-3, "{}", json["mass"]);
     assert_eq!(json["friction"]["damping"].as_array().unwrap().len(), 6);
-    let info: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", "out.urdf", "--json"])).unwrap();
-    let want: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", real, "--json"])).unwrap();
-    for k in 0..6 {
-        for key in ["damping", "friction"] {
-            let (x, y) = (
-                info["joint_details"][k][key].as_f64().unwrap(),
-                want["joint_details"][k][key].as_f64().unwrap(),
-            );
-            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
-        }
-    }
+    assert_same_friction(&info_json(&dir, "out.urdf"), &info_json(&dir, real));
 }
 
 #[test]
 fn payload_errors_name_the_culprit() {
     let dir = temp_dir("errors");
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "--duration",
-            "0.5",
-            "--out",
-            "log",
-        ],
-    );
+    simulate_excitation(&dir, TOOL, None, "0.5", "log");
     let err = fails(&dir, &["identify", "--model", "ur5", "--data", "log.csv", "--payload", "nowhere"], 1);
     assert!(err.contains("no frame or joint named 'nowhere'"), "{err}");
     let err = fails(&dir, &["identify", "--model", "ur5", "--data", "log.csv", "--payload", "base_link"], 1);

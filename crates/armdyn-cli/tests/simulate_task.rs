@@ -22,6 +22,9 @@ fn simulate(name: &str, args: &[&str]) -> (i32, String, String, PathBuf) {
     (out.status.code().unwrap_or(-1), text(&out.stdout), text(&out.stderr), dir)
 }
 
+/// The Panda's hand under the task-space controller: the options every run here starts with.
+const HAND: [&str; 6] = ["--model", "panda", "--controller", "task-space", "--frame", "panda_hand_tcp"];
+
 /// The number after `key` in the report.
 fn number_after(text: &str, key: &str) -> f64 {
     let at = text.find(key).unwrap_or_else(|| panic!("no '{key}' in {text}")) + key.len();
@@ -36,24 +39,22 @@ fn the_hand_follows_the_circle_and_the_record_says_how_well() {
     let (code, out, err, dir) = simulate(
         "circle",
         &[
-            "--model",
-            "panda",
-            "--controller",
-            "task-space",
-            "--frame",
-            "panda_hand_tcp",
-            "--target-file",
-            csv.to_str().unwrap(),
-            "--q0",
-            READY,
-            "--posture",
-            "0,-0.7853981633974483,0.8,-2.356194490192345,0,1.5707963267948966,0.7853981633974483",
-            "--duration",
-            "2",
-            "--plot",
-            "--out",
-            "circle",
-        ],
+            &HAND[..],
+            &[
+                "--target-file",
+                csv.to_str().unwrap(),
+                "--q0",
+                READY,
+                "--posture",
+                "0,-0.7853981633974483,0.8,-2.356194490192345,0,1.5707963267948966,0.7853981633974483",
+                "--duration",
+                "2",
+                "--plot",
+                "--out",
+                "circle",
+            ],
+        ]
+        .concat(),
     );
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("tracking error of 'panda_hand_tcp' (2001 samples)"), "{out}");
@@ -83,21 +84,19 @@ fn a_distant_reachable_pose_is_reached_within_the_joint_limits() {
     let (code, out, err, _) = simulate(
         "reach",
         &[
-            "--model",
-            "panda",
-            "--controller",
-            "task-space",
-            "--frame",
-            "panda_hand_tcp",
-            "--q0",
-            READY,
-            "--target",
-            "0.25,0.45,0.3,0,0.7071068,0.7071068,0",
-            "--duration",
-            "4",
-            "--out",
-            "reach",
-        ],
+            &HAND[..],
+            &[
+                "--q0",
+                READY,
+                "--target",
+                "0.25,0.45,0.3,0,0.7071068,0.7071068,0",
+                "--duration",
+                "4",
+                "--out",
+                "reach",
+            ],
+        ]
+        .concat(),
     );
     assert_eq!(code, 0, "{err}");
     assert!(number_after(&out, "position max") > 0.4, "{out}");

@@ -81,3 +81,36 @@ pub fn fails(dir: &Path, args: &[&str], code: i32) -> String {
     assert_eq!(err.lines().count(), 1, "one line: {err}");
     err
 }
+
+/// `armdyn simulate` of `model` under computed torque along an excitation (`--excitation` with
+/// `excitation` as its value, or bare for the default), `duration` seconds, into `out`.csv; its
+/// stdout.
+pub fn simulate_excitation(
+    dir: &Path,
+    model: &str,
+    excitation: Option<&str>,
+    duration: &str,
+    out: &str,
+) -> String {
+    let mut args = vec!["simulate", "--model", model, "--controller", "computed-torque", "--excitation"];
+    args.extend(excitation);
+    args.extend(["--duration", duration, "--out", out]);
+    ok(dir, &args)
+}
+
+/// `armdyn info --model MODEL --json` in `dir`, parsed.
+pub fn info_json(dir: &Path, model: &str) -> serde_json::Value {
+    serde_json::from_str(&ok(dir, &["info", "--model", model, "--json"])).unwrap()
+}
+
+/// The viscous (`damping`) and Coulomb (`friction`) coefficients of the first six joints of two
+/// `info --json` records agree to 1e-3 (relative above 1).
+pub fn assert_same_friction(got: &serde_json::Value, want: &serde_json::Value) {
+    for k in 0..6 {
+        let (a, b) = (&got["joint_details"][k], &want["joint_details"][k]);
+        for key in ["damping", "friction"] {
+            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
+        }
+    }
+}
