@@ -9,13 +9,7 @@ use armdyn::*;
 use serde_json::Value;
 
 mod common;
-use common::tol;
-
-fn read_json(path: &std::path::Path) -> Value {
-    let text =
-        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
+use common::{in_model_order, read_json, tol};
 
 fn vector(v: &Value) -> Vec<f64> {
     v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(|x| x.as_f64().unwrap()).collect()
@@ -49,14 +43,7 @@ fn derivatives_agree_with_pinocchio_on_all_ten_arms() {
             .iter()
             .map(|j| model.joint_index(j["name"].as_str().unwrap()).unwrap())
             .collect();
-        let to_model = |v: &Value| {
-            let v = vector(v);
-            let mut out = vec![0.0; n];
-            for k in 0..n {
-                out[perm[k]] = v[k];
-            }
-            out
-        };
+        let to_model = |v: &Value| in_model_order(&vector(v), &perm);
         let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         let cases = states["cases"].as_array().unwrap();
         let dcases = derivs["cases"].as_array().unwrap();

@@ -6,10 +6,10 @@
 
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::*;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 mod common;
-use common::tol;
+use common::{assert_close_mat, assert_close_vec, tol};
 
 fn models() -> Vec<Model> {
     let mut out = Vec::new();
@@ -30,25 +30,6 @@ fn models() -> Vec<Model> {
         out.push(random_model(&chain).unwrap());
     }
     out
-}
-
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-fn assert_close_mat(a: &DMatrix<f64>, b: &DMatrix<f64>, rel: f64, what: &str) {
-    let scale = 1.0 + max_abs(a).max(max_abs(b));
-    let err = max_abs(&(a - b));
-    assert!(err <= rel * scale, "{what}: max difference {err:e} (scale {scale:e})\n{a}\n{b}");
-}
-
-fn assert_close_vec(a: &DVector<f64>, b: &DVector<f64>, rel: f64, what: &str) {
-    assert_close_mat(
-        &DMatrix::from_column_slice(a.len(), 1, a.as_slice()),
-        &DMatrix::from_column_slice(b.len(), 1, b.as_slice()),
-        rel,
-        what,
-    );
 }
 
 #[test]

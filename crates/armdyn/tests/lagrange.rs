@@ -13,8 +13,8 @@ use nalgebra::{DMatrix, DVector};
 
 mod common;
 mod lagrange_support;
-use common::{tol, Rng};
-use lagrange_support::{assert_close, assert_close_mat, assert_close_vec};
+use common::{assert_close_mat, assert_close_vec, tol, Rng};
+use lagrange_support::assert_close;
 
 /// Random chains and trees of every joint kind, up to 15 joints (kept small: this route is
 /// O(n⁴) and the tests run in debug builds).

@@ -3,12 +3,15 @@
 //! built-in arm, for every kernel; per-state errors inside a lane group; the remainder; L ≠ LANES.
 
 use armdyn::batch::kernel::{
-    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, Kernel,
-    KineticEnergy, MassMatrix, Path, PotentialEnergy,
+    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, KineticEnergy,
+    MassMatrix, Path, PotentialEnergy,
 };
 use armdyn::scalar::{Lanes, Real, LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Data, Error, Friction, Model};
+
+mod lanes_support;
+use lanes_support::check_bits;
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -34,38 +37,14 @@ fn models() -> Vec<Model> {
 /// `n` random states (q, qd, qdd, tau) as row-major N × nv arrays; some velocities exactly zero
 /// so that the Coulomb term's three branches all occur inside one lane group.
 fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 4] {
-    let mut rng = SplitMix64::new(seed);
-    let mut out: [Vec<f64>; 4] = Default::default();
-    for k in 0..n {
-        let (q, mut qd, qdd, tau) = random_state(model, &mut rng);
-        if k % 3 == 1 && !qd.is_empty() {
-            qd[k % model.nv()] = 0.0;
-        }
-        for (o, v) in out.iter_mut().zip([q, qd, qdd, tau]) {
-            o.extend(v);
+    let mut out = lanes_support::states(model, n, seed);
+    let nv = model.nv();
+    if nv > 0 {
+        for k in (1..n).step_by(3) {
+            out[1][k * nv + k % nv] = 0.0;
         }
     }
     out
-}
-
-fn check_bits<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, what: &str) {
-    let w = kernel.width(model);
-    let (mut scalar, mut lanes, mut par) = (vec![0.0; n * w], vec![1.0; n * w], vec![2.0; n * w]);
-    fill(model, kernel, inputs, &mut scalar, Path::Scalar)
-        .unwrap_or_else(|(k, e)| panic!("{what}, state {k}: {e}"));
-    fill(model, kernel, inputs, &mut lanes, Path::Lanes).unwrap();
-    par_fill(model, kernel, inputs, &mut par, Path::Lanes).unwrap();
-    for (i, ((s, l), p)) in scalar.iter().zip(&lanes).zip(&par).enumerate() {
-        assert_eq!(
-            s.to_bits(),
-            l.to_bits(),
-            "{what} on {}: state {}, entry {}: {s:e} vs {l:e}",
-            model.name,
-            i / w,
-            i % w
-        );
-        assert_eq!(l.to_bits(), p.to_bits(), "{what} on {}: par_fill differs at {i}", model.name);
-    }
 }
 
 #[test]

@@ -9,20 +9,10 @@ use armdyn::*;
 use nalgebra::{DMatrix, DVector};
 
 mod common;
-use common::tol;
+use common::{assert_close_mat, tol};
 
 fn models_dir() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../../models").to_string()
-}
-
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-fn assert_close(a: &DMatrix<f64>, b: &DMatrix<f64>, t: f64, what: &str) {
-    let scale = 1.0 + max_abs(a).max(max_abs(b));
-    let err = max_abs(&(a - b));
-    assert!(err <= t * scale, "{what}: difference {err:e} (scale {scale:e})\n{a}\n{b}");
 }
 
 fn col(v: &DVector<f64>) -> DMatrix<f64> {
@@ -48,14 +38,14 @@ fn assert_same_dynamics(a: &Model, b: &Model, armature_diff: &[f64], seed: u64, 
     for _ in 0..20 {
         let (q, qd, qdd) = state(n, &mut rng);
         let ma = crba(a, &mut da, &q).unwrap() - &arm;
-        assert_close(&ma, crba(b, &mut db, &q).unwrap(), tol::SAME_ARM, &format!("{what}: M"));
-        assert_close(
+        assert_close_mat(&ma, crba(b, &mut db, &q).unwrap(), tol::SAME_ARM, &format!("{what}: M"));
+        assert_close_mat(
             coriolis(a, &mut da, &q, &qd).unwrap(),
             coriolis(b, &mut db, &q, &qd).unwrap(),
             tol::SAME_ARM,
             &format!("{what}: C"),
         );
-        assert_close(
+        assert_close_mat(
             &col(gravity(a, &mut da, &q).unwrap()),
             &col(gravity(b, &mut db, &q).unwrap()),
             tol::SAME_ARM,
@@ -63,7 +53,7 @@ fn assert_same_dynamics(a: &Model, b: &Model, armature_diff: &[f64], seed: u64, 
         );
         let ta = rnea(a, &mut da, &q, &qd, &qdd, Friction::None).unwrap()
             - &arm * DVector::from_column_slice(&qdd);
-        assert_close(
+        assert_close_mat(
             &col(&ta),
             &col(rnea(b, &mut db, &q, &qd, &qdd, Friction::None).unwrap()),
             tol::SAME_ARM,
@@ -351,10 +341,15 @@ fn branching_tree_urdf_order_defaults_and_invariants() {
         let (q, qd, qdd) = state(4, &mut rng);
         let tau = rnea(&m, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
         let back = aba(&m, &mut data, &q, &qd, tau.as_slice(), Friction::None).unwrap().clone();
-        assert_close(&col(&back), &col(&DVector::from_vec(qdd.clone())), tol::SOLVE, "aba(rnea)");
+        assert_close_mat(&col(&back), &col(&DVector::from_vec(qdd.clone())), tol::SOLVE, "aba(rnea)");
         let mm = crba(&m, &mut data, &q).unwrap().clone();
         let b = bias(&m, &mut data, &q, &qd).unwrap().clone();
-        assert_close(&col(&(&mm * DVector::from_vec(qdd) + b)), &col(&tau), tol::ALGEBRAIC, "M qdd + bias");
+        assert_close_mat(
+            &col(&(&mm * DVector::from_vec(qdd) + b)),
+            &col(&tau),
+            tol::ALGEBRAIC,
+            "M qdd + bias",
+        );
     }
 }
 
@@ -382,10 +377,10 @@ fn prismatic_urdf_matches_the_cart_pendulum_closed_form() {
         let M = DMatrix::from_row_slice(2, 2, &[m1 + m2, -m2 * l * c, -m2 * l * c, m2 * l * l]);
         let g = DVector::from_vec(vec![0.0, m2 * g0 * l * s]);
         let cqd = DVector::from_vec(vec![m2 * l * s * qd[1] * qd[1], 0.0]);
-        assert_close(crba(&m, &mut data, &q).unwrap(), &M, tol::ALGEBRAIC, "M");
-        assert_close(&col(gravity(&m, &mut data, &q).unwrap()), &col(&g), tol::ALGEBRAIC, "g");
+        assert_close_mat(crba(&m, &mut data, &q).unwrap(), &M, tol::ALGEBRAIC, "M");
+        assert_close_mat(&col(gravity(&m, &mut data, &q).unwrap()), &col(&g), tol::ALGEBRAIC, "g");
         let tau = &M * DVector::from_vec(qdd.clone()) + &cqd + &g;
-        assert_close(
+        assert_close_mat(
             &col(rnea(&m, &mut data, &q, &qd, &qdd, Friction::None).unwrap()),
             &col(&tau),
             tol::ALGEBRAIC,

@@ -12,18 +12,12 @@ use serde_json::Value;
 use std::path::PathBuf;
 
 mod common;
-use common::tol;
+use common::{read_json, tol};
 
 fn reference_dir() -> PathBuf {
     let dir = common::reference_dir();
     assert!(dir.join("index.json").is_file(), "the Pinocchio reference data is missing: {}", dir.display());
     dir
-}
-
-fn read_json(path: &PathBuf) -> Value {
-    let text =
-        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 fn num(v: &Value) -> f64 {

@@ -11,6 +11,8 @@ use armdyn::Friction;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod common;
+
 struct Counting;
 
 thread_local! {
@@ -129,9 +131,8 @@ fn joint_limit_stops_and_held_joints_allocate_nothing() {
 /// Euler's finite-difference Jacobian of the law included), on a path and on a fixed pose.
 #[test]
 fn the_task_space_controller_allocates_nothing() {
-    use armdyn::simulate::task_space::{PoseTarget, PoseTrajectory, TaskSpaceController};
-    let model = armdyn::load_model("panda").unwrap();
-    let hand = armdyn::TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
+    use armdyn::simulate::task_space::{PoseTarget, PoseTrajectory};
+    let (model, hand) = common::panda_hand::model();
     let q0 = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
     let csv =
         "t,x,y,z,qw,qx,qy,qz\n0,0.307,0,0.487,0,1,0,0\n0.5,0.35,0.05,0.45,0,1,0,0\n1,0.3,0.1,0.5,0,1,0,0\n";
@@ -139,16 +140,7 @@ fn the_task_space_controller_allocates_nothing() {
         PoseTarget::Path(PoseTrajectory::from_csv(csv, "path").unwrap()),
         PoseTarget::Fixed(armdyn::spatial::Se3::identity()),
     ] {
-        let c = TaskSpaceController {
-            frame: hand,
-            target,
-            kp: [100.0; 6],
-            kd: [20.0; 6],
-            posture: q0.to_vec(),
-            posture_kp: vec![10.0; 7],
-            posture_kd: vec![5.0; 7],
-            damping: 1e-3,
-        };
+        let c = common::panda_hand::controller(hand, target, &q0);
         for integrator in Integrator::ALL {
             let s = Settings { integrator, dt: 1e-3, ..Settings::default() };
             let input = Input::Controller(Controller::TaskSpace(Box::new(c.clone())));

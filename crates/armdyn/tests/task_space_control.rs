@@ -10,27 +10,11 @@ use armdyn::spatial::{axis_angle, Se3, Vec3};
 use armdyn::*;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
+mod common;
+use common::panda_hand::{self, controller};
+
 /// The Panda's "ready" posture: the hand at (0.307, 0, 0.487) pointing down.
 const READY: [f64; 7] = [0.0, -FRAC_PI_4, 0.0, -3.0 * FRAC_PI_4, 0.0, FRAC_PI_2, FRAC_PI_4];
-
-fn panda() -> (Model, TaskFrame) {
-    let model = load_model("panda").unwrap();
-    let hand = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
-    (model, hand)
-}
-
-fn controller(hand: TaskFrame, target: PoseTarget, posture: &[f64]) -> TaskSpaceController {
-    TaskSpaceController {
-        frame: hand,
-        target,
-        kp: [100.0; 6],
-        kd: [20.0; 6],
-        posture: posture.to_vec(),
-        posture_kp: vec![10.0; 7],
-        posture_kd: vec![5.0; 7],
-        damping: 1e-3,
-    }
-}
 
 fn pose_at(model: &Model, frame: &TaskFrame, q: &[f64]) -> Se3 {
     let mut data = Data::new(model);
@@ -75,7 +59,7 @@ fn run(
 
 #[test]
 fn converges_on_a_reachable_pose_from_a_distant_start_within_the_joint_limits() {
-    let (model, hand) = panda();
+    let (model, hand) = panda_hand::model();
     // the target: the hand's pose at a far posture (0.58 m and 100° away from the start)
     let far = [1.2, 0.3, -0.4, -1.6, 0.5, 2.2, -0.3];
     let target = pose_at(&model, &hand, &far);
@@ -95,7 +79,7 @@ fn converges_on_a_reachable_pose_from_a_distant_start_within_the_joint_limits() 
 
 #[test]
 fn follows_a_circle_while_the_posture_moves_the_elbow_in_the_null_space() {
-    let (model, hand) = panda();
+    let (model, hand) = panda_hand::model();
     let path = PoseTrajectory::from_csv_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../examples/panda_circle.csv"
@@ -119,7 +103,7 @@ fn follows_a_circle_while_the_posture_moves_the_elbow_in_the_null_space() {
 fn the_null_space_torque_changes_nothing_at_the_hand() {
     // τ = Jᵀ F + Nᵀ τ_0: the hand's acceleration does not depend on τ_0 (J M⁻¹ Nᵀ = 0), here
     // through the forward dynamics of two controllers that differ in their posture only
-    let (model, hand) = panda();
+    let (model, hand) = panda_hand::model();
     let q = [0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.1];
     let qd = [0.2, -0.1, 0.3, 0.1, -0.2, 0.4, 0.1];
     let target = PoseTarget::Fixed(pose_at(&model, &hand, &READY));
@@ -153,7 +137,7 @@ fn the_null_space_torque_changes_nothing_at_the_hand() {
 
 #[test]
 fn every_integrator_runs_the_controller() {
-    let (model, hand) = panda();
+    let (model, hand) = panda_hand::model();
     let target = Se3::new(pose_at(&model, &hand, &READY).rot, Vec3::new(0.4, 0.2, 0.4));
     let c = controller(hand, PoseTarget::Fixed(target), &READY);
     for integrator in Integrator::ALL {
@@ -186,7 +170,7 @@ fn the_rotation_error_is_the_log_map() {
 
 #[test]
 fn bad_settings_and_pose_tables_are_errors_naming_the_culprit() {
-    let (model, hand) = panda();
+    let (model, hand) = panda_hand::model();
     let good = controller(hand, PoseTarget::Fixed(Se3::identity()), &READY);
     let start = |c: TaskSpaceController| {
         Simulator::new(

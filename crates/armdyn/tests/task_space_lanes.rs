@@ -4,11 +4,14 @@
 //! a lane group is named by its index.
 
 use armdyn::algorithms::frame_motion::{linear_first, LINEAR_FIRST};
-use armdyn::batch::kernel::{fill, par_fill, Kernel, Path};
+use armdyn::batch::kernel::{fill, Path};
 use armdyn::batch::task_kernel::*;
 use armdyn::scalar::LANES;
-use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::testing::{random_model, RandomModelOptions};
 use armdyn::*;
+
+mod lanes_support;
+use lanes_support::{check_bits, states};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -25,48 +28,12 @@ fn models() -> Vec<Model> {
 const REFERENCES: [ReferenceFrame; 3] =
     [ReferenceFrame::World, ReferenceFrame::LocalWorldAligned, ReferenceFrame::Local];
 
-/// `n` random states as row-major N × nv arrays (q, q̇, q̈).
-fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 3] {
-    let mut rng = SplitMix64::new(seed);
-    let mut out: [Vec<f64>; 3] = Default::default();
-    for _ in 0..n {
-        let (q, qd, qdd, _) = random_state(model, &mut rng);
-        for (o, v) in out.iter_mut().zip([q, qd, qdd]) {
-            o.extend(v);
-        }
-    }
-    out
-}
-
-/// Runs `kernel` on the f64 path, the lane path and the parallel lane path; asserts equal bits
-/// and returns the f64 result.
-fn check_bits<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, what: &str) -> Vec<f64> {
-    let w = kernel.width(model);
-    let (mut scalar, mut lanes, mut par) = (vec![0.0; n * w], vec![1.0; n * w], vec![2.0; n * w]);
-    fill(model, kernel, inputs, &mut scalar, Path::Scalar)
-        .unwrap_or_else(|(k, e)| panic!("{what}, state {k}: {e}"));
-    fill(model, kernel, inputs, &mut lanes, Path::Lanes).unwrap();
-    par_fill(model, kernel, inputs, &mut par, Path::Lanes).unwrap();
-    for (i, ((s, l), p)) in scalar.iter().zip(&lanes).zip(&par).enumerate() {
-        assert_eq!(
-            s.to_bits(),
-            l.to_bits(),
-            "{what} on {}: state {}, entry {}: {s:e} vs {l:e}",
-            model.name,
-            i / w,
-            i % w
-        );
-        assert_eq!(l.to_bits(), p.to_bits(), "{what} on {}: par_fill differs at {i}", model.name);
-    }
-    scalar
-}
-
 #[test]
 fn every_task_space_kernel_gives_the_scalar_bits_and_the_library_values() {
     let n = 2 * LANES + 3;
     for model in models() {
         let nv = model.nv();
-        let [q, qd, qdd] = states(&model, n, 5);
+        let [q, qd, qdd, _] = states(&model, n, 5);
         let (q, qd, qdd) = (&q[..], &qd[..], &qdd[..]);
         let frames =
             [TaskFrame::of_joint(&model, nv - 1).unwrap(), TaskFrame::of_joint(&model, nv / 2).unwrap()];
@@ -144,7 +111,7 @@ fn every_task_space_kernel_gives_the_scalar_bits_and_the_library_values() {
 fn a_bad_state_in_a_lane_group_is_named() {
     let model = load_model("panda").unwrap();
     let n = LANES + 2;
-    let [q, mut qd, qdd] = states(&model, n, 9);
+    let [q, mut qd, qdd, _] = states(&model, n, 9);
     qd[7 * (n / 2) + 3] = f64::NAN;
     let frame = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
     let kernel = FrameClassicalAcceleration(frame, ReferenceFrame::LocalWorldAligned);

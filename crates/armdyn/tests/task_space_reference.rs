@@ -17,6 +17,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 mod common;
+use common::{in_model_order, read_json};
 
 /// Arrays compared at this bound relative to their largest entry (Λ too, though the data's
 /// README allows it 1e-6: it inverts matrices of condition number up to 1e7).
@@ -24,12 +25,6 @@ const TOL: f64 = 1e-9;
 
 fn data_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-taskspace"))
-}
-
-fn read_json(path: &PathBuf) -> Value {
-    let text =
-        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 fn flat(v: &Value, out: &mut Vec<f64>) {
@@ -133,14 +128,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
             perm[j["idx_v"].as_u64().unwrap() as usize] = k;
         }
         assert!(perm.iter().all(|&k| k < n), "{name}: joints do not cover the dofs");
-        let to_model = |v: &Value| {
-            let v = numbers(v);
-            let mut out = vec![0.0; n];
-            for c in 0..n {
-                out[perm[c]] = v[c];
-            }
-            out
-        };
+        let to_model = |v: &Value| in_model_order(&numbers(v), &perm);
         let frame_name = json["frame"]["name"].as_str().unwrap();
         let frame = TaskFrame::by_name(&model, frame_name).unwrap();
         let parent = json["frame"]["parent_joint"].as_str().unwrap();

@@ -10,11 +10,46 @@ pub fn reference_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio"))
 }
 
+/// A JSON file of the reference data, parsed; a missing or malformed file names itself.
+pub fn read_json(path: &std::path::Path) -> serde_json::Value {
+    let text =
+        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A reference vector in the model's dof order: entry `k` of `v` (the peer's order) is dof
+/// `perm[k]`.
+pub fn in_model_order(v: &[f64], perm: &[usize]) -> Vec<f64> {
+    let mut out = vec![0.0; perm.len()];
+    for (k, &dof) in perm.iter().enumerate() {
+        out[dof] = v[k];
+    }
+    out
+}
+
 /// The URDF of a reference robot: `urdf_file` of `index.json` (`urdf/NAME.urdf`) names a file of
 /// the library's embedded robots (`crates/armdyn/robots/`), the same bytes Pinocchio loaded.
 pub fn reference_urdf(urdf_file: &str) -> std::path::PathBuf {
     let name = std::path::Path::new(urdf_file).file_name().expect("urdf_file names a file");
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/robots")).join(name)
+}
+
+fn max_abs(m: &nalgebra::DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// `max |a − b| ≤ rel (1 + max(|a|, |b|))`, with the culprit in the message.
+pub fn assert_close_mat(a: &nalgebra::DMatrix<f64>, b: &nalgebra::DMatrix<f64>, rel: f64, what: &str) {
+    assert_eq!(a.shape(), b.shape(), "{what}: shapes differ");
+    let scale = 1.0 + max_abs(a).max(max_abs(b));
+    let err = max_abs(&(a - b));
+    assert!(err <= rel * scale, "{what}: max difference {err:e} (scale {scale:e})\n{a}\n{b}");
+}
+
+/// [`assert_close_mat`] of two vectors (as columns).
+pub fn assert_close_vec(a: &nalgebra::DVector<f64>, b: &nalgebra::DVector<f64>, rel: f64, what: &str) {
+    let col = |v: &nalgebra::DVector<f64>| nalgebra::DMatrix::from_column_slice(v.len(), 1, v.as_slice());
+    assert_close_mat(&col(a), &col(b), rel, what);
 }
 
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
@@ -89,5 +124,33 @@ pub mod planar2 {
         let gv = [g * (m1 + m2) * l1 * c1 + g * m2 * l2 * c12, g * m2 * l2 * c12];
         let p = g * (m1 + m2) * l1 * s1 + g * m2 * l2 * s12;
         Case { params, q, qd, m, c, g: gv, p, h }
+    }
+}
+
+/// The Panda's hand (`panda_hand_tcp`) under the task-space controller with the tests' gains.
+pub mod panda_hand {
+    use armdyn::simulate::task_space::{PoseTarget, TaskSpaceController};
+    use armdyn::{load_model, Model, TaskFrame};
+
+    /// The Panda and its hand frame.
+    pub fn model() -> (Model, TaskFrame) {
+        let model = load_model("panda").unwrap();
+        let hand = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
+        (model, hand)
+    }
+
+    /// The controller of `hand` toward `target` with the null-space posture `posture`: gains
+    /// 100 and 20 in the task space, 10 and 5 on the posture, damping 1e-3.
+    pub fn controller(hand: TaskFrame, target: PoseTarget, posture: &[f64]) -> TaskSpaceController {
+        TaskSpaceController {
+            frame: hand,
+            target,
+            kp: [100.0; 6],
+            kd: [20.0; 6],
+            posture: posture.to_vec(),
+            posture_kp: vec![10.0; 7],
+            posture_kd: vec![5.0; 7],
+            damping: 1e-3,
+        }
     }
 }

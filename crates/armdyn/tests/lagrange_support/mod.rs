@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 use std::path::PathBuf;
 
-use super::common::tol;
+use super::common::{assert_close_mat, assert_close_vec, tol};
 
 pub use super::common::reference_dir;
 
@@ -90,27 +90,6 @@ pub fn model_from_json(json: &Value) -> Model {
         );
     }
     b.build().expect("model from the reference JSON")
-}
-
-fn max_abs(m: &DMatrix<f64>) -> f64 {
-    m.iter().fold(0.0, |a, x| a.max(x.abs()))
-}
-
-/// `max |a − b| ≤ rel (1 + max(|a|, |b|))`, with the culprit in the message.
-pub fn assert_close_mat(a: &DMatrix<f64>, b: &DMatrix<f64>, rel: f64, what: &str) {
-    assert_eq!(a.shape(), b.shape(), "{what}: shapes differ");
-    let scale = 1.0 + max_abs(a).max(max_abs(b));
-    let err = max_abs(&(a - b));
-    assert!(err <= rel * scale, "{what}: max difference {err:e} (scale {scale:e})\n{a}\n{b}");
-}
-
-pub fn assert_close_vec(a: &DVector<f64>, b: &DVector<f64>, rel: f64, what: &str) {
-    assert_close_mat(
-        &DMatrix::from_column_slice(a.len(), 1, a.as_slice()),
-        &DMatrix::from_column_slice(b.len(), 1, b.as_slice()),
-        rel,
-        what,
-    );
 }
 
 pub fn assert_close(a: f64, b: f64, rel: f64, what: &str) {
