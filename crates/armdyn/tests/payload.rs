@@ -358,45 +358,22 @@ fn a_log_from_samples_is_the_log_from_the_same_csv() {
         Log::from_samples("log", &model, log.t.clone(), log.q.clone(), None, None, log.tau.clone()).unwrap();
     assert_eq!(from_csv, from_samples);
     assert_eq!(from_samples.notes.len(), 2);
-    let e = Log::from_samples(
-        "log",
-        &model,
-        vec![0.0, 0.1, 0.1],
-        vec![vec![0.0; 6]; 3],
-        None,
-        None,
-        vec![vec![0.0; 6]; 3],
-    )
-    .unwrap_err();
+    // samples it refuses (τ zero, a row of it for every time), naming the culprit
+    let refused = |t: Vec<f64>, q: Vec<Vec<f64>>| {
+        let tau = vec![vec![0.0; 6]; t.len()];
+        Log::from_samples("log", &model, t, q, None, None, tau).unwrap_err()
+    };
+    let e = refused(vec![0.0, 0.1, 0.1], vec![vec![0.0; 6]; 3]);
     assert!(e.to_string().contains("log sample 2: time 0.1 does not increase"), "{e}");
     let mut q = vec![vec![0.0; 6]; 3];
     q[1][4] = f64::INFINITY;
-    let e = Log::from_samples("log", &model, vec![0.0, 0.1, 0.2], q, None, None, vec![vec![0.0; 6]; 3])
-        .unwrap_err();
+    let e = refused(vec![0.0, 0.1, 0.2], q);
     assert!(
         e.to_string().contains("log sample 1: column 'q_wrist_2_joint': 'inf' is not a finite number"),
         "{e}"
     );
-    let e = Log::from_samples(
-        "log",
-        &model,
-        vec![0.0, 0.1],
-        vec![vec![0.0; 6]; 2],
-        None,
-        None,
-        vec![vec![0.0; 6]; 2],
-    )
-    .unwrap_err();
+    let e = refused(vec![0.0, 0.1], vec![vec![0.0; 6]; 2]);
     assert!(e.to_string().contains("2 data rows: at least 3"), "{e}");
-    let e = Log::from_samples(
-        "log",
-        &model,
-        vec![0.0, 0.1, 0.2],
-        vec![vec![0.0; 5]; 3],
-        None,
-        None,
-        vec![vec![0.0; 6]; 3],
-    )
-    .unwrap_err();
+    let e = refused(vec![0.0, 0.1, 0.2], vec![vec![0.0; 5]; 3]);
     assert!(matches!(e, Error::Dimension { arg: "q", expected: 6, got: 5 }), "{e}");
 }

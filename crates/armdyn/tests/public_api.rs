@@ -64,6 +64,16 @@ fn strip_fn(mut f: syn::ItemFn) -> Item {
     Item::Fn(f)
 }
 
+/// A const, static, type alias or `use` item (`$x`, of `Item::$variant`) listed on one line with
+/// its kept attributes only.
+macro_rules! one_line_item {
+    ($lister:ident, $path:ident, $variant:ident, $x:ident) => {{
+        let mut $x = $x.clone();
+        $x.attrs = kept_attributes(&$x.attrs);
+        $lister.line($path, &one_line(&print(Item::$variant($x))));
+    }};
+}
+
 struct Lister {
     out: String,
 }
@@ -160,26 +170,12 @@ impl Lister {
                 }
                 self.line(path, &print(Item::Trait(t)));
             }
-            Item::Const(c) if is_public(&c.vis) && !hidden(&c.attrs) => {
-                let mut c = c.clone();
-                c.attrs = kept_attributes(&c.attrs);
-                self.line(path, &one_line(&print(Item::Const(c))));
-            }
+            Item::Const(c) if is_public(&c.vis) && !hidden(&c.attrs) => one_line_item!(self, path, Const, c),
             Item::Static(s) if is_public(&s.vis) && !hidden(&s.attrs) => {
-                let mut s = s.clone();
-                s.attrs = kept_attributes(&s.attrs);
-                self.line(path, &one_line(&print(Item::Static(s))));
+                one_line_item!(self, path, Static, s)
             }
-            Item::Type(t) if is_public(&t.vis) && !hidden(&t.attrs) => {
-                let mut t = t.clone();
-                t.attrs = kept_attributes(&t.attrs);
-                self.line(path, &one_line(&print(Item::Type(t))));
-            }
-            Item::Use(u) if is_public(&u.vis) && !hidden(&u.attrs) => {
-                let mut u = u.clone();
-                u.attrs = kept_attributes(&u.attrs);
-                self.line(path, &one_line(&print(Item::Use(u))));
-            }
+            Item::Type(t) if is_public(&t.vis) && !hidden(&t.attrs) => one_line_item!(self, path, Type, t),
+            Item::Use(u) if is_public(&u.vis) && !hidden(&u.attrs) => one_line_item!(self, path, Use, u),
             Item::Macro(m) if !hidden(&m.attrs) => {
                 let exported = m.attrs.iter().any(|a| a.path().is_ident("macro_export"));
                 if exported {

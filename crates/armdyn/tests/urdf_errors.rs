@@ -26,6 +26,34 @@ fn assert_has(message: &str, parts: &[&str]) {
 const LINK: &str =
     r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
 
+/// A URDF of one element a line: `<robot name="r">`, `elements`, `</robot>` (so element k is on
+/// line k + 2).
+fn robot(elements: &[String]) -> String {
+    format!("<robot name=\"r\">\n{}\n</robot>", elements.join("\n"))
+}
+
+/// A link with the unit inertial [`LINK`].
+fn link(name: &str) -> String {
+    format!("<link name=\"{name}\">{LINK}</link>")
+}
+
+/// A link without an inertial.
+fn massless(name: &str) -> String {
+    format!("<link name=\"{name}\"/>")
+}
+
+/// A joint of type `ty` from `parent` to `child`.
+fn joint_of_type(ty: &str, name: &str, parent: &str, child: &str) -> String {
+    format!(
+        "<joint name=\"{name}\" type=\"{ty}\"><parent link=\"{parent}\"/><child link=\"{child}\"/></joint>"
+    )
+}
+
+/// A revolute joint from `parent` to `child`.
+fn joint(name: &str, parent: &str, child: &str) -> String {
+    joint_of_type("revolute", name, parent, child)
+}
+
 fn two_links(joint_body: &str) -> String {
     format!(
         "<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"arm\">{LINK}</link>\n  \
@@ -72,33 +100,29 @@ fn missing_parent_element_is_an_error() {
 
 #[test]
 fn duplicate_link_name_gives_both_lines() {
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"arm\"/>\n\
-         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
-    );
+    let text = robot(&[massless("base"), link("arm"), massless("arm"), joint("j1", "base", "arm")]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:4:", "duplicate link name 'arm'", "first defined on line 3"]);
 }
 
 #[test]
 fn duplicate_joint_name_gives_both_lines() {
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
-         <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
-         <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>"
-    );
+    let text =
+        robot(&[massless("base"), link("a"), link("b"), joint("j", "base", "a"), joint("j", "a", "b")]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:6:", "duplicate joint name 'j'", "first defined on line 5"]);
 }
 
 #[test]
 fn link_with_two_parents_points_at_the_second_joint() {
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
-         <joint name=\"ja\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
-         <joint name=\"jb\" type=\"revolute\"><parent link=\"base\"/><child link=\"b\"/></joint>\n\
-         <joint name=\"again\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>"
-    );
+    let text = robot(&[
+        massless("base"),
+        link("a"),
+        link("b"),
+        joint("ja", "base", "a"),
+        joint("jb", "base", "b"),
+        joint("again", "b", "a"),
+    ]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:7:", "link 'a' has two parent joints", "'ja'", "'again'"]);
 }
@@ -106,34 +130,29 @@ fn link_with_two_parents_points_at_the_second_joint() {
 #[test]
 fn kinematic_loop_names_a_joint_of_the_loop() {
     // base -> a is fine; b -> c -> b is a loop cut off from the root.
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
-         <link name=\"c\">{LINK}</link>\n\
-         <joint name=\"ja\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/></joint>\n\
-         <joint name=\"jbc\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint>\n\
-         <joint name=\"jcb\" type=\"revolute\"><parent link=\"c\"/><child link=\"b\"/></joint>\n</robot>"
-    );
+    let text = robot(&[
+        massless("base"),
+        link("a"),
+        link("b"),
+        link("c"),
+        joint("ja", "base", "a"),
+        joint("jbc", "b", "c"),
+        joint("jcb", "c", "b"),
+    ]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:8:", "kinematic loop", "links b, c", "joint 'jcb' leads into link 'b'"]);
 }
 
 #[test]
 fn loop_through_every_link_has_no_root() {
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"a\">{LINK}</link>\n<link name=\"b\">{LINK}</link>\n\
-         <joint name=\"jab\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint>\n\
-         <joint name=\"jba\" type=\"revolute\"><parent link=\"b\"/><child link=\"a\"/></joint>\n</robot>"
-    );
+    let text = robot(&[link("a"), link("b"), joint("jab", "a", "b"), joint("jba", "b", "a")]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:1:", "no root link", "kinematic loop"]);
 }
 
 #[test]
 fn several_roots_point_at_the_stray_link() {
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"stray\"/>\n\
-         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
-    );
+    let text = robot(&[massless("base"), link("arm"), massless("stray"), joint("j1", "base", "arm")]);
     let e = error(&text);
     assert_has(&e, &["bad.urdf:4:", "several root links (base, stray)"]);
 }
@@ -201,17 +220,11 @@ fn missing_mass_or_inertia_element_is_an_error() {
 #[test]
 fn floating_and_planar_joints_are_unsupported() {
     for ty in ["floating", "planar"] {
-        let text = format!(
-            "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\
-             <joint name=\"free\" type=\"{ty}\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
-        );
+        let text = robot(&[massless("base"), link("arm"), joint_of_type(ty, "free", "base", "arm")]);
         let e = error(&text);
         assert_has(&e, &["bad.urdf:4:", "joint 'free'", &format!("unsupported joint type '{ty}'")]);
     }
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n\
-         <joint name=\"hinge\" type=\"hinge\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n</robot>"
-    );
+    let text = robot(&[massless("base"), link("arm"), joint_of_type("hinge", "hinge", "base", "arm")]);
     assert_has(&error(&text), &["bad.urdf:4:", "joint 'hinge'", "unknown joint type 'hinge'"]);
 }
 
@@ -240,11 +253,13 @@ fn unreadable_file_names_the_path() {
 #[test]
 fn massless_end_warns_at_load_and_fails_forward_dynamics() {
     // The second joint moves only a massless link: M is singular.
-    let text = format!(
-        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"arm\">{LINK}</link>\n<link name=\"hand\"/>\n\
-         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/></joint>\n\
-         <joint name=\"wrist\" type=\"revolute\"><parent link=\"arm\"/><child link=\"hand\"/></joint>\n</robot>"
-    );
+    let text = robot(&[
+        massless("base"),
+        link("arm"),
+        massless("hand"),
+        joint("j1", "base", "arm"),
+        joint("wrist", "arm", "hand"),
+    ]);
     let model = urdf::from_str(&text, "end.urdf").unwrap();
     assert!(
         model.warnings().iter().any(|w| w.contains("joint 'wrist'") && w.contains("singular")),
