@@ -9,7 +9,7 @@ use armdyn::*;
 use nalgebra::DVector;
 
 mod common;
-use common::{assert_close_mat, assert_close_vec, tol};
+use common::{assert_close_mat, assert_close_vec, central_points, tol};
 
 fn models() -> Vec<Model> {
     let mut out = Vec::new();
@@ -123,13 +123,11 @@ fn coriolis_times_qd_is_bias_minus_gravity() {
 #[test]
 fn mdot_equals_c_plus_c_transpose() {
     for model in models() {
-        let n = model.nv();
         let mut data = Data::new(&model);
         let mut rng = SplitMix64::new(5);
         let (q, qd, ..) = random_state(&model, &mut rng);
         let h = 1e-5;
-        let qp: Vec<f64> = (0..n).map(|k| q[k] + h * qd[k]).collect();
-        let qm: Vec<f64> = (0..n).map(|k| q[k] - h * qd[k]).collect();
+        let (qp, qm) = central_points(&q, &qd, h);
         let mp = crba(&model, &mut data, &qp).unwrap().clone();
         let mm = crba(&model, &mut data, &qm).unwrap().clone();
         let mdot = (mp - mm) / (2.0 * h);

@@ -9,7 +9,7 @@ use armdyn::*;
 use nalgebra::{DMatrix, DVector};
 
 mod common;
-use common::{assert_close_mat, tol};
+use common::{assert_close_mat, assert_same_placement, tol};
 
 fn models_dir() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../../models").to_string()
@@ -110,15 +110,10 @@ fn puma560_dh_and_urdf_have_the_same_dynamics() {
     assert!((dh_model.joints()[0].armature - motor[0] - 0.35).abs() < 1e-15);
     assert_same_dynamics(&dh_model, &urdf_model, &motor, 7, "puma560 DH vs URDF");
     // The tool frame (DH frame 6) and the URDF flange agree.
-    let (mut da, mut du) = (Data::new(&dh_model), Data::new(&urdf_model));
     let mut rng = SplitMix64::new(8);
     for _ in 0..10 {
         let (q, ..) = state(6, &mut rng);
-        forward_kinematics(&dh_model, &mut da, &q).unwrap();
-        forward_kinematics(&urdf_model, &mut du, &q).unwrap();
-        let a = placement_by_name(&dh_model, &da, "tool").unwrap();
-        let b = placement_by_name(&urdf_model, &du, "flange").unwrap();
-        assert!((a.trans - b.trans).norm() < 1e-12 && (a.rot - b.rot).norm() < 1e-12);
+        assert_same_placement(&dh_model, "tool", &urdf_model, "flange", &q);
     }
 }
 

@@ -7,7 +7,7 @@ use armdyn::testing::{random_inertial, random_model, random_state, RandomModelOp
 use armdyn::*;
 
 mod common;
-use common::tol;
+use common::{assert_same_placement, central_points, tol};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * (1.0 + a.abs().max(b.abs()))
@@ -78,11 +78,7 @@ fn merging_a_fixed_joint_gives_the_same_dynamics() {
                 assert!(close(ma[(k, l)], mb[(k, l)], tol::ALGEBRAIC));
             }
         }
-        forward_kinematics(&a, &mut da, &q).unwrap();
-        forward_kinematics(&b, &mut db, &q).unwrap();
-        let pa = placement_by_name(&a, &da, "l2").unwrap();
-        let pb = placement_by_name(&b, &db, "l2").unwrap();
-        assert!((pa.trans - pb.trans).norm() < 1e-12 && (pa.rot - pb.rot).norm() < 1e-12);
+        assert_same_placement(&a, "l2", &b, "l2", &q);
     }
 }
 
@@ -120,8 +116,7 @@ fn jacobians_match_finite_differences_of_poses() {
         let mut rng = SplitMix64::new(41);
         let (q, qd, ..) = random_state(&model, &mut rng);
         let h = 1e-6;
-        let qp: Vec<f64> = (0..n).map(|k| q[k] + h * qd[k]).collect();
-        let qm: Vec<f64> = (0..n).map(|k| q[k] - h * qd[k]).collect();
+        let (qp, qm) = central_points(&q, &qd, h);
         let v = nalgebra::DVector::from_vec(qd.clone());
         for f in 0..model.frames().len() {
             forward_kinematics(&model, &mut data, &qp).unwrap();

@@ -8,6 +8,9 @@ use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64
 use armdyn::*;
 use num_dual::Dual64;
 
+mod common;
+use common::central_points;
+
 fn models() -> Vec<Model> {
     let mut out = Vec::new();
     for k in 0..4u64 {
@@ -34,8 +37,7 @@ fn lift(x: &[f64]) -> Vec<Dual64> {
 
 /// Central difference of `f` along `dx` at `x`, step h.
 fn central(f: &mut dyn FnMut(&[f64]) -> Vec<f64>, x: &[f64], dx: &[f64], h: f64) -> Vec<f64> {
-    let xp: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + h * b).collect();
-    let xm: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a - h * b).collect();
+    let (xp, xm) = central_points(x, dx, h);
     let (fp, fm) = (f(&xp), f(&xm));
     fp.iter().zip(&fm).map(|(p, m)| (p - m) / (2.0 * h)).collect()
 }

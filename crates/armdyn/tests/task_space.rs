@@ -14,7 +14,7 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 use num_dual::Dual64;
 
 mod common;
-use common::tol;
+use common::{central_points, tol};
 
 const REFERENCES: [ReferenceFrame; 3] =
     [ReferenceFrame::World, ReferenceFrame::LocalWorldAligned, ReferenceFrame::Local];
@@ -102,8 +102,8 @@ fn jdot_qd_plus_j_qdd_is_the_derivative_of_j_qd_along_a_trajectory() {
                 let what = format!("{} {} {rf:?}: J̇ q̇ + J q̈", model.name, frame.name(model));
                 assert_close(&what, &analytic, &fd, tol::FINITE_DIFFERENCE);
                 // J̇ itself: d/dt J(q + t q̇)
-                let jp = jacobian(model, &(0..n).map(|k| q[k] + h * qd[k]).collect::<Vec<_>>(), &frame, rf);
-                let jm = jacobian(model, &(0..n).map(|k| q[k] - h * qd[k]).collect::<Vec<_>>(), &frame, rf);
+                let (qp, qm) = central_points(&q, &qd, h);
+                let (jp, jm) = (jacobian(model, &qp, &frame, rf), jacobian(model, &qm, &frame, rf));
                 let fd_j = (jp - jm) / (2.0 * h);
                 assert_close(
                     &format!("{what}: J̇"),

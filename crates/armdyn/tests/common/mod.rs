@@ -52,6 +52,29 @@ pub fn assert_close_vec(a: &nalgebra::DVector<f64>, b: &nalgebra::DVector<f64>, 
     assert_close_mat(&col(a), &col(b), rel, what);
 }
 
+/// Frame `frame_a` of `a` and frame `frame_b` of `b` have one world placement at `q` (rotation
+/// and translation to 1e-12): two descriptions of one arm. Allocates.
+pub fn assert_same_placement(a: &armdyn::Model, frame_a: &str, b: &armdyn::Model, frame_b: &str, q: &[f64]) {
+    let (mut da, mut db) = (armdyn::Data::new(a), armdyn::Data::new(b));
+    armdyn::forward_kinematics(a, &mut da, q).unwrap();
+    armdyn::forward_kinematics(b, &mut db, q).unwrap();
+    let pa = armdyn::placement_by_name(a, &da, frame_a).unwrap();
+    let pb = armdyn::placement_by_name(b, &db, frame_b).unwrap();
+    assert!(
+        (pa.trans - pb.trans).norm() < 1e-12 && (pa.rot - pb.rot).norm() < 1e-12,
+        "{frame_a} of {} vs {frame_b} of {} at q = {q:?}",
+        a.name,
+        b.name
+    );
+}
+
+/// The two points `x ± h dx` of a central difference along `dx`: (`x + h dx`, `x − h dx`).
+pub fn central_points(x: &[f64], dx: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
+    let xp = x.iter().zip(dx).map(|(a, b)| a + h * b).collect();
+    let xm = x.iter().zip(dx).map(|(a, b)| a - h * b).collect();
+    (xp, xm)
+}
+
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
 pub mod tol {
     /// Two exact formulas for the same quantity (round-off only).
