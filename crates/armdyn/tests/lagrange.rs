@@ -13,7 +13,7 @@ use nalgebra::{DMatrix, DVector};
 
 mod common;
 mod lagrange_support;
-use common::{assert_close_mat, assert_close_vec, tol, Rng};
+use common::{assert_close_mat, assert_close_vec, tol};
 use lagrange_support::assert_close;
 
 /// Random chains and trees of every joint kind, up to 15 joints (kept small: this route is
@@ -32,12 +32,8 @@ fn models() -> Vec<Model> {
 
 #[test]
 fn planar2_matches_closed_form() {
-    let mut rng = Rng::new(17);
-    for _ in 0..200 {
-        let case = common::planar2::random_case(&mut rng);
-        let model = planar2(&case.params).unwrap();
+    for (case, model) in common::planar2::cases(17, 200) {
         let (q, qd, h) = (case.q, case.qd, case.h);
-        let (m_expected, c_expected, g_expected, p_expected) = (case.m, case.c, case.g, case.p);
         // c_ijk (0-based): c_010 = c_100 = c_110 = −h, c_001 = h, the others zero.
         let mut gamma_expected = [[[0.0; 2]; 2]; 2];
         gamma_expected[0][1][0] = -h;
@@ -50,33 +46,17 @@ fn planar2_matches_closed_form() {
         let gv = lagrange::gravity(&model, &q).unwrap();
         let p = lagrange::potential_energy(&model, &q).unwrap();
         let gamma = lagrange::christoffel(&model, &q).unwrap();
+        case.assert_closed_forms(&m, &c, &gv, p);
         for r in 0..2 {
             for k in 0..2 {
-                let (mr, cr) = (m[(r, k)], c[(r, k)]);
-                assert!(
-                    (mr - m_expected[r][k]).abs() < tol::CLOSED_FORM,
-                    "M[{r}][{k}] {mr} vs {}",
-                    m_expected[r][k]
-                );
-                assert!(
-                    (cr - c_expected[r][k]).abs() < tol::CLOSED_FORM,
-                    "C[{r}][{k}] {cr} vs {}",
-                    c_expected[r][k]
-                );
                 for i in 0..2 {
                     let (got, want) = (gamma[k][(r, i)], gamma_expected[r][i][k]);
                     assert!((got - want).abs() < tol::CLOSED_FORM, "c_{r}{i}{k} {got} vs {want}");
                 }
             }
-            assert!(
-                (gv[r] - g_expected[r]).abs() < tol::CLOSED_FORM,
-                "g[{r}] {} vs {}",
-                gv[r],
-                g_expected[r]
-            );
         }
-        assert!((p - p_expected).abs() < tol::CLOSED_FORM, "P {p} vs {p_expected}");
         let k = lagrange::kinetic_energy(&model, &q, &qd).unwrap();
+        let m_expected = case.m;
         let k_expected = 0.5
             * (m_expected[0][0] * qd[0] * qd[0]
                 + 2.0 * m_expected[0][1] * qd[0] * qd[1]

@@ -10,7 +10,9 @@ use armdyn::scalar::{Lanes, Real, LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Data, Error, Friction, Model};
 
+mod common;
 mod lanes_support;
+use common::kilogram_at;
 use lanes_support::check_bits;
 
 fn models() -> Vec<Model> {
@@ -122,14 +124,11 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
 fn a_singular_articulated_inertia_in_one_lane_is_the_scalar_error_of_that_state() {
     // A prismatic joint whose child has no mass: D = 0 whatever the state. Every lane fails, so
     // every state reports, and the lowest is state 0, with the scalar path's error.
-    use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-    use armdyn::spatial::{Mat3, Vec3};
+    use armdyn::model::{JointKind, JointSpec, ModelBuilder};
+    use armdyn::spatial::Vec3;
     let mut b = ModelBuilder::new("massless");
     b.add_link("base", None);
-    b.add_link(
-        "a",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.1, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("a", Some(kilogram_at(0.1)));
     b.add_link("b", None);
     b.add_joint(JointSpec::new("j1", JointKind::Continuous, "base", "a", Vec3::z()));
     b.add_joint(JointSpec::new("j2", JointKind::Prismatic, "a", "b", Vec3::x()));

@@ -7,7 +7,7 @@ use armdyn::testing::{random_inertial, random_model, random_state, RandomModelOp
 use armdyn::*;
 
 mod common;
-use common::{assert_same_placement, central_points, tol};
+use common::{assert_same_placement, central_points, kilogram_at, tol};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * (1.0 + a.abs().max(b.abs()))
@@ -178,10 +178,7 @@ fn wrong_lengths_and_non_finite_inputs_are_named() {
 fn massless_end_warns_at_load_and_fails_forward_dynamics_by_name() {
     let mut b = ModelBuilder::new("massless");
     b.add_link("base", None);
-    b.add_link(
-        "arm",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("arm", Some(kilogram_at(0.5)));
     b.add_link("hand", None);
     b.add_joint(JointSpec::new("shoulder", JointKind::Revolute, "base", "arm", Vec3::z()));
     b.add_joint(
@@ -283,10 +280,7 @@ fn builder_rejects_bad_descriptions_by_name() {
 fn empty_position_limits_mean_unlimited_with_a_warning() {
     let mut b = ModelBuilder::new("empty-limits");
     b.add_link("base", None);
-    b.add_link(
-        "a",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("a", Some(kilogram_at(0.5)));
     b.add_joint(JointSpec::new("j", JointKind::Revolute, "base", "a", Vec3::y()).position_limits(0.0, 0.0));
     let model = b.build().unwrap();
     let j = &model.joints()[0];

@@ -45,8 +45,10 @@ fn numbers(v: &Value) -> Vec<f64> {
 struct Worst(BTreeMap<&'static str, (f64, String)>);
 
 impl Worst {
-    /// Compares `got` with `expected` (same flattening), relative to the largest |expected|.
-    fn check(&mut self, quantity: &'static str, what: &str, got: &[f64], expected: &[f64], tol: f64) {
+    /// Compares `got` with the numbers of `expected` (same flattening) to [`TOL`] relative to the
+    /// largest |expected|.
+    fn check(&mut self, quantity: &'static str, what: &str, got: &[f64], expected: &Value) {
+        let expected = &numbers(expected)[..];
         assert_eq!(
             got.len(),
             expected.len(),
@@ -63,7 +65,7 @@ impl Worst {
             .fold((0, 0.0), |best, (k, e)| if e > best.1 { (k, e) } else { best });
         let rel = err / scale;
         assert!(
-            rel <= tol,
+            rel <= TOL,
             "{what}: entry {k}: armdyn {:.17e}, Pinocchio {:.17e}, difference {err:e} = {rel:e} of the largest entry {scale:e}",
             got[k],
             expected[k]
@@ -143,9 +145,9 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
             forward_kinematics(&model, &mut data, &q).unwrap();
             let pose = frame.placement(&data);
             let rot: Vec<f64> = (0..3).flat_map(|i| (0..3).map(move |j| pose.rot[(i, j)])).collect();
-            worst.check("oMf", &label("oMf rotation"), &rot, &numbers(&case["oMf"]["rotation"]), TOL);
+            worst.check("oMf", &label("oMf rotation"), &rot, &case["oMf"]["rotation"]);
             let t = pose.trans.as_slice().to_vec();
-            worst.check("oMf", &label("oMf translation"), &t, &numbers(&case["oMf"]["translation"]), TOL);
+            worst.check("oMf", &label("oMf translation"), &t, &case["oMf"]["translation"]);
             for (key, rf) in REFERENCES {
                 let what = |q: &str| label(&format!("{q}.{key}"));
                 let jd =
@@ -155,27 +157,14 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                     "jacobian_time_variation",
                     &what("jacobian_time_variation"),
                     &jd,
-                    &numbers(&case["jacobian_time_variation"][key]),
-                    TOL,
+                    &case["jacobian_time_variation"][key],
                 );
                 let j = rows(&jac.jacobian, &perm);
-                worst.check("jacobian", &what("jacobian"), &j, &numbers(&case["jacobian"][key]), TOL);
+                worst.check("jacobian", &what("jacobian"), &j, &case["jacobian"][key]);
                 let tw = frame_velocity(&model, &mut data, &q, &v, &frame, rf).unwrap();
-                worst.check(
-                    "velocity",
-                    &what("velocity"),
-                    &motion(&tw),
-                    &numbers(&case["velocity"][key]),
-                    TOL,
-                );
+                worst.check("velocity", &what("velocity"), &motion(&tw), &case["velocity"][key]);
                 let acc = frame_acceleration(&model, &mut data, &q, &v, &a, &frame, rf).unwrap();
-                worst.check(
-                    "acceleration",
-                    &what("acceleration"),
-                    &motion(&acc),
-                    &numbers(&case["acceleration"][key]),
-                    TOL,
-                );
+                worst.check("acceleration", &what("acceleration"), &motion(&acc), &case["acceleration"][key]);
                 let classical = &case["classical_acceleration"][key];
                 if !classical.is_null() {
                     let ca = frame_classical_acceleration(&model, &mut data, &q, &v, &a, &frame, rf).unwrap();
@@ -183,8 +172,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                         "classical_acceleration",
                         &what("classical_acceleration"),
                         &motion(&ca),
-                        &numbers(classical),
-                        TOL,
+                        classical,
                     );
                 }
             }
@@ -196,8 +184,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                 "parent_joint_jacobian_lwa",
                 &label("parent_joint_jacobian_lwa"),
                 &pj,
-                &numbers(&case["parent_joint_jacobian_lwa"]),
-                TOL,
+                &case["parent_joint_jacobian_lwa"],
             );
             let h = kinematic_hessian(&model, &mut data, &mut hess, &q, &parent, lwa).unwrap();
             let mut hv = Vec::new();
@@ -212,18 +199,11 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                 "kinematic_hessian",
                 &label("parent_joint_kinematic_hessian_lwa"),
                 &hv,
-                &numbers(&case["parent_joint_kinematic_hessian_lwa"]),
-                TOL,
+                &case["parent_joint_kinematic_hessian_lwa"],
             );
             // Λ⁻¹, σ_min, Λ (or its refusal)
             let li = osim_inertia_inverse(&model, &mut data, &mut osim, &q, &frame, lwa).unwrap();
-            worst.check(
-                "Lambda_inv",
-                &label("Lambda_inv"),
-                &task_matrix(li),
-                &numbers(&case["Lambda_inv"]),
-                TOL,
-            );
+            worst.check("Lambda_inv", &label("Lambda_inv"), &task_matrix(li), &case["Lambda_inv"]);
             let result = osim_inertia(&model, &mut data, &mut osim, &q, &frame, lwa).cloned();
             let sigma = case["jacobian_sigma_min"].as_f64().unwrap();
             let sigma_scale = numbers(&case["jacobian_singular_values"])[0];
@@ -238,7 +218,7 @@ fn agrees_with_pinocchio_on_every_task_space_quantity_of_the_ten_arms() {
                 }
                 (Value::Null, r) => panic!("{}: Pinocchio gives no Λ, armdyn {r:?}", label("Lambda")),
                 (expected, Ok(lambda)) => {
-                    worst.check("Lambda", &label("Lambda"), &task_matrix(&lambda), &numbers(expected), TOL);
+                    worst.check("Lambda", &label("Lambda"), &task_matrix(&lambda), expected);
                     // Λ Λ⁻¹ = 1
                     let id = (&lambda * &osim.lambda_inv - DMatrix::identity(6, 6)).amax();
                     assert!(id < 1e-8, "{}: |Λ Λ⁻¹ − 1| = {id:e}", label("Λ Λ⁻¹"));

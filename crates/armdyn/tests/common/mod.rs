@@ -75,6 +75,13 @@ pub fn central_points(x: &[f64], dx: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
     (xp, xm)
 }
 
+/// A body of 1 kg with its centre at (x, 0, 0) and the inertia 0.01·1 kg·m² about it: the link
+/// of the small hand-built models.
+pub fn kilogram_at(x: f64) -> armdyn::model::Inertial {
+    use armdyn::spatial::{Mat3, Vec3};
+    armdyn::model::Inertial { mass: 1.0, com: Vec3::new(x, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }
+}
+
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
 pub mod tol {
     /// Two exact formulas for the same quantity (round-off only).
@@ -102,7 +109,9 @@ pub mod tol {
 /// The textbook two-link planar arm with random parameters and state, and its closed forms
 /// (Spong et al. §7.4 with the masses at the link ends).
 pub mod planar2 {
+    use super::tol::CLOSED_FORM;
     use armdyn::builtin::PlanarParams;
+    use nalgebra::{DMatrix, DVector};
 
     /// One random case: parameters, state and the expected M, C, g, P and `h = m2 L1 L2 sin q2`.
     pub struct Case {
@@ -147,6 +156,31 @@ pub mod planar2 {
         let gv = [g * (m1 + m2) * l1 * c1 + g * m2 * l2 * c12, g * m2 * l2 * c12];
         let p = g * (m1 + m2) * l1 * s1 + g * m2 * l2 * s12;
         Case { params, q, qd, m, c, g: gv, p, h }
+    }
+
+    /// `count` random cases drawn from `seed`, each with its model (`builtin::planar2`).
+    pub fn cases(seed: u64, count: usize) -> impl Iterator<Item = (Case, armdyn::Model)> {
+        let mut rng = super::Rng::new(seed);
+        (0..count).map(move |_| {
+            let case = random_case(&mut rng);
+            let model = armdyn::builtin::planar2(&case.params).unwrap();
+            (case, model)
+        })
+    }
+
+    impl Case {
+        /// A route's M, C, g and P are the closed forms to `tol::CLOSED_FORM` (absolute).
+        pub fn assert_closed_forms(&self, m: &DMatrix<f64>, c: &DMatrix<f64>, g: &DVector<f64>, p: f64) {
+            for r in 0..2 {
+                for k in 0..2 {
+                    let (mr, cr) = (m[(r, k)], c[(r, k)]);
+                    assert!((mr - self.m[r][k]).abs() < CLOSED_FORM, "M[{r}][{k}] {mr} vs {}", self.m[r][k]);
+                    assert!((cr - self.c[r][k]).abs() < CLOSED_FORM, "C[{r}][{k}] {cr} vs {}", self.c[r][k]);
+                }
+                assert!((g[r] - self.g[r]).abs() < CLOSED_FORM, "g[{r}] {} vs {}", g[r], self.g[r]);
+            }
+            assert!((p - self.p).abs() < CLOSED_FORM, "P {p} vs {}", self.p);
+        }
     }
 }
 
