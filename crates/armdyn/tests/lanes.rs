@@ -13,7 +13,7 @@ use armdyn::{Data, Error, Friction, Model};
 mod common;
 mod lanes_support;
 use common::kilogram_at;
-use lanes_support::check_bits;
+use lanes_support::{check_bits, state};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -79,11 +79,9 @@ fn the_scalar_path_is_the_library_call_state_by_state() {
     fill(&model, &ForwardDynamics(Friction::Full), &[&q, &qd, &tau], &mut out, Path::Lanes).unwrap();
     let mut data = Data::new(&model);
     for k in 0..n {
-        let r = k * 7..(k + 1) * 7;
-        let qdd =
-            armdyn::aba(&model, &mut data, &q[r.clone()], &qd[r.clone()], &tau[r.clone()], Friction::Full)
-                .unwrap();
-        assert_eq!(qdd.as_slice(), &out[r], "state {k}");
+        let [qk, qdk, tauk] = state([&q, &qd, &tau], k, 7);
+        let qdd = armdyn::aba(&model, &mut data, qk, qdk, tauk, Friction::Full).unwrap();
+        assert_eq!(qdd.as_slice(), state([&out], k, 7)[0], "state {k}");
     }
 }
 
@@ -105,17 +103,9 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
         }
         let mut data = Data::new(&model);
         for s in (0..n).filter(|s| *s != bad) {
-            let r = s * 6..(s + 1) * 6;
-            let tau = armdyn::rnea(
-                &model,
-                &mut data,
-                &q[r.clone()],
-                &qd[r.clone()],
-                &qdd[r.clone()],
-                Friction::Full,
-            )
-            .unwrap();
-            assert_eq!(tau.as_slice(), &out[r], "{path:?}: state {s} beside the bad one");
+            let [qs, qds, qdds] = state([&q, &qd, &qdd], s, 6);
+            let tau = armdyn::rnea(&model, &mut data, qs, qds, qdds, Friction::Full).unwrap();
+            assert_eq!(tau.as_slice(), state([&out], s, 6)[0], "{path:?}: state {s} beside the bad one");
         }
     }
 }
@@ -245,19 +235,12 @@ fn workspaces_left_by_another_model_of_the_same_nv_change_nothing() {
             let err = fill(model, &kernel, &[&q, &qd, &tau], &mut got, Path::Lanes).unwrap_err();
             assert_eq!(err.0, 5, "round {round}, {}", model.name);
             for k in (0..n).filter(|&k| k != 5) {
-                let r = k * 7..(k + 1) * 7;
+                let [qk, qdk, tauk] = state([&q, &qd, &tau], k, 7);
                 let mut fresh = Data::new(model);
-                let one = armdyn::aba(
-                    model,
-                    &mut fresh,
-                    &q[r.clone()],
-                    &qd[r.clone()],
-                    &tau[r.clone()],
-                    Friction::Full,
-                )
-                .unwrap();
+                let one = armdyn::aba(model, &mut fresh, qk, qdk, tauk, Friction::Full).unwrap();
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&got[r]), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
+                let [row] = state([&got], k, 7);
+                assert_eq!(bits(row), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
             }
         }
     }

@@ -249,25 +249,14 @@ fn builder_rejects_bad_descriptions_by_name() {
     let mut b = base();
     b.add_link("neg", Some(Inertial { mass: -1.0, com: Vec3::zeros(), inertia: Mat3::identity() }));
     assert!(msg(&b).contains("link 'neg': negative mass -1"), "{}", msg(&b));
+    // 1 kg at the origin with the principal moments `d`
+    let principal =
+        |d: Vec3| Some(Inertial { mass: 1.0, com: Vec3::zeros(), inertia: Mat3::from_diagonal(&d) });
     let mut b = base();
-    b.add_link(
-        "tri",
-        Some(Inertial {
-            mass: 1.0,
-            com: Vec3::zeros(),
-            inertia: Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.5)),
-        }),
-    );
+    b.add_link("tri", principal(Vec3::new(0.1, 0.1, 0.5)));
     assert!(msg(&b).contains("link 'tri': principal moments"), "{}", msg(&b));
     let mut b = base();
-    b.add_link(
-        "npsd",
-        Some(Inertial {
-            mass: 1.0,
-            com: Vec3::zeros(),
-            inertia: Mat3::from_diagonal(&Vec3::new(-0.1, 0.1, 0.1)),
-        }),
-    );
+    b.add_link("npsd", principal(Vec3::new(-0.1, 0.1, 0.1)));
     assert!(msg(&b).contains("link 'npsd': inertia tensor is not positive semi-definite"), "{}", msg(&b));
     let mut b = base();
     b.add_joint(JointSpec::new("j", JointKind::Fixed, "base", "a", Vec3::z()));

@@ -11,7 +11,7 @@ use armdyn::testing::{random_model, RandomModelOptions};
 use armdyn::*;
 
 mod lanes_support;
-use lanes_support::{check_bits, states};
+use lanes_support::{check_bits, state, states};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -62,8 +62,7 @@ fn every_task_space_kernel_gives_the_scalar_bits_and_the_library_values() {
                 let jd = check_bits(&model, &FrameJacobianDot(frame, rf), &[q, qd], n, &what("jacobian_dot"));
                 let h = check_bits(&model, &FrameKinematicHessian(frame, rf), &[q], n, &what("hessian"));
                 for s in 0..n {
-                    let r = s * nv..(s + 1) * nv;
-                    let (qs, qds, qdds) = (&q[r.clone()], &qd[r.clone()], &qdd[r]);
+                    let [qs, qds, qdds] = state([q, qd, qdd], s, nv);
                     let six = |x: &[f64]| x[6 * s..6 * s + 6].to_vec();
                     let lib = frame_velocity(&model, &mut data, qs, qds, &frame, rf).unwrap();
                     assert_eq!(six(&v), linear_first(&lib), "{}", what("velocity"));

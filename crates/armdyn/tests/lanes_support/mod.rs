@@ -18,6 +18,11 @@ pub fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 4] {
     out
 }
 
+/// The rows of state `k` in each of the row-major N × `nv` batch arrays `arrays`.
+pub fn state<const N: usize>(arrays: [&[f64]; N], k: usize, nv: usize) -> [&[f64]; N] {
+    arrays.map(|a| &a[k * nv..(k + 1) * nv])
+}
+
 /// Runs `kernel` on `n` states of `inputs` on the f64 path, the lane path and the parallel lane
 /// path (each output filled with other junk first); asserts equal bits and returns the f64
 /// result.
