@@ -271,8 +271,8 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     }
 }
 
-/// A full joint vector.
-fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+/// A full joint vector (also `armdyn view --q`).
+pub(crate) fn joint_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     if v.len() != model.nv() {
         crate::usage!(
             "--{what} has {} values, but the model has {} joints ({})",

@@ -65,7 +65,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         None => {
             let q = match &args.q {
-                Some(q) => joint_vector(q, &model)?,
+                Some(q) => crate::simulate::joint_vector("q", q, &model)?,
                 None => rest_pose(&model),
             };
             (
@@ -130,19 +130,4 @@ fn rest_pose(model: &Model) -> Vec<f64> {
             j.limits.upper.map_or(q, |hi| hi.min(q))
         })
         .collect()
-}
-
-fn joint_vector(v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
-    if v.len() != model.nv() {
-        crate::usage!(
-            "--q has {} values, but the model has {} joints ({})",
-            v.len(),
-            model.nv(),
-            model.joint_names().join(", ")
-        );
-    }
-    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        crate::usage!("--q: value {} for joint '{}' is not finite", v[k], model.joints()[k].name);
-    }
-    Ok(v.to_vec())
 }
