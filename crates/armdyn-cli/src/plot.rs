@@ -5,9 +5,11 @@
 use anyhow::anyhow;
 use armdyn::simulate::Trajectory;
 use armdyn::Model;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::ops::Range;
 
 /// Line colours (the "tab10" palette), one per joint.
 pub const PALETTE: [RGBColor; 8] = [
@@ -108,46 +110,32 @@ fn unit(model: &Model, rotational: &str, linear: &str) -> String {
 /// A line of a panel: label, values, colour, width.
 pub type Line = (String, Vec<f64>, RGBColor, u32);
 
+/// A chart of `f64` against `f64`, as every panel draws.
+pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     model: &Model,
     rec: &Trajectory,
     title: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (top, body) = root.split_vertically(60);
-    let style = TextStyle::from((FONT, 28).into_font().style(FontStyle::Bold))
-        .color(&RGBColor(30, 30, 30))
-        .pos(Pos::new(HPos::Center, VPos::Center));
-    top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
-    let panels = body.split_evenly((2, 2));
+    let panels = titled(root, title, 28)?.split_evenly((2, 2));
     let per_joint = |f: &dyn Fn(usize) -> Vec<f64>| -> Vec<Line> {
         let names = model.joint_names();
         (0..names.len()).map(|j| (names[j].to_string(), f(j), PALETTE[j % PALETTE.len()], 2)).collect()
     };
     // column j of a row-major table of nv columns
     let column = |rows: &[f64], j: usize| rows.iter().skip(j).step_by(rec.nv).copied().collect::<Vec<f64>>();
-    panel(
-        &panels[0],
-        "Joint angles q",
-        &format!("q ({})", unit(model, "rad", "m")),
-        &rec.t,
-        &per_joint(&|j| column(&rec.q, j)),
-    )?;
-    panel(
-        &panels[1],
-        "Joint velocities dq/dt",
-        &format!("dq/dt ({})", unit(model, "rad/s", "m/s")),
-        &rec.t,
-        &per_joint(&|j| column(&rec.qd, j)),
-    )?;
-    panel(
-        &panels[2],
-        "Joint torques τ",
-        &format!("τ ({})", unit(model, "N·m", "N")),
-        &rec.t,
-        &per_joint(&|j| column(&rec.tau, j)),
-    )?;
+    // caption, symbol, units (revolute, prismatic), rows
+    let joint_panels = [
+        ("Joint angles q", "q", ("rad", "m"), &rec.q),
+        ("Joint velocities dq/dt", "dq/dt", ("rad/s", "m/s"), &rec.qd),
+        ("Joint torques τ", "τ", ("N·m", "N"), &rec.tau),
+    ];
+    for (area, (caption, symbol, (rotational, linear), rows)) in panels.iter().zip(joint_panels) {
+        let y_label = format!("{symbol} ({})", unit(model, rotational, linear));
+        panel(area, caption, &y_label, &rec.t, &per_joint(&|j| column(rows, j)))?;
+    }
     let total = (0..rec.len()).map(|r| rec.energy(r)).collect::<Vec<f64>>();
     let lines = vec![
         ("kinetic T".to_string(), rec.kinetic_energy.clone(), RGBColor(214, 39, 40), 2),
@@ -174,14 +162,8 @@ pub fn write_torque_comparison(
     {
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
         let draw = || -> Result<(), DrawingAreaErrorKind<_>> {
-            root.fill(&WHITE)?;
-            let (top, body) = root.split_vertically(60);
-            let style = TextStyle::from((FONT, 26).into_font().style(FontStyle::Bold))
-                .color(&RGBColor(30, 30, 30))
-                .pos(Pos::new(HPos::Center, VPos::Center));
-            top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
             let rows = joints.len().div_ceil(2).max(1);
-            let panels = body.split_evenly((rows, 2));
+            let panels = titled(&root, title, 26)?.split_evenly((rows, 2));
             let colours = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44)];
             for (j, name) in joints.iter().enumerate() {
                 let column = |rows: &[Vec<f64>]| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
@@ -226,37 +208,77 @@ pub fn panel<DB: DrawingBackend>(
     let span = hi - lo;
     // Room at the top for the legend.
     let (lo, hi) = (lo - 0.06 * span, hi + 0.25 * span);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FONT, 22).into_font().style(FontStyle::Bold))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(90)
-        .build_cartesian_2d(t0..t1, lo..hi)?;
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc(y_label)
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 17))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .light_line_style(RGBColor(240, 240, 240))
-        .y_label_formatter(&|v| format_tick(*v, span))
-        .draw()?;
+    let mut chart =
+        chart(area, caption, (t0..t1, lo..hi), ("time (s)", y_label), Some(&|v| format_tick(*v, span)))?;
     for (name, v, color, width) in lines {
         let style = color.stroke_width(*width);
         chart
             .draw_series(LineSeries::new(t.iter().copied().zip(v.iter().copied()), style))?
             .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style.stroke_width(3)));
+            .legend(line_key(style));
     }
+    legend(&mut chart)
+}
+
+/// Fills `root` white and writes `title` centred in a band of 60 pixels at its top (bold,
+/// `size` points); returns the area below the band.
+pub fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: u32,
+) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (top, body) = root.split_vertically(60);
+    let style = TextStyle::from((FONT, size).into_font().style(FontStyle::Bold))
+        .color(&RGBColor(30, 30, 30))
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    top.draw_text(title, &style, (SIZE.0 as i32 / 2, 32))?;
+    Ok(body)
+}
+
+/// A chart of `area` with its caption over `x × y`, and its grid and axis descriptions drawn
+/// (`y_ticks`: how to write the y tick labels, plotters' own when `None`).
+pub fn chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    (x, y): (Range<f64>, Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+    y_ticks: Option<&dyn Fn(&f64) -> String>,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 22).into_font().style(FontStyle::Bold))
+        .margin(16)
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x, y)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(240, 240, 240));
+    if let Some(y_ticks) = y_ticks {
+        mesh.y_label_formatter(y_ticks);
+    }
+    mesh.draw()?;
+    Ok(chart)
+}
+
+/// The legend's key of a line drawn in `style`: a short thick stroke.
+pub fn line_key(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style.stroke_width(3))
+}
+
+/// Draws the legend of `chart`'s labelled series in its upper right corner.
+pub fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.9))
         .border_style(RGBColor(190, 190, 190))
         .label_font((FONT, 15))
-        .draw()?;
-    Ok(())
+        .draw()
 }
 
 /// Tick labels with as many decimals as the axis span needs.

@@ -5,9 +5,8 @@
 use armdyn::Model;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::plot::{panel, write_png_and_svg, Line, FONT, PALETTE, SIZE};
+use crate::plot::{chart, legend, line_key, panel, titled, write_png_and_svg, Line, PALETTE};
 use crate::simulate_task::Tracking;
 
 /// Writes the plot as `PREFIX_task.png` and `PREFIX_task.svg`, and says so.
@@ -34,17 +33,8 @@ fn draw<DB: DrawingBackend, W: std::io::Write>(
     rec: &Tracking<W>,
     title: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    let (top, body) = root.split_vertically(60);
-    let style = TextStyle::from((FONT, 28).into_font().style(FontStyle::Bold))
-        .color(&RGBColor(30, 30, 30))
-        .pos(Pos::new(HPos::Center, VPos::Center));
-    top.draw_text(
-        &format!("{title}: task-space control of {}", rec.frame_name()),
-        &style,
-        (SIZE.0 as i32 / 2, 32),
-    )?;
-    let panels = body.split_evenly((2, 2));
+    let title = format!("{title}: task-space control of {}", rec.frame_name());
+    let panels = titled(root, &title, 28)?.split_evenly((2, 2));
     path_panel(&panels[0], rec)?;
     let axis = |v: &[[f64; 3]], k: usize| v.iter().map(|p| p[k]).collect::<Vec<f64>>();
     let mut lines: Vec<Line> = Vec::new();
@@ -108,21 +98,8 @@ fn path_panel<DB: DrawingBackend, W: std::io::Write>(
     // equal scales, a square with a margin
     let half = 0.5 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-3) * 1.15;
     let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
-    let mut chart = ChartBuilder::on(area)
-        .caption("Path seen from above (x, y)", (FONT, 22).into_font().style(FontStyle::Bold))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(90)
-        .build_cartesian_2d((c[0] - half)..(c[0] + half), (c[1] - half)..(c[1] + half))?;
-    chart
-        .configure_mesh()
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 17))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()?;
+    let square = ((c[0] - half)..(c[0] + half), (c[1] - half)..(c[1] + half));
+    let mut chart = chart(area, "Path seen from above (x, y)", square, ("x (m)", "y (m)"), None)?;
     // the target's dots: points at least 1/50 of the half range apart
     let thin = |v: &[[f64; 3]]| -> Vec<(f64, f64)> {
         let mut out: Vec<(f64, f64)> = Vec::new();
@@ -147,13 +124,6 @@ fn path_panel<DB: DrawingBackend, W: std::io::Write>(
     chart
         .draw_series(LineSeries::new(rec.p.iter().map(|p| (p[0], p[1])), actual))?
         .label("frame")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], actual.stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(RGBColor(190, 190, 190))
-        .label_font((FONT, 15))
-        .draw()?;
-    Ok(())
+        .legend(line_key(actual));
+    legend(&mut chart)
 }
