@@ -24,16 +24,7 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
 fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) -> Result<JointTable> {
     let nv = names_expected.len();
     let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
-    // a byte-order mark before the header, as editors on Windows write (URDF accepts it too)
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(k, l)| (k + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (header_line, header) =
-        lines.next().ok_or_else(|| Error::parse(source, None, TableProblem::Empty))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let (header_line, CsvRow { fields: names, .. }, rows) = csv_rows(text, source)?;
     if names[0] != "t" {
         return Err(err(header_line, TableProblem::FirstColumn { found: names[0].into() }));
     }
@@ -68,8 +59,7 @@ fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) 
     }
     let mut times = Vec::new();
     let mut values = Vec::new();
-    for (line, row) in lines {
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+    for (line, CsvRow { fields, .. }) in rows {
         if fields.len() != names.len() {
             return Err(err(line, TableProblem::FieldCount { got: fields.len(), header: names.len() }));
         }
@@ -95,6 +85,33 @@ fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) 
         return Err(err(header_line, TableProblem::NoRows));
     }
     Ok(JointTable { times, values, nv })
+}
+
+/// A line of a CSV table: its text (trimmed) and its comma-separated fields (each trimmed).
+pub(super) struct CsvRow<'a> {
+    pub text: &'a str,
+    pub fields: Vec<&'a str>,
+}
+
+/// Splits CSV text into its header and rows, each with its line number (from 1): blank lines
+/// and lines starting with `#` are skipped, and so is a byte-order mark before the header (as
+/// editors on Windows write; URDF accepts it too).
+///
+/// # Errors
+/// [`TableProblem::Empty`] when there is no header.
+pub(super) fn csv_rows<'a>(
+    text: &'a str,
+    source: &str,
+) -> Result<(usize, CsvRow<'a>, impl Iterator<Item = (usize, CsvRow<'a>)>)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut rows = text
+        .lines()
+        .enumerate()
+        .map(|(k, l)| (k + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'))
+        .map(|(k, text)| (k, CsvRow { text, fields: text.split(',').map(str::trim).collect() }));
+    let (header_line, header) = rows.next().ok_or_else(|| Error::parse(source, None, TableProblem::Empty))?;
+    Ok((header_line, header, rows))
 }
 
 fn read_file(path: &str) -> Result<String> {

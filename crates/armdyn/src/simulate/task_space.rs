@@ -32,7 +32,7 @@
 //! without τ_f, whose derivative is added analytically (B on ∂τ/∂q̇; Coulomb friction's is zero
 //! away from q̇ = 0); the rest of the Newton matrix stays analytical.
 
-use super::series::SplineReference;
+use super::series::{csv_rows, CsvRow, SplineReference};
 use crate::algorithms::frame_motion::TaskFrame;
 use crate::algorithms::kinematics::{forward_kinematics, ReferenceFrame};
 use crate::algorithms::osim::{operational_space, OperationalSpace, Task};
@@ -127,21 +127,12 @@ impl PoseTrajectory {
     /// ```
     pub fn from_csv(text: &str, source: &str) -> Result<Self> {
         let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(k, l)| (k + 1, l.trim()))
-            .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-        let (header_line, header) =
-            lines.next().ok_or_else(|| Error::parse(source, None, TableProblem::Empty))?;
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        if names != POSE_HEADER {
-            return Err(err(header_line, TableProblem::PoseHeader { found: header.into() }));
+        let (header_line, header, rows) = csv_rows(text, source)?;
+        if header.fields != POSE_HEADER {
+            return Err(err(header_line, TableProblem::PoseHeader { found: header.text.into() }));
         }
         let (mut times, mut positions, mut rotations) = (Vec::new(), Vec::new(), Vec::new());
-        for (line, row) in lines {
-            let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+        for (line, CsvRow { fields, .. }) in rows {
             if fields.len() != POSE_HEADER.len() {
                 return Err(err(
                     line,
