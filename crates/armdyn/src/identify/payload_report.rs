@@ -2,7 +2,7 @@
 //! writes and `Model.estimate_payload` returns in Python).
 
 use super::payload::{PayloadColumns, PayloadEstimate};
-use super::Method;
+use super::physical::PhysicalFit;
 use crate::algorithms::regressor::BODY_PARAMETERS;
 use crate::data::Data;
 use crate::error::Result;
@@ -100,11 +100,7 @@ impl PayloadEstimate {
             "model": arm.name,
             "frame": self.frame,
             "joint": arm.joints()[self.joint].name,
-            "method": match self.options.method {
-                Method::Ols => "ols",
-                Method::Wls => "wls",
-                Method::Physical => "physical",
-            },
+            "method": self.options.method.name(),
             "friction_refitted": match self.options.friction {
                 Friction::None => "none",
                 Friction::Viscous => "viscous",
@@ -126,12 +122,7 @@ impl PayloadEstimate {
                 "arm_alone_relative_error": self.arm_alone_relative_error,
                 "rms_residual": self.fit.rms_residual,
             },
-            "physical_fit": self.physical.as_ref().map(|p| json!({
-                "rms_residual": p.rms,
-                "least_squares_rms_residual": p.least_squares_rms,
-                "final_weight": p.final_weight,
-                "newton_steps": p.newton_steps,
-            })),
+            "physical_fit": self.physical.as_ref().map(physical_fit_json),
             "warnings": self.warnings,
         })
     }
@@ -144,6 +135,16 @@ fn finite(x: f64) -> Value {
     } else {
         Value::Null
     }
+}
+
+/// The report's `physical_fit` (of an arm's or a payload's identification).
+pub(super) fn physical_fit_json(p: &PhysicalFit) -> Value {
+    json!({
+        "rms_residual": p.rms,
+        "least_squares_rms_residual": p.least_squares_rms,
+        "final_weight": p.final_weight,
+        "newton_steps": p.newton_steps,
+    })
 }
 
 /// Relative RMS difference `‖a − b‖ / ‖b‖` of two torque logs.

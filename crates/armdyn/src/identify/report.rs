@@ -2,7 +2,7 @@
 //! (`--output`), the torques a parameter set predicts on a log, and the held-out validation
 //! (`--validate`); Python's `armdyn.identify` returns the same.
 
-use super::payload_report::relative_rms;
+use super::payload_report::{physical_fit_json, relative_rms};
 use super::{predicted_torque, Columns, Identification, Log, Method};
 use crate::error::Result;
 use crate::model::Model;
@@ -140,12 +140,7 @@ impl Identification {
                 "condition_number": self.fit.condition_number,
                 "rms_residual": self.fit.rms_residual,
             },
-            "physical_fit": self.physical.as_ref().map(|p| json!({
-                "rms_residual": p.rms,
-                "least_squares_rms_residual": p.least_squares_rms,
-                "final_weight": p.final_weight,
-                "newton_steps": p.newton_steps,
-            })),
+            "physical_fit": self.physical.as_ref().map(physical_fit_json),
             "warnings": self.warnings,
         })
     }
