@@ -55,7 +55,7 @@ use toml::Spanned;
 use super::source::{read_file, stem, SourceMap};
 use super::text::LineIndex;
 use super::toml_util::{parse_toml, Coulomb, InertiaEntry, Origin};
-use crate::error::{Element, ElementProblem, Error, NameKind, ParseCause, Result};
+use crate::error::{Element, ElementProblem, Error, ParseCause, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Vec3};
 
@@ -99,11 +99,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
     for link in &file.link {
         let line = index.line_of(link.name.span());
         let name = link.name.get_ref();
-        if let Some(first) = lines.links.insert(name.clone(), line) {
-            let cause =
-                ParseCause::DuplicateName { kind: NameKind::Link, name: name.clone(), first_line: first };
-            return Err(Error::parse(source, Some(line), cause));
-        }
+        lines.define_link(name, line).map_err(|cause| Error::parse(source, Some(line), cause))?;
         let inertial = match link.mass {
             Some(mass) => {
                 let i = link.inertia.as_ref().map(InertiaEntry::matrix).unwrap_or_else(Mat3::zeros);
@@ -126,11 +122,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
     for joint in &file.joint {
         let line = index.line_of(joint.name.span());
         let name = joint.name.get_ref();
-        if let Some(first) = lines.joints.insert(name.clone(), line) {
-            let cause =
-                ParseCause::DuplicateName { kind: NameKind::Joint, name: name.clone(), first_line: first };
-            return Err(Error::parse(source, Some(line), cause));
-        }
+        lines.define_joint(name, line).map_err(|cause| Error::parse(source, Some(line), cause))?;
         let bad = |problem| {
             Error::parse(
                 source,

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::error::{Error, ModelError, Result};
+use crate::error::{Error, ModelError, NameKind, ParseCause, Result};
 
 /// Reads a model file into a string, or [`Error::Io`] naming the path.
 pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
@@ -29,6 +29,16 @@ pub(crate) struct SourceMap {
 }
 
 impl SourceMap {
+    /// Records that the link `name` is defined at `line` (see [`define`]).
+    pub fn define_link(&mut self, name: &str, line: usize) -> std::result::Result<(), ParseCause> {
+        define(&mut self.links, NameKind::Link, name, line)
+    }
+
+    /// Records that the joint `name` is defined at `line` (see [`define`]).
+    pub fn define_joint(&mut self, name: &str, line: usize) -> std::result::Result<(), ParseCause> {
+        define(&mut self.joints, NameKind::Joint, name, line)
+    }
+
     /// Turns a builder error into an [`Error::Parse`] of `file` at the line of the element it
     /// names ([`ModelError::joint`], else [`ModelError::link`]); for a loop cut off from the
     /// root, the joint leading into its first link, which the error then names. Falls back to
@@ -47,5 +57,19 @@ impl SourceMap {
         }
         .copied();
         Error::parse(file, Some(line.unwrap_or(default_line)), *cause)
+    }
+}
+
+/// Records in `lines` that the `kind` named `name` is defined at `line`, or, when it was
+/// defined before, [`ParseCause::DuplicateName`] with the first line (then `line` is kept).
+fn define(
+    lines: &mut HashMap<String, usize>,
+    kind: NameKind,
+    name: &str,
+    line: usize,
+) -> std::result::Result<(), ParseCause> {
+    match lines.insert(name.to_string(), line) {
+        Some(first_line) => Err(ParseCause::DuplicateName { kind, name: name.into(), first_line }),
+        None => Ok(()),
     }
 }

@@ -67,7 +67,7 @@ use roxmltree::{Document, Node};
 
 use super::source::{read_file, stem, SourceMap};
 use super::text::{check_xml_depth, LineIndex, MAX_XML_DEPTH};
-use crate::error::{Element, ElementProblem, Error, Format, NameKind, ParseCause, Result};
+use crate::error::{Element, ElementProblem, Error, Format, ParseCause, Result};
 use crate::model::{check_inertial, Inertial, JointKind, JointSpec, Limits, Model, ModelBuilder};
 use crate::spatial::{rpy, Mat3, Se3, Vec3};
 
@@ -140,11 +140,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         let materials = super::urdf_visual::materials(robot);
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
             let link = self.required_name(node, "link")?;
-            if let Some(first) = self.lines.links.insert(link.to_string(), self.line(node)) {
-                let cause =
-                    ParseCause::DuplicateName { kind: NameKind::Link, name: link.into(), first_line: first };
-                return Err(self.err(node, cause));
-            }
+            self.lines.define_link(link, self.line(node)).map_err(|cause| self.err(node, cause))?;
             let inertial = match child(node, "inertial") {
                 Some(i) => Some(self.inertial(i, link)?),
                 None => None,
@@ -163,11 +159,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         let mut fixed_mimic = Vec::new();
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "joint") {
             let joint = self.joint(node)?;
-            if let Some(first) = self.lines.joints.insert(joint.name.clone(), self.line(node)) {
-                let cause =
-                    ParseCause::DuplicateName { kind: NameKind::Joint, name: joint.name, first_line: first };
-                return Err(self.err(node, cause));
-            }
+            self.lines.define_joint(&joint.name, self.line(node)).map_err(|cause| self.err(node, cause))?;
             if let Some(m) = child(node, "mimic") {
                 if joint.kind == JointKind::Fixed {
                     fixed_mimic.push(joint.name.clone());
