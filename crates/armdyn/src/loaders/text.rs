@@ -36,6 +36,11 @@ impl LineIndex {
     }
 }
 
+/// The markup that holds no element, by how it opens and closes, in the order it is tried
+/// (`<!--` before `<!`): comments, CDATA sections, processing instructions, declarations.
+const UNNESTED: [(&[u8], &[u8]); 4] =
+    [(b"<!--", b"-->"), (b"<![CDATA[", b"]]>"), (b"<?", b"?>"), (b"<!", b">")];
+
 /// Checks that no element of the XML `text` nests deeper than [`MAX_XML_DEPTH`], in one linear
 /// pass over the tags; returns the 1-based line of the first element past the limit.
 ///
@@ -69,18 +74,9 @@ pub(crate) fn check_xml_depth(text: &str) -> Result<(), usize> {
             }
             b'<' => {
                 let rest = &b[k..];
-                if rest.starts_with(b"<!--") {
-                    k += 4;
-                    skip_past(&mut k, &mut line, b"-->");
-                } else if rest.starts_with(b"<![CDATA[") {
-                    k += 9;
-                    skip_past(&mut k, &mut line, b"]]>");
-                } else if rest.starts_with(b"<?") {
-                    k += 2;
-                    skip_past(&mut k, &mut line, b"?>");
-                } else if rest.starts_with(b"<!") {
-                    k += 2;
-                    skip_past(&mut k, &mut line, b">");
+                if let Some((open, close)) = UNNESTED.iter().find(|(open, _)| rest.starts_with(open)) {
+                    k += open.len();
+                    skip_past(&mut k, &mut line, close);
                 } else if rest.starts_with(b"</") {
                     k += 2;
                     depth = depth.saturating_sub(1);
