@@ -86,24 +86,21 @@ impl Log {
         };
         let width = 2 * SAVITZKY_GOLAY_HALF_WIDTH + 1;
         let mut notes = Vec::new();
-        let qd = match qd {
-            Some(qd) => qd,
-            None => {
-                notes.push(format!(
-                    "q̇ differentiated from q by a {width}-point Savitzky–Golay filter (quadratic, zero phase)"
-                ));
-                differentiated(&q, n, uniform_dt()?)
-            }
-        };
-        let qdd = match qdd {
-            Some(qdd) => qdd,
-            None => {
-                notes.push(format!(
-                    "q̈ differentiated from q̇ by a {width}-point Savitzky–Golay filter (quadratic, zero phase)"
-                ));
-                differentiated(&qd, n, uniform_dt()?)
-            }
-        };
+        // a column given, or the derivative of the one before it, with a note saying so
+        let mut given_or_differentiated =
+            |given: Option<Vec<Vec<f64>>>, of: &[Vec<f64>], what: &str| -> Result<Vec<Vec<f64>>> {
+                match given {
+                    Some(v) => Ok(v),
+                    None => {
+                        notes.push(format!(
+                            "{what} by a {width}-point Savitzky–Golay filter (quadratic, zero phase)"
+                        ));
+                        Ok(differentiated(of, n, uniform_dt()?))
+                    }
+                }
+            };
+        let qd = given_or_differentiated(qd, &q, "q̇ differentiated from q")?;
+        let qdd = given_or_differentiated(qdd, &qd, "q̈ differentiated from q̇")?;
         Ok(Log { t, q, qd, qdd, tau, notes })
     }
 }
