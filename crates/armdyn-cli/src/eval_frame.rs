@@ -167,41 +167,36 @@ pub fn frame_record(
     })
 }
 
+/// Every number of a frame record `$r`, in one order, by `$iter` (`iter` or `iter_mut`) of each
+/// field: one list for reading and for rounding.
+macro_rules! frame_numbers {
+    ($r:expr, $iter:ident) => {{
+        let r = $r;
+        r.frame_placement
+            .translation
+            .$iter()
+            .chain(r.frame_placement.rotation.$iter().flatten())
+            .chain(r.frame_jacobian.$iter().flatten())
+            .chain(r.frame_velocity.$iter())
+            .chain(r.frame_acceleration.$iter().flatten())
+            .chain(r.frame_classical_acceleration.$iter().flatten())
+            .chain(r.frame_jacobian_dot.$iter().flatten())
+            .chain(r.frame_bias_acceleration.$iter())
+            .chain(r.osim_inertia.$iter().flatten().flatten())
+            .chain(r.osim_sigma_min.$iter())
+            .chain(r.osim_inertia_inverse.$iter().flatten())
+            .chain(r.kinematic_hessian.$iter().flatten().flatten().flatten())
+    }};
+}
+
 impl FrameRecord {
     /// Every number of the record, for rounding (`--digits`).
     pub fn numbers_mut(&mut self) -> impl Iterator<Item = &mut f64> {
-        let p = &mut self.frame_placement;
-        p.translation
-            .iter_mut()
-            .chain(p.rotation.iter_mut().flatten())
-            .chain(self.frame_jacobian.iter_mut().flatten())
-            .chain(self.frame_velocity.iter_mut())
-            .chain(self.frame_acceleration.iter_mut().flatten())
-            .chain(self.frame_classical_acceleration.iter_mut().flatten())
-            .chain(self.frame_jacobian_dot.iter_mut().flatten())
-            .chain(self.frame_bias_acceleration.iter_mut())
-            .chain(self.osim_inertia.iter_mut().flatten().flatten())
-            .chain(self.osim_sigma_min.iter_mut())
-            .chain(self.osim_inertia_inverse.iter_mut().flatten())
-            .chain(self.kinematic_hessian.iter_mut().flatten().flatten().flatten())
+        frame_numbers!(self, iter_mut)
     }
 
     /// Whether every number is finite (JSON carries no NaN or infinity).
     pub fn is_finite(&self) -> bool {
-        let p = &self.frame_placement;
-        p.translation
-            .iter()
-            .chain(p.rotation.iter().flatten())
-            .chain(self.frame_jacobian.iter().flatten())
-            .chain(self.frame_velocity.iter())
-            .chain(self.frame_acceleration.iter().flatten())
-            .chain(self.frame_classical_acceleration.iter().flatten())
-            .chain(self.frame_jacobian_dot.iter().flatten())
-            .chain(self.frame_bias_acceleration.iter())
-            .chain(self.osim_inertia.iter().flatten().flatten())
-            .chain(self.osim_sigma_min.iter())
-            .chain(self.osim_inertia_inverse.iter().flatten())
-            .chain(self.kinematic_hessian.iter().flatten().flatten().flatten())
-            .all(|x| x.is_finite())
+        frame_numbers!(self, iter).all(|x| x.is_finite())
     }
 }
