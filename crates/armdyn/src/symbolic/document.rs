@@ -39,38 +39,24 @@ fn quantities<'a>(cf: &'a ClosedForm, what: Selection) -> Vec<Quantity<'a>> {
         (0..n).flat_map(|i| (0..n).map(move |j| (vec![i + 1, j + 1], &m[i][j]))).collect::<Vec<_>>()
     };
     let vector = |v: &'a [Poly]| v.iter().enumerate().map(|(i, p)| (vec![i + 1], p)).collect::<Vec<_>>();
-    let mut out = Vec::new();
-    if what.m {
-        out.push(Quantity {
-            name: "M",
-            by_motion: false,
-            latex: "M(q)",
-            entries: matrix(&cf.m),
-            rows: Some(n),
-        });
-    }
-    if what.c {
-        out.push(Quantity {
-            name: "C",
-            by_motion: false,
-            latex: "C(q, \\dot{q})",
-            entries: matrix(&cf.c),
-            rows: Some(n),
-        });
-    }
-    if what.g {
-        out.push(Quantity { name: "g", by_motion: false, latex: "g(q)", entries: vector(&cf.g), rows: None });
-    }
-    if what.tau {
-        out.push(Quantity {
-            name: "tau",
-            by_motion: true,
-            latex: "\\tau",
-            entries: vector(&cf.tau),
-            rows: None,
-        });
-    }
-    out
+    // (selected, name, LaTeX): the matrices print by rows of n, τ by motion factors
+    let matrices = [(what.m, "M", "M(q)", &cf.m), (what.c, "C", "C(q, \\dot{q})", &cf.c)];
+    let vectors = [(what.g, "g", false, "g(q)", &cf.g), (what.tau, "tau", true, "\\tau", &cf.tau)];
+    let matrices = matrices.into_iter().filter(|q| q.0).map(|(_, name, latex, m)| Quantity {
+        name,
+        by_motion: false,
+        latex,
+        entries: matrix(m),
+        rows: Some(n),
+    });
+    let vectors = vectors.into_iter().filter(|q| q.0).map(|(_, name, by_motion, latex, v)| Quantity {
+        name,
+        by_motion,
+        latex,
+        entries: vector(v),
+        rows: None,
+    });
+    matrices.chain(vectors).collect()
 }
 
 fn parameter_line(model: &SymModel) -> Option<String> {
