@@ -5,6 +5,7 @@
 //! mass in the joint frame, fixed links merged); total mass; degrees of freedom; warnings from
 //! loading (massless ends that make M singular, ignored elements such as `<mimic>`).
 
+use armdyn::model::Joint;
 use armdyn::Model;
 use serde_json::{json, Value};
 
@@ -108,22 +109,12 @@ fn limit(x: Option<f64>) -> String {
 
 fn to_text(model: &Model) -> String {
     let joints = model.joints();
-    let mut rows = vec![[
-        "#".to_string(),
-        "joint".into(),
-        "type".into(),
-        "parent".into(),
-        "axis".into(),
-        "lower".into(),
-        "upper".into(),
-        "velocity".into(),
-        "effort".into(),
-        "damping".into(),
-        "friction".into(),
-        "armature".into(),
-    ]];
-    for (k, j) in joints.iter().enumerate() {
-        rows.push([
+    let header = [
+        "#", "joint", "type", "parent", "axis", "lower", "upper", "velocity", "effort", "damping",
+        "friction", "armature",
+    ];
+    let rows = joint_table(model, header, |k, j| {
+        [
             k.to_string(),
             j.name.clone(),
             j.kind.as_str().into(),
@@ -136,24 +127,12 @@ fn to_text(model: &Model) -> String {
             num(j.damping),
             coulomb(j.friction, j.friction_negative),
             num(j.armature),
-        ]);
-    }
-    let mut bodies = vec![[
-        "#".to_string(),
-        "joint".into(),
-        "link".into(),
-        "mass (kg)".into(),
-        "centre of mass (m, joint frame)".into(),
-    ]];
-    for (k, j) in joints.iter().enumerate() {
-        bodies.push([
-            k.to_string(),
-            j.name.clone(),
-            j.link.clone(),
-            num(j.body.mass),
-            vec3(j.body.com().as_slice()),
-        ]);
-    }
+        ]
+    });
+    let header = ["#", "joint", "link", "mass (kg)", "centre of mass (m, joint frame)"];
+    let bodies = joint_table(model, header, |k, j| {
+        [k.to_string(), j.name.clone(), j.link.clone(), num(j.body.mass), vec3(j.body.com().as_slice())]
+    });
     let mut out = String::new();
     out += &format!(
         "model {}: {} degrees of freedom, base link '{}', gravity {} m/s²\n\n",
@@ -179,6 +158,16 @@ fn to_text(model: &Model) -> String {
         }
     }
     out
+}
+
+/// The rows of a table of the joints: `header`, then `cells(k, joint)` of each joint in order.
+fn joint_table<const N: usize>(
+    model: &Model,
+    header: [&str; N],
+    cells: impl Fn(usize, &Joint) -> [String; N],
+) -> Vec<[String; N]> {
+    let rows = model.joints().iter().enumerate().map(|(k, j)| cells(k, j));
+    std::iter::once(header.map(String::from)).chain(rows).collect()
 }
 
 /// Left-aligned columns separated by two spaces.
