@@ -71,7 +71,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::source::{read_file, stem, SourceMap};
+use super::source::{parse_file, stem, SourceMap};
 use super::text::LineIndex;
 use super::toml_util::{line_of, parse_toml, Coulomb, InertiaEntry, Origin};
 use crate::error::{Element, ElementProblem, Error, ModelError, ParseCause, Result};
@@ -364,8 +364,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// # Errors
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
-    let path = path.as_ref();
-    from_str(&read_file(path)?, &path.display().to_string())
+    parse_file(path.as_ref(), from_str)
 }
 
 #[derive(Deserialize)]

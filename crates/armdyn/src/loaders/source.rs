@@ -5,10 +5,17 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::error::{Error, ModelError, NameKind, ParseCause, Result};
+use crate::model::Model;
 
 /// Reads a model file into a string, or [`Error::Io`] naming the path.
 pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::io(&path.display().to_string(), &e))
+}
+
+/// Reads the model file at `path` and parses its text with `parse(text, source)`, the path
+/// naming the source in errors.
+pub(crate) fn parse_file(path: &Path, parse: impl FnOnce(&str, &str) -> Result<Model>) -> Result<Model> {
+    parse(&read_file(path)?, &path.display().to_string())
 }
 
 /// The file name without folders and extension, for a default model name.

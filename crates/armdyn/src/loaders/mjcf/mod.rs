@@ -78,7 +78,7 @@ use std::path::Path;
 
 pub use xml::Includes;
 
-use super::source::read_file;
+use super::source::parse_file;
 use crate::error::Result;
 use crate::model::Model;
 
@@ -106,6 +106,5 @@ pub fn from_str_with(text: &str, source: &str, includes: &Includes) -> Result<Mo
 /// # Errors
 /// [`crate::Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
-    let path = path.as_ref();
-    from_str(&read_file(path)?, &path.display().to_string())
+    parse_file(path.as_ref(), from_str)
 }
