@@ -99,7 +99,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
     for link in &file.link {
         let line = index.line_of(link.name.span());
         let name = link.name.get_ref();
-        lines.define_link(name, line).map_err(|cause| Error::parse(source, Some(line), cause))?;
+        lines.define_link(name, line).map_err(|cause| Error::parse(source, Some(line), *cause))?;
         let inertial = match link.mass {
             Some(mass) => {
                 let i = link.inertia.as_ref().map(InertiaEntry::matrix).unwrap_or_else(Mat3::zeros);
@@ -122,7 +122,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
     for joint in &file.joint {
         let line = index.line_of(joint.name.span());
         let name = joint.name.get_ref();
-        lines.define_joint(name, line).map_err(|cause| Error::parse(source, Some(line), cause))?;
+        lines.define_joint(name, line).map_err(|cause| Error::parse(source, Some(line), *cause))?;
         let bad = |problem| {
             Error::parse(
                 source,

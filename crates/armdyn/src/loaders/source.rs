@@ -37,12 +37,12 @@ pub(crate) struct SourceMap {
 
 impl SourceMap {
     /// Records that the link `name` is defined at `line` (see [`define`]).
-    pub fn define_link(&mut self, name: &str, line: usize) -> std::result::Result<(), ParseCause> {
+    pub fn define_link(&mut self, name: &str, line: usize) -> std::result::Result<(), Box<ParseCause>> {
         define(&mut self.links, NameKind::Link, name, line)
     }
 
     /// Records that the joint `name` is defined at `line` (see [`define`]).
-    pub fn define_joint(&mut self, name: &str, line: usize) -> std::result::Result<(), ParseCause> {
+    pub fn define_joint(&mut self, name: &str, line: usize) -> std::result::Result<(), Box<ParseCause>> {
         define(&mut self.joints, NameKind::Joint, name, line)
     }
 
@@ -68,15 +68,16 @@ impl SourceMap {
 }
 
 /// Records in `lines` that the `kind` named `name` is defined at `line`, or, when it was
-/// defined before, [`ParseCause::DuplicateName`] with the first line (then `line` is kept).
+/// defined before, [`ParseCause::DuplicateName`] with the first line (then `line` is kept;
+/// boxed, as [`Error::Parse`] holds it).
 fn define(
     lines: &mut HashMap<String, usize>,
     kind: NameKind,
     name: &str,
     line: usize,
-) -> std::result::Result<(), ParseCause> {
+) -> std::result::Result<(), Box<ParseCause>> {
     match lines.insert(name.to_string(), line) {
-        Some(first_line) => Err(ParseCause::DuplicateName { kind, name: name.into(), first_line }),
+        Some(first_line) => Err(Box::new(ParseCause::DuplicateName { kind, name: name.into(), first_line })),
         None => Ok(()),
     }
 }

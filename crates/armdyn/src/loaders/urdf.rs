@@ -140,7 +140,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         let materials = super::urdf_visual::materials(robot);
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "link") {
             let link = self.required_name(node, "link")?;
-            self.lines.define_link(link, self.line(node)).map_err(|cause| self.err(node, cause))?;
+            self.lines.define_link(link, self.line(node)).map_err(|cause| self.err(node, *cause))?;
             let inertial = match child(node, "inertial") {
                 Some(i) => Some(self.inertial(i, link)?),
                 None => None,
@@ -159,7 +159,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         let mut fixed_mimic = Vec::new();
         for node in robot.children().filter(|n| n.is_element() && n.tag_name().name() == "joint") {
             let joint = self.joint(node)?;
-            self.lines.define_joint(&joint.name, self.line(node)).map_err(|cause| self.err(node, cause))?;
+            self.lines.define_joint(&joint.name, self.line(node)).map_err(|cause| self.err(node, *cause))?;
             if let Some(m) = child(node, "mimic") {
                 if joint.kind == JointKind::Fixed {
                     fixed_mimic.push(joint.name.clone());
