@@ -417,15 +417,21 @@ mod tests {
             crate::algorithms::crba::crba_unchecked(&model, &mut data, &q);
             cholesky_factor(&model, &mut data).unwrap();
             cholesky_solve_in_place(&data, &mut dense);
-            let scale = dense.amax().max(1.0);
-            for k in 0..n {
-                assert!(
-                    (x[k] - dense[k]).abs() <= 1e-9 * scale,
-                    "seed {seed}, k {k}: {} vs {}",
-                    x[k],
-                    dense[k]
-                );
-            }
+            assert_close_scaled(&x, &dense, 1e-9, seed, "k");
+        }
+    }
+
+    /// Asserts `|got_k − want_k| ≤ tol · max(|want|∞, 1)` for every k, the message naming the
+    /// seed and the entry (`"seed {seed}, {entry} {k}: {got_k} vs {want_k}"`).
+    fn assert_close_scaled(got: &[f64], want: &DVector<f64>, tol: f64, seed: u64, entry: &str) {
+        let scale = want.amax().max(1.0);
+        for k in 0..want.len() {
+            assert!(
+                (got[k] - want[k]).abs() <= tol * scale,
+                "seed {seed}, {entry} {k}: {} vs {}",
+                got[k],
+                want[k]
+            );
         }
     }
 
@@ -462,15 +468,7 @@ mod tests {
                 }
             }
             let back = crate::rnea(&model, &mut data, &q, &qd, qdd.as_slice(), Friction::None).unwrap();
-            let scale = tau.amax().max(1.0);
-            for k in 0..n {
-                assert!(
-                    (back[k] - tau[k]).abs() <= 1e-10 * scale,
-                    "seed {seed}, joint {k}: {} vs {}",
-                    back[k],
-                    tau[k]
-                );
-            }
+            assert_close_scaled(back.as_slice(), &tau, 1e-10, seed, "joint");
         }
     }
 
@@ -490,15 +488,7 @@ mod tests {
             let (_, held) = hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &vec![true; n]).unwrap();
             let held = held.clone();
             let id = crate::rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap();
-            let scale = id.amax().max(1.0);
-            for k in 0..n {
-                assert!(
-                    (held[k] - id[k]).abs() <= 1e-10 * scale,
-                    "seed {seed}, joint {k}: {} vs {}",
-                    held[k],
-                    id[k]
-                );
-            }
+            assert_close_scaled(held.as_slice(), id, 1e-10, seed, "joint");
         }
     }
 
