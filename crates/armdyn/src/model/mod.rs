@@ -462,22 +462,12 @@ impl Model {
 
     /// Checks that `i` is one of this model's joint indices.
     pub(crate) fn check_joint(&self, i: usize) -> std::result::Result<(), AlgorithmError> {
-        let count = self.joints.len();
-        if i < count {
-            Ok(())
-        } else {
-            Err(AlgorithmError::Handle { kind: "joint", index: i, count })
-        }
+        check_handle("joint", i, self.joints.len())
     }
 
     /// Checks that `f` is one of this model's frame indices.
     pub(crate) fn check_frame(&self, f: usize) -> std::result::Result<(), AlgorithmError> {
-        let count = self.frames.len();
-        if f < count {
-            Ok(())
-        } else {
-            Err(AlgorithmError::Handle { kind: "frame", index: f, count })
-        }
+        check_handle("frame", f, self.frames.len())
     }
 
     /// One input vector: length nv, finite entries.
@@ -495,5 +485,15 @@ impl Model {
             }
         }
         Ok(())
+    }
+}
+
+/// Checks that a `kind` handle (`"joint"`, `"frame"`) `index` is below the model's `count`.
+#[inline]
+fn check_handle(kind: &'static str, index: usize, count: usize) -> std::result::Result<(), AlgorithmError> {
+    if index < count {
+        Ok(())
+    } else {
+        Err(AlgorithmError::Handle { kind, index, count })
     }
 }
