@@ -21,16 +21,41 @@ pub struct Force<S: Real = f64> {
     pub f: V3<S>,
 }
 
-impl<S: Real> Default for Motion<S> {
-    fn default() -> Self {
-        Self::zero()
-    }
+/// `Default` (zero), `+`, `−` and the product by a scalar of the spatial vector `$t { $a, $b }`,
+/// part by part.
+macro_rules! vector_ops {
+    ($t:ident { $a:ident, $b:ident }) => {
+        impl<S: Real> Default for $t<S> {
+            fn default() -> Self {
+                Self::zero()
+            }
+        }
+        impl<S: Real> std::ops::Add for $t<S> {
+            type Output = $t<S>;
+            #[inline(always)]
+            fn add(self, o: $t<S>) -> $t<S> {
+                $t { $a: self.$a + o.$a, $b: self.$b + o.$b }
+            }
+        }
+        impl<S: Real> std::ops::Sub for $t<S> {
+            type Output = $t<S>;
+            #[inline(always)]
+            fn sub(self, o: $t<S>) -> $t<S> {
+                $t { $a: self.$a - o.$a, $b: self.$b - o.$b }
+            }
+        }
+        impl<S: Real> std::ops::Mul<S> for $t<S> {
+            type Output = $t<S>;
+            #[inline(always)]
+            fn mul(self, s: S) -> $t<S> {
+                $t { $a: self.$a * s, $b: self.$b * s }
+            }
+        }
+    };
 }
-impl<S: Real> Default for Force<S> {
-    fn default() -> Self {
-        Self::zero()
-    }
-}
+
+vector_ops!(Motion { w, v });
+vector_ops!(Force { n, f });
 
 impl<S: Real> Motion<S> {
     /// The zero motion.
@@ -72,28 +97,6 @@ impl Motion {
     }
 }
 
-impl<S: Real> std::ops::Add for Motion<S> {
-    type Output = Motion<S>;
-    #[inline(always)]
-    fn add(self, o: Motion<S>) -> Motion<S> {
-        Motion { w: self.w + o.w, v: self.v + o.v }
-    }
-}
-impl<S: Real> std::ops::Sub for Motion<S> {
-    type Output = Motion<S>;
-    #[inline(always)]
-    fn sub(self, o: Motion<S>) -> Motion<S> {
-        Motion { w: self.w - o.w, v: self.v - o.v }
-    }
-}
-impl<S: Real> std::ops::Mul<S> for Motion<S> {
-    type Output = Motion<S>;
-    #[inline(always)]
-    fn mul(self, s: S) -> Motion<S> {
-        Motion { w: self.w * s, v: self.v * s }
-    }
-}
-
 impl<S: Real> Force<S> {
     /// The zero force.
     #[inline(always)]
@@ -110,31 +113,10 @@ impl<S: Real> Force<S> {
         [self.n.x, self.n.y, self.n.z, self.f.x, self.f.y, self.f.z]
     }
 }
-impl<S: Real> std::ops::Add for Force<S> {
-    type Output = Force<S>;
-    #[inline(always)]
-    fn add(self, o: Force<S>) -> Force<S> {
-        Force { n: self.n + o.n, f: self.f + o.f }
-    }
-}
-impl<S: Real> std::ops::Sub for Force<S> {
-    type Output = Force<S>;
-    #[inline(always)]
-    fn sub(self, o: Force<S>) -> Force<S> {
-        Force { n: self.n - o.n, f: self.f - o.f }
-    }
-}
 impl<S: Real> std::ops::AddAssign for Force<S> {
     #[inline(always)]
     fn add_assign(&mut self, o: Force<S>) {
         self.n += o.n;
         self.f += o.f;
-    }
-}
-impl<S: Real> std::ops::Mul<S> for Force<S> {
-    type Output = Force<S>;
-    #[inline(always)]
-    fn mul(self, s: S) -> Force<S> {
-        Force { n: self.n * s, f: self.f * s }
     }
 }
