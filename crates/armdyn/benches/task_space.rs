@@ -51,91 +51,62 @@ fn cases() -> Vec<Case> {
 
 fn benches(c: &mut Criterion) {
     let cases = cases();
-    let mut group = c.benchmark_group("osim_inverse");
-    for case in &cases {
-        let (mut data, mut osim) = (Data::new(&case.model), OperationalSpace::new(&case.model, Task::Pose));
-        let mut k = 0;
-        group.bench_function(BenchmarkId::from_parameter(case.label), |b| {
-            b.iter(|| {
-                k = (k + 1) % STATES;
-                let q = black_box(&case.states[k].0);
-                black_box(
-                    osim_inertia_inverse(&case.model, &mut data, &mut osim, q, &case.tip, LWA).unwrap()
-                        [(0, 0)],
-                )
-            })
-        });
-    }
-    group.finish();
-    let mut group = c.benchmark_group("classical_acceleration");
-    for case in &cases {
-        let mut data = Data::new(&case.model);
-        let mut k = 0;
-        group.bench_function(BenchmarkId::from_parameter(case.label), |b| {
-            b.iter(|| {
-                k = (k + 1) % STATES;
-                let (q, qd, qdd, _) = black_box(&case.states[k]);
-                black_box(
-                    frame_classical_acceleration(&case.model, &mut data, q, qd, qdd, &case.tip, LWA)
-                        .unwrap()
-                        .v
-                        .x,
-                )
-            })
-        });
-    }
-    group.finish();
-    let mut group = c.benchmark_group("jacobian_time_variation");
-    for case in &cases {
-        let (mut data, mut jac) = (Data::new(&case.model), FrameJacobians::new(&case.model));
-        let mut k = 0;
-        group.bench_function(BenchmarkId::from_parameter(case.label), |b| {
-            b.iter(|| {
-                k = (k + 1) % STATES;
-                let (q, qd, ..) = black_box(&case.states[k]);
-                black_box(
-                    frame_jacobian_time_variation(&case.model, &mut data, &mut jac, q, qd, &case.tip, LWA)
-                        .unwrap()[(3, 0)],
-                )
-            })
-        });
-    }
-    group.finish();
-    let mut group = c.benchmark_group("kinematic_hessian");
-    for case in &cases {
-        let (mut data, mut h) = (Data::new(&case.model), KinematicHessian::new(&case.model));
-        let mut k = 0;
-        group.bench_function(BenchmarkId::from_parameter(case.label), |b| {
-            b.iter(|| {
-                k = (k + 1) % STATES;
-                let q = black_box(&case.states[k].0);
-                black_box(
-                    kinematic_hessian(&case.model, &mut data, &mut h, q, &case.tip, LWA)
-                        .unwrap()
-                        .get(3, 0, 1),
-                )
-            })
-        });
-    }
-    group.finish();
-    let mut group = c.benchmark_group("operational_space");
-    for case in &cases {
-        let (mut data, mut osim) = (Data::new(&case.model), OperationalSpace::new(&case.model, Task::Pose));
+    group(
+        c,
+        "osim_inverse",
+        &cases,
+        |m| OperationalSpace::new(m, Task::Pose),
+        |case, data, osim, (q, ..)| {
+            osim_inertia_inverse(&case.model, data, osim, q, &case.tip, LWA).unwrap()[(0, 0)]
+        },
+    );
+    group(
+        c,
+        "classical_acceleration",
+        &cases,
+        |_| (),
+        |case, data, _, (q, qd, qdd, _)| {
+            frame_classical_acceleration(&case.model, data, q, qd, qdd, &case.tip, LWA).unwrap().v.x
+        },
+    );
+    group(c, "jacobian_time_variation", &cases, FrameJacobians::new, |case, data, jac, (q, qd, ..)| {
+        frame_jacobian_time_variation(&case.model, data, jac, q, qd, &case.tip, LWA).unwrap()[(3, 0)]
+    });
+    group(c, "kinematic_hessian", &cases, KinematicHessian::new, |case, data, h, (q, ..)| {
+        kinematic_hessian(&case.model, data, h, q, &case.tip, LWA).unwrap().get(3, 0, 1)
+    });
+    let damped = |m: &Model| {
+        let mut osim = OperationalSpace::new(m, Task::Pose);
         osim.set_damping(1e-3).unwrap();
+        osim
+    };
+    group(c, "operational_space", &cases, damped, |case, data, osim, (q, qd, ..)| {
+        operational_space(&case.model, data, osim, q, qd, &case.tip, LWA).unwrap().mu[0]
+    });
+    bench_batches(c, &cases);
+}
+
+/// One benchmark group: `call` on each case, on the states in turn, with a `Data` and the
+/// workspace that `workspace` makes for the case's model.
+fn group<W>(
+    c: &mut Criterion,
+    name: &str,
+    cases: &[Case],
+    workspace: impl Fn(&Model) -> W,
+    mut call: impl FnMut(&Case, &mut Data, &mut W, &State) -> f64,
+) {
+    let mut group = c.benchmark_group(name);
+    for case in cases {
+        let (mut data, mut ws) = (Data::new(&case.model), workspace(&case.model));
         let mut k = 0;
         group.bench_function(BenchmarkId::from_parameter(case.label), |b| {
             b.iter(|| {
                 k = (k + 1) % STATES;
-                let (q, qd, ..) = black_box(&case.states[k]);
-                black_box(
-                    operational_space(&case.model, &mut data, &mut osim, q, qd, &case.tip, LWA).unwrap().mu
-                        [0],
-                )
+                black_box(call(case, &mut data, &mut ws, black_box(&case.states[k])))
             })
         });
     }
     group.finish();
-    bench_batches(c, &cases);
 }
 
 /// One `kernel::fill` over every state of a case, on the f64 path and in SIMD lanes.
