@@ -283,13 +283,7 @@ pub fn hybrid_dynamics<'d, S: Real>(
     prescribed: &[bool],
 ) -> Result<(&'d DVector<S>, &'d DVector<S>), AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
-    if prescribed.len() != model.nv() {
-        return Err(AlgorithmError::Dimension {
-            arg: "prescribed",
-            expected: model.nv(),
-            got: prescribed.len(),
-        });
-    }
+    model.check_len("prescribed", prescribed.len())?;
     hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
     for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
         data.tau[k] = tau[k];

@@ -463,14 +463,7 @@ pub fn frame_jacobian_time_variation<'w, S: Real>(
 impl<S: Real> FrameJacobians<S> {
     /// A workspace of another model's size is an error naming it.
     pub(crate) fn check(&self, model: &Model) -> Result<(), AlgorithmError> {
-        if self.jacobian.ncols() != model.nv() {
-            return Err(AlgorithmError::Dimension {
-                arg: "jacobians",
-                expected: model.nv(),
-                got: self.jacobian.ncols(),
-            });
-        }
-        Ok(())
+        model.check_len("jacobians", self.jacobian.ncols())
     }
 
     /// J (and J̇ where q̇ is given, else zero) on unchecked inputs; returns the world motion.

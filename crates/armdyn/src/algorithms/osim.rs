@@ -189,14 +189,7 @@ impl OperationalSpace {
 
     fn check(&self, model: &Model) -> Result<(), AlgorithmError> {
         self.jacobians.check(model)?;
-        if self.null_space.nrows() != model.nv() {
-            return Err(AlgorithmError::Dimension {
-                arg: "osim",
-                expected: model.nv(),
-                got: self.null_space.nrows(),
-            });
-        }
-        Ok(())
+        model.check_len("osim", self.null_space.nrows())
     }
 }
 

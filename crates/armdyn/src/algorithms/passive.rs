@@ -29,9 +29,7 @@ pub fn gravity_compensation(
 ) -> Result<(), AlgorithmError> {
     model.check_state(q, &[])?;
     for (arg, len) in [("tau", tau.len()), ("forces", forces.len())] {
-        if len != model.nv() {
-            return Err(AlgorithmError::Dimension { arg, expected: model.nv(), got: len });
-        }
+        model.check_len(arg, len)?;
     }
     tau.fill(0.0);
     let comp = &model.passive.gravcomp;

@@ -460,6 +460,17 @@ impl Model {
         vectors.iter().try_for_each(|(arg, x)| self.check_vector(arg, x))
     }
 
+    /// Checks that an argument with an entry per velocity coordinate (`prescribed`, a
+    /// workspace's columns) has length nv: [`AlgorithmError::Dimension`] naming it otherwise.
+    #[inline]
+    pub(crate) fn check_len(&self, arg: &'static str, got: usize) -> std::result::Result<(), AlgorithmError> {
+        if got == self.nv() {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Dimension { arg, expected: self.nv(), got })
+        }
+    }
+
     /// Checks that `i` is one of this model's joint indices.
     pub(crate) fn check_joint(&self, i: usize) -> std::result::Result<(), AlgorithmError> {
         check_handle("joint", i, self.joints.len())
