@@ -31,7 +31,7 @@
 
 pub mod kernel;
 pub mod task_kernel;
-#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+#[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
 mod transpose;
 
 use crate::algorithms::aba::aba;
