@@ -181,20 +181,23 @@ fn transpose4(lo: [__m128d; 4], hi: [__m128d; 4]) -> [__m256d; 4] {
     }
 }
 
-/// The masks of the first `r ≤ 4` elements, as `_mm_maskload_pd` / `_mm256_maskstore_pd` read
-/// them (the sign bit of each 64-bit element): the whole vector, and its two halves.
+/// The mask of the first `r ≤ 4` elements, as `_mm256_maskstore_pd` reads it (the sign bit of
+/// each 64-bit element).
 #[cfg(target_feature = "avx")]
 #[inline(always)]
-fn first4(r: usize) -> (__m256i, __m128i, __m128i) {
+fn first4(r: usize) -> __m256i {
     let on = |k: usize| if k < r { -1 } else { 0 };
     // SAFETY: only needs AVX, which this build enables.
-    unsafe {
-        (
-            _mm256_setr_epi64x(on(0), on(1), on(2), on(3)),
-            _mm_set_epi64x(on(1), on(0)),
-            _mm_set_epi64x(on(3), on(2)),
-        )
-    }
+    unsafe { _mm256_setr_epi64x(on(0), on(1), on(2), on(3)) }
+}
+
+/// Half `h` (elements 2h, 2h + 1) of [`first4`]`(r)`, as `_mm_maskload_pd` reads it.
+#[cfg(target_feature = "avx")]
+#[inline(always)]
+fn first4_half(r: usize, h: usize) -> __m128i {
+    let on = |k: usize| if 2 * h + k < r { -1 } else { 0 };
+    // SAFETY: only needs AVX, which this build enables.
+    unsafe { _mm_set_epi64x(on(1), on(0)) }
 }
 
 /// `rows[l·width + k] = y[k].0[l]` for k < width, l < L = 4.
@@ -224,13 +227,12 @@ pub(crate) fn unpack4<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: u
                 }
             };
             let t = transpose4(std::array::from_fn(|i| half(i, 0)), std::array::from_fn(|i| half(i, 1)));
-            let (mask, _, _) = first4(r);
             for (l, t) in t.iter().enumerate() {
                 let p = dst.add(l * width + b);
                 if r == 4 {
                     _mm256_storeu_pd(p, *t);
                 } else {
-                    _mm256_maskstore_pd(p, mask, *t);
+                    _mm256_maskstore_pd(p, first4(r), *t);
                 }
             }
         }
@@ -253,13 +255,12 @@ pub(crate) fn pack4<const L: usize>(rows: &[f64], y: &mut [Lanes<L>], width: usi
         // y[b + i].0 (b + i < width, bounds-checked) is an array of L = 4 f64. AVX is enabled
         // for this build.
         unsafe {
-            let (_, mask_lo, mask_hi) = first4(r);
             let half = |l: usize, h: usize| {
                 let p = src.add(l * width + b + 2 * h);
                 if r == 4 {
                     _mm_loadu_pd(p)
                 } else {
-                    _mm_maskload_pd(p, if h == 0 { mask_lo } else { mask_hi })
+                    _mm_maskload_pd(p, first4_half(r, h))
                 }
             };
             let t = transpose4(std::array::from_fn(|l| half(l, 0)), std::array::from_fn(|l| half(l, 1)));
