@@ -8,13 +8,15 @@
 //! [`fill_rows`] state by state for the others), and returned as one array that
 //! owns the result buffer.
 
+use crate::call::{read_vectors, Gather};
 use crate::errors::{batch_error, invalid, value_error};
+use armdyn::algorithms::regressor::Regressor;
 use armdyn::batch::kernel::{self, Kernel, Path};
 use armdyn::{Data, Derivatives, Model};
 use nalgebra::{Dim, Matrix, RawStorage};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{
-    AllowTypeChange, PyArray, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyReadwriteArrayDyn,
+    AllowTypeChange, PyArray, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyReadwriteArrayDyn,
     PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
@@ -66,21 +68,29 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f6
     Ok(v)
 }
 
-/// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] made on first use.
+/// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] and a
+/// [`Regressor`] made on first use.
 pub struct Work {
     pub data: Data,
     derivatives: Option<Derivatives>,
+    regressor: Option<Regressor>,
 }
 
 impl Work {
     pub fn new(model: &Model) -> Self {
-        Self { data: Data::new(model), derivatives: None }
+        Self { data: Data::new(model), derivatives: None, regressor: None }
     }
 
     /// The `Data` and the `Derivatives` (made now on the first use).
     pub fn with_derivatives(&mut self, model: &Model) -> (&mut Data, &mut Derivatives) {
         let derivatives = self.derivatives.get_or_insert_with(|| Derivatives::new(model));
         (&mut self.data, derivatives)
+    }
+
+    /// The `Data` and the `Regressor` (made now on the first use).
+    pub fn with_regressor(&mut self, model: &Model) -> (&mut Data, &mut Regressor) {
+        let regressor = self.regressor.get_or_insert_with(|| Regressor::new(model));
+        (&mut self.data, regressor)
     }
 }
 
@@ -134,6 +144,26 @@ impl Evaluator<'_> {
         }
     }
 
+    /// `f` on one state into the caller's `out`, whole or not at all: computed into scratch
+    /// (on the stack for up to 64 numbers) and copied into `out` only when `f` succeeds, so an
+    /// error (a bad input, an overflow) leaves `out` as it was.
+    fn eval_whole<const K: usize, F>(&self, f: &F, inputs: [&[f64]; K], out: &mut [f64]) -> armdyn::Result<()>
+    where
+        F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()>,
+    {
+        let mut stack = [0.0; 64];
+        let mut heap = Vec::new();
+        let scratch = if out.len() <= stack.len() {
+            &mut stack[..out.len()]
+        } else {
+            heap.resize(out.len(), 0.0);
+            &mut heap[..]
+        };
+        self.eval_one(f, inputs, scratch)?;
+        out.copy_from_slice(scratch);
+        Ok(())
+    }
+
     /// Evaluates one state into a new array (or a float for a scalar result).
     fn single<'py, const K: usize, F>(
         &self,
@@ -141,6 +171,7 @@ impl Evaluator<'_> {
         inputs: [&[f64]; K],
         out_shape: &[usize],
         width: usize,
+        fresh: Fresh,
         f: &F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -152,11 +183,18 @@ impl Evaluator<'_> {
             run(&mut out[..width]).map_err(value_error)?;
             return Ok(PyFloat::new(py, out[0]).into_any());
         }
-        // The result is written straight into the numpy array it is returned as.
-        let mut array = PyArray::<f64, IxDyn>::zeros(py, IxDyn(out_shape), false);
+        // The result is written straight into the numpy array it is returned as (left as
+        // allocated for a kernel, which writes every entry; on an error it is dropped unseen).
+        let mut array = new_array(py, out_shape, fresh)?;
         run(fresh_slice(&mut array)?).map_err(value_error)?;
         Ok(array.into_any())
     }
+}
+
+/// [`armdyn::error::check_finite`] on each of `names.len()` equal parts of `out`, in order.
+fn check_parts(names: &[&'static str], out: &[f64]) -> armdyn::Result<()> {
+    let part = out.len().checked_div(names.len()).unwrap_or(0).max(1);
+    names.iter().zip(out.chunks(part)).try_for_each(|(name, x)| armdyn::error::check_finite(name, x))
 }
 
 /// How the inputs of one call are shaped.
@@ -222,17 +260,25 @@ impl Evaluator<'_> {
     /// `out_shape` is the shape of one state's result (`[]` for a scalar, returned as a float;
     /// `[nv]`, `[nv, nv]`, ...); `f` writes it in C order into `out` and must check its inputs
     /// through the library (lengths, finiteness) before indexing them. A batch's result has the
-    /// shape `(N, *out_shape)`; its rows are the same bits as single calls.
+    /// shape `(N, *out_shape)`; its rows are the same bits as single calls. The result is
+    /// checked as the library's kernels check theirs: split into `names.len()` equal parts, a
+    /// part that is not finite is the error `<name> is not finite: the inputs are too large for
+    /// double precision` (`Error::Overflow`).
     pub fn call<'py, const K: usize, F>(
         &self,
         py: Python<'py>,
         args: [(&str, &Bound<'py, PyAny>); K],
         out_shape: &[usize],
+        names: &'static [&'static str],
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
         F: Fn(&Model, &mut Work, [&[f64]; K], &mut [f64]) -> armdyn::Result<()> + Sync + Send,
     {
+        let f = move |m: &Model, w: &mut Work, x: [&[f64]; K], out: &mut [f64]| {
+            f(m, w, x, out)?;
+            check_parts(names, out)
+        };
         let model = self.model;
         let nv = model.nv();
         self.run(py, args, out_shape, &f, Fresh::Zeroed, |inputs, out, n| {
@@ -256,7 +302,7 @@ impl Evaluator<'_> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model;
         let single = |m: &Model, w: &mut Work, x: [&[f64]; K], out: &mut [f64]| {
-            kernel.eval_into(m, &mut w.data, &x, out)
+            kernel.eval_checked(m, &mut w.data, &x, out)
         };
         let batch = |inputs: &[Vec<f64>], out: &mut [f64], _| {
             let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][..]);
@@ -287,9 +333,10 @@ impl Evaluator<'_> {
     {
         // The common case, one state given as float64 numpy vectors and an `out` of the result's
         // shape that shares no memory with them: read and write in place.
-        if let Some(slices) = c_vectors(&args) {
+        let mut bufs = Gather::new::<K>();
+        if let Some(slices) = read_vectors(&args, &mut bufs) {
             if let Some(values) = c_out(out, out_shape, &slices) {
-                self.eval_one(f, slices, values).map_err(value_error)?;
+                self.eval_whole(f, slices, values).map_err(value_error)?;
                 return Ok(out.clone());
             }
         }
@@ -307,8 +354,10 @@ impl Evaluator<'_> {
         match layout {
             Layout::Single => {
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &inputs[k][..]);
-                self.eval_one(f, slices, values).map_err(value_error)?;
+                self.eval_whole(f, slices, values).map_err(value_error)?;
             }
+            // (on an error, the rows of the states that succeeded are written: a batch is not
+            // copied through scratch, which would cost as much as computing it)
             Layout::Batch(n) => {
                 py.detach(|| batch(&inputs, values, n)).map_err(|(k, e)| batch_error(k, e))?;
             }
@@ -333,16 +382,18 @@ impl Evaluator<'_> {
         B: FnOnce(&[Vec<f64>], &mut [f64], usize) -> Result<(), (usize, armdyn::Error)> + Send,
     {
         let width: usize = out_shape.iter().product();
-        // The common case, one state given as float64 numpy vectors: read them in place.
-        if let Some(slices) = c_vectors(&args) {
-            return self.single(py, slices, out_shape, width, f);
+        // The common case, one state given as float64 numpy vectors: read them in place (or
+        // gathered from their strides), without numpy's conversion.
+        let mut bufs = Gather::new::<K>();
+        if let Some(slices) = read_vectors(&args, &mut bufs) {
+            return self.single(py, slices, out_shape, width, fresh, f);
         }
         let (arrays, layout) = self.read_args(&args)?;
         match layout {
             Layout::Single => {
                 let inputs: Vec<Cow<[f64]>> = arrays.iter().map(entries).collect();
                 let slices: [&[f64]; K] = std::array::from_fn(|k| &*inputs[k]);
-                self.single(py, slices, out_shape, width, f)
+                self.single(py, slices, out_shape, width, fresh, f)
             }
             Layout::Batch(n) => {
                 let inputs: Vec<Vec<f64>> = arrays.iter().map(|a| entries(a).into_owned()).collect();
@@ -393,10 +444,45 @@ fn new_array<'py>(
             // it is dropped, that is when no array refers to it any more.
             unsafe { PyArray::<f64, IxDyn>::borrow_from_array(view, owner.clone().into_any()) }
         }
-        // SAFETY: the array is not returned to Python before the batch has written every entry
-        // (on an error it is dropped unseen), and nothing reads an entry before writing it.
-        Fresh::Overwritten => unsafe { PyArray::<f64, IxDyn>::new(py, IxDyn(shape), false) },
+        Fresh::Overwritten => uninit_array(py, shape)?,
     })
+}
+
+/// A new C-ordered float64 array of `shape` left as allocated, by numpy's
+/// `PyArray_NewFromDescr` directly (what the `numpy` crate's `PyArray::new` calls, without its
+/// conversions of the shape: a twentieth of a single call's cost).
+#[allow(unsafe_code)]
+fn uninit_array<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArray<f64, IxDyn>>> {
+    use numpy::npyffi::{npy_intp, NpyTypes, PyArray_Descr, PY_ARRAY_API};
+    use numpy::{Element, PyArrayDescrMethods};
+    let mut dims = [0 as npy_intp; 8];
+    if shape.len() > dims.len() {
+        return Err(invalid(format!("internal error: a result of {} dimensions", shape.len())));
+    }
+    for (d, &n) in dims.iter_mut().zip(shape) {
+        *d = npy_intp::try_from(n).map_err(|_| invalid(format!("internal error: a dimension of {n}")))?;
+    }
+    // SAFETY: numpy's constructor with its own type, a new reference to the float64 descriptor
+    // (which it steals), `shape.len()` dimensions, no strides (C order), no data (numpy
+    // allocates it), no base. The array is not returned to Python before every entry has been
+    // written (on an error it is dropped unseen), and nothing reads an entry before writing it.
+    unsafe {
+        let descr: *mut PyArray_Descr = f64::get_dtype(py).into_dtype_ptr();
+        let subtype = numpy::npyffi::get_type_object(py, NpyTypes::PyArray_Type);
+        let nd = shape.len() as std::os::raw::c_int;
+        let ptr = PY_ARRAY_API.PyArray_NewFromDescr(
+            py,
+            subtype,
+            descr,
+            nd,
+            dims.as_mut_ptr(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+            0,
+            std::ptr::null_mut(),
+        );
+        Ok(Bound::from_owned_ptr_or_err(py, ptr)?.cast_into_unchecked())
+    }
 }
 
 /// Result buffers of large batches, reused once numpy has dropped their arrays.
@@ -406,10 +492,12 @@ fn new_array<'py>(
 /// on both cores. A batch evaluated again and again (a sampling controller, a learning loop)
 /// gets the memory of the result it dropped instead. At most [`POOL_BUFFERS`] buffers and
 /// [`POOL_MAX_BYTES`] are kept, each of at least [`POOL_MIN_BYTES`]; a buffer is reused only for
-/// a result of the same length, and only where the batch overwrites every entry.
+/// a result of the same length, and only where the batch overwrites every entry. (From 256 KiB:
+/// at 1 MiB a 20,000-state UR5 torque, 960 KB, missed the pool and cost 15 % more than with
+/// `out=`.)
 static POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
 const POOL_BUFFERS: usize = 4;
-const POOL_MIN_BYTES: usize = 1 << 20;
+const POOL_MIN_BYTES: usize = 256 << 10;
 const POOL_MAX_BYTES: usize = 256 << 20;
 
 /// A buffer of the [`POOL`] of exactly `len` entries, if one is free.
@@ -459,35 +547,12 @@ fn out_array<'py>(out: &Bound<'py, PyAny>, shape: &[usize]) -> PyResult<PyReadwr
     a.try_readwrite().map_err(|e| invalid(format!("out cannot be written: {e}")))
 }
 
-/// The entries of `obj` if it is a C-contiguous float64 numpy vector, read in place.
-///
-/// This bypasses the `numpy` crate's dynamic borrow tracking (`readonly()`), which costs two
-/// locked hash-map updates per array, about a third of a single call's time. It is sound because
-/// the slice lives only within one call that holds the GIL throughout and runs no Python code
-/// (abi3 excludes free-threaded builds), so no other thread can write the array meanwhile.
-#[allow(unsafe_code)]
-fn c_vector<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a [f64]> {
-    let a = obj.cast::<PyArray1<f64>>().ok()?;
-    if !a.is_c_contiguous() {
-        return None;
-    }
-    // SAFETY: see above; dtype, dimension and contiguity are checked.
-    unsafe { a.as_slice().ok() }
-}
-
-/// The entries of every argument if each is a C-contiguous float64 numpy vector (see
-/// [`c_vector`]): the common case of one state, read in place.
-fn c_vectors<'a, const K: usize>(args: &[(&str, &'a Bound<'_, PyAny>); K]) -> Option<[&'a [f64]; K]> {
-    let fast: [Option<&[f64]>; K] = std::array::from_fn(|k| c_vector(args[k].1));
-    fast.iter().all(Option::is_some).then(|| std::array::from_fn(|k| fast[k].unwrap_or_default()))
-}
-
 /// The entries of `out` for writing in place, if it is a writeable C-contiguous float64 array
 /// of exactly `shape` whose memory overlaps none of `inputs` (else `None`: the general path
 /// checks it, names what is wrong, and copies the inputs first so that `out` may be one).
 ///
 /// This bypasses the `numpy` crate's borrow tracking (`readwrite()`), sound for the reasons
-/// given at [`c_vector`]: the slice lives only within one call that holds the GIL and runs no
+/// given at [`crate::call::read_vector`]: the slice lives only within one call that holds the GIL and runs no
 /// Python code; and since it overlaps no input slice, no `&[f64]` and `&mut [f64]` alias.
 #[allow(unsafe_code, clippy::mut_from_ref)] // the slice is numpy's memory, not the `Bound`
 fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> Option<&'a mut [f64]> {
@@ -514,7 +579,7 @@ fn c_out<'a>(out: &'a Bound<'_, PyAny>, shape: &[usize], inputs: &[&[f64]]) -> O
 
 /// The entries of an array this call has just created, for writing.
 ///
-/// Sound for the same reason as [`c_vector`], and more simply: nobody else holds the new array
+/// Sound for the same reason as [`crate::call::read_vector`], and more simply: nobody else holds the new array
 /// (it has not been returned to Python yet), so no other thread can reach it, even while a
 /// batch runs with the GIL released. It skips the `numpy` crate's borrow tracking
 /// (`readwrite()`), a third of a small call's cost.

@@ -1,55 +1,16 @@
-//! `armdyn.Model`: a loaded robot and every dynamics function of the library on it.
-//!
-//! Every state function accepts one state (arrays of shape `(nv,)`) or a batch (`(N, nv)`, all
-//! arguments with the same N) and returns the per-state result or a stack of them; see
-//! [`crate::arrays::Evaluator::call`]. The equations are in the docstrings (and the `.pyi`).
+//! `armdyn.Model`: a loaded robot, its data and copies, and the methods that are not state
+//! functions (payloads, linearisation, closed forms, simulation, the 3-D page). The state
+//! functions (one state `(nv,)` or a batch `(N, nv)`) are the rows of `dynamics.rs`.
 
-use crate::arrays::{owned_array, vector, write_row_major, Evaluator, Work};
+use crate::arrays::{owned_array, vector, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};
-use armdyn::algorithms::kinematics::{frame_jacobian, joint_jacobian, ReferenceFrame};
-use armdyn::batch::kernel;
 use armdyn::spatial::Se3;
-use armdyn::{Friction, Model};
+use armdyn::Model;
 use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 
-/// Reads the `friction` argument: `"none"`, `"viscous"`, `"full"`, or `None` for the default
-/// (`"full"`). Interned names (every string literal) are matched by identity, which saves the
-/// UTF-8 copy that reading a `str` costs under abi3 before Python 3.10.
-pub fn friction_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Friction> {
-    let Some(obj) = obj else { return Ok(Friction::Full) };
-    let py = obj.py();
-    if obj.is(pyo3::intern!(py, "full")) {
-        return Ok(Friction::Full);
-    }
-    if obj.is(pyo3::intern!(py, "none")) {
-        return Ok(Friction::None);
-    }
-    if obj.is(pyo3::intern!(py, "viscous")) {
-        return Ok(Friction::Viscous);
-    }
-    if obj.is_none() {
-        return Ok(Friction::Full);
-    }
-    let name: std::borrow::Cow<'_, str> = obj
-        .cast::<pyo3::types::PyString>()
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("friction must be 'none', 'viscous' or 'full'"))?
-        .to_cow()?;
-    parse_friction(&name)
-}
-
-/// Parses a friction name: `"none"`, `"viscous"` or `"full"`.
-pub fn parse_friction(name: &str) -> PyResult<Friction> {
-    match name {
-        "none" => Ok(Friction::None),
-        "viscous" => Ok(Friction::Viscous),
-        "full" => Ok(Friction::Full),
-        _ => Err(invalid(format!("unknown friction '{name}' (known: none, viscous, full)"))),
-    }
-}
-
 /// Writes a pose as a 4×4 homogeneous matrix `[[R, t], [0, 0, 0, 1]]` in C order.
-fn write_pose(x: &Se3, out: &mut [f64]) {
+pub(crate) fn write_pose(x: &Se3, out: &mut [f64]) {
     for i in 0..3 {
         for j in 0..3 {
             out[4 * i + j] = x.rot[(i, j)];
@@ -61,7 +22,7 @@ fn write_pose(x: &Se3, out: &mut [f64]) {
 
 /// What a frame name resolves to.
 #[derive(Clone, Copy)]
-enum Target {
+pub(crate) enum Target {
     Frame(usize),
     Joint(usize),
 }
@@ -72,20 +33,23 @@ enum Target {
 #[pyclass(name = "Model", module = "armdyn", frozen)]
 pub struct PyModel {
     pub model: Arc<Model>,
+    /// The spec `armdyn.load` was given (None for a copy made by `with_*`): the URDF of
+    /// `Identification.to_urdf`, the planar symbols of `symbolic`.
+    pub spec: Option<String>,
     data: Mutex<Work>,
 }
 
 impl PyModel {
     pub fn new(model: Model) -> Self {
         let data = Mutex::new(Work::new(&model));
-        Self { model: Arc::new(model), data }
+        Self { model: Arc::new(model), spec: None, data }
     }
 
-    fn eval(&self) -> Evaluator<'_> {
+    pub(crate) fn eval(&self) -> Evaluator<'_> {
         Evaluator { model: &self.model, data: &self.data }
     }
 
-    fn target(&self, frame: &str) -> PyResult<Target> {
+    pub(crate) fn target(&self, frame: &str) -> PyResult<Target> {
         if let Some(f) = self.model.frame_index(frame) {
             return Ok(Target::Frame(f));
         }
@@ -114,7 +78,7 @@ pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
     let spec: String =
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;
-    Ok(PyModel::new(model))
+    Ok(PyModel { spec: Some(spec), ..PyModel::new(model) })
 }
 
 #[pymethods]
@@ -290,417 +254,59 @@ impl PyModel {
         crate::payload::estimate(py, &self.model, log, frame, method, friction)
     }
 
-    /// The mass matrix M(q) (joint-space inertia, symmetric positive definite), by CRBA.
-    ///
-    ///     T = ½ q̇ᵀ M(q) q̇,   M = Σ_i J_iᵀ I_i J_i   (+ armature on the diagonal)
-    ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv); with `out` (a float64 array of
-    /// that shape, as numpy's `out=`) the result is written there and `out` is returned.
-    #[pyo3(signature = (q, *, out = None))]
-    fn mass_matrix<'py>(
+    /// The dynamic parameters of every moving body in Pinocchio's order (fixed links merged),
+    /// `[m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]` in the body's joint frame,
+    /// the inertia about the joint-frame origin (kg, kg·m, kg·m²): shape (10 nv,), the columns
+    /// of `regressor`.
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let p = armdyn::algorithms::regressor::parameters(&self.model);
+        owned_array(py, vec![p.len()], p.as_slice().to_vec())
+    }
+
+    /// The names of `parameters()`: `m_1`, `mc_x_1`, …, `I_zz_n` (1-based joints), as
+    /// `armdyn identify` names them.
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        armdyn::identify::Columns::default().names(&self.model)
+    }
+
+    /// The state-space matrices of ẋ = f(x, τ), x = (q, q̇), at one state (`armdyn linearize`):
+    /// see `armdyn.Linearization`. τ is `tau`, or the inverse dynamics of `qdd` (default zeros:
+    /// the torque that holds the state); with `dt`, also A_d, B_d of one `integrator` step.
+    #[pyo3(signature = (q, qd = None, *, tau = None, qdd = None, dt = None, integrator = "implicit-euler", friction = "full"))]
+    fn linearize(
         &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q)], &[nv, nv], kernel::MassMatrix, out)
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: Option<&Bound<'_, PyAny>>,
+        tau: Option<&Bound<'_, PyAny>>,
+        qdd: Option<&Bound<'_, PyAny>>,
+        dt: Option<f64>,
+        integrator: &str,
+        friction: &str,
+    ) -> PyResult<crate::linearize::PyLinearization> {
+        let friction = crate::args::parse_friction(friction)?;
+        let options = crate::linearize::Options { q, qd, tau, qdd, dt, integrator, friction };
+        crate::linearize::linearize(py, &self.model, options)
     }
 
-    /// The Coriolis matrix C(q, q̇), the Christoffel-consistent one (Ṁ = C + Cᵀ).
-    ///
-    ///     c_ij = Σ_k ½ (∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k
-    ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out` (as in
-    /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, *, out = None))]
-    fn coriolis<'py>(
+    /// The closed forms M(q), C(q, q̇), g(q), τ (`armdyn symbolic`): see `armdyn.ClosedForm`.
+    /// `what` names the quantities ("M,C,g,tau" or a list); `symbols=True` keeps the model's
+    /// parameters as symbols (the lecture's for a planar arm loaded by name).
+    #[pyo3(signature = (what = None, *, symbols = false, friction = "full"))]
+    fn symbolic(
         &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv, nv], kernel::Coriolis, out)
-    }
-
-    /// The gravity torque g(q) = ∂P/∂q (the torque that holds the arm still).
-    ///
-    ///     g(q) = ∂P/∂q,   P = −Σ_i m_i gᵀ c_i(q)
-    ///
-    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in `mass_matrix`).
-    /// The gravity vector is `gravity_vector`.
-    #[pyo3(signature = (q, *, out = None))]
-    fn gravity<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q)], &[nv], kernel::GravityTorque, out)
-    }
-
-    /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q), by RNEA with q̈ = 0 (no friction).
-    ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in `mass_matrix`).
-    #[pyo3(signature = (q, qd, *, out = None))]
-    fn bias<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv], kernel::Bias, out)
-    }
-
-    /// The joint torques of inverse dynamics, by RNEA plus friction.
-    ///
-    ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)
-    ///     τ_f = 0 ("none"),  B q̇ ("viscous"),  B q̇ + τ_c sign(q̇) ("full")
-    ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
-    /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, qdd, friction = None, *, out = None))]
-    fn inverse_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
-        let nv = self.model.nv();
-        let kernel = kernel::InverseDynamics(fr);
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
-    }
-
-    /// The derivatives of inverse dynamics (Carpentier & Mansard 2018, Pinocchio's
-    /// `computeRNEADerivatives`), with friction as `inverse_dynamics` (viscous adds B to ∂τ/∂q̇;
-    /// Coulomb friction has zero derivative away from q̇ = 0, taken as zero there too):
-    ///
-    ///     ∂τ/∂q, ∂τ/∂q̇   of   τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)     (∂τ/∂q̈ = M)
-    ///
-    /// Row i = output joint i, column j = input joint j. q, qd, qdd: (nv,) or (N, nv). Returns
-    /// the pair (dtau_dq, dtau_dqd), each (nv, nv) or (N, nv, nv).
-    #[pyo3(signature = (q, qd, qdd, friction = None))]
-    fn rnea_derivatives<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let fr = friction_arg(friction)?;
-        let nv = self.model.nv();
-        let both = self.eval().call(
-            py,
-            [("q", q), ("qd", qd), ("qdd", qdd)],
-            &[2, nv, nv],
-            move |m, w, [q, qd, qdd], out| {
-                let (d, dv) = w.with_derivatives(m);
-                let r = armdyn::rnea_derivatives(m, d, dv, q, qd, qdd, fr)?;
-                write_row_major(r.dtau_dq, &mut out[..nv * nv]);
-                write_row_major(r.dtau_dqd, &mut out[nv * nv..]);
-                Ok(())
-            },
-        )?;
-        Ok((pick(py, &both, 0)?, pick(py, &both, 1)?))
-    }
-
-    /// The derivatives of forward dynamics (Pinocchio's `computeABADerivatives`), with friction
-    /// as `forward_dynamics`:
-    ///
-    ///     ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ = M(q)⁻¹   of   q̈ = M⁻¹ (τ − C q̇ − g − τ_f)
-    ///
-    /// Row i = output joint i, column j = input joint j. q, qd, tau: (nv,) or (N, nv). Returns
-    /// (dqdd_dq, dqdd_dqd, dqdd_dtau), each (nv, nv) or (N, nv, nv).
-    #[pyo3(signature = (q, qd, tau, friction = None))]
-    fn aba_derivatives<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let fr = friction_arg(friction)?;
-        let nv = self.model.nv();
-        let all = self.eval().call(
-            py,
-            [("q", q), ("qd", qd), ("tau", tau)],
-            &[3, nv, nv],
-            move |m, w, [q, qd, tau], out| {
-                let (d, dv) = w.with_derivatives(m);
-                let r = armdyn::aba_derivatives(m, d, dv, q, qd, tau, fr)?;
-                write_row_major(r.dqdd_dq, &mut out[..nv * nv]);
-                write_row_major(r.dqdd_dqd, &mut out[nv * nv..2 * nv * nv]);
-                write_row_major(r.minv, &mut out[2 * nv * nv..]);
-                Ok(())
-            },
-        )?;
-        Ok((pick(py, &all, 0)?, pick(py, &all, 1)?, pick(py, &all, 2)?))
-    }
-
-    /// The derivative of the gravity torque (Pinocchio's `computeGeneralizedGravityDerivatives`),
-    /// ∂g/∂q: q (nv,) or (N, nv); returns (nv, nv) or (N, nv, nv).
-    fn gravity_derivatives<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, nv], |m, w, [q], out| {
-            let (d, dv) = w.with_derivatives(m);
-            write_row_major(armdyn::gravity_derivatives(m, d, dv, q)?, out);
-            Ok(())
-        })
-    }
-
-    /// The joint accelerations of forward dynamics, by the articulated-body algorithm.
-    ///
-    ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
-    ///
-    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
-    /// `mass_matrix`). A singular M raises ValueError naming the joint.
-    #[pyo3(signature = (q, qd, tau, friction = None, *, out = None))]
-    fn forward_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
-        let nv = self.model.nv();
-        let kernel = kernel::ForwardDynamics(fr);
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
-    }
-
-    /// The rigid-body inverse dynamics by RNEA, without friction (Pinocchio's `rnea`):
-    /// `inverse_dynamics(q, qd, qdd, friction="none")`.
-    ///
-    ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q)
-    ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
-    /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, qdd, *, out = None))]
-    fn rnea<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        let kernel = kernel::InverseDynamics(Friction::None);
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv], kernel, out)
-    }
-
-    /// The mass matrix by CRBA (Pinocchio's `crba`, but the full symmetric matrix): the same as
-    /// `mass_matrix(q)`.
-    ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out`.
-    #[pyo3(signature = (q, *, out = None))]
-    fn crba<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.mass_matrix(py, q, out)
-    }
-
-    /// The rigid-body forward dynamics by ABA, without friction (Pinocchio's `aba`):
-    /// `forward_dynamics(q, qd, tau, friction="none")`.
-    ///
-    ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))
-    ///
-    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out` (as in
-    /// `mass_matrix`).
-    #[pyo3(signature = (q, qd, tau, *, out = None))]
-    fn aba<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        let kernel = kernel::ForwardDynamics(Friction::None);
-        self.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[nv], kernel, out)
-    }
-
-    /// Hybrid dynamics (Featherstone 2008 §9.2, spatial_v2's `HD`), without friction: the joints
-    /// with `prescribed[k]` true move with the given acceleration `qdd[k]`, the others under the
-    /// given torque `tau[k]`; returns the full q̈ and τ, for which
-    ///
-    ///     M(q) q̈ + C(q, q̇) q̇ + g(q) = τ
-    ///
-    /// holds. Nothing prescribed is `aba`, everything prescribed is `rnea`. qdd is read at the
-    /// prescribed joints and tau at the others (both must be finite throughout). q, qd, qdd,
-    /// tau: (nv,) or (N, nv); prescribed: nv booleans, the same for every state. Returns the
-    /// pair (qdd, tau), each (nv,) or (N, nv).
-    fn hybrid_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        qdd: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-        prescribed: Vec<bool>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let nv = self.model.nv();
-        if prescribed.len() != nv {
-            let names = self.model.joint_names().join(", ");
-            return Err(crate::errors::invalid(format!(
-                "prescribed has {} entries, but the model has nv = {nv} (joints {names})",
-                prescribed.len()
-            )));
-        }
-        let both = self.eval().call(
-            py,
-            [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)],
-            &[2, nv],
-            move |m, w, [q, qd, qdd, tau], out| {
-                let d = &mut w.data;
-                let (a, t) = armdyn::hybrid_dynamics(m, d, q, qd, qdd, tau, &prescribed)?;
-                out[..nv].copy_from_slice(a.as_slice());
-                out[nv..].copy_from_slice(t.as_slice());
-                Ok(())
-            },
-        )?;
-        let row =
-            |k: usize| both.get_item((pyo3::types::PyEllipsis::get(py), k, pyo3::types::PySlice::full(py)));
-        Ok((row(0)?, row(1)?))
-    }
-
-    /// The friction torque τ_f(q̇) alone (see `inverse_dynamics`).
-    ///
-    /// qd: (nv,) or (N, nv). Returns (nv,) or (N, nv).
-    #[pyo3(signature = (qd, friction = None))]
-    fn friction_torque<'py>(
-        &self,
-        py: Python<'py>,
-        qd: &Bound<'py, PyAny>,
-        friction: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let fr = friction_arg(friction)?;
-        let nv = self.model.nv();
-        self.eval().call(py, [("qd", qd)], &[nv], move |m, w, [qd], out| {
-            let d = &mut w.data;
-            out.copy_from_slice(armdyn::friction_torque(m, d, qd, fr)?.as_slice());
-            Ok(())
-        })
-    }
-
-    /// The kinetic energy T = ½ q̇ᵀ M(q) q̇ (J).
-    ///
-    /// q, qd: (nv,) or (N, nv). Returns a float or (N,).
-    fn kinetic_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call_kernel(py, [("q", q), ("qd", qd)], &[], kernel::KineticEnergy, None)
-    }
-
-    /// The potential energy P = −Σ_i m_i gᵀ c_i(q) (J), world origin as zero.
-    ///
-    /// q: (nv,) or (N, nv). Returns a float or (N,).
-    fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.eval().call_kernel(py, [("q", q)], &[], kernel::PotentialEnergy, None)
-    }
-
-    /// The world pose of every joint frame, as 4×4 homogeneous matrices `[[R, t], [0, 1]]`.
-    ///
-    ///     ⁰M_i = ⁰M_λ(i) · λ(i)M_i(q_i)       p_world = R p_i + t
-    ///
-    /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
-    fn forward_kinematics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[nv, 4, 4], |m, w, [q], out| {
-            let d = &mut w.data;
-            armdyn::forward_kinematics(m, d, q)?;
-            for i in 0..m.nv() {
-                write_pose(&armdyn::joint_placement(m, d, i)?, &mut out[16 * i..16 * (i + 1)]);
-            }
-            Ok(())
-        })
-    }
-
-    /// The world pose of a named frame (a link or fixed joint, see `frame_names`) or joint, as
-    /// a 4×4 homogeneous matrix.
-    ///
-    /// q: (nv,) or (N, nv). Returns (4, 4) or (N, 4, 4). An unknown name raises ValueError.
-    fn frame_placement<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let target = self.target(frame)?;
-        self.eval().call(py, [("q", q)], &[4, 4], move |m, w, [q], out| {
-            let d = &mut w.data;
-            armdyn::forward_kinematics(m, d, q)?;
-            let x = match target {
-                Target::Frame(f) => armdyn::frame_placement(m, d, f)?,
-                Target::Joint(j) => armdyn::joint_placement(m, d, j)?,
-            };
-            write_pose(&x, out);
-            Ok(())
-        })
-    }
-
-    /// The geometric Jacobian of a named frame or joint, rows `[ω; v]` (angular first).
-    ///
-    ///     [ω; v] = J(q) q̇
-    ///     reference = "local_world_aligned": world axes, velocity of the frame origin (default)
-    ///                 "world": world axes, velocity of the point at the world origin
-    ///                 "local": the frame's own axes
-    ///
-    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv); columns of joints that do not move the
-    /// frame are zero.
-    #[pyo3(signature = (q, frame, reference = "local_world_aligned"))]
-    fn jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &str,
-        reference: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let target = self.target(frame)?;
-        let rf = match reference {
-            "local_world_aligned" => ReferenceFrame::LocalWorldAligned,
-            "world" => ReferenceFrame::World,
-            "local" => ReferenceFrame::Local,
-            _ => {
-                return Err(invalid(format!(
-                    "unknown reference '{reference}' (known: local_world_aligned, world, local)"
-                )))
-            }
+        py: Python<'_>,
+        what: Option<&Bound<'_, PyAny>>,
+        symbols: bool,
+        friction: &str,
+    ) -> PyResult<crate::symbolic::PyClosedForm> {
+        let friction = crate::args::parse_friction(friction)?;
+        let what = match what {
+            Some(w) => crate::symbolic::selection(w)?,
+            None => armdyn::symbolic::Selection::ALL,
         };
-        let nv = self.model.nv();
-        self.eval().call(py, [("q", q)], &[6, nv], move |m, w, [q], out| {
-            let d = &mut w.data;
-            let j = match target {
-                Target::Frame(f) => frame_jacobian(m, d, q, f, rf)?,
-                Target::Joint(i) => joint_jacobian(m, d, q, i, rf)?,
-            };
-            write_row_major(j, out);
-            Ok(())
-        })
+        crate::symbolic::derive(py, &self.model, self.spec.as_deref(), what, symbols, friction)
     }
 
     /// The Euler–Lagrange route to the same quantities (independent of the recursive
@@ -798,7 +404,7 @@ impl PyModel {
 }
 
 /// `a[..., k, :, :]`: the k-th of the matrices stacked on the third axis from the end.
-fn pick<'py>(py: Python<'py>, a: &Bound<'py, PyAny>, k: usize) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn pick<'py>(py: Python<'py>, a: &Bound<'py, PyAny>, k: usize) -> PyResult<Bound<'py, PyAny>> {
     let full = pyo3::types::PySlice::full(py);
     a.get_item((pyo3::types::PyEllipsis::get(py), k, full.clone(), full))
 }

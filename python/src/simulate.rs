@@ -10,9 +10,9 @@
 //! model than the simulated plant (a controller that does not know the payload, say): see
 //! [`run_sampled`].
 
-use crate::arrays::{entries, extract, owned_array, shape_str};
+use crate::args::{joint_vector, parse_friction, path_arg as path};
+use crate::arrays::{entries, extract, owned_array};
 use crate::errors::{invalid, value_error, SimulationError};
-use crate::model::parse_friction;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Settings,
     Simulator, SplineReference, Stats, TorqueSeries, Trajectory,
@@ -25,6 +25,9 @@ use std::sync::Arc;
 /// The most samples one run may return (the CLI streams up to 1e8 rows to a file; in memory a
 /// 7-joint arm's 1e7 samples take 2 GB).
 pub const MAX_ROWS: u64 = 10_000_000;
+
+// `Trajectory.to_html`'s default `max_frames` (a literal, for its Python signature) is the viewer's.
+const _: () = assert!(armdyn_view::MAX_FRAMES == 1000);
 
 /// The keyword arguments of `Model.simulate`.
 pub struct Options<'a, 'py> {
@@ -54,28 +57,6 @@ pub struct Options<'a, 'py> {
     pub controller_model: Option<std::sync::Arc<Model>>,
 }
 
-/// A full joint vector: shape (nv,), finite.
-pub(crate) fn joint_vector(name: &str, obj: &Bound<'_, PyAny>, model: &Model) -> PyResult<Vec<f64>> {
-    let a = extract(name, obj)?;
-    let nv = model.nv();
-    if a.shape() != [nv] {
-        return Err(invalid(format!(
-            "{name} has shape {}, but the model has nv = {nv} (joints {})",
-            shape_str(a.shape()),
-            model.joint_names().join(", ")
-        )));
-    }
-    let v = entries(&a).into_owned();
-    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        return Err(invalid(format!(
-            "{name}[{k}] is {} (joint '{}'): it must be finite",
-            v[k],
-            model.joints()[k].name
-        )));
-    }
-    Ok(v)
-}
-
 /// One value for every joint, or one per joint.
 fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &Model) -> PyResult<Vec<f64>> {
     let Some(obj) = obj else { return Ok(vec![default; model.nv()]) };
@@ -90,12 +71,6 @@ fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &M
         }
         _ => joint_vector(name, obj, model),
     }
-}
-
-/// A path argument (str or os.PathLike) as a string.
-fn path(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
-    let p = obj.py().import("os")?.getattr("fsdecode")?.call1((obj,))?;
-    p.extract().map_err(|_| invalid(format!("{name} must be a str or an os.PathLike giving a str")))
 }
 
 /// The input torque: zero, constant, a CSV series, or a controller (as the CLI's `build_input`).
@@ -186,12 +161,8 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
     }
     let q0 = match o.q0 {
         Some(q) => joint_vector("q0", q, model)?,
-        // As the CLI: 0.5 rad (or m) for every joint, or its nearest limit.
-        None => model
-            .joints()
-            .iter()
-            .map(|j| 0.5f64.clamp(j.limits.lower.unwrap_or(f64::MIN), j.limits.upper.unwrap_or(f64::MAX)))
-            .collect(),
+        // as the CLI: 0.5 rad (or m) for every joint, or its nearest limit
+        None => armdyn::simulate::default_start(model),
     };
     let qd0 = match o.qd0 {
         Some(q) => joint_vector("qd0", q, model)?,
@@ -303,6 +274,8 @@ struct SampledController<'a> {
     q_ref: Vec<f64>,
     qd_ref: Vec<f64>,
     qdd_cmd: Vec<f64>,
+    /// The task-space controller's workspace, made on first use.
+    task: Option<armdyn::simulate::task_space::TaskSpaceWork>,
 }
 
 impl SampledController<'_> {
@@ -335,6 +308,12 @@ impl SampledController<'_> {
                 }
                 let id = armdyn::rnea(self.model, &mut self.data, q, qd, &self.qdd_cmd, self.friction)?;
                 tau.copy_from_slice(id.as_slice());
+            }
+            Controller::TaskSpace(c) => {
+                let model = self.model;
+                let work =
+                    self.task.get_or_insert_with(|| armdyn::simulate::task_space::TaskSpaceWork::new(model));
+                c.torque(model, &mut self.data, work, self.friction, t, q, qd, tau)?;
             }
             other => {
                 let controller = format!("{other:?}");
@@ -376,6 +355,7 @@ fn run_sampled(
         q_ref: vec![0.0; n],
         qd_ref: vec![0.0; n],
         qdd_cmd: vec![0.0; n],
+        task: None,
     };
     let interval = Settings { torque_limits: None, ..settings.clone() };
     let mut trajectory = Trajectory::new(n);
@@ -568,7 +548,7 @@ impl PyTrajectory {
 
     /// Writes the 3-D page of the run to `path`: one HTML file that opens in a browser (see
     /// `armdyn view`); at most `max_frames` evenly spaced samples are shown.
-    #[pyo3(signature = (path, *, title = None, max_frames = armdyn_view::MAX_FRAMES))]
+    #[pyo3(signature = (path, *, title = None, max_frames = 1000))]
     fn to_html(
         &self,
         py: Python<'_>,

@@ -29,7 +29,7 @@ use anyhow::{anyhow, Context};
 use armdyn::batch::{self, State};
 use armdyn::{Friction, Model};
 
-use crate::args::FrictionArg;
+use crate::eval_frame::{frame_record, FrameSettings, ReferenceArg};
 use crate::eval_input::parse_state;
 use crate::eval_record::{
     check_record, format_record, output_line, round_record, Extras, Keys, Passive, Record,
@@ -62,8 +62,8 @@ pub struct Args {
     pub model: String,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
     /// (B q̇ + τ_c sign(q̇)).
-    #[arg(long, value_enum, default_value_t = FrictionArg::Full)]
-    pub friction: FrictionArg,
+    #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
+    pub friction: Friction,
     /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
     #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
     pub gravity: Option<[f64; 3]>,
@@ -100,6 +100,21 @@ pub struct Args {
     /// given), `dqdd_dq`, `dqdd_dqd`, `dqdd_dtau` = M⁻¹ (when tau is given), `dg_dq` (always).
     #[arg(long)]
     pub derivatives: bool,
+    /// Also print the task-space quantities of this frame (a link, fixed joint or joint name):
+    /// frame_placement, frame_jacobian, frame_velocity, frame_acceleration and
+    /// frame_classical_acceleration (when qdd is given), frame_jacobian_dot,
+    /// frame_bias_acceleration, osim_inertia (Λ, or null with osim_sigma_min near a
+    /// singularity), osim_inertia_inverse; 6-vectors and rows linear first [v; ω]. Added to
+    /// the record whatever --only selects.
+    #[arg(long, value_name = "NAME")]
+    pub frame: Option<String>,
+    /// Where --frame's 6-vectors and Jacobians are expressed: the frame's axes at its origin
+    /// (local), world axes at the world origin (world), world axes at the frame origin.
+    #[arg(long, value_enum, default_value_t = ReferenceArg::LocalWorldAligned, requires = "frame")]
+    pub reference: ReferenceArg,
+    /// With --frame: also print kinematic_hessian, [i][j][k] = ∂J_ij/∂q_k (6 × nv × nv).
+    #[arg(long, requires = "frame")]
+    pub hessian: bool,
     /// Only these keys of the record, comma separated (of M, C, g, bias, tau, qdd,
     /// kinetic_energy, potential_energy; recursive method): each computed by its own algorithm,
     /// so that only M and C need memory quadratic in the number of joints (`--only tau` on a
@@ -132,6 +147,7 @@ struct Settings {
     regressor: bool,
     digits: Option<u32>,
     derivatives: bool,
+    frame: Option<FrameSettings>,
     /// The keys of the record (`--only`).
     keys: Keys,
 }
@@ -143,12 +159,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
     let settings = Settings {
-        friction: args.friction.into(),
+        friction: args.friction,
         method: args.method,
         christoffel: args.christoffel,
         regressor: args.regressor,
         digits: args.digits,
         derivatives: args.derivatives,
+        frame: args
+            .frame
+            .as_deref()
+            .map(|name| FrameSettings::new(&model, name, args.reference, args.hessian))
+            .transpose()?,
         keys: match &args.only {
             Some(list) => Keys::parse(list).map_err(crate::Usage)?,
             None => Keys::ALL,
@@ -184,11 +205,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let n = model.nv() as f64;
     let christoffel = if args.christoffel { n * n * n * 41.0 } else { 0.0 };
-    let matrices = settings.keys.matrices() || settings.derivatives || settings.regressor;
+    // --hessian: 6 nv² numbers a record, as numbers and as JSON text
+    let hessian = if args.hessian { 6.0 * n * n * 41.0 } else { 0.0 };
+    // M (and its factor, for Λ) are nv × nv
+    let matrices =
+        settings.keys.matrices() || settings.derivatives || settings.regressor || settings.frame.is_some();
     crate::memory::ensure_fits(
         &format!("evaluating a {}-joint model with {threads} threads", model.nv()),
         threads as f64 * crate::memory::data_bytes(model.nv(), matrices)
-            + (record_bytes(model.nv(), matrices) + christoffel)
+            + (record_bytes(model.nv(), matrices) + christoffel + hessian)
                 * lines_per_chunk(model.nv(), matrices) as f64,
     )?;
     let mut reader = BufReader::with_capacity(INPUT_BUFFER_BYTES, input);
@@ -257,7 +282,9 @@ fn eval_stream(
 ) -> Result<(), EvalError> {
     let mut chunk: Vec<Vec<u8>> = Vec::with_capacity(CHUNK_LINES);
     let mut first_line = 1;
-    let matrices = settings.keys.matrices() || settings.derivatives || settings.regressor;
+    // M (and its factor, for Λ) are nv × nv
+    let matrices =
+        settings.keys.matrices() || settings.derivatives || settings.regressor || settings.frame.is_some();
     let lines_per_chunk = lines_per_chunk(model.nv(), matrices);
     loop {
         chunk.clear();
@@ -343,6 +370,7 @@ impl Settings {
             && !self.christoffel
             && !self.regressor
             && !self.derivatives
+            && self.frame.is_none()
             && self.keys.all()
     }
 }
@@ -424,10 +452,10 @@ fn evaluate_record(
     let evaluation = match settings.method {
         _ if !settings.keys.all() => selected(model, data, state, settings)?,
         Method::Recursive => batch::evaluate_state(model, data, state, friction)?.into(),
-        Method::Lagrange => batch::evaluate_state_lagrange(model, data, state, friction)?.into(),
+        Method::Lagrange => batch::evaluate_state_lagrange(model, state, friction)?.into(),
         Method::Both => {
             let recursive = batch::evaluate_state(model, data, state, friction)?;
-            let lagrange = batch::evaluate_state_lagrange(model, data, state, friction)?;
+            let lagrange = batch::evaluate_state_lagrange(model, state, friction)?;
             extras.max_difference = Some(recursive.max_abs_differences(&lagrange));
             recursive.into()
         }
@@ -449,6 +477,9 @@ fn evaluate_record(
         extras.regressor = Some((0..n).map(|i| y.row(i).iter().copied().collect()).collect());
     }
     extras.passive = passive_record(model, data, &state.q)?;
+    if let Some(frame) = &settings.frame {
+        extras.frame = Some(frame_record(model, data, state, frame)?);
+    }
     if settings.derivatives {
         let (data, derivatives) = ws.with_derivatives(model);
         extras.derivatives =

@@ -2,6 +2,7 @@
 //! each present unless `--only` leaves it out, and the extras the options add; rounded by
 //! `--digits`, checked finite and formatted as one JSON line.
 
+use crate::eval_frame::FrameRecord;
 use armdyn::batch::Evaluation;
 use nalgebra::{DMatrix, DVector};
 use serde::ser::SerializeSeq;
@@ -82,6 +83,8 @@ pub struct Extras {
     pub derivatives: Option<crate::linearize::DerivativeRecord>,
     /// The passive terms of a model with springs or gravity compensation (MJCF).
     pub passive: Option<Passive>,
+    /// The task-space keys of `--frame`.
+    pub frame: Option<FrameRecord>,
 }
 
 /// `spring_torque`, `spring_energy`, `gravcomp_torque`: the passive terms, outside M, C, g, bias
@@ -120,6 +123,9 @@ pub fn round_record(e: &mut Record, extras: &mut Extras, digits: u32) {
         p.spring_torque.iter_mut().chain(p.gravcomp_torque.iter_mut()).flatten().for_each(round);
         p.spring_energy.iter_mut().for_each(round);
     }
+    if let Some(f) = &mut extras.frame {
+        f.numbers_mut().for_each(round);
+    }
 }
 
 /// Formats one record as a JSON line; an error if any result is not finite (JSON cannot carry
@@ -149,6 +155,7 @@ pub fn check_record(e: &Record, extras: &Extras) -> Result<(), String> {
         ("kinetic_energy", scalar(e.kinetic_energy)),
         ("potential_energy", scalar(e.potential_energy)),
         ("a derivative", extras.derivatives.as_ref().is_none_or(|d| d.is_finite())),
+        ("a frame quantity", extras.frame.as_ref().is_none_or(|f| f.is_finite())),
     ];
     if let Some((name, _)) = checks.iter().find(|(_, ok)| !ok) {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
@@ -185,6 +192,8 @@ pub struct OutputLine<'a> {
     derivatives: Option<&'a crate::linearize::DerivativeRecord>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     passive: Option<&'a Passive>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    frame: Option<&'a FrameRecord>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -231,5 +240,6 @@ pub fn output_line<'a>(e: &'a Record, extras: &'a Extras) -> OutputLine<'a> {
         regressor: extras.regressor.as_ref(),
         derivatives: extras.derivatives.as_ref(),
         passive: extras.passive.as_ref(),
+        frame: extras.frame.as_ref(),
     }
 }

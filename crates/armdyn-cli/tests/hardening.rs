@@ -1,39 +1,11 @@
 //! Regression tests of issue #18 through the binary: each is named for what used to fail (an
 //! abort, a panic, a multi-line error, a silent NaN) and asserts the one-line error or the answer.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
-const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
+mod common;
 
-struct Run {
-    stdout: String,
-    stderr: String,
-    code: Option<i32>,
-}
-
-fn armdyn_in(dir: &std::path::Path, args: &[&str], stdin: &[u8]) -> Run {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = input.write_all(&text);
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    Run {
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        code: out.status.code(),
-    }
-}
+use common::{armdyn_in, run_with_input, temp_dir, Run, BIN};
 
 fn armdyn(args: &[&str], stdin: &[u8]) -> Run {
     armdyn_in(&std::env::temp_dir(), args, stdin)
@@ -50,10 +22,11 @@ fn assert_one_line_error(r: &Run, code: i32, needle: &str) {
     assert!(r.stderr.contains(needle), "expected '{needle}' in: {}", r.stderr);
 }
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("armdyn-harden-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// Runs each `(args, code, needle)` with nothing on stdin and asserts its one-line error.
+fn assert_one_line_errors(cases: &[(&[&str], i32, &str)]) {
+    for &(args, code, needle) in cases {
+        assert_one_line_error(&armdyn(args, b""), code, needle);
+    }
 }
 
 #[test]
@@ -79,14 +52,12 @@ fn simulate_with_one_nan_limit_no_longer_panics() {
 
 #[test]
 fn bench_with_impossible_sizes_no_longer_aborts() {
-    let r = armdyn(&["bench", "--states", "18446744073709551615"], b"");
-    assert_one_line_error(&r, 1, "of memory available");
-    let r = armdyn(&["bench", "--model", "random:1000000"], b"");
-    assert_one_line_error(&r, 1, "of memory available");
-    let r = armdyn(&["bench", "--model", "random:10000000"], b"");
-    assert_one_line_error(&r, 2, "at most 1000000 joints");
-    let r = armdyn(&["bench", "--states", "1e9"], b"");
-    assert_one_line_error(&r, 2, "invalid value '1e9'");
+    assert_one_line_errors(&[
+        (&["bench", "--states", "18446744073709551615"], 1, "of memory available"),
+        (&["bench", "--model", "random:1000000"], 1, "of memory available"),
+        (&["bench", "--model", "random:10000000"], 2, "at most 1000000 joints"),
+        (&["bench", "--states", "1e9"], 2, "invalid value '1e9'"),
+    ]);
 }
 
 #[test]
@@ -131,10 +102,10 @@ fn eval_streams_records_of_a_large_model() {
 
 #[test]
 fn argument_errors_are_one_line() {
-    let r = armdyn(&["bench", "--statess", "3"], b"");
-    assert_one_line_error(&r, 2, "unexpected argument '--statess'");
-    let r = armdyn(&["eval", "--friction", "sticky"], b"");
-    assert_one_line_error(&r, 2, "invalid value 'sticky'");
+    assert_one_line_errors(&[
+        (&["bench", "--statess", "3"], 2, "unexpected argument '--statess'"),
+        (&["eval", "--friction", "sticky"], 2, "invalid value 'sticky'"),
+    ]);
 }
 
 #[test]
@@ -191,29 +162,9 @@ fn names_with_escape_bytes_never_reach_the_terminal() {
 #[cfg(target_os = "linux")]
 fn armdyn_limited(dir: &std::path::Path, kib: u64, args: &[&str], stdin: &[u8]) -> Run {
     let script = format!("ulimit -v {kib} && exec \"$0\" \"$@\"");
-    let mut child = Command::new("sh")
-        .arg("-c")
-        .arg(script)
-        .arg(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut input = child.stdin.take().unwrap();
-    let text = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = input.write_all(&text);
-    });
-    let out = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    Run {
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        code: out.status.code(),
-    }
+    let mut command = Command::new("sh");
+    command.arg("-c").arg(script).arg(BIN).args(args).current_dir(dir);
+    run_with_input(command, stdin)
 }
 
 /// A model too large for the memory it may use used to abort `armdyn eval` and `armdyn simulate`

@@ -3,26 +3,11 @@
 //! with the catalogue UR5 as the structure, validate on a held-out run, write the report, the
 //! URDF and the plot; and `eval --regressor` against `info --json`'s parameters.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-identify-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn armdyn(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(dir).output().unwrap()
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = armdyn(dir, args);
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "armdyn {args:?}: {text}{}", String::from_utf8_lossy(&out.stderr));
-    text
-}
+use common::{
+    armdyn_in, armdyn_output as armdyn, assert_same_friction, info_json, ok, simulate_excitation, temp_dir,
+};
 
 fn real_urdf() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf").to_string()
@@ -32,37 +17,8 @@ fn real_urdf() -> String {
 fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
     let dir = temp_dir("ur5");
     let real = real_urdf();
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            &real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "--duration",
-            "30",
-            "--out",
-            "experiment",
-        ],
-    );
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            &real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "2",
-            "--duration",
-            "10",
-            "--out",
-            "held_out",
-        ],
-    );
+    simulate_excitation(&dir, &real, None, "30", "experiment");
+    simulate_excitation(&dir, &real, Some("2"), "10", "held_out");
     let report = ok(
         &dir,
         &[
@@ -104,19 +60,10 @@ fn identify_a_perturbed_ur5_from_a_simulated_experiment() {
     assert_eq!(json["physically_consistent"], true);
     assert_eq!(json["bodies"].as_array().unwrap().len(), 6);
     assert!(json["base_parameters"].as_array().unwrap().len() >= 30);
-    let info = |model: &str| -> serde_json::Value {
-        serde_json::from_str(&ok(&dir, &["info", "--model", model, "--json"])).unwrap()
-    };
-    let (got, want) = (info("ur5_identified.urdf"), info(&real));
+    let (got, want) = (info_json(&dir, "ur5_identified.urdf"), info_json(&dir, &real));
     // the total mass is identifiable only in part (the base link's and the shoulder's mass do not
     // enter a vertical first axis); the friction of every joint is
-    for k in 0..6 {
-        let (a, b) = (&got["joint_details"][k], &want["joint_details"][k]);
-        for key in ["damping", "friction"] {
-            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
-            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
-        }
-    }
+    assert_same_friction(&got, &want);
     let png = std::fs::read(dir.join("id.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
@@ -233,20 +180,14 @@ fn identify_errors_name_the_culprit() {
 #[test]
 fn the_regressor_through_the_cli_times_the_parameters_is_the_torque() {
     let dir = temp_dir("regressor");
-    let info: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", "ur5", "--json"])).unwrap();
+    let info = info_json(&dir, "ur5");
     let pi: Vec<f64> = info["parameters"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     assert_eq!(pi.len(), 60);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
-        .args(["eval", "--model", "ur5", "--friction", "none", "--regressor"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child.stdin.take().unwrap().write_all(b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n").unwrap();
-    let out = child.wait_with_output().unwrap();
-    let record: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let state =
+        b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n";
+    let out = armdyn_in(&dir, &["eval", "--model", "ur5", "--friction", "none", "--regressor"], state);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let record: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     let y = record["regressor"].as_array().unwrap();
     for (i, row) in y.iter().enumerate() {
         let row: Vec<f64> = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();

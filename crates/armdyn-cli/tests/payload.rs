@@ -4,94 +4,29 @@
 //! its URDF (`--urdf-out`, the tool as a link) loads back as the arm carrying it, and bad input
 //! gives one clear error.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-payload-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn armdyn(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armdyn")).args(args).current_dir(dir).output().unwrap()
-}
-
-fn ok(dir: &Path, args: &[&str]) -> String {
-    let out = armdyn(dir, args);
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "armdyn {args:?}: {text}{}", String::from_utf8_lossy(&out.stderr));
-    text
-}
-
-fn fails(dir: &Path, args: &[&str], code: i32) -> String {
-    let out = armdyn(dir, args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(code), "armdyn {args:?}: {err}");
-    assert_eq!(err.lines().count(), 1, "one line: {err}");
-    err
-}
+use common::{armdyn_in, assert_same_friction, fails, info_json, ok, simulate_excitation, temp_dir};
+use std::path::Path;
 
 const TOOL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_tool.urdf");
 
 /// eval's τ for one state of the UR5.
 fn torque(dir: &Path, model: &str) -> Vec<f64> {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armdyn"))
-        .args(["eval", "--model", model])
-        .current_dir(dir)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    let record: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let state =
+        b"{\"q\":[0.1,-0.5,0.3,0.2,0.4,0.1],\"qd\":[0.5,-1,0.2,0.3,-0.1,0.7],\"qdd\":[1,0,-1,0.5,0.2,0.1]}\n";
+    let out = armdyn_in(dir, &["eval", "--model", model], state);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    let record: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
     record["tau"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
 #[test]
 fn a_tool_on_the_ur5_is_estimated_from_a_payload_excitation_and_written_as_a_link() {
     let dir = temp_dir("ur5");
-    let sim = ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "payload:tool0",
-            "--duration",
-            "10",
-            "--out",
-            "log",
-        ],
-    );
+    let sim = simulate_excitation(&dir, TOOL, Some("payload:tool0"), "10", "log");
     assert!(sim.contains("excitation for a payload on tool0: condition number"), "{sim}");
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "2",
-            "--duration",
-            "5",
-            "--out",
-            "held_out",
-        ],
-    );
+    simulate_excitation(&dir, TOOL, Some("2"), "5", "held_out");
     let report = ok(
         &dir,
         &[
@@ -149,22 +84,7 @@ fn the_friction_is_refitted_with_the_payload_and_written_into_the_urdf() {
     let real = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5_real.urdf");
     // the perturbed UR5 with its friction, no payload: the estimate is (nearly) nothing, the
     // friction the real arm's, and the report must say what the log cannot see or give a tiny mass
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            real,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "payload:tool0",
-            "--duration",
-            "10",
-            "--out",
-            "log",
-        ],
-    );
+    simulate_excitation(&dir, real, Some("payload:tool0"), "10", "log");
     let report = ok(
         &dir,
         &[
@@ -188,39 +108,13 @@ fn the_friction_is_refitted_with_the_payload_and_written_into_the_urdf() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("p.json")).unwrap()).unwrap();
     assert!(json["mass"]["value"].as_f64().unwrap().abs() < 1e-3, "{}", json["mass"]);
     assert_eq!(json["friction"]["damping"].as_array().unwrap().len(), 6);
-    let info: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", "out.urdf", "--json"])).unwrap();
-    let want: serde_json::Value =
-        serde_json::from_str(&ok(&dir, &["info", "--model", real, "--json"])).unwrap();
-    for k in 0..6 {
-        for key in ["damping", "friction"] {
-            let (x, y) = (
-                info["joint_details"][k][key].as_f64().unwrap(),
-                want["joint_details"][k][key].as_f64().unwrap(),
-            );
-            assert!((x - y).abs() < 1e-3 * (1.0 + y), "joint {k} {key}: {x} vs {y}");
-        }
-    }
+    assert_same_friction(&info_json(&dir, "out.urdf"), &info_json(&dir, real));
 }
 
 #[test]
 fn payload_errors_name_the_culprit() {
     let dir = temp_dir("errors");
-    ok(
-        &dir,
-        &[
-            "simulate",
-            "--model",
-            TOOL,
-            "--controller",
-            "computed-torque",
-            "--excitation",
-            "--duration",
-            "0.5",
-            "--out",
-            "log",
-        ],
-    );
+    simulate_excitation(&dir, TOOL, None, "0.5", "log");
     let err = fails(&dir, &["identify", "--model", "ur5", "--data", "log.csv", "--payload", "nowhere"], 1);
     assert!(err.contains("no frame or joint named 'nowhere'"), "{err}");
     let err = fails(&dir, &["identify", "--model", "ur5", "--data", "log.csv", "--payload", "base_link"], 1);

@@ -3,12 +3,17 @@
 //! built-in arm, for every kernel; per-state errors inside a lane group; the remainder; L ≠ LANES.
 
 use armdyn::batch::kernel::{
-    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, Kernel,
-    KineticEnergy, MassMatrix, Path, PotentialEnergy,
+    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, KineticEnergy,
+    MassMatrix, Path, PotentialEnergy,
 };
 use armdyn::scalar::{Lanes, Real, LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Data, Error, Friction, Model};
+
+mod common;
+mod lanes_support;
+use common::kilogram_at;
+use lanes_support::{check_bits, state};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -34,38 +39,14 @@ fn models() -> Vec<Model> {
 /// `n` random states (q, qd, qdd, tau) as row-major N × nv arrays; some velocities exactly zero
 /// so that the Coulomb term's three branches all occur inside one lane group.
 fn states(model: &Model, n: usize, seed: u64) -> [Vec<f64>; 4] {
-    let mut rng = SplitMix64::new(seed);
-    let mut out: [Vec<f64>; 4] = Default::default();
-    for k in 0..n {
-        let (q, mut qd, qdd, tau) = random_state(model, &mut rng);
-        if k % 3 == 1 && !qd.is_empty() {
-            qd[k % model.nv()] = 0.0;
-        }
-        for (o, v) in out.iter_mut().zip([q, qd, qdd, tau]) {
-            o.extend(v);
+    let mut out = lanes_support::states(model, n, seed);
+    let nv = model.nv();
+    if nv > 0 {
+        for k in (1..n).step_by(3) {
+            out[1][k * nv + k % nv] = 0.0;
         }
     }
     out
-}
-
-fn check_bits<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, what: &str) {
-    let w = kernel.width(model);
-    let (mut scalar, mut lanes, mut par) = (vec![0.0; n * w], vec![1.0; n * w], vec![2.0; n * w]);
-    fill(model, kernel, inputs, &mut scalar, Path::Scalar)
-        .unwrap_or_else(|(k, e)| panic!("{what}, state {k}: {e}"));
-    fill(model, kernel, inputs, &mut lanes, Path::Lanes).unwrap();
-    par_fill(model, kernel, inputs, &mut par, Path::Lanes).unwrap();
-    for (i, ((s, l), p)) in scalar.iter().zip(&lanes).zip(&par).enumerate() {
-        assert_eq!(
-            s.to_bits(),
-            l.to_bits(),
-            "{what} on {}: state {}, entry {}: {s:e} vs {l:e}",
-            model.name,
-            i / w,
-            i % w
-        );
-        assert_eq!(l.to_bits(), p.to_bits(), "{what} on {}: par_fill differs at {i}", model.name);
-    }
 }
 
 #[test]
@@ -98,11 +79,9 @@ fn the_scalar_path_is_the_library_call_state_by_state() {
     fill(&model, &ForwardDynamics(Friction::Full), &[&q, &qd, &tau], &mut out, Path::Lanes).unwrap();
     let mut data = Data::new(&model);
     for k in 0..n {
-        let r = k * 7..(k + 1) * 7;
-        let qdd =
-            armdyn::aba(&model, &mut data, &q[r.clone()], &qd[r.clone()], &tau[r.clone()], Friction::Full)
-                .unwrap();
-        assert_eq!(qdd.as_slice(), &out[r], "state {k}");
+        let [qk, qdk, tauk] = state([&q, &qd, &tau], k, 7);
+        let qdd = armdyn::aba(&model, &mut data, qk, qdk, tauk, Friction::Full).unwrap();
+        assert_eq!(qdd.as_slice(), state([&out], k, 7)[0], "state {k}");
     }
 }
 
@@ -124,17 +103,9 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
         }
         let mut data = Data::new(&model);
         for s in (0..n).filter(|s| *s != bad) {
-            let r = s * 6..(s + 1) * 6;
-            let tau = armdyn::rnea(
-                &model,
-                &mut data,
-                &q[r.clone()],
-                &qd[r.clone()],
-                &qdd[r.clone()],
-                Friction::Full,
-            )
-            .unwrap();
-            assert_eq!(tau.as_slice(), &out[r], "{path:?}: state {s} beside the bad one");
+            let [qs, qds, qdds] = state([&q, &qd, &qdd], s, 6);
+            let tau = armdyn::rnea(&model, &mut data, qs, qds, qdds, Friction::Full).unwrap();
+            assert_eq!(tau.as_slice(), state([&out], s, 6)[0], "{path:?}: state {s} beside the bad one");
         }
     }
 }
@@ -143,14 +114,11 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
 fn a_singular_articulated_inertia_in_one_lane_is_the_scalar_error_of_that_state() {
     // A prismatic joint whose child has no mass: D = 0 whatever the state. Every lane fails, so
     // every state reports, and the lowest is state 0, with the scalar path's error.
-    use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-    use armdyn::spatial::{Mat3, Vec3};
+    use armdyn::model::{JointKind, JointSpec, ModelBuilder};
+    use armdyn::spatial::Vec3;
     let mut b = ModelBuilder::new("massless");
     b.add_link("base", None);
-    b.add_link(
-        "a",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.1, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("a", Some(kilogram_at(0.1)));
     b.add_link("b", None);
     b.add_joint(JointSpec::new("j1", JointKind::Continuous, "base", "a", Vec3::z()));
     b.add_joint(JointSpec::new("j2", JointKind::Prismatic, "a", "b", Vec3::x()));
@@ -267,19 +235,12 @@ fn workspaces_left_by_another_model_of_the_same_nv_change_nothing() {
             let err = fill(model, &kernel, &[&q, &qd, &tau], &mut got, Path::Lanes).unwrap_err();
             assert_eq!(err.0, 5, "round {round}, {}", model.name);
             for k in (0..n).filter(|&k| k != 5) {
-                let r = k * 7..(k + 1) * 7;
+                let [qk, qdk, tauk] = state([&q, &qd, &tau], k, 7);
                 let mut fresh = Data::new(model);
-                let one = armdyn::aba(
-                    model,
-                    &mut fresh,
-                    &q[r.clone()],
-                    &qd[r.clone()],
-                    &tau[r.clone()],
-                    Friction::Full,
-                )
-                .unwrap();
+                let one = armdyn::aba(model, &mut fresh, qk, qdk, tauk, Friction::Full).unwrap();
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&got[r]), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
+                let [row] = state([&got], k, 7);
+                assert_eq!(bits(row), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
             }
         }
     }

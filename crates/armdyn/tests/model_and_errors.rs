@@ -7,7 +7,7 @@ use armdyn::testing::{random_inertial, random_model, random_state, RandomModelOp
 use armdyn::*;
 
 mod common;
-use common::tol;
+use common::{assert_same_placement, central_points, kilogram_at, tol};
 
 fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * (1.0 + a.abs().max(b.abs()))
@@ -78,11 +78,7 @@ fn merging_a_fixed_joint_gives_the_same_dynamics() {
                 assert!(close(ma[(k, l)], mb[(k, l)], tol::ALGEBRAIC));
             }
         }
-        forward_kinematics(&a, &mut da, &q).unwrap();
-        forward_kinematics(&b, &mut db, &q).unwrap();
-        let pa = placement_by_name(&a, &da, "l2").unwrap();
-        let pb = placement_by_name(&b, &db, "l2").unwrap();
-        assert!((pa.trans - pb.trans).norm() < 1e-12 && (pa.rot - pb.rot).norm() < 1e-12);
+        assert_same_placement(&a, "l2", &b, "l2", &q);
     }
 }
 
@@ -120,8 +116,7 @@ fn jacobians_match_finite_differences_of_poses() {
         let mut rng = SplitMix64::new(41);
         let (q, qd, ..) = random_state(&model, &mut rng);
         let h = 1e-6;
-        let qp: Vec<f64> = (0..n).map(|k| q[k] + h * qd[k]).collect();
-        let qm: Vec<f64> = (0..n).map(|k| q[k] - h * qd[k]).collect();
+        let (qp, qm) = central_points(&q, &qd, h);
         let v = nalgebra::DVector::from_vec(qd.clone());
         for f in 0..model.frames().len() {
             forward_kinematics(&model, &mut data, &qp).unwrap();
@@ -183,10 +178,7 @@ fn wrong_lengths_and_non_finite_inputs_are_named() {
 fn massless_end_warns_at_load_and_fails_forward_dynamics_by_name() {
     let mut b = ModelBuilder::new("massless");
     b.add_link("base", None);
-    b.add_link(
-        "arm",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("arm", Some(kilogram_at(0.5)));
     b.add_link("hand", None);
     b.add_joint(JointSpec::new("shoulder", JointKind::Revolute, "base", "arm", Vec3::z()));
     b.add_joint(
@@ -257,25 +249,14 @@ fn builder_rejects_bad_descriptions_by_name() {
     let mut b = base();
     b.add_link("neg", Some(Inertial { mass: -1.0, com: Vec3::zeros(), inertia: Mat3::identity() }));
     assert!(msg(&b).contains("link 'neg': negative mass -1"), "{}", msg(&b));
+    // 1 kg at the origin with the principal moments `d`
+    let principal =
+        |d: Vec3| Some(Inertial { mass: 1.0, com: Vec3::zeros(), inertia: Mat3::from_diagonal(&d) });
     let mut b = base();
-    b.add_link(
-        "tri",
-        Some(Inertial {
-            mass: 1.0,
-            com: Vec3::zeros(),
-            inertia: Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.5)),
-        }),
-    );
+    b.add_link("tri", principal(Vec3::new(0.1, 0.1, 0.5)));
     assert!(msg(&b).contains("link 'tri': principal moments"), "{}", msg(&b));
     let mut b = base();
-    b.add_link(
-        "npsd",
-        Some(Inertial {
-            mass: 1.0,
-            com: Vec3::zeros(),
-            inertia: Mat3::from_diagonal(&Vec3::new(-0.1, 0.1, 0.1)),
-        }),
-    );
+    b.add_link("npsd", principal(Vec3::new(-0.1, 0.1, 0.1)));
     assert!(msg(&b).contains("link 'npsd': inertia tensor is not positive semi-definite"), "{}", msg(&b));
     let mut b = base();
     b.add_joint(JointSpec::new("j", JointKind::Fixed, "base", "a", Vec3::z()));
@@ -288,10 +269,7 @@ fn builder_rejects_bad_descriptions_by_name() {
 fn empty_position_limits_mean_unlimited_with_a_warning() {
     let mut b = ModelBuilder::new("empty-limits");
     b.add_link("base", None);
-    b.add_link(
-        "a",
-        Some(Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }),
-    );
+    b.add_link("a", Some(kilogram_at(0.5)));
     b.add_joint(JointSpec::new("j", JointKind::Revolute, "base", "a", Vec3::y()).position_limits(0.0, 0.0));
     let model = b.build().unwrap();
     let j = &model.joints()[0];

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use std::hint::black_box;
 use std::time::Instant;
 
+use super::task::{self, Tip};
 use crate::workspace::Workspace;
 
 /// The algorithms `armdyn bench` can time.
@@ -31,10 +32,13 @@ pub enum Alg {
     RneaDerivatives,
     AbaDerivatives,
     GravityDerivatives,
+    OsimInverse,
+    ClassicalAcceleration,
+    JacobianTimeVariation,
 }
 
 /// Every algorithm with its name, in report order. The first eleven are the default.
-pub(super) const KNOWN: [(Alg, &str); 18] = [
+pub(super) const KNOWN: [(Alg, &str); 21] = [
     (Alg::Rnea, "rnea"),
     (Alg::Crba, "crba"),
     (Alg::Coriolis, "coriolis"),
@@ -53,6 +57,9 @@ pub(super) const KNOWN: [(Alg, &str); 18] = [
     (Alg::KineticEnergy, "kinetic_energy"),
     (Alg::Rk4StepFree, "rk4_step_free"),
     (Alg::Rk4StepBatch, "rk4_step_batch"),
+    (Alg::OsimInverse, "osim_inverse"),
+    (Alg::ClassicalAcceleration, "classical_acceleration"),
+    (Alg::JacobianTimeVariation, "jacobian_time_variation"),
 ];
 pub(super) const DEFAULT_ALGS: usize = 11;
 
@@ -92,7 +99,7 @@ pub(super) fn algorithms(algs: &Option<Vec<String>>) -> anyhow::Result<Vec<Alg>>
 /// Runs `alg` once on state `s` and returns one entry of its result (for the sink). Inlined with
 /// a constant `alg` into each timed loop, so the dispatch costs nothing there.
 #[inline(always)]
-fn call(alg: Alg, model: &Model, ws: &mut Workspace, s: &Sample, tip: usize) -> armdyn::Result<f64> {
+fn call(alg: Alg, model: &Model, ws: &mut Workspace, s: &Sample, tip: &mut Tip) -> armdyn::Result<f64> {
     let (q, qd) = (black_box(s.q.as_slice()), black_box(s.qd.as_slice()));
     Ok(match alg {
         Alg::Rnea => {
@@ -122,8 +129,8 @@ fn call(alg: Alg, model: &Model, ws: &mut Workspace, s: &Sample, tip: usize) -> 
             Friction::Full,
         )?)[0],
         Alg::FrameJacobian => {
-            black_box(armdyn::frame_jacobian(model, &mut ws.data, q, tip, ReferenceFrame::LocalWorldAligned)?)
-                [(0, 0)]
+            let rf = ReferenceFrame::LocalWorldAligned;
+            black_box(armdyn::frame_jacobian(model, &mut ws.data, q, tip.frame, rf)?)[(0, 0)]
         }
         Alg::KineticEnergy => black_box(armdyn::kinetic_energy(model, &mut ws.data, q, qd)?),
         Alg::RneaDerivatives => {
@@ -140,6 +147,9 @@ fn call(alg: Alg, model: &Model, ws: &mut Workspace, s: &Sample, tip: usize) -> 
             let (data, dv) = ws.with_derivatives(model);
             black_box(armdyn::gravity_derivatives(model, data, dv, q)?)[(0, 0)]
         }
+        Alg::OsimInverse => task::osim_inverse(model, &mut ws.data, s, tip)?,
+        Alg::ClassicalAcceleration => task::classical_acceleration(model, &mut ws.data, s, tip)?,
+        Alg::JacobianTimeVariation => task::jacobian_time_variation(model, &mut ws.data, s, tip)?,
         Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => {
             unreachable!("rk4 steps are timed by time_rk4_steps")
         }
@@ -231,6 +241,8 @@ pub(super) fn work(alg: Alg, n: usize) -> f64 {
         // world-frame chain rule: O(n²) entries, each a few dot products
         Alg::RneaDerivatives => 60.0 * n * n + 300.0 * n,
         Alg::GravityDerivatives => 20.0 * n * n + 300.0 * n,
+        // CRBA, the dense factor of a chain (n³/6) and six triangular solves
+        Alg::OsimInverse => n * n * n / 6.0 + 60.0 * n * n + 300.0 * n,
         // RNEA derivatives, then a dense Cholesky of M (n³/3), M⁻¹ (n³) and two n×n products
         // with it (2 n³)
         Alg::AbaDerivatives => 3.4 * n * n * n + 100.0 * n * n,
@@ -251,7 +263,7 @@ pub(super) fn time_one(
     model: &Model,
     data: &mut Workspace,
     states: &[Sample],
-    tip: usize,
+    tip: &mut Tip,
 ) -> anyhow::Result<f64> {
     let states = budget(alg, model.nv(), states);
     if alg == Alg::Rk4StepBatch {
@@ -292,6 +304,9 @@ pub(super) fn time_one(
         Alg::RneaDerivatives => timed!(Alg::RneaDerivatives),
         Alg::AbaDerivatives => timed!(Alg::AbaDerivatives),
         Alg::GravityDerivatives => timed!(Alg::GravityDerivatives),
+        Alg::OsimInverse => timed!(Alg::OsimInverse),
+        Alg::ClassicalAcceleration => timed!(Alg::ClassicalAcceleration),
+        Alg::JacobianTimeVariation => timed!(Alg::JacobianTimeVariation),
         Alg::Rk4Step | Alg::Rk4StepFree | Alg::Rk4StepBatch => unreachable!("handled above"),
     })
 }
@@ -302,7 +317,7 @@ pub(super) fn throughput(
     alg: Alg,
     model: &Model,
     states: &[Sample],
-    tip: usize,
+    tip: &Tip,
     pool: &rayon::ThreadPool,
 ) -> anyhow::Result<f64> {
     let threads = pool.current_num_threads();
@@ -313,10 +328,10 @@ pub(super) fn throughput(
         states
             .par_chunks(chunk)
             .map(|part| {
-                let mut data = Workspace::new(model);
+                let (mut data, mut tip) = (Workspace::new(model), tip.clone());
                 let mut sink = 0.0;
                 for s in part {
-                    sink += call(alg, model, &mut data, s, tip)
+                    sink += call(alg, model, &mut data, s, &mut tip)
                         .with_context(|| format!("{} failed", alg.name()))?;
                 }
                 Ok(sink)

@@ -185,6 +185,35 @@ pub enum Error {
         /// The bytes asked for.
         bytes: usize,
     },
+    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame was asked for at (or near) a
+    /// singular configuration of its task Jacobian J.
+    #[error(
+        "the operational-space inertia of frame '{}' is refused: the smallest singular value of its \
+         {rows}-row task Jacobian is {sigma_min:e}, not above {threshold:e} (a singular configuration, \
+         where J M⁻¹ Jᵀ = Λ⁻¹ cannot be inverted); Λ⁻¹ stays defined, or give a damping",
+        one_line(frame)
+    )]
+    SingularTask {
+        /// The frame's name.
+        frame: String,
+        /// The task's dimension: 6 (pose) or 3 (position).
+        rows: usize,
+        /// The smallest singular value of the task Jacobian.
+        sigma_min: f64,
+        /// The threshold it had to exceed.
+        threshold: f64,
+    },
+    /// A setting of the task-space algorithms out of its range (the damping of Λ, the
+    /// σ_min threshold).
+    #[error("{name} = {value} must be {requirement}")]
+    TaskSetting {
+        /// The setting's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: Requirement,
+    },
     /// The robot description is invalid (structure, inertia, axis, ...).
     #[error("invalid model: {}", one_line(&.0.to_string()))]
     Model(Box<ModelError>),
@@ -216,6 +245,20 @@ pub enum Error {
     UnknownFrame {
         /// The name asked for.
         name: String,
+    },
+    /// A friction setting that names none of [`crate::Friction`]'s.
+    #[error("unknown friction '{}' (known: none, viscous, full)", one_line(echo(name).as_ref()))]
+    UnknownFriction {
+        /// The name given.
+        name: String,
+    },
+    /// A result that is not finite although the inputs were: the inputs are too large for
+    /// double precision (an overflow), which a result never hides as inf or NaN where this is
+    /// returned.
+    #[error("{quantity} is not finite: the inputs are too large for double precision")]
+    Overflow {
+        /// The quantity (`M`, `C`, `g`, `tau`, `qdd`, ...).
+        quantity: &'static str,
     },
     /// A simulation could not start, diverged, or could not proceed.
     #[error("{}", one_line(&.0.to_string()))]
@@ -250,6 +293,12 @@ impl From<AlgorithmError> for Error {
             }
             AlgorithmError::NotUnit { arg, index, joint, norm } => Error::NotUnit { arg, index, joint, norm },
             AlgorithmError::Unsupported { module, joint, kind } => Error::Unsupported { module, joint, kind },
+            AlgorithmError::SingularTask { frame, rows, sigma_min, threshold } => {
+                Error::SingularTask { frame, rows, sigma_min, threshold }
+            }
+            AlgorithmError::TaskSetting { name, value, requirement } => {
+                Error::TaskSetting { name, value, requirement }
+            }
         }
     }
 }
@@ -287,6 +336,29 @@ impl Error {
     /// An [`Error::Io`] for `path`.
     pub(crate) fn io(path: &str, e: &std::io::Error) -> Self {
         Error::Io { path: path.into(), kind: e.kind(), message: e.to_string() }
+    }
+}
+
+/// Checks a result: [`Error::Overflow`] naming `quantity` when an entry is infinite or NaN.
+///
+/// Branch-free over the entries (an exponent test per entry, or-ed together), so that it costs
+/// a few nanoseconds on a result still in cache.
+///
+/// ```
+/// use armdyn::error::{check_finite, Error};
+/// assert!(check_finite("tau", &[1.0, -2.0]).is_ok());
+/// let e = check_finite("tau", &[1.0, f64::INFINITY]).unwrap_err();
+/// assert_eq!(e, Error::Overflow { quantity: "tau" });
+/// assert_eq!(e.to_string(), "tau is not finite: the inputs are too large for double precision");
+/// ```
+#[inline]
+pub fn check_finite(quantity: &'static str, values: &[f64]) -> Result<()> {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    let bad = values.iter().fold(0u8, |bad, x| bad | u8::from(x.to_bits() & EXPONENT == EXPONENT));
+    if bad == 0 {
+        Ok(())
+    } else {
+        Err(Error::Overflow { quantity })
     }
 }
 

@@ -4,11 +4,18 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::error::{Error, ModelError, Result};
+use crate::error::{Error, ModelError, NameKind, ParseCause, Result};
+use crate::model::Model;
 
 /// Reads a model file into a string, or [`Error::Io`] naming the path.
 pub(crate) fn read_file(path: &std::path::Path) -> Result<String> {
     std::fs::read_to_string(path).map_err(|e| Error::io(&path.display().to_string(), &e))
+}
+
+/// Reads the model file at `path` and parses its text with `parse(text, source)`, the path
+/// naming the source in errors.
+pub(crate) fn parse_file(path: &Path, parse: impl FnOnce(&str, &str) -> Result<Model>) -> Result<Model> {
+    parse(&read_file(path)?, &path.display().to_string())
 }
 
 /// The file name without folders and extension, for a default model name.
@@ -29,6 +36,16 @@ pub(crate) struct SourceMap {
 }
 
 impl SourceMap {
+    /// Records that the link `name` is defined at `line` (see [`define`]).
+    pub fn define_link(&mut self, name: &str, line: usize) -> std::result::Result<(), Box<ParseCause>> {
+        define(&mut self.links, NameKind::Link, name, line)
+    }
+
+    /// Records that the joint `name` is defined at `line` (see [`define`]).
+    pub fn define_joint(&mut self, name: &str, line: usize) -> std::result::Result<(), Box<ParseCause>> {
+        define(&mut self.joints, NameKind::Joint, name, line)
+    }
+
     /// Turns a builder error into an [`Error::Parse`] of `file` at the line of the element it
     /// names ([`ModelError::joint`], else [`ModelError::link`]); for a loop cut off from the
     /// root, the joint leading into its first link, which the error then names. Falls back to
@@ -47,5 +64,20 @@ impl SourceMap {
         }
         .copied();
         Error::parse(file, Some(line.unwrap_or(default_line)), *cause)
+    }
+}
+
+/// Records in `lines` that the `kind` named `name` is defined at `line`, or, when it was
+/// defined before, [`ParseCause::DuplicateName`] with the first line (then `line` is kept;
+/// boxed, as [`Error::Parse`] holds it).
+fn define(
+    lines: &mut HashMap<String, usize>,
+    kind: NameKind,
+    name: &str,
+    line: usize,
+) -> std::result::Result<(), Box<ParseCause>> {
+    match lines.insert(name.to_string(), line) {
+        Some(first_line) => Err(Box::new(ParseCause::DuplicateName { kind, name: name.into(), first_line })),
+        None => Ok(()),
     }
 }

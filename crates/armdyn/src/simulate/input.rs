@@ -2,6 +2,7 @@
 
 use super::actuation::Controls;
 use super::series::{SplineReference, TorqueSeries};
+use super::task_space::{TaskSpaceController, TaskSpaceWork};
 use crate::algorithms::gravity::gravity_unchecked;
 use crate::algorithms::rnea::{friction_unchecked, rnea_unchecked};
 use crate::data::Data;
@@ -106,6 +107,13 @@ pub enum Controller {
         /// The trajectory to track.
         reference: Reference,
     },
+    /// Operational-space impedance control of a frame's pose, with a posture in the null space
+    /// (see [`super::task_space`]):
+    ///
+    /// ```text
+    /// τ = Jᵀ (Λ (ẍ_d + K_d ė + K_p e) + μ + p) + Nᵀ (K_p,n (q_n − q) − K_d,n q̇)
+    /// ```
+    TaskSpace(Box<TaskSpaceController>),
 }
 
 /// The joint torques applied to the arm.
@@ -133,17 +141,23 @@ pub(crate) struct InputWork {
     qdd_cmd: DVector<f64>,
     /// The actuators' controls (one per actuator).
     pub(crate) ctrl: DVector<f64>,
+    /// The task-space controller's workspace (for that controller only).
+    pub(crate) task: Option<Box<TaskSpaceWork>>,
 }
 
 impl InputWork {
-    pub(crate) fn new(nv: usize) -> Self {
-        let ctrl = DVector::zeros(0);
-        Self { q_ref: DVector::zeros(nv), qd_ref: DVector::zeros(nv), qdd_cmd: DVector::zeros(nv), ctrl }
-    }
-    /// With room for the controls of `nu` actuators.
-    pub(crate) fn with_controls(mut self, nu: usize) -> Self {
-        self.ctrl = DVector::zeros(nu);
-        self
+    pub(crate) fn new(model: &Model, input: &Input) -> Self {
+        let nv = model.nv();
+        let task = matches!(input, Input::Controller(Controller::TaskSpace(_)))
+            .then(|| Box::new(TaskSpaceWork::new(model)));
+        let ctrl = DVector::zeros(model.actuators().len());
+        Self {
+            q_ref: DVector::zeros(nv),
+            qd_ref: DVector::zeros(nv),
+            qdd_cmd: DVector::zeros(nv),
+            ctrl,
+            task,
+        }
     }
 }
 
@@ -206,11 +220,15 @@ impl Input {
                     Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
                 }
             }
+            Input::Controller(Controller::TaskSpace(c)) => c.check(model),
         }
     }
 
     /// Writes the torque `τ(t, q, q̇)` into `tau`. Uses `data` for g(q) and RNEA; allocates
     /// nothing. Lengths are checked by [`Input::check`] at setup.
+    ///
+    /// # Errors
+    /// The task-space controller's ([`TaskSpaceController::torque`]); the others cannot fail.
     pub(crate) fn torque(
         &self,
         model: &Model,
@@ -221,7 +239,7 @@ impl Input {
         q: &[f64],
         qd: &[f64],
         tau: &mut [f64],
-    ) {
+    ) -> Result<()> {
         match self {
             Input::Zero => tau.fill(0.0),
             Input::Constant(c) => tau.copy_from_slice(c),
@@ -252,7 +270,12 @@ impl Input {
                     tau[j] = data.tau[j] + data.friction_torque[j];
                 }
             }
+            Input::Controller(Controller::TaskSpace(c)) => {
+                let task = work.task.get_or_insert_with(|| Box::new(TaskSpaceWork::new(model)));
+                c.torque(model, data, task, friction, t, q, qd, tau)?;
+            }
         }
+        Ok(())
     }
 }
 

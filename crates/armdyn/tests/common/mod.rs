@@ -10,11 +10,76 @@ pub fn reference_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio"))
 }
 
+/// A JSON file of the reference data, parsed; a missing or malformed file names itself.
+pub fn read_json(path: &std::path::Path) -> serde_json::Value {
+    let text =
+        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A reference vector in the model's dof order: entry `k` of `v` (the peer's order) is dof
+/// `perm[k]`.
+pub fn in_model_order(v: &[f64], perm: &[usize]) -> Vec<f64> {
+    let mut out = vec![0.0; perm.len()];
+    for (k, &dof) in perm.iter().enumerate() {
+        out[dof] = v[k];
+    }
+    out
+}
+
 /// The URDF of a reference robot: `urdf_file` of `index.json` (`urdf/NAME.urdf`) names a file of
 /// the library's embedded robots (`crates/armdyn/robots/`), the same bytes Pinocchio loaded.
 pub fn reference_urdf(urdf_file: &str) -> std::path::PathBuf {
     let name = std::path::Path::new(urdf_file).file_name().expect("urdf_file names a file");
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/robots")).join(name)
+}
+
+fn max_abs(m: &nalgebra::DMatrix<f64>) -> f64 {
+    m.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// `max |a − b| ≤ rel (1 + max(|a|, |b|))`, with the culprit in the message.
+pub fn assert_close_mat(a: &nalgebra::DMatrix<f64>, b: &nalgebra::DMatrix<f64>, rel: f64, what: &str) {
+    assert_eq!(a.shape(), b.shape(), "{what}: shapes differ");
+    let scale = 1.0 + max_abs(a).max(max_abs(b));
+    let err = max_abs(&(a - b));
+    assert!(err <= rel * scale, "{what}: max difference {err:e} (scale {scale:e})\n{a}\n{b}");
+}
+
+/// [`assert_close_mat`] of two vectors (as columns).
+pub fn assert_close_vec(a: &nalgebra::DVector<f64>, b: &nalgebra::DVector<f64>, rel: f64, what: &str) {
+    let col = |v: &nalgebra::DVector<f64>| nalgebra::DMatrix::from_column_slice(v.len(), 1, v.as_slice());
+    assert_close_mat(&col(a), &col(b), rel, what);
+}
+
+/// Frame `frame_a` of `a` and frame `frame_b` of `b` have one world placement at `q` (rotation
+/// and translation to 1e-12): two descriptions of one arm. Allocates.
+pub fn assert_same_placement(a: &armdyn::Model, frame_a: &str, b: &armdyn::Model, frame_b: &str, q: &[f64]) {
+    let (mut da, mut db) = (armdyn::Data::new(a), armdyn::Data::new(b));
+    armdyn::forward_kinematics(a, &mut da, q).unwrap();
+    armdyn::forward_kinematics(b, &mut db, q).unwrap();
+    let pa = armdyn::placement_by_name(a, &da, frame_a).unwrap();
+    let pb = armdyn::placement_by_name(b, &db, frame_b).unwrap();
+    assert!(
+        (pa.trans - pb.trans).norm() < 1e-12 && (pa.rot - pb.rot).norm() < 1e-12,
+        "{frame_a} of {} vs {frame_b} of {} at q = {q:?}",
+        a.name,
+        b.name
+    );
+}
+
+/// The two points `x ± h dx` of a central difference along `dx`: (`x + h dx`, `x − h dx`).
+pub fn central_points(x: &[f64], dx: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
+    let xp = x.iter().zip(dx).map(|(a, b)| a + h * b).collect();
+    let xm = x.iter().zip(dx).map(|(a, b)| a - h * b).collect();
+    (xp, xm)
+}
+
+/// A body of 1 kg with its centre at (x, 0, 0) and the inertia 0.01·1 kg·m² about it: the link
+/// of the small hand-built models.
+pub fn kilogram_at(x: f64) -> armdyn::model::Inertial {
+    use armdyn::spatial::{Mat3, Vec3};
+    armdyn::model::Inertial { mass: 1.0, com: Vec3::new(x, 0.0, 0.0), inertia: Mat3::identity() * 0.01 }
 }
 
 /// Tolerances, in one place. Relative to `1 + max |entry|` of the compared quantities.
@@ -44,7 +109,9 @@ pub mod tol {
 /// The textbook two-link planar arm with random parameters and state, and its closed forms
 /// (Spong et al. §7.4 with the masses at the link ends).
 pub mod planar2 {
+    use super::tol::CLOSED_FORM;
     use armdyn::builtin::PlanarParams;
+    use nalgebra::{DMatrix, DVector};
 
     /// One random case: parameters, state and the expected M, C, g, P and `h = m2 L1 L2 sin q2`.
     pub struct Case {
@@ -89,5 +156,58 @@ pub mod planar2 {
         let gv = [g * (m1 + m2) * l1 * c1 + g * m2 * l2 * c12, g * m2 * l2 * c12];
         let p = g * (m1 + m2) * l1 * s1 + g * m2 * l2 * s12;
         Case { params, q, qd, m, c, g: gv, p, h }
+    }
+
+    /// `count` random cases drawn from `seed`, each with its model (`builtin::planar2`).
+    pub fn cases(seed: u64, count: usize) -> impl Iterator<Item = (Case, armdyn::Model)> {
+        let mut rng = super::Rng::new(seed);
+        (0..count).map(move |_| {
+            let case = random_case(&mut rng);
+            let model = armdyn::builtin::planar2(&case.params).unwrap();
+            (case, model)
+        })
+    }
+
+    impl Case {
+        /// A route's M, C, g and P are the closed forms to `tol::CLOSED_FORM` (absolute).
+        pub fn assert_closed_forms(&self, m: &DMatrix<f64>, c: &DMatrix<f64>, g: &DVector<f64>, p: f64) {
+            for r in 0..2 {
+                for k in 0..2 {
+                    let (mr, cr) = (m[(r, k)], c[(r, k)]);
+                    assert!((mr - self.m[r][k]).abs() < CLOSED_FORM, "M[{r}][{k}] {mr} vs {}", self.m[r][k]);
+                    assert!((cr - self.c[r][k]).abs() < CLOSED_FORM, "C[{r}][{k}] {cr} vs {}", self.c[r][k]);
+                }
+                assert!((g[r] - self.g[r]).abs() < CLOSED_FORM, "g[{r}] {} vs {}", g[r], self.g[r]);
+            }
+            assert!((p - self.p).abs() < CLOSED_FORM, "P {p} vs {}", self.p);
+        }
+    }
+}
+
+/// The Panda's hand (`panda_hand_tcp`) under the task-space controller with the tests' gains.
+pub mod panda_hand {
+    use armdyn::simulate::task_space::{PoseTarget, TaskSpaceController};
+    use armdyn::{load_model, Model, TaskFrame};
+
+    /// The Panda and its hand frame.
+    pub fn model() -> (Model, TaskFrame) {
+        let model = load_model("panda").unwrap();
+        let hand = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
+        (model, hand)
+    }
+
+    /// The controller of `hand` toward `target` with the null-space posture `posture`: gains
+    /// 100 and 20 in the task space, 10 and 5 on the posture, damping 1e-3.
+    pub fn controller(hand: TaskFrame, target: PoseTarget, posture: &[f64]) -> TaskSpaceController {
+        TaskSpaceController {
+            frame: hand,
+            target,
+            kp: [100.0; 6],
+            kd: [20.0; 6],
+            posture: posture.to_vec(),
+            posture_kp: vec![10.0; 7],
+            posture_kd: vec![5.0; 7],
+            damping: 1e-3,
+        }
     }
 }
