@@ -7,13 +7,13 @@
 use armdyn::builtin::planar2;
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
 use armdyn::spatial::{Mat3, Vec3};
-use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{lagrange, Data, Error, Friction, Model};
-use nalgebra::{DMatrix, DVector};
+use armdyn::testing::{random_model, RandomModelOptions};
+use armdyn::{lagrange, Error, Friction, Model};
+use nalgebra::DMatrix;
 
 mod common;
 mod lagrange_support;
-use common::{assert_close_mat, assert_close_vec, tol};
+use common::{assert_close_mat, assert_close_vec, central_gradient, for_random_states, tol};
 use lagrange_support::assert_close;
 
 /// Random chains and trees of every joint kind, up to 15 joints (kept small: this route is
@@ -68,135 +68,89 @@ fn planar2_matches_closed_form() {
 /// M, C, g, C q̇ + g, q̈ (every friction mode), K and P: Euler–Lagrange vs recursive.
 #[test]
 fn routes_agree_on_random_chains_and_trees() {
-    for model in models() {
-        let mut data = Data::new(&model);
-        let mut rng = SplitMix64::new(21);
-        for _ in 0..3 {
-            let (q, qd, _, tau) = random_state(&model, &mut rng);
-            let name = &model.name;
-            let m = lagrange::mass_matrix(&model, &q).unwrap();
-            assert_close_mat(
-                &m,
-                armdyn::crba(&model, &mut data, &q).unwrap(),
-                tol::TWO_ROUTES,
-                &format!("{name}: M"),
-            );
-            let c = lagrange::coriolis(&model, &q, &qd).unwrap();
-            let c_rec = armdyn::coriolis(&model, &mut data, &q, &qd).unwrap();
-            assert_close_mat(&c, c_rec, tol::TWO_ROUTES, &format!("{name}: C"));
-            let g = lagrange::gravity(&model, &q).unwrap();
-            let g_rec = armdyn::gravity(&model, &mut data, &q).unwrap();
-            assert_close_vec(&g, g_rec, tol::TWO_ROUTES, &format!("{name}: g"));
-            let b = lagrange::bias(&model, &q, &qd).unwrap();
-            let b_rec = armdyn::bias(&model, &mut data, &q, &qd).unwrap();
-            assert_close_vec(&b, b_rec, tol::TWO_ROUTES, &format!("{name}: bias"));
-            for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let a = lagrange::forward_dynamics(&model, &q, &qd, &tau, friction).unwrap();
-                let a_rec = armdyn::aba(&model, &mut data, &q, &qd, &tau, friction).unwrap();
-                assert_close_vec(
-                    &a,
-                    a_rec,
-                    tol::TWO_ROUTES,
-                    &format!("{name}: forward dynamics, {friction:?}"),
-                );
-            }
-            let k = lagrange::kinetic_energy(&model, &q, &qd).unwrap();
-            let k_rec = armdyn::kinetic_energy(&model, &mut data, &q, &qd).unwrap();
-            assert_close(k, k_rec, tol::TWO_ROUTES, &format!("{name}: kinetic energy"));
-            let p = lagrange::potential_energy(&model, &q).unwrap();
-            let p_rec = armdyn::potential_energy(&model, &mut data, &q).unwrap();
-            assert_close(p, p_rec, tol::TWO_ROUTES, &format!("{name}: potential energy"));
+    for_random_states(&models(), 21, 3, |model, data, (q, qd, _, tau)| {
+        let name = &model.name;
+        let m = lagrange::mass_matrix(model, &q).unwrap();
+        assert_close_mat(&m, armdyn::crba(model, data, &q).unwrap(), tol::TWO_ROUTES, &format!("{name}: M"));
+        let c = lagrange::coriolis(model, &q, &qd).unwrap();
+        let c_rec = armdyn::coriolis(model, data, &q, &qd).unwrap();
+        assert_close_mat(&c, c_rec, tol::TWO_ROUTES, &format!("{name}: C"));
+        let g = lagrange::gravity(model, &q).unwrap();
+        let g_rec = armdyn::gravity(model, data, &q).unwrap();
+        assert_close_vec(&g, g_rec, tol::TWO_ROUTES, &format!("{name}: g"));
+        let b = lagrange::bias(model, &q, &qd).unwrap();
+        let b_rec = armdyn::bias(model, data, &q, &qd).unwrap();
+        assert_close_vec(&b, b_rec, tol::TWO_ROUTES, &format!("{name}: bias"));
+        for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+            let a = lagrange::forward_dynamics(model, &q, &qd, &tau, friction).unwrap();
+            let a_rec = armdyn::aba(model, data, &q, &qd, &tau, friction).unwrap();
+            assert_close_vec(&a, a_rec, tol::TWO_ROUTES, &format!("{name}: forward dynamics, {friction:?}"));
         }
-    }
+        let k = lagrange::kinetic_energy(model, &q, &qd).unwrap();
+        let k_rec = armdyn::kinetic_energy(model, data, &q, &qd).unwrap();
+        assert_close(k, k_rec, tol::TWO_ROUTES, &format!("{name}: kinetic energy"));
+        let p = lagrange::potential_energy(model, &q).unwrap();
+        let p_rec = armdyn::potential_energy(model, data, &q).unwrap();
+        assert_close(p, p_rec, tol::TWO_ROUTES, &format!("{name}: potential energy"));
+    });
 }
 
 /// Ṁ from one dual-number directional derivative along q̇ equals C + Cᵀ, and Σ_k ∂M/∂q_k q̇_k.
 #[test]
 fn mdot_by_dual_numbers_equals_c_plus_c_transpose() {
-    for model in models() {
-        let mut rng = SplitMix64::new(22);
-        for _ in 0..3 {
-            let (q, qd, ..) = random_state(&model, &mut rng);
-            let mdot = lagrange::mass_matrix_dot(&model, &q, &qd).unwrap();
-            let c = lagrange::coriolis(&model, &q, &qd).unwrap();
-            assert_close_mat(
-                &mdot,
-                &(&c + c.transpose()),
-                tol::ALGEBRAIC,
-                &format!("{}: Mdot = C + C^T", model.name),
-            );
-            let dm = lagrange::mass_matrix_derivatives(&model, &q).unwrap();
-            let sum = dm.iter().zip(&qd).fold(DMatrix::zeros(q.len(), q.len()), |s, (d, v)| s + d * *v);
-            assert_close_mat(
-                &mdot,
-                &sum,
-                tol::ALGEBRAIC,
-                &format!("{}: Mdot = sum dM/dq_k qd_k", model.name),
-            );
-            let skew = &mdot - &c * 2.0;
-            assert_close_mat(
-                &skew,
-                &(-skew.transpose()),
-                tol::ALGEBRAIC,
-                &format!("{}: Mdot - 2C skew", model.name),
-            );
-        }
-    }
+    for_random_states(&models(), 22, 3, |model, _, (q, qd, ..)| {
+        let what = |s: &str| format!("{}: {s}", model.name);
+        let mdot = lagrange::mass_matrix_dot(model, &q, &qd).unwrap();
+        let c = lagrange::coriolis(model, &q, &qd).unwrap();
+        assert_close_mat(&mdot, &(&c + c.transpose()), tol::ALGEBRAIC, &what("Mdot = C + C^T"));
+        let dm = lagrange::mass_matrix_derivatives(model, &q).unwrap();
+        let sum = dm.iter().zip(&qd).fold(DMatrix::zeros(q.len(), q.len()), |s, (d, v)| s + d * *v);
+        assert_close_mat(&mdot, &sum, tol::ALGEBRAIC, &what("Mdot = sum dM/dq_k qd_k"));
+        let skew = &mdot - &c * 2.0;
+        assert_close_mat(&skew, &(-skew.transpose()), tol::ALGEBRAIC, &what("Mdot - 2C skew"));
+    });
 }
 
 /// c_ijk = c_jik, and C_kj = Σ_i c_ijk q̇_i reproduces `lagrange::coriolis` (and so `coriolis`).
 #[test]
 fn christoffel_symbols_are_symmetric_and_contract_to_coriolis() {
-    for model in models() {
+    for_random_states(&models(), 23, 1, |model, data, (q, qd, ..)| {
         let n = model.nv();
-        let mut data = Data::new(&model);
-        let mut rng = SplitMix64::new(23);
-        let (q, qd, ..) = random_state(&model, &mut rng);
-        let gamma = lagrange::christoffel(&model, &q).unwrap();
+        let what = |s: &str| format!("{}: {s}", model.name);
+        let gamma = lagrange::christoffel(model, &q).unwrap();
         assert_eq!(gamma.len(), n);
         for (k, g) in gamma.iter().enumerate() {
             assert_eq!(g.shape(), (n, n));
-            assert_close_mat(g, &g.transpose(), 0.0, &format!("{}: c_ijk = c_jik, k = {k}", model.name));
+            assert_close_mat(g, &g.transpose(), 0.0, &what(&format!("c_ijk = c_jik, k = {k}")));
         }
         let contracted = DMatrix::from_fn(n, n, |k, j| (0..n).map(|i| gamma[k][(i, j)] * qd[i]).sum::<f64>());
-        let c = lagrange::coriolis(&model, &q, &qd).unwrap();
-        assert_close_mat(&contracted, &c, tol::ALGEBRAIC, &format!("{}: Σ_i c_ijk qd_i = C", model.name));
-        let c_rec = armdyn::coriolis(&model, &mut data, &q, &qd).unwrap();
-        assert_close_mat(
-            &contracted,
-            c_rec,
-            tol::TWO_ROUTES,
-            &format!("{}: Σ_i c_ijk qd_i = coriolis", model.name),
-        );
-    }
+        let c = lagrange::coriolis(model, &q, &qd).unwrap();
+        assert_close_mat(&contracted, &c, tol::ALGEBRAIC, &what("Σ_i c_ijk qd_i = C"));
+        let c_rec = armdyn::coriolis(model, data, &q, &qd).unwrap();
+        assert_close_mat(&contracted, c_rec, tol::TWO_ROUTES, &what("Σ_i c_ijk qd_i = coriolis"));
+    });
 }
 
 /// The dual-number derivatives ∂M/∂q_k and g = ∂P/∂q against central differences
 /// (h = 1e-5) of the route's own M and P.
 #[test]
 fn derivatives_match_central_differences() {
-    for model in models() {
-        let n = model.nv();
-        let mut rng = SplitMix64::new(24);
-        let (q, ..) = random_state(&model, &mut rng);
-        let dm = lagrange::mass_matrix_derivatives(&model, &q).unwrap();
-        let g = lagrange::gravity(&model, &q).unwrap();
+    for_random_states(&models(), 24, 1, |model, _, (q, ..)| {
+        let dm = lagrange::mass_matrix_derivatives(model, &q).unwrap();
+        let g = lagrange::gravity(model, &q).unwrap();
         let h = 1e-5;
-        let mut grad = DVector::zeros(n);
-        for k in 0..n {
+        for k in 0..model.nv() {
             let (mut qp, mut qm) = (q.clone(), q.clone());
             qp[k] += h;
             qm[k] -= h;
-            let fd = (lagrange::mass_matrix(&model, &qp).unwrap()
-                - lagrange::mass_matrix(&model, &qm).unwrap())
+            let fd = (lagrange::mass_matrix(model, &qp).unwrap()
+                - lagrange::mass_matrix(model, &qm).unwrap())
                 / (2.0 * h);
             assert_close_mat(&dm[k], &fd, tol::FINITE_DIFFERENCE, &format!("{}: dM/dq_{k}", model.name));
-            grad[k] = (lagrange::potential_energy(&model, &qp).unwrap()
-                - lagrange::potential_energy(&model, &qm).unwrap())
-                / (2.0 * h);
         }
+        let grad = central_gradient(&q, h, |x| lagrange::potential_energy(model, x).unwrap());
         assert_close_vec(&g, &grad, tol::FINITE_DIFFERENCE, &format!("{}: g = dP/dq", model.name));
-    }
+    });
 }
 
 /// Pinocchio's ten reference robots, each built from the joint data in its JSON (so this runs

@@ -75,6 +75,37 @@ pub fn central_points(x: &[f64], dx: &[f64], h: f64) -> (Vec<f64>, Vec<f64>) {
     (xp, xm)
 }
 
+/// The gradient of `f` at `x` by central differences with step `h`: entry k is
+/// `(f(x + h e_k) − f(x − h e_k)) / 2h`.
+pub fn central_gradient(x: &[f64], h: f64, mut f: impl FnMut(&[f64]) -> f64) -> nalgebra::DVector<f64> {
+    nalgebra::DVector::from_fn(x.len(), |k, _| {
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[k] += h;
+        xm[k] -= h;
+        (f(&xp) - f(&xm)) / (2.0 * h)
+    })
+}
+
+/// A random state `(q, q̇, q̈, τ)` of [`armdyn::testing::random_state`].
+pub type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Runs `check` on `count` random states of each of `models`, drawn for every model afresh from
+/// `Rng::new(seed)`, with one workspace per model reused from state to state.
+pub fn for_random_states(
+    models: &[armdyn::Model],
+    seed: u64,
+    count: usize,
+    mut check: impl FnMut(&armdyn::Model, &mut armdyn::Data, State),
+) {
+    for model in models {
+        let mut data = armdyn::Data::new(model);
+        let mut rng = Rng::new(seed);
+        for _ in 0..count {
+            check(model, &mut data, armdyn::testing::random_state(model, &mut rng));
+        }
+    }
+}
+
 /// A body of 1 kg with its centre at (x, 0, 0) and the inertia 0.01·1 kg·m² about it: the link
 /// of the small hand-built models.
 pub fn kilogram_at(x: f64) -> armdyn::model::Inertial {
