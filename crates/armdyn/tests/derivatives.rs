@@ -94,7 +94,7 @@ fn rnea_generic<T: Real>(model: &Model, q: &[T], qd: &[T], qdd: &[T], friction: 
     tau
 }
 
-/// `q̈ = M⁻¹ (τ − τ_rnea(q, q̇, 0))` for any scalar: M by unit accelerations, Gaussian elimination.
+/// `q̈ = M⁻¹ (τ − τ_rnea(q, q̇, 0))` for any scalar: M by unit accelerations, solved by Cholesky.
 fn forward_generic<T: Real>(model: &Model, q: &[T], qd: &[T], tau: &[f64], friction: Friction) -> Vec<T> {
     let n = model.nv();
     let zero = vec![T::zero(); n];
@@ -109,27 +109,8 @@ fn forward_generic<T: Real>(model: &Model, q: &[T], qd: &[T], tau: &[f64], frict
             m[(i, k)] = col[i] - gq[i];
         }
     }
-    let mut b: Vec<T> = (0..n).map(|i| T::from(tau[i]) - bias[i]).collect();
-    // Gaussian elimination (M is symmetric positive definite: no pivoting needed)
-    for c in 0..n {
-        for r in c + 1..n {
-            let f = m[(r, c)] / m[(c, c)];
-            for k in c..n {
-                let x = m[(c, k)];
-                m[(r, k)] -= f * x;
-            }
-            let x = b[c];
-            b[r] -= f * x;
-        }
-    }
-    for r in (0..n).rev() {
-        let mut s = b[r];
-        for k in r + 1..n {
-            s -= m[(r, k)] * b[k];
-        }
-        b[r] = s / m[(r, r)];
-    }
-    b
+    let b = DVector::from_iterator(n, (0..n).map(|i| T::from(tau[i]) - bias[i]));
+    m.cholesky().expect("M is symmetric positive definite").solve(&b).as_slice().to_vec()
 }
 
 /// The Jacobian of `f` at `x` by dual numbers, one seeded direction per column.
@@ -185,137 +166,123 @@ fn models() -> Vec<Model> {
     out
 }
 
-#[test]
-fn inverse_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
-    let mut rng = Rng::new(41);
+/// Runs `check` on three random states of each of [`models`], all drawn in turn from one
+/// `Rng::new(seed)`, with a `Data` and a `Derivatives` workspace per model.
+fn for_each_state(seed: u64, mut check: impl FnMut(&Model, &mut Data, &mut Derivatives, common::State)) {
+    let mut rng = Rng::new(seed);
     for model in models() {
-        let n = model.nv();
         let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
         for _ in 0..3 {
-            let (q, qd, qdd, _) = random_state(&model, &mut rng);
-            for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let d = rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, friction).unwrap();
-                let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
-                let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
-                let dual_q =
-                    dual_jacobian(n, &q, |x| rnea_generic(&model, x, &lift(&qd), &lift(&qdd), friction));
-                let dual_v =
-                    dual_jacobian(n, &qd, |x| rnea_generic(&model, &lift(&q), x, &lift(&qdd), friction));
-                assert_close(&dq, &dual_q, tol::TWO_ROUTES, &what("dtau_dq vs dual"));
-                assert_close(&dv, &dual_v, tol::TWO_ROUTES, &what("dtau_dqd vs dual"));
-                let mut d2 = Data::new(&model);
-                let fd_q = central_jacobian(n, &q, 1e-5, |x| {
-                    rnea(&model, &mut d2, x, &qd, &qdd, friction).unwrap().clone()
-                });
-                assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dtau_dq vs central differences"));
-                // (central differences in q̇ cross no Coulomb jump: |q̇| ≫ h for these states)
-                let fd_v = central_jacobian(n, &qd, 1e-5, |x| {
-                    rnea(&model, &mut d2, &q, x, &qdd, friction).unwrap().clone()
-                });
-                assert_close(&dv, &fd_v, tol::FINITE_DIFFERENCE, &what("dtau_dqd vs central differences"));
-                // ∂τ/∂q̈ = M, and τ itself, on the way
-                let m = crba(&model, &mut d2, &q).unwrap().clone();
-                assert_close(&data.mass_matrix, &m, tol::ALGEBRAIC, &what("M"));
-                let tau = rnea(&model, &mut d2, &q, &qd, &qdd, Friction::None).unwrap().clone();
-                rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
-                assert!((&data.tau - tau).abs().max() <= tol::ALGEBRAIC * (1.0 + data.tau.abs().max()));
-            }
+            check(&model, &mut data, &mut dv_ws, random_state(&model, &mut rng));
         }
     }
+}
+
+#[test]
+fn inverse_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
+    for_each_state(41, |model, data, dv_ws, (q, qd, qdd, _)| {
+        let n = model.nv();
+        for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+            let d = rnea_derivatives(model, data, dv_ws, &q, &qd, &qdd, friction).unwrap();
+            let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+            let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
+            let dual_q = dual_jacobian(n, &q, |x| rnea_generic(model, x, &lift(&qd), &lift(&qdd), friction));
+            let dual_v = dual_jacobian(n, &qd, |x| rnea_generic(model, &lift(&q), x, &lift(&qdd), friction));
+            assert_close(&dq, &dual_q, tol::TWO_ROUTES, &what("dtau_dq vs dual"));
+            assert_close(&dv, &dual_v, tol::TWO_ROUTES, &what("dtau_dqd vs dual"));
+            let mut d2 = Data::new(model);
+            let fd_q = central_jacobian(n, &q, 1e-5, |x| {
+                rnea(model, &mut d2, x, &qd, &qdd, friction).unwrap().clone()
+            });
+            assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dtau_dq vs central differences"));
+            // (central differences in q̇ cross no Coulomb jump: |q̇| ≫ h for these states)
+            let fd_v = central_jacobian(n, &qd, 1e-5, |x| {
+                rnea(model, &mut d2, &q, x, &qdd, friction).unwrap().clone()
+            });
+            assert_close(&dv, &fd_v, tol::FINITE_DIFFERENCE, &what("dtau_dqd vs central differences"));
+            // ∂τ/∂q̈ = M, and τ itself, on the way
+            let m = crba(model, &mut d2, &q).unwrap().clone();
+            assert_close(&data.mass_matrix, &m, tol::ALGEBRAIC, &what("M"));
+            let tau = rnea(model, &mut d2, &q, &qd, &qdd, Friction::None).unwrap().clone();
+            rnea_derivatives(model, data, dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
+            assert!((&data.tau - tau).abs().max() <= tol::ALGEBRAIC * (1.0 + data.tau.abs().max()));
+        }
+    });
 }
 
 #[test]
 fn forward_dynamics_derivatives_equal_dual_numbers_and_central_differences() {
-    let mut rng = Rng::new(42);
-    for model in models() {
+    for_each_state(42, |model, data, dv_ws, (q, qd, _, tau)| {
         let n = model.nv();
-        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
-        for _ in 0..3 {
-            let (q, qd, _, tau) = random_state(&model, &mut rng);
-            for friction in [Friction::None, Friction::Viscous, Friction::Full] {
-                let d = aba_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &tau, friction).unwrap();
-                let (dq, dv, minv) = (d.dqdd_dq.clone(), d.dqdd_dqd.clone(), d.minv.clone());
-                let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
-                let dual_q = dual_jacobian(n, &q, |x| forward_generic(&model, x, &lift(&qd), &tau, friction));
-                let dual_v = dual_jacobian(n, &qd, |x| forward_generic(&model, &lift(&q), x, &tau, friction));
-                assert_close(&dq, &dual_q, tol::SOLVE, &what("dqdd_dq vs dual"));
-                assert_close(&dv, &dual_v, tol::SOLVE, &what("dqdd_dqd vs dual"));
-                let mut d2 = Data::new(&model);
-                let fd_q = central_jacobian(n, &q, 1e-5, |x| {
-                    aba(&model, &mut d2, x, &qd, &tau, friction).unwrap().clone()
-                });
-                let fd_tau = central_jacobian(n, &tau, 1e-3, |x| {
-                    aba(&model, &mut d2, &q, &qd, x, friction).unwrap().clone()
-                });
-                assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dqdd_dq vs central differences"));
-                assert_close(
-                    &minv,
-                    &fd_tau,
-                    tol::FINITE_DIFFERENCE,
-                    &what("dqdd_dtau vs central differences"),
-                );
-                let m = crba(&model, &mut d2, &q).unwrap().clone();
-                assert_close(&(m * &minv), &DMatrix::identity(n, n), tol::SOLVE, &what("M M⁻¹ = 1"));
-                let qdd = aba(&model, &mut d2, &q, &qd, &tau, friction).unwrap().clone();
-                assert!((&data.qdd - qdd).abs().max() <= tol::ALGEBRAIC * (1.0 + data.qdd.abs().max()));
-            }
+        for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+            let d = aba_derivatives(model, data, dv_ws, &q, &qd, &tau, friction).unwrap();
+            let (dq, dv, minv) = (d.dqdd_dq.clone(), d.dqdd_dqd.clone(), d.minv.clone());
+            let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
+            let dual_q = dual_jacobian(n, &q, |x| forward_generic(model, x, &lift(&qd), &tau, friction));
+            let dual_v = dual_jacobian(n, &qd, |x| forward_generic(model, &lift(&q), x, &tau, friction));
+            assert_close(&dq, &dual_q, tol::SOLVE, &what("dqdd_dq vs dual"));
+            assert_close(&dv, &dual_v, tol::SOLVE, &what("dqdd_dqd vs dual"));
+            let mut d2 = Data::new(model);
+            let fd_q = central_jacobian(n, &q, 1e-5, |x| {
+                aba(model, &mut d2, x, &qd, &tau, friction).unwrap().clone()
+            });
+            let fd_tau = central_jacobian(n, &tau, 1e-3, |x| {
+                aba(model, &mut d2, &q, &qd, x, friction).unwrap().clone()
+            });
+            assert_close(&dq, &fd_q, tol::FINITE_DIFFERENCE, &what("dqdd_dq vs central differences"));
+            assert_close(&minv, &fd_tau, tol::FINITE_DIFFERENCE, &what("dqdd_dtau vs central differences"));
+            let m = crba(model, &mut d2, &q).unwrap().clone();
+            assert_close(&(m * &minv), &DMatrix::identity(n, n), tol::SOLVE, &what("M M⁻¹ = 1"));
+            let qdd = aba(model, &mut d2, &q, &qd, &tau, friction).unwrap().clone();
+            assert!((&data.qdd - qdd).abs().max() <= tol::ALGEBRAIC * (1.0 + data.qdd.abs().max()));
         }
-    }
+    });
 }
 
 #[test]
 fn gravity_and_coriolis_derivatives_split_the_inverse_dynamics_derivatives() {
-    let mut rng = Rng::new(43);
-    for model in models() {
+    for_each_state(43, |model, data, dv_ws, (q, qd, qdd, _)| {
         let n = model.nv();
-        let (mut data, mut dv_ws) = (Data::new(&model), Derivatives::new(&model));
-        for _ in 0..3 {
-            let (q, qd, qdd, _) = random_state(&model, &mut rng);
-            let what = |s: &str| format!("{}: {s}", model.name);
-            let dg = gravity_derivatives(&model, &mut data, &mut dv_ws, &q).unwrap().clone();
-            let zero = vec![0.0; n];
-            let dual_g =
-                dual_jacobian(n, &q, |x| rnea_generic(&model, x, &lift(&zero), &lift(&zero), Friction::None));
-            assert_close(&dg, &dual_g, tol::TWO_ROUTES, &what("dg_dq vs dual"));
-            let mut d2 = Data::new(&model);
-            assert_close(
-                &DMatrix::from_column_slice(n, 1, data.gravity_torque.as_slice()),
-                &DMatrix::from_column_slice(n, 1, gravity(&model, &mut d2, &q).unwrap().as_slice()),
-                tol::ALGEBRAIC,
-                &what("g"),
-            );
-            // ∂τ/∂q = ∂(M q̈)/∂q + ∂(C q̇)/∂q + ∂g/∂q with ∂M/∂q_k from the Euler–Lagrange route
-            let d = coriolis_derivatives(&model, &mut data, &mut dv_ws, &q, &qd).unwrap();
-            let (dc_q, dc_v) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
-            let d = rnea_derivatives(&model, &mut data, &mut dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
-            let (dt_q, dt_v) = (d.dtau_dq, d.dtau_dqd);
-            let dm = lagrange::mass_matrix_derivatives(&model, &q).unwrap();
-            let qdd_v = DVector::from_column_slice(&qdd);
-            let mut dmq = DMatrix::zeros(n, n);
-            for k in 0..n {
-                dmq.set_column(k, &(&dm[k] * &qdd_v));
-            }
-            assert_close(dt_q, &(dmq + &dc_q + &dg), tol::TWO_ROUTES, &what("dtau_dq split"));
-            assert_close(dt_v, &dc_v, tol::ALGEBRAIC, &what("dtau_dqd = d(C qd)/dqd"));
-            // ∂(C q̇)/∂q̇ by dual numbers through the Christoffel-consistent C of the library
-            let dual_cv = dual_jacobian(n, &qd, |x| {
-                let g0 = rnea_generic(&model, &lift(&q), &lift(&zero), &lift(&zero), Friction::None);
-                let b = rnea_generic(&model, &lift(&q), x, &lift(&zero), Friction::None);
-                b.iter().zip(&g0).map(|(b, g)| *b - *g).collect()
-            });
-            assert_close(&dc_v, &dual_cv, tol::TWO_ROUTES, &what("d(C qd)/dqd vs dual"));
-            let c = coriolis(&model, &mut d2, &q, &qd).unwrap().clone();
-            // C q̇ is quadratic in q̇: ∂(C q̇)/∂q̇ · q̇ = 2 C q̇
-            let qd_v = DVector::from_column_slice(&qd);
-            let lhs = &dc_v * &qd_v;
-            let rhs = (&c * &qd_v) * 2.0;
-            assert!(
-                (&lhs - &rhs).abs().max() <= tol::ALGEBRAIC * (1.0 + rhs.abs().max()),
-                "{}",
-                what("Euler")
-            );
+        let what = |s: &str| format!("{}: {s}", model.name);
+        let dg = gravity_derivatives(model, data, dv_ws, &q).unwrap().clone();
+        let zero = vec![0.0; n];
+        let dual_g =
+            dual_jacobian(n, &q, |x| rnea_generic(model, x, &lift(&zero), &lift(&zero), Friction::None));
+        assert_close(&dg, &dual_g, tol::TWO_ROUTES, &what("dg_dq vs dual"));
+        let mut d2 = Data::new(model);
+        assert_close(
+            &DMatrix::from_column_slice(n, 1, data.gravity_torque.as_slice()),
+            &DMatrix::from_column_slice(n, 1, gravity(model, &mut d2, &q).unwrap().as_slice()),
+            tol::ALGEBRAIC,
+            &what("g"),
+        );
+        // ∂τ/∂q = ∂(M q̈)/∂q + ∂(C q̇)/∂q + ∂g/∂q with ∂M/∂q_k from the Euler–Lagrange route
+        let d = coriolis_derivatives(model, data, dv_ws, &q, &qd).unwrap();
+        let (dc_q, dc_v) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+        let d = rnea_derivatives(model, data, dv_ws, &q, &qd, &qdd, Friction::None).unwrap();
+        let (dt_q, dt_v) = (d.dtau_dq, d.dtau_dqd);
+        let dm = lagrange::mass_matrix_derivatives(model, &q).unwrap();
+        let qdd_v = DVector::from_column_slice(&qdd);
+        let mut dmq = DMatrix::zeros(n, n);
+        for k in 0..n {
+            dmq.set_column(k, &(&dm[k] * &qdd_v));
         }
-    }
+        assert_close(dt_q, &(dmq + &dc_q + &dg), tol::TWO_ROUTES, &what("dtau_dq split"));
+        assert_close(dt_v, &dc_v, tol::ALGEBRAIC, &what("dtau_dqd = d(C qd)/dqd"));
+        // ∂(C q̇)/∂q̇ by dual numbers through the Christoffel-consistent C of the library
+        let dual_cv = dual_jacobian(n, &qd, |x| {
+            let g0 = rnea_generic(model, &lift(&q), &lift(&zero), &lift(&zero), Friction::None);
+            let b = rnea_generic(model, &lift(&q), x, &lift(&zero), Friction::None);
+            b.iter().zip(&g0).map(|(b, g)| *b - *g).collect()
+        });
+        assert_close(&dc_v, &dual_cv, tol::TWO_ROUTES, &what("d(C qd)/dqd vs dual"));
+        let c = coriolis(model, &mut d2, &q, &qd).unwrap().clone();
+        // C q̇ is quadratic in q̇: ∂(C q̇)/∂q̇ · q̇ = 2 C q̇
+        let qd_v = DVector::from_column_slice(&qd);
+        let lhs = &dc_v * &qd_v;
+        let rhs = (&c * &qd_v) * 2.0;
+        assert!((&lhs - &rhs).abs().max() <= tol::ALGEBRAIC * (1.0 + rhs.abs().max()), "{}", what("Euler"));
+    });
 }
 
 /// Coulomb friction has zero derivative away from q̇ = 0, and zero is returned at q̇ = 0 too.
