@@ -53,85 +53,82 @@ fn direction(n: usize, rng: &mut SplitMix64) -> Vec<f64> {
     (0..n).map(|_| rng.normal()).collect()
 }
 
+/// Runs `check` on each of [`models`] with its own `SplitMix64::new(seed + k)` (k the model's
+/// index; the check draws its state and direction from it), a dual-number and an f64 workspace.
+fn for_each_model(seed: u64, mut check: impl FnMut(&Model, &mut SplitMix64, &mut Data<Dual64>, &mut Data)) {
+    for (k, model) in models().iter().enumerate() {
+        let mut rng = SplitMix64::new(seed + k as u64);
+        check(model, &mut rng, &mut Data::with_scalar(model), &mut Data::new(model));
+    }
+}
+
 #[test]
 fn dual_rnea_gives_the_derivatives_of_tau() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(0, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(k as u64);
-        let (q, qd, qdd, _) = random_state(model, &mut rng);
-        let dq = direction(n, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
+        let (q, qd, qdd, _) = random_state(model, rng);
+        let dq = direction(n, rng);
         // ∂τ/∂q · δq
-        let tau =
-            rnea(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&qdd), Friction::None).unwrap().clone();
-        let plain = rnea(model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        let tau = rnea(model, dual, &seed(&q, &dq), &lift(&qd), &lift(&qdd), Friction::None).unwrap().clone();
+        let plain = rnea(model, data, &q, &qd, &qdd, Friction::None).unwrap().clone();
         let re: Vec<f64> = tau.iter().map(|x| x.re).collect();
         assert_close("re τ", model, &re, plain.as_slice(), 1e-14);
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
         let fd = central(
-            &mut |x| rnea(model, &mut data, x, &qd, &qdd, Friction::None).unwrap().as_slice().to_vec(),
+            &mut |x| rnea(model, data, x, &qd, &qdd, Friction::None).unwrap().as_slice().to_vec(),
             &q,
             &dq,
             1e-6,
         );
         assert_close("∂τ/∂q δq", model, &eps, &fd, 1e-7);
         // ∂τ/∂q̇ · δq̇ and ∂τ/∂q̈ · δq̈ = M δq̈
-        let tau =
-            rnea(model, &mut dual, &lift(&q), &seed(&qd, &dq), &lift(&qdd), Friction::None).unwrap().clone();
+        let tau = rnea(model, dual, &lift(&q), &seed(&qd, &dq), &lift(&qdd), Friction::None).unwrap().clone();
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
         let fd = central(
-            &mut |x| rnea(model, &mut data, &q, x, &qdd, Friction::None).unwrap().as_slice().to_vec(),
+            &mut |x| rnea(model, data, &q, x, &qdd, Friction::None).unwrap().as_slice().to_vec(),
             &qd,
             &dq,
             1e-6,
         );
         assert_close("∂τ/∂q̇ δq̇", model, &eps, &fd, 1e-7);
-        let tau =
-            rnea(model, &mut dual, &lift(&q), &lift(&qd), &seed(&qdd, &dq), Friction::None).unwrap().clone();
+        let tau = rnea(model, dual, &lift(&q), &lift(&qd), &seed(&qdd, &dq), Friction::None).unwrap().clone();
         let eps: Vec<f64> = tau.iter().map(|x| x.eps).collect();
-        let m = crba(model, &mut data, &q).unwrap() * nalgebra::DVector::from_column_slice(&dq);
+        let m = crba(model, data, &q).unwrap() * nalgebra::DVector::from_column_slice(&dq);
         assert_close("M δq̈", model, &eps, m.as_slice(), 1e-12);
-    }
+    });
 }
 
 #[test]
 fn dual_crba_gives_the_derivative_of_the_mass_matrix() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(100, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(100 + k as u64);
-        let (q, ..) = random_state(model, &mut rng);
-        let dq = direction(n, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
-        let m = crba(model, &mut dual, &seed(&q, &dq)).unwrap().clone();
-        let plain = crba(model, &mut data, &q).unwrap().clone();
+        let (q, ..) = random_state(model, rng);
+        let dq = direction(n, rng);
+        let m = crba(model, dual, &seed(&q, &dq)).unwrap().clone();
+        let plain = crba(model, data, &q).unwrap().clone();
         let re: Vec<f64> = m.iter().map(|x| x.re).collect();
         assert_close("re M", model, &re, plain.as_slice(), 1e-14);
         let eps: Vec<f64> = m.iter().map(|x| x.eps).collect();
-        let fd = central(&mut |x| crba(model, &mut data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        let fd = central(&mut |x| crba(model, data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
         assert_close("∂M/∂q δq", model, &eps, &fd, 1e-7);
         // Ṁ = C + Cᵀ along q̇ = δq (C from the f64 Coriolis algorithm)
-        let c = coriolis(model, &mut data, &q, &dq).unwrap().clone();
+        let c = coriolis(model, data, &q, &dq).unwrap().clone();
         let cc = &c + c.transpose();
         assert_close("Ṁ = C + Cᵀ", model, &eps, cc.as_slice(), 1e-10);
-    }
+    });
 }
 
 #[test]
 fn dual_potential_energy_gives_the_gravity_torque() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(200, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(200 + k as u64);
-        let (q, ..) = random_state(model, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
-        let g = gravity(model, &mut data, &q).unwrap().clone();
+        let (q, ..) = random_state(model, rng);
+        let g = gravity(model, data, &q).unwrap().clone();
         for i in 0..n {
             // g_i = ∂P/∂q_i exactly, P by the generic potential energy
             let mut e = vec![0.0; n];
             e[i] = 1.0;
-            let p = potential_energy(model, &mut dual, &seed(&q, &e)).unwrap();
+            let p = potential_energy(model, dual, &seed(&q, &e)).unwrap();
             assert!(
                 (p.eps - g[i]).abs() <= 1e-11 * (1.0 + g.amax()),
                 "{}: ∂P/∂q{i} = {:e}, g = {:e}",
@@ -141,93 +138,78 @@ fn dual_potential_energy_gives_the_gravity_torque() {
             );
         }
         // and the generic gravity torque's derivative against central differences
-        let dq = direction(n, &mut rng);
-        let gd = gravity(model, &mut dual, &seed(&q, &dq)).unwrap().clone();
+        let dq = direction(n, rng);
+        let gd = gravity(model, dual, &seed(&q, &dq)).unwrap().clone();
         let eps: Vec<f64> = gd.iter().map(|x| x.eps).collect();
-        let fd = central(&mut |x| gravity(model, &mut data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        let fd = central(&mut |x| gravity(model, data, x).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
         assert_close("∂g/∂q δq", model, &eps, &fd, 1e-7);
-    }
+    });
 }
 
 #[test]
 fn dual_aba_gives_the_derivatives_of_qdd() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(300, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(300 + k as u64);
-        let (q, qd, _, tau) = random_state(model, &mut rng);
-        let dq = direction(n, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
+        let (q, qd, _, tau) = random_state(model, rng);
+        let dq = direction(n, rng);
         let f = Friction::Full;
-        let qdd = aba(model, &mut dual, &seed(&q, &dq), &lift(&qd), &lift(&tau), f).unwrap().clone();
-        let plain = aba(model, &mut data, &q, &qd, &tau, f).unwrap().clone();
+        let qdd = aba(model, dual, &seed(&q, &dq), &lift(&qd), &lift(&tau), f).unwrap().clone();
+        let plain = aba(model, data, &q, &qd, &tau, f).unwrap().clone();
         let re: Vec<f64> = qdd.iter().map(|x| x.re).collect();
         assert_close("re q̈", model, &re, plain.as_slice(), 1e-13);
         let eps: Vec<f64> = qdd.iter().map(|x| x.eps).collect();
-        let fd = central(
-            &mut |x| aba(model, &mut data, x, &qd, &tau, f).unwrap().as_slice().to_vec(),
-            &q,
-            &dq,
-            1e-6,
-        );
+        let fd =
+            central(&mut |x| aba(model, data, x, &qd, &tau, f).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
         assert_close("∂q̈/∂q δq", model, &eps, &fd, 1e-6);
         // ∂q̈/∂τ δτ = M⁻¹ δτ: M times it gives δτ back
-        let qdd =
-            aba(model, &mut dual, &lift(&q), &lift(&qd), &seed(&tau, &dq), Friction::None).unwrap().clone();
+        let qdd = aba(model, dual, &lift(&q), &lift(&qd), &seed(&tau, &dq), Friction::None).unwrap().clone();
         let eps = nalgebra::DVector::from_iterator(n, qdd.iter().map(|x| x.eps));
-        let back = crba(model, &mut data, &q).unwrap() * eps;
+        let back = crba(model, data, &q).unwrap() * eps;
         assert_close("M ∂q̈/∂τ δτ", model, back.as_slice(), &dq, 1e-10);
-    }
+    });
 }
 
 #[test]
 fn dual_kinetic_energy_gives_the_momentum() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(400, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(400 + k as u64);
-        let (q, qd, ..) = random_state(model, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
+        let (q, qd, ..) = random_state(model, rng);
         // ∂T/∂q̇ = M q̇ (generalised momentum)
-        let p = crba(model, &mut data, &q).unwrap() * nalgebra::DVector::from_column_slice(&qd);
+        let p = crba(model, data, &q).unwrap() * nalgebra::DVector::from_column_slice(&qd);
         for i in 0..n {
             let mut e = vec![0.0; n];
             e[i] = 1.0;
-            let t = kinetic_energy(model, &mut dual, &lift(&q), &seed(&qd, &e)).unwrap();
+            let t = kinetic_energy(model, dual, &lift(&q), &seed(&qd, &e)).unwrap();
             assert!((t.eps - p[i]).abs() <= 1e-12 * (1.0 + p.amax()), "{}: ∂T/∂q̇{i}", model.name);
         }
         // forward kinematics in duals: joint poses' real parts equal the f64 ones
-        forward_kinematics(model, &mut dual, &lift(&q)).unwrap();
-        forward_kinematics(model, &mut data, &q).unwrap();
+        forward_kinematics(model, dual, &lift(&q)).unwrap();
+        forward_kinematics(model, data, &q).unwrap();
         for i in 0..n {
             let (a, b) = (&dual.o_m_i[i], &data.o_m_i[i]);
             let err = a.trans.iter().zip(b.trans.iter()).map(|(x, y)| (x.re - y).abs()).fold(0.0, f64::max);
             assert!(err <= 1e-13, "{}: pose of joint {i}", model.name);
         }
-    }
+    });
 }
 
 #[test]
 fn dual_coriolis_and_all_terms_give_their_derivatives() {
-    for (k, model) in models().iter().enumerate() {
+    for_each_model(500, |model, rng, dual, data| {
         let n = model.nv();
-        let mut rng = SplitMix64::new(500 + k as u64);
-        let (q, qd, ..) = random_state(model, &mut rng);
-        let dq = direction(n, &mut rng);
-        let mut dual = Data::<Dual64>::with_scalar(model);
-        let mut data = Data::new(model);
-        let c = coriolis(model, &mut dual, &seed(&q, &dq), &lift(&qd)).unwrap().clone();
-        let plain = coriolis(model, &mut data, &q, &qd).unwrap().clone();
+        let (q, qd, ..) = random_state(model, rng);
+        let dq = direction(n, rng);
+        let c = coriolis(model, dual, &seed(&q, &dq), &lift(&qd)).unwrap().clone();
+        let plain = coriolis(model, data, &q, &qd).unwrap().clone();
         let re: Vec<f64> = c.iter().map(|x| x.re).collect();
         assert_close("re C", model, &re, plain.as_slice(), 1e-14);
         let eps: Vec<f64> = c.iter().map(|x| x.eps).collect();
-        let fd =
-            central(&mut |x| coriolis(model, &mut data, x, &qd).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
+        let fd = central(&mut |x| coriolis(model, data, x, &qd).unwrap().as_slice().to_vec(), &q, &dq, 1e-6);
         assert_close("∂C/∂q δq", model, &eps, &fd, 1e-7);
         // all_terms in duals: the bias's derivative along q̇
-        all_terms(model, &mut dual, &lift(&q), &seed(&qd, &dq)).unwrap();
+        all_terms(model, dual, &lift(&q), &seed(&qd, &dq)).unwrap();
         let eps: Vec<f64> = dual.bias.iter().map(|x| x.eps).collect();
-        let fd = central(&mut |x| bias(model, &mut data, &q, x).unwrap().as_slice().to_vec(), &qd, &dq, 1e-6);
+        let fd = central(&mut |x| bias(model, data, &q, x).unwrap().as_slice().to_vec(), &qd, &dq, 1e-6);
         assert_close("∂bias/∂q̇ δq̇", model, &eps, &fd, 1e-7);
-    }
+    });
 }
