@@ -33,37 +33,6 @@ use crate::model::Model;
 use crate::scalar::Real;
 use crate::spatial::Motion;
 
-/// The frame's twist `J q̇` ([`frame_velocity`]): inputs q, q̇; output 6, linear first.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameVelocity(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's spatial acceleration ([`frame_acceleration`]): inputs q, q̇, q̈; output 6.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameAcceleration(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's classical acceleration ([`frame_classical_acceleration`]): inputs q, q̇, q̈;
-/// output 6.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameClassicalAcceleration(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's classical bias acceleration ([`frame_bias_acceleration`]): inputs q, q̇;
-/// output 6.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameBiasAcceleration(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's Jacobian J: input q; output 6 × nv, row-major, rows linear first.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameJacobian(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's J̇ ([`crate::frame_jacobian_time_variation`]): inputs q, q̇; output 6 × nv.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameJacobianDot(pub TaskFrame, pub ReferenceFrame);
-
-/// The frame's kinematic Hessian ([`crate::kinematic_hessian`]): input q; output 6 nv², entry
-/// `(i nv + j) nv + k` = `∂J_ij/∂q_k` (rows i linear first).
-#[derive(Clone, Copy, Debug)]
-pub struct FrameKinematicHessian(pub TaskFrame, pub ReferenceFrame);
-
 /// Writes a motion linear first into `out[..6]`.
 #[inline(always)]
 fn put<S: Real>(out: &mut [S], m: &Motion<S>) {
@@ -90,15 +59,31 @@ fn put_row_major<S: Real>(out: &mut [S], nv: usize, k: usize, m: &Motion<S>) {
     }
 }
 
-macro_rules! motion_kernel {
-    ($kernel:ident, $quantity:literal, $names:expr, |$model:ident, $data:ident, $x:ident, $frame:ident, $rf:ident| $body:expr) => {
+/// Defines a frame kernel (a frame and a reference frame) and its [`Kernel`]: its inputs, its
+/// width per state (of the model), its quantity, and the body that writes one state's result
+/// into `out`.
+macro_rules! frame_kernel {
+    // A motion (6 numbers, linear first): the library's frame function `$f` of inputs `$i`.
+    ($(#[$doc:meta])* $kernel:ident, $quantity:literal, $names:expr, $f:ident($($i:literal),*)) => {
+        frame_kernel!($(#[$doc])* $kernel, $quantity, $names, |_model| 6, |model, data, x, frame, rf, out| {
+            put(out, &$f(model, data, $(x[$i],)* frame, rf)?);
+        });
+    };
+    (
+        $(#[$doc:meta])* $kernel:ident, $quantity:literal, $names:expr, |$wm:ident| $width:expr,
+        |$model:ident, $data:ident, $x:ident, $frame:ident, $rf:ident, $out:ident| $body:block
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $kernel(pub TaskFrame, pub ReferenceFrame);
+
         impl Kernel for $kernel {
             const INPUTS: usize = $names.len();
             fn input_names(&self) -> &'static [&'static str] {
                 &$names
             }
-            fn width(&self, _model: &Model) -> usize {
-                6
+            fn width(&self, $wm: &Model) -> usize {
+                $width
             }
             fn quantity(&self) -> &'static str {
                 $quantity
@@ -109,122 +94,67 @@ macro_rules! motion_kernel {
                 $model: &Model,
                 $data: &'d mut Data<S>,
                 $x: &[&[S]],
-                out: &mut [S],
+                $out: &mut [S],
             ) -> Result<Option<&'d [S]>> {
                 let ($frame, $rf) = (&self.0, self.1);
-                put(out, &$body);
+                $body
                 Ok(None)
             }
         }
     };
 }
 
-motion_kernel!(FrameVelocity, "the frame velocity", ["q", "qd"], |model, data, x, frame, rf| frame_velocity(
-    model, data, x[0], x[1], frame, rf
-)?);
-motion_kernel!(
-    FrameAcceleration,
-    "the frame acceleration",
-    ["q", "qd", "qdd"],
-    |model, data, x, frame, rf| frame_acceleration(model, data, x[0], x[1], x[2], frame, rf)?
+frame_kernel!(
+    /// The frame's twist `J q̇` ([`frame_velocity`]): inputs q, q̇; output 6, linear first.
+    FrameVelocity, "the frame velocity", ["q", "qd"], frame_velocity(0, 1)
 );
-motion_kernel!(
-    FrameClassicalAcceleration,
-    "the classical acceleration",
-    ["q", "qd", "qdd"],
-    |model, data, x, frame, rf| { frame_classical_acceleration(model, data, x[0], x[1], x[2], frame, rf)? }
+frame_kernel!(
+    /// The frame's spatial acceleration ([`frame_acceleration`]): inputs q, q̇, q̈; output 6.
+    FrameAcceleration, "the frame acceleration", ["q", "qd", "qdd"], frame_acceleration(0, 1, 2)
 );
-motion_kernel!(FrameBiasAcceleration, "the bias acceleration", ["q", "qd"], |model, data, x, frame, rf| {
-    frame_bias_acceleration(model, data, x[0], x[1], frame, rf)?
-});
-
-impl Kernel for FrameJacobian {
-    const INPUTS: usize = 1;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        6 * model.nv()
-    }
-    fn quantity(&self) -> &'static str {
-        "J"
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x)?;
+frame_kernel!(
+    /// The frame's classical acceleration ([`frame_classical_acceleration`]): inputs q, q̇, q̈;
+    /// output 6.
+    FrameClassicalAcceleration, "the classical acceleration", ["q", "qd", "qdd"],
+    frame_classical_acceleration(0, 1, 2)
+);
+frame_kernel!(
+    /// The frame's classical bias acceleration ([`frame_bias_acceleration`]): inputs q, q̇;
+    /// output 6.
+    FrameBiasAcceleration, "the bias acceleration", ["q", "qd"], frame_bias_acceleration(0, 1)
+);
+frame_kernel!(
+    /// The frame's Jacobian J: input q; output 6 × nv, row-major, rows linear first.
+    FrameJacobian, "J", ["q"], |model| 6 * model.nv(), |model, data, x, frame, rf, out| {
+        check(model, frame, x)?;
         let n = model.nv();
         out.fill(S::zero());
-        frame_passes(model, data, (x[0], None, None), &self.0, self.1, |k, j, _| {
-            put_row_major(out, n, k, &j)
-        });
-        Ok(None)
+        frame_passes(model, data, (x[0], None, None), frame, rf, |k, j, _| put_row_major(out, n, k, &j));
     }
-}
-
-impl Kernel for FrameJacobianDot {
-    const INPUTS: usize = 2;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q", "qd"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        6 * model.nv()
-    }
-    fn quantity(&self) -> &'static str {
-        "dJ/dt"
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x)?;
+);
+frame_kernel!(
+    /// The frame's J̇ ([`crate::frame_jacobian_time_variation`]): inputs q, q̇; output 6 × nv.
+    FrameJacobianDot, "dJ/dt", ["q", "qd"], |model| 6 * model.nv(), |model, data, x, frame, rf, out| {
+        check(model, frame, x)?;
         let n = model.nv();
         out.fill(S::zero());
         let qd = Some(x[1]);
-        frame_passes(model, data, (x[0], qd, None), &self.0, self.1, |k, _, jd| {
-            put_row_major(out, n, k, &jd)
-        });
-        Ok(None)
+        frame_passes(model, data, (x[0], qd, None), frame, rf, |k, _, jd| put_row_major(out, n, k, &jd));
     }
-}
-
-impl Kernel for FrameKinematicHessian {
-    const INPUTS: usize = 1;
-    fn input_names(&self) -> &'static [&'static str] {
-        &["q"]
-    }
-    fn width(&self, model: &Model) -> usize {
-        6 * model.nv() * model.nv()
-    }
-    fn quantity(&self) -> &'static str {
-        "the kinematic Hessian"
-    }
-    #[inline]
-    fn eval<'d, S: Real>(
-        &self,
-        model: &Model,
-        data: &'d mut Data<S>,
-        x: &[&[S]],
-        out: &mut [S],
-    ) -> Result<Option<&'d [S]>> {
-        check(model, &self.0, x)?;
+);
+frame_kernel!(
+    /// The frame's kinematic Hessian ([`crate::kinematic_hessian`]): input q; output 6 nv², entry
+    /// `(i nv + j) nv + k` = `∂J_ij/∂q_k` (rows i linear first).
+    FrameKinematicHessian, "the kinematic Hessian", ["q"], |model| 6 * model.nv() * model.nv(),
+    |model, data, x, frame, rf, out| {
+        check(model, frame, x)?;
         let n = model.nv();
         out.fill(S::zero());
-        hessian_columns(model, data, x[0], &self.0, self.1, |k, j, column| {
+        hessian_columns(model, data, x[0], frame, rf, |k, j, column| {
             let a = column.to_array();
             for (r, &row) in LINEAR_FIRST.iter().enumerate() {
                 out[(r * n + j) * n + k] = a[row];
             }
         });
-        Ok(None)
     }
-}
+);
