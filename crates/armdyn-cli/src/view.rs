@@ -122,12 +122,5 @@ pub fn file_name(model: &Model) -> String {
 
 /// q = 0, or the nearest limit of a joint whose range excludes 0.
 fn rest_pose(model: &Model) -> Vec<f64> {
-    model
-        .joints()
-        .iter()
-        .map(|j| {
-            let q = j.limits.lower.map_or(0.0, |lo| lo.max(0.0));
-            j.limits.upper.map_or(q, |hi| hi.min(q))
-        })
-        .collect()
+    model.joints().iter().map(|j| j.limits.clamp_position(0.0)).collect()
 }

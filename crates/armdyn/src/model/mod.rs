@@ -80,6 +80,20 @@ pub struct Limits {
     pub effort: Option<f64>,
 }
 
+impl Limits {
+    /// The position nearest to `q` within the position limits: `q` itself inside them (or
+    /// without them), else the limit it passes.
+    ///
+    /// ```
+    /// let limits = armdyn::model::Limits { lower: Some(1.0), ..Default::default() };
+    /// assert_eq!((limits.clamp_position(0.5), limits.clamp_position(2.0)), (1.0, 2.0));
+    /// ```
+    pub fn clamp_position(&self, q: f64) -> f64 {
+        let q = self.lower.map_or(q, |lo| lo.max(q));
+        self.upper.map_or(q, |hi| hi.min(q))
+    }
+}
+
 /// A link of a description: a name and an optional inertia (none = massless, as in URDF).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkSpec {

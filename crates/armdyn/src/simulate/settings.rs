@@ -132,14 +132,7 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
 /// assert_eq!(simulate::default_start(&model), vec![0.5, 0.5]);
 /// ```
 pub fn default_start(model: &Model) -> Vec<f64> {
-    model
-        .joints()
-        .iter()
-        .map(|j| {
-            let q = j.limits.lower.map_or(0.5, |lo| lo.max(0.5));
-            j.limits.upper.map_or(q, |hi| hi.min(q))
-        })
-        .collect()
+    model.joints().iter().map(|j| j.limits.clamp_position(0.5)).collect()
 }
 
 impl Settings {
