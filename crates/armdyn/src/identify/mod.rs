@@ -43,7 +43,7 @@ use crate::algorithms::regressor::{
     BODY_PARAMETER_NAMES,
 };
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Error, Result};
 use crate::model::Model;
 use crate::spatial::Inertia;
 use nalgebra::{DMatrix, DVector};
@@ -353,6 +353,16 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
     })
 }
 
+/// Checks that `p` has one entry per column: [`AlgorithmError::Dimension`] naming `parameters`.
+fn check_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<(), AlgorithmError> {
+    let expected = columns.count(model);
+    if p.len() == expected {
+        Ok(())
+    } else {
+        Err(AlgorithmError::Dimension { arg: "parameters", expected, got: p.len() })
+    }
+}
+
 /// The model with the parameters `p` (of [`Columns::count`] entries) in place of its own: each
 /// moving body's inertia, and damping, Coulomb friction (symmetric) and armature where `columns`
 /// has them.
@@ -361,9 +371,7 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
 /// A parameter vector of the wrong length, or a body that is not physical.
 pub fn model_with_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<Model> {
     let n = model.nv();
-    if p.len() != columns.count(model) {
-        return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
-    }
+    check_parameters(model, columns, p)?;
     let bodies: Vec<Inertia> = (0..n)
         .map(|j| body_from_parameters(&p.as_slice()[BODY_PARAMETERS * j..BODY_PARAMETERS * (j + 1)]))
         .collect();
@@ -397,9 +405,7 @@ pub fn predicted_torque(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<DVector<f64>> {
-    if p.len() != columns.count(model) {
-        return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
-    }
+    check_parameters(model, columns, p)?;
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));
     let mut block = DMatrix::zeros(model.nv(), columns.count(model));
     regressor_row_block(model, &mut data, &mut reg, columns, q, qd, qdd, &mut block)?;

@@ -107,12 +107,8 @@ impl Model {
         joint_force_range: Vec<Option<[f64; 2]>>,
     ) -> Result<Self> {
         let n = self.nv();
-        if !joint_force_range.is_empty() && joint_force_range.len() != n {
-            return Err(Error::Dimension {
-                arg: "joint_force_range",
-                expected: n,
-                got: joint_force_range.len(),
-            });
+        if !joint_force_range.is_empty() {
+            self.check_len("joint_force_range", joint_force_range.len())?;
         }
         let bad = |joint: &str, what: &'static str, value: f64| {
             Error::from(ModelError::Coefficient { joint: joint.into(), what, value })

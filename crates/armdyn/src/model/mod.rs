@@ -340,12 +340,8 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length or a negative or non-finite coefficient.
     pub fn with_friction(mut self, damping: &[f64], friction: &[f64]) -> Result<Self> {
-        let n = self.nv();
-        for (arg, v) in [("damping", damping), ("friction", friction)] {
-            if v.len() != n {
-                return Err(Error::Dimension { arg, expected: n, got: v.len() });
-            }
-        }
+        self.check_len("damping", damping.len())?;
+        self.check_len("friction", friction.len())?;
         for (k, j) in self.joints.iter_mut().enumerate() {
             check_coefficient(&j.name, "damping", damping[k])?;
             check_coefficient(&j.name, "friction", friction[k])?;
@@ -360,9 +356,7 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length or a negative or non-finite entry.
     pub fn with_armature(mut self, armature: &[f64]) -> Result<Self> {
-        if armature.len() != self.nv() {
-            return Err(Error::Dimension { arg: "armature", expected: self.nv(), got: armature.len() });
-        }
+        self.check_len("armature", armature.len())?;
         for (k, j) in self.joints.iter_mut().enumerate() {
             check_coefficient(&j.name, "armature", armature[k])?;
             j.armature = armature[k];
@@ -386,15 +380,14 @@ impl Model {
         friction: Option<&[f64]>,
         armature: Option<&[f64]>,
     ) -> Result<Self> {
-        let n = self.nv();
         for (arg, len) in [
             ("bodies", Some(bodies.len())),
             ("damping", damping.map(<[f64]>::len)),
             ("friction", friction.map(<[f64]>::len)),
             ("armature", armature.map(<[f64]>::len)),
         ] {
-            if let Some(len) = len.filter(|&l| l != n) {
-                return Err(Error::Dimension { arg, expected: n, got: len });
+            if let Some(len) = len {
+                self.check_len(arg, len)?;
             }
         }
         for (k, body) in bodies.iter().enumerate() {

@@ -14,7 +14,7 @@
 //! [`GravityCompensation`].
 
 use super::Model;
-use crate::error::{Error, ModelError, Result};
+use crate::error::{ModelError, Result};
 use crate::spatial::Vec3;
 
 /// A joint spring: the passive torque `−k (q − q_ref)` (N·m or N) with potential `½ k (q − q_ref)²`.
@@ -61,9 +61,7 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length, or a negative or non-finite stiffness or rest position.
     pub fn with_springs(mut self, springs: &[JointSpring]) -> Result<Self> {
-        if springs.len() != self.nv() {
-            return Err(Error::Dimension { arg: "springs", expected: self.nv(), got: springs.len() });
-        }
+        self.check_len("springs", springs.len())?;
         for (j, s) in self.joints.iter().zip(springs) {
             super::check_coefficient(&j.name, "stiffness", s.stiffness)?;
             if !s.reference.is_finite() {
@@ -85,13 +83,7 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length, or a negative or non-finite mass or centre.
     pub fn with_gravity_compensation(mut self, gravcomp: &[GravityCompensation]) -> Result<Self> {
-        if gravcomp.len() != self.nv() {
-            return Err(Error::Dimension {
-                arg: "gravity compensation",
-                expected: self.nv(),
-                got: gravcomp.len(),
-            });
-        }
+        self.check_len("gravity compensation", gravcomp.len())?;
         for (j, g) in self.joints.iter().zip(gravcomp) {
             super::check_coefficient(&j.name, "gravity compensation mass", g.mass)?;
             if !g.com.iter().all(|x| x.is_finite()) {

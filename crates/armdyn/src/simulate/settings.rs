@@ -143,7 +143,6 @@ impl Settings {
     /// [`SimulationError::Setting`], [`SimulationError::TorqueLimit`], or
     /// [`Error::Dimension`] for torque limits of the wrong length.
     pub fn check(&self, model: &Model) -> Result<()> {
-        let n = model.nv();
         let positive = |name: &'static str, value: f64| {
             if value.is_finite() && value > 0.0 {
                 Ok(())
@@ -158,9 +157,7 @@ impl Settings {
             positive("rtol", self.rtol)?;
         }
         if let Some(l) = &self.torque_limits {
-            if l.len() != n {
-                return Err(Error::Dimension { arg: "torque_limits", expected: n, got: l.len() });
-            }
+            model.check_len("torque_limits", l.len())?;
             if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
                 let joint = model.joints()[k].name.clone();
                 return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());

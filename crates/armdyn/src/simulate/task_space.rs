@@ -353,16 +353,13 @@ impl TaskSpaceController {
         qd: &[f64],
         tau: &mut [f64],
     ) -> Result<()> {
-        let nv = model.nv();
         for (arg, len) in [
             ("tau", tau.len()),
             ("posture", self.posture.len()),
             ("posture_kp", self.posture_kp.len()),
             ("posture_kd", self.posture_kd.len()),
         ] {
-            if len != nv {
-                return Err(Error::Dimension { arg, expected: nv, got: len });
-            }
+            model.check_len(arg, len)?;
         }
         self.law(model, data, &mut work.law, t, (q, qd), tau)?;
         // + τ_f(q̇)
