@@ -59,7 +59,7 @@ impl PyModel {
         let names: Vec<&str> = self.model.frames().iter().map(|f| f.name.as_str()).collect();
         Err(invalid(format!(
             "{} (frames: {}; joints: {})",
-            armdyn::Error::UnknownFrame { name: frame.into() },
+            armdyn::AlgorithmError::UnknownFrame { name: frame.into() },
             names.join(", "),
             self.model.joint_names().join(", ")
         )))

@@ -43,7 +43,7 @@
 //! is meant for checking, teaching and small models, not for speed: use the recursive algorithms
 //! in loops.
 
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Result};
 use crate::model::{JointKind, Model};
 use crate::Friction;
 use nalgebra::{DMatrix, DVector, Matrix3, RealField, Vector3};
@@ -202,7 +202,7 @@ fn dual_state(q: &[f64], seed: impl Fn(usize) -> f64) -> Vec<Dual64> {
 /// [`crate::crba`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange};
@@ -231,7 +231,7 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> Result<DMatrix<f64>> {
 /// [`mass_matrix`], O(n² d²) (O(n⁴) on a chain).
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`.
 pub fn mass_matrix_derivatives(model: &Model, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
     model.check_state(q, &[])?;
     Ok(mass_matrix_derivatives_unchecked(model, q))
@@ -256,7 +256,7 @@ fn mass_matrix_derivatives_unchecked(model: &Model, q: &[f64]) -> Vec<DMatrix<f6
 /// n × n. Allocates; one evaluation of [`mass_matrix`], O(n d²).
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q` or `qd`.
 #[doc(alias = "Mdot")]
 pub fn mass_matrix_dot(model: &Model, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
     model.check_state(q, &[("qd", qd)])?;
@@ -276,7 +276,7 @@ pub fn mass_matrix_dot(model: &Model, q: &[f64], qd: &[f64]) -> Result<DMatrix<f
 /// n × n; O(n² d² + n³).
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange};
@@ -310,7 +310,7 @@ pub fn christoffel(model: &Model, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
 /// Allocates; ∂M/∂q by dual numbers, O(n² d² + n³).
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q` or `qd`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange};
@@ -345,7 +345,7 @@ fn coriolis_unchecked(model: &Model, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
 /// is [`crate::gravity`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange};
@@ -372,7 +372,7 @@ fn gravity_unchecked(model: &Model, q: &[f64]) -> DVector<f64> {
 /// Length n. Allocates; O(n² d² + n³). The fast route is [`crate::bias`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q` or `qd`.
 #[doc(alias = "nle")]
 pub fn bias(model: &Model, q: &[f64], qd: &[f64]) -> Result<DVector<f64>> {
     model.check_state(q, &[("qd", qd)])?;
@@ -395,7 +395,7 @@ fn friction_generic(model: &Model, qd: &[f64], friction: Friction) -> DVector<f6
 /// O(n² d² + n³). The fast route is [`crate::rnea`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`, `qd` or `qdd`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`, `qd` or `qdd`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange, rnea, Data, Friction};
@@ -431,8 +431,8 @@ pub fn inverse_dynamics(
 /// `aba`). Length n. Allocates; O(n² d² + n³). The fast route is [`crate::aba`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`, `qd` or `tau`;
-/// [`Error::SingularMassMatrix`] naming the first joint whose Cholesky pivot is not positive
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`, `qd` or `tau`;
+/// [`AlgorithmError::SingularMassMatrix`] naming the first joint whose Cholesky pivot is not positive
 /// (relative to the largest diagonal entry of M, as in [`crate::forward_dynamics_cholesky`]).
 ///
 /// ```
@@ -456,8 +456,10 @@ pub fn forward_dynamics(
     let rhs = DVector::from_column_slice(tau)
         - bias_unchecked(model, q, qd)
         - friction_generic(model, qd, friction);
-    let l = cholesky(&m)
-        .map_err(|(k, pivot)| Error::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot })?;
+    let l = cholesky(&m).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
+        joint: model.joints()[k].name.clone(),
+        pivot,
+    })?;
     Ok(cholesky_solve(&l, rhs))
 }
 
@@ -500,7 +502,7 @@ fn cholesky_solve(l: &DMatrix<f64>, mut x: DVector<f64>) -> DVector<f64> {
 /// Allocates; O(n d²). The fast route is [`crate::kinetic_energy`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q` or `qd`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q` or `qd`.
 pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64]) -> Result<f64> {
     model.check_state(q, &[("qd", qd)])?;
     let qd = DVector::from_column_slice(qd);
@@ -513,7 +515,7 @@ pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64]) -> Result<f64> {
 /// Allocates; O(n). The fast route is [`crate::potential_energy`].
 ///
 /// # Errors
-/// [`Error::Dimension`] / [`Error::NonFinite`] naming `q`.
+/// [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming `q`.
 ///
 /// ```
 /// use armdyn::{builtin, lagrange};

@@ -39,7 +39,7 @@
 //! - **Model and Data.** A [`Model`] is constant and `Send + Sync`; a [`Data`] is its workspace.
 //!   `Data::new` is the only allocation: every algorithm writes into `Data` and returns a borrow of
 //!   its result. Every public algorithm checks its inputs once at entry (length nv, finite
-//!   entries) and returns [`Error::Dimension`] / [`Error::NonFinite`] naming the argument.
+//!   entries) and returns [`AlgorithmError::Dimension`] / [`AlgorithmError::NonFinite`] naming the argument.
 //! - **Joint order.** Depth-first from the root link, children in document order, so every
 //!   parent comes before its children (`parent[i] < i`). On serial chains: base to tip.
 //!   Continuous joints have one angle (not Pinocchio's (cos, sin) pair).

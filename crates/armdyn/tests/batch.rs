@@ -4,7 +4,7 @@
 use armdyn::batch::kernel::{self, InverseDynamics, Kernel, MassMatrix, Path};
 use armdyn::batch::{self, State};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{aba, coriolis, rnea, Data, Error, Friction};
+use armdyn::{aba, coriolis, rnea, AlgorithmError, Data, Error, Friction};
 
 fn states(model: &armdyn::Model, n: usize, seed: u64) -> Vec<State> {
     let mut rng = SplitMix64::new(seed);
@@ -64,7 +64,10 @@ fn a_bad_state_fails_alone() {
     let results = batch::evaluate(&model, &states, Friction::Full);
     for (k, r) in results.iter().enumerate() {
         if k == 17 {
-            assert_eq!(r.as_ref().unwrap_err(), &Error::Dimension { arg: "qd", expected: 2, got: 3 });
+            assert_eq!(
+                r.as_ref().unwrap_err(),
+                &Error::Algorithm(AlgorithmError::Dimension { arg: "qd", expected: 2, got: 3 })
+            );
         } else {
             assert!(r.is_ok(), "state {k}");
         }
@@ -103,7 +106,7 @@ fn kernels_report_the_lowest_failing_row() {
     let r = kernel::par_fill(&model, &MassMatrix, &[&q], &mut out, Path::Lanes);
     let (row, e) = r.unwrap_err();
     assert_eq!(row, 29);
-    assert!(matches!(e, Error::NonFinite { arg: "q", index: 1, .. }), "{e}");
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::NonFinite { arg: "q", index: 1, .. })), "{e}");
     // every other row is computed: M22 = m2 L2² + I2 = 1 for planar2
     assert_eq!(out[4 * 99 + 3], 1.0, "every row is computed");
     // zero states

@@ -5,7 +5,7 @@
 use armdyn::scalar::LANES;
 use armdyn::simulate::{BatchSimulator, Input, Integrator, JointLimits, Settings, Simulator};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{Error, Friction, Model};
+use armdyn::{AlgorithmError, Error, Friction, Model};
 
 fn settings(integrator: Integrator) -> Settings {
     Settings {
@@ -100,11 +100,14 @@ fn unsupported_settings_and_bad_inputs_are_named() {
     let e = BatchSimulator::new(&model, settings(Integrator::Dopri5), &q0, &qd0, None).err().unwrap();
     assert!(e.to_string().contains("integrators other than euler and rk4"), "{e}");
     let e = BatchSimulator::new(&model, settings(Integrator::Rk4), &q0, &qd0[..12], None).err().unwrap();
-    assert!(matches!(e, Error::Dimension { arg: "qd0", expected: 18, got: 12 }), "{e}");
+    assert!(
+        matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "qd0", expected: 18, got: 12 })),
+        "{e}"
+    );
     let mut bad = q0.clone();
     bad[8] = f64::NAN;
     let e = BatchSimulator::new(&model, settings(Integrator::Rk4), &bad, &qd0, None).err().unwrap();
-    assert!(matches!(e, Error::NonFinite { arg: "q0", index: 2, .. }), "{e}");
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::NonFinite { arg: "q0", index: 2, .. })), "{e}");
     let zero_dt = Settings { dt: 0.0, ..settings(Integrator::Rk4) };
     assert!(BatchSimulator::new(&model, zero_dt, &q0, &qd0, None).is_err());
 }

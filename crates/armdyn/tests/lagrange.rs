@@ -8,7 +8,7 @@ use armdyn::builtin::planar2;
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
 use armdyn::spatial::{Mat3, Vec3};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{lagrange, Data, Error, Friction, Model};
+use armdyn::{lagrange, AlgorithmError, Data, Error, Friction, Model};
 use nalgebra::{DMatrix, DVector};
 
 mod common;
@@ -217,19 +217,20 @@ fn bad_inputs_name_the_argument() {
     let model = planar2(&Default::default()).unwrap();
     let ok = [0.1, 0.2];
     match lagrange::mass_matrix(&model, &[0.1]) {
-        Err(Error::Dimension { arg: "q", expected: 2, got: 1 }) => {}
+        Err(Error::Algorithm(AlgorithmError::Dimension { arg: "q", expected: 2, got: 1 })) => {}
         other => panic!("expected a dimension error on q, got {other:?}"),
     }
     match lagrange::coriolis(&model, &ok, &[0.0, f64::NAN]) {
-        Err(Error::NonFinite { arg: "qd", index: 1, ref joint, .. }) if joint == "joint2" => {}
+        Err(Error::Algorithm(AlgorithmError::NonFinite { arg: "qd", index: 1, ref joint, .. }))
+            if joint == "joint2" => {}
         other => panic!("expected a non-finite error on qd[1], got {other:?}"),
     }
     match lagrange::forward_dynamics(&model, &ok, &ok, &[1.0, 2.0, 3.0], Friction::Full) {
-        Err(Error::Dimension { arg: "tau", expected: 2, got: 3 }) => {}
+        Err(Error::Algorithm(AlgorithmError::Dimension { arg: "tau", expected: 2, got: 3 })) => {}
         other => panic!("expected a dimension error on tau, got {other:?}"),
     }
     match lagrange::forward_dynamics(&model, &ok, &ok, &[f64::INFINITY, 0.0], Friction::Full) {
-        Err(Error::NonFinite { arg: "tau", index: 0, .. }) => {}
+        Err(Error::Algorithm(AlgorithmError::NonFinite { arg: "tau", index: 0, .. })) => {}
         other => panic!("expected a non-finite error on tau[0], got {other:?}"),
     }
     for r in [
@@ -240,10 +241,13 @@ fn bad_inputs_name_the_argument() {
         lagrange::kinetic_energy(&model, &[f64::NAN, 0.0], &ok).map(|_| ()),
         lagrange::bias(&model, &[f64::NAN, 0.0], &ok).map(|_| ()),
     ] {
-        assert!(matches!(r, Err(Error::NonFinite { arg: "q", index: 0, .. })), "{r:?}");
+        assert!(
+            matches!(r, Err(Error::Algorithm(AlgorithmError::NonFinite { arg: "q", index: 0, .. }))),
+            "{r:?}"
+        );
     }
     match lagrange::mass_matrix_dot(&model, &ok, &[0.0]) {
-        Err(Error::Dimension { arg: "qd", expected: 2, got: 1 }) => {}
+        Err(Error::Algorithm(AlgorithmError::Dimension { arg: "qd", expected: 2, got: 1 })) => {}
         other => panic!("expected a dimension error on qd, got {other:?}"),
     }
 }
@@ -263,7 +267,7 @@ fn singular_mass_matrix_names_the_joint() {
     );
     let model = b.build().unwrap();
     match lagrange::forward_dynamics(&model, &[0.3, 0.1], &[0.0, 0.0], &[1.0, 1.0], Friction::Full) {
-        Err(Error::SingularMassMatrix { joint, pivot }) => {
+        Err(Error::Algorithm(AlgorithmError::SingularMassMatrix { joint, pivot })) => {
             assert_eq!(joint, "idle");
             assert!(pivot.abs() < 1e-12, "pivot {pivot}");
         }

@@ -8,7 +8,7 @@ use armdyn::batch::kernel::{
 };
 use armdyn::scalar::{Lanes, Real, LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{Data, Error, Friction, Model};
+use armdyn::{AlgorithmError, Data, Error, Friction, Model};
 
 mod common;
 mod lanes_support;
@@ -98,7 +98,9 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
             par_fill(&model, &InverseDynamics(Friction::Full), &[&q, &qd, &qdd], &mut out, path).unwrap_err();
         assert_eq!(k, bad);
         match e {
-            Error::NonFinite { arg: "q", index: 4, joint, .. } => assert_eq!(joint, "wrist_2_joint"),
+            Error::Algorithm(AlgorithmError::NonFinite { arg: "q", index: 4, joint, .. }) => {
+                assert_eq!(joint, "wrist_2_joint")
+            }
             e => panic!("{e}"),
         }
         let mut data = Data::new(&model);
@@ -132,7 +134,7 @@ fn a_singular_articulated_inertia_in_one_lane_is_the_scalar_error_of_that_state(
         fill(&model, &ForwardDynamics(Friction::None), &[&q, &qd, &tau], &mut out, Path::Scalar).unwrap_err();
     assert_eq!(lanes.0, 0);
     assert_eq!(lanes.1.to_string(), scalar.1.to_string());
-    assert!(matches!(lanes.1, Error::SingularMassMatrix { .. }), "{}", lanes.1);
+    assert!(matches!(lanes.1, Error::Algorithm(AlgorithmError::SingularMassMatrix { .. })), "{}", lanes.1);
 }
 
 #[test]
@@ -141,10 +143,13 @@ fn wrong_shapes_are_dimension_errors() {
     let q = vec![0.0; 6 * 5];
     let mut out = vec![0.0; 36 * 4];
     let (_, e) = fill(&model, &MassMatrix, &[&q], &mut out, Path::Lanes).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "q", expected: 24, got: 30 }), "{e}");
+    assert!(
+        matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "q", expected: 24, got: 30 })),
+        "{e}"
+    );
     let mut out = vec![0.0; 6 * 5];
     let (_, e) = fill(&model, &Bias, &[&q], &mut out, Path::Lanes).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "inputs", .. }), "{e}");
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "inputs", .. })), "{e}");
 }
 
 #[test]

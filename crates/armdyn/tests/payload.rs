@@ -115,7 +115,10 @@ fn payload_errors_name_the_culprit() {
     };
     let estimate =
         |frame: &str, log: &Log| estimate_payload(&model, log, frame, PayloadOptions::default()).unwrap_err();
-    assert!(matches!(estimate("nowhere", &log(100, true)), Error::UnknownFrame { .. }));
+    assert!(matches!(
+        estimate("nowhere", &log(100, true)),
+        Error::Algorithm(AlgorithmError::UnknownFrame { .. })
+    ));
     match estimate("tool0", &log(1, true)) {
         Error::Payload(p) => assert!(matches!(*p, PayloadError::TooFewSamples { samples: 1, .. }), "{p}"),
         e => panic!("{e}"),
@@ -126,7 +129,10 @@ fn payload_errors_name_the_culprit() {
     assert!(e.contains("sample 7 of the log (t = 0.07 s): qd[2] is NaN (joint 'elbow_joint')"), "{e}");
     short.qd[7][2] = 0.0;
     short.tau[9].pop();
-    assert!(matches!(estimate("tool0", &short), Error::Dimension { arg: "log.tau", .. }));
+    assert!(matches!(
+        estimate("tool0", &short),
+        Error::Algorithm(AlgorithmError::Dimension { arg: "log.tau", .. })
+    ));
     // at rest with gravity the mass and first moments are seen, the rotational inertia is not
     let rest = estimate_payload(&model, &log(100, false), "tool0", PayloadOptions::default()).unwrap();
     assert!(rest.unseen.iter().any(|n| n == "I_zz"), "{:?}", rest.unseen);
@@ -328,7 +334,7 @@ fn the_payload_excitation_is_within_the_limits_and_better_conditioned() {
     let model = load_model("ur5").unwrap();
     assert!(matches!(
         armdyn::identify::payload_excitation(&model, "nowhere", 5, 0.1, 1),
-        Err(Error::UnknownFrame { .. })
+        Err(Error::Algorithm(AlgorithmError::UnknownFrame { .. }))
     ));
 }
 
@@ -375,5 +381,8 @@ fn a_log_from_samples_is_the_log_from_the_same_csv() {
     let e = refused(vec![0.0, 0.1], vec![vec![0.0; 6]; 2]);
     assert!(e.to_string().contains("2 data rows: at least 3"), "{e}");
     let e = refused(vec![0.0, 0.1, 0.2], vec![vec![0.0; 5]; 3]);
-    assert!(matches!(e, Error::Dimension { arg: "q", expected: 6, got: 5 }), "{e}");
+    assert!(
+        matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "q", expected: 6, got: 5 })),
+        "{e}"
+    );
 }

@@ -117,7 +117,7 @@ fn a_bad_state_in_a_lane_group_is_named() {
     let mut out = vec![0.0; 6 * n];
     let (k, e) = fill(&model, &kernel, &[&q, &qd, &qdd], &mut out, Path::Lanes).unwrap_err();
     assert_eq!(k, n / 2);
-    assert!(matches!(e, Error::NonFinite { arg: "qd", index: 3, .. }), "{e}");
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::NonFinite { arg: "qd", index: 3, .. })), "{e}");
     // the other states of the group are filled
     assert!(out[..6].iter().all(|x| x.is_finite() && *x != 0.0));
 }

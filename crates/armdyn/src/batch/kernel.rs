@@ -43,7 +43,7 @@ use crate::algorithms::gravity::{gravity, potential_energy};
 use crate::algorithms::rnea::{bias, rnea};
 use crate::algorithms::{all_terms::all_terms, coriolis::coriolis};
 use crate::data::Data;
-use crate::error::{check_finite, Error, Result};
+use crate::error::{check_finite, AlgorithmError, Error, Result};
 use crate::model::Friction;
 use crate::model::Model;
 use crate::scalar::{Lanes, Real, LANES};
@@ -376,11 +376,12 @@ fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -
     let (nv, width) = (model.nv(), kernel.width(model));
     let names = kernel.input_names();
     if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {
-        return Err(Error::Dimension {
+        return Err(AlgorithmError::Dimension {
             arg: "inputs",
             expected: K::INPUTS.min(MAX_INPUTS),
             got: inputs.len(),
-        });
+        }
+        .into());
     }
     let n = out
         .len()
@@ -388,11 +389,11 @@ fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -
         .unwrap_or_else(|| inputs.first().map_or(0, |x| x.len().checked_div(nv).unwrap_or(0)));
     for (a, x) in inputs.iter().enumerate() {
         if x.len() != n * nv {
-            return Err(Error::Dimension { arg: names[a], expected: n * nv, got: x.len() });
+            return Err(AlgorithmError::Dimension { arg: names[a], expected: n * nv, got: x.len() }.into());
         }
     }
     if out.len() != n * width {
-        return Err(Error::Dimension { arg: "out", expected: n * width, got: out.len() });
+        return Err(AlgorithmError::Dimension { arg: "out", expected: n * width, got: out.len() }.into());
     }
     Ok(Shape { n, nv, width })
 }

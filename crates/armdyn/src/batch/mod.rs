@@ -97,9 +97,9 @@ pub struct Evaluation {
 /// returned matrices and vectors; the algorithms themselves write into `data`.
 ///
 /// # Errors
-/// A vector of the wrong length or with a non-finite entry ([`crate::Error::Dimension`],
-/// [`crate::Error::NonFinite`], naming the argument and joint), or a singular mass matrix in
-/// forward dynamics ([`crate::Error::SingularMassMatrix`], naming the joint).
+/// A vector of the wrong length or with a non-finite entry ([`crate::AlgorithmError::Dimension`],
+/// [`crate::AlgorithmError::NonFinite`], naming the argument and joint), or a singular mass matrix in
+/// forward dynamics ([`crate::AlgorithmError::SingularMassMatrix`], naming the joint).
 ///
 /// ```
 /// use armdyn::{batch, builtin, Data, Friction};

@@ -1,8 +1,8 @@
 //! The errors an algorithm can fail with, and nothing else: inputs of the wrong length or not
 //! finite, a singular mass matrix, a handle from another model, a workspace the machine cannot
 //! hold, a task-space inertia refused at a singularity or a task-space setting out of range. Every algorithm of [`crate::algorithms`] returns this type; it converts into the crate's
-//! [`Error`](super::Error) (variant for variant) where a caller mixes algorithms with loading or
-//! simulation.
+//! [`Error`](super::Error) (as [`Error::Algorithm`](super::Error::Algorithm), the message
+//! unchanged) where a caller mixes algorithms with loading or simulation.
 
 use super::{one_line, Requirement};
 use thiserror::Error;

@@ -79,98 +79,15 @@ pub(crate) fn echo(text: &str) -> Cow<'_, str> {
 }
 
 /// Errors from model building, loading, simulation and the algorithms (whose own type,
-/// [`AlgorithmError`], converts into this one variant for variant).
+/// [`AlgorithmError`], converts into [`Error::Algorithm`]).
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum Error {
-    /// An input vector has the wrong length.
-    #[error("{arg} has length {got}, but the model has nv = {expected}")]
-    Dimension {
-        /// The argument's name (`q`, `qd`, `qdd`, `tau`, ...).
-        arg: &'static str,
-        /// The length required.
-        expected: usize,
-        /// The length given.
-        got: usize,
-    },
-    /// An input entry is NaN or infinite.
-    #[error("{arg}[{index}] is {value} (joint '{}'): inputs must be finite", one_line(joint))]
-    NonFinite {
-        /// The argument's name.
-        arg: &'static str,
-        /// The entry's index.
-        index: usize,
-        /// The joint it belongs to.
-        joint: String,
-        /// The offending value.
-        value: f64,
-    },
-    /// Forward dynamics met a singular or non-positive-definite mass matrix.
-    #[error(
-        "the mass matrix is singular at joint '{}' (pivot {pivot:e}): the bodies it moves \
-         have no mass or inertia along its axis, so forward dynamics is undefined",
-        one_line(joint)
-    )]
-    SingularMassMatrix {
-        /// The joint whose pivot vanished.
-        joint: String,
-        /// The pivot value.
-        pivot: f64,
-    },
-    /// A frame or joint handle that is not one of this model's.
-    #[error(
-        "{kind} handle {index} is not one of this model's ({count} {kind}s): it was made for another model"
-    )]
-    Handle {
-        /// `"frame"` or `"joint"`.
-        kind: &'static str,
-        /// The handle's index.
-        index: usize,
-        /// How many the model has.
-        count: usize,
-    },
-    /// A result the machine cannot hold: its memory could not be reserved.
-    #[error(
-        "{what} of a model with nv = {nv} needs {} MiB, which could not be allocated",
-        bytes.div_ceil(1 << 20)
-    )]
-    Memory {
-        /// The result (`"the mass matrix"`, ...).
-        what: &'static str,
-        /// The model's number of velocity coordinates.
-        nv: usize,
-        /// The bytes asked for.
-        bytes: usize,
-    },
-    /// The operational-space inertia Λ = (J M⁻¹ Jᵀ)⁻¹ of a frame was asked for at (or near) a
-    /// singular configuration of its task Jacobian J.
-    #[error(
-        "the operational-space inertia of frame '{}' is refused: the smallest singular value of its \
-         {rows}-row task Jacobian is {sigma_min:e}, not above {threshold:e} (a singular configuration, \
-         where J M⁻¹ Jᵀ = Λ⁻¹ cannot be inverted); Λ⁻¹ stays defined, or give a damping",
-        one_line(frame)
-    )]
-    SingularTask {
-        /// The frame's name.
-        frame: String,
-        /// The task's dimension: 6 (pose) or 3 (position).
-        rows: usize,
-        /// The smallest singular value of the task Jacobian.
-        sigma_min: f64,
-        /// The threshold it had to exceed.
-        threshold: f64,
-    },
-    /// A setting of the task-space algorithms out of its range (the damping of Λ, the
-    /// σ_min threshold).
-    #[error("{name} = {value} must be {requirement}")]
-    TaskSetting {
-        /// The setting's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        requirement: Requirement,
-    },
+    /// An algorithm's error ([`AlgorithmError`]: an input of the wrong length or not finite, a
+    /// singular mass matrix, a handle of another model, an unknown frame, a result the machine
+    /// cannot hold, a refused task-space inertia or a task-space setting), its message unchanged.
+    #[error(transparent)]
+    Algorithm(#[from] AlgorithmError),
     /// The robot description is invalid (structure, inertia, axis, ...).
     #[error("invalid model: {}", one_line(&.0.to_string()))]
     Model(Box<ModelError>),
@@ -197,12 +114,6 @@ pub enum Error {
     /// An unknown built-in model or bad model parameter.
     #[error("{}", one_line(&.0.to_string()))]
     UnknownModel(Box<ModelSpecError>),
-    /// A named frame or joint does not exist.
-    #[error("no frame or joint named '{}' in the model", one_line(name))]
-    UnknownFrame {
-        /// The name asked for.
-        name: String,
-    },
     /// A friction setting that names none of [`crate::Friction`]'s.
     #[error("unknown friction '{}' (known: none, viscous, full)", one_line(echo(name).as_ref()))]
     UnknownFriction {
@@ -231,27 +142,6 @@ pub enum Error {
 impl From<PayloadError> for Error {
     fn from(e: PayloadError) -> Self {
         Error::Payload(Box::new(e))
-    }
-}
-
-impl From<AlgorithmError> for Error {
-    fn from(e: AlgorithmError) -> Self {
-        match e {
-            AlgorithmError::Dimension { arg, expected, got } => Error::Dimension { arg, expected, got },
-            AlgorithmError::NonFinite { arg, index, joint, value } => {
-                Error::NonFinite { arg, index, joint, value }
-            }
-            AlgorithmError::SingularMassMatrix { joint, pivot } => Error::SingularMassMatrix { joint, pivot },
-            AlgorithmError::Handle { kind, index, count } => Error::Handle { kind, index, count },
-            AlgorithmError::Memory { what, nv, bytes } => Error::Memory { what, nv, bytes },
-            AlgorithmError::UnknownFrame { name } => Error::UnknownFrame { name },
-            AlgorithmError::SingularTask { frame, rows, sigma_min, threshold } => {
-                Error::SingularTask { frame, rows, sigma_min, threshold }
-            }
-            AlgorithmError::TaskSetting { name, value, requirement } => {
-                Error::TaskSetting { name, value, requirement }
-            }
-        }
     }
 }
 

@@ -2,7 +2,7 @@
 //! Savitzky–Golay derivatives of [`Log::from_csv`], for samples already in memory.
 
 use super::log::{savitzky_golay_derivative, Log, SAVITZKY_GOLAY_HALF_WIDTH};
-use crate::error::{Error, Result, TableProblem};
+use crate::error::{AlgorithmError, Error, Result, TableProblem};
 use crate::model::Model;
 
 /// Each joint's signal differentiated by [`savitzky_golay_derivative`] (rows are samples).
@@ -21,7 +21,7 @@ impl Log {
     /// and `notes` says so. `source` names the log in errors.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a row count or row length that does not fit; [`Error::Parse`]
+    /// [`AlgorithmError::Dimension`] for a row count or row length that does not fit; [`Error::Parse`]
     /// naming `source` and the sample for a value that is not finite; a time that does not
     /// increase, fewer than 3 samples, or non-uniform sampling where a derivative is needed.
     pub fn from_samples(
@@ -51,11 +51,11 @@ impl Log {
         ] {
             let Some(x) = x else { continue };
             if x.len() != rows {
-                return Err(Error::Dimension { arg, expected: rows, got: x.len() });
+                return Err(AlgorithmError::Dimension { arg, expected: rows, got: x.len() }.into());
             }
             for (k, row) in x.iter().enumerate() {
                 if row.len() != n {
-                    return Err(Error::Dimension { arg, expected: n, got: row.len() });
+                    return Err(AlgorithmError::Dimension { arg, expected: n, got: row.len() }.into());
                 }
                 if let Some(j) = row.iter().position(|v| !v.is_finite()) {
                     let problem = TableProblem::NotAFiniteNumber {

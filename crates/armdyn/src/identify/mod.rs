@@ -43,7 +43,7 @@ use crate::algorithms::regressor::{
     BODY_PARAMETER_NAMES,
 };
 use crate::data::Data;
-use crate::error::{AlgorithmError, Error, Result};
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::spatial::Inertia;
 use nalgebra::{DMatrix, DVector};
@@ -122,7 +122,12 @@ pub fn regressor_row_block(
 ) -> Result<()> {
     let n = model.nv();
     if out.shape() != (n, columns.count(model)) {
-        return Err(Error::Dimension { arg: "out", expected: columns.count(model), got: out.ncols() });
+        return Err(AlgorithmError::Dimension {
+            arg: "out",
+            expected: columns.count(model),
+            got: out.ncols(),
+        }
+        .into());
     }
     let y = joint_torque_regressor(model, data, reg, q, qd, qdd)?;
     out.columns_mut(0, BODY_PARAMETERS * n).copy_from(y);
@@ -274,7 +279,7 @@ fn condition_number(a: &DMatrix<f64>) -> f64 {
 pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> Result<Identification> {
     let n = model.nv();
     if log.q.first().is_some_and(|r| r.len() != n) {
-        return Err(Error::Dimension { arg: "log", expected: n, got: log.q[0].len() });
+        return Err(AlgorithmError::Dimension { arg: "log", expected: n, got: log.q[0].len() }.into());
     }
     let p_len = columns.count(model);
     let base = base_parameters(model, columns, (2 * p_len).div_ceil(n).max(20), 7)?;

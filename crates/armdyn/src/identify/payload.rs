@@ -25,7 +25,7 @@ use crate::algorithms::regressor::{
 };
 use crate::algorithms::rnea::rnea;
 use crate::data::Data;
-use crate::error::{Error, PayloadError, Result};
+use crate::error::{AlgorithmError, Error, PayloadError, Result};
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Mat3, Vec3};
 use crate::Friction;
@@ -194,8 +194,8 @@ impl PayloadColumns {
 /// inverse dynamics τ_arm (with its friction unless re-fitted) is taken from the measured τ.
 ///
 /// # Errors
-/// [`Error::UnknownFrame`], [`PayloadError::FrameOnBase`], a log of another joint count
-/// ([`Error::Dimension`]), a non-finite entry ([`Error::NonFinite`] naming the argument and
+/// [`AlgorithmError::UnknownFrame`], [`PayloadError::FrameOnBase`], a log of another joint count
+/// ([`AlgorithmError::Dimension`]), a non-finite entry ([`AlgorithmError::NonFinite`] naming the argument and
 /// joint), [`PayloadError::TooFewSamples`], [`PayloadError::NotExcited`].
 pub fn estimate_payload(
     model: &Model,
@@ -216,10 +216,10 @@ pub fn estimate_payload(
     for (arg, rows) in [("log.q", &log.q), ("log.qd", &log.qd), ("log.qdd", &log.qdd), ("log.tau", &log.tau)]
     {
         if rows.len() != samples {
-            return Err(Error::Dimension { arg, expected: samples, got: rows.len() });
+            return Err(AlgorithmError::Dimension { arg, expected: samples, got: rows.len() }.into());
         }
         if let Some(r) = rows.iter().find(|r| r.len() != n) {
-            return Err(Error::Dimension { arg, expected: n, got: r.len() });
+            return Err(AlgorithmError::Dimension { arg, expected: n, got: r.len() }.into());
         }
     }
     if samples * n < dim {

@@ -12,7 +12,7 @@
 //! `velocity` with kv: g = (kv, 0, 0), b = (0, 0, −kv).
 
 use super::Model;
-use crate::error::{Error, ModelError, Result};
+use crate::error::{AlgorithmError, Error, ModelError, Result};
 
 /// An actuator on one joint (see the module docs for its force).
 #[derive(Clone, Debug, PartialEq)]
@@ -117,7 +117,9 @@ impl Model {
             |r: &Option<[f64; 2]>| r.is_none_or(|[lo, hi]| lo.is_finite() && hi.is_finite() && lo <= hi);
         for a in &actuators {
             let Some(joint) = self.joints.get(a.joint) else {
-                return Err(Error::Dimension { arg: "actuator joint", expected: n, got: a.joint });
+                return Err(
+                    AlgorithmError::Dimension { arg: "actuator joint", expected: n, got: a.joint }.into()
+                );
             };
             let values = [a.gear].into_iter().chain(a.gain).chain(a.bias);
             if let Some(v) = values.clone().find(|v| !v.is_finite()) {
@@ -157,11 +159,11 @@ impl Model {
                 ("keyframe ctrl", &k.ctrl, self.actuators().len()),
             ] {
                 if v.len() != n {
-                    return Err(Error::Dimension { arg, expected: n, got: v.len() });
+                    return Err(AlgorithmError::Dimension { arg, expected: n, got: v.len() }.into());
                 }
                 if let Some(i) = v.iter().position(|x| !x.is_finite()) {
                     let joint = self.joints.get(i).map(|j| j.name.clone()).unwrap_or_default();
-                    return Err(Error::NonFinite { arg, index: i, joint, value: v[i] });
+                    return Err(AlgorithmError::NonFinite { arg, index: i, joint, value: v[i] }.into());
                 }
             }
         }

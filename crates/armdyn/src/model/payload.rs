@@ -11,7 +11,7 @@
 
 use super::build::singular_joint_warnings;
 use super::{check_inertial, Inertial, Model};
-use crate::error::{Error, ModelError, PayloadError, Result};
+use crate::error::{AlgorithmError, Error, ModelError, PayloadError, Result};
 use crate::spatial::{Inertia, Mat3, Se3, Vec3};
 
 /// A payload attached by [`Model::with_payload`].
@@ -38,7 +38,7 @@ impl Model {
     /// frame's pose in that joint's frame.
     ///
     /// # Errors
-    /// [`Error::UnknownFrame`] for a name that is neither a frame nor a joint;
+    /// [`AlgorithmError::UnknownFrame`] for a name that is neither a frame nor a joint;
     /// [`PayloadError::FrameOnBase`] for a frame fixed to the base.
     pub fn moving_frame(&self, frame: &str) -> Result<(usize, Se3)> {
         if let Some(f) = self.frame_index(frame) {
@@ -50,7 +50,7 @@ impl Model {
         }
         match self.joint_index(frame) {
             Some(j) => Ok((j, Se3::identity())),
-            None => Err(Error::UnknownFrame { name: frame.into() }),
+            None => Err(AlgorithmError::UnknownFrame { name: frame.into() }.into()),
         }
     }
 
@@ -61,7 +61,7 @@ impl Model {
     /// [`Model::payloads`] lists it and [`Model::without_payload`] takes it off again.
     ///
     /// # Errors
-    /// [`Error::UnknownFrame`], [`PayloadError::FrameOnBase`], [`PayloadError::Mass`] (negative
+    /// [`AlgorithmError::UnknownFrame`], [`PayloadError::FrameOnBase`], [`PayloadError::Mass`] (negative
     /// or not finite), [`PayloadError::Inertia`] (a non-finite centre of mass, an inertia that is
     /// not symmetric positive semi-definite or breaks the triangle inequality).
     ///

@@ -28,7 +28,7 @@ use super::rhs::power;
 use super::settings::{Integrator, JointLimits, Settings};
 use crate::algorithms::aba::aba;
 use crate::data::Data;
-use crate::error::{Error, Result, SimulationError};
+use crate::error::{AlgorithmError, Error, Result, SimulationError};
 use crate::model::Model;
 use crate::scalar::{F64x, Lanes, Real, LANES};
 
@@ -114,8 +114,8 @@ impl<'m> BatchSimulator<'m> {
     /// # Errors
     /// Settings as [`Simulator::new`](super::Simulator::new) checks them; an integrator other
     /// than Euler or RK4 or `JointLimits::InelasticStop` ([`SimulationError::BatchUnsupported`]);
-    /// arrays of different lengths or not a multiple of nv ([`Error::Dimension`]); a non-finite
-    /// entry ([`Error::NonFinite`], the argument `q0`/`qd0`/`tau` of simulation 0 … K−1 found by
+    /// arrays of different lengths or not a multiple of nv ([`AlgorithmError::Dimension`]); a non-finite
+    /// entry ([`AlgorithmError::NonFinite`], the argument `q0`/`qd0`/`tau` of simulation 0 … K−1 found by
     /// its joint).
     pub fn new(
         model: &'m Model,
@@ -148,7 +148,7 @@ impl<'m> BatchSimulator<'m> {
         let tau = tau.unwrap_or(&zeros);
         for (arg, x) in [("q0", q0), ("qd0", qd0), ("tau", tau)] {
             if x.len() != sims * n || (n == 0 && !x.is_empty()) {
-                return Err(Error::Dimension { arg, expected: sims * n, got: x.len() });
+                return Err(AlgorithmError::Dimension { arg, expected: sims * n, got: x.len() }.into());
             }
             for k in 0..sims {
                 model.check_vectors(&[(arg, &x[k * n..(k + 1) * n])])?;

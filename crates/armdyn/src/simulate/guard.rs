@@ -3,7 +3,7 @@
 //! finite; errors of the right-hand side met inside a step become divergence errors naming the
 //! step.
 
-use crate::error::{Divergence, Error, OutputQuantity, Result, SimulationError};
+use crate::error::{AlgorithmError, Divergence, Error, OutputQuantity, Result, SimulationError};
 use crate::model::Model;
 
 /// Checks the state `y = (q, q̇, …)` after step `step` at time t: every `|q_i|`, `|q̇_i|`
@@ -56,11 +56,13 @@ pub(super) fn check_outputs(
 pub(super) fn divergence_of_error(e: impl Into<Error>, step: u64, t: f64) -> Error {
     let e = e.into();
     match e {
-        Error::NonFinite { arg, joint, value, .. } => {
+        Error::Algorithm(AlgorithmError::NonFinite { arg, joint, value, .. }) => {
             let cause = Divergence::NotFiniteInStage;
             SimulationError::Diverged { step, t, joint, quantity: arg, value, cause }.into()
         }
-        Error::SingularMassMatrix { .. } => SimulationError::Stopped { step, t, cause: Box::new(e) }.into(),
+        Error::Algorithm(AlgorithmError::SingularMassMatrix { .. }) => {
+            SimulationError::Stopped { step, t, cause: Box::new(e) }.into()
+        }
         e => e,
     }
 }

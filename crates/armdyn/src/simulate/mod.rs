@@ -157,8 +157,9 @@ impl<'m> Simulator<'m> {
     /// Sets up a simulation of `model` from `(q0, q̇0)` at t = 0. Allocates all buffers.
     ///
     /// # Errors
-    /// [`Error::Dimension`] / [`Error::NonFinite`] for `q0`, `qd0`; [`Error::Simulation`] for a
-    /// non-positive or non-finite `dt`, tolerance or bound, torque limits of the wrong length or
+    /// [`AlgorithmError::Dimension`](crate::AlgorithmError::Dimension) /
+    /// [`AlgorithmError::NonFinite`](crate::AlgorithmError::NonFinite) for `q0`, `qd0`;
+    /// [`Error::Simulation`] for a non-positive or non-finite `dt`, tolerance or bound, torque limits of the wrong length or
     /// negative, input vectors of the wrong length, or (with inelastic stops) a `q0` outside a
     /// joint's limits.
     pub fn new(model: &'m Model, settings: Settings, input: Input, q0: &[f64], qd0: &[f64]) -> Result<Self> {
@@ -288,7 +289,8 @@ impl<'m> Simulator<'m> {
     ///
     /// # Errors
     /// [`Error::Simulation`] when the state diverges (naming step, time and joint) or dopri5's
-    /// step size underflows; [`Error::SingularMassMatrix`] from forward dynamics.
+    /// step size underflows;
+    /// [`AlgorithmError::SingularMassMatrix`](crate::AlgorithmError::SingularMassMatrix) from forward dynamics.
     pub fn advance_to(&mut self, t_end: f64) -> Result<()> {
         if t_end.is_nan() || t_end < self.t || !t_end.is_finite() {
             return Err(SimulationError::CannotAdvance { from: self.t, to: t_end }.into());

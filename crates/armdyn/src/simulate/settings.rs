@@ -141,7 +141,7 @@ impl Settings {
     ///
     /// # Errors
     /// [`SimulationError::Setting`], [`SimulationError::TorqueLimit`], or
-    /// [`Error::Dimension`] for torque limits of the wrong length.
+    /// [`AlgorithmError::Dimension`](crate::AlgorithmError::Dimension) for torque limits of the wrong length.
     pub fn check(&self, model: &Model) -> Result<()> {
         let positive = |name: &'static str, value: f64| {
             if value.is_finite() && value > 0.0 {

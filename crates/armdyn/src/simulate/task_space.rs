@@ -290,7 +290,8 @@ impl TaskSpaceController {
     /// (length nv, finite), the task gains (finite, ≥ 0) and the damping (finite, > 0).
     ///
     /// # Errors
-    /// [`Error::UnknownFrame`] or [`Error::Simulation`] naming the vector or setting.
+    /// [`crate::AlgorithmError::UnknownFrame`] or [`Error::Simulation`] naming the vector or
+    /// setting.
     pub fn check(&self, model: &Model) -> Result<()> {
         self.frame.check(model)?;
         let nv = model.nv();
@@ -339,8 +340,9 @@ impl TaskSpaceController {
     ///
     /// # Errors
     /// As [`operational_space`]: q or q̇ of the wrong length or not finite,
-    /// [`Error::SingularMassMatrix`]; a damping that is not ≥ 0 ([`Error::TaskSetting`]); `tau`,
-    /// the posture or its gains of another length than nv ([`Error::Dimension`]).
+    /// [`crate::AlgorithmError::SingularMassMatrix`]; a damping that is not ≥ 0
+    /// ([`crate::AlgorithmError::TaskSetting`]); `tau`, the posture or its gains of another length
+    /// than nv ([`crate::AlgorithmError::Dimension`]).
     #[allow(clippy::too_many_arguments)]
     pub fn torque(
         &self,
