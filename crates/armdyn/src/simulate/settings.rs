@@ -132,14 +132,7 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
 /// assert_eq!(simulate::default_start(&model), vec![0.5, 0.5]);
 /// ```
 pub fn default_start(model: &Model) -> Vec<f64> {
-    model
-        .joints()
-        .iter()
-        .map(|j| {
-            let q = j.limits.lower.map_or(0.5, |lo| lo.max(0.5));
-            j.limits.upper.map_or(q, |hi| hi.min(q))
-        })
-        .collect()
+    model.joints().iter().map(|j| j.limits.clamp_position(0.5)).collect()
 }
 
 impl Settings {
@@ -148,9 +141,8 @@ impl Settings {
     ///
     /// # Errors
     /// [`SimulationError::Setting`], [`SimulationError::TorqueLimit`], or
-    /// [`Error::Dimension`] for torque limits of the wrong length.
+    /// [`AlgorithmError::Dimension`](crate::AlgorithmError::Dimension) for torque limits of the wrong length.
     pub fn check(&self, model: &Model) -> Result<()> {
-        let n = model.nv();
         let positive = |name: &'static str, value: f64| {
             if value.is_finite() && value > 0.0 {
                 Ok(())
@@ -165,9 +157,7 @@ impl Settings {
             positive("rtol", self.rtol)?;
         }
         if let Some(l) = &self.torque_limits {
-            if l.len() != n {
-                return Err(Error::Dimension { arg: "torque_limits", expected: n, got: l.len() });
-            }
+            model.check_len("torque_limits", l.len())?;
             if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
                 let joint = model.joints()[k].name.clone();
                 return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());
