@@ -3,10 +3,10 @@
 //! built-in arm, for every kernel; per-state errors inside a lane group; the remainder; L ≠ LANES.
 
 use armdyn::batch::kernel::{
-    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, KineticEnergy,
-    MassMatrix, Path, PotentialEnergy,
+    fill, group_lanes, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics,
+    KineticEnergy, MassMatrix, Path, PotentialEnergy,
 };
-use armdyn::scalar::{Lanes, Real, LANES};
+use armdyn::scalar::{Lanes, Real, LANES, WIDE_LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
 use armdyn::{Data, Error, Friction, Model};
 
@@ -66,6 +66,28 @@ fn every_kernel_gives_the_scalar_bits_on_every_model() {
         for f in [Friction::None, Friction::Viscous, Friction::Full] {
             check_bits(&model, &InverseDynamics(f), &[q, qd, qdd], n, "inverse dynamics");
             check_bits(&model, &ForwardDynamics(f), &[q, qd, tau], n, "forward dynamics");
+        }
+    }
+}
+
+/// Inverse and forward dynamics run in groups of WIDE_LANES (8 on every AVX build, also where
+/// LANES is 4), the other kernels in groups of LANES; the wide groups give the scalar bits too,
+/// in full groups and in a remainder of 3 states, with every friction setting.
+#[test]
+fn the_wide_kernels_give_the_scalar_bits_in_groups_of_wide_lanes() {
+    assert_eq!(group_lanes::<InverseDynamics>(), WIDE_LANES);
+    assert_eq!(group_lanes::<ForwardDynamics>(), WIDE_LANES);
+    assert_eq!(group_lanes::<MassMatrix>(), LANES);
+    assert_eq!(group_lanes::<GravityTorque>(), LANES);
+    assert!(WIDE_LANES >= LANES && WIDE_LANES.is_multiple_of(LANES));
+    #[cfg(target_feature = "avx")]
+    assert_eq!(WIDE_LANES, 8);
+    let n = 3 * WIDE_LANES + 3;
+    for model in models() {
+        let [q, qd, qdd, tau] = states(&model, n, 12);
+        for f in [Friction::None, Friction::Viscous, Friction::Full] {
+            check_bits(&model, &InverseDynamics(f), &[&q, &qd, &qdd], n, "inverse dynamics, wide");
+            check_bits(&model, &ForwardDynamics(f), &[&q, &qd, &tau], n, "forward dynamics, wide");
         }
     }
 }

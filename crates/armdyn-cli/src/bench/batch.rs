@@ -180,16 +180,24 @@ pub fn to_json(timings: &[BatchTiming], states: usize) -> Value {
         }
         algorithms.insert(t.name.to_string(), entry);
     }
-    json!({"lanes": armdyn::scalar::LANES, "states": states, "algorithms": algorithms})
+    json!({
+        "lanes": armdyn::scalar::LANES,
+        "wide_lanes": armdyn::scalar::WIDE_LANES,
+        "states": states,
+        "algorithms": algorithms,
+    })
 }
 
 /// The table of the batch section.
 pub fn print(timings: &[BatchTiming], states: usize, reps: usize) {
     crate::outln!();
-    crate::outln!(
-        "batch, ns per state over {states} states ({} lanes per SIMD group; median of {reps} runs)",
-        armdyn::scalar::LANES
-    );
+    let (lanes, wide) = (armdyn::scalar::LANES, armdyn::scalar::WIDE_LANES);
+    let groups = if wide == lanes {
+        format!("{lanes} lanes per SIMD group")
+    } else {
+        format!("{lanes} lanes per SIMD group, {wide} for rnea, aba and their friction forms")
+    };
+    crate::outln!("batch, ns per state over {states} states ({groups}; median of {reps} runs)");
     let k = timings.iter().find_map(|t| t.threads_ns.map(|(k, _)| k));
     let extra = k.map_or(String::new(), |k| format!(" {:>14}", format!("simd {k} threads")));
     crate::outln!("{:<26} {:>10} {:>10} {:>8}{extra}", "algorithm", "scalar", "simd", "ratio");

@@ -5,7 +5,8 @@
 //! states given as row-major `N × nv` arrays,
 //!
 //! ```text
-//! states 0..N  →  groups of L = LANES states  +  a remainder of N mod L states
+//! states 0..N  →  groups of L = LANES states (WIDE_LANES for a Kernel::WIDE kernel: RNEA, ABA)
+//!                 +  a remainder of N mod L states
 //! group g:   x_lanes[j] = [x_{gL}[j], …, x_{gL+L−1}[j]]    (transpose in: one lane per state)
 //!            kernel.eval::<Lanes<L>>(model, data_lanes, x_lanes) → y_lanes
 //!            y_{gL+l}[k] = y_lanes[k].lane(l)               (transpose out)
@@ -46,7 +47,7 @@ use crate::data::Data;
 use crate::error::{check_finite, Error, Result};
 use crate::model::Friction;
 use crate::model::Model;
-use crate::scalar::{Lanes, Real, LANES};
+use crate::scalar::{Lanes, Real, LANES, WIDE_LANES};
 
 /// A per-state computation, generic over the number type, that the batch functions evaluate.
 ///
@@ -56,6 +57,10 @@ use crate::scalar::{Lanes, Real, LANES};
 pub trait Kernel: Sync {
     /// How many nv-vectors one state has (1 for `q`, 2 for `q, qd`, 3 for `q, qd, qdd`).
     const INPUTS: usize;
+    /// Whether [`fill`] and [`par_fill`] evaluate this kernel in groups of [`WIDE_LANES`]
+    /// states rather than [`LANES`] (the same on AVX-512 builds; 8 instead of 4 on AVX2): set
+    /// by the kernels whose lane form pays for the wider group (inverse and forward dynamics).
+    const WIDE: bool = false;
     /// The inputs' names, in order (for messages).
     fn input_names(&self) -> &'static [&'static str];
     /// How many numbers one state's result has.
@@ -125,7 +130,8 @@ pub trait Kernel: Sync {
 pub enum Path {
     /// f64, one state at a time: the reference.
     Scalar,
-    /// [`LANES`] states per [`Lanes`] operation, the remainder on the f64 path.
+    /// [`LANES`] states per [`Lanes`] operation ([`WIDE_LANES`] for a [`Kernel::WIDE`] kernel),
+    /// the remainder on the f64 path.
     Lanes,
 }
 
@@ -135,7 +141,7 @@ pub enum Path {
 macro_rules! kernels {
     ($(
         $(#[$doc:meta])*
-        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr, quantity $quantity:literal;
+        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr, quantity $quantity:literal $(, $wide:ident)?;
         |$k:ident, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr;
         $(@check |$cm:ident, $crow:ident| $check:expr;)?
     )*) => {$(
@@ -145,6 +151,7 @@ macro_rules! kernels {
 
         impl Kernel for $name {
             const INPUTS: usize = [$($input),+].len();
+            $(const $wide: bool = true;)?
             fn input_names(&self) -> &'static [&'static str] {
                 &[$($input),+]
             }
@@ -184,12 +191,14 @@ kernels! {
 
     /// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by [`rnea`] with the friction it holds: inputs `q, qd,
     /// qdd`, output nv.
-    InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv(), quantity "tau";
+    /// Evaluated in groups of [`WIDE_LANES`].
+    InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv(), quantity "tau", WIDE;
     |k, model, data, x, out| Ok(Some(rnea(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
     /// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by [`aba`] with the friction it holds: inputs `q, qd,
     /// tau`, output nv.
-    ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv(), quantity "qdd";
+    /// Evaluated in groups of [`WIDE_LANES`].
+    ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv(), quantity "qdd", WIDE;
     |k, model, data, x, out| Ok(Some(aba(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
     /// The gravity torque g(q) ([`gravity`]): input `q`, output nv.
@@ -442,7 +451,7 @@ fn eval_group<K: Kernel, const L: usize>(
 }
 
 /// `x` (L rows of `width`, row-major) into `out[k].0[l] = x[l·width + k]`. With AVX-512 and
-/// L = 8, in 8 × 8 blocks of shuffles, with AVX and L = 4 in 4 × 4 blocks ([`transpose`]);
+/// L = 8, in 8 × 8 blocks of shuffles, with AVX and L = 4, 8, … in 4 × 4 blocks ([`transpose`]);
 /// else row by row, each a contiguous read (strided reads become slow gather instructions).
 #[inline]
 fn pack<const L: usize>(x: &[f64], out: &mut [Lanes<L>], width: usize) {
@@ -451,7 +460,7 @@ fn pack<const L: usize>(x: &[f64], out: &mut [Lanes<L>], width: usize) {
         return transpose::pack8(x, out, width);
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-    if L == 4 {
+    if L % 4 == 0 {
         return transpose::pack4(x, out, width);
     }
     for (l, row) in x.chunks_exact(width.max(1)).enumerate() {
@@ -463,7 +472,7 @@ fn pack<const L: usize>(x: &[f64], out: &mut [Lanes<L>], width: usize) {
 
 /// The inverse of [`pack`]: `rows[l·width + k] = y[k].0[l]`. With AVX-512 and L = 8, in 8 × 8
 /// blocks of shuffles ([`transpose`]: about 4× faster than the gathers below for the mass
-/// matrix), with AVX and L = 4 in 4 × 4 blocks; else row by row (each row a contiguous write;
+/// matrix), with AVX and L = 4, 8, … in 4 × 4 blocks; else row by row (each row a contiguous write;
 /// the compiler gathers the reads).
 #[inline]
 fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
@@ -472,7 +481,7 @@ fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
         return transpose::unpack8(y, rows, width);
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-    if L == 4 {
+    if L % 4 == 0 {
         return transpose::unpack4(y, rows, width);
     }
     for (l, row) in rows.chunks_exact_mut(width.max(1)).enumerate() {
@@ -482,8 +491,18 @@ fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
     }
 }
 
-/// Evaluates `kernel` on every state on the calling thread, groups of [`LANES`] in order
-/// (`Path::Lanes`), or state by state (`Path::Scalar`).
+/// The lane count [`fill`] and [`par_fill`] evaluate `K` in: [`WIDE_LANES`] for a kernel that
+/// declares [`Kernel::WIDE`], else [`LANES`].
+pub const fn group_lanes<K: Kernel>() -> usize {
+    if K::WIDE {
+        WIDE_LANES
+    } else {
+        LANES
+    }
+}
+
+/// Evaluates `kernel` on every state on the calling thread, groups of [`group_lanes`] (LANES
+/// or WIDE_LANES) in order (`Path::Lanes`), or state by state (`Path::Scalar`).
 ///
 /// `inputs`: [`Kernel::INPUTS`] arrays of N × nv (row-major, state k's vector at
 /// `k·nv..(k+1)·nv`); `out`: N × width. Allocates the workspaces once.
@@ -498,14 +517,29 @@ pub fn fill<K: Kernel>(
     out: &mut [f64],
     path: Path,
 ) -> std::result::Result<(), (usize, Error)> {
+    if K::WIDE {
+        fill_in::<K, WIDE_LANES>(model, kernel, inputs, out, path)
+    } else {
+        fill_in::<K, LANES>(model, kernel, inputs, out, path)
+    }
+}
+
+/// [`fill`] in groups of L.
+fn fill_in<K: Kernel, const L: usize>(
+    model: &Model,
+    kernel: &K,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    path: Path,
+) -> std::result::Result<(), (usize, Error)> {
     let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
-    let mut ws = Workspace::<K, LANES>::new(model, s.width);
+    let mut ws = Workspace::<K, L>::new(model, s.width);
     let mut first_error = None;
-    let group = LANES * s.width;
-    for g in 0..s.n.div_ceil(LANES) {
+    let group = L * s.width;
+    for g in 0..s.n.div_ceil(L) {
         let rows =
             if group == 0 { &mut [][..] } else { &mut out[g * group..((g + 1) * group).min(s.n * s.width)] };
-        let e = eval_group(model, kernel, &mut ws, inputs, &s, g * LANES, rows, path);
+        let e = eval_group(model, kernel, &mut ws, inputs, &s, g * L, rows, path);
         first_error = first_error.or(e);
     }
     first_error.map_or(Ok(()), Err)
@@ -526,21 +560,36 @@ pub fn par_fill<K: Kernel>(
     out: &mut [f64],
     path: Path,
 ) -> std::result::Result<(), (usize, Error)> {
+    if K::WIDE {
+        par_fill_in::<K, WIDE_LANES>(model, kernel, inputs, out, path)
+    } else {
+        par_fill_in::<K, LANES>(model, kernel, inputs, out, path)
+    }
+}
+
+/// [`par_fill`] in groups of L.
+fn par_fill_in<K: Kernel, const L: usize>(
+    model: &Model,
+    kernel: &K,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    path: Path,
+) -> std::result::Result<(), (usize, Error)> {
     let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
-    let group = LANES * s.width;
-    let groups = s.n.div_ceil(LANES);
-    let init = || Workspace::<K, LANES>::new(model, s.width);
+    let group = L * s.width;
+    let groups = s.n.div_ceil(L);
+    let init = || Workspace::<K, L>::new(model, s.width);
     let first_error = if group == 0 {
         (0..groups)
             .into_par_iter()
             .with_min_len(MIN_GROUPS_PER_TASK)
-            .map_init(init, |ws, g| eval_group(model, kernel, ws, inputs, &s, g * LANES, &mut [], path))
+            .map_init(init, |ws, g| eval_group(model, kernel, ws, inputs, &s, g * L, &mut [], path))
             .reduce(|| None, lowest)
     } else {
         out.par_chunks_mut(group)
             .enumerate()
             .with_min_len(MIN_GROUPS_PER_TASK)
-            .map_init(init, |ws, (g, rows)| eval_group(model, kernel, ws, inputs, &s, g * LANES, rows, path))
+            .map_init(init, |ws, (g, rows)| eval_group(model, kernel, ws, inputs, &s, g * L, rows, path))
             .reduce(|| None, lowest)
     };
     first_error.map_or(Ok(()), Err)

@@ -1,5 +1,6 @@
 //! The transposes into and out of lanes: 8 × 8 blocks of AVX-512 shuffles (L = 8), 4 × 4
-//! blocks of AVX shuffles (L = 4, the AVX2 machines).
+//! blocks of AVX shuffles (L = 4 on the AVX2 machines, and L = 8 there, for the
+//! [`WIDE`](super::kernel::Kernel::WIDE) kernels, one half of the lanes at a time).
 //!
 //! A group of L states is packed from, and unpacked into, L contiguous rows of `width`
 //! numbers (state l's row at `l·width..(l+1)·width`):
@@ -200,72 +201,84 @@ fn first4_half(r: usize, h: usize) -> __m128i {
     unsafe { _mm_set_epi64x(on(1), on(0)) }
 }
 
-/// `rows[l·width + k] = y[k].0[l]` for k < width, l < L = 4.
+/// `rows[l·width + k] = y[k].0[l]` for k < width, l < L, L a multiple of 4: each quarter of
+/// 4 lanes (states 4h .. 4h + 4) in 4 × 4 blocks (L = 8 on AVX2: the two 256-bit halves of
+/// each `Lanes<8>`).
 ///
 /// # Panics
-/// When L ≠ 4, `y` is shorter than `width` or `rows` than `4·width` (checked once, before
-/// any access).
+/// When L is not a positive multiple of 4, `y` is shorter than `width` or `rows` than
+/// `L·width` (checked once, before any access).
 #[cfg(target_feature = "avx")]
 #[inline]
 pub(crate) fn unpack4<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
     assert!(
-        L == 4 && y.len() >= width && rows.len() >= 4 * width,
-        "unpack4: buffers shorter than 4 × {width}"
+        L % 4 == 0 && L > 0 && y.len() >= width && rows.len() >= L * width,
+        "unpack4: buffers shorter than {L} × {width}"
     );
     let dst = rows.as_mut_ptr();
-    for b in (0..width).step_by(4) {
-        let r = (width - b).min(4);
-        // SAFETY: y[b + i].0 (b + i < width, bounds-checked) is an array of L = 4 f64, read as
-        // its two halves; the store (masked to r elements) writes elements b .. b + r ≤ width of
-        // row l, inside `rows` (4·width long). AVX is enabled for this build.
-        unsafe {
-            let half = |i: usize, h: usize| {
-                if i < r {
-                    _mm_loadu_pd(y[b + i].0.as_ptr().add(2 * h))
-                } else {
-                    _mm_setzero_pd()
-                }
-            };
-            let t = transpose4(std::array::from_fn(|i| half(i, 0)), std::array::from_fn(|i| half(i, 1)));
-            for (l, t) in t.iter().enumerate() {
-                let p = dst.add(l * width + b);
-                if r == 4 {
-                    _mm256_storeu_pd(p, *t);
-                } else {
-                    _mm256_maskstore_pd(p, first4(r), *t);
+    for quarter in 0..L / 4 {
+        for b in (0..width).step_by(4) {
+            let r = (width - b).min(4);
+            // SAFETY: y[b + i].0 (b + i < width, bounds-checked) is an array of L f64, read as
+            // the two halves of its lanes 4·quarter .. 4·quarter + 4 (< L); the store (masked to
+            // r elements) writes elements b .. b + r ≤ width of row 4·quarter + l < L, inside
+            // `rows` (L·width long). AVX is enabled for this build.
+            unsafe {
+                let half = |i: usize, h: usize| {
+                    if i < r {
+                        _mm_loadu_pd(y[b + i].0.as_ptr().add(4 * quarter + 2 * h))
+                    } else {
+                        _mm_setzero_pd()
+                    }
+                };
+                let t = transpose4(std::array::from_fn(|i| half(i, 0)), std::array::from_fn(|i| half(i, 1)));
+                for (l, t) in t.iter().enumerate() {
+                    let p = dst.add((4 * quarter + l) * width + b);
+                    if r == 4 {
+                        _mm256_storeu_pd(p, *t);
+                    } else {
+                        _mm256_maskstore_pd(p, first4(r), *t);
+                    }
                 }
             }
         }
     }
 }
 
-/// `y[k].0[l] = rows[l·width + k]` for k < width, l < L = 4 (the inverse of [`unpack4`]).
+/// `y[k].0[l] = rows[l·width + k]` for k < width, l < L, L a multiple of 4 (the inverse of
+/// [`unpack4`]).
 ///
 /// # Panics
 /// As [`unpack4`].
 #[cfg(target_feature = "avx")]
 #[inline]
 pub(crate) fn pack4<const L: usize>(rows: &[f64], y: &mut [Lanes<L>], width: usize) {
-    assert!(L == 4 && y.len() >= width && rows.len() >= 4 * width, "pack4: buffers shorter than 4 × {width}");
+    assert!(
+        L % 4 == 0 && L > 0 && y.len() >= width && rows.len() >= L * width,
+        "pack4: buffers shorter than {L} × {width}"
+    );
     let src = rows.as_ptr();
-    for b in (0..width).step_by(4) {
-        let r = (width - b).min(4);
-        // SAFETY: the loads (masked to r elements) read elements b .. b + r ≤ width of row l,
-        // inside `rows` (4·width long; masked-off elements are neither read nor faulted on);
-        // y[b + i].0 (b + i < width, bounds-checked) is an array of L = 4 f64. AVX is enabled
-        // for this build.
-        unsafe {
-            let half = |l: usize, h: usize| {
-                let p = src.add(l * width + b + 2 * h);
-                if r == 4 {
-                    _mm_loadu_pd(p)
-                } else {
-                    _mm_maskload_pd(p, first4_half(r, h))
+    for quarter in 0..L / 4 {
+        for b in (0..width).step_by(4) {
+            let r = (width - b).min(4);
+            // SAFETY: the loads (masked to r elements) read elements b .. b + r ≤ width of row
+            // 4·quarter + l < L, inside `rows` (L·width long; masked-off elements are neither
+            // read nor faulted on); y[b + i].0 (b + i < width, bounds-checked) is an array of L
+            // f64, written at its lanes 4·quarter .. 4·quarter + 4 (< L). AVX is enabled for
+            // this build.
+            unsafe {
+                let half = |l: usize, h: usize| {
+                    let p = src.add((4 * quarter + l) * width + b + 2 * h);
+                    if r == 4 {
+                        _mm_loadu_pd(p)
+                    } else {
+                        _mm_maskload_pd(p, first4_half(r, h))
+                    }
+                };
+                let t = transpose4(std::array::from_fn(|l| half(l, 0)), std::array::from_fn(|l| half(l, 1)));
+                for (i, t) in t.iter().take(r).enumerate() {
+                    _mm256_storeu_pd(y[b + i].0.as_mut_ptr().add(4 * quarter), *t);
                 }
-            };
-            let t = transpose4(std::array::from_fn(|l| half(l, 0)), std::array::from_fn(|l| half(l, 1)));
-            for (i, t) in t.iter().take(r).enumerate() {
-                _mm256_storeu_pd(y[b + i].0.as_mut_ptr(), *t);
             }
         }
     }
@@ -310,5 +323,8 @@ mod tests {
     #[test]
     fn pack4_and_unpack4_are_the_element_wise_transposes() {
         check::<4>(pack4, unpack4);
+        // L = 8 in two quarters: the wide kernels' groups on AVX2 builds
+        check::<8>(pack4, unpack4);
+        check::<12>(pack4, unpack4);
     }
 }

@@ -23,7 +23,8 @@
 //! portable scalar code as the fallback on CPUs without vector units. [`LANES`] is the width the
 //! batch functions use, chosen when the crate is compiled: 8 where the target has AVX-512F (one
 //! 512-bit register, or two 256-bit ones on CPUs that prefer them), else 4 (two SSE2 or one AVX2
-//! register). Other widths work too (`Lanes<2>`, `Lanes<16>`).
+//! register); inverse and forward dynamics use [`WIDE_LANES`], 8 on every AVX build (two AVX2
+//! registers per value). Other widths work too (`Lanes<2>`, `Lanes<16>`).
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -31,12 +32,32 @@ use num_traits::{One, Zero};
 
 use super::{sin_cos_kernel, Real, SIN_COS_LIMIT};
 
-/// The lane count of [`F64x`] and of the batch functions: 8 with AVX-512F, else 4.
+/// The lane count of [`F64x`] and of the batch functions ([`WIDE_LANES`] for RNEA and ABA): 8
+/// with AVX-512F, else 4.
 #[cfg(target_feature = "avx512f")]
 pub const LANES: usize = 8;
-/// The lane count of [`F64x`] and of the batch functions: 8 with AVX-512F, else 4.
+/// The lane count of [`F64x`] and of the batch functions ([`WIDE_LANES`] for RNEA and ABA): 8
+/// with AVX-512F, else 4.
 #[cfg(not(target_feature = "avx512f"))]
 pub const LANES: usize = 4;
+
+/// The lane count of the batch kernels that declare
+/// [`Kernel::WIDE`](crate::batch::kernel::Kernel::WIDE) (inverse and forward dynamics: RNEA,
+/// ABA): 8 on every AVX build, as [`LANES`] is with AVX-512F; [`LANES`] without AVX.
+///
+/// On AVX2 without AVX-512 (where [`LANES`] is 4) these kernels run 8 states per group, two
+/// 256-bit registers per value: the work of a group that does not grow with its lanes (the
+/// joint loop and its branches on the joint kind, the model's constants broadcast into lanes,
+/// addresses, the finiteness and pivot tests, the transposes' setup) is shared by 8 states
+/// instead of 4. On a 2-vCPU AMD EPYC (Zen 3, AVX2) RNEA and ABA take 0.75–0.80 of their 4-lane time and 0.75
+/// of its instructions (docs/performance.md); the mass matrix and the gravity torque ran 20–25 %
+/// and up to 20 % slower at 8 there, and stay at [`LANES`].
+#[cfg(target_feature = "avx")]
+pub const WIDE_LANES: usize = 8;
+/// The lane count of the batch kernels that declare
+/// [`Kernel::WIDE`](crate::batch::kernel::Kernel::WIDE) (see the AVX form): [`LANES`] without AVX.
+#[cfg(not(target_feature = "avx"))]
+pub const WIDE_LANES: usize = LANES;
 
 /// The lane type the batch functions evaluate in: [`LANES`] states at once.
 pub type F64x = Lanes<LANES>;

@@ -14,7 +14,7 @@
 //! Coulomb friction), chosen lane by lane.
 
 pub mod lanes;
-pub use lanes::{F64x, Lanes, LANES};
+pub use lanes::{F64x, Lanes, LANES, WIDE_LANES};
 
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
