@@ -460,7 +460,7 @@ fn pack<const L: usize>(x: &[f64], out: &mut [Lanes<L>], width: usize) {
         return transpose::pack8(x, out, width);
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-    if L % 4 == 0 {
+    if L.is_multiple_of(4) {
         return transpose::pack4(x, out, width);
     }
     for (l, row) in x.chunks_exact(width.max(1)).enumerate() {
@@ -481,7 +481,7 @@ fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
         return transpose::unpack8(y, rows, width);
     }
     #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
-    if L % 4 == 0 {
+    if L.is_multiple_of(4) {
         return transpose::unpack4(y, rows, width);
     }
     for (l, row) in rows.chunks_exact_mut(width.max(1)).enumerate() {

@@ -212,7 +212,7 @@ fn first4_half(r: usize, h: usize) -> __m128i {
 #[inline]
 pub(crate) fn unpack4<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
     assert!(
-        L % 4 == 0 && L > 0 && y.len() >= width && rows.len() >= L * width,
+        L.is_multiple_of(4) && L > 0 && y.len() >= width && rows.len() >= L * width,
         "unpack4: buffers shorter than {L} × {width}"
     );
     let dst = rows.as_mut_ptr();
@@ -254,7 +254,7 @@ pub(crate) fn unpack4<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: u
 #[inline]
 pub(crate) fn pack4<const L: usize>(rows: &[f64], y: &mut [Lanes<L>], width: usize) {
     assert!(
-        L % 4 == 0 && L > 0 && y.len() >= width && rows.len() >= L * width,
+        L.is_multiple_of(4) && L > 0 && y.len() >= width && rows.len() >= L * width,
         "pack4: buffers shorter than {L} × {width}"
     );
     let src = rows.as_ptr();
