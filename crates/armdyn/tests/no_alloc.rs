@@ -221,7 +221,7 @@ fn the_lane_algorithms_do_not_allocate_after_their_workspace_exists() {
 #[test]
 fn a_batch_allocates_the_same_for_few_and_for_many_states() {
     use armdyn::batch::kernel::{fill, InverseDynamics, MassMatrix, Path};
-    use armdyn::scalar::LANES;
+    use armdyn::scalar::WIDE_LANES;
     for model in models() {
         let n = model.nv();
         let count = |states: usize| {
@@ -234,8 +234,9 @@ fn a_batch_allocates_the_same_for_few_and_for_many_states() {
             fill(&model, &MassMatrix, &[&q], &mut m, Path::Lanes).unwrap();
             allocations() - before
         };
-        let first = count(LANES);
-        let (few, many) = (count(2 * LANES), count(40 * LANES));
+        // (a full group of each width: RNEA runs in groups of WIDE_LANES, CRBA of LANES)
+        let first = count(WIDE_LANES);
+        let (few, many) = (count(2 * WIDE_LANES), count(40 * WIDE_LANES));
         assert_eq!(few, many, "on {}", model.name);
         // the first call made the `Data` the later ones reused
         assert!(few < first, "on {}: {few} allocations per call, {first} on the first", model.name);

@@ -191,13 +191,11 @@ kernels! {
 
     /// `τ = M q̈ + C q̇ + g + τ_f(q̇)` by [`rnea`] with the friction it holds: inputs `q, qd,
     /// qdd`, output nv.
-    /// Evaluated in groups of [`WIDE_LANES`].
     InverseDynamics(Friction) ["q", "qd", "qdd"] width(m) m.nv(), quantity "tau", WIDE;
     |k, model, data, x, out| Ok(Some(rnea(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
     /// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇))` by [`aba`] with the friction it holds: inputs `q, qd,
     /// tau`, output nv.
-    /// Evaluated in groups of [`WIDE_LANES`].
     ForwardDynamics(Friction) ["q", "qd", "tau"] width(m) m.nv(), quantity "qdd", WIDE;
     |k, model, data, x, out| Ok(Some(aba(model, data, x[0], x[1], x[2], k.0)?.as_slice()));
 
@@ -494,11 +492,7 @@ fn unpack<const L: usize>(y: &[Lanes<L>], rows: &mut [f64], width: usize) {
 /// The lane count [`fill`] and [`par_fill`] evaluate `K` in: [`WIDE_LANES`] for a kernel that
 /// declares [`Kernel::WIDE`], else [`LANES`].
 pub const fn group_lanes<K: Kernel>() -> usize {
-    if K::WIDE {
-        WIDE_LANES
-    } else {
-        LANES
-    }
+    [LANES, WIDE_LANES][K::WIDE as usize]
 }
 
 /// Evaluates `kernel` on every state on the calling thread, groups of [`group_lanes`] (LANES
