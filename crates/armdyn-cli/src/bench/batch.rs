@@ -165,7 +165,7 @@ fn last_joint(model: &Model) -> TaskFrame {
     TaskFrame::of_joint(model, model.nv() - 1).expect("a moving joint")
 }
 
-/// The JSON `batch` section: `{"lanes": L, "states": N, "algorithms": {name: {...}}}`.
+/// The JSON `batch` section: `{"lanes": L, "wide_lanes": W, "states": N, "algorithms": {name: {...}}}`.
 pub fn to_json(timings: &[BatchTiming], states: usize) -> Value {
     let mut algorithms = Map::new();
     for t in timings {
