@@ -290,8 +290,8 @@ impl Evaluator<'_> {
     }
 
     /// [`Evaluator::call`] for a batch kernel of the library (`armdyn::batch::kernel`): a
-    /// single state on the f64 path, a batch in SIMD lane groups (`LANES` states per
-    /// instruction) on all cores, the same bits either way.
+    /// single state on the f64 path, a batch in SIMD lane groups (the kernel's width,
+    /// `armdyn::batch::kernel::group_lanes`) on all cores, the same bits either way.
     pub fn call_kernel<'py, const K: usize, Ker: Kernel>(
         &self,
         py: Python<'py>,
