@@ -3,12 +3,12 @@
 //! built-in arm, for every kernel; per-state errors inside a lane group; the remainder; L ≠ LANES.
 
 use armdyn::batch::kernel::{
-    fill, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics, KineticEnergy,
-    MassMatrix, Path, PotentialEnergy,
+    fill, group_lanes, par_fill, AllTerms, Bias, Coriolis, ForwardDynamics, GravityTorque, InverseDynamics,
+    KineticEnergy, MassMatrix, Path, PotentialEnergy,
 };
-use armdyn::scalar::{Lanes, Real, LANES};
+use armdyn::scalar::{Lanes, Real, LANES, WIDE_LANES};
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
-use armdyn::{Data, Error, Friction, Model};
+use armdyn::{AlgorithmError, Data, Error, Friction, Model};
 
 mod common;
 mod lanes_support;
@@ -70,6 +70,28 @@ fn every_kernel_gives_the_scalar_bits_on_every_model() {
     }
 }
 
+/// Inverse and forward dynamics run in groups of WIDE_LANES (8 on every AVX build, also where
+/// LANES is 4), the other kernels in groups of LANES; the wide groups give the scalar bits too,
+/// in full groups and in a remainder of 3 states, with every friction setting.
+#[test]
+fn the_wide_kernels_give_the_scalar_bits_in_groups_of_wide_lanes() {
+    assert_eq!(group_lanes::<InverseDynamics>(), WIDE_LANES);
+    assert_eq!(group_lanes::<ForwardDynamics>(), WIDE_LANES);
+    assert_eq!(group_lanes::<MassMatrix>(), LANES);
+    assert_eq!(group_lanes::<GravityTorque>(), LANES);
+    assert!(WIDE_LANES >= LANES && WIDE_LANES.is_multiple_of(LANES));
+    #[cfg(target_feature = "avx")]
+    assert_eq!(WIDE_LANES, 8);
+    let n = 3 * WIDE_LANES + 3;
+    for model in models() {
+        let [q, qd, qdd, tau] = states(&model, n, 12);
+        for f in [Friction::None, Friction::Viscous, Friction::Full] {
+            check_bits(&model, &InverseDynamics(f), &[&q, &qd, &qdd], n, "inverse dynamics, wide");
+            check_bits(&model, &ForwardDynamics(f), &[&q, &qd, &tau], n, "forward dynamics, wide");
+        }
+    }
+}
+
 #[test]
 fn the_scalar_path_is_the_library_call_state_by_state() {
     let model = armdyn::load_model("panda").unwrap();
@@ -98,7 +120,9 @@ fn a_bad_state_inside_a_group_is_named_and_its_neighbours_are_still_computed() {
             par_fill(&model, &InverseDynamics(Friction::Full), &[&q, &qd, &qdd], &mut out, path).unwrap_err();
         assert_eq!(k, bad);
         match e {
-            Error::NonFinite { arg: "q", index: 4, joint, .. } => assert_eq!(joint, "wrist_2_joint"),
+            Error::Algorithm(AlgorithmError::NonFinite { arg: "q", index: 4, joint, .. }) => {
+                assert_eq!(joint, "wrist_2_joint")
+            }
             e => panic!("{e}"),
         }
         let mut data = Data::new(&model);
@@ -132,7 +156,7 @@ fn a_singular_articulated_inertia_in_one_lane_is_the_scalar_error_of_that_state(
         fill(&model, &ForwardDynamics(Friction::None), &[&q, &qd, &tau], &mut out, Path::Scalar).unwrap_err();
     assert_eq!(lanes.0, 0);
     assert_eq!(lanes.1.to_string(), scalar.1.to_string());
-    assert!(matches!(lanes.1, Error::SingularMassMatrix { .. }), "{}", lanes.1);
+    assert!(matches!(lanes.1, Error::Algorithm(AlgorithmError::SingularMassMatrix { .. })), "{}", lanes.1);
 }
 
 #[test]
@@ -141,10 +165,13 @@ fn wrong_shapes_are_dimension_errors() {
     let q = vec![0.0; 6 * 5];
     let mut out = vec![0.0; 36 * 4];
     let (_, e) = fill(&model, &MassMatrix, &[&q], &mut out, Path::Lanes).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "q", expected: 24, got: 30 }), "{e}");
+    assert!(
+        matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "q", expected: 24, got: 30 })),
+        "{e}"
+    );
     let mut out = vec![0.0; 6 * 5];
     let (_, e) = fill(&model, &Bias, &[&q], &mut out, Path::Lanes).unwrap_err();
-    assert!(matches!(e, Error::Dimension { arg: "inputs", .. }), "{e}");
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "inputs", .. })), "{e}");
 }
 
 #[test]

@@ -309,7 +309,7 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
     let (q, qd, qdd, tau) = random_state(&model, &mut SplitMix64::new(1));
     let (mut data, mut dv) = (Data::new(&model), Derivatives::new(&model));
     let unsupported = |e: Error, module: &str| match e {
-        Error::Unsupported { module: m, joint, kind } => {
+        Error::Algorithm(AlgorithmError::Unsupported { module: m, joint, kind }) => {
             assert_eq!((m, joint.as_str(), kind), (module, "j0", "floating"))
         }
         other => panic!("{module}: {other}"),

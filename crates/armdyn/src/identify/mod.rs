@@ -43,7 +43,7 @@ use crate::algorithms::regressor::{
     BODY_PARAMETER_NAMES,
 };
 use crate::data::Data;
-use crate::error::{Error, Result};
+use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
 use crate::spatial::Inertia;
 use nalgebra::{DMatrix, DVector};
@@ -122,7 +122,12 @@ pub fn regressor_row_block(
 ) -> Result<()> {
     let n = model.nv();
     if out.shape() != (n, columns.count(model)) {
-        return Err(Error::Dimension { arg: "out", expected: columns.count(model), got: out.ncols() });
+        return Err(AlgorithmError::Dimension {
+            arg: "out",
+            expected: columns.count(model),
+            got: out.ncols(),
+        }
+        .into());
     }
     let y = joint_torque_regressor(model, data, reg, q, qd, qdd)?;
     out.columns_mut(0, BODY_PARAMETERS * n).copy_from(y);
@@ -275,7 +280,7 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
     model.require_one_axis("the identification")?;
     let n = model.nv();
     if log.q.first().is_some_and(|r| r.len() != n) {
-        return Err(Error::Dimension { arg: "log", expected: n, got: log.q[0].len() });
+        return Err(AlgorithmError::Dimension { arg: "log", expected: n, got: log.q[0].len() }.into());
     }
     let p_len = columns.count(model);
     let base = base_parameters(model, columns, (2 * p_len).div_ceil(n).max(20), 7)?;
@@ -354,6 +359,16 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
     })
 }
 
+/// Checks that `p` has one entry per column: [`AlgorithmError::Dimension`] naming `parameters`.
+fn check_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<(), AlgorithmError> {
+    let expected = columns.count(model);
+    if p.len() == expected {
+        Ok(())
+    } else {
+        Err(AlgorithmError::Dimension { arg: "parameters", expected, got: p.len() })
+    }
+}
+
 /// The model with the parameters `p` (of [`Columns::count`] entries) in place of its own: each
 /// moving body's inertia, and damping, Coulomb friction (symmetric) and armature where `columns`
 /// has them.
@@ -363,9 +378,7 @@ pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> R
 pub fn model_with_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<Model> {
     model.require_one_axis("the identification")?;
     let n = model.nv();
-    if p.len() != columns.count(model) {
-        return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
-    }
+    check_parameters(model, columns, p)?;
     let bodies: Vec<Inertia> = (0..n)
         .map(|j| body_from_parameters(&p.as_slice()[BODY_PARAMETERS * j..BODY_PARAMETERS * (j + 1)]))
         .collect();
@@ -400,9 +413,7 @@ pub fn predicted_torque(
     qdd: &[f64],
 ) -> Result<DVector<f64>> {
     model.require_one_axis("the identification")?;
-    if p.len() != columns.count(model) {
-        return Err(Error::Dimension { arg: "parameters", expected: columns.count(model), got: p.len() });
-    }
+    check_parameters(model, columns, p)?;
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));
     let mut block = DMatrix::zeros(model.nv(), columns.count(model));
     regressor_row_block(model, &mut data, &mut reg, columns, q, qd, qdd, &mut block)?;

@@ -56,6 +56,20 @@ pub struct Limits {
     pub effort: Option<f64>,
 }
 
+impl Limits {
+    /// The position nearest to `q` within the position limits: `q` itself inside them (or
+    /// without them), else the limit it passes.
+    ///
+    /// ```
+    /// let limits = armdyn::model::Limits { lower: Some(1.0), ..Default::default() };
+    /// assert_eq!((limits.clamp_position(0.5), limits.clamp_position(2.0)), (1.0, 2.0));
+    /// ```
+    pub fn clamp_position(&self, q: f64) -> f64 {
+        let q = self.lower.map_or(q, |lo| lo.max(q));
+        self.upper.map_or(q, |hi| hi.min(q))
+    }
+}
+
 /// A link of a description: a name and an optional inertia (none = massless, as in URDF).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinkSpec {
@@ -349,12 +363,8 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length (one entry per joint) or a negative or non-finite coefficient.
     pub fn with_friction(mut self, damping: &[f64], friction: &[f64]) -> Result<Self> {
-        let n = self.joints.len();
-        for (arg, v) in [("damping", damping), ("friction", friction)] {
-            if v.len() != n {
-                return Err(Error::Dimension { arg, expected: n, got: v.len() });
-            }
-        }
+        self.check_joint_len("damping", damping.len())?;
+        self.check_joint_len("friction", friction.len())?;
         for (k, j) in self.joints.iter_mut().enumerate() {
             check_coefficient(&j.name, "damping", damping[k])?;
             check_coefficient(&j.name, "friction", friction[k])?;
@@ -369,10 +379,7 @@ impl Model {
     /// # Errors
     /// A slice of the wrong length (one entry per joint) or a negative or non-finite entry.
     pub fn with_armature(mut self, armature: &[f64]) -> Result<Self> {
-        let n = self.joints.len();
-        if armature.len() != n {
-            return Err(Error::Dimension { arg: "armature", expected: n, got: armature.len() });
-        }
+        self.check_joint_len("armature", armature.len())?;
         for (k, j) in self.joints.iter_mut().enumerate() {
             check_coefficient(&j.name, "armature", armature[k])?;
             j.armature = armature[k];
@@ -396,15 +403,14 @@ impl Model {
         friction: Option<&[f64]>,
         armature: Option<&[f64]>,
     ) -> Result<Self> {
-        let n = self.joints.len();
         for (arg, len) in [
             ("bodies", Some(bodies.len())),
             ("damping", damping.map(<[f64]>::len)),
             ("friction", friction.map(<[f64]>::len)),
             ("armature", armature.map(<[f64]>::len)),
         ] {
-            if let Some(len) = len.filter(|&l| l != n) {
-                return Err(Error::Dimension { arg, expected: n, got: len });
+            if let Some(len) = len {
+                self.check_joint_len(arg, len)?;
             }
         }
         for (k, body) in bodies.iter().enumerate() {
@@ -508,6 +514,21 @@ impl Model {
             Ok(())
         } else {
             Err(AlgorithmError::Dimension { arg, expected: self.nv(), got })
+        }
+    }
+
+    /// Checks that a per-joint slice (friction, armature, bodies: one entry per joint, whatever
+    /// its degrees of freedom) has one entry per joint.
+    pub(crate) fn check_joint_len(
+        &self,
+        arg: &'static str,
+        got: usize,
+    ) -> std::result::Result<(), AlgorithmError> {
+        let expected = self.joints.len();
+        if got == expected {
+            Ok(())
+        } else {
+            Err(AlgorithmError::JointCount { arg, expected, got })
         }
     }
 
