@@ -384,12 +384,8 @@ fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -
     let (nv, width) = (model.nv(), kernel.width(model));
     let names = kernel.input_names();
     if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {
-        return Err(AlgorithmError::Dimension {
-            arg: "inputs",
-            expected: K::INPUTS.min(MAX_INPUTS),
-            got: inputs.len(),
-        }
-        .into());
+        let (expected, got) = (K::INPUTS.min(MAX_INPUTS), inputs.len());
+        return Err(AlgorithmError::Dimension { arg: "inputs", expected, got }.into());
     }
     let n = out
         .len()
