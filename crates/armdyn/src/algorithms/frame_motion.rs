@@ -12,6 +12,11 @@
 //! J⁰ = [S_k],   J̇⁰ = [Ṡ_k]                     (world, about the origin; no gravity)
 //! ```
 //!
+//! On a model with joints of several dofs, v_k is the velocity of the body that carries S_k:
+//! all dofs of a joint are attached to its child body, so its first dof adds the whole joint's
+//! `Σ_m S_m q̇_m` and the later ones nothing (a partial sum would miss `S_m q̇_m × S_k` for m
+//! after k).
+//!
 //! With the frame's world pose (R, p), its world twist `v = v_i = [ω; v_O]` (v_O: the velocity of
 //! the body point at the world origin) and spatial acceleration `a = a_i = [ω̇; a_O]`, the three
 //! references ([`ReferenceFrame`]) are
@@ -55,9 +60,12 @@ enum Target {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaskFrame {
     target: Target,
-    /// The moving joint (dof) whose body carries the frame; `None`: the fixed base.
+    /// The moving joint whose body carries the frame; `None`: the fixed base.
     joint: Option<usize>,
-    /// The frame's pose in that joint's internal frame (or in the world for the base).
+    /// The dof that carries that joint's body (its last dof; the joint itself on a one-axis
+    /// model): the index of the recursive passes.
+    dof: Option<usize>,
+    /// The frame's pose in that dof's internal frame (or in the world for the base).
     local: Se3,
 }
 
@@ -86,18 +94,31 @@ impl TaskFrame {
     /// Frame `f` of [`Model::frames`], or `None` if there is no such frame.
     pub fn of_frame(model: &Model, f: usize) -> Option<Self> {
         let frame = model.frames().get(f)?;
-        Some(Self { target: Target::Frame(f), joint: frame.joint, local: model.frame_in_internal(frame) })
+        let (joint, local) = (frame.joint, model.frame_in_internal(frame));
+        Some(Self { target: Target::Frame(f), joint, dof: joint.map(|j| model.body_dof(j)), local })
     }
 
-    /// The frame of moving joint `j` (its child link's frame in a URDF), or `None` if `j ≥ nv`.
+    /// The frame of moving joint `j` (its child link's frame in a URDF), or `None` if there is
+    /// no joint `j`.
     pub fn of_joint(model: &Model, j: usize) -> Option<Self> {
-        let internal = model.internal.get(j)?;
-        Some(Self { target: Target::Joint(j), joint: Some(j), local: internal.inverse() })
+        model.joints().get(j)?;
+        let dof = model.body_dof(j);
+        Some(Self {
+            target: Target::Joint(j),
+            joint: Some(j),
+            dof: Some(dof),
+            local: model.internal[dof].inverse(),
+        })
     }
 
     /// The moving joint whose body carries the frame (`None`: the fixed base).
     pub fn joint(&self) -> Option<usize> {
         self.joint
+    }
+
+    /// The dof that carries the frame's body (`None`: the fixed base).
+    pub(crate) fn dof(&self) -> Option<usize> {
+        self.dof
     }
 
     /// The frame's name in `model` (the model it was made for).
@@ -125,7 +146,7 @@ impl TaskFrame {
                 let fits = model.frames().get(f).is_some_and(|fr| fr.joint == self.joint);
                 ("frame", f, model.frames().len(), fits)
             }
-            Target::Joint(j) => ("joint", j, model.nv(), j < model.nv()),
+            Target::Joint(j) => ("joint", j, model.joints().len(), j < model.joints().len()),
         };
         if fits {
             Ok(())
@@ -138,8 +159,8 @@ impl TaskFrame {
     #[inline]
     pub(crate) fn pose<S: Real>(&self, data: &Data<S>) -> Se3<S> {
         let local = self.local.lift::<S>();
-        match self.joint {
-            Some(j) => data.o_m_i[j] * local,
+        match self.dof {
+            Some(i) => data.o_m_i[i] * local,
             None => local,
         }
     }
@@ -194,6 +215,21 @@ fn twist<S: Real>(model: &Model, data: &Data<S>, qd: &[S], joint: Option<usize>)
     v
 }
 
+/// What dof k adds to the velocity along the path on a multi-dof model: a joint's first dof
+/// its whole joint velocity `Σ_m S_m q̇_m` (every dof of the joint is attached to the child
+/// body, so `Ṡ_k = v × S_k` takes the body's velocity), a later dof of the joint nothing.
+#[inline]
+fn joint_rate<S: Real>(model: &Model, data: &Data<S>, qd: &[S], k: usize) -> Motion<S> {
+    let joint = &model.joints()[model.joint_of_dof(k)];
+    let mut v = Motion::zero();
+    if joint.idx_v == k {
+        for m in k..k + joint.kind.nv() {
+            v = v + data.o_s[m] * qd[m];
+        }
+    }
+    v
+}
+
 /// The passes of the module docs for `frame` at q (with q̇, q̈ where given, else zero): the
 /// forward kinematics, then per ancestor k in increasing order `v_k`, `Ṡ_k = v_k × S_k` and
 /// `a_k`; `column(k, J_k, J̇_k)` receives the columns in `rf` (J̇_k is zero without q̇). Returns
@@ -209,7 +245,7 @@ pub(crate) fn frame_passes<S: Real>(
 ) -> WorldMotion<S> {
     world_pass(model, data, q);
     let pose = frame.pose(data);
-    let Some(i) = frame.joint else {
+    let Some(i) = frame.dof else {
         return WorldMotion { pose, v: Motion::zero(), a: Motion::zero() };
     };
     // the frame's whole twist first: LOCAL and LOCAL_WORLD_ALIGNED columns of J̇ need it
@@ -223,7 +259,11 @@ pub(crate) fn frame_passes<S: Real>(
         // v_k = v_λ(k) + S_k q̇_k,  Ṡ_k = v_k × S_k,  a_k = a_λ(k) + S_k q̈_k + Ṡ_k q̇_k
         let s_dot = match qd {
             Some(qd) => {
-                v = v + s * qd[k];
+                if model.one_axis {
+                    v = v + s * qd[k];
+                } else {
+                    v = v + joint_rate(model, data, qd, k);
+                }
                 let s_dot = v.cross_motion(&s);
                 a = a + s_dot * qd[k];
                 s_dot
@@ -299,7 +339,7 @@ pub fn frame_velocity<S: Real>(
 ) -> Result<Motion<S>, AlgorithmError> {
     check_inputs(model, frame, q, &[("qd", qd)])?;
     world_pass(model, data, q);
-    let v = twist(model, data, qd, frame.joint);
+    let v = twist(model, data, qd, frame.dof);
     Ok(WorldMotion { pose: frame.pose(data), v, a: Motion::zero() }.velocity(rf))
 }
 
@@ -482,7 +522,7 @@ impl<S: Real> FrameJacobians<S> {
             put_column(jac_dot, k, &j_dot);
         });
         // the columns of the dofs that do not move the frame are zero
-        let moves = |k: usize| frame.joint.is_some_and(|i| model.is_ancestor(k, i));
+        let moves = |k: usize| frame.dof.is_some_and(|i| model.is_ancestor(k, i));
         for k in (0..model.nv()).filter(|&k| !moves(k)) {
             put_column(jac, k, &Motion::zero());
             put_column(jac_dot, k, &Motion::zero());

@@ -9,6 +9,11 @@
 //! ∂S_j/∂q_k = S_k × S_j   if k is an ancestor of (or is) j,   0 otherwise
 //! ```
 //!
+//! where, on a model with joints of several dofs, "k is an ancestor of j" counts every dof of
+//! j's own joint, those after j included: the dofs of a joint are all attached to its child
+//! body, so a tangent motion of any of them turns the axes of all (`q ⊕ ε e_k`, the tangent
+//! space of [`Model::integrate`]).
+//!
 //! and the three references ([`ReferenceFrame`]) follow from the columns of
 //! [`super::frame_motion`]: with the frame origin p (`∂p/∂q_k = S_k.v + S_k.ω × p`, the linear
 //! part of its LOCAL_WORLD_ALIGNED column k) and `ᶠX₀` (world to frame coordinates, itself
@@ -17,7 +22,7 @@
 //! ```text
 //! World:              H_k[:, j] = ∂S_j/∂q_k
 //! LocalWorldAligned:  H_k[:, j] = [∂S_j.ω;  ∂S_j.v + ∂S_j.ω × p + S_j.ω × ∂p/∂q_k]
-//! Local:              H_k[:, j] = ᶠX₀ (∂S_j/∂q_k − S_k × S_j) = ᶠX₀ (S_j × S_k) if j is a strict ancestor of k, else 0
+//! Local:              H_k[:, j] = ᶠX₀ (∂S_j/∂q_k − S_k × S_j) = ᶠX₀ (S_j × S_k) if j is a strict ancestor of k's joint, else 0
 //! ```
 //!
 //! for j, k among the dofs that move the frame (every other entry is zero). `Σ_k H_k q̇_k = J̇`
@@ -115,7 +120,7 @@ pub(crate) fn hessian_columns<S: Real>(
     mut put: impl FnMut(usize, usize, Motion<S>),
 ) {
     world_pass(model, data, q);
-    let Some(i) = frame.joint() else {
+    let Some(i) = frame.dof() else {
         return;
     };
     let pose = frame.placement(data);
@@ -123,18 +128,21 @@ pub(crate) fn hessian_columns<S: Real>(
     let moves = |k: usize| model.is_ancestor(k, i);
     for k in (0..=i).filter(|&k| moves(k)) {
         let s_k = data.o_s[k];
+        // the first dof of k's joint: every dof of a joint moves the child body, so k turns
+        // the axes of its whole joint (those before it included) and everything beyond
+        let head = if model.one_axis { k } else { model.joints()[model.joint_of_dof(k)].idx_v };
         // ∂p/∂q_k = S_k.v + S_k.ω × p
         let dp = s_k.v + cross(&s_k.w, &p);
         for j in (0..=i).filter(|&j| moves(j)) {
             let s_j = data.o_s[j];
-            // ∂S_j/∂q_k = S_k × S_j where k is upstream of j
-            let ds = if k <= j { s_k.cross_motion(&s_j) } else { Motion::zero() };
+            // ∂S_j/∂q_k = S_k × S_j where k is upstream of j (or of j's joint)
+            let ds = if head <= j { s_k.cross_motion(&s_j) } else { Motion::zero() };
             let column = match rf {
                 ReferenceFrame::World => ds,
                 ReferenceFrame::LocalWorldAligned => {
                     Motion { w: ds.w, v: ds.v + cross(&ds.w, &p) + cross(&s_j.w, &dp) }
                 }
-                ReferenceFrame::Local if j < k => pose.inv_act_motion(&s_j.cross_motion(&s_k)),
+                ReferenceFrame::Local if j < head => pose.inv_act_motion(&s_j.cross_motion(&s_k)),
                 ReferenceFrame::Local => Motion::zero(),
             };
             put(k, j, column);
