@@ -21,10 +21,10 @@
 //! | C q̇ + g | bias / nonlinear effects | [`bias`] | `data.bias` |
 //! | B q̇ + τ_c sign(q̇) | friction | [`friction_torque`] | `data.friction_torque` |
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
-//! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`] | `data.qdd`, `data.tau` |
+//! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`], [`hybrid_dynamics_with_forces`] | `data.qdd`, `data.tau` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
-//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
-//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
+//! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`], [`rnea_derivatives_with_forces`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
+//! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`], [`aba_derivatives_with_forces`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
 //! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
 //! | v, a, ẍ = J q̈ + J̇ q̇ of a frame | twist, spatial and classical acceleration | [`frame_velocity`], [`frame_acceleration`], [`frame_classical_acceleration`], [`frame_bias_acceleration`] | returned |
 //! | J, J̇, ∂J/∂q | a frame's Jacobian, its time derivative, the kinematic Hessian | [`frame_jacobian_time_variation`], [`kinematic_hessian`] | [`FrameJacobians`], [`KinematicHessian`] |
@@ -90,13 +90,15 @@ pub mod spatial;
 pub mod spec;
 pub mod symbolic;
 
-pub use algorithms::aba::{aba, aba_with_forces, hybrid_dynamics};
+pub use algorithms::aba::{aba, aba_with_forces, hybrid_dynamics, hybrid_dynamics_with_forces};
 pub use algorithms::all_terms::all_terms;
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
-pub use algorithms::derivatives::aba::aba_derivatives;
+pub use algorithms::derivatives::aba::{aba_derivatives, aba_derivatives_with_forces};
 pub use algorithms::derivatives::gravity::gravity_derivatives;
-pub use algorithms::derivatives::rnea::{coriolis_derivatives, rnea_derivatives};
+pub use algorithms::derivatives::rnea::{
+    coriolis_derivatives, rnea_derivatives, rnea_derivatives_with_forces,
+};
 pub use algorithms::derivatives::{Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
 pub use algorithms::energy::{kinetic_energy, mechanical_energy};
 pub use algorithms::frame_motion::{

@@ -82,7 +82,9 @@ pub struct Linearization {
 /// semi-implicit-euler, rk4 or implicit-euler). Allocates.
 ///
 /// # Errors
-/// An input of the wrong length or not finite (naming it), a singular mass matrix, a step that is
+/// [`crate::AlgorithmError::Unsupported`] for a model with a joint of several dofs (its state
+/// is not a vector of 2 nv numbers); an input of the wrong length or not finite (naming it), a
+/// singular mass matrix, a step that is
 /// not finite and > 0 or of another integrator ([`SimulationError::Setting`],
 /// [`SimulationError::StepJacobianUnsupported`]), the simulator's errors for the step, and
 /// [`Error::Overflow`] naming the first result (`tau`, `qdd`, `A`, `B`, `x_next`, `Ad`, `Bd`) that
@@ -95,6 +97,8 @@ pub fn linearize(
     friction: Friction,
     step: Option<(Integrator, f64)>,
 ) -> Result<Linearization> {
+    // x = (q, q̇) of 2 nv numbers, added to as vectors: one-axis joints only
+    model.require_one_axis("the linearisation")?;
     let mut data = Data::new(model);
     let tau = match point {
         Point::Torque(tau) => {

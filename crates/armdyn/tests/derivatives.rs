@@ -114,7 +114,7 @@ fn forward_generic<T: Real>(model: &Model, q: &[T], qd: &[T], tau: &[f64], frict
 }
 
 /// The Jacobian of `f` at `x` by dual numbers, one seeded direction per column.
-fn dual_jacobian(n: usize, x: &[f64], f: impl Fn(&[Dual64]) -> Vec<Dual64>) -> DMatrix<f64> {
+fn dual_jacobian(n: usize, x: &[f64], mut f: impl FnMut(&[Dual64]) -> Vec<Dual64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(n, n);
     for k in 0..n {
         let xd: Vec<Dual64> =
@@ -326,4 +326,88 @@ fn entry_checks_name_the_argument() {
     assert!(e.to_string().contains("qd"), "{e}");
     let e = gravity_derivatives(&model, &mut data, &mut dv, &[0.0, 0.0, 0.0]).unwrap_err();
     assert!(matches!(e, AlgorithmError::Dimension { arg: "q", expected: 2, got: 3 }), "{e}");
+}
+
+/// Random external forces, one per joint (joint frame, about its origin).
+fn random_forces(model: &Model, rng: &mut Rng) -> Vec<spatial::Force> {
+    let mut v3 = || Vector3::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
+    (0..model.joints().len()).map(|_| spatial::Force::new(v3(), v3())).collect()
+}
+
+fn lift_forces(f: &[spatial::Force]) -> Vec<spatial::Force<Dual64>> {
+    f.iter().map(|f| spatial::Force::new(f.n.map(Dual64::from), f.f.map(Dual64::from))).collect()
+}
+
+/// With external forces (constant in their joint frames): the derivatives of
+/// `rnea_with_forces` and `aba_with_forces` against dual numbers through the library's own
+/// generic algorithms and against central differences, with every friction setting.
+#[test]
+fn derivatives_with_external_forces_equal_dual_numbers_and_central_differences() {
+    let mut rng = Rng::new(44);
+    for_each_state(45, |model, data, dv_ws, (q, qd, qdd, tau)| {
+        let n = model.nv();
+        let fext = random_forces(model, &mut rng);
+        let fd_ext = lift_forces(&fext);
+        for friction in [Friction::None, Friction::Viscous, Friction::Full] {
+            let what = |s: &str| format!("{} ({friction:?}): {s}", model.name);
+            let d = rnea_derivatives_with_forces(model, data, dv_ws, &q, &qd, &qdd, &fext, friction).unwrap();
+            let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+            let mut dd = Data::<Dual64>::with_scalar(model);
+            let dual_q = dual_jacobian(n, &q, |x| {
+                rnea_with_forces(model, &mut dd, x, &lift(&qd), &lift(&qdd), &fd_ext, friction)
+                    .unwrap()
+                    .as_slice()
+                    .to_vec()
+            });
+            let dual_v = dual_jacobian(n, &qd, |x| {
+                rnea_with_forces(model, &mut dd, &lift(&q), x, &lift(&qdd), &fd_ext, friction)
+                    .unwrap()
+                    .as_slice()
+                    .to_vec()
+            });
+            assert_close(&dq, &dual_q, tol::TWO_ROUTES, &what("dtau_dq with forces vs dual"));
+            assert_close(&dv, &dual_v, tol::TWO_ROUTES, &what("dtau_dqd with forces vs dual"));
+            let mut d2 = Data::new(model);
+            let fd_q = central_jacobian(n, &q, 1e-5, |x| {
+                rnea_with_forces(model, &mut d2, x, &qd, &qdd, &fext, friction).unwrap().clone()
+            });
+            assert_close(
+                &dq,
+                &fd_q,
+                tol::FINITE_DIFFERENCE,
+                &what("dtau_dq with forces vs central differences"),
+            );
+            let t = rnea_with_forces(model, &mut d2, &q, &qd, &qdd, &fext, Friction::None).unwrap().clone();
+            rnea_derivatives_with_forces(model, data, dv_ws, &q, &qd, &qdd, &fext, friction).unwrap();
+            assert!((&data.tau - t).abs().max() <= tol::ALGEBRAIC * (1.0 + data.tau.abs().max()));
+            let d = aba_derivatives_with_forces(model, data, dv_ws, &q, &qd, &tau, &fext, friction).unwrap();
+            let (aq, av, minv) = (d.dqdd_dq.clone(), d.dqdd_dqd.clone(), d.minv.clone());
+            let tau_d = lift(&tau);
+            let dual_q = dual_jacobian(n, &q, |x| {
+                aba_with_forces(model, &mut dd, x, &lift(&qd), &tau_d, &fd_ext, friction)
+                    .unwrap()
+                    .as_slice()
+                    .to_vec()
+            });
+            let dual_v = dual_jacobian(n, &qd, |x| {
+                aba_with_forces(model, &mut dd, &lift(&q), x, &tau_d, &fd_ext, friction)
+                    .unwrap()
+                    .as_slice()
+                    .to_vec()
+            });
+            assert_close(&aq, &dual_q, tol::SOLVE, &what("dqdd_dq with forces vs dual"));
+            assert_close(&av, &dual_v, tol::SOLVE, &what("dqdd_dqd with forces vs dual"));
+            let fd_tau = central_jacobian(n, &tau, 1e-3, |x| {
+                aba_with_forces(model, &mut d2, &q, &qd, x, &fext, friction).unwrap().clone()
+            });
+            assert_close(
+                &minv,
+                &fd_tau,
+                tol::FINITE_DIFFERENCE,
+                &what("M⁻¹ with forces vs central differences"),
+            );
+            let a = aba_with_forces(model, &mut d2, &q, &qd, &tau, &fext, friction).unwrap().clone();
+            assert!((&data.qdd - a).abs().max() <= tol::SOLVE * (1.0 + data.qdd.abs().max()));
+        }
+    });
 }

@@ -237,3 +237,35 @@ fn same_sign_quaternions(r: &Robot, got: &[f64], expected: &[f64]) -> Vec<f64> {
     }
     out
 }
+
+/// The analytical derivatives in the tangent space against Pinocchio's
+/// `computeRNEADerivatives(q, v, a)` (∂τ/∂q, ∂τ/∂v, and M as ∂τ/∂a) and
+/// `computeABADerivatives(q, v, tau)` (∂q̈/∂q, ∂q̈/∂v, M⁻¹), every case, entry by entry.
+#[test]
+fn floating_base_derivatives_agree_with_pinocchio_entry_by_entry() {
+    for r in robots() {
+        let (model, name) = (&r.model, &r.name);
+        let (mut data, mut dw) = (Data::new(model), Derivatives::new(model));
+        let mut worst = Worst::default();
+        for (c, case) in r.json["cases"].as_array().unwrap().iter().enumerate() {
+            let at = |what: &str| format!("{what} ({name}, case {c})");
+            let q = r.q_of(&vector(&case["q"]));
+            let (v, a, tau) =
+                (r.v_of(&vector(&case["v"])), r.v_of(&vector(&case["a"])), r.v_of(&vector(&case["tau"])));
+            let flat = |m: &Value| matrix(m).concat();
+            let d = rnea_derivatives(model, &mut data, &mut dw, &q, &v, &a, Friction::None).unwrap();
+            worst.check(&at("dtau_dq"), &r.m_to_pin(d.dtau_dq), &flat(&case["dtau_dq"]));
+            worst.check(&at("dtau_dv"), &r.m_to_pin(d.dtau_dqd), &flat(&case["dtau_dv"]));
+            worst.check(&at("dtau_da"), &r.m_to_pin(&data.mass_matrix), &flat(&case["M"]));
+            worst.check(&at("rnea"), &r.v_to_pin(data.tau.as_slice()), &vector(&case["rnea"]));
+            let d = aba_derivatives(model, &mut data, &mut dw, &q, &v, &tau, Friction::None).unwrap();
+            worst.check(&at("ddq_dq"), &r.m_to_pin(d.dqdd_dq), &flat(&case["ddq_dq"]));
+            worst.check(&at("ddq_dv"), &r.m_to_pin(d.dqdd_dqd), &flat(&case["ddq_dv"]));
+            worst.check(&at("Minv"), &r.m_to_pin(d.minv), &flat(&case["Minv"]));
+            worst.check(&at("aba"), &r.v_to_pin(data.qdd.as_slice()), &vector(&case["aba"]));
+        }
+        for (what, err) in &worst.0 {
+            eprintln!("{name}: worst {what} {err:.1e}");
+        }
+    }
+}

@@ -315,15 +315,16 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
         other => panic!("{module}: {other}"),
     };
     let alg = |e: AlgorithmError, module: &str| unsupported(e.into(), module);
-    alg(
-        rnea_derivatives(&model, &mut data, &mut dv, &q, &qd, &qdd, Friction::None).unwrap_err(),
-        "the analytical derivatives",
+    // the analytical derivatives take multi-dof models (tangent space); the linearisation's
+    // state x = (q, q̇) of 2 nv numbers does not
+    assert!(rnea_derivatives(&model, &mut data, &mut dv, &q, &qd, &qdd, Friction::None).is_ok());
+    assert!(aba_derivatives(&model, &mut data, &mut dv, &q, &qd, &tau, Friction::None).is_ok());
+    assert!(gravity_derivatives(&model, &mut data, &mut dv, &q).is_ok());
+    let point = linearize::Point::Torque(&tau);
+    unsupported(
+        linearize::linearize(&model, &q, &qd, point, Friction::None, None).unwrap_err(),
+        "the linearisation",
     );
-    alg(
-        aba_derivatives(&model, &mut data, &mut dv, &q, &qd, &tau, Friction::None).unwrap_err(),
-        "the analytical derivatives",
-    );
-    alg(gravity_derivatives(&model, &mut data, &mut dv, &q).unwrap_err(), "the analytical derivatives");
     let mut reg = armdyn::algorithms::regressor::Regressor::new(&model);
     alg(
         armdyn::algorithms::regressor::joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd)
@@ -336,4 +337,317 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
     let settings = simulate::Settings::default();
     let e = simulate::Simulator::new(&model, settings, simulate::Input::Zero, &q, &qd).err().unwrap();
     unsupported(e, "the simulator");
+}
+
+/// Random external forces, one per joint (joint frame, about its origin).
+fn random_forces(model: &Model, rng: &mut SplitMix64) -> Vec<spatial::Force> {
+    let mut v3 =
+        || spatial::Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+    (0..model.joints().len()).map(|_| spatial::Force::new(v3(), v3())).collect()
+}
+
+/// Column k of the tangent-space derivative of `f` at q by central differences through
+/// integrate: `(f(q ⊕ h e_k) − f(q ⊕ −h e_k)) / 2h`.
+fn tangent_jacobian(
+    model: &Model,
+    q: &[f64],
+    h: f64,
+    mut f: impl FnMut(&[f64]) -> DVector<f64>,
+) -> DMatrix<f64> {
+    let n = model.nv();
+    let mut out = DMatrix::zeros(n, n);
+    for k in 0..n {
+        let mut e = vec![0.0; n];
+        e[k] = 1.0;
+        let d = (f(&moved(model, q, &e, h)) - f(&moved(model, q, &e, -h))) / (2.0 * h);
+        out.set_column(k, &d);
+    }
+    out
+}
+
+/// The derivative of `f` in q̇ (or any velocity-sized argument) by central differences.
+fn velocity_jacobian(x: &[f64], h: f64, mut f: impl FnMut(&[f64]) -> DVector<f64>) -> DMatrix<f64> {
+    let n = x.len();
+    let mut out = DMatrix::zeros(n, n);
+    for k in 0..n {
+        let (mut p, mut m) = (x.to_vec(), x.to_vec());
+        p[k] += h;
+        m[k] -= h;
+        out.set_column(k, &((f(&p) - f(&m)) / (2.0 * h)));
+    }
+    out
+}
+
+/// The derivative of `f` in q̇ by forward-mode dual numbers through the library's own generic
+/// algorithm (exact).
+fn dual_velocity_jacobian(
+    x: &[f64],
+    mut f: impl FnMut(&[num_dual::Dual64]) -> DVector<num_dual::Dual64>,
+) -> DMatrix<f64> {
+    let n = x.len();
+    let mut out = DMatrix::zeros(n, n);
+    for k in 0..n {
+        let xd: Vec<num_dual::Dual64> = x
+            .iter()
+            .enumerate()
+            .map(|(l, &v)| num_dual::Dual64::new(v, if l == k { 1.0 } else { 0.0 }))
+            .collect();
+        let y = f(&xd);
+        for i in 0..n {
+            out[(i, k)] = y[i].eps;
+        }
+    }
+    out
+}
+
+fn dual(x: &[f64]) -> Vec<num_dual::Dual64> {
+    x.iter().map(|&v| num_dual::Dual64::from(v)).collect()
+}
+
+fn dual_forces(f: &[spatial::Force]) -> Vec<spatial::Force<num_dual::Dual64>> {
+    f.iter()
+        .map(|f| spatial::Force::new(f.n.map(num_dual::Dual64::from), f.f.map(num_dual::Dual64::from)))
+        .collect()
+}
+
+/// ∂τ/∂q, ∂τ/∂q̇ of `rnea_derivatives` (and `_with_forces`) and ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ of
+/// `aba_derivatives` (and `_with_forces`) in the tangent space: against central differences of
+/// `rnea_with_forces`/`aba_with_forces` through `integrate` (the forces constant in their joint
+/// frames), against dual numbers in q̇, and M⁻¹ against the inverse of CRBA's M; with viscous
+/// friction, ∂τ/∂q̇ gains B. The same-joint blocks (every dof of a joint turns its whole body)
+/// are what a one-axis derivation gets wrong.
+#[test]
+fn analytical_derivatives_match_central_differences_through_integrate() {
+    let h = 1e-6;
+    for model in models() {
+        let (mut data, mut dw) = (Data::new(&model), Derivatives::new(&model));
+        let mut rng = SplitMix64::new(21);
+        let n = model.nv();
+        for trial in 0..3 {
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            let fext = if trial == 0 {
+                vec![spatial::Force::zero(); model.joints().len()]
+            } else {
+                random_forces(&model, &mut rng)
+            };
+            let friction = if trial == 2 { Friction::Viscous } else { Friction::None };
+            let d = rnea_derivatives_with_forces(&model, &mut data, &mut dw, &q, &qd, &qdd, &fext, friction)
+                .unwrap();
+            let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+            let m_analytic = data.mass_matrix.clone();
+            let id = |q: &[f64], qd: &[f64], data: &mut Data| {
+                rnea_with_forces(&model, data, q, qd, &qdd, &fext, friction).unwrap().clone()
+            };
+            let fd_q = tangent_jacobian(&model, &q, h, |x| id(x, &qd, &mut data));
+            close(dq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂τ/∂q", model.name));
+            let fd_v = velocity_jacobian(&qd, h, |x| id(&q, x, &mut data));
+            close(dv.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂τ/∂q̇", model.name));
+            let mut ddata = Data::<num_dual::Dual64>::with_scalar(&model);
+            let (qq, aa, ff) = (dual(&q), dual(&qdd), dual_forces(&fext));
+            let exact_v = dual_velocity_jacobian(&qd, |x| {
+                rnea_with_forces(&model, &mut ddata, &qq, x, &aa, &ff, friction).unwrap().clone()
+            });
+            close(
+                dv.as_slice(),
+                exact_v.as_slice(),
+                tol::ALGEBRAIC,
+                &format!("{}: ∂τ/∂q̇ vs duals", model.name),
+            );
+            let m = crba(&model, &mut data, &q).unwrap().clone();
+            close(m_analytic.as_slice(), m.as_slice(), tol::ALGEBRAIC, "M of rnea_derivatives");
+            // forward dynamics
+            let d = aba_derivatives_with_forces(&model, &mut data, &mut dw, &q, &qd, &tau, &fext, friction)
+                .unwrap();
+            let (aq, av, minv) = (d.dqdd_dq.clone(), d.dqdd_dqd.clone(), d.minv.clone());
+            let a0 = aba_with_forces(&model, &mut data, &q, &qd, &tau, &fext, friction).unwrap().clone();
+            close(data.qdd.as_slice(), a0.as_slice(), tol::SOLVE, "q̈ of aba_derivatives");
+            let _ = aba_derivatives_with_forces(&model, &mut data, &mut dw, &q, &qd, &tau, &fext, friction)
+                .unwrap();
+            close(data.qdd.as_slice(), a0.as_slice(), tol::SOLVE, "q̈ of aba_derivatives");
+            let fd = |q: &[f64], qd: &[f64], data: &mut Data| {
+                aba_with_forces(&model, data, q, qd, &tau, &fext, friction).unwrap().clone()
+            };
+            let fd_q = tangent_jacobian(&model, &q, h, |x| fd(x, &qd, &mut data));
+            close(aq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂q̈/∂q", model.name));
+            let fd_v = velocity_jacobian(&qd, h, |x| fd(&q, x, &mut data));
+            close(av.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂q̈/∂q̇", model.name));
+            let inv = m.clone().try_inverse().unwrap();
+            close(minv.as_slice(), inv.as_slice(), tol::SOLVE, "M⁻¹");
+            close((&m * &minv).as_slice(), DMatrix::<f64>::identity(n, n).as_slice(), tol::SOLVE, "M M⁻¹");
+        }
+    }
+}
+
+/// ∂g/∂q and ∂(C q̇)/∂q, ∂(C q̇)/∂q̇ in the tangent space against central differences of g and
+/// of C q̇ = bias − g; and without forces `_with_forces` is the plain function bit for bit.
+#[test]
+fn gravity_and_coriolis_derivatives_match_central_differences_through_integrate() {
+    let h = 1e-6;
+    for model in models() {
+        let (mut data, mut dw) = (Data::new(&model), Derivatives::new(&model));
+        let mut rng = SplitMix64::new(22);
+        for _ in 0..2 {
+            let (q, qd, qdd, _) = random_state(&model, &mut rng);
+            let dg = gravity_derivatives(&model, &mut data, &mut dw, &q).unwrap().clone();
+            let fd = tangent_jacobian(&model, &q, h, |x| gravity(&model, &mut data, x).unwrap().clone());
+            close(dg.as_slice(), fd.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂g/∂q", model.name));
+            let c = coriolis_derivatives(&model, &mut data, &mut dw, &q, &qd).unwrap();
+            let (cq, cv) = (c.dtau_dq.clone(), c.dtau_dqd.clone());
+            let cqd = |q: &[f64], qd: &[f64], data: &mut Data| {
+                let b = bias(&model, data, q, qd).unwrap().clone();
+                b - gravity(&model, data, q).unwrap()
+            };
+            let fd_q = tangent_jacobian(&model, &q, h, |x| cqd(x, &qd, &mut data));
+            close(cq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, "∂(C q̇)/∂q");
+            let fd_v = velocity_jacobian(&qd, h, |x| cqd(&q, x, &mut data));
+            close(cv.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, "∂(C q̇)/∂q̇");
+            let zero = vec![spatial::Force::zero(); model.joints().len()];
+            let a = rnea_derivatives(&model, &mut data, &mut dw, &q, &qd, &qdd, Friction::None).unwrap();
+            let (a_q, a_v) = (a.dtau_dq.clone(), a.dtau_dqd.clone());
+            let b = rnea_derivatives_with_forces(
+                &model,
+                &mut data,
+                &mut dw,
+                &q,
+                &qd,
+                &qdd,
+                &zero,
+                Friction::None,
+            )
+            .unwrap();
+            assert_eq!((a_q.as_slice(), a_v.as_slice()), (b.dtau_dq.as_slice(), b.dtau_dqd.as_slice()));
+        }
+    }
+}
+
+/// ABA ∘ RNEA with external forces is the identity, and so is hybrid dynamics with forces
+/// (every other dof prescribed) against `rnea_with_forces`; its extremes are `aba_with_forces`
+/// (nothing prescribed) and `rnea_with_forces` (everything).
+#[test]
+fn forward_and_hybrid_dynamics_with_forces_undo_rnea_with_forces() {
+    for model in models() {
+        let mut data = Data::new(&model);
+        let mut rng = SplitMix64::new(23);
+        let n = model.nv();
+        for _ in 0..3 {
+            let (q, qd, qdd, _) = random_state(&model, &mut rng);
+            let fext = random_forces(&model, &mut rng);
+            let tau =
+                rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &fext, Friction::None).unwrap().clone();
+            let back =
+                aba_with_forces(&model, &mut data, &q, &qd, tau.as_slice(), &fext, Friction::None).unwrap();
+            close(back.as_slice(), &qdd, tol::SOLVE, "ABA(RNEA) with forces");
+            for every in [2, 1, n + 1] {
+                let prescribed: Vec<bool> = (0..n).map(|k| k % every == 0 && every <= n).collect();
+                let (a, t) = hybrid_dynamics_with_forces(
+                    &model,
+                    &mut data,
+                    &q,
+                    &qd,
+                    &qdd,
+                    tau.as_slice(),
+                    &prescribed,
+                    &fext,
+                )
+                .unwrap();
+                close(a.as_slice(), &qdd, tol::SOLVE, "hybrid q̈ with forces");
+                close(t.as_slice(), tau.as_slice(), tol::SOLVE, "hybrid τ with forces");
+            }
+        }
+    }
+    // bad forces are refused by name
+    let model = random_model(&RandomModelOptions::multi_dof(4, 3)).unwrap();
+    let (q, qd, qdd, tau) = random_state(&model, &mut SplitMix64::new(1));
+    let (mut data, mut dw) = (Data::new(&model), Derivatives::new(&model));
+    let short = vec![spatial::Force::zero(); model.joints().len() - 1];
+    let e = rnea_derivatives_with_forces(&model, &mut data, &mut dw, &q, &qd, &qdd, &short, Friction::None)
+        .unwrap_err();
+    assert!(matches!(e, AlgorithmError::Dimension { arg: "fext", .. }), "{e}");
+    let mut nan = vec![spatial::Force::zero(); model.joints().len()];
+    nan[1].f.y = f64::NAN;
+    let e = aba_derivatives_with_forces(&model, &mut data, &mut dw, &q, &qd, &tau, &nan, Friction::None)
+        .unwrap_err();
+    assert!(
+        matches!(&e, AlgorithmError::NonFinite { arg: "fext", index: 10, joint, .. } if *joint == model.joints()[1].name),
+        "{e}"
+    );
+    let every = vec![true; model.nv()];
+    let e = hybrid_dynamics_with_forces(&model, &mut data, &q, &qd, &qdd, &tau, &every, &short).unwrap_err();
+    assert!(matches!(e, AlgorithmError::Dimension { arg: "fext", .. }), "{e}");
+}
+
+/// The kinematic Hessian in the three references against central differences of the frame
+/// Jacobian through integrate (`H_k = ∂J/∂q_k` in the tangent space), and J̇ against central
+/// differences of J along q ⊕ t q̇; d/dt (J q̇) = J q̈ + J̇ q̇ is the frame's acceleration along
+/// q ⊕ (t q̇ + ½ t² q̈) with rates q̇ + t q̈ (spatial in World and Local).
+#[test]
+fn kinematic_hessian_and_jacobian_rate_match_central_differences_through_integrate() {
+    use armdyn::algorithms::frame_motion::{
+        frame_acceleration, frame_jacobian_time_variation, FrameJacobians, TaskFrame,
+    };
+    use armdyn::algorithms::hessian::{kinematic_hessian, KinematicHessian};
+    let h = 1e-6;
+    for model in models() {
+        let n = model.nv();
+        let mut data = Data::new(&model);
+        let (mut hess, mut jac) = (KinematicHessian::new(&model), FrameJacobians::new(&model));
+        let mut rng = SplitMix64::new(24);
+        // a frame on the last body, and the frames of the multi-dof joints themselves
+        let mut frames = vec![TaskFrame::of_frame(&model, model.frames().len() - 1).unwrap()];
+        for (j, joint) in model.joints().iter().enumerate() {
+            if !joint.kind.is_one_axis() {
+                frames.push(TaskFrame::of_joint(&model, j).unwrap());
+            }
+        }
+        for _ in 0..2 {
+            let (q, qd, qdd, _) = random_state(&model, &mut rng);
+            for frame in &frames {
+                for rf in [ReferenceFrame::World, ReferenceFrame::LocalWorldAligned, ReferenceFrame::Local] {
+                    let what = format!("{} {} {rf:?}", model.name, frame.name(&model));
+                    let j_at = |q: &[f64], data: &mut Data| {
+                        let mut w = FrameJacobians::new(&model);
+                        frame_jacobian_time_variation(&model, data, &mut w, q, &vec![0.0; n], frame, rf)
+                            .unwrap();
+                        w.jacobian.clone()
+                    };
+                    let hk =
+                        kinematic_hessian(&model, &mut data, &mut hess, &q, frame, rf).unwrap().h.clone();
+                    for k in 0..n {
+                        let mut e = vec![0.0; n];
+                        e[k] = 1.0;
+                        let d = (j_at(&moved(&model, &q, &e, h), &mut data)
+                            - j_at(&moved(&model, &q, &e, -h), &mut data))
+                            / (2.0 * h);
+                        close(
+                            hk[k].as_slice(),
+                            d.as_slice(),
+                            tol::FINITE_DIFFERENCE,
+                            &format!("{what}: H_{k}"),
+                        );
+                    }
+                    let jd = frame_jacobian_time_variation(&model, &mut data, &mut jac, &q, &qd, frame, rf)
+                        .unwrap()
+                        .clone();
+                    let d = (j_at(&moved(&model, &q, &qd, h), &mut data)
+                        - j_at(&moved(&model, &q, &qd, -h), &mut data))
+                        / (2.0 * h);
+                    close(jd.as_slice(), d.as_slice(), tol::FINITE_DIFFERENCE, &format!("{what}: J̇"));
+                    let sum = hk.iter().zip(&qd).fold(nalgebra::Matrix6xX::zeros(n), |s, (m, v)| s + m * *v);
+                    close(jd.as_slice(), sum.as_slice(), tol::ALGEBRAIC, &format!("{what}: J̇ = Σ H_k q̇_k"));
+                    if rf != ReferenceFrame::LocalWorldAligned {
+                        let j0 = jac.jacobian.clone();
+                        let a = frame_acceleration(&model, &mut data, &q, &qd, &qdd, frame, rf).unwrap();
+                        let expected =
+                            &j0 * DVector::from_column_slice(&qdd) + &jd * DVector::from_column_slice(&qd);
+                        close(
+                            &a.to_array(),
+                            expected.as_slice(),
+                            tol::ALGEBRAIC,
+                            &format!("{what}: a = J q̈ + J̇ q̇"),
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -7,7 +7,7 @@
 #![allow(unsafe_code)]
 
 use armdyn::Data;
-use armdyn::Friction;
+use armdyn::{Derivatives, Friction, ReferenceFrame};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -85,8 +85,9 @@ fn no_algorithm_allocates_after_data_new() {
 }
 
 /// Models with joints of several degrees of freedom (free-flyer root, spherical, planar):
-/// every algorithm that takes them, the external-force variants and the configuration
-/// operations allocate nothing after `Data::new` either.
+/// every algorithm of the table (the analytical derivatives included), the external-force
+/// variants (their derivatives and hybrid dynamics too), the kinematic Hessian, J̇ and the
+/// configuration operations allocate nothing after `Data::new` either.
 #[test]
 fn no_multi_dof_algorithm_allocates_after_data_new() {
     use armdyn::testing::{random_model, RandomModelOptions};
@@ -97,7 +98,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
             armdyn::spatial::Force::new([0.1, 0.2, 0.3].into(), [1.0, -2.0, 0.5].into());
             model.joints().len()
         ];
-        for name in ALGORITHMS.iter().filter(|a| !a.contains("derivatives")) {
+        for name in ALGORITHMS {
             let mut data = Workspace::new(&model);
             let before = allocations();
             for s in &inputs {
@@ -109,10 +110,49 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
         }
         let mut data = Data::new(&model);
         data.reserve_all().unwrap();
+        let mut derivatives = Derivatives::new(&model);
+        derivatives.reserve_all().unwrap();
+        let frame = armdyn::TaskFrame::of_joint(&model, model.joints().len() - 1).unwrap();
+        let mut hess = armdyn::KinematicHessian::new(&model);
+        let mut jac = armdyn::FrameJacobians::new(&model);
+        let prescribed: Vec<bool> = (0..model.nv()).map(|k| k % 2 == 0).collect();
         let (mut q1, mut dv) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
         let before = allocations();
         for s in &inputs {
             let f = Friction::Full;
+            let d = &mut derivatives;
+            std::hint::black_box(
+                armdyn::rnea_derivatives_with_forces(&model, &mut data, d, &s.q, &s.qd, &s.qdd, &fext, f)
+                    .is_ok(),
+            );
+            std::hint::black_box(
+                armdyn::aba_derivatives_with_forces(&model, &mut data, d, &s.q, &s.qd, &s.tau, &fext, f)
+                    .is_ok(),
+            );
+            std::hint::black_box(
+                armdyn::hybrid_dynamics_with_forces(
+                    &model,
+                    &mut data,
+                    &s.q,
+                    &s.qd,
+                    &s.qdd,
+                    &s.tau,
+                    &prescribed,
+                    &fext,
+                )
+                .is_ok(),
+            );
+            for rf in [ReferenceFrame::World, ReferenceFrame::Local] {
+                std::hint::black_box(
+                    armdyn::kinematic_hessian(&model, &mut data, &mut hess, &s.q, &frame, rf).is_ok(),
+                );
+                std::hint::black_box(
+                    armdyn::frame_jacobian_time_variation(
+                        &model, &mut data, &mut jac, &s.q, &s.qd, &frame, rf,
+                    )
+                    .is_ok(),
+                );
+            }
             std::hint::black_box(
                 armdyn::rnea_with_forces(&model, &mut data, &s.q, &s.qd, &s.qdd, &fext, f).is_ok(),
             );
@@ -126,7 +166,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
         assert_eq!(
             allocations() - before,
             0,
-            "the external forces or the configuration operations allocated on {}",
+            "the external forces, their derivatives, the Hessian or the configuration operations allocated on {}",
             model.name
         );
     }

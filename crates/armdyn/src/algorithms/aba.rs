@@ -352,6 +352,61 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     dispatch!(model, aba_impl::<S, _>(model, data, q, qd, tau, given))
 }
 
+/// Hybrid dynamics under external forces: [`hybrid_dynamics`] with `fext` as in
+/// [`aba_with_forces`] (one spatial force per joint on its body, in its joint frame about its
+/// origin), so that `M q̈ + C q̇ + g − Σ_j J_jᵀ f_j = τ` holds for both the prescribed and the
+/// other dofs. Pass 1 takes the forces off the bias forces, `p^A_i = v_i ×* I_i v_i − f_ext,i`;
+/// the other passes are [`hybrid_dynamics`]'s. With nothing prescribed it is
+/// [`aba_with_forces`] without friction; with everything prescribed, [`crate::rnea_with_forces`].
+/// Stored in `data.qdd` and `data.tau`; allocates nothing.
+///
+/// # Errors
+/// As [`hybrid_dynamics`]; `fext` of another length than the number of joints, or not finite.
+#[allow(clippy::too_many_arguments)]
+pub fn hybrid_dynamics_with_forces<'d, S: Real>(
+    model: &Model,
+    data: &'d mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    tau: &[S],
+    prescribed: &[bool],
+    fext: &[Force<S>],
+) -> Result<(&'d DVector<S>, &'d DVector<S>), AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
+    model.check_len("prescribed", prescribed.len())?;
+    super::rnea::check_forces(model, fext)?;
+    let n = model.nv();
+    let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
+    let given = |i: usize| prescribed[i].then(|| qdd[i]);
+    dispatch!(model, hybrid_forces_impl::<S, _>(model, data, q, qd, tau, fext, given))?;
+    for k in (0..n).filter(|k| !prescribed[*k]) {
+        data.tau[k] = tau[k];
+    }
+    Ok((&data.qdd, &data.tau))
+}
+
+/// [`hybrid_dynamics_with_forces`]'s passes: [`aba_impl`]'s with the external forces in the
+/// bias forces.
+fn hybrid_forces_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    fext: &[Force<S>],
+    prescribed: P,
+) -> Result<(), AlgorithmError> {
+    aba_velocity_pass::<S, T>(model, data, q, qd);
+    for (j, f) in fext.iter().enumerate() {
+        let b = model.body_dof(j);
+        data.p_a[b] = data.p_a[b] - super::rnea::external_force(model, b, f);
+    }
+    aba_articulated_pass::<S, T, _>(model, data, tau, &prescribed)?;
+    aba_acceleration_pass::<S, T, _>(model, data, tau, &prescribed);
+    Ok(())
+}
+
 /// Solves `M x = b` in place with the articulated-body factorisation that the last [`aba`] call
 /// on `data` left behind (`I^A_i`, `U_i`, `D_i` and the joint transforms depend on q only):
 /// ABA's bias and acceleration passes with q̇ = 0, no gravity and τ = b.

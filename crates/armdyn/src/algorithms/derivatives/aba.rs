@@ -5,10 +5,11 @@
 //! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`.
 
 use crate::algorithms::cholesky::cholesky_solve_in_place;
-use crate::algorithms::rnea::friction_unchecked;
+use crate::algorithms::rnea::{check_forces, friction_unchecked};
 use crate::data::Data;
 use crate::error::AlgorithmError;
 use crate::model::Model;
+use crate::spatial::Force;
 use crate::Friction;
 use nalgebra::DMatrix;
 
@@ -35,7 +36,9 @@ use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_mat
 /// derivative for q̇ ≠ 0; at q̇ = 0 the jump has none, and zero is used). Results (nv × nv,
 /// row i = acceleration i, column k = coordinate k) in `derivatives.dqdd_dq`, `.dqdd_dqd`,
 /// `.minv`, returned by name; q̈ in `data.qdd`; also fills `dtau_dq`, `dtau_dqd`,
-/// `data.mass_matrix` and `data.chol`. Allocates nothing after the first call.
+/// `data.mass_matrix` and `data.chol`. `q` has length nq, `qd` and `tau` nv; derivatives in q
+/// are in the tangent space (as [`super::rnea::rnea_derivatives`]'s, on multi-dof models too).
+/// Allocates nothing after the first call.
 ///
 /// # Errors
 /// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint;
@@ -63,19 +66,67 @@ pub fn aba_derivatives<'w>(
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
-    model.require_one_axis("the analytical derivatives")?;
+    aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, None)
+}
+
+/// Computes the derivatives of the forward dynamics under external forces,
+/// `q̈ = M⁻¹ (τ − C q̇ − g − τ_f + Σ_j J_jᵀ f_j)` ([`crate::aba_with_forces`]), with respect to
+/// q, q̇ and τ: Pinocchio's `computeABADerivatives(model, data, q, v, tau, fext)`.
+///
+/// ```text
+/// q̈ as aba_with_forces;  ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇,  ∂q̈/∂τ = M⁻¹
+/// ```
+///
+/// with ∂τ/∂q, ∂τ/∂q̇ those of [`super::rnea::rnea_derivatives_with_forces`] at (q, q̇, q̈) (the
+/// forces are constant in their joint frames and turn with the bodies). Results as
+/// [`aba_derivatives`]. Allocates nothing after the first call.
+///
+/// # Errors
+/// As [`aba_derivatives`]; `fext` of another length than the number of joints, or not finite.
+#[doc(alias = "computeABADerivatives")]
+#[allow(clippy::too_many_arguments)]
+pub fn aba_derivatives_with_forces<'w>(
+    model: &Model,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    fext: &[Force],
+    friction: Friction,
+) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    check_forces(model, fext)?;
+    aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, Some(fext))
+}
+
+/// [`aba_derivatives`] (with `fext`: [`aba_derivatives_with_forces`]) on checked inputs.
+#[allow(clippy::too_many_arguments)]
+fn aba_derivatives_unchecked<'w>(
+    model: &Model,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    friction: Friction,
+    fext: Option<&[Force]>,
+) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
     derivatives.reserve_forward(model.nv())?;
     let d = derivatives;
     let n = model.nv();
-    // the passes at q̈ = 0: the bias C q̇ + g in data.tau, M
+    // the passes at q̈ = 0: the bias C q̇ + g (− Σ Jᵀ f_ext) in data.tau, M
     friction_unchecked(model, data, qd, friction);
-    passes(model, data, d, q, qd, None, true);
+    passes(model, data, d, q, qd, None, true, fext);
     fill_mass_matrix(model, data, d);
     // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
     factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
-        AlgorithmError::SingularMassMatrix { joint: model.joints()[k].name.clone(), pivot }
+        AlgorithmError::SingularMassMatrix {
+            joint: model.joints()[model.joint_of_dof(k)].name.clone(),
+            pivot,
+        }
     })?;
     let mut qdd = std::mem::take(&mut data.qdd);
     for k in 0..n {

@@ -10,7 +10,9 @@ use crate::model::Model;
 use crate::spatial::{Force, Motion, Vec3};
 use nalgebra::DMatrix;
 
+use super::rnea::{turns, world_subspace};
 use super::Derivatives;
+use crate::algorithms::topology::{angles, placement, Multi, Topology, Tree};
 
 /// Computes the derivative of the gravity torque, `∂g/∂q` (nv × nv).
 ///
@@ -26,7 +28,9 @@ use super::Derivatives;
 /// ∂g_i/∂q_k = α_k·(0; u_i)  (k ancestor of i or i),   S_i·Γ_k  (k descendant of i),   else 0
 /// ```
 ///
-/// The equations of [`super::rnea::rnea_derivatives`] with v = 0, q̈ = 0 (ψ = 0, İ = 0).
+/// The equations of [`super::rnea::rnea_derivatives`] with v = 0, q̈ = 0 (ψ = 0, İ = 0); on a
+/// multi-dof model "k ancestor of i or i" counts every dof of i's own joint, and ∂/∂q is in the
+/// tangent space.
 /// Pinocchio `computeGeneralizedGravityDerivatives`. Stored in `derivatives.dg_dq` (row i =
 /// torque i, column k = coordinate k); g itself in `data.gravity_torque`. Allocates nothing
 /// after the first call.
@@ -52,7 +56,6 @@ pub fn gravity_derivatives<'w>(
     q: &[f64],
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
     model.check_state(q, &[])?;
-    model.require_one_axis("the analytical derivatives")?;
     reserve_square(&mut derivatives.dg_dq, model.nv(), "∂g/∂q")?;
     gravity_derivatives_unchecked(model, data, derivatives, q);
     Ok(&derivatives.dg_dq)
@@ -60,18 +63,25 @@ pub fn gravity_derivatives<'w>(
 
 /// [`gravity_derivatives`] on a checked q, its result reserved.
 pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, d: &mut Derivatives, q: &[f64]) {
+    if model.one_axis {
+        gravity_impl::<Tree>(model, data, d, q);
+    } else {
+        gravity_impl::<Multi>(model, data, d, q);
+    }
+}
+
+/// [`gravity_derivatives_unchecked`] over a [`Topology`] (at rest every body accelerates with
+/// a_0, so α_k needs no parent; on a multi-dof model "k ancestor of i or i" reads "k's joint is
+/// an ancestor of i or i's own joint", see [`turns`]).
+#[inline(always)]
+fn gravity_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut Derivatives, q: &[f64]) {
     let n = model.nv();
     let g = model.gravity();
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
+    angles::<f64, T>(model, data, q);
     for i in 0..n {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
+        let x = placement::<f64, T>(model, data, q, i);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
-        let axis: Vec3 = o.rot.column(2).into();
-        let s = if model.jm[i].prismatic {
-            Motion { w: Vec3::zeros(), v: axis }
-        } else {
-            Motion { w: axis, v: o.trans.cross(&axis) }
-        };
+        let s = world_subspace(model.jm[i].prismatic, &o);
         // α_i = a_0 × S_i = (0; −g × ω_i)
         d.alpha[i] = Motion { w: Vec3::zeros(), v: s.w.cross(&g) };
         // body mass and world first moment h = R h_body + m t
@@ -100,7 +110,7 @@ pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, d: &
     for k in 0..n {
         let (alpha_k, gamma_k) = (d.alpha[k].v, d.gamma[k]);
         for i in 0..n {
-            dg[(i, k)] = if model.is_ancestor(k, i) {
+            dg[(i, k)] = if turns::<T>(model, k, i) {
                 alpha_k.dot(&d.u[i].f)
             } else if model.is_ancestor(i, k) {
                 data.o_s[i].dot(&gamma_k)

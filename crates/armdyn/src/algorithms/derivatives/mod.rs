@@ -7,9 +7,17 @@
 //! in the world frame, where a change of q_k turns everything beyond joint k about the world
 //! axis S_k (see [`rnea::rnea_derivatives`] for the equations).
 //!
-//! Every matrix is nv × nv, row i = output joint i, column k = input joint k, model joint order.
-//! Derivatives with respect to q are with respect to the joint coordinates themselves (one angle
-//! per continuous joint). Results are stored in a [`Derivatives`] workspace of their own (made
+//! Every matrix is nv × nv, row i = output velocity index i, column k = input velocity index k,
+//! model joint order. Derivatives with respect to q are in the tangent space, as Pinocchio's:
+//! column k is `d/dε f(q ⊕ ε e_k)` at ε = 0 ([`crate::Model::integrate`]); on one-axis models that
+//! is the derivative in the joint coordinates themselves (one angle per continuous joint).
+//!
+//! Joints of several dofs (spherical, free-flyer, planar) run through the same per-dof
+//! equations with two differences, both because every dof of such a joint is attached to the
+//! child body: a tangent motion of any of its dofs turns all of its axes (`∂S_j/∂q_k = S_k × S_j`
+//! for k in j's joint, after j too, not only for strict ancestors), so the same-joint block takes
+//! the "k ⪯ i" entries; and ψ_k, α_k take the joint parent's v_λ, a_λ, while ∂a/∂q̇_k takes
+//! `χ_k = (v_λ + v) × S_k` (2 ψ_k for a one-axis joint) with the body's velocity v. Results are stored in a [`Derivatives`] workspace of their own (made
 //! once with [`Derivatives::new`], beside the model's [`crate::Data`]), and the functions return
 //! them by name ([`InverseDynamicsDerivatives`], [`ForwardDynamicsDerivatives`]).
 
@@ -67,7 +75,7 @@ pub struct Derivatives {
     pub minv: DMatrix<f64>,
     /// ∂g/∂q (gravity_derivatives).
     pub dg_dq: DMatrix<f64>,
-    // Per joint, world frame, about the world origin (see rnea.rs for the symbols).
+    // Per dof, world frame, about the world origin (see rnea.rs for the symbols).
     /// Body velocities v_i.
     pub(crate) v: Vec<Motion>,
     /// Body accelerations a_i (gravity as the base acceleration).
@@ -76,6 +84,9 @@ pub struct Derivatives {
     pub(crate) psi: Vec<Motion>,
     /// α_k = a_λ(k) × S_k + v_λ(k) × ψ_k (= S̈_k).
     pub(crate) alpha: Vec<Motion>,
+    /// χ_k = (v_λ(k) + v_k) × S_k, ∂a/∂q̇_k − S_k × v (multi-dof models only; 2 ψ_k for a
+    /// one-axis joint).
+    pub(crate) chi: Vec<Motion>,
     /// Body inertias I_i in the world.
     pub(crate) o_i: Vec<Inertia>,
     /// Composite inertias I^c_i.
@@ -112,6 +123,7 @@ impl Derivatives {
             a: vec![Motion::zero(); n],
             psi: vec![Motion::zero(); n],
             alpha: vec![Motion::zero(); n],
+            chi: vec![Motion::zero(); n],
             o_i: vec![Inertia::zero(); n],
             i_c: vec![Inertia::zero(); n],
             di_c: vec![Inertia::zero(); n],
@@ -167,7 +179,7 @@ impl Derivatives {
         ] {
             x.fill(nan);
         }
-        for x in [&mut self.v, &mut self.a, &mut self.psi, &mut self.alpha] {
+        for x in [&mut self.v, &mut self.a, &mut self.psi, &mut self.alpha, &mut self.chi] {
             x.fill(m);
         }
         for x in [&mut self.o_i, &mut self.i_c, &mut self.di_c] {

@@ -6,10 +6,12 @@
 //! every torque of that subtree unchanged except through the motion of k's parent: what remains
 //! are the rates ψ_k = Ṡ_k and α_k = S̈_k of the axis.
 
+use crate::algorithms::rnea::{check_forces, external_force};
+use crate::algorithms::topology::{angles, placement, Multi, Topology, Tree};
 use crate::data::Data;
 use crate::error::AlgorithmError;
 use crate::model::Model;
-use crate::spatial::{skew, Inertia, Mat3, Motion, Vec3};
+use crate::spatial::{skew, Force, Inertia, Mat3, Motion, Se3, Vec3};
 use crate::Friction;
 use nalgebra::DMatrix;
 
@@ -37,6 +39,13 @@ use super::{Derivatives, InverseDynamicsDerivatives};
 /// and 0 for joints on different branches.
 /// ```
 ///
+/// On a model with joints of several dofs the rows and columns are velocity indices (dofs) and
+/// derivatives in q are in the tangent space (`q ⊕ ε e_k`, [`Model::integrate`]). Every dof of
+/// a joint is attached to its child body: the joint's dofs share v = v_λ + Σ S_m q̇_m and
+/// a = a_λ + Σ (S_m q̈_m + ψ_m q̇_m), ψ_k and α_k take the joint's parent v_λ, a_λ, "k ⪯ i"
+/// holds for every k of i's own joint (those after i too: `∂S_i/∂q_k = S_k × S_i`), and in ∂τ/∂q̇
+/// `2 ψ_k` becomes `χ_k = (v_λ + v) × S_k`; Λ_k = I^c_k χ_k + İ^c_k S_k + S_k ×* H^c_k.
+///
 /// Derivation: ∂S_i/∂q_k = S_k × S_i, ∂v_i/∂q_k = S_k × v_i + ψ_k and
 /// ∂a_i/∂q_k = S_k × a_i + α_k + ψ_k × v_i for k ⪯ i; the terms S_k × (·) turn the subtree
 /// rigidly and cancel in τ_i = S_iᵀ F_i when k ⪯ i; for k ≻ i they leave S_k ×* F_k. Likewise
@@ -45,13 +54,14 @@ use super::{Derivatives, InverseDynamicsDerivatives};
 /// Carpentier & Mansard (RSS 2018), Pinocchio `computeRNEADerivatives` (which also returns M).
 /// With friction (`friction` ≠ `None`), viscous friction adds B = diag(b) to ∂τ/∂q̇; the
 /// Coulomb term τ_c(q̇) is piecewise constant in q̇ (its derivative is zero for q̇ ≠ 0 and does
-/// not exist at q̇ = 0, where zero is returned too); ∂τ/∂q̈ = M. `q`, `qd`, `qdd` have length
-/// nv. Results (nv × nv, row i = torque i, column k = coordinate k): ∂τ/∂q in
+/// not exist at q̇ = 0, where zero is returned too); ∂τ/∂q̈ = M. `q` has length nq, `qd`,
+/// `qdd` length nv. Results (nv × nv, row i = torque i, column k = coordinate k): ∂τ/∂q in
 /// `derivatives.dtau_dq`, ∂τ/∂q̇ in `derivatives.dtau_dqd` (returned by name), M in
 /// `data.mass_matrix` and the rigid-body τ in `data.tau`. Allocates nothing after the first call.
 ///
 /// # Errors
-/// [`AlgorithmError::Dimension`] or [`AlgorithmError::NonFinite`] naming the argument;
+/// [`AlgorithmError::Dimension`], [`AlgorithmError::ConfigurationDimension`],
+/// [`AlgorithmError::NonFinite`] or [`AlgorithmError::NotUnit`] naming the argument (and joint);
 /// [`AlgorithmError::Memory`] when the first call cannot allocate the results.
 ///
 /// ```
@@ -77,10 +87,58 @@ pub fn rnea_derivatives<'w>(
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    model.require_one_axis("the analytical derivatives")?;
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv())?;
-    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true);
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, None);
+    add_viscous(model, &mut derivatives.dtau_dqd, friction);
+    Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
+}
+
+/// Computes the derivatives of the inverse dynamics under external forces,
+/// `τ = M q̈ + C q̇ + g + τ_f − Σ_j J_jᵀ f_j` ([`crate::rnea_with_forces`]), with respect to q
+/// and q̇: Pinocchio's `computeRNEADerivatives(model, data, q, v, a, fext)`.
+///
+/// `fext[j]` is the spatial force on joint j's body, in joint j's frame about its origin, and
+/// constant there: it turns with the body. In the world frame it enters the body force,
+/// `f_b = I_b a_b + v_b ×* I_b v_b − ⁰X*_b f_ext,b`, and from there every term of
+/// [`rnea_derivatives`] that reads F (the rigid turn `S_k ×* F_k` in Γ_k carries its
+/// derivative); ∂τ/∂q̇ does not change. Results as [`rnea_derivatives`] (τ with the forces in
+/// `data.tau`). Allocates nothing after the first call.
+///
+/// # Errors
+/// As [`rnea_derivatives`]; `fext` of another length than the number of joints, or not finite.
+///
+/// ```
+/// use armdyn::{builtin, spatial::{Force, Vec3}, Data, Derivatives, Friction};
+/// use armdyn::{rnea_derivatives, rnea_derivatives_with_forces};
+/// let model = builtin::planar2(&Default::default()).unwrap();
+/// let (mut data, mut derivatives) = (Data::new(&model), Derivatives::new(&model));
+/// let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.2]);
+/// // no force: the derivatives of rnea
+/// let none = [Force::zero(); 2];
+/// let d = rnea_derivatives_with_forces(&model, &mut data, &mut derivatives, &q, &qd, &qdd, &none, Friction::None)
+///     .unwrap();
+/// let (dq, dv) = (d.dtau_dq.clone(), d.dtau_dqd.clone());
+/// let d = rnea_derivatives(&model, &mut data, &mut derivatives, &q, &qd, &qdd, Friction::None).unwrap();
+/// assert!((&dq - d.dtau_dq).amax() < 1e-12 && (&dv - d.dtau_dqd).amax() < 1e-12);
+/// ```
+#[doc(alias = "computeRNEADerivatives")]
+#[allow(clippy::too_many_arguments)]
+pub fn rnea_derivatives_with_forces<'w>(
+    model: &Model,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    fext: &[Force],
+    friction: Friction,
+) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    check_forces(model, fext)?;
+    data.reserve_mass_matrix()?;
+    derivatives.reserve_inverse(model.nv())?;
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, Some(fext));
     add_viscous(model, &mut derivatives.dtau_dqd, friction);
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
@@ -106,18 +164,19 @@ pub fn coriolis_derivatives<'w>(
     qd: &[f64],
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    model.require_one_axis("the analytical derivatives")?;
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv())?;
-    rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false);
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false, None);
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
 
-/// Adds the viscous coefficients to the diagonal of ∂τ/∂q̇ (nothing for `Friction::None`).
+/// Adds the viscous coefficients to the diagonal of ∂τ/∂q̇ (nothing for `Friction::None`); a
+/// multi-dof joint's coefficient applies to each of its dofs, as in [`crate::friction_torque`].
 pub(crate) fn add_viscous(model: &Model, dtau_dqd: &mut DMatrix<f64>, friction: Friction) {
     if friction != Friction::None {
-        for (k, j) in model.joints().iter().enumerate() {
-            dtau_dqd[(k, k)] += j.damping;
+        let joints = model.joints();
+        for k in 0..model.nv() {
+            dtau_dqd[(k, k)] += joints[model.dof_joint[k]].damping;
         }
     }
 }
@@ -133,7 +192,8 @@ fn inertia_rate(i: &Inertia, v: &Motion) -> Inertia {
     Inertia { mass: 0.0, h: v.w.cross(&h) + v.v * i.mass, i_o }
 }
 
-/// The passes of [`rnea_derivatives`]. `qdd = None`: q̈ = 0; `gravity = false`: a_0 = 0.
+/// The passes of [`rnea_derivatives`]. `qdd = None`: q̈ = 0; `gravity = false`: a_0 = 0;
+/// `fext`: external forces on the bodies (checked).
 pub(crate) fn rnea_derivatives_unchecked(
     model: &Model,
     data: &mut Data,
@@ -142,14 +202,50 @@ pub(crate) fn rnea_derivatives_unchecked(
     qd: &[f64],
     qdd: Option<&[f64]>,
     gravity: bool,
+    fext: Option<&[Force]>,
 ) {
-    passes(model, data, d, q, qd, qdd, gravity);
+    passes(model, data, d, q, qd, qdd, gravity, fext);
     fill_mass_matrix(model, data, d);
     fill_derivatives(model, data, d);
 }
 
-/// The forward and backward passes: everything per joint that the entries need, τ in
-/// `data.tau` (with q̈ = 0: the bias C q̇ + g).
+/// The number of dofs of the joint whose first dof is `i` (1 on a one-axis model).
+#[inline(always)]
+pub(crate) fn joint_width<T: Topology>(model: &Model, i: usize) -> usize {
+    if T::MULTI {
+        model.joints()[model.dof_joint[i]].kind.nv()
+    } else {
+        1
+    }
+}
+
+/// Whether a tangent motion of dof `k` turns dof `i` (its axis and its body): k's joint is an
+/// ancestor of i's or is i's own joint. On a one-axis model `Model::is_ancestor(k, i)`; on a
+/// multi-dof model every dof of a joint moves the child body, so all dofs of the joint count,
+/// those after `i` included.
+#[inline(always)]
+pub(crate) fn turns<T: Topology>(model: &Model, k: usize, i: usize) -> bool {
+    if T::MULTI {
+        model.is_ancestor(model.joints()[model.dof_joint[k]].idx_v, i)
+    } else {
+        model.is_ancestor(k, i)
+    }
+}
+
+/// The world motion subspace of a dof whose internal frame is at `o` (its z axis).
+#[inline(always)]
+pub(crate) fn world_subspace(prismatic: bool, o: &Se3) -> Motion {
+    let axis: Vec3 = o.rot.column(2).into();
+    if prismatic {
+        Motion { w: Vec3::zeros(), v: axis }
+    } else {
+        Motion { w: axis, v: o.trans.cross(&axis) }
+    }
+}
+
+/// The forward and backward passes: everything per dof that the entries need, τ in
+/// `data.tau` (with q̈ = 0: the bias C q̇ + g; with `fext`, minus Σ Jᵀ f_ext).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn passes(
     model: &Model,
     data: &mut Data,
@@ -158,46 +254,96 @@ pub(crate) fn passes(
     qd: &[f64],
     qdd: Option<&[f64]>,
     gravity: bool,
+    fext: Option<&[Force]>,
+) {
+    if model.one_axis {
+        passes_impl::<Tree>(model, data, d, q, qd, qdd, gravity, fext);
+    } else {
+        passes_impl::<Multi>(model, data, d, q, qd, qdd, gravity, fext);
+    }
+}
+
+/// [`passes`] over a [`Topology`]: [`Tree`] for one-axis models (chains included), [`Multi`]
+/// where a joint's dofs go together. The forward pass takes one joint at a time (its nv_j dofs):
+/// every dof of a joint is attached to the child body, so ψ_k, α_k use the joint's parent
+/// v_λ, a_λ, and the body moves with the whole joint velocity
+///
+/// ```text
+/// v = v_λ + Σ_k S_k q̇_k,   a = a_λ + Σ_k (S_k q̈_k + ψ_k q̇_k)   (k over the joint's dofs)
+/// ```
+///
+/// (the cross terms `q̇_m q̇_k S_m × S_k` of `Σ_k v × S_k q̇_k` cancel pairwise).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn passes_impl<T: Topology>(
+    model: &Model,
+    data: &mut Data,
+    d: &mut Derivatives,
+    q: &[f64],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    gravity: bool,
+    fext: Option<&[Force]>,
 ) {
     let n = model.nv();
     let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
-    crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
-    for i in 0..n {
-        let x = model.jm[i].calc(q[i], data.sin_q[i], data.cos_q[i]);
-        let parent = model.parent[i];
-        let o = x.compose_onto(parent.map(|p| &data.o_m_i[p]));
-        let axis: Vec3 = o.rot.column(2).into();
-        let s = if model.jm[i].prismatic {
-            Motion { w: Vec3::zeros(), v: axis }
-        } else {
-            Motion { w: axis, v: o.trans.cross(&axis) }
-        };
-        let (v_p, a_p) = match parent {
+    angles::<f64, T>(model, data, q);
+    let mut i = 0;
+    while i < n {
+        let width = joint_width::<T>(model, i);
+        let joint = i..i + width;
+        // poses and world subspaces of the joint's dofs
+        for k in joint.clone() {
+            let x = placement::<f64, T>(model, data, q, k);
+            let o = x.compose_onto(model.parent[k].map(|p| &data.o_m_i[p]));
+            data.o_s[k] = world_subspace(model.jm[k].prismatic, &o);
+            data.o_m_i[k] = o;
+        }
+        let (v_p, a_p) = match model.parent[i] {
             Some(p) => (d.v[p], d.a[p]),
             None => (Motion::zero(), a0),
         };
-        // ψ_i = v_λ × S_i,  α_i = a_λ × S_i + v_λ × ψ_i
-        let psi = v_p.cross_motion(&s);
-        d.alpha[i] = a_p.cross_motion(&s) + v_p.cross_motion(&psi);
-        // v_i = v_λ + S_i q̇_i,  a_i = a_λ + S_i q̈_i + ψ_i q̇_i
-        let v = v_p + s * qd[i];
-        let mut a = a_p + psi * qd[i];
-        if let Some(qdd) = qdd {
-            a = a + s * qdd[i];
+        let (mut v, mut a) = (v_p, a_p);
+        for k in joint.clone() {
+            let s = data.o_s[k];
+            // ψ_k = v_λ × S_k,  α_k = a_λ × S_k + v_λ × ψ_k
+            let psi = v_p.cross_motion(&s);
+            d.alpha[k] = a_p.cross_motion(&s) + v_p.cross_motion(&psi);
+            d.psi[k] = psi;
+            // v = v_λ + Σ S_k q̇_k,  a = a_λ + Σ (S_k q̈_k + ψ_k q̇_k)
+            v = v + s * qd[k];
+            a = a + psi * qd[k];
+            if let Some(qdd) = qdd {
+                a = a + s * qdd[k];
+            }
         }
-        // I_i in the world; h_i = I_i v_i; f_i = I_i a_i + v_i ×* h_i; İ_i
-        let inertia = model.inertia[i].transformed(&o);
-        let h = inertia.mul_motion(&v);
-        d.f_c[i] = inertia.mul_motion(&a) + v.cross_force(&h);
-        d.h_c[i] = h;
-        d.di_c[i] = inertia_rate(&inertia, &v);
-        d.o_i[i] = inertia;
-        d.i_c[i] = inertia;
-        d.psi[i] = psi;
-        d.v[i] = v;
-        d.a[i] = a;
-        data.o_s[i] = s;
-        data.o_m_i[i] = o;
+        if T::MULTI {
+            // χ_k = ∂a/∂q̇_k − S_k × v = (v_λ + v) × S_k (2 ψ_k for a one-axis joint)
+            let both = v_p + v;
+            for k in joint.clone() {
+                d.chi[k] = both.cross_motion(&data.o_s[k]);
+            }
+        }
+        for k in joint {
+            // I_k in the world; h_k = I_k v; f_k = I_k a + v ×* h_k; İ_k
+            let inertia = model.inertia[k].transformed(&data.o_m_i[k]);
+            let h = inertia.mul_motion(&v);
+            d.f_c[k] = inertia.mul_motion(&a) + v.cross_force(&h);
+            d.h_c[k] = h;
+            d.di_c[k] = inertia_rate(&inertia, &v);
+            d.o_i[k] = inertia;
+            d.i_c[k] = inertia;
+            d.v[k] = v;
+            d.a[k] = a;
+        }
+        i += width;
+    }
+    if let Some(fext) = fext {
+        // f_b −= ⁰X*_b f_ext (the force in the world, about the origin)
+        for (j, f) in fext.iter().enumerate() {
+            let b = model.body_dof(j);
+            d.f_c[b] = d.f_c[b] - data.o_m_i[b].act_force(&external_force(model, b, f));
+        }
     }
     for i in (0..n).rev() {
         let s = data.o_s[i];
@@ -210,10 +356,14 @@ pub(crate) fn passes(
         let s_h = s.cross_force(&h_c);
         let di_s = di_c.mul_motion(&s);
         d.w[i] = di_s - s_h;
-        // Γ_i = I^c α + İ^c ψ + ψ ×* H^c + S ×* F,  Λ_i = 2 I^c ψ + İ^c S + S ×* H^c
+        // Γ_i = I^c α + İ^c ψ + ψ ×* H^c + S ×* F,  Λ_i = I^c χ + İ^c S + S ×* H^c (χ = 2ψ one-axis)
         d.gamma[i] =
             i_c.mul_motion(&alpha) + di_c.mul_motion(&psi) + psi.cross_force(&h_c) + s.cross_force(&f_c);
-        d.lambda[i] = i_c.mul_motion(&psi) * 2.0 + di_s + s_h;
+        d.lambda[i] = if T::MULTI {
+            i_c.mul_motion(&d.chi[i]) + di_s + s_h
+        } else {
+            i_c.mul_motion(&psi) * 2.0 + di_s + s_h
+        };
         if let Some(p) = model.parent[i] {
             d.i_c[p] += i_c;
             d.di_c[p] += di_c;
@@ -224,23 +374,40 @@ pub(crate) fn passes(
 }
 
 /// Adds what an acceleration `qdd` changes in [`passes`] run with q̈ = 0 (all of it is linear
-/// in q̈): `Δa_i = Δa_λ + S_i q̈_i`, `Δα_i = Δa_λ × S_i`, `ΔF_i = Σ_subtree I_j Δa_j`,
+/// in q̈): `Δa = Δa_λ + Σ_k S_k q̈_k` per joint, `Δα_k = Δa_λ × S_k`, `ΔF_i = Σ_subtree I_j Δa_j`,
 /// `ΔΓ_i = I^c_i Δα_i + S_i ×* ΔF_i`, `Δτ_i = S_i·ΔF_i + armature_i q̈_i`.
 pub(crate) fn add_acceleration(model: &Model, data: &mut Data, d: &mut Derivatives, qdd: &[f64]) {
+    if model.one_axis {
+        add_acceleration_impl::<Tree>(model, data, d, qdd);
+    } else {
+        add_acceleration_impl::<Multi>(model, data, d, qdd);
+    }
+}
+
+#[inline(always)]
+fn add_acceleration_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut Derivatives, qdd: &[f64]) {
     let n = model.nv();
     // (the passes' v, a and F are not needed any more: they hold Δa, Δα and ΔF here)
-    for i in 0..n {
-        let s = data.o_s[i];
+    let mut i = 0;
+    while i < n {
+        let width = joint_width::<T>(model, i);
         let da_p = match model.parent[i] {
             Some(p) => d.v[p],
             None => Motion::zero(),
         };
-        let da = da_p + s * qdd[i];
-        let dalpha = da_p.cross_motion(&s);
-        d.alpha[i] = d.alpha[i] + dalpha;
-        d.a[i] = dalpha;
-        d.f_c[i] = d.o_i[i].mul_motion(&da);
-        d.v[i] = da;
+        let mut da = da_p;
+        for k in i..i + width {
+            let s = data.o_s[k];
+            da = da + s * qdd[k];
+            let dalpha = da_p.cross_motion(&s);
+            d.alpha[k] = d.alpha[k] + dalpha;
+            d.a[k] = dalpha;
+        }
+        for k in i..i + width {
+            d.f_c[k] = d.o_i[k].mul_motion(&da);
+            d.v[k] = da;
+        }
+        i += width;
     }
     for i in (0..n).rev() {
         let s = data.o_s[i];
@@ -274,19 +441,31 @@ pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data, d: &Derivatives) 
     }
 }
 
-/// `dtau_dq`, `dtau_dqd` from the per-joint quantities of [`passes`] (the table of
-/// [`rnea_derivatives`]).
+/// `dtau_dq`, `dtau_dqd` from the per-dof quantities of [`passes`] (the table of
+/// [`rnea_derivatives`]; on a multi-dof model "k ⪯ i" reads "k's joint is an ancestor of i or
+/// i's own joint", and 2ψ_k in ∂τ/∂q̇ is χ_k).
 pub(crate) fn fill_derivatives(model: &Model, data: &Data, d: &mut Derivatives) {
+    if model.one_axis {
+        fill_derivatives_impl::<Tree>(model, data, d);
+    } else {
+        fill_derivatives_impl::<Multi>(model, data, d);
+    }
+}
+
+#[inline(always)]
+fn fill_derivatives_impl<T: Topology>(model: &Model, data: &Data, d: &mut Derivatives) {
     let n = model.nv();
     let (dq, dv) = (d.dtau_dq.as_mut_slice(), d.dtau_dqd.as_mut_slice());
     for k in 0..n {
         let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);
         let (gamma_k, lambda_k) = (d.gamma[k], d.lambda[k]);
+        let chi_k = if T::MULTI { d.chi[k] } else { Motion::zero() };
         let (cq, cv) = (&mut dq[k * n..(k + 1) * n], &mut dv[k * n..(k + 1) * n]);
         for i in 0..n {
-            (cq[i], cv[i]) = if model.is_ancestor(k, i) {
+            (cq[i], cv[i]) = if turns::<T>(model, k, i) {
                 let (u, w) = (&d.u[i], &d.w[i]);
-                (alpha_k.dot(u) + psi_k.dot(w), 2.0 * psi_k.dot(u) + s_k.dot(w))
+                let velocity = if T::MULTI { chi_k.dot(u) } else { 2.0 * psi_k.dot(u) };
+                (alpha_k.dot(u) + psi_k.dot(w), velocity + s_k.dot(w))
             } else if model.is_ancestor(i, k) {
                 let s_i = &data.o_s[i];
                 (s_i.dot(&gamma_k), s_i.dot(&lambda_k))
