@@ -12,6 +12,13 @@
 #   N, REPS      states per repetition and repetitions per round (default 100000, 5), both sides
 #   ROUNDS       rounds; each runs, model by model, Pinocchio then armdyn (default 1)
 #   MODELS       Pinocchio robots (default "panda ur5 kinova double_pendulum")
+#   FLOATING_MODELS   floating-base robots on a free-flyer root (default "solo12 b1-z1", "" for
+#                none): the URDFs of crates/armdyn/tests/data/pinocchio-floating/urdf/, Pinocchio's
+#                side by buildModelFromUrdf(file, JointModelFreeFlyer()) (scripts/pinocchio_peer/
+#                export_floating.py), armdyn's on the same URDF with a `floating` joint
+#                `root_joint` from a `world` link written in (into $OUT/urdf/)
+#   FLOATING_ALGS   the algorithms timed on them, both sides (default rnea,crba,coriolis,gravity,
+#                bias,aba: armdyn's derivatives refuse floating bases on this branch)
 #   PIN_ALGS, ARMDYN_ALGS   the algorithms timed (default: the six of the table, forward_kinematics
 #                and the derivatives rnea_derivatives, aba_derivatives, gravity_derivatives; the
 #                task-space opt-ins osim_inverse, classical_acceleration, jacobian_time_variation
@@ -22,6 +29,10 @@
 #                valgrind cannot run AVX-512; built on first use); CG_MODELS (default panda),
 #                CG_ALGS (default "rnea crba aba"), CG_N (default 2000)
 #   OUT          output folder (default target/compare_pinocchio): raw outputs and table.md
+#
+# Pinocchio's side of the floating-base robots needs FreeFlyer joints in the peer's model text
+# format, which ../shared/peer/bench_pin.cpp does not read: scripts/pinocchio_peer/bench_pin.cpp
+# is the peer's file with them (the peer is rebuilt when its copy differs).
 #
 # armdyn runs on the same URDFs when its loader can read them. Otherwise (loader not merged yet)
 # each robot is replaced by a stand-in of the same size (random:7 for the Panda, random:6 for the
@@ -35,6 +46,10 @@ N=${N:-100000}
 REPS=${REPS:-5}
 ROUNDS=${ROUNDS:-1}
 MODELS=${MODELS:-"panda ur5 kinova double_pendulum"}
+FLOATING_MODELS=${FLOATING_MODELS-"solo12 b1-z1"}
+FLOATING_ALGS=${FLOATING_ALGS:-rnea,crba,coriolis,gravity,bias,aba}
+FLOATING_URDF=$ROOT/crates/armdyn/tests/data/pinocchio-floating/urdf
+OVERLAY=$ROOT/scripts/pinocchio_peer
 OUT=${OUT:-$ROOT/target/compare_pinocchio}
 CALLGRIND=${CALLGRIND:-0}
 CG_MODELS=${CG_MODELS:-panda}
@@ -47,11 +62,17 @@ say() { echo "== $*" >&2; }
 
 # --- Pinocchio ------------------------------------------------------------------------------
 PIN="$PEER_DIR/build/bench_pin_native32"
+if [ -d "$PEER_DIR" ] && ! cmp -s "$OVERLAY/bench_pin.cpp" "$PEER_DIR/bench_pin.cpp"; then
+  say "$PEER_DIR/bench_pin.cpp is not scripts/pinocchio_peer/bench_pin.cpp: rebuilding"
+  cp "$OVERLAY/bench_pin.cpp" "$PEER_DIR/bench_pin.cpp"
+  rm -f "$PIN"
+fi
 if [ ! -x "$PIN" ] || [ ! -d "$PEER_DIR/build/models" ]; then
   if [ ! -d "$PEER_DIR" ]; then
     say "copying $PEER_SRC to $PEER_DIR"
     cp -r "$PEER_SRC" "$PEER_DIR"
     chmod -R u+w "$PEER_DIR"
+    cp "$OVERLAY/bench_pin.cpp" "$PEER_DIR/bench_pin.cpp"
   fi
   (
     cd "$PEER_DIR"
@@ -84,6 +105,13 @@ build_pin_avx2() {
       $defs $inc bench_pin.cpp -o build/bench_pin_avx2
   )
 }
+
+# Pinocchio's floating-base models (build/models/<robot>.txt, FreeFlyer root).
+if [ -n "$FLOATING_MODELS" ]; then
+  args=()
+  for m in $FLOATING_MODELS; do args+=("$m=$FLOATING_URDF/$m.urdf"); done
+  "$PEER_DIR/.venv/bin/python" "$OVERLAY/export_floating.py" "$PEER_DIR/build/models" "${args[@]}" >&2
+fi
 
 # --- armdyn ---------------------------------------------------------------------------------
 if [ -n "${ARMDYN_BIN:-}" ]; then
@@ -128,7 +156,25 @@ done
 
 # --- the run --------------------------------------------------------------------------------
 rm -rf "$OUT"
-mkdir -p "$OUT"
+mkdir -p "$OUT/urdf"
+# armdyn's floating-base models: the URDF with a `floating` joint root_joint from a `world` link
+# to its root link (what Pinocchio's JointModelFreeFlyer root adds)
+for m in $FLOATING_MODELS; do
+  python3 - "$FLOATING_URDF/$m.urdf" "$OUT/urdf/$m-floating.urdf" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+links = re.findall(r'<link\s+name="([^"]+)"', text)
+children = set(re.findall(r'<child\s+link="([^"]+)"', text))
+root = [l for l in links if l not in children]
+assert len(root) == 1, root
+at = text.index("<link", text.index("<robot"))
+joint = (f'<link name="world"/>\n  <joint name="root_joint" type="floating">\n    <parent link="world"/>\n'
+         f'    <child link="{root[0]}"/>\n  </joint>\n  ')
+open(sys.argv[2], "w").write(text[:at] + joint + text[at:])
+PY
+  SPEC[$m]=$OUT/urdf/$m-floating.urdf
+done
+ALL_MODELS="$MODELS $FLOATING_MODELS"
 {
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "cpu: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cpus)"
@@ -137,14 +183,19 @@ mkdir -p "$OUT"
   echo "states: N=$N, reps=$REPS, rounds=$ROUNDS"
   echo "load at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 } > "$OUT/meta.txt"
-for m in $MODELS; do echo "model: $m ${SPEC[$m]}" >> "$OUT/meta.txt"; done
+for m in $ALL_MODELS; do echo "model: $m ${SPEC[$m]}" >> "$OUT/meta.txt"; done
 
 for round in $(seq "$ROUNDS"); do
-  for m in $MODELS; do
+  for m in $ALL_MODELS; do
+    pin_algs=$PIN_ALGS armdyn_algs=$ARMDYN_ALGS batch=()
+    if [[ " $FLOATING_MODELS " == *" $m "* ]]; then
+      # (armdyn's batch kernels refuse floating bases: no lane section)
+      pin_algs=${FLOATING_ALGS/bias/nle} armdyn_algs=$FLOATING_ALGS batch=(--no-batch)
+    fi
     say "round $round/$ROUNDS: $m (Pinocchio, then armdyn on ${SPEC[$m]})"
-    "$PIN" "$PEER_DIR/build/models/$m.txt" --label "$m" --n "$N" --reps "$REPS" --algs "$PIN_ALGS" \
+    "$PIN" "$PEER_DIR/build/models/$m.txt" --label "$m" --n "$N" --reps "$REPS" --algs "$pin_algs" \
       | grep '^RESULT' >> "$OUT/pinocchio.txt"
-    "$ARMDYN" bench --model "${SPEC[$m]}" --states "$N" --reps "$REPS" --algs "$ARMDYN_ALGS" --json \
+    "$ARMDYN" bench --model "${SPEC[$m]}" --states "$N" --reps "$REPS" --algs "$armdyn_algs" "${batch[@]}" --json \
       > "$OUT/armdyn-$m-$round.json"
   done
 done
@@ -197,11 +248,12 @@ models = list(spec)
 med = lambda x: statistics.median(x)
 lines = [l for l in meta if not l.startswith("model: ")]
 standins = {m: s for m, s in spec.items() if not s.endswith(".urdf")}
+floating = {m for m, s in spec.items() if s.endswith("-floating.urdf")}
 def table(stat):
     """The ratio table with one statistic of each side's repetitions."""
     rows = ["| robot (armdyn model) | nv | " + " | ".join(algs) + " |", "|---" * (len(algs) + 2) + "|"]
     for m in models:
-        label = f"{m} ({spec[m]} stand-in)" if m in standins else m
+        label = f"{m} ({spec[m]} stand-in)" if m in standins else f"{m} (free-flyer)" if m in floating else m
         cells = []
         for a in algs:
             p, r = pin.get((m, a)), arm.get((m, a))
