@@ -76,15 +76,6 @@ pub enum MjcfProblem {
         /// The type given.
         found: String,
     },
-    /// A ball or free joint, which armdyn cannot model yet.
-    #[error(
-        "{kind} joints are not yet modelled (armdyn models hinge and slide joints; ball and free \
-         joints come with the joint kinds of issue #28)"
-    )]
-    JointKindNotModelled {
-        /// `ball` or `free`.
-        kind: &'static str,
-    },
     /// `class="…"` naming no `<default>` class.
     #[error("class '{}' is not defined by any <default>", echo(class))]
     UnknownClass {

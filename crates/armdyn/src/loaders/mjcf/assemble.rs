@@ -26,15 +26,11 @@ pub(super) fn model(tree: &Tree, source: &str) -> Result<Model> {
     let bodies = parsed.bodies;
     let moving: Vec<bool> = moving_bodies(&bodies);
     let masses = masses(&bodies, &moving, &compiler, &files, &mut warnings)?;
-    for b in &bodies {
-        if let Some(j) = b.joints.iter().find(|j| matches!(j.kind, JointType::Ball | JointType::Free)) {
-            let kind = j.kind.as_str();
-            let element =
-                crate::error::MjcfElement { tag: "joint".into(), name: Some(j.name.clone()), body: None };
-            let problem = MjcfProblem::JointKindNotModelled { kind };
-            let cause = crate::error::ParseCause::Mjcf { element, problem };
-            return Err(Error::parse(&files.0[j.file], Some(j.line), cause));
-        }
+    // the first ball or free joint, which decides what a one-axis module refuses
+    let multi =
+        bodies.iter().flat_map(|b| &b.joints).find(|j| matches!(j.kind, JointType::Ball | JointType::Free));
+    if let Some(m) = multi {
+        check_multi_dof(&bodies, m, &files, &mut warnings)?;
     }
     let fallback = stem(source);
     let name = root.attr("model").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);
@@ -51,11 +47,20 @@ pub(super) fn model(tree: &Tree, source: &str) -> Result<Model> {
     let joints: Vec<&body::JointIr> = bodies.iter().flat_map(|b| &b.joints).collect();
     let springs: Vec<JointSpring> =
         joints.iter().map(|j| JointSpring { stiffness: j.stiffness, reference: j.springref }).collect();
-    let model = model.with_springs(&springs)?;
-    let compensation = gravcomp(&model, &bodies, &masses, &moving);
-    let model = model.with_gravity_compensation(&compensation)?;
-    let model = actuators(root, &files, &defaults, &compiler, model, &joints)?;
-    let model = keyframes(root, &files, model, &joints)?;
+    let model = match multi {
+        // (check_multi_dof refused every spring and gravity compensation)
+        Some(m) => {
+            not_applied(root, m, &mut warnings);
+            model
+        }
+        None => {
+            let model = model.with_springs(&springs)?;
+            let compensation = gravcomp(&model, &bodies, &masses, &moving);
+            let model = model.with_gravity_compensation(&compensation)?;
+            let model = actuators(root, &files, &defaults, &compiler, model, &joints)?;
+            keyframes(root, &files, model, &joints)?
+        }
+    };
     notes(root, &files, &joints, &mut warnings)?;
     warnings.sort_by_key(|w| (w.0, w.1));
     let mut out = Vec::new();
@@ -64,6 +69,103 @@ pub(super) fn model(tree: &Tree, source: &str) -> Result<Model> {
     }
     out.extend(model.warnings().iter().cloned());
     Ok(model.with_warnings(out))
+}
+
+/// What a model with ball or free joints (`multi`, the first) cannot carry: a free joint off
+/// the world or beside other joints (MuJoCo refuses both too), springs, frictionloss and gravity
+/// compensation (armdyn's act on one-axis models only); a ball joint's cone limit is noted.
+fn check_multi_dof(
+    bodies: &[BodyIr],
+    multi: &body::JointIr,
+    files: &Files,
+    warnings: &mut Vec<(usize, usize, String)>,
+) -> Result<()> {
+    let fail = |j: &body::JointIr, body: &str, what: String, why: &'static str| {
+        let element = crate::error::MjcfElement {
+            tag: "joint".into(),
+            name: Some(j.name.clone()),
+            body: Some(body.into()),
+        };
+        let cause =
+            crate::error::ParseCause::Mjcf { element, problem: MjcfProblem::Unsupported { what, why } };
+        Error::parse(&files.0[j.file], Some(j.line), cause)
+    };
+    let of = format!("the model has the {} joint '{}'", multi.kind.as_str(), multi.name);
+    for b in bodies {
+        for j in &b.joints {
+            let multi_dof = matches!(j.kind, JointType::Ball | JointType::Free);
+            if j.kind == JointType::Free && b.parent != Some(0) {
+                let why = "MuJoCo allows a free joint only in a body of <worldbody>";
+                return Err(fail(j, &b.name, "a free joint in a nested body".into(), why));
+            }
+            if j.kind == JointType::Free && b.joints.len() > 1 {
+                let why = "a free joint moves its body alone";
+                return Err(fail(j, &b.name, "a free joint beside other joints".into(), why));
+            }
+            let after_ball =
+                b.joints.iter().take_while(|k| !std::ptr::eq(*k, j)).any(|k| k.kind == JointType::Ball);
+            if after_ball && matches!(j.kind, JointType::Hinge | JointType::Ball) {
+                let why = "MuJoCo refuses it too (\"ball followed by rotation\")";
+                return Err(fail(j, &b.name, "a rotation after a ball joint in one body".into(), why));
+            }
+            if j.stiffness != 0.0 {
+                let why = "armdyn's joint springs take models of hinge and slide joints only";
+                return Err(fail(j, &b.name, format!("stiffness ({of})"), why));
+            }
+            if multi_dof && j.frictionloss != 0.0 {
+                let why =
+                    "MuJoCo's is a dry-friction constraint on the whole joint; armdyn's Coulomb friction \
+                           acts axis by axis";
+                return Err(fail(j, &b.name, format!("frictionloss on the {} joint", j.kind.as_str()), why));
+            }
+            if j.kind == JointType::Free && j.armature != 0.0 {
+                // M_mj = Tᵀ M T + a I but τ_mj = Tᵀ (M + a I)(T qacc + Ṫ qvel) + …: the extra a Tᵀ Ṫ qvel
+                let why = "MuJoCo's acts on the world-axis linear velocity, which armdyn's body-frame \
+                           free-flyer coordinates cannot carry";
+                return Err(fail(j, &b.name, "armature on a free joint".into(), why));
+            }
+            if j.kind == JointType::Ball && j.range.is_some() {
+                let text = format!(
+                    "joint '{}': the ball joint's range (a cone of half-angle {}) is not modelled (MuJoCo \
+                     applies it as a constraint)",
+                    j.name,
+                    j.range.map_or(0.0, |r| r[1])
+                );
+                warnings.push((j.file, j.line, text));
+            }
+            if j.actuator_gravcomp {
+                let why = "armdyn's gravity compensation takes models of hinge and slide joints only";
+                return Err(fail(j, &b.name, format!("actuatorgravcomp ({of})"), why));
+            }
+        }
+        if b.gravcomp != 0.0 {
+            let element =
+                crate::error::MjcfElement { tag: "body".into(), name: Some(b.name.clone()), body: None };
+            let why = "armdyn's gravity compensation takes models of hinge and slide joints only";
+            let problem = MjcfProblem::Unsupported { what: format!("gravcomp ({of})"), why };
+            let cause = crate::error::ParseCause::Mjcf { element, problem };
+            return Err(Error::parse(&files.0[b.file], Some(b.line), cause));
+        }
+    }
+    Ok(())
+}
+
+/// `<actuator>` and `<keyframe>` of a model with ball or free joints: listed in the warnings,
+/// not applied (armdyn's actuators and keyframes take one-axis models only).
+fn not_applied(root: &El, multi: &body::JointIr, warnings: &mut Vec<(usize, usize, String)>) {
+    let of = format!("the model has the {} joint '{}'", multi.kind.as_str(), multi.name);
+    for (tag, what) in [("actuator", "actuators"), ("keyframe", "keyframes")] {
+        for section in root.each(tag) {
+            let n = section.children.len();
+            if n > 0 {
+                let text = format!(
+                    "<{tag}>: {n} {what} not applied (armdyn's {what} take models of hinge and slide joints \
+                     only; {of})"
+                );
+                warnings.push((section.file, section.line, text));
+            }
+        }
+    }
 }
 
 /// Whether each body moves: it or an ancestor has a joint.
@@ -177,11 +279,13 @@ fn subtree_mass(bodies: &[BodyIr], masses: &[Option<MassIr>], k: usize) -> f64 {
     sum
 }
 
-/// The placement that puts a joint's zero at its `ref`: `R(axis, −ref)` or `T(−ref axis)`.
+/// The placement that puts a joint's zero at its `ref`: `R(axis, −ref)` or `T(−ref axis)`
+/// (MuJoCo reads no `ref` of a ball or free joint).
 fn reference(j: &body::JointIr) -> Se3 {
     match j.kind {
         JointType::Slide => Se3::new(crate::spatial::Mat3::identity(), -j.reference * j.axis),
-        _ => Se3::new(super::compiler::axis_angle(&j.axis, -j.reference), Vec3::zeros()),
+        JointType::Hinge => Se3::new(super::compiler::axis_angle(&j.axis, -j.reference), Vec3::zeros()),
+        JointType::Ball | JointType::Free => Se3::identity(),
     }
 }
 
@@ -202,24 +306,32 @@ fn add_body(b: &mut ModelBuilder, lines: &mut SourceMap, bodies: &[BodyIr], k: u
         return;
     }
     let mut from = parent;
-    let mut origin = body.pose;
+    // a free joint's qpos is its body's pose in the world: the joint sits at the world origin
+    // (its body's pos and quat are only MuJoCo's qpos0, its anchor counts for nothing)
+    let free = body.joints.iter().any(|j| j.kind == JointType::Free);
+    let mut origin = if free { Se3::identity() } else { body.pose };
     let last = body.joints.len() - 1;
     for (i, j) in body.joints.iter().enumerate() {
-        let at_origin = j.pos == Vec3::zeros();
+        let pos = if j.kind == JointType::Free { Vec3::zeros() } else { j.pos };
+        let at_origin = pos == Vec3::zeros();
         let child =
             if i == last && at_origin { body.name.clone() } else { format!("{}/{}", body.name, j.name) };
         let kind = match (j.kind, j.range) {
             (JointType::Slide, _) => JointKind::Prismatic,
+            (JointType::Ball, _) => JointKind::Spherical,
+            (JointType::Free, _) => JointKind::FreeFlyer,
             (_, Some(_)) => JointKind::Revolute,
             _ => JointKind::Continuous,
         };
         let mut spec = JointSpec::new(&j.name, kind, &from, &child, j.axis)
-            .origin(origin * Se3::new(crate::spatial::Mat3::identity(), j.pos) * reference(j))
+            .origin(origin * Se3::new(crate::spatial::Mat3::identity(), pos) * reference(j))
             .damping(j.damping)
             .friction(j.frictionloss)
             .armature(j.armature);
-        spec.limits =
-            Limits { lower: j.range.map(|r| r[0]), upper: j.range.map(|r| r[1]), ..Limits::default() };
+        if matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
+            spec.limits =
+                Limits { lower: j.range.map(|r| r[0]), upper: j.range.map(|r| r[1]), ..Limits::default() };
+        }
         if child != body.name {
             b.add_link(&child, None);
             lines.links.insert(child.clone(), j.line);
@@ -227,7 +339,7 @@ fn add_body(b: &mut ModelBuilder, lines: &mut SourceMap, bodies: &[BodyIr], k: u
         lines.joints.insert(j.name.clone(), j.line);
         lines.joint_into.insert(child.clone(), j.name.clone());
         b.add_joint(spec);
-        origin = Se3::new(crate::spatial::Mat3::identity(), -j.pos);
+        origin = Se3::new(crate::spatial::Mat3::identity(), -pos);
         from = child;
     }
     if from != body.name {

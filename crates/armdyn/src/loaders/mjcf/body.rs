@@ -15,9 +15,9 @@ pub enum JointType {
     Hinge,
     /// Translation along an axis.
     Slide,
-    /// Rotation about a point (a quaternion; not yet modelled).
+    /// Rotation about a point: armdyn's spherical joint (qpos a quaternion w x y z).
     Ball,
-    /// Six degrees of freedom (not yet modelled).
+    /// Six degrees of freedom: armdyn's free-flyer (qpos position and quaternion w x y z).
     Free,
 }
 
@@ -32,8 +32,7 @@ impl JointType {
     }
 }
 
-/// A joint as MJCF states it, every attribute that decides the dynamics read (ball and free
-/// joints too, for when armdyn models them).
+/// A joint as MJCF states it, every attribute that decides the dynamics read.
 #[derive(Clone, Debug)]
 pub struct JointIr {
     pub name: String,
@@ -232,7 +231,9 @@ impl Walk<'_> {
 
     fn joint(&self, el: &El, body: &str, class: &str) -> Result<JointIr> {
         let cls = self.defaults.class_of(el, class, self.files)?;
-        let a = Attrs { el, class: cls.attrs("joint"), body: Some(body), files: self.files };
+        // `<freejoint>` takes no defaults (MuJoCo 4.2: no damping, armature, … from any class)
+        let defaults = if el.tag == "freejoint" { &[][..] } else { cls.attrs("joint") };
+        let a = Attrs { el, class: defaults, body: Some(body), files: self.files };
         let kind = if el.tag == "freejoint" {
             JointType::Free
         } else {

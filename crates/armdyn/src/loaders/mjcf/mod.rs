@@ -19,10 +19,27 @@
 //!   `range`/`limited`, `ref`, `armature`, `damping`, `frictionloss` (as Coulomb friction
 //!   `τ_c sign(q̇)`; MuJoCo's is a soft dry-friction constraint, a warning says so),
 //!   `stiffness`/`springref` (a [`JointSpring`](crate::model::JointSpring)), `actuatorfrcrange`;
-//!   several joints in one body (composed in order, as MuJoCo does). `ball` and `free` joints are
-//!   read whole (type, anchor, axis, range, damping, armature, …) but armdyn cannot model them yet: loading one is an error
-//!   naming the joint. Bodies without joints are welded to their parent; the world and
-//!   everything welded to it form the fixed base.
+//!   several joints in one body (composed in order, as MuJoCo does). `ball` joints are
+//!   [`JointKind::Spherical`](crate::model::JointKind::Spherical) joints at their anchor (`pos`, `damping`,
+//!   `armature`; the cone `range` is a warning, MuJoCo applies it as a constraint); `free` joints
+//!   and `<freejoint>` (which takes no class defaults, as in MuJoCo) are
+//!   [`JointKind::FreeFlyer`](crate::model::JointKind::FreeFlyer) joints at the world origin (MuJoCo's
+//!   qpos of a free joint is its body's pose in the world; the body's `pos`/`quat` are only its
+//!   qpos0). Refused as MuJoCo refuses them: a free joint in a nested body or beside other joints, a
+//!   rotation after a ball joint in one body; refused because armdyn's versions act on one-axis
+//!   models only: `frictionloss` on a ball or free joint, `armature` on a free joint (MuJoCo's acts on
+//!   its world-axis velocity), springs and gravity compensation in a
+//!   model with a ball or free joint (its `<actuator>` and `<keyframe>` are warnings, not
+//!   applied). Bodies without joints are welded to their parent; the world and everything welded
+//!   to it form the fixed base.
+//!
+//! **MuJoCo's coordinates are not armdyn's** on ball and free joints: `qpos` quaternions are
+//! w x y z (armdyn's q: x y z w), and a free joint's `qvel` is the body origin's linear velocity
+//! in **world** axes then ω in the body frame (armdyn's q̇: both in the body frame). A ball
+//! joint's `qvel` is ω in the body frame on both sides. [`coordinates_from_mujoco`] and
+//! [`coordinates_to_mujoco`] convert (qpos, qvel, qacc, qfrc) ↔ (q, q̇, q̈, τ), with the formulas;
+//! `tests/mjcf_floating.rs` checks M, the bias, the inverse and the forward dynamics against
+//! MuJoCo through them.
 //! - `<actuator>`: `general`, `motor`, `position`, `velocity` on a joint, with `gear`, `gainprm`,
 //!   `biasprm`, `ctrlrange`, `forcerange`, `kp`, `kv`, `dampratio`, `inheritrange`
 //!   ([`Actuator`](crate::model::Actuator)); `<keyframe><key qpos qvel ctrl>`
@@ -37,7 +54,8 @@
 //! joints j1..jk of a body: X(q) = B · J₁(q₁) ⋯ J_k(q_k),  J(q) = T(p) R(axis, q − ref) T(−p)
 //! armdyn joint i frame:  at the anchor p_i, origin T(−p_{i−1}) T(p_i) R(axis, −ref_i) (B for i = 1)
 //! ```
-//! so q is MuJoCo's `qpos` and the model's joint order is MuJoCo's (depth-first, document order).
+//! so q is MuJoCo's `qpos` on hinge and slide joints and the model's joint order is MuJoCo's
+//! (depth-first, document order).
 //! A body whose (last) joint is away from its origin is reached through a fixed joint
 //! `BODY/offset`; the links between several joints of one body are named `BODY/JOINT`; a welded
 //! body hangs from a fixed joint `BODY/weld`. Unnamed bodies are `bodyK`, unnamed joints
@@ -47,7 +65,8 @@
 //! An [`Error::Parse`](crate::Error::Parse) naming the file, the line and the element: malformed
 //! XML, a missing file or an include cycle, an unknown joint type or class, a zero axis, a zero or
 //! negative mass, a non-physical inertia, a mesh geom whose volume would be needed, a ball or free
-//! joint, an actuator armdyn cannot apply, a keyframe of the wrong length, …
+//! joint MuJoCo or armdyn cannot take (above), an actuator armdyn cannot apply, a keyframe of the
+//! wrong length, …
 //!
 //! ```
 //! let xml = r#"<mujoco model="pendulum">
@@ -69,6 +88,7 @@ mod actuator;
 mod assemble;
 mod body;
 mod compiler;
+mod coordinates;
 mod defaults;
 mod equality;
 mod inertia;
@@ -76,6 +96,7 @@ mod xml;
 
 use std::path::Path;
 
+pub use coordinates::{coordinates_from_mujoco, coordinates_to_mujoco, ArmdynCoordinates, MujocoCoordinates};
 pub use xml::Includes;
 
 use super::source::parse_file;
