@@ -109,7 +109,7 @@ pub fn rnea_derivatives<'w>(
 /// As [`rnea_derivatives`]; `fext` of another length than the number of joints, or not finite.
 ///
 /// ```
-/// use armdyn::{builtin, spatial::{Force, Vec3}, Data, Derivatives, Friction};
+/// use armdyn::{builtin, spatial::Force, Data, Derivatives, Friction};
 /// use armdyn::{rnea_derivatives, rnea_derivatives_with_forces};
 /// let model = builtin::planar2(&Default::default()).unwrap();
 /// let (mut data, mut derivatives) = (Data::new(&model), Derivatives::new(&model));
