@@ -4,7 +4,8 @@ use anyhow::Context;
 use armdyn::simulate::excitation::Fourier;
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Controls, Decimate, Gains, Input, Integrator, JointLimits,
-    Reference, Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory,
+    Reference, Sample, Settings, Simulator, Sink, SplineReference, TorqueSeries, Trajectory, Wrench,
+    WrenchSeries, WrenchSource,
 };
 use armdyn::Model;
 use std::io::{IsTerminal, Write};
@@ -30,9 +31,13 @@ Examples:
   armdyn simulate --controller computed-torque --reference-file ref.csv   # t,q_joint1,q_joint2
   armdyn simulate --model panda --controller task-space --target 0.4,0.2,0.5 --duration 3
   armdyn simulate --model panda --controller task-space --target-file examples/panda_circle.csv
+  armdyn simulate --model panda --wrench panda_link7:0,0,-20,0,0,0 --duration 1   # N, N·m, world axes
+  armdyn simulate --model panda --wrench-csv panda_link7:push.csv  # header t,fx,fy,fz,nx,ny,nz
 
 CSV columns: t,q_<joint>...,qd_<joint>...,tau_<joint>...,kinetic_energy,potential_energy,energy
-(one row per output sample, from t = 0; tau is the torque applied at that state).";
+(one row per output sample, from t = 0; tau is the torque applied at that state). A joint of
+several coordinates has one column per coordinate, q_<joint>.<c>: a free-flyer's q is x,y,z,
+qx,qy,qz,qw, its qd vx,vy,vz,wx,wy,wz (joint frame), its tau fx,fy,fz,nx,ny,nz.";
 
 /// The time-stepping method (see the library docs of `armdyn::simulate`).
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -164,6 +169,20 @@ pub struct Options {
     /// --payload FRAME; one period, 10 s, is a good log). q0 and qd0 default to its start.
     #[arg(long, value_name = "SEED|payload:FRAME[:SEED]", num_args = 0..=1, default_missing_value = "1", conflicts_with_all = ["amplitude", "reference_file"])]
     pub excitation: Option<ExcitationArg>,
+    /// An external wrench on a frame (link) during the run: FRAME:fx,fy,fz,nx,ny,nz in N and
+    /// N·m, world-aligned axes at the frame's origin.
+    #[arg(
+        long,
+        value_name = "FRAME:fx,fy,fz,nx,ny,nz",
+        allow_hyphen_values = true,
+        conflicts_with = "wrench_csv"
+    )]
+    pub wrench: Option<WrenchArg>,
+    /// An external wrench over time: FRAME:FILE, a CSV with header t,fx,fy,fz,nx,ny,nz (world
+    /// axes at the frame's origin; linearly interpolated, held before the first and after the
+    /// last row).
+    #[arg(long, value_name = "FRAME:FILE")]
+    pub wrench_csv: Option<WrenchArg>,
     /// Clamp the torques to the model's effort limits.
     #[arg(long)]
     pub torque_limits: bool,
@@ -201,6 +220,53 @@ pub struct Options {
     pub fps: f64,
     #[command(flatten)]
     pub task: crate::simulate_task::TaskOptions,
+}
+
+/// A `--wrench` or `--wrench-csv` value: the frame and the text after its colon (the six
+/// numbers, or the file), split at the last colon of the frame part (frame names have none).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WrenchArg {
+    /// The frame.
+    pub frame: String,
+    /// `fx,fy,fz,nx,ny,nz` or the CSV file.
+    pub value: String,
+}
+
+impl std::str::FromStr for WrenchArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.split_once(':') {
+            Some((frame, value)) if !frame.trim().is_empty() && !value.trim().is_empty() => {
+                Ok(Self { frame: frame.trim().into(), value: value.trim().into() })
+            }
+            _ => Err(format!("expected FRAME:VALUE (e.g. link7:0,0,-10,0,0,0 or link7:push.csv), got '{s}'")),
+        }
+    }
+}
+
+/// The wrench of `--wrench FRAME:fx,fy,fz,nx,ny,nz` or `--wrench-csv FRAME:FILE`.
+fn wrench(args: &Options) -> anyhow::Result<Option<Wrench>> {
+    if let Some(w) = &args.wrench {
+        let parts: Vec<&str> = w.value.split(',').map(str::trim).collect();
+        let numbers: Vec<f64> =
+            parts.iter().filter_map(|p| p.parse::<f64>().ok().filter(|x| x.is_finite())).collect();
+        if parts.len() != 6 || numbers.len() != 6 {
+            crate::usage!(
+                "--wrench {}:{}: expected six finite numbers fx,fy,fz,nx,ny,nz (N, N·m, world axes) after the frame",
+                w.frame,
+                w.value
+            );
+        }
+        let (f, n) = (
+            armdyn::spatial::Vec3::new(numbers[0], numbers[1], numbers[2]),
+            armdyn::spatial::Vec3::new(numbers[3], numbers[4], numbers[5]),
+        );
+        let source = WrenchSource::Constant(armdyn::spatial::Force { n, f });
+        return Ok(Some(Wrench { frame: w.frame.clone(), source }));
+    }
+    let Some(w) = &args.wrench_csv else { return Ok(None) };
+    let series = WrenchSeries::from_csv_file(&w.value)?;
+    Ok(Some(Wrench { frame: w.frame.clone(), source: WrenchSource::Series(series) }))
 }
 
 /// The `--excitation` value: a seed, optionally for a payload's frame.
@@ -269,6 +335,48 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
             model.joint_names().join(", ")
         ),
     }
+}
+
+/// A configuration `--q0`: one value per joint on a one-axis model, else one per coordinate (nq,
+/// named by `coordinate_names`; the simulator checks the quaternions).
+fn configuration_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+    if model.is_one_axis() {
+        return joint_vector(what, v, model);
+    }
+    let names = &armdyn::simulate::coordinate_names(model)[0];
+    if v.len() != model.nq() {
+        crate::usage!(
+            "--{what} has {} values, but the model has {} coordinates ({})",
+            v.len(),
+            model.nq(),
+            names.join(", ")
+        );
+    }
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        crate::usage!("--{what}: value {} for coordinate '{}' is not finite", v[k], names[k]);
+    }
+    Ok(v.to_vec())
+}
+
+/// A velocity vector `--qd0`: one value per joint on a one-axis model, else one per velocity
+/// coordinate (nv).
+fn velocity_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+    if model.is_one_axis() {
+        return joint_vector(what, v, model);
+    }
+    let names = &armdyn::simulate::coordinate_names(model)[1];
+    if v.len() != model.nv() {
+        crate::usage!(
+            "--{what} has {} values, but the model has {} velocity coordinates ({})",
+            v.len(),
+            model.nv(),
+            names.join(", ")
+        );
+    }
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        crate::usage!("--{what}: value {} for coordinate '{}' is not finite", v[k], names[k]);
+    }
+    Ok(v.to_vec())
 }
 
 /// A full joint vector (also `armdyn view --q`).
@@ -509,10 +617,10 @@ struct CsvSink<W: Write> {
 impl<W: Write> CsvSink<W> {
     /// Writes the header for `model`'s joints.
     fn new(mut out: W, path: &str, model: &Model) -> anyhow::Result<Self> {
-        let names = model.joint_names();
+        let names = armdyn::simulate::coordinate_names(model);
         let mut header = vec!["t".to_string()];
-        for p in ["q", "qd", "tau"] {
-            header.extend(names.iter().map(|j| format!("{p}_{j}")));
+        for (p, names) in ["q", "qd", "tau"].iter().zip(&names) {
+            header.extend(names.iter().map(|c| format!("{p}_{c}")));
         }
         header.extend(["kinetic_energy", "potential_energy", "energy"].map(String::from));
         writeln!(out, "{}", header.join(",")).with_context(|| format!("cannot write '{path}'"))?;
@@ -567,7 +675,13 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
         None => (None, None),
     };
     let (q0, qd0) = start_state(&args, &model, fourier.as_ref())?;
-    check_times(&args, n)?;
+    check_times(&args, &model)?;
+    if !model.is_one_axis() && (plot || animate || html.is_some()) {
+        crate::usage!(
+            "--plot, --animate and --html draw one-axis joints only; '{}' has multi-dof joints (the CSV has every coordinate)",
+            model.name
+        );
+    }
     let settings = settings(&args, &model)?;
     let integrator = settings.integrator;
     // implicit Euler's Newton matrix and derivatives are nv × nv; the explicit methods need none
@@ -587,8 +701,8 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     let mut csv = CsvSink::new(std::io::BufWriter::new(file), &csv_path, &model)?;
     // the plot and the animation get at most about 4000 samples, the first and the last among them
     let mut recorded = match plot || animate || html.is_some() {
-        true => Decimate::at_most(Trajectory::new(n), total_rows, 4000),
-        false => Decimate::new(Trajectory::new(n), 0, u64::MAX),
+        true => Decimate::at_most(Trajectory::with_sizes(model.nq(), n), total_rows, 4000),
+        false => Decimate::new(Trajectory::with_sizes(model.nq(), n), 0, u64::MAX),
     };
     let mut progress = Progress::new(args.duration);
     let started = std::time::Instant::now();
@@ -653,13 +767,13 @@ fn start_state(
     });
     let key = keyframe(args, model)?;
     let q0 = match (&args.q0, &excitation_start) {
-        (Some(q), _) => joint_vector("q0", q, model)?,
+        (Some(q), _) => configuration_vector("q0", q, model)?,
         (None, Some((q, _))) => q.clone(),
         (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
         (None, None) => armdyn::simulate::default_start(model),
     };
     let qd0 = match (&args.qd0, &excitation_start) {
-        (Some(q), _) => joint_vector("qd0", q, model)?,
+        (Some(q), _) => velocity_vector("qd0", q, model)?,
         (None, Some((_, qd))) => qd.clone(),
         (None, None) if key.is_some() => key.map(|k| k.qd.clone()).unwrap_or_default(),
         (None, None) => vec![0.0; n],
@@ -669,7 +783,8 @@ fn start_state(
 
 /// The duration, the output interval and the frame rate are in range, and the CSV they ask for
 /// fits (or `--large-output` says so).
-fn check_times(args: &Options, n: usize) -> anyhow::Result<()> {
+fn check_times(args: &Options, model: &Model) -> anyhow::Result<()> {
+    let columns = model.nq() + 2 * model.nv() + 4;
     for (what, v) in [("duration", args.duration), ("dt", args.dt)] {
         if !v.is_finite() || v <= 0.0 {
             crate::usage!("--{what} = {v} must be a finite number > 0");
@@ -686,13 +801,13 @@ fn check_times(args: &Options, n: usize) -> anyhow::Result<()> {
         );
     }
     let rows = output_intervals(args.duration, args.dt) + 1;
-    let csv_bytes = rows as f64 * (3 * n + 4) as f64 * CSV_BYTES_PER_NUMBER;
+    let csv_bytes = rows as f64 * columns as f64 * CSV_BYTES_PER_NUMBER;
     if csv_bytes > MAX_CSV_BYTES && !args.large_output {
         crate::usage!(
             "the trajectory would be about {:.1} GB of CSV ({rows} rows of {} columns), more than the \
              {} GiB limit: use a larger --dt or a shorter --duration, or --large-output to write it anyway",
             csv_bytes / 1e9,
-            3 * n + 4,
+            columns,
             MAX_CSV_BYTES / f64::from(1u32 << 30)
         );
     }
@@ -728,6 +843,7 @@ fn settings(args: &Options, model: &Model) -> anyhow::Result<Settings> {
         joint_limits,
         torque_limits,
         max_state: args.max_state,
+        wrench: wrench(args)?,
     })
 }
 

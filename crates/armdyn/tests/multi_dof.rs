@@ -333,7 +333,8 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
     unsupported(lagrange::mass_matrix(&model, &q).unwrap_err(), "the Euler–Lagrange route");
     let sym = symbolic::sym_model(&model, &symbolic::Symbols::Numeric, false);
     unsupported(symbolic::closed_form(&sym, Friction::None).err().unwrap(), "the symbolic closed forms");
-    let settings = simulate::Settings::default();
+    let settings =
+        simulate::Settings { integrator: simulate::Integrator::ImplicitEuler, ..Default::default() };
     let e = simulate::Simulator::new(&model, settings, simulate::Input::Zero, &q, &qd).err().unwrap();
-    unsupported(e, "the simulator");
+    unsupported(e, "implicit Euler (its analytical derivatives)");
 }

@@ -177,6 +177,14 @@ pub enum SimulationError {
         /// The route (e.g. "the sampled-data simulation").
         by: &'static str,
     },
+    /// An external wrench on a frame that no joint moves (the fixed base): it would do nothing.
+    #[error("the wrench's frame '{frame}' is on the fixed base '{base}', which no joint moves: name a moving link")]
+    WrenchOnFixedBase {
+        /// The frame named.
+        frame: String,
+        /// The model's base link.
+        base: String,
+    },
     /// A target time before the current time, or not finite.
     #[error("cannot advance from t = {from} s to t = {to} s")]
     CannotAdvance {

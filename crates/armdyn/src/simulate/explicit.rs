@@ -98,6 +98,12 @@ impl Stages {
         Self { k: [zeros(), zeros(), zeros(), zeros(), zeros(), zeros(), zeros()], y_stage: zeros() }
     }
 
+    /// Makes `k_1` the rate at `y` with δ = 0 (on the manifold, after a step is committed:
+    /// `δ̇ = q̇`; the velocity part of `k_1` does not depend on where δ is measured from).
+    pub(super) fn rebase_first_stage(&mut self, nv: usize, y: &DVector<f64>) {
+        self.k[0].as_mut_slice()[..nv].copy_from_slice(&y.as_slice()[nv..2 * nv]);
+    }
+
     /// Stages `stages` (a range of 0..S) of `tableau` from (t, y) with step h into `k` (`k[0]`
     /// may be given, FSAL); the last stage's argument is left in `y_stage`; `step` names the
     /// step in errors. Allocates nothing.

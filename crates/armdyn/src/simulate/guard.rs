@@ -14,13 +14,34 @@ pub(super) fn check_state(model: &Model, y: &[f64], bound: f64, step: u64, t: f6
     if y[..2 * n].iter().fold(true, |ok, v| ok & (v.abs() <= bound)) {
         return Ok(());
     }
-    for (k, j) in model.joints().iter().enumerate() {
+    for k in 0..n {
+        let j = &model.joints()[model.joint_of_dof(k)];
+        // (on the manifold y[..n] is δ: its q_n is checked by `check_configuration`)
         for (quantity, value) in [("q", y[k]), ("qd", y[n + k])] {
             if !value.is_finite() || value.abs() > bound {
                 let cause =
                     if value.is_finite() { Divergence::ExceedsBound(bound) } else { Divergence::NotFinite };
                 let joint = j.name.clone();
                 return Err(SimulationError::Diverged { step, t, joint, quantity, value, cause }.into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The divergence guard on a configuration of nq entries (the manifold's q_n): finite, and every
+/// coordinate within `bound`; the error names the joint of the coordinate.
+pub(super) fn check_configuration(model: &Model, q: &[f64], bound: f64, step: u64, t: f64) -> Result<()> {
+    if q.iter().fold(true, |ok, v| ok & (v.abs() <= bound)) {
+        return Ok(());
+    }
+    for j in model.joints() {
+        for &value in &q[j.idx_q..j.idx_q + j.kind.nq()] {
+            if !value.is_finite() || value.abs() > bound {
+                let cause =
+                    if value.is_finite() { Divergence::ExceedsBound(bound) } else { Divergence::NotFinite };
+                let joint = j.name.clone();
+                return Err(SimulationError::Diverged { step, t, joint, quantity: "q", value, cause }.into());
             }
         }
     }
@@ -41,7 +62,9 @@ pub(super) fn check_outputs(
     let bad = tau
         .iter()
         .position(|v| !v.is_finite())
-        .map(|k| (OutputQuantity::Torque { joint: model.joints()[k].name.clone() }, tau[k]))
+        .map(|k| {
+            (OutputQuantity::Torque { joint: model.joints()[model.joint_of_dof(k)].name.clone() }, tau[k])
+        })
         .or_else(|| (!kinetic.is_finite()).then_some((OutputQuantity::KineticEnergy, kinetic)))
         .or_else(|| (!potential.is_finite()).then_some((OutputQuantity::PotentialEnergy, potential)))
         .or_else(|| (!work[0].is_finite()).then_some((OutputQuantity::ActuatorWork, work[0])))

@@ -84,18 +84,21 @@ mod guard;
 mod impacts;
 mod implicit;
 mod input;
+mod manifold;
 mod rhs;
 mod series;
 mod settings;
 mod sink;
 pub mod task_space;
+mod wrench;
 
 pub use actuation::Controls;
 pub use batch::BatchSimulator;
 pub use input::{Controller, Gains, Input, Reference};
 pub use series::{SplineReference, TorqueSeries};
 pub use settings::{default_start, effort_limits, Integrator, JointLimits, Settings};
-pub use sink::{Decimate, Sample, Sink, Trajectory};
+pub use sink::{coordinate_names, Decimate, Sample, Sink, Trajectory};
+pub use wrench::{Wrench, WrenchSeries, WrenchSource, WRENCH_COLUMNS};
 
 use crate::algorithms::energy::kinetic_energy;
 use crate::algorithms::gravity::potential_energy;
@@ -163,11 +166,16 @@ impl<'m> Simulator<'m> {
     /// negative, input vectors of the wrong length, or (with inelastic stops) a `q0` outside a
     /// joint's limits.
     pub fn new(model: &'m Model, settings: Settings, input: Input, q0: &[f64], qd0: &[f64]) -> Result<Self> {
-        model.require_one_axis("the simulator")?;
         let n = model.nv();
-        model.check_vectors(&[("q0", q0), ("qd0", qd0)])?;
+        model.check_configuration("q0", q0)?;
+        model.check_vectors(&[("qd0", qd0)])?;
         settings.check(model)?;
-        if settings.joint_limits == JointLimits::InelasticStop {
+        let multi = !model.is_one_axis();
+        if multi {
+            manifold_support(model, &settings, &input)?;
+        }
+        let wrench = settings.wrench.as_ref().map(|w| wrench::WrenchWork::new(model, w)).transpose()?;
+        if settings.joint_limits == JointLimits::InelasticStop && !multi {
             for (k, j) in model.joints().iter().enumerate() {
                 let (lo, hi) =
                     (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
@@ -179,7 +187,10 @@ impl<'m> Simulator<'m> {
         }
         input.check(model)?;
         let mut y = DVector::zeros(2 * n + 2);
-        y.as_mut_slice()[..n].copy_from_slice(q0);
+        if !multi {
+            // (on the manifold y starts with δ = 0 and q0 lives in the right-hand side)
+            y.as_mut_slice()[..n].copy_from_slice(q0);
+        }
         y.as_mut_slice()[n..2 * n].copy_from_slice(qd0);
         let settings_integrator = settings.integrator;
         let implicit = (settings_integrator == Integrator::ImplicitEuler)
@@ -190,8 +201,10 @@ impl<'m> Simulator<'m> {
             input,
             settings.friction,
             settings.torque_limits.clone(),
-            (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
+            (settings.joint_limits == JointLimits::InelasticStop && !multi).then(|| RestingWork::new(model)),
         );
+        rhs.manifold = multi.then(|| manifold::ManifoldWork::new(q0));
+        rhs.wrench = wrench;
         if implicit.is_some() {
             // implicit Euler's Newton matrix needs M
             rhs.data.reserve_mass_matrix()?;
@@ -226,9 +239,13 @@ impl<'m> Simulator<'m> {
     pub fn time(&self) -> f64 {
         self.t
     }
-    /// The current joint positions.
+    /// The current configuration (nq entries: joint positions, and the multi-dof joints'
+    /// coordinates with their unit quaternions).
     pub fn q(&self) -> &[f64] {
-        &self.y.as_slice()[..self.nv()]
+        match &self.rhs.manifold {
+            Some(m) => &m.q,
+            None => &self.y.as_slice()[..self.nv()],
+        }
     }
     /// The current joint velocities.
     pub fn qd(&self) -> &[f64] {
@@ -255,7 +272,36 @@ impl<'m> Simulator<'m> {
     /// fails (the task-space controller's, on a singular mass matrix).
     pub fn sample(&mut self) -> Result<Sample<'_>> {
         let n = self.nv();
-        let (q, qd) = (&self.y.as_slice()[..n], &self.y.as_slice()[n..2 * n]);
+        // (on the manifold q_n is taken out of the right-hand side while it computes)
+        let taken = self.rhs.manifold.as_mut().map(|m| std::mem::take(&mut m.q));
+        let r = self.sample_values(taken.as_deref());
+        if let (Some(m), Some(q)) = (&mut self.rhs.manifold, taken) {
+            m.q = q;
+        }
+        let [kinetic, potential] = r?;
+        let q = match &self.rhs.manifold {
+            Some(m) => m.q.as_slice(),
+            None => &self.y.as_slice()[..n],
+        };
+        Ok(Sample {
+            t: self.t,
+            step: self.stats.steps,
+            q,
+            qd: &self.y.as_slice()[n..2 * n],
+            tau: self.sample_tau.as_slice(),
+            kinetic_energy: kinetic,
+            potential_energy: potential,
+            actuator_work: self.y[2 * n],
+            friction_work: self.y[2 * n + 1],
+            impact_work: self.impact_work,
+        })
+    }
+
+    /// The torque (into `sample_tau`) and the energies `[T, V]` of the current state, `q` the
+    /// manifold's q_n (else y's).
+    fn sample_values(&mut self, q: Option<&[f64]>) -> Result<[f64; 2]> {
+        let n = self.nv();
+        let (q, qd) = (q.unwrap_or(&self.y.as_slice()[..n]), &self.y.as_slice()[n..2 * n]);
         self.rhs.torque(self.t, q, qd)?;
         self.sample_tau.copy_from(&self.rhs.tau);
         let model = self.rhs.model;
@@ -267,18 +313,7 @@ impl<'m> Simulator<'m> {
         let work = [self.y[2 * n], self.y[2 * n + 1]];
         let tau = self.sample_tau.as_slice();
         guard::check_outputs(model, tau, [kinetic, potential], work, self.stats.steps, self.t)?;
-        Ok(Sample {
-            t: self.t,
-            step: self.stats.steps,
-            q,
-            qd,
-            tau: self.sample_tau.as_slice(),
-            kinetic_energy: kinetic,
-            potential_energy: potential,
-            actuator_work: self.y[2 * n],
-            friction_work: self.y[2 * n + 1],
-            impact_work: self.impact_work,
-        })
+        Ok([kinetic, potential])
     }
 
     /// Advances the state to time `t_end` (≥ the current time). Allocates nothing.
@@ -346,6 +381,15 @@ impl<'m> Simulator<'m> {
                 implicit::implicit_euler_step(&mut self.rhs, w, &mut self.y, at.0, h, at.2)
             }
             Integrator::Dopri5 => unreachable!("dopri5 is not a fixed-step method"),
+        }?;
+        self.commit();
+        Ok(())
+    }
+
+    /// On the manifold, ends a step: `q_n ← q_n ⊕ δ`, `δ ← 0` (nothing on one-axis models).
+    fn commit(&mut self) {
+        if let Some(m) = &mut self.rhs.manifold {
+            m.commit(self.rhs.model, &mut self.y.as_mut_slice()[..self.rhs.model.nv()]);
         }
     }
 
@@ -353,7 +397,7 @@ impl<'m> Simulator<'m> {
     /// state was changed by a stop.
     fn after_step(&mut self) -> Result<bool> {
         let mut changed = false;
-        if self.settings.joint_limits == JointLimits::InelasticStop {
+        if self.settings.joint_limits == JointLimits::InelasticStop && self.rhs.manifold.is_none() {
             let model = self.rhs.model;
             let stops = impacts::apply_joint_limits(
                 model,
@@ -364,6 +408,15 @@ impl<'m> Simulator<'m> {
             self.stats.limit_stops += stops.stops;
             self.impact_work += stops.energy_removed;
             changed = stops.changed;
+        }
+        if let Some(m) = &self.rhs.manifold {
+            guard::check_configuration(
+                self.rhs.model,
+                &m.q,
+                self.settings.max_state,
+                self.stats.steps,
+                self.t,
+            )?;
         }
         guard::check_state(
             self.rhs.model,
@@ -402,6 +455,11 @@ impl<'m> Simulator<'m> {
             let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
             if err <= 1.0 {
                 dopri5::accept(&mut self.stages, &mut self.y);
+                if self.rhs.manifold.is_some() {
+                    self.commit();
+                    // k_7 was the rate at δ⁺ from the old q_n; from the new one δ = 0 and δ̇ = q̇
+                    self.stages.rebase_first_stage(self.rhs.model.nv(), &self.y);
+                }
                 self.t = if last { t_end } else { t + h };
                 self.stats.steps += 1;
                 if !last || factor < 1.0 {
@@ -481,10 +539,36 @@ impl<'m> Simulator<'m> {
     /// (allocates). The trajectory is returned even when the run fails, holding the samples
     /// computed before the failure.
     pub fn run_collect(&mut self, duration: f64) -> (Trajectory, Result<Stats>) {
-        let mut traj = Trajectory::new(self.nv());
+        let mut traj = Trajectory::with_sizes(self.rhs.model.nq(), self.nv());
         let r = self.run_into(duration, &mut traj);
         (traj, r)
     }
+}
+
+/// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
+/// integrators, inputs that depend on time only (zero, constant, a torque series), no joint-limit
+/// stops on a model with position limits.
+///
+/// # Errors
+/// [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported) naming the first
+/// multi-dof joint and what is not offered.
+fn manifold_support(model: &Model, settings: &Settings, input: &Input) -> Result<()> {
+    let unsupported = |module: &'static str| {
+        let j = model.first_multi_dof_joint().expect("a multi-dof model");
+        Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
+            .into())
+    };
+    if settings.integrator == Integrator::ImplicitEuler {
+        return unsupported("implicit Euler (its analytical derivatives)");
+    }
+    if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
+        return unsupported("the simulator's controllers and actuators (use a torque input)");
+    }
+    let limited = model.joints().iter().any(|j| j.limits.lower.is_some() || j.limits.upper.is_some());
+    if settings.joint_limits == JointLimits::InelasticStop && limited {
+        return unsupported("the simulator's joint-limit stops (set JointLimits::Ignore)");
+    }
+    Ok(())
 }
 
 /// The number of output samples after t = 0 of a run of `duration` with interval `dt`:

@@ -3,11 +3,16 @@
 //! ```text
 //! y = (q, q̇, W_τ, W_f),   ẏ = (q̇, q̈, q̇ᵀ τ, q̇ᵀ τ_f),   q̈ = forward_dynamics(q, q̇, τ(t, q, q̇))
 //! ```
-//! with the joints resting on a limit held there (hybrid dynamics) under inelastic stops.
+//! with the joints resting on a limit held there (hybrid dynamics) under inelastic stops. On a
+//! model with multi-dof joints the first nv entries of y are the tangent displacement δ from the
+//! step's starting configuration (`manifold`), and an external wrench adds its joint torques
+//! (`wrench`); one-axis models without a wrench take the plain path, untouched by either.
 
 use super::actuation::PassiveWork;
 use super::impacts::{forward_dynamics_resting, RestingWork};
 use super::input::{Input, InputWork};
+use super::manifold::{tangent_rate, ManifoldWork};
+use super::wrench::WrenchWork;
 use crate::algorithms::aba::{aba, aba_unchecked};
 use crate::data::Data;
 use crate::error::Result;
@@ -38,6 +43,12 @@ pub(super) struct Rhs<'m> {
     pub(super) resting: Option<RestingWork>,
     /// With joint springs or gravity compensation: their buffers.
     passive: Option<PassiveWork>,
+    /// On a model with multi-dof joints: the step's starting configuration q_n (y holds δ).
+    pub(super) manifold: Option<ManifoldWork>,
+    /// An external wrench, resolved on the model.
+    pub(super) wrench: Option<WrenchWork>,
+    /// `τ + τ_ext` (with a wrench).
+    tau_total: DVector<f64>,
 }
 
 impl<'m> Rhs<'m> {
@@ -68,6 +79,9 @@ impl<'m> Rhs<'m> {
             held_evaluations: 0,
             resting,
             passive: PassiveWork::new(model),
+            manifold: None,
+            wrench: None,
+            tau_total: DVector::zeros(n),
         };
         rhs.constant_input = rhs.input.is_constant();
         if rhs.constant_input {
@@ -112,6 +126,9 @@ impl<'m> Rhs<'m> {
 
     /// `dy = f(t, y)`: `(q̇, q̈, q̇ᵀ τ, q̇ᵀ τ_f)`.
     pub(super) fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<()> {
+        if self.manifold.is_some() || self.wrench.is_some() {
+            return self.eval_general(t, y, dy);
+        }
         let n = self.model.nv();
         let (q, qd) = (&y[..n], &y[n..2 * n]);
         self.torque(t, q, qd)?;
@@ -149,6 +166,83 @@ impl<'m> Rhs<'m> {
         let (dqd, power) = rest.split_at_mut(n);
         dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
         power[..2].copy_from_slice(&powers);
+        Ok(())
+    }
+}
+
+impl Rhs<'_> {
+    /// The configuration at the state `y`: `q_n ⊕ δ` on the manifold (into the stage buffer,
+    /// taken out of `self.manifold` while it is used; put back by [`Rhs::put_configuration`]),
+    /// else `y[..nv]` itself.
+    fn configuration(&mut self, y: &[f64]) -> Option<Vec<f64>> {
+        let n = self.model.nv();
+        self.manifold.as_mut().map(|m| {
+            let mut q = std::mem::take(&mut m.q_stage);
+            self.model.integrate_unchecked(&m.q, &y[..n], &mut q);
+            q
+        })
+    }
+
+    fn put_configuration(&mut self, q: Option<Vec<f64>>) {
+        if let (Some(m), Some(q)) = (&mut self.manifold, q) {
+            m.q_stage = q;
+        }
+    }
+
+    /// [`Rhs::eval`] with a wrench or on the configuration manifold: the same steps, with
+    /// `q = q_n ⊕ δ`, `τ + τ_ext` in place of τ, and `δ̇ = dexp⁻¹_{−δ}(q̇)`.
+    fn eval_general(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<()> {
+        let stage = self.configuration(y);
+        let r = self.eval_at(t, stage.as_deref(), y, dy);
+        self.put_configuration(stage);
+        r
+    }
+
+    fn eval_at(&mut self, t: f64, stage: Option<&[f64]>, y: &[f64], dy: &mut [f64]) -> Result<()> {
+        let n = self.model.nv();
+        let (q, qd) = (stage.unwrap_or(&y[..n]), &y[n..2 * n]);
+        self.torque(t, q, qd)?;
+        self.evaluations += 1;
+        let model = self.model;
+        let q_finite = q.iter().all(|x| x.is_finite());
+        let total = self.tau_total.as_mut_slice();
+        total.copy_from_slice(&self.tau.as_slice()[..n]);
+        if let (Some(w), true) = (&self.wrench, q_finite) {
+            w.add_torques(model, &mut self.data, t, q, total);
+        }
+        let (data, tau) = (&mut self.data, &self.tau_total.as_slice()[..n]);
+        let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
+        let (b, pos, neg) = self.friction_law.arrays();
+        let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
+        let (dq, rest) = dy.split_at_mut(n);
+        // (q's finiteness is tested above: it has nq entries)
+        let (inputs, out) = ((qd, qd, tau), (tau_f, &mut *net, &mut *dq));
+        let (finite, powers) = match self.friction {
+            Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
+            Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
+            Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
+        };
+        if !(finite && q_finite) {
+            aba(model, data, q, qd, tau, self.friction)?;
+        }
+        if let Some(p) = &mut self.passive {
+            p.add_to(model, data, q, net)?;
+        }
+        let held = match &mut self.resting {
+            Some(work) => forward_dynamics_resting(model, data, q, qd, net, work)?,
+            None => false,
+        };
+        self.held_evaluations += u64::from(held);
+        if !held {
+            aba_unchecked(model, data, q, qd, net)?;
+        }
+        let (dqd, power) = rest.split_at_mut(n);
+        dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
+        power[..2].copy_from_slice(&powers);
+        if self.manifold.is_some() {
+            // δ̇ = dexp⁻¹_{−δ}(q̇) for the joints that do not commute
+            tangent_rate(model, &y[..n], dq);
+        }
         Ok(())
     }
 }

@@ -22,23 +22,26 @@ fn parse_table(text: &str, source: &str, model: &Model, prefix: &str) -> Result<
 
 /// Parses a table of one value per name (joints, or actuators for `ctrl`).
 fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) -> Result<JointTable> {
-    let nv = names_expected.len();
+    let columns: Vec<String> = names_expected.iter().map(|j| format!("{prefix}_{j}")).collect();
+    parse_columns(text, source, &columns, names_expected)
+}
+
+/// Parses a table with header `t` and the columns `columns` (any order, each once); `labels[k]`
+/// names column k's joint (or component) in errors.
+fn parse_columns(text: &str, source: &str, columns: &[String], labels: &[&str]) -> Result<JointTable> {
+    let nv = columns.len();
     let err = |line: usize, problem: TableProblem| Error::parse(source, Some(line), problem);
     let (header_line, CsvRow { fields: names, .. }, rows) = csv_rows(text, source)?;
     if names[0] != "t" {
         return Err(err(header_line, TableProblem::FirstColumn { found: names[0].into() }));
     }
-    // column_of[c] = joint index of CSV column c (c ≥ 1).
     let mut column_of = vec![0usize; names.len()];
     let mut seen = vec![false; nv];
-    let expected = || names_expected.iter().map(|j| format!("{prefix}_{j}")).collect::<Vec<_>>();
-    // joint indices by name, once (a lookup per column would be quadratic in nv)
+    let expected = || columns.to_vec();
     let index: std::collections::HashMap<&str, usize> =
-        names_expected.iter().enumerate().map(|(k, j)| (*j, k)).collect();
+        columns.iter().enumerate().map(|(k, c)| (c.as_str(), k)).collect();
     for (c, name) in names.iter().enumerate().skip(1) {
-        let joint =
-            name.strip_prefix(prefix).and_then(|s| s.strip_prefix('_')).and_then(|j| index.get(j).copied());
-        let Some(j) = joint else {
+        let Some(j) = index.get(name).copied() else {
             let problem =
                 TableProblem::UnknownColumn { column: c + 1, name: name.to_string(), expected: expected() };
             return Err(err(header_line, problem));
@@ -50,8 +53,7 @@ fn parse_named(text: &str, source: &str, names_expected: &[&str], prefix: &str) 
         column_of[c] = j;
     }
     if let Some(j) = seen.iter().position(|s| !s) {
-        let joint = names_expected[j].to_string();
-        let column = format!("{prefix}_{joint}");
+        let (column, joint) = (columns[j].clone(), labels[j].to_string());
         return Err(err(
             header_line,
             TableProblem::MissingJointColumn { column, joint, expected: expected() },
@@ -162,6 +164,12 @@ impl TorqueSeries {
     /// As [`TorqueSeries::from_csv`].
     pub fn from_csv_named(text: &str, source: &str, names: &[&str], prefix: &str) -> Result<Self> {
         Ok(Self { table: parse_named(text, source, names, prefix)? })
+    }
+    /// Parses CSV text with header `t` and exactly the columns `columns` (any order), as the
+    /// wrench series (`fx` … `nz`).
+    pub(super) fn from_csv_columns(text: &str, source: &str, columns: &[&str]) -> Result<Self> {
+        let owned: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
+        Ok(Self { table: parse_columns(text, source, &owned, columns)? })
     }
     /// Reads and parses a CSV file (see [`TorqueSeries::from_csv`]).
     ///

@@ -96,6 +96,9 @@ pub struct Settings {
     pub torque_limits: Option<Vec<f64>>,
     /// Divergence bound on every `|q_i|` and `|q̇_i|`.
     pub max_state: f64,
+    /// An external wrench on a named frame (world-aligned axes at the frame origin; see
+    /// [`crate::simulate`]'s external wrench section), or none.
+    pub wrench: Option<super::Wrench>,
 }
 
 impl Default for Settings {
@@ -111,6 +114,7 @@ impl Default for Settings {
             joint_limits: JointLimits::InelasticStop,
             torque_limits: None,
             max_state: 1e6,
+            wrench: None,
         }
     }
 }
@@ -118,13 +122,15 @@ impl Default for Settings {
 /// Returns the model's effort limits per joint (∞ where a joint has none), for
 /// [`Settings::torque_limits`]. Allocates.
 pub fn effort_limits(model: &Model) -> Vec<f64> {
-    model.joints().iter().map(|j| j.limits.effort.unwrap_or(f64::INFINITY)).collect()
+    let joints = model.joints();
+    (0..model.nv()).map(|k| joints[model.joint_of_dof(k)].limits.effort.unwrap_or(f64::INFINITY)).collect()
 }
 
 /// Returns the default start positions of a simulation (`armdyn simulate` without `--q0`,
 /// Python's `Model.simulate(q0=None)`): 0.5 rad (or m) for every joint, or the nearest of its
 /// limits when 0.5 lies outside them, `max(lower, 0.5)` then `min(upper, ·)` (never a panic,
-/// whatever the limits). Allocates.
+/// whatever the limits); a multi-dof joint at its neutral configuration (nq entries in all).
+/// Allocates.
 ///
 /// ```
 /// use armdyn::{builtin, simulate};
@@ -132,7 +138,15 @@ pub fn effort_limits(model: &Model) -> Vec<f64> {
 /// assert_eq!(simulate::default_start(&model), vec![0.5, 0.5]);
 /// ```
 pub fn default_start(model: &Model) -> Vec<f64> {
-    model.joints().iter().map(|j| j.limits.clamp_position(0.5)).collect()
+    if model.is_one_axis() {
+        return model.joints().iter().map(|j| j.limits.clamp_position(0.5)).collect();
+    }
+    // the multi-dof joints at their neutral (identity) configuration
+    let mut q = model.neutral();
+    for j in model.joints().iter().filter(|j| j.kind.is_one_axis()) {
+        q[j.idx_q] = j.limits.clamp_position(0.5);
+    }
+    q
 }
 
 impl Settings {
@@ -159,7 +173,7 @@ impl Settings {
         if let Some(l) = &self.torque_limits {
             model.check_len("torque_limits", l.len())?;
             if let Some(k) = l.iter().position(|x| x.is_nan() || *x < 0.0) {
-                let joint = model.joints()[k].name.clone();
+                let joint = model.joints()[model.joint_of_dof(k)].name.clone();
                 return Err(SimulationError::TorqueLimit { joint, value: l[k] }.into());
             }
         }

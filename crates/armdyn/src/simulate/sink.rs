@@ -125,11 +125,13 @@ impl<E, S: Sink<E>> Sink<E> for Decimate<S> {
 }
 
 /// Every sample of a run, collected by [`Simulator::run_collect`](super::Simulator::run_collect). Vectors are row-major:
-/// `q[r * nv + j]`.
+/// `q[r * nq + j]`, `qd[r * nv + j]`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {
-    /// Number of joints.
+    /// Number of velocity coordinates (joints, on a one-axis model).
     pub nv: usize,
+    /// Number of configuration coordinates (nv on a one-axis model).
+    pub nq: usize,
     /// Sample times (s).
     pub t: Vec<f64>,
     /// Joint positions, row-major.
@@ -151,9 +153,13 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// An empty trajectory for `nv` joints.
+    /// An empty trajectory for `nv` one-axis joints (nq = nv).
     pub fn new(nv: usize) -> Self {
-        Self { nv, ..Default::default() }
+        Self::with_sizes(nv, nv)
+    }
+    /// An empty trajectory for configurations of `nq` and velocities of `nv` entries.
+    pub fn with_sizes(nq: usize, nv: usize) -> Self {
+        Self { nv, nq, ..Default::default() }
     }
     /// Appends a sample (allocates).
     pub fn push(&mut self, s: &Sample<'_>) {
@@ -177,7 +183,7 @@ impl Trajectory {
     }
     /// Returns the positions of sample `r`.
     pub fn q_at(&self, r: usize) -> &[f64] {
-        &self.q[r * self.nv..(r + 1) * self.nv]
+        &self.q[r * self.nq..(r + 1) * self.nq]
     }
     /// Returns the velocities of sample `r`.
     pub fn qd_at(&self, r: usize) -> &[f64] {
@@ -199,4 +205,43 @@ impl<E> Sink<E> for Trajectory {
         self.push(sample);
         Ok(())
     }
+}
+
+/// The names of the coordinates of q, q̇ and τ (nq, nv and nv of them), for column headers: a
+/// one-axis joint's name, and for a multi-dof joint `joint.c` per coordinate — free-flyer q
+/// `x y z qx qy qz qw`, q̇ `vx vy vz wx wy wz`, τ `fx fy fz nx ny nz`; spherical q `qx qy qz qw`,
+/// q̇ `wx wy wz`, τ `nx ny nz`; planar q `x y cos sin`, q̇ `vx vy w`, τ `fx fy n`. Allocates.
+///
+/// ```
+/// use armdyn::model::{Inertial, JointKind, ModelBuilder};
+/// use armdyn::spatial::{Mat3, Vec3};
+/// let mut b = ModelBuilder::new("brick");
+/// b.add_link("brick", Some(Inertial { mass: 1.0, com: Vec3::zeros(), inertia: Mat3::identity() }));
+/// let model = b.root_joint(JointKind::FreeFlyer).build().unwrap();
+/// let [q, qd, tau] = armdyn::simulate::coordinate_names(&model);
+/// assert_eq!((q[0].as_str(), q[6].as_str()), ("root_joint.x", "root_joint.qw"));
+/// assert_eq!((qd[5].as_str(), tau[0].as_str()), ("root_joint.wz", "root_joint.fx"));
+/// ```
+pub fn coordinate_names(model: &crate::Model) -> [Vec<String>; 3] {
+    use crate::model::JointKind;
+    let mut names: [Vec<String>; 3] = Default::default();
+    for j in model.joints() {
+        let parts: [&[&str]; 3] = match j.kind {
+            JointKind::FreeFlyer => [
+                &["x", "y", "z", "qx", "qy", "qz", "qw"],
+                &["vx", "vy", "vz", "wx", "wy", "wz"],
+                &["fx", "fy", "fz", "nx", "ny", "nz"],
+            ],
+            JointKind::Spherical => [&["qx", "qy", "qz", "qw"], &["wx", "wy", "wz"], &["nx", "ny", "nz"]],
+            JointKind::Planar => [&["x", "y", "cos", "sin"], &["vx", "vy", "w"], &["fx", "fy", "n"]],
+            _ => {
+                names.iter_mut().for_each(|n| n.push(j.name.clone()));
+                continue;
+            }
+        };
+        for (n, p) in names.iter_mut().zip(parts) {
+            n.extend(p.iter().map(|c| format!("{}.{c}", j.name)));
+        }
+    }
+    names
 }
