@@ -31,8 +31,8 @@ Examples:
   armdyn simulate --controller computed-torque --reference-file ref.csv   # t,q_joint1,q_joint2
   armdyn simulate --model panda --controller task-space --target 0.4,0.2,0.5 --duration 3
   armdyn simulate --model panda --controller task-space --target-file examples/panda_circle.csv
-  armdyn simulate --model panda --wrench panda_link7:0,0,-20,0,0,0 --duration 1   # N, N·m, world axes
-  armdyn simulate --model panda --wrench-csv panda_link7:push.csv  # header t,fx,fy,fz,nx,ny,nz
+  armdyn simulate --model panda --wrench panda_hand_tcp:0,0,-20,0,0,0 --duration 1   # N, N·m, world axes
+  armdyn simulate --model panda --wrench-csv panda_hand_tcp:push.csv  # header t,fx,fy,fz,nx,ny,nz
 
 CSV columns: t,q_<joint>...,qd_<joint>...,tau_<joint>...,kinetic_energy,potential_energy,energy
 (one row per output sample, from t = 0; tau is the torque applied at that state). A joint of

@@ -22,6 +22,8 @@
 //! would drop every method above order 2 to order 2. Quaternions stay unit: every q is a
 //! product of exponentials, normalised by `integrate` (tested over long runs).
 
+use super::{Input, Integrator, JointLimits, Settings};
+use crate::error::Result;
 use crate::joint::JointKind;
 use crate::model::Model;
 
@@ -91,6 +93,32 @@ fn se3(a: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
 fn se2(a: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
     let (wa, wb) = (a[2], b[2]);
     [-wa * b[1] + wb * a[1], wa * b[0] - wb * a[0], 0.0, 0.0, 0.0, 0.0]
+}
+
+/// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
+/// integrators, inputs that depend on time only (zero, constant, a torque series), no joint-limit
+/// stops on a model with position limits.
+///
+/// # Errors
+/// [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported) naming the first
+/// multi-dof joint and what is not offered.
+pub(super) fn support(model: &Model, settings: &Settings, input: &Input) -> Result<()> {
+    let unsupported = |module: &'static str| {
+        let j = model.first_multi_dof_joint().expect("a multi-dof model");
+        Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
+            .into())
+    };
+    if settings.integrator == Integrator::ImplicitEuler {
+        return unsupported("implicit Euler (its analytical derivatives)");
+    }
+    if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
+        return unsupported("the simulator's controllers and actuators (use a torque input)");
+    }
+    let limited = model.joints().iter().any(|j| j.limits.lower.is_some() || j.limits.upper.is_some());
+    if settings.joint_limits == JointLimits::InelasticStop && limited {
+        return unsupported("the simulator's joint-limit stops (set JointLimits::Ignore)");
+    }
+    Ok(())
 }
 
 #[cfg(test)]

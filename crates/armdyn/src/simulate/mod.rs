@@ -29,6 +29,27 @@
 //! and shortened to land exactly on each output time ("step to sample", no interpolation), so
 //! no step is longer than `dt`.
 //!
+//! ## On the configuration manifold (nq ≠ nv)
+//!
+//! On a model with free-flyer, spherical or planar joints the explicit methods step in the
+//! tangent space at the step's start q_n (Runge–Kutta–Munthe-Kaas, module `manifold`): y holds
+//! the displacement δ ∈ ℝ^nv instead of q, every stage is evaluated at `q_s = q_n ⊕ δ_s`
+//! ([`Model::integrate`], the exponential map), the rate of δ is `dexp⁻¹_{−δ}(q̇)` (the series
+//! to ad⁴, exact for one-axis joints), and the step ends with `q_{n+1} = q_n ⊕ δ_{n+1}`. Each
+//! method keeps its order (Euler and semi-implicit Euler 1, RK4 4, Dormand–Prince 5, whose
+//! error estimate measures δ); without the `dexp⁻¹` correction the plain
+//! `q_s = q_n ⊕ h Σ a_sj q̇_j` would be order 2 on a rotating body. Quaternions stay unit.
+//! `q`, `Sample::q` have nq entries, q̇ nv. Implicit Euler, the state-feedback controllers and
+//! actuators and the joint-limit stops (on a model with position limits) refuse such a model
+//! with [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
+//!
+//! ## External wrench ([`Settings::wrench`])
+//!
+//! A wrench on a named frame, constant or a CSV time series ([`WrenchSeries`]), in world-aligned
+//! axes at the frame's origin, enters as the joint torques `τ_ext = Jᵀ (n + p × f, f)` (the same
+//! as [`crate::aba_with_forces`] with the wrench in the joint's frame; tested); its power
+//! `q̇ᵀ τ_ext` is counted in `W_τ`, so the energy balance closes.
+//!
 //! ## Joint limits ([`JointLimits`])
 //!
 //! With [`JointLimits::InelasticStop`] (the default), after every accepted step a joint past its
@@ -172,7 +193,7 @@ impl<'m> Simulator<'m> {
         settings.check(model)?;
         let multi = !model.is_one_axis();
         if multi {
-            manifold_support(model, &settings, &input)?;
+            manifold::support(model, &settings, &input)?;
         }
         let wrench = settings.wrench.as_ref().map(|w| wrench::WrenchWork::new(model, w)).transpose()?;
         if settings.joint_limits == JointLimits::InelasticStop && !multi {
@@ -543,32 +564,6 @@ impl<'m> Simulator<'m> {
         let r = self.run_into(duration, &mut traj);
         (traj, r)
     }
-}
-
-/// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
-/// integrators, inputs that depend on time only (zero, constant, a torque series), no joint-limit
-/// stops on a model with position limits.
-///
-/// # Errors
-/// [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported) naming the first
-/// multi-dof joint and what is not offered.
-fn manifold_support(model: &Model, settings: &Settings, input: &Input) -> Result<()> {
-    let unsupported = |module: &'static str| {
-        let j = model.first_multi_dof_joint().expect("a multi-dof model");
-        Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
-            .into())
-    };
-    if settings.integrator == Integrator::ImplicitEuler {
-        return unsupported("implicit Euler (its analytical derivatives)");
-    }
-    if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
-        return unsupported("the simulator's controllers and actuators (use a torque input)");
-    }
-    let limited = model.joints().iter().any(|j| j.limits.lower.is_some() || j.limits.upper.is_some());
-    if settings.joint_limits == JointLimits::InelasticStop && limited {
-        return unsupported("the simulator's joint-limit stops (set JointLimits::Ignore)");
-    }
-    Ok(())
 }
 
 /// The number of output samples after t = 0 of a run of `duration` with interval `dt`:
