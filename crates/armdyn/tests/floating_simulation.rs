@@ -332,8 +332,8 @@ fn the_wrench_is_aba_with_forces_in_the_joint_frame_and_its_work_is_counted() {
 fn bad_wrenches_are_typed_errors() {
     let model = armdyn::builtin::planar2(&Default::default()).unwrap();
     let try_with = |frame: &str, w: Force| {
-        let mut s = Settings::default();
-        s.wrench = Some(Wrench { frame: frame.into(), source: WrenchSource::Constant(w) });
+        let wrench = Some(Wrench { frame: frame.into(), source: WrenchSource::Constant(w) });
+        let s = Settings { wrench, ..Default::default() };
         Simulator::new(&model, s, Input::Zero, &[0.1, 0.2], &[0.0, 0.0]).err().unwrap().to_string()
     };
     let fine = Force { n: Vec3::zeros(), f: Vec3::x() };
