@@ -15,6 +15,7 @@ mod puma560;
 pub mod robots;
 
 pub use puma560::{puma560, puma560_table};
+pub(crate) use puma560::puma560_with_root;
 
 use crate::error::{ModelSpecError, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};
@@ -77,6 +78,12 @@ pub fn planar2(params: &PlanarParams) -> Result<Model> {
 /// # Errors
 /// Negative or non-finite parameters, or no links.
 pub fn planar(params: &PlanarParams) -> Result<Model> {
+    planar_with_root(params, JointKind::Fixed)
+}
+
+/// [`planar`] with a root joint between the world and the base (see
+/// [`ModelBuilder::root_joint`]; [`JointKind::Fixed`]: none).
+pub(crate) fn planar_with_root(params: &PlanarParams, root: JointKind) -> Result<Model> {
     let n = params.n();
     if n == 0 {
         return Err(ModelSpecError::PlanarNoLinks.into());
@@ -125,6 +132,7 @@ pub fn planar(params: &PlanarParams) -> Result<Model> {
         JointSpec::new("tip_joint", JointKind::Fixed, &format!("link{n}"), "tip", Vec3::z())
             .origin(Se3::from_translation(Vec3::new(params.lengths[n - 1], 0.0, 0.0))),
     );
+    b.root_joint(root);
     b.build()
 }
 

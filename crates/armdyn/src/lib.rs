@@ -23,6 +23,7 @@
 //! | q̈ = M⁻¹(τ − …) | forward dynamics | [`aba`], [`forward_dynamics`], [`forward_dynamics_cholesky`] | `data.qdd` |
 //! | q̈ and τ, each given for some joints | hybrid dynamics | [`hybrid_dynamics`] | `data.qdd`, `data.tau` |
 //! | T, P | kinetic, potential energy | [`kinetic_energy`], [`potential_energy`] | returned |
+//! | c, A_g, h_g = A_g q̇ | centre of mass, centroidal momentum matrix and momentum | [`center_of_mass`], [`centroidal_map`], [`centroidal_momentum`] | returned, [`Centroidal`] |
 //! | ∂τ/∂q, ∂τ/∂q̇ | derivatives of inverse dynamics | [`rnea_derivatives`] | [`Derivatives`]: `dtau_dq`, `dtau_dqd` |
 //! | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ | derivatives of forward dynamics | [`aba_derivatives`] | [`Derivatives`]: `dqdd_dq`, `dqdd_dqd`, `minv` |
 //! | ∂g/∂q, ∂(C q̇)/∂x | derivatives of g and of C q̇ | [`gravity_derivatives`], [`coriolis_derivatives`] | [`Derivatives`]: `dg_dq`, `dtau_dq`, `dtau_dqd` |
@@ -92,6 +93,7 @@ pub mod symbolic;
 
 pub use algorithms::aba::{aba, aba_with_forces, hybrid_dynamics};
 pub use algorithms::all_terms::all_terms;
+pub use algorithms::centroidal::{centroidal_map, centroidal_momentum, Centroidal};
 pub use algorithms::coriolis::coriolis;
 pub use algorithms::crba::crba;
 pub use algorithms::derivatives::aba::aba_derivatives;

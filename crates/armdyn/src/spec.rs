@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use crate::builtin::{self, robots, PlanarParams};
 use crate::error::{Error, ModelSpecError, Result};
 use crate::loaders::{mjcf, model_file, urdf};
-use crate::model::{Model, MAX_JOINTS};
+use crate::model::{JointKind, Model, MAX_JOINTS};
 #[cfg(feature = "testing")]
 use crate::testing::{random_model, RandomModelOptions};
 
@@ -132,6 +132,40 @@ impl ModelSpec {
 }
 
 impl ModelSpec {
+    /// As [`ModelSpec::load`], with a root joint between the world and the description's root
+    /// link (named `root_joint`; see [`crate::ModelBuilder::root_joint`]): a
+    /// [`JointKind::FreeFlyer`] makes a floating base. [`JointKind::Fixed`] adds none (the model
+    /// as described; the built-in `solo12` keeps its own free-flyer). URDF files, native and DH
+    /// TOML files, the built-in arms, `puma560` and the planar arms take any root; MJCF files
+    /// (write a `<freejoint/>` in the file) and random models refuse one.
+    ///
+    /// # Errors
+    /// As [`ModelSpec::load`]; [`ModelSpecError::RootUnsupported`] naming the loader.
+    ///
+    /// ```
+    /// use armdyn::{model::JointKind, spec::ModelSpec};
+    /// let floating = ModelSpec::parse("planar2").unwrap().load_with_root(JointKind::FreeFlyer).unwrap();
+    /// assert_eq!((floating.nq(), floating.nv()), (9, 8));
+    /// assert!(ModelSpec::parse("random:3").unwrap().load_with_root(JointKind::FreeFlyer).is_err());
+    /// ```
+    pub fn load_with_root(&self, root: JointKind) -> Result<Model> {
+        if root == JointKind::Fixed {
+            return self.load();
+        }
+        let refuse = |loader, hint| {
+            Err(ModelSpecError::RootUnsupported { loader, root: root_name(root), hint }.into())
+        };
+        match self {
+            ModelSpec::Urdf(path) => urdf::from_file_with(path, &urdf::LoadOptions { root, ..Default::default() }),
+            ModelSpec::Toml(path) => model_file::from_file_with_root(path, root),
+            ModelSpec::Robot(name) => robots::load_with_root(name, root).expect("a spec names a built-in arm"),
+            ModelSpec::Puma560 => builtin::puma560_with_root(root),
+            ModelSpec::Planar(params) => builtin::planar_with_root(params, root),
+            ModelSpec::Mjcf(_) => refuse("MJCF", "; in MJCF write a <freejoint/> in the root body"),
+            ModelSpec::Random { .. } => refuse("random model", ""),
+        }
+    }
+
     /// The URDF text of a spec that is one, with the name it goes by in messages: a built-in
     /// real arm (`builtin:<name>`) or a `.urdf` file (read now); `None` for the others (TOML,
     /// MJCF, planar, Puma 560, random). For writing an identified arm back as a URDF
@@ -159,6 +193,45 @@ impl std::str::FromStr for ModelSpec {
     fn from_str(s: &str) -> Result<Self> {
         ModelSpec::parse(s)
     }
+}
+
+/// A root joint kind as the command line and the Python package spell it.
+pub fn root_name(root: JointKind) -> &'static str {
+    match root {
+        JointKind::FreeFlyer => "free-flyer",
+        other => other.as_str(),
+    }
+}
+
+/// Parses a root joint kind as the command line and the Python package spell it: `fixed` (no
+/// root joint) or `free-flyer` (also `floating`, the URDF word); `None` for anything else.
+///
+/// ```
+/// use armdyn::{model::JointKind, spec::parse_root};
+/// assert_eq!(parse_root("free-flyer"), Some(JointKind::FreeFlyer));
+/// assert_eq!(parse_root("fixed"), Some(JointKind::Fixed));
+/// assert_eq!(parse_root("ball"), None);
+/// ```
+pub fn parse_root(name: &str) -> Option<JointKind> {
+    match name {
+        "fixed" => Some(JointKind::Fixed),
+        "free-flyer" | "floating" => Some(JointKind::FreeFlyer),
+        _ => None,
+    }
+}
+
+/// [`load_model`] with a root joint (see [`ModelSpec::load_with_root`]).
+///
+/// # Errors
+/// As [`ModelSpec::load_with_root`].
+///
+/// ```
+/// use armdyn::model::JointKind;
+/// let ur5 = armdyn::spec::load_model_with_root("ur5", JointKind::FreeFlyer).unwrap();
+/// assert_eq!((ur5.nq(), ur5.nv()), (13, 12));
+/// ```
+pub fn load_model_with_root(spec: &str, root: JointKind) -> Result<Model> {
+    ModelSpec::parse(spec)?.load_with_root(root)
 }
 
 /// Parses `random:N[:SEED]` or `random-tree:N[:SEED]`; `None` when `spec` is neither.

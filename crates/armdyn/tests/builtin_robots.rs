@@ -26,6 +26,7 @@ fn the_built_in_arms_are_the_ones_the_issue_names() {
         "talos_left_arm",
         "finger_edu",
         "double_pendulum",
+        "solo12",
     ];
     if cfg!(not(feature = "talos")) {
         expected.retain(|n| *n != "talos_left_arm");
@@ -41,7 +42,9 @@ fn every_built_in_arm_equals_its_urdf_file_bit_for_bit() {
         let path = robots_dir().join(robot.file);
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text, robot.urdf, "{}: the embedded text is the file's", robot.name);
-        let file = urdf::from_file(&path).unwrap();
+        // (solo12: on its free-flyer root, as built in)
+        let options = urdf::LoadOptions { root: robot.root, ..Default::default() };
+        let file = urdf::from_file_with(&path, &options).unwrap();
         assert_eq!(builtin.joint_names(), file.joint_names(), "{}", robot.name);
         assert_eq!(builtin.joints(), file.joints(), "{}: joints and bodies", robot.name);
         assert_eq!(builtin.gravity(), file.gravity(), "{}", robot.name);
@@ -54,7 +57,11 @@ fn every_built_in_arm_equals_its_urdf_file_bit_for_bit() {
         let n = builtin.nv();
         let (mut a, mut b) = (Data::new(&builtin), Data::new(&file));
         for _ in 0..5 {
-            let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+            let q: Vec<f64> = if builtin.nq() == n {
+                (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect()
+            } else {
+                armdyn::testing::random_configuration(&builtin, &mut rng)
+            };
             let qd: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
             let qdd: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -73,10 +80,16 @@ fn every_built_in_arm_equals_its_urdf_file_bit_for_bit() {
 
 #[test]
 fn built_in_arms_have_the_reference_data_joint_counts() {
-    let text = std::fs::read_to_string(common::reference_dir().join("index.json")).unwrap();
-    let index: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // the fixed-base arms' data, and the floating-base data (solo12)
+    let floating = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating"));
+    let mut entries = Vec::new();
+    for dir in [common::reference_dir(), floating] {
+        let text = std::fs::read_to_string(dir.join("index.json")).unwrap();
+        let index: serde_json::Value = serde_json::from_str(&text).unwrap();
+        entries.extend(index["robots"].as_array().unwrap().iter().cloned());
+    }
     let mut checked = 0;
-    for entry in index["robots"].as_array().unwrap() {
+    for entry in &entries {
         let file = entry["urdf_file"].as_str().unwrap().trim_start_matches("urdf/");
         if let Some(robot) = robots::ROBOTS.iter().find(|r| r.file == file) {
             let m = load_model(robot.name).unwrap();

@@ -7,6 +7,7 @@
 //! quaternion x y z w) and v (linear, angular, base frame) follow the same convention in both.
 #![allow(non_snake_case)]
 
+use armdyn::algorithms::frame_motion;
 use armdyn::loaders::urdf;
 use armdyn::model::JointKind;
 use armdyn::*;
@@ -115,17 +116,25 @@ impl Robot {
 fn robots() -> Vec<Robot> {
     let dir = data_dir();
     let index = read_json(&dir.join("index.json"));
-    index["robots"]
-        .as_array()
-        .unwrap()
+    let entries = index["robots"].as_array().unwrap();
+    // every robot from its file, and solo12 once more as the built-in model `solo12`
+    let builtin = entries.iter().filter(|e| e["robot"] == "solo12").map(|e| (e, true));
+    entries
         .iter()
-        .map(|entry| {
+        .map(|e| (e, false))
+        .chain(builtin)
+        .map(|(entry, builtin)| {
             let name = entry["robot"].as_str().unwrap().to_string();
             let urdf_path = dir.join(entry["urdf_file"].as_str().unwrap());
             // b1-z1's massless `base` link carries a tiny inertia that no rigid body has (0, 0,
             // 3e-6); Pinocchio accepts it, so must the comparison
             let options = urdf::LoadOptions { root: JointKind::FreeFlyer, allow_triangle_violation: true };
-            let model = urdf::from_file_with(&urdf_path, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let model = if builtin {
+                armdyn::load_model("solo12").unwrap()
+            } else {
+                urdf::from_file_with(&urdf_path, &options).unwrap_or_else(|e| panic!("{name}: {e}"))
+            };
+            let name = if builtin { format!("{name} (built-in)") } else { name };
             let json = read_json(&dir.join(entry["file"].as_str().unwrap()));
             assert_eq!(model.nq() as u64, json["nq"].as_u64().unwrap(), "{name}: nq");
             assert_eq!(model.nv() as u64, json["nv"].as_u64().unwrap(), "{name}: nv");
@@ -154,12 +163,13 @@ fn robots() -> Vec<Robot> {
 }
 
 /// M, rnea, nle, g, aba, C (and C v), the energies, rnea and aba with external forces, per
-/// case; integrate, difference, neutral.
+/// case; the centre of mass, A_g and h_g; integrate, difference, neutral.
 #[test]
 fn floating_bases_agree_with_pinocchio_entry_by_entry() {
     for r in robots() {
         let (model, name) = (&r.model, &r.name);
         let mut data = Data::new(model);
+        let mut centroidal = Centroidal::new(model);
         let mut worst = Worst::default();
         worst.check("neutral", &r.q_to_pin(&model.neutral()), &vector(&r.json["neutral"]));
         let scale = num(&r.json["integrate_scale"]);
@@ -201,6 +211,18 @@ fn floating_bases_agree_with_pinocchio_entry_by_entry() {
             worst.check(&at("kinetic_energy"), &[ke], &[num(&case["kinetic_energy"])]);
             let com = center_of_mass(model, &mut data, &q).unwrap();
             worst.check(&at("com"), com.as_slice(), &vector(&case["com"]));
+            // A_g and h_g: Pinocchio's rows are linear first, armdyn's angular first
+            let a_g = centroidal_map(model, &mut data, &mut centroidal, &q).unwrap().clone();
+            let a_g_pin: Vec<f64> = frame_motion::LINEAR_FIRST
+                .iter()
+                .flat_map(|&row| r.v_perm.iter().map(move |&col| (row, col)))
+                .map(|(row, col)| a_g[(row, col)])
+                .collect();
+            worst.check(&at("Ag"), &a_g_pin, &flat(&case["Ag"]));
+            worst.check(&at("centroidal_com"), centroidal.com.as_slice(), &vector(&case["com"]));
+            let h = centroidal_momentum(model, &mut data, &mut centroidal, &q, &v).unwrap();
+            let h_pin: Vec<f64> = frame_motion::LINEAR_FIRST.iter().map(|&k| h.to_array()[k]).collect();
+            worst.check(&at("hg"), &h_pin, &vector(&case["hg"]));
             let pe = potential_energy(model, &mut data, &q).unwrap();
             worst.check(&at("potential_energy"), &[pe], &[num(&case["potential_energy"])]);
             // integrate(q, 0.1 v) and difference(q, q2); a quaternion and its negative are one
@@ -236,4 +258,16 @@ fn same_sign_quaternions(r: &Robot, got: &[f64], expected: &[f64]) -> Vec<f64> {
         }
     }
     out
+}
+
+/// The built-in `solo12` is the reference data's URDF, byte for byte, on a free-flyer root.
+#[test]
+fn builtin_solo12_is_the_reference_urdf_on_a_free_flyer() {
+    let robot = armdyn::builtin::robots::find("solo12").unwrap();
+    let file = std::fs::read_to_string(data_dir().join("urdf/solo12.urdf")).unwrap();
+    assert!(robot.urdf == file, "the embedded solo12 differs from tests/data/pinocchio-floating/urdf/solo12.urdf");
+    assert_eq!(robot.root, JointKind::FreeFlyer);
+    let model = armdyn::load_model("solo12").unwrap();
+    assert_eq!((model.nq(), model.nv()), (19, 18));
+    assert_eq!(model.joints()[0].kind, JointKind::FreeFlyer);
 }

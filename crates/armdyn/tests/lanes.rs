@@ -28,7 +28,12 @@ fn models() -> Vec<Model> {
         random_model(&RandomModelOptions::everything(12, 4)).unwrap(),
         random_model(&RandomModelOptions::everything(5, 5)).unwrap(),
     ];
-    let mut names: Vec<&str> = armdyn::builtin::robots::ROBOTS.iter().map(|r| r.name).collect();
+    // (the floating solo12 waits for batch kernels that take nq-wide q: they refuse it now)
+    let mut names: Vec<&str> = armdyn::builtin::robots::ROBOTS
+        .iter()
+        .filter(|r| r.root == armdyn::model::JointKind::Fixed)
+        .map(|r| r.name)
+        .collect();
     names.extend(["puma560", "planar2", "planar3"]);
     for name in names {
         out.push(armdyn::load_model(name).unwrap_or_else(|e| panic!("{name}: {e}")));

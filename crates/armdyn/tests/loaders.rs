@@ -573,3 +573,125 @@ fn every_model_spec_parses_to_its_kind_and_loads_as_load_model_does() {
         );
     }
 }
+
+/// A native TOML file with every joint of several degrees of freedom (a free-flyer root, a
+/// spherical and a planar joint) reads into the model the builder makes from the same
+/// description, bit for bit: the same sizes, kinds, indices and dynamics at random states.
+#[test]
+fn native_toml_multi_dof_kinds_round_trip_to_the_builder() {
+    use armdyn::model::{Inertial, JointKind, JointSpec};
+    use armdyn::spatial::{Mat3, Se3, Vec3};
+    let text = r#"
+name = "floating_tree"
+[[link]]
+name = "world"
+[[link]]
+name = "trunk"
+mass = 5.0
+com = [0.01, 0.0, 0.02]
+inertia = [0.1, 0.2, 0.25]
+[[link]]
+name = "head"
+mass = 1.0
+com = [0.0, 0.0, 0.1]
+inertia = [0.01, 0.01, 0.005]
+[[link]]
+name = "slider"
+mass = 0.5
+com = [0.05, 0.0, 0.0]
+inertia = [0.002, 0.003, 0.004]
+[[joint]]
+name = "base"
+type = "free-flyer"
+parent = "world"
+child = "trunk"
+[[joint]]
+name = "neck"
+type = "spherical"
+parent = "trunk"
+child = "head"
+origin = { xyz = [0.0, 0.0, 0.3], rpy = [0.1, 0.0, 0.0] }
+[[joint]]
+name = "table"
+type = "planar"
+parent = "trunk"
+child = "slider"
+origin = { xyz = [0.2, 0.0, 0.0] }
+axis = [0.0, 0.0, 1.0]
+"#;
+    let from_toml = model_file::from_str(text, "floating_tree.toml").unwrap();
+    let mut b = ModelBuilder::new("floating_tree");
+    let inertial = |mass: f64, com: [f64; 3], i: [f64; 3]| Inertial {
+        mass,
+        com: Vec3::from(com),
+        inertia: Mat3::from_diagonal(&Vec3::from(i)),
+    };
+    b.add_link("world", None);
+    b.add_link("trunk", Some(inertial(5.0, [0.01, 0.0, 0.02], [0.1, 0.2, 0.25])));
+    b.add_link("head", Some(inertial(1.0, [0.0, 0.0, 0.1], [0.01, 0.01, 0.005])));
+    b.add_link("slider", Some(inertial(0.5, [0.05, 0.0, 0.0], [0.002, 0.003, 0.004])));
+    b.add_joint(JointSpec::new("base", JointKind::FreeFlyer, "world", "trunk", Vec3::z()));
+    b.add_joint(
+        JointSpec::new("neck", JointKind::Spherical, "trunk", "head", Vec3::z())
+            .origin(Se3::from_xyz_rpy([0.0, 0.0, 0.3], [0.1, 0.0, 0.0])),
+    );
+    b.add_joint(
+        JointSpec::new("table", JointKind::Planar, "trunk", "slider", Vec3::z())
+            .origin(Se3::from_xyz_rpy([0.2, 0.0, 0.0], [0.0, 0.0, 0.0])),
+    );
+    let built = b.build().unwrap();
+    assert_eq!((from_toml.nq(), from_toml.nv()), (7 + 4 + 4, 6 + 3 + 3));
+    assert_eq!((from_toml.nq(), from_toml.nv()), (built.nq(), built.nv()));
+    for (a, b) in from_toml.joints().iter().zip(built.joints()) {
+        assert_eq!((&a.name, a.kind, a.idx_q, a.idx_v), (&b.name, b.kind, b.idx_q, b.idx_v));
+    }
+    let mut rng = SplitMix64::new(5);
+    let (mut da, mut db) = (Data::new(&from_toml), Data::new(&built));
+    for _ in 0..5 {
+        let q = armdyn::testing::random_configuration(&built, &mut rng);
+        let v: Vec<f64> = (0..built.nv()).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        assert_eq!(crba(&from_toml, &mut da, &q).unwrap(), crba(&built, &mut db, &q).unwrap());
+        assert_eq!(
+            rnea(&from_toml, &mut da, &q, &v, &v, Friction::None).unwrap(),
+            rnea(&built, &mut db, &q, &v, &v, Friction::None).unwrap()
+        );
+    }
+    // and the same description through the loader's root option: a free-flyer added by
+    // `load_with_root` under a TOML whose root link is the trunk is the file's own free-flyer
+    let unrooted = text.replace("[[link]]\nname = \"world\"\n", "").replace(
+        "[[joint]]\nname = \"base\"\ntype = \"free-flyer\"\nparent = \"world\"\nchild = \"trunk\"\n",
+        "",
+    );
+    let dir = std::env::temp_dir().join(format!("armdyn-toml-root-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("tree.toml");
+    std::fs::write(&path, unrooted).unwrap();
+    let rooted = armdyn::spec::load_model_with_root(path.to_str().unwrap(), JointKind::FreeFlyer).unwrap();
+    assert_eq!((rooted.nq(), rooted.nv()), (built.nq(), built.nv()));
+    assert_eq!(rooted.joints()[0].kind, JointKind::FreeFlyer);
+    let q = armdyn::testing::random_configuration(&built, &mut rng);
+    let mut dr = Data::new(&rooted);
+    assert_eq!(crba(&rooted, &mut dr, &q).unwrap(), crba(&built, &mut db, &q).unwrap());
+    std::fs::remove_dir_all(&dir).ok();
+    // an unknown kind names the new ones
+    let err = model_file::from_str(&text.replace("\"spherical\"", "\"ball\""), "t.toml").unwrap_err().to_string();
+    assert!(err.contains("spherical") && err.contains("free-flyer") && err.contains("planar"), "{err}");
+}
+
+/// `--root free-flyer` on every loader that can add one, the clear error on the others.
+#[test]
+fn a_free_flyer_root_is_added_by_every_loader_that_can() {
+    use armdyn::model::JointKind;
+    let ff = JointKind::FreeFlyer;
+    for spec in ["ur5", "puma560", "planar2", &format!("{}/planar2.toml", models_dir())] {
+        let fixed = load_model(spec).unwrap();
+        let floating = armdyn::spec::load_model_with_root(spec, ff).unwrap();
+        assert_eq!((floating.nq(), floating.nv()), (fixed.nq() + 7, fixed.nv() + 6), "{spec}");
+        assert_eq!(floating.joints()[0].kind, ff, "{spec}");
+        assert_eq!(floating.joints()[0].name, "root_joint", "{spec}");
+    }
+    let err = armdyn::spec::load_model_with_root("random:3", ff).unwrap_err().to_string();
+    assert!(err.contains("random model") && err.contains("free-flyer"), "{err}");
+    let solo = armdyn::spec::load_model_with_root("solo12", JointKind::Fixed).unwrap();
+    assert_eq!(solo.nv(), 18);
+}

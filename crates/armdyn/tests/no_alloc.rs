@@ -110,6 +110,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
         let mut data = Data::new(&model);
         data.reserve_all().unwrap();
         let (mut q1, mut dv) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
+        let mut centroidal = armdyn::Centroidal::new(&model);
         let before = allocations();
         for s in &inputs {
             let f = Friction::Full;
@@ -120,13 +121,17 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
                 armdyn::aba_with_forces(&model, &mut data, &s.q, &s.qd, &s.tau, &fext, f).is_ok(),
             );
             std::hint::black_box(armdyn::center_of_mass(&model, &mut data, &s.q).is_ok());
+            std::hint::black_box(armdyn::centroidal_map(&model, &mut data, &mut centroidal, &s.q).is_ok());
+            std::hint::black_box(
+                armdyn::centroidal_momentum(&model, &mut data, &mut centroidal, &s.q, &s.qd).is_ok(),
+            );
             model.integrate(&s.q, &s.qd, &mut q1).unwrap();
             model.difference(&s.q, &q1, &mut dv).unwrap();
         }
         assert_eq!(
             allocations() - before,
             0,
-            "the external forces or the configuration operations allocated on {}",
+            "the external forces, the centroidal quantities or the configuration operations allocated on {}",
             model.name
         );
     }

@@ -2,6 +2,7 @@
 
 pub mod aba;
 pub mod all_terms;
+pub mod centroidal;
 pub mod cholesky;
 pub mod coriolis;
 pub mod crba;

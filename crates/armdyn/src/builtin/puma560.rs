@@ -45,6 +45,11 @@ pub fn puma560() -> Result<Model> {
     dh::build(&puma560_table())
 }
 
+/// [`puma560`] with a root joint between the world and its base.
+pub(crate) fn puma560_with_root(root: crate::model::JointKind) -> Result<Model> {
+    dh::build_with_root(&puma560_table(), root)
+}
+
 /// The DH table of [`puma560`].
 pub fn puma560_table() -> DhTable {
     use std::f64::consts::FRAC_PI_2 as HALF_PI;

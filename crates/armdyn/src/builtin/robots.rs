@@ -16,10 +16,15 @@
 //! | `talos_left_arm` | 7 | PAL Robotics TALOS left arm with its gripper joint (feature `talos`) |
 //! | `finger_edu` | 3 | ODRI FingerEdu |
 //! | `double_pendulum` | 2 | example-robot-data's double pendulum (boxes) |
+//! | `solo12` | 12 + free-flyer | ODRI Solo-12 quadruped on a free-flyer root (nq = 19, nv = 18) |
+//!
+//! Every arm is fixed to the world except `solo12`, whose built-in root is a free-flyer
+//! ([`Robot::root`]; Pinocchio's `buildModelFromUrdf(…, JointModelFreeFlyer())`, the floating
+//! reference data of `tests/data/pinocchio-floating/` computed on the same text).
 
 use crate::error::Result;
 use crate::loaders::urdf;
-use crate::model::Model;
+use crate::model::{JointKind, Model};
 
 /// One built-in arm: its name, the URDF file it came from, the embedded text and a tip frame.
 #[derive(Clone, Copy, Debug)]
@@ -34,16 +39,22 @@ pub struct Robot {
     pub tip_frame: &'static str,
     /// The URDF text.
     pub urdf: &'static str,
+    /// The joint between the world and the URDF's root link ([`JointKind::Fixed`]: none).
+    pub root: JointKind,
 }
 
 macro_rules! robot {
     ($name:literal, $file:literal, $tip:literal, $description:literal) => {
+        robot!($name, $file, $tip, $description, JointKind::Fixed)
+    };
+    ($name:literal, $file:literal, $tip:literal, $description:literal, $root:expr) => {
         Robot {
             name: $name,
             file: $file,
             description: $description,
             tip_frame: $tip,
             urdf: include_str!(concat!("../../robots/", $file)),
+            root: $root,
         }
     };
 }
@@ -70,6 +81,13 @@ pub const ROBOTS: &[Robot] = &[
     ),
     robot!("finger_edu", "finger_edu.urdf", "finger_tip_link", "ODRI FingerEdu, 3 joints"),
     robot!("double_pendulum", "double_pendulum_simple.urdf", "link3", "double pendulum, 2 joints"),
+    robot!(
+        "solo12",
+        "solo12.urdf",
+        "FL_FOOT",
+        "ODRI Solo-12 quadruped, 12 joints on a free-flyer base",
+        JointKind::FreeFlyer
+    ),
 ];
 
 /// The built-in arm named `name`, if there is one.
@@ -87,12 +105,28 @@ pub fn find(name: &str) -> Option<&'static Robot> {
 /// assert!(armdyn::builtin::robots::load("panda2").is_none());
 /// ```
 pub fn load(name: &str) -> Option<Result<Model>> {
+    load_with_root(name, JointKind::Fixed)
+}
+
+/// [`load`] with a root joint: `root`, or the arm's own [`Robot::root`] when `root` is
+/// [`JointKind::Fixed`] (so `solo12` keeps its free-flyer).
+///
+/// ```
+/// use armdyn::model::JointKind;
+/// let ur5 = armdyn::builtin::robots::load_with_root("ur5", JointKind::FreeFlyer).unwrap().unwrap();
+/// assert_eq!((ur5.nq(), ur5.nv()), (13, 12));
+/// let solo = armdyn::builtin::robots::load_with_root("solo12", JointKind::Fixed).unwrap().unwrap();
+/// assert_eq!((solo.nq(), solo.nv()), (19, 18));
+/// ```
+pub fn load_with_root(name: &str, root: JointKind) -> Option<Result<Model>> {
     let name = match lookup(name)? {
         Ok(name) => name,
         Err(e) => return Some(Err(e)),
     };
     let robot = find(name)?;
-    Some(urdf::from_str(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file)))
+    let root = if root == JointKind::Fixed { robot.root } else { root };
+    let options = urdf::LoadOptions { root, ..Default::default() };
+    Some(urdf::from_str_with(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file), &options))
 }
 
 /// The name of the built-in arm `name` as [`ROBOTS`] spells it, or `None` when no built-in arm

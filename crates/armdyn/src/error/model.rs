@@ -437,6 +437,19 @@ impl ModelError {
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum ModelSpecError {
+    /// A root joint asked of a loader that cannot add one.
+    #[error(
+        "root joint '{root}': the {loader} loader does not add a root joint (the URDF, native TOML, \
+         DH, planar and built-in models do{hint})"
+    )]
+    RootUnsupported {
+        /// The loader (`MJCF`, `random model`).
+        loader: &'static str,
+        /// The root asked for, as the command line spells it (`free-flyer`).
+        root: &'static str,
+        /// How to get one anyway (MJCF: a `<freejoint/>` in the file), or empty.
+        hint: &'static str,
+    },
     /// Neither a file path nor a built-in name.
     #[error("unknown model '{spec}': give a .urdf, .toml or .xml (MJCF) path or one of the built-in models: {known}")]
     Unknown {

@@ -192,7 +192,13 @@ pub struct DhTable {
 /// # Errors
 /// [`Error::Model`] for a table with no rows or non-physical parameters (naming the joint).
 pub fn build(table: &DhTable) -> Result<Model> {
-    builder(table)?.build()
+    build_with_root(table, JointKind::Fixed)
+}
+
+/// [`build`] with a root joint between the world and the table's base (see
+/// [`ModelBuilder::root_joint`]; [`JointKind::Fixed`]: none).
+pub(crate) fn build_with_root(table: &DhTable, root: JointKind) -> Result<Model> {
+    builder(table)?.root_joint(root).build()
 }
 
 fn builder(table: &DhTable) -> Result<ModelBuilder> {
@@ -290,6 +296,12 @@ fn builder(table: &DhTable) -> Result<ModelBuilder> {
 /// row or a `theta` on a revolute row, an unknown convention or joint type, and the checks of
 /// [`build`] and [`ModelBuilder::build`].
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    from_str_with_root(text, source, JointKind::Fixed)
+}
+
+/// [`from_str`] with a root joint between the world and the table's base (see
+/// [`ModelBuilder::root_joint`]).
+pub(crate) fn from_str_with_root(text: &str, source: &str, root: JointKind) -> Result<Model> {
     let file: DhFile = parse_toml(text, source)?;
     let convention = match file.dh.convention.get_ref().as_str() {
         "standard" => Convention::Standard,
@@ -356,7 +368,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         gravity: file.gravity.map(Vec3::from).unwrap_or(Vec3::new(0.0, 0.0, -crate::model::STANDARD_GRAVITY)),
     };
     let dh_line = line_of(text, file.dh.convention.span());
-    builder(&table).and_then(|b| b.build()).map_err(|e| lines.locate(e, source, dh_line))
+    builder(&table).and_then(|mut b| b.root_joint(root).build()).map_err(|e| lines.locate(e, source, dh_line))
 }
 
 /// Reads and parses a DH table file (see [`from_str`]).

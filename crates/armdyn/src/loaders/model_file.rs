@@ -24,11 +24,14 @@
 //!
 //! [[joint]]
 //! name = "joint1"
-//! type = "continuous"              # revolute | continuous | prismatic | fixed
+//! type = "continuous"              # revolute | continuous | prismatic | fixed, or a joint of
+//!                                  # several dofs: spherical | free-flyer (or floating) | planar
 //! parent = "base"
 //! child = "link1"
 //! origin = { xyz = [0.0, 0.0, 0.0], rpy = [0.0, 0.0, 0.0] }   # child frame in parent, q = 0
-//! axis = [0.0, 0.0, 1.0]           # required for moving joints, in the joint frame; normalised
+//! axis = [0.0, 0.0, 1.0]           # required for revolute, continuous, prismatic and planar
+//!                                  # joints (planar: the plane's normal), in the joint frame;
+//!                                  # normalised; spherical and free-flyer joints take none
 //! lower = -3.14                    # optional limits: lower, upper (rad or m),
 //! upper = 3.14                     #   velocity (rad/s or m/s), effort (N·m or N)
 //! damping = 0.0                    # viscous friction b: τ = b q̇ (default 0)
@@ -36,6 +39,13 @@
 //!                                  # pair [τ_c+, τ_c-]: τ_c+ ≥ 0 while q̇ > 0, τ_c- ≤ 0 while q̇ < 0
 //! armature = 0.0                   # reflected rotor inertia G² J_m, added to M's diagonal
 //! ```
+//!
+//! Joints of several degrees of freedom follow Pinocchio's conventions (ARCHITECTURE.md): a
+//! `spherical` joint's q is a unit quaternion (x, y, z, w) and q̇ the angular velocity in the
+//! joint frame; a `free-flyer` (URDF's `floating`: a floating base when its parent is the root
+//! link) has q = (position, quaternion) and q̇ = (linear, angular velocity) in the joint frame; a
+//! `planar` joint moves in the plane normal to its axis, q = (x, y, cos θ, sin θ),
+//! q̇ = (v_x, v_y, ω).
 //!
 //! As in URDF, each joint frame is its child link's frame, the root link (the one link that is no
 //! joint's child) and everything fixed to it form the fixed base, and joints are ordered
@@ -84,10 +94,16 @@ use crate::spatial::{rpy, Mat3, Vec3};
 /// assert_eq!(model.nv(), 1);
 /// ```
 pub fn from_str(text: &str, source: &str) -> Result<Model> {
+    from_str_with_root(text, source, JointKind::Fixed)
+}
+
+/// [`from_str`] with a root joint between the world and the description's root link (see
+/// [`ModelBuilder::root_joint`]; [`JointKind::Fixed`]: none), for either dialect.
+pub(crate) fn from_str_with_root(text: &str, source: &str, root: JointKind) -> Result<Model> {
     // One parse: a `[dh]` table makes the file a DH table (parsed again by its own loader).
     let file = parse_native(text, source)?;
     if file.dh.is_some() {
-        return super::dh::from_str(text, source);
+        return super::dh::from_str_with_root(text, source, root);
     }
     let name = file.name.clone().unwrap_or_else(|| stem(source));
     let mut b = ModelBuilder::new(&name);
@@ -133,11 +149,14 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         let kind = joint_kind(&joint.kind).ok_or_else(|| {
             bad(ElementProblem::UnknownType {
                 found: joint.kind.clone(),
-                expected: "revolute, continuous, prismatic or fixed",
+                expected: "revolute, continuous, prismatic, fixed, spherical, free-flyer (or floating) or planar",
             })
         })?;
         let axis = match (kind, joint.axis) {
-            (JointKind::Fixed, a) => a.map(Vec3::from).unwrap_or_else(Vec3::z),
+            // no axis: a fixed joint, a ball joint or a free-flyer (its frame's own axes)
+            (JointKind::Fixed | JointKind::Spherical | JointKind::FreeFlyer, a) => {
+                a.map(Vec3::from).unwrap_or_else(Vec3::z)
+            }
             (_, Some(a)) => Vec3::from(a),
             (_, None) => return Err(bad(ElementProblem::NoAxis { joint_type: joint.kind.clone() })),
         };
@@ -155,6 +174,7 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
         lines.joint_into.insert(joint.child.clone(), name.clone());
         b.add_joint(spec);
     }
+    b.root_joint(root);
     b.build().map_err(|e| lines.locate(e, source, 1))
 }
 
@@ -164,6 +184,11 @@ pub fn from_str(text: &str, source: &str) -> Result<Model> {
 /// [`Error::Io`] when the file cannot be read; otherwise as [`from_str`].
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model> {
     parse_file(path.as_ref(), from_str)
+}
+
+/// [`from_file`] with a root joint (see [`from_str_with_root`]).
+pub(crate) fn from_file_with_root(path: &Path, root: JointKind) -> Result<Model> {
+    parse_file(path, |text, source| from_str_with_root(text, source, root))
 }
 
 #[derive(Deserialize)]
@@ -216,6 +241,9 @@ fn joint_kind(s: &str) -> Option<JointKind> {
         "continuous" => JointKind::Continuous,
         "prismatic" => JointKind::Prismatic,
         "fixed" => JointKind::Fixed,
+        "spherical" => JointKind::Spherical,
+        "free-flyer" | "floating" => JointKind::FreeFlyer,
+        "planar" => JointKind::Planar,
         _ => return None,
     })
 }
