@@ -68,6 +68,16 @@ pub fn vector(name: &str, obj: &Bound<'_, PyAny>, len: usize) -> PyResult<Vec<f6
     Ok(v)
 }
 
+/// The entries of a one-dimensional float array of any length, for a library call that checks
+/// the length itself (naming the joint); `name` names the argument in a shape error.
+pub fn any_vector(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let a = extract(name, obj)?;
+    if a.shape().len() != 1 {
+        return Err(invalid(format!("{name} has shape {}, expected one vector", shape_str(a.shape()))));
+    }
+    Ok(entries(&a).into_owned())
+}
+
 /// The library's workspaces for one model: a [`Data`], and a [`Derivatives`] and a
 /// [`Regressor`] made on first use.
 pub struct Work {
@@ -222,7 +232,12 @@ impl Evaluator<'_> {
         let (first, a0) = args[0];
         let layout = match a0.shape() {
             [_] => Layout::Single,
-            [n, _] => Layout::Batch(*n),
+            // the batch kernels take one coordinate per dof: a floating base is refused by the
+            // library's own error, before the shapes (nq ≠ nv) are compared
+            [n, _] => {
+                self.model.require_one_axis("the batch kernels").map_err(|e| value_error(e.into()))?;
+                Layout::Batch(*n)
+            }
             s => {
                 return Err(invalid(format!(
                     "{first} has shape {}: give one state of shape ({nv},) or a batch of shape (N, {nv})",

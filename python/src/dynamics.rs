@@ -45,6 +45,56 @@ fn damping_arg(damping: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
     damping.map_or(Ok(0.0), |d| d.extract::<f64>())
 }
 
+/// `fext`: one row `[f_x, f_y, f_z, n_x, n_y, n_z]` per joint (force first, as the CLI), each in
+/// its joint's frame about its origin, as the library's `Force`s (the count is the library's
+/// check).
+fn fext_arg(fext: &Bound<'_, PyAny>) -> PyResult<Vec<armdyn::spatial::Force>> {
+    use armdyn::spatial::{Force, Vec3};
+    let a = crate::arrays::extract("fext", fext)?;
+    let rows = match a.shape() {
+        [n, 6] => *n,
+        s => {
+            return Err(crate::errors::invalid(format!(
+                "fext has shape {s:?}: give one row [f_x, f_y, f_z, n_x, n_y, n_z] per joint, shape (joints, 6)"
+            )))
+        }
+    };
+    let e = crate::arrays::entries(&a);
+    Ok((0..rows)
+        .map(|j| {
+            let r = &e[6 * j..6 * j + 6];
+            Force::new(Vec3::new(r[3], r[4], r[5]), Vec3::new(r[0], r[1], r[2]))
+        })
+        .collect())
+}
+
+/// `rnea` or `aba` with external forces: one state (or every state of a batch, the same
+/// forces) through the library's `rnea_with_forces` / `aba_with_forces`.
+fn with_forces<'py>(
+    this: &PyModel,
+    py: Python<'py>,
+    args: [(&str, &Bound<'py, PyAny>); 3],
+    fext: &Bound<'py, PyAny>,
+    friction: Friction,
+    out: Option<&Bound<'py, PyAny>>,
+    inverse: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    if out.is_some() {
+        return Err(crate::errors::invalid("out is not taken together with fext"));
+    }
+    let forces = fext_arg(fext)?;
+    let names: &'static [&'static str] = if inverse { &["tau"] } else { &["qdd"] };
+    this.eval().call(py, args, &[this.model.nv()], names, move |m, w, [q, qd, x], out| {
+        let y = if inverse {
+            armdyn::rnea_with_forces(m, &mut w.data, q, qd, x, &forces, friction)?
+        } else {
+            armdyn::aba_with_forces(m, &mut w.data, q, qd, x, &forces, friction)?
+        };
+        out.copy_from_slice(y.as_slice());
+        Ok(())
+    })
+}
+
 /// A frame or joint by name (`frame`).
 fn target_arg(model: &PyModel, frame: &Bound<'_, PyAny>) -> PyResult<Target> {
     model.target(&frame.extract::<std::borrow::Cow<'_, str>>()?)
@@ -67,7 +117,7 @@ crate::call::table! {
 
     /// M(q): `crba` under the name of its quantity.
     ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out` (as `crba`).
+    /// q: (nq,) or (N, nq). Returns (nv, nv) or (N, nv, nv), or writes `out` (as `crba`).
     fn mass_matrix(q;; *out) "($self, q, *, out=None)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call_kernel(py, [("q", q)], &[nv, nv], kernel::MassMatrix, out.as_ref())
@@ -77,7 +127,7 @@ crate::call::table! {
     ///
     ///     c_ij = Σ_k ½ (∂m_ij/∂q_k + ∂m_ik/∂q_j − ∂m_jk/∂q_i) q̇_k
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out`.
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv), or writes `out`.
     fn coriolis(q, qd;; *out) "($self, q, qd, *, out=None)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv, nv], kernel::Coriolis, out.as_ref())
@@ -85,7 +135,7 @@ crate::call::table! {
 
     /// The gravity torque g(q) = ∂P/∂q, P = −Σ m_i gᵀ c_i (N·m, N).
     ///
-    /// q: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
+    /// q: (nq,) or (N, nq). Returns (nv,) or (N, nv), or writes `out`.
     fn gravity(q;; *out) "($self, q, *, out=None)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call_kernel(py, [("q", q)], &[nv], kernel::GravityTorque, out.as_ref())
@@ -93,7 +143,7 @@ crate::call::table! {
 
     /// The bias (nonlinear effects) C(q, q̇) q̇ + g(q): RNEA with q̈ = 0, no friction.
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
     fn bias(q, qd;; *out) "($self, q, qd, *, out=None)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[nv], kernel::Bias, out.as_ref())
@@ -104,18 +154,27 @@ crate::call::table! {
     ///
     ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇),   τ_f = B q̇ + τ_c sign(q̇)
     ///
-    /// friction: "none" (the default, Pinocchio's rnea), "viscous" or "full". q, qd, qdd:
-    /// (nv,) or (N, nv). Returns (nv,) or (N, nv) (N·m, N), or writes `out`.
-    fn rnea(q, qd, qdd; friction; *out) "($self, q, qd, qdd, friction='none', *, out=None)" => |this, py| {
-        let kernel = kernel::InverseDynamics(friction_arg(friction.as_ref(), Friction::None)?);
-        this.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[this.model.nv()], kernel, out.as_ref())
+    /// friction: "none" (the default, Pinocchio's rnea), "viscous" or "full". q: (nq,) or (N, nq),
+    /// qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv) (N·m, N), or writes `out`. fext: the
+    /// external forces, one row [f_x, f_y, f_z, n_x, n_y, n_z] per joint (force first), each on
+    /// the joint's body in its frame about its origin (Pinocchio's convention), shape (joints, 6);
+    /// not with `out`.
+    fn rnea(q, qd, qdd; friction; *out, fext) "($self, q, qd, qdd, friction='none', *, out=None, fext=None)" => |this, py| {
+        let friction = friction_arg(friction.as_ref(), Friction::None)?;
+        match fext.as_ref() {
+            Some(f) => with_forces(this, py, [("q", q), ("qd", qd), ("qdd", qdd)], f, friction, out.as_ref(), true),
+            None => {
+                let kernel = kernel::InverseDynamics(friction);
+                this.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[this.model.nv()], kernel, out.as_ref())
+            }
+        }
     };
 
     /// `rnea` under the name of its quantity, with friction "full" by default (the CLI's):
     ///
     ///     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)
     ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
+    /// q: (nq,) or (N, nq), qd, qdd: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
     fn inverse_dynamics(q, qd, qdd; friction; *out) "($self, q, qd, qdd, friction='full', *, out=None)" => |this, py| {
         let kernel = kernel::InverseDynamics(friction_arg(friction.as_ref(), Friction::Full)?);
         this.eval().call_kernel(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[this.model.nv()], kernel, out.as_ref())
@@ -126,19 +185,25 @@ crate::call::table! {
     ///
     ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
     ///
-    /// friction: "none" (the default, Pinocchio's aba), "viscous" or "full". q, qd, tau: (nv,)
-    /// or (N, nv). Returns (nv,) or (N, nv) (rad/s², m/s²), or writes `out`. A singular M raises
-    /// ValueError naming the joint.
-    fn aba(q, qd, tau; friction; *out) "($self, q, qd, tau, friction='none', *, out=None)" => |this, py| {
-        let kernel = kernel::ForwardDynamics(friction_arg(friction.as_ref(), Friction::None)?);
-        this.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[this.model.nv()], kernel, out.as_ref())
+    /// friction: "none" (the default, Pinocchio's aba), "viscous" or "full". q: (nq,) or (N, nq),
+    /// qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv) (rad/s², m/s²), or writes `out`. A
+    /// singular M raises ValueError naming the joint. fext: the external forces, as `rnea`'s.
+    fn aba(q, qd, tau; friction; *out, fext) "($self, q, qd, tau, friction='none', *, out=None, fext=None)" => |this, py| {
+        let friction = friction_arg(friction.as_ref(), Friction::None)?;
+        match fext.as_ref() {
+            Some(f) => with_forces(this, py, [("q", q), ("qd", qd), ("tau", tau)], f, friction, out.as_ref(), false),
+            None => {
+                let kernel = kernel::ForwardDynamics(friction);
+                this.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[this.model.nv()], kernel, out.as_ref())
+            }
+        }
     };
 
     /// `aba` under the name of its quantity, with friction "full" by default (the CLI's):
     ///
     ///     q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) − τ_f(q̇))
     ///
-    /// q, qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
+    /// q: (nq,) or (N, nq), qd, tau: (nv,) or (N, nv). Returns (nv,) or (N, nv), or writes `out`.
     fn forward_dynamics(q, qd, tau; friction; *out) "($self, q, qd, tau, friction='full', *, out=None)" => |this, py| {
         let kernel = kernel::ForwardDynamics(friction_arg(friction.as_ref(), Friction::Full)?);
         this.eval().call_kernel(py, [("q", q), ("qd", qd), ("tau", tau)], &[this.model.nv()], kernel, out.as_ref())
@@ -146,14 +211,14 @@ crate::call::table! {
 
     /// The kinetic energy T = ½ q̇ᵀ M(q) q̇ (J).
     ///
-    /// q, qd: (nv,) or (N, nv). Returns a float or (N,).
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns a float or (N,).
     fn kinetic_energy(q, qd;; *) "($self, q, qd)" => |this, py| {
         this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[], kernel::KineticEnergy, None)
     };
 
     /// The potential energy P = −Σ_i m_i gᵀ c_i(q) (J), the world origin as zero.
     ///
-    /// q: (nv,) or (N, nv). Returns a float or (N,).
+    /// q: (nq,) or (N, nq). Returns a float or (N,).
     fn potential_energy(q;; *) "($self, q)" => |this, py| {
         this.eval().call_kernel(py, [("q", q)], &[], kernel::PotentialEnergy, None)
     };
@@ -263,7 +328,7 @@ crate::call::table! {
     /// The derivative of the gravity torque (Pinocchio's
     /// `computeGeneralizedGravityDerivatives`), ∂g/∂q.
     ///
-    /// q: (nv,) or (N, nv). Returns (nv, nv) or (N, nv, nv).
+    /// q: (nq,) or (N, nq). Returns (nv, nv) or (N, nv, nv).
     fn gravity_derivatives(q;; *) "($self, q)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call(py, [("q", q)], &[nv, nv], &["dg_dq"], |m, w, [q], out| {
@@ -278,7 +343,7 @@ crate::call::table! {
     ///
     ///     ∂(C q̇)/∂q, ∂(C q̇)/∂q̇   (the second is C + (∂C/∂q̇) q̇, not C)
     ///
-    /// q, qd: (nv,) or (N, nv). Returns the pair, each (nv, nv) or (N, nv, nv).
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns the pair, each (nv, nv) or (N, nv, nv).
     fn coriolis_derivatives(q, qd;; *) "($self, q, qd)" => |this, py| {
         let nv = this.model.nv();
         let both = this.eval().call(
@@ -317,7 +382,7 @@ crate::call::table! {
     ///
     ///     ⁰M_i = ⁰M_λ(i) · λ(i)M_i(q_i)       p_world = R p_i + t
     ///
-    /// q: (nv,) or (N, nv). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
+    /// q: (nq,) or (N, nq). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
     fn forward_kinematics(q;; *) "($self, q)" => |this, py| {
         let nv = this.model.nv();
         this.eval().call(py, [("q", q)], &[nv, 4, 4], &["the joint poses"], |m, w, [q], out| {
@@ -333,7 +398,7 @@ crate::call::table! {
     /// The world pose of a named frame (a link or fixed joint, see `frame_names`) or joint, as
     /// a 4×4 homogeneous matrix (p_world = R p + t).
     ///
-    /// q: (nv,) or (N, nv). Returns (4, 4) or (N, 4, 4). An unknown name raises ValueError.
+    /// q: (nq,) or (N, nq). Returns (4, 4) or (N, 4, 4). An unknown name raises ValueError.
     fn frame_placement(q, frame;; *) "($self, q, frame)" => |this, py| {
         let target = target_arg(this, frame)?;
         this.eval().call(py, [("q", q)], &[4, 4], &["the frame pose"], move |m, w, [q], out| {
@@ -355,7 +420,7 @@ crate::call::table! {
     ///                 "world": world axes, velocity of the point at the world origin
     ///                 "local": the frame's own axes
     ///
-    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv); columns of joints that do not move
+    /// q: (nq,) or (N, nq). Returns (6, nv) or (N, 6, nv); columns of joints that do not move
     /// the frame are zero.
     fn jacobian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
         let target = target_arg(this, frame)?;
@@ -378,7 +443,7 @@ crate::call::table! {
     ///     J q̇ = the frame's twist: local_world_aligned [ṗ; ω] (default), world [ṗ − ω × p; ω]
     ///     (the body point at the world origin), local [Rᵀ ṗ; Rᵀ ω]
     ///
-    /// q: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv) (a batch in SIMD lanes).
+    /// q: (nq,) or (N, nq). Returns (6, nv) or (N, 6, nv) (a batch in SIMD lanes).
     fn frame_jacobian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let nv = this.model.nv();
@@ -388,7 +453,7 @@ crate::call::table! {
     /// The twist of a frame, J q̇ (m/s, rad/s), linear first `[v; ω]`, in `reference` (as
     /// `frame_jacobian`).
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
     fn frame_velocity(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], task_kernel::FrameVelocity(f, rf), None)
@@ -398,7 +463,7 @@ crate::call::table! {
     /// linear first: d/dt of the twist in local and world, R times the local one in
     /// local_world_aligned.
     ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    /// q: (nq,) or (N, nq), qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
     fn frame_acceleration(q, qd, qdd, frame; reference; *) "($self, q, qd, qdd, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let kernel = task_kernel::FrameAcceleration(f, rf);
@@ -409,7 +474,7 @@ crate::call::table! {
     ///
     ///     ẍ = J q̈ + J̇ q̇ = [p̈; ω̇] in local_world_aligned   (classical = spatial + [ω′ × v′; 0])
     ///
-    /// q, qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    /// q: (nq,) or (N, nq), qd, qdd: (nv,) or (N, nv). Returns (6,) or (N, 6).
     fn frame_classical_acceleration(q, qd, qdd, frame; reference; *) "($self, q, qd, qdd, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let kernel = task_kernel::FrameClassicalAcceleration(f, rf);
@@ -418,7 +483,7 @@ crate::call::table! {
 
     /// J̇ = dJ/dt along q̇ of a frame, rows linear first (no finite differences).
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv).
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns (6, nv) or (N, 6, nv).
     fn frame_jacobian_dot(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let nv = this.model.nv();
@@ -428,7 +493,7 @@ crate::call::table! {
     /// The bias acceleration of a frame: the classical acceleration at q̈ = 0 (J̇ q̇ in
     /// local_world_aligned), so that the classical acceleration is J q̈ + bias. Linear first.
     ///
-    /// q, qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
+    /// q: (nq,) or (N, nq), qd: (nv,) or (N, nv). Returns (6,) or (N, 6).
     fn frame_bias_acceleration(q, qd, frame; reference; *) "($self, q, qd, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         this.eval().call_kernel(py, [("q", q), ("qd", qd)], &[6], task_kernel::FrameBiasAcceleration(f, rf), None)
@@ -437,7 +502,7 @@ crate::call::table! {
     /// The kinematic Hessian of a frame, H[i, j, k] = ∂J_ij/∂q_k (rows i linear first), for J
     /// in `reference`; Σ_k H[:, :, k] q̇_k = J̇.
     ///
-    /// q: (nv,) or (N, nv). Returns (6, nv, nv) or (N, 6, nv, nv).
+    /// q: (nq,) or (N, nq). Returns (6, nv, nv) or (N, 6, nv, nv).
     fn kinematic_hessian(q, frame; reference; *) "($self, q, frame, reference='local_world_aligned')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let nv = this.model.nv();
@@ -449,7 +514,7 @@ crate::call::table! {
     /// singularity (σ_min of J ≤ 1e-3) it is refused with a ValueError naming σ_min, unless
     /// `damping` δ > 0: then Λ = (Λ⁻¹ + δ² 1)⁻¹, defined everywhere.
     ///
-    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    /// q: (nq,) or (N, nq). Returns (m, m) or (N, m, m).
     fn osim_inertia(q, frame; reference; *task, damping) "($self, q, frame, reference='local_world_aligned', *, task='pose', damping=0.0)" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let (task, damping) = (task_arg(task.as_ref())?, damping_arg(damping.as_ref())?);
@@ -466,7 +531,7 @@ crate::call::table! {
     /// The inverse operational-space inertia Λ⁻¹ = J M⁻¹ Jᵀ of a frame's task (as
     /// `osim_inertia`), from M's sparse factor (no M⁻¹); defined at every configuration.
     ///
-    /// q: (nv,) or (N, nv). Returns (m, m) or (N, m, m).
+    /// q: (nq,) or (N, nq). Returns (m, m) or (N, m, m).
     fn osim_inertia_inverse(q, frame; reference; *task) "($self, q, frame, reference='local_world_aligned', *, task='pose')" => |this, py| {
         let (f, rf) = task_frame(this, frame, reference.as_ref())?;
         let task = task_arg(task.as_ref())?;

@@ -2,7 +2,7 @@
 //! functions (payloads, linearisation, closed forms, simulation, the 3-D page). The state
 //! functions (one state `(nv,)` or a batch `(N, nv)`) are the rows of `dynamics.rs`.
 
-use crate::arrays::{owned_array, vector, Evaluator, Work};
+use crate::arrays::{any_vector, owned_array, vector, Evaluator, Work};
 use crate::errors::{invalid, load_error, value_error};
 use armdyn::spatial::Se3;
 use armdyn::Model;
@@ -70,23 +70,137 @@ impl PyModel {
 /// optional parameters, exactly as the CLI's `--model` (`"planar2"`, `"planar3:b=0.1"`,
 /// `"puma560"`, `"ur5"`, `"panda"`, ...).
 ///
+/// `root`: "fixed" (the default: the model as described; the built-in "solo12" keeps its own
+/// free-flyer) or "free-flyer" (a floating base between the world and the root link: q gains the
+/// base position and quaternion x, y, z, w, nq = nv + 1), as the CLI's `--root`.
+///
 /// Raises `FileNotFoundError` for a missing file and `armdyn.ModelError` (a `ValueError`) for an
-/// invalid file or an unknown name; the message names file, line and culprit.
+/// invalid file, an unknown name or a root the loader cannot add; the message names file, line
+/// and culprit.
 #[pyfunction]
-pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<PyModel> {
+#[pyo3(signature = (spec, root = "fixed"))]
+pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>, root: &str) -> PyResult<PyModel> {
     let path = py.import("os")?.getattr("fsdecode")?.call1((spec,))?;
     let spec: String =
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
-    let model = py.detach(|| armdyn::load_model(&spec)).map_err(|e| load_error(py, e))?;
+    let root = armdyn::spec::parse_root(root)
+        .ok_or_else(|| invalid(format!("root must be 'fixed' or 'free-flyer', got '{root}'")))?;
+    let model = py.detach(|| armdyn::spec::load_model_with_root(&spec, root)).map_err(|e| load_error(py, e))?;
     Ok(PyModel { spec: Some(spec), ..PyModel::new(model) })
 }
 
 #[pymethods]
 impl PyModel {
-    /// The number of degrees of freedom (moving joints).
+    /// The number of degrees of freedom: the length of q̇, q̈ and τ (one per moving one-axis
+    /// joint, three per spherical or planar joint, six per free-flyer).
     #[getter]
     fn nv(&self) -> usize {
         self.model.nv()
+    }
+
+    /// The number of configuration coordinates: the length of q (nv, plus one per quaternion
+    /// and per planar joint's (cos θ, sin θ) pair).
+    #[getter]
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+
+    /// The neutral configuration (Pinocchio's `neutral`), shape (nq,): zero angles and
+    /// positions, identity quaternions (0, 0, 0, 1), planar (cos, sin) = (1, 0).
+    fn neutral<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        owned_array(py, vec![self.model.nq()], self.model.neutral())
+    }
+
+    /// q ⊕ v: the configuration reached from q (nq,) along the velocity v (nv,) in unit time
+    /// (Pinocchio's `integrate`; quaternions by the exponential map), shape (nq,).
+    fn integrate<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (q, v) = (any_vector("q", q)?, any_vector("v", v)?);
+        let mut out = vec![0.0; self.model.nq()];
+        self.model.integrate(&q, &v, &mut out).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![out.len()], out)
+    }
+
+    /// q1 ⊖ q0: the velocity (nv,) that `integrate` takes from q0 to q1 in unit time
+    /// (Pinocchio's `difference`); q0, q1: (nq,).
+    fn difference<'py>(&self, py: Python<'py>, q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (q0, q1) = (any_vector("q0", q0)?, any_vector("q1", q1)?);
+        let mut out = vec![0.0; self.model.nv()];
+        self.model.difference(&q0, &q1, &mut out).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![out.len()], out)
+    }
+
+    /// The configuration a fraction t of the way from q0 to q1, q0 ⊕ t (q1 ⊖ q0) (Pinocchio's
+    /// `interpolate`), shape (nq,).
+    fn interpolate<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'_, PyAny>,
+        q1: &Bound<'_, PyAny>,
+        t: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q0, q1) = (any_vector("q0", q0)?, any_vector("q1", q1)?);
+        let mut out = vec![0.0; self.model.nq()];
+        self.model.interpolate(&q0, &q1, t, &mut out).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![out.len()], out)
+    }
+
+    /// q with every quaternion (and planar (cos, sin) pair) scaled to norm 1 (Pinocchio's
+    /// `normalize`), shape (nq,).
+    fn normalize<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let mut q = any_vector("q", q)?;
+        self.model.normalize(&mut q).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![q.len()], q)
+    }
+
+    /// A random configuration (Pinocchio's `randomConfiguration`), shape (nq,): one-axis joints
+    /// uniform within their limits (or [−π, π]), quaternions uniform on the rotations, a
+    /// free-flyer's position within [−1, 1] m; the same for the same seed.
+    #[pyo3(signature = (seed = 0))]
+    fn random_configuration<'py>(&self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyAny>> {
+        let mut rng = armdyn::testing::SplitMix64::new(seed);
+        let q = armdyn::random_configuration(&self.model, &mut rng);
+        owned_array(py, vec![q.len()], q)
+    }
+
+    /// The world position of the whole robot's centre of mass at q (nq,), shape (3,)
+    /// (Pinocchio's `centerOfMass`).
+    fn center_of_mass<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = any_vector("q", q)?;
+        let mut work = Work::new(&self.model);
+        let c = armdyn::center_of_mass(&self.model, &mut work.data, &q).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![3], c.as_slice().to_vec())
+    }
+
+    /// The centroidal momentum matrix A_g(q) (Pinocchio's `computeCentroidalMap`), shape (6, nv),
+    /// rows linear first: A_g q̇ = [m ċ; k_G], the linear momentum and the angular momentum about
+    /// the centre of mass, world axes. q: (nq,).
+    fn centroidal_map<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = any_vector("q", q)?;
+        let mut work = Work::new(&self.model);
+        let mut centroidal = armdyn::Centroidal::new(&self.model);
+        let a_g = armdyn::centroidal_map(&self.model, &mut work.data, &mut centroidal, &q)
+            .map_err(|e| value_error(e.into()))?;
+        let nv = self.model.nv();
+        let rows = armdyn::algorithms::frame_motion::LINEAR_FIRST;
+        let values = rows.iter().flat_map(|&r| (0..nv).map(move |k| a_g[(r, k)])).collect();
+        owned_array(py, vec![6, nv], values)
+    }
+
+    /// The centroidal momentum h_g = A_g(q) q̇ (Pinocchio's `computeCentroidalMomentum`), shape
+    /// (6,), linear first: [m ċ; k_G], world axes. q: (nq,), qd: (nv,).
+    fn centroidal_momentum<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd) = (any_vector("q", q)?, any_vector("qd", qd)?);
+        let mut work = Work::new(&self.model);
+        let mut centroidal = armdyn::Centroidal::new(&self.model);
+        let h = armdyn::centroidal_momentum(&self.model, &mut work.data, &mut centroidal, &q, &qd)
+            .map_err(|e| value_error(e.into()))?
+            .to_array();
+        owned_array(py, vec![6], armdyn::algorithms::frame_motion::LINEAR_FIRST.map(|k| h[k]).to_vec())
     }
 
     /// The model's name.

@@ -1,6 +1,7 @@
 //! Options shared by the subcommands: the friction terms (`--friction`, for eval, linearize,
 //! identify, symbolic and simulate: the library's `Friction` names) and a gravity vector
-//! (`--gravity`, for eval, linearize and symbolic).
+//! (`--gravity`, for eval, linearize and symbolic), and `--root` with its model loader for every
+//! subcommand that takes `--model`.
 
 use armdyn::Friction;
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -61,4 +62,42 @@ pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
         g[k] = p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(usage)?;
     }
     Ok(g)
+}
+
+/// `--root`, shared by every subcommand that takes `--model`: a joint between the world and the
+/// model's root link (the library's `ModelSpec::load_with_root`).
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct RootArg {
+    /// A joint between the world and the model's root link: none (fixed, the model as
+    /// described; the built-in solo12 keeps its own free-flyer), or a free-flyer (a floating
+    /// base, named root_joint: q gains the base position and quaternion x, y, z, w, nq = nv + 1,
+    /// q̇ the base's linear and angular velocity in its own frame). URDF, TOML (native and DH),
+    /// the built-in arms, puma560 and the planar arms take one; MJCF files and random models
+    /// refuse it.
+    #[arg(long, value_enum, default_value_t = Root::Fixed)]
+    pub root: Root,
+}
+
+/// The `--root` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Root {
+    /// No root joint: the model as described.
+    Fixed,
+    /// A free-flyer (6 dofs, Pinocchio's JointModelFreeFlyer).
+    FreeFlyer,
+}
+
+impl Root {
+    /// The library's joint kind.
+    pub fn kind(self) -> armdyn::model::JointKind {
+        match self {
+            Root::Fixed => armdyn::model::JointKind::Fixed,
+            Root::FreeFlyer => armdyn::model::JointKind::FreeFlyer,
+        }
+    }
+}
+
+/// Loads `--model` with `--root`.
+pub fn load_model(spec: &str, root: RootArg) -> armdyn::Result<armdyn::Model> {
+    armdyn::spec::load_model_with_root(spec, root.root.kind())
 }

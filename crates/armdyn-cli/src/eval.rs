@@ -2,8 +2,12 @@
 //!
 //! The contract (also in README.md, "CLI reference"):
 //!
-//! - Input: one JSON object per line, `{"q": [...], "qd": [...], "qdd": [...], "tau": [...]}`.
-//!   Only `q` is required; `qd` defaults to zeros. Vectors have length nv, in model order.
+//! - Input: one JSON object per line, `{"q": [...], "qd": [...], "qdd": [...], "tau": [...],
+//!   "fext": [[...], ...]}`. Only `q` is required; `qd` defaults to zeros. `q` has nq entries
+//!   (nv, plus one per quaternion: a floating base's q is its position and quaternion x, y, z,
+//!   w, then the joints'), `qd`, `qdd` and `tau` nv, in model order. `fext` is one
+//!   `[f_x, f_y, f_z, n_x, n_y, n_z]` per joint (force first), each on the joint's body in its
+//!   frame about its origin (Pinocchio's convention), applied to `tau` and `qdd`.
 //!   Unknown keys are an error (a typo such as `"qdd "` must not be silently ignored), and so
 //!   is `null` for a vector. Empty or blank lines are an error too, so that output line k always
 //!   answers input line k.
@@ -30,9 +34,9 @@ use armdyn::batch::{self, State};
 use armdyn::{Friction, Model};
 
 use crate::eval_frame::{frame_record, FrameSettings, ReferenceArg};
-use crate::eval_input::parse_state;
+use crate::eval_input::{parse_line, Line};
 use crate::eval_record::{
-    check_record, format_record, output_line, round_record, Extras, Keys, Passive, Record,
+    check_record, format_record, output_line, round_record, CentroidalRecord, Extras, Keys, Passive, Record,
 };
 use crate::workspace::{self, Workspace};
 
@@ -60,6 +64,8 @@ pub struct Args {
     /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
     /// (B q̇ + τ_c sign(q̇)).
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
@@ -115,6 +121,11 @@ pub struct Args {
     /// With --frame: also print kinematic_hessian, [i][j][k] = ∂J_ij/∂q_k (6 × nv × nv).
     #[arg(long, requires = "frame")]
     pub hessian: bool,
+    /// Also print com (the whole robot's centre of mass, world) and centroidal_momentum
+    /// (h_g = A_g q̇: the linear momentum m ċ, then the angular momentum about the centre of
+    /// mass, world axes).
+    #[arg(long)]
+    pub centroidal: bool,
     /// Only these keys of the record, comma separated (of M, C, g, bias, tau, qdd,
     /// kinetic_energy, potential_energy; recursive method): each computed by its own algorithm,
     /// so that only M and C need memory quadratic in the number of joints (`--only tau` on a
@@ -148,13 +159,14 @@ struct Settings {
     digits: Option<u32>,
     derivatives: bool,
     frame: Option<FrameSettings>,
+    centroidal: bool,
     /// The keys of the record (`--only`).
     keys: Keys,
 }
 
 /// Runs `armdyn eval`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = armdyn::load_model(&args.model)?;
+    let mut model = crate::args::load_model(&args.model, args.root)?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
@@ -170,6 +182,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .as_deref()
             .map(|name| FrameSettings::new(&model, name, args.reference, args.hessian))
             .transpose()?,
+        centroidal: args.centroidal,
         keys: match &args.only {
             Some(list) => Keys::parse(list).map_err(crate::Usage)?,
             None => Keys::ALL,
@@ -371,6 +384,7 @@ impl Settings {
             && !self.regressor
             && !self.derivatives
             && self.frame.is_none()
+            && !self.centroidal
             && self.keys.all()
     }
 }
@@ -387,24 +401,43 @@ fn eval_lines_in_lanes(
 ) -> Vec<Result<Vec<u8>, String>> {
     let parsed = workspace::map(model, chunk, pool, |_, line: &Vec<u8>| {
         let line = line.strip_suffix(b"\n").unwrap_or(line);
-        parse_state(model, line.strip_suffix(b"\r").unwrap_or(line))
+        parse_line(model, line.strip_suffix(b"\r").unwrap_or(line))
     });
     let mut states: Vec<State> = Vec::with_capacity(parsed.len());
-    let slots: Vec<Result<(), String>> = parsed.into_iter().map(|p| p.map(|s| states.push(s))).collect();
+    // the lines with external forces: their τ and q̈ are computed again with the forces
+    let mut forces: Vec<Option<Vec<[f64; 6]>>> = Vec::with_capacity(parsed.len());
+    let slots: Vec<Result<(), String>> = parsed
+        .into_iter()
+        .map(|p| {
+            p.and_then(|line| match line {
+                Line { fext: Some(_), state } if state.qdd.is_none() && state.tau.is_none() => {
+                    Err("fext acts on tau (through qdd) and qdd (through tau): give qdd or tau with it".into())
+                }
+                line => Ok(line),
+            })
+            .map(|Line { state, fext }| {
+                states.push(state);
+                forces.push(fext);
+            })
+        })
+        .collect();
     let evaluated = match pool {
         Some(workers) => workers.install(|| batch::evaluate(model, &states, settings.friction)),
         None => batch::evaluate_sequential(model, &states, settings.friction),
     };
-    let mut evaluated = evaluated.into_iter();
+    let mut evaluated = evaluated.into_iter().zip(states.iter().zip(forces));
+    let mut data: Option<armdyn::Data> = None;
     slots
         .into_iter()
         .map(|slot| {
             slot?;
-            let mut e: Record = evaluated
-                .next()
-                .ok_or("internal error: a state without its evaluation")?
-                .map_err(|e| e.to_string())?
-                .into();
+            let (evaluation, (state, fext)) =
+                evaluated.next().ok_or("internal error: a state without its evaluation")?;
+            let mut e: Record = evaluation.map_err(|e| e.to_string())?.into();
+            if let Some(fext) = fext {
+                let data = data.get_or_insert_with(|| armdyn::Data::new(model));
+                with_forces(model, data, state, &fext, settings.friction, &mut e).map_err(|e| e.to_string())?;
+            }
             let mut extras = Extras::default();
             if let Some(digits) = settings.digits {
                 round_record(&mut e, &mut extras, digits);
@@ -430,9 +463,12 @@ fn eval_line_parts(
 ) -> Result<(Record, Extras), String> {
     let line = line.strip_suffix(b"\n").unwrap_or(line);
     let line = line.strip_suffix(b"\r").unwrap_or(line);
-    let state = parse_state(model, line)?;
+    let Line { state, fext } = parse_line(model, line)?;
+    if fext.is_some() && state.qdd.is_none() && state.tau.is_none() {
+        return Err("fext acts on tau (through qdd) and qdd (through tau): give qdd or tau with it".into());
+    }
     let (mut evaluation, mut extras) =
-        evaluate_record(model, ws, &state, settings).map_err(|e| e.to_string())?;
+        evaluate_record(model, ws, &state, fext.as_deref(), settings).map_err(|e| e.to_string())?;
     if let Some(digits) = settings.digits {
         round_record(&mut evaluation, &mut extras, digits);
     }
@@ -444,12 +480,13 @@ fn evaluate_record(
     model: &Model,
     ws: &mut Workspace,
     state: &State,
+    fext: Option<&[[f64; 6]]>,
     settings: Settings,
 ) -> armdyn::Result<(Record, Extras)> {
     let friction = settings.friction;
     let data = &mut ws.data;
     let mut extras = Extras::default();
-    let evaluation = match settings.method {
+    let mut evaluation = match settings.method {
         _ if !settings.keys.all() => selected(model, data, state, settings)?,
         Method::Recursive => batch::evaluate_state(model, data, state, friction)?.into(),
         Method::Lagrange => batch::evaluate_state_lagrange(model, state, friction)?.into(),
@@ -460,6 +497,9 @@ fn evaluate_record(
             recursive.into()
         }
     };
+    if let Some(fext) = fext {
+        with_forces(model, data, state, fext, friction, &mut evaluation)?;
+    }
     if settings.christoffel {
         // lagrange::christoffel gives [k][(i, j)] = c_ijk; print [i][j][k].
         let c = armdyn::lagrange::christoffel(model, &state.q)?;
@@ -479,6 +519,15 @@ fn evaluate_record(
     extras.passive = passive_record(model, data, &state.q)?;
     if let Some(frame) = &settings.frame {
         extras.frame = Some(frame_record(model, data, state, frame)?);
+    }
+    if settings.centroidal {
+        let (data, centroidal) = ws.with_centroidal(model);
+        let h = armdyn::centroidal_momentum(model, data, centroidal, &state.q, &state.qd)?;
+        let (c, h) = (centroidal.com, h.to_array());
+        extras.centroidal = Some(CentroidalRecord {
+            com: [c.x, c.y, c.z],
+            centroidal_momentum: armdyn::algorithms::frame_motion::LINEAR_FIRST.map(|k| h[k]),
+        });
     }
     if settings.derivatives {
         let (data, derivatives) = ws.with_derivatives(model);
@@ -523,6 +572,29 @@ fn selected(
         r.potential_energy = Some(armdyn::potential_energy(model, data, q)?);
     }
     Ok(r)
+}
+
+/// τ and q̈ of a record again, with the external forces `fext` (a line's `[f; n]` rows, one per
+/// joint): `rnea_with_forces` where the record has τ, `aba_with_forces` where it has q̈.
+fn with_forces(
+    model: &Model,
+    data: &mut armdyn::Data,
+    state: &State,
+    fext: &[[f64; 6]],
+    friction: Friction,
+    record: &mut Record,
+) -> armdyn::Result<()> {
+    use armdyn::spatial::{Force, Vec3};
+    let forces: Vec<Force> =
+        fext.iter().map(|r| Force::new(Vec3::new(r[3], r[4], r[5]), Vec3::new(r[0], r[1], r[2]))).collect();
+    let (q, qd) = (&state.q, &state.qd);
+    if let (Some(_), Some(qdd)) = (&record.tau, &state.qdd) {
+        record.tau = Some(armdyn::rnea_with_forces(model, data, q, qd, qdd, &forces, friction)?.clone());
+    }
+    if let (Some(_), Some(tau)) = (&record.qdd, &state.tau) {
+        record.qdd = Some(armdyn::aba_with_forces(model, data, q, qd, tau, &forces, friction)?.clone());
+    }
+    Ok(())
 }
 
 /// Whether the model has passive terms beyond friction (springs, gravity compensation).

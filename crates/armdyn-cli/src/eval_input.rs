@@ -11,7 +11,7 @@ use serde::{Deserialize, Deserializer};
 #[derive(Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "a JSON object {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}"
+    expecting = "a JSON object {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...], \"fext\": [[...], ...]}"
 )]
 struct InputLine {
     q: Vec<f64>,
@@ -21,6 +21,22 @@ struct InputLine {
     qdd: Option<Vec<f64>>,
     #[serde(default, deserialize_with = "some_vector")]
     tau: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "some_forces")]
+    fext: Option<Vec<[f64; 6]>>,
+}
+
+/// One input line: the state and the external forces, one `[f_x, f_y, f_z, n_x, n_y, n_z]` per
+/// joint (force first, in the joint's frame about its origin, Pinocchio's `fext`), when given.
+pub struct Line {
+    /// The state.
+    pub state: State,
+    /// `fext`, as written (its length is checked by the library).
+    pub fext: Option<Vec<[f64; 6]>>,
+}
+
+/// Deserializes a present `fext` as a list of 6-vectors (`null` is an error).
+fn some_forces<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<[f64; 6]>>, D::Error> {
+    Vec::<[f64; 6]>::deserialize(d).map(Some)
 }
 
 /// Deserializes a present key as a vector, so that `null` is an error rather than "absent".
@@ -28,8 +44,20 @@ fn some_vector<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::E
     Vec::<f64>::deserialize(d).map(Some)
 }
 
-/// Parses one line (without its line break) into a state; `qd` defaults to zeros.
+/// Parses one line (without its line break) into a state; `qd` defaults to zeros (nv of them).
+/// A line with `fext` is an error here: [`parse_line`] reads it. (The fuzz target `eval_line`
+/// and its replay call this; the binary calls [`parse_line`].)
+#[allow(dead_code)]
 pub fn parse_state(model: &Model, line: &[u8]) -> Result<State, String> {
+    match parse_line(model, line)? {
+        Line { state, fext: None } => Ok(state),
+        Line { fext: Some(_), .. } => Err("fext is read by parse_line only".into()),
+    }
+}
+
+/// Parses one line (without its line break) into a state and its external forces; `qd`
+/// defaults to zeros (nv of them).
+pub fn parse_line(model: &Model, line: &[u8]) -> Result<Line, String> {
     if line.iter().all(u8::is_ascii_whitespace) {
         return Err("empty line: each line must be one JSON object such as {\"q\": [0.1, 0.2]} \
                     (blank lines are not skipped, so that output line k answers input line k)"
@@ -42,7 +70,7 @@ pub fn parse_state(model: &Model, line: &[u8]) -> Result<State, String> {
     }
     let input: InputLine = serde_json::from_slice(line).map_err(|e| json_error(&e, line))?;
     let qd = input.qd.unwrap_or_else(|| vec![0.0; model.nv()]);
-    Ok(State { q: input.q, qd, qdd: input.qdd, tau: input.tau })
+    Ok(Line { state: State { q: input.q, qd, qdd: input.qdd, tau: input.tau }, fext: input.fext })
 }
 
 /// Describes a JSON error by its column and message, without serde's "at line 1 column c".

@@ -85,6 +85,16 @@ pub struct Extras {
     pub passive: Option<Passive>,
     /// The task-space keys of `--frame`.
     pub frame: Option<FrameRecord>,
+    /// `com` and `centroidal_momentum` of `--centroidal`.
+    pub centroidal: Option<CentroidalRecord>,
+}
+
+/// `--centroidal`: the whole robot's centre of mass (world) and its centroidal momentum
+/// h_g = A_g q̇, linear (m ċ) then angular (about the centre of mass), world axes.
+#[derive(Serialize)]
+pub struct CentroidalRecord {
+    pub com: [f64; 3],
+    pub centroidal_momentum: [f64; 6],
 }
 
 /// `spring_torque`, `spring_energy`, `gravcomp_torque`: the passive terms, outside M, C, g, bias
@@ -126,6 +136,9 @@ pub fn round_record(e: &mut Record, extras: &mut Extras, digits: u32) {
     if let Some(f) = &mut extras.frame {
         f.numbers_mut().for_each(round);
     }
+    if let Some(c) = &mut extras.centroidal {
+        c.com.iter_mut().chain(c.centroidal_momentum.iter_mut()).for_each(round);
+    }
 }
 
 /// Formats one record as a JSON line; an error if any result is not finite (JSON cannot carry
@@ -156,6 +169,10 @@ pub fn check_record(e: &Record, extras: &Extras) -> Result<(), String> {
         ("potential_energy", scalar(e.potential_energy)),
         ("a derivative", extras.derivatives.as_ref().is_none_or(|d| d.is_finite())),
         ("a frame quantity", extras.frame.as_ref().is_none_or(|f| f.is_finite())),
+        (
+            "a centroidal quantity",
+            extras.centroidal.as_ref().is_none_or(|c| finite(&c.com) && finite(&c.centroidal_momentum)),
+        ),
     ];
     if let Some((name, _)) = checks.iter().find(|(_, ok)| !ok) {
         return Err(format!("{name} is not finite: the inputs are too large for double precision"));
@@ -194,6 +211,8 @@ pub struct OutputLine<'a> {
     passive: Option<&'a Passive>,
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     frame: Option<&'a FrameRecord>,
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    centroidal: Option<&'a CentroidalRecord>,
 }
 
 /// `--method both`: the largest |recursive − lagrange| per quantity, as a JSON object.
@@ -241,5 +260,6 @@ pub fn output_line<'a>(e: &'a Record, extras: &'a Extras) -> OutputLine<'a> {
         derivatives: extras.derivatives.as_ref(),
         passive: extras.passive.as_ref(),
         frame: extras.frame.as_ref(),
+        centroidal: extras.centroidal.as_ref(),
     }
 }

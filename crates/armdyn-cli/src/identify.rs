@@ -16,6 +16,8 @@ pub struct Args {
     /// catalogue values): a built-in name or a .urdf/.toml path.
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// The recorded trajectory: a CSV with t, q_<joint>, qd_<joint>, tau_<joint> and optionally
     /// qdd_<joint> columns (other columns are ignored; missing q̇ or q̈ are differentiated by a
     /// 7-point Savitzky–Golay filter).
@@ -76,7 +78,8 @@ fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
 
 /// Runs `armdyn identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = armdyn::load_model(&args.model)?;
+    let model = crate::args::load_model(&args.model, args.root)?;
+    model.require_one_axis("the identification")?;
     let friction: armdyn::Friction = match (args.friction, &args.payload) {
         (Some(f), _) => f,
         (None, None) => armdyn::Friction::Full,

@@ -13,9 +13,11 @@ use serde_json::{json, Value};
 #[derive(clap::Args)]
 pub struct Args {
     /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (panda, ur5, ur10, kinova, xarm7, z1,
-    /// talos_left_arm, finger_edu, double_pendulum, puma560, planar2, planar2:m1=2, planar3).
+    /// talos_left_arm, finger_edu, double_pendulum, solo12, puma560, planar2, planar2:m1=2, planar3).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details"
     /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
     /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
@@ -28,7 +30,7 @@ pub struct Args {
 
 /// Runs `armdyn info`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = armdyn::load_model(&args.model)?;
+    let model = crate::args::load_model(&args.model, args.root)?;
     if args.json {
         crate::outln!("{}", serde_json::to_string_pretty(&to_json(&model))?);
     } else {

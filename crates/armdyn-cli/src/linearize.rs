@@ -23,6 +23,8 @@ pub struct Args {
     /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// Joint positions q, comma separated (length nv).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
     pub q: Vec<f64>,
@@ -207,7 +209,8 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
 
 /// Runs `armdyn linearize`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = armdyn::load_model(&args.model)?;
+    let mut model = crate::args::load_model(&args.model, args.root)?;
+    model.require_one_axis("the analytical derivatives")?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }

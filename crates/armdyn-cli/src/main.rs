@@ -119,13 +119,14 @@ Examples:
   armdyn bench --model panda                       time the algorithms
 
 Models: a .urdf, .toml or .xml (MJCF) path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
-talos_left_arm, finger_edu, double_pendulum; puma560;
+talos_left_arm, finger_edu, double_pendulum; the quadruped solo12 (on a free-flyer); puma560;
 planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], planarN (e.g. planar7).
 Run 'armdyn <COMMAND> --help' for each command's options.";
 
 const EVAL_EXAMPLES: &str = "\
-Input: one JSON object per line, {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]}; only q is
-required, qd defaults to zeros. Output: one JSON object per line with M, C (lists of rows), g, bias,
+Input: one JSON object per line, {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...], \"fext\": [...]};
+only q is required (nq entries: a floating base's position and quaternion x,y,z,w first), qd defaults to
+zeros; fext: one [fx,fy,fz,nx,ny,nz] per joint, in its frame, applied to tau and qdd. Output: one JSON object per line with M, C (lists of rows), g, bias,
 tau (when qdd is given), qdd (when tau is given), kinetic_energy, potential_energy.
 A bad line stops the run with 'error: line N: ...' and exit status 1; earlier lines are written.
 
@@ -133,7 +134,8 @@ Examples:
   echo '{\"q\": [0.1, 0.2], \"qd\": [0.5, -1], \"qdd\": [0, 1]}' | armdyn eval
   armdyn eval --model planar2:b=0.3,fc=0.2 --friction viscous --input states.jsonl --output out.jsonl
   armdyn eval --model robot.urdf --gravity 0,0,-9.81 --threads 2 < states.jsonl
-  armdyn eval --method both --christoffel < states.jsonl      # compare with the Euler-Lagrange route";
+  armdyn eval --method both --christoffel < states.jsonl      # compare with the Euler-Lagrange route
+  armdyn eval --model ur5 --root free-flyer --centroidal < states.jsonl   # a floating base: com, h_g";
 
 const INFO_EXAMPLES: &str = "\
 Examples:

@@ -17,6 +17,8 @@ pub struct Args {
     /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. planar2, planar3, puma560, ur5).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// Keep the model's parameters as symbols instead of numbers. Planar arms: m1.. (masses at
     /// the link ends), L1.. (lengths), I1.. (inertias about z) and g; for planar2 exactly
     /// m1 m2 L1 L2 I1 I2 g. Every other model (DH tables, URDFs, built-in arms), per joint i:
@@ -103,7 +105,8 @@ fn parse_name(s: &str) -> Result<String, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = armdyn::load_model(&args.model)?;
+    let mut model = crate::args::load_model(&args.model, args.root)?;
+    model.require_one_axis("the symbolic closed forms")?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }

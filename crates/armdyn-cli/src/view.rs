@@ -28,6 +28,8 @@ pub struct Args {
     /// The model: a .urdf or .toml path or a built-in name (e.g. panda, ur5, planar2).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// A trajectory CSV as `armdyn simulate` writes it: t and q_<joint> for every joint; its
     /// qd_<joint>, tau_<joint> and energy columns are plotted when present.
     #[arg(long, conflicts_with = "q")]
@@ -51,7 +53,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(1..=MAX_FRAMES_LIMIT).contains(&args.max_frames) {
         crate::usage!("--max-frames = {} must be in 1..={MAX_FRAMES_LIMIT}", args.max_frames);
     }
-    let model = armdyn::load_model(&args.model)?;
+    let model = crate::args::load_model(&args.model, args.root)?;
+    // the page's poses and trajectories are read as one coordinate per joint
+    model.require_one_axis("the 3-D page")?;
     let options = PageOptions { max_frames: args.max_frames, ..options() };
     let (page, output) = match &args.trajectory {
         Some(csv) => {

@@ -1,9 +1,9 @@
-//! The library's workspaces as the subcommands use them: a [`Data`], and a [`Derivatives`]
-//! made on first use; and [`map`], items evaluated in input order on a worker pool with one
+//! The library's workspaces as the subcommands use them: a [`Data`], and a [`Derivatives`] and
+//! a [`Centroidal`] made on first use; and [`map`], items evaluated in input order on a worker pool with one
 //! workspace per worker task (none depends on what an earlier item left in it, so the bytes
 //! written never depend on the scheduling).
 
-use armdyn::{Data, Derivatives, Model};
+use armdyn::{Centroidal, Data, Derivatives, Model};
 use rayon::prelude::*;
 
 /// Fewest items a worker task takes at once, so that its workspace serves many.
@@ -14,12 +14,19 @@ pub struct Workspace {
     /// The algorithms' workspace.
     pub data: Data,
     derivatives: Option<Derivatives>,
+    centroidal: Option<Centroidal>,
 }
 
 impl Workspace {
     /// The workspace of `model` (the derivatives' follows on first use).
     pub fn new(model: &Model) -> Self {
-        Self { data: Data::new(model), derivatives: None }
+        Self { data: Data::new(model), derivatives: None, centroidal: None }
+    }
+
+    /// The `Data` and the `Centroidal` workspace (made now if this is the first use).
+    pub fn with_centroidal(&mut self, model: &Model) -> (&mut Data, &mut Centroidal) {
+        let centroidal = self.centroidal.get_or_insert_with(|| Centroidal::new(model));
+        (&mut self.data, centroidal)
     }
 
     /// The `Data` and the `Derivatives` (made now if this is the first use).

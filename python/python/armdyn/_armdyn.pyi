@@ -65,11 +65,12 @@ class SimulationError(ValueError):
 
     trajectory: "Trajectory"
 
-def load(spec: _PathLike) -> "Model":
+def load(spec: _PathLike, root: str = "fixed") -> "Model":
     """Loads a model: a .urdf, .toml or .xml (MJCF) path, or a built-in name with optional parameters.
 
     Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, ur5, ur10, kinova, xarm7,
-    z1, talos_left_arm, finger_edu, double_pendulum (as the CLI's --model).
+    z1, talos_left_arm, finger_edu, double_pendulum, solo12 (on a free-flyer) (as the CLI's --model).
+    root: "fixed" (the model as described) or "free-flyer" (a floating base; nq = nv + 1), as --root.
 
     Raises FileNotFoundError (missing file) or ModelError (invalid file, unknown name).
     """
@@ -83,7 +84,28 @@ class Model:
 
     @property
     def nv(self) -> int:
-        """Degrees of freedom (moving joints)."""
+        """Degrees of freedom: the length of q̇, q̈ and τ."""
+    @property
+    def nq(self) -> int:
+        """Configuration coordinates: the length of q (nv plus one per quaternion)."""
+    def neutral(self) -> _Array:
+        """The neutral configuration (identity quaternions), (nq,)."""
+    def integrate(self, q: _ArrayLike, v: _ArrayLike) -> _Array:
+        """q ⊕ v (Pinocchio's integrate): (nq,), (nv,) → (nq,)."""
+    def difference(self, q0: _ArrayLike, q1: _ArrayLike) -> _Array:
+        """q1 ⊖ q0 (Pinocchio's difference): (nq,), (nq,) → (nv,)."""
+    def interpolate(self, q0: _ArrayLike, q1: _ArrayLike, t: float) -> _Array:
+        """q0 ⊕ t (q1 ⊖ q0): (nq,), (nq,) → (nq,)."""
+    def normalize(self, q: _ArrayLike) -> _Array:
+        """q with unit quaternions (and planar (cos, sin) pairs), (nq,)."""
+    def random_configuration(self, seed: int = 0) -> _Array:
+        """A random configuration (Pinocchio's randomConfiguration), (nq,); the same per seed."""
+    def center_of_mass(self, q: _ArrayLike) -> _Array:
+        """The whole robot's centre of mass (world), (nq,) → (3,)."""
+    def centroidal_map(self, q: _ArrayLike) -> _Array:
+        """A_g (computeCentroidalMap), rows linear first: (nq,) → (6, nv)."""
+    def centroidal_momentum(self, q: _ArrayLike, qd: _ArrayLike) -> _Array:
+        """h_g = A_g q̇ = [m ċ; k_G] (world axes), linear first: (nq,), (nv,) → (6,)."""
     @property
     def name(self) -> str: ...
     @property
@@ -207,6 +229,7 @@ class Model:
         friction: _FrictionName = "none",
         *,
         out: Optional[_Array] = None,
+        fext: Optional[_ArrayLike] = None,
     ) -> _Array:
         """τ = M q̈ + C q̇ + g + τ_f(q̇) by RNEA (the library's `rnea`); friction "none" by default
         (Pinocchio's rnea; `inverse_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""
@@ -273,6 +296,7 @@ class Model:
         friction: _FrictionName = "none",
         *,
         out: Optional[_Array] = None,
+        fext: Optional[_ArrayLike] = None,
     ) -> _Array:
         """q̈ = M⁻¹ (τ − C q̇ − g − τ_f(q̇)) by ABA (the library's `aba`); friction "none" by default
         (Pinocchio's aba; `forward_dynamics` is the same with "full").  (nv,) → (nv,);  (N, nv) → (N, nv)."""

@@ -48,6 +48,8 @@ pub struct Args {
     /// every joint kind).
     #[arg(long, default_value = "planar2")]
     pub model: String,
+    #[command(flatten)]
+    pub root: crate::args::RootArg,
     /// Number of pre-generated random states N.
     #[arg(long, default_value_t = 100_000)]
     pub states: usize,
@@ -118,7 +120,7 @@ fn median(sorted: &[f64]) -> f64 {
 }
 
 /// Resolves `random:N[:SEED]` and `random-tree:N[:SEED]`, then everything `load_model` knows.
-fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
+fn load(spec: &str, seed: u64, root: crate::args::RootArg) -> anyhow::Result<Model> {
     let model_spec = ModelSpec::parse(spec).map_err(|e| match &e {
         // a malformed random spec is a usage error of the bench's own option
         armdyn::Error::UnknownModel(why) if is_random_spec_error(why) => {
@@ -132,7 +134,13 @@ fn load(spec: &str, seed: u64) -> anyhow::Result<Model> {
             crate::memory::data_bytes(n, true) + 4096.0 * n as f64,
         )?;
     }
-    Ok(model_spec.load_with_seed(seed)?)
+    let model = match root.root {
+        crate::args::Root::Fixed => model_spec.load_with_seed(seed)?,
+        _ => model_spec.load_with_root(root.root.kind())?,
+    };
+    // the timings run on random states of one coordinate per joint, through the batch kernels
+    model.require_one_axis("the batch kernels")?;
+    Ok(model)
 }
 
 fn is_random_spec_error(e: &ModelSpecError) -> bool {
@@ -150,7 +158,7 @@ fn is_random_spec_error(e: &ModelSpecError) -> bool {
 /// lane section measured, then the report.
 pub fn run(args: Args) -> anyhow::Result<()> {
     check(&args)?;
-    let model = load(&args.model, args.seed)?;
+    let model = load(&args.model, args.seed, args.root)?;
     let algs = algorithms(&args.algs)?;
     let states = random_states(&model, &algs, &args)?;
     let mut tip = task::Tip::new(&model);

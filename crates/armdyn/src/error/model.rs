@@ -438,10 +438,7 @@ impl ModelError {
 #[non_exhaustive]
 pub enum ModelSpecError {
     /// A root joint asked of a loader that cannot add one.
-    #[error(
-        "root joint '{root}': the {loader} loader does not add a root joint (the URDF, native TOML, \
-         DH, planar and built-in models do{hint})"
-    )]
+    #[error("root joint '{root}': the {loader} loader adds none (URDF, TOML, DH, planar and built-in models do{hint})")]
     RootUnsupported {
         /// The loader (`MJCF`, `random model`).
         loader: &'static str,

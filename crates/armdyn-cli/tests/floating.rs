@@ -1,0 +1,131 @@
+//! Floating bases on the command line (issue #28): `--root free-flyer` on every subcommand that
+//! takes `--model`, `armdyn eval` with q of nq entries, `fext` and `--centroidal`, against the
+//! library; the subcommands whose modules refuse multi-dof models print the library's error.
+
+use armdyn::model::JointKind;
+use armdyn::spatial::{Force, Vec3};
+use armdyn::*;
+use serde_json::Value;
+
+mod common;
+
+fn eval(args: &[&str], stdin: &str) -> common::Run {
+    let mut all = vec!["eval"];
+    all.extend_from_slice(args);
+    common::armdyn_in(&std::env::temp_dir(), &all, stdin.as_bytes())
+}
+
+fn vector(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn same(got: &[f64], want: &[f64], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: length");
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(g.to_bits() == w.to_bits(), "{what}[{k}]: CLI {g:e}, library {w:e}");
+    }
+}
+
+/// `eval` on solo12 (its own free-flyer) and on ur5 under `--root free-flyer`: q of nq entries,
+/// `fext` and `--centroidal`, the same bits as the library.
+#[test]
+fn eval_takes_nq_coordinates_external_forces_and_prints_the_centroidal_momentum() {
+    for (spec, root) in [("solo12", "fixed"), ("ur5", "free-flyer")] {
+        let model = spec::load_model_with_root(spec, spec::parse_root(root).unwrap()).unwrap();
+        assert_eq!(model.joints()[0].kind, JointKind::FreeFlyer, "{spec}");
+        let (nq, nv, nj) = (model.nq(), model.nv(), model.joints().len());
+        let mut rng = armdyn::testing::SplitMix64::new(3);
+        let q = armdyn::testing::random_configuration(&model, &mut rng);
+        let qd: Vec<f64> = (0..nv).map(|k| 0.1 * k as f64 - 0.5).collect();
+        let qdd: Vec<f64> = (0..nv).map(|k| 0.2 - 0.05 * k as f64).collect();
+        let rows: Vec<[f64; 6]> = (0..nj).map(|j| [1.0, -2.0, 0.5 * j as f64, 0.1, 0.2, -0.3]).collect();
+        let line = serde_json::json!({"q": q, "qd": qd, "qdd": qdd, "tau": qdd, "fext": rows}).to_string();
+        let r = eval(&["--model", spec, "--root", root, "--centroidal", "--friction", "none"], &line);
+        assert_eq!(r.code, Some(0), "{spec}: {}", r.stderr);
+        let out: Value = serde_json::from_str(r.stdout.trim()).unwrap();
+        let mut data = Data::new(&model);
+        let forces: Vec<Force> = rows
+            .iter()
+            .map(|r| Force::new(Vec3::new(r[3], r[4], r[5]), Vec3::new(r[0], r[1], r[2])))
+            .collect();
+        let tau = rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
+        same(&vector(&out["tau"]), tau.as_slice(), &format!("{spec}: tau with fext"));
+        let a = aba_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
+        same(&vector(&out["qdd"]), a.as_slice(), &format!("{spec}: qdd with fext"));
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
+        same(&vector(&out["g"]), g.as_slice(), &format!("{spec}: g"));
+        assert_eq!(out["M"].as_array().unwrap().len(), nv, "{spec}: M is nv × nv");
+        let mut cm = Centroidal::new(&model);
+        let h = centroidal_momentum(&model, &mut data, &mut cm, &q, &qd).unwrap().to_array();
+        same(&vector(&out["com"]), cm.com.as_slice(), &format!("{spec}: com"));
+        let linear_first: Vec<f64> = algorithms::frame_motion::LINEAR_FIRST.iter().map(|&k| h[k]).collect();
+        same(&vector(&out["centroidal_momentum"]), &linear_first, &format!("{spec}: centroidal_momentum"));
+        // without fext: the plain record (the lanes path) gives the library's rnea
+        let plain = serde_json::json!({"q": q, "qd": qd, "qdd": qdd}).to_string();
+        let r = eval(&["--model", spec, "--root", root, "--friction", "none"], &plain);
+        assert_eq!(r.code, Some(0), "{spec}: {}", r.stderr);
+        let out: Value = serde_json::from_str(r.stdout.trim()).unwrap();
+        let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        same(&vector(&out["tau"]), tau.as_slice(), &format!("{spec}: tau"));
+        assert!(out.get("com").is_none(), "{spec}: com without --centroidal");
+        // the same lines with fext through the lanes path (no other option)
+        let r = eval(&["--model", spec, "--root", root, "--friction", "none"], &format!("{line}\n{plain}\n"));
+        assert_eq!(r.code, Some(0), "{spec}: {}", r.stderr);
+        let outs: Vec<Value> = r.stdout.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        let tau_f = rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
+        same(&vector(&outs[0]["tau"]), tau_f.as_slice(), &format!("{spec}: tau with fext (lanes path)"));
+        same(&vector(&outs[1]["tau"]), tau.as_slice(), &format!("{spec}: tau (lanes path)"));
+        assert_eq!(nq, nv + 1, "{spec}");
+    }
+}
+
+#[test]
+fn eval_errors_name_the_argument_and_the_joint() {
+    let bad = |line: &str, expect: &[&str]| {
+        let r = eval(&["--model", "solo12"], line);
+        assert_eq!(r.code, Some(1), "{line}: {}", r.stdout);
+        for e in expect {
+            assert!(r.stderr.contains(e), "{line}: {e} not in {}", r.stderr);
+        }
+        assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+    };
+    let nv_zeros = format!("[{}]", vec!["0"; 18].join(","));
+    bad(&format!("{{\"q\": {nv_zeros}}}"), &["line 1", "q"]);
+    let mut q = vec!["0"; 19];
+    q[6] = "2";
+    bad(&format!("{{\"q\": [{}]}}", q.join(",")), &["line 1", "root_joint"]);
+    q[6] = "1";
+    let q = q.join(",");
+    bad(&format!("{{\"q\": [{q}], \"qdd\": {nv_zeros}, \"fext\": [[0,0,0,0,0,0]]}}"), &["line 1", "fext"]);
+    bad(&format!("{{\"q\": [{q}], \"fext\": [[0,0,0,0,0]]}}"), &["line 1"]);
+    bad(&format!("{{\"q\": [{q}], \"fext\": [[0,0,0,0,0,0]]}}"), &["line 1", "qdd or tau"]);
+}
+
+/// Every subcommand with `--model` takes `--root`; those whose library modules refuse
+/// multi-dof models print that error (exit status 1), never a panic.
+#[test]
+fn every_model_subcommand_takes_root_and_the_refusing_ones_say_why() {
+    let dir = common::temp_dir("floating-refusals");
+    let info = common::ok(&dir, &["info", "--model", "ur5", "--root", "free-flyer", "--json"]);
+    let info: Value = serde_json::from_str(&info).unwrap();
+    assert_eq!(info["nv"], 12, "{info}");
+    let refusals: [(&[&str], &str); 6] = [
+        (&["simulate", "--duration", "0.01"], "the simulator"),
+        (&["linearize", "--q", "0,0,0,0,0,0"], "the analytical derivatives"),
+        (&["symbolic"], "the symbolic closed forms"),
+        (&["identify", "--base-parameters"], "the identification"),
+        (&["bench", "--states", "10", "--reps", "1"], "the batch kernels"),
+        (&["view"], "the 3-D page"),
+    ];
+    for (args, module) in refusals {
+        let mut all = args.to_vec();
+        all.extend(["--model", "ur5", "--root", "free-flyer"]);
+        let err = common::fails(&dir, &all, 1);
+        assert!(err.contains(module) && err.contains("root_joint"), "{all:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let err = common::fails(&dir, &["info", "--model", "random:3", "--root", "free-flyer"], 1);
+    assert!(err.contains("random model"), "{err}");
+    let err = common::fails(&dir, &["info", "--model", "ur5", "--root", "ball"], 2);
+    assert!(err.contains("free-flyer"), "{err}");
+}

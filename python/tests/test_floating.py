@@ -1,0 +1,132 @@
+"""Floating bases through Python (issue #28): `load(..., root=)`, nq and nv, the configuration
+manifold, rnea/aba with `fext`, the centre of mass and the centroidal quantities against
+Pinocchio 4.1's floating-base data (solo12, the built-in), and the errors (a batch on a
+multi-dof model, q of nv entries, a non-unit quaternion)."""
+
+import numpy as np
+import pytest
+
+import armdyn
+from conftest import REPO, assert_reference, read_json
+
+FLOATING = REPO / "crates" / "armdyn" / "tests" / "data" / "pinocchio-floating"
+
+
+class Solo:
+    """The built-in solo12 and Pinocchio's data, joints matched by name (Pinocchio orders
+    sibling joints by name, armdyn in document order)."""
+
+    def __init__(self):
+        self.model = armdyn.load("solo12")
+        self.json = read_json(FLOATING / "solo12.json")
+        # armdyn's idx_q / idx_v per joint: the free-flyer first (7 / 6), then one each
+        ours_q, ours_v, iq, iv = {}, {}, 0, 0
+        for name in self.model.joint_names:
+            nq, nv = (7, 6) if name == "root_joint" else (1, 1)
+            ours_q[name], ours_v[name] = iq, iv
+            iq, iv = iq + nq, iv + nv
+        self.q_perm = np.zeros(self.model.nq, dtype=int)
+        self.v_perm = np.zeros(self.model.nv, dtype=int)
+        for j in self.json["joints"]:
+            for k in range(j["nq"]):
+                self.q_perm[j["idx_q"] + k] = ours_q[j["name"]] + k
+            for k in range(j["nv"]):
+                self.v_perm[j["idx_v"] + k] = ours_v[j["name"]] + k
+
+    def q_of(self, pin):
+        q = np.zeros(len(pin))
+        q[self.q_perm] = pin
+        return q
+
+    def v_of(self, pin):
+        v = np.zeros(len(pin))
+        v[self.v_perm] = pin
+        return v
+
+
+@pytest.fixture(scope="module")
+def solo():
+    return Solo()
+
+
+def test_sizes_and_the_root_option():
+    solo = armdyn.load("solo12")
+    assert (solo.nq, solo.nv) == (19, 18)
+    ur5 = armdyn.load("ur5", root="free-flyer")
+    assert (ur5.nq, ur5.nv) == (13, 12)
+    assert ur5.joint_names[0] == "root_joint"
+    assert (armdyn.load("ur5").nq, armdyn.load("ur5", root="fixed").nv) == (6, 6)
+    with pytest.raises(ValueError, match="root must be 'fixed' or 'free-flyer'"):
+        armdyn.load("ur5", root="ball")
+    with pytest.raises(armdyn.ModelError, match="random model"):
+        armdyn.load("random:3", root="free-flyer")
+
+
+def test_the_manifold_operations(solo):
+    m = solo.model
+    q0 = m.neutral()
+    assert q0.shape == (19,) and np.array_equal(q0[3:7], [0, 0, 0, 1])
+    q1 = m.random_configuration(seed=3)
+    assert np.array_equal(q1, m.random_configuration(seed=3))
+    assert abs(np.linalg.norm(q1[3:7]) - 1) < 1e-12
+    v = m.difference(q0, q1)
+    assert v.shape == (18,)
+    back = m.integrate(q0, v)
+    if np.dot(back[3:7], q1[3:7]) < 0:  # a quaternion and its negative are one rotation
+        back[3:7] *= -1
+    np.testing.assert_allclose(back, q1, atol=1e-12)
+    mid = m.interpolate(q0, q1, 0.5)
+    np.testing.assert_allclose(m.difference(q0, mid), 0.5 * v, atol=1e-12)
+    scaled = q1.copy()
+    scaled[3:7] *= 2
+    np.testing.assert_allclose(m.normalize(scaled), q1, atol=1e-15)
+
+
+def test_against_pinocchio(solo):
+    m, json = solo.model, solo.json
+    for case in json["cases"]:
+        q, v = solo.q_of(case["q"]), solo.v_of(case["v"])
+        a, tau = solo.v_of(case["a"]), solo.v_of(case["tau"])
+        assert_reference(m.center_of_mass(q), case["com"], "com")
+        ag = m.centroidal_map(q)
+        assert ag.shape == (6, 18)
+        assert_reference(ag[:, solo.v_perm], case["Ag"], "Ag")
+        assert_reference(m.centroidal_momentum(q, v), case["hg"], "hg")
+        assert_reference(m.rnea(q, v, a)[solo.v_perm], case["rnea"], "rnea")
+        assert_reference(m.aba(q, v, tau)[solo.v_perm], case["aba"], "aba")
+        # fext: Pinocchio's rows [force, torque] per joint in its joint order, armdyn's in its own
+        fext = np.zeros((len(m.joint_names), 6))
+        for row, j in zip(case["fext"], json["joints"]):
+            fext[m.joint_names.index(j["name"])] = row
+        assert_reference(m.rnea(q, v, a, fext=fext)[solo.v_perm], case["rnea_fext"], "rnea_fext")
+        assert_reference(m.aba(q, v, tau, fext=fext)[solo.v_perm], case["aba_fext"], "aba_fext")
+
+
+def test_errors_name_the_argument_and_the_joint(solo):
+    m = solo.model
+    q = m.neutral()
+    with pytest.raises(ValueError, match="q"):
+        m.rnea(q[:18], np.zeros(18), np.zeros(18))
+    bad = q.copy()
+    bad[6] = 2.0
+    with pytest.raises(ValueError, match="root_joint"):
+        m.center_of_mass(bad)
+    with pytest.raises(ValueError, match="the batch kernels"):
+        m.rnea(np.tile(q, (3, 1)), np.zeros((3, 18)), np.zeros((3, 18)))
+    with pytest.raises(ValueError, match="fext"):
+        m.rnea(q, np.zeros(18), np.zeros(18), fext=np.zeros((13, 5)))
+    with pytest.raises(ValueError):
+        m.rnea(q, np.zeros(18), np.zeros(18), fext=np.zeros((12, 6)))
+
+
+def test_the_floating_base_page_runs(tmp_path, monkeypatch):
+    """Every ```python block of docs/floating-base.md runs as written (its console blocks are
+    run by crates/armdyn-cli/tests/docs.rs)."""
+    import re
+
+    text = (REPO / "docs" / "floating-base.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
+    assert blocks, "docs/floating-base.md has no python example"
+    monkeypatch.chdir(tmp_path)
+    for k, code in enumerate(blocks):
+        exec(compile(code, f"docs/floating-base.md python block {k}", "exec"), {"__name__": "__docs__"})
