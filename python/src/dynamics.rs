@@ -53,11 +53,9 @@ fn fext_arg(fext: &Bound<'_, PyAny>) -> PyResult<Vec<armdyn::spatial::Force>> {
     let a = crate::arrays::extract("fext", fext)?;
     let rows = match a.shape() {
         [n, 6] => *n,
-        s => {
-            return Err(crate::errors::invalid(format!(
-                "fext has shape {s:?}: give one row [f_x, f_y, f_z, n_x, n_y, n_z] per joint, shape (joints, 6)"
-            )))
-        }
+        s => return Err(crate::errors::invalid(format!(
+            "fext has shape {s:?}: give one row [f_x, f_y, f_z, n_x, n_y, n_z] per joint, shape (joints, 6)"
+        ))),
     };
     let e = crate::arrays::entries(&a);
     Ok((0..rows)

@@ -85,7 +85,8 @@ pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>, root: &str) -> PyResult<PyM
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let root = armdyn::spec::parse_root(root)
         .ok_or_else(|| invalid(format!("root must be 'fixed' or 'free-flyer', got '{root}'")))?;
-    let model = py.detach(|| armdyn::spec::load_model_with_root(&spec, root)).map_err(|e| load_error(py, e))?;
+    let model =
+        py.detach(|| armdyn::spec::load_model_with_root(&spec, root)).map_err(|e| load_error(py, e))?;
     Ok(PyModel { spec: Some(spec), ..PyModel::new(model) })
 }
 
@@ -113,7 +114,12 @@ impl PyModel {
 
     /// q ⊕ v: the configuration reached from q (nq,) along the velocity v (nv,) in unit time
     /// (Pinocchio's `integrate`; quaternions by the exponential map), shape (nq,).
-    fn integrate<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn integrate<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, v) = (any_vector("q", q)?, any_vector("v", v)?);
         let mut out = vec![0.0; self.model.nq()];
         self.model.integrate(&q, &v, &mut out).map_err(|e| value_error(e.into()))?;
@@ -122,7 +128,12 @@ impl PyModel {
 
     /// q1 ⊖ q0: the velocity (nv,) that `integrate` takes from q0 to q1 in unit time
     /// (Pinocchio's `difference`); q0, q1: (nq,).
-    fn difference<'py>(&self, py: Python<'py>, q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn difference<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'_, PyAny>,
+        q1: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q0, q1) = (any_vector("q0", q0)?, any_vector("q1", q1)?);
         let mut out = vec![0.0; self.model.nv()];
         self.model.difference(&q0, &q1, &mut out).map_err(|e| value_error(e.into()))?;

@@ -411,7 +411,8 @@ fn eval_lines_in_lanes(
         .map(|p| {
             p.and_then(|line| match line {
                 Line { fext: Some(_), state } if state.qdd.is_none() && state.tau.is_none() => {
-                    Err("fext acts on tau (through qdd) and qdd (through tau): give qdd or tau with it".into())
+                    Err("fext acts on tau (through qdd) and qdd (through tau): give qdd or tau with it"
+                        .into())
                 }
                 line => Ok(line),
             })
@@ -436,7 +437,8 @@ fn eval_lines_in_lanes(
             let mut e: Record = evaluation.map_err(|e| e.to_string())?.into();
             if let Some(fext) = fext {
                 let data = data.get_or_insert_with(|| armdyn::Data::new(model));
-                with_forces(model, data, state, &fext, settings.friction, &mut e).map_err(|e| e.to_string())?;
+                with_forces(model, data, state, &fext, settings.friction, &mut e)
+                    .map_err(|e| e.to_string())?;
             }
             let mut extras = Extras::default();
             if let Some(digits) = settings.digits {

@@ -48,7 +48,8 @@ fn eval_takes_nq_coordinates_external_forces_and_prints_the_centroidal_momentum(
             .iter()
             .map(|r| Force::new(Vec3::new(r[3], r[4], r[5]), Vec3::new(r[0], r[1], r[2])))
             .collect();
-        let tau = rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
+        let tau =
+            rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
         same(&vector(&out["tau"]), tau.as_slice(), &format!("{spec}: tau with fext"));
         let a = aba_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
         same(&vector(&out["qdd"]), a.as_slice(), &format!("{spec}: qdd with fext"));
@@ -72,7 +73,8 @@ fn eval_takes_nq_coordinates_external_forces_and_prints_the_centroidal_momentum(
         let r = eval(&["--model", spec, "--root", root, "--friction", "none"], &format!("{line}\n{plain}\n"));
         assert_eq!(r.code, Some(0), "{spec}: {}", r.stderr);
         let outs: Vec<Value> = r.stdout.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-        let tau_f = rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
+        let tau_f =
+            rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
         same(&vector(&outs[0]["tau"]), tau_f.as_slice(), &format!("{spec}: tau with fext (lanes path)"));
         same(&vector(&outs[1]["tau"]), tau.as_slice(), &format!("{spec}: tau (lanes path)"));
         assert_eq!(nq, nv + 1, "{spec}");

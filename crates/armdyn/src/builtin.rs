@@ -14,8 +14,8 @@
 mod puma560;
 pub mod robots;
 
-pub use puma560::{puma560, puma560_table};
 pub(crate) use puma560::puma560_with_root;
+pub use puma560::{puma560, puma560_table};
 
 use crate::error::{ModelSpecError, Result};
 use crate::model::{Inertial, JointKind, JointSpec, Model, ModelBuilder};

@@ -156,9 +156,13 @@ impl ModelSpec {
             Err(ModelSpecError::RootUnsupported { loader, root: root_name(root), hint }.into())
         };
         match self {
-            ModelSpec::Urdf(path) => urdf::from_file_with(path, &urdf::LoadOptions { root, ..Default::default() }),
+            ModelSpec::Urdf(path) => {
+                urdf::from_file_with(path, &urdf::LoadOptions { root, ..Default::default() })
+            }
             ModelSpec::Toml(path) => model_file::from_file_with_root(path, root),
-            ModelSpec::Robot(name) => robots::load_with_root(name, root).expect("a spec names a built-in arm"),
+            ModelSpec::Robot(name) => {
+                robots::load_with_root(name, root).expect("a spec names a built-in arm")
+            }
             ModelSpec::Puma560 => builtin::puma560_with_root(root),
             ModelSpec::Planar(params) => builtin::planar_with_root(params, root),
             ModelSpec::Mjcf(_) => refuse("MJCF", "; in MJCF write a <freejoint/> in the root body"),

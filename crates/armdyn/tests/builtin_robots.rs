@@ -81,7 +81,8 @@ fn every_built_in_arm_equals_its_urdf_file_bit_for_bit() {
 #[test]
 fn built_in_arms_have_the_reference_data_joint_counts() {
     // the fixed-base arms' data, and the floating-base data (solo12)
-    let floating = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating"));
+    let floating =
+        std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating"));
     let mut entries = Vec::new();
     for dir in [common::reference_dir(), floating] {
         let text = std::fs::read_to_string(dir.join("index.json")).unwrap();

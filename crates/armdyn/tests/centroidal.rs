@@ -121,7 +121,9 @@ fn a_free_floating_robot_keeps_its_centroidal_momentum() {
             let mut at = |t: f64| {
                 let dq: Vec<f64> = v.iter().zip(a.iter()).map(|(v, a)| t * v + 0.5 * t * t * a).collect();
                 let vt: Vec<f64> = v.iter().zip(a.iter()).map(|(v, a)| v + t * a).collect();
-                centroidal_momentum(&model, &mut data, &mut cm, &moved(&model, &q, &dq), &vt).unwrap().to_array()
+                centroidal_momentum(&model, &mut data, &mut cm, &moved(&model, &q, &dq), &vt)
+                    .unwrap()
+                    .to_array()
             };
             let (plus, minus) = (at(eps), at(-eps));
             let h = at(0.0);
@@ -131,7 +133,11 @@ fn a_free_floating_robot_keeps_its_centroidal_momentum() {
             let s = scale(&h).max(scale(a_g_a.as_slice()));
             for k in 0..6 {
                 let rate = (plus[k] - minus[k]) / (2.0 * eps);
-                assert!(rate.abs() <= 1e-6 * s, "{} case {case}: d/dt h_g[{k}] = {rate:e} (scale {s:e})", model.name);
+                assert!(
+                    rate.abs() <= 1e-6 * s,
+                    "{} case {case}: d/dt h_g[{k}] = {rate:e} (scale {s:e})",
+                    model.name
+                );
             }
         }
     }

@@ -265,7 +265,10 @@ fn same_sign_quaternions(r: &Robot, got: &[f64], expected: &[f64]) -> Vec<f64> {
 fn builtin_solo12_is_the_reference_urdf_on_a_free_flyer() {
     let robot = armdyn::builtin::robots::find("solo12").unwrap();
     let file = std::fs::read_to_string(data_dir().join("urdf/solo12.urdf")).unwrap();
-    assert!(robot.urdf == file, "the embedded solo12 differs from tests/data/pinocchio-floating/urdf/solo12.urdf");
+    assert!(
+        robot.urdf == file,
+        "the embedded solo12 differs from tests/data/pinocchio-floating/urdf/solo12.urdf"
+    );
     assert_eq!(robot.root, JointKind::FreeFlyer);
     let model = armdyn::load_model("solo12").unwrap();
     assert_eq!((model.nq(), model.nv()), (19, 18));

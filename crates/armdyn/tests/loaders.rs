@@ -674,7 +674,8 @@ axis = [0.0, 0.0, 1.0]
     assert_eq!(crba(&rooted, &mut dr, &q).unwrap(), crba(&built, &mut db, &q).unwrap());
     std::fs::remove_dir_all(&dir).ok();
     // an unknown kind names the new ones
-    let err = model_file::from_str(&text.replace("\"spherical\"", "\"ball\""), "t.toml").unwrap_err().to_string();
+    let err =
+        model_file::from_str(&text.replace("\"spherical\"", "\"ball\""), "t.toml").unwrap_err().to_string();
     assert!(err.contains("spherical") && err.contains("free-flyer") && err.contains("planar"), "{err}");
 }
 

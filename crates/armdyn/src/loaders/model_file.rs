@@ -149,7 +149,8 @@ pub(crate) fn from_str_with_root(text: &str, source: &str, root: JointKind) -> R
         let kind = joint_kind(&joint.kind).ok_or_else(|| {
             bad(ElementProblem::UnknownType {
                 found: joint.kind.clone(),
-                expected: "revolute, continuous, prismatic, fixed, spherical, free-flyer (or floating) or planar",
+                expected:
+                    "revolute, continuous, prismatic, fixed, spherical, free-flyer (or floating) or planar",
             })
         })?;
         let axis = match (kind, joint.axis) {
