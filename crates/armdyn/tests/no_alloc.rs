@@ -117,6 +117,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
         let mut jac = armdyn::FrameJacobians::new(&model);
         let prescribed: Vec<bool> = (0..model.nv()).map(|k| k % 2 == 0).collect();
         let (mut q1, mut dv) = (vec![0.0; model.nq()], vec![0.0; model.nv()]);
+        let mut centroidal = armdyn::Centroidal::new(&model);
         let before = allocations();
         for s in &inputs {
             let f = Friction::Full;
@@ -160,13 +161,17 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
                 armdyn::aba_with_forces(&model, &mut data, &s.q, &s.qd, &s.tau, &fext, f).is_ok(),
             );
             std::hint::black_box(armdyn::center_of_mass(&model, &mut data, &s.q).is_ok());
+            std::hint::black_box(armdyn::centroidal_map(&model, &mut data, &mut centroidal, &s.q).is_ok());
+            std::hint::black_box(
+                armdyn::centroidal_momentum(&model, &mut data, &mut centroidal, &s.q, &s.qd).is_ok(),
+            );
             model.integrate(&s.q, &s.qd, &mut q1).unwrap();
             model.difference(&s.q, &q1, &mut dv).unwrap();
         }
         assert_eq!(
             allocations() - before,
             0,
-            "the external forces, their derivatives, the Hessian or the configuration operations allocated on {}",
+            "the external forces, their derivatives, the Hessian, the centroidal quantities or the configuration operations allocated on {}",
             model.name
         );
     }
