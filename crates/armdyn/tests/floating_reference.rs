@@ -237,3 +237,37 @@ fn same_sign_quaternions(r: &Robot, got: &[f64], expected: &[f64]) -> Vec<f64> {
     }
     out
 }
+
+/// The joint-torque regressor on the floating bases: `Y π` = Pinocchio's rnea entry by entry
+/// (one block per joint, the free-flyer's trunk included: the first ten columns, non-zero in the
+/// free-flyer's six rows only, since the trunk's wrench loads no leg).
+#[test]
+fn the_regressor_times_the_parameters_is_pinocchios_rnea_on_the_floating_bases() {
+    use armdyn::algorithms::regressor::{joint_torque_regressor, parameters, Regressor};
+    for r in robots() {
+        let (model, name) = (&r.model, &r.name);
+        let (mut data, mut reg) = (Data::new(model), Regressor::new(model));
+        assert_eq!(reg.y.shape(), (model.nv(), 10 * model.joints().len()), "{name}");
+        let pi = parameters(model);
+        let mut worst = Worst::default();
+        for (c, case) in r.json["cases"].as_array().unwrap().iter().enumerate() {
+            let q = r.q_of(&vector(&case["q"]));
+            let (v, a) = (r.v_of(&vector(&case["v"])), r.v_of(&vector(&case["a"])));
+            let y = joint_torque_regressor(model, &mut data, &mut reg, &q, &v, &a).unwrap();
+            let tau = y * &pi;
+            worst.check(
+                &format!("Y_pi ({name}, case {c})"),
+                &r.v_to_pin(tau.as_slice()),
+                &vector(&case["rnea"]),
+            );
+            // the trunk's block reaches only the free-flyer's six rows
+            let root = model.joints().iter().position(|j| j.kind == JointKind::FreeFlyer).unwrap();
+            assert_eq!(root, 0, "{name}: the free-flyer is joint 0");
+            assert!(y.view((6, 0), (model.nv() - 6, 10)).iter().all(|&x| x == 0.0), "{name}: trunk block");
+            assert!(y.view((0, 0), (6, 10)).iter().any(|&x| x != 0.0), "{name}: trunk block empty");
+        }
+        for (what, err) in &worst.0 {
+            eprintln!("{name}: worst {what} {err:.1e}");
+        }
+    }
+}

@@ -324,16 +324,100 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
         "the analytical derivatives",
     );
     alg(gravity_derivatives(&model, &mut data, &mut dv, &q).unwrap_err(), "the analytical derivatives");
-    let mut reg = armdyn::algorithms::regressor::Regressor::new(&model);
-    alg(
-        armdyn::algorithms::regressor::joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd)
-            .unwrap_err(),
-        "the joint-torque regressor",
-    );
     unsupported(lagrange::mass_matrix(&model, &q).unwrap_err(), "the Euler–Lagrange route");
     let sym = symbolic::sym_model(&model, &symbolic::Symbols::Numeric, false);
     unsupported(symbolic::closed_form(&sym, Friction::None).err().unwrap(), "the symbolic closed forms");
     let settings = simulate::Settings::default();
     let e = simulate::Simulator::new(&model, settings, simulate::Input::Zero, &q, &qd).err().unwrap();
     unsupported(e, "the simulator");
+}
+
+/// The joint-torque regressor on multi-dof trees: one 10-column block per joint (its body),
+/// rows per dof; `Y π = rnea` for the model's own π and for other bodies put in by
+/// `with_bodies` (Y does not depend on π); block j is zero in the rows of dofs that do not carry
+/// joint j's body; bad input is refused naming the argument.
+#[test]
+fn the_regressor_has_one_block_per_joint_and_y_pi_is_the_rnea_torque() {
+    use armdyn::algorithms::regressor::{
+        body_from_parameters, joint_torque_regressor, parameters, Regressor,
+    };
+    for (m, model) in models().into_iter().enumerate() {
+        let joints = model.joints().len();
+        let model = model.with_armature(&vec![0.0; joints]).unwrap();
+        let (mut data, mut reg) = (Data::new(&model), Regressor::new(&model));
+        assert_eq!(reg.y.shape(), (model.nv(), 10 * joints), "model {m}");
+        let pi = parameters(&model);
+        assert_eq!(pi.len(), 10 * joints);
+        // the same bodies back through with_bodies: the same π
+        let bodies: Vec<_> =
+            (0..joints).map(|j| body_from_parameters(&pi.as_slice()[10 * j..10 * j + 10])).collect();
+        let again = model.clone().with_bodies(&bodies, None, None, None).unwrap();
+        assert_eq!(parameters(&again), pi, "model {m}");
+        // other bodies: every joint's body shifted and scaled
+        let other: Vec<_> = model
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(j, joint)| {
+                let mut b = joint.body;
+                b.mass *= 1.5 + 0.1 * j as f64;
+                b.h *= 1.5 + 0.1 * j as f64;
+                b.i_o *= 1.5 + 0.1 * j as f64;
+                b
+            })
+            .collect();
+        let heavier = model.clone().with_bodies(&other, None, None, None).unwrap();
+        let mut rng = SplitMix64::new(40 + m as u64);
+        for _ in 0..4 {
+            let (q, qd, qdd, _) = random_state(&model, &mut rng);
+            let y = joint_torque_regressor(&model, &mut data, &mut reg, &q, &qd, &qdd).unwrap().clone();
+            for (what, mdl) in [("own", &model), ("heavier", &heavier)] {
+                let tau = rnea(mdl, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+                let y_pi = &y * parameters(mdl);
+                close(
+                    y_pi.as_slice(),
+                    tau.as_slice(),
+                    tol::ALGEBRAIC,
+                    &format!("model {m} ({what}): Y π vs rnea"),
+                );
+            }
+            for j in 0..joints {
+                let b = model.joints()[j].idx_v + model.joints()[j].kind.nv() - 1;
+                for i in 0..model.nv() {
+                    if !model.is_ancestor(i, b) {
+                        assert!(
+                            y.view((i, 10 * j), (1, 10)).iter().all(|&x| x == 0.0),
+                            "model {m}: Y[{i}, block {j}]"
+                        );
+                    }
+                }
+            }
+        }
+        // q of length nv, a non-unit quaternion: refused by name
+        let (q, qd, qdd, _) = random_state(&model, &mut rng);
+        let e = joint_torque_regressor(&model, &mut data, &mut reg, &qd, &qd, &qdd).unwrap_err();
+        assert!(matches!(e, AlgorithmError::ConfigurationDimension { arg: "q", .. }), "model {m}: {e}");
+        if let Some(j) =
+            model.joints().iter().find(|j| j.kind == JointKind::Spherical || j.kind == JointKind::FreeFlyer)
+        {
+            let mut bad = q.clone();
+            bad[j.idx_q + if j.kind == JointKind::FreeFlyer { 3 } else { 0 }] += 0.1;
+            let e = joint_torque_regressor(&model, &mut data, &mut reg, &bad, &qd, &qdd).unwrap_err();
+            match e {
+                AlgorithmError::NotUnit { arg: "q", joint, .. } => assert_eq!(joint, j.name),
+                other => panic!("model {m}: {other}"),
+            }
+        }
+        // a regressor made for another model: other rows, or a block per dof instead of per joint
+        let mut small = Regressor::new(&load_model("planar2").unwrap());
+        let e = joint_torque_regressor(&model, &mut data, &mut small, &q, &qd, &qdd).unwrap_err();
+        assert!(matches!(e, AlgorithmError::Dimension { arg: "regressor", .. }), "model {m}: {e}");
+        let mut per_dof = Regressor::new(&model);
+        per_dof.y = DMatrix::zeros(model.nv(), 10 * model.nv());
+        let e = joint_torque_regressor(&model, &mut data, &mut per_dof, &q, &qd, &qdd).unwrap_err();
+        assert!(
+            matches!(e, AlgorithmError::JointCount { arg: "regressor", expected, got } if expected == joints && got == model.nv()),
+            "model {m}: {e}"
+        );
+    }
 }

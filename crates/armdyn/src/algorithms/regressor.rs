@@ -6,6 +6,12 @@
 //! body's ten inertial parameters, `f_j = I_j a_j + v_j ×* I_j v_j = A(v_j, a_j) π_j`, and joint
 //! i carries the forces of its subtree, so block j of row i is `S_iᵀ ⁱX_j* A(v_j, a_j)` for every
 //! ancestor i of j (and zero elsewhere).
+//!
+//! Rows are degrees of freedom (nv), column blocks joints (one body each, fixed links merged), as
+//! Pinocchio's on a floating base: a joint of several dofs (free-flyer, spherical, planar) has
+//! one block, its body's, and the rows of its dofs; the body sits on the joint's last dof and
+//! its force climbs through the joint's other dofs (constant placements) as through any
+//! ancestor (ARCHITECTURE.md, "the dof expansion"). On a one-axis model dof j is joint j.
 
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};
@@ -40,9 +46,10 @@ pub fn body_from_parameters(p: &[f64]) -> Inertia {
 }
 
 /// The parameter vector π of a model: [`body_parameters`] of every moving body (joint order,
-/// fixed links merged), 10·nv entries, so that `Y π = rnea(q, q̇, q̈)` without armature.
+/// fixed links merged), 10 per joint (10·nv on a one-axis model), so that `Y π = rnea(q, q̇, q̈)`
+/// without armature. [`Model::with_bodies`] takes the bodies back in the same order.
 pub fn parameters(model: &Model) -> DVector<f64> {
-    let mut pi = DVector::zeros(BODY_PARAMETERS * model.nv());
+    let mut pi = DVector::zeros(BODY_PARAMETERS * model.joints().len());
     for (j, joint) in model.joints().iter().enumerate() {
         pi.rows_mut(BODY_PARAMETERS * j, BODY_PARAMETERS).copy_from_slice(&body_parameters(&joint.body));
     }
@@ -56,22 +63,23 @@ fn unit_inertia(k: usize) -> Inertia {
     body_from_parameters(&p)
 }
 
-/// Workspace and result of [`joint_torque_regressor`]: Y is nv × 10·nv, which a [`Data`] does
+/// Workspace and result of [`joint_torque_regressor`]: Y is nv × 10·(joints), which a [`Data`] does
 /// not hold (it would be quadratic in size for every user of `Data`). Allocate it once with
 /// [`Regressor::new`]; the algorithm then allocates nothing.
 #[derive(Clone, Debug)]
 pub struct Regressor {
-    /// The regressor Y (nv × 10·nv): column 10 j + k is parameter k of body j.
+    /// The regressor Y (nv × 10 per joint): row i is dof i, column 10 j + k parameter k of joint
+    /// j's body.
     pub y: DMatrix<f64>,
     /// The ten forces A(v_j, a_j) e_k of the body being propagated, in the current joint frame.
     forces: [Force; BODY_PARAMETERS],
 }
 
 impl Regressor {
-    /// Allocates Y for `model` (nv × 10·nv).
+    /// Allocates Y for `model` (nv × 10 per joint: 10·nv on a one-axis model).
     pub fn new(model: &Model) -> Self {
-        let n = model.nv();
-        Self { y: DMatrix::zeros(n, BODY_PARAMETERS * n), forces: [Force::zero(); BODY_PARAMETERS] }
+        let cols = BODY_PARAMETERS * model.joints().len();
+        Self { y: DMatrix::zeros(model.nv(), cols), forces: [Force::zero(); BODY_PARAMETERS] }
     }
 }
 
@@ -79,18 +87,22 @@ impl Regressor {
 /// (π = [`parameters`], τ = [`crate::rnea`] without the armature term).
 ///
 /// ```text
-/// forward (as RNEA):  v_j, a_j  in joint frame j (a_0 = −g)
-/// per body j, parameter k:  f = I(e_k) a_j + v_j ×* I(e_k) v_j        (A(v_j, a_j) e_k)
-///                           for i = j, λ(j), λ(λ(j)), …:  Y[i, 10 j + k] = S_iᵀ f;  f ← λX_i* f
+/// forward (as RNEA):  v_b, a_b  in the frame of dof b = the last dof of joint j (a_0 = −g)
+/// per body j, parameter k:  f = I(e_k) a_b + v_b ×* I(e_k) v_b        (A(v_b, a_b) e_k)
+///                           for i = b, λ(b), λ(λ(b)), …:  Y[i, 10 j + k] = S_iᵀ f;  f ← λX_i* f
 /// ```
 ///
-/// Rows are joints, columns `10 j + k` parameter k of body j in Pinocchio's order
-/// ([`BODY_PARAMETER_NAMES`]), in body j's URDF joint frame. Inputs of length nv, checked at entry.
-/// Result in `regressor.y`; O(10 n d) for depth d; allocates nothing.
+/// Rows are dofs (velocity indices), columns `10 j + k` parameter k of joint j's body in
+/// Pinocchio's order ([`BODY_PARAMETER_NAMES`]), in its URDF joint frame; on a floating base
+/// the free-flyer's six rows are the wrench on the trunk and its block the trunk's parameters
+/// (Pinocchio's `computeJointTorqueRegressor`). `q` of length nq (unit quaternions), `qd`,
+/// `qdd` of length nv, checked at entry. Result in `regressor.y`; O(10 n d) for depth d;
+/// allocates nothing.
 ///
 /// # Errors
-/// [`crate::AlgorithmError::Dimension`] or [`crate::AlgorithmError::NonFinite`] naming the argument, or a `regressor` made for a
-/// model of another size.
+/// [`crate::AlgorithmError::Dimension`], [`crate::AlgorithmError::ConfigurationDimension`],
+/// [`crate::AlgorithmError::NotUnit`] or [`crate::AlgorithmError::NonFinite`] naming the
+/// argument, or a `regressor` made for a model of another size.
 ///
 /// ```
 /// use armdyn::algorithms::regressor::{joint_torque_regressor, parameters, Regressor};
@@ -110,26 +122,34 @@ pub fn joint_torque_regressor<'r>(
     qdd: &[f64],
 ) -> Result<&'r DMatrix<f64>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    model.require_one_axis("the joint-torque regressor")?;
-    let n = model.nv();
-    if regressor.y.shape() != (n, BODY_PARAMETERS * n) {
+    let (n, bodies) = (model.nv(), model.joints().len());
+    if regressor.y.nrows() != n {
         return Err(AlgorithmError::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });
+    }
+    if regressor.y.ncols() != BODY_PARAMETERS * bodies {
+        return Err(AlgorithmError::JointCount {
+            arg: "regressor",
+            expected: bodies,
+            got: regressor.y.ncols() / BODY_PARAMETERS,
+        });
     }
     // v_j, a_j in the internal joint frames, as the RNEA computes them (a_0 = −g)
     crate::algorithms::rnea::rnea_unchecked(model, data, q, qd, qdd);
     regressor.y.fill(0.0);
-    for j in 0..n {
+    for j in 0..bodies {
+        // body j sits on dof b, its joint's last (b = j on a one-axis model)
+        let b = model.body_dof(j);
         // the public (URDF) joint frame of body j holds π_j: v, a there, forces back to internal
-        let public_m_internal = &model.internal[j];
-        let v = public_m_internal.act_motion(&data.v[j]);
-        let a = public_m_internal.act_motion(&data.a[j]);
+        let public_m_internal = &model.internal[b];
+        let v = public_m_internal.act_motion(&data.v[b]);
+        let a = public_m_internal.act_motion(&data.a[b]);
         for k in 0..BODY_PARAMETERS {
             let unit = unit_inertia(k);
             // f = I(e_k) a_j + v_j ×* I(e_k) v_j
             let f = unit.mul_motion(&a) + v.cross_force(&unit.mul_motion(&v));
             regressor.forces[k] = public_m_internal.inv_act_force(&f);
         }
-        let mut i = j;
+        let mut i = b;
         loop {
             for k in 0..BODY_PARAMETERS {
                 // Y[i, 10 j + k] = S_iᵀ f;  f ← λX_i* f

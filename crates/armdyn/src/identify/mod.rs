@@ -65,14 +65,15 @@ impl Columns {
         use crate::Friction::*;
         Columns { viscous: friction != None, coulomb: friction == Full, armature: false }
     }
-    /// Number of parameters of `model` with these columns.
+    /// Number of parameters of `model` with these columns (ten per joint's body, then one per
+    /// joint and column; per joint, not per dof, as the regressor's blocks).
     pub fn count(&self, model: &Model) -> usize {
-        let n = model.nv();
+        let n = model.joints().len();
         BODY_PARAMETERS * n + n * (self.viscous as usize + self.coulomb as usize + self.armature as usize)
     }
     /// The parameter names: `m_2`, `I_zz_3`, `b_1`, `tc_1`, `Ia_1` (1-based joint numbers).
     pub fn names(&self, model: &Model) -> Vec<String> {
-        let n = model.nv();
+        let n = model.joints().len();
         let mut names = Vec::with_capacity(self.count(model));
         for j in 0..n {
             names.extend(BODY_PARAMETER_NAMES.iter().map(|p| format!("{p}_{}", j + 1)));
