@@ -13,7 +13,7 @@ use armdyn::{AlgorithmError, Data, Error, Friction, Model};
 mod common;
 mod lanes_support;
 use common::kilogram_at;
-use lanes_support::{check_bits, state};
+use lanes_support::{check_bits, floating_bases, state, state_q};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -268,6 +268,155 @@ fn workspaces_left_by_another_model_of_the_same_nv_change_nothing() {
                 let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                 let [row] = state([&got], k, 7);
                 assert_eq!(bits(row), bits(one.as_slice()), "round {round}, {}, state {k}", model.name);
+            }
+        }
+    }
+}
+
+/// Random trees with free-flyer, spherical and planar joints (friction, armature), and solo12
+/// and b1-z1 on their free-flyer roots: q is N × nq, the others N × nv.
+fn multi_dof_models() -> Vec<Model> {
+    let mut out: Vec<Model> = [(1usize, 1u64), (4, 3), (8, 7), (12, 5)]
+        .into_iter()
+        .map(|(n, seed)| random_model(&RandomModelOptions::multi_dof(n, seed)).unwrap())
+        .collect();
+    out.extend(floating_bases());
+    assert!(out.iter().all(|m| m.nq() > m.nv()));
+    out
+}
+
+/// Every kernel on the lane path (groups of LANES and of WIDE_LANES, with a remainder) gives the
+/// f64 path's bits on multi-dof models, and the f64 path is the library's single call.
+#[test]
+fn every_kernel_gives_the_scalar_bits_on_multi_dof_models() {
+    let n = 2 * WIDE_LANES + 3;
+    for model in multi_dof_models() {
+        let [q, qd, qdd, tau] = states(&model, n, 31);
+        assert_eq!(q.len(), n * model.nq());
+        let (q, qd, qdd, tau) = (&q[..], &qd[..], &qdd[..], &tau[..]);
+        let m = check_bits(&model, &MassMatrix, &[q], n, "crba");
+        let g = check_bits(&model, &GravityTorque, &[q], n, "gravity");
+        check_bits(&model, &PotentialEnergy, &[q], n, "P");
+        check_bits(&model, &Bias, &[q, qd], n, "bias");
+        check_bits(&model, &Coriolis, &[q, qd], n, "coriolis");
+        check_bits(&model, &KineticEnergy, &[q, qd], n, "T");
+        check_bits(&model, &AllTerms, &[q, qd], n, "all_terms");
+        let mut data = Data::new(&model);
+        let nv = model.nv();
+        for k in 0..n {
+            let (qk, _) = state_q(&model, q, [], k);
+            assert_eq!(
+                armdyn::crba(&model, &mut data, qk).unwrap().as_slice(),
+                &m[k * nv * nv..(k + 1) * nv * nv]
+            );
+            assert_eq!(armdyn::gravity(&model, &mut data, qk).unwrap().as_slice(), &g[k * nv..(k + 1) * nv]);
+        }
+        for f in [Friction::None, Friction::Viscous, Friction::Full] {
+            let t = check_bits(&model, &InverseDynamics(f), &[q, qd, qdd], n, "inverse dynamics");
+            let a = check_bits(&model, &ForwardDynamics(f), &[q, qd, tau], n, "forward dynamics");
+            for k in 0..n {
+                let (qk, [qdk, qddk, tauk]) = state_q(&model, q, [qd, qdd, tau], k);
+                let one = armdyn::rnea(&model, &mut data, qk, qdk, qddk, f).unwrap();
+                assert_eq!(one.as_slice(), &t[k * nv..(k + 1) * nv], "{}: rnea, state {k}", model.name);
+                let one = armdyn::aba(&model, &mut data, qk, qdk, tauk, f).unwrap();
+                assert_eq!(one.as_slice(), &a[k * nv..(k + 1) * nv], "{}: aba, state {k}", model.name);
+            }
+        }
+    }
+}
+
+/// A quaternion that is not unit in one lane of a group: that state is refused naming the joint
+/// (the f64 path's error), the other states of its group are still the single calls' bits; a
+/// q batch of N × nv where N × nq is asked is a dimension error naming q.
+#[test]
+fn a_non_unit_quaternion_in_one_lane_names_that_state_and_joint() {
+    for model in floating_bases() {
+        let (nq, nv) = (model.nq(), model.nv());
+        let n = 2 * WIDE_LANES;
+        let [mut q, qd, qdd, tau] = states(&model, n, 8);
+        let bad = WIDE_LANES + 2; // inside the second group of either width
+        let root = &model.joints()[0];
+        assert_eq!(root.kind, armdyn::model::JointKind::FreeFlyer);
+        q[bad * nq + root.idx_q + 5] += 1e-3; // the quaternion's z
+        let root_name = root.name.clone();
+        let check = |(k, e): (usize, Error)| {
+            assert_eq!(k, bad, "{}", model.name);
+            match e {
+                Error::Algorithm(AlgorithmError::NotUnit { arg: "q", index, joint, .. }) => {
+                    assert_eq!((index, joint.as_str()), (root.idx_q + 3, root_name.as_str()))
+                }
+                e => panic!("{}: {e}", model.name),
+            }
+        };
+        for path in [Path::Scalar, Path::Lanes] {
+            let mut out = vec![0.0; n * nv];
+            check(
+                par_fill(&model, &InverseDynamics(Friction::Full), &[&q, &qd, &qdd], &mut out, path)
+                    .unwrap_err(),
+            );
+            let mut data = Data::new(&model);
+            for s in (0..n).filter(|s| *s != bad) {
+                let (qs, [qds, qdds]) = state_q(&model, &q, [&qd, &qdd], s);
+                let tau = armdyn::rnea(&model, &mut data, qs, qds, qdds, Friction::Full).unwrap();
+                assert_eq!(
+                    tau.as_slice(),
+                    &out[s * nv..(s + 1) * nv],
+                    "{path:?}: state {s} beside the bad one"
+                );
+            }
+            let mut out = vec![0.0; n * nv];
+            check(
+                fill(&model, &ForwardDynamics(Friction::None), &[&q, &qd, &tau], &mut out, path).unwrap_err(),
+            );
+            let mut out = vec![0.0; n * nv * nv];
+            check(fill(&model, &MassMatrix, &[&q], &mut out, path).unwrap_err());
+        }
+        // q given nv wide
+        let short: Vec<f64> = qd.clone();
+        let mut out = vec![0.0; n * nv];
+        let (_, e) = fill(&model, &GravityTorque, &[&short], &mut out, Path::Lanes).unwrap_err();
+        assert!(
+            matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "q", expected, got }) if expected == n * nq && got == n * nv),
+            "{e}"
+        );
+        // q̇ given nq wide
+        let (_, e) = fill(&model, &Bias, &[&q, &q], &mut out, Path::Lanes).unwrap_err();
+        assert!(matches!(e, Error::Algorithm(AlgorithmError::Dimension { arg: "qd", .. })), "{e}");
+    }
+}
+
+/// `batch::evaluate` takes the states of a multi-dof model through the lane kernels too: the
+/// bits of `evaluate_state`, state by state, a bad state inside a group named alone.
+#[test]
+fn batch_evaluate_on_multi_dof_models_gives_the_bits_of_evaluate_state() {
+    use armdyn::batch::{evaluate, evaluate_sequential, evaluate_state, State};
+    for model in multi_dof_models().into_iter().skip(2) {
+        let mut rng = SplitMix64::new(23);
+        let mut states = Vec::new();
+        for k in 0..3 * LANES + 1 {
+            let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+            let g = k / LANES;
+            let mut s = State { q, qd, qdd: (g != 1).then_some(qdd), tau: Some(tau) };
+            if g == 2 && k % LANES == 1 {
+                let nq = s.q.len();
+                s.q[nq - 1] = f64::NAN; // a bad state inside a group
+            }
+            states.push(s);
+        }
+        let mut data = Data::new(&model);
+        let one_by_one: Vec<_> =
+            states.iter().map(|s| evaluate_state(&model, &mut data, s, Friction::Full)).collect();
+        assert!(one_by_one[2 * LANES + 1].is_err());
+        for (what, got) in [
+            ("evaluate", evaluate(&model, &states, Friction::Full)),
+            ("sequential", evaluate_sequential(&model, &states, Friction::Full)),
+        ] {
+            for (k, (a, b)) in got.iter().zip(&one_by_one).enumerate() {
+                match (a, b) {
+                    (Ok(a), Ok(b)) => assert!(a == b, "{what} on {}: state {k} differs", model.name),
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    _ => panic!("{what} on {}: state {k}: {:?} vs {:?}", model.name, a.is_ok(), b.is_ok()),
+                }
             }
         }
     }

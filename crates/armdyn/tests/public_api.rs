@@ -306,7 +306,7 @@ fn the_public_interface_is_the_one_listed_in_public_api_txt() {
 fn the_listing_sees_the_main_entry_points() {
     let now = listing();
     for needle in [
-        "armdyn: pub use algorithms::rnea::{bias, friction_torque, rnea};",
+        "armdyn: pub use algorithms::rnea::{bias, friction_torque, rnea, rnea_with_forces};",
         "armdyn::algorithms::rnea: pub fn rnea<",
         "armdyn::data: impl<S: Real> Data<S> :: pub fn with_scalar(model: &Model) -> Self",
         "armdyn::model: pub struct Model",

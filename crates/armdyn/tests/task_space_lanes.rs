@@ -11,7 +11,7 @@ use armdyn::testing::{random_model, RandomModelOptions};
 use armdyn::*;
 
 mod lanes_support;
-use lanes_support::{check_bits, state, states};
+use lanes_support::{check_bits, floating_bases, state, state_q, states};
 
 fn models() -> Vec<Model> {
     let mut out = vec![
@@ -120,4 +120,64 @@ fn a_bad_state_in_a_lane_group_is_named() {
     assert!(matches!(e, Error::Algorithm(AlgorithmError::NonFinite { arg: "qd", index: 3, .. })), "{e}");
     // the other states of the group are filled
     assert!(out[..6].iter().all(|x| x.is_finite() && *x != 0.0));
+}
+
+/// The task-space kernels on multi-dof models (random trees with free-flyer, spherical and
+/// planar joints; solo12 and b1-z1 on free-flyers): the lane path gives the f64 path's bits,
+/// which are the library's frame functions (q of nq entries per state).
+#[test]
+fn the_task_space_kernels_give_the_scalar_bits_on_multi_dof_models() {
+    use armdyn::testing::{random_model, RandomModelOptions};
+    let mut models: Vec<Model> = [(4usize, 3u64), (8, 7)]
+        .iter()
+        .map(|&(n, s)| random_model(&RandomModelOptions::multi_dof(n, s)).unwrap())
+        .collect();
+    models.extend(floating_bases());
+    let n = LANES + 3;
+    for model in models {
+        let nv = model.nv();
+        let [q, qd, qdd, _] = states(&model, n, 6);
+        let (q, qd, qdd) = (&q[..], &qd[..], &qdd[..]);
+        let last = model.joints().len() - 1;
+        let mut data = Data::new(&model);
+        let mut jac = FrameJacobians::new(&model);
+        for frame in [TaskFrame::of_joint(&model, last).unwrap(), TaskFrame::of_joint(&model, 0).unwrap()] {
+            for rf in REFERENCES {
+                let what = |k: &str| format!("{k} {} {rf:?} on {}", frame.name(&model), model.name);
+                let v = check_bits(&model, &FrameVelocity(frame, rf), &[q, qd], n, &what("velocity"));
+                check_bits(&model, &FrameAcceleration(frame, rf), &[q, qd, qdd], n, &what("acceleration"));
+                let c = check_bits(
+                    &model,
+                    &FrameClassicalAcceleration(frame, rf),
+                    &[q, qd, qdd],
+                    n,
+                    &what("classical"),
+                );
+                check_bits(&model, &FrameBiasAcceleration(frame, rf), &[q, qd], n, &what("bias"));
+                let j = check_bits(&model, &FrameJacobian(frame, rf), &[q], n, &what("jacobian"));
+                check_bits(&model, &FrameJacobianDot(frame, rf), &[q, qd], n, &what("jacobian_dot"));
+                check_bits(&model, &FrameKinematicHessian(frame, rf), &[q], n, &what("hessian"));
+                for s in 0..n {
+                    let (qs, [qds, qdds]) = state_q(&model, q, [qd, qdd], s);
+                    let six = |x: &[f64]| x[6 * s..6 * s + 6].to_vec();
+                    let lib = frame_velocity(&model, &mut data, qs, qds, &frame, rf).unwrap();
+                    assert_eq!(six(&v), linear_first(&lib), "{}", what("velocity"));
+                    let lib =
+                        frame_classical_acceleration(&model, &mut data, qs, qds, qdds, &frame, rf).unwrap();
+                    assert_eq!(six(&c), linear_first(&lib), "{}", what("classical"));
+                    frame_jacobian_time_variation(&model, &mut data, &mut jac, qs, qds, &frame, rf).unwrap();
+                    for (row, &lr) in LINEAR_FIRST.iter().enumerate() {
+                        for k in 0..nv {
+                            assert_eq!(
+                                j[s * 6 * nv + row * nv + k],
+                                jac.jacobian[(lr, k)],
+                                "{} [{row}][{k}]",
+                                what("jacobian")
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

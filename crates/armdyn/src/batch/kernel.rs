@@ -2,12 +2,15 @@
 //!
 //! A [`Kernel`] is one per-state computation (the mass matrix, inverse or forward dynamics, the
 //! gravity torque, ...), written once over [`Real`]: [`fill`] and [`par_fill`] evaluate it on N
-//! states given as row-major `N × nv` arrays,
+//! states given as row-major arrays, `N × nq` for the configuration q and `N × nv` for q̇, q̈, τ
+//! (nq = nv on a model of one-axis joints; a free-flyer's q has 7 entries for its 6 dofs),
 //!
 //! ```text
 //! states 0..N  →  groups of L = LANES states (WIDE_LANES for a Kernel::WIDE kernel: RNEA, ABA)
 //!                 +  a remainder of N mod L states
 //! group g:   x_lanes[j] = [x_{gL}[j], …, x_{gL+L−1}[j]]    (transpose in: one lane per state)
+//!            (for q, j = 0..nq: a quaternion's four numbers are four lanes-wide values, and
+//!             X_J(q) is computed in lanes as in f64, see `topology::Multi`)
 //!            kernel.eval::<Lanes<L>>(model, data_lanes, x_lanes) → y_lanes
 //!            y_{gL+l}[k] = y_lanes[k].lane(l)               (transpose out)
 //! remainder: kernel.eval::<f64> state by state
@@ -51,11 +54,13 @@ use crate::scalar::{Lanes, Real, LANES, WIDE_LANES};
 
 /// A per-state computation, generic over the number type, that the batch functions evaluate.
 ///
-/// `eval` reads `INPUTS` (at most [`MAX_INPUTS`]) vectors of length nv (in the order of [`Kernel::input_names`]) and
-/// writes [`Kernel::width`] numbers (matrices row-major). It must check its inputs through the
-/// library (lengths, finiteness) and must not depend on what an earlier call left in `data`.
+/// `eval` reads `INPUTS` (at most [`MAX_INPUTS`]) vectors (in the order of
+/// [`Kernel::input_names`]; their lengths [`Kernel::input_len`]: nq for the configuration `q`,
+/// nv for the others) and writes [`Kernel::width`] numbers (matrices row-major). It must check
+/// its inputs through the library (lengths, finiteness, unit quaternions) and must not depend
+/// on what an earlier call left in `data`.
 pub trait Kernel: Sync {
-    /// How many nv-vectors one state has (1 for `q`, 2 for `q, qd`, 3 for `q, qd, qdd`).
+    /// How many vectors one state has (1 for `q`, 2 for `q, qd`, 3 for `q, qd, qdd`).
     const INPUTS: usize;
     /// Whether [`fill`] and [`par_fill`] evaluate this kernel in groups of [`WIDE_LANES`]
     /// states rather than [`LANES`] (the same on AVX-512 builds; 8 instead of 4 on AVX2): set
@@ -65,6 +70,16 @@ pub trait Kernel: Sync {
     fn input_names(&self) -> &'static [&'static str];
     /// How many numbers one state's result has.
     fn width(&self, model: &Model) -> usize;
+    /// How many numbers input `a` has per state: nq for an input named `q` (a configuration:
+    /// unit quaternions for spherical joints and free-flyers), nv for every other (q̇, q̈, τ).
+    #[inline]
+    fn input_len(&self, model: &Model, a: usize) -> usize {
+        if self.input_names()[a] == "q" {
+            model.nq()
+        } else {
+            model.nv()
+        }
+    }
     /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]): its [`Kernel::width`]
     /// numbers are either left in `data` by the algorithm (M, τ, q̈, …: returned as
     /// `Some(slice of data)`, `out` untouched, so nothing is copied on the way to the transpose
@@ -307,7 +322,7 @@ fn row_major<S: Real>(out: &mut [S], m: &nalgebra::DMatrix<S>) {
 struct Workspace<K: Kernel, const L: usize> {
     scalar: Option<Data>,
     lanes: Option<Data<Lanes<L>>>,
-    /// The group's inputs, transposed: `x[a][j]` holds input a, joint j of the L states.
+    /// The group's inputs, transposed: `x[a][j]` holds entry j of input a of the L states.
     x: Vec<Vec<Lanes<L>>>,
     /// The result of a group, where the kernel rearranges it ([`Kernel::eval`]'s `out`).
     y: Vec<Lanes<L>>,
@@ -358,12 +373,12 @@ impl<K: Kernel, const L: usize> Drop for Workspace<K, L> {
 }
 
 impl<K: Kernel, const L: usize> Workspace<K, L> {
-    fn new(model: &Model, width: usize) -> Self {
+    fn new(s: &Shape) -> Self {
         Self {
             scalar: None,
             lanes: None,
-            x: vec![vec![Lanes::default(); model.nv()]; K::INPUTS],
-            y: vec![Lanes::default(); width],
+            x: s.lens[..K::INPUTS.min(MAX_INPUTS)].iter().map(|&len| vec![Lanes::default(); len]).collect(),
+            y: vec![Lanes::default(); s.width],
             kernel: PhantomData,
         }
     }
@@ -372,16 +387,16 @@ impl<K: Kernel, const L: usize> Workspace<K, L> {
 /// The most inputs a [`Kernel`] may have.
 pub const MAX_INPUTS: usize = 4;
 
-/// The checked shape of a batch: N states of nv, results of `width`.
+/// The checked shape of a batch: N states, input a of `lens[a]` numbers per state (nq or nv),
+/// results of `width`.
 struct Shape {
     n: usize,
-    nv: usize,
+    lens: [usize; MAX_INPUTS],
     width: usize,
 }
 
 fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -> Result<Shape> {
-    model.require_one_axis("the batch kernels")?;
-    let (nv, width) = (model.nv(), kernel.width(model));
+    let width = kernel.width(model);
     let names = kernel.input_names();
     if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {
         return Err(AlgorithmError::Dimension {
@@ -391,19 +406,23 @@ fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -
         }
         .into());
     }
+    let lens: [usize; MAX_INPUTS] =
+        std::array::from_fn(|a| if a < K::INPUTS { kernel.input_len(model, a) } else { 0 });
     let n = out
         .len()
         .checked_div(width)
-        .unwrap_or_else(|| inputs.first().map_or(0, |x| x.len().checked_div(nv).unwrap_or(0)));
+        .unwrap_or_else(|| inputs.first().map_or(0, |x| x.len().checked_div(lens[0]).unwrap_or(0)));
     for (a, x) in inputs.iter().enumerate() {
-        if x.len() != n * nv {
-            return Err(AlgorithmError::Dimension { arg: names[a], expected: n * nv, got: x.len() }.into());
+        if x.len() != n * lens[a] {
+            return Err(
+                AlgorithmError::Dimension { arg: names[a], expected: n * lens[a], got: x.len() }.into()
+            );
         }
     }
     if out.len() != n * width {
         return Err(AlgorithmError::Dimension { arg: "out", expected: n * width, got: out.len() }.into());
     }
-    Ok(Shape { n, nv, width })
+    Ok(Shape { n, lens, width })
 }
 
 /// Evaluates states `first..first + rows.len() / width` into `rows`: by lanes when they are a
@@ -422,7 +441,8 @@ fn eval_group<K: Kernel, const L: usize>(
     let count = rows.len().checked_div(s.width).unwrap_or(L.min(s.n - first));
     if path == Path::Lanes && count == L {
         for (a, x) in inputs.iter().enumerate() {
-            pack(&x[first * s.nv..(first + L) * s.nv], &mut ws.x[a], s.nv);
+            let len = s.lens[a];
+            pack(&x[first * len..(first + L) * len], &mut ws.x[a], len);
         }
         let x: [&[Lanes<L>]; MAX_INPUTS] = std::array::from_fn(|a| ws.x.get(a).map_or(&[][..], |v| &v[..]));
         let lanes = ws.lanes.get_or_insert_with(|| take_data(model));
@@ -439,8 +459,9 @@ fn eval_group<K: Kernel, const L: usize>(
     let mut first_error = None;
     for l in 0..count {
         let k = first + l;
-        let x: [&[f64]; MAX_INPUTS] =
-            std::array::from_fn(|a| inputs.get(a).map_or(&[][..], |v| &v[k * s.nv..(k + 1) * s.nv]));
+        let x: [&[f64]; MAX_INPUTS] = std::array::from_fn(|a| {
+            inputs.get(a).map_or(&[][..], |v| &v[k * s.lens[a]..(k + 1) * s.lens[a]])
+        });
         let row = &mut rows[l * s.width..(l + 1) * s.width];
         let scalar = ws.scalar.get_or_insert_with(|| take_data(model));
         if let Err(e) = kernel.eval_checked(model, scalar, &x[..K::INPUTS], row) {
@@ -500,8 +521,9 @@ pub const fn group_lanes<K: Kernel>() -> usize {
 /// Evaluates `kernel` on every state on the calling thread, groups of [`group_lanes`] (LANES
 /// or WIDE_LANES) in order (`Path::Lanes`), or state by state (`Path::Scalar`).
 ///
-/// `inputs`: [`Kernel::INPUTS`] arrays of N × nv (row-major, state k's vector at
-/// `k·nv..(k+1)·nv`); `out`: N × width. Allocates the workspaces once.
+/// `inputs`: [`Kernel::INPUTS`] arrays, row-major, of N × [`Kernel::input_len`] (N × nq for
+/// `q`, N × nv for the others: state k's vector at `k·len..(k+1)·len`); `out`: N × width.
+/// Allocates the workspaces once.
 ///
 /// # Errors
 /// A shape mismatch (`Dimension`, state 0), or the lowest failing state with its error (every
@@ -529,7 +551,7 @@ fn fill_in<K: Kernel, const L: usize>(
     path: Path,
 ) -> std::result::Result<(), (usize, Error)> {
     let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
-    let mut ws = Workspace::<K, L>::new(model, s.width);
+    let mut ws = Workspace::<K, L>::new(&s);
     let mut first_error = None;
     let group = L * s.width;
     for g in 0..s.n.div_ceil(L) {
@@ -574,7 +596,7 @@ fn par_fill_in<K: Kernel, const L: usize>(
     let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
     let group = L * s.width;
     let groups = s.n.div_ceil(L);
-    let init = || Workspace::<K, L>::new(model, s.width);
+    let init = || Workspace::<K, L>::new(&s);
     let first_error = if group == 0 {
         (0..groups)
             .into_par_iter()

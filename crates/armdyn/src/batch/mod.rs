@@ -44,10 +44,11 @@ use kernel::{AllTerms, ForwardDynamics, InverseDynamics, Kernel, Path};
 use nalgebra::{DMatrix, DVector};
 
 /// One robot state to evaluate: positions and velocities, and optionally accelerations (for
-/// inverse dynamics) and torques (for forward dynamics). Vectors have length nv, model order.
+/// inverse dynamics) and torques (for forward dynamics), in model order: q has length nq (a
+/// free-flyer's or spherical joint's quaternion x y z w), the others length nv.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
-    /// Joint positions q (rad, m).
+    /// Joint positions q (rad, m; nq entries).
     pub q: Vec<f64>,
     /// Joint velocities q̇ (rad/s, m/s).
     pub qd: Vec<f64>,
@@ -58,7 +59,8 @@ pub struct State {
 }
 
 impl State {
-    /// Creates the state at rest at `q` (`q̇ = 0`), with no q̈ and no τ.
+    /// Creates the state at rest at `q` (`q̇ = 0`, as long as q: for a model with nq = nv),
+    /// with no q̈ and no τ.
     pub fn at_rest(q: Vec<f64>) -> Self {
         let n = q.len();
         Self { q, qd: vec![0.0; n], qdd: None, tau: None }
@@ -212,12 +214,11 @@ pub fn evaluate_sequential(model: &Model, states: &[State], friction: Friction) 
     evaluate_runs(model, states, friction, false)
 }
 
-/// The shape of a state: whether its vectors have length nv, and which of q̈ and τ it has.
+/// The shape of a state: whether q has length nq and its other vectors length nv, and which of
+/// q̈ and τ it has.
 fn shape(model: &Model, s: &State) -> Option<(bool, bool)> {
-    // (the kernels take one-axis models: a multi-dof model's states go state by state)
     let fits = |v: &[f64]| v.len() == model.nv();
-    let fine = model.is_one_axis()
-        && fits(&s.q)
+    let fine = s.q.len() == model.nq()
         && fits(&s.qd)
         && s.qdd.as_deref().is_none_or(fits)
         && s.tau.as_deref().is_none_or(fits);
@@ -258,7 +259,7 @@ fn evaluate_runs(
 /// The rows a kernel fills for a run of states, or the run's first failure.
 type Rows = std::result::Result<Vec<f64>, (usize, Error)>;
 
-/// `kernel` on `n` states (`inputs`: N × nv each), on the lane path, spread over the rayon pool
+/// `kernel` on `n` states (`inputs`: N × nq for q, N × nv for the others), on the lane path, spread over the rayon pool
 /// or on the calling thread.
 fn kernel_rows<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], n: usize, parallel: bool) -> Rows {
     let mut y = vec![0.0; n * kernel.width(model)];
