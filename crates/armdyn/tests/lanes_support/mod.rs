@@ -48,7 +48,7 @@ pub fn floating_bases() -> Vec<Model> {
     ["solo12.urdf", "b1-z1.urdf"]
         .iter()
         .map(|f| {
-            armdyn::loaders::urdf::from_file_with(&dir.join(f), &options)
+            armdyn::loaders::urdf::from_file_with(dir.join(f), &options)
                 .unwrap_or_else(|e| panic!("{f}: {e}"))
         })
         .collect()
