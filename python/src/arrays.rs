@@ -1,4 +1,5 @@
-//! numpy in, numpy out: one state `(nv,)` or a batch `(N, nv)` per argument, and the calls that
+//! numpy in, numpy out: one state `(nv,)` or a batch `(N, nv)` per argument (`(nq,)`, `(N, nq)`
+//! for the configuration `q`: nq > nv with a free-flyer or spherical joint), and the calls that
 //! evaluate a per-state function on either.
 //!
 //! A single state is evaluated on the calling thread with the model's own workspace, reading the
@@ -215,8 +216,18 @@ impl Evaluator<'_> {
         Ok((arrays, layout))
     }
 
-    /// Checks that every argument is one state `(nv,)` (a wrong length is left to the library,
-    /// whose message names the argument) or that all are batches `(N, nv)` with the same N.
+    /// The length of one state's argument `name`: nq for the configuration `q`, else nv.
+    fn width_of(&self, name: &str) -> usize {
+        if name == "q" {
+            self.model.nq()
+        } else {
+            self.model.nv()
+        }
+    }
+
+    /// Checks that every argument is one state `(nv,)` (`(nq,)` for q; a wrong length is left
+    /// to the library, whose message names the argument) or that all are batches `(N, nv)`
+    /// (`(N, nq)` for q) with the same N.
     fn layout(&self, args: &[(&str, &ArrayIn<'_>)]) -> PyResult<Layout> {
         let nv = self.model.nv();
         let (first, a0) = args[0];
@@ -225,16 +236,28 @@ impl Evaluator<'_> {
             [n, _] => Layout::Batch(*n),
             s => {
                 return Err(invalid(format!(
-                    "{first} has shape {}: give one state of shape ({nv},) or a batch of shape (N, {nv})",
-                    shape_str(s)
+                    "{first} has shape {}: give one state of shape ({w},) or a batch of shape (N, {w})",
+                    shape_str(s),
+                    w = self.width_of(first)
                 )))
             }
         };
         for (name, a) in args {
             let s = a.shape();
+            let width = self.width_of(name);
             match layout {
                 Layout::Single if s.len() == 1 => {}
-                Layout::Batch(n) if s.len() == 2 && s[0] == n && s[1] == nv => {}
+                Layout::Batch(n) if s.len() == 2 && s[0] == n && s[1] == width => {}
+                // a configuration of the wrong width: the library's error for one q
+                Layout::Batch(n) if s.len() == 2 && s[0] == n && width != nv => {
+                    let e = armdyn::AlgorithmError::ConfigurationDimension {
+                        arg: "q",
+                        expected: width,
+                        nv,
+                        got: s[1],
+                    };
+                    return Err(value_error(e.into()));
+                }
                 Layout::Batch(n) if s.len() == 2 && s[0] == n => {
                     return Err(invalid(format!(
                         "{name} has shape {}, but the model has nv = {nv} (joints {})",
@@ -280,10 +303,11 @@ impl Evaluator<'_> {
             check_parts(names, out)
         };
         let model = self.model;
-        let nv = model.nv();
+        let widths: [usize; K] = std::array::from_fn(|a| self.width_of(args[a].0));
         self.run(py, args, out_shape, &f, Fresh::Zeroed, |inputs, out, n| {
             fill_rows(model, out, n, |data, k, row| {
-                let slices: [&[f64]; K] = std::array::from_fn(|a| &inputs[a][k * nv..(k + 1) * nv]);
+                let slices: [&[f64]; K] =
+                    std::array::from_fn(|a| &inputs[a][k * widths[a]..(k + 1) * widths[a]]);
                 f(model, data, slices, row)
             })
         })
@@ -367,7 +391,7 @@ impl Evaluator<'_> {
     }
 
     /// The body of [`Evaluator::call`]: one state by `f` on this thread, or a batch (inputs
-    /// copied, `N × nv` each) by `batch(inputs, out, N)` with the GIL released.
+    /// copied, `N × nv` each, `N × nq` for q) by `batch(inputs, out, N)` with the GIL released.
     fn run<'py, const K: usize, F, B>(
         &self,
         py: Python<'py>,

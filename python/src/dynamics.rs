@@ -302,11 +302,12 @@ crate::call::table! {
     ///
     ///     Y(q, q̇, q̈) @ m.parameters() = rnea(q, qd, qdd, friction="none")   (without armature)
     ///
-    /// Column 10 j + k is parameter k of body j (`parameter_names`). q, qd, qdd: (nv,) or
-    /// (N, nv). Returns (nv, 10 nv) or (N, nv, 10 nv).
+    /// Column 10 j + k is parameter k of body j (`parameter_names`), one body per joint (10 nv
+    /// columns when every joint has one dof). q, qd, qdd: (nv,) or (N, nv) (q: (nq,), (N, nq)).
+    /// Returns (nv, 10 nv) or (N, nv, 10 nv).
     fn regressor(q, qd, qdd;; *) "($self, q, qd, qdd)" => |this, py| {
-        let nv = this.model.nv();
-        this.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv, 10 * nv], &["Y"], |m, w, [q, qd, qdd], out| {
+        let (nv, bodies) = (this.model.nv(), this.model.joints().len());
+        this.eval().call(py, [("q", q), ("qd", qd), ("qdd", qdd)], &[nv, 10 * bodies], &["Y"], |m, w, [q, qd, qdd], out| {
             let (d, r) = w.with_regressor(m);
             write_row_major(joint_torque_regressor(m, d, r, q, qd, qdd)?, out);
             Ok(())
