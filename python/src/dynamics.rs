@@ -50,12 +50,15 @@ fn damping_arg(damping: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
 /// check).
 fn fext_arg(fext: &Bound<'_, PyAny>) -> PyResult<Vec<armdyn::spatial::Force>> {
     use armdyn::spatial::{Force, Vec3};
+    use numpy::PyUntypedArrayMethods;
     let a = crate::arrays::extract("fext", fext)?;
     let rows = match a.shape() {
         [n, 6] => *n,
-        s => return Err(crate::errors::invalid(format!(
+        s => {
+            return Err(crate::errors::invalid(format!(
             "fext has shape {s:?}: give one row [f_x, f_y, f_z, n_x, n_y, n_z] per joint, shape (joints, 6)"
-        ))),
+        )))
+        }
     };
     let e = crate::arrays::entries(&a);
     Ok((0..rows)
