@@ -147,6 +147,8 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
 
 /// Runs `Model.simulate`.
 pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyResult<PyTrajectory> {
+    // q0 of nq entries and the manifold's samples are not read or written here yet
+    model.require_one_axis("the Python package's simulate").map_err(|e| value_error(e.into()))?;
     let n = model.nv();
     for (what, v) in [("duration", o.duration), ("dt", o.dt)] {
         if !v.is_finite() || v <= 0.0 {
@@ -189,6 +191,7 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
         joint_limits,
         torque_limits,
         max_state: o.max_state,
+        wrench: None,
     };
     let input = input(&o, model, &q0)?;
     let reference = reference_of(&input);
