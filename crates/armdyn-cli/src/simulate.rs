@@ -670,9 +670,6 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     let (plot, animate) = (args.plot || bare, args.animate || bare);
     let html = args.html.clone().or_else(|| bare.then(String::new));
     let model = crate::args::load_model(&args.model, args.root)?;
-    // the simulators are written for one-axis joints: refuse a floating base before the start
-    // state is read
-    model.require_one_axis("the simulator")?;
     let n = model.nv();
     let excitation = args.excitation.as_ref().map(|e| excitation(e, &model)).transpose()?;
     let (fourier, excitation_line) = match excitation {

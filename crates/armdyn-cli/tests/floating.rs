@@ -53,8 +53,9 @@ fn eval_takes_nq_coordinates_external_forces_and_prints_the_centroidal_momentum(
         same(&vector(&out["tau"]), tau.as_slice(), &format!("{spec}: tau with fext"));
         let a = aba_with_forces(&model, &mut data, &q, &qd, &qdd, &forces, Friction::None).unwrap().clone();
         same(&vector(&out["qdd"]), a.as_slice(), &format!("{spec}: qdd with fext"));
-        let g = gravity(&model, &mut data, &q).unwrap().clone();
-        same(&vector(&out["g"]), g.as_slice(), &format!("{spec}: g"));
+        // eval's g is all_terms' (its own gravity pass, not `gravity`'s operation order)
+        all_terms(&model, &mut data, &q, &qd).unwrap();
+        same(&vector(&out["g"]), data.gravity_torque.as_slice(), &format!("{spec}: g"));
         assert_eq!(out["M"].as_array().unwrap().len(), nv, "{spec}: M is nv × nv");
         let mut cm = Centroidal::new(&model);
         let h = centroidal_momentum(&model, &mut data, &mut cm, &q, &qd).unwrap().to_array();

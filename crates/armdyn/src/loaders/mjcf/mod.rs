@@ -92,6 +92,7 @@ mod coordinates;
 mod defaults;
 mod equality;
 mod inertia;
+mod multi_dof;
 mod xml;
 
 use std::path::Path;
