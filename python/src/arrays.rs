@@ -243,12 +243,7 @@ impl Evaluator<'_> {
         let (first, a0) = args[0];
         let layout = match a0.shape() {
             [_] => Layout::Single,
-            // the batch kernels take one coordinate per dof: a floating base is refused by the
-            // library's own error, before the shapes (nq ≠ nv) are compared
-            [n, _] => {
-                self.model.require_one_axis("the batch kernels").map_err(|e| value_error(e.into()))?;
-                Layout::Batch(*n)
-            }
+            [n, _] => Layout::Batch(*n),
             s => {
                 return Err(invalid(format!(
                     "{first} has shape {}: give one state of shape ({w},) or a batch of shape (N, {w})",
