@@ -33,7 +33,7 @@ def test_every_state_function_has_a_signature_and_a_docstring(name):
     assert list(sig.parameters)[0] == "self"
     assert "q" in sig.parameters or "qd" in sig.parameters
     doc = f.__doc__
-    assert doc and "(nv,)" in doc, doc  # the shapes
+    assert doc and ("(nv,)" in doc or "(nq,)" in doc), doc  # the shapes (q: nq, the rest: nv)
     assert name in repr(f)
 
 

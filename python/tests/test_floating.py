@@ -111,8 +111,9 @@ def test_errors_name_the_argument_and_the_joint(solo):
     bad[6] = 2.0
     with pytest.raises(ValueError, match="root_joint"):
         m.center_of_mass(bad)
-    with pytest.raises(ValueError, match="the batch kernels"):
-        m.rnea(np.tile(q, (3, 1)), np.zeros((3, 18)), np.zeros((3, 18)))
+    # a batch of q with nv columns where nq are asked is the library's ConfigurationDimension
+    with pytest.raises(ValueError, match="nq = 19"):
+        m.rnea(np.tile(q[:18], (3, 1)), np.zeros((3, 18)), np.zeros((3, 18)))
     with pytest.raises(ValueError, match="fext"):
         m.rnea(q, np.zeros(18), np.zeros(18), fext=np.zeros((13, 5)))
     with pytest.raises(ValueError):
