@@ -39,7 +39,7 @@ fn free_body() -> Model {
 
 fn b1_z1() -> Model {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio-floating/urdf");
-    let options = urdf::LoadOptions { root: JointKind::FreeFlyer, allow_triangle_violation: true };
+    let options = urdf::LoadOptions { root: JointKind::FreeFlyer, ..Default::default() };
     urdf::from_file_with(dir.join("b1-z1.urdf"), &options).unwrap()
 }
 
@@ -356,9 +356,65 @@ fn bad_wrenches_are_typed_errors() {
     }
 }
 
+/// b1-z1 in zero gravity with inelastic joint-limit stops, its legs and arm driven by constant
+/// torques into their limits from rest: the stops act on the one-axis joints through their
+/// `idx_q`/`idx_v` (every joint stays within its limits at every sample, exactly; joints are
+/// stopped and held), the free-flyer is never stopped, the quaternion stays unit, and the energy
+/// balance `E(t) − E(0) = W_τ − W_f − W_s` closes to the integrator's error (RK4, 0.5 ms, 1 s:
+/// measured 1.9e-10 of the 64 J of work, most of it removed by ~4800 stops; bound 1e-8).
+#[test]
+fn floating_arm_stops_on_its_joint_limits_and_its_energy_balance_closes() {
+    let model = b1_z1().with_gravity(Vec3::zeros()).unwrap();
+    // the base at 0.5 m, every limited joint at the middle of its range
+    let mut q0 = model.neutral();
+    q0[2] = 0.5;
+    for j in model.joints().iter().filter(|j| j.kind.nq() == 1) {
+        if let (Some(lo), Some(hi)) = (j.limits.lower, j.limits.upper) {
+            q0[j.idx_q] = 0.5 * (lo + hi);
+        }
+    }
+    let v0 = vec![0.0; model.nv()];
+    let mut tau = vec![0.0; model.nv()];
+    for (k, j) in model.joints().iter().enumerate().skip(1) {
+        if ["hip", "thigh", "calf", "joint1", "joint2", "joint3"].iter().any(|p| j.name.contains(p)) {
+            tau[j.idx_v] = if k % 2 == 0 { 3.0 } else { -3.0 };
+        }
+    }
+    let s = Settings { joint_limits: JointLimits::InelasticStop, ..settings(Integrator::Rk4, 5e-4) };
+    let mut sim = Simulator::new(&model, s.clone(), Input::Constant(tau), &q0, &v0).unwrap();
+    let (mut outside, mut balance, mut work, mut norm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut e0, mut removed) = (None, 0.0);
+    sim.run(1.0, |s| -> armdyn::Result<()> {
+        let e0 = *e0.get_or_insert(s.energy());
+        removed = s.impact_work;
+        for j in model.joints().iter().filter(|j| j.kind.nq() == 1) {
+            let x = s.q[j.idx_q];
+            let (lo, hi) =
+                (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
+            outside = outside.max(lo - x).max(x - hi);
+        }
+        balance = balance.max((s.energy() - e0 - (s.actuator_work - s.friction_work - s.impact_work)).abs());
+        work = work.max(s.actuator_work.abs());
+        norm = norm.max((s.q[3..7].iter().map(|x| x * x).sum::<f64>().sqrt() - 1.0).abs());
+        Ok(())
+    })
+    .unwrap();
+    let stats = sim.stats();
+    assert!(outside <= 0.0, "a joint {outside:e} past its limit");
+    assert!(stats.limit_stops >= 4 && stats.held_evaluations > 0, "{stats:?}");
+    assert!(removed > 0.0, "the stops removed no energy");
+    assert!(balance < 1e-8 * work, "energy balance {balance:e} of {work} J");
+    assert!(norm < 1e-12, "quaternion norm off by {norm:e}");
+    // a start outside a one-axis joint's limits is refused, naming it
+    let mut bad = q0.clone();
+    let calf = model.joints().iter().find(|j| j.name.contains("calf")).unwrap();
+    bad[calf.idx_q] = calf.limits.upper.unwrap() + 0.1;
+    let e = Simulator::new(&model, s, Input::Zero, &bad, &v0).err().unwrap().to_string();
+    assert!(e.contains(&calf.name), "{e}");
+}
+
 /// What the simulator does not offer on the manifold is refused by name: implicit Euler (its
-/// analytical derivatives are one-axis), state-feedback controllers, joint-limit stops on a model
-/// with position limits.
+/// analytical derivatives are one-axis), state-feedback controllers.
 #[test]
 fn the_manifold_simulator_refuses_what_it_does_not_offer() {
     let model = b1_z1();
@@ -368,11 +424,6 @@ fn the_manifold_simulator_refuses_what_it_does_not_offer() {
         assert!(e.contains(what) && e.contains("root_joint"), "{e}");
     };
     refuse(settings(Integrator::ImplicitEuler, 1e-3), Input::Zero, "implicit Euler");
-    refuse(
-        Settings { joint_limits: JointLimits::InelasticStop, ..settings(Integrator::Rk4, 1e-3) },
-        Input::Zero,
-        "joint-limit",
-    );
     let gains = armdyn::simulate::Gains { kp: vec![1.0; model.nv()], kd: vec![1.0; model.nv()] };
     let pd = armdyn::simulate::Controller::Pd { gains, setpoint: vec![0.0; model.nv()] };
     refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(pd), "controllers");

@@ -2,6 +2,10 @@
 //! inelastic impact, `M Δq̇ = Σ e_k λ_k`, the impulses found by projected Gauss–Seidel; a joint
 //! resting on its limit is held there by hybrid dynamics while the limit pushes (see the module
 //! documentation of [`crate::simulate`]).
+//!
+//! The stops act on the one-axis joints (revolute, prismatic, continuous, helical), each through
+//! its coordinate `q[idx_q]` and velocity `q̇[idx_v]`; a multi-dof joint's limits (a free-flyer's
+//! or planar joint's translations) bound [`crate::random_configuration`] only, as Pinocchio's.
 
 use nalgebra::DVector;
 
@@ -10,8 +14,11 @@ use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
 
-/// The joints' position limits, ±∞ where a joint has none.
+/// The one-axis joints' position limits, ±∞ where a joint has none, with each joint's indices
+/// into q and q̇ (the same on a model of one-axis joints only).
 struct Limits {
+    iq: Vec<usize>,
+    iv: Vec<usize>,
     lower: Vec<f64>,
     upper: Vec<f64>,
 }
@@ -19,19 +26,28 @@ struct Limits {
 impl Limits {
     fn new(model: &Model) -> Self {
         let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);
+        let one_axis = || model.joints().iter().filter(|j| j.kind.nv() == 1 && j.kind.nq() == 1);
         Self {
-            lower: model.joints().iter().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
-            upper: model.joints().iter().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
+            iq: one_axis().map(|j| j.idx_q).collect(),
+            iv: one_axis().map(|j| j.idx_v).collect(),
+            lower: one_axis().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
+            upper: one_axis().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
         }
+    }
+
+    /// `(q_k, q̇_k, lower_k, upper_k)` of the k-th one-axis joint.
+    #[inline(always)]
+    fn at(&self, k: usize, q: &[f64], qd: &[f64]) -> (f64, f64, f64, f64) {
+        (q[self.iq[k]], qd[self.iv[k]], self.lower[k], self.upper[k])
     }
 }
 
 /// Buffers of the resting joints' hybrid dynamics (see [`forward_dynamics_resting`]).
 pub(super) struct RestingWork {
     limits: Limits,
-    /// Joints held on their limit.
+    /// Degrees of freedom held (nv entries: a held joint's velocity index).
     held: Vec<bool>,
-    /// The held joints' indices, in joint order (capacity nv).
+    /// The held joints, as indices of the one-axis joints in `limits`, in joint order.
     held_joints: Vec<usize>,
     /// The prescribed accelerations of the held joints: zero.
     zeros: Vec<f64>,
@@ -41,8 +57,10 @@ impl RestingWork {
     /// Whether a joint rests on a limit at (q, q̇): on it and still (see
     /// [`forward_dynamics_resting`]).
     pub(super) fn any_resting(&self, q: &[f64], qd: &[f64]) -> bool {
-        let Limits { lower, upper } = &self.limits;
-        (0..self.held.len()).any(|k| rests(q[k], qd[k], lower[k], upper[k]))
+        (0..self.limits.lower.len()).any(|k| {
+            let (q, qd, lower, upper) = self.limits.at(k, q, qd);
+            rests(q, qd, lower, upper)
+        })
     }
 
     /// The joints the last [`forward_dynamics_resting`] held.
@@ -86,14 +104,15 @@ pub(super) fn forward_dynamics_resting(
     work: &mut RestingWork,
 ) -> Result<bool> {
     let n = model.nv();
-    let RestingWork { limits: Limits { lower, upper }, held, held_joints, zeros } = work;
-    let (q, qd, net) = (&q[..n], &qd[..n], &net[..n]);
-    let (lower, upper, held) = (&lower[..n], &upper[..n], &mut held[..n]);
+    let RestingWork { limits, held, held_joints, zeros } = work;
+    let (qd, net, held) = (&qd[..n], &net[..n], &mut held[..n]);
     held_joints.clear();
-    for k in 0..n {
+    for k in 0..limits.lower.len() {
+        let (q_k, qd_k, lower, upper) = limits.at(k, q, qd);
         // (a moving joint, the common case, is one branch the predictor learns)
-        held[k] = qd[k] == 0.0 && rests(q[k], qd[k], lower[k], upper[k]);
-        if held[k] {
+        let rest = qd_k == 0.0 && rests(q_k, qd_k, lower, upper);
+        held[limits.iv[k]] = rest;
+        if rest {
             held_joints.push(k);
         }
     }
@@ -106,15 +125,17 @@ pub(super) fn forward_dynamics_resting(
         let tau = &data.tau.as_slice()[..n];
         let mut worst: Option<(usize, f64)> = None;
         for (at, &k) in held_joints.iter().enumerate() {
-            let sigma = f64::from(u8::from(q[k] == lower[k])) - f64::from(u8::from(q[k] == upper[k]));
-            let push = sigma * (tau[k] - net[k]);
+            let (q_k, _, lower, upper) = limits.at(k, q, qd);
+            let v = limits.iv[k];
+            let sigma = f64::from(u8::from(q_k == lower)) - f64::from(u8::from(q_k == upper));
+            let push = sigma * (tau[v] - net[v]);
             if push < worst.map_or(0.0, |(_, pull)| pull) {
                 worst = Some((at, push));
             }
         }
         match worst {
             None => return Ok(true),
-            Some((at, _)) => held[held_joints.remove(at)] = false,
+            Some((at, _)) => held[limits.iv[held_joints.remove(at)]] = false,
         }
     }
 }
@@ -122,7 +143,7 @@ pub(super) fn forward_dynamics_resting(
 /// Buffers of the joint-limit impacts (see the module documentation).
 pub(super) struct ImpactWork {
     limits: Limits,
-    /// Joints on a limit: `(joint, +1 at a lower limit / −1 at an upper one)`.
+    /// Joints on a limit: `(velocity index, +1 at a lower limit / −1 at an upper one)`.
     active: Vec<(usize, f64)>,
     /// Columns `M⁻¹ e_k` of the active joints, in `active` order (one per joint with a limit: only
     /// those can be active, so a model without limits holds none).
@@ -134,10 +155,11 @@ pub(super) struct ImpactWork {
 impl ImpactWork {
     pub(super) fn new(model: &Model) -> Self {
         let n = model.nv();
-        let limited =
-            model.joints().iter().filter(|j| j.limits.lower.is_some() || j.limits.upper.is_some()).count();
-        let (active, w, lambda) = (Vec::with_capacity(n), vec![DVector::zeros(n); limited], vec![0.0; n]);
-        Self { limits: Limits::new(model), active, w, lambda }
+        let limits = Limits::new(model);
+        // at most one active entry per finite bound (a joint whose two limits are one value has two)
+        let bounds = limits.lower.iter().chain(&limits.upper).filter(|b| b.is_finite()).count();
+        let (active, w, lambda) = (Vec::with_capacity(bounds), vec![DVector::zeros(n); bounds], vec![0.0; n]);
+        Self { limits, active, w, lambda }
     }
 }
 
@@ -152,54 +174,55 @@ pub(super) struct Stops {
     pub energy_removed: f64,
 }
 
-/// Applies the inelastic stops to the state `y = (q, q̇, …)`: puts every joint past a limit
-/// back on it and stops the joints moving into their limits by impulses (see
-/// [`limit_impacts`]). Allocates nothing.
+/// Applies the inelastic stops to the state: configuration `q` (nq entries) and velocity `qd`
+/// (nv): puts every joint past a limit back on it and stops the joints moving into their limits
+/// by impulses (see [`limit_impacts`]). Allocates nothing.
 pub(super) fn apply_joint_limits(
     model: &Model,
     data: &mut Data,
-    y: &mut [f64],
+    q: &mut [f64],
+    qd: &mut [f64],
     work: &mut ImpactWork,
 ) -> Result<Stops> {
-    let n = model.nv();
     let mut out = Stops::default();
-    if !stops_now(&work.limits, y) {
+    if !stops_now(&work.limits, q, qd) {
         return Ok(out);
     }
     // the energy the stop removes, E⁻ − E⁺, is accounted as W_s
-    let energy_before = mechanical_energy(model, data, y)?;
-    let active = &mut work.active;
+    let energy_before = crate::algorithms::energy::mechanical_energy(model, data, q, qd)?;
+    let ImpactWork { limits, active, .. } = work;
     active.clear();
     let mut into = false;
-    for (k, j) in model.joints().iter().enumerate() {
-        if let Some(lo) = j.limits.lower {
-            if y[k] < lo {
-                y[k] = lo;
+    for k in 0..limits.lower.len() {
+        let (iq, iv, lo, hi) = (limits.iq[k], limits.iv[k], limits.lower[k], limits.upper[k]);
+        if lo > f64::NEG_INFINITY {
+            if q[iq] < lo {
+                q[iq] = lo;
                 out.changed = true;
                 out.stops += 1;
             }
-            if y[k] <= lo {
-                active.push((k, 1.0));
-                into |= y[n + k] < 0.0;
+            if q[iq] <= lo {
+                active.push((iv, 1.0));
+                into |= qd[iv] < 0.0;
             }
         }
-        if let Some(hi) = j.limits.upper {
-            if y[k] > hi {
-                y[k] = hi;
+        if hi < f64::INFINITY {
+            if q[iq] > hi {
+                q[iq] = hi;
                 out.changed = true;
                 out.stops += 1;
             }
-            if y[k] >= hi {
-                active.push((k, -1.0));
-                into |= y[n + k] > 0.0;
+            if q[iq] >= hi {
+                active.push((iv, -1.0));
+                into |= qd[iv] > 0.0;
             }
         }
     }
     if into {
-        limit_impacts(model, data, y, work)?;
+        limit_impacts(model, data, q, qd, work)?;
         out.changed = true;
     }
-    out.energy_removed = energy_before - mechanical_energy(model, data, y)?;
+    out.energy_removed = energy_before - crate::algorithms::energy::mechanical_energy(model, data, q, qd)?;
     Ok(out)
 }
 
@@ -216,11 +239,16 @@ pub(super) fn apply_joint_limits(
 /// The columns of W come from the articulated-body factorisation of M at q (one ABA pass,
 /// then O(n) per column, see `aba_solve_in_place`), never from M itself: an impact costs
 /// O(n · active joints), not the O(n³) of factoring the dense M.
-fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut ImpactWork) -> Result<()> {
+fn limit_impacts(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &mut [f64],
+    work: &mut ImpactWork,
+) -> Result<()> {
     use crate::algorithms::aba::{aba_solve_in_place, aba_unchecked};
     let n = model.nv();
     let ImpactWork { active, w, lambda, .. } = work;
-    let (q, qd) = y.split_at(n);
     // the factorisation depends on q only: any q̇ and τ will do
     lambda.fill(0.0);
     aba_unchecked(model, data, q, &qd[..n], lambda)?;
@@ -230,7 +258,7 @@ fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut Impac
         aba_solve_in_place(model, data, w[a].as_mut_slice());
         lambda[a] = 0.0;
     }
-    let qd = &mut y[n..2 * n];
+    let qd = &mut qd[..n];
     for _sweep in 0..100 * active.len() {
         let mut change = 0.0f64;
         for (a, &(k, sigma)) in active.iter().enumerate() {
@@ -262,12 +290,10 @@ fn limit_impacts(model: &Model, data: &mut Data, y: &mut [f64], work: &mut Impac
 
 /// Whether the joint limits change the state: a joint past a limit, or on one and moving into
 /// it (a joint whose q is not finite is left to the divergence guard).
-fn stops_now(limits: &Limits, y: &[f64]) -> bool {
-    let n = limits.lower.len();
-    let (q, qd, lower, upper) = (&y[..n], &y[n..2 * n], &limits.lower[..n], &limits.upper[..n]);
+fn stops_now(limits: &Limits, q: &[f64], qd: &[f64]) -> bool {
     let mut any = false;
-    for k in 0..n {
-        let (q, v, lo, hi) = (q[k], qd[k], lower[k], upper[k]);
+    for k in 0..limits.lower.len() {
+        let (q, v, lo, hi) = limits.at(k, q, qd);
         // strictly inside the range (the common case, one branch the predictor learns)
         if (q > lo) & (q < hi) {
             continue;
@@ -275,11 +301,4 @@ fn stops_now(limits: &Limits, y: &[f64]) -> bool {
         any |= q.is_finite() & ((q < lo) | ((q <= lo) & (v < 0.0)) | (q > hi) | ((q >= hi) & (v > 0.0)));
     }
     any
-}
-
-/// The mechanical energy `T + P` of the state (J).
-fn mechanical_energy(model: &Model, data: &mut Data, y: &[f64]) -> Result<f64> {
-    let n = model.nv();
-    let (q, qd) = (&y[..n], &y[n..2 * n]);
-    Ok(crate::algorithms::energy::mechanical_energy(model, data, q, qd)?)
 }

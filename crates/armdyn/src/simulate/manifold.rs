@@ -22,7 +22,7 @@
 //! would drop every method above order 2 to order 2. Quaternions stay unit: every q is a
 //! product of exponentials, normalised by `integrate` (tested over long runs).
 
-use super::{Input, Integrator, JointLimits, Settings};
+use super::{Input, Integrator, Settings};
 use crate::error::Result;
 use crate::joint::JointKind;
 use crate::model::Model;
@@ -96,8 +96,8 @@ fn se2(a: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
 }
 
 /// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
-/// integrators, inputs that depend on time only (zero, constant, a torque series), no joint-limit
-/// stops on a model with position limits.
+/// integrators and inputs that depend on time only (zero, constant, a torque series); the
+/// joint-limit stops act on its one-axis joints.
 ///
 /// # Errors
 /// [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported) naming the first
@@ -113,10 +113,6 @@ pub(super) fn support(model: &Model, settings: &Settings, input: &Input) -> Resu
     }
     if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
         return unsupported("the simulator's controllers and actuators (use a torque input)");
-    }
-    let limited = model.joints().iter().any(|j| j.limits.lower.is_some() || j.limits.upper.is_some());
-    if settings.joint_limits == JointLimits::InelasticStop && limited {
-        return unsupported("the simulator's joint-limit stops (set JointLimits::Ignore)");
     }
     Ok(())
 }

@@ -39,9 +39,10 @@
 //! method keeps its order (Euler and semi-implicit Euler 1, RK4 4, Dormand–Prince 5, whose
 //! error estimate measures δ); without the `dexp⁻¹` correction the plain
 //! `q_s = q_n ⊕ h Σ a_sj q̇_j` would be order 2 on a rotating body. Quaternions stay unit.
-//! `q`, `Sample::q` have nq entries, q̇ nv. Implicit Euler, the state-feedback controllers and
-//! actuators and the joint-limit stops (on a model with position limits) refuse such a model
-//! with [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
+//! `q`, `Sample::q` have nq entries, q̇ nv. The joint-limit stops act on the one-axis joints
+//! (a multi-dof joint's limits bound [`crate::random_configuration`] only, as Pinocchio's).
+//! Implicit Euler and the state-feedback controllers and actuators refuse such a model with
+//! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
 //!
 //! ## External wrench ([`Settings::wrench`])
 //!
@@ -196,12 +197,13 @@ impl<'m> Simulator<'m> {
             manifold::support(model, &settings, &input)?;
         }
         let wrench = settings.wrench.as_ref().map(|w| wrench::WrenchWork::new(model, w)).transpose()?;
-        if settings.joint_limits == JointLimits::InelasticStop && !multi {
-            for (k, j) in model.joints().iter().enumerate() {
+        if settings.joint_limits == JointLimits::InelasticStop {
+            // (the stops act on the one-axis joints, see `impacts`)
+            for j in model.joints().iter().filter(|j| j.kind.nq() == 1) {
                 let (lo, hi) =
                     (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
-                if q0[k] < lo || q0[k] > hi {
-                    let (joint, q0, lower, upper) = (j.name.clone(), q0[k], lo, hi);
+                if q0[j.idx_q] < lo || q0[j.idx_q] > hi {
+                    let (joint, q0, lower, upper) = (j.name.clone(), q0[j.idx_q], lo, hi);
                     return Err(SimulationError::OutsideLimits { joint, q0, lower, upper }.into());
                 }
             }
@@ -222,7 +224,7 @@ impl<'m> Simulator<'m> {
             input,
             settings.friction,
             settings.torque_limits.clone(),
-            (settings.joint_limits == JointLimits::InelasticStop && !multi).then(|| RestingWork::new(model)),
+            (settings.joint_limits == JointLimits::InelasticStop).then(|| RestingWork::new(model)),
         );
         rhs.manifold = multi.then(|| manifold::ManifoldWork::new(q0));
         rhs.wrench = wrench;
@@ -418,14 +420,17 @@ impl<'m> Simulator<'m> {
     /// state was changed by a stop.
     fn after_step(&mut self) -> Result<bool> {
         let mut changed = false;
-        if self.settings.joint_limits == JointLimits::InelasticStop && self.rhs.manifold.is_none() {
+        if self.settings.joint_limits == JointLimits::InelasticStop {
             let model = self.rhs.model;
-            let stops = impacts::apply_joint_limits(
-                model,
-                &mut self.rhs.data,
-                self.y.as_mut_slice(),
-                &mut self.impact,
-            )?;
+            let n = model.nv();
+            // q is y's first nv entries, or on the manifold the step's committed q_n (y holds δ = 0)
+            let (head, tail) = self.y.as_mut_slice().split_at_mut(n);
+            let q = match &mut self.rhs.manifold {
+                Some(m) => m.q.as_mut_slice(),
+                None => head,
+            };
+            let stops =
+                impacts::apply_joint_limits(model, &mut self.rhs.data, q, &mut tail[..n], &mut self.impact)?;
             self.stats.limit_stops += stops.stops;
             self.impact_work += stops.energy_removed;
             changed = stops.changed;
