@@ -18,7 +18,7 @@
 #                export_floating.py), armdyn's on the same URDF with a `floating` joint
 #                `root_joint` from a `world` link written in (into $OUT/urdf/)
 #   FLOATING_ALGS   the algorithms timed on them, both sides (default rnea,crba,coriolis,gravity,
-#                bias,aba: armdyn's derivatives refuse floating bases on this branch)
+#                bias,aba and the derivatives rnea_derivatives,aba_derivatives,gravity_derivatives)
 #   PIN_ALGS, ARMDYN_ALGS   the algorithms timed (default: the six of the table, forward_kinematics
 #                and the derivatives rnea_derivatives, aba_derivatives, gravity_derivatives; the
 #                task-space opt-ins osim_inverse, classical_acceleration, jacobian_time_variation
@@ -47,7 +47,7 @@ REPS=${REPS:-5}
 ROUNDS=${ROUNDS:-1}
 MODELS=${MODELS:-"panda ur5 kinova double_pendulum"}
 FLOATING_MODELS=${FLOATING_MODELS-"solo12 b1-z1"}
-FLOATING_ALGS=${FLOATING_ALGS:-rnea,crba,coriolis,gravity,bias,aba}
+FLOATING_ALGS=${FLOATING_ALGS:-rnea,crba,coriolis,gravity,bias,aba,rnea_derivatives,aba_derivatives,gravity_derivatives}
 FLOATING_URDF=$ROOT/crates/armdyn/tests/data/pinocchio-floating/urdf
 OVERLAY=$ROOT/scripts/pinocchio_peer
 OUT=${OUT:-$ROOT/target/compare_pinocchio}
@@ -189,8 +189,7 @@ for round in $(seq "$ROUNDS"); do
   for m in $ALL_MODELS; do
     pin_algs=$PIN_ALGS armdyn_algs=$ARMDYN_ALGS batch=()
     if [[ " $FLOATING_MODELS " == *" $m "* ]]; then
-      # (armdyn's batch kernels refuse floating bases: no lane section)
-      pin_algs=${FLOATING_ALGS/bias/nle} armdyn_algs=$FLOATING_ALGS batch=(--no-batch)
+      pin_algs=${FLOATING_ALGS/bias/nle} armdyn_algs=$FLOATING_ALGS
     fi
     say "round $round/$ROUNDS: $m (Pinocchio, then armdyn on ${SPEC[$m]})"
     "$PIN" "$PEER_DIR/build/models/$m.txt" --label "$m" --n "$N" --reps "$REPS" --algs "$pin_algs" \

@@ -74,7 +74,7 @@ fn expand(what: &str, v: &[f64], count: usize, names: &str) -> anyhow::Result<Ve
 fn frame(model: &Model, name: Option<&str>) -> anyhow::Result<TaskFrame> {
     let Some(name) = name else {
         // every model has a moving joint (the builder refuses one without)
-        return TaskFrame::of_joint(model, model.nv() - 1).context("the model has no moving joint");
+        return TaskFrame::of_joint(model, model.joints().len() - 1).context("the model has no moving joint");
     };
     TaskFrame::by_name(model, name).map_err(|e| {
         let frames: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();

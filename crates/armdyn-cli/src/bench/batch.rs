@@ -162,7 +162,7 @@ pub fn measure(
 
 /// The frame of the last moving joint (every model has one), as `bench_task`'s tip.
 fn last_joint(model: &Model) -> TaskFrame {
-    TaskFrame::of_joint(model, model.nv() - 1).expect("a moving joint")
+    TaskFrame::of_joint(model, model.joints().len() - 1).expect("a moving joint")
 }
 
 /// The JSON `batch` section: `{"lanes": L, "wide_lanes": W, "states": N, "algorithms": {name: {...}}}`.

@@ -138,8 +138,6 @@ fn load(spec: &str, seed: u64, root: crate::args::RootArg) -> anyhow::Result<Mod
         crate::args::Root::Fixed => model_spec.load_with_seed(seed)?,
         _ => model_spec.load_with_root(root.root.kind())?,
     };
-    // the timings run on random states of one coordinate per joint, through the batch kernels
-    model.require_one_axis("the batch kernels")?;
     Ok(model)
 }
 

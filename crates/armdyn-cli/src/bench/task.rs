@@ -27,7 +27,7 @@ impl Tip {
     /// The tip of `model` and the workspaces of the task-space algorithms.
     pub fn new(model: &Model) -> Self {
         // every model has a moving joint (the builder refuses one without)
-        let joint = TaskFrame::of_joint(model, model.nv() - 1).expect("a moving joint");
+        let joint = TaskFrame::of_joint(model, model.joints().len() - 1).expect("a moving joint");
         Self {
             frame: model.frames().len().saturating_sub(1),
             joint,
