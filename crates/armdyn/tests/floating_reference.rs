@@ -128,7 +128,7 @@ fn robots() -> Vec<Robot> {
             let urdf_path = dir.join(entry["urdf_file"].as_str().unwrap());
             // b1-z1's massless `base` link carries a tiny inertia that no rigid body has (0, 0,
             // 3e-6); Pinocchio accepts it, so must the comparison
-            let options = urdf::LoadOptions { root: JointKind::FreeFlyer, allow_triangle_violation: true };
+            let options = urdf::LoadOptions { root: JointKind::FreeFlyer, ..Default::default() };
             let model = if builtin {
                 armdyn::load_model("solo12").unwrap()
             } else {

@@ -187,6 +187,47 @@ fn inertia_violating_the_triangle_inequality_is_rejected() {
     assert_has(&e, &["bad.urdf:6:", "link 'arm'", "triangle inequality"]);
 }
 
+/// The triangle inequality is judged on the bodies the dynamics sees: a link that breaks it
+/// alone (example-robot-data's 1 µg placeholder links, whose tensor is 1e-6 in every entry) but
+/// is merged by a fixed joint into a physical body, or fixed to the world, loads with a warning
+/// naming where it went (b1-z1.urdf as published, on a fixed base and on a free-flyer); a moving
+/// body that breaks it is refused, as above.
+#[test]
+fn a_placeholder_link_merged_into_a_physical_body_loads_with_a_warning() {
+    let placeholder = r#"<inertial><mass value="1e-6"/><inertia ixx="1e-6" ixy="1e-6" ixz="1e-6" iyy="1e-6" iyz="1e-6" izz="1e-6"/></inertial>"#;
+    let text = format!(
+        r#"<robot name="r">
+  <link name="base"/>
+  <link name="arm"><inertial><mass value="2"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <link name="pad">{placeholder}</link>
+  <link name="stand">{placeholder}</link>
+  <joint name="j" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint>
+  <joint name="glue" type="fixed"><parent link="arm"/><child link="pad"/></joint>
+  <joint name="bolt" type="fixed"><parent link="base"/><child link="stand"/></joint>
+</robot>"#
+    );
+    let m = urdf::from_str(&text, "ok.urdf").unwrap();
+    let w = m.warnings();
+    assert!(
+        w.iter().any(|w| w.contains("link 'pad'") && w.contains("merged into the body of joint 'j'")),
+        "{w:?}"
+    );
+    assert!(w.iter().any(|w| w.contains("link 'stand'") && w.contains("fixed to the world")), "{w:?}");
+    // the placeholder alone on a moving joint is a body of its own: refused, at its tensor's line
+    let alone =
+        text.replace(r#"<joint name="glue" type="fixed">"#, r#"<joint name="glue" type="continuous">"#);
+    let e = error(&alone);
+    let line = line_of(&alone, r#"<link name="pad">"#);
+    assert_has(&e, &[&format!("bad.urdf:{line}:"), "link 'pad'", "triangle inequality"]);
+    // b1-z1 as example-robot-data publishes it
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio-floating/urdf");
+    for root in [armdyn::model::JointKind::Fixed, armdyn::model::JointKind::FreeFlyer] {
+        let options = urdf::LoadOptions { root, ..Default::default() };
+        let m = urdf::from_file_with(dir.join("b1-z1.urdf"), &options).unwrap();
+        assert!(m.warnings().iter().any(|w| w.contains("link 'base'")), "{:?}", m.warnings());
+    }
+}
+
 #[test]
 fn non_numeric_values_name_attribute_and_element() {
     let e = error(&with_inertia(r#"ixx="1" ixy="0" ixz="0" iyy="heavy" iyz="0" izz="1""#));

@@ -33,6 +33,8 @@ pub(crate) struct SourceMap {
     pub joints: HashMap<String, usize>,
     /// The joint whose child is the link, by link name.
     pub joint_into: HashMap<String, String>,
+    /// Line of each link's inertia tensor element, by link name (where the format has one).
+    pub inertias: HashMap<String, usize>,
 }
 
 impl SourceMap {
@@ -57,6 +59,7 @@ impl SourceMap {
         }
         let line = match &*cause {
             ModelError::Disconnected { via, .. } => via.as_ref().and_then(|j| self.joints.get(j)),
+            ModelError::Inertia { link, .. } => self.inertias.get(link).or_else(|| self.links.get(link)),
             _ => cause
                 .joint()
                 .and_then(|j| self.joints.get(j))

@@ -91,8 +91,10 @@ pub struct LoadOptions {
     /// [`JointKind::FreeFlyer`] (named `root_joint`, as Pinocchio's `JointModelFreeFlyer` root),
     /// or [`JointKind::Fixed`] (the default) for none.
     pub root: JointKind,
-    /// Accept inertias that break the triangle inequality (as Pinocchio does), with a warning
-    /// each ([`ModelBuilder::allow_triangle_violation`]); by default they are an error.
+    /// Accept moving bodies whose inertia breaks the triangle inequality (as Pinocchio does),
+    /// with a warning each ([`ModelBuilder::allow_triangle_violation`]); by default they are an
+    /// error. (A link that breaks it alone but is merged into a physical body, or fixed to the
+    /// world, is always a warning: the dynamics never sees its inertia alone.)
     pub allow_triangle_violation: bool,
 }
 
@@ -129,9 +131,7 @@ fn parse(text: &str, source: &str, directory: Option<&Path>, options: &LoadOptio
         Error::parse(source, Some(e.pos().row as usize), cause)
     })?;
     let index = LineIndex::new(text);
-    let allow_triangle = options.allow_triangle_violation;
-    let mut p =
-        Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory, allow_triangle };
+    let mut p = Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory };
     let mut builder = p.read()?;
     builder.root_joint(options.root).allow_triangle_violation(options.allow_triangle_violation);
     let robot_line = p.line(doc.root_element());
@@ -155,8 +155,6 @@ struct Parser<'a, 'input> {
     lines: SourceMap,
     /// The folder of the description file, for its mesh file names.
     directory: Option<&'a Path>,
-    /// Inertias past the triangle inequality are accepted ([`LoadOptions`]).
-    allow_triangle: bool,
 }
 
 impl<'a, 'input> Parser<'a, 'input> {
@@ -186,7 +184,13 @@ impl<'a, 'input> Parser<'a, 'input> {
             let link = self.required_name(node, "link")?;
             self.lines.define_link(link, self.line(node)).map_err(|cause| self.err(node, *cause))?;
             let inertial = match child(node, "inertial") {
-                Some(i) => Some(self.inertial(i, link)?),
+                Some(i) => {
+                    // the builder's inertia errors point at the <inertia> element
+                    if let Some(tensor) = child(i, "inertia") {
+                        self.lines.inertias.insert(link.to_string(), self.line(tensor));
+                    }
+                    Some(self.inertial(i, link)?)
+                }
                 None => None,
             };
             b.add_link(link, inertial);
@@ -252,7 +256,8 @@ impl<'a, 'input> Parser<'a, 'input> {
         }
         let i_frame = Mat3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
         let inertial = Inertial { mass, com: xyz, inertia: rot * i_frame * rot.transpose() };
-        check_inertial_allowing(link, &inertial, self.allow_triangle).map_err(|e| match e {
+        // (the triangle inequality is judged on the merged bodies, by the builder)
+        check_inertial_allowing(link, &inertial, true).map_err(|e| match e {
             Error::Model(cause) => self.err(if mass < 0.0 { mass_node } else { inertia_node }, *cause),
             other => other,
         })?;

@@ -277,10 +277,11 @@ impl ModelBuilder {
             return self.with_root_joint(kind)?.build();
         }
         let mut warnings = Vec::new();
-        let link_of = self.check_links(&mut warnings)?;
+        let (link_of, off_triangle) = self.check_links()?;
         let graph = self.check_joints(&link_of)?;
         let root = self.root(&graph)?;
         let (joints, frames, link_frame) = self.traverse(root, &link_of, &graph, &mut warnings)?;
+        self.check_bodies(&off_triangle, &joints, &frames, &link_frame, &mut warnings)?;
         let visual_frames = self.check_visuals(&link_of, &link_frame)?;
         let mut model =
             finish(self.name.clone(), joints, frames, self.gravity, self.links[root].name.clone())?;
@@ -293,7 +294,7 @@ impl ModelBuilder {
 
     /// The description with its root joint added (see [`ModelBuilder::root_joint`]).
     fn with_root_joint(&self, kind: JointKind) -> Result<ModelBuilder> {
-        let link_of = self.check_links(&mut Vec::new())?;
+        let (link_of, _) = self.check_links()?;
         let root = self.root(&self.check_joints(&link_of)?)?;
         let unused = |base: &str, taken: &dyn Fn(&str) -> bool| {
             let mut name = base.to_string();
@@ -313,9 +314,10 @@ impl ModelBuilder {
     }
 
     /// Build phase 1: sizes, names (no control characters, no duplicate link) and every link's
-    /// inertia; the index of each link by name. Inertias that break the triangle inequality
-    /// (where allowed) add a warning.
-    fn check_links(&self, warnings: &mut Vec<String>) -> Result<HashMap<&str, usize>> {
+    /// inertia; the index of each link by name, and the links whose own inertia breaks the
+    /// triangle inequality (judged on the bodies they end up in, [`ModelBuilder::check_bodies`]).
+    #[allow(clippy::type_complexity)]
+    fn check_links(&self) -> Result<(HashMap<&str, usize>, Vec<(usize, String)>)> {
         if self.links.len() > MAX_JOINTS || self.joints.len() > MAX_JOINTS {
             let (links, joints) = (self.links.len(), self.joints.len());
             return Err(ModelError::TooLarge { links, joints, limit: MAX_JOINTS }.into());
@@ -328,15 +330,51 @@ impl ModelBuilder {
             check_name(NameKind::Joint, &j.name)?;
         }
         let mut link_of: HashMap<&str, usize> = HashMap::new();
+        let mut off_triangle = Vec::new();
         for (k, l) in self.links.iter().enumerate() {
             if link_of.insert(l.name.as_str(), k).is_some() {
                 return Err(ModelError::DuplicateName { kind: NameKind::Link, name: l.name.clone() }.into());
             }
             if let Some(i) = &l.inertial {
-                warnings.extend(check_inertial_allowing(&l.name, i, self.allow_triangle_violation)?);
+                if let Some(message) = check_inertial_allowing(&l.name, i, true)? {
+                    off_triangle.push((k, message));
+                }
             }
         }
-        Ok(link_of)
+        Ok((link_of, off_triangle))
+    }
+
+    /// Build phase 4b: the triangle inequality, judged where the dynamics sees it. A link whose
+    /// own inertia breaks it (`off_triangle`, from [`ModelBuilder::check_links`]) is an error
+    /// (a warning with [`ModelBuilder::allow_triangle_violation`]) only when the moving body it
+    /// is merged into breaks it too; merged into a physical body (as the 1 µg placeholder links
+    /// of example-robot-data's URDFs are) or fixed to the world (no dynamics), it is a warning
+    /// naming where it went.
+    fn check_bodies(
+        &self,
+        off_triangle: &[(usize, String)],
+        joints: &[Joint],
+        frames: &[Frame],
+        link_frame: &[usize],
+        warnings: &mut Vec<String>,
+    ) -> Result<()> {
+        for (link, message) in off_triangle {
+            let name = &self.links[*link].name;
+            let Some(j) = frames[link_frame[*link]].joint else {
+                warnings.push(format!("{message}; the link is fixed to the world and carries no dynamics"));
+                continue;
+            };
+            let body = &joints[j].body;
+            let check = Inertial { mass: body.mass, com: body.com(), inertia: body.inertia_com() };
+            match check_inertial_allowing(name, &check, self.allow_triangle_violation)? {
+                None => warnings.push(format!(
+                    "{message}; the link is merged into the body of joint '{}', whose inertia is physical",
+                    joints[j].name
+                )),
+                Some(_) => warnings.push(message.clone()),
+            }
+        }
+        Ok(())
     }
 
     /// Build phase 2: the graph (no duplicate joint, links that exist, no self loop, one parent
