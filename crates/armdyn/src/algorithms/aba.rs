@@ -79,29 +79,10 @@ pub fn aba_with_forces<'d, S: Real>(
     super::rnea::check_forces(model, fext)?;
     let mut net = std::mem::take(&mut data.scratch);
     net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
-    let r = dispatch!(model, aba_forces_impl::<S>(model, data, q, qd, net.as_slice(), fext));
+    let r = dispatch!(model, hybrid_forces_impl::<S, _>(model, data, q, qd, net.as_slice(), fext, |_| None));
     data.scratch = net;
     r?;
     Ok(&data.qdd)
-}
-
-/// [`aba_with_forces`]'s passes: Table 7.1 with the external forces in the bias forces.
-fn aba_forces_impl<S: Real, T: Topology>(
-    model: &Model,
-    data: &mut Data<S>,
-    q: &[S],
-    qd: &[S],
-    tau: &[S],
-    fext: &[Force<S>],
-) -> Result<(), AlgorithmError> {
-    aba_velocity_pass::<S, T>(model, data, q, qd);
-    for (j, f) in fext.iter().enumerate() {
-        let b = model.body_dof(j);
-        data.p_a[b] = data.p_a[b] - super::rnea::external_force(model, b, f);
-    }
-    aba_articulated_pass::<S, T, _>(model, data, tau, &|_| None)?;
-    aba_acceleration_pass::<S, T, _>(model, data, tau, &|_| None);
-    Ok(())
 }
 
 /// Relative size under which an articulated inertia D_i counts as singular.
@@ -386,8 +367,8 @@ pub fn hybrid_dynamics_with_forces<'d, S: Real>(
     Ok((&data.qdd, &data.tau))
 }
 
-/// [`hybrid_dynamics_with_forces`]'s passes: [`aba_impl`]'s with the external forces in the
-/// bias forces.
+/// [`hybrid_dynamics_with_forces`]'s passes (and [`aba_with_forces`]'s, nothing prescribed):
+/// [`aba_impl`]'s with the external forces in the bias forces.
 fn hybrid_forces_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
     model: &Model,
     data: &mut Data<S>,

@@ -137,24 +137,26 @@ impl<'m> Rhs<'m> {
         // one pass over the joints, for the setting's friction law: τ_f, τ − τ_f, k_q = q̇, the
         // powers and whether the inputs are finite
         let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
-        let (b, pos, neg) = self.friction_law.arrays();
-        let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
         let (dq, rest) = dy.split_at_mut(n);
-        let (inputs, out) = ((q, qd, tau), (tau_f, &mut *net, dq));
-        let (finite, powers) = match self.friction {
-            Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
-            Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
-            Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
-        };
+        let (finite, powers) = net_torque(self.friction, &self.friction_law, (q, qd, tau), (tau_f, net, dq));
         if !finite {
             // the checked path names the argument and the joint that is not finite
             aba(model, data, q, qd, tau, self.friction)?;
         }
-        // the passive forces: net += τ_spring(q) + τ_gc(q)
+        self.accelerate(q, qd, rest, powers)
+    }
+
+    /// The tail of every evaluation, after the net torque `net = τ − τ_f`: the passive forces
+    /// added to it (`τ_spring(q) + τ_gc(q)`), q̈ = FD(q, q̇, net) with the joints resting on a limit
+    /// held there, and `rest = (q̈, q̇ᵀ τ, q̇ᵀ τ_f)`.
+    #[inline(always)]
+    fn accelerate(&mut self, q: &[f64], qd: &[f64], rest: &mut [f64], powers: [f64; 2]) -> Result<()> {
+        let (model, data) = (self.model, &mut self.data);
+        let n = model.nv();
+        let net = &mut self.net.as_mut_slice()[..n];
         if let Some(p) = &mut self.passive {
             p.add_to(model, data, q, net)?;
         }
-        // q̈ = FD(q, q̇, τ − τ_f), the joints resting on a limit held there
         let held = match &mut self.resting {
             Some(work) => forward_dynamics_resting(model, data, q, qd, net, work)?,
             None => false,
@@ -212,38 +214,37 @@ impl Rhs<'_> {
         }
         let (data, tau) = (&mut self.data, &self.tau_total.as_slice()[..n]);
         let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
-        let (b, pos, neg) = self.friction_law.arrays();
-        let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
         let (dq, rest) = dy.split_at_mut(n);
         // (q's finiteness is tested above: it has nq entries)
-        let (inputs, out) = ((qd, qd, tau), (tau_f, &mut *net, &mut *dq));
-        let (finite, powers) = match self.friction {
-            Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
-            Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
-            Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
-        };
+        let (finite, powers) =
+            net_torque(self.friction, &self.friction_law, (qd, qd, tau), (tau_f, net, &mut *dq));
         if !(finite && q_finite) {
             aba(model, data, q, qd, tau, self.friction)?;
         }
-        if let Some(p) = &mut self.passive {
-            p.add_to(model, data, q, net)?;
-        }
-        let held = match &mut self.resting {
-            Some(work) => forward_dynamics_resting(model, data, q, qd, net, work)?,
-            None => false,
-        };
-        self.held_evaluations += u64::from(held);
-        if !held {
-            aba_unchecked(model, data, q, qd, net)?;
-        }
-        let (dqd, power) = rest.split_at_mut(n);
-        dqd.copy_from_slice(&data.qdd.as_slice()[..n]);
-        power[..2].copy_from_slice(&powers);
+        self.accelerate(q, qd, rest, powers)?;
         if self.manifold.is_some() {
             // δ̇ = dexp⁻¹_{−δ}(q̇) for the joints that do not commute
             tangent_rate(model, &y[..n], dq);
         }
         Ok(())
+    }
+}
+
+/// [`net_torque_pass`] for the friction law `friction` with the coefficients `law`.
+#[inline(always)]
+fn net_torque(
+    friction: Friction,
+    law: &FrictionCoefficients,
+    inputs: (&[f64], &[f64], &[f64]),
+    out: (&mut [f64], &mut [f64], &mut [f64]),
+) -> (bool, [f64; 2]) {
+    let n = inputs.1.len();
+    let (b, pos, neg) = law.arrays();
+    let (b, pos, neg) = (&b[..n], &pos[..n], &neg[..n]);
+    match friction {
+        Friction::None => net_torque_pass(inputs, out, |_, _| 0.0),
+        Friction::Viscous => net_torque_pass(inputs, out, |k, v| b[k] * v),
+        Friction::Full => net_torque_pass(inputs, out, |k, v| full_friction(b[k], pos[k], neg[k], v)),
     }
 }
 

@@ -87,11 +87,7 @@ pub fn rnea_derivatives<'w>(
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    data.reserve_mass_matrix()?;
-    derivatives.reserve_inverse(model.nv())?;
-    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, None);
-    add_viscous(model, &mut derivatives.dtau_dqd, friction);
-    Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
+    inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), None, friction)
 }
 
 /// Computes the derivatives of the inverse dynamics under external forces,
@@ -136,9 +132,21 @@ pub fn rnea_derivatives_with_forces<'w>(
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
+    inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), Some(fext), friction)
+}
+
+/// [`rnea_derivatives`] (with `fext`: [`rnea_derivatives_with_forces`]) on checked inputs.
+fn inverse_dynamics_derivatives<'w>(
+    model: &Model,
+    data: &mut Data,
+    derivatives: &'w mut Derivatives,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+    fext: Option<&[Force]>,
+    friction: Friction,
+) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv())?;
-    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, Some(fext));
+    rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, fext);
     add_viscous(model, &mut derivatives.dtau_dqd, friction);
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
