@@ -11,7 +11,7 @@
 //! [`run_sampled`].
 
 use crate::args::{joint_vector, parse_friction, path_arg as path};
-use crate::arrays::{entries, extract, owned_array};
+use crate::arrays::{any_vector, entries, extract, owned_array};
 use crate::errors::{invalid, value_error, SimulationError};
 use armdyn::simulate::{
     effort_limits, output_intervals, Controller, Gains, Input, Integrator, JointLimits, Reference, Settings,
@@ -147,8 +147,6 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
 
 /// Runs `Model.simulate`.
 pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyResult<PyTrajectory> {
-    // q0 of nq entries and the manifold's samples are not read or written here yet
-    model.require_one_axis("the Python package's simulate").map_err(|e| value_error(e.into()))?;
     let n = model.nv();
     for (what, v) in [("duration", o.duration), ("dt", o.dt)] {
         if !v.is_finite() || v <= 0.0 {
@@ -162,7 +160,9 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
         )));
     }
     let q0 = match o.q0 {
-        Some(q) => joint_vector("q0", q, model)?,
+        Some(q) if model.is_one_axis() => joint_vector("q0", q, model)?,
+        // nq entries, checked (length, finite, unit quaternions) by Simulator::new, naming q0
+        Some(q) => any_vector("q0", q)?,
         // as the CLI: 0.5 rad (or m) for every joint, or its nearest limit
         None => armdyn::simulate::default_start(model),
     };
@@ -215,10 +215,10 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
                     model.joint_names().join(", ")
                 )));
             }
-            input.check(model).map_err(value_error)?;
-            // The setup errors of Simulator::new (q0 outside the limits, bad settings) as a
-            // ValueError before the run, as without controller_model.
-            Simulator::new(model, settings.clone(), Input::Zero, &q0, &qd0).map_err(value_error)?;
+            // The setup errors of Simulator::new (q0 outside the limits, bad settings, the
+            // input's, what a model with multi-dof joints does not offer) as a ValueError
+            // before the run, as without controller_model.
+            Simulator::new(model, settings.clone(), input.clone(), &q0, &qd0).map_err(value_error)?;
             if duration > 0.0 && o.dt > duration * (1.0 + 1e-9) {
                 return Err(invalid(format!(
                     "dt = {} s is longer than the duration {duration} s: give dt ≤ duration",
@@ -440,7 +440,7 @@ pub struct PyTrajectory {
     /// Sample times (s), shape (T,).
     #[pyo3(get)]
     t: Py<PyAny>,
-    /// Joint positions, shape (T, nv).
+    /// Configurations, shape (T, nq) (nq = nv on a model of one-axis joints; see `q_names`).
     #[pyo3(get)]
     q: Py<PyAny>,
     /// Joint velocities, shape (T, nv).
@@ -472,9 +472,20 @@ pub struct PyTrajectory {
     /// reference q_ref(t)), shape (T, nv); `None` without a controller.
     #[pyo3(get)]
     q_ref: Option<Py<PyAny>>,
-    /// The joint names (columns of q, qd, tau).
+    /// The joint names (the columns of q, qd, tau on a model of one-axis joints).
     #[pyo3(get)]
     joint_names: Vec<String>,
+    /// The names of q's nq columns: a one-axis joint's name, `joint.c` for each coordinate of a
+    /// multi-dof joint (a free-flyer's `x y z qx qy qz qw`, a spherical joint's `qx qy qz qw`, a
+    /// planar joint's `x y cos sin`), as the CLI's CSV headers.
+    #[pyo3(get)]
+    q_names: Vec<String>,
+    /// The names of qd's nv columns (a free-flyer's `vx vy vz wx wy wz`, base frame).
+    #[pyo3(get)]
+    qd_names: Vec<String>,
+    /// The names of tau's nv columns (a free-flyer's `fx fy fz nx ny nz`).
+    #[pyo3(get)]
+    tau_names: Vec<String>,
     /// Accepted steps.
     #[pyo3(get)]
     steps: u64,
@@ -499,15 +510,16 @@ impl PyTrajectory {
         tr: Trajectory,
         stats: armdyn::simulate::Stats,
     ) -> PyResult<Self> {
-        let (len, nv) = (tr.len(), tr.nv);
+        let (len, nq, nv) = (tr.len(), tr.nq, tr.nv);
         let energy: Vec<f64> = (0..len).map(|r| tr.energy(r)).collect();
-        let rows = |v: Vec<f64>| owned_array(py, vec![len, nv], v).map(Bound::unbind);
+        let rows = |v: Vec<f64>, width: usize| owned_array(py, vec![len, width], v).map(Bound::unbind);
         let column = |v: Vec<f64>| owned_array(py, vec![len], v).map(Bound::unbind);
+        let [q_names, qd_names, tau_names] = armdyn::simulate::coordinate_names(model);
         Ok(Self {
             t: column(tr.t)?,
-            q: rows(tr.q)?,
-            qd: rows(tr.qd)?,
-            tau: rows(tr.tau)?,
+            q: rows(tr.q, nq)?,
+            qd: rows(tr.qd, nv)?,
+            tau: rows(tr.tau, nv)?,
             kinetic_energy: column(tr.kinetic_energy)?,
             potential_energy: column(tr.potential_energy)?,
             energy: column(energy)?,
@@ -516,6 +528,9 @@ impl PyTrajectory {
             impact_work: column(tr.impact_work)?,
             q_ref: None,
             joint_names: model.joint_names().into_iter().map(String::from).collect(),
+            q_names,
+            qd_names,
+            tau_names,
             steps: stats.steps,
             rejected: stats.rejected,
             evaluations: stats.evaluations,

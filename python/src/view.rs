@@ -68,6 +68,12 @@ pub struct TrajectoryArrays<'a, 'py> {
     pub potential_energy: &'a Bound<'py, PyAny>,
 }
 
+/// The page draws one coordinate per joint: a model with multi-dof joints is a ValueError
+/// naming the joint (before any array is read).
+fn one_axis(model: &Model) -> PyResult<()> {
+    model.require_one_axis("the 3-D page").map_err(|e| value_error(armdyn::Error::from(e)))
+}
+
 /// Makes the page of a trajectory: the shown rows are copied with the GIL held, the page is made
 /// without it.
 pub fn trajectory_page(
@@ -78,6 +84,7 @@ pub fn trajectory_page(
     max_frames: usize,
     warn: bool,
 ) -> PyResult<Page> {
+    one_axis(model)?;
     let options = options(title, max_frames)?;
     let read = |name, obj| extract(name, obj);
     let (t, q, qd, tau, k, p) = (
@@ -126,6 +133,7 @@ pub fn model_view(
     path: Option<&Bound<'_, PyAny>>,
     title: Option<String>,
 ) -> PyResult<PyView> {
+    one_axis(model)?;
     let q = match q {
         Some(obj) => crate::args::joint_vector("q", obj, model)?,
         None => model

@@ -120,6 +120,44 @@ def test_errors_name_the_argument_and_the_joint(solo):
         m.rnea(q, np.zeros(18), np.zeros(18), fext=np.zeros((12, 6)))
 
 
+def test_simulate_on_a_floating_base(tmp_path):
+    """solo12 dropped from rest: q is (T, nq) with the free-flyer's quaternion unit at every
+    sample, the centre of mass falls freely (only gravity is external) and the energy balance
+    closes; its one-axis joints stay within their limits (the stops act on them)."""
+    m = armdyn.load("solo12")
+    q0 = m.neutral()
+    q0[2] = 1.0
+    tr = m.simulate(duration=0.3, dt=1e-3, q0=q0, friction="none")
+    assert tr.q.shape == (301, m.nq) and tr.qd.shape == (301, m.nv) and tr.tau.shape == (301, m.nv)
+    assert tr.q_names[:7] == ["root_joint." + c for c in ("x", "y", "z", "qx", "qy", "qz", "qw")]
+    assert len(tr.qd_names) == m.nv and tr.qd_names[5] == "root_joint.wz"
+    assert np.abs(np.linalg.norm(tr.q[:, 3:7], axis=1) - 1.0).max() < 1e-12
+    g = 9.81
+    c0 = m.center_of_mass(tr.q[0])
+    for k in (100, 200, 300):
+        c = m.center_of_mass(tr.q[k])
+        fall = c0 - np.array([0.0, 0.0, 0.5 * g * tr.t[k] ** 2])
+        assert np.abs(c - fall).max() < 1e-9, (tr.t[k], c, fall)
+    balance = tr.energy - tr.energy[0] - (tr.actuator_work - tr.friction_work - tr.impact_work)
+    assert np.abs(balance).max() < 1e-9 * max(1.0, np.abs(tr.energy).max())
+    # a q0 of nv entries, a non-unit quaternion, a controller: errors naming what is wrong
+    with pytest.raises(ValueError, match="q0"):
+        m.simulate(duration=0.01, q0=np.zeros(m.nv))
+    bad = q0.copy()
+    bad[6] = 2.0
+    with pytest.raises(ValueError, match="root_joint"):
+        m.simulate(duration=0.01, q0=bad)
+    with pytest.raises(ValueError, match="controllers"):
+        m.simulate(duration=0.01, q0=q0, controller="pd")
+    with pytest.raises(ValueError, match="controllers"):
+        m.simulate(duration=0.01, q0=q0, controller="pd", controller_model=m)
+    # the 3-D page draws one coordinate per joint, and says so
+    with pytest.raises(ValueError, match="3-D page.*root_joint"):
+        tr.to_html(tmp_path / "solo.html")
+    with pytest.raises(ValueError, match="3-D page.*root_joint"):
+        m.view()
+
+
 def test_the_floating_base_page_runs(tmp_path, monkeypatch):
     """Every ```python block of docs/floating-base.md runs as written (its console blocks are
     run by crates/armdyn-cli/tests/docs.rs)."""

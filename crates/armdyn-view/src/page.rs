@@ -93,8 +93,11 @@ impl Page {
     /// has, the end effector's path.
     ///
     /// # Errors
-    /// As [`Page::of_pose`]; a motion of another number of joints than the model's.
+    /// As [`Page::of_pose`]; a motion of another number of joints than the model's; a model with
+    /// multi-dof joints ([`armdyn::AlgorithmError::Unsupported`], naming the joint: the page
+    /// draws one coordinate per joint).
     pub fn of_motion(model: &Model, motion: &Motion, options: &PageOptions) -> Result<Page, ViewError> {
+        model.require_one_axis("the 3-D page").map_err(armdyn::Error::from)?;
         if motion.nv != model.nv() {
             let reason = format!("model '{}' has {} joints", model.name, model.nv());
             return Err(ViewError::TrajectoryShape {

@@ -408,7 +408,11 @@ class Model:
         `armdyn simulate`, its options as keywords; underscores may replace hyphens in names).
 
         dt: the step (fixed-step methods) or the output interval (dopri5, with atol/rtol).
-        q0: default 0.5 per joint (or its nearest limit); qd0: default zero.
+        q0: (nq,), default 0.5 per one-axis joint (or its nearest limit) and a multi-dof joint
+        at its neutral; qd0: (nv,), default zero. On a model with multi-dof joints (a floating
+        base) every integrator but implicit-euler steps on the configuration manifold, with a
+        constant torque or a tau_file (the controllers are refused there), the joint-limit stops
+        acting on the one-axis joints; the trajectory's q is then (T, nq).
         Input: tau (constant, (nv,)), tau_file (CSV t,tau_<joint>...), or a controller:
           pd               τ = Kp (q* − q) − Kd q̇
           pd-gravity       τ = Kp (q* − q) − Kd q̇ + g(q)
@@ -627,7 +631,8 @@ class Trajectory:
     t: _Array
     """Times (s), shape (T,)."""
     q: _Array
-    """Positions, shape (T, nv)."""
+    """Configurations, shape (T, nq): nq = nv on a model of one-axis joints; on a floating base
+    the free-flyer's x, y, z, qx, qy, qz, qw first (see `q_names`)."""
     qd: _Array
     """Velocities, shape (T, nv)."""
     tau: _Array
@@ -649,6 +654,13 @@ class Trajectory:
     """What a controller tracks at each sample (its setpoint, or the computed-torque reference
     q_ref(t)), shape (T, nv); None without a controller."""
     joint_names: list[str]
+    q_names: list[str]
+    """The names of q's nq columns: a one-axis joint's name, `joint.c` per coordinate of a
+    multi-dof joint (a free-flyer's x y z qx qy qz qw), as the CLI's CSV headers."""
+    qd_names: list[str]
+    """The names of qd's nv columns (a free-flyer's vx vy vz wx wy wz, base frame)."""
+    tau_names: list[str]
+    """The names of tau's nv columns (a free-flyer's fx fy fz nx ny nz)."""
     steps: int
     rejected: int
     evaluations: int
