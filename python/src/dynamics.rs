@@ -384,13 +384,14 @@ crate::call::table! {
     ///
     ///     ⁰M_i = ⁰M_λ(i) · λ(i)M_i(q_i)       p_world = R p_i + t
     ///
-    /// q: (nq,) or (N, nq). Returns (nv, 4, 4) or (N, nv, 4, 4), joints in `joint_names` order.
+    /// q: (nq,) or (N, nq). Returns (J, 4, 4) or (N, J, 4, 4) for the J joints, in
+    /// `joint_names` order (J = nv on a model of one-axis joints; a free-flyer is one joint).
     fn forward_kinematics(q;; *) "($self, q)" => |this, py| {
-        let nv = this.model.nv();
-        this.eval().call(py, [("q", q)], &[nv, 4, 4], &["the joint poses"], |m, w, [q], out| {
+        let joints = this.model.joints().len();
+        this.eval().call(py, [("q", q)], &[joints, 4, 4], &["the joint poses"], |m, w, [q], out| {
             let d = &mut w.data;
             armdyn::forward_kinematics(m, d, q)?;
-            for i in 0..m.nv() {
+            for i in 0..m.joints().len() {
                 write_pose(&armdyn::joint_placement(m, d, i)?, &mut out[16 * i..16 * (i + 1)]);
             }
             Ok(())

@@ -120,6 +120,27 @@ def test_errors_name_the_argument_and_the_joint(solo):
         m.rnea(q, np.zeros(18), np.zeros(18), fext=np.zeros((12, 6)))
 
 
+def test_forward_kinematics_gives_one_pose_per_joint(solo):
+    """On solo12 (13 joints, nv 18): one pose per joint, the free-flyer's the base pose q[:7]
+    (position, then quaternion x y z w), each equal to frame_placement of that joint; a batch
+    stacks them."""
+    m = solo.model
+    q = m.random_configuration()
+    poses = m.forward_kinematics(q)
+    assert poses.shape == (len(m.joint_names), 4, 4)
+    x, y, z, w = q[3:7]
+    rot = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+    assert np.allclose(poses[0][:3, :3], rot, atol=1e-12) and np.allclose(poses[0][:3, 3], q[:3], atol=1e-12)
+    for k, name in enumerate(m.joint_names):
+        assert np.allclose(poses[k], m.frame_placement(q, name), atol=1e-12), name
+    batch = m.forward_kinematics(np.stack([q, m.neutral()]))
+    assert batch.shape == (2, len(m.joint_names), 4, 4) and np.array_equal(batch[0], poses)
+
+
 def test_simulate_on_a_floating_base(tmp_path):
     """solo12 dropped from rest: q is (T, nq) with the free-flyer's quaternion unit at every
     sample, the centre of mass falls freely (only gravity is external) and the energy balance

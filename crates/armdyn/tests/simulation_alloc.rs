@@ -6,6 +6,7 @@
 use armdyn::builtin::parse_planar;
 use armdyn::simulate::{
     Controller, Gains, Input, Integrator, Reference, Settings, Simulator, SplineReference, TorqueSeries,
+    Wrench, WrenchSource,
 };
 use armdyn::Friction;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -151,5 +152,34 @@ fn the_task_space_controller_allocates_nothing() {
             let allocated = allocations() - before;
             assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
         }
+    }
+}
+
+/// On the configuration manifold nothing allocates either: solo12 (a free-flyer) dropped with its
+/// legs driven into their limits (stops and held joints on the one-axis joints) and a constant
+/// wrench on a foot, with every integrator that steps on the manifold.
+#[test]
+fn the_manifold_simulator_allocates_nothing() {
+    use armdyn::spatial::{Force, Vec3};
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut q0 = model.neutral();
+    q0[2] = 0.5;
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    let wrench = Wrench {
+        frame: "FL_FOOT".into(),
+        source: WrenchSource::Constant(Force::new(Vec3::new(0.0, 0.1, 0.0), Vec3::new(1.0, 0.0, 5.0))),
+    };
+    for integrator in Integrator::ALL.into_iter().filter(|i| *i != Integrator::ImplicitEuler) {
+        let s = Settings { integrator, dt: 1e-3, wrench: Some(wrench.clone()), ..Settings::default() };
+        let mut sim =
+            Simulator::new(&model, s, Input::Constant(tau.clone()), &q0, &vec![0.0; model.nv()]).unwrap();
+        sim.advance_to(0.01).unwrap();
+        let before = allocations();
+        sim.run(0.5, |_| -> armdyn::Result<()> { Ok(()) }).unwrap();
+        let allocated = allocations() - before;
+        let stats = sim.stats();
+        assert!(stats.limit_stops > 0 && stats.held_evaluations > 0, "{}: {stats:?}", integrator.name());
+        assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
     }
 }

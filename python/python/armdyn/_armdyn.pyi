@@ -11,7 +11,9 @@ matrices with p_world = R p + t; gravity (0, 0, −9.81) unless changed.
 
 Every state function takes one state, arrays of shape (nv,), or a batch, arrays of shape
 (N, nv) (all state arguments with the same N), and returns the per-state result or a stack of
-them with a leading N axis. Batches run on all cores with the GIL released, and each row holds
+them with a leading N axis. The shapes below are written for a model of one-axis joints, where
+nq = nv; on a model with multi-dof joints (a floating base) q is (nq,) or (N, nq) everywhere
+and q̇, q̈, τ stay (nv,) or (N, nv). Batches run on all cores with the GIL released, and each row holds
 the same bits as a single call on that state. Anything numpy can turn into a float64 array is
 accepted (lists, other dtypes, non-contiguous views).
 
@@ -312,8 +314,9 @@ class Model:
     def potential_energy(self, q: _ArrayLike) -> Union[float, _Array]:
         """P = −Σ m_i gᵀ c_i(q) (J), world origin as zero.  (nv,) → float;  (N, nv) → (N,)."""
     def forward_kinematics(self, q: _ArrayLike) -> _Array:
-        """World pose of every joint frame, ⁰M_i = ⁰M_λ(i) λ(i)M_i(q_i), as 4×4 matrices.
-        (nv,) → (nv, 4, 4);  (N, nv) → (N, nv, 4, 4)."""
+        """World pose of every joint frame, ⁰M_i = ⁰M_λ(i) λ(i)M_i(q_i), as 4×4 matrices, one per
+        joint (J of them, `joint_names` order; J = nv on one-axis models).
+        (nq,) → (J, 4, 4);  (N, nq) → (N, J, 4, 4)."""
     def frame_placement(self, q: _ArrayLike, frame: str) -> _Array:
         """World pose of a named frame or joint, 4×4.  (nv,) → (4, 4);  (N, nv) → (N, 4, 4)."""
     def jacobian(
