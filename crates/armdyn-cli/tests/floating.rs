@@ -112,12 +112,18 @@ fn every_model_subcommand_takes_root_and_the_refusing_ones_say_why() {
     let info = common::ok(&dir, &["info", "--model", "ur5", "--root", "free-flyer", "--json"]);
     let info: Value = serde_json::from_str(&info).unwrap();
     assert_eq!(info["nv"], 12, "{info}");
-    let refusals: [(&[&str], &str); 6] = [
-        (&["simulate", "--duration", "0.01"], "the simulator"),
+    // the simulator (its stops on the one-axis joints) and the bench run on a floating base
+    let out = common::ok(&dir, &["simulate", "--duration", "0.01", "--model", "ur5", "--root", "free-flyer"]);
+    assert!(out.contains("10 steps"), "{out}");
+    let out = common::ok(
+        &dir,
+        &["bench", "--states", "10", "--reps", "1", "--model", "ur5", "--root", "free-flyer"],
+    );
+    assert!(out.contains("nv = 12") && out.contains("aba_derivatives"), "{out}");
+    let refusals: [(&[&str], &str); 4] = [
         (&["linearize", "--q", "0,0,0,0,0,0"], "the analytical derivatives"),
         (&["symbolic"], "the symbolic closed forms"),
         (&["identify", "--base-parameters"], "the identification"),
-        (&["bench", "--states", "10", "--reps", "1"], "the batch kernels"),
         (&["view"], "the 3-D page"),
     ];
     for (args, module) in refusals {

@@ -252,8 +252,11 @@ fn builder_rejects_bad_descriptions_by_name() {
     // 1 kg at the origin with the principal moments `d`
     let principal =
         |d: Vec3| Some(Inertial { mass: 1.0, com: Vec3::zeros(), inertia: Mat3::from_diagonal(&d) });
+    // (judged on the moving body the link is: alone on its joint here)
     let mut b = base();
     b.add_link("tri", principal(Vec3::new(0.1, 0.1, 0.5)));
+    b.add_joint(JointSpec::new("ja", JointKind::Revolute, "base", "a", Vec3::z()));
+    b.add_joint(JointSpec::new("jt", JointKind::Revolute, "a", "tri", Vec3::z()));
     assert!(msg(&b).contains("link 'tri': principal moments"), "{}", msg(&b));
     let mut b = base();
     b.add_link("npsd", principal(Vec3::new(-0.1, 0.1, 0.1)));
