@@ -94,8 +94,9 @@ pub struct Data<S: Real = f64> {
     pub bias: DVector<S>,
     /// Friction torque B q̇ + τ_c sign(q̇) (friction_torque, inverse/forward dynamics).
     pub friction_torque: DVector<S>,
-    /// Factor of M in the lower triangle: Lᵀ L (forward_dynamics_cholesky) or L Lᵀ (the
-    /// derivatives); scratch, written before it is read.
+    /// Factor of M in the lower triangle: Lᵀ L (forward_dynamics_cholesky, the derivatives on
+    /// branched trees) or L Lᵀ (the derivatives on serial chains); scratch, written before it is
+    /// read.
     pub(crate) chol: DMatrix<S>,
     /// A frame Jacobian, rows `[ω; v]` (frame_jacobian).
     pub jacobian: Matrix6xX<S>,

@@ -4,8 +4,9 @@
 //! RNEA with q̈ = 0, then Featherstone's LTL factorisation `M = Lᵀ L`, which keeps the
 //! branch-induced sparsity of M (RBDA §6.5, Tables 6.3 and 6.5): `L_ij ≠ 0` only where j is i or
 //! an ancestor of i, so factorising costs O(n d²) and solving O(n d) for a tree of depth d (O(n³)
-//! and O(n²) on a serial chain, where M is dense). The dense `L Lᵀ` factorisation below serves the
-//! derivatives (which need M⁻¹ whole).
+//! and O(n²) on a serial chain, where M is dense). The dense `L Lᵀ` factorisation below is
+//! `cholesky_factor`; the derivatives of forward dynamics factor M densely on serial chains and
+//! as `Lᵀ L` on branched trees.
 
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};

@@ -2,9 +2,11 @@
 //! inverse dynamics at the forward-dynamics solution and one Cholesky factorisation of M.
 //!
 //! Carpentier & Mansard, RSS 2018, §IV (Pinocchio `computeABADerivatives`): differentiating
-//! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`.
+//! `τ = ID(q, q̇, FD(q, q̇, τ))` gives `∂q̈/∂x = −M⁻¹ ∂ID/∂x` and `∂q̈/∂τ = M⁻¹`. On a serial
+//! chain M is dense (`L Lᵀ`, dense products); on a branched tree the factor is the sparse
+//! `M = Lᵀ L` of Featherstone's RBDA §6.5 and the products skip the zero blocks.
 
-use crate::algorithms::cholesky::cholesky_solve_in_place;
+use crate::algorithms::cholesky::{cholesky_solve_in_place, ltl_factor, ltl_solve_in_place};
 use crate::algorithms::rnea::{check_forces, friction_unchecked};
 use crate::data::Data;
 use crate::error::AlgorithmError;
@@ -28,6 +30,11 @@ use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_mat
 /// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
 /// ```
 ///
+/// That is the route on a serial chain, where M is dense. On a branched tree (a floating base
+/// with legs and arms) the factor is Featherstone's `M = Lᵀ L`, which has no fill-in, M⁻¹ is
+/// `L⁻¹ L⁻ᵀ` with `L⁻¹` on L's pattern, and the products skip the blocks of ∂τ/∂q, ∂τ/∂q̇
+/// between joints on different branches, which are zero (RBDA §6.5).
+///
 /// Carpentier & Mansard (RSS 2018) §IV; Pinocchio `computeABADerivatives` (which is
 /// `Friction::None`, and obtains q̈ and M⁻¹ from ABA-like sweeps instead). Here M comes free
 /// with the RNEA-derivative passes, so q̈ needs no ABA: one Cholesky factorisation gives q̈ and
@@ -36,12 +43,15 @@ use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_mat
 /// derivative for q̇ ≠ 0; at q̇ = 0 the jump has none, and zero is used). Results (nv × nv,
 /// row i = acceleration i, column k = coordinate k) in `derivatives.dqdd_dq`, `.dqdd_dqd`,
 /// `.minv`, returned by name; q̈ in `data.qdd`; also fills `dtau_dq`, `dtau_dqd`,
-/// `data.mass_matrix` and `data.chol`. `q` has length nq, `qd` and `tau` nv; derivatives in q
-/// are in the tangent space (as [`super::rnea::rnea_derivatives`]'s, on multi-dof models too).
-/// Allocates nothing after the first call.
+/// `data.mass_matrix` and `data.chol` (L Lᵀ on a chain, Lᵀ L on a tree). `q` has length nq,
+/// `qd` and `tau` nv; derivatives in q are in the tangent space (as
+/// [`super::rnea::rnea_derivatives`]'s, on multi-dof models too). Allocates nothing after the
+/// first call.
 ///
 /// # Errors
-/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint;
+/// Wrong lengths or non-finite inputs; [`AlgorithmError::SingularMassMatrix`] naming the joint
+/// (on a chain the first from the root whose pivot is not positive, on a tree the first from
+/// the tips);
 /// [`AlgorithmError::Memory`] when the first call cannot allocate the results.
 ///
 /// ```
@@ -116,11 +126,28 @@ fn aba_derivatives_unchecked<'w>(
     data.reserve_cholesky()?;
     derivatives.reserve_forward(model.nv())?;
     let d = derivatives;
-    let n = model.nv();
     // the passes at q̈ = 0: the bias C q̇ + g (− Σ Jᵀ f_ext) in data.tau, M
     friction_unchecked(model, data, qd, friction);
     passes(model, data, d, q, qd, None, true, fext);
     fill_mass_matrix(model, data, d);
+    if model.is_chain() {
+        dense_tail(model, data, d, tau, friction)?;
+    } else {
+        sparse_tail(model, data, d, tau, friction)?;
+    }
+    Ok(ForwardDynamicsDerivatives { dqdd_dq: &d.dqdd_dq, dqdd_dqd: &d.dqdd_dqd, minv: &d.minv })
+}
+
+/// The rest of [`aba_derivatives`] on a serial chain, where M is dense: q̈, the q̈ terms, and
+/// `M⁻¹`, `−M⁻¹ ∂τ/∂q`, `−M⁻¹ ∂τ/∂q̇` from the dense `M = L Lᵀ` in `data.chol`.
+fn dense_tail(
+    model: &Model,
+    data: &mut Data,
+    d: &mut Derivatives,
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(), AlgorithmError> {
+    let n = model.nv();
     // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
     factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
         AlgorithmError::SingularMassMatrix {
@@ -143,7 +170,159 @@ fn aba_derivatives_unchecked<'w>(
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
     neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
-    Ok(ForwardDynamicsDerivatives { dqdd_dq: &d.dqdd_dq, dqdd_dqd: &d.dqdd_dqd, minv: &d.minv })
+    Ok(())
+}
+
+/// The rest of [`aba_derivatives`] on a branched tree, where M has the tree's sparsity: q̈, the
+/// q̈ terms, and the three results from Featherstone's `M = Lᵀ L` (no fill-in) in `data.chol`.
+///
+/// ```text
+/// M = Lᵀ L                 L_ik ≠ 0 only for k ⪯ i (RBDA §6.5, Table 6.3)
+/// q̈ = L⁻¹ L⁻ᵀ (τ − τ_f − bias)                     (Table 6.5)
+/// X = L⁻¹                  column k of X is nonzero on k's subtree [k, e_k) only
+/// M⁻¹ = X Xᵀ:             column j sums X_{:,k} X_jk over the k ⪯ j (X_jk ≠ 0)
+/// −M⁻¹ B, B = ∂τ/∂q, ∂τ/∂q̇: column j sums M⁻¹_{:,k} (−B_kj) over the k with B_kj ≠ 0
+///                          (B_kj = 0 for k and j on different branches)
+/// ```
+fn sparse_tail(
+    model: &Model,
+    data: &mut Data,
+    d: &mut Derivatives,
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(), AlgorithmError> {
+    let n = model.nv();
+    // M = Lᵀ L;  q̈ = M⁻¹ (τ − τ_f − bias)
+    ltl_factor(model, data)?;
+    let mut qdd = std::mem::take(&mut data.qdd);
+    for k in 0..n {
+        qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
+    }
+    ltl_solve_in_place(model, data, &mut qdd);
+    // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
+    add_acceleration(model, data, d, qdd.as_slice());
+    data.qdd = qdd;
+    fill_derivatives(model, data, d);
+    add_viscous(model, &mut d.dtau_dqd, friction);
+    // X = L⁻¹ (in dqdd_dqd as scratch), M⁻¹ = X Xᵀ
+    ltl_inverse(&model.subtree_end, data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), n);
+    let x = d.dqdd_dqd.as_slice();
+    product_skipping_zeros(x, |k, j| x[k * n + j], 1.0, d.minv.as_mut_slice(), n);
+    // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
+    let (minv, b) = (d.minv.as_slice(), d.dtau_dq.as_slice());
+    product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dq.as_mut_slice(), n);
+    let b = d.dtau_dqd.as_slice();
+    product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dqd.as_mut_slice(), n);
+    Ok(())
+}
+
+/// `X = L⁻¹` for the factor `M = Lᵀ L` of [`ltl_factor`] (column-major n × n `l`, read only on
+/// the branch entries `L_ik`, k ⪯ i, and the diagonal) into `x`, by columns:
+///
+/// ```text
+/// L x = e_k:  x_m = (e_k − Σ_{p ≺ m} L_mp x_p)_m · (1 / L_mm),  m = k..e_k in order (x_m = 0 elsewhere),
+///             column-oriented: x_{m+1..e_m} −= L_{m+1..e_m, m} x_m
+/// ```
+///
+/// where `[m, e_m)` is m's subtree (`subtree_end`): the descendants of m, the only rows of
+/// column m of L that are not zero. Entries of `x` outside the columns' subtrees are zero.
+fn ltl_inverse(subtree_end: &[usize], l: &[f64], x: &mut [f64], n: usize) {
+    x.fill(0.0);
+    for k in 0..n {
+        let e_k = subtree_end[k];
+        let xk = &mut x[k * n..(k + 1) * n];
+        xk[k] = 1.0;
+        for m in k..e_k {
+            let l_m = &l[m * n..(m + 1) * n];
+            // (by the reciprocal: the division does not wait for x_m, off the dependency chain)
+            let xm = xk[m] * (1.0 / l_m[m]);
+            xk[m] = xm;
+            let e_m = subtree_end[m];
+            for (xi, lim) in xk[m + 1..e_m].iter_mut().zip(&l_m[m + 1..e_m]) {
+                *xi -= lim * xm;
+            }
+        }
+    }
+}
+
+/// `out = s a b` for n × n column-major `a`, `out` and `b(k, j)` = b_kj, skipping the k with
+/// `b_kj` exactly zero (∂τ/∂q, ∂τ/∂q̇ across branches; L⁻¹ off the branches):
+///
+/// ```text
+/// out_{:,j} = Σ_{k: b_kj ≠ 0} a_{:,k} (s b_kj),   summed in increasing k from 0
+/// ```
+///
+/// The speed kernel: a column of `out` is accumulated in registers, rows in blocks of 8 (the
+/// last block ends at row n and may overlap the one before: those rows get the same bits), up
+/// to four blocks (32 rows) per pass over k. Below 8 rows, one plain loop. (Testing each b_kj
+/// measured faster than walking the tree for the k that may be nonzero.)
+fn product_skipping_zeros(a: &[f64], b: impl Fn(usize, usize) -> f64, s: f64, out: &mut [f64], n: usize) {
+    if n < BLOCK {
+        for (j, col) in out.chunks_exact_mut(n).enumerate() {
+            col.fill(0.0);
+            for k in 0..n {
+                let bkj = b(k, j);
+                if bkj == 0.0 {
+                    continue;
+                }
+                let x = s * bkj;
+                for (o, a) in col.iter_mut().zip(&a[k * n..(k + 1) * n]) {
+                    *o += a * x;
+                }
+            }
+        }
+        return;
+    }
+    let blocks = n.div_ceil(BLOCK);
+    for j in 0..n {
+        let mut first = 0;
+        while first < blocks {
+            let start = |g: usize| (BLOCK * (first + g)).min(n - BLOCK);
+            match blocks - first {
+                1 => block_pass::<1>(a, &b, s, out, n, j, [start(0)]),
+                2 => block_pass::<2>(a, &b, s, out, n, j, [start(0), start(1)]),
+                3 => block_pass::<3>(a, &b, s, out, n, j, [start(0), start(1), start(2)]),
+                _ => block_pass::<4>(a, &b, s, out, n, j, [start(0), start(1), start(2), start(3)]),
+            }
+            first += 4;
+        }
+    }
+}
+
+/// Rows per register block of [`product_skipping_zeros`] (two AVX2 registers).
+const BLOCK: usize = 8;
+
+/// One pass of [`product_skipping_zeros`] over k for column j: the G row blocks that start at
+/// `starts` (each of [`BLOCK`] rows, within n).
+#[inline(always)]
+fn block_pass<const G: usize>(
+    a: &[f64],
+    b: &impl Fn(usize, usize) -> f64,
+    s: f64,
+    out: &mut [f64],
+    n: usize,
+    j: usize,
+    starts: [usize; G],
+) {
+    let mut acc = [[0.0f64; BLOCK]; G];
+    for k in 0..n {
+        let bkj = b(k, j);
+        if bkj == 0.0 {
+            continue;
+        }
+        let x = s * bkj;
+        let a_k = &a[k * n..(k + 1) * n];
+        for (acc, &r) in acc.iter_mut().zip(&starts) {
+            let a_k: &[f64; BLOCK] = a_k[r..r + BLOCK].try_into().expect("a block within the column");
+            for (o, a) in acc.iter_mut().zip(a_k) {
+                *o += a * x;
+            }
+        }
+    }
+    let col = &mut out[j * n..(j + 1) * n];
+    for (acc, &r) in acc.iter().zip(&starts) {
+        col[r..r + BLOCK].copy_from_slice(acc);
+    }
 }
 
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
@@ -238,4 +417,39 @@ fn factor_lower(m: &[f64], l: &mut [f64], n: usize) -> std::result::Result<(), (
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// The register kernel equals the plain sum `Σ_{k: b_kj ≠ 0} a_ik (s b_kj)` in increasing k,
+    /// bit for bit, at every size from 1 to 41 (below one block of 8, at and across block and
+    /// pass boundaries: the overlapping last block, a second pass above 32 rows), with about half
+    /// of b's entries exactly zero, for both signs of s.
+    #[test]
+    fn product_skipping_zeros_is_the_plain_sum_bit_for_bit() {
+        let mut rng = SplitMix64::new(5);
+        for n in 1..=41 {
+            let a: Vec<f64> = (0..n * n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+            let b: Vec<f64> =
+                (0..n * n).map(|_| if rng.below(2) == 0 { 0.0 } else { rng.uniform(-2.0, 2.0) }).collect();
+            for s in [1.0, -1.0] {
+                let mut out = vec![f64::NAN; n * n];
+                product_skipping_zeros(&a, |k, j| b[j * n + k], s, &mut out, n);
+                for j in 0..n {
+                    for i in 0..n {
+                        let mut expected = 0.0;
+                        for k in 0..n {
+                            if b[j * n + k] != 0.0 {
+                                expected += a[k * n + i] * (s * b[j * n + k]);
+                            }
+                        }
+                        assert_eq!(out[j * n + i].to_bits(), expected.to_bits(), "n {n}, s {s}, ({i}, {j})");
+                    }
+                }
+            }
+        }
+    }
 }
