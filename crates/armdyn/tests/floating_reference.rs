@@ -93,6 +93,11 @@ impl Robot {
         }
         v
     }
+    /// A case's state (q, v, a, τ) in armdyn's order.
+    fn state(&self, case: &Value) -> [Vec<f64>; 4] {
+        let v = |key: &str| self.v_of(&vector(&case[key]));
+        [self.q_of(&vector(&case["q"])), v("v"), v("a"), v("tau")]
+    }
     /// An armdyn nv-vector in Pinocchio's order.
     fn v_to_pin(&self, ours: &[f64]) -> Vec<f64> {
         self.v_perm.iter().map(|&i| ours[i]).collect()
@@ -175,9 +180,7 @@ fn floating_bases_agree_with_pinocchio_entry_by_entry() {
         let scale = num(&r.json["integrate_scale"]);
         for (c, case) in r.json["cases"].as_array().unwrap().iter().enumerate() {
             let at = |what: &str| format!("{what} ({name}, case {c})");
-            let q = r.q_of(&vector(&case["q"]));
-            let (v, a, tau) =
-                (r.v_of(&vector(&case["v"])), r.v_of(&vector(&case["a"])), r.v_of(&vector(&case["tau"])));
+            let [q, v, a, tau] = r.state(case);
             let flat = |m: &Value| matrix(m).concat();
             let m = crba(model, &mut data, &q).unwrap().clone();
             worst.check(&at("M"), &r.m_to_pin(&m), &flat(&case["M"]));
@@ -271,9 +274,7 @@ fn floating_base_derivatives_agree_with_pinocchio_entry_by_entry() {
         let mut worst = Worst::default();
         for (c, case) in r.json["cases"].as_array().unwrap().iter().enumerate() {
             let at = |what: &str| format!("{what} ({name}, case {c})");
-            let q = r.q_of(&vector(&case["q"]));
-            let (v, a, tau) =
-                (r.v_of(&vector(&case["v"])), r.v_of(&vector(&case["a"])), r.v_of(&vector(&case["tau"])));
+            let [q, v, a, tau] = r.state(case);
             let flat = |m: &Value| matrix(m).concat();
             let d = rnea_derivatives(model, &mut data, &mut dw, &q, &v, &a, Friction::None).unwrap();
             worst.check(&at("dtau_dq"), &r.m_to_pin(d.dtau_dq), &flat(&case["dtau_dq"]));

@@ -270,30 +270,37 @@ def compare(name, new, old):
     return max((abs(p - q) / max(1.0, abs(q)) for p, q in zip(x, y)), default=0.0)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--check", action="store_true")
-    args = ap.parse_args()
-    files = build()
-    if not args.check:
+def write_or_check(files, folder, check, label=""):
+    """Writes `files` (name: text) into `folder`, or with `check` compares them with the files
+    there (``compare``); prints each file's largest difference (names prefixed with `label`) and
+    returns the exit status: 1 beyond TOL, on a structural difference or a missing file."""
+    if not check:
+        os.makedirs(folder, exist_ok=True)
         for name, text in files.items():
-            with open(os.path.join(HERE, name), "w") as f:
+            with open(os.path.join(folder, name), "w") as f:
                 f.write(text)
-            print("wrote", name)
+            print("wrote", label + name)
         return 0
     worst = 0.0
     for name, text in files.items():
-        path = os.path.join(HERE, name)
+        path = os.path.join(folder, name)
         if not os.path.exists(path):
-            print(f"{name}: missing")
+            print(f"{label}{name}: missing")
             worst = math.inf
             continue
         with open(path) as f:
             diff = compare(name, text, f.read())
-        print(f"{name}: largest difference {diff:.3e}")
+        print(f"{label}{name}: largest difference {diff:.3e}")
         worst = max(worst, diff)
     print("OK" if worst <= TOL else "DIFFERENT")
     return 0 if worst <= TOL else 1
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--check", action="store_true")
+    args = ap.parse_args()
+    return write_or_check(build(), HERE, args.check)
 
 
 if __name__ == "__main__":

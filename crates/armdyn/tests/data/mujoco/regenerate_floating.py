@@ -32,7 +32,7 @@ import zlib
 import mujoco
 import numpy as np
 
-from regenerate import compare, strip
+from regenerate import strip, write_or_check
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(HERE, "floating")
@@ -150,27 +150,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--check", action="store_true")
     args = ap.parse_args()
-    files = build()
-    if not args.check:
-        os.makedirs(OUT, exist_ok=True)
-        for name, text in files.items():
-            with open(os.path.join(OUT, name), "w") as f:
-                f.write(text)
-            print("wrote", "floating/" + name)
-        return 0
-    worst = 0.0
-    for name, text in files.items():
-        path = os.path.join(OUT, name)
-        if not os.path.exists(path):
-            print(f"floating/{name}: missing")
-            worst = math.inf
-            continue
-        with open(path) as f:
-            diff = compare(name, text, f.read())
-        print(f"floating/{name}: largest difference {diff:.3e}")
-        worst = max(worst, diff)
-    print("OK" if worst <= TOL else "DIFFERENT")
-    return 0 if worst <= TOL else 1
+    return write_or_check(build(), OUT, args.check, "floating/")
 
 
 if __name__ == "__main__":
