@@ -1,5 +1,6 @@
 //! The workspace of the algorithms: every buffer they write, allocated once by [`Data::new`].
 
+use crate::algorithms::coupled::FullTree;
 use crate::error::AlgorithmError;
 use crate::joint::{DhX, JointX};
 use crate::model::Model;
@@ -102,8 +103,11 @@ pub struct Data<S: Real = f64> {
     pub jacobian: Matrix6xX<S>,
     /// A centre-of-mass Jacobian, linear velocity rows (com_jacobian).
     pub com_jacobian: Matrix3xX<S>,
-    /// Scratch vector of length nv.
+    /// Scratch vector of length nv (of the full tree, with coupled joints).
     pub(crate) scratch: DVector<S>,
+    /// The full tree's inputs and results, for a model with coupled joints (`algorithms::coupled`;
+    /// the public results above are then the reduced ones, nv = `model.nv()`).
+    pub(crate) full: Option<Box<FullTree<S>>>,
 }
 
 impl Data {
@@ -121,7 +125,7 @@ impl<S: Real> Data<S> {
     /// result (M, C, the Cholesky factor) by the first algorithm that writes it, so that only
     /// what is asked for needs memory quadratic in nv.
     pub fn with_scalar(model: &Model) -> Self {
-        let n = model.nv();
+        let (n, nv) = (model.nv_full(), model.nv());
         let o = S::zero();
         Self {
             angle: vec![o; n],
@@ -149,19 +153,20 @@ impl<S: Real> Data<S> {
             u_big: vec![Force::zero(); n],
             d: vec![o; n],
             u: vec![o; n],
-            tau: DVector::zeros(n),
-            qdd: DVector::zeros(n),
+            tau: DVector::zeros(nv),
+            qdd: DVector::zeros(nv),
             mass_matrix: DMatrix::zeros(0, 0),
             coriolis: DMatrix::zeros(0, 0),
-            gravity_torque: DVector::zeros(n),
+            gravity_torque: DVector::zeros(nv),
             kinetic_energy: o,
             potential_energy: o,
-            bias: DVector::zeros(n),
-            friction_torque: DVector::zeros(n),
+            bias: DVector::zeros(nv),
+            friction_torque: DVector::zeros(nv),
             chol: DMatrix::zeros(0, 0),
-            jacobian: Matrix6xX::zeros(n),
-            com_jacobian: Matrix3xX::zeros(n),
+            jacobian: Matrix6xX::zeros(nv),
+            com_jacobian: Matrix3xX::zeros(nv),
             scratch: DVector::zeros(n),
+            full: model.is_coupled().then(|| Box::new(FullTree::new(model))),
         }
     }
 }
@@ -192,7 +197,7 @@ impl<S: Real> Data<S> {
     /// Reserves the Cholesky factor (nv × nv), as [`Data::reserve_mass_matrix`].
     #[inline]
     pub(crate) fn reserve_cholesky(&mut self) -> Result<(), AlgorithmError> {
-        reserve_square(&mut self.chol, self.tau.len(), "the Cholesky factor of M")
+        reserve_square(&mut self.chol, self.scratch.len(), "the Cholesky factor of M")
     }
 }
 

@@ -9,6 +9,9 @@ use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 use nalgebra::DVector;
 
+use super::coupled;
+use super::crba::crba_unchecked;
+use super::rnea::bias_unchecked;
 use super::rnea::friction_unchecked;
 use super::topology::{
     angles, dispatch, gathered, gathered_fresh, parent_value, placement, send_up, start, velocity, Topology,
@@ -45,6 +48,14 @@ pub fn aba<'d, S: Real>(
     friction: Friction,
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    if model.is_coupled() {
+        coupled::forward_dynamics(model, data, q, qd, tau, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            bias_unchecked(model, data, q, qd);
+            friction_unchecked(model, data, qd, friction);
+        })?;
+        return Ok(&data.qdd);
+    }
     if friction == Friction::None {
         aba_unchecked(model, data, q, qd, tau)?;
     } else {
@@ -77,6 +88,20 @@ pub fn aba_with_forces<'d, S: Real>(
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     super::rnea::check_forces(model, fext)?;
+    if model.is_coupled() {
+        // the bias with the external forces: RNEA's τ(q, q̇, 0, f_ext)
+        coupled::forward_dynamics(model, data, q, qd, tau, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            let zero = std::mem::take(&mut data.scratch);
+            let mut zero = zero;
+            zero.fill(S::zero());
+            super::rnea::rnea_with_forces_unchecked(model, data, q, qd, zero.as_slice(), fext);
+            data.scratch = zero;
+            data.bias.copy_from(&data.tau);
+            friction_unchecked(model, data, qd, friction);
+        })?;
+        return Ok(&data.qdd);
+    }
     let mut net = std::mem::take(&mut data.scratch);
     net_torque_unchecked(model, data, qd, tau, friction, net.as_mut_slice());
     let r = dispatch!(model, hybrid_forces_impl::<S, _>(model, data, q, qd, net.as_slice(), fext, |_| None));
@@ -128,7 +153,7 @@ pub(crate) fn aba_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
 fn aba_velocity_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     let mut v_last = Motion::zero();
     angles::<S, T>(model, data, q);
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
         let x = placement::<S, T>(model, data, q, i);
@@ -168,7 +193,7 @@ fn aba_articulated_pass<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
     // positive semi-definite, so the trace bounds every entry).
     let mut scale = S::zero();
     let (mut carried_ia, mut carried_pa) = (ArticulatedInertia::default(), Force::zero());
-    for i in (0..model.nv()).rev() {
+    for i in (0..model.nv_full()).rev() {
         let joint = &model.jm[i];
         // I^A_i and p^A_i with every child's contribution
         let ia = gathered_fresh::<T, _>(&data.i_a, i, |c| c.plus_rigid(&model.inertia[i]), carried_ia);
@@ -257,7 +282,7 @@ fn aba_acceleration_pass<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
     // a_0 = −g
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let mut a_last = a0;
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         // a' = ⁱX_λ a_λ + c_i
         let a_parent = parent_value::<T, _>(model, i, &data.a, a_last, a0);
         let a_p = data.xj[i].inv_act_motion(&a_parent) + data.c[i];
@@ -309,8 +334,9 @@ pub fn hybrid_dynamics<'d, S: Real>(
 ) -> Result<(&'d DVector<S>, &'d DVector<S>), AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
     model.check_len("prescribed", prescribed.len())?;
+    model.require_uncoupled("hybrid_dynamics")?;
     hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
-    for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
+    for k in (0..model.nv_full()).filter(|k| !prescribed[*k]) {
         data.tau[k] = tau[k];
     }
     Ok((&data.qdd, &data.tau))
@@ -327,7 +353,7 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     tau: &[S],
     prescribed: &[bool],
 ) -> Result<(), AlgorithmError> {
-    let n = model.nv();
+    let n = model.nv_full();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
     dispatch!(model, aba_impl::<S, _>(model, data, q, qd, tau, given))
@@ -357,7 +383,8 @@ pub fn hybrid_dynamics_with_forces<'d, S: Real>(
     model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
     model.check_len("prescribed", prescribed.len())?;
     super::rnea::check_forces(model, fext)?;
-    let n = model.nv();
+    model.require_uncoupled("hybrid_dynamics_with_forces")?;
+    let n = model.nv_full();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
     dispatch!(model, hybrid_forces_impl::<S, _>(model, data, q, qd, tau, fext, given))?;
@@ -401,7 +428,7 @@ fn hybrid_forces_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
 /// factorisation): the impacts of the simulator take their columns of M⁻¹ this way. Uses
 /// `data.p_a`, `data.a` and `data.u` as scratch; allocates nothing.
 pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) {
-    let n = model.nv();
+    let n = model.nv_full();
     for p in &mut data.p_a[..n] {
         *p = Force::zero();
     }
@@ -521,7 +548,7 @@ mod tests {
     fn hybrid_dynamics_satisfies_the_equation_of_motion_on_random_trees() {
         for seed in 0..30 {
             let model = random_tree_or_chain(seed);
-            let n = model.nv();
+            let n = model.nv_full();
             let mut rng = SplitMix64::new(seed + 7);
             let (q, qd, qdd_given, tau_given) = random_state(&model, &mut rng);
             let prescribed: Vec<bool> = (0..n).map(|_| rng.next_f64() < 0.4).collect();
@@ -546,7 +573,7 @@ mod tests {
     fn hybrid_dynamics_spans_aba_and_rnea() {
         for seed in 0..20 {
             let model = random_tree_or_chain(seed);
-            let n = model.nv();
+            let n = model.nv_full();
             let mut rng = SplitMix64::new(seed + 11);
             let (q, qd, qdd, tau) = random_state(&model, &mut rng);
             let mut data = Data::new(&model);

@@ -6,6 +6,7 @@ use crate::model::Model;
 use crate::scalar::{lift3, Real};
 
 use super::coriolis::coriolis_unchecked;
+use super::coupled::{self, Out};
 
 /// Computes M(q), C(q, q̇), g(q), the bias `C q̇ + g`, and the kinetic and potential energies
 /// in one world-frame pass, for callers that want them all (the batch API, `armdyn eval`).
@@ -30,9 +31,18 @@ pub fn all_terms<S: Real>(
     qd: &[S],
 ) -> Result<(), AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    data.reserve_mass_matrix()?;
-    data.reserve_coriolis()?;
-    let n = model.nv();
+    let outs = [Out::Mass, Out::Coriolis, Out::Gravity, Out::Bias];
+    coupled::run(model, data, q, [qd], &outs, |data, q, [qd]| {
+        data.reserve_mass_matrix()?;
+        data.reserve_coriolis()?;
+        all_terms_unchecked(model, data, q, qd);
+        Ok(())
+    })?
+}
+
+/// [`all_terms`]'s pass, inputs checked and M, C reserved.
+fn all_terms_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
+    let n = model.nv_full();
     coriolis_unchecked(model, data, q, qd);
     let g = lift3::<S>(&model.gravity());
     let mut potential = S::zero();
@@ -58,7 +68,6 @@ pub fn all_terms<S: Real>(
     }
     data.kinetic_energy = S::from_f64(0.5) * twice_kinetic;
     data.potential_energy = potential;
-    Ok(())
 }
 
 #[cfg(test)]

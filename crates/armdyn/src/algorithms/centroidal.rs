@@ -57,10 +57,10 @@ impl<S: Real> Centroidal<S> {
     /// Allocates A_g and the composite inertias for `model` in the number type `S`.
     pub fn with_scalar(model: &Model) -> Self {
         Self {
-            a_g: Matrix6xX::zeros(model.nv()),
+            a_g: Matrix6xX::zeros(model.nv_full()),
             com: V3::zeros(),
             mass: model.inertia.iter().map(|b| b.mass).sum(),
-            composite: vec![Inertia::zero(); model.nv()],
+            composite: vec![Inertia::zero(); model.nv_full()],
         }
     }
 
@@ -79,7 +79,7 @@ impl<S: Real> Centroidal<S> {
         }
         // ⁰I^c_λ(k) += ⁰I^c_k, leaves first
         let mut total = Inertia::<S>::zero();
-        for k in (0..model.nv()).rev() {
+        for k in (0..model.nv_full()).rev() {
             let y = self.composite[k];
             match model.parent[k] {
                 Some(p) => self.composite[p] += y,
@@ -90,7 +90,7 @@ impl<S: Real> Centroidal<S> {
         let c = if self.mass > 0.0 { total.h * S::from_f64(1.0 / self.mass) } else { V3::zeros() };
         self.com = c;
         let a_g = self.a_g.as_mut_slice();
-        for k in 0..model.nv() {
+        for k in 0..model.nv_full() {
             // ⁰f_k = ⁰I^c_k S_k,  A_g[:, k] = [n_k − c × l_k; l_k]
             let f = self.composite[k].mul_motion(&data.o_s[k]);
             put_column(a_g, k, &Motion { w: f.n - cross(&c, &f.f), v: f.f });
@@ -127,6 +127,7 @@ pub fn centroidal_map<'w, S: Real>(
     centroidal: &'w mut Centroidal<S>,
     q: &[S],
 ) -> Result<&'w Matrix6xX<S>, AlgorithmError> {
+    model.require_uncoupled("centroidal_map")?;
     model.check_state(q, &[])?;
     centroidal.check(model)?;
     centroidal.fill(model, data, q);
@@ -158,6 +159,7 @@ pub fn centroidal_momentum<S: Real>(
     q: &[S],
     qd: &[S],
 ) -> Result<Force<S>, AlgorithmError> {
+    model.require_uncoupled("centroidal_momentum")?;
     model.check_state(q, &[("qd", qd)])?;
     centroidal.check(model)?;
     centroidal.fill(model, data, q);

@@ -22,6 +22,7 @@ use crate::model::Friction;
 /// # Errors
 /// [`AlgorithmError::SingularMassMatrix`] naming the first joint whose pivot is not positive.
 pub fn cholesky_factor(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
+    model.require_uncoupled("cholesky_factor")?;
     data.reserve_cholesky()?;
     factor(&data.mass_matrix, &mut data.chol).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
         joint: model.joints()[model.joint_of_dof(k)].name.clone(),
@@ -94,7 +95,7 @@ pub(crate) fn ltl_factor(model: &Model, data: &mut Data) -> Result<(), Algorithm
 
 /// [`ltl_factor`] on any tree, walking up the parents.
 fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
-    let n = model.nv();
+    let n = model.nv_full();
     let (h, l) = (&data.mass_matrix, &mut data.chol);
     let scale = (0..n).map(|k| h[(k, k)].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     // Copy the branch entries of M's lower triangle (the others stay untouched and unread).
@@ -139,7 +140,7 @@ fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError>
 /// operations in the same order (so the same bits), on the column-major slices of M and L
 /// without the walk up the parents.
 fn ltl_factor_chain(model: &Model, data: &mut Data) -> Result<(), AlgorithmError> {
-    let n = model.nv();
+    let n = model.nv_full();
     let (h, l) = (data.mass_matrix.as_slice(), data.chol.as_mut_slice());
     let scale = (0..n).map(|k| h[k + k * n].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     // (i, j) is i + j n; the lower triangle of M
@@ -179,7 +180,7 @@ pub(crate) fn ltl_solve_in_place(model: &Model, data: &Data, x: &mut DVector<f64
 /// The first half of [`ltl_solve_in_place`]: `Lᵀ y = b` in place, from the tips down.
 pub(crate) fn ltl_solve_transposed_in_place(model: &Model, data: &Data, x: &mut [f64]) {
     let l = &data.chol;
-    let n = model.nv();
+    let n = model.nv_full();
     for i in (0..n).rev() {
         x[i] /= l[(i, i)];
         let xi = x[i];
@@ -194,7 +195,7 @@ pub(crate) fn ltl_solve_transposed_in_place(model: &Model, data: &Data, x: &mut 
 /// The second half of [`ltl_solve_in_place`]: `L x = y` in place, from the root up.
 pub(crate) fn ltl_solve_lower_in_place(model: &Model, data: &Data, x: &mut [f64]) {
     let l = &data.chol;
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let mut s = x[i];
         let mut j = model.parent[i];
         while let Some(a) = j {
@@ -209,7 +210,7 @@ pub(crate) fn ltl_solve_lower_in_place(model: &Model, data: &Data, x: &mut [f64]
 /// (`y[i]` = entry i of each): `Lᵀ Y = B` in place, from the tips down, W entries per step;
 /// each column the same operations as the one-vector solve (the same bits).
 pub(crate) fn ltl_solve_transposed_rows<const W: usize>(model: &Model, data: &Data, y: &mut [[f64; W]]) {
-    let n = model.nv();
+    let n = model.nv_full();
     let l = data.chol.as_slice();
     for i in (0..n).rev() {
         // column-major: L_ia is l[i + a n]
@@ -230,7 +231,7 @@ pub(crate) fn ltl_solve_transposed_rows<const W: usize>(model: &Model, data: &Da
 /// [`ltl_solve_lower_in_place`] for W right-hand sides held as the rows of `x`: `L X = Y` in
 /// place, from the root up; each column the same bits as the one-vector solve.
 pub(crate) fn ltl_solve_lower_rows<const W: usize>(model: &Model, data: &Data, x: &mut [[f64; W]]) {
-    let n = model.nv();
+    let n = model.nv_full();
     let l = data.chol.as_slice();
     for i in 0..n {
         let mut s = x[i];
@@ -265,6 +266,7 @@ pub fn forward_dynamics_cholesky<'d>(
     tau: &[f64],
     friction: Friction,
 ) -> Result<&'d DVector<f64>, AlgorithmError> {
+    model.require_uncoupled("forward_dynamics_cholesky")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
@@ -273,7 +275,7 @@ pub fn forward_dynamics_cholesky<'d>(
     friction_unchecked(model, data, qd, friction);
     ltl_factor(model, data)?;
     let mut x = std::mem::take(&mut data.qdd);
-    for k in 0..model.nv() {
+    for k in 0..model.nv_full() {
         x[k] = tau[k] - data.bias[k] - data.friction_torque[k];
     }
     ltl_solve_in_place(model, data, &mut x);
@@ -297,7 +299,7 @@ mod tests {
                 RandomModelOptions::chain(9, seed)
             };
             let model = random_model(&opts).unwrap();
-            let n = model.nv();
+            let n = model.nv_full();
             let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));
             let mut data = Data::new(&model);
             data.reserve_all().unwrap();

@@ -27,6 +27,7 @@ use crate::scalar::Real;
 use crate::spatial::{Force, Inertia, Motion, M3};
 use nalgebra::DMatrix;
 
+use super::coupled::{self, Out};
 use super::crba::clear_unrelated;
 use super::kinematics::world_pass;
 
@@ -65,9 +66,12 @@ pub fn coriolis<'d, S: Real>(
     qd: &[S],
 ) -> Result<&'d DMatrix<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    data.reserve_mass_matrix()?;
-    data.reserve_coriolis()?;
-    coriolis_unchecked(model, data, q, qd);
+    coupled::run(model, data, q, [qd], &[Out::Coriolis, Out::Mass], |data, q, [qd]| {
+        data.reserve_mass_matrix()?;
+        data.reserve_coriolis()?;
+        coriolis_unchecked(model, data, q, qd);
+        Ok::<(), AlgorithmError>(())
+    })??;
     Ok(&data.coriolis)
 }
 
@@ -75,7 +79,7 @@ pub fn coriolis<'d, S: Real>(
 /// the world motion subspaces in `data.o_s` (for [`super::all_terms`]).
 pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
     world_pass(model, data, q);
-    let n = model.nv();
+    let n = model.nv_full();
     for i in 0..n {
         let s = data.o_s[i];
         // v_i = v_λ + S_i q̇_i (a multi-dof joint's dofs all move with its child: the head adds

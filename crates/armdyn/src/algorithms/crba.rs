@@ -11,6 +11,7 @@ use crate::model::Model;
 use crate::scalar::Real;
 use nalgebra::DMatrix;
 
+use super::coupled::{self, Out};
 use super::topology::{angles, dispatch_tree, placement, Topology};
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
@@ -44,8 +45,9 @@ pub fn crba<'d, S: Real>(
     q: &[S],
 ) -> Result<&'d DMatrix<S>, AlgorithmError> {
     model.check_state(q, &[])?;
-    data.reserve_mass_matrix()?;
-    crba_unchecked(model, data, q);
+    coupled::run(model, data, q, [], &[Out::Mass], |data, q, []| {
+        data.reserve_mass_matrix().map(|()| crba_unchecked(model, data, q))
+    })??;
     Ok(&data.mass_matrix)
 }
 
@@ -60,7 +62,7 @@ pub(crate) fn crba_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]
 /// The CRBA as in Featherstone's Table 6.2, for any tree (the reference the chain kernel
 /// `crba_chain` is tested against).
 pub(crate) fn crba_tree<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
-    let n = model.nv();
+    let n = model.nv_full();
     angles::<S, T>(model, data, q);
     for i in 0..n {
         // λ(i)_M_i(q_i); the root's is never needed (no parent to carry inertia or force to)
@@ -101,7 +103,7 @@ pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
     if model.chain {
         return;
     }
-    let n = model.nv();
+    let n = model.nv_full();
     for i in 0..n {
         for k in 0..i {
             if !model.is_ancestor(k, i) {

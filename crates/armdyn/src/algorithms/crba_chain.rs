@@ -21,7 +21,7 @@ pub(crate) fn crba_dh_chain<S: Real>(model: &Model, data: &mut Data<S>, q: &[S])
 
 #[inline(always)]
 fn crba_dh_chain_impl<S: Real, const REVOLUTE: bool>(model: &Model, data: &mut Data<S>, q: &[S]) {
-    let n = model.nv();
+    let n = model.nv_full();
     crate::joint::sin_cos_angles(&model.jm, q, &mut data.angle, &mut data.sin_q, &mut data.cos_q);
     let dhx = &mut data.dhx[..n];
     let (s, c) = (&data.sin_q[..n], &data.cos_q[..n]);

@@ -1,5 +1,6 @@
 //! Kinetic and mechanical energy.
 
+use super::coupled;
 use super::topology::{angles, dispatch_tree, placement, velocity, Topology};
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};
@@ -20,7 +21,7 @@ pub fn kinetic_energy<S: Real>(
     qd: &[S],
 ) -> Result<S, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    Ok(energies(model, data, q, qd, false).0)
+    coupled::run(model, data, q, [qd], &[], |data, q, [qd]| energies(model, data, q, qd, false).0)
 }
 
 /// Computes the mechanical energy `E = T + P` (J): [`kinetic_energy`] and
@@ -35,8 +36,10 @@ pub fn mechanical_energy<S: Real>(
     qd: &[S],
 ) -> Result<S, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    let (t, p) = energies(model, data, q, qd, true);
-    Ok(t + p)
+    coupled::run(model, data, q, [qd], &[], |data, q, [qd]| {
+        let (t, p) = energies(model, data, q, qd, true);
+        t + p
+    })
 }
 
 /// `(T, P)` in one forward pass (P = 0 unless `potential`):
@@ -65,7 +68,7 @@ fn energies_impl<S: Real, T: Topology>(
     let g = lift3::<S>(&model.gravity());
     let (mut t, mut p) = (S::zero(), S::zero());
     let half = S::from_f64(0.5);
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let x = placement::<S, T>(model, data, q, i);
         let v = match model.parent[i] {
             Some(p) => velocity::<S, T>(model, i, x.inv_act_motion(&data.v[p]), qd),

@@ -337,6 +337,7 @@ pub fn frame_velocity<S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<Motion<S>, AlgorithmError> {
+    model.require_uncoupled("frame_velocity")?;
     check_inputs(model, frame, q, &[("qd", qd)])?;
     world_pass(model, data, q);
     let v = twist(model, data, qd, frame.dof);
@@ -364,6 +365,7 @@ pub fn frame_acceleration<S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<Motion<S>, AlgorithmError> {
+    model.require_uncoupled("frame_acceleration")?;
     check_inputs(model, frame, q, &[("qd", qd), ("qdd", qdd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), Some(qdd)), frame, rf, |_, _, _| {});
     Ok(motion.spatial_acceleration(rf))
@@ -402,6 +404,7 @@ pub fn frame_classical_acceleration<S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<Motion<S>, AlgorithmError> {
+    model.require_uncoupled("frame_classical_acceleration")?;
     check_inputs(model, frame, q, &[("qd", qd), ("qdd", qdd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), Some(qdd)), frame, rf, |_, _, _| {});
     Ok(motion.classical_acceleration(rf))
@@ -426,6 +429,7 @@ pub fn frame_bias_acceleration<S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<Motion<S>, AlgorithmError> {
+    model.require_uncoupled("frame_bias_acceleration")?;
     check_inputs(model, frame, q, &[("qd", qd)])?;
     let motion = frame_passes(model, data, (q, Some(qd), None), frame, rf, |_, _, _| {});
     Ok(motion.classical_acceleration(rf))
@@ -452,7 +456,7 @@ impl FrameJacobians {
 impl<S: Real> FrameJacobians<S> {
     /// Allocates J and J̇ for `model` in the number type `S`.
     pub fn with_scalar(model: &Model) -> Self {
-        Self { jacobian: Matrix6xX::zeros(model.nv()), jacobian_dot: Matrix6xX::zeros(model.nv()) }
+        Self { jacobian: Matrix6xX::zeros(model.nv_full()), jacobian_dot: Matrix6xX::zeros(model.nv_full()) }
     }
 }
 
@@ -494,6 +498,7 @@ pub fn frame_jacobian_time_variation<'w, S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<&'w Matrix6xX<S>, AlgorithmError> {
+    model.require_uncoupled("frame_jacobian_time_variation")?;
     check_inputs(model, frame, q, &[("qd", qd)])?;
     jacobians.check(model)?;
     jacobians.fill(model, data, q, Some(qd), frame, rf);
@@ -523,7 +528,7 @@ impl<S: Real> FrameJacobians<S> {
         });
         // the columns of the dofs that do not move the frame are zero
         let moves = |k: usize| frame.dof.is_some_and(|i| model.is_ancestor(k, i));
-        for k in (0..model.nv()).filter(|&k| !moves(k)) {
+        for k in (0..model.nv_full()).filter(|&k| !moves(k)) {
             put_column(jac, k, &Motion::zero());
             put_column(jac_dot, k, &Motion::zero());
         }

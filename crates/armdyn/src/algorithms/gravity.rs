@@ -11,6 +11,7 @@ use crate::scalar::{lift3, Real};
 use crate::spatial::{Inertia, M3};
 use nalgebra::DVector;
 
+use super::coupled::{self, Out};
 use super::kinematics::world_pass;
 use super::topology::{angles, dispatch_tree, placement, Topology};
 
@@ -34,7 +35,7 @@ pub fn gravity<'d, S: Real>(
     q: &[S],
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[])?;
-    gravity_unchecked(model, data, q);
+    coupled::run(model, data, q, [], &[Out::Gravity], |data, q, []| gravity_unchecked(model, data, q))?;
     Ok(&data.gravity_torque)
 }
 
@@ -45,7 +46,7 @@ pub(crate) fn gravity_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &
 /// [`gravity_unchecked`] over a [`Topology`] (one-axis or multi-dof).
 #[inline(always)]
 fn gravity_impl<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
-    let n = model.nv();
+    let n = model.nv_full();
     let g0 = lift3::<S>(&model.gravity());
     angles::<S, T>(model, data, q);
     for i in 0..n {
@@ -79,7 +80,7 @@ fn gravity_impl<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]
 /// Fills `data.o_i_c[i]` with body i's mass and world first moment (rotational part zero).
 #[inline]
 fn first_moments<S: Real>(model: &Model, data: &mut Data<S>) {
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let b = &model.inertia[i];
         let o = &data.o_m_i[i];
         let m = S::from_f64(b.mass);
@@ -94,12 +95,14 @@ fn first_moments<S: Real>(model: &Model, data: &mut Data<S>) {
 /// `q` of the wrong length or not finite.
 pub fn potential_energy<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<S, AlgorithmError> {
     model.check_state(q, &[])?;
-    world_pass(model, data, q);
-    first_moments(model, data);
-    let g = lift3::<S>(&model.gravity());
-    let mut p = S::zero();
-    for c in &data.o_i_c {
-        p -= g.dot(&c.h);
-    }
-    Ok(p)
+    coupled::run(model, data, q, [], &[], |data, q, []| {
+        world_pass(model, data, q);
+        first_moments(model, data);
+        let g = lift3::<S>(&model.gravity());
+        let mut p = S::zero();
+        for c in &data.o_i_c {
+            p -= g.dot(&c.h);
+        }
+        p
+    })
 }

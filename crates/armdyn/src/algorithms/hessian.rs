@@ -58,7 +58,7 @@ impl KinematicHessian {
 impl<S: Real> KinematicHessian<S> {
     /// Allocates the nv matrices of 6 × nv in the number type `S`.
     pub fn with_scalar(model: &Model) -> Self {
-        Self { h: vec![Matrix6xX::zeros(model.nv()); model.nv()] }
+        Self { h: vec![Matrix6xX::zeros(model.nv_full()); model.nv_full()] }
     }
     /// `∂J_ij/∂q_k`.
     pub fn get(&self, i: usize, j: usize, k: usize) -> S {
@@ -93,9 +93,10 @@ pub fn kinematic_hessian<'h, S: Real>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<&'h KinematicHessian<S>, AlgorithmError> {
+    model.require_uncoupled("kinematic_hessian")?;
     model.check_state(q, &[])?;
     frame.check(model)?;
-    let n = model.nv();
+    let n = model.nv_full();
     if hessian.h.len() != n || hessian.h.iter().any(|m| m.ncols() != n) {
         return Err(AlgorithmError::Dimension { arg: "hessian", expected: n, got: hessian.h.len() });
     }

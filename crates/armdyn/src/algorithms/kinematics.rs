@@ -13,6 +13,7 @@ use crate::spatial::{Motion, Se3};
 use crate::spatial::{Vec3, V3};
 use nalgebra::{Matrix3xX, Matrix6xX};
 
+use super::coupled::{self, Out};
 use super::topology::{angles, dispatch_tree, placement, Topology};
 
 /// Where a Jacobian's rows are expressed (Pinocchio's `ReferenceFrame`).
@@ -37,8 +38,7 @@ pub enum ReferenceFrame {
 /// `q` of the wrong length or not finite.
 pub fn forward_kinematics<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) -> Result<(), AlgorithmError> {
     model.check_state(q, &[])?;
-    world_pass(model, data, q);
-    Ok(())
+    coupled::run(model, data, q, [], &[], |data, q, []| world_pass(model, data, q))
 }
 
 /// The world forward pass shared by kinematics, crba, coriolis and gravity.
@@ -51,7 +51,7 @@ pub(crate) fn world_pass<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
 #[inline(always)]
 fn world_pass_impl<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q: &[S]) {
     angles::<S, T>(model, data, q);
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let x = placement::<S, T>(model, data, q, i);
         let o = x.compose_onto(model.parent[i].map(|p| &data.o_m_i[p]));
         let axis: V3<S> = o.rot.column(2).into();
@@ -118,10 +118,13 @@ pub fn frame_jacobian<'d>(
     rf: ReferenceFrame,
 ) -> Result<&'d Matrix6xX<f64>, AlgorithmError> {
     model.check_frame(frame)?;
-    forward_kinematics(model, data, q)?;
-    let pose = frame_pose(model, data, frame);
-    let dof = model.frames()[frame].joint.map(|j| model.body_dof(j));
-    jacobian_at(model, data, dof, &pose, rf);
+    model.check_state(q, &[])?;
+    coupled::run(model, data, q, [], &[Out::Jacobian], |data, q, []| {
+        world_pass(model, data, q);
+        let pose = frame_pose(model, data, frame);
+        let dof = model.frames()[frame].joint.map(|j| model.body_dof(j));
+        jacobian_at(model, data, dof, &pose, rf);
+    })?;
     Ok(&data.jacobian)
 }
 
@@ -156,10 +159,13 @@ pub fn joint_jacobian<'d>(
     rf: ReferenceFrame,
 ) -> Result<&'d Matrix6xX<f64>, AlgorithmError> {
     model.check_joint(i)?;
-    forward_kinematics(model, data, q)?;
-    let b = model.body_dof(i);
-    let pose = model.public_pose(b, &data.o_m_i[b]);
-    jacobian_at(model, data, Some(b), &pose, rf);
+    model.check_state(q, &[])?;
+    coupled::run(model, data, q, [], &[Out::Jacobian], |data, q, []| {
+        world_pass(model, data, q);
+        let b = model.body_dof(i);
+        let pose = model.public_pose(b, &data.o_m_i[b]);
+        jacobian_at(model, data, Some(b), &pose, rf);
+    })?;
     Ok(&data.jacobian)
 }
 
@@ -177,17 +183,20 @@ pub fn body_com_jacobian<'d>(
     i: usize,
 ) -> Result<&'d Matrix3xX<f64>, AlgorithmError> {
     model.check_joint(i)?;
-    forward_kinematics(model, data, q)?;
-    let b = model.body_dof(i);
-    let c = data.o_m_i[b].act_point(&model.inertia[b].com());
-    data.com_jacobian.fill(0.0);
-    let mut k = Some(b);
-    while let Some(j) = k {
-        let s = data.o_s[j];
-        let v = s.v + s.w.cross(&c);
-        data.com_jacobian.fixed_view_mut::<3, 1>(0, j).copy_from(&v);
-        k = model.parent[j];
-    }
+    model.check_state(q, &[])?;
+    coupled::run(model, data, q, [], &[Out::ComJacobian], |data, q, []| {
+        world_pass(model, data, q);
+        let b = model.body_dof(i);
+        let c = data.o_m_i[b].act_point(&model.inertia[b].com());
+        data.com_jacobian.fill(0.0);
+        let mut k = Some(b);
+        while let Some(j) = k {
+            let s = data.o_s[j];
+            let v = s.v + s.w.cross(&c);
+            data.com_jacobian.fixed_view_mut::<3, 1>(0, j).copy_from(&v);
+            k = model.parent[j];
+        }
+    })?;
     Ok(&data.com_jacobian)
 }
 

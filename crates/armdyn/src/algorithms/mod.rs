@@ -5,6 +5,7 @@ pub mod all_terms;
 pub mod centroidal;
 pub mod cholesky;
 pub mod coriolis;
+pub(crate) mod coupled;
 pub mod crba;
 mod crba_chain;
 pub mod derivatives;

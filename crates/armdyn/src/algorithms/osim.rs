@@ -110,7 +110,7 @@ pub struct OperationalSpace {
 impl OperationalSpace {
     /// Allocates the workspace of `task` for `model`.
     pub fn new(model: &Model, task: Task) -> Self {
-        let (n, m) = (model.nv(), task.dim());
+        let (n, m) = (model.nv_full(), task.dim());
         Self {
             task,
             damping: 0.0,
@@ -232,6 +232,7 @@ pub fn osim_inertia_inverse<'w>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
+    model.require_uncoupled("osim_inertia_inverse")?;
     model.check_state(q, &[])?;
     frame.check(model)?;
     osim.check(model)?;
@@ -247,7 +248,7 @@ fn inverse_inertia(
     osim: &mut OperationalSpace,
     q: &[f64],
 ) -> Result<(), AlgorithmError> {
-    let (n, m) = (model.nv(), osim.task.dim());
+    let (n, m) = (model.nv_full(), osim.task.dim());
     // M and its factor: allocated by the first call (or Data::reserve_all), not after
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
@@ -311,6 +312,7 @@ pub fn osim_inertia<'w>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
+    model.require_uncoupled("osim_inertia")?;
     osim_inertia_inverse(model, data, osim, q, frame, rf)?;
     invert(model, osim, frame)?;
     Ok(&osim.lambda)
@@ -319,7 +321,7 @@ pub fn osim_inertia<'w>(
 /// σ_min of the task Jacobian, then Λ from Λ⁻¹ (refused, or damped).
 fn invert(model: &Model, osim: &mut OperationalSpace, frame: &TaskFrame) -> Result<(), AlgorithmError> {
     let m = osim.task.dim();
-    osim.sigma_min = sigma_min(osim, model.nv());
+    osim.sigma_min = sigma_min(osim, model.nv_full());
     let delta2 = osim.damping * osim.damping;
     let refuse = |osim: &OperationalSpace| AlgorithmError::SingularTask {
         frame: frame.name(model).to_string(),
@@ -437,6 +439,7 @@ pub fn operational_space<'w>(
     frame: &TaskFrame,
     rf: ReferenceFrame,
 ) -> Result<&'w OperationalSpace, AlgorithmError> {
+    model.require_uncoupled("operational_space")?;
     model.check_state(q, &[("qd", qd)])?;
     frame.check(model)?;
     osim.check(model)?;
@@ -445,7 +448,7 @@ pub fn operational_space<'w>(
     osim.bias_acceleration = motion.classical_acceleration(rf);
     inverse_inertia(model, data, osim, q)?;
     invert(model, osim, frame)?;
-    let (n, m) = (model.nv(), osim.task.dim());
+    let (n, m) = (model.nv_full(), osim.task.dim());
     // Z = Y Λ, then J̄ = L⁻¹ Z, all m columns at once (root up)
     for (z, y) in osim.z.iter_mut().zip(&osim.y).take(n) {
         *z = std::array::from_fn(

@@ -27,6 +27,7 @@ pub fn gravity_compensation(
     tau: &mut [f64],
     forces: &mut [[f64; 6]],
 ) -> Result<(), AlgorithmError> {
+    model.require_uncoupled("gravity_compensation")?;
     model.check_state(q, &[])?;
     for (arg, len) in [("tau", tau.len()), ("forces", forces.len())] {
         model.check_len(arg, len)?;
@@ -39,7 +40,7 @@ pub fn gravity_compensation(
     forces.fill([0.0; 6]);
     world_pass(model, data, q);
     let g = model.gravity();
-    for i in (0..model.nv()).rev() {
+    for i in (0..model.nv_full()).rev() {
         let c = data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i]);
         let f = -comp[i].mass * g;
         let n = c.cross(&f);
@@ -64,6 +65,7 @@ pub fn gravity_compensation(
 /// # Errors
 /// `q` of the wrong length or not finite.
 pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64, AlgorithmError> {
+    model.require_uncoupled("gravity_compensation_energy")?;
     model.check_state(q, &[])?;
     let comp = &model.passive.gravcomp;
     if comp.is_empty() {
@@ -71,7 +73,7 @@ pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) ->
     }
     world_pass(model, data, q);
     let g = model.gravity();
-    Ok((0..model.nv())
+    Ok((0..model.nv_full())
         .map(|i| comp[i].mass * g.dot(&data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i])))
         .sum())
 }

@@ -79,7 +79,7 @@ impl Regressor {
     /// Allocates Y for `model` (nv × 10 per joint: 10·nv on a one-axis model).
     pub fn new(model: &Model) -> Self {
         let cols = BODY_PARAMETERS * model.joints().len();
-        Self { y: DMatrix::zeros(model.nv(), cols), forces: [Force::zero(); BODY_PARAMETERS] }
+        Self { y: DMatrix::zeros(model.nv_full(), cols), forces: [Force::zero(); BODY_PARAMETERS] }
     }
 }
 
@@ -121,8 +121,9 @@ pub fn joint_torque_regressor<'r>(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<&'r DMatrix<f64>, AlgorithmError> {
+    model.require_uncoupled("joint_torque_regressor")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    let (n, bodies) = (model.nv(), model.joints().len());
+    let (n, bodies) = (model.nv_full(), model.joints().len());
     if regressor.y.nrows() != n {
         return Err(AlgorithmError::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });
     }

@@ -9,6 +9,7 @@ use crate::model::{Friction, Model};
 use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 
+use super::coupled::{self, Out};
 use super::topology::{angles, dispatch, gathered, parent_value, placement, send_up, velocity, Topology};
 use nalgebra::DVector;
 
@@ -51,11 +52,10 @@ pub fn rnea<'d, S: Real>(
     friction: Friction,
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    rnea_unchecked(model, data, q, qd, qdd);
-    if friction != Friction::None {
-        friction_unchecked(model, data, qd, friction);
-        data.tau += &data.friction_torque;
-    }
+    coupled::run(model, data, q, [qd, qdd], with_friction(friction), |data, q, [qd, qdd]| {
+        rnea_unchecked(model, data, q, qd, qdd);
+        add_friction(model, data, qd, friction);
+    })?;
     Ok(&data.tau)
 }
 
@@ -99,7 +99,7 @@ fn rnea_forward_pass<S: Real, T: Topology>(
     let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     let (mut v_last, mut a_last) = (Motion::zero(), a0);
     angles::<S, T>(model, data, q);
-    for i in 0..model.nv() {
+    for i in 0..model.nv_full() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
         let x = placement::<S, T>(model, data, q, i);
@@ -135,7 +135,7 @@ fn rnea_forward_pass<S: Real, T: Topology>(
 fn rnea_backward_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, qdd: Option<&[S]>) {
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
     let mut carried = Force::zero();
-    for i in (0..model.nv()).rev() {
+    for i in (0..model.nv_full()).rev() {
         let f = gathered::<T, _>(data.f[i], carried);
         data.f[i] = f;
         // τ_i = S_iᵀ f_i + armature_i q̈_i
@@ -171,12 +171,30 @@ pub fn rnea_with_forces<'d, S: Real>(
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
-    dispatch!(model, rnea_forces_impl::<S>(model, data, q, qd, qdd, fext));
+    coupled::run(model, data, q, [qd, qdd], with_friction(friction), |data, q, [qd, qdd]| {
+        dispatch!(model, rnea_forces_impl::<S>(model, data, q, qd, qdd, fext));
+        add_friction(model, data, qd, friction);
+    })?;
+    Ok(&data.tau)
+}
+
+/// The results of an inverse dynamics with `friction` (τ, and τ_f when there is friction).
+#[inline]
+fn with_friction(friction: Friction) -> &'static [Out] {
+    if friction == Friction::None {
+        &[Out::Tau]
+    } else {
+        &[Out::Tau, Out::Friction]
+    }
+}
+
+/// `τ += τ_f(q̇)` unless `friction` is [`Friction::None`].
+#[inline]
+fn add_friction<S: Real>(model: &Model, data: &mut Data<S>, qd: &[S], friction: Friction) {
     if friction != Friction::None {
         friction_unchecked(model, data, qd, friction);
         data.tau += &data.friction_torque;
     }
-    Ok(&data.tau)
 }
 
 /// [`rnea_with_forces`]'s passes: RNEA's forward pass, the external forces taken off the body
@@ -195,6 +213,18 @@ fn rnea_forces_impl<S: Real, T: Topology>(
         data.f[b] = data.f[b] - external_force(model, b, f);
     }
     rnea_backward_pass::<S, T>(model, data, Some(qdd));
+}
+
+/// [`rnea_with_forces`] without friction and without the entry checks.
+pub(crate) fn rnea_with_forces_unchecked<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    fext: &[Force<S>],
+) {
+    dispatch!(model, rnea_forces_impl::<S>(model, data, q, qd, qdd, fext));
 }
 
 /// An external force given in joint frame of dof `b`'s joint, in dof b's internal frame.
@@ -236,7 +266,7 @@ pub fn bias<'d, S: Real>(
     qd: &[S],
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
-    bias_unchecked(model, data, q, qd);
+    coupled::run(model, data, q, [qd], &[Out::Bias], |data, q, [qd]| bias_unchecked(model, data, q, qd))?;
     Ok(&data.bias)
 }
 
@@ -267,7 +297,9 @@ pub fn friction_torque<'d, S: Real>(
     friction: Friction,
 ) -> Result<&'d DVector<S>, AlgorithmError> {
     model.check_vectors(&[("qd", qd)])?;
-    friction_unchecked(model, data, qd, friction);
+    coupled::run(model, data, &[], [qd], &[Out::Friction], |data, _, [qd]| {
+        friction_unchecked(model, data, qd, friction)
+    })?;
     Ok(&data.friction_torque)
 }
 
@@ -332,11 +364,11 @@ mod tests {
             for friction in [Friction::None, Friction::Viscous, Friction::Full] {
                 let law = FrictionCoefficients::new(model);
                 for trial in 0..20 {
-                    let qd: Vec<f64> = (0..model.nv())
+                    let qd: Vec<f64> = (0..model.nv_full())
                         .map(|k| if (k + trial) % 3 == 0 { 0.0 } else { rng.uniform(-3.0, 3.0) })
                         .collect();
                     let (b, pos, neg) = law.arrays();
-                    let fast: Vec<f64> = (0..model.nv())
+                    let fast: Vec<f64> = (0..model.nv_full())
                         .map(|k| match friction {
                             Friction::None => 0.0,
                             Friction::Viscous => b[k] * qd[k],

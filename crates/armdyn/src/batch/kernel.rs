@@ -76,7 +76,7 @@ pub trait Kernel: Sync {
         if self.input_names()[a] == "q" {
             model.nq()
         } else {
-            model.nv()
+            model.nv_full()
         }
     }
     /// Evaluates one state (f64, duals) or L states ([`Lanes<L>`]): its [`Kernel::width`]
@@ -247,7 +247,7 @@ kernels! {
     AllTerms ["q", "qd"] width(m) 2 * m.nv() * m.nv() + 2 * m.nv() + 2, quantity "M";
     |k, model, data, x, out| {
         all_terms(model, data, x[0], x[1])?;
-        let n = model.nv();
+        let n = model.nv_full();
         let (m, rest) = out.split_at_mut(n * n);
         let (c, rest) = rest.split_at_mut(n * n);
         let (g, rest) = rest.split_at_mut(n);
@@ -260,7 +260,7 @@ kernels! {
         Ok(None)
     };
     @check |model, row| {
-        let t = AllTerms::split(row, model.nv());
+        let t = AllTerms::split(row, model.nv_full());
         check_finite("M", t.mass_matrix)?;
         check_finite("C", t.coriolis)?;
         check_finite("g", t.gravity_torque)?;
@@ -341,7 +341,7 @@ const MAX_SPARE: usize = 4;
 
 /// A spare `T` (a `Data<S>`) for nv, or a new one.
 fn take_data<S: Real + 'static>(model: &Model) -> Data<S> {
-    let nv = model.nv();
+    let nv = model.nv_full();
     let spare = SPARE.with_borrow_mut(|v| {
         let k = v.iter().position(|(n, d)| *n == nv && d.is::<Data<S>>())?;
         v.swap_remove(k).1.downcast::<Data<S>>().ok()
@@ -395,6 +395,7 @@ struct Shape {
 }
 
 fn shape<K: Kernel>(model: &Model, kernel: &K, inputs: &[&[f64]], out: &[f64]) -> Result<Shape> {
+    model.require_uncoupled("the batch kernels")?;
     let width = kernel.width(model);
     let names = kernel.input_names();
     if inputs.len() != K::INPUTS || K::INPUTS > MAX_INPUTS {

@@ -125,18 +125,18 @@ frame_kernel!(
 );
 frame_kernel!(
     /// The frame's Jacobian J: input q; output 6 × nv, row-major, rows linear first.
-    FrameJacobian, "J", ["q"], |model| 6 * model.nv(), |model, data, x, frame, rf, out| {
+    FrameJacobian, "J", ["q"], |model| 6 * model.nv_full(), |model, data, x, frame, rf, out| {
         check(model, frame, x)?;
-        let n = model.nv();
+        let n = model.nv_full();
         out.fill(S::zero());
         frame_passes(model, data, (x[0], None, None), frame, rf, |k, j, _| put_row_major(out, n, k, &j));
     }
 );
 frame_kernel!(
     /// The frame's J̇ ([`crate::frame_jacobian_time_variation`]): inputs q, q̇; output 6 × nv.
-    FrameJacobianDot, "dJ/dt", ["q", "qd"], |model| 6 * model.nv(), |model, data, x, frame, rf, out| {
+    FrameJacobianDot, "dJ/dt", ["q", "qd"], |model| 6 * model.nv_full(), |model, data, x, frame, rf, out| {
         check(model, frame, x)?;
-        let n = model.nv();
+        let n = model.nv_full();
         out.fill(S::zero());
         let qd = Some(x[1]);
         frame_passes(model, data, (x[0], qd, None), frame, rf, |k, _, jd| put_row_major(out, n, k, &jd));
@@ -145,10 +145,10 @@ frame_kernel!(
 frame_kernel!(
     /// The frame's kinematic Hessian ([`crate::kinematic_hessian`]): input q; output 6 nv², entry
     /// `(i nv + j) nv + k` = `∂J_ij/∂q_k` (rows i linear first).
-    FrameKinematicHessian, "the kinematic Hessian", ["q"], |model| 6 * model.nv() * model.nv(),
+    FrameKinematicHessian, "the kinematic Hessian", ["q"], |model| 6 * model.nv_full() * model.nv_full(),
     |model, data, x, frame, rf, out| {
         check(model, frame, x)?;
-        let n = model.nv();
+        let n = model.nv_full();
         out.fill(S::zero());
         hessian_columns(model, data, x[0], frame, rf, |k, j, column| {
             let a = column.to_array();

@@ -9,6 +9,7 @@
 //! | name | joints | description |
 //! |---|---|---|
 //! | `panda` | 7 | Franka Emika Panda, fingers fixed (as locking them at 0) |
+//! | `panda_with_hand` | 7 + 1 | the Panda with its two fingers, `panda_finger_joint2` coupled to `panda_finger_joint1` (URDF `<mimic>`: nv = 8) |
 //! | `ur5`, `ur10` | 6 | Universal Robots UR5 and UR10 |
 //! | `kinova` | 6 | Kinova Jaco j2s6s200 (three continuous joints) |
 //! | `xarm7` | 7 | UFactory xArm7 |
@@ -66,6 +67,12 @@ pub const ROBOTS: &[Robot] = &[
         "panda_fixed_fingers.urdf",
         "panda_hand_tcp",
         "Franka Emika Panda, 7 joints, fingers fixed"
+    ),
+    robot!(
+        "panda_with_hand",
+        "panda.urdf",
+        "panda_hand_tcp",
+        "Franka Emika Panda with its hand, 7 joints and the fingers (finger 2 mimics finger 1)"
     ),
     robot!("ur5", "ur5_robot.urdf", "tool0", "Universal Robots UR5, 6 joints"),
     robot!("ur10", "ur10_robot.urdf", "tool0", "Universal Robots UR10, 6 joints"),

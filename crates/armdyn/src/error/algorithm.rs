@@ -74,6 +74,23 @@ pub enum AlgorithmError {
         /// Its kind.
         kind: &'static str,
     },
+    /// A function that does not take coupled joints yet (see [`crate::model::Coupling`]) was given
+    /// a model with some.
+    #[error(
+        "{module} does not take coupled joints: joint '{}' follows '{}' in this model \
+         (load it with its mimic joints as independent joints: `--mimic ignore`, \
+         `LoadOptions::mimic`)",
+        one_line(joint),
+        one_line(follows)
+    )]
+    Coupled {
+        /// The module or function.
+        module: &'static str,
+        /// The first coupled joint.
+        joint: String,
+        /// The joint it follows.
+        follows: String,
+    },
     /// An input entry is NaN or infinite.
     #[error("{arg}[{index}] is {value} (joint '{}'): inputs must be finite", one_line(joint))]
     NonFinite {

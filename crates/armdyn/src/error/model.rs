@@ -317,6 +317,18 @@ pub enum ModelError {
     /// Only fixed joints.
     #[error("the description has no moving joints")]
     NoMovingJoints,
+    /// A coupled joint (URDF `<mimic>`, MJCF joint equality) that cannot be one: it follows a
+    /// joint that does not exist or does not move, or a joint of several degrees of freedom, is
+    /// coupled twice, closes a cycle of couplings, or has a multiplier or offset that is not finite.
+    #[error("joint '{}' coupled to joint '{}': {problem}", echo(joint), echo(follows))]
+    Coupling {
+        /// The coupled (mimic) joint.
+        joint: String,
+        /// The joint it follows.
+        follows: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// Gravity not finite or past [`crate::model::MAX_GRAVITY`].
     #[error("gravity {gravity:?} {}", match problem {
         VectorProblem::TooLarge { limit } => format!("exceeds the limit {limit:e} m/s² per component"),
@@ -405,7 +417,8 @@ impl ModelError {
             | LimitTooLarge { joint, .. }
             | DhNotFinite { joint, .. }
             | DhNegative { joint, .. }
-            | DhCoulombSigns { joint, .. } => Some(joint),
+            | DhCoulombSigns { joint, .. }
+            | Coupling { joint, .. } => Some(joint),
             TwoParents { second, .. } => Some(second),
             Disconnected { via, .. } => via.as_deref(),
             ControlCharacter { kind: NameKind::Joint, name, .. }

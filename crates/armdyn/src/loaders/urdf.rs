@@ -36,9 +36,12 @@
 //! description on a free-flyer root, as Pinocchio's `buildModelFromUrdf(file,
 //! JointModelFreeFlyer())`.
 //!
-//! **`<mimic>`:** armdyn has no coupled joints. A mimic joint is loaded as an independent joint
-//! and the model carries a warning ([`Model::warnings`]) naming it; `<mimic>` on a fixed joint has
-//! no effect and is reported in one warning. This is what Pinocchio's `buildModelFromUrdf` does.
+//! **`<mimic joint multiplier offset>`:** the joint is coupled to the joint it names, q = multiplier
+//! · q_joint + offset (defaults 1 and 0), exactly ([`ModelBuilder::couple`], [`Model::couplings`]):
+//! the model's coordinates are the independent joints', as Pinocchio's `buildModelFromUrdf(file,
+//! mimic=True)`. [`LoadOptions::mimic`] = [`Mimic::Ignore`] loads it as an independent joint with a
+//! warning naming it ([`Model::warnings`]; Pinocchio's default). `<mimic>` on a fixed joint has no
+//! effect and is reported in one warning.
 //!
 //! Fixed joints are merged by [`ModelBuilder`]: the root link and everything fixed to it form the
 //! fixed base; joint order is depth-first from the root, children in document order.
@@ -96,11 +99,37 @@ pub struct LoadOptions {
     /// error. (A link that breaks it alone but is merged into a physical body, or fixed to the
     /// world, is always a warning: the dynamics never sees its inertia alone.)
     pub allow_triangle_violation: bool,
+    /// What a `<mimic>` joint becomes: coupled to the joint it names (the default, as the robot
+    /// is built and as Pinocchio's `buildModelFromUrdf(file, mimic=True)`), or an independent
+    /// joint with a warning.
+    pub mimic: Mimic,
+}
+
+/// What [`LoadOptions::mimic`] makes of a URDF `<mimic>` joint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mimic {
+    /// q_j = multiplier · q_i + offset, exactly ([`ModelBuilder::couple`]): the model's
+    /// coordinates are the independent joints'.
+    #[default]
+    Couple,
+    /// An independent joint, with a warning naming it (Pinocchio's default `mimic=False`).
+    Ignore,
+}
+
+impl std::str::FromStr for Mimic {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "couple" => Ok(Mimic::Couple),
+            "ignore" => Ok(Mimic::Ignore),
+            _ => Err(format!("unknown mimic mode '{s}': give couple or ignore")),
+        }
+    }
 }
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        Self { root: JointKind::Fixed, allow_triangle_violation: false }
+        Self { root: JointKind::Fixed, allow_triangle_violation: false, mimic: Mimic::Couple }
     }
 }
 
@@ -132,7 +161,7 @@ fn parse(text: &str, source: &str, directory: Option<&Path>, options: &LoadOptio
     })?;
     let index = LineIndex::new(text);
     let mut p = Parser { file: source, doc: &doc, index, lines: SourceMap::default(), directory };
-    let mut builder = p.read()?;
+    let mut builder = p.read(options.mimic)?;
     builder.root_joint(options.root).allow_triangle_violation(options.allow_triangle_violation);
     let robot_line = p.line(doc.root_element());
     builder.build().map_err(|e| p.lines.locate(e, source, robot_line))
@@ -171,7 +200,7 @@ impl<'a, 'input> Parser<'a, 'input> {
         self.err(node, ParseCause::Element { element: element.clone(), problem })
     }
 
-    fn read(&mut self) -> Result<ModelBuilder> {
+    fn read(&mut self, mimic: Mimic) -> Result<ModelBuilder> {
         let robot = self.doc.root_element();
         if robot.tag_name().name() != "robot" {
             return Err(self.err(robot, ParseCause::RootElement { found: robot.tag_name().name().into() }));
@@ -211,14 +240,23 @@ impl<'a, 'input> Parser<'a, 'input> {
             if let Some(m) = child(node, "mimic") {
                 if joint.kind == JointKind::Fixed {
                     fixed_mimic.push(joint.name.clone());
-                } else {
+                } else if mimic == Mimic::Ignore {
                     b.warn(format!(
-                        "joint '{}' (line {}): <mimic joint=\"{}\"> ignored: armdyn has no coupled joints, \
-                         so it is loaded as an independent joint",
+                        "joint '{}' (line {}): <mimic joint=\"{}\"> ignored (mimic joints ignored): \
+                         it is loaded as an independent joint",
                         joint.name,
                         self.line(m),
                         m.attribute("joint").unwrap_or("?")
                     ));
+                } else {
+                    let ctx = Element::Joint(joint.name.clone());
+                    let follows = m.attribute("joint").filter(|n| !n.trim().is_empty()).ok_or_else(|| {
+                        let tag = "mimic".to_string();
+                        self.bad(m, &ctx, ElementProblem::MissingAttribute { tag, attr: "joint" })
+                    })?;
+                    let multiplier = self.optional_number(m, "multiplier", &ctx)?.unwrap_or(1.0);
+                    let offset = self.optional_number(m, "offset", &ctx)?.unwrap_or(0.0);
+                    b.couple(&joint.name, follows, multiplier, offset);
                 }
             }
             self.lines.joint_into.insert(joint.child.clone(), joint.name.clone());

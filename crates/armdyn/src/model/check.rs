@@ -75,10 +75,10 @@ impl Model {
         if self.one_axis {
             return self.check_vector(arg, q);
         }
-        if q.len() != self.nq {
+        if q.len() != self.nq() {
             return Err(AlgorithmError::ConfigurationDimension {
                 arg,
-                expected: self.nq,
+                expected: self.nq(),
                 nv: self.nv(),
                 got: q.len(),
             });

@@ -22,7 +22,7 @@ impl Model {
     /// The neutral configuration (Pinocchio `neutral`): every one-axis joint at 0, every
     /// quaternion the identity (0, 0, 0, 1), every planar joint at (0, 0, 1, 0). Allocates.
     pub fn neutral(&self) -> Vec<f64> {
-        let mut q = vec![0.0; self.nq];
+        let mut q = vec![0.0; self.nq()];
         for j in &self.joints {
             kind::neutral(j.kind, &mut q[j.idx_q..j.idx_q + j.kind.nq()]);
         }
@@ -40,7 +40,7 @@ impl Model {
     /// `q` (length nq, unit quaternions), `v` (length nv) or `out` (length nq) wrong, or not finite.
     pub fn integrate(&self, q: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), AlgorithmError> {
         self.check_state(q, &[("v", v)])?;
-        self.check_out("out", out.len(), self.nq)?;
+        self.check_out("out", out.len(), self.nq())?;
         self.integrate_unchecked(q, v, out);
         Ok(())
     }
@@ -92,7 +92,7 @@ impl Model {
             });
         }
         v.iter_mut().for_each(|x| *x *= u);
-        self.check_out("out", out.len(), self.nq)?;
+        self.check_out("out", out.len(), self.nq())?;
         self.integrate_unchecked(q0, &v, out);
         Ok(())
     }
@@ -103,7 +103,7 @@ impl Model {
     /// # Errors
     /// `q` of length other than nq, not finite, or with a zero quaternion.
     pub fn normalize(&self, q: &mut [f64]) -> Result<(), AlgorithmError> {
-        if q.len() != self.nq {
+        if q.len() != self.nq() {
             return Err(self.configuration_length("q", q.len()));
         }
         self.check_finite("q", q, &self.q_joint)?;
@@ -153,15 +153,15 @@ impl Model {
     /// The error of a configuration-sized argument of the wrong length.
     pub(crate) fn configuration_length(&self, arg: &'static str, got: usize) -> AlgorithmError {
         if self.one_axis {
-            AlgorithmError::Dimension { arg, expected: self.nq, got }
+            AlgorithmError::Dimension { arg, expected: self.nq(), got }
         } else {
-            AlgorithmError::ConfigurationDimension { arg, expected: self.nq, nv: self.nv(), got }
+            AlgorithmError::ConfigurationDimension { arg, expected: self.nq(), nv: self.nv(), got }
         }
     }
 
     /// An output buffer of length `expected`.
     fn check_out(&self, arg: &'static str, got: usize, expected: usize) -> Result<(), AlgorithmError> {
-        match (got == expected, expected == self.nq && expected != self.nv()) {
+        match (got == expected, expected == self.nq() && expected != self.nv()) {
             (true, _) => Ok(()),
             (false, true) => Err(self.configuration_length(arg, got)),
             (false, false) => Err(AlgorithmError::Dimension { arg, expected, got }),

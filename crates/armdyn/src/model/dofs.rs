@@ -66,6 +66,7 @@ pub(super) fn finish(
     frames: Vec<Frame>,
     gravity: Option<Vec3>,
     base_link: String,
+    (couplings, is_fixed): (&[(String, String, f64, f64)], &dyn Fn(&str) -> bool),
 ) -> Result<Model> {
     let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
     check_gravity(&gravity)?;
@@ -151,6 +152,9 @@ pub(super) fn finish(
     let dh_chain = chain && dh.iter().skip(1).all(Option::is_some);
     let revolute_only = one_axis && joints.iter().all(|j| j.kind != JointKind::Prismatic);
     let roles = dofs.iter().map(|d| d.role).collect();
+    let joint_q_full = joints.iter().map(|j| j.idx_q).collect();
+    let joint_v_full = joints.iter().map(|j| j.idx_v).collect();
+    let reduction = super::coupling::resolve(&mut joints, couplings, is_fixed)?.map(Box::new);
     let mut model = Model {
         name,
         frames,
@@ -178,6 +182,9 @@ pub(super) fn finish(
         revolute_only,
         passive: Default::default(),
         actuation: Default::default(),
+        reduction,
+        joint_q_full,
+        joint_v_full,
     };
     model.warnings = singular_joint_warnings(&model);
     Ok(model)
@@ -186,7 +193,7 @@ pub(super) fn finish(
 /// Warns about joints whose subtree has no inertia along the joint's axis at q = 0 (the diagonal
 /// entry of M vanishes there, so M is singular and forward dynamics will fail).
 pub(super) fn singular_joint_warnings(model: &Model) -> Vec<String> {
-    let n = model.nv();
+    let n = model.nv_full();
     let mut i_c = model.inertia.clone();
     for i in (0..n).rev() {
         if let Some(p) = model.parent[i] {

@@ -26,6 +26,7 @@ mod actuator;
 mod build;
 mod check;
 mod configuration;
+mod coupling;
 mod dofs;
 mod friction;
 mod passive;
@@ -36,6 +37,8 @@ use build::check_coefficient;
 pub(crate) use build::check_inertial_allowing;
 pub use build::*;
 pub use configuration::IntegrateArgument;
+pub use coupling::Coupling;
+pub(crate) use coupling::Reduction;
 use dofs::singular_joint_warnings;
 pub use friction::Friction;
 pub(crate) use friction::{full_friction, FrictionCoefficients};
@@ -273,17 +276,25 @@ pub struct Model {
     pub(crate) passive: passive::Passive,
     /// Actuators and keyframes (`actuator`).
     pub(crate) actuation: actuator::Actuation,
+    /// The coupled joints (`coupling`): `None` without.
+    pub(crate) reduction: Option<Box<Reduction>>,
+    /// Where each joint's coordinates and rates start in the full tree's q and q̇.
+    pub(crate) joint_q_full: Vec<usize>,
+    pub(crate) joint_v_full: Vec<usize>,
 }
 
 impl Model {
-    /// Number of degrees of freedom: the length of q̇, q̈, τ and the size of M.
+    /// Number of degrees of freedom: the length of q̇, q̈, τ and the size of M (a coupled joint
+    /// has none of its own, see [`Model::couplings`] and [`Model::nv_full`]).
+    #[inline]
     pub fn nv(&self) -> usize {
-        self.jm.len()
+        self.reduction.as_deref().map_or(self.jm.len(), |r| r.nv)
     }
     /// Number of configuration coordinates: the length of q (nv, plus one per spherical or
     /// planar joint and per free-flyer, whose quaternion has four numbers for three rotations).
+    #[inline]
     pub fn nq(&self) -> usize {
-        self.nq
+        self.reduction.as_deref().map_or(self.nq, |r| r.nq)
     }
     /// Whether every joint has one axis and one coordinate (revolute, continuous, prismatic), so
     /// that nq = nv and velocity index k is joint k.
@@ -461,8 +472,7 @@ impl Model {
     /// The dof that carries joint `j`'s body (its last degree of freedom).
     #[inline]
     pub(crate) fn body_dof(&self, j: usize) -> usize {
-        let joint = &self.joints[j];
-        joint.idx_v + joint.kind.nv() - 1
+        self.joint_v_full[j] + self.joints[j].kind.nv() - 1
     }
     /// Whether any joint has viscous or Coulomb friction.
     pub fn has_friction(&self) -> bool {

@@ -75,6 +75,7 @@ pub fn aba_derivatives<'w>(
     tau: &[f64],
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
+    model.require_uncoupled("aba_derivatives")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, None)
 }
@@ -105,6 +106,7 @@ pub fn aba_derivatives_with_forces<'w>(
     fext: &[Force],
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
+    model.require_uncoupled("aba_derivatives_with_forces")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     check_forces(model, fext)?;
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, Some(fext))
@@ -124,7 +126,7 @@ fn aba_derivatives_unchecked<'w>(
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
-    derivatives.reserve_forward(model.nv())?;
+    derivatives.reserve_forward(model.nv_full())?;
     let d = derivatives;
     // the passes at q̈ = 0: the bias C q̇ + g (− Σ Jᵀ f_ext) in data.tau, M
     friction_unchecked(model, data, qd, friction);
@@ -147,7 +149,7 @@ fn dense_tail(
     tau: &[f64],
     friction: Friction,
 ) -> Result<(), AlgorithmError> {
-    let n = model.nv();
+    let n = model.nv_full();
     // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
     factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
         AlgorithmError::SingularMassMatrix {
@@ -191,7 +193,7 @@ fn sparse_tail(
     tau: &[f64],
     friction: Friction,
 ) -> Result<(), AlgorithmError> {
-    let n = model.nv();
+    let n = model.nv_full();
     // M = Lᵀ L;  q̈ = M⁻¹ (τ − τ_f − bias)
     ltl_factor(model, data)?;
     let mut qdd = std::mem::take(&mut data.qdd);

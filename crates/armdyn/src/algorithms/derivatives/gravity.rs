@@ -55,8 +55,9 @@ pub fn gravity_derivatives<'w>(
     derivatives: &'w mut Derivatives,
     q: &[f64],
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
+    model.require_uncoupled("gravity_derivatives")?;
     model.check_state(q, &[])?;
-    reserve_square(&mut derivatives.dg_dq, model.nv(), "∂g/∂q")?;
+    reserve_square(&mut derivatives.dg_dq, model.nv_full(), "∂g/∂q")?;
     gravity_derivatives_unchecked(model, data, derivatives, q);
     Ok(&derivatives.dg_dq)
 }
@@ -75,7 +76,7 @@ pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, d: &
 /// an ancestor of i or i's own joint", see [`turns`]).
 #[inline(always)]
 fn gravity_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut Derivatives, q: &[f64]) {
-    let n = model.nv();
+    let n = model.nv_full();
     let g = model.gravity();
     angles::<f64, T>(model, data, q);
     for i in 0..n {

@@ -110,7 +110,7 @@ pub struct Derivatives {
 impl Derivatives {
     /// Allocates the per-joint scratch for `model` (the nv × nv results follow on first use).
     pub fn new(model: &Model) -> Self {
-        let n = model.nv();
+        let n = model.nv_full();
         let m = || DMatrix::zeros(0, 0);
         Self {
             dtau_dq: m(),

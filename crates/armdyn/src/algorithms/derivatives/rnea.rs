@@ -86,6 +86,7 @@ pub fn rnea_derivatives<'w>(
     qdd: &[f64],
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.require_uncoupled("rnea_derivatives")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), None, friction)
 }
@@ -130,6 +131,7 @@ pub fn rnea_derivatives_with_forces<'w>(
     fext: &[Force],
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.require_uncoupled("rnea_derivatives_with_forces")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), Some(fext), friction)
@@ -145,7 +147,7 @@ fn inverse_dynamics_derivatives<'w>(
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     data.reserve_mass_matrix()?;
-    derivatives.reserve_inverse(model.nv())?;
+    derivatives.reserve_inverse(model.nv_full())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, fext);
     add_viscous(model, &mut derivatives.dtau_dqd, friction);
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
@@ -171,9 +173,10 @@ pub fn coriolis_derivatives<'w>(
     q: &[f64],
     qd: &[f64],
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    model.require_uncoupled("coriolis_derivatives")?;
     model.check_state(q, &[("qd", qd)])?;
     data.reserve_mass_matrix()?;
-    derivatives.reserve_inverse(model.nv())?;
+    derivatives.reserve_inverse(model.nv_full())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false, None);
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
@@ -183,7 +186,7 @@ pub fn coriolis_derivatives<'w>(
 pub(crate) fn add_viscous(model: &Model, dtau_dqd: &mut DMatrix<f64>, friction: Friction) {
     if friction != Friction::None {
         let joints = model.joints();
-        for k in 0..model.nv() {
+        for k in 0..model.nv_full() {
             dtau_dqd[(k, k)] += joints[model.dof_joint[k]].damping;
         }
     }
@@ -293,7 +296,7 @@ fn passes_impl<T: Topology>(
     gravity: bool,
     fext: Option<&[Force]>,
 ) {
-    let n = model.nv();
+    let n = model.nv_full();
     let a0 = Motion::new(Vec3::zeros(), if gravity { -model.gravity() } else { Vec3::zeros() });
     angles::<f64, T>(model, data, q);
     let mut i = 0;
@@ -394,7 +397,7 @@ pub(crate) fn add_acceleration(model: &Model, data: &mut Data, d: &mut Derivativ
 
 #[inline(always)]
 fn add_acceleration_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut Derivatives, qdd: &[f64]) {
-    let n = model.nv();
+    let n = model.nv_full();
     // (the passes' v, a and F are not needed any more: they hold Δa, Δα and ΔF here)
     let mut i = 0;
     while i < n {
@@ -431,7 +434,7 @@ fn add_acceleration_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut De
 /// `data.mass_matrix`: `M_ik = U_i·S_k` (k ⪯ i), `S_i·U_k` (k ≻ i), 0 across branches, plus
 /// the armature on the diagonal.
 pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data, d: &Derivatives) {
-    let n = model.nv();
+    let n = model.nv_full();
     let m = &mut data.mass_matrix;
     for k in 0..n {
         let (s_k, u_k) = (data.o_s[k], d.u[k]);
@@ -462,7 +465,7 @@ pub(crate) fn fill_derivatives(model: &Model, data: &Data, d: &mut Derivatives) 
 
 #[inline(always)]
 fn fill_derivatives_impl<T: Topology>(model: &Model, data: &Data, d: &mut Derivatives) {
-    let n = model.nv();
+    let n = model.nv_full();
     let (dq, dv) = (d.dtau_dq.as_mut_slice(), d.dtau_dqd.as_mut_slice());
     for k in 0..n {
         let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);

@@ -1,0 +1,288 @@
+//! Coupled joints in the algorithms: every algorithm sweeps the full tree (each coupled joint a
+//! dof of its own), with its inputs mapped from the reduced coordinates and its results
+//! projected back (see `model::coupling`):
+//!
+//! ```text
+//! q_full = G q + c,  q̇_full = G q̇,  q̈_full = G q̈
+//! τ = Gᵀ τ_full,  g = Gᵀ g_full,  bias = Gᵀ bias_full,  M = Gᵀ M_full G,  C = Gᵀ C_full G,  J = J_full G
+//! q̈ = M⁻¹ (τ − bias − τ_f)   (the reduced M, factorised densely: L D Lᵀ)
+//! ```
+//!
+//! (C = Gᵀ C_full G keeps the Christoffel form because G is constant: the Christoffel symbols of
+//! Gᵀ M_full(Gq + c) G are Gᵀ Γ_full G G.) [`run`] is the one entry of every algorithm that takes
+//! coupled joints: without coupled joints it calls the algorithm's body on its inputs, unchanged.
+//! Pinocchio 4.1 does the same inside its recursions (`JointModelMimic`), for rnea, crba,
+//! nonLinearEffects and computeGeneralizedGravity; its aba and derivatives refuse mimic joints.
+
+use crate::data::{reserve_square, Data};
+use crate::error::AlgorithmError;
+use crate::model::{Model, Reduction};
+use crate::scalar::Real;
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX};
+
+/// The full tree's inputs and results, beside the reduced ones of [`Data`] (allocated by
+/// `Data::new` for a model with coupled joints).
+#[derive(Clone, Debug)]
+pub(crate) struct FullTree<S: Real> {
+    q: Vec<S>,
+    vectors: [Vec<S>; 3],
+    tau: DVector<S>,
+    qdd: DVector<S>,
+    gravity_torque: DVector<S>,
+    bias: DVector<S>,
+    friction_torque: DVector<S>,
+    mass_matrix: DMatrix<S>,
+    coriolis: DMatrix<S>,
+    jacobian: Matrix6xX<S>,
+    com_jacobian: Matrix3xX<S>,
+    /// The reduced M's factor L D Lᵀ (`coupled::factor`).
+    chol: DMatrix<S>,
+}
+
+impl<S: Real> FullTree<S> {
+    pub(crate) fn new(model: &Model) -> Self {
+        let (nq, n) = (model.nq_full(), model.nv_full());
+        let o = S::zero();
+        Self {
+            q: vec![o; nq],
+            vectors: [vec![o; n], vec![o; n], vec![o; n]],
+            tau: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            gravity_torque: DVector::zeros(n),
+            bias: DVector::zeros(n),
+            friction_torque: DVector::zeros(n),
+            mass_matrix: DMatrix::zeros(0, 0),
+            coriolis: DMatrix::zeros(0, 0),
+            jacobian: Matrix6xX::zeros(n),
+            com_jacobian: Matrix3xX::zeros(n),
+            chol: DMatrix::zeros(0, 0),
+        }
+    }
+
+    /// Exchanges the results with `data`'s (pointers only).
+    fn swap(&mut self, data: &mut Data<S>) {
+        use std::mem::swap;
+        swap(&mut self.tau, &mut data.tau);
+        swap(&mut self.qdd, &mut data.qdd);
+        swap(&mut self.gravity_torque, &mut data.gravity_torque);
+        swap(&mut self.bias, &mut data.bias);
+        swap(&mut self.friction_torque, &mut data.friction_torque);
+        swap(&mut self.mass_matrix, &mut data.mass_matrix);
+        swap(&mut self.coriolis, &mut data.coriolis);
+        swap(&mut self.jacobian, &mut data.jacobian);
+        swap(&mut self.com_jacobian, &mut data.com_jacobian);
+    }
+}
+
+/// A result of a full-tree run, projected on the reduced coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Out {
+    /// `data.tau = Gᵀ τ_full`.
+    Tau,
+    /// `data.bias = Gᵀ bias_full`.
+    Bias,
+    /// `data.gravity_torque = Gᵀ g_full`.
+    Gravity,
+    /// `data.friction_torque = Gᵀ τ_f,full`.
+    Friction,
+    /// `data.mass_matrix = Gᵀ M_full G`.
+    Mass,
+    /// `data.coriolis = Gᵀ C_full G`.
+    Coriolis,
+    /// `data.jacobian = J_full G`.
+    Jacobian,
+    /// `data.com_jacobian = J_com,full G`.
+    ComJacobian,
+}
+
+/// Runs an algorithm's `body` on the full tree: without coupled joints on `q` and `vectors`
+/// themselves; with them on `q_full = G q + c` and `G x` for each x of `vectors` (an empty slice
+/// stays empty), with `data`'s results full-sized, then projects the results `outs`.
+#[inline]
+pub(crate) fn run<S: Real, R, const N: usize>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    vectors: [&[S]; N],
+    outs: &[Out],
+    body: impl FnOnce(&mut Data<S>, &[S], [&[S]; N]) -> R,
+) -> Result<R, AlgorithmError> {
+    match model.reduction.as_deref() {
+        None => Ok(body(data, q, vectors)),
+        Some(r) => run_full(model, r, data, q, vectors, outs, body),
+    }
+}
+
+#[inline(never)]
+fn run_full<S: Real, R, const N: usize>(
+    model: &Model,
+    r: &Reduction,
+    data: &mut Data<S>,
+    q: &[S],
+    vectors: [&[S]; N],
+    outs: &[Out],
+    body: impl FnOnce(&mut Data<S>, &[S], [&[S]; N]) -> R,
+) -> Result<R, AlgorithmError> {
+    let mut full = data.full.take().unwrap_or_else(|| Box::new(FullTree::new(model)));
+    if full.q.len() != model.nq_full() || full.tau.len() != model.nv_full() {
+        *full = FullTree::new(model); // a Data made for another model
+    }
+    if !q.is_empty() {
+        r.expand_q(q, &mut full.q);
+    }
+    for (x, out) in vectors.iter().zip(full.vectors.iter_mut()) {
+        r.expand_v(x, out);
+    }
+    full.swap(data);
+    let result = {
+        let mut expanded: [&[S]; N] = [&[]; N];
+        for (k, e) in expanded.iter_mut().enumerate() {
+            *e = if vectors[k].is_empty() { &[] } else { &full.vectors[k][..] };
+        }
+        let q = if q.is_empty() { &[][..] } else { &full.q[..] };
+        body(data, q, expanded)
+    };
+    full.swap(data);
+    let projected = project(r, &full, data, outs);
+    data.full = Some(full);
+    projected.map(|()| result)
+}
+
+fn project<S: Real>(
+    r: &Reduction,
+    full: &FullTree<S>,
+    data: &mut Data<S>,
+    outs: &[Out],
+) -> Result<(), AlgorithmError> {
+    let nv = r.nv;
+    for out in outs {
+        match out {
+            Out::Tau => r.project_rows(full.tau.as_slice(), 1, data.tau.as_mut_slice()),
+            Out::Bias => r.project_rows(full.bias.as_slice(), 1, data.bias.as_mut_slice()),
+            Out::Gravity => {
+                r.project_rows(full.gravity_torque.as_slice(), 1, data.gravity_torque.as_mut_slice())
+            }
+            Out::Friction => {
+                r.project_rows(full.friction_torque.as_slice(), 1, data.friction_torque.as_mut_slice())
+            }
+            Out::Mass => {
+                reserve_square(&mut data.mass_matrix, nv, "the mass matrix")?;
+                project_square(r, &full.mass_matrix, &mut data.mass_matrix);
+            }
+            Out::Coriolis => {
+                reserve_square(&mut data.coriolis, nv, "the Coriolis matrix")?;
+                project_square(r, &full.coriolis, &mut data.coriolis);
+            }
+            Out::Jacobian => r.project_columns(full.jacobian.as_slice(), 6, data.jacobian.as_mut_slice()),
+            Out::ComJacobian => {
+                r.project_columns(full.com_jacobian.as_slice(), 3, data.com_jacobian.as_mut_slice())
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `out = Gᵀ x G` for an nv_full × nv_full `x`, through the rows: (Gᵀ (Gᵀ x)ᵀ)ᵀ, x symmetric or
+/// not (Gᵀ x is taken, then its columns projected: `out[:, b] = Σ_{j → b} k_j (Gᵀ x)[:, j]`).
+fn project_square<S: Real>(r: &Reduction, x: &DMatrix<S>, out: &mut DMatrix<S>) {
+    let (n, nv) = (r.v.len(), r.nv);
+    out.fill(S::zero());
+    // out[:, b] += k_j Gᵀ x[:, j]
+    for (j, &(b, kj)) in r.v.iter().enumerate() {
+        let col = &x.as_slice()[j * n..(j + 1) * n];
+        let kj = S::from_f64(kj);
+        let dst = &mut out.as_mut_slice()[b * nv..(b + 1) * nv];
+        for (xi, &(a, ki)) in col.iter().zip(&r.v) {
+            dst[a] += *xi * S::from_f64(ki) * kj;
+        }
+    }
+}
+
+/// Forward dynamics with coupled joints: `M q̈ = τ − bias − τ_f` in the reduced coordinates, with
+/// M, the bias and τ_f projected from the full tree (`full_terms` computes them there) and M
+/// factorised as L Lᵀ. q̈ goes to `data.qdd`.
+///
+/// # Errors
+/// [`AlgorithmError::SingularMassMatrix`] naming the joint of the first pivot that is not
+/// positive.
+pub(crate) fn forward_dynamics<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    full_terms: impl FnOnce(&mut Data<S>, &[S], &[S]),
+) -> Result<(), AlgorithmError> {
+    run(model, data, q, [qd], &[Out::Mass, Out::Bias, Out::Friction], |data, q, [qd]| {
+        data.reserve_mass_matrix().map(|()| full_terms(data, q, qd))
+    })??;
+    let nv = model.nv();
+    let mut full = data.full.take().expect("run leaves the full tree in data");
+    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M").and_then(|()| {
+        factor(&data.mass_matrix, &mut full.chol).map_err(|(k, pivot)| {
+            let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
+            AlgorithmError::SingularMassMatrix {
+                joint: joint.map_or_else(String::new, |j| j.name.clone()),
+                pivot: pivot.lane(0),
+            }
+        })
+    });
+    if solved.is_ok() {
+        for i in 0..nv {
+            data.qdd[i] = tau[i] - data.bias[i] - data.friction_torque[i];
+        }
+        solve(&full.chol, data.qdd.as_mut_slice());
+    }
+    data.full = Some(full);
+    solved
+}
+
+/// `M = L D Lᵀ` (unit L below the diagonal of `l`, D on it), densely: the reduced M of a
+/// coupled model is dense where a primary and its follower sit in different branches. A pivot
+/// D_j that is NaN or `≤ 1e-12 · max M_kk` in any lane is `Err((j, D_j))`.
+fn factor<S: Real>(m: &DMatrix<S>, l: &mut DMatrix<S>) -> Result<(), (usize, S)> {
+    let n = m.nrows();
+    let mut scale = S::from_f64(f64::MIN_POSITIVE);
+    for k in 0..n {
+        scale = scale.max_value(m[(k, k)]);
+    }
+    let tiny = scale * S::from_f64(1e-12);
+    for j in 0..n {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)] * l[(k, k)];
+        }
+        if d.any_lane(tiny, |d, tiny| d.is_nan() || d <= tiny) {
+            return Err((j, d));
+        }
+        l[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = m[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)] * l[(k, k)];
+            }
+            l[(i, j)] = s / d;
+        }
+    }
+    Ok(())
+}
+
+/// Solves `L D Lᵀ x = b` in place.
+fn solve<S: Real>(l: &DMatrix<S>, x: &mut [S]) {
+    let n = l.nrows();
+    for i in 0..n {
+        for k in 0..i {
+            let lx = l[(i, k)] * x[k];
+            x[i] -= lx;
+        }
+    }
+    for (i, x) in x.iter_mut().enumerate() {
+        *x /= l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let lx = l[(k, i)] * x[k];
+            x[i] -= lx;
+        }
+    }
+}
