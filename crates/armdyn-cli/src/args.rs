@@ -64,7 +64,7 @@ pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
     Ok(g)
 }
 
-/// `--root`, shared by every subcommand that takes `--model`: a joint between the world and the
+/// `--root` and `--mimic`, shared by every subcommand that takes `--model`: a joint between the world and the
 /// model's root link (the library's `ModelSpec::load_with_root`).
 #[derive(clap::Args, Clone, Copy, Debug)]
 pub struct RootArg {
@@ -76,6 +76,20 @@ pub struct RootArg {
     /// refuse it.
     #[arg(long, value_enum, default_value_t = Root::Fixed)]
     pub root: Root,
+    /// What a URDF <mimic> joint becomes: coupled to the joint it follows (q = multiplier ·
+    /// q_follows + offset, exactly; q, q̇, τ are then the independent joints', as Pinocchio's
+    /// mimic=True), or ignored (an independent joint, with a warning).
+    #[arg(long, value_enum, default_value_t = MimicArg::Couple)]
+    pub mimic: MimicArg,
+}
+
+/// The `--mimic` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MimicArg {
+    /// Coupled joints (the robot as built).
+    Couple,
+    /// Independent joints, with a warning each.
+    Ignore,
 }
 
 /// The `--root` choices.
@@ -99,5 +113,10 @@ impl Root {
 
 /// Loads `--model` with `--root`.
 pub fn load_model(spec: &str, root: RootArg) -> armdyn::Result<armdyn::Model> {
-    armdyn::spec::load_model_with_root(spec, root.root.kind())
+    use armdyn::loaders::urdf::{LoadOptions, Mimic};
+    let mimic = match root.mimic {
+        MimicArg::Couple => Mimic::Couple,
+        MimicArg::Ignore => Mimic::Ignore,
+    };
+    armdyn::spec::load_model_with(spec, &LoadOptions { root: root.root.kind(), mimic, ..Default::default() })
 }

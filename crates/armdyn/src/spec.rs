@@ -149,20 +149,34 @@ impl ModelSpec {
     /// assert!(ModelSpec::parse("random:3").unwrap().load_with_root(JointKind::FreeFlyer).is_err());
     /// ```
     pub fn load_with_root(&self, root: JointKind) -> Result<Model> {
-        if root == JointKind::Fixed {
-            return self.load();
-        }
+        self.load_with(&urdf::LoadOptions { root, ..Default::default() })
+    }
+
+    /// As [`ModelSpec::load_with_root`], with every loader option: the root joint, and what a
+    /// URDF `<mimic>` joint becomes ([`urdf::Mimic`]: coupled, the default, or independent with a
+    /// warning; for URDF files and the built-in arms, the only descriptions with mimic joints).
+    ///
+    /// # Errors
+    /// As [`ModelSpec::load_with_root`].
+    ///
+    /// ```
+    /// use armdyn::loaders::urdf::{LoadOptions, Mimic};
+    /// use armdyn::spec::ModelSpec;
+    /// let spec = ModelSpec::parse("panda_with_hand").unwrap();
+    /// assert_eq!(spec.load().unwrap().nv(), 8);
+    /// let free = spec.load_with(&LoadOptions { mimic: Mimic::Ignore, ..Default::default() }).unwrap();
+    /// assert_eq!(free.nv(), 9);
+    /// ```
+    pub fn load_with(&self, options: &urdf::LoadOptions) -> Result<Model> {
+        let root = options.root;
         let refuse = |loader, hint| {
             Err(ModelSpecError::RootUnsupported { loader, root: root_name(root), hint }.into())
         };
         match self {
-            ModelSpec::Urdf(path) => {
-                urdf::from_file_with(path, &urdf::LoadOptions { root, ..Default::default() })
-            }
+            ModelSpec::Urdf(path) => urdf::from_file_with(path, options),
+            ModelSpec::Robot(name) => robots::load_with(name, options).expect("a spec names a built-in arm"),
+            _ if root == JointKind::Fixed => self.load(),
             ModelSpec::Toml(path) => model_file::from_file_with_root(path, root),
-            ModelSpec::Robot(name) => {
-                robots::load_with_root(name, root).expect("a spec names a built-in arm")
-            }
             ModelSpec::Puma560 => builtin::puma560_with_root(root),
             ModelSpec::Planar(params) => builtin::planar_with_root(params, root),
             ModelSpec::Mjcf(_) => refuse("MJCF", "; in MJCF write a <freejoint/> in the root body"),
@@ -236,6 +250,14 @@ pub fn parse_root(name: &str) -> Option<JointKind> {
 /// ```
 pub fn load_model_with_root(spec: &str, root: JointKind) -> Result<Model> {
     ModelSpec::parse(spec)?.load_with_root(root)
+}
+
+/// [`load_model`] with every loader option (see [`ModelSpec::load_with`]).
+///
+/// # Errors
+/// As [`ModelSpec::load_with`].
+pub fn load_model_with(spec: &str, options: &urdf::LoadOptions) -> Result<Model> {
+    ModelSpec::parse(spec)?.load_with(options)
 }
 
 /// Parses `random:N[:SEED]` or `random-tree:N[:SEED]`; `None` when `spec` is neither.

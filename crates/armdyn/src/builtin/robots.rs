@@ -126,13 +126,26 @@ pub fn load(name: &str) -> Option<Result<Model>> {
 /// assert_eq!((solo.nq(), solo.nv()), (19, 18));
 /// ```
 pub fn load_with_root(name: &str, root: JointKind) -> Option<Result<Model>> {
+    load_with(name, &urdf::LoadOptions { root, ..Default::default() })
+}
+
+/// [`load`] with the URDF loader's options (the root as [`load_with_root`] takes it; what the
+/// `<mimic>` joints become).
+///
+/// ```
+/// use armdyn::loaders::urdf::{LoadOptions, Mimic};
+/// let free = LoadOptions { mimic: Mimic::Ignore, ..Default::default() };
+/// let hand = armdyn::builtin::robots::load_with("panda_with_hand", &free).unwrap().unwrap();
+/// assert_eq!(hand.nv(), 9);
+/// ```
+pub fn load_with(name: &str, options: &urdf::LoadOptions) -> Option<Result<Model>> {
     let name = match lookup(name)? {
         Ok(name) => name,
         Err(e) => return Some(Err(e)),
     };
     let robot = find(name)?;
-    let root = if root == JointKind::Fixed { robot.root } else { root };
-    let options = urdf::LoadOptions { root, ..Default::default() };
+    let root = if options.root == JointKind::Fixed { robot.root } else { options.root };
+    let options = urdf::LoadOptions { root, ..*options };
     Some(urdf::from_str_with(robot.urdf, &format!("builtin:{} ({})", robot.name, robot.file), &options))
 }
 
