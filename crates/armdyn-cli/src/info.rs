@@ -3,7 +3,8 @@
 //! Joints in model order (depth-first from the root, children in document order) with type,
 //! parent, axis, limits, friction and armature; the body each joint moves (mass and centre of
 //! mass in the joint frame, fixed links merged); total mass; degrees of freedom; warnings from
-//! loading (massless ends that make M singular, ignored elements such as `<mimic>`).
+//! loading (massless ends that make M singular, ignored elements such as `<mimic>` under
+//! `--mimic ignore`); the coupled joints (`<mimic>`) with what they follow.
 
 use armdyn::model::Joint;
 use armdyn::Model;
@@ -18,8 +19,10 @@ pub struct Args {
     pub model: String,
     #[command(flatten)]
     pub root: crate::args::RootArg,
-    /// Print JSON instead of text: {"name", "nv", "joints": [names in order], "joint_details"
-    /// (per joint: type, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
+    /// Print JSON instead of text: {"name", "nq", "nv", "nq_full", "nv_full" (every joint counted,
+    /// coupled ones included), "couplings": [{"joint", "follows", "multiplier", "offset"}],
+    /// "joints": [names in order], "joint_details" (per joint: type, idx_q, idx_v (a coupled
+    /// joint: its primary's), idx_q_full, idx_v_full, follows, parent, axis, limits, damping, friction = τ_c⁺ while q̇ > 0,
     /// friction_negative = τ_c⁻ with τ = −τ_c⁻ while q̇ < 0, armature, body mass and com),
     /// "parameters" (the 10·nv dynamic parameters π of the bodies, as `eval --regressor` orders them),
     /// "total_mass", "gravity", "base_link", "warnings"}; for a model that has them (MJCF),
@@ -47,13 +50,19 @@ fn to_json(model: &Model) -> Value {
     let joints = model.joints();
     let details: Vec<Value> = joints
         .iter()
-        .map(|j| {
+        .enumerate()
+        .map(|(k, j)| {
+            let (idx_q_full, idx_v_full) = model.full_index(k);
+            let follows = model.coupling_of(&j.name).map(|c| Value::from(c.follows.as_str()));
             json!({
                 "name": j.name,
                 "type": j.kind.as_str(),
                 "kind": j.kind.as_str(),
                 "idx_q": j.idx_q,
                 "idx_v": j.idx_v,
+                "idx_q_full": idx_q_full,
+                "idx_v_full": idx_v_full,
+                "follows": follows.unwrap_or(Value::Null),
                 "parent": j.parent.map(|p| Value::from(joints[p].name.as_str())).unwrap_or(Value::Null),
                 "link": j.link,
                 "axis": j.axis.as_slice(),
@@ -74,6 +83,9 @@ fn to_json(model: &Model) -> Value {
         "name": model.name,
         "nq": model.nq(),
         "nv": model.nv(),
+        "nq_full": model.nq_full(),
+        "nv_full": model.nv_full(),
+        "couplings": couplings(model),
         "joints": model.joint_names(),
         "joint_details": details,
         "total_mass": model.total_mass(),
@@ -84,6 +96,15 @@ fn to_json(model: &Model) -> Value {
     });
     crate::info_extras::add_json(model, &mut out);
     out
+}
+
+/// The coupled joints: `[{"joint", "follows", "multiplier", "offset"}]` (q = multiplier · q_follows
+/// + offset).
+fn couplings(model: &Model) -> Value {
+    let rows = model.couplings().iter().map(
+        |c| json!({"joint": c.joint, "follows": c.follows, "multiplier": c.multiplier, "offset": c.offset}),
+    );
+    Value::Array(rows.collect())
 }
 
 pub(crate) fn num(x: f64) -> String {
@@ -144,10 +165,19 @@ fn to_text(model: &Model) -> String {
         true => model.nv().to_string(),
         false => format!("{} (nq = {})", model.nv(), model.nq()),
     };
+    let coupled = match model.couplings().len() {
+        0 => String::new(),
+        n => format!(
+            " ({} joint coordinates, {n} coupled joint{})",
+            model.nv_full(),
+            if n == 1 { "" } else { "s" }
+        ),
+    };
     out += &format!(
-        "model {}: {} degrees of freedom, base link '{}', gravity {} m/s²\n\n",
+        "model {}: {} degrees of freedom{}, base link '{}', gravity {} m/s²\n\n",
         model.name,
         dofs,
+        coupled,
         model.base_link(),
         vec3(model.gravity().as_slice())
     );
@@ -157,6 +187,15 @@ fn to_text(model: &Model) -> String {
     out += &table(&rows);
     out += "\nbodies (each joint moves its child link and every link fixed to it)\n";
     out += &table(&bodies);
+    if model.is_coupled() {
+        out += "\ncoupled joints (q = multiplier · q_follows + offset; q̇ = multiplier · q̇_follows;\n";
+        out += "        q, q̇, q̈ and τ are the independent joints')\n";
+        let mut rows = vec![["joint", "follows", "multiplier", "offset"].map(String::from)];
+        for c in model.couplings() {
+            rows.push([c.joint.clone(), c.follows.clone(), num(c.multiplier), num(c.offset)]);
+        }
+        out += &table(&rows);
+    }
     out += &format!("\ntotal mass: {} kg\n", num(model.total_mass()));
     out += &crate::info_extras::text(model, num, table::<7>, table::<4>);
     if model.warnings().is_empty() {

@@ -192,7 +192,12 @@ impl<S: Real> Data<S> {
     pub fn reserve_all(&mut self) -> Result<(), AlgorithmError> {
         self.reserve_mass_matrix()?;
         self.reserve_coriolis()?;
-        self.reserve_cholesky()
+        self.reserve_cholesky()?;
+        let nv = self.tau.len();
+        match self.full.as_deref_mut() {
+            Some(full) => full.reserve_all(nv),
+            None => Ok(()),
+        }
     }
     /// Reserves the Cholesky factor (nv × nv), as [`Data::reserve_mass_matrix`].
     #[inline]

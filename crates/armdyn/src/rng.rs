@@ -68,7 +68,8 @@ impl SplitMix64 {
 pub fn random_configuration(model: &Model, rng: &mut SplitMix64) -> Vec<f64> {
     use crate::model::JointKind;
     let mut q = vec![0.0; model.nq()];
-    for j in model.joints() {
+    // a coupled joint has no coordinate of its own (its q follows its primary's)
+    for j in model.joints().iter().filter(|j| model.is_independent(j)) {
         let unlimited = match j.kind {
             JointKind::FreeFlyer | JointKind::Planar => 1.0,
             _ => std::f64::consts::PI,

@@ -31,6 +31,11 @@ pub struct RandomModelOptions {
     /// Joints of several degrees of freedom: a free-flyer root, and spherical and planar joints
     /// (about one in four of the others each).
     pub multi_dof: bool,
+    /// Coupled joints ([`crate::ModelBuilder::couple`]): about one in four one-axis joints after
+    /// the first follows a random earlier one-axis joint (in any branch, possibly itself coupled:
+    /// chains of couplings), with a multiplier of magnitude in [0.3, 1.5] of either sign and an
+    /// offset in [−0.3, 0.3]. `nv` counts the moving joints, coupled ones included.
+    pub coupled: bool,
 }
 
 impl RandomModelOptions {
@@ -45,6 +50,7 @@ impl RandomModelOptions {
             aligned_axes: false,
             friction: false,
             multi_dof: false,
+            coupled: false,
         }
     }
     /// A tree with every joint kind and feature.
@@ -58,12 +64,18 @@ impl RandomModelOptions {
             aligned_axes: false,
             friction: true,
             multi_dof: false,
+            coupled: false,
         }
     }
     /// A tree of `nv` moving joints on a free-flyer root (the first of them), with spherical,
     /// planar, prismatic, revolute and continuous joints, fixed joints, friction and armature.
     pub fn multi_dof(nv: usize, seed: u64) -> Self {
         Self { multi_dof: true, ..Self::everything(nv, seed) }
+    }
+    /// A tree with every one-axis joint kind and feature ([`RandomModelOptions::everything`]) and
+    /// coupled joints.
+    pub fn coupled(nv: usize, seed: u64) -> Self {
+        Self { coupled: true, ..Self::everything(nv, seed) }
     }
 }
 
@@ -95,6 +107,7 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
     let aligned = [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()];
     let mut moving = 0;
     let mut k = 0;
+    let mut one_axis: Vec<String> = Vec::new();
     while moving < opts.nv {
         let parent =
             if opts.tree { links[rng.below(links.len())].clone() } else { links.last().unwrap().clone() };
@@ -141,6 +154,14 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
                 .damping(rng.uniform(0.0, 1.0))
                 .friction(rng.uniform(0.0, 0.5))
                 .armature(rng.uniform(0.0, 0.2));
+        }
+        if opts.coupled && kind.is_one_axis() && kind != JointKind::Fixed {
+            if !one_axis.is_empty() && rng.below(4) == 0 {
+                let follows = one_axis[rng.below(one_axis.len())].clone();
+                let k = rng.uniform(0.3, 1.5) * if rng.below(2) == 0 { 1.0 } else { -1.0 };
+                b.couple(&spec.name, &follows, k, rng.uniform(-0.3, 0.3));
+            }
+            one_axis.push(spec.name.clone());
         }
         b.add_joint(spec);
         links.push(link);

@@ -12,7 +12,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 mod hygiene;
-use hygiene::{call, models, states, Workspace, ALGORITHMS};
+use hygiene::{call, models, models_with_couplings, states, Workspace, ALGORITHMS};
 
 thread_local! {
     /// Allocations (alloc, alloc_zeroed, realloc) made by the current thread.
@@ -63,7 +63,7 @@ fn the_counter_sees_allocations() {
 #[test]
 fn no_algorithm_allocates_after_data_new() {
     let mut failures = Vec::new();
-    for model in models() {
+    for model in models_with_couplings() {
         let inputs = states(&model, 7, 4);
         for name in ALGORITHMS {
             // A fresh workspace per algorithm, its results reserved (`reserve_all`): the first
@@ -182,7 +182,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
 #[test]
 fn the_regressor_does_not_allocate_after_its_workspace_exists() {
     use armdyn::algorithms::regressor::{joint_torque_regressor, Regressor};
-    for model in models() {
+    for model in models_with_couplings() {
         let inputs = states(&model, 7, 4);
         let (mut data, mut reg) = (Data::new(&model), Regressor::new(&model));
         let before = allocations();

@@ -3,7 +3,7 @@
 //! algorithm at another state, gives the same bits as a fresh one.
 
 mod hygiene;
-use hygiene::{models, outputs, states, State, Workspace, ALGORITHMS};
+use hygiene::{models_with_couplings, outputs, states, State, Workspace, ALGORITHMS};
 
 fn bits(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
@@ -13,7 +13,7 @@ fn bits(x: &[f64]) -> Vec<u64> {
 /// at once.
 fn for_all(mut check: impl FnMut(&str, &armdyn::Model, &State) -> Option<String>) {
     let mut failures = Vec::new();
-    for model in models() {
+    for model in models_with_couplings() {
         for s in states(&model, 3, 3) {
             for name in ALGORITHMS {
                 if let Some(msg) = check(name, &model, &s) {

@@ -266,8 +266,16 @@ pub fn forward_dynamics_cholesky<'d>(
     tau: &[f64],
     friction: Friction,
 ) -> Result<&'d DVector<f64>, AlgorithmError> {
-    model.require_uncoupled("forward_dynamics_cholesky")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    if model.is_coupled() {
+        // the reduced M is dense across the branches a coupling joins: factorised densely
+        super::coupled::forward_dynamics(model, data, q, qd, tau, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            bias_unchecked(model, data, q, qd);
+            friction_unchecked(model, data, qd, friction);
+        })?;
+        return Ok(&data.qdd);
+    }
     data.reserve_mass_matrix()?;
     data.reserve_cholesky()?;
     crba_unchecked(model, data, q);

@@ -59,6 +59,15 @@ impl<S: Real> FullTree<S> {
         }
     }
 
+    /// Reserves the full tree's M and C and the reduced M's factor (nv × nv), as
+    /// [`Data::reserve_all`] does the reduced results.
+    pub(crate) fn reserve_all(&mut self, nv: usize) -> Result<(), AlgorithmError> {
+        let n = self.tau.len();
+        reserve_square(&mut self.mass_matrix, n, "the mass matrix of the full tree")?;
+        reserve_square(&mut self.coriolis, n, "the Coriolis matrix of the full tree")?;
+        reserve_square(&mut self.chol, nv, "the Cholesky factor of M")
+    }
+
     /// Exchanges the results with `data`'s (pointers only).
     fn swap(&mut self, data: &mut Data<S>) {
         use std::mem::swap;
@@ -130,7 +139,7 @@ fn run_full<S: Real, R, const N: usize>(
     if !q.is_empty() {
         r.expand_q(q, &mut full.q);
     }
-    for (x, out) in vectors.iter().zip(full.vectors.iter_mut()) {
+    for (x, out) in vectors.iter().zip(full.vectors.iter_mut()).filter(|(x, _)| !x.is_empty()) {
         r.expand_v(x, out);
     }
     full.swap(data);
@@ -184,7 +193,7 @@ fn project<S: Real>(
 
 /// `out = Gᵀ x G` for an nv_full × nv_full `x`, through the rows: (Gᵀ (Gᵀ x)ᵀ)ᵀ, x symmetric or
 /// not (Gᵀ x is taken, then its columns projected: `out[:, b] = Σ_{j → b} k_j (Gᵀ x)[:, j]`).
-fn project_square<S: Real>(r: &Reduction, x: &DMatrix<S>, out: &mut DMatrix<S>) {
+pub(crate) fn project_square<S: Real>(r: &Reduction, x: &DMatrix<S>, out: &mut DMatrix<S>) {
     let (n, nv) = (r.v.len(), r.nv);
     out.fill(S::zero());
     // out[:, b] += k_j Gᵀ x[:, j]
@@ -285,4 +294,36 @@ fn solve<S: Real>(l: &DMatrix<S>, x: &mut [S]) {
             x[i] -= lx;
         }
     }
+}
+
+/// `out = M⁻¹` of the reduced M in `data.mass_matrix` (nv × nv, reserved by the caller), by its
+/// L D Lᵀ factor: the ∂q̈/∂τ of a coupled model.
+///
+/// # Errors
+/// As [`forward_dynamics`].
+pub(crate) fn reduced_mass_inverse(
+    model: &Model,
+    data: &mut Data,
+    out: &mut DMatrix<f64>,
+) -> Result<(), AlgorithmError> {
+    let nv = model.nv();
+    let mut full = data.full.take().unwrap_or_else(|| Box::new(FullTree::new(model)));
+    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M").and_then(|()| {
+        factor(&data.mass_matrix, &mut full.chol).map_err(|(k, pivot)| {
+            let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
+            AlgorithmError::SingularMassMatrix {
+                joint: joint.map_or_else(String::new, |j| j.name.clone()),
+                pivot,
+            }
+        })
+    });
+    if solved.is_ok() {
+        out.fill(0.0);
+        for c in 0..nv {
+            out[(c, c)] = 1.0;
+            solve(&full.chol, &mut out.as_mut_slice()[c * nv..(c + 1) * nv]);
+        }
+    }
+    data.full = Some(full);
+    solved
 }

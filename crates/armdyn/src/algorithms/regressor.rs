@@ -13,6 +13,7 @@
 //! its force climbs through the joint's other dofs (constant placements) as through any
 //! ancestor (ARCHITECTURE.md, "the dof expansion"). On a one-axis model dof j is joint j.
 
+use super::coupled;
 use crate::data::Data;
 use crate::error::{AlgorithmError, Result};
 use crate::model::Model;
@@ -73,13 +74,20 @@ pub struct Regressor {
     pub y: DMatrix<f64>,
     /// The ten forces A(v_j, a_j) e_k of the body being propagated, in the current joint frame.
     forces: [Force; BODY_PARAMETERS],
+    /// With coupled joints, the full tree's Y (nv_full rows), of which `y` = Gᵀ Y_full.
+    y_full: DMatrix<f64>,
 }
 
 impl Regressor {
     /// Allocates Y for `model` (nv × 10 per joint: 10·nv on a one-axis model).
     pub fn new(model: &Model) -> Self {
         let cols = BODY_PARAMETERS * model.joints().len();
-        Self { y: DMatrix::zeros(model.nv_full(), cols), forces: [Force::zero(); BODY_PARAMETERS] }
+        let full_rows = if model.is_coupled() { model.nv_full() } else { 0 };
+        Self {
+            y: DMatrix::zeros(model.nv(), cols),
+            forces: [Force::zero(); BODY_PARAMETERS],
+            y_full: DMatrix::zeros(full_rows, cols),
+        }
     }
 }
 
@@ -97,7 +105,8 @@ impl Regressor {
 /// the free-flyer's six rows are the wrench on the trunk and its block the trunk's parameters
 /// (Pinocchio's `computeJointTorqueRegressor`). `q` of length nq (unit quaternions), `qd`,
 /// `qdd` of length nv, checked at entry. Result in `regressor.y`; O(10 n d) for depth d;
-/// allocates nothing.
+/// allocates nothing. With coupled joints ([`Model::couplings`]) the rows are the independent
+/// joints', `Y = Gᵀ Y_full(G q + c, G q̇, G q̈)`: a follower's body is moved by its primary.
 ///
 /// # Errors
 /// [`crate::AlgorithmError::Dimension`], [`crate::AlgorithmError::ConfigurationDimension`],
@@ -121,10 +130,10 @@ pub fn joint_torque_regressor<'r>(
     qd: &[f64],
     qdd: &[f64],
 ) -> Result<&'r DMatrix<f64>, AlgorithmError> {
-    model.require_uncoupled("joint_torque_regressor")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    let (n, bodies) = (model.nv_full(), model.joints().len());
-    if regressor.y.nrows() != n {
+    let (n, bodies) = (model.nv(), model.joints().len());
+    let full_rows = if model.is_coupled() { model.nv_full() } else { 0 };
+    if regressor.y.nrows() != n || regressor.y_full.nrows() != full_rows {
         return Err(AlgorithmError::Dimension { arg: "regressor", expected: n, got: regressor.y.nrows() });
     }
     if regressor.y.ncols() != BODY_PARAMETERS * bodies {
@@ -134,9 +143,34 @@ pub fn joint_torque_regressor<'r>(
             got: regressor.y.ncols() / BODY_PARAMETERS,
         });
     }
+    let Regressor { y, forces, y_full } = regressor;
+    match model.reduction.as_deref() {
+        None => regressor_full(model, data, y, forces, q, qd, qdd),
+        Some(r) => {
+            let target = &mut *y_full;
+            coupled::run(model, data, q, [qd, qdd], &[], |data, q, [qd, qdd]| {
+                regressor_full(model, data, target, forces, q, qd, qdd)
+            })?;
+            r.project_rows(y_full.as_slice(), y_full.ncols(), y.as_mut_slice());
+        }
+    }
+    Ok(&regressor.y)
+}
+
+/// The regressor of the full tree (every joint free) into `y`, inputs checked.
+fn regressor_full(
+    model: &Model,
+    data: &mut Data,
+    y: &mut DMatrix<f64>,
+    forces: &mut [Force; BODY_PARAMETERS],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    let bodies = model.joints().len();
     // v_j, a_j in the internal joint frames, as the RNEA computes them (a_0 = −g)
     crate::algorithms::rnea::rnea_unchecked(model, data, q, qd, qdd);
-    regressor.y.fill(0.0);
+    y.fill(0.0);
     for j in 0..bodies {
         // body j sits on dof b, its joint's last (b = j on a one-axis model)
         let b = model.body_dof(j);
@@ -148,14 +182,14 @@ pub fn joint_torque_regressor<'r>(
             let unit = unit_inertia(k);
             // f = I(e_k) a_j + v_j ×* I(e_k) v_j
             let f = unit.mul_motion(&a) + v.cross_force(&unit.mul_motion(&v));
-            regressor.forces[k] = public_m_internal.inv_act_force(&f);
+            forces[k] = public_m_internal.inv_act_force(&f);
         }
         let mut i = b;
         loop {
             for k in 0..BODY_PARAMETERS {
                 // Y[i, 10 j + k] = S_iᵀ f;  f ← λX_i* f
-                regressor.y[(i, BODY_PARAMETERS * j + k)] = model.jm[i].project(&regressor.forces[k]);
-                regressor.forces[k] = data.xj[i].act_force(&regressor.forces[k]);
+                y[(i, BODY_PARAMETERS * j + k)] = model.jm[i].project(&forces[k]);
+                forces[k] = data.xj[i].act_force(&forces[k]);
             }
             match model.parent[i] {
                 Some(p) => i = p,
@@ -163,5 +197,4 @@ pub fn joint_torque_regressor<'r>(
             }
         }
     }
-    Ok(&regressor.y)
 }

@@ -34,6 +34,12 @@ pub struct Coupling {
     pub offset: f64,
 }
 
+/// A coupling as the builder records it: (joint, follows, multiplier, offset).
+pub(crate) type CouplingSpec = (String, String, f64, f64);
+
+/// The couplings a build resolves, with the test of whether a joint name is a fixed joint's.
+pub(crate) type CouplingInput<'a> = (&'a [CouplingSpec], &'a dyn Fn(&str) -> bool);
+
 /// The map between the reduced coordinates and the full tree's (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Reduction {
@@ -95,7 +101,7 @@ impl Reduction {
 /// of several degrees of freedom, a joint coupled twice, a cycle, a non-finite multiplier or offset.
 pub(crate) fn resolve(
     joints: &mut [Joint],
-    couplings: &[(String, String, f64, f64)],
+    couplings: &[CouplingSpec],
     fixed: &dyn Fn(&str) -> bool,
 ) -> Result<Option<Reduction>> {
     if couplings.is_empty() {

@@ -66,7 +66,7 @@ pub(super) fn finish(
     frames: Vec<Frame>,
     gravity: Option<Vec3>,
     base_link: String,
-    (couplings, is_fixed): (&[(String, String, f64, f64)], &dyn Fn(&str) -> bool),
+    (couplings, is_fixed): super::coupling::CouplingInput<'_>,
 ) -> Result<Model> {
     let gravity = gravity.unwrap_or(Vec3::new(0.0, 0.0, -STANDARD_GRAVITY));
     check_gravity(&gravity)?;

@@ -69,6 +69,18 @@ pub fn models() -> Vec<Model> {
     out
 }
 
+/// [`models`] and models with coupled joints (a random tree, the Panda with its hand), for the
+/// algorithms of [`ALGORITHMS`], which all take them (on the full tree, through the Data's
+/// full-tree buffers).
+pub fn models_with_couplings() -> Vec<Model> {
+    let mut out = models();
+    let coupled = random_model(&RandomModelOptions::coupled(12, 17)).unwrap();
+    assert!(coupled.couplings().len() >= 2, "seed 17 gives couplings");
+    out.push(coupled);
+    out.push(armdyn::load_model("panda_with_hand").unwrap());
+    out
+}
+
 /// An algorithm's result.
 #[derive(Debug)]
 pub enum Out<'d> {

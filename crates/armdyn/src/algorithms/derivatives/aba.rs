@@ -75,8 +75,10 @@ pub fn aba_derivatives<'w>(
     tau: &[f64],
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
-    model.require_uncoupled("aba_derivatives")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
+    if let Some(r) = model.reduction.as_deref() {
+        return super::coupled::forward_dynamics(model, r, data, derivatives, (q, qd, tau), None, friction);
+    }
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, None)
 }
 
@@ -106,9 +108,19 @@ pub fn aba_derivatives_with_forces<'w>(
     fext: &[Force],
     friction: Friction,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
-    model.require_uncoupled("aba_derivatives_with_forces")?;
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     check_forces(model, fext)?;
+    if let Some(r) = model.reduction.as_deref() {
+        return super::coupled::forward_dynamics(
+            model,
+            r,
+            data,
+            derivatives,
+            (q, qd, tau),
+            Some(fext),
+            friction,
+        );
+    }
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, Some(fext))
 }
 
@@ -330,7 +342,7 @@ fn block_pass<const G: usize>(
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
 /// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
 /// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
-fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
     if n <= 8 {
         let mut pa = [[0.0f64; 8]; 8];

@@ -55,8 +55,10 @@ pub fn gravity_derivatives<'w>(
     derivatives: &'w mut Derivatives,
     q: &[f64],
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
-    model.require_uncoupled("gravity_derivatives")?;
     model.check_state(q, &[])?;
+    if let Some(r) = model.reduction.as_deref() {
+        return super::coupled::gravity(model, r, data, derivatives, q);
+    }
     reserve_square(&mut derivatives.dg_dq, model.nv_full(), "∂g/∂q")?;
     gravity_derivatives_unchecked(model, data, derivatives, q);
     Ok(&derivatives.dg_dq)

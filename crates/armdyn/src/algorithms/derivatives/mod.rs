@@ -22,6 +22,7 @@
 //! them by name ([`InverseDynamicsDerivatives`], [`ForwardDynamicsDerivatives`]).
 
 pub mod aba;
+mod coupled;
 pub mod gravity;
 pub mod rnea;
 
@@ -105,6 +106,30 @@ pub struct Derivatives {
     pub(crate) gamma: Vec<Force>,
     /// Λ_k = 2 I^c_k ψ_k + İ^c_k S_k + S_k ×* H^c_k.
     pub(crate) lambda: Vec<Force>,
+    /// With coupled joints, the full tree's results (`coupled`), exchanged with the reduced ones
+    /// above around each run.
+    pub(crate) full: Option<Box<FullResults>>,
+    /// The model's nv (reduced, with coupled joints).
+    pub(crate) nv: usize,
+}
+
+/// The full tree's results of the derivatives of a coupled model (nv_full × nv_full), of which
+/// the reduced ones are the projections `Gᵀ D G` ([`coupled`]).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct FullResults {
+    dtau_dq: DMatrix<f64>,
+    dtau_dqd: DMatrix<f64>,
+    dg_dq: DMatrix<f64>,
+}
+
+impl Derivatives {
+    /// Exchanges the inverse-dynamics and gravity results with the full tree's.
+    pub(crate) fn swap_full(&mut self) {
+        let full = self.full.get_or_insert_with(Default::default);
+        std::mem::swap(&mut self.dtau_dq, &mut full.dtau_dq);
+        std::mem::swap(&mut self.dtau_dqd, &mut full.dtau_dqd);
+        std::mem::swap(&mut self.dg_dq, &mut full.dg_dq);
+    }
 }
 
 impl Derivatives {
@@ -133,6 +158,8 @@ impl Derivatives {
             w: vec![Force::zero(); n],
             gamma: vec![Force::zero(); n],
             lambda: vec![Force::zero(); n],
+            full: model.is_coupled().then(Default::default),
+            nv: model.nv(),
         }
     }
 
@@ -158,6 +185,15 @@ impl Derivatives {
     /// [`AlgorithmError::Memory`] naming the result that the machine cannot hold.
     pub fn reserve_all(&mut self) -> Result<(), AlgorithmError> {
         let nv = self.v.len();
+        if let Some(full) = self.full.as_deref_mut() {
+            // a coupled model's: the full tree's results, then the reduced ones
+            reserve_square(&mut full.dtau_dq, nv, "∂τ/∂q")?;
+            reserve_square(&mut full.dtau_dqd, nv, "∂τ/∂q̇")?;
+            reserve_square(&mut full.dg_dq, nv, "∂g/∂q")?;
+            let nv = self.nv;
+            self.reserve_forward(nv)?;
+            return reserve_square(&mut self.dg_dq, nv, "∂g/∂q");
+        }
         self.reserve_forward(nv)?;
         reserve_square(&mut self.dg_dq, nv, "∂g/∂q")
     }

@@ -86,8 +86,18 @@ pub fn rnea_derivatives<'w>(
     qdd: &[f64],
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
-    model.require_uncoupled("rnea_derivatives")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
+    if let Some(r) = model.reduction.as_deref() {
+        return super::coupled::inverse_dynamics(
+            model,
+            r,
+            data,
+            derivatives,
+            (q, qd, Some(qdd)),
+            None,
+            friction,
+        );
+    }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), None, friction)
 }
 
@@ -131,9 +141,12 @@ pub fn rnea_derivatives_with_forces<'w>(
     fext: &[Force],
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
-    model.require_uncoupled("rnea_derivatives_with_forces")?;
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
+    if let Some(r) = model.reduction.as_deref() {
+        let state = (q, qd, Some(qdd));
+        return super::coupled::inverse_dynamics(model, r, data, derivatives, state, Some(fext), friction);
+    }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), Some(fext), friction)
 }
 
@@ -173,8 +186,18 @@ pub fn coriolis_derivatives<'w>(
     q: &[f64],
     qd: &[f64],
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
-    model.require_uncoupled("coriolis_derivatives")?;
     model.check_state(q, &[("qd", qd)])?;
+    if let Some(r) = model.reduction.as_deref() {
+        return super::coupled::inverse_dynamics(
+            model,
+            r,
+            data,
+            derivatives,
+            (q, qd, None),
+            None,
+            Friction::None,
+        );
+    }
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv_full())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, None, false, None);
