@@ -92,12 +92,7 @@ pub fn aba_with_forces<'d, S: Real>(
         // the bias with the external forces: RNEA's τ(q, q̇, 0, f_ext)
         coupled::forward_dynamics(model, data, q, qd, tau, |data, q, qd| {
             crba_unchecked(model, data, q);
-            let zero = std::mem::take(&mut data.scratch);
-            let mut zero = zero;
-            zero.fill(S::zero());
-            super::rnea::rnea_with_forces_unchecked(model, data, q, qd, zero.as_slice(), fext);
-            data.scratch = zero;
-            data.bias.copy_from(&data.tau);
+            zero_acceleration_rnea_with_forces(model, data, q, qd, fext);
             friction_unchecked(model, data, qd, friction);
         })?;
         return Ok(&data.qdd);
@@ -113,6 +108,22 @@ pub fn aba_with_forces<'d, S: Real>(
 /// Relative size under which an articulated inertia D_i counts as singular.
 const SINGULAR_PIVOT: f64 = 1e-12;
 
+/// The bias under external forces, `data.bias = τ(q, q̇, 0, f_ext)` by RNEA (of the full tree,
+/// for the coupled routes).
+fn zero_acceleration_rnea_with_forces<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    fext: &[Force<S>],
+) {
+    let mut zero = std::mem::take(&mut data.scratch);
+    zero.fill(S::zero());
+    super::rnea::rnea_with_forces_unchecked(model, data, q, qd, zero.as_slice(), fext);
+    data.scratch = zero;
+    data.bias.copy_from(&data.tau);
+}
+
 pub(crate) fn aba_unchecked<S: Real>(
     model: &Model,
     data: &mut Data<S>,
@@ -120,6 +131,14 @@ pub(crate) fn aba_unchecked<S: Real>(
     qd: &[S],
     tau: &[S],
 ) -> Result<(), AlgorithmError> {
+    if model.is_coupled() {
+        // (the net torque: friction is in tau already)
+        return coupled::forward_dynamics(model, data, q, qd, tau, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            bias_unchecked(model, data, q, qd);
+            data.friction_torque.fill(S::zero());
+        });
+    }
     dispatch!(model, aba_impl::<S, _>(model, data, q, qd, tau, |_| None))
 }
 
@@ -243,7 +262,7 @@ fn check_pivot<S: Real>(model: &Model, i: usize, d: S, scale: S) -> Result<(), A
     if d.any_lane(scale, singular) {
         let l = (0..S::LANES).find(|l| singular(d.lane(*l), scale.lane(*l))).unwrap_or(0);
         return Err(AlgorithmError::SingularMassMatrix {
-            joint: model.joints()[model.joint_of_dof(i)].name.clone(),
+            joint: model.joints()[model.dof_joint[i]].name.clone(),
             pivot: d.lane(l),
         });
     }
@@ -334,9 +353,8 @@ pub fn hybrid_dynamics<'d, S: Real>(
 ) -> Result<(&'d DVector<S>, &'d DVector<S>), AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
     model.check_len("prescribed", prescribed.len())?;
-    model.require_uncoupled("hybrid_dynamics")?;
     hybrid_dynamics_unchecked(model, data, q, qd, qdd, tau, prescribed)?;
-    for k in (0..model.nv_full()).filter(|k| !prescribed[*k]) {
+    for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
         data.tau[k] = tau[k];
     }
     Ok((&data.qdd, &data.tau))
@@ -353,6 +371,12 @@ pub(crate) fn hybrid_dynamics_unchecked<S: Real>(
     tau: &[S],
     prescribed: &[bool],
 ) -> Result<(), AlgorithmError> {
+    if model.is_coupled() {
+        return coupled::hybrid_dynamics(model, data, q, qd, qdd, tau, prescribed, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            bias_unchecked(model, data, q, qd);
+        });
+    }
     let n = model.nv_full();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
@@ -383,7 +407,16 @@ pub fn hybrid_dynamics_with_forces<'d, S: Real>(
     model.check_state(q, &[("qd", qd), ("qdd", qdd), ("tau", tau)])?;
     model.check_len("prescribed", prescribed.len())?;
     super::rnea::check_forces(model, fext)?;
-    model.require_uncoupled("hybrid_dynamics_with_forces")?;
+    if model.is_coupled() {
+        coupled::hybrid_dynamics(model, data, q, qd, qdd, tau, prescribed, |data, q, qd| {
+            crba_unchecked(model, data, q);
+            zero_acceleration_rnea_with_forces(model, data, q, qd, fext);
+        })?;
+        for k in (0..model.nv()).filter(|k| !prescribed[*k]) {
+            data.tau[k] = tau[k];
+        }
+        return Ok((&data.qdd, &data.tau));
+    }
     let n = model.nv_full();
     let (prescribed, qdd) = (&prescribed[..n], &qdd[..n]);
     let given = |i: usize| prescribed[i].then(|| qdd[i]);
@@ -428,6 +461,9 @@ fn hybrid_forces_impl<S: Real, T: Topology, P: Fn(usize) -> Option<S>>(
 /// factorisation): the impacts of the simulator take their columns of M⁻¹ this way. Uses
 /// `data.p_a`, `data.a` and `data.u` as scratch; allocates nothing.
 pub(crate) fn aba_solve_in_place(model: &Model, data: &mut Data, b: &mut [f64]) {
+    if model.is_coupled() {
+        return coupled::solve_in_place(data, b);
+    }
     let n = model.nv_full();
     for p in &mut data.p_a[..n] {
         *p = Force::zero();

@@ -25,7 +25,7 @@ pub fn cholesky_factor(model: &Model, data: &mut Data) -> Result<(), AlgorithmEr
     model.require_uncoupled("cholesky_factor")?;
     data.reserve_cholesky()?;
     factor(&data.mass_matrix, &mut data.chol).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
-        joint: model.joints()[model.joint_of_dof(k)].name.clone(),
+        joint: model.joints()[model.dof_joint[k]].name.clone(),
         pivot,
     })
 }
@@ -111,7 +111,7 @@ fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError>
         let d = l[(k, k)];
         if d.is_nan() || d <= 1e-12 * scale {
             return Err(AlgorithmError::SingularMassMatrix {
-                joint: model.joints()[model.joint_of_dof(k)].name.clone(),
+                joint: model.joints()[model.dof_joint[k]].name.clone(),
                 pivot: d,
             });
         }

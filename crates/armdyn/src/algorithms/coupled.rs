@@ -37,6 +37,9 @@ pub(crate) struct FullTree<S: Real> {
     com_jacobian: Matrix3xX<S>,
     /// The reduced M's factor L D Lᵀ (`coupled::factor`).
     chol: DMatrix<S>,
+    /// The reduced M with the prescribed dofs' rows and columns made the identity
+    /// ([`hybrid_dynamics`]).
+    work: DMatrix<S>,
 }
 
 impl<S: Real> FullTree<S> {
@@ -56,6 +59,7 @@ impl<S: Real> FullTree<S> {
             jacobian: Matrix6xX::zeros(n),
             com_jacobian: Matrix3xX::zeros(n),
             chol: DMatrix::zeros(0, 0),
+            work: DMatrix::zeros(0, 0),
         }
     }
 
@@ -65,7 +69,8 @@ impl<S: Real> FullTree<S> {
         let n = self.tau.len();
         reserve_square(&mut self.mass_matrix, n, "the mass matrix of the full tree")?;
         reserve_square(&mut self.coriolis, n, "the Coriolis matrix of the full tree")?;
-        reserve_square(&mut self.chol, nv, "the Cholesky factor of M")
+        reserve_square(&mut self.chol, nv, "the Cholesky factor of M")?;
+        reserve_square(&mut self.work, nv, "the mass matrix of the free joints")
     }
 
     /// Exchanges the results with `data`'s (pointers only).
@@ -326,4 +331,87 @@ pub(crate) fn reduced_mass_inverse(
     }
     data.full = Some(full);
     solved
+}
+
+/// Hybrid dynamics with coupled joints: the reduced dofs with `prescribed` set move with the
+/// given `qdd`, the others under `tau`,
+///
+/// ```text
+/// M_ff q̈_f = τ_f − bias_f − M_fp q̈_p          τ_p = M_pf q̈_f + M_pp q̈_p + bias_p
+/// ```
+///
+/// solved as one L D Lᵀ system whose prescribed rows and columns are the identity (right-hand
+/// side q̈_p there), M and the bias projected from the full tree (`full_terms` computes them
+/// there: with external forces, the bias includes them). `data.qdd` in full, `data.tau` at the
+/// prescribed dofs (as `aba::hybrid_dynamics_unchecked`).
+///
+/// # Errors
+/// As [`forward_dynamics`], naming a joint of given torque.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hybrid_dynamics<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    tau: &[S],
+    prescribed: &[bool],
+    full_terms: impl FnOnce(&mut Data<S>, &[S], &[S]),
+) -> Result<(), AlgorithmError> {
+    run(model, data, q, [qd], &[Out::Mass, Out::Bias], |data, q, [qd]| {
+        data.reserve_mass_matrix().map(|()| full_terms(data, q, qd))
+    })??;
+    let nv = model.nv();
+    let mut full = data.full.take().expect("run leaves the full tree in data");
+    let m = &data.mass_matrix;
+    let solved = reserve_square(&mut full.work, nv, "the mass matrix of the free joints")
+        .and_then(|()| reserve_square(&mut full.chol, nv, "the Cholesky factor of M"))
+        .and_then(|()| {
+            for i in 0..nv {
+                for j in 0..nv {
+                    full.work[(i, j)] = match (prescribed[i], prescribed[j]) {
+                        (false, false) => m[(i, j)],
+                        _ if i == j => S::one(),
+                        _ => S::zero(),
+                    };
+                }
+            }
+            factor(&full.work, &mut full.chol).map_err(|(k, pivot)| {
+                let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
+                AlgorithmError::SingularMassMatrix {
+                    joint: joint.map_or_else(String::new, |j| j.name.clone()),
+                    pivot: pivot.lane(0),
+                }
+            })
+        });
+    if solved.is_ok() {
+        for i in 0..nv {
+            data.qdd[i] = if prescribed[i] {
+                qdd[i]
+            } else {
+                let mut r = tau[i] - data.bias[i];
+                for p in (0..nv).filter(|&p| prescribed[p]) {
+                    r -= m[(i, p)] * qdd[p];
+                }
+                r
+            };
+        }
+        solve(&full.chol, data.qdd.as_mut_slice());
+        for p in (0..nv).filter(|&p| prescribed[p]) {
+            let mut t = data.bias[p];
+            for j in 0..nv {
+                t += m[(p, j)] * data.qdd[j];
+            }
+            data.tau[p] = t;
+        }
+    }
+    data.full = Some(full);
+    solved
+}
+
+/// Solves `M x = b` in place with the factor of the reduced M that the last
+/// [`forward_dynamics`] left (as `aba::aba_solve_in_place` does with ABA's).
+pub(crate) fn solve_in_place<S: Real>(data: &Data<S>, b: &mut [S]) {
+    let full = data.full.as_deref().expect("a forward dynamics of this coupled model ran first");
+    solve(&full.chol, b);
 }

@@ -220,7 +220,7 @@ fn twist<S: Real>(model: &Model, data: &Data<S>, qd: &[S], joint: Option<usize>)
 /// body, so `Ṡ_k = v × S_k` takes the body's velocity), a later dof of the joint nothing.
 #[inline]
 fn joint_rate<S: Real>(model: &Model, data: &Data<S>, qd: &[S], k: usize) -> Motion<S> {
-    let joint = &model.joints()[model.joint_of_dof(k)];
+    let joint = &model.joints()[model.dof_joint[k]];
     let mut v = Motion::zero();
     if joint.idx_v == k {
         for m in k..k + joint.kind.nv() {

@@ -131,7 +131,7 @@ pub(crate) fn hessian_columns<S: Real>(
         let s_k = data.o_s[k];
         // the first dof of k's joint: every dof of a joint moves the child body, so k turns
         // the axes of its whole joint (those before it included) and everything beyond
-        let head = if model.one_axis { k } else { model.joints()[model.joint_of_dof(k)].idx_v };
+        let head = if model.one_axis { k } else { model.joints()[model.dof_joint[k]].idx_v };
         // ∂p/∂q_k = S_k.v + S_k.ω × p
         let dp = s_k.v + cross(&s_k.w, &p);
         for j in (0..=i).filter(|&j| moves(j)) {

@@ -27,7 +27,6 @@ pub fn gravity_compensation(
     tau: &mut [f64],
     forces: &mut [[f64; 6]],
 ) -> Result<(), AlgorithmError> {
-    model.require_uncoupled("gravity_compensation")?;
     model.check_state(q, &[])?;
     for (arg, len) in [("tau", tau.len()), ("forces", forces.len())] {
         model.check_len(arg, len)?;
@@ -37,6 +36,7 @@ pub fn gravity_compensation(
     if comp.is_empty() {
         return Ok(());
     }
+    model.require_uncoupled("gravity_compensation")?;
     forces.fill([0.0; 6]);
     world_pass(model, data, q);
     let g = model.gravity();
@@ -65,12 +65,12 @@ pub fn gravity_compensation(
 /// # Errors
 /// `q` of the wrong length or not finite.
 pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64, AlgorithmError> {
-    model.require_uncoupled("gravity_compensation_energy")?;
     model.check_state(q, &[])?;
     let comp = &model.passive.gravcomp;
     if comp.is_empty() {
         return Ok(0.0);
     }
+    model.require_uncoupled("gravity_compensation_energy")?;
     world_pass(model, data, q);
     let g = model.gravity();
     Ok((0..model.nv_full())

@@ -42,6 +42,7 @@ fn put<S: Real>(out: &mut [S], m: &Motion<S>) {
 /// Checks q (and q̇ where the kernel has it) and the handle, as the library's frame functions
 /// do (the batch layer gives every kernel its `INPUTS` vectors).
 fn check<S: Real>(model: &Model, frame: &TaskFrame, x: &[&[S]]) -> Result<()> {
+    model.require_uncoupled("the task-space batch kernels")?;
     match x {
         [q] => model.check_state(q, &[])?,
         [q, qd, ..] => model.check_state(q, &[("qd", qd)])?,

@@ -52,6 +52,8 @@ pub(crate) struct Reduction {
     pub(crate) q: Vec<(usize, f64, f64)>,
     /// The resolved table, in joint order.
     pub(crate) table: Vec<Coupling>,
+    /// Per reduced dof: its (independent) joint.
+    pub(crate) v_joint: Vec<usize>,
 }
 
 impl Reduction {
@@ -182,6 +184,7 @@ pub(crate) fn resolve(
     let nv_full = joints.iter().map(|j| j.kind.nv()).sum();
     let (mut q, mut v) = (vec![(0, 1.0, 0.0); nq_full], vec![(0, 1.0); nv_full]);
     let mut table = Vec::new();
+    let mut v_joint = vec![0; nv];
     for (k, j) in joints.iter_mut().enumerate() {
         let (fq, fv) = full[k];
         match root[k] {
@@ -191,6 +194,7 @@ pub(crate) fn resolve(
                 }
                 for d in 0..j.kind.nv() {
                     v[fv + d] = (reduced[k].1 + d, 1.0);
+                    v_joint[reduced[k].1 + d] = k;
                 }
                 (j.idx_q, j.idx_v) = reduced[k];
             }
@@ -207,7 +211,7 @@ pub(crate) fn resolve(
             table.push(Coupling { joint: joints[k].name.clone(), follows, multiplier: m, offset: c });
         }
     }
-    Ok(Some(Reduction { nq, nv, v, q, table }))
+    Ok(Some(Reduction { nq, nv, v, q, table, v_joint }))
 }
 
 impl Model {
@@ -296,6 +300,21 @@ impl Model {
                 joint: c.joint.clone(),
                 follows: c.follows.clone(),
             }),
+        }
+    }
+    /// Joint `j`'s position limits as bounds on its coordinate in q (`q[j.idx_q]`), ±∞ where it
+    /// has none: its own limits for an independent joint; for a coupled one (q_j = k q_i + c) the
+    /// bounds on its primary's coordinate that keep it within its own, `[(lo − c)/k, (hi − c)/k]`
+    /// (ends exchanged for k < 0; unbounded for k = 0).
+    pub(crate) fn limits_in_q(&self, j: &Joint) -> (f64, f64) {
+        let (lo, hi) = (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
+        match self.coupling_of(&j.name) {
+            None => (lo, hi),
+            Some(c) if c.multiplier == 0.0 => (f64::NEG_INFINITY, f64::INFINITY),
+            Some(c) => {
+                let (a, b) = ((lo - c.offset) / c.multiplier, (hi - c.offset) / c.multiplier);
+                (a.min(b), a.max(b))
+            }
         }
     }
     /// Whether joint `j` is independent (not coupled to another).

@@ -462,12 +462,16 @@ impl Model {
     pub fn is_chain(&self) -> bool {
         self.joint_chain
     }
-    /// The joint that velocity index (dof) `k` belongs to.
+    /// The joint that velocity index (dof) `k` belongs to (with coupled joints: the independent
+    /// joint whose rate q̇_k is).
     ///
     /// # Panics
     /// If `k ≥ nv`.
     pub fn joint_of_dof(&self, k: usize) -> usize {
-        self.dof_joint[k]
+        match self.reduction.as_deref() {
+            None => self.dof_joint[k],
+            Some(r) => r.v_joint[k],
+        }
     }
     /// The dof that carries joint `j`'s body (its last degree of freedom).
     #[inline]

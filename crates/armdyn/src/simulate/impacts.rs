@@ -4,7 +4,8 @@
 //! documentation of [`crate::simulate`]).
 //!
 //! The stops act on the one-axis joints (revolute, prismatic, continuous, helical), each through
-//! its coordinate `q[idx_q]` and velocity `q̇[idx_v]`; a multi-dof joint's limits (a free-flyer's
+//! its coordinate `q[idx_q]` and velocity `q̇[idx_v]` (a coupled joint's limits through its
+//! primary's, as bounds that keep the follower within its own); a multi-dof joint's limits (a free-flyer's
 //! or planar joint's translations) bound [`crate::random_configuration`] only, as Pinocchio's.
 
 use nalgebra::DVector;
@@ -25,13 +26,13 @@ struct Limits {
 
 impl Limits {
     fn new(model: &Model) -> Self {
-        let limit = |l: Option<f64>, none: f64| l.unwrap_or(none);
+        // a coupled joint's limits bound its primary's coordinate (`Model::limits_in_q`)
         let one_axis = || model.joints().iter().filter(|j| j.kind.nv() == 1 && j.kind.nq() == 1);
         Self {
             iq: one_axis().map(|j| j.idx_q).collect(),
             iv: one_axis().map(|j| j.idx_v).collect(),
-            lower: one_axis().map(|j| limit(j.limits.lower, f64::NEG_INFINITY)).collect(),
-            upper: one_axis().map(|j| limit(j.limits.upper, f64::INFINITY)).collect(),
+            lower: one_axis().map(|j| model.limits_in_q(j).0).collect(),
+            upper: one_axis().map(|j| model.limits_in_q(j).1).collect(),
         }
     }
 

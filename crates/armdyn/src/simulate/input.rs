@@ -220,7 +220,10 @@ impl Input {
                     Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
                 }
             }
-            Input::Controller(Controller::TaskSpace(c)) => c.check(model),
+            Input::Controller(Controller::TaskSpace(c)) => {
+                model.require_uncoupled("the task-space controller")?;
+                c.check(model)
+            }
         }
     }
 
@@ -228,7 +231,8 @@ impl Input {
     /// nothing. Lengths are checked by [`Input::check`] at setup.
     ///
     /// # Errors
-    /// The task-space controller's ([`TaskSpaceController::torque`]); the others cannot fail.
+    /// The task-space controller's ([`TaskSpaceController::torque`]); with coupled joints the
+    /// full-tree routes' (which the checks at setup rule out).
     pub(crate) fn torque(
         &self,
         model: &Model,
@@ -251,7 +255,11 @@ impl Input {
             Input::Controller(Controller::Pd { gains, setpoint }) => pd(gains, setpoint, q, qd, tau),
             Input::Controller(Controller::PdGravity { gains, setpoint }) => {
                 pd(gains, setpoint, q, qd, tau);
-                gravity_unchecked(model, data, q);
+                if model.is_coupled() {
+                    crate::gravity(model, data, q)?; // (the full-tree route)
+                } else {
+                    gravity_unchecked(model, data, q);
+                }
                 for (t, g) in tau.iter_mut().zip(data.gravity_torque.iter()) {
                     *t += g;
                 }
@@ -264,8 +272,13 @@ impl Input {
                     qdd_cmd[j] += gains.kd[j] * (qd_ref[j] - qd[j]) + gains.kp[j] * (q_ref[j] - q[j]);
                 }
                 // τ = RNEA(q, q̇, q̈_cmd) + τ_friction(q̇)
-                rnea_unchecked(model, data, q, qd, qdd_cmd.as_slice());
-                friction_unchecked(model, data, qd, friction);
+                if model.is_coupled() {
+                    crate::rnea(model, data, q, qd, qdd_cmd.as_slice(), Friction::None)?; // (the full-tree route)
+                    crate::friction_torque(model, data, qd, friction)?;
+                } else {
+                    rnea_unchecked(model, data, q, qd, qdd_cmd.as_slice());
+                    friction_unchecked(model, data, qd, friction);
+                }
                 for j in 0..q.len() {
                     tau[j] = data.tau[j] + data.friction_torque[j];
                 }

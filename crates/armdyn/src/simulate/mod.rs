@@ -200,10 +200,13 @@ impl<'m> Simulator<'m> {
         if settings.joint_limits == JointLimits::InelasticStop {
             // (the stops act on the one-axis joints, see `impacts`)
             for j in model.joints().iter().filter(|j| j.kind.nq() == 1) {
-                let (lo, hi) =
-                    (j.limits.lower.unwrap_or(f64::NEG_INFINITY), j.limits.upper.unwrap_or(f64::INFINITY));
+                let (lo, hi) = model.limits_in_q(j);
                 if q0[j.idx_q] < lo || q0[j.idx_q] > hi {
-                    let (joint, q0, lower, upper) = (j.name.clone(), q0[j.idx_q], lo, hi);
+                    // (a coupled joint: reported with its own position and limits)
+                    let (k, c) = model.coupling_of(&j.name).map_or((1.0, 0.0), |c| (c.multiplier, c.offset));
+                    let joint = j.name.clone();
+                    let (q0, lower, upper) = (k * q0[j.idx_q] + c, j.limits.lower, j.limits.upper);
+                    let (lower, upper) = (lower.unwrap_or(f64::NEG_INFINITY), upper.unwrap_or(f64::INFINITY));
                     return Err(SimulationError::OutsideLimits { joint, q0, lower, upper }.into());
                 }
             }

@@ -210,7 +210,8 @@ impl<E> Sink<E> for Trajectory {
 /// The names of the coordinates of q, q̇ and τ (nq, nv and nv of them), for column headers: a
 /// one-axis joint's name, and for a multi-dof joint `joint.c` per coordinate — free-flyer q
 /// `x y z qx qy qz qw`, q̇ `vx vy vz wx wy wz`, τ `fx fy fz nx ny nz`; spherical q `qx qy qz qw`,
-/// q̇ `wx wy wz`, τ `nx ny nz`; planar q `x y cos sin`, q̇ `vx vy w`, τ `fx fy n`. Allocates.
+/// q̇ `wx wy wz`, τ `nx ny nz`; planar q `x y cos sin`, q̇ `vx vy w`, τ `fx fy n`; none for a
+/// coupled joint. Allocates.
 ///
 /// ```
 /// use armdyn::model::{Inertial, JointKind, ModelBuilder};
@@ -225,7 +226,8 @@ impl<E> Sink<E> for Trajectory {
 pub fn coordinate_names(model: &crate::Model) -> [Vec<String>; 3] {
     use crate::model::JointKind;
     let mut names: [Vec<String>; 3] = Default::default();
-    for j in model.joints() {
+    // (a coupled joint has no coordinate of its own)
+    for j in model.joints().iter().filter(|j| model.is_independent(j)) {
         let parts: [&[&str]; 3] = match j.kind {
             JointKind::FreeFlyer => [
                 &["x", "y", "z", "qx", "qy", "qz", "qw"],

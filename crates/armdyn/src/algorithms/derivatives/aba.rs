@@ -164,10 +164,7 @@ fn dense_tail(
     let n = model.nv_full();
     // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
     factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
-        AlgorithmError::SingularMassMatrix {
-            joint: model.joints()[model.joint_of_dof(k)].name.clone(),
-            pivot,
-        }
+        AlgorithmError::SingularMassMatrix { joint: model.joints()[model.dof_joint[k]].name.clone(), pivot }
     })?;
     let mut qdd = std::mem::take(&mut data.qdd);
     for k in 0..n {

@@ -1,0 +1,118 @@
+//! The simulator with coupled joints: the state is the independent joints' (q, q̇), every other
+//! joint follows exactly, the limits of a follower stop its primary, and the energy balance
+//! closes.
+//!
+//! - the Panda's hand closing under a constant finger torque (panda_finger_joint2 = 1 ·
+//!   panda_finger_joint1 + 0): both fingers at the same opening at every sample, driven onto
+//!   their closed stop (0 m) and held there, within [0, 0.04] m throughout, the energy balance
+//!   E − E₀ = W_τ − W_f − W_stops closed;
+//! - random coupled trees (followers in other branches, negative multipliers) in gravity without
+//!   friction or limits: energy conserved by RK4 (the reduced M, bias and g consistent);
+//! - a follower's limits with a multiplier ≠ 1 and an offset: the follower stops on its own
+//!   limit, its primary within the bounds that implies.
+
+use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
+use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
+use armdyn::spatial::{Mat3, Se3, Vec3};
+use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+use armdyn::{load_model, Friction};
+
+fn settings(integrator: Integrator, dt: f64, limits: JointLimits) -> Settings {
+    Settings { integrator, dt, friction: Friction::Full, joint_limits: limits, ..Default::default() }
+}
+
+#[test]
+fn the_panda_hand_closes_with_both_fingers_symmetric_and_its_energy_balance_closes() {
+    let model = load_model("panda_with_hand").unwrap();
+    assert_eq!(model.nv(), 8);
+    let finger = model.joint_index("panda_finger_joint1").unwrap();
+    let follower = model.joint_index("panda_finger_joint2").unwrap();
+    let (iq, iv) = (model.joints()[finger].idx_q, model.joints()[finger].idx_v);
+    let ((fq1, _), (fq2, _)) = (model.full_index(finger), model.full_index(follower));
+    // the arm at a typical pose, the hand open (4 cm per finger is its upper limit: 3 cm), closing
+    // with 2 N on the primary finger's coordinate (each finger's own share through Gᵀ)
+    let mut q0 = vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8, 0.03];
+    q0[iq] = 0.03;
+    let v0 = vec![0.0; 8];
+    let mut tau = vec![0.0; 8];
+    tau[iv] = -2.0;
+    let s = settings(Integrator::Rk4, 2.5e-4, JointLimits::InelasticStop);
+    let mut sim = Simulator::new(&model, s, Input::Constant(tau), &q0, &v0).unwrap();
+    let (mut asymmetry, mut outside, mut balance, mut scale) = (0.0f64, 0.0f64, 0.0f64, 1.0f64);
+    let (mut e0, mut last) = (None, 1.0);
+    sim.run(1.0, |s| -> armdyn::Result<()> {
+        let e0 = *e0.get_or_insert(s.energy());
+        let full = model.full_configuration(s.q)?;
+        asymmetry = asymmetry.max((full[fq2] - full[fq1]).abs());
+        for x in [full[fq1], full[fq2]] {
+            outside = outside.max(0.0 - x).max(x - 0.04);
+        }
+        last = full[fq1];
+        balance = balance.max((s.energy() - e0 - (s.actuator_work - s.friction_work - s.impact_work)).abs());
+        scale = scale.max(s.actuator_work.abs()).max(s.energy().abs());
+        Ok(())
+    })
+    .unwrap();
+    let stats = sim.stats();
+    assert_eq!(asymmetry, 0.0, "the fingers parted by {asymmetry:e} m");
+    assert!(outside <= 0.0, "a finger {outside:e} m past its limits");
+    assert_eq!(last, 0.0, "the hand did not close onto its stop");
+    assert!(stats.limit_stops >= 1 && stats.held_evaluations > 0, "{stats:?}");
+    assert!(balance < 1e-8 * scale, "energy balance {balance:e} (scale {scale} J)");
+}
+
+#[test]
+fn a_random_coupled_tree_conserves_its_energy() {
+    for seed in [3u64, 5, 9] {
+        let model =
+            random_model(&RandomModelOptions { friction: false, ..RandomModelOptions::coupled(9, seed) })
+                .unwrap();
+        assert!(model.is_coupled(), "seed {seed}");
+        let (q0, v0, ..) = random_state(&model, &mut SplitMix64::new(seed));
+        let s =
+            Settings { friction: Friction::None, ..settings(Integrator::Rk4, 2.5e-4, JointLimits::Ignore) };
+        let mut sim = Simulator::new(&model, s, Input::Zero, &q0, &v0).unwrap();
+        let (mut e0, mut drift, mut scale) = (None, 0.0f64, 1.0f64);
+        sim.run(0.5, |s| -> armdyn::Result<()> {
+            let e0 = *e0.get_or_insert(s.energy());
+            drift = drift.max((s.energy() - e0).abs());
+            scale = scale.max(s.kinetic_energy.abs());
+            Ok(())
+        })
+        .unwrap();
+        assert!(drift < 1e-7 * scale, "seed {seed}: energy drifted {drift:e} (scale {scale})");
+    }
+}
+
+#[test]
+fn a_followers_limits_stop_its_primary() {
+    // a pendulum j1 with a second link j2 = −2 j1 + 0.1, j2 limited to [−0.5, 0.5]: j1 may move
+    // within [(0.1 − 0.5)/2, (0.1 + 0.5)/2] = [−0.2, 0.3] only
+    let mut b = ModelBuilder::new("coupled pendulum");
+    let body = Inertial { mass: 1.0, com: Vec3::new(0.0, 0.0, -0.5), inertia: Mat3::identity() * 0.01 };
+    b.add_link("base", None).add_link("l1", Some(body)).add_link("l2", Some(body));
+    b.add_joint(
+        JointSpec::new("j1", JointKind::Revolute, "base", "l1", Vec3::y()).position_limits(-3.0, 3.0),
+    );
+    let x = Se3::from_translation(Vec3::new(0.0, 0.0, -1.0));
+    b.add_joint(
+        JointSpec::new("j2", JointKind::Revolute, "l1", "l2", Vec3::y()).origin(x).position_limits(-0.5, 0.5),
+    );
+    b.couple("j2", "j1", -2.0, 0.1);
+    let model = b.build().unwrap();
+    assert_eq!(model.nv(), 1);
+    let s = settings(Integrator::Rk4, 1e-3, JointLimits::InelasticStop);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut sim = Simulator::new(&model, s.clone(), Input::Constant(vec![30.0]), &[0.0], &[0.0]).unwrap();
+    sim.run(1.0, |s| -> armdyn::Result<()> {
+        (lo, hi) = (lo.min(s.q[0]), hi.max(s.q[0]));
+        Ok(())
+    })
+    .unwrap();
+    assert!(hi <= 0.3 && hi > 0.3 - 1e-12, "j1 stopped at {hi}, not at 0.3 (j2 at −0.5)");
+    assert!(lo >= -0.2, "{lo}");
+    assert!(sim.stats().limit_stops >= 1);
+    // a start whose follower is outside its limits is refused, naming the follower
+    let e = Simulator::new(&model, s, Input::Zero, &[0.35], &[0.0]).err().unwrap().to_string();
+    assert!(e.contains("j2"), "{e}");
+}
