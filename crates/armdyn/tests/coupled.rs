@@ -151,10 +151,11 @@ fn every_reduced_quantity_is_the_projection_of_the_independent_joint_model() {
             let mut free_reg = Regressor::new(&free);
             let yf = joint_torque_regressor(&free, &mut df, &mut free_reg, &qf, &vf, &af).unwrap().clone();
             close("Y = Gᵀ Y_full", seed, &y, &(&gt * &yf), 1e-12);
-            let armature = DVector::from_iterator(
-                model.nv_full(),
-                (0..model.nv_full()).map(|k| model.joints()[model.joint_of_dof(k)].armature * af[k]),
-            );
+            let mut armature = DVector::zeros(model.nv_full());
+            for (k, j) in model.joints().iter().enumerate() {
+                let iv = model.full_index(k).1;
+                armature[iv] = j.armature * af[iv];
+            }
             let rigid = rnea(&model, &mut dc, &q, &qd, &qdd, Friction::None).unwrap() - &gt * armature;
             let y_pi = &y * parameters(&model);
             close("Y π = τ", seed, &col(y_pi.as_slice()), &col(rigid.as_slice()), 1e-10);
@@ -313,12 +314,33 @@ fn a_two_link_arm_whose_second_joint_follows_the_first_has_the_textbook_reduced_
 }
 
 #[test]
+fn hybrid_dynamics_with_coupled_joints_is_forward_dynamics_on_the_free_and_rnea_on_the_prescribed_dofs() {
+    for seed in 0..6 {
+        let model = random_model(&RandomModelOptions::coupled(9, seed)).unwrap();
+        let mut data = Data::new(&model);
+        let (q, qd, qdd, tau) = random_state(&model, &mut SplitMix64::new(seed + 40));
+        let n = model.nv();
+        let prescribed: Vec<bool> = (0..n).map(|k| k % 3 == 1).collect();
+        let (a, t) = hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, &tau, &prescribed).unwrap();
+        let (a, t) = (a.clone(), t.clone());
+        // τ = RNEA(q, q̇, q̈) without friction holds at every dof, q̈ = the given at the prescribed
+        let back = rnea(&model, &mut data, &q, &qd, a.as_slice(), Friction::None).unwrap().clone();
+        close("RNEA(hybrid q̈) = hybrid τ", seed, &col(back.as_slice()), &col(t.as_slice()), 1e-9);
+        for k in 0..n {
+            if prescribed[k] {
+                assert_eq!(a[k], qdd[k]);
+            } else {
+                assert_eq!(t[k], tau[k]);
+            }
+        }
+    }
+}
+
+#[test]
 fn the_routes_that_do_not_take_coupled_joints_say_so_naming_the_joint() {
     let model = load_model("panda_with_hand").unwrap();
     let mut data = Data::new(&model);
     let q = vec![0.1; 8];
-    let e = hybrid_dynamics(&model, &mut data, &q, &q, &q, &q, &[false; 8]).unwrap_err().to_string();
-    assert!(e.contains("panda_finger_joint2") && e.contains("hybrid_dynamics"), "{e}");
     let mut h = KinematicHessian::new(&model);
     let frame = TaskFrame::by_name(&model, "panda_hand_tcp").unwrap();
     let e = kinematic_hessian(&model, &mut data, &mut h, &q, &frame, ReferenceFrame::World)

@@ -14,79 +14,11 @@
 //! Pinocchio 4.1 does the same inside its recursions (`JointModelMimic`), for rnea, crba,
 //! nonLinearEffects and computeGeneralizedGravity; its aba and derivatives refuse mimic joints.
 
-use crate::data::{reserve_square, Data};
+use crate::data::{reserve_square, Data, FullTree};
 use crate::error::AlgorithmError;
 use crate::model::{Model, Reduction};
 use crate::scalar::Real;
-use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX};
-
-/// The full tree's inputs and results, beside the reduced ones of [`Data`] (allocated by
-/// `Data::new` for a model with coupled joints).
-#[derive(Clone, Debug)]
-pub(crate) struct FullTree<S: Real> {
-    q: Vec<S>,
-    vectors: [Vec<S>; 3],
-    tau: DVector<S>,
-    qdd: DVector<S>,
-    gravity_torque: DVector<S>,
-    bias: DVector<S>,
-    friction_torque: DVector<S>,
-    mass_matrix: DMatrix<S>,
-    coriolis: DMatrix<S>,
-    jacobian: Matrix6xX<S>,
-    com_jacobian: Matrix3xX<S>,
-    /// The reduced M's factor L D Lᵀ (`coupled::factor`).
-    chol: DMatrix<S>,
-    /// The reduced M with the prescribed dofs' rows and columns made the identity
-    /// ([`hybrid_dynamics`]).
-    work: DMatrix<S>,
-}
-
-impl<S: Real> FullTree<S> {
-    pub(crate) fn new(model: &Model) -> Self {
-        let (nq, n) = (model.nq_full(), model.nv_full());
-        let o = S::zero();
-        Self {
-            q: vec![o; nq],
-            vectors: [vec![o; n], vec![o; n], vec![o; n]],
-            tau: DVector::zeros(n),
-            qdd: DVector::zeros(n),
-            gravity_torque: DVector::zeros(n),
-            bias: DVector::zeros(n),
-            friction_torque: DVector::zeros(n),
-            mass_matrix: DMatrix::zeros(0, 0),
-            coriolis: DMatrix::zeros(0, 0),
-            jacobian: Matrix6xX::zeros(n),
-            com_jacobian: Matrix3xX::zeros(n),
-            chol: DMatrix::zeros(0, 0),
-            work: DMatrix::zeros(0, 0),
-        }
-    }
-
-    /// Reserves the full tree's M and C and the reduced M's factor (nv × nv), as
-    /// [`Data::reserve_all`] does the reduced results.
-    pub(crate) fn reserve_all(&mut self, nv: usize) -> Result<(), AlgorithmError> {
-        let n = self.tau.len();
-        reserve_square(&mut self.mass_matrix, n, "the mass matrix of the full tree")?;
-        reserve_square(&mut self.coriolis, n, "the Coriolis matrix of the full tree")?;
-        reserve_square(&mut self.chol, nv, "the Cholesky factor of M")?;
-        reserve_square(&mut self.work, nv, "the mass matrix of the free joints")
-    }
-
-    /// Exchanges the results with `data`'s (pointers only).
-    fn swap(&mut self, data: &mut Data<S>) {
-        use std::mem::swap;
-        swap(&mut self.tau, &mut data.tau);
-        swap(&mut self.qdd, &mut data.qdd);
-        swap(&mut self.gravity_torque, &mut data.gravity_torque);
-        swap(&mut self.bias, &mut data.bias);
-        swap(&mut self.friction_torque, &mut data.friction_torque);
-        swap(&mut self.mass_matrix, &mut data.mass_matrix);
-        swap(&mut self.coriolis, &mut data.coriolis);
-        swap(&mut self.jacobian, &mut data.jacobian);
-        swap(&mut self.com_jacobian, &mut data.com_jacobian);
-    }
-}
+use nalgebra::DMatrix;
 
 /// A result of a full-tree run, projected on the reduced coordinates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

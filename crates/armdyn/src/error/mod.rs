@@ -12,17 +12,17 @@ mod model;
 mod parse;
 mod payload;
 mod simulation;
+mod spec;
 mod symbolic;
 mod visual;
 
 pub use algorithm::AlgorithmError;
 pub use mjcf::{MjcfElement, MjcfProblem};
-pub use model::{
-    InertiaProblem, LinkRole, ModelError, ModelSpecError, NameKind, OriginProblem, Triple, VectorProblem,
-};
+pub use model::{InertiaProblem, LinkRole, ModelError, NameKind, OriginProblem, Triple, VectorProblem};
 pub use parse::{Element, ElementProblem, Format, ParseCause, TableProblem};
 pub use payload::PayloadError;
 pub use simulation::{Divergence, OutputQuantity, Requirement, SimulationError};
+pub use spec::ModelSpecError;
 pub use symbolic::SymbolicError;
 pub use visual::VisualProblem;
 

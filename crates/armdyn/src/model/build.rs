@@ -196,7 +196,7 @@ pub struct ModelBuilder {
     allow_triangle_violation: bool,
     visuals: Vec<Visual>,
     root_joint: Option<JointKind>,
-    couplings: Vec<(String, String, f64, f64)>,
+    pub(super) couplings: Vec<super::coupling::CouplingSpec>,
 }
 
 impl ModelBuilder {
@@ -253,36 +253,6 @@ impl ModelBuilder {
     pub fn allow_triangle_violation(&mut self, allow: bool) -> &mut Self {
         self.allow_triangle_violation = allow;
         self
-    }
-    /// Couples joint `joint` to joint `follows`: `q_joint = multiplier · q_follows + offset`
-    /// (URDF `<mimic joint="follows" multiplier offset>`), exactly (see [`Model::couplings`]):
-    /// the model's coordinates are then those of the independent joints.
-    ///
-    /// # Errors (at [`ModelBuilder::build`])
-    /// [`crate::error::ModelError::Coupling`] naming both joints: an unknown or fixed joint, a
-    /// joint of several degrees of freedom, a joint coupled twice, a cycle of couplings, a
-    /// multiplier or offset that is not finite.
-    ///
-    /// ```
-    /// use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-    /// use armdyn::spatial::{Mat3, Se3, Vec3};
-    /// let mut b = ModelBuilder::new("two");
-    /// let body = Inertial { mass: 1.0, com: Vec3::new(0.5, 0.0, 0.0), inertia: Mat3::identity() * 0.01 };
-    /// b.add_link("base", None).add_link("l1", Some(body)).add_link("l2", Some(body));
-    /// b.add_joint(JointSpec::new("j1", JointKind::Revolute, "base", "l1", Vec3::z()));
-    /// let x = Se3::from_translation(Vec3::new(1.0, 0.0, 0.0));
-    /// b.add_joint(JointSpec::new("j2", JointKind::Revolute, "l1", "l2", Vec3::z()).origin(x));
-    /// b.couple("j2", "j1", 1.0, 0.0);
-    /// let model = b.build().unwrap();
-    /// assert_eq!((model.nv(), model.nv_full()), (1, 2));
-    /// ```
-    pub fn couple(&mut self, joint: &str, follows: &str, multiplier: f64, offset: f64) -> &mut Self {
-        self.couplings.push((joint.into(), follows.into(), multiplier, offset));
-        self
-    }
-    /// The couplings added so far: (joint, follows, multiplier, offset).
-    pub fn coupling_specs(&self) -> &[(String, String, f64, f64)] {
-        &self.couplings
     }
     /// The links added so far.
     pub fn links(&self) -> &[LinkSpec] {

@@ -13,9 +13,8 @@ use crate::error::AlgorithmError;
 use crate::model::Model;
 use crate::spatial::Force;
 use crate::Friction;
-use nalgebra::DMatrix;
 
-use super::{Derivatives, ForwardDynamicsDerivatives};
+use super::{neg_product, Derivatives, ForwardDynamicsDerivatives};
 
 use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_matrix, passes};
 
@@ -77,7 +76,16 @@ pub fn aba_derivatives<'w>(
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("tau", tau)])?;
     if let Some(r) = model.reduction.as_deref() {
-        return super::coupled::forward_dynamics(model, r, data, derivatives, (q, qd, tau), None, friction);
+        return super::coupled::forward_dynamics(
+            model,
+            r,
+            data,
+            derivatives,
+            (q, qd, tau),
+            None,
+            friction,
+            full_tree,
+        );
     }
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, None)
 }
@@ -119,9 +127,24 @@ pub fn aba_derivatives_with_forces<'w>(
             (q, qd, tau),
             Some(fext),
             friction,
+            full_tree,
         );
     }
     aba_derivatives_unchecked(model, data, derivatives, q, qd, tau, friction, Some(fext))
+}
+
+/// The inverse-dynamics derivatives of the full tree at (q, q̇, q̈) with `fext`, for the coupled
+/// route (`coupled::forward_dynamics`).
+fn full_tree(
+    model: &Model,
+    data: &mut Data,
+    d: &mut Derivatives,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+    fext: Option<&[Force]>,
+    friction: Friction,
+) {
+    super::rnea::rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, fext);
+    add_viscous(model, &mut d.dtau_dqd, friction);
 }
 
 /// [`aba_derivatives`] (with `fext`: [`aba_derivatives_with_forces`]) on checked inputs.
@@ -333,41 +356,6 @@ fn block_pass<const G: usize>(
     let col = &mut out[j * n..(j + 1) * n];
     for (acc, &r) in acc.iter().zip(&starts) {
         col[r..r + BLOCK].copy_from_slice(acc);
-    }
-}
-
-/// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
-/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
-/// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
-pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    if n <= 8 {
-        let mut pa = [[0.0f64; 8]; 8];
-        for (k, col) in pa.iter_mut().enumerate().take(n) {
-            col[..n].copy_from_slice(&a.as_slice()[k * n..(k + 1) * n]);
-        }
-        for j in 0..n {
-            let bj = &b.as_slice()[j * n..(j + 1) * n];
-            let mut acc = [0.0f64; 8];
-            for (col, x) in pa.iter().zip(bj) {
-                for (o, a) in acc.iter_mut().zip(col) {
-                    *o -= a * x;
-                }
-            }
-            out.as_mut_slice()[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
-        }
-        return;
-    }
-    for j in 0..n {
-        let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
-        col.fill(0.0);
-        for k in 0..n {
-            let x = -b[(k, j)];
-            let a_k = &a.as_slice()[k * n..(k + 1) * n];
-            for (o, a) in col.iter_mut().zip(a_k) {
-                *o += a * x;
-            }
-        }
     }
 }
 

@@ -9,7 +9,7 @@
 //! (M the reduced mass matrix, ∂τ/∂x the reduced inverse-dynamics derivatives). The full
 //! tree's derivatives are computed by the same passes as without couplings.
 
-use super::{Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
+use super::{neg_product, Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives};
 use crate::algorithms::coupled::{self, project_square, Out};
 use crate::data::{reserve_square, Data};
 use crate::error::AlgorithmError;
@@ -53,51 +53,52 @@ fn on_full_tree(
     project_results(r, derivatives, inverse)
 }
 
-/// `rnea_derivatives[_with_forces]` and `coriolis_derivatives` on a coupled model (`qdd = None`:
-/// the Coriolis derivatives, without gravity).
+/// `rnea_derivatives[_with_forces]` and `coriolis_derivatives` on a coupled model: `body` (the
+/// caller's full-tree passes, writing ∂τ/∂q, ∂τ/∂q̇, τ and M) at q_full and `G x` of `vectors`
+/// (q̇, q̈; an empty q̈ for the Coriolis derivatives), then the projections.
 pub(super) fn inverse_dynamics<'w>(
     model: &Model,
     r: &Reduction,
     data: &mut Data,
     derivatives: &'w mut Derivatives,
-    (q, qd, qdd): (&[f64], &[f64], Option<&[f64]>),
-    fext: Option<&[Force]>,
-    friction: Friction,
+    q: &[f64],
+    vectors: [&[f64]; 2],
+    body: impl FnOnce(&mut Data, &mut Derivatives, &[f64], [&[f64]; 2]),
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
-    let qdd_in = qdd.unwrap_or(&[]);
-    on_full_tree(model, r, data, derivatives, q, [qd, qdd_in], true, |data, d, q, [qd, qdd_full]| {
+    on_full_tree(model, r, data, derivatives, q, vectors, true, |data, d, q, v| {
         data.reserve_mass_matrix()?;
         d.reserve_inverse(model.nv_full())?;
-        match qdd {
-            Some(_) => {
-                super::rnea::rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd_full), true, fext);
-                super::rnea::add_viscous(model, &mut d.dtau_dqd, friction);
-            }
-            None => super::rnea::rnea_derivatives_unchecked(model, data, d, q, qd, None, false, None),
-        }
+        body(data, d, q, v);
         Ok(())
     })?;
     Ok(InverseDynamicsDerivatives { dtau_dq: &derivatives.dtau_dq, dtau_dqd: &derivatives.dtau_dqd })
 }
 
-/// `gravity_derivatives` on a coupled model.
+/// `gravity_derivatives` on a coupled model: `body` (the full tree's ∂g/∂q) and its projection.
 pub(super) fn gravity<'w>(
     model: &Model,
     r: &Reduction,
     data: &mut Data,
     derivatives: &'w mut Derivatives,
     q: &[f64],
+    body: impl FnOnce(&mut Data, &mut Derivatives, &[f64]),
 ) -> Result<&'w nalgebra::DMatrix<f64>, AlgorithmError> {
     on_full_tree(model, r, data, derivatives, q, [&[], &[]], false, |data, d, q, _| {
         reserve_square(&mut d.dg_dq, model.nv_full(), "∂g/∂q")?;
-        super::gravity::gravity_derivatives_unchecked(model, data, d, q);
+        body(data, d, q);
         Ok(())
     })?;
     Ok(&derivatives.dg_dq)
 }
 
+/// The full tree's inverse-dynamics derivatives at (q, q̇, q̈) with external forces and friction
+/// (the caller's passes, for [`forward_dynamics`]).
+pub(super) type FullTreeDerivatives =
+    fn(&Model, &mut Data, &mut Derivatives, (&[f64], &[f64], &[f64]), Option<&[Force]>, Friction);
+
 /// `aba_derivatives[_with_forces]` on a coupled model: q̈ by the reduced forward dynamics, the
-/// reduced inverse-dynamics derivatives at (q, q̇, q̈), then `∂q̈/∂x = −M⁻¹ ∂τ/∂x`, `∂q̈/∂τ = M⁻¹`.
+/// reduced inverse-dynamics derivatives at (q, q̇, q̈) (`full_tree`'s, projected), then
+/// `∂q̈/∂x = −M⁻¹ ∂τ/∂x`, `∂q̈/∂τ = M⁻¹`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn forward_dynamics<'w>(
     model: &Model,
@@ -107,19 +108,23 @@ pub(super) fn forward_dynamics<'w>(
     (q, qd, tau): (&[f64], &[f64], &[f64]),
     fext: Option<&[Force]>,
     friction: Friction,
+    full_tree: FullTreeDerivatives,
 ) -> Result<ForwardDynamicsDerivatives<'w>, AlgorithmError> {
     match fext {
         None => crate::aba(model, data, q, qd, tau, friction)?,
         Some(f) => crate::aba_with_forces(model, data, q, qd, tau, f, friction)?,
     };
     let qdd = std::mem::take(&mut data.qdd);
-    let derivs = inverse_dynamics(model, r, data, derivatives, (q, qd, Some(qdd.as_slice())), fext, friction);
+    let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
+        full_tree(model, data, d, (q, qd, qdd), fext, friction)
+    };
+    let derivs = inverse_dynamics(model, r, data, derivatives, q, [qd, qdd.as_slice()], body);
     data.qdd = qdd;
     derivs?;
     let d = derivatives;
     d.reserve_forward(r.nv)?;
     coupled::reduced_mass_inverse(model, data, &mut d.minv)?;
-    super::aba::neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
-    super::aba::neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
+    neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
+    neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
     Ok(ForwardDynamicsDerivatives { dqdd_dq: &d.dqdd_dq, dqdd_dqd: &d.dqdd_dqd, minv: &d.minv })
 }

@@ -57,7 +57,10 @@ pub fn gravity_derivatives<'w>(
 ) -> Result<&'w DMatrix<f64>, AlgorithmError> {
     model.check_state(q, &[])?;
     if let Some(r) = model.reduction.as_deref() {
-        return super::coupled::gravity(model, r, data, derivatives, q);
+        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64]| {
+            gravity_derivatives_unchecked(model, data, d, q)
+        };
+        return super::coupled::gravity(model, r, data, derivatives, q, body);
     }
     reserve_square(&mut derivatives.dg_dq, model.nv_full(), "∂g/∂q")?;
     gravity_derivatives_unchecked(model, data, derivatives, q);

@@ -226,3 +226,38 @@ impl Derivatives {
         }
     }
 }
+
+/// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
+/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
+/// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
+pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    if n <= 8 {
+        let mut pa = [[0.0f64; 8]; 8];
+        for (k, col) in pa.iter_mut().enumerate().take(n) {
+            col[..n].copy_from_slice(&a.as_slice()[k * n..(k + 1) * n]);
+        }
+        for j in 0..n {
+            let bj = &b.as_slice()[j * n..(j + 1) * n];
+            let mut acc = [0.0f64; 8];
+            for (col, x) in pa.iter().zip(bj) {
+                for (o, a) in acc.iter_mut().zip(col) {
+                    *o -= a * x;
+                }
+            }
+            out.as_mut_slice()[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
+        }
+        return;
+    }
+    for j in 0..n {
+        let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
+        col.fill(0.0);
+        for k in 0..n {
+            let x = -b[(k, j)];
+            let a_k = &a.as_slice()[k * n..(k + 1) * n];
+            for (o, a) in col.iter_mut().zip(a_k) {
+                *o += a * x;
+            }
+        }
+    }
+}

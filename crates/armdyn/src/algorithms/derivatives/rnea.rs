@@ -88,15 +88,11 @@ pub fn rnea_derivatives<'w>(
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     if let Some(r) = model.reduction.as_deref() {
-        return super::coupled::inverse_dynamics(
-            model,
-            r,
-            data,
-            derivatives,
-            (q, qd, Some(qdd)),
-            None,
-            friction,
-        );
+        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
+            rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, None);
+            add_viscous(model, &mut d.dtau_dqd, friction);
+        };
+        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, qdd], body);
     }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), None, friction)
 }
@@ -144,8 +140,11 @@ pub fn rnea_derivatives_with_forces<'w>(
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
     if let Some(r) = model.reduction.as_deref() {
-        let state = (q, qd, Some(qdd));
-        return super::coupled::inverse_dynamics(model, r, data, derivatives, state, Some(fext), friction);
+        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
+            rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, Some(fext));
+            add_viscous(model, &mut d.dtau_dqd, friction);
+        };
+        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, qdd], body);
     }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), Some(fext), friction)
 }
@@ -188,15 +187,10 @@ pub fn coriolis_derivatives<'w>(
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd)])?;
     if let Some(r) = model.reduction.as_deref() {
-        return super::coupled::inverse_dynamics(
-            model,
-            r,
-            data,
-            derivatives,
-            (q, qd, None),
-            None,
-            Friction::None,
-        );
+        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, _]: [&[f64]; 2]| {
+            rnea_derivatives_unchecked(model, data, d, q, qd, None, false, None)
+        };
+        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, &[]], body);
     }
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv_full())?;
