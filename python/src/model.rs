@@ -74,19 +74,28 @@ impl PyModel {
 /// free-flyer) or "free-flyer" (a floating base between the world and the root link: q gains the
 /// base position and quaternion x, y, z, w, nq = nv + 1), as the CLI's `--root`.
 ///
+/// `mimic` (keyword): what a URDF `<mimic>` joint becomes, as the CLI's `--mimic`: "couple"
+/// (the default: it follows its joint exactly, q_j = multiplier · q_i + offset, and q, q̇, τ
+/// count only the independent joints, nv < `nv_full`; see `couplings`) or "ignore" (an
+/// independent joint, with a warning in `warnings` naming it). Parsed by the library's
+/// `Mimic::from_str`; another value raises `ValueError` naming the choices.
+///
 /// Raises `FileNotFoundError` for a missing file and `armdyn.ModelError` (a `ValueError`) for an
 /// invalid file, an unknown name or a root the loader cannot add; the message names file, line
 /// and culprit.
 #[pyfunction]
-#[pyo3(signature = (spec, root = "fixed"))]
-pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>, root: &str) -> PyResult<PyModel> {
+#[pyo3(signature = (spec, root = "fixed", *, mimic = "couple"))]
+pub fn load(py: Python<'_>, spec: &Bound<'_, PyAny>, root: &str, mimic: &str) -> PyResult<PyModel> {
+    use armdyn::loaders::urdf::{LoadOptions, Mimic};
     let path = py.import("os")?.getattr("fsdecode")?.call1((spec,))?;
     let spec: String =
         path.extract().map_err(|_| invalid("the model spec must be a str or an os.PathLike giving a str"))?;
     let root = armdyn::spec::parse_root(root)
         .ok_or_else(|| invalid(format!("root must be 'fixed' or 'free-flyer', got '{root}'")))?;
+    let mimic: Mimic = mimic.parse().map_err(|e: String| invalid(format!("mimic: {e}")))?;
+    let options = LoadOptions { root, mimic, ..Default::default() };
     let model =
-        py.detach(|| armdyn::spec::load_model_with_root(&spec, root)).map_err(|e| load_error(py, e))?;
+        py.detach(|| armdyn::spec::load_model_with(&spec, &options)).map_err(|e| load_error(py, e))?;
     Ok(PyModel { spec: Some(spec), ..PyModel::new(model) })
 }
 
@@ -104,6 +113,90 @@ impl PyModel {
     #[getter]
     fn nq(&self) -> usize {
         self.model.nq()
+    }
+
+    /// The number of degrees of freedom of the full tree, every joint counted as free: nv plus
+    /// one per coupled joint (= nv on a model without coupled joints). The length of
+    /// `full_velocity`.
+    #[getter]
+    fn nv_full(&self) -> usize {
+        self.model.nv_full()
+    }
+
+    /// The number of configuration coordinates of the full tree: nq plus one per coupled joint
+    /// (= nq without coupled joints). The length of `full_configuration`.
+    #[getter]
+    fn nq_full(&self) -> usize {
+        self.model.nq_full()
+    }
+
+    /// Whether the model has coupled joints (URDF `<mimic>` loaded with `mimic="couple"`).
+    #[getter]
+    fn is_coupled(&self) -> bool {
+        self.model.is_coupled()
+    }
+
+    /// The coupled joints, in joint order: one dict `{"joint": str, "follows": str,
+    /// "multiplier": float, "offset": float}` each, for `q_joint = multiplier · q_follows +
+    /// offset` (rad or m) and `q̇_joint = multiplier · q̇_follows`; `follows` is an independent
+    /// joint (a chain of couplings is resolved to its root). Empty without coupled joints.
+    #[getter]
+    fn couplings<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, pyo3::types::PyDict>>> {
+        self.model
+            .couplings()
+            .iter()
+            .map(|c| {
+                let d = pyo3::types::PyDict::new(py);
+                d.set_item("joint", &c.joint)?;
+                d.set_item("follows", &c.follows)?;
+                d.set_item("multiplier", c.multiplier)?;
+                d.set_item("offset", c.offset)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// Every joint's coordinates from the reduced configuration q (nq,): q_full = G q + c,
+    /// shape (nq_full,) (rad, m), a coupled joint at `multiplier · q_follows + offset`, sliced by
+    /// `full_index`. Without coupled joints, a copy of q. A q of another length raises
+    /// ValueError.
+    fn full_configuration<'py>(&self, py: Python<'py>, q: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = any_vector("q", q)?;
+        let out = self.model.full_configuration(&q).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![out.len()], out)
+    }
+
+    /// Every joint's rates from the reduced ones, qd (nv,): q̇_full = G q̇, shape (nv_full,)
+    /// (rad/s, m/s; the same map takes q̈ to q̈_full). Without coupled joints, a copy of qd. A
+    /// qd of another length raises ValueError.
+    fn full_velocity<'py>(&self, py: Python<'py>, qd: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let qd = any_vector("qd", qd)?;
+        let out = self.model.full_velocity(&qd).map_err(|e| value_error(e.into()))?;
+        owned_array(py, vec![out.len()], out)
+    }
+
+    /// Where a joint's coordinates and rates start in `full_configuration` and `full_velocity`:
+    /// `(idx_q_full, idx_v_full)`. `joint`: a name of `joint_names` or its index there. An
+    /// unknown name or an index out of range raises ValueError.
+    fn full_index(&self, joint: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+        let names = || self.model.joint_names().join(", ");
+        let j = if let Ok(name) = joint.extract::<std::borrow::Cow<'_, str>>() {
+            self.model
+                .joint_index(&name)
+                .ok_or_else(|| invalid(format!("no joint named '{name}' (joints: {})", names())))?
+        } else {
+            let k: i64 = joint.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err("joint must be a joint name (str) or an index (int)")
+            })?;
+            let count = self.model.joints().len();
+            usize::try_from(k).ok().filter(|&k| k < count).ok_or_else(|| {
+                invalid(format!(
+                    "joint index {k} is out of range: the model has {count} joints ({})",
+                    names()
+                ))
+            })?
+        };
+        Ok(self.model.full_index(j))
     }
 
     /// The neutral configuration (Pinocchio's `neutral`), shape (nq,): zero angles and
@@ -256,60 +349,67 @@ impl PyModel {
         self.model.warnings().to_vec()
     }
 
-    /// Lower position limits, shape (nv,); −inf where a joint has none.
+    /// Lower position limits, one per joint of `joint_names` (nv entries on a model of
+    /// one-axis joints without coupled joints); −inf where a joint has none.
     #[getter]
     fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = self.model.joints().iter().map(|j| j.limits.lower.unwrap_or(f64::NEG_INFINITY)).collect();
-        owned_array(py, vec![self.model.nv()], v)
+        let v: Vec<f64> =
+            self.model.joints().iter().map(|j| j.limits.lower.unwrap_or(f64::NEG_INFINITY)).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Upper position limits, shape (nv,); +inf where a joint has none.
+    /// Upper position limits, one per joint of `joint_names`; +inf where a joint has none.
     #[getter]
     fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = self.model.joints().iter().map(|j| j.limits.upper.unwrap_or(f64::INFINITY)).collect();
-        owned_array(py, vec![self.model.nv()], v)
+        let v: Vec<f64> =
+            self.model.joints().iter().map(|j| j.limits.upper.unwrap_or(f64::INFINITY)).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Velocity limits, shape (nv,); +inf where a joint has none.
+    /// Velocity limits, one per joint of `joint_names`; +inf where a joint has none.
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = self.model.joints().iter().map(|j| j.limits.velocity.unwrap_or(f64::INFINITY)).collect();
-        owned_array(py, vec![self.model.nv()], v)
+        let v: Vec<f64> =
+            self.model.joints().iter().map(|j| j.limits.velocity.unwrap_or(f64::INFINITY)).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Effort (torque) limits, shape (nv,); +inf where a joint has none.
+    /// Effort (torque) limits of τ, shape (nv,) (the independent joints'); +inf where a joint has
+    /// none.
     #[getter]
     fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         owned_array(py, vec![self.model.nv()], armdyn::simulate::effort_limits(&self.model))
     }
 
-    /// Viscous friction coefficients b (N·m·s/rad), shape (nv,).
+    /// Viscous friction coefficients b (N·m·s/rad), one per joint of `joint_names` (a coupled
+    /// joint's acts through its coupling: τ_f = Gᵀ τ_f,full(G q̇)).
     #[getter]
     fn damping<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.damping).collect())
+        let v: Vec<f64> = self.model.joints().iter().map(|j| j.damping).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Coulomb friction τ_c⁺ ≥ 0 (the torque while q̇ > 0), shape (nv,).
+    /// Coulomb friction τ_c⁺ ≥ 0 (the torque while q̇ > 0), one per joint of `joint_names`.
     #[getter]
     fn coulomb_friction<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.friction).collect())
+        let v: Vec<f64> = self.model.joints().iter().map(|j| j.friction).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Coulomb friction magnitude τ_c⁻ ≥ 0 (the torque is −τ_c⁻ while q̇ < 0), shape (nv,);
+    /// Coulomb friction magnitude τ_c⁻ ≥ 0 (the torque is −τ_c⁻ while q̇ < 0), one per joint;
     /// equal to `coulomb_friction` unless the description is direction-dependent.
     #[getter]
     fn coulomb_friction_negative<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        owned_array(
-            py,
-            vec![self.model.nv()],
-            self.model.joints().iter().map(|j| j.friction_negative).collect(),
-        )
+        let v: Vec<f64> = self.model.joints().iter().map(|j| j.friction_negative).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
-    /// Armature (reflected rotor inertia G² J_m, on M's diagonal), shape (nv,).
+    /// Armature (reflected rotor inertia G² J_m, on M's diagonal), one per joint of
+    /// `joint_names`.
     #[getter]
     fn armature<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        owned_array(py, vec![self.model.nv()], self.model.joints().iter().map(|j| j.armature).collect())
+        let v: Vec<f64> = self.model.joints().iter().map(|j| j.armature).collect();
+        owned_array(py, vec![v.len()], v)
     }
 
     /// Returns a copy of the model with another world gravity vector (3 finite entries, m/s², each
@@ -322,16 +422,17 @@ impl PyModel {
     }
 
     /// Returns a copy of the model with viscous `damping` b and symmetric Coulomb `friction`
-    /// τ_c replaced, each of shape (nv,), finite and ≥ 0.
+    /// τ_c replaced, each one per joint of `joint_names` (as `damping`), finite and ≥ 0.
     fn with_friction(&self, damping: &Bound<'_, PyAny>, friction: &Bound<'_, PyAny>) -> PyResult<PyModel> {
-        let b = vector("damping", damping, self.model.nv())?;
-        let c = vector("friction", friction, self.model.nv())?;
+        let joints = self.model.joints().len();
+        let (b, c) = (vector("damping", damping, joints)?, vector("friction", friction, joints)?);
         Ok(PyModel::new((*self.model).clone().with_friction(&b, &c).map_err(value_error)?))
     }
 
-    /// Returns a copy of the model with the armature of every joint replaced, shape (nv,), ≥ 0.
+    /// Returns a copy of the model with the armature of every joint replaced, one per joint of
+    /// `joint_names` (as `armature`), finite and ≥ 0.
     fn with_armature(&self, armature: &Bound<'_, PyAny>) -> PyResult<PyModel> {
-        let a = vector("armature", armature, self.model.nv())?;
+        let a = vector("armature", armature, self.model.joints().len())?;
         Ok(PyModel::new((*self.model).clone().with_armature(&a).map_err(value_error)?))
     }
 
@@ -427,6 +528,8 @@ impl PyModel {
         friction: &str,
     ) -> PyResult<crate::symbolic::PyClosedForm> {
         let friction = crate::args::parse_friction(friction)?;
+        // (the library's closed forms index the full tree's joints by q's entries)
+        self.model.require_uncoupled("symbolic").map_err(|e| value_error(e.into()))?;
         let what = match what {
             Some(w) => crate::symbolic::selection(w)?,
             None => armdyn::symbolic::Selection::ALL,
@@ -435,10 +538,12 @@ impl PyModel {
     }
 
     /// The Euler–Lagrange route to the same quantities (independent of the recursive
-    /// algorithms, slower: for checking). See `armdyn.Lagrange`.
+    /// algorithms, slower: for checking). See `armdyn.Lagrange`. A model with coupled joints
+    /// raises ValueError naming the joint (the library's route takes independent joints only).
     #[getter]
-    fn lagrange(&self) -> crate::lagrange::PyLagrange {
-        crate::lagrange::PyLagrange::new(self.model.clone())
+    fn lagrange(&self) -> PyResult<crate::lagrange::PyLagrange> {
+        self.model.require_uncoupled("the Euler–Lagrange route").map_err(|e| value_error(e.into()))?;
+        Ok(crate::lagrange::PyLagrange::new(self.model.clone()))
     }
 
     /// Integrates the equation of motion in time; see `armdyn.Trajectory` and the stub for
@@ -502,6 +607,12 @@ impl PyModel {
             max_state,
             controller_model: controller_model.map(|m| m.model.clone()),
         };
+        // The library's simulator and controllers do not take coupled joints yet (some of their
+        // routes refuse them, others index the full tree by the reduced state): refused here by
+        // the library's own error, naming the joint, until they do.
+        for model in std::iter::once(&self.model).chain(options.controller_model.as_ref()) {
+            model.require_uncoupled("the simulator").map_err(|e| value_error(e.into()))?;
+        }
         crate::simulate::simulate(py, &self.model, options)
     }
 

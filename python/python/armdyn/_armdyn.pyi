@@ -13,7 +13,11 @@ Every state function takes one state, arrays of shape (nv,), or a batch, arrays 
 (N, nv) (all state arguments with the same N), and returns the per-state result or a stack of
 them with a leading N axis. The shapes below are written for a model of one-axis joints, where
 nq = nv; on a model with multi-dof joints (a floating base) q is (nq,) or (N, nq) everywhere
-and q̇, q̈, τ stay (nv,) or (N, nv). Batches run on all cores with the GIL released, and each row holds
+and q̇, q̈, τ stay (nv,) or (N, nv). On a model with coupled joints (URDF <mimic>, Model.couplings)
+q, q̇, q̈, τ and every matrix are the independent joints' (nq, nv < nq_full, nv_full); the routes
+that do not take coupled joints yet (derivatives, regressor, hybrid dynamics, the
+task-space methods but frame_jacobian, centroidal, linearize, symbolic, lagrange, simulate) raise
+ValueError naming the joint. Batches run on all cores with the GIL released, and each row holds
 the same bits as a single call on that state. Anything numpy can turn into a float64 array is
 accepted (lists, other dtypes, non-contiguous views).
 
@@ -22,7 +26,7 @@ accepted (lists, other dtypes, non-contiguous views).
 """
 
 import os
-from typing import Any, Dict, Iterator, Literal, Mapping, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, Iterator, Literal, Mapping, Optional, Sequence, Tuple, TypedDict, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -49,6 +53,15 @@ _PathLike = Union[str, "os.PathLike[str]"]
 _FrictionName = Literal["full", "viscous", "none"]
 _Reference = Literal["local_world_aligned", "world", "local"]
 _TaskName = Literal["pose", "position"]
+_Mimic = Literal["couple", "ignore"]
+
+class _Coupling(TypedDict):
+    """One coupled joint: q_joint = multiplier · q_follows + offset (`Model.couplings`)."""
+
+    joint: str
+    follows: str
+    multiplier: float
+    offset: float
 
 class ModelError(ValueError):
     """A spec that names no valid model (invalid URDF/TOML file, unknown built-in or parameter).
@@ -67,12 +80,17 @@ class SimulationError(ValueError):
 
     trajectory: "Trajectory"
 
-def load(spec: _PathLike, root: str = "fixed") -> "Model":
+def load(spec: _PathLike, root: str = "fixed", *, mimic: _Mimic = "couple") -> "Model":
     """Loads a model: a .urdf, .toml or .xml (MJCF) path, or a built-in name with optional parameters.
 
-    Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, ur5, ur10, kinova, xarm7,
-    z1, talos_left_arm, finger_edu, double_pendulum, solo12 (on a free-flyer) (as the CLI's --model).
+    Built-ins: planar2, planarN[:m1=..,L1=..,b=..,...], puma560, panda, panda_with_hand (its
+    fingers coupled), ur5, ur10, kinova, xarm7, z1, talos_left_arm, finger_edu, double_pendulum,
+    solo12 (on a free-flyer) (as the CLI's --model).
     root: "fixed" (the model as described) or "free-flyer" (a floating base; nq = nv + 1), as --root.
+    mimic: what a URDF <mimic> joint becomes, as --mimic: "couple" (it follows its joint exactly,
+    q_j = multiplier · q_i + offset; q, q̇, τ count the independent joints only, see
+    Model.couplings) or "ignore" (an independent joint, with a warning in Model.warnings).
+    Another value raises ValueError naming the choices.
 
     Raises FileNotFoundError (missing file) or ModelError (invalid file, unknown name).
     """
@@ -86,10 +104,31 @@ class Model:
 
     @property
     def nv(self) -> int:
-        """Degrees of freedom: the length of q̇, q̈ and τ."""
+        """Degrees of freedom: the length of q̇, q̈ and τ (a coupled joint has none of its own)."""
     @property
     def nq(self) -> int:
         """Configuration coordinates: the length of q (nv plus one per quaternion)."""
+    @property
+    def nv_full(self) -> int:
+        """Degrees of freedom of every joint counted as free: nv plus one per coupled joint."""
+    @property
+    def nq_full(self) -> int:
+        """Configuration coordinates of every joint: nq plus one per coupled joint."""
+    @property
+    def is_coupled(self) -> bool:
+        """Whether the model has coupled joints (URDF <mimic> loaded with mimic="couple")."""
+    @property
+    def couplings(self) -> list[_Coupling]:
+        """The coupled joints in joint order: {"joint", "follows", "multiplier", "offset"} each,
+        q_joint = multiplier · q_follows + offset (rad or m), q̇_joint = multiplier · q̇_follows;
+        `follows` is an independent joint. Empty without coupled joints."""
+    def full_configuration(self, q: _ArrayLike) -> _Array:
+        """Every joint's coordinates, q_full = G q + c: (nq,) → (nq_full,) (rad, m)."""
+    def full_velocity(self, qd: _ArrayLike) -> _Array:
+        """Every joint's rates, q̇_full = G q̇ (also q̈): (nv,) → (nv_full,) (rad/s, m/s)."""
+    def full_index(self, joint: Union[str, int]) -> Tuple[int, int]:
+        """(idx_q_full, idx_v_full): where a joint (a name of joint_names or its index there)
+        starts in full_configuration and full_velocity."""
     def neutral(self) -> _Array:
         """The neutral configuration (identity quaternions), (nq,)."""
     def integrate(self, q: _ArrayLike, v: _ArrayLike) -> _Array:
@@ -112,7 +151,8 @@ class Model:
     def name(self) -> str: ...
     @property
     def joint_names(self) -> list[str]:
-        """Moving joints in armdyn's order (the order of every q, q̇, τ entry)."""
+        """Moving joints in armdyn's order (the order of every q, q̇, τ entry; coupled joints
+        included, which have no entry of their own: see couplings)."""
     @property
     def frame_names(self) -> list[str]:
         """Named frames (links and fixed joints), for frame_placement and jacobian."""
@@ -128,37 +168,38 @@ class Model:
     def warnings(self) -> list[str]: ...
     @property
     def lower_limits(self) -> _Array:
-        """Shape (nv,); −inf where none."""
+        """One per joint of joint_names ((nv,) for one-axis joints, none coupled); −inf where none."""
     @property
     def upper_limits(self) -> _Array:
-        """Shape (nv,); +inf where none."""
+        """One per joint of joint_names; +inf where none."""
     @property
     def velocity_limits(self) -> _Array:
-        """Shape (nv,); +inf where none."""
+        """One per joint of joint_names; +inf where none."""
     @property
     def effort_limits(self) -> _Array:
-        """Shape (nv,); +inf where none."""
+        """The limits of τ, shape (nv,); +inf where none."""
     @property
     def damping(self) -> _Array:
-        """Viscous coefficients b, shape (nv,)."""
+        """Viscous coefficients b, one per joint of joint_names."""
     @property
     def coulomb_friction(self) -> _Array:
-        """τ_c⁺ (torque while q̇ > 0), shape (nv,)."""
+        """τ_c⁺ (torque while q̇ > 0), one per joint of joint_names."""
     @property
     def coulomb_friction_negative(self) -> _Array:
-        """τ_c⁻ (the torque is −τ_c⁻ while q̇ < 0), shape (nv,)."""
+        """τ_c⁻ (the torque is −τ_c⁻ while q̇ < 0), one per joint of joint_names."""
     @property
     def armature(self) -> _Array:
-        """Reflected rotor inertia on M's diagonal, shape (nv,)."""
+        """Reflected rotor inertia on M's diagonal, one per joint of joint_names."""
     @property
     def lagrange(self) -> "Lagrange":
-        """The Euler–Lagrange route to the same quantities (for checking; slower)."""
+        """The Euler–Lagrange route to the same quantities (for checking; slower). Raises
+        ValueError naming the joint on a model with coupled joints."""
     def with_gravity(self, gravity: _ArrayLike) -> "Model":
         """A copy with another world gravity vector, shape (3,)."""
     def with_friction(self, damping: _ArrayLike, friction: _ArrayLike) -> "Model":
-        """A copy with viscous b and symmetric Coulomb τ_c replaced, each shape (nv,), ≥ 0."""
+        """A copy with viscous b and symmetric Coulomb τ_c replaced, each one per joint, ≥ 0."""
     def with_armature(self, armature: _ArrayLike) -> "Model":
-        """A copy with the armature replaced, shape (nv,), ≥ 0."""
+        """A copy with the armature replaced, one per joint, ≥ 0."""
     def with_payload(
         self,
         mass: float,
