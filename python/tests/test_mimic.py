@@ -1,0 +1,227 @@
+"""Coupled joints (URDF <mimic>, issue #30) through Python: the built-in Panda with its hand,
+panda_finger_joint2 = 1 · panda_finger_joint1 + 0, against Pinocchio 4.1's mimic reference data
+(crates/armdyn/tests/data/pinocchio-mimic/, `buildModelFromUrdf(urdf, mimic=True)`; its
+README.md): rnea, M, nle (`bias`), g and forward dynamics in the reduced coordinates (nv = 8),
+q and q̇ expanded to every joint, the coupling table; the same arm with mimic="ignore" (nv = 9);
+and the routes that do not take coupled joints yet, which raise naming the joint.
+
+Tolerance as the data's README: 1e-9 · max(1, max |reference|) per array.
+"""
+
+import numpy as np
+import pytest
+
+import armdyn
+from conftest import REPO, read_json
+
+MIMIC = REPO / "crates" / "armdyn" / "tests" / "data" / "pinocchio-mimic"
+COUPLED, PRIMARY = "panda_finger_joint2", "panda_finger_joint1"
+
+
+@pytest.fixture(scope="module")
+def ref():
+    return read_json(MIMIC / "panda.json")
+
+
+@pytest.fixture(scope="module")
+def hand():
+    return armdyn.load("panda_with_hand")
+
+
+@pytest.fixture(scope="module")
+def free():
+    return armdyn.load("panda_with_hand", mimic="ignore")
+
+
+def assert_close(got, expected, what):
+    got, expected = np.asarray(got, dtype=float), np.asarray(expected, dtype=float)
+    assert got.shape == expected.shape, f"{what}: shape {got.shape}, expected {expected.shape}"
+    scale = max(1.0, float(np.max(np.abs(expected))))
+    err = float(np.max(np.abs(got - expected))) / scale
+    assert err <= 1e-9, f"{what}: relative error {err:e}"
+
+
+def test_mimic_joints_are_coupled_by_default(hand, ref):
+    assert (hand.nq, hand.nv) == (ref["nq"], ref["nv"]) == (8, 8)
+    assert (hand.nq_full, hand.nv_full) == (ref["nq_full"], ref["nv_full"]) == (9, 9)
+    assert hand.is_coupled
+    # the full joint list, in Pinocchio's order (the data's joints[] by name)
+    assert hand.joint_names == [j["name"] for j in ref["joints"]]
+    assert hand.couplings == [
+        {"joint": t["joint"], "follows": t["primary"], "multiplier": t["multiplier"], "offset": t["offset"]}
+        for t in ref["mimic_joints"]
+    ]
+    assert hand.couplings == [{"joint": COUPLED, "follows": PRIMARY, "multiplier": 1.0, "offset": 0.0}]
+    for k, j in enumerate(ref["joints"]):
+        assert hand.full_index(j["name"]) == (j["idx_q_full"], j["idx_v_full"]), j["name"]
+        assert hand.full_index(k) == (j["idx_q_full"], j["idx_v_full"]), k
+    assert not any("mimic" in w for w in hand.warnings), hand.warnings
+    assert np.isclose(hand.total_mass, ref["total_mass"], rtol=1e-12)
+
+
+def test_mimic_ignore_loads_independent_joints_with_a_warning(free):
+    assert (free.nq, free.nv, free.nq_full, free.nv_full) == (9, 9, 9, 9)
+    assert not free.is_coupled and free.couplings == []
+    warned = [w for w in free.warnings if COUPLED in w]
+    assert len(warned) == 1 and "mimic" in warned[0], free.warnings
+    q = np.linspace(-0.5, 0.5, 9)
+    assert np.array_equal(free.full_configuration(q), q) and free.full_index(COUPLED) == (8, 8)
+
+
+def test_a_model_without_mimic_joints_is_its_own_full_model():
+    m = armdyn.load("ur5", mimic="ignore")
+    assert (m.nv_full, m.nq_full, m.couplings, m.is_coupled) == (6, 6, [], False)
+    fl = armdyn.load("ur5", root="free-flyer")
+    assert (fl.nq_full, fl.nv_full) == (13, 12) and fl.full_index(1) == (7, 6)
+
+
+def test_a_bad_mimic_value_raises_naming_the_choices():
+    with pytest.raises(ValueError, match=r"mimic: unknown mimic mode 'keep': give couple or ignore"):
+        armdyn.load("panda_with_hand", mimic="keep")
+    with pytest.raises(TypeError):
+        armdyn.load("panda_with_hand", "fixed", "ignore")  # keyword only
+
+
+def test_rnea_crba_gravity_bias_aba_agree_with_pinocchio(hand, ref):
+    for c, case in enumerate(ref["cases"]):
+        q, v, a, tau = (np.array(case[k]) for k in ("q", "v", "a", "tau"))
+        assert_close(hand.rnea(q, v, a), case["rnea"], f"case {c}: rnea")
+        assert_close(hand.crba(q), case["M"], f"case {c}: M")
+        assert_close(hand.gravity(q), case["g"], f"case {c}: g")
+        assert_close(hand.bias(q, v), case["nle"], f"case {c}: nle")
+        assert_close(hand.aba(q, v, tau), case["forward_dynamics"], f"case {c}: forward dynamics")
+        # C q̇ + g = nle (Pinocchio 4.1's Coriolis matrix is wrong on mimic models: not stored)
+        assert_close(hand.coriolis(q, v) @ v + hand.gravity(q), case["nle"], f"case {c}: C v + g")
+
+
+def test_a_batch_is_the_references_and_the_single_calls_bits(hand, ref):
+    """The 20 cases as one batch (on all cores, state by state on the f64 path: the SIMD lanes do
+    not take coupled joints) against Pinocchio, each row the bits of the single call."""
+    Q, V, A, TAU = (np.array([c[k] for c in ref["cases"]]) for k in ("q", "v", "a", "tau"))
+    batches = {
+        "rnea": (hand.rnea(Q, V, A), "rnea", lambda k: hand.rnea(Q[k], V[k], A[k])),
+        "M": (hand.crba(Q), "M", lambda k: hand.crba(Q[k])),
+        "g": (hand.gravity(Q), "g", lambda k: hand.gravity(Q[k])),
+        "nle": (hand.bias(Q, V), "nle", lambda k: hand.bias(Q[k], V[k])),
+        "qdd": (hand.aba(Q, V, TAU), "forward_dynamics", lambda k: hand.aba(Q[k], V[k], TAU[k])),
+    }
+    for what, (got, key, single) in batches.items():
+        assert_close(got, [c[key] for c in ref["cases"]], f"batch {what}")
+        for k in range(len(Q)):
+            assert np.array_equal(got[k], single(k)), f"{what}: state {k}"
+    out = np.empty((20, 8, 8))
+    assert hand.coriolis(Q, V, out=out) is out and np.array_equal(out[5], hand.coriolis(Q[5], V[5]))
+    T = hand.kinetic_energy(Q, V)
+    assert T.shape == (20,) and T[7] == hand.kinetic_energy(Q[7], V[7])
+    J = hand.frame_jacobian(Q, "panda_hand")
+    assert J.shape == (20, 6, 8) and np.array_equal(J[2], hand.frame_jacobian(Q[2], "panda_hand"))
+    bad = Q.copy()
+    bad[4, 3] = np.nan
+    with pytest.raises(ValueError, match=r"state 4 of the batch: .*panda_joint4"):
+        hand.rnea(bad, V, A)
+
+
+def test_full_configuration_and_velocity_are_the_references(hand, ref):
+    G = np.array(ref["G"])
+    for c, case in enumerate(ref["cases"]):
+        q_full = hand.full_configuration(case["q"])
+        assert q_full.shape == (9,) and q_full.dtype == np.float64
+        assert_close(q_full, case["q_full"], f"case {c}: q_full")
+        assert_close(hand.full_velocity(case["v"]), case["v_full"], f"case {c}: v_full")
+        assert_close(hand.full_velocity(case["a"]), case["a_full"], f"case {c}: a_full")
+    # the columns of G
+    assert np.array_equal(np.column_stack([hand.full_velocity(e) for e in np.eye(8)]), G)
+    with pytest.raises(ValueError, match="q"):
+        hand.full_configuration(np.zeros(9))
+    with pytest.raises(ValueError, match="qd"):
+        hand.full_velocity(np.zeros(7))
+
+
+def test_the_coupled_model_is_the_projection_of_the_independent_one(hand, free, ref):
+    """τ = Gᵀ τ_full(G q + c, G q̇, G q̈), M = Gᵀ M_full G, J = J_full G, and every joint's pose
+    at q is the independent model's at q_full."""
+    G = np.array(ref["G"])
+    case = ref["cases"][3]
+    q, v, a = (np.array(case[k]) for k in ("q", "v", "a"))
+    qf, vf, af = hand.full_configuration(q), hand.full_velocity(v), hand.full_velocity(a)
+    assert_close(hand.inverse_dynamics(q, v, a), G.T @ free.inverse_dynamics(qf, vf, af), "rnea, friction full")
+    assert_close(hand.crba(q), G.T @ free.crba(qf) @ G, "M")
+    assert_close(hand.friction_torque(v), G.T @ free.friction_torque(vf), "friction")
+    assert np.isclose(hand.kinetic_energy(q, v), free.kinetic_energy(qf, vf), rtol=1e-12)
+    assert np.isclose(hand.potential_energy(q), free.potential_energy(qf), rtol=1e-12)
+    assert_close(hand.forward_kinematics(q), free.forward_kinematics(qf), "joint poses")
+    assert hand.forward_kinematics(q).shape == (9, 4, 4)
+    assert_close(hand.center_of_mass(q), free.center_of_mass(qf), "centre of mass")
+    for frame in ("panda_hand", "panda_rightfinger", COUPLED):
+        assert_close(hand.frame_placement(q, frame), free.frame_placement(qf, frame), f"{frame} pose")
+        assert_close(hand.jacobian(q, frame), free.jacobian(qf, frame) @ G, f"{frame} jacobian")
+        for reference in ("local_world_aligned", "world", "local"):
+            got = hand.frame_jacobian(q, frame, reference)
+            assert_close(got, free.frame_jacobian(qf, frame, reference) @ G, f"{frame} frame_jacobian {reference}")
+            assert_close(got, hand.jacobian(q, frame, reference)[[3, 4, 5, 0, 1, 2]], "linear first")
+
+
+def test_the_per_joint_properties_follow_the_joint_list(hand, free):
+    for name in ("lower_limits", "upper_limits", "velocity_limits", "damping", "coulomb_friction",
+                 "coulomb_friction_negative", "armature"):
+        got = getattr(hand, name)
+        assert got.shape == (9,), name
+        assert np.array_equal(got, getattr(free, name)), name
+    assert hand.effort_limits.shape == (8,)  # the limits of τ, one per independent joint
+    damped = hand.with_friction(np.full(9, 0.5), np.zeros(9)).with_armature(np.full(9, 0.01))
+    assert np.array_equal(damped.damping, np.full(9, 0.5)) and damped.is_coupled
+    v = np.linspace(-1, 1, 8)
+    # the coupled finger's damping acts through its coupling: Gᵀ B G q̇
+    assert np.allclose(damped.friction_torque(v), 0.5 * hand.full_velocity(v)[:8] + np.eye(8)[7] * 0.5 * v[7])
+    with pytest.raises(ValueError, match=r"damping has shape \(8,\), expected \(9,\)"):
+        hand.with_friction(np.zeros(8), np.zeros(8))
+
+
+def test_one_state_arguments_follow_the_reduced_sizes(hand):
+    with pytest.raises(ValueError, match="q"):
+        hand.rnea(np.zeros(9), np.zeros(8), np.zeros(8))
+    with pytest.raises(ValueError, match="qd"):
+        hand.rnea(np.zeros(8), np.zeros(9), np.zeros(8))
+    assert hand.neutral().shape == (8,) and hand.random_configuration(seed=2).shape == (8,)
+    assert hand.integrate(np.zeros(8), np.ones(8)).shape == (8,)
+
+
+@pytest.mark.parametrize(
+    "route, call",
+    [
+        ("rnea_derivatives", lambda m, x: m.rnea_derivatives(*x)),
+        ("aba_derivatives", lambda m, x: m.aba_derivatives(*x)),
+        ("gravity_derivatives", lambda m, x: m.gravity_derivatives(x[0])),
+        ("coriolis_derivatives", lambda m, x: m.coriolis_derivatives(x[0], x[1])),
+        ("joint_torque_regressor", lambda m, x: m.regressor(*x)),
+        ("hybrid_dynamics", lambda m, x: m.hybrid_dynamics(*x, x[2], [False] * 8)),
+        ("frame_velocity", lambda m, x: m.frame_velocity(x[0], x[1], "panda_hand")),
+        ("frame_jacobian_dot", lambda m, x: m.frame_jacobian_dot(x[0], x[1], "panda_hand")),
+        ("kinematic_hessian", lambda m, x: m.kinematic_hessian(x[0], "panda_hand")),
+        ("osim_inertia", lambda m, x: m.osim_inertia(x[0], "panda_hand")),
+        ("operational_space", lambda m, x: m.operational_space(x[0], x[1], "panda_hand")),
+        ("centroidal_map", lambda m, x: m.centroidal_map(x[0])),
+        ("aba_derivatives", lambda m, x: m.linearize(x[0])),
+        ("symbolic", lambda m, x: m.symbolic("g")),
+        ("the Euler–Lagrange route", lambda m, x: m.lagrange),
+        ("the simulator", lambda m, x: m.simulate(duration=0.01, q0=x[0])),
+    ],
+)
+def test_a_route_without_coupled_joints_raises_naming_the_joint(hand, ref, route, call):
+    case = ref["cases"][0]
+    x = tuple(np.array(case[k]) for k in ("q", "v", "a"))
+    with pytest.raises(ValueError, match=rf"{route} does not take coupled joints: joint '{COUPLED}' follows '{PRIMARY}'"):
+        call(hand, x)
+
+
+@pytest.mark.xfail(
+    raises=ValueError,
+    strict=True,
+    reason="the library's simulator does not take coupled joints yet (its energy and controller "
+    "routes refuse them or index the full tree): Model.simulate refuses the model, naming the joint",
+)
+def test_the_simulator_runs_the_coupled_hand(hand, ref):
+    q0 = np.array(ref["cases"][0]["q"])
+    tr = hand.simulate(duration=0.05, dt=1e-3, q0=q0, controller="pd-gravity", setpoint=q0)
+    assert tr.q.shape == (51, 8) and np.all(np.isfinite(tr.q))
+    assert np.allclose(tr.q[-1], q0, atol=1e-2)
