@@ -125,7 +125,8 @@ pub fn notebook_html(page: &Page) -> String {
     page.iframe(NOTEBOOK_HEIGHT)
 }
 
-/// `Model.view`: the page of the model at `q` (default q = 0, or each joint's nearest limit).
+/// `Model.view`: the page of the model at `q` (default q = 0, or each independent joint's
+/// nearest limit).
 pub fn model_view(
     py: Python<'_>,
     model: &Arc<Model>,
@@ -136,9 +137,11 @@ pub fn model_view(
     one_axis(model)?;
     let q = match q {
         Some(obj) => crate::args::joint_vector("q", obj, model)?,
+        // one entry per independent joint (a coupled joint follows its own)
         None => model
             .joints()
             .iter()
+            .filter(|j| model.is_independent(j))
             .map(|j| {
                 let q = j.limits.lower.map_or(0.0, |lo| lo.max(0.0));
                 j.limits.upper.map_or(q, |hi| hi.min(q))

@@ -610,6 +610,13 @@ def simulate_many(
     return results
 
 
+def _independent(model: Model) -> list:
+    """The indices in `joint_names` of the joints that are not coupled (`Model.couplings`): on a
+    model of one-axis joints, one per entry of q, q̇ and τ, in their order."""
+    coupled = {c["joint"] for c in model.couplings}
+    return [k for k, name in enumerate(model.joint_names) if name not in coupled]
+
+
 def _bounds(model: Model, name: str, value, fallback: float) -> tuple:
     nv = model.nv
     if value is not None:
@@ -617,7 +624,8 @@ def _bounds(model: Model, name: str, value, fallback: float) -> tuple:
         if np.any(hi < 0):
             raise ValueError(f"{name} = {hi.tolist()} must be ≥ 0")
         return -hi, hi
-    limits = {"qd_max": model.velocity_limits, "tau_max": model.effort_limits}[name]
+    velocity = model.velocity_limits[_independent(model)]
+    limits = {"qd_max": velocity, "tau_max": model.effort_limits}[name]
     hi = np.where(np.isfinite(limits), limits, fallback)
     return -hi, hi
 
@@ -640,8 +648,10 @@ def _sample_shard(
     rng = np.random.default_rng([seed, shard])
     qd_lo, qd_hi = (np.asarray(b, dtype=float) for b in qd_bounds)
     tau_lo, tau_hi = (np.asarray(b, dtype=float) for b in tau_bounds)
-    lo = np.where(np.isfinite(m.lower_limits), m.lower_limits, -np.pi)
-    hi = np.where(np.isfinite(m.upper_limits), m.upper_limits, np.pi)
+    own = _independent(m)
+    lower, upper = m.lower_limits[own], m.upper_limits[own]
+    lo = np.where(np.isfinite(lower), lower, -np.pi)
+    hi = np.where(np.isfinite(upper), upper, np.pi)
     q = lo + (hi - lo) * rng.random((count, nv))
     qd = qd_lo + (qd_hi - qd_lo) * rng.random((count, nv))
     tau = tau_lo + (tau_hi - tau_lo) * rng.random((count, nv))
@@ -658,7 +668,7 @@ def _sample_shard(
     if out_dir is None:
         return out
     pa = _pyarrow()
-    names = m.joint_names
+    names = [m.joint_names[k] for k in own]
     columns = {"sample": out["sample"]}
     for key in ("q", "qd", "tau", "qdd") + include:
         if key in ("M", "C"):
@@ -695,7 +705,7 @@ def sample_dynamics(
 
     Shard k holds samples k·shard_size … min((k+1)·shard_size, n) − 1, drawn from
     `numpy.random.default_rng([seed, k])`: q uniform within the joint limits (±π where a joint
-    has none), q̇ uniform in ±qd_max (default: the velocity limits, 2 rad/s where none), τ
+    has none; the independent joints' on a model with coupled joints, whose q is theirs), q̇ uniform in ±qd_max (default: the velocity limits, 2 rad/s where none), τ
     uniform in ±tau_max (default: the effort limits, 10 N·m where none). Each shard is one task
     and is computed by the batch functions (`Model.forward_dynamics(q, qd, tau)` on all its
     states at once), so its contents depend on (seed, k, shard_size) only, not on the backend
