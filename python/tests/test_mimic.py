@@ -8,6 +8,8 @@ and the routes that do not take coupled joints yet, which raise naming the joint
 Tolerance as the data's README: 1e-9 · max(1, max |reference|) per array.
 """
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -177,6 +179,16 @@ def test_the_per_joint_properties_follow_the_joint_list(hand, free):
         hand.with_friction(np.zeros(8), np.zeros(8))
 
 
+def test_the_page_draws_the_coupled_hand(hand):
+    """Model.view's default pose has one entry per independent joint (it had one per joint)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the Panda's .dae meshes are not read
+        default, given = hand.view(), hand.view(np.clip(0.0, hand.lower_limits[:8], hand.upper_limits[:8]))
+    assert default.html == given.html and "panda_finger_joint2" in default.html
+    with pytest.raises(ValueError, match="q has shape"):
+        hand.view(np.zeros(9))
+
+
 def test_one_state_arguments_follow_the_reduced_sizes(hand):
     with pytest.raises(ValueError, match="q"):
         hand.rnea(np.zeros(9), np.zeros(8), np.zeros(8))
@@ -225,3 +237,34 @@ def test_the_simulator_runs_the_coupled_hand(hand, ref):
     tr = hand.simulate(duration=0.05, dt=1e-3, q0=q0, controller="pd-gravity", setpoint=q0)
     assert tr.q.shape == (51, 8) and np.all(np.isfinite(tr.q))
     assert np.allclose(tr.q[-1], q0, atol=1e-2)
+
+
+def test_sample_dynamics_draws_the_independent_joints(hand, tmp_path):
+    from armdyn import sweep
+
+    s = sweep.sample_dynamics("panda_with_hand", n=300, seed=5, shard_size=100, include=("M", "g"))
+    assert s["q"].shape == (300, 8) and s["M"].shape == (300, 8, 8)
+    own = [k for k, name in enumerate(hand.joint_names) if name != COUPLED]
+    lo, hi = hand.lower_limits[own], hand.upper_limits[own]
+    assert np.all(s["q"] >= lo) and np.all(s["q"] <= hi)
+    assert np.all(np.abs(s["qd"]) <= hand.velocity_limits[own])
+    assert np.array_equal(s["qdd"], hand.forward_dynamics(s["q"], s["qd"], s["tau"]))
+    assert np.array_equal(s["M"], hand.crba(s["q"])) and np.array_equal(s["g"], hand.gravity(s["q"]))
+    pq = pytest.importorskip("pyarrow.parquet")
+    (path,) = sweep.sample_dynamics("panda_with_hand", n=50, seed=5, include=(), out_dir=str(tmp_path))
+    names = [hand.joint_names[k] for k in own]
+    assert pq.read_table(path).column_names == ["sample"] + [f"{p}_{j}" for p in ["q", "qd", "tau", "qdd"] for j in names]
+
+
+def test_estimate_payload_on_the_coupled_hand_recovers_the_payload(hand):
+    carrying = hand.with_payload(1.5, [0.01, 0.02, 0.1], frame="panda_hand")
+    t = np.arange(300) * 0.01
+    w, phase = np.linspace(0.5, 2.0, 8), np.linspace(0.0, 5.0, 8)
+    amp = np.array([0.3] * 7 + [0.01])
+    center = np.array([0, 0, 0, -1.5, 0, 1.5, 0, 0.02])
+    q = center + amp * np.sin(np.outer(t, w) + phase)
+    qd = amp * w * np.cos(np.outer(t, w) + phase)
+    qdd = -amp * w**2 * np.sin(np.outer(t, w) + phase)
+    tau = carrying.inverse_dynamics(q, qd, qdd)
+    estimate, _ = hand.estimate_payload({"t": t, "q": q, "qd": qd, "qdd": qdd, "tau": tau}, "panda_hand", method="ols")
+    assert np.isclose(estimate["mass"], 1.5, rtol=1e-9) and np.allclose(estimate["com"], [0.01, 0.02, 0.1], atol=1e-9)
