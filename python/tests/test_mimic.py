@@ -154,6 +154,13 @@ def test_the_coupled_model_is_the_projection_of_the_independent_one(hand, free, 
     assert_close(hand.forward_kinematics(q), free.forward_kinematics(qf), "joint poses")
     assert hand.forward_kinematics(q).shape == (9, 4, 4)
     assert_close(hand.center_of_mass(q), free.center_of_mass(qf), "centre of mass")
+    fext = np.zeros((9, 6))  # one row per joint, the coupled finger's included
+    fext[8] = [0.0, 3.0, -1.0, 0.1, 0.0, 0.2]
+    fext[6, 2] = 5.0
+    assert_close(hand.rnea(q, v, a, fext=fext), G.T @ free.rnea(qf, vf, af, fext=fext), "rnea with fext")
+    tau = np.linspace(-5, 5, 8)
+    qdd = hand.aba(q, v, tau, fext=fext)  # and q̈ solves it
+    assert_close(hand.rnea(q, v, qdd, fext=fext), tau, "aba with fext")
     for frame in ("panda_hand", "panda_rightfinger", COUPLED):
         assert_close(hand.frame_placement(q, frame), free.frame_placement(qf, frame), f"{frame} pose")
         assert_close(hand.jacobian(q, frame), free.jacobian(qf, frame) @ G, f"{frame} jacobian")
