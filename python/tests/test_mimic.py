@@ -236,8 +236,9 @@ def test_a_route_without_coupled_joints_raises_naming_the_joint(hand, ref, route
 @pytest.mark.xfail(
     raises=ValueError,
     strict=True,
-    reason="the library's simulator does not take coupled joints yet (its energy and controller "
-    "routes refuse them or index the full tree): Model.simulate refuses the model, naming the joint",
+    reason="the library's simulator does not take coupled joints yet (gravity_compensation_energy "
+    "refuses them; the pd-gravity controller panics indexing the full tree): Model.simulate refuses "
+    "the model, naming the joint, by the guard in python/src/model.rs, to drop when it does",
 )
 def test_the_simulator_runs_the_coupled_hand(hand, ref):
     q0 = np.array(ref["cases"][0]["q"])
