@@ -607,12 +607,6 @@ impl PyModel {
             max_state,
             controller_model: controller_model.map(|m| m.model.clone()),
         };
-        // The library's simulator and controllers do not take coupled joints yet (some of their
-        // routes refuse them, others index the full tree by the reduced state): refused here by
-        // the library's own error, naming the joint, until they do.
-        for model in std::iter::once(&self.model).chain(options.controller_model.as_ref()) {
-            model.require_uncoupled("the simulator").map_err(|e| value_error(e.into()))?;
-        }
         crate::simulate::simulate(py, &self.model, options)
     }
 

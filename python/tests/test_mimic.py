@@ -208,22 +208,14 @@ def test_one_state_arguments_follow_the_reduced_sizes(hand):
 @pytest.mark.parametrize(
     "route, call",
     [
-        ("rnea_derivatives", lambda m, x: m.rnea_derivatives(*x)),
-        ("aba_derivatives", lambda m, x: m.aba_derivatives(*x)),
-        ("gravity_derivatives", lambda m, x: m.gravity_derivatives(x[0])),
-        ("coriolis_derivatives", lambda m, x: m.coriolis_derivatives(x[0], x[1])),
-        ("joint_torque_regressor", lambda m, x: m.regressor(*x)),
-        ("hybrid_dynamics", lambda m, x: m.hybrid_dynamics(*x, x[2], [False] * 8)),
         ("frame_velocity", lambda m, x: m.frame_velocity(x[0], x[1], "panda_hand")),
         ("frame_jacobian_dot", lambda m, x: m.frame_jacobian_dot(x[0], x[1], "panda_hand")),
         ("kinematic_hessian", lambda m, x: m.kinematic_hessian(x[0], "panda_hand")),
         ("osim_inertia", lambda m, x: m.osim_inertia(x[0], "panda_hand")),
         ("operational_space", lambda m, x: m.operational_space(x[0], x[1], "panda_hand")),
         ("centroidal_map", lambda m, x: m.centroidal_map(x[0])),
-        ("aba_derivatives", lambda m, x: m.linearize(x[0])),
         ("symbolic", lambda m, x: m.symbolic("g")),
         ("the Euler–Lagrange route", lambda m, x: m.lagrange),
-        ("the simulator", lambda m, x: m.simulate(duration=0.01, q0=x[0])),
     ],
 )
 def test_a_route_without_coupled_joints_raises_naming_the_joint(hand, ref, route, call):
@@ -233,13 +225,33 @@ def test_a_route_without_coupled_joints_raises_naming_the_joint(hand, ref, route
         call(hand, x)
 
 
-@pytest.mark.xfail(
-    raises=ValueError,
-    strict=True,
-    reason="the library's simulator does not take coupled joints yet (gravity_compensation_energy "
-    "refuses them; the pd-gravity controller panics indexing the full tree): Model.simulate refuses "
-    "the model, naming the joint, by the guard in python/src/model.rs, to drop when it does",
-)
+def test_the_derivatives_regressor_and_hybrid_dynamics_take_coupled_joints(hand, ref):
+    case = ref["cases"][0]
+    q, v, a, tau = (np.array(case[k]) for k in ("q", "v", "a", "tau"))
+    m = np.array(case["M"])
+    dq, dv = hand.rnea_derivatives(q, v, a, friction="none")
+    h = 1e-6
+    for k in range(8):
+        e = np.zeros(8)
+        e[k] = h
+        fd = (hand.rnea(q + e, v, a, friction="none") - hand.rnea(q - e, v, a, friction="none")) / (2 * h)
+        assert np.allclose(dq[:, k], fd, atol=1e-6 * max(1.0, np.abs(fd).max()))
+    aq, av, minv = hand.aba_derivatives(q, v, tau, friction="none")
+    assert np.allclose(minv @ m, np.eye(8), atol=1e-8)
+    assert np.allclose(aq, -minv @ dq_at(hand, q, v, tau), rtol=1e-9, atol=1e-9)
+    y = hand.regressor(q, v, a)
+    assert y.shape == (8, 90)
+    assert np.allclose(y @ hand.parameters(), case["rnea"], atol=1e-9 * max(1.0, np.abs(case["rnea"]).max()))
+    qdd, t = hand.hybrid_dynamics(q, v, a, tau, [False] * 8)
+    assert np.allclose(qdd, case["forward_dynamics"], rtol=1e-9, atol=1e-9 * np.abs(case["forward_dynamics"]).max())
+
+
+def dq_at(model, q, v, tau):
+    """∂τ/∂q at the forward dynamics' q̈ (what ∂q̈/∂q = −M⁻¹ ∂τ/∂q takes)."""
+    qdd = model.aba(q, v, tau, friction="none")
+    return model.rnea_derivatives(q, v, qdd, friction="none")[0]
+
+
 def test_the_simulator_runs_the_coupled_hand(hand, ref):
     q0 = np.array(ref["cases"][0]["q"])
     tr = hand.simulate(duration=0.05, dt=1e-3, q0=q0, controller="pd-gravity", setpoint=q0)
@@ -264,15 +276,10 @@ def test_sample_dynamics_draws_the_independent_joints(hand, tmp_path):
     assert pq.read_table(path).column_names == ["sample"] + [f"{p}_{j}" for p in ["q", "qd", "tau", "qdd"] for j in names]
 
 
-def test_estimate_payload_on_the_coupled_hand_recovers_the_payload(hand):
-    carrying = hand.with_payload(1.5, [0.01, 0.02, 0.1], frame="panda_hand")
-    t = np.arange(300) * 0.01
-    w, phase = np.linspace(0.5, 2.0, 8), np.linspace(0.0, 5.0, 8)
-    amp = np.array([0.3] * 7 + [0.01])
-    center = np.array([0, 0, 0, -1.5, 0, 1.5, 0, 0.02])
-    q = center + amp * np.sin(np.outer(t, w) + phase)
-    qd = amp * w * np.cos(np.outer(t, w) + phase)
-    qdd = -amp * w**2 * np.sin(np.outer(t, w) + phase)
-    tau = carrying.inverse_dynamics(q, qd, qdd)
-    estimate, _ = hand.estimate_payload({"t": t, "q": q, "qd": qd, "qdd": qdd, "tau": tau}, "panda_hand", method="ols")
-    assert np.isclose(estimate["mass"], 1.5, rtol=1e-9) and np.allclose(estimate["com"], [0.01, 0.02, 0.1], atol=1e-9)
+def test_estimate_payload_on_the_coupled_hand_is_refused_naming_the_joint(hand):
+    # the estimate takes each joint's friction at its own rate: not yet with coupled joints
+    t = np.arange(50) * 0.01
+    q = np.tile([0, 0, 0, -1.5, 0, 1.5, 0, 0.02], (50, 1))
+    log = {"t": t, "q": q, "qd": np.zeros_like(q), "qdd": np.zeros_like(q), "tau": np.zeros_like(q)}
+    with pytest.raises(ValueError, match=rf"the identification does not take coupled joints: joint '{COUPLED}'"):
+        hand.estimate_payload(log, "panda_hand", method="ols")

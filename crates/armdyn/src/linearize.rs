@@ -249,6 +249,7 @@ fn discrete(
             (ad, bd)
         }
         Integrator::ImplicitEuler => {
+            model.require_uncoupled("the implicit Euler linearisation")?;
             // x⁺ = x + h f(x⁺, τ):  (1 − h A⁺) dx⁺ = dx + h B⁺ dτ, with Coulomb friction at the
             // step's initial velocity, as the simulator takes it (constant in x⁺)
             let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };

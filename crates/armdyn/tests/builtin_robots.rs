@@ -18,6 +18,7 @@ fn the_built_in_arms_are_the_ones_the_issue_names() {
     let names: Vec<&str> = robots::ROBOTS.iter().map(|r| r.name).collect();
     let mut expected = vec![
         "panda",
+        "panda_with_hand",
         "ur5",
         "ur10",
         "kinova",
@@ -84,7 +85,8 @@ fn built_in_arms_have_the_reference_data_joint_counts() {
     let floating =
         std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating"));
     let mut entries = Vec::new();
-    for dir in [common::reference_dir(), floating] {
+    let mimic = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-mimic"));
+    for dir in [common::reference_dir(), floating, mimic] {
         let text = std::fs::read_to_string(dir.join("index.json")).unwrap();
         let index: serde_json::Value = serde_json::from_str(&text).unwrap();
         entries.extend(index["robots"].as_array().unwrap().iter().cloned());

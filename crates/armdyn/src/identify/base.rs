@@ -82,6 +82,7 @@ fn format_coefficient(x: f64) -> String {
 /// As [`regressor_row_block`].
 pub fn base_parameters(model: &Model, columns: Columns, states: usize, seed: u64) -> Result<BaseParameters> {
     model.require_one_axis("the identification")?;
+    model.require_uncoupled("the identification")?;
     let n = model.nv();
     let p = columns.count(model);
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));

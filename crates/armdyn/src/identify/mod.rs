@@ -279,6 +279,7 @@ fn condition_number(a: &DMatrix<f64>) -> f64 {
 /// A log of another joint count, or as [`regressor_row_block`].
 pub fn identify(model: &Model, log: &Log, columns: Columns, method: Method) -> Result<Identification> {
     model.require_one_axis("the identification")?;
+    model.require_uncoupled("the identification")?;
     let n = model.nv();
     if log.q.first().is_some_and(|r| r.len() != n) {
         return Err(AlgorithmError::Dimension { arg: "log", expected: n, got: log.q[0].len() }.into());
@@ -378,6 +379,7 @@ fn check_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result
 /// A parameter vector of the wrong length, or a body that is not physical.
 pub fn model_with_parameters(model: &Model, columns: Columns, p: &DVector<f64>) -> Result<Model> {
     model.require_one_axis("the identification")?;
+    model.require_uncoupled("the identification")?;
     let n = model.nv();
     check_parameters(model, columns, p)?;
     let bodies: Vec<Inertia> = (0..n)
@@ -414,6 +416,7 @@ pub fn predicted_torque(
     qdd: &[f64],
 ) -> Result<DVector<f64>> {
     model.require_one_axis("the identification")?;
+    model.require_uncoupled("the identification")?;
     check_parameters(model, columns, p)?;
     let (mut data, mut reg) = (Data::new(model), Regressor::new(model));
     let mut block = DMatrix::zeros(model.nv(), columns.count(model));

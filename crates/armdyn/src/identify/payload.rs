@@ -204,6 +204,7 @@ pub fn estimate_payload(
     options: PayloadOptions,
 ) -> Result<PayloadEstimate> {
     model.require_one_axis("the identification")?;
+    model.require_uncoupled("the identification")?;
     let n = model.nv();
     let (joint, placement) = model.moving_frame(frame)?;
     let refit = options.friction;

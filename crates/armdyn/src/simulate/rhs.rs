@@ -138,10 +138,14 @@ impl<'m> Rhs<'m> {
         // powers and whether the inputs are finite
         let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
         let (dq, rest) = dy.split_at_mut(n);
-        let (finite, powers) = net_torque(self.friction, &self.friction_law, (q, qd, tau), (tau_f, net, dq));
+        let law = if model.is_coupled() { Friction::None } else { self.friction };
+        let (finite, mut powers) = net_torque(law, &self.friction_law, (q, qd, tau), (tau_f, net, dq));
         if !finite {
             // the checked path names the argument and the joint that is not finite
             aba(model, data, q, qd, tau, self.friction)?;
+        }
+        if model.is_coupled() {
+            coupled_friction(model, data, self.friction, qd, &mut self.net.as_mut_slice()[..n], &mut powers)?;
         }
         self.accelerate(q, qd, rest, powers)
     }
@@ -216,10 +220,13 @@ impl Rhs<'_> {
         let (tau_f, net) = (&mut data.friction_torque.as_mut_slice()[..n], &mut self.net.as_mut_slice()[..n]);
         let (dq, rest) = dy.split_at_mut(n);
         // (q's finiteness is tested above: it has nq entries)
-        let (finite, powers) =
-            net_torque(self.friction, &self.friction_law, (qd, qd, tau), (tau_f, net, &mut *dq));
+        let law = if model.is_coupled() { Friction::None } else { self.friction };
+        let (finite, mut powers) = net_torque(law, &self.friction_law, (qd, qd, tau), (tau_f, net, &mut *dq));
         if !(finite && q_finite) {
             aba(model, data, q, qd, tau, self.friction)?;
+        }
+        if model.is_coupled() {
+            coupled_friction(model, data, self.friction, qd, &mut self.net.as_mut_slice()[..n], &mut powers)?;
         }
         self.accelerate(q, qd, rest, powers)?;
         if self.manifold.is_some() {
@@ -228,6 +235,25 @@ impl Rhs<'_> {
         }
         Ok(())
     }
+}
+
+/// With coupled joints, the friction of every joint of the full tree projected on the independent
+/// ones, `τ_f = Gᵀ τ_f,full(G q̇)` ([`crate::friction_torque`]), taken off `net` (which
+/// [`net_torque`] left at τ), with its power q̇ᵀ τ_f in `powers[1]`.
+fn coupled_friction(
+    model: &crate::Model,
+    data: &mut crate::Data,
+    friction: Friction,
+    qd: &[f64],
+    net: &mut [f64],
+    powers: &mut [f64; 2],
+) -> Result<()> {
+    let tau_f = crate::friction_torque(model, data, qd, friction)?;
+    for (n, f) in net.iter_mut().zip(tau_f.iter()) {
+        *n -= f;
+    }
+    powers[1] = power(qd, tau_f.as_slice());
+    Ok(())
 }
 
 /// [`net_torque_pass`] for the friction law `friction` with the coefficients `law`.
