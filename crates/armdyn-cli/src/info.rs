@@ -13,7 +13,7 @@ use serde_json::{json, Value};
 /// Arguments of `armdyn info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (panda, ur5, ur10, kinova, xarm7, z1,
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (panda, panda_with_hand, ur5, ur10, kinova, xarm7, z1,
     /// talos_left_arm, finger_edu, double_pendulum, solo12, puma560, planar2, planar2:m1=2, planar3).
     #[arg(long, default_value = "planar2")]
     pub model: String,

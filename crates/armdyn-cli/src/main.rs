@@ -118,8 +118,8 @@ Examples:
   armdyn info --model ur5                          describe a built-in arm (or a .urdf/.toml file)
   armdyn bench --model panda                       time the algorithms
 
-Models: a .urdf, .toml or .xml (MJCF) path, or a built-in: the real arms panda, ur5, ur10, kinova, xarm7, z1,
-talos_left_arm, finger_edu, double_pendulum; the quadruped solo12 (on a free-flyer); puma560;
+Models: a .urdf, .toml or .xml (MJCF) path, or a built-in: the real arms panda, panda_with_hand, ur5, ur10, kinova,
+xarm7, z1, talos_left_arm, finger_edu, double_pendulum; the quadruped solo12 (on a free-flyer); puma560;
 planar2[:m1=..,m2=..,L1=..,L2=..,I1=..,I2=..,b=..,fc=..,g=..], planarN (e.g. planar7).
 Run 'armdyn <COMMAND> --help' for each command's options.";
 

@@ -36,9 +36,25 @@ fn models() -> Vec<Model> {
         .collect();
     names.extend(["puma560", "planar2", "planar3"]);
     for name in names {
-        out.push(armdyn::load_model(name).unwrap_or_else(|e| panic!("{name}: {e}")));
+        let model = armdyn::load_model(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // (the lanes refuse coupled joints: `a_coupled_model_is_refused_by_the_kernels_naming_the_joint`)
+        if !model.is_coupled() {
+            out.push(model);
+        }
     }
     out
+}
+
+#[test]
+fn a_coupled_model_is_refused_by_the_kernels_naming_the_joint() {
+    let model = armdyn::load_model("panda_with_hand").unwrap();
+    let q = vec![0.1; 8 * 3];
+    let (mut out, kernel) = (vec![0.0; 3 * 64], armdyn::batch::kernel::MassMatrix);
+    for path in [armdyn::batch::kernel::Path::Lanes, armdyn::batch::kernel::Path::Scalar] {
+        let (state, e) = armdyn::batch::kernel::fill(&model, &kernel, &[&q], &mut out, path).unwrap_err();
+        let e = e.to_string();
+        assert!(state == 0 && e.contains("batch kernels") && e.contains("panda_finger_joint2"), "{e}");
+    }
 }
 
 /// `n` random states (q, qd, qdd, tau) as row-major N × nv arrays; some velocities exactly zero

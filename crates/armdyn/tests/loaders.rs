@@ -300,7 +300,17 @@ const TREE_URDF: &str = r#"<?xml version="1.0"?>
 
 #[test]
 fn branching_tree_urdf_order_defaults_and_invariants() {
-    let m = urdf::from_str(TREE_URDF, "tree.urdf").unwrap();
+    // coupled by default: zeta_joint follows trunk_joint (multiplier 1, offset 0)
+    let coupled = urdf::from_str(TREE_URDF, "tree.urdf").unwrap();
+    assert_eq!((coupled.nv(), coupled.nv_full()), (3, 4));
+    let c = &coupled.couplings()[0];
+    assert_eq!(
+        (c.joint.as_str(), c.follows.as_str(), c.multiplier, c.offset),
+        ("zeta_joint", "trunk_joint", 1.0, 0.0)
+    );
+    assert!(coupled.warnings().iter().all(|w| !w.contains("mimic")), "{:?}", coupled.warnings());
+    let options = urdf::LoadOptions { mimic: urdf::Mimic::Ignore, ..Default::default() };
+    let m = urdf::from_str_with(TREE_URDF, "tree.urdf", &options).unwrap();
     assert_eq!(m.joint_names(), ["trunk_joint", "zeta_joint", "zeta_hand_joint", "alpha_joint"]);
     let parents: Vec<Option<usize>> = m.joints().iter().map(|j| j.parent).collect();
     assert_eq!(parents, [None, Some(0), Some(1), Some(0)]);
@@ -317,7 +327,7 @@ fn branching_tree_urdf_order_defaults_and_invariants() {
     // The fixed tip is merged into the slider's body.
     assert!((j[3].body.mass - 2.4).abs() < 1e-15);
     assert!((m.total_mass() - 6.9).abs() < 1e-12);
-    // Mimic: loaded as an independent joint, with a warning.
+    // Mimic ignored: loaded as an independent joint, with a warning.
     assert!(
         m.warnings().iter().any(|w| w.contains("joint 'zeta_joint'") && w.contains("mimic")),
         "{:?}",
