@@ -44,6 +44,7 @@ pub fn floating_bases() -> Vec<Model> {
     let options = armdyn::loaders::urdf::LoadOptions {
         root: armdyn::model::JointKind::FreeFlyer,
         allow_triangle_violation: true,
+        ..Default::default()
     };
     ["solo12.urdf", "b1-z1.urdf"]
         .iter()
