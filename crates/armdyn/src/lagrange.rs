@@ -26,6 +26,23 @@
 //! ```
 //! and zero for every other joint.
 //!
+//! # Coupled joints
+//! A model with coupled joints ([`Model::couplings`], URDF `<mimic>`: joint j moves as
+//! q_j = k q_i + c) has the n = [`Model::nv`] independent coordinates q; every joint of the tree
+//! (n_full of them) sits at q_full = G q + c, with G the constant n_full × n matrix whose row j
+//! has a 1 in the column of an independent joint j, or k in the column of the joint a coupled
+//! joint j follows. The body Jacobians in the independent coordinates are J_i G, so
+//!
+//! ```text
+//! M(q)  = Σ_i (J_v,i G)ᵀ (J_v,i G) m_i + (J_ω,i G)ᵀ R_i I_i R_iᵀ (J_ω,i G) + Gᵀ diag(armature) G
+//! P(q)  = −Σ_i m_i gᵀ c_i(G q + c),   g = ∂P/∂q,   C from the Christoffel symbols of this M in q
+//! τ_f   = Gᵀ τ_f,full(G q̇)                                      (each joint's friction at its rate)
+//! ```
+//! (Spong et al. §7.1: the Lagrangian in generalized coordinates of the constrained system). The
+//! kinematics at q_full and the derivatives with respect to q follow from the same code: q_full is
+//! formed from q in the dual numbers, so ∂/∂q is the chain rule through G, exactly. Without
+//! coupled joints G = 1 and c = 0.
+//!
 //! The derivatives ∂M/∂q_k, ∂P/∂q_k and Ṁ are exact: the same code is evaluated on forward-mode
 //! dual numbers ([`num_dual::Dual64`]) with q_k (or q + ε q̇) seeded, not by finite differences.
 //!
@@ -65,8 +82,30 @@ struct Kinematics<T> {
     com: Vec<Vector3<T>>,
 }
 
+/// Where every joint of the tree sits in the independent coordinates: joint j (model order) at
+/// `q_full[j] = k q[r] + c` as `(r, k, c)` (`(idx_v, 1, 0)` for an independent joint), read from
+/// the model's couplings. The rows of G and c.
+fn coordinates(model: &Model) -> Vec<(usize, f64, f64)> {
+    let joints = model.joints();
+    joints
+        .iter()
+        .map(|joint| match model.coupling_of(&joint.name) {
+            None => (joint.idx_v, 1.0, 0.0),
+            Some(c) => {
+                let primary = joints.iter().find(|j| j.name == c.follows).map_or(joint.idx_v, |j| j.idx_v);
+                (primary, c.multiplier, c.offset)
+            }
+        })
+        .collect()
+}
+
+/// `q_full = G q + c` (length: the joints of the tree) in the scalar `T`.
+fn full_coordinates<T: Real>(coords: &[(usize, f64, f64)], q: &[T]) -> Vec<T> {
+    coords.iter().map(|&(r, k, c)| q[r] * T::from(k) + T::from(c)).collect()
+}
+
 /// The entry check of every function here: the state, and a model of one-axis joints (the route
-/// differentiates in one coordinate per joint).
+/// differentiates in one coordinate per joint; coupled joints follow theirs).
 fn check(model: &Model, q: &[f64], vectors: &[(&'static str, &[f64])]) -> Result<()> {
     model.check_state(q, vectors)?;
     model.require_one_axis("the Euler–Lagrange route")?;
@@ -81,7 +120,8 @@ fn lift33<T: Real>(m: &Matrix3<f64>) -> Matrix3<T> {
     m.map(T::from)
 }
 
-/// Computes the forward kinematics of every body at `q` (length nv, unchecked).
+/// Computes the forward kinematics of every body at `q` (one coordinate per joint of the tree:
+/// q_full, unchecked).
 ///
 /// ```text
 /// R_i = R_λ R_P,i Rot(a_i, q_i)              p_i = p_λ + R_λ t_P,i          (revolute)
@@ -91,7 +131,7 @@ fn lift33<T: Real>(m: &Matrix3<f64>) -> Matrix3<T> {
 /// with (R_P,i, t_P,i) = `joints[i].placement` and Rot the Rodrigues rotation
 /// `1 + sin q [a]× + (1 − cos q) [a]×²`.
 fn kinematics<T: Real>(model: &Model, q: &[T]) -> Kinematics<T> {
-    let n = model.nv();
+    let n = model.joints().len();
     let mut k = Kinematics {
         rot: Vec::with_capacity(n),
         origin: Vec::with_capacity(n),
@@ -135,57 +175,66 @@ fn supporting_joints(model: &Model, i: usize) -> Vec<usize> {
     out
 }
 
-/// Assembles `M(q) = Σ_i m_i J_v,iᵀ J_v,i + J_ω,iᵀ R_i I_i R_iᵀ J_ω,i + diag(armature)`
-/// at `q` (length nv, unchecked), in the scalar `T`.
+/// Assembles `M(q) = Σ_i m_i (J_v,i G)ᵀ (J_v,i G) + (J_ω,i G)ᵀ R_i I_i R_iᵀ (J_ω,i G) +
+/// Gᵀ diag(armature) G` at `q` (length nv, unchecked), in the scalar `T` (G = 1 without coupled
+/// joints).
 #[allow(non_snake_case)]
 fn mass_matrix_generic<T: Real>(model: &Model, q: &[T]) -> DMatrix<T> {
     let n = model.nv();
-    let kin = kinematics(model, q);
+    let coords = coordinates(model);
+    let kin = kinematics(model, &full_coordinates(&coords, q));
     let mut M = DMatrix::<T>::zeros(n, n);
     for (i, joint) in model.joints().iter().enumerate() {
         let m = T::from(joint.body.mass);
         let I_com: Matrix3<T> = lift33(&joint.body.inertia_com());
         // Rotational inertia about the centre of mass in world axes: R_i I_i R_iᵀ
         let I_world = kin.rot[i] * I_com * kin.rot[i].transpose();
-        let support = supporting_joints(model, i);
-        // Jacobian columns of the centre of mass of body i: (J_v[:, j], J_ω[:, j])
-        let cols: Vec<(Vector3<T>, Vector3<T>)> = support
-            .iter()
-            .map(|&j| {
-                let a = kin.axis[j];
-                if model.joints()[j].kind == JointKind::Prismatic {
-                    (a, Vector3::zeros())
-                } else {
-                    (a.cross(&(kin.com[i] - kin.origin[j])), a)
+        // Jacobian columns of the centre of mass of body i in the independent coordinates,
+        // (r, J_v G[:, r], J_ω G[:, r]): column j of the tree's Jacobian enters column r = the
+        // coordinate joint j follows, times its multiplier k
+        let mut cols: Vec<(usize, Vector3<T>, Vector3<T>)> = Vec::new();
+        for j in supporting_joints(model, i) {
+            let a = kin.axis[j];
+            let (jv, jw) = if model.joints()[j].kind == JointKind::Prismatic {
+                (a, Vector3::zeros())
+            } else {
+                (a.cross(&(kin.com[i] - kin.origin[j])), a)
+            };
+            let (r, k, _) = coords[j];
+            let k = T::from(k);
+            match cols.iter_mut().find(|c| c.0 == r) {
+                Some(c) => {
+                    c.1 += jv * k;
+                    c.2 += jw * k;
                 }
-            })
-            .collect();
-        // I_world J_ω[:, k], reused for every row j
-        let i_jw: Vec<Vector3<T>> = cols.iter().map(|(_, w)| I_world * w).collect();
-        // support is ordered from i towards the base, so j = support[r] ≥ k = support[c] for
-        // c ≥ r: accumulate the lower triangle only.
-        for (r, &j) in support.iter().enumerate() {
-            for (c, &k) in support.iter().enumerate().skip(r) {
-                // M_jk += m J_v[:, j]·J_v[:, k] + J_ω[:, j]ᵀ (R I Rᵀ) J_ω[:, k]
-                M[(j, k)] += m * cols[r].0.dot(&cols[c].0) + cols[r].1.dot(&i_jw[c]);
+                None => cols.push((r, jv * k, jw * k)),
+            }
+        }
+        // I_world J_ω[:, s], reused for every row r
+        let i_jw: Vec<Vector3<T>> = cols.iter().map(|(_, _, w)| I_world * w).collect();
+        // each unordered pair once, the same value into (r, s) and (s, r): M exactly symmetric
+        // (so are ∂M/∂q_k and Ṁ)
+        for (a, (r, jv_r, jw_r)) in cols.iter().enumerate() {
+            for (b, (s, jv_s, _)) in cols.iter().enumerate().skip(a) {
+                // M_rs += m J_v[:, r]·J_v[:, s] + J_ω[:, r]ᵀ (R I Rᵀ) J_ω[:, s]
+                let term = m * jv_r.dot(jv_s) + jw_r.dot(&i_jw[b]);
+                M[(*r, *s)] += term;
+                if r != s {
+                    M[(*s, *r)] += term;
+                }
             }
         }
     }
-    for (k, joint) in model.joints().iter().enumerate() {
-        M[(k, k)] += T::from(joint.armature);
-    }
-    // M is symmetric: mirror the lower triangle (exactly symmetric, so are ∂M/∂q_k and Ṁ)
-    for j in 0..n {
-        for k in 0..j {
-            M[(k, j)] = M[(j, k)];
-        }
+    // Gᵀ diag(armature) G: k² I_a on the diagonal entry of the coordinate each joint follows
+    for (joint, &(r, k, _)) in model.joints().iter().zip(&coords) {
+        M[(r, r)] += T::from(k * k * joint.armature);
     }
     M
 }
 
-/// `P(q) = −Σ_i m_i gᵀ c_i(q)` at `q` (length nv, unchecked), in the scalar `T`.
+/// `P(q) = −Σ_i m_i gᵀ c_i(G q + c)` at `q` (length nv, unchecked), in the scalar `T`.
 fn potential_generic<T: Real>(model: &Model, q: &[T]) -> T {
-    let kin = kinematics(model, q);
+    let kin = kinematics(model, &full_coordinates(&coordinates(model), q));
     let g: Vector3<T> = lift3(&model.gravity());
     let mut p = T::zero();
     for (i, joint) in model.joints().iter().enumerate() {
@@ -391,9 +440,14 @@ fn bias_unchecked(model: &Model, q: &[f64], qd: &[f64]) -> DVector<f64> {
     coriolis_unchecked(model, q, qd) * DVector::from_column_slice(qd) + gravity_unchecked(model, q)
 }
 
-/// `B q̇ + τ_c sign(q̇)` as selected by `friction`, with `sign(0) = 0`.
+/// `B q̇ + τ_c sign(q̇)` as selected by `friction`, with `sign(0) = 0`; with coupled joints
+/// `Gᵀ τ_f,full(G q̇)`: each joint's friction at its own rate k q̇_r, projected by its multiplier.
 fn friction_generic(model: &Model, qd: &[f64], friction: Friction) -> DVector<f64> {
-    DVector::from_fn(model.nv(), |k, _| friction.torque(&model.joints()[k], qd[k]))
+    let mut out = DVector::zeros(model.nv());
+    for (joint, (r, k, _)) in model.joints().iter().zip(coordinates(model)) {
+        out[r] += k * friction.torque(joint, k * qd[r]);
+    }
+    out
 }
 
 /// Computes the joint torques on the Euler–Lagrange route, `τ = M q̈ + C q̇ + g + τ_f(q̇)`.
@@ -464,8 +518,13 @@ pub fn forward_dynamics(
     let rhs = DVector::from_column_slice(tau)
         - bias_unchecked(model, q, qd)
         - friction_generic(model, qd, friction);
+    // pivot k is the independent joint of coordinate k
     let l = cholesky(&m).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
-        joint: model.joints()[k].name.clone(),
+        joint: model
+            .joints()
+            .iter()
+            .find(|j| j.idx_v == k && model.is_independent(j))
+            .map_or_else(String::new, |j| j.name.clone()),
         pivot,
     })?;
     Ok(cholesky_solve(&l, rhs))
