@@ -388,3 +388,46 @@ fn an_arm_too_large_to_expand_is_refused_with_the_limit() {
     assert!(err.contains("the closed form is too"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Issue #30: the two-link arm whose second joint mimics the first (q2 = 0.5 q1 + 0.1) has one
+/// independent coordinate; `armdyn symbolic` prints its M as 1 × 1, the library's reduced M
+/// (checked against `crba` numerically in `crates/armdyn/tests/coupled_routes.rs`), and refuses
+/// generated code naming the coupled joint.
+#[test]
+fn a_coupled_two_link_arm_has_a_one_by_one_mass_matrix() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/two_link_mimic.urdf");
+    let text = ok(&["symbolic", "--model", file, "--what", "M"]);
+    let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("M[")).collect();
+    assert_eq!(rows.len(), 1, "{text}");
+    assert!(rows[0].starts_with("M[1,1] = ") && rows[0].contains("cos(0.5 q1 + 0.1)"), "{text}");
+    assert!(text.contains("coupled: joint2 = 0.5 q1 + 0.1 (follows joint1)"), "{text}");
+    let json: Value = serde_json::from_str(&ok(&["symbolic", "--model", file, "--format", "json"])).unwrap();
+    assert_eq!(json["nv"], 1);
+    for m in ["M", "C"] {
+        assert_eq!(json[m].as_array().unwrap().len(), 1, "{m}");
+        assert_eq!(json[m][0].as_array().unwrap().len(), 1, "{m}");
+    }
+    assert_eq!((json["g"].as_array().unwrap().len(), json["tau"].as_array().unwrap().len()), (1, 1));
+    let model = load_model(file).unwrap();
+    let d = armdyn::symbolic::derive(&model, &Symbols::Numeric, Friction::Full).unwrap();
+    let expected = armdyn::symbolic::render(&d.cf.m[0][0], &d.sym, armdyn::symbolic::Style::Sympy);
+    assert_eq!(json["M"][0][0].as_str().unwrap(), expected);
+    // M evaluated from the library's closed form at some q1: the reduced crba
+    let mut data = Data::new(&model);
+    for q1 in [-0.8, 0.0, 1.3] {
+        let v = state_values(&d.sym, &[q1], &[0.0], &[0.0]);
+        let m = armdyn::crba(&model, &mut data, &[q1]).unwrap()[(0, 0)];
+        assert!((d.cf.m[0][0].eval(&v) - m).abs() < TOL * (1.0 + m.abs()), "q1 = {q1}");
+    }
+    for lang in ["c", "rust", "python"] {
+        let (_, err, code) = armdyn(&["symbolic", "--model", file, "--format", lang]);
+        assert_ne!(code, Some(0), "{lang}");
+        assert!(
+            err.contains("the generated code does not take coupled joints: joint 'joint2' follows 'joint1'"),
+            "{err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let derivation = ok(&["symbolic", "--model", file, "--format", "derivation"]);
+    assert!(derivation.contains("$$m_{11} = ") && !derivation.contains("m_{12}"), "{derivation}");
+}

@@ -109,7 +109,10 @@ fn build(model: &SymModel, cf: &ClosedForm, friction: Friction) -> Result<Functi
 /// `prefix_mass_matrix`; Rust: `pub mod prefix`; Python: a module docstring naming it).
 ///
 /// # Errors
-/// None beyond the engine's size limits for the friction terms.
+/// [`crate::AlgorithmError::Coupled`] naming the first coupled joint of a model with coupled
+/// joints (the generated functions take one angle per joint of the tree; print the closed forms
+/// in the independent coordinates instead: [`super::text`], [`super::json`]); otherwise none
+/// beyond the engine's size limits for the friction terms.
 ///
 /// ```
 /// use armdyn::{builtin, symbolic, Friction};
@@ -128,6 +131,11 @@ pub fn generate(
     lang: Language,
     prefix: &str,
 ) -> Result<Generated> {
+    if let Some(i) = (0..model.joints.len()).find(|&i| model.is_coupled(i)) {
+        let follows = model.joints[model.dofs[model.joints[i].coordinate]].name.clone();
+        let joint = model.joints[i].name.clone();
+        return Err(crate::AlgorithmError::Coupled { module: "the generated code", joint, follows }.into());
+    }
     let f = build(model, cf, friction)?;
     let n = model.ring.n;
     let ops = [f.graph.count(&f.m), f.graph.count(&f.c), f.graph.count(&f.g), f.graph.count(&f.tau)];

@@ -6,8 +6,8 @@
 
 use std::fmt::Write;
 
-use super::display::{render_terms, shorthands, terms_of, Style, Term};
-use super::document::{latex, printable, Selection};
+use super::display::{render_terms, terms_of, Style, Term};
+use super::document::{latex, printable, shorthands, Selection};
 use super::lagrange::com_positions;
 use super::poly::{Poly, Var};
 use super::{ClosedForm, SymModel};
@@ -23,7 +23,8 @@ fn partial(a: usize, b: usize, by: usize) -> String {
 
 /// Writes the derivation of `cf` for `model` (the `what` selection picks the final matrices).
 pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
-    let n = model.ring.n;
+    // the independent coordinates: every joint without coupled joints
+    let n = model.nv();
     let mut out = String::new();
     let mut legend_terms: Vec<Term> = Vec::new();
     let _ = writeln!(out, "# Equations of motion of `{}` by the Euler–Lagrange method\n", model.name);
@@ -40,6 +41,29 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
             .map(|(p, v)| format!("${}$ = {v}", super::display::latex_param(p)))
             .collect();
         let _ = writeln!(out, "Parameters (values in the model): {}.", list.join(", "));
+    }
+    let coupled: Vec<String> = (0..model.joints.len())
+        .filter(|&i| model.is_coupled(i))
+        .map(|i| {
+            let j = &model.joints[i];
+            let primary = &model.joints[model.dofs[j.coordinate]].name;
+            let angle = super::display::linear_text(
+                &std::collections::BTreeMap::from([(j.coordinate, j.multiplier)]),
+                j.offset,
+                Style::Latex,
+            );
+            format!("`{}` moves as ${angle}$ (it follows `{primary}`)", j.name)
+        })
+        .collect();
+    if !coupled.is_empty() {
+        let _ = writeln!(
+            out,
+            "\nCoupled joints: {}. Its angle is substituted, so $q$ holds the independent joints only \
+             and every Jacobian below is in them: with $\\theta = G q + c$ the joint angles, \
+             $J_{{v,i}} = \\partial r_i/\\partial q$ is the tree's Jacobian times $G$ (a column collects \
+             $k$ times the column of every joint that follows it).",
+            coupled.join("; ")
+        );
     }
     out.push_str("\n## 1. Kinetic energy and the mass matrix\n\n");
     out.push_str(
@@ -62,7 +86,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
                     let mut rows = Vec::new();
                     for comp in c {
                         let row: Vec<String> = (0..n)
-                            .map(|j| comp.diff_q(&model.ring, j).map(|d| tex(&d, model)).unwrap_or_default())
+                            .map(|j| model.diff(comp, j).map(|d| tex(&d, model)).unwrap_or_default())
                             .collect();
                         rows.push(row.join(" & "));
                     }
@@ -140,7 +164,7 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
             .join("\n"),
     );
     out.push('\n');
-    let legend = shorthands(&legend_terms, Style::Latex);
+    let legend = shorthands(&legend_terms, model, Style::Latex);
     if !legend.is_empty() {
         let l: Vec<String> = legend.iter().map(|(a, b)| format!("{a} = {b}")).collect();
         let _ = writeln!(out, "\nShorthands: ${}$.", l.join(",\\ "));
@@ -148,11 +172,15 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
     out
 }
 
+/// Whether `p` depends on coordinate `i`: on the angle of a joint that moves with it.
 fn depends(p: &Poly, model: &SymModel, i: usize) -> bool {
     let r = &model.ring;
-    p.depends_on_slot(r.slot(Var::Sin(i)))
-        || p.depends_on_slot(r.slot(Var::Cos(i)))
-        || p.depends_on_slot(r.slot(Var::Q(i)))
+    model.group(i).any(|(j, k)| {
+        k != 0.0
+            && (p.depends_on_slot(r.slot(Var::Sin(j)))
+                || p.depends_on_slot(r.slot(Var::Cos(j)))
+                || p.depends_on_slot(r.slot(Var::Q(j))))
+    })
 }
 
 /// One Christoffel symbol c_ijk with its three terms and why the vanishing ones vanish.

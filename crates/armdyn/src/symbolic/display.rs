@@ -317,7 +317,7 @@ pub fn render_by_motion(terms: &[Term], model: &SymModel, style: Style) -> Strin
             continue;
         }
         let (neg, body) = split_sign(&coefficient);
-        let single = !body.contains(" + ") && !body.contains(" - ") && !body.contains(" − ");
+        let single = !is_sum(&body);
         let mut parts = Vec::new();
         if single {
             if body != "1" {
@@ -332,6 +332,17 @@ pub fn render_by_motion(terms: &[Term], model: &SymModel, style: Style) -> Strin
         }
     }
     join(items.into_iter(), style)
+}
+
+/// Whether a printed expression is a sum at its top level: ` + ` or ` − ` outside parentheses
+/// (`sin(0.5 q1 + 0.1)` is one term).
+fn is_sum(s: &str) -> bool {
+    let mut depth = 0i32;
+    s.split(' ').any(|w| {
+        let top = depth == 0 && matches!(w, "+" | "-" | "−");
+        depth += w.matches(['(', '{']).count() as i32 - w.matches([')', '}']).count() as i32;
+        top
+    })
 }
 
 /// `(negative, magnitude)` of a printed sum's leading sign; the rest of the sum is kept.
@@ -471,10 +482,53 @@ fn superscript(e: u8) -> String {
     e.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect()
 }
 
-/// The 1-based indices of a sum of angles: `12` (all below 10) or `1,10`.
-fn angle_label(angles: &[usize]) -> String {
-    let sep = if angles.iter().any(|&i| i >= 9) { "," } else { "" };
-    angles.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(sep)
+/// The 1-based indices of a sum of angles of independent joints, as their coordinates: `12` (all
+/// below 10) or `1,10`.
+pub(crate) fn angle_label(angles: &[usize], model: &SymModel) -> String {
+    let idx: Vec<usize> = angles.iter().map(|&i| model.joints[i].coordinate + 1).collect();
+    let sep = if idx.iter().any(|&i| i >= 10) { "," } else { "" };
+    idx.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(sep)
+}
+
+/// The argument of sin/cos of a sum of joint angles that holds a coupled joint's, written out in
+/// the independent coordinates: `Σ_j θ_j = Σ_r (Σ_j k_j) q_r + Σ_j c_j` (`1.5*q1 + 0.1`); `None`
+/// when every angle is an independent joint's (printed by shorthands).
+fn coupled_argument(angles: &[usize], model: &SymModel, style: Style) -> Option<String> {
+    if !angles.iter().any(|&i| model.is_coupled(i)) {
+        return None;
+    }
+    let mut coefs: BTreeMap<usize, f64> = BTreeMap::new();
+    let mut offset = 0.0;
+    for &i in angles {
+        let j = &model.joints[i];
+        *coefs.entry(j.coordinate).or_insert(0.0) += j.multiplier;
+        offset += j.offset;
+    }
+    Some(linear_text(&coefs, offset, style))
+}
+
+/// `Σ_r k_r q_r + c` in `style` (`0.5*q1 + 0.1`, `0.5 q1 + 0.1`, `0.5 q_{1} + 0.1`).
+pub(crate) fn linear_text(coefs: &BTreeMap<usize, f64>, offset: f64, style: Style) -> String {
+    let q = |r: usize| match style {
+        Style::Latex => format!("q_{{{}}}", r + 1),
+        _ => format!("q{}", r + 1),
+    };
+    let mut items: Vec<(bool, String)> = coefs
+        .iter()
+        .filter(|(_, k)| **k != 0.0)
+        .map(|(&r, &k)| {
+            let body = if same(k.abs(), 1.0) {
+                q(r)
+            } else {
+                format!("{}{}{}", number(k.abs(), style), sep(style), q(r))
+            };
+            (k < 0.0, body)
+        })
+        .collect();
+    if offset != 0.0 || items.is_empty() {
+        items.push((offset < 0.0, number(offset.abs(), style)));
+    }
+    join(items.into_iter(), style)
 }
 
 /// A parameter name in LaTeX: the first letter, the rest as a subscript (`L_{1}`, `I_{xx3}`).
@@ -488,27 +542,48 @@ pub fn latex_param(name: &str) -> String {
 
 /// One factor with its power.
 pub fn atom_text(a: &Atom, e: u8, model: &SymModel, style: Style) -> String {
+    // the 1-based independent coordinate of joint i's variable
+    let label = |i: usize| model.joints[i].coordinate + 1;
     let base = match (a, style) {
         (Atom::Param(k), Style::Latex) => latex_param(&model.ring.params[*k]),
         (Atom::Param(k), _) => model.ring.params[*k].clone(),
+        (Atom::Trig { angles, sin }, _) if model.is_coupled_sum(angles) => {
+            let arg = coupled_argument(angles, model, style).unwrap_or_default();
+            let f = if *sin { "sin" } else { "cos" };
+            if style == Style::Latex {
+                format!("\\{f}\\left({arg}\\right)")
+            } else {
+                format!("{f}({arg})")
+            }
+        }
         (Atom::Trig { angles, sin }, Style::Sympy) => {
-            let arg = angles.iter().map(|i| format!("q{}", i + 1)).collect::<Vec<_>>().join(" + ");
+            let arg = angles
+                .iter()
+                .map(|&i| format!("q{}", model.joints[i].coordinate + 1))
+                .collect::<Vec<_>>()
+                .join(" + ");
             format!("{}({arg})", if *sin { "sin" } else { "cos" })
         }
         (Atom::Trig { angles, sin }, Style::Latex) => {
-            format!("{}_{{{}}}", if *sin { "s" } else { "c" }, angle_label(angles))
+            format!("{}_{{{}}}", if *sin { "s" } else { "c" }, angle_label(angles, model))
         }
         (Atom::Trig { angles, sin }, Style::Text) => {
-            format!("{}{}", if *sin { "s" } else { "c" }, angle_label(angles))
+            format!("{}{}", if *sin { "s" } else { "c" }, angle_label(angles, model))
         }
-        (Atom::Q(i), Style::Latex) => format!("q_{{{}}}", i + 1),
-        (Atom::Qd(i), Style::Latex) => format!("\\dot{{q}}_{{{}}}", i + 1),
-        (Atom::Qdd(i), Style::Latex) => format!("\\ddot{{q}}_{{{}}}", i + 1),
-        (Atom::Sign(i), Style::Latex) => format!("\\operatorname{{sgn}}(\\dot{{q}}_{{{}}})", i + 1),
-        (Atom::Q(i), _) => format!("q{}", i + 1),
-        (Atom::Qd(i), _) => format!("qd{}", i + 1),
-        (Atom::Qdd(i), _) => format!("qdd{}", i + 1),
-        (Atom::Sign(i), _) => format!("sign(qd{})", i + 1),
+        // a coupled prismatic joint's displacement k q_r + c
+        (Atom::Q(i), _) if model.is_coupled(*i) => {
+            let j = &model.joints[*i];
+            let arg = linear_text(&BTreeMap::from([(j.coordinate, j.multiplier)]), j.offset, style);
+            paren(&arg, style)
+        }
+        (Atom::Q(i), Style::Latex) => format!("q_{{{}}}", label(*i)),
+        (Atom::Qd(i), Style::Latex) => format!("\\dot{{q}}_{{{}}}", label(*i)),
+        (Atom::Qdd(i), Style::Latex) => format!("\\ddot{{q}}_{{{}}}", label(*i)),
+        (Atom::Sign(i), Style::Latex) => format!("\\operatorname{{sgn}}(\\dot{{q}}_{{{}}})", label(*i)),
+        (Atom::Q(i), _) => format!("q{}", label(*i)),
+        (Atom::Qd(i), _) => format!("qd{}", label(*i)),
+        (Atom::Qdd(i), _) => format!("qdd{}", label(*i)),
+        (Atom::Sign(i), _) => format!("sign(qd{})", label(*i)),
     };
     match (e, style) {
         (1, _) => base,
@@ -516,34 +591,4 @@ pub fn atom_text(a: &Atom, e: u8, model: &SymModel, style: Style) -> String {
         (_, Style::Latex) => format!("{base}^{{{e}}}"),
         (_, Style::Text) => format!("{base}{}", superscript(e)),
     }
-}
-
-/// The shorthands (`c12`, `s2`) used by `terms`, as `(shorthand, meaning)` pairs in `style`.
-pub fn shorthands(terms: &[Term], style: Style) -> Vec<(String, String)> {
-    let mut seen = BTreeSet::new();
-    for t in terms {
-        for a in t.factors.keys() {
-            if let Atom::Trig { angles, sin } = a {
-                seen.insert((angles.len(), angles.clone(), *sin));
-            }
-        }
-    }
-    seen.into_iter()
-        .map(|(_, angles, sin)| {
-            let label = angle_label(&angles);
-            let f = if sin { "sin" } else { "cos" };
-            match style {
-                Style::Latex => {
-                    let arg =
-                        angles.iter().map(|i| format!("q_{{{}}}", i + 1)).collect::<Vec<_>>().join(" + ");
-                    let arg = if angles.len() > 1 { format!("({arg})") } else { format!(" {arg}") };
-                    (format!("{}_{{{label}}}", &f[..1]), format!("\\{f}{arg}"))
-                }
-                _ => {
-                    let arg = angles.iter().map(|i| format!("q{}", i + 1)).collect::<Vec<_>>().join(" + ");
-                    (format!("{}{label}", &f[..1]), format!("{f}({arg})"))
-                }
-            }
-        })
-        .collect()
 }

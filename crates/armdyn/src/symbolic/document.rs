@@ -1,7 +1,9 @@
 //! Whole documents of closed forms: plain text and LaTeX, with the shorthands declared; JSON with
 //! every expression in SymPy syntax.
 
-use super::display::{render, render_by_motion, render_terms, shorthands, terms_of, Style, Term};
+use std::collections::BTreeSet;
+
+use super::display::{angle_label, render, render_by_motion, render_terms, terms_of, Atom, Style, Term};
 use super::poly::Poly;
 use super::{ClosedForm, SymModel};
 
@@ -72,6 +74,25 @@ fn parameter_line(model: &SymModel) -> Option<String> {
     })
 }
 
+/// The coupled joints, `joint2 = 0.5 q1 + 0.1 (follows joint1)`, one per coupled joint, or `None`
+/// without.
+fn coupling_line(model: &SymModel, style: Style) -> Option<String> {
+    let lines: Vec<String> = (0..model.joints.len())
+        .filter(|&i| model.is_coupled(i))
+        .map(|i| {
+            let j = &model.joints[i];
+            let primary = &model.joints[model.dofs[j.coordinate]].name;
+            let angle = super::display::linear_text(
+                &std::collections::BTreeMap::from([(j.coordinate, j.multiplier)]),
+                j.offset,
+                style,
+            );
+            format!("{} = {angle} (follows {primary})", j.name)
+        })
+        .collect();
+    (!lines.is_empty()).then(|| lines.join(", "))
+}
+
 /// Below this fraction of an entry's largest coefficient, text and LaTeX leave a term out (a
 /// model's own rounding, such as I_xx and I_yy that differ in the 12th digit, leaves terms of
 /// 1e-13 in numeric closed forms); JSON and generated code keep every term.
@@ -100,16 +121,21 @@ pub fn text(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
     let printed: Vec<Vec<Vec<Term>>> =
         qs.iter().map(|q| q.entries.iter().map(|(_, p)| printable(terms_of(p, model))).collect()).collect();
     let mut out = format!("{}: tau = M(q) qdd + C(q, qd) qd + g(q)", model.name);
+    let independent =
+        if model.nv() < model.ring.n { format!(", {} independent", model.nv()) } else { String::new() };
     out.push_str(&format!(
-        " ({} joints; variables q1..q{n}, qd1..qd{n}, qdd1..qdd{n})\n",
+        " ({} joints{independent}; variables q1..q{n}, qd1..qd{n}, qdd1..qdd{n})\n",
         model.ring.n,
-        n = model.ring.n
+        n = model.nv()
     ));
+    if let Some(line) = coupling_line(model, Style::Text) {
+        out.push_str(&format!("coupled: {line}\n"));
+    }
     if let Some(line) = parameter_line(model) {
         out.push_str(&format!("parameters: {line}\n"));
     }
     let all: Vec<Term> = printed.iter().flatten().flatten().cloned().collect();
-    let legend = shorthands(&all, Style::Text);
+    let legend = shorthands(&all, model, Style::Text);
     if !legend.is_empty() {
         let l: Vec<String> = legend.iter().map(|(a, b)| format!("{a} = {b}")).collect();
         out.push_str(&format!("where {}\n", l.join(", ")));
@@ -156,10 +182,13 @@ pub fn latex(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
         };
         out.push_str(&format!("\\[\n{} = \\begin{{bmatrix}}\n  {body}\n\\end{{bmatrix}}\n\\]\n", q.latex));
     }
-    let legend = shorthands(&all, Style::Latex);
+    let legend = shorthands(&all, model, Style::Latex);
     if !legend.is_empty() {
         let l: Vec<String> = legend.iter().map(|(a, b)| format!("{a} = {b}")).collect();
         out.push_str(&format!("where ${}$.\n", l.join(",\\ ")));
+    }
+    if let Some(line) = coupling_line(model, Style::Latex) {
+        out.push_str(&format!("% coupled: {line}\n"));
     }
     if let Some(line) = parameter_line(model) {
         out.push_str(&format!("% parameters: {line}\n"));
@@ -172,7 +201,7 @@ pub fn latex(model: &SymModel, cf: &ClosedForm, what: Selection) -> String {
 /// factors: `(m_11)*qdd1 + ... + (gravity)`), the parameters with their values in the model.
 /// What `armdyn symbolic --format json` prints and Python's `Model.symbolic` reads.
 pub fn json(sym: &SymModel, cf: &ClosedForm, what: Selection) -> String {
-    let n = sym.ring.n;
+    let n = sym.nv();
     let s = |x: &str| serde_json::to_string(x).unwrap_or_default();
     let names = |p: &str| (1..=n).map(|i| s(&format!("{p}{i}"))).collect::<Vec<_>>().join(", ");
     let expr = |p: &Poly| s(&render(p, sym, Style::Sympy));
@@ -227,4 +256,38 @@ pub fn default_prefix(name: &str) -> String {
         s.insert(0, '_');
     }
     s
+}
+
+/// The shorthands (`c12`, `s2`) used by `terms`, as `(shorthand, meaning)` pairs in `style` (a
+/// sum that holds a coupled joint's angle is written out, not abbreviated).
+pub fn shorthands(terms: &[Term], model: &SymModel, style: Style) -> Vec<(String, String)> {
+    let mut seen = BTreeSet::new();
+    for t in terms {
+        for a in t.factors.keys() {
+            if let Atom::Trig { angles, sin } = a {
+                if !model.is_coupled_sum(angles) {
+                    seen.insert((angles.len(), angles.clone(), *sin));
+                }
+            }
+        }
+    }
+    let q = |i: &usize| model.joints[*i].coordinate + 1;
+    seen.into_iter()
+        .map(|(_, angles, sin)| {
+            let label = angle_label(&angles, model);
+            let f = if sin { "sin" } else { "cos" };
+            match style {
+                Style::Latex => {
+                    let arg =
+                        angles.iter().map(|i| format!("q_{{{}}}", q(i))).collect::<Vec<_>>().join(" + ");
+                    let arg = if angles.len() > 1 { format!("({arg})") } else { format!(" {arg}") };
+                    (format!("{}_{{{label}}}", &f[..1]), format!("\\{f}{arg}"))
+                }
+                _ => {
+                    let arg = angles.iter().map(|i| format!("q{}", q(i))).collect::<Vec<_>>().join(" + ");
+                    (format!("{}{label}", &f[..1]), format!("{f}({arg})"))
+                }
+            }
+        })
+        .collect()
 }

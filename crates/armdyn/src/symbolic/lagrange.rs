@@ -10,6 +10,20 @@
 //! *Modern Robotics*, §8.1. Jacobian columns: revolute `J_v[:, j] = a_j × (c_i − p_j)`,
 //! `J_ω[:, j] = a_j`; prismatic `J_v[:, j] = a_j`, `J_ω[:, j] = 0`.
 //!
+//! # Coupled joints
+//! On a model with coupled joints (URDF `<mimic>`: joint j moves as θ_j = k q_i + c) the ring
+//! keeps one angle θ_j per joint of the tree (sⱼ = sin θ_j, cⱼ = cos θ_j; qⱼ = θ_j prismatic)
+//! and the closed forms are in the n independent coordinates q: with G the constant matrix of
+//! the multipliers (row j: k_j in the column of the coordinate joint j moves with),
+//!
+//! ```text
+//! M = Gᵀ M_tree G,   ∂/∂q_r = Σ_{j moves with r} k_j ∂/∂θ_j,   c_ijk, C from this M in q
+//! g_r = ∂P/∂q_r,     τ_f,r = Σ_{j moves with r} k_j τ_f,j(k_j q̇_r)          (q̇_j = k_j q̇_r)
+//! ```
+//! the Lagrangian of the constrained system in its generalized coordinates (the body Jacobians
+//! in q are J_tree G). A coupled joint's sine and cosine print as functions of q
+//! (`sin(0.5*q1 + 0.1)`); its q̇ and q̈ never appear (they are k q̇_r, k q̈_r).
+//!
 //! M is formed from kinematics in which the rotation of every revolute root joint is left out:
 //! every vector of the root's subtree then differs from the world one by the same rotation about
 //! the root's axis, which changes no dot product, so M is the same (it does not depend on the
@@ -25,9 +39,9 @@ use crate::Friction;
 /// The closed forms of one model: M, ∂M/∂q, C, P, g and τ.
 #[derive(Clone, Debug)]
 pub struct ClosedForm {
-    /// M(q), n × n, symmetric.
+    /// M(q), n × n (n = [`SymModel::nv`], the independent coordinates), symmetric.
     pub m: Vec<Vec<Poly>>,
-    /// ∂M/∂q_i: `dm[i][k][j] = ∂m_kj/∂q_i`.
+    /// ∂M/∂q_i: `dm[i][k][j] = ∂m_kj/∂q_i` (q the independent coordinates).
     pub dm: Vec<Vec<Vec<Poly>>>,
     /// C(q, q̇), n × n (Christoffel-consistent).
     pub c: Vec<Vec<Poly>>,
@@ -186,7 +200,25 @@ pub fn mass_matrix(model: &SymModel) -> Result<Vec<Vec<Poly>>> {
             m[k][j] = m[j][k].clone();
         }
     }
-    Ok(m)
+    if model.nv() == n {
+        return Ok(m);
+    }
+    // coupled joints: M = Gᵀ M_tree G, M_rs = Σ_{a moves with r} Σ_{b moves with s} k_a k_b m_ab
+    let nv = model.nv();
+    let mut reduced = vec![vec![Poly::zero(); nv]; nv];
+    for r in 0..nv {
+        for s in r..nv {
+            let mut e = Poly::zero();
+            for (a, ka) in model.group(r) {
+                for (b, kb) in model.group(s) {
+                    e = e.add_scaled(&m[a][b], ka * kb)?;
+                }
+            }
+            reduced[s][r] = e.clone();
+            reduced[r][s] = e;
+        }
+    }
+    Ok(reduced)
 }
 
 /// Computes the world positions of the centres of mass `c_i(q)` in closed form.
@@ -211,23 +243,36 @@ pub fn potential_energy(model: &SymModel) -> Result<Poly> {
     Ok(p)
 }
 
-/// The friction torque of joint k as `friction` selects:
-/// `b q̇ + ½(τ_c⁺ + τ_c⁻) sign(q̇) + ½(τ_c⁺ − τ_c⁻) sign(q̇)²` (= τ_c⁺ for q̇ > 0, −τ_c⁻ for q̇ < 0).
+/// The friction torque of coordinate k as `friction` selects:
+/// `b q̇ + ½(τ_c⁺ + τ_c⁻) sign(q̇) + ½(τ_c⁺ − τ_c⁻) sign(q̇)²` (= τ_c⁺ for q̇ > 0, −τ_c⁻ for q̇ < 0);
+/// with coupled joints `Σ_j k_j τ_f,j(k_j q̇_k)` over the joints j that move with coordinate k
+/// (`sign(k_j q̇_k) = sign(k_j) sign(q̇_k)`).
 pub fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result<Poly> {
     let ring = &model.ring;
-    let joint = &model.joints[k];
-    let viscous = joint.damping.mul(&Poly::var(ring, Var::Qd(k)), ring)?;
-    match friction {
-        Friction::None => Ok(Poly::zero()),
-        Friction::Viscous => Ok(viscous),
-        Friction::Full => {
-            let sign = Poly::var(ring, Var::Sign(k));
-            let odd = joint.coulomb_pos.add(&joint.coulomb_neg)?.scale(0.5).mul(&sign, ring)?;
-            let even =
-                joint.coulomb_pos.sub(&joint.coulomb_neg)?.scale(0.5).mul(&sign.mul(&sign, ring)?, ring)?;
-            viscous.add(&odd)?.add(&even)
-        }
+    let own = model.dofs[k];
+    let (qd, sign) = (Poly::var(ring, Var::Qd(own)), Poly::var(ring, Var::Sign(own)));
+    let mut out = Poly::zero();
+    for (j, kj) in model.group(k) {
+        let joint = &model.joints[j];
+        let viscous = joint.damping.mul(&qd, ring)?.scale(kj);
+        let t = match friction {
+            Friction::None => Poly::zero(),
+            Friction::Viscous => viscous,
+            Friction::Full => {
+                let sign = sign.scale(kj.signum() * f64::from(u8::from(kj != 0.0)));
+                let odd = joint.coulomb_pos.add(&joint.coulomb_neg)?.scale(0.5).mul(&sign, ring)?;
+                let even = joint
+                    .coulomb_pos
+                    .sub(&joint.coulomb_neg)?
+                    .scale(0.5)
+                    .mul(&sign.mul(&sign, ring)?, ring)?;
+                viscous.add(&odd)?.add(&even)?
+            }
+        };
+        // projected by Gᵀ: k_j times joint j's torque (k_j = 1 for the coordinate's own joint)
+        out = if kj == 1.0 { out.add(&t)? } else { out.add_scaled(&t, kj)? };
     }
+    Ok(out)
 }
 
 /// Derives M, ∂M/∂q, C (Christoffel symbols), P, g = ∂P/∂q and τ in closed form.
@@ -244,13 +289,15 @@ pub fn friction_torque(model: &SymModel, k: usize, friction: Friction) -> Result
 pub fn closed_form(model: &SymModel, friction: Friction) -> Result<ClosedForm> {
     let _budget = super::poly::WorkBudget::start();
     let ring = &model.ring;
-    let n = ring.n;
+    // the independent coordinates (every joint without coupled joints), their rate variables
+    let n = model.nv();
+    let (qd, qdd) = (|i: usize| Var::Qd(model.dofs[i]), |i: usize| Var::Qdd(model.dofs[i]));
     let m = mass_matrix(model)?;
     let mut dm = vec![vec![vec![Poly::zero(); n]; n]; n];
     for (i, dmi) in dm.iter_mut().enumerate() {
         for k in 0..n {
             for j in 0..=k {
-                dmi[k][j] = m[k][j].diff_q(ring, i)?;
+                dmi[k][j] = model.diff(&m[k][j], i)?;
                 dmi[j][k] = dmi[k][j].clone();
             }
         }
@@ -261,19 +308,19 @@ pub fn closed_form(model: &SymModel, friction: Friction) -> Result<ClosedForm> {
             for i in 0..n {
                 let symbol = christoffel(&dm, i, j, k)?;
                 if !symbol.is_zero() {
-                    c[k][j] = c[k][j].add(&symbol.mul(&Poly::var(ring, Var::Qd(i)), ring)?)?;
+                    c[k][j] = c[k][j].add(&symbol.mul(&Poly::var(ring, qd(i)), ring)?)?;
                 }
             }
         }
     }
     let potential = potential_energy(model)?;
-    let g = (0..n).map(|k| potential.diff_q(ring, k)).collect::<Result<Vec<_>>>()?;
+    let g = (0..n).map(|k| model.diff(&potential, k)).collect::<Result<Vec<_>>>()?;
     let mut tau = Vec::with_capacity(n);
     for k in 0..n {
         let mut t = g[k].add(&friction_torque(model, k, friction)?)?;
         for j in 0..n {
-            t = t.add(&m[k][j].mul(&Poly::var(ring, Var::Qdd(j)), ring)?)?;
-            t = t.add(&c[k][j].mul(&Poly::var(ring, Var::Qd(j)), ring)?)?;
+            t = t.add(&m[k][j].mul(&Poly::var(ring, qdd(j)), ring)?)?;
+            t = t.add(&c[k][j].mul(&Poly::var(ring, qd(j)), ring)?)?;
         }
         tau.push(t);
     }

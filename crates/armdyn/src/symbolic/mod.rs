@@ -97,21 +97,25 @@ pub fn derive(model: &crate::Model, symbols: &Symbols, friction: Friction) -> cr
 
 /// The value of every variable slot of `model.ring` at a state: sᵢ = sin qᵢ, cᵢ = cos qᵢ
 /// (revolute), qᵢ (prismatic), q̇ᵢ, q̈ᵢ, sign(q̇ᵢ) (with sign(0) = 0) and the parameters' values
-/// in the model. For [`Poly::eval`].
+/// in the model. For [`Poly::eval`]. `q`, `qd`, `qdd` are in the independent coordinates (length
+/// [`SymModel::nv`]); a coupled joint's slots hold its angle `θ = k q_r + c` (sin θ, cos θ, θ)
+/// and its rates `k q̇_r`, `k q̈_r`.
 pub fn state_values(model: &SymModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
     let ring = &model.ring;
     let mut v = vec![0.0; ring.len()];
-    for i in 0..ring.n {
-        let get = |x: &[f64]| x.get(i).copied().unwrap_or(0.0);
-        v[ring.slot(Var::Sin(i))] = get(q).sin();
-        v[ring.slot(Var::Cos(i))] = get(q).cos();
-        v[ring.slot(Var::Q(i))] = get(q);
-        v[ring.slot(Var::Qd(i))] = get(qd);
-        v[ring.slot(Var::Qdd(i))] = get(qdd);
-        let s = get(qd);
-        v[ring.slot(Var::Sign(i))] = if s > 0.0 {
+    for (i, joint) in model.joints.iter().enumerate().take(ring.n) {
+        let (r, k, c) = (joint.coordinate, joint.multiplier, joint.offset);
+        let get = |x: &[f64]| x.get(r).copied().unwrap_or(0.0);
+        let angle = if model.is_coupled(i) { k * get(q) + c } else { get(q) };
+        let rate = if model.is_coupled(i) { k * get(qd) } else { get(qd) };
+        v[ring.slot(Var::Sin(i))] = angle.sin();
+        v[ring.slot(Var::Cos(i))] = angle.cos();
+        v[ring.slot(Var::Q(i))] = angle;
+        v[ring.slot(Var::Qd(i))] = rate;
+        v[ring.slot(Var::Qdd(i))] = if model.is_coupled(i) { k * get(qdd) } else { get(qdd) };
+        v[ring.slot(Var::Sign(i))] = if rate > 0.0 {
             1.0
-        } else if s < 0.0 {
+        } else if rate < 0.0 {
             -1.0
         } else {
             0.0

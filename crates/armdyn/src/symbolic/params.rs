@@ -70,6 +70,13 @@ pub struct SymJoint {
     pub coulomb_pos: Poly,
     /// Coulomb friction magnitude τ_c⁻ (the torque is −τ_c⁻ while q̇ < 0).
     pub coulomb_neg: Poly,
+    /// The independent coordinate the joint moves with (0-based, into q of length
+    /// [`SymModel::nv`]): its own for an independent joint, the one it follows for a coupled joint.
+    pub coordinate: usize,
+    /// k in `θ = k q[coordinate] + c`, the joint's angle (or displacement): 1 unless coupled.
+    pub multiplier: f64,
+    /// c in `θ = k q[coordinate] + c`: 0 unless coupled.
+    pub offset: f64,
 }
 
 impl SymJoint {
@@ -92,6 +99,38 @@ pub struct SymModel {
     pub joints: Vec<SymJoint>,
     /// The gravity vector in the world.
     pub gravity: PVec,
+    /// The joint (index into `joints`) of every independent coordinate: the closed forms are
+    /// nv × nv in these. Every joint itself without coupled joints.
+    pub dofs: Vec<usize>,
+}
+
+impl SymModel {
+    /// The number of independent coordinates (the size of M).
+    pub fn nv(&self) -> usize {
+        self.dofs.len()
+    }
+    /// Whether joint `j` is coupled (its angle a function of another joint's coordinate).
+    pub fn is_coupled(&self, j: usize) -> bool {
+        self.dofs[self.joints[j].coordinate] != j
+    }
+    /// Whether a sum of joint angles holds a coupled joint's.
+    pub(crate) fn is_coupled_sum(&self, angles: &[usize]) -> bool {
+        angles.iter().any(|&i| self.is_coupled(i))
+    }
+    /// The joints whose angle moves with coordinate `r`, with their multipliers: `(j, k)`.
+    pub(crate) fn group(&self, r: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.joints.iter().enumerate().filter(move |(_, j)| j.coordinate == r).map(|(i, j)| (i, j.multiplier))
+    }
+    /// `∂p/∂q_r = Σ_j k_j ∂p/∂θ_j` over the joints j that move with coordinate r (the chain rule
+    /// through `θ_j = k_j q_r + c_j`; `∂p/∂θ_r` alone without coupled joints).
+    pub(crate) fn diff(&self, p: &Poly, r: usize) -> crate::Result<Poly> {
+        let mut out = Poly::zero();
+        for (j, k) in self.group(r) {
+            let d = p.diff_q(&self.ring, j)?;
+            out = if k == 1.0 { out.add(&d)? } else { out.add(&d.scale(k))? };
+        }
+        Ok(out)
+    }
 }
 
 fn snap_unit(x: f64) -> f64 {
@@ -207,7 +246,7 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
         let ic = joint.body.inertia_com().map(round12);
         let t = t.map(round12);
         let raw = match symbols {
-            Symbols::Planar(p) if p.n() == model.nv() => {
+            Symbols::Planar(p) if p.n() == model.joints().len() => {
                 let mass = namer.always(format!("m{l}"), p.masses[i]);
                 let trans = [
                     if i == 0 { Named::Const(0.0) } else { namer.always(format!("L{i}"), p.lengths[i - 1]) },
@@ -277,7 +316,7 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
     let gravity = model.gravity();
     let g_norm = gravity.norm();
     let g_named = namer.named("g".into(), g_norm);
-    let ring = Ring::new(model.nv(), namer.params);
+    let ring = Ring::new(model.joints().len(), namer.params);
     let gravity: PVec = match g_named {
         Named::Param(..) => {
             let dir = gravity / g_norm;
@@ -304,7 +343,14 @@ pub fn sym_model(model: &Model, symbols: &Symbols, friction: bool) -> SymModel {
             damping: raw.damping.poly(&ring),
             coulomb_pos: raw.coulomb_pos.poly(&ring),
             coulomb_neg: raw.coulomb_neg.poly(&ring),
+            coordinate: joint.idx_v,
+            multiplier: model.coupling_of(&joint.name).map_or(1.0, |c| c.multiplier),
+            offset: model.coupling_of(&joint.name).map_or(0.0, |c| c.offset),
         })
         .collect();
-    SymModel { name: model.name.clone(), ring, values: namer.values, joints, gravity }
+    // a coupled joint carries the coordinate of the independent joint it follows
+    let dofs = (0..model.nv())
+        .map(|r| model.joints().iter().position(|j| j.idx_v == r && model.is_independent(j)).unwrap_or(r))
+        .collect();
+    SymModel { name: model.name.clone(), ring, values: namer.values, joints, gravity, dofs }
 }

@@ -148,10 +148,11 @@ impl Parser<'_> {
         }
         self.chars[start..self.pos].iter().collect()
     }
-    /// The 0-based joint index of `q<k>`, `qd<k>`, `qdd<k>` named by `rest` (the digits).
+    /// The 0-based joint index of `q<k>`, `qd<k>`, `qdd<k>` named by `rest` (the digits): the
+    /// joint of independent coordinate k (joint k without coupled joints).
     fn joint(&self, rest: &str) -> Option<usize> {
         let k: usize = rest.parse().ok()?;
-        (k >= 1 && k <= self.model.ring.n).then(|| k - 1)
+        (k >= 1 && k <= self.model.nv()).then(|| self.model.dofs[k - 1])
     }
     fn atom(&mut self) -> Result<Poly> {
         let ring = &self.model.ring;
