@@ -528,8 +528,6 @@ impl PyModel {
         friction: &str,
     ) -> PyResult<crate::symbolic::PyClosedForm> {
         let friction = crate::args::parse_friction(friction)?;
-        // (the library's closed forms index the full tree's joints by q's entries)
-        self.model.require_uncoupled("symbolic").map_err(|e| value_error(e.into()))?;
         let what = match what {
             Some(w) => crate::symbolic::selection(w)?,
             None => armdyn::symbolic::Selection::ALL,
@@ -538,11 +536,10 @@ impl PyModel {
     }
 
     /// The Euler–Lagrange route to the same quantities (independent of the recursive
-    /// algorithms, slower: for checking). See `armdyn.Lagrange`. A model with coupled joints
-    /// raises ValueError naming the joint (the library's route takes independent joints only).
+    /// algorithms, slower: for checking). See `armdyn.Lagrange`. With coupled joints, in the
+    /// independent coordinates (the library's route maps every joint through G itself).
     #[getter]
     fn lagrange(&self) -> PyResult<crate::lagrange::PyLagrange> {
-        self.model.require_uncoupled("the Euler–Lagrange route").map_err(|e| value_error(e.into()))?;
         Ok(crate::lagrange::PyLagrange::new(self.model.clone()))
     }
 

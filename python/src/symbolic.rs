@@ -202,7 +202,7 @@ impl PyClosedForm {
         format!(
             "armdyn.ClosedForm(model='{}', nv={}, {}, {} parameters)",
             self.name,
-            self.derived.sym.ring.n,
+            self.derived.sym.nv(),
             names.join(", "),
             self.derived.sym.ring.params.len()
         )

@@ -214,8 +214,6 @@ def test_one_state_arguments_follow_the_reduced_sizes(hand):
         ("osim_inertia", lambda m, x: m.osim_inertia(x[0], "panda_hand")),
         ("operational_space", lambda m, x: m.operational_space(x[0], x[1], "panda_hand")),
         ("centroidal_map", lambda m, x: m.centroidal_map(x[0])),
-        ("symbolic", lambda m, x: m.symbolic("g")),
-        ("the Euler–Lagrange route", lambda m, x: m.lagrange),
     ],
 )
 def test_a_route_without_coupled_joints_raises_naming_the_joint(hand, ref, route, call):
@@ -244,6 +242,15 @@ def test_the_derivatives_regressor_and_hybrid_dynamics_take_coupled_joints(hand,
     assert np.allclose(y @ hand.parameters(), case["rnea"], atol=1e-9 * max(1.0, np.abs(case["rnea"]).max()))
     qdd, t = hand.hybrid_dynamics(q, v, a, tau, [False] * 8)
     assert np.allclose(qdd, case["forward_dynamics"], rtol=1e-9, atol=1e-9 * np.abs(case["forward_dynamics"]).max())
+
+
+def test_the_lagrange_route_and_the_closed_forms_take_coupled_joints(ref):
+    hand = armdyn.load("panda_with_hand")
+    case = ref["cases"][0]
+    q, v = np.array(case["q"]), np.array(case["v"])
+    lagrange = hand.lagrange
+    assert np.allclose(lagrange.mass_matrix(q), case["M"], rtol=1e-9, atol=1e-9)
+    assert np.allclose(lagrange.gravity(q), case["g"], rtol=1e-9, atol=1e-9)
 
 
 def dq_at(model, q, v, tau):
