@@ -52,10 +52,13 @@ fn coupled_tree(n: usize, seed: u64, couplings: &[(usize, usize, f64, f64)]) -> 
     b.build().unwrap()
 }
 
+/// A coupling of a random tree's joints: (follower, primary, multiplier, offset).
+type Coupling = (usize, usize, f64, f64);
+
 /// Random coupled trees: several multipliers (negative, fractional, above one), offsets,
 /// couplings to earlier and later joints, and chains (a mimic of a mimic).
 fn coupled_models() -> Vec<Model> {
-    let cases: [(usize, u64, &[(usize, usize, f64, f64)]); 7] = [
+    let cases: [(usize, u64, &[Coupling]); 7] = [
         (2, 31, &[(1, 0, 0.5, 0.1)]),
         (3, 32, &[(2, 0, -1.3, 0.4)]),
         (4, 33, &[(0, 3, 2.0, -0.2)]),
