@@ -116,3 +116,26 @@ fn a_followers_limits_stop_its_primary() {
     let e = Simulator::new(&model, s, Input::Zero, &[0.35], &[0.0]).err().unwrap().to_string();
     assert!(e.contains("j2"), "{e}");
 }
+
+#[test]
+fn every_joint_of_the_hand_on_its_limit_at_once_is_stopped() {
+    // more finite bounds act than there are dofs (the follower's act on its primary's rate): all
+    // nine joints driven into their upper limits together, in zero gravity
+    let model = load_model("panda_with_hand").unwrap().with_gravity(Vec3::zeros()).unwrap();
+    let mut q0: Vec<f64> = model.joints().iter().take(7).map(|j| j.limits.upper.unwrap() - 0.01).collect();
+    q0.push(0.039);
+    let s = settings(Integrator::Rk4, 5e-4, JointLimits::InelasticStop);
+    let mut sim = Simulator::new(&model, s, Input::Constant(vec![5.0; 8]), &q0, &[0.0; 8]).unwrap();
+    let mut outside = 0.0f64;
+    sim.run(0.5, |s| -> armdyn::Result<()> {
+        let full = model.full_configuration(s.q)?;
+        for (k, j) in model.joints().iter().enumerate() {
+            let x = full[model.full_index(k).0];
+            outside = outside.max(x - j.limits.upper.unwrap()).max(j.limits.lower.unwrap() - x);
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert!(outside <= 0.0, "a joint {outside:e} past its limit");
+    assert!(sim.stats().limit_stops >= 8, "{:?}", sim.stats());
+}

@@ -159,7 +159,10 @@ impl ImpactWork {
         let limits = Limits::new(model);
         // at most one active entry per finite bound (a joint whose two limits are one value has two)
         let bounds = limits.lower.iter().chain(&limits.upper).filter(|b| b.is_finite()).count();
-        let (active, w, lambda) = (Vec::with_capacity(bounds), vec![DVector::zeros(n); bounds], vec![0.0; n]);
+        // (λ is also the zero torque of the factorisation's ABA pass: at least nv long; with coupled
+        // joints a follower's bounds act on its primary's rate, so there may be more bounds than dofs)
+        let (active, w, lambda) =
+            (Vec::with_capacity(bounds), vec![DVector::zeros(n); bounds], vec![0.0; n.max(bounds)]);
         Self { limits, active, w, lambda }
     }
 }
@@ -252,7 +255,7 @@ fn limit_impacts(
     let ImpactWork { active, w, lambda, .. } = work;
     // the factorisation depends on q only: any q̇ and τ will do
     lambda.fill(0.0);
-    aba_unchecked(model, data, q, &qd[..n], lambda)?;
+    aba_unchecked(model, data, q, &qd[..n], &lambda[..n])?;
     for (a, &(k, _)) in active.iter().enumerate() {
         w[a].fill(0.0);
         w[a][k] = 1.0;
