@@ -261,7 +261,9 @@ def dq_at(model, q, v, tau):
 
 def test_the_simulator_runs_the_coupled_hand(hand, ref):
     q0 = np.array(ref["cases"][0]["q"])
-    tr = hand.simulate(duration=0.05, dt=1e-3, q0=q0, controller="pd-gravity", setpoint=q0)
+    # (kd = 2: the default 20 N·s/m on a 15 g finger is stiff for RK4 at 1 ms, with or without the
+    # coupling: the hand loaded with mimic="ignore" diverges the same way)
+    tr = hand.simulate(duration=0.05, dt=1e-3, q0=q0, controller="pd-gravity", setpoint=q0, kd=2.0)
     assert tr.q.shape == (51, 8) and np.all(np.isfinite(tr.q))
     assert np.allclose(tr.q[-1], q0, atol=1e-2)
 
