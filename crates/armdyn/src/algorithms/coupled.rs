@@ -164,15 +164,8 @@ pub(crate) fn forward_dynamics<S: Real>(
     })??;
     let nv = model.nv();
     let mut full = data.full.take().expect("run leaves the full tree in data");
-    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M").and_then(|()| {
-        factor(&data.mass_matrix, &mut full.chol).map_err(|(k, pivot)| {
-            let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
-            AlgorithmError::SingularMassMatrix {
-                joint: joint.map_or_else(String::new, |j| j.name.clone()),
-                pivot: pivot.lane(0),
-            }
-        })
-    });
+    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M")
+        .and_then(|()| factor_named(model, &data.mass_matrix, &mut full.chol));
     if solved.is_ok() {
         for i in 0..nv {
             data.qdd[i] = tau[i] - data.bias[i] - data.friction_torque[i];
@@ -213,6 +206,14 @@ fn factor<S: Real>(m: &DMatrix<S>, l: &mut DMatrix<S>) -> Result<(), (usize, S)>
     Ok(())
 }
 
+/// [`factor`], a pivot that is not positive named by its independent joint.
+fn factor_named<S: Real>(model: &Model, m: &DMatrix<S>, l: &mut DMatrix<S>) -> Result<(), AlgorithmError> {
+    factor(m, l).map_err(|(k, pivot)| AlgorithmError::SingularMassMatrix {
+        joint: model.joints()[model.joint_of_dof(k)].name.clone(),
+        pivot: pivot.lane(0),
+    })
+}
+
 /// Solves `L D Lᵀ x = b` in place.
 fn solve<S: Real>(l: &DMatrix<S>, x: &mut [S]) {
     let n = l.nrows();
@@ -245,15 +246,8 @@ pub(crate) fn reduced_mass_inverse(
 ) -> Result<(), AlgorithmError> {
     let nv = model.nv();
     let mut full = data.full.take().unwrap_or_else(|| Box::new(FullTree::new(model)));
-    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M").and_then(|()| {
-        factor(&data.mass_matrix, &mut full.chol).map_err(|(k, pivot)| {
-            let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
-            AlgorithmError::SingularMassMatrix {
-                joint: joint.map_or_else(String::new, |j| j.name.clone()),
-                pivot,
-            }
-        })
-    });
+    let solved = reserve_square(&mut full.chol, nv, "the Cholesky factor of M")
+        .and_then(|()| factor_named(model, &data.mass_matrix, &mut full.chol));
     if solved.is_ok() {
         out.fill(0.0);
         for c in 0..nv {
@@ -308,13 +302,7 @@ pub(crate) fn hybrid_dynamics<S: Real>(
                     };
                 }
             }
-            factor(&full.work, &mut full.chol).map_err(|(k, pivot)| {
-                let joint = model.joints().iter().find(|j| j.idx_v == k && model.is_independent(j));
-                AlgorithmError::SingularMassMatrix {
-                    joint: joint.map_or_else(String::new, |j| j.name.clone()),
-                    pivot: pivot.lane(0),
-                }
-            })
+            factor_named(model, &full.work, &mut full.chol)
         });
     if solved.is_ok() {
         for i in 0..nv {
