@@ -94,7 +94,7 @@ pub(crate) fn coriolis_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: 
                 let nv = model.heads[head].nv;
                 (i..i + nv).fold(v_p, |v, k| v + data.o_s[k] * qd[k])
             }
-            DofRole::Follower => v_p,
+            DofRole::Follower { .. } => v_p,
         };
         data.o_v[i] = v;
         // Ṡ_i = v_i × S_i

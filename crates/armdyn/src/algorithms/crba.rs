@@ -12,7 +12,9 @@ use crate::scalar::Real;
 use nalgebra::DMatrix;
 
 use super::coupled::{self, Out};
-use super::topology::{angles, dispatch_tree, placement, Topology};
+use super::topology::{angles, placement, Multi, Topology, Tree};
+use crate::joint::{force_component, sin_cos_angles, DofRole, JointX};
+use crate::spatial::Force;
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
 ///
@@ -54,9 +56,12 @@ pub fn crba<'d, S: Real>(
 /// [`crba`] on a checked q, M reserved.
 pub(crate) fn crba_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
     if model.dh_chain {
-        return super::crba_chain::crba_dh_chain(model, data, q);
+        super::crba_chain::crba_dh_chain(model, data, q)
+    } else if model.one_axis {
+        crba_tree::<S, Tree>(model, data, q)
+    } else {
+        crba_joints(model, data, q)
     }
-    dispatch_tree!(model, crba_tree::<S>(model, data, q));
 }
 
 /// The CRBA as in Featherstone's Table 6.2, for any tree (the reference the chain kernel
@@ -97,6 +102,163 @@ pub(crate) fn crba_tree<S: Real, T: Topology>(model: &Model, data: &mut Data<S>,
     clear_unrelated(model, data);
 }
 
+/// The CRBA a joint at a time, for a model with multi-dof joints: Featherstone's Table 6.2 with
+/// the motion subspace S_i of width n_i (Pinocchio's `crba` over its joints), the speed kernel
+/// tested against [`crba_tree`], which takes such a joint's dofs one by one.
+///
+/// A multi-dof joint's dofs all move with its body, so they share the body dof's frame b: its
+/// composite inertia is projected on its n_i unit motions there (`HeadModel::s_body`), and a
+/// force crosses the whole joint in one transform `λX_b = λX_h(q) · hX_b` (`HeadModel::calc_body`)
+/// instead of one per dof.
+///
+/// ```text
+/// forward:   λ(i)X_i(q) for one-axis joints, λ(h)X_b(q) for multi-dof joints
+/// backward, joint i:  F = I^c_i S_i;  M_ii = S_iᵀ F (+ armature)
+///            for every ancestor joint j, walking up from i: F = λX*_k F (k the joint below j),
+///            M_ji = M_ijᵀ = S_jᵀ F
+///            I^c_λ(i) += λX*_i I^c_i iX_λ
+/// ```
+pub(crate) fn crba_joints<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    let n = model.nv_full();
+    single_angles(model, data, q);
+    for i in 0..n {
+        match model.jm[i].role {
+            DofRole::Single { .. } if model.parent[i].is_some() => {
+                data.xj[i] = placement::<S, Multi>(model, data, q, i);
+            }
+            DofRole::Follower { head } => {
+                let h = &model.heads[head];
+                if i == h.dof + h.nv - 1 && model.parent[h.dof].is_some() {
+                    data.xj[i] = JointX::General(h.calc_body(q));
+                }
+            }
+            _ => {}
+        }
+        data.i_c[i] = model.inertia[i].lift();
+    }
+    let m = data.mass_matrix.as_mut_slice();
+    // entries of joints on different branches are never written: zero
+    m.fill(S::zero());
+    let mut i = n;
+    while i > 0 {
+        i -= 1;
+        // every child has a larger index, so I^c_i is complete here
+        let ic = data.i_c[i];
+        let up = match model.jm[i].role {
+            DofRole::Follower { head } => {
+                // i is the body dof of a multi-dof joint: its columns, all from its body frame
+                let h = &model.heads[head];
+                for (c, s) in h.s_body.iter().enumerate() {
+                    let col = h.dof + c;
+                    let f = ic.mul_motion(&s.lift());
+                    for (r, s_r) in h.s_body.iter().enumerate().take(c + 1) {
+                        let mrc = match &h.unit_axes {
+                            Some(axes) => force_component(&f, axes[r].0) * S::from_f64(axes[r].1),
+                            None => s_r.lift::<S>().dot(&f),
+                        };
+                        m[col * n + h.dof + r] = mrc;
+                        m[(h.dof + r) * n + col] = mrc;
+                    }
+                    m[col * n + col] += S::from_f64(model.armature[col]);
+                    carry_up(model, &data.xj, m, col, i, f);
+                }
+                let up = model.parent[h.dof];
+                i = h.dof;
+                up
+            }
+            _ => {
+                let f = model.jm[i].inertia_times_axis(&ic);
+                m[i * n + i] = model.jm[i].project(&f) + S::from_f64(model.armature[i]);
+                carry_up(model, &data.xj, m, i, i, f);
+                model.parent[i]
+            }
+        };
+        if let Some(p) = up {
+            // I^c_λ += λX*_i I^c_i iX_λ (through the whole joint)
+            let moved = data.xj[i_body(model, i)].act_inertia(&ic);
+            data.i_c[p] += moved;
+        }
+    }
+}
+
+/// The sines and cosines of the one-axis dofs' angles, from the first one-axis dof on (a
+/// free-flyer root's dofs come first and need none: [`crba_joints`] crosses multi-dof joints
+/// by `HeadModel::calc_body`, which reads q).
+#[inline(always)]
+fn single_angles<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    let n = model.nv_full();
+    let first = model.jm.iter().position(|j| matches!(j.role, DofRole::Single { .. })).unwrap_or(n);
+    for (c, j) in data.q_dof[first..n].iter_mut().zip(&model.jm[first..]) {
+        *c = match j.role {
+            DofRole::Single { q: k } => q[k],
+            _ => S::zero(),
+        };
+    }
+    sin_cos_angles(
+        &model.jm[first..],
+        &data.q_dof[first..],
+        &mut data.angle[first..],
+        &mut data.sin_q[first..],
+        &mut data.cos_q[first..],
+    );
+}
+
+/// The dof whose frame holds joint i's body: i itself, or a multi-dof joint's last dof when i is
+/// its head.
+#[inline(always)]
+fn i_body(model: &Model, i: usize) -> usize {
+    match model.jm[i].role {
+        DofRole::Head { head } => i + model.heads[head].nv - 1,
+        _ => i,
+    }
+}
+
+/// [`crba_joints`]' walk up the tree from joint `j` (its body dof, or a one-axis dof) with the
+/// force `F` in j's body frame: `M_k,col = M_col,k = S_kᵀ F` for the dofs k of every ancestor
+/// joint, F carried across each joint in one transform.
+#[inline(always)]
+fn carry_up<S: Real>(model: &Model, xj: &[JointX<S>], m: &mut [S], col: usize, j: usize, f: Force<S>) {
+    let n = model.nv_full();
+    let (mut j, mut f) = (j, f);
+    loop {
+        // the joint below the next ancestor: a multi-dof joint is left from its head
+        let below = match model.jm[j].role {
+            DofRole::Follower { head } => model.heads[head].dof,
+            _ => j,
+        };
+        let Some(k) = model.parent[below] else { break };
+        f = xj[j].act_force(&f);
+        match model.jm[k].role {
+            DofRole::Follower { head } => {
+                let h = &model.heads[head];
+                let mut put = |c: usize, mkc: S| {
+                    m[col * n + h.dof + c] = mkc;
+                    m[(h.dof + c) * n + col] = mkc;
+                };
+                match &h.unit_axes {
+                    // S_kᵀ F = ± one entry of F
+                    Some(axes) => {
+                        for (c, &(e, sign)) in axes[..h.nv].iter().enumerate() {
+                            put(c, force_component(&f, e) * S::from_f64(sign));
+                        }
+                    }
+                    None => {
+                        for (c, s) in h.s_body.iter().enumerate() {
+                            put(c, s.lift::<S>().dot(&f));
+                        }
+                    }
+                }
+            }
+            _ => {
+                let mkc = model.jm[k].project(&f);
+                m[col * n + k] = mkc;
+                m[k * n + col] = mkc;
+            }
+        }
+        j = k;
+    }
+}
+
 /// Zeroes M_ij for joints i, j on different branches (neither is an ancestor of the other).
 #[inline]
 pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
@@ -110,6 +272,44 @@ pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
                 data.mass_matrix[(k, i)] = S::zero();
                 data.mass_matrix[(i, k)] = S::zero();
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+
+    /// The joint-at-a-time kernel gives the per-dof sweep's M (Table 6.2 on every dof, a
+    /// multi-dof joint's followers crossed one by one) to round-off, on random trees with a
+    /// free-flyer root and spherical and planar joints, with armature and prismatic joints.
+    #[test]
+    fn crba_joints_is_the_per_dof_sweep() {
+        for seed in 0..40 {
+            let opts = RandomModelOptions {
+                tree: seed % 3 != 0,
+                prismatic: true,
+                fixed: seed % 2 == 0,
+                friction: true,
+                multi_dof: true,
+                aligned_axes: seed % 4 == 1,
+                ..RandomModelOptions::chain(3 + seed as usize % 9, seed)
+            };
+            let model = random_model(&opts).unwrap();
+            assert!(!model.one_axis, "seed {seed}");
+            let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));
+            let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+            a.reserve_mass_matrix().unwrap();
+            b.reserve_mass_matrix().unwrap();
+            crba_joints(&model, &mut a, &q);
+            crba_tree::<f64, Multi>(&model, &mut b, &q);
+            let scale = b.mass_matrix.amax();
+            for (x, y) in a.mass_matrix.iter().zip(b.mass_matrix.iter()) {
+                assert!((x - y).abs() <= 1e-13 * scale, "seed {seed}: {x} against {y}");
+            }
+            // the joint kernel writes every entry: both triangles, zeros across branches
+            assert_eq!(a.mass_matrix, a.mass_matrix.transpose(), "seed {seed}");
         }
     }
 }

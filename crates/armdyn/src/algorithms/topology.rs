@@ -125,7 +125,7 @@ pub(crate) fn velocity<S: Real, T: Topology>(
                 let h = &model.heads[head];
                 moved + h.velocity(&qd[i..i + h.nv])
             }
-            DofRole::Follower => moved,
+            DofRole::Follower { .. } => moved,
         }
     } else {
         joint.plus_motion(moved, qd[i])

@@ -42,7 +42,10 @@ pub(crate) enum DofRole {
         head: usize,
     },
     /// A later dof of a multi-dof joint: a constant placement on the previous dof.
-    Follower,
+    Follower {
+        /// Index in `Model::heads` of its joint's head.
+        head: usize,
+    },
 }
 
 /// The constant model of a multi-dof joint's motion, kept by its head dof:
@@ -61,6 +64,40 @@ pub(crate) struct HeadModel {
     pub after: Se3,
     /// The joint's unit motions S_k (its dofs' axes) in the head dof's internal frame.
     pub s: Vec<Motion>,
+    /// The head's dof index (the joint's dofs are `dof..dof + nv`).
+    pub dof: usize,
+    /// The joint's last dof (the one its body sits on) in the head's internal frame, `head_M_body`
+    /// (constant: the followers' placements composed).
+    pub body: Se3,
+    /// The unit motions S_k in the body dof's internal frame.
+    pub s_body: Vec<Motion>,
+    /// The joint's motion frame to its body dof's internal frame, `after · body` (constant).
+    pub to_body: Se3,
+    /// When every `s_body[k]` is a signed unit vector (as the internal frames make them for a
+    /// free-flyer or a spherical joint): for each, the index of its one entry in (ω, v) order
+    /// and its sign, so that `S_kᵀ F` is one signed component of F (see [`force_component`]).
+    pub unit_axes: Option<[(usize, f64); 6]>,
+}
+
+/// The signed unit vectors among `s` as [`HeadModel::unit_axes`] keeps them: `None` unless
+/// each has exactly one non-zero entry, ±1.
+pub(crate) fn unit_axes(s: &[Motion]) -> Option<[(usize, f64); 6]> {
+    let mut axes = [(0, 0.0); 6];
+    for (a, s) in axes.iter_mut().zip(s) {
+        let e = [s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z];
+        let mut nonzero = e.iter().enumerate().filter(|(_, x)| **x != 0.0);
+        match (nonzero.next(), nonzero.next()) {
+            (Some((k, &x)), None) if x.abs() == 1.0 => *a = (k, x),
+            _ => return None,
+        }
+    }
+    Some(axes)
+}
+
+/// Entry k of a force in (n, f) order: `e_kᵀ F`, the pairing of F with the unit motion k.
+#[inline(always)]
+pub(crate) fn force_component<S: Real>(f: &Force<S>, k: usize) -> S {
+    [f.n.x, f.n.y, f.n.z, f.f.x, f.f.y, f.f.z][k]
 }
 
 impl HeadModel {
@@ -69,6 +106,13 @@ impl HeadModel {
     pub fn calc<S: Real>(&self, q: &[S]) -> JointX<S> {
         let xj = kind::motion_transform(self.kind, &q[self.idx_q..]);
         JointX::General(self.before.lift::<S>() * xj * self.after.lift::<S>())
+    }
+    /// `λ_M_body(q) = before · X_J(q) · to_body`: the joint's body dof (its last) in the head's
+    /// parent frame, all its dofs crossed at once.
+    #[inline(always)]
+    pub fn calc_body<S: Real>(&self, q: &[S]) -> Se3<S> {
+        let xj = kind::motion_transform(self.kind, &q[self.idx_q..]);
+        self.before.lift::<S>() * xj * self.to_body.lift::<S>()
     }
     /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
     #[inline(always)]

@@ -50,7 +50,7 @@ fn expand(joints: &mut [Joint]) -> (Vec<DofSpec>, Vec<usize>) {
                     heads += 1;
                     (DofRole::Head { head: heads - 1 }, parent, j.placement)
                 } else {
-                    (DofRole::Follower, Some(dofs.len() - 1), Se3::identity())
+                    (DofRole::Follower { head: heads - 1 }, Some(dofs.len() - 1), Se3::identity())
                 };
                 dofs.push(DofSpec { joint: k, parent, axis, placement, prismatic: *prismatic, role });
             }
@@ -107,7 +107,7 @@ pub(super) fn finish(
             let frame = motion_frame(j);
             let c_p = parent[i].map(|p| internal[p]).unwrap_or_default();
             let to_head = internal[i].inverse();
-            let s = (i..i + j.kind.nv())
+            let s: Vec<Motion> = (i..i + j.kind.nv())
                 .map(|k| {
                     let e = Vec3::z();
                     let local = if dofs[k].prismatic {
@@ -118,13 +118,21 @@ pub(super) fn finish(
                     (to_head * internal[k]).act_motion(&local)
                 })
                 .collect();
+            let body = to_head * internal[i + j.kind.nv() - 1];
+            let s_body: Vec<Motion> = s.iter().map(|s| body.inv_act_motion(s)).collect();
+            let after = frame.inverse() * internal[i];
             HeadModel {
                 kind: j.kind,
                 idx_q: j.idx_q,
                 nv: j.kind.nv(),
                 before: c_p.inverse() * j.placement * frame,
-                after: frame.inverse() * internal[i],
+                after,
+                to_body: after * body,
+                unit_axes: crate::joint::unit_axes(&s_body),
                 s,
+                dof: i,
+                body,
+                s_body,
             }
         })
         .collect();
