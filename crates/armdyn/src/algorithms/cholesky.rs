@@ -119,9 +119,11 @@ fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError>
         }
         let d = d.sqrt();
         l[(k, k)] = d;
+        // (by the reciprocal: one division per pivot, not one per entry)
+        let inv = 1.0 / d;
         let mut i = model.parent[k];
         while let Some(a) = i {
-            l[(k, a)] /= d;
+            l[(k, a)] *= inv;
             i = model.parent[a];
         }
         let mut i = model.parent[k];
@@ -159,8 +161,9 @@ fn ltl_factor_chain(model: &Model, data: &mut Data) -> Result<(), AlgorithmError
         }
         let d = d.sqrt();
         l[k + k * n] = d;
+        let inv = 1.0 / d;
         for a in (0..k).rev() {
-            l[k + a * n] /= d;
+            l[k + a * n] *= inv;
         }
         for a in (0..k).rev() {
             let l_ka = l[k + a * n];

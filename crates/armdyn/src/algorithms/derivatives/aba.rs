@@ -239,9 +239,8 @@ fn sparse_tail(
     fill_derivatives(model, data, d);
     add_viscous(model, &mut d.dtau_dqd, friction);
     // X = L⁻¹ (in dqdd_dqd as scratch), M⁻¹ = X Xᵀ
-    ltl_inverse(&model.subtree_end, data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), n);
-    let x = d.dqdd_dqd.as_slice();
-    product_skipping_zeros(x, |k, j| x[k * n + j], 1.0, d.minv.as_mut_slice(), n);
+    ltl_inverse(&model.subtree_end, data.chol.as_slice(), &mut d.inv_diag, d.dqdd_dqd.as_mut_slice(), n);
+    gram_of_rows(&model.subtree_end, d.dqdd_dqd.as_slice(), d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     let (minv, b) = (d.minv.as_slice(), d.dtau_dq.as_slice());
     product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dq.as_mut_slice(), n);
@@ -260,21 +259,55 @@ fn sparse_tail(
 ///
 /// where `[m, e_m)` is m's subtree (`subtree_end`): the descendants of m, the only rows of
 /// column m of L that are not zero. Entries of `x` outside the columns' subtrees are zero.
-fn ltl_inverse(subtree_end: &[usize], l: &[f64], x: &mut [f64], n: usize) {
+fn ltl_inverse(subtree_end: &[usize], l: &[f64], inv_diag: &mut [f64], x: &mut [f64], n: usize) {
     x.fill(0.0);
+    // (by the reciprocals, taken once: no division waits on x_m's dependency chain)
+    for (m, r) in inv_diag.iter_mut().enumerate() {
+        *r = 1.0 / l[m * n + m];
+    }
     for k in 0..n {
         let e_k = subtree_end[k];
         let xk = &mut x[k * n..(k + 1) * n];
         xk[k] = 1.0;
         for m in k..e_k {
             let l_m = &l[m * n..(m + 1) * n];
-            // (by the reciprocal: the division does not wait for x_m, off the dependency chain)
-            let xm = xk[m] * (1.0 / l_m[m]);
+            let xm = xk[m] * inv_diag[m];
             xk[m] = xm;
             let e_m = subtree_end[m];
             for (xi, lim) in xk[m + 1..e_m].iter_mut().zip(&l_m[m + 1..e_m]) {
                 *xi -= lim * xm;
             }
+        }
+    }
+}
+
+/// `M⁻¹ = X Xᵀ` for `X = L⁻¹` of [`ltl_inverse`] (column-major n × n `x`, column k non-zero on
+/// k's subtree `[k, e_k)` only), both triangles of `out`:
+///
+/// ```text
+/// (X Xᵀ)_ij = Σ_k X_ik X_jk,  X_ik ≠ 0 only for k ⪯ i:  the k on both i's and j's path to the root
+/// ```
+///
+/// summed in increasing k: entry (i, j), i ≥ j, takes the columns k ≤ j whose subtree holds both.
+fn gram_of_rows(subtree_end: &[usize], x: &[f64], out: &mut [f64], n: usize) {
+    out.fill(0.0);
+    for k in 0..n {
+        let e_k = subtree_end[k];
+        let xk = &x[k * n..(k + 1) * n];
+        for j in k..e_k {
+            let xjk = xk[j];
+            if xjk == 0.0 {
+                continue;
+            }
+            let col = &mut out[j * n..(j + 1) * n];
+            for (o, xik) in col[j..e_k].iter_mut().zip(&xk[j..e_k]) {
+                *o += xik * xjk;
+            }
+        }
+    }
+    for j in 0..n {
+        for i in j + 1..n {
+            out[i * n + j] = out[j * n + i];
         }
     }
 }

@@ -106,6 +106,8 @@ pub struct Derivatives {
     pub(crate) gamma: Vec<Force>,
     /// Λ_k = 2 I^c_k ψ_k + İ^c_k S_k + S_k ×* H^c_k.
     pub(crate) lambda: Vec<Force>,
+    /// 1 / L_kk of the factor `M = Lᵀ L` (the sparse forward-dynamics route).
+    pub(crate) inv_diag: Vec<f64>,
     /// With coupled joints, the full tree's results (`coupled`), exchanged with the reduced ones
     /// above around each run.
     pub(crate) full: Option<Box<FullResults>>,
@@ -158,6 +160,7 @@ impl Derivatives {
             w: vec![Force::zero(); n],
             gamma: vec![Force::zero(); n],
             lambda: vec![Force::zero(); n],
+            inv_diag: vec![0.0; n],
             full: model.is_coupled().then(Default::default),
             nv: model.nv(),
         }

@@ -452,20 +452,21 @@ fn add_acceleration_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut De
 /// the armature on the diagonal.
 pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data, d: &Derivatives) {
     let n = model.nv_full();
-    let m = &mut data.mass_matrix;
-    for k in 0..n {
-        let (s_k, u_k) = (data.o_s[k], d.u[k]);
-        let col = &mut m.as_mut_slice()[k * n..(k + 1) * n];
-        for (i, c) in col.iter_mut().enumerate() {
-            *c = if model.is_ancestor(k, i) {
-                s_k.dot(&d.u[i])
-            } else if model.is_ancestor(i, k) {
-                data.o_s[i].dot(&u_k)
-            } else {
-                0.0
-            };
+    let m = data.mass_matrix.as_mut_slice();
+    if !model.is_chain() {
+        m.fill(0.0);
+    }
+    // M_ki = M_ik = S_k·U_i for i and each k ⪯ i, walking up from i
+    for i in 0..n {
+        let u_i = d.u[i];
+        m[i * n + i] = data.o_s[i].dot(&u_i) + model.armature[i];
+        let mut ancestor = model.parent[i];
+        while let Some(k) = ancestor {
+            let mki = data.o_s[k].dot(&u_i);
+            m[i * n + k] = mki;
+            m[k * n + i] = mki;
+            ancestor = model.parent[k];
         }
-        col[k] += model.armature[k];
     }
 }
 
