@@ -352,7 +352,16 @@ fn passes_impl<T: Topology>(
                 d.chi[k] = both.cross_motion(&data.o_s[k]);
             }
         }
+        let body = i + width - 1;
         for k in joint {
+            d.v[k] = v;
+            d.a[k] = a;
+            if T::MULTI && k != body {
+                // a multi-dof joint's inertia is its body's, on its last dof: the others carry none
+                (d.o_i[k], d.i_c[k], d.di_c[k]) = (Inertia::zero(), Inertia::zero(), Inertia::zero());
+                (d.h_c[k], d.f_c[k]) = (Force::zero(), Force::zero());
+                continue;
+            }
             // I_k in the world; h_k = I_k v; f_k = I_k a + v ×* h_k; İ_k
             let inertia = model.inertia[k].transformed(&data.o_m_i[k]);
             let h = inertia.mul_motion(&v);
@@ -361,8 +370,6 @@ fn passes_impl<T: Topology>(
             d.di_c[k] = inertia_rate(&inertia, &v);
             d.o_i[k] = inertia;
             d.i_c[k] = inertia;
-            d.v[k] = v;
-            d.a[k] = a;
         }
         i += width;
     }
@@ -432,7 +439,8 @@ fn add_acceleration_impl<T: Topology>(model: &Model, data: &mut Data, d: &mut De
             d.a[k] = dalpha;
         }
         for k in i..i + width {
-            d.f_c[k] = d.o_i[k].mul_motion(&da);
+            // (zero but on a joint's body dof, as in the passes)
+            d.f_c[k] = if T::MULTI && k != i + width - 1 { Force::zero() } else { d.o_i[k].mul_motion(&da) };
             d.v[k] = da;
         }
         i += width;
