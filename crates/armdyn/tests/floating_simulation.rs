@@ -413,8 +413,8 @@ fn floating_arm_stops_on_its_joint_limits_and_its_energy_balance_closes() {
     assert!(e.contains(&calf.name), "{e}");
 }
 
-/// What the simulator does not offer on the manifold is refused by name: implicit Euler (its
-/// analytical derivatives are one-axis), state-feedback controllers.
+/// What the simulator does not offer on the manifold is refused by name: state-feedback
+/// controllers (implicit Euler is offered: `floating_implicit_euler.rs`).
 #[test]
 fn the_manifold_simulator_refuses_what_it_does_not_offer() {
     let model = b1_z1();
@@ -423,7 +423,6 @@ fn the_manifold_simulator_refuses_what_it_does_not_offer() {
         let e = Simulator::new(&model, s, input, &q, &qd).err().unwrap().to_string();
         assert!(e.contains(what) && e.contains("root_joint"), "{e}");
     };
-    refuse(settings(Integrator::ImplicitEuler, 1e-3), Input::Zero, "implicit Euler");
     let gains = armdyn::simulate::Gains { kp: vec![1.0; model.nv()], kd: vec![1.0; model.nv()] };
     let pd = armdyn::simulate::Controller::Pd { gains, setpoint: vec![0.0; model.nv()] };
     refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(pd), "controllers");

@@ -214,3 +214,23 @@ fn the_manifold_simulator_allocates_nothing() {
         assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
     }
 }
+
+/// Implicit Euler on the manifold allocates nothing either: solo12 dropped with its legs driven
+/// into their limits (Newton on `q ⊕ Δt u` with J_v, stops and held one-axis joints).
+#[test]
+fn implicit_euler_on_the_manifold_allocates_nothing() {
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut q0 = model.neutral();
+    q0[2] = 0.5;
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    let s = Settings { integrator: Integrator::ImplicitEuler, dt: 1e-3, ..Settings::default() };
+    let mut sim = Simulator::new(&model, s, Input::Constant(tau), &q0, &vec![0.0; model.nv()]).unwrap();
+    sim.advance_to(0.01).unwrap();
+    let before = allocations();
+    sim.run(0.5, |_| -> armdyn::Result<()> { Ok(()) }).unwrap();
+    let allocated = allocations() - before;
+    let stats = sim.stats();
+    assert!(stats.limit_stops > 0 && stats.held_evaluations > 0, "{stats:?}");
+    assert_eq!(allocated, 0, "{allocated} allocations");
+}

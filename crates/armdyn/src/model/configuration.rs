@@ -135,6 +135,13 @@ impl Model {
         if out.nrows() != n || out.ncols() != n {
             *out = DMatrix::zeros(n, n);
         }
+        self.integrate_jacobian_unchecked(v, argument, out);
+        Ok(())
+    }
+
+    /// [`Model::integrate_jacobian`] on a checked v (length nv) into an nv × nv `out` (it does
+    /// not depend on q). Allocates nothing.
+    pub(crate) fn integrate_jacobian_unchecked(&self, v: &[f64], argument: IntegrateArgument, out: &mut DMatrix<f64>) {
         out.fill(0.0);
         let mut block = [0.0; 36];
         for j in &self.joints {
@@ -147,7 +154,6 @@ impl Model {
                 }
             }
         }
-        Ok(())
     }
 
     /// The error of a configuration-sized argument of the wrong length.

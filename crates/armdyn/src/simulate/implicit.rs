@@ -25,6 +25,21 @@
 //! [`crate::simulate`]).
 //! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
 //! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
+//!
+//! On a model with multi-dof joints (nq ≠ nv) the step lives on the configuration manifold
+//! (Pinocchio's tangent-space convention): u has nv entries and
+//!
+//! ```text
+//! qᵗ⁺¹ = qᵗ ⊕ Δt u                        (Model::integrate),   r(u) = u − q̇ᵗ − Δt f(qᵗ ⊕ Δt u, u)
+//! K = M + Δt (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + Δt² (∂τ_ID/∂q − ∂τ_in/∂q) J_v,   J_v = ∂(qᵗ ⊕ v)/∂v at v = Δt u
+//! ```
+//!
+//! with ∂τ/∂q in the tangent space at qᵗ⁺¹ and J_v the Jacobian of `integrate` with respect to
+//! its velocity ([`Model::integrate_jacobian`]: the right Jacobian of the exponential of each
+//! SO(3), SE(3) or SE(2) joint, the identity on one-axis joints, so one-axis models take the
+//! plain arithmetic above, bit for bit). The passive torques' ∂/∂q are central differences on
+//! the manifold, `q ⊕ ±ε e_k` with ε = 1e-6; the joint-limit holds act on the one-axis joints,
+//! as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
 
 use super::actuation::PassiveWork;
 use super::guard::divergence_of_error;
@@ -38,7 +53,7 @@ use crate::algorithms::derivatives::Derivatives;
 use crate::algorithms::rnea::coulomb_torque;
 use crate::data::Data;
 use crate::error::{Result, SimulationError};
-use crate::model::Model;
+use crate::model::{IntegrateArgument, Model};
 use crate::Friction;
 use nalgebra::{DMatrix, DVector};
 
@@ -50,10 +65,15 @@ const NEWTON_TOL: f64 = 1e-10;
 /// Buffers of the implicit Euler step, allocated with the simulator.
 #[derive(Clone, Debug)]
 pub(super) struct ImplicitWork {
-    /// The unknown q̇ᵗ⁺¹, the position qᵗ⁺¹ = qᵗ + Δt q̇ᵗ⁺¹ and the Newton update / right side.
+    /// The unknown q̇ᵗ⁺¹, the position qᵗ⁺¹ = qᵗ ⊕ Δt q̇ᵗ⁺¹ (nq entries) and the Newton
+    /// update / right side.
     u: DVector<f64>,
     q1: DVector<f64>,
     delta: DVector<f64>,
+    /// On the manifold (nq ≠ nv, else empty): the step's start qᵗ (nq), Δt u, the Jacobian
+    /// J_v of `integrate` with respect to the velocity at (qᵗ, Δt u), the product
+    /// (∂τ_ID/∂q − ∂τ_in/∂q) J_v, and the tangent perturbation of the passive torques.
+    manifold: Option<ManifoldNewton>,
     /// The Newton matrix K, factorised in place (LU with partial pivoting, `perm`).
     k: DMatrix<f64>,
     perm: Vec<usize>,
@@ -79,17 +99,34 @@ pub(super) struct ImplicitWork {
     q_step: DVector<f64>,
 }
 
+/// The implicit step's buffers on the configuration manifold (see [`ImplicitWork`]).
+#[derive(Clone, Debug)]
+struct ManifoldNewton {
+    q0: DVector<f64>,
+    hu: DVector<f64>,
+    jv: DMatrix<f64>,
+    gj: DMatrix<f64>,
+    tangent: DVector<f64>,
+}
+
 impl ImplicitWork {
     /// The buffers for `model`, the derivatives' results reserved (a step allocates nothing).
     pub(super) fn new(model: &Model) -> Result<Self> {
-        let n = model.nv();
+        let (n, nq) = (model.nv(), model.nq());
         let mut derivatives = Derivatives::new(model);
         derivatives.reserve_all()?;
         Ok(Self {
             derivatives,
             u: DVector::zeros(n),
-            q1: DVector::zeros(n),
+            q1: DVector::zeros(nq),
             delta: DVector::zeros(n),
+            manifold: (!model.is_one_axis()).then(|| ManifoldNewton {
+                q0: DVector::zeros(nq),
+                hu: DVector::zeros(n),
+                jv: DMatrix::zeros(n, n),
+                gj: DMatrix::zeros(n, n),
+                tangent: DVector::zeros(n),
+            }),
             k: DMatrix::zeros(n, n),
             perm: vec![0; n],
             coulomb: DVector::zeros(n),
@@ -103,7 +140,7 @@ impl ImplicitWork {
             qdd_ref: vec![0.0; n],
             passive_plus: DVector::zeros(n),
             passive_minus: DVector::zeros(n),
-            q_step: DVector::zeros(n),
+            q_step: DVector::zeros(nq),
         })
     }
 }
@@ -130,9 +167,17 @@ pub(super) fn implicit_euler_step(
     coulomb_torque(model, &mut rhs.data, &y[n..2 * n], rhs.friction, w.coulomb.as_mut_slice())
         .map_err(|e| divergence_of_error(e, step, t))?;
     w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
+    // on the manifold y holds δ = 0 and the step starts at the right-hand side's q_n
+    if let (Some(mw), Some(m)) = (&mut w.manifold, &rhs.manifold) {
+        mw.q0.as_mut_slice().copy_from_slice(&m.q);
+    }
+    let q_start = match &w.manifold {
+        Some(mw) => mw.q0.as_slice(),
+        None => &y[..n],
+    };
     // the joints resting on a limit that the right-hand side at (t, y) holds stay there: u_k = 0
     w.held.fill(false);
-    if rhs.resting.as_ref().is_some_and(|r| r.any_resting(&y[..n], &y[n..2 * n])) {
+    if rhs.resting.as_ref().is_some_and(|r| r.any_resting(q_start, &y[n..2 * n])) {
         rhs.eval(t, y, &mut w.dy).map_err(|e| divergence_of_error(e, step, t))?;
         if let Some(r) = &rhs.resting {
             w.held.copy_from_slice(r.held());
@@ -141,8 +186,20 @@ pub(super) fn implicit_euler_step(
     let mut converged = false;
     let mut last = f64::INFINITY;
     for _ in 0..MAX_NEWTON {
-        for j in 0..n {
-            w.q1[j] = y[j] + h * w.u[j];
+        match &mut w.manifold {
+            None => {
+                for j in 0..n {
+                    w.q1[j] = y[j] + h * w.u[j];
+                }
+            }
+            Some(mw) => {
+                // qᵗ⁺¹ = qᵗ ⊕ h u and J_v at (qᵗ, h u)
+                for j in 0..n {
+                    mw.hu[j] = h * w.u[j];
+                }
+                model.integrate_unchecked(mw.q0.as_slice(), mw.hu.as_slice(), w.q1.as_mut_slice());
+                model.integrate_jacobian_unchecked(mw.hu.as_slice(), IntegrateArgument::Velocity, &mut mw.jv);
+            }
         }
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
         // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
@@ -175,13 +232,25 @@ pub(super) fn implicit_euler_step(
             w.delta[i] = -s;
         }
         data.qdd = qdd;
-        // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
+        // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)  [· J_v on the manifold]
         let d = &w.derivatives;
-        for j in 0..n {
-            for i in 0..n {
-                w.k[(i, j)] = m[(i, j)]
-                    + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
-                    + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+        match &mut w.manifold {
+            None => {
+                for j in 0..n {
+                    for i in 0..n {
+                        w.k[(i, j)] = m[(i, j)]
+                            + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
+                            + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+                    }
+                }
+            }
+            Some(mw) => {
+                position_columns(model, &d.dtau_dq, &w.tq, &mw.jv, &mut mw.gj);
+                for j in 0..n {
+                    for i in 0..n {
+                        w.k[(i, j)] = m[(i, j)] + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)]) + h * h * mw.gj[(i, j)];
+                    }
+                }
             }
         }
         // a held joint's equation is u_k = 0 (it starts there and stays)
@@ -210,7 +279,8 @@ pub(super) fn implicit_euler_step(
         let e = SimulationError::NewtonNotConverged { step, t, last_update: last, iterations: MAX_NEWTON };
         return Err(e.into());
     }
-    // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
+    // qᵗ⁺¹ = qᵗ + h u (on the manifold δ = h u, which the simulator's commit integrates:
+    // qᵗ ⊕ h u), q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
     let power: f64 = w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum();
     let loss: f64 = (0..n).map(|k| w.u[k] * (rhs.data.friction_torque[k] + w.coulomb[k])).sum();
     let y = state.as_mut_slice();
@@ -223,11 +293,48 @@ pub(super) fn implicit_euler_step(
     Ok(())
 }
 
+/// `out = (∂τ_ID/∂q − ∂τ_in/∂q) J_v` with J_v block-diagonal by joint (one-axis joints'
+/// columns copied: their block is 1). Allocates nothing.
+fn position_columns(model: &Model, dtau_dq: &DMatrix<f64>, tq: &DMatrix<f64>, jv: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = model.nv();
+    for j in model.joints() {
+        let (k, nv) = (j.idx_v, j.kind.nv());
+        for c in k..k + nv {
+            for i in 0..n {
+                out[(i, c)] = if nv == 1 {
+                    dtau_dq[(i, c)] - tq[(i, c)]
+                } else {
+                    (k..k + nv).map(|r| (dtau_dq[(i, r)] - tq[(i, r)]) * jv[(r, c)]).sum()
+                };
+            }
+        }
+    }
+}
+
 /// Adds ∂τ_p/∂q of the passive torques τ_p = τ_spring + τ_gc at `w.q1` to `w.tq` (they are part
 /// of the input τ_in on the Newton matrix), by central differences with step 1e-6 (1 + |q_k|)
-/// (the springs' part is exact: linear in q). Allocates nothing.
+/// (the springs' part is exact: linear in q); on the manifold in the tangent space at `w.q1`,
+/// `q ⊕ ±ε e_k` with ε = 1e-6. Allocates nothing.
 fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut ImplicitWork) -> Result<()> {
     let n = model.nv();
+    if let Some(mw) = &mut w.manifold {
+        let h = 1e-6;
+        for k in 0..n {
+            mw.tangent.fill(0.0);
+            mw.tangent[k] = h;
+            model.integrate_unchecked(w.q1.as_slice(), mw.tangent.as_slice(), w.q_step.as_mut_slice());
+            w.passive_plus.fill(0.0);
+            p.add_to(model, data, w.q_step.as_slice(), w.passive_plus.as_mut_slice())?;
+            mw.tangent[k] = -h;
+            model.integrate_unchecked(w.q1.as_slice(), mw.tangent.as_slice(), w.q_step.as_mut_slice());
+            w.passive_minus.fill(0.0);
+            p.add_to(model, data, w.q_step.as_slice(), w.passive_minus.as_mut_slice())?;
+            for i in 0..n {
+                w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * h);
+            }
+        }
+        return Ok(());
+    }
     for k in 0..n {
         let h = 1e-6 * (1.0 + w.q1[k].abs());
         w.q_step.copy_from(&w.q1);

@@ -22,7 +22,7 @@
 //! would drop every method above order 2 to order 2. Quaternions stay unit: every q is a
 //! product of exponentials, normalised by `integrate` (tested over long runs).
 
-use super::{Input, Integrator, Settings};
+use super::Input;
 use crate::error::Result;
 use crate::joint::JointKind;
 use crate::model::Model;
@@ -95,22 +95,20 @@ fn se2(a: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
     [-wa * b[1] + wb * a[1], wa * b[0] - wb * a[0], 0.0, 0.0, 0.0, 0.0]
 }
 
-/// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
-/// integrators and inputs that depend on time only (zero, constant, a torque series); the
-/// joint-limit stops act on its one-axis joints.
+/// What the simulator offers on a model with multi-dof joints (nq ≠ nv): every integrator (the
+/// explicit ones as above, implicit Euler on `qᵗ⁺¹ = qᵗ ⊕ Δt q̇ᵗ⁺¹`, see `implicit`) and inputs
+/// that depend on time only (zero, constant, a torque series); the joint-limit stops act on its
+/// one-axis joints.
 ///
 /// # Errors
 /// [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported) naming the first
 /// multi-dof joint and what is not offered.
-pub(super) fn support(model: &Model, settings: &Settings, input: &Input) -> Result<()> {
+pub(super) fn support(model: &Model, input: &Input) -> Result<()> {
     let unsupported = |module: &'static str| {
         let j = model.first_multi_dof_joint().expect("a multi-dof model");
         Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
             .into())
     };
-    if settings.integrator == Integrator::ImplicitEuler {
-        return unsupported("implicit Euler (its analytical derivatives)");
-    }
     if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
         return unsupported("the simulator's controllers and actuators (use a torque input)");
     }

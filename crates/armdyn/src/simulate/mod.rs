@@ -195,7 +195,7 @@ impl<'m> Simulator<'m> {
         settings.check(model)?;
         let multi = !model.is_one_axis();
         if multi {
-            manifold::support(model, &settings, &input)?;
+            manifold::support(model, &input)?;
         }
         let wrench = settings.wrench.as_ref().map(|w| wrench::WrenchWork::new(model, w)).transpose()?;
         if settings.joint_limits == JointLimits::InelasticStop {
