@@ -51,14 +51,9 @@ impl ManifoldWork {
 
 /// Overwrites the rates `rate` (= q̇ on entry) of the joints that do not commute with
 /// `dexp⁻¹_{−δ}(q̇)`, the rate of the tangent displacement δ (see the module documentation).
-pub(super) fn tangent_rate(model: &Model, delta: &[f64], rate: &mut [f64]) {
+pub(crate) fn tangent_rate(model: &Model, delta: &[f64], rate: &mut [f64]) {
     for j in model.joints() {
-        let bracket: fn(&[f64; 6], &[f64; 6]) -> [f64; 6] = match j.kind {
-            JointKind::Spherical => so3,
-            JointKind::FreeFlyer => se3,
-            JointKind::Planar => se2,
-            _ => continue,
-        };
+        let Some(bracket) = bracket_of(j.kind) else { continue };
         let (k, nv) = (j.idx_v, j.kind.nv());
         let (mut d, mut v) = ([0.0; 6], [0.0; 6]);
         d[..nv].copy_from_slice(&delta[k..k + nv]);
@@ -69,6 +64,74 @@ pub(super) fn tangent_rate(model: &Model, delta: &[f64], rate: &mut [f64]) {
         let w4 = bracket(&d, &bracket(&d, &w2));
         for i in 0..nv {
             rate[k + i] = v[i] + 0.5 * w1[i] + w2[i] / 12.0 - w4[i] / 720.0;
+        }
+    }
+}
+
+/// A Lie bracket in a joint's velocity coordinates (the first nv of six entries).
+pub(crate) type Bracket = fn(&[f64; 6], &[f64; 6]) -> [f64; 6];
+
+/// The bracket of a joint's group (see the module documentation), `None` for one-axis joints
+/// (they commute).
+pub(crate) fn bracket_of(kind: JointKind) -> Option<Bracket> {
+    match kind {
+        JointKind::Spherical => Some(so3),
+        JointKind::FreeFlyer => Some(se3),
+        JointKind::Planar => Some(se2),
+        _ => None,
+    }
+}
+
+/// The Jacobians of the rate of the tangent displacement, `r(δ, v) = dexp⁻¹_{−δ}(v)` as
+/// [`tangent_rate`] computes it (the series to ad⁴): `dr_ddelta = ∂r/∂δ`, `dr_dv = ∂r/∂v`
+/// (nv × nv, block-diagonal by joint; 0 and 1 on one-axis joints), exact derivatives of the
+/// truncated series: `∂(ad_δᵏ v)/∂δ · e = Σ_i ad_δ^i [e, ad_δ^{k−1−i} v]`.
+pub(crate) fn tangent_rate_jacobians(
+    model: &Model,
+    delta: &[f64],
+    v: &[f64],
+    dr_ddelta: &mut nalgebra::DMatrix<f64>,
+    dr_dv: &mut nalgebra::DMatrix<f64>,
+) {
+    dr_ddelta.fill(0.0);
+    dr_dv.fill(0.0);
+    for j in model.joints() {
+        let (k, nv) = (j.idx_v, j.kind.nv());
+        let Some(b) = bracket_of(j.kind) else {
+            for i in k..k + nv {
+                dr_dv[(i, i)] = 1.0;
+            }
+            continue;
+        };
+        let (mut d, mut w) = ([0.0; 6], [0.0; 6]);
+        d[..nv].copy_from_slice(&delta[k..k + nv]);
+        w[..nv].copy_from_slice(&v[k..k + nv]);
+        // ad_δ^i v, i = 0..3
+        let mut pw = [w; 4];
+        for i in 1..4 {
+            pw[i] = b(&d, &pw[i - 1]);
+        }
+        let ad_pow = |x: [f64; 6], i: usize| (0..i).fold(x, |y, _| b(&d, &y));
+        for c in 0..nv {
+            let mut e = [0.0; 6];
+            e[c] = 1.0;
+            // ∂/∂v: the series applied to e
+            let (e1, e2) = (b(&d, &e), ad_pow(e, 2));
+            let e4 = ad_pow(e2, 2);
+            // ∂/∂δ: each power's product rule
+            let dpow = |p: usize| {
+                let mut s = [0.0; 6];
+                for i in 0..p {
+                    let t = ad_pow(b(&e, &pw[p - 1 - i]), i);
+                    (0..6).for_each(|r| s[r] += t[r]);
+                }
+                s
+            };
+            let (d1, d2, d4) = (dpow(1), dpow(2), dpow(4));
+            for r in 0..nv {
+                dr_dv[(k + r, k + c)] = e[r] + 0.5 * e1[r] + e2[r] / 12.0 - e4[r] / 720.0;
+                dr_ddelta[(k + r, k + c)] = 0.5 * d1[r] + d2[r] / 12.0 - d4[r] / 720.0;
+            }
         }
     }
 }

@@ -106,7 +106,7 @@ mod guard;
 mod impacts;
 mod implicit;
 mod input;
-mod manifold;
+pub(crate) mod manifold;
 mod rhs;
 mod series;
 mod settings;

@@ -37,6 +37,8 @@ use crate::model::{Friction, Model};
 use crate::simulate::{Input, Integrator, JointLimits, PassiveWork, Settings, Simulator};
 use nalgebra::{DMatrix, DVector};
 
+mod manifold;
+
 /// What holds at the linearisation point besides (q, q̇).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Point<'a> {
@@ -98,8 +100,6 @@ pub fn linearize(
     friction: Friction,
     step: Option<(Integrator, f64)>,
 ) -> Result<Linearization> {
-    // x = (q, q̇) of 2 nv numbers, added to as vectors: one-axis joints only
-    model.require_one_axis("the linearisation")?;
     let mut data = Data::new(model);
     let tau = match point {
         Point::Torque(tau) => {
@@ -124,6 +124,10 @@ pub fn linearize(
         if integrator == Integrator::Dopri5 {
             return Err(SimulationError::StepJacobianUnsupported { integrator: integrator.name() }.into());
         }
+    }
+    if q.len() != model.nq() {
+        // (the acceleration point's q is checked by the inverse dynamics)
+        model.check_state(q, &[("qd", qd)])?;
     }
     let x: Vec<f64> = q.iter().chain(qd).copied().collect();
     let (a, b, qdd) = continuous(model, &mut data, &x, &tau, friction)?;
@@ -163,10 +167,16 @@ fn continuous(
     friction: Friction,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>, DVector<f64>)> {
     let n = model.nv();
-    let (q, qd) = x.split_at(n);
+    let (q, qd) = x.split_at(model.nq());
     let mut net = tau.to_vec();
     let mut dp = None;
-    if let Some(p) = passive_torque(model, data, q)? {
+    if !model.is_one_axis() {
+        // on the manifold: ∂τ_p/∂q in the tangent space
+        if let Some(p) = passive_torque(model, data, q)? {
+            net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
+        }
+        dp = manifold::passive_jacobian(model, data, q)?;
+    } else if let Some(p) = passive_torque(model, data, q)? {
         net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
         let mut jac = DMatrix::zeros(n, n);
         let mut qs = q.to_vec();
@@ -195,6 +205,9 @@ fn continuous(
     for i in 0..n {
         a[(i, n + i)] = 1.0;
     }
+    if !model.is_one_axis() {
+        manifold::add_transport(model, qd, &mut a);
+    }
     a.view_mut((n, 0), (n, n)).copy_from(&dq);
     a.view_mut((n, n), (n, n)).copy_from(dv);
     b.view_mut((n, 0), (n, n)).copy_from(minv);
@@ -220,9 +233,23 @@ fn step_of(
         max_state: f64::MAX,
         ..Settings::default()
     };
-    let mut sim = Simulator::new(model, settings, Input::Constant(tau.to_vec()), &x[..n], &x[n..])?;
+    let nq = model.nq();
+    debug_assert_eq!(x.len(), nq + n);
+    let mut sim = Simulator::new(model, settings, Input::Constant(tau.to_vec()), &x[..nq], &x[nq..])?;
     sim.advance_to(h)?;
     Ok(sim.q().iter().chain(sim.qd()).copied().collect())
+}
+
+/// Implicit Euler's torque and friction at the new state: Coulomb friction at the step's
+/// initial velocity, held in the torque (`τ − τ_c(q̇)`), viscous friction in f.
+fn implicit_torque(model: &Model, data: &mut Data, x: &[f64], tau: &[f64], friction: Friction) -> Result<(Vec<f64>, Friction)> {
+    let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };
+    let mut held = vec![0.0; model.nv()];
+    coulomb_torque(model, data, &x[model.nq()..], friction, &mut held)?;
+    for (h, t) in held.iter_mut().zip(tau) {
+        *h = t - *h;
+    }
+    Ok((held, viscous))
 }
 
 /// `(A_d, B_d, x⁺)` of one step (see the module documentation).
@@ -237,6 +264,12 @@ fn discrete(
 ) -> Result<(DMatrix<f64>, DMatrix<f64>, Vec<f64>)> {
     let n = model.nv();
     let x_next = step_of(model, integrator, h, x, tau, friction)?;
+    if !model.is_one_axis() {
+        let (held, viscous) = implicit_torque(model, data, x, tau, friction)?;
+        let (ad, bd) =
+            manifold::discrete(model, data, integrator, h, (x, &x_next), tau, friction, (&held, viscous))?;
+        return Ok((ad, bd, x_next));
+    }
     let id = DMatrix::<f64>::identity(2 * n, 2 * n);
     let (ad, bd) = match integrator {
         Integrator::Euler => {
@@ -294,12 +327,7 @@ fn discrete(
             // x⁺ = x + h f(x⁺, τ):  (1 − h A⁺) dx⁺ = dx + h B⁺ dτ, with Coulomb friction at the
             // step's initial velocity, as the simulator takes it (constant in x⁺; with coupled
             // joints Gᵀ τ_c(G q̇))
-            let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };
-            let mut held = vec![0.0; n];
-            coulomb_torque(model, data, &x[n..2 * n], friction, &mut held)?;
-            for (h, t) in held.iter_mut().zip(tau) {
-                *h = t - *h;
-            }
+            let (held, viscous) = implicit_torque(model, data, x, tau, friction)?;
             let (a, b, _) = continuous(model, data, &x_next, &held, viscous)?;
             let lu = (&id - &a * h).lu();
             let ad = lu.try_inverse().ok_or(Error::from(SimulationError::SingularStepMatrix { dt: h }))?;
