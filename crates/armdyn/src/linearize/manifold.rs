@@ -23,37 +23,13 @@
 //!
 //! (the derivatives of q̈ at each stage's, or at the new, state).
 
-use super::{continuous, passive_torque};
+use super::continuous;
 use crate::data::Data;
 use crate::error::{Error, Result, SimulationError};
 use crate::model::{Friction, IntegrateArgument, Model};
 use crate::simulate::manifold::{bracket_of, tangent_rate_jacobians};
 use crate::simulate::Integrator;
 use nalgebra::{DMatrix, DVector};
-
-/// ∂τ_p/∂q of the passive torques at q in the tangent space: central differences at
-/// `q ⊕ ±ε e_k`, ε = 1e-6.
-pub(super) fn passive_jacobian(model: &Model, data: &mut Data, q: &[f64]) -> Result<Option<DMatrix<f64>>> {
-    if passive_torque(model, data, q)?.is_none() {
-        return Ok(None);
-    }
-    let (n, h) = (model.nv(), 1e-6);
-    let mut jac = DMatrix::zeros(n, n);
-    let (mut e, mut qs) = (vec![0.0; n], vec![0.0; model.nq()]);
-    for k in 0..n {
-        let mut side = |s: f64, e: &mut [f64]| -> Result<Vec<f64>> {
-            e[k] = s * h;
-            model.integrate(q, e, &mut qs)?;
-            e[k] = 0.0;
-            Ok(passive_torque(model, data, &qs)?.unwrap_or_default())
-        };
-        let (plus, minus) = (side(1.0, &mut e)?, side(-1.0, &mut e)?);
-        for i in 0..n {
-            jac[(i, k)] = (plus[i] - minus[i]) / (2.0 * h);
-        }
-    }
-    Ok(Some(jac))
-}
 
 /// Writes `−ad_q̇` of every multi-dof joint into A's upper-left block (the rate of δq).
 pub(super) fn add_transport(model: &Model, qd: &[f64], a: &mut DMatrix<f64>) {

@@ -15,6 +15,18 @@
 //! the simulator's implicit Euler takes it). `armdyn linearize` and Python's `Model.linearize`
 //! print and return these.
 //!
+//! **Multi-dof joints (free-flyer, spherical, planar; nq ≠ nv).** The state x = (q, q̇) has
+//! nq + nv numbers (`x_next` too), but the linearisation is in the tangent space (Pinocchio's
+//! and Crocoddyl's convention): its state is the perturbation δx = (δq, δq̇) of 2 nv entries,
+//! the configuration perturbed by `q ⊕ δq` ([`Model::integrate`]) and measured by
+//! `q' ⊖ q` ([`Model::difference`]); A, A_d are 2 nv × 2 nv, B, B_d 2 nv × nv. Then
+//! `A = [[−ad_q̇, 1], [∂q̈/∂q, ∂q̈/∂q̇]]` with ∂q̈/∂q in the tangent space and `ad_q̇` each
+//! multi-dof joint's adjoint at its velocity (the rate of δq is `δq̇ + [δq, q̇]`: zero at rest,
+//! always zero on one-axis joints), and `A_d = ∂δx⁺/∂δx` maps the tangent perturbation at the
+//! step's start to the one at its end, through the Jacobians of `integrate`
+//! ([`Model::integrate_jacobian`]) of each integrator's step on the manifold (module
+//! `manifold`). One-axis models take the vector formulas above, unchanged.
+//!
 //! ```
 //! use armdyn::{builtin, linearize, Friction};
 //! use armdyn::linearize::{linearize, Point};
@@ -57,11 +69,12 @@ pub struct Step {
     pub integrator: Integrator,
     /// The step h (s).
     pub dt: f64,
-    /// The state after the step, `x⁺ = (q⁺, q̇⁺)` (2n).
+    /// The state after the step, `x⁺ = (q⁺, q̇⁺)` (nq + nv).
     pub x_next: Vec<f64>,
-    /// `A_d = ∂x⁺/∂x` (2n × 2n).
+    /// `A_d = ∂x⁺/∂x` (2 nv × 2 nv; in the tangent space with multi-dof joints, see the module
+    /// documentation).
     pub ad: DMatrix<f64>,
-    /// `B_d = ∂x⁺/∂τ` (2n × n).
+    /// `B_d = ∂x⁺/∂τ` (2 nv × nv).
     pub bd: DMatrix<f64>,
 }
 
@@ -72,9 +85,10 @@ pub struct Linearization {
     pub tau: DVector<f64>,
     /// The acceleration at the point, `q̈ = f(q, q̇, τ)`.
     pub qdd: DVector<f64>,
-    /// `A = ∂f/∂x` (2n × 2n).
+    /// `A = ∂f/∂x` (2 nv × 2 nv; in the tangent space with multi-dof joints, see the module
+    /// documentation).
     pub a: DMatrix<f64>,
-    /// `B = ∂f/∂τ` (2n × n).
+    /// `B = ∂f/∂τ` (2 nv × nv).
     pub b: DMatrix<f64>,
     /// One step's Jacobians, when a step was asked for.
     pub step: Option<Step>,
@@ -82,11 +96,12 @@ pub struct Linearization {
 
 /// Linearises `ẋ = f(x, τ)` at `(q, q̇)` and the [`Point`]'s τ or q̈, with `friction` in f,
 /// and, for `step = Some((integrator, h))`, one step of that integrator (euler,
-/// semi-implicit-euler, rk4 or implicit-euler). Allocates.
+/// semi-implicit-euler, rk4 or implicit-euler). `q` has nq entries; on a model with multi-dof
+/// joints A, B and the step's A_d, B_d are in the tangent space (see the module documentation).
+/// Allocates.
 ///
 /// # Errors
-/// [`crate::AlgorithmError::Unsupported`] for a model with a joint of several dofs (its state
-/// is not a vector of 2 nv numbers); an input of the wrong length or not finite (naming it), a
+/// An input of the wrong length, not finite or with a non-unit quaternion (naming it), a
 /// singular mass matrix, a step that is
 /// not finite and > 0 or of another integrator ([`SimulationError::Setting`],
 /// [`SimulationError::StepJacobianUnsupported`]), the simulator's errors for the step, and
@@ -124,10 +139,6 @@ pub fn linearize(
         if integrator == Integrator::Dopri5 {
             return Err(SimulationError::StepJacobianUnsupported { integrator: integrator.name() }.into());
         }
-    }
-    if q.len() != model.nq() {
-        // (the acceleration point's q is checked by the inverse dynamics)
-        model.check_state(q, &[("qd", qd)])?;
     }
     let x: Vec<f64> = q.iter().chain(qd).copied().collect();
     let (a, b, qdd) = continuous(model, &mut data, &x, &tau, friction)?;
@@ -170,13 +181,8 @@ fn continuous(
     let (q, qd) = x.split_at(model.nq());
     let mut net = tau.to_vec();
     let mut dp = None;
-    if !model.is_one_axis() {
-        // on the manifold: ∂τ_p/∂q in the tangent space
-        if let Some(p) = passive_torque(model, data, q)? {
-            net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
-        }
-        dp = manifold::passive_jacobian(model, data, q)?;
-    } else if let Some(p) = passive_torque(model, data, q)? {
+    // (only one-axis models have passive torques: q and its tangent share their indices)
+    if let Some(p) = passive_torque(model, data, q)? {
         net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
         let mut jac = DMatrix::zeros(n, n);
         let mut qs = q.to_vec();

@@ -37,9 +37,9 @@
 //! with ∂τ/∂q in the tangent space at qᵗ⁺¹ and J_v the Jacobian of `integrate` with respect to
 //! its velocity ([`Model::integrate_jacobian`]: the right Jacobian of the exponential of each
 //! SO(3), SE(3) or SE(2) joint, the identity on one-axis joints, so one-axis models take the
-//! plain arithmetic above, bit for bit). The passive torques' ∂/∂q are central differences on
-//! the manifold, `q ⊕ ±ε e_k` with ε = 1e-6; the joint-limit holds act on the one-axis joints,
-//! as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
+//! plain arithmetic above, bit for bit). Such a model has no passive torques (joint springs and
+//! gravity compensation take one-axis models only); the joint-limit holds act on its one-axis
+//! joints, as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
 
 use super::actuation::PassiveWork;
 use super::guard::divergence_of_error;
@@ -71,8 +71,8 @@ pub(super) struct ImplicitWork {
     q1: DVector<f64>,
     delta: DVector<f64>,
     /// On the manifold (nq ≠ nv, else empty): the step's start qᵗ (nq), Δt u, the Jacobian
-    /// J_v of `integrate` with respect to the velocity at (qᵗ, Δt u), the product
-    /// (∂τ_ID/∂q − ∂τ_in/∂q) J_v, and the tangent perturbation of the passive torques.
+    /// J_v of `integrate` with respect to the velocity at (qᵗ, Δt u) and the product
+    /// (∂τ_ID/∂q − ∂τ_in/∂q) J_v.
     manifold: Option<ManifoldNewton>,
     /// The Newton matrix K, factorised in place (LU with partial pivoting, `perm`).
     k: DMatrix<f64>,
@@ -106,7 +106,6 @@ struct ManifoldNewton {
     hu: DVector<f64>,
     jv: DMatrix<f64>,
     gj: DMatrix<f64>,
-    tangent: DVector<f64>,
 }
 
 impl ImplicitWork {
@@ -125,7 +124,6 @@ impl ImplicitWork {
                 hu: DVector::zeros(n),
                 jv: DMatrix::zeros(n, n),
                 gj: DMatrix::zeros(n, n),
-                tangent: DVector::zeros(n),
             }),
             k: DMatrix::zeros(n, n),
             perm: vec![0; n],
@@ -313,28 +311,11 @@ fn position_columns(model: &Model, dtau_dq: &DMatrix<f64>, tq: &DMatrix<f64>, jv
 
 /// Adds ∂τ_p/∂q of the passive torques τ_p = τ_spring + τ_gc at `w.q1` to `w.tq` (they are part
 /// of the input τ_in on the Newton matrix), by central differences with step 1e-6 (1 + |q_k|)
-/// (the springs' part is exact: linear in q); on the manifold in the tangent space at `w.q1`,
-/// `q ⊕ ±ε e_k` with ε = 1e-6. Allocates nothing.
+/// (the springs' part is exact: linear in q). Allocates nothing. (Only one-axis models have
+/// passive torques: [`Model::with_springs`] and [`Model::with_gravity_compensation`] refuse the
+/// others, so q and its tangent share their indices here.)
 fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut ImplicitWork) -> Result<()> {
     let n = model.nv();
-    if let Some(mw) = &mut w.manifold {
-        let h = 1e-6;
-        for k in 0..n {
-            mw.tangent.fill(0.0);
-            mw.tangent[k] = h;
-            model.integrate_unchecked(w.q1.as_slice(), mw.tangent.as_slice(), w.q_step.as_mut_slice());
-            w.passive_plus.fill(0.0);
-            p.add_to(model, data, w.q_step.as_slice(), w.passive_plus.as_mut_slice())?;
-            mw.tangent[k] = -h;
-            model.integrate_unchecked(w.q1.as_slice(), mw.tangent.as_slice(), w.q_step.as_mut_slice());
-            w.passive_minus.fill(0.0);
-            p.add_to(model, data, w.q_step.as_slice(), w.passive_minus.as_mut_slice())?;
-            for i in 0..n {
-                w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * h);
-            }
-        }
-        return Ok(());
-    }
     for k in 0..n {
         let h = 1e-6 * (1.0 + w.q1[k].abs());
         w.q_step.copy_from(&w.q1);
