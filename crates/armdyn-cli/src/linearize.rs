@@ -8,6 +8,12 @@
 //! With `--dt h`, also the Jacobians `A_d = ∂x⁺/∂x`, `B_d = ∂x⁺/∂τ` of one step of an
 //! integrator with τ held over the step: the library's [`armdyn::linearize`] computes them (see
 //! its documentation for each integrator); this module reads the options and writes the JSON.
+//!
+//! On a model with multi-dof joints (a free-flyer, spherical or planar joint) `--q` has nq
+//! entries (their coordinates, unit quaternions) and the matrices are in the tangent space: the
+//! state's rows are the perturbation (δq, δq̇) of 2 nv entries, `q ⊕ δq`; the record says so in
+//! `state` and names every row in `state_names` (`q.<velocity coordinate>`, `qd.<…>`, the
+//! names of `armdyn simulate`'s velocity columns).
 
 use armdyn::batch::State;
 use armdyn::linearize::Point;
@@ -25,7 +31,8 @@ pub struct Args {
     pub model: String,
     #[command(flatten)]
     pub root: crate::args::RootArg,
-    /// Joint positions q, comma separated (length nv).
+    /// Joint positions q, comma separated (length nq: a free-flyer's x,y,z,qx,qy,qz,qw, a unit
+    /// quaternion).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
     pub q: Vec<f64>,
     /// Joint velocities q̇ (default zeros).
@@ -148,9 +155,18 @@ pub fn derivative_record(
     Ok(record)
 }
 
-/// Checks a vector argument's length and entries (a usage error, exit status 2).
+/// Checks a vector argument's length and entries (a usage error, exit status 2): `--q` has nq
+/// entries, the others nv.
 fn joint_vector(model: &Model, what: &str, v: &[f64]) -> anyhow::Result<()> {
-    if v.len() != model.nv() {
+    if what == "q" && !model.is_one_axis() {
+        if v.len() != model.nq() {
+            let (nq, nv) = (model.nq(), model.nv());
+            crate::usage!(
+                "--q has {} entries, but the model's configuration has nq = {nq} (nv = {nv})",
+                v.len()
+            );
+        }
+    } else if v.len() != model.nv() {
         crate::usage!("--{what} has {} entries, but the model has {} joints", v.len(), model.nv());
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
@@ -185,11 +201,23 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
     }
     let step = args.dt.map(|h| (args.integrator.integrator(), h));
     let lin = armdyn::linearize::linearize(model, &args.q, &qd, point, friction, step)?;
+    let state = if model.is_one_axis() {
+        "x = (q, qd), input u = tau"
+    } else {
+        "x = (q, qd) with q of nq entries; A, B, Ad, Bd act on its tangent perturbation \
+         dx = (dq, dqd) of 2 nv entries (the perturbed q is integrate(q, dq); after a step, dq is \
+         difference(q of x_next, the perturbed q)); input u = tau"
+    };
+    let velocities = &armdyn::simulate::coordinate_names(model)[1];
+    let state_names: Vec<String> =
+        ["q", "qd"].iter().flat_map(|p| velocities.iter().map(move |v| format!("{p}.{v}"))).collect();
     let mut out = json!({
         "model": model.name,
         "nv": n,
+        "nq": model.nq(),
         "friction": friction.name(),
-        "state": "x = (q, qd), input u = tau",
+        "state": state,
+        "state_names": state_names,
         "q": args.q,
         "qd": qd,
         "tau": lin.tau.as_slice(),
@@ -210,7 +238,6 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
 /// Runs `armdyn linearize`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = crate::args::load_model(&args.model, args.root)?;
-    model.require_one_axis("the analytical derivatives")?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }

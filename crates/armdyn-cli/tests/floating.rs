@@ -1,6 +1,7 @@
 //! Floating bases on the command line (issue #28): `--root free-flyer` on every subcommand that
 //! takes `--model`, `armdyn eval` with q of nq entries, `fext` and `--centroidal`, against the
-//! library; the subcommands whose modules refuse multi-dof models print the library's error.
+//! library; `linearize` in the tangent space and `simulate --integrator implicit-euler` on
+//! solo12; the subcommands whose modules refuse multi-dof models print the library's error.
 
 use armdyn::model::JointKind;
 use armdyn::spatial::{Force, Vec3};
@@ -120,8 +121,7 @@ fn every_model_subcommand_takes_root_and_the_refusing_ones_say_why() {
         &["bench", "--states", "10", "--reps", "1", "--model", "ur5", "--root", "free-flyer"],
     );
     assert!(out.contains("nv = 12") && out.contains("aba_derivatives"), "{out}");
-    let refusals: [(&[&str], &str); 4] = [
-        (&["linearize", "--q", "0,0,0,0,0,0"], "the analytical derivatives"),
+    let refusals: [(&[&str], &str); 3] = [
         (&["symbolic"], "the symbolic closed forms"),
         (&["identify", "--base-parameters"], "the identification"),
         (&["view"], "the 3-D page"),
@@ -137,4 +137,127 @@ fn every_model_subcommand_takes_root_and_the_refusing_ones_say_why() {
     assert!(err.contains("random model"), "{err}");
     let err = common::fails(&dir, &["info", "--model", "ur5", "--root", "ball"], 2);
     assert!(err.contains("free-flyer"), "{err}");
+}
+
+/// solo12's configuration: the trunk at 0.3 m, turned a little, the legs bent (nq = 19).
+fn solo12_q() -> Vec<f64> {
+    let (s, c) = (0.3f64.sin(), 0.3f64.cos());
+    let mut q = vec![0.1, -0.2, 0.3, 0.0, 0.0, s, c];
+    for _ in 0..4 {
+        q.extend([0.1, 0.8, -1.6]);
+    }
+    q
+}
+
+fn list(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+}
+
+/// `armdyn linearize --model solo12` takes q of nq = 19 entries and prints the library's
+/// tangent-space A, B, Ad, Bd (36 × 36, 36 × 18) bit for bit, says the state is tangent and
+/// names its 36 rows; a q of nv entries is a usage error naming nq.
+#[test]
+fn linearize_on_solo12_is_in_the_tangent_space() {
+    let dir = common::temp_dir("floating-linearize");
+    let model = load_model("solo12").unwrap();
+    let (q, qd): (Vec<f64>, Vec<f64>) = (solo12_q(), (0..18).map(|k| 0.1 * (k as f64).sin()).collect());
+    let (qs, qds) = (list(&q), list(&qd));
+    for integrator in ["implicit-euler", "rk4"] {
+        let args = [
+            "linearize",
+            "--model",
+            "solo12",
+            "--q",
+            &qs,
+            "--qd",
+            &qds,
+            "--dt",
+            "0.002",
+            "--integrator",
+            integrator,
+        ];
+        let out: Value = serde_json::from_str(&common::ok(&dir, &args)).unwrap();
+        assert_eq!((out["nq"].as_u64(), out["nv"].as_u64()), (Some(19), Some(18)), "{out}");
+        assert!(out["state"].as_str().unwrap().contains("tangent"), "{}", out["state"]);
+        let names: Vec<&str> =
+            out["state_names"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+        assert_eq!(names.len(), 36);
+        assert_eq!(
+            (names[0], names[5], names[6], names[18], names[35]),
+            ("q.root_joint.vx", "q.root_joint.wz", "q.FL_HAA", "qd.root_joint.vx", "qd.HR_KFE")
+        );
+        let step = match integrator {
+            "rk4" => armdyn::simulate::Integrator::Rk4,
+            _ => armdyn::simulate::Integrator::ImplicitEuler,
+        };
+        let zeros = vec![0.0; 18];
+        let point = armdyn::linearize::Point::Acceleration(&zeros);
+        let lin = armdyn::linearize::linearize(&model, &q, &qd, point, Friction::Full, Some((step, 0.002)))
+            .unwrap();
+        let s = lin.step.unwrap();
+        let rows = |key: &str, m: &nalgebra::DMatrix<f64>| {
+            let got: Vec<Vec<f64>> = out[key].as_array().unwrap().iter().map(vector).collect();
+            assert_eq!((got.len(), got[0].len()), m.shape(), "{key}");
+            for (r, row) in got.iter().enumerate() {
+                same(row, &m.row(r).iter().copied().collect::<Vec<_>>(), key);
+            }
+        };
+        rows("A", &lin.a);
+        rows("B", &lin.b);
+        rows("Ad", &s.ad);
+        rows("Bd", &s.bd);
+        same(&vector(&out["x_next"]), &s.x_next, "x_next");
+        assert_eq!(s.x_next.len(), 37);
+    }
+    let err = common::fails(&dir, &["linearize", "--model", "solo12", "--q", &list(&[0.0; 18])], 2);
+    assert!(err.contains("--q") && err.contains("nq = 19"), "{err}");
+    let mut bad = q.clone();
+    bad[6] = 2.0;
+    let err = common::fails(&dir, &["linearize", "--model", "solo12", "--q", &list(&bad)], 1);
+    assert!(err.contains("root_joint"), "{err}");
+}
+
+/// `armdyn simulate --model solo12 --integrator implicit-euler`: the trajectory is the library's
+/// (the final q, the quaternion unit), Newton's evaluations are printed.
+#[test]
+fn simulate_solo12_with_implicit_euler() {
+    let dir = common::temp_dir("floating-implicit");
+    let q = solo12_q();
+    let args = [
+        "simulate",
+        "--model",
+        "solo12",
+        "--integrator",
+        "implicit-euler",
+        "--dt",
+        "0.001",
+        "--duration",
+        "0.2",
+        "--q0",
+        &list(&q),
+        "--out",
+        "solo",
+    ];
+    let out = common::ok(&dir, &args);
+    assert!(out.contains("implicit-euler") && out.contains("200 steps"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("solo.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let model = load_model("solo12").unwrap();
+    let settings = armdyn::simulate::Settings {
+        integrator: armdyn::simulate::Integrator::ImplicitEuler,
+        dt: 0.001,
+        ..Default::default()
+    };
+    let mut sim =
+        armdyn::simulate::Simulator::new(&model, settings, armdyn::simulate::Input::Zero, &q, &[0.0; 18])
+            .unwrap();
+    sim.advance_to(0.2).unwrap();
+    let at =
+        |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name} in {header:?}"));
+    let quat: Vec<f64> =
+        ["qx", "qy", "qz", "qw"].iter().map(|c| last[at(&format!("q_root_joint.{c}"))]).collect();
+    assert!((quat.iter().map(|x| x * x).sum::<f64>().sqrt() - 1.0).abs() < 1e-9, "{quat:?}");
+    let z = last[at("q_root_joint.z")];
+    assert!((z - sim.q()[2]).abs() < 1e-9 * (1.0 + z.abs()), "CLI z {z}, library {}", sim.q()[2]);
 }

@@ -13,7 +13,13 @@ use armdyn::spatial::{Mat3, Se3, Vec3};
 use armdyn::{Friction, Model};
 
 fn settings(integrator: Integrator, dt: f64) -> Settings {
-    Settings { integrator, dt, friction: Friction::None, joint_limits: JointLimits::Ignore, ..Default::default() }
+    Settings {
+        integrator,
+        dt,
+        friction: Friction::None,
+        joint_limits: JointLimits::Ignore,
+        ..Default::default()
+    }
 }
 
 /// One body (2 kg, principal inertias 1, 2, 3 kg m² about its centre of mass at (0.1, 0, −0.2)
@@ -36,12 +42,24 @@ fn solo12_zero_gravity() -> Model {
 
 /// The end state of a run of `integrator` at step `dt` to time `t_end`, and the largest
 /// deviation of any quaternion's norm from 1 at the samples.
-fn run(model: &Model, integrator: Integrator, dt: f64, x0: (&[f64], &[f64]), tau: &[f64], t_end: f64) -> (Vec<f64>, Vec<f64>, f64, armdyn::simulate::Stats) {
-    let mut sim = Simulator::new(model, settings(integrator, dt), Input::Constant(tau.to_vec()), x0.0, x0.1).unwrap();
+fn run(
+    model: &Model,
+    integrator: Integrator,
+    dt: f64,
+    x0: (&[f64], &[f64]),
+    tau: &[f64],
+    t_end: f64,
+) -> (Vec<f64>, Vec<f64>, f64, armdyn::simulate::Stats) {
+    let mut sim =
+        Simulator::new(model, settings(integrator, dt), Input::Constant(tau.to_vec()), x0.0, x0.1).unwrap();
     let mut norm = 0.0f64;
     let stats = sim
         .run(t_end, |s| -> armdyn::Result<()> {
-            for j in model.joints().iter().filter(|j| matches!(j.kind, JointKind::FreeFlyer | JointKind::Spherical)) {
+            for j in model
+                .joints()
+                .iter()
+                .filter(|j| matches!(j.kind, JointKind::FreeFlyer | JointKind::Spherical))
+            {
                 let at = j.idx_q + if j.kind == JointKind::FreeFlyer { 3 } else { 0 };
                 norm = norm.max((s.q[at..at + 4].iter().map(|x| x * x).sum::<f64>().sqrt() - 1.0).abs());
             }
@@ -62,13 +80,21 @@ fn distance(model: &Model, a: &(Vec<f64>, Vec<f64>), reference: &(Vec<f64>, Vec<
 /// Order one against a fine RK4 run: the errors at Δt and Δt/2 and Δt/4 halve (log₂ ratio
 /// within 0.15 of 1), quaternions unit within 1e-12, and Newton's iterations per step (the
 /// evaluations over the steps) at most `iterations`. Returns the ratios and iterations.
-fn check_order_one(model: &Model, x0: (&[f64], &[f64]), tau: &[f64], t_end: f64, dt: f64, iterations: f64) -> ([f64; 2], f64) {
+fn check_order_one(
+    model: &Model,
+    x0: (&[f64], &[f64]),
+    tau: &[f64],
+    t_end: f64,
+    dt: f64,
+    iterations: f64,
+) -> ([f64; 2], f64) {
     let fine = run(model, Integrator::Rk4, dt / 64.0, x0, tau, t_end);
     let reference = (fine.0, fine.1);
     let mut errors = [0.0; 3];
     let mut worst = 0.0f64;
     for (k, e) in errors.iter_mut().enumerate() {
-        let (q, v, norm, stats) = run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, tau, t_end);
+        let (q, v, norm, stats) =
+            run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, tau, t_end);
         assert!(norm <= 1e-12, "{}: quaternion norm off by {norm:e}", model.name);
         *e = distance(model, &(q, v), &reference);
         worst = worst.max(stats.evaluations as f64 / stats.steps as f64);
@@ -97,8 +123,10 @@ fn solo12_in_zero_gravity_converges_to_rk4_with_order_one() {
     let model = solo12_zero_gravity();
     let mut q0 = model.neutral();
     q0[2] = 0.5;
-    let v0: Vec<f64> = (0..model.nv()).map(|k| if k < 6 { 0.5 * ((k as f64) * 0.7).sin() } else { 0.0 }).collect();
-    let tau: Vec<f64> = (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.01 * ((k % 3) as f64 - 1.0) }).collect();
+    let v0: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.5 * ((k as f64) * 0.7).sin() } else { 0.0 }).collect();
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.01 * ((k % 3) as f64 - 1.0) }).collect();
     check_order_one(&model, (&q0, &v0), &tau, 0.5, 1e-3, 3.0);
 }
 
@@ -125,12 +153,15 @@ fn implicit_euler_holds_one_axis_joints_on_their_limits_on_a_floating_base() {
     let model = armdyn::load_model("solo12").unwrap();
     let mut q0 = model.neutral();
     q0[2] = 0.5;
-    let tau: Vec<f64> = (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
     let mut data = armdyn::Data::new(&model);
     let c0 = armdyn::center_of_mass(&model, &mut data, &q0).unwrap();
     let mut fall = |dt: f64| {
-        let s = Settings { joint_limits: JointLimits::InelasticStop, ..settings(Integrator::ImplicitEuler, dt) };
-        let mut sim = Simulator::new(&model, s, Input::Constant(tau.clone()), &q0, &vec![0.0; model.nv()]).unwrap();
+        let s =
+            Settings { joint_limits: JointLimits::InelasticStop, ..settings(Integrator::ImplicitEuler, dt) };
+        let mut sim =
+            Simulator::new(&model, s, Input::Constant(tau.clone()), &q0, &vec![0.0; model.nv()]).unwrap();
         let (mut outside, mut fall) = (0.0f64, 0.0f64);
         sim.run(0.3, |s| -> armdyn::Result<()> {
             for j in model.joints().iter().filter(|j| j.kind.nq() == 1) {
@@ -162,8 +193,9 @@ fn implicit_euler_holds_one_axis_joints_on_their_limits_on_a_floating_base() {
 fn newton_stays_quadratic_at_long_steps_on_so3() {
     let ball = one_body(JointKind::Spherical, Vec3::new(0.0, 0.0, -9.81));
     let q0 = ball.neutral();
-    let mut sim = Simulator::new(&ball, settings(Integrator::ImplicitEuler, 0.05), Input::Zero, &q0, &[3.0, -2.0, 8.0])
-        .unwrap();
+    let mut sim =
+        Simulator::new(&ball, settings(Integrator::ImplicitEuler, 0.05), Input::Zero, &q0, &[3.0, -2.0, 8.0])
+            .unwrap();
     sim.advance_to(2.0).unwrap();
     let stats = sim.stats();
     let per_step = stats.evaluations as f64 / stats.steps as f64;

@@ -42,9 +42,21 @@ fn cases() -> Vec<(Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
 }
 
 /// One step of the simulator (joint limits ignored, τ held).
-fn step(model: &Model, integrator: Integrator, h: f64, q: &[f64], qd: &[f64], tau: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let settings =
-        Settings { integrator, dt: h, friction: Friction::Full, joint_limits: JointLimits::Ignore, ..Default::default() };
+fn step(
+    model: &Model,
+    integrator: Integrator,
+    h: f64,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let settings = Settings {
+        integrator,
+        dt: h,
+        friction: Friction::Full,
+        joint_limits: JointLimits::Ignore,
+        ..Default::default()
+    };
     let mut sim = Simulator::new(model, settings, Input::Constant(tau.to_vec()), q, qd).unwrap();
     sim.advance_to(h).unwrap();
     (sim.q().to_vec(), sim.qd().to_vec())
@@ -76,12 +88,22 @@ fn step_jacobians_match_central_differences_of_the_simulators_step_on_the_manifo
     let (h, eps) = (2e-3, 1e-6);
     for (model, q, qd, tau) in cases() {
         let n = model.nv();
-        for integrator in [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4, Integrator::ImplicitEuler] {
-            let lin = linearize(&model, &q, &qd, Point::Torque(&tau), Friction::Full, Some((integrator, h))).unwrap();
+        for integrator in
+            [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4, Integrator::ImplicitEuler]
+        {
+            let lin = linearize(&model, &q, &qd, Point::Torque(&tau), Friction::Full, Some((integrator, h)))
+                .unwrap();
             let s = lin.step.unwrap();
-            assert_eq!((s.ad.shape(), s.bd.shape(), s.x_next.len()), ((2 * n, 2 * n), (2 * n, n), model.nq() + n));
+            assert_eq!(
+                (s.ad.shape(), s.bd.shape(), s.x_next.len()),
+                ((2 * n, 2 * n), (2 * n, n), model.nq() + n)
+            );
             let reference = step(&model, integrator, h, &q, &qd, &tau);
-            assert_eq!(s.x_next, [reference.0.clone(), reference.1.clone()].concat(), "x_next is the simulator's");
+            assert_eq!(
+                s.x_next,
+                [reference.0.clone(), reference.1.clone()].concat(),
+                "x_next is the simulator's"
+            );
             let (mut ad, mut bd) = (DMatrix::zeros(2 * n, 2 * n), DMatrix::zeros(2 * n, n));
             for k in 0..2 * n {
                 let side = |sign: f64| {
@@ -108,7 +130,12 @@ fn step_jacobians_match_central_differences_of_the_simulators_step_on_the_manifo
             }
             let (ea, eb) = (relative(&s.ad, &ad), relative(&s.bd, &bd));
             eprintln!("{} {}: A_d {ea:.1e}, B_d {eb:.1e}", model.name, integrator.name());
-            assert!(ea <= 1e-6 && eb <= 1e-6, "{} {}: A_d off by {ea:e}, B_d by {eb:e}", model.name, integrator.name());
+            assert!(
+                ea <= 1e-6 && eb <= 1e-6,
+                "{} {}: A_d off by {ea:e}, B_d by {eb:e}",
+                model.name,
+                integrator.name()
+            );
         }
     }
 }
@@ -121,13 +148,16 @@ fn continuous_a_and_b_match_central_differences_of_the_flow_on_the_manifold() {
         let lin = linearize(&model, &q, &qd, Point::Torque(&tau), Friction::Full, None).unwrap();
         assert_eq!((lin.a.shape(), lin.b.shape()), ((2 * n, 2 * n), (2 * n, n)));
         let mut data = Data::new(&model);
-        let mut qdd = |q: &[f64], qd: &[f64], tau: &[f64]| aba(&model, &mut data, q, qd, tau, Friction::Full).unwrap().as_slice().to_vec();
+        let mut qdd = |q: &[f64], qd: &[f64], tau: &[f64]| {
+            aba(&model, &mut data, q, qd, tau, Friction::Full).unwrap().as_slice().to_vec()
+        };
         // the rate at t = 0 of g(t) = (q ⊕ t q̇) ⊖ (q_ε ⊕ t q̇_ε), central in t
         let rate = |qe: &[f64], qde: &[f64]| {
             let t = 1e-4;
             let at = |s: f64| {
                 let (mut a, mut b) = (vec![0.0; model.nq()], vec![0.0; model.nq()]);
-                let (v, ve): (Vec<f64>, Vec<f64>) = (qd.iter().map(|x| s * x).collect(), qde.iter().map(|x| s * x).collect());
+                let (v, ve): (Vec<f64>, Vec<f64>) =
+                    (qd.iter().map(|x| s * x).collect(), qde.iter().map(|x| s * x).collect());
                 model.integrate(&q, &v, &mut a).unwrap();
                 model.integrate(qe, &ve, &mut b).unwrap();
                 let mut d = vec![0.0; n];

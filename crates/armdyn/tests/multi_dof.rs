@@ -314,23 +314,22 @@ fn one_axis_modules_refuse_multi_dof_joints_by_name() {
         }
         other => panic!("{module}: {other}"),
     };
-    // the analytical derivatives take multi-dof models (tangent space); the linearisation's
-    // state x = (q, q̇) of 2 nv numbers does not
+    // the analytical derivatives, the linearisation and implicit Euler take multi-dof models
+    // (tangent space: `floating_linearize.rs`, `floating_implicit_euler.rs`)
     assert!(rnea_derivatives(&model, &mut data, &mut dv, &q, &qd, &qdd, Friction::None).is_ok());
     assert!(aba_derivatives(&model, &mut data, &mut dv, &q, &qd, &tau, Friction::None).is_ok());
     assert!(gravity_derivatives(&model, &mut data, &mut dv, &q).is_ok());
     let point = linearize::Point::Torque(&tau);
-    unsupported(
-        linearize::linearize(&model, &q, &qd, point, Friction::None, None).unwrap_err(),
-        "the linearisation",
-    );
+    assert!(linearize::linearize(&model, &q, &qd, point, Friction::None, None).is_ok());
     unsupported(lagrange::mass_matrix(&model, &q).unwrap_err(), "the Euler–Lagrange route");
     let sym = symbolic::sym_model(&model, &symbolic::Symbols::Numeric, false);
     unsupported(symbolic::closed_form(&sym, Friction::None).err().unwrap(), "the symbolic closed forms");
     let settings =
         simulate::Settings { integrator: simulate::Integrator::ImplicitEuler, ..Default::default() };
-    let e = simulate::Simulator::new(&model, settings, simulate::Input::Zero, &q, &qd).err().unwrap();
-    unsupported(e, "implicit Euler (its analytical derivatives)");
+    assert!(simulate::Simulator::new(&model, settings, simulate::Input::Zero, &q, &qd).is_ok());
+    // a configuration of nv entries is refused by name
+    let e = linearize::linearize(&model, &qd, &qd, point, Friction::None, None).unwrap_err();
+    assert!(matches!(e, Error::Algorithm(AlgorithmError::ConfigurationDimension { arg: "q", .. })), "{e}");
 }
 
 /// Random external forces, one per joint (joint frame, about its origin).

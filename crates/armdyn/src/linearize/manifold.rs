@@ -70,7 +70,12 @@ fn acceleration_rows(
     let n = model.nv();
     let x: Vec<f64> = q.iter().chain(qd).copied().collect();
     let (a, b, qdd) = continuous(model, data, &x, tau, friction)?;
-    Ok((a.view((n, 0), (n, n)).into_owned(), a.view((n, n), (n, n)).into_owned(), b.rows(n, n).into_owned(), qdd))
+    Ok((
+        a.view((n, 0), (n, n)).into_owned(),
+        a.view((n, n), (n, n)).into_owned(),
+        b.rows(n, n).into_owned(),
+        qdd,
+    ))
 }
 
 /// `(A_d, B_d)` of one step on the manifold from `x = (q, q̇)` (nq + nv) to `x_next`, see the
@@ -100,18 +105,22 @@ pub(super) fn discrete(
         m
     };
     // the tangent perturbation of q⁺ = q ⊕ step from ∂step: [J_q, 0] + J_v ∂step
-    let assemble = |step: &[f64], dstep_x: &DMatrix<f64>, dv_x: DMatrix<f64>, dstep_t: &DMatrix<f64>, dv_t| {
-        let (jq, jv) = (jacobian(model, step, IntegrateArgument::Configuration), jacobian(model, step, IntegrateArgument::Velocity));
-        let mut ad = DMatrix::zeros(2 * n, 2 * n);
-        let mut top = &jv * dstep_x;
-        top += &jq * &unit_q;
-        ad.rows_mut(0, n).copy_from(&top);
-        ad.rows_mut(n, n).copy_from(&dv_x);
-        let mut bd = DMatrix::zeros(2 * n, n);
-        bd.rows_mut(0, n).copy_from(&(&jv * dstep_t));
-        bd.rows_mut(n, n).copy_from(&dv_t);
-        (ad, bd)
-    };
+    let assemble =
+        |step: &[f64], dstep_x: &DMatrix<f64>, dv_x: DMatrix<f64>, dstep_t: &DMatrix<f64>, dv_t| {
+            let (jq, jv) = (
+                jacobian(model, step, IntegrateArgument::Configuration),
+                jacobian(model, step, IntegrateArgument::Velocity),
+            );
+            let mut ad = DMatrix::zeros(2 * n, 2 * n);
+            let mut top = &jv * dstep_x;
+            top += &jq * &unit_q;
+            ad.rows_mut(0, n).copy_from(&top);
+            ad.rows_mut(n, n).copy_from(&dv_x);
+            let mut bd = DMatrix::zeros(2 * n, n);
+            bd.rows_mut(0, n).copy_from(&(&jv * dstep_t));
+            bd.rows_mut(n, n).copy_from(&dv_t);
+            (ad, bd)
+        };
     Ok(match integrator {
         Integrator::Euler | Integrator::SemiImplicitEuler => {
             // q̇⁺ = q̇ + h q̈(q, q̇, τ); q⁺ = q ⊕ h q̇ (euler) or q ⊕ h q̇⁺ (semi-implicit)
@@ -159,7 +168,8 @@ pub(super) fn discrete(
                     sum_d[i] += w * kd[i];
                     sum_v[i] += w * qdd[i];
                 }
-                (sd_x, sv_x, sd_t, sv_t) = (sd_x + &kd_x * w, sv_x + &kv_x * w, sd_t + &kd_t * w, sv_t + &kv_t * w);
+                (sd_x, sv_x, sd_t, sv_t) =
+                    (sd_x + &kd_x * w, sv_x + &kv_x * w, sd_t + &kd_t * w, sv_t + &kv_t * w);
                 let ch = c_next * h;
                 for i in 0..n {
                     delta[i] = ch * kd[i];
@@ -180,7 +190,8 @@ pub(super) fn discrete(
                 jacobian(model, &step, IntegrateArgument::Velocity),
             );
             let k = &id - &av * h - &aq * &jv * (h * h);
-            let inv = k.lu().try_inverse().ok_or(Error::from(SimulationError::SingularStepMatrix { dt: h }))?;
+            let inv =
+                k.lu().try_inverse().ok_or(Error::from(SimulationError::SingularStepMatrix { dt: h }))?;
             let mut rhs = unit_v.clone();
             rhs.view_mut((0, 0), (n, n)).copy_from(&(&aq * &jq * h));
             let du_x = &inv * rhs;

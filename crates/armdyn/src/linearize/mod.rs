@@ -248,7 +248,13 @@ fn step_of(
 
 /// Implicit Euler's torque and friction at the new state: Coulomb friction at the step's
 /// initial velocity, held in the torque (`τ − τ_c(q̇)`), viscous friction in f.
-fn implicit_torque(model: &Model, data: &mut Data, x: &[f64], tau: &[f64], friction: Friction) -> Result<(Vec<f64>, Friction)> {
+fn implicit_torque(
+    model: &Model,
+    data: &mut Data,
+    x: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(Vec<f64>, Friction)> {
     let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };
     let mut held = vec![0.0; model.nv()];
     coulomb_torque(model, data, &x[model.nq()..], friction, &mut held)?;

@@ -141,7 +141,12 @@ impl Model {
 
     /// [`Model::integrate_jacobian`] on a checked v (length nv) into an nv × nv `out` (it does
     /// not depend on q). Allocates nothing.
-    pub(crate) fn integrate_jacobian_unchecked(&self, v: &[f64], argument: IntegrateArgument, out: &mut DMatrix<f64>) {
+    pub(crate) fn integrate_jacobian_unchecked(
+        &self,
+        v: &[f64],
+        argument: IntegrateArgument,
+        out: &mut DMatrix<f64>,
+    ) {
         out.fill(0.0);
         let mut block = [0.0; 36];
         for j in &self.joints {

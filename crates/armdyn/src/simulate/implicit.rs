@@ -246,7 +246,8 @@ pub(super) fn implicit_euler_step(
                 position_columns(model, &d.dtau_dq, &w.tq, &mw.jv, &mut mw.gj);
                 for j in 0..n {
                     for i in 0..n {
-                        w.k[(i, j)] = m[(i, j)] + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)]) + h * h * mw.gj[(i, j)];
+                        w.k[(i, j)] =
+                            m[(i, j)] + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)]) + h * h * mw.gj[(i, j)];
                     }
                 }
             }
@@ -293,7 +294,13 @@ pub(super) fn implicit_euler_step(
 
 /// `out = (∂τ_ID/∂q − ∂τ_in/∂q) J_v` with J_v block-diagonal by joint (one-axis joints'
 /// columns copied: their block is 1). Allocates nothing.
-fn position_columns(model: &Model, dtau_dq: &DMatrix<f64>, tq: &DMatrix<f64>, jv: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+fn position_columns(
+    model: &Model,
+    dtau_dq: &DMatrix<f64>,
+    tq: &DMatrix<f64>,
+    jv: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) {
     let n = model.nv();
     for j in model.joints() {
         let (k, nv) = (j.idx_v, j.kind.nv());
