@@ -5,9 +5,12 @@
 //! ẋ = f(x, τ), x = (q, q̇):   A = ∂f/∂x (2n × 2n),  B = ∂f/∂τ (2n × n);
 //! with dt: A_d = ∂x⁺/∂x, B_d = ∂x⁺/∂τ of one integrator step with τ held
 //! ```
+//!
+//! On a model with multi-dof joints q has nq entries and the matrices are in the tangent space
+//! (δx = (δq, δq̇) of 2 nv entries, `q ⊕ δq`), as the library's.
 
 use crate::args::joint_vector;
-use crate::arrays::owned_array;
+use crate::arrays::{any_vector, owned_array};
 use crate::errors::{invalid, value_error};
 use armdyn::linearize::{Linearization, Point};
 use armdyn::simulate::Integrator;
@@ -35,7 +38,12 @@ pub struct Options<'a, 'py> {
 
 /// Runs `Model.linearize`.
 pub fn linearize(py: Python<'_>, model: &Model, o: Options<'_, '_>) -> PyResult<PyLinearization> {
-    let q = joint_vector("q", o.q, model)?;
+    let q = if model.is_one_axis() {
+        joint_vector("q", o.q, model)?
+    } else {
+        // nq entries, checked (length, finite, unit quaternions) by the library, naming q
+        any_vector("q", o.q)?
+    };
     let qd = match o.qd {
         Some(v) => joint_vector("qd", v, model)?,
         None => vec![0.0; model.nv()],
@@ -64,7 +72,8 @@ fn matrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyAny>>
 
 #[pymethods]
 impl PyLinearization {
-    /// A = ∂f/∂x = [[0, 1], [∂q̈/∂q, ∂q̈/∂q̇]], shape (2 nv, 2 nv).
+    /// A = ∂f/∂x = [[0, 1], [∂q̈/∂q, ∂q̈/∂q̇]], shape (2 nv, 2 nv); with multi-dof joints in the
+    /// tangent space, [[−ad_q̇, 1], …].
     #[getter(A)]
     fn a<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         matrix(py, &self.lin.a)
@@ -100,7 +109,7 @@ impl PyLinearization {
         owned_array(py, vec![self.lin.qdd.len()], self.lin.qdd.as_slice().to_vec())
     }
 
-    /// The state after the step, x⁺ = (q⁺, q̇⁺), shape (2 nv,); None without `dt`.
+    /// The state after the step, x⁺ = (q⁺, q̇⁺), shape (nq + nv,); None without `dt`.
     #[getter]
     fn x_next<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.lin.step.as_ref().map(|s| owned_array(py, vec![s.x_next.len()], s.x_next.clone())).transpose()

@@ -190,3 +190,42 @@ def test_the_floating_base_page_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     for k, code in enumerate(blocks):
         exec(compile(code, f"docs/floating-base.md python block {k}", "exec"), {"__name__": "__docs__"})
+
+
+def test_linearize_and_implicit_euler_on_a_floating_base():
+    """solo12's linearisation is in the tangent space: q of nq entries, A and Ad of 2 nv rows,
+    x_next of nq + nv; Ad of implicit Euler against central differences of the simulator's own
+    step (perturbed with integrate, measured with difference). Implicit Euler on solo12 keeps
+    the quaternion unit."""
+    m = armdyn.load("solo12")
+    q = m.neutral()
+    q[2] = 0.4
+    q[7:] = [0.1, 0.8, -1.6] * 4
+    qd = 0.2 * np.sin(np.arange(m.nv))
+    tau = 0.1 * np.cos(np.arange(m.nv))
+    h, eps = 2e-3, 1e-6
+    lin = m.linearize(q, qd, tau=tau, dt=h, integrator="implicit-euler", friction="none")
+    assert lin.A.shape == (36, 36) and lin.B.shape == (36, 18)
+    assert lin.Ad.shape == (36, 36) and lin.Bd.shape == (36, 18) and lin.x_next.shape == (37,)
+
+    def step(q0, qd0):
+        tr = m.simulate(duration=h, dt=h, integrator="implicit-euler", q0=q0, qd0=qd0, tau=tau,
+                        friction="none", joint_limits="ignore")
+        return tr.q[-1], tr.qd[-1]
+
+    q1, qd1 = step(q, qd)
+    np.testing.assert_allclose(np.concatenate([q1, qd1]), lin.x_next, atol=1e-12)
+    ad = np.zeros((36, 36))
+    for k in range(36):
+        sides = []
+        for sign in (1.0, -1.0):
+            dx = np.zeros(36)
+            dx[k] = sign * eps
+            qp, qdp = step(m.integrate(q, dx[:18]), qd + dx[18:])
+            sides.append(np.concatenate([m.difference(q1, qp), qdp - qd1]))
+        ad[:, k] = (sides[0] - sides[1]) / (2 * eps)
+    assert np.abs(lin.Ad - ad).max() <= 1e-6 * np.abs(ad).max()
+    tr = m.simulate(duration=0.2, dt=1e-3, integrator="implicit-euler", q0=q)
+    assert np.abs(np.linalg.norm(tr.q[:, 3:7], axis=1) - 1.0).max() < 1e-12
+    with pytest.raises(ValueError, match="q"):
+        m.linearize(q[:18])

@@ -315,7 +315,9 @@ class Model:
         """The state-space matrices of ẋ = f(x, τ), x = (q, q̇), at one state (`armdyn linearize`):
         A = ∂f/∂x (2 nv, 2 nv), B = ∂f/∂τ (2 nv, nv); with dt (s) also Ad = ∂x⁺/∂x, Bd = ∂x⁺/∂τ
         of one integrator step with τ held. τ = tau, or the inverse dynamics of qdd (default
-        zeros: the torque that holds the state). q, qd, tau, qdd: (nv,); qd default zeros.
+        zeros: the torque that holds the state). q: (nq,); qd, tau, qdd: (nv,); qd default
+        zeros. With multi-dof joints (nq ≠ nv) the matrices are in the tangent space: their
+        state is δx = (δq, δq̇) of 2 nv entries, q perturbed by `integrate(q, δq)`.
         `A, B = m.linearize(q, qd)`;  `A, B, Ad, Bd = m.linearize(q, qd, dt=1e-3)`."""
     def symbolic(
         self,
@@ -581,7 +583,7 @@ class Linearization:
         """q̈ = f(q, q̇, τ) at the point, (nv,)."""
     @property
     def x_next(self) -> Optional[_Array]:
-        """(q⁺, q̇⁺) after the step, (2 nv,); None without dt."""
+        """(q⁺, q̇⁺) after the step, (nq + nv,); None without dt."""
     @property
     def dt(self) -> Optional[float]: ...
     @property
