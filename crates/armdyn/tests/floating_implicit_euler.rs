@@ -5,11 +5,13 @@
 //!   converge to RK4 with order one as Δt halves; quaternions stay unit;
 //! - Newton converges in few iterations per step (quadratic: the exact J_v);
 //! - a spherical pendulum (spherical joint) and a planar joint: the same order one;
-//! - the joint-limit holds act on the one-axis joints of b1-z1.
+//! - the joint-limit holds act on the one-axis joints of solo12;
+//! - an external wrench (on a free body, on solo12's foot, on a one-axis arm) enters the step
+//!   with its ∂/∂q: order one against RK4 with the same wrench, the energy balance closes.
 
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
-use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator};
-use armdyn::spatial::{Mat3, Se3, Vec3};
+use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator, Wrench, WrenchSource};
+use armdyn::spatial::{Force, Mat3, Se3, Vec3};
 use armdyn::{Friction, Model};
 
 fn settings(integrator: Integrator, dt: f64) -> Settings {
@@ -49,9 +51,10 @@ fn run(
     x0: (&[f64], &[f64]),
     tau: &[f64],
     t_end: f64,
+    wrench: Option<&Wrench>,
 ) -> (Vec<f64>, Vec<f64>, f64, armdyn::simulate::Stats) {
-    let mut sim =
-        Simulator::new(model, settings(integrator, dt), Input::Constant(tau.to_vec()), x0.0, x0.1).unwrap();
+    let s = Settings { wrench: wrench.cloned(), ..settings(integrator, dt) };
+    let mut sim = Simulator::new(model, s, Input::Constant(tau.to_vec()), x0.0, x0.1).unwrap();
     let mut norm = 0.0f64;
     let stats = sim
         .run(t_end, |s| -> armdyn::Result<()> {
@@ -87,14 +90,15 @@ fn check_order_one(
     t_end: f64,
     dt: f64,
     iterations: f64,
+    wrench: Option<&Wrench>,
 ) -> ([f64; 2], f64) {
-    let fine = run(model, Integrator::Rk4, dt / 64.0, x0, tau, t_end);
+    let fine = run(model, Integrator::Rk4, dt / 64.0, x0, tau, t_end, wrench);
     let reference = (fine.0, fine.1);
     let mut errors = [0.0; 3];
     let mut worst = 0.0f64;
     for (k, e) in errors.iter_mut().enumerate() {
         let (q, v, norm, stats) =
-            run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, tau, t_end);
+            run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, tau, t_end, wrench);
         assert!(norm <= 1e-12, "{}: quaternion norm off by {norm:e}", model.name);
         *e = distance(model, &(q, v), &reference);
         worst = worst.max(stats.evaluations as f64 / stats.steps as f64);
@@ -114,7 +118,7 @@ fn a_free_body_converges_to_rk4_with_order_one() {
     let model = one_body(JointKind::FreeFlyer, Vec3::zeros());
     let q0 = model.neutral();
     let v0 = [0.3, -0.1, 0.2, 0.4, 2.0, -0.7];
-    check_order_one(&model, (&q0, &v0), &[0.0; 6], 1.0, 4e-3, 3.0);
+    check_order_one(&model, (&q0, &v0), &[0.0; 6], 1.0, 4e-3, 3.0, None);
 }
 
 /// solo12 in zero gravity, its trunk spinning and its legs driven by constant torques.
@@ -127,7 +131,7 @@ fn solo12_in_zero_gravity_converges_to_rk4_with_order_one() {
         (0..model.nv()).map(|k| if k < 6 { 0.5 * ((k as f64) * 0.7).sin() } else { 0.0 }).collect();
     let tau: Vec<f64> =
         (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.01 * ((k % 3) as f64 - 1.0) }).collect();
-    check_order_one(&model, (&q0, &v0), &tau, 0.5, 1e-3, 3.0);
+    check_order_one(&model, (&q0, &v0), &tau, 0.5, 1e-3, 3.0, None);
 }
 
 /// A spherical pendulum (SO(3)) and a body on a planar joint (SE(2)) under gravity.
@@ -136,10 +140,10 @@ fn spherical_and_planar_joints_converge_with_order_one() {
     let g = Vec3::new(0.0, 0.0, -9.81);
     let ball = one_body(JointKind::Spherical, g);
     let q0 = ball.neutral();
-    check_order_one(&ball, (&q0, &[1.0, -0.5, 2.0]), &[0.0; 3], 1.0, 4e-3, 3.0);
+    check_order_one(&ball, (&q0, &[1.0, -0.5, 2.0]), &[0.0; 3], 1.0, 4e-3, 3.0, None);
     let planar = one_body(JointKind::Planar, g);
     let q0 = planar.neutral();
-    check_order_one(&planar, (&q0, &[0.4, -0.3, 3.0]), &[0.1, 0.0, 0.2], 1.0, 4e-3, 3.0);
+    check_order_one(&planar, (&q0, &[0.4, -0.3, 3.0]), &[0.1, 0.0, 0.2], 1.0, 4e-3, 3.0, None);
 }
 
 /// solo12 dropped in gravity with its legs driven into their limits: the one-axis joints stop
@@ -201,4 +205,49 @@ fn newton_stays_quadratic_at_long_steps_on_so3() {
     let per_step = stats.evaluations as f64 / stats.steps as f64;
     eprintln!("{per_step} Newton iterations per step ({stats:?})");
     assert!(per_step <= 3.8, "{per_step} Newton iterations per step ({stats:?})");
+}
+
+/// A wrench in world axes: `(f, n)`.
+fn wrench(frame: &str, f: [f64; 3], n: [f64; 3]) -> Wrench {
+    let force = Force::new(Vec3::from(n), Vec3::from(f));
+    Wrench { frame: frame.into(), source: WrenchSource::Constant(force) }
+}
+
+/// A constant wrench drives the free body, solo12 (on a foot, zero gravity) and the UR5 (on its
+/// tool, a one-axis model): implicit Euler converges to RK4 with the same wrench at order one
+/// (before, implicit Euler left the wrench out: its error did not shrink), and the energy balance
+/// `E(t) − E(0) = W_τ − W_f` closes to the method's first order (its power in W_τ).
+#[test]
+fn an_external_wrench_enters_the_implicit_step() {
+    let body = one_body(JointKind::FreeFlyer, Vec3::zeros());
+    let q0 = body.neutral();
+    let w = wrench("body", [0.5, -1.0, 2.0], [0.3, 0.0, -0.4]);
+    check_order_one(&body, (&q0, &[0.3, -0.1, 0.2, 0.4, 2.0, -0.7]), &[0.0; 6], 1.0, 4e-3, 3.0, Some(&w));
+    let solo = solo12_zero_gravity();
+    let mut q0 = solo.neutral();
+    q0[2] = 0.5;
+    let w = wrench("FL_FOOT", [0.0, 0.1, 0.0], [0.02, 0.0, 0.05]);
+    check_order_one(&solo, (&q0, &vec![0.0; 18]), &vec![0.0; 18], 0.5, 1e-3, 3.0, Some(&w));
+    let ur5 = armdyn::load_model("ur5").unwrap();
+    let q0 = [0.0, -1.0, 1.0, 0.0, 0.5, 0.0];
+    let w = wrench("tool0", [5.0, 0.0, -3.0], [0.0, 1.0, 0.0]);
+    check_order_one(&ur5, (&q0, &[0.0; 6]), &[0.0; 6], 0.5, 2e-3, 3.0, Some(&w));
+    // the energy balance with the wrench's work, at 1 ms and 0.5 ms: first order
+    let balance = |dt: f64| {
+        let s = Settings { wrench: Some(w.clone()), ..settings(Integrator::ImplicitEuler, dt) };
+        let mut sim = Simulator::new(&ur5, s, Input::Zero, &q0, &[0.0; 6]).unwrap();
+        let (mut e0, mut worst, mut work) = (None, 0.0f64, 0.0f64);
+        sim.run(0.5, |s| -> armdyn::Result<()> {
+            let e0 = *e0.get_or_insert(s.energy());
+            worst = worst.max((s.energy() - e0 - (s.actuator_work - s.friction_work)).abs());
+            work = work.max(s.actuator_work.abs());
+            Ok(())
+        })
+        .unwrap();
+        assert!(work > 1.0, "the wrench did {work} J");
+        worst / work
+    };
+    let (coarse, fine) = (balance(1e-3), balance(5e-4));
+    eprintln!("energy balance of the wrench's work: {coarse:e}, {fine:e}");
+    assert!(fine < 0.6 * coarse && coarse < 0.1, "energy balance {coarse:e}, then {fine:e}");
 }

@@ -216,15 +216,26 @@ fn the_manifold_simulator_allocates_nothing() {
 }
 
 /// Implicit Euler on the manifold allocates nothing either: solo12 dropped with its legs driven
-/// into their limits (Newton on `q ⊕ Δt u` with J_v, stops and held one-axis joints).
+/// into their limits (Newton on `q ⊕ Δt u` with J_v, stops and held one-axis joints) and a
+/// constant wrench on a foot (its torques' ∂/∂q on the manifold).
 #[test]
 fn implicit_euler_on_the_manifold_allocates_nothing() {
+    use armdyn::spatial::{Force, Vec3};
     let model = armdyn::load_model("solo12").unwrap();
     let mut q0 = model.neutral();
     q0[2] = 0.5;
     let tau: Vec<f64> =
         (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
-    let s = Settings { integrator: Integrator::ImplicitEuler, dt: 1e-3, ..Settings::default() };
+    let wrench = Wrench {
+        frame: "FL_FOOT".into(),
+        source: WrenchSource::Constant(Force::new(Vec3::new(0.0, 0.1, 0.0), Vec3::new(1.0, 0.0, 5.0))),
+    };
+    let s = Settings {
+        integrator: Integrator::ImplicitEuler,
+        dt: 1e-3,
+        wrench: Some(wrench),
+        ..Settings::default()
+    };
     let mut sim = Simulator::new(&model, s, Input::Constant(tau), &q0, &vec![0.0; model.nv()]).unwrap();
     sim.advance_to(0.01).unwrap();
     let before = allocations();

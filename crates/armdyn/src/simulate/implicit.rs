@@ -23,6 +23,8 @@
 //! equations replaced by that; the other rows of `M r` do not contain the holding torque) when
 //! the right-hand side at the step's start holds it, as the explicit methods' does (see
 //! [`crate::simulate`]).
+//! An external wrench ([`crate::simulate::Settings::wrench`]) enters τ_in as the explicit
+//! methods take it, `Jᵀ(qᵗ⁺¹) w(t + Δt)`, its ∂/∂q by central differences, its power in `W_τ`.
 //! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
 //! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
 //!
@@ -46,6 +48,7 @@ use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
 use super::task_space::TaskSpaceWork;
+use super::wrench::WrenchWork;
 use crate::algorithms::aba::aba;
 use crate::algorithms::derivatives::gravity::gravity_derivatives;
 use crate::algorithms::derivatives::rnea::rnea_derivatives;
@@ -97,6 +100,9 @@ pub(super) struct ImplicitWork {
     passive_plus: DVector<f64>,
     passive_minus: DVector<f64>,
     q_step: DVector<f64>,
+    /// The external wrench's torques Jᵀ w at qᵗ⁺¹ (with a wrench), and a tangent step.
+    external: DVector<f64>,
+    tangent: DVector<f64>,
 }
 
 /// The implicit step's buffers on the configuration manifold (see [`ImplicitWork`]).
@@ -139,6 +145,8 @@ impl ImplicitWork {
             passive_plus: DVector::zeros(n),
             passive_minus: DVector::zeros(n),
             q_step: DVector::zeros(nq),
+            external: DVector::zeros(n),
+            tangent: DVector::zeros(n),
         })
     }
 }
@@ -215,6 +223,15 @@ pub(super) fn implicit_euler_step(
                 .map_err(|e| divergence_of_error(e, step, t))?;
             passive_jacobian(model, data, p, w)?;
         }
+        if let Some(wrench) = &rhs.wrench {
+            // the external wrench's torques Jᵀ w at (t + h, qᵗ⁺¹), as the explicit methods add them
+            w.external.fill(0.0);
+            if w.q1.iter().all(|x| x.is_finite()) {
+                wrench.add_torques(model, data, t + h, w.q1.as_slice(), w.external.as_mut_slice());
+                wrench_jacobian(model, data, wrench, t + h, w);
+            }
+            w.net += &w.external;
+        }
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
         aba(model, data, q1, u, w.net.as_slice(), friction).map_err(|e| divergence_of_error(e, step, t))?;
         let qdd = std::mem::take(&mut data.qdd);
@@ -280,7 +297,11 @@ pub(super) fn implicit_euler_step(
     }
     // qᵗ⁺¹ = qᵗ + h u (on the manifold δ = h u, which the simulator's commit integrates:
     // qᵗ ⊕ h u), q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
-    let power: f64 = w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum();
+    let power: f64 = if rhs.wrench.is_some() {
+        (0..n).map(|k| w.u[k] * (rhs.tau[k] + w.external[k])).sum()
+    } else {
+        w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum()
+    };
     let loss: f64 = (0..n).map(|k| w.u[k] * (rhs.data.friction_torque[k] + w.coulomb[k])).sum();
     let y = state.as_mut_slice();
     for j in 0..n {
@@ -337,6 +358,32 @@ fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut
         }
     }
     Ok(())
+}
+
+/// Adds ∂τ_ext/∂q of the external wrench's torques `τ_ext = Jᵀ(q) w(t)` at `w.q1` to `w.tq`
+/// (part of τ_in on the Newton matrix), by central differences: `q ± ε e_k` with
+/// ε = 1e-6 (1 + |q_k|) on one-axis models, `q ⊕ ±ε e_k` with ε = 1e-6 on the manifold.
+/// Allocates nothing.
+fn wrench_jacobian(model: &Model, data: &mut Data, wrench: &WrenchWork, t: f64, w: &mut ImplicitWork) {
+    let n = model.nv();
+    for k in 0..n {
+        let eps = if w.manifold.is_some() { 1e-6 } else { 1e-6 * (1.0 + w.q1[k].abs()) };
+        for (sign, out) in [(1.0, &mut w.passive_plus), (-1.0, &mut w.passive_minus)] {
+            if w.manifold.is_some() {
+                w.tangent.fill(0.0);
+                w.tangent[k] = sign * eps;
+                model.integrate_unchecked(w.q1.as_slice(), w.tangent.as_slice(), w.q_step.as_mut_slice());
+            } else {
+                w.q_step.copy_from(&w.q1);
+                w.q_step[k] += sign * eps;
+            }
+            out.fill(0.0);
+            wrench.add_torques(model, data, t, w.q_step.as_slice(), out.as_mut_slice());
+        }
+        for i in 0..n {
+            w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * eps);
+        }
+    }
 }
 
 /// Writes ∂τ_in/∂q and ∂τ_in/∂q̇ of the simulator's input at (t, q1, u) into `w.tq`, `w.tv`

@@ -21,7 +21,7 @@
 //! | `euler` | 1 | `q̈ = f(q, q̇)`, `q̇ ← q̇ + Δt q̈`, `q ← q + Δt q̇_old` (textbook explicit Euler) |
 //! | `semi-implicit-euler` | 1 | `q̇ ← q̇ + Δt q̈`, `q ← q + Δt q̇_new` (symplectic Euler) |
 //! | `rk4` | 4 | classic Runge–Kutta |
-//! | `implicit-euler` | 1 | backward Euler `q̇ ← q̇ + Δt f(q_new, q̇_new)`, `q ← q + Δt q̇_new`, Newton on the analytical Jacobian (stiff systems) |
+//! | `implicit-euler` | 1 | backward Euler `q̇ ← q̇ + Δt f(q_new, q̇_new)`, `q ← q + Δt q̇_new` (`q ⊕ Δt q̇_new` on the manifold), Newton on the analytical Jacobian (stiff systems) |
 //! | `dopri5` | 5(4) | Dormand–Prince with error control on q and q̇ (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4–5) |
 //!
 //! For the fixed-step methods `dt` is the step. For `dopri5` `dt` is the output interval: steps
@@ -41,7 +41,8 @@
 //! `q_s = q_n ⊕ h Σ a_sj q̇_j` would be order 2 on a rotating body. Quaternions stay unit.
 //! `q`, `Sample::q` have nq entries, q̇ nv. The joint-limit stops act on the one-axis joints
 //! (a multi-dof joint's limits bound [`crate::random_configuration`] only, as Pinocchio's).
-//! Implicit Euler and the state-feedback controllers and actuators refuse such a model with
+//! Implicit Euler steps `q_{n+1} = q_n ⊕ Δt q̇_{n+1}`, its Newton matrix in the tangent space
+//! (module `implicit`). The state-feedback controllers and actuators refuse such a model with
 //! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
 //!
 //! ## External wrench ([`Settings::wrench`])
