@@ -227,7 +227,7 @@ fn an_external_wrench_enters_the_implicit_step() {
     let mut q0 = solo.neutral();
     q0[2] = 0.5;
     let w = wrench("FL_FOOT", [0.0, 0.1, 0.0], [0.02, 0.0, 0.05]);
-    check_order_one(&solo, (&q0, &vec![0.0; 18]), &vec![0.0; 18], 0.5, 1e-3, 3.0, Some(&w));
+    check_order_one(&solo, (&q0, &[0.0; 18]), &[0.0; 18], 0.5, 1e-3, 3.0, Some(&w));
     let ur5 = armdyn::load_model("ur5").unwrap();
     let q0 = [0.0, -1.0, 1.0, 0.0, 0.5, 0.0];
     let w = wrench("tool0", [5.0, 0.0, -3.0], [0.0, 1.0, 0.0]);

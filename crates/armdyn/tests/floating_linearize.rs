@@ -24,8 +24,11 @@ fn b1_z1() -> Model {
     urdf::from_file_with(dir.join("b1-z1.urdf"), &options).unwrap()
 }
 
+/// A model with its state (q, q̇) and torque τ.
+type Case = (Model, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// The models: solo12, b1-z1 (free-flyer roots) and a random tree with multi-dof joints; a state with every velocity non-zero, and a torque.
-fn cases() -> Vec<(Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+fn cases() -> Vec<Case> {
     let tree = random_model(&RandomModelOptions::multi_dof(12, 7)).unwrap();
     assert!(!tree.is_one_axis());
     [armdyn::load_model("solo12").unwrap(), b1_z1(), tree]

@@ -58,7 +58,16 @@ fn jacobian(model: &Model, v: &[f64], argument: IntegrateArgument) -> DMatrix<f6
     out
 }
 
-/// The lower (q̈) rows of A and B at (q, q̇, τ): `(∂q̈/∂q, ∂q̈/∂q̇, M⁻¹, q̈)`.
+/// The lower (q̈) rows of A and B at one state, and q̈ there.
+struct Rows {
+    /// ∂q̈/∂q (tangent), ∂q̈/∂q̇, M⁻¹.
+    aq: DMatrix<f64>,
+    av: DMatrix<f64>,
+    minv: DMatrix<f64>,
+    qdd: DVector<f64>,
+}
+
+/// The lower (q̈) rows of A and B at (q, q̇, τ).
 fn acceleration_rows(
     model: &Model,
     data: &mut Data,
@@ -66,16 +75,16 @@ fn acceleration_rows(
     qd: &[f64],
     tau: &[f64],
     friction: Friction,
-) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DVector<f64>)> {
+) -> Result<Rows> {
     let n = model.nv();
     let x: Vec<f64> = q.iter().chain(qd).copied().collect();
     let (a, b, qdd) = continuous(model, data, &x, tau, friction)?;
-    Ok((
-        a.view((n, 0), (n, n)).into_owned(),
-        a.view((n, n), (n, n)).into_owned(),
-        b.rows(n, n).into_owned(),
+    Ok(Rows {
+        aq: a.view((n, 0), (n, n)).into_owned(),
+        av: a.view((n, n), (n, n)).into_owned(),
+        minv: b.rows(n, n).into_owned(),
         qdd,
-    ))
+    })
 }
 
 /// `(A_d, B_d)` of one step on the manifold from `x = (q, q̇)` (nq + nv) to `x_next`, see the
@@ -124,7 +133,7 @@ pub(super) fn discrete(
     Ok(match integrator {
         Integrator::Euler | Integrator::SemiImplicitEuler => {
             // q̇⁺ = q̇ + h q̈(q, q̇, τ); q⁺ = q ⊕ h q̇ (euler) or q ⊕ h q̇⁺ (semi-implicit)
-            let (aq, av, minv, qdd) = acceleration_rows(model, data, q, qd, tau, friction)?;
+            let Rows { aq, av, minv, qdd } = acceleration_rows(model, data, q, qd, tau, friction)?;
             let mut dv_x = DMatrix::zeros(n, 2 * n);
             dv_x.view_mut((0, 0), (n, n)).copy_from(&(&aq * h));
             dv_x.view_mut((0, n), (n, n)).copy_from(&(&id + &av * h));
@@ -155,7 +164,7 @@ pub(super) fn discrete(
                     jacobian(model, &delta, IntegrateArgument::Velocity),
                 );
                 let (q_x, q_t) = (&jq * &unit_q + &jv * &d_x, &jv * &d_t);
-                let (aq, av, minv, qdd) = acceleration_rows(model, data, &qs, &v, tau, friction)?;
+                let Rows { aq, av, minv, qdd } = acceleration_rows(model, data, &qs, &v, tau, friction)?;
                 let kv_x = &aq * &q_x + &av * &v_x;
                 let kv_t = &aq * &q_t + &av * &v_t + &minv;
                 let mut kd = v.clone();
@@ -183,7 +192,7 @@ pub(super) fn discrete(
         Integrator::ImplicitEuler => {
             // u = q̇⁺ = q̇ + h q̈(q ⊕ h u, u): (1 − h A_v − h² A_q J_v) δu = δq̇ + h A_q J_q δq + h M⁻¹ δτ
             let (q1, u) = x_next.split_at(nq);
-            let (aq, av, minv, _) = acceleration_rows(model, data, q1, u, implicit.0, implicit.1)?;
+            let Rows { aq, av, minv, .. } = acceleration_rows(model, data, q1, u, implicit.0, implicit.1)?;
             let step: Vec<f64> = u.iter().map(|v| h * v).collect();
             let (jq, jv) = (
                 jacobian(model, &step, IntegrateArgument::Configuration),
