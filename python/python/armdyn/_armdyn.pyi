@@ -455,7 +455,7 @@ class Model:
         dt: the step (fixed-step methods) or the output interval (dopri5, with atol/rtol).
         q0: (nq,), default 0.5 per one-axis joint (or its nearest limit) and a multi-dof joint
         at its neutral; qd0: (nv,), default zero. On a model with multi-dof joints (a floating
-        base) every integrator but implicit-euler steps on the configuration manifold, with a
+        base) every integrator (implicit-euler too) steps on the configuration manifold, with a
         constant torque or a tau_file (the controllers are refused there), the joint-limit stops
         acting on the one-axis joints; the trajectory's q is then (T, nq).
         Input: tau (constant, (nv,)), tau_file (CSV t,tau_<joint>...), or a controller:
