@@ -23,14 +23,32 @@
 //! equations replaced by that; the other rows of `M r` do not contain the holding torque) when
 //! the right-hand side at the step's start holds it, as the explicit methods' does (see
 //! [`crate::simulate`]).
+//! An external wrench ([`crate::simulate::Settings::wrench`]) enters τ_in as the explicit
+//! methods take it, `Jᵀ(qᵗ⁺¹) w(t + Δt)`, its ∂/∂q by central differences, its power in `W_τ`.
 //! Coulomb friction is taken at the step's initial velocity q̇ᵗ (its derivative is zero, and its
 //! jump at q̇ = 0 would leave the Newton equations without a solution when a joint stops).
+//!
+//! On a model with multi-dof joints (nq ≠ nv) the step lives on the configuration manifold
+//! (Pinocchio's tangent-space convention): u has nv entries and
+//!
+//! ```text
+//! qᵗ⁺¹ = qᵗ ⊕ Δt u                        (Model::integrate),   r(u) = u − q̇ᵗ − Δt f(qᵗ ⊕ Δt u, u)
+//! K = M + Δt (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + Δt² (∂τ_ID/∂q − ∂τ_in/∂q) J_v,   J_v = ∂(qᵗ ⊕ v)/∂v at v = Δt u
+//! ```
+//!
+//! with ∂τ/∂q in the tangent space at qᵗ⁺¹ and J_v the Jacobian of `integrate` with respect to
+//! its velocity ([`Model::integrate_jacobian`]: the right Jacobian of the exponential of each
+//! SO(3), SE(3) or SE(2) joint, the identity on one-axis joints, so one-axis models take the
+//! plain arithmetic above, bit for bit). Such a model has no passive torques (joint springs and
+//! gravity compensation take one-axis models only); the joint-limit holds act on its one-axis
+//! joints, as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
 
 use super::actuation::PassiveWork;
 use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
 use super::task_space::TaskSpaceWork;
+use super::wrench::WrenchWork;
 use crate::algorithms::aba::aba;
 use crate::algorithms::derivatives::gravity::gravity_derivatives;
 use crate::algorithms::derivatives::rnea::rnea_derivatives;
@@ -38,7 +56,7 @@ use crate::algorithms::derivatives::Derivatives;
 use crate::algorithms::rnea::coulomb_torque;
 use crate::data::Data;
 use crate::error::{Result, SimulationError};
-use crate::model::Model;
+use crate::model::{IntegrateArgument, Model};
 use crate::Friction;
 use nalgebra::{DMatrix, DVector};
 
@@ -50,10 +68,15 @@ const NEWTON_TOL: f64 = 1e-10;
 /// Buffers of the implicit Euler step, allocated with the simulator.
 #[derive(Clone, Debug)]
 pub(super) struct ImplicitWork {
-    /// The unknown q̇ᵗ⁺¹, the position qᵗ⁺¹ = qᵗ + Δt q̇ᵗ⁺¹ and the Newton update / right side.
+    /// The unknown q̇ᵗ⁺¹, the position qᵗ⁺¹ = qᵗ ⊕ Δt q̇ᵗ⁺¹ (nq entries) and the Newton
+    /// update / right side.
     u: DVector<f64>,
     q1: DVector<f64>,
     delta: DVector<f64>,
+    /// On the manifold (nq ≠ nv, else empty): the step's start qᵗ (nq), Δt u, the Jacobian
+    /// J_v of `integrate` with respect to the velocity at (qᵗ, Δt u) and the product
+    /// (∂τ_ID/∂q − ∂τ_in/∂q) J_v.
+    manifold: Option<ManifoldNewton>,
     /// The Newton matrix K, factorised in place (LU with partial pivoting, `perm`).
     k: DMatrix<f64>,
     perm: Vec<usize>,
@@ -77,19 +100,37 @@ pub(super) struct ImplicitWork {
     passive_plus: DVector<f64>,
     passive_minus: DVector<f64>,
     q_step: DVector<f64>,
+    /// The external wrench's torques Jᵀ w at qᵗ⁺¹ (with a wrench), and a tangent step.
+    external: DVector<f64>,
+    tangent: DVector<f64>,
+}
+
+/// The implicit step's buffers on the configuration manifold (see [`ImplicitWork`]).
+#[derive(Clone, Debug)]
+struct ManifoldNewton {
+    q0: DVector<f64>,
+    hu: DVector<f64>,
+    jv: DMatrix<f64>,
+    gj: DMatrix<f64>,
 }
 
 impl ImplicitWork {
     /// The buffers for `model`, the derivatives' results reserved (a step allocates nothing).
     pub(super) fn new(model: &Model) -> Result<Self> {
-        let n = model.nv();
+        let (n, nq) = (model.nv(), model.nq());
         let mut derivatives = Derivatives::new(model);
         derivatives.reserve_all()?;
         Ok(Self {
             derivatives,
             u: DVector::zeros(n),
-            q1: DVector::zeros(n),
+            q1: DVector::zeros(nq),
             delta: DVector::zeros(n),
+            manifold: (!model.is_one_axis()).then(|| ManifoldNewton {
+                q0: DVector::zeros(nq),
+                hu: DVector::zeros(n),
+                jv: DMatrix::zeros(n, n),
+                gj: DMatrix::zeros(n, n),
+            }),
             k: DMatrix::zeros(n, n),
             perm: vec![0; n],
             coulomb: DVector::zeros(n),
@@ -103,7 +144,9 @@ impl ImplicitWork {
             qdd_ref: vec![0.0; n],
             passive_plus: DVector::zeros(n),
             passive_minus: DVector::zeros(n),
-            q_step: DVector::zeros(n),
+            q_step: DVector::zeros(nq),
+            external: DVector::zeros(n),
+            tangent: DVector::zeros(n),
         })
     }
 }
@@ -130,9 +173,17 @@ pub(super) fn implicit_euler_step(
     coulomb_torque(model, &mut rhs.data, &y[n..2 * n], rhs.friction, w.coulomb.as_mut_slice())
         .map_err(|e| divergence_of_error(e, step, t))?;
     w.u.as_mut_slice().copy_from_slice(&y[n..2 * n]);
+    // on the manifold y holds δ = 0 and the step starts at the right-hand side's q_n
+    if let (Some(mw), Some(m)) = (&mut w.manifold, &rhs.manifold) {
+        mw.q0.as_mut_slice().copy_from_slice(&m.q);
+    }
+    let q_start = match &w.manifold {
+        Some(mw) => mw.q0.as_slice(),
+        None => &y[..n],
+    };
     // the joints resting on a limit that the right-hand side at (t, y) holds stay there: u_k = 0
     w.held.fill(false);
-    if rhs.resting.as_ref().is_some_and(|r| r.any_resting(&y[..n], &y[n..2 * n])) {
+    if rhs.resting.as_ref().is_some_and(|r| r.any_resting(q_start, &y[n..2 * n])) {
         rhs.eval(t, y, &mut w.dy).map_err(|e| divergence_of_error(e, step, t))?;
         if let Some(r) = &rhs.resting {
             w.held.copy_from_slice(r.held());
@@ -141,8 +192,20 @@ pub(super) fn implicit_euler_step(
     let mut converged = false;
     let mut last = f64::INFINITY;
     for _ in 0..MAX_NEWTON {
-        for j in 0..n {
-            w.q1[j] = y[j] + h * w.u[j];
+        match &mut w.manifold {
+            None => {
+                for j in 0..n {
+                    w.q1[j] = y[j] + h * w.u[j];
+                }
+            }
+            Some(mw) => {
+                // qᵗ⁺¹ = qᵗ ⊕ h u and J_v at (qᵗ, h u)
+                for j in 0..n {
+                    mw.hu[j] = h * w.u[j];
+                }
+                model.integrate_unchecked(mw.q0.as_slice(), mw.hu.as_slice(), w.q1.as_mut_slice());
+                model.integrate_jacobian_unchecked(mw.hu.as_slice(), IntegrateArgument::Velocity, &mut mw.jv);
+            }
         }
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
         // τ_in and its Jacobian at (t + h, qᵗ⁺¹, u)
@@ -160,6 +223,15 @@ pub(super) fn implicit_euler_step(
                 .map_err(|e| divergence_of_error(e, step, t))?;
             passive_jacobian(model, data, p, w)?;
         }
+        if let Some(wrench) = &rhs.wrench {
+            // the external wrench's torques Jᵀ w at (t + h, qᵗ⁺¹), as the explicit methods add them
+            w.external.fill(0.0);
+            if w.q1.iter().all(|x| x.is_finite()) {
+                wrench.add_torques(model, data, t + h, w.q1.as_slice(), w.external.as_mut_slice());
+                wrench_jacobian(model, data, wrench, t + h, w);
+            }
+            w.net += &w.external;
+        }
         let (q1, u) = (w.q1.as_slice(), w.u.as_slice());
         aba(model, data, q1, u, w.net.as_slice(), friction).map_err(|e| divergence_of_error(e, step, t))?;
         let qdd = std::mem::take(&mut data.qdd);
@@ -175,13 +247,26 @@ pub(super) fn implicit_euler_step(
             w.delta[i] = -s;
         }
         data.qdd = qdd;
-        // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)
+        // K = M + h (∂τ_ID/∂q̇ − ∂τ_in/∂q̇) + h² (∂τ_ID/∂q − ∂τ_in/∂q)  [· J_v on the manifold]
         let d = &w.derivatives;
-        for j in 0..n {
-            for i in 0..n {
-                w.k[(i, j)] = m[(i, j)]
-                    + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
-                    + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+        match &mut w.manifold {
+            None => {
+                for j in 0..n {
+                    for i in 0..n {
+                        w.k[(i, j)] = m[(i, j)]
+                            + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)])
+                            + h * h * (d.dtau_dq[(i, j)] - w.tq[(i, j)]);
+                    }
+                }
+            }
+            Some(mw) => {
+                position_columns(model, &d.dtau_dq, &w.tq, &mw.jv, &mut mw.gj);
+                for j in 0..n {
+                    for i in 0..n {
+                        w.k[(i, j)] =
+                            m[(i, j)] + h * (d.dtau_dqd[(i, j)] - w.tv[(i, j)]) + h * h * mw.gj[(i, j)];
+                    }
+                }
             }
         }
         // a held joint's equation is u_k = 0 (it starts there and stays)
@@ -210,8 +295,13 @@ pub(super) fn implicit_euler_step(
         let e = SimulationError::NewtonNotConverged { step, t, last_update: last, iterations: MAX_NEWTON };
         return Err(e.into());
     }
-    // qᵗ⁺¹ = qᵗ + h u, q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
-    let power: f64 = w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum();
+    // qᵗ⁺¹ = qᵗ + h u (on the manifold δ = h u, which the simulator's commit integrates:
+    // qᵗ ⊕ h u), q̇ᵗ⁺¹ = u; the works with the last torques (backward Euler)
+    let power: f64 = if rhs.wrench.is_some() {
+        (0..n).map(|k| w.u[k] * (rhs.tau[k] + w.external[k])).sum()
+    } else {
+        w.u.iter().zip(rhs.tau.iter()).map(|(a, b)| a * b).sum()
+    };
     let loss: f64 = (0..n).map(|k| w.u[k] * (rhs.data.friction_torque[k] + w.coulomb[k])).sum();
     let y = state.as_mut_slice();
     for j in 0..n {
@@ -223,9 +313,35 @@ pub(super) fn implicit_euler_step(
     Ok(())
 }
 
+/// `out = (∂τ_ID/∂q − ∂τ_in/∂q) J_v` with J_v block-diagonal by joint (one-axis joints'
+/// columns copied: their block is 1). Allocates nothing.
+fn position_columns(
+    model: &Model,
+    dtau_dq: &DMatrix<f64>,
+    tq: &DMatrix<f64>,
+    jv: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) {
+    let n = model.nv();
+    for j in model.joints() {
+        let (k, nv) = (j.idx_v, j.kind.nv());
+        for c in k..k + nv {
+            for i in 0..n {
+                out[(i, c)] = if nv == 1 {
+                    dtau_dq[(i, c)] - tq[(i, c)]
+                } else {
+                    (k..k + nv).map(|r| (dtau_dq[(i, r)] - tq[(i, r)]) * jv[(r, c)]).sum()
+                };
+            }
+        }
+    }
+}
+
 /// Adds ∂τ_p/∂q of the passive torques τ_p = τ_spring + τ_gc at `w.q1` to `w.tq` (they are part
 /// of the input τ_in on the Newton matrix), by central differences with step 1e-6 (1 + |q_k|)
-/// (the springs' part is exact: linear in q). Allocates nothing.
+/// (the springs' part is exact: linear in q). Allocates nothing. (Only one-axis models have
+/// passive torques: [`Model::with_springs`] and [`Model::with_gravity_compensation`] refuse the
+/// others, so q and its tangent share their indices here.)
 fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut ImplicitWork) -> Result<()> {
     let n = model.nv();
     for k in 0..n {
@@ -242,6 +358,32 @@ fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut
         }
     }
     Ok(())
+}
+
+/// Adds ∂τ_ext/∂q of the external wrench's torques `τ_ext = Jᵀ(q) w(t)` at `w.q1` to `w.tq`
+/// (part of τ_in on the Newton matrix), by central differences: `q ± ε e_k` with
+/// ε = 1e-6 (1 + |q_k|) on one-axis models, `q ⊕ ±ε e_k` with ε = 1e-6 on the manifold.
+/// Allocates nothing.
+fn wrench_jacobian(model: &Model, data: &mut Data, wrench: &WrenchWork, t: f64, w: &mut ImplicitWork) {
+    let n = model.nv();
+    for k in 0..n {
+        let eps = if w.manifold.is_some() { 1e-6 } else { 1e-6 * (1.0 + w.q1[k].abs()) };
+        for (sign, out) in [(1.0, &mut w.passive_plus), (-1.0, &mut w.passive_minus)] {
+            if w.manifold.is_some() {
+                w.tangent.fill(0.0);
+                w.tangent[k] = sign * eps;
+                model.integrate_unchecked(w.q1.as_slice(), w.tangent.as_slice(), w.q_step.as_mut_slice());
+            } else {
+                w.q_step.copy_from(&w.q1);
+                w.q_step[k] += sign * eps;
+            }
+            out.fill(0.0);
+            wrench.add_torques(model, data, t, w.q_step.as_slice(), out.as_mut_slice());
+        }
+        for i in 0..n {
+            w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * eps);
+        }
+    }
 }
 
 /// Writes ∂τ_in/∂q and ∂τ_in/∂q̇ of the simulator's input at (t, q1, u) into `w.tq`, `w.tv`

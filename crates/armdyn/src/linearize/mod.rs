@@ -15,6 +15,18 @@
 //! the simulator's implicit Euler takes it). `armdyn linearize` and Python's `Model.linearize`
 //! print and return these.
 //!
+//! **Multi-dof joints (free-flyer, spherical, planar; nq ≠ nv).** The state x = (q, q̇) has
+//! nq + nv numbers (`x_next` too), but the linearisation is in the tangent space (Pinocchio's
+//! and Crocoddyl's convention): its state is the perturbation δx = (δq, δq̇) of 2 nv entries,
+//! the configuration perturbed by `q ⊕ δq` ([`Model::integrate`]) and measured by
+//! `q' ⊖ q` ([`Model::difference`]); A, A_d are 2 nv × 2 nv, B, B_d 2 nv × nv. Then
+//! `A = [[−ad_q̇, 1], [∂q̈/∂q, ∂q̈/∂q̇]]` with ∂q̈/∂q in the tangent space and `ad_q̇` each
+//! multi-dof joint's adjoint at its velocity (the rate of δq is `δq̇ + [δq, q̇]`: zero at rest,
+//! always zero on one-axis joints), and `A_d = ∂δx⁺/∂δx` maps the tangent perturbation at the
+//! step's start to the one at its end, through the Jacobians of `integrate`
+//! ([`Model::integrate_jacobian`]) of each integrator's step on the manifold (module
+//! `manifold`). One-axis models take the vector formulas above, unchanged.
+//!
 //! ```
 //! use armdyn::{builtin, linearize, Friction};
 //! use armdyn::linearize::{linearize, Point};
@@ -37,6 +49,8 @@ use crate::model::{Friction, Model};
 use crate::simulate::{Input, Integrator, JointLimits, PassiveWork, Settings, Simulator};
 use nalgebra::{DMatrix, DVector};
 
+mod manifold;
+
 /// What holds at the linearisation point besides (q, q̇).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Point<'a> {
@@ -55,11 +69,12 @@ pub struct Step {
     pub integrator: Integrator,
     /// The step h (s).
     pub dt: f64,
-    /// The state after the step, `x⁺ = (q⁺, q̇⁺)` (2n).
+    /// The state after the step, `x⁺ = (q⁺, q̇⁺)` (nq + nv).
     pub x_next: Vec<f64>,
-    /// `A_d = ∂x⁺/∂x` (2n × 2n).
+    /// `A_d = ∂x⁺/∂x` (2 nv × 2 nv; in the tangent space with multi-dof joints, see the module
+    /// documentation).
     pub ad: DMatrix<f64>,
-    /// `B_d = ∂x⁺/∂τ` (2n × n).
+    /// `B_d = ∂x⁺/∂τ` (2 nv × nv).
     pub bd: DMatrix<f64>,
 }
 
@@ -70,9 +85,10 @@ pub struct Linearization {
     pub tau: DVector<f64>,
     /// The acceleration at the point, `q̈ = f(q, q̇, τ)`.
     pub qdd: DVector<f64>,
-    /// `A = ∂f/∂x` (2n × 2n).
+    /// `A = ∂f/∂x` (2 nv × 2 nv; in the tangent space with multi-dof joints, see the module
+    /// documentation).
     pub a: DMatrix<f64>,
-    /// `B = ∂f/∂τ` (2n × n).
+    /// `B = ∂f/∂τ` (2 nv × nv).
     pub b: DMatrix<f64>,
     /// One step's Jacobians, when a step was asked for.
     pub step: Option<Step>,
@@ -80,11 +96,12 @@ pub struct Linearization {
 
 /// Linearises `ẋ = f(x, τ)` at `(q, q̇)` and the [`Point`]'s τ or q̈, with `friction` in f,
 /// and, for `step = Some((integrator, h))`, one step of that integrator (euler,
-/// semi-implicit-euler, rk4 or implicit-euler). Allocates.
+/// semi-implicit-euler, rk4 or implicit-euler). `q` has nq entries; on a model with multi-dof
+/// joints A, B and the step's A_d, B_d are in the tangent space (see the module documentation).
+/// Allocates.
 ///
 /// # Errors
-/// [`crate::AlgorithmError::Unsupported`] for a model with a joint of several dofs (its state
-/// is not a vector of 2 nv numbers); an input of the wrong length or not finite (naming it), a
+/// An input of the wrong length, not finite or with a non-unit quaternion (naming it), a
 /// singular mass matrix, a step that is
 /// not finite and > 0 or of another integrator ([`SimulationError::Setting`],
 /// [`SimulationError::StepJacobianUnsupported`]), the simulator's errors for the step, and
@@ -98,8 +115,6 @@ pub fn linearize(
     friction: Friction,
     step: Option<(Integrator, f64)>,
 ) -> Result<Linearization> {
-    // x = (q, q̇) of 2 nv numbers, added to as vectors: one-axis joints only
-    model.require_one_axis("the linearisation")?;
     let mut data = Data::new(model);
     let tau = match point {
         Point::Torque(tau) => {
@@ -163,9 +178,10 @@ fn continuous(
     friction: Friction,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>, DVector<f64>)> {
     let n = model.nv();
-    let (q, qd) = x.split_at(n);
+    let (q, qd) = x.split_at(model.nq());
     let mut net = tau.to_vec();
     let mut dp = None;
+    // (only one-axis models have passive torques: q and its tangent share their indices)
     if let Some(p) = passive_torque(model, data, q)? {
         net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
         let mut jac = DMatrix::zeros(n, n);
@@ -195,6 +211,9 @@ fn continuous(
     for i in 0..n {
         a[(i, n + i)] = 1.0;
     }
+    if !model.is_one_axis() {
+        manifold::add_transport(model, qd, &mut a);
+    }
     a.view_mut((n, 0), (n, n)).copy_from(&dq);
     a.view_mut((n, n), (n, n)).copy_from(dv);
     b.view_mut((n, 0), (n, n)).copy_from(minv);
@@ -220,9 +239,29 @@ fn step_of(
         max_state: f64::MAX,
         ..Settings::default()
     };
-    let mut sim = Simulator::new(model, settings, Input::Constant(tau.to_vec()), &x[..n], &x[n..])?;
+    let nq = model.nq();
+    debug_assert_eq!(x.len(), nq + n);
+    let mut sim = Simulator::new(model, settings, Input::Constant(tau.to_vec()), &x[..nq], &x[nq..])?;
     sim.advance_to(h)?;
     Ok(sim.q().iter().chain(sim.qd()).copied().collect())
+}
+
+/// Implicit Euler's torque and friction at the new state: Coulomb friction at the step's
+/// initial velocity, held in the torque (`τ − τ_c(q̇)`), viscous friction in f.
+fn implicit_torque(
+    model: &Model,
+    data: &mut Data,
+    x: &[f64],
+    tau: &[f64],
+    friction: Friction,
+) -> Result<(Vec<f64>, Friction)> {
+    let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };
+    let mut held = vec![0.0; model.nv()];
+    coulomb_torque(model, data, &x[model.nq()..], friction, &mut held)?;
+    for (h, t) in held.iter_mut().zip(tau) {
+        *h = t - *h;
+    }
+    Ok((held, viscous))
 }
 
 /// `(A_d, B_d, x⁺)` of one step (see the module documentation).
@@ -237,6 +276,12 @@ fn discrete(
 ) -> Result<(DMatrix<f64>, DMatrix<f64>, Vec<f64>)> {
     let n = model.nv();
     let x_next = step_of(model, integrator, h, x, tau, friction)?;
+    if !model.is_one_axis() {
+        let (held, viscous) = implicit_torque(model, data, x, tau, friction)?;
+        let (ad, bd) =
+            manifold::discrete(model, data, integrator, h, (x, &x_next), tau, friction, (&held, viscous))?;
+        return Ok((ad, bd, x_next));
+    }
     let id = DMatrix::<f64>::identity(2 * n, 2 * n);
     let (ad, bd) = match integrator {
         Integrator::Euler => {
@@ -294,12 +339,7 @@ fn discrete(
             // x⁺ = x + h f(x⁺, τ):  (1 − h A⁺) dx⁺ = dx + h B⁺ dτ, with Coulomb friction at the
             // step's initial velocity, as the simulator takes it (constant in x⁺; with coupled
             // joints Gᵀ τ_c(G q̇))
-            let viscous = if friction == Friction::Full { Friction::Viscous } else { friction };
-            let mut held = vec![0.0; n];
-            coulomb_torque(model, data, &x[n..2 * n], friction, &mut held)?;
-            for (h, t) in held.iter_mut().zip(tau) {
-                *h = t - *h;
-            }
+            let (held, viscous) = implicit_torque(model, data, x, tau, friction)?;
             let (a, b, _) = continuous(model, data, &x_next, &held, viscous)?;
             let lu = (&id - &a * h).lu();
             let ad = lu.try_inverse().ok_or(Error::from(SimulationError::SingularStepMatrix { dt: h }))?;
