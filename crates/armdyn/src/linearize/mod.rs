@@ -181,18 +181,28 @@ fn continuous(
     let (q, qd) = x.split_at(model.nq());
     let mut net = tau.to_vec();
     let mut dp = None;
-    // (only one-axis models have passive torques: q and its tangent share their indices)
     if let Some(p) = passive_torque(model, data, q)? {
         net.iter_mut().zip(&p).for_each(|(t, p)| *t += p);
+        // central differences: q ± h e_k on a one-axis model, q ⊕ ±h e_k (tangent) otherwise
+        let one_axis = model.is_one_axis();
         let mut jac = DMatrix::zeros(n, n);
-        let mut qs = q.to_vec();
+        let (mut qs, mut tangent) = (q.to_vec(), vec![0.0; n]);
+        let mut at = |k: usize, h: f64, qs: &mut Vec<f64>| {
+            if one_axis {
+                qs.copy_from_slice(q);
+                qs[k] += h;
+            } else {
+                tangent.fill(0.0);
+                tangent[k] = h;
+                model.integrate_unchecked(q, &tangent, qs);
+            }
+        };
         for k in 0..n {
-            let h = 1e-6 * (1.0 + q[k].abs());
-            qs[k] = q[k] + h;
+            let h = if one_axis { 1e-6 * (1.0 + q[k].abs()) } else { 1e-6 };
+            at(k, h, &mut qs);
             let plus = passive_torque(model, data, &qs)?.unwrap_or_default();
-            qs[k] = q[k] - h;
+            at(k, -h, &mut qs);
             let minus = passive_torque(model, data, &qs)?.unwrap_or_default();
-            qs[k] = q[k];
             for i in 0..n {
                 jac[(i, k)] = (plus[i] - minus[i]) / (2.0 * h);
             }

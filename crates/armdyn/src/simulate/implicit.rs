@@ -39,9 +39,9 @@
 //! with ∂τ/∂q in the tangent space at qᵗ⁺¹ and J_v the Jacobian of `integrate` with respect to
 //! its velocity ([`Model::integrate_jacobian`]: the right Jacobian of the exponential of each
 //! SO(3), SE(3) or SE(2) joint, the identity on one-axis joints, so one-axis models take the
-//! plain arithmetic above, bit for bit). Such a model has no passive torques (joint springs and
-//! gravity compensation take one-axis models only); the joint-limit holds act on its one-axis
-//! joints, as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
+//! plain arithmetic above, bit for bit). Its passive torques' ∂/∂q (joint springs and gravity
+//! compensation on its one-axis joints) are taken on the manifold, `q ⊕ ±ε e_k`; the joint-limit
+//! holds act on its one-axis joints, as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
 
 use super::actuation::PassiveWork;
 use super::guard::divergence_of_error;
@@ -339,12 +339,26 @@ fn position_columns(
 
 /// Adds ∂τ_p/∂q of the passive torques τ_p = τ_spring + τ_gc at `w.q1` to `w.tq` (they are part
 /// of the input τ_in on the Newton matrix), by central differences with step 1e-6 (1 + |q_k|)
-/// (the springs' part is exact: linear in q). Allocates nothing. (Only one-axis models have
-/// passive torques: [`Model::with_springs`] and [`Model::with_gravity_compensation`] refuse the
-/// others, so q and its tangent share their indices here.)
+/// (the springs' part is exact: linear in q), `q ⊕ ±1e-6 e_k` on a model with multi-dof joints.
+/// Allocates nothing.
 fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut ImplicitWork) -> Result<()> {
     let n = model.nv();
     for k in 0..n {
+        if w.manifold.is_some() {
+            // q ⊕ ±h e_k on the manifold
+            let h = 1e-6;
+            for (sign, out) in [(1.0, &mut w.passive_plus), (-1.0, &mut w.passive_minus)] {
+                w.tangent.fill(0.0);
+                w.tangent[k] = sign * h;
+                model.integrate_unchecked(w.q1.as_slice(), w.tangent.as_slice(), w.q_step.as_mut_slice());
+                out.fill(0.0);
+                p.add_to(model, data, w.q_step.as_slice(), out.as_mut_slice())?;
+            }
+            for i in 0..n {
+                w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * h);
+            }
+            continue;
+        }
         let h = 1e-6 * (1.0 + w.q1[k].abs());
         w.q_step.copy_from(&w.q1);
         w.q_step[k] += h;
