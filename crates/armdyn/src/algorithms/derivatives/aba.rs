@@ -240,7 +240,8 @@ fn sparse_tail(
     add_viscous(model, &mut d.dtau_dqd, friction);
     // X = L⁻¹ (in dqdd_dqd as scratch), M⁻¹ = X Xᵀ
     ltl_inverse(&model.subtree_end, data.chol.as_slice(), &mut d.inv_diag, d.dqdd_dqd.as_mut_slice(), n);
-    gram_of_rows(&model.subtree_end, d.dqdd_dqd.as_slice(), d.minv.as_mut_slice(), n);
+    let x = d.dqdd_dqd.as_slice();
+    product_skipping_zeros(x, |k, j| x[k * n + j], 1.0, d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     let (minv, b) = (d.minv.as_slice(), d.dtau_dq.as_slice());
     product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dq.as_mut_slice(), n);
@@ -277,37 +278,6 @@ fn ltl_inverse(subtree_end: &[usize], l: &[f64], inv_diag: &mut [f64], x: &mut [
             for (xi, lim) in xk[m + 1..e_m].iter_mut().zip(&l_m[m + 1..e_m]) {
                 *xi -= lim * xm;
             }
-        }
-    }
-}
-
-/// `M⁻¹ = X Xᵀ` for `X = L⁻¹` of [`ltl_inverse`] (column-major n × n `x`, column k non-zero on
-/// k's subtree `[k, e_k)` only), both triangles of `out`:
-///
-/// ```text
-/// (X Xᵀ)_ij = Σ_k X_ik X_jk,  X_ik ≠ 0 only for k ⪯ i:  the k on both i's and j's path to the root
-/// ```
-///
-/// summed in increasing k: entry (i, j), i ≥ j, takes the columns k ≤ j whose subtree holds both.
-fn gram_of_rows(subtree_end: &[usize], x: &[f64], out: &mut [f64], n: usize) {
-    out.fill(0.0);
-    for k in 0..n {
-        let e_k = subtree_end[k];
-        let xk = &x[k * n..(k + 1) * n];
-        for j in k..e_k {
-            let xjk = xk[j];
-            if xjk == 0.0 {
-                continue;
-            }
-            let col = &mut out[j * n..(j + 1) * n];
-            for (o, xik) in col[j..e_k].iter_mut().zip(&xk[j..e_k]) {
-                *o += xik * xjk;
-            }
-        }
-    }
-    for j in 0..n {
-        for i in j + 1..n {
-            out[i * n + j] = out[j * n + i];
         }
     }
 }
