@@ -414,7 +414,8 @@ fn floating_arm_stops_on_its_joint_limits_and_its_energy_balance_closes() {
 }
 
 /// What the simulator does not offer on the manifold is refused by name: implicit Euler (its
-/// analytical derivatives are one-axis), state-feedback controllers.
+/// analytical derivatives are one-axis), computed torque's time-varying references; a PD
+/// setpoint of nv entries (a configuration has nq).
 #[test]
 fn the_manifold_simulator_refuses_what_it_does_not_offer() {
     let model = b1_z1();
@@ -425,8 +426,23 @@ fn the_manifold_simulator_refuses_what_it_does_not_offer() {
     };
     refuse(settings(Integrator::ImplicitEuler, 1e-3), Input::Zero, "implicit Euler");
     let gains = armdyn::simulate::Gains { kp: vec![1.0; model.nv()], kd: vec![1.0; model.nv()] };
-    let pd = armdyn::simulate::Controller::Pd { gains, setpoint: vec![0.0; model.nv()] };
-    refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(pd), "controllers");
+    let pd = armdyn::simulate::Controller::Pd { gains: gains.clone(), setpoint: vec![0.0; model.nv()] };
+    let e = Simulator::new(&model, settings(Integrator::Rk4, 1e-3), Input::Controller(pd), &q, &qd)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("setpoint") && e.contains(&model.nq().to_string()), "{e}");
+    let pd = armdyn::simulate::Controller::Pd { gains: gains.clone(), setpoint: model.neutral() };
+    assert!(Simulator::new(&model, settings(Integrator::Rk4, 1e-3), Input::Controller(pd), &q, &qd).is_ok());
+    let n = model.nv();
+    let reference = armdyn::simulate::Reference::Sinusoid {
+        offset: vec![0.0; n],
+        amplitude: vec![0.1; n],
+        frequency: vec![1.0; n],
+        phase: vec![0.0; n],
+    };
+    let ct = armdyn::simulate::Controller::ComputedTorque { gains, reference };
+    refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(ct), "time-varying references");
     // a configuration of nv entries, a non-unit quaternion: typed errors naming q0 and the joint
     let e = Simulator::new(&model, settings(Integrator::Rk4, 1e-3), Input::Zero, &qd, &qd)
         .err()

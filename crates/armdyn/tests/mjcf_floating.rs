@@ -157,6 +157,103 @@ fn two_free_bodies_with_a_ball_jointed_child_match_mujoco() {
     compare("free_bodies");
 }
 
+/// The actuators and springs of a model with a free (and a ball) joint against MuJoCo's at the
+/// same random states with random controls (`actuator_force` per actuator, `qfrc_actuator` and
+/// `qfrc_spring` per dof, the free joint's six entries zero), and its keyframes: the state each
+/// `<key>` gives (q̇ of the free joint turned into its body frame) has MuJoCo's `qfrc_actuator`,
+/// `qfrc_spring` and `qfrc_bias` there. Go2's 12 motors are listed in another order than its
+/// joints; `floating_actuated` has a position servo with dampratio (its kv from the inertia
+/// the hinge sees beside the free base) and gear, a velocity actuator with a forcerange, an
+/// affine one on a sprung hinge and a motor under a ball joint clamped by actuatorfrcrange.
+fn compare_actuation(name: &str) -> [(&'static str, f64); 4] {
+    let (model, reference) = load(name);
+    let nv = model.nv();
+    let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
+    let expected: Vec<&str> =
+        reference["actuators"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
+    assert_eq!(names, expected, "{name}: actuators");
+    let mut worst = [("actuator_force", 0.0), ("actuator", 0.0), ("spring", 0.0), ("key bias", 0.0)];
+    let mut check = |k: usize, what: &str, ours: &[f64], theirs: &[f64]| {
+        common::assert_close_vec(
+            &ours.to_vec().into(),
+            &theirs.to_vec().into(),
+            tol::REFERENCE,
+            &format!("{name}: {what}"),
+        );
+        worst[k].1 = f64::max(worst[k].1, relative(ours, theirs));
+    };
+    let zeros = vec![0.0; nv];
+    // armdyn's (q, q̇) of MuJoCo's (qpos, qvel), and a generalized force back in MuJoCo's
+    let state = |qpos: Vec<f64>, qvel: Vec<f64>| {
+        let mj = MujocoCoordinates { qpos, qvel, qacc: zeros.clone(), qfrc: zeros.clone() };
+        mjcf::coordinates_from_mujoco(&model, &mj).unwrap()
+    };
+    let force = |ad: &ArmdynCoordinates, tau: &[f64]| {
+        mjcf::coordinates_to_mujoco(&model, &ArmdynCoordinates { tau: tau.to_vec(), ..ad.clone() })
+            .unwrap()
+            .qfrc
+    };
+    let mut tau = vec![0.0; nv];
+    for s in reference["states"].as_array().expect("states") {
+        let ad = state(vector(&s["qpos"]), vector(&s["qvel"]));
+        let ctrl = vector(&s["ctrl"]);
+        let forces: Vec<f64> = model
+            .actuators()
+            .iter()
+            .zip(&ctrl)
+            .map(|(a, &u)| {
+                let j = &model.joints()[a.joint];
+                a.force(u, ad.q[j.idx_q], ad.qd[j.idx_v])
+            })
+            .collect();
+        check(0, "actuator_force", &forces, &vector(&s["actuator_force"]));
+        model.actuator_torque(&ctrl, &ad.q, &ad.qd, &mut tau);
+        check(1, "qfrc_actuator", &force(&ad, &tau), &vector(&s["actuator"]));
+        model.spring_torque(&ad.q, &mut tau);
+        check(2, "qfrc_spring", &force(&ad, &tau), &vector(&s["spring"]));
+    }
+    let keys = reference["keys"].as_array().expect("keys");
+    assert_eq!(model.keyframes().len(), keys.len(), "{name}: keyframes");
+    let mut data = Data::new(&model);
+    for key in keys {
+        let key_name = key["name"].as_str().unwrap();
+        let ours = model.keyframe(key_name).unwrap_or_else(|| panic!("{name}: key {key_name}"));
+        let ad = state(vector(&key["qpos"]), vector(&key["qvel"]));
+        assert!(relative(&ours.q, &ad.q) < 1e-15, "{name} {key_name}: q {:?} vs {:?}", ours.q, ad.q);
+        assert!(relative(&ours.qd, &ad.qd) < 1e-15, "{name} {key_name}: qd {:?} vs {:?}", ours.qd, ad.qd);
+        assert_eq!(ours.ctrl, vector(&key["ctrl"]), "{name} {key_name}: ctrl");
+        model.actuator_torque(&ours.ctrl, &ours.q, &ours.qd, &mut tau);
+        check(1, "key qfrc_actuator", &force(&ad, &tau), &vector(&key["actuator"]));
+        model.spring_torque(&ours.q, &mut tau);
+        check(2, "key qfrc_spring", &force(&ad, &tau), &vector(&key["spring"]));
+        // qfrc_bias at the key's state: RNEA at MuJoCo's qacc = 0 (armdyn's q̈ = Ṫ qvel)
+        let mj = MujocoCoordinates {
+            qpos: vector(&key["qpos"]),
+            qvel: vector(&key["qvel"]),
+            qacc: zeros.clone(),
+            qfrc: zeros.clone(),
+        };
+        let still = mjcf::coordinates_from_mujoco(&model, &mj).unwrap();
+        let bias = rnea(&model, &mut data, &ours.q, &ours.qd, &still.qdd, Friction::None).unwrap().clone();
+        check(3, "key qfrc_bias", &force(&ad, bias.as_slice()), &vector(&key["bias"]));
+    }
+    println!("{name}: worst relative difference {worst:?}");
+    worst
+}
+
+#[test]
+fn menagerie_go2_actuators_and_keyframe_match_mujoco() {
+    let worst = compare_actuation("go2");
+    // the motors' torques are the clamped controls: exact
+    assert_eq!(worst[1].1, 0.0, "{worst:?}");
+}
+
+#[test]
+fn actuators_springs_and_keyframes_beside_free_and_ball_joints_match_mujoco() {
+    compare_actuation("floating_actuated");
+    compare("floating_actuated");
+}
+
 /// MuJoCo → armdyn → MuJoCo is the identity (to round-off), and a free joint's linear parts
 /// turn with its body: here a quarter turn about z takes world x to the body's −y.
 #[test]

@@ -9,6 +9,9 @@
 //! P_gc = Σ_i m_γ,i gᵀ c_i                                  (so that −∂P_gc/∂q = τ_gc)
 //! ```
 //!
+//! On a model with multi-dof joints each joint's compensation sits on the dof that carries its
+//! body (the others carry none), and the passes run over every dof.
+//!
 //! With coupled joints the passes run on the full tree at `q_full = G q + c` (one compensation
 //! per joint, followers included) and `τ_gc = Gᵀ τ_gc,full`, the potential's gradient in the
 //! reduced coordinates.
@@ -49,13 +52,13 @@ pub fn gravity_compensation(
 /// The passes of the module docs at the full tree's q, τ projected (`τ[b] += g τ_full,i` for
 /// each full dof i: `Gᵀ τ_full`, tau zeroed first).
 fn torque(model: &Model, data: &mut Data, q: &[f64], tau: &mut [f64], forces: &mut [[f64; 6]]) {
-    let comp = &model.passive.gravcomp;
+    let comp = &model.passive.gravcomp_mass;
     forces.fill([0.0; 6]);
     world_pass(model, data, q);
     let g = model.gravity();
     for i in (0..model.nv_full()).rev() {
         let c = data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i]);
-        let f = -comp[i].mass * g;
+        let f = -comp[i] * g;
         let n = c.cross(&f);
         let acc = &mut forces[i];
         // F_i = (Σ children) + own; the children were added into forces[i] below
@@ -82,7 +85,7 @@ fn torque(model: &Model, data: &mut Data, q: &[f64], tau: &mut [f64], forces: &m
 /// `q` of the wrong length or not finite.
 pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64, AlgorithmError> {
     model.check_state(q, &[])?;
-    let comp = &model.passive.gravcomp;
+    let comp = &model.passive.gravcomp_mass;
     if comp.is_empty() {
         return Ok(0.0);
     }
@@ -90,7 +93,7 @@ pub fn gravity_compensation_energy(model: &Model, data: &mut Data, q: &[f64]) ->
         world_pass(model, data, q);
         let g = model.gravity();
         (0..model.nv_full())
-            .map(|i| comp[i].mass * g.dot(&data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i])))
+            .map(|i| comp[i] * g.dot(&data.o_m_i[i].act_point(&model.passive.gravcomp_internal[i])))
             .sum()
     })
 }

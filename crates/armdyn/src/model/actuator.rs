@@ -14,6 +14,13 @@
 //! With coupled joints an actuator acts on its joint in the full tree: on a coupled joint
 //! (q_j = k q_i + c) at l = G (k q_i + c), l̇ = G k q̇_i, its joint's total clamped there, and it
 //! reaches the reduced coordinates as τ = Gᵀ τ_full (τ_i += k τ_j).
+//!
+//! On a model with joints of several degrees of freedom (a free-flyer base, spherical or planar
+//! joints) the actuators drive its one-axis joints, each at its own coordinate `q[idx_q]` and
+//! rate `q̇[idx_v]`, into `τ[idx_v]`; a multi-dof joint takes no actuator (MuJoCo's `joint`
+//! transmission on a ball or free joint is a rarity; use a torque input for such a joint), and
+//! [`Model::with_actuators`] refuses one naming it. A keyframe's q is a configuration (nq
+//! entries, unit quaternions), its q̇ has nv entries.
 
 use super::Model;
 use crate::error::{AlgorithmError, Error, ModelError, Result};
@@ -107,13 +114,13 @@ impl Model {
     /// # Errors
     /// An actuator on a joint the model does not have, a non-finite parameter, a range whose
     /// lower end is above its upper end, or a range list of another length than the joints'
-    /// (nv without coupled joints).
+    /// (nv without coupled and multi-dof joints); an actuator on, or a range for, a joint of
+    /// several degrees of freedom ([`AlgorithmError::Unsupported`] naming it).
     pub fn with_actuators(
         mut self,
         actuators: Vec<Actuator>,
         joint_force_range: Vec<Option<[f64; 2]>>,
     ) -> Result<Self> {
-        self.require_one_axis("actuators")?;
         let n = self.nv();
         if !joint_force_range.is_empty() {
             self.check_full_len("joint_force_range", joint_force_range.len())?;
@@ -136,10 +143,14 @@ impl Model {
             if !range_ok(&a.ctrl_range) || !range_ok(&a.force_range) {
                 return Err(bad(&joint.name, "actuator range", f64::NAN));
             }
+            self.require_one_axis_joint(a.joint, "an actuator")?;
         }
-        for (j, r) in self.joints.iter().zip(&joint_force_range) {
+        for (k, (j, r)) in self.joints.iter().zip(&joint_force_range).enumerate() {
             if !range_ok(r) {
                 return Err(bad(&j.name, "actuator force range", f64::NAN));
+            }
+            if r.is_some() {
+                self.require_one_axis_joint(k, "an actuator force range")?;
             }
         }
         self.actuation.actuators = actuators;
@@ -157,15 +168,16 @@ impl Model {
     /// Returns a copy with these keyframes.
     ///
     /// # Errors
-    /// A keyframe whose q or q̇ has another length than nv, whose ctrl has another length than
-    /// the number of actuators, or with a non-finite entry.
+    /// A keyframe whose q has another length than nq (or a quaternion that is not unit), whose
+    /// q̇ has another length than nv, whose ctrl has another length than the number of actuators,
+    /// or with a non-finite entry.
     pub fn with_keyframes(mut self, keyframes: Vec<Keyframe>) -> Result<Self> {
-        if !keyframes.is_empty() {
-            self.require_one_axis("keyframes")?;
-        }
         for k in &keyframes {
+            if !self.one_axis {
+                self.check_configuration("keyframe q", &k.q)?;
+            }
             for (arg, v, n) in [
-                ("keyframe q", &k.q, self.nv()),
+                ("keyframe q", &k.q, self.nq()),
                 ("keyframe qd", &k.qd, self.nv()),
                 ("keyframe ctrl", &k.ctrl, self.actuators().len()),
             ] {
@@ -173,7 +185,9 @@ impl Model {
                     return Err(AlgorithmError::Dimension { arg, expected: n, got: v.len() }.into());
                 }
                 if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                    let joint = self.joints.get(i).map(|j| j.name.clone()).unwrap_or_default();
+                    // (a multi-dof model's q is checked above; its q̇ is named by each rate's joint)
+                    let j = if !self.one_axis && arg == "keyframe qd" { self.joint_of_rate(i) } else { i };
+                    let joint = self.joints.get(j).map(|j| j.name.clone()).unwrap_or_default();
                     return Err(AlgorithmError::NonFinite { arg, index: i, joint, value: v[i] }.into());
                 }
             }
@@ -183,8 +197,10 @@ impl Model {
     }
 
     /// Writes the actuators' joint torques `τ = Σ G f(ctrl)` (clamped per joint) into `tau`; with
-    /// coupled joints `τ = Gᵀ τ_full` (see the module docs). Allocates nothing; `ctrl` has one
-    /// entry per actuator, `q`, `qd`, `tau` nv (unchecked).
+    /// coupled joints `τ = Gᵀ τ_full` (see the module docs); on a model with multi-dof joints
+    /// each one-axis joint's at `q[idx_q]`, `q̇[idx_v]` into `τ[idx_v]`, zero on the multi-dof
+    /// joints' rates. Allocates nothing; `ctrl` has one entry per actuator, `q` nq, `qd`, `tau`
+    /// nv (unchecked).
     pub fn actuator_torque(&self, ctrl: &[f64], q: &[f64], qd: &[f64], tau: &mut [f64]) {
         tau.fill(0.0);
         let (actuators, ranges) = (&self.actuation.actuators, &self.actuation.joint_force_range);
@@ -195,16 +211,16 @@ impl Model {
         // the independent joints: the sum on each, clamped per joint
         let mut on_coupled = false;
         for (a, &u) in actuators.iter().zip(ctrl) {
-            let (r, _, _) = self.one_axis_map(a.joint);
-            if self.independent_joint(r) == a.joint {
-                tau[r] += a.gear * a.force(u, q[r], qd[r]);
+            let (iq, iv, _, _) = self.one_axis_dof(a.joint);
+            if self.joint_of_rate(iv) == a.joint {
+                tau[iv] += a.gear * a.force(u, q[iq], qd[iv]);
             } else {
                 on_coupled = true;
             }
         }
         if !ranges.is_empty() {
-            for (r, t) in tau.iter_mut().enumerate() {
-                *t = clamp(*t, self.independent_joint(r));
+            for (v, t) in tau.iter_mut().enumerate() {
+                *t = clamp(*t, self.joint_of_rate(v));
             }
         }
         if !on_coupled {
@@ -212,15 +228,18 @@ impl Model {
         }
         // the coupled joints: the sum on joint j at q_j = k q_r + c, clamped, τ_r += k τ_j
         for j in 0..self.joints.len() {
-            let (r, k, c) = self.one_axis_map(j);
-            if self.independent_joint(r) == j {
+            if !self.joints[j].kind.is_one_axis() {
+                continue;
+            }
+            let (iq, iv, k, c) = self.one_axis_dof(j);
+            if self.joint_of_rate(iv) == j {
                 continue;
             }
             let mut t = 0.0;
             for (a, &u) in actuators.iter().zip(ctrl).filter(|(a, _)| a.joint == j) {
-                t += a.gear * a.force(u, k * q[r] + c, k * qd[r]);
+                t += a.gear * a.force(u, k * q[iq] + c, k * qd[iv]);
             }
-            tau[r] += k * clamp(t, j);
+            tau[iv] += k * clamp(t, j);
         }
     }
 }

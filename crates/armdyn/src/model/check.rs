@@ -41,18 +41,39 @@ impl Model {
         }
     }
 
-    /// Checks that a per-joint term of a one-axis model (springs, gravity compensation, actuator
-    /// force ranges: one entry per joint of the full tree, coupled joints included) has nv_full
-    /// entries (= nv without coupled joints): [`AlgorithmError::Dimension`] naming it otherwise.
+    /// Checks that a per-joint term (springs, gravity compensation, actuator force ranges: one
+    /// entry per joint of the full tree, coupled and multi-dof joints included) has one entry per
+    /// joint (nv_full on a one-axis model, nv without coupled joints):
+    /// [`AlgorithmError::Dimension`] naming it otherwise.
     pub(crate) fn check_full_len(
         &self,
         arg: &'static str,
         got: usize,
     ) -> std::result::Result<(), AlgorithmError> {
-        if got == self.nv_full() {
+        let expected = self.joints.len();
+        if got == expected {
             Ok(())
         } else {
-            Err(AlgorithmError::Dimension { arg, expected: self.nv_full(), got })
+            Err(AlgorithmError::Dimension { arg, expected, got })
+        }
+    }
+
+    /// Refuses joint `j` of several degrees of freedom for `what` (a per-joint term that acts on
+    /// one-axis joints only: an actuator, a spring).
+    pub(crate) fn require_one_axis_joint(
+        &self,
+        j: usize,
+        what: &'static str,
+    ) -> std::result::Result<(), AlgorithmError> {
+        let joint = &self.joints[j];
+        if joint.kind.is_one_axis() {
+            Ok(())
+        } else {
+            Err(AlgorithmError::Unsupported {
+                module: what,
+                joint: joint.name.clone(),
+                kind: joint.kind.as_str(),
+            })
         }
     }
 

@@ -68,11 +68,16 @@ impl Model {
         self.check_configuration("q0", q0)?;
         self.check_configuration("q1", q1)?;
         self.check_out("out", out.len(), self.nv())?;
+        self.difference_unchecked(q0, q1, out);
+        Ok(())
+    }
+
+    /// [`Model::difference`] on checked inputs (allocates nothing).
+    pub(crate) fn difference_unchecked(&self, q0: &[f64], q1: &[f64], out: &mut [f64]) {
         for j in &self.joints {
             let (iq, iv) = (j.idx_q..j.idx_q + j.kind.nq(), j.idx_v..j.idx_v + j.kind.nv());
             kind::difference(j.kind, &q0[iq.clone()], &q1[iq], &mut out[iv]);
         }
-        Ok(())
     }
 
     /// Computes the configuration a fraction `u` of the way from q0 to q1 along the geodesic,

@@ -327,11 +327,30 @@ impl Model {
             Some(r) => r.q[self.joint_q_full[j]],
         }
     }
+    /// Where one-axis joint `j`'s coordinate and rate come from on any model (multi-dof joints
+    /// beside it): `q_j = k q[iq] + c`, `q̇_j = k q̇[iv]` and its torque reaches `τ[iv]` times k,
+    /// as `(iq, iv, k, c)` (`(j.idx_q, j.idx_v, 1, 0)` for an independent joint). For the
+    /// per-joint terms (springs, actuators), which act on each one-axis joint of the full tree.
+    #[inline]
+    pub(crate) fn one_axis_dof(&self, j: usize) -> (usize, usize, f64, f64) {
+        match self.reduction.as_deref() {
+            None => (self.joints[j].idx_q, self.joints[j].idx_v, 1.0, 0.0),
+            Some(r) => {
+                let (iq, k, c) = r.q[self.joint_q_full[j]];
+                (iq, r.v[self.joint_v_full[j]].0, k, c)
+            }
+        }
+    }
     /// The independent joint of reduced dof `r` of a one-axis model (`r` itself without coupled
     /// joints).
     #[inline]
     pub(crate) fn independent_joint(&self, r: usize) -> usize {
         self.reduction.as_deref().map_or(r, |x| x.v_joint[r])
+    }
+    /// The joint whose rate is reduced dof `v` (on any model; `dof_joint[v]` without couplings).
+    #[inline]
+    pub(crate) fn joint_of_rate(&self, v: usize) -> usize {
+        self.reduction.as_deref().map_or_else(|| self.dof_joint[v], |x| x.v_joint[v])
     }
     /// Whether joint `j` is independent (not coupled to another).
     pub fn is_independent(&self, j: &Joint) -> bool {

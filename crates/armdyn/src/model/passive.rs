@@ -13,6 +13,15 @@
 //! spring at its own `q_j = k q_i + c`) and reach the reduced coordinates as `τ = Gᵀ τ_full`
 //! (see `model::coupling`); their entries are per joint of the full tree.
 //!
+//! On a model with joints of several degrees of freedom (a free-flyer base, spherical or planar
+//! joints) the springs act on its one-axis joints, each at its own `q[idx_q]` into `τ[idx_v]`; a
+//! multi-dof joint's spring must have zero stiffness (MuJoCo's stiffness on a ball or free joint
+//! pulls the quaternion towards `qpos_spring`, which armdyn does not model), and
+//! [`Model::with_springs`] refuses a non-zero one naming the joint. The gravity compensation
+//! acts on every body, a multi-dof joint's included: its force at the body's centre through the
+//! joint's motion subspace (for a free-flyer base the wrench that holds the body's weight), as
+//! MuJoCo's `qfrc_gravcomp` does.
+//!
 //! For the gravity compensation only the products γ_b m_b and γ_b m_b c_b of the bodies a joint
 //! carries matter (the force is a pure force along g), so each moving joint keeps one point mass:
 //! [`GravityCompensation`].
@@ -45,7 +54,10 @@ pub struct GravityCompensation {
 pub(crate) struct Passive {
     pub springs: Vec<JointSpring>,
     pub gravcomp: Vec<GravityCompensation>,
-    /// Each joint's compensation point in its internal frame.
+    /// Per dof of the full tree (empty: none), the compensated mass Σ γ m: each joint's on the
+    /// dof that carries its body, zero on a multi-dof joint's other dofs.
+    pub gravcomp_mass: Vec<f64>,
+    /// Per dof of the full tree, the compensation point in the dof's internal frame.
     pub gravcomp_internal: Vec<Vec3>,
 }
 
@@ -66,12 +78,15 @@ impl Model {
     ///
     /// # Errors
     /// A slice of the wrong length, or a negative or non-finite stiffness or rest position; a
-    /// model with a joint of several degrees of freedom ([`crate::AlgorithmError::Unsupported`]).
+    /// non-zero stiffness on a joint of several degrees of freedom
+    /// ([`crate::AlgorithmError::Unsupported`] naming it).
     pub fn with_springs(mut self, springs: &[JointSpring]) -> Result<Self> {
-        self.require_one_axis("joint springs")?;
         self.check_full_len("springs", springs.len())?;
-        for (j, s) in self.joints.iter().zip(springs) {
+        for (k, (j, s)) in self.joints.iter().zip(springs).enumerate() {
             super::check_coefficient(&j.name, "stiffness", s.stiffness)?;
+            if s.stiffness != 0.0 {
+                self.require_one_axis_joint(k, "a joint spring (a non-zero stiffness)")?;
+            }
             if !s.reference.is_finite() {
                 let e = ModelError::Coefficient {
                     joint: j.name.clone(),
@@ -90,10 +105,8 @@ impl Model {
     /// masses zero removes it).
     ///
     /// # Errors
-    /// A slice of the wrong length, or a negative or non-finite mass or centre; a model with a
-    /// joint of several degrees of freedom ([`crate::AlgorithmError::Unsupported`]).
+    /// A slice of the wrong length, or a negative or non-finite mass or centre.
     pub fn with_gravity_compensation(mut self, gravcomp: &[GravityCompensation]) -> Result<Self> {
-        self.require_one_axis("gravity compensation")?;
         self.check_full_len("gravity compensation", gravcomp.len())?;
         for (j, g) in self.joints.iter().zip(gravcomp) {
             super::check_coefficient(&j.name, "gravity compensation mass", g.mass)?;
@@ -106,28 +119,36 @@ impl Model {
                 return Err(e.into());
             }
         }
+        self.passive.gravcomp_mass = Vec::new();
+        self.passive.gravcomp_internal = Vec::new();
         if gravcomp.iter().all(|g| g.mass == 0.0) {
             self.passive.gravcomp = Vec::new();
-            self.passive.gravcomp_internal = Vec::new();
         } else {
             self.passive.gravcomp = gravcomp.to_vec();
-            self.passive.gravcomp_internal = gravcomp
-                .iter()
-                .enumerate()
-                .map(|(i, g)| self.internal[i].inverse().act_point(&g.com))
-                .collect();
+            let n = self.nv_full();
+            let (mut mass, mut point) = (vec![0.0; n], vec![Vec3::zeros(); n]);
+            for (j, g) in gravcomp.iter().enumerate() {
+                let i = self.body_dof(j);
+                mass[i] = g.mass;
+                point[i] = self.internal[i].inverse().act_point(&g.com);
+            }
+            (self.passive.gravcomp_mass, self.passive.gravcomp_internal) = (mass, point);
         }
         Ok(self)
     }
 
     /// Writes the spring torque `τ_s,i = −k_i (q_i − q_ref,i)` into `tau` (zeros without springs);
     /// with coupled joints `τ_s = Gᵀ τ_s,full`, each coupled joint's spring at its own
-    /// `q_j = k q_i + c`. Allocates nothing; `q` and `tau` have nv entries (unchecked).
+    /// `q_j = k q_i + c`; beside multi-dof joints each one-axis joint's at `q[idx_q]` into
+    /// `τ[idx_v]`. Allocates nothing; `q` has nq entries, `tau` nv (unchecked).
     pub fn spring_torque(&self, q: &[f64], tau: &mut [f64]) {
         tau.fill(0.0);
         for (j, s) in self.passive.springs.iter().enumerate() {
-            let (r, k, c) = self.one_axis_map(j);
-            tau[r] += -s.stiffness * (k * q[r] + c - s.reference) * k;
+            if s.stiffness == 0.0 {
+                continue; // (every multi-dof joint's)
+            }
+            let (iq, iv, k, c) = self.one_axis_dof(j);
+            tau[iv] += -s.stiffness * (k * q[iq] + c - s.reference) * k;
         }
     }
 
@@ -135,13 +156,14 @@ impl Model {
     /// their own q) (J; 0 without springs).
     pub fn spring_energy(&self, q: &[f64]) -> f64 {
         let at = |j: usize| {
-            let (r, k, c) = self.one_axis_map(j);
-            k * q[r] + c
+            let (iq, _, k, c) = self.one_axis_dof(j);
+            k * q[iq] + c
         };
         self.passive
             .springs
             .iter()
             .enumerate()
+            .filter(|(_, s)| s.stiffness != 0.0)
             .map(|(j, s)| 0.5 * s.stiffness * (at(j) - s.reference).powi(2))
             .sum()
     }

@@ -85,9 +85,9 @@ pub(super) fn actuator_jacobian(
     dqd.fill(0.0);
     for (a, &c) in model.actuators().iter().zip(ctrl) {
         // its joint at q_j = k q_r + c (k = 1 unless coupled): τ_r += k τ_j, so k² on the diagonal
-        let (r, k, offset) = model.one_axis_map(a.joint);
+        let (iq, r, k, offset) = model.one_axis_dof(a.joint);
         let u = a.ctrl_range.map_or(c, |[lo, hi]| c.clamp(lo, hi));
-        let f = a.force(c, k * q[r] + offset, k * qd[r]);
+        let f = a.force(c, k * q[iq] + offset, k * qd[r]);
         let clamped = a.force_range.is_some_and(|[lo, hi]| f <= lo || f >= hi);
         if !clamped {
             let g2 = k * k * a.gear * a.gear;

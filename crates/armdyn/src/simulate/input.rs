@@ -1,4 +1,28 @@
 //! What drives the arm: open-loop torques and feedback controllers.
+//!
+//! ## On a model with multi-dof joints (nq ≠ nv)
+//!
+//! A floating base or a spherical joint has no position "q* − q": the position error is the
+//! tangent vector `e = q* ⊖ q` ([`Model::difference`], Pinocchio's `difference`: the logarithm of
+//! each joint's relative motion, nv entries; `q* − q` on the one-axis joints), and a setpoint is
+//! a configuration (nq entries, unit quaternions):
+//!
+//! ```text
+//! PD:                τ = K_p (q* ⊖ q) − K_d q̇                          (gains nv)
+//! PD + gravity:      τ = K_p (q* ⊖ q) − K_d q̇ + g(q)
+//! computed torque:   τ = M (K_p (q* ⊖ q) − K_d q̇) + C q̇ + g + τ_friction   (a setpoint)
+//! actuators:         each actuator on its one-axis joint (see [`crate::model::Actuator`])
+//! ```
+//!
+//! Every entry of τ is applied, a free-flyer's six too: there they are a wrench on the base from
+//! the world (a fully actuated base, as Pinocchio's joint-space controllers would command it).
+//! For the floating base of a legged robot or a free-flying arm, zero gains on the base's dofs
+//! leave it unactuated under PD; PD + gravity and computed torque also hold the base against
+//! gravity and the legs' reactions (g's and RNEA's base entries), so they are the fixed-base
+//! idealisation, not a realisable law. The model's actuators act on one-axis joints only, so
+//! [`Input::Actuators`] is the underactuated robot itself. Computed torque takes a setpoint only
+//! (its sinusoid, spline and Fourier references are per-joint curves of nq = nv numbers), and
+//! the task-space controller takes one-axis models only: both refuse such a model by name.
 
 use super::actuation::Controls;
 use super::series::{SplineReference, TorqueSeries};
@@ -136,7 +160,10 @@ pub enum Input {
 /// Scratch buffers of the controllers, allocated once.
 #[derive(Clone, Debug)]
 pub(crate) struct InputWork {
+    /// The reference position (nq: a configuration).
     q_ref: DVector<f64>,
+    /// On a model with multi-dof joints: the position error `q_ref ⊖ q` (nv).
+    error: DVector<f64>,
     qd_ref: DVector<f64>,
     qdd_cmd: DVector<f64>,
     /// The actuators' controls (one per actuator).
@@ -151,8 +178,10 @@ impl InputWork {
         let task = matches!(input, Input::Controller(Controller::TaskSpace(_)))
             .then(|| Box::new(TaskSpaceWork::new(model)));
         let ctrl = DVector::zeros(model.actuators().len());
+        let error = DVector::zeros(if model.is_one_axis() { 0 } else { nv });
         Self {
-            q_ref: DVector::zeros(nv),
+            q_ref: DVector::zeros(model.nq()),
+            error,
             qd_ref: DVector::zeros(nv),
             qdd_cmd: DVector::zeros(nv),
             ctrl,
@@ -195,6 +224,9 @@ impl Input {
     /// [`Error::Simulation`](crate::Error::Simulation) naming the vector.
     pub fn check(&self, model: &Model) -> Result<()> {
         let nv = model.nv();
+        if !model.is_one_axis() {
+            return self.check_multi_dof(model);
+        }
         match self {
             Input::Zero => Ok(()),
             Input::Constant(tau) => check_len("tau", tau, nv),
@@ -224,6 +256,35 @@ impl Input {
         }
     }
 
+    /// [`Input::check`] on a model with multi-dof joints: setpoints are configurations (nq,
+    /// unit quaternions); computed torque's other references and the task-space controller are
+    /// refused naming the first multi-dof joint (see the module docs).
+    fn check_multi_dof(&self, model: &Model) -> Result<()> {
+        let nv = model.nv();
+        let unsupported = |module: &'static str| -> Result<()> {
+            let j = model.first_multi_dof_joint().expect("a multi-dof model");
+            Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
+                .into())
+        };
+        match self {
+            Input::Zero => Ok(()),
+            Input::Constant(tau) => check_len("tau", tau, nv),
+            Input::Series(s) => check_nv("the torque series", s.nv(), nv),
+            Input::Actuators(c) => c.check(model),
+            Input::Controller(
+                Controller::Pd { gains, setpoint: s } | Controller::PdGravity { gains, setpoint: s },
+            )
+            | Input::Controller(Controller::ComputedTorque { gains, reference: Reference::Setpoint(s) }) => {
+                check_gains(gains, nv)?;
+                Ok(model.check_configuration("setpoint", s)?)
+            }
+            Input::Controller(Controller::ComputedTorque { .. }) => unsupported(
+                "computed torque's time-varying references (sinusoid, spline, Fourier; use a setpoint)",
+            ),
+            Input::Controller(Controller::TaskSpace(_)) => unsupported("the task-space controller"),
+        }
+    }
+
     /// Writes the torque `τ(t, q, q̇)` into `tau`. Uses `data` for g(q) and RNEA; allocates
     /// nothing. Lengths are checked by [`Input::check`] at setup.
     ///
@@ -249,9 +310,11 @@ impl Input {
                 c.eval(t, work.ctrl.as_mut_slice());
                 model.actuator_torque(work.ctrl.as_slice(), q, qd, tau);
             }
-            Input::Controller(Controller::Pd { gains, setpoint }) => pd(gains, setpoint, q, qd, tau),
+            Input::Controller(Controller::Pd { gains, setpoint }) => {
+                pd(model, &mut work.error, gains, setpoint, q, qd, tau)
+            }
             Input::Controller(Controller::PdGravity { gains, setpoint }) => {
-                pd(gains, setpoint, q, qd, tau);
+                pd(model, &mut work.error, gains, setpoint, q, qd, tau);
                 if model.is_coupled() {
                     crate::gravity(model, data, q)?; // (the full-tree route)
                 } else {
@@ -262,11 +325,18 @@ impl Input {
                 }
             }
             Input::Controller(Controller::ComputedTorque { gains, reference }) => {
-                let InputWork { q_ref, qd_ref, qdd_cmd, .. } = work;
+                let InputWork { q_ref, error, qd_ref, qdd_cmd, .. } = work;
                 reference.eval(t, q_ref.as_mut_slice(), qd_ref.as_mut_slice(), qdd_cmd.as_mut_slice());
-                // q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q)
-                for j in 0..q.len() {
-                    qdd_cmd[j] += gains.kd[j] * (qd_ref[j] - qd[j]) + gains.kp[j] * (q_ref[j] - q[j]);
+                // q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q)   (q_ref ⊖ q on the manifold)
+                if model.is_one_axis() {
+                    for j in 0..q.len() {
+                        qdd_cmd[j] += gains.kd[j] * (qd_ref[j] - qd[j]) + gains.kp[j] * (q_ref[j] - q[j]);
+                    }
+                } else {
+                    model.difference_unchecked(q, q_ref.as_slice(), error.as_mut_slice());
+                    for j in 0..qd.len() {
+                        qdd_cmd[j] += gains.kd[j] * (qd_ref[j] - qd[j]) + gains.kp[j] * error[j];
+                    }
                 }
                 // τ = RNEA(q, q̇, q̈_cmd) + τ_friction(q̇)
                 if model.is_coupled() {
@@ -276,7 +346,7 @@ impl Input {
                     rnea_unchecked(model, data, q, qd, qdd_cmd.as_slice());
                     friction_unchecked(model, data, qd, friction);
                 }
-                for j in 0..q.len() {
+                for j in 0..qd.len() {
                     tau[j] = data.tau[j] + data.friction_torque[j];
                 }
             }
@@ -289,10 +359,26 @@ impl Input {
     }
 }
 
-/// `τ = K_p (q* − q) − K_d q̇`.
+/// `τ = K_p (q* − q) − K_d q̇` (`K_p (q* ⊖ q) − K_d q̇` on a model with multi-dof joints, the
+/// error in `error`).
 #[inline]
-fn pd(gains: &Gains, setpoint: &[f64], q: &[f64], qd: &[f64], tau: &mut [f64]) {
-    for j in 0..q.len() {
-        tau[j] = gains.kp[j] * (setpoint[j] - q[j]) - gains.kd[j] * qd[j];
+fn pd(
+    model: &Model,
+    error: &mut DVector<f64>,
+    gains: &Gains,
+    setpoint: &[f64],
+    q: &[f64],
+    qd: &[f64],
+    tau: &mut [f64],
+) {
+    if model.is_one_axis() {
+        for j in 0..q.len() {
+            tau[j] = gains.kp[j] * (setpoint[j] - q[j]) - gains.kd[j] * qd[j];
+        }
+        return;
+    }
+    model.difference_unchecked(q, setpoint, error.as_mut_slice());
+    for j in 0..qd.len() {
+        tau[j] = gains.kp[j] * error[j] - gains.kd[j] * qd[j];
     }
 }

@@ -96,7 +96,7 @@ fn se2(a: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
 }
 
 /// What the simulator offers on a model with multi-dof joints (nq ≠ nv): the explicit
-/// integrators and inputs that depend on time only (zero, constant, a torque series); the
+/// integrators, every input but those [`Input::check`] refuses (see `input`'s module docs); the
 /// joint-limit stops act on its one-axis joints.
 ///
 /// # Errors
@@ -111,9 +111,7 @@ pub(super) fn support(model: &Model, settings: &Settings, input: &Input) -> Resu
     if settings.integrator == Integrator::ImplicitEuler {
         return unsupported("implicit Euler (its analytical derivatives)");
     }
-    if !matches!(input, Input::Zero | Input::Constant(_) | Input::Series(_)) {
-        return unsupported("the simulator's controllers and actuators (use a torque input)");
-    }
+    let _ = input; // (`Input::check` refuses the inputs such a model cannot take)
     Ok(())
 }
 

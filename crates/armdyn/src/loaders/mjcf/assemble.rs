@@ -7,7 +7,7 @@ use super::compiler::{Attrs, Compiler, Files};
 use super::defaults::{Defaults, MAIN};
 use super::equality;
 use super::inertia::{bound, from_geoms, MassIr};
-use super::multi_dof::{check_multi_dof, not_applied};
+use super::multi_dof::{check_multi_dof, keyframes_multi_dof, keys_not_applied};
 use super::xml::{El, Tree};
 use crate::error::{Error, MjcfProblem, Result};
 use crate::model::{
@@ -63,19 +63,18 @@ pub(super) fn model(tree: &Tree, source: &str, couple: bool) -> Result<Model> {
     };
     let springs: Vec<JointSpring> =
         joints.iter().map(|j| JointSpring { stiffness: j.stiffness, reference: j.springref }).collect();
+    // (check_multi_dof refused a spring on a ball or free joint)
+    let model = model.with_springs(&springs)?;
+    let compensation = gravcomp(&model, &bodies, &masses, &moving);
+    let model = model.with_gravity_compensation(&compensation)?;
+    let model = actuators(root, &files, &defaults, &compiler, model, full.as_ref(), &joints)?;
     let model = match multi {
-        // (check_multi_dof refused every spring and gravity compensation)
-        Some(m) => {
-            not_applied(root, m, &mut warnings);
+        Some(m) if model.is_coupled() => {
+            keys_not_applied(root, m, &mut warnings);
             model
         }
-        None => {
-            let model = model.with_springs(&springs)?;
-            let compensation = gravcomp(&model, &bodies, &masses, &moving);
-            let model = model.with_gravity_compensation(&compensation)?;
-            let model = actuators(root, &files, &defaults, &compiler, model, full.as_ref(), &joints)?;
-            keyframes(root, &files, model, &joints, &mut warnings)?
-        }
+        Some(_) => keyframes_multi_dof(root, &files, model, &bodies, &joints)?,
+        None => keyframes(root, &files, model, &joints, &mut warnings)?,
     };
     notes(root, &joints, &mut warnings)?;
     warnings.sort_by_key(|w| (w.0, w.1));
@@ -316,7 +315,7 @@ fn gravcomp(
     masses: &[Option<MassIr>],
     moving: &[bool],
 ) -> Vec<GravityCompensation> {
-    let mut sums = vec![(0.0, Vec3::zeros()); model.nv_full()];
+    let mut sums = vec![(0.0, Vec3::zeros()); model.joints().len()];
     for (k, b) in bodies.iter().enumerate().skip(1) {
         let Some(m) = masses[k].filter(|_| moving[k] && b.gravcomp != 0.0) else { continue };
         let Some(frame) = model.frame_index(&b.name).map(|f| &model.frames()[f]) else { continue };
@@ -372,6 +371,13 @@ fn actuators(
                     what: "joint",
                 }));
             };
+            if matches!(joints[j].kind, JointType::Ball | JointType::Free) {
+                return Err(fail(MjcfProblem::Unsupported {
+                    what: format!("an actuator on the {} joint '{joint_name}'", joints[j].kind.as_str()),
+                    why: "armdyn's actuators drive hinge and slide joints (use a torque input for a ball or \
+                          free joint)",
+                }));
+            }
             let name = el.attr("name").map_or_else(|| format!("actuator{k}"), String::from);
             if list.iter().any(|a| a.name == name) {
                 return Err(fail(MjcfProblem::DuplicateName { what: "actuator", name }));
@@ -429,15 +435,30 @@ fn actuators(
     model.with_actuators(list, ranges)
 }
 
-/// `1 / (M⁻¹)_jj` per joint (armature included) at MuJoCo's qpos0 (every joint at its `ref`).
+/// `1 / (M⁻¹)_jj` per one-axis joint (armature included; 0 for a multi-dof joint) at MuJoCo's
+/// qpos0 (every one-axis joint at its `ref`; a ball or free joint's pose does not change the
+/// one-axis joints' entries of M⁻¹: armdyn's velocities of the bodies are in their own frames,
+/// and MuJoCo's differ from them by a rotation of the free joint's linear part only).
 fn reflected_inertia(model: &Model, joints: &[&body::JointIr]) -> Vec<f64> {
-    let q0: Vec<f64> = joints.iter().map(|j| j.reference).collect();
+    let mut q0 = model.neutral();
+    for (mj, j) in joints.iter().zip(model.joints()) {
+        if j.kind.is_one_axis() {
+            q0[j.idx_q] = mj.reference;
+        }
+    }
     let mut data = crate::data::Data::new(model);
     let inverse =
         crate::algorithms::crba::crba(model, &mut data, &q0).ok().and_then(|m| m.clone().cholesky());
+    let diagonal = |m_inv: &nalgebra::DMatrix<f64>, j: &crate::model::Joint| {
+        if j.kind.is_one_axis() {
+            1.0 / m_inv[(j.idx_v, j.idx_v)]
+        } else {
+            0.0
+        }
+    };
     match inverse.map(|c| c.inverse()) {
-        Some(m_inv) => (0..model.nv()).map(|i| 1.0 / m_inv[(i, i)]).collect(),
-        None => vec![0.0; model.nv()],
+        Some(m_inv) => model.joints().iter().map(|j| diagonal(&m_inv, j)).collect(),
+        None => vec![0.0; model.joints().len()],
     }
 }
 

@@ -1,15 +1,18 @@
-//! What a model with a ball or free joint may not carry: the one-axis features armdyn's modules
-//! refuse (springs, gravity compensation) and MuJoCo's own refusals, checked before assembly;
-//! the elements listed as warnings, not applied (actuators, keyframes).
+//! What a model with a ball or free joint may not carry: what armdyn's modules refuse on such a
+//! joint (a spring, frictionloss, a free joint's armature) and MuJoCo's own refusals, checked
+//! before assembly; its keyframes, whose `qpos` and `qvel` are in MuJoCo's coordinates.
 
 use super::body::{self, BodyIr, JointType};
-use super::compiler::Files;
+use super::compiler::{Attrs, Files};
 use super::xml::El;
+use super::MujocoCoordinates;
 use crate::error::{Error, MjcfProblem, Result};
+use crate::model::{Keyframe, Model};
 
 /// What a model with ball or free joints (`multi`, the first) cannot carry: a free joint off
-/// the world or beside other joints (MuJoCo refuses both too), springs, frictionloss and gravity
-/// compensation (armdyn's act on one-axis models only); a ball joint's cone limit is noted.
+/// the world or beside other joints (MuJoCo refuses both too), a spring, frictionloss or
+/// `actuatorgravcomp` on a ball or free joint, gravity compensation on any body; a ball joint's
+/// cone limit is noted.
 pub(super) fn check_multi_dof(
     bodies: &[BodyIr],
     multi: &body::JointIr,
@@ -44,9 +47,10 @@ pub(super) fn check_multi_dof(
                 let why = "MuJoCo refuses it too (\"ball followed by rotation\")";
                 return Err(fail(j, &b.name, "a rotation after a ball joint in one body".into(), why));
             }
-            if j.stiffness != 0.0 {
-                let why = "armdyn's joint springs take models of hinge and slide joints only";
-                return Err(fail(j, &b.name, format!("stiffness ({of})"), why));
+            if multi_dof && j.stiffness != 0.0 {
+                let why = "armdyn's joint springs act on hinge and slide joints (MuJoCo's on a ball or free \
+                           joint pulls its quaternion towards qpos_spring)";
+                return Err(fail(j, &b.name, format!("stiffness on the {} joint", j.kind.as_str()), why));
             }
             if multi_dof && j.frictionloss != 0.0 {
                 let why =
@@ -86,20 +90,87 @@ pub(super) fn check_multi_dof(
     Ok(())
 }
 
-/// `<actuator>` and `<keyframe>` of a model with ball or free joints: listed in the warnings,
-/// not applied (armdyn's actuators and keyframes take one-axis models only).
-pub(super) fn not_applied(root: &El, multi: &body::JointIr, warnings: &mut Vec<(usize, usize, String)>) {
-    let of = format!("the model has the {} joint '{}'", multi.kind.as_str(), multi.name);
-    for (tag, what) in [("actuator", "actuators"), ("keyframe", "keyframes")] {
-        for section in root.each(tag) {
-            let n = section.children.len();
-            if n > 0 {
-                let text = format!(
-                    "<{tag}>: {n} {what} not applied (armdyn's {what} take models of hinge and slide joints \
-                     only; {of})"
-                );
-                warnings.push((section.file, section.line, text));
+/// `<keyframe>` of a model with ball or free joints and coupled joints: listed in the warnings,
+/// not applied (MuJoCo's qpos has every joint's coordinates, the model's q the independent ones').
+pub(super) fn keys_not_applied(root: &El, multi: &body::JointIr, warnings: &mut Vec<(usize, usize, String)>) {
+    let of = format!("the {} joint '{}'", multi.kind.as_str(), multi.name);
+    for section in root.each("keyframe") {
+        let n = section.children.len();
+        if n > 0 {
+            let text = format!(
+                "<keyframe>: {n} keyframes not applied (armdyn's keyframes do not take a model with both coupled \
+                 joints and {of})"
+            );
+            warnings.push((section.file, section.line, text));
+        }
+    }
+}
+
+/// `<keyframe><key>` of a model with ball or free joints (and no coupled ones): `qpos` (default
+/// MuJoCo's qpos0: each hinge and slide at its `ref`, a ball joint at the identity, a free joint
+/// at its body's pose) and `qvel` (default zeros) in MuJoCo's coordinates, converted
+/// ([`super::coordinates_from_mujoco`]: quaternions reordered, a free joint's linear velocity
+/// into its body frame); `ctrl` (default zeros).
+pub(super) fn keyframes_multi_dof(
+    root: &El,
+    files: &Files,
+    model: Model,
+    bodies: &[BodyIr],
+    joints: &[&body::JointIr],
+) -> Result<Model> {
+    let (nq, nv, nu) = (model.nq(), model.nv(), model.actuators().len());
+    let mut qpos0 = Vec::with_capacity(nq);
+    for b in bodies {
+        for j in &b.joints {
+            match j.kind {
+                JointType::Hinge | JointType::Slide => qpos0.push(j.reference),
+                JointType::Ball => qpos0.extend([1.0, 0.0, 0.0, 0.0]),
+                JointType::Free => {
+                    let [x, y, z, w] = crate::joint::kind::quaternion_of(&b.pose.rot);
+                    qpos0.extend(b.pose.trans.iter().copied().chain([w, x, y, z]));
+                }
             }
         }
     }
+    debug_assert_eq!(qpos0.len(), nq, "{} joints", joints.len());
+    let mut keys: Vec<Keyframe> = Vec::new();
+    for section in root.each("keyframe") {
+        for el in section.each("key") {
+            let a = Attrs { el, class: &[], body: None, files };
+            let read = |attr: &'static str, n: usize, default: &[f64]| -> Result<Vec<f64>> {
+                match a.list(attr)? {
+                    None => Ok(default.to_vec()),
+                    Some(v) if v.len() == n => Ok(v),
+                    Some(v) => Err(a.fail(MjcfProblem::KeyframeLength { attr, found: v.len(), expected: n })),
+                }
+            };
+            let mut qpos = read("qpos", nq, &qpos0)?;
+            // each quaternion divided by its norm, as MuJoCo's kinematics takes it
+            for j in model.joints() {
+                let at = match j.kind {
+                    crate::model::JointKind::Spherical => j.idx_q,
+                    crate::model::JointKind::FreeFlyer => j.idx_q + 3,
+                    _ => continue,
+                };
+                let quat = &mut qpos[at..at + 4];
+                let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if norm == 0.0 {
+                    let text = el.attr("qpos").unwrap_or_default().into();
+                    let why = "a zero quaternion";
+                    return Err(a.fail(MjcfProblem::BadOrientation { attr: "qpos", text, why }));
+                }
+                quat.iter_mut().for_each(|x| *x /= norm);
+            }
+            let qvel = read("qvel", nv, &vec![0.0; nv])?;
+            let ctrl = read("ctrl", nu, &vec![0.0; nu])?;
+            let name = el.attr("name").map_or_else(|| format!("key{}", keys.len()), String::from);
+            if keys.iter().any(|k| k.name == name) {
+                return Err(a.fail(MjcfProblem::DuplicateName { what: "key", name }));
+            }
+            let mj = MujocoCoordinates { qpos, qvel, qacc: vec![0.0; nv], qfrc: vec![0.0; nv] };
+            let ad = super::coordinates_from_mujoco(&model, &mj)?;
+            keys.push(Keyframe { name, q: ad.q, qd: ad.qd, ctrl });
+        }
+    }
+    model.with_keyframes(keys)
 }

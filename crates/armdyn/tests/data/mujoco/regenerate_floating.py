@@ -13,7 +13,13 @@ For each model below (a MuJoCo Menagerie quadruped on a free joint, vendored ver
      records in MuJoCo's coordinates M (``mj_fullM``, armature included), ``qfrc_bias``
      (C qvel + g, from ``mj_forward``), ``qfrc_inverse`` (``mj_inverse`` at qacc: M qacc + bias)
      and ``qacc_forward``, the ``qacc`` of ``mj_forward`` with ``qfrc_applied``
-     (M⁻¹ (qfrc_applied − bias)).
+     (M⁻¹ (qfrc_applied − bias));
+  4. for a model with actuators, at the same states with random controls ``ctrl`` (drawn from a
+     second generator, so the states above do not change), compiled again with actuation and
+     springs on (everything else still off): ``actuator_force`` (per actuator, clamped),
+     ``qfrc_actuator`` (per dof, after ``actuatorfrcrange``) and ``qfrc_spring``; and per
+     ``<key>`` its ``qpos``, ``qvel``, ``ctrl`` (MuJoCo's ``key_*``) with ``qfrc_actuator``,
+     ``qfrc_spring`` and ``qfrc_bias`` there (``mj_resetDataKeyframe``, ``mj_forward``).
 
 Output: ``floating/<model>.json`` and ``floating/index.json``.
 
@@ -45,6 +51,7 @@ MODELS = {
     "go2": "menagerie/unitree_go2/go2.xml",
     "ball_arm": "synthetic/ball_arm.xml",
     "free_bodies": "synthetic/free_bodies.xml",
+    "floating_actuated": "synthetic/floating_actuated.xml",
 }
 
 DISABLED = ("CONTACT", "CONSTRAINT", "ACTUATION", "SPRING", "DAMPER", "FRICTIONLOSS", "LIMIT", "EQUALITY")
@@ -67,15 +74,66 @@ CONVENTIONS = {
               "2^2)",
 }
 
+ACTUATED_CONVENTIONS = {
+    "actuated": "compiled again with only mjDSBL_ACTUATION and mjDSBL_SPRING dropped from the flags above",
+    "ctrl": "numpy.random.default_rng((SEED_BASE + 1 + crc32(name)) mod 2^32), per state: each actuator's control "
+            "uniform over 1.2 times its ctrlrange (centred) when limited, else N(0, 1)",
+    "actuator_force": "actuator_force after mj_forward at (qpos, qvel, ctrl): per actuator, after ctrlrange and "
+                      "forcerange",
+    "actuator": "qfrc_actuator after mj_forward (per dof, MuJoCo's coordinates; after actuatorfrcrange)",
+    "spring": "qfrc_spring after mj_forward",
+    "keys": "per <key>: key_qpos, key_qvel, key_ctrl; actuator, spring and bias (qfrc_bias) after "
+            "mj_resetDataKeyframe and mj_forward",
+}
 
-def compile_model(path):
+
+def compile_model(path, enabled=()):
     spec = mujoco.MjSpec.from_file(path)
     removed = strip(spec)
     m = spec.compile()
     for f in DISABLED:
-        m.opt.disableflags |= getattr(mujoco.mjtDisableBit, "mjDSBL_" + f)
+        if f not in enabled:
+            m.opt.disableflags |= getattr(mujoco.mjtDisableBit, "mjDSBL_" + f)
     m.body_gravcomp[:] = 0
     return m, removed
+
+
+def controls(m, name):
+    rng = np.random.default_rng((SEED_BASE + 1 + zlib.crc32(name.encode())) % 2**32)
+    out = []
+    for _ in range(N_STATES):
+        u = np.zeros(m.nu)
+        for a in range(m.nu):
+            if m.actuator_ctrllimited[a]:
+                lo, hi = m.actuator_ctrlrange[a]
+                mid, half = (lo + hi) / 2, 1.2 * (hi - lo) / 2
+                u[a] = rng.uniform(mid - half, mid + half)
+            else:
+                u[a] = rng.standard_normal()
+        out.append(u)
+    return out
+
+
+def actuated(path, m_off, name, records):
+    """Adds ctrl, actuator_force, actuator and spring to each state's record; returns the keys."""
+    m, _ = compile_model(path, enabled=("ACTUATION", "SPRING"))
+    d = mujoco.MjData(m)
+    for rec, u in zip(records, controls(m, name)):
+        d.qpos[:], d.qvel[:], d.ctrl[:] = rec["qpos"], rec["qvel"], u
+        mujoco.mj_forward(m, d)
+        rec["ctrl"] = u.tolist()
+        rec["actuator_force"] = d.actuator_force.tolist()
+        rec["actuator"] = d.qfrc_actuator.tolist()
+        rec["spring"] = d.qfrc_spring.tolist()
+    keys = []
+    for k in range(m.nkey):
+        mujoco.mj_resetDataKeyframe(m, d, k)
+        mujoco.mj_forward(m, d)
+        keys.append({"name": mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_KEY, k), "qpos": m.key_qpos[k].tolist(),
+                     "qvel": m.key_qvel[k].tolist(), "ctrl": m.key_ctrl[k].tolist(),
+                     "actuator": d.qfrc_actuator.tolist(), "spring": d.qfrc_spring.tolist(),
+                     "bias": d.qfrc_bias.tolist()})
+    return keys
 
 
 def unit_quaternion(rng):
@@ -135,13 +193,22 @@ def build():
     for name, rel in MODELS.items():
         m, removed = compile_model(os.path.join(HERE, rel))
         joints = [[mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j), kinds[int(m.jnt_type[j])]] for j in range(m.njnt)]
+        records = evaluate(m, name)
+        conventions = dict(CONVENTIONS)
+        extra = {}
+        if m.nu > 0:
+            conventions.update(ACTUATED_CONVENTIONS)
+            extra["actuators"] = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, a) for a in range(m.nu)]
+            extra["keys"] = actuated(os.path.join(HERE, rel), m, name, records)
         data = {
             "generator": "regenerate_floating.py", "mujoco": mujoco.__version__, "file": rel,
-            "stripped": removed, "conventions": CONVENTIONS, "joints": joints, "nq": int(m.nq), "nv": int(m.nv),
-            "gravity": m.opt.gravity.tolist(), "states": evaluate(m, name),
+            "stripped": removed, "conventions": conventions, "joints": joints, "nq": int(m.nq), "nv": int(m.nv),
+            "gravity": m.opt.gravity.tolist(), **extra, "states": records,
         }
         files[f"{name}.json"] = json.dumps(data, indent=1) + "\n"
         index["models"][name] = {"file": rel, "nq": int(m.nq), "nv": int(m.nv), "stripped": removed}
+        if m.nu > 0:
+            index["models"][name]["nu"] = int(m.nu)
     files["index.json"] = json.dumps(index, indent=1) + "\n"
     return files
 
