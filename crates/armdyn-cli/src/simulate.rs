@@ -142,13 +142,16 @@ pub struct Options {
     #[arg(long, value_enum)]
     pub controller: Option<ControllerArg>,
     /// Setpoint of pd / pd-gravity, and the reference (or the centre of the sinusoid) of
-    /// computed-torque (default: q0).
+    /// computed-torque (default: q0; on a floating base a configuration of nq values, as --q0).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub setpoint: Option<Vec<f64>>,
-    /// Position gains, one value or one per joint (default 100; computed-torque: 1/s²).
+    /// Position gains, one value or one per joint (default 100; computed-torque: 1/s²). On a
+    /// model with a free-flyer, spherical or planar joint, one value is the one-axis joints'
+    /// gain and those joints' stay 0 (unactuated); nv values set every velocity coordinate.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub kp: Option<Vec<f64>>,
-    /// Velocity gains, one value or one per joint (default 20; computed-torque: 1/s).
+    /// Velocity gains, one value or one per joint (default 20; computed-torque: 1/s); as --kp on
+    /// a model with multi-dof joints.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub kd: Option<Vec<f64>>,
     /// computed-torque: sinusoid amplitudes (rad or m) around the setpoint.
@@ -339,6 +342,19 @@ fn per_joint(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
     }
 }
 
+/// `--kp`/`--kd`: as [`per_joint`], except that on a model with multi-dof joints one value is
+/// every one-axis joint's and the multi-dof joints' velocity coordinates get 0 (their base or
+/// ball unactuated by the controller); nv values are taken as they are.
+fn gain_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+    let mut out = per_joint(what, v, model)?;
+    if v.len() == 1 && !model.is_one_axis() {
+        for j in model.joints().iter().filter(|j| !j.kind.is_one_axis()) {
+            out[j.idx_v..j.idx_v + j.kind.nv()].fill(0.0);
+        }
+    }
+    Ok(out)
+}
+
 /// A configuration `--q0`: one value per joint on a one-axis model, else one per coordinate (nq,
 /// named by `coordinate_names`; the simulator checks the quaternions).
 fn configuration_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
@@ -442,12 +458,12 @@ fn build_input(
         return Ok(Input::Zero);
     };
     let setpoint = match &args.setpoint {
-        Some(s) => joint_vector("setpoint", s, model)?,
+        Some(s) => configuration_vector("setpoint", s, model)?,
         None => q0.to_vec(),
     };
     let gains = Gains {
-        kp: per_joint("kp", args.kp.as_deref().unwrap_or(&[100.0]), model)?,
-        kd: per_joint("kd", args.kd.as_deref().unwrap_or(&[20.0]), model)?,
+        kp: gain_vector("kp", args.kp.as_deref().unwrap_or(&[100.0]), model)?,
+        kd: gain_vector("kd", args.kd.as_deref().unwrap_or(&[20.0]), model)?,
     };
     if kind != ControllerArg::ComputedTorque
         && (args.amplitude.is_some() || args.reference_file.is_some() || args.excitation.is_some())

@@ -157,22 +157,25 @@ fn two_free_bodies_with_a_ball_jointed_child_match_mujoco() {
     compare("free_bodies");
 }
 
-/// The actuators and springs of a model with a free (and a ball) joint against MuJoCo's at the
-/// same random states with random controls (`actuator_force` per actuator, `qfrc_actuator` and
-/// `qfrc_spring` per dof, the free joint's six entries zero), and its keyframes: the state each
+/// The actuators, springs and gravity compensation of a model with a free (and a ball) joint
+/// against MuJoCo's at the same random states with random controls (`actuator_force` per
+/// actuator, `qfrc_actuator`, `qfrc_spring` per dof, the free joint's six entries zero, and
+/// `qfrc_gravcomp`, whose free-joint entries hold the compensated weight), and its keyframes: the state each
 /// `<key>` gives (q̇ of the free joint turned into its body frame) has MuJoCo's `qfrc_actuator`,
 /// `qfrc_spring` and `qfrc_bias` there. Go2's 12 motors are listed in another order than its
 /// joints; `floating_actuated` has a position servo with dampratio (its kv from the inertia
 /// the hinge sees beside the free base) and gear, a velocity actuator with a forcerange, an
-/// affine one on a sprung hinge and a motor under a ball joint clamped by actuatorfrcrange.
-fn compare_actuation(name: &str) -> [(&'static str, f64); 4] {
+/// affine one on a sprung hinge, a motor under a ball joint clamped by actuatorfrcrange, and
+/// gravcomp on the free body, the ball-jointed one and a hinged one.
+fn compare_actuation(name: &str) -> [(&'static str, f64); 5] {
     let (model, reference) = load(name);
     let nv = model.nv();
     let names: Vec<&str> = model.actuators().iter().map(|a| a.name.as_str()).collect();
     let expected: Vec<&str> =
         reference["actuators"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
     assert_eq!(names, expected, "{name}: actuators");
-    let mut worst = [("actuator_force", 0.0), ("actuator", 0.0), ("spring", 0.0), ("key bias", 0.0)];
+    let mut worst =
+        [("actuator_force", 0.0), ("actuator", 0.0), ("spring", 0.0), ("key bias", 0.0), ("gravcomp", 0.0)];
     let mut check = |k: usize, what: &str, ours: &[f64], theirs: &[f64]| {
         common::assert_close_vec(
             &ours.to_vec().into(),
@@ -193,7 +196,7 @@ fn compare_actuation(name: &str) -> [(&'static str, f64); 4] {
             .unwrap()
             .qfrc
     };
-    let mut tau = vec![0.0; nv];
+    let (mut tau, mut data) = (vec![0.0; nv], Data::new(&model));
     for s in reference["states"].as_array().expect("states") {
         let ad = state(vector(&s["qpos"]), vector(&s["qvel"]));
         let ctrl = vector(&s["ctrl"]);
@@ -211,10 +214,13 @@ fn compare_actuation(name: &str) -> [(&'static str, f64); 4] {
         check(1, "qfrc_actuator", &force(&ad, &tau), &vector(&s["actuator"]));
         model.spring_torque(&ad.q, &mut tau);
         check(2, "qfrc_spring", &force(&ad, &tau), &vector(&s["spring"]));
+        let mut forces = vec![[0.0; 6]; model.nv_full()];
+        armdyn::algorithms::passive::gravity_compensation(&model, &mut data, &ad.q, &mut tau, &mut forces)
+            .unwrap();
+        check(4, "qfrc_gravcomp", &force(&ad, &tau), &vector(&s["gravcomp"]));
     }
     let keys = reference["keys"].as_array().expect("keys");
     assert_eq!(model.keyframes().len(), keys.len(), "{name}: keyframes");
-    let mut data = Data::new(&model);
     for key in keys {
         let key_name = key["name"].as_str().unwrap();
         let ours = model.keyframe(key_name).unwrap_or_else(|| panic!("{name}: key {key_name}"));

@@ -32,8 +32,8 @@ pub(super) fn model(tree: &Tree, source: &str, couple: bool) -> Result<Model> {
     // the first ball or free joint, which decides what a one-axis module refuses
     let multi =
         bodies.iter().flat_map(|b| &b.joints).find(|j| matches!(j.kind, JointType::Ball | JointType::Free));
-    if let Some(m) = multi {
-        check_multi_dof(&bodies, m, &files, &mut warnings)?;
+    if multi.is_some() {
+        check_multi_dof(&bodies, &files, &mut warnings)?;
     }
     let fallback = stem(source);
     let name = root.attr("model").filter(|n| !n.trim().is_empty()).unwrap_or(&fallback);

@@ -9,13 +9,12 @@ use super::MujocoCoordinates;
 use crate::error::{Error, MjcfProblem, Result};
 use crate::model::{Keyframe, Model};
 
-/// What a model with ball or free joints (`multi`, the first) cannot carry: a free joint off
+/// What a model with ball or free joints cannot carry: a free joint off
 /// the world or beside other joints (MuJoCo refuses both too), a spring, frictionloss or
-/// `actuatorgravcomp` on a ball or free joint, gravity compensation on any body; a ball joint's
-/// cone limit is noted.
+/// (`actuatorgravcomp` is refused on every model, with the actuators); a ball joint's cone limit
+/// is noted.
 pub(super) fn check_multi_dof(
     bodies: &[BodyIr],
-    multi: &body::JointIr,
     files: &Files,
     warnings: &mut Vec<(usize, usize, String)>,
 ) -> Result<()> {
@@ -29,7 +28,6 @@ pub(super) fn check_multi_dof(
             crate::error::ParseCause::Mjcf { element, problem: MjcfProblem::Unsupported { what, why } };
         Error::parse(&files.0[j.file], Some(j.line), cause)
     };
-    let of = format!("the model has the {} joint '{}'", multi.kind.as_str(), multi.name);
     for b in bodies {
         for j in &b.joints {
             let multi_dof = matches!(j.kind, JointType::Ball | JointType::Free);
@@ -73,18 +71,6 @@ pub(super) fn check_multi_dof(
                 );
                 warnings.push((j.file, j.line, text));
             }
-            if j.actuator_gravcomp {
-                let why = "armdyn's gravity compensation takes models of hinge and slide joints only";
-                return Err(fail(j, &b.name, format!("actuatorgravcomp ({of})"), why));
-            }
-        }
-        if b.gravcomp != 0.0 {
-            let element =
-                crate::error::MjcfElement { tag: "body".into(), name: Some(b.name.clone()), body: None };
-            let why = "armdyn's gravity compensation takes models of hinge and slide joints only";
-            let problem = MjcfProblem::Unsupported { what: format!("gravcomp ({of})"), why };
-            let cause = crate::error::ParseCause::Mjcf { element, problem };
-            return Err(Error::parse(&files.0[b.file], Some(b.line), cause));
         }
     }
     Ok(())

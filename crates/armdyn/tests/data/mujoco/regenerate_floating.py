@@ -16,8 +16,9 @@ For each model below (a MuJoCo Menagerie quadruped on a free joint, vendored ver
      (M⁻¹ (qfrc_applied − bias));
   4. for a model with actuators, at the same states with random controls ``ctrl`` (drawn from a
      second generator, so the states above do not change), compiled again with actuation and
-     springs on (everything else still off): ``actuator_force`` (per actuator, clamped),
-     ``qfrc_actuator`` (per dof, after ``actuatorfrcrange``) and ``qfrc_spring``; and per
+     springs on and the bodies' ``gravcomp`` kept (everything else still off): ``actuator_force``
+     (per actuator, clamped), ``qfrc_actuator`` (per dof, after ``actuatorfrcrange``),
+     ``qfrc_spring`` and ``qfrc_gravcomp``; and per
      ``<key>`` its ``qpos``, ``qvel``, ``ctrl`` (MuJoCo's ``key_*``) with ``qfrc_actuator``,
      ``qfrc_spring`` and ``qfrc_bias`` there (``mj_resetDataKeyframe``, ``mj_forward``).
 
@@ -75,13 +76,15 @@ CONVENTIONS = {
 }
 
 ACTUATED_CONVENTIONS = {
-    "actuated": "compiled again with only mjDSBL_ACTUATION and mjDSBL_SPRING dropped from the flags above",
+    "actuated": "compiled again with only mjDSBL_ACTUATION and mjDSBL_SPRING dropped from the flags above and "
+                "body_gravcomp kept",
     "ctrl": "numpy.random.default_rng((SEED_BASE + 1 + crc32(name)) mod 2^32), per state: each actuator's control "
             "uniform over 1.2 times its ctrlrange (centred) when limited, else N(0, 1)",
     "actuator_force": "actuator_force after mj_forward at (qpos, qvel, ctrl): per actuator, after ctrlrange and "
                       "forcerange",
     "actuator": "qfrc_actuator after mj_forward (per dof, MuJoCo's coordinates; after actuatorfrcrange)",
     "spring": "qfrc_spring after mj_forward",
+    "gravcomp": "qfrc_gravcomp after mj_forward (the bodies' gravcomp, not through actuators)",
     "keys": "per <key>: key_qpos, key_qvel, key_ctrl; actuator, spring and bias (qfrc_bias) after "
             "mj_resetDataKeyframe and mj_forward",
 }
@@ -94,7 +97,8 @@ def compile_model(path, enabled=()):
     for f in DISABLED:
         if f not in enabled:
             m.opt.disableflags |= getattr(mujoco.mjtDisableBit, "mjDSBL_" + f)
-    m.body_gravcomp[:] = 0
+    if "GRAVCOMP" not in enabled:
+        m.body_gravcomp[:] = 0
     return m, removed
 
 
@@ -116,7 +120,7 @@ def controls(m, name):
 
 def actuated(path, m_off, name, records):
     """Adds ctrl, actuator_force, actuator and spring to each state's record; returns the keys."""
-    m, _ = compile_model(path, enabled=("ACTUATION", "SPRING"))
+    m, _ = compile_model(path, enabled=("ACTUATION", "SPRING", "GRAVCOMP"))
     d = mujoco.MjData(m)
     for rec, u in zip(records, controls(m, name)):
         d.qpos[:], d.qvel[:], d.ctrl[:] = rec["qpos"], rec["qvel"], u
@@ -125,6 +129,7 @@ def actuated(path, m_off, name, records):
         rec["actuator_force"] = d.actuator_force.tolist()
         rec["actuator"] = d.qfrc_actuator.tolist()
         rec["spring"] = d.qfrc_spring.tolist()
+        rec["gravcomp"] = d.qfrc_gravcomp.tolist()
     keys = []
     for k in range(m.nkey):
         mujoco.mj_resetDataKeyframe(m, d, k)
