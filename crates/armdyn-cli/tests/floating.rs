@@ -138,3 +138,111 @@ fn every_model_subcommand_takes_root_and_the_refusing_ones_say_why() {
     let err = common::fails(&dir, &["info", "--model", "ur5", "--root", "ball"], 2);
     assert!(err.contains("free-flyer"), "{err}");
 }
+
+/// MuJoCo Menagerie's Go2 (a free joint and 12 motors): `info` lists its actuators and its
+/// `home` keyframe (q of nq entries, the quaternion x y z w); `simulate` from the key under PD
+/// with one `--kp` (the base unactuated) brings the legs to a setpoint configuration while the
+/// robot falls freely (no contacts): z(1 s) = z(0) − ½ g (1 s)² for the centre of mass; the
+/// motors with the key's controls run; a sinusoidal reference is refused naming the free joint.
+#[test]
+fn go2_from_mjcf_is_driven_by_its_actuators_and_held_by_pd() {
+    let dir = common::temp_dir("floating-go2");
+    let go2 =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../armdyn/tests/data/mujoco/menagerie/unitree_go2/go2.xml");
+    let info = common::info_json(&dir, go2);
+    assert_eq!(info["actuators"].as_array().unwrap().len(), 12, "{}", info["actuators"]);
+    assert_eq!(info["keyframes"][0]["name"], "home");
+    let key = vector(&info["keyframes"][0]["q"]);
+    assert_eq!(&key[..7], &[0.0, 0.0, 0.27, 0.0, 0.0, 0.0, 1.0]);
+    let warnings = info["warnings"].to_string();
+    assert!(!warnings.contains("not applied (armdyn's actuators"), "{warnings}");
+    let legs = [0.1, 0.6, -1.4];
+    let setpoint: Vec<String> = [0.0, 0.0, 0.27, 0.0, 0.0, 0.0, 1.0]
+        .into_iter()
+        .chain((0..12).map(|k| legs[k % 3]))
+        .map(|x| x.to_string())
+        .collect();
+    let setpoint = setpoint.join(",");
+    let args = [
+        "simulate",
+        "--model",
+        go2,
+        "--keyframe",
+        "home",
+        "--controller",
+        "pd",
+        "--setpoint",
+        &setpoint,
+        "--kp",
+        "60",
+        "--kd",
+        "3",
+        "--friction",
+        "none",
+        "--duration",
+        "1",
+        "--out",
+        "pd",
+    ];
+    let out = common::ok(&dir, &args);
+    assert!(out.contains("1000 steps"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("pd.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let column =
+        |name: &str| last[header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name}"))];
+    for (k, leg) in ["FL", "FR", "RL", "RR"].iter().enumerate() {
+        for (joint, target) in ["hip", "thigh", "calf"].iter().zip(legs) {
+            let q = column(&format!("q_{leg}_{joint}_joint"));
+            assert!((q - target).abs() < 1e-6, "{leg}_{joint} (leg {k}): {q}");
+        }
+    }
+    // the centre of mass falls freely (internal torques only): by the library, from the rows
+    let model = load_model(go2).unwrap();
+    let mut data = Data::new(&model);
+    let nq = model.nq();
+    let q_at =
+        |row: &str| -> Vec<f64> { row.split(',').skip(1).take(nq).map(|x| x.parse().unwrap()).collect() };
+    let c0 = center_of_mass(&model, &mut data, &q_at(csv.lines().nth(1).unwrap())).unwrap();
+    let c1 = center_of_mass(&model, &mut data, &q_at(csv.lines().last().unwrap())).unwrap();
+    let fall = c0.z - c1.z;
+    // (to RK4's truncation at 1 ms under the legs' PD: 1.7e-8 relative)
+    let drift = (c1.x - c0.x).abs() + (c1.y - c0.y).abs();
+    assert!(
+        (fall - 0.5 * 9.81).abs() < 1e-6 * fall && drift < 1e-6 * fall,
+        "fell {fall} m, drifted {drift} m"
+    );
+    let out = common::ok(
+        &dir,
+        &[
+            "simulate",
+            "--model",
+            go2,
+            "--keyframe",
+            "home",
+            "--controller",
+            "actuators",
+            "--duration",
+            "0.05",
+            "--out",
+            "motors",
+        ],
+    );
+    assert!(out.contains("50 steps"), "{out}");
+    let err = common::fails(
+        &dir,
+        &[
+            "simulate",
+            "--model",
+            go2,
+            "--controller",
+            "computed-torque",
+            "--amplitude",
+            "0.1",
+            "--frequency",
+            "1",
+        ],
+        1,
+    );
+    assert!(err.contains("time-varying reference") && err.contains("base_joint"), "{err}");
+}

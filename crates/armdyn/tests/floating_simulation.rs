@@ -414,7 +414,7 @@ fn floating_arm_stops_on_its_joint_limits_and_its_energy_balance_closes() {
 }
 
 /// What the simulator does not offer on the manifold is refused by name: implicit Euler (its
-/// analytical derivatives are one-axis), computed torque's time-varying references; a PD
+/// analytical derivatives are one-axis), computed torque with a time-varying reference; a PD
 /// setpoint of nv entries (a configuration has nq).
 #[test]
 fn the_manifold_simulator_refuses_what_it_does_not_offer() {
@@ -442,7 +442,7 @@ fn the_manifold_simulator_refuses_what_it_does_not_offer() {
         phase: vec![0.0; n],
     };
     let ct = armdyn::simulate::Controller::ComputedTorque { gains, reference };
-    refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(ct), "time-varying references");
+    refuse(settings(Integrator::Rk4, 1e-3), Input::Controller(ct), "time-varying reference");
     // a configuration of nv entries, a non-unit quaternion: typed errors naming q0 and the joint
     let e = Simulator::new(&model, settings(Integrator::Rk4, 1e-3), Input::Zero, &qd, &qd)
         .err()

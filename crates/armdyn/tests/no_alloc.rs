@@ -360,10 +360,23 @@ fn the_batch_simulator_does_not_allocate_while_it_steps() {
     };
     let k = 13;
     let q0 = vec![0.2; k * 7];
-    let mut sims = BatchSimulator::new(&model, settings, &q0, &vec![0.0; k * 7], None).unwrap();
+    let mut sims = BatchSimulator::new(&model, settings.clone(), &q0, &vec![0.0; k * 7], None).unwrap();
     sims.advance(2);
     let before = allocations();
     sims.advance(50);
     assert_eq!(allocations() - before, 0);
+    assert_eq!(sims.running(), k);
+    // on the configuration manifold (solo12's free-flyer) too
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut q0 = Vec::new();
+    for _ in 0..k {
+        q0.extend(model.neutral());
+    }
+    let qd0: Vec<f64> = (0..k * model.nv()).map(|i| 0.01 * (i % 7) as f64).collect();
+    let mut sims = BatchSimulator::new(&model, settings, &q0, &qd0, None).unwrap();
+    sims.advance(2);
+    let before = allocations();
+    sims.advance(50);
+    assert_eq!(allocations() - before, 0, "the batch simulator on a floating base allocated");
     assert_eq!(sims.running(), k);
 }

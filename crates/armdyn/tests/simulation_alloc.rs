@@ -214,3 +214,40 @@ fn the_manifold_simulator_allocates_nothing() {
         assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
     }
 }
+
+/// The controllers and actuators on the configuration manifold allocate nothing either: PD,
+/// PD + gravity and computed torque on solo12 (the error `q* ⊖ q` into the work's buffer), and
+/// MuJoCo Menagerie's Go2 driven by its motors from its keyframe, with the explicit integrators.
+#[test]
+fn controllers_and_actuators_on_the_manifold_allocate_nothing() {
+    use armdyn::simulate::Controls;
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut setpoint = model.neutral();
+    setpoint[7..].iter_mut().enumerate().for_each(|(k, q)| *q = 0.1 * (k % 3) as f64);
+    let gains = Gains::uniform(model.nv(), 2.0, 0.1);
+    let controllers = [
+        Controller::Pd { gains: gains.clone(), setpoint: setpoint.clone() },
+        Controller::PdGravity { gains: gains.clone(), setpoint: setpoint.clone() },
+        Controller::ComputedTorque { gains, reference: Reference::Setpoint(setpoint) },
+    ];
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco/menagerie/unitree_go2/go2.xml");
+    let go2 = armdyn::load_model(path).unwrap();
+    let key = go2.keyframe("home").unwrap();
+    for integrator in [Integrator::Euler, Integrator::Rk4, Integrator::Dopri5] {
+        let s = Settings { integrator, dt: 1e-3, ..Settings::default() };
+        for c in &controllers {
+            let (q0, qd0) = (model.neutral(), vec![0.0; model.nv()]);
+            let mut sim = Simulator::new(&model, s.clone(), Input::Controller(c.clone()), &q0, &qd0).unwrap();
+            sim.advance_to(0.01).unwrap();
+            let before = allocations();
+            sim.run(0.1, |_| -> armdyn::Result<()> { Ok(()) }).unwrap();
+            assert_eq!(allocations() - before, 0, "{}: {c:?}", integrator.name());
+        }
+        let input = Input::Actuators(Controls::Constant(key.ctrl.clone()));
+        let mut sim = Simulator::new(&go2, s, input, &key.q, &key.qd).unwrap();
+        sim.advance_to(0.01).unwrap();
+        let before = allocations();
+        sim.run(0.1, |_| -> armdyn::Result<()> { Ok(()) }).unwrap();
+        assert_eq!(allocations() - before, 0, "{}: Go2's actuators", integrator.name());
+    }
+}

@@ -279,7 +279,7 @@ impl Input {
                 Ok(model.check_configuration("setpoint", s)?)
             }
             Input::Controller(Controller::ComputedTorque { .. }) => unsupported(
-                "computed torque's time-varying references (sinusoid, spline, Fourier; use a setpoint)",
+                "computed torque with a time-varying reference (a sinusoid, spline or Fourier series; use a setpoint)",
             ),
             Input::Controller(Controller::TaskSpace(_)) => unsupported("the task-space controller"),
         }
