@@ -73,6 +73,22 @@ fn per_joint(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &M
     }
 }
 
+/// `kp`/`kd`: as [`per_joint`], except that on a model with multi-dof joints one number is every
+/// one-axis joint's gain and the multi-dof joints' velocity coordinates get 0 (as the CLI's).
+fn gains(name: &str, obj: Option<&Bound<'_, PyAny>>, default: f64, model: &Model) -> PyResult<Vec<f64>> {
+    let scalar = match obj {
+        None => true,
+        Some(o) => matches!(extract(name, o)?.shape(), [] | [1]),
+    };
+    let mut out = per_joint(name, obj, default, model)?;
+    if scalar && !model.is_one_axis() {
+        for j in model.joints().iter().filter(|j| !j.kind.is_one_axis()) {
+            out[j.idx_v..j.idx_v + j.kind.nv()].fill(0.0);
+        }
+    }
+    Ok(out)
+}
+
 /// The input torque: zero, constant, a CSV series, or a controller (as the CLI's `build_input`).
 fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
     let Some(kind) = o.controller else {
@@ -101,10 +117,12 @@ fn input(o: &Options<'_, '_>, model: &Model, q0: &[f64]) -> PyResult<Input> {
         return Err(invalid("give a controller or tau/tau_file, not both"));
     }
     let setpoint = match o.setpoint {
-        Some(s) => joint_vector("setpoint", s, model)?,
+        Some(s) if model.is_one_axis() => joint_vector("setpoint", s, model)?,
+        // a configuration of nq entries, checked (length, finite, unit quaternions) by the simulator
+        Some(s) => any_vector("setpoint", s)?,
         None => q0.to_vec(),
     };
-    let gains = Gains { kp: per_joint("kp", o.kp, 100.0, model)?, kd: per_joint("kd", o.kd, 20.0, model)? };
+    let gains = Gains { kp: gains("kp", o.kp, 100.0, model)?, kd: gains("kd", o.kd, 20.0, model)? };
     let sinusoid = o.amplitude.is_some() || o.frequency.is_some() || o.phase.is_some();
     let kind = kind.replace('_', "-");
     if kind != "computed-torque" && (sinusoid || o.reference_file.is_some()) {
@@ -208,6 +226,12 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
                     "controller_model needs controller='pd', 'pd-gravity' or 'computed-torque'",
                 ));
             };
+            if !model.is_one_axis() {
+                return Err(invalid(
+                    "controller_model takes models of one-axis joints only (its error q_ref − q has one \
+                     coordinate per joint); the simulated model has multi-dof joints",
+                ));
+            }
             if controller_model.joint_names() != model.joint_names() {
                 return Err(invalid(format!(
                     "controller_model has joints [{}], but the simulated model has [{}]",
@@ -228,11 +252,11 @@ pub fn simulate(py: Python<'_>, model: &Arc<Model>, o: Options<'_, '_>) -> PyRes
             py.detach(|| run_sampled(model, controller_model, controller, &settings, &q0, &qd0, duration))
         }
     };
-    let q_ref = reference.map(|r| reference_positions(&r, &trajectory.t, model.nv()));
+    let q_ref = reference.map(|r| reference_positions(&r, &trajectory.t, model.nq(), model.nv()));
     let rows = trajectory.len();
     let mut out = PyTrajectory::new(py, model, trajectory, stats)?;
     if let Some(v) = q_ref {
-        out.q_ref = Some(owned_array(py, vec![rows, model.nv()], v)?.unbind());
+        out.q_ref = Some(owned_array(py, vec![rows, model.nq()], v)?.unbind());
     }
     match result {
         Ok(_) => Ok(out),
@@ -256,10 +280,11 @@ fn reference_of(input: &Input) -> Option<Reference> {
     }
 }
 
-/// `q_ref(t)` at every time of `t`, row-major `(len(t), nv)`.
-fn reference_positions(reference: &Reference, t: &[f64], nv: usize) -> Vec<f64> {
-    let (mut q, mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    let mut out = Vec::with_capacity(t.len() * nv);
+/// `q_ref(t)` at every time of `t`, row-major `(len(t), nq)` (nq = nv on a one-axis model; a
+/// multi-dof model's reference is a setpoint configuration).
+fn reference_positions(reference: &Reference, t: &[f64], nq: usize, nv: usize) -> Vec<f64> {
+    let (mut q, mut qd, mut qdd) = (vec![0.0; nq], vec![0.0; nv], vec![0.0; nv]);
+    let mut out = Vec::with_capacity(t.len() * nq);
     for &tk in t {
         reference.eval(tk, &mut q, &mut qd, &mut qdd);
         out.extend_from_slice(&q);

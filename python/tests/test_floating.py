@@ -144,7 +144,7 @@ def test_forward_kinematics_gives_one_pose_per_joint(solo):
 def test_simulate_on_a_floating_base(tmp_path):
     """solo12 dropped from rest: q is (T, nq) with the free-flyer's quaternion unit at every
     sample, the centre of mass falls freely (only gravity is external) and the energy balance
-    closes; its one-axis joints stay within their limits (the stops act on them)."""
+    closes; its one-axis joints stay within their limits (the stops act on them); held by PD."""
     m = armdyn.load("solo12")
     q0 = m.neutral()
     q0[2] = 1.0
@@ -161,16 +161,23 @@ def test_simulate_on_a_floating_base(tmp_path):
         assert np.abs(c - fall).max() < 1e-9, (tr.t[k], c, fall)
     balance = tr.energy - tr.energy[0] - (tr.actuator_work - tr.friction_work - tr.impact_work)
     assert np.abs(balance).max() < 1e-9 * max(1.0, np.abs(tr.energy).max())
-    # a q0 of nv entries, a non-unit quaternion, a controller: errors naming what is wrong
+    # PD to the start (one kp: the base unactuated) while falling freely: gravity is uniform, so
+    # the legs stay where they are; the setpoint is a configuration, q_ref (T, nq)
+    held = m.simulate(duration=0.2, dt=1e-3, q0=q0, friction="none", controller="pd", kp=1.0, kd=0.08)
+    assert held.q_ref.shape == (201, m.nq) and np.array_equal(held.q_ref[-1], q0)
+    assert np.abs(held.q[:, 7:] - q0[7:]).max() < 1e-9
+    assert held.q[-1, 2] < q0[2] - 0.19
+    # a q0 of nv entries, a non-unit quaternion, a reference the manifold does not take,
+    # controller_model: errors naming what is wrong
     with pytest.raises(ValueError, match="q0"):
         m.simulate(duration=0.01, q0=np.zeros(m.nv))
     bad = q0.copy()
     bad[6] = 2.0
     with pytest.raises(ValueError, match="root_joint"):
         m.simulate(duration=0.01, q0=bad)
-    with pytest.raises(ValueError, match="controllers"):
-        m.simulate(duration=0.01, q0=q0, controller="pd")
-    with pytest.raises(ValueError, match="controllers"):
+    with pytest.raises(ValueError, match="time-varying reference.*root_joint"):
+        m.simulate(duration=0.01, q0=q0, controller="computed-torque", amplitude=0.1, frequency=1.0)
+    with pytest.raises(ValueError, match="controller_model takes models of one-axis joints"):
         m.simulate(duration=0.01, q0=q0, controller="pd", controller_model=m)
     # the 3-D page draws one coordinate per joint, and says so
     with pytest.raises(ValueError, match="3-D page.*root_joint"):

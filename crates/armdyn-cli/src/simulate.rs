@@ -147,7 +147,8 @@ pub struct Options {
     pub setpoint: Option<Vec<f64>>,
     /// Position gains, one value or one per joint (default 100; computed-torque: 1/s²). On a
     /// model with a free-flyer, spherical or planar joint, one value is the one-axis joints'
-    /// gain and those joints' stay 0 (unactuated); nv values set every velocity coordinate.
+    /// gain and the multi-dof joints' gains stay 0 (unactuated); nv values set every velocity
+    /// coordinate.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub kp: Option<Vec<f64>>,
     /// Velocity gains, one value or one per joint (default 20; computed-torque: 1/s); as --kp on

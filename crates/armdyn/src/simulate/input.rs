@@ -1,28 +1,4 @@
 //! What drives the arm: open-loop torques and feedback controllers.
-//!
-//! ## On a model with multi-dof joints (nq ≠ nv)
-//!
-//! A floating base or a spherical joint has no position "q* − q": the position error is the
-//! tangent vector `e = q* ⊖ q` ([`Model::difference`], Pinocchio's `difference`: the logarithm of
-//! each joint's relative motion, nv entries; `q* − q` on the one-axis joints), and a setpoint is
-//! a configuration (nq entries, unit quaternions):
-//!
-//! ```text
-//! PD:                τ = K_p (q* ⊖ q) − K_d q̇                          (gains nv)
-//! PD + gravity:      τ = K_p (q* ⊖ q) − K_d q̇ + g(q)
-//! computed torque:   τ = M (K_p (q* ⊖ q) − K_d q̇) + C q̇ + g + τ_friction   (a setpoint)
-//! actuators:         each actuator on its one-axis joint (see [`crate::model::Actuator`])
-//! ```
-//!
-//! Every entry of τ is applied, a free-flyer's six too: there they are a wrench on the base from
-//! the world (a fully actuated base, as Pinocchio's joint-space controllers would command it).
-//! For the floating base of a legged robot or a free-flying arm, zero gains on the base's dofs
-//! leave it unactuated under PD; PD + gravity and computed torque also hold the base against
-//! gravity and the legs' reactions (g's and RNEA's base entries), so they are the fixed-base
-//! idealisation, not a realisable law. The model's actuators act on one-axis joints only, so
-//! [`Input::Actuators`] is the underactuated robot itself. Computed torque takes a setpoint only
-//! (its sinusoid, spline and Fourier references are per-joint curves of nq = nv numbers), and
-//! the task-space controller takes one-axis models only: both refuse such a model by name.
 
 use super::actuation::Controls;
 use super::series::{SplineReference, TorqueSeries};
@@ -99,6 +75,30 @@ impl Reference {
 }
 
 /// A feedback law `τ = u(t, q, q̇)`.
+///
+/// # On a model with multi-dof joints (nq ≠ nv)
+///
+/// A floating base or a spherical joint has no position "q* − q": the position error is the
+/// tangent vector `e = q* ⊖ q` ([`Model::difference`], Pinocchio's `difference`: the logarithm of
+/// each joint's relative motion, nv entries; `q* − q` on the one-axis joints), and a setpoint is
+/// a configuration (nq entries, unit quaternions):
+///
+/// ```text
+/// PD:                τ = K_p (q* ⊖ q) − K_d q̇                          (gains nv)
+/// PD + gravity:      τ = K_p (q* ⊖ q) − K_d q̇ + g(q)
+/// computed torque:   τ = M (K_p (q* ⊖ q) − K_d q̇) + C q̇ + g + τ_friction   (a setpoint)
+/// actuators:         each actuator on its one-axis joint (see Actuator)
+/// ```
+///
+/// Every entry of τ is applied, a free-flyer's six too: there they are a wrench on the base from
+/// the world (a fully actuated base, as Pinocchio's joint-space controllers would command it).
+/// For the floating base of a legged robot or a free-flying arm, zero gains on the base's dofs
+/// leave it unactuated under PD; PD + gravity and computed torque also hold the base against
+/// gravity and the legs' reactions (g's and RNEA's base entries), so they are the fixed-base
+/// idealisation, not a realisable law. The model's actuators act on one-axis joints only, so
+/// [`Input::Actuators`] is the underactuated robot itself. Computed torque takes a setpoint only
+/// (its sinusoid, spline and Fourier references are per-joint curves of nq = nv numbers), and
+/// the task-space controller takes one-axis models only: both refuse such a model by name.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Controller {

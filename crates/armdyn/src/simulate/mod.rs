@@ -41,8 +41,12 @@
 //! `q_s = q_n ⊕ h Σ a_sj q̇_j` would be order 2 on a rotating body. Quaternions stay unit.
 //! `q`, `Sample::q` have nq entries, q̇ nv. The joint-limit stops act on the one-axis joints
 //! (a multi-dof joint's limits bound [`crate::random_configuration`] only, as Pinocchio's).
-//! Implicit Euler and the state-feedback controllers and actuators refuse such a model with
-//! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
+//! The controllers take the position error on the manifold, `q* ⊖ q` ([`Model::difference`],
+//! nv entries) to a setpoint configuration, and the model's actuators drive its one-axis joints
+//! (see [`Controller`]); implicit Euler, computed torque with a
+//! time-varying reference and the task-space controller refuse such a model with
+//! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported). [`BatchSimulator`] steps
+//! it on the manifold too.
 //!
 //! ## External wrench ([`Settings::wrench`])
 //!

@@ -27,11 +27,12 @@
 //!   qpos of a free joint is its body's pose in the world; the body's `pos`/`quat` are only its
 //!   qpos0). Refused as MuJoCo refuses them: a free joint in a nested body or beside other joints, a
 //!   rotation after a ball joint in one body; refused because armdyn's versions act on one-axis
-//!   models only: `frictionloss` on a ball or free joint, `armature` on a free joint (MuJoCo's acts on
-//!   its world-axis velocity), springs and gravity compensation in a
-//!   model with a ball or free joint (its `<actuator>` and `<keyframe>` are warnings, not
-//!   applied). Bodies without joints are welded to their parent; the world and everything welded
-//!   to it form the fixed base.
+//!   joints only: `frictionloss` or `stiffness` on a ball or free joint, an actuator on one,
+//!   `armature` on a free joint (MuJoCo's acts on its world-axis velocity). Beside ball and free
+//!   joints the hinges' and slides' springs and actuators apply, and `gravcomp` on every body (a
+//!   free body's compensated weight on its free joint, as MuJoCo's `qfrc_gravcomp`). Bodies
+//!   without joints are welded to their parent; the world and everything welded to it form the
+//!   fixed base.
 //!
 //! **MuJoCo's coordinates are not armdyn's** on ball and free joints: `qpos` quaternions are
 //! w x y z (armdyn's q: x y z w), and a free joint's `qvel` is the body origin's linear velocity
@@ -43,7 +44,10 @@
 //! - `<actuator>`: `general`, `motor`, `position`, `velocity` on a joint, with `gear`, `gainprm`,
 //!   `biasprm`, `ctrlrange`, `forcerange`, `kp`, `kv`, `dampratio`, `inheritrange`
 //!   ([`Actuator`](crate::model::Actuator)); `<keyframe><key qpos qvel ctrl>`
-//!   ([`Keyframe`](crate::model::Keyframe)).
+//!   ([`Keyframe`](crate::model::Keyframe)); with ball or free joints the key's `qpos` and `qvel`
+//!   are MuJoCo's (quaternions w x y z, normalised; a free joint's linear velocity in world axes;
+//!   default: qpos0, a free joint at its body's pose), converted to armdyn's q and q̇ as
+//!   [`coordinates_from_mujoco`] does (not applied, a warning, on a model with coupled joints too).
 //! - `<equality><joint joint1 joint2 polycoef>` of degree one between hinge or slide joints: an
 //!   exact coupling ([`Model::couplings`]) with MuJoCo's meaning `y − y₀ = a₀ + a₁ (x − x₀)`
 //!   (y = joint1, x = joint2, y₀ and x₀ their `ref`s, in radians or metres; polycoef as written),
