@@ -69,7 +69,8 @@ impl Actuator {
 pub struct Keyframe {
     /// The key's name (MJCF `name`, or `keyK`).
     pub name: String,
-    /// Joint positions (nv: the independent joints' with coupled joints).
+    /// The configuration (nq entries: the independent joints' with coupled joints; a free-flyer's
+    /// position and quaternion x y z w, as every q).
     pub q: Vec<f64>,
     /// Joint velocities (nv: the independent joints').
     pub qd: Vec<f64>,

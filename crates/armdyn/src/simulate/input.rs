@@ -218,7 +218,10 @@ impl Input {
         matches!(self, Input::Zero | Input::Constant(_))
     }
 
-    /// Checks every vector against the model (length nv, finite entries).
+    /// Checks every vector against the model (length nv, finite entries; on a model with
+    /// multi-dof joints a setpoint is a configuration of nq entries with unit quaternions, and
+    /// computed torque's time-varying references and the task-space controller are refused, see
+    /// [`Controller`]).
     ///
     /// # Errors
     /// [`Error::Simulation`](crate::Error::Simulation) naming the vector.
