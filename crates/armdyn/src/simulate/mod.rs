@@ -42,8 +42,12 @@
 //! `q`, `Sample::q` have nq entries, q̇ nv. The joint-limit stops act on the one-axis joints
 //! (a multi-dof joint's limits bound [`crate::random_configuration`] only, as Pinocchio's).
 //! Implicit Euler steps `q_{n+1} = q_n ⊕ Δt q̇_{n+1}`, its Newton matrix in the tangent space
-//! (module `implicit`). The state-feedback controllers and actuators refuse such a model with
-//! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported).
+//! (module `implicit`). The controllers take the position error on the manifold, `q* ⊖ q`
+//! ([`Model::difference`], nv entries) to a setpoint configuration, and the model's actuators
+//! drive its one-axis joints (see [`Controller`]); computed torque with a time-varying reference
+//! and the task-space controller refuse such a model with
+//! [`AlgorithmError::Unsupported`](crate::AlgorithmError::Unsupported). [`BatchSimulator`] steps
+//! it on the manifold too.
 //!
 //! ## External wrench ([`Settings::wrench`])
 //!
@@ -195,9 +199,6 @@ impl<'m> Simulator<'m> {
         model.check_vectors(&[("qd0", qd0)])?;
         settings.check(model)?;
         let multi = !model.is_one_axis();
-        if multi {
-            manifold::support(model, &input)?;
-        }
         let wrench = settings.wrench.as_ref().map(|w| wrench::WrenchWork::new(model, w)).transpose()?;
         if settings.joint_limits == JointLimits::InelasticStop {
             // (the stops act on the one-axis joints, see `impacts`)
