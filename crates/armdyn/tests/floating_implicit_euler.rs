@@ -49,12 +49,12 @@ fn run(
     integrator: Integrator,
     dt: f64,
     x0: (&[f64], &[f64]),
-    tau: &[f64],
+    input: &Input,
     t_end: f64,
     wrench: Option<&Wrench>,
 ) -> (Vec<f64>, Vec<f64>, f64, armdyn::simulate::Stats) {
     let s = Settings { wrench: wrench.cloned(), ..settings(integrator, dt) };
-    let mut sim = Simulator::new(model, s, Input::Constant(tau.to_vec()), x0.0, x0.1).unwrap();
+    let mut sim = Simulator::new(model, s, input.clone(), x0.0, x0.1).unwrap();
     let mut norm = 0.0f64;
     let stats = sim
         .run(t_end, |s| -> armdyn::Result<()> {
@@ -86,19 +86,19 @@ fn distance(model: &Model, a: &(Vec<f64>, Vec<f64>), reference: &(Vec<f64>, Vec<
 fn check_order_one(
     model: &Model,
     x0: (&[f64], &[f64]),
-    tau: &[f64],
+    input: &Input,
     t_end: f64,
     dt: f64,
     iterations: f64,
     wrench: Option<&Wrench>,
 ) -> ([f64; 2], f64) {
-    let fine = run(model, Integrator::Rk4, dt / 64.0, x0, tau, t_end, wrench);
+    let fine = run(model, Integrator::Rk4, dt / 64.0, x0, input, t_end, wrench);
     let reference = (fine.0, fine.1);
     let mut errors = [0.0; 3];
     let mut worst = 0.0f64;
     for (k, e) in errors.iter_mut().enumerate() {
         let (q, v, norm, stats) =
-            run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, tau, t_end, wrench);
+            run(model, Integrator::ImplicitEuler, dt / f64::powi(2.0, k as i32), x0, input, t_end, wrench);
         assert!(norm <= 1e-12, "{}: quaternion norm off by {norm:e}", model.name);
         *e = distance(model, &(q, v), &reference);
         worst = worst.max(stats.evaluations as f64 / stats.steps as f64);
@@ -118,7 +118,7 @@ fn a_free_body_converges_to_rk4_with_order_one() {
     let model = one_body(JointKind::FreeFlyer, Vec3::zeros());
     let q0 = model.neutral();
     let v0 = [0.3, -0.1, 0.2, 0.4, 2.0, -0.7];
-    check_order_one(&model, (&q0, &v0), &[0.0; 6], 1.0, 4e-3, 3.0, None);
+    check_order_one(&model, (&q0, &v0), &Input::Constant([0.0; 6].to_vec()), 1.0, 4e-3, 3.0, None);
 }
 
 /// solo12 in zero gravity, its trunk spinning and its legs driven by constant torques.
@@ -131,7 +131,7 @@ fn solo12_in_zero_gravity_converges_to_rk4_with_order_one() {
         (0..model.nv()).map(|k| if k < 6 { 0.5 * ((k as f64) * 0.7).sin() } else { 0.0 }).collect();
     let tau: Vec<f64> =
         (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.01 * ((k % 3) as f64 - 1.0) }).collect();
-    check_order_one(&model, (&q0, &v0), &tau, 0.5, 1e-3, 3.0, None);
+    check_order_one(&model, (&q0, &v0), &Input::Constant(tau.clone()), 0.5, 1e-3, 3.0, None);
 }
 
 /// A spherical pendulum (SO(3)) and a body on a planar joint (SE(2)) under gravity.
@@ -140,10 +140,26 @@ fn spherical_and_planar_joints_converge_with_order_one() {
     let g = Vec3::new(0.0, 0.0, -9.81);
     let ball = one_body(JointKind::Spherical, g);
     let q0 = ball.neutral();
-    check_order_one(&ball, (&q0, &[1.0, -0.5, 2.0]), &[0.0; 3], 1.0, 4e-3, 3.0, None);
+    check_order_one(
+        &ball,
+        (&q0, &[1.0, -0.5, 2.0]),
+        &Input::Constant([0.0; 3].to_vec()),
+        1.0,
+        4e-3,
+        3.0,
+        None,
+    );
     let planar = one_body(JointKind::Planar, g);
     let q0 = planar.neutral();
-    check_order_one(&planar, (&q0, &[0.4, -0.3, 3.0]), &[0.1, 0.0, 0.2], 1.0, 4e-3, 3.0, None);
+    check_order_one(
+        &planar,
+        (&q0, &[0.4, -0.3, 3.0]),
+        &Input::Constant([0.1, 0.0, 0.2].to_vec()),
+        1.0,
+        4e-3,
+        3.0,
+        None,
+    );
 }
 
 /// solo12 dropped in gravity with its legs driven into their limits: the one-axis joints stop
@@ -222,16 +238,24 @@ fn an_external_wrench_enters_the_implicit_step() {
     let body = one_body(JointKind::FreeFlyer, Vec3::zeros());
     let q0 = body.neutral();
     let w = wrench("body", [0.5, -1.0, 2.0], [0.3, 0.0, -0.4]);
-    check_order_one(&body, (&q0, &[0.3, -0.1, 0.2, 0.4, 2.0, -0.7]), &[0.0; 6], 1.0, 4e-3, 3.0, Some(&w));
+    check_order_one(
+        &body,
+        (&q0, &[0.3, -0.1, 0.2, 0.4, 2.0, -0.7]),
+        &Input::Constant([0.0; 6].to_vec()),
+        1.0,
+        4e-3,
+        3.0,
+        Some(&w),
+    );
     let solo = solo12_zero_gravity();
     let mut q0 = solo.neutral();
     q0[2] = 0.5;
     let w = wrench("FL_FOOT", [0.0, 0.1, 0.0], [0.02, 0.0, 0.05]);
-    check_order_one(&solo, (&q0, &[0.0; 18]), &[0.0; 18], 0.5, 1e-3, 3.0, Some(&w));
+    check_order_one(&solo, (&q0, &[0.0; 18]), &Input::Constant([0.0; 18].to_vec()), 0.5, 1e-3, 3.0, Some(&w));
     let ur5 = armdyn::load_model("ur5").unwrap();
     let q0 = [0.0, -1.0, 1.0, 0.0, 0.5, 0.0];
     let w = wrench("tool0", [5.0, 0.0, -3.0], [0.0, 1.0, 0.0]);
-    check_order_one(&ur5, (&q0, &[0.0; 6]), &[0.0; 6], 0.5, 2e-3, 3.0, Some(&w));
+    check_order_one(&ur5, (&q0, &[0.0; 6]), &Input::Constant([0.0; 6].to_vec()), 0.5, 2e-3, 3.0, Some(&w));
     // the energy balance with the wrench's work, at 1 ms and 0.5 ms: first order
     let balance = |dt: f64| {
         let s = Settings { wrench: Some(w.clone()), ..settings(Integrator::ImplicitEuler, dt) };
@@ -250,4 +274,35 @@ fn an_external_wrench_enters_the_implicit_step() {
     let (coarse, fine) = (balance(1e-3), balance(5e-4));
     eprintln!("energy balance of the wrench's work: {coarse:e}, {fine:e}");
     assert!(fine < 0.6 * coarse && coarse < 0.1, "energy balance {coarse:e}, then {fine:e}");
+}
+
+/// Implicit Euler with the inputs that act through the one-axis joints of a floating model:
+/// armdyn's own MJCF model of a free torso with a ball joint (`floating_actuated.xml`: position,
+/// velocity, affine and motor actuators, a hinge spring and gravity compensation, all checked
+/// against MuJoCo in `mjcf_floating.rs`) driven by its actuators from its `crouch` key under
+/// gravity, and solo12 held by PD (base gains zero) to a bent-leg setpoint in zero gravity. The
+/// Newton matrix takes the actuators', the springs' and the gravity compensation's ∂/∂q at
+/// `q ⊕ ±ε e_k`: both converge to RK4 with order one, in few iterations.
+#[test]
+fn actuators_springs_and_pd_on_a_floating_base_converge_with_order_one() {
+    use armdyn::simulate::{Controller, Controls, Gains};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco/synthetic/floating_actuated.xml");
+    let model = armdyn::load_model(path).unwrap();
+    assert!(!model.springs().is_empty() && !model.gravity_compensation().is_empty());
+    let key = model.keyframe("crouch").unwrap();
+    let input = Input::Actuators(Controls::Constant(key.ctrl.clone()));
+    check_order_one(&model, (&key.q, &key.qd), &input, 0.1, 2.5e-4, 3.5, None);
+
+    let solo = solo12_zero_gravity();
+    let mut setpoint = solo.neutral();
+    setpoint[7..].iter_mut().enumerate().for_each(|(k, q)| *q = [0.1, 0.8, -1.6][k % 3]);
+    let n = solo.nv();
+    let gains = Gains {
+        kp: (0..n).map(|k| if k < 6 { 0.0 } else { 3.0 }).collect(),
+        kd: (0..n).map(|k| if k < 6 { 0.0 } else { 0.2 }).collect(),
+    };
+    let pd = Input::Controller(Controller::Pd { gains, setpoint });
+    let mut q0 = solo.neutral();
+    q0[2] = 0.5;
+    check_order_one(&solo, (&q0, &vec![0.0; n]), &pd, 0.5, 1e-3, 3.0, None);
 }

@@ -89,7 +89,15 @@ fn tangent(model: &Model, x0: &(Vec<f64>, Vec<f64>), x1: &(Vec<f64>, Vec<f64>)) 
 #[test]
 fn step_jacobians_match_central_differences_of_the_simulators_step_on_the_manifold() {
     let (h, eps) = (2e-3, 1e-6);
-    for (model, q, qd, tau) in cases() {
+    // and a floating model with passive torques (a hinge spring, gravity compensation: their
+    // ∂/∂q taken at q ⊕ ±ε e_k), from its key
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco/synthetic/floating_actuated.xml");
+    let sprung = armdyn::load_model(path).unwrap();
+    assert!(!sprung.springs().is_empty() && !sprung.gravity_compensation().is_empty());
+    let key = sprung.keyframe("crouch").unwrap();
+    let (q, qd) = (key.q.clone(), key.qd.clone());
+    let tau: Vec<f64> = (0..sprung.nv()).map(|k| 0.2 * ((k as f64) * 0.9).sin()).collect();
+    for (model, q, qd, tau) in cases().into_iter().chain([(sprung, q, qd, tau)]) {
         let n = model.nv();
         for integrator in
             [Integrator::Euler, Integrator::SemiImplicitEuler, Integrator::Rk4, Integrator::ImplicitEuler]
