@@ -280,7 +280,8 @@ fn an_external_wrench_enters_the_implicit_step() {
 /// armdyn's own MJCF model of a free torso with a ball joint (`floating_actuated.xml`: position,
 /// velocity, affine and motor actuators, a hinge spring and gravity compensation, all checked
 /// against MuJoCo in `mjcf_floating.rs`) driven by its actuators from its `crouch` key under
-/// gravity, and solo12 held by PD (base gains zero) to a bent-leg setpoint in zero gravity. The
+/// gravity, and solo12 held by PD and by computed torque (base gains zero) to a bent-leg setpoint
+/// in zero gravity. The
 /// Newton matrix takes the actuators', the springs' and the gravity compensation's ∂/∂q at
 /// `q ⊕ ±ε e_k`: both converge to RK4 with order one, in few iterations.
 #[test]
@@ -301,8 +302,12 @@ fn actuators_springs_and_pd_on_a_floating_base_converge_with_order_one() {
         kp: (0..n).map(|k| if k < 6 { 0.0 } else { 3.0 }).collect(),
         kd: (0..n).map(|k| if k < 6 { 0.0 } else { 0.2 }).collect(),
     };
-    let pd = Input::Controller(Controller::Pd { gains, setpoint });
+    let pd = Input::Controller(Controller::Pd { gains: gains.clone(), setpoint: setpoint.clone() });
     let mut q0 = solo.neutral();
     q0[2] = 0.5;
     check_order_one(&solo, (&q0, &vec![0.0; n]), &pd, 0.5, 1e-3, 3.0, None);
+    // computed torque to the setpoint (the error q* ⊖ q; base gains zero)
+    let reference = armdyn::simulate::Reference::Setpoint(setpoint);
+    let ct = Input::Controller(Controller::ComputedTorque { gains, reference });
+    check_order_one(&solo, (&q0, &vec![0.0; n]), &ct, 0.5, 1e-3, 3.0, None);
 }

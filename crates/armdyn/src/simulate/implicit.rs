@@ -90,8 +90,10 @@ pub(super) struct ImplicitWork {
     dy: Vec<f64>,
     /// The joints held on their limit through the step.
     held: Vec<bool>,
-    /// Reference position, velocity, acceleration (computed torque).
+    /// Reference position (nq), velocity, acceleration (computed torque), and the error
+    /// `q_ref ⊖ q` on the manifold.
     q_ref: Vec<f64>,
+    error: Vec<f64>,
     qd_ref: Vec<f64>,
     qdd_ref: Vec<f64>,
     /// The derivatives of the inverse dynamics (and of g), with their scratch.
@@ -139,7 +141,8 @@ impl ImplicitWork {
             tv: DMatrix::zeros(n, n),
             dy: vec![0.0; 2 * n + 2],
             held: vec![false; n],
-            q_ref: vec![0.0; n],
+            q_ref: vec![0.0; nq.max(n)],
+            error: vec![0.0; n],
             qd_ref: vec![0.0; n],
             qdd_ref: vec![0.0; n],
             passive_plus: DVector::zeros(n),
@@ -413,7 +416,7 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
         Input::Actuators(c) => {
             // the actuators act on their own joints: diagonal ∂τ/∂q, ∂τ/∂q̇
             c.eval(t, rhs.work.ctrl.as_mut_slice());
-            let (dq, dqd) = (&mut w.q_ref, &mut w.qd_ref);
+            let (dq, dqd) = (&mut w.q_ref[..n], &mut w.qd_ref);
             super::actuation::actuator_jacobian(model, rhs.work.ctrl.as_slice(), q1, u, dq, dqd);
             for j in 0..n {
                 w.tq[(j, j)] = w.q_ref[j];
@@ -437,9 +440,19 @@ fn input_jacobian(rhs: &mut Rhs<'_>, w: &mut ImplicitWork, t: f64) -> Result<()>
         Input::Controller(Controller::ComputedTorque { gains, reference }) => {
             // τ = ID(q, q̇, q̈_cmd), q̈_cmd = q̈_ref + K_d (q̇_ref − q̇) + K_p (q_ref − q):
             // ∂τ/∂q = ∂ID/∂q − M K_p,  ∂τ/∂q̇ = ∂ID/∂q̇ − M K_d
-            reference.eval(t, &mut w.q_ref, &mut w.qd_ref, &mut w.qdd_ref);
-            for j in 0..n {
-                w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * (w.q_ref[j] - q1[j]);
+            // (q_ref ⊖ q on the manifold; its ∂/∂q is −1 on one-axis joints, about −1 elsewhere:
+            // Newton's matrix, not its fixed point)
+            let nq = model.nq();
+            reference.eval(t, &mut w.q_ref[..nq], &mut w.qd_ref, &mut w.qdd_ref);
+            if model.is_one_axis() {
+                for j in 0..n {
+                    w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * (w.q_ref[j] - q1[j]);
+                }
+            } else {
+                model.difference_unchecked(q1, &w.q_ref[..nq], &mut w.error);
+                for j in 0..n {
+                    w.qdd_ref[j] += gains.kd[j] * (w.qd_ref[j] - u[j]) + gains.kp[j] * w.error[j];
+                }
             }
             let d =
                 rnea_derivatives(model, &mut rhs.data, &mut w.derivatives, q1, u, &w.qdd_ref, rhs.friction)?;
