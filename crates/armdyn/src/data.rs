@@ -104,6 +104,9 @@ pub struct Data<S: Real = f64> {
     pub com_jacobian: Matrix3xX<S>,
     /// Scratch vector of length nv (of the full tree, with coupled joints).
     pub(crate) scratch: DVector<S>,
+    /// Scratch dof indices (nv of the full tree): a dof's ancestors gathered once, so that the
+    /// loops over them do not wait on one parent load after another (`cholesky::ltl_factor`).
+    pub(crate) path: Vec<usize>,
     /// The full tree's inputs and results, for a model with coupled joints (`algorithms::coupled`;
     /// the public results above are then the reduced ones, nv = `model.nv()`).
     pub(crate) full: Option<Box<FullTree<S>>>,
@@ -165,6 +168,7 @@ impl<S: Real> Data<S> {
             jacobian: Matrix6xX::zeros(nv),
             com_jacobian: Matrix3xX::zeros(nv),
             scratch: DVector::zeros(n),
+            path: vec![0; n],
             full: model.is_coupled().then(|| Box::new(FullTree::new(model))),
         }
     }

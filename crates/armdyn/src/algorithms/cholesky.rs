@@ -109,8 +109,10 @@ fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError>
             i = model.parent[a];
         }
     }
+    let l = l.as_mut_slice();
     for k in (0..n).rev() {
-        let d = l[(k, k)];
+        // (i, j) is i + j n
+        let d = l[k + k * n];
         if d.is_nan() || d <= 1e-12 * scale {
             return Err(AlgorithmError::SingularMassMatrix {
                 joint: model.joints()[model.dof_joint[k]].name.clone(),
@@ -118,23 +120,26 @@ fn ltl_factor_tree(model: &Model, data: &mut Data) -> Result<(), AlgorithmError>
             });
         }
         let d = d.sqrt();
-        l[(k, k)] = d;
-        // (by the reciprocal: one division per pivot, not one per entry)
-        let inv = 1.0 / d;
+        l[k + k * n] = d;
+        // k's ancestors, nearest first: an ancestor a's own ancestors are the rest of the path
+        let mut depth = 0;
         let mut i = model.parent[k];
         while let Some(a) = i {
-            l[(k, a)] *= inv;
+            data.path[depth] = a;
+            depth += 1;
             i = model.parent[a];
         }
-        let mut i = model.parent[k];
-        while let Some(a) = i {
-            let l_ka = l[(k, a)];
-            let mut j = Some(a);
-            while let Some(b) = j {
-                l[(a, b)] -= l_ka * l[(k, b)];
-                j = model.parent[b];
+        let path = &data.path[..depth];
+        // (by the reciprocal: one division per pivot, not one per entry)
+        let inv = 1.0 / d;
+        for &a in path {
+            l[k + a * n] *= inv;
+        }
+        for (m, &a) in path.iter().enumerate() {
+            let l_ka = l[k + a * n];
+            for &b in &path[m..] {
+                l[a + b * n] -= l_ka * l[k + b * n];
             }
-            i = model.parent[a];
         }
     }
     Ok(())
