@@ -12,17 +12,10 @@
 use armdyn::model::{Inertial, JointKind, JointSpec, ModelBuilder};
 use armdyn::simulate::{Input, Integrator, JointLimits, Settings, Simulator, Wrench, WrenchSource};
 use armdyn::spatial::{Force, Mat3, Se3, Vec3};
-use armdyn::{Friction, Model};
+use armdyn::Model;
 
-fn settings(integrator: Integrator, dt: f64) -> Settings {
-    Settings {
-        integrator,
-        dt,
-        friction: Friction::None,
-        joint_limits: JointLimits::Ignore,
-        ..Default::default()
-    }
-}
+mod common;
+use common::free_run_settings as settings;
 
 /// One body (2 kg, principal inertias 1, 2, 3 kg m² about its centre of mass at (0.1, 0, −0.2)
 /// in its frame) on a joint of `kind` at the world; gravity `g`.

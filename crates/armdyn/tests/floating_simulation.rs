@@ -57,15 +57,8 @@ fn free_body_invariants(q: &[f64], v: &[f64]) -> (f64, Vec3, Vec3) {
     (0.5 * 2.0 * lin.norm_squared() + 0.5 * w.dot(&(i * w)), r * lin * 2.0, r * (i * w))
 }
 
-fn settings(integrator: Integrator, dt: f64) -> Settings {
-    Settings {
-        integrator,
-        dt,
-        friction: Friction::None,
-        joint_limits: JointLimits::Ignore,
-        ..Default::default()
-    }
-}
+mod common;
+use common::free_run_settings as settings;
 
 /// Spinning at 2 rad/s about the intermediate axis with a 1 % perturbation, the body turns over
 /// (its y axis goes from along the angular momentum to against it and back) while every

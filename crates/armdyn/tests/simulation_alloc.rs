@@ -188,7 +188,8 @@ fn the_task_space_controller_allocates_nothing() {
 
 /// On the configuration manifold nothing allocates either: solo12 (a free-flyer) dropped with its
 /// legs driven into their limits (stops and held joints on the one-axis joints) and a constant
-/// wrench on a foot, with every integrator that steps on the manifold.
+/// wrench on a foot, with every integrator (implicit Euler's Newton on `q ⊕ Δt u` with J_v and
+/// the wrench torques' ∂/∂q on the manifold included).
 #[test]
 fn the_manifold_simulator_allocates_nothing() {
     use armdyn::spatial::{Force, Vec3};
@@ -201,7 +202,7 @@ fn the_manifold_simulator_allocates_nothing() {
         frame: "FL_FOOT".into(),
         source: WrenchSource::Constant(Force::new(Vec3::new(0.0, 0.1, 0.0), Vec3::new(1.0, 0.0, 5.0))),
     };
-    for integrator in Integrator::ALL.into_iter().filter(|i| *i != Integrator::ImplicitEuler) {
+    for integrator in Integrator::ALL {
         let s = Settings { integrator, dt: 1e-3, wrench: Some(wrench.clone()), ..Settings::default() };
         let mut sim =
             Simulator::new(&model, s, Input::Constant(tau.clone()), &q0, &vec![0.0; model.nv()]).unwrap();
@@ -213,37 +214,6 @@ fn the_manifold_simulator_allocates_nothing() {
         assert!(stats.limit_stops > 0 && stats.held_evaluations > 0, "{}: {stats:?}", integrator.name());
         assert_eq!(allocated, 0, "{}: {allocated} allocations", integrator.name());
     }
-}
-
-/// Implicit Euler on the manifold allocates nothing either: solo12 dropped with its legs driven
-/// into their limits (Newton on `q ⊕ Δt u` with J_v, stops and held one-axis joints) and a
-/// constant wrench on a foot (its torques' ∂/∂q on the manifold).
-#[test]
-fn implicit_euler_on_the_manifold_allocates_nothing() {
-    use armdyn::spatial::{Force, Vec3};
-    let model = armdyn::load_model("solo12").unwrap();
-    let mut q0 = model.neutral();
-    q0[2] = 0.5;
-    let tau: Vec<f64> =
-        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
-    let wrench = Wrench {
-        frame: "FL_FOOT".into(),
-        source: WrenchSource::Constant(Force::new(Vec3::new(0.0, 0.1, 0.0), Vec3::new(1.0, 0.0, 5.0))),
-    };
-    let s = Settings {
-        integrator: Integrator::ImplicitEuler,
-        dt: 1e-3,
-        wrench: Some(wrench),
-        ..Settings::default()
-    };
-    let mut sim = Simulator::new(&model, s, Input::Constant(tau), &q0, &vec![0.0; model.nv()]).unwrap();
-    sim.advance_to(0.01).unwrap();
-    let before = allocations();
-    sim.run(0.5, |_| -> armdyn::Result<()> { Ok(()) }).unwrap();
-    let allocated = allocations() - before;
-    let stats = sim.stats();
-    assert!(stats.limit_stops > 0 && stats.held_evaluations > 0, "{stats:?}");
-    assert_eq!(allocated, 0, "{allocated} allocations");
 }
 
 /// The controllers and actuators on the configuration manifold allocate nothing either: PD,

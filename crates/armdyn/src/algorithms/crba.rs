@@ -13,7 +13,7 @@ use nalgebra::DMatrix;
 
 use super::coupled::{self, Out};
 use super::topology::{angles, placement, Multi, Topology, Tree};
-use crate::joint::{force_component, sin_cos_angles, DofRole, JointX};
+use crate::joint::{sin_cos_angles, DofRole, JointX};
 use crate::spatial::Force;
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
@@ -151,11 +151,8 @@ pub(crate) fn crba_joints<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
                 for (c, s) in h.s_body.iter().enumerate() {
                     let col = h.dof + c;
                     let f = ic.mul_motion(&s.lift());
-                    for (r, s_r) in h.s_body.iter().enumerate().take(c + 1) {
-                        let mrc = match &h.unit_axes {
-                            Some(axes) => force_component(&f, axes[r].0) * S::from_f64(axes[r].1),
-                            None => s_r.lift::<S>().dot(&f),
-                        };
+                    for r in 0..=c {
+                        let mrc = h.project(r, &f);
                         m[col * n + h.dof + r] = mrc;
                         m[(h.dof + r) * n + col] = mrc;
                     }
@@ -231,22 +228,10 @@ fn carry_up<S: Real>(model: &Model, xj: &[JointX<S>], m: &mut [S], col: usize, j
         match model.jm[k].role {
             DofRole::Follower { head } => {
                 let h = &model.heads[head];
-                let mut put = |c: usize, mkc: S| {
+                for c in 0..h.nv {
+                    let mkc = h.project(c, &f);
                     m[col * n + h.dof + c] = mkc;
                     m[(h.dof + c) * n + col] = mkc;
-                };
-                match &h.unit_axes {
-                    // S_kᵀ F = ± one entry of F
-                    Some(axes) => {
-                        for (c, &(e, sign)) in axes[..h.nv].iter().enumerate() {
-                            put(c, force_component(&f, e) * S::from_f64(sign));
-                        }
-                    }
-                    None => {
-                        for (c, s) in h.s_body.iter().enumerate() {
-                            put(c, s.lift::<S>().dot(&f));
-                        }
-                    }
                 }
             }
             _ => {

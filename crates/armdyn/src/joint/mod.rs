@@ -66,12 +66,11 @@ pub(crate) struct HeadModel {
     pub s: Vec<Motion>,
     /// The head's dof index (the joint's dofs are `dof..dof + nv`).
     pub dof: usize,
-    /// The joint's last dof (the one its body sits on) in the head's internal frame, `head_M_body`
-    /// (constant: the followers' placements composed).
-    pub body: Se3,
-    /// The unit motions S_k in the body dof's internal frame.
+    /// The unit motions S_k in the body dof's internal frame (the joint's last dof, the one its
+    /// body sits on).
     pub s_body: Vec<Motion>,
-    /// The joint's motion frame to its body dof's internal frame, `after · body` (constant).
+    /// The joint's motion frame to its body dof's internal frame, `after · head_M_body` (constant:
+    /// the followers' placements composed).
     pub to_body: Se3,
     /// When every `s_body[k]` is a signed unit vector (as the internal frames make them for a
     /// free-flyer or a spherical joint): for each, the index of its one entry in (ω, v) order
@@ -113,6 +112,15 @@ impl HeadModel {
     pub fn calc_body<S: Real>(&self, q: &[S]) -> Se3<S> {
         let xj = kind::motion_transform(self.kind, &q[self.idx_q..]);
         self.before.lift::<S>() * xj * self.to_body.lift::<S>()
+    }
+    /// `S_kᵀ F` for the joint's dof k, F in the body dof's frame: one signed entry of F when the
+    /// axes are unit vectors ([`HeadModel::unit_axes`]), else the pairing with `s_body[k]`.
+    #[inline(always)]
+    pub fn project<S: Real>(&self, k: usize, f: &Force<S>) -> S {
+        match &self.unit_axes {
+            Some(axes) => force_component(f, axes[k].0) * S::from_f64(axes[k].1),
+            None => self.s_body[k].lift::<S>().dot(f),
+        }
     }
     /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
     #[inline(always)]

@@ -131,7 +131,6 @@ pub(super) fn finish(
                 unit_axes: crate::joint::unit_axes(&s_body),
                 s,
                 dof: i,
-                body,
                 s_body,
             }
         })

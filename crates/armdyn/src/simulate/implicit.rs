@@ -43,18 +43,15 @@
 //! compensation on its one-axis joints) are taken on the manifold, `q ⊕ ±ε e_k`; the joint-limit
 //! holds act on its one-axis joints, as the explicit methods' do. Quaternions stay unit: qᵗ⁺¹ is an exponential's product.
 
-use super::actuation::PassiveWork;
 use super::guard::divergence_of_error;
 use super::input::{Controller, Input};
 use super::rhs::Rhs;
 use super::task_space::TaskSpaceWork;
-use super::wrench::WrenchWork;
 use crate::algorithms::aba::aba;
 use crate::algorithms::derivatives::gravity::gravity_derivatives;
 use crate::algorithms::derivatives::rnea::rnea_derivatives;
 use crate::algorithms::derivatives::Derivatives;
 use crate::algorithms::rnea::coulomb_torque;
-use crate::data::Data;
 use crate::error::{Result, SimulationError};
 use crate::model::{IntegrateArgument, Model};
 use crate::Friction;
@@ -224,14 +221,17 @@ pub(super) fn implicit_euler_step(
             // the springs and gravity compensation at qᵗ⁺¹, as the explicit methods add them
             p.add_to(model, data, w.q1.as_slice(), w.net.as_mut_slice())
                 .map_err(|e| divergence_of_error(e, step, t))?;
-            passive_jacobian(model, data, p, w)?;
+            add_torque_jacobian(model, w, |q, out| p.add_to(model, data, q, out))?;
         }
         if let Some(wrench) = &rhs.wrench {
             // the external wrench's torques Jᵀ w at (t + h, qᵗ⁺¹), as the explicit methods add them
             w.external.fill(0.0);
             if w.q1.iter().all(|x| x.is_finite()) {
                 wrench.add_torques(model, data, t + h, w.q1.as_slice(), w.external.as_mut_slice());
-                wrench_jacobian(model, data, wrench, t + h, w);
+                add_torque_jacobian(model, w, |q, out| {
+                    wrench.add_torques(model, data, t + h, q, out);
+                    Ok(())
+                })?;
             }
             w.net += &w.external;
         }
@@ -340,48 +340,16 @@ fn position_columns(
     }
 }
 
-/// Adds ∂τ_p/∂q of the passive torques τ_p = τ_spring + τ_gc at `w.q1` to `w.tq` (they are part
-/// of the input τ_in on the Newton matrix), by central differences with step 1e-6 (1 + |q_k|)
-/// (the springs' part is exact: linear in q), `q ⊕ ±1e-6 e_k` on a model with multi-dof joints.
-/// Allocates nothing.
-fn passive_jacobian(model: &Model, data: &mut Data, p: &mut PassiveWork, w: &mut ImplicitWork) -> Result<()> {
-    let n = model.nv();
-    for k in 0..n {
-        if w.manifold.is_some() {
-            // q ⊕ ±h e_k on the manifold
-            let h = 1e-6;
-            for (sign, out) in [(1.0, &mut w.passive_plus), (-1.0, &mut w.passive_minus)] {
-                w.tangent.fill(0.0);
-                w.tangent[k] = sign * h;
-                model.integrate_unchecked(w.q1.as_slice(), w.tangent.as_slice(), w.q_step.as_mut_slice());
-                out.fill(0.0);
-                p.add_to(model, data, w.q_step.as_slice(), out.as_mut_slice())?;
-            }
-            for i in 0..n {
-                w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * h);
-            }
-            continue;
-        }
-        let h = 1e-6 * (1.0 + w.q1[k].abs());
-        w.q_step.copy_from(&w.q1);
-        w.q_step[k] += h;
-        w.passive_plus.fill(0.0);
-        p.add_to(model, data, w.q_step.as_slice(), w.passive_plus.as_mut_slice())?;
-        w.q_step[k] -= 2.0 * h;
-        w.passive_minus.fill(0.0);
-        p.add_to(model, data, w.q_step.as_slice(), w.passive_minus.as_mut_slice())?;
-        for i in 0..n {
-            w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * h);
-        }
-    }
-    Ok(())
-}
-
-/// Adds ∂τ_ext/∂q of the external wrench's torques `τ_ext = Jᵀ(q) w(t)` at `w.q1` to `w.tq`
-/// (part of τ_in on the Newton matrix), by central differences: `q ± ε e_k` with
+/// Adds `∂τ/∂q` at `w.q1` to `w.tq` of a torque `τ(q)` that `torque(q, out)` adds into a zeroed
+/// `out` (the passive torques τ_spring + τ_gc, the external wrench's `Jᵀ(q) w(t)`: part of the
+/// input τ_in on the Newton matrix), by central differences: `q ± ε e_k` with
 /// ε = 1e-6 (1 + |q_k|) on one-axis models, `q ⊕ ±ε e_k` with ε = 1e-6 on the manifold.
 /// Allocates nothing.
-fn wrench_jacobian(model: &Model, data: &mut Data, wrench: &WrenchWork, t: f64, w: &mut ImplicitWork) {
+fn add_torque_jacobian(
+    model: &Model,
+    w: &mut ImplicitWork,
+    mut torque: impl FnMut(&[f64], &mut [f64]) -> Result<()>,
+) -> Result<()> {
     let n = model.nv();
     for k in 0..n {
         let eps = if w.manifold.is_some() { 1e-6 } else { 1e-6 * (1.0 + w.q1[k].abs()) };
@@ -395,12 +363,13 @@ fn wrench_jacobian(model: &Model, data: &mut Data, wrench: &WrenchWork, t: f64, 
                 w.q_step[k] += sign * eps;
             }
             out.fill(0.0);
-            wrench.add_torques(model, data, t, w.q_step.as_slice(), out.as_mut_slice());
+            torque(w.q_step.as_slice(), out.as_mut_slice())?;
         }
         for i in 0..n {
             w.tq[(i, k)] += (w.passive_plus[i] - w.passive_minus[i]) / (2.0 * eps);
         }
     }
+    Ok(())
 }
 
 /// Writes ∂τ_in/∂q and ∂τ_in/∂q̇ of the simulator's input at (t, q1, u) into `w.tq`, `w.tv`

@@ -227,43 +227,17 @@ impl Input {
     /// [`Error::Simulation`](crate::Error::Simulation) naming the vector.
     pub fn check(&self, model: &Model) -> Result<()> {
         let nv = model.nv();
-        if !model.is_one_axis() {
-            return self.check_multi_dof(model);
-        }
-        match self {
-            Input::Zero => Ok(()),
-            Input::Constant(tau) => check_len("tau", tau, nv),
-            Input::Series(s) => check_nv("the torque series", s.nv(), nv),
-            Input::Actuators(c) => c.check(model),
-            Input::Controller(
-                Controller::Pd { gains, setpoint } | Controller::PdGravity { gains, setpoint },
-            ) => {
-                check_gains(gains, nv)?;
-                check_len("setpoint", setpoint, nv)
+        // On a model with multi-dof joints a setpoint is a configuration (nq, unit quaternions),
+        // and computed torque's other references and the task-space controller are refused naming
+        // the first multi-dof joint (see the module docs).
+        let multi = !model.is_one_axis();
+        let setpoint = |s: &[f64]| -> Result<()> {
+            if multi {
+                Ok(model.check_configuration("setpoint", s)?)
+            } else {
+                check_len("setpoint", s, nv)
             }
-            Input::Controller(Controller::ComputedTorque { gains, reference }) => {
-                check_gains(gains, nv)?;
-                match reference {
-                    Reference::Setpoint(s) => check_len("setpoint", s, nv),
-                    Reference::Sinusoid { offset, amplitude, frequency, phase } => {
-                        check_len("offset", offset, nv)?;
-                        check_len("amplitude", amplitude, nv)?;
-                        check_len("frequency", frequency, nv)?;
-                        check_len("phase", phase, nv)
-                    }
-                    Reference::Spline(r) => check_nv("the reference", r.nv(), nv),
-                    Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
-                }
-            }
-            Input::Controller(Controller::TaskSpace(c)) => c.check(model),
-        }
-    }
-
-    /// [`Input::check`] on a model with multi-dof joints: setpoints are configurations (nq,
-    /// unit quaternions); computed torque's other references and the task-space controller are
-    /// refused naming the first multi-dof joint (see the module docs).
-    fn check_multi_dof(&self, model: &Model) -> Result<()> {
-        let nv = model.nv();
+        };
         let unsupported = |module: &'static str| -> Result<()> {
             let j = model.first_multi_dof_joint().expect("a multi-dof model");
             Err(crate::AlgorithmError::Unsupported { module, joint: j.name.clone(), kind: j.kind.as_str() }
@@ -276,15 +250,33 @@ impl Input {
             Input::Actuators(c) => c.check(model),
             Input::Controller(
                 Controller::Pd { gains, setpoint: s } | Controller::PdGravity { gains, setpoint: s },
-            )
-            | Input::Controller(Controller::ComputedTorque { gains, reference: Reference::Setpoint(s) }) => {
+            ) => {
                 check_gains(gains, nv)?;
-                Ok(model.check_configuration("setpoint", s)?)
+                setpoint(s)
             }
-            Input::Controller(Controller::ComputedTorque { .. }) => unsupported(
-                "computed torque with a time-varying reference (a sinusoid, spline or Fourier series; use a setpoint)",
-            ),
-            Input::Controller(Controller::TaskSpace(_)) => unsupported("the task-space controller"),
+            Input::Controller(Controller::ComputedTorque { reference, .. })
+                if multi && !matches!(reference, Reference::Setpoint(_)) =>
+            {
+                unsupported(
+                    "computed torque with a time-varying reference (a sinusoid, spline or Fourier series; use a setpoint)",
+                )
+            }
+            Input::Controller(Controller::ComputedTorque { gains, reference }) => {
+                check_gains(gains, nv)?;
+                match reference {
+                    Reference::Setpoint(s) => setpoint(s),
+                    Reference::Sinusoid { offset, amplitude, frequency, phase } => {
+                        check_len("offset", offset, nv)?;
+                        check_len("amplitude", amplitude, nv)?;
+                        check_len("frequency", frequency, nv)?;
+                        check_len("phase", phase, nv)
+                    }
+                    Reference::Spline(r) => check_nv("the reference", r.nv(), nv),
+                    Reference::Fourier(f) => check_nv("the excitation", f.nv(), nv),
+                }
+            }
+            Input::Controller(Controller::TaskSpace(_)) if multi => unsupported("the task-space controller"),
+            Input::Controller(Controller::TaskSpace(c)) => c.check(model),
         }
     }
 

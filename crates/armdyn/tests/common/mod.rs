@@ -1,6 +1,18 @@
 //! Shared test helpers: a seeded RNG, random models, tolerances.
 #![allow(dead_code)]
 
+/// Simulator settings of `integrator` at step `dt` without friction and without joint limits
+/// (the floating-base tests' free runs).
+pub fn free_run_settings(integrator: armdyn::simulate::Integrator, dt: f64) -> armdyn::simulate::Settings {
+    armdyn::simulate::Settings {
+        integrator,
+        dt,
+        friction: armdyn::Friction::None,
+        joint_limits: armdyn::simulate::JointLimits::Ignore,
+        ..Default::default()
+    }
+}
+
 /// The library's seeded RNG (SplitMix64), shared by the tests.
 #[allow(unused_imports)]
 pub use armdyn::testing::SplitMix64 as Rng;
