@@ -31,6 +31,10 @@ pub struct RandomModelOptions {
     /// Joints of several degrees of freedom: a free-flyer root, and spherical and planar joints
     /// (about one in four of the others each).
     pub multi_dof: bool,
+    /// A free-flyer root (the first moving joint) and one-axis joints elsewhere: a floating
+    /// base as legged robots and mobile manipulators have (with `multi_dof`, spherical and planar
+    /// joints join them).
+    pub floating: bool,
     /// Coupled joints ([`crate::ModelBuilder::couple`]): about one in four one-axis joints after
     /// the first follows a random earlier one-axis joint (in any branch, possibly itself coupled:
     /// chains of couplings), with a multiplier of magnitude in [0.3, 1.5] of either sign and an
@@ -50,6 +54,7 @@ impl RandomModelOptions {
             aligned_axes: false,
             friction: false,
             multi_dof: false,
+            floating: false,
             coupled: false,
         }
     }
@@ -64,6 +69,7 @@ impl RandomModelOptions {
             aligned_axes: false,
             friction: true,
             multi_dof: false,
+            floating: false,
             coupled: false,
         }
     }
@@ -71,6 +77,11 @@ impl RandomModelOptions {
     /// planar, prismatic, revolute and continuous joints, fixed joints, friction and armature.
     pub fn multi_dof(nv: usize, seed: u64) -> Self {
         Self { multi_dof: true, ..Self::everything(nv, seed) }
+    }
+    /// A tree of `nv` moving joints on a free-flyer root (the first of them), every other joint
+    /// one-axis (revolute, continuous, prismatic), with fixed joints, friction and armature.
+    pub fn floating(nv: usize, seed: u64) -> Self {
+        Self { floating: true, ..Self::everything(nv, seed) }
     }
     /// A tree with every one-axis joint kind and feature ([`RandomModelOptions::everything`]) and
     /// coupled joints.
@@ -109,13 +120,18 @@ pub fn random_model(opts: &RandomModelOptions) -> Result<Model> {
     let mut k = 0;
     let mut one_axis: Vec<String> = Vec::new();
     while moving < opts.nv {
-        let parent =
-            if opts.tree { links[rng.below(links.len())].clone() } else { links.last().unwrap().clone() };
+        // (a floating base carries everything: nothing else hangs from the world)
+        let from = usize::from(opts.floating && links.len() > 1);
+        let parent = if opts.tree {
+            links[from + rng.below(links.len() - from)].clone()
+        } else {
+            links.last().unwrap().clone()
+        };
         let fixed = opts.fixed && k > 0 && rng.below(4) == 0;
         let multi = if opts.multi_dof && !fixed { rng.below(4) } else { 3 };
         let kind = if fixed {
             JointKind::Fixed
-        } else if opts.multi_dof && moving == 0 {
+        } else if (opts.multi_dof || opts.floating) && moving == 0 {
             JointKind::FreeFlyer
         } else if multi == 0 {
             JointKind::Spherical

@@ -13,7 +13,7 @@ use nalgebra::DMatrix;
 
 use super::coupled::{self, Out};
 use super::topology::{angles, placement, Multi, Topology, Tree};
-use crate::joint::{sin_cos_angles, DofRole, JointX};
+use crate::joint::{force_component, sin_cos_angles, DofRole, JointX};
 use crate::spatial::Force;
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
@@ -59,6 +59,8 @@ pub(crate) fn crba_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]
         super::crba_chain::crba_dh_chain(model, data, q)
     } else if model.one_axis {
         crba_tree::<S, Tree>(model, data, q)
+    } else if model.floating_one_axis {
+        crba_floating(model, data, q)
     } else {
         crba_joints(model, data, q)
     }
@@ -148,9 +150,9 @@ pub(crate) fn crba_joints<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
             DofRole::Follower { head } => {
                 // i is the body dof of a multi-dof joint: its columns, all from its body frame
                 let h = &model.heads[head];
-                for (c, s) in h.s_body.iter().enumerate() {
+                for c in 0..h.nv {
                     let col = h.dof + c;
-                    let f = ic.mul_motion(&s.lift());
+                    let f = h.inertia_times_axis(c, &ic);
                     for r in 0..=c {
                         let mrc = h.project(r, &f);
                         m[col * n + h.dof + r] = mrc;
@@ -177,6 +179,95 @@ pub(crate) fn crba_joints<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
         }
     }
 }
+
+/// The CRBA on a floating base carrying one-axis joints (`Model::floating_one_axis`: legged
+/// robots, mobile manipulators, humanoids), the speed kernel tested against [`crba_joints`].
+///
+/// Below the base b (the free-flyer's body dof) it is [`crba_tree`]'s sweep, each column's walk
+/// stopping at b with that column's force in b's frame kept aside (`data.f`). The base's rows
+/// are then written in one pass. Its axes are signed unit vectors `S_r = σ_r e_{a_r}` in b when
+/// the internal frames make them so (`HeadModel::unit_axes`, as for axis-aligned URDFs), so
+/// that every entry is a signed entry of a force or of the composite inertia; otherwise the
+/// forces and I^c_b are first carried into the base's motion frame, where they are the unit
+/// vectors of Pinocchio's order (linear, angular).
+///
+/// ```text
+/// joint i > b:  F = I^c_i S_i;  M_ii = S_iᵀ F (+ armature)
+///               walking up from i: F = λX*_k F;  M_ki = M_ik = S_kᵀ F  for k > b
+///               F_b,i = F on reaching b;  I^c_λ(i) += λX*_i I^c_i iX_λ
+/// base:         M_rc = σ_r σ_c (I^c_b)_{a_r a_c}   (the 6 × 6 composite inertia, (ω, v) order)
+///               M_ri = M_ir = σ_r (F_b,i)_{a_r}
+/// ```
+pub(crate) fn crba_floating<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    let n = model.nv_full();
+    let h = &model.heads[0];
+    let b = h.nv - 1;
+    single_angles(model, data, q);
+    for i in 0..n {
+        if i > b {
+            data.xj[i] = placement::<S, Multi>(model, data, q, i);
+        }
+        data.i_c[i] = model.inertia[i].lift();
+    }
+    let m = data.mass_matrix.as_mut_slice();
+    // entries of joints on different branches are never written: zero
+    m.fill(S::zero());
+    for i in (b + 1..n).rev() {
+        // every child has a larger index, so I^c_i is complete here
+        let ic = data.i_c[i];
+        let mut f = model.jm[i].inertia_times_axis(&ic);
+        m[i * n + i] = model.jm[i].project(&f) + S::from_f64(model.armature[i]);
+        let mut j = i;
+        let mut k = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
+        loop {
+            f = data.xj[j].act_force(&f);
+            if k == b {
+                break;
+            }
+            let mki = model.jm[k].project(&f);
+            m[i * n + k] = mki;
+            m[k * n + i] = mki;
+            j = k;
+            k = model.parent[k].expect("floating_one_axis: every joint hangs from the base");
+        }
+        data.f[i] = f;
+        let p = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
+        let moved = data.xj[i].act_inertia(&ic);
+        data.i_c[p] += moved;
+    }
+    // the base's block and rows: signed entries of I^c_b and of each column's force F_b,i, in
+    // the base's motion frame when its axes in b are not signed unit vectors
+    let to_motion = h.unit_axes.is_none().then(|| h.to_body.lift::<S>());
+    let axes = h.unit_axes.unwrap_or(MOTION_FRAME_AXES);
+    let sign = axes.map(|(_, s)| S::from_f64(s));
+    let ic = match &to_motion {
+        Some(x) => data.i_c[b].transformed(x),
+        None => data.i_c[b],
+    };
+    for c in 0..=b {
+        let column = ic.column(axes[c].0) * sign[c];
+        for r in 0..=b {
+            m[c * n + r] = force_component(&column, axes[r].0) * sign[r];
+        }
+        m[c * n + c] += S::from_f64(model.armature[c]);
+    }
+    for i in b + 1..n {
+        let f = match &to_motion {
+            Some(x) => x.act_force(&data.f[i]),
+            None => data.f[i],
+        };
+        let fb = force_component_array(&f);
+        for r in 0..=b {
+            let mri = fb[axes[r].0] * sign[r];
+            m[i * n + r] = mri;
+            m[r * n + i] = mri;
+        }
+    }
+}
+
+/// A free-flyer's axes in its motion frame, as [`HeadModel::unit_axes`] gives axes: the linear
+/// velocity's three (entries 3..6 of a spatial vector in (ω, v) order), then the angular ones.
+const MOTION_FRAME_AXES: [(usize, f64); 6] = [(3, 1.0), (4, 1.0), (5, 1.0), (0, 1.0), (1, 1.0), (2, 1.0)];
 
 /// The sines and cosines of the one-axis dofs' angles, from the first one-axis dof on (a
 /// free-flyer root's dofs come first and need none: [`crba_joints`] crosses multi-dof joints
@@ -244,6 +335,12 @@ fn carry_up<S: Real>(model: &Model, xj: &[JointX<S>], m: &mut [S], col: usize, j
     }
 }
 
+/// A force's entries in (n, f) order, the order of [`HeadModel::unit_axes`]' indices.
+#[inline(always)]
+fn force_component_array<S: Real>(f: &Force<S>) -> [S; 6] {
+    [f.n.x, f.n.y, f.n.z, f.f.x, f.f.y, f.f.z]
+}
+
 /// Zeroes M_ij for joints i, j on different branches (neither is an ancestor of the other).
 #[inline]
 pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
@@ -265,6 +362,48 @@ pub(crate) fn clear_unrelated<S: Real>(model: &Model, data: &mut Data<S>) {
 mod tests {
     use super::*;
     use crate::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
+
+    /// The floating-base kernel gives the joint-at-a-time kernel's M to round-off, on random
+    /// trees of one-axis joints (prismatic ones, armature, fixed joints) on a free-flyer root,
+    /// with random and with axis-aligned joint axes; every entry written, M exactly symmetric.
+    #[test]
+    fn crba_floating_is_crba_joints() {
+        let mut unit = [0; 2];
+        // the URDFs of solo12 and b1-z1 (on a free-flyer), whose base axes are unit vectors in
+        // b, then random floating trees, whose are not
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating/urdf");
+        let robots = ["solo12", "b1-z1"].map(|r| {
+            let path = format!("{dir}/{r}.urdf");
+            crate::spec::load_model_with_root(&path, crate::joint::JointKind::FreeFlyer).unwrap()
+        });
+        for seed in 0..42 {
+            let opts = RandomModelOptions {
+                tree: seed % 3 != 0,
+                aligned_axes: seed % 4 == 1,
+                ..RandomModelOptions::floating(2 + seed as usize % 12, seed)
+            };
+            let model = match seed {
+                40 | 41 => robots[seed as usize - 40].clone(),
+                _ => random_model(&opts).unwrap(),
+            };
+            assert!(model.floating_one_axis, "seed {seed}");
+            unit[usize::from(model.heads[0].unit_axes.is_some())] += 1;
+            let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));
+            let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+            a.reserve_mass_matrix().unwrap();
+            b.reserve_mass_matrix().unwrap();
+            a.mass_matrix.fill(f64::NAN);
+            crba_floating(&model, &mut a, &q);
+            crba_joints(&model, &mut b, &q);
+            let scale = b.mass_matrix.amax();
+            for (x, y) in a.mass_matrix.iter().zip(b.mass_matrix.iter()) {
+                assert!((x - y).abs() <= 1e-13 * scale, "seed {seed}: {x} against {y}");
+            }
+            assert_eq!(a.mass_matrix, a.mass_matrix.transpose(), "seed {seed}");
+        }
+        // both ways of reading the base's rows ran: unit axes in b, and the motion frame's
+        assert!(unit[0] > 0 && unit[1] > 0, "{unit:?}");
+    }
 
     /// The joint-at-a-time kernel gives the per-dof sweep's M (Table 6.2 on every dof, a
     /// multi-dof joint's followers crossed one by one) to round-off, on random trees with a

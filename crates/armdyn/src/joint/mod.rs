@@ -122,6 +122,15 @@ impl HeadModel {
             None => self.s_body[k].lift::<S>().dot(f),
         }
     }
+    /// `I S_k` for the joint's dof k, I in the body dof's frame: a signed column of I when the
+    /// axes are unit vectors ([`HeadModel::unit_axes`], [`Inertia::column`]), else the product.
+    #[inline(always)]
+    pub fn inertia_times_axis<S: Real>(&self, k: usize, inertia: &Inertia<S>) -> Force<S> {
+        match &self.unit_axes {
+            Some(axes) => inertia.column(axes[k].0) * S::from_f64(axes[k].1),
+            None => inertia.mul_motion(&self.s_body[k].lift()),
+        }
+    }
     /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
     #[inline(always)]
     pub fn velocity<S: Real>(&self, qd: &[S]) -> Motion<S> {

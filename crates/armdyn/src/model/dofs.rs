@@ -157,6 +157,9 @@ pub(super) fn finish(
     let chain = one_axis && (0..n).all(|i| parent[i] == i.checked_sub(1));
     let joint_chain = (0..joints.len()).all(|i| joints[i].parent == i.checked_sub(1));
     let dh_chain = chain && dh.iter().skip(1).all(Option::is_some);
+    let floating_one_axis = matches!(heads.as_slice(), [h] if h.kind == JointKind::FreeFlyer
+        && h.dof == 0 && parent[0].is_none() && parent[h.nv..].iter().all(Option::is_some))
+        && joints.iter().filter(|j| !j.kind.is_one_axis()).count() == 1;
     let revolute_only = one_axis && joints.iter().all(|j| j.kind != JointKind::Prismatic);
     let roles = dofs.iter().map(|d| d.role).collect();
     let joint_q_full = joints.iter().map(|j| j.idx_q).collect();
@@ -179,6 +182,7 @@ pub(super) fn finish(
         q_joint,
         one_axis,
         joint_chain,
+        floating_one_axis,
         joints,
         internal,
         inertia,

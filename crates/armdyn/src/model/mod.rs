@@ -260,6 +260,10 @@ pub struct Model {
     pub(crate) one_axis: bool,
     /// The joints (not the dofs) form one serial chain.
     pub(crate) joint_chain: bool,
+    /// A floating base and one-axis joints: a free-flyer root on dofs 0..6 (its body on dof 5),
+    /// every other joint one-axis
+    /// (the floating-base kernels' fast path, as `one_axis` is the fixed-base one).
+    pub(crate) floating_one_axis: bool,
     /// Internal frame of dof i in the description's frame of its joint (z on the axis).
     pub(crate) internal: Vec<Se3>,
     pub(crate) inertia: Vec<Inertia>,

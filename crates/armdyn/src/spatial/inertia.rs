@@ -40,6 +40,21 @@ impl<S: Real> Inertia<S> {
             f: m.v * self.mass - cross(&self.h, &m.w),
         }
     }
+    /// `I e_k`, column k of the 6×6 matrix `[[Ī, [h]×], [−[h]×, m 1]]` in (ω, v) order: the
+    /// momentum of a unit rotation about axis k (k < 3: `(Ī e_k; e_k × h)`) or of a unit
+    /// translation along axis k − 3 (`(h × e_k; m e_k)`). Reads and sign changes only.
+    #[inline(always)]
+    pub fn column(&self, k: usize) -> Force<S> {
+        let (io, h, o) = (&self.i_o, &self.h, S::zero());
+        match k {
+            0 => Force { n: V3::new(io[(0, 0)], io[(1, 0)], io[(2, 0)]), f: V3::new(o, -h.z, h.y) },
+            1 => Force { n: V3::new(io[(0, 1)], io[(1, 1)], io[(2, 1)]), f: V3::new(h.z, o, -h.x) },
+            2 => Force { n: V3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]), f: V3::new(-h.y, h.x, o) },
+            3 => Force { n: V3::new(o, h.z, -h.y), f: V3::new(self.mass, o, o) },
+            4 => Force { n: V3::new(-h.z, o, h.x), f: V3::new(o, self.mass, o) },
+            _ => Force { n: V3::new(h.y, -h.x, o), f: V3::new(o, o, self.mass) },
+        }
+    }
     /// `I [e_z; 0]`, the momentum of a unit rotation about z: `(Ī e_z; e_z × h)`.
     #[inline(always)]
     pub fn times_z_rotation(&self) -> Force<S> {
