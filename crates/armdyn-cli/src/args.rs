@@ -64,6 +64,25 @@ pub(crate) fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
     Ok(g)
 }
 
+/// `--model` with its `--root` and `--mimic`: how every subcommand but `bench` (which also takes
+/// random models) names the model it loads.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ModelArg {
+    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (`armdyn --help` lists them;
+    /// e.g. ur5, panda, planar2:m1=2,b=0.1).
+    #[arg(long = "model", id = "model", value_name = "MODEL", default_value = "planar2")]
+    pub spec: String,
+    #[command(flatten)]
+    pub root: RootArg,
+}
+
+impl ModelArg {
+    /// Loads `--model` with `--root` and `--mimic` ([`load_model`]).
+    pub fn load(&self) -> armdyn::Result<armdyn::Model> {
+        load_model(&self.spec, self.root)
+    }
+}
+
 /// `--root` and `--mimic`, shared by every subcommand that takes `--model`: a joint between the world and the
 /// model's root link (the library's `ModelSpec::load_with_root`).
 #[derive(clap::Args, Clone, Copy, Debug)]

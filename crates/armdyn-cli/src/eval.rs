@@ -61,11 +61,8 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
     /// (B q̇ + τ_c sign(q̇)).
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
@@ -166,7 +163,7 @@ struct Settings {
 
 /// Runs `armdyn eval`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = crate::args::load_model(&args.model, args.root)?;
+    let mut model = args.model.load()?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }

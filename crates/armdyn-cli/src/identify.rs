@@ -12,12 +12,8 @@ use armdyn::Model;
 /// Arguments of `armdyn identify`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model whose structure is identified (its kinematics; its dynamic parameters are the
-    /// catalogue values): a built-in name or a .urdf/.toml path.
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// The recorded trajectory: a CSV with t, q_<joint>, qd_<joint>, tau_<joint> and optionally
     /// qdd_<joint> columns (other columns are ignored; missing q̇ or q̈ are differentiated by a
     /// 7-point Savitzky–Golay filter).
@@ -78,7 +74,7 @@ fn urdf_text(spec: &str) -> anyhow::Result<Option<(String, String)>> {
 
 /// Runs `armdyn identify`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = crate::args::load_model(&args.model, args.root)?;
+    let model = args.model.load()?;
     model.require_one_axis("the identification")?;
     let friction: armdyn::Friction = match (args.friction, &args.payload) {
         (Some(f), _) => f,
@@ -98,17 +94,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         MethodArg::Physical => Method::Physical,
     };
     let urdf = match &args.urdf_out {
-        Some(_) => Some(urdf_text(&args.model)?.ok_or_else(|| {
+        Some(_) => Some(urdf_text(&args.model.spec)?.ok_or_else(|| {
             crate::Usage(format!(
                 "--urdf-out needs a URDF model (a built-in arm or a .urdf file), not '{}'",
-                args.model
+                args.model.spec
             ))
         })?),
         None => None,
     };
     if let Some(frame) = &args.payload {
         let run = crate::identify_payload::PayloadRun {
-            spec: &args.model,
+            spec: &args.model.spec,
             frame,
             log: (&log, data),
             options: identify::PayloadOptions { method, friction },

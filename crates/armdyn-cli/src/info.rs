@@ -13,12 +13,8 @@ use serde_json::{json, Value};
 /// Arguments of `armdyn info`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (panda, panda_with_hand, ur5, ur10, kinova, xarm7, z1,
-    /// talos_left_arm, finger_edu, double_pendulum, solo12, puma560, planar2, planar2:m1=2, planar3).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Print JSON instead of text: {"name", "nq", "nv", "nq_full", "nv_full" (every joint counted,
     /// coupled ones included), "couplings": [{"joint", "follows", "multiplier", "offset"}],
     /// "joints": [names in order], "joint_details" (per joint: type, idx_q, idx_v (a coupled
@@ -33,7 +29,7 @@ pub struct Args {
 
 /// Runs `armdyn info`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = crate::args::load_model(&args.model, args.root)?;
+    let model = args.model.load()?;
     if args.json {
         crate::outln!("{}", serde_json::to_string_pretty(&to_json(&model))?);
     } else {

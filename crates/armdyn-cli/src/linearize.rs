@@ -26,11 +26,8 @@ use serde_json::{json, Value};
 /// Arguments of `armdyn linearize`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Joint positions q, comma separated (length nq: a free-flyer's x,y,z,qx,qy,qz,qw, a unit
     /// quaternion).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, required = true)]
@@ -237,7 +234,7 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
 
 /// Runs `armdyn linearize`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = crate::args::load_model(&args.model, args.root)?;
+    let mut model = args.model.load()?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }

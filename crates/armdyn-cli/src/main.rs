@@ -161,6 +161,9 @@ Examples:
   armdyn bench --model planar7 --threads 2              batch throughput with 1 and 2 threads";
 
 const IDENTIFY_EXAMPLES: &str = "\
+--model gives the structure that is identified (its kinematics; its dynamic parameters are the
+catalogue values).
+
 Examples:
   armdyn identify --model ur5 --base-parameters                      the identifiable combinations
   armdyn simulate --model ur5 --controller computed-torque --excitation --duration 30 --out exp

@@ -93,11 +93,8 @@ pub struct Args {
 /// The options of `armdyn simulate`.
 #[derive(clap::Args)]
 pub struct Options {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. panda, ur5, planar2, planar3:b=0.1).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Simulated time (s).
     #[arg(long, default_value_t = 5.0)]
     pub duration: f64,
@@ -686,7 +683,7 @@ pub fn run(args: Args, bare: bool) -> anyhow::Result<()> {
     let args = *args.options;
     let (plot, animate) = (args.plot || bare, args.animate || bare);
     let html = args.html.clone().or_else(|| bare.then(String::new));
-    let model = crate::args::load_model(&args.model, args.root)?;
+    let model = args.model.load()?;
     let n = model.nv();
     let excitation = args.excitation.as_ref().map(|e| excitation(e, &model)).transpose()?;
     let (fourier, excitation_line) = match excitation {

@@ -14,11 +14,8 @@ use armdyn::symbolic::{self as document, Selection};
 /// Arguments of `armdyn symbolic`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. planar2, planar3, puma560, ur5).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Keep the model's parameters as symbols instead of numbers. Planar arms: m1.. (masses at
     /// the link ends), L1.. (lengths), I1.. (inertias about z) and g; for planar2 exactly
     /// m1 m2 L1 L2 I1 I2 g. Every other model (DH tables, URDFs, built-in arms), per joint i:
@@ -105,12 +102,12 @@ fn parse_name(s: &str) -> Result<String, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = crate::args::load_model(&args.model, args.root)?;
+    let mut model = args.model.load()?;
     model.require_one_axis("the symbolic closed forms")?;
     if let Some([x, y, z]) = args.gravity {
         model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
     }
-    let symbols = Symbols::for_spec(&args.model, args.symbols);
+    let symbols = Symbols::for_spec(&args.model.spec, args.symbols);
     let armdyn::symbolic::Derived { sym, cf, friction } =
         armdyn::symbolic::derive(&model, &symbols, args.friction)?;
     let what = args.what;

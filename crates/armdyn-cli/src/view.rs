@@ -25,11 +25,8 @@ Examples:
 #[derive(clap::Args)]
 #[command(after_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct Args {
-    /// The model: a .urdf or .toml path or a built-in name (e.g. panda, ur5, planar2).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// A trajectory CSV as `armdyn simulate` writes it: t and q_<joint> for every joint; its
     /// qd_<joint>, tau_<joint> and energy columns are plotted when present.
     #[arg(long, conflicts_with = "q")]
@@ -53,7 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(1..=MAX_FRAMES_LIMIT).contains(&args.max_frames) {
         crate::usage!("--max-frames = {} must be in 1..={MAX_FRAMES_LIMIT}", args.max_frames);
     }
-    let model = crate::args::load_model(&args.model, args.root)?;
+    let model = args.model.load()?;
     // the page's poses and trajectories are read as one coordinate per joint
     model.require_one_axis("the 3-D page")?;
     let options = PageOptions { max_frames: args.max_frames, ..options() };
