@@ -353,41 +353,18 @@ fn gain_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>>
     Ok(out)
 }
 
-/// A configuration `--q0`: one value per joint on a one-axis model, else one per coordinate (nq,
-/// named by `coordinate_names`; the simulator checks the quaternions).
-fn configuration_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
+/// A configuration `--q0` (`velocities` false: one value per coordinate, nq; the simulator checks
+/// the quaternions) or a velocity vector `--qd0` (`velocities`: one per velocity coordinate, nv),
+/// named by `coordinate_names`; one value per joint on a one-axis model.
+fn coordinate_vector(what: &str, v: &[f64], model: &Model, velocities: bool) -> anyhow::Result<Vec<f64>> {
     if model.is_one_axis() {
         return joint_vector(what, v, model);
     }
-    let names = &armdyn::simulate::coordinate_names(model)[0];
-    if v.len() != model.nq() {
-        crate::usage!(
-            "--{what} has {} values, but the model has {} coordinates ({})",
-            v.len(),
-            model.nq(),
-            names.join(", ")
-        );
-    }
-    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-        crate::usage!("--{what}: value {} for coordinate '{}' is not finite", v[k], names[k]);
-    }
-    Ok(v.to_vec())
-}
-
-/// A velocity vector `--qd0`: one value per joint on a one-axis model, else one per velocity
-/// coordinate (nv).
-fn velocity_vector(what: &str, v: &[f64], model: &Model) -> anyhow::Result<Vec<f64>> {
-    if model.is_one_axis() {
-        return joint_vector(what, v, model);
-    }
-    let names = &armdyn::simulate::coordinate_names(model)[1];
-    if v.len() != model.nv() {
-        crate::usage!(
-            "--{what} has {} values, but the model has {} velocity coordinates ({})",
-            v.len(),
-            model.nv(),
-            names.join(", ")
-        );
+    let (k, len, noun) =
+        if velocities { (1, model.nv(), "velocity coordinates") } else { (0, model.nq(), "coordinates") };
+    let names = &armdyn::simulate::coordinate_names(model)[k];
+    if v.len() != len {
+        crate::usage!("--{what} has {} values, but the model has {len} {noun} ({})", v.len(), names.join(", "));
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
         crate::usage!("--{what}: value {} for coordinate '{}' is not finite", v[k], names[k]);
@@ -456,7 +433,7 @@ fn build_input(
         return Ok(Input::Zero);
     };
     let setpoint = match &args.setpoint {
-        Some(s) => configuration_vector("setpoint", s, model)?,
+        Some(s) => coordinate_vector("setpoint", s, model, false)?,
         None => q0.to_vec(),
     };
     let gains = Gains {
@@ -783,13 +760,13 @@ fn start_state(
     });
     let key = keyframe(args, model)?;
     let q0 = match (&args.q0, &excitation_start) {
-        (Some(q), _) => configuration_vector("q0", q, model)?,
+        (Some(q), _) => coordinate_vector("q0", q, model, false)?,
         (None, Some((q, _))) => q.clone(),
         (None, None) if key.is_some() => key.map(|k| k.q.clone()).unwrap_or_default(),
         (None, None) => armdyn::simulate::default_start(model),
     };
     let qd0 = match (&args.qd0, &excitation_start) {
-        (Some(q), _) => velocity_vector("qd0", q, model)?,
+        (Some(q), _) => coordinate_vector("qd0", q, model, true)?,
         (None, Some((_, qd))) => qd.clone(),
         (None, None) if key.is_some() => key.map(|k| k.qd.clone()).unwrap_or_default(),
         (None, None) => vec![0.0; n],
