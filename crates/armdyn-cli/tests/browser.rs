@@ -12,6 +12,7 @@
 //! `cargo test --release -p armdyn-cli --test browser -- --ignored` runs it (`.ci/run` does both).
 //! Screenshots go to `target/browser-test/`, or to `$ARMDYN_SCREENSHOTS` (e.g. `docs/images`).
 
+mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, Data, Model};
@@ -19,6 +20,7 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use viewer_common::*;
+use common::temp_dir;
 
 const DRIVER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/browser");
 

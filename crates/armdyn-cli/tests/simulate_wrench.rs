@@ -5,10 +5,12 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::read_csv;
+
+/// A fresh folder holding `brick.urdf`.
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-wrench-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::temp_dir(name);
     std::fs::write(dir.join("brick.urdf"), BRICK).unwrap();
     dir
 }
@@ -28,14 +30,6 @@ const BRICK: &str = r#"<robot name="brick">
 fn armdyn(dir: &Path, args: &[&str]) -> Output {
     let base = ["simulate", "--model", "brick.urdf", "--integrator", "euler", "--friction", "none"];
     Command::new(env!("CARGO_BIN_EXE_armdyn")).args(base).args(args).current_dir(dir).output().unwrap()
-}
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let s = std::fs::read_to_string(path).unwrap();
-    let mut lines = s.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect()).collect();
-    (header, rows)
 }
 
 /// A vertical 4 N at the tool (on the body's z axis: no moment about the centre of mass) lifts

@@ -3,11 +3,13 @@
 //! of the trajectory's samples), the meshes they read, and every bad input as one error line that
 //! leaves no page behind.
 
+mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, joint_placement, Data};
 use std::path::Path;
 use viewer_common::*;
+use common::{read_csv, temp_dir};
 
 /// The bodies' poses a page embeds are the library's forward kinematics of the samples it shows,
 /// which are samples of the CSV (f32 in the page).

@@ -114,3 +114,13 @@ pub fn assert_same_friction(got: &serde_json::Value, want: &serde_json::Value) {
         }
     }
 }
+
+/// A CSV file of numbers under a header line (a trajectory as `armdyn simulate` writes it): the
+/// column names and the rows.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let s = std::fs::read_to_string(path).unwrap();
+    let mut lines = s.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines.map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect()).collect();
+    (header, rows)
+}

@@ -1,17 +1,9 @@
-//! What the viewer tests share (`view.rs`, `browser.rs`): running the binary, a robot with visual
-//! meshes of every kind written into a folder laid out as a ROS package, reading a CSV back.
+//! What the viewer tests share (`view.rs`, `browser.rs`) beside `common`: running the binary, a
+//! robot with visual meshes of every kind written into a folder laid out as a ROS package.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-/// A fresh empty folder under the system temp dir, named for the test.
-pub fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armdyn-view-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Runs `armdyn ARGS` in `dir`.
 pub fn armdyn(dir: &Path, args: &[&str]) -> Output {
@@ -20,15 +12,6 @@ pub fn armdyn(dir: &Path, args: &[&str]) -> Output {
 
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
-}
-
-/// The rows of a CSV of numbers, and its header.
-pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let s = std::fs::read_to_string(path).unwrap();
-    let mut lines = s.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines.map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect()).collect();
-    (header, rows)
 }
 
 /// A binary STL of a box centred on the origin (12 triangles).
