@@ -9,15 +9,8 @@ use armdyn::*;
 use serde_json::Value;
 
 mod common;
+use common::json::{matrix, vector};
 use common::{in_model_order, read_json, tol};
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(vector).collect()
-}
 
 /// Largest error of each quantity over all robots, relative for |x| > 1 (as `tol::REFERENCE`).
 #[derive(Default)]

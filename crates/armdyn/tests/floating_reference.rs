@@ -15,28 +15,11 @@ use serde_json::Value;
 use std::path::PathBuf;
 
 mod common;
-use common::tol;
+use common::json::{matrix, num, vector};
+use common::{read_json, tol};
 
 fn data_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating"))
-}
-
-fn read_json(path: &PathBuf) -> Value {
-    let text =
-        std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(num).collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(vector).collect()
 }
 
 /// The worst error of one quantity, relative to `max(1, max |reference|)` (the README's

@@ -14,20 +14,13 @@ use armdyn::*;
 use serde_json::Value;
 
 mod common;
+use common::json::{matrix, vector};
 use common::tol;
 
 fn reference() -> Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-mimic/panda.json");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
     serde_json::from_str(&text).unwrap()
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(vector).collect()
 }
 
 /// Entry by entry, relative to max(1, max |reference|) (the data's README).

@@ -7,16 +7,13 @@
 //! quantities projected with the data's own G (M = Gᵀ M_full G, f = Gᵀ f_full).
 
 mod common;
+use common::json::vector;
 
 use armdyn::{bias, crba, kinetic_energy, potential_energy, rnea, Data, Friction, Model};
 use serde_json::Value;
 
 fn data_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco"))
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().expect("a list").iter().map(|x| x.as_f64().expect("a number")).collect()
 }
 
 /// |a − b| / max(1, |b|): absolute for |b| ≤ 1, relative above (the reference data's rule).

@@ -23,6 +23,7 @@
 //! `tol::REFERENCE` = 1e-9 relative to `1 + max |entry|` of each compared quantity.
 
 mod common;
+use common::json::vector;
 
 use armdyn::loaders::mjcf::{self, ArmdynCoordinates, MujocoCoordinates};
 use armdyn::model::JointKind;
@@ -33,10 +34,6 @@ use serde_json::Value;
 
 fn data_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco"))
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().expect("a list").iter().map(|x| x.as_f64().expect("a number")).collect()
 }
 
 fn load(name: &str) -> (Model, Value) {

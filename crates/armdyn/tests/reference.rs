@@ -12,24 +12,13 @@ use serde_json::Value;
 use std::path::PathBuf;
 
 mod common;
+use common::json::{matrix, num, vector};
 use common::{read_json, tol};
 
 fn reference_dir() -> PathBuf {
     let dir = common::reference_dir();
     assert!(dir.join("index.json").is_file(), "the Pinocchio reference data is missing: {}", dir.display());
     dir
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(num).collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(vector).collect()
 }
 
 /// Compares one entry: absolute tolerance for |expected| ≤ 1, relative above.

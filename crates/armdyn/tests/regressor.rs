@@ -10,6 +10,7 @@ use armdyn::*;
 use serde_json::Value;
 
 mod common;
+use common::json::vector;
 use common::tol;
 
 #[test]
@@ -119,6 +120,3 @@ fn urdf_model(entry: &Value) -> Model {
     armdyn::loaders::urdf::from_file(common::reference_urdf(entry["urdf_file"].as_str().unwrap())).unwrap()
 }
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
