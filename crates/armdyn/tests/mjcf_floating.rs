@@ -104,36 +104,23 @@ fn compare(name: &str) -> [(&'static str, f64); 4] {
                 .unwrap();
         let tau = rnea(&model, &mut data, &still.q, &still.qd, &still.qdd, Friction::None).unwrap().clone();
         let bias = back(&ArmdynCoordinates { tau: tau.as_slice().to_vec(), ..still.clone() }).qfrc;
-        let bias_ref = vector(&s["bias"]);
-        common::assert_close_vec(
-            &bias.clone().into(),
-            &bias_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: bias"),
-        );
-        worst[1].1 = f64::max(worst[1].1, relative(&bias, &bias_ref));
         // qfrc_inverse
         let tau = rnea(&model, &mut data, &ad.q, &ad.qd, &ad.qdd, Friction::None).unwrap().clone();
         let inverse = back(&ArmdynCoordinates { tau: tau.as_slice().to_vec(), ..ad.clone() }).qfrc;
-        let inverse_ref = vector(&s["inverse"]);
-        common::assert_close_vec(
-            &inverse.clone().into(),
-            &inverse_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: inverse"),
-        );
-        worst[2].1 = f64::max(worst[2].1, relative(&inverse, &inverse_ref));
         // mj_forward with qfrc_applied
         let qdd = aba(&model, &mut data, &ad.q, &ad.qd, &ad.tau, Friction::None).unwrap().clone();
         let forward = back(&ArmdynCoordinates { qdd: qdd.as_slice().to_vec(), ..ad.clone() }).qacc;
-        let forward_ref = vector(&s["forward"]);
-        common::assert_close_vec(
-            &forward.clone().into(),
-            &forward_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: forward"),
-        );
-        worst[3].1 = f64::max(worst[3].1, relative(&forward, &forward_ref));
+        for (k, got) in [(1, bias), (2, inverse), (3, forward)] {
+            let (what, worst) = &mut worst[k];
+            let want = vector(&s[*what]);
+            common::assert_close_vec(
+                &got.clone().into(),
+                &want.clone().into(),
+                tol::REFERENCE,
+                &format!("{name}: {what}"),
+            );
+            *worst = f64::max(*worst, relative(&got, &want));
+        }
     }
     println!("{name}: worst relative difference {worst:?}");
     worst
