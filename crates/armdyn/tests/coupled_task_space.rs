@@ -17,7 +17,7 @@
 use armdyn::algorithms::cholesky::{cholesky_factor, cholesky_solve_in_place};
 use armdyn::algorithms::passive::{gravity_compensation, gravity_compensation_energy};
 use armdyn::loaders::urdf::{LoadOptions, Mimic};
-use armdyn::simulate::task_space::{rotation_vector, PoseTarget, TaskSpaceController};
+use armdyn::simulate::task_space::{rotation_vector, PoseTarget};
 use armdyn::simulate::{Controller, Input, Integrator, Settings, Simulator};
 use armdyn::spatial::Motion;
 use armdyn::testing::{random_model, random_state, RandomModelOptions, SplitMix64};
@@ -385,16 +385,7 @@ fn the_controller_drives_the_coupled_hand_to_a_distant_pose() {
     let (target, start) = (pose(&mut data, &far), pose(&mut data, &ready));
     assert!((target.trans - start.trans).norm() > 0.5);
     assert!(rotation_vector(&(target.rot * start.rot.transpose())).norm() > 1.5);
-    let controller = |posture: &[f64]| TaskSpaceController {
-        frame: hand,
-        target: PoseTarget::Fixed(target),
-        kp: [100.0; 6],
-        kd: [20.0; 6],
-        posture: posture.to_vec(),
-        posture_kp: vec![10.0; 8],
-        posture_kd: vec![5.0; 8],
-        damping: 1e-3,
-    };
+    let controller = |posture: &[f64]| common::panda_hand::controller(hand, PoseTarget::Fixed(target), posture);
     let c = controller(&ready);
     let input = Input::Controller(Controller::TaskSpace(Box::new(c.clone())));
     let settings = Settings { integrator: Integrator::Rk4, ..Settings::default() };
@@ -441,16 +432,7 @@ fn implicit_euler_runs_the_controller_on_the_coupled_hand_with_newton_quadratic(
     let near = [0.3, -0.6, 0.1, -2.2, 0.2, 1.7, 0.6, 0.02];
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &near).unwrap();
-    let c = TaskSpaceController {
-        frame: hand,
-        target: PoseTarget::Fixed(hand.placement(&data)),
-        kp: [100.0; 6],
-        kd: [20.0; 6],
-        posture: ready.to_vec(),
-        posture_kp: vec![10.0; 8],
-        posture_kd: vec![5.0; 8],
-        damping: 1e-3,
-    };
+    let c = common::panda_hand::controller(hand, PoseTarget::Fixed(hand.placement(&data)), &ready);
     let input = Input::Controller(Controller::TaskSpace(Box::new(c.clone())));
     let settings = Settings {
         integrator: Integrator::ImplicitEuler,

@@ -260,7 +260,7 @@ pub mod panda_hand {
     }
 
     /// The controller of `hand` toward `target` with the null-space posture `posture`: gains
-    /// 100 and 20 in the task space, 10 and 5 on the posture, damping 1e-3.
+    /// 100 and 20 in the task space, 10 and 5 on each coordinate of the posture, damping 1e-3.
     pub fn controller(hand: TaskFrame, target: PoseTarget, posture: &[f64]) -> TaskSpaceController {
         TaskSpaceController {
             frame: hand,
@@ -268,8 +268,8 @@ pub mod panda_hand {
             kp: [100.0; 6],
             kd: [20.0; 6],
             posture: posture.to_vec(),
-            posture_kp: vec![10.0; 7],
-            posture_kd: vec![5.0; 7],
+            posture_kp: vec![10.0; posture.len()],
+            posture_kd: vec![5.0; posture.len()],
             damping: 1e-3,
         }
     }
