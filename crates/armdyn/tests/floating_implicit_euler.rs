@@ -163,11 +163,7 @@ fn spherical_and_planar_joints_converge_with_order_one() {
 /// of Δt's error within 20 %).
 #[test]
 fn implicit_euler_holds_one_axis_joints_on_their_limits_on_a_floating_base() {
-    let model = armdyn::load_model("solo12").unwrap();
-    let mut q0 = model.neutral();
-    q0[2] = 0.5;
-    let tau: Vec<f64> =
-        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    let (model, q0, tau) = common::solo12_dropped_into_its_limits();
     let mut data = armdyn::Data::new(&model);
     let c0 = armdyn::center_of_mass(&model, &mut data, &q0).unwrap();
     let mut fall = |dt: f64| {

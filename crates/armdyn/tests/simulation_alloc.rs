@@ -193,11 +193,7 @@ fn the_task_space_controller_allocates_nothing() {
 #[test]
 fn the_manifold_simulator_allocates_nothing() {
     use armdyn::spatial::{Force, Vec3};
-    let model = armdyn::load_model("solo12").unwrap();
-    let mut q0 = model.neutral();
-    q0[2] = 0.5;
-    let tau: Vec<f64> =
-        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    let (model, q0, tau) = common::solo12_dropped_into_its_limits();
     let wrench = Wrench {
         frame: "FL_FOOT".into(),
         source: WrenchSource::Constant(Force::new(Vec3::new(0.0, 0.1, 0.0), Vec3::new(1.0, 0.0, 5.0))),

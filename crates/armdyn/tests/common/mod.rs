@@ -138,6 +138,17 @@ pub fn for_random_states(
     }
 }
 
+/// solo12 half a metre above the ground (q₀) with constant torques that drive its legs into
+/// their limits (τ: 0 on the free-flyer, 0.5, 0.4, 0.3 N·m on each leg's three joints).
+pub fn solo12_dropped_into_its_limits() -> (armdyn::Model, Vec<f64>, Vec<f64>) {
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut q0 = model.neutral();
+    q0[2] = 0.5;
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    (model, q0, tau)
+}
+
 /// A body of 1 kg with its centre at (x, 0, 0) and the inertia 0.01·1 kg·m² about it: the link
 /// of the small hand-built models.
 pub fn kilogram_at(x: f64) -> armdyn::model::Inertial {
