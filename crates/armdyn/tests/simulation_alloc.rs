@@ -138,25 +138,23 @@ fn a_coupled_gripper_with_passive_forces_and_actuators_allocates_nothing() {
     let model = armdyn::load_model(path).unwrap();
     assert!(model.is_coupled() && !model.springs().is_empty() && !model.gravity_compensation().is_empty());
     let key = model.keyframe("open").unwrap();
-    let s = Settings { integrator: Integrator::Rk4, dt: 2e-4, ..Settings::default() };
-    let input = Input::Actuators(Controls::Constant(vec![0.0, 0.2, 0.01, 0.0]));
-    let mut sim = Simulator::new(&model, s, input, &key.q, &key.qd).unwrap();
-    sim.advance_to(0.01).unwrap();
-    let before = allocations();
-    sim.advance_to(0.2).unwrap();
-    let allocated = allocations() - before;
+    // the allocations from 0.01 s to 0.2 s, and the run's statistics
+    let run = |integrator, dt| {
+        let s = Settings { integrator, dt, ..Settings::default() };
+        let input = Input::Actuators(Controls::Constant(vec![0.0, 0.2, 0.01, 0.0]));
+        let mut sim = Simulator::new(&model, s, input, &key.q, &key.qd).unwrap();
+        sim.advance_to(0.01).unwrap();
+        let before = allocations();
+        sim.advance_to(0.2).unwrap();
+        (allocations() - before, sim.stats())
+    };
+    let (allocated, stats) = run(Integrator::Rk4, 2e-4);
     // the left finger reaches its lower bound (its own, or the follower's mapped onto it) and rests there
-    let stats = sim.stats();
     assert!(stats.limit_stops > 0 && stats.held_evaluations > 0, "{stats:?}");
     assert_eq!(allocated, 0);
     // implicit Euler too: the passive torques and their Jacobian on the Newton matrix
-    let s = Settings { integrator: Integrator::ImplicitEuler, dt: 1e-3, ..Settings::default() };
-    let input = Input::Actuators(Controls::Constant(vec![0.0, 0.2, 0.01, 0.0]));
-    let mut sim = Simulator::new(&model, s, input, &key.q, &key.qd).unwrap();
-    sim.advance_to(0.01).unwrap();
-    let before = allocations();
-    sim.advance_to(0.2).unwrap();
-    assert_eq!(allocations() - before, 0, "implicit Euler on the coupled gripper allocated");
+    let (allocated, _) = run(Integrator::ImplicitEuler, 1e-3);
+    assert_eq!(allocated, 0, "implicit Euler on the coupled gripper allocated");
 }
 
 /// The task-space controller allocates nothing while it steps, with every integrator (implicit
