@@ -6,13 +6,13 @@
 //! [`System`].
 #![allow(unsafe_code)]
 
-use armdyn::Data;
+use armdyn::{Data, Model};
 use armdyn::{Derivatives, Friction, ReferenceFrame};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 mod hygiene;
-use hygiene::{call, models_with_couplings, states, Workspace, ALGORITHMS};
+use hygiene::{call, models_with_couplings, states, State, Workspace, ALGORITHMS};
 
 thread_local! {
     /// Allocations (alloc, alloc_zeroed, realloc) made by the current thread.
@@ -52,6 +52,19 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+/// The allocations of the algorithm `name` over `inputs`, on a fresh workspace with its results
+/// reserved (`reserve_all`: the first call must not allocate either); every call must succeed.
+fn allocations_of(name: &str, model: &Model, inputs: &[State]) -> u64 {
+    let mut data = Workspace::new(model);
+    let before = allocations();
+    for s in inputs {
+        let out = call(name, model, &mut data, s);
+        assert!(out.is_ok(), "{name} on {}: {:?}", model.name, out.err());
+        std::hint::black_box(out.ok());
+    }
+    allocations() - before
+}
+
 #[test]
 fn the_counter_sees_allocations() {
     let before = allocations();
@@ -66,16 +79,7 @@ fn no_algorithm_allocates_after_data_new() {
     for model in models_with_couplings() {
         let inputs = states(&model, 7, 4);
         for name in ALGORITHMS {
-            // A fresh workspace per algorithm, its results reserved (`reserve_all`): the first
-            // call must not allocate either.
-            let mut data = Workspace::new(&model);
-            let before = allocations();
-            for s in &inputs {
-                let out = call(name, &model, &mut data, s);
-                assert!(out.is_ok(), "{name} on {}: {:?}", model.name, out.err());
-                std::hint::black_box(out.ok());
-            }
-            let n = allocations() - before;
+            let n = allocations_of(name, &model, &inputs);
             if n > 0 {
                 failures.push(format!("{name} on {} (nv = {}): {n} allocations", model.name, model.nv()));
             }
@@ -99,14 +103,7 @@ fn no_multi_dof_algorithm_allocates_after_data_new() {
             model.joints().len()
         ];
         for name in ALGORITHMS {
-            let mut data = Workspace::new(&model);
-            let before = allocations();
-            for s in &inputs {
-                let out = call(name, &model, &mut data, s);
-                assert!(out.is_ok(), "{name} on {}: {:?}", model.name, out.err());
-                std::hint::black_box(out.ok());
-            }
-            assert_eq!(allocations() - before, 0, "{name} allocated on {}", model.name);
+            assert_eq!(allocations_of(name, &model, &inputs), 0, "{name} allocated on {}", model.name);
         }
         let mut data = Data::new(&model);
         data.reserve_all().unwrap();
