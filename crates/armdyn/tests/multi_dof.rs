@@ -10,7 +10,7 @@ use armdyn::*;
 use nalgebra::{DMatrix, DVector};
 
 mod common;
-use common::tol;
+use common::{for_random_states, tol};
 
 /// Random trees on a free-flyer root with spherical, planar, prismatic, revolute and continuous
 /// joints, fixed links, friction and armature.
@@ -71,82 +71,72 @@ fn sizes_and_indices_follow_the_joint_kinds() {
 /// ABA undoes RNEA; C q̇ + g = bias; the energies are ½ q̇ᵀ M q̇ and −Σ m gᵀ c.
 #[test]
 fn the_recursive_algorithms_agree_with_each_other() {
-    for model in models() {
-        let mut data = Data::new(&model);
-        let mut rng = SplitMix64::new(11);
+    for_random_states(&models(), 11, 5, |model, data, (q, qd, qdd, _)| {
         let n = model.nv();
-        for _ in 0..5 {
-            let (q, qd, qdd, _) = random_state(&model, &mut rng);
-            let m = crba(&model, &mut data, &q).unwrap().clone();
-            close(m.as_slice(), m.transpose().as_slice(), tol::ALGEBRAIC, "M symmetric");
-            assert!(m.clone().cholesky().is_some(), "{}: M not positive definite", model.name);
-            let zero = vec![0.0; n];
-            let g = rnea(&model, &mut data, &q, &zero, &zero, Friction::None).unwrap().clone();
-            for k in 0..n {
-                let mut e = zero.clone();
-                e[k] = 1.0;
-                let t = rnea(&model, &mut data, &q, &zero, &e, Friction::None).unwrap().clone();
-                close((t - &g).as_slice(), m.column(k).as_slice(), tol::ALGEBRAIC, "M column vs RNEA");
-            }
-            let g2 = gravity(&model, &mut data, &q).unwrap().clone();
-            close(g2.as_slice(), g.as_slice(), tol::ALGEBRAIC, "g vs RNEA at rest");
-            let tau = rnea(&model, &mut data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
-            let back = aba(&model, &mut data, &q, &qd, tau.as_slice(), Friction::Full).unwrap().clone();
-            close(back.as_slice(), &qdd, tol::SOLVE, "ABA(RNEA)");
-            let c = coriolis(&model, &mut data, &q, &qd).unwrap().clone();
-            let b = bias(&model, &mut data, &q, &qd).unwrap().clone();
-            let cv = &c * DVector::from_column_slice(&qd) + &g;
-            close(cv.as_slice(), b.as_slice(), tol::ALGEBRAIC, "C q̇ + g vs bias");
-            let mc = data.mass_matrix.clone();
-            close(mc.as_slice(), m.as_slice(), tol::ALGEBRAIC, "coriolis's M vs CRBA");
-            let t = kinetic_energy(&model, &mut data, &q, &qd).unwrap();
-            let v = DVector::from_column_slice(&qd);
-            let half = 0.5 * v.dot(&(&m * &v));
-            assert!((t - half).abs() <= tol::ALGEBRAIC * (1.0 + half.abs()), "T {t} vs ½ q̇ᵀ M q̇ {half}");
-            all_terms(&model, &mut data, &q, &qd).unwrap();
-            close(data.bias.as_slice(), b.as_slice(), tol::ALGEBRAIC, "all_terms bias");
-            // hybrid dynamics: prescribe every other dof's acceleration, give the rest's torque
-            let prescribed: Vec<bool> = (0..n).map(|k| k % 2 == 0).collect();
-            let t0 = rnea(&model, &mut data, &q, &qd, &qdd, Friction::None).unwrap().clone();
-            let (a, tt) =
-                hybrid_dynamics(&model, &mut data, &q, &qd, &qdd, t0.as_slice(), &prescribed).unwrap();
-            close(a.as_slice(), &qdd, tol::SOLVE, "hybrid q̈");
-            close(tt.as_slice(), t0.as_slice(), tol::SOLVE, "hybrid τ");
+        let m = crba(model, data, &q).unwrap().clone();
+        close(m.as_slice(), m.transpose().as_slice(), tol::ALGEBRAIC, "M symmetric");
+        assert!(m.clone().cholesky().is_some(), "{}: M not positive definite", model.name);
+        let zero = vec![0.0; n];
+        let g = rnea(model, data, &q, &zero, &zero, Friction::None).unwrap().clone();
+        for k in 0..n {
+            let mut e = zero.clone();
+            e[k] = 1.0;
+            let t = rnea(model, data, &q, &zero, &e, Friction::None).unwrap().clone();
+            close((t - &g).as_slice(), m.column(k).as_slice(), tol::ALGEBRAIC, "M column vs RNEA");
         }
-    }
+        let g2 = gravity(model, data, &q).unwrap().clone();
+        close(g2.as_slice(), g.as_slice(), tol::ALGEBRAIC, "g vs RNEA at rest");
+        let tau = rnea(model, data, &q, &qd, &qdd, Friction::Full).unwrap().clone();
+        let back = aba(model, data, &q, &qd, tau.as_slice(), Friction::Full).unwrap().clone();
+        close(back.as_slice(), &qdd, tol::SOLVE, "ABA(RNEA)");
+        let c = coriolis(model, data, &q, &qd).unwrap().clone();
+        let b = bias(model, data, &q, &qd).unwrap().clone();
+        let cv = &c * DVector::from_column_slice(&qd) + &g;
+        close(cv.as_slice(), b.as_slice(), tol::ALGEBRAIC, "C q̇ + g vs bias");
+        let mc = data.mass_matrix.clone();
+        close(mc.as_slice(), m.as_slice(), tol::ALGEBRAIC, "coriolis's M vs CRBA");
+        let t = kinetic_energy(model, data, &q, &qd).unwrap();
+        let v = DVector::from_column_slice(&qd);
+        let half = 0.5 * v.dot(&(&m * &v));
+        assert!((t - half).abs() <= tol::ALGEBRAIC * (1.0 + half.abs()), "T {t} vs ½ q̇ᵀ M q̇ {half}");
+        all_terms(model, data, &q, &qd).unwrap();
+        close(data.bias.as_slice(), b.as_slice(), tol::ALGEBRAIC, "all_terms bias");
+        // hybrid dynamics: prescribe every other dof's acceleration, give the rest's torque
+        let prescribed: Vec<bool> = (0..n).map(|k| k % 2 == 0).collect();
+        let t0 = rnea(model, data, &q, &qd, &qdd, Friction::None).unwrap().clone();
+        let (a, tt) =
+            hybrid_dynamics(model, data, &q, &qd, &qdd, t0.as_slice(), &prescribed).unwrap();
+        close(a.as_slice(), &qdd, tol::SOLVE, "hybrid q̈");
+        close(tt.as_slice(), t0.as_slice(), tol::SOLVE, "hybrid τ");
+    });
 }
 
 /// Along q(t) = q ⊕ t q̇: Ṁ = C + Cᵀ (central differences), and g = ∂P/∂q through integrate.
 #[test]
 fn mdot_is_c_plus_c_transpose_and_g_is_the_gradient_of_p_in_the_tangent_space() {
     let h = 1e-5;
-    for model in models() {
-        let mut data = Data::new(&model);
-        let mut rng = SplitMix64::new(12);
+    for_random_states(&models(), 12, 3, |model, data, (q, qd, ..)| {
         let n = model.nv();
-        for _ in 0..3 {
-            let (q, qd, ..) = random_state(&model, &mut rng);
-            let c = coriolis(&model, &mut data, &q, &qd).unwrap().clone();
-            let mp = crba(&model, &mut data, &moved(&model, &q, &qd, h)).unwrap().clone();
-            let mm = crba(&model, &mut data, &moved(&model, &q, &qd, -h)).unwrap().clone();
-            let mdot = (mp - mm) / (2.0 * h);
-            close(mdot.as_slice(), (&c + c.transpose()).as_slice(), tol::FINITE_DIFFERENCE, "Ṁ vs C + Cᵀ");
-            let g = gravity(&model, &mut data, &q).unwrap().clone();
-            for k in 0..n {
-                let mut e = vec![0.0; n];
-                e[k] = 1.0;
-                let pp = potential_energy(&model, &mut data, &moved(&model, &q, &e, h)).unwrap();
-                let pm = potential_energy(&model, &mut data, &moved(&model, &q, &e, -h)).unwrap();
-                let d = (pp - pm) / (2.0 * h);
-                assert!(
-                    (d - g[k]).abs() <= tol::FINITE_DIFFERENCE * (1.0 + g.amax()),
-                    "{}: ∂P/∂q_{k} {d} vs g {}",
-                    model.name,
-                    g[k]
-                );
-            }
+        let c = coriolis(model, data, &q, &qd).unwrap().clone();
+        let mp = crba(model, data, &moved(model, &q, &qd, h)).unwrap().clone();
+        let mm = crba(model, data, &moved(model, &q, &qd, -h)).unwrap().clone();
+        let mdot = (mp - mm) / (2.0 * h);
+        close(mdot.as_slice(), (&c + c.transpose()).as_slice(), tol::FINITE_DIFFERENCE, "Ṁ vs C + Cᵀ");
+        let g = gravity(model, data, &q).unwrap().clone();
+        for k in 0..n {
+            let mut e = vec![0.0; n];
+            e[k] = 1.0;
+            let pp = potential_energy(model, data, &moved(model, &q, &e, h)).unwrap();
+            let pm = potential_energy(model, data, &moved(model, &q, &e, -h)).unwrap();
+            let d = (pp - pm) / (2.0 * h);
+            assert!(
+                (d - g[k]).abs() <= tol::FINITE_DIFFERENCE * (1.0 + g.amax()),
+                "{}: ∂P/∂q_{k} {d} vs g {}",
+                model.name,
+                g[k]
+            );
         }
-    }
+    });
 }
 
 /// dE/dt = q̇ᵀ τ without friction, along the motion ABA gives: E at q ⊕ (±h q̇ + ½ h² q̈),
@@ -154,28 +144,23 @@ fn mdot_is_c_plus_c_transpose_and_g_is_the_gradient_of_p_in_the_tangent_space() 
 #[test]
 fn the_energy_balance_closes() {
     let h = 1e-5;
-    for model in models() {
-        let mut data = Data::new(&model);
-        let mut rng = SplitMix64::new(13);
-        for _ in 0..3 {
-            let (q, qd, _, tau) = random_state(&model, &mut rng);
-            let a = aba(&model, &mut data, &q, &qd, &tau, Friction::None).unwrap().clone();
-            let energy = |sign: f64, data: &mut Data| {
-                let step: Vec<f64> =
-                    qd.iter().zip(a.iter()).map(|(v, a)| sign * h * v + 0.5 * h * h * a).collect();
-                let qn = moved(&model, &q, &step, 1.0);
-                let vn: Vec<f64> = qd.iter().zip(a.iter()).map(|(v, a)| v + sign * h * a).collect();
-                mechanical_energy(&model, data, &qn, &vn).unwrap()
-            };
-            let de = (energy(1.0, &mut data) - energy(-1.0, &mut data)) / (2.0 * h);
-            let power: f64 = qd.iter().zip(&tau).map(|(v, t)| v * t).sum();
-            assert!(
-                (de - power).abs() <= 1e-5 * (1.0 + power.abs()),
-                "{}: dE/dt {de} vs q̇ᵀτ {power}",
-                model.name
-            );
-        }
-    }
+    for_random_states(&models(), 13, 3, |model, data, (q, qd, _, tau)| {
+        let a = aba(model, data, &q, &qd, &tau, Friction::None).unwrap().clone();
+        let energy = |sign: f64, data: &mut Data| {
+            let step: Vec<f64> =
+                qd.iter().zip(a.iter()).map(|(v, a)| sign * h * v + 0.5 * h * h * a).collect();
+            let qn = moved(model, &q, &step, 1.0);
+            let vn: Vec<f64> = qd.iter().zip(a.iter()).map(|(v, a)| v + sign * h * a).collect();
+            mechanical_energy(model, data, &qn, &vn).unwrap()
+        };
+        let de = (energy(1.0, data) - energy(-1.0, data)) / (2.0 * h);
+        let power: f64 = qd.iter().zip(&tau).map(|(v, t)| v * t).sum();
+        assert!(
+            (de - power).abs() <= 1e-5 * (1.0 + power.abs()),
+            "{}: dE/dt {de} vs q̇ᵀτ {power}",
+            model.name
+        );
+    });
 }
 
 /// The Jacobians against the motion: J q̇ is the time derivative of the frame's pose and of the
