@@ -21,14 +21,21 @@ fn settings(integrator: Integrator, dt: f64, limits: JointLimits) -> Settings {
     Settings { integrator, dt, friction: Friction::Full, joint_limits: limits, ..Default::default() }
 }
 
-#[test]
-fn the_panda_hand_closes_with_both_fingers_symmetric_and_its_energy_balance_closes() {
+/// The Panda with its hand; the primary finger's (`panda_finger_joint1`) coordinate and rate
+/// (idx_q, idx_v), and both fingers' coordinates in the full tree.
+fn panda_with_hand() -> (armdyn::Model, (usize, usize), (usize, usize)) {
     let model = load_model("panda_with_hand").unwrap();
-    assert_eq!(model.nv(), 8);
     let finger = model.joint_index("panda_finger_joint1").unwrap();
     let follower = model.joint_index("panda_finger_joint2").unwrap();
     let (iq, iv) = (model.joints()[finger].idx_q, model.joints()[finger].idx_v);
     let ((fq1, _), (fq2, _)) = (model.full_index(finger), model.full_index(follower));
+    (model, (iq, iv), (fq1, fq2))
+}
+
+#[test]
+fn the_panda_hand_closes_with_both_fingers_symmetric_and_its_energy_balance_closes() {
+    let (model, (iq, iv), (fq1, fq2)) = panda_with_hand();
+    assert_eq!(model.nv(), 8);
     // the arm at a typical pose, the hand open (4 cm per finger is its upper limit: 3 cm), closing
     // with 2 N on the primary finger's coordinate (each finger's own share through Gᵀ)
     let mut q0 = vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8, 0.03];
@@ -182,11 +189,7 @@ fn implicit_euler_on_a_coupled_tree_converges_to_rk4_with_order_one() {
 
 #[test]
 fn implicit_euler_closes_the_panda_hand_with_both_fingers_symmetric() {
-    let model = load_model("panda_with_hand").unwrap();
-    let finger = model.joint_index("panda_finger_joint1").unwrap();
-    let follower = model.joint_index("panda_finger_joint2").unwrap();
-    let (iq, iv) = (model.joints()[finger].idx_q, model.joints()[finger].idx_v);
-    let ((fq1, _), (fq2, _)) = (model.full_index(finger), model.full_index(follower));
+    let (model, (iq, iv), (fq1, fq2)) = panda_with_hand();
     let mut q0 = vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8, 0.0];
     q0[iq] = 0.03;
     let mut tau = vec![0.0; 8];
