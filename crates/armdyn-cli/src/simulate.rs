@@ -364,7 +364,11 @@ fn coordinate_vector(what: &str, v: &[f64], model: &Model, velocities: bool) -> 
         if velocities { (1, model.nv(), "velocity coordinates") } else { (0, model.nq(), "coordinates") };
     let names = &armdyn::simulate::coordinate_names(model)[k];
     if v.len() != len {
-        crate::usage!("--{what} has {} values, but the model has {len} {noun} ({})", v.len(), names.join(", "));
+        crate::usage!(
+            "--{what} has {} values, but the model has {len} {noun} ({})",
+            v.len(),
+            names.join(", ")
+        );
     }
     if let Some(k) = v.iter().position(|x| !x.is_finite()) {
         crate::usage!("--{what}: value {} for coordinate '{}' is not finite", v[k], names[k]);

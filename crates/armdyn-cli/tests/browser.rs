@@ -16,11 +16,11 @@ mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, Data, Model};
+use common::{read_csv, temp_dir};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use viewer_common::*;
-use common::{read_csv, temp_dir};
 
 const DRIVER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/browser");
 

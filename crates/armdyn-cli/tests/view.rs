@@ -7,9 +7,9 @@ mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, joint_placement, Data};
+use common::{read_csv, temp_dir};
 use std::path::Path;
 use viewer_common::*;
-use common::{read_csv, temp_dir};
 
 /// The bodies' poses a page embeds are the library's forward kinematics of the samples it shows,
 /// which are samples of the CSV (f32 in the page).

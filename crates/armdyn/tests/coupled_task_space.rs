@@ -385,7 +385,8 @@ fn the_controller_drives_the_coupled_hand_to_a_distant_pose() {
     let (target, start) = (pose(&mut data, &far), pose(&mut data, &ready));
     assert!((target.trans - start.trans).norm() > 0.5);
     assert!(rotation_vector(&(target.rot * start.rot.transpose())).norm() > 1.5);
-    let controller = |posture: &[f64]| common::panda_hand::controller(hand, PoseTarget::Fixed(target), posture);
+    let controller =
+        |posture: &[f64]| common::panda_hand::controller(hand, PoseTarget::Fixed(target), posture);
     let c = controller(&ready);
     let input = Input::Controller(Controller::TaskSpace(Box::new(c.clone())));
     let settings = Settings { integrator: Integrator::Rk4, ..Settings::default() };

@@ -104,8 +104,7 @@ fn the_recursive_algorithms_agree_with_each_other() {
         // hybrid dynamics: prescribe every other dof's acceleration, give the rest's torque
         let prescribed: Vec<bool> = (0..n).map(|k| k % 2 == 0).collect();
         let t0 = rnea(model, data, &q, &qd, &qdd, Friction::None).unwrap().clone();
-        let (a, tt) =
-            hybrid_dynamics(model, data, &q, &qd, &qdd, t0.as_slice(), &prescribed).unwrap();
+        let (a, tt) = hybrid_dynamics(model, data, &q, &qd, &qdd, t0.as_slice(), &prescribed).unwrap();
         close(a.as_slice(), &qdd, tol::SOLVE, "hybrid q̈");
         close(tt.as_slice(), t0.as_slice(), tol::SOLVE, "hybrid τ");
     });

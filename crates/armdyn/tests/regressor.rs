@@ -119,4 +119,3 @@ fn the_regressor_and_parameters_match_pinocchio_on_the_ten_arms() {
 fn urdf_model(entry: &Value) -> Model {
     armdyn::loaders::urdf::from_file(common::reference_urdf(entry["urdf_file"].as_str().unwrap())).unwrap()
 }
-
