@@ -7,7 +7,7 @@
 use std::fmt::Write;
 
 use super::display::{render_terms, terms_of, Style, Term};
-use super::document::{latex, printable, shorthands, Selection};
+use super::document::{couplings, latex, printable, shorthands, Selection};
 use super::lagrange::com_positions;
 use super::poly::{Poly, Var};
 use super::{ClosedForm, SymModel};
@@ -42,18 +42,9 @@ pub fn derivation(model: &SymModel, cf: &ClosedForm, what: Selection) -> String 
             .collect();
         let _ = writeln!(out, "Parameters (values in the model): {}.", list.join(", "));
     }
-    let coupled: Vec<String> = (0..model.joints.len())
-        .filter(|&i| model.is_coupled(i))
-        .map(|i| {
-            let j = &model.joints[i];
-            let primary = &model.joints[model.dofs[j.coordinate]].name;
-            let angle = super::display::linear_text(
-                &std::collections::BTreeMap::from([(j.coordinate, j.multiplier)]),
-                j.offset,
-                Style::Latex,
-            );
-            format!("`{}` moves as ${angle}$ (it follows `{primary}`)", j.name)
-        })
+    let coupled: Vec<String> = couplings(model, Style::Latex)
+        .into_iter()
+        .map(|(name, angle, primary)| format!("`{name}` moves as ${angle}$ (it follows `{primary}`)"))
         .collect();
     if !coupled.is_empty() {
         let _ = writeln!(

@@ -74,10 +74,10 @@ fn parameter_line(model: &SymModel) -> Option<String> {
     })
 }
 
-/// The coupled joints, `joint2 = 0.5 q1 + 0.1 (follows joint1)`, one per coupled joint, or `None`
-/// without.
-fn coupling_line(model: &SymModel, style: Style) -> Option<String> {
-    let lines: Vec<String> = (0..model.joints.len())
+/// Each coupled joint: its name, its angle in the independent coordinates written in `style`
+/// (`0.5 q1 + 0.1`), and the name of the joint it follows.
+pub(super) fn couplings(model: &SymModel, style: Style) -> Vec<(&str, String, &str)> {
+    (0..model.joints.len())
         .filter(|&i| model.is_coupled(i))
         .map(|i| {
             let j = &model.joints[i];
@@ -87,8 +87,17 @@ fn coupling_line(model: &SymModel, style: Style) -> Option<String> {
                 j.offset,
                 style,
             );
-            format!("{} = {angle} (follows {primary})", j.name)
+            (j.name.as_str(), angle, primary.as_str())
         })
+        .collect()
+}
+
+/// The coupled joints, `joint2 = 0.5 q1 + 0.1 (follows joint1)`, one per coupled joint, or `None`
+/// without.
+fn coupling_line(model: &SymModel, style: Style) -> Option<String> {
+    let lines: Vec<String> = couplings(model, style)
+        .into_iter()
+        .map(|(name, angle, primary)| format!("{name} = {angle} (follows {primary})"))
         .collect();
     (!lines.is_empty()).then(|| lines.join(", "))
 }
