@@ -83,6 +83,24 @@ impl ModelArg {
     }
 }
 
+/// `--gravity`, which replaces the model's gravity (`eval`, `linearize`, `symbolic`).
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct GravityArg {
+    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_gravity, allow_hyphen_values = true)]
+    pub gravity: Option<[f64; 3]>,
+}
+
+impl GravityArg {
+    /// `model` with the `--gravity` acceleration in place of its own, when one is given.
+    pub fn apply(self, model: armdyn::Model) -> armdyn::Result<armdyn::Model> {
+        match self.gravity {
+            Some([x, y, z]) => model.with_gravity(armdyn::spatial::Vec3::new(x, y, z)),
+            None => Ok(model),
+        }
+    }
+}
+
 /// `--root` and `--mimic`, shared by every subcommand that takes `--model`: a joint between the world and the
 /// model's root link (the library's `ModelSpec::load_with_root`).
 #[derive(clap::Args, Clone, Copy, Debug)]

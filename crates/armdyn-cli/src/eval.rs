@@ -67,9 +67,8 @@ pub struct Args {
     /// (B q̇ + τ_c sign(q̇)).
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
     pub friction: Friction,
-    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
-    pub gravity: Option<[f64; 3]>,
+    #[command(flatten)]
+    pub gravity: crate::args::GravityArg,
     /// Read states from FILE instead of standard input ("-" is standard input).
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
@@ -163,10 +162,7 @@ struct Settings {
 
 /// Runs `armdyn eval`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = args.model.load()?;
-    if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
-    }
+    let model = args.gravity.apply(args.model.load()?)?;
     let settings = Settings {
         friction: args.friction,
         method: args.method,

@@ -46,9 +46,8 @@ pub struct Args {
     /// has zero derivative away from q̇ = 0).
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
     pub friction: Friction,
-    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
-    pub gravity: Option<[f64; 3]>,
+    #[command(flatten)]
+    pub gravity: crate::args::GravityArg,
     /// Also the discrete-time matrices of one integrator step of this length (s).
     #[arg(long, value_name = "H")]
     pub dt: Option<f64>,
@@ -234,10 +233,7 @@ pub fn linearize(model: &Model, args: &Args) -> anyhow::Result<Value> {
 
 /// Runs `armdyn linearize`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = args.model.load()?;
-    if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
-    }
+    let model = args.gravity.apply(args.model.load()?)?;
     let out = linearize(&model, &args)?;
     crate::outln!("{}", serde_json::to_string(&out)?);
     Ok(())

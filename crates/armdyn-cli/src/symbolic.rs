@@ -45,9 +45,8 @@ pub struct Args {
     /// model has them.
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
     pub friction: armdyn::Friction,
-    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
-    pub gravity: Option<[f64; 3]>,
+    #[command(flatten)]
+    pub gravity: crate::args::GravityArg,
 }
 
 /// The `--format` choices.
@@ -104,9 +103,7 @@ fn parse_name(s: &str) -> Result<String, String> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = args.model.load()?;
     model.require_one_axis("the symbolic closed forms")?;
-    if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
-    }
+    model = args.gravity.apply(model)?;
     let symbols = Symbols::for_spec(&args.model.spec, args.symbols);
     let armdyn::symbolic::Derived { sym, cf, friction } =
         armdyn::symbolic::derive(&model, &symbols, args.friction)?;
