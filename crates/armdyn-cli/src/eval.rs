@@ -61,18 +61,14 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// Arguments of `armdyn eval`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The model: a .urdf, .toml or .xml (MJCF) path or a built-in name (e.g. ur5, panda, planar2:m1=2,b=0.1).
-    #[arg(long, default_value = "planar2")]
-    pub model: String,
     #[command(flatten)]
-    pub root: crate::args::RootArg,
+    pub model: crate::args::ModelArg,
     /// Friction terms added to `tau` and removed in `qdd`: none, viscous (B q̇) or full
     /// (B q̇ + τ_c sign(q̇)).
     #[arg(long, value_parser = crate::args::FrictionParser, default_value = "full")]
     pub friction: Friction,
-    /// Gravity acceleration in the world frame, m/s², as X,Y,Z (replaces the model's).
-    #[arg(long, value_name = "X,Y,Z", value_parser = crate::args::parse_gravity, allow_hyphen_values = true)]
-    pub gravity: Option<[f64; 3]>,
+    #[command(flatten)]
+    pub gravity: crate::args::GravityArg,
     /// Read states from FILE instead of standard input ("-" is standard input).
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
@@ -166,10 +162,7 @@ struct Settings {
 
 /// Runs `armdyn eval`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut model = crate::args::load_model(&args.model, args.root)?;
-    if let Some([x, y, z]) = args.gravity {
-        model = model.with_gravity(armdyn::spatial::Vec3::new(x, y, z))?;
-    }
+    let model = args.gravity.apply(args.model.load()?)?;
     let settings = Settings {
         friction: args.friction,
         method: args.method,

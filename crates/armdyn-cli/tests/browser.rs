@@ -12,9 +12,11 @@
 //! `cargo test --release -p armdyn-cli --test browser -- --ignored` runs it (`.ci/run` does both).
 //! Screenshots go to `target/browser-test/`, or to `$ARMDYN_SCREENSHOTS` (e.g. `docs/images`).
 
+mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, Data, Model};
+use common::{read_csv, temp_dir};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

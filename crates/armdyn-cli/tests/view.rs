@@ -3,9 +3,11 @@
 //! of the trajectory's samples), the meshes they read, and every bad input as one error line that
 //! leaves no page behind.
 
+mod common;
 mod viewer_common;
 
 use armdyn::{forward_kinematics, frame_placement, joint_placement, Data};
+use common::{read_csv, temp_dir};
 use std::path::Path;
 use viewer_common::*;
 

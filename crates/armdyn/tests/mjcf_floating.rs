@@ -23,6 +23,7 @@
 //! `tol::REFERENCE` = 1e-9 relative to `1 + max |entry|` of each compared quantity.
 
 mod common;
+use common::json::vector;
 
 use armdyn::loaders::mjcf::{self, ArmdynCoordinates, MujocoCoordinates};
 use armdyn::model::JointKind;
@@ -33,10 +34,6 @@ use serde_json::Value;
 
 fn data_dir() -> std::path::PathBuf {
     std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco"))
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().expect("a list").iter().map(|x| x.as_f64().expect("a number")).collect()
 }
 
 fn load(name: &str) -> (Model, Value) {
@@ -107,36 +104,23 @@ fn compare(name: &str) -> [(&'static str, f64); 4] {
                 .unwrap();
         let tau = rnea(&model, &mut data, &still.q, &still.qd, &still.qdd, Friction::None).unwrap().clone();
         let bias = back(&ArmdynCoordinates { tau: tau.as_slice().to_vec(), ..still.clone() }).qfrc;
-        let bias_ref = vector(&s["bias"]);
-        common::assert_close_vec(
-            &bias.clone().into(),
-            &bias_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: bias"),
-        );
-        worst[1].1 = f64::max(worst[1].1, relative(&bias, &bias_ref));
         // qfrc_inverse
         let tau = rnea(&model, &mut data, &ad.q, &ad.qd, &ad.qdd, Friction::None).unwrap().clone();
         let inverse = back(&ArmdynCoordinates { tau: tau.as_slice().to_vec(), ..ad.clone() }).qfrc;
-        let inverse_ref = vector(&s["inverse"]);
-        common::assert_close_vec(
-            &inverse.clone().into(),
-            &inverse_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: inverse"),
-        );
-        worst[2].1 = f64::max(worst[2].1, relative(&inverse, &inverse_ref));
         // mj_forward with qfrc_applied
         let qdd = aba(&model, &mut data, &ad.q, &ad.qd, &ad.tau, Friction::None).unwrap().clone();
         let forward = back(&ArmdynCoordinates { qdd: qdd.as_slice().to_vec(), ..ad.clone() }).qacc;
-        let forward_ref = vector(&s["forward"]);
-        common::assert_close_vec(
-            &forward.clone().into(),
-            &forward_ref.clone().into(),
-            tol::REFERENCE,
-            &format!("{name}: forward"),
-        );
-        worst[3].1 = f64::max(worst[3].1, relative(&forward, &forward_ref));
+        for (k, got) in [(1, bias), (2, inverse), (3, forward)] {
+            let (what, worst) = &mut worst[k];
+            let want = vector(&s[*what]);
+            common::assert_close_vec(
+                &got.clone().into(),
+                &want.clone().into(),
+                tol::REFERENCE,
+                &format!("{name}: {what}"),
+            );
+            *worst = f64::max(*worst, relative(&got, &want));
+        }
     }
     println!("{name}: worst relative difference {worst:?}");
     worst

@@ -29,6 +29,26 @@ pub fn read_json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// The numbers, vectors and matrices of the reference JSON files; anything else panics naming it.
+pub mod json {
+    use serde_json::Value;
+
+    /// A number.
+    pub fn num(v: &Value) -> f64 {
+        v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+    }
+
+    /// An array of numbers.
+    pub fn vector(v: &Value) -> Vec<f64> {
+        v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(num).collect()
+    }
+
+    /// An array of rows, each an array of numbers.
+    pub fn matrix(v: &Value) -> Vec<Vec<f64>> {
+        v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(vector).collect()
+    }
+}
+
 /// A reference vector in the model's dof order: entry `k` of `v` (the peer's order) is dof
 /// `perm[k]`.
 pub fn in_model_order(v: &[f64], perm: &[usize]) -> Vec<f64> {
@@ -116,6 +136,17 @@ pub fn for_random_states(
             check(model, &mut data, armdyn::testing::random_state(model, &mut rng));
         }
     }
+}
+
+/// solo12 half a metre above the ground (q₀) with constant torques that drive its legs into
+/// their limits (τ: 0 on the free-flyer, 0.5, 0.4, 0.3 N·m on each leg's three joints).
+pub fn solo12_dropped_into_its_limits() -> (armdyn::Model, Vec<f64>, Vec<f64>) {
+    let model = armdyn::load_model("solo12").unwrap();
+    let mut q0 = model.neutral();
+    q0[2] = 0.5;
+    let tau: Vec<f64> =
+        (0..model.nv()).map(|k| if k < 6 { 0.0 } else { 0.5 - 0.1 * (k % 3) as f64 }).collect();
+    (model, q0, tau)
 }
 
 /// A body of 1 kg with its centre at (x, 0, 0) and the inertia 0.01·1 kg·m² about it: the link
@@ -240,7 +271,7 @@ pub mod panda_hand {
     }
 
     /// The controller of `hand` toward `target` with the null-space posture `posture`: gains
-    /// 100 and 20 in the task space, 10 and 5 on the posture, damping 1e-3.
+    /// 100 and 20 in the task space, 10 and 5 on each coordinate of the posture, damping 1e-3.
     pub fn controller(hand: TaskFrame, target: PoseTarget, posture: &[f64]) -> TaskSpaceController {
         TaskSpaceController {
             frame: hand,
@@ -248,8 +279,8 @@ pub mod panda_hand {
             kp: [100.0; 6],
             kd: [20.0; 6],
             posture: posture.to_vec(),
-            posture_kp: vec![10.0; 7],
-            posture_kd: vec![5.0; 7],
+            posture_kp: vec![10.0; posture.len()],
+            posture_kd: vec![5.0; posture.len()],
             damping: 1e-3,
         }
     }
