@@ -12,8 +12,8 @@ use crate::scalar::Real;
 use nalgebra::DMatrix;
 
 use super::coupled::{self, Out};
-use super::topology::{angles, placement, Multi, Topology, Tree};
-use crate::joint::{force_component, sin_cos_angles, DofRole, JointX};
+use super::topology::{angles, one_axis_angles, placement, Multi, Topology, Tree};
+use crate::joint::{force_component, DofRole, JointX};
 use crate::spatial::Force;
 
 /// Computes the mass matrix M(q), full and symmetric (both triangles filled).
@@ -122,7 +122,7 @@ pub(crate) fn crba_tree<S: Real, T: Topology>(model: &Model, data: &mut Data<S>,
 /// ```
 pub(crate) fn crba_joints<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
     let n = model.nv_full();
-    single_angles(model, data, q);
+    one_axis_angles(model, data, q);
     for i in 0..n {
         match model.jm[i].role {
             DofRole::Single { .. } if model.parent[i].is_some() => {
@@ -202,7 +202,7 @@ pub(crate) fn crba_floating<S: Real>(model: &Model, data: &mut Data<S>, q: &[S])
     let n = model.nv_full();
     let h = &model.heads[0];
     let b = h.nv - 1;
-    single_angles(model, data, q);
+    one_axis_angles(model, data, q);
     for i in 0..n {
         if i > b {
             data.xj[i] = placement::<S, Multi>(model, data, q, i);
@@ -268,28 +268,6 @@ pub(crate) fn crba_floating<S: Real>(model: &Model, data: &mut Data<S>, q: &[S])
 /// A free-flyer's axes in its motion frame, as [`HeadModel::unit_axes`] gives axes: the linear
 /// velocity's three (entries 3..6 of a spatial vector in (ω, v) order), then the angular ones.
 const MOTION_FRAME_AXES: [(usize, f64); 6] = [(3, 1.0), (4, 1.0), (5, 1.0), (0, 1.0), (1, 1.0), (2, 1.0)];
-
-/// The sines and cosines of the one-axis dofs' angles, from the first one-axis dof on (a
-/// free-flyer root's dofs come first and need none: [`crba_joints`] crosses multi-dof joints
-/// by `HeadModel::calc_body`, which reads q).
-#[inline(always)]
-fn single_angles<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
-    let n = model.nv_full();
-    let first = model.jm.iter().position(|j| matches!(j.role, DofRole::Single { .. })).unwrap_or(n);
-    for (c, j) in data.q_dof[first..n].iter_mut().zip(&model.jm[first..]) {
-        *c = match j.role {
-            DofRole::Single { q: k } => q[k],
-            _ => S::zero(),
-        };
-    }
-    sin_cos_angles(
-        &model.jm[first..],
-        &data.q_dof[first..],
-        &mut data.angle[first..],
-        &mut data.sin_q[first..],
-        &mut data.cos_q[first..],
-    );
-}
 
 /// The dof whose frame holds joint i's body: i itself, or a multi-dof joint's last dof when i is
 /// its head.

@@ -169,7 +169,7 @@ fn regressor_full(
 ) {
     let bodies = model.joints().len();
     // v_j, a_j in the internal joint frames, as the RNEA computes them (a_0 = −g)
-    crate::algorithms::rnea::rnea_unchecked(model, data, q, qd, qdd);
+    crate::algorithms::rnea::rnea_per_dof(model, data, q, qd, qdd);
     y.fill(0.0);
     for j in 0..bodies {
         // body j sits on dof b, its joint's last (b = j on a one-axis model)

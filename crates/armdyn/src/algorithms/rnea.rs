@@ -10,7 +10,10 @@ use crate::scalar::{lift3, Real};
 use crate::spatial::{Force, Motion, V3};
 
 use super::coupled::{self, Out};
-use super::topology::{angles, dispatch, gathered, parent_value, placement, send_up, velocity, Topology};
+use super::topology::{
+    angles, dispatch, gathered, one_axis_angles, parent_value, placement, send_up, velocity, Topology,
+};
+use crate::joint::JointX;
 use nalgebra::DVector;
 
 /// Computes the joint torques, `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + τ_f(q̇)`, by the recursive
@@ -60,7 +63,20 @@ pub fn rnea<'d, S: Real>(
 }
 
 /// [`rnea`] without friction and without the entry checks (lengths must be nv).
+/// On a floating base carrying one-axis joints it takes [`rnea_floating`], which keeps the
+/// free-flyer's values on its body dof only; [`rnea_per_dof`] fills every dof's.
 pub(crate) fn rnea_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
+    if model.floating_one_axis {
+        rnea_floating(model, data, q, qd, Some(qdd));
+    } else {
+        rnea_per_dof(model, data, q, qd, qdd);
+    }
+}
+
+/// [`rnea_unchecked`] with every dof's placement, velocity, acceleration and force left in
+/// `data` (`xj`, `v`, `a`, `f`), a multi-dof joint's followers included, for the walks that read
+/// them dof by dof (the regressor's).
+pub(crate) fn rnea_per_dof<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S], qdd: &[S]) {
     dispatch!(model, rnea_impl::<S>(model, data, q, qd, Some(qdd)));
 }
 
@@ -143,6 +159,73 @@ fn rnea_backward_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q
         // f_λ(i) += λX*_i f_i
         let up = data.xj[i].act_force(&f);
         send_up::<T, _>(model, i, &mut data.f, &mut carried, up);
+    }
+}
+
+/// The RNEA on a free-flyer carrying one-axis joints (`Model::floating_one_axis`: legged
+/// robots, mobile manipulators), the speed kernel tested against the per-dof passes
+/// (`rnea_impl::<_, Multi>`): the free-flyer's six dofs in one step in the base's body frame b,
+/// the one-axis tree's passes below it.
+///
+/// ```text
+/// base:      ᵇX_0 = (⁰M_b(q))⁻¹,  v_b = S_b q̇_b,  a_b = ᵇX_0 a_0 + S_b q̈_b   (a_0 = −g; the
+///            velocity product v_b × S_b q̇_b = v_b × v_b is zero)
+///            f_b = I_b a_b + v_b ×* I_b v_b
+/// i > b:     as rnea_forward_pass, rnea_backward_pass
+/// base:      τ_b = S_bᵀ f_b (+ armature q̈_b)
+/// ```
+/// Into `data.tau` (`data.bias` when `qdd = None`); the per-joint values of the base are kept on
+/// its body dof b (`data.xj[b]`, `data.v[b]`, `data.a[b]`, `data.f[b]`).
+pub(crate) fn rnea_floating<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: Option<&[S]>,
+) {
+    let n = model.nv_full();
+    let h = &model.heads[0];
+    let b = h.nv - 1;
+    let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
+    one_axis_angles(model, data, q);
+    // the base, all six dofs at once in its body frame
+    let x = JointX::General(h.calc_body(q));
+    let v = h.body_motion(&qd[..=b]);
+    let mut a = x.inv_act_motion(&a0);
+    if let Some(qdd) = qdd {
+        a = a + h.body_motion(&qdd[..=b]);
+    }
+    let inertia = model.inertia[b].lifted::<S>();
+    data.f[b] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+    (data.xj[b], data.v[b], data.a[b]) = (x, v, a);
+    for i in b + 1..n {
+        let joint = &model.jm[i];
+        let p = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
+        // ⁱX_λ(i) = X_J(q_i) X_T(i)
+        let x = joint.calc(data.q_dof[i], data.sin_q[i], data.cos_q[i]);
+        data.xj[i] = x;
+        // v_i = ⁱX_λ v_λ + S_i q̇_i;  a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
+        let v = joint.plus_motion(x.inv_act_motion(&data.v[p]), qd[i]);
+        let mut a = x.inv_act_motion(&data.a[p]) + joint.cross_motion(&v, qd[i]);
+        if let Some(qdd) = qdd {
+            a = joint.plus_motion(a, qdd[i]);
+        }
+        // f_i = I_i a_i + v_i ×* I_i v_i
+        let inertia = model.inertia[i].lifted::<S>();
+        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        (data.v[i], data.a[i]) = (v, a);
+    }
+    let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
+    let armature = |k: usize| qdd.map_or(S::zero(), |a| S::from_f64(model.armature[k]) * a[k]);
+    for i in (b + 1..n).rev() {
+        // τ_i = S_iᵀ f_i + armature_i q̈_i;  f_λ(i) += λX*_i f_i
+        let f = data.f[i];
+        out[i] = model.jm[i].project(&f) + armature(i);
+        let p = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
+        data.f[p] += data.xj[i].act_force(&f);
+    }
+    for k in 0..=b {
+        out[k] = h.project(k, &data.f[b]) + armature(k);
     }
 }
 
@@ -271,7 +354,11 @@ pub fn bias<'d, S: Real>(
 }
 
 pub(crate) fn bias_unchecked<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], qd: &[S]) {
-    dispatch!(model, rnea_impl::<S>(model, data, q, qd, None));
+    if model.floating_one_axis {
+        rnea_floating(model, data, q, qd, None);
+    } else {
+        dispatch!(model, rnea_impl::<S>(model, data, q, qd, None));
+    }
 }
 
 /// Computes the friction torque `τ_f = B q̇ + τ_c sign(q̇)` selected by `friction`.
@@ -372,6 +459,68 @@ mod tests {
     use super::*;
     use crate::model::{full_friction, FrictionCoefficients};
     use crate::testing::{random_model, RandomModelOptions, SplitMix64};
+
+    /// The floating-base kernel gives the per-dof passes' τ and bias to round-off, on solo12
+    /// and b1-z1 (on a free-flyer: the base's axes unit vectors in b) and on random trees of
+    /// one-axis joints (prismatic ones, armature, fixed joints) on a free-flyer root, with random
+    /// and with axis-aligned axes, also on lanes of four states.
+    #[test]
+    fn rnea_floating_is_the_per_dof_passes() {
+        use crate::algorithms::topology::Multi;
+        use crate::scalar::Lanes;
+        use crate::testing::random_state;
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating/urdf");
+        let robots = ["solo12", "b1-z1"].map(|r| {
+            let path = format!("{dir}/{r}.urdf");
+            crate::spec::load_model_with_root(&path, crate::joint::JointKind::FreeFlyer).unwrap()
+        });
+        for seed in 0..42u64 {
+            let opts = RandomModelOptions {
+                tree: seed % 3 != 0,
+                aligned_axes: seed % 4 == 1,
+                ..RandomModelOptions::floating(2 + seed as usize % 12, seed)
+            };
+            let model = match seed {
+                40 | 41 => robots[seed as usize - 40].clone(),
+                _ => random_model(&opts).unwrap(),
+            };
+            assert!(model.floating_one_axis, "seed {seed}");
+            let mut rng = SplitMix64::new(seed);
+            let (q, qd, qdd, _) = random_state(&model, &mut rng);
+            let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+            rnea_floating(&model, &mut a, &q, &qd, Some(&qdd));
+            rnea_impl::<f64, Multi>(&model, &mut b, &q, &qd, Some(&qdd));
+            rnea_floating(&model, &mut a, &q, &qd, None);
+            rnea_impl::<f64, Multi>(&model, &mut b, &q, &qd, None);
+            for (what, x, y) in [("τ", &a.tau, &b.tau), ("bias", &a.bias, &b.bias)] {
+                let scale = y.amax().max(1.0);
+                for (k, (x, y)) in x.iter().zip(y.iter()).enumerate() {
+                    assert!((x - y).abs() <= 1e-13 * scale, "seed {seed} {what}[{k}]: {x} against {y}");
+                }
+            }
+            // four states in lanes: each lane the f64 kernel's bits
+            let states: Vec<_> = (0..4).map(|_| random_state(&model, &mut rng)).collect();
+            // entry k of part `part` (0 q, 1 q̇, 2 q̈) of each state, as lanes
+            let lanes_of = |part: usize, len: usize| -> Vec<Lanes<4>> {
+                let pick =
+                    |s: &(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>), k: usize| [&s.0, &s.1, &s.2][part][k];
+                (0..len).map(|k| Lanes::<4>(std::array::from_fn(|l| pick(&states[l], k)))).collect()
+            };
+            let (ql, qdl, qddl) = (lanes_of(0, model.nq()), lanes_of(1, model.nv()), lanes_of(2, model.nv()));
+            let mut lanes = Data::<Lanes<4>>::with_scalar(&model);
+            rnea_floating(&model, &mut lanes, &ql, &qdl, Some(&qddl));
+            for (l, s) in states.iter().enumerate() {
+                rnea_floating(&model, &mut a, &s.0, &s.1, Some(&s.2));
+                for k in 0..model.nv() {
+                    assert_eq!(
+                        lanes.tau[k].0[l].to_bits(),
+                        a.tau[k].to_bits(),
+                        "seed {seed} lane {l} τ[{k}]"
+                    );
+                }
+            }
+        }
+    }
 
     /// The arrays' friction torque is `Friction::torque` joint by joint, bit for bit, for every
     /// setting: on random trees with friction and on the Puma 560 (direction-dependent Coulomb

@@ -93,6 +93,28 @@ pub(crate) fn angles<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, q:
     }
 }
 
+/// The sines and cosines of the one-axis dofs' angles, from the first one-axis dof on (a
+/// free-flyer root's dofs come first and need none: the joint-at-a-time kernels cross multi-dof
+/// joints by `HeadModel::calc_body`, which reads q), into `data.q_dof`, `data.sin_q`, `data.cos_q`.
+#[inline(always)]
+pub(crate) fn one_axis_angles<S: Real>(model: &Model, data: &mut Data<S>, q: &[S]) {
+    let n = model.nv_full();
+    let first = model.jm.iter().position(|j| matches!(j.role, DofRole::Single { .. })).unwrap_or(n);
+    for (c, j) in data.q_dof[first..n].iter_mut().zip(&model.jm[first..]) {
+        *c = match j.role {
+            DofRole::Single { q: k } => q[k],
+            _ => S::zero(),
+        };
+    }
+    sin_cos_angles(
+        &model.jm[first..],
+        &data.q_dof[first..],
+        &mut data.angle[first..],
+        &mut data.sin_q[first..],
+        &mut data.cos_q[first..],
+    );
+}
+
 /// `jcalc` of dof i, `λ(i)_M_i(q)`, after [`angles`]: a head's from its joint's coordinates.
 #[inline(always)]
 pub(crate) fn placement<S: Real, T: Topology>(model: &Model, data: &Data<S>, q: &[S], i: usize) -> JointX<S> {

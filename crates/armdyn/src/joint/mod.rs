@@ -131,6 +131,16 @@ impl HeadModel {
             None => inertia.mul_motion(&self.s_body[k].lift()),
         }
     }
+    /// `Σ_k S_k x_k` in the body dof's frame (`x` the joint's rates or accelerations): the
+    /// joint's velocity there, from the unit motions `s_body`.
+    #[inline(always)]
+    pub fn body_motion<S: Real>(&self, x: &[S]) -> Motion<S> {
+        let mut m = Motion::zero();
+        for (s, r) in self.s_body.iter().zip(x) {
+            m = m + s.lift::<S>() * *r;
+        }
+        m
+    }
     /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
     #[inline(always)]
     pub fn velocity<S: Real>(&self, qd: &[S]) -> Motion<S> {
