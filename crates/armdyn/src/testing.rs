@@ -244,3 +244,27 @@ pub fn perturbed_model(model: &Model, seed: u64) -> Result<Model> {
     let friction: Vec<f64> = (0..n).map(|_| rng.uniform(0.5, 4.0)).collect();
     model.clone().with_bodies(&bodies, Some(&damping), Some(&friction), None)
 }
+
+/// The floating-base kernels' test models, each with its seed: 40 random trees of one-axis joints
+/// on a free-flyer root ([`RandomModelOptions::floating`]; branched, random or axis-aligned axes,
+/// prismatic and fixed joints, armature), whose base axes are not unit vectors in the body frame,
+/// then solo12 and b1-z1 on a free-flyer (seeds 40 and 41), whose are.
+#[cfg(test)]
+pub(crate) fn floating_test_models() -> Vec<(u64, Model)> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating/urdf");
+    let mut models: Vec<(u64, Model)> = (0..40u64)
+        .map(|seed| {
+            let opts = RandomModelOptions {
+                tree: seed % 3 != 0,
+                aligned_axes: seed % 4 == 1,
+                ..RandomModelOptions::floating(2 + seed as usize % 12, seed)
+            };
+            (seed, random_model(&opts).unwrap())
+        })
+        .collect();
+    for (seed, robot) in [(40, "solo12"), (41, "b1-z1")] {
+        let path = format!("{dir}/{robot}.urdf");
+        models.push((seed, crate::spec::load_model_with_root(&path, JointKind::FreeFlyer).unwrap()));
+    }
+    models
+}

@@ -347,23 +347,7 @@ mod tests {
     #[test]
     fn crba_floating_is_crba_joints() {
         let mut unit = [0; 2];
-        // the URDFs of solo12 and b1-z1 (on a free-flyer), whose base axes are unit vectors in
-        // b, then random floating trees, whose are not
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating/urdf");
-        let robots = ["solo12", "b1-z1"].map(|r| {
-            let path = format!("{dir}/{r}.urdf");
-            crate::spec::load_model_with_root(&path, crate::joint::JointKind::FreeFlyer).unwrap()
-        });
-        for seed in 0..42 {
-            let opts = RandomModelOptions {
-                tree: seed % 3 != 0,
-                aligned_axes: seed % 4 == 1,
-                ..RandomModelOptions::floating(2 + seed as usize % 12, seed)
-            };
-            let model = match seed {
-                40 | 41 => robots[seed as usize - 40].clone(),
-                _ => random_model(&opts).unwrap(),
-            };
+        for (seed, model) in crate::testing::floating_test_models() {
             assert!(model.floating_one_axis, "seed {seed}");
             unit[usize::from(model.heads[0].unit_axes.is_some())] += 1;
             let (q, ..) = random_state(&model, &mut SplitMix64::new(seed));

@@ -11,7 +11,7 @@ use crate::spatial::{Force, Motion, V3};
 
 use super::coupled::{self, Out};
 use super::topology::{
-    angles, dispatch, gathered, one_axis_angles, parent_value, placement, send_up, velocity, Topology,
+    angles, dispatch, gathered, one_axis_angles, parent_value, placement, send_up, velocity, Multi, Topology,
 };
 use crate::joint::JointX;
 use nalgebra::DVector;
@@ -111,11 +111,25 @@ fn rnea_forward_pass<S: Real, T: Topology>(
     qd: &[S],
     qdd: Option<&[S]>,
 ) {
-    // a_0 = −g: gravity enters as an acceleration of the base
-    let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
-    let (mut v_last, mut a_last) = (Motion::zero(), a0);
     angles::<S, T>(model, data, q);
-    for i in 0..model.nv_full() {
+    rnea_forward_steps::<S, T>(model, data, q, qd, qdd, 0);
+}
+
+/// The steps of [`rnea_forward_pass`] for the dofs `from..n`, after the sines and cosines, the
+/// dofs before `from` done by the caller (their `data.v`, `data.a` read by their children; the
+/// floating-base kernel's base).
+#[inline(always)]
+fn rnea_forward_steps<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: Option<&[S]>,
+    from: usize,
+) {
+    let a0 = gravity_acceleration::<S>(model);
+    let (mut v_last, mut a_last) = (Motion::zero(), a0);
+    for i in from..model.nv_full() {
         let joint = &model.jm[i];
         // ⁱX_λ(i) = X_J(q_i) X_T(i)
         let x = placement::<S, T>(model, data, q, i);
@@ -149,9 +163,21 @@ fn rnea_forward_pass<S: Real, T: Topology>(
 /// `qdd = None`) (Pinocchio's `RneaBackwardStep`).
 #[inline(always)]
 fn rnea_backward_pass<S: Real, T: Topology>(model: &Model, data: &mut Data<S>, qdd: Option<&[S]>) {
+    rnea_backward_steps::<S, T>(model, data, qdd, 0);
+}
+
+/// The steps of [`rnea_backward_pass`] for the dofs `n..from` (those before `from` are the
+/// caller's: their forces have received their children's).
+#[inline(always)]
+fn rnea_backward_steps<S: Real, T: Topology>(
+    model: &Model,
+    data: &mut Data<S>,
+    qdd: Option<&[S]>,
+    from: usize,
+) {
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
     let mut carried = Force::zero();
-    for i in (0..model.nv_full()).rev() {
+    for i in (from..model.nv_full()).rev() {
         let f = gathered::<T, _>(data.f[i], carried);
         data.f[i] = f;
         // τ_i = S_iᵀ f_i + armature_i q̈_i
@@ -183,50 +209,32 @@ pub(crate) fn rnea_floating<S: Real>(
     qd: &[S],
     qdd: Option<&[S]>,
 ) {
-    let n = model.nv_full();
     let h = &model.heads[0];
     let b = h.nv - 1;
-    let a0 = Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()));
     one_axis_angles(model, data, q);
     // the base, all six dofs at once in its body frame
     let x = JointX::General(h.calc_body(q));
     let v = h.body_motion(&qd[..=b]);
-    let mut a = x.inv_act_motion(&a0);
+    let mut a = x.inv_act_motion(&gravity_acceleration::<S>(model));
     if let Some(qdd) = qdd {
         a = a + h.body_motion(&qdd[..=b]);
     }
     let inertia = model.inertia[b].lifted::<S>();
     data.f[b] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
     (data.xj[b], data.v[b], data.a[b]) = (x, v, a);
-    for i in b + 1..n {
-        let joint = &model.jm[i];
-        let p = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
-        // ⁱX_λ(i) = X_J(q_i) X_T(i)
-        let x = joint.calc(data.q_dof[i], data.sin_q[i], data.cos_q[i]);
-        data.xj[i] = x;
-        // v_i = ⁱX_λ v_λ + S_i q̇_i;  a_i = ⁱX_λ a_λ + S_i q̈_i + v_i × S_i q̇_i
-        let v = joint.plus_motion(x.inv_act_motion(&data.v[p]), qd[i]);
-        let mut a = x.inv_act_motion(&data.a[p]) + joint.cross_motion(&v, qd[i]);
-        if let Some(qdd) = qdd {
-            a = joint.plus_motion(a, qdd[i]);
-        }
-        // f_i = I_i a_i + v_i ×* I_i v_i
-        let inertia = model.inertia[i].lifted::<S>();
-        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
-        (data.v[i], data.a[i]) = (v, a);
-    }
+    // the one-axis joints below it: the passes' own steps (every parent is in `data`)
+    rnea_forward_steps::<S, Multi>(model, data, q, qd, qdd, b + 1);
+    rnea_backward_steps::<S, Multi>(model, data, qdd, b + 1);
     let out = if qdd.is_some() { &mut data.tau } else { &mut data.bias };
-    let armature = |k: usize| qdd.map_or(S::zero(), |a| S::from_f64(model.armature[k]) * a[k]);
-    for i in (b + 1..n).rev() {
-        // τ_i = S_iᵀ f_i + armature_i q̈_i;  f_λ(i) += λX*_i f_i
-        let f = data.f[i];
-        out[i] = model.jm[i].project(&f) + armature(i);
-        let p = model.parent[i].expect("floating_one_axis: every joint hangs from the base");
-        data.f[p] += data.xj[i].act_force(&f);
-    }
     for k in 0..=b {
-        out[k] = h.project(k, &data.f[b]) + armature(k);
+        out[k] = h.project(k, &data.f[b]) + qdd.map_or(S::zero(), |a| S::from_f64(model.armature[k]) * a[k]);
     }
+}
+
+/// `a_0 = −g`: gravity enters as an acceleration of the base.
+#[inline(always)]
+fn gravity_acceleration<S: Real>(model: &Model) -> Motion<S> {
+    Motion::new(V3::zeros(), -lift3::<S>(&model.gravity()))
 }
 
 /// Computes the joint torques under external forces, `τ = M q̈ + C q̇ + g + τ_f − Σ_j J_jᵀ f_j`
@@ -466,24 +474,9 @@ mod tests {
     /// and with axis-aligned axes, also on lanes of four states.
     #[test]
     fn rnea_floating_is_the_per_dof_passes() {
-        use crate::algorithms::topology::Multi;
         use crate::scalar::Lanes;
         use crate::testing::random_state;
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-floating/urdf");
-        let robots = ["solo12", "b1-z1"].map(|r| {
-            let path = format!("{dir}/{r}.urdf");
-            crate::spec::load_model_with_root(&path, crate::joint::JointKind::FreeFlyer).unwrap()
-        });
-        for seed in 0..42u64 {
-            let opts = RandomModelOptions {
-                tree: seed % 3 != 0,
-                aligned_axes: seed % 4 == 1,
-                ..RandomModelOptions::floating(2 + seed as usize % 12, seed)
-            };
-            let model = match seed {
-                40 | 41 => robots[seed as usize - 40].clone(),
-                _ => random_model(&opts).unwrap(),
-            };
+        for (seed, model) in crate::testing::floating_test_models() {
             assert!(model.floating_one_axis, "seed {seed}");
             let mut rng = SplitMix64::new(seed);
             let (q, qd, qdd, _) = random_state(&model, &mut rng);

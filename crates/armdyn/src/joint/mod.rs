@@ -135,23 +135,25 @@ impl HeadModel {
     /// joint's velocity there, from the unit motions `s_body`.
     #[inline(always)]
     pub fn body_motion<S: Real>(&self, x: &[S]) -> Motion<S> {
-        let mut m = Motion::zero();
-        for (s, r) in self.s_body.iter().zip(x) {
-            m = m + s.lift::<S>() * *r;
-        }
-        m
+        combination(&self.s_body, x)
     }
     /// The joint's velocity `Σ_k S_k q̇_k` in the head's frame (`qd` the joint's rates).
     #[inline(always)]
     pub fn velocity<S: Real>(&self, qd: &[S]) -> Motion<S> {
-        let mut v = Motion::zero();
-        for (s, r) in self.s.iter().zip(qd) {
-            let s = s.lift::<S>();
-            v.w += s.w * *r;
-            v.v += s.v * *r;
-        }
-        v
+        combination(&self.s, qd)
     }
+}
+
+/// `Σ_k s_k x_k`: unit motions combined with rates or accelerations.
+#[inline(always)]
+fn combination<S: Real>(s: &[Motion], x: &[S]) -> Motion<S> {
+    let mut m = Motion::zero();
+    for (s, r) in s.iter().zip(x) {
+        let s = s.lift::<S>();
+        m.w += s.w * *r;
+        m.v += s.v * *r;
+    }
+    m
 }
 
 /// A moving joint's constant model: its type and its placement in the parent's internal frame.
