@@ -25,6 +25,9 @@
 #                go into the table too when both lists name them)
 #   ARMDYN_BIN   an armdyn binary to use instead of building `cargo build --release -p armdyn-cli`
 #   ARMDYN_NATIVE=1   build armdyn with RUSTFLAGS="-C target-cpu=native" (into target/native)
+#   PIN_BUILD=avx2   time Pinocchio's x86-64-v3 build (AVX2 and FMA, no AVX-512; built on first
+#                use) instead of native32: the peer of an armdyn built with
+#                RUSTFLAGS="-C target-cpu=x86-64-v3" (pass it as ARMDYN_BIN)
 #   CALLGRIND=1  also count instructions per call with valgrind (Pinocchio's AVX2 build, since
 #                valgrind cannot run AVX-512; built on first use); CG_MODELS (default panda),
 #                CG_ALGS (default "rnea crba aba"), CG_N (default 2000)
@@ -106,6 +109,13 @@ build_pin_avx2() {
   )
 }
 
+PIN_BUILD=${PIN_BUILD:-native32}
+case "$PIN_BUILD" in
+  native32) ;;
+  avx2) build_pin_avx2; PIN="$PEER_DIR/build/bench_pin_avx2" ;;
+  *) echo "PIN_BUILD must be native32 or avx2, not $PIN_BUILD" >&2; exit 2 ;;
+esac
+
 # Pinocchio's floating-base models (build/models/<robot>.txt, FreeFlyer root).
 if [ -n "$FLOATING_MODELS" ]; then
   args=()
@@ -178,7 +188,8 @@ ALL_MODELS="$MODELS $FLOATING_MODELS"
 {
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
   echo "cpu: $(lscpu | sed -n 's/^Model name: *//p') ($(nproc) cpus)"
-  echo "pinocchio: native32 build of $PEER_DIR ($(${CXX:-g++} --version | head -1), -O3 -march=native)"
+  if [ "$PIN_BUILD" = avx2 ]; then pin_flags="-O3 -march=x86-64-v3"; else pin_flags="-O3 -march=native"; fi
+  echo "pinocchio: $PIN_BUILD build of $PEER_DIR ($(${CXX:-g++} --version | head -1), $pin_flags)"
   echo "armdyn: $ARMDYN_BUILD, $(rustc --version), commit $(git -C "$ROOT" rev-parse --short HEAD)$(git -C "$ROOT" diff --quiet || echo '+dirty')"
   echo "states: N=$N, reps=$REPS, rounds=$ROUNDS"
   echo "load at start: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -221,7 +232,7 @@ if [ "$CALLGRIND" = 1 ]; then
 fi
 
 # --- the table ------------------------------------------------------------------------------
-python3 - "$OUT" <<'PY'
+PIN_BUILD="$PIN_BUILD" python3 - "$OUT" <<'PY'
 import glob, json, os, statistics, sys
 
 out = sys.argv[1]
@@ -232,13 +243,18 @@ for line in open(os.path.join(out, "pinocchio.txt")):
     f = line.split()
     alg = "bias" if f[3] == "nle" else f[3]
     pin.setdefault((f[2], alg), []).extend(float(x) for x in f[7:])
-arm, nv = {}, {}
+arm, nv, lanes = {}, {}, {}
+batch = {}  # (model, alg) -> [(f64 ns per state, SIMD ns per state)], one per round
 for path in sorted(glob.glob(os.path.join(out, "armdyn-*.json"))):
     j = json.load(open(path))
     m = os.path.basename(path)[len("armdyn-"):].rsplit("-", 1)[0]
     nv[m] = j["nv"]
     for alg, t in j["algorithms"].items():
         arm.setdefault((m, alg), []).extend(t["reps_ns"])
+    if j.get("batch"):
+        lanes[m] = (j["batch"]["lanes"], j["batch"]["wide_lanes"])
+        for alg, t in j["batch"]["algorithms"].items():
+            batch.setdefault((m, alg), []).append((t["scalar_ns_per_state"], t["simd_ns_per_state"]))
 
 algs = ["rnea", "crba", "coriolis", "gravity", "bias", "aba", "rnea_derivatives", "aba_derivatives", "gravity_derivatives",
         "osim_inverse", "classical_acceleration", "jacobian_time_variation"]
@@ -266,15 +282,41 @@ def table(stat):
     return rows
 
 rows = table(med)
+
+def batch_table():
+    """The SIMD lanes against the f64 path of the same batch and against Pinocchio's call."""
+    balgs = [a for a in ("rnea", "crba", "aba", "gravity", "bias") if any(k[1] == a for k in batch)]
+    rows = ["| robot | lanes | " + " | ".join(balgs) + " |", "|---" * (len(balgs) + 2) + "|"]
+    for m in models:
+        if m not in lanes:
+            continue
+        cells = []
+        for a in balgs:
+            b, p = batch.get((m, a)), pin.get((m, a))
+            if not b:
+                cells.append("–")
+                continue
+            f64, simd = med([x[0] for x in b]), med([x[1] for x in b])
+            cell = f"**{simd / f64:.2f}**{'' if simd / f64 <= 0.5 else ' ✗'}"
+            if p:
+                cell += f" · **{simd / med(p):.3f}**{'' if simd / med(p) <= 0.2 else ' ✗'}"
+            cells.append(cell + f" ({simd:.0f} / {f64:.0f})")
+        rows.append(f"| {m} | {lanes[m][0]} ({lanes[m][1]} wide) | " + " | ".join(cells) + " |")
+    return rows if len(rows) > 2 else []
 # The same with the fastest repetition of each side: on a shared machine a slow phase can hit
 # most repetitions of one side's block; the minima are what each side does undisturbed.
 rows_min = table(min)
 
-text = ["# armdyn / Pinocchio (native32), median ns per call: ratio (armdyn / Pinocchio)", ""]
+text = ["# armdyn / Pinocchio (" + os.environ.get("PIN_BUILD", "native32") + "), median ns per call: ratio (armdyn / Pinocchio)", ""]
 text += ["    " + l for l in lines] + [""]
 text += rows + [""]
 text += ["Fastest repetition of each side (min ns per call): ratio (armdyn / Pinocchio)", ""]
 text += rows_min + [""]
+brows = batch_table()
+if brows:
+    text += ["Batches (armdyn bench's batch section, ns per state, median over rounds): SIMD / f64 path · SIMD / Pinocchio's",
+             "median call (SIMD ns / f64 ns); targets ≤ 0.5 and ≤ 0.2", ""]
+    text += brows + [""]
 text.append("Target: ratio ≤ 0.5 (✗ = missed, judged on the unrounded ratio). Pinocchio crba fills the upper triangle, armdyn the full M;")
 text.append("bias = Pinocchio nonLinearEffects; coriolis = computeCoriolisMatrix; gravity = computeGeneralizedGravity;")
 text.append("*_derivatives = computeRNEADerivatives, computeABADerivatives, computeGeneralizedGravityDerivatives.")
