@@ -91,3 +91,55 @@ fn sparse_forward_dynamics_derivatives_equal_the_dense_route_on_trees() {
     }
     eprintln!("worst relative error against the dense route: {worst:e}");
 }
+
+/// A free-flyer root moved along its own axes carries every body rigidly through the uniform
+/// gravity field, and each external force with its joint's frame: τ and q̈ do not change (here
+/// for displacements of 0.7 m, to round-off), and the derivatives along those three
+/// coordinates are written as exact zeros, the columns of ∂τ/∂q and ∂q̈/∂q that the kernels skip.
+#[test]
+fn a_free_flyer_roots_translations_change_no_torque() {
+    let mut rng = Rng::new(72);
+    let mut floating = 0;
+    for model in models() {
+        if model.joints()[0].kind != JointKind::FreeFlyer {
+            continue;
+        }
+        floating += 1;
+        let n = model.nv();
+        let (mut data, mut ws) = (Data::new(&model), Derivatives::new(&model));
+        let (q, qd, qdd, tau) = random_state(&model, &mut rng);
+        let fext: Vec<spatial::Force> = (0..model.joints().len())
+            .map(|_| {
+                let mut v3 = || {
+                    nalgebra::Vector3::new(
+                        rng.uniform(-2.0, 2.0),
+                        rng.uniform(-2.0, 2.0),
+                        rng.uniform(-2.0, 2.0),
+                    )
+                };
+                spatial::Force::new(v3(), v3())
+            })
+            .collect();
+        let t0 = rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &fext, Friction::Full).unwrap().clone();
+        let a0 = aba_with_forces(&model, &mut data, &q, &qd, &tau, &fext, Friction::Full).unwrap().clone();
+        for k in 0..3 {
+            let mut dv = vec![0.0; n];
+            dv[k] = 0.7;
+            let mut moved = vec![0.0; model.nq()];
+            model.integrate(&q, &dv, &mut moved).unwrap();
+            let t = rnea_with_forces(&model, &mut data, &moved, &qd, &qdd, &fext, Friction::Full).unwrap();
+            assert!((t - &t0).amax() <= 1e-12 * (1.0 + t0.amax()), "{}: τ moved along {k}", model.name);
+            let a = aba_with_forces(&model, &mut data, &moved, &qd, &tau, &fext, Friction::Full).unwrap();
+            assert!((a - &a0).amax() <= 1e-10 * (1.0 + a0.amax()), "{}: q̈ moved along {k}", model.name);
+        }
+        let d =
+            rnea_derivatives_with_forces(&model, &mut data, &mut ws, &q, &qd, &qdd, &fext, Friction::Full)
+                .unwrap();
+        assert!(d.dtau_dq.columns(0, 3).iter().all(|x| *x == 0.0), "{}: ∂τ/∂q", model.name);
+        assert!(d.dtau_dq.columns(3, n - 3).amax() > 0.0, "{}", model.name);
+        let d = aba_derivatives_with_forces(&model, &mut data, &mut ws, &q, &qd, &tau, &fext, Friction::Full)
+            .unwrap();
+        assert!(d.dqdd_dq.columns(0, 3).iter().all(|x| *x == 0.0), "{}: ∂q̈/∂q", model.name);
+    }
+    assert!(floating >= 4, "only {floating} floating trees");
+}

@@ -477,6 +477,17 @@ impl Model {
             Some(r) => r.v_joint[k],
         }
     }
+    /// How many leading dofs are a free-flyer root's translations: 3 when dof 0 starts a
+    /// free-flyer attached to the world (its linear velocity first, as Pinocchio's), else 0.
+    /// Moving such a root along its own axes moves every body rigidly through the uniform
+    /// gravity field, so no joint torque depends on those coordinates.
+    #[inline]
+    pub(crate) fn root_translations(&self) -> usize {
+        match self.heads.first() {
+            Some(h) if h.kind == JointKind::FreeFlyer && h.dof == 0 && self.parent[0].is_none() => 3,
+            _ => 0,
+        }
+    }
     /// The dof that carries joint `j`'s body (its last degree of freedom).
     #[inline]
     pub(crate) fn body_dof(&self, j: usize) -> usize {

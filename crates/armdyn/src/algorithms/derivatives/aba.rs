@@ -6,7 +6,7 @@
 //! chain M is dense (`L Lᵀ`, dense products); on a branched tree the factor is the sparse
 //! `M = Lᵀ L` of Featherstone's RBDA §6.5 and the products skip the zero blocks.
 
-use crate::algorithms::cholesky::{cholesky_solve_in_place, ltl_factor, ltl_solve_in_place};
+use crate::algorithms::cholesky::ltl_factor;
 use crate::algorithms::rnea::{check_forces, friction_unchecked};
 use crate::data::Data;
 use crate::error::AlgorithmError;
@@ -24,8 +24,8 @@ use super::rnea::{add_acceleration, add_viscous, fill_derivatives, fill_mass_mat
 ///
 /// ```text
 /// passes of rnea_derivatives at q̈ = 0: bias C q̇ + g, M (and everything but the q̈ terms)
-/// M = L Lᵀ (Cholesky),  q̈ = M⁻¹ (τ − τ_f − bias),  then the q̈ terms (linear in q̈) added
-/// ∂τ/∂q, ∂τ/∂q̇ (+ B) at (q, q̇, q̈)              M⁻¹ = L⁻ᵀ L⁻¹
+/// M = L Lᵀ (Cholesky),  M⁻¹ = L⁻ᵀ L⁻¹,  q̈ = M⁻¹ (τ − τ_f − bias)
+/// then the q̈ terms (linear in q̈) added: ∂τ/∂q, ∂τ/∂q̇ (+ B) at (q, q̇, q̈)
 /// ∂q̈/∂q = −M⁻¹ ∂τ/∂q     ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇     ∂q̈/∂τ = M⁻¹
 /// ```
 ///
@@ -185,22 +185,18 @@ fn dense_tail(
     friction: Friction,
 ) -> Result<(), AlgorithmError> {
     let n = model.nv_full();
-    // M = L Lᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
+    // M = L Lᵀ;  M⁻¹ = L⁻ᵀ L⁻¹;  q̈ = M⁻¹ (τ − τ_f − bias)
     factor_lower(data.mass_matrix.as_slice(), data.chol.as_mut_slice(), n).map_err(|(k, pivot)| {
         AlgorithmError::SingularMassMatrix { joint: model.joints()[model.dof_joint[k]].name.clone(), pivot }
     })?;
-    let mut qdd = std::mem::take(&mut data.qdd);
-    for k in 0..n {
-        qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
-    }
-    cholesky_solve_in_place(data, &mut qdd);
+    inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
+    acceleration_from_inverse(data, d.minv.as_slice(), tau, n);
     // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
+    let qdd = std::mem::take(&mut data.qdd);
     add_acceleration(model, data, d, qdd.as_slice());
     data.qdd = qdd;
     fill_derivatives(model, data, d);
     add_viscous(model, &mut d.dtau_dqd, friction);
-    // M⁻¹ = L⁻ᵀ L⁻¹
-    inverse_from_cholesky(data.chol.as_slice(), d.dqdd_dqd.as_mut_slice(), d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     neg_product(&d.minv, &d.dtau_dq, &mut d.dqdd_dq);
     neg_product(&d.minv, &d.dtau_dqd, &mut d.dqdd_dqd);
@@ -212,9 +208,9 @@ fn dense_tail(
 ///
 /// ```text
 /// M = Lᵀ L                 L_ik ≠ 0 only for k ⪯ i (RBDA §6.5, Table 6.3)
-/// q̈ = L⁻¹ L⁻ᵀ (τ − τ_f − bias)                     (Table 6.5)
 /// X = L⁻¹                  column k of X is nonzero on k's subtree [k, e_k) only
 /// M⁻¹ = X Xᵀ:             column j sums X_{:,k} X_jk over the k ⪯ j (X_jk ≠ 0)
+/// q̈ = M⁻¹ (τ − τ_f − bias)
 /// −M⁻¹ B, B = ∂τ/∂q, ∂τ/∂q̇: column j sums M⁻¹_{:,k} (−B_kj) over the k with B_kj ≠ 0
 ///                          (B_kj = 0 for k and j on different branches)
 /// ```
@@ -226,28 +222,44 @@ fn sparse_tail(
     friction: Friction,
 ) -> Result<(), AlgorithmError> {
     let n = model.nv_full();
-    // M = Lᵀ L;  q̈ = M⁻¹ (τ − τ_f − bias)
+    // M = Lᵀ L;  X = L⁻¹ (in dqdd_dqd as scratch), M⁻¹ = X Xᵀ;  q̈ = M⁻¹ (τ − τ_f − bias)
     ltl_factor(model, data)?;
-    let mut qdd = std::mem::take(&mut data.qdd);
-    for k in 0..n {
-        qdd[k] = tau[k] - data.friction_torque[k] - data.tau[k];
-    }
-    ltl_solve_in_place(model, data, &mut qdd);
+    ltl_inverse(&model.subtree_end, data.chol.as_slice(), &mut d.inv_diag, d.dqdd_dqd.as_mut_slice(), n);
+    let x = d.dqdd_dqd.as_slice();
+    product_skipping_zeros(x, |k, j| x[k * n + j], 1.0, d.minv.as_mut_slice(), n);
+    acceleration_from_inverse(data, d.minv.as_slice(), tau, n);
     // what q̈ adds (α, Γ, τ), then ∂τ/∂q, ∂τ/∂q̇ (+ B)
+    let qdd = std::mem::take(&mut data.qdd);
     add_acceleration(model, data, d, qdd.as_slice());
     data.qdd = qdd;
     fill_derivatives(model, data, d);
     add_viscous(model, &mut d.dtau_dqd, friction);
-    // X = L⁻¹ (in dqdd_dqd as scratch), M⁻¹ = X Xᵀ
-    ltl_inverse(&model.subtree_end, data.chol.as_slice(), &mut d.inv_diag, d.dqdd_dqd.as_mut_slice(), n);
-    let x = d.dqdd_dqd.as_slice();
-    product_skipping_zeros(x, |k, j| x[k * n + j], 1.0, d.minv.as_mut_slice(), n);
     // ∂q̈/∂q = −M⁻¹ ∂τ/∂q,  ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
     let (minv, b) = (d.minv.as_slice(), d.dtau_dq.as_slice());
     product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dq.as_mut_slice(), n);
     let b = d.dtau_dqd.as_slice();
     product_skipping_zeros(minv, |k, j| b[j * n + k], -1.0, d.dqdd_dqd.as_mut_slice(), n);
     Ok(())
+}
+
+/// `q̈ = M⁻¹ (τ − τ_f − bias)` into `data.qdd` from the `M⁻¹` that the tails form anyway (the
+/// friction torque in `data.friction_torque`, the bias in `data.tau`):
+///
+/// ```text
+/// q̈ = Σ_k M⁻¹_{:,k} r_k,   r = τ − τ_f − bias
+/// ```
+///
+/// a sum of independent column updates, where the two triangular solves with the factor are
+/// chains of dependent steps (one per dof each way).
+fn acceleration_from_inverse(data: &mut Data, minv: &[f64], tau: &[f64], n: usize) {
+    let qdd = data.qdd.as_mut_slice();
+    qdd.fill(0.0);
+    for (k, col) in minv.chunks_exact(n).enumerate() {
+        let r_k = tau[k] - data.friction_torque[k] - data.tau[k];
+        for (x, m) in qdd.iter_mut().zip(col) {
+            *x += m * r_k;
+        }
+    }
 }
 
 /// `X = L⁻¹` for the factor `M = Lᵀ L` of [`ltl_factor`] (column-major n × n `l`, read only on
