@@ -34,11 +34,7 @@ impl Model {
     /// workspace's columns) has length nv: [`AlgorithmError::Dimension`] naming it otherwise.
     #[inline]
     pub(crate) fn check_len(&self, arg: &'static str, got: usize) -> std::result::Result<(), AlgorithmError> {
-        if got == self.nv() {
-            Ok(())
-        } else {
-            Err(AlgorithmError::Dimension { arg, expected: self.nv(), got })
-        }
+        check_count(arg, self.nv(), got, dimension)
     }
 
     /// Checks that a per-joint term (springs, gravity compensation, actuator force ranges: one
@@ -50,12 +46,7 @@ impl Model {
         arg: &'static str,
         got: usize,
     ) -> std::result::Result<(), AlgorithmError> {
-        let expected = self.joints.len();
-        if got == expected {
-            Ok(())
-        } else {
-            Err(AlgorithmError::Dimension { arg, expected, got })
-        }
+        check_count(arg, self.joints.len(), got, dimension)
     }
 
     /// Refuses joint `j` of several degrees of freedom for `what` (a per-joint term that acts on
@@ -84,12 +75,11 @@ impl Model {
         arg: &'static str,
         got: usize,
     ) -> std::result::Result<(), AlgorithmError> {
-        let expected = self.joints.len();
-        if got == expected {
-            Ok(())
-        } else {
-            Err(AlgorithmError::JointCount { arg, expected, got })
-        }
+        check_count(arg, self.joints.len(), got, |arg, expected, got| AlgorithmError::JointCount {
+            arg,
+            expected,
+            got,
+        })
     }
 
     /// Checks that `i` is one of this model's joint indices.
@@ -180,4 +170,26 @@ fn check_handle(kind: &'static str, index: usize, count: usize) -> std::result::
     } else {
         Err(AlgorithmError::Handle { kind, index, count })
     }
+}
+
+/// `Ok` when an argument has the `expected` number of entries, else the error `mismatch` makes
+/// of (arg, expected, got): the one length comparison of [`Model::check_len`],
+/// [`Model::check_full_len`] and [`Model::check_joint_len`].
+#[inline]
+fn check_count(
+    arg: &'static str,
+    expected: usize,
+    got: usize,
+    mismatch: fn(&'static str, usize, usize) -> AlgorithmError,
+) -> std::result::Result<(), AlgorithmError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(mismatch(arg, expected, got))
+    }
+}
+
+/// [`AlgorithmError::Dimension`] of (arg, expected, got).
+fn dimension(arg: &'static str, expected: usize, got: usize) -> AlgorithmError {
+    AlgorithmError::Dimension { arg, expected, got }
 }
