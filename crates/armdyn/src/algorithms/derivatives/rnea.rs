@@ -87,13 +87,6 @@ pub fn rnea_derivatives<'w>(
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
-    if let Some(r) = model.reduction.as_deref() {
-        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
-            rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, None);
-            add_viscous(model, &mut d.dtau_dqd, friction);
-        };
-        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, qdd], body);
-    }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), None, friction)
 }
 
@@ -139,17 +132,11 @@ pub fn rnea_derivatives_with_forces<'w>(
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
     model.check_state(q, &[("qd", qd), ("qdd", qdd)])?;
     check_forces(model, fext)?;
-    if let Some(r) = model.reduction.as_deref() {
-        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
-            rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, Some(fext));
-            add_viscous(model, &mut d.dtau_dqd, friction);
-        };
-        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, qdd], body);
-    }
     inverse_dynamics_derivatives(model, data, derivatives, (q, qd, qdd), Some(fext), friction)
 }
 
-/// [`rnea_derivatives`] (with `fext`: [`rnea_derivatives_with_forces`]) on checked inputs.
+/// [`rnea_derivatives`] (with `fext`: [`rnea_derivatives_with_forces`]) on checked inputs: on
+/// a model with coupled joints over the full tree (see [`super::coupled::inverse_dynamics`]).
 fn inverse_dynamics_derivatives<'w>(
     model: &Model,
     data: &mut Data,
@@ -158,6 +145,13 @@ fn inverse_dynamics_derivatives<'w>(
     fext: Option<&[Force]>,
     friction: Friction,
 ) -> Result<InverseDynamicsDerivatives<'w>, AlgorithmError> {
+    if let Some(r) = model.reduction.as_deref() {
+        let body = |data: &mut Data, d: &mut Derivatives, q: &[f64], [qd, qdd]: [&[f64]; 2]| {
+            rnea_derivatives_unchecked(model, data, d, q, qd, Some(qdd), true, fext);
+            add_viscous(model, &mut d.dtau_dqd, friction);
+        };
+        return super::coupled::inverse_dynamics(model, r, data, derivatives, q, [qd, qdd], body);
+    }
     data.reserve_mass_matrix()?;
     derivatives.reserve_inverse(model.nv_full())?;
     rnea_derivatives_unchecked(model, data, derivatives, q, qd, Some(qdd), true, fext);
