@@ -152,25 +152,21 @@ pub enum Path {
     Lanes,
 }
 
-/// The kernels, one row each: the type (with its setting, if any), its inputs, the width of one
-/// state's result, and the call: `Some(slice)` where the algorithm leaves the result in `data`
-/// (row-major already), `None` where the call writes it into `out`.
-macro_rules! kernels {
-    ($(
-        $(#[$doc:meta])*
-        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr, quantity $quantity:literal $(, $wide:ident)?;
-        |$k:ident, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr;
-        $(@check |$cm:ident, $crow:ident| $check:expr;)?
-    )*) => {$(
-        $(#[$doc])*
-        #[derive(Clone, Copy, Debug)]
-        pub struct $name $((pub $setting))?;
-
+/// `impl Kernel for $name`, the one impl block of every batch kernel (this module's
+/// [`kernels!`] table and [`super::task_kernel`]'s frame kernels): its input names, `WIDE` where
+/// asked, its width of one state's result, its quantity, its `check` where it has its own, and
+/// its call, with the kernel itself bound to `$k`.
+macro_rules! impl_kernel {
+    (
+        $name:ident, inputs $inputs:expr, width |$wm:ident| $width:expr, quantity $quantity:literal,
+        $(wide $wide:ident,)? $(check |$cm:ident, $crow:ident| $check:expr,)?
+        |$k:pat_param, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr
+    ) => {
         impl Kernel for $name {
-            const INPUTS: usize = [$($input),+].len();
+            const INPUTS: usize = $inputs.len();
             $(const $wide: bool = true;)?
             fn input_names(&self) -> &'static [&'static str] {
-                &[$($input),+]
+                &$inputs
             }
             #[allow(unused_variables)]
             fn width(&self, $wm: &Model) -> usize {
@@ -197,6 +193,29 @@ macro_rules! kernels {
                 $eval
             }
         }
+    };
+}
+pub(super) use impl_kernel;
+
+/// The kernels, one row each: the type (with its setting, if any), its inputs, the width of one
+/// state's result, and the call: `Some(slice)` where the algorithm leaves the result in `data`
+/// (row-major already), `None` where the call writes it into `out`.
+macro_rules! kernels {
+    ($(
+        $(#[$doc:meta])*
+        $name:ident $(($setting:ty))? [$($input:literal),+] width($wm:ident) $width:expr, quantity $quantity:literal $(, $wide:ident)?;
+        |$k:ident, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr;
+        $(@check |$cm:ident, $crow:ident| $check:expr;)?
+    )*) => {$(
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name $((pub $setting))?;
+
+        impl_kernel!(
+            $name, inputs [$($input),+], width |$wm| $width, quantity $quantity,
+            $(wide $wide,)? $(check |$cm, $crow| $check,)?
+            |$k, $model, $data, $x, $out| $eval
+        );
     )*};
 }
 
@@ -496,32 +515,7 @@ pub fn fill<K: Kernel>(
     out: &mut [f64],
     path: Path,
 ) -> std::result::Result<(), (usize, Error)> {
-    if K::WIDE {
-        fill_in::<K, WIDE_LANES>(model, kernel, inputs, out, path)
-    } else {
-        fill_in::<K, LANES>(model, kernel, inputs, out, path)
-    }
-}
-
-/// [`fill`] in groups of L.
-fn fill_in<K: Kernel, const L: usize>(
-    model: &Model,
-    kernel: &K,
-    inputs: &[&[f64]],
-    out: &mut [f64],
-    path: Path,
-) -> std::result::Result<(), (usize, Error)> {
-    let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
-    let mut ws = Workspace::<K, L>::new(&s);
-    let mut first_error = None;
-    let group = L * s.width;
-    for g in 0..s.n.div_ceil(L) {
-        let rows =
-            if group == 0 { &mut [][..] } else { &mut out[g * group..((g + 1) * group).min(s.n * s.width)] };
-        let e = eval_group(model, kernel, &mut ws, inputs, &s, g * L, rows, path);
-        first_error = first_error.or(e);
-    }
-    first_error.map_or(Ok(()), Err)
+    fill_on(model, kernel, inputs, out, path, false)
 }
 
 /// Fewest groups a rayon worker takes at once, so that its workspaces are reused.
@@ -539,26 +533,53 @@ pub fn par_fill<K: Kernel>(
     out: &mut [f64],
     path: Path,
 ) -> std::result::Result<(), (usize, Error)> {
-    if K::WIDE {
-        par_fill_in::<K, WIDE_LANES>(model, kernel, inputs, out, path)
-    } else {
-        par_fill_in::<K, LANES>(model, kernel, inputs, out, path)
-    }
+    fill_on(model, kernel, inputs, out, path, true)
 }
 
-/// [`par_fill`] in groups of L.
-fn par_fill_in<K: Kernel, const L: usize>(
+/// [`fill`] (`parallel` false) or [`par_fill`] (true) in groups of [`group_lanes`].
+fn fill_on<K: Kernel>(
     model: &Model,
     kernel: &K,
     inputs: &[&[f64]],
     out: &mut [f64],
     path: Path,
+    parallel: bool,
+) -> std::result::Result<(), (usize, Error)> {
+    if K::WIDE {
+        fill_in::<K, WIDE_LANES>(model, kernel, inputs, out, path, parallel)
+    } else {
+        fill_in::<K, LANES>(model, kernel, inputs, out, path, parallel)
+    }
+}
+
+/// [`fill_on`] in groups of L: the shape checked, then the groups in order on the calling thread,
+/// or spread over the rayon pool (a workspace per worker).
+fn fill_in<K: Kernel, const L: usize>(
+    model: &Model,
+    kernel: &K,
+    inputs: &[&[f64]],
+    out: &mut [f64],
+    path: Path,
+    parallel: bool,
 ) -> std::result::Result<(), (usize, Error)> {
     let s = shape(model, kernel, inputs, out).map_err(|e| (0, e))?;
     let group = L * s.width;
     let groups = s.n.div_ceil(L);
     let init = || Workspace::<K, L>::new(&s);
-    let first_error = if group == 0 {
+    let first_error = if !parallel {
+        let mut ws = init();
+        let mut first_error = None;
+        for g in 0..groups {
+            let rows = if group == 0 {
+                &mut [][..]
+            } else {
+                &mut out[g * group..((g + 1) * group).min(s.n * s.width)]
+            };
+            let e = eval_group(model, kernel, &mut ws, inputs, &s, g * L, rows, path);
+            first_error = first_error.or(e);
+        }
+        first_error
+    } else if group == 0 {
         (0..groups)
             .into_par_iter()
             .with_min_len(MIN_GROUPS_PER_TASK)

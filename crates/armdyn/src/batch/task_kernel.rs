@@ -25,7 +25,7 @@
 //! the columns are projected as they are written (J = J_full G, J̇ = J̇_full G,
 //! H_b = Σ_i G_ib H_full,i G), in lanes as in f64.
 
-use super::kernel::Kernel;
+use super::kernel::{impl_kernel, Kernel};
 use crate::algorithms::coupled::{self, reduced_dof};
 use crate::algorithms::frame_motion::{
     frame_acceleration, frame_bias_acceleration, frame_classical_acceleration, frame_passes, frame_velocity,
@@ -94,30 +94,14 @@ macro_rules! frame_kernel {
         #[derive(Clone, Copy, Debug)]
         pub struct $kernel(pub TaskFrame, pub ReferenceFrame);
 
-        impl Kernel for $kernel {
-            const INPUTS: usize = $names.len();
-            fn input_names(&self) -> &'static [&'static str] {
-                &$names
-            }
-            fn width(&self, $wm: &Model) -> usize {
-                $width
-            }
-            fn quantity(&self) -> &'static str {
-                $quantity
-            }
-            #[inline]
-            fn eval<'d, S: Real>(
-                &self,
-                $model: &Model,
-                $data: &'d mut Data<S>,
-                $x: &[&[S]],
-                $out: &mut [S],
-            ) -> Result<Option<&'d [S]>> {
-                let ($frame, $rf) = (&self.0, self.1);
+        impl_kernel!(
+            $kernel, inputs $names, width |$wm| $width, quantity $quantity,
+            |this, $model, $data, $x, $out| {
+                let ($frame, $rf) = (&this.0, this.1);
                 $body
                 Ok(None)
             }
-        }
+        );
     };
 }
 
