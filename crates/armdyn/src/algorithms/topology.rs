@@ -62,9 +62,16 @@ macro_rules! dispatch {
 }
 pub(crate) use dispatch;
 
-/// Calls `$f::<S, T, ..>($args)` with [`Tree`] for a one-axis model, else [`Multi`] (for the
-/// passes that treat chains as trees).
+/// Calls `$f::<S, T, ..>($args)` (`$f::<T>($args)` for a pass on f64 only) with [`Tree`] for a
+/// one-axis model, else [`Multi`] (for the passes that treat chains as trees).
 macro_rules! dispatch_tree {
+    ($model:expr, $f:ident($($args:expr),* $(,)?)) => {
+        if $model.one_axis {
+            $f::<$crate::algorithms::topology::Tree>($($args),*)
+        } else {
+            $f::<$crate::algorithms::topology::Multi>($($args),*)
+        }
+    };
     ($model:expr, $f:ident::<$s:ty $(, $extra:ty)*>($($args:expr),* $(,)?)) => {
         if $model.one_axis {
             $f::<$s, $crate::algorithms::topology::Tree $(, $extra)*>($($args),*)

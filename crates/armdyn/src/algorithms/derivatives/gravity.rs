@@ -12,7 +12,7 @@ use nalgebra::DMatrix;
 
 use super::rnea::{turns, world_subspace};
 use super::Derivatives;
-use crate::algorithms::topology::{angles, placement, Multi, Topology, Tree};
+use crate::algorithms::topology::{angles, dispatch_tree, placement, Topology};
 
 /// Computes the derivative of the gravity torque, `∂g/∂q` (nv × nv).
 ///
@@ -69,11 +69,7 @@ pub fn gravity_derivatives<'w>(
 
 /// [`gravity_derivatives`] on a checked q, its result reserved.
 pub(crate) fn gravity_derivatives_unchecked(model: &Model, data: &mut Data, d: &mut Derivatives, q: &[f64]) {
-    if model.one_axis {
-        gravity_impl::<Tree>(model, data, d, q);
-    } else {
-        gravity_impl::<Multi>(model, data, d, q);
-    }
+    dispatch_tree!(model, gravity_impl(model, data, d, q));
 }
 
 /// [`gravity_derivatives_unchecked`] over a [`Topology`] (at rest every body accelerates with

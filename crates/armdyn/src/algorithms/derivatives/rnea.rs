@@ -7,7 +7,7 @@
 //! are the rates ψ_k = Ṡ_k and α_k = S̈_k of the axis.
 
 use crate::algorithms::rnea::{check_forces, external_force};
-use crate::algorithms::topology::{angles, placement, Multi, Topology, Tree};
+use crate::algorithms::topology::{angles, dispatch_tree, placement, Topology};
 use crate::data::Data;
 use crate::error::AlgorithmError;
 use crate::model::Model;
@@ -278,15 +278,12 @@ pub(crate) fn passes(
     gravity: bool,
     fext: Option<&[Force]>,
 ) {
-    if model.one_axis {
-        passes_impl::<Tree>(model, data, d, q, qd, qdd, gravity, fext);
-    } else {
-        passes_impl::<Multi>(model, data, d, q, qd, qdd, gravity, fext);
-    }
+    dispatch_tree!(model, passes_impl(model, data, d, q, qd, qdd, gravity, fext));
 }
 
-/// [`passes`] over a [`Topology`]: [`Tree`] for one-axis models (chains included), [`Multi`]
-/// where a joint's dofs go together. The forward pass takes one joint at a time (its nv_j dofs):
+/// [`passes`] over a [`Topology`]: [`Tree`](crate::algorithms::topology::Tree) for one-axis
+/// models (chains included), [`Multi`](crate::algorithms::topology::Multi) where a joint's dofs
+/// go together. The forward pass takes one joint at a time (its nv_j dofs):
 /// every dof of a joint is attached to the child body, so ψ_k, α_k use the joint's parent
 /// v_λ, a_λ, and the body moves with the whole joint velocity
 ///
@@ -406,11 +403,7 @@ fn passes_impl<T: Topology>(
 /// in q̈): `Δa = Δa_λ + Σ_k S_k q̈_k` per joint, `Δα_k = Δa_λ × S_k`, `ΔF_i = Σ_subtree I_j Δa_j`,
 /// `ΔΓ_i = I^c_i Δα_i + S_i ×* ΔF_i`, `Δτ_i = S_i·ΔF_i + armature_i q̈_i`.
 pub(crate) fn add_acceleration(model: &Model, data: &mut Data, d: &mut Derivatives, qdd: &[f64]) {
-    if model.one_axis {
-        add_acceleration_impl::<Tree>(model, data, d, qdd);
-    } else {
-        add_acceleration_impl::<Multi>(model, data, d, qdd);
-    }
+    dispatch_tree!(model, add_acceleration_impl(model, data, d, qdd));
 }
 
 #[inline(always)]
@@ -476,11 +469,7 @@ pub(crate) fn fill_mass_matrix(model: &Model, data: &mut Data, d: &Derivatives) 
 /// [`rnea_derivatives`]; on a multi-dof model "k ⪯ i" reads "k's joint is an ancestor of i or
 /// i's own joint", and 2ψ_k in ∂τ/∂q̇ is χ_k).
 pub(crate) fn fill_derivatives(model: &Model, data: &Data, d: &mut Derivatives) {
-    if model.one_axis {
-        fill_derivatives_impl::<Tree>(model, data, d);
-    } else {
-        fill_derivatives_impl::<Multi>(model, data, d);
-    }
+    dispatch_tree!(model, fill_derivatives_impl(model, data, d));
 }
 
 #[inline(always)]
