@@ -355,6 +355,23 @@ fn velocity_jacobian(x: &[f64], h: f64, mut f: impl FnMut(&[f64]) -> DVector<f64
     out
 }
 
+/// `(dq, dv)` against the central differences of `f(q, q̇, data)` in q (through integrate) and in
+/// q̇, to [`tol::FINITE_DIFFERENCE`], each named `"{model}: {name}"`.
+fn close_to_central_differences(
+    model: &Model,
+    data: &mut Data,
+    (q, qd): (&[f64], &[f64]),
+    h: f64,
+    (dq, dv): (&DMatrix<f64>, &DMatrix<f64>),
+    f: impl Fn(&[f64], &[f64], &mut Data) -> DVector<f64>,
+    names: [&str; 2],
+) {
+    let fd_q = tangent_jacobian(model, q, h, |x| f(x, qd, data));
+    close(dq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: {}", model.name, names[0]));
+    let fd_v = velocity_jacobian(qd, h, |x| f(q, x, data));
+    close(dv.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: {}", model.name, names[1]));
+}
+
 /// The derivative of `f` in q̇ by forward-mode dual numbers through the library's own generic
 /// algorithm (exact).
 fn dual_velocity_jacobian(
@@ -415,10 +432,7 @@ fn analytical_derivatives_match_central_differences_through_integrate() {
             let id = |q: &[f64], qd: &[f64], data: &mut Data| {
                 rnea_with_forces(&model, data, q, qd, &qdd, &fext, friction).unwrap().clone()
             };
-            let fd_q = tangent_jacobian(&model, &q, h, |x| id(x, &qd, &mut data));
-            close(dq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂τ/∂q", model.name));
-            let fd_v = velocity_jacobian(&qd, h, |x| id(&q, x, &mut data));
-            close(dv.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂τ/∂q̇", model.name));
+            close_to_central_differences(&model, &mut data, (&q, &qd), h, (&dq, &dv), id, ["∂τ/∂q", "∂τ/∂q̇"]);
             let mut ddata = Data::<num_dual::Dual64>::with_scalar(&model);
             let (qq, aa, ff) = (dual(&q), dual(&qdd), dual_forces(&fext));
             let exact_v = dual_velocity_jacobian(&qd, |x| {
@@ -444,10 +458,7 @@ fn analytical_derivatives_match_central_differences_through_integrate() {
             let fd = |q: &[f64], qd: &[f64], data: &mut Data| {
                 aba_with_forces(&model, data, q, qd, &tau, &fext, friction).unwrap().clone()
             };
-            let fd_q = tangent_jacobian(&model, &q, h, |x| fd(x, &qd, &mut data));
-            close(aq.as_slice(), fd_q.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂q̈/∂q", model.name));
-            let fd_v = velocity_jacobian(&qd, h, |x| fd(&q, x, &mut data));
-            close(av.as_slice(), fd_v.as_slice(), tol::FINITE_DIFFERENCE, &format!("{}: ∂q̈/∂q̇", model.name));
+            close_to_central_differences(&model, &mut data, (&q, &qd), h, (&aq, &av), fd, ["∂q̈/∂q", "∂q̈/∂q̇"]);
             let inv = m.clone().try_inverse().unwrap();
             close(minv.as_slice(), inv.as_slice(), tol::SOLVE, "M⁻¹");
             close((&m * &minv).as_slice(), DMatrix::<f64>::identity(n, n).as_slice(), tol::SOLVE, "M M⁻¹");
