@@ -13,6 +13,9 @@ use serde_json::Value;
 const TOL: f64 = 1e-12;
 
 mod common;
+#[path = "../../armdyn/tests/common/coulomb.rs"]
+mod coulomb;
+use coulomb::sign;
 
 use common::{Run, BIN};
 
@@ -241,15 +244,6 @@ fn friction_modes_change_tau_and_qdd_by_b_qd_plus_tau_c_sign_qd() {
     let (none, viscous, full, default) =
         (run(Some("none")), run(Some("viscous")), run(Some("full")), run(None));
     assert_eq!(full, default, "the default is full friction");
-    let sign = |x: f64| {
-        if x > 0.0 {
-            1.0
-        } else if x < 0.0 {
-            -1.0
-        } else {
-            0.0
-        }
-    };
     let viscous_torque = [b * qd[0], b * qd[1]];
     let full_torque = [b * qd[0] + fc * sign(qd[0]), b * qd[1] + fc * sign(qd[1])];
     let m = Planar2 { m1: 1.0, m2: 1.0, l1: 1.0, l2: 1.0, i1: 0.0, i2: 0.0, g: 9.81 }.mass(&q);

@@ -7,6 +7,10 @@ use serde_json::Value;
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+#[path = "../../armdyn/tests/common/json.rs"]
+mod json;
+use json::numbers;
+
 const BIN: &str = env!("CARGO_BIN_EXE_armdyn");
 
 fn data_dir() -> std::path::PathBuf {
@@ -45,20 +49,6 @@ const FRAME_KEYS: [&str; 10] = [
     "osim_inertia_inverse",
     "kinematic_hessian",
 ];
-
-fn flat(v: &Value, out: &mut Vec<f64>) {
-    match v {
-        Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
-        Value::Object(o) => o.values().for_each(|x| flat(x, out)),
-        x => out.push(x.as_f64().unwrap_or_else(|| panic!("not a number: {x}"))),
-    }
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    let mut out = Vec::new();
-    flat(v, &mut out);
-    out
-}
 
 fn assert_close(got: &Value, want: &Value, what: &str) {
     let (g, w) = (numbers(got), numbers(want));

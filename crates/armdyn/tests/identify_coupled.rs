@@ -11,6 +11,7 @@
 mod common;
 mod log_support;
 
+use common::coulomb::sign;
 use common::coupling::rebuild_without_couplings;
 
 use armdyn::algorithms::regressor::Regressor;
@@ -108,15 +109,6 @@ fn the_regressor_with_friction_and_armature_is_the_coupled_inverse_dynamics() {
             // the three blocks against Gᵀ diag(φ(G x)) of the full tree
             let (v_full, a_full) =
                 (&g * DVector::from_column_slice(&qd), &g * DVector::from_column_slice(&qdd));
-            let sign = |x: f64| {
-                if x > 0.0 {
-                    1.0
-                } else if x < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            };
             for (b, phi) in [v_full.clone(), v_full.map(sign), a_full].into_iter().enumerate() {
                 let expected = g.transpose() * DMatrix::from_diagonal(&phi);
                 let got = block.columns(10 * nj + b * nj, nj);

@@ -17,6 +17,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 mod common;
+use common::json::numbers;
 use common::{in_model_order, read_json};
 
 /// Arrays compared at this bound relative to their largest entry (Λ too, though the data's
@@ -25,19 +26,6 @@ const TOL: f64 = 1e-9;
 
 fn data_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/pinocchio-taskspace"))
-}
-
-fn flat(v: &Value, out: &mut Vec<f64>) {
-    match v {
-        Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
-        x => out.push(x.as_f64().unwrap_or_else(|| panic!("not a number: {x}"))),
-    }
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    let mut out = Vec::new();
-    flat(v, &mut out);
-    out
 }
 
 /// The worst relative difference seen per quantity.

@@ -29,25 +29,8 @@ pub fn read_json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The numbers, vectors and matrices of the reference JSON files; anything else panics naming it.
-pub mod json {
-    use serde_json::Value;
-
-    /// A number.
-    pub fn num(v: &Value) -> f64 {
-        v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-    }
-
-    /// An array of numbers.
-    pub fn vector(v: &Value) -> Vec<f64> {
-        v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(num).collect()
-    }
-
-    /// An array of rows, each an array of numbers.
-    pub fn matrix(v: &Value) -> Vec<Vec<f64>> {
-        v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(vector).collect()
-    }
-}
+pub mod coulomb;
+pub mod json;
 
 /// A reference vector in the model's dof order: entry `k` of `v` (the peer's order) is dof
 /// `perm[k]`.
