@@ -41,6 +41,7 @@ use std::marker::PhantomData;
 
 use rayon::prelude::*;
 
+use super::kernel_impl::impl_kernel;
 use super::pack::{pack, unpack};
 use crate::algorithms::aba::aba;
 use crate::algorithms::crba::crba;
@@ -151,51 +152,6 @@ pub enum Path {
     /// the remainder on the f64 path.
     Lanes,
 }
-
-/// `impl Kernel for $name`, the one impl block of every batch kernel (this module's
-/// [`kernels!`] table and [`super::task_kernel`]'s frame kernels): its input names, `WIDE` where
-/// asked, its width of one state's result, its quantity, its `check` where it has its own, and
-/// its call, with the kernel itself bound to `$k`.
-macro_rules! impl_kernel {
-    (
-        $name:ident, inputs $inputs:expr, width |$wm:ident| $width:expr, quantity $quantity:literal,
-        $(wide $wide:ident,)? $(check |$cm:ident, $crow:ident| $check:expr,)?
-        |$k:pat_param, $model:ident, $data:ident, $x:ident, $out:ident| $eval:expr
-    ) => {
-        impl Kernel for $name {
-            const INPUTS: usize = $inputs.len();
-            $(const $wide: bool = true;)?
-            fn input_names(&self) -> &'static [&'static str] {
-                &$inputs
-            }
-            #[allow(unused_variables)]
-            fn width(&self, $wm: &Model) -> usize {
-                $width
-            }
-            fn quantity(&self) -> &'static str {
-                $quantity
-            }
-            $(
-                fn check(&self, $cm: &Model, $crow: &[f64]) -> Result<()> {
-                    $check
-                }
-            )?
-            #[inline]
-            #[allow(unused_variables)]
-            fn eval<'d, S: Real>(
-                &self,
-                $model: &Model,
-                $data: &'d mut Data<S>,
-                $x: &[&[S]],
-                $out: &mut [S],
-            ) -> Result<Option<&'d [S]>> {
-                let $k = self;
-                $eval
-            }
-        }
-    };
-}
-pub(super) use impl_kernel;
 
 /// The kernels, one row each: the type (with its setting, if any), its inputs, the width of one
 /// state's result, and the call: `Some(slice)` where the algorithm leaves the result in `data`

@@ -30,6 +30,7 @@
 //! ```
 
 pub mod kernel;
+mod kernel_impl;
 mod pack;
 pub mod task_kernel;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]

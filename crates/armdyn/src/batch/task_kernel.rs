@@ -25,7 +25,8 @@
 //! the columns are projected as they are written (J = J_full G, J̇ = J̇_full G,
 //! H_b = Σ_i G_ib H_full,i G), in lanes as in f64.
 
-use super::kernel::{impl_kernel, Kernel};
+use super::kernel::Kernel;
+use super::kernel_impl::impl_kernel;
 use crate::algorithms::coupled::{self, reduced_dof};
 use crate::algorithms::frame_motion::{
     frame_acceleration, frame_bias_acceleration, frame_classical_acceleration, frame_passes, frame_velocity,
