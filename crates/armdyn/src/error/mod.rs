@@ -139,23 +139,34 @@ pub enum Error {
     Payload(Box<PayloadError>),
 }
 
-/// `impl From<$cause> for Error`, boxing the cause into the variant `Error::$variant`.
-macro_rules! from_boxed {
-    ($($cause:ty => $variant:ident),* $(,)?) => {$(
-        impl From<$cause> for Error {
-            fn from(e: $cause) -> Self {
-                Error::$variant(Box::new(e))
-            }
-        }
-    )*};
+impl From<PayloadError> for Error {
+    fn from(e: PayloadError) -> Self {
+        Error::Payload(Box::new(e))
+    }
 }
 
-from_boxed! {
-    PayloadError => Payload,
-    SymbolicError => Symbolic,
-    ModelError => Model,
-    ModelSpecError => UnknownModel,
-    SimulationError => Simulation,
+impl From<SymbolicError> for Error {
+    fn from(e: SymbolicError) -> Self {
+        Error::Symbolic(Box::new(e))
+    }
+}
+
+impl From<ModelError> for Error {
+    fn from(e: ModelError) -> Self {
+        Error::Model(Box::new(e))
+    }
+}
+
+impl From<ModelSpecError> for Error {
+    fn from(e: ModelSpecError) -> Self {
+        Error::UnknownModel(Box::new(e))
+    }
+}
+
+impl From<SimulationError> for Error {
+    fn from(e: SimulationError) -> Self {
+        Error::Simulation(Box::new(e))
+    }
 }
 
 impl Error {
