@@ -3,7 +3,11 @@
 The CLI is the library's own route to the same numbers: its JSON prints every float as the
 shortest string that reads back to the same double, so a Python result equal to the CLI's is
 the library's to the bit. The `armdyn` binary is the one `cargo build --release` (or `cargo test
---workspace --release`, as `.ci/run` does first) leaves in target/release, or ARMDYN_CLI.
+--workspace --release`) leaves in target/release, or ARMDYN_CLI. It must be built for the wheel's
+target, baseline x86-64 (python/pyproject.toml), as `.ci/run` builds it (`RUSTFLAGS="-C
+target-cpu=x86-64" cargo build --release -p armdyn-cli --target-dir target/x86-64`): where the
+target has FMA (the repository's target-cpu=native) the library fuses `Real::mul_add`, and a
+native CLI's linearisation and identification differ from the wheel's in the last bits.
 """
 
 import json
