@@ -231,26 +231,16 @@ impl Derivatives {
 }
 
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
-/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane vector:
-/// the matrices are copied into zero-padded 8 × 8 arrays first); larger sizes go column by column.
+/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one vector of 4 or 8
+/// lanes: the matrices are copied into zero-padded 4 × 4 or 8 × 8 arrays first; each entry is
+/// the same sum in the same order either way); larger sizes go column by column.
 pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
+    if n <= 4 {
+        return padded_neg_product::<4>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
+    }
     if n <= 8 {
-        let mut pa = [[0.0f64; 8]; 8];
-        for (k, col) in pa.iter_mut().enumerate().take(n) {
-            col[..n].copy_from_slice(&a.as_slice()[k * n..(k + 1) * n]);
-        }
-        for j in 0..n {
-            let bj = &b.as_slice()[j * n..(j + 1) * n];
-            let mut acc = [0.0f64; 8];
-            for (col, x) in pa.iter().zip(bj) {
-                for (o, a) in acc.iter_mut().zip(col) {
-                    *o -= a * x;
-                }
-            }
-            out.as_mut_slice()[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
-        }
-        return;
+        return padded_neg_product::<8>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
     }
     for j in 0..n {
         let col = &mut out.as_mut_slice()[j * n..(j + 1) * n];
@@ -262,5 +252,24 @@ pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<
                 *o += a * x;
             }
         }
+    }
+}
+
+/// [`neg_product`] for n ≤ W, in zero-padded W × W arrays: column j of `out` is
+/// `−Σ_k a_{:,k} b_kj`, summed in increasing k, in one W-lane accumulator.
+fn padded_neg_product<const W: usize>(a: &[f64], b: &[f64], out: &mut [f64], n: usize) {
+    let mut pa = [[0.0f64; W]; W];
+    for (k, col) in pa.iter_mut().enumerate().take(n) {
+        col[..n].copy_from_slice(&a[k * n..(k + 1) * n]);
+    }
+    for j in 0..n {
+        let bj = &b[j * n..(j + 1) * n];
+        let mut acc = [0.0f64; W];
+        for (col, x) in pa.iter().zip(bj) {
+            for (o, a) in acc.iter_mut().zip(col) {
+                *o -= a * x;
+            }
+        }
+        out[j * n..(j + 1) * n].copy_from_slice(&acc[..n]);
     }
 }
