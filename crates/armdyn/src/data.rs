@@ -211,7 +211,9 @@ impl<S: Real> Data<S> {
 
 /// Gives `m` the shape n × n (zeros) unless it has it: the memory is reserved first with
 /// `try_reserve_exact`, so that a size the machine cannot hold is [`AlgorithmError::Memory`]
-/// (naming `what`, nv and the bytes), never an abort.
+/// (naming `what`, nv and the bytes), never an abort. (The shape test is inlined into every
+/// call: after the first call of an algorithm it is all that runs.)
+#[inline(always)]
 pub(crate) fn reserve_square<S: Real>(
     m: &mut DMatrix<S>,
     n: usize,
@@ -220,6 +222,13 @@ pub(crate) fn reserve_square<S: Real>(
     if m.nrows() == n && m.ncols() == n {
         return Ok(());
     }
+    allocate_square(m, n, what)
+}
+
+/// The allocation of [`reserve_square`], out of line.
+#[cold]
+#[inline(never)]
+fn allocate_square<S: Real>(m: &mut DMatrix<S>, n: usize, what: &'static str) -> Result<(), AlgorithmError> {
     let too_large = |bytes: usize| AlgorithmError::Memory { what, nv: n, bytes };
     let entries = n.checked_mul(n).ok_or(too_large(usize::MAX))?;
     let bytes = entries.checked_mul(std::mem::size_of::<S>()).ok_or(too_large(usize::MAX))?;

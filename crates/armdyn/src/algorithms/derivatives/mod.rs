@@ -231,15 +231,13 @@ impl Derivatives {
 }
 
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
-/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one vector of 4 or 8
-/// lanes: the matrices are copied into zero-padded 4 × 4 or 8 × 8 arrays first; each entry is
-/// the same sum in the same order either way); larger sizes go column by column.
+/// buffers). From 4 × 4 to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane
+/// vector: the matrices are copied into zero-padded 8 × 8 arrays first); other sizes go column by
+/// column (below 4 the copies would cost more than the products). Each entry is the same sum in
+/// the same order either way.
 pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
-    if n <= 4 {
-        return padded_neg_product::<4>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
-    }
-    if n <= 8 {
+    if (4..=8).contains(&n) {
         return padded_neg_product::<8>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
     }
     for j in 0..n {
