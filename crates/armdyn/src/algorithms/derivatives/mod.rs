@@ -231,13 +231,16 @@ impl Derivatives {
 }
 
 /// `out = −a b` for square matrices of one size (nalgebra's `gemm` may allocate packing
-/// buffers). From 4 × 4 to 8 × 8 the columns of `out` are accumulated in registers (one 8-lane
-/// vector: the matrices are copied into zero-padded 8 × 8 arrays first); other sizes go column by
-/// column (below 4 the copies would cost more than the products). Each entry is the same sum in
-/// the same order either way.
+/// buffers). Up to 8 × 8 the columns of `out` are accumulated in registers (one vector of 4 or 8
+/// lanes: the matrices are copied into zero-padded 4 × 4 or 8 × 8 arrays first); larger sizes go
+/// column by column. Each entry is the same sum in the same order either way (callgrind on the
+/// double pendulum: 200 instructions a product padded to 4 × 4, 367 by the column loop).
 pub(super) fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = a.nrows();
-    if (4..=8).contains(&n) {
+    if n <= 4 {
+        return padded_neg_product::<4>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
+    }
+    if n <= 8 {
         return padded_neg_product::<8>(a.as_slice(), b.as_slice(), out.as_mut_slice(), n);
     }
     for j in 0..n {
