@@ -483,31 +483,16 @@ fn fill_derivatives_impl<T: Topology>(model: &Model, data: &Data, d: &mut Deriva
         let (s_k, psi_k, alpha_k) = (data.o_s[k], d.psi[k], d.alpha[k]);
         let (gamma_k, lambda_k) = (d.gamma[k], d.lambda[k]);
         let chi_k = if T::MULTI { d.chi[k] } else { Motion::zero() };
+        let moves = k >= still;
         let (cq, cv) = (&mut dq[k * n..(k + 1) * n], &mut dv[k * n..(k + 1) * n]);
-        let velocity = |i: usize| {
-            let (u, w) = (&d.u[i], &d.w[i]);
-            (if T::MULTI { chi_k.dot(u) } else { 2.0 * psi_k.dot(u) }) + s_k.dot(w)
-        };
-        if k < still {
-            cq.fill(0.0);
-            for (i, cv) in cv.iter_mut().enumerate() {
-                *cv = if turns::<T>(model, k, i) {
-                    velocity(i)
-                } else if model.is_ancestor(i, k) {
-                    data.o_s[i].dot(&lambda_k)
-                } else {
-                    0.0
-                };
-            }
-            continue;
-        }
         for i in 0..n {
             (cq[i], cv[i]) = if turns::<T>(model, k, i) {
                 let (u, w) = (&d.u[i], &d.w[i]);
-                (alpha_k.dot(u) + psi_k.dot(w), velocity(i))
+                let velocity = if T::MULTI { chi_k.dot(u) } else { 2.0 * psi_k.dot(u) };
+                (if moves { alpha_k.dot(u) + psi_k.dot(w) } else { 0.0 }, velocity + s_k.dot(w))
             } else if model.is_ancestor(i, k) {
                 let s_i = &data.o_s[i];
-                (s_i.dot(&gamma_k), s_i.dot(&lambda_k))
+                (if moves { s_i.dot(&gamma_k) } else { 0.0 }, s_i.dot(&lambda_k))
             } else {
                 (0.0, 0.0)
             };
